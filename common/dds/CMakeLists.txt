@@ -1,0 +1,1 @@
+# vantage_dds: DDS participant/QoS setup and message <-> core conversion

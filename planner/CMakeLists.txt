@@ -1,0 +1,1 @@
+# planner: filled in by later steps
