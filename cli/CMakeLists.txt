@@ -1,1 +1,14 @@
-# cli: filled in by later steps
+# `vantage`: the user-facing command (plan | sim | run | ...). Subcommands live in a small
+# library so tests can call them in-process.
+file(GLOB VANTAGE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(vantage_cli_lib STATIC ${VANTAGE_CLI_SOURCES})
+target_include_directories(vantage_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(vantage_cli_lib PUBLIC vantage_core PRIVATE nlohmann_json::nlohmann_json)
+if(TARGET vantage_sim_lib)
+  target_link_libraries(vantage_cli_lib PUBLIC vantage_sim_lib)
+endif()
+vantage_set_warnings(vantage_cli_lib)
+
+add_executable(vantage main.cpp)
+target_link_libraries(vantage PRIVATE vantage_cli_lib CLI11::CLI11)
+vantage_set_warnings(vantage)

@@ -2,7 +2,9 @@
 // Bearing-only sensor (SPEC §3, paper eq. 2-4).
 
 #include <Eigen/Core>
+#include <cmath>
 
+#include "vantage/core/angles.hpp"
 #include "vantage/core/types.hpp"
 
 namespace vantage {
@@ -48,10 +50,24 @@ struct Sym2 {
 [[nodiscard]] Sym2 observation_information(const SensorSpec& sensor, const Pose& robot,
                                            const Eigen::Vector2d& target);
 
-/// Same with explicit coordinates, for the planners' inner loops (no Eigen temporaries).
-/// `fov_half` is fov/2. Bit-identical to the overload above.
-[[nodiscard]] Sym2 observation_information(double rx, double ry, double rphi, double tx,
-                                           double ty, double fov_half, double range,
-                                           double sigma);
+/// The one definition of a bearing's information, with explicit coordinates so that the
+/// planners' inner loops inline it. Adds H^T H / sigma^2 to `acc` and returns true when the
+/// target is visible; returns false and leaves `acc` alone otherwise. `fov_half` is fov/2.
+inline bool accumulate_information(double rx, double ry, double rphi, double tx, double ty,
+                                   double fov_half, double range, double sigma, Sym2& acc) {
+  const double dx = tx - rx;
+  const double dy = ty - ry;
+  const double r2 = dx * dx + dy * dy;
+  const double r = std::sqrt(r2);
+  if (!(r > 0.0) || r > range) return false;
+  if (std::fabs(wrap_angle(std::atan2(dy, dx) - rphi)) > fov_half) return false;
+  const double hx = -dy / r2;
+  const double hy = dx / r2;
+  const double s2 = sigma * sigma;
+  acc.xx += (hx * hx) / s2;
+  acc.xy += (hx * hy) / s2;
+  acc.yy += (hy * hy) / s2;
+  return true;
+}
 
 }  // namespace vantage

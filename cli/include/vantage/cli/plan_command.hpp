@@ -1,0 +1,33 @@
+#pragma once
+// `vantage plan` (SPEC §8): one-shot plan at k = 0 of a scenario, in-process, JSON out.
+
+#include <optional>
+#include <string>
+
+#include "vantage/core/planner.hpp"
+#include "vantage/core/types.hpp"
+
+namespace vantage::cli {
+
+/// Command-line overrides of a scenario's planner settings.
+struct PlannerOverrides {
+  std::optional<std::string> mode;
+  std::optional<std::string> method;
+  std::optional<int> options;    ///< N_omega
+  std::optional<int> lookahead;  ///< N
+  std::optional<std::string> objective;
+};
+
+/// Applies overrides and re-validates; throws std::invalid_argument naming the flag.
+void apply_overrides(Scenario& scenario, const PlannerOverrides& overrides);
+
+/// The SPEC §8 JSON object for a result (one line, no newline).
+[[nodiscard]] std::string plan_json(const Scenario& scenario, const PlanningProblem& problem,
+                                    const PlanResult& result);
+
+/// Runs the command: loads, overrides, plans, returns the JSON line.
+[[nodiscard]] std::string run_plan(const std::string& scenario_path,
+                                   const PlannerOverrides& overrides,
+                                   std::optional<double> deadline_seconds);
+
+}  // namespace vantage::cli

@@ -1,0 +1,64 @@
+#include "vantage/cli/plan_command.hpp"
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "vantage/core/filter.hpp"
+#include "vantage/core/scenario.hpp"
+
+namespace vantage::cli {
+
+void apply_overrides(Scenario& scenario, const PlannerOverrides& o) {
+  if (o.mode && !parse_mode(*o.mode, scenario.planner.mode))
+    throw std::invalid_argument("--mode: expected centralised or decentralised, got '" + *o.mode + "'");
+  if (o.method && !parse_method(*o.method, scenario.planner.method))
+    throw std::invalid_argument("--method: expected eets or eets+sqp, got '" + *o.method + "'");
+  if (o.objective && !parse_objective(*o.objective, scenario.planner.objective))
+    throw std::invalid_argument("--objective: expected min_eig, logdet or trace_cov, got '" +
+                                *o.objective + "'");
+  if (o.options) {
+    if (*o.options < 1) throw std::invalid_argument("--options: must be >= 1, got " + std::to_string(*o.options));
+    scenario.planner.turn_rate_options = *o.options;
+  }
+  if (o.lookahead) {
+    if (*o.lookahead < 1)
+      throw std::invalid_argument("--lookahead: must be >= 1, got " + std::to_string(*o.lookahead));
+    scenario.planner.lookahead = *o.lookahead;
+  }
+}
+
+std::string plan_json(const Scenario& scenario, const PlanningProblem& problem, const PlanResult& result) {
+  nlohmann::ordered_json j;
+  j["objective"] = result.objective;
+  j["tiebreak"] = result.tiebreak;
+  j["mode"] = to_string(scenario.planner.mode);
+  j["method"] = to_string(scenario.planner.method);
+  nlohmann::ordered_json controls = nlohmann::ordered_json::object();
+  for (std::size_t i = 0; i < problem.robots.size(); ++i) controls[problem.robots[i].spec.id] = result.robots[i].omegas;
+  j["controls"] = controls;
+  j["evaluations"] = result.evaluations;
+  j["seconds"] = result.seconds;
+  j["status"] = to_string(result.status);
+  return j.dump();
+}
+
+std::string run_plan(const std::string& scenario_path, const PlannerOverrides& overrides,
+                     std::optional<double> deadline_seconds) {
+  Scenario scenario = load_scenario(scenario_path);
+  apply_overrides(scenario, overrides);
+  std::vector<Pose> poses;
+  for (const auto& r : scenario.robots) poses.push_back(r.pose);
+  const PlanningProblem problem = make_problem(scenario, poses, initial_state(scenario));
+  if (std::string why = problem.validate(); !why.empty()) throw std::invalid_argument(why);
+  const auto planner = make_planner(scenario.planner.mode, scenario.planner.method);
+  const Deadline deadline =
+      deadline_seconds ? Deadline::in(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                             std::chrono::duration<double>(*deadline_seconds)))
+                       : Deadline::none();
+  const PlanResult result = planner->plan(problem, deadline);
+  if (!result.ok()) throw std::runtime_error(result.message);
+  return plan_json(scenario, problem, result);
+}
+
+}  // namespace vantage::cli

@@ -1,0 +1,83 @@
+#include "vantage/core/filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+
+#include "vantage/core/angles.hpp"
+#include "vantage/core/sensor.hpp"
+
+namespace vantage {
+
+FusedState initial_state(const Scenario& scenario) {
+  FusedState state;
+  state.k = 0;
+  for (const auto& t : scenario.targets) state.targets.push_back({t.id, t.estimate, t.information});
+  return state;
+}
+
+FusedState fuse(const FusedState& state, std::vector<FusionInput> inputs, int new_k) {
+  const std::size_t m = state.targets.size();
+  for (const auto& in : inputs) {
+    if (in.target >= m) {
+      throw std::invalid_argument("fuse: target index " + std::to_string(in.target) +
+                                  " out of range (" + std::to_string(m) + " targets)");
+    }
+    if (!std::isfinite(in.pose.x) || !std::isfinite(in.pose.y) || !std::isfinite(in.pose.phi) ||
+        !std::isfinite(in.bearing) || !std::isfinite(in.sigma) || !(in.sigma > 0.0)) {
+      throw std::invalid_argument("fuse: non-finite pose/bearing or non-positive sigma");
+    }
+  }
+  // Canonical order: see the header. Ties on (target, robot) only occur for duplicate
+  // observations, which the adapters reject; the bearing makes the order total anyway.
+  std::sort(inputs.begin(), inputs.end(), [](const FusionInput& a, const FusionInput& b) {
+    return std::tie(a.target, a.robot, a.bearing) < std::tie(b.target, b.robot, b.bearing);
+  });
+
+  FusedState next;
+  next.k = new_k;
+  next.targets = state.targets;
+  auto it = inputs.begin();
+  for (std::size_t j = 0; j < m; ++j) {
+    const TargetBelief& prior = state.targets[j];
+    Eigen::Matrix2d info = prior.information;
+    Eigen::Vector2d weighted_innovation = Eigen::Vector2d::Zero();
+    bool any = false;
+    for (; it != inputs.end() && it->target == j; ++it) {
+      const double dx = prior.estimate.x() - it->pose.x;
+      const double dy = prior.estimate.y() - it->pose.y;
+      const double r2 = dx * dx + dy * dy;
+      if (!(r2 > 0.0)) {
+        throw std::invalid_argument("fuse: robot " + std::to_string(it->robot) +
+                                    " stands on the estimate of target " + prior.id);
+      }
+      const double hx = -dy / r2;
+      const double hy = dx / r2;
+      const double s2 = it->sigma * it->sigma;
+      // Same expression as observation_information(), so planning and fusion agree.
+      info(0, 0) += (hx * hx) / s2;
+      const double ixy = (hx * hy) / s2;
+      info(0, 1) += ixy;
+      info(1, 0) += ixy;
+      info(1, 1) += (hy * hy) / s2;
+      const double predicted = bearing(it->pose, prior.estimate);
+      const double mu = wrap_angle(it->bearing - predicted);
+      weighted_innovation.x() += hx * mu / s2;
+      weighted_innovation.y() += hy * mu / s2;
+      any = true;
+    }
+    if (!any) continue;  // nothing about target j this step: belief unchanged, bit for bit
+    // I^-1 g for a symmetric 2x2, written out (Eigen's inverse() is the same cofactor form).
+    const double det = info(0, 0) * info(1, 1) - info(0, 1) * info(0, 1);
+    Eigen::Vector2d delta;
+    delta.x() = (info(1, 1) * weighted_innovation.x() - info(0, 1) * weighted_innovation.y()) / det;
+    delta.y() = (info(0, 0) * weighted_innovation.y() - info(0, 1) * weighted_innovation.x()) / det;
+    next.targets[j].information = info;
+    next.targets[j].estimate = prior.estimate + delta;
+  }
+  return next;
+}
+
+}  // namespace vantage

@@ -1,0 +1,112 @@
+#include "vantage/core/planner.hpp"
+
+#include <chrono>
+
+#include "vantage/core/detail/eets.hpp"
+#include "vantage/core/detail/sqp.hpp"
+
+namespace vantage {
+
+const char* to_string(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::optimal: return "optimal";
+    case PlanStatus::refined: return "refined";
+    case PlanStatus::seed_kept: return "seed_kept";
+    case PlanStatus::deadline_reached: return "deadline_reached";
+    case PlanStatus::invalid_problem: return "invalid_problem";
+  }
+  return "invalid_problem";
+}
+
+std::vector<RobotSequence> PlanResult::sequences() const {
+  std::vector<RobotSequence> out;
+  for (const auto& r : robots) out.push_back({r.omegas, 1});
+  return out;
+}
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+/// Centralised EETS: one exact search over all robots jointly.
+class EetsPlanner final : public Planner {
+ public:
+  [[nodiscard]] std::string name() const override { return "eets"; }
+  [[nodiscard]] PlanResult plan(const PlanningProblem& problem, const Deadline& deadline) const override {
+    return detail::solve_eets(problem, deadline);
+  }
+};
+
+/// Centralised EETS + SQP: the EETS plan seeds SLSQP over all N*n turn rates.
+class EetsSqpPlanner final : public Planner {
+ public:
+  [[nodiscard]] std::string name() const override { return "eets+sqp"; }
+  [[nodiscard]] PlanResult plan(const PlanningProblem& problem, const Deadline& deadline) const override {
+    const auto start = std::chrono::steady_clock::now();
+    PlanResult r = detail::refine_with_sqp(problem, detail::solve_eets(problem, deadline), deadline);
+    r.seconds = seconds_since(start);
+    return r;
+  }
+};
+
+/// Decentralised (paper Table I, last column): every robot plans alone, counting only its own
+/// future observations, on the shared target information. The objective reported is J of
+/// all robots' plans taken together (SPEC §8).
+class DecentralisedPlanner final : public Planner {
+ public:
+  explicit DecentralisedPlanner(PlanningMethod method) : method_(method) {}
+  [[nodiscard]] std::string name() const override {
+    return method_ == PlanningMethod::eets ? "decentralised eets" : "decentralised eets+sqp";
+  }
+  [[nodiscard]] PlanResult plan(const PlanningProblem& problem, const Deadline& deadline) const override {
+    const auto start = std::chrono::steady_clock::now();
+    PlanResult out;
+    if (std::string why = problem.validate(); !why.empty()) {
+      out.status = PlanStatus::invalid_problem;
+      out.message = "invalid planning problem: " + why;
+      return out;
+    }
+    out.status = PlanStatus::optimal;
+    bool any_refined = false;
+    for (std::size_t i = 0; i < problem.robots.size(); ++i) {
+      PlanResult own = plan_alone(problem, i, deadline);
+      out.evaluations += own.evaluations;
+      if (own.status == PlanStatus::deadline_reached) out.status = PlanStatus::deadline_reached;
+      if (own.status == PlanStatus::refined) any_refined = true;
+      out.robots.push_back(own.robots.at(0));
+    }
+    if (out.status != PlanStatus::deadline_reached && method_ == PlanningMethod::eets_sqp)
+      out.status = any_refined ? PlanStatus::refined : PlanStatus::seed_kept;
+    const PlanEvaluation ev = evaluate_plan(problem, out.sequences());
+    out.objective = ev.objective;
+    out.tiebreak = ev.tiebreak;
+    out.message = "each robot planned alone on the shared target information";
+    out.seconds = seconds_since(start);
+    return out;
+  }
+
+  /// The plan robot `i` makes for itself (what a decentralised agent runs).
+  [[nodiscard]] PlanResult plan_alone(const PlanningProblem& problem, std::size_t i,
+                                      const Deadline& deadline) const {
+    PlanningProblem own = problem;
+    own.robots = {problem.robots.at(i)};
+    PlanResult r = detail::solve_eets(own, deadline);
+    if (method_ == PlanningMethod::eets_sqp) r = detail::refine_with_sqp(own, std::move(r), deadline);
+    return r;
+  }
+
+ private:
+  PlanningMethod method_;
+};
+
+}  // namespace
+
+std::unique_ptr<Planner> make_planner(PlanningMode mode, PlanningMethod method) {
+  if (mode == PlanningMode::decentralised) return std::make_unique<DecentralisedPlanner>(method);
+  if (method == PlanningMethod::eets_sqp) return std::make_unique<EetsSqpPlanner>();
+  return std::make_unique<EetsPlanner>();
+}
+
+}  // namespace vantage

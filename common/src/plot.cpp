@@ -1,0 +1,580 @@
+// The run plot as a standalone SVG, written by hand (no plotting library).
+//
+// Layout: a square plot area of kPlotSize x kPlotSize px in world coordinates (equal axis
+// scaling, y up), tick labels left and below, the title above and the legend on the right.
+// Everything that lives in the world is drawn inside one clipped group whose data-*
+// attributes give the world window and its pixel rectangle, so a test (or a reader) can map
+// the emitted pixel geometry back to metres:
+//   px = data-px-left + (x - data-world-x0) * data-px-per-m
+//   py = data-px-top  + (data-world-y1 - y) * data-px-per-m
+
+#include "vantage/core/plot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace vantage {
+
+namespace {
+
+constexpr double kChi2_95_2dof = 5.991464547107979;  // 95 % quantile of chi^2 with 2 dof
+constexpr double kPlotSize = 800.0;                  // px, square plot area
+constexpr double kLeft = 80.0;                       // px, room for the y tick labels
+constexpr double kBottom = 60.0;                     // px, room for the x tick labels
+constexpr double kLegendWidth = 290.0;               // px, right of the plot area
+constexpr double kMaxPixelRadius = 1.0e5;            // px, clamp for absurd ellipses
+
+constexpr const char* kFinalColour = "#d62728";
+constexpr const char* kPriorColour = "#8a8a8a";
+constexpr const char* kNoGoColour = "#b71c1c";
+
+// ------------------------------------------------------------------------------- formatting
+
+std::string num(double value, int decimals = 2) {
+  if (!std::isfinite(value)) return "0";
+  if (std::fabs(value) < 0.5 * std::pow(10.0, -decimals)) value = 0.0;  // no "-0.00"
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+  return buffer;
+}
+
+std::string exact(double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.17g", value);
+  return buffer;
+}
+
+std::string short_num(double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.4g", value);
+  return buffer;
+}
+
+std::string xml_escape(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+/// Distinct robot colours: a colour-blind-friendly palette without reds (reserved for the
+/// estimates and the no-go zones) and greys (the priors); golden-angle hues beyond it.
+std::string robot_colour(std::size_t index) {
+  static const char* const palette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd",
+                                        "#8c564b", "#17becf", "#bcbd22", "#393b79",
+                                        "#e377c2", "#637939"};
+  constexpr std::size_t n = sizeof palette / sizeof palette[0];
+  if (index < n) return palette[index];
+  const double hue = std::fmod(static_cast<double>(index) * 137.50776405, 360.0);
+  return "hsl(" + num(hue, 1) + ",65%,40%)";
+}
+
+// ------------------------------------------------------------------------------- geometry
+
+bool finite(double x, double y) { return std::isfinite(x) && std::isfinite(y); }
+
+/// 95 % ellipse of the covariance inv(I), in world units. ok == false when I is not
+/// positive definite (the covariance is unbounded in some direction).
+struct Ellipse {
+  bool ok = false;
+  double rx = 0.0, ry = 0.0;  ///< semi-axes [m], rx >= ry
+  double angle = 0.0;         ///< direction of the rx axis from +x, counter-clockwise [rad]
+  double half_w = 0.0, half_h = 0.0;  ///< half extents of the axis-aligned bounding box
+};
+
+Ellipse ellipse_95(double ixx, double ixy, double iyy) {
+  Ellipse e;
+  const double det = ixx * iyy - ixy * ixy;
+  if (!std::isfinite(det) || !(det > 0.0) || !(ixx > 0.0) || !(iyy > 0.0)) return e;
+  const double sxx = iyy / det;
+  const double sxy = -ixy / det;
+  const double syy = ixx / det;
+  if (!std::isfinite(sxx) || !std::isfinite(sxy) || !std::isfinite(syy)) return e;
+  const double mean = 0.5 * (sxx + syy);
+  const double radius = std::hypot(0.5 * (sxx - syy), sxy);
+  const double major = mean + radius;
+  const double minor = std::max(mean - radius, 0.0);
+  e.ok = true;
+  e.rx = std::sqrt(kChi2_95_2dof * major);
+  e.ry = std::sqrt(kChi2_95_2dof * minor);
+  e.angle = 0.5 * std::atan2(2.0 * sxy, sxx - syy);
+  e.half_w = std::sqrt(kChi2_95_2dof * sxx);
+  e.half_h = std::sqrt(kChi2_95_2dof * syy);
+  return e;
+}
+
+double min_eigenvalue(double ixx, double ixy, double iyy) {
+  return 0.5 * (ixx + iyy) - std::hypot(0.5 * (ixx - iyy), ixy);
+}
+
+struct Box {
+  double x0 = std::numeric_limits<double>::infinity();
+  double y0 = std::numeric_limits<double>::infinity();
+  double x1 = -std::numeric_limits<double>::infinity();
+  double y1 = -std::numeric_limits<double>::infinity();
+  [[nodiscard]] bool empty() const { return !(x0 <= x1 && y0 <= y1); }
+  void add(double x, double y, double hw = 0.0, double hh = 0.0) {
+    if (!finite(x, y) || !std::isfinite(hw) || !std::isfinite(hh)) return;
+    x0 = std::min(x0, x - hw);
+    x1 = std::max(x1, x + hw);
+    y0 = std::min(y0, y - hh);
+    y1 = std::max(y1, y + hh);
+  }
+};
+
+/// A "nice" tick step (1, 2 or 5 times a power of ten) giving about `count` intervals.
+double nice_step(double span, int count) {
+  const double raw = span / count;
+  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+  const double fraction = raw / magnitude;
+  const double nice = fraction < 1.5 ? 1.0 : fraction < 3.5 ? 2.0 : fraction < 7.5 ? 5.0 : 10.0;
+  return nice * magnitude;
+}
+
+/// The world window mapped onto the square plot area.
+struct Transform {
+  double x0 = 0.0, y0 = 0.0, span = 1.0;  ///< world window [x0, x0+span] x [y0, y0+span]
+  double left = kLeft, top = 0.0;         ///< pixel position of the plot area
+  [[nodiscard]] double scale() const { return kPlotSize / span; }
+  [[nodiscard]] double px(double x) const { return left + (x - x0) * scale(); }
+  [[nodiscard]] double py(double y) const { return top + (y0 + span - y) * scale(); }
+};
+
+// ------------------------------------------------------------------------------- data
+
+struct Trajectory {
+  std::string id;
+  std::string colour;
+  std::vector<Pose> poses;
+};
+
+struct TargetView {
+  std::string id;
+  double x = 0.0, y = 0.0;
+  double information[3] = {0.0, 0.0, 0.0};
+};
+
+void add_ellipse_svg(std::ostringstream& svg, const Transform& t, const TargetView& target,
+                     const Ellipse& e, const char* cls, const char* style) {
+  if (!e.ok || !finite(target.x, target.y)) return;
+  const double cx = t.px(target.x);
+  const double cy = t.py(target.y);
+  const double rx = std::min(e.rx * t.scale(), kMaxPixelRadius);
+  const double ry = std::min(e.ry * t.scale(), kMaxPixelRadius);
+  // The pixel y axis points down, so a counter-clockwise world angle is a negative rotation.
+  const double degrees = -e.angle * 180.0 / std::numbers::pi;
+  svg << "<ellipse class=\"" << cls << "\" data-target=\"" << xml_escape(target.id)
+      << "\" cx=\"" << num(cx, 3) << "\" cy=\"" << num(cy, 3) << "\" rx=\"" << num(rx, 3)
+      << "\" ry=\"" << num(ry, 3) << "\" transform=\"rotate(" << num(degrees, 4) << ' '
+      << num(cx, 3) << ' ' << num(cy, 3) << ")\" " << style << "/>\n";
+}
+
+}  // namespace
+
+std::string render_svg_plot(const Scenario& scenario, const std::vector<RecordLine>& record) {
+  // ---- trajectories, in scenario order, then any robot only the record knows.
+  std::vector<Trajectory> trajectories;
+  std::map<std::string, std::size_t> robot_index;
+  auto trajectory_of = [&](const std::string& id) -> Trajectory& {
+    auto [it, inserted] = robot_index.emplace(id, trajectories.size());
+    if (inserted) {
+      trajectories.push_back(Trajectory{id, robot_colour(trajectories.size()), {}});
+    }
+    return trajectories[it->second];
+  };
+  for (const auto& robot : scenario.robots) trajectory_of(robot.id);
+  for (const auto& line : record) {
+    for (const auto& robot : line.robots) {
+      if (finite(robot.pose.x, robot.pose.y)) trajectory_of(robot.id).poses.push_back(robot.pose);
+    }
+  }
+
+  // ---- targets: truth, prior (scenario) and final (last record line) estimates.
+  struct Truth {
+    std::string id;
+    double x, y;
+  };
+  std::vector<Truth> truths;
+  std::map<std::string, std::size_t> truth_index;
+  auto add_truth = [&](const std::string& id, double x, double y) {
+    if (truth_index.count(id) != 0 || !finite(x, y)) return;
+    truth_index.emplace(id, truths.size());
+    truths.push_back(Truth{id, x, y});
+  };
+  std::vector<TargetView> priors;
+  for (const auto& target : scenario.targets) {
+    add_truth(target.id, target.position.x(), target.position.y());
+    TargetView prior{target.id, target.estimate.x(), target.estimate.y(), {}};
+    prior.information[0] = target.information(0, 0);
+    prior.information[1] = 0.5 * (target.information(0, 1) + target.information(1, 0));
+    prior.information[2] = target.information(1, 1);
+    priors.push_back(prior);
+  }
+  std::vector<TargetView> finals;
+  if (!record.empty()) {
+    for (const auto& target : record.back().targets) {
+      add_truth(target.id, target.truth.x(), target.truth.y());
+      TargetView view{target.id, target.estimate.x(), target.estimate.y(), {}};
+      for (int i = 0; i < 3; ++i) view.information[i] = target.information[i];
+      finals.push_back(view);
+    }
+  }
+  const double no_go = std::isfinite(scenario.no_go_radius) ? scenario.no_go_radius : 0.0;
+
+  // ---- bounds: everything, with the ellipses allowed to widen the view only so far.
+  Box box;
+  for (const auto& robot : scenario.robots) box.add(robot.pose.x, robot.pose.y);
+  for (const auto& trajectory : trajectories) {
+    for (const auto& pose : trajectory.poses) box.add(pose.x, pose.y);
+  }
+  for (const auto& truth : truths) box.add(truth.x, truth.y);
+  for (const auto& prior : priors) box.add(prior.x, prior.y);
+  for (const auto& target : finals) {
+    box.add(target.x, target.y, std::max(no_go, 0.0), std::max(no_go, 0.0));
+  }
+  if (box.empty()) box = Box{-1.0, -1.0, 1.0, 1.0};
+  {
+    const double span = std::max(box.x1 - box.x0, box.y1 - box.y0);
+    const double reach = span > 1e-9 ? 0.5 * span : 1.0;  // how far ellipses may widen it
+    const Box limit{box.x0 - reach, box.y0 - reach, box.x1 + reach, box.y1 + reach};
+    Box with_ellipses = box;
+    auto add_ellipse = [&](const TargetView& target) {
+      const Ellipse e = ellipse_95(target.information[0], target.information[1],
+                                   target.information[2]);
+      if (e.ok) with_ellipses.add(target.x, target.y, e.half_w, e.half_h);
+    };
+    for (const auto& prior : priors) add_ellipse(prior);
+    for (const auto& target : finals) add_ellipse(target);
+    box.x0 = std::max(with_ellipses.x0, limit.x0);
+    box.y0 = std::max(with_ellipses.y0, limit.y0);
+    box.x1 = std::min(with_ellipses.x1, limit.x1);
+    box.y1 = std::min(with_ellipses.y1, limit.y1);
+  }
+  double span = std::max(box.x1 - box.x0, box.y1 - box.y0);
+  if (!(span > 1e-9)) span = std::max(2.0 * no_go, 2.0);
+  span *= 1.08;  // 4 % margin on each side
+  const double centre_x = 0.5 * (box.x0 + box.x1);
+  const double centre_y = 0.5 * (box.y0 + box.y1);
+
+  // ---- title lines.
+  std::vector<std::string> title;
+  title.push_back(scenario.name.empty() ? std::string("(unnamed scenario)") : scenario.name);
+  {
+    std::string line = "T = " + std::to_string(scenario.steps) + " steps";
+    if (record.empty()) {
+      line += ", no record lines";
+    } else {
+      line += " (recorded k = " + std::to_string(record.front().k) + "\u2026" +
+              std::to_string(record.back().k) + ")";
+    }
+    line += ", " + std::string(to_string(scenario.planner.mode)) + " " +
+            to_string(scenario.planner.method) + ", objective " +
+            to_string(scenario.planner.objective);
+    title.push_back(line);
+  }
+  if (!finals.empty()) {
+    constexpr std::size_t per_line = 6;
+    for (std::size_t i = 0; i < finals.size(); i += per_line) {
+      std::string line = i == 0 ? "final \u03bb_min(I): " : "";
+      for (std::size_t j = i; j < std::min(finals.size(), i + per_line); ++j) {
+        if (j != i) line += ", ";
+        line += finals[j].id + " = " +
+                short_num(min_eigenvalue(finals[j].information[0], finals[j].information[1],
+                                         finals[j].information[2]));
+      }
+      title.push_back(line);
+    }
+  }
+  const double title_height = 16.0 + 26.0 + 18.0 * static_cast<double>(title.size() - 1);
+
+  Transform t;
+  t.span = span;
+  t.x0 = centre_x - 0.5 * span;
+  t.y0 = centre_y - 0.5 * span;
+  t.left = kLeft;
+  t.top = title_height + 14.0;
+
+  // Header, one row per robot, six symbol rows, two notes.
+  const double legend_height = 24.0 * static_cast<double>(trajectories.size() + 8) + 36.0;
+  const double width = kLeft + kPlotSize + kLegendWidth;
+  const double height = std::max(t.top + kPlotSize + kBottom, t.top + legend_height + 20.0);
+
+  std::ostringstream svg;
+  svg << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      << "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" << num(width, 0)
+      << "\" height=\"" << num(height, 0) << "\" viewBox=\"0 0 " << num(width, 0) << ' '
+      << num(height, 0) << "\" font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\">\n";
+  svg << "<title>" << xml_escape(title.front()) << "</title>\n";
+  svg << "<defs><clipPath id=\"plot-clip\"><rect x=\"" << num(t.left) << "\" y=\""
+      << num(t.top) << "\" width=\"" << num(kPlotSize) << "\" height=\"" << num(kPlotSize)
+      << "\"/></clipPath></defs>\n";
+  svg << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+
+  // ---- title.
+  {
+    double y = 30.0;
+    for (std::size_t i = 0; i < title.size(); ++i) {
+      svg << "<text class=\"title\" x=\"" << num(t.left) << "\" y=\"" << num(y) << "\" "
+          << (i == 0 ? "font-size=\"20\" font-weight=\"bold\"" : "font-size=\"13\" fill=\"#333\"")
+          << ">" << xml_escape(title[i]) << "</text>\n";
+      y += i == 0 ? 24.0 : 18.0;
+    }
+  }
+
+  // ---- grid, axes and tick labels.
+  const double step = nice_step(span, 8);
+  const int decimals = std::max(0, -static_cast<int>(std::floor(std::log10(step) + 1e-9)));
+  svg << "<g class=\"grid\" stroke=\"#e3e3e3\" stroke-width=\"1\">\n";
+  std::ostringstream labels;
+  for (double v = std::ceil(t.x0 / step) * step; v <= t.x0 + span + 1e-9 * step; v += step) {
+    const double p = t.px(v);
+    svg << "<line x1=\"" << num(p) << "\" y1=\"" << num(t.top) << "\" x2=\"" << num(p)
+        << "\" y2=\"" << num(t.top + kPlotSize) << "\"/>\n";
+    labels << "<text x=\"" << num(p) << "\" y=\"" << num(t.top + kPlotSize + 18.0)
+           << "\" text-anchor=\"middle\">" << num(v, decimals) << "</text>\n";
+  }
+  for (double v = std::ceil(t.y0 / step) * step; v <= t.y0 + span + 1e-9 * step; v += step) {
+    const double p = t.py(v);
+    svg << "<line x1=\"" << num(t.left) << "\" y1=\"" << num(p) << "\" x2=\""
+        << num(t.left + kPlotSize) << "\" y2=\"" << num(p) << "\"/>\n";
+    labels << "<text x=\"" << num(t.left - 8.0) << "\" y=\"" << num(p + 4.0)
+           << "\" text-anchor=\"end\">" << num(v, decimals) << "</text>\n";
+  }
+  svg << "</g>\n";
+  svg << "<rect class=\"frame\" x=\"" << num(t.left) << "\" y=\"" << num(t.top) << "\" width=\""
+      << num(kPlotSize) << "\" height=\"" << num(kPlotSize)
+      << "\" fill=\"none\" stroke=\"#444\" stroke-width=\"1\"/>\n";
+  svg << "<g class=\"ticks\" font-size=\"12\" fill=\"#333\">\n" << labels.str() << "</g>\n";
+  svg << "<text x=\"" << num(t.left + 0.5 * kPlotSize) << "\" y=\""
+      << num(t.top + kPlotSize + 44.0)
+      << "\" text-anchor=\"middle\" font-size=\"14\">x [m]</text>\n";
+  svg << "<text x=\"22\" y=\"" << num(t.top + 0.5 * kPlotSize)
+      << "\" text-anchor=\"middle\" font-size=\"14\" transform=\"rotate(-90 22 "
+      << num(t.top + 0.5 * kPlotSize) << ")\">y [m]</text>\n";
+
+  // ---- the world, clipped to the plot area.
+  svg << "<g id=\"plot-area\" clip-path=\"url(#plot-clip)\" data-world-x0=\"" << exact(t.x0)
+      << "\" data-world-y0=\"" << exact(t.y0) << "\" data-world-x1=\"" << exact(t.x0 + span)
+      << "\" data-world-y1=\"" << exact(t.y0 + span) << "\" data-px-left=\"" << exact(t.left)
+      << "\" data-px-top=\"" << exact(t.top) << "\" data-px-per-m=\"" << exact(t.scale())
+      << "\">\n";
+
+  // No-go zones around the final estimates.
+  if (no_go > 0.0) {
+    for (const auto& target : finals) {
+      if (!finite(target.x, target.y)) continue;
+      svg << "<circle class=\"no-go\" data-target=\"" << xml_escape(target.id) << "\" cx=\""
+          << num(t.px(target.x), 3) << "\" cy=\"" << num(t.py(target.y), 3) << "\" r=\""
+          << num(std::min(no_go * t.scale(), kMaxPixelRadius), 3) << "\" fill=\"" << kNoGoColour
+          << "\" fill-opacity=\"0.05\" stroke=\"" << kNoGoColour
+          << "\" stroke-width=\"1.5\" stroke-dasharray=\"8 5\"/>\n";
+    }
+  }
+
+  // Priors, faint.
+  for (const auto& prior : priors) {
+    add_ellipse_svg(svg, t, prior,
+                    ellipse_95(prior.information[0], prior.information[1], prior.information[2]),
+                    "prior-ellipse",
+                    "fill=\"none\" stroke=\"#8a8a8a\" stroke-width=\"1\" stroke-opacity=\"0.7\"");
+  }
+  for (const auto& prior : priors) {
+    if (!finite(prior.x, prior.y)) continue;
+    svg << "<circle class=\"prior-estimate\" data-target=\"" << xml_escape(prior.id)
+        << "\" cx=\"" << num(t.px(prior.x), 3) << "\" cy=\"" << num(t.py(prior.y), 3)
+        << "\" r=\"3.5\" fill=\"" << kPriorColour << "\" fill-opacity=\"0.7\"/>\n";
+  }
+
+  // Final ellipses.
+  for (const auto& target : finals) {
+    add_ellipse_svg(
+        svg, t, target,
+        ellipse_95(target.information[0], target.information[1], target.information[2]),
+        "final-ellipse",
+        "fill=\"#d62728\" fill-opacity=\"0.08\" stroke=\"#d62728\" stroke-width=\"1.5\"");
+  }
+
+  // Trajectories with start and end markers.
+  for (const auto& trajectory : trajectories) {
+    if (trajectory.poses.empty()) continue;
+    svg << "<polyline class=\"trajectory\" data-robot=\"" << xml_escape(trajectory.id)
+        << "\" fill=\"none\" stroke=\"" << trajectory.colour
+        << "\" stroke-width=\"2\" stroke-linejoin=\"round\" stroke-linecap=\"round\" points=\"";
+    for (std::size_t i = 0; i < trajectory.poses.size(); ++i) {
+      if (i != 0) svg << ' ';
+      svg << num(t.px(trajectory.poses[i].x)) << ',' << num(t.py(trajectory.poses[i].y));
+    }
+    svg << "\"/>\n";
+  }
+  for (std::size_t r = 0; r < trajectories.size(); ++r) {
+    const Trajectory& trajectory = trajectories[r];
+    // A robot without recorded poses still shows where it starts (scenario pose).
+    Pose start;
+    bool have_start = false;
+    if (!trajectory.poses.empty()) {
+      start = trajectory.poses.front();
+      have_start = true;
+    } else if (r < scenario.robots.size() && scenario.robots[r].id == trajectory.id) {
+      start = scenario.robots[r].pose;
+      have_start = finite(start.x, start.y);
+    }
+    if (have_start) {
+      svg << "<circle class=\"start\" data-robot=\"" << xml_escape(trajectory.id) << "\" cx=\""
+          << num(t.px(start.x)) << "\" cy=\"" << num(t.py(start.y)) << "\" r=\"5\" fill=\"white\""
+          << " stroke=\"" << trajectory.colour << "\" stroke-width=\"2\"/>\n";
+    }
+    if (trajectory.poses.empty()) continue;
+    const Pose& end = trajectory.poses.back();
+    const double heading = std::isfinite(end.phi) ? end.phi : 0.0;
+    const double dx = std::cos(heading);
+    const double dy = -std::sin(heading);  // pixel y points down
+    const double ex = t.px(end.x);
+    const double ey = t.py(end.y);
+    const double tip_x = ex + 11.0 * dx, tip_y = ey + 11.0 * dy;
+    const double back_x = ex - 5.0 * dx, back_y = ey - 5.0 * dy;
+    svg << "<polygon class=\"end\" data-robot=\"" << xml_escape(trajectory.id) << "\" points=\""
+        << num(tip_x) << ',' << num(tip_y) << ' ' << num(back_x - 6.0 * dy) << ','
+        << num(back_y + 6.0 * dx) << ' ' << num(back_x + 6.0 * dy) << ','
+        << num(back_y - 6.0 * dx) << "\" fill=\"" << trajectory.colour
+        << "\" stroke=\"white\" stroke-width=\"0.8\" stroke-linejoin=\"round\"/>\n";
+  }
+
+  // True targets (black crosses) and final estimates (dots).
+  for (const auto& truth : truths) {
+    const double x = t.px(truth.x);
+    const double y = t.py(truth.y);
+    svg << "<path class=\"truth\" data-target=\"" << xml_escape(truth.id) << "\" d=\"M"
+        << num(x - 6.0) << ',' << num(y - 6.0) << " L" << num(x + 6.0) << ',' << num(y + 6.0)
+        << " M" << num(x - 6.0) << ',' << num(y + 6.0) << " L" << num(x + 6.0) << ','
+        << num(y - 6.0) << "\" stroke=\"black\" stroke-width=\"2.2\" fill=\"none\"/>\n";
+  }
+  for (const auto& target : finals) {
+    if (!finite(target.x, target.y)) continue;
+    svg << "<circle class=\"final-estimate\" data-target=\"" << xml_escape(target.id)
+        << "\" cx=\"" << num(t.px(target.x), 3) << "\" cy=\"" << num(t.py(target.y), 3)
+        << "\" r=\"4\" fill=\"" << kFinalColour << "\" stroke=\"white\" stroke-width=\"0.8\"/>\n";
+  }
+  for (const auto& truth : truths) {
+    svg << "<text class=\"target-label\" x=\"" << num(t.px(truth.x) + 8.0) << "\" y=\""
+        << num(t.py(truth.y) - 8.0) << "\" font-size=\"13\" font-weight=\"bold\">"
+        << xml_escape(truth.id) << "</text>\n";
+  }
+  svg << "</g>\n";
+
+  // ---- legend: one row per robot, then one per symbol, then two notes.
+  {
+    const double x = t.left + kPlotSize + 20.0;
+    double y = t.top;
+    svg << "<g class=\"legend\" font-size=\"13\">\n";
+    svg << "<rect x=\"" << num(x) << "\" y=\"" << num(y) << "\" width=\""
+        << num(kLegendWidth - 30.0) << "\" height=\"" << num(legend_height)
+        << "\" fill=\"white\" stroke=\"#999\" stroke-width=\"1\" rx=\"4\"/>\n";
+    y += 24.0;
+    svg << "<text x=\"" << num(x + 12.0) << "\" y=\"" << num(y)
+        << "\" font-weight=\"bold\">Legend</text>\n";
+    const double sx = x + 29.0;  // symbol centre
+    const double tx = x + 54.0;  // text column
+    // Emits one row: `symbol` draws itself centred on (sx, cy).
+    auto row = [&](const auto& symbol, const std::string& text) {
+      y += 24.0;
+      symbol(y);
+      svg << "<text x=\"" << num(tx) << "\" y=\"" << num(y + 4.5) << "\">" << xml_escape(text)
+          << "</text>\n";
+    };
+    for (const auto& trajectory : trajectories) {
+      row(
+          [&](double cy) {
+            svg << "<line x1=\"" << num(sx - 15.0) << "\" y1=\"" << num(cy) << "\" x2=\""
+                << num(sx + 15.0) << "\" y2=\"" << num(cy) << "\" stroke=\"" << trajectory.colour
+                << "\" stroke-width=\"3\"/>";
+          },
+          "robot " + trajectory.id + (trajectory.poses.empty() ? " (not recorded)" : ""));
+    }
+    row(
+        [&](double cy) {
+          svg << "<circle cx=\"" << num(sx) << "\" cy=\"" << num(cy)
+              << "\" r=\"5\" fill=\"white\" stroke=\"#333\" stroke-width=\"2\"/>";
+        },
+        "start");
+    row(
+        [&](double cy) {
+          svg << "<polygon points=\"" << num(sx + 9.0) << ',' << num(cy) << ' ' << num(sx - 7.0)
+              << ',' << num(cy - 6.0) << ' ' << num(sx - 7.0) << ',' << num(cy + 6.0)
+              << "\" fill=\"#333\"/>";
+        },
+        "end, pointing along heading");
+    row(
+        [&](double cy) {
+          svg << "<path d=\"M" << num(sx - 6.0) << ',' << num(cy - 6.0) << " L" << num(sx + 6.0)
+              << ',' << num(cy + 6.0) << " M" << num(sx - 6.0) << ',' << num(cy + 6.0) << " L"
+              << num(sx + 6.0) << ',' << num(cy - 6.0)
+              << "\" stroke=\"black\" stroke-width=\"2.2\"/>";
+        },
+        "true target");
+    row(
+        [&](double cy) {
+          svg << "<ellipse cx=\"" << num(sx) << "\" cy=\"" << num(cy) << "\" rx=\"15\" ry=\"8\""
+              << " fill=\"" << kFinalColour << "\" fill-opacity=\"0.08\" stroke=\""
+              << kFinalColour << "\" stroke-width=\"1.5\"/><circle cx=\"" << num(sx)
+              << "\" cy=\"" << num(cy) << "\" r=\"4\" fill=\"" << kFinalColour << "\"/>";
+        },
+        "final estimate, 95 % ellipse");
+    row(
+        [&](double cy) {
+          svg << "<ellipse cx=\"" << num(sx) << "\" cy=\"" << num(cy) << "\" rx=\"15\" ry=\"8\""
+              << " fill=\"none\" stroke=\"" << kPriorColour
+              << "\" stroke-width=\"1\" stroke-opacity=\"0.7\"/><circle cx=\"" << num(sx)
+              << "\" cy=\"" << num(cy) << "\" r=\"3.5\" fill=\"" << kPriorColour
+              << "\" fill-opacity=\"0.7\"/>";
+        },
+        "prior estimate, 95 % ellipse");
+    row(
+        [&](double cy) {
+          svg << "<circle cx=\"" << num(sx) << "\" cy=\"" << num(cy) << "\" r=\"9\" fill=\""
+              << kNoGoColour << "\" fill-opacity=\"0.05\" stroke=\"" << kNoGoColour
+              << "\" stroke-width=\"1.5\" stroke-dasharray=\"4 3\"/>";
+        },
+        no_go > 0.0 ? "no-go zone, r = " + short_num(no_go) + " m" : "no-go zone (r = 0: none)");
+    y += 24.0;
+    svg << "<text x=\"" << num(x + 12.0) << "\" y=\"" << num(y + 4.5)
+        << "\" font-size=\"11\" fill=\"#555\">ellipses: cov = inv(I), \u03c7\u00b2\u2082(0.95) = "
+           "5.991</text>\n";
+    y += 20.0;
+    svg << "<text x=\"" << num(x + 12.0) << "\" y=\"" << num(y + 4.5)
+        << "\" font-size=\"11\" fill=\"#555\">grid step " << short_num(step) << " m</text>\n";
+    svg << "</g>\n";
+  }
+
+  svg << "</svg>";  // no trailing newline: the document ends with </svg>
+  return svg.str();
+}
+
+void write_svg_plot(const Scenario& scenario, const std::vector<RecordLine>& record,
+                    const std::string& path) {
+  const std::string text = render_svg_plot(scenario, record);
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw std::runtime_error(path + ": cannot open for writing the plot");
+  out << text << '\n';
+  out.flush();
+  if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+}  // namespace vantage

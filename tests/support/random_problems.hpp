@@ -1,0 +1,142 @@
+#pragma once
+// Random small planning problems for property tests, and the naive brute force that the
+// planners are checked against. Deterministic: every test seeds its own generator.
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "vantage/core/angles.hpp"
+#include "vantage/core/motion.hpp"
+#include "vantage/core/problem.hpp"
+
+namespace vantage::testing {
+
+struct RandomProblemOptions {
+  int max_robots = 2;
+  int max_targets = 2;
+  int max_lookahead = 3;
+  int max_options = 3;
+  double max_plans = 3000;  ///< cap on N_omega^(N n) so the brute force stays quick
+  bool allow_no_go = true;
+};
+
+inline Eigen::Matrix2d random_spd(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> eig(0.2, 5.0), angle(-kPi, kPi);
+  const double a = eig(rng), b = eig(rng), t = angle(rng);
+  Eigen::Matrix2d rot;
+  rot << std::cos(t), -std::sin(t), std::sin(t), std::cos(t);
+  Eigen::Matrix2d m = rot * Eigen::Vector2d(a, b).asDiagonal() * rot.transpose();
+  m(1, 0) = m(0, 1);  // exactly symmetric
+  return m;
+}
+
+inline PlanningProblem random_problem(std::mt19937_64& rng, const RandomProblemOptions& o = {}) {
+  std::uniform_real_distribution<double> pos(0.0, 20.0), head(-kPi, kPi), u01(0.0, 1.0);
+  PlanningProblem p;
+  for (;;) {
+    p = PlanningProblem{};
+    const int n = 1 + static_cast<int>(rng() % static_cast<std::uint64_t>(o.max_robots));
+    const int m = 1 + static_cast<int>(rng() % static_cast<std::uint64_t>(o.max_targets));
+    p.lookahead = 1 + static_cast<int>(rng() % static_cast<std::uint64_t>(o.max_lookahead));
+    p.turn_rate_options = 1 + static_cast<int>(rng() % static_cast<std::uint64_t>(o.max_options));
+    if (std::pow(p.turn_rate_options, p.lookahead * n) > o.max_plans) continue;
+    p.substeps = 1 + static_cast<int>(rng() % 10);
+    p.step_duration = 0.5 + u01(rng);
+    p.no_go_radius = o.allow_no_go ? 3.0 * u01(rng) : 0.0;
+    p.max_step_multiplier = 1 + static_cast<int>(rng() % 4);
+    for (int i = 0; i < n; ++i) {
+      PlanningRobot r;
+      r.spec.id = "r" + std::to_string(i + 1);
+      r.spec.speed = 0.5 + 1.5 * u01(rng);
+      r.spec.max_turn_rate = 0.2 + u01(rng);
+      r.spec.sensor = {kPi * (0.5 + 1.5 * u01(rng)), 8.0 + 15.0 * u01(rng), 0.02 + 0.1 * u01(rng)};
+      r.pose = {pos(rng), pos(rng), head(rng)};
+      p.robots.push_back(r);
+    }
+    for (int j = 0; j < m; ++j)
+      p.targets.push_back({"t" + std::to_string(j + 1), {pos(rng), pos(rng)}, random_spd(rng)});
+    return p;
+  }
+}
+
+/// Every normal-horizon option sequence of one robot, lexicographic.
+inline std::vector<std::vector<int>> all_sequences(int options, int depth) {
+  std::vector<std::vector<int>> out{{}};
+  for (int l = 0; l < depth; ++l) {
+    std::vector<std::vector<int>> next;
+    for (const auto& s : out)
+      for (int o = 0; o < options; ++o) {
+        auto t = s;
+        t.push_back(o);
+        next.push_back(t);
+      }
+    out = next;
+  }
+  return out;
+}
+
+struct BruteForceResult {
+  double objective = -std::numeric_limits<double>::infinity();
+  double tiebreak = 0.0;
+  std::vector<std::vector<int>> options;  ///< per robot
+  std::uint64_t ties = 0;                 ///< plans with exactly the optimal (J, tiebreak)
+};
+
+/// The naive reference: re-simulates every combination from scratch with evaluate_plan and
+/// applies SPEC §5 literally (per-robot feasible set, least-violation fallback, tie-breaks).
+/// `robots_subset`: plan only these robots (others absent), for decentralised checks.
+inline BruteForceResult brute_force(const PlanningProblem& p) {
+  const auto seqs = all_sequences(p.turn_rate_options, p.lookahead);
+  const std::size_t n = p.robots.size();
+  std::vector<std::vector<std::size_t>> allowed(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::vector<double> clearance;
+    for (const auto& s : seqs) {
+      RobotSequence rs;
+      for (int o : s) rs.omegas.push_back(turn_rate_option(o, p.turn_rate_options, p.robots[i].spec.max_turn_rate));
+      clearance.push_back(simulate_sequence(p, i, rs).clearance);
+    }
+    for (std::size_t a = 0; a < seqs.size(); ++a)
+      if (clearance[a] >= 0.0) allowed[i].push_back(a);
+    if (allowed[i].empty()) {
+      double best = -std::numeric_limits<double>::infinity();
+      for (double c : clearance) best = std::max(best, c);
+      for (std::size_t a = 0; a < seqs.size(); ++a)
+        if (clearance[a] == best) allowed[i].push_back(a);
+    }
+  }
+  BruteForceResult best;
+  bool found = false;
+  std::vector<std::size_t> idx(n, 0);  // odometer over allowed sets, lexicographic
+  for (;;) {
+    std::vector<RobotSequence> plan(n);
+    for (std::size_t i = 0; i < n; ++i)
+      for (int o : seqs[allowed[i][idx[i]]])
+        plan[i].omegas.push_back(turn_rate_option(o, p.turn_rate_options, p.robots[i].spec.max_turn_rate));
+    const PlanEvaluation ev = evaluate_plan(p, plan);
+    if (!found || ev.objective > best.objective ||
+        (ev.objective == best.objective && ev.tiebreak > best.tiebreak)) {
+      found = true;
+      best.objective = ev.objective;
+      best.tiebreak = ev.tiebreak;
+      best.options.clear();
+      for (std::size_t i = 0; i < n; ++i) best.options.push_back(seqs[allowed[i][idx[i]]]);
+      best.ties = 1;
+    } else if (ev.objective == best.objective && ev.tiebreak == best.tiebreak) {
+      ++best.ties;
+    }
+    std::size_t r = n;
+    while (r > 0) {
+      --r;
+      if (++idx[r] < allowed[r].size()) break;
+      idx[r] = 0;
+      if (r == 0) return best;
+    }
+    if (n == 0) return best;
+  }
+}
+
+}  // namespace vantage::testing

@@ -1,0 +1,127 @@
+// The Extended Information Filter (SPEC §4) against an equivalent covariance-form EKF.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <random>
+
+#include "random_problems.hpp"
+#include "vantage/core/angles.hpp"
+#include "vantage/core/filter.hpp"
+#include "vantage/core/sensor.hpp"
+
+using namespace vantage;
+
+namespace {
+
+FusedState random_state(std::mt19937_64& rng, int m) {
+  std::uniform_real_distribution<double> pos(0.0, 20.0);
+  FusedState s;
+  for (int j = 0; j < m; ++j)
+    s.targets.push_back({"t" + std::to_string(j), {pos(rng), pos(rng)}, vantage::testing::random_spd(rng)});
+  return s;
+}
+
+std::vector<FusionInput> random_inputs(std::mt19937_64& rng, const FusedState& s, int robots) {
+  std::uniform_real_distribution<double> pos(-5.0, 25.0), ang(-kPi, kPi), noise(-0.2, 0.2),
+      sig(0.01, 0.2);
+  std::vector<FusionInput> in;
+  for (int i = 0; i < robots; ++i) {
+    const Pose pose{pos(rng), pos(rng), ang(rng)};
+    const double sigma = sig(rng);
+    for (std::size_t j = 0; j < s.targets.size(); ++j) {
+      if (rng() % 4 == 0) continue;  // not every robot sees every target
+      const double z = wrap_angle(bearing(pose, s.targets[j].estimate) + noise(rng));
+      in.push_back({static_cast<std::size_t>(i), j, pose, sigma, z});
+    }
+  }
+  return in;
+}
+
+}  // namespace
+
+TEST(Eif, MatchesCovarianceFormEkfBatchUpdate) {
+  std::mt19937_64 rng(11);
+  for (int trial = 0; trial < 500; ++trial) {
+    const FusedState prior = random_state(rng, 1 + static_cast<int>(rng() % 3));
+    const auto inputs = random_inputs(rng, prior, 1 + static_cast<int>(rng() % 4));
+    const FusedState post = fuse(prior, inputs, 1);
+    ASSERT_EQ(post.k, 1);
+    for (std::size_t j = 0; j < prior.targets.size(); ++j) {
+      // Stack this target's observations: EKF with P = I^-1, H at the prior estimate.
+      std::vector<const FusionInput*> obs;
+      for (const auto& in : inputs)
+        if (in.target == j) obs.push_back(&in);
+      const auto& t = prior.targets[j];
+      if (obs.empty()) {
+        EXPECT_EQ(post.targets[j].estimate, t.estimate);
+        EXPECT_EQ(post.targets[j].information, t.information);
+        continue;
+      }
+      const Eigen::Index q = static_cast<Eigen::Index>(obs.size());
+      Eigen::MatrixXd H(q, 2), R = Eigen::MatrixXd::Zero(q, q);
+      Eigen::VectorXd mu(q);
+      for (Eigen::Index r = 0; r < q; ++r) {
+        H.row(r) = bearing_jacobian(obs[static_cast<std::size_t>(r)]->pose, t.estimate);
+        R(r, r) = obs[static_cast<std::size_t>(r)]->sigma * obs[static_cast<std::size_t>(r)]->sigma;
+        mu(r) = wrap_angle(obs[static_cast<std::size_t>(r)]->bearing -
+                           bearing(obs[static_cast<std::size_t>(r)]->pose, t.estimate));
+      }
+      const Eigen::Matrix2d P = t.information.inverse();
+      const Eigen::MatrixXd S = H * P * H.transpose() + R;
+      const Eigen::MatrixXd K = P * H.transpose() * S.inverse();
+      const Eigen::Vector2d x = t.estimate + K * mu;
+      const Eigen::Matrix2d Ppost = (Eigen::Matrix2d::Identity() - K * H) * P;
+      const Eigen::Matrix2d Ipost = post.targets[j].information;
+      EXPECT_LT((Ipost.inverse() - Ppost).norm(), 1e-8 * (1.0 + Ppost.norm())) << "trial " << trial;
+      EXPECT_LT((post.targets[j].estimate - x).norm(), 1e-8 * (1.0 + x.norm())) << "trial " << trial;
+      EXPECT_EQ(Ipost(0, 1), Ipost(1, 0));
+    }
+  }
+}
+
+TEST(Eif, FusionIsOrderIndependentBitForBit) {
+  std::mt19937_64 rng(12);
+  for (int trial = 0; trial < 200; ++trial) {
+    const FusedState prior = random_state(rng, 3);
+    auto inputs = random_inputs(rng, prior, 4);
+    const FusedState a = fuse(prior, inputs, 5);
+    std::shuffle(inputs.begin(), inputs.end(), rng);
+    const FusedState b = fuse(prior, inputs, 5);
+    for (std::size_t j = 0; j < prior.targets.size(); ++j) {
+      EXPECT_EQ(a.targets[j].estimate, b.targets[j].estimate);
+      EXPECT_EQ(a.targets[j].information, b.targets[j].information);
+    }
+  }
+}
+
+TEST(Eif, IsFunctionalAndInformationOnlyGrows) {
+  std::mt19937_64 rng(13);
+  const FusedState prior = random_state(rng, 2);
+  const FusedState copy = prior;
+  const auto inputs = random_inputs(rng, prior, 3);
+  const FusedState post = fuse(prior, inputs, 1);
+  for (std::size_t j = 0; j < prior.targets.size(); ++j) {
+    EXPECT_EQ(prior.targets[j].information, copy.targets[j].information);  // input untouched
+    const Eigen::Matrix2d gained = post.targets[j].information - prior.targets[j].information;
+    EXPECT_GE(gained.selfadjointView<Eigen::Lower>().eigenvalues().minCoeff(), -1e-9);
+  }
+}
+
+TEST(Eif, ZeroInnovationLeavesEstimate) {
+  FusedState prior;
+  prior.targets.push_back({"t1", {10.0, 5.0}, Eigen::Matrix2d::Identity()});
+  const Pose pose{0, 0, 0.1};
+  const FusedState post = fuse(prior, {{0, 0, pose, 0.05, bearing(pose, {10.0, 5.0})}}, 1);
+  EXPECT_NEAR((post.targets[0].estimate - prior.targets[0].estimate).norm(), 0.0, 1e-15);
+  EXPECT_GT(post.targets[0].information.trace(), prior.targets[0].information.trace());
+}
+
+TEST(Eif, RejectsBadInput) {
+  FusedState prior;
+  prior.targets.push_back({"t1", {10.0, 5.0}, Eigen::Matrix2d::Identity()});
+  EXPECT_THROW((void)fuse(prior, {{0, 1, {0, 0, 0}, 0.05, 0.1}}, 1), std::invalid_argument);
+  EXPECT_THROW((void)fuse(prior, {{0, 0, {0, 0, 0}, 0.05, std::nan("")}}, 1), std::invalid_argument);
+  EXPECT_THROW((void)fuse(prior, {{0, 0, {0, 0, 0}, 0.0, 0.1}}, 1), std::invalid_argument);
+  EXPECT_THROW((void)fuse(prior, {{0, 0, {10, 5, 0}, 0.05, 0.1}}, 1), std::invalid_argument);
+}

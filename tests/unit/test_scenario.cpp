@@ -1,0 +1,714 @@
+// Scenario files (SPEC §7): the shipped scenarios load, JSON equals YAML, and every kind of
+// bad input is refused naming the file, the line and the exact key path.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "vantage/core/angles.hpp"
+#include "vantage/core/scenario.hpp"
+
+namespace vantage {
+namespace {
+
+const std::string kScenarioDir = std::string(VANTAGE_SOURCE_DIR) + "/scenarios";
+
+// A valid scenario, one key per line so that tests can edit a line by number. The line
+// numbers in the comments are the 1-based lines the messages must report.
+const std::string kValid =
+    "name: inline\n"                          //  1
+    "seed: 7\n"                               //  2
+    "steps: 80\n"                             //  3
+    "step_duration: 1.0\n"                    //  4
+    "substeps: 10\n"                          //  5
+    "no_go_radius: 2.0\n"                     //  6
+    "planner:\n"                              //  7
+    "  mode: centralised\n"                   //  8
+    "  method: eets\n"                        //  9
+    "  lookahead: 3\n"                        // 10
+    "  turn_rate_options: 3\n"                // 11
+    "  max_step_multiplier: 4\n"              // 12
+    "  objective: min_eig\n"                  // 13
+    "robots:\n"                               // 14
+    "  - id: r1\n"                            // 15
+    "    pose: [0.0, 0.0, 0.0]\n"             // 16
+    "    speed: 1.0\n"                        // 17
+    "    max_turn_rate: 0.6\n"                // 18
+    "    sensor:\n"                           // 19
+    "      fov: 3.141592653589793\n"          // 20
+    "      range: 20.0\n"                     // 21
+    "      bearing_sigma: 0.05\n"             // 22
+    "  - id: r2\n"                            // 23
+    "    pose: [0.0, 15.0, 0.0]\n"            // 24
+    "    speed: 1.0\n"                        // 25
+    "    max_turn_rate: 0.6\n"                // 26
+    "    sensor:\n"                           // 27
+    "      fov: 3.141592653589793\n"          // 28
+    "      range: 20.0\n"                     // 29
+    "      bearing_sigma: 0.05\n"             // 30
+    "targets:\n"                              // 31
+    "  - id: t1\n"                            // 32
+    "    position: [10.0, 5.0]\n"             // 33
+    "    estimate: [9.0, 6.0]\n"              // 34
+    "    information: [[1.0, 1.4142135623730951], [1.4142135623730951, 4.0]]\n"  // 35
+    "  - id: t2\n"                            // 36
+    "    position: [18.0, 12.0]\n"            // 37
+    "    estimate: [19.0, 11.0]\n"            // 38
+    "    information: [[1.0, 1.0], [1.0, 4.0]]\n";  // 39
+
+const std::string kFile = "scenarios/bad.yaml";
+
+/// `text` without 1-based line `line`.
+std::string delete_line(const std::string& text, int line) {
+  std::istringstream in(text);
+  std::string out;
+  std::string current;
+  for (int n = 1; std::getline(in, current); ++n) {
+    if (n != line) out += current + "\n";
+  }
+  return out;
+}
+
+/// `text` with 1-based line `line` replaced by `replacement` (which may hold several lines).
+std::string replace_line(const std::string& text, int line, const std::string& replacement) {
+  std::istringstream in(text);
+  std::string out;
+  std::string current;
+  bool found = false;
+  for (int n = 1; std::getline(in, current); ++n) {
+    if (n == line) {
+      found = true;
+      out += replacement + "\n";
+    } else {
+      out += current + "\n";
+    }
+  }
+  EXPECT_TRUE(found) << "no line " << line;
+  return out;
+}
+
+/// `text` with 1-based lines `first` .. `last` replaced by `replacement`.
+std::string replace_lines(const std::string& text, int first, int last,
+                          const std::string& replacement) {
+  std::string out = text;
+  for (int line = last; line > first; --line) out = delete_line(out, line);
+  return replace_line(out, first, replacement);
+}
+
+/// The ScenarioError parsing `text` throws (fails the test if it does not throw).
+ScenarioError error_for(const std::string& text, const std::string& file = kFile) {
+  try {
+    (void)parse_scenario(text, file);
+  } catch (const ScenarioError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "parse_scenario accepted:\n" << text;
+  return ScenarioError(file, {});
+}
+
+bool contains(const std::string& haystack, const std::string& needle) {
+  return haystack.find(needle) != std::string::npos;
+}
+
+/// The error for `text` has exactly one problem, and it starts with `prefix`
+/// ("<file>:<line>: <key>: <message start>").
+void expect_single_problem(const std::string& text, const std::string& prefix) {
+  const ScenarioError e = error_for(text);
+  EXPECT_EQ(e.file(), kFile);
+  ASSERT_EQ(e.problems().size(), 1u) << e.what();
+  EXPECT_EQ(e.problems()[0].rfind(prefix, 0), 0u)
+      << "expected a problem starting with\n  " << prefix << "\ngot\n  " << e.problems()[0];
+  EXPECT_TRUE(contains(e.what(), prefix)) << e.what();
+}
+
+void expect_same(const Scenario& a, const Scenario& b) {
+  EXPECT_EQ(a.name, b.name);
+  EXPECT_EQ(a.seed, b.seed);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.step_duration, b.step_duration);
+  EXPECT_EQ(a.substeps, b.substeps);
+  EXPECT_EQ(a.no_go_radius, b.no_go_radius);
+  EXPECT_EQ(a.planner.mode, b.planner.mode);
+  EXPECT_EQ(a.planner.method, b.planner.method);
+  EXPECT_EQ(a.planner.lookahead, b.planner.lookahead);
+  EXPECT_EQ(a.planner.turn_rate_options, b.planner.turn_rate_options);
+  EXPECT_EQ(a.planner.max_step_multiplier, b.planner.max_step_multiplier);
+  EXPECT_EQ(a.planner.objective, b.planner.objective);
+  ASSERT_EQ(a.robots.size(), b.robots.size());
+  for (std::size_t i = 0; i < a.robots.size(); ++i) EXPECT_EQ(a.robots[i], b.robots[i]) << i;
+  ASSERT_EQ(a.targets.size(), b.targets.size());
+  for (std::size_t i = 0; i < a.targets.size(); ++i) {
+    EXPECT_EQ(a.targets[i].id, b.targets[i].id);
+    EXPECT_EQ(a.targets[i].position, b.targets[i].position);
+    EXPECT_EQ(a.targets[i].estimate, b.targets[i].estimate);
+    EXPECT_EQ(a.targets[i].information, b.targets[i].information);
+  }
+}
+
+std::vector<std::filesystem::path> shipped_scenarios() {
+  std::vector<std::filesystem::path> out;
+  for (const auto& entry : std::filesystem::directory_iterator(kScenarioDir)) {
+    const std::string ext = entry.path().extension().string();
+    if (entry.is_regular_file() && (ext == ".yaml" || ext == ".yml" || ext == ".json")) {
+      out.push_back(entry.path());
+    }
+  }
+  return out;
+}
+
+// ------------------------------------------------------------------------------------------
+// Shipped scenario files
+
+TEST(ScenarioFiles, LoadsEveryShippedScenario) {
+  const auto files = shipped_scenarios();
+  EXPECT_GE(files.size(), 6u);
+  for (const auto& path : files) {
+    SCOPED_TRACE(path.string());
+    Scenario s;
+    ASSERT_NO_THROW(s = load_scenario(path.string()));
+    EXPECT_EQ(s.source, path.string());
+    EXPECT_FALSE(s.name.empty());
+    EXPECT_TRUE(validate_scenario(s).empty());
+    EXPECT_FALSE(s.robots.empty());
+    EXPECT_FALSE(s.targets.empty());
+  }
+}
+
+TEST(ScenarioFiles, RobotsStartOutsideNoGoZonesAndSomeTargetIsInRange) {
+  for (const auto& path : shipped_scenarios()) {
+    SCOPED_TRACE(path.string());
+    const Scenario s = load_scenario(path.string());
+    for (const TargetSpec& t : s.targets) {
+      bool in_range_of_someone = false;
+      for (const RobotSpec& r : s.robots) {
+        const double d = std::hypot(t.estimate.x() - r.pose.x, t.estimate.y() - r.pose.y);
+        EXPECT_GT(d, s.no_go_radius) << r.id << " starts in the no-go zone of " << t.id;
+        in_range_of_someone = in_range_of_someone || d <= r.sensor.range;
+      }
+      EXPECT_TRUE(in_range_of_someone) << t.id;
+    }
+  }
+}
+
+TEST(ScenarioFiles, DefaultHasThePaperValues) {
+  const Scenario s = load_scenario(kScenarioDir + "/default.yaml");
+  EXPECT_EQ(s.name, "two-robots-two-targets");
+  EXPECT_EQ(s.seed, 7u);
+  EXPECT_EQ(s.steps, 80);
+  EXPECT_EQ(s.step_duration, 1.0);
+  EXPECT_EQ(s.substeps, 10);
+  EXPECT_EQ(s.no_go_radius, 2.0);
+  EXPECT_EQ(s.planner.mode, PlanningMode::centralised);
+  EXPECT_EQ(s.planner.method, PlanningMethod::eets);
+  EXPECT_EQ(s.planner.lookahead, 3);
+  EXPECT_EQ(s.planner.turn_rate_options, 3);
+  EXPECT_EQ(s.planner.max_step_multiplier, 4);
+  EXPECT_EQ(s.planner.objective, ObjectiveKind::min_eig);
+  ASSERT_EQ(s.robots.size(), 2u);
+  EXPECT_EQ(s.robots[0].id, "r1");
+  EXPECT_EQ(s.robots[0].pose, (Pose{0.0, 0.0, 0.0}));
+  EXPECT_EQ(s.robots[1].id, "r2");
+  EXPECT_EQ(s.robots[1].pose, (Pose{0.0, 15.0, 0.0}));
+  for (const RobotSpec& r : s.robots) {
+    EXPECT_EQ(r.speed, 1.0);
+    EXPECT_EQ(r.max_turn_rate, 0.6);
+    EXPECT_EQ(r.sensor.fov, std::numbers::pi);
+    EXPECT_EQ(r.sensor.range, 20.0);
+    EXPECT_EQ(r.sensor.bearing_sigma, 0.05);
+  }
+  ASSERT_EQ(s.targets.size(), 2u);
+  EXPECT_EQ(s.targets[0].id, "t1");
+  EXPECT_EQ(s.targets[0].position, Eigen::Vector2d(10.0, 5.0));
+  EXPECT_EQ(s.targets[0].estimate, Eigen::Vector2d(9.0, 6.0));
+  EXPECT_EQ(s.targets[0].information(0, 1), std::numbers::sqrt2);
+  EXPECT_EQ(s.targets[1].id, "t2");
+  EXPECT_EQ(s.targets[1].position, Eigen::Vector2d(18.0, 12.0));
+  EXPECT_EQ(s.targets[1].estimate, Eigen::Vector2d(19.0, 11.0));
+  // The paper's priors: eigenvalues 0.4384 / 4.5616 (det 2) and 0.6972 / 4.3028 (det 3).
+  const double expected_det[] = {2.0, 3.0};
+  const double expected_min_eig[] = {0.4384, 0.6972};
+  for (std::size_t j = 0; j < 2; ++j) {
+    const Eigen::Matrix2d& m = s.targets[j].information;
+    EXPECT_EQ(m(0, 1), m(1, 0));
+    const double det = m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0);
+    EXPECT_NEAR(det, expected_det[j], 1e-12);
+    const double mean = 0.5 * (m(0, 0) + m(1, 1));
+    const double min_eig = mean - std::sqrt(mean * mean - det);
+    EXPECT_NEAR(min_eig, expected_min_eig[j], 5e-5);
+  }
+}
+
+TEST(ScenarioFiles, JsonDefaultEqualsYaml) {
+  const Scenario yaml = load_scenario(kScenarioDir + "/default.yaml");
+  const Scenario json = load_scenario(kScenarioDir + "/default.json");
+  expect_same(yaml, json);
+  EXPECT_EQ(json.source, kScenarioDir + "/default.json");
+}
+
+TEST(ScenarioFiles, VariantsDifferFromDefaultOnlyWhereIntended) {
+  const Scenario base = load_scenario(kScenarioDir + "/default.yaml");
+  Scenario fine = load_scenario(kScenarioDir + "/fine-options.yaml");
+  EXPECT_EQ(fine.planner.turn_rate_options, 9);
+  fine.planner.turn_rate_options = base.planner.turn_rate_options;
+  fine.name = base.name;
+  expect_same(base, fine);
+
+  Scenario dec = load_scenario(kScenarioDir + "/decentralised.yaml");
+  EXPECT_EQ(dec.planner.mode, PlanningMode::decentralised);
+  dec.planner.mode = base.planner.mode;
+  dec.name = base.name;
+  expect_same(base, dec);
+}
+
+TEST(ScenarioFiles, HeterogeneousRobotsReallyDiffer) {
+  const Scenario s = load_scenario(kScenarioDir + "/heterogeneous.yaml");
+  ASSERT_GE(s.robots.size(), 2u);
+  const RobotSpec& a = s.robots[0];
+  const RobotSpec& b = s.robots[1];
+  EXPECT_NE(a.speed, b.speed);
+  EXPECT_NE(a.max_turn_rate, b.max_turn_rate);
+  EXPECT_NE(a.sensor.fov, b.sensor.fov);
+  EXPECT_NE(a.sensor.range, b.sensor.range);
+  EXPECT_NE(a.sensor.bearing_sigma, b.sensor.bearing_sigma);
+}
+
+// ------------------------------------------------------------------------------------------
+// Valid inline input
+
+TEST(ScenarioParse, InlineBaselineIsValid) {
+  const Scenario s = parse_scenario(kValid, kFile);
+  EXPECT_EQ(s.source, kFile);
+  EXPECT_EQ(s.name, "inline");
+  EXPECT_EQ(s.robots.size(), 2u);
+  EXPECT_EQ(s.targets.size(), 2u);
+  // The inline text is the default scenario under another name.
+  Scenario reference = load_scenario(kScenarioDir + "/default.yaml");
+  reference.name = "inline";
+  expect_same(s, reference);
+}
+
+TEST(ScenarioParse, OptionalKeysTakeTheirDefaults) {
+  // Without name (line 1), max_step_multiplier (12) and objective (13).
+  const std::string text = delete_line(delete_line(delete_line(kValid, 13), 12), 1);
+  const Scenario s = parse_scenario(text, "some/dir/my-run.yaml");
+  EXPECT_EQ(s.name, "my-run");
+  EXPECT_EQ(s.source, "some/dir/my-run.yaml");
+  EXPECT_EQ(s.planner.max_step_multiplier, 4);
+  EXPECT_EQ(s.planner.objective, ObjectiveKind::min_eig);
+}
+
+TEST(ScenarioParse, OtherNamesAreAccepted) {
+  std::string text = replace_line(kValid, 8, "  mode: decentralised");
+  text = replace_line(text, 9, "  method: eets+sqp");
+  text = replace_line(text, 13, "  objective: trace_cov");
+  const Scenario s = parse_scenario(text, kFile);
+  EXPECT_EQ(s.planner.mode, PlanningMode::decentralised);
+  EXPECT_EQ(s.planner.method, PlanningMethod::eets_sqp);
+  EXPECT_EQ(s.planner.objective, ObjectiveKind::trace_cov);
+  EXPECT_EQ(parse_scenario(replace_line(kValid, 13, "  objective: logdet"), kFile).planner.objective,
+            ObjectiveKind::logdet);
+}
+
+TEST(ScenarioParse, HeadingIsWrappedIntoMinusPiPi) {
+  std::string text = replace_line(kValid, 16, "    pose: [0.0, 0.0, 4.0]");
+  text = replace_line(text, 24, "    pose: [0.0, 15.0, -3.141592653589793]");
+  const Scenario s = parse_scenario(text, kFile);
+  EXPECT_EQ(s.robots[0].pose.phi, wrap_angle(4.0));
+  EXPECT_NEAR(s.robots[0].pose.phi, 4.0 - 2.0 * std::numbers::pi, 1e-15);
+  EXPECT_EQ(s.robots[1].pose.phi, std::numbers::pi);  // -pi is outside (-pi, pi]
+}
+
+TEST(ScenarioParse, NearlySymmetricInformationIsStoredExactlySymmetric) {
+  const std::string text =
+      replace_line(kValid, 39, "    information: [[1.0, 1.0], [1.0000000000005, 4.0]]");
+  const Scenario s = parse_scenario(text, kFile);
+  EXPECT_EQ(s.targets[1].information(0, 1), 1.0);
+  EXPECT_EQ(s.targets[1].information(1, 0), 1.0);
+}
+
+TEST(ScenarioParse, NumberSpellings) {
+  std::string text = replace_line(kValid, 22, "      bearing_sigma: 5e-2");
+  text = replace_line(text, 17, "    speed: +1");  // integer literal for a real key
+  text = replace_line(text, 21, "      range: 20.");
+  text = replace_line(text, 2, "seed: 18446744073709551615");
+  const Scenario s = parse_scenario(text, kFile);
+  EXPECT_EQ(s.robots[0].sensor.bearing_sigma, 0.05);
+  EXPECT_EQ(s.robots[0].speed, 1.0);
+  EXPECT_EQ(s.robots[0].sensor.range, 20.0);
+  EXPECT_EQ(s.seed, 18446744073709551615ull);
+}
+
+// ------------------------------------------------------------------------------------------
+// One test per kind of bad input
+
+TEST(ScenarioErrors, MissingKey) {
+  expect_single_problem(delete_line(kValid, 30),
+                        kFile + ":27: robots[1].sensor.bearing_sigma: missing required key");
+  expect_single_problem(delete_line(kValid, 3), kFile + ":1: steps: missing required key");
+  expect_single_problem(delete_line(kValid, 11),
+                        kFile + ":7: planner.turn_rate_options: missing required key");
+  expect_single_problem(delete_line(kValid, 35),
+                        kFile + ":32: targets[0].information: missing required key");
+}
+
+TEST(ScenarioErrors, UnknownKey) {
+  expect_single_problem(replace_line(kValid, 5, "substeps: 10\ncolour: red"),
+                        kFile + ":6: colour: unknown key; expected one of: name, seed, steps, "
+                                "step_duration, substeps, no_go_radius, planner, robots, targets");
+  // A typo: reported as unknown (with a suggestion) and the real key as missing.
+  const ScenarioError e = error_for(replace_line(kValid, 22, "      bearing_sigmaa: 0.05"));
+  ASSERT_EQ(e.problems().size(), 2u) << e.what();
+  EXPECT_EQ(e.problems()[0],
+            kFile + ":19: robots[0].sensor.bearing_sigma: missing required key");
+  EXPECT_EQ(e.problems()[1], kFile +
+                                 ":22: robots[0].sensor.bearing_sigmaa: unknown key; expected one "
+                                 "of: fov, range, bearing_sigma (did you mean 'bearing_sigma'?)");
+  expect_single_problem(replace_line(kValid, 36, "  - id: t2\n    size: 3"),
+                        kFile + ":37: targets[1].size: unknown key; expected one of: id, "
+                                "position, estimate, information");
+}
+
+TEST(ScenarioErrors, WrongType) {
+  expect_single_problem(replace_line(kValid, 25, "    speed: abc"),
+                        kFile + ":25: robots[1].speed: expected a number, got 'abc'");
+  expect_single_problem(replace_line(kValid, 16, "    pose: [0.0, 0.0]"),
+                        kFile + ":16: robots[0].pose: expected a sequence of 3 numbers");
+  expect_single_problem(replace_line(kValid, 16, "    pose: 0.0"),
+                        kFile + ":16: robots[0].pose: expected a sequence of 3 numbers");
+  expect_single_problem(replace_line(kValid, 16, "    pose: [0.0, x, 0.0]"),
+                        kFile + ":16: robots[0].pose[1]: expected a number, got 'x'");
+  expect_single_problem(replace_line(kValid, 34, "    estimate: {x: 9, y: 6}"),
+                        kFile + ":34: targets[0].estimate: expected a sequence of 2 numbers");
+  expect_single_problem(replace_line(kValid, 35, "    information: [1.0, 0.0, 4.0]"),
+                        kFile + ":35: targets[0].information: expected a 2x2 matrix");
+  expect_single_problem(replace_line(kValid, 39, "    information: [[1.0, 1.0], [1.0]]"),
+                        kFile + ":39: targets[1].information[1]: expected a sequence of 2 numbers");
+  expect_single_problem(replace_line(kValid, 15, "  - id: [r, 1]"),
+                        kFile + ":15: robots[0].id: expected a string, got a sequence");
+  expect_single_problem(replace_lines(kValid, 7, 13, "planner: eets"),
+                        kFile + ":7: planner: expected the planner settings (a map with keys: ");
+  expect_single_problem(replace_line(kValid, 2, "seed:"),
+                        kFile + ":2: seed: expected an integer >= 0, got null");
+}
+
+TEST(ScenarioErrors, BooleanIsNotANumber) {
+  expect_single_problem(replace_line(kValid, 6, "no_go_radius: true"),
+                        kFile + ":6: no_go_radius: expected a number, got 'true'");
+  expect_single_problem(replace_line(kValid, 10, "  lookahead: yes"),
+                        kFile + ":10: planner.lookahead: expected an integer, got 'yes'");
+}
+
+TEST(ScenarioErrors, QuotedNumberIsAString) {
+  expect_single_problem(replace_line(kValid, 17, "    speed: \"1.0\""),
+                        kFile + ":17: robots[0].speed: expected a number, got the string '1.0'");
+}
+
+TEST(ScenarioErrors, NaN) {
+  expect_single_problem(replace_line(kValid, 22, "      bearing_sigma: .nan"),
+                        kFile + ":22: robots[0].sensor.bearing_sigma: must be finite");
+  expect_single_problem(replace_line(kValid, 35, "    information: [[1.0, .NaN], [1.0, 4.0]]"),
+                        kFile + ":35: targets[0].information[0][1]: must be finite");
+  expect_single_problem(replace_line(kValid, 24, "    pose: [0.0, NaN, 0.0]"),
+                        kFile + ":24: robots[1].pose[1]: must be finite");
+}
+
+TEST(ScenarioErrors, Infinite) {
+  expect_single_problem(replace_line(kValid, 29, "      range: .inf"),
+                        kFile + ":29: robots[1].sensor.range: must be finite, got inf");
+  expect_single_problem(replace_line(kValid, 37, "    position: [-.inf, 12.0]"),
+                        kFile + ":37: targets[1].position[0]: must be finite, got -inf");
+  expect_single_problem(replace_line(kValid, 4, "step_duration: 1e999"),
+                        kFile + ":4: step_duration: number out of the range of a double");
+}
+
+TEST(ScenarioErrors, NonPositiveSigma) {
+  expect_single_problem(replace_line(kValid, 30, "      bearing_sigma: -0.05"),
+                        kFile + ":30: robots[1].sensor.bearing_sigma: must be > 0, got -0.05");
+  expect_single_problem(replace_line(kValid, 22, "      bearing_sigma: 0"),
+                        kFile + ":22: robots[0].sensor.bearing_sigma: must be > 0, got 0");
+}
+
+TEST(ScenarioErrors, NonPositiveSpeed) {
+  expect_single_problem(replace_line(kValid, 17, "    speed: 0.0"),
+                        kFile + ":17: robots[0].speed: must be > 0, got 0");
+  expect_single_problem(replace_line(kValid, 25, "    speed: -1"),
+                        kFile + ":25: robots[1].speed: must be > 0, got -1");
+}
+
+TEST(ScenarioErrors, NonPositiveRange) {
+  expect_single_problem(replace_line(kValid, 21, "      range: -20.0"),
+                        kFile + ":21: robots[0].sensor.range: must be > 0, got -20");
+  expect_single_problem(replace_line(kValid, 29, "      range: 0"),
+                        kFile + ":29: robots[1].sensor.range: must be > 0, got 0");
+}
+
+TEST(ScenarioErrors, NegativeTurnRateStepDurationAndNoGoRadius) {
+  expect_single_problem(replace_line(kValid, 18, "    max_turn_rate: -0.6"),
+                        kFile + ":18: robots[0].max_turn_rate: must be >= 0, got -0.6");
+  expect_single_problem(replace_line(kValid, 6, "no_go_radius: -1"),
+                        kFile + ":6: no_go_radius: must be >= 0, got -1");
+  expect_single_problem(replace_line(kValid, 4, "step_duration: 0"),
+                        kFile + ":4: step_duration: must be > 0, got 0");
+  // Zero is allowed for both.
+  std::string text = replace_line(kValid, 18, "    max_turn_rate: 0");
+  text = replace_line(text, 6, "no_go_radius: 0");
+  EXPECT_NO_THROW((void)parse_scenario(text, kFile));
+}
+
+TEST(ScenarioErrors, NonSymmetricInformation) {
+  expect_single_problem(replace_line(kValid, 39, "    information: [[1.0, 1.0], [1.5, 4.0]]"),
+                        kFile + ":39: targets[1].information: must be symmetric");
+  // Just outside the tolerance 1e-9 * max(1, |b|, |c|).
+  expect_single_problem(
+      replace_line(kValid, 39, "    information: [[1000.0, 100.0], [100.0000002, 4000.0]]"),
+      kFile + ":39: targets[1].information: must be symmetric");
+}
+
+TEST(ScenarioErrors, NonPositiveDefiniteInformation) {
+  expect_single_problem(replace_line(kValid, 35, "    information: [[1.0, 2.0], [2.0, 4.0]]"),
+                        kFile + ":35: targets[0].information: must be positive definite");
+  expect_single_problem(replace_line(kValid, 35, "    information: [[-1.0, 0.0], [0.0, -4.0]]"),
+                        kFile + ":35: targets[0].information: must be positive definite");
+  expect_single_problem(replace_line(kValid, 39, "    information: [[0.0, 0.0], [0.0, 0.0]]"),
+                        kFile + ":39: targets[1].information: must be positive definite");
+}
+
+TEST(ScenarioErrors, DuplicateRobotId) {
+  expect_single_problem(replace_line(kValid, 23, "  - id: r1"),
+                        kFile + ":23: robots[1].id: duplicate robot id 'r1' (already used by "
+                                "robots[0])");
+}
+
+TEST(ScenarioErrors, DuplicateTargetId) {
+  expect_single_problem(replace_line(kValid, 36, "  - id: t1"),
+                        kFile + ":36: targets[1].id: duplicate target id 't1' (already used by "
+                                "targets[0])");
+}
+
+TEST(ScenarioErrors, EmptyId) {
+  expect_single_problem(replace_line(kValid, 32, "  - id: ''"),
+                        kFile + ":32: targets[0].id: must not be empty");
+}
+
+TEST(ScenarioErrors, TurnRateOptionsBelowOne) {
+  expect_single_problem(replace_line(kValid, 11, "  turn_rate_options: 0"),
+                        kFile + ":11: planner.turn_rate_options: must be >= 1, got 0");
+  expect_single_problem(replace_line(kValid, 11, "  turn_rate_options: -3"),
+                        kFile + ":11: planner.turn_rate_options: must be >= 1, got -3");
+}
+
+TEST(ScenarioErrors, OtherCountsBelowOne) {
+  expect_single_problem(replace_line(kValid, 3, "steps: 0"), kFile + ":3: steps: must be >= 1");
+  expect_single_problem(replace_line(kValid, 5, "substeps: 0"),
+                        kFile + ":5: substeps: must be >= 1");
+  expect_single_problem(replace_line(kValid, 10, "  lookahead: 0"),
+                        kFile + ":10: planner.lookahead: must be >= 1");
+  expect_single_problem(replace_line(kValid, 12, "  max_step_multiplier: 0"),
+                        kFile + ":12: planner.max_step_multiplier: must be >= 1");
+}
+
+TEST(ScenarioErrors, BadModeName) {
+  expect_single_problem(replace_line(kValid, 8, "  mode: centralized"),
+                        kFile + ":8: planner.mode: must be one of: centralised, decentralised; "
+                                "got 'centralized'");
+  expect_single_problem(replace_line(kValid, 9, "  method: sqp"),
+                        kFile + ":9: planner.method: must be one of: eets, eets+sqp; got 'sqp'");
+}
+
+TEST(ScenarioErrors, BadObjective) {
+  expect_single_problem(replace_line(kValid, 13, "  objective: max_eig"),
+                        kFile + ":13: planner.objective: must be one of: min_eig, logdet, "
+                                "trace_cov; got 'max_eig'");
+}
+
+TEST(ScenarioErrors, IntegerGivenAsFloat) {
+  expect_single_problem(replace_line(kValid, 3, "steps: 3.5"),
+                        kFile + ":3: steps: expected an integer, got '3.5'");
+  expect_single_problem(replace_line(kValid, 10, "  lookahead: 3.0"),
+                        kFile + ":10: planner.lookahead: expected an integer, got '3.0'");
+  expect_single_problem(replace_line(kValid, 2, "seed: 7e0"),
+                        kFile + ":2: seed: expected an integer >= 0, got '7e0'");
+}
+
+TEST(ScenarioErrors, SeedOutOfRange) {
+  expect_single_problem(replace_line(kValid, 2, "seed: -1"), kFile + ":2: seed: must be >= 0");
+  expect_single_problem(replace_line(kValid, 2, "seed: 18446744073709551616"),
+                        kFile + ":2: seed: must fit in an unsigned 64-bit integer");
+  expect_single_problem(replace_line(kValid, 3, "steps: 99999999999"),
+                        kFile + ":3: steps: integer out of range");
+}
+
+TEST(ScenarioErrors, EmptyRobotsList) {
+  expect_single_problem(replace_lines(kValid, 14, 30, "robots: []"),
+                        kFile + ":14: robots: must not be empty");
+  expect_single_problem(replace_lines(kValid, 31, 39, "targets: []"),
+                        kFile + ":31: targets: must not be empty");
+}
+
+TEST(ScenarioErrors, FovOutOfRange) {
+  expect_single_problem(replace_line(kValid, 20, "      fov: 0"),
+                        kFile + ":20: robots[0].sensor.fov: must be in (0, 2*pi]");
+  expect_single_problem(replace_line(kValid, 28, "      fov: 7.0"),
+                        kFile + ":28: robots[1].sensor.fov: must be in (0, 2*pi]");
+  EXPECT_NO_THROW((void)parse_scenario(replace_line(kValid, 28, "      fov: 6.283185307179586"),
+                                       kFile));
+}
+
+TEST(ScenarioErrors, DuplicateYamlKey) {
+  expect_single_problem(replace_line(kValid, 17, "    speed: 1.0\n    speed: 2.0"),
+                        kFile + ":18: robots[0].speed: duplicate key (first given on line 17)");
+}
+
+TEST(ScenarioErrors, NotAScenarioAtAll) {
+  expect_single_problem("- just\n- a list\n", kFile + ":1: expected a scenario (a map with keys: ");
+  expect_single_problem("", kFile + ": empty document");
+  expect_single_problem("# only a comment\n", kFile + ": empty document");
+  expect_single_problem(kValid + "---\nseed: 8\n", kFile + ":41: more than one YAML document");
+}
+
+TEST(ScenarioErrors, YamlSyntaxError) {
+  const ScenarioError e = error_for(replace_line(kValid, 17, "    speed: [1.0"));
+  ASSERT_EQ(e.problems().size(), 1u) << e.what();
+  EXPECT_EQ(e.problems()[0].rfind(kFile + ":18: YAML syntax error: ", 0), 0u) << e.what();
+  const ScenarioError tab = error_for(replace_line(kValid, 17, "\tspeed: 1.0"));
+  EXPECT_TRUE(contains(tab.what(), kFile + ":17: YAML syntax error")) << tab.what();
+}
+
+TEST(ScenarioErrors, MissingFile) {
+  const std::string path = kScenarioDir + "/no-such-scenario.yaml";
+  try {
+    (void)load_scenario(path);
+    FAIL() << "no exception";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.file(), path);
+    ASSERT_EQ(e.problems().size(), 1u);
+    EXPECT_EQ(e.problems()[0], path + ": cannot read scenario file: No such file or directory");
+  }
+  try {
+    (void)load_scenario(kScenarioDir);
+    FAIL() << "no exception";
+  } catch (const ScenarioError& e) {
+    EXPECT_TRUE(contains(e.what(), kScenarioDir + ": cannot read scenario file")) << e.what();
+  }
+}
+
+TEST(ScenarioErrors, SeveralProblemsAllReportedInLineOrder) {
+  std::string text = replace_line(kValid, 30, "      bearing_sigma: -0.05");  // semantic
+  text = replace_line(text, 25, "    speed: fast");                           // type
+  text = replace_line(text, 11, "  turn_rate_options: 0");                     // semantic
+  text = replace_line(text, 36, "  - id: t1");                                 // duplicate
+  text = replace_line(text, 8, "  mode: sideways");                            // name
+  text = replace_line(text, 3, "steps: 2.5\nwind: 3");                         // type + unknown
+  // (line numbers below are shifted by one from line 4 on)
+  const ScenarioError e = error_for(text);
+  const std::vector<std::string> expected = {
+      kFile + ":3: steps: expected an integer, got '2.5'",
+      kFile + ":4: wind: unknown key; expected one of: ",
+      kFile + ":9: planner.mode: must be one of: centralised, decentralised; got 'sideways'",
+      kFile + ":12: planner.turn_rate_options: must be >= 1, got 0",
+      kFile + ":26: robots[1].speed: expected a number, got 'fast'",
+      kFile + ":31: robots[1].sensor.bearing_sigma: must be > 0, got -0.05",
+      kFile + ":37: targets[1].id: duplicate target id 't1'",
+  };
+  ASSERT_EQ(e.problems().size(), expected.size()) << e.what();
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(e.problems()[i].rfind(expected[i], 0), 0u) << e.problems()[i];
+    EXPECT_TRUE(contains(e.what(), expected[i])) << e.what();
+  }
+}
+
+TEST(ScenarioErrors, WrongTypeIsNotAlsoReportedAsAConstraint) {
+  // `speed: abc` leaves speed unset; it must not also say "must be > 0, got 0".
+  expect_single_problem(replace_line(kValid, 17, "    speed: abc"),
+                        kFile + ":17: robots[0].speed: expected a number");
+  // A robot that is not a map: one problem, none for its missing keys.
+  expect_single_problem(replace_lines(kValid, 23, 30, "  - r2"),
+                        kFile + ":23: robots[1]: expected a robot (a map with keys: ");
+}
+
+TEST(ScenarioErrors, JsonInputReportsKeyPaths) {
+  const std::string json =
+      "{\"seed\": 7, \"steps\": 80, \"step_duration\": 1.0, \"substeps\": 10,\n"
+      " \"no_go_radius\": 2.0,\n"
+      " \"planner\": {\"mode\": \"centralised\", \"method\": \"eets\", \"lookahead\": 3,\n"
+      "             \"turn_rate_options\": 3},\n"
+      " \"robots\": [{\"id\": \"r1\", \"pose\": [0, 0, 0], \"speed\": 1, \"max_turn_rate\": 0.6,\n"
+      "             \"sensor\": {\"fov\": 3.14, \"range\": 20, \"bearing_sigma\": \"0.05\"}}],\n"
+      " \"targets\": [{\"id\": \"t1\", \"position\": [10, 5], \"estimate\": [9, 6],\n"
+      "              \"information\": [[1, 0], [0, 1]]}]}\n";
+  expect_single_problem(json, kFile + ":6: robots[0].sensor.bearing_sigma: expected a number, "
+                                      "got the string '0.05'");
+  const std::string fixed = replace_line(
+      json, 6, "             \"sensor\": {\"fov\": 3.14, \"range\": 20, \"bearing_sigma\": 0.05}}],");
+  const Scenario s = parse_scenario(fixed, "inline.json");
+  EXPECT_EQ(s.name, "inline");
+  EXPECT_EQ(s.robots[0].sensor.bearing_sigma, 0.05);
+}
+
+TEST(ScenarioErrors, WhatListsEveryProblemUnderTheFile) {
+  const ScenarioError e("f.yaml", {"f.yaml:1: a: x", "f.yaml:2: b: y"});
+  EXPECT_STREQ(e.what(), "invalid scenario f.yaml:\n  f.yaml:1: a: x\n  f.yaml:2: b: y");
+  EXPECT_EQ(e.file(), "f.yaml");
+  EXPECT_EQ(e.problems().size(), 2u);
+}
+
+// ------------------------------------------------------------------------------------------
+// In-memory validation and look-ups
+
+TEST(ValidateScenario, InMemoryProblemsHaveKeyPathsAndNoFile) {
+  Scenario s = parse_scenario(kValid, kFile);
+  EXPECT_TRUE(validate_scenario(s).empty());
+
+  s.robots[1].sensor.bearing_sigma = 0.0;
+  s.robots[0].id = "r2";
+  s.targets[0].information(1, 0) = 3.0;
+  s.robots[0].pose.phi = 4.0;
+  s.planner.turn_rate_options = 0;
+  s.step_duration = std::nan("");
+  const std::vector<std::string> problems = validate_scenario(s);
+  const std::vector<std::string> expected = {
+      "step_duration: must be finite, got nan",
+      "planner.turn_rate_options: must be >= 1, got 0",
+      "robots[0].pose[2]: heading must be in (-pi, pi], got 4",
+      "robots[1].id: duplicate robot id 'r2' (already used by robots[0])",
+      "robots[1].sensor.bearing_sigma: must be > 0, got 0",
+      "targets[0].information: must be symmetric",
+  };
+  ASSERT_EQ(problems.size(), expected.size()) << testing::PrintToString(problems);
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(problems[i].rfind(expected[i], 0), 0u) << problems[i];
+    EXPECT_FALSE(contains(problems[i], kFile)) << problems[i];
+  }
+}
+
+TEST(ValidateScenario, DefaultConstructedScenarioIsInvalid) {
+  const std::vector<std::string> problems = validate_scenario(Scenario{});
+  EXPECT_FALSE(problems.empty());
+  bool robots = false;
+  bool targets = false;
+  for (const std::string& p : problems) {
+    robots = robots || p.rfind("robots: must not be empty", 0) == 0;
+    targets = targets || p.rfind("targets: must not be empty", 0) == 0;
+  }
+  EXPECT_TRUE(robots);
+  EXPECT_TRUE(targets);
+}
+
+TEST(ScenarioIndex, RobotAndTargetIndexById) {
+  const Scenario s = load_scenario(kScenarioDir + "/three-robots.yaml");
+  EXPECT_EQ(robot_index(s, "r1"), 0);
+  EXPECT_EQ(robot_index(s, "r3"), 2);
+  EXPECT_EQ(robot_index(s, "t1"), -1);
+  EXPECT_EQ(robot_index(s, ""), -1);
+  EXPECT_EQ(target_index(s, "t1"), 0);
+  EXPECT_EQ(target_index(s, "t3"), 2);
+  EXPECT_EQ(target_index(s, "r1"), -1);
+}
+
+}  // namespace
+}  // namespace vantage
