@@ -3,10 +3,9 @@
 file(GLOB VANTAGE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(vantage_cli_lib STATIC ${VANTAGE_CLI_SOURCES})
 target_include_directories(vantage_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vantage_cli_lib PUBLIC vantage_core PRIVATE nlohmann_json::nlohmann_json)
-if(TARGET vantage_sim_lib)
-  target_link_libraries(vantage_cli_lib PUBLIC vantage_sim_lib)
-endif()
+target_link_libraries(vantage_cli_lib
+  PUBLIC vantage_core vantage_agent_logic vantage_planner_logic vantage_world_logic
+  PRIVATE nlohmann_json::nlohmann_json)
 vantage_set_warnings(vantage_cli_lib)
 
 add_executable(vantage main.cpp)

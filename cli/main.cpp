@@ -1,11 +1,25 @@
 // vantage: the command users type. Thin: parse flags, call the subcommand library, map
 // errors to messages and exit codes (0 ok, 1 run failed, 2 bad input).
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <iostream>
 #include <optional>
 
 #include "vantage/cli/plan_command.hpp"
+#include "vantage/cli/sim_command.hpp"
 #include "vantage/core/scenario.hpp"
+
+namespace {
+
+void add_planner_overrides(CLI::App* cmd, vantage::cli::PlannerOverrides& o) {
+  cmd->add_option("--mode", o.mode, "centralised | decentralised (overrides the scenario)");
+  cmd->add_option("--method", o.method, "eets | eets+sqp");
+  cmd->add_option("--options", o.options, "Turn-rate options per step (N_omega)");
+  cmd->add_option("--lookahead", o.lookahead, "Prediction steps (N)");
+  cmd->add_option("--objective", o.objective, "min_eig | logdet | trace_cov");
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Vantage: trajectory planning for multiple robots in bearing-only target localisation"};
@@ -16,17 +30,35 @@ int main(int argc, char** argv) {
   std::optional<double> plan_deadline;
   auto* plan = app.add_subcommand("plan", "Plan once at k = 0 of a scenario (no DDS); JSON on stdout");
   plan->add_option("--scenario", plan_scenario, "Scenario file (YAML or JSON)")->required();
-  plan->add_option("--mode", plan_overrides.mode, "centralised | decentralised");
-  plan->add_option("--method", plan_overrides.method, "eets | eets+sqp");
-  plan->add_option("--options", plan_overrides.options, "Turn-rate options per step (N_omega)");
-  plan->add_option("--lookahead", plan_overrides.lookahead, "Prediction steps (N)");
-  plan->add_option("--objective", plan_overrides.objective, "min_eig | logdet | trace_cov");
+  add_planner_overrides(plan, plan_overrides);
   plan->add_option("--deadline", plan_deadline, "Stop the search after this many seconds");
+
+  vantage::cli::PlannerOverrides sim_overrides;
+  std::string sim_scenario;
+  std::string sim_out = "out/sim";
+  bool sim_quiet = false;
+  auto* sim = app.add_subcommand("sim", "Run a whole mission in-process (no DDS): the reference run");
+  sim->add_option("--scenario", sim_scenario, "Scenario file (YAML or JSON)")->required();
+  sim->add_option("--out", sim_out, "Output directory for run.jsonl and plot.svg")->capture_default_str();
+  sim->add_flag("--quiet", sim_quiet, "No progress line per step");
+  add_planner_overrides(sim, sim_overrides);
 
   CLI11_PARSE(app, argc, argv);
   try {
     if (*plan) {
       std::cout << vantage::cli::run_plan(plan_scenario, plan_overrides, plan_deadline) << "\n";
+      return 0;
+    }
+    if (*sim) {
+      const auto start = std::chrono::steady_clock::now();
+      vantage::Scenario scenario = vantage::load_scenario(sim_scenario);
+      vantage::cli::apply_overrides(scenario, sim_overrides);
+      const auto record = vantage::cli::simulate(scenario);
+      if (!sim_quiet)
+        for (const auto& line : record) std::cout << vantage::cli::progress_line(scenario, line) << "\n";
+      const auto outputs = vantage::cli::write_outputs(scenario, record, sim_out);
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      vantage::cli::print_summary(std::cout, scenario, record, wall, outputs);
       return 0;
     }
   } catch (const vantage::ScenarioError& e) {

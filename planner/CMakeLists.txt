@@ -1,1 +1,10 @@
-# planner: filled in by later steps
+add_library(vantage_planner_logic STATIC src/planner_node.cpp)
+target_include_directories(vantage_planner_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(vantage_planner_logic PUBLIC vantage_core)
+vantage_set_warnings(vantage_planner_logic)
+
+if(VANTAGE_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+  add_executable(vantage_planner main.cpp)
+  target_link_libraries(vantage_planner PRIVATE vantage_planner_logic vantage_node_runner CLI11::CLI11)
+  vantage_set_warnings(vantage_planner)
+endif()

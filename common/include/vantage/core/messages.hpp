@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "vantage/core/filter.hpp"
@@ -48,10 +49,13 @@ struct TargetsMsg {
   std::vector<TargetBelief> targets;
 };
 
-/// The world's step clock. `finished` ends the run.
+/// The world's step clock: step k begins. `live_robots` are the robots taking part in step
+/// k (the world is the authority on liveness, so every node waits for the same set);
+/// `finished` ends the run.
 struct ClockMsg {
   int k = 0;
   bool finished = false;
+  std::vector<std::string> live_robots;
 };
 
 /// Ground truth of one target (simulation only: real robots have no such topic).
@@ -67,5 +71,31 @@ struct DoneMsg {
   double omega = 0.0;  ///< the turn rate applied from k to k+1
   Pose pose;           ///< x_r(k+1)
 };
+
+/// A remote participant left (clean shutdown or lease expired). Names are
+/// "agent/<robot id>", "planner" and "world".
+struct PeerLost {
+  std::string participant_name;
+};
+
+/// Everything a node can send.
+using Message =
+    std::variant<RobotSpec, ObservationsMsg, PlanMsg, TargetsMsg, ClockMsg, TruthMsg, DoneMsg>;
+
+/// Everything a node can receive.
+using Event = std::variant<RobotSpec, ObservationsMsg, PlanMsg, TargetsMsg, ClockMsg, TruthMsg,
+                           DoneMsg, PeerLost>;
+
+/// Converts a message into the event its receivers see.
+[[nodiscard]] inline Event to_event(const Message& m) {
+  return std::visit([](const auto& v) -> Event { return v; }, m);
+}
+
+/// Participant names, shared by the processes and the launcher.
+[[nodiscard]] inline std::string agent_participant_name(const std::string& robot_id) {
+  return "agent/" + robot_id;
+}
+inline constexpr const char* kPlannerParticipantName = "planner";
+inline constexpr const char* kWorldParticipantName = "world";
 
 }  // namespace vantage

@@ -1,0 +1,67 @@
+#include "vantage/core/fusion_center.hpp"
+
+#include <cmath>
+#include <set>
+
+#include "vantage/core/scenario.hpp"
+
+namespace vantage {
+
+void RejectTally::reject(const std::string& reason, const std::string& detail) {
+  ++counts_[reason];
+  ++total_;
+  if (logger_) logger_("rejected " + detail + ": " + reason);
+}
+
+std::uint64_t RejectTally::count(const std::string& reason) const {
+  const auto it = counts_.find(reason);
+  return it == counts_.end() ? 0 : it->second;
+}
+
+bool all_finite(const ObservationsMsg& msg) {
+  if (!std::isfinite(msg.pose.x) || !std::isfinite(msg.pose.y) || !std::isfinite(msg.pose.phi)) return false;
+  for (const auto& b : msg.bearings)
+    if (!std::isfinite(b.bearing)) return false;
+  return true;
+}
+
+FusionCenter::FusionCenter(const Scenario& scenario) : scenario_(scenario), state_(initial_state(scenario)) {}
+
+void FusionCenter::fuse_step(int k, const std::vector<ObservationsMsg>& samples, RejectTally& tally) {
+  std::vector<FusionInput> inputs;
+  std::set<int> robots_seen;
+  for (const auto& msg : samples) {
+    const std::string who = "observations of robot '" + msg.robot_id + "' at k=" + std::to_string(msg.k);
+    const int r = robot_index(scenario_, msg.robot_id);
+    if (r < 0) { tally.reject("unknown robot id", who); continue; }
+    if (msg.k != k) { tally.reject(msg.k < k ? "stale step" : "future step", who); continue; }
+    if (!robots_seen.insert(r).second) { tally.reject("duplicate sample", who); continue; }
+    if (!all_finite(msg)) { tally.reject("non-finite value", who); continue; }
+    std::set<int> targets_seen;
+    for (const auto& b : msg.bearings) {
+      const int j = target_index(scenario_, b.target_id);
+      if (j < 0) { tally.reject("unknown target id", who + " target '" + b.target_id + "'"); continue; }
+      if (!targets_seen.insert(j).second) { tally.reject("duplicate bearing", who + " target '" + b.target_id + "'"); continue; }
+      if (k == 0) { tally.reject("bearing at k=0", who); continue; }  // SPEC §1: the prior stands
+      const auto& e = state_.targets[static_cast<std::size_t>(j)].estimate;
+      if (e.x() == msg.pose.x && e.y() == msg.pose.y) {  // H undefined at r = 0
+        tally.reject("observer at the target estimate", who + " target '" + b.target_id + "'");
+        continue;
+      }
+      inputs.push_back({static_cast<std::size_t>(r), static_cast<std::size_t>(j), msg.pose,
+                        scenario_.robots[static_cast<std::size_t>(r)].sensor.bearing_sigma, b.bearing});
+    }
+  }
+  if (k == 0) return;
+  if (k != state_.k + 1) {
+    tally.reject("out-of-order step", "step " + std::to_string(k) + " after " + std::to_string(state_.k));
+    return;
+  }
+  state_ = fuse(state_, std::move(inputs), k);
+}
+
+TargetsMsg FusionCenter::targets_msg(const std::string& source) const {
+  return {source, state_.k, state_.targets};
+}
+
+}  // namespace vantage

@@ -1,0 +1,81 @@
+#pragma once
+// One robot: its simulated body (unicycle + bearing sensor) and, in decentralised mode, its
+// own fusion and planning. Transport-free node logic (see vantage/core/node.hpp).
+//
+// Lockstep protocol of one step k (centralised):
+//   clock(k) -> observe at pose(k), publish observations(k) -> plan(k) for this robot ->
+//   apply its first turn rate over Delta substeps -> publish done(k) with pose(k+1).
+// Decentralised: after publishing observations(k), wait for every live robot's
+// observations(k), fuse them (the same EIF, so every agent holds the same state), publish
+// targets(k), plan alone and publish plan(k), then apply and publish done(k).
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vantage/core/fusion_center.hpp"
+#include "vantage/core/node.hpp"
+#include "vantage/core/planner.hpp"
+#include "vantage/core/types.hpp"
+
+namespace vantage::agent {
+
+/// The robot's body: kinematics and the simulated sensor. Noise is a pure function of
+/// (scenario seed, robot id, k, target id), see vantage/core/noise.hpp.
+class RobotBody {
+ public:
+  RobotBody(const Scenario& scenario, std::size_t robot_index);
+  [[nodiscard]] const RobotSpec& spec() const { return spec_; }
+  [[nodiscard]] const Pose& pose() const { return pose_; }
+  /// Bearings of step k taken at the current pose to every target visible in truth
+  /// (`truth` in scenario target order). None at k = 0 (SPEC §1).
+  [[nodiscard]] ObservationsMsg observe(int k, const std::vector<Eigen::Vector2d>& truth) const;
+  /// Applies `omega` for one step (Delta substeps) and reports pose(k+1).
+  DoneMsg apply(int k, double omega);
+
+ private:
+  const Scenario& scenario_;
+  RobotSpec spec_;
+  Pose pose_;
+};
+
+struct AgentOptions {
+  PlanningMode mode = PlanningMode::centralised;
+  PlanningMethod method = PlanningMethod::eets;
+  RejectTally::Logger logger;
+};
+
+class AgentNode final : public Node {
+ public:
+  AgentNode(const Scenario& scenario, std::size_t robot_index, AgentOptions options);
+  void start(Outbox& out) override;
+  void handle(const Event& event, Outbox& out) override;
+  [[nodiscard]] bool finished() const override { return finished_; }
+  [[nodiscard]] const RejectTally& rejected() const override { return rejected_; }
+  [[nodiscard]] const RobotBody& body() const { return body_; }
+  [[nodiscard]] int step() const { return k_; }
+
+ private:
+  void try_begin_step(Outbox& out);
+  void try_fuse_and_plan(Outbox& out);  // decentralised
+  void apply_plan(const PlanMsg& plan, Outbox& out);
+
+  const Scenario& scenario_;
+  std::size_t index_;
+  AgentOptions options_;
+  RobotBody body_;
+  RejectTally rejected_;
+  std::vector<std::optional<Eigen::Vector2d>> truth_;
+  std::optional<ClockMsg> pending_clock_;  // clock received, step not begun (truth missing)
+  int k_ = -1;                             // step in progress
+  enum class Phase { idle, awaiting_plan, awaiting_observations, done_step } phase_ = Phase::idle;
+  std::vector<std::string> live_;
+  std::map<int, std::map<std::string, ObservationsMsg>> observations_;  // decentralised
+  std::unique_ptr<FusionCenter> fusion_;                                   // decentralised
+  std::unique_ptr<Planner> planner_;                                       // decentralised
+  bool finished_ = false;
+};
+
+}  // namespace vantage::agent

@@ -1,0 +1,171 @@
+#include "vantage/agent/agent_node.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "vantage/core/angles.hpp"
+#include "vantage/core/motion.hpp"
+#include "vantage/core/noise.hpp"
+#include "vantage/core/problem.hpp"
+#include "vantage/core/scenario.hpp"
+#include "vantage/core/sensor.hpp"
+
+namespace vantage::agent {
+
+RobotBody::RobotBody(const Scenario& scenario, std::size_t robot_index)
+    : scenario_(scenario), spec_(scenario.robots.at(robot_index)), pose_(spec_.pose) {}
+
+ObservationsMsg RobotBody::observe(int k, const std::vector<Eigen::Vector2d>& truth) const {
+  ObservationsMsg msg{spec_.id, k, pose_, {}};
+  if (k == 0) return msg;
+  for (std::size_t j = 0; j < truth.size(); ++j) {
+    if (!is_visible(spec_.sensor, pose_, truth[j])) continue;
+    const std::string& target = scenario_.targets[j].id;
+    const double noise =
+        spec_.sensor.bearing_sigma * standard_normal(scenario_.seed, spec_.id, k, target);
+    msg.bearings.push_back({target, wrap_angle(bearing(pose_, truth[j]) + noise)});
+  }
+  return msg;
+}
+
+DoneMsg RobotBody::apply(int k, double omega) {
+  pose_ = propagate_unicycle(spec_, pose_, omega, scenario_.step_duration, scenario_.substeps);
+  return {spec_.id, k, omega, pose_};
+}
+
+AgentNode::AgentNode(const Scenario& scenario, std::size_t robot_index, AgentOptions options)
+    : scenario_(scenario),
+      index_(robot_index),
+      options_(std::move(options)),
+      body_(scenario, robot_index),
+      rejected_(options_.logger),
+      truth_(scenario.targets.size()) {
+  if (options_.mode == PlanningMode::decentralised) {
+    fusion_ = std::make_unique<FusionCenter>(scenario);
+    // Alone on its own robot, the centralised search is exactly the decentralised plan.
+    planner_ = make_planner(PlanningMode::centralised, options_.method);
+  }
+}
+
+void AgentNode::start(Outbox& out) {
+  RobotSpec description = body_.spec();
+  description.pose = body_.pose();
+  out.send(description);
+}
+
+void AgentNode::handle(const Event& event, Outbox& out) {
+  const std::string& own = body_.spec().id;
+  if (const auto* truth = std::get_if<TruthMsg>(&event)) {
+    const int j = target_index(scenario_, truth->target_id);
+    if (j < 0) return rejected_.reject("unknown target id", "truth of '" + truth->target_id + "'");
+    if (!truth->position.allFinite()) return rejected_.reject("non-finite value", "truth of '" + truth->target_id + "'");
+    truth_[static_cast<std::size_t>(j)] = truth->position;
+    try_begin_step(out);
+  } else if (const auto* clock = std::get_if<ClockMsg>(&event)) {
+    if (clock->finished) {
+      finished_ = true;
+      return;
+    }
+    const int expected = pending_clock_ ? pending_clock_->k : k_;
+    if (clock->k <= expected) return;  // a repeat of a clock already seen (transient-local)
+    if (clock->k != expected + 1)
+      return rejected_.reject("future step", "clock k=" + std::to_string(clock->k));
+    pending_clock_ = *clock;
+    try_begin_step(out);
+  } else if (const auto* plan = std::get_if<PlanMsg>(&event)) {
+    if (options_.mode != PlanningMode::centralised || plan->robot_id != own) return;  // not ours
+    const std::string who = "plan for '" + own + "' at k=" + std::to_string(plan->k);
+    if (phase_ != Phase::awaiting_plan || plan->k != k_)
+      return rejected_.reject(plan->k < k_ || phase_ == Phase::done_step ? "stale step" : "future step", who);
+    apply_plan(*plan, out);
+  } else if (const auto* obs = std::get_if<ObservationsMsg>(&event)) {
+    if (options_.mode != PlanningMode::decentralised || obs->robot_id == own) return;
+    const std::string who = "observations of '" + obs->robot_id + "' at k=" + std::to_string(obs->k);
+    if (robot_index(scenario_, obs->robot_id) < 0) return rejected_.reject("unknown robot id", who);
+    if (obs->k < std::max(k_, 0)) return rejected_.reject("stale step", who);
+    if (obs->k > k_ + 1) return rejected_.reject("future step", who);
+    if (!all_finite(*obs)) return rejected_.reject("non-finite value", who);
+    auto& slot = observations_[obs->k];
+    if (slot.count(obs->robot_id)) return rejected_.reject("duplicate sample", who);
+    slot.emplace(obs->robot_id, *obs);
+    try_fuse_and_plan(out);
+  } else if (const auto* lost = std::get_if<PeerLost>(&event)) {
+    for (auto it = live_.begin(); it != live_.end(); ++it) {
+      if (*it != own && agent_participant_name(*it) == lost->participant_name) {
+        live_.erase(it);
+        try_fuse_and_plan(out);
+        break;
+      }
+    }
+  }
+}
+
+void AgentNode::try_begin_step(Outbox& out) {
+  if (!pending_clock_) return;
+  for (const auto& t : truth_)
+    if (!t) return;  // the world's truth (transient-local) may arrive after its clock
+  const ClockMsg clock = *pending_clock_;
+  pending_clock_.reset();
+  k_ = clock.k;
+  live_ = clock.live_robots;
+  const std::string& own = body_.spec().id;
+  if (std::find(live_.begin(), live_.end(), own) == live_.end()) {
+    phase_ = Phase::done_step;  // the world does not count on this robot for step k
+    return;
+  }
+  std::vector<Eigen::Vector2d> truth;
+  for (const auto& t : truth_) truth.push_back(*t);
+  ObservationsMsg obs = body_.observe(k_, truth);
+  out.send(obs);
+  if (options_.mode == PlanningMode::decentralised) {
+    observations_[k_].emplace(own, std::move(obs));
+    phase_ = Phase::awaiting_observations;
+    try_fuse_and_plan(out);
+  } else {
+    phase_ = k_ < scenario_.steps ? Phase::awaiting_plan : Phase::done_step;
+  }
+}
+
+void AgentNode::try_fuse_and_plan(Outbox& out) {
+  if (phase_ != Phase::awaiting_observations) return;
+  auto& slot = observations_[k_];
+  std::vector<ObservationsMsg> samples;
+  for (const auto& id : live_) {
+    const auto it = slot.find(id);
+    if (it == slot.end()) return;  // still waiting for a live robot
+    samples.push_back(it->second);
+  }
+  fusion_->fuse_step(k_, samples, rejected_);
+  observations_.erase(observations_.begin(), observations_.upper_bound(k_));
+  out.send(fusion_->targets_msg(body_.spec().id));
+  if (k_ >= scenario_.steps) {
+    phase_ = Phase::done_step;
+    return;
+  }
+  std::vector<Pose> poses(scenario_.robots.size());
+  poses[index_] = body_.pose();
+  const PlanningProblem problem = make_problem(scenario_, {index_}, poses, fusion_->state());
+  const PlanResult result = planner_->plan(problem, Deadline::none());
+  if (!result.ok()) {
+    rejected_.reject("planning failed", result.message);
+    phase_ = Phase::done_step;
+    return;
+  }
+  const RobotPlan& own = result.robots.at(0);
+  PlanMsg plan{body_.spec().id, k_, own.omegas, own.step_multiplier, result.objective, result.tiebreak, result.seconds};
+  out.send(plan);
+  apply_plan(plan, out);
+}
+
+void AgentNode::apply_plan(const PlanMsg& plan, Outbox& out) {
+  const std::string who = "plan for '" + body_.spec().id + "' at k=" + std::to_string(plan.k);
+  if (plan.omegas.empty()) return rejected_.reject("empty control sequence", who);
+  const double omega = plan.omegas.front();
+  if (!std::isfinite(omega)) return rejected_.reject("non-finite value", who);
+  if (std::fabs(omega) > body_.spec().max_turn_rate)
+    return rejected_.reject("turn rate beyond max_turn_rate", who);
+  out.send(body_.apply(k_, omega));
+  phase_ = Phase::done_step;
+}
+
+}  // namespace vantage::agent

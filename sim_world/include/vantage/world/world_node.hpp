@@ -1,0 +1,70 @@
+#pragma once
+// The simulated world: ground truth of the targets, the lockstep step clock, and the run
+// record. Transport-free node logic.
+//
+// Step k (lockstep): publish clock(k) naming the live robots; wait for observations(k) of
+// every live robot, targets(k) (from the planner, or from every live agent when
+// decentralised), and for k < T a plan(k) and done(k) per live robot; write record line k;
+// publish clock(k+1). After line T: clock(finished). Nothing depends on timing, so a run is
+// reproducible; only timeouts (tick) look at the clock, to fail loudly instead of hanging.
+
+#include <chrono>
+#include <functional>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "vantage/core/node.hpp"
+#include "vantage/core/record.hpp"
+#include "vantage/core/types.hpp"
+
+namespace vantage::world {
+
+struct WorldOptions {
+  PlanningMode mode = PlanningMode::centralised;
+  std::function<void(const RecordLine&)> on_record;  ///< every line, in order
+  RejectTally::Logger logger;
+  /// Waiting for robots to announce: after this, start with those present (or fail if none).
+  std::chrono::milliseconds startup_timeout{30000};
+  /// A step that does not complete in this time fails the run, naming what is missing.
+  std::chrono::milliseconds step_timeout{60000};
+};
+
+class WorldNode final : public Node {
+ public:
+  WorldNode(const Scenario& scenario, WorldOptions options);
+  void start(Outbox& out) override;
+  void handle(const Event& event, Outbox& out) override;
+  void tick(Clock::time_point now, Outbox& out) override;
+  [[nodiscard]] bool finished() const override { return finished_; }
+  [[nodiscard]] std::string failure() const override { return failure_; }
+  [[nodiscard]] const RejectTally& rejected() const override { return rejected_; }
+  [[nodiscard]] int step() const { return k_; }
+  /// What step k is still waiting for (for timeouts and progress messages).
+  [[nodiscard]] std::string missing() const;
+
+ private:
+  void begin_step(int k, Outbox& out);
+  void try_complete(Outbox& out);
+  [[nodiscard]] bool is_live(const std::string& id) const;
+
+  const Scenario& scenario_;
+  WorldOptions options_;
+  RejectTally rejected_;
+  std::set<std::string> announced_;
+  std::vector<std::string> live_;  // scenario order
+  int k_ = -1;
+  Clock::time_point started_{}, step_started_{};
+  bool started_clock_ = false;
+  std::map<std::string, ObservationsMsg> observations_;
+  std::map<std::string, TargetsMsg> targets_;  // by source
+  std::map<std::string, PlanMsg> plans_;
+  std::map<std::string, DoneMsg> done_;
+  std::vector<std::string> lost_this_step_;  // lost after their observations arrived
+  bool finished_ = false;
+  std::string failure_;
+};
+
+}  // namespace vantage::world
