@@ -5,8 +5,11 @@
 #include <iostream>
 #include <optional>
 
+#include "vantage/cli/check_command.hpp"
 #include "vantage/cli/plan_command.hpp"
+#include "vantage/cli/run_command.hpp"
 #include "vantage/cli/sim_command.hpp"
+#include "vantage/core/record.hpp"
 #include "vantage/core/scenario.hpp"
 
 namespace {
@@ -43,11 +46,52 @@ int main(int argc, char** argv) {
   sim->add_flag("--quiet", sim_quiet, "No progress line per step");
   add_planner_overrides(sim, sim_overrides);
 
+  vantage::cli::RunFlags run_flags;
+  auto* run = app.add_subcommand(
+      "run", "Run a mission distributed: world, planner and one agent process per robot over DDS (localhost)");
+  run->add_option("--scenario", run_flags.scenario, "Scenario file (YAML or JSON)")->required();
+  run->add_option("--mode", run_flags.mode, "centralised | decentralised (overrides the scenario)");
+  run->add_option("--method", run_flags.method, "eets | eets+sqp (overrides the scenario)");
+  run->add_option("--out", run_flags.out, "Output directory for run.jsonl and plot.svg")->capture_default_str();
+  run->add_option("--domain", run_flags.domain, "DDS domain id 0..232 (default: derived from the pid)")
+      ->check(CLI::Range(0, 232));
+  run->add_option("--dds-profile", run_flags.profile, "Fast DDS XML profile (default: built-in localhost-only)");
+  run->add_option("--plan-budget", run_flags.plan_budget, "Seconds allowed per plan (default: unlimited, exact)");
+  run->add_flag("--quiet", run_flags.quiet, "No progress line per step");
+
+  std::string check_scenario, check_record_path, check_compare;
+  auto* check = app.add_subcommand(
+      "check", "Replay a run record: poses vs motion model, estimates vs filter, plans vs solver");
+  check->add_option("--scenario", check_scenario, "The scenario the run used")->required();
+  check->add_option("--record", check_record_path, "run.jsonl to check")->required();
+  check->add_option("--compare", check_compare, "Another run.jsonl that must be identical (timings aside)");
+  vantage::cli::PlannerOverrides check_overrides;
+  add_planner_overrides(check, check_overrides);
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*plan) {
       std::cout << vantage::cli::run_plan(plan_scenario, plan_overrides, plan_deadline) << "\n";
       return 0;
+    }
+    if (*run) return vantage::cli::run_distributed(run_flags);
+    if (*check) {
+      vantage::Scenario scenario = vantage::load_scenario(check_scenario);
+      vantage::cli::apply_overrides(scenario, check_overrides);
+      const auto record = vantage::read_record(check_record_path);
+      const auto report = vantage::cli::check_record(scenario, record);
+      for (const auto& p : report.problems) std::cout << "  " << p << "\n";
+      std::cout << report.summary() << "\n";
+      bool same = true;
+      if (!check_compare.empty()) {
+        const auto a = vantage::cli::without_timing(record);
+        const auto b = vantage::cli::without_timing(vantage::read_record(check_compare));
+        same = a.size() == b.size();
+        for (std::size_t i = 0; same && i < a.size(); ++i) same = vantage::to_json_line(a[i]) == vantage::to_json_line(b[i]);
+        std::cout << (same ? "records identical (timings aside): " : "records DIFFER: ") << check_record_path << " vs "
+                  << check_compare << "\n";
+      }
+      return report.ok() && same ? 0 : 1;
     }
     if (*sim) {
       const auto start = std::chrono::steady_clock::now();

@@ -1,1 +1,30 @@
-# vantage_dds: DDS participant/QoS setup and message <-> core conversion
+# vantage_dds: DDS participant/QoS setup, the Bus (typed writers/readers and one event
+# queue), and IDL <-> core conversion with validation.
+#
+# The default profile deploy/profiles/localhost.xml is embedded into the library at build
+# time (regenerated when the XML changes), so it stays the single source of truth and
+# processes need no profile file at run time.
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+
+set(VANTAGE_DDS_DEFAULT_PROFILE ${PROJECT_SOURCE_DIR}/deploy/profiles/localhost.xml)
+set(VANTAGE_DDS_EMBEDDED_PROFILE ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_profile.cpp)
+add_custom_command(
+  OUTPUT ${VANTAGE_DDS_EMBEDDED_PROFILE}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${VANTAGE_DDS_DEFAULT_PROFILE}
+          -DOUTPUT=${VANTAGE_DDS_EMBEDDED_PROFILE}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_profile.cmake
+  DEPENDS ${VANTAGE_DDS_DEFAULT_PROFILE} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_profile.cmake
+  COMMENT "Embedding deploy/profiles/localhost.xml (built-in DDS profile)"
+  VERBATIM)
+
+add_library(vantage_dds STATIC
+  src/bus.cpp
+  src/convert.cpp
+  src/profiles.cpp
+  src/validate.cpp
+  ${VANTAGE_DDS_EMBEDDED_PROFILE})
+target_include_directories(vantage_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# vantage_idl is public: convert.hpp and qos.hpp expose the generated and Fast DDS types.
+target_link_libraries(vantage_dds PUBLIC vantage_core vantage_idl fastrtps fastcdr)
+vantage_set_warnings(vantage_dds)

@@ -11,6 +11,7 @@
 #include "vantage/core/angles.hpp"
 #include "vantage/core/motion.hpp"
 #include "vantage/core/problem.hpp"
+#include "vantage/core/reference_search.hpp"
 
 namespace vantage::testing {
 
@@ -62,81 +63,11 @@ inline PlanningProblem random_problem(std::mt19937_64& rng, const RandomProblemO
   }
 }
 
-/// Every normal-horizon option sequence of one robot, lexicographic.
+/// The naive reference solver lives in the core (vantage check uses it on records too).
+using BruteForceResult = ReferenceResult;
+inline BruteForceResult brute_force(const PlanningProblem& p) { return reference_search(p); }
 inline std::vector<std::vector<int>> all_sequences(int options, int depth) {
-  std::vector<std::vector<int>> out{{}};
-  for (int l = 0; l < depth; ++l) {
-    std::vector<std::vector<int>> next;
-    for (const auto& s : out)
-      for (int o = 0; o < options; ++o) {
-        auto t = s;
-        t.push_back(o);
-        next.push_back(t);
-      }
-    out = next;
-  }
-  return out;
-}
-
-struct BruteForceResult {
-  double objective = -std::numeric_limits<double>::infinity();
-  double tiebreak = 0.0;
-  std::vector<std::vector<int>> options;  ///< per robot
-  std::uint64_t ties = 0;                 ///< plans with exactly the optimal (J, tiebreak)
-};
-
-/// The naive reference: re-simulates every combination from scratch with evaluate_plan and
-/// applies SPEC §5 literally (per-robot feasible set, least-violation fallback, tie-breaks).
-/// `robots_subset`: plan only these robots (others absent), for decentralised checks.
-inline BruteForceResult brute_force(const PlanningProblem& p) {
-  const auto seqs = all_sequences(p.turn_rate_options, p.lookahead);
-  const std::size_t n = p.robots.size();
-  std::vector<std::vector<std::size_t>> allowed(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::vector<double> clearance;
-    for (const auto& s : seqs) {
-      RobotSequence rs;
-      for (int o : s) rs.omegas.push_back(turn_rate_option(o, p.turn_rate_options, p.robots[i].spec.max_turn_rate));
-      clearance.push_back(simulate_sequence(p, i, rs).clearance);
-    }
-    for (std::size_t a = 0; a < seqs.size(); ++a)
-      if (clearance[a] >= 0.0) allowed[i].push_back(a);
-    if (allowed[i].empty()) {
-      double best = -std::numeric_limits<double>::infinity();
-      for (double c : clearance) best = std::max(best, c);
-      for (std::size_t a = 0; a < seqs.size(); ++a)
-        if (clearance[a] == best) allowed[i].push_back(a);
-    }
-  }
-  BruteForceResult best;
-  bool found = false;
-  std::vector<std::size_t> idx(n, 0);  // odometer over allowed sets, lexicographic
-  for (;;) {
-    std::vector<RobotSequence> plan(n);
-    for (std::size_t i = 0; i < n; ++i)
-      for (int o : seqs[allowed[i][idx[i]]])
-        plan[i].omegas.push_back(turn_rate_option(o, p.turn_rate_options, p.robots[i].spec.max_turn_rate));
-    const PlanEvaluation ev = evaluate_plan(p, plan);
-    if (!found || ev.objective > best.objective ||
-        (ev.objective == best.objective && ev.tiebreak > best.tiebreak)) {
-      found = true;
-      best.objective = ev.objective;
-      best.tiebreak = ev.tiebreak;
-      best.options.clear();
-      for (std::size_t i = 0; i < n; ++i) best.options.push_back(seqs[allowed[i][idx[i]]]);
-      best.ties = 1;
-    } else if (ev.objective == best.objective && ev.tiebreak == best.tiebreak) {
-      ++best.ties;
-    }
-    std::size_t r = n;
-    while (r > 0) {
-      --r;
-      if (++idx[r] < allowed[r].size()) break;
-      idx[r] = 0;
-      if (r == 0) return best;
-    }
-    if (n == 0) return best;
-  }
+  return all_option_sequences(options, depth);
 }
 
 }  // namespace vantage::testing

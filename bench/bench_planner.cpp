@@ -1,0 +1,152 @@
+// Wall time of ONE plan at k = 0 (SPEC §6), for the reference layouts built in code:
+//   n = 2: scenarios/default.yaml, n = 3: scenarios/three-robots.yaml, n = 4: the same plus
+//   a fourth robot and target (two variants, see `Fourth`). N = 3 everywhere.
+// Counters: `evaluations` (leaf plans evaluated, PlanResult::evaluations) and `objective`
+// (J of the plan), so a speed-up can be checked not to change the answer.
+// Targets (one core): N_omega = 3 <= 10 us, N_omega = 9 <= 0.5 ms, n = 4 <= 1 ms,
+// EETS + SQP <= 10 ms. The brute-force case is the naive baseline (every joint plan
+// re-simulated with evaluate_plan), for the speed-up.
+
+// GCC 12 reports a false -Wrestrict in std::string operator+ once inlined into
+// random_problems.hpp: GCC bug 105651, fixed in GCC 13.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <string>
+
+#include "random_problems.hpp"
+#include "vantage/core/detail/eets.hpp"
+#include "vantage/core/planner.hpp"
+
+namespace {
+
+using namespace vantage;
+
+PlanningRobot robot(const std::string& id, Pose pose) {
+  PlanningRobot r;
+  r.spec.id = id;
+  r.spec.pose = pose;
+  r.spec.speed = 1.0;
+  r.spec.max_turn_rate = 0.6;
+  r.spec.sensor = {kPi, 20.0, 0.05};
+  r.pose = pose;
+  return r;
+}
+
+TargetBelief target(const std::string& id, double x, double y, double ixx, double ixy, double iyy) {
+  TargetBelief t;
+  t.id = id;
+  t.estimate = {x, y};
+  t.information << ixx, ixy, ixy, iyy;
+  return t;
+}
+
+enum class Fourth {
+  /// r4 enters from the east, heading west, and sees t2 (the target that binds J for
+  /// n = 2, 3) and its own t4: all four robots matter and the joint search is hard.
+  east,
+  /// r4 stacked above r2 with its own t4 up-field; it cannot see t2, which keeps binding J
+  /// at its n = 2 value, so the branch and bound prunes almost everything.
+  stacked,
+};
+
+/// The k = 0 problem of the reference layouts with `robots` robots and as many targets
+/// (n = 2: default.yaml, n = 3: three-robots.yaml, n = 4: plus a fourth robot and target).
+PlanningProblem layout(int robots, int options, Fourth fourth = Fourth::east) {
+  PlanningProblem p;
+  p.lookahead = 3;
+  p.turn_rate_options = options;
+  p.substeps = 10;
+  p.step_duration = 1.0;
+  p.no_go_radius = 2.0;
+  p.max_step_multiplier = 4;
+  p.objective = ObjectiveKind::min_eig;
+  p.robots = {robot("r1", {0.0, 0.0, 0.0}), robot("r2", {0.0, 15.0, 0.0}), robot("r3", {0.0, -10.0, 0.3})};
+  p.targets = {target("t1", 9.0, 6.0, 1.0, std::sqrt(2.0), 4.0), target("t2", 19.0, 11.0, 1.0, 1.0, 4.0),
+               target("t3", 14.0, -5.0, 2.0, -0.5, 1.0)};
+  if (fourth == Fourth::east) {
+    p.robots.push_back(robot("r4", {32.0, 18.0, kPi}));
+    p.targets.push_back(target("t4", 27.0, 3.0, 1.5, 0.3, 2.0));
+  } else {
+    p.robots.push_back(robot("r4", {0.0, 27.0, -0.3}));
+    p.targets.push_back(target("t4", 15.0, 23.0, 1.5, 0.3, 2.0));
+  }
+  p.robots.resize(static_cast<std::size_t>(robots));
+  p.targets.resize(static_cast<std::size_t>(robots));
+  return p;
+}
+
+void run_planner(benchmark::State& state, PlanningMode mode, PlanningMethod method, int robots, int options,
+                 Fourth fourth = Fourth::east) {
+  const PlanningProblem problem = layout(robots, options, fourth);
+  const auto planner = make_planner(mode, method);
+  PlanResult result;
+  for (auto _ : state) {
+    result = planner->plan(problem, Deadline::none());
+    benchmark::DoNotOptimize(result);
+  }
+  if (!result.ok()) state.SkipWithError(result.message.c_str());
+  state.counters["evaluations"] = benchmark::Counter(static_cast<double>(result.evaluations));
+  state.counters["objective"] = benchmark::Counter(result.objective);
+  state.SetLabel(to_string(result.status));
+}
+
+void BM_Eets_n2_K3(benchmark::State& s) { run_planner(s, PlanningMode::centralised, PlanningMethod::eets, 2, 3); }
+void BM_Eets_n2_K9(benchmark::State& s) { run_planner(s, PlanningMode::centralised, PlanningMethod::eets, 2, 9); }
+void BM_Eets_n3_K3(benchmark::State& s) { run_planner(s, PlanningMode::centralised, PlanningMethod::eets, 3, 3); }
+void BM_Eets_n4_K3(benchmark::State& s) { run_planner(s, PlanningMode::centralised, PlanningMethod::eets, 4, 3); }
+void BM_Eets_n4_K3_stacked(benchmark::State& s) {
+  run_planner(s, PlanningMode::centralised, PlanningMethod::eets, 4, 3, Fourth::stacked);
+}
+void BM_EetsSqp_n2_K3(benchmark::State& s) {
+  run_planner(s, PlanningMode::centralised, PlanningMethod::eets_sqp, 2, 3);
+}
+void BM_Decentralised_Eets_n2_K3(benchmark::State& s) {
+  run_planner(s, PlanningMode::decentralised, PlanningMethod::eets, 2, 3);
+}
+void BM_Decentralised_EetsSqp_n2_K3(benchmark::State& s) {
+  run_planner(s, PlanningMode::decentralised, PlanningMethod::eets_sqp, 2, 3);
+}
+
+/// One robot's candidate tree alone (detail::build_candidates, r1 of the default layout):
+/// the part of a plan that is not the joint search.
+void BM_BuildCandidates(benchmark::State& state) {
+  const PlanningProblem problem = layout(2, static_cast<int>(state.range(0)));
+  std::size_t count = 0;
+  for (auto _ : state) {
+    const detail::CandidateSet set = detail::build_candidates(problem, 0, 1);
+    count = set.count;
+    benchmark::DoNotOptimize(set.information.data());
+  }
+  state.counters["sequences"] = benchmark::Counter(static_cast<double>(count));
+}
+
+/// The naive baseline: every one of the 3^6 joint plans re-simulated from scratch.
+void BM_BruteForce_n2_K3(benchmark::State& state) {
+  const PlanningProblem problem = layout(2, 3);
+  vantage::testing::BruteForceResult result;
+  for (auto _ : state) {
+    result = vantage::testing::brute_force(problem);
+    benchmark::DoNotOptimize(result);
+  }
+  state.counters["evaluations"] = benchmark::Counter(static_cast<double>(result.plans));
+  state.counters["objective"] = benchmark::Counter(result.objective);
+}
+
+}  // namespace
+
+BENCHMARK(BM_Eets_n2_K3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Eets_n2_K9)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Eets_n3_K3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Eets_n4_K3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Eets_n4_K3_stacked)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EetsSqp_n2_K3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Decentralised_Eets_n2_K3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Decentralised_EetsSqp_n2_K3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BuildCandidates)->Arg(3)->Arg(9)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BruteForce_n2_K3)->Unit(benchmark::kMicrosecond);
+
+BENCHMARK_MAIN();

@@ -1,0 +1,36 @@
+#pragma once
+// `vantage check`: replays a run record (SPEC §9) against the scenario, from the file alone:
+// poses against the motion model, estimates against the filter, every plan against the
+// solver. What the integration tests use, and what a user runs on a record from the field.
+
+#include <string>
+#include <vector>
+
+#include "vantage/core/record.hpp"
+#include "vantage/core/types.hpp"
+
+namespace vantage::cli {
+
+struct CheckOptions {
+  double tolerance = 1e-9;  ///< relative, for recomputed numbers
+  /// Check optimality with the naive reference search (independent of EETS) when a step has
+  /// at most this many joint plans; above, with EETS (itself tested against the reference).
+  double reference_limit = 20000;
+  bool check_plans = true;
+};
+
+struct CheckReport {
+  std::vector<std::string> problems;  ///< empty: the record is consistent
+  int lines = 0, poses = 0, bearings = 0, plans = 0, plans_by_reference = 0;
+  [[nodiscard]] bool ok() const { return problems.empty(); }
+  [[nodiscard]] std::string summary() const;
+};
+
+[[nodiscard]] CheckReport check_record(const Scenario& scenario, const std::vector<RecordLine>& record,
+                                       const CheckOptions& options = {});
+
+/// The record with every plan's `seconds` set to 0: the only field that differs between two
+/// runs of the same scenario (wall time). Used to compare runs.
+[[nodiscard]] std::vector<RecordLine> without_timing(std::vector<RecordLine> record);
+
+}  // namespace vantage::cli

@@ -1,0 +1,25 @@
+#pragma once
+// `vantage run`: the distributed mission on this machine. Starts the world, the planner
+// (centralised) and one agent per robot as separate OS processes over DDS, prefixes their
+// output, forwards Ctrl-C, fails if any process fails, and prints the summary.
+
+#include <optional>
+#include <string>
+
+namespace vantage::cli {
+
+struct RunFlags {
+  std::string scenario;
+  std::string mode;    ///< override; empty = the scenario's
+  std::string method;  ///< override; empty = the scenario's
+  std::string out = "out/run";
+  std::optional<int> domain;  ///< default: derived from the launcher's pid (printed)
+  std::string profile;        ///< Fast DDS profile file; empty = built-in localhost-only
+  std::optional<double> plan_budget;
+  bool quiet = false;  ///< no per-step progress lines
+};
+
+/// Returns the exit code (0 ok, 1 a process failed, 2 bad input, 130 interrupted).
+int run_distributed(const RunFlags& flags);
+
+}  // namespace vantage::cli

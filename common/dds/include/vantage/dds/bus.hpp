@@ -1,0 +1,193 @@
+#pragma once
+// vantage::dds::Bus: one DDS participant per process, the Vantage topics, and one inbound
+// event queue of validated core messages. No DDS headers here (pimpl): including this
+// header costs nothing like the ~4 s of the Fast DDS headers.
+//
+// Network: by default the participant is LOCALHOST ONLY (deploy/profiles/localhost.xml,
+// embedded into the library at build time): UDPv4 on 127.0.0.1, no built-in transports,
+// no multicast. Another profile file (e.g. deploy/profiles/udp-multihost.xml for real
+// multi-host runs) is opt-in, through BusOptions::profile_file or VANTAGE_DDS_PROFILE.
+//
+// Typical node:
+//
+//   vantage::dds::Bus bus({.domain = 7, .participant_name = "agent/r1",
+//                          .subscriptions = {Topic::clock, Topic::truth, Topic::plan},
+//                          .publications = {Topic::robot_description, Topic::observations,
+//                                           Topic::done}});
+//   bus.wait_for_readers(Topic::observations, 1, 5s);   // planner is up
+//   bus.publish(spec);
+//   Event event;
+//   while (bus.wait(event, 100ms)) { std::visit(handler, event); }
+//
+// Threads: publish, subscribe, advertise, wait and the accessors may be called from any
+// thread. Samples arrive on Fast DDS threads and are validated, converted and queued there.
+
+#include <array>
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "vantage/core/messages.hpp"
+#include "vantage/core/types.hpp"
+#include "vantage/dds/validate.hpp"
+
+namespace vantage::dds {
+
+/// The Vantage topics. DDS topic names are "vantage/<name>" (topic_name()).
+enum class Topic : std::uint8_t {
+  robot_description,  ///< RobotSpec, keyed by robot id, transient-local
+  observations,       ///< ObservationsMsg, keyed by robot id, keep-all
+  plan,               ///< PlanMsg, keyed by robot id, keep-last 64
+  targets,            ///< TargetsMsg, keyed by source, transient-local
+  clock,              ///< ClockMsg, no key, transient-local
+  truth,              ///< TruthMsg, keyed by target id, transient-local (simulation only)
+  done,               ///< DoneMsg, keyed by robot id, keep-all
+};
+inline constexpr std::size_t kTopicCount = 7;
+inline constexpr std::array<Topic, kTopicCount> kAllTopics = {
+    Topic::robot_description, Topic::observations, Topic::plan, Topic::targets,
+    Topic::clock,             Topic::truth,        Topic::done};
+
+/// "robot_description", "observations", ... (also the middle of the XML profile names
+/// "vantage.<name>.writer" / "vantage.<name>.reader").
+const char* to_string(Topic topic);
+/// The DDS topic name: "vantage/<to_string(topic)>".
+std::string topic_name(Topic topic);
+
+/// The topic that carries message type T.
+template <class T>
+struct TopicOf;
+template <> struct TopicOf<RobotSpec> { static constexpr Topic value = Topic::robot_description; };
+template <> struct TopicOf<ObservationsMsg> { static constexpr Topic value = Topic::observations; };
+template <> struct TopicOf<PlanMsg> { static constexpr Topic value = Topic::plan; };
+template <> struct TopicOf<TargetsMsg> { static constexpr Topic value = Topic::targets; };
+template <> struct TopicOf<ClockMsg> { static constexpr Topic value = Topic::clock; };
+template <> struct TopicOf<TruthMsg> { static constexpr Topic value = Topic::truth; };
+template <> struct TopicOf<DoneMsg> { static constexpr Topic value = Topic::done; };
+template <class T>
+inline constexpr Topic topic_of = TopicOf<T>::value;
+
+/// A remote participant left: removed (it shut down cleanly) or dropped (its lease of 1 s
+/// expired: crashed, killed or cut off). `participant_name` is the name it announced
+/// (BusOptions::participant_name of its Bus). The Bus emits it for every remote participant
+/// of the domain, whatever its partition. (Defined in vantage/core/messages.hpp.)
+using vantage::PeerLost;
+
+/// What Bus::wait delivers (vantage/core/messages.hpp). Every message has passed validate()
+/// before it was queued.
+using vantage::Event;
+
+struct BusOptions {
+  int domain = 0;  ///< DDS domain id, 0..232
+  /// Fast DDS XML profile file. Empty: VANTAGE_DDS_PROFILE if set and non-empty, else the
+  /// built-in localhost-only profile (deploy/profiles/localhost.xml, embedded). The file
+  /// must define the profiles named in localhost.xml ("vantage.participant",
+  /// "vantage.<topic>.writer", "vantage.<topic>.reader"). One process uses one profile
+  /// source: a Bus asking for a file with other contents than an earlier Bus of the same
+  /// process throws.
+  std::string profile_file;
+  /// Name announced to the other participants (and reported in their PeerLost).
+  /// Empty: "vantage-<pid>".
+  std::string participant_name;
+  /// DDS partition of every reader and writer; empty = the default partition. Buses only
+  /// exchange data within the same partition (tests use this for isolation).
+  std::string partition;
+  /// Readers created by the constructor (more with subscribe()).
+  std::vector<Topic> subscriptions;
+  /// Writers created by the constructor (more with advertise() or on first publish).
+  std::vector<Topic> publications;
+  /// Mission ids: if non-empty, incoming samples naming other ids are rejected
+  /// ("unknown robot id 'x'"), see KnownIds.
+  std::vector<std::string> known_robot_ids;
+  std::vector<std::string> known_target_ids;
+};
+
+/// Incoming samples refused by validation, per topic and reason.
+class RejectCounters {
+ public:
+  [[nodiscard]] std::uint64_t count(Topic topic, RejectReason reason) const {
+    return counts_[index(topic)][static_cast<std::size_t>(reason)];
+  }
+  [[nodiscard]] std::uint64_t count(Topic topic) const;
+  [[nodiscard]] std::uint64_t total() const;
+  void add(Topic topic, RejectReason reason) {
+    ++counts_[index(topic)][static_cast<std::size_t>(reason)];
+  }
+
+ private:
+  static std::size_t index(Topic topic) { return static_cast<std::size_t>(topic); }
+  std::array<std::array<std::uint64_t, kRejectReasonCount>, kTopicCount> counts_{};
+};
+
+class Bus {
+ public:
+  /// Creates the participant (and the readers/writers listed in the options). Throws
+  /// std::runtime_error naming what failed (profile file unreadable or incomplete,
+  /// participant/topic/reader/writer creation, ...).
+  explicit Bus(BusOptions options = {});
+  ~Bus();
+  Bus(const Bus&) = delete;
+  Bus& operator=(const Bus&) = delete;
+
+  /// Publish one sample. The topic and writer are created on first use (prefer
+  /// advertise() + wait_for_readers() first: a volatile sample written before the readers
+  /// match is lost to them). The message is validated first (without the known-id check):
+  /// an invalid one throws std::invalid_argument and is not sent. A failed DDS write
+  /// throws std::runtime_error.
+  void publish(const RobotSpec& description);
+  void publish(const ObservationsMsg& msg);
+  void publish(const PlanMsg& msg);
+  void publish(const TargetsMsg& msg);
+  void publish(const ClockMsg& msg);
+  void publish(const TruthMsg& msg);
+  void publish(const DoneMsg& msg);
+
+  /// Create the reader of a topic (idempotent). Samples of subscribed topics are queued,
+  /// including the ones this Bus published itself.
+  void subscribe(Topic topic);
+  template <class T>
+  void subscribe() { subscribe(topic_of<T>); }
+  /// Create the writer of a topic now (idempotent), so readers can match before the first
+  /// publish.
+  void advertise(Topic topic);
+  template <class T>
+  void advertise() { advertise(topic_of<T>); }
+
+  /// Pop the oldest event; waits up to `timeout` for one. False on timeout.
+  bool wait(Event& out, std::chrono::milliseconds timeout);
+  /// Events queued and not yet taken.
+  [[nodiscard]] std::size_t pending() const;
+
+  /// Readers (local ones of this participant included) matched with this Bus's writer of
+  /// `topic`; 0 when there is no writer.
+  [[nodiscard]] std::size_t matched_readers(Topic topic) const;
+  /// Writers (local ones included) matched with this Bus's reader of `topic`; 0 when not
+  /// subscribed.
+  [[nodiscard]] std::size_t matched_writers(Topic topic) const;
+  /// Wait until matched_readers(topic) >= n (creates the writer first). False on timeout.
+  bool wait_for_readers(Topic topic, std::size_t n, std::chrono::milliseconds timeout);
+  /// Wait until matched_writers(topic) >= n (creates the reader first). False on timeout.
+  bool wait_for_writers(Topic topic, std::size_t n, std::chrono::milliseconds timeout);
+  /// Wait until at least n remote participants are discovered. False on timeout.
+  bool wait_for_peers(std::size_t n, std::chrono::milliseconds timeout);
+  /// Names of the remote participants currently discovered.
+  [[nodiscard]] std::vector<std::string> peers() const;
+
+  /// Samples refused so far (each also logged as one line on stderr).
+  [[nodiscard]] RejectCounters rejects() const;
+
+  [[nodiscard]] const std::string& participant_name() const;
+  [[nodiscard]] int domain() const;
+  /// Where the profiles came from: the file path, or "built-in deploy/profiles/localhost.xml".
+  [[nodiscard]] const std::string& profile_source() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vantage::dds

@@ -1,0 +1,181 @@
+#include "vantage/dds/convert.hpp"
+
+#include <utility>
+
+namespace vantage::dds {
+namespace {
+
+vantage_msgs::Pose2D pose_to_idl(const Pose& pose) {
+  vantage_msgs::Pose2D out;
+  out.x(pose.x);
+  out.y(pose.y);
+  out.phi(pose.phi);
+  return out;
+}
+
+Pose pose_from_idl(const vantage_msgs::Pose2D& pose) {
+  return Pose{pose.x(), pose.y(), pose.phi()};
+}
+
+}  // namespace
+
+vantage_msgs::RobotDescription to_idl(const RobotSpec& description) {
+  vantage_msgs::RobotDescription out;
+  out.robot_id(description.id);
+  out.pose(pose_to_idl(description.pose));
+  out.speed(description.speed);
+  out.max_turn_rate(description.max_turn_rate);
+  vantage_msgs::Sensor sensor;
+  sensor.fov(description.sensor.fov);
+  sensor.range(description.sensor.range);
+  sensor.bearing_sigma(description.sensor.bearing_sigma);
+  out.sensor(std::move(sensor));
+  return out;
+}
+
+RobotSpec from_idl(const vantage_msgs::RobotDescription& sample) {
+  RobotSpec out;
+  out.id = sample.robot_id();
+  out.pose = pose_from_idl(sample.pose());
+  out.speed = sample.speed();
+  out.max_turn_rate = sample.max_turn_rate();
+  out.sensor.fov = sample.sensor().fov();
+  out.sensor.range = sample.sensor().range();
+  out.sensor.bearing_sigma = sample.sensor().bearing_sigma();
+  return out;
+}
+
+vantage_msgs::Observations to_idl(const ObservationsMsg& msg) {
+  vantage_msgs::Observations out;
+  out.robot_id(msg.robot_id);
+  out.k(msg.k);
+  out.pose(pose_to_idl(msg.pose));
+  out.bearings().reserve(msg.bearings.size());
+  for (const BearingSample& b : msg.bearings) {
+    vantage_msgs::Bearing bearing;
+    bearing.target_id(b.target_id);
+    bearing.bearing(b.bearing);
+    out.bearings().push_back(std::move(bearing));
+  }
+  return out;
+}
+
+ObservationsMsg from_idl(const vantage_msgs::Observations& sample) {
+  ObservationsMsg out;
+  out.robot_id = sample.robot_id();
+  out.k = sample.k();
+  out.pose = pose_from_idl(sample.pose());
+  out.bearings.reserve(sample.bearings().size());
+  for (const vantage_msgs::Bearing& b : sample.bearings()) {
+    out.bearings.push_back(BearingSample{b.target_id(), b.bearing()});
+  }
+  return out;
+}
+
+vantage_msgs::Plan to_idl(const PlanMsg& msg) {
+  vantage_msgs::Plan out;
+  out.robot_id(msg.robot_id);
+  out.k(msg.k);
+  out.omegas(msg.omegas);
+  out.step_multiplier(msg.step_multiplier);
+  out.objective(msg.objective);
+  out.tiebreak(msg.tiebreak);
+  out.seconds(msg.seconds);
+  return out;
+}
+
+PlanMsg from_idl(const vantage_msgs::Plan& sample) {
+  PlanMsg out;
+  out.robot_id = sample.robot_id();
+  out.k = sample.k();
+  out.omegas = sample.omegas();
+  out.step_multiplier = sample.step_multiplier();
+  out.objective = sample.objective();
+  out.tiebreak = sample.tiebreak();
+  out.seconds = sample.seconds();
+  return out;
+}
+
+vantage_msgs::Targets to_idl(const TargetsMsg& msg) {
+  vantage_msgs::Targets out;
+  out.source(msg.source);
+  out.k(msg.k);
+  out.targets().reserve(msg.targets.size());
+  for (const TargetBelief& t : msg.targets) {
+    vantage_msgs::TargetBelief belief;
+    belief.id(t.id);
+    belief.x(t.estimate.x());
+    belief.y(t.estimate.y());
+    belief.info_xx(t.information(0, 0));
+    belief.info_xy(t.information(0, 1));
+    belief.info_yy(t.information(1, 1));
+    out.targets().push_back(std::move(belief));
+  }
+  return out;
+}
+
+TargetsMsg from_idl(const vantage_msgs::Targets& sample) {
+  TargetsMsg out;
+  out.source = sample.source();
+  out.k = sample.k();
+  out.targets.reserve(sample.targets().size());
+  for (const vantage_msgs::TargetBelief& t : sample.targets()) {
+    TargetBelief belief;
+    belief.id = t.id();
+    belief.estimate = Eigen::Vector2d(t.x(), t.y());
+    belief.information << t.info_xx(), t.info_xy(), t.info_xy(), t.info_yy();
+    out.targets.push_back(std::move(belief));
+  }
+  return out;
+}
+
+vantage_msgs::Clock to_idl(const ClockMsg& msg) {
+  vantage_msgs::Clock out;
+  out.k(msg.k);
+  out.finished(msg.finished);
+  out.live_robots(msg.live_robots);
+  return out;
+}
+
+ClockMsg from_idl(const vantage_msgs::Clock& sample) {
+  ClockMsg out;
+  out.k = sample.k();
+  out.finished = sample.finished();
+  out.live_robots = sample.live_robots();
+  return out;
+}
+
+vantage_msgs::Truth to_idl(const TruthMsg& msg) {
+  vantage_msgs::Truth out;
+  out.target_id(msg.target_id);
+  out.x(msg.position.x());
+  out.y(msg.position.y());
+  return out;
+}
+
+TruthMsg from_idl(const vantage_msgs::Truth& sample) {
+  TruthMsg out;
+  out.target_id = sample.target_id();
+  out.position = Eigen::Vector2d(sample.x(), sample.y());
+  return out;
+}
+
+vantage_msgs::Done to_idl(const DoneMsg& msg) {
+  vantage_msgs::Done out;
+  out.robot_id(msg.robot_id);
+  out.k(msg.k);
+  out.omega(msg.omega);
+  out.pose(pose_to_idl(msg.pose));
+  return out;
+}
+
+DoneMsg from_idl(const vantage_msgs::Done& sample) {
+  DoneMsg out;
+  out.robot_id = sample.robot_id();
+  out.k = sample.k();
+  out.omega = sample.omega();
+  out.pose = pose_from_idl(sample.pose());
+  return out;
+}
+
+}  // namespace vantage::dds

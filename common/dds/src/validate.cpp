@@ -1,0 +1,275 @@
+#include "vantage/dds/validate.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <numbers>
+#include <string_view>
+#include <system_error>
+#include <utility>
+
+namespace vantage::dds {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+std::string num(double value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  if (result.ec != std::errc{}) return "?";
+  return std::string(buffer, result.ptr);
+}
+
+std::string quoted(std::string_view id) {
+  // Built by appending: `"'" + std::string&&` trips GCC 12's false -Wrestrict (PR 105329).
+  std::string out(1, '\'');
+  out += printable_id(id);
+  out += '\'';
+  return out;
+}
+
+Rejection reject(RejectReason reason, std::string detail) {
+  return Rejection{reason, std::move(detail)};
+}
+
+bool has_control_characters(std::string_view id) {
+  return std::any_of(id.begin(), id.end(), [](char c) {
+    const auto byte = static_cast<unsigned char>(c);
+    return byte < 0x20 || byte == 0x7f;
+  });
+}
+
+/// `what` is "robot id", "target id", "source".
+std::optional<Rejection> check_id(std::string_view what, std::string_view id) {
+  if (id.empty()) return reject(RejectReason::bad_id, "empty " + std::string(what));
+  if (id.size() > kMaxIdLength) {
+    return reject(RejectReason::bad_id, std::string(what) + " " + quoted(id) + " longer than " +
+                                            std::to_string(kMaxIdLength) + " characters");
+  }
+  if (has_control_characters(id)) {
+    return reject(RejectReason::bad_id,
+                  std::string(what) + " " + quoted(id) + " contains control characters");
+  }
+  return std::nullopt;
+}
+
+std::optional<Rejection> check_robot(std::string_view id, const KnownIds& known) {
+  if (auto bad = check_id("robot id", id)) return bad;
+  if (!known.robot_known(id)) return reject(RejectReason::unknown_id, "unknown robot id " + quoted(id));
+  return std::nullopt;
+}
+
+std::optional<Rejection> check_target(std::string_view id, const KnownIds& known) {
+  if (auto bad = check_id("target id", id)) return bad;
+  if (!known.target_known(id)) {
+    return reject(RejectReason::unknown_id, "unknown target id " + quoted(id));
+  }
+  return std::nullopt;
+}
+
+std::optional<Rejection> check_finite(std::string_view what, double value) {
+  if (!std::isfinite(value)) {
+    return reject(RejectReason::non_finite, "non-finite " + std::string(what) + " (" + num(value) + ")");
+  }
+  return std::nullopt;
+}
+
+std::optional<Rejection> check_positive(std::string_view what, double value) {
+  if (auto bad = check_finite(what, value)) return bad;
+  if (!(value > 0.0)) {
+    return reject(RejectReason::out_of_range, "non-positive " + std::string(what) + " " + num(value));
+  }
+  return std::nullopt;
+}
+
+std::optional<Rejection> check_step(int k) {
+  if (k < 0) return reject(RejectReason::negative_step, "negative step k = " + std::to_string(k));
+  return std::nullopt;
+}
+
+std::optional<Rejection> check_size(std::string_view what, std::size_t size) {
+  if (size > kMaxSequenceLength) {
+    return reject(RejectReason::oversize, std::to_string(size) + " " + std::string(what) +
+                                              " (at most " + std::to_string(kMaxSequenceLength) + ")");
+  }
+  return std::nullopt;
+}
+
+std::optional<Rejection> check_pose(const Pose& pose) {
+  if (auto bad = check_finite("pose x", pose.x)) return bad;
+  if (auto bad = check_finite("pose y", pose.y)) return bad;
+  return check_finite("pose heading", pose.phi);
+}
+
+/// First id that occurs twice, if any.
+std::optional<std::string_view> first_duplicate(std::vector<std::string_view> ids) {
+  std::sort(ids.begin(), ids.end());
+  const auto it = std::adjacent_find(ids.begin(), ids.end());
+  if (it == ids.end()) return std::nullopt;
+  return *it;
+}
+
+}  // namespace
+
+const char* to_string(RejectReason reason) {
+  switch (reason) {
+    case RejectReason::bad_id: return "bad id";
+    case RejectReason::non_finite: return "non-finite value";
+    case RejectReason::oversize: return "oversize sequence";
+    case RejectReason::negative_step: return "negative step";
+    case RejectReason::out_of_range: return "value out of range";
+    case RejectReason::duplicate_id: return "duplicate id";
+    case RejectReason::unknown_id: return "unknown id";
+  }
+  return "?";
+}
+
+KnownIds::KnownIds(std::vector<std::string> robots, std::vector<std::string> targets)
+    : robots_(std::move(robots)), targets_(std::move(targets)) {
+  std::sort(robots_.begin(), robots_.end());
+  std::sort(targets_.begin(), targets_.end());
+}
+
+bool KnownIds::robot_known(std::string_view id) const {
+  return robots_.empty() || std::binary_search(robots_.begin(), robots_.end(), id, std::less<>{});
+}
+
+bool KnownIds::target_known(std::string_view id) const {
+  return targets_.empty() ||
+         std::binary_search(targets_.begin(), targets_.end(), id, std::less<>{});
+}
+
+std::string printable_id(std::string_view id) {
+  if (id.empty()) return "<empty>";
+  std::string out;
+  const std::size_t n = std::min(id.size(), kMaxIdLength);
+  out.reserve(n + 3);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto byte = static_cast<unsigned char>(id[i]);
+    out.push_back(byte < 0x20 || byte == 0x7f ? '?' : id[i]);
+  }
+  if (id.size() > kMaxIdLength) out += "...";
+  return out;
+}
+
+std::optional<Rejection> validate(const RobotSpec& description, const KnownIds& known) {
+  if (auto bad = check_robot(description.id, known)) return bad;
+  if (auto bad = check_pose(description.pose)) return bad;
+  if (auto bad = check_positive("speed", description.speed)) return bad;
+  if (auto bad = check_finite("max_turn_rate", description.max_turn_rate)) return bad;
+  if (description.max_turn_rate < 0.0) {
+    return reject(RejectReason::out_of_range,
+                  "negative max_turn_rate " + num(description.max_turn_rate));
+  }
+  if (auto bad = check_positive("sensor fov", description.sensor.fov)) return bad;
+  if (description.sensor.fov > 2.0 * kPi) {
+    return reject(RejectReason::out_of_range,
+                  "sensor fov " + num(description.sensor.fov) + " wider than 2*pi");
+  }
+  if (auto bad = check_positive("sensor range", description.sensor.range)) return bad;
+  return check_positive("bearing_sigma", description.sensor.bearing_sigma);
+}
+
+std::optional<Rejection> validate(const ObservationsMsg& msg, const KnownIds& known) {
+  if (auto bad = check_robot(msg.robot_id, known)) return bad;
+  if (auto bad = check_step(msg.k)) return bad;
+  if (auto bad = check_pose(msg.pose)) return bad;
+  if (auto bad = check_size("bearings", msg.bearings.size())) return bad;
+  std::vector<std::string_view> ids;
+  ids.reserve(msg.bearings.size());
+  for (const BearingSample& b : msg.bearings) {
+    if (auto bad = check_target(b.target_id, known)) return bad;
+    if (auto bad = check_finite("bearing to target " + quoted(b.target_id), b.bearing)) return bad;
+    if (std::abs(b.bearing) > kPi) {
+      return reject(RejectReason::out_of_range, "bearing " + num(b.bearing) + " to target " +
+                                                    quoted(b.target_id) + " outside [-pi, pi]");
+    }
+    ids.push_back(b.target_id);
+  }
+  if (auto dup = first_duplicate(std::move(ids))) {
+    return reject(RejectReason::duplicate_id, "two bearings to target " + quoted(*dup));
+  }
+  return std::nullopt;
+}
+
+std::optional<Rejection> validate(const PlanMsg& msg, const KnownIds& known) {
+  if (auto bad = check_robot(msg.robot_id, known)) return bad;
+  if (auto bad = check_step(msg.k)) return bad;
+  if (msg.omegas.empty()) return reject(RejectReason::out_of_range, "empty omegas");
+  if (auto bad = check_size("omegas", msg.omegas.size())) return bad;
+  for (std::size_t i = 0; i < msg.omegas.size(); ++i) {
+    if (auto bad = check_finite("omega[" + std::to_string(i) + "]", msg.omegas[i])) return bad;
+  }
+  if (msg.step_multiplier < 1) {
+    return reject(RejectReason::out_of_range,
+                  "step_multiplier " + std::to_string(msg.step_multiplier) + " < 1");
+  }
+  if (auto bad = check_finite("objective", msg.objective)) return bad;
+  if (auto bad = check_finite("tiebreak", msg.tiebreak)) return bad;
+  if (auto bad = check_finite("seconds", msg.seconds)) return bad;
+  if (msg.seconds < 0.0) {
+    return reject(RejectReason::out_of_range, "negative solver time " + num(msg.seconds));
+  }
+  return std::nullopt;
+}
+
+std::optional<Rejection> validate(const TargetsMsg& msg, const KnownIds& known) {
+  if (auto bad = check_id("source", msg.source)) return bad;
+  if (msg.source != "planner" && !known.robot_known(msg.source)) {
+    return reject(RejectReason::unknown_id, "unknown robot id " + quoted(msg.source));
+  }
+  if (auto bad = check_step(msg.k)) return bad;
+  if (auto bad = check_size("targets", msg.targets.size())) return bad;
+  std::vector<std::string_view> ids;
+  ids.reserve(msg.targets.size());
+  for (const TargetBelief& t : msg.targets) {
+    if (auto bad = check_target(t.id, known)) return bad;
+    const std::string of = " of target " + quoted(t.id);
+    if (auto bad = check_finite("estimate x" + of, t.estimate.x())) return bad;
+    if (auto bad = check_finite("estimate y" + of, t.estimate.y())) return bad;
+    if (!t.information.allFinite()) {
+      return reject(RejectReason::non_finite, "non-finite information" + of);
+    }
+    const double xx = t.information(0, 0);
+    const double xy = t.information(0, 1);
+    const double yy = t.information(1, 1);
+    if (xy != t.information(1, 0)) {
+      return reject(RejectReason::out_of_range, "information" + of + " not symmetric");
+    }
+    if (!(xx > 0.0 && yy > 0.0 && xx * yy - xy * xy > 0.0)) {
+      return reject(RejectReason::out_of_range, "information" + of + " not positive definite");
+    }
+    ids.push_back(t.id);
+  }
+  if (auto dup = first_duplicate(std::move(ids))) {
+    return reject(RejectReason::duplicate_id, "two beliefs of target " + quoted(*dup));
+  }
+  return std::nullopt;
+}
+
+std::optional<Rejection> validate(const ClockMsg& msg, const KnownIds& known) {
+  if (auto bad = check_step(msg.k)) return bad;
+  if (auto bad = check_size("live robots", msg.live_robots.size())) return bad;
+  for (const std::string& robot : msg.live_robots) {
+    if (auto bad = check_robot(robot, known)) return bad;
+  }
+  if (auto dup = first_duplicate({msg.live_robots.begin(), msg.live_robots.end()})) {
+    return reject(RejectReason::duplicate_id, "live robot " + quoted(*dup) + " listed twice");
+  }
+  return std::nullopt;
+}
+
+std::optional<Rejection> validate(const TruthMsg& msg, const KnownIds& known) {
+  if (auto bad = check_target(msg.target_id, known)) return bad;
+  if (auto bad = check_finite("truth x", msg.position.x())) return bad;
+  return check_finite("truth y", msg.position.y());
+}
+
+std::optional<Rejection> validate(const DoneMsg& msg, const KnownIds& known) {
+  if (auto bad = check_robot(msg.robot_id, known)) return bad;
+  if (auto bad = check_step(msg.k)) return bad;
+  if (auto bad = check_finite("omega", msg.omega)) return bad;
+  return check_pose(msg.pose);
+}
+
+}  // namespace vantage::dds

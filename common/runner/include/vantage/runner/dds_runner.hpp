@@ -1,0 +1,59 @@
+#pragma once
+// The loop every Vantage process runs: a Node (transport-free logic) wired to a DDS Bus.
+// Also the flags and signal handling the three process mains share, so each main.cpp is
+// only wiring.
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "vantage/core/node.hpp"
+#include "vantage/core/types.hpp"
+
+namespace vantage::runner {
+
+/// Flags common to every process.
+struct ProcessFlags {
+  std::string scenario;
+  int domain = 0;
+  std::string profile;  ///< Fast DDS XML profile file; empty = built-in localhost-only
+  std::string mode;     ///< override of planner.mode
+  std::string method;   ///< override of planner.method
+  bool verbose = false;
+};
+
+/// Adds --scenario, --domain, --dds-profile, --mode, --method, --verbose.
+void add_process_flags(CLI::App& app, ProcessFlags& flags);
+
+/// Loads the scenario and applies --mode/--method. Throws ScenarioError or
+/// std::invalid_argument with a message naming the file, key or flag.
+[[nodiscard]] Scenario load_for_process(const ProcessFlags& flags);
+
+/// SIGINT/SIGTERM set this flag (installed by install_signal_handlers).
+[[nodiscard]] std::atomic<bool>& stop_requested();
+void install_signal_handlers();
+
+enum class Role { agent, planner, world };
+
+struct RunOptions {
+  Role role = Role::agent;
+  std::string participant_name;
+  int domain = 0;
+  std::string profile;
+  std::vector<std::string> known_robot_ids, known_target_ids;
+  std::string log_prefix;  ///< e.g. "agent r1"
+  /// After the node finishes, keep the participant up this long so reliable samples reach
+  /// their readers (a destroyed writer cannot repair losses).
+  std::chrono::milliseconds linger{300};
+};
+
+/// Runs `node` until it finishes, fails or a signal arrives. Returns the exit code: 0 done,
+/// 1 failed (message on stderr), 130 interrupted.
+int run_over_dds(Node& node, const RunOptions& options);
+
+/// One-line log on stderr: "<prefix>: message".
+void log_line(const std::string& prefix, const std::string& message);
+
+}  // namespace vantage::runner

@@ -1,0 +1,145 @@
+#include "vantage/runner/dds_runner.hpp"
+
+#include <csignal>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include "vantage/core/scenario.hpp"
+#include "vantage/dds/bus.hpp"
+
+namespace vantage::runner {
+
+void add_process_flags(CLI::App& app, ProcessFlags& flags) {
+  app.add_option("--scenario", flags.scenario, "Scenario file (YAML or JSON)")->required();
+  app.add_option("--domain", flags.domain, "DDS domain id (0..232); all processes of a run share it")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 232));
+  app.add_option("--dds-profile", flags.profile,
+                 "Fast DDS XML profile file (default: built-in localhost-only profile; "
+                 "deploy/profiles/udp-multihost.xml for real hosts). Also VANTAGE_DDS_PROFILE.");
+  app.add_option("--mode", flags.mode, "Override planner.mode: centralised | decentralised");
+  app.add_option("--method", flags.method, "Override planner.method: eets | eets+sqp");
+  app.add_flag("--verbose", flags.verbose, "Log every rejected sample and peer change");
+}
+
+Scenario load_for_process(const ProcessFlags& flags) {
+  Scenario s = load_scenario(flags.scenario);
+  if (!flags.mode.empty() && !parse_mode(flags.mode, s.planner.mode))
+    throw std::invalid_argument("--mode: expected centralised or decentralised, got '" + flags.mode + "'");
+  if (!flags.method.empty() && !parse_method(flags.method, s.planner.method))
+    throw std::invalid_argument("--method: expected eets or eets+sqp, got '" + flags.method + "'");
+  return s;
+}
+
+std::atomic<bool>& stop_requested() {
+  static std::atomic<bool> flag{false};
+  return flag;
+}
+
+namespace {
+extern "C" void on_signal(int) { stop_requested().store(true); }
+}  // namespace
+
+void install_signal_handlers() {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+}
+
+void log_line(const std::string& prefix, const std::string& message) {
+  static std::mutex m;
+  std::lock_guard<std::mutex> lock(m);
+  std::cerr << prefix << ": " << message << std::endl;
+}
+
+namespace {
+
+class BusOutbox final : public Outbox {
+ public:
+  explicit BusOutbox(dds::Bus& bus) : bus_(bus) {}
+  void send(const Message& message) override {
+    std::visit([this](const auto& m) { bus_.publish(m); }, message);
+  }
+
+ private:
+  dds::Bus& bus_;
+};
+
+std::vector<dds::Topic> subscriptions(Role role) {
+  using dds::Topic;
+  switch (role) {
+    case Role::agent:  // decentralised agents need every robot's observations too
+      return {Topic::clock, Topic::truth, Topic::plan, Topic::observations};
+    case Role::planner: return {Topic::clock, Topic::observations};
+    case Role::world:
+      return {Topic::robot_description, Topic::observations, Topic::plan, Topic::targets, Topic::done};
+  }
+  return {};
+}
+
+std::vector<dds::Topic> publications(Role role) {
+  using dds::Topic;
+  switch (role) {
+    case Role::agent:
+      return {Topic::robot_description, Topic::observations, Topic::plan, Topic::targets, Topic::done};
+    case Role::planner: return {Topic::plan, Topic::targets};
+    case Role::world: return {Topic::clock, Topic::truth};
+  }
+  return {};
+}
+
+Event to_core(const dds::Event& e) {
+  return std::visit(
+      [](const auto& v) -> Event {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, dds::PeerLost>) {
+          return PeerLost{v.participant_name};
+        } else {
+          return v;
+        }
+      },
+      e);
+}
+
+}  // namespace
+
+int run_over_dds(Node& node, const RunOptions& options) {
+  try {
+    dds::BusOptions bo;
+    bo.domain = options.domain;
+    bo.profile_file = options.profile;
+    bo.participant_name = options.participant_name;
+    bo.subscriptions = subscriptions(options.role);
+    bo.publications = publications(options.role);
+    bo.known_robot_ids = options.known_robot_ids;
+    bo.known_target_ids = options.known_target_ids;
+    dds::Bus bus(bo);
+    BusOutbox out(bus);
+    node.start(out);
+    dds::Event event;
+    while (!node.finished()) {
+      if (stop_requested().load()) {
+        log_line(options.log_prefix, "interrupted");
+        return 130;
+      }
+      if (bus.wait(event, std::chrono::milliseconds(20))) {
+        node.handle(to_core(event), out);
+        while (!node.finished() && bus.wait(event, std::chrono::milliseconds(0))) node.handle(to_core(event), out);
+      }
+      node.tick(Node::Clock::now(), out);
+      if (std::string f = node.failure(); !f.empty()) {
+        log_line(options.log_prefix, f);
+        return 1;
+      }
+    }
+    std::this_thread::sleep_for(options.linger);
+    const auto rejected = bus.rejects().total() + node.rejected().total();
+    if (rejected) log_line(options.log_prefix, std::to_string(rejected) + " samples rejected during the run");
+    return 0;
+  } catch (const std::exception& e) {
+    log_line(options.log_prefix, e.what());
+    return 1;
+  }
+}
+
+}  // namespace vantage::runner

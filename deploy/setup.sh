@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# Sets up a Debian 12 machine for Vantage and builds it. Safe to re-run: packages already
+# present are not reinstalled (no apt at all when everything is there), and the build is
+# incremental.
+#
+#   deploy/setup.sh              install what is missing, configure and build into build/
+#   deploy/setup.sh --no-build   only install packages
+#
+# Environment: VANTAGE_BUILD_DIR (default build), VANTAGE_WERROR=ON (warnings as errors),
+# VANTAGE_SANITIZE=ON (ASan + UBSan), VANTAGE_JOBS (default 2).
+set -euo pipefail
+
+repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build_dir="${VANTAGE_BUILD_DIR:-$repo/build}"
+jobs="${VANTAGE_JOBS:-2}"
+
+packages=(
+  # toolchain (a bare container has none of it); Java runs fastddsgen
+  g++ make cmake ninja-build pkg-config default-jre-headless
+  # Fast DDS 2.9 and its IDL generator
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  # core libraries
+  libeigen3-dev libnlopt-cxx-dev libnlopt-dev libyaml-cpp-dev nlohmann-json3-dev
+  libcli11-dev libspdlog-dev libfmt-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+  # network namespaces for the isolation test (ip, unshare)
+  iproute2 util-linux
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}"
+  sudo=""
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { echo "setup: need root (or sudo) to install: ${missing[*]}" >&2; exit 1; }
+    sudo="sudo"
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -qq
+  $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "setup: all ${#packages[@]} packages present"
+fi
+
+[ "${1:-}" = "--no-build" ] && exit 0
+
+generator=()
+[ -f "$build_dir/CMakeCache.txt" ] || generator=(-G Ninja)
+cmake -S "$repo" -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release \
+  -DVANTAGE_WERROR="${VANTAGE_WERROR:-OFF}" -DVANTAGE_SANITIZE="${VANTAGE_SANITIZE:-OFF}" >/dev/null
+cmake --build "$build_dir" -j "$jobs"
+echo "setup: built into $build_dir (executables in $build_dir/bin)"

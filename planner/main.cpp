@@ -1,0 +1,37 @@
+// vantage_planner: the central planner. Wiring only: flags -> PlannerNode -> DDS runner.
+#include <CLI/CLI.hpp>
+#include <optional>
+
+#include "vantage/core/scenario.hpp"
+#include "vantage/planner/planner_node.hpp"
+#include "vantage/runner/dds_runner.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Vantage central planner: fuses every robot's bearings (EIF) and plans all robots (EETS[+SQP])"};
+  vantage::runner::ProcessFlags flags;
+  std::optional<double> budget;
+  vantage::runner::add_process_flags(app, flags);
+  app.add_option("--plan-budget", budget, "Seconds allowed per plan (default: unlimited, exact)");
+  CLI11_PARSE(app, argc, argv);
+  const std::string prefix = "planner";
+  try {
+    const vantage::Scenario scenario = vantage::runner::load_for_process(flags);
+    if (scenario.planner.mode != vantage::PlanningMode::centralised)
+      throw std::invalid_argument("the scenario is decentralised: no planner process runs (agents plan alone)");
+    vantage::planner::PlannerNode node(
+        scenario, {scenario.planner.method, budget, [&](const std::string& m) { vantage::runner::log_line(prefix, m); }});
+    vantage::runner::install_signal_handlers();
+    vantage::runner::RunOptions run;
+    run.role = vantage::runner::Role::planner;
+    run.participant_name = vantage::kPlannerParticipantName;
+    run.domain = flags.domain;
+    run.profile = flags.profile;
+    for (const auto& r : scenario.robots) run.known_robot_ids.push_back(r.id);
+    for (const auto& t : scenario.targets) run.known_target_ids.push_back(t.id);
+    run.log_prefix = prefix;
+    return vantage::runner::run_over_dds(node, run);
+  } catch (const std::exception& e) {
+    vantage::runner::log_line(prefix, e.what());
+    return 2;
+  }
+}

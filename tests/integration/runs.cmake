@@ -1,0 +1,18 @@
+# Multi-process integration tests: `vantage run` starts the world, the planner and one agent
+# per robot as separate processes over DDS (localhost-only profile), each test on its own
+# domain so that they run in parallel. Included from tests/integration/CMakeLists.txt.
+set(VANTAGE_IT_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.sh)
+set(VANTAGE_IT_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
+set(VANTAGE_BIN $<TARGET_FILE_DIR:vantage>)
+
+function(vantage_run_test name scenario domain)
+  add_test(NAME ${name}
+    COMMAND ${VANTAGE_IT_SCRIPT} ${VANTAGE_BIN} ${scenario} ${domain} ${VANTAGE_IT_WORK}/${name} ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS "integration;dds" TIMEOUT 300)
+endfunction()
+
+vantage_run_test(Run.TwoRobotsCentralised ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 140)
+vantage_run_test(Run.TwoRobotsDecentralised ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 141 --mode decentralised)
+vantage_run_test(Run.TwoRobotsEetsSqp ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 142 --method eets+sqp)
+vantage_run_test(Run.ThreeRobotsCentralised ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/three-robots-short.yaml 143)
+vantage_run_test(Run.ThreeRobotsDecentralised ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/three-robots-short.yaml 144 --mode decentralised)

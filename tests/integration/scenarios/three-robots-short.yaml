@@ -1,0 +1,44 @@
+# Integration-test scenario: three robots, three targets, a short mission so that every
+# plan can be checked against the naive reference search (3^9 joint plans per step).
+name: three-robots-short
+seed: 11
+steps: 20
+step_duration: 1.0
+substeps: 10
+no_go_radius: 2.0
+planner:
+  mode: centralised
+  method: eets
+  lookahead: 3
+  turn_rate_options: 3
+  max_step_multiplier: 4
+  objective: min_eig
+robots:
+  - id: r1
+    pose: [0.0, 0.0, 0.0]
+    speed: 1.0
+    max_turn_rate: 0.6
+    sensor: {fov: 3.141592653589793, range: 20.0, bearing_sigma: 0.05}
+  - id: r2
+    pose: [0.0, 15.0, 0.0]
+    speed: 1.2
+    max_turn_rate: 0.5
+    sensor: {fov: 2.5, range: 18.0, bearing_sigma: 0.04}
+  - id: r3
+    pose: [0.0, -10.0, 0.3]
+    speed: 0.8
+    max_turn_rate: 0.7
+    sensor: {fov: 3.141592653589793, range: 20.0, bearing_sigma: 0.06}
+targets:
+  - id: t1
+    position: [10.0, 5.0]
+    estimate: [9.0, 6.0]
+    information: [[1.0, 1.4142135623730951], [1.4142135623730951, 4.0]]
+  - id: t2
+    position: [18.0, 12.0]
+    estimate: [19.0, 11.0]
+    information: [[1.0, 1.0], [1.0, 4.0]]
+  - id: t3
+    position: [15.0, -6.0]
+    estimate: [14.0, -5.0]
+    information: [[2.0, -0.5], [-0.5, 1.0]]

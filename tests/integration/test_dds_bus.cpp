@@ -1,0 +1,1021 @@
+// Integration tests of vantage_dds: conversion and validation (no DDS), the profiles, and
+// the Bus over real DDS participants on loopback.
+//
+// Isolation: every test uses its own domain (VANTAGE_TEST_DOMAIN_BASE, default 60, plus a
+// fixed per-test index) and a partition unique to this process, so concurrent runs of this
+// executable (other build trees, ctest -j) never see each other's samples. PeerLost events
+// of foreign participants are skipped by name.
+//
+// The executable has its own main(): `test_dds_bus --hold-bus DOMAIN PARTITION NAME` is the
+// peer process of the kill -9 test, `test_dds_bus --load-profile FILE` loads a profile
+// file without creating any participant.
+
+#include <gtest/gtest.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <bit>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdint>
+#include <cstdlib>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "vantage/dds/bus.hpp"
+#include "vantage/dds/convert.hpp"
+#include "vantage/dds/qos.hpp"
+#include "vantage/dds/validate.hpp"
+
+extern char** environ;
+
+namespace {
+
+using namespace std::chrono_literals;
+using namespace vantage;
+using namespace vantage::dds;
+namespace fdds = eprosima::fastdds::dds;
+using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
+
+constexpr double kPi = std::numbers::pi;
+constexpr const char* g_self = "/proc/self/exe";
+
+// ---------------------------------------------------------------------------- helpers
+
+int domain_for(int index) {
+  int base = 60;
+  if (const char* env = std::getenv("VANTAGE_TEST_DOMAIN_BASE"); env != nullptr && *env != '\0') {
+    base = std::atoi(env);
+  }
+  return (base + index) % 233;
+}
+
+std::string partition_for(const std::string& test) {
+  return "vantage-test-" + std::to_string(::getpid()) + "-" + test;
+}
+
+std::string current_test_name() {
+  return ::testing::UnitTest::GetInstance()->current_test_info()->name();
+}
+
+BusOptions bus_options(int index, const std::string& role) {
+  BusOptions options;
+  options.domain = domain_for(index);
+  options.participant_name = role + "-" + std::to_string(::getpid());
+  options.partition = partition_for(current_test_name());
+  return options;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream content;
+  content << in.rdbuf();
+  return content.str();
+}
+
+std::string source_path(const std::string& relative) {
+  return std::string(VANTAGE_SOURCE_DIR) + "/" + relative;
+}
+
+/// prefix + number, built by appending: `"t" + std::to_string(i)` trips GCC 12's false
+/// -Wrestrict (PR 105329).
+std::string numbered(const char* prefix, long long number) {
+  std::string out(prefix);
+  out += std::to_string(number);
+  return out;
+}
+
+bool same_bits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+
+#define EXPECT_BITS(a, b) EXPECT_TRUE(same_bits((a), (b))) << #a " = " << (a) << ", " #b " = " << (b)
+
+void expect_same(const Pose& a, const Pose& b) {
+  EXPECT_BITS(a.x, b.x);
+  EXPECT_BITS(a.y, b.y);
+  EXPECT_BITS(a.phi, b.phi);
+}
+
+void expect_same(const RobotSpec& a, const RobotSpec& b) {
+  EXPECT_EQ(a.id, b.id);
+  expect_same(a.pose, b.pose);
+  EXPECT_BITS(a.speed, b.speed);
+  EXPECT_BITS(a.max_turn_rate, b.max_turn_rate);
+  EXPECT_BITS(a.sensor.fov, b.sensor.fov);
+  EXPECT_BITS(a.sensor.range, b.sensor.range);
+  EXPECT_BITS(a.sensor.bearing_sigma, b.sensor.bearing_sigma);
+}
+
+void expect_same(const ObservationsMsg& a, const ObservationsMsg& b) {
+  EXPECT_EQ(a.robot_id, b.robot_id);
+  EXPECT_EQ(a.k, b.k);
+  expect_same(a.pose, b.pose);
+  ASSERT_EQ(a.bearings.size(), b.bearings.size());
+  for (std::size_t i = 0; i < a.bearings.size(); ++i) {
+    EXPECT_EQ(a.bearings[i].target_id, b.bearings[i].target_id);
+    EXPECT_BITS(a.bearings[i].bearing, b.bearings[i].bearing);
+  }
+}
+
+void expect_same(const PlanMsg& a, const PlanMsg& b) {
+  EXPECT_EQ(a.robot_id, b.robot_id);
+  EXPECT_EQ(a.k, b.k);
+  ASSERT_EQ(a.omegas.size(), b.omegas.size());
+  for (std::size_t i = 0; i < a.omegas.size(); ++i) EXPECT_BITS(a.omegas[i], b.omegas[i]);
+  EXPECT_EQ(a.step_multiplier, b.step_multiplier);
+  EXPECT_BITS(a.objective, b.objective);
+  EXPECT_BITS(a.tiebreak, b.tiebreak);
+  EXPECT_BITS(a.seconds, b.seconds);
+}
+
+void expect_same(const TargetsMsg& a, const TargetsMsg& b) {
+  EXPECT_EQ(a.source, b.source);
+  EXPECT_EQ(a.k, b.k);
+  ASSERT_EQ(a.targets.size(), b.targets.size());
+  for (std::size_t i = 0; i < a.targets.size(); ++i) {
+    EXPECT_EQ(a.targets[i].id, b.targets[i].id);
+    for (int r = 0; r < 2; ++r) {
+      EXPECT_BITS(a.targets[i].estimate(r), b.targets[i].estimate(r));
+      for (int c = 0; c < 2; ++c) {
+        EXPECT_BITS(a.targets[i].information(r, c), b.targets[i].information(r, c));
+      }
+    }
+  }
+}
+
+void expect_same(const ClockMsg& a, const ClockMsg& b) {
+  EXPECT_EQ(a.k, b.k);
+  EXPECT_EQ(a.finished, b.finished);
+  EXPECT_EQ(a.live_robots, b.live_robots);
+}
+
+void expect_same(const TruthMsg& a, const TruthMsg& b) {
+  EXPECT_EQ(a.target_id, b.target_id);
+  EXPECT_BITS(a.position.x(), b.position.x());
+  EXPECT_BITS(a.position.y(), b.position.y());
+}
+
+void expect_same(const DoneMsg& a, const DoneMsg& b) {
+  EXPECT_EQ(a.robot_id, b.robot_id);
+  EXPECT_EQ(a.k, b.k);
+  EXPECT_BITS(a.omega, b.omega);
+  expect_same(a.pose, b.pose);
+}
+
+// Awkward but valid values: every double must cross bit for bit.
+const double kTiny = std::numeric_limits<double>::denorm_min();
+const double kHuge = std::numeric_limits<double>::max();
+const double kAlmostPi = std::nextafter(kPi, 0.0);
+
+RobotSpec sample_robot() {
+  return RobotSpec{"r1", Pose{0.1, -0.0, kAlmostPi}, 1.0 / 3.0, 0.6,
+                   SensorSpec{kPi, 20.000000000000004, 0.05}};
+}
+
+ObservationsMsg sample_observations() {
+  return ObservationsMsg{"r1", 3, Pose{-1e-300, kHuge, -kAlmostPi},
+                         {{"t1", kTiny}, {"t2", -kPi}, {"t3", -0.0}}};
+}
+
+PlanMsg sample_plan() {
+  return PlanMsg{"r2", 4, {-0.6, 0.0, 0.6000000000000001}, 2, 1.2345678901234567e-5, -0.0, 0.015625};
+}
+
+TargetsMsg sample_targets() {
+  TargetsMsg msg{"planner", 5, {}};
+  TargetBelief t1;
+  t1.id = "t1";
+  t1.estimate = Eigen::Vector2d(9.000000000000002, -6.0);
+  t1.information << 1.0, 1.4142135623730951, 1.4142135623730951, 4.0;
+  TargetBelief t2;
+  t2.id = "t2";
+  t2.estimate = Eigen::Vector2d(kTiny, 1e300);
+  t2.information << 1e-3, -kTiny, -kTiny, 7.5;
+  msg.targets = {t1, t2};
+  return msg;
+}
+
+ClockMsg sample_clock() { return ClockMsg{80, true, {"r1", "r2"}}; }
+
+TruthMsg sample_truth() {
+  TruthMsg msg;
+  msg.target_id = "t2";
+  msg.position = Eigen::Vector2d(10.0, 0.30000000000000004);
+  return msg;
+}
+
+DoneMsg sample_done() { return DoneMsg{"r1", 6, -0.3, Pose{1.5, 2.5, -3.0}}; }
+
+/// The next message event, skipping PeerLost (foreign participants come and go).
+std::optional<Event> next_message(Bus& bus, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  Event event;
+  while (true) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    if (left <= 0ms || !bus.wait(event, left)) return std::nullopt;
+    if (!std::holds_alternative<PeerLost>(event)) return event;
+  }
+}
+
+bool wait_for_peer_named(Bus& bus, const std::string& name, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    for (const std::string& peer : bus.peers()) {
+      if (peer == name) return true;
+    }
+    std::this_thread::sleep_for(10ms);
+  }
+  return false;
+}
+
+/// Waits for PeerLost{name}; returns the time it took, or nullopt on timeout.
+std::optional<std::chrono::milliseconds> wait_for_peer_lost(Bus& bus, const std::string& name,
+                                                            std::chrono::milliseconds timeout) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto deadline = start + timeout;
+  Event event;
+  while (true) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    if (left <= 0ms || !bus.wait(event, left)) return std::nullopt;
+    if (const auto* lost = std::get_if<PeerLost>(&event); lost && lost->participant_name == name) {
+      return std::chrono::duration_cast<std::chrono::milliseconds>(
+          std::chrono::steady_clock::now() - start);
+    }
+  }
+}
+
+bool writer_matched(fdds::DataWriter& writer, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  fdds::PublicationMatchedStatus status;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (writer.get_publication_matched_status(status) == ReturnCode::RETCODE_OK &&
+        status.current_count >= 1) {
+      return true;
+    }
+    std::this_thread::sleep_for(5ms);
+  }
+  return false;
+}
+
+pid_t spawn_self(std::vector<std::string> args) {
+  args.insert(args.begin(), g_self);
+  std::vector<char*> argv;
+  for (std::string& arg : args) argv.push_back(arg.data());
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, g_self, nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  return pid;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  if (waitpid(pid, &status, 0) != pid) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// ------------------------------------------------------------------ conversion (no DDS)
+
+TEST(Convert, EveryTypeRoundTripsBitExact) {
+  expect_same(from_idl(to_idl(sample_robot())), sample_robot());
+  expect_same(from_idl(to_idl(sample_observations())), sample_observations());
+  expect_same(from_idl(to_idl(sample_plan())), sample_plan());
+  expect_same(from_idl(to_idl(sample_targets())), sample_targets());
+  expect_same(from_idl(to_idl(sample_clock())), sample_clock());
+  expect_same(from_idl(to_idl(sample_truth())), sample_truth());
+  expect_same(from_idl(to_idl(sample_done())), sample_done());
+}
+
+TEST(Convert, IdlFieldsCarryTheCoreValues) {
+  const vantage_msgs::Observations obs = to_idl(sample_observations());
+  EXPECT_EQ(obs.robot_id(), "r1");
+  EXPECT_EQ(obs.k(), 3);
+  ASSERT_EQ(obs.bearings().size(), 3U);
+  EXPECT_EQ(obs.bearings()[1].target_id(), "t2");
+  EXPECT_BITS(obs.bearings()[1].bearing(), -kPi);
+
+  const vantage_msgs::Targets targets = to_idl(sample_targets());
+  ASSERT_EQ(targets.targets().size(), 2U);
+  EXPECT_BITS(targets.targets()[0].info_xx(), 1.0);
+  EXPECT_BITS(targets.targets()[0].info_xy(), 1.4142135623730951);
+  EXPECT_BITS(targets.targets()[0].info_yy(), 4.0);
+
+  const vantage_msgs::Clock clock = to_idl(sample_clock());
+  EXPECT_EQ(clock.live_robots(), (std::vector<std::string>{"r1", "r2"}));
+
+  const vantage_msgs::RobotDescription robot = to_idl(sample_robot());
+  EXPECT_BITS(robot.sensor().bearing_sigma(), 0.05);
+  EXPECT_BITS(robot.pose().phi(), kAlmostPi);
+}
+
+TEST(Convert, InformationIsRebuiltSymmetric) {
+  vantage_msgs::Targets sample;
+  sample.source("r3");
+  vantage_msgs::TargetBelief belief;
+  belief.id("t1");
+  belief.info_xx(2.0);
+  belief.info_xy(-0.5);
+  belief.info_yy(3.0);
+  sample.targets().push_back(belief);
+  const TargetsMsg msg = from_idl(sample);
+  ASSERT_EQ(msg.targets.size(), 1U);
+  EXPECT_BITS(msg.targets[0].information(0, 1), -0.5);
+  EXPECT_BITS(msg.targets[0].information(1, 0), -0.5);
+}
+
+// ------------------------------------------------------------------ validation (no DDS)
+
+RejectReason reason_of(const std::optional<Rejection>& rejection) {
+  return rejection ? rejection->reason : RejectReason::bad_id;
+}
+
+TEST(Validate, AcceptsTheSampleMessages) {
+  EXPECT_FALSE(validate(sample_robot()));
+  EXPECT_FALSE(validate(sample_observations()));
+  EXPECT_FALSE(validate(sample_plan()));
+  EXPECT_FALSE(validate(sample_targets()));
+  EXPECT_FALSE(validate(sample_clock()));
+  EXPECT_FALSE(validate(sample_truth()));
+  EXPECT_FALSE(validate(sample_done()));
+  EXPECT_FALSE(validate(ObservationsMsg{"r1", 0, Pose{}, {}})) << "k = 0 carries no bearings";
+}
+
+TEST(Validate, RejectsNonFiniteNumbersAnywhere) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+
+  auto obs = sample_observations();
+  obs.bearings[2].bearing = nan;
+  auto rejection = validate(obs);
+  ASSERT_TRUE(rejection);
+  EXPECT_EQ(rejection->reason, RejectReason::non_finite);
+  EXPECT_NE(rejection->detail.find("bearing to target 't3'"), std::string::npos) << rejection->detail;
+
+  obs = sample_observations();
+  obs.pose.phi = -inf;
+  EXPECT_EQ(reason_of(validate(obs)), RejectReason::non_finite);
+
+  auto robot = sample_robot();
+  robot.sensor.range = inf;
+  EXPECT_EQ(reason_of(validate(robot)), RejectReason::non_finite);
+
+  auto plan = sample_plan();
+  plan.omegas[1] = nan;
+  EXPECT_EQ(reason_of(validate(plan)), RejectReason::non_finite);
+  plan = sample_plan();
+  plan.objective = inf;
+  EXPECT_EQ(reason_of(validate(plan)), RejectReason::non_finite);
+
+  auto targets = sample_targets();
+  targets.targets[1].information(1, 1) = nan;
+  EXPECT_EQ(reason_of(validate(targets)), RejectReason::non_finite);
+  targets = sample_targets();
+  targets.targets[0].estimate.y() = inf;
+  EXPECT_EQ(reason_of(validate(targets)), RejectReason::non_finite);
+
+  auto truth = sample_truth();
+  truth.position.x() = nan;
+  EXPECT_EQ(reason_of(validate(truth)), RejectReason::non_finite);
+
+  auto done = sample_done();
+  done.omega = nan;
+  EXPECT_EQ(reason_of(validate(done)), RejectReason::non_finite);
+}
+
+TEST(Validate, RejectsBadIds) {
+  auto obs = sample_observations();
+  obs.robot_id = "";
+  EXPECT_EQ(reason_of(validate(obs)), RejectReason::bad_id);
+  obs.robot_id = std::string(kMaxIdLength, 'r');
+  EXPECT_FALSE(validate(obs)) << "64 characters are fine";
+  obs.robot_id = std::string(kMaxIdLength + 1, 'r');
+  EXPECT_EQ(reason_of(validate(obs)), RejectReason::bad_id);
+  obs.robot_id = "r\n1";
+  EXPECT_EQ(reason_of(validate(obs)), RejectReason::bad_id);
+
+  obs = sample_observations();
+  obs.bearings[0].target_id = "";
+  EXPECT_EQ(reason_of(validate(obs)), RejectReason::bad_id);
+
+  auto targets = sample_targets();
+  targets.source = std::string(100, 's');
+  EXPECT_EQ(reason_of(validate(targets)), RejectReason::bad_id);
+
+  auto truth = sample_truth();
+  truth.target_id = "";
+  EXPECT_EQ(reason_of(validate(truth)), RejectReason::bad_id);
+}
+
+TEST(Validate, RejectsOversizeSequences) {
+  ObservationsMsg obs{"r1", 1, Pose{}, {}};
+  for (std::size_t i = 0; i < kMaxSequenceLength; ++i) {
+    obs.bearings.push_back({numbered("t", static_cast<long long>(i)), 0.0});
+  }
+  EXPECT_FALSE(validate(obs)) << "4096 bearings are fine";
+  obs.bearings.push_back({"extra", 0.0});
+  EXPECT_EQ(reason_of(validate(obs)), RejectReason::oversize);
+
+  PlanMsg plan = sample_plan();
+  plan.omegas.assign(kMaxSequenceLength + 1, 0.0);
+  EXPECT_EQ(reason_of(validate(plan)), RejectReason::oversize);
+}
+
+TEST(Validate, RejectsNegativeSteps) {
+  auto obs = sample_observations();
+  obs.k = -1;
+  EXPECT_EQ(reason_of(validate(obs)), RejectReason::negative_step);
+  EXPECT_EQ(reason_of(validate(ClockMsg{-3, false, {}})), RejectReason::negative_step);
+  auto done = sample_done();
+  done.k = -1;
+  EXPECT_EQ(reason_of(validate(done)), RejectReason::negative_step);
+  auto plan = sample_plan();
+  plan.k = -1;
+  EXPECT_EQ(reason_of(validate(plan)), RejectReason::negative_step);
+  auto targets = sample_targets();
+  targets.k = -1;
+  EXPECT_EQ(reason_of(validate(targets)), RejectReason::negative_step);
+}
+
+TEST(Validate, RejectsValuesOutOfRange) {
+  auto robot = sample_robot();
+  robot.speed = 0.0;
+  EXPECT_EQ(reason_of(validate(robot)), RejectReason::out_of_range);
+  robot = sample_robot();
+  robot.sensor.bearing_sigma = -0.05;
+  EXPECT_EQ(reason_of(validate(robot)), RejectReason::out_of_range);
+  robot = sample_robot();
+  robot.sensor.range = 0.0;
+  EXPECT_EQ(reason_of(validate(robot)), RejectReason::out_of_range);
+  robot = sample_robot();
+  robot.sensor.fov = 7.0;
+  EXPECT_EQ(reason_of(validate(robot)), RejectReason::out_of_range);
+  robot = sample_robot();
+  robot.max_turn_rate = -0.1;
+  EXPECT_EQ(reason_of(validate(robot)), RejectReason::out_of_range);
+  robot = sample_robot();
+  robot.max_turn_rate = 0.0;
+  EXPECT_FALSE(validate(robot)) << "a robot that cannot turn is fine";
+
+  auto obs = sample_observations();
+  obs.bearings[0].bearing = 3.5;
+  EXPECT_EQ(reason_of(validate(obs)), RejectReason::out_of_range);
+
+  auto plan = sample_plan();
+  plan.step_multiplier = 0;
+  EXPECT_EQ(reason_of(validate(plan)), RejectReason::out_of_range);
+  plan = sample_plan();
+  plan.omegas.clear();
+  EXPECT_EQ(reason_of(validate(plan)), RejectReason::out_of_range);
+  plan = sample_plan();
+  plan.seconds = -1.0;
+  EXPECT_EQ(reason_of(validate(plan)), RejectReason::out_of_range);
+
+  auto targets = sample_targets();
+  targets.targets[0].information << 1.0, 2.0, 2.0, 1.0;  // indefinite
+  EXPECT_EQ(reason_of(validate(targets)), RejectReason::out_of_range);
+  targets = sample_targets();
+  targets.targets[0].information(1, 0) = 0.0;  // not symmetric
+  EXPECT_EQ(reason_of(validate(targets)), RejectReason::out_of_range);
+}
+
+TEST(Validate, RejectsDuplicateTargets) {
+  auto obs = sample_observations();
+  obs.bearings.push_back({"t2", 0.5});
+  EXPECT_EQ(reason_of(validate(obs)), RejectReason::duplicate_id);
+  auto targets = sample_targets();
+  targets.targets.push_back(targets.targets[0]);
+  EXPECT_EQ(reason_of(validate(targets)), RejectReason::duplicate_id);
+  EXPECT_EQ(reason_of(validate(ClockMsg{3, false, {"r1", "r2", "r1"}})), RejectReason::duplicate_id);
+}
+
+TEST(Validate, ClockLiveRobotsAreCheckedIds) {
+  EXPECT_FALSE(validate(ClockMsg{3, false, {}})) << "no live robot is a valid clock";
+  EXPECT_EQ(reason_of(validate(ClockMsg{3, false, {""}})), RejectReason::bad_id);
+  const KnownIds known({"r1", "r2"}, {});
+  EXPECT_FALSE(validate(sample_clock(), known));
+  EXPECT_EQ(reason_of(validate(ClockMsg{3, false, {"r1", "r3"}}, known)), RejectReason::unknown_id);
+  ClockMsg crowded{3, false, {}};
+  for (std::size_t i = 0; i <= kMaxSequenceLength; ++i) {
+    crowded.live_robots.push_back(numbered("r", static_cast<long long>(i)));
+  }
+  EXPECT_EQ(reason_of(validate(crowded)), RejectReason::oversize);
+}
+
+TEST(Validate, KnownIdsFilterRobotsAndTargets) {
+  const KnownIds known({"r2", "r1"}, {"t3", "t1", "t2"});
+  EXPECT_FALSE(validate(sample_observations(), known));
+
+  auto obs = sample_observations();
+  obs.robot_id = "x";
+  auto rejection = validate(obs, known);
+  ASSERT_TRUE(rejection);
+  EXPECT_EQ(rejection->reason, RejectReason::unknown_id);
+  EXPECT_EQ(rejection->detail, "unknown robot id 'x'");
+
+  obs = sample_observations();
+  obs.bearings[0].target_id = "t9";
+  rejection = validate(obs, known);
+  ASSERT_TRUE(rejection);
+  EXPECT_EQ(rejection->detail, "unknown target id 't9'");
+
+  auto targets = sample_targets();
+  EXPECT_FALSE(validate(targets, known)) << "source 'planner' is always accepted";
+  targets.source = "r9";
+  EXPECT_EQ(reason_of(validate(targets, known)), RejectReason::unknown_id);
+
+  auto truth = sample_truth();
+  truth.target_id = "t7";
+  EXPECT_EQ(reason_of(validate(truth, known)), RejectReason::unknown_id);
+  auto robot = sample_robot();
+  robot.id = "r7";
+  EXPECT_EQ(reason_of(validate(robot, known)), RejectReason::unknown_id);
+
+  EXPECT_FALSE(validate(robot)) << "no known ids: every well-formed id passes";
+}
+
+TEST(Validate, PrintableIdIsSafeForLogs) {
+  EXPECT_EQ(printable_id(""), "<empty>");
+  EXPECT_EQ(printable_id("a\tb"), "a?b");
+  EXPECT_EQ(printable_id(std::string(70, 'x')), std::string(64, 'x') + "...");
+}
+
+// ------------------------------------------------------------------------ profiles
+
+TEST(Profiles, BuiltinProfileIsLocalhostXml) {
+  const std::string file = read_text(source_path("deploy/profiles/localhost.xml"));
+  ASSERT_FALSE(file.empty());
+  EXPECT_EQ(std::string(builtin_profile_xml()), file)
+      << "the embedded profile must be the bytes of deploy/profiles/localhost.xml";
+}
+
+TEST(Profiles, DefaultParticipantIsLocalhostOnly) {
+  const fdds::DomainParticipantQos qos = participant_qos(BusOptions{}, "probe");
+  EXPECT_NO_THROW(check_localhost_only(qos));
+  EXPECT_FALSE(qos.transport().use_builtin_transports);
+  ASSERT_EQ(qos.transport().user_transports.size(), 1U);
+  const auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(
+      qos.transport().user_transports.front());
+  ASSERT_NE(udp, nullptr);
+  EXPECT_EQ(udp->interfaceWhiteList, std::vector<std::string>{"127.0.0.1"});
+  const auto& builtin = qos.wire_protocol().builtin;
+  EXPECT_TRUE(builtin.metatrafficMulticastLocatorList.empty());
+  EXPECT_FALSE(builtin.initialPeersList.empty());
+  EXPECT_EQ(builtin.discovery_config.leaseDuration, eprosima::fastrtps::Duration_t(1, 0));
+  EXPECT_EQ(builtin.discovery_config.leaseDuration_announcementperiod,
+            eprosima::fastrtps::Duration_t(0, 250000000));
+  EXPECT_EQ(qos.name().to_string(), "probe");
+}
+
+TEST(Profiles, LocalhostCheckRefusesTheFastDdsDefaults) {
+  EXPECT_THROW(check_localhost_only(fdds::PARTICIPANT_QOS_DEFAULT), std::runtime_error);
+  fdds::DomainParticipantQos qos = participant_qos(BusOptions{}, "probe");
+  auto wide = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  qos.transport().user_transports.push_back(wide);  // no whitelist: every interface
+  EXPECT_THROW(check_localhost_only(qos), std::runtime_error);
+}
+
+std::string topic_section(const std::string& xml) {
+  const auto begin = xml.find("BEGIN TOPIC PROFILES");
+  const auto end = xml.find("END TOPIC PROFILES");
+  if (begin == std::string::npos || end == std::string::npos || end < begin) return {};
+  return xml.substr(begin, end - begin);
+}
+
+TEST(Profiles, MultihostProfileHasTheSameTopicQos) {
+  const std::string local = topic_section(read_text(source_path("deploy/profiles/localhost.xml")));
+  const std::string multi =
+      topic_section(read_text(source_path("deploy/profiles/udp-multihost.xml")));
+  ASSERT_FALSE(local.empty());
+  EXPECT_EQ(local, multi);
+  for (Topic topic : kAllTopics) {
+    EXPECT_NE(local.find('"' + writer_profile(topic) + '"'), std::string::npos) << to_string(topic);
+    EXPECT_NE(local.find('"' + reader_profile(topic) + '"'), std::string::npos) << to_string(topic);
+  }
+}
+
+TEST(Profiles, MultihostProfileLoads) {
+  // In a child process (one profile source per process), without creating a participant:
+  // a multi-host participant would send multicast off the machine.
+  const pid_t pid = spawn_self({"--load-profile", source_path("deploy/profiles/udp-multihost.xml")});
+  ASSERT_GT(pid, 0);
+  EXPECT_EQ(wait_exit(pid), 0);
+}
+
+TEST(Profiles, TopicQosComesFromTheProfiles) {
+  // A raw participant's publisher/subscriber read the QoS back from the loaded profiles.
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  BusOptions options = bus_options(0, "qos-raw");
+  fdds::DomainParticipant* participant =
+      factory->create_participant(options.domain, participant_qos(options, options.participant_name));
+  ASSERT_NE(participant, nullptr);
+  fdds::Publisher* publisher = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  fdds::Subscriber* subscriber = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  ASSERT_NE(publisher, nullptr);
+  ASSERT_NE(subscriber, nullptr);
+  for (Topic topic : kAllTopics) {
+    const fdds::DataWriterQos w = writer_qos(*publisher, topic);
+    const fdds::DataReaderQos r = reader_qos(*subscriber, topic);
+    EXPECT_EQ(w.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS) << to_string(topic);
+    EXPECT_EQ(r.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS) << to_string(topic);
+    EXPECT_EQ(w.reliable_writer_qos().times.heartbeatPeriod, eprosima::fastrtps::Duration_t(0, 50000000));
+    EXPECT_EQ(w.resource_limits().max_instances, 0) << to_string(topic);
+    EXPECT_EQ(w.durability().kind, r.durability().kind) << to_string(topic);
+    // Every topic is transient-local: a sample written before a reader matched (a late
+    // process, discovery still running) must still reach it, or lockstep would stall.
+    EXPECT_EQ(w.durability().kind, fdds::TRANSIENT_LOCAL_DURABILITY_QOS) << to_string(topic);
+    if (topic == Topic::observations || topic == Topic::done || topic == Topic::plan) {
+      EXPECT_EQ(w.history().kind, fdds::KEEP_LAST_HISTORY_QOS) << to_string(topic);
+      EXPECT_EQ(w.history().depth, 64) << to_string(topic);
+      EXPECT_EQ(r.history().depth, 64) << to_string(topic);
+    }
+  }
+  EXPECT_EQ(participant->delete_contained_entities(), ReturnCode::RETCODE_OK);
+  EXPECT_EQ(factory->delete_participant(participant), ReturnCode::RETCODE_OK);
+}
+
+TEST(Profiles, ProfileFileAndEnvironment) {
+  const std::string localhost = source_path("deploy/profiles/localhost.xml");
+  {
+    BusOptions options = bus_options(1, "file");
+    options.profile_file = localhost;
+    Bus bus(options);
+    EXPECT_EQ(bus.profile_source(), localhost);
+  }
+  {
+    ASSERT_EQ(::setenv("VANTAGE_DDS_PROFILE", localhost.c_str(), 1), 0);
+    Bus bus(bus_options(1, "env"));
+    ::unsetenv("VANTAGE_DDS_PROFILE");
+    EXPECT_EQ(bus.profile_source(), localhost);
+  }
+  {
+    Bus bus(bus_options(1, "builtin"));
+    EXPECT_EQ(bus.profile_source(), "built-in deploy/profiles/localhost.xml");
+  }
+  BusOptions missing = bus_options(1, "missing");
+  missing.profile_file = "/nonexistent/vantage-profile.xml";
+  try {
+    Bus bus(missing);
+    ADD_FAILURE() << "a missing profile file must throw";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("/nonexistent/vantage-profile.xml"), std::string::npos)
+        << error.what();
+  }
+  // A different profile set in the same process is refused (Fast DDS would keep the first).
+  const std::string other = ::testing::TempDir() + "vantage-other-profile.xml";
+  {
+    std::ofstream out(other);
+    out << read_text(localhost) << "<!-- changed -->\n";
+  }
+  BusOptions different = bus_options(1, "different");
+  different.profile_file = other;
+  EXPECT_THROW(Bus bus(different), std::runtime_error);
+  std::remove(other.c_str());
+}
+
+TEST(Profiles, DomainOutOfRangeThrows) {
+  BusOptions options;
+  options.domain = 233;
+  EXPECT_THROW(Bus bus(options), std::runtime_error);
+  options.domain = -1;
+  EXPECT_THROW(Bus bus(options), std::runtime_error);
+}
+
+// ----------------------------------------------------------------------------- bus
+
+TEST(BusTest, EveryMessageTypeRoundTripsBitExact) {
+  BusOptions sender_options = bus_options(2, "sender");
+  sender_options.publications.assign(kAllTopics.begin(), kAllTopics.end());
+  BusOptions receiver_options = bus_options(2, "receiver");
+  receiver_options.subscriptions.assign(kAllTopics.begin(), kAllTopics.end());
+  Bus sender(sender_options);
+  Bus receiver(receiver_options);
+  for (Topic topic : kAllTopics) {
+    ASSERT_TRUE(sender.wait_for_readers(topic, 1, 10s)) << to_string(topic);
+    ASSERT_TRUE(receiver.wait_for_writers(topic, 1, 10s)) << to_string(topic);
+    EXPECT_EQ(sender.matched_readers(topic), 1U);
+    EXPECT_EQ(receiver.matched_writers(topic), 1U);
+  }
+  EXPECT_TRUE(wait_for_peer_named(receiver, sender.participant_name(), 5s));
+
+  sender.publish(sample_robot());
+  sender.publish(sample_observations());
+  sender.publish(sample_plan());
+  sender.publish(sample_targets());
+  sender.publish(sample_clock());
+  sender.publish(sample_truth());
+  sender.publish(sample_done());
+
+  std::optional<RobotSpec> robot;
+  std::optional<ObservationsMsg> observations;
+  std::optional<PlanMsg> plan;
+  std::optional<TargetsMsg> targets;
+  std::optional<ClockMsg> clock;
+  std::optional<TruthMsg> truth;
+  std::optional<DoneMsg> done;
+  for (int i = 0; i < 7; ++i) {
+    const auto event = next_message(receiver, 5s);
+    ASSERT_TRUE(event) << "only " << i << " of 7 messages arrived";
+    std::visit(
+        [&](const auto& msg) {
+          using T = std::decay_t<decltype(msg)>;
+          if constexpr (std::is_same_v<T, RobotSpec>) robot = msg;
+          if constexpr (std::is_same_v<T, ObservationsMsg>) observations = msg;
+          if constexpr (std::is_same_v<T, PlanMsg>) plan = msg;
+          if constexpr (std::is_same_v<T, TargetsMsg>) targets = msg;
+          if constexpr (std::is_same_v<T, ClockMsg>) clock = msg;
+          if constexpr (std::is_same_v<T, TruthMsg>) truth = msg;
+          if constexpr (std::is_same_v<T, DoneMsg>) done = msg;
+        },
+        *event);
+  }
+  ASSERT_TRUE(robot && observations && plan && targets && clock && truth && done);
+  expect_same(*robot, sample_robot());
+  expect_same(*observations, sample_observations());
+  expect_same(*plan, sample_plan());
+  expect_same(*targets, sample_targets());
+  expect_same(*clock, sample_clock());
+  expect_same(*truth, sample_truth());
+  expect_same(*done, sample_done());
+  EXPECT_FALSE(next_message(receiver, 200ms)) << "one sample each";
+  EXPECT_EQ(receiver.rejects().total(), 0U);
+}
+
+TEST(BusTest, ObservationsArriveCompleteAndInOrder) {
+  BusOptions sender_options = bus_options(3, "sender");
+  BusOptions receiver_options = bus_options(3, "receiver");
+  receiver_options.subscriptions = {Topic::observations};
+  Bus sender(sender_options);
+  Bus receiver(receiver_options);
+  ASSERT_TRUE(sender.wait_for_readers(Topic::observations, 1, 10s));
+
+  // Many robots (instances: more than Fast DDS's default limit of 10), many steps, and one
+  // large sample at the sequence limit (fragmented on the wire).
+  constexpr int kRobots = 16;
+  constexpr int kSteps = 20;
+  for (int k = 0; k < kSteps; ++k) {
+    for (int r = 0; r < kRobots; ++r) {
+      ObservationsMsg msg{numbered("r", r), k, Pose{double(r), double(k), 0.25}, {}};
+      msg.bearings.push_back({"t1", 0.001 * k});
+      sender.publish(msg);
+    }
+  }
+  ObservationsMsg big{"big", kSteps, Pose{}, {}};
+  for (std::size_t i = 0; i < kMaxSequenceLength; ++i) {
+    big.bearings.push_back({numbered("target-", static_cast<long long>(i)), -kPi + 1e-3 * double(i)});
+  }
+  sender.publish(big);
+
+  std::vector<int> next_k(kRobots, 0);
+  bool got_big = false;
+  for (int i = 0; i < kRobots * kSteps + 1; ++i) {
+    const auto event = next_message(receiver, 10s);
+    ASSERT_TRUE(event) << "only " << i << " samples arrived";
+    const auto* msg = std::get_if<ObservationsMsg>(&*event);
+    ASSERT_NE(msg, nullptr);
+    if (msg->robot_id == "big") {
+      expect_same(*msg, big);
+      got_big = true;
+      continue;
+    }
+    const int r = std::stoi(msg->robot_id.substr(1));
+    EXPECT_EQ(msg->k, next_k[static_cast<std::size_t>(r)]) << msg->robot_id;
+    next_k[static_cast<std::size_t>(r)] = msg->k + 1;
+  }
+  EXPECT_TRUE(got_big);
+  for (int k : next_k) EXPECT_EQ(k, kSteps);
+}
+
+TEST(BusTest, MalformedSamplesAreRejectedCountedAndNeverDelivered) {
+  BusOptions receiver_options = bus_options(4, "receiver");
+  receiver_options.subscriptions = {Topic::observations, Topic::truth};
+  receiver_options.known_robot_ids = {"r1", "r2"};
+  receiver_options.known_target_ids = {"t1", "t2"};
+  Bus receiver(receiver_options);
+
+  // A raw participant writing the generated types directly, bypassing Bus::publish's checks.
+  BusOptions raw_options = bus_options(4, "raw-writer");
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipant* participant = factory->create_participant(
+      raw_options.domain, participant_qos(raw_options, raw_options.participant_name));
+  ASSERT_NE(participant, nullptr);
+  fdds::TypeSupport obs_type = make_type_support(Topic::observations);
+  fdds::TypeSupport truth_type = make_type_support(Topic::truth);
+  ASSERT_EQ(obs_type.register_type(participant), ReturnCode::RETCODE_OK);
+  ASSERT_EQ(truth_type.register_type(participant), ReturnCode::RETCODE_OK);
+  fdds::Topic* obs_topic = participant->create_topic(topic_name(Topic::observations),
+                                                     obs_type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  fdds::Topic* truth_topic = participant->create_topic(topic_name(Topic::truth),
+                                                       truth_type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  ASSERT_NE(obs_topic, nullptr);
+  ASSERT_NE(truth_topic, nullptr);
+  fdds::PublisherQos publisher_qos = fdds::PUBLISHER_QOS_DEFAULT;
+  publisher_qos.partition().push_back(raw_options.partition.c_str());
+  fdds::Publisher* publisher = participant->create_publisher(publisher_qos);
+  ASSERT_NE(publisher, nullptr);
+  fdds::DataWriter* obs_writer =
+      publisher->create_datawriter(obs_topic, writer_qos(*publisher, Topic::observations));
+  fdds::DataWriter* truth_writer =
+      publisher->create_datawriter(truth_topic, writer_qos(*publisher, Topic::truth));
+  ASSERT_NE(obs_writer, nullptr);
+  ASSERT_NE(truth_writer, nullptr);
+  ASSERT_TRUE(receiver.wait_for_writers(Topic::observations, 1, 10s));
+  ASSERT_TRUE(receiver.wait_for_writers(Topic::truth, 1, 10s));
+  // Volatile: the writer side must have matched too, or the samples are not for this reader.
+  ASSERT_TRUE(writer_matched(*obs_writer, 10s));
+  ASSERT_TRUE(writer_matched(*truth_writer, 10s));
+  ASSERT_TRUE(wait_for_peer_named(receiver, raw_options.participant_name, 5s));
+
+  auto observation = [](const std::string& robot, int k, const std::string& target, double bearing) {
+    ObservationsMsg msg{robot, k, Pose{1.0, 2.0, 0.5}, {{target, bearing}}};
+    return to_idl(msg);
+  };
+  ::testing::internal::CaptureStderr();
+  auto bad_nan = observation("r1", 1, "t1", std::numeric_limits<double>::quiet_NaN());
+  auto bad_robot = observation("intruder", 1, "t1", 0.1);
+  auto bad_target = observation("r2", 1, "t9", 0.1);
+  auto bad_id = observation(std::string(65, 'x'), 1, "t1", 0.1);
+  auto bad_k = observation("r2", -4, "t1", 0.1);
+  auto good = observation("r2", 7, "t2", 0.25);
+  ASSERT_TRUE(obs_writer->write(&bad_nan));
+  ASSERT_TRUE(obs_writer->write(&bad_robot));
+  ASSERT_TRUE(obs_writer->write(&bad_target));
+  ASSERT_TRUE(obs_writer->write(&bad_id));
+  ASSERT_TRUE(obs_writer->write(&bad_k));
+  ASSERT_TRUE(obs_writer->write(&good));
+  vantage_msgs::Truth bad_truth;
+  bad_truth.target_id("t1");
+  bad_truth.x(std::numeric_limits<double>::infinity());
+  ASSERT_TRUE(truth_writer->write(&bad_truth));
+
+  // The valid sample is delivered (same writer, reliable: in order, so every bad one before
+  // it has been handled), and nothing else.
+  const auto event = next_message(receiver, 5s);
+  if (!event) {
+    std::cerr << ::testing::internal::GetCapturedStderr();
+    FAIL() << "the valid sample never arrived";
+  }
+  const auto* delivered = std::get_if<ObservationsMsg>(&*event);
+  ASSERT_NE(delivered, nullptr);
+  EXPECT_EQ(delivered->robot_id, "r2");
+  EXPECT_EQ(delivered->k, 7);
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (receiver.rejects().count(Topic::truth) == 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(10ms);
+  }
+  EXPECT_FALSE(next_message(receiver, 300ms)) << "a rejected sample was delivered";
+  const std::string log = ::testing::internal::GetCapturedStderr();
+
+  const RejectCounters rejects = receiver.rejects();
+  EXPECT_EQ(rejects.count(Topic::observations, RejectReason::non_finite), 1U);
+  EXPECT_EQ(rejects.count(Topic::observations, RejectReason::unknown_id), 2U);
+  EXPECT_EQ(rejects.count(Topic::observations, RejectReason::bad_id), 1U);
+  EXPECT_EQ(rejects.count(Topic::observations, RejectReason::negative_step), 1U);
+  EXPECT_EQ(rejects.count(Topic::observations), 5U);
+  EXPECT_EQ(rejects.count(Topic::truth, RejectReason::non_finite), 1U);
+  EXPECT_EQ(rejects.total(), 6U);
+
+  EXPECT_NE(log.find("rejected observations sample from r1: non-finite bearing to target 't1'"),
+            std::string::npos) << log;
+  EXPECT_NE(log.find("rejected observations sample from intruder: unknown robot id 'intruder'"),
+            std::string::npos) << log;
+  EXPECT_NE(log.find("rejected observations sample from r2: unknown target id 't9'"),
+            std::string::npos) << log;
+  EXPECT_NE(log.find("rejected truth sample from participant '" + raw_options.participant_name +
+                     "': non-finite truth x"),
+            std::string::npos) << log;
+
+  EXPECT_EQ(participant->delete_contained_entities(), ReturnCode::RETCODE_OK);
+  EXPECT_EQ(factory->delete_participant(participant), ReturnCode::RETCODE_OK);
+}
+
+TEST(BusTest, PublishRefusesInvalidMessages) {
+  Bus bus(bus_options(5, "publisher"));
+  auto obs = sample_observations();
+  obs.bearings[0].bearing = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(bus.publish(obs), std::invalid_argument);
+  auto robot = sample_robot();
+  robot.sensor.bearing_sigma = 0.0;
+  EXPECT_THROW(bus.publish(robot), std::invalid_argument);
+  EXPECT_THROW(bus.publish(ClockMsg{-1, false, {}}), std::invalid_argument);
+  EXPECT_NO_THROW(bus.publish(sample_clock()));
+}
+
+TEST(BusTest, LateJoinerGetsTransientLocalState) {
+  BusOptions world_options = bus_options(6, "world");
+  Bus world(world_options);
+  world.publish(sample_robot());
+  world.publish(ClockMsg{1, false, {"r1"}});
+  world.publish(ClockMsg{2, false, {"r1"}});  // keep-last 1: the late joiner sees the latest only
+  world.publish(sample_truth());
+  TruthMsg other = sample_truth();
+  other.target_id = "t1";
+  world.publish(other);
+
+  BusOptions late_options = bus_options(6, "late");
+  late_options.subscriptions = {Topic::robot_description, Topic::clock, Topic::truth};
+  Bus late(late_options);
+  std::optional<RobotSpec> robot;
+  std::vector<ClockMsg> clocks;
+  std::vector<TruthMsg> truths;
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while ((!robot || clocks.empty() || truths.size() < 2) &&
+         std::chrono::steady_clock::now() < deadline) {
+    const auto event = next_message(late, 500ms);
+    if (!event) continue;
+    if (const auto* r = std::get_if<RobotSpec>(&*event)) robot = *r;
+    if (const auto* c = std::get_if<ClockMsg>(&*event)) clocks.push_back(*c);
+    if (const auto* t = std::get_if<TruthMsg>(&*event)) truths.push_back(*t);
+  }
+  ASSERT_TRUE(robot);
+  expect_same(*robot, sample_robot());
+  ASSERT_EQ(clocks.size(), 1U);
+  EXPECT_EQ(clocks[0].k, 2);
+  EXPECT_EQ(truths.size(), 2U) << "one instance per target";
+}
+
+TEST(BusTest, PeerLostWhenTheOtherParticipantIsDestroyed) {
+  Bus watcher(bus_options(7, "watcher"));
+  auto other = std::make_unique<Bus>(bus_options(7, "leaving"));
+  const std::string name = other->participant_name();
+  ASSERT_TRUE(wait_for_peer_named(watcher, name, 10s));
+  EXPECT_TRUE(watcher.wait_for_peers(1, 1s));
+  other.reset();
+  const auto took = wait_for_peer_lost(watcher, name, 5s);
+  ASSERT_TRUE(took) << "no PeerLost for " << name;
+  std::cout << "PeerLost after clean shutdown: " << took->count() << " ms\n";
+  for (const std::string& peer : watcher.peers()) EXPECT_NE(peer, name);
+}
+
+TEST(BusTest, PeerLostWhenTheOtherProcessIsKilled) {
+  const BusOptions options = bus_options(8, "watcher");
+  Bus watcher(options);
+  const std::string name = numbered("killed-", ::getpid());
+  const pid_t pid =
+      spawn_self({"--hold-bus", std::to_string(options.domain), options.partition, name});
+  ASSERT_GT(pid, 0);
+  const bool seen = wait_for_peer_named(watcher, name, 15s);
+  ::kill(pid, SIGKILL);
+  EXPECT_EQ(wait_exit(pid), 128 + SIGKILL);
+  ASSERT_TRUE(seen) << "the helper process never appeared";
+  const auto took = wait_for_peer_lost(watcher, name, 5s);
+  ASSERT_TRUE(took) << "no PeerLost for the killed process";
+  std::cout << "PeerLost after SIGKILL: " << took->count() << " ms\n";
+  EXPECT_LT(took->count(), 3000) << "the 1 s lease should drop it in about 1 s";
+}
+
+// -------------------------------------------------------------------- helper modes
+
+int hold_bus(int domain, const std::string& partition, const std::string& name) {
+  BusOptions options;
+  options.domain = domain;
+  options.partition = partition;
+  options.participant_name = name;
+  Bus bus(options);
+  std::this_thread::sleep_for(30s);  // the test kills us long before
+  return 0;
+}
+
+int load_profile(const std::string& file) {
+  ProfileSource source{false, file, file};
+  load_profiles(source);
+  fdds::DomainParticipantQos qos;
+  if (fdds::DomainParticipantFactory::get_instance()->get_participant_qos_from_profile(
+          kParticipantProfile, qos) != ReturnCode::RETCODE_OK) {
+    return 2;
+  }
+  return qos.transport().use_builtin_transports ? 0 : 3;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Tests choose their profiles themselves.
+  ::unsetenv("VANTAGE_DDS_PROFILE");
+  const std::string mode = argc > 1 ? argv[1] : "";
+  try {
+    if (mode == "--hold-bus" && argc == 5) return hold_bus(std::atoi(argv[2]), argv[3], argv[4]);
+    if (mode == "--load-profile" && argc == 3) return load_profile(argv[2]);
+  } catch (const std::exception& error) {
+    std::cerr << mode << ": " << error.what() << "\n";
+    return 1;
+  }
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

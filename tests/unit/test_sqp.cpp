@@ -1,0 +1,330 @@
+// EETS + SQP (SPEC §6): the continuous model's analytic Jacobian against finite
+// differences, "never worse than EETS" on random problems, the default scenario, and the
+// decentralised variant's objective.
+// GCC 12 reports a false -Wrestrict in std::string operator+ once inlined into
+// random_problems.hpp ("r" + std::to_string(i)): GCC bug 105651, fixed in GCC 13.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "random_problems.hpp"
+#include "vantage/core/detail/eets.hpp"
+#include "vantage/core/detail/sqp.hpp"
+#include "vantage/core/filter.hpp"
+#include "vantage/core/motion.hpp"
+#include "vantage/core/planner.hpp"
+#include "vantage/core/scenario.hpp"
+
+using namespace vantage;
+using vantage::testing::random_problem;
+
+namespace {
+
+/// Random turn rates within each robot's bounds, one vector per robot.
+std::vector<std::vector<double>> random_omegas(const PlanningProblem& p, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<std::vector<double>> out;
+  for (const auto& r : p.robots) {
+    std::vector<double> w;
+    for (int s = 0; s < p.lookahead; ++s) w.push_back(u(rng) * r.spec.max_turn_rate);
+    out.push_back(w);
+  }
+  return out;
+}
+
+struct JacobianCheck {
+  int entries = 0;
+  int skipped_rows = 0;  ///< bearing-angle rows straddling the wrap at +-pi (a true jump)
+  double worst = 0.0;    ///< worst |analytic - fd| / tolerance
+};
+
+/// Compares every row of the analytic Jacobian at `x` with central differences.
+void check_jacobian(const PlanningProblem& p, const detail::SqpModel& model, const std::vector<double>& x0,
+                    JacobianCheck& out, const std::string& where) {
+  const std::size_t n = model.dimension();
+  const std::size_t c = model.constraint_count();
+  // Row layout (detail/sqp.hpp): 2 per target, then one per (robot, substep, target) when
+  // there are no-go zones, then per seed bearing: range and, unless every fov is a full
+  // circle, the two field-of-view rows.
+  const bool angle_limited = std::all_of(p.robots.begin(), p.robots.end(),
+                                         [](const PlanningRobot& r) { return r.spec.sensor.fov < kTwoPi; });
+  const std::size_t m = p.targets.size();
+  const std::size_t no_go = p.no_go_radius > 0.0
+                                ? p.robots.size() * static_cast<std::size_t>(p.lookahead * p.substeps) * m
+                                : 0;
+  const std::size_t per_bearing = angle_limited ? 3 : 1;
+  ASSERT_EQ(c, 2 * m + no_go + model.bearings().size() * per_bearing) << where;
+  const auto angle_row = [&](std::size_t row) {
+    return angle_limited && row >= 2 * m + no_go && (row - 2 * m - no_go) % 3 != 0;
+  };
+  std::vector<double> values(c), jac(c * n), plus(c), minus(c);
+  model.constraints(x0.data(), values.data(), jac.data());
+  // Analytic values must not depend on whether the Jacobian is requested.
+  std::vector<double> values_only(c);
+  model.constraints(x0.data(), values_only.data(), nullptr);
+  for (std::size_t i = 0; i < c; ++i) ASSERT_EQ(values[i], values_only[i]) << where << " row " << i;
+
+  // Central differences with h = 1e-6 (the reference step), and 1e-5, 1e-4 as fall-backs:
+  // where a row is near zero by cancellation (the determinant row of the binding target at
+  // t = lambda_min), the round-off of the h = 1e-6 quotient is eps * (size of the terms) / h,
+  // far above 1e-5 relative. A wrong derivative matches at no step.
+  constexpr std::array<double, 3> kSteps{1e-6, 1e-5, 1e-4};
+  std::vector<std::vector<std::vector<double>>> fd(kSteps.size(), std::vector<std::vector<double>>(n, std::vector<double>(c)));
+  std::vector<std::vector<std::vector<double>>> fmax = fd;
+  for (std::size_t k = 0; k < kSteps.size(); ++k) {
+    for (std::size_t v = 0; v < n; ++v) {
+      const double h = kSteps[k] * std::max(1.0, std::fabs(x0[v]));
+      std::vector<double> xp = x0, xm = x0;
+      xp[v] += h;
+      xm[v] -= h;
+      model.constraints(xp.data(), plus.data(), nullptr);
+      model.constraints(xm.data(), minus.data(), nullptr);
+      for (std::size_t i = 0; i < c; ++i) {
+        fd[k][v][i] = (plus[i] - minus[i]) / (xp[v] - xm[v]);
+        fmax[k][v][i] = std::max({std::fabs(plus[i]), std::fabs(minus[i]), std::fabs(values[i])});
+      }
+    }
+  }
+  for (std::size_t i = 0; i < c; ++i) {
+    // A bearing-angle row jumps by 2 pi when the bearing crosses +-pi: no derivative there.
+    bool jump = false;
+    if (angle_row(i))
+      for (std::size_t v = 0; v < n; ++v)
+        for (std::size_t k = 0; k < kSteps.size(); ++k)
+          if (std::fabs(fd[k][v][i]) * 2.0 * kSteps[k] > 1.0) jump = true;
+    if (jump) {
+      ++out.skipped_rows;
+      continue;
+    }
+    for (std::size_t v = 0; v < n; ++v) {
+      const double a = jac[i * n + v];
+      double best_ratio = std::numeric_limits<double>::infinity();
+      std::size_t best_k = 0;
+      for (std::size_t k = 0; k < kSteps.size(); ++k) {
+        const double f = fd[k][v][i];
+        // Relative 1e-5, plus the round-off of the difference quotient of the value itself
+        // (~eps |c| / h), allowed 5x.
+        const double tol = 1e-5 * std::max(std::fabs(a), std::fabs(f)) + 1e-15 * fmax[k][v][i] / kSteps[k] + 1e-12;
+        if (std::fabs(a - f) / tol < best_ratio) {
+          best_ratio = std::fabs(a - f) / tol;
+          best_k = k;
+        }
+      }
+      out.worst = std::max(out.worst, best_ratio);
+      ++out.entries;
+      EXPECT_LE(best_ratio, 1.0) << where << " row " << i << " of " << c << " var " << v << " of " << n
+                                 << ": analytic " << a << " fd(h=1e-6) " << fd[0][v][i] << " best fd "
+                                 << fd[best_k][v][i];
+    }
+  }
+}
+
+PlanningProblem default_problem() {
+  const Scenario sc = load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/scenarios/default.yaml");
+  std::vector<Pose> poses;
+  for (const auto& r : sc.robots) poses.push_back(r.pose);
+  return make_problem(sc, poses, initial_state(sc));
+}
+
+
+}  // namespace
+
+TEST(SqpModel, AnalyticJacobianMatchesCentralDifferences) {
+  std::mt19937_64 rng(31);
+  JacobianCheck check;
+  int with_bearings = 0, with_no_go = 0, full_circle = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    vantage::testing::RandomProblemOptions o;
+    o.max_robots = 3;
+    o.max_targets = 3;
+    o.max_plans = 1e9;  // no brute force here: any size
+    PlanningProblem p = random_problem(rng, o);
+    if (trial % 5 == 0) {  // also exercise the branch without angle constraints (fov = 2 pi)
+      for (auto& r : p.robots) r.spec.sensor.fov = kTwoPi;
+      ++full_circle;
+    }
+    if (trial % 7 == 0) p.no_go_radius = 0.0;  // and the one without no-go rows
+    // Seed: the EETS plan (the planner's case) or random turn rates (more bearing sets).
+    std::vector<std::vector<double>> seed;
+    if (trial % 2 == 0) {
+      const PlanResult r = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
+      ASSERT_TRUE(r.ok()) << r.message;
+      for (const auto& rp : r.robots) seed.push_back(rp.omegas);
+    } else {
+      seed = random_omegas(p, rng);
+    }
+    const detail::SqpModel model(p, seed);
+    ASSERT_EQ(model.dimension(), p.robots.size() * static_cast<std::size_t>(p.lookahead) + 1);
+    if (!model.bearings().empty()) ++with_bearings;
+    if (p.no_go_radius > 0.0) ++with_no_go;
+    for (int point = 0; point < 4; ++point) {
+      // Points anywhere within the bounds; point 0 is the seed itself.
+      const auto w = point == 0 ? seed : random_omegas(p, rng);
+      std::vector<double> x;
+      for (const auto& rw : w) x.insert(x.end(), rw.begin(), rw.end());
+      const double j0 = model.model_objective(x.data());
+      std::uniform_real_distribution<double> t_dist(-1.0, 1.0);
+      x.push_back(point == 0 ? j0 : j0 * (1.0 + t_dist(rng)) + t_dist(rng));
+      check_jacobian(p, model, x, check, "trial " + std::to_string(trial) + " point " + std::to_string(point));
+    }
+  }
+  EXPECT_GT(with_bearings, 100) << "the visibility and information rows must be exercised";
+  EXPECT_GT(with_no_go, 100);
+  EXPECT_GT(full_circle, 10);
+  EXPECT_GT(check.entries, 10000);
+  EXPECT_LT(check.skipped_rows, check.entries / 100);
+  RecordProperty("jacobian_entries", check.entries);
+  RecordProperty("skipped_rows", check.skipped_rows);
+}
+
+TEST(SqpModel, ConstraintsAtTheSeedDescribeTheSeed) {
+  // At the seed with t = model objective, the lambda_min rows are <= 0 (tight for the
+  // worst target) and every visibility row holds.
+  std::mt19937_64 rng(32);
+  for (int trial = 0; trial < 100; ++trial) {
+    const PlanningProblem p = random_problem(rng);
+    const PlanResult r = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
+    std::vector<std::vector<double>> seed;
+    std::vector<double> x;
+    for (const auto& rp : r.robots) {
+      seed.push_back(rp.omegas);
+      x.insert(x.end(), rp.omegas.begin(), rp.omegas.end());
+    }
+    const detail::SqpModel model(p, seed);
+    x.push_back(model.model_objective(x.data()));
+    std::vector<double> values(model.constraint_count());
+    model.constraints(x.data(), values.data(), nullptr);
+    const std::size_t m = p.targets.size();
+    for (std::size_t j = 0; j < m; ++j) {
+      EXPECT_LE(values[2 * j], 1e-9 * (1.0 + std::fabs(x.back()))) << "trial " << trial;
+      EXPECT_LE(values[2 * j + 1], 1e-9 * (1.0 + x.back() * x.back())) << "trial " << trial;
+    }
+    // The visibility rows are the last ones: each seed bearing is visible at the seed.
+    const std::size_t per = 3;  // random problems have fov < 2 pi
+    const std::size_t first = model.constraint_count() - model.bearings().size() * per;
+    for (std::size_t i = first; i < model.constraint_count(); ++i) EXPECT_LE(values[i], 0.0) << "trial " << trial;
+    // Model objective = true objective at the seed (a silent robot's sequence adds nothing
+    // on the normal horizon, in the model as in truth).
+    EXPECT_NEAR(model.model_objective(x.data()), r.objective, 1e-9 * (1.0 + std::fabs(r.objective)));
+  }
+}
+
+TEST(EetsSqp, NeverBelowEetsOnRandomProblems) {
+  std::mt19937_64 rng(33);
+  const auto eets = make_planner(PlanningMode::centralised, PlanningMethod::eets);
+  const auto sqp = make_planner(PlanningMode::centralised, PlanningMethod::eets_sqp);
+  int refined = 0, kept = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    vantage::testing::RandomProblemOptions o;
+    o.max_robots = 2;
+    o.max_targets = 3;
+    o.max_lookahead = 3;
+    o.max_plans = 1e5;
+    const PlanningProblem p = random_problem(rng, o);
+    const PlanResult e = eets->plan(p, Deadline::none());
+    const PlanResult s = sqp->plan(p, Deadline::none());
+    ASSERT_EQ(e.status, PlanStatus::optimal) << e.message;
+    ASSERT_TRUE(s.status == PlanStatus::refined || s.status == PlanStatus::seed_kept)
+        << "trial " << trial << ": " << to_string(s.status) << " " << s.message;
+    EXPECT_GE(s.objective, e.objective) << "trial " << trial;  // exact: never worse
+    ASSERT_EQ(s.robots.size(), p.robots.size());
+    const PlanEvaluation ev = evaluate_plan(p, s.sequences());
+    EXPECT_EQ(ev.objective, s.objective) << "trial " << trial;
+    EXPECT_EQ(ev.tiebreak, s.tiebreak) << "trial " << trial;
+    const bool eets_feasible = evaluate_plan(p, e.sequences()).feasible();
+    if (eets_feasible) {
+      EXPECT_TRUE(ev.feasible()) << "trial " << trial;
+    }
+    if (s.status == PlanStatus::refined) {
+      ++refined;
+      EXPECT_GT(s.objective, e.objective) << "trial " << trial << ": refined must be strictly better";
+      EXPECT_TRUE(ev.feasible()) << "trial " << trial;
+      for (std::size_t i = 0; i < p.robots.size(); ++i) {
+        const double lim = p.robots[i].spec.max_turn_rate;
+        ASSERT_EQ(s.robots[i].omegas.size(), static_cast<std::size_t>(p.lookahead));
+        for (double w : s.robots[i].omegas) {
+          EXPECT_GE(w, -lim) << "trial " << trial;
+          EXPECT_LE(w, lim) << "trial " << trial;
+        }
+        EXPECT_EQ(s.robots[i].step_multiplier, 1);
+      }
+    } else {
+      ++kept;
+      EXPECT_EQ(s.objective, e.objective) << "trial " << trial;
+      for (std::size_t i = 0; i < p.robots.size(); ++i)
+        EXPECT_EQ(s.robots[i].omegas, e.robots[i].omegas) << "trial " << trial << ": the seed is kept as is";
+      EXPECT_FALSE(s.message.empty());
+    }
+    EXPECT_GE(s.evaluations, e.evaluations);
+  }
+  // Both outcomes must occur for the test to mean anything.
+  EXPECT_GT(refined, 30);
+  EXPECT_GT(kept, 10);
+  RecordProperty("refined", refined);
+  RecordProperty("seed_kept", kept);
+}
+
+TEST(EetsSqp, RefinesTheDefaultScenarioAtStepZero) {
+  const PlanningProblem p = default_problem();
+  ASSERT_EQ(p.robots.size(), 2u);
+  ASSERT_EQ(p.targets.size(), 2u);
+  ASSERT_EQ(p.lookahead, 3);
+  ASSERT_EQ(p.turn_rate_options, 3);
+  const PlanResult e = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
+  const PlanResult s = make_planner(PlanningMode::centralised, PlanningMethod::eets_sqp)->plan(p, Deadline::none());
+  ASSERT_EQ(e.status, PlanStatus::optimal);
+  EXPECT_EQ(s.status, PlanStatus::refined) << s.message;
+  EXPECT_GT(s.objective, e.objective);
+  const PlanEvaluation ev = evaluate_plan(p, s.sequences());
+  EXPECT_EQ(ev.objective, s.objective);
+  EXPECT_TRUE(ev.feasible());
+  RecordProperty("eets_objective", std::to_string(e.objective));
+  RecordProperty("sqp_objective", std::to_string(s.objective));
+}
+
+TEST(EetsSqp, DecentralisedObjectiveIsJOfAllPlansTogether) {
+  std::mt19937_64 rng(34);
+  const auto planner = make_planner(PlanningMode::decentralised, PlanningMethod::eets_sqp);
+  int refined = 0;
+  for (int trial = 0; trial < 150; ++trial) {
+    vantage::testing::RandomProblemOptions o;
+    o.max_robots = 3;
+    o.max_targets = 3;
+    o.max_plans = 1e9;  // each robot plans alone: K^N sequences each
+    const PlanningProblem p = random_problem(rng, o);
+    const PlanResult r = planner->plan(p, Deadline::none());
+    ASSERT_TRUE(r.status == PlanStatus::refined || r.status == PlanStatus::seed_kept) << to_string(r.status);
+    ASSERT_EQ(r.robots.size(), p.robots.size());
+    const PlanEvaluation ev = evaluate_plan(p, r.sequences());
+    EXPECT_EQ(r.objective, ev.objective) << "trial " << trial;
+    EXPECT_EQ(r.tiebreak, ev.tiebreak) << "trial " << trial;
+    // Every robot's own plan is at least as good for itself as its own EETS plan.
+    for (std::size_t i = 0; i < p.robots.size(); ++i) {
+      PlanningProblem alone = p;
+      alone.robots = {p.robots[i]};
+      const PlanResult own_eets = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(alone, Deadline::none());
+      const double own = evaluate_plan(alone, {{r.robots[i].omegas, 1}}).objective;
+      EXPECT_GE(own, own_eets.objective) << "trial " << trial << " robot " << i;
+      if (r.robots[i].option_indices.front() == -1) ++refined;
+    }
+  }
+  EXPECT_GT(refined, 20);
+}
+
+TEST(EetsSqp, DecentralisedDefaultScenario) {
+  const PlanningProblem p = default_problem();
+  const PlanResult r = make_planner(PlanningMode::decentralised, PlanningMethod::eets_sqp)->plan(p, Deadline::none());
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.objective, evaluate_plan(p, r.sequences()).objective);
+  const PlanResult e = make_planner(PlanningMode::decentralised, PlanningMethod::eets)->plan(p, Deadline::none());
+  EXPECT_EQ(e.objective, evaluate_plan(p, e.sequences()).objective);
+}
