@@ -8,3 +8,17 @@ target_link_libraries(vantage_bench_planner PRIVATE vantage_core benchmark::benc
 # The naive brute-force baseline lives with the test support code.
 target_include_directories(vantage_bench_planner PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 vantage_set_warnings(vantage_bench_planner)
+
+# Per-step latency of the lockstep protocol over DDS against the real vantage_planner process
+# (a plain program printing a table; not a test). Run by hand:
+#   ./build/bin/vantage_bench_dds --runs 5        # DDS domains 200..204, localhost only
+if(TARGET vantage_dds AND TARGET vantage_agent_logic)
+  add_executable(vantage_bench_dds bench_dds.cpp)
+  target_link_libraries(vantage_bench_dds PRIVATE vantage_dds vantage_core vantage_agent_logic)
+  target_compile_definitions(vantage_bench_dds PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  vantage_set_warnings(vantage_bench_dds)
+  # The bench starts the planner found next to itself.
+  if(TARGET vantage_planner)
+    add_dependencies(vantage_bench_dds vantage_planner)
+  endif()
+endif()

@@ -58,6 +58,8 @@ int main(int argc, char** argv) {
   run->add_option("--dds-profile", run_flags.profile, "Fast DDS XML profile (default: built-in localhost-only)");
   run->add_option("--plan-budget", run_flags.plan_budget, "Seconds allowed per plan (default: unlimited, exact)");
   run->add_flag("--quiet", run_flags.quiet, "No progress line per step");
+  run->add_flag("--realtime", run_flags.realtime,
+                "Pace steps by the wall clock (step_duration each) instead of lockstep, as on real robots");
 
   std::string check_scenario, check_record_path, check_compare;
   auto* check = app.add_subcommand(
@@ -67,6 +69,8 @@ int main(int argc, char** argv) {
   check->add_option("--compare", check_compare, "Another run.jsonl that must be identical (timings aside)");
   vantage::cli::PlannerOverrides check_overrides;
   add_planner_overrides(check, check_overrides);
+  vantage::cli::CheckOptions check_options;
+  check->add_flag("--realtime", check_options.realtime, "The record is of a --realtime run");
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -79,7 +83,7 @@ int main(int argc, char** argv) {
       vantage::Scenario scenario = vantage::load_scenario(check_scenario);
       vantage::cli::apply_overrides(scenario, check_overrides);
       const auto record = vantage::read_record(check_record_path);
-      const auto report = vantage::cli::check_record(scenario, record);
+      const auto report = vantage::cli::check_record(scenario, record, check_options);
       for (const auto& p : report.problems) std::cout << "  " << p << "\n";
       std::cout << report.summary() << "\n";
       bool same = true;

@@ -18,8 +18,12 @@ int main(int argc, char** argv) {
     const vantage::Scenario scenario = vantage::runner::load_for_process(flags);
     if (scenario.planner.mode != vantage::PlanningMode::centralised)
       throw std::invalid_argument("the scenario is decentralised: no planner process runs (agents plan alone)");
-    vantage::planner::PlannerNode node(
-        scenario, {scenario.planner.method, budget, [&](const std::string& m) { vantage::runner::log_line(prefix, m); }});
+    vantage::planner::PlannerOptions options;
+    options.method = scenario.planner.method;
+    options.plan_budget_seconds = budget;
+    options.logger = [&](const std::string& m) { vantage::runner::log_line(prefix, m); };
+    options.realtime = flags.realtime;
+    vantage::planner::PlannerNode node(scenario, options);
     vantage::runner::install_signal_handlers();
     vantage::runner::RunOptions run;
     run.role = vantage::runner::Role::planner;

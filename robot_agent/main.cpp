@@ -18,8 +18,11 @@ int main(int argc, char** argv) {
     const vantage::Scenario scenario = vantage::runner::load_for_process(flags);
     const int index = vantage::robot_index(scenario, robot);
     if (index < 0) throw std::invalid_argument("--robot: no robot '" + robot + "' in " + scenario.source);
-    vantage::agent::AgentOptions options{scenario.planner.mode, scenario.planner.method,
-                                         [&](const std::string& m) { vantage::runner::log_line(prefix, m); }};
+    vantage::agent::AgentOptions options;
+    options.mode = scenario.planner.mode;
+    options.method = scenario.planner.method;
+    options.logger = [&](const std::string& m) { vantage::runner::log_line(prefix, m); };
+    options.realtime = flags.realtime;
     vantage::agent::AgentNode node(scenario, static_cast<std::size_t>(index), options);
     vantage::runner::install_signal_handlers();
     vantage::runner::RunOptions run;

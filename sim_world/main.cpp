@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
     options.logger = [&](const std::string& m) { vantage::runner::log_line(prefix, m); };
     options.startup_timeout = std::chrono::milliseconds(static_cast<long>(startup_timeout * 1000));
     options.step_timeout = std::chrono::milliseconds(static_cast<long>(step_timeout * 1000));
+    options.realtime = flags.realtime;
     options.on_record = [&](const vantage::RecordLine& line) {
       record.push_back(line);
       record_file << vantage::to_json_line(line) << "\n" << std::flush;

@@ -1,6 +1,7 @@
 #include "vantage/cli/check_command.hpp"
 
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include "vantage/core/angles.hpp"
@@ -45,6 +46,7 @@ CheckReport check_record(const Scenario& scenario, const std::vector<RecordLine>
   FusedState state = initial_state(scenario);
   std::vector<std::optional<Pose>> last_pose(scenario.robots.size());
   std::vector<std::optional<double>> last_omega(scenario.robots.size());
+  std::map<std::pair<int, int>, Pose> pose_at;  // (robot, k): for late bearings (real time)
   const auto planner = make_planner(scenario.planner.mode, scenario.planner.method);
   for (std::size_t li = 0; li < record.size(); ++li) {
     const RecordLine& line = record[li];
@@ -60,13 +62,15 @@ CheckReport check_record(const Scenario& scenario, const std::vector<RecordLine>
       ++rep.poses;
       live.push_back(ui);
       poses[ui] = r.pose;
+      pose_at[{i, line.k}] = r.pose;
       Pose expected = scenario.robots[ui].pose;
       if (line.k > 0) {
         if (last_pose[ui] && last_omega[ui]) {
           expected = propagate_unicycle(scenario.robots[ui], *last_pose[ui], *last_omega[ui], scenario.step_duration,
                                         scenario.substeps);
         } else {
-          problem(at(line.k) + "robot '" + r.id + "' has no pose and turn rate at k-1");
+          // Absent at k-1 (a late sample in a real-time run, or a null turn rate): the pose
+          // cannot be replayed from the record, only the next ones.
           continue;
         }
       }
@@ -76,9 +80,14 @@ CheckReport check_record(const Scenario& scenario, const std::vector<RecordLine>
       if (r.omega && std::fabs(*r.omega) > scenario.robots[ui].max_turn_rate)
         problem(at(line.k) + "turn rate of '" + r.id + "' beyond max_turn_rate");
       if (line.plan) {
+        bool planned = false;
         for (const auto& [id, controls] : line.plan->controls)
-          if (id == r.id && (!r.omega || controls.empty() || controls.front() != *r.omega))
-            problem(at(line.k) + "'" + r.id + "' did not apply the first control of its plan");
+          if (id == r.id) {
+            planned = true;
+            if (!r.omega || controls.empty() || controls.front() != *r.omega)
+              problem(at(line.k) + "'" + r.id + "' did not apply the first control of its plan");
+          }
+        if (!planned && !o.realtime) problem(at(line.k) + "no plan for live robot '" + r.id + "'");
       }
     }
     for (std::size_t i = 0; i < scenario.robots.size(); ++i) {
@@ -98,7 +107,14 @@ CheckReport check_record(const Scenario& scenario, const std::vector<RecordLine>
         ++rep.bearings;
         const int i = robot_index(scenario, ob.robot), j = target_index(scenario, ob.target);
         if (i < 0 || j < 0) { problem(at(line.k) + "observation names an unknown id"); continue; }
-        inputs.push_back({static_cast<std::size_t>(i), static_cast<std::size_t>(j), poses[static_cast<std::size_t>(i)],
+        const int taken = ob.taken_at.value_or(line.k);
+        const auto pose = pose_at.find({i, taken});
+        if (pose == pose_at.end()) {
+          problem(at(line.k) + "bearing of '" + ob.robot + "' taken at k=" + std::to_string(taken) +
+                  " where the record has no pose of it");
+          continue;
+        }
+        inputs.push_back({static_cast<std::size_t>(i), static_cast<std::size_t>(j), pose->second,
                           scenario.robots[static_cast<std::size_t>(i)].sensor.bearing_sigma, ob.bearing});
       }
       try {
@@ -133,20 +149,18 @@ CheckReport check_record(const Scenario& scenario, const std::vector<RecordLine>
       info << t.information[0], t.information[1], t.information[1], t.information[2];
       recorded.targets.push_back({t.id, t.estimate, info});
     }
-    const PlanningProblem p = make_problem(scenario, live, poses, recorded);
+    // The plan covers the robots it has controls for, in scenario order.
+    std::vector<std::size_t> planned;
     std::vector<RobotSequence> sequences;
-    for (std::size_t i : live) {
-      bool found = false;
+    for (std::size_t i : live)
       for (const auto& [id, controls] : line.plan->controls)
         if (id == scenario.robots[i].id) {
+          planned.push_back(i);
           sequences.push_back({controls, 1});
-          found = true;
         }
-      if (!found) {
-        problem(at(line.k) + "no plan for live robot '" + scenario.robots[i].id + "'");
-        sequences.push_back({std::vector<double>(static_cast<std::size_t>(scenario.planner.lookahead), 0.0), 1});
-      }
-    }
+    if (planned.empty()) continue;
+    live = planned;
+    const PlanningProblem p = make_problem(scenario, live, poses, recorded);
     const PlanEvaluation ev = evaluate_plan(p, sequences);
     if (!close(ev.objective, line.plan->objective, o.tolerance))
       problem(at(line.k) + "plan objective " + std::to_string(line.plan->objective) +

@@ -123,10 +123,12 @@ int run_distributed(const RunFlags& flags) {
     common.push_back("--dds-profile");
     common.push_back(flags.profile);
   }
+  if (flags.realtime) common.emplace_back("--realtime");
   std::cout << "vantage run: " << scenario.name << " (" << scenario.robots.size() << " robots, "
             << scenario.targets.size() << " targets, " << scenario.steps << " steps), "
             << to_string(scenario.planner.mode) << " " << to_string(scenario.planner.method) << ", DDS domain "
-            << domain << (flags.profile.empty() ? ", localhost only" : ", profile " + flags.profile) << std::endl;
+            << domain << (flags.profile.empty() ? ", localhost only" : ", profile " + flags.profile)
+            << (flags.realtime ? ", real time" : ", lockstep") << std::endl;
 
   std::signal(SIGINT, on_launcher_signal);
   std::signal(SIGTERM, on_launcher_signal);

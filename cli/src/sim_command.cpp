@@ -29,14 +29,18 @@ std::vector<RecordLine> simulate(const Scenario& scenario) {
   std::vector<std::string> names{kWorldParticipantName};
   std::unique_ptr<planner::PlannerNode> central;
   if (scenario.planner.mode == PlanningMode::centralised) {
-    central = std::make_unique<planner::PlannerNode>(scenario, planner::PlannerOptions{scenario.planner.method, {}, {}});
+    planner::PlannerOptions po;
+    po.method = scenario.planner.method;
+    central = std::make_unique<planner::PlannerNode>(scenario, po);
     nodes.push_back(central.get());
     names.emplace_back(kPlannerParticipantName);
   }
   std::vector<std::unique_ptr<agent::AgentNode>> agents;
   for (std::size_t i = 0; i < scenario.robots.size(); ++i) {
-    agents.push_back(std::make_unique<agent::AgentNode>(
-        scenario, i, agent::AgentOptions{scenario.planner.mode, scenario.planner.method, {}}));
+    agent::AgentOptions ao;
+    ao.mode = scenario.planner.mode;
+    ao.method = scenario.planner.method;
+    agents.push_back(std::make_unique<agent::AgentNode>(scenario, i, ao));
     nodes.push_back(agents.back().get());
     names.push_back(agent_participant_name(scenario.robots[i].id));
   }

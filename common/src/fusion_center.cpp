@@ -27,15 +27,17 @@ bool all_finite(const ObservationsMsg& msg) {
 
 FusionCenter::FusionCenter(const Scenario& scenario) : scenario_(scenario), state_(initial_state(scenario)) {}
 
-void FusionCenter::fuse_step(int k, const std::vector<ObservationsMsg>& samples, RejectTally& tally) {
+std::vector<FusedSample> FusionCenter::fuse_step(int k, const std::vector<ObservationsMsg>& samples,
+                                                 RejectTally& tally, bool allow_late) {
   std::vector<FusionInput> inputs;
-  std::set<int> robots_seen;
+  std::vector<FusedSample> fused;
+  std::set<std::pair<int, int>> seen;  // (robot, step)
   for (const auto& msg : samples) {
     const std::string who = "observations of robot '" + msg.robot_id + "' at k=" + std::to_string(msg.k);
     const int r = robot_index(scenario_, msg.robot_id);
     if (r < 0) { tally.reject("unknown robot id", who); continue; }
-    if (msg.k != k) { tally.reject(msg.k < k ? "stale step" : "future step", who); continue; }
-    if (!robots_seen.insert(r).second) { tally.reject("duplicate sample", who); continue; }
+    if (msg.k > k || (msg.k < k && !allow_late)) { tally.reject(msg.k < k ? "stale step" : "future step", who); continue; }
+    if (!seen.insert({r, msg.k}).second) { tally.reject("duplicate sample", who); continue; }
     if (!all_finite(msg)) { tally.reject("non-finite value", who); continue; }
     std::set<int> targets_seen;
     for (const auto& b : msg.bearings) {
@@ -51,17 +53,57 @@ void FusionCenter::fuse_step(int k, const std::vector<ObservationsMsg>& samples,
       inputs.push_back({static_cast<std::size_t>(r), static_cast<std::size_t>(j), msg.pose,
                         scenario_.robots[static_cast<std::size_t>(r)].sensor.bearing_sigma, b.bearing});
     }
+    fused.push_back({msg.robot_id, msg.k});
   }
-  if (k == 0) return;
+  if (k == 0) return fused;
   if (k != state_.k + 1) {
     tally.reject("out-of-order step", "step " + std::to_string(k) + " after " + std::to_string(state_.k));
-    return;
+    return {};
   }
   state_ = fuse(state_, std::move(inputs), k);
+  return fused;
+}
+
+ObservationBuffer::ObservationBuffer(const Scenario& scenario, bool allow_late)
+    : scenario_(scenario), allow_late_(allow_late) {}
+
+void ObservationBuffer::add(const ObservationsMsg& msg, int current, RejectTally& tally) {
+  const std::string who = "observations of '" + msg.robot_id + "' at k=" + std::to_string(msg.k);
+  const int r = robot_index(scenario_, msg.robot_id);
+  if (r < 0) return tally.reject("unknown robot id", who);
+  if (msg.k < 0 || msg.k > current + 1) return tally.reject("future step", who);
+  if (!all_finite(msg)) return tally.reject("non-finite value", who);
+  const std::pair<int, int> key{msg.k, r};
+  if (fused_.count(key)) return tally.reject("duplicate sample", who);
+  if (!allow_late_ && msg.k < current) return tally.reject("stale step", who);
+  if (!pending_.emplace(key, msg).second) return tally.reject("duplicate sample", who);
+}
+
+bool ObservationBuffer::complete(int k, const std::vector<std::string>& live) const {
+  for (const auto& id : live) {
+    const int r = robot_index(scenario_, id);
+    if (r < 0 || !pending_.count({k, r})) return false;
+  }
+  return true;
+}
+
+std::vector<ObservationsMsg> ObservationBuffer::take(int k) {
+  std::vector<ObservationsMsg> out;
+  for (auto it = pending_.begin(); it != pending_.end();) {
+    const bool wanted = it->first.first == k || (allow_late_ && it->first.first < k);
+    if (!wanted) {
+      ++it;
+      continue;
+    }
+    fused_.insert(it->first);
+    out.push_back(std::move(it->second));
+    it = pending_.erase(it);
+  }
+  return out;
 }
 
 TargetsMsg FusionCenter::targets_msg(const std::string& source) const {
-  return {source, state_.k, state_.targets};
+  return {source, state_.k, state_.targets, {}};
 }
 
 }  // namespace vantage

@@ -57,6 +57,7 @@ Json observation_json(const RecordObservation& obs, const std::string& where, in
   out["robot"] = obs.robot;
   out["target"] = obs.target;
   out["bearing"] = finite(obs.bearing, where + ".bearing", k);
+  if (obs.taken_at) out["k"] = *obs.taken_at;  // only for late bearings (real-time runs)
   return out;
 }
 
@@ -189,6 +190,10 @@ RecordObservation parse_observation(const Json& json, const std::string& where) 
   obs.robot = string_member(json, where, "robot");
   obs.target = string_member(json, where, "target");
   obs.bearing = number_member(json, where, "bearing");
+  if (json.contains("k")) {
+    if (!json["k"].is_number_integer()) throw std::runtime_error(where + ".k: expected an integer step");
+    obs.taken_at = json["k"].get<int>();
+  }
   return obs;
 }
 

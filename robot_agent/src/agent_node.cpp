@@ -1,6 +1,7 @@
 #include "vantage/agent/agent_node.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "vantage/core/angles.hpp"
@@ -39,7 +40,8 @@ AgentNode::AgentNode(const Scenario& scenario, std::size_t robot_index, AgentOpt
       options_(std::move(options)),
       body_(scenario, robot_index),
       rejected_(options_.logger),
-      truth_(scenario.targets.size()) {
+      truth_(scenario.targets.size()),
+      observations_(scenario, options_.realtime) {
   if (options_.mode == PlanningMode::decentralised) {
     fusion_ = std::make_unique<FusionCenter>(scenario);
     // Alone on its own robot, the centralised search is exactly the decentralised plan.
@@ -68,8 +70,11 @@ void AgentNode::handle(const Event& event, Outbox& out) {
     }
     const int expected = pending_clock_ ? pending_clock_->k : k_;
     if (clock->k <= expected) return;  // a repeat of a clock already seen (transient-local)
-    if (clock->k != expected + 1)
+    if (clock->k != expected + 1 && !options_.realtime)
       return rejected_.reject("future step", "clock k=" + std::to_string(clock->k));
+    // Real time: the clock does not wait for this robot. Finish step k first.
+    if (options_.realtime && phase_ == Phase::awaiting_observations) try_fuse_and_plan(out, true);
+    if (options_.realtime && phase_ == Phase::awaiting_plan) apply_fallback(out);
     pending_clock_ = *clock;
     try_begin_step(out);
   } else if (const auto* plan = std::get_if<PlanMsg>(&event)) {
@@ -80,20 +85,13 @@ void AgentNode::handle(const Event& event, Outbox& out) {
     apply_plan(*plan, out);
   } else if (const auto* obs = std::get_if<ObservationsMsg>(&event)) {
     if (options_.mode != PlanningMode::decentralised || obs->robot_id == own) return;
-    const std::string who = "observations of '" + obs->robot_id + "' at k=" + std::to_string(obs->k);
-    if (robot_index(scenario_, obs->robot_id) < 0) return rejected_.reject("unknown robot id", who);
-    if (obs->k < std::max(k_, 0)) return rejected_.reject("stale step", who);
-    if (obs->k > k_ + 1) return rejected_.reject("future step", who);
-    if (!all_finite(*obs)) return rejected_.reject("non-finite value", who);
-    auto& slot = observations_[obs->k];
-    if (slot.count(obs->robot_id)) return rejected_.reject("duplicate sample", who);
-    slot.emplace(obs->robot_id, *obs);
-    try_fuse_and_plan(out);
+    observations_.add(*obs, k_, rejected_);
+    try_fuse_and_plan(out, false);
   } else if (const auto* lost = std::get_if<PeerLost>(&event)) {
     for (auto it = live_.begin(); it != live_.end(); ++it) {
       if (*it != own && agent_participant_name(*it) == lost->participant_name) {
         live_.erase(it);
-        try_fuse_and_plan(out);
+        try_fuse_and_plan(out, false);
         break;
       }
     }
@@ -107,6 +105,7 @@ void AgentNode::try_begin_step(Outbox& out) {
   const ClockMsg clock = *pending_clock_;
   pending_clock_.reset();
   k_ = clock.k;
+  clock_received_ = options_.now();
   live_ = clock.live_robots;
   const std::string& own = body_.spec().id;
   if (std::find(live_.begin(), live_.end(), own) == live_.end()) {
@@ -118,26 +117,29 @@ void AgentNode::try_begin_step(Outbox& out) {
   ObservationsMsg obs = body_.observe(k_, truth);
   out.send(obs);
   if (options_.mode == PlanningMode::decentralised) {
-    observations_[k_].emplace(own, std::move(obs));
+    observations_.add(obs, k_, rejected_);
     phase_ = Phase::awaiting_observations;
-    try_fuse_and_plan(out);
+    try_fuse_and_plan(out, false);
   } else {
     phase_ = k_ < scenario_.steps ? Phase::awaiting_plan : Phase::done_step;
   }
 }
 
-void AgentNode::try_fuse_and_plan(Outbox& out) {
+void AgentNode::tick(Clock::time_point now, Outbox& out) {
+  if (!options_.realtime || k_ <= 0 || phase_ != Phase::awaiting_observations) return;  // step 0: lockstep
+  const auto window = std::chrono::duration<double>(options_.fusion_window * scenario_.step_duration);
+  if (now - clock_received_ >= window) try_fuse_and_plan(out, true);
+}
+
+void AgentNode::try_fuse_and_plan(Outbox& out, bool deadline_passed) {
   if (phase_ != Phase::awaiting_observations) return;
-  auto& slot = observations_[k_];
-  std::vector<ObservationsMsg> samples;
-  for (const auto& id : live_) {
-    const auto it = slot.find(id);
-    if (it == slot.end()) return;  // still waiting for a live robot
-    samples.push_back(it->second);
-  }
-  fusion_->fuse_step(k_, samples, rejected_);
-  observations_.erase(observations_.begin(), observations_.upper_bound(k_));
-  out.send(fusion_->targets_msg(body_.spec().id));
+  if (!observations_.complete(k_, live_) && !deadline_passed) return;  // still waiting
+  const std::vector<ObservationsMsg> samples = observations_.take(k_);
+  TargetsMsg targets;
+  const std::vector<FusedSample> fused = fusion_->fuse_step(k_, samples, rejected_, options_.realtime);
+  targets = fusion_->targets_msg(body_.spec().id);
+  targets.fused = fused;
+  out.send(targets);
   if (k_ >= scenario_.steps) {
     phase_ = Phase::done_step;
     return;
@@ -145,16 +147,37 @@ void AgentNode::try_fuse_and_plan(Outbox& out) {
   std::vector<Pose> poses(scenario_.robots.size());
   poses[index_] = body_.pose();
   const PlanningProblem problem = make_problem(scenario_, {index_}, poses, fusion_->state());
-  const PlanResult result = planner_->plan(problem, Deadline::none());
+  Deadline deadline = Deadline::none();
+  if (options_.realtime) {
+    const double left = options_.plan_deadline * scenario_.step_duration -
+                        std::chrono::duration<double>(options_.now() - clock_received_).count();
+    deadline = Deadline::in(std::chrono::duration_cast<std::chrono::nanoseconds>(
+        std::chrono::duration<double>(std::max(1e-4, left))));
+  }
+  const PlanResult result = planner_->plan(problem, deadline);
   if (!result.ok()) {
     rejected_.reject("planning failed", result.message);
-    phase_ = Phase::done_step;
+    phase_ = Phase::awaiting_plan;
+    apply_fallback(out);
     return;
   }
   const RobotPlan& own = result.robots.at(0);
   PlanMsg plan{body_.spec().id, k_, own.omegas, own.step_multiplier, result.objective, result.tiebreak, result.seconds};
   out.send(plan);
   apply_plan(plan, out);
+}
+
+void AgentNode::apply_fallback(Outbox& out) {
+  // The turn rate the last plan foresaw for step k, else straight ahead.
+  double omega = 0.0;
+  if (last_plan_) {
+    const auto ahead = static_cast<std::size_t>(k_ - last_plan_->k);
+    omega = ahead < last_plan_->omegas.size() ? last_plan_->omegas[ahead] : last_plan_->omegas.back();
+  }
+  if (options_.logger)
+    options_.logger("no plan for step " + std::to_string(k_) + " by its deadline; keeping to the last plan");
+  out.send(body_.apply(k_, omega));
+  phase_ = Phase::done_step;
 }
 
 void AgentNode::apply_plan(const PlanMsg& plan, Outbox& out) {
@@ -165,6 +188,7 @@ void AgentNode::apply_plan(const PlanMsg& plan, Outbox& out) {
   if (std::fabs(omega) > body_.spec().max_turn_rate)
     return rejected_.reject("turn rate beyond max_turn_rate", who);
   out.send(body_.apply(k_, omega));
+  last_plan_ = plan;
   phase_ = Phase::done_step;
 }
 

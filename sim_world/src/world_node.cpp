@@ -13,7 +13,7 @@ WorldNode::WorldNode(const Scenario& scenario, WorldOptions options)
     : scenario_(scenario), options_(std::move(options)), rejected_(options_.logger) {}
 
 void WorldNode::start(Outbox& out) {
-  started_ = Clock::now();
+  started_ = now();
   started_clock_ = true;
   for (const auto& t : scenario_.targets) out.send(TruthMsg{t.id, t.position});
 }
@@ -24,12 +24,9 @@ bool WorldNode::is_live(const std::string& id) const {
 
 void WorldNode::begin_step(int k, Outbox& out) {
   k_ = k;
-  step_started_ = Clock::now();
-  observations_.clear();
-  targets_.clear();
-  plans_.clear();
-  done_.clear();
-  lost_this_step_.clear();
+  StepData& step = steps_[k];
+  step.clock_sent = now();
+  step.live = live_;
   out.send(ClockMsg{k, false, live_});
 }
 
@@ -40,6 +37,7 @@ void WorldNode::handle(const Event& event, Outbox& out) {
     announced_.insert(d->id);
     if (k_ < 0 && announced_.size() == scenario_.robots.size()) {
       for (const auto& r : scenario_.robots) live_.push_back(r.id);
+      started_ = now();  // real time counts from the first clock
       begin_step(0, out);
     }
     return;
@@ -52,50 +50,78 @@ void WorldNode::handle(const Event& event, Outbox& out) {
     }
     for (auto it = live_.begin(); it != live_.end(); ++it) {
       if (agent_participant_name(*it) != lost->participant_name) continue;
-      if (observations_.count(*it)) lost_this_step_.push_back(*it);  // keep what it reported
       if (options_.logger) options_.logger("robot '" + *it + "' lost at step " + std::to_string(k_));
+      for (auto& [k, step] : steps_) step.lost.insert(*it);
       live_.erase(it);
       try_complete(out);
       break;
     }
     return;
   }
-  // Samples of the step in progress. The protocol never sends a sample of step k+1 before
-  // clock(k+1), so anything not of step k is stale or from the future.
-  auto gate = [&](const std::string& robot, int k, const std::string& what) {
+  // Samples of a step not yet written. The protocol never sends a sample of step k+1
+  // before clock(k+1), so a later step is from the future; a step already written is stale
+  // (in real time a bearing of a written step may still be fused later, so observations
+  // are kept whatever their step).
+  auto gate = [&](const std::string& robot, int k, const std::string& what) -> StepData* {
     const std::string who = what + " of '" + robot + "' at k=" + std::to_string(k);
-    if (k < k_) return rejected_.reject("stale step", who), false;
-    if (k > k_) return rejected_.reject("future step", who), false;
-    return true;
+    if (k > k_) return rejected_.reject("future step", who), nullptr;
+    const auto it = steps_.find(k);
+    if (it == steps_.end()) return rejected_.reject("stale step", who), nullptr;
+    return &it->second;
+  };
+  auto member = [&](const StepData& step, const std::string& id) {
+    return std::find(step.live.begin(), step.live.end(), id) != step.live.end();
   };
   if (const auto* obs = std::get_if<ObservationsMsg>(&event)) {
-    if (!is_live(obs->robot_id)) return rejected_.reject("not a live robot", "observations of '" + obs->robot_id + "'");
-    if (!gate(obs->robot_id, obs->k, "observations")) return;
-    if (!observations_.emplace(obs->robot_id, *obs).second)
-      return rejected_.reject("duplicate sample", "observations of '" + obs->robot_id + "'");
+    const std::string who = "observations of '" + obs->robot_id + "' at k=" + std::to_string(obs->k);
+    if (obs->k > k_) return rejected_.reject("future step", who);
+    if (robot_index(scenario_, obs->robot_id) < 0) return rejected_.reject("unknown robot id", who);
+    if (!observations_.emplace(std::make_pair(obs->robot_id, obs->k), *obs).second)
+      return rejected_.reject("duplicate sample", who);
   } else if (const auto* t = std::get_if<TargetsMsg>(&event)) {
+    StepData* step = gate(t->source, t->k, "targets");
+    if (!step) return;
     const bool expected = options_.mode == PlanningMode::centralised ? t->source == kPlannerParticipantName
-                                                                     : is_live(t->source);
+                                                                     : member(*step, t->source);
     if (!expected) return rejected_.reject("unexpected source", "targets from '" + t->source + "'");
-    if (!gate(t->source, t->k, "targets")) return;
     if (t->targets.size() != scenario_.targets.size())
       return rejected_.reject("wrong number of targets", "targets from '" + t->source + "'");
-    if (!targets_.emplace(t->source, *t).second)
+    if (!step->targets.emplace(t->source, *t).second)
       return rejected_.reject("duplicate sample", "targets from '" + t->source + "'");
   } else if (const auto* p = std::get_if<PlanMsg>(&event)) {
-    if (!is_live(p->robot_id)) return rejected_.reject("not a live robot", "plan for '" + p->robot_id + "'");
-    if (!gate(p->robot_id, p->k, "plan")) return;
-    if (!plans_.emplace(p->robot_id, *p).second)
+    StepData* step = gate(p->robot_id, p->k, "plan");
+    if (!step) return;
+    if (!member(*step, p->robot_id)) return rejected_.reject("not a live robot", "plan for '" + p->robot_id + "'");
+    if (!step->plans.emplace(p->robot_id, *p).second)
       return rejected_.reject("duplicate sample", "plan for '" + p->robot_id + "'");
   } else if (const auto* d = std::get_if<DoneMsg>(&event)) {
-    if (!is_live(d->robot_id)) return rejected_.reject("not a live robot", "done of '" + d->robot_id + "'");
-    if (!gate(d->robot_id, d->k, "done")) return;
-    if (!done_.emplace(d->robot_id, *d).second)
+    StepData* step = gate(d->robot_id, d->k, "done");
+    if (!step) return;
+    if (!member(*step, d->robot_id)) return rejected_.reject("not a live robot", "done of '" + d->robot_id + "'");
+    if (!step->done.emplace(d->robot_id, *d).second)
       return rejected_.reject("duplicate sample", "done of '" + d->robot_id + "'");
   } else {
     return;
   }
   try_complete(out);
+}
+
+std::string WorldNode::missing(int k) const {
+  const auto it = steps_.find(k);
+  if (it == steps_.end()) return {};
+  const StepData& step = it->second;
+  std::string m;
+  const bool last = k >= scenario_.steps;
+  for (const auto& id : step.live) {
+    if (step.lost.count(id)) continue;
+    if (!observations_.count({id, k})) m += " observations(" + id + ")";
+    if (!last && !step.plans.count(id)) m += " plan(" + id + ")";
+    if (!last && !step.done.count(id)) m += " done(" + id + ")";
+    if (options_.mode == PlanningMode::decentralised && !step.targets.count(id)) m += " targets(" + id + ")";
+  }
+  if (options_.mode == PlanningMode::centralised && !step.targets.count(kPlannerParticipantName))
+    m += " targets(planner)";
+  return m.empty() ? m : "step " + std::to_string(k) + " waits for" + m;
 }
 
 std::string WorldNode::missing() const {
@@ -105,46 +131,83 @@ std::string WorldNode::missing() const {
       if (!announced_.count(r.id)) m += " " + r.id;
     return m;
   }
-  std::string m;
-  const bool last = k_ >= scenario_.steps;
-  for (const auto& id : live_) {
-    if (!observations_.count(id)) m += " observations(" + id + ")";
-    if (!last && !plans_.count(id)) m += " plan(" + id + ")";
-    if (!last && !done_.count(id)) m += " done(" + id + ")";
-    if (options_.mode == PlanningMode::decentralised && !targets_.count(id)) m += " targets(" + id + ")";
-  }
-  if (options_.mode == PlanningMode::centralised && !targets_.count(kPlannerParticipantName)) m += " targets(planner)";
-  return m.empty() ? m : "step " + std::to_string(k_) + " waits for" + m;
+  return missing(written_ + 1);
 }
 
+bool WorldNode::complete(int k) const { return steps_.count(k) && missing(k).empty(); }
+
 void WorldNode::try_complete(Outbox& out) {
-  if (k_ < 0 || !missing().empty()) return;
-  const bool last = k_ >= scenario_.steps;
-  RecordLine line;
-  line.k = k_;
-  // Robots that reported this step: the live ones plus those lost after reporting.
-  std::vector<std::string> reporting;
-  for (const auto& r : scenario_.robots)
-    if (is_live(r.id) || std::count(lost_this_step_.begin(), lost_this_step_.end(), r.id)) reporting.push_back(r.id);
-  for (const auto& id : reporting) {
-    const ObservationsMsg& obs = observations_.at(id);
-    std::optional<double> omega;
-    if (!last && done_.count(id)) omega = done_.at(id).omega;
-    line.robots.push_back({id, obs.pose, omega});
-    for (const auto& b : obs.bearings) line.observations.push_back({id, b.target_id, b.bearing});
-  }
-  const std::string source = options_.mode == PlanningMode::centralised ? std::string(kPlannerParticipantName)
-                                                                        : (live_.empty() ? std::string() : live_.front());
-  if (const auto it = targets_.find(source); it != targets_.end()) {
-    for (const auto& [other, msg] : targets_) {
-      bool same = msg.targets.size() == it->second.targets.size();
-      for (std::size_t j = 0; same && j < msg.targets.size(); ++j)
-        same = msg.targets[j].estimate == it->second.targets[j].estimate &&
-               msg.targets[j].information == it->second.targets[j].information;
-      if (!same && options_.logger) options_.logger("agents disagree on the fused state at step " + std::to_string(k_) + ": '" + other + "' vs '" + source + "'");
+  // Lockstep: line k as soon as step k is complete, then clock(k+1). Real time: the clock
+  // runs on its own (tick); lines are written in order as their steps complete.
+  while (!finished_ && failure_.empty() && written_ < k_ && complete(written_ + 1)) {
+    write_line(written_ + 1, out);
+    if (!options_.realtime && !finished_ && failure_.empty()) begin_step(k_ + 1, out);
+    // Real time: step 0 runs lockstep, so that discovery (tens of ms after the processes
+    // start) is not mistaken for late data; the wall clock starts when it is complete.
+    if (options_.realtime && written_ == 0 && !finished_ && failure_.empty()) {
+      started_ = now() - std::chrono::duration_cast<Clock::duration>(
+                             std::chrono::duration<double>(scenario_.step_duration));
+      begin_step(1, out);
     }
+  }
+}
+
+void WorldNode::write_line(int k, Outbox& out) {
+  StepData step = std::move(steps_.at(k));
+  steps_.erase(k);
+  written_ = k;
+  const bool last = k >= scenario_.steps;
+  RecordLine line;
+  line.k = k;
+  // The fused state of step k: the planner's, or (decentralised) the first live agent's;
+  // all agents must agree bit for bit (same observations, same EIF).
+  const TargetsMsg* targets = nullptr;
+  if (options_.mode == PlanningMode::centralised) {
+    if (const auto it = step.targets.find(kPlannerParticipantName); it != step.targets.end()) targets = &it->second;
+  } else {
+    for (const auto& id : step.live)
+      if (const auto it = step.targets.find(id); it != step.targets.end() && !targets) targets = &it->second;
+    for (const auto& [source, msg] : step.targets) {
+      if (!targets) break;
+      bool same = msg.targets.size() == targets->targets.size();
+      for (std::size_t j = 0; same && j < msg.targets.size(); ++j)
+        same = msg.targets[j].estimate == targets->targets[j].estimate &&
+               msg.targets[j].information == targets->targets[j].information;
+      if (!same && options_.logger)
+        options_.logger("agents disagree on the fused state at step " + std::to_string(k) + ": '" + source +
+                        "' vs '" + targets->source + "'");
+    }
+  }
+  if (targets) last_targets_ = *targets;
+  else if (options_.logger) options_.logger("no fused state arrived for step " + std::to_string(k) + "; recording the previous one");
+  // Robots: those whose observations of step k arrived (the pose they report is x_r(k)).
+  std::vector<std::size_t> planned;
+  std::vector<Pose> poses(scenario_.robots.size());
+  for (std::size_t i = 0; i < scenario_.robots.size(); ++i) {
+    const std::string& id = scenario_.robots[i].id;
+    const auto obs = observations_.find({id, k});
+    if (obs == observations_.end() || std::find(step.live.begin(), step.live.end(), id) == step.live.end()) continue;
+    std::optional<double> omega;
+    if (!last && step.done.count(id)) omega = step.done.at(id).omega;
+    line.robots.push_back({id, obs->second.pose, omega});
+    poses[i] = obs->second.pose;
+    if (!last && step.plans.count(id)) planned.push_back(i);
+  }
+  // Observations: exactly the samples fused at step k (lockstep: every robot's of step k).
+  if (targets) {
+    for (const auto& f : targets->fused) {
+      const auto obs = observations_.find({f.robot_id, f.k});
+      if (obs == observations_.end()) continue;
+      for (const auto& b : obs->second.bearings) {
+        RecordObservation ro{f.robot_id, b.target_id, b.bearing, std::nullopt};
+        if (f.k != k) ro.taken_at = f.k;
+        line.observations.push_back(ro);
+      }
+    }
+  }
+  if (last_targets_) {
     for (std::size_t j = 0; j < scenario_.targets.size(); ++j) {
-      const TargetBelief& b = it->second.targets[j];
+      const TargetBelief& b = last_targets_->targets[j];
       RecordTarget t;
       t.id = scenario_.targets[j].id;
       t.estimate = b.estimate;
@@ -155,46 +218,39 @@ void WorldNode::try_complete(Outbox& out) {
       line.targets.push_back(t);
     }
   }
-  if (!last && !live_.empty()) {
+  if (!last && !planned.empty()) {
     RecordPlan plan;
-    std::vector<std::size_t> indices;
-    std::vector<Pose> poses(scenario_.robots.size());
     std::vector<RobotSequence> sequences;
-    for (const auto& id : live_) {
-      const PlanMsg& p = plans_.at(id);
-      plan.controls.emplace_back(id, p.omegas);
-      const auto i = static_cast<std::size_t>(robot_index(scenario_, id));
-      indices.push_back(i);
-      poses[i] = observations_.at(id).pose;
+    for (std::size_t i : planned) {
+      const PlanMsg& p = step.plans.at(scenario_.robots[i].id);
+      plan.controls.emplace_back(p.robot_id, p.omegas);
       sequences.push_back({p.omegas, 1});
       plan.seconds = std::max(plan.seconds, p.seconds);
     }
     if (options_.mode == PlanningMode::centralised) {
-      plan.objective = plans_.at(live_.front()).objective;
-    } else {
+      plan.objective = step.plans.at(scenario_.robots[planned.front()].id).objective;
+    } else if (last_targets_) {
       // SPEC §9: J of every agent's own plan taken together, on the shared fused state.
       FusedState state;
-      state.k = k_;
-      state.targets = targets_.at(source).targets;
-      plan.objective = evaluate_plan(make_problem(scenario_, indices, poses, state), sequences).objective;
+      state.k = k;
+      state.targets = last_targets_->targets;
+      plan.objective = evaluate_plan(make_problem(scenario_, planned, poses, state), sequences).objective;
     }
     line.plan = plan;
   }
   if (options_.on_record) options_.on_record(line);
   if (last) {
-    out.send(ClockMsg{k_ + 1, true, live_});
+    out.send(ClockMsg{k + 1, true, live_});
     finished_ = true;
   } else if (live_.empty()) {
-    failure_ = "no live robot left at step " + std::to_string(k_);
-  } else {
-    begin_step(k_ + 1, out);
+    failure_ = "no live robot left at step " + std::to_string(k);
   }
 }
 
-void WorldNode::tick(Clock::time_point now, Outbox& out) {
+void WorldNode::tick(Clock::time_point t, Outbox& out) {
   if (finished_ || !failure_.empty() || !started_clock_) return;
   if (k_ < 0) {
-    if (now - started_ < options_.startup_timeout) return;
+    if (t - started_ < options_.startup_timeout) return;
     if (announced_.empty()) {
       failure_ = "no robot announced itself within the startup timeout";
       return;
@@ -202,11 +258,31 @@ void WorldNode::tick(Clock::time_point now, Outbox& out) {
     const std::string absent = missing();
     for (const auto& r : scenario_.robots)
       if (announced_.count(r.id)) live_.push_back(r.id);
-    if (options_.logger) options_.logger("startup timeout: starting without " + absent);
+    if (options_.logger) options_.logger("startup timeout: starting without " + absent.substr(absent.find("from") + 5));
+    started_ = t;
     begin_step(0, out);
     return;
   }
-  if (now - step_started_ >= options_.step_timeout) failure_ = "timeout: " + missing();
+  if (steps_.count(written_ + 1) && t - steps_.at(written_ + 1).clock_sent >= options_.step_timeout &&
+      (!options_.realtime || written_ < 0)) {
+    failure_ = "timeout: " + missing();
+    return;
+  }
+  if (options_.realtime) {
+    const double tau = scenario_.step_duration;
+    const auto at = [&](double steps) {
+      return started_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(steps * tau));
+    };
+    if (written_ < 0) return;  // step 0 is lockstep (see try_complete)
+    // The clock: step k+1 starts at start + (k+1) tau, whatever has arrived.
+    if (k_ < scenario_.steps && t >= at(k_ + 1)) begin_step(k_ + 1, out);
+    // Lines: step j closes `grace` after clock(j+1) (for the last step, after its own end).
+    while (!finished_ && failure_.empty() && written_ < k_) {
+      const int j = written_ + 1;
+      if (!complete(j) && t < at(j + 1 + options_.grace)) break;
+      write_line(j, out);
+    }
+  }
 }
 
 }  // namespace vantage::world

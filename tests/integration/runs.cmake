@@ -16,3 +16,12 @@ vantage_run_test(Run.TwoRobotsDecentralised ${PROJECT_SOURCE_DIR}/scenarios/defa
 vantage_run_test(Run.TwoRobotsEetsSqp ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 142 --method eets+sqp)
 vantage_run_test(Run.ThreeRobotsCentralised ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/three-robots-short.yaml 143)
 vantage_run_test(Run.ThreeRobotsDecentralised ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/three-robots-short.yaml 144 --mode decentralised)
+
+# Real time: steps paced by the wall clock (late observations fused at the next step).
+foreach(mode centralised decentralised)
+  add_test(NAME Run.RealTime.${mode}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/realtime_check.sh ${VANTAGE_BIN}
+            ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/realtime-short.yaml
+            $<IF:$<STREQUAL:${mode},centralised>,145,146> ${VANTAGE_IT_WORK}/RealTime.${mode} --mode ${mode})
+  set_tests_properties(Run.RealTime.${mode} PROPERTIES LABELS "integration;dds" TIMEOUT 120)
+endforeach()

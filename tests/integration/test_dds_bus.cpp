@@ -157,6 +157,7 @@ void expect_same(const TargetsMsg& a, const TargetsMsg& b) {
       }
     }
   }
+  EXPECT_EQ(a.fused, b.fused);
 }
 
 void expect_same(const ClockMsg& a, const ClockMsg& b) {
@@ -198,7 +199,7 @@ PlanMsg sample_plan() {
 }
 
 TargetsMsg sample_targets() {
-  TargetsMsg msg{"planner", 5, {}};
+  TargetsMsg msg{"planner", 5, {}, {{"r1", 5}, {"r2", 4}}};
   TargetBelief t1;
   t1.id = "t1";
   t1.estimate = Eigen::Vector2d(9.000000000000002, -6.0);

@@ -74,7 +74,9 @@ TEST(Eets, DecentralisedMatchesPerRobotBruteForce) {
       PlanningProblem alone = p;
       alone.robots = {p.robots[i]};
       const auto bf = brute_force(alone);
-      if (!silent(r.robots[i])) EXPECT_EQ(r.robots[i].option_indices, bf.options[0]) << "trial " << trial;
+      if (!silent(r.robots[i])) {
+        EXPECT_EQ(r.robots[i].option_indices, bf.options[0]) << "trial " << trial;
+      }
       combined.push_back({r.robots[i].omegas, 1});
     }
     const PlanEvaluation ev = evaluate_plan(p, combined);
@@ -159,7 +161,9 @@ TEST(Eets, NoGoZonesAreRespected) {
       bool any_infeasible = false;
       for (double c : set.clearance) (c >= 0.0 ? any_feasible : any_infeasible) = true;
       const double chosen = simulate_sequence(p, i, {r.robots[i].omegas, 1}).clearance;
-      if (any_feasible) EXPECT_GE(chosen, 0.0) << "trial " << trial;
+      if (any_feasible) {
+        EXPECT_GE(chosen, 0.0) << "trial " << trial;
+      }
       if (any_feasible && any_infeasible) ++constrained;
     }
   }
@@ -246,8 +250,11 @@ TEST(Eets, OtherObjectivesMatchBruteForce) {
       const auto bf = brute_force(p);
       const PlanResult r = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
       EXPECT_EQ(r.objective, bf.objective);
-      for (std::size_t i = 0; i < p.robots.size(); ++i)
-        if (!silent(r.robots[i])) EXPECT_EQ(r.robots[i].option_indices, bf.options[i]);
+      for (std::size_t i = 0; i < p.robots.size(); ++i) {
+        if (!silent(r.robots[i])) {
+          EXPECT_EQ(r.robots[i].option_indices, bf.options[i]);
+        }
+      }
     }
   }
 }

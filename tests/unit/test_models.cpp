@@ -78,7 +78,9 @@ TEST(TurnRateOptions, EvenlySpacedAndAntisymmetric) {
   for (int n : {2, 3, 5, 7, 9, 129})
     for (int i = 0; i < n; ++i) {
       EXPECT_EQ(turn_rate_option(n - 1 - i, n, 0.7), -turn_rate_option(i, n, 0.7));
-      if (i > 0) EXPECT_LT(turn_rate_option(i - 1, n, 0.7), turn_rate_option(i, n, 0.7));
+      if (i > 0) {
+        EXPECT_LT(turn_rate_option(i - 1, n, 0.7), turn_rate_option(i, n, 0.7));
+      }
     }
 }
 

@@ -111,6 +111,13 @@ vantage_msgs::Targets to_idl(const TargetsMsg& msg) {
     belief.info_yy(t.information(1, 1));
     out.targets().push_back(std::move(belief));
   }
+  out.fused().reserve(msg.fused.size());
+  for (const FusedSample& f : msg.fused) {
+    vantage_msgs::FusedSample sample;
+    sample.robot_id(f.robot_id);
+    sample.k(f.k);
+    out.fused().push_back(std::move(sample));
+  }
   return out;
 }
 
@@ -126,6 +133,8 @@ TargetsMsg from_idl(const vantage_msgs::Targets& sample) {
     belief.information << t.info_xx(), t.info_xy(), t.info_xy(), t.info_yy();
     out.targets.push_back(std::move(belief));
   }
+  out.fused.reserve(sample.fused().size());
+  for (const vantage_msgs::FusedSample& f : sample.fused()) out.fused.push_back({f.robot_id(), f.k()});
   return out;
 }
 

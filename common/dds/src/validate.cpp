@@ -220,6 +220,12 @@ std::optional<Rejection> validate(const TargetsMsg& msg, const KnownIds& known) 
   }
   if (auto bad = check_step(msg.k)) return bad;
   if (auto bad = check_size("targets", msg.targets.size())) return bad;
+  if (auto bad = check_size("fused", msg.fused.size())) return bad;
+  for (const FusedSample& f : msg.fused) {
+    if (auto bad = check_id("fused robot id", f.robot_id)) return bad;
+    if (!known.robot_known(f.robot_id)) return reject(RejectReason::unknown_id, "unknown robot id " + quoted(f.robot_id));
+    if (auto bad = check_step(f.k)) return bad;
+  }
   std::vector<std::string_view> ids;
   ids.reserve(msg.targets.size());
   for (const TargetBelief& t : msg.targets) {

@@ -17,6 +17,10 @@ struct CheckOptions {
   /// at most this many joint plans; above, with EETS (itself tested against the reference).
   double reference_limit = 20000;
   bool check_plans = true;
+  /// A real-time record: a plan covers the robots whose observations made the fusion
+  /// deadline; a robot without a plan kept to its previous one. Poses, filter and the
+  /// optimality of each plan for the robots it covers are checked all the same.
+  bool realtime = false;
 };
 
 struct CheckReport {

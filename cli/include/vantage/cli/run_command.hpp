@@ -17,6 +17,7 @@ struct RunFlags {
   std::string profile;        ///< Fast DDS profile file; empty = built-in localhost-only
   std::optional<double> plan_budget;
   bool quiet = false;  ///< no per-step progress lines
+  bool realtime = false;  ///< pace by the wall clock (passed to every process)
 };
 
 /// Returns the exit code (0 ok, 1 a process failed, 2 bad input, 130 interrupted).

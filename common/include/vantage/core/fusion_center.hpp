@@ -2,7 +2,10 @@
 // Fusion of one step's observations from many robots, with validation: what the planner
 // and every decentralised agent run. Wraps the functional EIF (filter.hpp).
 
+#include <map>
+#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vantage/core/filter.hpp"
@@ -18,16 +21,41 @@ class FusionCenter {
 
   [[nodiscard]] const FusedState& state() const { return state_; }
 
-  /// Fuses step k (k = state().k + 1, or k = 0 for the prior) from one sample per robot.
-  /// Bad parts (unknown robot or target id, a sample of another step, a duplicate robot or
-  /// target, non-finite values) are rejected into `tally` and not fused; the rest is.
-  void fuse_step(int k, const std::vector<ObservationsMsg>& samples, RejectTally& tally);
+  /// Fuses step k (k = state().k + 1, or k = 0 for the prior) from one sample per robot and
+  /// step: in lockstep, every live robot's sample of step k; with `allow_late` (real time)
+  /// also samples of earlier steps that missed their deadline (each bearing is linearised at
+  /// the pose it was taken from). Bad parts (unknown robot or target id, a sample of a later
+  /// step or, without `allow_late`, of another step, a duplicate, non-finite values) are
+  /// rejected into `tally` and not fused; the rest is. Returns the samples fused.
+  std::vector<FusedSample> fuse_step(int k, const std::vector<ObservationsMsg>& samples,
+                                     RejectTally& tally, bool allow_late = false);
 
   [[nodiscard]] TargetsMsg targets_msg(const std::string& source) const;
 
  private:
   const Scenario& scenario_;
   FusedState state_;
+};
+
+/// Observation samples waiting to be fused, with the gate every fusing node applies:
+/// samples from the future (beyond the next step), duplicates and samples already fused are
+/// rejected; without `allow_late`, so are samples of past steps (stale).
+class ObservationBuffer {
+ public:
+  ObservationBuffer(const Scenario& scenario, bool allow_late);
+  /// `current` is the step the node's clock is at (-1 before clock(0)).
+  void add(const ObservationsMsg& msg, int current, RejectTally& tally);
+  /// Every robot of `live` has its sample of step k here.
+  [[nodiscard]] bool complete(int k, const std::vector<std::string>& live) const;
+  /// The samples to fuse at step k, in (step, scenario robot order): step k's, and with
+  /// `allow_late` the pending ones of earlier steps. They are marked fused.
+  [[nodiscard]] std::vector<ObservationsMsg> take(int k);
+
+ private:
+  const Scenario& scenario_;
+  bool allow_late_;
+  std::map<std::pair<int, int>, ObservationsMsg> pending_;  // (k, robot index)
+  std::set<std::pair<int, int>> fused_;
 };
 
 /// Returns true when every value of the sample is finite (pose and bearings).

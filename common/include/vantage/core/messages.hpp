@@ -42,11 +42,22 @@ struct PlanMsg {
   double seconds = 0.0;  ///< solver wall time
 };
 
+/// One robot's observations sample (of step `k`) that went into a fusion.
+struct FusedSample {
+  std::string robot_id;
+  int k = 0;
+  friend bool operator==(const FusedSample&, const FusedSample&) = default;
+};
+
 /// Fused state of all targets after step k, from the planner or (decentralised) an agent.
+/// `fused` lists the observation samples fused at this step: in lockstep exactly every live
+/// robot's sample of step k; in real time those that arrived by the step's deadline plus
+/// late ones of earlier steps (so the record says what the estimate is made of).
 struct TargetsMsg {
   std::string source;  ///< "planner" or the agent's robot id
   int k = 0;
   std::vector<TargetBelief> targets;
+  std::vector<FusedSample> fused;
 };
 
 /// The world's step clock: step k begins. `live_robots` are the robots taking part in step

@@ -22,6 +22,9 @@ struct RecordObservation {
   std::string robot;
   std::string target;
   double bearing = 0.0;
+  /// Step the bearing was taken at, when it is not the line's own step: in real-time runs a
+  /// late bearing is fused (and recorded) at a later step. JSON key "k", written only then.
+  std::optional<int> taken_at;
 };
 
 struct RecordTarget {

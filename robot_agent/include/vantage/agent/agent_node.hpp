@@ -9,6 +9,7 @@
 // observations(k), fuse them (the same EIF, so every agent holds the same state), publish
 // targets(k), plan alone and publish plan(k), then apply and publish done(k).
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -45,6 +46,15 @@ struct AgentOptions {
   PlanningMode mode = PlanningMode::centralised;
   PlanningMethod method = PlanningMethod::eets;
   RejectTally::Logger logger;
+  /// Real time (`--realtime`): the world's clock does not wait. If plan(k) has not arrived
+  /// when clock(k+1) does, the robot keeps to its last plan (its next planned turn rate, or
+  /// straight ahead if it has none) for step k. Decentralised agents fuse what arrived
+  /// `fusion_window` (fraction of step_duration) after clock(k); late bearings are fused at
+  /// the next step.
+  bool realtime = false;
+  double fusion_window = 0.4;
+  double plan_deadline = 0.8;
+  std::function<Node::Clock::time_point()> now = [] { return Node::Clock::now(); };
 };
 
 class AgentNode final : public Node {
@@ -52,6 +62,7 @@ class AgentNode final : public Node {
   AgentNode(const Scenario& scenario, std::size_t robot_index, AgentOptions options);
   void start(Outbox& out) override;
   void handle(const Event& event, Outbox& out) override;
+  void tick(Clock::time_point now, Outbox& out) override;
   [[nodiscard]] bool finished() const override { return finished_; }
   [[nodiscard]] const RejectTally& rejected() const override { return rejected_; }
   [[nodiscard]] const RobotBody& body() const { return body_; }
@@ -59,8 +70,9 @@ class AgentNode final : public Node {
 
  private:
   void try_begin_step(Outbox& out);
-  void try_fuse_and_plan(Outbox& out);  // decentralised
+  void try_fuse_and_plan(Outbox& out, bool deadline_passed);  // decentralised
   void apply_plan(const PlanMsg& plan, Outbox& out);
+  void apply_fallback(Outbox& out);  // real time: plan(k) missed its step
 
   const Scenario& scenario_;
   std::size_t index_;
@@ -72,9 +84,11 @@ class AgentNode final : public Node {
   int k_ = -1;                             // step in progress
   enum class Phase { idle, awaiting_plan, awaiting_observations, done_step } phase_ = Phase::idle;
   std::vector<std::string> live_;
-  std::map<int, std::map<std::string, ObservationsMsg>> observations_;  // decentralised
-  std::unique_ptr<FusionCenter> fusion_;                                   // decentralised
-  std::unique_ptr<Planner> planner_;                                       // decentralised
+  ObservationBuffer observations_;         // decentralised
+  std::unique_ptr<FusionCenter> fusion_;   // decentralised
+  std::unique_ptr<Planner> planner_;       // decentralised
+  std::optional<PlanMsg> last_plan_;       // the latest plan applied (real-time fallback)
+  Clock::time_point clock_received_{};
   bool finished_ = false;
 };
 

@@ -30,6 +30,14 @@ struct WorldOptions {
   std::chrono::milliseconds startup_timeout{30000};
   /// A step that does not complete in this time fails the run, naming what is missing.
   std::chrono::milliseconds step_timeout{60000};
+  /// Real time (`--realtime`): step 0 runs lockstep (it absorbs discovery); then clock(k)
+  /// is published at start + k * step_duration whatever
+  /// has arrived; line k is written when step k is complete or `grace` (fraction of
+  /// step_duration) after clock(k+1), with what arrived by then (a robot whose observations
+  /// are missing is absent from the line, a turn rate that did not arrive is null).
+  bool realtime = false;
+  double grace = 0.5;
+  std::function<Node::Clock::time_point()> now = [] { return Node::Clock::now(); };
 };
 
 class WorldNode final : public Node {
@@ -46,23 +54,35 @@ class WorldNode final : public Node {
   [[nodiscard]] std::string missing() const;
 
  private:
+  struct StepData {
+    Clock::time_point clock_sent{};
+    std::vector<std::string> live;               // at clock(k)
+    std::map<std::string, TargetsMsg> targets;   // by source
+    std::map<std::string, PlanMsg> plans;
+    std::map<std::string, DoneMsg> done;
+    std::set<std::string> lost;                  // lost during the step
+  };
+
   void begin_step(int k, Outbox& out);
   void try_complete(Outbox& out);
+  void write_line(int k, Outbox& out);
+  [[nodiscard]] bool complete(int k) const;
+  [[nodiscard]] std::string missing(int k) const;
   [[nodiscard]] bool is_live(const std::string& id) const;
+  [[nodiscard]] Clock::time_point now() const { return options_.now(); }
 
   const Scenario& scenario_;
   WorldOptions options_;
   RejectTally rejected_;
   std::set<std::string> announced_;
   std::vector<std::string> live_;  // scenario order
-  int k_ = -1;
-  Clock::time_point started_{}, step_started_{};
+  int k_ = -1;                     // latest clock published
+  int written_ = -1;               // latest record line written
+  Clock::time_point started_{};
   bool started_clock_ = false;
-  std::map<std::string, ObservationsMsg> observations_;
-  std::map<std::string, TargetsMsg> targets_;  // by source
-  std::map<std::string, PlanMsg> plans_;
-  std::map<std::string, DoneMsg> done_;
-  std::vector<std::string> lost_this_step_;  // lost after their observations arrived
+  std::map<std::pair<std::string, int>, ObservationsMsg> observations_;  // (robot, k), all steps
+  std::map<int, StepData> steps_;                                        // steps not yet written
+  std::optional<TargetsMsg> last_targets_;
   bool finished_ = false;
   std::string failure_;
 };

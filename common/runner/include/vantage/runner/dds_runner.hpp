@@ -22,6 +22,7 @@ struct ProcessFlags {
   std::string mode;     ///< override of planner.mode
   std::string method;   ///< override of planner.method
   bool verbose = false;
+  bool realtime = false;  ///< pace steps by the wall clock (step_duration) instead of lockstep
 };
 
 /// Adds --scenario, --domain, --dds-profile, --mode, --method, --verbose.

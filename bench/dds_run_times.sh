@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# Whole-run wall time of `vantage run` (every process started, discovery, the mission over
+# DDS, shutdown, record and plot written), for centralised EETS, decentralised EETS and
+# centralised EETS+SQP. Not a test; prints a Markdown table (min / median / max seconds).
+#
+# Usage (from anywhere):
+#   bench/dds_run_times.sh [BIN_DIR] [N]
+#     BIN_DIR  directory holding vantage and the three processes (default: build/bin)
+#     N        runs per configuration (default 5, at most 16); run i uses DDS domain 200+i
+#   SCENARIO=scenarios/three-robots.yaml bench/dds_run_times.sh build/bin 3
+# Every run uses the built-in localhost-only DDS profile (no --dds-profile; VANTAGE_DDS_PROFILE
+# is unset here), so nothing leaves the machine. Records go to a temporary directory, removed
+# at the end (KEEP=1 keeps it).
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+bin="${1:-build/bin}"
+n="${2:-5}"
+scenario="${SCENARIO:-scenarios/default.yaml}"
+cd "$root"
+unset VANTAGE_DDS_PROFILE
+if [[ ! -x "$bin/vantage" ]]; then
+  echo "dds_run_times.sh: $bin/vantage not found (build first, or pass the bin dir)" >&2
+  exit 2
+fi
+if ! [[ "$n" =~ ^[0-9]+$ ]] || (( n < 1 || n > 16 )); then
+  echo "dds_run_times.sh: N must be 1..16 (domains 200..215), got '$n'" >&2
+  exit 2
+fi
+
+tmp="$(mktemp -d /tmp/vantage-run-times.XXXXXX)"
+if [[ "${KEEP:-0}" != 1 ]]; then trap 'rm -rf "$tmp"' EXIT; fi
+
+configs=("centralised|" "decentralised|--mode decentralised" "eets+sqp|--method eets+sqp")
+
+echo "vantage run --scenario $scenario --quiet: whole-run wall time including process start"
+echo "($n runs each, DDS domains 200..$((200 + n - 1)), localhost-only, $(nproc) cores, bin $bin)"
+echo
+printf '| %-14s | %3s | %8s | %8s | %8s | %s |\n' "configuration" "n" "min [s]" "median" "max" "all runs [s]"
+printf '|%s|%s|%s|%s|%s|%s|\n' "----------------" "----:" "---------:" "---------:" "---------:" "---"
+for cfg in "${configs[@]}"; do
+  name="${cfg%%|*}"
+  read -r -a extra <<<"${cfg#*|}"
+  times=()
+  for ((i = 0; i < n; i++)); do
+    out="$tmp/$name-$i"
+    start=$(date +%s.%N)
+    if ! "$bin/vantage" run --scenario "$scenario" --quiet --domain $((200 + i)) --out "$out" \
+        "${extra[@]}" >"$tmp/$name-$i.log" 2>&1; then
+      echo "dds_run_times.sh: run $i of $name failed:" >&2
+      cat "$tmp/$name-$i.log" >&2
+      exit 1
+    fi
+    end=$(date +%s.%N)
+    times+=("$(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.3f", b - a }')")
+  done
+  sorted=$(printf '%s\n' "${times[@]}" | sort -g)
+  min=$(head -n1 <<<"$sorted")
+  max=$(tail -n1 <<<"$sorted")
+  median=$(awk '{ v[NR] = $1 } END { if (NR % 2) printf "%.3f", v[(NR + 1) / 2]; else printf "%.3f", (v[NR / 2] + v[NR / 2 + 1]) / 2 }' <<<"$sorted")
+  printf '| %-14s | %3d | %8s | %8s | %8s | %s |\n' "$name" "$n" "$min" "$median" "$max" "${times[*]}"
+done

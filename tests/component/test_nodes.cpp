@@ -1,0 +1,250 @@
+// Node logic without DDS: messages delivered by hand, time from a fake clock. Covers the
+// lockstep gates (bad samples rejected, never fused) and the real-time rules (late
+// observations fused at the next step, a robot without a plan keeps to its last one, the
+// world writes a line with what arrived by the deadline).
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+#include "vantage/agent/agent_node.hpp"
+#include "vantage/cli/check_command.hpp"
+#include "vantage/cli/sim_command.hpp"
+#include "vantage/core/filter.hpp"
+#include "vantage/core/scenario.hpp"
+#include "vantage/planner/planner_node.hpp"
+#include "vantage/world/world_node.hpp"
+
+using namespace vantage;
+using Clock = Node::Clock;
+
+namespace {
+
+struct Capture final : Outbox {
+  std::vector<Message> sent;
+  void send(const Message& m) override { sent.push_back(m); }
+  template <class T>
+  std::vector<T> all() const {
+    std::vector<T> out;
+    for (const auto& m : sent)
+      if (const auto* v = std::get_if<T>(&m)) out.push_back(*v);
+    return out;
+  }
+  void clear() { sent.clear(); }
+};
+
+struct FakeClock {
+  Clock::time_point t = Clock::time_point{} + std::chrono::hours(1);
+  std::function<Clock::time_point()> fn() {
+    return [this] { return t; };
+  }
+  void advance(double seconds) {
+    t += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  }
+};
+
+Scenario default_scenario() { return load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/scenarios/default.yaml"); }
+
+ObservationsMsg observation(const Scenario&, const std::string& robot, int k, Pose pose) {
+  ObservationsMsg m{robot, k, pose, {}};
+  if (k > 0) m.bearings.push_back({"t1", 0.1 * k});
+  return m;
+}
+
+}  // namespace
+
+TEST(PlannerNode, BadSamplesAreRejectedAndNeverFused) {
+  const Scenario s = default_scenario();
+  Capture out;
+  planner::PlannerNode node(s, {});
+  node.handle(ClockMsg{0, false, {"r1", "r2"}}, out);
+  node.handle(observation(s, "r1", 0, s.robots[0].pose), out);
+  node.handle(observation(s, "r2", 0, s.robots[1].pose), out);
+  ASSERT_EQ(out.all<TargetsMsg>().size(), 1u);
+  ASSERT_EQ(out.all<PlanMsg>().size(), 2u);
+  const FusedState before = node.state();
+  out.clear();
+  node.handle(ClockMsg{1, false, {"r1", "r2"}}, out);
+  ObservationsMsg nan = observation(s, "r1", 1, {1, 0, 0});
+  nan.bearings[0].bearing = std::nan("");
+  node.handle(nan, out);                                         // non-finite
+  node.handle(observation(s, "intruder", 1, {1, 0, 0}), out);    // unknown robot
+  node.handle(observation(s, "r1", 0, s.robots[0].pose), out);   // stale (already fused)
+  node.handle(observation(s, "r2", 5, {1, 0, 0}), out);          // future
+  EXPECT_EQ(node.rejected().total(), 4u);
+  EXPECT_EQ(node.rejected().count("non-finite value"), 1u);
+  EXPECT_EQ(node.rejected().count("unknown robot id"), 1u);
+  EXPECT_EQ(node.rejected().count("duplicate sample"), 1u);
+  EXPECT_EQ(node.rejected().count("future step"), 1u);
+  EXPECT_TRUE(out.sent.empty()) << "nothing is fused or planned from bad samples";
+  EXPECT_EQ(node.state().targets[0].information, before.targets[0].information);
+  // The real samples of step 1 are then fused as usual.
+  node.handle(observation(s, "r1", 1, {1, 0, 0}), out);
+  node.handle(observation(s, "r2", 1, {1, 15, 0}), out);
+  ASSERT_EQ(out.all<TargetsMsg>().size(), 1u);
+  EXPECT_EQ(out.all<TargetsMsg>()[0].fused, (std::vector<FusedSample>{{"r1", 1}, {"r2", 1}}));
+}
+
+TEST(PlannerNode, RealTimeFusesLateObservationsAtTheNextStep) {
+  const Scenario s = default_scenario();
+  FakeClock clock;
+  planner::PlannerOptions o;
+  o.realtime = true;
+  o.now = clock.fn();
+  planner::PlannerNode node(s, o);
+  Capture out;
+  node.handle(ClockMsg{0, false, {"r1", "r2"}}, out);
+  const ObservationsMsg r1_0 = observation(s, "r1", 0, s.robots[0].pose), r2_0 = observation(s, "r2", 0, s.robots[1].pose);
+  node.handle(r1_0, out);
+  clock.advance(10.0);
+  node.tick(clock.t, out);  // step 0 is lockstep: no deadline
+  EXPECT_TRUE(out.all<TargetsMsg>().empty());
+  node.handle(r2_0, out);
+  ASSERT_EQ(out.all<PlanMsg>().size(), 2u);
+  out.clear();
+
+  // Step 1: r2's sample misses the fusion window.
+  node.handle(ClockMsg{1, false, {"r1", "r2"}}, out);
+  const ObservationsMsg r1_1 = observation(s, "r1", 1, {1.0, 0.0, 0.0});
+  const ObservationsMsg r2_1 = observation(s, "r2", 1, {1.0, 15.2, 0.3});
+  node.handle(r1_1, out);
+  clock.advance(0.3 * s.step_duration);
+  node.tick(clock.t, out);
+  EXPECT_TRUE(out.all<TargetsMsg>().empty()) << "still inside the window";
+  clock.advance(0.2 * s.step_duration);
+  node.tick(clock.t, out);
+  ASSERT_EQ(out.all<TargetsMsg>().size(), 1u);
+  EXPECT_EQ(out.all<TargetsMsg>()[0].fused, (std::vector<FusedSample>{{"r1", 1}}));
+  ASSERT_EQ(out.all<PlanMsg>().size(), 1u) << "only the robot whose pose is known is planned";
+  EXPECT_EQ(out.all<PlanMsg>()[0].robot_id, "r1");
+  out.clear();
+
+  // The late sample arrives during step 2 and is fused with step 2's.
+  node.handle(r2_1, out);
+  node.handle(ClockMsg{2, false, {"r1", "r2"}}, out);
+  const ObservationsMsg r1_2 = observation(s, "r1", 2, {2.0, 0.0, 0.0});
+  const ObservationsMsg r2_2 = observation(s, "r2", 2, {1.9, 15.5, 0.6});
+  node.handle(r1_2, out);
+  node.handle(r2_2, out);
+  ASSERT_EQ(out.all<TargetsMsg>().size(), 1u);
+  EXPECT_EQ(out.all<TargetsMsg>()[0].fused, (std::vector<FusedSample>{{"r2", 1}, {"r1", 2}, {"r2", 2}}));
+  EXPECT_EQ(out.all<PlanMsg>().size(), 2u);
+
+  // Same numbers as the EIF by hand: step 1 = r1's; step 2 = r2's late one plus both of step 2.
+  auto input = [&](const ObservationsMsg& m) {
+    const auto i = static_cast<std::size_t>(robot_index(s, m.robot_id));
+    return FusionInput{i, 0, m.pose, s.robots[i].sensor.bearing_sigma, m.bearings[0].bearing};
+  };
+  FusedState expected = fuse(initial_state(s), {input(r1_1)}, 1);
+  expected = fuse(expected, {input(r2_1), input(r1_2), input(r2_2)}, 2);
+  EXPECT_EQ(node.state().targets[0].estimate, expected.targets[0].estimate);
+  EXPECT_EQ(node.state().targets[0].information, expected.targets[0].information);
+  EXPECT_EQ(node.rejected().total(), 0u);
+}
+
+TEST(AgentNode, RealTimeKeepsToTheLastPlanWhenThePlanIsLate) {
+  const Scenario s = default_scenario();
+  FakeClock clock;
+  agent::AgentOptions o;
+  o.realtime = true;
+  o.now = clock.fn();
+  agent::AgentNode node(s, 0, o);
+  Capture out;
+  node.start(out);
+  for (const auto& t : s.targets) node.handle(TruthMsg{t.id, t.position}, out);
+  node.handle(ClockMsg{0, false, {"r1", "r2"}}, out);
+  node.handle(PlanMsg{"r1", 0, {0.6, -0.6, 0.0}, 1, 1.0, 2.0, 0.0}, out);
+  ASSERT_EQ(out.all<DoneMsg>().size(), 1u);
+  EXPECT_EQ(out.all<DoneMsg>()[0].omega, 0.6);
+  out.clear();
+  node.handle(ClockMsg{1, false, {"r1", "r2"}}, out);
+  ASSERT_EQ(out.all<ObservationsMsg>().size(), 1u);
+  // No plan(1) arrives; clock(2) does: step 1 is flown with the plan of step 0's next rate.
+  node.handle(ClockMsg{2, false, {"r1", "r2"}}, out);
+  ASSERT_EQ(out.all<DoneMsg>().size(), 1u);
+  EXPECT_EQ(out.all<DoneMsg>()[0].k, 1);
+  EXPECT_EQ(out.all<DoneMsg>()[0].omega, -0.6);
+  EXPECT_EQ(out.all<ObservationsMsg>().size(), 2u);
+  // A plan(1) arriving now is stale.
+  node.handle(PlanMsg{"r1", 1, {0.0, 0.0, 0.0}, 1, 1.0, 2.0, 0.0}, out);
+  EXPECT_EQ(node.rejected().count("stale step"), 1u);
+}
+
+TEST(WorldNode, RealTimeWritesWhatArrivedByTheDeadline) {
+  const Scenario s = default_scenario();
+  FakeClock clock;
+  std::vector<RecordLine> lines;
+  world::WorldOptions o;
+  o.realtime = true;
+  o.now = clock.fn();
+  o.on_record = [&](const RecordLine& l) { lines.push_back(l); };
+  world::WorldNode node(s, o);
+  Capture out;
+  node.start(out);
+  node.handle(s.robots[0], out);
+  node.handle(s.robots[1], out);
+  ASSERT_EQ(out.all<ClockMsg>().size(), 1u);
+  // Step 0 (lockstep): everything arrives.
+  FusedState st = initial_state(s);
+  TargetsMsg t0{"planner", 0, st.targets, {{"r1", 0}, {"r2", 0}}};
+  node.handle(ObservationsMsg{"r1", 0, s.robots[0].pose, {}}, out);
+  node.handle(ObservationsMsg{"r2", 0, s.robots[1].pose, {}}, out);
+  node.handle(t0, out);
+  for (const char* id : {"r1", "r2"}) {
+    node.handle(PlanMsg{id, 0, {0.0, 0.0, 0.0}, 1, 1.3, 7.0, 0.0}, out);
+    node.handle(DoneMsg{id, 0, 0.0, {}}, out);
+  }
+  ASSERT_EQ(lines.size(), 1u);
+  ASSERT_EQ(out.all<ClockMsg>().size(), 2u) << "clock(1) follows line 0 at once";
+  // Step 1: r2 never reports; its line is written grace after clock(2).
+  node.handle(ObservationsMsg{"r1", 1, {1, 0, 0}, {}}, out);
+  node.handle(TargetsMsg{"planner", 1, st.targets, {{"r1", 1}}}, out);
+  node.handle(PlanMsg{"r1", 1, {0.0, 0.0, 0.0}, 1, 1.4, 7.0, 0.0}, out);
+  clock.advance(0.9 * s.step_duration);
+  node.tick(clock.t, out);
+  EXPECT_EQ(out.all<ClockMsg>().size(), 2u);
+  clock.advance(0.2 * s.step_duration);
+  node.tick(clock.t, out);
+  EXPECT_EQ(out.all<ClockMsg>().size(), 3u) << "clock(2) on time, whatever arrived";
+  EXPECT_EQ(lines.size(), 1u) << "line 1 waits for the grace period";
+  clock.advance(0.5 * s.step_duration);
+  node.tick(clock.t, out);
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[1].robots.size(), 1u) << "r2's observations never came: absent";
+  EXPECT_FALSE(lines[1].robots[0].omega.has_value()) << "r1's done never came: null";
+  ASSERT_TRUE(lines[1].plan.has_value());
+  EXPECT_EQ(lines[1].plan->controls.size(), 1u);
+}
+
+TEST(InProcess, SimulationRecordPassesTheChecker) {
+  Scenario s = default_scenario();
+  s.steps = 25;
+  for (PlanningMode mode : {PlanningMode::centralised, PlanningMode::decentralised}) {
+    s.planner.mode = mode;
+    const auto record = cli::simulate(s);
+    ASSERT_EQ(record.size(), 26u);
+    const auto report = cli::check_record(s, record);
+    EXPECT_TRUE(report.ok()) << report.summary() << (report.problems.empty() ? "" : "\n" + report.problems[0]);
+    // Determinism: the same scenario gives the same record (timings aside).
+    const auto again = cli::simulate(s);
+    const auto a = cli::without_timing(record), b = cli::without_timing(again);
+    for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(to_json_line(a[i]), to_json_line(b[i]));
+  }
+}
+
+TEST(InProcess, CheckerCatchesATamperedRecord) {
+  Scenario s = default_scenario();
+  s.steps = 10;
+  auto record = cli::simulate(s);
+  auto bad_pose = record;
+  bad_pose[5].robots[0].pose.x += 1e-6;
+  EXPECT_FALSE(cli::check_record(s, bad_pose).ok());
+  auto bad_estimate = record;
+  bad_estimate[6].targets[1].estimate.y() += 1e-6;
+  EXPECT_FALSE(cli::check_record(s, bad_estimate).ok());
+  auto bad_plan = record;
+  bad_plan[3].plan->controls[0].second[1] = -bad_plan[3].plan->controls[0].second[1] + 0.01;
+  EXPECT_FALSE(cli::check_record(s, bad_plan).ok());
+  auto bad_objective = record;
+  bad_objective[4].plan->objective *= 1.001;
+  EXPECT_FALSE(cli::check_record(s, bad_objective).ok());
+}
