@@ -25,15 +25,9 @@ int main(int argc, char** argv) {
     options.realtime = flags.realtime;
     vantage::planner::PlannerNode node(scenario, options);
     vantage::runner::install_signal_handlers();
-    vantage::runner::RunOptions run;
-    run.role = vantage::runner::Role::planner;
-    run.participant_name = vantage::kPlannerParticipantName;
-    run.domain = flags.domain;
-    run.profile = flags.profile;
-    for (const auto& r : scenario.robots) run.known_robot_ids.push_back(r.id);
-    for (const auto& t : scenario.targets) run.known_target_ids.push_back(t.id);
-    run.log_prefix = prefix;
-    return vantage::runner::run_over_dds(node, run);
+    return vantage::runner::run_over_dds(
+        node, vantage::runner::run_options(vantage::runner::Role::planner, vantage::kPlannerParticipantName, flags,
+                                           scenario, prefix));
   } catch (const std::exception& e) {
     vantage::runner::log_line(prefix, e.what());
     return 2;

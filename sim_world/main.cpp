@@ -42,25 +42,15 @@ int main(int argc, char** argv) {
       record_file << vantage::to_json_line(line) << "\n" << std::flush;
       if (progress) {
         double j = 1e300;
-        for (const auto& t : line.targets) {
-          const double mean = 0.5 * (t.information[0] + t.information[2]);
-          const double half = 0.5 * (t.information[0] - t.information[2]);
-          j = std::min(j, mean - std::sqrt(half * half + t.information[1] * t.information[1]));
-        }
+        for (const auto& t : line.targets) j = std::min(j, vantage::min_eigenvalue(t));
         std::cout << "step " << line.k << "/" << scenario.steps << "  min lambda_min " << j << "  bearings "
                   << line.observations.size() << "  robots " << line.robots.size() << std::endl;
       }
     };
     vantage::world::WorldNode node(scenario, options);
     vantage::runner::install_signal_handlers();
-    vantage::runner::RunOptions run;
-    run.role = vantage::runner::Role::world;
-    run.participant_name = vantage::kWorldParticipantName;
-    run.domain = flags.domain;
-    run.profile = flags.profile;
-    for (const auto& r : scenario.robots) run.known_robot_ids.push_back(r.id);
-    for (const auto& t : scenario.targets) run.known_target_ids.push_back(t.id);
-    run.log_prefix = prefix;
+    auto run = vantage::runner::run_options(vantage::runner::Role::world, vantage::kWorldParticipantName, flags,
+                                            scenario, prefix);
     run.linger = std::chrono::milliseconds(500);  // the final clock must reach everyone
     const int rc = vantage::runner::run_over_dds(node, run);
     record_file.close();

@@ -84,7 +84,9 @@ CheckReport check_record(const Scenario& scenario, const std::vector<RecordLine>
         for (const auto& [id, controls] : line.plan->controls)
           if (id == r.id) {
             planned = true;
-            if (!r.omega || controls.empty() || controls.front() != *r.omega)
+            // A null turn rate: the robot stopped reporting during the step (lost, or late in
+            // real time); what it did is unknown, so there is nothing to compare.
+            if (r.omega && (controls.empty() || controls.front() != *r.omega))
               problem(at(line.k) + "'" + r.id + "' did not apply the first control of its plan");
           }
         if (!planned && !o.realtime) problem(at(line.k) + "no plan for live robot '" + r.id + "'");

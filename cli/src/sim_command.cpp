@@ -75,19 +75,13 @@ std::string fixed(double v, int digits) {
   return os.str();
 }
 
-double min_eig(const double info[3]) {
-  const double mean = 0.5 * (info[0] + info[2]);
-  const double half = 0.5 * (info[0] - info[2]);
-  return mean - std::sqrt(half * half + info[1] * info[1]);
-}
-
 }  // namespace
 
 std::string progress_line(const Scenario& scenario, const RecordLine& line) {
   std::ostringstream os;
   os << "k=" << std::setw(3) << line.k << "/" << scenario.steps;
   double j = std::numeric_limits<double>::infinity();
-  for (const auto& t : line.targets) j = std::min(j, min_eig(t.information));
+  for (const auto& t : line.targets) j = std::min(j, min_eigenvalue(t));
   os << "  min lambda_min " << std::setw(10) << fixed(j, 3);
   os << "  bearings " << line.observations.size();
   if (line.plan) os << "  plan J " << fixed(line.plan->objective, 3) << " in " << fixed(line.plan->seconds * 1e3, 3) << " ms";
@@ -116,7 +110,7 @@ void print_summary(std::ostream& out, const Scenario& scenario, const std::vecto
     const Eigen::Vector2d eig = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(info).eigenvalues();
     const double chi2 = 5.991464547107979;
     const double major = std::sqrt(chi2 / eig(0)), minor = std::sqrt(chi2 / eig(1));
-    out << "  " << std::left << std::setw(8) << t.id << std::right << std::setw(12) << fixed(min_eig(t.information), 4)
+    out << "  " << std::left << std::setw(8) << t.id << std::right << std::setw(12) << fixed(min_eigenvalue(t), 4)
         << std::setw(13) << fixed((t.estimate - t.truth).norm(), 4) << "   " << std::setw(7) << fixed(major, 3) << " x "
         << std::setw(7) << fixed(minor, 3) << "   (" << fixed(t.estimate.x(), 3) << ", " << fixed(t.estimate.y(), 3)
         << ")   (" << fixed(t.truth.x(), 3) << ", " << fixed(t.truth.y(), 3) << ")\n";

@@ -315,4 +315,10 @@ void write_record(std::ostream& out, const std::vector<RecordLine>& lines) {
   if (!out) throw std::runtime_error("run record: write failed");
 }
 
+double min_eigenvalue(const RecordTarget& target) {
+  const double mean = 0.5 * (target.information[0] + target.information[2]);
+  const double half = 0.5 * (target.information[0] - target.information[2]);
+  return mean - std::sqrt(half * half + target.information[1] * target.information[1]);
+}
+
 }  // namespace vantage

@@ -15,3 +15,4 @@ gtest_discover_tests(test_dds_bus
   DISCOVERY_TIMEOUT 30
   PROPERTIES LABELS integration TIMEOUT 60)
 include(${CMAKE_CURRENT_SOURCE_DIR}/runs.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/robustness.cmake)

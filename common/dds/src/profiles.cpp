@@ -1,6 +1,8 @@
 // Profile loading and QoS: the only place that knows how Vantage participants and
 // endpoints are configured.
 
+#include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -180,16 +182,61 @@ fdds::DataReaderQos reader_qos(fdds::Subscriber& subscriber, Topic topic) {
   return qos;
 }
 
+namespace {
+
+/// The generated type support with a key computation that cannot throw.
+///
+/// Why: a reader with keep-last history computes the key of every incoming sample inside
+/// Fast DDS, before any Vantage code sees it. fastddsgen 2.3 serialises the key into a
+/// fixed buffer, and a key string longer than the buffer (an id of more than 255
+/// characters, which any participant on the domain can send) throws
+/// fastcdr NotEnoughMemoryException on a Fast DDS thread: std::terminate, the process dies.
+/// Returning false does not help (Debian's Fast DDS then fails an assertion in its reader
+/// history). So an over-long key gets a handle of its own, a 128-bit hash of the key
+/// string; the sample then reaches the Bus, whose validation rejects the id (longer than
+/// kMaxIdLength) and counts it like any other bad sample.
+template <class Generated, class Sample, const std::string& (Sample::*Key)() const>
+class KeySafe final : public Generated {
+ public:
+  bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle, bool force_md5) override {
+    try {
+      return Generated::getKey(data, handle, force_md5);
+    } catch (...) {
+      const std::string& key = (static_cast<const Sample*>(data)->*Key)();
+      std::uint64_t h1 = 0xcbf29ce484222325ull, h2 = 0x84222325cbf29ce4ull;
+      for (unsigned char c : key) {
+        h1 = (h1 ^ c) * 0x100000001b3ull;
+        h2 = (h2 ^ c) * 0x100000001b3ull + 0x9e3779b97f4a7c15ull;
+      }
+      for (int i = 0; i < 8; ++i) {
+        handle->value[i] = static_cast<eprosima::fastrtps::rtps::octet>(h1 >> (8 * i));
+        handle->value[8 + i] = static_cast<eprosima::fastrtps::rtps::octet>(h2 >> (8 * i));
+      }
+      return true;
+    }
+  }
+};
+
+template <class G, class S, const std::string& (S::*K)() const>
+fdds::TopicDataType* key_safe() {
+  return new KeySafe<G, S, K>();
+}
+
+}  // namespace
+
 fdds::TypeSupport make_type_support(Topic topic) {
   fdds::TopicDataType* type = nullptr;
   switch (topic) {
-    case Topic::robot_description: type = new vantage_msgs::RobotDescriptionPubSubType(); break;
-    case Topic::observations: type = new vantage_msgs::ObservationsPubSubType(); break;
-    case Topic::plan: type = new vantage_msgs::PlanPubSubType(); break;
-    case Topic::targets: type = new vantage_msgs::TargetsPubSubType(); break;
-    case Topic::clock: type = new vantage_msgs::ClockPubSubType(); break;
-    case Topic::truth: type = new vantage_msgs::TruthPubSubType(); break;
-    case Topic::done: type = new vantage_msgs::DonePubSubType(); break;
+    using namespace vantage_msgs;
+    case Topic::robot_description:
+      type = key_safe<RobotDescriptionPubSubType, RobotDescription, &RobotDescription::robot_id>();
+      break;
+    case Topic::observations: type = key_safe<ObservationsPubSubType, Observations, &Observations::robot_id>(); break;
+    case Topic::plan: type = key_safe<PlanPubSubType, Plan, &Plan::robot_id>(); break;
+    case Topic::targets: type = key_safe<TargetsPubSubType, Targets, &Targets::source>(); break;
+    case Topic::clock: type = new ClockPubSubType(); break;  // no key
+    case Topic::truth: type = key_safe<TruthPubSubType, Truth, &Truth::target_id>(); break;
+    case Topic::done: type = key_safe<DonePubSubType, Done, &Done::robot_id>(); break;
   }
   if (type == nullptr) throw std::invalid_argument("vantage::dds: unknown topic");
   // Cyclone DDS rejects the TYPE_INFORMATION of Fast DDS 2.9 readers (NOTES-fastdds.md).

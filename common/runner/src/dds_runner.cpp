@@ -55,6 +55,19 @@ void log_line(const std::string& prefix, const std::string& message) {
   std::cerr << prefix << ": " << message << std::endl;
 }
 
+RunOptions run_options(Role role, std::string participant_name, const ProcessFlags& flags, const Scenario& scenario,
+                       std::string log_prefix) {
+  RunOptions run;
+  run.role = role;
+  run.participant_name = std::move(participant_name);
+  run.domain = flags.domain;
+  run.profile = flags.profile;
+  for (const auto& r : scenario.robots) run.known_robot_ids.push_back(r.id);
+  for (const auto& t : scenario.targets) run.known_target_ids.push_back(t.id);
+  run.log_prefix = std::move(log_prefix);
+  return run;
+}
+
 namespace {
 
 class BusOutbox final : public Outbox {

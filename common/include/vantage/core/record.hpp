@@ -48,6 +48,9 @@ struct RecordLine {
   std::optional<RecordPlan> plan;  ///< absent at k = T
 };
 
+/// Smallest eigenvalue of a recorded information matrix [Ixx, Ixy, Iyy].
+[[nodiscard]] double min_eigenvalue(const RecordTarget& target);
+
 /// One line of JSON (no trailing newline). Doubles are written with the shortest text that
 /// reads back to the same double, so a record replays bit for bit.
 [[nodiscard]] std::string to_json_line(const RecordLine& line);

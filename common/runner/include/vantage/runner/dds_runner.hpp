@@ -50,6 +50,11 @@ struct RunOptions {
   std::chrono::milliseconds linger{300};
 };
 
+/// The run options of a process from its flags and scenario (domain, profile, the mission's
+/// robot and target ids for the bus's unknown-id check).
+[[nodiscard]] RunOptions run_options(Role role, std::string participant_name, const ProcessFlags& flags,
+                                     const Scenario& scenario, std::string log_prefix);
+
 /// Runs `node` until it finishes, fails or a signal arrives. Returns the exit code: 0 done,
 /// 1 failed (message on stderr), 130 interrupted.
 int run_over_dds(Node& node, const RunOptions& options);
