@@ -24,8 +24,8 @@ packages=(
   libcli11-dev libspdlog-dev libfmt-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
-  # network namespaces for the isolation test (ip, unshare)
-  iproute2 util-linux
+  # network namespaces (ip, unshare) and process tools (pgrep) used by the tests
+  iproute2 util-linux procps
 )
 
 missing=()

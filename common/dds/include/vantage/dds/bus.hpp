@@ -40,12 +40,12 @@ namespace vantage::dds {
 /// The Vantage topics. DDS topic names are "vantage/<name>" (topic_name()).
 enum class Topic : std::uint8_t {
   robot_description,  ///< RobotSpec, keyed by robot id, transient-local
-  observations,       ///< ObservationsMsg, keyed by robot id, keep-all
-  plan,               ///< PlanMsg, keyed by robot id, keep-last 64
+  observations,       ///< ObservationsMsg, keyed by robot id, keep-last 64, transient-local
+  plan,               ///< PlanMsg, keyed by robot id, keep-last 64, transient-local
   targets,            ///< TargetsMsg, keyed by source, transient-local
   clock,              ///< ClockMsg, no key, transient-local
   truth,              ///< TruthMsg, keyed by target id, transient-local (simulation only)
-  done,               ///< DoneMsg, keyed by robot id, keep-all
+  done,               ///< DoneMsg, keyed by robot id, keep-last 64, transient-local
 };
 inline constexpr std::size_t kTopicCount = 7;
 inline constexpr std::array<Topic, kTopicCount> kAllTopics = {
@@ -133,9 +133,9 @@ class Bus {
   Bus(const Bus&) = delete;
   Bus& operator=(const Bus&) = delete;
 
-  /// Publish one sample. The topic and writer are created on first use (prefer
-  /// advertise() + wait_for_readers() first: a volatile sample written before the readers
-  /// match is lost to them). The message is validated first (without the known-id check):
+  /// Publish one sample. The topic and writer are created on first use. With the shipped
+  /// profiles every topic is transient-local, so a sample written before a reader matches
+  /// still reaches it (with a volatile profile it would be lost). The message is validated first (without the known-id check):
   /// an invalid one throws std::invalid_argument and is not sent. A failed DDS write
   /// throws std::runtime_error.
   void publish(const RobotSpec& description);
