@@ -95,6 +95,22 @@ void run_planner(benchmark::State& state, PlanningMode mode, PlanningMethod meth
 }
 
 void BM_Eets_n2_K3(benchmark::State& s) { run_planner(s, PlanningMode::centralised, PlanningMethod::eets, 2, 3); }
+/// n = 2 with r2 turned by 0.3 rad: the robots' trees share no heading runs (in the default
+/// layout both start at heading 0 and the second tree reuses the first one's cos/sin).
+void BM_Eets_n2_K3_other_heading(benchmark::State& state) {
+  PlanningProblem problem = layout(2, 3);
+  problem.robots[1].pose.phi = 0.3;
+  const auto planner = make_planner(PlanningMode::centralised, PlanningMethod::eets);
+  PlanResult result;
+  for (auto _ : state) {
+    result = planner->plan(problem, Deadline::none());
+    benchmark::DoNotOptimize(result);
+  }
+  if (!result.ok()) state.SkipWithError(result.message.c_str());
+  state.counters["evaluations"] = benchmark::Counter(static_cast<double>(result.evaluations));
+  state.counters["objective"] = benchmark::Counter(result.objective);
+  state.SetLabel(to_string(result.status));
+}
 void BM_Eets_n2_K9(benchmark::State& s) { run_planner(s, PlanningMode::centralised, PlanningMethod::eets, 2, 9); }
 void BM_Eets_n3_K3(benchmark::State& s) { run_planner(s, PlanningMode::centralised, PlanningMethod::eets, 3, 3); }
 void BM_Eets_n4_K3(benchmark::State& s) { run_planner(s, PlanningMode::centralised, PlanningMethod::eets, 4, 3); }
@@ -139,6 +155,7 @@ void BM_BruteForce_n2_K3(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_Eets_n2_K3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Eets_n2_K3_other_heading)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Eets_n2_K9)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Eets_n3_K3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Eets_n4_K3)->Unit(benchmark::kMicrosecond);

@@ -27,6 +27,7 @@ void add_planner_overrides(CLI::App* cmd, vantage::cli::PlannerOverrides& o) {
 int main(int argc, char** argv) {
   CLI::App app{"Vantage: trajectory planning for multiple robots in bearing-only target localisation"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "vantage 0.1.0");
 
   vantage::cli::PlannerOverrides plan_overrides;
   std::string plan_scenario;

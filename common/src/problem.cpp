@@ -87,21 +87,6 @@ PlanningProblem make_problem(const Scenario& scenario, const std::vector<Pose>& 
   return make_problem(scenario, all, poses, state);
 }
 
-double lambda_min(const Sym2& m) {
-  const double mean = 0.5 * (m.xx + m.yy);
-  const double half_diff = 0.5 * (m.xx - m.yy);
-  return mean - std::sqrt(half_diff * half_diff + m.xy * m.xy);
-}
-
-double target_score(ObjectiveKind kind, const Sym2& m) {
-  switch (kind) {
-    case ObjectiveKind::min_eig: return lambda_min(m);
-    case ObjectiveKind::logdet: return std::log(m.xx * m.yy - m.xy * m.xy);
-    case ObjectiveKind::trace_cov: return -(m.xx + m.yy) / (m.xx * m.yy - m.xy * m.xy);
-  }
-  return lambda_min(m);
-}
-
 SequenceOutcome simulate_sequence(const PlanningProblem& problem, std::size_t robot,
                                   const RobotSequence& sequence) {
   const PlanningRobot& r = problem.robots.at(robot);

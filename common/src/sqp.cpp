@@ -196,11 +196,10 @@ void SqpModel::constraints(const double* x, double* values, double* jacobian) co
 }
 
 double SqpModel::model_objective(const double* x) const {
-  std::vector<double> values(constraints_);
-  std::vector<double> y(x, x + dim_);
-  // lambda_min >= t is row 2j and 2j+1 with t = 0: recompute lambda_min directly instead.
+  // Reads the N*n turn rates only (x[dim - 1] = t may be absent): trajectories() never
+  // touches t. (It used to copy all dim values, reading one past a turn-rate-only array.)
   std::vector<Trajectory> traj;
-  trajectories(y.data(), traj, false);
+  trajectories(x, traj, false);
   std::vector<Sym2> info(m_);
   for (std::size_t j = 0; j < m_; ++j) info[j] = Sym2::from(problem_.targets[j].information);
   const auto delta = static_cast<std::size_t>(problem_.substeps);

@@ -20,7 +20,6 @@ void add_process_flags(CLI::App& app, ProcessFlags& flags) {
                  "deploy/profiles/udp-multihost.xml for real hosts). Also VANTAGE_DDS_PROFILE.");
   app.add_option("--mode", flags.mode, "Override planner.mode: centralised | decentralised");
   app.add_option("--method", flags.method, "Override planner.method: eets | eets+sqp");
-  app.add_flag("--verbose", flags.verbose, "Log every rejected sample and peer change");
   app.add_flag("--realtime", flags.realtime,
                "Pace steps by the wall clock (step_duration each) instead of lockstep; late "
                "observations are fused at the next step. Every process of a run must agree.");

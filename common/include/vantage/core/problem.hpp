@@ -11,6 +11,7 @@
 // each robot's contribution is summed over its prediction steps first, in step order; the
 // terminal information is then I_j(k) + A_1j + A_2j + ... left to right in robot order.
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -56,14 +57,28 @@ struct PlanningProblem {
 
 // --- Objectives -----------------------------------------------------------------------
 
+// Inline (header) definitions so that the planners' inner loops inline them; every caller,
+// evaluate_plan included, runs the same operations in the same order, hence the same bits.
+
 /// Smallest eigenvalue of a symmetric 2x2: (a+c)/2 - sqrt(((a-c)/2)^2 + b^2).
-[[nodiscard]] double lambda_min(const Sym2& m);
+[[nodiscard]] inline double lambda_min(const Sym2& m) {
+  const double mean = 0.5 * (m.xx + m.yy);
+  const double half_diff = 0.5 * (m.xx - m.yy);
+  return mean - std::sqrt(half_diff * half_diff + m.xy * m.xy);
+}
 
 /// Per-target score that the objective maximises the minimum of (SPEC §5):
 ///   min_eig   -> lambda_min(I)          (the reference, eq. 16)
 ///   logdet    -> log det I
 ///   trace_cov -> -trace(I^-1)           (minimising the covariance trace)
-[[nodiscard]] double target_score(ObjectiveKind kind, const Sym2& information);
+[[nodiscard]] inline double target_score(ObjectiveKind kind, const Sym2& m) {
+  switch (kind) {
+    case ObjectiveKind::min_eig: return lambda_min(m);
+    case ObjectiveKind::logdet: return std::log(m.xx * m.yy - m.xy * m.xy);
+    case ObjectiveKind::trace_cov: return -(m.xx + m.yy) / (m.xx * m.yy - m.xy * m.xy);
+  }
+  return lambda_min(m);
+}
 
 // --- Reference evaluation of a plan ---------------------------------------------------
 

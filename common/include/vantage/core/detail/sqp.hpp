@@ -43,7 +43,8 @@ class SqpModel {
   /// row-major Jacobian dc/dx (constraint_count() x dimension()).
   void constraints(const double* x, double* values, double* jacobian) const;
 
-  /// Model objective min_j lambda_min(I_j) at x (for tests and for the seed's t).
+  /// Model objective min_j lambda_min(I_j) at the turn rates x[0 .. dimension()-2] (for tests
+  /// and for the seed's t); x[dimension()-1] (t) is not read and need not exist.
   [[nodiscard]] double model_objective(const double* x) const;
 
  private:

@@ -21,11 +21,10 @@ struct ProcessFlags {
   std::string profile;  ///< Fast DDS XML profile file; empty = built-in localhost-only
   std::string mode;     ///< override of planner.mode
   std::string method;   ///< override of planner.method
-  bool verbose = false;
   bool realtime = false;  ///< pace steps by the wall clock (step_duration) instead of lockstep
 };
 
-/// Adds --scenario, --domain, --dds-profile, --mode, --method, --verbose.
+/// Adds --scenario, --domain, --dds-profile, --mode, --method, --realtime.
 void add_process_flags(CLI::App& app, ProcessFlags& flags);
 
 /// Loads the scenario and applies --mode/--method. Throws ScenarioError or
