@@ -42,7 +42,7 @@ FusedState fuse(const FusedState& state, std::vector<FusionInput> inputs, int ne
   auto it = inputs.begin();
   for (std::size_t j = 0; j < m; ++j) {
     const TargetBelief& prior = state.targets[j];
-    Eigen::Matrix2d info = prior.information;
+    Sym2 info = Sym2::from(prior.information);
     Eigen::Vector2d weighted_innovation = Eigen::Vector2d::Zero();
     bool any = false;
     for (; it != inputs.end() && it->target == j; ++it) {
@@ -53,15 +53,11 @@ FusedState fuse(const FusedState& state, std::vector<FusionInput> inputs, int ne
         throw std::invalid_argument("fuse: robot " + std::to_string(it->robot) +
                                     " stands on the estimate of target " + prior.id);
       }
+      // The expression the planners use, so planned and fused information agree exactly.
+      add_bearing_information(dx, dy, r2, it->sigma, info);
       const double hx = -dy / r2;
       const double hy = dx / r2;
       const double s2 = it->sigma * it->sigma;
-      // Same expression as observation_information(), so planning and fusion agree.
-      info(0, 0) += (hx * hx) / s2;
-      const double ixy = (hx * hy) / s2;
-      info(0, 1) += ixy;
-      info(1, 0) += ixy;
-      info(1, 1) += (hy * hy) / s2;
       const double predicted = bearing(it->pose, prior.estimate);
       const double mu = wrap_angle(it->bearing - predicted);
       weighted_innovation.x() += hx * mu / s2;
@@ -70,11 +66,11 @@ FusedState fuse(const FusedState& state, std::vector<FusionInput> inputs, int ne
     }
     if (!any) continue;  // nothing about target j this step: belief unchanged, bit for bit
     // I^-1 g for a symmetric 2x2, written out (Eigen's inverse() is the same cofactor form).
-    const double det = info(0, 0) * info(1, 1) - info(0, 1) * info(0, 1);
+    const double det = info.xx * info.yy - info.xy * info.xy;
     Eigen::Vector2d delta;
-    delta.x() = (info(1, 1) * weighted_innovation.x() - info(0, 1) * weighted_innovation.y()) / det;
-    delta.y() = (info(0, 0) * weighted_innovation.y() - info(0, 1) * weighted_innovation.x()) / det;
-    next.targets[j].information = info;
+    delta.x() = (info.yy * weighted_innovation.x() - info.xy * weighted_innovation.y()) / det;
+    delta.y() = (info.xx * weighted_innovation.y() - info.xy * weighted_innovation.x()) / det;
+    next.targets[j].information = info.matrix();
     next.targets[j].estimate = prior.estimate + delta;
   }
   return next;

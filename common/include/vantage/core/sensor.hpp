@@ -50,6 +50,18 @@ struct Sym2 {
 [[nodiscard]] Sym2 observation_information(const SensorSpec& sensor, const Pose& robot,
                                            const Eigen::Vector2d& target);
 
+/// Adds H^T H / sigma^2 for the offset (dx, dy) = target - robot, r2 = dx^2 + dy^2 > 0: the
+/// one expression of a bearing's information (the filter, the planners and their fast
+/// paths all call it, so they agree to the last bit).
+inline void add_bearing_information(double dx, double dy, double r2, double sigma, Sym2& acc) {
+  const double hx = -dy / r2;
+  const double hy = dx / r2;
+  const double s2 = sigma * sigma;
+  acc.xx += (hx * hx) / s2;
+  acc.xy += (hx * hy) / s2;
+  acc.yy += (hy * hy) / s2;
+}
+
 /// The one definition of a bearing's information, with explicit coordinates so that the
 /// planners' inner loops inline it. Adds H^T H / sigma^2 to `acc` and returns true when the
 /// target is visible; returns false and leaves `acc` alone otherwise. `fov_half` is fov/2.
@@ -61,12 +73,7 @@ inline bool accumulate_information(double rx, double ry, double rphi, double tx,
   const double r = std::sqrt(r2);
   if (!(r > 0.0) || r > range) return false;
   if (std::fabs(wrap_angle(std::atan2(dy, dx) - rphi)) > fov_half) return false;
-  const double hx = -dy / r2;
-  const double hy = dx / r2;
-  const double s2 = sigma * sigma;
-  acc.xx += (hx * hx) / s2;
-  acc.xy += (hx * hy) / s2;
-  acc.yy += (hy * hy) / s2;
+  add_bearing_information(dx, dy, r2, sigma, acc);
   return true;
 }
 

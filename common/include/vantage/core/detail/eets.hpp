@@ -96,13 +96,7 @@ inline bool accumulate_information_fast(double rx, double ry, double rphi, doubl
     }
     if (reference && std::fabs(wrap_angle(std::atan2(dy, dx) - rphi)) > fov.half) return false;
   }
-  // The information expression of accumulate_information, operation for operation.
-  const double hx = -dy / r2;
-  const double hy = dx / r2;
-  const double s2 = sigma * sigma;
-  acc.xx += (hx * hx) / s2;
-  acc.xy += (hx * hy) / s2;
-  acc.yy += (hy * hy) / s2;
+  add_bearing_information(dx, dy, r2, sigma, acc);  // the reference expression
   return true;
 }
 
