@@ -104,12 +104,10 @@ void SqpModel::constraints(const double* x, double* values, double* jacobian) co
     const auto& e = problem_.targets[b.target].estimate;
     const double dx = e.x() - p.x, dy = e.y() - p.y;
     const double r2 = dx * dx + dy * dy;
-    const double u = -dy / r2, w = dx / r2;
-    const double s2 = robot.spec.sensor.bearing_sigma * robot.spec.sensor.bearing_sigma;
-    info[b.target].xx += u * u / s2;
-    info[b.target].xy += u * w / s2;
-    info[b.target].yy += w * w / s2;
+    add_bearing_information(dx, dy, r2, robot.spec.sensor.bearing_sigma, info[b.target]);
     if (!jacobian) continue;
+    const double u = -dy / r2, w = dx / r2;  // H = (u, w)
+    const double s2 = robot.spec.sensor.bearing_sigma * robot.spec.sensor.bearing_sigma;
     const double r4 = r2 * r2;
     const double du_dpx = -2.0 * dx * dy / r4, du_dpy = 1.0 / r2 - 2.0 * dy * dy / r4;
     const double dw_dpx = -1.0 / r2 + 2.0 * dx * dx / r4, dw_dpy = 2.0 * dx * dy / r4;
@@ -209,11 +207,7 @@ double SqpModel::model_objective(const double* x) const {
     const auto& e = problem_.targets[b.target].estimate;
     const double dx = e.x() - p.x, dy = e.y() - p.y;
     const double r2 = dx * dx + dy * dy;
-    const double u = -dy / r2, w = dx / r2;
-    const double s2 = robot.spec.sensor.bearing_sigma * robot.spec.sensor.bearing_sigma;
-    info[b.target].xx += u * u / s2;
-    info[b.target].xy += u * w / s2;
-    info[b.target].yy += w * w / s2;
+    add_bearing_information(dx, dy, r2, robot.spec.sensor.bearing_sigma, info[b.target]);
   }
   double j_min = std::numeric_limits<double>::infinity();
   for (const auto& i : info) j_min = std::min(j_min, lambda_min(i));
