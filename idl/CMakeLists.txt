@@ -2,7 +2,8 @@
 #
 # The generated code lives only in the build tree (<build>/generated); it is regenerated
 # when vantage.idl changes. No -typeobject: Fast DDS 2.9 readers must not send XTypes type
-# information, or Cyclone DDS never delivers to them (see NOTES-fastdds.md).
+# information, or Cyclone DDS never delivers to them (docs/protocol.md, "Other DDS
+# implementations").
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
@@ -18,10 +19,11 @@ set(VANTAGE_IDL_GENERATED
 add_custom_command(
   OUTPUT ${VANTAGE_IDL_GENERATED}
   # fastddsgen fails (rc 255) when the output folder does not exist; -replace because it
-  # silently keeps existing files otherwise; -cs because identifiers are case-insensitive
-  # by default.
+  # silently keeps existing files otherwise. No -cs: in its default case-insensitive mode
+  # fastddsgen refuses identifiers that differ only in case, as other IDL 4 compilers do,
+  # so the build keeps vantage.idl portable (see also the test Idl.CompilesWithIdlc).
   COMMAND ${CMAKE_COMMAND} -E make_directory ${VANTAGE_IDL_OUTPUT_DIR}
-  COMMAND ${FASTDDSGEN_EXECUTABLE} -replace -cs -d ${VANTAGE_IDL_OUTPUT_DIR} ${VANTAGE_IDL_FILE}
+  COMMAND ${FASTDDSGEN_EXECUTABLE} -replace -d ${VANTAGE_IDL_OUTPUT_DIR} ${VANTAGE_IDL_FILE}
   DEPENDS ${VANTAGE_IDL_FILE}
   COMMENT "Generating DDS types from idl/vantage.idl (fastddsgen)"
   VERBATIM)

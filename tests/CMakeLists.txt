@@ -17,6 +17,7 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
   add_subdirectory(integration)
 endif()
+add_subdirectory(interop)
 
 # Component tests: node logic (agent, planner, world) driven through in-memory messages and
 # a fake clock, without DDS.

@@ -131,7 +131,7 @@ vantage_msgs::Observations observation(const std::string& robot, int k, double x
   s.pose().y(y);
   s.pose().phi(phi);
   for (auto& [target, bearing] : bearings) {
-    vantage_msgs::Bearing b;
+    vantage_msgs::BearingSample b;
     b.target_id(target);
     b.bearing(bearing);
     s.bearings().push_back(std::move(b));

@@ -313,10 +313,10 @@ TEST(Convert, IdlFieldsCarryTheCoreValues) {
   EXPECT_BITS(obs.bearings()[1].bearing(), -kPi);
 
   const vantage_msgs::Targets targets = to_idl(sample_targets());
-  ASSERT_EQ(targets.targets().size(), 2U);
-  EXPECT_BITS(targets.targets()[0].info_xx(), 1.0);
-  EXPECT_BITS(targets.targets()[0].info_xy(), 1.4142135623730951);
-  EXPECT_BITS(targets.targets()[0].info_yy(), 4.0);
+  ASSERT_EQ(targets.beliefs().size(), 2U);
+  EXPECT_BITS(targets.beliefs()[0].info_xx(), 1.0);
+  EXPECT_BITS(targets.beliefs()[0].info_xy(), 1.4142135623730951);
+  EXPECT_BITS(targets.beliefs()[0].info_yy(), 4.0);
 
   const vantage_msgs::Clock clock = to_idl(sample_clock());
   EXPECT_EQ(clock.live_robots(), (std::vector<std::string>{"r1", "r2"}));
@@ -334,7 +334,7 @@ TEST(Convert, InformationIsRebuiltSymmetric) {
   belief.info_xx(2.0);
   belief.info_xy(-0.5);
   belief.info_yy(3.0);
-  sample.targets().push_back(belief);
+  sample.beliefs().push_back(belief);
   const TargetsMsg msg = from_idl(sample);
   ASSERT_EQ(msg.targets.size(), 1U);
   EXPECT_BITS(msg.targets[0].information(0, 1), -0.5);

@@ -25,7 +25,7 @@ vantage_msgs::RobotDescription to_idl(const RobotSpec& description) {
   out.pose(pose_to_idl(description.pose));
   out.speed(description.speed);
   out.max_turn_rate(description.max_turn_rate);
-  vantage_msgs::Sensor sensor;
+  vantage_msgs::SensorSpec sensor;
   sensor.fov(description.sensor.fov);
   sensor.range(description.sensor.range);
   sensor.bearing_sigma(description.sensor.bearing_sigma);
@@ -52,7 +52,7 @@ vantage_msgs::Observations to_idl(const ObservationsMsg& msg) {
   out.pose(pose_to_idl(msg.pose));
   out.bearings().reserve(msg.bearings.size());
   for (const BearingSample& b : msg.bearings) {
-    vantage_msgs::Bearing bearing;
+    vantage_msgs::BearingSample bearing;
     bearing.target_id(b.target_id);
     bearing.bearing(b.bearing);
     out.bearings().push_back(std::move(bearing));
@@ -66,7 +66,7 @@ ObservationsMsg from_idl(const vantage_msgs::Observations& sample) {
   out.k = sample.k();
   out.pose = pose_from_idl(sample.pose());
   out.bearings.reserve(sample.bearings().size());
-  for (const vantage_msgs::Bearing& b : sample.bearings()) {
+  for (const vantage_msgs::BearingSample& b : sample.bearings()) {
     out.bearings.push_back(BearingSample{b.target_id(), b.bearing()});
   }
   return out;
@@ -100,7 +100,7 @@ vantage_msgs::Targets to_idl(const TargetsMsg& msg) {
   vantage_msgs::Targets out;
   out.source(msg.source);
   out.k(msg.k);
-  out.targets().reserve(msg.targets.size());
+  out.beliefs().reserve(msg.targets.size());
   for (const TargetBelief& t : msg.targets) {
     vantage_msgs::TargetBelief belief;
     belief.id(t.id);
@@ -109,7 +109,7 @@ vantage_msgs::Targets to_idl(const TargetsMsg& msg) {
     belief.info_xx(t.information(0, 0));
     belief.info_xy(t.information(0, 1));
     belief.info_yy(t.information(1, 1));
-    out.targets().push_back(std::move(belief));
+    out.beliefs().push_back(std::move(belief));
   }
   out.fused().reserve(msg.fused.size());
   for (const FusedSample& f : msg.fused) {
@@ -125,8 +125,8 @@ TargetsMsg from_idl(const vantage_msgs::Targets& sample) {
   TargetsMsg out;
   out.source = sample.source();
   out.k = sample.k();
-  out.targets.reserve(sample.targets().size());
-  for (const vantage_msgs::TargetBelief& t : sample.targets()) {
+  out.targets.reserve(sample.beliefs().size());
+  for (const vantage_msgs::TargetBelief& t : sample.beliefs()) {
     TargetBelief belief;
     belief.id = t.id();
     belief.estimate = Eigen::Vector2d(t.x(), t.y());
