@@ -24,8 +24,13 @@ packages=(
   libcli11-dev libspdlog-dev libfmt-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
-  # network namespaces (ip, unshare) and process tools (pgrep) used by the tests
-  iproute2 util-linux procps
+  # tools the test, deploy and bench scripts call (the rest, e.g. awk, sed, timeout, mktemp,
+  # is in every Debian install):
+  #   jq (records in the integration tests), procps (pgrep, ps), util-linux (setsid,
+  #   unshare), iproute2 (ip), python3 (bench/make_tables.py, standard library only),
+  #   cyclonedds-tools (idlc: the Idl.CompilesWithIdlc interop test), nftables (nft: packet
+  #   loss inside a network namespace), tcpdump (deploy/check-loopback.sh --count-offhost)
+  jq procps util-linux iproute2 python3 cyclonedds-tools nftables tcpdump
 )
 
 missing=()
