@@ -12,9 +12,11 @@ vantage_set_warnings(vantage_bench_planner)
 # Per-step latency of the lockstep protocol over DDS against the real vantage_planner process
 # (a plain program printing a table; not a test). Run by hand:
 #   ./build/bin/vantage_bench_dds --runs 5        # DDS domains 200..204, localhost only
+# bench/make_tables.py runs them (and bench/dds_run_times.sh) and rewrites the README tables.
 if(TARGET vantage_dds AND TARGET vantage_agent_logic)
   add_executable(vantage_bench_dds bench_dds.cpp)
-  target_link_libraries(vantage_bench_dds PRIVATE vantage_dds vantage_core vantage_agent_logic)
+  target_link_libraries(vantage_bench_dds PRIVATE vantage_dds vantage_core vantage_agent_logic
+    nlohmann_json::nlohmann_json)
   target_compile_definitions(vantage_bench_dds PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   vantage_set_warnings(vantage_bench_dds)
   # The bench starts the planner found next to itself.

@@ -7,6 +7,7 @@
 //   build/bin/vantage_bench_dds --runs 5 --domain 200 --scenario scenarios/default.yaml
 //   build/bin/vantage_bench_dds --buses one            # one Bus for every role (see below)
 //   build/bin/vantage_bench_dds --method eets+sqp      # passed on to the planner
+//   build/bin/vantage_bench_dds --json out.json        # also write the table as JSON
 //
 // What it does, per run (run i uses DDS domain D+i, D = --domain, 200 by default; 200..215):
 //   1. fork/exec <dir of this executable>/vantage_planner --scenario F --domain D+i (found
@@ -31,7 +32,13 @@
 //   5. publishes the final clock (finished) and waits for the planner to exit (status 0).
 // Printed: p50/p90/p99/max/mean of latency over k = 1..T-1 of all runs, the planner's own
 // solve time (PlanMsg::seconds), their difference (transport + fusion + scheduling), and
-// the slowest steps.
+// the slowest steps. With --json FILE the same rows are also written to FILE as one JSON
+// object (what bench/make_tables.py reads):
+//   {"scenario": name, "method": "eets", "runs": 5, "steps": 80,
+//    "rows": {"latency_plans": {"n": .., "p50": .., "p90": .., "p99": .., "max": .., "mean": ..},
+//             "latency_targets": {..}, "solve": {..}, "overhead": {..},
+//             "warmup_latency": {..}, "warmup_solve": {..}, "last_targets": {..}}}
+// in milliseconds.
 
 #include <sys/types.h>
 #include <sys/wait.h>
@@ -46,17 +53,21 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <numeric>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "vantage/agent/agent_node.hpp"
@@ -83,15 +94,17 @@ struct Flags {
   bool one_bus = false;
   std::string method;  // empty: the scenario's
   int top = 5;
+  std::string json;    // empty: no JSON output
 };
 
 [[noreturn]] void usage(int rc) {
   std::cout << "usage: vantage_bench_dds [--scenario F] [--runs N] [--domain D] [--buses per-role|one]\n"
-               "                         [--method eets|eets+sqp] [--top N]\n"
+               "                         [--method eets|eets+sqp] [--top N] [--json FILE]\n"
                "  Starts the real vantage_planner (next to this executable) on domains D..D+N-1\n"
                "  (default 200.., each within 200..215), plays world and agents over DDS\n"
                "  (localhost-only built-in profile) and prints the per-step latency\n"
-               "  observations(k) published -> plan(k) received.\n";
+               "  observations(k) published -> plan(k) received. --json FILE also writes the\n"
+               "  table as JSON (milliseconds).\n";
   std::exit(rc);
 }
 
@@ -112,6 +125,7 @@ Flags parse(int argc, char** argv) {
     else if (a == "--domain") f.domain = std::stoi(value());
     else if (a == "--method") f.method = value();
     else if (a == "--top") f.top = std::stoi(value());
+    else if (a == "--json") f.json = value();
     else if (a == "--buses") {
       const std::string b = value();
       if (b != "per-role" && b != "one") usage(2);
@@ -448,12 +462,43 @@ double percentile(std::vector<double> v, double p) {  // nearest rank
   return v[std::clamp<std::size_t>(rank, 1, v.size()) - 1];
 }
 
-void row(const std::string& name, const std::vector<double>& v) {
-  const double mean = v.empty() ? 0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
-  std::cout << "| " << std::left << std::setw(44) << name << std::right << " | " << std::setw(4) << v.size();
-  for (double x : {percentile(v, 50), percentile(v, 90), percentile(v, 99), percentile(v, 100), mean})
+/// One row of the table: nearest-rank percentiles, maximum and mean of `v`.
+struct Summary {
+  std::size_t n = 0;
+  double p50 = 0, p90 = 0, p99 = 0, max = 0, mean = 0;
+};
+
+Summary summarise(const std::vector<double>& v) {
+  Summary s;
+  s.n = v.size();
+  s.p50 = percentile(v, 50);
+  s.p90 = percentile(v, 90);
+  s.p99 = percentile(v, 99);
+  s.max = percentile(v, 100);
+  s.mean = v.empty() ? 0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+  return s;
+}
+
+void row(const std::string& name, const Summary& s) {
+  std::cout << "| " << std::left << std::setw(44) << name << std::right << " | " << std::setw(4) << s.n;
+  for (double x : {s.p50, s.p90, s.p99, s.max, s.mean})
     std::cout << " | " << std::setw(8) << std::fixed << std::setprecision(3) << x;
   std::cout << " |\n";
+}
+
+void write_json(const std::string& path, const vantage::Scenario& scenario, int runs,
+                const std::vector<std::pair<std::string, Summary>>& rows) {
+  nlohmann::ordered_json out;
+  out["scenario"] = scenario.name;
+  out["method"] = vantage::to_string(scenario.planner.method);
+  out["runs"] = runs;
+  out["steps"] = scenario.steps;
+  nlohmann::ordered_json& table = out["rows"] = nlohmann::ordered_json::object();
+  for (const auto& [key, s] : rows)
+    table[key] = {{"n", s.n}, {"p50", s.p50}, {"p90", s.p90}, {"p99", s.p99}, {"max", s.max}, {"mean", s.mean}};
+  std::ofstream file(path);
+  file << out.dump() << "\n";
+  if (!file) throw std::runtime_error("cannot write " + path);
 }
 
 }  // namespace
@@ -512,13 +557,22 @@ int main(int argc, char** argv) {
     std::cout << "\n| " << std::left << std::setw(44) << "[ms], steps k = 1.." + std::to_string(scenario.steps - 1) + " of all runs"
               << std::right << " |    n |      p50 |      p90 |      p99 |      max |     mean |\n"
               << "|" << std::string(46, '-') << "|-----:|---------:|---------:|---------:|---------:|---------:|\n";
-    row("latency: observations(k) -> all plan(k)", lat);
-    row("latency: observations(k) -> targets(k)", tgt);
-    row("planner solve time (PlanMsg.seconds)", solve);
-    row("latency - solve (DDS, fusion, scheduling)", over);
-    row("warm-up k = 0: observations -> all plan(0)", warm);
-    row("warm-up k = 0: solve", warm_solve);
-    row("last k = " + std::to_string(scenario.steps) + " (fuse only): -> targets", last);
+    // (JSON key, table label, samples) of every row.
+    const std::vector<std::tuple<std::string, std::string, const std::vector<double>*>> rows = {
+        {"latency_plans", "latency: observations(k) -> all plan(k)", &lat},
+        {"latency_targets", "latency: observations(k) -> targets(k)", &tgt},
+        {"solve", "planner solve time (PlanMsg.seconds)", &solve},
+        {"overhead", "latency - solve (DDS, fusion, scheduling)", &over},
+        {"warmup_latency", "warm-up k = 0: observations -> all plan(0)", &warm},
+        {"warmup_solve", "warm-up k = 0: solve", &warm_solve},
+        {"last_targets", "last k = " + std::to_string(scenario.steps) + " (fuse only): -> targets", &last},
+    };
+    std::vector<std::pair<std::string, Summary>> summaries;
+    for (const auto& [key, label, samples] : rows) {
+      summaries.emplace_back(key, summarise(*samples));
+      row(label, summaries.back().second);
+    }
+    if (!flags.json.empty()) write_json(flags.json, scenario, flags.runs, summaries);
 
     std::vector<StepSample> sorted;
     for (const auto& s : all)

@@ -4,7 +4,11 @@
 # centralised EETS+SQP. Not a test; prints a Markdown table (min / median / max seconds).
 #
 # Usage (from anywhere):
-#   bench/dds_run_times.sh [BIN_DIR] [N]
+#   bench/dds_run_times.sh [--json FILE] [BIN_DIR] [N]
+#     --json FILE  also write the results to FILE as one JSON object (bench/make_tables.py
+#                  reads it): {"scenario": S, "runs": N, "cores": C, "configurations":
+#                  [{"name": "centralised", "flags": "", "seconds": [...], "min": ..,
+#                  "median": .., "max": ..}, ...]}
 #     BIN_DIR  directory holding vantage and the three processes (default: build/bin)
 #     N        runs per configuration (default 5, at most 16); run i uses DDS domain 200+i
 #   SCENARIO=scenarios/three-robots.yaml bench/dds_run_times.sh build/bin 3
@@ -14,6 +18,12 @@
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+json=""
+if [[ "${1:-}" == --json ]]; then
+  [[ -n "${2:-}" ]] || { echo "dds_run_times.sh: --json needs a file" >&2; exit 2; }
+  json="$(realpath -m -- "$2")"
+  shift 2
+fi
 bin="${1:-build/bin}"
 n="${2:-5}"
 scenario="${SCENARIO:-scenarios/default.yaml}"
@@ -32,6 +42,7 @@ tmp="$(mktemp -d /tmp/vantage-run-times.XXXXXX)"
 if [[ "${KEEP:-0}" != 1 ]]; then trap 'rm -rf "$tmp"' EXIT; fi
 
 configs=("centralised|" "decentralised|--mode decentralised" "eets+sqp|--method eets+sqp")
+entries=()
 
 echo "vantage run --scenario $scenario --quiet: whole-run wall time including process start"
 echo "($n runs each, DDS domains 200..$((200 + n - 1)), localhost-only, $(nproc) cores, bin $bin)"
@@ -59,4 +70,13 @@ for cfg in "${configs[@]}"; do
   max=$(tail -n1 <<<"$sorted")
   median=$(awk '{ v[NR] = $1 } END { if (NR % 2) printf "%.3f", v[(NR + 1) / 2]; else printf "%.3f", (v[NR / 2] + v[NR / 2 + 1]) / 2 }' <<<"$sorted")
   printf '| %-14s | %3d | %8s | %8s | %8s | %s |\n' "$name" "$n" "$min" "$median" "$max" "${times[*]}"
+  # Names, flags and numbers only (no quotes or backslashes), so printf writes valid JSON.
+  entries+=("$(printf '{"name": "%s", "flags": "%s", "seconds": [%s], "min": %s, "median": %s, "max": %s}' \
+    "$name" "${extra[*]}" "$(IFS=,; echo "${times[*]}")" "$min" "$median" "$max")")
 done
+if [[ -n "$json" ]]; then
+  printf '{"scenario": "%s", "runs": %d, "cores": %d, "configurations": [%s]}\n' "$scenario" "$n" "$(nproc)" \
+    "$(IFS=,; echo "${entries[*]}")" >"$json"
+  echo
+  echo "wrote $json"
+fi
