@@ -1,6 +1,6 @@
 # The reference scenario (default.yaml) planned decentralised: every robot maximises the
 # objective counting only its own future observations, on the shared fused estimates.
-# Schema: SPEC §7 and scenarios/README.md. Units: metres, seconds, radians.
+# Schema: docs/scenario.md. Units: metres, seconds, radians.
 #
 # The target priors (estimate, information) are the ones of the paper "Trajectory Planning
 # for Multiple Robots in Bearing-Only Target Localisation":

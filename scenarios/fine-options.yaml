@@ -1,6 +1,6 @@
 # The reference scenario (default.yaml) with a finer turn-rate grid: N_omega = 9 instead of 3.
 # Same robots, targets and priors (the paper's); compare plan quality and solver time.
-# Schema: SPEC §7 and scenarios/README.md. Units: metres, seconds, radians.
+# Schema: docs/scenario.md. Units: metres, seconds, radians.
 #
 # The target priors (estimate, information) are the ones of the paper "Trajectory Planning
 # for Multiple Robots in Bearing-Only Target Localisation":

@@ -2,7 +2,7 @@
 #   scout     fast and wide-angle but short-sighted and coarse, turns slowly
 #   surveyor  slow and agile, narrow field of view, long range, precise bearings
 #   generalist the reference robot of default.yaml
-# Schema: SPEC §7 and scenarios/README.md. Units: metres, seconds, radians.
+# Schema: docs/scenario.md. Units: metres, seconds, radians.
 
 name: heterogeneous
 seed: 23

@@ -2,7 +2,7 @@
 # with a third robot below the others and a third target to the south-east.
 # t1 and t2 carry the paper's priors; t3's prior is made up in the same spirit
 # (information [[2, -0.5], [-0.5, 1]]: eigenvalues 0.7929 / 2.2071, determinant 1.75).
-# Schema: SPEC §7 and scenarios/README.md. Units: metres, seconds, radians.
+# Schema: docs/scenario.md. Units: metres, seconds, radians.
 
 name: three-robots-three-targets
 seed: 11
