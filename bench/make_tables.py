@@ -1,0 +1,322 @@
+#!/usr/bin/env python3
+"""Regenerate the benchmark tables of README.md from the benchmarks' JSON output.
+
+    bench/make_tables.py                      # run every benchmark, rewrite README.md
+    bench/make_tables.py --only planner       # just the planner table (planner, dds, runs)
+    bench/make_tables.py --json-dir out/bench # also keep the raw JSON there
+    bench/make_tables.py --from out/bench     # no benchmark run: tables from saved JSON
+    bench/make_tables.py --dry-run            # print the tables, leave README.md alone
+
+Three tables, each between marker comments in README.md that this script owns
+(<!-- bench:NAME:begin --> ... <!-- bench:NAME:end -->; text outside them is never touched):
+
+  planner  build/bin/vantage_bench_planner (Google Benchmark, --benchmark_out JSON): median
+           wall time of --repetitions runs (min-max), leaves evaluated (the `evaluations`
+           counter). Joint plans, the paper's times and the aims are fixed columns below.
+  dds      build/bin/vantage_bench_dds --json, once with EETS and once with EETS + SQP:
+           per-step latency observations(k) -> every plan(k) and the planner's solve time.
+  runs     bench/dds_run_times.sh --json: wall time of whole `vantage run`s.
+
+Every DDS run uses the built-in localhost-only profile (nothing leaves the machine) on
+domains 200..215, as the benchmarks themselves document. Timings depend on the machine and
+its load; the tables say when and where they were measured.
+
+Standard library only; works with Debian's python3.
+"""
+
+import argparse
+import json
+import os
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+# Rows of the planner table: (benchmark, what, joint plans, leaves column, paper, aim).
+# Leaves "counter" reads the benchmark's `evaluations` counter; anything else is printed.
+# Paper: MATLAB times of the paper's Table I (2009 hardware).
+PLANNER_ROWS = [
+    ("BM_Eets_n2_K3", "EETS, n = 2, m = 2, N = 3, N_ω = 3 (default scenario)", "729", "counter", "0.12 s", "≤ 10 µs"),
+    ("BM_Eets_n2_K9", "EETS, n = 2, N_ω = 9", "531 441", "counter", "39.7 s", "≤ 0.5 ms"),
+    ("BM_Eets_n3_K3", "EETS, n = 3, m = 3, N_ω = 3", "19 683", "counter", "–", "–"),
+    ("BM_Eets_n4_K3", "EETS, n = 4, m = 4, N_ω = 3", "531 441", "counter", "–", "≤ 1 ms"),
+    ("BM_EetsSqp_n2_K3", "EETS + SQP (SLSQP), n = 2, N_ω = 3", "–", "–", "0.26–5.5 s", "≤ 10 ms"),
+    ("BM_Decentralised_Eets_n2_K3", "decentralised EETS, n = 2", "2 × 27", "counter", "0.05–0.08 s", "–"),
+    ("BM_BruteForce_n2_K3", "naive brute force, n = 2, N_ω = 3 (reference)", "729", "counter", "–", "–"),
+]
+
+TIME_UNITS = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
+
+
+def fail(message):
+    sys.exit("make_tables.py: " + message)
+
+
+def run(command, env=None):
+    """Runs a benchmark, its output going to our stderr (progress); fails loudly."""
+    print("make_tables.py: running " + " ".join(str(c) for c in command), file=sys.stderr, flush=True)
+    result = subprocess.run([str(c) for c in command], cwd=ROOT, stdout=sys.stderr,
+                            env=None if env is None else {**os.environ, **env})
+    if result.returncode != 0:
+        fail(f"{command[0]} exited with {result.returncode}")
+
+
+def read_json(path):
+    try:
+        with open(path, encoding="utf-8") as f:
+            return json.load(f)
+    except (OSError, ValueError) as e:
+        fail(f"cannot read benchmark output {path}: {e}")
+
+
+def grouped(number):
+    """123456 -> '123 456' (the README's digit grouping)."""
+    return f"{int(number):,}".replace(",", " ")
+
+
+def significant(value):
+    """About two significant digits: 8.9, 19, 0.20 (at least one decimal below 10)."""
+    if value >= 10:
+        return f"{value:.0f}"
+    return f"{value:.1f}" if value >= 1 else f"{value:.2f}"
+
+
+def duration(seconds, unit=None):
+    """A time in µs below 100 µs, else in ms below 1 s, else in s; unit forced if given."""
+    if unit is None:
+        unit = "µs" if seconds < 100e-6 else "ms" if seconds < 1.0 else "s"
+    scale = {"µs": 1e6, "ms": 1e3, "s": 1.0}[unit]
+    return significant(seconds * scale), unit
+
+
+def machine_note(cores, load, when):
+    return f"{cores} cores, load average {load:.1f} at the start, {when}"
+
+
+def load_average():
+    try:
+        return os.getloadavg()[0]
+    except OSError:
+        return float("nan")
+
+
+# ----------------------------------------------------------------------------- planner
+
+
+def planner_table(data, repetitions_hint):
+    runs = {}
+    for b in data.get("benchmarks", []):
+        if b.get("run_type", "iteration") != "iteration" or b.get("error_occurred"):
+            continue
+        name = b.get("run_name", b["name"]).split("/")[0]
+        unit = TIME_UNITS.get(b.get("time_unit", "ns"))
+        if unit is None:
+            fail(f"unknown time unit {b.get('time_unit')!r} in the planner benchmark output")
+        runs.setdefault(name, []).append((b["real_time"] * unit, b.get("evaluations")))
+    lines = [
+        "| one plan at k = 0 (exact optimum) | time | joint plans | leaves evaluated | paper (MATLAB, 2009) | aim |",
+        "|---|---|---|---|---|---|",
+    ]
+    repetitions = 0
+    for bench, what, joint, leaves, paper, aim in PLANNER_ROWS:
+        if bench not in runs:
+            fail(f"{bench} is missing from the planner benchmark output")
+        times = [t for t, _ in runs[bench]]
+        repetitions = max(repetitions, len(times))
+        median, unit = duration(statistics.median(times))
+        low, _ = duration(min(times), unit)
+        high, _ = duration(max(times), unit)
+        spread = f" ({low}–{high})" if len(times) > 1 and low != high else ""
+        if leaves == "counter":
+            counts = {e for _, e in runs[bench] if e is not None}
+            if len(counts) != 1:
+                fail(f"{bench}: expected one `evaluations` counter value, got {sorted(counts)}")
+            leaves = grouped(counts.pop())
+        lines.append(f"| {what} | {median} {unit}{spread} | {joint} | {leaves} | {paper} | {aim} |")
+    context = data.get("context", {})
+    load = context.get("load_avg", [load_average()])
+    when = context.get("date", "")[:10]
+    lines += [
+        "",
+        f"Median wall time of {repetitions or repetitions_hint} repetitions (min–max, left out where "
+        f"they round to the median), one core; "
+        f"{machine_note(context.get('num_cpus', os.cpu_count()), load[0] if load else float('nan'), when)}.",
+    ]
+    return lines
+
+
+def run_planner(build, repetitions, out):
+    exe = build / "bin" / "vantage_bench_planner"
+    if not exe.exists():
+        fail(f"{exe} not found (build first, or pass --build)")
+    wanted = "|".join(b for b, *_ in PLANNER_ROWS)
+    run([exe, f"--benchmark_filter=^({wanted})$", f"--benchmark_repetitions={repetitions}",
+         f"--benchmark_out={out}", "--benchmark_out_format=json"])
+
+
+# ----------------------------------------------------------------------------- dds
+
+
+def milliseconds(value):
+    return f"{value:.3f}" if value < 0.1 else f"{value:.2f}"
+
+
+def dds_table(eets, sqp, label, note):
+    steps = eets["steps"]
+    lines = [
+        f"| {label}, {eets['runs']} × {steps} steps [ms] | p50 | p90 | p99 | max |",
+        "|---|---|---|---|---|",
+    ]
+    rows = [
+        ("observations(k) published → every plan(k) received", eets, "latency_plans"),
+        ("of which the planner's own solve (EETS)", eets, "solve"),
+        ("same with EETS + SQP", sqp, "latency_plans"),
+        ("of which the planner's own solve (EETS + SQP)", sqp, "solve"),
+    ]
+    for what, data, key in rows:
+        row = data["rows"].get(key)
+        if row is None:
+            fail(f"no row {key!r} in the vantage_bench_dds output")
+        lines.append(f"| {what} | " + " | ".join(milliseconds(row[p]) for p in ("p50", "p90", "p99", "max")) + " |")
+    lines += ["", f"Steps k = 1 … {steps - 1} of every run; {note}."]
+    return lines
+
+
+def run_dds(build, scenario, runs, method, out):
+    exe = build / "bin" / "vantage_bench_dds"
+    if not exe.exists():
+        fail(f"{exe} not found (build with DDS, or pass --build)")
+    run([exe, "--scenario", scenario, "--runs", runs, "--method", method, "--json", out])
+
+
+# ----------------------------------------------------------------------------- runs
+
+RUN_LABELS = {
+    "centralised": "centralised EETS",
+    "decentralised": "decentralised EETS",
+    "eets+sqp": "centralised EETS + SQP",
+}
+
+
+def scenario_steps(path):
+    try:
+        match = re.search(r"^steps:\s*(\d+)", (ROOT / path).read_text(encoding="utf-8"), re.M)
+    except OSError:
+        match = None
+    return f" ({match.group(1)} steps)" if match else ""
+
+
+def runs_table(data, label, note):
+    lines = [
+        f"| whole `vantage run` of the {label}{scenario_steps(data['scenario'])}, process start included "
+        f"| min | median | max |",
+        "|---|---|---|---|",
+    ]
+    for config in data["configurations"]:
+        name = RUN_LABELS.get(config["name"], config["name"])
+        lines.append(f"| {name} | " + " | ".join(f"{config[k]:.2f} s" for k in ("min", "median", "max")) + " |")
+    runs = data["runs"]
+    lines += ["", f"{runs} run{'' if runs == 1 else 's'} each; {note}."]
+    return lines
+
+
+# ----------------------------------------------------------------------------- README
+
+
+def replace_block(text, name, lines):
+    begin, end = f"<!-- bench:{name}:begin -->", f"<!-- bench:{name}:end -->"
+    pattern = re.compile(re.escape(begin) + r"\n.*?" + re.escape(end), re.S)
+    if not pattern.search(text):
+        fail(f"README has no '{begin}' ... '{end}' block")
+    return pattern.sub(lambda _: begin + "\n" + "\n".join(lines) + "\n" + end, text, count=1)
+
+
+def scenario_label(path):
+    return f"{Path(path).stem} scenario"
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--build", type=Path, default=ROOT / "build", help="build directory (default: build)")
+    parser.add_argument("--readme", type=Path, default=ROOT / "README.md", help="file to rewrite (default: README.md)")
+    parser.add_argument("--only", default="planner,dds,runs", help="comma-separated tables: planner, dds, runs")
+    parser.add_argument("--from", dest="source", type=Path,
+                        help="read planner.json, dds-eets.json, dds-eets+sqp.json, runs.json from this directory "
+                             "instead of running the benchmarks")
+    parser.add_argument("--json-dir", type=Path, help="keep the benchmarks' raw JSON in this directory")
+    parser.add_argument("--repetitions", type=int, default=5, help="planner benchmark repetitions (default 5)")
+    parser.add_argument("--dds-runs", type=int, default=5, help="runs of each DDS benchmark (default 5, at most 16)")
+    parser.add_argument("--scenario", default="scenarios/default.yaml", help="scenario of the DDS benchmarks")
+    parser.add_argument("--dry-run", action="store_true", help="print the tables instead of rewriting the README")
+    args = parser.parse_args()
+
+    tables = [t.strip() for t in args.only.split(",") if t.strip()]
+    unknown = set(tables) - {"planner", "dds", "runs"}
+    if unknown:
+        fail(f"--only: unknown table(s) {', '.join(sorted(unknown))}; expected planner, dds, runs")
+    if not 1 <= args.dds_runs <= 16:
+        fail(f"--dds-runs must be 1..16 (DDS domains 200..215), got {args.dds_runs}")
+    if args.repetitions < 1:
+        fail(f"--repetitions must be >= 1, got {args.repetitions}")
+    build = args.build.resolve()
+
+    with tempfile.TemporaryDirectory(prefix="vantage-bench-") as tmp:
+        raw = Path(args.source or args.json_dir or tmp).resolve()
+        raw.mkdir(parents=True, exist_ok=True)
+        files = {"planner": raw / "planner.json", "eets": raw / "dds-eets.json",
+                 "sqp": raw / "dds-eets+sqp.json", "runs": raw / "runs.json", "notes": raw / "notes.json"}
+        # Where and when each DDS table was measured (its JSON does not say): measured now,
+        # or saved by the run that wrote the JSON (--from).
+        notes = read_json(files["notes"]) if args.source and files["notes"].exists() else {}
+
+        def note_for(table):
+            if not args.source:
+                notes[table] = machine_note(os.cpu_count(), load_average(), time.strftime("%Y-%m-%d"))
+            return notes.get(table, "machine and load not recorded")
+
+        if not args.source:
+            notes["scenario"] = args.scenario
+        label = scenario_label(notes.get("scenario", args.scenario))
+        blocks = {}
+        if "planner" in tables:
+            if not args.source:
+                run_planner(build, args.repetitions, files["planner"])
+            blocks["planner"] = planner_table(read_json(files["planner"]), args.repetitions)
+        if "dds" in tables:
+            note = note_for("dds")
+            if not args.source:
+                run_dds(build, args.scenario, args.dds_runs, "eets", files["eets"])
+                run_dds(build, args.scenario, args.dds_runs, "eets+sqp", files["sqp"])
+            eets, sqp = read_json(files["eets"]), read_json(files["sqp"])
+            blocks["dds"] = dds_table(eets, sqp, label, note)
+        if "runs" in tables:
+            note = note_for("runs")
+            if not args.source:
+                run([ROOT / "bench" / "dds_run_times.sh", "--json", files["runs"], build / "bin", args.dds_runs],
+                    env={"SCENARIO": args.scenario})
+            data = read_json(files["runs"])
+            blocks["runs"] = runs_table(data, scenario_label(data["scenario"]), note)
+        if not args.source:
+            files["notes"].write_text(json.dumps(notes) + "\n", encoding="utf-8")
+
+    if args.dry_run:
+        for name, lines in blocks.items():
+            print(f"<!-- bench:{name} -->\n" + "\n".join(lines) + "\n")
+        return
+    try:
+        text = args.readme.read_text(encoding="utf-8")
+    except OSError as e:
+        fail(f"cannot read {args.readme}: {e.strerror}")
+    for name, lines in blocks.items():
+        text = replace_block(text, name, lines)
+    args.readme.write_text(text, encoding="utf-8")
+    print(f"make_tables.py: rewrote the {', '.join(blocks)} table(s) of {args.readme}", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
