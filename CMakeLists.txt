@@ -28,6 +28,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_subdirectory(common)
+add_subdirectory(common/app)
 if(VANTAGE_BUILD_DDS)
   add_subdirectory(idl)
   add_subdirectory(common/dds)

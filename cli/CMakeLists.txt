@@ -4,10 +4,10 @@ file(GLOB VANTAGE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/
 add_library(vantage_cli_lib STATIC ${VANTAGE_CLI_SOURCES})
 target_include_directories(vantage_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vantage_cli_lib
-  PUBLIC vantage_core vantage_agent_logic vantage_planner_logic vantage_world_logic
+  PUBLIC vantage_core vantage_agent_logic vantage_planner_logic vantage_world_logic vantage_app
   PRIVATE nlohmann_json::nlohmann_json)
 vantage_set_warnings(vantage_cli_lib)
 
 add_executable(vantage main.cpp)
-target_link_libraries(vantage PRIVATE vantage_cli_lib CLI11::CLI11)
+target_link_libraries(vantage PRIVATE vantage_cli_lib vantage_app CLI11::CLI11)
 vantage_set_warnings(vantage)

@@ -1,16 +1,21 @@
 // vantage: the command users type. Thin: parse flags, call the subcommand library, map
-// errors to messages and exit codes (0 ok, 1 run failed, 2 bad input).
+// errors to log lines and exit codes (vantage/app/command_line.hpp: 0 ok, 1 run failed,
+// 2 bad input, 130 interrupted).
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <iostream>
 #include <optional>
 
+#include "vantage/app/command_line.hpp"
+#include "vantage/app/logging.hpp"
 #include "vantage/cli/check_command.hpp"
 #include "vantage/cli/plan_command.hpp"
 #include "vantage/cli/run_command.hpp"
 #include "vantage/cli/sim_command.hpp"
+#include "vantage/core/messages.hpp"
 #include "vantage/core/record.hpp"
 #include "vantage/core/scenario.hpp"
+#include "vantage/world/run_output.hpp"
 
 namespace {
 
@@ -28,6 +33,8 @@ int main(int argc, char** argv) {
   CLI::App app{"Vantage: trajectory planning for multiple robots in bearing-only target localisation"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "vantage 0.1.0");
+  // One threshold, whichever command sets it (only one command runs).
+  vantage::LogLevel log_level = vantage::LogLevel::info;
 
   vantage::cli::PlannerOverrides plan_overrides;
   std::string plan_scenario;
@@ -36,6 +43,7 @@ int main(int argc, char** argv) {
   plan->add_option("--scenario", plan_scenario, "Scenario file (YAML or JSON)")->required();
   add_planner_overrides(plan, plan_overrides);
   plan->add_option("--deadline", plan_deadline, "Stop the search after this many seconds");
+  vantage::app::add_log_level_option(*plan, log_level);
 
   vantage::cli::PlannerOverrides sim_overrides;
   std::string sim_scenario;
@@ -46,6 +54,7 @@ int main(int argc, char** argv) {
   sim->add_option("--out", sim_out, "Output directory for run.jsonl and plot.svg")->capture_default_str();
   sim->add_flag("--quiet", sim_quiet, "No progress line per step");
   add_planner_overrides(sim, sim_overrides);
+  vantage::app::add_log_level_option(*sim, log_level);
 
   vantage::cli::RunFlags run_flags;
   auto* run = app.add_subcommand(
@@ -54,13 +63,17 @@ int main(int argc, char** argv) {
   run->add_option("--mode", run_flags.mode, "centralised | decentralised (overrides the scenario)");
   run->add_option("--method", run_flags.method, "eets | eets+sqp (overrides the scenario)");
   run->add_option("--out", run_flags.out, "Output directory for run.jsonl and plot.svg")->capture_default_str();
-  run->add_option("--domain", run_flags.domain, "DDS domain id 0..232 (default: derived from the pid)")
-      ->check(CLI::Range(0, 232));
+  run->add_option("--domain", run_flags.domain,
+                  "DDS domain id 0.." + std::to_string(vantage::kMaxDomainId) + " (default: derived from the pid)")
+      ->check(CLI::Range(0, vantage::kMaxDomainId));
   run->add_option("--dds-profile", run_flags.profile, "Fast DDS XML profile (default: built-in localhost-only)");
   run->add_option("--plan-budget", run_flags.plan_budget, "Seconds allowed per plan (default: unlimited, exact)");
   run->add_flag("--quiet", run_flags.quiet, "No progress line per step");
   run->add_flag("--realtime", run_flags.realtime,
                 "Pace steps by the wall clock (step_duration each) instead of lockstep, as on real robots");
+  vantage::app::add_log_level_option(*run, run_flags.log_level)->description(
+      "Log messages from this level up, on stderr, here and in every process started: trace | debug | info | "
+      "warn | error | off");
 
   std::string check_scenario, check_record_path, check_compare;
   auto* check = app.add_subcommand(
@@ -72,12 +85,17 @@ int main(int argc, char** argv) {
   add_planner_overrides(check, check_overrides);
   vantage::cli::CheckOptions check_options;
   check->add_flag("--realtime", check_options.realtime, "The record is of a --realtime run");
+  vantage::app::add_log_level_option(*check, log_level);
 
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit = vantage::app::parse_command_line(app, argc, argv)) return *exit;
+  vantage::app::setup_logging("vantage", *run ? run_flags.log_level : log_level);
+  const vantage::Logger log = vantage::app::logger();
+  using vantage::app::exit_code::bad_input;
+  using vantage::app::exit_code::failed;
   try {
     if (*plan) {
       std::cout << vantage::cli::run_plan(plan_scenario, plan_overrides, plan_deadline) << "\n";
-      return 0;
+      return vantage::app::exit_code::ok;
     }
     if (*run) return vantage::cli::run_distributed(run_flags);
     if (*check) {
@@ -96,29 +114,29 @@ int main(int argc, char** argv) {
         std::cout << (same ? "records identical (timings aside): " : "records DIFFER: ") << check_record_path << " vs "
                   << check_compare << "\n";
       }
-      return report.ok() && same ? 0 : 1;
+      return report.ok() && same ? vantage::app::exit_code::ok : failed;
     }
     if (*sim) {
       const auto start = std::chrono::steady_clock::now();
       vantage::Scenario scenario = vantage::load_scenario(sim_scenario);
       vantage::cli::apply_overrides(scenario, sim_overrides);
-      const auto record = vantage::cli::simulate(scenario);
+      const auto record = vantage::cli::simulate(scenario, log);
       if (!sim_quiet)
-        for (const auto& line : record) std::cout << vantage::cli::progress_line(scenario, line) << "\n";
-      const auto outputs = vantage::cli::write_outputs(scenario, record, sim_out);
+        for (const auto& line : record) std::cout << vantage::world::progress_line(scenario, line) << "\n";
+      const auto outputs = vantage::world::write_outputs(scenario, record, sim_out);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       vantage::cli::print_summary(std::cout, scenario, record, wall, outputs);
-      return 0;
+      return vantage::app::exit_code::ok;
     }
   } catch (const vantage::ScenarioError& e) {
-    std::cerr << "vantage: " << e.what() << "\n";
-    return 2;
+    vantage::app::log_lines(log, vantage::LogLevel::error, e.what());
+    return bad_input;
   } catch (const std::invalid_argument& e) {
-    std::cerr << "vantage: " << e.what() << "\n";
-    return 2;
+    vantage::app::log_lines(log, vantage::LogLevel::error, e.what());
+    return bad_input;
   } catch (const std::exception& e) {
-    std::cerr << "vantage: " << e.what() << "\n";
-    return 1;
+    vantage::app::log_lines(log, vantage::LogLevel::error, e.what());
+    return failed;
   }
-  return 0;
+  return vantage::app::exit_code::ok;
 }

@@ -5,6 +5,6 @@ vantage_set_warnings(vantage_planner_logic)
 
 if(VANTAGE_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
   add_executable(vantage_planner main.cpp)
-  target_link_libraries(vantage_planner PRIVATE vantage_planner_logic vantage_node_runner CLI11::CLI11)
+  target_link_libraries(vantage_planner PRIVATE vantage_planner_logic vantage_node_runner vantage_app CLI11::CLI11)
   vantage_set_warnings(vantage_planner)
 endif()

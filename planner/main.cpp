@@ -1,35 +1,41 @@
 // vantage_planner: the central planner. Wiring only: flags -> PlannerNode -> DDS runner.
 #include <CLI/CLI.hpp>
+#include <exception>
 #include <optional>
+#include <stdexcept>
 
+#include "vantage/app/command_line.hpp"
+#include "vantage/app/logging.hpp"
 #include "vantage/core/scenario.hpp"
 #include "vantage/planner/planner_node.hpp"
 #include "vantage/runner/dds_runner.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Vantage central planner: fuses every robot's bearings (EIF) and plans all robots (EETS[+SQP])"};
-  vantage::runner::ProcessFlags flags;
+  namespace app = vantage::app;
+  namespace runner = vantage::runner;
+  CLI::App cli{"Vantage central planner: fuses every robot's bearings (EIF) and plans all robots (EETS[+SQP])"};
+  runner::ProcessFlags flags;
   std::optional<double> budget;
-  vantage::runner::add_process_flags(app, flags);
-  app.add_option("--plan-budget", budget, "Seconds allowed per plan (default: unlimited, exact)");
-  CLI11_PARSE(app, argc, argv);
-  const std::string prefix = "planner";
+  runner::add_process_flags(cli, flags);
+  cli.add_option("--plan-budget", budget, "Seconds allowed per plan (default: unlimited, exact)");
+  if (const auto exit = app::parse_command_line(cli, argc, argv)) return *exit;
+  app::setup_logging(vantage::kPlannerParticipantName, flags.log_level);
+  const vantage::Logger log = app::logger();
   try {
-    const vantage::Scenario scenario = vantage::runner::load_for_process(flags);
+    const vantage::Scenario scenario = runner::load_for_process(flags);
     if (scenario.planner.mode != vantage::PlanningMode::centralised)
-      throw std::invalid_argument("the scenario is decentralised: no planner process runs (agents plan alone)");
+      throw std::invalid_argument("the scenario is decentralised: no planner process runs (each agent plans itself)");
     vantage::planner::PlannerOptions options;
     options.method = scenario.planner.method;
     options.plan_budget_seconds = budget;
-    options.logger = [&](const std::string& m) { vantage::runner::log_line(prefix, m); };
+    options.logger = log;
     options.realtime = flags.realtime;
     vantage::planner::PlannerNode node(scenario, options);
-    vantage::runner::install_signal_handlers();
-    return vantage::runner::run_over_dds(
-        node, vantage::runner::run_options(vantage::runner::Role::planner, vantage::kPlannerParticipantName, flags,
-                                           scenario, prefix));
+    runner::install_signal_handlers();
+    return runner::run_over_dds(
+        node, runner::run_options(runner::Role::planner, vantage::kPlannerParticipantName, flags, scenario));
   } catch (const std::exception& e) {
-    vantage::runner::log_line(prefix, e.what());
-    return 2;
+    app::log_lines(log, vantage::LogLevel::error, e.what());
+    return app::exit_code::bad_input;
   }
 }

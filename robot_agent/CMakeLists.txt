@@ -6,6 +6,6 @@ vantage_set_warnings(vantage_agent_logic)
 
 if(VANTAGE_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
   add_executable(vantage_agent main.cpp)
-  target_link_libraries(vantage_agent PRIVATE vantage_agent_logic vantage_node_runner CLI11::CLI11)
+  target_link_libraries(vantage_agent PRIVATE vantage_agent_logic vantage_node_runner vantage_app CLI11::CLI11)
   vantage_set_warnings(vantage_agent)
 endif()

@@ -1,10 +1,10 @@
-add_library(vantage_world_logic STATIC src/world_node.cpp)
+add_library(vantage_world_logic STATIC src/world_node.cpp src/run_output.cpp)
 target_include_directories(vantage_world_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vantage_world_logic PUBLIC vantage_core)
 vantage_set_warnings(vantage_world_logic)
 
 if(VANTAGE_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
   add_executable(vantage_world main.cpp)
-  target_link_libraries(vantage_world PRIVATE vantage_world_logic vantage_node_runner CLI11::CLI11)
+  target_link_libraries(vantage_world PRIVATE vantage_world_logic vantage_node_runner vantage_app CLI11::CLI11)
   vantage_set_warnings(vantage_world)
 endif()

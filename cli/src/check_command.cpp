@@ -47,7 +47,6 @@ CheckReport check_record(const Scenario& scenario, const std::vector<RecordLine>
   std::vector<std::optional<Pose>> last_pose(scenario.robots.size());
   std::vector<std::optional<double>> last_omega(scenario.robots.size());
   std::map<std::pair<int, int>, Pose> pose_at;  // (robot, k): for late bearings (real time)
-  const auto planner = make_planner(scenario.planner.mode, scenario.planner.method);
   for (std::size_t li = 0; li < record.size(); ++li) {
     const RecordLine& line = record[li];
     ++rep.lines;

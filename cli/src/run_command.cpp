@@ -12,13 +12,17 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <string_view>
 #include <thread>
 #include <vector>
 
+#include "vantage/app/command_line.hpp"
+#include "vantage/app/logging.hpp"
 #include "vantage/cli/plan_command.hpp"
 #include "vantage/cli/sim_command.hpp"
 #include "vantage/core/record.hpp"
 #include "vantage/core/scenario.hpp"
+#include "vantage/world/run_output.hpp"
 
 namespace vantage::cli {
 
@@ -75,8 +79,17 @@ Child spawn(const std::string& label, const std::filesystem::path& exe, const st
   return c;
 }
 
+/// One line of a child's output, labelled: "[<label>] <line>". A log line of the child
+/// already starts with its label (the processes log as "[world] ...", "[agent r1] ...",
+/// vantage/app/logging.hpp) and is passed on as it is.
+void print_labelled(std::ostream& os, const std::string& label, std::string_view line) {
+  const std::string prefix = "[" + label + "] ";
+  if (line.substr(0, prefix.size()) == prefix) os << line << std::endl;
+  else os << prefix << line << std::endl;
+}
+
 /// Reads what is available; prints complete lines with the child's label.
-void pump(int& fd, std::string& buf, const std::string& label, std::ostream& os, bool show) {
+void pump(int& fd, std::string& buf, const std::string& label, std::ostream& os) {
   if (fd < 0) return;
   char chunk[4096];
   for (;;) {
@@ -86,7 +99,7 @@ void pump(int& fd, std::string& buf, const std::string& label, std::ostream& os,
       continue;
     }
     if (n == 0) {  // EOF
-      if (!buf.empty() && show) os << "[" << label << "] " << buf << std::endl;
+      if (!buf.empty()) print_labelled(os, label, buf);
       buf.clear();
       close(fd);
       fd = -1;
@@ -95,7 +108,7 @@ void pump(int& fd, std::string& buf, const std::string& label, std::ostream& os,
   }
   std::size_t nl;
   while ((nl = buf.find('\n')) != std::string::npos) {
-    if (show) os << "[" << label << "] " << buf.substr(0, nl) << std::endl;
+    print_labelled(os, label, std::string_view(buf).substr(0, nl));
     buf.erase(0, nl + 1);
   }
 }
@@ -108,6 +121,7 @@ void signal_all(std::vector<Child>& children, int sig) {
 }  // namespace
 
 int run_distributed(const RunFlags& flags) {
+  const Logger log = app::logger();
   const auto start = std::chrono::steady_clock::now();
   Scenario scenario = load_scenario(flags.scenario);  // refused here, before any process starts
   PlannerOverrides overrides;
@@ -124,6 +138,8 @@ int run_distributed(const RunFlags& flags) {
     common.push_back(flags.profile);
   }
   if (flags.realtime) common.emplace_back("--realtime");
+  common.emplace_back("--log-level");
+  common.emplace_back(app::to_string(flags.log_level));
   std::cout << "vantage run: " << scenario.name << " (" << scenario.robots.size() << " robots, "
             << scenario.targets.size() << " targets, " << scenario.steps << " steps), "
             << to_string(scenario.planner.mode) << " " << to_string(scenario.planner.method) << ", DDS domain "
@@ -153,10 +169,10 @@ int run_distributed(const RunFlags& flags) {
       children.push_back(spawn("agent " + r.id, dir / "vantage_agent", agent_args));
     }
   } catch (const std::exception& e) {
-    std::cerr << "vantage run: " << e.what() << std::endl;
+    log.error(std::string("run: ") + e.what());
     signal_all(children, SIGTERM);
     for (auto& c : children) waitpid(c.pid, nullptr, 0);
-    return 1;
+    return app::exit_code::failed;
   }
 
   int rc = 0;
@@ -172,8 +188,8 @@ int run_distributed(const RunFlags& flags) {
     if (!fds.empty()) poll(fds.data(), fds.size(), 50);
     else std::this_thread::sleep_for(std::chrono::milliseconds(20));
     for (auto& c : children) {
-      pump(c.out_fd, c.out_buf, c.label, std::cout, true);
-      pump(c.err_fd, c.err_buf, c.label, std::cerr, true);
+      pump(c.out_fd, c.out_buf, c.label, std::cout);
+      pump(c.err_fd, c.err_buf, c.label, std::cerr);
       if (!c.exited) {
         int status = 0;
         if (waitpid(c.pid, &status, WNOHANG) == c.pid) {
@@ -183,8 +199,8 @@ int run_distributed(const RunFlags& flags) {
           if (!ok && !stopping) {
             failed = c.label + (WIFEXITED(status) ? " exited with " + std::to_string(WEXITSTATUS(status))
                                                   : " killed by signal " + std::to_string(WTERMSIG(status)));
-            std::cerr << "vantage run: " << failed << "; stopping the others" << std::endl;
-            rc = 1;
+            log.error("run: " + failed + "; stopping the others");
+            rc = app::exit_code::failed;
             stopping = true;
             signal_all(children, SIGTERM);
             stop_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
@@ -193,8 +209,8 @@ int run_distributed(const RunFlags& flags) {
       }
     }
     if (g_interrupted && !stopping) {
-      std::cerr << "vantage run: interrupted; stopping every process" << std::endl;
-      rc = 130;
+      log.warn("run: interrupted; stopping every process");
+      rc = app::exit_code::interrupted;
       stopping = true;
       signal_all(children, SIGTERM);
       stop_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
@@ -209,15 +225,14 @@ int run_distributed(const RunFlags& flags) {
   if (rc != 0) return rc;
 
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  RunOutputs outputs{(std::filesystem::path(flags.out) / "run.jsonl").string(),
-                     (std::filesystem::path(flags.out) / "plot.svg").string()};
+  const world::RunOutputs outputs = world::run_outputs_in(flags.out);
   const auto record = read_record(outputs.record);
   if (record.empty() || record.back().k != scenario.steps) {
-    std::cerr << "vantage run: the record " << outputs.record << " is incomplete" << std::endl;
-    return 1;
+    log.error("run: the record " + outputs.record + " is incomplete");
+    return app::exit_code::failed;
   }
   print_summary(std::cout, scenario, record, wall, outputs);
-  return 0;
+  return app::exit_code::ok;
 }
 
 }  // namespace vantage::cli

@@ -2,27 +2,23 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
+#include <cstdint>
 #include <iomanip>
-#include <limits>
 #include <memory>
 #include <ostream>
-#include <sstream>
 #include <stdexcept>
 
 #include "vantage/agent/agent_node.hpp"
-#include "vantage/core/plot.hpp"
 #include "vantage/planner/planner_node.hpp"
 #include "vantage/world/world_node.hpp"
 
 namespace vantage::cli {
 
-std::vector<RecordLine> simulate(const Scenario& scenario) {
+std::vector<RecordLine> simulate(const Scenario& scenario, Logger logger) {
   std::vector<RecordLine> record;
   world::WorldOptions wo;
   wo.mode = scenario.planner.mode;
+  wo.logger = logger;
   wo.on_record = [&](const RecordLine& line) { record.push_back(line); };
   world::WorldNode world(scenario, wo);
   std::vector<Node*> nodes{&world};
@@ -31,6 +27,7 @@ std::vector<RecordLine> simulate(const Scenario& scenario) {
   if (scenario.planner.mode == PlanningMode::centralised) {
     planner::PlannerOptions po;
     po.method = scenario.planner.method;
+    po.logger = logger;
     central = std::make_unique<planner::PlannerNode>(scenario, po);
     nodes.push_back(central.get());
     names.emplace_back(kPlannerParticipantName);
@@ -40,58 +37,28 @@ std::vector<RecordLine> simulate(const Scenario& scenario) {
     agent::AgentOptions ao;
     ao.mode = scenario.planner.mode;
     ao.method = scenario.planner.method;
+    ao.logger = logger;
     agents.push_back(std::make_unique<agent::AgentNode>(scenario, i, ao));
     nodes.push_back(agents.back().get());
     names.push_back(agent_participant_name(scenario.robots[i].id));
   }
-  if (std::string failure = run_in_memory(nodes, names, world); !failure.empty())
-    throw std::runtime_error("in-process run failed: " + failure);
-  for (std::size_t i = 0; i < nodes.size(); ++i)
-    if (nodes[i]->rejected().total() != 0)
-      throw std::runtime_error(names[i] + " rejected " + std::to_string(nodes[i]->rejected().total()) +
-                               " samples in an in-process run (a bug)");
+  if (const Status status = run_in_memory(nodes, names, world); !status.ok())
+    throw std::runtime_error("in-process run failed: " + status.message());
+  // In-process, every message is well formed and on time: a refusal or a failed plan is a bug.
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    if (const RejectCounts& rejected = nodes[i]->rejected(); rejected.total() != 0)
+      throw std::runtime_error(names[i] + " rejected " + std::to_string(rejected.total()) +
+                               " samples in an in-process run (a bug): " + rejected.summary());
+    if (const std::uint64_t failed = nodes[i]->plan_failures(); failed != 0)
+      throw std::runtime_error(names[i] + ": " + std::to_string(failed) + " plans failed in an in-process run");
+  }
   return record;
 }
 
-RunOutputs write_outputs(const Scenario& scenario, const std::vector<RecordLine>& record, const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("cannot create output directory " + dir + ": " + ec.message());
-  RunOutputs out{(std::filesystem::path(dir) / "run.jsonl").string(), (std::filesystem::path(dir) / "plot.svg").string()};
-  std::ofstream file(out.record);
-  if (!file) throw std::runtime_error("cannot write " + out.record);
-  write_record(file, record);
-  file.close();
-  if (!file) throw std::runtime_error("cannot write " + out.record);
-  write_svg_plot(scenario, record, out.plot);
-  return out;
-}
-
-namespace {
-
-std::string fixed(double v, int digits) {
-  std::ostringstream os;
-  os << std::fixed << std::setprecision(digits) << v;
-  return os.str();
-}
-
-}  // namespace
-
-std::string progress_line(const Scenario& scenario, const RecordLine& line) {
-  std::ostringstream os;
-  os << "k=" << std::setw(3) << line.k << "/" << scenario.steps;
-  double j = std::numeric_limits<double>::infinity();
-  for (const auto& t : line.targets) j = std::min(j, min_eigenvalue(t));
-  os << "  min lambda_min " << std::setw(10) << fixed(j, 3);
-  os << "  bearings " << line.observations.size();
-  if (line.plan) os << "  plan J " << fixed(line.plan->objective, 3) << " in " << fixed(line.plan->seconds * 1e3, 3) << " ms";
-  if (line.robots.size() != scenario.robots.size())
-    os << "  (" << line.robots.size() << "/" << scenario.robots.size() << " robots live)";
-  return os.str();
-}
+using world::fixed;
 
 void print_summary(std::ostream& out, const Scenario& scenario, const std::vector<RecordLine>& record,
-                   double wall_seconds, const RunOutputs& outputs) {
+                   double wall_seconds, const world::RunOutputs& outputs) {
   if (record.empty()) {
     out << "no record line was written\n";
     return;

@@ -1,5 +1,5 @@
 # vantage_dds: DDS participant/QoS setup, the Bus (typed writers/readers and one event
-# queue), and IDL <-> core conversion with validation.
+# queue of samples validated by the core's validate.hpp), and IDL <-> core conversion.
 #
 # The default profile deploy/profiles/localhost.xml is embedded into the library at build
 # time (regenerated when the XML changes), so it stays the single source of truth and
@@ -21,8 +21,8 @@ add_custom_command(
 add_library(vantage_dds STATIC
   src/bus.cpp
   src/convert.cpp
+  src/fastdds_log.cpp
   src/profiles.cpp
-  src/validate.cpp
   ${VANTAGE_DDS_EMBEDDED_PROFILE})
 target_include_directories(vantage_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # vantage_idl is public: convert.hpp and qos.hpp expose the generated and Fast DDS types.

@@ -1,29 +1,10 @@
 #include "vantage/core/fusion_center.hpp"
 
-#include <cmath>
 #include <set>
 
 #include "vantage/core/scenario.hpp"
 
 namespace vantage {
-
-void RejectTally::reject(const std::string& reason, const std::string& detail) {
-  ++counts_[reason];
-  ++total_;
-  if (logger_) logger_("rejected " + detail + ": " + reason);
-}
-
-std::uint64_t RejectTally::count(const std::string& reason) const {
-  const auto it = counts_.find(reason);
-  return it == counts_.end() ? 0 : it->second;
-}
-
-bool all_finite(const ObservationsMsg& msg) {
-  if (!std::isfinite(msg.pose.x) || !std::isfinite(msg.pose.y) || !std::isfinite(msg.pose.phi)) return false;
-  for (const auto& b : msg.bearings)
-    if (!std::isfinite(b.bearing)) return false;
-  return true;
-}
 
 FusionCenter::FusionCenter(const Scenario& scenario) : scenario_(scenario), state_(initial_state(scenario)) {}
 
@@ -33,21 +14,22 @@ std::vector<FusedSample> FusionCenter::fuse_step(int k, const std::vector<Observ
   std::vector<FusedSample> fused;
   std::set<std::pair<int, int>> seen;  // (robot, step)
   for (const auto& msg : samples) {
-    const std::string who = "observations of robot '" + msg.robot_id + "' at k=" + std::to_string(msg.k);
+    const std::string who = "observations of '" + msg.robot_id + "' at k=" + std::to_string(msg.k);
     const int r = robot_index(scenario_, msg.robot_id);
-    if (r < 0) { tally.reject("unknown robot id", who); continue; }
-    if (msg.k > k || (msg.k < k && !allow_late)) { tally.reject(msg.k < k ? "stale step" : "future step", who); continue; }
-    if (!seen.insert({r, msg.k}).second) { tally.reject("duplicate sample", who); continue; }
-    if (!all_finite(msg)) { tally.reject("non-finite value", who); continue; }
-    std::set<int> targets_seen;
+    if (r < 0) { tally.reject(who, RejectReason::unknown_id); continue; }
+    if (msg.k > k || (msg.k < k && !allow_late)) {
+      tally.reject(who, msg.k < k ? RejectReason::stale_step : RejectReason::future_step);
+      continue;
+    }
+    if (!seen.insert({r, msg.k}).second) { tally.reject(who, RejectReason::duplicate_sample); continue; }
     for (const auto& b : msg.bearings) {
+      const std::string bearing = who + " target '" + b.target_id + "'";
       const int j = target_index(scenario_, b.target_id);
-      if (j < 0) { tally.reject("unknown target id", who + " target '" + b.target_id + "'"); continue; }
-      if (!targets_seen.insert(j).second) { tally.reject("duplicate bearing", who + " target '" + b.target_id + "'"); continue; }
-      if (k == 0) { tally.reject("bearing at k=0", who); continue; }  // SPEC §1: the prior stands
+      if (j < 0) { tally.reject(bearing, RejectReason::unknown_id); continue; }
+      if (k == 0) { tally.reject(who, RejectReason::bearing_at_prior); continue; }  // docs/model.md §1
       const auto& e = state_.targets[static_cast<std::size_t>(j)].estimate;
       if (e.x() == msg.pose.x && e.y() == msg.pose.y) {  // H undefined at r = 0
-        tally.reject("observer at the target estimate", who + " target '" + b.target_id + "'");
+        tally.reject(bearing, RejectReason::observer_at_estimate);
         continue;
       }
       inputs.push_back({static_cast<std::size_t>(r), static_cast<std::size_t>(j), msg.pose,
@@ -57,7 +39,7 @@ std::vector<FusedSample> FusionCenter::fuse_step(int k, const std::vector<Observ
   }
   if (k == 0) return fused;
   if (k != state_.k + 1) {
-    tally.reject("out-of-order step", "step " + std::to_string(k) + " after " + std::to_string(state_.k));
+    tally.reject("step " + std::to_string(k) + " after " + std::to_string(state_.k), RejectReason::out_of_order_step);
     return {};
   }
   state_ = fuse(state_, std::move(inputs), k);
@@ -70,13 +52,12 @@ ObservationBuffer::ObservationBuffer(const Scenario& scenario, bool allow_late)
 void ObservationBuffer::add(const ObservationsMsg& msg, int current, RejectTally& tally) {
   const std::string who = "observations of '" + msg.robot_id + "' at k=" + std::to_string(msg.k);
   const int r = robot_index(scenario_, msg.robot_id);
-  if (r < 0) return tally.reject("unknown robot id", who);
-  if (msg.k < 0 || msg.k > current + 1) return tally.reject("future step", who);
-  if (!all_finite(msg)) return tally.reject("non-finite value", who);
+  if (r < 0) return tally.reject(who, RejectReason::unknown_id);
+  if (msg.k < 0 || msg.k > current + 1) return tally.reject(who, RejectReason::future_step);
   const std::pair<int, int> key{msg.k, r};
-  if (fused_.count(key)) return tally.reject("duplicate sample", who);
-  if (!allow_late_ && msg.k < current) return tally.reject("stale step", who);
-  if (!pending_.emplace(key, msg).second) return tally.reject("duplicate sample", who);
+  if (fused_.count(key)) return tally.reject(who, RejectReason::duplicate_sample);
+  if (!allow_late_ && msg.k < current) return tally.reject(who, RejectReason::stale_step);
+  if (!pending_.emplace(key, msg).second) return tally.reject(who, RejectReason::duplicate_sample);
 }
 
 bool ObservationBuffer::complete(int k, const std::vector<std::string>& live) const {

@@ -20,16 +20,22 @@ class QueueOutbox final : public Outbox {
 
 }  // namespace
 
-std::string run_in_memory(const std::vector<Node*>& nodes, const std::vector<std::string>& names,
-                          const Node& until) {
+bool admit(const Event& event, const KnownIds& known, RejectTally& tally) {
+  const std::optional<Rejection> bad = validate_event(event, known);
+  if (bad) tally.reject(sample_name(event), *bad);
+  return !bad;
+}
+
+Status run_in_memory(const std::vector<Node*>& nodes, const std::vector<std::string>& names,
+                     const Node& until) {
   std::deque<std::pair<std::size_t, Message>> queue;
   std::vector<QueueOutbox> outboxes;
   for (std::size_t i = 0; i < nodes.size(); ++i) outboxes.emplace_back(queue, i);
   for (std::size_t i = 0; i < nodes.size(); ++i) nodes[i]->start(outboxes[i]);
   while (!until.finished()) {
     for (std::size_t i = 0; i < nodes.size(); ++i)
-      if (std::string f = nodes[i]->failure(); !f.empty()) return names.at(i) + ": " + f;
-    if (queue.empty()) return "in-memory run stalled: no message left to deliver";
+      if (const Status s = nodes[i]->status(); !s.ok()) return Status::failure(names.at(i) + ": " + s.message());
+    if (queue.empty()) return Status::failure("in-memory run stalled: no message left to deliver");
     auto [sender, message] = std::move(queue.front());
     queue.pop_front();
     const Event event = to_event(message);

@@ -11,12 +11,14 @@ namespace vantage::planner {
 PlannerNode::PlannerNode(const Scenario& scenario, PlannerOptions options)
     : scenario_(scenario),
       options_(std::move(options)),
+      known_(scenario),
       rejected_(options_.logger),
       fusion_(scenario),
       planner_(make_planner(PlanningMode::centralised, options_.method)),
       observations_(scenario, options_.realtime) {}
 
 void PlannerNode::handle(const Event& event, Outbox& out) {
+  if (!admit(event, known_, rejected_)) return;
   if (const auto* clock = std::get_if<ClockMsg>(&event)) {
     if (clock->finished) {
       finished_ = true;
@@ -25,7 +27,7 @@ void PlannerNode::handle(const Event& event, Outbox& out) {
     if (clock->k <= k_) return;  // repeat (transient-local)
     // In lockstep a clock never skips; in real time it may overtake a slow planner.
     if (clock->k != k_ + 1 && !options_.realtime)
-      return rejected_.reject("future step", "clock k=" + std::to_string(clock->k));
+      return rejected_.reject(sample_name(event), RejectReason::future_step);
     if (options_.realtime && completed_ < k_) try_step(out, true);  // close the overtaken step
     k_ = clock->k;
     live_ = clock->live_robots;
@@ -88,7 +90,11 @@ void PlannerNode::try_step(Outbox& out, bool deadline_passed) {
                                          std::chrono::duration<double>(*budget)))
                                    : Deadline::none();
   const PlanResult result = planner_->plan(problem, deadline);
-  if (!result.ok()) return rejected_.reject("planning failed", result.message);
+  if (!result.ok()) {
+    ++plan_failures_;
+    options_.logger.warn("plan of step " + std::to_string(k_) + " failed: " + result.message);
+    return;
+  }
   for (std::size_t r = 0; r < indices.size(); ++r) {
     const RobotPlan& p = result.robots[r];
     out.send(PlanMsg{scenario_.robots[indices[r]].id, k_, p.omegas, p.step_multiplier,

@@ -39,6 +39,7 @@ AgentNode::AgentNode(const Scenario& scenario, std::size_t robot_index, AgentOpt
       index_(robot_index),
       options_(std::move(options)),
       body_(scenario, robot_index),
+      known_(scenario),
       rejected_(options_.logger),
       truth_(scenario.targets.size()),
       observations_(scenario, options_.realtime) {
@@ -56,11 +57,11 @@ void AgentNode::start(Outbox& out) {
 }
 
 void AgentNode::handle(const Event& event, Outbox& out) {
+  if (!admit(event, known_, rejected_)) return;
   const std::string& own = body_.spec().id;
   if (const auto* truth = std::get_if<TruthMsg>(&event)) {
     const int j = target_index(scenario_, truth->target_id);
-    if (j < 0) return rejected_.reject("unknown target id", "truth of '" + truth->target_id + "'");
-    if (!truth->position.allFinite()) return rejected_.reject("non-finite value", "truth of '" + truth->target_id + "'");
+    if (j < 0) return rejected_.reject(sample_name(event), RejectReason::unknown_id);
     truth_[static_cast<std::size_t>(j)] = truth->position;
     try_begin_step(out);
   } else if (const auto* clock = std::get_if<ClockMsg>(&event)) {
@@ -71,7 +72,7 @@ void AgentNode::handle(const Event& event, Outbox& out) {
     const int expected = pending_clock_ ? pending_clock_->k : k_;
     if (clock->k <= expected) return;  // a repeat of a clock already seen (transient-local)
     if (clock->k != expected + 1 && !options_.realtime)
-      return rejected_.reject("future step", "clock k=" + std::to_string(clock->k));
+      return rejected_.reject(sample_name(event), RejectReason::future_step);
     // Real time: the clock does not wait for this robot. Finish step k first.
     if (options_.realtime && phase_ == Phase::awaiting_observations) try_fuse_and_plan(out, true);
     if (options_.realtime && phase_ == Phase::awaiting_plan) apply_fallback(out);
@@ -79,9 +80,10 @@ void AgentNode::handle(const Event& event, Outbox& out) {
     try_begin_step(out);
   } else if (const auto* plan = std::get_if<PlanMsg>(&event)) {
     if (options_.mode != PlanningMode::centralised || plan->robot_id != own) return;  // not ours
-    const std::string who = "plan for '" + own + "' at k=" + std::to_string(plan->k);
     if (phase_ != Phase::awaiting_plan || plan->k != k_)
-      return rejected_.reject(plan->k < k_ || phase_ == Phase::done_step ? "stale step" : "future step", who);
+      return rejected_.reject(sample_name(event), plan->k < k_ || phase_ == Phase::done_step
+                                                      ? RejectReason::stale_step
+                                                      : RejectReason::future_step);
     apply_plan(*plan, out);
   } else if (const auto* obs = std::get_if<ObservationsMsg>(&event)) {
     if (options_.mode != PlanningMode::decentralised || obs->robot_id == own) return;
@@ -156,7 +158,8 @@ void AgentNode::try_fuse_and_plan(Outbox& out, bool deadline_passed) {
   }
   const PlanResult result = planner_->plan(problem, deadline);
   if (!result.ok()) {
-    rejected_.reject("planning failed", result.message);
+    ++plan_failures_;
+    options_.logger.warn("plan of step " + std::to_string(k_) + " failed: " + result.message);
     phase_ = Phase::awaiting_plan;
     apply_fallback(out);
     return;
@@ -174,19 +177,19 @@ void AgentNode::apply_fallback(Outbox& out) {
     const auto ahead = static_cast<std::size_t>(k_ - last_plan_->k);
     omega = ahead < last_plan_->omegas.size() ? last_plan_->omegas[ahead] : last_plan_->omegas.back();
   }
-  if (options_.logger)
-    options_.logger("no plan for step " + std::to_string(k_) + " by its deadline; keeping to the last plan");
+  options_.logger.warn("no plan for step " + std::to_string(k_) + " by its deadline; keeping to the last plan");
   out.send(body_.apply(k_, omega));
   phase_ = Phase::done_step;
 }
 
 void AgentNode::apply_plan(const PlanMsg& plan, Outbox& out) {
-  const std::string who = "plan for '" + body_.spec().id + "' at k=" + std::to_string(plan.k);
-  if (plan.omegas.empty()) return rejected_.reject("empty control sequence", who);
+  // validate() saw to a non-empty, finite control sequence; the bound is this robot's own.
   const double omega = plan.omegas.front();
-  if (!std::isfinite(omega)) return rejected_.reject("non-finite value", who);
-  if (std::fabs(omega) > body_.spec().max_turn_rate)
-    return rejected_.reject("turn rate beyond max_turn_rate", who);
+  if (std::fabs(omega) > body_.spec().max_turn_rate) {
+    return rejected_.reject(sample_name(plan), {RejectReason::out_of_range,
+                                                "turn rate " + std::to_string(omega) + " beyond max_turn_rate " +
+                                                    std::to_string(body_.spec().max_turn_rate)});
+  }
   out.send(body_.apply(k_, omega));
   last_plan_ = plan;
   phase_ = Phase::done_step;

@@ -9,8 +9,19 @@
 
 namespace vantage::world {
 
+namespace {
+
+/// "r1 r2": ids separated by spaces.
+std::string joined(const std::vector<std::string>& ids) {
+  std::string out;
+  for (const auto& id : ids) out += (out.empty() ? "" : " ") + id;
+  return out;
+}
+
+}  // namespace
+
 WorldNode::WorldNode(const Scenario& scenario, WorldOptions options)
-    : scenario_(scenario), options_(std::move(options)), rejected_(options_.logger) {}
+    : scenario_(scenario), options_(std::move(options)), known_(scenario), rejected_(options_.logger) {}
 
 void WorldNode::start(Outbox& out) {
   started_ = now();
@@ -27,13 +38,14 @@ void WorldNode::begin_step(int k, Outbox& out) {
   StepData& step = steps_[k];
   step.clock_sent = now();
   step.live = live_;
+  options_.logger.debug("step " + std::to_string(k) + " begins; live robots: " + joined(live_));
   out.send(ClockMsg{k, false, live_});
 }
 
 void WorldNode::handle(const Event& event, Outbox& out) {
   if (finished_ || !failure_.empty()) return;
+  if (!admit(event, known_, rejected_)) return;
   if (const auto* d = std::get_if<RobotSpec>(&event)) {
-    if (robot_index(scenario_, d->id) < 0) return rejected_.reject("unknown robot id", "description of '" + d->id + "'");
     announced_.insert(d->id);
     if (k_ < 0 && announced_.size() == scenario_.robots.size()) {
       for (const auto& r : scenario_.robots) live_.push_back(r.id);
@@ -50,7 +62,7 @@ void WorldNode::handle(const Event& event, Outbox& out) {
     }
     for (auto it = live_.begin(); it != live_.end(); ++it) {
       if (agent_participant_name(*it) != lost->participant_name) continue;
-      if (options_.logger) options_.logger("robot '" + *it + "' lost at step " + std::to_string(k_));
+      options_.logger.warn("robot '" + *it + "' lost at step " + std::to_string(k_));
       for (auto& [k, step] : steps_) step.lost.insert(*it);
       live_.erase(it);
       try_complete(out);
@@ -62,44 +74,38 @@ void WorldNode::handle(const Event& event, Outbox& out) {
   // before clock(k+1), so a later step is from the future; a step already written is stale
   // (in real time a bearing of a written step may still be fused later, so observations
   // are kept whatever their step).
-  auto gate = [&](const std::string& robot, int k, const std::string& what) -> StepData* {
-    const std::string who = what + " of '" + robot + "' at k=" + std::to_string(k);
-    if (k > k_) return rejected_.reject("future step", who), nullptr;
+  const std::string who = sample_name(event);
+  auto gate = [&](int k) -> StepData* {
+    if (k > k_) return rejected_.reject(who, RejectReason::future_step), nullptr;
     const auto it = steps_.find(k);
-    if (it == steps_.end()) return rejected_.reject("stale step", who), nullptr;
+    if (it == steps_.end()) return rejected_.reject(who, RejectReason::stale_step), nullptr;
     return &it->second;
   };
   auto member = [&](const StepData& step, const std::string& id) {
     return std::find(step.live.begin(), step.live.end(), id) != step.live.end();
   };
   if (const auto* obs = std::get_if<ObservationsMsg>(&event)) {
-    const std::string who = "observations of '" + obs->robot_id + "' at k=" + std::to_string(obs->k);
-    if (obs->k > k_) return rejected_.reject("future step", who);
-    if (robot_index(scenario_, obs->robot_id) < 0) return rejected_.reject("unknown robot id", who);
+    if (obs->k > k_) return rejected_.reject(who, RejectReason::future_step);
     if (!observations_.emplace(std::make_pair(obs->robot_id, obs->k), *obs).second)
-      return rejected_.reject("duplicate sample", who);
+      return rejected_.reject(who, RejectReason::duplicate_sample);
   } else if (const auto* t = std::get_if<TargetsMsg>(&event)) {
-    StepData* step = gate(t->source, t->k, "targets");
+    StepData* step = gate(t->k);
     if (!step) return;
     const bool expected = options_.mode == PlanningMode::centralised ? t->source == kPlannerParticipantName
                                                                      : member(*step, t->source);
-    if (!expected) return rejected_.reject("unexpected source", "targets from '" + t->source + "'");
-    if (t->targets.size() != scenario_.targets.size())
-      return rejected_.reject("wrong number of targets", "targets from '" + t->source + "'");
-    if (!step->targets.emplace(t->source, *t).second)
-      return rejected_.reject("duplicate sample", "targets from '" + t->source + "'");
+    if (!expected) return rejected_.reject(who, {RejectReason::unexpected_sender, "not the step's fused-state source"});
+    if (t->targets.size() != scenario_.targets.size()) return rejected_.reject(who, RejectReason::wrong_target_count);
+    if (!step->targets.emplace(t->source, *t).second) return rejected_.reject(who, RejectReason::duplicate_sample);
   } else if (const auto* p = std::get_if<PlanMsg>(&event)) {
-    StepData* step = gate(p->robot_id, p->k, "plan");
+    StepData* step = gate(p->k);
     if (!step) return;
-    if (!member(*step, p->robot_id)) return rejected_.reject("not a live robot", "plan for '" + p->robot_id + "'");
-    if (!step->plans.emplace(p->robot_id, *p).second)
-      return rejected_.reject("duplicate sample", "plan for '" + p->robot_id + "'");
+    if (!member(*step, p->robot_id)) return rejected_.reject(who, {RejectReason::unexpected_sender, "not a live robot"});
+    if (!step->plans.emplace(p->robot_id, *p).second) return rejected_.reject(who, RejectReason::duplicate_sample);
   } else if (const auto* d = std::get_if<DoneMsg>(&event)) {
-    StepData* step = gate(d->robot_id, d->k, "done");
+    StepData* step = gate(d->k);
     if (!step) return;
-    if (!member(*step, d->robot_id)) return rejected_.reject("not a live robot", "done of '" + d->robot_id + "'");
-    if (!step->done.emplace(d->robot_id, *d).second)
-      return rejected_.reject("duplicate sample", "done of '" + d->robot_id + "'");
+    if (!member(*step, d->robot_id)) return rejected_.reject(who, {RejectReason::unexpected_sender, "not a live robot"});
+    if (!step->done.emplace(d->robot_id, *d).second) return rejected_.reject(who, RejectReason::duplicate_sample);
   } else {
     return;
   }
@@ -124,13 +130,15 @@ std::string WorldNode::missing(int k) const {
   return m.empty() ? m : "step " + std::to_string(k) + " waits for" + m;
 }
 
+std::vector<std::string> WorldNode::unannounced() const {
+  std::vector<std::string> ids;
+  for (const auto& r : scenario_.robots)
+    if (!announced_.count(r.id)) ids.push_back(r.id);
+  return ids;
+}
+
 std::string WorldNode::missing() const {
-  if (k_ < 0) {
-    std::string m = "robot descriptions from";
-    for (const auto& r : scenario_.robots)
-      if (!announced_.count(r.id)) m += " " + r.id;
-    return m;
-  }
+  if (k_ < 0) return "robot descriptions from " + joined(unannounced());
   return missing(written_ + 1);
 }
 
@@ -156,30 +164,39 @@ void WorldNode::write_line(int k, Outbox& out) {
   StepData step = std::move(steps_.at(k));
   steps_.erase(k);
   written_ = k;
-  const bool last = k >= scenario_.steps;
-  RecordLine line;
-  line.k = k;
+  const TargetsMsg* targets = fused_state(step, k);
+  if (targets) last_targets_ = *targets;
+  else options_.logger.warn("no fused state arrived for step " + std::to_string(k) + "; recording the previous one");
+  emit(make_line(k, step, targets), out);
+}
+
+const TargetsMsg* WorldNode::fused_state(const StepData& step, int k) const {
   // The fused state of step k: the planner's, or (decentralised) the first live agent's;
   // all agents must agree bit for bit (same observations, same EIF).
   const TargetsMsg* targets = nullptr;
   if (options_.mode == PlanningMode::centralised) {
     if (const auto it = step.targets.find(kPlannerParticipantName); it != step.targets.end()) targets = &it->second;
-  } else {
-    for (const auto& id : step.live)
-      if (const auto it = step.targets.find(id); it != step.targets.end() && !targets) targets = &it->second;
-    for (const auto& [source, msg] : step.targets) {
-      if (!targets) break;
-      bool same = msg.targets.size() == targets->targets.size();
-      for (std::size_t j = 0; same && j < msg.targets.size(); ++j)
-        same = msg.targets[j].estimate == targets->targets[j].estimate &&
-               msg.targets[j].information == targets->targets[j].information;
-      if (!same && options_.logger)
-        options_.logger("agents disagree on the fused state at step " + std::to_string(k) + ": '" + source +
-                        "' vs '" + targets->source + "'");
-    }
+    return targets;
   }
-  if (targets) last_targets_ = *targets;
-  else if (options_.logger) options_.logger("no fused state arrived for step " + std::to_string(k) + "; recording the previous one");
+  for (const auto& id : step.live)
+    if (const auto it = step.targets.find(id); it != step.targets.end() && !targets) targets = &it->second;
+  for (const auto& [source, msg] : step.targets) {
+    if (!targets) break;
+    bool same = msg.targets.size() == targets->targets.size();
+    for (std::size_t j = 0; same && j < msg.targets.size(); ++j)
+      same = msg.targets[j].estimate == targets->targets[j].estimate &&
+             msg.targets[j].information == targets->targets[j].information;
+    if (!same)
+      options_.logger.warn("agents disagree on the fused state at step " + std::to_string(k) + ": '" + source +
+                           "' vs '" + targets->source + "'");
+  }
+  return targets;
+}
+
+RecordLine WorldNode::make_line(int k, const StepData& step, const TargetsMsg* targets) const {
+  const bool last = k >= scenario_.steps;
+  RecordLine line;
+  line.k = k;
   // Robots: those whose observations of step k arrived (the pose they report is x_r(k)).
   std::vector<std::size_t> planned;
   std::vector<Pose> poses(scenario_.robots.size());
@@ -205,45 +222,57 @@ void WorldNode::write_line(int k, Outbox& out) {
       }
     }
   }
-  if (last_targets_) {
-    for (std::size_t j = 0; j < scenario_.targets.size(); ++j) {
-      const TargetBelief& b = last_targets_->targets[j];
-      RecordTarget t;
-      t.id = scenario_.targets[j].id;
-      t.estimate = b.estimate;
-      t.information[0] = b.information(0, 0);
-      t.information[1] = b.information(0, 1);
-      t.information[2] = b.information(1, 1);
-      t.truth = scenario_.targets[j].position;
-      line.targets.push_back(t);
-    }
+  line.targets = recorded_targets();
+  if (!last && !planned.empty()) line.plan = recorded_plan(k, step, planned, poses);
+  return line;
+}
+
+std::vector<RecordTarget> WorldNode::recorded_targets() const {
+  std::vector<RecordTarget> targets;
+  if (!last_targets_) return targets;
+  for (std::size_t j = 0; j < scenario_.targets.size(); ++j) {
+    const TargetBelief& b = last_targets_->targets[j];
+    RecordTarget t;
+    t.id = scenario_.targets[j].id;
+    t.estimate = b.estimate;
+    t.information[0] = b.information(0, 0);
+    t.information[1] = b.information(0, 1);
+    t.information[2] = b.information(1, 1);
+    t.truth = scenario_.targets[j].position;
+    targets.push_back(t);
   }
-  if (!last && !planned.empty()) {
-    RecordPlan plan;
-    std::vector<RobotSequence> sequences;
-    for (std::size_t i : planned) {
-      const PlanMsg& p = step.plans.at(scenario_.robots[i].id);
-      plan.controls.emplace_back(p.robot_id, p.omegas);
-      sequences.push_back({p.omegas, 1});
-      plan.seconds = std::max(plan.seconds, p.seconds);
-    }
-    if (options_.mode == PlanningMode::centralised) {
-      plan.objective = step.plans.at(scenario_.robots[planned.front()].id).objective;
-    } else if (last_targets_) {
-      // SPEC §9: J of every agent's own plan taken together, on the shared fused state.
-      FusedState state;
-      state.k = k;
-      state.targets = last_targets_->targets;
-      plan.objective = evaluate_plan(make_problem(scenario_, planned, poses, state), sequences).objective;
-    }
-    line.plan = plan;
+  return targets;
+}
+
+RecordPlan WorldNode::recorded_plan(int k, const StepData& step, const std::vector<std::size_t>& planned,
+                                    const std::vector<Pose>& poses) const {
+  RecordPlan plan;
+  std::vector<RobotSequence> sequences;
+  for (std::size_t i : planned) {
+    const PlanMsg& p = step.plans.at(scenario_.robots[i].id);
+    plan.controls.emplace_back(p.robot_id, p.omegas);
+    sequences.push_back({p.omegas, 1});
+    plan.seconds = std::max(plan.seconds, p.seconds);
   }
+  if (options_.mode == PlanningMode::centralised) {
+    plan.objective = step.plans.at(scenario_.robots[planned.front()].id).objective;
+  } else if (last_targets_) {
+    // docs/record.md: J of every agent's own plan taken together, on the shared fused state.
+    FusedState state;
+    state.k = k;
+    state.targets = last_targets_->targets;
+    plan.objective = evaluate_plan(make_problem(scenario_, planned, poses, state), sequences).objective;
+  }
+  return plan;
+}
+
+void WorldNode::emit(const RecordLine& line, Outbox& out) {
   if (options_.on_record) options_.on_record(line);
-  if (last) {
-    out.send(ClockMsg{k + 1, true, live_});
+  if (line.k >= scenario_.steps) {
+    out.send(ClockMsg{line.k + 1, true, live_});
     finished_ = true;
   } else if (live_.empty()) {
-    failure_ = "no live robot left at step " + std::to_string(k);
+    failure_ = "no live robot left at step " + std::to_string(line.k);
   }
 }
 
@@ -255,10 +284,10 @@ void WorldNode::tick(Clock::time_point t, Outbox& out) {
       failure_ = "no robot announced itself within the startup timeout";
       return;
     }
-    const std::string absent = missing();
+    const std::vector<std::string> absent = unannounced();
     for (const auto& r : scenario_.robots)
       if (announced_.count(r.id)) live_.push_back(r.id);
-    if (options_.logger) options_.logger("startup timeout: starting without " + absent.substr(absent.find("from") + 5));
+    options_.logger.warn("startup timeout: starting without " + joined(absent));
     started_ = t;
     begin_step(0, out);
     return;

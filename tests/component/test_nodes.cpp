@@ -4,14 +4,19 @@
 // world writes a line with what arrived by the deadline).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 
 #include "vantage/agent/agent_node.hpp"
 #include "vantage/cli/check_command.hpp"
 #include "vantage/cli/sim_command.hpp"
 #include "vantage/core/filter.hpp"
+#include "vantage/core/plot.hpp"
 #include "vantage/core/scenario.hpp"
 #include "vantage/planner/planner_node.hpp"
+#include "vantage/world/run_output.hpp"
 #include "vantage/world/world_node.hpp"
 
 using namespace vantage;
@@ -44,6 +49,14 @@ struct FakeClock {
 
 Scenario default_scenario() { return load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/scenarios/default.yaml"); }
 
+struct CapturedLog final : LogSink {
+  std::vector<std::string> lines;
+  void write(LogLevel /*level*/, std::string_view message) override { lines.emplace_back(message); }
+  [[nodiscard]] bool has(const std::string& line) const {
+    return std::find(lines.begin(), lines.end(), line) != lines.end();
+  }
+};
+
 ObservationsMsg observation(const Scenario&, const std::string& robot, int k, Pose pose) {
   ObservationsMsg m{robot, k, pose, {}};
   if (k > 0) m.bearings.push_back({"t1", 0.1 * k});
@@ -55,7 +68,10 @@ ObservationsMsg observation(const Scenario&, const std::string& robot, int k, Po
 TEST(PlannerNode, BadSamplesAreRejectedAndNeverFused) {
   const Scenario s = default_scenario();
   Capture out;
-  planner::PlannerNode node(s, {});
+  CapturedLog log;
+  planner::PlannerOptions options;
+  options.logger = Logger(log);
+  planner::PlannerNode node(s, options);
   node.handle(ClockMsg{0, false, {"r1", "r2"}}, out);
   node.handle(observation(s, "r1", 0, s.robots[0].pose), out);
   node.handle(observation(s, "r2", 0, s.robots[1].pose), out);
@@ -71,10 +87,13 @@ TEST(PlannerNode, BadSamplesAreRejectedAndNeverFused) {
   node.handle(observation(s, "r1", 0, s.robots[0].pose), out);   // stale (already fused)
   node.handle(observation(s, "r2", 5, {1, 0, 0}), out);          // future
   EXPECT_EQ(node.rejected().total(), 4u);
-  EXPECT_EQ(node.rejected().count("non-finite value"), 1u);
-  EXPECT_EQ(node.rejected().count("unknown robot id"), 1u);
-  EXPECT_EQ(node.rejected().count("duplicate sample"), 1u);
-  EXPECT_EQ(node.rejected().count("future step"), 1u);
+  EXPECT_EQ(node.rejected().count(RejectReason::non_finite), 1u);
+  EXPECT_EQ(node.rejected().count(RejectReason::unknown_id), 1u);
+  EXPECT_EQ(node.rejected().count(RejectReason::duplicate_sample), 1u);
+  EXPECT_EQ(node.rejected().count(RejectReason::future_step), 1u);
+  EXPECT_EQ(log.lines.size(), 4u) << "one line per rejection";
+  EXPECT_TRUE(log.has("rejected observations of 'intruder' at k=1: unknown robot id 'intruder'"));
+  EXPECT_TRUE(log.has("rejected observations of 'r2' at k=5: future step"));
   EXPECT_TRUE(out.sent.empty()) << "nothing is fused or planned from bad samples";
   EXPECT_EQ(node.state().targets[0].information, before.targets[0].information);
   // The real samples of step 1 are then fused as usual.
@@ -82,6 +101,25 @@ TEST(PlannerNode, BadSamplesAreRejectedAndNeverFused) {
   node.handle(observation(s, "r2", 1, {1, 15, 0}), out);
   ASSERT_EQ(out.all<TargetsMsg>().size(), 1u);
   EXPECT_EQ(out.all<TargetsMsg>()[0].fused, (std::vector<FusedSample>{{"r1", 1}, {"r2", 1}}));
+}
+
+TEST(PlannerNode, AFailedPlanIsAPlanFailureNotARejectedSample) {
+  Scenario s = default_scenario();
+  s.planner.lookahead = 0;  // past the scenario checks: every planning problem is invalid
+  Capture out;
+  CapturedLog log;
+  planner::PlannerOptions options;
+  options.logger = Logger(log);
+  planner::PlannerNode node(s, options);
+  node.handle(ClockMsg{0, false, {"r1", "r2"}}, out);
+  node.handle(observation(s, "r1", 0, s.robots[0].pose), out);
+  node.handle(observation(s, "r2", 0, s.robots[1].pose), out);
+  EXPECT_EQ(out.all<TargetsMsg>().size(), 1u) << "the fused state is still published";
+  EXPECT_TRUE(out.all<PlanMsg>().empty());
+  EXPECT_EQ(node.plan_failures(), 1u);
+  EXPECT_EQ(node.rejected().total(), 0u);
+  ASSERT_EQ(log.lines.size(), 1u);
+  EXPECT_EQ(log.lines[0].rfind("plan of step 0 failed: ", 0), 0u) << log.lines[0];
 }
 
 TEST(PlannerNode, RealTimeFusesLateObservationsAtTheNextStep) {
@@ -166,7 +204,7 @@ TEST(AgentNode, RealTimeKeepsToTheLastPlanWhenThePlanIsLate) {
   EXPECT_EQ(out.all<ObservationsMsg>().size(), 2u);
   // A plan(1) arriving now is stale.
   node.handle(PlanMsg{"r1", 1, {0.0, 0.0, 0.0}, 1, 1.0, 2.0, 0.0}, out);
-  EXPECT_EQ(node.rejected().count("stale step"), 1u);
+  EXPECT_EQ(node.rejected().count(RejectReason::stale_step), 1u);
 }
 
 TEST(WorldNode, RealTimeWritesWhatArrivedByTheDeadline) {
@@ -213,6 +251,59 @@ TEST(WorldNode, RealTimeWritesWhatArrivedByTheDeadline) {
   EXPECT_FALSE(lines[1].robots[0].omega.has_value()) << "r1's done never came: null";
   ASSERT_TRUE(lines[1].plan.has_value());
   EXPECT_EQ(lines[1].plan->controls.size(), 1u);
+}
+
+TEST(WorldNode, StartupTimeoutNamesTheRobotsThatNeverAnnounced) {
+  const Scenario s = load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/tests/integration/scenarios/three-robots-short.yaml");
+  FakeClock clock;
+  CapturedLog log;
+  world::WorldOptions o;
+  o.now = clock.fn();
+  o.logger = Logger(log);
+  world::WorldNode node(s, o);
+  Capture out;
+  node.start(out);
+  node.handle(s.robots[1], out);
+  EXPECT_EQ(node.missing(), "robot descriptions from " + s.robots[0].id + " " + s.robots[2].id);
+  clock.advance(std::chrono::duration<double>(o.startup_timeout).count() + 1.0);
+  node.tick(clock.t, out);
+  EXPECT_TRUE(log.has("startup timeout: starting without " + s.robots[0].id + " " + s.robots[2].id));
+  const auto clocks = out.all<ClockMsg>();
+  ASSERT_EQ(clocks.size(), 1u);
+  EXPECT_EQ(clocks[0].live_robots, std::vector<std::string>{s.robots[1].id});
+}
+
+TEST(InProcess, AStalledRunFailsNamingWhy) {
+  const Scenario s = default_scenario();
+  world::WorldNode world(s, {});
+  const Status status = run_in_memory({&world}, {"world"}, world);
+  EXPECT_FALSE(status.ok());
+  EXPECT_EQ(status.message(), "in-memory run stalled: no message left to deliver");
+}
+
+TEST(RunWriter, WritesEachLineAtOnceAndThePlotAtTheEnd) {
+  Scenario s = default_scenario();
+  s.steps = 3;
+  const auto record = cli::simulate(s);
+  const std::string dir = ::testing::TempDir() + "/vantage-run-writer";
+  std::filesystem::remove_all(dir);
+  world::RunWriter writer(s, dir);
+  writer.append(record[0]);
+  EXPECT_EQ(read_record(dir + "/run.jsonl").size(), 1u) << "flushed line by line";
+  for (std::size_t i = 1; i < record.size(); ++i) writer.append(record[i]);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/plot.svg"));
+  const world::RunOutputs paths = writer.finish();
+  EXPECT_EQ(paths.record, dir + "/run.jsonl");
+  std::ifstream plot(paths.plot);
+  const std::string svg((std::istreambuf_iterator<char>(plot)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(svg, render_svg_plot(s, record) + "\n");
+  // The whole-record path writes the same bytes.
+  const world::RunOutputs again = world::write_outputs(s, record, dir + "/again");
+  std::ifstream a(paths.record), b(again.record);
+  const std::string text_a((std::istreambuf_iterator<char>(a)), std::istreambuf_iterator<char>());
+  const std::string text_b((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text_a, text_b);
+  EXPECT_EQ(std::count(text_a.begin(), text_a.end(), '\n'), 4);
 }
 
 TEST(InProcess, SimulationRecordPassesTheChecker) {

@@ -5,10 +5,11 @@ if(NOT TARGET vantage_dds)
   return()
 endif()
 
-# vantage_dds: Bus, profiles, conversion and validation. Own main() (helper modes for the
+# vantage_dds: Bus, profiles and conversion. Own main() (helper modes for the
 # kill -9 peer process), so GTest::gtest rather than gtest_main.
 add_executable(test_dds_bus test_dds_bus.cpp)
 target_link_libraries(test_dds_bus PRIVATE vantage_dds GTest::gtest)
+target_include_directories(test_dds_bus PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(test_dds_bus PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 vantage_set_warnings(test_dds_bus)
 gtest_discover_tests(test_dds_bus
@@ -16,3 +17,9 @@ gtest_discover_tests(test_dds_bus
   PROPERTIES LABELS integration TIMEOUT 60)
 include(${CMAKE_CURRENT_SOURCE_DIR}/runs.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/robustness.cmake)
+
+# Exit codes and messages of every executable on command-line errors (no DDS reached).
+add_test(NAME Cli.ExitCodes
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE_DIR:vantage>
+          ${PROJECT_SOURCE_DIR}/scenarios/default.yaml ${CMAKE_CURRENT_BINARY_DIR}/work/Cli.ExitCodes)
+set_tests_properties(Cli.ExitCodes PROPERTIES LABELS "integration;cli" TIMEOUT 60)

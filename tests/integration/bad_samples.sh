@@ -8,9 +8,10 @@
 #   * vantage run exits 0 and the injector was alive (publishing) until the run ended;
 #   * the record passes the checker and equals the in-process `vantage sim` record bit for
 #     bit (vantage check --compare), so no bad sample got into the filter;
-#   * every process reports "N samples rejected during the run" (N > 0) and the log shows
-#     rejections of each kind by the Bus's validation, and the node logic's step gate
-#     refusing r1's well-formed samples of k = 100000 in at least one process;
+#   * every process reports "N samples rejected during the run: <count per reason>" (N > 0)
+#     and the log shows rejections of each kind by the Bus's validation, and the node
+#     logic's step gate refusing r1's well-formed samples of k = 100000 in at least one
+#     process;
 #   * no peer was lost, no startup timeout, no disagreement on the fused state.
 #
 # The sample set (vantage_test_injector --samples): "normal" (every kind of bad sample;
@@ -85,8 +86,8 @@ while IFS= read -r robot; do processes+=("agent $robot"); done < <(head -n 1 "$w
 
 # Every process saw and refused bad samples.
 for p in "${processes[@]}"; do
-  # "[world] world: 172 samples rejected during the run": the launcher's label, the
-  # process's own prefix (which a Bus line written at the same moment may split off).
+  # "[world] warning: 175 samples rejected during the run: 49 bad id, ...": the process's
+  # log line, which starts with the launcher's label.
   line=$(grep -E "^\[$p\] .*[0-9]+ samples rejected during the run" "$work/run.log" | tail -n 1 || true)
   [[ "$line" =~ ([0-9]+)\ samples\ rejected\ during ]] && [ "${BASH_REMATCH[1]}" -gt 0 ] ||
     fail "no '[$p] N samples rejected during the run' line with N > 0"

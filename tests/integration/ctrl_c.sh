@@ -76,5 +76,5 @@ if [ -n "$left" ]; then
 fi
 [ "$rc" -eq 130 ] || fail "vantage run exited with $rc after SIGINT, expected 130"
 grep -q "interrupted" "$work/run.log" || fail "vantage run did not report the interrupt"
-grep -q "vantage run: interrupted" "$work/run.log" || fail "the launcher did not report the interrupt"
+grep -Eq "^\[vantage\] [a-z]+: run: interrupted" "$work/run.log" || fail "the launcher did not report the interrupt"
 echo "PASS"

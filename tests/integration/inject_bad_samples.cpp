@@ -61,7 +61,8 @@
 #include "vantage/dds/bus.hpp"
 #include "vantage/dds/convert.hpp"
 #include "vantage/dds/qos.hpp"
-#include "vantage/dds/validate.hpp"
+#include "vantage/core/messages.hpp"
+#include "vantage/core/validate.hpp"
 
 namespace {
 
@@ -113,7 +114,8 @@ Args parse(int argc, char** argv) {
       usage(flag + ": not a number");
     }
   }
-  if (a.domain < 0 || a.domain > 232) usage("--domain: required, 0..232");
+  if (a.domain < 0 || a.domain > vantage::kMaxDomainId)
+    usage("--domain: required, 0.." + std::to_string(vantage::kMaxDomainId));
   if (!(a.duration > 0.0)) usage("--duration: must be > 0");
   if (a.period_ms < 1) usage("--period-ms: must be >= 1");
   if (a.name.empty()) usage("--name: must not be empty");
@@ -217,7 +219,7 @@ Burst make_burst(SampleSet set) {
         done(long_id, 1, 0.0, 1.0, 0.0, 0.0),                                 // oversized id
     };
     std::vector<std::pair<std::string, double>> many;
-    for (std::size_t i = 0; i <= vantage::dds::kMaxSequenceLength; ++i) many.emplace_back("t1", 0.0);
+    for (std::size_t i = 0; i <= vantage::kMaxSequenceLength; ++i) many.emplace_back("t1", 0.0);
     b.oversize = observation("r1", 1, 1.0, 2.0, 0.5, std::move(many));     // kMaxSequenceLength + 1
   }
   if (set != SampleSet::normal) {
@@ -235,7 +237,7 @@ Burst make_burst(SampleSet set) {
 void check_burst(const Burst& b) {
   auto spoof = [](const auto& core, const std::string& robot, int k) {
     const bool unknown = robot == "intruder";
-    return !vantage::dds::validate(core) && !unknown && k < kFutureStep;
+    return !vantage::validate(core) && !unknown && k < kFutureStep;
   };
   for (const auto& s : b.observations) {
     auto core = vantage::dds::from_idl(s);
@@ -376,7 +378,7 @@ int main(int argc, char** argv) {
       if (ok) ++written;
       else ++failed;
       if (!ok && failed == 1) {
-        std::cerr << "injector: a write of '" << vantage::dds::printable_id(sample.robot_id()) << "' at k="
+        std::cerr << "injector: a write of '" << vantage::printable_id(sample.robot_id()) << "' at k="
                   << sample.k() << " failed" << (first_failure.empty() ? "" : ": " + first_failure) << std::endl;
       }
     };

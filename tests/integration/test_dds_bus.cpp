@@ -1,5 +1,5 @@
-// Integration tests of vantage_dds: conversion and validation (no DDS), the profiles, and
-// the Bus over real DDS participants on loopback.
+// Integration tests of vantage_dds: conversion (no DDS), the profiles, and the Bus over
+// real DDS participants on loopback. (Validation is the core's: tests/unit/test_validate.cpp.)
 //
 // Isolation: every test uses its own domain (VANTAGE_TEST_DOMAIN_BASE, default 60, plus a
 // fixed per-test index) and a partition unique to this process, so concurrent runs of this
@@ -30,6 +30,7 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <mutex>
 #include <numbers>
 #include <optional>
 #include <sstream>
@@ -37,10 +38,11 @@
 #include <thread>
 #include <vector>
 
+#include "sample_messages.hpp"
 #include "vantage/dds/bus.hpp"
 #include "vantage/dds/convert.hpp"
 #include "vantage/dds/qos.hpp"
-#include "vantage/dds/validate.hpp"
+#include "vantage/core/validate.hpp"
 
 extern char** environ;
 
@@ -49,6 +51,7 @@ namespace {
 using namespace std::chrono_literals;
 using namespace vantage;
 using namespace vantage::dds;
+using namespace vantage::test;
 namespace fdds = eprosima::fastdds::dds;
 using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
 
@@ -62,7 +65,7 @@ int domain_for(int index) {
   if (const char* env = std::getenv("VANTAGE_TEST_DOMAIN_BASE"); env != nullptr && *env != '\0') {
     base = std::atoi(env);
   }
-  return (base + index) % 233;
+  return (base + index) % (kMaxDomainId + 1);
 }
 
 std::string partition_for(const std::string& test) {
@@ -90,14 +93,6 @@ std::string read_text(const std::string& path) {
 
 std::string source_path(const std::string& relative) {
   return std::string(VANTAGE_SOURCE_DIR) + "/" + relative;
-}
-
-/// prefix + number, built by appending: `"t" + std::to_string(i)` trips GCC 12's false
-/// -Wrestrict (PR 105329).
-std::string numbered(const char* prefix, long long number) {
-  std::string out(prefix);
-  out += std::to_string(number);
-  return out;
 }
 
 bool same_bits(double a, double b) {
@@ -178,50 +173,6 @@ void expect_same(const DoneMsg& a, const DoneMsg& b) {
   EXPECT_BITS(a.omega, b.omega);
   expect_same(a.pose, b.pose);
 }
-
-// Awkward but valid values: every double must cross bit for bit.
-const double kTiny = std::numeric_limits<double>::denorm_min();
-const double kHuge = std::numeric_limits<double>::max();
-const double kAlmostPi = std::nextafter(kPi, 0.0);
-
-RobotSpec sample_robot() {
-  return RobotSpec{"r1", Pose{0.1, -0.0, kAlmostPi}, 1.0 / 3.0, 0.6,
-                   SensorSpec{kPi, 20.000000000000004, 0.05}};
-}
-
-ObservationsMsg sample_observations() {
-  return ObservationsMsg{"r1", 3, Pose{-1e-300, kHuge, -kAlmostPi},
-                         {{"t1", kTiny}, {"t2", -kPi}, {"t3", -0.0}}};
-}
-
-PlanMsg sample_plan() {
-  return PlanMsg{"r2", 4, {-0.6, 0.0, 0.6000000000000001}, 2, 1.2345678901234567e-5, -0.0, 0.015625};
-}
-
-TargetsMsg sample_targets() {
-  TargetsMsg msg{"planner", 5, {}, {{"r1", 5}, {"r2", 4}}};
-  TargetBelief t1;
-  t1.id = "t1";
-  t1.estimate = Eigen::Vector2d(9.000000000000002, -6.0);
-  t1.information << 1.0, 1.4142135623730951, 1.4142135623730951, 4.0;
-  TargetBelief t2;
-  t2.id = "t2";
-  t2.estimate = Eigen::Vector2d(kTiny, 1e300);
-  t2.information << 1e-3, -kTiny, -kTiny, 7.5;
-  msg.targets = {t1, t2};
-  return msg;
-}
-
-ClockMsg sample_clock() { return ClockMsg{80, true, {"r1", "r2"}}; }
-
-TruthMsg sample_truth() {
-  TruthMsg msg;
-  msg.target_id = "t2";
-  msg.position = Eigen::Vector2d(10.0, 0.30000000000000004);
-  return msg;
-}
-
-DoneMsg sample_done() { return DoneMsg{"r1", 6, -0.3, Pose{1.5, 2.5, -3.0}}; }
 
 /// The next message event, skipping PeerLost (foreign participants come and go).
 std::optional<Event> next_message(Bus& bus, std::chrono::milliseconds timeout) {
@@ -339,222 +290,6 @@ TEST(Convert, InformationIsRebuiltSymmetric) {
   ASSERT_EQ(msg.targets.size(), 1U);
   EXPECT_BITS(msg.targets[0].information(0, 1), -0.5);
   EXPECT_BITS(msg.targets[0].information(1, 0), -0.5);
-}
-
-// ------------------------------------------------------------------ validation (no DDS)
-
-RejectReason reason_of(const std::optional<Rejection>& rejection) {
-  return rejection ? rejection->reason : RejectReason::bad_id;
-}
-
-TEST(Validate, AcceptsTheSampleMessages) {
-  EXPECT_FALSE(validate(sample_robot()));
-  EXPECT_FALSE(validate(sample_observations()));
-  EXPECT_FALSE(validate(sample_plan()));
-  EXPECT_FALSE(validate(sample_targets()));
-  EXPECT_FALSE(validate(sample_clock()));
-  EXPECT_FALSE(validate(sample_truth()));
-  EXPECT_FALSE(validate(sample_done()));
-  EXPECT_FALSE(validate(ObservationsMsg{"r1", 0, Pose{}, {}})) << "k = 0 carries no bearings";
-}
-
-TEST(Validate, RejectsNonFiniteNumbersAnywhere) {
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  const double inf = std::numeric_limits<double>::infinity();
-
-  auto obs = sample_observations();
-  obs.bearings[2].bearing = nan;
-  auto rejection = validate(obs);
-  ASSERT_TRUE(rejection);
-  EXPECT_EQ(rejection->reason, RejectReason::non_finite);
-  EXPECT_NE(rejection->detail.find("bearing to target 't3'"), std::string::npos) << rejection->detail;
-
-  obs = sample_observations();
-  obs.pose.phi = -inf;
-  EXPECT_EQ(reason_of(validate(obs)), RejectReason::non_finite);
-
-  auto robot = sample_robot();
-  robot.sensor.range = inf;
-  EXPECT_EQ(reason_of(validate(robot)), RejectReason::non_finite);
-
-  auto plan = sample_plan();
-  plan.omegas[1] = nan;
-  EXPECT_EQ(reason_of(validate(plan)), RejectReason::non_finite);
-  plan = sample_plan();
-  plan.objective = inf;
-  EXPECT_EQ(reason_of(validate(plan)), RejectReason::non_finite);
-
-  auto targets = sample_targets();
-  targets.targets[1].information(1, 1) = nan;
-  EXPECT_EQ(reason_of(validate(targets)), RejectReason::non_finite);
-  targets = sample_targets();
-  targets.targets[0].estimate.y() = inf;
-  EXPECT_EQ(reason_of(validate(targets)), RejectReason::non_finite);
-
-  auto truth = sample_truth();
-  truth.position.x() = nan;
-  EXPECT_EQ(reason_of(validate(truth)), RejectReason::non_finite);
-
-  auto done = sample_done();
-  done.omega = nan;
-  EXPECT_EQ(reason_of(validate(done)), RejectReason::non_finite);
-}
-
-TEST(Validate, RejectsBadIds) {
-  auto obs = sample_observations();
-  obs.robot_id = "";
-  EXPECT_EQ(reason_of(validate(obs)), RejectReason::bad_id);
-  obs.robot_id = std::string(kMaxIdLength, 'r');
-  EXPECT_FALSE(validate(obs)) << "64 characters are fine";
-  obs.robot_id = std::string(kMaxIdLength + 1, 'r');
-  EXPECT_EQ(reason_of(validate(obs)), RejectReason::bad_id);
-  obs.robot_id = "r\n1";
-  EXPECT_EQ(reason_of(validate(obs)), RejectReason::bad_id);
-
-  obs = sample_observations();
-  obs.bearings[0].target_id = "";
-  EXPECT_EQ(reason_of(validate(obs)), RejectReason::bad_id);
-
-  auto targets = sample_targets();
-  targets.source = std::string(100, 's');
-  EXPECT_EQ(reason_of(validate(targets)), RejectReason::bad_id);
-
-  auto truth = sample_truth();
-  truth.target_id = "";
-  EXPECT_EQ(reason_of(validate(truth)), RejectReason::bad_id);
-}
-
-TEST(Validate, RejectsOversizeSequences) {
-  ObservationsMsg obs{"r1", 1, Pose{}, {}};
-  for (std::size_t i = 0; i < kMaxSequenceLength; ++i) {
-    obs.bearings.push_back({numbered("t", static_cast<long long>(i)), 0.0});
-  }
-  EXPECT_FALSE(validate(obs)) << "4096 bearings are fine";
-  obs.bearings.push_back({"extra", 0.0});
-  EXPECT_EQ(reason_of(validate(obs)), RejectReason::oversize);
-
-  PlanMsg plan = sample_plan();
-  plan.omegas.assign(kMaxSequenceLength + 1, 0.0);
-  EXPECT_EQ(reason_of(validate(plan)), RejectReason::oversize);
-}
-
-TEST(Validate, RejectsNegativeSteps) {
-  auto obs = sample_observations();
-  obs.k = -1;
-  EXPECT_EQ(reason_of(validate(obs)), RejectReason::negative_step);
-  EXPECT_EQ(reason_of(validate(ClockMsg{-3, false, {}})), RejectReason::negative_step);
-  auto done = sample_done();
-  done.k = -1;
-  EXPECT_EQ(reason_of(validate(done)), RejectReason::negative_step);
-  auto plan = sample_plan();
-  plan.k = -1;
-  EXPECT_EQ(reason_of(validate(plan)), RejectReason::negative_step);
-  auto targets = sample_targets();
-  targets.k = -1;
-  EXPECT_EQ(reason_of(validate(targets)), RejectReason::negative_step);
-}
-
-TEST(Validate, RejectsValuesOutOfRange) {
-  auto robot = sample_robot();
-  robot.speed = 0.0;
-  EXPECT_EQ(reason_of(validate(robot)), RejectReason::out_of_range);
-  robot = sample_robot();
-  robot.sensor.bearing_sigma = -0.05;
-  EXPECT_EQ(reason_of(validate(robot)), RejectReason::out_of_range);
-  robot = sample_robot();
-  robot.sensor.range = 0.0;
-  EXPECT_EQ(reason_of(validate(robot)), RejectReason::out_of_range);
-  robot = sample_robot();
-  robot.sensor.fov = 7.0;
-  EXPECT_EQ(reason_of(validate(robot)), RejectReason::out_of_range);
-  robot = sample_robot();
-  robot.max_turn_rate = -0.1;
-  EXPECT_EQ(reason_of(validate(robot)), RejectReason::out_of_range);
-  robot = sample_robot();
-  robot.max_turn_rate = 0.0;
-  EXPECT_FALSE(validate(robot)) << "a robot that cannot turn is fine";
-
-  auto obs = sample_observations();
-  obs.bearings[0].bearing = 3.5;
-  EXPECT_EQ(reason_of(validate(obs)), RejectReason::out_of_range);
-
-  auto plan = sample_plan();
-  plan.step_multiplier = 0;
-  EXPECT_EQ(reason_of(validate(plan)), RejectReason::out_of_range);
-  plan = sample_plan();
-  plan.omegas.clear();
-  EXPECT_EQ(reason_of(validate(plan)), RejectReason::out_of_range);
-  plan = sample_plan();
-  plan.seconds = -1.0;
-  EXPECT_EQ(reason_of(validate(plan)), RejectReason::out_of_range);
-
-  auto targets = sample_targets();
-  targets.targets[0].information << 1.0, 2.0, 2.0, 1.0;  // indefinite
-  EXPECT_EQ(reason_of(validate(targets)), RejectReason::out_of_range);
-  targets = sample_targets();
-  targets.targets[0].information(1, 0) = 0.0;  // not symmetric
-  EXPECT_EQ(reason_of(validate(targets)), RejectReason::out_of_range);
-}
-
-TEST(Validate, RejectsDuplicateTargets) {
-  auto obs = sample_observations();
-  obs.bearings.push_back({"t2", 0.5});
-  EXPECT_EQ(reason_of(validate(obs)), RejectReason::duplicate_id);
-  auto targets = sample_targets();
-  targets.targets.push_back(targets.targets[0]);
-  EXPECT_EQ(reason_of(validate(targets)), RejectReason::duplicate_id);
-  EXPECT_EQ(reason_of(validate(ClockMsg{3, false, {"r1", "r2", "r1"}})), RejectReason::duplicate_id);
-}
-
-TEST(Validate, ClockLiveRobotsAreCheckedIds) {
-  EXPECT_FALSE(validate(ClockMsg{3, false, {}})) << "no live robot is a valid clock";
-  EXPECT_EQ(reason_of(validate(ClockMsg{3, false, {""}})), RejectReason::bad_id);
-  const KnownIds known({"r1", "r2"}, {});
-  EXPECT_FALSE(validate(sample_clock(), known));
-  EXPECT_EQ(reason_of(validate(ClockMsg{3, false, {"r1", "r3"}}, known)), RejectReason::unknown_id);
-  ClockMsg crowded{3, false, {}};
-  for (std::size_t i = 0; i <= kMaxSequenceLength; ++i) {
-    crowded.live_robots.push_back(numbered("r", static_cast<long long>(i)));
-  }
-  EXPECT_EQ(reason_of(validate(crowded)), RejectReason::oversize);
-}
-
-TEST(Validate, KnownIdsFilterRobotsAndTargets) {
-  const KnownIds known({"r2", "r1"}, {"t3", "t1", "t2"});
-  EXPECT_FALSE(validate(sample_observations(), known));
-
-  auto obs = sample_observations();
-  obs.robot_id = "x";
-  auto rejection = validate(obs, known);
-  ASSERT_TRUE(rejection);
-  EXPECT_EQ(rejection->reason, RejectReason::unknown_id);
-  EXPECT_EQ(rejection->detail, "unknown robot id 'x'");
-
-  obs = sample_observations();
-  obs.bearings[0].target_id = "t9";
-  rejection = validate(obs, known);
-  ASSERT_TRUE(rejection);
-  EXPECT_EQ(rejection->detail, "unknown target id 't9'");
-
-  auto targets = sample_targets();
-  EXPECT_FALSE(validate(targets, known)) << "source 'planner' is always accepted";
-  targets.source = "r9";
-  EXPECT_EQ(reason_of(validate(targets, known)), RejectReason::unknown_id);
-
-  auto truth = sample_truth();
-  truth.target_id = "t7";
-  EXPECT_EQ(reason_of(validate(truth, known)), RejectReason::unknown_id);
-  auto robot = sample_robot();
-  robot.id = "r7";
-  EXPECT_EQ(reason_of(validate(robot, known)), RejectReason::unknown_id);
-
-  EXPECT_FALSE(validate(robot)) << "no known ids: every well-formed id passes";
-}
-
-TEST(Validate, PrintableIdIsSafeForLogs) {
-  EXPECT_EQ(printable_id(""), "<empty>");
-  EXPECT_EQ(printable_id("a\tb"), "a?b");
-  EXPECT_EQ(printable_id(std::string(70, 'x')), std::string(64, 'x') + "...");
 }
 
 // ------------------------------------------------------------------------ profiles
@@ -692,7 +427,7 @@ TEST(Profiles, ProfileFileAndEnvironment) {
 
 TEST(Profiles, DomainOutOfRangeThrows) {
   BusOptions options;
-  options.domain = 233;
+  options.domain = kMaxDomainId + 1;
   EXPECT_THROW(Bus bus(options), std::runtime_error);
   options.domain = -1;
   EXPECT_THROW(Bus bus(options), std::runtime_error);
@@ -803,8 +538,28 @@ TEST(BusTest, ObservationsArriveCompleteAndInOrder) {
   for (int k : next_k) EXPECT_EQ(k, kSteps);
 }
 
+/// Keeps every log message (the Bus logs from Fast DDS threads, hence the lock).
+class CapturingLog final : public LogSink {
+ public:
+  void write(LogLevel /*level*/, std::string_view message) override {
+    std::lock_guard lock(mutex_);
+    text_ += message;
+    text_ += '\n';
+  }
+  [[nodiscard]] std::string text() const {
+    std::lock_guard lock(mutex_);
+    return text_;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::string text_;
+};
+
 TEST(BusTest, MalformedSamplesAreRejectedCountedAndNeverDelivered) {
+  CapturingLog captured;
   BusOptions receiver_options = bus_options(4, "receiver");
+  receiver_options.logger = Logger(captured);
   receiver_options.subscriptions = {Topic::observations, Topic::truth};
   receiver_options.known_robot_ids = {"r1", "r2"};
   receiver_options.known_target_ids = {"t1", "t2"};
@@ -847,7 +602,6 @@ TEST(BusTest, MalformedSamplesAreRejectedCountedAndNeverDelivered) {
     ObservationsMsg msg{robot, k, Pose{1.0, 2.0, 0.5}, {{target, bearing}}};
     return to_idl(msg);
   };
-  ::testing::internal::CaptureStderr();
   auto bad_nan = observation("r1", 1, "t1", std::numeric_limits<double>::quiet_NaN());
   auto bad_robot = observation("intruder", 1, "t1", 0.1);
   auto bad_target = observation("r2", 1, "t9", 0.1);
@@ -868,10 +622,7 @@ TEST(BusTest, MalformedSamplesAreRejectedCountedAndNeverDelivered) {
   // The valid sample is delivered (same writer, reliable: in order, so every bad one before
   // it has been handled), and nothing else.
   const auto event = next_message(receiver, 5s);
-  if (!event) {
-    std::cerr << ::testing::internal::GetCapturedStderr();
-    FAIL() << "the valid sample never arrived";
-  }
+  if (!event) FAIL() << "the valid sample never arrived; log:\n" << captured.text();
   const auto* delivered = std::get_if<ObservationsMsg>(&*event);
   ASSERT_NE(delivered, nullptr);
   EXPECT_EQ(delivered->robot_id, "r2");
@@ -881,7 +632,7 @@ TEST(BusTest, MalformedSamplesAreRejectedCountedAndNeverDelivered) {
     std::this_thread::sleep_for(10ms);
   }
   EXPECT_FALSE(next_message(receiver, 300ms)) << "a rejected sample was delivered";
-  const std::string log = ::testing::internal::GetCapturedStderr();
+  const std::string log = captured.text();
 
   const RejectCounters rejects = receiver.rejects();
   EXPECT_EQ(rejects.count(Topic::observations, RejectReason::non_finite), 1U);

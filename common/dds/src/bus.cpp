@@ -16,7 +16,6 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
-#include <iostream>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -24,7 +23,6 @@
 
 #include "vantage/dds/convert.hpp"
 #include "vantage/dds/qos.hpp"
-#include "vantage/dds/validate.hpp"
 
 namespace vantage::dds {
 namespace {
@@ -32,8 +30,6 @@ namespace {
 namespace fdds = eprosima::fastdds::dds;
 namespace rtps = eprosima::fastrtps::rtps;
 using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
-
-constexpr int kMaxDomain = 232;
 
 std::size_t index(Topic topic) { return static_cast<std::size_t>(topic); }
 
@@ -65,15 +61,9 @@ const char* to_string(Topic topic) {
 
 std::string topic_name(Topic topic) { return std::string("vantage/") + to_string(topic); }
 
-std::uint64_t RejectCounters::count(Topic topic) const {
-  std::uint64_t sum = 0;
-  for (std::uint64_t n : counts_[index(topic)]) sum += n;
-  return sum;
-}
-
-std::uint64_t RejectCounters::total() const {
-  std::uint64_t sum = 0;
-  for (Topic topic : kAllTopics) sum += count(topic);
+RejectCounts RejectCounters::all() const {
+  RejectCounts sum;
+  for (const RejectCounts& counts : counts_) sum += counts;
   return sum;
 }
 
@@ -129,9 +119,9 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   ~Impl() override { shutdown(); }
 
   void start() {
-    if (options.domain < 0 || options.domain > kMaxDomain) {
+    if (options.domain < 0 || options.domain > kMaxDomainId) {
       throw std::runtime_error("vantage::dds::Bus: domain " + std::to_string(options.domain) +
-                               " outside 0.." + std::to_string(kMaxDomain));
+                               " outside 0.." + std::to_string(kMaxDomainId));
     }
     const fdds::DomainParticipantQos qos = participant_qos(options, name);
     auto* factory = fdds::DomainParticipantFactory::get_instance();
@@ -142,6 +132,8 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       throw failure("create the DDS participant on domain " + std::to_string(options.domain));
     }
     own_prefix = participant->guid().guidPrefix;
+    options.logger.debug("DDS participant '" + name + "' on domain " + std::to_string(options.domain) +
+                         ", profiles " + source);
 
     fdds::PublisherQos publisher_qos = participant->get_default_publisher_qos();
     fdds::SubscriberQos subscriber_qos = participant->get_default_subscriber_qos();
@@ -166,11 +158,10 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     if (participant == nullptr) return;
     auto* factory = fdds::DomainParticipantFactory::get_instance();
     if (participant->delete_contained_entities() != ReturnCode::RETCODE_OK) {
-      std::cerr << "vantage::dds::Bus: could not delete the DDS entities of participant '" << name
-                << "'\n";
+      options.logger.error("vantage::dds::Bus: could not delete the DDS entities of participant '" + name + "'");
     }
     if (factory->delete_participant(participant) != ReturnCode::RETCODE_OK) {
-      std::cerr << "vantage::dds::Bus: could not delete DDS participant '" << name << "'\n";
+      options.logger.error("vantage::dds::Bus: could not delete DDS participant '" + name + "'");
     }
     participant = nullptr;
   }
@@ -296,9 +287,8 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       std::lock_guard lock(state_mutex);
       rejects.add(topic, rejection.reason);
     }
-    const std::string line = std::string("rejected ") + to_string(topic) + " sample from " + from +
-                             ": " + rejection.detail + "\n";
-    std::cerr << line << std::flush;
+    // Logged outside the lock: the sink has its own, and listeners must not wait on it.
+    options.logger.warn(rejection_line(std::string(to_string(topic)) + " sample from " + from, rejection));
   }
 
   void set_matched(std::size_t& counter, int current_count) {

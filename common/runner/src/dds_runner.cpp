@@ -1,20 +1,22 @@
 #include "vantage/runner/dds_runner.hpp"
 
 #include <csignal>
-#include <iostream>
-#include <mutex>
 #include <thread>
 
+#include "vantage/app/command_line.hpp"
+#include "vantage/app/logging.hpp"
 #include "vantage/core/scenario.hpp"
 #include "vantage/dds/bus.hpp"
+#include "vantage/dds/fastdds_log.hpp"
 
 namespace vantage::runner {
 
 void add_process_flags(CLI::App& app, ProcessFlags& flags) {
   app.add_option("--scenario", flags.scenario, "Scenario file (YAML or JSON)")->required();
-  app.add_option("--domain", flags.domain, "DDS domain id (0..232); all processes of a run share it")
+  app.add_option("--domain", flags.domain,
+                 "DDS domain id (0.." + std::to_string(kMaxDomainId) + "); all processes of a run share it")
       ->capture_default_str()
-      ->check(CLI::Range(0, 232));
+      ->check(CLI::Range(0, kMaxDomainId));
   app.add_option("--dds-profile", flags.profile,
                  "Fast DDS XML profile file (default: built-in localhost-only profile; "
                  "deploy/profiles/udp-multihost.xml for real hosts). Also VANTAGE_DDS_PROFILE.");
@@ -23,6 +25,7 @@ void add_process_flags(CLI::App& app, ProcessFlags& flags) {
   app.add_flag("--realtime", flags.realtime,
                "Pace steps by the wall clock (step_duration each) instead of lockstep; late "
                "observations are fused at the next step. Every process of a run must agree.");
+  app::add_log_level_option(app, flags.log_level);
 }
 
 Scenario load_for_process(const ProcessFlags& flags) {
@@ -48,14 +51,8 @@ void install_signal_handlers() {
   std::signal(SIGTERM, on_signal);
 }
 
-void log_line(const std::string& prefix, const std::string& message) {
-  static std::mutex m;
-  std::lock_guard<std::mutex> lock(m);
-  std::cerr << prefix << ": " << message << std::endl;
-}
-
-RunOptions run_options(Role role, std::string participant_name, const ProcessFlags& flags, const Scenario& scenario,
-                       std::string log_prefix) {
+RunOptions run_options(Role role, std::string participant_name, const ProcessFlags& flags,
+                       const Scenario& scenario) {
   RunOptions run;
   run.role = role;
   run.participant_name = std::move(participant_name);
@@ -63,7 +60,8 @@ RunOptions run_options(Role role, std::string participant_name, const ProcessFla
   run.profile = flags.profile;
   for (const auto& r : scenario.robots) run.known_robot_ids.push_back(r.id);
   for (const auto& t : scenario.targets) run.known_target_ids.push_back(t.id);
-  run.log_prefix = std::move(log_prefix);
+  run.logger = app::logger();
+  run.log_level = flags.log_level;
   return run;
 }
 
@@ -103,23 +101,13 @@ std::vector<dds::Topic> publications(Role role) {
   return {};
 }
 
-Event to_core(const dds::Event& e) {
-  return std::visit(
-      [](const auto& v) -> Event {
-        using T = std::decay_t<decltype(v)>;
-        if constexpr (std::is_same_v<T, dds::PeerLost>) {
-          return PeerLost{v.participant_name};
-        } else {
-          return v;
-        }
-      },
-      e);
-}
-
 }  // namespace
 
 int run_over_dds(Node& node, const RunOptions& options) {
+  const Logger& log = options.logger;
   try {
+    // Before the Bus and outliving it: Fast DDS logs while entities are created and deleted.
+    const dds::FastDdsLogRoute fastdds_log(app::log_sink(), options.log_level);
     dds::BusOptions bo;
     bo.domain = options.domain;
     bo.profile_file = options.profile;
@@ -128,32 +116,36 @@ int run_over_dds(Node& node, const RunOptions& options) {
     bo.publications = publications(options.role);
     bo.known_robot_ids = options.known_robot_ids;
     bo.known_target_ids = options.known_target_ids;
+    bo.logger = log;
     dds::Bus bus(bo);
     BusOutbox out(bus);
     node.start(out);
-    dds::Event event;
+    Event event;
     while (!node.finished()) {
       if (stop_requested().load()) {
-        log_line(options.log_prefix, "interrupted");
-        return 130;
+        log.warn("interrupted");
+        return app::exit_code::interrupted;
       }
       if (bus.wait(event, std::chrono::milliseconds(20))) {
-        node.handle(to_core(event), out);
-        while (!node.finished() && bus.wait(event, std::chrono::milliseconds(0))) node.handle(to_core(event), out);
+        node.handle(event, out);
+        while (!node.finished() && bus.wait(event, std::chrono::milliseconds(0))) node.handle(event, out);
       }
       node.tick(Node::Clock::now(), out);
-      if (std::string f = node.failure(); !f.empty()) {
-        log_line(options.log_prefix, f);
-        return 1;
+      if (const Status status = node.status(); !status.ok()) {
+        log.error(status.message());
+        return app::exit_code::failed;
       }
     }
     std::this_thread::sleep_for(options.linger);
-    const auto rejected = bus.rejects().total() + node.rejected().total();
-    if (rejected) log_line(options.log_prefix, std::to_string(rejected) + " samples rejected during the run");
-    return 0;
+    RejectCounts rejected = bus.rejects().all();
+    rejected += node.rejected();
+    if (rejected.total() != 0)
+      log.warn(std::to_string(rejected.total()) + " samples rejected during the run: " + rejected.summary());
+    if (node.plan_failures() != 0) log.warn(std::to_string(node.plan_failures()) + " plans failed during the run");
+    return app::exit_code::ok;
   } catch (const std::exception& e) {
-    log_line(options.log_prefix, e.what());
-    return 1;
+    log.error(e.what());
+    return app::exit_code::failed;
   }
 }
 

@@ -1,10 +1,12 @@
 #pragma once
 // `vantage run`: the distributed mission on this machine. Starts the world, the planner
-// (centralised) and one agent per robot as separate OS processes over DDS, prefixes their
+// (centralised) and one agent per robot as separate OS processes over DDS, labels their
 // output, forwards Ctrl-C, fails if any process fails, and prints the summary.
 
 #include <optional>
 #include <string>
+
+#include "vantage/core/log.hpp"
 
 namespace vantage::cli {
 
@@ -18,9 +20,11 @@ struct RunFlags {
   std::optional<double> plan_budget;
   bool quiet = false;  ///< no per-step progress lines
   bool realtime = false;  ///< pace by the wall clock (passed to every process)
+  LogLevel log_level = LogLevel::info;  ///< passed to every process
 };
 
-/// Returns the exit code (0 ok, 1 a process failed, 2 bad input, 130 interrupted).
+/// Returns the exit code (vantage/app/command_line.hpp: ok, failed when a process failed,
+/// interrupted); throws ScenarioError or std::invalid_argument on bad input.
 int run_distributed(const RunFlags& flags);
 
 }  // namespace vantage::cli

@@ -1,6 +1,8 @@
 #pragma once
-// Fusion of one step's observations from many robots, with validation: what the planner
-// and every decentralised agent run. Wraps the functional EIF (filter.hpp).
+// Fusion of one step's observations from many robots, with the step protocol's gates: what
+// the planner and every decentralised agent run. Wraps the functional EIF (filter.hpp).
+// Samples reach these classes validated (admit() in node.hpp); what is checked here is
+// where each falls in the protocol (docs/protocol.md).
 
 #include <map>
 #include <set>
@@ -10,7 +12,7 @@
 
 #include "vantage/core/filter.hpp"
 #include "vantage/core/messages.hpp"
-#include "vantage/core/node.hpp"
+#include "vantage/core/reject.hpp"
 #include "vantage/core/types.hpp"
 
 namespace vantage {
@@ -24,9 +26,10 @@ class FusionCenter {
   /// Fuses step k (k = state().k + 1, or k = 0 for the prior) from one sample per robot and
   /// step: in lockstep, every live robot's sample of step k; with `allow_late` (real time)
   /// also samples of earlier steps that missed their deadline (each bearing is linearised at
-  /// the pose it was taken from). Bad parts (unknown robot or target id, a sample of a later
-  /// step or, without `allow_late`, of another step, a duplicate, non-finite values) are
-  /// rejected into `tally` and not fused; the rest is. Returns the samples fused.
+  /// the pose it was taken from). Samples of a later step or, without `allow_late`, of
+  /// another step, a second sample of a robot and step, bearings at k = 0 and bearings
+  /// taken at a target's estimate are rejected into `tally` and not fused; the rest is.
+  /// Returns the samples fused.
   std::vector<FusedSample> fuse_step(int k, const std::vector<ObservationsMsg>& samples,
                                      RejectTally& tally, bool allow_late = false);
 
@@ -57,8 +60,5 @@ class ObservationBuffer {
   std::map<std::pair<int, int>, ObservationsMsg> pending_;  // (k, robot index)
   std::set<std::pair<int, int>> fused_;
 };
-
-/// Returns true when every value of the sample is finite (pose and bearings).
-[[nodiscard]] bool all_finite(const ObservationsMsg& msg);
 
 }  // namespace vantage

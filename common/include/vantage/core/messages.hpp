@@ -109,4 +109,9 @@ using Event = std::variant<RobotSpec, ObservationsMsg, PlanMsg, TargetsMsg, Cloc
 inline constexpr const char* kPlannerParticipantName = "planner";
 inline constexpr const char* kWorldParticipantName = "world";
 
+/// The largest DDS domain id a run may use (every process's --domain, `vantage run
+/// --domain`, the Bus). Fast DDS maps domain d to UDP ports 7400 + 250 d + offsets, which
+/// must stay below 65536, so 232 is the last domain that fits (docs/protocol.md).
+inline constexpr int kMaxDomainId = 232;
+
 }  // namespace vantage

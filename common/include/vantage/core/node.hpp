@@ -5,12 +5,13 @@
 
 #include <chrono>
 #include <cstdint>
-#include <functional>
-#include <map>
-#include <vector>
 #include <string>
+#include <vector>
 
 #include "vantage/core/messages.hpp"
+#include "vantage/core/reject.hpp"
+#include "vantage/core/status.hpp"
+#include "vantage/core/validate.hpp"
 
 namespace vantage {
 
@@ -21,21 +22,10 @@ class Outbox {
   virtual void send(const Message& message) = 0;
 };
 
-/// Rejected incoming samples, counted by reason, and logged once each.
-class RejectTally {
- public:
-  using Logger = std::function<void(const std::string&)>;
-  explicit RejectTally(Logger logger = {}) : logger_(std::move(logger)) {}
-  void reject(const std::string& reason, const std::string& detail);
-  [[nodiscard]] std::uint64_t total() const { return total_; }
-  [[nodiscard]] std::uint64_t count(const std::string& reason) const;
-  [[nodiscard]] const std::map<std::string, std::uint64_t>& counts() const { return counts_; }
-
- private:
-  Logger logger_;
-  std::map<std::string, std::uint64_t> counts_;
-  std::uint64_t total_ = 0;
-};
+/// The first gate of every node's handle(): validates the event against the mission's ids
+/// (validate.hpp); a refused one is rejected into `tally` under the sample's name. Returns
+/// whether to go on with the event.
+[[nodiscard]] bool admit(const Event& event, const KnownIds& known, RejectTally& tally);
 
 class Node {
  public:
@@ -47,9 +37,12 @@ class Node {
   /// Called now and then by real-time runners (timeouts). In-memory runs never call it.
   virtual void tick(Clock::time_point /*now*/, Outbox& /*out*/) {}
   [[nodiscard]] virtual bool finished() const = 0;
-  /// Non-empty when the node gave up (the runner exits non-zero with this message).
-  [[nodiscard]] virtual std::string failure() const { return {}; }
-  [[nodiscard]] virtual const RejectTally& rejected() const = 0;
+  /// A failure when the node gave up (the runner exits non-zero with its message).
+  [[nodiscard]] virtual Status status() const { return {}; }
+  /// Incoming samples refused so far, by reason.
+  [[nodiscard]] virtual const RejectCounts& rejected() const = 0;
+  /// Plans that could not be made (the solver failed); not samples, so counted apart.
+  [[nodiscard]] virtual std::uint64_t plan_failures() const { return 0; }
 };
 
 }  // namespace vantage
@@ -58,9 +51,9 @@ namespace vantage {
 
 /// Runs nodes in one thread with an in-memory FIFO: every message a node sends is
 /// delivered to every other node, in order. Deterministic. Returns when `until` is finished
-/// (empty string) or a node fails or the queue runs dry (the failure, naming the node and
-/// what it waited for). `names` label the nodes in messages.
-[[nodiscard]] std::string run_in_memory(const std::vector<Node*>& nodes,
+/// (success) or a node fails or the queue runs dry (a failure naming the node, or saying
+/// the run stalled). `names` label the nodes in messages.
+[[nodiscard]] Status run_in_memory(const std::vector<Node*>& nodes,
                                         const std::vector<std::string>& names, const Node& until);
 
 }  // namespace vantage

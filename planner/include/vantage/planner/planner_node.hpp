@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "vantage/core/fusion_center.hpp"
+#include "vantage/core/log.hpp"
 #include "vantage/core/node.hpp"
 #include "vantage/core/planner.hpp"
 
@@ -21,7 +22,7 @@ struct PlannerOptions {
   /// Budget of one plan; nullopt = unlimited (exact) in lockstep, and in real time the rest
   /// of the step (see below). A budget trades exactness for latency.
   std::optional<double> plan_budget_seconds;
-  RejectTally::Logger logger;
+  Logger logger;  ///< rejections and plan failures
   /// Real time (`--realtime`): step k is fused when every live robot's observations(k)
   /// are in or `fusion_window` (a fraction of step_duration) after clock(k), whichever is
   /// first; late observations are fused at the next step. Plans get until
@@ -39,7 +40,8 @@ class PlannerNode final : public Node {
   void handle(const Event& event, Outbox& out) override;
   void tick(Clock::time_point now, Outbox& out) override;
   [[nodiscard]] bool finished() const override { return finished_; }
-  [[nodiscard]] const RejectTally& rejected() const override { return rejected_; }
+  [[nodiscard]] const RejectCounts& rejected() const override { return rejected_.counts(); }
+  [[nodiscard]] std::uint64_t plan_failures() const override { return plan_failures_; }
   [[nodiscard]] const FusedState& state() const { return fusion_.state(); }
   [[nodiscard]] int step() const { return k_; }
 
@@ -48,7 +50,9 @@ class PlannerNode final : public Node {
 
   const Scenario& scenario_;
   PlannerOptions options_;
+  KnownIds known_;
   RejectTally rejected_;
+  std::uint64_t plan_failures_ = 0;
   FusionCenter fusion_;
   std::unique_ptr<Planner> planner_;
   int k_ = -1;           // step announced by the clock

@@ -7,7 +7,8 @@
 //   apply its first turn rate over Delta substeps -> publish done(k) with pose(k+1).
 // Decentralised: after publishing observations(k), wait for every live robot's
 // observations(k), fuse them (the same EIF, so every agent holds the same state), publish
-// targets(k), plan alone and publish plan(k), then apply and publish done(k).
+// targets(k), plan its own motion (a one-robot problem on the shared fused state) and
+// publish plan(k), then apply and publish done(k).
 
 #include <functional>
 #include <map>
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "vantage/core/fusion_center.hpp"
+#include "vantage/core/log.hpp"
 #include "vantage/core/node.hpp"
 #include "vantage/core/planner.hpp"
 #include "vantage/core/types.hpp"
@@ -45,7 +47,7 @@ class RobotBody {
 struct AgentOptions {
   PlanningMode mode = PlanningMode::centralised;
   PlanningMethod method = PlanningMethod::eets;
-  RejectTally::Logger logger;
+  Logger logger;  ///< rejections, late plans, plan failures
   /// Real time (`--realtime`): the world's clock does not wait. If plan(k) has not arrived
   /// when clock(k+1) does, the robot keeps to its last plan (its next planned turn rate, or
   /// straight ahead if it has none) for step k. Decentralised agents fuse what arrived
@@ -64,7 +66,8 @@ class AgentNode final : public Node {
   void handle(const Event& event, Outbox& out) override;
   void tick(Clock::time_point now, Outbox& out) override;
   [[nodiscard]] bool finished() const override { return finished_; }
-  [[nodiscard]] const RejectTally& rejected() const override { return rejected_; }
+  [[nodiscard]] const RejectCounts& rejected() const override { return rejected_.counts(); }
+  [[nodiscard]] std::uint64_t plan_failures() const override { return plan_failures_; }
   [[nodiscard]] const RobotBody& body() const { return body_; }
   [[nodiscard]] int step() const { return k_; }
 
@@ -78,7 +81,9 @@ class AgentNode final : public Node {
   std::size_t index_;
   AgentOptions options_;
   RobotBody body_;
+  KnownIds known_;
   RejectTally rejected_;
+  std::uint64_t plan_failures_ = 0;
   std::vector<std::optional<Eigen::Vector2d>> truth_;
   std::optional<ClockMsg> pending_clock_;  // clock received, step not begun (truth missing)
   int k_ = -1;                             // step in progress

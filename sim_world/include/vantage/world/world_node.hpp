@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/core/log.hpp"
 #include "vantage/core/node.hpp"
 #include "vantage/core/record.hpp"
 #include "vantage/core/types.hpp"
@@ -25,7 +26,7 @@ namespace vantage::world {
 struct WorldOptions {
   PlanningMode mode = PlanningMode::centralised;
   std::function<void(const RecordLine&)> on_record;  ///< every line, in order
-  RejectTally::Logger logger;
+  Logger logger;  ///< rejections, lost robots, startup timeout, disagreements
   /// Waiting for robots to announce: after this, start with those present (or fail if none).
   std::chrono::milliseconds startup_timeout{30000};
   /// A step that does not complete in this time fails the run, naming what is missing.
@@ -47,10 +48,13 @@ class WorldNode final : public Node {
   void handle(const Event& event, Outbox& out) override;
   void tick(Clock::time_point now, Outbox& out) override;
   [[nodiscard]] bool finished() const override { return finished_; }
-  [[nodiscard]] std::string failure() const override { return failure_; }
-  [[nodiscard]] const RejectTally& rejected() const override { return rejected_; }
+  [[nodiscard]] Status status() const override {
+    return failure_.empty() ? Status{} : Status::failure(failure_);
+  }
+  [[nodiscard]] const RejectCounts& rejected() const override { return rejected_.counts(); }
   [[nodiscard]] int step() const { return k_; }
-  /// What step k is still waiting for (for timeouts and progress messages).
+  /// What the run is still waiting for (for timeouts and progress messages): the robots'
+  /// descriptions before step 0, then what the oldest unwritten step lacks.
   [[nodiscard]] std::string missing() const;
 
  private:
@@ -65,14 +69,25 @@ class WorldNode final : public Node {
 
   void begin_step(int k, Outbox& out);
   void try_complete(Outbox& out);
+  /// Writes record line k: gathers the step's fused state (fused_state), builds the line
+  /// (make_line) and hands it on (emit).
   void write_line(int k, Outbox& out);
+  [[nodiscard]] const TargetsMsg* fused_state(const StepData& step, int k) const;
+  [[nodiscard]] RecordLine make_line(int k, const StepData& step, const TargetsMsg* targets) const;
+  [[nodiscard]] std::vector<RecordTarget> recorded_targets() const;
+  [[nodiscard]] RecordPlan recorded_plan(int k, const StepData& step, const std::vector<std::size_t>& planned,
+                                         const std::vector<Pose>& poses) const;
+  void emit(const RecordLine& line, Outbox& out);
   [[nodiscard]] bool complete(int k) const;
   [[nodiscard]] std::string missing(int k) const;
+  /// Robots of the scenario that have not announced themselves, in scenario order.
+  [[nodiscard]] std::vector<std::string> unannounced() const;
   [[nodiscard]] bool is_live(const std::string& id) const;
   [[nodiscard]] Clock::time_point now() const { return options_.now(); }
 
   const Scenario& scenario_;
   WorldOptions options_;
+  KnownIds known_;
   RejectTally rejected_;
   std::set<std::string> announced_;
   std::vector<std::string> live_;  // scenario order

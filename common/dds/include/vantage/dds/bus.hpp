@@ -31,9 +31,11 @@
 #include <string_view>
 #include <vector>
 
+#include "vantage/core/log.hpp"
 #include "vantage/core/messages.hpp"
+#include "vantage/core/reject.hpp"
 #include "vantage/core/types.hpp"
-#include "vantage/dds/validate.hpp"
+#include "vantage/core/validate.hpp"
 
 namespace vantage::dds {
 
@@ -82,7 +84,7 @@ using vantage::PeerLost;
 using vantage::Event;
 
 struct BusOptions {
-  int domain = 0;  ///< DDS domain id, 0..232
+  int domain = 0;  ///< DDS domain id, 0..kMaxDomainId
   /// Fast DDS XML profile file. Empty: VANTAGE_DDS_PROFILE if set and non-empty, else the
   /// built-in localhost-only profile (deploy/profiles/localhost.xml, embedded). The file
   /// must define the profiles named in localhost.xml ("vantage.participant",
@@ -104,23 +106,26 @@ struct BusOptions {
   /// ("unknown robot id 'x'"), see KnownIds.
   std::vector<std::string> known_robot_ids;
   std::vector<std::string> known_target_ids;
+  /// Where the Bus logs (each rejected sample, warn; DDS entities it could not delete,
+  /// error; its participant, debug). Default: nowhere.
+  Logger logger;
 };
 
 /// Incoming samples refused by validation, per topic and reason.
 class RejectCounters {
  public:
   [[nodiscard]] std::uint64_t count(Topic topic, RejectReason reason) const {
-    return counts_[index(topic)][static_cast<std::size_t>(reason)];
+    return counts_[index(topic)].count(reason);
   }
-  [[nodiscard]] std::uint64_t count(Topic topic) const;
-  [[nodiscard]] std::uint64_t total() const;
-  void add(Topic topic, RejectReason reason) {
-    ++counts_[index(topic)][static_cast<std::size_t>(reason)];
-  }
+  [[nodiscard]] std::uint64_t count(Topic topic) const { return counts_[index(topic)].total(); }
+  [[nodiscard]] std::uint64_t total() const { return all().total(); }
+  /// Summed over the topics.
+  [[nodiscard]] RejectCounts all() const;
+  void add(Topic topic, RejectReason reason) { counts_[index(topic)].add(reason); }
 
  private:
   static std::size_t index(Topic topic) { return static_cast<std::size_t>(topic); }
-  std::array<std::array<std::uint64_t, kRejectReasonCount>, kTopicCount> counts_{};
+  std::array<RejectCounts, kTopicCount> counts_{};
 };
 
 class Bus {
@@ -177,7 +182,7 @@ class Bus {
   /// Names of the remote participants currently discovered.
   [[nodiscard]] std::vector<std::string> peers() const;
 
-  /// Samples refused so far (each also logged as one line on stderr).
+  /// Samples refused so far (each also logged, see BusOptions::logger).
   [[nodiscard]] RejectCounters rejects() const;
 
   [[nodiscard]] const std::string& participant_name() const;

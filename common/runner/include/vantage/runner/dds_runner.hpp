@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/core/log.hpp"
 #include "vantage/core/node.hpp"
 #include "vantage/core/types.hpp"
 
@@ -22,9 +23,10 @@ struct ProcessFlags {
   std::string mode;     ///< override of planner.mode
   std::string method;   ///< override of planner.method
   bool realtime = false;  ///< pace steps by the wall clock (step_duration) instead of lockstep
+  LogLevel log_level = LogLevel::info;
 };
 
-/// Adds --scenario, --domain, --dds-profile, --mode, --method, --realtime.
+/// Adds --scenario, --domain, --dds-profile, --mode, --method, --realtime, --log-level.
 void add_process_flags(CLI::App& app, ProcessFlags& flags);
 
 /// Loads the scenario and applies --mode/--method. Throws ScenarioError or
@@ -43,22 +45,23 @@ struct RunOptions {
   int domain = 0;
   std::string profile;
   std::vector<std::string> known_robot_ids, known_target_ids;
-  std::string log_prefix;  ///< e.g. "agent r1"
+  Logger logger;      ///< the process's (the Bus logs through it too)
+  LogLevel log_level = LogLevel::info;  ///< Fast DDS's own log is routed through `logger` at this level
   /// After the node finishes, keep the participant up this long so reliable samples reach
   /// their readers (a destroyed writer cannot repair losses).
   std::chrono::milliseconds linger{300};
 };
 
 /// The run options of a process from its flags and scenario (domain, profile, the mission's
-/// robot and target ids for the bus's unknown-id check).
+/// robot and target ids for the bus's unknown-id check), logging through the process's
+/// logger (vantage/app/logging.hpp).
 [[nodiscard]] RunOptions run_options(Role role, std::string participant_name, const ProcessFlags& flags,
-                                     const Scenario& scenario, std::string log_prefix);
+                                     const Scenario& scenario);
 
-/// Runs `node` until it finishes, fails or a signal arrives. Returns the exit code: 0 done,
-/// 1 failed (message on stderr), 130 interrupted.
+/// Runs `node` until it finishes, fails or a signal arrives, with Fast DDS's log routed
+/// through the process's logger. Returns the exit code (vantage/app/command_line.hpp): ok,
+/// failed (the message logged), interrupted. At the end it logs the samples rejected (by
+/// the Bus and by the node), per reason, and the plans that failed.
 int run_over_dds(Node& node, const RunOptions& options);
-
-/// One-line log on stderr: "<prefix>: message".
-void log_line(const std::string& prefix, const std::string& message);
 
 }  // namespace vantage::runner

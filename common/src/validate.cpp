@@ -1,4 +1,4 @@
-#include "vantage/dds/validate.hpp"
+#include "vantage/core/validate.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -6,9 +6,11 @@
 #include <numbers>
 #include <string_view>
 #include <system_error>
+#include <type_traits>
 #include <utility>
+#include <variant>
 
-namespace vantage::dds {
+namespace vantage {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -111,21 +113,15 @@ std::optional<std::string_view> first_duplicate(std::vector<std::string_view> id
 
 }  // namespace
 
-const char* to_string(RejectReason reason) {
-  switch (reason) {
-    case RejectReason::bad_id: return "bad id";
-    case RejectReason::non_finite: return "non-finite value";
-    case RejectReason::oversize: return "oversize sequence";
-    case RejectReason::negative_step: return "negative step";
-    case RejectReason::out_of_range: return "value out of range";
-    case RejectReason::duplicate_id: return "duplicate id";
-    case RejectReason::unknown_id: return "unknown id";
-  }
-  return "?";
-}
-
 KnownIds::KnownIds(std::vector<std::string> robots, std::vector<std::string> targets)
     : robots_(std::move(robots)), targets_(std::move(targets)) {
+  std::sort(robots_.begin(), robots_.end());
+  std::sort(targets_.begin(), targets_.end());
+}
+
+KnownIds::KnownIds(const Scenario& scenario) {
+  for (const RobotSpec& r : scenario.robots) robots_.push_back(r.id);
+  for (const TargetSpec& t : scenario.targets) targets_.push_back(t.id);
   std::sort(robots_.begin(), robots_.end());
   std::sort(targets_.begin(), targets_.end());
 }
@@ -278,4 +274,49 @@ std::optional<Rejection> validate(const DoneMsg& msg, const KnownIds& known) {
   return check_pose(msg.pose);
 }
 
-}  // namespace vantage::dds
+std::optional<Rejection> validate_event(const Event& event, const KnownIds& known) {
+  return std::visit(
+      [&](const auto& msg) -> std::optional<Rejection> {
+        if constexpr (std::is_same_v<std::decay_t<decltype(msg)>, PeerLost>) {
+          return std::nullopt;
+        } else {
+          return validate(msg, known);
+        }
+      },
+      event);
+}
+
+std::string sample_name(const Event& event) {
+  // Built by appending (see quoted()).
+  const auto name = [](std::string_view kind, std::string_view id) {
+    std::string out(kind);
+    out += quoted(id);
+    return out;
+  };
+  const auto at = [](int k) { return " at k=" + std::to_string(k); };
+  return std::visit(
+      [&](const auto& m) -> std::string {
+        using T = std::decay_t<decltype(m)>;
+        if constexpr (std::is_same_v<T, RobotSpec>) {
+          return name("description of ", m.id);
+        } else if constexpr (std::is_same_v<T, ObservationsMsg>) {
+          return name("observations of ", m.robot_id) + at(m.k);
+        } else if constexpr (std::is_same_v<T, PlanMsg>) {
+          return name("plan for ", m.robot_id) + at(m.k);
+        } else if constexpr (std::is_same_v<T, TargetsMsg>) {
+          return name("targets from ", m.source) + at(m.k);
+        } else if constexpr (std::is_same_v<T, ClockMsg>) {
+          return "clock k=" + std::to_string(m.k);
+        } else if constexpr (std::is_same_v<T, TruthMsg>) {
+          return name("truth of ", m.target_id);
+        } else if constexpr (std::is_same_v<T, DoneMsg>) {
+          return name("done of ", m.robot_id) + at(m.k);
+        } else {
+          static_assert(std::is_same_v<T, PeerLost>);
+          return name("loss of participant ", m.participant_name);
+        }
+      },
+      event);
+}
+
+}  // namespace vantage

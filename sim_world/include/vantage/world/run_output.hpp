@@ -1,0 +1,53 @@
+#pragma once
+// The outputs of a run, written the same way by the world process (line by line, as the
+// steps complete) and by `vantage sim` (at the end): run.jsonl (docs/record.md) and
+// plot.svg in one directory, and the progress line printed per step.
+
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "vantage/core/record.hpp"
+#include "vantage/core/types.hpp"
+
+namespace vantage::world {
+
+/// Where a run's outputs are.
+struct RunOutputs {
+  std::string record;  ///< <dir>/run.jsonl
+  std::string plot;    ///< <dir>/plot.svg
+};
+
+/// The output paths in `dir`.
+[[nodiscard]] RunOutputs run_outputs_in(const std::string& dir);
+
+/// Writes <dir>/run.jsonl line by line, each flushed (a run that dies leaves the lines of
+/// the steps it completed), and <dir>/plot.svg of every line on finish(). Throws
+/// std::runtime_error naming the path it cannot create or write.
+class RunWriter {
+ public:
+  /// Creates `dir` and truncates run.jsonl.
+  RunWriter(const Scenario& scenario, const std::string& dir);
+  void append(const RecordLine& line);
+  /// Closes run.jsonl and writes plot.svg. Returns the paths.
+  const RunOutputs& finish();
+  [[nodiscard]] const std::vector<RecordLine>& lines() const { return lines_; }
+
+ private:
+  const Scenario& scenario_;
+  RunOutputs paths_;
+  std::ofstream record_;
+  std::vector<RecordLine> lines_;
+};
+
+/// Writes a whole record at once, as a RunWriter would.
+RunOutputs write_outputs(const Scenario& scenario, const std::vector<RecordLine>& record, const std::string& dir);
+
+/// `value` with `digits` decimals ("%.*f"), as the progress line and the summary print.
+[[nodiscard]] std::string fixed(double value, int digits);
+
+/// The progress line of record line k, e.g.
+/// "k=  3/40  min lambda_min      1.234  bearings 4  plan J 1.234 in 0.123 ms".
+[[nodiscard]] std::string progress_line(const Scenario& scenario, const RecordLine& line);
+
+}  // namespace vantage::world

@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# Cli.ExitCodes: every Vantage executable (the `vantage` command and the three processes)
+# exits 2 on a command-line error, with one message naming the command, flag or value at
+# fault, and 0 on --help / --version (vantage/app/command_line.hpp). Bad input found after
+# parsing (an unknown robot, a missing scenario file) exits 2 too, as a log line of the
+# process. Nothing here reaches DDS: every case fails before a participant is created.
+#   cli_exit_codes.sh <bin dir> <scenario> <work dir>
+set -uo pipefail
+bin="$1"; scenario="$2"; work="$3"
+rm -rf "$work"; mkdir -p "$work"
+failures=0
+
+# expect <exit code> <text expected in stderr, or "" for none> <command...>
+expect() {
+  local want="$1" text="$2"; shift 2
+  local rc=0
+  "$@" >"$work/out" 2>"$work/err" </dev/null || rc=$?
+  if [ "$rc" -ne "$want" ]; then
+    echo "FAIL: '$*' exited $rc, expected $want; stderr:"; cat "$work/err"; failures=$((failures + 1)); return
+  fi
+  if [ -n "$text" ] && ! grep -Fq -- "$text" "$work/err"; then
+    echo "FAIL: '$*': stderr lacks: $text; it says:"; cat "$work/err"; failures=$((failures + 1)); return
+  fi
+  echo "ok: '$*' -> $rc${text:+ ($text)}"
+}
+# expect_stdout <text expected in stdout> <command...>: exit 0
+expect_stdout() {
+  local text="$1"; shift
+  expect 0 "" "$@"
+  grep -Fq -- "$text" "$work/out" || { echo "FAIL: '$*': stdout lacks: $text"; failures=$((failures + 1)); }
+}
+
+v="$bin/vantage"
+# Unknown command, none at all.
+expect 2 "vantage: unknown command 'frobnicate' (commands: plan, sim, run, check)" "$v" frobnicate
+expect 2 "vantage: a command is required (commands: plan, sim, run, check)" "$v"
+# Unknown flag: named, even when a required flag is missing too.
+expect 2 "vantage sim: unknown flag '--frob'" "$v" sim --frob
+expect 2 "vantage: unknown flag '--frob'" "$v" --frob
+expect 2 "vantage run: unexpected argument 'extra'" "$v" run --scenario "$scenario" extra
+# Bad values.
+expect 2 "vantage run: --domain: Value 300 not in range 0 to 232" "$v" run --scenario "$scenario" --domain 300
+expect 2 "vantage sim: --log-level: loud not in {trace,debug,info,warn,error,off}" "$v" sim --scenario "$scenario" --log-level loud
+expect 2 "vantage plan: Could not convert: --options = two" "$v" plan --scenario "$scenario" --options two
+# Missing required flag or value.
+expect 2 "vantage sim: --scenario is required" "$v" sim
+expect 2 "vantage check: --record is required" "$v" check --scenario "$scenario"
+expect 2 "vantage plan: --scenario: 1 required TEXT missing" "$v" plan --scenario
+# Help and version.
+expect_stdout "--scenario" "$v" sim --help
+expect_stdout "Subcommands:" "$v" --help
+expect_stdout "vantage 0.1.0" "$v" --version
+# Bad input after parsing: a log line of the command, exit 2.
+expect 2 "[vantage] error:" "$v" sim --scenario "$work/no-such-scenario.yaml"
+expect 2 "--mode: expected centralised or decentralised, got 'sideways'" "$v" sim --scenario "$scenario" --mode sideways
+
+if [ -x "$bin/vantage_world" ]; then
+  for p in vantage_world vantage_planner vantage_agent; do
+    expect 2 "$p: unknown flag '--frob'" "$bin/$p" --frob
+    expect 2 "$p: --domain: Value 999 not in range 0 to 232" "$bin/$p" --scenario "$scenario" --domain 999
+    expect 2 "$p: --log-level: loud not in {trace,debug,info,warn,error,off}" "$bin/$p" --scenario "$scenario" --log-level loud
+    expect_stdout "--log-level" "$bin/$p" --help
+  done
+  expect 2 "vantage_world: --scenario is required" "$bin/vantage_world"
+  expect 2 "vantage_agent: --robot is required" "$bin/vantage_agent" --scenario "$scenario"
+  expect 2 "[agent r9] error: --robot: no robot 'r9' in $scenario" "$bin/vantage_agent" --scenario "$scenario" --robot r9
+  expect 2 "[planner] error: --method: expected eets or eets+sqp, got 'best'" "$bin/vantage_planner" --scenario "$scenario" --method best
+fi
+
+if [ "$failures" -ne 0 ]; then echo "FAIL: $failures cases"; exit 1; fi
+echo PASS
