@@ -87,7 +87,8 @@ class DecentralisedPlanner final : public Planner {
     return out;
   }
 
-  /// The plan robot `i` makes for itself (what a decentralised agent runs).
+  /// The plan robot `i` makes for itself. (A decentralised agent gets the same plan from the
+  /// centralised planner on its one-robot problem, robot_agent/src/agent_node.cpp.)
   [[nodiscard]] PlanResult plan_alone(const PlanningProblem& problem, std::size_t i,
                                       const Deadline& deadline) const {
     PlanningProblem own = problem;

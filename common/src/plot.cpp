@@ -187,11 +187,25 @@ void add_ellipse_svg(std::ostringstream& svg, const Transform& t, const TargetVi
       << num(cx, 3) << ' ' << num(cy, 3) << ")\" " << style << "/>\n";
 }
 
-}  // namespace
+/// A true target position.
+struct Truth {
+  std::string id;
+  double x, y;
+};
 
-std::string render_svg_plot(const Scenario& scenario, const std::vector<RecordLine>& record) {
+/// Everything the plot shows, gathered from the scenario and the record.
+struct PlotData {
+  std::vector<Trajectory> trajectories;  ///< scenario order, then robots only the record knows
+  std::vector<Truth> truths;
+  std::vector<TargetView> priors;  ///< the scenario's
+  std::vector<TargetView> finals;  ///< the last record line's
+  double no_go = 0.0;
+};
+
+PlotData gather(const Scenario& scenario, const std::vector<RecordLine>& record) {
+  PlotData data;
   // ---- trajectories, in scenario order, then any robot only the record knows.
-  std::vector<Trajectory> trajectories;
+  std::vector<Trajectory>& trajectories = data.trajectories;
   std::map<std::string, std::size_t> robot_index;
   auto trajectory_of = [&](const std::string& id) -> Trajectory& {
     auto [it, inserted] = robot_index.emplace(id, trajectories.size());
@@ -208,46 +222,46 @@ std::string render_svg_plot(const Scenario& scenario, const std::vector<RecordLi
   }
 
   // ---- targets: truth, prior (scenario) and final (last record line) estimates.
-  struct Truth {
-    std::string id;
-    double x, y;
-  };
-  std::vector<Truth> truths;
   std::map<std::string, std::size_t> truth_index;
   auto add_truth = [&](const std::string& id, double x, double y) {
     if (truth_index.count(id) != 0 || !finite(x, y)) return;
-    truth_index.emplace(id, truths.size());
-    truths.push_back(Truth{id, x, y});
+    truth_index.emplace(id, data.truths.size());
+    data.truths.push_back(Truth{id, x, y});
   };
-  std::vector<TargetView> priors;
   for (const auto& target : scenario.targets) {
     add_truth(target.id, target.position.x(), target.position.y());
     TargetView prior{target.id, target.estimate.x(), target.estimate.y(), {}};
     prior.information[0] = target.information(0, 0);
     prior.information[1] = 0.5 * (target.information(0, 1) + target.information(1, 0));
     prior.information[2] = target.information(1, 1);
-    priors.push_back(prior);
+    data.priors.push_back(prior);
   }
-  std::vector<TargetView> finals;
   if (!record.empty()) {
     for (const auto& target : record.back().targets) {
       add_truth(target.id, target.truth.x(), target.truth.y());
       TargetView view{target.id, target.estimate.x(), target.estimate.y(), {}};
       for (int i = 0; i < 3; ++i) view.information[i] = target.information[i];
-      finals.push_back(view);
+      data.finals.push_back(view);
     }
   }
-  const double no_go = std::isfinite(scenario.no_go_radius) ? scenario.no_go_radius : 0.0;
+  data.no_go = std::isfinite(scenario.no_go_radius) ? scenario.no_go_radius : 0.0;
+  return data;
+}
 
-  // ---- bounds: everything, with the ellipses allowed to widen the view only so far.
+// ------------------------------------------------------------------------------- scales
+
+/// The square world window of the plot (Transform without its pixel position): everything,
+/// with the ellipses allowed to widen the view only so far, and a 4 % margin.
+Transform world_window(const Scenario& scenario, const PlotData& data) {
+  const double no_go = data.no_go;
   Box box;
   for (const auto& robot : scenario.robots) box.add(robot.pose.x, robot.pose.y);
-  for (const auto& trajectory : trajectories) {
+  for (const auto& trajectory : data.trajectories) {
     for (const auto& pose : trajectory.poses) box.add(pose.x, pose.y);
   }
-  for (const auto& truth : truths) box.add(truth.x, truth.y);
-  for (const auto& prior : priors) box.add(prior.x, prior.y);
-  for (const auto& target : finals) {
+  for (const auto& truth : data.truths) box.add(truth.x, truth.y);
+  for (const auto& prior : data.priors) box.add(prior.x, prior.y);
+  for (const auto& target : data.finals) {
     box.add(target.x, target.y, std::max(no_go, 0.0), std::max(no_go, 0.0));
   }
   if (box.empty()) box = Box{-1.0, -1.0, 1.0, 1.0};
@@ -261,8 +275,8 @@ std::string render_svg_plot(const Scenario& scenario, const std::vector<RecordLi
                                    target.information[2]);
       if (e.ok) with_ellipses.add(target.x, target.y, e.half_w, e.half_h);
     };
-    for (const auto& prior : priors) add_ellipse(prior);
-    for (const auto& target : finals) add_ellipse(target);
+    for (const auto& prior : data.priors) add_ellipse(prior);
+    for (const auto& target : data.finals) add_ellipse(target);
     box.x0 = std::max(with_ellipses.x0, limit.x0);
     box.y0 = std::max(with_ellipses.y0, limit.y0);
     box.x1 = std::min(with_ellipses.x1, limit.x1);
@@ -273,8 +287,17 @@ std::string render_svg_plot(const Scenario& scenario, const std::vector<RecordLi
   span *= 1.08;  // 4 % margin on each side
   const double centre_x = 0.5 * (box.x0 + box.x1);
   const double centre_y = 0.5 * (box.y0 + box.y1);
+  Transform t;
+  t.span = span;
+  t.x0 = centre_x - 0.5 * span;
+  t.y0 = centre_y - 0.5 * span;
+  return t;
+}
 
-  // ---- title lines.
+// ------------------------------------------------------------------------------- title
+
+std::vector<std::string> title_lines(const Scenario& scenario, const std::vector<RecordLine>& record,
+                                     const std::vector<TargetView>& finals) {
   std::vector<std::string> title;
   title.push_back(scenario.name.empty() ? std::string("(unnamed scenario)") : scenario.name);
   {
@@ -303,21 +326,11 @@ std::string render_svg_plot(const Scenario& scenario, const std::vector<RecordLi
       title.push_back(line);
     }
   }
-  const double title_height = 16.0 + 26.0 + 18.0 * static_cast<double>(title.size() - 1);
+  return title;
+}
 
-  Transform t;
-  t.span = span;
-  t.x0 = centre_x - 0.5 * span;
-  t.y0 = centre_y - 0.5 * span;
-  t.left = kLeft;
-  t.top = title_height + 14.0;
-
-  // Header, one row per robot, six symbol rows, two notes.
-  const double legend_height = 24.0 * static_cast<double>(trajectories.size() + 8) + 36.0;
-  const double width = kLeft + kPlotSize + kLegendWidth;
-  const double height = std::max(t.top + kPlotSize + kBottom, t.top + legend_height + 20.0);
-
-  std::ostringstream svg;
+void write_header(std::ostringstream& svg, const Transform& t, double width, double height,
+                  const std::vector<std::string>& title) {
   svg << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       << "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" << num(width, 0)
       << "\" height=\"" << num(height, 0) << "\" viewBox=\"0 0 " << num(width, 0) << ' '
@@ -328,18 +341,20 @@ std::string render_svg_plot(const Scenario& scenario, const std::vector<RecordLi
       << "\"/></clipPath></defs>\n";
   svg << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
 
-  // ---- title.
-  {
-    double y = 30.0;
-    for (std::size_t i = 0; i < title.size(); ++i) {
-      svg << "<text class=\"title\" x=\"" << num(t.left) << "\" y=\"" << num(y) << "\" "
-          << (i == 0 ? "font-size=\"20\" font-weight=\"bold\"" : "font-size=\"13\" fill=\"#333\"")
-          << ">" << xml_escape(title[i]) << "</text>\n";
-      y += i == 0 ? 24.0 : 18.0;
-    }
+  double y = 30.0;
+  for (std::size_t i = 0; i < title.size(); ++i) {
+    svg << "<text class=\"title\" x=\"" << num(t.left) << "\" y=\"" << num(y) << "\" "
+        << (i == 0 ? "font-size=\"20\" font-weight=\"bold\"" : "font-size=\"13\" fill=\"#333\"")
+        << ">" << xml_escape(title[i]) << "</text>\n";
+    y += i == 0 ? 24.0 : 18.0;
   }
+}
 
-  // ---- grid, axes and tick labels.
+// ------------------------------------------------------------------------------- axes
+
+/// Grid, frame, tick labels and axis names. Returns the grid step [m].
+double write_axes(std::ostringstream& svg, const Transform& t) {
+  const double span = t.span;
   const double step = nice_step(span, 8);
   const int decimals = std::max(0, -static_cast<int>(std::floor(std::log10(step) + 1e-9)));
   svg << "<g class=\"grid\" stroke=\"#e3e3e3\" stroke-width=\"1\">\n";
@@ -369,50 +384,73 @@ std::string render_svg_plot(const Scenario& scenario, const std::vector<RecordLi
   svg << "<text x=\"22\" y=\"" << num(t.top + 0.5 * kPlotSize)
       << "\" text-anchor=\"middle\" font-size=\"14\" transform=\"rotate(-90 22 "
       << num(t.top + 0.5 * kPlotSize) << ")\">y [m]</text>\n";
+  return step;
+}
 
-  // ---- the world, clipped to the plot area.
-  svg << "<g id=\"plot-area\" clip-path=\"url(#plot-clip)\" data-world-x0=\"" << exact(t.x0)
-      << "\" data-world-y0=\"" << exact(t.y0) << "\" data-world-x1=\"" << exact(t.x0 + span)
-      << "\" data-world-y1=\"" << exact(t.y0 + span) << "\" data-px-left=\"" << exact(t.left)
-      << "\" data-px-top=\"" << exact(t.top) << "\" data-px-per-m=\"" << exact(t.scale())
-      << "\">\n";
+// ------------------------------------------------------------------------------- targets
 
-  // No-go zones around the final estimates.
-  if (no_go > 0.0) {
-    for (const auto& target : finals) {
+/// No-go zones around the final estimates, the priors (faint) and the final ellipses: what
+/// lies under the trajectories.
+void write_estimate_regions(std::ostringstream& svg, const Transform& t, const PlotData& data) {
+  if (data.no_go > 0.0) {
+    for (const auto& target : data.finals) {
       if (!finite(target.x, target.y)) continue;
       svg << "<circle class=\"no-go\" data-target=\"" << xml_escape(target.id) << "\" cx=\""
           << num(t.px(target.x), 3) << "\" cy=\"" << num(t.py(target.y), 3) << "\" r=\""
-          << num(std::min(no_go * t.scale(), kMaxPixelRadius), 3) << "\" fill=\"" << kNoGoColour
+          << num(std::min(data.no_go * t.scale(), kMaxPixelRadius), 3) << "\" fill=\"" << kNoGoColour
           << "\" fill-opacity=\"0.05\" stroke=\"" << kNoGoColour
           << "\" stroke-width=\"1.5\" stroke-dasharray=\"8 5\"/>\n";
     }
   }
-
-  // Priors, faint.
-  for (const auto& prior : priors) {
+  for (const auto& prior : data.priors) {
     add_ellipse_svg(svg, t, prior,
                     ellipse_95(prior.information[0], prior.information[1], prior.information[2]),
                     "prior-ellipse",
                     "fill=\"none\" stroke=\"#8a8a8a\" stroke-width=\"1\" stroke-opacity=\"0.7\"");
   }
-  for (const auto& prior : priors) {
+  for (const auto& prior : data.priors) {
     if (!finite(prior.x, prior.y)) continue;
     svg << "<circle class=\"prior-estimate\" data-target=\"" << xml_escape(prior.id)
         << "\" cx=\"" << num(t.px(prior.x), 3) << "\" cy=\"" << num(t.py(prior.y), 3)
         << "\" r=\"3.5\" fill=\"" << kPriorColour << "\" fill-opacity=\"0.7\"/>\n";
   }
-
-  // Final ellipses.
-  for (const auto& target : finals) {
+  for (const auto& target : data.finals) {
     add_ellipse_svg(
         svg, t, target,
         ellipse_95(target.information[0], target.information[1], target.information[2]),
         "final-ellipse",
         "fill=\"#d62728\" fill-opacity=\"0.08\" stroke=\"#d62728\" stroke-width=\"1.5\"");
   }
+}
 
-  // Trajectories with start and end markers.
+/// True targets (black crosses), final estimates (dots) and the target labels: on top.
+void write_targets(std::ostringstream& svg, const Transform& t, const PlotData& data) {
+  for (const auto& truth : data.truths) {
+    const double x = t.px(truth.x);
+    const double y = t.py(truth.y);
+    svg << "<path class=\"truth\" data-target=\"" << xml_escape(truth.id) << "\" d=\"M"
+        << num(x - 6.0) << ',' << num(y - 6.0) << " L" << num(x + 6.0) << ',' << num(y + 6.0)
+        << " M" << num(x - 6.0) << ',' << num(y + 6.0) << " L" << num(x + 6.0) << ','
+        << num(y - 6.0) << "\" stroke=\"black\" stroke-width=\"2.2\" fill=\"none\"/>\n";
+  }
+  for (const auto& target : data.finals) {
+    if (!finite(target.x, target.y)) continue;
+    svg << "<circle class=\"final-estimate\" data-target=\"" << xml_escape(target.id)
+        << "\" cx=\"" << num(t.px(target.x), 3) << "\" cy=\"" << num(t.py(target.y), 3)
+        << "\" r=\"4\" fill=\"" << kFinalColour << "\" stroke=\"white\" stroke-width=\"0.8\"/>\n";
+  }
+  for (const auto& truth : data.truths) {
+    svg << "<text class=\"target-label\" x=\"" << num(t.px(truth.x) + 8.0) << "\" y=\""
+        << num(t.py(truth.y) - 8.0) << "\" font-size=\"13\" font-weight=\"bold\">"
+        << xml_escape(truth.id) << "</text>\n";
+  }
+}
+
+// ------------------------------------------------------------------------------- trajectories
+
+/// Trajectories with start and end markers.
+void write_trajectories(std::ostringstream& svg, const Transform& t, const Scenario& scenario,
+                        const std::vector<Trajectory>& trajectories) {
   for (const auto& trajectory : trajectories) {
     if (trajectory.poses.empty()) continue;
     svg << "<polyline class=\"trajectory\" data-robot=\"" << xml_escape(trajectory.id)
@@ -456,113 +494,132 @@ std::string render_svg_plot(const Scenario& scenario, const std::vector<RecordLi
         << num(back_y - 6.0 * dx) << "\" fill=\"" << trajectory.colour
         << "\" stroke=\"white\" stroke-width=\"0.8\" stroke-linejoin=\"round\"/>\n";
   }
+}
 
-  // True targets (black crosses) and final estimates (dots).
-  for (const auto& truth : truths) {
-    const double x = t.px(truth.x);
-    const double y = t.py(truth.y);
-    svg << "<path class=\"truth\" data-target=\"" << xml_escape(truth.id) << "\" d=\"M"
-        << num(x - 6.0) << ',' << num(y - 6.0) << " L" << num(x + 6.0) << ',' << num(y + 6.0)
-        << " M" << num(x - 6.0) << ',' << num(y + 6.0) << " L" << num(x + 6.0) << ','
-        << num(y - 6.0) << "\" stroke=\"black\" stroke-width=\"2.2\" fill=\"none\"/>\n";
-  }
-  for (const auto& target : finals) {
-    if (!finite(target.x, target.y)) continue;
-    svg << "<circle class=\"final-estimate\" data-target=\"" << xml_escape(target.id)
-        << "\" cx=\"" << num(t.px(target.x), 3) << "\" cy=\"" << num(t.py(target.y), 3)
-        << "\" r=\"4\" fill=\"" << kFinalColour << "\" stroke=\"white\" stroke-width=\"0.8\"/>\n";
-  }
-  for (const auto& truth : truths) {
-    svg << "<text class=\"target-label\" x=\"" << num(t.px(truth.x) + 8.0) << "\" y=\""
-        << num(t.py(truth.y) - 8.0) << "\" font-size=\"13\" font-weight=\"bold\">"
-        << xml_escape(truth.id) << "</text>\n";
-  }
+/// The world, clipped to the plot area; its data-* attributes map pixels back to metres
+/// (see the top of this file).
+void write_world(std::ostringstream& svg, const Transform& t, const Scenario& scenario,
+                 const PlotData& data) {
+  svg << "<g id=\"plot-area\" clip-path=\"url(#plot-clip)\" data-world-x0=\"" << exact(t.x0)
+      << "\" data-world-y0=\"" << exact(t.y0) << "\" data-world-x1=\"" << exact(t.x0 + t.span)
+      << "\" data-world-y1=\"" << exact(t.y0 + t.span) << "\" data-px-left=\"" << exact(t.left)
+      << "\" data-px-top=\"" << exact(t.top) << "\" data-px-per-m=\"" << exact(t.scale())
+      << "\">\n";
+  write_estimate_regions(svg, t, data);
+  write_trajectories(svg, t, scenario, data.trajectories);
+  write_targets(svg, t, data);
   svg << "</g>\n";
+}
 
-  // ---- legend: one row per robot, then one per symbol, then two notes.
-  {
-    const double x = t.left + kPlotSize + 20.0;
-    double y = t.top;
-    svg << "<g class=\"legend\" font-size=\"13\">\n";
-    svg << "<rect x=\"" << num(x) << "\" y=\"" << num(y) << "\" width=\""
-        << num(kLegendWidth - 30.0) << "\" height=\"" << num(legend_height)
-        << "\" fill=\"white\" stroke=\"#999\" stroke-width=\"1\" rx=\"4\"/>\n";
+// ------------------------------------------------------------------------------- legend
+
+/// Rows of the legend: a header, one per robot, six symbols, two notes.
+double legend_height(const PlotData& data) {
+  return 24.0 * static_cast<double>(data.trajectories.size() + 8) + 36.0;
+}
+
+/// One row per robot, then one per symbol, then two notes (`grid_step` [m] is one).
+void write_legend(std::ostringstream& svg, const Transform& t, const PlotData& data, double grid_step) {
+  const double x = t.left + kPlotSize + 20.0;
+  double y = t.top;
+  svg << "<g class=\"legend\" font-size=\"13\">\n";
+  svg << "<rect x=\"" << num(x) << "\" y=\"" << num(y) << "\" width=\""
+      << num(kLegendWidth - 30.0) << "\" height=\"" << num(legend_height(data))
+      << "\" fill=\"white\" stroke=\"#999\" stroke-width=\"1\" rx=\"4\"/>\n";
+  y += 24.0;
+  svg << "<text x=\"" << num(x + 12.0) << "\" y=\"" << num(y)
+      << "\" font-weight=\"bold\">Legend</text>\n";
+  const double sx = x + 29.0;  // symbol centre
+  const double tx = x + 54.0;  // text column
+  // Emits one row: `symbol` draws itself centred on (sx, cy).
+  auto row = [&](const auto& symbol, const std::string& text) {
     y += 24.0;
-    svg << "<text x=\"" << num(x + 12.0) << "\" y=\"" << num(y)
-        << "\" font-weight=\"bold\">Legend</text>\n";
-    const double sx = x + 29.0;  // symbol centre
-    const double tx = x + 54.0;  // text column
-    // Emits one row: `symbol` draws itself centred on (sx, cy).
-    auto row = [&](const auto& symbol, const std::string& text) {
-      y += 24.0;
-      symbol(y);
-      svg << "<text x=\"" << num(tx) << "\" y=\"" << num(y + 4.5) << "\">" << xml_escape(text)
-          << "</text>\n";
-    };
-    for (const auto& trajectory : trajectories) {
-      row(
-          [&](double cy) {
-            svg << "<line x1=\"" << num(sx - 15.0) << "\" y1=\"" << num(cy) << "\" x2=\""
-                << num(sx + 15.0) << "\" y2=\"" << num(cy) << "\" stroke=\"" << trajectory.colour
-                << "\" stroke-width=\"3\"/>";
-          },
-          "robot " + trajectory.id + (trajectory.poses.empty() ? " (not recorded)" : ""));
-    }
+    symbol(y);
+    svg << "<text x=\"" << num(tx) << "\" y=\"" << num(y + 4.5) << "\">" << xml_escape(text)
+        << "</text>\n";
+  };
+  for (const auto& trajectory : data.trajectories) {
     row(
         [&](double cy) {
-          svg << "<circle cx=\"" << num(sx) << "\" cy=\"" << num(cy)
-              << "\" r=\"5\" fill=\"white\" stroke=\"#333\" stroke-width=\"2\"/>";
+          svg << "<line x1=\"" << num(sx - 15.0) << "\" y1=\"" << num(cy) << "\" x2=\""
+              << num(sx + 15.0) << "\" y2=\"" << num(cy) << "\" stroke=\"" << trajectory.colour
+              << "\" stroke-width=\"3\"/>";
         },
-        "start");
-    row(
-        [&](double cy) {
-          svg << "<polygon points=\"" << num(sx + 9.0) << ',' << num(cy) << ' ' << num(sx - 7.0)
-              << ',' << num(cy - 6.0) << ' ' << num(sx - 7.0) << ',' << num(cy + 6.0)
-              << "\" fill=\"#333\"/>";
-        },
-        "end, pointing along heading");
-    row(
-        [&](double cy) {
-          svg << "<path d=\"M" << num(sx - 6.0) << ',' << num(cy - 6.0) << " L" << num(sx + 6.0)
-              << ',' << num(cy + 6.0) << " M" << num(sx - 6.0) << ',' << num(cy + 6.0) << " L"
-              << num(sx + 6.0) << ',' << num(cy - 6.0)
-              << "\" stroke=\"black\" stroke-width=\"2.2\"/>";
-        },
-        "true target");
-    row(
-        [&](double cy) {
-          svg << "<ellipse cx=\"" << num(sx) << "\" cy=\"" << num(cy) << "\" rx=\"15\" ry=\"8\""
-              << " fill=\"" << kFinalColour << "\" fill-opacity=\"0.08\" stroke=\""
-              << kFinalColour << "\" stroke-width=\"1.5\"/><circle cx=\"" << num(sx)
-              << "\" cy=\"" << num(cy) << "\" r=\"4\" fill=\"" << kFinalColour << "\"/>";
-        },
-        "final estimate, 95 % ellipse");
-    row(
-        [&](double cy) {
-          svg << "<ellipse cx=\"" << num(sx) << "\" cy=\"" << num(cy) << "\" rx=\"15\" ry=\"8\""
-              << " fill=\"none\" stroke=\"" << kPriorColour
-              << "\" stroke-width=\"1\" stroke-opacity=\"0.7\"/><circle cx=\"" << num(sx)
-              << "\" cy=\"" << num(cy) << "\" r=\"3.5\" fill=\"" << kPriorColour
-              << "\" fill-opacity=\"0.7\"/>";
-        },
-        "prior estimate, 95 % ellipse");
-    row(
-        [&](double cy) {
-          svg << "<circle cx=\"" << num(sx) << "\" cy=\"" << num(cy) << "\" r=\"9\" fill=\""
-              << kNoGoColour << "\" fill-opacity=\"0.05\" stroke=\"" << kNoGoColour
-              << "\" stroke-width=\"1.5\" stroke-dasharray=\"4 3\"/>";
-        },
-        no_go > 0.0 ? "no-go zone, r = " + short_num(no_go) + " m" : "no-go zone (r = 0: none)");
-    y += 24.0;
-    svg << "<text x=\"" << num(x + 12.0) << "\" y=\"" << num(y + 4.5)
-        << "\" font-size=\"11\" fill=\"#555\">ellipses: cov = inv(I), \u03c7\u00b2\u2082(0.95) = "
-           "5.991</text>\n";
-    y += 20.0;
-    svg << "<text x=\"" << num(x + 12.0) << "\" y=\"" << num(y + 4.5)
-        << "\" font-size=\"11\" fill=\"#555\">grid step " << short_num(step) << " m</text>\n";
-    svg << "</g>\n";
+        "robot " + trajectory.id + (trajectory.poses.empty() ? " (not recorded)" : ""));
   }
+  row(
+      [&](double cy) {
+        svg << "<circle cx=\"" << num(sx) << "\" cy=\"" << num(cy)
+            << "\" r=\"5\" fill=\"white\" stroke=\"#333\" stroke-width=\"2\"/>";
+      },
+      "start");
+  row(
+      [&](double cy) {
+        svg << "<polygon points=\"" << num(sx + 9.0) << ',' << num(cy) << ' ' << num(sx - 7.0)
+            << ',' << num(cy - 6.0) << ' ' << num(sx - 7.0) << ',' << num(cy + 6.0)
+            << "\" fill=\"#333\"/>";
+      },
+      "end, pointing along heading");
+  row(
+      [&](double cy) {
+        svg << "<path d=\"M" << num(sx - 6.0) << ',' << num(cy - 6.0) << " L" << num(sx + 6.0)
+            << ',' << num(cy + 6.0) << " M" << num(sx - 6.0) << ',' << num(cy + 6.0) << " L"
+            << num(sx + 6.0) << ',' << num(cy - 6.0)
+            << "\" stroke=\"black\" stroke-width=\"2.2\"/>";
+      },
+      "true target");
+  row(
+      [&](double cy) {
+        svg << "<ellipse cx=\"" << num(sx) << "\" cy=\"" << num(cy) << "\" rx=\"15\" ry=\"8\""
+            << " fill=\"" << kFinalColour << "\" fill-opacity=\"0.08\" stroke=\""
+            << kFinalColour << "\" stroke-width=\"1.5\"/><circle cx=\"" << num(sx)
+            << "\" cy=\"" << num(cy) << "\" r=\"4\" fill=\"" << kFinalColour << "\"/>";
+      },
+      "final estimate, 95 % ellipse");
+  row(
+      [&](double cy) {
+        svg << "<ellipse cx=\"" << num(sx) << "\" cy=\"" << num(cy) << "\" rx=\"15\" ry=\"8\""
+            << " fill=\"none\" stroke=\"" << kPriorColour
+            << "\" stroke-width=\"1\" stroke-opacity=\"0.7\"/><circle cx=\"" << num(sx)
+            << "\" cy=\"" << num(cy) << "\" r=\"3.5\" fill=\"" << kPriorColour
+            << "\" fill-opacity=\"0.7\"/>";
+      },
+      "prior estimate, 95 % ellipse");
+  row(
+      [&](double cy) {
+        svg << "<circle cx=\"" << num(sx) << "\" cy=\"" << num(cy) << "\" r=\"9\" fill=\""
+            << kNoGoColour << "\" fill-opacity=\"0.05\" stroke=\"" << kNoGoColour
+            << "\" stroke-width=\"1.5\" stroke-dasharray=\"4 3\"/>";
+      },
+      data.no_go > 0.0 ? "no-go zone, r = " + short_num(data.no_go) + " m" : "no-go zone (r = 0: none)");
+  y += 24.0;
+  svg << "<text x=\"" << num(x + 12.0) << "\" y=\"" << num(y + 4.5)
+      << "\" font-size=\"11\" fill=\"#555\">ellipses: cov = inv(I), \u03c7\u00b2\u2082(0.95) = "
+         "5.991</text>\n";
+  y += 20.0;
+  svg << "<text x=\"" << num(x + 12.0) << "\" y=\"" << num(y + 4.5)
+      << "\" font-size=\"11\" fill=\"#555\">grid step " << short_num(grid_step) << " m</text>\n";
+  svg << "</g>\n";
+}
 
+}  // namespace
+
+std::string render_svg_plot(const Scenario& scenario, const std::vector<RecordLine>& record) {
+  const PlotData data = gather(scenario, record);
+  const std::vector<std::string> title = title_lines(scenario, record, data.finals);
+  const double title_height = 16.0 + 26.0 + 18.0 * static_cast<double>(title.size() - 1);
+
+  Transform t = world_window(scenario, data);
+  t.left = kLeft;
+  t.top = title_height + 14.0;
+  const double width = kLeft + kPlotSize + kLegendWidth;
+  const double height = std::max(t.top + kPlotSize + kBottom, t.top + legend_height(data) + 20.0);
+
+  std::ostringstream svg;
+  write_header(svg, t, width, height, title);
+  const double grid_step = write_axes(svg, t);
+  write_world(svg, t, scenario, data);
+  write_legend(svg, t, data, grid_step);
   svg << "</svg>";  // no trailing newline: the document ends with </svg>
   return svg.str();
 }
