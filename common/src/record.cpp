@@ -1,6 +1,6 @@
-// The run record (SPEC §9): JSON Lines, one object per step.
+// The run record (docs/record.md): JSON Lines, one object per step.
 //
-// Writing uses nlohmann::ordered_json so the keys come out in the SPEC's order, and its
+// Writing uses nlohmann::ordered_json so the keys come out in the order of docs/record.md, and its
 // default number output, which is the shortest text that reads back to the same double, so a
 // record replays bit for bit. Non-finite doubles are refused (JSON has no NaN/Inf and
 // nlohmann would silently write null). Reading validates every key and names it on error.

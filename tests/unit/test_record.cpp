@@ -1,4 +1,4 @@
-// The run record (SPEC §9): shape, key order, bit-exact doubles and named errors.
+// The run record (docs/record.md): shape, key order, bit-exact doubles and named errors.
 
 #include "vantage/core/record.hpp"
 

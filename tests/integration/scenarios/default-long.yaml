@@ -2,7 +2,7 @@
 # 100000 steps, so that the run is surely still going when the test sends SIGINT.
 #
 # Vantage reference scenario: two identical robots localise two stationary targets.
-# Schema: SPEC §7 and scenarios/README.md. Units: metres, seconds, radians.
+# Schema: docs/scenario.md and scenarios/README.md. Units: metres, seconds, radians.
 #
 # The target priors (estimate, information) are the ones of the paper "Trajectory Planning
 # for Multiple Robots in Bearing-Only Target Localisation":

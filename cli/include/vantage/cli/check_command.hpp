@@ -1,5 +1,5 @@
 #pragma once
-// `vantage check`: replays a run record (SPEC §9) against the scenario, from the file alone:
+// `vantage check`: replays a run record (docs/record.md) against the scenario, from the file alone:
 // poses against the motion model, estimates against the filter, every plan against the
 // solver. What the integration tests use, and what a user runs on a record from the field.
 

@@ -1,5 +1,5 @@
 #pragma once
-// `vantage plan` (SPEC §8): one-shot plan at k = 0 of a scenario, in-process, JSON out.
+// `vantage plan` (docs/plan-json.md): one-shot plan at k = 0 of a scenario, in-process, JSON out.
 
 #include <optional>
 #include <string>
@@ -21,7 +21,7 @@ struct PlannerOverrides {
 /// Applies overrides and re-validates; throws std::invalid_argument naming the flag.
 void apply_overrides(Scenario& scenario, const PlannerOverrides& overrides);
 
-/// The SPEC §8 JSON object for a result (one line, no newline).
+/// The docs/plan-json.md JSON object for a result (one line, no newline).
 [[nodiscard]] std::string plan_json(const Scenario& scenario, const PlanningProblem& problem,
                                     const PlanResult& result);
 

@@ -1,5 +1,5 @@
 #pragma once
-// The run record (SPEC §9): one JSON object per step k = 0..T, JSON Lines.
+// The run record (docs/record.md): one JSON object per step k = 0..T, JSON Lines.
 
 #include <Eigen/Core>
 #include <iosfwd>

@@ -33,7 +33,7 @@ class RobotBody {
   [[nodiscard]] const RobotSpec& spec() const { return spec_; }
   [[nodiscard]] const Pose& pose() const { return pose_; }
   /// Bearings of step k taken at the current pose to every target visible in truth
-  /// (`truth` in scenario target order). None at k = 0 (SPEC §1).
+  /// (`truth` in scenario target order). None at k = 0 (docs/model.md §1).
   [[nodiscard]] ObservationsMsg observe(int k, const std::vector<Eigen::Vector2d>& truth) const;
   /// Applies `omega` for one step (Delta substeps) and reports pose(k+1).
   DoneMsg apply(int k, double omega);
