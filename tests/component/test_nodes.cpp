@@ -63,18 +63,28 @@ ObservationsMsg observation(const Scenario&, const std::string& robot, int k, Po
   return m;
 }
 
+/// Planner options with the logger writing into `log`.
+planner::PlannerOptions logging_to(CapturedLog& log) {
+  planner::PlannerOptions options;
+  options.logger = Logger(log);
+  return options;
+}
+
+/// clock(0) and both robots' observations of step 0: the planner fuses and plans step 0.
+void run_step_zero(planner::PlannerNode& node, const Scenario& s, Capture& out) {
+  node.handle(ClockMsg{0, false, {"r1", "r2"}}, out);
+  node.handle(observation(s, "r1", 0, s.robots[0].pose), out);
+  node.handle(observation(s, "r2", 0, s.robots[1].pose), out);
+}
+
 }  // namespace
 
 TEST(PlannerNode, BadSamplesAreRejectedAndNeverFused) {
   const Scenario s = default_scenario();
   Capture out;
   CapturedLog log;
-  planner::PlannerOptions options;
-  options.logger = Logger(log);
-  planner::PlannerNode node(s, options);
-  node.handle(ClockMsg{0, false, {"r1", "r2"}}, out);
-  node.handle(observation(s, "r1", 0, s.robots[0].pose), out);
-  node.handle(observation(s, "r2", 0, s.robots[1].pose), out);
+  planner::PlannerNode node(s, logging_to(log));
+  run_step_zero(node, s, out);
   ASSERT_EQ(out.all<TargetsMsg>().size(), 1u);
   ASSERT_EQ(out.all<PlanMsg>().size(), 2u);
   const FusedState before = node.state();
@@ -108,12 +118,8 @@ TEST(PlannerNode, AFailedPlanIsAPlanFailureNotARejectedSample) {
   s.planner.lookahead = 0;  // past the scenario checks: every planning problem is invalid
   Capture out;
   CapturedLog log;
-  planner::PlannerOptions options;
-  options.logger = Logger(log);
-  planner::PlannerNode node(s, options);
-  node.handle(ClockMsg{0, false, {"r1", "r2"}}, out);
-  node.handle(observation(s, "r1", 0, s.robots[0].pose), out);
-  node.handle(observation(s, "r2", 0, s.robots[1].pose), out);
+  planner::PlannerNode node(s, logging_to(log));
+  run_step_zero(node, s, out);
   EXPECT_EQ(out.all<TargetsMsg>().size(), 1u) << "the fused state is still published";
   EXPECT_TRUE(out.all<PlanMsg>().empty());
   EXPECT_EQ(node.plan_failures(), 1u);

@@ -23,6 +23,7 @@
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
@@ -41,6 +42,7 @@
 #include "sample_messages.hpp"
 #include "vantage/dds/bus.hpp"
 #include "vantage/dds/convert.hpp"
+#include "vantage/dds/fastdds_log.hpp"
 #include "vantage/dds/qos.hpp"
 #include "vantage/core/validate.hpp"
 
@@ -243,6 +245,30 @@ int wait_exit(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
+/// Keeps every log message (the Bus and Fast DDS's log thread call it, hence the lock).
+class CapturingLog final : public LogSink {
+ public:
+  void write(LogLevel level, std::string_view message) override {
+    std::lock_guard lock(mutex_);
+    text_ += message;
+    text_ += '\n';
+    levels_.push_back(level);
+  }
+  [[nodiscard]] std::string text() const {
+    std::lock_guard lock(mutex_);
+    return text_;
+  }
+  [[nodiscard]] std::vector<LogLevel> levels() const {
+    std::lock_guard lock(mutex_);
+    return levels_;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::string text_;
+  std::vector<LogLevel> levels_;
+};
+
 // ------------------------------------------------------------------ conversion (no DDS)
 
 TEST(Convert, EveryTypeRoundTripsBitExact) {
@@ -290,6 +316,30 @@ TEST(Convert, InformationIsRebuiltSymmetric) {
   ASSERT_EQ(msg.targets.size(), 1U);
   EXPECT_BITS(msg.targets[0].information(0, 1), -0.5);
   EXPECT_BITS(msg.targets[0].information(1, 0), -0.5);
+}
+
+// ------------------------------------------------------------------------ Fast DDS log
+
+TEST(FastDdsLog, EntriesGoThroughTheSinkAtTheLevelAsked) {
+  CapturingLog info_log;
+  ::testing::internal::CaptureStdout();
+  {
+    const FastDdsLogRoute route(info_log, LogLevel::info);
+    EPROSIMA_LOG_WARNING(VANTAGE_TEST, "a routine warning");
+    EPROSIMA_LOG_ERROR(VANTAGE_TEST, "an error\nover two lines");
+  }  // consumed before the route goes
+  EXPECT_EQ(::testing::internal::GetCapturedStdout(), "") << "Fast DDS's default consumer prints to stdout";
+  EXPECT_EQ(info_log.text(), "Fast DDS VANTAGE_TEST: an error over two lines\n")
+      << "at info, Fast DDS's warnings (routine) are not built; errors are, one line each";
+  EXPECT_EQ(info_log.levels(), std::vector<LogLevel>{LogLevel::error});
+
+  CapturingLog debug_log;
+  {
+    const FastDdsLogRoute route(debug_log, LogLevel::debug);
+    EPROSIMA_LOG_WARNING(VANTAGE_TEST, "a routine warning");
+  }
+  EXPECT_EQ(debug_log.text(), "Fast DDS VANTAGE_TEST: a routine warning\n");
+  EXPECT_EQ(debug_log.levels(), std::vector<LogLevel>{LogLevel::debug});
 }
 
 // ------------------------------------------------------------------------ profiles
@@ -537,24 +587,6 @@ TEST(BusTest, ObservationsArriveCompleteAndInOrder) {
   EXPECT_TRUE(got_big);
   for (int k : next_k) EXPECT_EQ(k, kSteps);
 }
-
-/// Keeps every log message (the Bus logs from Fast DDS threads, hence the lock).
-class CapturingLog final : public LogSink {
- public:
-  void write(LogLevel /*level*/, std::string_view message) override {
-    std::lock_guard lock(mutex_);
-    text_ += message;
-    text_ += '\n';
-  }
-  [[nodiscard]] std::string text() const {
-    std::lock_guard lock(mutex_);
-    return text_;
-  }
-
- private:
-  mutable std::mutex mutex_;
-  std::string text_;
-};
 
 TEST(BusTest, MalformedSamplesAreRejectedCountedAndNeverDelivered) {
   CapturingLog captured;

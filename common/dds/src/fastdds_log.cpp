@@ -59,6 +59,7 @@ FastDdsLogRoute::FastDdsLogRoute(LogSink& sink, LogLevel level) {
 FastDdsLogRoute::~FastDdsLogRoute() {
   fdds::Log::Flush();
   fdds::Log::ClearConsumers();
+  fdds::Log::SetVerbosity(fdds::Log::Kind::Error);  // Fast DDS's default
 }
 
 }  // namespace vantage::dds

@@ -11,8 +11,8 @@ namespace vantage::dds {
 /// to stdout) is removed and one consumer forwards every entry as one message ("Fast DDS
 /// <category>: <message>"), Error as error, Warning as debug, Info as trace. Fast DDS's
 /// verbosity follows `level`, so it builds no entry the sink would drop. On destruction
-/// the entries queued so far are consumed, then Fast DDS logs nowhere. One at a time per
-/// process; `sink` must outlive it.
+/// the entries queued so far are consumed, then Fast DDS logs nowhere (at its default
+/// verbosity). One at a time per process; `sink` must outlive it.
 class FastDdsLogRoute {
  public:
   FastDdsLogRoute(LogSink& sink, LogLevel level);
