@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "vantage/cli/check_command.hpp"
+#include "vantage/cli/compare_command.hpp"
 #include "vantage/cli/plan_command.hpp"
 #include "vantage/cli/run_command.hpp"
 #include "vantage/cli/sim_command.hpp"
@@ -73,6 +74,28 @@ int main(int argc, char** argv) {
   vantage::cli::CheckOptions check_options;
   check->add_flag("--realtime", check_options.realtime, "The record is of a --realtime run");
 
+  vantage::cli::CompareFlags compare_flags;
+  auto* compare = app.add_subcommand(
+      "compare", "Compare planning strategies on generated trials: the paper's tables, closed loop, statistics");
+  compare->add_option("--trials", compare_flags.trials, "Number of trials (K)")->capture_default_str();
+  compare->add_option("--seed", compare_flags.seed, "Seed of the trial generator")->capture_default_str();
+  compare->add_option("--robots", compare_flags.robots, "Robots per trial (n)")->capture_default_str();
+  compare->add_option("--targets", compare_flags.targets, "Targets per trial (m)")->capture_default_str();
+  compare->add_option("--steps", compare_flags.steps, "Closed-loop mission length (T)")->capture_default_str();
+  compare->add_option("--jobs", compare_flags.jobs, "Trials in parallel (default: the number of cores)");
+  compare->add_option("--distributed", compare_flags.distributed,
+                      "Also run the first K2 trials over DDS (vantage run) and require identical records");
+  compare->add_option("--domain-base", compare_flags.domain_base, "First DDS domain of the --distributed runs")
+      ->capture_default_str();
+  compare->add_option("--out", compare_flags.out, "Output directory")->capture_default_str();
+  compare->add_option("--layout", compare_flags.layout, "Robot starts: spread | together")->capture_default_str();
+  compare->add_flag("--heterogeneous", compare_flags.heterogeneous, "Draw speeds, turn rates and sensors per robot");
+  compare->add_option("--objectives", compare_flags.objectives, "Extra objectives to compare: logdet,trace_cov")
+      ->delimiter(',');
+  compare->add_option("--plot-trial", compare_flags.plot_trial, "Trial of the lambda_min-against-step figure")
+      ->capture_default_str();
+  compare->add_flag("--quiet", compare_flags.quiet, "No progress on stderr");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*plan) {
@@ -80,6 +103,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*run) return vantage::cli::run_distributed(run_flags);
+    if (*compare) return vantage::cli::run_compare_command(compare_flags);
     if (*check) {
       vantage::Scenario scenario = vantage::load_scenario(check_scenario);
       vantage::cli::apply_overrides(scenario, check_overrides);

@@ -14,14 +14,14 @@ std::uint64_t stable_hash(const std::string& text) {
   return h;
 }
 
-namespace {
-
 std::uint64_t splitmix64(std::uint64_t& state) {
   std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
   return z ^ (z >> 31);
 }
+
+namespace {
 
 /// Uniform in (0, 1]: 53 random bits, never 0 (log(0) in Box-Muller).
 double uniform_open0(std::uint64_t& state) {
