@@ -9,6 +9,12 @@ target_link_libraries(vantage_bench_planner PRIVATE vantage_core benchmark::benc
 target_include_directories(vantage_bench_planner PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 vantage_set_warnings(vantage_bench_planner)
 
+# Trials per second of `vantage compare` (one trial, every Table I method, k = 0 plan and a
+# whole in-process mission). Run by hand: ./build/bin/vantage_bench_compare
+add_executable(vantage_bench_compare bench_compare.cpp)
+target_link_libraries(vantage_bench_compare PRIVATE vantage_cli_lib benchmark::benchmark)
+vantage_set_warnings(vantage_bench_compare)
+
 # Per-step latency of the lockstep protocol over DDS against the real vantage_planner process
 # (a plain program printing a table; not a test). Run by hand:
 #   ./build/bin/vantage_bench_dds --runs 5        # DDS domains 200..204, localhost only

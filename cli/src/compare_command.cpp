@@ -311,6 +311,20 @@ std::string record_difference(const std::vector<RecordLine>& a, const std::vecto
 
 // ------------------------------------------------------------------------------ the run
 
+TrialResult evaluate_trial(const Scenario& trial, int index, const std::vector<CompareMethod>& methods,
+                           std::vector<std::vector<RecordLine>>* records) {
+  TrialResult row;
+  row.trial = index;
+  for (const auto& method : methods) {
+    const Scenario scenario = method.applied_to(trial);
+    row.one_shot.push_back(one_shot(scenario));
+    auto record = simulate(scenario);
+    row.closed.push_back(closed_loop_metrics(record));
+    if (records) records->push_back(std::move(record));
+  }
+  return row;
+}
+
 CompareResult run_compare(const CompareOptions& options, std::ostream& progress_stream) {
   if (std::string why = options.validate(); !why.empty()) throw std::invalid_argument(why);
   const auto start = std::chrono::steady_clock::now();
@@ -331,16 +345,9 @@ CompareResult run_compare(const CompareOptions& options, std::ostream& progress_
     const Scenario trial = generate_trial(trial_options, options.seed, i);
     const std::string file = (out / "trials" / (trial_number(i) + ".yaml")).string();
     write_scenario(trial, file, trial_comment(options, "Trial " + std::to_string(i), file));
-    TrialResult& row = result.trials[static_cast<std::size_t>(i)];
-    row.trial = i;
     const bool keep = i == options.plot_trial || i < options.distributed;
-    for (const auto& method : result.methods) {
-      const Scenario scenario = method.applied_to(trial);
-      row.one_shot.push_back(one_shot(scenario));
-      auto record = simulate(scenario);
-      row.closed.push_back(closed_loop_metrics(record));
-      if (keep) kept[static_cast<std::size_t>(i)].push_back(std::move(record));
-    }
+    result.trials[static_cast<std::size_t>(i)] =
+        evaluate_trial(trial, i, result.methods, keep ? &kept[static_cast<std::size_t>(i)] : nullptr);
   });
   progress.end();
   result.plot_trial_scenario = generate_trial(trial_options, options.seed, options.plot_trial);

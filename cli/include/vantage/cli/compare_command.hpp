@@ -119,6 +119,11 @@ struct CompareResult {
   double wall_seconds = 0.0;
 };
 
+/// One trial, every method: the k = 0 plan and the whole mission in process. With
+/// `records`, each method's record is appended to it.
+[[nodiscard]] TrialResult evaluate_trial(const Scenario& trial, int index, const std::vector<CompareMethod>& methods,
+                                         std::vector<std::vector<RecordLine>>* records = nullptr);
+
 /// Generates the trials (writing DIR/trials/NNN.yaml), runs every experiment, checks the
 /// exact properties and, with options.distributed, the DDS runs. Writes nothing else.
 /// Progress goes to `progress` (when options.progress). Throws std::invalid_argument on bad

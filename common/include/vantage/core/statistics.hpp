@@ -15,8 +15,9 @@ namespace vantage {
 [[nodiscard]] double student_t_cdf(double t, double dof);
 
 /// The p-quantile of Student's t with `dof` > 0 degrees of freedom, p in (0, 1): the t with
-/// student_t_cdf(t, dof) = p, by bisection (to about 1e-12 relative). E.g. p = 0.975,
-/// dof = 9 gives 2.2622. Throws std::invalid_argument outside the domain.
+/// student_t_cdf(t, dof) = p, by bisection on the incomplete beta (accurate to about 1e-9 up
+/// to dof = 1e7; beyond, lgamma's cancellation costs digits). E.g. p = 0.975, dof = 9 gives
+/// 2.2622. Throws std::invalid_argument outside the domain.
 [[nodiscard]] double student_t_quantile(double p, double dof);
 
 /// Sample mean with a two-sided Student-t confidence interval for the mean.

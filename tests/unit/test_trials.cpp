@@ -1,0 +1,341 @@
+// The trial generator of `vantage compare`, the scenario writer, the statistics, and the exact
+// one-shot properties on generated trials (docs/results.md).
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "vantage/core/filter.hpp"
+#include "vantage/core/planner.hpp"
+#include "vantage/core/scenario.hpp"
+#include "vantage/core/scenario_writer.hpp"
+#include "vantage/core/statistics.hpp"
+#include "vantage/core/trials.hpp"
+
+namespace {
+
+using namespace vantage;
+
+Eigen::Vector2d eigenvalues(const Eigen::Matrix2d& m) {
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(m).eigenvalues();
+}
+
+/// Every field of two scenarios equal bit for bit (the loader's `source` aside).
+void expect_same_scenario(const Scenario& a, const Scenario& b) {
+  EXPECT_EQ(a.name, b.name);
+  EXPECT_EQ(a.seed, b.seed);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.step_duration, b.step_duration);
+  EXPECT_EQ(a.substeps, b.substeps);
+  EXPECT_EQ(a.no_go_radius, b.no_go_radius);
+  EXPECT_EQ(a.planner.mode, b.planner.mode);
+  EXPECT_EQ(a.planner.method, b.planner.method);
+  EXPECT_EQ(a.planner.lookahead, b.planner.lookahead);
+  EXPECT_EQ(a.planner.turn_rate_options, b.planner.turn_rate_options);
+  EXPECT_EQ(a.planner.max_step_multiplier, b.planner.max_step_multiplier);
+  EXPECT_EQ(a.planner.objective, b.planner.objective);
+  ASSERT_EQ(a.robots.size(), b.robots.size());
+  for (std::size_t i = 0; i < a.robots.size(); ++i) EXPECT_EQ(a.robots[i], b.robots[i]) << "robot " << i;
+  ASSERT_EQ(a.targets.size(), b.targets.size());
+  for (std::size_t j = 0; j < a.targets.size(); ++j) {
+    EXPECT_EQ(a.targets[j].id, b.targets[j].id);
+    EXPECT_EQ(a.targets[j].position, b.targets[j].position) << "target " << j;
+    EXPECT_EQ(a.targets[j].estimate, b.targets[j].estimate) << "target " << j;
+    EXPECT_EQ(a.targets[j].information, b.targets[j].information) << "target " << j;
+  }
+}
+
+// ------------------------------------------------------------------------------ generator
+
+TEST(TrialGenerator, IsAPureFunctionOfOptionsSeedAndIndex) {
+  const TrialOptions options;
+  // Trial 5 drawn first, or after others, or again: the same file text.
+  const std::string first = format_scenario_yaml(generate_trial(options, 42, 5));
+  for (int i = 0; i < 5; ++i) (void)generate_trial(options, 42, i);
+  EXPECT_EQ(format_scenario_yaml(generate_trial(options, 42, 5)), first);
+  EXPECT_NE(format_scenario_yaml(generate_trial(options, 43, 5)), first);
+  EXPECT_NE(format_scenario_yaml(generate_trial(options, 42, 6)), first);
+}
+
+TEST(TrialGenerator, TheTwoLayoutsShareTargetsPriorsAndNoise) {
+  TrialOptions spread, together;
+  together.layout = StartLayout::together;
+  for (int i = 0; i < 20; ++i) {
+    const Scenario a = generate_trial(spread, 3, i), b = generate_trial(together, 3, i);
+    EXPECT_EQ(a.seed, b.seed);
+    ASSERT_EQ(a.targets.size(), b.targets.size());
+    for (std::size_t j = 0; j < a.targets.size(); ++j) {
+      EXPECT_EQ(a.targets[j].position, b.targets[j].position);
+      EXPECT_EQ(a.targets[j].estimate, b.targets[j].estimate);
+      EXPECT_EQ(a.targets[j].information, b.targets[j].information);
+    }
+    EXPECT_EQ(a.robots.front().pose, b.robots.front().pose) << "robot 1 is placed the same way in both layouts";
+  }
+}
+
+TEST(TrialGenerator, DrawsWithinTheDocumentedRanges) {
+  for (const StartLayout layout : {StartLayout::spread, StartLayout::together}) {
+    TrialOptions o = heterogeneous(TrialOptions{});
+    o.robots = 3;
+    o.targets = 4;
+    o.layout = layout;
+    for (int i = 0; i < 50; ++i) {
+      const Scenario s = generate_trial(o, 11, i);
+      EXPECT_TRUE(validate_scenario(s).empty());
+      EXPECT_EQ(s.name, "trial-" + trial_number(i));
+      EXPECT_EQ(s.steps, o.steps);
+      EXPECT_EQ(s.planner.lookahead, 3);
+      EXPECT_EQ(s.planner.turn_rate_options, 3);
+      EXPECT_EQ(s.no_go_radius, 2.0);
+      ASSERT_EQ(s.robots.size(), 3u);
+      ASSERT_EQ(s.targets.size(), 4u);
+      for (std::size_t j = 0; j < s.targets.size(); ++j) {
+        const auto& t = s.targets[j];
+        EXPECT_GE(t.position.x(), 0.25 * o.area);
+        EXPECT_LE(t.position.x(), o.area);
+        EXPECT_GE(t.position.y(), 0.0);
+        EXPECT_LE(t.position.y(), o.area);
+        for (std::size_t k = 0; k < j; ++k) EXPECT_GE((s.targets[k].position - t.position).norm(), o.target_separation);
+        // The paper's eigenvalues, at some orientation.
+        const EigenPair expected = paper_prior_eigenvalues(static_cast<int>(j));
+        const Eigen::Vector2d e = eigenvalues(t.information);
+        EXPECT_NEAR(e(0), expected.small, 1e-12);
+        EXPECT_NEAR(e(1), expected.large, 1e-12);
+        EXPECT_EQ(t.information(0, 1), t.information(1, 0));
+      }
+      for (std::size_t r = 0; r < s.robots.size(); ++r) {
+        const auto& robot = s.robots[r];
+        const Eigen::Vector2d p(robot.pose.x, robot.pose.y);
+        for (const auto& t : s.targets) EXPECT_GE((t.estimate - p).norm(), o.no_go_radius + 1.0);
+        EXPECT_GE(robot.speed, 0.8);
+        EXPECT_LE(robot.speed, 1.2);
+        EXPECT_GE(robot.max_turn_rate, 0.4);
+        EXPECT_LE(robot.max_turn_rate, 0.8);
+        EXPECT_GE(robot.sensor.range, 15.0);
+        EXPECT_LE(robot.sensor.range, 25.0);
+        EXPECT_GE(robot.sensor.bearing_sigma, 0.03);
+        EXPECT_LE(robot.sensor.bearing_sigma, 0.08);
+        EXPECT_EQ(robot.sensor.fov, std::numbers::pi);
+        const Pose& first = s.robots.front().pose;
+        const double to_first = std::hypot(robot.pose.x - first.x, robot.pose.y - first.y);
+        if (layout == StartLayout::together) {
+          EXPECT_LE(to_first, 1.0);
+          EXPECT_EQ(robot.pose.phi, first.phi);
+        } else {
+          EXPECT_GE(robot.pose.x, -0.25 * o.area);
+          EXPECT_LE(robot.pose.x, 0.0);
+          for (std::size_t q = 0; q < r; ++q) {
+            const Pose& other = s.robots[q].pose;
+            EXPECT_GE(std::hypot(robot.pose.x - other.x, robot.pose.y - other.y), o.robot_separation);
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(TrialGenerator, DefaultsAreThePapersSetting) {
+  const Scenario s = generate_trial(TrialOptions{}, 1, 0);
+  EXPECT_EQ(s.robots.size(), 2u);
+  EXPECT_EQ(s.targets.size(), 2u);
+  EXPECT_EQ(s.planner.lookahead, 3);
+  EXPECT_EQ(s.substeps, 10);
+  EXPECT_EQ(s.no_go_radius, 2.0);
+  for (const auto& r : s.robots) {
+    EXPECT_EQ(r.sensor.fov, std::numbers::pi);
+    EXPECT_EQ(r.sensor.range, 20.0);
+    EXPECT_EQ(r.speed, 1.0);
+    EXPECT_EQ(r.max_turn_rate, 0.6);
+    EXPECT_EQ(r.sensor.bearing_sigma, 0.05);
+  }
+  EXPECT_NEAR(paper_prior_eigenvalues(0).small, 0.4384, 5e-5);
+  EXPECT_NEAR(paper_prior_eigenvalues(0).large, 4.5616, 5e-5);
+  EXPECT_NEAR(paper_prior_eigenvalues(1).small, 0.6972, 5e-5);
+  EXPECT_NEAR(paper_prior_eigenvalues(1).large, 4.3028, 5e-5);
+}
+
+TEST(TrialGenerator, RefusesBadOptionsNamingTheConstraint) {
+  TrialOptions o;
+  o.robots = 0;
+  EXPECT_NE(o.validate().find("robots must be >= 1"), std::string::npos);
+  o = TrialOptions{};
+  o.speed = {1.2, 0.8};
+  EXPECT_NE(o.validate().find("speed"), std::string::npos);
+  EXPECT_THROW((void)generate_trial(o, 1, 0), std::invalid_argument);
+  o = TrialOptions{};
+  o.targets = 200;  // cannot be 5 m apart in 15 x 20 m
+  try {
+    (void)generate_trial(o, 1, 0);
+    ADD_FAILURE() << "200 targets placed";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot place 200 targets"), std::string::npos) << e.what();
+  }
+}
+
+TEST(TrialGenerator, PaperDefaultScenarioIsScenariosDefaultYaml) {
+  const Scenario file = load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/scenarios/default.yaml");
+  expect_same_scenario(paper_default_scenario(file.steps), file);
+}
+
+TEST(TrialGenerator, RotatedInformationKeepsEigenvalues) {
+  const Scenario s = paper_default_scenario(10);
+  for (const auto& t : s.targets) {
+    EXPECT_EQ(rotated_information(t.information, 0.0), t.information);
+    const Eigen::Vector2d before = eigenvalues(t.information);
+    for (const double theta : {std::numbers::pi / 3.0, 2.0 * std::numbers::pi / 3.0, 1.0}) {
+      const Eigen::Matrix2d r = rotated_information(t.information, theta);
+      EXPECT_EQ(r(0, 1), r(1, 0));
+      EXPECT_NEAR(eigenvalues(r)(0), before(0), 1e-12);
+      EXPECT_NEAR(eigenvalues(r)(1), before(1), 1e-12);
+      EXPECT_GT((r - t.information).norm(), 0.1) << "a rotation that changes nothing";
+    }
+  }
+}
+
+// ------------------------------------------------------------------------------ writer
+
+TEST(ScenarioWriter, RoundTripsBitForBit) {
+  std::vector<Scenario> scenarios;
+  for (int i = 0; i < 10; ++i) scenarios.push_back(generate_trial(heterogeneous(TrialOptions{}), 9, i));
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(VANTAGE_SOURCE_DIR) + "/scenarios"))
+    if (entry.path().extension() == ".yaml") scenarios.push_back(load_scenario(entry.path().string()));
+  Scenario odd = scenarios.front();
+  odd.name = "a: name, with \"quotes\" and # hash";
+  odd.robots[0].id = "007";  // must stay a string, not become the number 7
+  odd.planner.objective = ObjectiveKind::trace_cov;
+  odd.planner.mode = PlanningMode::decentralised;
+  scenarios.push_back(odd);
+  for (const auto& s : scenarios) {
+    SCOPED_TRACE(s.name);
+    const std::string text = format_scenario_yaml(s, "a comment\n\nover lines");
+    expect_same_scenario(parse_scenario(text, "written"), s);
+  }
+}
+
+TEST(ScenarioWriter, RefusesAnInvalidScenario) {
+  Scenario s = paper_default_scenario(10);
+  s.robots[0].sensor.bearing_sigma = -1.0;
+  try {
+    (void)format_scenario_yaml(s);
+    ADD_FAILURE() << "an invalid scenario was written";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("robots[0].sensor.bearing_sigma"), std::string::npos) << e.what();
+  }
+}
+
+// ------------------------------------------------------------------------------ statistics
+
+TEST(Statistics, IncompleteBetaSpecialCases) {
+  for (const double x : {0.0, 0.1, 0.37, 0.5, 0.9, 1.0}) {
+    EXPECT_NEAR(regularized_incomplete_beta(1.0, 1.0, x), x, 1e-14);
+    EXPECT_NEAR(regularized_incomplete_beta(3.0, 1.0, x), x * x * x, 1e-14);
+    EXPECT_NEAR(regularized_incomplete_beta(2.5, 4.0, x), 1.0 - regularized_incomplete_beta(4.0, 2.5, 1.0 - x), 1e-13);
+  }
+  // I_x(a, b) with integer a, b: a binomial tail. I_0.3(2, 3) = P(Bin(4, 0.3) >= 2).
+  const double p = 0.3;
+  const double tail = 6 * p * p * 0.49 + 4 * p * p * p * 0.7 + p * p * p * p;
+  EXPECT_NEAR(regularized_incomplete_beta(2.0, 3.0, p), tail, 1e-14);
+  EXPECT_THROW((void)regularized_incomplete_beta(0.0, 1.0, 0.5), std::invalid_argument);
+}
+
+TEST(Statistics, StudentTQuantileMatchesClosedFormsAndTables) {
+  // dof 1 (Cauchy) and 2 have closed forms.
+  for (const double p : {0.55, 0.75, 0.9, 0.95, 0.975, 0.995, 0.9995}) {
+    EXPECT_NEAR(student_t_quantile(p, 1.0), std::tan(std::numbers::pi * (p - 0.5)), 1e-9 * std::tan(std::numbers::pi * (p - 0.5)));
+    const double two = (2.0 * p - 1.0) / std::sqrt(2.0 * p * (1.0 - p));
+    EXPECT_NEAR(student_t_quantile(p, 2.0), two, 1e-10 * two);
+    EXPECT_NEAR(student_t_quantile(1.0 - p, 2.0), -two, 1e-10 * two);
+  }
+  // Published values (e.g. NIST/SEMATECH e-Handbook, Table 1.4.2.6).
+  EXPECT_NEAR(student_t_quantile(0.975, 1.0), 12.706204736, 1e-8);
+  EXPECT_NEAR(student_t_quantile(0.975, 3.0), 3.182446305, 1e-8);
+  EXPECT_NEAR(student_t_quantile(0.975, 9.0), 2.262157163, 1e-8);
+  EXPECT_NEAR(student_t_quantile(0.975, 30.0), 2.042272456, 1e-8);
+  EXPECT_NEAR(student_t_quantile(0.95, 5.0), 2.015048373, 1e-8);
+  EXPECT_NEAR(student_t_quantile(0.995, 10.0), 3.169272673, 1e-8);
+  EXPECT_NEAR(student_t_quantile(0.975, 100.0), 1.983971519, 1e-8);
+  // Large dof: the Cornish-Fisher expansion around the normal quantile z (Abramowitz and
+  // Stegun 26.7.5), accurate to far better than 1e-9 from dof 1000 on.
+  const double z = 1.959963984540054;
+  for (const double dof : {1e3, 1e4, 1e5, 1e6}) {
+    const double cf = z + (z * z * z + z) / (4 * dof) + (5 * std::pow(z, 5) + 16 * z * z * z + 3 * z) / (96 * dof * dof) +
+                      (3 * std::pow(z, 7) + 19 * std::pow(z, 5) + 17 * z * z * z - 15 * z) / (384 * dof * dof * dof);
+    EXPECT_NEAR(student_t_quantile(0.975, dof), cf, 1e-9) << "dof " << dof;
+  }
+  EXPECT_EQ(student_t_quantile(0.5, 7.0), 0.0);
+  for (const double dof : {1.0, 4.0, 199.0})
+    for (const double t : {-3.0, -0.2, 0.0, 1.1, 5.0}) EXPECT_NEAR(student_t_quantile(student_t_cdf(t, dof), dof), t, 1e-9);
+  EXPECT_THROW((void)student_t_quantile(1.0, 3.0), std::invalid_argument);
+  EXPECT_THROW((void)student_t_quantile(0.9, 0.0), std::invalid_argument);
+}
+
+TEST(Statistics, MeanIntervalAndPairedComparison) {
+  const MeanInterval m = mean_interval({1.0, 2.0, 3.0, 4.0});
+  EXPECT_EQ(m.n, 4u);
+  EXPECT_DOUBLE_EQ(m.mean, 2.5);
+  EXPECT_NEAR(m.stddev, std::sqrt(5.0 / 3.0), 1e-15);
+  const double half = 3.182446305284263 * std::sqrt(5.0 / 3.0) / 2.0;
+  EXPECT_NEAR(m.lo, 2.5 - half, 1e-9);
+  EXPECT_NEAR(m.hi, 2.5 + half, 1e-9);
+  EXPECT_TRUE(std::isnan(mean_interval({1.0}).lo));
+  EXPECT_DOUBLE_EQ(median({3.0, 1.0, 2.0}), 2.0);
+  EXPECT_DOUBLE_EQ(median({4.0, 1.0, 2.0, 3.0}), 2.5);
+
+  // Method against baseline: +10 %, tie, -50 %, +1e-12 relative (a tie).
+  const PairedSummary p = compare_paired({1.1, 2.0, 1.0, 1.0 + 1e-12}, {1.0, 2.0, 2.0, 1.0}, {2.0, 3.0, 4.0, 1.0},
+                                         {1.0, 1.0, 1.0, 1.0});
+  EXPECT_EQ(p.wins, 1);
+  EXPECT_EQ(p.ties, 2);
+  EXPECT_EQ(p.losses, 1);
+  EXPECT_NEAR(p.relative.mean, (0.1 + 0.0 - 0.5 + 1e-12) / 4.0, 1e-12);
+  EXPECT_DOUBLE_EQ(p.median_time_ratio, 2.5);
+  EXPECT_THROW((void)compare_paired({1.0}, {1.0, 2.0}, {1.0}, {1.0}), std::invalid_argument);
+}
+
+// ------------------------------------------------------------------------------ exact properties
+
+/// The k = 0 plan's J of a trial under a planner setting.
+struct OneShot {
+  double j;
+  bool feasible;
+};
+OneShot plan_once(Scenario s, PlanningMode mode, PlanningMethod method, int options) {
+  s.planner.turn_rate_options = options;
+  std::vector<Pose> poses;
+  for (const auto& r : s.robots) poses.push_back(r.pose);
+  const PlanningProblem problem = make_problem(s, poses, initial_state(s));
+  const PlanResult result = make_planner(mode, method)->plan(problem, Deadline::none());
+  EXPECT_TRUE(result.ok()) << result.message;
+  return {result.objective, evaluate_plan(problem, result.sequences()).feasible()};
+}
+
+TEST(ExactProperties, HoldOnEveryGeneratedTrial) {
+  int fine_checked = 0;
+  for (const StartLayout layout : {StartLayout::spread, StartLayout::together}) {
+    TrialOptions o;
+    o.layout = layout;
+    for (int i = 0; i < 25; ++i) {
+      SCOPED_TRACE(std::string(to_string(layout)) + " trial " + std::to_string(i));
+      const Scenario s = generate_trial(o, 5, i);
+      const OneShot eets = plan_once(s, PlanningMode::centralised, PlanningMethod::eets, 3);
+      const OneShot sqp = plan_once(s, PlanningMode::centralised, PlanningMethod::eets_sqp, 3);
+      const OneShot dec = plan_once(s, PlanningMode::decentralised, PlanningMethod::eets, 3);
+      const OneShot fine = plan_once(s, PlanningMode::centralised, PlanningMethod::eets, 9);
+      EXPECT_GE(sqp.j, eets.j);
+      EXPECT_GE(eets.j, dec.j);
+      if (eets.feasible) {
+        EXPECT_GE(fine.j, eets.j);
+        ++fine_checked;
+      }
+    }
+  }
+  EXPECT_GT(fine_checked, 25) << "the N_omega = 9 property was hardly ever checked";
+}
+
+}  // namespace
