@@ -10,6 +10,8 @@
 
 #include "vantage/core/plot.hpp"
 
+#include "vantage/core/detail/plot_panels.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -315,7 +317,10 @@ std::string render_svg_plot(const Scenario& scenario, const std::vector<RecordLi
   // Header, one row per robot, six symbol rows, two notes.
   const double legend_height = 24.0 * static_cast<double>(trajectories.size() + 8) + 36.0;
   const double width = kLeft + kPlotSize + kLegendWidth;
-  const double height = std::max(t.top + kPlotSize + kBottom, t.top + legend_height + 20.0);
+  // Below the legend, the magnified final ellipses; below the map, the lambda_min panel.
+  const double insets_top = t.top + legend_height + 24.0;
+  const double insets_bottom = insets_top + detail::uncertainty_insets_height(record.empty() ? 0 : finals.size());
+  const double height = std::max(t.top + kPlotSize + kBottom + detail::kLambdaPanelHeight, insets_bottom + 20.0);
 
   std::ostringstream svg;
   svg << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
@@ -562,6 +567,13 @@ std::string render_svg_plot(const Scenario& scenario, const std::vector<RecordLi
         << "\" font-size=\"11\" fill=\"#555\">grid step " << short_num(step) << " m</text>\n";
     svg << "</g>\n";
   }
+
+  if (!record.empty()) {
+    svg << detail::render_uncertainty_insets(record.back().targets, t.left + kPlotSize + 20.0, insets_top,
+                                             kLegendWidth - 30.0, t.scale());
+  }
+  svg << detail::render_lambda_panel(record, {0.0, t.top + kPlotSize + kBottom, kLeft + kPlotSize,
+                                              detail::kLambdaPanelHeight});
 
   svg << "</svg>";  // no trailing newline: the document ends with </svg>
   return svg.str();

@@ -165,16 +165,15 @@ std::string render_line_chart(const LineChart& chart, const Rect& area) {
     << (chart.log_y ? " (log scale)" : "") << "</text>\n";
 
   for (const auto& s : chart.series) {
-    g << "<polyline class=\"series\" data-label=\"" << escape(s.label) << "\" fill=\"none\" stroke=\"" << s.colour
-      << "\" stroke-width=\"2\" stroke-linejoin=\"round\"" << (s.dash.empty() ? "" : " stroke-dasharray=\"" + s.dash + "\"")
-      << " points=\"";
-    bool first = true;
+    std::string d;
     for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
       if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || (chart.log_y && !(s.y[i] > 0.0))) continue;
-      g << (first ? "" : " ") << number(xa.at(s.x[i])) << ',' << number(ya.at(s.y[i]));
-      first = false;
+      d += (d.empty() ? "M" : " L") + number(xa.at(s.x[i])) + ',' + number(ya.at(s.y[i]));
     }
-    g << "\"/>\n";
+    if (d.empty()) continue;
+    g << "<path class=\"series\" data-label=\"" << escape(s.label) << "\" fill=\"none\" stroke=\"" << s.colour
+      << "\" stroke-width=\"2\" stroke-linejoin=\"round\"" << (s.dash.empty() ? "" : " stroke-dasharray=\"" + s.dash + "\"")
+      << " d=\"" << d << "\"/>\n";
   }
   if (any_label) {
     double y = plot.y + 8.0;

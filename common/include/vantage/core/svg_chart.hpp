@@ -43,7 +43,7 @@ struct LineChart {
 
 /// The chart inside `area`: title above, axes with tick labels, grid, the lines, and the
 /// legend right of the plot. A <g class="line-chart"> fragment; each line is a
-/// <polyline class="series" data-label=...>.
+/// <path class="series" data-label=...> (a series without a point draws nothing).
 [[nodiscard]] std::string render_line_chart(const LineChart& chart, const Rect& area);
 
 /// One panel of a strip chart: every value as a dot (deterministic vertical jitter), the
