@@ -23,14 +23,19 @@ void trials_per_second(benchmark::State& state, vantage::StartLayout layout, boo
     benchmark::DoNotOptimize(vantage::cli::evaluate_trial(trial, index, methods));
     index = (index + 1) % 50;
   }
-  state.counters["trials/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["trials/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-void BM_CompareTrial_Spread(benchmark::State& state) { trials_per_second(state, vantage::StartLayout::spread, false); }
+void BM_CompareTrial_Spread(benchmark::State& state) {
+  trials_per_second(state, vantage::StartLayout::spread, false);
+}
 void BM_CompareTrial_Together(benchmark::State& state) {
   trials_per_second(state, vantage::StartLayout::together, false);
 }
-void BM_CompareTrial_EetsOnly(benchmark::State& state) { trials_per_second(state, vantage::StartLayout::spread, true); }
+void BM_CompareTrial_EetsOnly(benchmark::State& state) {
+  trials_per_second(state, vantage::StartLayout::spread, true);
+}
 
 BENCHMARK(BM_CompareTrial_Spread)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CompareTrial_Together)->Unit(benchmark::kMillisecond);

@@ -3,6 +3,7 @@
 
 #include "vantage/cli/compare_command.hpp"
 
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -11,19 +12,18 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <exception>
-#include <fcntl.h>
 #include <fstream>
 #include <functional>
+#include <iostream>
 #include <limits>
 #include <mutex>
 #include <numbers>
-#include <iostream>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
-#include <cstring>
 
 #include "vantage/cli/check_command.hpp"
 #include "vantage/cli/sim_command.hpp"
@@ -59,9 +59,11 @@ std::vector<CompareMethod> table1_methods(const std::vector<ObjectiveKind>& extr
   using M = PlanningMethod;
   std::vector<CompareMethod> out{
       {"eets3", "EETS N_ω = 3", PlanningMode::centralised, M::eets, 3, ObjectiveKind::min_eig},
-      {"eets3+sqp", "EETS (N_ω = 3) + SQP", PlanningMode::centralised, M::eets_sqp, 3, ObjectiveKind::min_eig},
+      {"eets3+sqp", "EETS (N_ω = 3) + SQP", PlanningMode::centralised, M::eets_sqp, 3,
+       ObjectiveKind::min_eig},
       {"eets9", "EETS N_ω = 9", PlanningMode::centralised, M::eets, 9, ObjectiveKind::min_eig},
-      {"dec-eets3", "EETS (N_ω = 3) decentralised", PlanningMode::decentralised, M::eets, 3, ObjectiveKind::min_eig},
+      {"dec-eets3", "EETS (N_ω = 3) decentralised", PlanningMode::decentralised, M::eets, 3,
+       ObjectiveKind::min_eig},
   };
   for (const ObjectiveKind objective : extra_objectives) {
     if (objective == ObjectiveKind::min_eig) continue;
@@ -69,8 +71,8 @@ std::vector<CompareMethod> table1_methods(const std::vector<ObjectiveKind>& extr
     bool seen = false;
     for (const auto& m : out) seen = seen || m.objective == objective;
     if (!seen)
-      out.push_back({"eets3-" + name, "EETS N_ω = 3, objective " + name, PlanningMode::centralised, M::eets, 3,
-                     objective});
+      out.push_back({"eets3-" + name, "EETS N_ω = 3, objective " + name, PlanningMode::centralised,
+                     M::eets, 3, objective});
   }
   return out;
 }
@@ -79,17 +81,21 @@ std::string CompareOptions::validate() const {
   if (trials < 1) return "--trials must be >= 1, got " + std::to_string(trials);
   if (jobs < 1) return "--jobs must be >= 1, got " + std::to_string(jobs);
   if (distributed < 0 || distributed > trials)
-    return "--distributed must be in 0 .. --trials (" + std::to_string(trials) + "), got " + std::to_string(distributed);
+    return "--distributed must be in 0 .. --trials (" + std::to_string(trials) + "), got " +
+           std::to_string(distributed);
   if (plot_trial < 0 || plot_trial >= trials)
-    return "--plot-trial must be in 0 .. " + std::to_string(trials - 1) + ", got " + std::to_string(plot_trial);
+    return "--plot-trial must be in 0 .. " + std::to_string(trials - 1) + ", got " +
+           std::to_string(plot_trial);
   if (std::string why = trial.validate(); !why.empty()) return "trial generator: " + why;
   if (distributed > 0) {
     const int runs = distributed * static_cast<int>(table1_methods(extra_objectives).size());
     if (domain_base < 0 || domain_base + runs - 1 > 232)
-      return "--domain-base: the " + std::to_string(runs) + " DDS runs need domains " + std::to_string(domain_base) +
-             " .. " + std::to_string(domain_base + runs - 1) + ", which must lie within 0 .. 232";
+      return "--domain-base: the " + std::to_string(runs) + " DDS runs need domains " +
+             std::to_string(domain_base) + " .. " + std::to_string(domain_base + runs - 1) +
+             ", which must lie within 0 .. 232";
     if (vantage_executable.empty() || !std::filesystem::exists(vantage_executable))
-      return "--distributed: cannot find the vantage executable '" + vantage_executable.string() + "'";
+      return "--distributed: cannot find the vantage executable '" + vantage_executable.string() +
+             "'";
   }
   return {};
 }
@@ -102,7 +108,8 @@ namespace {
 /// tenth of the work (a log file stays short). Thread-safe `advance`.
 class Progress {
  public:
-  Progress(std::ostream& out, bool enabled, bool redraw) : out_(out), enabled_(enabled), redraw_(redraw) {}
+  Progress(std::ostream& out, bool enabled, bool redraw)
+      : out_(out), enabled_(enabled), redraw_(redraw) {}
 
   void begin(const std::string& phase, int total) {
     phase_ = phase;
@@ -129,19 +136,21 @@ class Progress {
     std::ostringstream elapsed;
     elapsed << std::fixed;
     elapsed.precision(1);
-    elapsed << std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() << " s";
+    elapsed << std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count()
+            << " s";
     if (redraw_) {
       constexpr int width = 30;
       const int filled = total_ > 0 ? done * width / total_ : width;
       out_ << "\r  " << phase_ << " [" << std::string(static_cast<std::size_t>(filled), '#')
-           << std::string(static_cast<std::size_t>(width - filled), '-') << "] " << done << "/" << total_ << "  "
-           << elapsed.str() << "   " << std::flush;
+           << std::string(static_cast<std::size_t>(width - filled), '-') << "] " << done << "/"
+           << total_ << "  " << elapsed.str() << "   " << std::flush;
       return;
     }
     const int tenth = total_ > 0 ? done * 10 / total_ : 10;
     if (first || tenth > last_tenth_) {
       last_tenth_ = tenth;
-      out_ << "  " << phase_ << ": " << done << "/" << total_ << ", " << elapsed.str() << "\n" << std::flush;
+      out_ << "  " << phase_ << ": " << done << "/" << total_ << ", " << elapsed.str() << "\n"
+           << std::flush;
     }
   }
 
@@ -191,12 +200,14 @@ std::vector<Pose> initial_poses(const Scenario& s) {
 
 OneShotResult one_shot(const Scenario& s) {
   const PlanningProblem problem = make_problem(s, initial_poses(s), initial_state(s));
-  if (std::string why = problem.validate(); !why.empty()) throw std::invalid_argument(s.name + ": " + why);
+  if (std::string why = problem.validate(); !why.empty())
+    throw std::invalid_argument(s.name + ": " + why);
   const auto planner = make_planner(s.planner.mode, s.planner.method);
   // The fastest of three solves: one solve of a few microseconds is mostly timer noise.
   PlanResult result = planner->plan(problem, Deadline::none());
   double seconds = result.seconds;
-  for (int repeat = 0; repeat < 2; ++repeat) seconds = std::min(seconds, planner->plan(problem, Deadline::none()).seconds);
+  for (int repeat = 0; repeat < 2; ++repeat)
+    seconds = std::min(seconds, planner->plan(problem, Deadline::none()).seconds);
   if (!result.ok()) throw std::runtime_error(s.name + ": " + result.message);
   OneShotResult out;
   out.objective = result.objective;
@@ -246,7 +257,8 @@ void make_directories(const std::filesystem::path& dir) {
   if (ec) throw std::runtime_error("cannot create directory " + dir.string() + ": " + ec.message());
 }
 
-std::string trial_comment(const CompareOptions& o, const std::string& what, const std::string& file) {
+std::string trial_comment(const CompareOptions& o, const std::string& what,
+                          const std::string& file) {
   std::ostringstream c;
   c << what << " of `vantage compare --seed " << o.seed << "` (docs/results.md).\n"
     << "Generated: " << o.trial.robots << " robots, " << o.trial.targets << " targets, layout "
@@ -263,17 +275,19 @@ std::string trial_comment(const CompareOptions& o, const std::string& what, cons
 
 /// `vantage run --scenario F --domain D --out DIR --quiet`, output to DIR/run.log. Returns
 /// the exit status (or a negative number when it did not exit normally).
-int run_vantage(const std::filesystem::path& vantage, const std::filesystem::path& scenario, int domain,
-                const std::filesystem::path& dir) {
+int run_vantage(const std::filesystem::path& vantage, const std::filesystem::path& scenario,
+                int domain, const std::filesystem::path& dir) {
   const std::string log = (dir / "run.log").string();
-  std::vector<std::string> args{vantage.string(), "run",   "--scenario", scenario.string(), "--domain",
-                                std::to_string(domain), "--out", dir.string(), "--quiet"};
+  std::vector<std::string> args{vantage.string(),  "run",        "--scenario",
+                                scenario.string(), "--domain",   std::to_string(domain),
+                                "--out",           dir.string(), "--quiet"};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
   pid_t pid = -1;
@@ -292,7 +306,8 @@ std::string tail(const std::filesystem::path& file, std::size_t lines) {
   std::vector<std::string> all;
   for (std::string line; std::getline(in, line);) all.push_back(line);
   std::string out;
-  for (std::size_t i = all.size() > lines ? all.size() - lines : 0; i < all.size(); ++i) out += "\n    " + all[i];
+  for (std::size_t i = all.size() > lines ? all.size() - lines : 0; i < all.size(); ++i)
+    out += "\n    " + all[i];
   return out;
 }
 
@@ -301,9 +316,11 @@ std::string tail(const std::filesystem::path& file, std::size_t lines) {
 std::string record_difference(const std::vector<RecordLine>& a, const std::vector<RecordLine>& b) {
   const auto x = without_timing(a), y = without_timing(b);
   for (std::size_t i = 0; i < std::min(x.size(), y.size()); ++i)
-    if (to_json_line(x[i]) != to_json_line(y[i])) return "line k = " + std::to_string(i) + " differs";
+    if (to_json_line(x[i]) != to_json_line(y[i]))
+      return "line k = " + std::to_string(i) + " differs";
   if (x.size() != y.size())
-    return std::to_string(x.size()) + " lines over DDS against " + std::to_string(y.size()) + " in process";
+    return std::to_string(x.size()) + " lines over DDS against " + std::to_string(y.size()) +
+           " in process";
   return {};
 }
 
@@ -311,7 +328,8 @@ std::string record_difference(const std::vector<RecordLine>& a, const std::vecto
 
 // ------------------------------------------------------------------------------ the run
 
-TrialResult evaluate_trial(const Scenario& trial, int index, const std::vector<CompareMethod>& methods,
+TrialResult evaluate_trial(const Scenario& trial, int index,
+                           const std::vector<CompareMethod>& methods,
                            std::vector<std::vector<RecordLine>>* records) {
   TrialResult row;
   row.trial = index;
@@ -340,14 +358,15 @@ CompareResult run_compare(const CompareOptions& options, std::ostream& progress_
   // Table I, one shot and closed loop, per trial.
   result.trials.resize(static_cast<std::size_t>(options.trials));
   std::vector<std::vector<std::vector<RecordLine>>> kept(static_cast<std::size_t>(options.trials));
-  progress.begin("trials (one shot + closed loop, " + std::to_string(methods) + " methods)", options.trials);
+  progress.begin("trials (one shot + closed loop, " + std::to_string(methods) + " methods)",
+                 options.trials);
   parallel_for(options.trials, options.jobs, progress, [&](int i) {
     const Scenario trial = generate_trial(trial_options, options.seed, i);
     const std::string file = (out / "trials" / (trial_number(i) + ".yaml")).string();
     write_scenario(trial, file, trial_comment(options, "Trial " + std::to_string(i), file));
     const bool keep = i == options.plot_trial || i < options.distributed;
-    result.trials[static_cast<std::size_t>(i)] =
-        evaluate_trial(trial, i, result.methods, keep ? &kept[static_cast<std::size_t>(i)] : nullptr);
+    result.trials[static_cast<std::size_t>(i)] = evaluate_trial(
+        trial, i, result.methods, keep ? &kept[static_cast<std::size_t>(i)] : nullptr);
   });
   progress.end();
   result.plot_trial_scenario = generate_trial(trial_options, options.seed, options.plot_trial);
@@ -364,8 +383,9 @@ CompareResult run_compare(const CompareOptions& options, std::ostream& progress_
   parallel_for(options.trials, options.jobs, progress, [&](int i) {
     Scenario trial = generate_trial(table2_options, options.seed, i);
     const std::string file = (out / "table2" / (trial_number(i) + ".yaml")).string();
-    write_scenario(trial, file, trial_comment(options, "Table II trial " + std::to_string(i), file) +
-                                    "\nTable II compares the file (N_omega = 3) with --options 129.");
+    write_scenario(trial, file,
+                   trial_comment(options, "Table II trial " + std::to_string(i), file) +
+                       "\nTable II compares the file (N_omega = 3) with --options 129.");
     Table2Result& row = result.table2[static_cast<std::size_t>(i)];
     row.trial = i;
     row.coarse = one_shot(trial);
@@ -381,12 +401,15 @@ CompareResult run_compare(const CompareOptions& options, std::ostream& progress_
     run.rotation = r * std::numbers::pi / 3.0;
     run.scenario = paper_default_scenario(10);
     run.scenario.name = "fig1-rotation-" + std::to_string(r * 60);
-    for (auto& t : run.scenario.targets) t.information = rotated_information(t.information, run.rotation);
+    for (auto& t : run.scenario.targets)
+      t.information = rotated_information(t.information, run.rotation);
     const std::string file = (out / "fig1" / (run.scenario.name + ".yaml")).string();
     write_scenario(run.scenario, file,
-                   "Fig. 1 experiment of `vantage compare` (docs/results.md): scenarios/default.yaml with T = 10\n"
+                   "Fig. 1 experiment of `vantage compare` (docs/results.md): "
+                   "scenarios/default.yaml with T = 10\n"
                    "and both prior information matrices rotated by " +
-                       std::to_string(r * 60) + " degrees (same eigenvalues).\n  vantage sim --scenario " + file);
+                       std::to_string(r * 60) +
+                       " degrees (same eigenvalues).\n  vantage sim --scenario " + file);
     run.record = simulate(run.scenario);
     result.fig1.push_back(std::move(run));
   }
@@ -410,15 +433,16 @@ CompareResult run_compare(const CompareOptions& options, std::ostream& progress_
     if (!(o[sqp].information >= o[base].information))
       violated(row.trial, "EETS(3) + SQP < EETS N_ω = 3", o[sqp].information, o[base].information);
     if (!(o[base].information >= o[dec].information))
-      violated(row.trial, "centralised EETS(3) < decentralised EETS(3)", o[base].information, o[dec].information);
+      violated(row.trial, "centralised EETS(3) < decentralised EETS(3)", o[base].information,
+               o[dec].information);
     if (o[base].feasible && !(o[fine].information >= o[base].information))
-      violated(row.trial, "EETS N_ω = 9 < EETS N_ω = 3 with a feasible N_ω = 3 plan", o[fine].information,
-               o[base].information);
+      violated(row.trial, "EETS N_ω = 9 < EETS N_ω = 3 with a feasible N_ω = 3 plan",
+               o[fine].information, o[base].information);
   }
   for (const auto& row : result.table2)
     if (row.coarse.feasible && !(row.fine.information >= row.coarse.information))
-      violated(row.trial, "Table II: EETS N_ω = 129 < N_ω = 3 with a feasible N_ω = 3 plan", row.fine.information,
-               row.coarse.information);
+      violated(row.trial, "Table II: EETS N_ω = 129 < N_ω = 3 with a feasible N_ω = 3 plan",
+               row.fine.information, row.coarse.information);
 
   // The first K2 trials over DDS, every method, each run on its own domain.
   if (options.distributed > 0) {
@@ -434,11 +458,14 @@ CompareResult run_compare(const CompareOptions& options, std::ostream& progress_
       const CompareMethod& method = result.methods[run.method];
       const auto dir = out / "distributed" / (trial_number(run.trial) + "-" + method.key);
       make_directories(dir);
-      const Scenario scenario = method.applied_to(generate_trial(trial_options, options.seed, run.trial));
+      const Scenario scenario =
+          method.applied_to(generate_trial(trial_options, options.seed, run.trial));
       write_scenario(scenario, (dir / "scenario.yaml").string(),
-                     "Trial " + std::to_string(run.trial) + ", method " + method.key + ", run over DDS on domain " +
-                         std::to_string(run.domain) + " by `vantage compare --distributed`.");
-      const int rc = run_vantage(options.vantage_executable, dir / "scenario.yaml", run.domain, dir);
+                     "Trial " + std::to_string(run.trial) + ", method " + method.key +
+                         ", run over DDS on domain " + std::to_string(run.domain) +
+                         " by `vantage compare --distributed`.");
+      const int rc =
+          run_vantage(options.vantage_executable, dir / "scenario.yaml", run.domain, dir);
       if (rc != 0) {
         run.problem = "vantage run exited with " + std::to_string(rc) + "; last lines of " +
                       (dir / "run.log").string() + ":" + tail(dir / "run.log", 8);
@@ -450,7 +477,8 @@ CompareResult run_compare(const CompareOptions& options, std::ostream& progress_
     });
     progress.end();
   }
-  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 
@@ -462,12 +490,14 @@ int run_compare_command(const CompareFlags& flags) {
   o.trial.targets = flags.targets;
   o.trial.steps = flags.steps;
   if (!parse_layout(flags.layout, o.trial.layout))
-    throw std::invalid_argument("--layout: expected spread or together, got '" + flags.layout + "'");
+    throw std::invalid_argument("--layout: expected spread or together, got '" + flags.layout +
+                                "'");
   o.heterogeneous = flags.heterogeneous;
   for (const auto& name : flags.objectives) {
     ObjectiveKind objective;
     if (!parse_objective(name, objective))
-      throw std::invalid_argument("--objectives: expected logdet or trace_cov (comma-separated), got '" + name + "'");
+      throw std::invalid_argument(
+          "--objectives: expected logdet or trace_cov (comma-separated), got '" + name + "'");
     o.extra_objectives.push_back(objective);
   }
   o.jobs = flags.jobs.value_or(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
@@ -481,15 +511,18 @@ int run_compare_command(const CompareFlags& flags) {
   o.vantage_executable = std::filesystem::read_symlink("/proc/self/exe", ec);
   // The command that reproduces this run, every setting spelt out (quoted in the report).
   std::ostringstream command;
-  command << "vantage compare --trials " << o.trials << " --seed " << o.seed << " --robots " << o.trial.robots
-          << " --targets " << o.trial.targets << " --steps " << o.trial.steps << " --layout "
-          << to_string(o.trial.layout) << (o.heterogeneous ? " --heterogeneous" : "");
+  command << "vantage compare --trials " << o.trials << " --seed " << o.seed << " --robots "
+          << o.trial.robots << " --targets " << o.trial.targets << " --steps " << o.trial.steps
+          << " --layout " << to_string(o.trial.layout)
+          << (o.heterogeneous ? " --heterogeneous" : "");
   if (!flags.objectives.empty()) {
     command << " --objectives ";
-    for (std::size_t i = 0; i < flags.objectives.size(); ++i) command << (i ? "," : "") << flags.objectives[i];
+    for (std::size_t i = 0; i < flags.objectives.size(); ++i)
+      command << (i ? "," : "") << flags.objectives[i];
   }
   command << " --jobs " << o.jobs;
-  if (o.distributed > 0) command << " --distributed " << o.distributed << " --domain-base " << o.domain_base;
+  if (o.distributed > 0)
+    command << " --distributed " << o.distributed << " --domain-base " << o.domain_base;
   if (o.plot_trial != 0) command << " --plot-trial " << o.plot_trial;
   command << " --out " << o.out.string();
   o.command_line = command.str();

@@ -15,7 +15,8 @@ constexpr double kInsetGap = 72.0;      // px, title above and two notes below e
 constexpr double kChi2_95 = 5.991464547107979;
 
 const char* target_colour(std::size_t j) {
-  static const char* const palette[] = {"#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf"};
+  static const char* const palette[] = {"#d62728", "#1f77b4", "#2ca02c",
+                                        "#9467bd", "#ff7f0e", "#17becf"};
   return palette[j % 6];
 }
 
@@ -38,8 +39,8 @@ double uncertainty_insets_height(std::size_t targets) {
   return static_cast<double>(targets) * (kInsetHeight + kInsetGap);
 }
 
-std::string render_uncertainty_insets(const std::vector<RecordTarget>& targets, double x, double y, double width,
-                                      double map_px_per_m) {
+std::string render_uncertainty_insets(const std::vector<RecordTarget>& targets, double x, double y,
+                                      double width, double map_px_per_m) {
   using svg::number;
   std::ostringstream g;
   g << "<g class=\"uncertainty-insets\" font-size=\"11\">\n";
@@ -67,34 +68,40 @@ std::string render_uncertainty_insets(const std::vector<RecordTarget>& targets, 
     const double scale = std::min(0.5 * width / half_w, 0.5 * kInsetHeight / half_h);  // px per m
     const double cx = x + 0.5 * width, cy = top + 0.5 * kInsetHeight;
     const double magnification = map_px_per_m > 0.0 ? scale / map_px_per_m : 0.0;
-    g << "<text x=\"" << number(x) << "\" y=\"" << number(top - 5.0) << "\" font-weight=\"bold\" fill=\""
-      << target_colour(j) << "\">" << svg::escape(t.id) << ": final 95 % ellipse, magnified ×"
-      << significant(magnification) << "</text>\n";
-    g << "<rect x=\"" << number(x) << "\" y=\"" << number(top) << "\" width=\"" << number(width) << "\" height=\""
-      << number(kInsetHeight) << "\" fill=\"white\" stroke=\"#999\" rx=\"3\"/>\n";
-    g << "<ellipse class=\"inset-ellipse\" data-target=\"" << svg::escape(t.id) << "\" data-px-per-m=\""
-      << significant(scale) << "\" cx=\"" << number(cx, 3) << "\" cy=\"" << number(cy, 3) << "\" rx=\""
-      << number(major * scale, 3) << "\" ry=\"" << number(minor * scale, 3) << "\" transform=\"rotate("
-      << number(-angle * 180.0 / 3.141592653589793, 3) << ' ' << number(cx, 3) << ' ' << number(cy, 3)
+    g << "<text x=\"" << number(x) << "\" y=\"" << number(top - 5.0)
+      << "\" font-weight=\"bold\" fill=\"" << target_colour(j) << "\">" << svg::escape(t.id)
+      << ": final 95 % ellipse, magnified ×" << significant(magnification) << "</text>\n";
+    g << "<rect x=\"" << number(x) << "\" y=\"" << number(top) << "\" width=\"" << number(width)
+      << "\" height=\"" << number(kInsetHeight) << "\" fill=\"white\" stroke=\"#999\" rx=\"3\"/>\n";
+    g << "<ellipse class=\"inset-ellipse\" data-target=\"" << svg::escape(t.id)
+      << "\" data-px-per-m=\"" << significant(scale) << "\" cx=\"" << number(cx, 3) << "\" cy=\""
+      << number(cy, 3) << "\" rx=\"" << number(major * scale, 3) << "\" ry=\""
+      << number(minor * scale, 3) << "\" transform=\"rotate("
+      << number(-angle * 180.0 / 3.141592653589793, 3) << ' ' << number(cx, 3) << ' '
+      << number(cy, 3)
       << ")\" fill=\"#d62728\" fill-opacity=\"0.1\" stroke=\"#d62728\" stroke-width=\"1.5\"/>\n";
     g << "<circle class=\"inset-estimate\" cx=\"" << number(cx, 3) << "\" cy=\"" << number(cy, 3)
       << "\" r=\"3\" fill=\"#d62728\"/>\n";
     const double tx = cx + error.x() * scale, ty = cy - error.y() * scale;
-    g << "<path class=\"inset-truth\" d=\"M" << number(tx - 5) << ',' << number(ty - 5) << " L" << number(tx + 5)
-      << ',' << number(ty + 5) << " M" << number(tx - 5) << ',' << number(ty + 5) << " L" << number(tx + 5) << ','
-      << number(ty - 5) << "\" stroke=\"black\" stroke-width=\"1.8\"/>\n";
+    g << "<path class=\"inset-truth\" d=\"M" << number(tx - 5) << ',' << number(ty - 5) << " L"
+      << number(tx + 5) << ',' << number(ty + 5) << " M" << number(tx - 5) << ',' << number(ty + 5)
+      << " L" << number(tx + 5) << ',' << number(ty - 5)
+      << "\" stroke=\"black\" stroke-width=\"1.8\"/>\n";
     // Scale bar, bottom left.
     const double bar = round_length(0.3 * width / scale);
     const double bx = x + 10.0, by = top + kInsetHeight - 10.0;
-    g << "<path class=\"inset-scale\" d=\"M" << number(bx) << ',' << number(by - 4) << " L" << number(bx) << ','
-      << number(by) << " L" << number(bx + bar * scale) << ',' << number(by) << " L" << number(bx + bar * scale)
-      << ',' << number(by - 4) << "\" fill=\"none\" stroke=\"#333\" stroke-width=\"1.5\"/>"
-      << "<text x=\"" << number(bx + 0.5 * bar * scale) << "\" y=\"" << number(by - 6) << "\" text-anchor=\"middle\">"
-      << significant(bar) << " m</text>\n";
-    g << "<text x=\"" << number(x) << "\" y=\"" << number(top + kInsetHeight + 14.0) << "\" fill=\"#444\">semi-axes "
-      << significant(major) << " × " << significant(minor) << " m</text>\n"
-      << "<text x=\"" << number(x) << "\" y=\"" << number(top + kInsetHeight + 28.0) << "\" fill=\"#444\">error "
-      << significant(error.norm()) << " m, λ_min(I) " << significant(1.0 / eig.eigenvalues()(1)) << "</text>\n";
+    g << "<path class=\"inset-scale\" d=\"M" << number(bx) << ',' << number(by - 4) << " L"
+      << number(bx) << ',' << number(by) << " L" << number(bx + bar * scale) << ',' << number(by)
+      << " L" << number(bx + bar * scale) << ',' << number(by - 4)
+      << "\" fill=\"none\" stroke=\"#333\" stroke-width=\"1.5\"/>"
+      << "<text x=\"" << number(bx + 0.5 * bar * scale) << "\" y=\"" << number(by - 6)
+      << "\" text-anchor=\"middle\">" << significant(bar) << " m</text>\n";
+    g << "<text x=\"" << number(x) << "\" y=\"" << number(top + kInsetHeight + 14.0)
+      << "\" fill=\"#444\">semi-axes " << significant(major) << " × " << significant(minor)
+      << " m</text>\n"
+      << "<text x=\"" << number(x) << "\" y=\"" << number(top + kInsetHeight + 28.0)
+      << "\" fill=\"#444\">error " << significant(error.norm()) << " m, λ_min(I) "
+      << significant(1.0 / eig.eigenvalues()(1)) << "</text>\n";
   }
   g << "</g>\n";
   return g.str();

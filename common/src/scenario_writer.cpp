@@ -43,7 +43,8 @@ std::string format_scenario_yaml(const Scenario& s, const std::string& comment) 
   std::ostringstream out;
   if (!comment.empty()) {
     std::istringstream lines(comment);
-    for (std::string line; std::getline(lines, line);) out << (line.empty() ? "#" : "# " + line) << "\n";
+    for (std::string line; std::getline(lines, line);)
+      out << (line.empty() ? "#" : "# " + line) << "\n";
     out << "\n";
   }
   // An empty name is refused by the loader; without the key it defaults to the file name.

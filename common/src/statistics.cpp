@@ -62,13 +62,17 @@ double student_t_cdf(double t, double dof) {
   if (!(dof > 0.0)) throw std::invalid_argument("student_t_cdf: dof must be > 0");
   if (std::isnan(t)) return kNaN;
   if (std::isinf(t)) return t > 0 ? 1.0 : 0.0;
-  const double tail = 0.5 * regularized_incomplete_beta(0.5 * dof, 0.5, dof / (dof + t * t));  // P(T > |t|)
+  const double tail =
+      0.5 * regularized_incomplete_beta(0.5 * dof, 0.5, dof / (dof + t * t));  // P(T > |t|)
   return t >= 0.0 ? 1.0 - tail : tail;
 }
 
 double student_t_quantile(double p, double dof) {
-  if (!(p > 0.0 && p < 1.0)) throw std::invalid_argument("student_t_quantile: p must be in (0, 1), got " + std::to_string(p));
-  if (!(dof > 0.0)) throw std::invalid_argument("student_t_quantile: dof must be > 0, got " + std::to_string(dof));
+  if (!(p > 0.0 && p < 1.0))
+    throw std::invalid_argument("student_t_quantile: p must be in (0, 1), got " +
+                                std::to_string(p));
+  if (!(dof > 0.0))
+    throw std::invalid_argument("student_t_quantile: dof must be > 0, got " + std::to_string(dof));
   if (p == 0.5) return 0.0;
   if (p < 0.5) return -student_t_quantile(1.0 - p, dof);
   double lo = 0.0, hi = 1.0;
@@ -85,7 +89,8 @@ double student_t_quantile(double p, double dof) {
 }
 
 MeanInterval mean_interval(const std::vector<double>& values, double level) {
-  if (!(level > 0.0 && level < 1.0)) throw std::invalid_argument("mean_interval: level must be in (0, 1)");
+  if (!(level > 0.0 && level < 1.0))
+    throw std::invalid_argument("mean_interval: level must be in (0, 1)");
   MeanInterval m;
   m.n = values.size();
   if (m.n == 0) {
@@ -102,8 +107,8 @@ MeanInterval mean_interval(const std::vector<double>& values, double level) {
   double squares = 0.0;
   for (const double v : values) squares += (v - m.mean) * (v - m.mean);
   m.stddev = std::sqrt(squares / static_cast<double>(m.n - 1));
-  const double half = student_t_quantile(0.5 * (1.0 + level), static_cast<double>(m.n - 1)) * m.stddev /
-                      std::sqrt(static_cast<double>(m.n));
+  const double half = student_t_quantile(0.5 * (1.0 + level), static_cast<double>(m.n - 1)) *
+                      m.stddev / std::sqrt(static_cast<double>(m.n));
   m.lo = m.mean - half;
   m.hi = m.mean + half;
   return m;
@@ -117,11 +122,13 @@ double median(std::vector<double> values) {
 }
 
 PairedSummary compare_paired(const std::vector<double>& values, const std::vector<double>& baseline,
-                             const std::vector<double>& seconds, const std::vector<double>& baseline_seconds,
-                             double tie_tolerance, double level) {
+                             const std::vector<double>& seconds,
+                             const std::vector<double>& baseline_seconds, double tie_tolerance,
+                             double level) {
   const std::size_t n = values.size();
   if (baseline.size() != n || seconds.size() != n || baseline_seconds.size() != n)
-    throw std::invalid_argument("compare_paired: values, baseline and timings must have one entry per trial");
+    throw std::invalid_argument(
+        "compare_paired: values, baseline and timings must have one entry per trial");
   PairedSummary s;
   std::vector<double> relative, ratios;
   for (std::size_t i = 0; i < n; ++i) {

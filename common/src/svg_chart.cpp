@@ -13,12 +13,18 @@ std::string escape(const std::string& text) {
   std::string out;
   out.reserve(text.size());
   for (const char c : text) {
-    if (c == '&') out += "&amp;";
-    else if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '"') out += "&quot;";
-    else if (c == '\'') out += "&apos;";
-    else out += c;
+    if (c == '&')
+      out += "&amp;";
+    else if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '"')
+      out += "&quot;";
+    else if (c == '\'')
+      out += "&apos;";
+    else
+      out += c;
   }
   return out;
 }
@@ -59,8 +65,8 @@ std::string decade_label(double value) {
 
 /// A value axis mapped onto a pixel interval.
 struct Axis {
-  double lo = 0.0, hi = 1.0;      ///< data range
-  double p0 = 0.0, p1 = 1.0;      ///< pixels of lo and hi
+  double lo = 0.0, hi = 1.0;  ///< data range
+  double p0 = 0.0, p1 = 1.0;  ///< pixels of lo and hi
   bool log = false;
   std::vector<double> ticks;
   [[nodiscard]] double at(double v) const {
@@ -114,17 +120,25 @@ std::string render_line_chart(const LineChart& chart, const Rect& area) {
   for (const auto& s : chart.series) {
     any_label = any_label || !s.label.empty();
     for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
-      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || (chart.log_y && !(s.y[i] > 0.0))) continue;
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || (chart.log_y && !(s.y[i] > 0.0)))
+        continue;
       x_lo = std::min(x_lo, s.x[i]);
       x_hi = std::max(x_hi, s.x[i]);
       y_lo = std::min(y_lo, s.y[i]);
       y_hi = std::max(y_hi, s.y[i]);
     }
   }
-  if (!(x_lo <= x_hi)) x_lo = 0.0, x_hi = 1.0;
-  if (!(y_lo <= y_hi)) y_lo = 1.0, y_hi = 10.0;
+  if (!(x_lo <= x_hi)) {  // nothing to draw: a unit window
+    x_lo = 0.0;
+    x_hi = 1.0;
+  }
+  if (!(y_lo <= y_hi)) {
+    y_lo = 1.0;
+    y_hi = 10.0;
+  }
   const double legend_width = any_label ? 190.0 : 0.0;
-  const Rect plot{area.x + 70.0, area.y + 34.0, std::max(area.width - 70.0 - 16.0 - legend_width, 10.0),
+  const Rect plot{area.x + 70.0, area.y + 34.0,
+                  std::max(area.width - 70.0 - 16.0 - legend_width, 10.0),
                   std::max(area.height - 34.0 - 48.0, 10.0)};
   Axis xa = linear_axis(x_lo, x_hi, 8);
   xa.p0 = plot.x;
@@ -142,38 +156,43 @@ std::string render_line_chart(const LineChart& chart, const Rect& area) {
   const int xd = tick_decimals(xa.ticks), yd = tick_decimals(ya.ticks);
   for (const double v : xa.ticks) {
     const double p = xa.at(v);
-    g << "<line x1=\"" << number(p) << "\" y1=\"" << number(plot.y) << "\" x2=\"" << number(p) << "\" y2=\""
-      << number(plot.y + plot.height) << "\"/>\n";
+    g << "<line x1=\"" << number(p) << "\" y1=\"" << number(plot.y) << "\" x2=\"" << number(p)
+      << "\" y2=\"" << number(plot.y + plot.height) << "\"/>\n";
     labels << "<text x=\"" << number(p) << "\" y=\"" << number(plot.y + plot.height + 17.0)
            << "\" text-anchor=\"middle\">" << number(v, xd) << "</text>\n";
   }
   for (const double v : ya.ticks) {
     const double p = ya.at(v);
-    g << "<line x1=\"" << number(plot.x) << "\" y1=\"" << number(p) << "\" x2=\"" << number(plot.x + plot.width)
-      << "\" y2=\"" << number(p) << "\"/>\n";
-    labels << "<text x=\"" << number(plot.x - 7.0) << "\" y=\"" << number(p + 4.0) << "\" text-anchor=\"end\">"
-           << (chart.log_y ? decade_label(v) : number(v, yd)) << "</text>\n";
+    g << "<line x1=\"" << number(plot.x) << "\" y1=\"" << number(p) << "\" x2=\""
+      << number(plot.x + plot.width) << "\" y2=\"" << number(p) << "\"/>\n";
+    labels << "<text x=\"" << number(plot.x - 7.0) << "\" y=\"" << number(p + 4.0)
+           << "\" text-anchor=\"end\">" << (chart.log_y ? decade_label(v) : number(v, yd))
+           << "</text>\n";
   }
   g << "</g>\n<g class=\"ticks\" font-size=\"11\" fill=\"#333\">\n" << labels.str() << "</g>\n";
-  g << "<rect x=\"" << number(plot.x) << "\" y=\"" << number(plot.y) << "\" width=\"" << number(plot.width)
-    << "\" height=\"" << number(plot.height) << "\" fill=\"none\" stroke=\"#444\"/>\n";
-  g << "<text x=\"" << number(plot.x + 0.5 * plot.width) << "\" y=\"" << number(plot.y + plot.height + 38.0)
-    << "\" text-anchor=\"middle\" font-size=\"13\">" << escape(chart.x_label) << "</text>\n";
+  g << "<rect x=\"" << number(plot.x) << "\" y=\"" << number(plot.y) << "\" width=\""
+    << number(plot.width) << "\" height=\"" << number(plot.height)
+    << "\" fill=\"none\" stroke=\"#444\"/>\n";
+  g << "<text x=\"" << number(plot.x + 0.5 * plot.width) << "\" y=\""
+    << number(plot.y + plot.height + 38.0) << "\" text-anchor=\"middle\" font-size=\"13\">"
+    << escape(chart.x_label) << "</text>\n";
   const double ylx = area.x + 16.0, yly = plot.y + 0.5 * plot.height;
-  g << "<text x=\"" << number(ylx) << "\" y=\"" << number(yly) << "\" text-anchor=\"middle\" font-size=\"13\""
-    << " transform=\"rotate(-90 " << number(ylx) << ' ' << number(yly) << ")\">" << escape(chart.y_label)
-    << (chart.log_y ? " (log scale)" : "") << "</text>\n";
+  g << "<text x=\"" << number(ylx) << "\" y=\"" << number(yly)
+    << "\" text-anchor=\"middle\" font-size=\"13\""
+    << " transform=\"rotate(-90 " << number(ylx) << ' ' << number(yly) << ")\">"
+    << escape(chart.y_label) << (chart.log_y ? " (log scale)" : "") << "</text>\n";
 
   for (const auto& s : chart.series) {
     std::string d;
     for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
-      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || (chart.log_y && !(s.y[i] > 0.0))) continue;
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || (chart.log_y && !(s.y[i] > 0.0)))
+        continue;
       d += (d.empty() ? "M" : " L") + number(xa.at(s.x[i])) + ',' + number(ya.at(s.y[i]));
     }
     if (d.empty()) continue;
-    g << "<path class=\"series\" data-label=\"" << escape(s.label) << "\" fill=\"none\" stroke=\"" << s.colour
-      << "\" stroke-width=\"2\" stroke-linejoin=\"round\"" << (s.dash.empty() ? "" : " stroke-dasharray=\"" + s.dash + "\"")
-      << " d=\"" << d << "\"/>\n";
+    g << "<path class=\"series\" data-label=\"" << escape(s.label) << "\" fill=\"none\" stroke=\""
+      << s.colour << "\" stroke-width=\"2\" stroke-linejoin=\"round\""
+      << (s.dash.empty() ? "" : " stroke-dasharray=\"" + s.dash + "\"") << " d=\"" << d << "\"/>\n";
   }
   if (any_label) {
     double y = plot.y + 8.0;
@@ -181,11 +200,11 @@ std::string render_line_chart(const LineChart& chart, const Rect& area) {
     g << "<g class=\"legend\" font-size=\"12\">\n";
     for (const auto& s : chart.series) {
       if (s.label.empty()) continue;
-      g << "<line x1=\"" << number(x) << "\" y1=\"" << number(y) << "\" x2=\"" << number(x + 26.0) << "\" y2=\""
-        << number(y) << "\" stroke=\"" << s.colour << "\" stroke-width=\"2.5\""
+      g << "<line x1=\"" << number(x) << "\" y1=\"" << number(y) << "\" x2=\"" << number(x + 26.0)
+        << "\" y2=\"" << number(y) << "\" stroke=\"" << s.colour << "\" stroke-width=\"2.5\""
         << (s.dash.empty() ? "" : " stroke-dasharray=\"" + s.dash + "\"") << "/>"
-        << "<text x=\"" << number(x + 32.0) << "\" y=\"" << number(y + 4.0) << "\">" << escape(s.label)
-        << "</text>\n";
+        << "<text x=\"" << number(x + 32.0) << "\" y=\"" << number(y + 4.0) << "\">"
+        << escape(s.label) << "</text>\n";
       y += 20.0;
     }
     g << "</g>\n";
@@ -197,8 +216,9 @@ std::string render_line_chart(const LineChart& chart, const Rect& area) {
 std::string render_strip_chart(const StripChart& chart, const Rect& area) {
   std::ostringstream g;
   g << "<g class=\"strip-chart\" font-family=\"" << kFont << "\">\n";
-  g << "<text class=\"chart-title\" x=\"" << number(area.x + 10.0) << "\" y=\"" << number(area.y + 22.0)
-    << "\" font-size=\"16\" font-weight=\"bold\">" << escape(chart.title) << "</text>\n";
+  g << "<text class=\"chart-title\" x=\"" << number(area.x + 10.0) << "\" y=\""
+    << number(area.y + 22.0) << "\" font-size=\"16\" font-weight=\"bold\">" << escape(chart.title)
+    << "</text>\n";
   if (chart.panels.empty()) return g.str() + "</g>\n";
   const double top = area.y + 36.0;
   const double panel_height = (area.height - 36.0) / static_cast<double>(chart.panels.size());
@@ -207,32 +227,42 @@ std::string render_strip_chart(const StripChart& chart, const Rect& area) {
     const Rect plot{area.x + 24.0, top + k * panel_height + 24.0, area.width - 48.0,
                     std::max(panel_height - 24.0 - 40.0, 12.0)};
     double lo = chart.reference, hi = chart.reference;
-    for (const double v : panel.values)
-      if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
-    for (const double v : {panel.lo, panel.hi})
-      if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+    auto widen = [&](double v) {
+      if (std::isfinite(v)) {
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+    };
+    for (const double v : panel.values) widen(v);
+    widen(panel.lo);
+    widen(panel.hi);
     Axis xa = linear_axis(lo, hi, 8);
     xa.p0 = plot.x;
     xa.p1 = plot.x + plot.width;
     const double cy = plot.y + 0.5 * plot.height;
     g << "<g class=\"strip-panel\" data-title=\"" << escape(panel.title) << "\">\n";
-    g << "<text x=\"" << number(plot.x) << "\" y=\"" << number(plot.y - 7.0) << "\" font-size=\"13\">"
-      << escape(panel.title) << "</text>\n";
-    g << "<rect x=\"" << number(plot.x) << "\" y=\"" << number(plot.y) << "\" width=\"" << number(plot.width)
-      << "\" height=\"" << number(plot.height) << "\" fill=\"#fafafa\" stroke=\"#444\"/>\n";
+    g << "<text x=\"" << number(plot.x) << "\" y=\"" << number(plot.y - 7.0)
+      << "\" font-size=\"13\">" << escape(panel.title) << "</text>\n";
+    g << "<rect x=\"" << number(plot.x) << "\" y=\"" << number(plot.y) << "\" width=\""
+      << number(plot.width) << "\" height=\"" << number(plot.height)
+      << "\" fill=\"#fafafa\" stroke=\"#444\"/>\n";
     const int decimals = tick_decimals(xa.ticks);
     for (const double v : xa.ticks) {
       const double p = xa.at(v);
-      g << "<line x1=\"" << number(p) << "\" y1=\"" << number(plot.y + plot.height) << "\" x2=\"" << number(p)
-        << "\" y2=\"" << number(plot.y + plot.height + 4.0) << "\" stroke=\"#444\"/>"
+      g << "<line x1=\"" << number(p) << "\" y1=\"" << number(plot.y + plot.height) << "\" x2=\""
+        << number(p) << "\" y2=\"" << number(plot.y + plot.height + 4.0) << "\" stroke=\"#444\"/>"
         << "<text x=\"" << number(p) << "\" y=\"" << number(plot.y + plot.height + 16.0)
-        << "\" text-anchor=\"middle\" font-size=\"11\" fill=\"#333\">" << number(v, decimals) << "</text>\n";
+        << "\" text-anchor=\"middle\" font-size=\"11\" fill=\"#333\">" << number(v, decimals)
+        << "</text>\n";
     }
-    g << "<text x=\"" << number(plot.x + plot.width) << "\" y=\"" << number(plot.y + plot.height + 32.0)
-      << "\" text-anchor=\"end\" font-size=\"11\" fill=\"#555\">" << escape(chart.x_label) << "</text>\n";
+    g << "<text x=\"" << number(plot.x + plot.width) << "\" y=\""
+      << number(plot.y + plot.height + 32.0)
+      << "\" text-anchor=\"end\" font-size=\"11\" fill=\"#555\">" << escape(chart.x_label)
+      << "</text>\n";
     const double rx = xa.at(chart.reference);
-    g << "<line class=\"reference\" x1=\"" << number(rx) << "\" y1=\"" << number(plot.y) << "\" x2=\"" << number(rx)
-      << "\" y2=\"" << number(plot.y + plot.height) << "\" stroke=\"#888\" stroke-dasharray=\"4 3\"/>\n";
+    g << "<line class=\"reference\" x1=\"" << number(rx) << "\" y1=\"" << number(plot.y)
+      << "\" x2=\"" << number(rx) << "\" y2=\"" << number(plot.y + plot.height)
+      << "\" stroke=\"#888\" stroke-dasharray=\"4 3\"/>\n";
     // Quartile box.
     std::vector<double> finite_values;
     for (const double v : panel.values)
@@ -243,15 +273,18 @@ std::string render_strip_chart(const StripChart& chart, const Rect& area) {
         const double pos = q * static_cast<double>(finite_values.size() - 1);
         const std::size_t i = static_cast<std::size_t>(std::floor(pos));
         const std::size_t j = std::min(i + 1, finite_values.size() - 1);
-        return finite_values[i] + (pos - static_cast<double>(i)) * (finite_values[j] - finite_values[i]);
+        return finite_values[i] +
+               (pos - static_cast<double>(i)) * (finite_values[j] - finite_values[i]);
       };
-      const double q1 = xa.at(quantile(0.25)), q2 = xa.at(quantile(0.5)), q3 = xa.at(quantile(0.75));
-      g << "<rect class=\"quartiles\" x=\"" << number(q1) << "\" y=\"" << number(plot.y + 0.15 * plot.height)
-        << "\" width=\"" << number(std::max(q3 - q1, 0.5)) << "\" height=\"" << number(0.7 * plot.height)
-        << "\" fill=\"none\" stroke=\"" << panel.colour << "\" stroke-opacity=\"0.6\"/>"
-        << "<line x1=\"" << number(q2) << "\" y1=\"" << number(plot.y + 0.15 * plot.height) << "\" x2=\""
-        << number(q2) << "\" y2=\"" << number(plot.y + 0.85 * plot.height) << "\" stroke=\"" << panel.colour
-        << "\" stroke-opacity=\"0.6\"/>\n";
+      const double q1 = xa.at(quantile(0.25)), q2 = xa.at(quantile(0.5)),
+                   q3 = xa.at(quantile(0.75));
+      g << "<rect class=\"quartiles\" x=\"" << number(q1) << "\" y=\""
+        << number(plot.y + 0.15 * plot.height) << "\" width=\"" << number(std::max(q3 - q1, 0.5))
+        << "\" height=\"" << number(0.7 * plot.height) << "\" fill=\"none\" stroke=\""
+        << panel.colour << "\" stroke-opacity=\"0.6\"/>"
+        << "<line x1=\"" << number(q2) << "\" y1=\"" << number(plot.y + 0.15 * plot.height)
+        << "\" x2=\"" << number(q2) << "\" y2=\"" << number(plot.y + 0.85 * plot.height)
+        << "\" stroke=\"" << panel.colour << "\" stroke-opacity=\"0.6\"/>\n";
     }
     // Dots, with a low-discrepancy jitter so that equal values stay visible as a column.
     for (std::size_t i = 0; i < panel.values.size(); ++i) {
@@ -262,17 +295,19 @@ std::string render_strip_chart(const StripChart& chart, const Rect& area) {
         << "\" fill-opacity=\"0.45\"/>\n";
     }
     if (std::isfinite(panel.lo) && std::isfinite(panel.hi)) {
-      g << "<line class=\"interval\" x1=\"" << number(xa.at(panel.lo)) << "\" y1=\"" << number(cy) << "\" x2=\""
-        << number(xa.at(panel.hi)) << "\" y2=\"" << number(cy) << "\" stroke=\"black\" stroke-width=\"2\"/>\n";
+      g << "<line class=\"interval\" x1=\"" << number(xa.at(panel.lo)) << "\" y1=\"" << number(cy)
+        << "\" x2=\"" << number(xa.at(panel.hi)) << "\" y2=\"" << number(cy)
+        << "\" stroke=\"black\" stroke-width=\"2\"/>\n";
       for (const double v : {panel.lo, panel.hi})
-        g << "<line x1=\"" << number(xa.at(v)) << "\" y1=\"" << number(cy - 7.0) << "\" x2=\"" << number(xa.at(v))
-          << "\" y2=\"" << number(cy + 7.0) << "\" stroke=\"black\" stroke-width=\"2\"/>\n";
+        g << "<line x1=\"" << number(xa.at(v)) << "\" y1=\"" << number(cy - 7.0) << "\" x2=\""
+          << number(xa.at(v)) << "\" y2=\"" << number(cy + 7.0)
+          << "\" stroke=\"black\" stroke-width=\"2\"/>\n";
     }
     if (std::isfinite(panel.mean)) {
       const double mx = xa.at(panel.mean);
-      g << "<polygon class=\"mean\" points=\"" << number(mx) << ',' << number(cy - 6.0) << ' ' << number(mx + 6.0)
-        << ',' << number(cy) << ' ' << number(mx) << ',' << number(cy + 6.0) << ' ' << number(mx - 6.0) << ','
-        << number(cy) << "\" fill=\"black\"/>\n";
+      g << "<polygon class=\"mean\" points=\"" << number(mx) << ',' << number(cy - 6.0) << ' '
+        << number(mx + 6.0) << ',' << number(cy) << ' ' << number(mx) << ',' << number(cy + 6.0)
+        << ' ' << number(mx - 6.0) << ',' << number(cy) << "\" fill=\"black\"/>\n";
     }
     g << "</g>\n";
   }
@@ -280,19 +315,21 @@ std::string render_strip_chart(const StripChart& chart, const Rect& area) {
   return g.str();
 }
 
-std::string document(double width, double height, const std::string& title, const std::string& body) {
+std::string document(double width, double height, const std::string& title,
+                     const std::string& body) {
   std::ostringstream out;
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-      << "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" << number(width, 0) << "\" height=\""
-      << number(height, 0) << "\" viewBox=\"0 0 " << number(width, 0) << ' ' << number(height, 0)
-      << "\" font-family=\"" << kFont << "\">\n"
+      << "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" << number(width, 0)
+      << "\" height=\"" << number(height, 0) << "\" viewBox=\"0 0 " << number(width, 0) << ' '
+      << number(height, 0) << "\" font-family=\"" << kFont << "\">\n"
       << "<title>" << escape(title) << "</title>\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
       << body << "</svg>";
   return out.str();
 }
 
-std::string nest(const std::string& document_text, double x, double y, double scale, const std::string& id_suffix) {
+std::string nest(const std::string& document_text, double x, double y, double scale,
+                 const std::string& id_suffix) {
   std::string text = document_text;
   if (text.rfind("<?xml", 0) == 0) text.erase(0, text.find("?>") + 2);
   const std::size_t root = text.find("<svg ");
@@ -304,13 +341,16 @@ std::string nest(const std::string& document_text, double x, double y, double sc
     const std::regex size(std::string("\\s") + attribute + R"re(="([0-9.]+)")re");
     std::smatch match;
     if (std::regex_search(tag, match, size))
-      tag.replace(static_cast<std::size_t>(match.position(0)), static_cast<std::size_t>(match.length(0)),
-                  std::string(" ") + attribute + "=\"" + number(std::stod(match[1]) * scale) + "\"");
+      tag.replace(
+          static_cast<std::size_t>(match.position(0)), static_cast<std::size_t>(match.length(0)),
+          std::string(" ") + attribute + "=\"" + number(std::stod(match[1]) * scale) + "\"");
   }
   tag.insert(5, "x=\"" + number(x) + "\" y=\"" + number(y) + "\" ");
   text.replace(root, root_end - root, tag);
-  text = std::regex_replace(text, std::regex(R"re(\bid="([^"]*)")re"), "id=\"$1" + id_suffix + "\"");
-  text = std::regex_replace(text, std::regex(R"re(url\(#([^)]*)\))re"), "url(#$1" + id_suffix + ")");
+  text =
+      std::regex_replace(text, std::regex(R"re(\bid="([^"]*)")re"), "id=\"$1" + id_suffix + "\"");
+  text =
+      std::regex_replace(text, std::regex(R"re(url\(#([^)]*)\))re"), "url(#$1" + id_suffix + ")");
   return text + "\n";
 }
 

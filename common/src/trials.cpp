@@ -14,8 +14,10 @@ namespace vantage {
 
 const char* to_string(StartLayout layout) {
   switch (layout) {
-    case StartLayout::spread: return "spread";
-    case StartLayout::together: return "together";
+    case StartLayout::spread:
+      return "spread";
+    case StartLayout::together:
+      return "together";
   }
   return "spread";
 }
@@ -35,10 +37,11 @@ namespace {
 
 std::string check_range(const char* name, const Range& r, bool positive) {
   if (!std::isfinite(r.lo) || !std::isfinite(r.hi) || r.lo > r.hi)
-    return std::string(name) + " must be a finite range lo <= hi, got [" + std::to_string(r.lo) + ", " +
-           std::to_string(r.hi) + "]";
+    return std::string(name) + " must be a finite range lo <= hi, got [" + std::to_string(r.lo) +
+           ", " + std::to_string(r.hi) + "]";
   if (positive ? !(r.lo > 0.0) : !(r.lo >= 0.0))
-    return std::string(name) + " must be " + (positive ? "> 0" : ">= 0") + ", got lower end " + std::to_string(r.lo);
+    return std::string(name) + " must be " + (positive ? "> 0" : ">= 0") + ", got lower end " +
+           std::to_string(r.lo);
   return {};
 }
 
@@ -48,7 +51,8 @@ std::string check_range(const char* name, const Range& r, bool positive) {
 class Draws {
  public:
   Draws(std::uint64_t seed, int index, std::uint64_t part)
-      : state_(seed ^ (static_cast<std::uint64_t>(index) * 0xD1B54A32D192ED03ull) ^ (part * 0x632BE59BD9B4E019ull)) {
+      : state_(seed ^ (static_cast<std::uint64_t>(index) * 0xD1B54A32D192ED03ull) ^
+               (part * 0x632BE59BD9B4E019ull)) {
     (void)splitmix64(state_);  // decorrelate neighbouring (seed, index, part)
   }
   /// Uniform in [0, 1): 53 random bits.
@@ -94,15 +98,19 @@ std::string TrialOptions::validate() const {
   if (targets < 1) return "targets must be >= 1, got " + std::to_string(targets);
   if (steps < 1) return "steps must be >= 1, got " + std::to_string(steps);
   if (lookahead < 1) return "lookahead must be >= 1, got " + std::to_string(lookahead);
-  if (turn_rate_options < 1) return "turn_rate_options must be >= 1, got " + std::to_string(turn_rate_options);
+  if (turn_rate_options < 1)
+    return "turn_rate_options must be >= 1, got " + std::to_string(turn_rate_options);
   if (substeps < 1) return "substeps must be >= 1, got " + std::to_string(substeps);
   if (!(step_duration > 0.0) || !std::isfinite(step_duration))
     return "step_duration must be finite and > 0, got " + std::to_string(step_duration);
   if (!(no_go_radius >= 0.0) || !std::isfinite(no_go_radius))
     return "no_go_radius must be finite and >= 0, got " + std::to_string(no_go_radius);
-  if (!(area > 0.0) || !std::isfinite(area)) return "area must be finite and > 0, got " + std::to_string(area);
-  if (!(target_separation >= 0.0)) return "target_separation must be >= 0, got " + std::to_string(target_separation);
-  if (!(robot_separation >= 0.0)) return "robot_separation must be >= 0, got " + std::to_string(robot_separation);
+  if (!(area > 0.0) || !std::isfinite(area))
+    return "area must be finite and > 0, got " + std::to_string(area);
+  if (!(target_separation >= 0.0))
+    return "target_separation must be >= 0, got " + std::to_string(target_separation);
+  if (!(robot_separation >= 0.0))
+    return "robot_separation must be >= 0, got " + std::to_string(robot_separation);
   for (const auto& [name, range, positive] :
        {std::tuple{"speed", speed, true}, std::tuple{"max_turn_rate", max_turn_rate, false},
         std::tuple{"fov", fov, true}, std::tuple{"sensor_range", sensor_range, true},
@@ -150,8 +158,10 @@ Eigen::Matrix2d rotated_information(const Eigen::Matrix2d& information, double t
 }
 
 Scenario generate_trial(const TrialOptions& o, std::uint64_t seed, int index) {
-  if (std::string why = o.validate(); !why.empty()) throw std::invalid_argument("trial options: " + why);
-  if (index < 0) throw std::invalid_argument("trial index must be >= 0, got " + std::to_string(index));
+  if (std::string why = o.validate(); !why.empty())
+    throw std::invalid_argument("trial options: " + why);
+  if (index < 0)
+    throw std::invalid_argument("trial index must be >= 0, got " + std::to_string(index));
   Scenario s;
   s.name = "trial-" + trial_number(index);
   s.steps = o.steps;
@@ -216,12 +226,13 @@ Scenario generate_trial(const TrialOptions& o, std::uint64_t seed, int index) {
       }
     }
     if (!placed)
-      throw std::invalid_argument("cannot place " + std::to_string(o.robots) + " robots (" + to_string(o.layout) +
-                                  ", " + std::to_string(o.robot_separation) + " m apart) clear of the targets");
+      throw std::invalid_argument("cannot place " + std::to_string(o.robots) + " robots (" +
+                                  to_string(o.layout) + ", " + std::to_string(o.robot_separation) +
+                                  " m apart) clear of the targets");
     const Eigen::Vector2d to_targets = centroid - p;
-    const double heading =
-        near_first ? first_heading
-                   : wrap_angle(std::atan2(to_targets.y(), to_targets.x()) + robots.in(-0.25 * kPi, 0.25 * kPi));
+    const double heading = near_first ? first_heading
+                                      : wrap_angle(std::atan2(to_targets.y(), to_targets.x()) +
+                                                   robots.in(-0.25 * kPi, 0.25 * kPi));
     if (i == 0) first_heading = heading;
     starts.push_back(p);
     RobotSpec r;
@@ -240,7 +251,8 @@ Scenario generate_trial(const TrialOptions& o, std::uint64_t seed, int index) {
   }
 
   if (const auto problems = validate_scenario(s); !problems.empty())
-    throw std::logic_error("generated trial " + std::to_string(index) + " is invalid: " + problems.front());
+    throw std::logic_error("generated trial " + std::to_string(index) +
+                           " is invalid: " + problems.front());
   return s;
 }
 

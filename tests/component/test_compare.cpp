@@ -65,7 +65,8 @@ class Compare : public ::testing::Test {
     o.progress = false;
     // gtest_discover_tests runs every test in its own process, maybe in parallel: one
     // directory per process.
-    o.out = std::filesystem::path(::testing::TempDir()) / ("vantage-test-compare-" + std::to_string(::getpid()));
+    o.out = std::filesystem::path(::testing::TempDir()) /
+            ("vantage-test-compare-" + std::to_string(::getpid()));
     std::filesystem::remove_all(o.out);
     std::ostringstream progress;
     result_ = new CompareResult(run_compare(o, progress));
@@ -88,7 +89,8 @@ CompareResult* Compare::result_ = nullptr;
 std::vector<double> percents(const std::string& text) {
   std::vector<double> out;
   const std::regex number(R"(([+-]?[0-9]+\.[0-9]+) %)");
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), number); it != std::sregex_iterator(); ++it)
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), number);
+       it != std::sregex_iterator(); ++it)
     out.push_back(std::stod((*it)[1]));
   return out;
 }
@@ -99,19 +101,21 @@ TEST_F(Compare, SummaryRowsOfTheReportFollowFromTheCsv) {
   // method -> per-trial columns, in trial order.
   std::map<std::string, std::map<std::string, std::vector<double>>> by_method;
   for (const auto& row : rows)
-    for (const char* column : {"oneshot_J", "oneshot_seconds", "final_lambda_min", "planning_seconds"})
+    for (const char* column :
+         {"oneshot_J", "oneshot_seconds", "final_lambda_min", "planning_seconds"})
       by_method[row.at("method")][column].push_back(std::stod(row.at(column)));
 
   const std::string report = read_file(out() / "report.md");
-  const std::string summary = report.substr(report.find("## Summary"), report.find("## Exact properties") -
-                                                                            report.find("## Summary"));
+  const std::string summary = report.substr(
+      report.find("## Summary"), report.find("## Exact properties") - report.find("## Summary"));
   const auto& base = by_method.at("eets3");
   for (std::size_t m = 1; m < result().methods.size(); ++m) {
     const CompareMethod& method = result().methods[m];
     SCOPED_TRACE(method.key);
     const auto line_start = summary.find("| " + method.label + " |");
     ASSERT_NE(line_start, std::string::npos);
-    const std::string line = summary.substr(line_start, summary.find('\n', line_start) - line_start);
+    const std::string line =
+        summary.substr(line_start, summary.find('\n', line_start) - line_start);
     std::vector<std::string> cells;
     std::stringstream l(line);
     for (std::string cell; std::getline(l, cell, '|');) cells.push_back(cell);
@@ -123,7 +127,8 @@ TEST_F(Compare, SummaryRowsOfTheReportFollowFromTheCsv) {
       const auto& b = base.at(closed ? "final_lambda_min" : "oneshot_J");
       const auto& t = own.at(closed ? "planning_seconds" : "oneshot_seconds");
       const auto& bt = base.at(closed ? "planning_seconds" : "oneshot_seconds");
-      // Recomputed here: mean and paired t-interval of v/b - 1, wins / ties / losses, median time ratio.
+      // Recomputed here: mean and paired t-interval of v/b - 1, wins / ties / losses, median time
+      // ratio.
       const std::size_t n = v.size();
       double sum = 0.0;
       int wins = 0, ties = 0, losses = 0;
@@ -131,16 +136,20 @@ TEST_F(Compare, SummaryRowsOfTheReportFollowFromTheCsv) {
       for (std::size_t i = 0; i < n; ++i) {
         rel.push_back(v[i] / b[i] - 1.0);
         sum += rel.back();
-        if (std::fabs(v[i] - b[i]) <= 1e-9 * std::max(std::fabs(v[i]), std::fabs(b[i]))) ++ties;
-        else if (v[i] > b[i]) ++wins;
-        else ++losses;
+        if (std::fabs(v[i] - b[i]) <= 1e-9 * std::max(std::fabs(v[i]), std::fabs(b[i])))
+          ++ties;
+        else if (v[i] > b[i])
+          ++wins;
+        else
+          ++losses;
         ratios.push_back(t[i] / bt[i]);
       }
       const double mean = sum / static_cast<double>(n);
       double squares = 0.0;
       for (const double r : rel) squares += (r - mean) * (r - mean);
       const double half = student_t_quantile(0.975, static_cast<double>(n - 1)) *
-                          std::sqrt(squares / static_cast<double>(n - 1)) / std::sqrt(static_cast<double>(n));
+                          std::sqrt(squares / static_cast<double>(n - 1)) /
+                          std::sqrt(static_cast<double>(n));
       std::sort(ratios.begin(), ratios.end());
       const double median_ratio = 0.5 * (ratios[n / 2 - 1] + ratios[n / 2]);  // n is even
 
@@ -161,13 +170,15 @@ TEST_F(Compare, SummaryRowsOfTheReportFollowFromTheCsv) {
 TEST_F(Compare, ExactPropertiesHoldOnEveryTrialOfTheCsv) {
   EXPECT_TRUE(result().violations.empty()) << result().violations.front();
   std::map<int, std::map<std::string, double>> j;
-  for (const auto& row : read_csv(out() / "trials.csv")) j[std::stoi(row.at("trial"))][row.at("method")] = std::stod(row.at("oneshot_J"));
+  for (const auto& row : read_csv(out() / "trials.csv"))
+    j[std::stoi(row.at("trial"))][row.at("method")] = std::stod(row.at("oneshot_J"));
   ASSERT_EQ(j.size(), 8u);
   for (auto& [trial, by_method] : j) {
     EXPECT_GE(by_method.at("eets3+sqp"), by_method.at("eets3")) << "trial " << trial;
     EXPECT_GE(by_method.at("eets3"), by_method.at("dec-eets3")) << "trial " << trial;
   }
-  EXPECT_NE(read_file(out() / "report.md").find("Held in every one of the 8 trials"), std::string::npos);
+  EXPECT_NE(read_file(out() / "report.md").find("Held in every one of the 8 trials"),
+            std::string::npos);
 }
 
 TEST_F(Compare, ARowRerunsFromItsTrialFileWithTheReportedFlags) {
@@ -189,19 +200,20 @@ TEST_F(Compare, ARowRerunsFromItsTrialFileWithTheReportedFlags) {
     apply_overrides(s, overrides);
     std::vector<Pose> poses;
     for (const auto& r : s.robots) poses.push_back(r.pose);
-    const PlanResult plan =
-        make_planner(s.planner.mode, s.planner.method)->plan(make_problem(s, poses, initial_state(s)), Deadline::none());
+    const PlanResult plan = make_planner(s.planner.mode, s.planner.method)
+                                ->plan(make_problem(s, poses, initial_state(s)), Deadline::none());
     EXPECT_EQ(plan.objective, std::stod(row.at("oneshot_objective")));
     const auto record = simulate(s);
     double final_lambda = 1e300;
-    for (const auto& t : record.back().targets) final_lambda = std::min(final_lambda, min_eigenvalue(t));
+    for (const auto& t : record.back().targets)
+      final_lambda = std::min(final_lambda, min_eigenvalue(t));
     EXPECT_EQ(final_lambda, std::stod(row.at("final_lambda_min")));
   }
 }
 
 TEST_F(Compare, WritesTheFiguresAndTheRunsOfThePlotTrial) {
-  for (const char* name : {"relative_oneshot.svg", "relative_closed_loop.svg", "lambda_trial_002.svg", "fig1.svg",
-                           "table2.csv", "report.md"}) {
+  for (const char* name : {"relative_oneshot.svg", "relative_closed_loop.svg",
+                           "lambda_trial_002.svg", "fig1.svg", "table2.csv", "report.md"}) {
     const std::string text = read_file(out() / name);
     EXPECT_FALSE(text.empty()) << name;
     if (std::string(name).ends_with(".svg")) {
@@ -226,7 +238,8 @@ TEST_F(Compare, WritesTheFiguresAndTheRunsOfThePlotTrial) {
   for (int i = 0; i < 3; ++i) {
     EXPECT_NE(fig1.find("id=\"plot-clip-fig1-" + std::to_string(i) + "\""), std::string::npos);
   }
-  EXPECT_EQ(fig1.find("<?xml", 10), std::string::npos) << "a nested document kept its XML declaration";
+  EXPECT_EQ(fig1.find("<?xml", 10), std::string::npos)
+      << "a nested document kept its XML declaration";
 }
 
 TEST_F(Compare, Fig1RotationsKeepEigenvaluesAndChangeTheTrajectories) {
@@ -238,7 +251,8 @@ TEST_F(Compare, Fig1RotationsKeepEigenvaluesAndChangeTheTrajectories) {
       const auto& other = result().fig1[b];
       bool differ = false;
       for (std::size_t r = 0; r < run.record.back().robots.size(); ++r)
-        differ = differ || !(run.record.back().robots[r].pose == other.record.back().robots[r].pose);
+        differ =
+            differ || !(run.record.back().robots[r].pose == other.record.back().robots[r].pose);
       EXPECT_TRUE(differ) << "rotations " << a << " and " << b << " end in the same poses";
     }
   }

@@ -18,17 +18,20 @@ namespace {
 using namespace vantage;
 
 /// The attributes of every `<tag ... class="cls" ...>`.
-std::vector<std::string> tags(const std::string& svg, const std::string& tag, const std::string& cls) {
+std::vector<std::string> tags(const std::string& svg, const std::string& tag,
+                              const std::string& cls) {
   std::vector<std::string> out;
   const std::regex element("<" + tag + R"(\s[^>]*class=")" + cls + R"("[^>]*>)");
-  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), element); it != std::sregex_iterator(); ++it)
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), element);
+       it != std::sregex_iterator(); ++it)
     out.push_back(it->str());
   return out;
 }
 
 double attribute(const std::string& element, const std::string& name) {
   std::smatch m;
-  if (!std::regex_search(element, m, std::regex("\\s" + name + "=\"([^\"]*)\""))) throw std::runtime_error(name);
+  if (!std::regex_search(element, m, std::regex("\\s" + name + "=\"([^\"]*)\"")))
+    throw std::runtime_error(name);
   return std::stod(m[1]);
 }
 
@@ -67,8 +70,10 @@ TEST(PlotPanels, EveryTargetHasAMagnifiedEllipseOfThe95PercentSize) {
     const double root = std::hypot(0.5 * (a - c), b);
     const double small = 0.5 * (a + c) - root, large = 0.5 * (a + c) + root;
     const double px_per_m = attribute(insets[j], "data-px-per-m");
-    EXPECT_NEAR(attribute(insets[j], "rx") / px_per_m, std::sqrt(5.991464547107979 / small), 2e-3 * std::sqrt(1 / small));
-    EXPECT_NEAR(attribute(insets[j], "ry") / px_per_m, std::sqrt(5.991464547107979 / large), 2e-3 * std::sqrt(1 / small));
+    EXPECT_NEAR(attribute(insets[j], "rx") / px_per_m, std::sqrt(5.991464547107979 / small),
+                2e-3 * std::sqrt(1 / small));
+    EXPECT_NEAR(attribute(insets[j], "ry") / px_per_m, std::sqrt(5.991464547107979 / large),
+                2e-3 * std::sqrt(1 / small));
     // Magnified enough to read: the ellipse spans tens of pixels, not the map's 1-2.
     EXPECT_GT(attribute(insets[j], "rx"), 30.0);
     EXPECT_NE(svg.find(t.id + ": final 95 % ellipse, magnified ×"), std::string::npos);
@@ -88,10 +93,12 @@ TEST(PlotPanels, LambdaPanelHasOneRisingLinePerTarget) {
     const std::string path = d[1];
     std::vector<double> ys;
     const std::regex point(R"([ML]([-0-9.]+),([-0-9.]+))");
-    for (auto it = std::sregex_iterator(path.begin(), path.end(), point); it != std::sregex_iterator(); ++it)
+    for (auto it = std::sregex_iterator(path.begin(), path.end(), point);
+         it != std::sregex_iterator(); ++it)
       ys.push_back(std::stod((*it)[2]));
     ASSERT_EQ(ys.size(), record.size());
-    for (std::size_t k = 1; k < ys.size(); ++k) EXPECT_LT(ys[k], ys[k - 1]) << "lambda_min grows, so the line rises";
+    for (std::size_t k = 1; k < ys.size(); ++k)
+      EXPECT_LT(ys[k], ys[k - 1]) << "lambda_min grows, so the line rises";
   }
 }
 

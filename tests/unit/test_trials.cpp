@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "scenario_equality.hpp"
 #include "vantage/core/filter.hpp"
 #include "vantage/core/planner.hpp"
 #include "vantage/core/scenario.hpp"
@@ -26,30 +27,7 @@ Eigen::Vector2d eigenvalues(const Eigen::Matrix2d& m) {
   return Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(m).eigenvalues();
 }
 
-/// Every field of two scenarios equal bit for bit (the loader's `source` aside).
-void expect_same_scenario(const Scenario& a, const Scenario& b) {
-  EXPECT_EQ(a.name, b.name);
-  EXPECT_EQ(a.seed, b.seed);
-  EXPECT_EQ(a.steps, b.steps);
-  EXPECT_EQ(a.step_duration, b.step_duration);
-  EXPECT_EQ(a.substeps, b.substeps);
-  EXPECT_EQ(a.no_go_radius, b.no_go_radius);
-  EXPECT_EQ(a.planner.mode, b.planner.mode);
-  EXPECT_EQ(a.planner.method, b.planner.method);
-  EXPECT_EQ(a.planner.lookahead, b.planner.lookahead);
-  EXPECT_EQ(a.planner.turn_rate_options, b.planner.turn_rate_options);
-  EXPECT_EQ(a.planner.max_step_multiplier, b.planner.max_step_multiplier);
-  EXPECT_EQ(a.planner.objective, b.planner.objective);
-  ASSERT_EQ(a.robots.size(), b.robots.size());
-  for (std::size_t i = 0; i < a.robots.size(); ++i) EXPECT_EQ(a.robots[i], b.robots[i]) << "robot " << i;
-  ASSERT_EQ(a.targets.size(), b.targets.size());
-  for (std::size_t j = 0; j < a.targets.size(); ++j) {
-    EXPECT_EQ(a.targets[j].id, b.targets[j].id);
-    EXPECT_EQ(a.targets[j].position, b.targets[j].position) << "target " << j;
-    EXPECT_EQ(a.targets[j].estimate, b.targets[j].estimate) << "target " << j;
-    EXPECT_EQ(a.targets[j].information, b.targets[j].information) << "target " << j;
-  }
-}
+using vantage::test::expect_same_scenario;
 
 // ------------------------------------------------------------------------------ generator
 
@@ -75,7 +53,8 @@ TEST(TrialGenerator, TheTwoLayoutsShareTargetsPriorsAndNoise) {
       EXPECT_EQ(a.targets[j].estimate, b.targets[j].estimate);
       EXPECT_EQ(a.targets[j].information, b.targets[j].information);
     }
-    EXPECT_EQ(a.robots.front().pose, b.robots.front().pose) << "robot 1 is placed the same way in both layouts";
+    EXPECT_EQ(a.robots.front().pose, b.robots.front().pose)
+        << "robot 1 is placed the same way in both layouts";
   }
 }
 
@@ -101,7 +80,8 @@ TEST(TrialGenerator, DrawsWithinTheDocumentedRanges) {
         EXPECT_LE(t.position.x(), o.area);
         EXPECT_GE(t.position.y(), 0.0);
         EXPECT_LE(t.position.y(), o.area);
-        for (std::size_t k = 0; k < j; ++k) EXPECT_GE((s.targets[k].position - t.position).norm(), o.target_separation);
+        for (std::size_t k = 0; k < j; ++k)
+          EXPECT_GE((s.targets[k].position - t.position).norm(), o.target_separation);
         // The paper's eigenvalues, at some orientation.
         const EigenPair expected = paper_prior_eigenvalues(static_cast<int>(j));
         const Eigen::Vector2d e = eigenvalues(t.information);
@@ -132,7 +112,8 @@ TEST(TrialGenerator, DrawsWithinTheDocumentedRanges) {
           EXPECT_LE(robot.pose.x, 0.0);
           for (std::size_t q = 0; q < r; ++q) {
             const Pose& other = s.robots[q].pose;
-            EXPECT_GE(std::hypot(robot.pose.x - other.x, robot.pose.y - other.y), o.robot_separation);
+            EXPECT_GE(std::hypot(robot.pose.x - other.x, robot.pose.y - other.y),
+                      o.robot_separation);
           }
         }
       }
@@ -174,7 +155,8 @@ TEST(TrialGenerator, RefusesBadOptionsNamingTheConstraint) {
     (void)generate_trial(o, 1, 0);
     ADD_FAILURE() << "200 targets placed";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("cannot place 200 targets"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cannot place 200 targets"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -202,9 +184,12 @@ TEST(TrialGenerator, RotatedInformationKeepsEigenvalues) {
 
 TEST(ScenarioWriter, RoundTripsBitForBit) {
   std::vector<Scenario> scenarios;
-  for (int i = 0; i < 10; ++i) scenarios.push_back(generate_trial(heterogeneous(TrialOptions{}), 9, i));
-  for (const auto& entry : std::filesystem::directory_iterator(std::string(VANTAGE_SOURCE_DIR) + "/scenarios"))
-    if (entry.path().extension() == ".yaml") scenarios.push_back(load_scenario(entry.path().string()));
+  for (int i = 0; i < 10; ++i)
+    scenarios.push_back(generate_trial(heterogeneous(TrialOptions{}), 9, i));
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(VANTAGE_SOURCE_DIR) + "/scenarios"))
+    if (entry.path().extension() == ".yaml")
+      scenarios.push_back(load_scenario(entry.path().string()));
   Scenario odd = scenarios.front();
   odd.name = "a: name, with \"quotes\" and # hash";
   odd.robots[0].id = "007";  // must stay a string, not become the number 7
@@ -225,7 +210,8 @@ TEST(ScenarioWriter, RefusesAnInvalidScenario) {
     (void)format_scenario_yaml(s);
     ADD_FAILURE() << "an invalid scenario was written";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("robots[0].sensor.bearing_sigma"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("robots[0].sensor.bearing_sigma"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -235,7 +221,8 @@ TEST(Statistics, IncompleteBetaSpecialCases) {
   for (const double x : {0.0, 0.1, 0.37, 0.5, 0.9, 1.0}) {
     EXPECT_NEAR(regularized_incomplete_beta(1.0, 1.0, x), x, 1e-14);
     EXPECT_NEAR(regularized_incomplete_beta(3.0, 1.0, x), x * x * x, 1e-14);
-    EXPECT_NEAR(regularized_incomplete_beta(2.5, 4.0, x), 1.0 - regularized_incomplete_beta(4.0, 2.5, 1.0 - x), 1e-13);
+    EXPECT_NEAR(regularized_incomplete_beta(2.5, 4.0, x),
+                1.0 - regularized_incomplete_beta(4.0, 2.5, 1.0 - x), 1e-13);
   }
   // I_x(a, b) with integer a, b: a binomial tail. I_0.3(2, 3) = P(Bin(4, 0.3) >= 2).
   const double p = 0.3;
@@ -247,7 +234,8 @@ TEST(Statistics, IncompleteBetaSpecialCases) {
 TEST(Statistics, StudentTQuantileMatchesClosedFormsAndTables) {
   // dof 1 (Cauchy) and 2 have closed forms.
   for (const double p : {0.55, 0.75, 0.9, 0.95, 0.975, 0.995, 0.9995}) {
-    EXPECT_NEAR(student_t_quantile(p, 1.0), std::tan(std::numbers::pi * (p - 0.5)), 1e-9 * std::tan(std::numbers::pi * (p - 0.5)));
+    EXPECT_NEAR(student_t_quantile(p, 1.0), std::tan(std::numbers::pi * (p - 0.5)),
+                1e-9 * std::tan(std::numbers::pi * (p - 0.5)));
     const double two = (2.0 * p - 1.0) / std::sqrt(2.0 * p * (1.0 - p));
     EXPECT_NEAR(student_t_quantile(p, 2.0), two, 1e-10 * two);
     EXPECT_NEAR(student_t_quantile(1.0 - p, 2.0), -two, 1e-10 * two);
@@ -264,13 +252,16 @@ TEST(Statistics, StudentTQuantileMatchesClosedFormsAndTables) {
   // Stegun 26.7.5), accurate to far better than 1e-9 from dof 1000 on.
   const double z = 1.959963984540054;
   for (const double dof : {1e3, 1e4, 1e5, 1e6}) {
-    const double cf = z + (z * z * z + z) / (4 * dof) + (5 * std::pow(z, 5) + 16 * z * z * z + 3 * z) / (96 * dof * dof) +
-                      (3 * std::pow(z, 7) + 19 * std::pow(z, 5) + 17 * z * z * z - 15 * z) / (384 * dof * dof * dof);
+    const double cf = z + (z * z * z + z) / (4 * dof) +
+                      (5 * std::pow(z, 5) + 16 * z * z * z + 3 * z) / (96 * dof * dof) +
+                      (3 * std::pow(z, 7) + 19 * std::pow(z, 5) + 17 * z * z * z - 15 * z) /
+                          (384 * dof * dof * dof);
     EXPECT_NEAR(student_t_quantile(0.975, dof), cf, 1e-9) << "dof " << dof;
   }
   EXPECT_EQ(student_t_quantile(0.5, 7.0), 0.0);
   for (const double dof : {1.0, 4.0, 199.0})
-    for (const double t : {-3.0, -0.2, 0.0, 1.1, 5.0}) EXPECT_NEAR(student_t_quantile(student_t_cdf(t, dof), dof), t, 1e-9);
+    for (const double t : {-3.0, -0.2, 0.0, 1.1, 5.0})
+      EXPECT_NEAR(student_t_quantile(student_t_cdf(t, dof), dof), t, 1e-9);
   EXPECT_THROW((void)student_t_quantile(1.0, 3.0), std::invalid_argument);
   EXPECT_THROW((void)student_t_quantile(0.9, 0.0), std::invalid_argument);
 }
@@ -288,8 +279,8 @@ TEST(Statistics, MeanIntervalAndPairedComparison) {
   EXPECT_DOUBLE_EQ(median({4.0, 1.0, 2.0, 3.0}), 2.5);
 
   // Method against baseline: +10 %, tie, -50 %, +1e-12 relative (a tie).
-  const PairedSummary p = compare_paired({1.1, 2.0, 1.0, 1.0 + 1e-12}, {1.0, 2.0, 2.0, 1.0}, {2.0, 3.0, 4.0, 1.0},
-                                         {1.0, 1.0, 1.0, 1.0});
+  const PairedSummary p = compare_paired({1.1, 2.0, 1.0, 1.0 + 1e-12}, {1.0, 2.0, 2.0, 1.0},
+                                         {2.0, 3.0, 4.0, 1.0}, {1.0, 1.0, 1.0, 1.0});
   EXPECT_EQ(p.wins, 1);
   EXPECT_EQ(p.ties, 2);
   EXPECT_EQ(p.losses, 1);

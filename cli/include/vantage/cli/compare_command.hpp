@@ -20,7 +20,8 @@ namespace vantage::cli {
 
 /// One planning strategy of the comparison: planner settings applied to a trial's scenario.
 struct CompareMethod {
-  std::string key;    ///< CSV and file names: "eets3", "eets3+sqp", "eets9", "dec-eets3", "eets3-logdet"
+  std::string
+      key;  ///< CSV and file names: "eets3", "eets3+sqp", "eets9", "dec-eets3", "eets3-logdet"
   std::string label;  ///< report: "EETS N_ω = 3"
   PlanningMode mode = PlanningMode::centralised;
   PlanningMethod method = PlanningMethod::eets;
@@ -35,7 +36,8 @@ struct CompareMethod {
 
 /// The methods of the paper's Table I, baseline first: EETS N_ω = 3, EETS(3) + SQP,
 /// EETS N_ω = 9, decentralised EETS(3); then EETS(3) with each extra objective.
-[[nodiscard]] std::vector<CompareMethod> table1_methods(const std::vector<ObjectiveKind>& extra_objectives = {});
+[[nodiscard]] std::vector<CompareMethod> table1_methods(
+    const std::vector<ObjectiveKind>& extra_objectives = {});
 
 struct CompareOptions {
   int trials = 200;
@@ -43,16 +45,16 @@ struct CompareOptions {
   TrialOptions trial;  ///< robots, targets, steps (T), layout, ranges
   bool heterogeneous = false;
   std::vector<ObjectiveKind> extra_objectives;  ///< besides min_eig, on request
-  int jobs = 1;         ///< trials in parallel (in-process)
-  int distributed = 0;  ///< the first K2 trials also run over DDS, every method
+  int jobs = 1;                                 ///< trials in parallel (in-process)
+  int distributed = 0;    ///< the first K2 trials also run over DDS, every method
   int domain_base = 100;  ///< DDS domains domain_base .. domain_base + K2 * methods - 1
-  int plot_trial = 0;   ///< the trial of the lambda_min-against-step figure
+  int plot_trial = 0;     ///< the trial of the lambda_min-against-step figure
   std::filesystem::path out = "out/compare";
   /// `vantage` executable for the distributed runs (its processes next to it).
   std::filesystem::path vantage_executable;
   bool progress = true;       ///< progress on the progress stream (stderr)
   bool progress_bar = false;  ///< redraw a bar in place (a terminal); else a line per tenth
-  std::string command_line;  ///< quoted in the report
+  std::string command_line;   ///< quoted in the report
 
   /// Empty when usable, else a message naming the flag and the broken constraint.
   [[nodiscard]] std::string validate() const;
@@ -60,19 +62,21 @@ struct CompareOptions {
 
 /// The k = 0 plan of one method on one trial (paper Table I).
 struct OneShotResult {
-  double information = 0.0;  ///< J = min_j lambda_min(I_j(N)) of the plan (eq. 16), whatever the objective
-  double objective = 0.0;    ///< the method's own objective value of the plan
-  double seconds = 0.0;      ///< solver wall time (fastest of 3 solves); decentralised: all robots in turn
+  double information =
+      0.0;  ///< J = min_j lambda_min(I_j(N)) of the plan (eq. 16), whatever the objective
+  double objective = 0.0;  ///< the method's own objective value of the plan
+  double seconds =
+      0.0;  ///< solver wall time (fastest of 3 solves); decentralised: all robots in turn
   PlanStatus status = PlanStatus::invalid_problem;
-  bool feasible = true;      ///< every robot clear of the no-go zones
+  bool feasible = true;  ///< every robot clear of the no-go zones
 };
 
 /// A whole mission of one method on one trial, in process.
 struct ClosedLoopResult {
   double final_lambda_min = 0.0;  ///< min_j lambda_min(I_j(T)) (eq. 11)
   double rmse = 0.0;              ///< sqrt(mean_j |x̂_j(T) - x_j|²) [m]
-  double nees = 0.0;              ///< mean_j e_jᵀ I_j(T) e_j, e_j = x̂_j(T) - x_j (2 when consistent)
-  int nees_over_95 = 0;           ///< targets with e_jᵀ I_j e_j > 5.991 (χ²₂ 95 %)
+  double nees = 0.0;     ///< mean_j e_jᵀ I_j(T) e_j, e_j = x̂_j(T) - x_j (2 when consistent)
+  int nees_over_95 = 0;  ///< targets with e_jᵀ I_j e_j > 5.991 (χ²₂ 95 %)
   double planning_seconds = 0.0;  ///< sum of the record's plan.seconds
 };
 
@@ -121,7 +125,8 @@ struct CompareResult {
 
 /// One trial, every method: the k = 0 plan and the whole mission in process. With
 /// `records`, each method's record is appended to it.
-[[nodiscard]] TrialResult evaluate_trial(const Scenario& trial, int index, const std::vector<CompareMethod>& methods,
+[[nodiscard]] TrialResult evaluate_trial(const Scenario& trial, int index,
+                                         const std::vector<CompareMethod>& methods,
                                          std::vector<std::vector<RecordLine>>* records = nullptr);
 
 /// Generates the trials (writing DIR/trials/NNN.yaml), runs every experiment, checks the

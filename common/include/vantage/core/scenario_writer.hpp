@@ -15,9 +15,11 @@ namespace vantage {
 /// bit (its `source` aside). `comment` (may be several lines) goes on top as `#` lines.
 /// Throws std::invalid_argument when the scenario is not valid (validate_scenario), naming
 /// the first problem: a file that `load_scenario` would refuse is never written.
-[[nodiscard]] std::string format_scenario_yaml(const Scenario& scenario, const std::string& comment = {});
+[[nodiscard]] std::string format_scenario_yaml(const Scenario& scenario,
+                                               const std::string& comment = {});
 
 /// Writes format_scenario_yaml() to `path`; throws std::runtime_error naming the path on failure.
-void write_scenario(const Scenario& scenario, const std::string& path, const std::string& comment = {});
+void write_scenario(const Scenario& scenario, const std::string& path,
+                    const std::string& comment = {});
 
 }  // namespace vantage

@@ -46,7 +46,8 @@ struct PairedSummary {
 
 /// Two values tie when |value - baseline| <= tie_tolerance * max(|value|, |baseline|).
 /// The vectors are indexed by trial and must have the same size (std::invalid_argument).
-[[nodiscard]] PairedSummary compare_paired(const std::vector<double>& values, const std::vector<double>& baseline,
+[[nodiscard]] PairedSummary compare_paired(const std::vector<double>& values,
+                                           const std::vector<double>& baseline,
                                            const std::vector<double>& seconds,
                                            const std::vector<double>& baseline_seconds,
                                            double tie_tolerance = 1e-9, double level = 0.95);

@@ -57,8 +57,8 @@ struct StripPanel {
 
 struct StripChart {
   std::string title;
-  std::string x_label;       ///< under every panel
-  double reference = 0.0;    ///< a vertical line at this value in every panel (e.g. 0 %)
+  std::string x_label;             ///< under every panel
+  double reference = 0.0;          ///< a vertical line at this value in every panel (e.g. 0 %)
   std::vector<StripPanel> panels;  ///< stacked top to bottom, each with its own x axis
 };
 

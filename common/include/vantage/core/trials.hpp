@@ -36,19 +36,20 @@ struct Range {
 struct TrialOptions {
   int robots = 2;
   int targets = 2;
-  int steps = 80;             ///< T
-  int lookahead = 3;          ///< N
-  int turn_rate_options = 3;  ///< N_omega written into the file (what `vantage sim` runs by default)
-  int substeps = 10;          ///< Delta
-  double step_duration = 1.0; ///< tau [s]
-  double no_go_radius = 2.0;  ///< [m]
+  int steps = 80;     ///< T
+  int lookahead = 3;  ///< N
+  int turn_rate_options =
+      3;              ///< N_omega written into the file (what `vantage sim` runs by default)
+  int substeps = 10;  ///< Delta
+  double step_duration = 1.0;  ///< tau [s]
+  double no_go_radius = 2.0;   ///< [m]
   StartLayout layout = StartLayout::spread;
 
-  Range speed{1.0, 1.0};            ///< [m/s], per robot
-  Range max_turn_rate{0.6, 0.6};    ///< [rad/s], per robot
+  Range speed{1.0, 1.0};                            ///< [m/s], per robot
+  Range max_turn_rate{0.6, 0.6};                    ///< [rad/s], per robot
   Range fov{3.141592653589793, 3.141592653589793};  ///< [rad], per robot
-  Range sensor_range{20.0, 20.0};   ///< [m], per robot
-  Range bearing_sigma{0.05, 0.05};  ///< [rad], per robot
+  Range sensor_range{20.0, 20.0};                   ///< [m], per robot
+  Range bearing_sigma{0.05, 0.05};                  ///< [rad], per robot
 
   /// The targets' true positions are drawn in [area/4, area] x [0, area], the robots'
   /// starts in [-area/4, 0] x [0, area] [m].
@@ -77,7 +78,8 @@ struct EigenPair {
 
 /// R(theta) diag(small, large) R(theta)^T: the information matrix with these eigenvalues
 /// whose weak direction (eigenvector of `small`) points at `theta` from +x. Exactly symmetric.
-[[nodiscard]] Eigen::Matrix2d information_with_eigenvalues(const EigenPair& eigenvalues, double theta);
+[[nodiscard]] Eigen::Matrix2d information_with_eigenvalues(const EigenPair& eigenvalues,
+                                                           double theta);
 
 /// R(theta) I R(theta)^T, exactly symmetric; theta == 0 returns `information` bit for bit.
 [[nodiscard]] Eigen::Matrix2d rotated_information(const Eigen::Matrix2d& information, double theta);

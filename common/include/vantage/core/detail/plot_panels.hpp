@@ -22,10 +22,12 @@ inline constexpr double kLambdaPanelHeight = 320.0;
 /// with a scale bar in metres, the magnification against the map (`map_px_per_m`) and the
 /// semi-axes and error written out. <g class="uncertainty-insets"> with one
 /// <ellipse class="inset-ellipse" data-target=...> per target with a positive definite I.
-[[nodiscard]] std::string render_uncertainty_insets(const std::vector<RecordTarget>& targets, double x, double y,
-                                                    double width, double map_px_per_m);
+[[nodiscard]] std::string render_uncertainty_insets(const std::vector<RecordTarget>& targets,
+                                                    double x, double y, double width,
+                                                    double map_px_per_m);
 
 /// lambda_min(I_j(k)) of every target against the step k (log scale), in `area`.
-[[nodiscard]] std::string render_lambda_panel(const std::vector<RecordLine>& record, const svg::Rect& area);
+[[nodiscard]] std::string render_lambda_panel(const std::vector<RecordLine>& record,
+                                              const svg::Rect& area);
 
 }  // namespace vantage::detail
