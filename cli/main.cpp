@@ -9,6 +9,7 @@
 #include "vantage/app/command_line.hpp"
 #include "vantage/app/logging.hpp"
 #include "vantage/cli/check_command.hpp"
+#include "vantage/cli/compare_command.hpp"
 #include "vantage/cli/plan_command.hpp"
 #include "vantage/cli/run_command.hpp"
 #include "vantage/cli/sim_command.hpp"
@@ -87,6 +88,29 @@ int main(int argc, char** argv) {
   check->add_flag("--realtime", check_options.realtime, "The record is of a --realtime run");
   vantage::app::add_log_level_option(*check, log_level);
 
+  vantage::cli::CompareFlags compare_flags;
+  auto* compare = app.add_subcommand(
+      "compare", "Compare planning strategies on generated trials: the paper's tables, closed loop, statistics");
+  compare->add_option("--trials", compare_flags.trials, "Number of trials (K)")->capture_default_str();
+  compare->add_option("--seed", compare_flags.seed, "Seed of the trial generator")->capture_default_str();
+  compare->add_option("--robots", compare_flags.robots, "Robots per trial (n)")->capture_default_str();
+  compare->add_option("--targets", compare_flags.targets, "Targets per trial (m)")->capture_default_str();
+  compare->add_option("--steps", compare_flags.steps, "Closed-loop mission length (T)")->capture_default_str();
+  compare->add_option("--jobs", compare_flags.jobs, "Trials in parallel (default: the number of cores)");
+  compare->add_option("--distributed", compare_flags.distributed,
+                      "Also run the first K2 trials over DDS (vantage run) and require identical records");
+  compare->add_option("--domain-base", compare_flags.domain_base, "First DDS domain of the --distributed runs")
+      ->capture_default_str();
+  compare->add_option("--out", compare_flags.out, "Output directory")->capture_default_str();
+  compare->add_option("--layout", compare_flags.layout, "Robot starts: spread | together")->capture_default_str();
+  compare->add_flag("--heterogeneous", compare_flags.heterogeneous, "Draw speeds, turn rates and sensors per robot");
+  compare->add_option("--objectives", compare_flags.objectives, "Extra objectives to compare: logdet,trace_cov")
+      ->delimiter(',');
+  compare->add_option("--plot-trial", compare_flags.plot_trial, "Trial of the lambda_min-against-step figure")
+      ->capture_default_str();
+  compare->add_flag("--quiet", compare_flags.quiet, "No progress on stderr");
+  vantage::app::add_log_level_option(*compare, log_level);
+
   if (const auto exit = vantage::app::parse_command_line(app, argc, argv)) return *exit;
   vantage::app::setup_logging("vantage", *run ? run_flags.log_level : log_level);
   const vantage::Logger log = vantage::app::logger();
@@ -98,6 +122,7 @@ int main(int argc, char** argv) {
       return vantage::app::exit_code::ok;
     }
     if (*run) return vantage::cli::run_distributed(run_flags);
+    if (*compare) return vantage::cli::run_compare_command(compare_flags);
     if (*check) {
       vantage::Scenario scenario = vantage::load_scenario(check_scenario);
       vantage::cli::apply_overrides(scenario, check_overrides);
@@ -107,12 +132,10 @@ int main(int argc, char** argv) {
       std::cout << report.summary() << "\n";
       bool same = true;
       if (!check_compare.empty()) {
-        const auto a = vantage::cli::without_timing(record);
-        const auto b = vantage::cli::without_timing(vantage::read_record(check_compare));
-        same = a.size() == b.size();
-        for (std::size_t i = 0; same && i < a.size(); ++i) same = vantage::to_json_line(a[i]) == vantage::to_json_line(b[i]);
-        std::cout << (same ? "records identical (timings aside): " : "records DIFFER: ") << check_record_path << " vs "
-                  << check_compare << "\n";
+        const std::string difference = vantage::cli::record_difference(record, vantage::read_record(check_compare));
+        same = difference.empty();
+        std::cout << (same ? "records identical (timings aside): " : "records DIFFER (" + difference + "): ")
+                  << check_record_path << " vs " << check_compare << "\n";
       }
       return report.ok() && same ? vantage::app::exit_code::ok : failed;
     }

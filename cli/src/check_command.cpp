@@ -1,5 +1,6 @@
 #include "vantage/cli/check_command.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -34,6 +35,14 @@ std::vector<RecordLine> without_timing(std::vector<RecordLine> record) {
   for (auto& l : record)
     if (l.plan) l.plan->seconds = 0.0;
   return record;
+}
+
+std::string record_difference(const std::vector<RecordLine>& a, const std::vector<RecordLine>& b) {
+  const auto x = without_timing(a), y = without_timing(b);
+  for (std::size_t i = 0; i < std::min(x.size(), y.size()); ++i)
+    if (to_json_line(x[i]) != to_json_line(y[i])) return "line k = " + std::to_string(i) + " differs";
+  if (x.size() != y.size()) return std::to_string(x.size()) + " lines against " + std::to_string(y.size());
+  return {};
 }
 
 namespace {

@@ -10,6 +10,8 @@
 
 #include "vantage/core/plot.hpp"
 
+#include "vantage/core/detail/plot_panels.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -613,13 +615,24 @@ std::string render_svg_plot(const Scenario& scenario, const std::vector<RecordLi
   t.left = kLeft;
   t.top = title_height + 14.0;
   const double width = kLeft + kPlotSize + kLegendWidth;
-  const double height = std::max(t.top + kPlotSize + kBottom, t.top + legend_height(data) + 20.0);
+  // Below the legend, the magnified final ellipses; below the map, the lambda_min panel.
+  const double insets_top = t.top + legend_height(data) + 24.0;
+  const double insets_bottom =
+      insets_top + detail::uncertainty_insets_height(record.empty() ? 0 : data.finals.size());
+  const double height =
+      std::max(t.top + kPlotSize + kBottom + detail::kLambdaPanelHeight, insets_bottom + 20.0);
 
   std::ostringstream svg;
   write_header(svg, t, width, height, title);
   const double grid_step = write_axes(svg, t);
   write_world(svg, t, scenario, data);
   write_legend(svg, t, data, grid_step);
+  if (!record.empty()) {
+    svg << detail::render_uncertainty_insets(record.back().targets, t.left + kPlotSize + 20.0,
+                                             insets_top, kLegendWidth - 30.0, t.scale());
+  }
+  svg << detail::render_lambda_panel(
+      record, {0.0, t.top + kPlotSize + kBottom, kLeft + kPlotSize, detail::kLambdaPanelHeight});
   svg << "</svg>";  // no trailing newline: the document ends with </svg>
   return svg.str();
 }

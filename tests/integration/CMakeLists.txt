@@ -23,3 +23,4 @@ add_test(NAME Cli.ExitCodes
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE_DIR:vantage>
           ${PROJECT_SOURCE_DIR}/scenarios/default.yaml ${CMAKE_CURRENT_BINARY_DIR}/work/Cli.ExitCodes)
 set_tests_properties(Cli.ExitCodes PROPERTIES LABELS "integration;cli" TIMEOUT 60)
+include(${CMAKE_CURRENT_SOURCE_DIR}/compare.cmake)
