@@ -7,6 +7,8 @@ add_executable(vantage_bench_planner bench_planner.cpp)
 target_link_libraries(vantage_bench_planner PRIVATE vantage_core benchmark::benchmark)
 # The naive brute-force baseline lives with the test support code.
 target_include_directories(vantage_bench_planner PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+# The reference layouts are read from scenarios/ (tests/support/scenario_problems.hpp).
+target_compile_definitions(vantage_bench_planner PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 vantage_set_warnings(vantage_bench_planner)
 
 # Per-step latency of the lockstep protocol over DDS against the real vantage_planner process

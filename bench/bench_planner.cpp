@@ -1,6 +1,7 @@
-// Wall time of ONE plan at k = 0 (SPEC §6), for the reference layouts built in code:
-//   n = 2: scenarios/default.yaml, n = 3: scenarios/three-robots.yaml, n = 4: the same plus
-//   a fourth robot and target (two variants, see `Fourth`). N = 3 everywhere.
+// Wall time of ONE plan at k = 0 (docs/model.md §6), for the reference layouts:
+//   n = 2: scenarios/default.yaml, n = 3: scenarios/three-robots.yaml (both read from the
+//   files), n = 4: the latter plus a fourth robot and target (two variants, see `Fourth`).
+//   N = 3 everywhere.
 // Counters: `evaluations` (leaf plans evaluated, PlanResult::evaluations) and `objective`
 // (J of the plan), so a speed-up can be checked not to change the answer.
 // Targets (one core): N_omega = 3 <= 10 us, N_omega = 9 <= 0.5 ms, n = 4 <= 1 ms,
@@ -18,23 +19,13 @@
 #include <string>
 
 #include "random_problems.hpp"
-#include "vantage/core/detail/eets.hpp"
+#include "scenario_problems.hpp"
+#include "vantage/core/detail/candidate_tree.hpp"
 #include "vantage/core/planner.hpp"
 
 namespace {
 
 using namespace vantage;
-
-PlanningRobot robot(const std::string& id, Pose pose) {
-  PlanningRobot r;
-  r.spec.id = id;
-  r.spec.pose = pose;
-  r.spec.speed = 1.0;
-  r.spec.max_turn_rate = 0.6;
-  r.spec.sensor = {kPi, 20.0, 0.05};
-  r.pose = pose;
-  return r;
-}
 
 TargetBelief target(const std::string& id, double x, double y, double ixx, double ixy, double iyy) {
   TargetBelief t;
@@ -55,27 +46,19 @@ enum class Fourth {
 
 /// The k = 0 problem of the reference layouts with `robots` robots and as many targets
 /// (n = 2: default.yaml, n = 3: three-robots.yaml, n = 4: plus a fourth robot and target).
-PlanningProblem layout(int robots, int options, Fourth fourth = Fourth::east) {
-  PlanningProblem p;
-  p.lookahead = 3;
-  p.turn_rate_options = options;
-  p.substeps = 10;
-  p.step_duration = 1.0;
-  p.no_go_radius = 2.0;
-  p.max_step_multiplier = 4;
-  p.objective = ObjectiveKind::min_eig;
-  p.robots = {robot("r1", {0.0, 0.0, 0.0}), robot("r2", {0.0, 15.0, 0.0}), robot("r3", {0.0, -10.0, 0.3})};
-  p.targets = {target("t1", 9.0, 6.0, 1.0, std::sqrt(2.0), 4.0), target("t2", 19.0, 11.0, 1.0, 1.0, 4.0),
-               target("t3", 14.0, -5.0, 2.0, -0.5, 1.0)};
-  if (fourth == Fourth::east) {
-    p.robots.push_back(robot("r4", {32.0, 18.0, kPi}));
-    p.targets.push_back(target("t4", 27.0, 3.0, 1.5, 0.3, 2.0));
-  } else {
-    p.robots.push_back(robot("r4", {0.0, 27.0, -0.3}));
-    p.targets.push_back(target("t4", 15.0, 23.0, 1.5, 0.3, 2.0));
+PlanningProblem layout(int robots, int turn_rate_options, Fourth fourth = Fourth::east) {
+  PlanningProblem p =
+      vantage::testing::scenario_problem(robots == 2 ? "default.yaml" : "three-robots.yaml");
+  p.turn_rate_options = turn_rate_options;
+  if (robots == 4) {
+    PlanningRobot r4 = p.robots[0];  // the same robot type as the others
+    r4.spec.id = "r4";
+    r4.pose = fourth == Fourth::east ? Pose{32.0, 18.0, kPi} : Pose{0.0, 27.0, -0.3};
+    r4.spec.pose = r4.pose;
+    p.robots.push_back(r4);
+    p.targets.push_back(fourth == Fourth::east ? target("t4", 27.0, 3.0, 1.5, 0.3, 2.0)
+                                               : target("t4", 15.0, 23.0, 1.5, 0.3, 2.0));
   }
-  p.robots.resize(static_cast<std::size_t>(robots));
-  p.targets.resize(static_cast<std::size_t>(robots));
   return p;
 }
 

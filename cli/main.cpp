@@ -17,9 +17,9 @@ namespace {
 void add_planner_overrides(CLI::App* cmd, vantage::cli::PlannerOverrides& o) {
   cmd->add_option("--mode", o.mode, "centralised | decentralised (overrides the scenario)");
   cmd->add_option("--method", o.method, "eets | eets+sqp");
-  cmd->add_option("--options", o.options, "Turn-rate options per step (N_omega)");
+  cmd->add_option("--options", o.turn_rate_options, "Turn-rate options per step (N_omega)");
   cmd->add_option("--lookahead", o.lookahead, "Prediction steps (N)");
-  cmd->add_option("--objective", o.objective, "min_eig | logdet | trace_cov");
+  cmd->add_option("--objective", o.objective, vantage::objective_names(" | "));
 }
 
 }  // namespace

@@ -15,11 +15,12 @@ void apply_overrides(Scenario& scenario, const PlannerOverrides& o) {
   if (o.method && !parse_method(*o.method, scenario.planner.method))
     throw std::invalid_argument("--method: expected eets or eets+sqp, got '" + *o.method + "'");
   if (o.objective && !parse_objective(*o.objective, scenario.planner.objective))
-    throw std::invalid_argument("--objective: expected min_eig, logdet or trace_cov, got '" +
+    throw std::invalid_argument("--objective: expected " + objective_names(", ", " or ") + ", got '" +
                                 *o.objective + "'");
-  if (o.options) {
-    if (*o.options < 1) throw std::invalid_argument("--options: must be >= 1, got " + std::to_string(*o.options));
-    scenario.planner.turn_rate_options = *o.options;
+  if (o.turn_rate_options) {
+    if (*o.turn_rate_options < 1)
+      throw std::invalid_argument("--options: must be >= 1, got " + std::to_string(*o.turn_rate_options));
+    scenario.planner.turn_rate_options = *o.turn_rate_options;
   }
   if (o.lookahead) {
     if (*o.lookahead < 1)

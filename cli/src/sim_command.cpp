@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "vantage/agent/agent_node.hpp"
+#include "vantage/core/filter.hpp"
 #include "vantage/core/plot.hpp"
 #include "vantage/planner/planner_node.hpp"
 #include "vantage/world/world_node.hpp"
@@ -108,8 +109,7 @@ void print_summary(std::ostream& out, const Scenario& scenario, const std::vecto
     Eigen::Matrix2d info;
     info << t.information[0], t.information[1], t.information[1], t.information[2];
     const Eigen::Vector2d eig = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(info).eigenvalues();
-    const double chi2 = 5.991464547107979;
-    const double major = std::sqrt(chi2 / eig(0)), minor = std::sqrt(chi2 / eig(1));
+    const double major = std::sqrt(kChiSquare95TwoDof / eig(0)), minor = std::sqrt(kChiSquare95TwoDof / eig(1));
     out << "  " << std::left << std::setw(8) << t.id << std::right << std::setw(12) << fixed(min_eigenvalue(t), 4)
         << std::setw(13) << fixed((t.estimate - t.truth).norm(), 4) << "   " << std::setw(7) << fixed(major, 3) << " x "
         << std::setw(7) << fixed(minor, 3) << "   (" << fixed(t.estimate.x(), 3) << ", " << fixed(t.estimate.y(), 3)

@@ -55,13 +55,12 @@ FusedState fuse(const FusedState& state, std::vector<FusionInput> inputs, int ne
       }
       // The expression the planners use, so planned and fused information agree exactly.
       add_bearing_information(dx, dy, r2, it->sigma, info);
-      const double hx = -dy / r2;
-      const double hy = dx / r2;
+      const BearingJacobian h = bearing_jacobian(dx, dy, r2);
       const double s2 = it->sigma * it->sigma;
       const double predicted = bearing(it->pose, prior.estimate);
       const double mu = wrap_angle(it->bearing - predicted);
-      weighted_innovation.x() += hx * mu / s2;
-      weighted_innovation.y() += hy * mu / s2;
+      weighted_innovation.x() += h.x * mu / s2;
+      weighted_innovation.y() += h.y * mu / s2;
       any = true;
     }
     if (!any) continue;  // nothing about target j this step: belief unchanged, bit for bit

@@ -1,30 +1,6 @@
 #include "vantage/core/motion.hpp"
 
-#include <cmath>
-
-#include "vantage/core/angles.hpp"
-
 namespace vantage {
-
-Pose unicycle_substep(const Pose& pose, double speed, double omega, double dt) {
-  // The exact operation order of SPEC §2 (v*dt first, then times cos), so that every
-  // implementation of the spec reproduces these poses bit for bit.
-  const double step = speed * dt;
-  return {pose.x + step * std::cos(pose.phi), pose.y + step * std::sin(pose.phi),
-          wrap_angle(pose.phi + omega * dt)};
-}
-
-Pose UnicycleModel::substep(const Pose& pose, double omega, double dt) const {
-  return unicycle_substep(pose, speed_, omega, dt);
-}
-
-Pose propagate(const MotionModel& model, const Pose& pose, double omega, double step_duration,
-               int substeps) {
-  const double dt = step_duration / substeps;
-  Pose p = pose;
-  for (int s = 0; s < substeps; ++s) p = model.substep(p, omega, dt);
-  return p;
-}
 
 Pose propagate_unicycle(const RobotSpec& robot, const Pose& pose, double omega,
                         double step_duration, int substeps) {

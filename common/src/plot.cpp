@@ -22,11 +22,13 @@
 #include <string>
 #include <vector>
 
+#include "vantage/core/filter.hpp"
+#include "vantage/core/sym2.hpp"
+
 namespace vantage {
 
 namespace {
 
-constexpr double kChi2_95_2dof = 5.991464547107979;  // 95 % quantile of chi^2 with 2 dof
 constexpr double kPlotSize = 800.0;                  // px, square plot area
 constexpr double kLeft = 80.0;                       // px, room for the y tick labels
 constexpr double kBottom = 60.0;                     // px, room for the x tick labels
@@ -113,16 +115,12 @@ Ellipse ellipse_95(double ixx, double ixy, double iyy) {
   const double major = mean + radius;
   const double minor = std::max(mean - radius, 0.0);
   e.ok = true;
-  e.rx = std::sqrt(kChi2_95_2dof * major);
-  e.ry = std::sqrt(kChi2_95_2dof * minor);
+  e.rx = std::sqrt(kChiSquare95TwoDof * major);
+  e.ry = std::sqrt(kChiSquare95TwoDof * minor);
   e.angle = 0.5 * std::atan2(2.0 * sxy, sxx - syy);
-  e.half_w = std::sqrt(kChi2_95_2dof * sxx);
-  e.half_h = std::sqrt(kChi2_95_2dof * syy);
+  e.half_w = std::sqrt(kChiSquare95TwoDof * sxx);
+  e.half_h = std::sqrt(kChiSquare95TwoDof * syy);
   return e;
-}
-
-double min_eigenvalue(double ixx, double ixy, double iyy) {
-  return 0.5 * (ixx + iyy) - std::hypot(0.5 * (ixx - iyy), ixy);
 }
 
 struct Box {
@@ -297,8 +295,8 @@ std::string render_svg_plot(const Scenario& scenario, const std::vector<RecordLi
       for (std::size_t j = i; j < std::min(finals.size(), i + per_line); ++j) {
         if (j != i) line += ", ";
         line += finals[j].id + " = " +
-                short_num(min_eigenvalue(finals[j].information[0], finals[j].information[1],
-                                         finals[j].information[2]));
+                short_num(lambda_min({finals[j].information[0], finals[j].information[1],
+                                     finals[j].information[2]}));
       }
       title.push_back(line);
     }

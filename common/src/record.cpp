@@ -18,6 +18,8 @@
 #include <utility>
 #include <vector>
 
+#include "vantage/core/sym2.hpp"
+
 namespace vantage {
 
 namespace {
@@ -316,9 +318,7 @@ void write_record(std::ostream& out, const std::vector<RecordLine>& lines) {
 }
 
 double min_eigenvalue(const RecordTarget& target) {
-  const double mean = 0.5 * (target.information[0] + target.information[2]);
-  const double half = 0.5 * (target.information[0] - target.information[2]);
-  return mean - std::sqrt(half * half + target.information[1] * target.information[1]);
+  return lambda_min({target.information[0], target.information[1], target.information[2]});
 }
 
 }  // namespace vantage

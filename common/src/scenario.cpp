@@ -46,6 +46,7 @@
 #include <utility>
 
 #include "vantage/core/angles.hpp"
+#include "vantage/core/objective.hpp"
 
 namespace vantage {
 
@@ -601,7 +602,11 @@ class Reader {
 
 constexpr std::array<std::string_view, 2> kModeNames = {"centralised", "decentralised"};
 constexpr std::array<std::string_view, 2> kMethodNames = {"eets", "eets+sqp"};
-constexpr std::array<std::string_view, 3> kObjectiveNames = {"min_eig", "logdet", "trace_cov"};
+constexpr auto kObjectiveNames = [] {
+  std::array<std::string_view, kObjectives.size()> names{};
+  for (std::size_t i = 0; i < kObjectives.size(); ++i) names[i] = kObjectives[i].name;
+  return names;
+}();
 
 void read_planner(Reader& in, const YAML::Node& node, PlannerSettings& out) {
   const auto fields = in.fields(node, "planner", kPlannerKeys, "the planner settings");

@@ -2,27 +2,24 @@
 
 #include <cmath>
 
-#include "vantage/core/angles.hpp"
-
 namespace vantage {
 
 double bearing(const Pose& robot, const Eigen::Vector2d& target) {
-  return wrap_angle(std::atan2(target.y() - robot.y, target.x() - robot.x) - robot.phi);
+  return relative_bearing(target.x() - robot.x, target.y() - robot.y, robot.phi);
 }
 
 Eigen::RowVector2d bearing_jacobian(const Pose& robot, const Eigen::Vector2d& target) {
   const double dx = target.x() - robot.x;
   const double dy = target.y() - robot.y;
-  const double r2 = dx * dx + dy * dy;
-  return {-dy / r2, dx / r2};
+  const BearingJacobian h = bearing_jacobian(dx, dy, dx * dx + dy * dy);
+  return {h.x, h.y};
 }
 
 bool is_visible(const SensorSpec& sensor, const Pose& robot, const Eigen::Vector2d& target) {
   const double dx = target.x() - robot.x;
   const double dy = target.y() - robot.y;
-  const double r = std::sqrt(dx * dx + dy * dy);
-  if (!(r > 0.0) || r > sensor.range) return false;
-  return std::fabs(wrap_angle(std::atan2(dy, dx) - robot.phi)) <= 0.5 * sensor.fov;
+  if (outside_range(std::sqrt(dx * dx + dy * dy), sensor.range)) return false;
+  return !outside_field_of_view(dx, dy, robot.phi, 0.5 * sensor.fov);
 }
 
 Sym2 observation_information(const SensorSpec& sensor, const Pose& robot,

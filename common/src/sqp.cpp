@@ -9,15 +9,16 @@
 #include <limits>
 
 #include "vantage/core/angles.hpp"
-#include "vantage/core/detail/eets.hpp"
 #include "vantage/core/motion.hpp"
+#include "vantage/core/sensor.hpp"
 
 namespace vantage::detail {
 
 struct SqpModel::Trajectory {
-  // Substep poses t = 1..N*Delta (index t-1) and their derivatives d/d omega_s (N each).
+  // Substep poses t = 1..N*Delta (index t-1) and their derivatives d/d omega_s, at
+  // (t-1)*N + s for s = 0..N-1.
   std::vector<Pose> poses;
-  std::vector<double> dx, dy, dphi;  // (t-1)*N + s
+  std::vector<PoseDerivative> derivatives;
 };
 
 SqpModel::SqpModel(const PlanningProblem& problem, const std::vector<std::vector<double>>& seed)
@@ -26,8 +27,6 @@ SqpModel::SqpModel(const PlanningProblem& problem, const std::vector<std::vector
       m_(problem.targets.size()),
       steps_(static_cast<std::size_t>(problem.lookahead)) {
   dim_ = n_ * steps_ + 1;
-  std::vector<RobotSequence> plan;
-  for (const auto& omegas : seed) plan.push_back({omegas, 1});
   for (std::size_t r = 0; r < n_; ++r) {
     const auto& robot = problem.robots[r];
     if (robot.spec.sensor.fov >= kTwoPi) angle_limited_ = false;
@@ -51,36 +50,29 @@ void SqpModel::trajectories(const double* x, std::vector<Trajectory>& out, bool 
   out.resize(n_);
   const double dt = problem_.step_duration / problem_.substeps;
   const std::size_t total = steps_ * static_cast<std::size_t>(problem_.substeps);
+  std::vector<PoseDerivative> d(steps_);  // of the current pose, per turn rate of the robot
   for (std::size_t r = 0; r < n_; ++r) {
     const auto& robot = problem_.robots[r];
-    const double step = robot.spec.speed * dt;
+    const double step_length = robot.spec.speed * dt;
     Trajectory& tr = out[r];
     tr.poses.resize(total);
-    if (derivatives) {
-      tr.dx.assign(total * steps_, 0.0);
-      tr.dy.assign(total * steps_, 0.0);
-      tr.dphi.assign(total * steps_, 0.0);
-    }
+    if (derivatives) tr.derivatives.resize(total * steps_);
     Pose pose = robot.pose;
-    std::vector<double> dx(steps_, 0.0), dy(steps_, 0.0), dphi(steps_, 0.0);
+    std::fill(d.begin(), d.end(), PoseDerivative{});
     for (std::size_t t = 1; t <= total; ++t) {
       const std::size_t s_now = (t - 1) / static_cast<std::size_t>(problem_.substeps);
       const double omega = x[r * steps_ + s_now];
+      const double c = std::cos(pose.phi);
+      const double sn = std::sin(pose.phi);
       if (derivatives) {
-        const double sn = std::sin(pose.phi);
-        const double cs = std::cos(pose.phi);
         for (std::size_t s = 0; s < steps_; ++s) {
-          dx[s] -= step * sn * dphi[s];
-          dy[s] += step * cs * dphi[s];
-        }
-        dphi[s_now] += dt;
-        for (std::size_t s = 0; s < steps_; ++s) {
-          tr.dx[(t - 1) * steps_ + s] = dx[s];
-          tr.dy[(t - 1) * steps_ + s] = dy[s];
-          tr.dphi[(t - 1) * steps_ + s] = dphi[s];
+          unicycle_substep_derivative(d[s], step_length, c, sn, dt, s == s_now ? 1.0 : 0.0);
+          tr.derivatives[(t - 1) * steps_ + s] = d[s];
         }
       }
-      pose = unicycle_substep(pose, robot.spec.speed, omega, dt);
+      // unicycle_substep with the cos/sin computed once for both.
+      unicycle_advance(pose.x, pose.y, step_length, c, sn);
+      pose.phi = unicycle_heading(pose.phi, omega, dt);
       tr.poses[t - 1] = pose;
     }
   }
@@ -104,22 +96,18 @@ void SqpModel::constraints(const double* x, double* values, double* jacobian) co
     const auto& e = problem_.targets[b.target].estimate;
     const double dx = e.x() - p.x, dy = e.y() - p.y;
     const double r2 = dx * dx + dy * dy;
-    add_bearing_information(dx, dy, r2, robot.spec.sensor.bearing_sigma, info[b.target]);
+    const double sigma = robot.spec.sensor.bearing_sigma;
+    add_bearing_information(dx, dy, r2, sigma, info[b.target]);
     if (!jacobian) continue;
-    const double u = -dy / r2, w = dx / r2;  // H = (u, w)
-    const double s2 = robot.spec.sensor.bearing_sigma * robot.spec.sensor.bearing_sigma;
-    const double r4 = r2 * r2;
-    const double du_dpx = -2.0 * dx * dy / r4, du_dpy = 1.0 / r2 - 2.0 * dy * dy / r4;
-    const double dw_dpx = -1.0 / r2 + 2.0 * dx * dx / r4, dw_dpy = 2.0 * dx * dy / r4;
+    const BearingJacobian h = bearing_jacobian(dx, dy, r2);
+    const BearingJacobianDerivative dh = bearing_jacobian_wrt_robot(dx, dy, r2);
     for (std::size_t s = 0; s < steps_; ++s) {
-      const double px = traj[b.robot].dx[ti * steps_ + s];
-      const double py = traj[b.robot].dy[ti * steps_ + s];
-      const double du = du_dpx * px + du_dpy * py;
-      const double dw = dw_dpx * px + dw_dpy * py;
+      const PoseDerivative& dp = traj[b.robot].derivatives[ti * steps_ + s];
+      const Sym2 di = bearing_information_derivative(h, dh, sigma, dp.x, dp.y);
       const std::size_t var = b.robot * steps_ + s;
-      grad[(b.target * 3 + 0) * dim_ + var] += 2.0 * u * du / s2;
-      grad[(b.target * 3 + 1) * dim_ + var] += (u * dw + w * du) / s2;
-      grad[(b.target * 3 + 2) * dim_ + var] += 2.0 * w * dw / s2;
+      grad[(b.target * 3 + 0) * dim_ + var] += di.xx;
+      grad[(b.target * 3 + 1) * dim_ + var] += di.xy;
+      grad[(b.target * 3 + 2) * dim_ + var] += di.yy;
     }
   }
 
@@ -151,9 +139,10 @@ void SqpModel::constraints(const double* x, double* values, double* jacobian) co
           const double dx = p.x - e.x(), dy = p.y - e.y();
           values[row] = (R2 - (dx * dx + dy * dy)) / R2;
           if (jacobian) {
-            for (std::size_t s = 0; s < steps_; ++s)
-              jac(row, r * steps_ + s) =
-                  -(2.0 * dx * traj[r].dx[ti * steps_ + s] + 2.0 * dy * traj[r].dy[ti * steps_ + s]) / R2;
+            for (std::size_t s = 0; s < steps_; ++s) {
+              const PoseDerivative& dp = traj[r].derivatives[ti * steps_ + s];
+              jac(row, r * steps_ + s) = -(2.0 * dx * dp.x + 2.0 * dy * dp.y) / R2;
+            }
           }
           ++row;
         }
@@ -170,21 +159,22 @@ void SqpModel::constraints(const double* x, double* values, double* jacobian) co
     const double range2 = robot.spec.sensor.range * robot.spec.sensor.range;
     values[row] = (r2 - range2) / range2;
     if (jacobian) {
-      for (std::size_t s = 0; s < steps_; ++s)
-        jac(row, b.robot * steps_ + s) =
-            (-2.0 * dx * traj[b.robot].dx[ti * steps_ + s] - 2.0 * dy * traj[b.robot].dy[ti * steps_ + s]) / range2;
+      for (std::size_t s = 0; s < steps_; ++s) {
+        const PoseDerivative& dp = traj[b.robot].derivatives[ti * steps_ + s];
+        jac(row, b.robot * steps_ + s) = (-2.0 * dx * dp.x - 2.0 * dy * dp.y) / range2;
+      }
     }
     ++row;
     if (!angle_limited_) continue;
-    const double h = wrap_angle(std::atan2(dy, dx) - p.phi);
+    const double h = relative_bearing(dx, dy, p.phi);
     const double half = 0.5 * robot.spec.sensor.fov;
     values[row] = h - half;
     values[row + 1] = -h - half;
     if (jacobian) {
+      const BearingJacobian dh_dtarget = bearing_jacobian(dx, dy, r2);
       for (std::size_t s = 0; s < steps_; ++s) {
-        const double dh = (dy / r2) * traj[b.robot].dx[ti * steps_ + s] -
-                          (dx / r2) * traj[b.robot].dy[ti * steps_ + s] -
-                          traj[b.robot].dphi[ti * steps_ + s];
+        const PoseDerivative& dp = traj[b.robot].derivatives[ti * steps_ + s];
+        const double dh = bearing_derivative(dh_dtarget, dp.x, dp.y, dp.phi);
         jac(row, b.robot * steps_ + s) = dh;
         jac(row + 1, b.robot * steps_ + s) = -dh;
       }
@@ -210,7 +200,7 @@ double SqpModel::model_objective(const double* x) const {
     add_bearing_information(dx, dy, r2, robot.spec.sensor.bearing_sigma, info[b.target]);
   }
   double j_min = std::numeric_limits<double>::infinity();
-  for (const auto& i : info) j_min = std::min(j_min, lambda_min(i));
+  for (const auto& i : info) j_min = std::min(j_min, objective_score<ObjectiveKind::min_eig>(i));
   return j_min;
 }
 
@@ -256,7 +246,7 @@ PlanResult refine_with_sqp(const PlanningProblem& problem, PlanResult seed, cons
     seed.message = "EETS plan enters a no-go zone (least-violation fallback); not refined";
     return seed;
   }
-  if (problem.objective != ObjectiveKind::min_eig) {
+  if (!objective_traits(problem.objective).sqp_supported) {
     seed.status = PlanStatus::seed_kept;
     seed.message = "SQP refinement is defined for min_eig only; EETS plan kept";
     return seed;

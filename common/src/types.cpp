@@ -10,15 +10,6 @@ const char* to_string(PlanningMethod method) {
   return method == PlanningMethod::eets ? "eets" : "eets+sqp";
 }
 
-const char* to_string(ObjectiveKind objective) {
-  switch (objective) {
-    case ObjectiveKind::min_eig: return "min_eig";
-    case ObjectiveKind::logdet: return "logdet";
-    case ObjectiveKind::trace_cov: return "trace_cov";
-  }
-  return "min_eig";
-}
-
 bool parse_mode(const std::string& text, PlanningMode& out) {
   if (text == "centralised") { out = PlanningMode::centralised; return true; }
   if (text == "decentralised") { out = PlanningMode::decentralised; return true; }
@@ -28,13 +19,6 @@ bool parse_mode(const std::string& text, PlanningMode& out) {
 bool parse_method(const std::string& text, PlanningMethod& out) {
   if (text == "eets") { out = PlanningMethod::eets; return true; }
   if (text == "eets+sqp") { out = PlanningMethod::eets_sqp; return true; }
-  return false;
-}
-
-bool parse_objective(const std::string& text, ObjectiveKind& out) {
-  if (text == "min_eig") { out = ObjectiveKind::min_eig; return true; }
-  if (text == "logdet") { out = ObjectiveKind::logdet; return true; }
-  if (text == "trace_cov") { out = ObjectiveKind::trace_cov; return true; }
   return false;
 }
 

@@ -5,12 +5,14 @@
 #include <random>
 
 #include "random_problems.hpp"
-#include "vantage/core/detail/eets.hpp"
+#include "scenario_problems.hpp"
+#include "vantage/core/detail/candidate_tree.hpp"
 #include "vantage/core/motion.hpp"
 #include "vantage/core/planner.hpp"
 
 using namespace vantage;
 using vantage::testing::brute_force;
+using vantage::testing::default_problem;
 using vantage::testing::random_problem;
 
 namespace {
@@ -87,27 +89,16 @@ TEST(Eets, DecentralisedMatchesPerRobotBruteForce) {
 
 TEST(Eets, TwoRobotsPaperSettingsMatchBruteForce) {
   // The default scenario's step-0 problem, N = 3, N_omega = 3: 729 joint plans.
-  PlanningProblem p;
-  for (int i = 0; i < 2; ++i) {
-    PlanningRobot r;
-    r.spec.id = "r" + std::to_string(i + 1);
-    r.spec.speed = 1.0;
-    r.spec.max_turn_rate = 0.6;
-    r.spec.sensor = {kPi, 20.0, 0.05};
-    r.pose = {0.0, 15.0 * i, 0.0};
-    p.robots.push_back(r);
-  }
-  Eigen::Matrix2d i1, i2;
-  i1 << 1.0, std::sqrt(2.0), std::sqrt(2.0), 4.0;
-  i2 << 1.0, 1.0, 1.0, 4.0;
-  p.targets = {{"t1", {9.0, 6.0}, i1}, {"t2", {19.0, 11.0}, i2}};
-  p.no_go_radius = 2.0;
+  const PlanningProblem p = default_problem();
+  ASSERT_EQ(p.robots.size(), 2u);
+  ASSERT_EQ(p.lookahead, 3);
+  ASSERT_EQ(p.turn_rate_options, 3);
   const auto bf = brute_force(p);
   const PlanResult r = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
   EXPECT_EQ(r.objective, bf.objective);
   EXPECT_EQ(r.robots[0].option_indices, bf.options[0]);
   EXPECT_EQ(r.robots[1].option_indices, bf.options[1]);
-  EXPECT_GT(r.objective, lambda_min(Sym2::from(i1)) - 1e-12);
+  EXPECT_GT(r.objective, lambda_min(Sym2::from(p.targets[0].information)) - 1e-12);
 }
 
 TEST(Eets, MirrorImageTiesGoToLexicographicallySmallestOptions) {

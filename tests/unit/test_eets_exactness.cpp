@@ -21,7 +21,8 @@
 #include <vector>
 
 #include "random_problems.hpp"
-#include "vantage/core/detail/eets.hpp"
+#include "vantage/core/detail/candidate_tree.hpp"
+#include "vantage/core/detail/fast_visibility.hpp"
 #include "vantage/core/motion.hpp"
 #include "vantage/core/planner.hpp"
 #include "vantage/core/reference_search.hpp"

@@ -1,14 +1,17 @@
-// The Extended Information Filter (SPEC §4) against an equivalent covariance-form EKF.
+// The Extended Information Filter (docs/model.md §4) against an equivalent covariance-form
+// EKF; the 95 % confidence constant and the smallest eigenvalue of the information.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "random_problems.hpp"
 #include "vantage/core/angles.hpp"
 #include "vantage/core/filter.hpp"
 #include "vantage/core/sensor.hpp"
+#include "vantage/core/sym2.hpp"
 
 using namespace vantage;
 
@@ -124,4 +127,20 @@ TEST(Eif, RejectsBadInput) {
   EXPECT_THROW((void)fuse(prior, {{0, 0, {0, 0, 0}, 0.05, std::nan("")}}, 1), std::invalid_argument);
   EXPECT_THROW((void)fuse(prior, {{0, 0, {0, 0, 0}, 0.0, 0.1}}, 1), std::invalid_argument);
   EXPECT_THROW((void)fuse(prior, {{0, 0, {10, 5, 0}, 0.05, 0.1}}, 1), std::invalid_argument);
+}
+
+TEST(Confidence, ChiSquareConstantIsTheTwoDofQuantile) {
+  // Chi-square with 2 degrees of freedom has CDF 1 - exp(-x/2): the 0.95 quantile is
+  // -2 ln 0.05 = 2 ln 20.
+  EXPECT_NEAR(kChiSquare95TwoDof, 2.0 * std::log(20.0), 1e-14 * kChiSquare95TwoDof);
+  EXPECT_NEAR(1.0 - std::exp(-0.5 * kChiSquare95TwoDof), 0.95, 1e-15);
+}
+
+TEST(Sym2, LambdaMinIsTheSmallerEigenvalue) {
+  std::mt19937_64 rng(12);
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Matrix2d m = vantage::testing::random_spd(rng);
+    const Eigen::Vector2d eig = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(m).eigenvalues();
+    EXPECT_NEAR(lambda_min(Sym2::from(m)), eig.minCoeff(), 1e-12 * eig.maxCoeff()) << "case " << i;
+  }
 }

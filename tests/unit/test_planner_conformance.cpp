@@ -19,7 +19,8 @@
 #include <vector>
 
 #include "random_problems.hpp"
-#include "vantage/core/detail/eets.hpp"
+#include "scenario_problems.hpp"
+#include "vantage/core/detail/candidate_tree.hpp"
 #include "vantage/core/planner.hpp"
 
 using namespace vantage;
@@ -53,24 +54,8 @@ bool every_robot_can_be_feasible(const PlanningProblem& p) {
   return true;
 }
 
-PlanningProblem small_valid_problem() {
-  PlanningProblem p;
-  for (int i = 0; i < 2; ++i) {
-    PlanningRobot r;
-    r.spec.id = "r" + std::to_string(i + 1);
-    r.spec.speed = 1.0;
-    r.spec.max_turn_rate = 0.6;
-    r.spec.sensor = {kPi, 20.0, 0.05};
-    r.pose = {0.0, 15.0 * i, 0.0};
-    p.robots.push_back(r);
-  }
-  Eigen::Matrix2d i1, i2;
-  i1 << 1.0, std::sqrt(2.0), std::sqrt(2.0), 4.0;
-  i2 << 1.0, 1.0, 1.0, 4.0;
-  p.targets = {{"t1", {9.0, 6.0}, i1}, {"t2", {19.0, 11.0}, i2}};
-  p.no_go_radius = 2.0;
-  return p;
-}
+/// scenarios/default.yaml at k = 0 (two robots, two targets).
+PlanningProblem small_valid_problem() { return vantage::testing::default_problem(); }
 
 class PlannerConformance : public ::testing::TestWithParam<PlannerKind> {
  protected:

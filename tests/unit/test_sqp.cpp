@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "random_problems.hpp"
-#include "vantage/core/detail/eets.hpp"
+#include "scenario_problems.hpp"
 #include "vantage/core/detail/sqp.hpp"
 #include "vantage/core/filter.hpp"
 #include "vantage/core/motion.hpp"
@@ -25,6 +25,7 @@
 #include "vantage/core/scenario.hpp"
 
 using namespace vantage;
+using vantage::testing::default_problem;
 using vantage::testing::random_problem;
 
 namespace {
@@ -127,14 +128,6 @@ void check_jacobian(const PlanningProblem& p, const detail::SqpModel& model, con
     }
   }
 }
-
-PlanningProblem default_problem() {
-  const Scenario sc = load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/scenarios/default.yaml");
-  std::vector<Pose> poses;
-  for (const auto& r : sc.robots) poses.push_back(r.pose);
-  return make_problem(sc, poses, initial_state(sc));
-}
-
 
 }  // namespace
 
@@ -327,4 +320,29 @@ TEST(EetsSqp, DecentralisedDefaultScenario) {
   EXPECT_EQ(r.objective, evaluate_plan(p, r.sequences()).objective);
   const PlanResult e = make_planner(PlanningMode::decentralised, PlanningMethod::eets)->plan(p, Deadline::none());
   EXPECT_EQ(e.objective, evaluate_plan(p, e.sequences()).objective);
+}
+
+TEST(EetsSqp, RefinesOnlyTheObjectivesItSupports) {
+  int supported = 0, unsupported = 0;
+  for (const ObjectiveTraits& row : kObjectives) {
+    PlanningProblem p = default_problem();
+    p.objective = row.kind;
+    const PlanResult e = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
+    const PlanResult s = make_planner(PlanningMode::centralised, PlanningMethod::eets_sqp)->plan(p, Deadline::none());
+    ASSERT_EQ(e.status, PlanStatus::optimal) << row.name;
+    if (row.sqp_supported) {
+      ++supported;
+      EXPECT_EQ(s.status, PlanStatus::refined) << row.name << ": " << s.message;
+      EXPECT_GT(s.objective, e.objective) << row.name;
+    } else {
+      ++unsupported;
+      EXPECT_EQ(s.status, PlanStatus::seed_kept) << row.name;
+      EXPECT_NE(s.message.find("min_eig only"), std::string::npos) << row.name << ": " << s.message;
+      EXPECT_EQ(s.objective, e.objective) << row.name;
+      ASSERT_EQ(s.robots.size(), e.robots.size());
+      for (std::size_t i = 0; i < s.robots.size(); ++i) EXPECT_EQ(s.robots[i].omegas, e.robots[i].omegas) << row.name;
+    }
+  }
+  EXPECT_GE(supported, 1);
+  EXPECT_GE(unsupported, 1);
 }

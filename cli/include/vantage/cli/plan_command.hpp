@@ -13,7 +13,7 @@ namespace vantage::cli {
 struct PlannerOverrides {
   std::optional<std::string> mode;
   std::optional<std::string> method;
-  std::optional<int> options;    ///< N_omega
+  std::optional<int> turn_rate_options;  ///< N_omega (flag --options)
   std::optional<int> lookahead;  ///< N
   std::optional<std::string> objective;
 };

@@ -17,6 +17,11 @@ struct TargetBelief {
   Eigen::Matrix2d information = Eigen::Matrix2d::Zero();
 };
 
+/// The 0.95 quantile of chi-square with 2 degrees of freedom (-2 ln 0.05): the 95 %
+/// confidence ellipse of a belief is {x : (x - x_j)' I_j (x - x_j) <= kChiSquare95TwoDof},
+/// with semi-axes sqrt(kChiSquare95TwoDof / eigenvalue of I_j).
+inline constexpr double kChiSquare95TwoDof = 5.991464547107979;
+
 /// The fused state of every target after step k.
 struct FusedState {
   int k = 0;

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "vantage/core/filter.hpp"
+#include "vantage/core/objective.hpp"
 #include "vantage/core/sensor.hpp"
 #include "vantage/core/types.hpp"
 
@@ -54,31 +55,6 @@ struct PlanningProblem {
                                            const std::vector<std::size_t>& robot_indices,
                                            const std::vector<Pose>& poses,
                                            const FusedState& state);
-
-// --- Objectives -----------------------------------------------------------------------
-
-// Inline (header) definitions so that the planners' inner loops inline them; every caller,
-// evaluate_plan included, runs the same operations in the same order, hence the same bits.
-
-/// Smallest eigenvalue of a symmetric 2x2: (a+c)/2 - sqrt(((a-c)/2)^2 + b^2).
-[[nodiscard]] inline double lambda_min(const Sym2& m) {
-  const double mean = 0.5 * (m.xx + m.yy);
-  const double half_diff = 0.5 * (m.xx - m.yy);
-  return mean - std::sqrt(half_diff * half_diff + m.xy * m.xy);
-}
-
-/// Per-target score that the objective maximises the minimum of (SPEC §5):
-///   min_eig   -> lambda_min(I)          (the reference, eq. 16)
-///   logdet    -> log det I
-///   trace_cov -> -trace(I^-1)           (minimising the covariance trace)
-[[nodiscard]] inline double target_score(ObjectiveKind kind, const Sym2& m) {
-  switch (kind) {
-    case ObjectiveKind::min_eig: return lambda_min(m);
-    case ObjectiveKind::logdet: return std::log(m.xx * m.yy - m.xy * m.xy);
-    case ObjectiveKind::trace_cov: return -(m.xx + m.yy) / (m.xx * m.yy - m.xy * m.xy);
-  }
-  return lambda_min(m);
-}
 
 // --- Reference evaluation of a plan ---------------------------------------------------
 

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "vantage/core/objective.hpp"
+
 namespace vantage {
 
 /// Robot pose: position [m] and heading [rad] in (-pi, pi].
@@ -45,7 +47,6 @@ struct TargetSpec {
 
 enum class PlanningMode { centralised, decentralised };
 enum class PlanningMethod { eets, eets_sqp };
-enum class ObjectiveKind { min_eig, logdet, trace_cov };
 
 /// The `planner:` block of a scenario (SPEC §7).
 struct PlannerSettings {
@@ -71,13 +72,12 @@ struct Scenario {
   std::string source;  ///< the file it was loaded from, for messages ("" when built in code)
 };
 
-// Names as they appear in scenario files, JSON and the command line.
+// Names as they appear in scenario files, JSON and the command line (the objectives' are in
+// objective.hpp).
 const char* to_string(PlanningMode mode);
 const char* to_string(PlanningMethod method);
-const char* to_string(ObjectiveKind objective);
 /// Parse helpers: return false (and leave `out` alone) on an unknown name.
 bool parse_mode(const std::string& text, PlanningMode& out);
 bool parse_method(const std::string& text, PlanningMethod& out);
-bool parse_objective(const std::string& text, ObjectiveKind& out);
 
 }  // namespace vantage

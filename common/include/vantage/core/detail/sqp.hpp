@@ -19,7 +19,7 @@
 
 #include <vector>
 
-#include "vantage/core/planner.hpp"
+#include "vantage/core/plan_result.hpp"
 #include "vantage/core/problem.hpp"
 
 namespace vantage::detail {

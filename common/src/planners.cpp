@@ -1,28 +1,15 @@
-#include "vantage/core/planner.hpp"
-
+// The planners behind the Planner interface (docs/model.md §6): centralised EETS, EETS + SQP
+// and the decentralised variant of either, and the factory that picks one.
 #include <chrono>
+#include <memory>
+#include <string>
+#include <utility>
 
 #include "vantage/core/detail/eets.hpp"
 #include "vantage/core/detail/sqp.hpp"
+#include "vantage/core/planner.hpp"
 
 namespace vantage {
-
-const char* to_string(PlanStatus status) {
-  switch (status) {
-    case PlanStatus::optimal: return "optimal";
-    case PlanStatus::refined: return "refined";
-    case PlanStatus::seed_kept: return "seed_kept";
-    case PlanStatus::deadline_reached: return "deadline_reached";
-    case PlanStatus::invalid_problem: return "invalid_problem";
-  }
-  return "invalid_problem";
-}
-
-std::vector<RobotSequence> PlanResult::sequences() const {
-  std::vector<RobotSequence> out;
-  for (const auto& r : robots) out.push_back({r.omegas, 1});
-  return out;
-}
 
 namespace {
 
@@ -53,7 +40,7 @@ class EetsSqpPlanner final : public Planner {
 
 /// Decentralised (paper Table I, last column): every robot plans alone, counting only its own
 /// future observations, on the shared target information. The objective reported is J of
-/// all robots' plans taken together (SPEC §8).
+/// all robots' plans taken together (docs/plan-json.md).
 class DecentralisedPlanner final : public Planner {
  public:
   explicit DecentralisedPlanner(PlanningMethod method) : method_(method) {}

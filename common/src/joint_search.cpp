@@ -1,0 +1,609 @@
+// The joint branch and bound of EETS (docs/model.md §6): see detail/joint_search.hpp for
+// why it is exact. Every value that reaches a result (J, the tie-break sum) is computed by
+// the same operations in the same order as evaluate_plan, so neither the visiting order nor
+// the pruning ever changes the answer.
+#include "vantage/core/detail/joint_search.hpp"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "vantage/core/angles.hpp"
+#include "vantage/core/detail/workspace.hpp"
+
+namespace vantage::detail {
+
+namespace {
+
+constexpr int kDirections = 16;  // a power of two (directions are indexed modulo it)
+static_assert((kDirections & (kDirections - 1)) == 0);
+
+struct Directions {
+  std::array<double, kDirections> cos2{}, two_cos_sin{}, sin2{};  // cos^2, 2 cos sin, sin^2
+  Directions() {
+    for (int d = 0; d < kDirections; ++d) {
+      const double t = kPi * d / kDirections;
+      cos2[d] = std::cos(t) * std::cos(t);
+      two_cos_sin[d] = 2.0 * std::cos(t) * std::sin(t);
+      sin2[d] = std::sin(t) * std::sin(t);
+    }
+  }
+  [[nodiscard]] double quad(int d, const Sym2& m) const {
+    return cos2[d] * m.xx + two_cos_sin[d] * m.xy + sin2[d] * m.yy;
+  }
+};
+
+const Directions& directions() {
+  static const Directions dirs;
+  return dirs;
+}
+
+/// The search proper (see detail/joint_search.hpp for why it is exact).
+class JointSearch {
+ public:
+
+  /// Runs the search; returns false if the deadline stopped it (best so far is kept).
+  bool run(ObjectiveKind objective, const std::vector<Sym2>& prior,
+           const std::vector<RobotCandidates>& robots, const Deadline& deadline) {
+    objective_ = objective;
+    prior_ = &prior;
+    robots_ = robots.data();
+    deadline_ = &deadline;
+    m_ = prior.size();
+    n_ = robots.size();
+    prepare();
+    std::copy(prior.begin(), prior.end(), partial_sums_.begin());
+    current_.assign(n_, 0);
+    best_.assign(n_, 0);
+    complete_ = true;
+    found_ = false;
+    best_j_ = best_tiebreak_ = 0.0;
+    evaluations_ = nodes_ = 0;
+    last_rejecting_target_ = std::numeric_limits<std::size_t>::max();
+    descend(0);
+    return complete_;
+  }
+
+  [[nodiscard]] double best_objective() const { return best_j_; }
+  [[nodiscard]] double best_tiebreak() const { return best_tiebreak_; }
+  /// Chosen position in robot r's allowed sequences.
+  [[nodiscard]] std::size_t best_position(std::size_t r) const { return best_[r]; }
+  [[nodiscard]] std::uint64_t evaluations() const { return evaluations_; }
+
+  void trim_storage() {
+    for (auto& o : direction_orders_) {
+      release_if_large(o.order);
+      release_if_large(o.key);
+    }
+    release_if_large(suffix_);
+    release_if_large(order_);
+    release_if_large(key_);
+    release_if_large(memo_);
+  }
+
+ private:
+  enum Role : std::uint8_t { kConst, kMemo, kLive };
+  struct Range {
+    std::uint32_t begin = 0, end = 0;
+  };
+  struct Group {  // targets that robot q alone (of the remaining robots) sees
+    std::uint32_t q = 0;
+    Range targets;  // into group_targets_
+  };
+  struct TargetClasses {
+    Range none, multi, groups;  // into none_, multi_, groups_
+  };
+
+  [[nodiscard]] bool sees(std::size_t r, std::size_t j) const { return sees_[r * m_ + j] != 0; }
+  [[nodiscard]] const std::vector<Sym2>& prior() const { return *prior_; }
+  [[nodiscard]] double* memo(std::size_t j) { return memo_.data() + memo_offset_[j]; }
+
+  void prepare() {
+    const Directions& dirs = directions();
+    sees_.assign(n_ * m_, 0);
+    last_.assign(m_, -1);
+    const ObjectiveTraits& traits = objective_traits(objective_);
+    use_bound_ = traits.rayleigh_bound && n_ > 1;
+    tiebreak_bound_ = traits.trace_bounded;
+    // One pass per robot over its candidates: which targets it sees, its largest trace, the
+    // visiting-order keys, and (directional bound, robots >= 1) max_a v_d' A_rj(a) v_d per
+    // direction.
+    // suffix_[(L*m + j)*D + d] = sum over robots r >= L of those maxima (L >= 1).
+    suffix_.assign((n_ + 1) * m_ * kDirections, 0.0);
+    std::size_t total = 0;
+    order_begin_.resize(n_ + 1);
+    for (std::size_t r = 0; r < n_; ++r) {
+      order_begin_[r] = total;
+      total += robots_[r].count;
+    }
+    order_begin_[n_] = total;
+    order_.resize(total);
+    double scale = 1.0;
+    for (std::size_t r = n_; r-- > 0;) {
+      const RobotCandidates& candidates = robots_[r];
+      const bool directional = use_bound_ && r >= 1;
+      double* here = suffix_.data() + r * m_ * kDirections;  // maxima first, suffix sums below
+      double max_trace = 0.0;
+      for (std::size_t a = 0; a < candidates.count; ++a) {
+        for (std::size_t j = 0; j < m_; ++j) {
+          const Sym2& s = candidates.information[a * m_ + j];
+          if (s.is_zero()) continue;  // sees nothing: adds 0 to every quadratic form
+          sees_[r * m_ + j] = 1;
+          max_trace = std::max(max_trace, s.xx + s.yy);
+          if (directional) {
+            double* best = here + j * kDirections;
+            for (int d = 0; d < kDirections; ++d) best[d] = std::max(best[d], dirs.quad(d, s));
+          }
+        }
+      }
+      scale += max_trace;
+      if (directional) {
+        const double* next = suffix_.data() + (r + 1) * m_ * kDirections;
+        for (std::size_t k = 0; k < m_ * kDirections; ++k) here[k] += next[k];
+      }
+      for (std::size_t j = 0; j < m_; ++j)
+        if (sees(r, j) && last_[j] < 0) last_[j] = static_cast<int>(r);
+      // Visit promising sequences first so that good plans are found early and bound well
+      // (J with this robot alone). Not the last robot: its loop rejects against the best J
+      // found anywhere, and alone (n = 1) the key would be the whole evaluation again.
+      std::uint32_t* order = order_.data() + order_begin_[r];
+      std::iota(order, order + candidates.count, 0u);
+      if (r + 1 < n_) {
+        key_.resize(candidates.count);
+        for (std::size_t a = 0; a < candidates.count; ++a) {
+          double h = std::numeric_limits<double>::infinity();
+          for (std::size_t j = 0; j < m_; ++j)
+            h = std::min(h, target_score(objective_, prior()[j] + candidates.information[a * m_ + j]));
+          key_[a] = h;
+        }
+        std::sort(order, order + candidates.count, [&](std::uint32_t a, std::uint32_t b) {
+          return key_[a] > key_[b] || (key_[a] == key_[b] && a < b);
+        });
+      }
+    }
+    for (const auto& p : prior()) scale += p.xx + p.yy;
+    // Rounding in J and in the bound is a few ulps of the matrices' size; 1e-9 of it is a
+    // margin millions of times larger, and still far below any difference that matters.
+    margin_ = 1e-9 * scale;
+    // The tie-break sum adds m such terms (each of size <= scale).
+    tiebreak_margin_ = static_cast<double>(m_) * margin_;
+
+    // Target classes per level L >= 1 (robots L.. remaining).
+    target_classes_.assign(n_ + 1, TargetClasses{});
+    none_.clear();
+    multi_.clear();
+    groups_.clear();
+    group_targets_.clear();
+    seers_.resize(m_);
+    for (std::size_t level = 1; level < n_; ++level) {
+      TargetClasses& classes = target_classes_[level];
+      for (std::size_t j = 0; j < m_; ++j) {
+        seers_[j] = 0;
+        for (std::size_t r = level; r < n_; ++r) seers_[j] += sees(r, j) ? 1u : 0u;
+      }
+      classes.none.begin = static_cast<std::uint32_t>(none_.size());
+      classes.multi.begin = static_cast<std::uint32_t>(multi_.size());
+      for (std::size_t j = 0; j < m_; ++j) {
+        if (seers_[j] == 0) none_.push_back(static_cast<std::uint32_t>(j));
+        if (seers_[j] > 1) multi_.push_back(static_cast<std::uint32_t>(j));
+      }
+      classes.none.end = static_cast<std::uint32_t>(none_.size());
+      classes.multi.end = static_cast<std::uint32_t>(multi_.size());
+      classes.groups.begin = static_cast<std::uint32_t>(groups_.size());
+      for (std::size_t q = level; q < n_; ++q) {
+        Group g;
+        g.q = static_cast<std::uint32_t>(q);
+        g.targets.begin = static_cast<std::uint32_t>(group_targets_.size());
+        for (std::size_t j = 0; j < m_; ++j)
+          if (seers_[j] == 1 && last_[j] == static_cast<int>(q)) group_targets_.push_back(static_cast<std::uint32_t>(j));
+        g.targets.end = static_cast<std::uint32_t>(group_targets_.size());
+        if (g.targets.end > g.targets.begin) groups_.push_back(g);
+      }
+      classes.groups.end = static_cast<std::uint32_t>(groups_.size());
+    }
+
+    partial_sums_.assign(n_ * m_, Sym2{});
+    memo_offset_.resize(m_);
+    std::size_t memo_size = 0;
+    for (std::size_t j = 0; j < m_; ++j) {
+      memo_offset_[j] = memo_size;
+      if (last_[j] >= 0) memo_size += robots_[static_cast<std::size_t>(last_[j])].count;
+    }
+    memo_.resize(memo_size);
+    pruning_direction_.assign(m_, 0);
+    direction_orders_.resize(m_ * kDirections);
+    for (auto& o : direction_orders_) o.ready = false;
+    memo_key_.assign(m_, Sym2{});
+    memo_valid_.assign(m_, 0);
+    memo_max_.assign(m_, 0.0);
+    role_.assign(m_, kConst);
+    constant_score_.assign(m_, 0.0);
+    live_score_.assign(m_, 0.0);
+    best_viable_score_.assign(m_, 0.0);
+    memo_list_.reserve(m_);
+    live_list_.reserve(m_);
+    memo_ptrs_.reserve(m_);
+  }
+
+  /// The directional bound of target j at `level`: true as soon as one direction is below
+  /// `threshold` (then min_d < threshold: the node can be pruned), else false with the
+  /// minimum over the directions in `bound`. Starts at the direction that pruned last.
+  [[nodiscard]] bool directional_bound_below(std::size_t level, std::size_t j, const Sym2& x, double threshold,
+                                     double& bound) {
+    const Directions& dirs = directions();
+    const double* rest = suffix_.data() + (level * m_ + j) * kDirections;
+    double ub = std::numeric_limits<double>::infinity();
+    const int start = pruning_direction_[j];
+    for (int k = 0; k < kDirections; ++k) {
+      const int d = (start + k) & (kDirections - 1);
+      const double v = dirs.quad(d, x) + rest[d];
+      if (v < threshold) {
+        pruning_direction_[j] = static_cast<std::uint8_t>(d);
+        return true;
+      }
+      ub = std::min(ub, v);
+    }
+    bound = ub;
+    return false;
+  }
+
+  [[nodiscard]] static bool same_bits(const Sym2& a, const Sym2& b) {
+    return std::bit_cast<std::uint64_t>(a.xx) == std::bit_cast<std::uint64_t>(b.xx) &&
+           std::bit_cast<std::uint64_t>(a.xy) == std::bit_cast<std::uint64_t>(b.xy) &&
+           std::bit_cast<std::uint64_t>(a.yy) == std::bit_cast<std::uint64_t>(b.yy);
+  }
+  [[nodiscard]] bool memo_matches(std::size_t j, const Sym2& x) const {
+    return memo_valid_[j] != 0 && same_bits(memo_key_[j], x);
+  }
+  /// memo(j)[a] = score(x + A_qj(a)) over every candidate a of q = last robot seeing j.
+  void compute_memo(std::size_t j, const Sym2& x) {
+    const RobotCandidates& candidates = robots_[static_cast<std::size_t>(last_[j])];
+    double* out = memo(j);
+    double best = -std::numeric_limits<double>::infinity();
+    for (std::size_t a = 0; a < candidates.count; ++a) {
+      out[a] = target_score(objective_, x + candidates.information[a * m_ + j]);
+      best = std::max(best, out[a]);
+    }
+    memo_key_[j] = x;
+    memo_valid_[j] = 1;
+    memo_max_[j] = best;
+  }
+
+  /// True when no leaf below the node (robots < level fixed, partial sums x) can beat the
+  /// best plan found so far (see the class comment). Called only once a plan is found.
+  [[nodiscard]] bool prunable(std::size_t level, const Sym2* x) {
+    const TargetClasses& classes = target_classes_[level];
+    const bool last_level = level + 1 == n_;
+    double tiebreak = 0.0;      // upper bound of the tie-break sum
+    bool capped = false;  // no leaf below can have J > best J
+    bool tiebreak_bound_holds = tiebreak_bound_;
+    for (std::uint32_t i = classes.none.begin; i < classes.none.end; ++i) {
+      const std::uint32_t j = none_[i];
+      const double s = target_score(objective_, x[j]);
+      if (s < best_j_) return true;
+      if (s <= best_j_) capped = true;
+      tiebreak += s;
+    }
+    for (std::uint32_t i = classes.multi.begin; i < classes.multi.end; ++i) {
+      const std::uint32_t j = multi_[i];
+      if (!use_bound_) {
+        tiebreak_bound_holds = false;
+        continue;
+      }
+      double d = 0.0;
+      if (directional_bound_below(level, j, x[j], best_j_ - margin_, d)) return true;
+      tiebreak += d;
+    }
+    for (std::uint32_t gi = classes.groups.begin; gi < classes.groups.end; ++gi) {
+      const Group& g = groups_[gi];
+      if (last_level) {
+        // The leaf loop does the exact work; here only what is known cheaply.
+        for (std::uint32_t t = g.targets.begin; t < g.targets.end; ++t) {
+          const std::uint32_t j = group_targets_[t];
+          if (!memo_matches(j, x[j]) && !sees(level - 1, j)) compute_memo(j, x[j]);
+          if (memo_matches(j, x[j])) {
+            const double s = memo_max_[j];
+            if (s < best_j_) return true;
+            if (s <= best_j_) capped = true;
+            tiebreak += s;
+          } else if (use_bound_) {
+            double d = 0.0;
+            if (directional_bound_below(level, j, x[j], best_j_ - margin_, d)) return true;
+            tiebreak += d;
+          } else {
+            tiebreak_bound_holds = false;
+          }
+        }
+        continue;
+      }
+      for (std::uint32_t t = g.targets.begin; t < g.targets.end; ++t) {
+        const std::uint32_t j = group_targets_[t];
+        if (!memo_matches(j, x[j])) compute_memo(j, x[j]);
+      }
+      if (g.targets.end - g.targets.begin == 1) {
+        const std::uint32_t j = group_targets_[g.targets.begin];
+        const double s = memo_max_[j];
+        if (s < best_j_) return true;
+        if (s <= best_j_) capped = true;
+        tiebreak += s;
+        continue;
+      }
+      // Several targets decided by robot q alone: its viable candidates and their best sum.
+      const std::size_t count = robots_[g.q].count;
+      double group_best = -std::numeric_limits<double>::infinity();
+      for (std::uint32_t t = g.targets.begin; t < g.targets.end; ++t)
+        best_viable_score_[group_targets_[t]] = -std::numeric_limits<double>::infinity();
+      for (std::size_t a = 0; a < count; ++a) {
+        double sum = 0.0;
+        bool viable = true;
+        for (std::uint32_t t = g.targets.begin; t < g.targets.end; ++t) {
+          const double s = memo(group_targets_[t])[a];
+          if (s < best_j_) {
+            viable = false;
+            break;
+          }
+          sum += s;
+        }
+        if (!viable) continue;
+        group_best = std::max(group_best, sum);
+        for (std::uint32_t t = g.targets.begin; t < g.targets.end; ++t) {
+          const std::uint32_t j = group_targets_[t];
+          best_viable_score_[j] = std::max(best_viable_score_[j], memo(j)[a]);
+        }
+      }
+      if (!(group_best > -std::numeric_limits<double>::infinity())) return true;  // none viable
+      for (std::uint32_t t = g.targets.begin; t < g.targets.end; ++t)
+        if (best_viable_score_[group_targets_[t]] <= best_j_) capped = true;
+      tiebreak += group_best;
+    }
+    return tiebreak_bound_holds && capped && tiebreak < best_tiebreak_ - tiebreak_margin_;
+  }
+
+  /// Candidate (j, tiebreak, current_) better than the best so far?
+  [[nodiscard]] bool better(double j, double tiebreak) const {
+    if (!found_) return true;
+    if (j != best_j_) return j > best_j_;
+    if (tiebreak != best_tiebreak_) return tiebreak > best_tiebreak_;
+    for (std::size_t r = 0; r < n_; ++r) {
+      if (current_[r] != best_[r]) return current_[r] < best_[r];  // positions are lexicographic
+    }
+    return false;
+  }
+
+  void descend(std::size_t level) {
+    if (level + 1 == n_) {
+      with_objective(objective_, [&](auto kind) { leaf_level<decltype(kind)::value>(level); });
+      return;
+    }
+    const RobotCandidates& candidates = robots_[level];
+    const Sym2* x = partial_sums_.data() + level * m_;
+    Sym2* y = partial_sums_.data() + (level + 1) * m_;
+    const std::uint32_t* order = order_.data() + order_begin_[level];
+    for (std::size_t i = 0; i < candidates.count; ++i) {
+      const std::uint32_t a = order[i];
+      const Sym2* info = candidates.information + a * m_;
+      for (std::size_t j = 0; j < m_; ++j) y[j] = x[j] + info[j];
+      if (found_) {
+        if ((++nodes_ & 1023u) == 0 && deadline_->expired()) {
+          complete_ = false;
+          return;
+        }
+        if (prunable(level + 1, y)) continue;
+      }
+      current_[level] = a;
+      descend(level + 1);
+      if (!complete_) return;
+    }
+  }
+
+  /// The last robot's candidates sorted by v_d'A_j(a)v_d, descending (ties by position).
+  struct DirectionOrder {
+    bool ready = false;
+    std::vector<std::uint32_t> order;
+    std::vector<double> key;  // v_d'A_j(order[i])v_d
+  };
+  static constexpr std::size_t kSortedLeafMin = 128;
+
+  /// The direction of the smallest directional bound of target j at `level`.
+  [[nodiscard]] std::size_t best_direction(std::size_t level, std::size_t j, const Sym2& x) const {
+    const Directions& dirs = directions();
+    const double* rest = suffix_.data() + (level * m_ + j) * kDirections;
+    std::size_t best = 0;
+    double ub = std::numeric_limits<double>::infinity();
+    for (int d = 0; d < kDirections; ++d) {
+      const double v = dirs.quad(d, x) + rest[d];
+      if (v < ub) {
+        ub = v;
+        best = static_cast<std::size_t>(d);
+      }
+    }
+    return best;
+  }
+
+  const DirectionOrder& direction_order(std::size_t level, std::size_t j, std::size_t d) {
+    DirectionOrder& o = direction_orders_[j * kDirections + d];
+    if (o.ready) return o;
+    const RobotCandidates& candidates = robots_[level];
+    const Directions& dirs = directions();
+    key_.resize(candidates.count);
+    for (std::size_t a = 0; a < candidates.count; ++a) key_[a] = dirs.quad(static_cast<int>(d), candidates.information[a * m_ + j]);
+    o.order.resize(candidates.count);
+    std::iota(o.order.begin(), o.order.end(), 0u);
+    std::sort(o.order.begin(), o.order.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return key_[a] > key_[b] || (key_[a] == key_[b] && a < b);
+    });
+    o.key.resize(candidates.count);
+    for (std::size_t i = 0; i < candidates.count; ++i) o.key[i] = key_[o.order[i]];
+    o.ready = true;
+    return o;
+  }
+
+  /// The last robot: every allowed sequence against the partial sums of the others.
+  template <ObjectiveKind kKind>
+  void leaf_level(std::size_t level) {
+    const RobotCandidates& candidates = robots_[level];
+    const Sym2* x = partial_sums_.data() + level * m_;
+    memo_list_.clear();
+    live_list_.clear();
+    memo_ptrs_.clear();
+    for (std::size_t j = 0; j < m_; ++j) {
+      const auto jj = static_cast<std::uint32_t>(j);
+      if (last_[j] < static_cast<int>(level)) {
+        // Only zeros are added: score(x + 0) == score(x).
+        role_[j] = kConst;
+        constant_score_[j] = target_score(kKind, x[j]);
+        if (found_ && constant_score_[j] < best_j_) return;
+        continue;
+      }
+      if (!memo_matches(j, x[j]) && (level == 0 || !sees(level - 1, j))) compute_memo(j, x[j]);
+      if (memo_matches(j, x[j])) {
+        role_[j] = kMemo;
+        memo_list_.push_back(jj);
+        memo_ptrs_.push_back(memo(j));
+        if (found_ && memo_max_[j] < best_j_) return;
+      } else {
+        role_[j] = kLive;
+        live_list_.push_back(jj);
+      }
+    }
+    if (last_rejecting_target_ < m_) {  // the target that rejected last is likely to reject again
+      auto it = std::find(live_list_.begin(), live_list_.end(), static_cast<std::uint32_t>(last_rejecting_target_));
+      if (it != live_list_.end()) std::iter_swap(live_list_.begin(), it);
+    }
+    const std::size_t n_memo = memo_ptrs_.size();
+    const std::size_t n_live = live_list_.size();
+    const double* const* memo_ptrs = memo_ptrs_.data();
+    std::uint32_t* live = live_list_.data();
+    std::uint32_t first_live = n_live > 0 ? live[0] : 0;  // first live target, held in registers
+    Sym2 first_live_sum = n_live > 0 ? x[first_live] : Sym2{};
+    const std::uint32_t* order = order_.data() + order_begin_[level];
+    // With a plan found, visit the candidates by decreasing v'A(a)v for the direction v that
+    // bounds the first live target best: once v'Xv + v'A(a)v < best J - margin, that target's
+    // lambda_min(X + A(a)) <= v'(X + A(a))v is below the best J for this and every later
+    // candidate (rounding far inside the margin), so all of them lose.
+    const double* cut_key = nullptr;
+    double cut_base = 0.0;
+    if (found_ && use_bound_ && n_live > 0 && candidates.count >= kSortedLeafMin) {
+      const std::size_t d = best_direction(level, first_live, first_live_sum);
+      const DirectionOrder& o = direction_order(level, first_live, d);
+      order = o.order.data();
+      cut_key = o.key.data();
+      cut_base = directions().quad(static_cast<int>(d), first_live_sum);
+    }
+    for (std::size_t i = 0; i < candidates.count; ++i) {
+      if (cut_key && cut_base + cut_key[i] < best_j_ - margin_) break;
+      const std::uint32_t a = order[i];
+      if ((++evaluations_ & 1023u) == 0 && deadline_->expired()) {
+        complete_ = false;
+        return;
+      }
+      const Sym2* info = candidates.information + a * m_;
+      if (found_) {
+        const double best_j = best_j_;
+        bool loses = false;
+        for (std::size_t k = 0; k < n_memo; ++k) {
+          if (memo_ptrs[k][a] < best_j) {
+            loses = true;
+            break;
+          }
+        }
+        if (loses) continue;
+        if (n_live > 0) {
+          const double first_score = target_score(kKind, first_live_sum + info[first_live]);
+          if (first_score < best_j) continue;
+          live_score_[first_live] = first_score;
+          for (std::size_t k = 1; k < n_live; ++k) {
+            const std::uint32_t j = live[k];
+            const double s = target_score(kKind, x[j] + info[j]);
+            live_score_[j] = s;
+            if (s < best_j) {
+              loses = true;
+              std::swap(live[0], live[k]);
+              first_live = live[0];
+              first_live_sum = x[first_live];
+              last_rejecting_target_ = first_live;
+              break;
+            }
+          }
+          if (loses) continue;
+        }
+      } else {
+        for (std::size_t k = 0; k < n_live; ++k) live_score_[live[k]] = target_score(kKind, x[live[k]] + info[live[k]]);
+      }
+      // J and the tie-break sum exactly as evaluate_plan: target order.
+      double j_min = std::numeric_limits<double>::infinity();
+      double tiebreak = 0.0;
+      for (std::size_t j = 0; j < m_; ++j) {
+        const double s = role_[j] == kConst ? constant_score_[j] : role_[j] == kMemo ? memo(j)[a] : live_score_[j];
+        j_min = std::min(j_min, s);
+        tiebreak += s;
+      }
+      current_[level] = a;
+      if (better(j_min, tiebreak)) {
+        found_ = true;
+        best_j_ = j_min;
+        best_tiebreak_ = tiebreak;
+        best_ = current_;
+      }
+    }
+  }
+
+  ObjectiveKind objective_ = ObjectiveKind::min_eig;
+  const std::vector<Sym2>* prior_ = nullptr;
+  const RobotCandidates* robots_ = nullptr;
+  const Deadline* deadline_ = nullptr;
+  std::size_t m_ = 0, n_ = 0;
+  std::vector<std::uint8_t> sees_;
+  std::vector<int> last_;  // last robot that sees target j, -1 if none
+  std::vector<std::uint32_t> seers_;
+  std::vector<TargetClasses> target_classes_;
+  std::vector<std::uint32_t> none_, multi_, group_targets_;
+  std::vector<Group> groups_;
+  std::vector<double> suffix_;
+  std::vector<std::uint32_t> order_;  // per robot, from order_begin_[r]
+  std::vector<std::size_t> order_begin_;
+  std::vector<double> key_;
+  std::vector<Sym2> partial_sums_;  // partial sums per level
+  std::vector<double> memo_;  // per target, from memo_offset_[j]
+  std::vector<std::size_t> memo_offset_;
+  std::vector<Sym2> memo_key_;
+  std::vector<std::uint8_t> memo_valid_;
+  std::vector<double> memo_max_;
+  std::vector<std::uint8_t> pruning_direction_;  // per target: the direction that pruned last
+  std::vector<DirectionOrder> direction_orders_;  // per (target, direction), last robot
+  std::vector<Role> role_;
+  std::vector<double> constant_score_, live_score_;  // leaf level: per target
+  std::vector<double> best_viable_score_;  // prunable: per group target, over viable candidates
+  std::vector<std::uint32_t> memo_list_, live_list_;
+  std::vector<const double*> memo_ptrs_;
+  std::size_t last_rejecting_target_ = std::numeric_limits<std::size_t>::max();  // leaf level
+  double margin_ = 0.0, tiebreak_margin_ = 0.0;
+  bool use_bound_ = false;       // the directional bound of the multi targets applies
+  bool tiebreak_bound_ = false;  // the bound on the tie-break sum applies
+  bool complete_ = true;
+  bool found_ = false;
+  double best_j_ = 0.0, best_tiebreak_ = 0.0;
+  std::vector<std::size_t> best_, current_;
+  std::uint64_t evaluations_ = 0, nodes_ = 0;
+};
+
+}  // namespace
+
+JointSearchResult joint_search(ObjectiveKind objective, const std::vector<Sym2>& prior,
+                               const std::vector<RobotCandidates>& robots, const Deadline& deadline) {
+  thread_local JointSearch search;
+  JointSearchResult result;
+  result.complete = search.run(objective, prior, robots, deadline);
+  result.objective = search.best_objective();
+  result.tiebreak = search.best_tiebreak();
+  result.positions.resize(robots.size());
+  for (std::size_t r = 0; r < robots.size(); ++r) result.positions[r] = search.best_position(r);
+  result.evaluations = search.evaluations();
+  search.trim_storage();
+  return result;
+}
+
+}  // namespace vantage::detail
