@@ -62,9 +62,8 @@ PlanningProblem layout(int robots, int turn_rate_options, Fourth fourth = Fourth
   return p;
 }
 
-void run_planner(benchmark::State& state, PlanningMode mode, PlanningMethod method, int robots, int options,
-                 Fourth fourth = Fourth::east) {
-  const PlanningProblem problem = layout(robots, options, fourth);
+void run_planner(benchmark::State& state, PlanningMode mode, PlanningMethod method,
+                 const PlanningProblem& problem) {
   const auto planner = make_planner(mode, method);
   PlanResult result;
   for (auto _ : state) {
@@ -77,22 +76,18 @@ void run_planner(benchmark::State& state, PlanningMode mode, PlanningMethod meth
   state.SetLabel(to_string(result.status));
 }
 
+void run_planner(benchmark::State& state, PlanningMode mode, PlanningMethod method, int robots,
+                 int turn_rate_options, Fourth fourth = Fourth::east) {
+  run_planner(state, mode, method, layout(robots, turn_rate_options, fourth));
+}
+
 void BM_Eets_n2_K3(benchmark::State& s) { run_planner(s, PlanningMode::centralised, PlanningMethod::eets, 2, 3); }
 /// n = 2 with r2 turned by 0.3 rad: the robots' trees share no heading runs (in the default
 /// layout both start at heading 0 and the second tree reuses the first one's cos/sin).
 void BM_Eets_n2_K3_other_heading(benchmark::State& state) {
   PlanningProblem problem = layout(2, 3);
   problem.robots[1].pose.phi = 0.3;
-  const auto planner = make_planner(PlanningMode::centralised, PlanningMethod::eets);
-  PlanResult result;
-  for (auto _ : state) {
-    result = planner->plan(problem, Deadline::none());
-    benchmark::DoNotOptimize(result);
-  }
-  if (!result.ok()) state.SkipWithError(result.message.c_str());
-  state.counters["evaluations"] = benchmark::Counter(static_cast<double>(result.evaluations));
-  state.counters["objective"] = benchmark::Counter(result.objective);
-  state.SetLabel(to_string(result.status));
+  run_planner(state, PlanningMode::centralised, PlanningMethod::eets, problem);
 }
 void BM_Eets_n2_K9(benchmark::State& s) { run_planner(s, PlanningMode::centralised, PlanningMethod::eets, 2, 9); }
 void BM_Eets_n3_K3(benchmark::State& s) { run_planner(s, PlanningMode::centralised, PlanningMethod::eets, 3, 3); }

@@ -44,7 +44,6 @@ const Directions& directions() {
 /// The search proper (see detail/joint_search.hpp for why it is exact).
 class JointSearch {
  public:
-
   /// Runs the search; returns false if the deadline stopped it (best so far is kept).
   bool run(ObjectiveKind objective, const std::vector<Sym2>& prior,
            const std::vector<RobotCandidates>& robots, const Deadline& deadline) {
@@ -93,6 +92,8 @@ class JointSearch {
     std::uint32_t q = 0;
     Range targets;  // into group_targets_
   };
+  /// The targets at one level, by how many of the remaining robots see them: none, one
+  /// (grouped by that robot) or several.
   struct TargetClasses {
     Range none, multi, groups;  // into none_, multi_, groups_
   };
@@ -231,8 +232,8 @@ class JointSearch {
   /// The directional bound of target j at `level`: true as soon as one direction is below
   /// `threshold` (then min_d < threshold: the node can be pruned), else false with the
   /// minimum over the directions in `bound`. Starts at the direction that pruned last.
-  [[nodiscard]] bool directional_bound_below(std::size_t level, std::size_t j, const Sym2& x, double threshold,
-                                     double& bound) {
+  [[nodiscard]] bool directional_bound_below(std::size_t level, std::size_t j, const Sym2& x,
+                                             double threshold, double& bound) {
     const Directions& dirs = directions();
     const double* rest = suffix_.data() + (level * m_ + j) * kDirections;
     double ub = std::numeric_limits<double>::infinity();
@@ -273,19 +274,19 @@ class JointSearch {
   }
 
   /// True when no leaf below the node (robots < level fixed, partial sums x) can beat the
-  /// best plan found so far (see the class comment). Called only once a plan is found.
+  /// best plan found so far (see detail/joint_search.hpp). Called only once a plan is found.
   [[nodiscard]] bool prunable(std::size_t level, const Sym2* x) {
     const TargetClasses& classes = target_classes_[level];
     const bool last_level = level + 1 == n_;
-    double tiebreak = 0.0;      // upper bound of the tie-break sum
-    bool capped = false;  // no leaf below can have J > best J
+    double tiebreak_upper = 0.0;  // upper bound of the tie-break sum
+    bool capped = false;          // no leaf below can have J > best J
     bool tiebreak_bound_holds = tiebreak_bound_;
     for (std::uint32_t i = classes.none.begin; i < classes.none.end; ++i) {
       const std::uint32_t j = none_[i];
       const double s = target_score(objective_, x[j]);
       if (s < best_j_) return true;
       if (s <= best_j_) capped = true;
-      tiebreak += s;
+      tiebreak_upper += s;
     }
     for (std::uint32_t i = classes.multi.begin; i < classes.multi.end; ++i) {
       const std::uint32_t j = multi_[i];
@@ -293,9 +294,9 @@ class JointSearch {
         tiebreak_bound_holds = false;
         continue;
       }
-      double d = 0.0;
-      if (directional_bound_below(level, j, x[j], best_j_ - margin_, d)) return true;
-      tiebreak += d;
+      double bound = 0.0;
+      if (directional_bound_below(level, j, x[j], best_j_ - margin_, bound)) return true;
+      tiebreak_upper += bound;
     }
     for (std::uint32_t gi = classes.groups.begin; gi < classes.groups.end; ++gi) {
       const Group& g = groups_[gi];
@@ -308,11 +309,11 @@ class JointSearch {
             const double s = memo_max_[j];
             if (s < best_j_) return true;
             if (s <= best_j_) capped = true;
-            tiebreak += s;
+            tiebreak_upper += s;
           } else if (use_bound_) {
-            double d = 0.0;
-            if (directional_bound_below(level, j, x[j], best_j_ - margin_, d)) return true;
-            tiebreak += d;
+            double bound = 0.0;
+            if (directional_bound_below(level, j, x[j], best_j_ - margin_, bound)) return true;
+            tiebreak_upper += bound;
           } else {
             tiebreak_bound_holds = false;
           }
@@ -328,7 +329,7 @@ class JointSearch {
         const double s = memo_max_[j];
         if (s < best_j_) return true;
         if (s <= best_j_) capped = true;
-        tiebreak += s;
+        tiebreak_upper += s;
         continue;
       }
       // Several targets decided by robot q alone: its viable candidates and their best sum.
@@ -357,9 +358,9 @@ class JointSearch {
       if (!(group_best > -std::numeric_limits<double>::infinity())) return true;  // none viable
       for (std::uint32_t t = g.targets.begin; t < g.targets.end; ++t)
         if (best_viable_score_[group_targets_[t]] <= best_j_) capped = true;
-      tiebreak += group_best;
+      tiebreak_upper += group_best;
     }
-    return tiebreak_bound_holds && capped && tiebreak < best_tiebreak_ - tiebreak_margin_;
+    return tiebreak_bound_holds && capped && tiebreak_upper < best_tiebreak_ - tiebreak_margin_;
   }
 
   /// Candidate (j, tiebreak, current_) better than the best so far?

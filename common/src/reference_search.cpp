@@ -7,12 +7,12 @@
 
 namespace vantage {
 
-std::vector<std::vector<int>> all_option_sequences(int options, int depth) {
+std::vector<std::vector<int>> all_option_sequences(int turn_rate_options, int depth) {
   std::vector<std::vector<int>> out{{}};
   for (int l = 0; l < depth; ++l) {
     std::vector<std::vector<int>> next;
     for (const auto& s : out)
-      for (int o = 0; o < options; ++o) {
+      for (int o = 0; o < turn_rate_options; ++o) {
         auto t = s;
         t.push_back(o);
         next.push_back(std::move(t));

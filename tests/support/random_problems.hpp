@@ -19,7 +19,7 @@ struct RandomProblemOptions {
   int max_robots = 2;
   int max_targets = 2;
   int max_lookahead = 3;
-  int max_options = 3;
+  int max_turn_rate_options = 3;
   double max_plans = 3000;  ///< cap on N_omega^(N n) so the brute force stays quick
   bool allow_no_go = true;
 };
@@ -42,7 +42,7 @@ inline PlanningProblem random_problem(std::mt19937_64& rng, const RandomProblemO
     const int n = 1 + static_cast<int>(rng() % static_cast<std::uint64_t>(o.max_robots));
     const int m = 1 + static_cast<int>(rng() % static_cast<std::uint64_t>(o.max_targets));
     p.lookahead = 1 + static_cast<int>(rng() % static_cast<std::uint64_t>(o.max_lookahead));
-    p.turn_rate_options = 1 + static_cast<int>(rng() % static_cast<std::uint64_t>(o.max_options));
+    p.turn_rate_options = 1 + static_cast<int>(rng() % static_cast<std::uint64_t>(o.max_turn_rate_options));
     if (std::pow(p.turn_rate_options, p.lookahead * n) > o.max_plans) continue;
     p.substeps = 1 + static_cast<int>(rng() % 10);
     p.step_duration = 0.5 + u01(rng);
@@ -66,8 +66,5 @@ inline PlanningProblem random_problem(std::mt19937_64& rng, const RandomProblemO
 /// The naive reference solver lives in the core (vantage check uses it on records too).
 using BruteForceResult = ReferenceResult;
 inline BruteForceResult brute_force(const PlanningProblem& p) { return reference_search(p); }
-inline std::vector<std::vector<int>> all_sequences(int options, int depth) {
-  return all_option_sequences(options, depth);
-}
 
 }  // namespace vantage::testing

@@ -183,7 +183,7 @@ TEST(EetsExactness, CandidateSetsMatchSimulationBitForBit) {
     o.max_robots = 3;
     o.max_targets = 4;
     o.max_lookahead = 3;
-    o.max_options = 5;
+    o.max_turn_rate_options = 5;
     o.max_plans = 1e12;  // no joint search here
     PlanningProblem p = random_problem(rng, o);
     if (trial % 2 == 0) put_targets_on_fov_boundaries(p, rng);
@@ -319,7 +319,7 @@ TEST(EetsExactness, RandomProblemsWithManyRobotsMatchReference) {
     o.max_robots = 4;
     o.max_targets = 4;
     o.max_lookahead = 2;
-    o.max_options = 3;
+    o.max_turn_rate_options = 3;
     o.max_plans = 7000;
     PlanningProblem p = random_problem(rng, o);
     if (trial % 4 == 1) p.objective = ObjectiveKind::logdet;
@@ -336,7 +336,7 @@ TEST(EetsExactness, DecentralisedMatchesPerRobotReference) {
     vantage::testing::RandomProblemOptions o;
     o.max_robots = 3;
     o.max_targets = 3;
-    o.max_options = 5;
+    o.max_turn_rate_options = 5;
     o.max_plans = 1e9;
     PlanningProblem p = random_problem(rng, o);
     if (trial % 2 == 0) put_targets_on_fov_boundaries(p, rng);

@@ -20,7 +20,7 @@ struct ReferenceResult {
 };
 
 /// Every normal-horizon option sequence of one robot, in lexicographic order.
-[[nodiscard]] std::vector<std::vector<int>> all_option_sequences(int options, int depth);
+[[nodiscard]] std::vector<std::vector<int>> all_option_sequences(int turn_rate_options, int depth);
 
 /// Exhaustive search (centralised: all robots of `problem` jointly), with the per-robot
 /// feasible set, the least-violation fallback and the tie-breaking of SPEC §5. Does not apply
