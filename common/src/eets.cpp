@@ -44,12 +44,8 @@ struct EetsWorkspace {
 
 PlanResult solve_eets(const PlanningProblem& problem, const Deadline& deadline) {
   const auto started = std::chrono::steady_clock::now();
+  if (std::string why = problem.validate(); !why.empty()) return invalid_problem_result(why);
   PlanResult result;
-  if (std::string why = problem.validate(); !why.empty()) {
-    result.status = PlanStatus::invalid_problem;
-    result.message = "invalid planning problem: " + why;
-    return result;
-  }
   const std::size_t n = problem.robots.size();
   const std::size_t m = problem.targets.size();
   const PlanCacheScope cache_scope;  // the robots of this plan share cos/sin by heading

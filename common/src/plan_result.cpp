@@ -13,6 +13,13 @@ const char* to_string(PlanStatus status) {
   return "invalid_problem";
 }
 
+PlanResult invalid_problem_result(const std::string& why) {
+  PlanResult result;
+  result.status = PlanStatus::invalid_problem;
+  result.message = "invalid planning problem: " + why;
+  return result;
+}
+
 std::vector<RobotSequence> PlanResult::sequences() const {
   std::vector<RobotSequence> out;
   for (const auto& r : robots) out.push_back({r.omegas, 1});

@@ -49,12 +49,8 @@ class DecentralisedPlanner final : public Planner {
   }
   [[nodiscard]] PlanResult plan(const PlanningProblem& problem, const Deadline& deadline) const override {
     const auto start = std::chrono::steady_clock::now();
+    if (std::string why = problem.validate(); !why.empty()) return invalid_problem_result(why);
     PlanResult out;
-    if (std::string why = problem.validate(); !why.empty()) {
-      out.status = PlanStatus::invalid_problem;
-      out.message = "invalid planning problem: " + why;
-      return out;
-    }
     out.status = PlanStatus::optimal;
     bool any_refined = false;
     for (std::size_t i = 0; i < problem.robots.size(); ++i) {

@@ -59,4 +59,8 @@ struct PlanResult {
   [[nodiscard]] std::vector<RobotSequence> sequences() const;
 };
 
+/// What a planner returns for a problem that failed validate() with reason `why`: status
+/// invalid_problem, no robots, a message naming the broken constraint.
+[[nodiscard]] PlanResult invalid_problem_result(const std::string& why);
+
 }  // namespace vantage
