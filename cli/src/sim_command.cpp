@@ -1,6 +1,5 @@
 #include "vantage/cli/sim_command.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdint>
 #include <iomanip>
@@ -9,6 +8,7 @@
 #include <stdexcept>
 
 #include "vantage/agent/agent_node.hpp"
+#include "vantage/core/ellipse.hpp"
 #include "vantage/planner/planner_node.hpp"
 #include "vantage/world/world_node.hpp"
 
@@ -72,11 +72,8 @@ void print_summary(std::ostream& out, const Scenario& scenario, const std::vecto
       << scenario.targets.size() << " targets\n";
   out << "  target    lambda_min    error [m]   95% semi-axes [m]      estimate              truth\n";
   for (const auto& t : last.targets) {
-    Eigen::Matrix2d info;
-    info << t.information[0], t.information[1], t.information[1], t.information[2];
-    const Eigen::Vector2d eig = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(info).eigenvalues();
-    const double chi2 = 5.991464547107979;
-    const double major = std::sqrt(chi2 / eig(0)), minor = std::sqrt(chi2 / eig(1));
+    const ConfidenceEllipse e = confidence_ellipse_95(t.information[0], t.information[1], t.information[2]);
+    const double major = e.major, minor = e.minor;
     out << "  " << std::left << std::setw(8) << t.id << std::right << std::setw(12) << fixed(min_eigenvalue(t), 4)
         << std::setw(13) << fixed((t.estimate - t.truth).norm(), 4) << "   " << std::setw(7) << fixed(major, 3) << " x "
         << std::setw(7) << fixed(minor, 3) << "   (" << fixed(t.estimate.x(), 3) << ", " << fixed(t.estimate.y(), 3)

@@ -11,6 +11,7 @@
 #include "vantage/core/plot.hpp"
 
 #include "vantage/core/detail/plot_panels.hpp"
+#include "vantage/core/ellipse.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -24,11 +25,13 @@
 #include <string>
 #include <vector>
 
+#include "vantage/core/filter.hpp"
+#include "vantage/core/sym2.hpp"
+
 namespace vantage {
 
 namespace {
 
-constexpr double kChi2_95_2dof = 5.991464547107979;  // 95 % quantile of chi^2 with 2 dof
 constexpr double kPlotSize = 800.0;                  // px, square plot area
 constexpr double kLeft = 80.0;                       // px, room for the y tick labels
 constexpr double kBottom = 60.0;                     // px, room for the x tick labels
@@ -93,39 +96,8 @@ std::string robot_colour(std::size_t index) {
 
 bool finite(double x, double y) { return std::isfinite(x) && std::isfinite(y); }
 
-/// 95 % ellipse of the covariance inv(I), in world units. ok == false when I is not
-/// positive definite (the covariance is unbounded in some direction).
-struct Ellipse {
-  bool ok = false;
-  double rx = 0.0, ry = 0.0;  ///< semi-axes [m], rx >= ry
-  double angle = 0.0;         ///< direction of the rx axis from +x, counter-clockwise [rad]
-  double half_w = 0.0, half_h = 0.0;  ///< half extents of the axis-aligned bounding box
-};
-
-Ellipse ellipse_95(double ixx, double ixy, double iyy) {
-  Ellipse e;
-  const double det = ixx * iyy - ixy * ixy;
-  if (!std::isfinite(det) || !(det > 0.0) || !(ixx > 0.0) || !(iyy > 0.0)) return e;
-  const double sxx = iyy / det;
-  const double sxy = -ixy / det;
-  const double syy = ixx / det;
-  if (!std::isfinite(sxx) || !std::isfinite(sxy) || !std::isfinite(syy)) return e;
-  const double mean = 0.5 * (sxx + syy);
-  const double radius = std::hypot(0.5 * (sxx - syy), sxy);
-  const double major = mean + radius;
-  const double minor = std::max(mean - radius, 0.0);
-  e.ok = true;
-  e.rx = std::sqrt(kChi2_95_2dof * major);
-  e.ry = std::sqrt(kChi2_95_2dof * minor);
-  e.angle = 0.5 * std::atan2(2.0 * sxy, sxx - syy);
-  e.half_w = std::sqrt(kChi2_95_2dof * sxx);
-  e.half_h = std::sqrt(kChi2_95_2dof * syy);
-  return e;
-}
-
-double min_eigenvalue(double ixx, double ixy, double iyy) {
-  return 0.5 * (ixx + iyy) - std::hypot(0.5 * (ixx - iyy), ixy);
-}
+using Ellipse = ConfidenceEllipse;
+constexpr auto ellipse_95 = confidence_ellipse_95;
 
 struct Box {
   double x0 = std::numeric_limits<double>::infinity();
@@ -179,8 +151,8 @@ void add_ellipse_svg(std::ostringstream& svg, const Transform& t, const TargetVi
   if (!e.ok || !finite(target.x, target.y)) return;
   const double cx = t.px(target.x);
   const double cy = t.py(target.y);
-  const double rx = std::min(e.rx * t.scale(), kMaxPixelRadius);
-  const double ry = std::min(e.ry * t.scale(), kMaxPixelRadius);
+  const double rx = std::min(e.major * t.scale(), kMaxPixelRadius);
+  const double ry = std::min(e.minor * t.scale(), kMaxPixelRadius);
   // The pixel y axis points down, so a counter-clockwise world angle is a negative rotation.
   const double degrees = -e.angle * 180.0 / std::numbers::pi;
   svg << "<ellipse class=\"" << cls << "\" data-target=\"" << xml_escape(target.id)
@@ -322,8 +294,8 @@ std::vector<std::string> title_lines(const Scenario& scenario, const std::vector
       for (std::size_t j = i; j < std::min(finals.size(), i + per_line); ++j) {
         if (j != i) line += ", ";
         line += finals[j].id + " = " +
-                short_num(min_eigenvalue(finals[j].information[0], finals[j].information[1],
-                                         finals[j].information[2]));
+                short_num(lambda_min({finals[j].information[0], finals[j].information[1],
+                                     finals[j].information[2]}));
       }
       title.push_back(line);
     }

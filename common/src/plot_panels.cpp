@@ -1,10 +1,13 @@
 #include "vantage/core/detail/plot_panels.hpp"
 
-#include <Eigen/Eigenvalues>
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+
+#include "vantage/core/ellipse.hpp"
+#include "vantage/core/sym2.hpp"
 
 namespace vantage::detail {
 
@@ -12,7 +15,7 @@ namespace {
 
 constexpr double kInsetHeight = 170.0;  // px, drawing area of one inset
 constexpr double kInsetGap = 72.0;      // px, title above and two notes below each inset
-constexpr double kChi2_95 = 5.991464547107979;
+
 
 const char* target_colour(std::size_t j) {
   static const char* const palette[] = {"#d62728", "#1f77b4", "#2ca02c",
@@ -47,20 +50,14 @@ std::string render_uncertainty_insets(const std::vector<RecordTarget>& targets, 
   for (std::size_t j = 0; j < targets.size(); ++j) {
     const RecordTarget& t = targets[j];
     const double top = y + static_cast<double>(j) * (kInsetHeight + kInsetGap) + 18.0;
-    Eigen::Matrix2d info;
-    info << t.information[0], t.information[1], t.information[1], t.information[2];
-    const double det = info.determinant();
-    const bool finite = t.estimate.allFinite() && info.allFinite();
-    if (!finite || !(info(0, 0) > 0.0) || !(det > 0.0)) {
+    const ConfidenceEllipse e =
+        confidence_ellipse_95(t.information[0], t.information[1], t.information[2]);
+    if (!t.estimate.allFinite() || !e.ok) {
       g << "<text x=\"" << number(x) << "\" y=\"" << number(top - 4.0) << "\" font-weight=\"bold\">"
         << svg::escape(t.id) << ": no finite 95 % ellipse</text>\n";
       continue;
     }
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(info.inverse());
-    const double major = std::sqrt(kChi2_95 * eig.eigenvalues()(1));
-    const double minor = std::sqrt(kChi2_95 * eig.eigenvalues()(0));
-    const Eigen::Vector2d axis = eig.eigenvectors().col(1);
-    const double angle = std::atan2(axis.y(), axis.x());
+    const double major = e.major, minor = e.minor, angle = e.angle;
     // The window: centred on the estimate, holding the ellipse and the true target.
     const Eigen::Vector2d error = t.truth - t.estimate;
     const double half_w = std::max({major, std::fabs(error.x()), 1e-9}) * 1.3;
@@ -101,7 +98,7 @@ std::string render_uncertainty_insets(const std::vector<RecordTarget>& targets, 
       << " m</text>\n"
       << "<text x=\"" << number(x) << "\" y=\"" << number(top + kInsetHeight + 28.0)
       << "\" fill=\"#444\">error " << significant(error.norm()) << " m, λ_min(I) "
-      << significant(1.0 / eig.eigenvalues()(1)) << "</text>\n";
+      << significant(lambda_min(Sym2{t.information[0], t.information[1], t.information[2]})) << "</text>\n";
   }
   g << "</g>\n";
   return g.str();

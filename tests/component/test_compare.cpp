@@ -195,7 +195,7 @@ TEST_F(Compare, ARowRerunsFromItsTrialFileWithTheReportedFlags) {
     PlannerOverrides overrides;
     overrides.mode = to_string(method->mode);
     overrides.method = to_string(method->method);
-    overrides.options = method->turn_rate_options;
+    overrides.turn_rate_options = method->turn_rate_options;
     overrides.objective = to_string(method->objective);
     apply_overrides(s, overrides);
     std::vector<Pose> poses;

@@ -1,4 +1,4 @@
-// Scenario files (SPEC §7): the shipped scenarios load, JSON equals YAML, and every kind of
+// Scenario files (docs/scenario.md): the shipped scenarios load, JSON equals YAML, and every kind of
 // bad input is refused naming the file, the line and the exact key path.
 
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 #pragma once
-// The Extended Information Filter of the paper (SPEC §4, eq. 5-9), in functional style:
+// The Extended Information Filter of the paper (docs/model.md §4, eq. 5-9), in functional style:
 // `fuse` takes a state and returns a new one; nothing is mutated in place.
 
 #include <Eigen/Core>
@@ -16,6 +16,11 @@ struct TargetBelief {
   Eigen::Vector2d estimate = Eigen::Vector2d::Zero();
   Eigen::Matrix2d information = Eigen::Matrix2d::Zero();
 };
+
+/// The 0.95 quantile of chi-square with 2 degrees of freedom (-2 ln 0.05): the 95 %
+/// confidence ellipse of a belief is {x : (x - x_j)' I_j (x - x_j) <= kChiSquare95TwoDof},
+/// with semi-axes sqrt(kChiSquare95TwoDof / eigenvalue of I_j).
+inline constexpr double kChiSquare95TwoDof = 5.991464547107979;
 
 /// The fused state of every target after step k.
 struct FusedState {

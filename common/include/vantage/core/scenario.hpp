@@ -1,5 +1,5 @@
 #pragma once
-// Scenario files (SPEC §7): YAML (JSON is accepted, being YAML), validated in full before
+// Scenario files (docs/scenario.md): YAML (JSON is accepted, being YAML), validated in full before
 // anything runs.
 
 #include <stdexcept>
