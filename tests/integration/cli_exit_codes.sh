@@ -32,8 +32,8 @@ expect_stdout() {
 
 v="$bin/vantage"
 # Unknown command, none at all.
-expect 2 "vantage: unknown command 'frobnicate' (commands: plan, sim, run, check)" "$v" frobnicate
-expect 2 "vantage: a command is required (commands: plan, sim, run, check)" "$v"
+expect 2 "vantage: unknown command 'frobnicate' (commands: plan, sim, run, check, compare)" "$v" frobnicate
+expect 2 "vantage: a command is required (commands: plan, sim, run, check, compare)" "$v"
 # Unknown flag: named, even when a required flag is missing too.
 expect 2 "vantage sim: unknown flag '--frob'" "$v" sim --frob
 expect 2 "vantage: unknown flag '--frob'" "$v" --frob
