@@ -1,6 +1,5 @@
 // vantage: the command users type. Thin: parse flags, call the subcommand library, map
-// errors to log lines and exit codes (vantage/app/command_line.hpp: 0 ok, 1 run failed,
-// 2 bad input, 130 interrupted).
+// errors to log lines and exit codes (vantage/app/command_line.hpp, docs/failures.md).
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <iostream>
@@ -13,7 +12,9 @@
 #include "vantage/cli/run_command.hpp"
 #include "vantage/cli/sim_command.hpp"
 #include "vantage/core/messages.hpp"
+#include "vantage/core/output_error.hpp"
 #include "vantage/core/record.hpp"
+#include "vantage/core/run_id.hpp"
 #include "vantage/core/scenario.hpp"
 #include "vantage/world/run_output.hpp"
 
@@ -64,10 +65,15 @@ int main(int argc, char** argv) {
   run->add_option("--method", run_flags.method, "eets | eets+sqp (overrides the scenario)");
   run->add_option("--out", run_flags.out, "Output directory for run.jsonl and plot.svg")->capture_default_str();
   run->add_option("--domain", run_flags.domain,
-                  "DDS domain id 0.." + std::to_string(vantage::kMaxDomainId) + " (default: derived from the pid)")
+                  "DDS domain id 0.." + std::to_string(vantage::kMaxDomainId) + " (default: a free one, printed)")
       ->check(CLI::Range(0, vantage::kMaxDomainId));
   run->add_option("--dds-profile", run_flags.profile, "Fast DDS XML profile (default: built-in localhost-only)");
   run->add_option("--plan-budget", run_flags.plan_budget, "Seconds allowed per plan (default: unlimited, exact)");
+  run->add_option("--run-id", run_flags.run_id,
+                  "Run id passed to every process (default: a new one, printed); runs never mix")
+      ->check([](const std::string& id) { return vantage::run_id_problem(id); });
+  run->add_flag("--strict", run_flags.strict,
+                "Fail the run (exit 3) when any process is lost, instead of going on without it");
   run->add_flag("--quiet", run_flags.quiet, "No progress line per step");
   run->add_flag("--realtime", run_flags.realtime,
                 "Pace steps by the wall clock (step_duration each) instead of lockstep, as on real robots");
@@ -128,6 +134,9 @@ int main(int argc, char** argv) {
       vantage::cli::print_summary(std::cout, scenario, record, wall, outputs);
       return vantage::app::exit_code::ok;
     }
+  } catch (const vantage::OutputError& e) {
+    vantage::app::log_lines(log, vantage::LogLevel::error, e.what());
+    return vantage::app::exit_code::output_error;
   } catch (const vantage::ScenarioError& e) {
     vantage::app::log_lines(log, vantage::LogLevel::error, e.what());
     return bad_input;

@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   CLI::App cli{"Vantage central planner: fuses every robot's bearings (EIF) and plans all robots (EETS[+SQP])"};
   runner::ProcessFlags flags;
   std::optional<double> budget;
-  runner::add_process_flags(cli, flags);
+  runner::add_process_flags(cli, flags, "Seconds to wait for the world of the run to appear");
   cli.add_option("--plan-budget", budget, "Seconds allowed per plan (default: unlimited, exact)");
   if (const auto exit = app::parse_command_line(cli, argc, argv)) return *exit;
   app::setup_logging(vantage::kPlannerParticipantName, flags.log_level);

@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
   CLI::App cli{"Vantage robot agent: moves one robot, takes its bearings, applies its plans"};
   runner::ProcessFlags flags;
   std::string robot;
-  runner::add_process_flags(cli, flags);
+  runner::add_process_flags(cli, flags, "Seconds to wait for the world of the run to appear");
   cli.add_option("--robot", robot, "Id of the robot this process drives (as in the scenario)")->required();
   if (const auto exit = app::parse_command_line(cli, argc, argv)) return *exit;
   app::setup_logging("agent " + robot, flags.log_level);

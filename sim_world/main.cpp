@@ -3,9 +3,12 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "vantage/app/command_line.hpp"
 #include "vantage/app/logging.hpp"
+#include "vantage/core/output_error.hpp"
 #include "vantage/core/scenario.hpp"
 #include "vantage/runner/dds_runner.hpp"
 #include "vantage/world/run_output.hpp"
@@ -17,14 +20,14 @@ int main(int argc, char** argv) {
   CLI::App cli{"Vantage simulated world: target truth, the lockstep step clock and the run record"};
   runner::ProcessFlags flags;
   std::string out_dir = "out";
-  bool progress = false;
-  double startup_timeout = 30.0, step_timeout = 60.0;
-  runner::add_process_flags(cli, flags);
+  bool progress = false, strict = false;
+  double step_timeout = 60.0;
+  runner::add_process_flags(cli, flags, "Seconds to wait for every robot to announce itself");
   cli.add_option("--out", out_dir, "Directory for run.jsonl and plot.svg")->capture_default_str();
   cli.add_flag("--progress", progress, "Print a progress line per step on stdout");
-  cli.add_option("--startup-timeout", startup_timeout, "Seconds to wait for every robot to announce itself")
-      ->capture_default_str();
   cli.add_option("--step-timeout", step_timeout, "Seconds after which a stuck step fails the run")->capture_default_str();
+  cli.add_flag("--strict", strict,
+               "Fail the run (exit 3) as soon as a robot or the planner is lost, instead of going on without it");
   if (const auto exit = app::parse_command_line(cli, argc, argv)) return *exit;
   app::setup_logging(vantage::kWorldParticipantName, flags.log_level);
   const vantage::Logger log = app::logger();
@@ -34,7 +37,7 @@ int main(int argc, char** argv) {
     vantage::world::WorldOptions options;
     options.mode = scenario.planner.mode;
     options.logger = log;
-    options.startup_timeout = std::chrono::milliseconds(static_cast<long>(startup_timeout * 1000));
+    options.startup_timeout = std::chrono::milliseconds(static_cast<long>(flags.startup_timeout * 1000));
     options.step_timeout = std::chrono::milliseconds(static_cast<long>(step_timeout * 1000));
     options.realtime = flags.realtime;
     options.on_record = [&](const vantage::RecordLine& line) {
@@ -45,9 +48,20 @@ int main(int argc, char** argv) {
     runner::install_signal_handlers();
     auto run = runner::run_options(runner::Role::world, vantage::kWorldParticipantName, flags, scenario);
     run.linger = std::chrono::milliseconds(500);  // the final clock must reach everyone
+    if (strict) {
+      std::vector<std::string> peers;
+      if (scenario.planner.mode == vantage::PlanningMode::centralised) peers.push_back(vantage::kPlannerParticipantName);
+      for (const auto& r : scenario.robots) peers.push_back(vantage::agent_participant_name(r.id));
+      for (const auto& peer : peers)
+        run.fatal_losses.push_back(
+            {peer, app::exit_code::strict_loss, "'" + peer + "' was lost: --strict fails the run on any loss"});
+    }
     const int rc = runner::run_over_dds(node, run);
     if (rc == app::exit_code::ok) outputs.finish();  // the plot only of a complete run
     return rc;
+  } catch (const vantage::OutputError& e) {
+    app::log_lines(log, vantage::LogLevel::error, e.what());
+    return app::exit_code::output_error;
   } catch (const std::exception& e) {
     app::log_lines(log, vantage::LogLevel::error, e.what());
     return app::exit_code::bad_input;

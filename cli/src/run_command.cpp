@@ -6,30 +6,74 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <map>
+#include <stdexcept>
 #include <string_view>
 #include <thread>
 #include <vector>
 
 #include "vantage/app/command_line.hpp"
 #include "vantage/app/logging.hpp"
+#include "vantage/app/run_report.hpp"
+#include "vantage/cli/domain_lock.hpp"
 #include "vantage/cli/plan_command.hpp"
 #include "vantage/cli/sim_command.hpp"
+#include "vantage/core/messages.hpp"
 #include "vantage/core/record.hpp"
+#include "vantage/core/run_id.hpp"
 #include "vantage/core/scenario.hpp"
 #include "vantage/world/run_output.hpp"
 
 namespace vantage::cli {
 
+std::vector<LostRobot> lost_robots(const Scenario& scenario, const std::vector<RecordLine>& record) {
+  std::vector<LostRobot> lost;
+  if (record.empty()) return lost;
+  auto find = [](const RecordLine& line, const std::string& id) -> const RecordRobot* {
+    for (const RecordRobot& r : line.robots)
+      if (r.id == id) return &r;
+    return nullptr;
+  };
+  for (const RobotSpec& robot : scenario.robots) {
+    if (find(record.back(), robot.id)) continue;
+    LostRobot gone{robot.id, 0};  // in no line at all: never took part
+    for (std::size_t i = record.size() - 1; i-- > 0;) {
+      if (const RecordRobot* last = find(record[i], robot.id)) {
+        gone.step = last->omega ? record[i].k + 1 : record[i].k;
+        break;
+      }
+    }
+    lost.push_back(gone);
+  }
+  return lost;
+}
+
+std::uint64_t late_bearings(const std::vector<RecordLine>& record) {
+  std::uint64_t late = 0;
+  for (const RecordLine& line : record)
+    for (const RecordObservation& o : line.observations)
+      if (o.taken_at) ++late;
+  return late;
+}
+
 namespace {
 
 volatile std::sig_atomic_t g_interrupted = 0;
 extern "C" void on_launcher_signal(int) { g_interrupted = 1; }
+
+/// After the world has ended the run, the others get this long to end on their own (their
+/// own linger is 0.3 s; one that missed the final clock notices the world's loss after its
+/// 1 s lease) before they are stopped.
+constexpr auto kAfterWorldGrace = std::chrono::seconds(3);
+/// SIGTERM first; SIGKILL for those still running this long after.
+constexpr auto kStopGrace = std::chrono::seconds(3);
 
 std::filesystem::path bin_dir() {
   if (const char* env = std::getenv("VANTAGE_BIN_DIR"); env && *env) return env;
@@ -38,16 +82,32 @@ std::filesystem::path bin_dir() {
   return ec ? std::filesystem::current_path() : self.parent_path();
 }
 
+enum class Role { world, planner, agent };
+
 struct Child {
-  std::string label;
+  std::string label;  ///< "world", "planner", "agent r1"
+  Role role = Role::agent;
   pid_t pid = -1;
   int out_fd = -1, err_fd = -1;
   std::string out_buf, err_buf;
   bool exited = false;
   int status = 0;
+  std::uint64_t rejected = 0;  ///< from its end-of-run report line
 };
 
-Child spawn(const std::string& label, const std::filesystem::path& exe, const std::vector<std::string>& args) {
+/// How a child ended: "exited with 4 (the world was lost)", "killed by signal 9".
+std::string ending(int status) {
+  if (WIFEXITED(status))
+    return "exited with " + std::to_string(WEXITSTATUS(status)) + " (" + app::describe_exit_code(WEXITSTATUS(status)) +
+           ")";
+  if (WIFSIGNALED(status)) return std::string("killed by signal ") + std::to_string(WTERMSIG(status)) + " (" +
+                                  strsignal(WTERMSIG(status)) + ")";
+  return "ended with status " + std::to_string(status);
+}
+
+bool ended_ok(int status) { return WIFEXITED(status) && WEXITSTATUS(status) == 0; }
+
+Child spawn(const std::string& label, Role role, const std::filesystem::path& exe, const std::vector<std::string>& args) {
   if (!std::filesystem::exists(exe)) throw std::runtime_error("cannot find " + exe.string() + " (set VANTAGE_BIN_DIR)");
   int out[2], err[2];
   if (pipe(out) != 0 || pipe(err) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
@@ -73,6 +133,7 @@ Child spawn(const std::string& label, const std::filesystem::path& exe, const st
   fcntl(err[0], F_SETFL, O_NONBLOCK);
   Child c;
   c.label = label;
+  c.role = role;
   c.pid = pid;
   c.out_fd = out[0];
   c.err_fd = err[0];
@@ -88,8 +149,9 @@ void print_labelled(std::ostream& os, const std::string& label, std::string_view
   else os << prefix << line << std::endl;
 }
 
-/// Reads what is available; prints complete lines with the child's label.
-void pump(int& fd, std::string& buf, const std::string& label, std::ostream& os) {
+/// Reads what is available; hands every complete line on to `on_line`.
+template <class OnLine>
+void pump(int& fd, std::string& buf, OnLine on_line) {
   if (fd < 0) return;
   char chunk[4096];
   for (;;) {
@@ -99,7 +161,7 @@ void pump(int& fd, std::string& buf, const std::string& label, std::ostream& os)
       continue;
     }
     if (n == 0) {  // EOF
-      if (!buf.empty()) print_labelled(os, label, buf);
+      if (!buf.empty()) on_line(std::string_view(buf));
       buf.clear();
       close(fd);
       fd = -1;
@@ -108,14 +170,263 @@ void pump(int& fd, std::string& buf, const std::string& label, std::ostream& os)
   }
   std::size_t nl;
   while ((nl = buf.find('\n')) != std::string::npos) {
-    print_labelled(os, label, std::string_view(buf).substr(0, nl));
+    on_line(std::string_view(buf).substr(0, nl));
     buf.erase(0, nl + 1);
   }
+}
+
+void pump_child(Child& c) {
+  pump(c.out_fd, c.out_buf, [&](std::string_view line) { print_labelled(std::cout, c.label, line); });
+  pump(c.err_fd, c.err_buf, [&](std::string_view line) {
+    if (const auto n = app::rejected_in_report_line(line)) c.rejected += *n;
+    print_labelled(std::cerr, c.label, line);
+  });
 }
 
 void signal_all(std::vector<Child>& children, int sig) {
   for (auto& c : children)
     if (!c.exited) kill(c.pid, sig);
+}
+
+/// The domain of the run, with its lock held for the launcher's lifetime: the one asked
+/// for, or the first free one (docs/protocol.md, "Runs").
+struct DomainChoice {
+  int domain = 0;
+  std::optional<DomainLock> lock;
+  std::string how;  ///< for the start line
+};
+
+DomainChoice choose_domain(const RunFlags& flags, const Logger& log) {
+  DomainChoice choice;
+  if (flags.domain) {
+    choice.domain = *flags.domain;
+    choice.how = "as asked";
+    try {
+      choice.lock = DomainLock::try_lock(choice.domain);
+    } catch (const std::exception& e) {
+      log.debug(std::string("run: ") + e.what());
+    }
+    if (!choice.lock)
+      log.info("run: another vantage run on this machine uses DDS domain " + std::to_string(choice.domain) +
+               " too; the run ids keep the two apart");
+    return choice;
+  }
+  choice.lock = lock_free_domain(static_cast<unsigned>(getpid()));
+  if (!choice.lock)
+    throw std::runtime_error("no free DDS domain on this machine (every domain 0.." + std::to_string(kMaxDomainId) +
+                             " is in use or locked); give one with --domain");
+  choice.domain = choice.lock->domain();
+  choice.how = "free";
+  return choice;
+}
+
+/// The processes of the run and their command lines.
+struct Launch {
+  std::string label;
+  Role role;
+  std::string exe;
+  std::vector<std::string> args;
+};
+
+std::vector<Launch> launches(const RunFlags& flags, const Scenario& scenario, int domain, const std::string& run_id) {
+  std::vector<std::string> common{"--scenario", flags.scenario, "--domain", std::to_string(domain), "--run-id",
+                                  run_id, "--mode", to_string(scenario.planner.mode), "--method",
+                                  to_string(scenario.planner.method)};
+  if (!flags.profile.empty()) {
+    common.push_back("--dds-profile");
+    common.push_back(flags.profile);
+  }
+  if (flags.realtime) common.emplace_back("--realtime");
+  common.emplace_back("--log-level");
+  common.emplace_back(app::to_string(flags.log_level));
+
+  std::vector<Launch> all;
+  auto world_args = common;
+  for (const char* a : {"--out", flags.out.c_str()}) world_args.emplace_back(a);
+  if (!flags.quiet) world_args.emplace_back("--progress");
+  if (flags.strict) world_args.emplace_back("--strict");
+  all.push_back({"world", Role::world, "vantage_world", world_args});
+  if (scenario.planner.mode == PlanningMode::centralised) {
+    auto planner_args = common;
+    if (flags.plan_budget) {
+      planner_args.emplace_back("--plan-budget");
+      planner_args.push_back(std::to_string(*flags.plan_budget));
+    }
+    all.push_back({"planner", Role::planner, "vantage_planner", planner_args});
+  }
+  for (const auto& r : scenario.robots) {
+    auto agent_args = common;
+    agent_args.emplace_back("--robot");
+    agent_args.push_back(r.id);
+    all.push_back({"agent " + r.id, Role::agent, "vantage_agent", agent_args});
+  }
+  return all;
+}
+
+/// Exit codes of a process that say the run as a whole is wrong (its input, its run id, its
+/// outputs, its world), not that this one process was lost: they end the run whoever
+/// reports them, and the launcher passes them on.
+bool ends_the_run(int code) {
+  switch (code) {
+    case app::exit_code::bad_input:
+    case app::exit_code::strict_loss:
+    case app::exit_code::world_lost:
+    case app::exit_code::output_error:
+    case app::exit_code::run_conflict:
+    case app::exit_code::no_world: return true;
+    default: return false;
+  }
+}
+
+/// Watches the processes of a run until they have all ended, deciding for each one that
+/// ends before the run is over what that means for the run (docs/failures.md):
+///   * the world: the run is over; it completed the record if it exited 0, else the run
+///     failed with its code (or failed, when it crashed);
+///   * an agent that crashed, was killed or failed: the run goes on without that robot (the
+///     world drops it after its lease), unless --strict;
+///   * the planner likewise: the world decides whether the run can go on without it (today
+///     it fails the run; with planner failover the agents plan on), unless --strict;
+///   * any process exiting with a code that ends_the_run(): the run fails with that code.
+class Supervisor {
+ public:
+  Supervisor(std::vector<Child> children, bool strict, Logger log)
+      : children_(std::move(children)), strict_(strict), log_(std::move(log)) {}
+
+  /// Returns the launcher's exit code so far (ok until something ended the run).
+  int supervise() {
+    for (;;) {
+      wait_for_output();
+      for (auto& c : children_) {
+        pump_child(c);
+        reap(c);
+      }
+      if (g_interrupted && !stopping_) stop(app::exit_code::interrupted, "interrupted; stopping every process", true);
+      const auto now = std::chrono::steady_clock::now();
+      if (now > after_world_deadline_ && !stopping_) {
+        log_.warn("run: " + still_running() + " still running " + std::to_string(kAfterWorldGrace.count()) +
+                  " s after the world ended; stopping them");
+        stopping_ = true;
+        signal_all(children_, SIGTERM);
+        kill_deadline_ = now + kStopGrace;
+      }
+      if (now > kill_deadline_) signal_all(children_, SIGKILL);
+      if (all_done()) return rc_;
+    }
+  }
+
+  [[nodiscard]] const std::vector<Child>& children() const { return children_; }
+  /// The processes lost during the run (by label: "agent r3", "planner") and how they
+  /// ended ("killed by signal 9 (Killed)").
+  [[nodiscard]] const std::map<std::string, std::string>& losses() const { return losses_; }
+
+ private:
+  void wait_for_output() {
+    std::vector<pollfd> fds;
+    for (auto& c : children_) {
+      if (c.out_fd >= 0) fds.push_back({c.out_fd, POLLIN, 0});
+      if (c.err_fd >= 0) fds.push_back({c.err_fd, POLLIN, 0});
+    }
+    if (!fds.empty()) poll(fds.data(), fds.size(), 50);
+    else std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+
+  void reap(Child& c) {
+    if (c.exited) return;
+    int status = 0;
+    if (waitpid(c.pid, &status, WNOHANG) != c.pid) return;
+    c.exited = true;
+    c.status = status;
+    log_.debug("run: " + c.label + " (pid " + std::to_string(c.pid) + ") " + ending(status));
+    if (!stopping_) on_end(c);
+  }
+
+  void on_end(const Child& c) {
+    const int code = WIFEXITED(c.status) ? WEXITSTATUS(c.status) : -1;
+    if (c.role == Role::world) {
+      world_ended_ = true;
+      if (ended_ok(c.status)) {
+        if (!all_done()) after_world_deadline_ = std::chrono::steady_clock::now() + kAfterWorldGrace;
+        return;
+      }
+      return stop(code > 0 ? code : app::exit_code::failed, "the world " + ending(c.status) + "; stopping the others");
+    }
+    if (ended_ok(c.status)) return;  // after the final clock, as it should
+    if (world_ended_) {
+      // The record is the world's, and it has ended: nothing of the run is lost any more.
+      log_.warn("run: " + c.label + " " + ending(c.status) + " after the world ended");
+      return;
+    }
+    if (ends_the_run(code))
+      return stop(code, c.label + " " + ending(c.status) + "; stopping the others");
+    losses_[c.label] = ending(c.status);
+    if (strict_)
+      return stop(app::exit_code::strict_loss,
+                  c.label + " " + ending(c.status) + ": --strict fails the run on any loss; stopping the others");
+    if (c.role == Role::agent)
+      log_.warn("run: " + c.label + " " + ending(c.status) +
+                "; the run goes on without its robot (the world drops it when its lease expires)");
+    else
+      log_.warn("run: the planner " + ending(c.status) +
+                "; the world decides whether the run can go on without it");
+  }
+
+  void stop(int rc, const std::string& why, bool interrupted = false) {
+    rc_ = rc;
+    stopping_ = true;
+    if (interrupted) log_.warn("run: " + why);
+    else log_.error("run: " + why);
+    signal_all(children_, SIGTERM);
+    kill_deadline_ = std::chrono::steady_clock::now() + kStopGrace;
+  }
+
+  [[nodiscard]] bool all_done() const {
+    return std::all_of(children_.begin(), children_.end(),
+                       [](const Child& c) { return c.exited && c.out_fd < 0 && c.err_fd < 0; });
+  }
+
+  [[nodiscard]] std::string still_running() const {
+    std::string names;
+    for (const auto& c : children_)
+      if (!c.exited) names += (names.empty() ? "" : ", ") + c.label;
+    return names;
+  }
+
+  std::vector<Child> children_;
+  bool strict_;
+  Logger log_;
+  int rc_ = app::exit_code::ok;
+  bool stopping_ = false;
+  bool world_ended_ = false;
+  std::map<std::string, std::string> losses_;
+  std::chrono::steady_clock::time_point after_world_deadline_ = std::chrono::steady_clock::time_point::max();
+  std::chrono::steady_clock::time_point kill_deadline_ = std::chrono::steady_clock::time_point::max();
+};
+
+/// The summary's account of what degraded (docs/failures.md): robots lost and at which
+/// step, processes lost, samples late and rejected.
+void print_degradation(std::ostream& out, const Scenario& scenario, const std::vector<RecordLine>& record,
+                       const Supervisor& supervisor) {
+  const std::vector<LostRobot> lost = lost_robots(scenario, record);
+  const auto& processes = supervisor.losses();
+  out << "  robots lost: ";
+  if (lost.empty()) out << "none";
+  for (std::size_t i = 0; i < lost.size(); ++i) {
+    out << (i ? ", " : "") << lost[i].id << " at step " << lost[i].step;
+    // A robot whose process is alive but cut off is dropped after its lease just the same.
+    const auto how = processes.find("agent " + lost[i].id);
+    out << (how != processes.end() ? " (its agent " + how->second + ")" : " (its agent's lease expired)");
+  }
+  out << "\n";
+  if (const auto planner = processes.find("planner"); planner != processes.end())
+    out << "  planner lost: " << planner->second << "; the world completed the run without it\n";
+  std::uint64_t rejected = 0;
+  std::string per_process;
+  for (const Child& c : supervisor.children()) {
+    rejected += c.rejected;
+    if (c.rejected) per_process += (per_process.empty() ? "" : ", ") + c.label + " " + std::to_string(c.rejected);
+  }
+  out << "  samples: " << late_bearings(record) << " bearings fused late, " << rejected << " rejected"
+      << (per_process.empty() ? "" : " (" + per_process + ")") << "; retransmissions are not measured\n";
 }
 
 }  // namespace
@@ -128,45 +439,27 @@ int run_distributed(const RunFlags& flags) {
   if (!flags.mode.empty()) overrides.mode = flags.mode;
   if (!flags.method.empty()) overrides.method = flags.method;
   apply_overrides(scenario, overrides);
-  const int domain = flags.domain.value_or(static_cast<int>(20 + getpid() % 200));
+  if (!flags.run_id.empty())
+    if (const std::string problem = run_id_problem(flags.run_id); !problem.empty())
+      throw std::invalid_argument("--run-id: " + problem);
+  const std::string run_id = flags.run_id.empty() ? new_run_id() : flags.run_id;
+  const DomainChoice domain = choose_domain(flags, log);  // its lock is held until we return
   const auto dir = bin_dir();
 
-  std::vector<std::string> common{"--scenario", flags.scenario, "--domain", std::to_string(domain), "--mode",
-                                  to_string(scenario.planner.mode), "--method", to_string(scenario.planner.method)};
-  if (!flags.profile.empty()) {
-    common.push_back("--dds-profile");
-    common.push_back(flags.profile);
-  }
-  if (flags.realtime) common.emplace_back("--realtime");
-  common.emplace_back("--log-level");
-  common.emplace_back(app::to_string(flags.log_level));
   std::cout << "vantage run: " << scenario.name << " (" << scenario.robots.size() << " robots, "
             << scenario.targets.size() << " targets, " << scenario.steps << " steps), "
             << to_string(scenario.planner.mode) << " " << to_string(scenario.planner.method) << ", DDS domain "
-            << domain << (flags.profile.empty() ? ", localhost only" : ", profile " + flags.profile)
-            << (flags.realtime ? ", real time" : ", lockstep") << std::endl;
+            << domain.domain << " (" << domain.how << "), run id " << run_id
+            << (flags.profile.empty() ? ", localhost only" : ", profile " + flags.profile)
+            << (flags.realtime ? ", real time" : ", lockstep") << (flags.strict ? ", strict" : "") << std::endl;
 
   std::signal(SIGINT, on_launcher_signal);
   std::signal(SIGTERM, on_launcher_signal);
   std::vector<Child> children;
   try {
-    auto world_args = common;
-    for (const char* a : {"--out", flags.out.c_str()}) world_args.emplace_back(a);
-    if (!flags.quiet) world_args.emplace_back("--progress");
-    children.push_back(spawn("world", dir / "vantage_world", world_args));
-    if (scenario.planner.mode == PlanningMode::centralised) {
-      auto planner_args = common;
-      if (flags.plan_budget) {
-        planner_args.emplace_back("--plan-budget");
-        planner_args.push_back(std::to_string(*flags.plan_budget));
-      }
-      children.push_back(spawn("planner", dir / "vantage_planner", planner_args));
-    }
-    for (const auto& r : scenario.robots) {
-      auto agent_args = common;
-      agent_args.emplace_back("--robot");
-      agent_args.push_back(r.id);
-      children.push_back(spawn("agent " + r.id, dir / "vantage_agent", agent_args));
+    for (const Launch& l : launches(flags, scenario, domain.domain, run_id)) {
+      children.push_back(spawn(l.label, l.role, dir / l.exe, l.args));
+      log.debug("run: started " + l.label + " (pid " + std::to_string(children.back().pid) + ")");
     }
   } catch (const std::exception& e) {
     log.error(std::string("run: ") + e.what());
@@ -175,54 +468,11 @@ int run_distributed(const RunFlags& flags) {
     return app::exit_code::failed;
   }
 
-  int rc = 0;
-  bool stopping = false;
-  auto stop_deadline = std::chrono::steady_clock::time_point::max();
-  std::string failed;
-  for (;;) {
-    std::vector<pollfd> fds;
-    for (auto& c : children) {
-      if (c.out_fd >= 0) fds.push_back({c.out_fd, POLLIN, 0});
-      if (c.err_fd >= 0) fds.push_back({c.err_fd, POLLIN, 0});
-    }
-    if (!fds.empty()) poll(fds.data(), fds.size(), 50);
-    else std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    for (auto& c : children) {
-      pump(c.out_fd, c.out_buf, c.label, std::cout);
-      pump(c.err_fd, c.err_buf, c.label, std::cerr);
-      if (!c.exited) {
-        int status = 0;
-        if (waitpid(c.pid, &status, WNOHANG) == c.pid) {
-          c.exited = true;
-          c.status = status;
-          const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-          if (!ok && !stopping) {
-            failed = c.label + (WIFEXITED(status) ? " exited with " + std::to_string(WEXITSTATUS(status))
-                                                  : " killed by signal " + std::to_string(WTERMSIG(status)));
-            log.error("run: " + failed + "; stopping the others");
-            rc = app::exit_code::failed;
-            stopping = true;
-            signal_all(children, SIGTERM);
-            stop_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
-          }
-        }
-      }
-    }
-    if (g_interrupted && !stopping) {
-      log.warn("run: interrupted; stopping every process");
-      rc = app::exit_code::interrupted;
-      stopping = true;
-      signal_all(children, SIGTERM);
-      stop_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
-    }
-    if (std::chrono::steady_clock::now() > stop_deadline) signal_all(children, SIGKILL);
-    bool all = true;
-    for (auto& c : children) all = all && c.exited && c.out_fd < 0 && c.err_fd < 0;
-    if (all) break;
-  }
+  Supervisor supervisor(std::move(children), flags.strict, log);
+  const int rc = supervisor.supervise();
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  if (rc != 0) return rc;
+  if (rc != app::exit_code::ok) return rc;
 
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const world::RunOutputs outputs = world::run_outputs_in(flags.out);
@@ -232,6 +482,7 @@ int run_distributed(const RunFlags& flags) {
     return app::exit_code::failed;
   }
   print_summary(std::cout, scenario, record, wall, outputs);
+  print_degradation(std::cout, scenario, record, supervisor);
   return app::exit_code::ok;
 }
 

@@ -11,6 +11,7 @@
 #include "vantage/core/plot.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -21,6 +22,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "vantage/core/output_error.hpp"
 
 namespace vantage {
 
@@ -627,11 +630,14 @@ std::string render_svg_plot(const Scenario& scenario, const std::vector<RecordLi
 void write_svg_plot(const Scenario& scenario, const std::vector<RecordLine>& record,
                     const std::string& path) {
   const std::string text = render_svg_plot(scenario, record);
+  errno = 0;
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error(path + ": cannot open for writing the plot");
+  if (!out) throw OutputError(path, OutputError::last_system_error("cannot open it"));
   out << text << '\n';
   out.flush();
-  if (!out) throw std::runtime_error(path + ": write failed");
+  if (!out) throw OutputError(path, OutputError::last_system_error("the write failed"));
+  out.close();
+  if (!out) throw OutputError(path, OutputError::last_system_error("closing it failed"));
 }
 
 }  // namespace vantage

@@ -1,6 +1,7 @@
 #include "vantage/world/run_output.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <filesystem>
 #include <iomanip>
 #include <limits>
@@ -8,6 +9,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "vantage/core/output_error.hpp"
 #include "vantage/core/plot.hpp"
 
 namespace vantage::world {
@@ -21,20 +23,27 @@ RunWriter::RunWriter(const Scenario& scenario, const std::string& dir)
     : scenario_(scenario), paths_(run_outputs_in(dir)) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("cannot create output directory " + dir + ": " + ec.message());
+  if (ec) throw OutputError(dir, "cannot create the output directory: " + ec.message());
+  errno = 0;
   record_.open(paths_.record, std::ios::trunc);
-  if (!record_) throw std::runtime_error("cannot write " + paths_.record);
+  if (!record_) throw OutputError(paths_.record, OutputError::last_system_error("cannot open it"));
 }
 
 void RunWriter::append(const RecordLine& line) {
+  // One line and a flush per step: a failed write (a full disk) is seen at the step it
+  // happens, and a run that dies leaves every line it completed.
+  errno = 0;
   record_ << to_json_line(line) << '\n' << std::flush;
-  if (!record_) throw std::runtime_error("cannot write " + paths_.record);
+  if (!record_)
+    throw OutputError(paths_.record,
+                      OutputError::last_system_error("the write failed") + " (at line k=" + std::to_string(line.k) + ")");
   lines_.push_back(line);
 }
 
 const RunOutputs& RunWriter::finish() {
+  errno = 0;
   record_.close();
-  if (!record_) throw std::runtime_error("cannot write " + paths_.record);
+  if (!record_) throw OutputError(paths_.record, OutputError::last_system_error("closing it failed"));
   write_svg_plot(scenario_, lines_, paths_.plot);
   return paths_;
 }

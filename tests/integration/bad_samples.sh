@@ -4,7 +4,7 @@
 # vantage_test_injector (localhost-only, like every Vantage process) starts first and keeps
 # writing bad samples (NaN bearing, infinite pose, robot "intruder", target "t9", r1 at
 # k = 100000, oversized ids, ...) on the observations, plan and done topics, transient-local,
-# for the whole `vantage run`. Asserts:
+# for the whole `vantage run`, in the run's partition (the same --run-id). Asserts:
 #   * vantage run exits 0 and the injector was alive (publishing) until the run ended;
 #   * the record passes the checker and equals the in-process `vantage sim` record bit for
 #     bit (vantage check --compare), so no bad sample got into the filter;
@@ -23,6 +23,8 @@
 set -euo pipefail
 bin="$1"; injector="$2"; samples="$3"; scenario="$4"; domain="$5"; work="$6"; shift 6
 rm -rf "$work"; mkdir -p "$work"
+# The injector writes in the run's partition (a run joins only its own: docs/protocol.md).
+run_id="bad-samples-$domain-$$"
 
 fail() {
   echo "---- vantage run log (first 60 and last 60 lines) ----"
@@ -46,7 +48,7 @@ cleanup() {
 }
 trap cleanup EXIT
 
-"$injector" --domain "$domain" --samples "$samples" --duration 280 --period-ms 200 >"$work/injector.log" 2>&1 &
+"$injector" --domain "$domain" --run-id "$run_id" --samples "$samples" --duration 280 --period-ms 200 >"$work/injector.log" 2>&1 &
 inj_pid=$!
 # Up and writing before the run starts: the run's readers join late and must still get the
 # injector's earlier samples (transient-local) besides the ones written during the run.
@@ -58,7 +60,7 @@ done
 grep -q "writing bad samples" "$work/injector.log" || fail "the injector did not start within 10 s"
 sleep 0.5
 
-"$bin/vantage" run --scenario "$scenario" --domain "$domain" --out "$work/dds" --quiet "$@" >"$work/run.log" 2>&1 ||
+"$bin/vantage" run --scenario "$scenario" --domain "$domain" --run-id "$run_id" --out "$work/dds" --quiet "$@" >"$work/run.log" 2>&1 ||
   fail "vantage run exited non-zero with the injector on the domain"
 alive "$inj_pid" || fail "the injector was not running until the end of the run"
 kill -TERM "$inj_pid"

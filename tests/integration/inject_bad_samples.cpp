@@ -29,8 +29,11 @@
 // test's long mission is interrupted after seconds). check_burst() verifies this at start.
 // Spoofing valid data is not what these tests are about.
 //
-//   vantage_test_injector --domain D [--duration SECONDS] [--period-ms MS] [--name NAME]
-//                         [--samples normal|long-keys|all]      (default: all)
+//   vantage_test_injector --domain D [--run-id ID] [--duration SECONDS] [--period-ms MS]
+//                         [--name NAME] [--samples normal|long-keys|all]      (default: all)
+//
+// --run-id: write in that run's partition (vantage/core/run_id.hpp), as the run's own
+// processes do; without it, in the default partition, which no Vantage process uses.
 //
 // Prints "injector: N samples written" on stdout at the end; exit 0, 1 on DDS errors,
 // 2 on bad arguments.
@@ -62,6 +65,7 @@
 #include "vantage/dds/convert.hpp"
 #include "vantage/dds/qos.hpp"
 #include "vantage/core/messages.hpp"
+#include "vantage/core/run_id.hpp"
 #include "vantage/core/validate.hpp"
 
 namespace {
@@ -84,12 +88,13 @@ struct Args {
   double duration = 60.0;
   int period_ms = 200;
   std::string name = "injector";
+  std::string run_id;
   std::string samples = "all";
 };
 
 [[noreturn]] void usage(const std::string& problem) {
   std::cerr << "vantage_test_injector: " << problem << "\n"
-            << "usage: vantage_test_injector --domain D [--duration SECONDS] [--period-ms MS] "
+            << "usage: vantage_test_injector --domain D [--run-id ID] [--duration SECONDS] [--period-ms MS] "
                "[--name NAME] [--samples normal|long-keys|all]\n";
   std::exit(2);
 }
@@ -107,6 +112,7 @@ Args parse(int argc, char** argv) {
       else if (flag == "--duration") a.duration = std::stod(value());
       else if (flag == "--period-ms") a.period_ms = std::stoi(value());
       else if (flag == "--name") a.name = value();
+      else if (flag == "--run-id") a.run_id = value();
       else if (flag == "--samples") a.samples = value();
       else if (flag == "--help" || flag == "-h") usage("help");
       else usage("unknown flag '" + flag + "'");
@@ -119,6 +125,8 @@ Args parse(int argc, char** argv) {
   if (!(a.duration > 0.0)) usage("--duration: must be > 0");
   if (a.period_ms < 1) usage("--period-ms: must be >= 1");
   if (a.name.empty()) usage("--name: must not be empty");
+  if (!a.run_id.empty())
+    if (const std::string problem = vantage::run_id_problem(a.run_id); !problem.empty()) usage("--run-id: " + problem);
   if (a.samples != "normal" && a.samples != "long-keys" && a.samples != "all")
     usage("--samples: normal, long-keys or all");
   return a;
@@ -331,7 +339,10 @@ Writers open(const Args& args) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   w.participant = factory->create_participant(args.domain, qos);
   if (w.participant == nullptr) throw std::runtime_error("cannot create the participant");
-  fdds::Publisher* publisher = w.participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);  // default partition
+  fdds::PublisherQos publisher_qos = fdds::PUBLISHER_QOS_DEFAULT;
+  const std::string partition = args.run_id.empty() ? std::string() : vantage::run_partition(args.run_id);
+  if (!partition.empty()) publisher_qos.partition().push_back(partition.c_str());
+  fdds::Publisher* publisher = w.participant->create_publisher(publisher_qos);
   if (publisher == nullptr) throw std::runtime_error("cannot create the publisher");
   w.observations = make_writer(*w.participant, *publisher, Topic::observations);
   w.plan = make_writer(*w.participant, *publisher, Topic::plan);

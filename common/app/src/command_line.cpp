@@ -71,6 +71,21 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, const char* const
   }
 }
 
+std::string describe_exit_code(int code) {
+  switch (code) {
+    case exit_code::ok: return "ok";
+    case exit_code::failed: return "the run failed";
+    case exit_code::bad_input: return "bad input";
+    case exit_code::strict_loss: return "a process of the run was lost (--strict)";
+    case exit_code::world_lost: return "the world was lost";
+    case exit_code::output_error: return "the output could not be written";
+    case exit_code::run_conflict: return "another process of the same run id and name is on the domain";
+    case exit_code::no_world: return "no world of the run appeared";
+    case exit_code::interrupted: return "interrupted";
+    default: return "exit code " + std::to_string(code);
+  }
+}
+
 CLI::Option* add_log_level_option(CLI::App& app, LogLevel& level) {
   return app
       .add_option_function<std::string>(

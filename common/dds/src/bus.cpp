@@ -18,9 +18,11 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
+#include "vantage/core/run_id.hpp"
 #include "vantage/dds/convert.hpp"
 #include "vantage/dds/qos.hpp"
 
@@ -34,6 +36,16 @@ using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
 std::size_t index(Topic topic) { return static_cast<std::size_t>(topic); }
 
 std::string default_participant_name() { return "vantage-" + std::to_string(::getpid()); }
+
+std::string announced_name(const BusOptions& options) {
+  const std::string name = options.participant_name.empty() ? default_participant_name() : options.participant_name;
+  return options.run_id.empty() ? name : announced_participant_name(name, options.run_id);
+}
+
+BusOptions with_run_partition(BusOptions options) {
+  if (options.partition.empty() && !options.run_id.empty()) options.partition = run_partition(options.run_id);
+  return options;
+}
 
 /// The id a sample names as its sender, "" if it names none.
 std::string_view sender_id(const RobotSpec& m) { return m.id; }
@@ -102,10 +114,9 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   };
 
   explicit Impl(BusOptions opts)
-      : options(std::move(opts)),
+      : options(with_run_partition(std::move(opts))),
         known(options.known_robot_ids, options.known_target_ids),
-        name(options.participant_name.empty() ? default_participant_name()
-                                              : options.participant_name),
+        name(announced_name(options)),
         source(resolve_profile_source(options).description) {
     for (Topic topic : kAllTopics) {
       Slot& slot = slots[index(topic)];
@@ -119,6 +130,10 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   ~Impl() override { shutdown(); }
 
   void start() {
+    if (!options.run_id.empty()) {
+      if (const std::string problem = run_id_problem(options.run_id); !problem.empty())
+        throw std::runtime_error("vantage::dds::Bus: run id '" + printable_id(options.run_id) + "': " + problem);
+    }
     if (options.domain < 0 || options.domain > kMaxDomainId) {
       throw std::runtime_error("vantage::dds::Bus: domain " + std::to_string(options.domain) +
                                " outside 0.." + std::to_string(kMaxDomainId));
@@ -312,13 +327,40 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       case Status::DROPPED_PARTICIPANT: {
         const auto it = peer_names.find(prefix);
         if (it == peer_names.end()) return;  // already reported
-        PeerLost lost{peer.empty() ? it->second : peer};
+        const std::optional<std::string> lost = seen_as(peer.empty() ? it->second : peer);
         peer_names.erase(it);
-        if (!closing) queue.emplace_back(std::move(lost));
+        // Another process of the run under the same name (one that refused to start, say)
+        // leaving is not the loss of the one still there.
+        if (!lost || has_peer_locked(*lost)) break;
+        if (!closing) queue.emplace_back(PeerLost{*lost});
         break;
       }
     }
     state_cv.notify_all();
+  }
+
+  /// How this Bus reports a remote participant: by its name without the run id if it is of
+  /// our run, not at all if it is of another (or of none); by the name it announced when
+  /// this Bus has no run id.
+  std::optional<std::string> seen_as(const std::string& announced) const {
+    if (options.run_id.empty()) return announced;
+    ParticipantName parts = split_participant_name(announced);
+    if (parts.run_id != options.run_id) return std::nullopt;
+    return std::move(parts.name);
+  }
+
+  /// Names of the remote participants this Bus reports (state_mutex held).
+  std::vector<std::string> peers_locked() const {
+    std::vector<std::string> names;
+    for (const auto& [prefix, announced] : peer_names)
+      if (std::optional<std::string> seen = seen_as(announced)) names.push_back(std::move(*seen));
+    return names;
+  }
+
+  bool has_peer_locked(std::string_view peer) const {
+    for (const auto& [prefix, announced] : peer_names)
+      if (const std::optional<std::string> seen = seen_as(announced); seen && *seen == peer) return true;
+    return false;
   }
 
   template <class Predicate>
@@ -402,15 +444,21 @@ bool Bus::wait_for_writers(Topic topic, std::size_t n, std::chrono::milliseconds
 }
 
 bool Bus::wait_for_peers(std::size_t n, std::chrono::milliseconds timeout) {
-  return impl_->wait_until(timeout, [&] { return impl_->peer_names.size() >= n; });
+  return impl_->wait_until(timeout, [&] { return impl_->peers_locked().size() >= n; });
 }
 
 std::vector<std::string> Bus::peers() const {
   std::lock_guard lock(impl_->state_mutex);
-  std::vector<std::string> names;
-  names.reserve(impl_->peer_names.size());
-  for (const auto& [prefix, peer] : impl_->peer_names) names.push_back(peer);
-  return names;
+  return impl_->peers_locked();
+}
+
+bool Bus::has_peer(std::string_view name) const {
+  std::lock_guard lock(impl_->state_mutex);
+  return impl_->has_peer_locked(name);
+}
+
+bool Bus::wait_for_peer(std::string_view name, std::chrono::milliseconds timeout) {
+  return impl_->wait_until(timeout, [&] { return impl_->has_peer_locked(name); });
 }
 
 RejectCounters Bus::rejects() const {
@@ -419,6 +467,7 @@ RejectCounters Bus::rejects() const {
 }
 
 const std::string& Bus::participant_name() const { return impl_->name; }
+const std::string& Bus::run_id() const { return impl_->options.run_id; }
 int Bus::domain() const { return impl_->options.domain; }
 const std::string& Bus::profile_source() const { return impl_->source; }
 

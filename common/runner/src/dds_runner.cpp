@@ -1,22 +1,37 @@
 #include "vantage/runner/dds_runner.hpp"
 
 #include <csignal>
+#include <optional>
 #include <thread>
 
 #include "vantage/app/command_line.hpp"
 #include "vantage/app/logging.hpp"
+#include "vantage/app/run_report.hpp"
+#include "vantage/core/output_error.hpp"
 #include "vantage/core/scenario.hpp"
 #include "vantage/dds/bus.hpp"
 #include "vantage/dds/fastdds_log.hpp"
 
 namespace vantage::runner {
 
-void add_process_flags(CLI::App& app, ProcessFlags& flags) {
+void add_process_flags(CLI::App& app, ProcessFlags& flags, const std::string& startup_timeout_help) {
   app.add_option("--scenario", flags.scenario, "Scenario file (YAML or JSON)")->required();
   app.add_option("--domain", flags.domain,
                  "DDS domain id (0.." + std::to_string(kMaxDomainId) + "); all processes of a run share it")
       ->capture_default_str()
       ->check(CLI::Range(0, kMaxDomainId));
+  app.add_option("--run-id", flags.run_id,
+                 "The run to join; all processes of a run share it, and runs on one domain never mix")
+      ->capture_default_str()
+      ->check([](const std::string& id) { return run_id_problem(id); });
+  app.add_option("--startup-timeout", flags.startup_timeout, startup_timeout_help)
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--discovery-window", flags.discovery_window,
+                 "Seconds to look for another process of this name and run before starting (it refuses if "
+                 "there is one)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--dds-profile", flags.profile,
                  "Fast DDS XML profile file (default: built-in localhost-only profile; "
                  "deploy/profiles/udp-multihost.xml for real hosts). Also VANTAGE_DDS_PROFILE.");
@@ -44,6 +59,10 @@ std::atomic<bool>& stop_requested() {
 
 namespace {
 extern "C" void on_signal(int) { stop_requested().store(true); }
+
+std::chrono::milliseconds to_milliseconds(double seconds) {
+  return std::chrono::milliseconds(static_cast<long long>(seconds * 1000.0 + 0.5));
+}
 }  // namespace
 
 void install_signal_handlers() {
@@ -57,7 +76,15 @@ RunOptions run_options(Role role, std::string participant_name, const ProcessFla
   run.role = role;
   run.participant_name = std::move(participant_name);
   run.domain = flags.domain;
+  run.run_id = flags.run_id;
   run.profile = flags.profile;
+  run.discovery_window = to_milliseconds(flags.discovery_window);
+  if (role != Role::world) {
+    run.world_startup_timeout = to_milliseconds(flags.startup_timeout);
+    run.fatal_losses.push_back({kWorldParticipantName, app::exit_code::world_lost,
+                                "the world was lost (it left, or its lease of 1 s expired): stopping, since "
+                                "nobody goes on without it"});
+  }
   for (const auto& r : scenario.robots) run.known_robot_ids.push_back(r.id);
   for (const auto& t : scenario.targets) run.known_target_ids.push_back(t.id);
   run.logger = app::logger();
@@ -103,6 +130,70 @@ std::vector<dds::Topic> publications(Role role) {
 
 }  // namespace
 
+namespace {
+
+/// The fatal loss a PeerLost event is, if any.
+const FatalLoss* fatal_loss(const Event& event, const RunOptions& options) {
+  const auto* lost = std::get_if<PeerLost>(&event);
+  if (lost == nullptr) return nullptr;
+  for (const FatalLoss& loss : options.fatal_losses)
+    if (loss.peer == lost->participant_name) return &loss;
+  return nullptr;
+}
+
+/// Where the process stands on the peers it cannot do without: the world must appear in
+/// time, and some losses end the run. Returns the exit code to end with, if any.
+class PeerWatch {
+ public:
+  PeerWatch(const RunOptions& options, const dds::Bus& bus)
+      : options_(options), bus_(bus), deadline_(Node::Clock::now() + options.world_startup_timeout) {}
+
+  std::optional<int> check_event(const Event& event) const {
+    const FatalLoss* loss = fatal_loss(event, options_);
+    if (loss == nullptr) return std::nullopt;
+    options_.logger.error(loss->message);
+    return loss->exit_code;
+  }
+
+  std::optional<int> check_startup() {
+    if (world_seen_ || options_.world_startup_timeout.count() == 0) return std::nullopt;
+    if (bus_.has_peer(kWorldParticipantName)) {
+      world_seen_ = true;
+      options_.logger.debug("found the world of run '" + options_.run_id + "'");
+      return std::nullopt;
+    }
+    if (Node::Clock::now() < deadline_) return std::nullopt;
+    options_.logger.error("no world of run '" + options_.run_id + "' on DDS domain " + std::to_string(options_.domain) +
+                          " within the startup timeout of " + seconds(options_.world_startup_timeout) +
+                          " s (start vantage_world with the same --domain and --run-id)");
+    return app::exit_code::no_world;
+  }
+
+ private:
+  static std::string seconds(std::chrono::milliseconds ms) {
+    const long long whole = ms.count() / 1000, tenths = (ms.count() % 1000) / 100;
+    return std::to_string(whole) + (tenths ? "." + std::to_string(tenths) : "");
+  }
+
+  const RunOptions& options_;
+  const dds::Bus& bus_;
+  Node::Clock::time_point deadline_;
+  bool world_seen_ = false;
+};
+
+/// A second process of the same name and run would send every sample twice under one
+/// name (two worlds: two clocks; two agents: one robot in two places). Returns whether one
+/// was found within the discovery window (logged).
+bool another_of_our_name(dds::Bus& bus, const RunOptions& options) {
+  if (!bus.wait_for_peer(options.participant_name, options.discovery_window)) return false;
+  options.logger.error("another '" + options.participant_name + "' of run '" + options.run_id +
+                       "' is already on DDS domain " + std::to_string(options.domain) +
+                       ": refusing to start (give each run its own --run-id)");
+  return true;
+}
+
+}  // namespace
+
 int run_over_dds(Node& node, const RunOptions& options) {
   const Logger& log = options.logger;
   try {
@@ -112,24 +203,36 @@ int run_over_dds(Node& node, const RunOptions& options) {
     bo.domain = options.domain;
     bo.profile_file = options.profile;
     bo.participant_name = options.participant_name;
+    bo.run_id = options.run_id;
     bo.subscriptions = subscriptions(options.role);
     bo.publications = publications(options.role);
     bo.known_robot_ids = options.known_robot_ids;
     bo.known_target_ids = options.known_target_ids;
     bo.logger = log;
     dds::Bus bus(bo);
+    if (another_of_our_name(bus, options)) return app::exit_code::run_conflict;
+    PeerWatch watch(options, bus);
     BusOutbox out(bus);
     node.start(out);
     Event event;
+    // One event: a fatal loss ends the process before the node sees it.
+    auto deliver = [&](const Event& e) -> std::optional<int> {
+      if (const auto code = watch.check_event(e)) return code;
+      node.handle(e, out);
+      return std::nullopt;
+    };
     while (!node.finished()) {
       if (stop_requested().load()) {
         log.warn("interrupted");
         return app::exit_code::interrupted;
       }
       if (bus.wait(event, std::chrono::milliseconds(20))) {
-        node.handle(event, out);
-        while (!node.finished() && bus.wait(event, std::chrono::milliseconds(0))) node.handle(event, out);
+        if (const auto code = deliver(event)) return *code;
+        while (!node.finished() && bus.wait(event, std::chrono::milliseconds(0)))
+          if (const auto code = deliver(event)) return *code;
       }
+      if (node.finished()) break;
+      if (const auto code = watch.check_startup()) return *code;
       node.tick(Node::Clock::now(), out);
       if (const Status status = node.status(); !status.ok()) {
         log.error(status.message());
@@ -139,10 +242,12 @@ int run_over_dds(Node& node, const RunOptions& options) {
     std::this_thread::sleep_for(options.linger);
     RejectCounts rejected = bus.rejects().all();
     rejected += node.rejected();
-    if (rejected.total() != 0)
-      log.warn(std::to_string(rejected.total()) + " samples rejected during the run: " + rejected.summary());
+    if (rejected.total() != 0) log.warn(app::rejected_report_line(rejected.total(), rejected.summary()));
     if (node.plan_failures() != 0) log.warn(std::to_string(node.plan_failures()) + " plans failed during the run");
     return app::exit_code::ok;
+  } catch (const OutputError& e) {
+    log.error(e.what());
+    return app::exit_code::output_error;
   } catch (const std::exception& e) {
     log.error(e.what());
     return app::exit_code::failed;

@@ -1,12 +1,18 @@
 #pragma once
 // `vantage run`: the distributed mission on this machine. Starts the world, the planner
-// (centralised) and one agent per robot as separate OS processes over DDS, labels their
-// output, forwards Ctrl-C, fails if any process fails, and prints the summary.
+// (centralised) and one agent per robot as separate OS processes over DDS, on a domain no
+// other run uses and under a run id of its own, labels their output, carries the mission on
+// when an agent dies, forwards Ctrl-C, and prints the summary with what degraded
+// (docs/failures.md).
 
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "vantage/core/log.hpp"
+#include "vantage/core/record.hpp"
+#include "vantage/core/types.hpp"
 
 namespace vantage::cli {
 
@@ -15,16 +21,33 @@ struct RunFlags {
   std::string mode;    ///< override; empty = the scenario's
   std::string method;  ///< override; empty = the scenario's
   std::string out = "out/run";
-  std::optional<int> domain;  ///< default: derived from the launcher's pid (printed)
+  std::optional<int> domain;  ///< default: a free one (lock_free_domain), printed
+  std::string run_id;         ///< default: a new one (new_run_id), printed
   std::string profile;        ///< Fast DDS profile file; empty = built-in localhost-only
   std::optional<double> plan_budget;
   bool quiet = false;  ///< no per-step progress lines
   bool realtime = false;  ///< pace by the wall clock (passed to every process)
+  bool strict = false;  ///< any lost process fails the run (exit_code::strict_loss)
   LogLevel log_level = LogLevel::info;  ///< passed to every process
 };
 
-/// Returns the exit code (vantage/app/command_line.hpp: ok, failed when a process failed,
-/// interrupted); throws ScenarioError or std::invalid_argument on bad input.
+/// Returns the exit code (vantage/app/command_line.hpp): ok when the world completed the
+/// record (robots lost on the way are named in the summary), the code of the process that
+/// ended the run otherwise (failed when it crashed), strict_loss under --strict,
+/// interrupted; throws ScenarioError or std::invalid_argument on bad input.
 int run_distributed(const RunFlags& flags);
+
+/// A robot that left the run before its end, as the record shows it: absent from the last
+/// line, present in an earlier one. `step` is the step at which it was lost: the step of its
+/// last line when it applied no turn rate there (it died during that step), else the next;
+/// 0 for a robot in no line (it never took part).
+struct LostRobot {
+  std::string id;
+  int step = 0;
+};
+[[nodiscard]] std::vector<LostRobot> lost_robots(const Scenario& scenario, const std::vector<RecordLine>& record);
+
+/// Bearings that were fused at a later step than they were taken at (real time only).
+[[nodiscard]] std::uint64_t late_bearings(const std::vector<RecordLine>& record);
 
 }  // namespace vantage::cli

@@ -14,7 +14,8 @@ namespace vantage {
 [[nodiscard]] std::string render_svg_plot(const Scenario& scenario,
                                           const std::vector<RecordLine>& record);
 
-/// Writes render_svg_plot() to `path`; throws std::runtime_error naming the path on failure.
+/// Writes render_svg_plot() to `path`; throws OutputError (vantage/core/output_error.hpp)
+/// naming the path and the reason on failure.
 void write_svg_plot(const Scenario& scenario, const std::vector<RecordLine>& record,
                     const std::string& path);
 

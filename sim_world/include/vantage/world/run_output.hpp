@@ -23,7 +23,8 @@ struct RunOutputs {
 
 /// Writes <dir>/run.jsonl line by line, each flushed (a run that dies leaves the lines of
 /// the steps it completed), and <dir>/plot.svg of every line on finish(). Throws
-/// std::runtime_error naming the path it cannot create or write.
+/// OutputError (vantage/core/output_error.hpp) naming the path it cannot create or write
+/// and why, at the line whose write failed.
 class RunWriter {
  public:
   /// Creates `dir` and truncates run.jsonl.

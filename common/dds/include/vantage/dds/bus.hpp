@@ -74,9 +74,13 @@ template <class T>
 inline constexpr Topic topic_of = TopicOf<T>::value;
 
 /// A remote participant left: removed (it shut down cleanly) or dropped (its lease of 1 s
-/// expired: crashed, killed or cut off). `participant_name` is the name it announced
-/// (BusOptions::participant_name of its Bus). The Bus emits it for every remote participant
-/// of the domain, whatever its partition. (Defined in vantage/core/messages.hpp.)
+/// expired: crashed, killed or cut off). `participant_name` is its name
+/// (BusOptions::participant_name of its Bus). With a run id (BusOptions::run_id) the Bus
+/// emits it only for participants of the same run, by their names without the run id;
+/// without one, for every remote participant of the domain, whatever its partition. Either
+/// way only when the last remote participant of that name leaves (a second process of the
+/// same name that comes and goes is not the loss of the first). (Defined in
+/// vantage/core/messages.hpp.)
 using vantage::PeerLost;
 
 /// What Bus::wait delivers (vantage/core/messages.hpp). Every message has passed validate()
@@ -92,11 +96,19 @@ struct BusOptions {
   /// source: a Bus asking for a file with other contents than an earlier Bus of the same
   /// process throws.
   std::string profile_file;
-  /// Name announced to the other participants (and reported in their PeerLost).
-  /// Empty: "vantage-<pid>".
+  /// Name announced to the other participants (and reported in their PeerLost), followed
+  /// by "@<run_id>" when there is a run id. Empty: "vantage-<pid>".
   std::string participant_name;
-  /// DDS partition of every reader and writer; empty = the default partition. Buses only
-  /// exchange data within the same partition (tests use this for isolation).
+  /// The run this participant is part of (vantage/core/run_id.hpp, docs/protocol.md
+  /// "Runs"). Non-empty: the participant announces "<participant_name>@<run_id>", its
+  /// readers and writers use the run's partition (run_partition(run_id)) unless `partition`
+  /// says otherwise, and peers(), has_peer(), wait_for_peers() and PeerLost see only the
+  /// participants of the same run, by their names without the run id. Empty: no run; every
+  /// remote participant of the domain is seen, by the name it announced.
+  std::string run_id;
+  /// DDS partition of every reader and writer; empty = the run's partition, or the default
+  /// partition without a run id. Buses only exchange data within the same partition (tests
+  /// use this for isolation).
   std::string partition;
   /// Readers created by the constructor (more with subscribe()).
   std::vector<Topic> subscriptions;
@@ -177,15 +189,22 @@ class Bus {
   bool wait_for_readers(Topic topic, std::size_t n, std::chrono::milliseconds timeout);
   /// Wait until matched_writers(topic) >= n (creates the reader first). False on timeout.
   bool wait_for_writers(Topic topic, std::size_t n, std::chrono::milliseconds timeout);
-  /// Wait until at least n remote participants are discovered. False on timeout.
+  /// Wait until at least n remote participants (of the run, see BusOptions::run_id) are
+  /// discovered. False on timeout.
   bool wait_for_peers(std::size_t n, std::chrono::milliseconds timeout);
-  /// Names of the remote participants currently discovered.
+  /// Names of the remote participants (of the run) currently discovered.
   [[nodiscard]] std::vector<std::string> peers() const;
+  /// Whether a remote participant of this name (of the run) is currently discovered.
+  [[nodiscard]] bool has_peer(std::string_view name) const;
+  /// Wait until has_peer(name). False on timeout.
+  bool wait_for_peer(std::string_view name, std::chrono::milliseconds timeout);
 
   /// Samples refused so far (each also logged, see BusOptions::logger).
   [[nodiscard]] RejectCounters rejects() const;
 
+  /// The name announced: "<participant_name>@<run_id>", or the participant name alone.
   [[nodiscard]] const std::string& participant_name() const;
+  [[nodiscard]] const std::string& run_id() const;
   [[nodiscard]] int domain() const;
   /// Where the profiles came from: the file path, or "built-in deploy/profiles/localhost.xml".
   [[nodiscard]] const std::string& profile_source() const;

@@ -11,6 +11,7 @@
 
 #include "vantage/core/log.hpp"
 #include "vantage/core/node.hpp"
+#include "vantage/core/run_id.hpp"
 #include "vantage/core/types.hpp"
 
 namespace vantage::runner {
@@ -19,15 +20,24 @@ namespace vantage::runner {
 struct ProcessFlags {
   std::string scenario;
   int domain = 0;
+  std::string run_id = kDefaultRunId;  ///< the run this process joins (docs/protocol.md, "Runs")
   std::string profile;  ///< Fast DDS XML profile file; empty = built-in localhost-only
   std::string mode;     ///< override of planner.mode
   std::string method;   ///< override of planner.method
   bool realtime = false;  ///< pace steps by the wall clock (step_duration) instead of lockstep
   LogLevel log_level = LogLevel::info;
+  /// World: seconds to wait for every robot to announce itself. Agent, planner: seconds to
+  /// wait for the world of the run to appear.
+  double startup_timeout = 30.0;
+  /// Seconds after joining during which a process looks for another process of its name
+  /// and run (and refuses to start if there is one) before it starts its part.
+  double discovery_window = 0.5;
 };
 
-/// Adds --scenario, --domain, --dds-profile, --mode, --method, --realtime, --log-level.
-void add_process_flags(CLI::App& app, ProcessFlags& flags);
+/// Adds --scenario, --domain, --run-id, --dds-profile, --mode, --method, --realtime,
+/// --log-level, --startup-timeout (its help text: `startup_timeout_help`) and
+/// --discovery-window.
+void add_process_flags(CLI::App& app, ProcessFlags& flags, const std::string& startup_timeout_help);
 
 /// Loads the scenario and applies --mode/--method. Throws ScenarioError or
 /// std::invalid_argument with a message naming the file, key or flag.
@@ -39,10 +49,19 @@ void install_signal_handlers();
 
 enum class Role { agent, planner, world };
 
+/// The loss of a peer this process cannot go on without: its name, and the exit code and
+/// message the process ends with when that peer leaves or its lease expires.
+struct FatalLoss {
+  std::string peer;
+  int exit_code = 1;
+  std::string message;
+};
+
 struct RunOptions {
   Role role = Role::agent;
   std::string participant_name;
   int domain = 0;
+  std::string run_id = kDefaultRunId;
   std::string profile;
   std::vector<std::string> known_robot_ids, known_target_ids;
   Logger logger;      ///< the process's (the Bus logs through it too)
@@ -50,6 +69,16 @@ struct RunOptions {
   /// After the node finishes, keep the participant up this long so reliable samples reach
   /// their readers (a destroyed writer cannot repair losses).
   std::chrono::milliseconds linger{300};
+  /// After joining, look this long for another participant of our name and run before the
+  /// node starts; if there is one, exit with exit_code::run_conflict. Samples that arrive
+  /// meanwhile are kept for the node.
+  std::chrono::milliseconds discovery_window{500};
+  /// Agent, planner: the world of the run must be discovered within this, else the process
+  /// exits with exit_code::no_world. Zero: no such wait (the world itself).
+  std::chrono::milliseconds world_startup_timeout{0};
+  /// Peers whose loss ends the process at once (agent, planner: the world; the world under
+  /// --strict: every agent and the planner), checked before the node sees the PeerLost.
+  std::vector<FatalLoss> fatal_losses;
 };
 
 /// The run options of a process from its flags and scenario (domain, profile, the mission's
@@ -59,9 +88,11 @@ struct RunOptions {
                                      const Scenario& scenario);
 
 /// Runs `node` until it finishes, fails or a signal arrives, with Fast DDS's log routed
-/// through the process's logger. Returns the exit code (vantage/app/command_line.hpp): ok,
-/// failed (the message logged), interrupted. At the end it logs the samples rejected (by
-/// the Bus and by the node), per reason, and the plans that failed.
+/// through the process's logger. Returns the exit code (vantage/app/command_line.hpp): ok;
+/// failed (the node's message logged); run_conflict, no_world or a FatalLoss's code (with
+/// their messages); output_error when the node's record callback threw OutputError;
+/// interrupted. At the end it logs the samples rejected (by the Bus and by the node), per
+/// reason (vantage/app/run_report.hpp), and the plans that failed.
 int run_over_dds(Node& node, const RunOptions& options);
 
 }  // namespace vantage::runner

@@ -1,0 +1,42 @@
+#include "vantage/core/run_id.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <random>
+
+namespace vantage {
+
+std::string run_id_problem(std::string_view run_id) {
+  if (run_id.empty()) return "a run id must not be empty";
+  if (run_id.size() > kMaxRunIdLength)
+    return "a run id has at most " + std::to_string(kMaxRunIdLength) + " characters, got " +
+           std::to_string(run_id.size());
+  for (const char c : run_id) {
+    const bool allowed = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
+                         c == '_' || c == '-';
+    if (!allowed) return "a run id may only hold letters, digits, '.', '_' and '-'";
+  }
+  return {};
+}
+
+std::string new_run_id() {
+  std::random_device entropy;
+  char random[9];
+  std::snprintf(random, sizeof random, "%08x", static_cast<unsigned>(entropy()));
+  return "run-" + std::to_string(::getpid()) + "-" + random;
+}
+
+std::string run_partition(std::string_view run_id) { return "vantage-" + std::string(run_id); }
+
+std::string announced_participant_name(std::string_view name, std::string_view run_id) {
+  return std::string(name) + "@" + std::string(run_id);
+}
+
+ParticipantName split_participant_name(std::string_view announced) {
+  const std::size_t at = announced.rfind('@');
+  if (at == std::string_view::npos) return {std::string(announced), {}};
+  return {std::string(announced.substr(0, at)), std::string(announced.substr(at + 1))};
+}
+
+}  // namespace vantage
