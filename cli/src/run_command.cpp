@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string_view>
 #include <thread>
@@ -270,7 +271,6 @@ bool ends_the_run(int code) {
   switch (code) {
     case app::exit_code::bad_input:
     case app::exit_code::strict_loss:
-    case app::exit_code::world_lost:
     case app::exit_code::output_error:
     case app::exit_code::run_conflict:
     case app::exit_code::no_world: return true;
@@ -286,7 +286,9 @@ bool ends_the_run(int code) {
 ///     world drops it after its lease), unless --strict;
 ///   * the planner likewise: the world decides whether the run can go on without it (today
 ///     it fails the run; with planner failover the agents plan on), unless --strict;
-///   * any process exiting with a code that ends_the_run(): the run fails with that code.
+///   * any process exiting with a code that ends_the_run(): the run fails with that code;
+///   * an agent or the planner that lost the world: the world's own exit follows and says
+///     why; if it does not (a world that hangs), the run fails with world_lost.
 class Supervisor {
  public:
   Supervisor(std::vector<Child> children, bool strict, Logger log)
@@ -302,6 +304,8 @@ class Supervisor {
       }
       if (g_interrupted && !stopping_) stop(app::exit_code::interrupted, "interrupted; stopping every process", true);
       const auto now = std::chrono::steady_clock::now();
+      if (world_lost_ && !world_ended_ && !stopping_ && now > world_lost_->deadline)
+        stop(app::exit_code::world_lost, world_lost_->who + ", and the world did not end; stopping the others");
       if (now > after_world_deadline_ && !stopping_) {
         log_.warn("run: " + still_running() + " still running " + std::to_string(kAfterWorldGrace.count()) +
                   " s after the world ended; stopping them");
@@ -356,12 +360,19 @@ class Supervisor {
       log_.warn("run: " + c.label + " " + ending(c.status) + " after the world ended");
       return;
     }
+    if (code == app::exit_code::world_lost) {
+      // The world's own exit says why (a full disk, a crash), and comes a moment later than
+      // its participant's goodbye; a world that hangs never exits, hence the bound.
+      if (!world_lost_) world_lost_ = WorldLost{c.label + " " + ending(c.status),
+                                                std::chrono::steady_clock::now() + kStopGrace};
+      return;
+    }
     if (ends_the_run(code))
       return stop(code, c.label + " " + ending(c.status) + "; stopping the others");
-    losses_[c.label] = ending(c.status);
     if (strict_)
       return stop(app::exit_code::strict_loss,
                   c.label + " " + ending(c.status) + ": --strict fails the run on any loss; stopping the others");
+    losses_[c.label] = ending(c.status);
     if (c.role == Role::agent)
       log_.warn("run: " + c.label + " " + ending(c.status) +
                 "; the run goes on without its robot (the world drops it when its lease expires)");
@@ -373,8 +384,11 @@ class Supervisor {
   void stop(int rc, const std::string& why, bool interrupted = false) {
     rc_ = rc;
     stopping_ = true;
-    if (interrupted) log_.warn("run: " + why);
-    else log_.error("run: " + why);
+    std::string earlier;  // what was lost before, which is often why the run failed now
+    for (const auto& [label, how] : losses_) earlier += (earlier.empty() ? " (earlier: " : "; ") + label + " " + how;
+    if (!earlier.empty()) earlier += ")";
+    if (interrupted) log_.warn("run: " + why + earlier);
+    else log_.error("run: " + why + earlier);
     signal_all(children_, SIGTERM);
     kill_deadline_ = std::chrono::steady_clock::now() + kStopGrace;
   }
@@ -398,6 +412,11 @@ class Supervisor {
   bool stopping_ = false;
   bool world_ended_ = false;
   std::map<std::string, std::string> losses_;
+  struct WorldLost {
+    std::string who;  ///< the first process that reported it, and how
+    std::chrono::steady_clock::time_point deadline;
+  };
+  std::optional<WorldLost> world_lost_;
   std::chrono::steady_clock::time_point after_world_deadline_ = std::chrono::steady_clock::time_point::max();
   std::chrono::steady_clock::time_point kill_deadline_ = std::chrono::steady_clock::time_point::max();
 };

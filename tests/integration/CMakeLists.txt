@@ -8,7 +8,7 @@ endif()
 # vantage_dds: Bus, profiles and conversion. Own main() (helper modes for the
 # kill -9 peer process), so GTest::gtest rather than gtest_main.
 add_executable(test_dds_bus test_dds_bus.cpp)
-target_link_libraries(test_dds_bus PRIVATE vantage_dds GTest::gtest)
+target_link_libraries(test_dds_bus PRIVATE vantage_dds vantage_cli_lib GTest::gtest)
 target_include_directories(test_dds_bus PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(test_dds_bus PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 vantage_set_warnings(test_dds_bus)
@@ -17,6 +17,7 @@ gtest_discover_tests(test_dds_bus
   PROPERTIES LABELS integration TIMEOUT 60)
 include(${CMAKE_CURRENT_SOURCE_DIR}/runs.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/robustness.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/faults.cmake)
 
 # Exit codes and messages of every executable on command-line errors (no DDS reached).
 add_test(NAME Cli.ExitCodes

@@ -12,9 +12,13 @@
 
 #include <gtest/gtest.h>
 #include <spawn.h>
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <chrono>
 #include <cmath>
@@ -40,6 +44,7 @@
 #include <vector>
 
 #include "sample_messages.hpp"
+#include "vantage/cli/domain_lock.hpp"
 #include "vantage/dds/bus.hpp"
 #include "vantage/dds/convert.hpp"
 #include "vantage/dds/fastdds_log.hpp"
@@ -762,6 +767,118 @@ TEST(BusTest, PeerLostWhenTheOtherProcessIsKilled) {
   ASSERT_TRUE(took) << "no PeerLost for the killed process";
   std::cout << "PeerLost after SIGKILL: " << took->count() << " ms\n";
   EXPECT_LT(took->count(), 3000) << "the 1 s lease should drop it in about 1 s";
+}
+
+// ------------------------------------------------------------------------- run ids
+
+/// Options of a Bus of run `run` (a run id unique to this test process), named `name`.
+BusOptions run_bus(int index, const std::string& run, const std::string& name) {
+  BusOptions options;
+  options.domain = domain_for(index);
+  options.participant_name = name;
+  options.run_id = "t" + std::to_string(::getpid()) + "-" + run;
+  return options;
+}
+
+TEST(BusRunId, SamplesAndPeersStayWithinTheRun) {
+  Bus world(run_bus(9, "x", "world"));
+  Bus agent(run_bus(9, "x", "agent/r1"));
+  Bus other(run_bus(9, "y", "agent/r1"));
+  EXPECT_EQ(world.participant_name(), "world@t" + std::to_string(::getpid()) + "-x");
+  for (Bus* bus : {&agent, &other}) bus->subscribe(Topic::clock);
+  ASSERT_TRUE(world.wait_for_peer("agent/r1", 10s));
+  world.publish(ClockMsg{3, false, {"r1"}});
+  const auto got = next_message(agent, 10s);
+  ASSERT_TRUE(got && std::holds_alternative<ClockMsg>(*got)) << "the run's own agent gets the clock";
+  EXPECT_EQ(std::get<ClockMsg>(*got).k, 3);
+  // The other run's agent gets nothing (the clock is transient-local: it would get it
+  // whenever it matched) and matches nothing: the partitions differ.
+  EXPECT_FALSE(next_message(other, 1s)) << "a clock crossed into another run";
+  EXPECT_EQ(other.matched_writers(Topic::clock), 0U);
+  EXPECT_EQ(world.peers(), std::vector<std::string>{"agent/r1"}) << "one agent/r1 of our run, by its name alone";
+  EXPECT_FALSE(other.has_peer("world"));
+}
+
+/// Polls `done` every 10 ms up to `timeout`.
+template <class Done>
+bool eventually(Done done, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(10ms);
+  }
+  return true;
+}
+
+TEST(BusRunId, PeerLostOnlyForTheRunAndForTheLastOfAName) {
+  Bus watcher(run_bus(10, "x", "agent/r1"));
+  BusOptions everyone_options = run_bus(10, "x", "everyone");
+  everyone_options.run_id.clear();  // no run: sees every participant by its announced name
+  Bus everyone(everyone_options);
+  auto foreign = std::make_unique<Bus>(run_bus(10, "y", "world"));
+  auto second_world = std::make_unique<Bus>(run_bus(10, "x", "world"));
+  auto world = std::make_unique<Bus>(run_bus(10, "x", "world"));
+  auto marker = std::make_unique<Bus>(run_bus(10, "x", "marker"));
+  const std::string foreign_name = foreign->participant_name();
+  ASSERT_TRUE(watcher.wait_for_peer("marker", 10s));
+  ASSERT_TRUE(watcher.wait_for_peers(3, 10s)) << "world, world, marker";
+  ASSERT_TRUE(everyone.wait_for_peer(foreign_name, 10s));
+  auto worlds = [&] {
+    const auto peers = watcher.peers();
+    return std::count(peers.begin(), peers.end(), "world");
+  };
+  EXPECT_EQ(worlds(), 2);
+  // Gone in this order, each noticed before the next goes: the other run's world, one of
+  // the two worlds of ours, the marker. The first PeerLost the watcher gets must be the
+  // marker's: neither of the two before it is the loss of its world.
+  foreign.reset();
+  ASSERT_TRUE(eventually([&] { return !everyone.has_peer(foreign_name); }, 10s));
+  second_world.reset();
+  ASSERT_TRUE(eventually([&] { return worlds() == 1; }, 10s));
+  marker.reset();
+  Event event;
+  ASSERT_TRUE(watcher.wait(event, 5s)) << "no PeerLost at all";
+  ASSERT_TRUE(std::holds_alternative<PeerLost>(event));
+  EXPECT_EQ(std::get<PeerLost>(event).participant_name, "marker");
+  EXPECT_TRUE(watcher.has_peer("world")) << "one world of the run is still there";
+  world.reset();
+  ASSERT_TRUE(wait_for_peer_lost(watcher, "world", 5s)) << "no PeerLost for the last world of the run";
+}
+
+TEST(BusRunId, ABadRunIdIsRefused) {
+  BusOptions options = run_bus(11, "x", "world");
+  options.run_id = "a@b";
+  EXPECT_THROW(Bus bus(options), std::runtime_error);
+}
+
+/// Whether this process can bind UDP 127.0.0.1:port (without SO_REUSEADDR).
+bool bindable(int port) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  if (fd < 0) return false;
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(static_cast<std::uint16_t>(port));
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  const bool ok = ::bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0;
+  ::close(fd);
+  return ok;
+}
+
+TEST(BusPorts, AParticipantBindsThePortsTheLauncherProbes) {
+  const int domain = domain_for(11);
+  if (vantage::cli::domain_in_use(domain)) GTEST_SKIP() << "domain " << domain << " is in use on this machine";
+  {
+    Bus bus(run_bus(11, "ports", "world"));
+    EXPECT_TRUE(vantage::cli::domain_in_use(domain));
+    // Its participant id is this process's count of participants so far (each process of a
+    // run has one, so 0 there); whichever it is, both of its ports follow the RTPS mapping.
+    int id = -1;
+    for (int p = 0; p < vantage::cli::kParticipantIdsPerDomain && id < 0; ++p)
+      if (!bindable(vantage::cli::metatraffic_unicast_port(domain, p))) id = p;
+    ASSERT_GE(id, 0) << "no discovery port of participant ids 0..31 is bound";
+    EXPECT_FALSE(bindable(vantage::cli::user_unicast_port(domain, id))) << "participant id " << id;
+  }
+  EXPECT_FALSE(vantage::cli::domain_in_use(domain)) << "a participant that is gone frees its domain";
 }
 
 // -------------------------------------------------------------------- helper modes

@@ -1,0 +1,66 @@
+# Fault tests of issue 7 (docs/failures.md): real processes over DDS (built-in
+# localhost-only profile), each test on its own domain 150..179 and with a run id of its
+# own. Each asserts the rule: the run completes with a record `vantage check` accepts, or
+# fails with the documented exit code and a message naming what failed. Detection times
+# are measured by bench/failure_detection.sh, never asserted here.
+#
+#   Run.LauncherAgentKilled[Strict]  SIGKILL to an agent of a `vantage run`: exit 0, the
+#       summary names the robot and its step (--strict: exit 3).
+#   Run.LauncherPlannerKilled        SIGKILL to the planner: exit 0 with an accepted record
+#       (planner failover) or exit 1 naming the planner.
+#   Run.LauncherWorldKilled          SIGKILL to the world: exit 1 naming the world.
+#   Run.WorldKilled / WorldStalled   processes by hand; the world gets SIGKILL / SIGSTOP:
+#       planner and agents exit 4 ("the world was lost").
+#   Run.NoWorld                      a planner and an agent without a world exit 7 after
+#       their --startup-timeout.
+#   Run.SecondWorldRefused           a second world (and agent) of a run id exits 6; the run
+#       goes on; another run id on the domain is isolated.
+#   Run.TwoRunsOneDomain             two vantage runs on one domain, an agent of one killed:
+#       the other's record equals the in-process run.
+#   Run.TwoRunsFreeDomains           two vantage runs without --domain at once: different
+#       free domains, both records equal the in-process run.
+#   Run.RecordDiskFull / PlotDiskFull --out on a tiny tmpfs (root only, skipped otherwise):
+#       exit 5 naming run.jsonl / plot.svg.
+#
+# Included from tests/integration/CMakeLists.txt (after its `if(NOT TARGET vantage_dds)`).
+set(VANTAGE_FT_DIR ${CMAKE_CURRENT_LIST_DIR})
+set(VANTAGE_FT_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
+set(VANTAGE_FT_BIN $<TARGET_FILE_DIR:vantage>)
+set(VANTAGE_FT_KILL_SCENARIO ${VANTAGE_FT_DIR}/scenarios/three-robots-kill.yaml)
+set(VANTAGE_FT_LONG_SCENARIO ${VANTAGE_FT_DIR}/scenarios/default-long.yaml)
+set(VANTAGE_FT_DEFAULT_SCENARIO ${PROJECT_SOURCE_DIR}/scenarios/default.yaml)
+
+function(vantage_fault_test name)
+  add_test(NAME ${name} COMMAND ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS "integration;dds;faults" TIMEOUT 300)
+endfunction()
+
+# launcher_loss.sh <bin> <scenario> <domain> <work> <victim> [run flags]
+vantage_fault_test(Run.LauncherAgentKilled ${VANTAGE_FT_DIR}/launcher_loss.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_KILL_SCENARIO} 150 ${VANTAGE_FT_WORK}/Run.LauncherAgentKilled agent:r3)
+vantage_fault_test(Run.LauncherAgentKilledStrict ${VANTAGE_FT_DIR}/launcher_loss.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_KILL_SCENARIO} 151 ${VANTAGE_FT_WORK}/Run.LauncherAgentKilledStrict agent:r2 --strict)
+vantage_fault_test(Run.LauncherPlannerKilled ${VANTAGE_FT_DIR}/launcher_loss.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_KILL_SCENARIO} 152 ${VANTAGE_FT_WORK}/Run.LauncherPlannerKilled planner)
+vantage_fault_test(Run.LauncherWorldKilled ${VANTAGE_FT_DIR}/launcher_loss.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_KILL_SCENARIO} 153 ${VANTAGE_FT_WORK}/Run.LauncherWorldKilled world)
+# world_lost.sh <bin> <scenario> <domain> <work> <mode> <robots...>
+vantage_fault_test(Run.WorldKilled ${VANTAGE_FT_DIR}/world_lost.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_LONG_SCENARIO} 154 ${VANTAGE_FT_WORK}/Run.WorldKilled killed r1 r2)
+vantage_fault_test(Run.WorldStalled ${VANTAGE_FT_DIR}/world_lost.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_LONG_SCENARIO} 155 ${VANTAGE_FT_WORK}/Run.WorldStalled stalled r1 r2)
+vantage_fault_test(Run.NoWorld ${VANTAGE_FT_DIR}/world_lost.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_DEFAULT_SCENARIO} 156 ${VANTAGE_FT_WORK}/Run.NoWorld absent r1 r2)
+vantage_fault_test(Run.SecondWorldRefused ${VANTAGE_FT_DIR}/run_conflict.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_LONG_SCENARIO} 157 ${VANTAGE_FT_WORK}/Run.SecondWorldRefused r1 r2)
+# two_runs.sh <bin> <scenario> <work> one-domain <domain> <victim> | free-domains
+vantage_fault_test(Run.TwoRunsOneDomain ${VANTAGE_FT_DIR}/two_runs.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_KILL_SCENARIO} ${VANTAGE_FT_WORK}/Run.TwoRunsOneDomain one-domain 158 r3)
+vantage_fault_test(Run.TwoRunsFreeDomains ${VANTAGE_FT_DIR}/two_runs.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_DEFAULT_SCENARIO} ${VANTAGE_FT_WORK}/Run.TwoRunsFreeDomains free-domains)
+# output_full.sh <bin> <scenario> <domain> <work> <record|plot>
+vantage_fault_test(Run.RecordDiskFull ${VANTAGE_FT_DIR}/output_full.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_DEFAULT_SCENARIO} 159 ${VANTAGE_FT_WORK}/Run.RecordDiskFull record)
+vantage_fault_test(Run.PlotDiskFull ${VANTAGE_FT_DIR}/output_full.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_DEFAULT_SCENARIO} 160 ${VANTAGE_FT_WORK}/Run.PlotDiskFull plot)
+set_tests_properties(Run.RecordDiskFull Run.PlotDiskFull PROPERTIES SKIP_REGULAR_EXPRESSION "SKIP: ")
