@@ -151,9 +151,10 @@ std::filesystem::path own_dir() {
 
 class PlannerProcess {
  public:
-  PlannerProcess(const std::filesystem::path& exe, const std::string& scenario, int domain,
+  PlannerProcess(const std::filesystem::path& exe, const std::string& scenario, int domain, const std::string& run_id,
                  const std::string& method) {
-    std::vector<std::string> args{exe.string(), "--scenario", scenario, "--domain", std::to_string(domain)};
+    std::vector<std::string> args{exe.string(), "--scenario", scenario, "--domain", std::to_string(domain),
+                                  "--run-id", run_id};
     if (!method.empty()) {
       args.emplace_back("--method");
       args.push_back(method);
@@ -332,13 +333,16 @@ RunResult run_once(const Flags& flags, const vantage::Scenario& scenario, int ru
 
   // Start the planner first: fork before this process has any DDS thread.
   const auto t_start = Clock::now();
-  PlannerProcess planner(own_dir() / "vantage_planner", flags.scenario, domain, flags.method);
+  // The played world and agents join the planner's run (docs/protocol.md, "Runs").
+  const std::string run_id = "bench-" + std::to_string(::getpid()) + "-" + std::to_string(domain);
+  PlannerProcess planner(own_dir() / "vantage_planner", flags.scenario, domain, run_id, flags.method);
 
   Inbox inbox;
   auto options = [&](std::string name, std::vector<Topic> subs, std::vector<Topic> pubs) {
     BusOptions o;
     o.domain = domain;  // profile_file empty: built-in localhost-only profile
     o.participant_name = std::move(name);
+    o.run_id = run_id;
     o.subscriptions = std::move(subs);
     o.publications = std::move(pubs);
     o.known_robot_ids = ids;

@@ -40,6 +40,8 @@ expect 2 "vantage: unknown flag '--frob'" "$v" --frob
 expect 2 "vantage run: unexpected argument 'extra'" "$v" run --scenario "$scenario" extra
 # Bad values.
 expect 2 "vantage run: --domain: Value 300 not in range 0 to 232" "$v" run --scenario "$scenario" --domain 300
+expect 2 "vantage run: --run-id: a run id must not be empty" "$v" run --scenario "$scenario" --run-id ''
+expect 2 "vantage run: --run-id: a run id has at most 48 characters, got 49" "$v" run --scenario "$scenario" --run-id "$(printf 'r%.0s' $(seq 49))"
 expect 2 "vantage sim: --log-level: loud not in {trace,debug,info,warn,error,off}" "$v" sim --scenario "$scenario" --log-level loud
 expect 2 "vantage plan: Could not convert: --options = two" "$v" plan --scenario "$scenario" --options two
 # Missing required flag or value.
@@ -59,8 +61,13 @@ if [ -x "$bin/vantage_world" ]; then
     expect 2 "$p: unknown flag '--frob'" "$bin/$p" --frob
     expect 2 "$p: --domain: Value 999 not in range 0 to 232" "$bin/$p" --scenario "$scenario" --domain 999
     expect 2 "$p: --log-level: loud not in {trace,debug,info,warn,error,off}" "$bin/$p" --scenario "$scenario" --log-level loud
+    expect 2 "$p: --run-id: a run id may only hold letters, digits, '.', '_' and '-'" "$bin/$p" --scenario "$scenario" --run-id 'a@b'
+    expect 2 "$p: --startup-timeout: must be > 0 and at most 86400 seconds, got 0" "$bin/$p" --scenario "$scenario" --startup-timeout 0
+    expect 2 "$p: --discovery-window: expected a number of seconds, got 'soon'" "$bin/$p" --scenario "$scenario" --discovery-window soon
     expect_stdout "--log-level" "$bin/$p" --help
+    expect_stdout "--run-id" "$bin/$p" --help
   done
+  expect_stdout "--strict" "$bin/vantage_world" --help
   expect 2 "vantage_world: --scenario is required" "$bin/vantage_world"
   expect 2 "vantage_agent: --robot is required" "$bin/vantage_agent" --scenario "$scenario"
   expect 2 "[agent r9] error: --robot: no robot 'r9' in $scenario" "$bin/vantage_agent" --scenario "$scenario" --robot r9

@@ -1,6 +1,8 @@
 #include "vantage/runner/dds_runner.hpp"
 
+#include <cmath>
 #include <csignal>
+#include <functional>
 #include <optional>
 #include <thread>
 
@@ -14,6 +16,27 @@
 
 namespace vantage::runner {
 
+namespace {
+
+/// A duration flag: a number of seconds, > 0 (or >= 0 when zero is allowed), at most a day.
+std::function<std::string(const std::string&)> seconds_check(bool zero_allowed) {
+  return [zero_allowed](const std::string& text) -> std::string {
+    double seconds = 0.0;
+    std::size_t used = 0;
+    try {
+      seconds = std::stod(text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != text.size() || !std::isfinite(seconds)) return "expected a number of seconds, got '" + text + "'";
+    if (seconds < 0.0 || (!zero_allowed && seconds == 0.0) || seconds > 86400.0)
+      return std::string("must be ") + (zero_allowed ? ">= 0" : "> 0") + " and at most 86400 seconds, got " + text;
+    return {};
+  };
+}
+
+}  // namespace
+
 void add_process_flags(CLI::App& app, ProcessFlags& flags, const std::string& startup_timeout_help) {
   app.add_option("--scenario", flags.scenario, "Scenario file (YAML or JSON)")->required();
   app.add_option("--domain", flags.domain,
@@ -26,12 +49,12 @@ void add_process_flags(CLI::App& app, ProcessFlags& flags, const std::string& st
       ->check([](const std::string& id) { return run_id_problem(id); });
   app.add_option("--startup-timeout", flags.startup_timeout, startup_timeout_help)
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(seconds_check(false));
   app.add_option("--discovery-window", flags.discovery_window,
                  "Seconds to look for another process of this name and run before starting (it refuses if "
                  "there is one)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(seconds_check(true));
   app.add_option("--dds-profile", flags.profile,
                  "Fast DDS XML profile file (default: built-in localhost-only profile; "
                  "deploy/profiles/udp-multihost.xml for real hosts). Also VANTAGE_DDS_PROFILE.");
