@@ -189,6 +189,9 @@ void signal_all(std::vector<Child>& children, int sig) {
     if (!c.exited) kill(c.pid, sig);
 }
 
+/// SIGTERM to every child, SIGKILL to those still running kStopGrace later; reaps them all.
+void stop_all(std::vector<Child>& children);
+
 /// The domain of the run, with its lock held for the launcher's lifetime: the one asked
 /// for, or the first free one (docs/protocol.md, "Runs").
 struct DomainChoice {
@@ -298,11 +301,13 @@ class Supervisor {
   int supervise() {
     for (;;) {
       wait_for_output();
+      // Before reaping: a terminal's Ctrl-C reaches the children too, and their exit on it
+      // is no loss.
+      if (g_interrupted && !stopping_) stop(app::exit_code::interrupted, "interrupted; stopping every process", true);
       for (auto& c : children_) {
         pump_child(c);
         reap(c);
       }
-      if (g_interrupted && !stopping_) stop(app::exit_code::interrupted, "interrupted; stopping every process", true);
       const auto now = std::chrono::steady_clock::now();
       if (world_lost_ && !world_ended_ && !stopping_ && now > world_lost_->deadline)
         stop(app::exit_code::world_lost, world_lost_->who + ", and the world did not end; stopping the others");
@@ -421,6 +426,18 @@ class Supervisor {
   std::chrono::steady_clock::time_point kill_deadline_ = std::chrono::steady_clock::time_point::max();
 };
 
+void stop_all(std::vector<Child>& children) {
+  signal_all(children, SIGTERM);
+  const auto deadline = std::chrono::steady_clock::now() + kStopGrace;
+  for (auto& c : children) {
+    while (!c.exited && waitpid(c.pid, &c.status, WNOHANG) != c.pid) {
+      if (std::chrono::steady_clock::now() > deadline) kill(c.pid, SIGKILL);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    c.exited = true;
+  }
+}
+
 /// The summary's account of what degraded (docs/failures.md): robots lost and at which
 /// step, processes lost, samples late and rejected.
 void print_degradation(std::ostream& out, const Scenario& scenario, const std::vector<RecordLine>& record,
@@ -482,8 +499,7 @@ int run_distributed(const RunFlags& flags) {
     }
   } catch (const std::exception& e) {
     log.error(std::string("run: ") + e.what());
-    signal_all(children, SIGTERM);
-    for (auto& c : children) waitpid(c.pid, nullptr, 0);
+    stop_all(children);
     return app::exit_code::failed;
   }
 

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Run.AgentKilled*: one agent process dies (SIGKILL) mid-run; the mission goes on without it.
 #
-# `vantage run` treats a child that dies as a failure, so the processes are started by hand
-# here (world, planner, one agent per robot; all on the given domain, built-in
-# localhost-only profile). Once the world has written a few record lines, the victim agent
+# The processes are started by hand here, as on real robots (world, planner, one agent per
+# robot; all on the given domain, built-in localhost-only profile), so that the test can
+# pause the world or the planner to choose the moment of the kill; the same loss under
+# `vantage run` is Run.LauncherAgentKilled (launcher_loss.sh). Once the world has written a few record lines, the victim agent
 # gets SIGKILL. Designed behaviour (sim_world/src/world_node.cpp): its participant lease
 # (1 s) expires, the world removes it from the live set, logs "robot 'X' lost at step k"
 # and completes the mission with the others; the record lacks it from the step after.
