@@ -23,7 +23,8 @@
 
   The participant lease (1 s, announced every 0.25 s) makes a dead process noticed in about
   1 s; the Bus enforces these two values on every participant whatever the profile says.
-  Writers send a heartbeat every 50 ms so a lost packet is repaired quickly.
+  Writers heartbeat every 1 ms while a sample is unacknowledged and readers answer at once,
+  so a lost packet is repaired in about a millisecond (details with the topic profiles).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -65,7 +66,27 @@
 
     <!-- ===== BEGIN TOPIC PROFILES: identical in every Vantage profile file ===== -->
     <!-- Every endpoint is reliable; max_samples / max_instances 0 = unlimited (the Fast DDS
-         default of 10 instances would cap the number of robots and targets). -->
+         default of 10 instances would cap the number of robots and targets).
+
+         Reliability timing (every writer and reader alike), tuned for lossy links: lockstep
+         waits for every sample, so a lost packet stalls the whole mission until it is
+         repaired. A repair is: the writer's next heartbeat, the reader's NACK, the writer's
+         resend; a writer heartbeats only while some reader has not acknowledged a sample.
+           writer heartbeatPeriod          1 ms (Fast DDS default 3 s; was 50 ms here)
+           writer nackResponseDelay        0    (default 5 ms)
+           writer nackSupressionDuration   0    (the default)
+           reader heartbeatResponseDelay   0    (default 5 ms)
+           reader initialAcknackDelay      5 ms (default 70 ms; repeated until the writer's
+                                                first heartbeat: a faster late-joiner start)
+         So a lost sample is repaired in about a millisecond instead of 60 ms. Measured with
+         deploy/lossy-netns.sh and bench/loss_runs.sh (default scenario, lockstep, 80 steps):
+         the 80 steps take 0.16 s without loss and about 0.5 s at 20 % UDP loss (2 s with the
+         old 50 ms heartbeat); the record is identical. Without loss the extra traffic is one
+         heartbeat and one acknowledgement per sample per reader, sent 1 ms after the sample
+         instead of 50 ms (or never, when the next sample carried a piggybacked heartbeat).
+         Not set: initialHeartbeatDelay (Fast DDS 2.9 parses it but never uses it).
+         Not tunable here: discovery of the endpoints (SEDP) runs on Fast DDS 2.9's
+         compiled-in 1 s heartbeat, so under loss most of a run's extra time is discovery. -->
 
     <!-- robot_description: agent -> planner, world, agents: the latest description of every robot, also for late joiners. -->
     <data_writer profile_name="vantage.robot_description.writer">
@@ -80,7 +101,12 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+      <!-- Reliability timing: see the comment above the first topic profile. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>1000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+        <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
     </data_writer>
     <data_reader profile_name="vantage.robot_description.reader">
       <topic>
@@ -94,6 +120,10 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <times>
+        <initialAcknackDelay><sec>0</sec><nanosec>5000000</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
     </data_reader>
 
     <!-- observations: agent -> planner, world, agents: one sample per robot per step; nothing may be lost.
@@ -113,7 +143,12 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+      <!-- Reliability timing: see the comment above the first topic profile. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>1000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+        <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
     </data_writer>
     <data_reader profile_name="vantage.observations.reader">
       <topic>
@@ -127,6 +162,10 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <times>
+        <initialAcknackDelay><sec>0</sec><nanosec>5000000</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
     </data_reader>
 
     <!-- plan: planner -> agents, world: deep history per robot. -->
@@ -142,7 +181,12 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+      <!-- Reliability timing: see the comment above the first topic profile. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>1000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+        <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
     </data_writer>
     <data_reader profile_name="vantage.plan.reader">
       <topic>
@@ -156,6 +200,10 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <times>
+        <initialAcknackDelay><sec>0</sec><nanosec>5000000</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
     </data_reader>
 
     <!-- targets: planner (or agents) -> world, agents: the latest fused state per source, also for late joiners. -->
@@ -171,7 +219,12 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+      <!-- Reliability timing: see the comment above the first topic profile. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>1000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+        <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
     </data_writer>
     <data_reader profile_name="vantage.targets.reader">
       <topic>
@@ -185,6 +238,10 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <times>
+        <initialAcknackDelay><sec>0</sec><nanosec>5000000</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
     </data_reader>
 
     <!-- clock: world -> all: the latest tick, also for late joiners. -->
@@ -200,7 +257,12 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+      <!-- Reliability timing: see the comment above the first topic profile. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>1000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+        <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
     </data_writer>
     <data_reader profile_name="vantage.clock.reader">
       <topic>
@@ -214,6 +276,10 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <times>
+        <initialAcknackDelay><sec>0</sec><nanosec>5000000</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
     </data_reader>
 
     <!-- truth: world -> agents (simulation only): one instance per target, also for late joiners. -->
@@ -229,7 +295,12 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+      <!-- Reliability timing: see the comment above the first topic profile. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>1000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+        <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
     </data_writer>
     <data_reader profile_name="vantage.truth.reader">
       <topic>
@@ -243,6 +314,10 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <times>
+        <initialAcknackDelay><sec>0</sec><nanosec>5000000</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
     </data_reader>
 
     <!-- done: agent -> world: one sample per robot per step; nothing may be lost. -->
@@ -258,7 +333,12 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+      <!-- Reliability timing: see the comment above the first topic profile. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>1000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+        <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
     </data_writer>
     <data_reader profile_name="vantage.done.reader">
       <topic>
@@ -272,6 +352,10 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <times>
+        <initialAcknackDelay><sec>0</sec><nanosec>5000000</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
     </data_reader>
 
     <!-- ===== END TOPIC PROFILES ===== -->

@@ -16,3 +16,4 @@ gtest_discover_tests(test_dds_bus
   PROPERTIES LABELS integration TIMEOUT 60)
 include(${CMAKE_CURRENT_SOURCE_DIR}/runs.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/robustness.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/loss.cmake)

@@ -635,7 +635,11 @@ TEST(Profiles, TopicQosComesFromTheProfiles) {
     const fdds::DataReaderQos r = reader_qos(*subscriber, topic);
     EXPECT_EQ(w.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS) << to_string(topic);
     EXPECT_EQ(r.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS) << to_string(topic);
-    EXPECT_EQ(w.reliable_writer_qos().times.heartbeatPeriod, eprosima::fastrtps::Duration_t(0, 50000000));
+    // Fast repair of lost packets (deploy/profiles/localhost.xml, "Reliability timing").
+    EXPECT_EQ(w.reliable_writer_qos().times.heartbeatPeriod, eprosima::fastrtps::Duration_t(0, 1000000));
+    EXPECT_EQ(w.reliable_writer_qos().times.nackResponseDelay, eprosima::fastrtps::Duration_t(0, 0));
+    EXPECT_EQ(r.reliable_reader_qos().times.heartbeatResponseDelay, eprosima::fastrtps::Duration_t(0, 0));
+    EXPECT_EQ(r.reliable_reader_qos().times.initialAcknackDelay, eprosima::fastrtps::Duration_t(0, 5000000));
     EXPECT_EQ(w.resource_limits().max_instances, 0) << to_string(topic);
     EXPECT_EQ(w.durability().kind, r.durability().kind) << to_string(topic);
     // Every topic is transient-local: a sample written before a reader matched (a late

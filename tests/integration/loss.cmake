@@ -1,0 +1,35 @@
+# Packet-loss tests (label `netns`): each makes a network namespace of its own with an
+# nftables rule that drops a share of the UDP packets at random (deploy/lossy-netns.sh).
+# They need root and nftables; elsewhere they are reported as skipped (exit 77).
+#
+#   LossHarness.DropsUdpAndCleansUp  the harness: counters right, exit status passed on,
+#       only lo inside, the namespace removed afterwards.
+#   Run.LockstepUnderLoss     a lockstep `vantage run` of the default scenario at 20 % UDP
+#       loss writes the same record as the in-process run (identity asserted, never time).
+#   Run.LockstepUnderLossDecentralised  the same, decentralised (every agent fuses).
+#
+# Included from tests/integration/CMakeLists.txt (after its `if(NOT TARGET vantage_dds)`
+# guard). Every run is inside its own namespace, so the DDS domain does not need to be unique.
+if(NOT TARGET vantage_dds)
+  return()
+endif()
+
+set(VANTAGE_LOSS_DIR ${CMAKE_CURRENT_LIST_DIR})
+set(VANTAGE_LOSS_HARNESS ${PROJECT_SOURCE_DIR}/deploy/lossy-netns.sh)
+set(VANTAGE_LOSS_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
+
+add_test(NAME LossHarness.DropsUdpAndCleansUp
+  COMMAND ${VANTAGE_LOSS_DIR}/lossy_netns_harness.sh ${VANTAGE_LOSS_HARNESS}
+          ${VANTAGE_LOSS_WORK}/LossHarness.DropsUdpAndCleansUp)
+add_test(NAME Run.LockstepUnderLoss
+  COMMAND ${VANTAGE_LOSS_DIR}/lossy_run.sh $<TARGET_FILE_DIR:vantage> ${VANTAGE_LOSS_HARNESS} 20
+          ${PROJECT_SOURCE_DIR}/scenarios/default.yaml ${VANTAGE_LOSS_WORK}/Run.LockstepUnderLoss)
+add_test(NAME Run.LockstepUnderLossDecentralised
+  COMMAND ${VANTAGE_LOSS_DIR}/lossy_run.sh $<TARGET_FILE_DIR:vantage> ${VANTAGE_LOSS_HARNESS} 20
+          ${PROJECT_SOURCE_DIR}/scenarios/default.yaml ${VANTAGE_LOSS_WORK}/Run.LockstepUnderLossDecentralised
+          --mode decentralised)
+
+set_tests_properties(LossHarness.DropsUdpAndCleansUp PROPERTIES
+  LABELS "integration;netns" TIMEOUT 60 SKIP_RETURN_CODE 77)
+set_tests_properties(Run.LockstepUnderLoss Run.LockstepUnderLossDecentralised PROPERTIES
+  LABELS "integration;dds;netns" TIMEOUT 300 SKIP_RETURN_CODE 77)
