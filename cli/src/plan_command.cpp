@@ -1,6 +1,7 @@
 #include "vantage/cli/plan_command.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -26,9 +27,24 @@ void apply_overrides(Scenario& scenario, const PlannerOverrides& o) {
       throw std::invalid_argument("--lookahead: must be >= 1, got " + std::to_string(*o.lookahead));
     scenario.planner.lookahead = *o.lookahead;
   }
+  // The overridden scenario must keep the loader's bounds (docs/scenario.md), which depend
+  // on these values (sequences per robot, the information and distance budgets).
+  if (o.options || o.lookahead) {
+    if (const auto problems = validate_scenario(scenario); !problems.empty()) {
+      throw std::invalid_argument("--options / --lookahead: " + problems.front());
+    }
+  }
 }
 
 std::string plan_json(const Scenario& scenario, const PlanningProblem& problem, const PlanResult& result) {
+  // JSON has no NaN or infinity: nlohmann would write null next to status "optimal".
+  if (!std::isfinite(result.objective) || !std::isfinite(result.tiebreak)) {
+    throw std::runtime_error("plan: the objective of the plan is not finite (objective " +
+                             std::to_string(result.objective) + ", tiebreak " +
+                             std::to_string(result.tiebreak) +
+                             "): the information lost its precision; see the bounds in "
+                             "docs/scenario.md");
+  }
   nlohmann::ordered_json j;
   j["objective"] = result.objective;
   j["tiebreak"] = result.tiebreak;

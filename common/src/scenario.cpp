@@ -1,31 +1,37 @@
-// Scenario files (SPEC §7): parsing with yaml-cpp, schema and semantic validation.
+// Scenario files (docs/scenario.md): parsing with yaml-cpp, schema and semantic validation.
 //
 // How it works. Parsing is done in two passes over one data structure:
 //   1. `Reader` walks the YAML tree along the schema and fills a raw `Scenario`. It reports
 //      *structural* problems (not a map, unknown / duplicate / missing key, wrong type, a
 //      number that is not a number) and remembers, for every key path it visits, the line
 //      it was found on. A key path with a structural problem is marked "bad".
-//   2. `check_semantics` checks the value constraints (finite, > 0, unique ids, symmetric
-//      and positive-definite information, ...) on the filled `Scenario`. It is the very same
-//      function `validate_scenario` runs on in-memory scenarios, so the two can never
-//      disagree. Problems on (or inside, or around) a bad key path are dropped: the value
+//   2. `SemanticChecker` checks the value constraints (finite, > 0, unique ids, symmetric
+//      and positive-definite information, and the bounds of scenario_bounds: counts, id
+//      lengths, coordinates, the information budget, ...) on the filled `Scenario`. It is
+//      the very same check `validate_scenario` runs on in-memory scenarios, so the two can
+//      never disagree. Problems on (or inside, or around) a bad key path are dropped: the value
 //      there is only a placeholder and the structural problem already explains it.
 // All problems of both passes are collected, sorted by line, and thrown together.
 //
-// Choices where SPEC §7 is silent (also documented in scenarios/README.md):
+// Choices where the paper is silent (also documented in docs/scenario.md):
 //   - Numbers must be plain YAML scalars; a quoted "1.0" is a string, and so are booleans.
 //     Integer keys accept only decimal integer literals (3, -2, +4); 3.0 and 1e3 are refused.
 //   - `.nan`, `.inf`, `-.inf` (YAML) and NaN / Infinity / -Infinity (what Python's json
 //     module writes) are read as numbers and then refused as "must be finite".
 //   - A YAML mapping key given twice is an error (yaml-cpp would silently keep the first).
-//   - Ids may be any non-empty scalar (`id: 1` is the id "1").
+//   - Ids may be any non-empty scalar (`id: 1` is the id "1") of at most 64 bytes.
 //   - The heading is wrapped into (-pi, pi] on load; `validate_scenario` on an in-memory
 //     scenario refuses a heading outside that interval (the documented invariant of Pose).
 //   - The information matrix is checked for symmetry on the values as written, then stored
 //     exactly symmetric with the upper off-diagonal entry [0][1] in both places.
+//   - Ids and the name must not hold control characters; messages show any text they quote
+//     with control characters replaced by '?', so nothing a file holds reaches a terminal.
+//   - The documents are counted with a YAML::EventHandler rather than YAML::LoadAll, which
+//     never returns on some malformed input (see DocumentCounter).
 
 #include "vantage/core/scenario.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -34,6 +40,8 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -74,6 +82,34 @@ std::string fmt(double value) {
   std::array<char, 64> buffer{};
   const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
   return std::string(buffer.data(), result.ptr);
+}
+
+/// A derived value for a message, to 3 significant digits ("2e+151", "1.08e+07").
+std::string fmt_short(double value) {
+  std::array<char, 32> buffer{};
+  std::snprintf(buffer.data(), buffer.size(), "%.3g", value);
+  return buffer.data();
+}
+
+/// A derived bound for a message, to 3 significant digits, rounded so that the bound as
+/// written still satisfies it: up for a lower bound (`at_least`), down for an upper bound.
+std::string fmt_bound(double bound, bool at_least) {
+  const std::string text = fmt_short(bound * (at_least ? 1.01 : 0.99));  // %.3g errs <= 0.5 %
+  const double written = std::strtod(text.c_str(), nullptr);
+  return (at_least ? written >= bound : written <= bound) ? text : fmt(bound);
+}
+
+bool is_control(char c) {
+  const auto byte = static_cast<unsigned char>(c);
+  return byte < 0x20 || byte == 0x7f;
+}
+
+/// `text` fit for a message: control characters as '?', cut after `max_bytes` bytes.
+std::string shown(const std::string& text, std::size_t max_bytes = scenario_bounds::kMaxIdLength) {
+  std::string out = text.substr(0, max_bytes);
+  std::replace_if(out.begin(), out.end(), is_control, '?');
+  if (text.size() > out.size()) out += "...";
+  return out;
 }
 
 std::string join(const std::vector<std::string_view>& items, std::string_view separator) {
@@ -124,44 +160,95 @@ class SemanticChecker {
   explicit SemanticChecker(std::vector<Problem>& out) : out_(out) {}
 
   void check(const Scenario& s) {
-    at_least("steps", s.steps, 1);
-    positive("step_duration", s.step_duration);
-    at_least("substeps", s.substeps, 1);
+    using namespace scenario_bounds;
+    printable("name", s.name);
+    const bool steps_ok = count("steps", s.steps, 1, kMaxSteps, "one record line per step");
+    const bool duration_ok = positive("step_duration", s.step_duration);
+    count("substeps", s.substeps, 1, kMaxSubsteps, "Euler substeps per step");
     non_negative("no_go_radius", s.no_go_radius);
 
-    at_least("planner.lookahead", s.planner.lookahead, 1);
-    at_least("planner.turn_rate_options", s.planner.turn_rate_options, 1);
-    at_least("planner.max_step_multiplier", s.planner.max_step_multiplier, 1);
+    const PlannerSettings& planner = s.planner;
+    const bool lookahead_ok =
+        count("planner.lookahead", planner.lookahead, 1, kMaxLookahead, "prediction steps");
+    const bool options_ok = count("planner.turn_rate_options", planner.turn_rate_options, 1,
+                                  kMaxTurnRateOptions, "turn rates per step");
+    const bool multiplier_ok = count("planner.max_step_multiplier", planner.max_step_multiplier,
+                                     1, kMaxStepMultiplier, "step multipliers searched in turn");
+    if (lookahead_ok && options_ok) {
+      const double sequences = std::pow(static_cast<double>(planner.turn_rate_options),
+                                        planner.lookahead);
+      if (sequences > kMaxSequencesPerRobot) {
+        add("planner.lookahead",
+            "turn_rate_options^lookahead = " + std::to_string(planner.turn_rate_options) + "^" +
+                std::to_string(planner.lookahead) + " = " + fmt(sequences) +
+                " control sequences per robot, more than the " + fmt(kMaxSequencesPerRobot) +
+                " the planner enumerates; lower planner.lookahead or planner.turn_rate_options");
+      }
+    }
 
     if (s.robots.empty()) add("robots", "must not be empty: a scenario needs at least one robot");
+    const bool robots_ok = list_length("robots", s.robots.size());
+    // Bearings one robot adds to one target's information: one per step, plus the planner's
+    // prediction over its horizon (docs/scenario.md, bounds).
+    const bool bearings_known = steps_ok && lookahead_ok && robots_ok;
+    const double bearings_per_robot = static_cast<double>(s.steps) + planner.lookahead;
+    // Steps a robot's motion covers: the mission and the longest horizon the planner predicts.
+    const bool reach_known = steps_ok && duration_ok && lookahead_ok && multiplier_ok;
+    const double steps_travelled =
+        static_cast<double>(s.steps) +
+        static_cast<double>(planner.lookahead) * planner.max_step_multiplier;
     std::map<std::string, std::size_t> robot_ids;
     for (std::size_t i = 0; i < s.robots.size(); ++i) {
       const RobotSpec& r = s.robots[i];
       const std::string p = element_key("robots", i);
       unique_id(p, "robot", r.id, i, robot_ids, "robots");
-      finite(element_key(p + ".pose", 0), r.pose.x);
-      finite(element_key(p + ".pose", 1), r.pose.y);
+      coordinate(element_key(p + ".pose", 0), r.pose.x);
+      coordinate(element_key(p + ".pose", 1), r.pose.y);
       if (finite(element_key(p + ".pose", 2), r.pose.phi) && !(r.pose.phi > -kPi && r.pose.phi <= kPi)) {
         add(element_key(p + ".pose", 2), "heading must be in (-pi, pi], got " + fmt(r.pose.phi));
       }
-      positive(p + ".speed", r.speed);
+      if (positive(p + ".speed", r.speed) && reach_known) {
+        const double seconds = s.step_duration * steps_travelled;
+        const double max_speed = kMaxCoordinate / seconds;
+        if (!(r.speed <= max_speed)) {
+          add(p + ".speed", "must be <= " + fmt_bound(max_speed, false) +
+                                " so that the farthest the robot can travel, speed * step_duration"
+                                " * (steps + lookahead * max_step_multiplier) = speed * " +
+                                fmt_short(seconds) + " s, stays within " + fmt(kMaxCoordinate) +
+                                " m; got " + fmt(r.speed));
+        }
+      }
       non_negative(p + ".max_turn_rate", r.max_turn_rate);
       if (finite(p + ".sensor.fov", r.sensor.fov) && !(r.sensor.fov > 0.0 && r.sensor.fov <= kTwoPi)) {
         add(p + ".sensor.fov", "must be in (0, 2*pi] (full angular width in radians), got " + fmt(r.sensor.fov));
       }
       positive(p + ".sensor.range", r.sensor.range);
-      positive(p + ".sensor.bearing_sigma", r.sensor.bearing_sigma);
+      if (positive(p + ".sensor.bearing_sigma", r.sensor.bearing_sigma) && bearings_known) {
+        const double robots = static_cast<double>(s.robots.size());
+        const double min_sigma =
+            std::sqrt(2.0 * robots * bearings_per_robot / kMaxInformation) / kMinBearingDistance;
+        if (!(r.sensor.bearing_sigma >= min_sigma)) {
+          add(p + ".sensor.bearing_sigma",
+              "must be >= " + fmt_bound(min_sigma, true) + ": with " + std::to_string(s.robots.size()) +
+                  " robots, each adding steps + lookahead = " + fmt(bearings_per_robot) +
+                  " bearings to a target, each bearing up to 1/(sigma^2 r^2) with r >= " +
+                  fmt(kMinBearingDistance) + " m, the information could pass " +
+                  fmt(kMaxInformation) + " and the objective overflow; got " +
+                  fmt(r.sensor.bearing_sigma));
+        }
+      }
     }
 
     if (s.targets.empty()) add("targets", "must not be empty: a scenario needs at least one target");
+    list_length("targets", s.targets.size());
     std::map<std::string, std::size_t> target_ids;
     for (std::size_t i = 0; i < s.targets.size(); ++i) {
       const TargetSpec& t = s.targets[i];
       const std::string p = element_key("targets", i);
       unique_id(p, "target", t.id, i, target_ids, "targets");
       for (int c = 0; c < 2; ++c) {
-        finite(element_key(p + ".position", static_cast<std::size_t>(c)), t.position(c));
-        finite(element_key(p + ".estimate", static_cast<std::size_t>(c)), t.estimate(c));
+        coordinate(element_key(p + ".position", static_cast<std::size_t>(c)), t.position(c));
+        coordinate(element_key(p + ".estimate", static_cast<std::size_t>(c)), t.estimate(c));
       }
       information(p + ".information", t.information);
     }
@@ -178,18 +265,57 @@ class SemanticChecker {
     return false;
   }
 
-  void positive(const std::string& key, double value) {
-    if (finite(key, value) && !(value > 0.0)) add(key, "must be > 0, got " + fmt(value));
+  bool positive(const std::string& key, double value) {
+    if (!finite(key, value)) return false;
+    if (value > 0.0) return true;
+    add(key, "must be > 0, got " + fmt(value));
+    return false;
   }
 
   void non_negative(const std::string& key, double value) {
     if (finite(key, value) && !(value >= 0.0)) add(key, "must be >= 0, got " + fmt(value));
   }
 
-  void at_least(const std::string& key, int value, int minimum) {
+  /// A coordinate [m]: finite and within +-kMaxCoordinate.
+  void coordinate(const std::string& key, double value) {
+    constexpr double bound = scenario_bounds::kMaxCoordinate;
+    if (finite(key, value) && !(std::abs(value) <= bound)) {
+      add(key, "must be within [-" + fmt(bound) + ", " + fmt(bound) + "] m, got " + fmt(value));
+    }
+  }
+
+  /// A count in [minimum, maximum]; `what` says what it counts, for the upper bound.
+  bool count(const std::string& key, int value, int minimum, int maximum, std::string_view what) {
     if (value < minimum) {
       add(key, "must be >= " + std::to_string(minimum) + ", got " + std::to_string(value));
+      return false;
     }
+    if (value > maximum) {
+      add(key, "must be <= " + std::to_string(maximum) + " (" + std::string(what) +
+                   "; docs/scenario.md), got " + std::to_string(value));
+      return false;
+    }
+    return true;
+  }
+
+  bool list_length(const std::string& key, std::size_t length) {
+    if (length <= scenario_bounds::kMaxListLength) return true;
+    add(key, "must have at most " + std::to_string(scenario_bounds::kMaxListLength) +
+                 " entries (the longest sequence a DDS sample carries), got " +
+                 std::to_string(length));
+    return false;
+  }
+
+  /// Refuses control characters (bytes < 0x20 and 0x7f): ids and names end up in logs,
+  /// records and on the wire. Returns false if there are any.
+  bool printable(const std::string& key, const std::string& text) {
+    const auto bad = std::find_if(text.begin(), text.end(), is_control);
+    if (bad == text.end()) return true;
+    std::array<char, 8> hex{};
+    std::snprintf(hex.data(), hex.size(), "0x%02x", static_cast<unsigned>(static_cast<unsigned char>(*bad)));
+    add(key, "must not contain control characters, got byte " + std::string(hex.data()) +
+                 " at offset " + std::to_string(bad - text.begin()) + " in '" + shown(text) + "'");
+    return false;
   }
 
   void unique_id(const std::string& path, std::string_view what, const std::string& id,
@@ -200,6 +326,13 @@ class SemanticChecker {
       add(key, "must not be empty");
       return;
     }
+    if (id.size() > scenario_bounds::kMaxIdLength) {
+      add(key, "must be at most " + std::to_string(scenario_bounds::kMaxIdLength) +
+                   " bytes (the longest id the DDS bus accepts), got " + std::to_string(id.size()) +
+                   " bytes: '" + shown(id) + "'");
+      return;
+    }
+    if (!printable(key, id)) return;
     const auto [it, inserted] = seen.emplace(id, index);
     if (!inserted) {
       add(key, "duplicate " + std::string(what) + " id '" + id + "' (already used by " +
@@ -208,32 +341,51 @@ class SemanticChecker {
   }
 
   void information(const std::string& key, const Eigen::Matrix2d& m) {
-    bool all_finite = true;
+    // Half of the information budget of a mission is the prior's (scenario_bounds).
+    constexpr double max_entry = 0.5 * scenario_bounds::kMaxInformation;
+    bool all_bounded = true;
     for (int r = 0; r < 2; ++r) {
       for (int c = 0; c < 2; ++c) {
-        all_finite = finite(element_key(element_key(key, static_cast<std::size_t>(r)),
-                                        static_cast<std::size_t>(c)),
-                            m(r, c)) &&
-                     all_finite;
+        const std::string entry =
+            element_key(element_key(key, static_cast<std::size_t>(r)), static_cast<std::size_t>(c));
+        const double value = m(r, c);
+        if (!finite(entry, value)) {
+          all_bounded = false;
+        } else if (!(std::abs(value) <= max_entry)) {
+          add(entry, "must be within [-" + fmt(max_entry) + ", " + fmt(max_entry) +
+                         "] (half the " + fmt(scenario_bounds::kMaxInformation) +
+                         " bound on the information a mission can reach, so that the objective "
+                         "stays finite), got " + fmt(value));
+          all_bounded = false;
+        }
       }
     }
-    if (!all_finite) return;
+    if (!all_bounded) return;
     const double a = m(0, 0);
     const double b = m(0, 1);
     const double c = m(1, 0);
     const double d = m(1, 1);
-    const std::string shown =
+    const std::string written =
         "[[" + fmt(a) + ", " + fmt(b) + "], [" + fmt(c) + ", " + fmt(d) + "]]";
     const double tolerance = 1e-9 * std::max({1.0, std::abs(b), std::abs(c)});
     if (!(std::abs(b - c) <= tolerance)) {
       add(key, "must be symmetric (|[0][1] - [1][0]| <= 1e-9 * max(1, |[0][1]|, |[1][0]|)), got " +
-                   shown);
+                   written);
       return;
     }
     const double det = a * d - b * b;
     if (!(a > 0.0 && det > 0.0)) {
-      add(key, "must be positive definite ([0][0] > 0 and determinant > 0), got " + shown +
+      add(key, "must be positive definite ([0][0] > 0 and determinant > 0), got " + written +
                    " with determinant " + fmt(det));
+      return;
+    }
+    // trace(I^-1), the prior covariance trace, exactly as the trace_cov objective computes it.
+    const double covariance_trace = (a + d) / det;
+    if (!(covariance_trace <= scenario_bounds::kMaxInformation)) {
+      add(key, "prior covariance trace (a + d) / (a d - b^2) = " + fmt_short(covariance_trace) +
+                   " must be <= " + fmt(scenario_bounds::kMaxInformation) +
+                   " (a prior standard deviation below 1e75 m), or the trace_cov objective is "
+                   "infinite; got " + written);
     }
   }
 
@@ -385,7 +537,7 @@ class Reader {
     }
     std::string text = node.Scalar();
     if (text.size() > 40) text = text.substr(0, 37) + "...";
-    return "'" + text + "'";
+    return "'" + shown(text) + "'";
   }
 
   /// Checks that `node` is a mapping with only `allowed` keys, each once.
@@ -414,7 +566,8 @@ class Reader {
         continue;
       }
       const std::string& name = key.Scalar();
-      const std::string child = child_key(path, name);
+      // Shown, not raw: an unknown key may hold anything, control characters included.
+      const std::string child = child_key(path, shown(name));
       if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
         std::string message = "unknown key; expected one of: " + join(allowed, ", ");
         std::string_view best;
@@ -558,7 +711,7 @@ class Reader {
     if (!parse(text, out)) {
       std::vector<std::string_view> list(names.begin(), names.end());
       problem(path, line_for_node(path, node),
-              "must be one of: " + join(list, ", ") + "; got '" + text + "'");
+              "must be one of: " + join(list, ", ") + "; got '" + shown(text) + "'");
     }
   }
 
@@ -723,6 +876,56 @@ void read_list(Reader& in, const Fields& top, std::string_view key, std::string_
   }
 }
 
+/// Counts the documents of a YAML text, up to two (all a scenario needs to know), and
+/// where the second one starts.
+///
+/// Why not YAML::LoadAll: in yaml-cpp 0.7 it never returns on a stray ',' outside any
+/// collection ("{...},", a JSON file with one '{' too few): it appends empty documents until
+/// memory runs out (yaml-cpp issue 1040, fixed upstream by pull request 1319 in 2024).
+/// Each HandleNextDocument call does return, so at most two calls cannot hang.
+class DocumentCounter final : public YAML::EventHandler {
+ public:
+  void count(const std::string& text) {
+    std::istringstream stream(text);
+    YAML::Parser parser(stream);
+    while (documents_ < 2 && parser.HandleNextDocument(*this)) {
+    }
+  }
+  [[nodiscard]] int documents() const { return documents_; }
+  [[nodiscard]] const YAML::Mark& second_start() const { return second_start_; }
+
+  void OnDocumentStart(const YAML::Mark&) override { ++documents_; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { node_at(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { node_at(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t, const std::string&) override {
+    node_at(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    node_at(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    node_at(mark);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  /// The second document starts where its first node does (as YAML::Node::Mark says).
+  void node_at(const YAML::Mark& mark) {
+    if (documents_ == 2 && !second_marked_) {
+      second_start_ = mark;
+      second_marked_ = true;
+    }
+  }
+
+  int documents_ = 0;
+  bool second_marked_ = false;
+  YAML::Mark second_start_ = YAML::Mark::null_mark();
+};
+
 std::string default_name(const std::string& source) {
   std::string stem = std::filesystem::path(source).stem().string();
   if (!stem.empty()) return stem;
@@ -758,9 +961,15 @@ ScenarioError::ScenarioError(std::string file, std::vector<std::string> problems
       problems_(std::move(problems)) {}
 
 Scenario parse_scenario(const std::string& text, const std::string& source) {
-  std::vector<YAML::Node> documents;
+  if (text.size() > scenario_bounds::kMaxFileBytes) {
+    fail(source, {Problem{"", 0, "more than " + std::to_string(scenario_bounds::kMaxFileBytes) +
+                                     " bytes; a scenario file is far smaller"}});
+  }
+  YAML::Node document;
+  DocumentCounter counter;
   try {
-    documents = YAML::LoadAll(text);
+    counter.count(text);
+    document = YAML::Load(text);  // the first document only
   } catch (const YAML::Exception& e) {
     std::string message = "YAML syntax error: " + e.msg;
     if (e.mark.column >= 0) message += " (column " + std::to_string(e.mark.column + 1) + ")";
@@ -768,16 +977,17 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   }
 
   const std::vector<std::string_view> top_keys = key_list(kTopKeys);
-  if (documents.empty() || documents.front().IsNull()) {
+  if (counter.documents() == 0 || document.IsNull()) {
     fail(source, {Problem{"", 0, "empty document; expected a map with keys: " + join(top_keys, ", ")}});
   }
-  if (documents.size() > 1) {
-    fail(source, {Problem{"", Reader::line_of(documents[1].Mark()),
-                          "more than one YAML document; a scenario file holds exactly one"}});
+  if (counter.documents() > 1) {
+    fail(source, {Problem{"", Reader::line_of(counter.second_start()),
+                          "more than one YAML document (or text after the end of the first); a "
+                          "scenario file holds exactly one"}});
   }
 
   Reader in;
-  const auto top = in.fields(documents.front(), "", kTopKeys, "a scenario");
+  const auto top = in.fields(document, "", kTopKeys, "a scenario");
   if (!top) fail(source, std::move(in.problems()));
 
   Scenario s;
@@ -833,12 +1043,17 @@ Scenario load_scenario(const std::string& path) {
                                    (error != 0 ? std::generic_category().message(error)
                                                : std::string("cannot open"))});
   }
-  std::ostringstream text;
-  text << in.rdbuf();
+  // Read at most one byte more than a scenario may have: /dev/zero must not read forever.
+  std::string text;
+  std::array<char, 1 << 16> chunk{};
+  while (in && text.size() <= scenario_bounds::kMaxFileBytes) {
+    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+  }
   if (in.bad()) {
     throw ScenarioError(path, {path + ": cannot read scenario file: read error"});
   }
-  return parse_scenario(text.str(), path);
+  return parse_scenario(text, path);
 }
 
 std::vector<std::string> validate_scenario(const Scenario& scenario) {

@@ -1,4 +1,4 @@
-// Scenario files (SPEC §7): the shipped scenarios load, JSON equals YAML, and every kind of
+// Scenario files (docs/scenario.md): the shipped scenarios load, JSON equals YAML, and every kind of
 // bad input is refused naming the file, the line and the exact key path.
 
 #include <gtest/gtest.h>
@@ -655,6 +655,172 @@ TEST(ScenarioErrors, WhatListsEveryProblemUnderTheFile) {
   EXPECT_STREQ(e.what(), "invalid scenario f.yaml:\n  f.yaml:1: a: x\n  f.yaml:2: b: y");
   EXPECT_EQ(e.file(), "f.yaml");
   EXPECT_EQ(e.problems().size(), 2u);
+}
+
+// ------------------------------------------------------------------------------------------
+// Bounds (scenario_bounds, docs/scenario.md): refused before anything runs, naming the key,
+// the value and the bound; the bound itself is accepted.
+
+TEST(ScenarioBounds, StepsAndSubsteps) {
+  expect_single_problem(replace_line(kValid, 3, "steps: 1000001"),
+                        kFile + ":3: steps: must be <= 1000000 (one record line per step; "
+                                "docs/scenario.md), got 1000001");
+  // What used to end in std::bad_alloc.
+  expect_single_problem(replace_line(kValid, 5, "substeps: 1000000000"),
+                        kFile + ":5: substeps: must be <= 1000 (Euler substeps per step; "
+                                "docs/scenario.md), got 1000000000");
+  std::string at_bounds = replace_line(kValid, 3, "steps: 1000000");
+  at_bounds = replace_line(at_bounds, 5, "substeps: 1000");
+  const Scenario s = parse_scenario(at_bounds, kFile);
+  EXPECT_EQ(s.steps, scenario_bounds::kMaxSteps);
+  EXPECT_EQ(s.substeps, scenario_bounds::kMaxSubsteps);
+}
+
+TEST(ScenarioBounds, LookaheadOptionsAndMultiplier) {
+  expect_single_problem(replace_line(kValid, 10, "  lookahead: 65"),
+                        kFile + ":10: planner.lookahead: must be <= 64 (prediction steps; ");
+  expect_single_problem(replace_line(kValid, 11, "  turn_rate_options: 102"),
+                        kFile + ":11: planner.turn_rate_options: must be <= 101 (turn rates per "
+                                "step; docs/scenario.md), got 102");
+  expect_single_problem(replace_line(kValid, 12, "  max_step_multiplier: 101"),
+                        kFile + ":12: planner.max_step_multiplier: must be <= 100 (");
+  // Each within its own bound, but 3^14 = 4782969 sequences per robot > 4e6.
+  expect_single_problem(replace_line(kValid, 10, "  lookahead: 14"),
+                        kFile + ":10: planner.lookahead: turn_rate_options^lookahead = 3^14 = "
+                                "4782969 control sequences per robot, more than the 4e+06");
+  // 3^13 = 1594323 is fine, and so is a long horizon with a single option (1^64 = 1).
+  EXPECT_NO_THROW((void)parse_scenario(replace_line(kValid, 10, "  lookahead: 13"), kFile));
+  std::string single = replace_line(kValid, 10, "  lookahead: 64");
+  single = replace_line(single, 11, "  turn_rate_options: 1");
+  single = replace_line(single, 12, "  max_step_multiplier: 100");
+  EXPECT_NO_THROW((void)parse_scenario(single, kFile));
+  EXPECT_NO_THROW((void)parse_scenario(replace_line(kValid, 11, "  turn_rate_options: 101"), kFile));
+}
+
+TEST(ScenarioBounds, IdsAsTheBusAcceptsThem) {
+  const std::string longest(scenario_bounds::kMaxIdLength, 'r');
+  EXPECT_EQ(parse_scenario(replace_line(kValid, 15, "  - id: " + longest), kFile).robots[0].id,
+            longest);
+  expect_single_problem(replace_line(kValid, 15, "  - id: " + longest + "x"),
+                        kFile + ":15: robots[0].id: must be at most 64 bytes (the longest id the "
+                                "DDS bus accepts), got 65 bytes: '" + longest + "...'");
+  // Control characters, written as YAML escapes; the message shows them as '?'.
+  expect_single_problem(replace_line(kValid, 32, "  - id: \"t\\n1\""),
+                        kFile + ":32: targets[0].id: must not contain control characters, got "
+                                "byte 0x0a at offset 1 in 't?1'");
+  expect_single_problem(replace_line(kValid, 23, "  - id: \"r\\x7f\""),
+                        kFile + ":23: robots[1].id: must not contain control characters, got "
+                                "byte 0x7f at offset 1");
+  expect_single_problem(replace_line(kValid, 36, "  - id: \"\\tt2\""),
+                        kFile + ":36: targets[1].id: must not contain control characters, got "
+                                "byte 0x09 at offset 0");
+  expect_single_problem(replace_line(kValid, 1, "name: \"two\\rlines\""),
+                        kFile + ":1: name: must not contain control characters");
+  // Other bytes (UTF-8, spaces, punctuation) are fine.
+  EXPECT_EQ(parse_scenario(replace_line(kValid, 15, "  - id: \"rover Ω/1\""), kFile).robots[0].id,
+            "rover Ω/1");
+}
+
+TEST(ScenarioBounds, CoordinatesAndHowFarARobotCanGo) {
+  expect_single_problem(replace_line(kValid, 34, "    estimate: [9.0e12, 6.0]"),
+                        kFile + ":34: targets[0].estimate[0]: must be within [-1e+09, 1e+09] m, "
+                                "got 9e+12");
+  expect_single_problem(replace_line(kValid, 24, "    pose: [0.0, -2e9, 0.0]"),
+                        kFile + ":24: robots[1].pose[1]: must be within [-1e+09, 1e+09] m");
+  expect_single_problem(replace_line(kValid, 37, "    position: [1e300, 12.0]"),
+                        kFile + ":37: targets[1].position[0]: must be within");
+  // 80 steps + lookahead 3 * multiplier 4 = 92 s at 1 s per step: at most 1e9 / 92 m/s.
+  expect_single_problem(replace_line(kValid, 17, "    speed: 1e300"),
+                        kFile + ":17: robots[0].speed: must be <= 1.08e+07 so that the farthest "
+                                "the robot can travel, speed * step_duration * (steps + lookahead "
+                                "* max_step_multiplier) = speed * 92 s, stays within 1e+09 m; got "
+                                "1e+300");
+  // The same through a long step instead of a fast robot: both robots.
+  const ScenarioError slow = error_for(replace_line(kValid, 4, "step_duration: 1e12"));
+  ASSERT_EQ(slow.problems().size(), 2u) << slow.what();
+  EXPECT_EQ(slow.problems()[0].rfind(kFile + ":17: robots[0].speed: must be <= 1.08e-05", 0), 0u)
+      << slow.what();
+  EXPECT_EQ(slow.problems()[1].rfind(kFile + ":25: robots[1].speed: must be <= 1.08e-05", 0), 0u)
+      << slow.what();
+  EXPECT_NO_THROW((void)parse_scenario(replace_line(kValid, 17, "    speed: 1.08e7"), kFile));
+}
+
+TEST(ScenarioBounds, BearingSigmaSoSmallTheInformationWouldOverflow) {
+  // What `vantage plan` used to answer with objective null and status "optimal".
+  const ScenarioError e = error_for(replace_line(kValid, 22, "      bearing_sigma: 1e-300"));
+  ASSERT_EQ(e.problems().size(), 1u) << e.what();
+  EXPECT_EQ(e.problems()[0],
+            kFile + ":22: robots[0].sensor.bearing_sigma: must be >= 1.84e-71: with 2 robots, "
+                    "each adding steps + lookahead = 83 bearings to a target, each bearing up to "
+                    "1/(sigma^2 r^2) with r >= 0.001 m, the information could pass 1e+150 and "
+                    "the objective overflow; got 1e-300");
+  // The bound as printed is accepted: sqrt(2 * 2 * 83 / 1e150) / 1e-3 = 1.822e-71.
+  EXPECT_NO_THROW((void)parse_scenario(replace_line(kValid, 22, "      bearing_sigma: 1.84e-71"), kFile));
+  // It grows with the mission: 10^6 steps, sqrt(2 * 2 * 1000003 / 1e150) / 1e-3 = 2.0e-69.
+  const std::string long_mission = replace_line(kValid, 3, "steps: 1000000");
+  expect_single_problem(
+      replace_line(long_mission, 30, "      bearing_sigma: 1e-69"),
+      kFile + ":30: robots[1].sensor.bearing_sigma: must be >= 2.02e-69: with 2 robots, each "
+              "adding steps + lookahead = 1000003 bearings");
+  EXPECT_NO_THROW((void)parse_scenario(replace_line(long_mission, 30, "      bearing_sigma: 1e-68"),
+                                       kFile));
+}
+
+TEST(ScenarioBounds, PriorInformationEntriesAndCovariance) {
+  // What `vantage plan` used to answer with objective null and status "optimal".
+  expect_single_problem(replace_line(kValid, 39, "    information: [[1e308, 1.0], [1.0, 4.0]]"),
+                        kFile + ":39: targets[1].information[0][0]: must be within [-5e+149, "
+                                "5e+149] (half the 1e+150 bound on the information a mission "
+                                "can reach, so that the objective stays finite), got 1e+308");
+  // Both off-diagonal entries.
+  const ScenarioError off = error_for(replace_line(kValid, 35, "    information: [[1.0, -1e200], [-1e200, 4.0]]"));
+  ASSERT_EQ(off.problems().size(), 2u) << off.what();
+  EXPECT_TRUE(contains(off.problems()[0], "targets[0].information[0][1]: must be within")) << off.what();
+  EXPECT_TRUE(contains(off.problems()[1], "targets[0].information[1][0]: must be within")) << off.what();
+  EXPECT_NO_THROW((void)parse_scenario(
+      replace_line(kValid, 39, "    information: [[5e149, 1.0], [1.0, 5e149]]"), kFile));
+  // Positive definite, but so uncertain that trace(I^-1) = (1 + 1e-310) / 1e-310 overflows.
+  expect_single_problem(replace_line(kValid, 39, "    information: [[1.0, 0.0], [0.0, 1e-310]]"),
+                        kFile + ":39: targets[1].information: prior covariance trace (a + d) / "
+                                "(a d - b^2) = inf must be <= 1e+150");
+  // trace(I^-1) = 2 / 1e-151 = 2e151 > 1e150; 2 / 1e-149 is fine.
+  expect_single_problem(replace_line(kValid, 39, "    information: [[1e-151, 0.0], [0.0, 1e-151]]"),
+                        kFile + ":39: targets[1].information: prior covariance trace (a + d) / "
+                                "(a d - b^2) = 2e+151 must be <= 1e+150");
+  EXPECT_NO_THROW((void)parse_scenario(
+      replace_line(kValid, 39, "    information: [[1e-149, 0.0], [0.0, 1e-149]]"), kFile));
+}
+
+TEST(ScenarioBounds, ListLengthsAsTheBusCarriesThem) {
+  std::string robots = "robots:\n";
+  for (std::size_t i = 0; i <= scenario_bounds::kMaxListLength; ++i) {
+    robots += "  - {id: r" + std::to_string(i) +
+              ", pose: [0, 0, 0], speed: 1, max_turn_rate: 0.6, "
+              "sensor: {fov: 3, range: 20, bearing_sigma: 0.05}}\n";
+  }
+  robots.pop_back();  // replace_lines adds the newline
+  expect_single_problem(replace_lines(kValid, 14, 30, robots),
+                        kFile + ":14: robots: must have at most 4096 entries (the longest "
+                                "sequence a DDS sample carries), got 4097");
+}
+
+TEST(ScenarioBounds, InMemoryScenariosGetTheSameBounds) {
+  Scenario s = parse_scenario(kValid, kFile);
+  s.substeps = 1'000'000'000;
+  s.robots[0].id = std::string(100, 'x');
+  s.robots[1].sensor.bearing_sigma = 1e-300;
+  s.targets[1].information(0, 0) = 1e308;
+  const std::vector<std::string> problems = validate_scenario(s);
+  const std::vector<std::string> expected = {
+      "substeps: must be <= 1000",
+      "robots[0].id: must be at most 64 bytes",
+      "robots[1].sensor.bearing_sigma: must be >= ",
+      "targets[1].information[0][0]: must be within",
+  };
+  ASSERT_EQ(problems.size(), expected.size()) << testing::PrintToString(problems);
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(problems[i].rfind(expected[i], 0), 0u) << problems[i];
+  }
 }
 
 // ------------------------------------------------------------------------------------------

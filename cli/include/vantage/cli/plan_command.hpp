@@ -21,7 +21,8 @@ struct PlannerOverrides {
 /// Applies overrides and re-validates; throws std::invalid_argument naming the flag.
 void apply_overrides(Scenario& scenario, const PlannerOverrides& overrides);
 
-/// The SPEC §8 JSON object for a result (one line, no newline).
+/// The SPEC §8 JSON object for a result (one line, no newline). Throws std::runtime_error
+/// when the objective or the tie-break is not finite (JSON cannot say so).
 [[nodiscard]] std::string plan_json(const Scenario& scenario, const PlanningProblem& problem,
                                     const PlanResult& result);
 

@@ -1,0 +1,118 @@
+// `vantage plan` (cli/src/plan_command.cpp) never writes a non-finite objective (JSON would
+// say null next to status "optimal"), and the command-line overrides keep the scenario's
+// bounds (docs/scenario.md).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "vantage/cli/plan_command.hpp"
+#include "vantage/core/filter.hpp"
+#include "vantage/core/scenario.hpp"
+
+namespace vantage::cli {
+namespace {
+
+const std::string kDefault = std::string(VANTAGE_SOURCE_DIR) + "/scenarios/default.yaml";
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
+/// The default scenario with `pattern` replaced by `replacement`, written to a temporary file.
+std::string variant(const std::string& name, const std::string& pattern, const std::string& replacement) {
+  const std::string original = read_text(kDefault);
+  const std::string text = std::regex_replace(original, std::regex(pattern), replacement);
+  EXPECT_NE(text, original) << "no '" << pattern << "' in " << kDefault;
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / ("vantage-plan-" + name + ".yaml");
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+TEST(PlanCommand, NonFiniteObjectiveIsNeverWritten) {
+  const Scenario scenario = load_scenario(kDefault);
+  std::vector<Pose> poses;
+  for (const RobotSpec& r : scenario.robots) poses.push_back(r.pose);
+  const PlanningProblem problem = make_problem(scenario, poses, initial_state(scenario));
+  PlanResult result = make_planner(scenario.planner.mode, scenario.planner.method)
+                          ->plan(problem, Deadline::none());
+  ASSERT_TRUE(result.ok());
+  EXPECT_NO_THROW((void)plan_json(scenario, problem, result));
+  for (const double bad : {std::nan(""), std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity()}) {
+    PlanResult objective = result;
+    objective.objective = bad;
+    EXPECT_THROW((void)plan_json(scenario, problem, objective), std::runtime_error) << bad;
+    PlanResult tiebreak = result;
+    tiebreak.tiebreak = bad;
+    EXPECT_THROW((void)plan_json(scenario, problem, tiebreak), std::runtime_error) << bad;
+  }
+}
+
+TEST(PlanCommand, ScenariosAtTheInformationBoundsPlanFiniteOrFail) {
+  // Accepted scenarios at the edges of the information bounds (the smallest sigma, the
+  // largest and the smallest prior entries), for every objective: either a plan with
+  // finite numbers, or a failure saying why; never JSON null next to status "optimal".
+  const std::string cases[][2] = {
+      {"bearing_sigma: 0.05 ", "bearing_sigma: 1.84e-71 "},
+      {R"(\[\[1\.0, 1\.0\], \[1\.0, 4\.0\]\])", "[[5e149, 1.0], [1.0, 5e149]]"},
+      {R"(\[\[1\.0, 1\.0\], \[1\.0, 4\.0\]\])", "[[1e-149, 0.0], [0.0, 1e-149]]"},
+  };
+  for (const char* objective : {"min_eig", "logdet", "trace_cov"}) {
+    for (const auto& [pattern, replacement] : cases) {
+      SCOPED_TRACE(std::string(objective) + " with " + replacement);
+      const std::string path = variant(objective, pattern, replacement);
+      PlannerOverrides overrides;
+      overrides.objective = objective;
+      try {
+        const auto json = nlohmann::json::parse(run_plan(path, overrides, std::nullopt));
+        ASSERT_TRUE(json["objective"].is_number()) << json.dump();
+        ASSERT_TRUE(json["tiebreak"].is_number()) << json.dump();
+        EXPECT_EQ(json["status"], "optimal");
+      } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
+      }
+      std::filesystem::remove(path);
+    }
+  }
+}
+
+TEST(PlanCommand, OverridesKeepTheScenarioBounds) {
+  PlannerOverrides options;
+  options.options = 102;
+  try {
+    (void)run_plan(kDefault, options, std::nullopt);
+    FAIL() << "--options 102 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("planner.turn_rate_options: must be <= 101"), std::string::npos)
+        << e.what();
+  }
+  PlannerOverrides lookahead;
+  lookahead.lookahead = 20;  // 3^20 sequences per robot
+  try {
+    (void)run_plan(kDefault, lookahead, std::nullopt);
+    FAIL() << "--lookahead 20 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("planner.lookahead: turn_rate_options^lookahead"), std::string::npos)
+        << e.what();
+  }
+  PlannerOverrides fine;
+  fine.options = 101;
+  fine.lookahead = 1;
+  EXPECT_NO_THROW((void)run_plan(kDefault, fine, std::nullopt));
+}
+
+}  // namespace
+}  // namespace vantage::cli
