@@ -82,7 +82,8 @@ for loss in "${losses[@]}"; do
       status=$?
     end=$EPOCHREALTIME
     walls+=("$(awk -v a="$start" -v b="$end" 'BEGIN { print b - a }')")
-    step0=$(awk '/\[world\] step 0\// { print $1; exit }' "$log")
+    # "[world] step 0/80 ..." or "[world] k=  0/80 ...": the world's line of step 0.
+    step0=$(awk '/\[world\] (step |k= *)0\// { print $1; exit }' "$log")
     [[ -n "$step0" ]] && starts+=("$(awk -v a="$start" -v b="$step0" 'BEGIN { print b - a }')")
     if [[ -f "$out.stats" ]]; then
       # shellcheck disable=SC1090

@@ -89,29 +89,29 @@ TEST(PlanCommand, ScenariosAtTheInformationBoundsPlanFiniteOrFail) {
   }
 }
 
+/// The message of the std::invalid_argument `vantage plan` refuses `overrides` with, or "".
+std::string refusal(const PlannerOverrides& overrides) {
+  try {
+    (void)run_plan(kDefault, overrides, std::nullopt);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return {};
+}
+
 TEST(PlanCommand, OverridesKeepTheScenarioBounds) {
   PlannerOverrides options;
   options.options = 102;
-  try {
-    (void)run_plan(kDefault, options, std::nullopt);
-    FAIL() << "--options 102 accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("planner.turn_rate_options: must be <= 101"), std::string::npos)
-        << e.what();
-  }
+  EXPECT_NE(refusal(options).find("planner.turn_rate_options: must be <= 101"), std::string::npos)
+      << refusal(options);
   PlannerOverrides lookahead;
   lookahead.lookahead = 20;  // 3^20 sequences per robot
-  try {
-    (void)run_plan(kDefault, lookahead, std::nullopt);
-    FAIL() << "--lookahead 20 accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("planner.lookahead: turn_rate_options^lookahead"), std::string::npos)
-        << e.what();
-  }
+  EXPECT_NE(refusal(lookahead).find("planner.lookahead: turn_rate_options^lookahead"), std::string::npos)
+      << refusal(lookahead);
   PlannerOverrides fine;
   fine.options = 101;
   fine.lookahead = 1;
-  EXPECT_NO_THROW((void)run_plan(kDefault, fine, std::nullopt));
+  EXPECT_EQ(refusal(fine), "");
 }
 
 }  // namespace

@@ -37,6 +37,7 @@
 #include <thread>
 #include <vector>
 
+#include "vantage/core/scenario.hpp"
 #include "vantage/dds/bus.hpp"
 #include "vantage/dds/convert.hpp"
 #include "vantage/dds/qos.hpp"
@@ -51,6 +52,10 @@ using namespace vantage;
 using namespace vantage::dds;
 namespace fdds = eprosima::fastdds::dds;
 using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
+
+// A scenario the loader accepts is one the bus carries (docs/scenario.md, bounds).
+static_assert(kMaxIdLength == scenario_bounds::kMaxIdLength);
+static_assert(kMaxSequenceLength == scenario_bounds::kMaxListLength);
 
 constexpr double kPi = std::numbers::pi;
 constexpr const char* g_self = "/proc/self/exe";

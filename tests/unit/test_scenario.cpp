@@ -126,6 +126,15 @@ void expect_single_problem(const std::string& text, const std::string& prefix) {
   EXPECT_TRUE(contains(e.what(), prefix)) << e.what();
 }
 
+/// `problems` (of validate_scenario) are exactly as many as `prefixes`, each starting with its own.
+void expect_problems_start_with(const std::vector<std::string>& problems,
+                                const std::vector<std::string>& prefixes) {
+  ASSERT_EQ(problems.size(), prefixes.size()) << testing::PrintToString(problems);
+  for (std::size_t i = 0; i < prefixes.size(); ++i) {
+    EXPECT_EQ(problems[i].rfind(prefixes[i], 0), 0u) << problems[i];
+  }
+}
+
 void expect_same(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(a.name, b.name);
   EXPECT_EQ(a.seed, b.seed);
@@ -810,17 +819,12 @@ TEST(ScenarioBounds, InMemoryScenariosGetTheSameBounds) {
   s.robots[0].id = std::string(100, 'x');
   s.robots[1].sensor.bearing_sigma = 1e-300;
   s.targets[1].information(0, 0) = 1e308;
-  const std::vector<std::string> problems = validate_scenario(s);
-  const std::vector<std::string> expected = {
-      "substeps: must be <= 1000",
-      "robots[0].id: must be at most 64 bytes",
-      "robots[1].sensor.bearing_sigma: must be >= ",
-      "targets[1].information[0][0]: must be within",
-  };
-  ASSERT_EQ(problems.size(), expected.size()) << testing::PrintToString(problems);
-  for (std::size_t i = 0; i < expected.size(); ++i) {
-    EXPECT_EQ(problems[i].rfind(expected[i], 0), 0u) << problems[i];
-  }
+  expect_problems_start_with(validate_scenario(s), {
+                                                     "substeps: must be <= 1000",
+                                                     "robots[0].id: must be at most 64 bytes",
+                                                     "robots[1].sensor.bearing_sigma: must be >= ",
+                                                     "targets[1].information[0][0]: must be within",
+                                                 });
 }
 
 // ------------------------------------------------------------------------------------------
@@ -837,19 +841,15 @@ TEST(ValidateScenario, InMemoryProblemsHaveKeyPathsAndNoFile) {
   s.planner.turn_rate_options = 0;
   s.step_duration = std::nan("");
   const std::vector<std::string> problems = validate_scenario(s);
-  const std::vector<std::string> expected = {
-      "step_duration: must be finite, got nan",
-      "planner.turn_rate_options: must be >= 1, got 0",
-      "robots[0].pose[2]: heading must be in (-pi, pi], got 4",
-      "robots[1].id: duplicate robot id 'r2' (already used by robots[0])",
-      "robots[1].sensor.bearing_sigma: must be > 0, got 0",
-      "targets[0].information: must be symmetric",
-  };
-  ASSERT_EQ(problems.size(), expected.size()) << testing::PrintToString(problems);
-  for (std::size_t i = 0; i < expected.size(); ++i) {
-    EXPECT_EQ(problems[i].rfind(expected[i], 0), 0u) << problems[i];
-    EXPECT_FALSE(contains(problems[i], kFile)) << problems[i];
-  }
+  expect_problems_start_with(problems, {
+                                           "step_duration: must be finite, got nan",
+                                           "planner.turn_rate_options: must be >= 1, got 0",
+                                           "robots[0].pose[2]: heading must be in (-pi, pi], got 4",
+                                           "robots[1].id: duplicate robot id 'r2' (already used by robots[0])",
+                                           "robots[1].sensor.bearing_sigma: must be > 0, got 0",
+                                           "targets[0].information: must be symmetric",
+                                       });
+  for (const std::string& problem : problems) EXPECT_FALSE(contains(problem, kFile)) << problem;
 }
 
 TEST(ValidateScenario, DefaultConstructedScenarioIsInvalid) {

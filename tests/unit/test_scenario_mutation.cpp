@@ -24,6 +24,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -358,29 +359,27 @@ TEST(ScenarioMutation, ProblemCheckRefusesMessagesWithoutFileLineOrKey) {
   EXPECT_NE(check_problem("m.yaml:3: robots[0].id: bad \x01 id", "m.yaml", 10), "");  // control
 }
 
-TEST(ScenarioMutation, DefaultYamlMutantsAreLoadedOrRefusedNamingTheKey) {
-  const std::string original = read_text(std::string(VANTAGE_SOURCE_DIR) + "/scenarios/default.yaml");
+/// Loads `count` mutants of the shipped scenario `file` (with the checks of load_mutants).
+void mutate_shipped(const std::string& file, int count, std::uint64_t seed) {
+  const std::string original = read_text(std::string(VANTAGE_SOURCE_DIR) + "/scenarios/" + file);
   ASSERT_FALSE(original.empty());
-  ASSERT_NO_THROW((void)parse_scenario(original, "default.yaml"));
+  ASSERT_NO_THROW((void)parse_scenario(original, file));
   Tally tally;
-  load_mutants(original, ".yaml", kYamlMutants, 20261207, tally);
-  EXPECT_EQ(tally.accepted + tally.refused, kYamlMutants);
+  load_mutants(original, std::filesystem::path(file).extension().string(), count, seed, tally);
+  EXPECT_EQ(tally.accepted + tally.refused, count);
   // Most mutants break something; some (a comment edited, a value replaced by an equal
   // one) are still valid. Both kinds occur, or the mutations test nothing.
-  EXPECT_GT(tally.refused, kYamlMutants / 2);
+  EXPECT_GT(tally.refused, count / 2);
   EXPECT_GT(tally.accepted, 0);
-  print_tally("yaml", tally);
+  print_tally(file.c_str(), tally);
+}
+
+TEST(ScenarioMutation, DefaultYamlMutantsAreLoadedOrRefusedNamingTheKey) {
+  mutate_shipped("default.yaml", kYamlMutants, 20261207);
 }
 
 TEST(ScenarioMutation, DefaultJsonMutantsAreLoadedOrRefusedNamingTheKey) {
-  const std::string original = read_text(std::string(VANTAGE_SOURCE_DIR) + "/scenarios/default.json");
-  ASSERT_FALSE(original.empty());
-  ASSERT_NO_THROW((void)parse_scenario(original, "default.json"));
-  Tally tally;
-  load_mutants(original, ".json", kJsonMutants, 7, tally);
-  EXPECT_EQ(tally.accepted + tally.refused, kJsonMutants);
-  EXPECT_GT(tally.refused, kJsonMutants / 2);
-  print_tally("json", tally);
+  mutate_shipped("default.json", kJsonMutants, 7);
 }
 
 }  // namespace
