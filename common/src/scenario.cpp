@@ -104,13 +104,9 @@ bool is_control(char c) {
   return byte < 0x20 || byte == 0x7f;
 }
 
-/// `text` fit for a message: control characters as '?', cut after `max_bytes` bytes.
-std::string shown(const std::string& text, std::size_t max_bytes = scenario_bounds::kMaxIdLength) {
-  std::string out = text.substr(0, max_bytes);
-  std::replace_if(out.begin(), out.end(), is_control, '?');
-  if (text.size() > out.size()) out += "...";
-  return out;
-}
+/// `text` fit for a message: control characters as '?', cut after kMaxIdLength bytes
+/// (the one printable form of ids, vantage/core/validate.hpp).
+std::string shown(const std::string& text) { return text.empty() ? text : printable_id(text); }
 
 std::string join(const std::vector<std::string_view>& items, std::string_view separator) {
   std::string out;
@@ -566,8 +562,13 @@ class Reader {
         continue;
       }
       const std::string& name = key.Scalar();
-      // Shown, not raw: an unknown key may hold anything, control characters included.
-      const std::string child = child_key(path, shown(name));
+      // Shown, not raw: an unknown key may hold anything, control characters, spaces and
+      // colons included; one that is not a plain name is quoted in the key path.
+      const bool plain_name =
+          !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+            return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' || c == '-';
+          });
+      const std::string child = child_key(path, plain_name ? name : "'" + shown(name) + "'");
       if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
         std::string message = "unknown key; expected one of: " + join(allowed, ", ");
         std::string_view best;
@@ -971,7 +972,9 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     counter.count(text);
     document = YAML::Load(text);  // the first document only
   } catch (const YAML::Exception& e) {
+    // yaml-cpp quotes the offending character, which may be a control character.
     std::string message = "YAML syntax error: " + e.msg;
+    std::replace_if(message.begin(), message.end(), is_control, '?');
     if (e.mark.column >= 0) message += " (column " + std::to_string(e.mark.column + 1) + ")";
     fail(source, {Problem{"", Reader::line_of(e.mark), std::move(message)}});
   }

@@ -588,6 +588,15 @@ TEST(ScenarioErrors, YamlSyntaxError) {
   EXPECT_TRUE(contains(tab.what(), kFile + ":17: YAML syntax error")) << tab.what();
 }
 
+TEST(ScenarioErrors, MessagesCarryNoControlCharacters) {
+  // yaml-cpp names the bad escape character itself; the message shows '?' instead.
+  expect_single_problem(replace_line(kValid, 17, std::string("    speed: \"\\") + '\x01' + "\""),
+                        kFile + ":17: YAML syntax error: unknown escape character: ?");
+  // An unknown key that is not a plain name is quoted, its control characters as '?'.
+  expect_single_problem(replace_line(kValid, 5, "substeps: 10\n\"sub steps:\\x01\": 3"),
+                        kFile + ":6: 'sub steps:?': unknown key; expected one of: ");
+}
+
 TEST(ScenarioErrors, MissingFile) {
   const std::string path = kScenarioDir + "/no-such-scenario.yaml";
   try {

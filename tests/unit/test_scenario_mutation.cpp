@@ -244,8 +244,8 @@ std::string check_problem(const std::string& problem, const std::string& file, s
   if (what.rfind("expected a scenario (a map", 0) == 0) return {};
   if (what.rfind("keys must be plain names", 0) == 0) return {};
   // "<key path>: <message>". An unknown key is shown as written (control characters
-  // replaced), so the path may hold any text but ": ".
-  static const std::regex keyed(R"(^([^:\s][^:]*): \S.*$)");
+  // replaced), so the path may hold any text, ':' included ("robots[1].sens:r").
+  static const std::regex keyed(R"(^(\S.*?): \S.*$)");
   if (!std::regex_match(what, keyed)) return "no key path";
   return {};
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "vantage/core/types.hpp"
+#include "vantage/core/validate.hpp"
 
 namespace vantage {
 
@@ -37,12 +38,12 @@ inline constexpr double kMaxSequencesPerRobot = 4.0e6;
 /// rule searches every c = 2 .. max in turn.
 inline constexpr int kMaxStepMultiplier = 100;
 /// Robot and target ids: 1 .. 64 bytes without control characters (bytes < 0x20 and 0x7f),
-/// what the DDS bus accepts in a sample (vantage::dds::kMaxIdLength).
-inline constexpr std::size_t kMaxIdLength = 64;
-/// Robots, targets: at most 4096 each, the longest sequence a DDS sample may carry
-/// (bearings per observation, beliefs per targets sample, live robots per clock;
-/// vantage::dds::kMaxSequenceLength).
-inline constexpr std::size_t kMaxListLength = 4096;
+/// what a sample may carry (vantage::kMaxIdLength, vantage/core/validate.hpp).
+inline constexpr std::size_t kMaxIdLength = vantage::kMaxIdLength;
+/// Robots, targets: at most 4096 each, the longest sequence a sample may carry (bearings
+/// per observation, beliefs per targets sample, live robots per clock;
+/// vantage::kMaxSequenceLength).
+inline constexpr std::size_t kMaxListLength = vantage::kMaxSequenceLength;
 /// A scenario file: at most 16 MiB (4096 robots and 4096 targets take about 2 MB).
 inline constexpr std::size_t kMaxFileBytes = std::size_t{16} << 20;
 /// Coordinates (robot poses, target positions and estimates): within +-10^9 m, and so is
