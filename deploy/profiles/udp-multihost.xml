@@ -52,18 +52,21 @@
          waits for every sample, so a lost packet stalls the whole mission until it is
          repaired. A repair is: the writer's next heartbeat, the reader's NACK, the writer's
          resend; a writer heartbeats only while some reader has not acknowledged a sample.
-           writer heartbeatPeriod          1 ms (Fast DDS default 3 s; was 50 ms here)
+           writer heartbeatPeriod          2 ms (Fast DDS default 3 s; was 50 ms here)
            writer nackResponseDelay        0    (default 5 ms)
            writer nackSupressionDuration   0    (the default)
            reader heartbeatResponseDelay   0    (default 5 ms)
            reader initialAcknackDelay      5 ms (default 70 ms; repeated until the writer's
                                                 first heartbeat: a faster late-joiner start)
-         So a lost sample is repaired in about a millisecond instead of 60 ms. Measured with
-         deploy/lossy-netns.sh and bench/loss_runs.sh (default scenario, lockstep, 80 steps):
-         the 80 steps take 0.16 s without loss and about 0.5 s at 20 % UDP loss (2 s with the
-         old 50 ms heartbeat); the record is identical. Without loss the extra traffic is one
-         heartbeat and one acknowledgement per sample per reader, sent 1 ms after the sample
-         instead of 50 ms (or never, when the next sample carried a piggybacked heartbeat).
+         So a lost sample is repaired in 2 to 3 ms instead of 60 ms. Measured with
+         deploy/lossy-netns.sh and bench/loss_runs.sh (default scenario, lockstep, 80 steps,
+         2 cores): at 20 % UDP loss the 80 steps take about 0.7 s (1.6 s with a 5 ms
+         heartbeat, 0.5 s with 1 ms, 16 s with the old 50 ms), the record is identical.
+         The price, without loss: more heartbeats and acknowledgements (about one per
+         sample per reader at 1 ms), which raise the median per-step latency of
+         vantage_bench_dds (back-to-back steps on two busy cores) by about 20 % at 1 ms,
+         15 % at 2 ms and 5 % at 5 ms (that bench's noise is 10 to 20 %); a whole loss-free
+         `vantage run` takes as long as before.
          Not set: initialHeartbeatDelay (Fast DDS 2.9 parses it but never uses it).
          Not tunable here: discovery of the endpoints (SEDP) runs on Fast DDS 2.9's
          compiled-in 1 s heartbeat, so under loss most of a run's extra time is discovery. -->
@@ -83,7 +86,7 @@
       </qos>
       <!-- Reliability timing: see the comment above the first topic profile. -->
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>1000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>2000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
         <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
       </times>
@@ -125,7 +128,7 @@
       </qos>
       <!-- Reliability timing: see the comment above the first topic profile. -->
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>1000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>2000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
         <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
       </times>
@@ -163,7 +166,7 @@
       </qos>
       <!-- Reliability timing: see the comment above the first topic profile. -->
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>1000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>2000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
         <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
       </times>
@@ -201,7 +204,7 @@
       </qos>
       <!-- Reliability timing: see the comment above the first topic profile. -->
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>1000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>2000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
         <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
       </times>
@@ -239,7 +242,7 @@
       </qos>
       <!-- Reliability timing: see the comment above the first topic profile. -->
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>1000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>2000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
         <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
       </times>
@@ -277,7 +280,7 @@
       </qos>
       <!-- Reliability timing: see the comment above the first topic profile. -->
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>1000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>2000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
         <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
       </times>
@@ -315,7 +318,7 @@
       </qos>
       <!-- Reliability timing: see the comment above the first topic profile. -->
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>1000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>2000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
         <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
       </times>
