@@ -7,7 +7,15 @@ add_executable(vantage_bench_planner bench_planner.cpp)
 target_link_libraries(vantage_bench_planner PRIVATE vantage_core benchmark::benchmark)
 # The naive brute-force baseline lives with the test support code.
 target_include_directories(vantage_bench_planner PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+# The reference layouts are read from scenarios/ (tests/support/scenario_problems.hpp).
+target_compile_definitions(vantage_bench_planner PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 vantage_set_warnings(vantage_bench_planner)
+
+# Trials per second of `vantage compare` (one trial, every Table I method, k = 0 plan and a
+# whole in-process mission). Run by hand: ./build/bin/vantage_bench_compare
+add_executable(vantage_bench_compare bench_compare.cpp)
+target_link_libraries(vantage_bench_compare PRIVATE vantage_cli_lib benchmark::benchmark)
+vantage_set_warnings(vantage_bench_compare)
 
 # Per-step latency of the lockstep protocol over DDS against the real vantage_planner process
 # (a plain program printing a table; not a test). Run by hand:

@@ -13,7 +13,7 @@
 //      there is only a placeholder and the structural problem already explains it.
 // All problems of both passes are collected, sorted by line, and thrown together.
 //
-// Choices where the paper is silent (also documented in docs/scenario.md):
+// Choices where the schema leaves room (documented in docs/scenario.md):
 //   - Numbers must be plain YAML scalars; a quoted "1.0" is a string, and so are booleans.
 //     Integer keys accept only decimal integer literals (3, -2, +4); 3.0 and 1e3 are refused.
 //   - `.nan`, `.inf`, `-.inf` (YAML) and NaN / Infinity / -Infinity (what Python's json
@@ -54,6 +54,7 @@
 #include <utility>
 
 #include "vantage/core/angles.hpp"
+#include "vantage/core/objective.hpp"
 
 namespace vantage {
 
@@ -755,7 +756,11 @@ class Reader {
 
 constexpr std::array<std::string_view, 2> kModeNames = {"centralised", "decentralised"};
 constexpr std::array<std::string_view, 2> kMethodNames = {"eets", "eets+sqp"};
-constexpr std::array<std::string_view, 3> kObjectiveNames = {"min_eig", "logdet", "trace_cov"};
+constexpr auto kObjectiveNames = [] {
+  std::array<std::string_view, kObjectives.size()> names{};
+  for (std::size_t i = 0; i < kObjectives.size(); ++i) names[i] = kObjectives[i].name;
+  return names;
+}();
 
 void read_planner(Reader& in, const YAML::Node& node, PlannerSettings& out) {
   const auto fields = in.fields(node, "planner", kPlannerKeys, "the planner settings");

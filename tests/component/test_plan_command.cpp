@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "scenario_problems.hpp"
 #include "vantage/cli/plan_command.hpp"
-#include "vantage/core/filter.hpp"
 #include "vantage/core/scenario.hpp"
 
 namespace vantage::cli {
@@ -43,9 +43,7 @@ std::string variant(const std::string& name, const std::string& pattern, const s
 
 TEST(PlanCommand, NonFiniteObjectiveIsNeverWritten) {
   const Scenario scenario = load_scenario(kDefault);
-  std::vector<Pose> poses;
-  for (const RobotSpec& r : scenario.robots) poses.push_back(r.pose);
-  const PlanningProblem problem = make_problem(scenario, poses, initial_state(scenario));
+  const PlanningProblem problem = vantage::testing::default_problem();
   PlanResult result = make_planner(scenario.planner.mode, scenario.planner.method)
                           ->plan(problem, Deadline::none());
   ASSERT_TRUE(result.ok());
@@ -101,7 +99,7 @@ std::string refusal(const PlannerOverrides& overrides) {
 
 TEST(PlanCommand, OverridesKeepTheScenarioBounds) {
   PlannerOverrides options;
-  options.options = 102;
+  options.turn_rate_options = 102;
   EXPECT_NE(refusal(options).find("planner.turn_rate_options: must be <= 101"), std::string::npos)
       << refusal(options);
   PlannerOverrides lookahead;
@@ -109,7 +107,7 @@ TEST(PlanCommand, OverridesKeepTheScenarioBounds) {
   EXPECT_NE(refusal(lookahead).find("planner.lookahead: turn_rate_options^lookahead"), std::string::npos)
       << refusal(lookahead);
   PlannerOverrides fine;
-  fine.options = 101;
+  fine.turn_rate_options = 101;
   fine.lookahead = 1;
   EXPECT_EQ(refusal(fine), "");
 }

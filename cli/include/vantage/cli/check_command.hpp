@@ -36,5 +36,8 @@ struct CheckReport {
 /// The record with every plan's `seconds` set to 0: the only field that differs between two
 /// runs of the same scenario (wall time). Used to compare runs.
 [[nodiscard]] std::vector<RecordLine> without_timing(std::vector<RecordLine> record);
+/// Empty when the records are equal line for line with plan.seconds set aside (what
+/// `vantage check --compare` asserts), else the first difference ("line k = 12 differs").
+[[nodiscard]] std::string record_difference(const std::vector<RecordLine>& a, const std::vector<RecordLine>& b);
 
 }  // namespace vantage::cli

@@ -9,7 +9,7 @@ namespace vantage {
 inline constexpr double kPi = std::numbers::pi;
 inline constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-/// Maps an angle to (-pi, pi] (SPEC §2).
+/// Maps an angle to (-pi, pi] (docs/model.md §2).
 ///
 /// Why not `atan2(sin a, cos a)` or `fmod`-based one-liners: those perturb the last bits of
 /// angles that are already in range. Here an in-range angle is returned unchanged, and an

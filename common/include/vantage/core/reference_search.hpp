@@ -1,5 +1,5 @@
 #pragma once
-// The naive reference solver: SPEC §5 applied literally, every combination re-simulated from
+// The naive reference solver: docs/model.md §5 applied literally, every combination re-simulated from
 // scratch with evaluate_plan. Exponentially slow and deliberately simple: it exists so that
 // EETS (tests) and recorded runs (`vantage check`) can be checked against code that shares
 // nothing with the fast search but the reference evaluation.
@@ -20,10 +20,10 @@ struct ReferenceResult {
 };
 
 /// Every normal-horizon option sequence of one robot, in lexicographic order.
-[[nodiscard]] std::vector<std::vector<int>> all_option_sequences(int options, int depth);
+[[nodiscard]] std::vector<std::vector<int>> all_option_sequences(int turn_rate_options, int depth);
 
 /// Exhaustive search (centralised: all robots of `problem` jointly), with the per-robot
-/// feasible set, the least-violation fallback and the tie-breaking of SPEC §5. Does not apply
+/// feasible set, the least-violation fallback and the tie-breaking of docs/model.md §5. Does not apply
 /// the zero-information rule (it never changes the objective).
 [[nodiscard]] ReferenceResult reference_search(const PlanningProblem& problem);
 

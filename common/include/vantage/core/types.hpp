@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "vantage/core/objective.hpp"
+
 namespace vantage {
 
 /// Robot pose: position [m] and heading [rad] in (-pi, pi].
@@ -17,7 +19,7 @@ struct Pose {
   friend bool operator==(const Pose&, const Pose&) = default;
 };
 
-/// Bearing sensor of one robot (SPEC §3).
+/// Bearing sensor of one robot (docs/model.md §3).
 struct SensorSpec {
   double fov = 0.0;            ///< full angular width [rad]; visible when |bearing| <= fov/2
   double range = 0.0;          ///< maximum range [m]; visible when 0 < r <= range
@@ -45,9 +47,8 @@ struct TargetSpec {
 
 enum class PlanningMode { centralised, decentralised };
 enum class PlanningMethod { eets, eets_sqp };
-enum class ObjectiveKind { min_eig, logdet, trace_cov };
 
-/// The `planner:` block of a scenario (SPEC §7).
+/// The `planner:` block of a scenario (docs/scenario.md).
 struct PlannerSettings {
   PlanningMode mode = PlanningMode::centralised;
   PlanningMethod method = PlanningMethod::eets;
@@ -57,7 +58,7 @@ struct PlannerSettings {
   ObjectiveKind objective = ObjectiveKind::min_eig;
 };
 
-/// A whole scenario file (SPEC §7), validated.
+/// A whole scenario file (docs/scenario.md), validated.
 struct Scenario {
   std::string name;
   std::uint64_t seed = 0;
@@ -71,13 +72,12 @@ struct Scenario {
   std::string source;  ///< the file it was loaded from, for messages ("" when built in code)
 };
 
-// Names as they appear in scenario files, JSON and the command line.
+// Names as they appear in scenario files, JSON and the command line (the objectives' are in
+// objective.hpp).
 const char* to_string(PlanningMode mode);
 const char* to_string(PlanningMethod method);
-const char* to_string(ObjectiveKind objective);
 /// Parse helpers: return false (and leave `out` alone) on an unknown name.
 bool parse_mode(const std::string& text, PlanningMode& out);
 bool parse_method(const std::string& text, PlanningMethod& out);
-bool parse_objective(const std::string& text, ObjectiveKind& out);
 
 }  // namespace vantage
