@@ -243,6 +243,13 @@ std::vector<Launch> launches(const RunFlags& flags, const Scenario& scenario, in
   if (flags.realtime) common.emplace_back("--realtime");
   common.emplace_back("--log-level");
   common.emplace_back(app::to_string(flags.log_level));
+  // A run id the launcher made itself is new, and the launcher starts each process once:
+  // nobody else can be in this run, so the start-up look for a namesake would only cost
+  // its window (0.5 s) on every run. A run id the user gave may be shared: keep the look.
+  if (flags.run_id.empty()) {
+    common.emplace_back("--discovery-window");
+    common.emplace_back("0");
+  }
 
   std::vector<Launch> all;
   auto world_args = common;
