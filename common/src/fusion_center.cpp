@@ -1,5 +1,6 @@
 #include "vantage/core/fusion_center.hpp"
 
+#include <algorithm>
 #include <set>
 
 #include "vantage/core/scenario.hpp"
@@ -53,11 +54,21 @@ void ObservationBuffer::add(const ObservationsMsg& msg, int current, RejectTally
   const std::string who = "observations of '" + msg.robot_id + "' at k=" + std::to_string(msg.k);
   const int r = robot_index(scenario_, msg.robot_id);
   if (r < 0) return tally.reject(who, RejectReason::unknown_id);
-  if (msg.k < 0 || msg.k > current + 1) return tally.reject(who, RejectReason::future_step);
   const std::pair<int, int> key{msg.k, r};
+  if (current < 0 && msg.k >= 0 && msg.k <= scenario_.steps) {  // gated when the first clock comes
+    if (!early_.emplace(key, msg).second) return tally.reject(who, RejectReason::duplicate_sample);
+    return;
+  }
+  if (msg.k < 0 || msg.k > current + 1) return tally.reject(who, RejectReason::future_step);
   if (fused_.count(key)) return tally.reject(who, RejectReason::duplicate_sample);
-  if (!allow_late_ && msg.k < current) return tally.reject(who, RejectReason::stale_step);
+  if (!allow_late_ && msg.k <= taken_through_) return tally.reject(who, RejectReason::stale_step);
   if (!pending_.emplace(key, msg).second) return tally.reject(who, RejectReason::duplicate_sample);
+}
+
+void ObservationBuffer::release(int current, RejectTally& tally) {
+  std::map<std::pair<int, int>, ObservationsMsg> early;
+  early.swap(early_);
+  for (const auto& [key, msg] : early) add(msg, current, tally);
 }
 
 bool ObservationBuffer::complete(int k, const std::vector<std::string>& live) const {
@@ -80,11 +91,63 @@ std::vector<ObservationsMsg> ObservationBuffer::take(int k) {
     out.push_back(std::move(it->second));
     it = pending_.erase(it);
   }
+  taken_through_ = std::max(taken_through_, k);
   return out;
 }
 
 TargetsMsg FusionCenter::targets_msg(const std::string& source) const {
   return {source, state_.k, state_.targets, {}};
+}
+
+StepFusion::StepFusion(const Scenario& scenario, bool realtime)
+    : realtime_(realtime), fusion_(scenario), buffer_(scenario, realtime) {}
+
+void StepFusion::open(int k, std::vector<std::string> live, bool tag, RejectTally& tally) {
+  if (k <= newest_) return;
+  for (int j = newest_ + 1; j < k; ++j) open_[j] = OpenStep{{}, false, true};
+  // A lost robot never comes back: a clock sent before its loss was known still names it.
+  std::erase_if(live, [&](const std::string& id) { return dropped_.count(id) != 0; });
+  open_[k] = OpenStep{std::move(live), tag, false};
+  const bool first = newest_ < 0;
+  newest_ = k;
+  if (first) buffer_.release(k, tally);
+}
+
+void StepFusion::retag(int k, bool tag) {
+  if (const auto it = open_.find(k); it != open_.end()) it->second.tag = tag;
+}
+
+void StepFusion::add(const ObservationsMsg& msg, RejectTally& tally) { buffer_.add(msg, newest_, tally); }
+
+void StepFusion::drop(const std::string& robot_id) {
+  dropped_.insert(robot_id);
+  for (auto& [k, step] : open_) std::erase(step.live, robot_id);
+}
+
+std::optional<FusedStep> StepFusion::fuse_next(RejectTally& tally, int deadline_through) {
+  if (open_.empty()) return std::nullopt;
+  const auto front = open_.begin();
+  // A history step waits for the first step after it that waits for robots.
+  auto waiting = front;
+  while (waiting != open_.end() && waiting->second.history) ++waiting;
+  const bool ready = front->first <= deadline_through ||
+                     (waiting != open_.end() && buffer_.complete(waiting->first, waiting->second.live));
+  if (!ready) return std::nullopt;
+  FusedStep step;
+  step.k = front->first;
+  step.history = front->second.history;
+  step.tag = front->second.tag;
+  step.live = std::move(front->second.live);
+  open_.erase(front);
+  step.samples = buffer_.take(step.k);
+  step.fused = fusion_.fuse_step(step.k, step.samples, tally, realtime_);
+  return step;
+}
+
+TargetsMsg StepFusion::targets_msg(const std::string& source, const FusedStep& step) const {
+  TargetsMsg targets = fusion_.targets_msg(source);
+  targets.fused = step.fused;
+  return targets;
 }
 
 }  // namespace vantage

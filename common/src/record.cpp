@@ -91,6 +91,17 @@ Json plan_json(const RecordPlan& plan, int k) {
   }
   out["controls"] = std::move(controls);
   out["seconds"] = finite(plan.seconds, "plan.seconds", k);
+  if (!plan.by.empty()) {  // only when the mode's own planner did not make every robot's controls
+    Json by = Json::object();
+    for (const auto& [robot, source] : plan.by) {
+      if (by.contains(robot)) {
+        throw std::invalid_argument("run record (k = " + std::to_string(k) + "): plan.by: duplicate robot \"" +
+                                    robot + "\"");
+      }
+      by[robot] = to_string(source);
+    }
+    out["by"] = std::move(by);
+  }
   return out;
 }
 
@@ -227,6 +238,18 @@ RecordPlan parse_plan(const Json& json) {
     plan.controls.emplace_back(it.key(), std::move(values));
   }
   plan.seconds = number_member(json, where, "seconds");
+  if (const auto by = json.find("by"); by != json.end()) {
+    if (!by->is_object()) fail("plan.by", "expected an object, got " + type_name(*by));
+    for (auto it = by->begin(); it != by->end(); ++it) {
+      const std::string path = "plan.by." + it.key();
+      PlanSource source = PlanSource::planner;
+      if (!it->is_string() || !parse_plan_source(it->get<std::string>(), source)) {
+        fail(path, "expected \"planner\", \"agent\" or \"held\", got " +
+                       (it->is_string() ? "\"" + it->get<std::string>() + "\"" : type_name(*it)));
+      }
+      plan.by.emplace_back(it.key(), source);
+    }
+  }
   return plan;
 }
 
@@ -313,6 +336,40 @@ std::vector<RecordLine> read_record(const std::string& path) {
 void write_record(std::ostream& out, const std::vector<RecordLine>& lines) {
   for (const auto& line : lines) out << to_json_line(line) << '\n';
   if (!out) throw std::runtime_error("run record: write failed");
+}
+
+std::string planned_by(const RecordPlan& plan, PlanningMode mode) {
+  if (plan.by.empty()) return mode == PlanningMode::centralised ? "planner" : "agents";
+  const PlanSource first = plan.by.front().second;
+  for (const auto& entry : plan.by)
+    if (entry.second != first) return "mixed";
+  switch (first) {
+    case PlanSource::planner: return "planner";
+    case PlanSource::agent: return "agents";
+    case PlanSource::held: return "held";
+  }
+  return "mixed";
+}
+
+void PlanningRuns::add(const RecordLine& line) {
+  if (!line.plan) return;
+  if (!line.plan->by.empty()) ++deviations_;
+  const std::string by = planned_by(*line.plan, mode_);
+  if (!runs_.empty() && runs_.back().by == by && runs_.back().last + 1 == line.k) {
+    runs_.back().last = line.k;
+  } else {
+    runs_.push_back({by, line.k, line.k});
+  }
+}
+
+std::string PlanningRuns::describe() const {
+  std::string out;
+  for (const Run& run : runs_) {
+    if (!out.empty()) out += ", ";
+    out += run.by + " " + std::to_string(run.first);
+    if (run.last != run.first) out += "-" + std::to_string(run.last);
+  }
+  return out;
 }
 
 double min_eigenvalue(const RecordTarget& target) {

@@ -19,6 +19,15 @@ const char* to_string(ObjectiveKind objective) {
   return "min_eig";
 }
 
+const char* to_string(PlanSource source) {
+  switch (source) {
+    case PlanSource::planner: return "planner";
+    case PlanSource::agent: return "agent";
+    case PlanSource::held: return "held";
+  }
+  return "unknown";
+}
+
 bool parse_mode(const std::string& text, PlanningMode& out) {
   if (text == "centralised") { out = PlanningMode::centralised; return true; }
   if (text == "decentralised") { out = PlanningMode::decentralised; return true; }
@@ -35,6 +44,16 @@ bool parse_objective(const std::string& text, ObjectiveKind& out) {
   if (text == "min_eig") { out = ObjectiveKind::min_eig; return true; }
   if (text == "logdet") { out = ObjectiveKind::logdet; return true; }
   if (text == "trace_cov") { out = ObjectiveKind::trace_cov; return true; }
+  return false;
+}
+
+bool parse_plan_source(const std::string& text, PlanSource& out) {
+  for (PlanSource s : {PlanSource::planner, PlanSource::agent, PlanSource::held}) {
+    if (text == to_string(s)) {
+      out = s;
+      return true;
+    }
+  }
   return false;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdint>
 #include <cmath>
 #include <numbers>
 #include <string_view>
@@ -103,6 +104,30 @@ std::optional<Rejection> check_pose(const Pose& pose) {
   return check_finite("pose heading", pose.phi);
 }
 
+/// A turn-rate sequence (a plan's omegas, a done's controls): non-empty, bounded, finite.
+/// `name` is the sequence ("omegas"), `element` one of its values ("omega").
+std::optional<Rejection> check_turn_rates(std::string_view name, std::string_view element,
+                                          const std::vector<double>& values) {
+  if (values.empty()) return reject(RejectReason::out_of_range, "empty " + std::string(name));
+  if (auto bad = check_size(name, values.size())) return bad;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (auto bad = check_finite(std::string(element) + "[" + std::to_string(i) + "]", values[i])) return bad;
+  }
+  return std::nullopt;
+}
+
+/// `source` is one of PlanSource's values; `plan_sample`: and one a plan sample may carry.
+std::optional<Rejection> check_plan_source(PlanSource source, bool plan_sample) {
+  const auto value = static_cast<std::uint32_t>(source);
+  if (value > static_cast<std::uint32_t>(PlanSource::held)) {
+    return reject(RejectReason::out_of_range, "unknown plan source " + std::to_string(value));
+  }
+  if (plan_sample && source == PlanSource::held) {
+    return reject(RejectReason::out_of_range, "plan source 'held' (a held plan is never sent)");
+  }
+  return std::nullopt;
+}
+
 /// First id that occurs twice, if any.
 std::optional<std::string_view> first_duplicate(std::vector<std::string_view> ids) {
   std::sort(ids.begin(), ids.end());
@@ -191,11 +216,7 @@ std::optional<Rejection> validate(const ObservationsMsg& msg, const KnownIds& kn
 std::optional<Rejection> validate(const PlanMsg& msg, const KnownIds& known) {
   if (auto bad = check_robot(msg.robot_id, known)) return bad;
   if (auto bad = check_step(msg.k)) return bad;
-  if (msg.omegas.empty()) return reject(RejectReason::out_of_range, "empty omegas");
-  if (auto bad = check_size("omegas", msg.omegas.size())) return bad;
-  for (std::size_t i = 0; i < msg.omegas.size(); ++i) {
-    if (auto bad = check_finite("omega[" + std::to_string(i) + "]", msg.omegas[i])) return bad;
-  }
+  if (auto bad = check_turn_rates("omegas", "omega", msg.omegas)) return bad;
   if (msg.step_multiplier < 1) {
     return reject(RejectReason::out_of_range,
                   "step_multiplier " + std::to_string(msg.step_multiplier) + " < 1");
@@ -206,7 +227,7 @@ std::optional<Rejection> validate(const PlanMsg& msg, const KnownIds& known) {
   if (msg.seconds < 0.0) {
     return reject(RejectReason::out_of_range, "negative solver time " + num(msg.seconds));
   }
-  return std::nullopt;
+  return check_plan_source(msg.source, true);
 }
 
 std::optional<Rejection> validate(const TargetsMsg& msg, const KnownIds& known) {
@@ -271,7 +292,14 @@ std::optional<Rejection> validate(const DoneMsg& msg, const KnownIds& known) {
   if (auto bad = check_robot(msg.robot_id, known)) return bad;
   if (auto bad = check_step(msg.k)) return bad;
   if (auto bad = check_finite("omega", msg.omega)) return bad;
-  return check_pose(msg.pose);
+  if (auto bad = check_pose(msg.pose)) return bad;
+  if (auto bad = check_plan_source(msg.plan_source, false)) return bad;
+  if (auto bad = check_turn_rates("controls", "control", msg.controls)) return bad;
+  if (msg.omega != msg.controls.front()) {
+    return reject(RejectReason::out_of_range,
+                  "omega " + num(msg.omega) + " is not the first of its controls (" + num(msg.controls.front()) + ")");
+  }
+  return std::nullopt;
 }
 
 std::optional<Rejection> validate_event(const Event& event, const KnownIds& known) {

@@ -13,72 +13,123 @@ PlannerNode::PlannerNode(const Scenario& scenario, PlannerOptions options)
       options_(std::move(options)),
       known_(scenario),
       rejected_(options_.logger),
-      fusion_(scenario),
-      planner_(make_planner(PlanningMode::centralised, options_.method)),
-      observations_(scenario, options_.realtime) {}
+      fusion_(scenario, options_.realtime),
+      planner_(make_planner(PlanningMode::centralised, options_.method)) {}
 
 void PlannerNode::handle(const Event& event, Outbox& out) {
   if (!admit(event, known_, rejected_)) return;
   if (const auto* clock = std::get_if<ClockMsg>(&event)) {
-    if (clock->finished) {
-      finished_ = true;
-      return;
-    }
-    if (clock->k <= k_) return;  // repeat (transient-local)
-    // In lockstep a clock never skips; in real time it may overtake a slow planner.
-    if (clock->k != k_ + 1 && !options_.realtime)
-      return rejected_.reject(sample_name(event), RejectReason::future_step);
-    if (options_.realtime && completed_ < k_) try_step(out, true);  // close the overtaken step
-    k_ = clock->k;
-    live_ = clock->live_robots;
-    clock_received_ = options_.now();
-    try_step(out, false);
+    on_clock(*clock, event, out);
   } else if (const auto* obs = std::get_if<ObservationsMsg>(&event)) {
-    observations_.add(*obs, k_, rejected_);
+    fusion_.add(*obs, rejected_);
     try_step(out, false);
   } else if (const auto* lost = std::get_if<PeerLost>(&event)) {
-    for (auto it = live_.begin(); it != live_.end(); ++it) {
-      if (agent_participant_name(*it) == lost->participant_name) {
-        live_.erase(it);
-        try_step(out, false);
-        break;
-      }
+    for (const auto& r : scenario_.robots) {
+      if (agent_participant_name(r.id) != lost->participant_name) continue;
+      fusion_.drop(r.id);
+      try_step(out, false);
+      break;
     }
   }
+}
+
+void PlannerNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& out) {
+  if (clock.finished) {
+    finished_ = true;
+    return;
+  }
+  // The world turning the current step over to the agents: it took this planner for lost.
+  const bool revision = clock.k == k_ && planner_plans_ && !clock.planner_plans;
+  if (clock.k < k_ || (clock.k == k_ && !revision)) return;  // repeat (transient-local)
+  // In lockstep a clock never skips a step the planner plans; in real time it may overtake
+  // a slow planner, and a planner that does not plan may miss clocks (the topic keeps the
+  // latest). No clock is beyond the mission.
+  const bool skips = k_ >= 0 && clock.k > k_ + 1;
+  if (clock.k > scenario_.steps || (skips && standing_ == PlannerStanding::active && !options_.realtime))
+    return rejected_.reject(sample_name(event), RejectReason::future_step);
+  if (options_.realtime && k_ >= 0 && !revision) try_step(out, true);  // close the overtaken step
+  const std::string at = " at step " + std::to_string(clock.k);
+  switch (standing_) {
+    case PlannerStanding::starting:
+      // The first clock: from the start of the run, or joining one in progress.
+      standing_ = !clock.planner_plans ? PlannerStanding::following
+                  : clock.k == 0       ? PlannerStanding::active
+                                       : PlannerStanding::waiting;
+      if (standing_ != PlannerStanding::active)
+        options_.logger.info("joined the run" + at + ": rebuilding the fused state from the observation history" +
+                             (clock.planner_plans ? "; the world has not yet noticed the previous planner's loss" : ""));
+      break;
+    case PlannerStanding::active:
+      if (!clock.planner_plans) {
+        standing_ = PlannerStanding::following;
+        options_.logger.warn("the world no longer counts on this planner" + at +
+                             " (it was taken for lost): following the agents and offering to take over");
+      }
+      break;
+    case PlannerStanding::following:
+      // The world names the planner again only after accepting an offer, i.e. one of ours.
+      if (clock.planner_plans) {
+        standing_ = offered_ ? PlannerStanding::active : PlannerStanding::waiting;
+        if (offered_) options_.logger.info("the world accepted the fused state offered: planning again" + at);
+      }
+      break;
+    case PlannerStanding::waiting:
+      if (!clock.planner_plans) standing_ = PlannerStanding::following;
+      break;
+  }
+  k_ = clock.k;
+  planner_plans_ = clock.planner_plans;
+  clock_received_ = options_.now();
+  if (revision) {
+    revised_ = k_;
+    fusion_.retag(k_, false);
+  } else {
+    fusion_.open(k_, clock.live_robots, standing_ == PlannerStanding::active && clock.planner_plans, rejected_);
+  }
+  try_step(out, false);
 }
 
 void PlannerNode::tick(Clock::time_point now, Outbox& out) {
   // Step 0 is lockstep in real time too (the world starts the wall clock after it): its
   // samples are only late because discovery is still running.
-  if (!options_.realtime || k_ <= 0 || completed_ == k_) return;
+  if (!options_.realtime || k_ <= 0) return;
   const auto window = std::chrono::duration<double>(options_.fusion_window * scenario_.step_duration);
   if (now - clock_received_ >= window) try_step(out, true);
 }
 
 void PlannerNode::try_step(Outbox& out, bool deadline_passed) {
-  if (k_ < 0 || completed_ == k_) return;
-  if (!observations_.complete(k_, live_) && !deadline_passed) return;  // still waiting
-  const std::vector<ObservationsMsg> samples = observations_.take(k_);
+  // Real time: a step is fused at its deadline whatever has arrived; every step before the
+  // current one is past it.
+  const int deadline_through = options_.realtime && k_ > 0 ? (deadline_passed ? k_ : k_ - 1) : -1;
+  while (const std::optional<FusedStep> step = fusion_.fuse_next(rejected_, deadline_through)) {
+    if (step->history) continue;  // rebuilt only: the step was planned and recorded long ago
+    if (standing_ == PlannerStanding::active && step->tag) {
+      out.send(fusion_.targets_msg(kPlannerParticipantName, *step));
+      plan(*step, out);
+    } else if (standing_ == PlannerStanding::following && step->k != revised_) {
+      // The offer: the world compares it with the agents' state of the step.
+      out.send(fusion_.targets_msg(kPlannerParticipantName, *step));
+      offered_ = true;
+    }
+  }
+}
+
+void PlannerNode::plan(const FusedStep& step, Outbox& out) {
+  if (step.k >= scenario_.steps) return;
   std::vector<std::size_t> indices;
   std::vector<Pose> poses(scenario_.robots.size());
   std::vector<bool> has_pose(scenario_.robots.size(), false);
-  for (const auto& s : samples) {  // ascending steps: the newest pose of each robot wins
+  for (const auto& s : step.samples) {  // ascending steps: the newest pose of each robot wins
     const auto i = static_cast<std::size_t>(robot_index(scenario_, s.robot_id));
     poses[i] = s.pose;
     has_pose[i] = true;
   }
-  for (const auto& id : live_) {
+  for (const auto& id : step.live) {
     const auto i = static_cast<std::size_t>(robot_index(scenario_, id));
     if (has_pose[i]) indices.push_back(i);  // a robot whose step-k sample is late is not planned
   }
   std::sort(indices.begin(), indices.end());
-  TargetsMsg targets;
-  const std::vector<FusedSample> fused = fusion_.fuse_step(k_, samples, rejected_, options_.realtime);
-  completed_ = k_;
-  targets = fusion_.targets_msg(kPlannerParticipantName);
-  targets.fused = fused;
-  out.send(targets);
-  if (k_ >= scenario_.steps || indices.empty()) return;
+  if (indices.empty()) return;
   const PlanningProblem problem = make_problem(scenario_, indices, poses, fusion_.state());
   std::optional<double> budget = options_.plan_budget_seconds;
   if (options_.realtime) {
@@ -92,13 +143,13 @@ void PlannerNode::try_step(Outbox& out, bool deadline_passed) {
   const PlanResult result = planner_->plan(problem, deadline);
   if (!result.ok()) {
     ++plan_failures_;
-    options_.logger.warn("plan of step " + std::to_string(k_) + " failed: " + result.message);
+    options_.logger.warn("plan of step " + std::to_string(step.k) + " failed: " + result.message);
     return;
   }
   for (std::size_t r = 0; r < indices.size(); ++r) {
     const RobotPlan& p = result.robots[r];
-    out.send(PlanMsg{scenario_.robots[indices[r]].id, k_, p.omegas, p.step_multiplier,
-                     result.objective, result.tiebreak, result.seconds});
+    out.send(PlanMsg{scenario_.robots[indices[r]].id, step.k, p.omegas, p.step_multiplier, result.objective,
+                     result.tiebreak, result.seconds, PlanSource::planner});
   }
 }
 

@@ -29,9 +29,10 @@ ObservationsMsg RobotBody::observe(int k, const std::vector<Eigen::Vector2d>& tr
   return msg;
 }
 
-DoneMsg RobotBody::apply(int k, double omega) {
+DoneMsg RobotBody::apply(int k, std::vector<double> controls, PlanSource source) {
+  const double omega = controls.front();
   pose_ = propagate_unicycle(spec_, pose_, omega, scenario_.step_duration, scenario_.substeps);
-  return {spec_.id, k, omega, pose_};
+  return {spec_.id, k, omega, pose_, source, std::move(controls)};
 }
 
 AgentNode::AgentNode(const Scenario& scenario, std::size_t robot_index, AgentOptions options)
@@ -42,13 +43,9 @@ AgentNode::AgentNode(const Scenario& scenario, std::size_t robot_index, AgentOpt
       known_(scenario),
       rejected_(options_.logger),
       truth_(scenario.targets.size()),
-      observations_(scenario, options_.realtime) {
-  if (options_.mode == PlanningMode::decentralised) {
-    fusion_ = std::make_unique<FusionCenter>(scenario);
-    // Alone on its own robot, the centralised search is exactly the decentralised plan.
-    planner_ = make_planner(PlanningMode::centralised, options_.method);
-  }
-}
+      fusion_(scenario, options_.realtime),
+      // Alone on its own robot, the centralised search is exactly the decentralised plan.
+      planner_(make_planner(PlanningMode::centralised, options_.method)) {}
 
 void AgentNode::start(Outbox& out) {
   RobotSpec description = body_.spec();
@@ -65,38 +62,74 @@ void AgentNode::handle(const Event& event, Outbox& out) {
     truth_[static_cast<std::size_t>(j)] = truth->position;
     try_begin_step(out);
   } else if (const auto* clock = std::get_if<ClockMsg>(&event)) {
-    if (clock->finished) {
-      finished_ = true;
-      return;
-    }
-    const int expected = pending_clock_ ? pending_clock_->k : k_;
-    if (clock->k <= expected) return;  // a repeat of a clock already seen (transient-local)
-    if (clock->k != expected + 1 && !options_.realtime)
-      return rejected_.reject(sample_name(event), RejectReason::future_step);
-    // Real time: the clock does not wait for this robot. Finish step k first.
-    if (options_.realtime && phase_ == Phase::awaiting_observations) try_fuse_and_plan(out, true);
-    if (options_.realtime && phase_ == Phase::awaiting_plan) apply_fallback(out);
-    pending_clock_ = *clock;
-    try_begin_step(out);
+    on_clock(*clock, event, out);
   } else if (const auto* plan = std::get_if<PlanMsg>(&event)) {
-    if (options_.mode != PlanningMode::centralised || plan->robot_id != own) return;  // not ours
+    // Only the planner's plans for this robot: the agents' own go to the world.
+    if (options_.mode != PlanningMode::centralised || plan->source != PlanSource::planner || plan->robot_id != own)
+      return;
+    if (phase_ == Phase::awaiting_own_plan && plan->k == k_)
+      return rejected_.reject(sample_name(event), {RejectReason::unexpected_sender, "the planner does not plan this step"});
     if (phase_ != Phase::awaiting_plan || plan->k != k_)
       return rejected_.reject(sample_name(event), plan->k < k_ || phase_ == Phase::done_step
                                                       ? RejectReason::stale_step
                                                       : RejectReason::future_step);
     apply_plan(*plan, out);
   } else if (const auto* obs = std::get_if<ObservationsMsg>(&event)) {
-    if (options_.mode != PlanningMode::decentralised || obs->robot_id == own) return;
-    observations_.add(*obs, k_, rejected_);
-    try_fuse_and_plan(out, false);
+    if (obs->robot_id == own) return;
+    fusion_.add(*obs, rejected_);
+    try_fuse(out, false);
   } else if (const auto* lost = std::get_if<PeerLost>(&event)) {
-    for (auto it = live_.begin(); it != live_.end(); ++it) {
-      if (*it != own && agent_participant_name(*it) == lost->participant_name) {
-        live_.erase(it);
-        try_fuse_and_plan(out, false);
-        break;
-      }
+    // The planner's loss is the world's to act on (it revises the step's clock), so that
+    // every node turns to the agents at the same step.
+    for (const auto& r : scenario_.robots) {
+      if (r.id == own || agent_participant_name(r.id) != lost->participant_name) continue;
+      std::erase(live_, r.id);
+      fusion_.drop(r.id);
+      try_fuse(out, false);
+      break;
     }
+  }
+}
+
+void AgentNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& out) {
+  if (clock.finished) {
+    finished_ = true;
+    return;
+  }
+  const int expected = pending_clock_ ? pending_clock_->k : k_;
+  const bool expected_planner = pending_clock_ ? pending_clock_->planner_plans : planner_plans_;
+  const bool revision = options_.mode == PlanningMode::centralised && clock.k == expected && expected_planner &&
+                        !clock.planner_plans && !(pending_clock_ ? pending_revised_ : revised_);
+  if (clock.k < expected || (clock.k == expected && !revision)) return;  // a repeat (transient-local)
+  if (revision) {
+    if (!pending_clock_) return on_revision(out);
+    pending_revised_ = true;  // begins as a held step
+    return;
+  }
+  if (clock.k != expected + 1 && !options_.realtime)
+    return rejected_.reject(sample_name(event), RejectReason::future_step);
+  // Real time: the clock does not wait for this robot. Finish step k first.
+  if (options_.realtime) {
+    try_fuse(out, true);
+    if (phase_ == Phase::awaiting_plan || phase_ == Phase::awaiting_own_plan)
+      hold(out, "no plan for step " + std::to_string(k_) + " by its deadline");
+  }
+  pending_clock_ = clock;
+  pending_revised_ = false;
+  try_begin_step(out);
+}
+
+void AgentNode::on_revision(Outbox& out) {
+  revised_ = true;
+  if (phase_ == Phase::awaiting_plan) hold(out, "the planner was lost during step " + std::to_string(k_));
+  // Every agent publishes its fused state of the step: the world records it.
+  if (fusion_.is_open(k_)) {
+    fusion_.retag(k_, true);
+  } else if (last_fused_ == k_) {
+    FusedStep step;
+    step.k = k_;
+    step.fused = last_fused_samples_;
+    out.send(fusion_.targets_msg(body_.spec().id, step));
   }
 }
 
@@ -107,6 +140,9 @@ void AgentNode::try_begin_step(Outbox& out) {
   const ClockMsg clock = *pending_clock_;
   pending_clock_.reset();
   k_ = clock.k;
+  planner_plans_ = options_.mode == PlanningMode::centralised && clock.planner_plans;
+  revised_ = pending_revised_;
+  pending_revised_ = false;
   clock_received_ = options_.now();
   live_ = clock.live_robots;
   const std::string& own = body_.spec().id;
@@ -116,39 +152,44 @@ void AgentNode::try_begin_step(Outbox& out) {
   }
   std::vector<Eigen::Vector2d> truth;
   for (const auto& t : truth_) truth.push_back(*t);
-  ObservationsMsg obs = body_.observe(k_, truth);
+  const ObservationsMsg obs = body_.observe(k_, truth);
   out.send(obs);
-  if (options_.mode == PlanningMode::decentralised) {
-    observations_.add(obs, k_, rejected_);
-    phase_ = Phase::awaiting_observations;
-    try_fuse_and_plan(out, false);
+  // The agent publishes its fused state when nobody else does (or the world asks for it).
+  fusion_.open(k_, live_, !planner_plans_ || revised_, rejected_);
+  fusion_.add(obs, rejected_);
+  if (k_ >= scenario_.steps) {
+    phase_ = Phase::done_step;
+  } else if (revised_) {
+    phase_ = Phase::awaiting_plan;
+    hold(out, "the planner was lost during step " + std::to_string(k_));
   } else {
-    phase_ = k_ < scenario_.steps ? Phase::awaiting_plan : Phase::done_step;
+    phase_ = planner_plans_ ? Phase::awaiting_plan : Phase::awaiting_own_plan;
   }
+  try_fuse(out, false);
 }
 
 void AgentNode::tick(Clock::time_point now, Outbox& out) {
-  if (!options_.realtime || k_ <= 0 || phase_ != Phase::awaiting_observations) return;  // step 0: lockstep
+  if (!options_.realtime || k_ <= 0 || !fusion_.is_open(k_)) return;  // step 0: lockstep
   const auto window = std::chrono::duration<double>(options_.fusion_window * scenario_.step_duration);
-  if (now - clock_received_ >= window) try_fuse_and_plan(out, true);
+  if (now - clock_received_ >= window) try_fuse(out, true);
 }
 
-void AgentNode::try_fuse_and_plan(Outbox& out, bool deadline_passed) {
-  if (phase_ != Phase::awaiting_observations) return;
-  if (!observations_.complete(k_, live_) && !deadline_passed) return;  // still waiting
-  const std::vector<ObservationsMsg> samples = observations_.take(k_);
-  TargetsMsg targets;
-  const std::vector<FusedSample> fused = fusion_->fuse_step(k_, samples, rejected_, options_.realtime);
-  targets = fusion_->targets_msg(body_.spec().id);
-  targets.fused = fused;
-  out.send(targets);
-  if (k_ >= scenario_.steps) {
-    phase_ = Phase::done_step;
-    return;
+void AgentNode::try_fuse(Outbox& out, bool deadline_passed) {
+  // Real time: a step is fused at its deadline whatever has arrived; every step before the
+  // current one is past it. Step 0 is lockstep.
+  const int deadline_through = options_.realtime && k_ > 0 ? (deadline_passed ? k_ : k_ - 1) : -1;
+  while (const std::optional<FusedStep> step = fusion_.fuse_next(rejected_, deadline_through)) {
+    last_fused_ = step->k;
+    last_fused_samples_ = step->fused;
+    if (step->tag && !step->history) out.send(fusion_.targets_msg(body_.spec().id, *step));
+    if (phase_ == Phase::awaiting_own_plan && step->k == k_) plan_own(out);
   }
+}
+
+void AgentNode::plan_own(Outbox& out) {
   std::vector<Pose> poses(scenario_.robots.size());
   poses[index_] = body_.pose();
-  const PlanningProblem problem = make_problem(scenario_, {index_}, poses, fusion_->state());
+  const PlanningProblem problem = make_problem(scenario_, {index_}, poses, fusion_.state());
   Deadline deadline = Deadline::none();
   if (options_.realtime) {
     const double left = options_.plan_deadline * scenario_.step_duration -
@@ -160,25 +201,21 @@ void AgentNode::try_fuse_and_plan(Outbox& out, bool deadline_passed) {
   if (!result.ok()) {
     ++plan_failures_;
     options_.logger.warn("plan of step " + std::to_string(k_) + " failed: " + result.message);
-    phase_ = Phase::awaiting_plan;
-    apply_fallback(out);
+    hold(out, "its own plan of step " + std::to_string(k_) + " failed");
     return;
   }
   const RobotPlan& own = result.robots.at(0);
-  PlanMsg plan{body_.spec().id, k_, own.omegas, own.step_multiplier, result.objective, result.tiebreak, result.seconds};
+  const PlanMsg plan{body_.spec().id, k_,           own.omegas, own.step_multiplier, result.objective,
+                     result.tiebreak, result.seconds, PlanSource::agent};
   out.send(plan);
   apply_plan(plan, out);
 }
 
-void AgentNode::apply_fallback(Outbox& out) {
-  // The turn rate the last plan foresaw for step k, else straight ahead.
-  double omega = 0.0;
-  if (last_plan_) {
-    const auto ahead = static_cast<std::size_t>(k_ - last_plan_->k);
-    omega = ahead < last_plan_->omegas.size() ? last_plan_->omegas[ahead] : last_plan_->omegas.back();
-  }
-  options_.logger.warn("no plan for step " + std::to_string(k_) + " by its deadline; keeping to the last plan");
-  out.send(body_.apply(k_, omega));
+void AgentNode::hold(Outbox& out, const std::string& why) {
+  const std::vector<double> controls = held_controls(last_controls_, scenario_.planner.lookahead);
+  options_.logger.warn(why + "; keeping to the last plan");
+  out.send(body_.apply(k_, controls, PlanSource::held));
+  last_controls_ = controls;
   phase_ = Phase::done_step;
 }
 
@@ -190,8 +227,8 @@ void AgentNode::apply_plan(const PlanMsg& plan, Outbox& out) {
                                                 "turn rate " + std::to_string(omega) + " beyond max_turn_rate " +
                                                     std::to_string(body_.spec().max_turn_rate)});
   }
-  out.send(body_.apply(k_, omega));
-  last_plan_ = plan;
+  out.send(body_.apply(k_, plan.omegas, plan.source));
+  last_controls_ = plan.omegas;
   phase_ = Phase::done_step;
 }
 

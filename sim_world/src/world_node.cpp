@@ -18,10 +18,26 @@ std::string joined(const std::vector<std::string>& ids) {
   return out;
 }
 
+/// The first target on which two fused states differ (estimate or information, bit for
+/// bit), or "" when they are the same.
+std::string first_difference(const TargetsMsg& a, const TargetsMsg& b) {
+  if (a.targets.size() != b.targets.size()) return "the number of targets";
+  for (std::size_t j = 0; j < a.targets.size(); ++j)
+    if (a.targets[j].estimate != b.targets[j].estimate || a.targets[j].information != b.targets[j].information)
+      return "target '" + a.targets[j].id + "'";
+  if (!(a.fused == b.fused)) return "the samples fused";
+  return {};
+}
+
 }  // namespace
 
 WorldNode::WorldNode(const Scenario& scenario, WorldOptions options)
-    : scenario_(scenario), options_(std::move(options)), known_(scenario), rejected_(options_.logger) {}
+    : scenario_(scenario),
+      options_(std::move(options)),
+      known_(scenario),
+      rejected_(options_.logger),
+      planner_active_(options_.mode == PlanningMode::centralised),
+      planning_runs_(options_.mode) {}
 
 void WorldNode::start(Outbox& out) {
   started_ = now();
@@ -38,8 +54,35 @@ void WorldNode::begin_step(int k, Outbox& out) {
   StepData& step = steps_[k];
   step.clock_sent = now();
   step.live = live_;
-  options_.logger.debug("step " + std::to_string(k) + " begins; live robots: " + joined(live_));
-  out.send(ClockMsg{k, false, live_});
+  step.planning = planner_active_ ? Planning::planner : Planning::agents;
+  options_.logger.debug("step " + std::to_string(k) + " begins; live robots: " + joined(live_) +
+                        (planner_active_ ? "" : "; the agents plan"));
+  out.send(ClockMsg{k, false, live_, planner_active_});
+}
+
+void WorldNode::on_planner_lost(Outbox& out) {
+  if (!planner_active_) {  // not the planner of the run: one that offered to take over, or none
+    if (offer_waited_ || offer_refused_) options_.logger.info("the planner that offered to take over left");
+    offer_waited_ = offer_refused_ = false;
+    try_complete(out);
+    return;
+  }
+  planner_active_ = false;
+  planner_lost_at_ = k_;
+  if (k_ < 0) {
+    options_.logger.warn("planner lost before step 0: the agents plan every step");
+    return;
+  }
+  options_.logger.warn("planner lost at step " + std::to_string(k_) +
+                       ": robots without their plan keep to their previous one; the agents plan from step " +
+                       std::to_string(k_ + 1));
+  // Revise the current step: the agents still waiting for their plan hold, and every agent
+  // reports its fused state (docs/protocol.md, "Planner failover").
+  if (const auto it = steps_.find(k_); it != steps_.end() && it->second.planning == Planning::planner) {
+    it->second.planning = Planning::planner_lost;
+    out.send(ClockMsg{k_, false, live_, false});
+  }
+  try_complete(out);
 }
 
 void WorldNode::handle(const Event& event, Outbox& out) {
@@ -55,11 +98,8 @@ void WorldNode::handle(const Event& event, Outbox& out) {
     return;
   }
   if (const auto* lost = std::get_if<PeerLost>(&event)) {
-    if (lost->participant_name == kPlannerParticipantName && options_.mode == PlanningMode::centralised &&
-        k_ >= 0) {
-      failure_ = "the planner left at step " + std::to_string(k_);
-      return;
-    }
+    if (lost->participant_name == kPlannerParticipantName && options_.mode == PlanningMode::centralised)
+      return on_planner_lost(out);
     for (auto it = live_.begin(); it != live_.end(); ++it) {
       if (agent_participant_name(*it) != lost->participant_name) continue;
       options_.logger.warn("robot '" + *it + "' lost at step " + std::to_string(k_));
@@ -89,10 +129,20 @@ void WorldNode::handle(const Event& event, Outbox& out) {
     if (!observations_.emplace(std::make_pair(obs->robot_id, obs->k), *obs).second)
       return rejected_.reject(who, RejectReason::duplicate_sample);
   } else if (const auto* t = std::get_if<TargetsMsg>(&event)) {
+    const bool from_planner = t->source == kPlannerParticipantName;
+    // The offer of a planner that joins again: its fused state of a step the agents plan.
+    const bool offer = from_planner && options_.mode == PlanningMode::centralised && !planner_active_ &&
+                       t->k > planner_lost_at_;
+    if (offer) {
+      if (offer_refused_) return options_.logger.debug(who + ": an offer of a planner already refused");
+      offer_waited_ = true;  // from now on each step waits for it, so that it catches up
+      if (t->k <= written_) return options_.logger.debug(who + ": an offer for a step already written");
+    }
     StepData* step = gate(t->k);
     if (!step) return;
-    const bool expected = options_.mode == PlanningMode::centralised ? t->source == kPlannerParticipantName
-                                                                     : member(*step, t->source);
+    const bool expected = options_.mode == PlanningMode::decentralised ? member(*step, t->source)
+                          : step->planning == Planning::planner       ? from_planner
+                                                                      : from_planner || member(*step, t->source);
     if (!expected) return rejected_.reject(who, {RejectReason::unexpected_sender, "not the step's fused-state source"});
     if (t->targets.size() != scenario_.targets.size()) return rejected_.reject(who, RejectReason::wrong_target_count);
     if (!step->targets.emplace(t->source, *t).second) return rejected_.reject(who, RejectReason::duplicate_sample);
@@ -100,11 +150,19 @@ void WorldNode::handle(const Event& event, Outbox& out) {
     StepData* step = gate(p->k);
     if (!step) return;
     if (!member(*step, p->robot_id)) return rejected_.reject(who, {RejectReason::unexpected_sender, "not a live robot"});
+    if (p->source == PlanSource::planner && step->planning == Planning::agents)
+      return rejected_.reject(who, {RejectReason::unexpected_sender, "the planner does not plan this step"});
+    if (p->source == PlanSource::agent && step->planning == Planning::planner)
+      return rejected_.reject(who, {RejectReason::unexpected_sender, "the agents do not plan this step"});
     if (!step->plans.emplace(p->robot_id, *p).second) return rejected_.reject(who, RejectReason::duplicate_sample);
   } else if (const auto* d = std::get_if<DoneMsg>(&event)) {
     StepData* step = gate(d->k);
     if (!step) return;
     if (!member(*step, d->robot_id)) return rejected_.reject(who, {RejectReason::unexpected_sender, "not a live robot"});
+    if (d->plan_source == PlanSource::planner && step->planning == Planning::agents)
+      return rejected_.reject(who, {RejectReason::unexpected_sender, "a plan by the planner in a step the agents plan"});
+    if (d->plan_source == PlanSource::agent && step->planning == Planning::planner)
+      return rejected_.reject(who, {RejectReason::unexpected_sender, "a plan by the agent in a step the planner plans"});
     if (!step->done.emplace(d->robot_id, *d).second) return rejected_.reject(who, RejectReason::duplicate_sample);
   } else {
     return;
@@ -118,16 +176,27 @@ std::string WorldNode::missing(int k) const {
   const StepData& step = it->second;
   std::string m;
   const bool last = k >= scenario_.steps;
+  const bool planner_state = step.planning == Planning::planner;  // else every live agent's
   for (const auto& id : step.live) {
     if (step.lost.count(id)) continue;
     if (!observations_.count({id, k})) m += " observations(" + id + ")";
-    if (!last && !step.plans.count(id)) m += " plan(" + id + ")";
+    if (!last && !step.plans.count(id) && plan_needed(step, id)) m += " plan(" + id + ")";
     if (!last && !step.done.count(id)) m += " done(" + id + ")";
-    if (options_.mode == PlanningMode::decentralised && !step.targets.count(id)) m += " targets(" + id + ")";
+    if (!planner_state && !step.targets.count(id)) m += " targets(" + id + ")";
   }
-  if (options_.mode == PlanningMode::centralised && !step.targets.count(kPlannerParticipantName))
-    m += " targets(planner)";
+  const bool offer_due = step.planning == Planning::agents && options_.mode == PlanningMode::centralised &&
+                         offer_waited_ && !offer_refused_;
+  if ((planner_state || offer_due) && !step.targets.count(kPlannerParticipantName)) m += " targets(planner)";
   return m.empty() ? m : "step " + std::to_string(k) + " waits for" + m;
+}
+
+bool WorldNode::plan_needed(const StepData& step, const std::string& id) const {
+  const auto done = step.done.find(id);
+  if (done == step.done.end()) return step.planning != Planning::planner_lost;  // its done will say
+  // A held plan is not sent; a robot that applied the planner's plan in the step the
+  // planner was lost reports it in its done (the plan may never reach the world).
+  if (done->second.plan_source == PlanSource::held) return false;
+  return !(step.planning == Planning::planner_lost && done->second.plan_source == PlanSource::planner);
 }
 
 std::vector<std::string> WorldNode::unannounced() const {
@@ -167,28 +236,48 @@ void WorldNode::write_line(int k, Outbox& out) {
   const TargetsMsg* targets = fused_state(step, k);
   if (targets) last_targets_ = *targets;
   else options_.logger.warn("no fused state arrived for step " + std::to_string(k) + "; recording the previous one");
-  emit(make_line(k, step, targets), out);
+  if (options_.mode == PlanningMode::centralised && step.planning == Planning::agents) judge_offer(k, step);
+  const RecordLine line = make_line(k, step, targets);
+  planning_runs_.add(line);
+  emit(line, out);
+}
+
+void WorldNode::judge_offer(int k, const StepData& step) {
+  const auto offer = step.targets.find(kPlannerParticipantName);
+  if (offer == step.targets.end() || offer_refused_ || !last_targets_) return;
+  offer_waited_ = false;
+  const std::string difference = first_difference(offer->second, *last_targets_);
+  if (difference.empty()) {
+    planner_active_ = true;
+    options_.logger.info("the planner's fused state of step " + std::to_string(k) +
+                         " equals the agents': it plans again from step " + std::to_string(k + 1));
+  } else {
+    offer_refused_ = true;
+    options_.logger.warn("the planner's fused state of step " + std::to_string(k) + " differs from the agents' (" +
+                         difference + "): it does not take over");
+  }
 }
 
 const TargetsMsg* WorldNode::fused_state(const StepData& step, int k) const {
   // The fused state of step k: the planner's, or (decentralised) the first live agent's;
   // all agents must agree bit for bit (same observations, same EIF).
+  // In a step the world revised (the planner was lost during it) the agents' state is
+  // recorded: the steps after it build on it. The planner's, if it arrived, must be the same.
   const TargetsMsg* targets = nullptr;
-  if (options_.mode == PlanningMode::centralised) {
-    if (const auto it = step.targets.find(kPlannerParticipantName); it != step.targets.end()) targets = &it->second;
-    return targets;
-  }
+  const auto planner = step.targets.find(kPlannerParticipantName);
+  if (step.planning == Planning::planner) return planner != step.targets.end() ? &planner->second : nullptr;
   for (const auto& id : step.live)
     if (const auto it = step.targets.find(id); it != step.targets.end() && !targets) targets = &it->second;
   for (const auto& [source, msg] : step.targets) {
-    if (!targets) break;
-    bool same = msg.targets.size() == targets->targets.size();
-    for (std::size_t j = 0; same && j < msg.targets.size(); ++j)
-      same = msg.targets[j].estimate == targets->targets[j].estimate &&
-             msg.targets[j].information == targets->targets[j].information;
-    if (!same)
+    if (!targets || source == kPlannerParticipantName) continue;  // an offer is judged apart (judge_offer)
+    if (!first_difference(msg, *targets).empty())
       options_.logger.warn("agents disagree on the fused state at step " + std::to_string(k) + ": '" + source +
                            "' vs '" + targets->source + "'");
+  }
+  if (targets && step.planning == Planning::planner_lost && planner != step.targets.end()) {
+    if (const std::string difference = first_difference(planner->second, *targets); !difference.empty())
+      options_.logger.warn("the agents' fused state of step " + std::to_string(k) + " differs from the lost planner's (" +
+                           difference + ")");
   }
   return targets;
 }
@@ -199,6 +288,7 @@ RecordLine WorldNode::make_line(int k, const StepData& step, const TargetsMsg* t
   line.k = k;
   // Robots: those whose observations of step k arrived (the pose they report is x_r(k)).
   std::vector<std::size_t> planned;
+  std::vector<Applied> applied_plans;  // of the robots planned
   std::vector<Pose> poses(scenario_.robots.size());
   for (std::size_t i = 0; i < scenario_.robots.size(); ++i) {
     const std::string& id = scenario_.robots[i].id;
@@ -208,7 +298,10 @@ RecordLine WorldNode::make_line(int k, const StepData& step, const TargetsMsg* t
     if (!last && step.done.count(id)) omega = step.done.at(id).omega;
     line.robots.push_back({id, obs->second.pose, omega});
     poses[i] = obs->second.pose;
-    if (!last && step.plans.count(id)) planned.push_back(i);
+    if (std::optional<Applied> a = applied(step, id, last)) {
+      planned.push_back(i);
+      applied_plans.push_back(std::move(*a));
+    }
   }
   // Observations: exactly the samples fused at step k (lockstep: every robot's of step k).
   if (targets) {
@@ -223,8 +316,29 @@ RecordLine WorldNode::make_line(int k, const StepData& step, const TargetsMsg* t
     }
   }
   line.targets = recorded_targets();
-  if (!last && !planned.empty()) line.plan = recorded_plan(k, step, planned, poses);
+  if (!planned.empty()) line.plan = recorded_plan(k, planned, applied_plans, poses);
   return line;
+}
+
+std::optional<WorldNode::Applied> WorldNode::applied(const StepData& step, const std::string& id, bool last) const {
+  if (last) return std::nullopt;
+  const auto p = step.plans.find(id);
+  const PlanMsg* plan = p != step.plans.end() ? &p->second : nullptr;
+  const auto d = step.done.find(id);
+  if (d == step.done.end()) {  // lost during the step, or (real time) late: what it planned, if known
+    if (plan) return Applied{plan->omegas, plan->source, plan};
+    return std::nullopt;
+  }
+  const DoneMsg& done = d->second;
+  // Real time: a robot whose plan missed its step is left out of the plan (docs/record.md).
+  if (done.plan_source == PlanSource::held) {
+    if (options_.realtime) return std::nullopt;
+    return Applied{done.controls, PlanSource::held, nullptr};
+  }
+  if (plan && plan->source == done.plan_source) return Applied{plan->omegas, plan->source, plan};
+  // The planner's plan reached the robot but not the world before the planner was lost.
+  if (step.planning == Planning::planner_lost && !options_.realtime) return Applied{done.controls, done.plan_source, nullptr};
+  return std::nullopt;
 }
 
 std::vector<RecordTarget> WorldNode::recorded_targets() const {
@@ -244,20 +358,27 @@ std::vector<RecordTarget> WorldNode::recorded_targets() const {
   return targets;
 }
 
-RecordPlan WorldNode::recorded_plan(int k, const StepData& step, const std::vector<std::size_t>& planned,
-                                    const std::vector<Pose>& poses) const {
+RecordPlan WorldNode::recorded_plan(int k, const std::vector<std::size_t>& planned,
+                                    const std::vector<Applied>& applied, const std::vector<Pose>& poses) const {
   RecordPlan plan;
   std::vector<RobotSequence> sequences;
-  for (std::size_t i : planned) {
-    const PlanMsg& p = step.plans.at(scenario_.robots[i].id);
-    plan.controls.emplace_back(p.robot_id, p.omegas);
-    sequences.push_back({p.omegas, 1});
-    plan.seconds = std::max(plan.seconds, p.seconds);
+  const PlanSource own = options_.mode == PlanningMode::centralised ? PlanSource::planner : PlanSource::agent;
+  bool as_the_mode_plans = true, joint = options_.mode == PlanningMode::centralised;
+  for (std::size_t r = 0; r < planned.size(); ++r) {
+    const std::string& id = scenario_.robots[planned[r]].id;
+    const Applied& a = applied[r];
+    plan.controls.emplace_back(id, a.controls);
+    plan.by.emplace_back(id, a.source);
+    sequences.push_back({a.controls, 1});
+    if (a.plan) plan.seconds = std::max(plan.seconds, a.plan->seconds);
+    as_the_mode_plans = as_the_mode_plans && a.source == own;
+    joint = joint && a.source == PlanSource::planner && a.plan;
   }
-  if (options_.mode == PlanningMode::centralised) {
-    plan.objective = step.plans.at(scenario_.robots[planned.front()].id).objective;
+  if (as_the_mode_plans) plan.by.clear();  // docs/record.md: "by" only when someone else planned
+  if (joint) {
+    plan.objective = applied.front().plan->objective;
   } else if (last_targets_) {
-    // docs/record.md: J of every agent's own plan taken together, on the shared fused state.
+    // docs/record.md: J of the robots' plans taken together, on the recorded fused state.
     FusedState state;
     state.k = k;
     state.targets = last_targets_->targets;
@@ -271,6 +392,7 @@ void WorldNode::emit(const RecordLine& line, Outbox& out) {
   if (line.k >= scenario_.steps) {
     out.send(ClockMsg{line.k + 1, true, live_});
     finished_ = true;
+    if (!planning_runs_.as_the_mode_plans()) options_.logger.info("planned by step: " + planning_runs_.describe());
   } else if (live_.empty()) {
     failure_ = "no live robot left at step " + std::to_string(line.k);
   }

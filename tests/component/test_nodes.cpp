@@ -235,7 +235,7 @@ TEST(WorldNode, RealTimeWritesWhatArrivedByTheDeadline) {
   node.handle(t0, out);
   for (const char* id : {"r1", "r2"}) {
     node.handle(PlanMsg{id, 0, {0.0, 0.0, 0.0}, 1, 1.3, 7.0, 0.0}, out);
-    node.handle(DoneMsg{id, 0, 0.0, {}}, out);
+    node.handle(DoneMsg{id, 0, 0.0, {}, PlanSource::planner, {0.0, 0.0, 0.0}}, out);
   }
   ASSERT_EQ(lines.size(), 1u);
   ASSERT_EQ(out.all<ClockMsg>().size(), 2u) << "clock(1) follows line 0 at once";

@@ -115,6 +115,11 @@ if [ "$samples" != long-keys ]; then
   expect "rejected plan sample from intruder: unknown robot id 'intruder'"
   expect "rejected done sample from r1: non-finite omega"
   expect "rejected done sample from intruder: unknown robot id 'intruder'"
+  expect "rejected plan sample from r1: plan source 'held' (a held plan is never sent)"
+  expect "rejected plan sample from r2: unknown plan source 7"
+  expect "rejected done sample from r2: unknown plan source 9"
+  expect "rejected done sample from r1: omega 0.3 is not the first of its controls (0)"
+  expect "rejected done sample from r2: empty controls"
   # A well-formed sample of r1 at k = 100000 passes validation and is refused by the step
   # gate of the node logic. Which processes get to refuse one depends on when each matched
   # the injector (a process that matches it only after its mission ended drops the queue

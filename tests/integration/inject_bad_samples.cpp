@@ -55,6 +55,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -150,6 +151,7 @@ vantage_msgs::Plan plan(const std::string& robot, int k, std::vector<double> ome
   s.objective(objective);
   s.tiebreak(0.0);
   s.seconds(0.001);
+  s.source(vantage_msgs::PLAN_SOURCE_PLANNER);
   return s;
 }
 
@@ -161,7 +163,20 @@ vantage_msgs::Done done(const std::string& robot, int k, double omega, double x,
   s.pose().x(x);
   s.pose().y(y);
   s.pose().phi(phi);
+  s.plan_source(vantage_msgs::PLAN_SOURCE_PLANNER);
+  s.controls({omega, 0.0, 0.0});
   return s;
+}
+
+/// `sample` with its plan source set to `source` (any wire value, valid or not).
+template <class Sample>
+Sample from_source(Sample sample, std::uint32_t source) {
+  if constexpr (std::is_same_v<Sample, vantage_msgs::Plan>) {
+    sample.source(static_cast<vantage_msgs::PlanSource>(source));
+  } else {
+    sample.plan_source(static_cast<vantage_msgs::PlanSource>(source));
+  }
+  return sample;
 }
 
 /// The bad samples of one burst, per topic. Every one is either invalid on its own or of
@@ -210,6 +225,8 @@ Burst make_burst(SampleSet set) {
         plan("r1", kFutureStep, {0.6, 0.6, 0.6}),                             // future step
         plan(long_id, 1, {0.0, 0.0, 0.0}),                                    // oversized id
         plan("r2", -1, {0.0, 0.0, 0.0}),                                      // negative step
+        from_source(plan("r1", 1, {0.0, 0.0, 0.0}), 2),                       // a "held" plan sample
+        from_source(plan("r2", 1, {0.0, 0.0, 0.0}), 7),                       // unknown plan source
     };
     b.dones = {
         done("r1", 1, kNaN, 1.0, 0.0, 0.0),                                   // NaN omega
@@ -217,7 +234,14 @@ Burst make_burst(SampleSet set) {
         done("intruder", 1, 0.0, 1.0, 0.0, 0.0),                              // unknown robot
         done("r1", kFutureStep, 0.0, 1.0, 0.0, 0.0),                          // future step
         done(long_id, 1, 0.0, 1.0, 0.0, 0.0),                                 // oversized id
+        from_source(done("r2", 1, 0.0, 1.0, 15.0, 0.0), 9),                   // unknown plan source
     };
+    vantage_msgs::Done other_control = done("r1", 1, 0.3, 1.0, 0.0, 0.0);
+    other_control.controls({0.0, 0.3, 0.3});                                     // omega is not controls[0]
+    vantage_msgs::Done no_controls = done("r2", 1, 0.0, 1.0, 15.0, 0.0);
+    no_controls.controls({});                                                    // empty controls
+    b.dones.push_back(std::move(other_control));
+    b.dones.push_back(std::move(no_controls));
     std::vector<std::pair<std::string, double>> many;
     for (std::size_t i = 0; i <= vantage::kMaxSequenceLength; ++i) many.emplace_back("t1", 0.0);
     b.oversize = observation("r1", 1, 1.0, 2.0, 0.5, std::move(many));     // kMaxSequenceLength + 1

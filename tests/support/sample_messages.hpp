@@ -37,7 +37,7 @@ inline ObservationsMsg sample_observations() {
 }
 
 inline PlanMsg sample_plan() {
-  return PlanMsg{"r2", 4, {-0.6, 0.0, 0.6000000000000001}, 2, 1.2345678901234567e-5, -0.0, 0.015625};
+  return PlanMsg{"r2", 4, {-0.6, 0.0, 0.6000000000000001}, 2, 1.2345678901234567e-5, -0.0, 0.015625, PlanSource::agent};
 }
 
 inline TargetsMsg sample_targets() {
@@ -54,7 +54,7 @@ inline TargetsMsg sample_targets() {
   return msg;
 }
 
-inline ClockMsg sample_clock() { return ClockMsg{80, true, {"r1", "r2"}}; }
+inline ClockMsg sample_clock() { return ClockMsg{80, true, {"r1", "r2"}, false}; }
 
 inline TruthMsg sample_truth() {
   TruthMsg msg;
@@ -63,6 +63,8 @@ inline TruthMsg sample_truth() {
   return msg;
 }
 
-inline DoneMsg sample_done() { return DoneMsg{"r1", 6, -0.3, Pose{1.5, 2.5, -3.0}}; }
+inline DoneMsg sample_done() {
+  return DoneMsg{"r1", 6, -0.3, Pose{1.5, 2.5, -3.0}, PlanSource::held, {-0.3, -0.0, kTiny}};
+}
 
 }  // namespace vantage::test

@@ -64,7 +64,7 @@ TEST(Admit, RefusesWhatValidationRefusesNamingTheSample) {
   EXPECT_TRUE(admit(Event{ObservationsMsg{"r1", 2, Pose{}, {{"t1", 0.5}}}}, known, tally));
   EXPECT_TRUE(admit(Event{PeerLost{"agent/r9"}}, known, tally)) << "a lost peer is no sample";
   EXPECT_FALSE(admit(Event{ObservationsMsg{"r1", 2, Pose{}, {{"t1", std::nan("")}}}}, known, tally));
-  EXPECT_FALSE(admit(Event{DoneMsg{"r3", 2, 0.0, Pose{}}}, known, tally));
+  EXPECT_FALSE(admit(Event{DoneMsg{"r3", 2, 0.0, Pose{}, PlanSource::planner, {0.0}}}, known, tally));
   EXPECT_FALSE(admit(Event{ClockMsg{-1, false, {}}}, known, tally));
   EXPECT_EQ(tally.counts().count(RejectReason::non_finite), 1u);
   EXPECT_EQ(tally.counts().count(RejectReason::unknown_id), 1u);

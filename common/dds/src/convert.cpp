@@ -1,5 +1,6 @@
 #include "vantage/dds/convert.hpp"
 
+#include <cstdint>
 #include <utility>
 
 namespace vantage::dds {
@@ -15,6 +16,16 @@ vantage_msgs::Pose2D pose_to_idl(const Pose& pose) {
 
 Pose pose_from_idl(const vantage_msgs::Pose2D& pose) {
   return Pose{pose.x(), pose.y(), pose.phi()};
+}
+
+// Same numeric values on both sides (types.hpp); a value outside the enumerators passes
+// through unchanged and is refused by validation.
+vantage_msgs::PlanSource source_to_idl(PlanSource source) {
+  return static_cast<vantage_msgs::PlanSource>(static_cast<std::uint32_t>(source));
+}
+
+PlanSource source_from_idl(vantage_msgs::PlanSource source) {
+  return static_cast<PlanSource>(static_cast<std::uint32_t>(source));
 }
 
 }  // namespace
@@ -81,6 +92,7 @@ vantage_msgs::Plan to_idl(const PlanMsg& msg) {
   out.objective(msg.objective);
   out.tiebreak(msg.tiebreak);
   out.seconds(msg.seconds);
+  out.source(source_to_idl(msg.source));
   return out;
 }
 
@@ -93,6 +105,7 @@ PlanMsg from_idl(const vantage_msgs::Plan& sample) {
   out.objective = sample.objective();
   out.tiebreak = sample.tiebreak();
   out.seconds = sample.seconds();
+  out.source = source_from_idl(sample.source());
   return out;
 }
 
@@ -143,6 +156,7 @@ vantage_msgs::Clock to_idl(const ClockMsg& msg) {
   out.k(msg.k);
   out.finished(msg.finished);
   out.live_robots(msg.live_robots);
+  out.planner_plans(msg.planner_plans);
   return out;
 }
 
@@ -151,6 +165,7 @@ ClockMsg from_idl(const vantage_msgs::Clock& sample) {
   out.k = sample.k();
   out.finished = sample.finished();
   out.live_robots = sample.live_robots();
+  out.planner_plans = sample.planner_plans();
   return out;
 }
 
@@ -175,6 +190,8 @@ vantage_msgs::Done to_idl(const DoneMsg& msg) {
   out.k(msg.k);
   out.omega(msg.omega);
   out.pose(pose_to_idl(msg.pose));
+  out.plan_source(source_to_idl(msg.plan_source));
+  out.controls(msg.controls);
   return out;
 }
 
@@ -184,6 +201,8 @@ DoneMsg from_idl(const vantage_msgs::Done& sample) {
   out.k = sample.k();
   out.omega = sample.omega();
   out.pose = pose_from_idl(sample.pose());
+  out.plan_source = source_from_idl(sample.plan_source());
+  out.controls = sample.controls();
   return out;
 }
 

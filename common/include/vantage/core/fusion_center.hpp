@@ -1,10 +1,11 @@
 #pragma once
 // Fusion of one step's observations from many robots, with the step protocol's gates: what
-// the planner and every decentralised agent run. Wraps the functional EIF (filter.hpp).
-// Samples reach these classes validated (admit() in node.hpp); what is checked here is
-// where each falls in the protocol (docs/protocol.md).
+// the planner and every agent run. Wraps the functional EIF (filter.hpp). Samples reach
+// these classes validated (admit() in node.hpp); what is checked here is where each falls
+// in the protocol (docs/protocol.md).
 
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <utility>
@@ -42,12 +43,17 @@ class FusionCenter {
 
 /// Observation samples waiting to be fused, with the gate every fusing node applies:
 /// samples from the future (beyond the next step), duplicates and samples already fused are
-/// rejected; without `allow_late`, so are samples of past steps (stale).
+/// rejected; without `allow_late`, so are samples of a step already fused (stale).
 class ObservationBuffer {
  public:
   ObservationBuffer(const Scenario& scenario, bool allow_late);
-  /// `current` is the step the node's clock is at (-1 before clock(0)).
+  /// `current` is the step the node's clock is at. Before the first clock (`current` < 0)
+  /// samples of the mission's steps are held, and gated by release() when it comes: a node
+  /// that joins a run in progress receives the observation history before or after the
+  /// clock, in any order.
   void add(const ObservationsMsg& msg, int current, RejectTally& tally);
+  /// The first clock is at `current`: the samples held are gated as add() does.
+  void release(int current, RejectTally& tally);
   /// Every robot of `live` has its sample of step k here.
   [[nodiscard]] bool complete(int k, const std::vector<std::string>& live) const;
   /// The samples to fuse at step k, in (step, scenario robot order): step k's, and with
@@ -58,7 +64,68 @@ class ObservationBuffer {
   const Scenario& scenario_;
   bool allow_late_;
   std::map<std::pair<int, int>, ObservationsMsg> pending_;  // (k, robot index)
+  std::map<std::pair<int, int>, ObservationsMsg> early_;    // before the first clock
   std::set<std::pair<int, int>> fused_;
+  int taken_through_ = -1;  // the latest step taken
+};
+
+/// One step as StepFusion fused it.
+struct FusedStep {
+  int k = 0;
+  /// A step whose clock the node did not see (every step before the first clock of a node
+  /// that joined a run in progress): rebuilt from the samples of it that arrived.
+  bool history = false;
+  bool tag = false;                      ///< what the caller marked it with at open()
+  std::vector<std::string> live;         ///< the robots it waited for (still live at the end)
+  std::vector<ObservationsMsg> samples;  ///< fused, in (step, scenario robot order)
+  std::vector<FusedSample> fused;        ///< the same, as targets(k) lists them
+};
+
+/// The fusing side of a node that follows the world's step clock: the planner, and every
+/// agent (decentralised it plans on this state; centralised it keeps it as a shadow of the
+/// planner's, so that it can take over at any step, docs/protocol.md "Planner failover").
+/// The clock opens steps with the robots they wait for; they are fused strictly in order,
+/// each once its samples are in, so every node that fuses the same samples holds the same
+/// state bit for bit however late it receives them.
+class StepFusion {
+ public:
+  StepFusion(const Scenario& scenario, bool realtime);
+
+  /// clock(k): step k begins and waits for the samples of `live`; `tag` is handed back with
+  /// the step once fused. Steps between the newest one opened and k (every step before the
+  /// first clock of a node that joins a run in progress, or a clock it missed) are opened
+  /// as history steps: each is fused from the samples of it that arrived, once the next
+  /// step that waits for robots is complete; by then every live robot's earlier samples have
+  /// arrived (reliable, in order per writer). A k not beyond the newest step is ignored.
+  void open(int k, std::vector<std::string> live, bool tag, RejectTally& tally);
+  /// Changes the tag of step k if it is still open.
+  void retag(int k, bool tag);
+  void add(const ObservationsMsg& msg, RejectTally& tally);
+  /// A robot was lost: no step waits for it any more, open or opened later.
+  void drop(const std::string& robot_id);
+  /// Fuses the oldest open step if it is ready (every robot it waits for has its sample here,
+  /// or its k <= `deadline_through`: real time, its fusion deadline passed) and returns it;
+  /// state() is then the state after it. nullopt if it is not ready.
+  [[nodiscard]] std::optional<FusedStep> fuse_next(RejectTally& tally, int deadline_through = -1);
+  [[nodiscard]] const FusedState& state() const { return fusion_.state(); }
+  /// The newest step opened (-1 before the first clock).
+  [[nodiscard]] int newest() const { return newest_; }
+  [[nodiscard]] bool is_open(int k) const { return open_.count(k) != 0; }
+  /// targets(step.k) from `source`: call right after fuse_next() returned `step`.
+  [[nodiscard]] TargetsMsg targets_msg(const std::string& source, const FusedStep& step) const;
+
+ private:
+  struct OpenStep {
+    std::vector<std::string> live;
+    bool tag = false;
+    bool history = false;
+  };
+  bool realtime_;
+  FusionCenter fusion_;
+  ObservationBuffer buffer_;
+  std::map<int, OpenStep> open_;
+  std::set<std::string> dropped_;
+  int newest_ = -1;
 };
 
 }  // namespace vantage

@@ -31,7 +31,8 @@ struct ObservationsMsg {
 
 /// The control sequence planned for one robot at step k. `objective` and `tiebreak` are
 /// those of the whole plan (all robots), so any reader can record the plan from one robot's
-/// sample. In decentralised mode each agent publishes its own (objective of its own plan).
+/// sample. In decentralised mode, and in the steps the agents plan after the planner was
+/// lost, each agent publishes its own (objective of its own plan, source `agent`).
 struct PlanMsg {
   std::string robot_id;
   int k = 0;
@@ -40,6 +41,9 @@ struct PlanMsg {
   double objective = 0.0;
   double tiebreak = 0.0;
   double seconds = 0.0;  ///< solver wall time
+  /// Who wrote it: the planner or the robot's agent (never `held`: a held plan is not sent,
+  /// the robot reports it in its done).
+  PlanSource source = PlanSource::planner;
 };
 
 /// One robot's observations sample (of step `k`) that went into a fusion.
@@ -62,11 +66,16 @@ struct TargetsMsg {
 
 /// The world's step clock: step k begins. `live_robots` are the robots taking part in step
 /// k (the world is the authority on liveness, so every node waits for the same set);
-/// `finished` ends the run.
+/// `finished` ends the run. `planner_plans` says who plans step k (the world is the
+/// authority on that too, docs/protocol.md "Planner failover"): the planner (true) or every
+/// live agent its own robot (false; always so in decentralised mode). A second clock of the
+/// same step with `planner_plans` turned false revises it: the planner was lost during the
+/// step, and a robot without its plan keeps to the rest of its previous one.
 struct ClockMsg {
   int k = 0;
   bool finished = false;
   std::vector<std::string> live_robots;
+  bool planner_plans = true;
 };
 
 /// Ground truth of one target (simulation only: real robots have no such topic).
@@ -76,12 +85,29 @@ struct TruthMsg {
 };
 
 /// A robot applied the first control of its step-k plan and is now at `pose` = x_r(k+1).
+/// It also says which plan that was, so the world records what the robot did even when the
+/// plan itself never reached the world (a planner that died while sending it) or was never
+/// sent (a held plan).
 struct DoneMsg {
   std::string robot_id;
   int k = 0;
-  double omega = 0.0;  ///< the turn rate applied from k to k+1
+  double omega = 0.0;  ///< the turn rate applied from k to k+1 (= controls.front())
   Pose pose;           ///< x_r(k+1)
+  PlanSource plan_source = PlanSource::planner;  ///< who made the plan applied
+  std::vector<double> controls;  ///< that plan's turn rates omega(k) ... omega(k+N-1)
 };
+
+/// The controls a robot keeps to at a step it has no plan for (docs/protocol.md, "Planner
+/// failover"; real time: a plan that missed its step): the rest of its previous plan, i.e.
+/// `previous` shifted by one step with its last turn rate repeated; straight ahead
+/// (`lookahead` zeros) when it never had a plan. Like the record's controls, it ignores the
+/// step multiplier of the zero-information rule.
+[[nodiscard]] inline std::vector<double> held_controls(const std::vector<double>& previous, int lookahead) {
+  if (previous.empty()) return std::vector<double>(static_cast<std::size_t>(lookahead > 0 ? lookahead : 1), 0.0);
+  std::vector<double> held(previous.begin() + 1, previous.end());
+  held.push_back(previous.back());
+  return held;
+}
 
 /// A remote participant left (clean shutdown or lease expired). Names are
 /// "agent/<robot id>", "planner" and "world".

@@ -38,6 +38,10 @@ struct RecordPlan {
   double objective = 0.0;
   std::vector<std::pair<std::string, std::vector<double>>> controls;  ///< robot order
   double seconds = 0.0;
+  /// Who made each robot's controls (JSON key "by", robot id -> "planner" | "agent" |
+  /// "held"), in the order of `controls`. Empty (no key) when the mode's own planner made
+  /// them all: the planner in centralised mode, each agent in decentralised mode.
+  std::vector<std::pair<std::string, PlanSource>> by;
 };
 
 struct RecordLine {
@@ -46,6 +50,32 @@ struct RecordLine {
   std::vector<RecordObservation> observations;
   std::vector<RecordTarget> targets;
   std::optional<RecordPlan> plan;  ///< absent at k = T
+};
+
+/// How a line's plan was made, as one word: "planner", "agents" (every robot by its own
+/// agent), "held" (every robot kept to its previous plan), or "mixed"; `mode` gives the
+/// meaning of a plan without "by".
+[[nodiscard]] std::string planned_by(const RecordPlan& plan, PlanningMode mode);
+
+/// Who planned which steps of a run, as runs of consecutive steps with the same
+/// planned_by(), e.g. "planner 0-11, held 12, agents 13-40, planner 41-79". Lines without a
+/// plan (k = T) are left out.
+class PlanningRuns {
+ public:
+  explicit PlanningRuns(PlanningMode mode) : mode_(mode) {}
+  void add(const RecordLine& line);
+  /// Whether every planned step was planned the mode's own way (no line with "by").
+  [[nodiscard]] bool as_the_mode_plans() const { return deviations_ == 0; }
+  [[nodiscard]] std::string describe() const;
+
+ private:
+  struct Run {
+    std::string by;
+    int first = 0, last = 0;
+  };
+  PlanningMode mode_;
+  std::vector<Run> runs_;
+  int deviations_ = 0;
 };
 
 /// Smallest eigenvalue of a recorded information matrix [Ixx, Ixy, Iyy].

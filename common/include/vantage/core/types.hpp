@@ -47,6 +47,16 @@ enum class PlanningMode { centralised, decentralised };
 enum class PlanningMethod { eets, eets_sqp };
 enum class ObjectiveKind { min_eig, logdet, trace_cov };
 
+/// Who made the controls a robot applied at a step (docs/protocol.md, "Planner failover").
+/// The values are those of the wire enum vantage_msgs::PlanSource; a received value outside
+/// them is refused by validation.
+enum class PlanSource : std::uint32_t {
+  planner = 0,  ///< the central planner, for all live robots jointly
+  agent = 1,    ///< the robot's own agent, planning its robot alone (decentralised mode, or
+                ///< after the planner was lost)
+  held = 2,     ///< nobody: the robot kept to the rest of its previous plan
+};
+
 /// The `planner:` block of a scenario (SPEC §7).
 struct PlannerSettings {
   PlanningMode mode = PlanningMode::centralised;
@@ -75,9 +85,12 @@ struct Scenario {
 const char* to_string(PlanningMode mode);
 const char* to_string(PlanningMethod method);
 const char* to_string(ObjectiveKind objective);
+/// "planner", "agent", "held" (as in the run record's plan.by); "unknown" for another value.
+const char* to_string(PlanSource source);
 /// Parse helpers: return false (and leave `out` alone) on an unknown name.
 bool parse_mode(const std::string& text, PlanningMode& out);
 bool parse_method(const std::string& text, PlanningMethod& out);
 bool parse_objective(const std::string& text, ObjectiveKind& out);
+bool parse_plan_source(const std::string& text, PlanSource& out);
 
 }  // namespace vantage

@@ -2,6 +2,12 @@
 // The central planner (centralised mode): fuses every live robot's observations of step k
 // with the EIF, publishes targets(k), and (k < T) solves the N-step problem for all live
 // robots jointly and publishes one plan(k) per robot. Transport-free node logic.
+//
+// Failover (docs/protocol.md, "Planner failover"): the world's clock says whether the
+// planner plans each step. A planner that joins a run in progress (restarted after a crash)
+// rebuilds its filter from the observation history, follows the steps the agents plan,
+// publishing its fused state of each as an offer to take over, and plans again once the
+// world, having found that state equal to the agents', says so in a clock.
 
 #include <functional>
 #include <map>
@@ -22,7 +28,7 @@ struct PlannerOptions {
   /// Budget of one plan; nullopt = unlimited (exact) in lockstep, and in real time the rest
   /// of the step (see below). A budget trades exactness for latency.
   std::optional<double> plan_budget_seconds;
-  Logger logger;  ///< rejections and plan failures
+  Logger logger;  ///< rejections, plan failures, failover
   /// Real time (`--realtime`): step k is fused when every live robot's observations(k)
   /// are in or `fusion_window` (a fraction of step_duration) after clock(k), whichever is
   /// first; late observations are fused at the next step. Plans get until
@@ -31,6 +37,15 @@ struct PlannerOptions {
   double fusion_window = 0.4;
   double plan_deadline = 0.8;
   std::function<Node::Clock::time_point()> now = [] { return Node::Clock::now(); };
+};
+
+/// Where the planner stands in the run.
+enum class PlannerStanding {
+  starting,   ///< no clock yet
+  active,     ///< plans the steps whose clock names the planner
+  following,  ///< the agents plan: fuses every step and offers its state to take over
+  waiting,    ///< joined while the clock still names the planner it replaces (whose loss the
+              ///< world has not noticed yet): fuses, neither plans nor offers
 };
 
 class PlannerNode final : public Node {
@@ -44,21 +59,26 @@ class PlannerNode final : public Node {
   [[nodiscard]] std::uint64_t plan_failures() const override { return plan_failures_; }
   [[nodiscard]] const FusedState& state() const { return fusion_.state(); }
   [[nodiscard]] int step() const { return k_; }
+  [[nodiscard]] PlannerStanding standing() const { return standing_; }
 
  private:
+  void on_clock(const ClockMsg& clock, const Event& event, Outbox& out);
+  /// Fuses what is ready; publishes targets (and plans) of the steps fused.
   void try_step(Outbox& out, bool deadline_passed);
+  void plan(const FusedStep& step, Outbox& out);
 
   const Scenario& scenario_;
   PlannerOptions options_;
   KnownIds known_;
   RejectTally rejected_;
   std::uint64_t plan_failures_ = 0;
-  FusionCenter fusion_;
+  StepFusion fusion_;
   std::unique_ptr<Planner> planner_;
-  int k_ = -1;           // step announced by the clock
-  int completed_ = -1;   // last step fused (and planned)
-  std::vector<std::string> live_;
-  ObservationBuffer observations_;
+  int k_ = -1;                  // step announced by the clock
+  bool planner_plans_ = false;  // the clock of step k_ names the planner
+  PlannerStanding standing_ = PlannerStanding::starting;
+  bool offered_ = false;  // published a fused state while following
+  int revised_ = -1;      // the step whose clock the world revised (it took this planner for lost)
   Clock::time_point clock_received_{};
   bool finished_ = false;
 };

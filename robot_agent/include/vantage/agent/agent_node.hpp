@@ -1,14 +1,20 @@
 #pragma once
-// One robot: its simulated body (unicycle + bearing sensor) and, in decentralised mode, its
-// own fusion and planning. Transport-free node logic (see vantage/core/node.hpp).
+// One robot: its simulated body (unicycle + bearing sensor), its own fusion of every
+// robot's bearings, and its own planning when nobody plans for it. Transport-free node
+// logic (see vantage/core/node.hpp).
 //
 // Lockstep protocol of one step k (centralised):
 //   clock(k) -> observe at pose(k), publish observations(k) -> plan(k) for this robot ->
 //   apply its first turn rate over Delta substeps -> publish done(k) with pose(k+1).
-// Decentralised: after publishing observations(k), wait for every live robot's
-// observations(k), fuse them (the same EIF, so every agent holds the same state), publish
-// targets(k), plan its own motion (a one-robot problem on the shared fused state) and
-// publish plan(k), then apply and publish done(k).
+// Meanwhile the agent fuses every live robot's observations(k) itself (the same EIF, so it
+// holds the planner's state bit for bit): the shadow from which it takes over.
+// Decentralised, and in the steps the world gives the agents after the planner was lost
+// (clock.planner_plans false): after publishing observations(k), wait for every live
+// robot's observations(k), fuse them, publish targets(k), plan its own motion (a one-robot
+// problem on the shared fused state) and publish plan(k), then apply and publish done(k).
+// A step whose clock the world revises (the planner was lost during it) is held: a robot
+// still without its plan keeps to the rest of its previous one; every agent publishes its
+// fused state of the step (docs/protocol.md, "Planner failover").
 
 #include <functional>
 #include <map>
@@ -35,8 +41,9 @@ class RobotBody {
   /// Bearings of step k taken at the current pose to every target visible in truth
   /// (`truth` in scenario target order). None at k = 0 (docs/model.md §1).
   [[nodiscard]] ObservationsMsg observe(int k, const std::vector<Eigen::Vector2d>& truth) const;
-  /// Applies `omega` for one step (Delta substeps) and reports pose(k+1).
-  DoneMsg apply(int k, double omega);
+  /// Applies the first of `controls` (a plan made by `source`) for one step (Delta
+  /// substeps) and reports pose(k+1).
+  DoneMsg apply(int k, std::vector<double> controls, PlanSource source);
 
  private:
   const Scenario& scenario_;
@@ -47,12 +54,11 @@ class RobotBody {
 struct AgentOptions {
   PlanningMode mode = PlanningMode::centralised;
   PlanningMethod method = PlanningMethod::eets;
-  Logger logger;  ///< rejections, late plans, plan failures
+  Logger logger;  ///< rejections, late plans, plan failures, held steps
   /// Real time (`--realtime`): the world's clock does not wait. If plan(k) has not arrived
-  /// when clock(k+1) does, the robot keeps to its last plan (its next planned turn rate, or
-  /// straight ahead if it has none) for step k. Decentralised agents fuse what arrived
-  /// `fusion_window` (fraction of step_duration) after clock(k); late bearings are fused at
-  /// the next step.
+  /// when clock(k+1) does, the robot keeps to its last plan (held_controls(), messages.hpp)
+  /// for step k. The fusion of step k takes what arrived `fusion_window` (fraction of
+  /// step_duration) after clock(k); late bearings are fused at the next step.
   bool realtime = false;
   double fusion_window = 0.4;
   double plan_deadline = 0.8;
@@ -70,12 +76,21 @@ class AgentNode final : public Node {
   [[nodiscard]] std::uint64_t plan_failures() const override { return plan_failures_; }
   [[nodiscard]] const RobotBody& body() const { return body_; }
   [[nodiscard]] int step() const { return k_; }
+  /// The agent's own fused state (centralised: the shadow of the planner's).
+  [[nodiscard]] const FusedState& state() const { return fusion_.state(); }
 
  private:
+  void on_clock(const ClockMsg& clock, const Event& event, Outbox& out);
+  /// The world revised the current step: the planner was lost during it.
+  void on_revision(Outbox& out);
   void try_begin_step(Outbox& out);
-  void try_fuse_and_plan(Outbox& out, bool deadline_passed);  // decentralised
+  /// Fuses what is ready (every step up to `deadline_through` whatever arrived, in real
+  /// time); publishes the targets of the steps it must and plans its own robot.
+  void try_fuse(Outbox& out, bool deadline_passed);
+  void plan_own(Outbox& out);
   void apply_plan(const PlanMsg& plan, Outbox& out);
-  void apply_fallback(Outbox& out);  // real time: plan(k) missed its step
+  /// Keeps to the rest of the previous plan for step k (`why` for the log).
+  void hold(Outbox& out, const std::string& why);
 
   const Scenario& scenario_;
   std::size_t index_;
@@ -86,13 +101,17 @@ class AgentNode final : public Node {
   std::uint64_t plan_failures_ = 0;
   std::vector<std::optional<Eigen::Vector2d>> truth_;
   std::optional<ClockMsg> pending_clock_;  // clock received, step not begun (truth missing)
+  bool pending_revised_ = false;           // ... and revised before it began
   int k_ = -1;                             // step in progress
-  enum class Phase { idle, awaiting_plan, awaiting_observations, done_step } phase_ = Phase::idle;
+  bool planner_plans_ = false;             // the clock of step k_ names the planner
+  bool revised_ = false;                   // the world revised step k_ (planner lost)
+  enum class Phase { idle, awaiting_plan, awaiting_own_plan, done_step } phase_ = Phase::idle;
   std::vector<std::string> live_;
-  ObservationBuffer observations_;         // decentralised
-  std::unique_ptr<FusionCenter> fusion_;   // decentralised
-  std::unique_ptr<Planner> planner_;       // decentralised
-  std::optional<PlanMsg> last_plan_;       // the latest plan applied (real-time fallback)
+  StepFusion fusion_;
+  std::unique_ptr<Planner> planner_;  // the agent's own (one-robot) plans
+  int last_fused_ = -1;               // the latest step fused, and its samples
+  std::vector<FusedSample> last_fused_samples_;
+  std::vector<double> last_controls_;  // of the latest plan applied (held ones included)
   Clock::time_point clock_received_{};
   bool finished_ = false;
 };

@@ -7,6 +7,12 @@
 // decentralised), and for k < T a plan(k) and done(k) per live robot; write record line k;
 // publish clock(k+1). After line T: clock(finished). Nothing depends on timing, so a run is
 // reproducible; only timeouts (tick) look at the clock, to fail loudly instead of hanging.
+//
+// Planner failover (docs/protocol.md): the world decides who plans each step and says so in
+// its clock. When the planner is lost it revises the current step's clock (the robots
+// without a plan keep to their previous one; every agent reports its fused state) and gives
+// the following steps to the agents; a planner that joins again offers its fused state,
+// and plans again from the step after the world found it equal to the agents'.
 
 #include <chrono>
 #include <functional>
@@ -58,16 +64,36 @@ class WorldNode final : public Node {
   [[nodiscard]] std::string missing() const;
 
  private:
+  /// Who plans a step: its clock's word, and whether the world revised it.
+  enum class Planning {
+    planner,       ///< the clock named the planner
+    agents,        ///< every live agent its own robot (decentralised mode, or failover)
+    planner_lost,  ///< the clock named the planner, which was lost during the step
+  };
   struct StepData {
     Clock::time_point clock_sent{};
     std::vector<std::string> live;               // at clock(k)
+    Planning planning = Planning::planner;
     std::map<std::string, TargetsMsg> targets;   // by source
     std::map<std::string, PlanMsg> plans;
     std::map<std::string, DoneMsg> done;
     std::set<std::string> lost;                  // lost during the step
   };
+  /// The plan a robot applied at a step, as far as the world knows it.
+  struct Applied {
+    std::vector<double> controls;
+    PlanSource source = PlanSource::planner;
+    const PlanMsg* plan = nullptr;  ///< its plan sample, when the world has it
+  };
 
   void begin_step(int k, Outbox& out);
+  void on_planner_lost(Outbox& out);
+  /// Whether the planner's fused state of step k (its offer) equals the agents' recorded
+  /// one; if so the planner plans from the next step on.
+  void judge_offer(int k, const StepData& step);
+  [[nodiscard]] std::optional<Applied> applied(const StepData& step, const std::string& id, bool last) const;
+  /// A plan sample is needed for robot `id` before line k is written.
+  [[nodiscard]] bool plan_needed(const StepData& step, const std::string& id) const;
   void try_complete(Outbox& out);
   /// Writes record line k: gathers the step's fused state (fused_state), builds the line
   /// (make_line) and hands it on (emit).
@@ -75,8 +101,8 @@ class WorldNode final : public Node {
   [[nodiscard]] const TargetsMsg* fused_state(const StepData& step, int k) const;
   [[nodiscard]] RecordLine make_line(int k, const StepData& step, const TargetsMsg* targets) const;
   [[nodiscard]] std::vector<RecordTarget> recorded_targets() const;
-  [[nodiscard]] RecordPlan recorded_plan(int k, const StepData& step, const std::vector<std::size_t>& planned,
-                                         const std::vector<Pose>& poses) const;
+  [[nodiscard]] RecordPlan recorded_plan(int k, const std::vector<std::size_t>& planned,
+                                         const std::vector<Applied>& applied, const std::vector<Pose>& poses) const;
   void emit(const RecordLine& line, Outbox& out);
   [[nodiscard]] bool complete(int k) const;
   [[nodiscard]] std::string missing(int k) const;
@@ -98,6 +124,11 @@ class WorldNode final : public Node {
   std::map<std::pair<std::string, int>, ObservationsMsg> observations_;  // (robot, k), all steps
   std::map<int, StepData> steps_;                                        // steps not yet written
   std::optional<TargetsMsg> last_targets_;
+  bool planner_active_ = false;  // centralised: the steps begun now are the planner's
+  bool offer_waited_ = false;    // a planner that joins again offered: its offers are waited for
+  bool offer_refused_ = false;   // ... and one of them differed from the agents' state
+  int planner_lost_at_ = -1;      // the step during which the planner was last lost
+  PlanningRuns planning_runs_;
   bool finished_ = false;
   std::string failure_;
 };
