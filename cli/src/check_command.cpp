@@ -6,6 +6,7 @@
 
 #include "vantage/core/angles.hpp"
 #include "vantage/core/filter.hpp"
+#include "vantage/core/messages.hpp"
 #include "vantage/core/motion.hpp"
 #include "vantage/core/planner.hpp"
 #include "vantage/core/problem.hpp"
@@ -26,6 +27,7 @@ std::string CheckReport::summary() const {
   std::ostringstream os;
   os << (ok() ? "record OK: " : "record INCONSISTENT: ") << lines << " lines, " << poses << " poses, " << bearings
      << " bearings, " << plans << " plans (" << plans_by_reference << " against the naive reference search)";
+  if (!planned_by.empty()) os << "; planned by: " << planned_by;
   if (!ok()) os << ", " << problems.size() << " problems";
   return os.str();
 }
@@ -46,10 +48,15 @@ class Replay {
         o_(options),
         state_(initial_state(scenario)),
         last_pose_(scenario.robots.size()),
-        last_omega_(scenario.robots.size()) {}
+        last_omega_(scenario.robots.size()),
+        last_controls_(scenario.robots.size()),
+        planning_(scenario.planner.mode) {}
 
   void line(const RecordLine& line, std::size_t index);
-  CheckReport& report() { return rep_; }
+  CheckReport& report() {
+    if (!planning_.as_the_mode_plans()) rep_.planned_by = planning_.describe();
+    return rep_;
+  }
   void problem(const std::string& p) {
     if (rep_.problems.size() < 50) rep_.problems.push_back(p);
   }
@@ -62,8 +69,16 @@ class Replay {
   /// The estimates equal the filter recomputed from the recorded bearings. False when the
   /// line's targets cannot be compared (nor its plan checked).
   bool check_filter(const RecordLine& line);
-  /// The recorded controls achieve the recorded objective, which is optimal.
+  /// The recorded controls achieve the recorded objective, and each robot's are what their
+  /// maker (plan.by) would make: the planner's optimal jointly, an agent's optimal for its
+  /// robot alone, a held plan the rest of the robot's previous one.
   void check_plan(const RecordLine& line, const std::vector<Pose>& poses, std::vector<std::size_t> live);
+  /// Held controls: the robot's controls in the line before, shifted (held_controls()).
+  void check_held(const RecordLine& line, std::size_t robot, const std::vector<double>& controls);
+  /// The planner's robots in a line where others held or planned alone: their controls are
+  /// the planner's joint plan on the line's state, recomputed, and that plan is optimal.
+  void check_planner_part(const RecordLine& line, const PlanningProblem& p, const std::vector<std::size_t>& planner,
+                          const std::vector<RobotSequence>& sequences);
   /// The discrete optimum of `p`: by the naive reference search when it has at most
   /// reference_limit joint plans, else by EETS.
   double discrete_optimum(const PlanningProblem& p, double joint_plans);
@@ -76,7 +91,9 @@ class Replay {
   FusedState state_;
   std::vector<std::optional<Pose>> last_pose_;
   std::vector<std::optional<double>> last_omega_;
+  std::vector<std::optional<std::vector<double>>> last_controls_;  // in the previous line's plan
   std::map<std::pair<int, int>, Pose> pose_at_;  // (robot, k): for late bearings (real time)
+  PlanningRuns planning_;
 };
 
 void Replay::line(const RecordLine& line, std::size_t index) {
@@ -85,8 +102,12 @@ void Replay::line(const RecordLine& line, std::size_t index) {
   std::vector<Pose> poses(scenario_.robots.size());
   std::vector<std::size_t> live;
   check_motion(line, poses, live);
-  if (!check_filter(line)) return;
-  if (line.plan && o_.check_plans) check_plan(line, poses, std::move(live));
+  if (check_filter(line) && line.plan && o_.check_plans) check_plan(line, poses, std::move(live));
+  planning_.add(line);
+  for (auto& c : last_controls_) c.reset();
+  if (line.plan)
+    for (const auto& [id, controls] : line.plan->controls)
+      if (const int i = robot_index(scenario_, id); i >= 0) last_controls_[static_cast<std::size_t>(i)] = controls;
 }
 
 void Replay::check_motion(const RecordLine& line, std::vector<Pose>& poses, std::vector<std::size_t>& live) {
@@ -204,14 +225,29 @@ void Replay::check_plan(const RecordLine& line, const std::vector<Pose>& poses, 
     info << t.information[0], t.information[1], t.information[1], t.information[2];
     recorded.targets.push_back({t.id, t.estimate, info});
   }
+  // Who made each robot's controls: plan.by, else the mode's own planner.
+  const PlanSource own = scenario_.planner.mode == PlanningMode::centralised ? PlanSource::planner : PlanSource::agent;
+  for (const auto& [id, source] : line.plan->by) {
+    bool has_controls = false;
+    for (const auto& entry : line.plan->controls) has_controls = has_controls || entry.first == id;
+    if (!has_controls) problem(at(line.k) + "plan.by names '" + id + "', which has no controls");
+  }
+  auto source_of = [&](const std::string& id) {
+    for (const auto& [robot, source] : line.plan->by)
+      if (robot == id) return source;
+    if (!line.plan->by.empty()) problem(at(line.k) + "plan.by does not say who made the controls of '" + id + "'");
+    return own;
+  };
   // The plan covers the robots it has controls for, in scenario order.
   std::vector<std::size_t> planned;
   std::vector<RobotSequence> sequences;
+  std::vector<PlanSource> sources;
   for (std::size_t i : live)
     for (const auto& [id, controls] : line.plan->controls)
       if (id == scenario_.robots[i].id) {
         planned.push_back(i);
         sequences.push_back({controls, 1});
+        sources.push_back(source_of(id));
       }
   if (planned.empty()) return;
   live = planned;
@@ -222,21 +258,62 @@ void Replay::check_plan(const RecordLine& line, const std::vector<Pose>& poses, 
             " is not what its controls achieve (" + std::to_string(ev.objective) + ")");
   const double options = scenario_.planner.turn_rate_options;
   const double lookahead = scenario_.planner.lookahead;
-  if (scenario_.planner.mode == PlanningMode::centralised) {
-    const double optimum = discrete_optimum(p, std::pow(options, lookahead * static_cast<double>(live.size())));
-    if (!optimal(ev.objective, optimum))
-      problem(at(line.k) + "plan objective " + std::to_string(ev.objective) + " but the discrete optimum is " +
-              std::to_string(optimum));
+  std::vector<std::size_t> by_planner;  // positions in `planned`
+  for (std::size_t r = 0; r < live.size(); ++r) {
+    switch (sources[r]) {
+      case PlanSource::planner: by_planner.push_back(r); break;
+      case PlanSource::held: check_held(line, live[r], sequences[r].omegas); break;
+      case PlanSource::agent: {  // optimal for that robot alone
+        PlanningProblem alone = p;
+        alone.robots = {p.robots[r]};
+        const double own_j = evaluate_plan(alone, {sequences[r]}).objective;
+        if (!optimal(own_j, discrete_optimum(alone, std::pow(options, lookahead))))
+          problem(at(line.k) + "plan of '" + p.robots[r].spec.id + "' is not optimal for it alone");
+        break;
+      }
+    }
+  }
+  if (by_planner.empty()) return;
+  if (by_planner.size() < live.size()) return check_planner_part(line, p, by_planner, sequences);
+  const double optimum = discrete_optimum(p, std::pow(options, lookahead * static_cast<double>(live.size())));
+  if (!optimal(ev.objective, optimum))
+    problem(at(line.k) + "plan objective " + std::to_string(ev.objective) + " but the discrete optimum is " +
+            std::to_string(optimum));
+}
+
+void Replay::check_held(const RecordLine& line, std::size_t robot, const std::vector<double>& controls) {
+  const std::string& id = scenario_.robots[robot].id;
+  const std::optional<std::vector<double>>& previous = last_controls_[robot];
+  if (line.k > 0 && !previous) {
+    problem(at(line.k) + "'" + id + "' kept to a previous plan, but the line before has none for it");
     return;
   }
-  // Decentralised: each robot's plan is optimal for that robot alone.
-  for (std::size_t r = 0; r < live.size(); ++r) {
-    PlanningProblem alone = p;
-    alone.robots = {p.robots[r]};
-    const double own = evaluate_plan(alone, {sequences[r]}).objective;
-    if (!optimal(own, discrete_optimum(alone, std::pow(options, lookahead))))
-      problem(at(line.k) + "plan of '" + p.robots[r].spec.id + "' is not optimal for it alone");
+  if (controls != held_controls(previous.value_or(std::vector<double>{}), scenario_.planner.lookahead))
+    problem(at(line.k) + "held controls of '" + id + "' are not the rest of its previous plan");
+}
+
+void Replay::check_planner_part(const RecordLine& line, const PlanningProblem& p,
+                                const std::vector<std::size_t>& planner, const std::vector<RobotSequence>& sequences) {
+  // The planner planned every robot of the step jointly; some then did not get its plan.
+  const PlanResult replanned =
+      make_planner(PlanningMode::centralised, scenario_.planner.method)->plan(p, Deadline::none());
+  if (!replanned.ok()) {
+    problem(at(line.k) + "the planner's plan cannot be recomputed: " + replanned.message);
+    return;
   }
+  for (std::size_t r : planner) {
+    const std::vector<double>& mine = sequences[r].omegas;
+    const std::vector<double>& theirs = replanned.robots[r].omegas;
+    bool same = mine.size() == theirs.size();
+    for (std::size_t s = 0; same && s < mine.size(); ++s) same = close(mine[s], theirs[s], o_.tolerance);
+    if (!same)
+      problem(at(line.k) + "controls of '" + p.robots[r].spec.id + "' are not the planner's joint plan on this state");
+  }
+  const double options = scenario_.planner.turn_rate_options, lookahead = scenario_.planner.lookahead;
+  const double optimum = discrete_optimum(p, std::pow(options, lookahead * static_cast<double>(p.robots.size())));
+  if (!optimal(replanned.objective, optimum))
+    problem(at(line.k) + "the planner's joint plan has objective " + std::to_string(replanned.objective) +
+            " but the discrete optimum is " + std::to_string(optimum));
 }
 
 }  // namespace

@@ -26,6 +26,9 @@ struct CheckOptions {
 struct CheckReport {
   std::vector<std::string> problems;  ///< empty: the record is consistent
   int lines = 0, poses = 0, bearings = 0, plans = 0, plans_by_reference = 0;
+  /// Who planned which steps (PlanningRuns::describe()) when not the mode's own planner
+  /// everywhere, else empty.
+  std::string planned_by;
   [[nodiscard]] bool ok() const { return problems.empty(); }
   [[nodiscard]] std::string summary() const;
 };
