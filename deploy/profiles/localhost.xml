@@ -99,14 +99,19 @@
     <!-- observations: agent -> planner, world, agents: one sample per robot per step; nothing may be lost.
          Transient-local like every topic: a sample written before a reader has matched (a
          process that starts late, discovery still running) still reaches it, so lockstep never
-         waits on a lost first sample. Keep-last 64 per robot rather than keep-all: a long
-         mission never blocks a writer on a full history. -->
+         waits on a lost first sample. Keep-all, so that the whole mission's history is there
+         for a planner that is restarted mid-run: it rebuilds its filter from it
+         (docs/protocol.md, "Planner failover"). Resource limit: 100000 samples per robot,
+         i.e. missions of up to 100000 steps; beyond that the writer drops its oldest
+         acknowledged sample for each new one (it never blocks on a reader that keeps up), and a
+         planner restarted then cannot rebuild the filter, so it does not take over. The
+         readers take every sample as it arrives; a late reader receives the history at once. -->
     <data_writer profile_name="vantage.observations.writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
           <max_samples>0</max_samples><max_instances>0</max_instances>
-          <max_samples_per_instance>1000</max_samples_per_instance>
+          <max_samples_per_instance>100000</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -117,10 +122,10 @@
     </data_writer>
     <data_reader profile_name="vantage.observations.reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
           <max_samples>0</max_samples><max_instances>0</max_instances>
-          <max_samples_per_instance>1000</max_samples_per_instance>
+          <max_samples_per_instance>100000</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
       <qos>

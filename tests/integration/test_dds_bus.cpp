@@ -139,6 +139,7 @@ void expect_same(const PlanMsg& a, const PlanMsg& b) {
   EXPECT_BITS(a.objective, b.objective);
   EXPECT_BITS(a.tiebreak, b.tiebreak);
   EXPECT_BITS(a.seconds, b.seconds);
+  EXPECT_EQ(a.source, b.source);
 }
 
 void expect_same(const TargetsMsg& a, const TargetsMsg& b) {
@@ -161,6 +162,7 @@ void expect_same(const ClockMsg& a, const ClockMsg& b) {
   EXPECT_EQ(a.k, b.k);
   EXPECT_EQ(a.finished, b.finished);
   EXPECT_EQ(a.live_robots, b.live_robots);
+  EXPECT_EQ(a.planner_plans, b.planner_plans);
 }
 
 void expect_same(const TruthMsg& a, const TruthMsg& b) {
@@ -174,6 +176,9 @@ void expect_same(const DoneMsg& a, const DoneMsg& b) {
   EXPECT_EQ(a.k, b.k);
   EXPECT_BITS(a.omega, b.omega);
   expect_same(a.pose, b.pose);
+  EXPECT_EQ(a.plan_source, b.plan_source);
+  ASSERT_EQ(a.controls.size(), b.controls.size());
+  for (std::size_t i = 0; i < a.controls.size(); ++i) EXPECT_BITS(a.controls[i], b.controls[i]);
 }
 
 /// The next message event, skipping PeerLost (foreign participants come and go).
@@ -297,6 +302,18 @@ TEST(Convert, IdlFieldsCarryTheCoreValues) {
 
   const vantage_msgs::Clock clock = to_idl(sample_clock());
   EXPECT_EQ(clock.live_robots(), (std::vector<std::string>{"r1", "r2"}));
+  EXPECT_FALSE(clock.planner_plans());
+
+  // The plan sources keep their wire values (docs/protocol.md): other implementations
+  // compare the enumerators.
+  EXPECT_EQ(to_idl(sample_plan()).source(), vantage_msgs::PLAN_SOURCE_AGENT);
+  const vantage_msgs::Done done = to_idl(sample_done());
+  EXPECT_EQ(done.plan_source(), vantage_msgs::PLAN_SOURCE_HELD);
+  ASSERT_EQ(done.controls().size(), 3U);
+  EXPECT_BITS(done.controls()[1], -0.0);
+  PlanMsg planner_plan = sample_plan();
+  planner_plan.source = PlanSource::planner;
+  EXPECT_EQ(to_idl(planner_plan).source(), vantage_msgs::PLAN_SOURCE_PLANNER);
 
   const vantage_msgs::RobotDescription robot = to_idl(sample_robot());
   EXPECT_BITS(robot.sensor().bearing_sigma(), 0.05);
@@ -426,10 +443,18 @@ TEST(Profiles, TopicQosComesFromTheProfiles) {
     // Every topic is transient-local: a sample written before a reader matched (a late
     // process, discovery still running) must still reach it, or lockstep would stall.
     EXPECT_EQ(w.durability().kind, fdds::TRANSIENT_LOCAL_DURABILITY_QOS) << to_string(topic);
-    if (topic == Topic::observations || topic == Topic::done || topic == Topic::plan) {
+    if (topic == Topic::done || topic == Topic::plan) {
       EXPECT_EQ(w.history().kind, fdds::KEEP_LAST_HISTORY_QOS) << to_string(topic);
       EXPECT_EQ(w.history().depth, 64) << to_string(topic);
       EXPECT_EQ(r.history().depth, 64) << to_string(topic);
+    }
+    // The whole mission's observations stay available to a planner restarted mid-run
+    // (docs/protocol.md, "Planner failover"), up to 100000 steps per robot.
+    if (topic == Topic::observations) {
+      EXPECT_EQ(w.history().kind, fdds::KEEP_ALL_HISTORY_QOS);
+      EXPECT_EQ(r.history().kind, fdds::KEEP_ALL_HISTORY_QOS);
+      EXPECT_EQ(w.resource_limits().max_samples_per_instance, 100000);
+      EXPECT_EQ(r.resource_limits().max_samples_per_instance, 100000);
     }
   }
   EXPECT_EQ(participant->delete_contained_entities(), ReturnCode::RETCODE_OK);
