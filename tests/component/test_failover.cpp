@@ -1,0 +1,327 @@
+// Planner failover (docs/protocol.md, "Planner failover") with the node logic of the
+// processes over an in-memory FIFO, as in `vantage sim`, with faults injected by hand: a
+// node is killed (its queued samples are dropped, every other node gets the PeerLost the
+// Bus reports after the lease) or starts during the run (it first receives what a late
+// DDS reader gets from transient-local writers: the latest clock and every observations
+// sample written so far). The records must pass `vantage check`, and the steps planned by
+// a restarted planner must be exactly what a planner computes on the recorded state.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <deque>
+#include <functional>
+#include <map>
+#include <memory>
+#include <set>
+
+#include "vantage/agent/agent_node.hpp"
+#include "vantage/cli/check_command.hpp"
+#include "vantage/cli/sim_command.hpp"
+#include "vantage/core/planner.hpp"
+#include "vantage/core/problem.hpp"
+#include "vantage/core/scenario.hpp"
+#include "vantage/planner/planner_node.hpp"
+#include "vantage/world/world_node.hpp"
+
+using namespace vantage;
+
+namespace {
+
+struct CapturedLog final : LogSink {
+  std::vector<std::string> lines;
+  void write(LogLevel /*level*/, std::string_view message) override { lines.emplace_back(message); }
+  [[nodiscard]] bool has_prefix(const std::string& prefix) const {
+    return std::any_of(lines.begin(), lines.end(), [&](const std::string& l) { return l.rfind(prefix, 0) == 0; });
+  }
+};
+
+/// The in-memory runner with faults. Every message a node sends is delivered to every other
+/// live node in FIFO order, unless a drop rule says otherwise.
+class FaultyRun {
+ public:
+  /// Whether to drop `message` from `sender` on its way to `receiver` (a lost packet the
+  /// dead writer can no longer repair).
+  using DropRule = std::function<bool(const std::string& sender, const Message& message, const std::string& receiver)>;
+
+  /// A node of the start-up: it gets every message, queued before it or not.
+  void add(Node& node, const std::string& name) {
+    nodes_.push_back({&node, name, 0});
+    Sink sink(*this, name);
+    node.start(sink);
+  }
+
+  /// A node that starts during the run gets the durable history first: the latest clock
+  /// and the observations of every writer still alive (a dead writer's history is gone).
+  void add_late(Node& node, const std::string& name) {
+    nodes_.push_back({&node, name, next_seq_});
+    Sink sink(*this, name);
+    node.start(sink);
+    if (last_clock_) node.handle(to_event(*last_clock_), sink);
+    for (const auto& [sender, obs] : observations_)
+      if (!dead_.count(sender)) node.handle(obs, sink);
+  }
+
+  /// The process dies: its samples still queued never arrive; the others learn of it.
+  void kill(const std::string& name) {
+    dead_.insert(name);
+    std::erase_if(nodes_, [&](const Entry& e) { return e.name == name; });
+    std::erase_if(queue_, [&](const Queued& q) { return q.sender == name; });
+    for (const Entry& e : nodes_) {
+      Sink sink(*this, e.name);
+      e.node->handle(PeerLost{name}, sink);
+    }
+  }
+
+  void drop(DropRule rule) { drop_ = std::move(rule); }
+
+  /// Delivers messages until `until()` holds or nothing is left. Returns `until()`.
+  bool run(const std::function<bool()>& until) {
+    while (!until() && !queue_.empty()) {
+      Queued q = std::move(queue_.front());
+      queue_.pop_front();
+      const Event event = to_event(q.message);
+      for (std::size_t i = 0; i < nodes_.size(); ++i) {
+        const Entry e = nodes_[i];  // handle() may kill nothing here, but copy for safety
+        if (e.name == q.sender || q.seq < e.joined_at) continue;
+        if (drop_ && drop_(q.sender, q.message, e.name)) continue;
+        Sink sink(*this, e.name);
+        e.node->handle(event, sink);
+      }
+    }
+    return until();
+  }
+
+ private:
+  struct Entry {
+    Node* node;
+    std::string name;
+    std::uint64_t joined_at;  // messages queued before are its history, not delivered again
+  };
+  struct Queued {
+    std::string sender;
+    Message message;
+    std::uint64_t seq;
+  };
+  class Sink final : public Outbox {
+   public:
+    Sink(FaultyRun& run, std::string name) : run_(run), name_(std::move(name)) {}
+    void send(const Message& message) override {
+      if (const auto* c = std::get_if<ClockMsg>(&message)) run_.last_clock_ = *c;
+      if (const auto* o = std::get_if<ObservationsMsg>(&message)) run_.observations_.emplace_back(name_, *o);
+      run_.queue_.push_back({name_, message, run_.next_seq_++});
+    }
+
+   private:
+    FaultyRun& run_;
+    std::string name_;
+  };
+
+  std::vector<Entry> nodes_;
+  std::deque<Queued> queue_;
+  std::uint64_t next_seq_ = 0;
+  std::optional<ClockMsg> last_clock_;
+  std::vector<std::pair<std::string, ObservationsMsg>> observations_;  // with their writer
+  std::set<std::string> dead_;
+  DropRule drop_;
+};
+
+Scenario scenario_file(const std::string& path, int steps) {
+  Scenario s = load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/" + path);
+  s.steps = steps;
+  return s;
+}
+
+/// World, planner and one agent per robot of `s`, wired into a FaultyRun.
+struct Mission {
+  const Scenario& s;
+  CapturedLog world_log, planner_log;
+  std::vector<RecordLine> record;
+  std::unique_ptr<world::WorldNode> world;
+  std::unique_ptr<planner::PlannerNode> planner;
+  std::vector<std::unique_ptr<agent::AgentNode>> agents;
+  FaultyRun run;
+
+  explicit Mission(const Scenario& scenario) : s(scenario) {
+    world::WorldOptions wo;
+    wo.mode = s.planner.mode;
+    wo.logger = Logger(world_log);
+    wo.on_record = [this](const RecordLine& line) { record.push_back(line); };
+    world = std::make_unique<world::WorldNode>(s, wo);
+    run.add(*world, kWorldParticipantName);
+    planner = make_planner_node();
+    run.add(*planner, kPlannerParticipantName);
+    for (std::size_t i = 0; i < s.robots.size(); ++i) {
+      agent::AgentOptions ao;
+      ao.mode = s.planner.mode;
+      ao.method = s.planner.method;
+      agents.push_back(std::make_unique<agent::AgentNode>(s, i, ao));
+      run.add(*agents.back(), agent_participant_name(s.robots[i].id));
+    }
+  }
+  std::unique_ptr<planner::PlannerNode> make_planner_node() {
+    planner::PlannerOptions po;
+    po.method = s.planner.method;
+    po.logger = Logger(planner_log);
+    return std::make_unique<planner::PlannerNode>(s, po);
+  }
+  bool lines_written(std::size_t n) {
+    return run.run([&] { return record.size() >= n; });
+  }
+  bool finish() {
+    return run.run([&] { return world->finished(); }) && world->status().ok();
+  }
+};
+
+/// "planner", "agents", "held", "mixed" per line with a plan.
+std::vector<std::string> planned_by_lines(const std::vector<RecordLine>& record, PlanningMode mode) {
+  std::vector<std::string> out;
+  for (const auto& l : record)
+    if (l.plan) out.push_back(planned_by(*l.plan, mode));
+  return out;
+}
+
+void expect_accepted(const Scenario& s, const std::vector<RecordLine>& record) {
+  const cli::CheckReport report = cli::check_record(s, record);
+  EXPECT_TRUE(report.ok()) << report.summary() << (report.problems.empty() ? "" : "\n" + report.problems[0]);
+}
+
+}  // namespace
+
+TEST(Failover, PlannerLostBetweenStepsAgentsHoldOneStepThenPlanThemselves) {
+  const Scenario s = scenario_file("scenarios/default.yaml", 30);
+  const std::vector<RecordLine> reference = cli::simulate(s);
+  Mission m(s);
+  ASSERT_TRUE(m.lines_written(11));  // line 10 written, clock(11) queued
+  m.run.kill(kPlannerParticipantName);
+  ASSERT_TRUE(m.finish()) << m.world->status().message();
+  ASSERT_EQ(m.record.size(), 31u);
+
+  std::vector<std::string> expected(11, "planner");
+  expected.push_back("held");
+  expected.resize(30, "agents");
+  EXPECT_EQ(planned_by_lines(m.record, s.planner.mode), expected);
+  EXPECT_TRUE(m.world_log.has_prefix("planner lost at step 11:"));
+  EXPECT_TRUE(m.world_log.has_prefix("planned by step: planner 0-10, held 11, agents 12-29"));
+  // Until the planner was lost, and in the step it was lost (same poses, same bearings),
+  // everything equals the uninterrupted run: line 11's fused state is the agents' shadow.
+  for (std::size_t k = 0; k <= 11; ++k) {
+    RecordLine a = m.record[k], b = reference[k];
+    a.plan.reset();
+    b.plan.reset();
+    if (k == 11) {  // the robots held instead of following the planner's plan(11)
+      for (auto& r : a.robots) r.omega.reset();
+      for (auto& r : b.robots) r.omega.reset();
+    }
+    EXPECT_EQ(to_json_line(a), to_json_line(b)) << "line " << k;
+  }
+  EXPECT_EQ(cli::without_timing({m.record[10]})[0].plan->controls, cli::without_timing({reference[10]})[0].plan->controls);
+  // Held: the rest of the plan of step 10, shifted, last turn rate repeated.
+  const auto& held = m.record[11].plan->controls;
+  for (std::size_t r = 0; r < held.size(); ++r) {
+    EXPECT_EQ(held[r].second, held_controls(m.record[10].plan->controls[r].second, s.planner.lookahead));
+    EXPECT_EQ(*m.record[11].robots[r].omega, held[r].second.front());
+  }
+  expect_accepted(s, m.record);
+}
+
+TEST(Failover, PlannerLostWhileSendingPlansRobotsWithoutTheirPlanHold) {
+  const Scenario s = scenario_file("scenarios/default.yaml", 20);
+  for (const bool world_missed_it : {false, true}) {
+    SCOPED_TRACE(world_missed_it ? "r1's plan reached r1 only" : "r1's plan reached everyone");
+    Mission m(s);
+    ASSERT_TRUE(m.lines_written(6));
+    // The planner dies after writing plan(6) for r1 (that sample reaches r1, and the world
+    // too unless `world_missed_it`), before its plan for r2.
+    bool dead = false;
+    m.run.drop([&](const std::string& sender, const Message& message, const std::string& receiver) {
+      const auto* plan = std::get_if<PlanMsg>(&message);
+      if (sender != kPlannerParticipantName || !plan || plan->k != 6) return false;
+      if (plan->robot_id == "r2") dead = true;
+      return dead || (world_missed_it && receiver == kWorldParticipantName);
+    });
+    ASSERT_TRUE(m.run.run([&] { return dead; }));
+    m.run.drop({});
+    m.run.kill(kPlannerParticipantName);
+    ASSERT_TRUE(m.finish()) << m.world->status().message();
+    ASSERT_TRUE(m.record[6].plan.has_value());
+    const RecordPlan& mixed = *m.record[6].plan;
+    EXPECT_EQ(mixed.by, (std::vector<std::pair<std::string, PlanSource>>{{"r1", PlanSource::planner},
+                                                                           {"r2", PlanSource::held}}));
+    EXPECT_EQ(planned_by(mixed, s.planner.mode), "mixed");
+    EXPECT_EQ(planned_by(*m.record[7].plan, s.planner.mode), "agents");
+    expect_accepted(s, m.record);
+    // The checker tells a held robot that did not keep to its plan, and a planner part that
+    // is not the planner's joint plan.
+    auto tampered = m.record;
+    tampered[6].plan->controls[1].second[2] += 0.1;
+    EXPECT_FALSE(cli::check_record(s, tampered).ok());
+    tampered = m.record;
+    tampered[6].plan->controls[0].second[2] = -tampered[6].plan->controls[0].second[2] + 0.1;
+    EXPECT_FALSE(cli::check_record(s, tampered).ok());
+  }
+}
+
+TEST(Failover, RestartedPlannerRebuildsItsFilterAndTakesOver) {
+  const Scenario s = scenario_file("scenarios/default.yaml", 40);
+  Mission m(s);
+  ASSERT_TRUE(m.lines_written(8));
+  m.run.kill(kPlannerParticipantName);
+  ASSERT_TRUE(m.lines_written(16));  // the agents plan steps 9..
+  auto restarted = m.make_planner_node();
+  m.run.add_late(*restarted, kPlannerParticipantName);
+  ASSERT_TRUE(m.finish()) << m.world->status().message();
+  ASSERT_EQ(m.record.size(), 41u);
+  EXPECT_TRUE(m.planner_log.has_prefix("joined the run at step 16"));
+  EXPECT_TRUE(m.world_log.has_prefix("the planner's fused state of step 17 equals the agents': it plans again from step 18"));
+  EXPECT_TRUE(m.world_log.has_prefix("planned by step: planner 0-7, held 8, agents 9-17, planner 18-39"));
+  EXPECT_EQ(restarted->standing(), planner::PlannerStanding::active);
+  expect_accepted(s, m.record);
+  // Each step the restarted planner planned is exactly the plan of a planner on the
+  // recorded state (poses and fused targets of the line).
+  const auto eets = make_planner(PlanningMode::centralised, s.planner.method);
+  for (std::size_t k = 18; k < 40; ++k) {
+    const RecordLine& line = m.record[k];
+    ASSERT_TRUE(line.plan && line.plan->by.empty()) << "line " << k;
+    std::vector<Pose> poses;
+    for (const auto& r : line.robots) poses.push_back(r.pose);
+    FusedState state;
+    state.k = line.k;
+    for (const auto& t : line.targets) {
+      Eigen::Matrix2d info;
+      info << t.information[0], t.information[1], t.information[1], t.information[2];
+      state.targets.push_back({t.id, t.estimate, info});
+    }
+    const PlanResult expected = eets->plan(make_problem(s, poses, state), Deadline::none());
+    ASSERT_TRUE(expected.ok());
+    for (std::size_t r = 0; r < expected.robots.size(); ++r)
+      EXPECT_EQ(line.plan->controls[r].second, expected.robots[r].omegas) << "line " << k;
+    EXPECT_EQ(line.plan->objective, expected.objective) << "line " << k;
+  }
+  // The rebuilt filter is the agents' shadow bit for bit.
+  EXPECT_EQ(restarted->state().targets[0].information, m.agents[0]->state().targets[0].information);
+  EXPECT_EQ(restarted->state().targets[1].estimate, m.agents[1]->state().targets[1].estimate);
+}
+
+TEST(Failover, RestartedPlannerMissingADeadRobotsHistoryDoesNotTakeOver) {
+  // r3's agent dies first: its observations died with its writer, so a planner started
+  // later cannot rebuild the steps r3 took part in. The world compares and refuses it.
+  const Scenario s = scenario_file("tests/integration/scenarios/three-robots-kill.yaml", 30);
+  Mission m(s);
+  ASSERT_TRUE(m.lines_written(5));
+  m.run.kill(agent_participant_name("r3"));
+  ASSERT_TRUE(m.lines_written(8));
+  m.run.kill(kPlannerParticipantName);
+  ASSERT_TRUE(m.lines_written(12));
+  auto restarted = m.make_planner_node();
+  m.run.add_late(*restarted, kPlannerParticipantName);
+  ASSERT_TRUE(m.finish()) << m.world->status().message();
+  EXPECT_TRUE(m.world_log.has_prefix("robot 'r3' lost at step 5"));
+  EXPECT_TRUE(m.world_log.has_prefix("the planner's fused state of step 13 differs from the agents' (target ")) << [&] {
+    std::string all;
+    for (const auto& l : m.world_log.lines) all += l + "\n";
+    return all;
+  }();
+  EXPECT_TRUE(m.world_log.has_prefix("planned by step: planner 0-7, held 8, agents 9-29"));
+  EXPECT_EQ(restarted->standing(), planner::PlannerStanding::following);
+  expect_accepted(s, m.record);
+}
