@@ -11,6 +11,11 @@
 #       the mission without it. Plain: killed right after a few record lines (wherever it
 #       is in its step); BetweenSteps: after applying its control, before observing again;
 #       MidStep: after reporting its observations, before applying its plan.
+#   Run.PlannerKilled   the planner process is SIGKILLed mid-run (processes started by hand):
+#       the world notices after its 1 s lease, the robots hold for that step, the agents plan
+#       from the next; the run completes, exit 0, and `vantage check` accepts the record.
+#   Run.PlannerRestarted  the same, then a new vantage_planner is started with the same
+#       arguments: it rebuilds its filter from the observation history and plans again.
 #   Run.CtrlC           SIGINT to `vantage run`: exit 130 within 5 s, no process left.
 #   Run.CtrlCProcessGroup  the same with SIGINT to the whole process group (what a
 #       terminal's Ctrl-C does: the launcher and every child get it at once).
@@ -56,6 +61,13 @@ add_test(NAME Run.AgentKilledMidStep
   COMMAND ${VANTAGE_RB_DIR}/agent_killed.sh ${VANTAGE_RB_BIN}
           ${VANTAGE_RB_DIR}/scenarios/three-robots-kill.yaml 187 ${VANTAGE_RB_WORK}/Run.AgentKilledMidStep
           mid-step r3 r1 r2 r3)
+# planner_failover.sh <bin> <scenario> <domain> <work> <kill|restart> <robots...>
+add_test(NAME Run.PlannerKilled
+  COMMAND ${VANTAGE_RB_DIR}/planner_failover.sh ${VANTAGE_RB_BIN}
+          ${VANTAGE_RB_DIR}/scenarios/default-failover.yaml 195 ${VANTAGE_RB_WORK}/Run.PlannerKilled kill r1 r2)
+add_test(NAME Run.PlannerRestarted
+  COMMAND ${VANTAGE_RB_DIR}/planner_failover.sh ${VANTAGE_RB_BIN}
+          ${VANTAGE_RB_DIR}/scenarios/default-failover.yaml 196 ${VANTAGE_RB_WORK}/Run.PlannerRestarted restart r1 r2)
 add_test(NAME Run.CtrlC
   COMMAND ${VANTAGE_RB_DIR}/ctrl_c.sh ${VANTAGE_RB_BIN} ${VANTAGE_RB_DIR}/scenarios/default-long.yaml 183
           ${VANTAGE_RB_WORK}/Run.CtrlC launcher)
@@ -65,5 +77,6 @@ add_test(NAME Run.CtrlCProcessGroup
 
 set_tests_properties(Run.BadSamplesRejected Run.BadSamplesRejectedDecentralised Run.OversizedKeysRejected
                      Run.AgentKilled Run.AgentKilledBetweenSteps Run.AgentKilledMidStep
+                     Run.PlannerKilled Run.PlannerRestarted
                      Run.CtrlC Run.CtrlCProcessGroup
   PROPERTIES LABELS "integration;dds" TIMEOUT 300)
