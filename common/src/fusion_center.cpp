@@ -95,6 +95,29 @@ std::vector<ObservationsMsg> ObservationBuffer::take(int k) {
   return out;
 }
 
+bool ObservationBuffer::has(const std::vector<FusedSample>& listed) const {
+  for (const FusedSample& f : listed) {
+    const std::pair<int, int> key{f.k, robot_index(scenario_, f.robot_id)};
+    if (!pending_.count(key) && !fused_.count(key)) return false;
+  }
+  return true;
+}
+
+std::vector<ObservationsMsg> ObservationBuffer::take(const std::vector<FusedSample>& listed) {
+  std::set<std::pair<int, int>> keys;
+  for (const FusedSample& f : listed) keys.insert({f.k, robot_index(scenario_, f.robot_id)});
+  std::vector<ObservationsMsg> out;
+  for (const auto& key : keys) {  // (step, scenario robot order)
+    const auto it = pending_.find(key);
+    if (it == pending_.end()) continue;
+    fused_.insert(key);
+    taken_through_ = std::max(taken_through_, key.first);
+    out.push_back(std::move(it->second));
+    pending_.erase(it);
+  }
+  return out;
+}
+
 TargetsMsg FusionCenter::targets_msg(const std::string& source) const {
   return {source, state_.k, state_.targets, {}};
 }
@@ -102,12 +125,12 @@ TargetsMsg FusionCenter::targets_msg(const std::string& source) const {
 StepFusion::StepFusion(const Scenario& scenario, bool realtime)
     : realtime_(realtime), fusion_(scenario), buffer_(scenario, realtime) {}
 
-void StepFusion::open(int k, std::vector<std::string> live, bool tag, RejectTally& tally) {
+void StepFusion::open(int k, std::vector<std::string> live, bool tag, RejectTally& tally, bool follows) {
   if (k <= newest_) return;
-  for (int j = newest_ + 1; j < k; ++j) open_[j] = OpenStep{{}, false, true};
+  for (int j = newest_ + 1; j < k; ++j) open_[j] = OpenStep{{}, false, true, Rule::own, std::nullopt};
   // A lost robot never comes back: a clock sent before its loss was known still names it.
   std::erase_if(live, [&](const std::string& id) { return dropped_.count(id) != 0; });
-  open_[k] = OpenStep{std::move(live), tag, false};
+  open_[k] = OpenStep{std::move(live), tag, false, follows ? Rule::follow : Rule::own, std::nullopt};
   const bool first = newest_ < 0;
   newest_ = k;
   if (first) buffer_.release(k, tally);
@@ -115,6 +138,19 @@ void StepFusion::open(int k, std::vector<std::string> live, bool tag, RejectTall
 
 void StepFusion::retag(int k, bool tag) {
   if (const auto it = open_.find(k); it != open_.end()) it->second.tag = tag;
+}
+
+void StepFusion::follow(int k, const std::vector<FusedSample>& fused) {
+  if (const auto it = open_.find(k); it != open_.end() && it->second.rule == Rule::follow && !it->second.listed)
+    it->second.listed = fused;
+}
+
+void StepFusion::stop_following(int k) {
+  for (auto& [j, step] : open_) {
+    if (j > k) break;
+    if (step.rule != Rule::follow || step.listed) continue;
+    step.rule = realtime_ && j < k ? Rule::empty : Rule::own;
+  }
 }
 
 void StepFusion::add(const ObservationsMsg& msg, RejectTally& tally) { buffer_.add(msg, newest_, tally); }
@@ -127,19 +163,29 @@ void StepFusion::drop(const std::string& robot_id) {
 std::optional<FusedStep> StepFusion::fuse_next(RejectTally& tally, int deadline_through) {
   if (open_.empty()) return std::nullopt;
   const auto front = open_.begin();
-  // A history step waits for the first step after it that waits for robots.
-  auto waiting = front;
-  while (waiting != open_.end() && waiting->second.history) ++waiting;
-  const bool ready = front->first <= deadline_through ||
-                     (waiting != open_.end() && buffer_.complete(waiting->first, waiting->second.live));
+  const OpenStep& open = front->second;
+  bool ready = true;
+  if (open.rule == Rule::follow) {  // no deadline: the planner's list arrives after its fusion
+    ready = open.listed && buffer_.has(*open.listed);
+  } else if (open.rule == Rule::own) {
+    // A history step waits for the first step after it that waits for robots.
+    auto waiting = front;
+    while (waiting != open_.end() && waiting->second.history) ++waiting;
+    ready = front->first <= deadline_through ||
+            (waiting != open_.end() && buffer_.complete(waiting->first, waiting->second.live));
+  }
   if (!ready) return std::nullopt;
   FusedStep step;
   step.k = front->first;
-  step.history = front->second.history;
-  step.tag = front->second.tag;
-  step.live = std::move(front->second.live);
+  step.history = open.history;
+  step.tag = open.tag;
+  step.live = open.live;
+  switch (open.rule) {
+    case Rule::own: step.samples = buffer_.take(step.k); break;
+    case Rule::follow: step.samples = buffer_.take(*open.listed); break;
+    case Rule::empty: break;
+  }
   open_.erase(front);
-  step.samples = buffer_.take(step.k);
   step.fused = fusion_.fuse_step(step.k, step.samples, tally, realtime_);
   return step;
 }

@@ -78,6 +78,11 @@ void AgentNode::handle(const Event& event, Outbox& out) {
     if (obs->robot_id == own) return;
     fusion_.add(*obs, rejected_);
     try_fuse(out, false);
+  } else if (const auto* targets = std::get_if<TargetsMsg>(&event)) {
+    // The planner's fused state says which samples it fused: the shadow fuses the same.
+    if (options_.mode != PlanningMode::centralised || targets->source != kPlannerParticipantName) return;
+    fusion_.follow(targets->k, targets->fused);
+    try_fuse(out, false);
   } else if (const auto* lost = std::get_if<PeerLost>(&event)) {
     // The planner's loss is the world's to act on (it revises the step's clock), so that
     // every node turns to the agents at the same step.
@@ -121,6 +126,7 @@ void AgentNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& out)
 
 void AgentNode::on_revision(Outbox& out) {
   revised_ = true;
+  fusion_.stop_following(k_);
   if (phase_ == Phase::awaiting_plan) hold(out, "the planner was lost during step " + std::to_string(k_));
   // Every agent publishes its fused state of the step: the world records it.
   if (fusion_.is_open(k_)) {
@@ -131,6 +137,7 @@ void AgentNode::on_revision(Outbox& out) {
     step.fused = last_fused_samples_;
     out.send(fusion_.targets_msg(body_.spec().id, step));
   }
+  try_fuse(out, false);  // a step that waited for the planner's list is fused now
 }
 
 void AgentNode::try_begin_step(Outbox& out) {
@@ -154,8 +161,11 @@ void AgentNode::try_begin_step(Outbox& out) {
   for (const auto& t : truth_) truth.push_back(*t);
   const ObservationsMsg obs = body_.observe(k_, truth);
   out.send(obs);
-  // The agent publishes its fused state when nobody else does (or the world asks for it).
-  fusion_.open(k_, live_, !planner_plans_ || revised_, rejected_);
+  // The agent publishes its fused state when nobody else does (or the world asks for it);
+  // in the planner's steps its shadow fuses what the planner fused.
+  const bool follows = planner_plans_ && !revised_;
+  fusion_.open(k_, live_, !follows, rejected_, follows);
+  if (!follows) fusion_.stop_following(k_);
   fusion_.add(obs, rejected_);
   if (k_ >= scenario_.steps) {
     phase_ = Phase::done_step;

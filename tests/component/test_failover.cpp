@@ -224,32 +224,38 @@ TEST(Failover, PlannerLostBetweenStepsAgentsHoldOneStepThenPlanThemselves) {
   expect_accepted(s, m.record);
 }
 
-TEST(Failover, PlannerLostWhileSendingPlansRobotsWithoutTheirPlanHold) {
+TEST(Failover, PlannerLostWhileSendingItsStepRobotsWithoutTheirPlanHold) {
   const Scenario s = scenario_file("scenarios/default.yaml", 20);
-  for (const bool world_missed_it : {false, true}) {
-    SCOPED_TRACE(world_missed_it ? "r1's plan reached r1 only" : "r1's plan reached everyone");
+  // How far the planner got with step 6 before it died: nothing of it went out (it had
+  // fused every robot's observations, which every agent has too); its plan for r1 went out
+  // (to everyone, or to r1 only), not the one for r2.
+  enum class Sent { nothing, r1_plan, r1_plan_to_r1_only };
+  for (const Sent sent : {Sent::nothing, Sent::r1_plan, Sent::r1_plan_to_r1_only}) {
+    SCOPED_TRACE(static_cast<int>(sent));
     Mission m(s);
     ASSERT_TRUE(m.lines_written(6));
-    // The planner dies after writing plan(6) for r1 (that sample reaches r1, and the world
-    // too unless `world_missed_it`), before its plan for r2.
     bool dead = false;
     m.run.drop([&](const std::string& sender, const Message& message, const std::string& receiver) {
+      if (sender != kPlannerParticipantName) return false;
       const auto* plan = std::get_if<PlanMsg>(&message);
-      if (sender != kPlannerParticipantName || !plan || plan->k != 6) return false;
-      if (plan->robot_id == "r2") dead = true;
-      return dead || (world_missed_it && receiver == kWorldParticipantName);
+      const bool of_step = plan ? plan->k == 6 : std::get_if<TargetsMsg>(&message) != nullptr;
+      if (!of_step) return false;
+      if (sent == Sent::nothing || (plan && plan->robot_id == "r2")) dead = true;
+      if (dead) return true;
+      return sent == Sent::r1_plan_to_r1_only && (!plan || receiver != agent_participant_name("r1"));
     });
     ASSERT_TRUE(m.run.run([&] { return dead; }));
     m.run.drop({});
     m.run.kill(kPlannerParticipantName);
     ASSERT_TRUE(m.finish()) << m.world->status().message();
     ASSERT_TRUE(m.record[6].plan.has_value());
-    const RecordPlan& mixed = *m.record[6].plan;
-    EXPECT_EQ(mixed.by, (std::vector<std::pair<std::string, PlanSource>>{{"r1", PlanSource::planner},
-                                                                           {"r2", PlanSource::held}}));
-    EXPECT_EQ(planned_by(mixed, s.planner.mode), "mixed");
+    const RecordPlan& lost = *m.record[6].plan;
+    const PlanSource r1 = sent == Sent::nothing ? PlanSource::held : PlanSource::planner;
+    EXPECT_EQ(lost.by, (std::vector<std::pair<std::string, PlanSource>>{{"r1", r1}, {"r2", PlanSource::held}}));
+    EXPECT_EQ(planned_by(lost, s.planner.mode), sent == Sent::nothing ? "held" : "mixed");
     EXPECT_EQ(planned_by(*m.record[7].plan, s.planner.mode), "agents");
     expect_accepted(s, m.record);
+    if (sent == Sent::nothing) continue;
     // The checker tells a held robot that did not keep to its plan, and a planner part that
     // is not the planner's joint plan.
     auto tampered = m.record;

@@ -226,6 +226,53 @@ TEST(Record, KeyOrderMatchesSpec) {
   EXPECT_EQ(text.rfind("{\"k\":3,\"robots\":[{\"id\":\"r1\",\"pose\":[", 0), 0U) << text;
 }
 
+TEST(Record, ByIsWrittenOnlyWhenGivenAndReadBack) {
+  RecordLine line = awkward_line();
+  EXPECT_EQ(to_json_line(line).find("\"by\""), std::string::npos) << "no key when the mode's planner made the plan";
+  line.plan->by = {{"r2", vantage::PlanSource::held}, {"r1", vantage::PlanSource::planner}};
+  const std::string text = to_json_line(line);
+  const auto json = nlohmann::ordered_json::parse(text);
+  std::vector<std::string> keys;
+  for (auto it = json["plan"].begin(); it != json["plan"].end(); ++it) keys.push_back(it.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{"objective", "controls", "seconds", "by"}));
+  EXPECT_EQ(json["plan"]["by"].dump(), R"({"r2":"held","r1":"planner"})");
+  EXPECT_EQ(parse_record_line(text).plan->by, line.plan->by);
+  EXPECT_EQ(vantage::planned_by(*line.plan, vantage::PlanningMode::centralised), "mixed");
+  line.plan->by = {{"r2", vantage::PlanSource::agent}, {"r1", vantage::PlanSource::agent}};
+  EXPECT_EQ(vantage::planned_by(*line.plan, vantage::PlanningMode::centralised), "agents");
+  line.plan->by.clear();
+  EXPECT_EQ(vantage::planned_by(*line.plan, vantage::PlanningMode::decentralised), "agents");
+  EXPECT_EQ(vantage::planned_by(*line.plan, vantage::PlanningMode::centralised), "planner");
+  const std::string good = kGood;
+  const std::string with_by = replaced(good, R"("seconds":0.01})", R"("seconds":0.01,"by":{"r1":"agent"}})");
+  EXPECT_EQ(parse_record_line(with_by).plan->by, (decltype(line.plan->by){{"r1", vantage::PlanSource::agent}}));
+  expect_error_naming(replaced(with_by, R"("agent")", R"("someone")"),
+                      R"(plan.by.r1: expected "planner", "agent" or "held", got "someone")");
+  expect_error_naming(replaced(with_by, R"({"r1":"agent"})", R"(["agent"])"), "plan.by: expected an object");
+}
+
+TEST(Record, PlanningRunsNameWhoPlannedWhichSteps) {
+  vantage::PlanningRuns runs(vantage::PlanningMode::centralised);
+  auto line = [](int k, std::vector<std::pair<std::string, vantage::PlanSource>> by) {
+    RecordLine l;
+    l.k = k;
+    l.plan = RecordPlan{};
+    l.plan->by = std::move(by);
+    return l;
+  };
+  using vantage::PlanSource;
+  for (int k = 0; k < 3; ++k) runs.add(line(k, {}));
+  EXPECT_TRUE(runs.as_the_mode_plans());
+  runs.add(line(3, {{"r1", PlanSource::held}, {"r2", PlanSource::held}}));
+  for (int k = 4; k < 6; ++k) runs.add(line(k, {{"r1", PlanSource::agent}, {"r2", PlanSource::agent}}));
+  runs.add(line(6, {}));
+  RecordLine last;
+  last.k = 7;  // k = T: no plan
+  runs.add(last);
+  EXPECT_FALSE(runs.as_the_mode_plans());
+  EXPECT_EQ(runs.describe(), "planner 0-2, held 3, agents 4-5, planner 6");
+}
+
 TEST(Record, GoodLineParses) {
   const RecordLine line = parse_record_line(kGood);
   EXPECT_EQ(line.k, 2);

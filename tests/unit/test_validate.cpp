@@ -170,6 +170,30 @@ TEST(Validate, RejectsValuesOutOfRange) {
   EXPECT_EQ(reason_of(validate(targets)), RejectReason::out_of_range);
 }
 
+TEST(Validate, PlanSourcesAndTheControlsADoneReports) {
+  auto plan = sample_plan();
+  plan.source = PlanSource::held;
+  ASSERT_TRUE(validate(plan));
+  EXPECT_EQ(validate(plan)->detail, "plan source 'held' (a held plan is never sent)");
+  plan.source = static_cast<PlanSource>(7);
+  EXPECT_EQ(validate(plan)->detail, "unknown plan source 7");
+  auto done = sample_done();
+  done.plan_source = static_cast<PlanSource>(3);
+  EXPECT_EQ(validate(done)->detail, "unknown plan source 3");
+  done = sample_done();
+  done.controls.clear();
+  EXPECT_EQ(validate(done)->detail, "empty controls");
+  done = sample_done();
+  done.controls[2] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(reason_of(validate(done)), RejectReason::non_finite);
+  done = sample_done();
+  done.omega = 0.25;
+  EXPECT_EQ(validate(done)->detail, "omega 0.25 is not the first of its controls (-0.3)");
+  done = sample_done();
+  done.controls.assign(kMaxSequenceLength + 1, done.omega);
+  EXPECT_EQ(reason_of(validate(done)), RejectReason::oversize);
+}
+
 TEST(Validate, RejectsDuplicateTargets) {
   auto obs = sample_observations();
   obs.bearings.push_back({"t2", 0.5});

@@ -81,8 +81,9 @@ class BusOutbox final : public Outbox {
 std::vector<dds::Topic> subscriptions(Role role) {
   using dds::Topic;
   switch (role) {
-    case Role::agent:  // decentralised agents need every robot's observations too
-      return {Topic::clock, Topic::truth, Topic::plan, Topic::observations};
+    case Role::agent:  // every robot's observations and the planner's fused state: the agents'
+                       // own fusion (docs/protocol.md, "Planner failover")
+      return {Topic::clock, Topic::truth, Topic::plan, Topic::observations, Topic::targets};
     case Role::planner: return {Topic::clock, Topic::observations};
     case Role::world:
       return {Topic::robot_description, Topic::observations, Topic::plan, Topic::targets, Topic::done};

@@ -59,6 +59,11 @@ class ObservationBuffer {
   /// The samples to fuse at step k, in (step, scenario robot order): step k's, and with
   /// `allow_late` the pending ones of earlier steps. They are marked fused.
   [[nodiscard]] std::vector<ObservationsMsg> take(int k);
+  /// Every sample of `listed` is here (or was fused already).
+  [[nodiscard]] bool has(const std::vector<FusedSample>& listed) const;
+  /// Exactly the samples of `listed` that are here, in (step, scenario robot order), marked
+  /// fused: what another node fused at a step, as its targets(k) lists them.
+  [[nodiscard]] std::vector<ObservationsMsg> take(const std::vector<FusedSample>& listed);
 
  private:
   const Scenario& scenario_;
@@ -97,9 +102,19 @@ class StepFusion {
   /// as history steps: each is fused from the samples of it that arrived, once the next
   /// step that waits for robots is complete; by then every live robot's earlier samples have
   /// arrived (reliable, in order per writer). A k not beyond the newest step is ignored.
-  void open(int k, std::vector<std::string> live, bool tag, RejectTally& tally);
+  /// With `follows` the step is fused as the planner fused it: exactly the samples its
+  /// targets(k) lists (follow()). That is how an agent's shadow holds the planner's state in
+  /// real time too, where what a fusion takes depends on timing.
+  void open(int k, std::vector<std::string> live, bool tag, RejectTally& tally, bool follows = false);
   /// Changes the tag of step k if it is still open.
   void retag(int k, bool tag);
+  /// The planner's targets(k): the samples it fused at step k (for a step opened `follows`).
+  void follow(int k, const std::vector<FusedSample>& fused);
+  /// The planner fuses no more: the open steps up to k still waiting for its list are fused
+  /// by the node's own rule instead (every live robot's sample, or in real time what arrived
+  /// by the deadline), except that in real time a step before k is fused empty: the world
+  /// recorded it without a fused state, and its samples are fused late, at the next step.
+  void stop_following(int k);
   void add(const ObservationsMsg& msg, RejectTally& tally);
   /// A robot was lost: no step waits for it any more, open or opened later.
   void drop(const std::string& robot_id);
@@ -115,10 +130,18 @@ class StepFusion {
   [[nodiscard]] TargetsMsg targets_msg(const std::string& source, const FusedStep& step) const;
 
  private:
+  /// How an open step is fused.
+  enum class Rule {
+    own,     ///< from the samples of `live` (or, for a history step, whatever arrived)
+    follow,  ///< exactly the samples the planner's targets(k) lists
+    empty,   ///< with no sample (real time: the planner was lost before it published the step)
+  };
   struct OpenStep {
     std::vector<std::string> live;
     bool tag = false;
     bool history = false;
+    Rule rule = Rule::own;
+    std::optional<std::vector<FusedSample>> listed;  ///< Rule::follow: the planner's list, once here
   };
   bool realtime_;
   FusionCenter fusion_;
