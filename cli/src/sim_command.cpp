@@ -84,6 +84,9 @@ void print_summary(std::ostream& out, const Scenario& scenario, const std::vecto
   }
   out << "  planning " << fixed(planning, 4) << " s over " << (record.size() - 1) << " plans, total wall time "
       << fixed(wall_seconds, 3) << " s\n";
+  PlanningRuns runs(scenario.planner.mode);  // who planned, when not the mode's planner throughout
+  for (const auto& l : record) runs.add(l);
+  if (!runs.as_the_mode_plans()) out << "  planned by step: " << runs.describe() << "\n";
   out << "  record " << outputs.record << "\n  plot   " << outputs.plot << "\n";
 }
 

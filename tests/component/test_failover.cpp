@@ -13,6 +13,7 @@
 #include <map>
 #include <memory>
 #include <set>
+#include <sstream>
 
 #include "vantage/agent/agent_node.hpp"
 #include "vantage/cli/check_command.hpp"
@@ -202,6 +203,13 @@ TEST(Failover, PlannerLostBetweenStepsAgentsHoldOneStepThenPlanThemselves) {
   EXPECT_EQ(planned_by_lines(m.record, s.planner.mode), expected);
   EXPECT_TRUE(m.world_log.has_prefix("planner lost at step 11:"));
   EXPECT_TRUE(m.world_log.has_prefix("planned by step: planner 0-10, held 11, agents 12-29"));
+  std::ostringstream summary;
+  cli::print_summary(summary, s, m.record, 1.0, world::RunOutputs{"run.jsonl", "plot.svg"});
+  EXPECT_NE(summary.str().find("\n  planned by step: planner 0-10, held 11, agents 12-29\n"), std::string::npos)
+      << summary.str();
+  std::ostringstream plain;
+  cli::print_summary(plain, s, reference, 1.0, world::RunOutputs{"run.jsonl", "plot.svg"});
+  EXPECT_EQ(plain.str().find("planned by"), std::string::npos) << "only when someone else than the planner planned";
   // Until the planner was lost, and in the step it was lost (same poses, same bearings),
   // everything equals the uninterrupted run: line 11's fused state is the agents' shadow.
   for (std::size_t k = 0; k <= 11; ++k) {

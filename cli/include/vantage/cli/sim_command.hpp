@@ -21,7 +21,7 @@ namespace vantage::cli {
 [[nodiscard]] std::vector<RecordLine> simulate(const Scenario& scenario, Logger logger = {});
 
 /// The end-of-run summary: final lambda_min, 95 % semi-axes and error per target, planning
-/// time, wall time.
+/// time, wall time, and who planned which steps when the planner was lost (docs/record.md).
 void print_summary(std::ostream& out, const Scenario& scenario,
                    const std::vector<RecordLine>& record, double wall_seconds,
                    const world::RunOutputs& outputs);
