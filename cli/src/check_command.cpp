@@ -218,13 +218,7 @@ bool Replay::optimal(double achieved, double optimum) const {
 
 void Replay::check_plan(const RecordLine& line, const std::vector<Pose>& poses, std::vector<std::size_t> live) {
   ++rep_.plans;
-  FusedState recorded;
-  recorded.k = line.k;
-  for (const auto& t : line.targets) {
-    Eigen::Matrix2d info;
-    info << t.information[0], t.information[1], t.information[1], t.information[2];
-    recorded.targets.push_back({t.id, t.estimate, info});
-  }
+  const FusedState recorded = recorded_state(line);
   // Who made each robot's controls: plan.by, else the mode's own planner.
   const PlanSource own = scenario_.planner.mode == PlanningMode::centralised ? PlanSource::planner : PlanSource::agent;
   for (const auto& [id, source] : line.plan->by) {

@@ -338,6 +338,17 @@ void write_record(std::ostream& out, const std::vector<RecordLine>& lines) {
   if (!out) throw std::runtime_error("run record: write failed");
 }
 
+FusedState recorded_state(const RecordLine& line) {
+  FusedState state;
+  state.k = line.k;
+  for (const auto& t : line.targets) {
+    Eigen::Matrix2d information;
+    information << t.information[0], t.information[1], t.information[1], t.information[2];
+    state.targets.push_back({t.id, t.estimate, information});
+  }
+  return state;
+}
+
 std::string planned_by(const RecordPlan& plan, PlanningMode mode) {
   if (plan.by.empty()) return mode == PlanningMode::centralised ? "planner" : "agents";
   const PlanSource first = plan.by.front().second;

@@ -24,11 +24,9 @@ void PlannerNode::handle(const Event& event, Outbox& out) {
     fusion_.add(*obs, rejected_);
     try_step(out, false);
   } else if (const auto* lost = std::get_if<PeerLost>(&event)) {
-    for (const auto& r : scenario_.robots) {
-      if (agent_participant_name(r.id) != lost->participant_name) continue;
-      fusion_.drop(r.id);
+    if (const int r = robot_of_participant(scenario_.robots, lost->participant_name); r >= 0) {
+      fusion_.drop(scenario_.robots[static_cast<std::size_t>(r)].id);
       try_step(out, false);
-      break;
     }
   }
 }

@@ -86,13 +86,12 @@ void AgentNode::handle(const Event& event, Outbox& out) {
   } else if (const auto* lost = std::get_if<PeerLost>(&event)) {
     // The planner's loss is the world's to act on (it revises the step's clock), so that
     // every node turns to the agents at the same step.
-    for (const auto& r : scenario_.robots) {
-      if (r.id == own || agent_participant_name(r.id) != lost->participant_name) continue;
-      std::erase(live_, r.id);
-      fusion_.drop(r.id);
-      try_fuse(out, false);
-      break;
-    }
+    const int r = robot_of_participant(scenario_.robots, lost->participant_name);
+    if (r < 0 || scenario_.robots[static_cast<std::size_t>(r)].id == own) return;
+    const std::string& id = scenario_.robots[static_cast<std::size_t>(r)].id;
+    std::erase(live_, id);
+    fusion_.drop(id);
+    try_fuse(out, false);
   }
 }
 

@@ -150,19 +150,14 @@ void WorldNode::handle(const Event& event, Outbox& out) {
     StepData* step = gate(p->k);
     if (!step) return;
     if (!member(*step, p->robot_id)) return rejected_.reject(who, {RejectReason::unexpected_sender, "not a live robot"});
-    if (p->source == PlanSource::planner && step->planning == Planning::agents)
-      return rejected_.reject(who, {RejectReason::unexpected_sender, "the planner does not plan this step"});
-    if (p->source == PlanSource::agent && step->planning == Planning::planner)
-      return rejected_.reject(who, {RejectReason::unexpected_sender, "the agents do not plan this step"});
+    if (auto why = wrong_maker(p->source, step->planning)) return rejected_.reject(who, {RejectReason::unexpected_sender, *why});
     if (!step->plans.emplace(p->robot_id, *p).second) return rejected_.reject(who, RejectReason::duplicate_sample);
   } else if (const auto* d = std::get_if<DoneMsg>(&event)) {
     StepData* step = gate(d->k);
     if (!step) return;
     if (!member(*step, d->robot_id)) return rejected_.reject(who, {RejectReason::unexpected_sender, "not a live robot"});
-    if (d->plan_source == PlanSource::planner && step->planning == Planning::agents)
-      return rejected_.reject(who, {RejectReason::unexpected_sender, "a plan by the planner in a step the agents plan"});
-    if (d->plan_source == PlanSource::agent && step->planning == Planning::planner)
-      return rejected_.reject(who, {RejectReason::unexpected_sender, "a plan by the agent in a step the planner plans"});
+    if (auto why = wrong_maker(d->plan_source, step->planning))
+      return rejected_.reject(who, {RejectReason::unexpected_sender, *why});
     if (!step->done.emplace(d->robot_id, *d).second) return rejected_.reject(who, RejectReason::duplicate_sample);
   } else {
     return;
@@ -188,6 +183,12 @@ std::string WorldNode::missing(int k) const {
                          offer_waited_ && !offer_refused_;
   if ((planner_state || offer_due) && !step.targets.count(kPlannerParticipantName)) m += " targets(planner)";
   return m.empty() ? m : "step " + std::to_string(k) + " waits for" + m;
+}
+
+std::optional<std::string> WorldNode::wrong_maker(PlanSource source, Planning planning) {
+  if (source == PlanSource::planner && planning == Planning::agents) return "the planner does not plan this step";
+  if (source == PlanSource::agent && planning == Planning::planner) return "the agents do not plan this step";
+  return std::nullopt;
 }
 
 bool WorldNode::plan_needed(const StepData& step, const std::string& id) const {

@@ -298,14 +298,7 @@ TEST(Failover, RestartedPlannerRebuildsItsFilterAndTakesOver) {
     ASSERT_TRUE(line.plan && line.plan->by.empty()) << "line " << k;
     std::vector<Pose> poses;
     for (const auto& r : line.robots) poses.push_back(r.pose);
-    FusedState state;
-    state.k = line.k;
-    for (const auto& t : line.targets) {
-      Eigen::Matrix2d info;
-      info << t.information[0], t.information[1], t.information[1], t.information[2];
-      state.targets.push_back({t.id, t.estimate, info});
-    }
-    const PlanResult expected = eets->plan(make_problem(s, poses, state), Deadline::none());
+    const PlanResult expected = eets->plan(make_problem(s, poses, recorded_state(line)), Deadline::none());
     ASSERT_TRUE(expected.ok());
     for (std::size_t r = 0; r < expected.robots.size(); ++r)
       EXPECT_EQ(line.plan->controls[r].second, expected.robots[r].omegas) << "line " << k;

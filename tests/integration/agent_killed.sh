@@ -43,58 +43,16 @@ rm -rf "$work"; mkdir -p "$work"
 record="$work/dds/run.jsonl"
 common=(--scenario "$scenario" --domain "$domain")
 
-declare -A pid_of=()
-alive() {  # running and not a zombie (kill -0 succeeds on an unreaped child)
-  local stat
-  stat=$(cat /proc/"$1"/stat 2>/dev/null) || return 1
-  stat=${stat##*) }
-  [[ "${stat:0:1}" != Z ]]
-}
-cleanup() {
-  for name in "${!pid_of[@]}"; do
-    local pid="${pid_of[$name]}"
-    if alive "$pid"; then kill -KILL "$pid" 2>/dev/null || true; fi
-    wait "$pid" 2>/dev/null || true
-  done
-}
-trap cleanup EXIT
-fail() {
-  for f in "$work"/*.log; do echo "---- $(basename "$f") (last 40 lines) ----"; tail -n 40 "$f"; done
-  echo "---- record: $(wc -l 2>/dev/null <"$record" || echo 0) lines ----"
-  echo "FAIL: $*"; exit 1
-}
-# wait_exit NAME TIMEOUT_S: waits for the process to end; sets $rc (124 on timeout).
-wait_exit() {
-  local pid="${pid_of[$1]}" deadline=$((SECONDS + $2))
-  while alive "$pid" && [ "$SECONDS" -lt "$deadline" ]; do sleep 0.1; done
-  if alive "$pid"; then rc=124; return; fi
-  rc=0; wait "$pid" 2>/dev/null || rc=$?
-  unset "pid_of[$1]"
-}
+source "$(dirname "${BASH_SOURCE[0]}")/processes.sh"  # pid_of, alive, cleanup, fail, wait_exit
 
 steps=$(sed -n 's/^steps:[[:space:]]*\([0-9][0-9]*\).*/\1/p' "$scenario")
 [ -n "$steps" ] || fail "no 'steps:' in $scenario"
 
-"$bin/vantage_world" "${common[@]}" --out "$work/dds" >"$work/world.out" 2>"$work/world.log" &
-pid_of[world]=$!
-"$bin/vantage_planner" "${common[@]}" >"$work/planner.out" 2>"$work/planner.log" &
-pid_of[planner]=$!
-for r in "${robots[@]}"; do
-  "$bin/vantage_agent" "${common[@]}" --robot "$r" >"$work/agent-$r.out" 2>"$work/agent-$r.log" &
-  pid_of["agent $r"]=$!
-done
+start_mission "${robots[@]}"
 [ -n "${pid_of["agent $victim"]:-}" ] || fail "victim '$victim' is not among the robots ${robots[*]}"
 
 # Kill the victim once the world has written a few record lines.
-deadline=$((SECONDS + 60))
-lines=0
-while [ "$SECONDS" -lt "$deadline" ]; do
-  lines=$(wc -l 2>/dev/null <"$record" || echo 0)
-  [ "$lines" -ge "$kill_after_lines" ] && break
-  alive "${pid_of[world]}" || fail "the world exited before the kill"
-  sleep 0.01
-done
-[ "$lines" -ge "$kill_after_lines" ] || fail "the world wrote only $lines record lines in 60 s"
+wait_for_lines "$kill_after_lines"
 paused=""
 case "$when" in
   between-steps) paused=world ;;

@@ -133,6 +133,12 @@ using Event = std::variant<RobotSpec, ObservationsMsg, PlanMsg, TargetsMsg, Cloc
   return "agent/" + robot_id;
 }
 inline constexpr const char* kPlannerParticipantName = "planner";
+/// The robot (index in `robots`) whose agent announced `participant_name`, or -1.
+[[nodiscard]] inline int robot_of_participant(const std::vector<RobotSpec>& robots, const std::string& participant_name) {
+  for (std::size_t i = 0; i < robots.size(); ++i)
+    if (agent_participant_name(robots[i].id) == participant_name) return static_cast<int>(i);
+  return -1;
+}
 inline constexpr const char* kWorldParticipantName = "world";
 
 /// The largest DDS domain id a run may use (every process's --domain, `vantage run

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "vantage/core/filter.hpp"
 #include "vantage/core/types.hpp"
 
 namespace vantage {
@@ -77,6 +78,10 @@ class PlanningRuns {
   std::vector<Run> runs_;
   int deviations_ = 0;
 };
+
+/// The fused state a line records (its targets' estimates and information), as the filter
+/// holds it: what its plan was made on.
+[[nodiscard]] FusedState recorded_state(const RecordLine& line);
 
 /// Smallest eigenvalue of a recorded information matrix [Ixx, Ixy, Iyy].
 [[nodiscard]] double min_eigenvalue(const RecordTarget& target);

@@ -92,6 +92,9 @@ class WorldNode final : public Node {
   /// one; if so the planner plans from the next step on.
   void judge_offer(int k, const StepData& step);
   [[nodiscard]] std::optional<Applied> applied(const StepData& step, const std::string& id, bool last) const;
+  /// Why a plan (or a done reporting one) by `source` has no place in a step planned so, or
+  /// nullopt: the planner's in a step the agents plan, an agent's in one the planner plans.
+  [[nodiscard]] static std::optional<std::string> wrong_maker(PlanSource source, Planning planning);
   /// A plan sample is needed for robot `id` before line k is written.
   [[nodiscard]] bool plan_needed(const StepData& step, const std::string& id) const;
   void try_complete(Outbox& out);
