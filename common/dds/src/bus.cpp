@@ -61,38 +61,53 @@ const char* to_string(Topic topic) {
 
 std::string topic_name(Topic topic) { return std::string("vantage/") + to_string(topic); }
 
+std::string topic_name(Topic topic, std::string_view sender) {
+  std::string name = topic_name(topic);
+  if (!sender.empty()) name.append("/").append(sender);
+  return name;
+}
+
+bool has_sender_topics(Topic topic) { return topic != Topic::clock && topic != Topic::truth; }
+
 RejectCounts RejectCounters::all() const {
   RejectCounts sum;
   for (const RejectCounts& counts : counts_) sum += counts;
   return sum;
 }
 
-// Locking: `state_mutex` guards the queue, counters, peers and matched counts; it is taken
-// briefly by the Fast DDS listener threads and never held across a DDS call.
-// `entities_mutex` serialises entity creation (never taken by listeners).
+// Locking: `state_mutex` guards the queue, counters, peers, matched counts and the channel
+// maps' structure; it is taken briefly by the Fast DDS listener threads and never held
+// across a DDS call. `entities_mutex` serialises entity creation (never taken by listeners).
 struct Bus::Impl final : public fdds::DomainParticipantListener {
+  struct Channel;
+
   struct WriterListener final : public fdds::DataWriterListener {
-    Impl* impl = nullptr;
-    Topic topic = Topic::clock;
+    Channel* channel = nullptr;
     void on_publication_matched(fdds::DataWriter* /*writer*/,
                                 const fdds::PublicationMatchedStatus& status) override {
-      impl->set_matched(impl->slots[index(topic)].matched_readers, status.current_count);
+      channel->impl->set_matched(channel->matched_readers, channel->slot->matched_readers, status.current_count);
     }
   };
 
   struct ReaderListener final : public fdds::DataReaderListener {
-    Impl* impl = nullptr;
-    Topic topic = Topic::clock;
+    Channel* channel = nullptr;
     void on_subscription_matched(fdds::DataReader* /*reader*/,
                                  const fdds::SubscriptionMatchedStatus& status) override {
-      impl->set_matched(impl->slots[index(topic)].matched_writers, status.current_count);
+      channel->impl->set_matched(channel->matched_writers, channel->slot->matched_writers, status.current_count);
     }
-    void on_data_available(fdds::DataReader* reader) override { impl->drain(topic, reader); }
+    void on_data_available(fdds::DataReader* reader) override { channel->impl->drain(*channel, reader); }
   };
 
-  struct Slot {
-    fdds::TypeSupport type;
-    fdds::Topic* topic = nullptr;
+  struct Slot;
+
+  /// One DDS topic: the topic's only one (shared layout, sender "") or one sender's
+  /// (per-robot layout, e.g. "r1" of vantage/observations/r1).
+  struct Channel {
+    Impl* impl = nullptr;
+    Slot* slot = nullptr;
+    Topic topic = Topic::clock;
+    std::string sender;
+    fdds::Topic* dds_topic = nullptr;
     fdds::DataWriter* writer = nullptr;
     fdds::DataReader* reader = nullptr;
     std::size_t matched_readers = 0;  // guarded by state_mutex
@@ -101,20 +116,20 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     ReaderListener reader_listener;
   };
 
+  struct Slot {
+    fdds::TypeSupport type;
+    bool registered = false;
+    std::map<std::string, std::unique_ptr<Channel>> channels;  // by sender; structure guarded by state_mutex
+    std::size_t matched_readers = 0;  // sums over the channels, guarded by state_mutex
+    std::size_t matched_writers = 0;
+  };
+
   explicit Impl(BusOptions opts)
       : options(std::move(opts)),
         known(options.known_robot_ids, options.known_target_ids),
         name(options.participant_name.empty() ? default_participant_name()
                                               : options.participant_name),
-        source(resolve_profile_source(options).description) {
-    for (Topic topic : kAllTopics) {
-      Slot& slot = slots[index(topic)];
-      slot.writer_listener.impl = this;
-      slot.writer_listener.topic = topic;
-      slot.reader_listener.impl = this;
-      slot.reader_listener.topic = topic;
-    }
-  }
+        source(resolve_profile_source(options).description) {}
 
   ~Impl() override { shutdown(); }
 
@@ -123,17 +138,29 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       throw std::runtime_error("vantage::dds::Bus: domain " + std::to_string(options.domain) +
                                " outside 0.." + std::to_string(kMaxDomainId));
     }
+    if (per_robot() && options.known_robot_ids.empty()) {
+      throw std::runtime_error("vantage::dds::Bus: the per-robot topic layout needs the mission's robot ids "
+                               "(BusOptions::known_robot_ids)");
+    }
+    if (!options.own_robot_id.empty() && !options.known_robot_ids.empty() &&
+        !known.robot_known(options.own_robot_id)) {
+      throw std::runtime_error("vantage::dds::Bus: own robot id '" + printable_id(options.own_robot_id) +
+                               "' is not one of the mission's robots");
+    }
     const fdds::DomainParticipantQos qos = participant_qos(options, name);
     auto* factory = fdds::DomainParticipantFactory::get_instance();
     // The participant listener only handles discovery: data and matching statuses go to the
     // endpoint listeners.
     participant = factory->create_participant(options.domain, qos, this, fdds::StatusMask::none());
     if (participant == nullptr) {
-      throw failure("create the DDS participant on domain " + std::to_string(options.domain));
+      throw failure("create the DDS participant on domain " + std::to_string(options.domain) +
+                    (options.security.enabled() ? " (with DDS Security: are the certificate, key and permissions "
+                                                  "of one identity, and signed by the same CA?)"
+                                                : ""));
     }
     own_prefix = participant->guid().guidPrefix;
     options.logger.debug("DDS participant '" + name + "' on domain " + std::to_string(options.domain) +
-                         ", profiles " + source);
+                         ", profiles " + source + (options.security.enabled() ? ", DDS Security" : ""));
 
     fdds::PublisherQos publisher_qos = participant->get_default_publisher_qos();
     fdds::SubscriberQos subscriber_qos = participant->get_default_subscriber_qos();
@@ -172,56 +199,119 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
                               "): failed to " + what);
   }
 
-  // --- entities (entities_mutex held) ---
+  [[nodiscard]] bool per_robot() const { return options.topic_layout == TopicLayout::per_robot; }
 
-  fdds::Topic* ensure_topic(Topic topic) {
-    Slot& slot = slots[index(topic)];
-    if (slot.topic != nullptr) return slot.topic;
-    slot.type = make_type_support(topic);
-    if (slot.type.register_type(participant) != ReturnCode::RETCODE_OK) {
-      throw failure("register type " + slot.type.get_type_name());
-    }
-    slot.topic =
-        participant->create_topic(topic_name(topic), slot.type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-    if (slot.topic == nullptr) throw failure("create topic " + topic_name(topic));
-    return slot.topic;
+  /// The senders whose topics this Bus writes for `topic` before any sample names one
+  /// (advertise): its own robot's, else the planner's targets or every robot's topics.
+  std::vector<std::string> writer_senders(Topic topic) const {
+    if (!per_robot() || !has_sender_topics(topic)) return {""};
+    if (!options.own_robot_id.empty()) return {options.own_robot_id};
+    if (topic == Topic::targets) return {kPlannerSource};
+    return options.known_robot_ids;
   }
 
-  fdds::DataWriter* advertise(Topic topic) {
-    std::lock_guard lock(entities_mutex);
+  /// The senders whose topics this Bus reads for `topic`: every robot's (and for targets the
+  /// planner's too), except that an agent reads only its own plans.
+  std::vector<std::string> reader_senders(Topic topic) const {
+    if (!per_robot() || !has_sender_topics(topic)) return {""};
+    if (topic == Topic::plan && !options.own_robot_id.empty()) return {options.own_robot_id};
+    std::vector<std::string> senders = options.known_robot_ids;
+    if (topic == Topic::targets) senders.insert(senders.begin(), kPlannerSource);
+    return senders;
+  }
+
+  /// The sender topic a sample of `sender` goes to (per-robot layout; "" when shared).
+  /// Throws std::invalid_argument when this Bus may not write it.
+  std::string writer_sender(Topic topic, std::string_view sender) const {
+    if (!per_robot() || !has_sender_topics(topic)) return {};
+    if (!options.own_robot_id.empty() && sender != options.own_robot_id) {
+      throw std::invalid_argument("vantage::dds::Bus::publish: the Bus of robot '" + options.own_robot_id +
+                                  "' cannot publish a " + to_string(topic) + " sample of '" + printable_id(sender) +
+                                  "' (per-robot topics)");
+    }
+    const bool known_sender = known.robot_known(sender) || (topic == Topic::targets && sender == kPlannerSource);
+    if (!known_sender) {
+      throw std::invalid_argument("vantage::dds::Bus::publish: no " + std::string(to_string(topic)) +
+                                  " topic for sender '" + printable_id(sender) + "' (per-robot topics)");
+    }
+    return std::string(sender);
+  }
+
+  // --- entities (entities_mutex held) ---
+
+  Channel& ensure_channel(Topic topic, const std::string& sender) {
     Slot& slot = slots[index(topic)];
-    if (slot.writer != nullptr) return slot.writer;
-    fdds::Topic* dds_topic = ensure_topic(topic);
+    if (const auto it = slot.channels.find(sender); it != slot.channels.end()) return *it->second;
+    if (!slot.registered) {
+      slot.type = make_type_support(topic);
+      if (slot.type.register_type(participant) != ReturnCode::RETCODE_OK) {
+        throw failure("register type " + slot.type.get_type_name());
+      }
+      slot.registered = true;
+    }
+    auto channel = std::make_unique<Channel>();
+    channel->impl = this;
+    channel->slot = &slot;
+    channel->topic = topic;
+    channel->sender = sender;
+    channel->writer_listener.channel = channel.get();
+    channel->reader_listener.channel = channel.get();
+    const std::string dds_name = topic_name(topic, sender);
+    channel->dds_topic = participant->create_topic(dds_name, slot.type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    if (channel->dds_topic == nullptr) throw failure("create topic " + dds_name + access_hint());
+    std::lock_guard lock(state_mutex);
+    return *slot.channels.emplace(sender, std::move(channel)).first->second;
+  }
+
+  /// With DDS Security a refused entity is usually one the permissions do not grant.
+  std::string access_hint() const {
+    return options.security.enabled() ? " (not granted by this identity's permissions?)" : "";
+  }
+
+  fdds::DataWriter* writer_of(Channel& channel) {
+    if (channel.writer != nullptr) return channel.writer;
     fdds::DataWriterQos qos;
     try {
-      qos = writer_qos(*publisher, topic);
+      qos = writer_qos(*publisher, channel.topic);
     } catch (const std::runtime_error& error) {
       throw failure(std::string("find the writer QoS: ") + error.what());
     }
-    fdds::DataWriter* writer = publisher->create_datawriter(dds_topic, qos, &slot.writer_listener,
-                                                            fdds::StatusMask::publication_matched());
-    if (writer == nullptr) throw failure("create the data writer of " + topic_name(topic));
-    slot.writer = writer;
-    return writer;
+    channel.writer = publisher->create_datawriter(channel.dds_topic, qos, &channel.writer_listener,
+                                                  fdds::StatusMask::publication_matched());
+    if (channel.writer == nullptr) {
+      throw failure("create the data writer of " + topic_name(channel.topic, channel.sender) + access_hint());
+    }
+    return channel.writer;
+  }
+
+  void advertise(Topic topic) {
+    std::lock_guard lock(entities_mutex);
+    for (const std::string& sender : writer_senders(topic)) writer_of(ensure_channel(topic, sender));
+  }
+
+  fdds::DataWriter* writer_for(Topic topic, const std::string& sender) {
+    std::lock_guard lock(entities_mutex);
+    return writer_of(ensure_channel(topic, sender));
   }
 
   void subscribe(Topic topic) {
     std::lock_guard lock(entities_mutex);
-    Slot& slot = slots[index(topic)];
-    if (slot.reader != nullptr) return;
-    fdds::Topic* dds_topic = ensure_topic(topic);
-    fdds::DataReaderQos qos;
-    try {
-      qos = reader_qos(*subscriber, topic);
-    } catch (const std::runtime_error& error) {
-      throw failure(std::string("find the reader QoS: ") + error.what());
+    for (const std::string& sender : reader_senders(topic)) {
+      Channel& channel = ensure_channel(topic, sender);
+      if (channel.reader != nullptr) continue;
+      fdds::DataReaderQos qos;
+      try {
+        qos = reader_qos(*subscriber, topic);
+      } catch (const std::runtime_error& error) {
+        throw failure(std::string("find the reader QoS: ") + error.what());
+      }
+      fdds::StatusMask mask = fdds::StatusMask::data_available();
+      mask << fdds::StatusMask::subscription_matched();
+      channel.reader = subscriber->create_datareader(channel.dds_topic, qos, &channel.reader_listener, mask);
+      if (channel.reader == nullptr) {
+        throw failure("create the data reader of " + topic_name(topic, sender) + access_hint());
+      }
     }
-    fdds::StatusMask mask = fdds::StatusMask::data_available();
-    mask << fdds::StatusMask::subscription_matched();
-    fdds::DataReader* reader =
-        subscriber->create_datareader(dds_topic, qos, &slot.reader_listener, mask);
-    if (reader == nullptr) throw failure("create the data reader of " + topic_name(topic));
-    slot.reader = reader;
   }
 
   // --- publishing ---
@@ -233,27 +323,27 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       throw std::invalid_argument("vantage::dds::Bus::publish: invalid " +
                                   std::string(to_string(topic)) + " message: " + bad->detail);
     }
-    fdds::DataWriter* writer = advertise(topic);
+    fdds::DataWriter* writer = writer_for(topic, writer_sender(topic, sender_id(msg)));
     idl_t<Core> sample = to_idl(msg);
     if (!writer->write(&sample)) throw failure("write a sample on " + topic_name(topic));
   }
 
   // --- receiving (Fast DDS threads) ---
 
-  void drain(Topic topic, fdds::DataReader* reader) {
-    switch (topic) {
-      case Topic::robot_description: return drain_as<RobotSpec>(reader);
-      case Topic::observations: return drain_as<ObservationsMsg>(reader);
-      case Topic::plan: return drain_as<PlanMsg>(reader);
-      case Topic::targets: return drain_as<TargetsMsg>(reader);
-      case Topic::clock: return drain_as<ClockMsg>(reader);
-      case Topic::truth: return drain_as<TruthMsg>(reader);
-      case Topic::done: return drain_as<DoneMsg>(reader);
+  void drain(const Channel& channel, fdds::DataReader* reader) {
+    switch (channel.topic) {
+      case Topic::robot_description: return drain_as<RobotSpec>(channel, reader);
+      case Topic::observations: return drain_as<ObservationsMsg>(channel, reader);
+      case Topic::plan: return drain_as<PlanMsg>(channel, reader);
+      case Topic::targets: return drain_as<TargetsMsg>(channel, reader);
+      case Topic::clock: return drain_as<ClockMsg>(channel, reader);
+      case Topic::truth: return drain_as<TruthMsg>(channel, reader);
+      case Topic::done: return drain_as<DoneMsg>(channel, reader);
     }
   }
 
   template <class Core>
-  void drain_as(fdds::DataReader* reader) {
+  void drain_as(const Channel& channel, fdds::DataReader* reader) {
     constexpr Topic topic = topic_of<Core>;
     idl_t<Core> sample;
     fdds::SampleInfo info;
@@ -262,6 +352,16 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       Core msg = from_idl(sample);
       if (auto bad = validate(msg, known)) {
         reject(topic, *bad, origin(sender_id(msg), info));
+        continue;
+      }
+      // Per-robot layout: the permissions let only the sender's identity write its topic,
+      // so a sample naming another sender is one identity speaking for another.
+      if (!channel.sender.empty() && sender_id(msg) != channel.sender) {
+        reject(topic,
+               {RejectReason::unexpected_sender, "names '" + printable_id(sender_id(msg)) + "' on " +
+                                                     topic_name(topic, channel.sender) + ", the topic of '" +
+                                                     channel.sender + "'"},
+               origin(sender_id(msg), info));
         continue;
       }
       std::lock_guard lock(state_mutex);
@@ -291,9 +391,12 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     options.logger.warn(rejection_line(std::string(to_string(topic)) + " sample from " + from, rejection));
   }
 
-  void set_matched(std::size_t& counter, int current_count) {
+  /// A channel's matched count changed: keep it and the slot's sum over channels.
+  void set_matched(std::size_t& counter, std::size_t& sum, int current_count) {
     std::lock_guard lock(state_mutex);
-    counter = current_count < 0 ? 0 : static_cast<std::size_t>(current_count);
+    const std::size_t now = current_count < 0 ? 0 : static_cast<std::size_t>(current_count);
+    sum = sum - counter + now;
+    counter = now;
     state_cv.notify_all();
   }
 
@@ -338,6 +441,7 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   rtps::GuidPrefix_t own_prefix;
   std::array<Slot, kTopicCount> slots;
   std::mutex entities_mutex;
+  static constexpr const char* kPlannerSource = "planner";
 
   mutable std::mutex state_mutex;
   std::condition_variable state_cv;

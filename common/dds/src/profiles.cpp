@@ -9,6 +9,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <mutex>
@@ -66,7 +67,63 @@ void require(bool ok, const std::string& what) {
   }
 }
 
+/// One file of SecurityFiles: what it is (for the error message), the Fast DDS property
+/// that names it, and its path.
+struct SecurityFile {
+  const char* what;
+  const char* property;
+  const std::string& path;
+};
+
+/// The DDS Security properties of Fast DDS 2.9's builtin plugins (nine: three plugins and
+/// six files), with every file checked to exist first.
+void add_security_properties(fdds::DomainParticipantQos& qos, const SecurityFiles& files) {
+  const SecurityFile named[] = {
+      {"identity CA certificate", "dds.sec.auth.builtin.PKI-DH.identity_ca", files.identity_ca},
+      {"identity certificate", "dds.sec.auth.builtin.PKI-DH.identity_certificate", files.identity_certificate},
+      {"private key", "dds.sec.auth.builtin.PKI-DH.private_key", files.private_key},
+      {"permissions CA certificate", "dds.sec.access.builtin.Access-Permissions.permissions_ca",
+       files.permissions_ca},
+      {"governance document", "dds.sec.access.builtin.Access-Permissions.governance", files.governance},
+      {"permissions document", "dds.sec.access.builtin.Access-Permissions.permissions", files.permissions},
+  };
+  auto& properties = qos.properties().properties();
+  properties.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  properties.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  properties.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  for (const SecurityFile& file : named) {
+    const std::string hint = " (deploy/security/make-certs.sh makes the files of every identity)";
+    if (file.path.empty()) {
+      throw std::runtime_error(std::string("vantage::dds: DDS Security: no ") + file.what + " given" + hint);
+    }
+    std::error_code error;
+    if (!std::filesystem::is_regular_file(file.path, error)) {
+      throw std::runtime_error(std::string("vantage::dds: DDS Security: ") + file.what + " '" + file.path +
+                               "' does not exist" + hint);
+    }
+    // Fast DDS resolves file:// URIs itself; an absolute path works from any directory.
+    properties.emplace_back(file.property, "file://" + std::filesystem::absolute(file.path).string());
+  }
+}
+
 }  // namespace
+
+bool SecurityFiles::enabled() const {
+  return !identity_ca.empty() || !identity_certificate.empty() || !private_key.empty() ||
+         !permissions_ca.empty() || !governance.empty() || !permissions.empty();
+}
+
+SecurityFiles security_files_in(const std::string& directory, const std::string& identity) {
+  const std::filesystem::path dir(directory);
+  SecurityFiles files;
+  files.identity_ca = (dir / "ca.pem").string();
+  files.identity_certificate = (dir / (identity + ".pem")).string();
+  files.private_key = (dir / (identity + ".key")).string();
+  files.permissions_ca = files.identity_ca;
+  files.governance = (dir / "governance.p7s").string();
+  files.permissions = (dir / (identity + ".permissions.p7s")).string();
+  return files;
+}
 
 std::string writer_profile(Topic topic) { return std::string("vantage.") + to_string(topic) + ".writer"; }
 std::string reader_profile(Topic topic) { return std::string("vantage.") + to_string(topic) + ".reader"; }
@@ -128,6 +185,7 @@ fdds::DomainParticipantQos participant_qos(const BusOptions& options,
   discovery.leaseDuration = eprosima::fastrtps::Duration_t(1, 0);
   discovery.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(0, 250000000);
   if (source.builtin) check_localhost_only(qos);
+  if (options.security.enabled()) add_security_properties(qos, options.security);
   return qos;
 }
 

@@ -59,6 +59,46 @@ inline constexpr std::array<Topic, kTopicCount> kAllTopics = {
 const char* to_string(Topic topic);
 /// The DDS topic name: "vantage/<to_string(topic)>".
 std::string topic_name(Topic topic);
+/// The DDS topic of one sender in the per-robot layout (TopicLayout::per_robot):
+/// "vantage/<to_string(topic)>/<sender>", e.g. "vantage/observations/r1"; `sender` empty:
+/// topic_name(topic).
+std::string topic_name(Topic topic, std::string_view sender);
+/// Whether the topic is split per sender in the per-robot layout: every topic whose samples
+/// name the robot (or source) they are of: robot_description, observations, plan, done (the
+/// robot id), targets (the source). Not clock and truth (the world's alone).
+bool has_sender_topics(Topic topic);
+
+/// How the Vantage topics map to DDS topics (docs/protocol.md, "Security").
+enum class TopicLayout : std::uint8_t {
+  /// One DDS topic per Topic ("vantage/observations"): the plain layout.
+  shared,
+  /// One DDS topic per sender for the topics of has_sender_topics()
+  /// ("vantage/observations/r1", "vantage/targets/planner"): with DDS Security, the
+  /// permissions grant each identity only its own topics, so access control binds a
+  /// sample's robot id to the authenticated identity that wrote it, and the Bus rejects a
+  /// sample naming another sender than its topic's.
+  per_robot,
+};
+
+/// DDS Security (the builtin plugins of Fast DDS 2.9: PKI-DH authentication,
+/// Access-Permissions, AES-GCM-GMAC encryption) for one identity: the six files of
+/// deploy/security/make-certs.sh (docs/protocol.md, "Security"). Paths may be relative to
+/// the working directory. All empty: no security. Set (enabled()), every one must name an
+/// existing file: the Bus refuses to start otherwise, naming the missing one.
+struct SecurityFiles {
+  std::string identity_ca;           ///< CA certificate of the identities (ca.pem)
+  std::string identity_certificate;  ///< this participant's certificate (<identity>.pem)
+  std::string private_key;           ///< its private key (<identity>.key)
+  std::string permissions_ca;        ///< CA that signed governance and permissions (ca.pem)
+  std::string governance;            ///< the signed domain rules (governance.p7s)
+  std::string permissions;           ///< this identity's signed grant (<identity>.permissions.p7s)
+  /// True when any file is named.
+  [[nodiscard]] bool enabled() const;
+};
+
+/// The files of `identity` ("world", "planner", "agent.<robot id>") in a directory made by
+/// deploy/security/make-certs.sh.
+[[nodiscard]] SecurityFiles security_files_in(const std::string& directory, const std::string& identity);
 
 /// The topic that carries message type T.
 template <class T>
@@ -98,6 +138,16 @@ struct BusOptions {
   /// DDS partition of every reader and writer; empty = the default partition. Buses only
   /// exchange data within the same partition (tests use this for isolation).
   std::string partition;
+  /// DDS Security files; none = unsecured (see SecurityFiles).
+  SecurityFiles security;
+  /// Topic layout; per_robot needs known_robot_ids (the per-sender topics are theirs).
+  TopicLayout topic_layout = TopicLayout::shared;
+  /// The robot this Bus speaks for (an agent's), or empty. With the per-robot layout its
+  /// writers are that robot's topics only (publishing a sample of another robot throws
+  /// std::invalid_argument) and it reads only its own robot's plans. A Bus without one
+  /// (world, planner) writes the topics of the ids its samples name: plans for every robot,
+  /// targets of source "planner".
+  std::string own_robot_id;
   /// Readers created by the constructor (more with subscribe()).
   std::vector<Topic> subscriptions;
   /// Writers created by the constructor (more with advertise() or on first publish).
@@ -168,10 +218,11 @@ class Bus {
   [[nodiscard]] std::size_t pending() const;
 
   /// Readers (local ones of this participant included) matched with this Bus's writer of
-  /// `topic`; 0 when there is no writer.
+  /// `topic` (per-robot layout: summed over its writers of the topic); 0 when there is no
+  /// writer.
   [[nodiscard]] std::size_t matched_readers(Topic topic) const;
-  /// Writers (local ones included) matched with this Bus's reader of `topic`; 0 when not
-  /// subscribed.
+  /// Writers (local ones included) matched with this Bus's reader of `topic` (per-robot
+  /// layout: summed over its readers of the topic); 0 when not subscribed.
   [[nodiscard]] std::size_t matched_writers(Topic topic) const;
   /// Wait until matched_readers(topic) >= n (creates the writer first). False on timeout.
   bool wait_for_readers(Topic topic, std::size_t n, std::chrono::milliseconds timeout);

@@ -45,8 +45,10 @@ void load_profiles(const ProfileSource& source);
 
 /// The participant QoS of a Bus with these options: the profile's "vantage.participant"
 /// with the participant name, and the discovery lease forced to 1 s announced every
-/// 0.25 s. For the built-in profile it also checks check_localhost_only(). Loads the
-/// profiles first. Throws std::runtime_error.
+/// 0.25 s. For the built-in profile it also checks check_localhost_only(). With
+/// options.security enabled, the properties of the DDS Security builtin plugins (PKI-DH,
+/// Access-Permissions, AES-GCM-GMAC) naming its files, each checked to exist. Loads the
+/// profiles first. Throws std::runtime_error (naming a missing security file).
 [[nodiscard]] eprosima::fastdds::dds::DomainParticipantQos participant_qos(
     const BusOptions& options, const std::string& participant_name);
 
