@@ -6,6 +6,9 @@ target_include_directories(vantage_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
 target_link_libraries(vantage_cli_lib
   PUBLIC vantage_core vantage_agent_logic vantage_planner_logic vantage_world_logic vantage_app
   PRIVATE nlohmann_json::nlohmann_json)
+# `vantage run --secure` and `vantage certs` call deploy/security/make-certs.sh of this source
+# tree (VANTAGE_MAKE_CERTS overrides it).
+target_compile_definitions(vantage_cli_lib PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 vantage_set_warnings(vantage_cli_lib)
 
 add_executable(vantage main.cpp)

@@ -8,6 +8,7 @@
 
 #include "vantage/app/command_line.hpp"
 #include "vantage/app/logging.hpp"
+#include "vantage/cli/certs_command.hpp"
 #include "vantage/cli/check_command.hpp"
 #include "vantage/cli/compare_command.hpp"
 #include "vantage/cli/plan_command.hpp"
@@ -75,6 +76,21 @@ int main(int argc, char** argv) {
   vantage::app::add_log_level_option(*run, run_flags.log_level)->description(
       "Log messages from this level up, on stderr, here and in every process started: trace | debug | info | "
       "warn | error | off");
+  auto* run_secure = run->add_option("--secure", run_flags.secure_dir,
+                                     "DDS Security on every process: certificates made (or brought up to date) "
+                                     "by deploy/security/make-certs.sh in DIR (default: <out>/security)")
+                         ->expected(0, 1)
+                         ->type_name("[DIR]");
+
+  std::string certs_scenario, certs_mode, certs_dir = "security";
+  bool certs_list = false;
+  auto* certs = app.add_subcommand(
+      "certs", "Make the DDS Security certificates of a scenario (CA, one identity per process, permissions)");
+  certs->add_option("--scenario", certs_scenario, "Scenario file (YAML or JSON)")->required();
+  certs->add_option("--mode", certs_mode, "centralised | decentralised (overrides the scenario)");
+  certs->add_option("--dir", certs_dir, "Directory of the certificates")->capture_default_str();
+  certs->add_flag("--list", certs_list, "Only list the identities and the files each process needs");
+  vantage::app::add_log_level_option(*certs, log_level);
 
   std::string check_scenario, check_record_path, check_compare;
   auto* check = app.add_subcommand(
@@ -112,6 +128,7 @@ int main(int argc, char** argv) {
   vantage::app::add_log_level_option(*compare, log_level);
 
   if (const auto exit = vantage::app::parse_command_line(app, argc, argv)) return *exit;
+  run_flags.secure = run_secure->count() > 0;
   vantage::app::setup_logging("vantage", *run ? run_flags.log_level : log_level);
   const vantage::Logger log = vantage::app::logger();
   using vantage::app::exit_code::bad_input;
@@ -122,6 +139,15 @@ int main(int argc, char** argv) {
       return vantage::app::exit_code::ok;
     }
     if (*run) return vantage::cli::run_distributed(run_flags);
+    if (*certs) {
+      vantage::Scenario scenario = vantage::load_scenario(certs_scenario);
+      vantage::cli::PlannerOverrides overrides;
+      if (!certs_mode.empty()) overrides.mode = certs_mode;
+      vantage::cli::apply_overrides(scenario, overrides);
+      if (!certs_list) vantage::cli::make_certificates(scenario, certs_dir);
+      vantage::cli::print_identities(std::cout, scenario, certs_dir);
+      return vantage::app::exit_code::ok;
+    }
     if (*compare) return vantage::cli::run_compare_command(compare_flags);
     if (*check) {
       vantage::Scenario scenario = vantage::load_scenario(check_scenario);

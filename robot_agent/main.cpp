@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
     vantage::agent::AgentNode node(scenario, static_cast<std::size_t>(index), options);
     runner::install_signal_handlers();
     return runner::run_over_dds(
-        node, runner::run_options(runner::Role::agent, vantage::agent_participant_name(robot), flags, scenario));
+        node, runner::run_options(runner::Role::agent, vantage::agent_participant_name(robot), flags, scenario, robot));
   } catch (const std::exception& e) {
     app::log_lines(log, vantage::LogLevel::error, e.what());
     return app::exit_code::bad_input;

@@ -18,6 +18,7 @@
 
 #include "vantage/app/command_line.hpp"
 #include "vantage/app/logging.hpp"
+#include "vantage/cli/certs_command.hpp"
 #include "vantage/cli/plan_command.hpp"
 #include "vantage/cli/sim_command.hpp"
 #include "vantage/core/record.hpp"
@@ -140,11 +141,22 @@ int run_distributed(const RunFlags& flags) {
   if (flags.realtime) common.emplace_back("--realtime");
   common.emplace_back("--log-level");
   common.emplace_back(app::to_string(flags.log_level));
+  // --secure: certificates for this scenario's robots and mode first (make-certs.sh).
+  std::string security;
+  if (flags.secure) {
+    const auto security_dir = flags.secure_dir.empty() ? std::filesystem::path(flags.out) / "security"
+                                                       : std::filesystem::path(flags.secure_dir);
+    security = std::filesystem::absolute(security_dir).lexically_normal().string();
+    make_certificates(scenario, security);
+    common.emplace_back("--secure");
+    common.push_back(security);
+  }
   std::cout << "vantage run: " << scenario.name << " (" << scenario.robots.size() << " robots, "
             << scenario.targets.size() << " targets, " << scenario.steps << " steps), "
             << to_string(scenario.planner.mode) << " " << to_string(scenario.planner.method) << ", DDS domain "
             << domain << (flags.profile.empty() ? ", localhost only" : ", profile " + flags.profile)
-            << (flags.realtime ? ", real time" : ", lockstep") << std::endl;
+            << (flags.realtime ? ", real time" : ", lockstep")
+            << (security.empty() ? "" : ", DDS Security (" + security + ")") << std::endl;
 
   std::signal(SIGINT, on_launcher_signal);
   std::signal(SIGTERM, on_launcher_signal);

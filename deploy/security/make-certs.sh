@@ -9,7 +9,9 @@
 #
 # Idempotent: an existing CA and existing identities are kept (so certificates already
 # copied to robots stay valid); identities of new robots are added; the governance and
-# permissions documents are rewritten and re-signed only when their content changes.
+# permissions documents are rewritten and re-signed only when their content changes. When
+# the last run had the same mode and robots and every file is there, it does nothing
+# (a few milliseconds, no openssl).
 #
 # Layout of DIR (see deploy/README.md, "Security"):
 #   ca.key ca.pem                 the CA (keep ca.key off the robots)
@@ -18,12 +20,13 @@
 # with identities "world", "planner" and "agent.<robot id>".
 #
 # Least privilege, per role (docs/protocol.md, "Security"): only the world publishes
-# clock and truth; only agents publish robot descriptions, observations and done; only the
-# planner publishes plans and targets, except in decentralised mode where every agent
-# plans and fuses for itself and so may publish its own plans and targets.
+# clock and truth; each agent publishes its own robot's description, observations and done
+# (vantage/<topic>/<robot id>) and reads only its own plans; only the planner publishes
+# plans and targets, except in decentralised mode where every agent plans and fuses for
+# itself and so publishes its own plans and targets (and reads every robot's observations).
 set -euo pipefail
 
-usage() { sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,/^set /{/^#/p}' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 
 out="" mode=centralised robots=()
 while (($#)); do
@@ -50,6 +53,24 @@ mkdir -p "$out"
 chmod 700 "$out"
 cd "$out"
 days=3650
+
+# Fast path (vantage run --secure calls this before every run): nothing to do when the last
+# complete run had the same mode and robots and every file it made is still there.
+inputs="mode=$mode robots=${robots[*]}"
+expected=(ca.key ca.pem governance.xml governance.p7s)
+for name in world planner "${robots[@]/#/agent.}"; do
+  expected+=("$name.key" "$name.pem" "$name.permissions.xml" "$name.permissions.p7s")
+done
+up_to_date() {
+  [ -s .made-for ] && [ "$(cat .made-for)" = "$inputs" ] || return 1
+  local f
+  for f in "${expected[@]}"; do [ -s "$f" ] || return 1; done
+}
+if up_to_date; then
+  echo "make-certs: $out up to date ($mode; identities: world planner ${robots[*]/#/agent.})"
+  exit 0
+fi
+rm -f .made-for
 
 # --- CA -------------------------------------------------------------------------------
 if [ ! -s ca.key ] || [ ! -s ca.pem ]; then
@@ -167,15 +188,33 @@ sign_if_changed governance.xml governance.p7s <<'EOF'
 </dds>
 EOF
 
-agent_pub="robot_description observations done"
-agent_sub="clock truth plan"
-planner_pub="plan targets"
-if [ "$mode" = decentralised ]; then
-  agent_pub="$agent_pub plan targets"
-  agent_sub="$agent_sub observations"
+set -f  # the topic lists below hold "*" patterns, never file globs
+# Topics are per sender (docs/protocol.md, "Security"): vantage/observations/r1 is r1's, so
+# a grant of only its own topics binds every sample an agent writes to its identity.
+per() {  # topic robot... -> topic/robot...
+  local t=$1 r; shift
+  for r in "$@"; do printf '%s/%s ' "$t" "$r"; done
+}
+world_pub="clock truth"
+world_sub="robot_description/* observations/* plan/* targets/* done/*"
+if [ "$mode" = centralised ]; then
+  planner_pub="plan/* targets/planner"
+else
   planner_pub=""  # no planner runs; it may still read, for monitoring
 fi
-permissions world "clock truth" "robot_description observations plan targets done"
-permissions planner "$planner_pub" "clock observations robot_description"
-for r in "${robots[@]}"; do permissions "agent.$r" "$agent_pub" "$agent_sub"; done
+planner_sub="clock observations/*"
+permissions world "$world_pub" "$world_sub"
+permissions planner "$planner_pub" "$planner_sub"
+for r in "${robots[@]}"; do
+  agent_pub="$(per robot_description "$r")$(per observations "$r")$(per done "$r")"
+  agent_sub="clock truth"
+  if [ "$mode" = centralised ]; then
+    agent_sub="$agent_sub $(per plan "$r")"
+  else  # every agent fuses every robot's bearings and plans itself
+    agent_pub="$agent_pub$(per plan "$r")$(per targets "$r")"
+    agent_sub="$agent_sub observations/*"
+  fi
+  permissions "agent.$r" "$agent_pub" "$agent_sub"
+done
+echo "$inputs" >.made-for
 echo "make-certs: $out ready ($mode; identities: world planner ${robots[*]/#/agent.})"

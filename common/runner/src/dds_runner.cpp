@@ -5,6 +5,7 @@
 
 #include "vantage/app/command_line.hpp"
 #include "vantage/app/logging.hpp"
+#include "vantage/core/identities.hpp"
 #include "vantage/core/scenario.hpp"
 #include "vantage/dds/bus.hpp"
 #include "vantage/dds/fastdds_log.hpp"
@@ -26,6 +27,10 @@ void add_process_flags(CLI::App& app, ProcessFlags& flags) {
                "Pace steps by the wall clock (step_duration each) instead of lockstep; late "
                "observations are fused at the next step. Every process of a run must agree.");
   app::add_log_level_option(app, flags.log_level);
+  app.add_option("--secure", flags.secure,
+                 "DDS Security: directory made by deploy/security/make-certs.sh holding this process's "
+                 "identity (world, planner or agent.<robot id>): authenticated, encrypted, access-controlled. "
+                 "Every process of a run must agree.");
 }
 
 Scenario load_for_process(const ProcessFlags& flags) {
@@ -51,8 +56,21 @@ void install_signal_handlers() {
   std::signal(SIGTERM, on_signal);
 }
 
+namespace {
+
+std::string security_identity(Role role, const std::string& robot) {
+  switch (role) {
+    case Role::agent: return agent_identity(robot);
+    case Role::planner: return kPlannerIdentity;
+    case Role::world: return kWorldIdentity;
+  }
+  return {};
+}
+
+}  // namespace
+
 RunOptions run_options(Role role, std::string participant_name, const ProcessFlags& flags,
-                       const Scenario& scenario) {
+                       const Scenario& scenario, const std::string& robot) {
   RunOptions run;
   run.role = role;
   run.participant_name = std::move(participant_name);
@@ -60,6 +78,10 @@ RunOptions run_options(Role role, std::string participant_name, const ProcessFla
   run.profile = flags.profile;
   for (const auto& r : scenario.robots) run.known_robot_ids.push_back(r.id);
   for (const auto& t : scenario.targets) run.known_target_ids.push_back(t.id);
+  run.mode = scenario.planner.mode;
+  run.robot_id = robot;
+  run.security_dir = flags.secure;
+  run.security_identity = security_identity(role, robot);
   run.logger = app::logger();
   run.log_level = flags.log_level;
   return run;
@@ -78,11 +100,14 @@ class BusOutbox final : public Outbox {
   dds::Bus& bus_;
 };
 
-std::vector<dds::Topic> subscriptions(Role role) {
+// What each process reads and writes: exactly what the permissions of its identity grant
+// (deploy/security/make-certs.sh), so a secured Bus asks for nothing it would be refused.
+std::vector<dds::Topic> subscriptions(Role role, PlanningMode mode) {
   using dds::Topic;
   switch (role) {
-    case Role::agent:  // decentralised agents need every robot's observations too
-      return {Topic::clock, Topic::truth, Topic::plan, Topic::observations};
+    case Role::agent:  // centralised: its plans; decentralised: every robot's bearings, to fuse
+      if (mode == PlanningMode::centralised) return {Topic::clock, Topic::truth, Topic::plan};
+      return {Topic::clock, Topic::truth, Topic::observations};
     case Role::planner: return {Topic::clock, Topic::observations};
     case Role::world:
       return {Topic::robot_description, Topic::observations, Topic::plan, Topic::targets, Topic::done};
@@ -90,10 +115,11 @@ std::vector<dds::Topic> subscriptions(Role role) {
   return {};
 }
 
-std::vector<dds::Topic> publications(Role role) {
+std::vector<dds::Topic> publications(Role role, PlanningMode mode) {
   using dds::Topic;
   switch (role) {
-    case Role::agent:
+    case Role::agent:  // decentralised: also its own plans and fused targets
+      if (mode == PlanningMode::centralised) return {Topic::robot_description, Topic::observations, Topic::done};
       return {Topic::robot_description, Topic::observations, Topic::plan, Topic::targets, Topic::done};
     case Role::planner: return {Topic::plan, Topic::targets};
     case Role::world: return {Topic::clock, Topic::truth};
@@ -112,10 +138,15 @@ int run_over_dds(Node& node, const RunOptions& options) {
     bo.domain = options.domain;
     bo.profile_file = options.profile;
     bo.participant_name = options.participant_name;
-    bo.subscriptions = subscriptions(options.role);
-    bo.publications = publications(options.role);
+    bo.subscriptions = subscriptions(options.role, options.mode);
+    bo.publications = publications(options.role, options.mode);
     bo.known_robot_ids = options.known_robot_ids;
     bo.known_target_ids = options.known_target_ids;
+    bo.own_robot_id = options.robot_id;
+    if (!options.security_dir.empty()) {
+      bo.security = dds::security_files_in(options.security_dir, options.security_identity);
+      bo.topic_layout = dds::TopicLayout::per_robot;
+    }
     bo.logger = log;
     dds::Bus bus(bo);
     BusOutbox out(bus);

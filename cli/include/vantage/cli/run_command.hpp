@@ -21,6 +21,11 @@ struct RunFlags {
   bool quiet = false;  ///< no per-step progress lines
   bool realtime = false;  ///< pace by the wall clock (passed to every process)
   LogLevel log_level = LogLevel::info;  ///< passed to every process
+  /// DDS Security (docs/protocol.md, "Security"): the certificates are made or brought up
+  /// to date in `secure_dir` (empty: <out>/security) by make-certs.sh, and every process is
+  /// started with --secure.
+  bool secure = false;
+  std::string secure_dir;
 };
 
 /// Returns the exit code (vantage/app/command_line.hpp: ok, failed when a process failed,
