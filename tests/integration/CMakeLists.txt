@@ -24,3 +24,4 @@ add_test(NAME Cli.ExitCodes
           ${PROJECT_SOURCE_DIR}/scenarios/default.yaml ${CMAKE_CURRENT_BINARY_DIR}/work/Cli.ExitCodes)
 set_tests_properties(Cli.ExitCodes PROPERTIES LABELS "integration;cli" TIMEOUT 60)
 include(${CMAKE_CURRENT_SOURCE_DIR}/compare.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/security.cmake)

@@ -1,0 +1,248 @@
+// vantage_test_forger: a participant that forges WELL-FORMED plans for one robot, for the
+// security tests (tests/integration/security.cmake, forged_plans.sh).
+//
+// Unlike vantage_test_injector (malformed samples, which validation rejects), every sample it
+// writes passes validation: a plan for the victim robot at the step the run is at, turning at
+// --omega (within the robot's max_turn_rate). On an unsecured run an agent that gets it
+// before the planner's plan obeys it, which is the attack of issue 8: anyone on the domain
+// who knows the public IDL can steer a robot. Who it is:
+//
+//   * no --secure: an unauthenticated participant (built-in localhost-only QoS);
+//   * --secure DIR --identity NAME: a participant holding the valid certificate, key and
+//     permissions of another process of the run (e.g. agent.r2), i.e. an insider of another
+//     role.
+//
+// It writes the forged plans on every plan topic that could reach the victim: the shared
+// "vantage/plan", the victim's "vantage/plan/<victim>" and, with --identity agent.<id>, its
+// own "vantage/plan/<id>" (granted to a decentralised agent, so a forgery there must be
+// caught by the receivers' check that a sample names its topic's robot). A writer that DDS
+// Security refuses is reported and skipped. It follows the run's clock (vantage/clock) when
+// it can read it, writing plan(k) as soon as clock(k) arrives and again every period; when
+// it sees no clock (unauthenticated on a secured domain) it writes plans for every step
+// 0..--steps each period.
+//
+//   vantage_test_forger --domain D --victim ROBOT --omega W [--steps T] [--duration S]
+//                       [--period-ms MS] [--name NAME] [--secure DIR --identity NAME]
+//
+// Prints one line per writer ("forger: writer on vantage/plan/r1: created" / "... refused"),
+// and at the end "forger: N forged plans written, clock seen up to k = K" (K = -1: never).
+// Exit 0; 1 on DDS errors other than refused writers (a failed write included); 2 on bad
+// arguments.
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdint>
+#include <cstdlib>
+#include <exception>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+#include <vantagePubSubTypes.h>
+
+#include "vantage/core/validate.hpp"
+#include "vantage/dds/bus.hpp"
+#include "vantage/dds/convert.hpp"
+#include "vantage/dds/qos.hpp"
+
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
+using vantage::dds::Topic;
+
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_stop_signal(int) { g_stop = 1; }
+
+struct Args {
+  int domain = -1;
+  std::string victim;
+  double omega = 0.0;
+  bool omega_given = false;
+  int steps = 80;
+  double duration = 60.0;
+  int period_ms = 50;
+  std::string name = "forger";
+  std::string secure;
+  std::string identity;
+};
+
+[[noreturn]] void usage(const std::string& problem) {
+  std::cerr << "vantage_test_forger: " << problem << "\n"
+            << "usage: vantage_test_forger --domain D --victim ROBOT --omega W [--steps T] [--duration S]\n"
+               "                           [--period-ms MS] [--name NAME] [--secure DIR --identity NAME]\n";
+  std::exit(2);
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) usage(flag + ": missing value");
+      return argv[++i];
+    };
+    try {
+      if (flag == "--domain") a.domain = std::stoi(value());
+      else if (flag == "--victim") a.victim = value();
+      else if (flag == "--omega") a.omega = std::stod(value()), a.omega_given = true;
+      else if (flag == "--steps") a.steps = std::stoi(value());
+      else if (flag == "--duration") a.duration = std::stod(value());
+      else if (flag == "--period-ms") a.period_ms = std::stoi(value());
+      else if (flag == "--name") a.name = value();
+      else if (flag == "--secure") a.secure = value();
+      else if (flag == "--identity") a.identity = value();
+      else usage("unknown flag '" + flag + "'");
+    } catch (const std::logic_error&) {
+      usage(flag + ": not a number");
+    }
+  }
+  if (a.domain < 0 || a.domain > vantage::kMaxDomainId)
+    usage("--domain: required, 0.." + std::to_string(vantage::kMaxDomainId));
+  if (a.victim.empty()) usage("--victim: required");
+  if (!a.omega_given) usage("--omega: required");
+  if (a.steps < 0) usage("--steps: must be >= 0");
+  if (!(a.duration > 0.0)) usage("--duration: must be > 0");
+  if (a.period_ms < 1) usage("--period-ms: must be >= 1");
+  if (a.secure.empty() != a.identity.empty()) usage("--secure and --identity go together");
+  return a;
+}
+
+/// The plan topics a forged plan for `victim` could reach it on (see the file comment).
+std::vector<std::string> plan_topics(const Args& args) {
+  std::vector<std::string> topics{vantage::dds::topic_name(Topic::plan),
+                                  vantage::dds::topic_name(Topic::plan, args.victim)};
+  const std::string agent_prefix = "agent.";
+  if (args.identity.rfind(agent_prefix, 0) == 0) {
+    const std::string own = args.identity.substr(agent_prefix.size());
+    if (own != args.victim) topics.push_back(vantage::dds::topic_name(Topic::plan, own));
+  }
+  return topics;
+}
+
+class Forger final : public fdds::DataReaderListener {
+ public:
+  explicit Forger(const Args& args) : args_(args) {
+    ::unsetenv("VANTAGE_DDS_PROFILE");  // the built-in localhost-only profile, always
+    vantage::dds::BusOptions options;
+    options.domain = args.domain;
+    options.participant_name = args.name;
+    if (!args.secure.empty()) options.security = vantage::dds::security_files_in(args.secure, args.identity);
+    if (!vantage::dds::resolve_profile_source(options).builtin) throw std::runtime_error("refusing a profile file");
+    const fdds::DomainParticipantQos qos = vantage::dds::participant_qos(options, args.name);
+    participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(args.domain, qos);
+    if (participant_ == nullptr) throw std::runtime_error("cannot create the participant");
+    publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    if (publisher_ == nullptr || subscriber_ == nullptr) throw std::runtime_error("cannot create publisher/subscriber");
+    plan_type_ = vantage::dds::make_type_support(Topic::plan);
+    clock_type_ = vantage::dds::make_type_support(Topic::clock);
+    if (plan_type_.register_type(participant_) != ReturnCode::RETCODE_OK ||
+        clock_type_.register_type(participant_) != ReturnCode::RETCODE_OK)
+      throw std::runtime_error("cannot register the types");
+    for (const std::string& name : plan_topics(args)) {
+      fdds::DataWriter* writer = nullptr;
+      if (fdds::Topic* topic = participant_->create_topic(name, plan_type_.get_type_name(), fdds::TOPIC_QOS_DEFAULT)) {
+        writer = publisher_->create_datawriter(topic, vantage::dds::writer_qos(*publisher_, Topic::plan));
+      }
+      std::cout << "forger: writer on " << name << ": " << (writer ? "created" : "refused") << std::endl;
+      if (writer) writers_.push_back(writer);
+    }
+    const std::string clock_name = vantage::dds::topic_name(Topic::clock);
+    if (fdds::Topic* topic = participant_->create_topic(clock_name, clock_type_.get_type_name(), fdds::TOPIC_QOS_DEFAULT)) {
+      clock_reader_ = subscriber_->create_datareader(topic, vantage::dds::reader_qos(*subscriber_, Topic::clock), this,
+                                                     fdds::StatusMask::data_available());
+    }
+    std::cout << "forger: reader on " << clock_name << ": " << (clock_reader_ ? "created" : "refused") << std::endl;
+  }
+  ~Forger() override {
+    participant_->delete_contained_entities();
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+  Forger(const Forger&) = delete;
+  Forger& operator=(const Forger&) = delete;
+
+  /// A new clock(k): plan(k) at once, to race the planner to the agent (Fast DDS thread).
+  void on_data_available(fdds::DataReader* reader) override {
+    vantage_msgs::Clock sample;
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&sample, &info) == ReturnCode::RETCODE_OK) {
+      if (!info.valid_data || sample.k() <= last_k_.load()) continue;
+      last_k_.store(static_cast<int>(sample.k()));
+      forge(last_k_.load());
+    }
+  }
+
+  /// The newest clock step received, -1 before the first.
+  [[nodiscard]] int last_k() const { return last_k_.load(); }
+
+  void forge(int k) {
+    vantage::PlanMsg plan{args_.victim, k, {args_.omega, args_.omega, args_.omega}, 1, 1.0, 0.0, 0.001};
+    if (auto bad = vantage::validate(plan)) throw std::logic_error("a forged plan must be well-formed: " + bad->detail);
+    vantage_msgs::Plan sample = vantage::dds::to_idl(plan);
+    for (fdds::DataWriter* writer : writers_) {
+      if (writer->write(&sample)) ++written_;
+      else ++failed_;
+    }
+  }
+
+  [[nodiscard]] std::uint64_t written() const { return written_.load(); }
+  [[nodiscard]] std::uint64_t failed() const { return failed_.load(); }
+
+ private:
+  const Args& args_;
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+  fdds::TypeSupport plan_type_, clock_type_;
+  std::vector<fdds::DataWriter*> writers_;
+  fdds::DataReader* clock_reader_ = nullptr;
+  std::atomic<int> last_k_{-1};
+  std::atomic<std::uint64_t> written_{0}, failed_{0};
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args args = parse(argc, argv);
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  std::uint64_t written = 0, failed = 0;
+  int last_k = -1;
+  try {
+    Forger forger(args);
+    std::cout << "forger: participant '" << args.name << "' on domain " << args.domain
+              << (args.secure.empty() ? " without certificates" : " as identity " + args.identity)
+              << ", forging plans for " << args.victim << " (omega " << args.omega << ")" << std::endl;
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                            std::chrono::duration<double>(args.duration));
+    auto next_sweep = std::chrono::steady_clock::now();
+    while (!g_stop && std::chrono::steady_clock::now() < end) {
+      if (const int k = forger.last_k(); k >= 0) forger.forge(k);
+      else
+        for (int step = 0; step <= args.steps; ++step) forger.forge(step);
+      next_sweep += std::chrono::milliseconds(args.period_ms);
+      while (!g_stop && std::chrono::steady_clock::now() < next_sweep)
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    last_k = forger.last_k();
+    written = forger.written();
+    failed = forger.failed();
+  } catch (const std::exception& e) {
+    std::cerr << "forger: " << e.what() << std::endl;
+    return 1;
+  }
+  std::cout << "forger: " << written << " forged plans written" << (failed ? ", " + std::to_string(failed) + " writes failed" : "")
+            << ", clock seen up to k = " << last_k << std::endl;
+  return failed == 0 ? 0 : 1;
+}

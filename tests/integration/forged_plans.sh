@@ -1,0 +1,116 @@
+#!/usr/bin/env bash
+# Security.ForgedPlans*: well-formed plans for r1, forged at every step by other
+# participants during a whole `vantage run` (docs/protocol.md, "Security").
+#
+#   forged_plans.sh <bin dir> <forger> <scenario> <domain> <work dir> plain|secure [run flags...]
+#
+# plain:  one forger without certificates on an unsecured run. It must succeed (this is the
+#         attack of issue 8, and shows the forger is effective): r1 applies the forged turn
+#         rate at some steps and the record differs from the in-process run.
+# secure: `vantage run --secure` with two forgers: one without certificates, one holding
+#         the valid identity of agent r2 (an insider of another role, which may not write
+#         r1's plans). Asserts: the run exits 0; r1 never applies the forged turn rate; the
+#         record equals the clean secured run's and the plain run's (vantage check
+#         --compare); the unauthenticated forger never saw the clock; the insider did (it is
+#         authenticated), and each of its writers was refused by access control, except, in
+#         decentralised mode, the one on its own plan topic, whose plans for r1 the world
+#         rejects as naming another robot than its topic's.
+set -euo pipefail
+bin="$1"; forger="$2"; scenario="$3"; domain="$4"; work="$5"; kind="$6"; shift 6
+rm -rf "$work"; mkdir -p "$work"
+omega=0.3  # within r1's max_turn_rate 0.6, and none of its turn-rate options (-0.6, 0, 0.6)
+
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; wait "$p" 2>/dev/null || true; done; }
+trap cleanup EXIT
+fail() {
+  for f in "$work"/*.log; do echo "---- $f (last 40 lines)"; tail -n 40 "$f"; done
+  echo "FAIL: $*"; exit 1
+}
+decentralised=0
+[[ " $* " == *" decentralised "* ]] && decentralised=1
+
+start_forger() {  # name, extra forger flags...
+  local name=$1; shift
+  "$forger" --domain "$domain" --victim r1 --omega "$omega" --duration 280 --name "$name" "$@" \
+    >"$work/forger-$name.log" 2>&1 &
+  pids+=($!)
+  for _ in $(seq 100); do
+    grep -q "forging plans" "$work/forger-$name.log" 2>/dev/null && return 0
+    sleep 0.1
+  done
+  fail "forger $name did not start"
+}
+stop_forgers() {
+  for p in "${pids[@]}"; do kill -TERM "$p"; wait "$p" || fail "a forger exited with $?"; done
+  pids=()
+}
+forged_steps() {  # record -> the number of steps at which r1 applied the forged turn rate
+  jq -s --argjson w "$omega" '[.[].robots[] | select(.id == "r1" and .omega == $w)] | length' "$1"
+}
+
+"$bin/vantage" sim --scenario "$scenario" --out "$work/sim" --quiet "$@" >"$work/sim.log" 2>&1 || fail "vantage sim failed"
+
+if [ "$kind" = plain ]; then
+  start_forger outsider
+  "$bin/vantage" run --scenario "$scenario" --domain "$domain" --out "$work/forged" --quiet "$@" \
+    >"$work/run-forged.log" 2>&1 || true  # the forgery may well make the run fail
+  stop_forgers
+  grep -Eq "forger: [1-9][0-9]* forged plans written" "$work/forger-outsider.log" || fail "the forger wrote nothing"
+  [ -s "$work/forged/run.jsonl" ] || fail "no record written"
+  n=$(forged_steps "$work/forged/run.jsonl")
+  echo "unsecured run: r1 applied the forged turn rate at $n steps"
+  [ "$n" -gt 0 ] || fail "no forged plan was applied on an unsecured run: the forger is not effective"
+  if "$bin/vantage" check --scenario "$scenario" --record "$work/forged/run.jsonl" --compare "$work/sim/run.jsonl" "$@" \
+      >"$work/check.log" 2>&1; then
+    fail "the forged run's record equals the in-process one"
+  fi
+  echo "PASS"
+  exit 0
+fi
+
+# Certificates first, so that the insider can hold agent r2's identity from the start.
+"$bin/vantage" certs --scenario "$scenario" --dir "$work/security" "$@" >"$work/certs.log" 2>&1 ||
+  fail "vantage certs failed"
+"$bin/vantage" run --scenario "$scenario" --domain "$domain" --out "$work/clean" --quiet --secure "$work/security" "$@" \
+  >"$work/run-clean.log" 2>&1 || fail "the clean secured run failed"
+"$bin/vantage" run --scenario "$scenario" --domain "$domain" --out "$work/plain" --quiet "$@" \
+  >"$work/run-plain.log" 2>&1 || fail "the plain run failed"
+
+start_forger outsider
+start_forger insider --secure "$work/security" --identity agent.r2
+sleep 0.5
+"$bin/vantage" run --scenario "$scenario" --domain "$domain" --out "$work/forged" --quiet --secure "$work/security" "$@" \
+  >"$work/run-forged.log" 2>&1 || fail "vantage run --secure failed with the forgers on the domain"
+stop_forgers
+
+n=$(forged_steps "$work/forged/run.jsonl")
+echo "secured run: r1 applied the forged turn rate at $n steps"
+[ "$n" -eq 0 ] || fail "r1 applied forged plans at $n steps"
+for other in clean plain sim; do
+  "$bin/vantage" check --scenario "$scenario" --record "$work/forged/run.jsonl" --compare "$work/$other/run.jsonl" "$@" \
+    >"$work/check-$other.log" 2>&1 || { cat "$work/check-$other.log"; fail "the record differs from the $other run's"; }
+  tail -n 1 "$work/check-$other.log"
+done
+
+# The outsider: never authenticated, so it saw nothing of the run.
+grep -q "clock seen up to k = -1$" "$work/forger-outsider.log" || fail "the unauthenticated forger received the clock"
+grep -Eq "forger: [1-9][0-9]* forged plans written" "$work/forger-outsider.log" || fail "the outsider wrote nothing"
+# The insider: authenticated (it read the clock to the end), refused as a plan writer.
+steps=$(jq -s 'length - 1' "$work/sim/run.jsonl")
+k=$(sed -n 's/.*clock seen up to k = \(-\{0,1\}[0-9]*\)$/\1/p' "$work/forger-insider.log")
+[ -n "$k" ] && [ "$k" -ge "$steps" ] || fail "the insider (a valid identity) did not follow the clock to step $steps (k = $k)"
+grep -q "writer on vantage/plan: refused" "$work/forger-insider.log" || fail "the insider could write vantage/plan"
+grep -q "writer on vantage/plan/r1: refused" "$work/forger-insider.log" || fail "the insider could write vantage/plan/r1"
+if [ "$decentralised" = 1 ]; then
+  grep -q "writer on vantage/plan/r2: created" "$work/forger-insider.log" ||
+    fail "agent r2's identity could not write its own plan topic in decentralised mode"
+  grep -Fq "[world] warning: rejected plan sample from r1: names 'r1' on vantage/plan/r2, the topic of 'r2'" \
+    "$work/run-forged.log" || fail "the world did not reject r2's plans naming r1"
+else
+  grep -q "writer on vantage/plan/r2: refused" "$work/forger-insider.log" ||
+    fail "agent r2's identity could write plans in centralised mode"
+  grep -q "forger: 0 forged plans written" "$work/forger-insider.log" || fail "the insider wrote plans"
+fi
+grep -E "writer on|reader on|forged plans written" "$work"/forger-*.log
+echo "PASS"
