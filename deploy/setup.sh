@@ -29,8 +29,9 @@ packages=(
   #   jq (records in the integration tests), procps (pgrep, ps), util-linux (setsid,
   #   unshare), iproute2 (ip), python3 (bench/make_tables.py, standard library only),
   #   cyclonedds-tools (idlc: the Idl.CompilesWithIdlc interop test), nftables (nft: packet
-  #   loss inside a network namespace), tcpdump (deploy/check-loopback.sh --count-offhost)
-  jq procps util-linux iproute2 python3 cyclonedds-tools nftables tcpdump
+  #   loss inside a network namespace), tcpdump (deploy/check-loopback.sh --count-offhost),
+  #   openssl (deploy/security/make-certs.sh: DDS Security certificates)
+  jq procps util-linux iproute2 python3 cyclonedds-tools nftables tcpdump openssl
 )
 
 missing=()

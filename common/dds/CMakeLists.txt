@@ -6,6 +6,9 @@
 # processes need no profile file at run time.
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
+# libcrypto: the GUID prefix of an authenticated identity (SHA-256 of its certificate
+# subject); Fast DDS's own DDS Security plugins link it already.
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
 set(VANTAGE_DDS_DEFAULT_PROFILE ${PROJECT_SOURCE_DIR}/deploy/profiles/localhost.xml)
 set(VANTAGE_DDS_EMBEDDED_PROFILE ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_profile.cpp)
@@ -26,5 +29,5 @@ add_library(vantage_dds STATIC
   ${VANTAGE_DDS_EMBEDDED_PROFILE})
 target_include_directories(vantage_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # vantage_idl is public: convert.hpp and qos.hpp expose the generated and Fast DDS types.
-target_link_libraries(vantage_dds PUBLIC vantage_core vantage_idl fastrtps fastcdr)
+target_link_libraries(vantage_dds PUBLIC vantage_core vantage_idl fastrtps fastcdr PRIVATE OpenSSL::Crypto)
 vantage_set_warnings(vantage_dds)

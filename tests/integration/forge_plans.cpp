@@ -21,8 +21,14 @@
 // it sees no clock (unauthenticated on a secured domain) it writes plans for every step
 // 0..--steps each period.
 //
+// --name gives the participant name it announces: the name of another process (e.g.
+// "agent/r1") with --leave-at K makes it leave the domain once it has seen clock(K), which
+// on an unsecured run makes the others take r1 for lost (issue 8 again: a process faking
+// another's departure).
+//
 //   vantage_test_forger --domain D --victim ROBOT --omega W [--steps T] [--duration S]
-//                       [--period-ms MS] [--name NAME] [--secure DIR --identity NAME]
+//                       [--period-ms MS] [--name NAME] [--leave-at K]
+//                       [--secure DIR --identity NAME]
 //
 // Prints one line per writer ("forger: writer on vantage/plan/r1: created" / "... refused"),
 // and at the end "forger: N forged plans written, clock seen up to k = K" (K = -1: never).
@@ -37,6 +43,7 @@
 #include <exception>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -73,6 +80,7 @@ struct Args {
   double duration = 60.0;
   int period_ms = 50;
   std::string name = "forger";
+  int leave_at = -1;
   std::string secure;
   std::string identity;
 };
@@ -80,7 +88,8 @@ struct Args {
 [[noreturn]] void usage(const std::string& problem) {
   std::cerr << "vantage_test_forger: " << problem << "\n"
             << "usage: vantage_test_forger --domain D --victim ROBOT --omega W [--steps T] [--duration S]\n"
-               "                           [--period-ms MS] [--name NAME] [--secure DIR --identity NAME]\n";
+               "                           [--period-ms MS] [--name NAME] [--leave-at K]\n"
+               "                           [--secure DIR --identity NAME]\n";
   std::exit(2);
 }
 
@@ -100,6 +109,7 @@ Args parse(int argc, char** argv) {
       else if (flag == "--duration") a.duration = std::stod(value());
       else if (flag == "--period-ms") a.period_ms = std::stoi(value());
       else if (flag == "--name") a.name = value();
+      else if (flag == "--leave-at") a.leave_at = std::stoi(value());
       else if (flag == "--secure") a.secure = value();
       else if (flag == "--identity") a.identity = value();
       else usage("unknown flag '" + flag + "'");
@@ -134,6 +144,8 @@ class Forger final : public fdds::DataReaderListener {
  public:
   explicit Forger(const Args& args) : args_(args) {
     ::unsetenv("VANTAGE_DDS_PROFILE");  // the built-in localhost-only profile, always
+    // Refused writers are expected; Fast DDS would print an error for each on stdout.
+    fdds::Log::ClearConsumers();
     vantage::dds::BusOptions options;
     options.domain = args.domain;
     options.participant_name = args.name;
@@ -227,14 +239,16 @@ int main(int argc, char** argv) {
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                             std::chrono::duration<double>(args.duration));
     auto next_sweep = std::chrono::steady_clock::now();
-    while (!g_stop && std::chrono::steady_clock::now() < end) {
+    auto leaving = [&] { return args.leave_at >= 0 && forger.last_k() >= args.leave_at; };
+    while (!g_stop && std::chrono::steady_clock::now() < end && !leaving()) {
       if (const int k = forger.last_k(); k >= 0) forger.forge(k);
       else
         for (int step = 0; step <= args.steps; ++step) forger.forge(step);
       next_sweep += std::chrono::milliseconds(args.period_ms);
-      while (!g_stop && std::chrono::steady_clock::now() < next_sweep)
+      while (!g_stop && std::chrono::steady_clock::now() < next_sweep && !leaving())
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
+    if (leaving()) std::cout << "forger: leaving the domain after clock(" << forger.last_k() << ")" << std::endl;
     last_k = forger.last_k();
     written = forger.written();
     failed = forger.failed();

@@ -4,17 +4,21 @@
 #
 #   forged_plans.sh <bin dir> <forger> <scenario> <domain> <work dir> plain|secure [run flags...]
 #
-# plain:  one forger without certificates on an unsecured run. It must succeed (this is the
-#         attack of issue 8, and shows the forger is effective): r1 applies the forged turn
-#         rate at some steps and the record differs from the in-process run.
-# secure: `vantage run --secure` with two forgers: one without certificates, one holding
+# plain:  one forger without certificates on an unsecured run, announcing itself as
+#         "agent/r1" and leaving the domain at step 40. Both attacks must succeed (this is
+#         issue 8, and shows the forger is effective): r1 applies the forged turn rate at
+#         some steps, the world takes r1 for lost, the record differs from the in-process run.
+# secure: `vantage run --secure` with two forgers: one without certificates (announcing
+#         itself as "planner" and leaving mid-run), one holding
 #         the valid identity of agent r2 (an insider of another role, which may not write
-#         r1's plans). Asserts: the run exits 0; r1 never applies the forged turn rate; the
-#         record equals the clean secured run's and the plain run's (vantage check
+#         r1's plans) that announces itself as "agent/r1" and leaves at step 40. Asserts:
+#         the run exits 0; r1 never applies the forged turn rate and is never taken for lost;
+#         the record equals the clean secured run's and the plain run's (vantage check
 #         --compare); the unauthenticated forger never saw the clock; the insider did (it is
-#         authenticated), and each of its writers was refused by access control, except, in
-#         decentralised mode, the one on its own plan topic, whose plans for r1 the world
-#         rejects as naming another robot than its topic's.
+#         authenticated) until it left, was not taken for agent/r1, and each of its writers
+#         was refused by access control, except, in decentralised mode, the one on its own
+#         plan topic, whose plans for r1 the world rejects as naming another robot than its
+#         topic's.
 set -euo pipefail
 bin="$1"; forger="$2"; scenario="$3"; domain="$4"; work="$5"; kind="$6"; shift 6
 rm -rf "$work"; mkdir -p "$work"
@@ -41,8 +45,8 @@ start_forger() {  # name, extra forger flags...
   done
   fail "forger $name did not start"
 }
-stop_forgers() {
-  for p in "${pids[@]}"; do kill -TERM "$p"; wait "$p" || fail "a forger exited with $?"; done
+stop_forgers() {  # (a forger given --leave-at may have exited already)
+  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; wait "$p" || fail "a forger exited with $?"; done
   pids=()
 }
 forged_steps() {  # record -> the number of steps at which r1 applied the forged turn rate
@@ -51,8 +55,9 @@ forged_steps() {  # record -> the number of steps at which r1 applied the forged
 
 "$bin/vantage" sim --scenario "$scenario" --out "$work/sim" --quiet "$@" >"$work/sim.log" 2>&1 || fail "vantage sim failed"
 
+leave_at=40
 if [ "$kind" = plain ]; then
-  start_forger outsider
+  start_forger outsider --name agent/r1 --leave-at "$leave_at"
   "$bin/vantage" run --scenario "$scenario" --domain "$domain" --out "$work/forged" --quiet "$@" \
     >"$work/run-forged.log" 2>&1 || true  # the forgery may well make the run fail
   stop_forgers
@@ -61,6 +66,8 @@ if [ "$kind" = plain ]; then
   n=$(forged_steps "$work/forged/run.jsonl")
   echo "unsecured run: r1 applied the forged turn rate at $n steps"
   [ "$n" -gt 0 ] || fail "no forged plan was applied on an unsecured run: the forger is not effective"
+  grep -q "robot 'r1' lost at step" "$work/run-forged.log" ||
+    fail "the world did not take r1 for lost when a participant named agent/r1 left an unsecured run"
   if "$bin/vantage" check --scenario "$scenario" --record "$work/forged/run.jsonl" --compare "$work/sim/run.jsonl" "$@" \
       >"$work/check.log" 2>&1; then
     fail "the forged run's record equals the in-process one"
@@ -77,11 +84,22 @@ fi
 "$bin/vantage" run --scenario "$scenario" --domain "$domain" --out "$work/plain" --quiet "$@" \
   >"$work/run-plain.log" 2>&1 || fail "the plain run failed"
 
-start_forger outsider
-start_forger insider --secure "$work/security" --identity agent.r2
+start_forger outsider --name planner
+outsider=${pids[0]}
+start_forger insider --name agent/r1 --leave-at "$leave_at" --secure "$work/security" --identity agent.r2
 sleep 0.5
 "$bin/vantage" run --scenario "$scenario" --domain "$domain" --out "$work/forged" --quiet --secure "$work/security" "$@" \
-  >"$work/run-forged.log" 2>&1 || fail "vantage run --secure failed with the forgers on the domain"
+  >"$work/run-forged.log" 2>&1 &
+run_pid=$!
+# The outsider, announcing itself as "planner", leaves in the middle of the mission (were it
+# taken for the planner, a centralised world would fail the run).
+for _ in $(seq 600); do
+  [ "$(wc -l <"$work/forged/run.jsonl" 2>/dev/null || echo 0)" -ge 20 ] && break
+  kill -0 "$run_pid" 2>/dev/null || break
+  sleep 0.05
+done
+kill -TERM "$outsider" 2>/dev/null || true
+wait "$run_pid" || fail "vantage run --secure failed with the forgers on the domain"
 stop_forgers
 
 n=$(forged_steps "$work/forged/run.jsonl")
@@ -96,10 +114,15 @@ done
 # The outsider: never authenticated, so it saw nothing of the run.
 grep -q "clock seen up to k = -1$" "$work/forger-outsider.log" || fail "the unauthenticated forger received the clock"
 grep -Eq "forger: [1-9][0-9]* forged plans written" "$work/forger-outsider.log" || fail "the outsider wrote nothing"
-# The insider: authenticated (it read the clock to the end), refused as a plan writer.
-steps=$(jq -s 'length - 1' "$work/sim/run.jsonl")
+# The insider: authenticated (it read the clock until it left), not taken for agent/r1,
+# refused as a plan writer.
 k=$(sed -n 's/.*clock seen up to k = \(-\{0,1\}[0-9]*\)$/\1/p' "$work/forger-insider.log")
-[ -n "$k" ] && [ "$k" -ge "$steps" ] || fail "the insider (a valid identity) did not follow the clock to step $steps (k = $k)"
+[ -n "$k" ] && [ "$k" -ge "$leave_at" ] || fail "the insider (a valid identity) did not follow the clock to step $leave_at (k = $k)"
+! grep -q "lost at step" "$work/run-forged.log" || fail "a robot was taken for lost"
+grep -Fq "[world] warning: a participant announcing the name 'agent/r1' is not authenticated as 'agent.r1'" \
+  "$work/run-forged.log" || fail "the world did not notice the insider announcing itself as agent/r1"
+grep -Fq "[world] warning: a participant announcing the name 'planner' is not authenticated as 'planner'" \
+  "$work/run-forged.log" || fail "the world did not notice the outsider announcing itself as planner"
 grep -q "writer on vantage/plan: refused" "$work/forger-insider.log" || fail "the insider could write vantage/plan"
 grep -q "writer on vantage/plan/r1: refused" "$work/forger-insider.log" || fail "the insider could write vantage/plan/r1"
 if [ "$decentralised" = 1 ]; then

@@ -16,6 +16,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
+#include <algorithm>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -129,7 +130,13 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
         known(options.known_robot_ids, options.known_target_ids),
         name(options.participant_name.empty() ? default_participant_name()
                                               : options.participant_name),
-        source(resolve_profile_source(options).description) {}
+        source(resolve_profile_source(options).description) {
+    if (options.security.enabled()) {
+      for (const auto& [peer, identity] : options.authenticated_names) {
+        identity_prefixes.emplace(peer, std::make_pair(identity, authenticated_guid_prefix(identity)));
+      }
+    }
+  }
 
   ~Impl() override { shutdown(); }
 
@@ -400,11 +407,30 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     state_cv.notify_all();
   }
 
+  /// The identity a peer announcing this name must be authenticated as, if it is one of
+  /// BusOptions::authenticated_names and its GUID prefix is not that identity's; else null.
+  /// (Fast DDS 2.9 reports participants it did not authenticate to the listener too.)
+  [[nodiscard]] const std::string* impersonated(const std::string& peer, const rtps::GuidPrefix_t& prefix) const {
+    const auto it = identity_prefixes.find(peer);
+    if (it == identity_prefixes.end()) return nullptr;
+    const auto& [identity, expected] = it->second;
+    return std::equal(expected.begin(), expected.end(), prefix.value) ? nullptr : &identity;
+  }
+
   void on_participant_discovery(fdds::DomainParticipant* /*participant*/,
                                 rtps::ParticipantDiscoveryInfo&& info) override {
     using Status = rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
     const rtps::GuidPrefix_t prefix = info.info.m_guid.guidPrefix;
     const std::string peer = info.info.m_participantName.to_string();
+    const bool discovered =
+        info.status == Status::DISCOVERED_PARTICIPANT || info.status == Status::CHANGED_QOS_PARTICIPANT;
+    if (const std::string* identity = discovered ? impersonated(peer, prefix) : nullptr) {
+      if (info.status == Status::DISCOVERED_PARTICIPANT) {
+        options.logger.warn("a participant announcing the name '" + printable_id(peer) +
+                            "' is not authenticated as '" + *identity + "': not taken for it");
+      }
+      return;
+    }
     std::lock_guard lock(state_mutex);
     switch (info.status) {
       case Status::DISCOVERED_PARTICIPANT:
@@ -449,6 +475,9 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   RejectCounters rejects;
   std::map<rtps::GuidPrefix_t, std::string> peer_names;
   bool closing = false;
+  /// authenticated_names: name -> (identity, its GUID prefix); security only, constant
+  /// after construction.
+  std::map<std::string, std::pair<std::string, std::array<unsigned char, 6>>> identity_prefixes;
 };
 
 Bus::Bus(BusOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {

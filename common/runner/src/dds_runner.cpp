@@ -127,6 +127,15 @@ std::vector<dds::Topic> publications(Role role, PlanningMode mode) {
   return {};
 }
 
+/// The participant names whose loss the nodes act on (PeerLost), with the identity each
+/// must be authenticated as.
+std::vector<std::pair<std::string, std::string>> authenticated_names(const std::vector<std::string>& robots) {
+  std::vector<std::pair<std::string, std::string>> names{{kWorldParticipantName, kWorldIdentity},
+                                                         {kPlannerParticipantName, kPlannerIdentity}};
+  for (const auto& robot : robots) names.emplace_back(agent_participant_name(robot), agent_identity(robot));
+  return names;
+}
+
 }  // namespace
 
 int run_over_dds(Node& node, const RunOptions& options) {
@@ -146,6 +155,7 @@ int run_over_dds(Node& node, const RunOptions& options) {
     if (!options.security_dir.empty()) {
       bo.security = dds::security_files_in(options.security_dir, options.security_identity);
       bo.topic_layout = dds::TopicLayout::per_robot;
+      bo.authenticated_names = authenticated_names(options.known_robot_ids);
     }
     bo.logger = log;
     dds::Bus bus(bo);

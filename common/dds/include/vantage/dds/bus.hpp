@@ -29,6 +29,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "vantage/core/log.hpp"
@@ -140,6 +141,12 @@ struct BusOptions {
   std::string partition;
   /// DDS Security files; none = unsecured (see SecurityFiles).
   SecurityFiles security;
+  /// With DDS Security: the identity each participant name must be authenticated as, e.g.
+  /// {"agent/r1", "agent.r1"}. A peer announcing one of these names that is authenticated
+  /// as another identity is not taken for it (logged, warn): its loss is never reported as
+  /// that name's PeerLost, so one process cannot fake another's departure. Other names are
+  /// taken as announced. Ignored without security (nothing is authenticated then).
+  std::vector<std::pair<std::string, std::string>> authenticated_names;
   /// Topic layout; per_robot needs known_robot_ids (the per-sender topics are theirs).
   TopicLayout topic_layout = TopicLayout::shared;
   /// The robot this Bus speaks for (an agent's), or empty. With the per-robot layout its

@@ -7,6 +7,7 @@
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <array>
 #include <string>
 #include <string_view>
 
@@ -51,6 +52,13 @@ void load_profiles(const ProfileSource& source);
 /// profiles first. Throws std::runtime_error (naming a missing security file).
 [[nodiscard]] eprosima::fastdds::dds::DomainParticipantQos participant_qos(
     const BusOptions& options, const std::string& participant_name);
+
+/// The first six bytes of the GUID prefix of every participant authenticated as `identity`
+/// (a certificate of make-certs.sh, subject "O=Vantage, CN=<identity>"). DDS Security's
+/// PKI-DH derives them from the SHA-256 of the certificate's subject name (a set first bit,
+/// then 47 bits of the hash) and checks them during the handshake, so a discovered
+/// participant's GUID prefix tells which identity it authenticated with.
+[[nodiscard]] std::array<unsigned char, 6> authenticated_guid_prefix(const std::string& identity);
 
 /// Throws std::runtime_error unless the QoS only ever sends to 127.0.0.1: no built-in
 /// transports, only UDPv4 transports whitelisted to 127.0.0.1 (or shared memory), no
