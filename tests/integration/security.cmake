@@ -1,5 +1,5 @@
 # DDS Security tests (docs/protocol.md, "Security"): real processes over DDS, built-in
-# localhost-only profile, domains 216..218 (used by no other test; the benchmarks use
+# localhost-only profile, domains 216..225 (used by no other test; the benchmarks use
 # 200..215). Included from tests/integration/CMakeLists.txt (after its `if(NOT TARGET
 # vantage_dds)` guard).
 #
@@ -8,8 +8,19 @@
 #   Security.ForgedPlansRejected[Decentralised]  the same on a `vantage run --secure`, with a
 #       forger without certificates and one holding agent r2's valid identity: no forged
 #       plan applied, the record equals the clean secured run's and the plain run's.
+#   test_dds_security  the Bus with DDS Security (missing files named, the GUID prefix of an
+#       identity, secured pair vs an outsider, permissions) and the per-robot layout; domains
+#       219..225.
 set(VANTAGE_SEC_DIR ${CMAKE_CURRENT_LIST_DIR})
 set(VANTAGE_SEC_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
+
+add_executable(test_dds_security ${VANTAGE_SEC_DIR}/test_dds_security.cpp)
+target_link_libraries(test_dds_security PRIVATE vantage_dds GTest::gtest_main)
+target_compile_definitions(test_dds_security PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+vantage_set_warnings(test_dds_security)
+gtest_discover_tests(test_dds_security
+  DISCOVERY_TIMEOUT 30
+  PROPERTIES LABELS "integration;security" TIMEOUT 60)
 
 add_executable(vantage_test_forger ${VANTAGE_SEC_DIR}/forge_plans.cpp)
 target_link_libraries(vantage_test_forger PRIVATE vantage_dds)
