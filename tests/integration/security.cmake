@@ -40,3 +40,26 @@ add_test(NAME Security.ForgedPlansRejectedDecentralised
 set_tests_properties(Security.ForgedPlansObeyedWhenUnsecured Security.ForgedPlansRejected
                      Security.ForgedPlansRejectedDecentralised
   PROPERTIES LABELS "integration;dds;security" TIMEOUT 300)
+
+# Across hosts: every process in a network namespace of its own (veth pairs to a bridge, a
+# private /dev/shm each, the shipped udp-multihost.xml profile, no route off the machine).
+# Root only (label netns); where namespaces are forbidden the script exits 77: SKIP. The
+# namespaces isolate the runs from each other and from every other test, so they share
+# domain 226.
+foreach(mode centralised decentralised)
+  foreach(kind plain secure)
+    string(SUBSTRING ${mode} 0 1 initial)
+    string(TOUPPER ${initial} initial)
+    string(SUBSTRING ${mode} 1 -1 rest)
+    set(name MultiHost.${initial}${rest})
+    set(labels "integration;dds;netns")
+    if(kind STREQUAL secure)
+      string(APPEND name Secure)
+      list(APPEND labels security)
+    endif()
+    add_test(NAME ${name}
+      COMMAND ${VANTAGE_SEC_DIR}/multihost_netns.sh $<TARGET_FILE_DIR:vantage>
+              ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 226 ${VANTAGE_SEC_WORK}/${name} ${mode} ${kind})
+    set_tests_properties(${name} PROPERTIES LABELS "${labels}" TIMEOUT 180 SKIP_RETURN_CODE 77)
+  endforeach()
+endforeach()
