@@ -8,6 +8,7 @@
 //   build/bin/vantage_bench_dds --buses one            # one Bus for every role (see below)
 //   build/bin/vantage_bench_dds --method eets+sqp      # passed on to the planner
 //   build/bin/vantage_bench_dds --json out.json        # also write the table as JSON
+//   build/bin/vantage_bench_dds --secure               # every participant with DDS Security
 //
 // What it does, per run (run i uses DDS domain D+i, D = --domain, 200 by default; 200..215):
 //   1. fork/exec <dir of this executable>/vantage_planner --scenario F --domain D+i (found
@@ -30,11 +31,18 @@
 //      RobotBody::apply (and publishes done(k), as agents do) and goes on. At k = T the
 //      planner only fuses (no plan): reported separately, as is the warm-up step k = 0;
 //   5. publishes the final clock (finished) and waits for the planner to exit (status 0).
+// VANTAGE_TOPIC_LAYOUT=per-robot without --secure: the per-robot topics alone (their cost
+// apart from the encryption's; the planner process reads the variable too).
+// --secure: DDS Security on every participant, as `vantage run --secure`: certificates made
+// once by deploy/security/make-certs.sh in a temporary directory, the planner started with
+// --secure, the world and agent Buses with their identities (world, agent.<id>) and the
+// per-robot topic layout (docs/protocol.md, "Security"). Not with --buses one (one Bus
+// cannot hold every identity).
 // Printed: p50/p90/p99/max/mean of latency over k = 1..T-1 of all runs, the planner's own
 // solve time (PlanMsg::seconds), their difference (transport + fusion + scheduling), and
 // the slowest steps. With --json FILE the same rows are also written to FILE as one JSON
 // object (what bench/make_tables.py reads):
-//   {"scenario": name, "method": "eets", "runs": 5, "steps": 80,
+//   {"scenario": name, "method": "eets", "secure": false, "runs": 5, "steps": 80,
 //    "rows": {"latency_plans": {"n": .., "p50": .., "p90": .., "p99": .., "max": .., "mean": ..},
 //             "latency_targets": {..}, "solve": {..}, "overhead": {..},
 //             "warmup_latency": {..}, "warmup_solve": {..}, "last_targets": {..}}}
@@ -71,6 +79,7 @@
 #include <vector>
 
 #include "vantage/agent/agent_node.hpp"
+#include "vantage/core/identities.hpp"
 #include "vantage/core/messages.hpp"
 #include "vantage/core/scenario.hpp"
 #include "vantage/dds/bus.hpp"
@@ -95,16 +104,18 @@ struct Flags {
   std::string method;  // empty: the scenario's
   int top = 5;
   std::string json;    // empty: no JSON output
+  bool secure = false;
+  std::string security_dir;  // set by main() when secure
 };
 
 [[noreturn]] void usage(int rc) {
   std::cout << "usage: vantage_bench_dds [--scenario F] [--runs N] [--domain D] [--buses per-role|one]\n"
-               "                         [--method eets|eets+sqp] [--top N] [--json FILE]\n"
+               "                         [--method eets|eets+sqp] [--top N] [--json FILE] [--secure]\n"
                "  Starts the real vantage_planner (next to this executable) on domains D..D+N-1\n"
                "  (default 200.., each within 200..215), plays world and agents over DDS\n"
                "  (localhost-only built-in profile) and prints the per-step latency\n"
                "  observations(k) published -> plan(k) received. --json FILE also writes the\n"
-               "  table as JSON (milliseconds).\n";
+               "  table as JSON (milliseconds). --secure: DDS Security on every participant.\n";
   std::exit(rc);
 }
 
@@ -126,6 +137,7 @@ Flags parse(int argc, char** argv) {
     else if (a == "--method") f.method = value();
     else if (a == "--top") f.top = std::stoi(value());
     else if (a == "--json") f.json = value();
+    else if (a == "--secure") f.secure = true;
     else if (a == "--buses") {
       const std::string b = value();
       if (b != "per-role" && b != "one") usage(2);
@@ -134,6 +146,10 @@ Flags parse(int argc, char** argv) {
       std::cerr << "vantage_bench_dds: unknown argument " << a << "\n";
       usage(2);
     }
+  }
+  if (f.secure && f.one_bus) {
+    std::cerr << "vantage_bench_dds: --secure needs --buses per-role (one identity per Bus)\n";
+    std::exit(2);
   }
   if (f.runs < 1 || f.domain < 200 || f.domain + f.runs - 1 > 215) {
     std::cerr << "vantage_bench_dds: domains must stay within 200..215 (got " << f.domain << ".."
@@ -152,11 +168,15 @@ std::filesystem::path own_dir() {
 class PlannerProcess {
  public:
   PlannerProcess(const std::filesystem::path& exe, const std::string& scenario, int domain,
-                 const std::string& method) {
+                 const std::string& method, const std::string& security_dir) {
     std::vector<std::string> args{exe.string(), "--scenario", scenario, "--domain", std::to_string(domain)};
     if (!method.empty()) {
       args.emplace_back("--method");
       args.push_back(method);
+    }
+    if (!security_dir.empty()) {
+      args.emplace_back("--secure");
+      args.push_back(security_dir);
     }
     std::vector<char*> argv;
     for (auto& s : args) argv.push_back(s.data());
@@ -332,10 +352,13 @@ RunResult run_once(const Flags& flags, const vantage::Scenario& scenario, int ru
 
   // Start the planner first: fork before this process has any DDS thread.
   const auto t_start = Clock::now();
-  PlannerProcess planner(own_dir() / "vantage_planner", flags.scenario, domain, flags.method);
+  PlannerProcess planner(own_dir() / "vantage_planner", flags.scenario, domain, flags.method, flags.security_dir);
 
   Inbox inbox;
-  auto options = [&](std::string name, std::vector<Topic> subs, std::vector<Topic> pubs) {
+  const vantage::dds::TopicLayout layout = vantage::dds::process_topic_layout(flags.secure);
+  // `identity` and `robot` matter with --secure only: as the runner sets up each process.
+  auto options = [&](std::string name, std::vector<Topic> subs, std::vector<Topic> pubs,
+                     const std::string& identity = {}, const std::string& robot = {}) {
     BusOptions o;
     o.domain = domain;  // profile_file empty: built-in localhost-only profile
     o.participant_name = std::move(name);
@@ -343,6 +366,9 @@ RunResult run_once(const Flags& flags, const vantage::Scenario& scenario, int ru
     o.publications = std::move(pubs);
     o.known_robot_ids = ids;
     o.known_target_ids = target_ids;
+    o.own_robot_id = robot;
+    o.topic_layout = layout;  // the planner process's (VANTAGE_TOPIC_LAYOUT reaches it too)
+    if (flags.secure) o.security = vantage::dds::security_files_in(flags.security_dir, identity);
     return o;
   };
   std::unique_ptr<Role> world;               // publishes clock (and truth); receives targets
@@ -355,12 +381,12 @@ RunResult run_once(const Flags& flags, const vantage::Scenario& scenario, int ru
     world = std::make_unique<Role>(
         options(vantage::kWorldParticipantName,
                 {Topic::robot_description, Topic::observations, Topic::plan, Topic::targets, Topic::done},
-                {Topic::clock, Topic::truth}),
+                {Topic::clock, Topic::truth}, vantage::kWorldIdentity),
         "", true, inbox);
     for (const auto& id : ids)
       agents.push_back(std::make_unique<Role>(
-          options(vantage::agent_participant_name(id), {Topic::clock, Topic::truth, Topic::plan, Topic::observations},
-                  {Topic::robot_description, Topic::observations, Topic::done}),
+          options(vantage::agent_participant_name(id), {Topic::clock, Topic::truth, Topic::plan},
+                  {Topic::robot_description, Topic::observations, Topic::done}, vantage::agent_identity(id), id),
           id, false, inbox));
   }
   auto agent_bus = [&](std::size_t i) -> Bus& { return flags.one_bus ? world->bus() : agents[i]->bus(); };
@@ -393,14 +419,15 @@ RunResult run_once(const Flags& flags, const vantage::Scenario& scenario, int ru
     expect(w.wait_for_peers(n + 1, limit), "world sees " + std::to_string(w.peers().size()) + " peers");
     expect(w.wait_for_readers(Topic::clock, n + 1, limit),
            "clock readers " + std::to_string(w.matched_readers(Topic::clock)) + " of " + std::to_string(n + 1));
-    expect(w.wait_for_writers(Topic::plan, 1, limit), "world: planner's plan writer");
+    // The planner's plan writers the world matches: one, or one per robot (per-robot topics).
+    const std::size_t plan_writers = layout == vantage::dds::TopicLayout::per_robot ? n : 1;
+    expect(w.wait_for_writers(Topic::plan, plan_writers, limit), "world: planner's plan writers");
     expect(w.wait_for_writers(Topic::targets, 1, limit), "world: planner's targets writer");
     for (std::size_t i = 0; i < n; ++i) {
       Bus& a = agents[i]->bus();
-      // observations readers: planner, world and every agent (this one's own included)
-      expect(a.wait_for_readers(Topic::observations, n + 2, limit),
-             ids[i] + ": observations readers " + std::to_string(a.matched_readers(Topic::observations)) + " of " +
-                 std::to_string(n + 2));
+      // observations readers: planner and world (centralised agents do not read them)
+      expect(a.wait_for_readers(Topic::observations, 2, limit),
+             ids[i] + ": observations readers " + std::to_string(a.matched_readers(Topic::observations)) + " of 2");
       expect(a.wait_for_writers(Topic::plan, 1, limit), ids[i] + ": planner's plan writer");
     }
   }
@@ -486,11 +513,15 @@ void row(const std::string& name, const Summary& s) {
   std::cout << " |\n";
 }
 
-void write_json(const std::string& path, const vantage::Scenario& scenario, int runs,
+void write_json(const std::string& path, const vantage::Scenario& scenario, bool secure, int runs,
                 const std::vector<std::pair<std::string, Summary>>& rows) {
   nlohmann::ordered_json out;
   out["scenario"] = scenario.name;
   out["method"] = vantage::to_string(scenario.planner.method);
+  out["secure"] = secure;
+  out["topic_layout"] = vantage::dds::process_topic_layout(secure) == vantage::dds::TopicLayout::per_robot
+                            ? "per-robot"
+                            : "shared";
   out["runs"] = runs;
   out["steps"] = scenario.steps;
   nlohmann::ordered_json& table = out["rows"] = nlohmann::ordered_json::object();
@@ -503,18 +534,51 @@ void write_json(const std::string& path, const vantage::Scenario& scenario, int 
 
 }  // namespace
 
+/// The certificates of a --secure bench, in a temporary directory removed at the end.
+class Certificates {
+ public:
+  explicit Certificates(const vantage::Scenario& scenario)
+      : dir_(std::filesystem::temp_directory_path() / ("vantage-bench-dds-security-" + std::to_string(getpid()))) {
+    std::string command = std::string("bash ") + VANTAGE_SOURCE_DIR + "/deploy/security/make-certs.sh --out " +
+                          dir_.string();
+    for (const auto& r : scenario.robots) command += " " + r.id;
+    command += " >/dev/null";
+    if (std::system(command.c_str()) != 0) throw std::runtime_error("make-certs.sh failed: " + command);
+  }
+  ~Certificates() {
+    std::error_code ignored;
+    std::filesystem::remove_all(dir_, ignored);
+  }
+  Certificates(const Certificates&) = delete;
+  Certificates& operator=(const Certificates&) = delete;
+  [[nodiscard]] std::string dir() const { return dir_.string(); }
+
+ private:
+  std::filesystem::path dir_;
+};
+
 int main(int argc, char** argv) {
-  const Flags flags = parse(argc, argv);
+  Flags flags = parse(argc, argv);
   try {
     vantage::Scenario scenario = vantage::load_scenario(flags.scenario);
     if (!flags.method.empty() && !vantage::parse_method(flags.method, scenario.planner.method))
       throw std::invalid_argument("--method: expected eets or eets+sqp");
     if (scenario.planner.mode != vantage::PlanningMode::centralised)
       throw std::invalid_argument("the scenario is decentralised: no planner process to measure");
+    std::optional<Certificates> certificates;
+    if (flags.secure) {
+      certificates.emplace(scenario);
+      flags.security_dir = certificates->dir();
+    }
     std::cout << "vantage_bench_dds: " << scenario.name << " (" << scenario.robots.size() << " robots, "
               << scenario.targets.size() << " targets, " << scenario.steps << " steps), "
               << vantage::to_string(scenario.planner.method) << ", " << flags.runs << " runs on DDS domains "
-              << flags.domain << ".." << flags.domain + flags.runs - 1 << ", localhost-only built-in profile\n"
+              << flags.domain << ".." << flags.domain + flags.runs - 1 << ", localhost-only built-in profile"
+              << (flags.secure ? ", DDS Security" : "")
+              << (vantage::dds::process_topic_layout(flags.secure) == vantage::dds::TopicLayout::per_robot
+                      ? ", per-robot topics"
+                      : "")
+              << "\n"
               << "  buses: "
               << (flags.one_bus ? "one Bus 'bench' for world and agents"
                                 : "one Bus per role (world, agent/<id> ...), as the real processes")
@@ -572,7 +636,7 @@ int main(int argc, char** argv) {
       summaries.emplace_back(key, summarise(*samples));
       row(label, summaries.back().second);
     }
-    if (!flags.json.empty()) write_json(flags.json, scenario, flags.runs, summaries);
+    if (!flags.json.empty()) write_json(flags.json, scenario, flags.secure, flags.runs, summaries);
 
     std::vector<StepSample> sorted;
     for (const auto& s : all)

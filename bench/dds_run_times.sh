@@ -1,14 +1,18 @@
 #!/usr/bin/env bash
 # Whole-run wall time of `vantage run` (every process started, discovery, the mission over
 # DDS, shutdown, record and plot written), for centralised EETS, decentralised EETS and
-# centralised EETS+SQP. Not a test; prints a Markdown table (min / median / max seconds).
+# centralised EETS+SQP; then centralised and decentralised EETS with DDS Security (`vantage
+# run --secure`, certificates made beforehand, so the runs time make-certs.sh's check that
+# they are up to date, not their making), and centralised EETS with the per-robot topics of
+# the secured runs but no security (VANTAGE_TOPIC_LAYOUT=per-robot: what those topics cost
+# on their own). Not a test; prints a Markdown table (min / median / max seconds).
 #
 # Usage (from anywhere):
 #   bench/dds_run_times.sh [--json FILE] [BIN_DIR] [N]
 #     --json FILE  also write the results to FILE as one JSON object (bench/make_tables.py
 #                  reads it): {"scenario": S, "runs": N, "cores": C, "configurations":
-#                  [{"name": "centralised", "flags": "", "seconds": [...], "min": ..,
-#                  "median": .., "max": ..}, ...]}
+#                  [{"name": "centralised", "environment": "", "flags": "", "seconds":
+#                  [...], "min": .., "median": .., "max": ..}, ...]}
 #     BIN_DIR  directory holding vantage and the three processes (default: build/bin)
 #     N        runs per configuration (default 5, at most 16); run i uses DDS domain 200+i
 #   SCENARIO=scenarios/three-robots.yaml bench/dds_run_times.sh build/bin 3
@@ -41,22 +45,31 @@ fi
 tmp="$(mktemp -d /tmp/vantage-run-times.XXXXXX)"
 if [[ "${KEEP:-0}" != 1 ]]; then trap 'rm -rf "$tmp"' EXIT; fi
 
-configs=("centralised|" "decentralised|--mode decentralised" "eets+sqp|--method eets+sqp")
+# name|environment|flags
+configs=("centralised||" "decentralised||--mode decentralised" "eets+sqp||--method eets+sqp"
+         "centralised-secure||--secure $tmp/security-centralised"
+         "decentralised-secure||--mode decentralised --secure $tmp/security-decentralised"
+         "centralised-per-robot|VANTAGE_TOPIC_LAYOUT=per-robot|")
+for mode in centralised decentralised; do
+  "$bin/vantage" certs --scenario "$scenario" --mode "$mode" --dir "$tmp/security-$mode" >"$tmp/certs-$mode.log" 2>&1 || {
+    echo "dds_run_times.sh: vantage certs failed:" >&2; cat "$tmp/certs-$mode.log" >&2; exit 1; }
+done
 entries=()
 
 echo "vantage run --scenario $scenario --quiet: whole-run wall time including process start"
 echo "($n runs each, DDS domains 200..$((200 + n - 1)), localhost-only, $(nproc) cores, bin $bin)"
 echo
-printf '| %-14s | %3s | %8s | %8s | %8s | %s |\n' "configuration" "n" "min [s]" "median" "max" "all runs [s]"
-printf '|%s|%s|%s|%s|%s|%s|\n' "----------------" "----:" "---------:" "---------:" "---------:" "---"
+printf '| %-21s | %3s | %8s | %8s | %8s | %s |\n' "configuration" "n" "min [s]" "median" "max" "all runs [s]"
+printf '|%s|%s|%s|%s|%s|%s|\n' "-----------------------" "----:" "---------:" "---------:" "---------:" "---"
 for cfg in "${configs[@]}"; do
-  name="${cfg%%|*}"
-  read -r -a extra <<<"${cfg#*|}"
+  IFS='|' read -r name environment flags <<<"$cfg"
+  read -r -a extra <<<"$flags"
+  read -r -a env_vars <<<"$environment"
   times=()
   for ((i = 0; i < n; i++)); do
     out="$tmp/$name-$i"
     start=$(date +%s.%N)
-    if ! "$bin/vantage" run --scenario "$scenario" --quiet --domain $((200 + i)) --out "$out" \
+    if ! env "${env_vars[@]}" "$bin/vantage" run --scenario "$scenario" --quiet --domain $((200 + i)) --out "$out" \
         "${extra[@]}" >"$tmp/$name-$i.log" 2>&1; then
       echo "dds_run_times.sh: run $i of $name failed:" >&2
       cat "$tmp/$name-$i.log" >&2
@@ -69,10 +82,10 @@ for cfg in "${configs[@]}"; do
   min=$(head -n1 <<<"$sorted")
   max=$(tail -n1 <<<"$sorted")
   median=$(awk '{ v[NR] = $1 } END { if (NR % 2) printf "%.3f", v[(NR + 1) / 2]; else printf "%.3f", (v[NR / 2] + v[NR / 2 + 1]) / 2 }' <<<"$sorted")
-  printf '| %-14s | %3d | %8s | %8s | %8s | %s |\n' "$name" "$n" "$min" "$median" "$max" "${times[*]}"
+  printf '| %-21s | %3d | %8s | %8s | %8s | %s |\n' "$name" "$n" "$min" "$median" "$max" "${times[*]}"
   # Names, flags and numbers only (no quotes or backslashes), so printf writes valid JSON.
-  entries+=("$(printf '{"name": "%s", "flags": "%s", "seconds": [%s], "min": %s, "median": %s, "max": %s}' \
-    "$name" "${extra[*]}" "$(IFS=,; echo "${times[*]}")" "$min" "$median" "$max")")
+  entries+=("$(printf '{"name": "%s", "environment": "%s", "flags": "%s", "seconds": [%s], "min": %s, "median": %s, "max": %s}' \
+    "$name" "$environment" "${extra[*]/#$tmp/TMP}" "$(IFS=,; echo "${times[*]}")" "$min" "$median" "$max")")
 done
 if [[ -n "$json" ]]; then
   printf '{"scenario": "%s", "runs": %d, "cores": %d, "configurations": [%s]}\n' "$scenario" "$n" "$(nproc)" \

@@ -13,9 +13,12 @@ Three tables, each between marker comments in README.md that this script owns
   planner  build/bin/vantage_bench_planner (Google Benchmark, --benchmark_out JSON): median
            wall time of --repetitions runs (min-max), leaves evaluated (the `evaluations`
            counter). Joint plans, the paper's times and the aims are fixed columns below.
-  dds      build/bin/vantage_bench_dds --json, once with EETS and once with EETS + SQP:
-           per-step latency observations(k) -> every plan(k) and the planner's solve time.
-  runs     bench/dds_run_times.sh --json: wall time of whole `vantage run`s.
+  dds      build/bin/vantage_bench_dds --json, with EETS, with EETS + SQP, with EETS over the
+           per-robot topics alone (VANTAGE_TOPIC_LAYOUT=per-robot) and with EETS and DDS
+           Security (--secure): per-step latency observations(k) -> every plan(k) and the
+           planner's solve time.
+  runs     bench/dds_run_times.sh --json: wall time of whole `vantage run`s, plain and
+           --secure.
 
 Every DDS run uses the built-in localhost-only profile (nothing leaves the machine) on
 domains 200..215, as the benchmarks themselves document. Timings depend on the machine and
@@ -166,7 +169,7 @@ def milliseconds(value):
     return f"{value:.3f}" if value < 0.1 else f"{value:.2f}"
 
 
-def dds_table(eets, sqp, label, note):
+def dds_table(eets, sqp, per_robot, secure, label, note):
     steps = eets["steps"]
     lines = [
         f"| {label}, {eets['runs']} × {steps} steps [ms] | p50 | p90 | p99 | max |",
@@ -177,6 +180,9 @@ def dds_table(eets, sqp, label, note):
         ("of which the planner's own solve (EETS)", eets, "solve"),
         ("same with EETS + SQP", sqp, "latency_plans"),
         ("of which the planner's own solve (EETS + SQP)", sqp, "solve"),
+        ("EETS, per-robot topics, no security", per_robot, "latency_plans"),
+        ("EETS, DDS Security (`--secure`: per-robot topics, authenticated, encrypted)", secure, "latency_plans"),
+        ("of which the planner's own solve (EETS, secured)", secure, "solve"),
     ]
     for what, data, key in rows:
         row = data["rows"].get(key)
@@ -187,11 +193,12 @@ def dds_table(eets, sqp, label, note):
     return lines
 
 
-def run_dds(build, scenario, runs, method, out):
+def run_dds(build, scenario, runs, method, out, secure=False, env=None):
     exe = build / "bin" / "vantage_bench_dds"
     if not exe.exists():
         fail(f"{exe} not found (build with DDS, or pass --build)")
-    run([exe, "--scenario", scenario, "--runs", runs, "--method", method, "--json", out])
+    run([exe, "--scenario", scenario, "--runs", runs, "--method", method, "--json", out] +
+        (["--secure"] if secure else []), env=env)
 
 
 # ----------------------------------------------------------------------------- runs
@@ -200,6 +207,9 @@ RUN_LABELS = {
     "centralised": "centralised EETS",
     "decentralised": "decentralised EETS",
     "eets+sqp": "centralised EETS + SQP",
+    "centralised-secure": "centralised EETS, DDS Security (`--secure`)",
+    "decentralised-secure": "decentralised EETS, DDS Security (`--secure`)",
+    "centralised-per-robot": "centralised EETS, per-robot topics, no security",
 }
 
 
@@ -246,8 +256,8 @@ def main():
     parser.add_argument("--readme", type=Path, default=ROOT / "README.md", help="file to rewrite (default: README.md)")
     parser.add_argument("--only", default="planner,dds,runs", help="comma-separated tables: planner, dds, runs")
     parser.add_argument("--from", dest="source", type=Path,
-                        help="read planner.json, dds-eets.json, dds-eets+sqp.json, runs.json from this directory "
-                             "instead of running the benchmarks")
+                        help="read planner.json, dds-eets.json, dds-eets+sqp.json, dds-eets-per-robot.json, "
+                             "dds-eets-secure.json, runs.json from this directory instead of running the benchmarks")
     parser.add_argument("--json-dir", type=Path, help="keep the benchmarks' raw JSON in this directory")
     parser.add_argument("--repetitions", type=int, default=5, help="planner benchmark repetitions (default 5)")
     parser.add_argument("--dds-runs", type=int, default=5, help="runs of each DDS benchmark (default 5, at most 16)")
@@ -269,7 +279,8 @@ def main():
         raw = Path(args.source or args.json_dir or tmp).resolve()
         raw.mkdir(parents=True, exist_ok=True)
         files = {"planner": raw / "planner.json", "eets": raw / "dds-eets.json",
-                 "sqp": raw / "dds-eets+sqp.json", "runs": raw / "runs.json", "notes": raw / "notes.json"}
+                 "sqp": raw / "dds-eets+sqp.json", "per_robot": raw / "dds-eets-per-robot.json",
+                 "secure": raw / "dds-eets-secure.json", "runs": raw / "runs.json", "notes": raw / "notes.json"}
         # Where and when each DDS table was measured (its JSON does not say): measured now,
         # or saved by the run that wrote the JSON (--from).
         notes = read_json(files["notes"]) if args.source and files["notes"].exists() else {}
@@ -292,8 +303,11 @@ def main():
             if not args.source:
                 run_dds(build, args.scenario, args.dds_runs, "eets", files["eets"])
                 run_dds(build, args.scenario, args.dds_runs, "eets+sqp", files["sqp"])
-            eets, sqp = read_json(files["eets"]), read_json(files["sqp"])
-            blocks["dds"] = dds_table(eets, sqp, label, note)
+                run_dds(build, args.scenario, args.dds_runs, "eets", files["per_robot"],
+                        env={"VANTAGE_TOPIC_LAYOUT": "per-robot"})
+                run_dds(build, args.scenario, args.dds_runs, "eets", files["secure"], secure=True)
+            blocks["dds"] = dds_table(*(read_json(files[k]) for k in ("eets", "sqp", "per_robot", "secure")),
+                                      label, note)
         if "runs" in tables:
             note = note_for("runs")
             if not args.source:

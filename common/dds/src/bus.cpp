@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <cstdlib>
 #include <deque>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -69,6 +70,17 @@ std::string topic_name(Topic topic, std::string_view sender) {
 }
 
 bool has_sender_topics(Topic topic) { return topic != Topic::clock && topic != Topic::truth; }
+
+TopicLayout process_topic_layout(bool secure) {
+  const char* env = std::getenv("VANTAGE_TOPIC_LAYOUT");
+  const std::string value = env == nullptr ? "" : env;
+  if (value.empty()) return secure ? TopicLayout::per_robot : TopicLayout::shared;
+  if (value == "per-robot") return TopicLayout::per_robot;
+  if (value == "shared" && !secure) return TopicLayout::shared;
+  throw std::invalid_argument("VANTAGE_TOPIC_LAYOUT: expected per-robot" + std::string(secure ? "" : " or shared") +
+                              (secure ? " (secured runs use per-robot topics: the permissions grant no other)" : "") +
+                              ", got '" + value + "'");
+}
 
 RejectCounts RejectCounters::all() const {
   RejectCounts sum;

@@ -152,9 +152,9 @@ int run_over_dds(Node& node, const RunOptions& options) {
     bo.known_robot_ids = options.known_robot_ids;
     bo.known_target_ids = options.known_target_ids;
     bo.own_robot_id = options.robot_id;
+    bo.topic_layout = dds::process_topic_layout(!options.security_dir.empty());
     if (!options.security_dir.empty()) {
       bo.security = dds::security_files_in(options.security_dir, options.security_identity);
-      bo.topic_layout = dds::TopicLayout::per_robot;
       bo.authenticated_names = authenticated_names(options.known_robot_ids);
     }
     bo.logger = log;

@@ -81,6 +81,13 @@ enum class TopicLayout : std::uint8_t {
   per_robot,
 };
 
+/// The layout of a Vantage process: per_robot when secured (the permissions grant no other);
+/// unsecured the shared layout, unless the environment variable VANTAGE_TOPIC_LAYOUT is
+/// "per-robot" (to measure what the per-robot topics cost on their own,
+/// bench/dds_run_times.sh). Throws std::invalid_argument on another value, or on "shared"
+/// when secured.
+[[nodiscard]] TopicLayout process_topic_layout(bool secure);
+
 /// DDS Security (the builtin plugins of Fast DDS 2.9: PKI-DH authentication,
 /// Access-Permissions, AES-GCM-GMAC encryption) for one identity: the six files of
 /// deploy/security/make-certs.sh (docs/protocol.md, "Security"). Paths may be relative to
