@@ -82,15 +82,6 @@ int main(int argc, char** argv) {
                          ->expected(0, 1)
                          ->type_name("[DIR]");
 
-  std::string certs_scenario, certs_mode, certs_dir = "security";
-  bool certs_list = false;
-  auto* certs = app.add_subcommand(
-      "certs", "Make the DDS Security certificates of a scenario (CA, one identity per process, permissions)");
-  certs->add_option("--scenario", certs_scenario, "Scenario file (YAML or JSON)")->required();
-  certs->add_option("--mode", certs_mode, "centralised | decentralised (overrides the scenario)");
-  certs->add_option("--dir", certs_dir, "Directory of the certificates")->capture_default_str();
-  certs->add_flag("--list", certs_list, "Only list the identities and the files each process needs");
-  vantage::app::add_log_level_option(*certs, log_level);
 
   std::string check_scenario, check_record_path, check_compare;
   auto* check = app.add_subcommand(
@@ -126,6 +117,16 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   compare->add_flag("--quiet", compare_flags.quiet, "No progress on stderr");
   vantage::app::add_log_level_option(*compare, log_level);
+
+  std::string certs_scenario, certs_mode, certs_dir = "security";
+  bool certs_list = false;
+  auto* certs = app.add_subcommand(
+      "certs", "Make the DDS Security certificates of a scenario (CA, one identity per process, permissions)");
+  certs->add_option("--scenario", certs_scenario, "Scenario file (YAML or JSON)")->required();
+  certs->add_option("--mode", certs_mode, "centralised | decentralised (overrides the scenario)");
+  certs->add_option("--dir", certs_dir, "Directory of the certificates")->capture_default_str();
+  certs->add_flag("--list", certs_list, "Only list the identities and the files each process needs");
+  vantage::app::add_log_level_option(*certs, log_level);
 
   if (const auto exit = vantage::app::parse_command_line(app, argc, argv)) return *exit;
   run_flags.secure = run_secure->count() > 0;

@@ -32,8 +32,8 @@ expect_stdout() {
 
 v="$bin/vantage"
 # Unknown command, none at all.
-expect 2 "vantage: unknown command 'frobnicate' (commands: plan, sim, run, check)" "$v" frobnicate
-expect 2 "vantage: a command is required (commands: plan, sim, run, check)" "$v"
+expect 2 "vantage: unknown command 'frobnicate' (commands: plan, sim, run, check, compare, certs)" "$v" frobnicate
+expect 2 "vantage: a command is required (commands: plan, sim, run, check, compare, certs)" "$v"
 # Unknown flag: named, even when a required flag is missing too.
 expect 2 "vantage sim: unknown flag '--frob'" "$v" sim --frob
 expect 2 "vantage: unknown flag '--frob'" "$v" --frob
@@ -65,7 +65,20 @@ if [ -x "$bin/vantage_world" ]; then
   expect 2 "vantage_agent: --robot is required" "$bin/vantage_agent" --scenario "$scenario"
   expect 2 "[agent r9] error: --robot: no robot 'r9' in $scenario" "$bin/vantage_agent" --scenario "$scenario" --robot r9
   expect 2 "[planner] error: --method: expected eets or eets+sqp, got 'best'" "$bin/vantage_planner" --scenario "$scenario" --method best
+  # --secure: the missing file of the process's identity is named (before any participant).
+  expect 2 "[agent r1] error: DDS Security: identity CA certificate '$work/no-certs/ca.pem' does not exist" \
+    "$bin/vantage_agent" --scenario "$scenario" --robot r1 --secure "$work/no-certs"
+  mkdir -p "$work/half-certs" && touch "$work/half-certs/ca.pem" "$work/half-certs/world.pem"
+  expect 2 "[world] error: DDS Security: private key '$work/half-certs/world.key' does not exist" \
+    "$bin/vantage_world" --scenario "$scenario" --out "$work/world-out" --secure "$work/half-certs"
 fi
+
+# vantage certs: bad input refused before openssl runs.
+expect 2 "--mode: expected centralised or decentralised, got 'sideways'" "$v" certs --scenario "$scenario" --mode sideways
+sed 's/- id: r1$/- id: "r 1"/' "$scenario" >"$work/spaced-id.yaml"
+expect 2 "robot id 'r 1': secure runs need ids of 1-64 characters" "$v" certs --scenario "$work/spaced-id.yaml" --dir "$work/certs"
+expect 2 "robot id 'r 1': secure runs need ids of 1-64 characters" "$v" run --scenario "$work/spaced-id.yaml" --secure "$work/certs"
+expect_stdout "agent.r2: $work/certs/ca.pem" "$v" certs --scenario "$scenario" --dir "$work/certs" --list
 
 if [ "$failures" -ne 0 ]; then echo "FAIL: $failures cases"; exit 1; fi
 echo PASS

@@ -77,10 +77,8 @@ struct SecurityFile {
   const std::string& path;
 };
 
-/// The DDS Security properties of Fast DDS 2.9's builtin plugins (nine: three plugins and
-/// six files), with every file checked to exist first.
-void add_security_properties(fdds::DomainParticipantQos& qos, const SecurityFiles& files) {
-  const SecurityFile named[] = {
+std::array<SecurityFile, 6> named_files(const SecurityFiles& files) {
+  return {{
       {"identity CA certificate", "dds.sec.auth.builtin.PKI-DH.identity_ca", files.identity_ca},
       {"identity certificate", "dds.sec.auth.builtin.PKI-DH.identity_certificate", files.identity_certificate},
       {"private key", "dds.sec.auth.builtin.PKI-DH.private_key", files.private_key},
@@ -88,21 +86,20 @@ void add_security_properties(fdds::DomainParticipantQos& qos, const SecurityFile
        files.permissions_ca},
       {"governance document", "dds.sec.access.builtin.Access-Permissions.governance", files.governance},
       {"permissions document", "dds.sec.access.builtin.Access-Permissions.permissions", files.permissions},
-  };
+  }};
+}
+
+/// The DDS Security properties of Fast DDS 2.9's builtin plugins (nine: three plugins and
+/// six files), with every file checked to exist first.
+void add_security_properties(fdds::DomainParticipantQos& qos, const SecurityFiles& files) {
+  if (const std::string problem = files.validate(); !problem.empty()) {
+    throw std::runtime_error("vantage::dds: " + problem);
+  }
   auto& properties = qos.properties().properties();
   properties.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
   properties.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
   properties.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
-  for (const SecurityFile& file : named) {
-    const std::string hint = " (deploy/security/make-certs.sh makes the files of every identity)";
-    if (file.path.empty()) {
-      throw std::runtime_error(std::string("vantage::dds: DDS Security: no ") + file.what + " given" + hint);
-    }
-    std::error_code error;
-    if (!std::filesystem::is_regular_file(file.path, error)) {
-      throw std::runtime_error(std::string("vantage::dds: DDS Security: ") + file.what + " '" + file.path +
-                               "' does not exist" + hint);
-    }
+  for (const SecurityFile& file : named_files(files)) {
     // Fast DDS resolves file:// URIs itself; an absolute path works from any directory.
     properties.emplace_back(file.property, "file://" + std::filesystem::absolute(file.path).string());
   }
@@ -113,6 +110,18 @@ void add_security_properties(fdds::DomainParticipantQos& qos, const SecurityFile
 bool SecurityFiles::enabled() const {
   return !identity_ca.empty() || !identity_certificate.empty() || !private_key.empty() ||
          !permissions_ca.empty() || !governance.empty() || !permissions.empty();
+}
+
+std::string SecurityFiles::validate() const {
+  const std::string hint = " (deploy/security/make-certs.sh makes the files of every identity)";
+  for (const SecurityFile& file : named_files(*this)) {
+    if (file.path.empty()) return std::string("DDS Security: no ") + file.what + " given" + hint;
+    std::error_code error;
+    if (!std::filesystem::is_regular_file(file.path, error)) {
+      return std::string("DDS Security: ") + file.what + " '" + file.path + "' does not exist" + hint;
+    }
+  }
+  return {};
 }
 
 SecurityFiles security_files_in(const std::string& directory, const std::string& identity) {

@@ -156,6 +156,10 @@ int run_over_dds(Node& node, const RunOptions& options) {
     if (!options.security_dir.empty()) {
       bo.security = dds::security_files_in(options.security_dir, options.security_identity);
       bo.authenticated_names = authenticated_names(options.known_robot_ids);
+      if (const std::string problem = bo.security.validate(); !problem.empty()) {
+        log.error(problem);  // bad input, like a missing scenario file
+        return app::exit_code::bad_input;
+      }
     }
     bo.logger = log;
     dds::Bus bus(bo);

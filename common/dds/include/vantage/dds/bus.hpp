@@ -102,6 +102,9 @@ struct SecurityFiles {
   std::string permissions;           ///< this identity's signed grant (<identity>.permissions.p7s)
   /// True when any file is named.
   [[nodiscard]] bool enabled() const;
+  /// "" when every file is named and exists, else what is wrong with the first that is not,
+  /// e.g. "DDS Security: governance document 'certs/governance.p7s' does not exist".
+  [[nodiscard]] std::string validate() const;
 };
 
 /// The files of `identity` ("world", "planner", "agent.<robot id>") in a directory made by

@@ -72,7 +72,7 @@ struct RunOptions {
 
 /// Runs `node` until it finishes, fails or a signal arrives, with Fast DDS's log routed
 /// through the process's logger. Returns the exit code (vantage/app/command_line.hpp): ok,
-/// failed (the message logged), interrupted. At the end it logs the samples rejected (by
+/// failed (the message logged), interrupted, bad input (a security file missing, named). At the end it logs the samples rejected (by
 /// the Bus and by the node), per reason, and the plans that failed.
 int run_over_dds(Node& node, const RunOptions& options);
 
