@@ -8,6 +8,9 @@
 // no multicast. Another profile file (e.g. deploy/profiles/udp-multihost.xml for real
 // multi-host runs) is opt-in, through BusOptions::profile_file or VANTAGE_DDS_PROFILE.
 //
+// Security: BusOptions::security turns on DDS Security for the participant, and
+// TopicLayout::per_robot gives every sender topics of its own (docs/protocol.md, "Security").
+//
 // Typical node:
 //
 //   vantage::dds::Bus bus({.domain = 7, .participant_name = "agent/r1",
@@ -219,12 +222,15 @@ class Bus {
   void publish(const DoneMsg& msg);
 
   /// Create the reader of a topic (idempotent). Samples of subscribed topics are queued,
-  /// including the ones this Bus published itself.
+  /// including the ones this Bus published itself. Per-robot layout: a reader per sender
+  /// topic, every robot's (and the planner's targets), or only its own plans for a Bus with
+  /// an own robot id.
   void subscribe(Topic topic);
   template <class T>
   void subscribe() { subscribe(topic_of<T>); }
   /// Create the writer of a topic now (idempotent), so readers can match before the first
-  /// publish.
+  /// publish. Per-robot layout: the writer of its own robot's topic (own_robot_id), else of
+  /// every robot's topic (targets: the planner's).
   void advertise(Topic topic);
   template <class T>
   void advertise() { advertise(topic_of<T>); }
