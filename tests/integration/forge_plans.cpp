@@ -35,6 +35,7 @@
 // Exit 0; 1 on DDS errors other than refused writers (a failed write included); 2 on bad
 // arguments.
 
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -51,12 +52,14 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 #include <vantagePubSubTypes.h>
 
+#include "vantage/app/command_line.hpp"
 #include "vantage/core/validate.hpp"
 #include "vantage/dds/bus.hpp"
 #include "vantage/dds/convert.hpp"
@@ -75,7 +78,6 @@ struct Args {
   int domain = -1;
   std::string victim;
   double omega = 0.0;
-  bool omega_given = false;
   int steps = 80;
   double duration = 60.0;
   int period_ms = 50;
@@ -85,47 +87,21 @@ struct Args {
   std::string identity;
 };
 
-[[noreturn]] void usage(const std::string& problem) {
-  std::cerr << "vantage_test_forger: " << problem << "\n"
-            << "usage: vantage_test_forger --domain D --victim ROBOT --omega W [--steps T] [--duration S]\n"
-               "                           [--period-ms MS] [--name NAME] [--leave-at K]\n"
-               "                           [--secure DIR --identity NAME]\n";
-  std::exit(2);
-}
-
-Args parse(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage(flag + ": missing value");
-      return argv[++i];
-    };
-    try {
-      if (flag == "--domain") a.domain = std::stoi(value());
-      else if (flag == "--victim") a.victim = value();
-      else if (flag == "--omega") a.omega = std::stod(value()), a.omega_given = true;
-      else if (flag == "--steps") a.steps = std::stoi(value());
-      else if (flag == "--duration") a.duration = std::stod(value());
-      else if (flag == "--period-ms") a.period_ms = std::stoi(value());
-      else if (flag == "--name") a.name = value();
-      else if (flag == "--leave-at") a.leave_at = std::stoi(value());
-      else if (flag == "--secure") a.secure = value();
-      else if (flag == "--identity") a.identity = value();
-      else usage("unknown flag '" + flag + "'");
-    } catch (const std::logic_error&) {
-      usage(flag + ": not a number");
-    }
-  }
-  if (a.domain < 0 || a.domain > vantage::kMaxDomainId)
-    usage("--domain: required, 0.." + std::to_string(vantage::kMaxDomainId));
-  if (a.victim.empty()) usage("--victim: required");
-  if (!a.omega_given) usage("--omega: required");
-  if (a.steps < 0) usage("--steps: must be >= 0");
-  if (!(a.duration > 0.0)) usage("--duration: must be > 0");
-  if (a.period_ms < 1) usage("--period-ms: must be >= 1");
-  if (a.secure.empty() != a.identity.empty()) usage("--secure and --identity go together");
-  return a;
+/// The command line, or the exit code to return at once (vantage/app/command_line.hpp).
+std::optional<int> parse(int argc, char** argv, Args& a) {
+  CLI::App cli{"Vantage test forger: well-formed plans for one robot, at every step"};
+  cli.add_option("--domain", a.domain, "DDS domain")->required()->check(CLI::Range(0, vantage::kMaxDomainId));
+  cli.add_option("--victim", a.victim, "Robot the forged plans are for")->required();
+  cli.add_option("--omega", a.omega, "Turn rate of the forged plans")->required();
+  cli.add_option("--steps", a.steps, "Steps swept while no clock is seen")->check(CLI::NonNegativeNumber);
+  cli.add_option("--duration", a.duration, "Seconds to run")->check(CLI::PositiveNumber);
+  cli.add_option("--period-ms", a.period_ms, "Milliseconds between sweeps")->check(CLI::Range(1, 60000));
+  cli.add_option("--name", a.name, "Participant name announced");
+  cli.add_option("--leave-at", a.leave_at, "Leave the domain once clock(K) was seen");
+  auto* secure = cli.add_option("--secure", a.secure, "make-certs.sh directory");
+  cli.add_option("--identity", a.identity, "Identity in it (world, planner, agent.<id>)")->needs(secure);
+  secure->needs("--identity");
+  return vantage::app::parse_command_line(cli, argc, argv);
 }
 
 /// The plan topics a forged plan for `victim` could reach it on (see the file comment).
@@ -226,7 +202,8 @@ class Forger final : public fdds::DataReaderListener {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Args args = parse(argc, argv);
+  Args args;
+  if (const auto exit = parse(argc, argv, args)) return *exit;
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
   std::uint64_t written = 0, failed = 0;

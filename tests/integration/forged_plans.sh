@@ -34,10 +34,9 @@ fail() {
 decentralised=0
 [[ " $* " == *" decentralised "* ]] && decentralised=1
 
-start_forger() {  # name, extra forger flags...
+start_forger() {  # label (of its log), forger flags...
   local name=$1; shift
-  "$forger" --domain "$domain" --victim r1 --omega "$omega" --duration 280 --name "$name" "$@" \
-    >"$work/forger-$name.log" 2>&1 &
+  "$forger" --domain "$domain" --victim r1 --omega "$omega" --duration 280 "$@" >"$work/forger-$name.log" 2>&1 &
   pids+=($!)
   for _ in $(seq 100); do
     grep -q "forging plans" "$work/forger-$name.log" 2>/dev/null && return 0

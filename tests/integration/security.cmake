@@ -23,7 +23,7 @@ gtest_discover_tests(test_dds_security
   PROPERTIES LABELS "integration;security" TIMEOUT 60)
 
 add_executable(vantage_test_forger ${VANTAGE_SEC_DIR}/forge_plans.cpp)
-target_link_libraries(vantage_test_forger PRIVATE vantage_dds)
+target_link_libraries(vantage_test_forger PRIVATE vantage_dds vantage_app CLI11::CLI11)
 vantage_set_warnings(vantage_test_forger)
 
 add_test(NAME Security.ForgedPlansObeyedWhenUnsecured
