@@ -51,35 +51,40 @@ std::string make_certs_script() {
   if (const char* env = std::getenv(kScriptEnv); env != nullptr && *env != '\0') path = env;
   std::error_code error;
   if (!std::filesystem::is_regular_file(path, error)) {
-    throw std::runtime_error("cannot find deploy/security/make-certs.sh at '" + path + "' (set " + kScriptEnv +
-                             " to the script)");
+    throw std::runtime_error("cannot find deploy/security/make-certs.sh at '" + path + "' (set " +
+                             kScriptEnv + " to the script)");
   }
   return path;
 }
 
 void make_certificates(const Scenario& scenario, const std::string& directory) {
-  std::vector<std::string> argv{"/bin/bash", make_certs_script(), "--out", directory, "--mode",
-                                to_string(scenario.planner.mode)};
+  std::vector<std::string> argv{"/bin/bash", make_certs_script(),
+                                "--out",     directory,
+                                "--mode",    to_string(scenario.planner.mode)};
   for (const auto& robot : scenario.robots) argv.push_back(robot.id);
   const int status = run_and_wait(argv);
   if (status == 2) {
-    throw std::invalid_argument("make-certs.sh refused the scenario's robots or mode (its message above)");
+    throw std::invalid_argument(
+        "make-certs.sh refused the scenario's robots or mode (its message above)");
   }
   if (status != 0) {
-    throw std::runtime_error("make-certs.sh failed (exit " + std::to_string(status) + ") making " + directory);
+    throw std::runtime_error("make-certs.sh failed (exit " + std::to_string(status) + ") making " +
+                             directory);
   }
 }
 
 void print_identities(std::ostream& out, const Scenario& scenario, const std::string& directory) {
   const std::filesystem::path dir(directory);
-  out << "DDS Security identities of " << scenario.name << " (" << to_string(scenario.planner.mode) << "), in "
-      << directory << ":\n";
+  out << "DDS Security identities of " << scenario.name << " (" << to_string(scenario.planner.mode)
+      << "), in " << directory << ":\n";
   for (const std::string& identity : mission_identities(scenario)) {
-    out << "  " << identity << ": " << (dir / "ca.pem").string() << " " << (dir / "governance.p7s").string() << " "
-        << (dir / (identity + ".pem")).string() << " " << (dir / (identity + ".key")).string() << " "
+    out << "  " << identity << ": " << (dir / "ca.pem").string() << " "
+        << (dir / "governance.p7s").string() << " " << (dir / (identity + ".pem")).string() << " "
+        << (dir / (identity + ".key")).string() << " "
         << (dir / (identity + ".permissions.p7s")).string() << "\n";
   }
-  out << "Each process needs the five files of its identity (--secure DIR, same names); ca.key stays with "
+  out << "Each process needs the five files of its identity (--secure DIR, same names); ca.key "
+         "stays with "
          "whoever makes certificates.\n";
 }
 

@@ -35,6 +35,8 @@
 // Exit 0; 1 on DDS errors other than refused writers (a failed write included); 2 on bad
 // arguments.
 
+#include <vantagePubSubTypes.h>
+
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
@@ -57,7 +59,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-#include <vantagePubSubTypes.h>
 
 #include "vantage/app/command_line.hpp"
 #include "vantage/core/validate.hpp"
@@ -90,16 +91,21 @@ struct Args {
 /// The command line, or the exit code to return at once (vantage/app/command_line.hpp).
 std::optional<int> parse(int argc, char** argv, Args& a) {
   CLI::App cli{"Vantage test forger: well-formed plans for one robot, at every step"};
-  cli.add_option("--domain", a.domain, "DDS domain")->required()->check(CLI::Range(0, vantage::kMaxDomainId));
+  cli.add_option("--domain", a.domain, "DDS domain")
+      ->required()
+      ->check(CLI::Range(0, vantage::kMaxDomainId));
   cli.add_option("--victim", a.victim, "Robot the forged plans are for")->required();
   cli.add_option("--omega", a.omega, "Turn rate of the forged plans")->required();
-  cli.add_option("--steps", a.steps, "Steps swept while no clock is seen")->check(CLI::NonNegativeNumber);
+  cli.add_option("--steps", a.steps, "Steps swept while no clock is seen")
+      ->check(CLI::NonNegativeNumber);
   cli.add_option("--duration", a.duration, "Seconds to run")->check(CLI::PositiveNumber);
-  cli.add_option("--period-ms", a.period_ms, "Milliseconds between sweeps")->check(CLI::Range(1, 60000));
+  cli.add_option("--period-ms", a.period_ms, "Milliseconds between sweeps")
+      ->check(CLI::Range(1, 60000));
   cli.add_option("--name", a.name, "Participant name announced");
   cli.add_option("--leave-at", a.leave_at, "Leave the domain once clock(K) was seen");
   auto* secure = cli.add_option("--secure", a.secure, "make-certs.sh directory");
-  cli.add_option("--identity", a.identity, "Identity in it (world, planner, agent.<id>)")->needs(secure);
+  cli.add_option("--identity", a.identity, "Identity in it (world, planner, agent.<id>)")
+      ->needs(secure);
   secure->needs("--identity");
   return vantage::app::parse_command_line(cli, argc, argv);
 }
@@ -125,14 +131,18 @@ class Forger final : public fdds::DataReaderListener {
     vantage::dds::BusOptions options;
     options.domain = args.domain;
     options.participant_name = args.name;
-    if (!args.secure.empty()) options.security = vantage::dds::security_files_in(args.secure, args.identity);
-    if (!vantage::dds::resolve_profile_source(options).builtin) throw std::runtime_error("refusing a profile file");
+    if (!args.secure.empty())
+      options.security = vantage::dds::security_files_in(args.secure, args.identity);
+    if (!vantage::dds::resolve_profile_source(options).builtin)
+      throw std::runtime_error("refusing a profile file");
     const fdds::DomainParticipantQos qos = vantage::dds::participant_qos(options, args.name);
-    participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(args.domain, qos);
+    participant_ =
+        fdds::DomainParticipantFactory::get_instance()->create_participant(args.domain, qos);
     if (participant_ == nullptr) throw std::runtime_error("cannot create the participant");
     publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-    if (publisher_ == nullptr || subscriber_ == nullptr) throw std::runtime_error("cannot create publisher/subscriber");
+    if (publisher_ == nullptr || subscriber_ == nullptr)
+      throw std::runtime_error("cannot create publisher/subscriber");
     plan_type_ = vantage::dds::make_type_support(Topic::plan);
     clock_type_ = vantage::dds::make_type_support(Topic::clock);
     if (plan_type_.register_type(participant_) != ReturnCode::RETCODE_OK ||
@@ -140,18 +150,24 @@ class Forger final : public fdds::DataReaderListener {
       throw std::runtime_error("cannot register the types");
     for (const std::string& name : plan_topics(args)) {
       fdds::DataWriter* writer = nullptr;
-      if (fdds::Topic* topic = participant_->create_topic(name, plan_type_.get_type_name(), fdds::TOPIC_QOS_DEFAULT)) {
-        writer = publisher_->create_datawriter(topic, vantage::dds::writer_qos(*publisher_, Topic::plan));
+      if (fdds::Topic* topic = participant_->create_topic(name, plan_type_.get_type_name(),
+                                                          fdds::TOPIC_QOS_DEFAULT)) {
+        writer = publisher_->create_datawriter(topic,
+                                               vantage::dds::writer_qos(*publisher_, Topic::plan));
       }
-      std::cout << "forger: writer on " << name << ": " << (writer ? "created" : "refused") << std::endl;
+      std::cout << "forger: writer on " << name << ": " << (writer ? "created" : "refused")
+                << std::endl;
       if (writer) writers_.push_back(writer);
     }
     const std::string clock_name = vantage::dds::topic_name(Topic::clock);
-    if (fdds::Topic* topic = participant_->create_topic(clock_name, clock_type_.get_type_name(), fdds::TOPIC_QOS_DEFAULT)) {
-      clock_reader_ = subscriber_->create_datareader(topic, vantage::dds::reader_qos(*subscriber_, Topic::clock), this,
-                                                     fdds::StatusMask::data_available());
+    if (fdds::Topic* topic = participant_->create_topic(clock_name, clock_type_.get_type_name(),
+                                                        fdds::TOPIC_QOS_DEFAULT)) {
+      clock_reader_ = subscriber_->create_datareader(
+          topic, vantage::dds::reader_qos(*subscriber_, Topic::clock), this,
+          fdds::StatusMask::data_available());
     }
-    std::cout << "forger: reader on " << clock_name << ": " << (clock_reader_ ? "created" : "refused") << std::endl;
+    std::cout << "forger: reader on " << clock_name << ": "
+              << (clock_reader_ ? "created" : "refused") << std::endl;
   }
   ~Forger() override {
     participant_->delete_contained_entities();
@@ -175,12 +191,16 @@ class Forger final : public fdds::DataReaderListener {
   [[nodiscard]] int last_k() const { return last_k_.load(); }
 
   void forge(int k) {
-    vantage::PlanMsg plan{args_.victim, k, {args_.omega, args_.omega, args_.omega}, 1, 1.0, 0.0, 0.001};
-    if (auto bad = vantage::validate(plan)) throw std::logic_error("a forged plan must be well-formed: " + bad->detail);
+    vantage::PlanMsg plan{args_.victim, k,    {args_.omega, args_.omega, args_.omega}, 1, 1.0,
+                          0.0,          0.001};
+    if (auto bad = vantage::validate(plan))
+      throw std::logic_error("a forged plan must be well-formed: " + bad->detail);
     vantage_msgs::Plan sample = vantage::dds::to_idl(plan);
     for (fdds::DataWriter* writer : writers_) {
-      if (writer->write(&sample)) ++written_;
-      else ++failed_;
+      if (writer->write(&sample))
+        ++written_;
+      else
+        ++failed_;
     }
   }
 
@@ -212,20 +232,24 @@ int main(int argc, char** argv) {
     Forger forger(args);
     std::cout << "forger: participant '" << args.name << "' on domain " << args.domain
               << (args.secure.empty() ? " without certificates" : " as identity " + args.identity)
-              << ", forging plans for " << args.victim << " (omega " << args.omega << ")" << std::endl;
-    const auto end = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                            std::chrono::duration<double>(args.duration));
+              << ", forging plans for " << args.victim << " (omega " << args.omega << ")"
+              << std::endl;
+    const auto end = std::chrono::steady_clock::now() +
+                     std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                         std::chrono::duration<double>(args.duration));
     auto next_sweep = std::chrono::steady_clock::now();
     auto leaving = [&] { return args.leave_at >= 0 && forger.last_k() >= args.leave_at; };
     while (!g_stop && std::chrono::steady_clock::now() < end && !leaving()) {
-      if (const int k = forger.last_k(); k >= 0) forger.forge(k);
+      if (const int k = forger.last_k(); k >= 0)
+        forger.forge(k);
       else
         for (int step = 0; step <= args.steps; ++step) forger.forge(step);
       next_sweep += std::chrono::milliseconds(args.period_ms);
       while (!g_stop && std::chrono::steady_clock::now() < next_sweep && !leaving())
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
-    if (leaving()) std::cout << "forger: leaving the domain after clock(" << forger.last_k() << ")" << std::endl;
+    if (leaving())
+      std::cout << "forger: leaving the domain after clock(" << forger.last_k() << ")" << std::endl;
     last_k = forger.last_k();
     written = forger.written();
     failed = forger.failed();
@@ -233,7 +257,8 @@ int main(int argc, char** argv) {
     std::cerr << "forger: " << e.what() << std::endl;
     return 1;
   }
-  std::cout << "forger: " << written << " forged plans written" << (failed ? ", " + std::to_string(failed) + " writes failed" : "")
+  std::cout << "forger: " << written << " forged plans written"
+            << (failed ? ", " + std::to_string(failed) + " writes failed" : "")
             << ", clock seen up to k = " << last_k << std::endl;
   return failed == 0 ? 0 : 1;
 }

@@ -40,19 +40,23 @@ using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
 
 int domain_for(int index) {
   int base = 219;
-  if (const char* env = std::getenv("VANTAGE_TEST_SECURITY_DOMAIN_BASE"); env != nullptr && *env != '\0') {
+  if (const char* env = std::getenv("VANTAGE_TEST_SECURITY_DOMAIN_BASE");
+      env != nullptr && *env != '\0') {
     base = std::atoi(env);
   }
   return (base + index) % (kMaxDomainId + 1);
 }
 
-std::string current_test_name() { return ::testing::UnitTest::GetInstance()->current_test_info()->name(); }
+std::string current_test_name() {
+  return ::testing::UnitTest::GetInstance()->current_test_info()->name();
+}
 
 BusOptions bus_options(int index, const std::string& name) {
   BusOptions options;
   options.domain = domain_for(index);
   options.participant_name = name + "-" + std::to_string(::getpid());
-  options.partition = "vantage-security-test-" + std::to_string(::getpid()) + "-" + current_test_name();
+  options.partition =
+      "vantage-security-test-" + std::to_string(::getpid()) + "-" + current_test_name();
   options.known_robot_ids = {"r1", "r2"};
   options.known_target_ids = {"t1", "t2"};
   return options;
@@ -63,7 +67,8 @@ ObservationsMsg observations_of(const std::string& robot, int k) {
 }
 
 /// The observations the Bus delivers within `timeout` (stops early once `count` arrived).
-std::vector<ObservationsMsg> received_observations(Bus& bus, std::size_t count, std::chrono::milliseconds timeout) {
+std::vector<ObservationsMsg> received_observations(Bus& bus, std::size_t count,
+                                                   std::chrono::milliseconds timeout) {
   std::vector<ObservationsMsg> got;
   const auto end = std::chrono::steady_clock::now() + timeout;
   Event event;
@@ -83,7 +88,8 @@ class Security : public ::testing::Test {
                                   ("vantage-security-test-" + std::to_string(::getpid())))
                                      .string());
     const std::string command = std::string("bash ") + VANTAGE_SOURCE_DIR +
-                                "/deploy/security/make-certs.sh --out " + *directory_ + " r1 r2 >/dev/null";
+                                "/deploy/security/make-certs.sh --out " + *directory_ +
+                                " r1 r2 >/dev/null";
     ASSERT_EQ(std::system(command.c_str()), 0) << command;
   }
   static void TearDownTestSuite() {
@@ -140,7 +146,9 @@ TEST_F(Security, EveryMissingFileIsNamed) {
       ADD_FAILURE() << "a Bus started without its " << what;
     } catch (const std::runtime_error& error) {
       const std::string message = error.what();
-      EXPECT_NE(message.find(what + " '" + directory() + "/nowhere.pem' does not exist"), std::string::npos) << message;
+      EXPECT_NE(message.find(what + " '" + directory() + "/nowhere.pem' does not exist"),
+                std::string::npos)
+          << message;
     }
     options.security.*member = "";
     EXPECT_THROW(Bus{options}, std::runtime_error) << what << " empty";
@@ -152,8 +160,8 @@ TEST_F(Security, GuidPrefixIsDerivedFromTheIdentity) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   BusOptions options = bus_options(1, "agent.r1");
   options.security = security_files_in(directory(), "agent.r1");
-  fdds::DomainParticipant* participant =
-      factory->create_participant(options.domain, participant_qos(options, options.participant_name));
+  fdds::DomainParticipant* participant = factory->create_participant(
+      options.domain, participant_qos(options, options.participant_name));
   ASSERT_NE(participant, nullptr);
   const auto prefix = participant->guid().guidPrefix;
   const auto own = authenticated_guid_prefix("agent.r1");
@@ -195,8 +203,9 @@ TEST_F(Security, PermissionsRefuseWhatTheRoleMayNotWrite) {
     agent.publish(PlanMsg{"r1", 0, {0.0}, 1, 1.0, 0.0, 0.0});
     ADD_FAILURE() << "agent.r1 wrote a plan";
   } catch (const std::runtime_error& error) {
-    EXPECT_NE(std::string(error.what()).find("create the data writer of vantage/plan/r1 (not granted"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(error.what()).find("create the data writer of vantage/plan/r1 (not granted"),
+        std::string::npos)
         << error.what();
   }
   // Another robot's topic is refused by the Bus itself, before DDS.
@@ -213,19 +222,20 @@ TEST(PerRobotLayout, ASampleNamingAnotherSenderThanItsTopicIsRejected) {
 
   BusOptions raw_options = bus_options(4, "raw");
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  fdds::DomainParticipant* participant =
-      factory->create_participant(raw_options.domain, participant_qos(raw_options, raw_options.participant_name));
+  fdds::DomainParticipant* participant = factory->create_participant(
+      raw_options.domain, participant_qos(raw_options, raw_options.participant_name));
   ASSERT_NE(participant, nullptr);
   fdds::TypeSupport type = make_type_support(Topic::observations);
   ASSERT_EQ(type.register_type(participant), ReturnCode::RETCODE_OK);
-  fdds::Topic* topic = participant->create_topic(topic_name(Topic::observations, "r2"), type.get_type_name(),
-                                                 fdds::TOPIC_QOS_DEFAULT);
+  fdds::Topic* topic = participant->create_topic(topic_name(Topic::observations, "r2"),
+                                                 type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
   ASSERT_NE(topic, nullptr);
   fdds::PublisherQos publisher_qos = fdds::PUBLISHER_QOS_DEFAULT;
   publisher_qos.partition().push_back(raw_options.partition.c_str());
   fdds::Publisher* publisher = participant->create_publisher(publisher_qos);
   ASSERT_NE(publisher, nullptr);
-  fdds::DataWriter* writer = publisher->create_datawriter(topic, writer_qos(*publisher, Topic::observations));
+  fdds::DataWriter* writer =
+      publisher->create_datawriter(topic, writer_qos(*publisher, Topic::observations));
   ASSERT_NE(writer, nullptr);
   auto spoofed = to_idl(observations_of("r1", 1));
   auto own = to_idl(observations_of("r2", 1));

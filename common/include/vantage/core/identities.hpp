@@ -14,7 +14,9 @@ inline constexpr const char* kWorldIdentity = "world";
 inline constexpr const char* kPlannerIdentity = "planner";
 
 /// "agent.<robot id>".
-[[nodiscard]] inline std::string agent_identity(const std::string& robot_id) { return "agent." + robot_id; }
+[[nodiscard]] inline std::string agent_identity(const std::string& robot_id) {
+  return "agent." + robot_id;
+}
 
 /// The identities of the processes a run of `scenario` starts (in its planner.mode): the
 /// world, the planner when centralised, and one agent per robot, in scenario order.
