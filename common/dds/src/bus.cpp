@@ -88,9 +88,10 @@ RejectCounts RejectCounters::all() const {
   return sum;
 }
 
-// Locking: `state_mutex` guards the queue, counters, peers, matched counts and the channel
-// maps' structure; it is taken briefly by the Fast DDS listener threads and never held
-// across a DDS call. `entities_mutex` serialises entity creation (never taken by listeners).
+// Locking: `state_mutex` guards the queue, counters, peers and matched counts; it is taken
+// briefly by the Fast DDS listener threads and never held across a DDS call.
+// `entities_mutex` serialises entity creation and guards the channel maps (listeners reach
+// their own channel by pointer and never the maps).
 struct Bus::Impl final : public fdds::DomainParticipantListener {
   struct Channel;
 
@@ -132,7 +133,7 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   struct Slot {
     fdds::TypeSupport type;
     bool registered = false;
-    std::map<std::string, std::unique_ptr<Channel>> channels;  // by sender; structure guarded by state_mutex
+    std::map<std::string, std::unique_ptr<Channel>> channels;  // by sender; guarded by entities_mutex
     std::size_t matched_readers = 0;  // sums over the channels, guarded by state_mutex
     std::size_t matched_writers = 0;
   };
@@ -278,7 +279,6 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     const std::string dds_name = topic_name(topic, sender);
     channel->dds_topic = participant->create_topic(dds_name, slot.type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
     if (channel->dds_topic == nullptr) throw failure("create topic " + dds_name + access_hint());
-    std::lock_guard lock(state_mutex);
     return *slot.channels.emplace(sender, std::move(channel)).first->second;
   }
 
