@@ -24,6 +24,7 @@
 #include "vantage/app/logging.hpp"
 #include "vantage/app/run_report.hpp"
 #include "vantage/cli/domain_lock.hpp"
+#include "vantage/cli/certs_command.hpp"
 #include "vantage/cli/plan_command.hpp"
 #include "vantage/cli/sim_command.hpp"
 #include "vantage/core/messages.hpp"
@@ -232,7 +233,8 @@ struct Launch {
   std::vector<std::string> args;
 };
 
-std::vector<Launch> launches(const RunFlags& flags, const Scenario& scenario, int domain, const std::string& run_id) {
+std::vector<Launch> launches(const RunFlags& flags, const Scenario& scenario, int domain, const std::string& run_id,
+                             const std::string& security) {
   std::vector<std::string> common{"--scenario", flags.scenario, "--domain", std::to_string(domain), "--run-id",
                                   run_id, "--mode", to_string(scenario.planner.mode), "--method",
                                   to_string(scenario.planner.method)};
@@ -241,6 +243,10 @@ std::vector<Launch> launches(const RunFlags& flags, const Scenario& scenario, in
     common.push_back(flags.profile);
   }
   if (flags.realtime) common.emplace_back("--realtime");
+  if (!security.empty()) {
+    common.emplace_back("--secure");
+    common.push_back(security);
+  }
   common.emplace_back("--log-level");
   common.emplace_back(app::to_string(flags.log_level));
   // A run id the launcher made itself is new, and the launcher starts each process once:
@@ -489,18 +495,27 @@ int run_distributed(const RunFlags& flags) {
   const DomainChoice domain = choose_domain(flags, log);  // its lock is held until we return
   const auto dir = bin_dir();
 
+  // --secure: certificates for this scenario's robots and mode first (make-certs.sh).
+  std::string security;
+  if (flags.secure) {
+    const auto security_dir = flags.secure_dir.empty() ? std::filesystem::path(flags.out) / "security"
+                                                       : std::filesystem::path(flags.secure_dir);
+    security = std::filesystem::absolute(security_dir).lexically_normal().string();
+    make_certificates(scenario, security);
+  }
   std::cout << "vantage run: " << scenario.name << " (" << scenario.robots.size() << " robots, "
             << scenario.targets.size() << " targets, " << scenario.steps << " steps), "
             << to_string(scenario.planner.mode) << " " << to_string(scenario.planner.method) << ", DDS domain "
             << domain.domain << " (" << domain.how << "), run id " << run_id
             << (flags.profile.empty() ? ", localhost only" : ", profile " + flags.profile)
-            << (flags.realtime ? ", real time" : ", lockstep") << (flags.strict ? ", strict" : "") << std::endl;
+            << (flags.realtime ? ", real time" : ", lockstep") << (flags.strict ? ", strict" : "")
+            << (security.empty() ? "" : ", DDS Security (" + security + ")") << std::endl;
 
   std::signal(SIGINT, on_launcher_signal);
   std::signal(SIGTERM, on_launcher_signal);
   std::vector<Child> children;
   try {
-    for (const Launch& l : launches(flags, scenario, domain.domain, run_id)) {
+    for (const Launch& l : launches(flags, scenario, domain.domain, run_id, security)) {
       children.push_back(spawn(l.label, l.role, dir / l.exe, l.args));
       log.debug("run: started " + l.label + " (pid " + std::to_string(children.back().pid) + ")");
     }

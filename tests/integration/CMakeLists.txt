@@ -26,3 +26,4 @@ add_test(NAME Cli.ExitCodes
 set_tests_properties(Cli.ExitCodes PROPERTIES LABELS "integration;cli" TIMEOUT 60)
 include(${CMAKE_CURRENT_SOURCE_DIR}/compare.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/loss.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/security.cmake)

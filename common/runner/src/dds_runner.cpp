@@ -10,6 +10,7 @@
 #include "vantage/app/logging.hpp"
 #include "vantage/app/run_report.hpp"
 #include "vantage/core/output_error.hpp"
+#include "vantage/core/identities.hpp"
 #include "vantage/core/scenario.hpp"
 #include "vantage/dds/bus.hpp"
 #include "vantage/dds/fastdds_log.hpp"
@@ -64,6 +65,10 @@ void add_process_flags(CLI::App& app, ProcessFlags& flags, const std::string& st
                "Pace steps by the wall clock (step_duration each) instead of lockstep; late "
                "observations are fused at the next step. Every process of a run must agree.");
   app::add_log_level_option(app, flags.log_level);
+  app.add_option("--secure", flags.secure,
+                 "DDS Security: directory made by deploy/security/make-certs.sh holding this process's "
+                 "identity (world, planner or agent.<robot id>): authenticated, encrypted, access-controlled. "
+                 "Every process of a run must agree.");
 }
 
 Scenario load_for_process(const ProcessFlags& flags) {
@@ -93,8 +98,21 @@ void install_signal_handlers() {
   std::signal(SIGTERM, on_signal);
 }
 
+namespace {
+
+std::string security_identity(Role role, const std::string& robot) {
+  switch (role) {
+    case Role::agent: return agent_identity(robot);
+    case Role::planner: return kPlannerIdentity;
+    case Role::world: return kWorldIdentity;
+  }
+  return {};
+}
+
+}  // namespace
+
 RunOptions run_options(Role role, std::string participant_name, const ProcessFlags& flags,
-                       const Scenario& scenario) {
+                       const Scenario& scenario, const std::string& robot) {
   RunOptions run;
   run.role = role;
   run.participant_name = std::move(participant_name);
@@ -110,6 +128,10 @@ RunOptions run_options(Role role, std::string participant_name, const ProcessFla
   }
   for (const auto& r : scenario.robots) run.known_robot_ids.push_back(r.id);
   for (const auto& t : scenario.targets) run.known_target_ids.push_back(t.id);
+  run.mode = scenario.planner.mode;
+  run.robot_id = robot;
+  run.security_dir = flags.secure;
+  run.security_identity = security_identity(role, robot);
   run.logger = app::logger();
   run.log_level = flags.log_level;
   return run;
@@ -128,11 +150,13 @@ class BusOutbox final : public Outbox {
   dds::Bus& bus_;
 };
 
+// What each process reads and writes: exactly what the permissions of its identity grant
+// (deploy/security/make-certs.sh), so a secured Bus asks for nothing it would be refused.
 std::vector<dds::Topic> subscriptions(Role role) {
   using dds::Topic;
   switch (role) {
     case Role::agent:  // every robot's observations and the planner's fused state: the agents'
-                       // own fusion (docs/protocol.md, "Planner failover")
+                       // own fusion, in both modes (docs/protocol.md, "Planner failover")
       return {Topic::clock, Topic::truth, Topic::plan, Topic::observations, Topic::targets};
     case Role::planner: return {Topic::clock, Topic::observations};
     case Role::world:
@@ -144,12 +168,22 @@ std::vector<dds::Topic> subscriptions(Role role) {
 std::vector<dds::Topic> publications(Role role) {
   using dds::Topic;
   switch (role) {
-    case Role::agent:
+    case Role::agent:  // also its own plans and fused targets: decentralised always, centralised
+                       // when the planner is lost (docs/protocol.md, "Planner failover")
       return {Topic::robot_description, Topic::observations, Topic::plan, Topic::targets, Topic::done};
     case Role::planner: return {Topic::plan, Topic::targets};
     case Role::world: return {Topic::clock, Topic::truth};
   }
   return {};
+}
+
+/// The participant names whose loss the nodes act on (PeerLost), with the identity each
+/// must be authenticated as.
+std::vector<std::pair<std::string, std::string>> authenticated_names(const std::vector<std::string>& robots) {
+  std::vector<std::pair<std::string, std::string>> names{{kWorldParticipantName, kWorldIdentity},
+                                                         {kPlannerParticipantName, kPlannerIdentity}};
+  for (const auto& robot : robots) names.emplace_back(agent_participant_name(robot), agent_identity(robot));
+  return names;
 }
 
 }  // namespace
@@ -232,6 +266,16 @@ int run_over_dds(Node& node, const RunOptions& options) {
     bo.publications = publications(options.role);
     bo.known_robot_ids = options.known_robot_ids;
     bo.known_target_ids = options.known_target_ids;
+    bo.own_robot_id = options.robot_id;
+    bo.topic_layout = dds::process_topic_layout(!options.security_dir.empty());
+    if (!options.security_dir.empty()) {
+      bo.security = dds::security_files_in(options.security_dir, options.security_identity);
+      bo.authenticated_names = authenticated_names(options.known_robot_ids);
+      if (const std::string problem = bo.security.validate(); !problem.empty()) {
+        log.error(problem);  // bad input, like a missing scenario file
+        return app::exit_code::bad_input;
+      }
+    }
     bo.logger = log;
     dds::Bus bus(bo);
     if (another_of_our_name(bus, options)) return app::exit_code::run_conflict;

@@ -29,6 +29,11 @@ struct RunFlags {
   bool realtime = false;  ///< pace by the wall clock (passed to every process)
   bool strict = false;  ///< any lost process fails the run (exit_code::strict_loss)
   LogLevel log_level = LogLevel::info;  ///< passed to every process
+  /// DDS Security (docs/protocol.md, "Security"): the certificates are made or brought up
+  /// to date in `secure_dir` (empty: <out>/security) by make-certs.sh, and every process is
+  /// started with --secure.
+  bool secure = false;
+  std::string secure_dir;
 };
 
 /// Returns the exit code (vantage/app/command_line.hpp): ok when the world completed the

@@ -32,10 +32,13 @@ struct ProcessFlags {
   /// Seconds after joining during which a process looks for another process of its name
   /// and run (and refuses to start if there is one) before it starts its part.
   double discovery_window = 0.5;
+  /// DDS Security: the directory of deploy/security/make-certs.sh, where this process finds
+  /// the files of its identity (world, planner, agent.<robot id>); empty = unsecured.
+  std::string secure;
 };
 
 /// Adds --scenario, --domain, --run-id, --dds-profile, --mode, --method, --realtime,
-/// --log-level, --startup-timeout (its help text: `startup_timeout_help`) and
+/// --log-level, --secure, --startup-timeout (its help text: `startup_timeout_help`) and
 /// --discovery-window.
 void add_process_flags(CLI::App& app, ProcessFlags& flags, const std::string& startup_timeout_help);
 
@@ -64,6 +67,13 @@ struct RunOptions {
   std::string run_id = kDefaultRunId;
   std::string profile;
   std::vector<std::string> known_robot_ids, known_target_ids;
+  PlanningMode mode = PlanningMode::centralised;  ///< what the process reads and writes depends on it
+  std::string robot_id;  ///< an agent's robot; empty for the world and the planner
+  /// DDS Security (docs/protocol.md, "Security"): the make-certs.sh directory and this
+  /// process's identity in it; an empty directory = unsecured. Secured, the Bus uses the
+  /// per-robot topic layout.
+  std::string security_dir;
+  std::string security_identity;
   Logger logger;      ///< the process's (the Bus logs through it too)
   LogLevel log_level = LogLevel::info;  ///< Fast DDS's own log is routed through `logger` at this level
   /// After the node finishes, keep the participant up this long so reliable samples reach
@@ -82,16 +92,17 @@ struct RunOptions {
 };
 
 /// The run options of a process from its flags and scenario (domain, profile, the mission's
-/// robot and target ids for the bus's unknown-id check), logging through the process's
-/// logger (vantage/app/logging.hpp).
+/// robot and target ids for the bus's unknown-id check, mode, security identity from the
+/// role: world, planner, agent.<robot>), logging through the process's logger
+/// (vantage/app/logging.hpp). `robot`: an agent's robot id.
 [[nodiscard]] RunOptions run_options(Role role, std::string participant_name, const ProcessFlags& flags,
-                                     const Scenario& scenario);
+                                     const Scenario& scenario, const std::string& robot = {});
 
 /// Runs `node` until it finishes, fails or a signal arrives, with Fast DDS's log routed
 /// through the process's logger. Returns the exit code (vantage/app/command_line.hpp): ok;
 /// failed (the node's message logged); run_conflict, no_world or a FatalLoss's code (with
 /// their messages); output_error when the node's record callback threw OutputError;
-/// interrupted. At the end it logs the samples rejected (by the Bus and by the node), per
+/// interrupted; bad_input when a security file is missing (named). At the end it logs the samples rejected (by the Bus and by the node), per
 /// reason (vantage/app/run_report.hpp), and the plans that failed.
 int run_over_dds(Node& node, const RunOptions& options);
 
