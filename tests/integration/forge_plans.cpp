@@ -61,6 +61,7 @@
 #include <vector>
 
 #include "vantage/app/command_line.hpp"
+#include "vantage/core/run_id.hpp"
 #include "vantage/core/validate.hpp"
 #include "vantage/dds/bus.hpp"
 #include "vantage/dds/convert.hpp"
@@ -86,6 +87,7 @@ struct Args {
   int leave_at = -1;
   std::string secure;
   std::string identity;
+  std::string run_id;  ///< the run to join (its partition and participant names); empty: none
 };
 
 /// The command line, or the exit code to return at once (vantage/app/command_line.hpp).
@@ -102,6 +104,7 @@ std::optional<int> parse(int argc, char** argv, Args& a) {
   cli.add_option("--period-ms", a.period_ms, "Milliseconds between sweeps")
       ->check(CLI::Range(1, 60000));
   cli.add_option("--name", a.name, "Participant name announced");
+  cli.add_option("--run-id", a.run_id, "Run to join, as an attacker who learnt its id would");
   cli.add_option("--leave-at", a.leave_at, "Leave the domain once clock(K) was seen");
   auto* secure = cli.add_option("--secure", a.secure, "make-certs.sh directory");
   cli.add_option("--identity", a.identity, "Identity in it (world, planner, agent.<id>)")
@@ -135,12 +138,23 @@ class Forger final : public fdds::DataReaderListener {
       options.security = vantage::dds::security_files_in(args.secure, args.identity);
     if (!vantage::dds::resolve_profile_source(options).builtin)
       throw std::runtime_error("refusing a profile file");
-    const fdds::DomainParticipantQos qos = vantage::dds::participant_qos(options, args.name);
+    // An attacker who learnt the run id announces its names within the run and joins the
+    // run's partition (docs/protocol.md, "Runs"), so nothing but security stops it.
+    const std::string announced =
+        args.run_id.empty() ? args.name : vantage::announced_participant_name(args.name, args.run_id);
+    const fdds::DomainParticipantQos qos = vantage::dds::participant_qos(options, announced);
     participant_ =
         fdds::DomainParticipantFactory::get_instance()->create_participant(args.domain, qos);
     if (participant_ == nullptr) throw std::runtime_error("cannot create the participant");
-    publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-    subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    fdds::PublisherQos publisher_qos = fdds::PUBLISHER_QOS_DEFAULT;
+    fdds::SubscriberQos subscriber_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+    if (!args.run_id.empty()) {
+      const std::string partition = vantage::run_partition(args.run_id);
+      publisher_qos.partition().push_back(partition.c_str());
+      subscriber_qos.partition().push_back(partition.c_str());
+    }
+    publisher_ = participant_->create_publisher(publisher_qos);
+    subscriber_ = participant_->create_subscriber(subscriber_qos);
     if (publisher_ == nullptr || subscriber_ == nullptr)
       throw std::runtime_error("cannot create publisher/subscriber");
     plan_type_ = vantage::dds::make_type_support(Topic::plan);

@@ -34,9 +34,12 @@ fail() {
 decentralised=0
 [[ " $* " == *" decentralised "* ]] && decentralised=1
 
+# One run id for every run of this test (they run one after the other): the forgers know it,
+# as an attacker who listened to the network would.
+run_id="forge-test-$domain"
 start_forger() {  # label (of its log), forger flags...
   local name=$1; shift
-  "$forger" --domain "$domain" --victim r1 --omega "$omega" --duration 280 "$@" >"$work/forger-$name.log" 2>&1 &
+  "$forger" --domain "$domain" --run-id "$run_id" --victim r1 --omega "$omega" --duration 280 "$@" >"$work/forger-$name.log" 2>&1 &
   pids+=($!)
   for _ in $(seq 100); do
     grep -q "forging plans" "$work/forger-$name.log" 2>/dev/null && return 0
@@ -56,8 +59,10 @@ forged_steps() {  # record -> the number of steps at which r1 applied the forged
 
 leave_at=40
 if [ "$kind" = plain ]; then
-  start_forger outsider --name agent/r1 --leave-at "$leave_at"
-  "$bin/vantage" run --scenario "$scenario" --domain "$domain" --out "$work/forged" --quiet "$@" \
+  # (Named as one of the run's processes, it would only make that process refuse to start,
+  # exit 6: a second process of one name and run is refused, docs/protocol.md "Runs".)
+  start_forger outsider --name forger
+  "$bin/vantage" run --scenario "$scenario" --domain "$domain" --run-id "$run_id" --out "$work/forged" --quiet "$@" \
     >"$work/run-forged.log" 2>&1 || true  # the forgery may well make the run fail
   stop_forgers
   grep -Eq "forger: [1-9][0-9]* forged plans written" "$work/forger-outsider.log" || fail "the forger wrote nothing"
@@ -65,8 +70,6 @@ if [ "$kind" = plain ]; then
   n=$(forged_steps "$work/forged/run.jsonl")
   echo "unsecured run: r1 applied the forged turn rate at $n steps"
   [ "$n" -gt 0 ] || fail "no forged plan was applied on an unsecured run: the forger is not effective"
-  grep -q "robot 'r1' lost at step" "$work/run-forged.log" ||
-    fail "the world did not take r1 for lost when a participant named agent/r1 left an unsecured run"
   if "$bin/vantage" check --scenario "$scenario" --record "$work/forged/run.jsonl" --compare "$work/sim/run.jsonl" "$@" \
       >"$work/check.log" 2>&1; then
     fail "the forged run's record equals the in-process one"
@@ -78,16 +81,16 @@ fi
 # Certificates first, so that the insider can hold agent r2's identity from the start.
 "$bin/vantage" certs --scenario "$scenario" --dir "$work/security" "$@" >"$work/certs.log" 2>&1 ||
   fail "vantage certs failed"
-"$bin/vantage" run --scenario "$scenario" --domain "$domain" --out "$work/clean" --quiet --secure "$work/security" "$@" \
+"$bin/vantage" run --scenario "$scenario" --domain "$domain" --run-id "$run_id" --out "$work/clean" --quiet --secure "$work/security" "$@" \
   >"$work/run-clean.log" 2>&1 || fail "the clean secured run failed"
-"$bin/vantage" run --scenario "$scenario" --domain "$domain" --out "$work/plain" --quiet "$@" \
+"$bin/vantage" run --scenario "$scenario" --domain "$domain" --run-id "$run_id" --out "$work/plain" --quiet "$@" \
   >"$work/run-plain.log" 2>&1 || fail "the plain run failed"
 
 start_forger outsider --name planner
 outsider=${pids[0]}
 start_forger insider --name agent/r1 --leave-at "$leave_at" --secure "$work/security" --identity agent.r2
 sleep 0.5
-"$bin/vantage" run --scenario "$scenario" --domain "$domain" --out "$work/forged" --quiet --secure "$work/security" "$@" \
+"$bin/vantage" run --scenario "$scenario" --domain "$domain" --run-id "$run_id" --out "$work/forged" --quiet --secure "$work/security" "$@" \
   >"$work/run-forged.log" 2>&1 &
 run_pid=$!
 # The outsider, announcing itself as "planner", leaves in the middle of the mission (were it
@@ -118,21 +121,17 @@ grep -Eq "forger: [1-9][0-9]* forged plans written" "$work/forger-outsider.log" 
 k=$(sed -n 's/.*clock seen up to k = \(-\{0,1\}[0-9]*\)$/\1/p' "$work/forger-insider.log")
 [ -n "$k" ] && [ "$k" -ge "$leave_at" ] || fail "the insider (a valid identity) did not follow the clock to step $leave_at (k = $k)"
 ! grep -q "lost at step" "$work/run-forged.log" || fail "a robot was taken for lost"
-grep -Fq "[world] warning: a participant announcing the name 'agent/r1' is not authenticated as 'agent.r1'" \
+grep -Fq "[world] warning: a participant announcing the name 'agent/r1@$run_id' is not authenticated as 'agent.r1'" \
   "$work/run-forged.log" || fail "the world did not notice the insider announcing itself as agent/r1"
-grep -Fq "[world] warning: a participant announcing the name 'planner' is not authenticated as 'planner'" \
+grep -Fq "[world] warning: a participant announcing the name 'planner@$run_id' is not authenticated as 'planner'" \
   "$work/run-forged.log" || fail "the world did not notice the outsider announcing itself as planner"
 grep -q "writer on vantage/plan: refused" "$work/forger-insider.log" || fail "the insider could write vantage/plan"
 grep -q "writer on vantage/plan/r1: refused" "$work/forger-insider.log" || fail "the insider could write vantage/plan/r1"
-if [ "$decentralised" = 1 ]; then
-  grep -q "writer on vantage/plan/r2: created" "$work/forger-insider.log" ||
-    fail "agent r2's identity could not write its own plan topic in decentralised mode"
-  grep -Fq "[world] warning: rejected plan sample from r1: names 'r1' on vantage/plan/r2, the topic of 'r2'" \
-    "$work/run-forged.log" || fail "the world did not reject r2's plans naming r1"
-else
-  grep -q "writer on vantage/plan/r2: refused" "$work/forger-insider.log" ||
-    fail "agent r2's identity could write plans in centralised mode"
-  grep -q "forger: 0 forged plans written" "$work/forger-insider.log" || fail "the insider wrote plans"
-fi
+# Its own plan topic is granted in both modes (decentralised planning, and planner failover
+# when centralised); what it writes there naming r1 is rejected by every reader.
+grep -q "writer on vantage/plan/r2: created" "$work/forger-insider.log" ||
+  fail "agent r2's identity could not write its own plan topic"
+grep -Eq "\[(world|agent r2)\] warning: rejected plan sample from r1: names 'r1' on vantage/plan/r2, the topic of 'r2'" \
+  "$work/run-forged.log" || fail "r2's plans naming r1 were not rejected"
 grep -E "writer on|reader on|forged plans written" "$work"/forger-*.log
 echo "PASS"

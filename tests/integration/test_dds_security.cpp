@@ -198,16 +198,16 @@ TEST_F(Security, PermissionsRefuseWhatTheRoleMayNotWrite) {
   options.own_robot_id = "r1";
   Bus agent(options);
   agent.publish(observations_of("r1", 0));  // its own topic: granted
-  // Centralised agents do not plan: agent.r1 is granted no plan topic, not even its own.
+  // Its own plan topic is granted (decentralised, and centralised for planner failover).
+  agent.publish(PlanMsg{"r1", 0, {0.0}, 1, 1.0, 0.0, 0.0});
+  // The world's clock is not: DDS access control refuses the writer.
   try {
-    agent.publish(PlanMsg{"r1", 0, {0.0}, 1, 1.0, 0.0, 0.0});
-    ADD_FAILURE() << "agent.r1 wrote a plan";
+    agent.publish(ClockMsg{0, false, {"r1"}, true});
+    ADD_FAILURE() << "agent.r1 wrote a clock";
   } catch (const std::runtime_error& error) {
-    EXPECT_NE(
-        std::string(error.what()).find("create the data writer of vantage/plan/r1 (not granted"),
-        std::string::npos)
-        << error.what();
+    EXPECT_NE(std::string(error.what()).find("vantage/clock (not granted"), std::string::npos) << error.what();
   }
+  EXPECT_THROW(agent.publish(PlanMsg{"r2", 0, {0.0}, 1, 1.0, 0.0, 0.0}), std::invalid_argument);
   // Another robot's topic is refused by the Bus itself, before DDS.
   EXPECT_THROW(agent.publish(observations_of("r2", 0)), std::invalid_argument);
 }

@@ -438,7 +438,10 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   /// BusOptions::authenticated_names and its GUID prefix is not that identity's; else null.
   /// (Fast DDS 2.9 reports participants it did not authenticate to the listener too.)
   [[nodiscard]] const std::string* impersonated(const std::string& peer, const rtps::GuidPrefix_t& prefix) const {
-    const auto it = identity_prefixes.find(peer);
+    // Matched on the name within our run (participants announce `name@run id`).
+    const std::optional<std::string> seen = seen_as(peer);
+    if (!seen) return nullptr;  // of another run, or of none: never reported anyway
+    const auto it = identity_prefixes.find(*seen);
     if (it == identity_prefixes.end()) return nullptr;
     const auto& [identity, expected] = it->second;
     return std::equal(expected.begin(), expected.end(), prefix.value) ? nullptr : &identity;
