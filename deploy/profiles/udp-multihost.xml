@@ -46,7 +46,30 @@
 
     <!-- ===== BEGIN TOPIC PROFILES: identical in every Vantage profile file ===== -->
     <!-- Every endpoint is reliable; max_samples / max_instances 0 = unlimited (the Fast DDS
-         default of 10 instances would cap the number of robots and targets). -->
+         default of 10 instances would cap the number of robots and targets).
+
+         Reliability timing (every writer and reader alike), tuned for lossy links: lockstep
+         waits for every sample, so a lost packet stalls the whole mission until it is
+         repaired. A repair is: the writer's next heartbeat, the reader's NACK, the writer's
+         resend; a writer heartbeats only while some reader has not acknowledged a sample.
+           writer heartbeatPeriod          2 ms (Fast DDS default 3 s; was 50 ms here)
+           writer nackResponseDelay        0    (default 5 ms)
+           writer nackSupressionDuration   0    (the default)
+           reader heartbeatResponseDelay   0    (default 5 ms)
+           reader initialAcknackDelay      5 ms (default 70 ms; repeated until the writer's
+                                                first heartbeat: a faster late-joiner start)
+         So a lost sample is repaired in 2 to 3 ms instead of 60 ms. Measured with
+         deploy/lossy-netns.sh and bench/loss_runs.sh (default scenario, lockstep, 80 steps,
+         2 cores): at 20 % UDP loss the 80 steps take about 0.7 s (1.6 s with a 5 ms
+         heartbeat, 0.5 s with 1 ms, 16 s with the old 50 ms), the record is identical.
+         The price, without loss: more heartbeats and acknowledgements (about one per
+         sample per reader at 1 ms), which raise the median per-step latency of
+         vantage_bench_dds (back-to-back steps on two busy cores) by about 20 % at 1 ms,
+         15 % at 2 ms and 5 % at 5 ms (that bench's noise is 10 to 20 %); a whole loss-free
+         `vantage run` takes as long as before.
+         Not set: initialHeartbeatDelay (Fast DDS 2.9 parses it but never uses it).
+         Not tunable here: discovery of the endpoints (SEDP) runs on Fast DDS 2.9's
+         compiled-in 1 s heartbeat, so under loss most of a run's extra time is discovery. -->
 
     <!-- robot_description: agent -> planner, world, agents: the latest description of every robot, also for late joiners. -->
     <data_writer profile_name="vantage.robot_description.writer">
@@ -61,7 +84,12 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+      <!-- Reliability timing: see the comment above the first topic profile. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>2000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+        <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
     </data_writer>
     <data_reader profile_name="vantage.robot_description.reader">
       <topic>
@@ -75,6 +103,10 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <times>
+        <initialAcknackDelay><sec>0</sec><nanosec>5000000</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
     </data_reader>
 
     <!-- observations: agent -> planner, world, agents: one sample per robot per step; nothing may be lost.
@@ -94,7 +126,12 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+      <!-- Reliability timing: see the comment above the first topic profile. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>2000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+        <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
     </data_writer>
     <data_reader profile_name="vantage.observations.reader">
       <topic>
@@ -108,6 +145,10 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <times>
+        <initialAcknackDelay><sec>0</sec><nanosec>5000000</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
     </data_reader>
 
     <!-- plan: planner -> agents, world: deep history per robot. -->
@@ -123,7 +164,12 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+      <!-- Reliability timing: see the comment above the first topic profile. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>2000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+        <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
     </data_writer>
     <data_reader profile_name="vantage.plan.reader">
       <topic>
@@ -137,6 +183,10 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <times>
+        <initialAcknackDelay><sec>0</sec><nanosec>5000000</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
     </data_reader>
 
     <!-- targets: planner (or agents) -> world, agents: the latest fused state per source, also for late joiners. -->
@@ -152,7 +202,12 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+      <!-- Reliability timing: see the comment above the first topic profile. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>2000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+        <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
     </data_writer>
     <data_reader profile_name="vantage.targets.reader">
       <topic>
@@ -166,6 +221,10 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <times>
+        <initialAcknackDelay><sec>0</sec><nanosec>5000000</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
     </data_reader>
 
     <!-- clock: world -> all: the latest tick, also for late joiners. -->
@@ -181,7 +240,12 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+      <!-- Reliability timing: see the comment above the first topic profile. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>2000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+        <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
     </data_writer>
     <data_reader profile_name="vantage.clock.reader">
       <topic>
@@ -195,6 +259,10 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <times>
+        <initialAcknackDelay><sec>0</sec><nanosec>5000000</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
     </data_reader>
 
     <!-- truth: world -> agents (simulation only): one instance per target, also for late joiners. -->
@@ -210,7 +278,12 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+      <!-- Reliability timing: see the comment above the first topic profile. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>2000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+        <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
     </data_writer>
     <data_reader profile_name="vantage.truth.reader">
       <topic>
@@ -224,6 +297,10 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <times>
+        <initialAcknackDelay><sec>0</sec><nanosec>5000000</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
     </data_reader>
 
     <!-- done: agent -> world: one sample per robot per step; nothing may be lost. -->
@@ -239,7 +316,12 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+      <!-- Reliability timing: see the comment above the first topic profile. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>2000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+        <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
     </data_writer>
     <data_reader profile_name="vantage.done.reader">
       <topic>
@@ -253,6 +335,10 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <times>
+        <initialAcknackDelay><sec>0</sec><nanosec>5000000</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
     </data_reader>
 
     <!-- ===== END TOPIC PROFILES ===== -->
