@@ -30,7 +30,7 @@ void apply_overrides(Scenario& scenario, const PlannerOverrides& o) {
   }
   // The overridden scenario must keep the loader's bounds (docs/scenario.md), which depend
   // on these values (sequences per robot, the information and distance budgets).
-  if (o.options || o.lookahead) {
+  if (o.turn_rate_options || o.lookahead) {
     if (const auto problems = validate_scenario(scenario); !problems.empty()) {
       throw std::invalid_argument("--options / --lookahead: " + problems.front());
     }
