@@ -1,5 +1,7 @@
 #include "vantage/core/fusion_center.hpp"
 
+#include <algorithm>
+#include <iterator>
 #include <set>
 
 #include "vantage/core/scenario.hpp"
@@ -38,7 +40,13 @@ std::vector<FusedSample> FusionCenter::fuse_step(int k, const std::vector<Observ
     fused.push_back({msg.robot_id, msg.k});
   }
   if (k == 0) return fused;
-  if (k != state_.k + 1) {
+  // Lockstep fuses every step in turn. Real time may jump several steps (the node missed
+  // clock(k) and joins at the next clock it sees, docs/protocol.md): the samples of the
+  // skipped steps are among the late ones fused now, each with its own k, and the state of a
+  // skipped step is the previous one (fusing nothing changes nothing, filter.hpp), which is
+  // what `vantage check --realtime` replays.
+  const bool jump_allowed = allow_late && k > state_.k;
+  if (k != state_.k + 1 && !jump_allowed) {
     tally.reject("step " + std::to_string(k) + " after " + std::to_string(state_.k), RejectReason::out_of_order_step);
     return {};
   }
@@ -53,11 +61,29 @@ void ObservationBuffer::add(const ObservationsMsg& msg, int current, RejectTally
   const std::string who = "observations of '" + msg.robot_id + "' at k=" + std::to_string(msg.k);
   const int r = robot_index(scenario_, msg.robot_id);
   if (r < 0) return tally.reject(who, RejectReason::unknown_id);
-  if (msg.k < 0 || msg.k > current + 1) return tally.reject(who, RejectReason::future_step);
+  // Lockstep: nothing beyond the next step. Real time: a node that missed clocks may receive
+  // samples of any later step of the mission before the clock that brings it there; they
+  // wait here for their step (rejecting them would lose those bearings for good).
+  const int latest = allow_late_ ? scenario_.steps : current + 1;
+  if (msg.k < 0 || msg.k > latest) return tally.reject(who, RejectReason::future_step);
   const std::pair<int, int> key{msg.k, r};
   if (fused_.count(key)) return tally.reject(who, RejectReason::duplicate_sample);
   if (!allow_late_ && msg.k < current) return tally.reject(who, RejectReason::stale_step);
+  if (const auto d = dropped_from_.find(r); d != dropped_from_.end() && msg.k >= d->second)
+    return tally.reject(who, {RejectReason::unexpected_sender, "robot dropped by the world from step " +
+                                                                   std::to_string(d->second)});
   if (!pending_.emplace(key, msg).second) return tally.reject(who, RejectReason::duplicate_sample);
+}
+
+void ObservationBuffer::follow_clock(int k, const std::vector<std::string>& live) {
+  for (std::size_t i = 0; i < scenario_.robots.size(); ++i) {
+    if (std::find(live.begin(), live.end(), scenario_.robots[i].id) != live.end()) continue;
+    const int r = static_cast<int>(i);
+    const auto [it, inserted] = dropped_from_.emplace(r, k);
+    if (!inserted) it->second = std::min(it->second, k);
+    for (auto p = pending_.begin(); p != pending_.end();)
+      p = p->first.second == r && p->first.first >= it->second ? pending_.erase(p) : std::next(p);
+  }
 }
 
 bool ObservationBuffer::complete(int k, const std::vector<std::string>& live) const {

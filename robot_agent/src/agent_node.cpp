@@ -67,6 +67,10 @@ void AgentNode::handle(const Event& event, Outbox& out) {
   } else if (const auto* clock = std::get_if<ClockMsg>(&event)) {
     if (clock->finished) {
       finished_ = true;
+      // What this robot took, for the run's account of bearings fused and never fused
+      // (docs/protocol.md, real time): the world can only count what reached it.
+      options_.logger.info("robot '" + own + "' took " + std::to_string(bearings_taken_) + " bearings in " +
+                           std::to_string(samples_taken_) + " observation samples");
       return;
     }
     const int expected = pending_clock_ ? pending_clock_->k : k_;
@@ -109,6 +113,7 @@ void AgentNode::try_begin_step(Outbox& out) {
   k_ = clock.k;
   clock_received_ = options_.now();
   live_ = clock.live_robots;
+  observations_.follow_clock(k_, live_);  // decentralised: robots the world dropped are fused no more
   const std::string& own = body_.spec().id;
   if (std::find(live_.begin(), live_.end(), own) == live_.end()) {
     phase_ = Phase::done_step;  // the world does not count on this robot for step k
@@ -117,6 +122,8 @@ void AgentNode::try_begin_step(Outbox& out) {
   std::vector<Eigen::Vector2d> truth;
   for (const auto& t : truth_) truth.push_back(*t);
   ObservationsMsg obs = body_.observe(k_, truth);
+  ++samples_taken_;
+  bearings_taken_ += obs.bearings.size();
   out.send(obs);
   if (options_.mode == PlanningMode::decentralised) {
     observations_.add(obs, k_, rejected_);

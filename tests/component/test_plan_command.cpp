@@ -101,7 +101,7 @@ std::string refusal(const PlannerOverrides& overrides) {
 
 TEST(PlanCommand, OverridesKeepTheScenarioBounds) {
   PlannerOverrides options;
-  options.options = 102;
+  options.turn_rate_options = 102;
   EXPECT_NE(refusal(options).find("planner.turn_rate_options: must be <= 101"), std::string::npos)
       << refusal(options);
   PlannerOverrides lookahead;
@@ -109,7 +109,7 @@ TEST(PlanCommand, OverridesKeepTheScenarioBounds) {
   EXPECT_NE(refusal(lookahead).find("planner.lookahead: turn_rate_options^lookahead"), std::string::npos)
       << refusal(lookahead);
   PlannerOverrides fine;
-  fine.options = 101;
+  fine.turn_rate_options = 101;
   fine.lookahead = 1;
   EXPECT_EQ(refusal(fine), "");
 }

@@ -23,7 +23,8 @@ class FusionCenter {
 
   [[nodiscard]] const FusedState& state() const { return state_; }
 
-  /// Fuses step k (k = state().k + 1, or k = 0 for the prior) from one sample per robot and
+  /// Fuses step k (k = state().k + 1, or k = 0 for the prior; with `allow_late` any
+  /// k > state().k, the node having missed the clocks between) from one sample per robot and
   /// step: in lockstep, every live robot's sample of step k; with `allow_late` (real time)
   /// also samples of earlier steps that missed their deadline (each bearing is linearised at
   /// the pose it was taken from). Samples of a later step or, without `allow_late`, of
@@ -41,13 +42,19 @@ class FusionCenter {
 };
 
 /// Observation samples waiting to be fused, with the gate every fusing node applies:
-/// samples from the future (beyond the next step), duplicates and samples already fused are
-/// rejected; without `allow_late`, so are samples of past steps (stale).
+/// samples from the future (beyond the next step; with `allow_late`, beyond the mission's
+/// last step), duplicates and samples already fused are rejected; without `allow_late`, so
+/// are samples of past steps (stale).
 class ObservationBuffer {
  public:
   ObservationBuffer(const Scenario& scenario, bool allow_late);
   /// `current` is the step the node's clock is at (-1 before clock(0)).
   void add(const ObservationsMsg& msg, int current, RejectTally& tally);
+  /// clock(k) names the robots `live` in step k. The world is the authority on liveness and
+  /// never takes a dropped robot back (docs/protocol.md), so the samples of a robot it does
+  /// not name, of step k and later, pending or still to come, are never fused; its earlier
+  /// ones still are (late bearings of a live robot).
+  void follow_clock(int k, const std::vector<std::string>& live);
   /// Every robot of `live` has its sample of step k here.
   [[nodiscard]] bool complete(int k, const std::vector<std::string>& live) const;
   /// The samples to fuse at step k, in (step, scenario robot order): step k's, and with
@@ -59,6 +66,7 @@ class ObservationBuffer {
   bool allow_late_;
   std::map<std::pair<int, int>, ObservationsMsg> pending_;  // (k, robot index)
   std::set<std::pair<int, int>> fused_;
+  std::map<int, int> dropped_from_;  // robot index -> first step it is not live
 };
 
 }  // namespace vantage

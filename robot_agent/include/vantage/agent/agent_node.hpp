@@ -70,6 +70,7 @@ class AgentNode final : public Node {
   [[nodiscard]] std::uint64_t plan_failures() const override { return plan_failures_; }
   [[nodiscard]] const RobotBody& body() const { return body_; }
   [[nodiscard]] int step() const { return k_; }
+  [[nodiscard]] std::uint64_t bearings_taken() const { return bearings_taken_; }
 
  private:
   void try_begin_step(Outbox& out);
@@ -94,6 +95,8 @@ class AgentNode final : public Node {
   std::unique_ptr<Planner> planner_;       // decentralised
   std::optional<PlanMsg> last_plan_;       // the latest plan applied (real-time fallback)
   Clock::time_point clock_received_{};
+  std::uint64_t samples_taken_ = 0;   // observation samples published (logged at the end)
+  std::uint64_t bearings_taken_ = 0;  // bearings in them
   bool finished_ = false;
 };
 
