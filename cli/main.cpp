@@ -72,6 +72,10 @@ int main(int argc, char** argv) {
   run->add_flag("--quiet", run_flags.quiet, "No progress line per step");
   run->add_flag("--realtime", run_flags.realtime,
                 "Pace steps by the wall clock (step_duration each) instead of lockstep, as on real robots");
+  run->add_option("--allow-unfused", run_flags.allow_unfused,
+                  "Bearings that reached the world but were never fused (real time) still let the run succeed "
+                  "up to this many")
+      ->capture_default_str();
   vantage::app::add_log_level_option(*run, run_flags.log_level)->description(
       "Log messages from this level up, on stderr, here and in every process started: trace | debug | info | "
       "warn | error | off");

@@ -19,12 +19,16 @@ int main(int argc, char** argv) {
   std::string out_dir = "out";
   bool progress = false;
   double startup_timeout = 30.0, step_timeout = 60.0;
+  std::uint64_t allow_unfused = 0;
   runner::add_process_flags(cli, flags);
   cli.add_option("--out", out_dir, "Directory for run.jsonl and plot.svg")->capture_default_str();
   cli.add_flag("--progress", progress, "Print a progress line per step on stdout");
   cli.add_option("--startup-timeout", startup_timeout, "Seconds to wait for every robot to announce itself")
       ->capture_default_str();
   cli.add_option("--step-timeout", step_timeout, "Seconds after which a stuck step fails the run")->capture_default_str();
+  cli.add_option("--allow-unfused", allow_unfused,
+                 "Bearings that reached the world but were never fused still let the run succeed up to this many")
+      ->capture_default_str();
   if (const auto exit = app::parse_command_line(cli, argc, argv)) return *exit;
   app::setup_logging(vantage::kWorldParticipantName, flags.log_level);
   const vantage::Logger log = app::logger();
@@ -37,6 +41,7 @@ int main(int argc, char** argv) {
     options.startup_timeout = std::chrono::milliseconds(static_cast<long>(startup_timeout * 1000));
     options.step_timeout = std::chrono::milliseconds(static_cast<long>(step_timeout * 1000));
     options.realtime = flags.realtime;
+    options.unfused_tolerance = allow_unfused;
     options.on_record = [&](const vantage::RecordLine& line) {
       outputs.append(line);
       if (progress) std::cout << vantage::world::progress_line(scenario, line) << std::endl;

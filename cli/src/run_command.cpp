@@ -153,6 +153,10 @@ int run_distributed(const RunFlags& flags) {
     auto world_args = common;
     for (const char* a : {"--out", flags.out.c_str()}) world_args.emplace_back(a);
     if (!flags.quiet) world_args.emplace_back("--progress");
+    if (flags.allow_unfused != 0) {
+      world_args.emplace_back("--allow-unfused");
+      world_args.push_back(std::to_string(flags.allow_unfused));
+    }
     children.push_back(spawn("world", dir / "vantage_world", world_args));
     if (scenario.planner.mode == PlanningMode::centralised) {
       auto planner_args = common;

@@ -189,13 +189,16 @@
       </times>
     </data_reader>
 
-    <!-- targets: planner (or agents) -> world, agents: the latest fused state per source, also for late joiners. -->
+    <!-- targets: planner (or agents) -> world, agents: the fused state per source and step, also for late
+         joiners. Keep last 64, not 1: in real time the world records line k only once targets(k) or a later
+         one has arrived, in order, so a targets(k) lost on the wire must still be repairable after
+         targets(k+1) is written (docs/protocol.md, real time). -->
     <data_writer profile_name="vantage.targets.writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
         <resourceLimitsQos>
           <max_samples>0</max_samples><max_instances>0</max_instances>
-          <max_samples_per_instance>1</max_samples_per_instance>
+          <max_samples_per_instance>64</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
       <qos>

@@ -38,6 +38,7 @@ void WorldNode::begin_step(int k, Outbox& out) {
   StepData& step = steps_[k];
   step.clock_sent = now();
   step.live = live_;
+  live_at_[k] = live_;
   options_.logger.debug("step " + std::to_string(k) + " begins; live robots: " + joined(live_));
   out.send(ClockMsg{k, false, live_});
 }
@@ -63,6 +64,7 @@ void WorldNode::handle(const Event& event, Outbox& out) {
     for (auto it = live_.begin(); it != live_.end(); ++it) {
       if (agent_participant_name(*it) != lost->participant_name) continue;
       options_.logger.warn("robot '" + *it + "' lost at step " + std::to_string(k_));
+      dropped_.push_back(*it + " at step " + std::to_string(k_));
       for (auto& [k, step] : steps_) step.lost.insert(*it);
       live_.erase(it);
       try_complete(out);
@@ -86,9 +88,17 @@ void WorldNode::handle(const Event& event, Outbox& out) {
   };
   if (const auto* obs = std::get_if<ObservationsMsg>(&event)) {
     if (obs->k > k_) return rejected_.reject(who, RejectReason::future_step);
+    // The world is the authority on liveness: a sample of a step whose clock did not name
+    // the robot (it had been dropped) is neither fused nor recorded (docs/protocol.md).
+    if (const auto live = live_at_.find(obs->k);
+        live != live_at_.end() && std::find(live->second.begin(), live->second.end(), obs->robot_id) == live->second.end())
+      return rejected_.reject(who, {RejectReason::unexpected_sender, "not live in that step"});
     if (!observations_.emplace(std::make_pair(obs->robot_id, obs->k), *obs).second)
       return rejected_.reject(who, RejectReason::duplicate_sample);
   } else if (const auto* t = std::get_if<TargetsMsg>(&event)) {
+    // The planner's targets arrive in order (reliable, keep last 64): one of step k says it
+    // is done with every earlier step, including those it skipped (fused_state_settled).
+    if (t->source == kPlannerParticipantName) planner_reported_ = std::max(planner_reported_, t->k);
     StepData* step = gate(t->k);
     if (!step) return;
     const bool expected = options_.mode == PlanningMode::centralised ? t->source == kPlannerParticipantName
@@ -144,6 +154,40 @@ std::string WorldNode::missing() const {
 
 bool WorldNode::complete(int k) const { return steps_.count(k) && missing(k).empty(); }
 
+bool WorldNode::fused_state_settled(int k) const {
+  if (options_.mode != PlanningMode::centralised) return true;
+  if (planner_reported_ < k) return false;
+  const auto step = steps_.find(k);
+  if (step == steps_.end()) return true;
+  const auto targets = step->second.targets.find(kPlannerParticipantName);
+  if (targets == step->second.targets.end()) return true;  // the planner skipped step k
+  for (const auto& f : targets->second.fused)
+    if (!observations_.count({f.robot_id, f.k})) return false;  // on its way (reliable)
+  return true;
+}
+
+void WorldNode::account_bearings() {
+  std::uint64_t received = 0, unfused = 0, unfused_samples = 0;
+  for (const auto& [key, obs] : observations_) {
+    received += obs.bearings.size();
+    if (key.second == 0 || recorded_.count(key) || obs.bearings.empty()) continue;
+    unfused += obs.bearings.size();
+    ++unfused_samples;
+  }
+  std::string dropped;
+  for (const auto& d : dropped_) dropped += (dropped.empty() ? "" : ", ") + d;
+  const std::string account = std::to_string(received) + " bearings reached the world, " +
+                              std::to_string(bearings_recorded_) + " fused (" + std::to_string(bearings_late_) +
+                              " late, at a later step), " + std::to_string(unfused) + " never fused (" +
+                              std::to_string(unfused_samples) + " samples); robots dropped: " +
+                              (dropped.empty() ? "none" : dropped);
+  if (unfused == 0) return options_.logger.info("bearings: " + account);
+  options_.logger.warn("bearings: " + account);
+  if (unfused > options_.unfused_tolerance)
+    failure_ = std::to_string(unfused) + " bearings were never fused (more than --allow-unfused " +
+               std::to_string(options_.unfused_tolerance) + ")";
+}
+
 void WorldNode::try_complete(Outbox& out) {
   // Lockstep: line k as soon as step k is complete, then clock(k+1). Real time: the clock
   // runs on its own (tick); lines are written in order as their steps complete.
@@ -167,7 +211,14 @@ void WorldNode::write_line(int k, Outbox& out) {
   const TargetsMsg* targets = fused_state(step, k);
   if (targets) last_targets_ = *targets;
   else options_.logger.warn("no fused state arrived for step " + std::to_string(k) + "; recording the previous one");
-  emit(make_line(k, step, targets), out);
+  const RecordLine line = make_line(k, step, targets);
+  if (targets)
+    for (const auto& f : targets->fused) recorded_.insert({f.robot_id, f.k});
+  for (const auto& o : line.observations) {
+    ++bearings_recorded_;
+    if (o.taken_at) ++bearings_late_;
+  }
+  emit(line, out);
 }
 
 const TargetsMsg* WorldNode::fused_state(const StepData& step, int k) const {
@@ -270,7 +321,8 @@ void WorldNode::emit(const RecordLine& line, Outbox& out) {
   if (options_.on_record) options_.on_record(line);
   if (line.k >= scenario_.steps) {
     out.send(ClockMsg{line.k + 1, true, live_});
-    finished_ = true;
+    account_bearings();
+    finished_ = failure_.empty();  // else the runner reports the failure (status())
   } else if (live_.empty()) {
     failure_ = "no live robot left at step " + std::to_string(line.k);
   }
@@ -292,8 +344,8 @@ void WorldNode::tick(Clock::time_point t, Outbox& out) {
     begin_step(0, out);
     return;
   }
-  if (steps_.count(written_ + 1) && t - steps_.at(written_ + 1).clock_sent >= options_.step_timeout &&
-      (!options_.realtime || written_ < 0)) {
+  // Real time too: past its grace a line waits only for the fused state (fused_state_settled).
+  if (steps_.count(written_ + 1) && t - steps_.at(written_ + 1).clock_sent >= options_.step_timeout) {
     failure_ = "timeout: " + missing();
     return;
   }
@@ -308,7 +360,7 @@ void WorldNode::tick(Clock::time_point t, Outbox& out) {
     // Lines: step j closes `grace` after clock(j+1) (for the last step, after its own end).
     while (!finished_ && failure_.empty() && written_ < k_) {
       const int j = written_ + 1;
-      if (!complete(j) && t < at(j + 1 + options_.grace)) break;
+      if (!complete(j) && (t < at(j + 1 + options_.grace) || !fused_state_settled(j))) break;
       write_line(j, out);
     }
   }

@@ -185,6 +185,59 @@ TEST(PlannerNode, RealTimeFusesLateObservationsAtTheNextStep) {
   EXPECT_EQ(node.rejected().total(), 0u);
 }
 
+TEST(PlannerNode, RealTimeJoinsAtTheNextClockAfterMissingOne) {
+  // The wedge seen under UDP loss: the planner missed clock(1) and then refused every step
+  // as out of order. Now it joins at clock(2), fusing step 1's samples with their own k.
+  const Scenario s = default_scenario();
+  FakeClock clock;
+  planner::PlannerOptions o;
+  o.realtime = true;
+  o.now = clock.fn();
+  planner::PlannerNode node(s, o);
+  Capture out;
+  node.handle(ClockMsg{0, false, {"r1", "r2"}}, out);
+  node.handle(observation(s, "r1", 0, s.robots[0].pose), out);
+  node.handle(observation(s, "r2", 0, s.robots[1].pose), out);
+  ASSERT_EQ(out.all<TargetsMsg>().size(), 1u);
+  out.clear();
+
+  // clock(1) never arrives; step 1's samples do, and one of step 2 before clock(2).
+  const ObservationsMsg r1_1 = observation(s, "r1", 1, {1.0, 0.0, 0.0});
+  const ObservationsMsg r2_1 = observation(s, "r2", 1, {1.0, 15.2, 0.3});
+  const ObservationsMsg r1_2 = observation(s, "r1", 2, {2.0, 0.0, 0.0});
+  const ObservationsMsg r2_2 = observation(s, "r2", 2, {1.9, 15.5, 0.6});
+  node.handle(r1_1, out);
+  node.handle(r2_1, out);
+  node.handle(r1_2, out);  // ahead of the planner's clock: it must wait, not be refused
+  EXPECT_TRUE(out.all<TargetsMsg>().empty());
+  node.handle(ClockMsg{2, false, {"r1", "r2"}}, out);
+  node.handle(r2_2, out);
+  ASSERT_EQ(out.all<TargetsMsg>().size(), 1u);
+  EXPECT_EQ(out.all<TargetsMsg>()[0].k, 2);
+  EXPECT_EQ(out.all<TargetsMsg>()[0].fused, (std::vector<FusedSample>{{"r1", 1}, {"r2", 1}, {"r1", 2}, {"r2", 2}}));
+  EXPECT_EQ(out.all<PlanMsg>().size(), 2u);
+  auto input = [&](const ObservationsMsg& m) {
+    const auto i = static_cast<std::size_t>(robot_index(s, m.robot_id));
+    return FusionInput{i, 0, m.pose, s.robots[i].sensor.bearing_sigma, m.bearings[0].bearing};
+  };
+  // Skipped step 1 holds the prior (fusing nothing changes nothing): what check replays.
+  const FusedState expected = fuse(initial_state(s), {input(r1_1), input(r2_1), input(r1_2), input(r2_2)}, 2);
+  EXPECT_EQ(node.state().k, 2);
+  EXPECT_EQ(node.state().targets[0].estimate, expected.targets[0].estimate);
+  EXPECT_EQ(node.state().targets[0].information, expected.targets[0].information);
+  EXPECT_EQ(node.rejected().total(), 0u);
+  out.clear();
+
+  // The world dropped r2 at step 3: its samples of step 3 on are never fused.
+  node.handle(ClockMsg{3, false, {"r1"}}, out);
+  node.handle(observation(s, "r2", 3, {2.0, 15.8, 0.6}), out);
+  node.handle(observation(s, "r1", 3, {3.0, 0.0, 0.0}), out);
+  ASSERT_EQ(out.all<TargetsMsg>().size(), 1u);
+  EXPECT_EQ(out.all<TargetsMsg>()[0].fused, (std::vector<FusedSample>{{"r1", 3}}));
+  EXPECT_EQ(node.rejected().total(), 1u);
+  EXPECT_EQ(node.rejected().count(RejectReason::unexpected_sender), 1u);
+}
+
 TEST(AgentNode, RealTimeKeepsToTheLastPlanWhenThePlanIsLate) {
   const Scenario s = default_scenario();
   FakeClock clock;

@@ -7,6 +7,11 @@
 #   Run.LockstepUnderLoss     a lockstep `vantage run` of the default scenario at 20 % UDP
 #       loss writes the same record as the in-process run (identity asserted, never time).
 #   Run.LockstepUnderLossDecentralised  the same, decentralised (every agent fuses).
+#   Run.RealTimeUnderLoss5 / Run.RealTimeUnderLoss20  a `vantage run --realtime` of the default
+#       scenario at 5 % / 20 % UDP loss completes, `vantage check --realtime` accepts it, and
+#       at least 99 % of the bearings the agents took are in the record, none never fused.
+#   Run.RealTimeAgentPaused  the same without loss, agent r2 paused 3 s (SIGSTOP, longer than
+#       its 1 s lease) then resumed: the world drops it, no bearing of r2 is recorded after.
 #
 # Included from tests/integration/CMakeLists.txt (after its `if(NOT TARGET vantage_dds)`
 # guard). Every run is inside its own namespace, so the DDS domain does not need to be unique.
@@ -29,7 +34,19 @@ add_test(NAME Run.LockstepUnderLossDecentralised
           ${PROJECT_SOURCE_DIR}/scenarios/default.yaml ${VANTAGE_LOSS_WORK}/Run.LockstepUnderLossDecentralised
           --mode decentralised)
 
+foreach(loss 5 20)
+  add_test(NAME Run.RealTimeUnderLoss${loss}
+    COMMAND ${VANTAGE_LOSS_DIR}/realtime_faults.sh $<TARGET_FILE_DIR:vantage> ${VANTAGE_LOSS_HARNESS} ${loss}
+            ${PROJECT_SOURCE_DIR}/scenarios/default.yaml ${VANTAGE_LOSS_WORK}/Run.RealTimeUnderLoss${loss})
+endforeach()
+add_test(NAME Run.RealTimeAgentPaused
+  COMMAND ${VANTAGE_LOSS_DIR}/realtime_faults.sh $<TARGET_FILE_DIR:vantage> ${VANTAGE_LOSS_HARNESS} 0
+          ${PROJECT_SOURCE_DIR}/scenarios/default.yaml ${VANTAGE_LOSS_WORK}/Run.RealTimeAgentPaused --stop r2 3)
+
 set_tests_properties(LossHarness.DropsUdpAndCleansUp PROPERTIES
   LABELS "integration;netns" TIMEOUT 60 SKIP_RETURN_CODE 77)
 set_tests_properties(Run.LockstepUnderLoss Run.LockstepUnderLossDecentralised PROPERTIES
   LABELS "integration;dds;netns" TIMEOUT 300 SKIP_RETURN_CODE 77)
+# Real time: 80 steps of 1 s each, paced by the wall clock (about 85 s a run).
+set_tests_properties(Run.RealTimeUnderLoss5 Run.RealTimeUnderLoss20 Run.RealTimeAgentPaused PROPERTIES
+  LABELS "integration;dds;netns;realtime" TIMEOUT 300 SKIP_RETURN_CODE 77)

@@ -3,6 +3,7 @@
 // (centralised) and one agent per robot as separate OS processes over DDS, labels their
 // output, forwards Ctrl-C, fails if any process fails, and prints the summary.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -20,6 +21,7 @@ struct RunFlags {
   std::optional<double> plan_budget;
   bool quiet = false;  ///< no per-step progress lines
   bool realtime = false;  ///< pace by the wall clock (passed to every process)
+  std::uint64_t allow_unfused = 0;  ///< bearings never fused that do not fail the run (world)
   LogLevel log_level = LogLevel::info;  ///< passed to every process
 };
 

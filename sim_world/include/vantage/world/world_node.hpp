@@ -38,6 +38,10 @@ struct WorldOptions {
   /// are missing is absent from the line, a turn rate that did not arrive is null).
   bool realtime = false;
   double grace = 0.5;
+  /// Bearings that reached the world but were never fused into any record line (real time:
+  /// late beyond the last step, or fused by nobody) fail the run at its end when there are
+  /// more than this many (`--allow-unfused N`; docs/protocol.md, real time).
+  std::uint64_t unfused_tolerance = 0;
   std::function<Node::Clock::time_point()> now = [] { return Node::Clock::now(); };
 };
 
@@ -83,6 +87,13 @@ class WorldNode final : public Node {
   /// Robots of the scenario that have not announced themselves, in scenario order.
   [[nodiscard]] std::vector<std::string> unannounced() const;
   [[nodiscard]] bool is_live(const std::string& id) const;
+  /// Real time, centralised: the planner has reported step k or a later one (it skips the
+  /// steps whose clock it missed) and the world has every sample its targets(k) names, so
+  /// line k can be recorded consistently with the lines after it.
+  [[nodiscard]] bool fused_state_settled(int k) const;
+  /// The account of the bearings at the end of the run (logged; a failure when bearings
+  /// that reached the world were never fused beyond `unfused_tolerance`).
+  void account_bearings();
   [[nodiscard]] Clock::time_point now() const { return options_.now(); }
 
   const Scenario& scenario_;
@@ -98,6 +109,11 @@ class WorldNode final : public Node {
   std::map<std::pair<std::string, int>, ObservationsMsg> observations_;  // (robot, k), all steps
   std::map<int, StepData> steps_;                                        // steps not yet written
   std::optional<TargetsMsg> last_targets_;
+  std::map<int, std::vector<std::string>> live_at_;        // clock(k)'s live robots, every step begun
+  int planner_reported_ = -1;                              // latest step of the planner's targets
+  std::set<std::pair<std::string, int>> recorded_;         // (robot, k) of the samples in the record
+  std::uint64_t bearings_recorded_ = 0, bearings_late_ = 0;  // late: recorded at a later line
+  std::vector<std::string> dropped_;                       // "r2 at step 29"
   bool finished_ = false;
   std::string failure_;
 };
