@@ -312,6 +312,42 @@ TEST(WorldNode, RealTimeWritesWhatArrivedByTheDeadline) {
   EXPECT_EQ(lines[1].plan->controls.size(), 1u);
 }
 
+TEST(WorldNode, RealTimeLineWaitsForThePlannersFusedState) {
+  // A line written before the planner's targets of its step would leave the next line's
+  // state with bearings the record never shows: the line waits for targets(k) or a later one.
+  const Scenario s = default_scenario();
+  FakeClock clock;
+  std::vector<RecordLine> lines;
+  world::WorldOptions o;
+  o.realtime = true;
+  o.now = clock.fn();
+  o.on_record = [&](const RecordLine& l) { lines.push_back(l); };
+  world::WorldNode node(s, o);
+  Capture out;
+  node.start(out);
+  node.handle(s.robots[0], out);
+  node.handle(s.robots[1], out);
+  const FusedState st = initial_state(s);
+  node.handle(ObservationsMsg{"r1", 0, s.robots[0].pose, {}}, out);
+  node.handle(ObservationsMsg{"r2", 0, s.robots[1].pose, {}}, out);
+  node.handle(TargetsMsg{"planner", 0, st.targets, {{"r1", 0}, {"r2", 0}}}, out);
+  for (const char* id : {"r1", "r2"}) {
+    node.handle(PlanMsg{id, 0, {0.0, 0.0, 0.0}, 1, 1.3, 7.0, 0.0}, out);
+    node.handle(DoneMsg{id, 0, 0.0, {}}, out);
+  }
+  ASSERT_EQ(lines.size(), 1u);
+  // Step 1: the planner missed clock(1) and reports only at step 2, with step 1's samples.
+  const ObservationsMsg r1_1{"r1", 1, {1, 0, 0}, {{"t1", 0.5}}};
+  node.handle(r1_1, out);
+  clock.advance(2.0 * s.step_duration);
+  node.tick(clock.t, out);
+  EXPECT_EQ(lines.size(), 1u) << "past its grace, line 1 still waits for the planner";
+  node.handle(TargetsMsg{"planner", 2, st.targets, {{"r1", 1}}}, out);
+  node.tick(clock.t, out);
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_TRUE(lines[1].observations.empty()) << "the planner skipped step 1: nothing fused there";
+}
+
 TEST(WorldNode, StartupTimeoutNamesTheRobotsThatNeverAnnounced) {
   const Scenario s = load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/tests/integration/scenarios/three-robots-short.yaml");
   FakeClock clock;
