@@ -69,20 +69,16 @@ void ObservationBuffer::add(const ObservationsMsg& msg, int current, RejectTally
   const std::pair<int, int> key{msg.k, r};
   if (fused_.count(key)) return tally.reject(who, RejectReason::duplicate_sample);
   if (!allow_late_ && msg.k < current) return tally.reject(who, RejectReason::stale_step);
-  if (const auto d = dropped_from_.find(r); d != dropped_from_.end() && msg.k >= d->second)
-    return tally.reject(who, {RejectReason::unexpected_sender, "robot dropped by the world from step " +
-                                                                   std::to_string(d->second)});
+  if (dropped_.count(r)) return tally.reject(who, {RejectReason::unexpected_sender, "robot dropped by the world"});
   if (!pending_.emplace(key, msg).second) return tally.reject(who, RejectReason::duplicate_sample);
 }
 
-void ObservationBuffer::follow_clock(int k, const std::vector<std::string>& live) {
+void ObservationBuffer::follow_clock(const std::vector<std::string>& live) {
   for (std::size_t i = 0; i < scenario_.robots.size(); ++i) {
     if (std::find(live.begin(), live.end(), scenario_.robots[i].id) != live.end()) continue;
     const int r = static_cast<int>(i);
-    const auto [it, inserted] = dropped_from_.emplace(r, k);
-    if (!inserted) it->second = std::min(it->second, k);
-    for (auto p = pending_.begin(); p != pending_.end();)
-      p = p->first.second == r && p->first.first >= it->second ? pending_.erase(p) : std::next(p);
+    if (!dropped_.insert(r).second) continue;
+    for (auto p = pending_.begin(); p != pending_.end();) p = p->first.second == r ? pending_.erase(p) : std::next(p);
   }
 }
 

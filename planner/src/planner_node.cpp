@@ -31,7 +31,7 @@ void PlannerNode::handle(const Event& event, Outbox& out) {
     if (options_.realtime && completed_ < k_) try_step(out, true);  // close the overtaken step
     k_ = clock->k;
     live_ = clock->live_robots;
-    observations_.follow_clock(k_, live_);  // robots the world dropped are fused no more
+    observations_.follow_clock(live_);  // robots the world dropped are fused no more
     clock_received_ = options_.now();
     try_step(out, false);
   } else if (const auto* obs = std::get_if<ObservationsMsg>(&event)) {

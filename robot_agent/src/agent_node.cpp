@@ -113,7 +113,7 @@ void AgentNode::try_begin_step(Outbox& out) {
   k_ = clock.k;
   clock_received_ = options_.now();
   live_ = clock.live_robots;
-  observations_.follow_clock(k_, live_);  // decentralised: robots the world dropped are fused no more
+  observations_.follow_clock(live_);  // decentralised: robots the world dropped are fused no more
   const std::string& own = body_.spec().id;
   if (std::find(live_.begin(), live_.end(), own) == live_.end()) {
     phase_ = Phase::done_step;  // the world does not count on this robot for step k

@@ -167,10 +167,14 @@ bool WorldNode::fused_state_settled(int k) const {
 }
 
 void WorldNode::account_bearings() {
-  std::uint64_t received = 0, unfused = 0, unfused_samples = 0;
+  std::uint64_t received = 0, unfused = 0, unfused_samples = 0, discarded = 0;
   for (const auto& [key, obs] : observations_) {
     received += obs.bearings.size();
     if (key.second == 0 || recorded_.count(key) || obs.bearings.empty()) continue;
+    if (!is_live(key.first)) {  // a dropped robot's: nobody fuses them once it is dropped
+      discarded += obs.bearings.size();
+      continue;
+    }
     unfused += obs.bearings.size();
     ++unfused_samples;
   }
@@ -179,8 +183,8 @@ void WorldNode::account_bearings() {
   const std::string account = std::to_string(received) + " bearings reached the world, " +
                               std::to_string(bearings_recorded_) + " fused (" + std::to_string(bearings_late_) +
                               " late, at a later step), " + std::to_string(unfused) + " never fused (" +
-                              std::to_string(unfused_samples) + " samples); robots dropped: " +
-                              (dropped.empty() ? "none" : dropped);
+                              std::to_string(unfused_samples) + " samples), " + std::to_string(discarded) +
+                              " of dropped robots not fused; robots dropped: " + (dropped.empty() ? "none" : dropped);
   if (unfused == 0) return options_.logger.info("bearings: " + account);
   options_.logger.warn("bearings: " + account);
   if (unfused > options_.unfused_tolerance)

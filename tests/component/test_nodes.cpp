@@ -8,6 +8,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 
 #include "vantage/agent/agent_node.hpp"
 #include "vantage/cli/check_command.hpp"
@@ -266,30 +267,41 @@ TEST(AgentNode, RealTimeKeepsToTheLastPlanWhenThePlanIsLate) {
   EXPECT_EQ(node.rejected().count(RejectReason::stale_step), 1u);
 }
 
+namespace {
+
+/// A real-time world of the default scenario past step 0 (lockstep: everything arrived),
+/// recording into `lines`; `out` then holds clock(0) and clock(1).
+std::unique_ptr<world::WorldNode> realtime_world_after_step0(const Scenario& s, FakeClock& clock,
+                                                             std::vector<RecordLine>& lines, Capture& out) {
+  world::WorldOptions o;
+  o.realtime = true;
+  o.now = clock.fn();
+  o.on_record = [&lines](const RecordLine& l) { lines.push_back(l); };
+  auto node = std::make_unique<world::WorldNode>(s, o);
+  node->start(out);
+  node->handle(s.robots[0], out);
+  node->handle(s.robots[1], out);
+  const FusedState st = initial_state(s);
+  node->handle(ObservationsMsg{"r1", 0, s.robots[0].pose, {}}, out);
+  node->handle(ObservationsMsg{"r2", 0, s.robots[1].pose, {}}, out);
+  node->handle(TargetsMsg{"planner", 0, st.targets, {{"r1", 0}, {"r2", 0}}}, out);
+  for (const char* id : {"r1", "r2"}) {
+    node->handle(PlanMsg{id, 0, {0.0, 0.0, 0.0}, 1, 1.3, 7.0, 0.0}, out);
+    node->handle(DoneMsg{id, 0, 0.0, {}}, out);
+  }
+  return node;
+}
+
+}  // namespace
+
 TEST(WorldNode, RealTimeWritesWhatArrivedByTheDeadline) {
   const Scenario s = default_scenario();
   FakeClock clock;
   std::vector<RecordLine> lines;
-  world::WorldOptions o;
-  o.realtime = true;
-  o.now = clock.fn();
-  o.on_record = [&](const RecordLine& l) { lines.push_back(l); };
-  world::WorldNode node(s, o);
   Capture out;
-  node.start(out);
-  node.handle(s.robots[0], out);
-  node.handle(s.robots[1], out);
-  ASSERT_EQ(out.all<ClockMsg>().size(), 1u);
-  // Step 0 (lockstep): everything arrives.
-  FusedState st = initial_state(s);
-  TargetsMsg t0{"planner", 0, st.targets, {{"r1", 0}, {"r2", 0}}};
-  node.handle(ObservationsMsg{"r1", 0, s.robots[0].pose, {}}, out);
-  node.handle(ObservationsMsg{"r2", 0, s.robots[1].pose, {}}, out);
-  node.handle(t0, out);
-  for (const char* id : {"r1", "r2"}) {
-    node.handle(PlanMsg{id, 0, {0.0, 0.0, 0.0}, 1, 1.3, 7.0, 0.0}, out);
-    node.handle(DoneMsg{id, 0, 0.0, {}}, out);
-  }
+  const auto world = realtime_world_after_step0(s, clock, lines, out);
+  world::WorldNode& node = *world;
+  const FusedState st = initial_state(s);
   ASSERT_EQ(lines.size(), 1u);
   ASSERT_EQ(out.all<ClockMsg>().size(), 2u) << "clock(1) follows line 0 at once";
   // Step 1: r2 never reports; its line is written grace after clock(2).
@@ -318,23 +330,10 @@ TEST(WorldNode, RealTimeLineWaitsForThePlannersFusedState) {
   const Scenario s = default_scenario();
   FakeClock clock;
   std::vector<RecordLine> lines;
-  world::WorldOptions o;
-  o.realtime = true;
-  o.now = clock.fn();
-  o.on_record = [&](const RecordLine& l) { lines.push_back(l); };
-  world::WorldNode node(s, o);
   Capture out;
-  node.start(out);
-  node.handle(s.robots[0], out);
-  node.handle(s.robots[1], out);
+  const auto world = realtime_world_after_step0(s, clock, lines, out);
+  world::WorldNode& node = *world;
   const FusedState st = initial_state(s);
-  node.handle(ObservationsMsg{"r1", 0, s.robots[0].pose, {}}, out);
-  node.handle(ObservationsMsg{"r2", 0, s.robots[1].pose, {}}, out);
-  node.handle(TargetsMsg{"planner", 0, st.targets, {{"r1", 0}, {"r2", 0}}}, out);
-  for (const char* id : {"r1", "r2"}) {
-    node.handle(PlanMsg{id, 0, {0.0, 0.0, 0.0}, 1, 1.3, 7.0, 0.0}, out);
-    node.handle(DoneMsg{id, 0, 0.0, {}}, out);
-  }
   ASSERT_EQ(lines.size(), 1u);
   // Step 1: the planner missed clock(1) and reports only at step 2, with step 1's samples.
   const ObservationsMsg r1_1{"r1", 1, {1, 0, 0}, {{"t1", 0.5}}};

@@ -51,10 +51,10 @@ class ObservationBuffer {
   /// `current` is the step the node's clock is at (-1 before clock(0)).
   void add(const ObservationsMsg& msg, int current, RejectTally& tally);
   /// clock(k) names the robots `live` in step k. The world is the authority on liveness and
-  /// never takes a dropped robot back (docs/protocol.md), so the samples of a robot it does
-  /// not name, of step k and later, pending or still to come, are never fused; its earlier
-  /// ones still are (late bearings of a live robot).
-  void follow_clock(int k, const std::vector<std::string>& live);
+  /// never takes a dropped robot back (docs/protocol.md), so no sample of a robot it does
+  /// not name, pending or still to come, is fused any more: what a robot sends after it
+  /// was dropped (e.g. resumed after a pause) is stale, whatever step it is of.
+  void follow_clock(const std::vector<std::string>& live);
   /// Every robot of `live` has its sample of step k here.
   [[nodiscard]] bool complete(int k, const std::vector<std::string>& live) const;
   /// The samples to fuse at step k, in (step, scenario robot order): step k's, and with
@@ -66,7 +66,7 @@ class ObservationBuffer {
   bool allow_late_;
   std::map<std::pair<int, int>, ObservationsMsg> pending_;  // (k, robot index)
   std::set<std::pair<int, int>> fused_;
-  std::map<int, int> dropped_from_;  // robot index -> first step it is not live
+  std::set<int> dropped_;  // robot indices the world dropped
 };
 
 }  // namespace vantage
