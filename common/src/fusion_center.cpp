@@ -61,14 +61,18 @@ void ObservationBuffer::add(const ObservationsMsg& msg, int current, RejectTally
   const std::string who = "observations of '" + msg.robot_id + "' at k=" + std::to_string(msg.k);
   const int r = robot_index(scenario_, msg.robot_id);
   if (r < 0) return tally.reject(who, RejectReason::unknown_id);
+  const std::pair<int, int> key{msg.k, r};
+  if (current < 0 && msg.k >= 0 && msg.k <= scenario_.steps) {  // gated when the first clock comes
+    if (!early_.emplace(key, msg).second) return tally.reject(who, RejectReason::duplicate_sample);
+    return;
+  }
   // Lockstep: nothing beyond the next step. Real time: a node that missed clocks may receive
   // samples of any later step of the mission before the clock that brings it there; they
   // wait here for their step (rejecting them would lose those bearings for good).
   const int latest = allow_late_ ? scenario_.steps : current + 1;
   if (msg.k < 0 || msg.k > latest) return tally.reject(who, RejectReason::future_step);
-  const std::pair<int, int> key{msg.k, r};
   if (fused_.count(key)) return tally.reject(who, RejectReason::duplicate_sample);
-  if (!allow_late_ && msg.k < current) return tally.reject(who, RejectReason::stale_step);
+  if (!allow_late_ && msg.k <= taken_through_) return tally.reject(who, RejectReason::stale_step);
   if (dropped_.count(r)) return tally.reject(who, {RejectReason::unexpected_sender, "robot dropped by the world"});
   if (!pending_.emplace(key, msg).second) return tally.reject(who, RejectReason::duplicate_sample);
 }
@@ -80,6 +84,12 @@ void ObservationBuffer::follow_clock(const std::vector<std::string>& live) {
     if (!dropped_.insert(r).second) continue;
     for (auto p = pending_.begin(); p != pending_.end();) p = p->first.second == r ? pending_.erase(p) : std::next(p);
   }
+}
+
+void ObservationBuffer::release(int current, RejectTally& tally) {
+  std::map<std::pair<int, int>, ObservationsMsg> early;
+  early.swap(early_);
+  for (const auto& [key, msg] : early) add(msg, current, tally);
 }
 
 bool ObservationBuffer::complete(int k, const std::vector<std::string>& live) const {
@@ -102,11 +112,126 @@ std::vector<ObservationsMsg> ObservationBuffer::take(int k) {
     out.push_back(std::move(it->second));
     it = pending_.erase(it);
   }
+  taken_through_ = std::max(taken_through_, k);
+  return out;
+}
+
+bool ObservationBuffer::has(const std::vector<FusedSample>& listed) const {
+  for (const FusedSample& f : listed) {
+    const std::pair<int, int> key{f.k, robot_index(scenario_, f.robot_id)};
+    if (!pending_.count(key) && !fused_.count(key)) return false;
+  }
+  return true;
+}
+
+std::vector<ObservationsMsg> ObservationBuffer::take(const std::vector<FusedSample>& listed) {
+  std::set<std::pair<int, int>> keys;
+  for (const FusedSample& f : listed) keys.insert({f.k, robot_index(scenario_, f.robot_id)});
+  std::vector<ObservationsMsg> out;
+  for (const auto& key : keys) {  // (step, scenario robot order)
+    const auto it = pending_.find(key);
+    if (it == pending_.end()) continue;
+    fused_.insert(key);
+    taken_through_ = std::max(taken_through_, key.first);
+    out.push_back(std::move(it->second));
+    pending_.erase(it);
+  }
   return out;
 }
 
 TargetsMsg FusionCenter::targets_msg(const std::string& source) const {
   return {source, state_.k, state_.targets, {}};
+}
+
+StepFusion::StepFusion(const Scenario& scenario, bool realtime)
+    : scenario_(scenario), realtime_(realtime), fusion_(scenario), buffer_(scenario, realtime) {}
+
+void StepFusion::open(int k, std::vector<std::string> live, bool tag, RejectTally& tally, bool follows) {
+  if (k <= newest_) return;
+  const bool first = newest_ < 0;
+  for (int j = newest_ + 1; j < k; ++j) {
+    // Real time, a clock missed while following the run: like the world's record line of a
+    // step without a fused state, the step is fused empty (its state is the previous one)
+    // and its samples late, at the next step (docs/protocol.md, real time); a shadow still
+    // takes the planner's list of it.
+    if (realtime_ && !first) open_[j] = OpenStep{{}, tag, false, follows ? Rule::follow : Rule::empty, std::nullopt};
+    else open_[j] = OpenStep{{}, false, true, Rule::own, std::nullopt};
+  }
+  // A lost robot never comes back: a clock sent before its loss was known still names it.
+  std::erase_if(live, [&](const std::string& id) { return dropped_.count(id) != 0; });
+  // Nor does one the clock no longer names: no sample of it is fused any more. A node joining
+  // a run in progress still rebuilds the history of robots dropped before it joined.
+  if (first) {
+    for (const auto& robot : scenario_.robots)
+      if (std::find(live.begin(), live.end(), robot.id) == live.end()) absent_at_join_.push_back(robot.id);
+  } else {
+    std::vector<std::string> kept = live;
+    kept.insert(kept.end(), absent_at_join_.begin(), absent_at_join_.end());
+    buffer_.follow_clock(kept);
+  }
+  open_[k] = OpenStep{std::move(live), tag, false, follows ? Rule::follow : Rule::own, std::nullopt};
+  newest_ = k;
+  if (first) buffer_.release(k, tally);
+}
+
+void StepFusion::retag(int k, bool tag) {
+  if (const auto it = open_.find(k); it != open_.end()) it->second.tag = tag;
+}
+
+void StepFusion::follow(int k, const std::vector<FusedSample>& fused) {
+  if (const auto it = open_.find(k); it != open_.end() && it->second.rule == Rule::follow && !it->second.listed)
+    it->second.listed = fused;
+}
+
+void StepFusion::stop_following(int k) {
+  for (auto& [j, step] : open_) {
+    if (j > k) break;
+    if (step.rule != Rule::follow || step.listed) continue;
+    step.rule = realtime_ && j < k ? Rule::empty : Rule::own;
+  }
+}
+
+void StepFusion::add(const ObservationsMsg& msg, RejectTally& tally) { buffer_.add(msg, newest_, tally); }
+
+void StepFusion::drop(const std::string& robot_id) {
+  dropped_.insert(robot_id);
+  for (auto& [k, step] : open_) std::erase(step.live, robot_id);
+}
+
+std::optional<FusedStep> StepFusion::fuse_next(RejectTally& tally, int deadline_through) {
+  if (open_.empty()) return std::nullopt;
+  const auto front = open_.begin();
+  const OpenStep& open = front->second;
+  bool ready = true;
+  if (open.rule == Rule::follow) {  // no deadline: the planner's list arrives after its fusion
+    ready = open.listed && buffer_.has(*open.listed);
+  } else if (open.rule == Rule::own) {
+    // A history step waits for the first step after it that waits for robots.
+    auto waiting = front;
+    while (waiting != open_.end() && waiting->second.history) ++waiting;
+    ready = front->first <= deadline_through ||
+            (waiting != open_.end() && buffer_.complete(waiting->first, waiting->second.live));
+  }
+  if (!ready) return std::nullopt;
+  FusedStep step;
+  step.k = front->first;
+  step.history = open.history;
+  step.tag = open.tag;
+  step.live = open.live;
+  switch (open.rule) {
+    case Rule::own: step.samples = buffer_.take(step.k); break;
+    case Rule::follow: step.samples = buffer_.take(*open.listed); break;
+    case Rule::empty: break;
+  }
+  open_.erase(front);
+  step.fused = fusion_.fuse_step(step.k, step.samples, tally, realtime_);
+  return step;
+}
+
+TargetsMsg StepFusion::targets_msg(const std::string& source, const FusedStep& step) const {
+  TargetsMsg targets = fusion_.targets_msg(source);
+  targets.fused = step.fused;
+  return targets;
 }
 
 }  // namespace vantage

@@ -14,6 +14,7 @@
 #include "vantage/core/ellipse.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -27,6 +28,7 @@
 
 #include "vantage/core/filter.hpp"
 #include "vantage/core/sym2.hpp"
+#include "vantage/core/output_error.hpp"
 
 namespace vantage {
 
@@ -612,11 +614,14 @@ std::string render_svg_plot(const Scenario& scenario, const std::vector<RecordLi
 void write_svg_plot(const Scenario& scenario, const std::vector<RecordLine>& record,
                     const std::string& path) {
   const std::string text = render_svg_plot(scenario, record);
+  errno = 0;
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error(path + ": cannot open for writing the plot");
+  if (!out) throw OutputError(path, OutputError::last_system_error("cannot open it"));
   out << text << '\n';
   out.flush();
-  if (!out) throw std::runtime_error(path + ": write failed");
+  if (!out) throw OutputError(path, OutputError::last_system_error("the write failed"));
+  out.close();
+  if (!out) throw OutputError(path, OutputError::last_system_error("closing it failed"));
 }
 
 }  // namespace vantage

@@ -10,6 +10,15 @@ const char* to_string(PlanningMethod method) {
   return method == PlanningMethod::eets ? "eets" : "eets+sqp";
 }
 
+const char* to_string(PlanSource source) {
+  switch (source) {
+    case PlanSource::planner: return "planner";
+    case PlanSource::agent: return "agent";
+    case PlanSource::held: return "held";
+  }
+  return "unknown";
+}
+
 bool parse_mode(const std::string& text, PlanningMode& out) {
   if (text == "centralised") { out = PlanningMode::centralised; return true; }
   if (text == "decentralised") { out = PlanningMode::decentralised; return true; }
@@ -19,6 +28,16 @@ bool parse_mode(const std::string& text, PlanningMode& out) {
 bool parse_method(const std::string& text, PlanningMethod& out) {
   if (text == "eets") { out = PlanningMethod::eets; return true; }
   if (text == "eets+sqp") { out = PlanningMethod::eets_sqp; return true; }
+  return false;
+}
+
+bool parse_plan_source(const std::string& text, PlanSource& out) {
+  for (PlanSource s : {PlanSource::planner, PlanSource::agent, PlanSource::held}) {
+    if (text == to_string(s)) {
+      out = s;
+      return true;
+    }
+  }
   return false;
 }
 

@@ -213,9 +213,14 @@ TEST(PlannerNode, RealTimeJoinsAtTheNextClockAfterMissingOne) {
   EXPECT_TRUE(out.all<TargetsMsg>().empty());
   node.handle(ClockMsg{2, false, {"r1", "r2"}}, out);
   node.handle(r2_2, out);
-  ASSERT_EQ(out.all<TargetsMsg>().size(), 1u);
-  EXPECT_EQ(out.all<TargetsMsg>()[0].k, 2);
-  EXPECT_EQ(out.all<TargetsMsg>()[0].fused, (std::vector<FusedSample>{{"r1", 1}, {"r2", 1}, {"r1", 2}, {"r2", 2}}));
+  // Step 1 is fused empty (its state is step 0's; the list tells the agents' shadows so),
+  // step 2 with step 1's samples late.
+  ASSERT_EQ(out.all<TargetsMsg>().size(), 2u);
+  EXPECT_EQ(out.all<TargetsMsg>()[0].k, 1);
+  EXPECT_TRUE(out.all<TargetsMsg>()[0].fused.empty());
+  EXPECT_EQ(out.all<TargetsMsg>()[0].targets[0].estimate, initial_state(s).targets[0].estimate);
+  EXPECT_EQ(out.all<TargetsMsg>()[1].k, 2);
+  EXPECT_EQ(out.all<TargetsMsg>()[1].fused, (std::vector<FusedSample>{{"r1", 1}, {"r2", 1}, {"r1", 2}, {"r2", 2}}));
   EXPECT_EQ(out.all<PlanMsg>().size(), 2u);
   auto input = [&](const ObservationsMsg& m) {
     const auto i = static_cast<std::size_t>(robot_index(s, m.robot_id));
@@ -287,7 +292,7 @@ std::unique_ptr<world::WorldNode> realtime_world_after_step0(const Scenario& s, 
   node->handle(TargetsMsg{"planner", 0, st.targets, {{"r1", 0}, {"r2", 0}}}, out);
   for (const char* id : {"r1", "r2"}) {
     node->handle(PlanMsg{id, 0, {0.0, 0.0, 0.0}, 1, 1.3, 7.0, 0.0}, out);
-    node->handle(DoneMsg{id, 0, 0.0, {}}, out);
+    node->handle(DoneMsg{id, 0, 0.0, {}, PlanSource::planner, {0.0, 0.0, 0.0}}, out);
   }
   return node;
 }

@@ -29,8 +29,11 @@
 // test's long mission is interrupted after seconds). check_burst() verifies this at start.
 // Spoofing valid data is not what these tests are about.
 //
-//   vantage_test_injector --domain D [--duration SECONDS] [--period-ms MS] [--name NAME]
-//                         [--samples normal|long-keys|all]      (default: all)
+//   vantage_test_injector --domain D [--run-id ID] [--duration SECONDS] [--period-ms MS]
+//                         [--name NAME] [--samples normal|long-keys|all]      (default: all)
+//
+// --run-id: write in that run's partition (vantage/core/run_id.hpp), as the run's own
+// processes do; without it, in the default partition, which no Vantage process uses.
 //
 // Prints "injector: N samples written" on stdout at the end; exit 0, 1 on DDS errors,
 // 2 on bad arguments.
@@ -55,6 +58,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -62,6 +66,7 @@
 #include "vantage/dds/convert.hpp"
 #include "vantage/dds/qos.hpp"
 #include "vantage/core/messages.hpp"
+#include "vantage/core/run_id.hpp"
 #include "vantage/core/validate.hpp"
 
 namespace {
@@ -84,12 +89,13 @@ struct Args {
   double duration = 60.0;
   int period_ms = 200;
   std::string name = "injector";
+  std::string run_id;
   std::string samples = "all";
 };
 
 [[noreturn]] void usage(const std::string& problem) {
   std::cerr << "vantage_test_injector: " << problem << "\n"
-            << "usage: vantage_test_injector --domain D [--duration SECONDS] [--period-ms MS] "
+            << "usage: vantage_test_injector --domain D [--run-id ID] [--duration SECONDS] [--period-ms MS] "
                "[--name NAME] [--samples normal|long-keys|all]\n";
   std::exit(2);
 }
@@ -107,6 +113,7 @@ Args parse(int argc, char** argv) {
       else if (flag == "--duration") a.duration = std::stod(value());
       else if (flag == "--period-ms") a.period_ms = std::stoi(value());
       else if (flag == "--name") a.name = value();
+      else if (flag == "--run-id") a.run_id = value();
       else if (flag == "--samples") a.samples = value();
       else if (flag == "--help" || flag == "-h") usage("help");
       else usage("unknown flag '" + flag + "'");
@@ -119,6 +126,8 @@ Args parse(int argc, char** argv) {
   if (!(a.duration > 0.0)) usage("--duration: must be > 0");
   if (a.period_ms < 1) usage("--period-ms: must be >= 1");
   if (a.name.empty()) usage("--name: must not be empty");
+  if (!a.run_id.empty())
+    if (const std::string problem = vantage::run_id_problem(a.run_id); !problem.empty()) usage("--run-id: " + problem);
   if (a.samples != "normal" && a.samples != "long-keys" && a.samples != "all")
     usage("--samples: normal, long-keys or all");
   return a;
@@ -150,6 +159,7 @@ vantage_msgs::Plan plan(const std::string& robot, int k, std::vector<double> ome
   s.objective(objective);
   s.tiebreak(0.0);
   s.seconds(0.001);
+  s.source(vantage_msgs::PLAN_SOURCE_PLANNER);
   return s;
 }
 
@@ -161,7 +171,20 @@ vantage_msgs::Done done(const std::string& robot, int k, double omega, double x,
   s.pose().x(x);
   s.pose().y(y);
   s.pose().phi(phi);
+  s.plan_source(vantage_msgs::PLAN_SOURCE_PLANNER);
+  s.controls({omega, 0.0, 0.0});
   return s;
+}
+
+/// `sample` with its plan source set to `source` (any wire value, valid or not).
+template <class Sample>
+Sample from_source(Sample sample, std::uint32_t source) {
+  if constexpr (std::is_same_v<Sample, vantage_msgs::Plan>) {
+    sample.source(static_cast<vantage_msgs::PlanSource>(source));
+  } else {
+    sample.plan_source(static_cast<vantage_msgs::PlanSource>(source));
+  }
+  return sample;
 }
 
 /// The bad samples of one burst, per topic. Every one is either invalid on its own or of
@@ -210,6 +233,8 @@ Burst make_burst(SampleSet set) {
         plan("r1", kFutureStep, {0.6, 0.6, 0.6}),                             // future step
         plan(long_id, 1, {0.0, 0.0, 0.0}),                                    // oversized id
         plan("r2", -1, {0.0, 0.0, 0.0}),                                      // negative step
+        from_source(plan("r1", 1, {0.0, 0.0, 0.0}), 2),                       // a "held" plan sample
+        from_source(plan("r2", 1, {0.0, 0.0, 0.0}), 7),                       // unknown plan source
     };
     b.dones = {
         done("r1", 1, kNaN, 1.0, 0.0, 0.0),                                   // NaN omega
@@ -217,7 +242,14 @@ Burst make_burst(SampleSet set) {
         done("intruder", 1, 0.0, 1.0, 0.0, 0.0),                              // unknown robot
         done("r1", kFutureStep, 0.0, 1.0, 0.0, 0.0),                          // future step
         done(long_id, 1, 0.0, 1.0, 0.0, 0.0),                                 // oversized id
+        from_source(done("r2", 1, 0.0, 1.0, 15.0, 0.0), 9),                   // unknown plan source
     };
+    vantage_msgs::Done other_control = done("r1", 1, 0.3, 1.0, 0.0, 0.0);
+    other_control.controls({0.0, 0.3, 0.3});                                     // omega is not controls[0]
+    vantage_msgs::Done no_controls = done("r2", 1, 0.0, 1.0, 15.0, 0.0);
+    no_controls.controls({});                                                    // empty controls
+    b.dones.push_back(std::move(other_control));
+    b.dones.push_back(std::move(no_controls));
     std::vector<std::pair<std::string, double>> many;
     for (std::size_t i = 0; i <= vantage::kMaxSequenceLength; ++i) many.emplace_back("t1", 0.0);
     b.oversize = observation("r1", 1, 1.0, 2.0, 0.5, std::move(many));     // kMaxSequenceLength + 1
@@ -331,7 +363,10 @@ Writers open(const Args& args) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   w.participant = factory->create_participant(args.domain, qos);
   if (w.participant == nullptr) throw std::runtime_error("cannot create the participant");
-  fdds::Publisher* publisher = w.participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);  // default partition
+  fdds::PublisherQos publisher_qos = fdds::PUBLISHER_QOS_DEFAULT;
+  const std::string partition = args.run_id.empty() ? std::string() : vantage::run_partition(args.run_id);
+  if (!partition.empty()) publisher_qos.partition().push_back(partition.c_str());
+  fdds::Publisher* publisher = w.participant->create_publisher(publisher_qos);
   if (publisher == nullptr) throw std::runtime_error("cannot create the publisher");
   w.observations = make_writer(*w.participant, *publisher, Topic::observations);
   w.plan = make_writer(*w.participant, *publisher, Topic::plan);

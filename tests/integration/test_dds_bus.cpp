@@ -12,9 +12,13 @@
 
 #include <gtest/gtest.h>
 #include <spawn.h>
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <chrono>
 #include <cmath>
@@ -40,6 +44,7 @@
 #include <vector>
 
 #include "sample_messages.hpp"
+#include "vantage/cli/domain_lock.hpp"
 #include "vantage/dds/bus.hpp"
 #include "vantage/dds/convert.hpp"
 #include "vantage/dds/fastdds_log.hpp"
@@ -139,6 +144,7 @@ void expect_same(const PlanMsg& a, const PlanMsg& b) {
   EXPECT_BITS(a.objective, b.objective);
   EXPECT_BITS(a.tiebreak, b.tiebreak);
   EXPECT_BITS(a.seconds, b.seconds);
+  EXPECT_EQ(a.source, b.source);
 }
 
 void expect_same(const TargetsMsg& a, const TargetsMsg& b) {
@@ -161,6 +167,7 @@ void expect_same(const ClockMsg& a, const ClockMsg& b) {
   EXPECT_EQ(a.k, b.k);
   EXPECT_EQ(a.finished, b.finished);
   EXPECT_EQ(a.live_robots, b.live_robots);
+  EXPECT_EQ(a.planner_plans, b.planner_plans);
 }
 
 void expect_same(const TruthMsg& a, const TruthMsg& b) {
@@ -174,6 +181,9 @@ void expect_same(const DoneMsg& a, const DoneMsg& b) {
   EXPECT_EQ(a.k, b.k);
   EXPECT_BITS(a.omega, b.omega);
   expect_same(a.pose, b.pose);
+  EXPECT_EQ(a.plan_source, b.plan_source);
+  ASSERT_EQ(a.controls.size(), b.controls.size());
+  for (std::size_t i = 0; i < a.controls.size(); ++i) EXPECT_BITS(a.controls[i], b.controls[i]);
 }
 
 /// The next message event, skipping PeerLost (foreign participants come and go).
@@ -297,6 +307,18 @@ TEST(Convert, IdlFieldsCarryTheCoreValues) {
 
   const vantage_msgs::Clock clock = to_idl(sample_clock());
   EXPECT_EQ(clock.live_robots(), (std::vector<std::string>{"r1", "r2"}));
+  EXPECT_FALSE(clock.planner_plans());
+
+  // The plan sources keep their wire values (docs/protocol.md): other implementations
+  // compare the enumerators.
+  EXPECT_EQ(to_idl(sample_plan()).source(), vantage_msgs::PLAN_SOURCE_AGENT);
+  const vantage_msgs::Done done = to_idl(sample_done());
+  EXPECT_EQ(done.plan_source(), vantage_msgs::PLAN_SOURCE_HELD);
+  ASSERT_EQ(done.controls().size(), 3U);
+  EXPECT_BITS(done.controls()[1], -0.0);
+  PlanMsg planner_plan = sample_plan();
+  planner_plan.source = PlanSource::planner;
+  EXPECT_EQ(to_idl(planner_plan).source(), vantage_msgs::PLAN_SOURCE_PLANNER);
 
   const vantage_msgs::RobotDescription robot = to_idl(sample_robot());
   EXPECT_BITS(robot.sensor().bearing_sigma(), 0.05);
@@ -430,10 +452,18 @@ TEST(Profiles, TopicQosComesFromTheProfiles) {
     // Every topic is transient-local: a sample written before a reader matched (a late
     // process, discovery still running) must still reach it, or lockstep would stall.
     EXPECT_EQ(w.durability().kind, fdds::TRANSIENT_LOCAL_DURABILITY_QOS) << to_string(topic);
-    if (topic == Topic::observations || topic == Topic::done || topic == Topic::plan) {
+    if (topic == Topic::done || topic == Topic::plan) {
       EXPECT_EQ(w.history().kind, fdds::KEEP_LAST_HISTORY_QOS) << to_string(topic);
       EXPECT_EQ(w.history().depth, 64) << to_string(topic);
       EXPECT_EQ(r.history().depth, 64) << to_string(topic);
+    }
+    // The whole mission's observations stay available to a planner restarted mid-run
+    // (docs/protocol.md, "Planner failover"), up to 100000 steps per robot.
+    if (topic == Topic::observations) {
+      EXPECT_EQ(w.history().kind, fdds::KEEP_ALL_HISTORY_QOS);
+      EXPECT_EQ(r.history().kind, fdds::KEEP_ALL_HISTORY_QOS);
+      EXPECT_EQ(w.resource_limits().max_samples_per_instance, 100000);
+      EXPECT_EQ(r.resource_limits().max_samples_per_instance, 100000);
     }
   }
   EXPECT_EQ(participant->delete_contained_entities(), ReturnCode::RETCODE_OK);
@@ -766,6 +796,118 @@ TEST(BusTest, PeerLostWhenTheOtherProcessIsKilled) {
   ASSERT_TRUE(took) << "no PeerLost for the killed process";
   std::cout << "PeerLost after SIGKILL: " << took->count() << " ms\n";
   EXPECT_LT(took->count(), 3000) << "the 1 s lease should drop it in about 1 s";
+}
+
+// ------------------------------------------------------------------------- run ids
+
+/// Options of a Bus of run `run` (a run id unique to this test process), named `name`.
+BusOptions run_bus(int index, const std::string& run, const std::string& name) {
+  BusOptions options;
+  options.domain = domain_for(index);
+  options.participant_name = name;
+  options.run_id = "t" + std::to_string(::getpid()) + "-" + run;
+  return options;
+}
+
+TEST(BusRunId, SamplesAndPeersStayWithinTheRun) {
+  Bus world(run_bus(9, "x", "world"));
+  Bus agent(run_bus(9, "x", "agent/r1"));
+  Bus other(run_bus(9, "y", "agent/r1"));
+  EXPECT_EQ(world.participant_name(), "world@t" + std::to_string(::getpid()) + "-x");
+  for (Bus* bus : {&agent, &other}) bus->subscribe(Topic::clock);
+  ASSERT_TRUE(world.wait_for_peer("agent/r1", 10s));
+  world.publish(ClockMsg{3, false, {"r1"}});
+  const auto got = next_message(agent, 10s);
+  ASSERT_TRUE(got && std::holds_alternative<ClockMsg>(*got)) << "the run's own agent gets the clock";
+  EXPECT_EQ(std::get<ClockMsg>(*got).k, 3);
+  // The other run's agent gets nothing (the clock is transient-local: it would get it
+  // whenever it matched) and matches nothing: the partitions differ.
+  EXPECT_FALSE(next_message(other, 1s)) << "a clock crossed into another run";
+  EXPECT_EQ(other.matched_writers(Topic::clock), 0U);
+  EXPECT_EQ(world.peers(), std::vector<std::string>{"agent/r1"}) << "one agent/r1 of our run, by its name alone";
+  EXPECT_FALSE(other.has_peer("world"));
+}
+
+/// Polls `done` every 10 ms up to `timeout`.
+template <class Done>
+bool eventually(Done done, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(10ms);
+  }
+  return true;
+}
+
+TEST(BusRunId, PeerLostOnlyForTheRunAndForTheLastOfAName) {
+  Bus watcher(run_bus(10, "x", "agent/r1"));
+  BusOptions everyone_options = run_bus(10, "x", "everyone");
+  everyone_options.run_id.clear();  // no run: sees every participant by its announced name
+  Bus everyone(everyone_options);
+  auto foreign = std::make_unique<Bus>(run_bus(10, "y", "world"));
+  auto second_world = std::make_unique<Bus>(run_bus(10, "x", "world"));
+  auto world = std::make_unique<Bus>(run_bus(10, "x", "world"));
+  auto marker = std::make_unique<Bus>(run_bus(10, "x", "marker"));
+  const std::string foreign_name = foreign->participant_name();
+  ASSERT_TRUE(watcher.wait_for_peer("marker", 10s));
+  ASSERT_TRUE(watcher.wait_for_peers(3, 10s)) << "world, world, marker";
+  ASSERT_TRUE(everyone.wait_for_peer(foreign_name, 10s));
+  auto worlds = [&] {
+    const auto peers = watcher.peers();
+    return std::count(peers.begin(), peers.end(), "world");
+  };
+  EXPECT_EQ(worlds(), 2);
+  // Gone in this order, each noticed before the next goes: the other run's world, one of
+  // the two worlds of ours, the marker. The first PeerLost the watcher gets must be the
+  // marker's: neither of the two before it is the loss of its world.
+  foreign.reset();
+  ASSERT_TRUE(eventually([&] { return !everyone.has_peer(foreign_name); }, 10s));
+  second_world.reset();
+  ASSERT_TRUE(eventually([&] { return worlds() == 1; }, 10s));
+  marker.reset();
+  Event event;
+  ASSERT_TRUE(watcher.wait(event, 5s)) << "no PeerLost at all";
+  ASSERT_TRUE(std::holds_alternative<PeerLost>(event));
+  EXPECT_EQ(std::get<PeerLost>(event).participant_name, "marker");
+  EXPECT_TRUE(watcher.has_peer("world")) << "one world of the run is still there";
+  world.reset();
+  ASSERT_TRUE(wait_for_peer_lost(watcher, "world", 5s)) << "no PeerLost for the last world of the run";
+}
+
+TEST(BusRunId, ABadRunIdIsRefused) {
+  BusOptions options = run_bus(11, "x", "world");
+  options.run_id = "a@b";
+  EXPECT_THROW(Bus bus(options), std::runtime_error);
+}
+
+/// Whether this process can bind UDP 127.0.0.1:port (without SO_REUSEADDR).
+bool bindable(int port) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  if (fd < 0) return false;
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(static_cast<std::uint16_t>(port));
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  const bool ok = ::bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0;
+  ::close(fd);
+  return ok;
+}
+
+TEST(BusPorts, AParticipantBindsThePortsTheLauncherProbes) {
+  const int domain = domain_for(11);
+  if (vantage::cli::domain_in_use(domain)) GTEST_SKIP() << "domain " << domain << " is in use on this machine";
+  {
+    Bus bus(run_bus(11, "ports", "world"));
+    EXPECT_TRUE(vantage::cli::domain_in_use(domain));
+    // Its participant id is this process's count of participants so far (each process of a
+    // run has one, so 0 there); whichever it is, both of its ports follow the RTPS mapping.
+    int id = -1;
+    for (int p = 0; p < vantage::cli::kParticipantIdsPerDomain && id < 0; ++p)
+      if (!bindable(vantage::cli::metatraffic_unicast_port(domain, p))) id = p;
+    ASSERT_GE(id, 0) << "no discovery port of participant ids 0..31 is bound";
+    EXPECT_FALSE(bindable(vantage::cli::user_unicast_port(domain, id))) << "participant id " << id;
+  }
+  EXPECT_FALSE(vantage::cli::domain_in_use(domain)) << "a participant that is gone frees its domain";
 }
 
 // -------------------------------------------------------------------- helper modes
