@@ -262,6 +262,10 @@ std::vector<Launch> launches(const RunFlags& flags, const Scenario& scenario, in
   for (const char* a : {"--out", flags.out.c_str()}) world_args.emplace_back(a);
   if (!flags.quiet) world_args.emplace_back("--progress");
   if (flags.strict) world_args.emplace_back("--strict");
+  if (flags.allow_unfused != 0) {
+    world_args.emplace_back("--allow-unfused");
+    world_args.push_back(std::to_string(flags.allow_unfused));
+  }
   all.push_back({"world", Role::world, "vantage_world", world_args});
   if (scenario.planner.mode == PlanningMode::centralised) {
     auto planner_args = common;

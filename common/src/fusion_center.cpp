@@ -1,6 +1,7 @@
 #include "vantage/core/fusion_center.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <set>
 
 #include "vantage/core/scenario.hpp"
@@ -39,7 +40,13 @@ std::vector<FusedSample> FusionCenter::fuse_step(int k, const std::vector<Observ
     fused.push_back({msg.robot_id, msg.k});
   }
   if (k == 0) return fused;
-  if (k != state_.k + 1) {
+  // Lockstep fuses every step in turn. Real time may jump several steps (the node missed
+  // clock(k) and joins at the next clock it sees, docs/protocol.md): the samples of the
+  // skipped steps are among the late ones fused now, each with its own k, and the state of a
+  // skipped step is the previous one (fusing nothing changes nothing, filter.hpp), which is
+  // what `vantage check --realtime` replays.
+  const bool jump_allowed = allow_late && k > state_.k;
+  if (k != state_.k + 1 && !jump_allowed) {
     tally.reject("step " + std::to_string(k) + " after " + std::to_string(state_.k), RejectReason::out_of_order_step);
     return {};
   }
@@ -59,10 +66,24 @@ void ObservationBuffer::add(const ObservationsMsg& msg, int current, RejectTally
     if (!early_.emplace(key, msg).second) return tally.reject(who, RejectReason::duplicate_sample);
     return;
   }
-  if (msg.k < 0 || msg.k > current + 1) return tally.reject(who, RejectReason::future_step);
+  // Lockstep: nothing beyond the next step. Real time: a node that missed clocks may receive
+  // samples of any later step of the mission before the clock that brings it there; they
+  // wait here for their step (rejecting them would lose those bearings for good).
+  const int latest = allow_late_ ? scenario_.steps : current + 1;
+  if (msg.k < 0 || msg.k > latest) return tally.reject(who, RejectReason::future_step);
   if (fused_.count(key)) return tally.reject(who, RejectReason::duplicate_sample);
   if (!allow_late_ && msg.k <= taken_through_) return tally.reject(who, RejectReason::stale_step);
+  if (dropped_.count(r)) return tally.reject(who, {RejectReason::unexpected_sender, "robot dropped by the world"});
   if (!pending_.emplace(key, msg).second) return tally.reject(who, RejectReason::duplicate_sample);
+}
+
+void ObservationBuffer::follow_clock(const std::vector<std::string>& live) {
+  for (std::size_t i = 0; i < scenario_.robots.size(); ++i) {
+    if (std::find(live.begin(), live.end(), scenario_.robots[i].id) != live.end()) continue;
+    const int r = static_cast<int>(i);
+    if (!dropped_.insert(r).second) continue;
+    for (auto p = pending_.begin(); p != pending_.end();) p = p->first.second == r ? pending_.erase(p) : std::next(p);
+  }
 }
 
 void ObservationBuffer::release(int current, RejectTally& tally) {
@@ -123,15 +144,32 @@ TargetsMsg FusionCenter::targets_msg(const std::string& source) const {
 }
 
 StepFusion::StepFusion(const Scenario& scenario, bool realtime)
-    : realtime_(realtime), fusion_(scenario), buffer_(scenario, realtime) {}
+    : scenario_(scenario), realtime_(realtime), fusion_(scenario), buffer_(scenario, realtime) {}
 
 void StepFusion::open(int k, std::vector<std::string> live, bool tag, RejectTally& tally, bool follows) {
   if (k <= newest_) return;
-  for (int j = newest_ + 1; j < k; ++j) open_[j] = OpenStep{{}, false, true, Rule::own, std::nullopt};
+  const bool first = newest_ < 0;
+  for (int j = newest_ + 1; j < k; ++j) {
+    // Real time, a clock missed while following the run: like the world's record line of a
+    // step without a fused state, the step is fused empty (its state is the previous one)
+    // and its samples late, at the next step (docs/protocol.md, real time); a shadow still
+    // takes the planner's list of it.
+    if (realtime_ && !first) open_[j] = OpenStep{{}, tag, false, follows ? Rule::follow : Rule::empty, std::nullopt};
+    else open_[j] = OpenStep{{}, false, true, Rule::own, std::nullopt};
+  }
   // A lost robot never comes back: a clock sent before its loss was known still names it.
   std::erase_if(live, [&](const std::string& id) { return dropped_.count(id) != 0; });
+  // Nor does one the clock no longer names: no sample of it is fused any more. A node joining
+  // a run in progress still rebuilds the history of robots dropped before it joined.
+  if (first) {
+    for (const auto& robot : scenario_.robots)
+      if (std::find(live.begin(), live.end(), robot.id) == live.end()) absent_at_join_.push_back(robot.id);
+  } else {
+    std::vector<std::string> kept = live;
+    kept.insert(kept.end(), absent_at_join_.begin(), absent_at_join_.end());
+    buffer_.follow_clock(kept);
+  }
   open_[k] = OpenStep{std::move(live), tag, false, follows ? Rule::follow : Rule::own, std::nullopt};
-  const bool first = newest_ < 0;
   newest_ = k;
   if (first) buffer_.release(k, tally);
 }

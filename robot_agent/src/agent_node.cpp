@@ -98,6 +98,10 @@ void AgentNode::handle(const Event& event, Outbox& out) {
 void AgentNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& out) {
   if (clock.finished) {
     finished_ = true;
+    // What this robot took, for the run's account of bearings fused and never fused
+    // (docs/protocol.md, real time): the world can only count what reached it.
+    options_.logger.info("robot '" + body_.spec().id + "' took " + std::to_string(bearings_taken_) +
+                         " bearings in " + std::to_string(samples_taken_) + " observation samples");
     return;
   }
   const int expected = pending_clock_ ? pending_clock_->k : k_;
@@ -159,6 +163,8 @@ void AgentNode::try_begin_step(Outbox& out) {
   std::vector<Eigen::Vector2d> truth;
   for (const auto& t : truth_) truth.push_back(*t);
   const ObservationsMsg obs = body_.observe(k_, truth);
+  ++samples_taken_;
+  bearings_taken_ += obs.bearings.size();
   out.send(obs);
   // The agent publishes its fused state when nobody else does (or the world asks for it);
   // in the planner's steps its shadow fuses what the planner fused.

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 
 #include "vantage/agent/agent_node.hpp"
 #include "vantage/cli/check_command.hpp"
@@ -185,6 +186,64 @@ TEST(PlannerNode, RealTimeFusesLateObservationsAtTheNextStep) {
   EXPECT_EQ(node.rejected().total(), 0u);
 }
 
+TEST(PlannerNode, RealTimeJoinsAtTheNextClockAfterMissingOne) {
+  // The wedge seen under UDP loss: the planner missed clock(1) and then refused every step
+  // as out of order. Now it joins at clock(2), fusing step 1's samples with their own k.
+  const Scenario s = default_scenario();
+  FakeClock clock;
+  planner::PlannerOptions o;
+  o.realtime = true;
+  o.now = clock.fn();
+  planner::PlannerNode node(s, o);
+  Capture out;
+  node.handle(ClockMsg{0, false, {"r1", "r2"}}, out);
+  node.handle(observation(s, "r1", 0, s.robots[0].pose), out);
+  node.handle(observation(s, "r2", 0, s.robots[1].pose), out);
+  ASSERT_EQ(out.all<TargetsMsg>().size(), 1u);
+  out.clear();
+
+  // clock(1) never arrives; step 1's samples do, and one of step 2 before clock(2).
+  const ObservationsMsg r1_1 = observation(s, "r1", 1, {1.0, 0.0, 0.0});
+  const ObservationsMsg r2_1 = observation(s, "r2", 1, {1.0, 15.2, 0.3});
+  const ObservationsMsg r1_2 = observation(s, "r1", 2, {2.0, 0.0, 0.0});
+  const ObservationsMsg r2_2 = observation(s, "r2", 2, {1.9, 15.5, 0.6});
+  node.handle(r1_1, out);
+  node.handle(r2_1, out);
+  node.handle(r1_2, out);  // ahead of the planner's clock: it must wait, not be refused
+  EXPECT_TRUE(out.all<TargetsMsg>().empty());
+  node.handle(ClockMsg{2, false, {"r1", "r2"}}, out);
+  node.handle(r2_2, out);
+  // Step 1 is fused empty (its state is step 0's; the list tells the agents' shadows so),
+  // step 2 with step 1's samples late.
+  ASSERT_EQ(out.all<TargetsMsg>().size(), 2u);
+  EXPECT_EQ(out.all<TargetsMsg>()[0].k, 1);
+  EXPECT_TRUE(out.all<TargetsMsg>()[0].fused.empty());
+  EXPECT_EQ(out.all<TargetsMsg>()[0].targets[0].estimate, initial_state(s).targets[0].estimate);
+  EXPECT_EQ(out.all<TargetsMsg>()[1].k, 2);
+  EXPECT_EQ(out.all<TargetsMsg>()[1].fused, (std::vector<FusedSample>{{"r1", 1}, {"r2", 1}, {"r1", 2}, {"r2", 2}}));
+  EXPECT_EQ(out.all<PlanMsg>().size(), 2u);
+  auto input = [&](const ObservationsMsg& m) {
+    const auto i = static_cast<std::size_t>(robot_index(s, m.robot_id));
+    return FusionInput{i, 0, m.pose, s.robots[i].sensor.bearing_sigma, m.bearings[0].bearing};
+  };
+  // Skipped step 1 holds the prior (fusing nothing changes nothing): what check replays.
+  const FusedState expected = fuse(initial_state(s), {input(r1_1), input(r2_1), input(r1_2), input(r2_2)}, 2);
+  EXPECT_EQ(node.state().k, 2);
+  EXPECT_EQ(node.state().targets[0].estimate, expected.targets[0].estimate);
+  EXPECT_EQ(node.state().targets[0].information, expected.targets[0].information);
+  EXPECT_EQ(node.rejected().total(), 0u);
+  out.clear();
+
+  // The world dropped r2 at step 3: its samples of step 3 on are never fused.
+  node.handle(ClockMsg{3, false, {"r1"}}, out);
+  node.handle(observation(s, "r2", 3, {2.0, 15.8, 0.6}), out);
+  node.handle(observation(s, "r1", 3, {3.0, 0.0, 0.0}), out);
+  ASSERT_EQ(out.all<TargetsMsg>().size(), 1u);
+  EXPECT_EQ(out.all<TargetsMsg>()[0].fused, (std::vector<FusedSample>{{"r1", 3}}));
+  EXPECT_EQ(node.rejected().total(), 1u);
+  EXPECT_EQ(node.rejected().count(RejectReason::unexpected_sender), 1u);
+}
+
 TEST(AgentNode, RealTimeKeepsToTheLastPlanWhenThePlanIsLate) {
   const Scenario s = default_scenario();
   FakeClock clock;
@@ -213,30 +272,41 @@ TEST(AgentNode, RealTimeKeepsToTheLastPlanWhenThePlanIsLate) {
   EXPECT_EQ(node.rejected().count(RejectReason::stale_step), 1u);
 }
 
+namespace {
+
+/// A real-time world of the default scenario past step 0 (lockstep: everything arrived),
+/// recording into `lines`; `out` then holds clock(0) and clock(1).
+std::unique_ptr<world::WorldNode> realtime_world_after_step0(const Scenario& s, FakeClock& clock,
+                                                             std::vector<RecordLine>& lines, Capture& out) {
+  world::WorldOptions o;
+  o.realtime = true;
+  o.now = clock.fn();
+  o.on_record = [&lines](const RecordLine& l) { lines.push_back(l); };
+  auto node = std::make_unique<world::WorldNode>(s, o);
+  node->start(out);
+  node->handle(s.robots[0], out);
+  node->handle(s.robots[1], out);
+  const FusedState st = initial_state(s);
+  node->handle(ObservationsMsg{"r1", 0, s.robots[0].pose, {}}, out);
+  node->handle(ObservationsMsg{"r2", 0, s.robots[1].pose, {}}, out);
+  node->handle(TargetsMsg{"planner", 0, st.targets, {{"r1", 0}, {"r2", 0}}}, out);
+  for (const char* id : {"r1", "r2"}) {
+    node->handle(PlanMsg{id, 0, {0.0, 0.0, 0.0}, 1, 1.3, 7.0, 0.0}, out);
+    node->handle(DoneMsg{id, 0, 0.0, {}, PlanSource::planner, {0.0, 0.0, 0.0}}, out);
+  }
+  return node;
+}
+
+}  // namespace
+
 TEST(WorldNode, RealTimeWritesWhatArrivedByTheDeadline) {
   const Scenario s = default_scenario();
   FakeClock clock;
   std::vector<RecordLine> lines;
-  world::WorldOptions o;
-  o.realtime = true;
-  o.now = clock.fn();
-  o.on_record = [&](const RecordLine& l) { lines.push_back(l); };
-  world::WorldNode node(s, o);
   Capture out;
-  node.start(out);
-  node.handle(s.robots[0], out);
-  node.handle(s.robots[1], out);
-  ASSERT_EQ(out.all<ClockMsg>().size(), 1u);
-  // Step 0 (lockstep): everything arrives.
-  FusedState st = initial_state(s);
-  TargetsMsg t0{"planner", 0, st.targets, {{"r1", 0}, {"r2", 0}}};
-  node.handle(ObservationsMsg{"r1", 0, s.robots[0].pose, {}}, out);
-  node.handle(ObservationsMsg{"r2", 0, s.robots[1].pose, {}}, out);
-  node.handle(t0, out);
-  for (const char* id : {"r1", "r2"}) {
-    node.handle(PlanMsg{id, 0, {0.0, 0.0, 0.0}, 1, 1.3, 7.0, 0.0}, out);
-    node.handle(DoneMsg{id, 0, 0.0, {}, PlanSource::planner, {0.0, 0.0, 0.0}}, out);
-  }
+  const auto world = realtime_world_after_step0(s, clock, lines, out);
+  world::WorldNode& node = *world;
+  const FusedState st = initial_state(s);
   ASSERT_EQ(lines.size(), 1u);
   ASSERT_EQ(out.all<ClockMsg>().size(), 2u) << "clock(1) follows line 0 at once";
   // Step 1: r2 never reports; its line is written grace after clock(2).
@@ -257,6 +327,29 @@ TEST(WorldNode, RealTimeWritesWhatArrivedByTheDeadline) {
   EXPECT_FALSE(lines[1].robots[0].omega.has_value()) << "r1's done never came: null";
   ASSERT_TRUE(lines[1].plan.has_value());
   EXPECT_EQ(lines[1].plan->controls.size(), 1u);
+}
+
+TEST(WorldNode, RealTimeLineWaitsForThePlannersFusedState) {
+  // A line written before the planner's targets of its step would leave the next line's
+  // state with bearings the record never shows: the line waits for targets(k) or a later one.
+  const Scenario s = default_scenario();
+  FakeClock clock;
+  std::vector<RecordLine> lines;
+  Capture out;
+  const auto world = realtime_world_after_step0(s, clock, lines, out);
+  world::WorldNode& node = *world;
+  const FusedState st = initial_state(s);
+  ASSERT_EQ(lines.size(), 1u);
+  // Step 1: the planner missed clock(1) and reports only at step 2, with step 1's samples.
+  const ObservationsMsg r1_1{"r1", 1, {1, 0, 0}, {{"t1", 0.5}}};
+  node.handle(r1_1, out);
+  clock.advance(2.0 * s.step_duration);
+  node.tick(clock.t, out);
+  EXPECT_EQ(lines.size(), 1u) << "past its grace, line 1 still waits for the planner";
+  node.handle(TargetsMsg{"planner", 2, st.targets, {{"r1", 1}}}, out);
+  node.tick(clock.t, out);
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_TRUE(lines[1].observations.empty()) << "the planner skipped step 1: nothing fused there";
 }
 
 TEST(WorldNode, StartupTimeoutNamesTheRobotsThatNeverAnnounced) {

@@ -27,6 +27,7 @@ struct RunFlags {
   std::optional<double> plan_budget;
   bool quiet = false;  ///< no per-step progress lines
   bool realtime = false;  ///< pace by the wall clock (passed to every process)
+  std::uint64_t allow_unfused = 0;  ///< bearings never fused that do not fail the run (world)
   bool strict = false;  ///< any lost process fails the run (exit_code::strict_loss)
   LogLevel log_level = LogLevel::info;  ///< passed to every process
   /// DDS Security (docs/protocol.md, "Security"): the certificates are made or brought up

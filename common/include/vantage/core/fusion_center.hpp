@@ -24,7 +24,8 @@ class FusionCenter {
 
   [[nodiscard]] const FusedState& state() const { return state_; }
 
-  /// Fuses step k (k = state().k + 1, or k = 0 for the prior) from one sample per robot and
+  /// Fuses step k (k = state().k + 1, or k = 0 for the prior; with `allow_late` any
+  /// k > state().k, the node having missed the clocks between) from one sample per robot and
   /// step: in lockstep, every live robot's sample of step k; with `allow_late` (real time)
   /// also samples of earlier steps that missed their deadline (each bearing is linearised at
   /// the pose it was taken from). Samples of a later step or, without `allow_late`, of
@@ -42,8 +43,9 @@ class FusionCenter {
 };
 
 /// Observation samples waiting to be fused, with the gate every fusing node applies:
-/// samples from the future (beyond the next step), duplicates and samples already fused are
-/// rejected; without `allow_late`, so are samples of a step already fused (stale).
+/// samples from the future (beyond the next step; with `allow_late`, beyond the mission's
+/// last step), duplicates and samples already fused are rejected; without `allow_late`, so
+/// are samples of a step already fused (stale).
 class ObservationBuffer {
  public:
   ObservationBuffer(const Scenario& scenario, bool allow_late);
@@ -52,6 +54,11 @@ class ObservationBuffer {
   /// that joins a run in progress receives the observation history before or after the
   /// clock, in any order.
   void add(const ObservationsMsg& msg, int current, RejectTally& tally);
+  /// clock(k) names the robots `live` in step k. The world is the authority on liveness and
+  /// never takes a dropped robot back (docs/protocol.md), so no sample of a robot it does
+  /// not name, pending or still to come, is fused any more: what a robot sends after it
+  /// was dropped (e.g. resumed after a pause) is stale, whatever step it is of.
+  void follow_clock(const std::vector<std::string>& live);
   /// The first clock is at `current`: the samples held are gated as add() does.
   void release(int current, RejectTally& tally);
   /// Every robot of `live` has its sample of step k here.
@@ -71,6 +78,7 @@ class ObservationBuffer {
   std::map<std::pair<int, int>, ObservationsMsg> pending_;  // (k, robot index)
   std::map<std::pair<int, int>, ObservationsMsg> early_;    // before the first clock
   std::set<std::pair<int, int>> fused_;
+  std::set<int> dropped_;  // robot indices the world dropped
   int taken_through_ = -1;  // the latest step taken
 };
 
@@ -98,10 +106,13 @@ class StepFusion {
 
   /// clock(k): step k begins and waits for the samples of `live`; `tag` is handed back with
   /// the step once fused. Steps between the newest one opened and k (every step before the
-  /// first clock of a node that joins a run in progress, or a clock it missed) are opened
-  /// as history steps: each is fused from the samples of it that arrived, once the next
-  /// step that waits for robots is complete; by then every live robot's earlier samples have
-  /// arrived (reliable, in order per writer). A k not beyond the newest step is ignored.
+  /// first clock of a node that joins a run in progress, or in lockstep a clock it missed)
+  /// are opened as history steps: each is fused from the samples of it that arrived, once
+  /// the next step that waits for robots is complete; by then every live robot's earlier
+  /// samples have arrived (reliable, in order per writer). In real time a clock missed later
+  /// opens a step tagged `tag` that is fused empty (or, `follows`, as the planner listed it):
+  /// its samples are fused late. A robot `live` does not name is fused no more (except the
+  /// history of one dropped before the first clock). A k not beyond the newest step is ignored.
   /// With `follows` the step is fused as the planner fused it: exactly the samples its
   /// targets(k) lists (follow()). That is how an agent's shadow holds the planner's state in
   /// real time too, where what a fusion takes depends on timing.
@@ -143,11 +154,13 @@ class StepFusion {
     Rule rule = Rule::own;
     std::optional<std::vector<FusedSample>> listed;  ///< Rule::follow: the planner's list, once here
   };
+  const Scenario& scenario_;
   bool realtime_;
   FusionCenter fusion_;
   ObservationBuffer buffer_;
   std::map<int, OpenStep> open_;
   std::set<std::string> dropped_;
+  std::vector<std::string> absent_at_join_;  // robots the first clock did not name
   int newest_ = -1;
 };
 

@@ -76,6 +76,7 @@ class AgentNode final : public Node {
   [[nodiscard]] std::uint64_t plan_failures() const override { return plan_failures_; }
   [[nodiscard]] const RobotBody& body() const { return body_; }
   [[nodiscard]] int step() const { return k_; }
+  [[nodiscard]] std::uint64_t bearings_taken() const { return bearings_taken_; }
   /// The agent's own fused state (centralised: the shadow of the planner's).
   [[nodiscard]] const FusedState& state() const { return fusion_.state(); }
 
@@ -113,6 +114,8 @@ class AgentNode final : public Node {
   std::vector<FusedSample> last_fused_samples_;
   std::vector<double> last_controls_;  // of the latest plan applied (held ones included)
   Clock::time_point clock_received_{};
+  std::uint64_t samples_taken_ = 0;   // observation samples published (logged at the end)
+  std::uint64_t bearings_taken_ = 0;  // bearings in them
   bool finished_ = false;
 };
 
