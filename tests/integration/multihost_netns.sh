@@ -43,6 +43,9 @@ cleanup() {
 trap cleanup EXIT
 
 ip netns add "$switch" 2>/dev/null || skip "this machine forbids network namespaces (ip netns add failed)"
+# `ip netns exec` remounts / (make-rslave): it fails where / is no mount point (a chroot).
+ip netns exec "$switch" true 2>/dev/null ||
+  { ip netns del "$switch"; skip "ip netns exec does not work here (a chroot whose / is not a mount point?)"; }
 namespaces+=("$switch")
 ip -n "$switch" link set lo up
 ip -n "$switch" link add br0 type bridge mcast_snooping 0 || skip "no bridge support in this kernel"
