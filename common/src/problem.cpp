@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "vantage/core/motion.hpp"
+#include "vantage/core/scenario.hpp"
 
 namespace vantage {
 
@@ -35,7 +36,7 @@ std::string PlanningProblem::validate() const {
   if (targets.empty()) return "at least one target is required";
   // N_omega^N sequences per robot are enumerated and stored; refuse sizes that cannot fit.
   double sequences = std::pow(static_cast<double>(turn_rate_options), lookahead);
-  if (sequences > 4.0e6)
+  if (sequences > scenario_bounds::kMaxSequencesPerRobot)
     return describe("turn_rate_options^lookahead (sequences per robot) must be <= 4e6", sequences);
   for (std::size_t i = 0; i < robots.size(); ++i) {
     const auto& r = robots[i];
