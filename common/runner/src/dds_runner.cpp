@@ -285,6 +285,12 @@ int run_over_dds(Node& node, const RunOptions& options) {
     Event event;
     // One event: a fatal loss ends the process before the node sees it.
     auto deliver = [&](const Event& e) -> std::optional<int> {
+      // Asked to stop (SIGTERM to every process of a run at once): the world leaving first
+      // is then part of the stop, not a loss; the stop is what ends this process.
+      if (stop_requested().load()) {
+        log.warn("interrupted");
+        return app::exit_code::interrupted;
+      }
       if (const auto code = watch.check_event(e)) return code;
       node.handle(e, out);
       return std::nullopt;
