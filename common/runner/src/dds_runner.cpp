@@ -201,16 +201,61 @@ const FatalLoss* fatal_loss(const Event& event, const RunOptions& options) {
 
 /// Where the process stands on the peers it cannot do without: the world must appear in
 /// time, and some losses end the run. Returns the exit code to end with, if any.
+///
+/// A process that was itself stalled (SIGSTOP, a swapped-out or frozen VM) cannot judge
+/// the leases of others: while it was stopped it received no announcement, so on waking
+/// it sees every peer's lease expired, though the peers are alive and announce again
+/// within 0.25 s. A fatal loss seen within kStallGrace of waking from a stall therefore
+/// waits up to kStallGrace for the peer to be rediscovered before it ends the process
+/// (docs/protocol.md, "How a lost process is noticed"). Any other loss ends it at once.
 class PeerWatch {
  public:
+  /// A wait for events is at most 20 ms; one this much longer means the process did not run.
+  static constexpr std::chrono::milliseconds kStallGap{300};
+  /// One lease (1 s) and two announcement periods: long enough for a live peer to be
+  /// seen again, short enough that a world that really died is still noticed quickly.
+  static constexpr std::chrono::milliseconds kStallGrace{1500};
+
   PeerWatch(const RunOptions& options, const dds::Bus& bus)
       : options_(options), bus_(bus), deadline_(Node::Clock::now() + options.world_startup_timeout) {}
 
-  std::optional<int> check_event(const Event& event) const {
+  /// Around every wait for events: notices that the process was stalled during it.
+  void start_wait(Node::Clock::time_point now) { wait_started_ = now; }
+  void end_wait(Node::Clock::time_point now) {
+    if (now - wait_started_ <= kStallGap) return;
+    woke_at_ = now;
+    options_.logger.warn("this process did not run for " + seconds(now - wait_started_) +
+                         " s (stopped or starved): a peer lost in the next " + seconds(kStallGrace) +
+                         " s is first waited for, it may only look lost to us");
+  }
+
+  std::optional<int> check_event(const Event& event, Node::Clock::time_point now) {
     const FatalLoss* loss = fatal_loss(event, options_);
     if (loss == nullptr) return std::nullopt;
+    if (woke_at_ && now - *woke_at_ < kStallGrace) {
+      options_.logger.warn("lost sight of '" + loss->peer + "' right after this process was stalled: waiting up to " +
+                           seconds(kStallGrace) + " s for it to be seen again");
+      suspected_.push_back({loss, now + kStallGrace});
+      return std::nullopt;
+    }
     options_.logger.error(loss->message);
     return loss->exit_code;
+  }
+
+  /// The suspected losses: a peer seen again is forgiven, one still gone after the grace ends the process.
+  std::optional<int> check_suspected(Node::Clock::time_point now) {
+    for (auto it = suspected_.begin(); it != suspected_.end();) {
+      if (bus_.has_peer(it->loss->peer)) {
+        options_.logger.info("'" + it->loss->peer + "' is seen again: it was alive, going on");
+        it = suspected_.erase(it);
+      } else if (now >= it->until) {
+        options_.logger.error(it->loss->message);
+        return it->loss->exit_code;
+      } else {
+        ++it;
+      }
+    }
+    return std::nullopt;
   }
 
   std::optional<int> check_startup() {
@@ -228,15 +273,25 @@ class PeerWatch {
   }
 
  private:
-  static std::string seconds(std::chrono::milliseconds ms) {
-    const long long whole = ms.count() / 1000, tenths = (ms.count() % 1000) / 100;
+  template <class Duration>
+  static std::string seconds(Duration d) {
+    const long long ms = std::chrono::duration_cast<std::chrono::milliseconds>(d).count();
+    const long long whole = ms / 1000, tenths = (ms % 1000) / 100;
     return std::to_string(whole) + (tenths ? "." + std::to_string(tenths) : "");
   }
+
+  struct SuspectedLoss {
+    const FatalLoss* loss;
+    Node::Clock::time_point until;
+  };
 
   const RunOptions& options_;
   const dds::Bus& bus_;
   Node::Clock::time_point deadline_;
   bool world_seen_ = false;
+  Node::Clock::time_point wait_started_ = Node::Clock::now();
+  std::optional<Node::Clock::time_point> woke_at_;
+  std::vector<SuspectedLoss> suspected_;
 };
 
 /// A second process of the same name and run would send every sample twice under one
@@ -291,7 +346,7 @@ int run_over_dds(Node& node, const RunOptions& options) {
         log.warn("interrupted");
         return app::exit_code::interrupted;
       }
-      if (const auto code = watch.check_event(e)) return code;
+      if (const auto code = watch.check_event(e, Node::Clock::now())) return code;
       node.handle(e, out);
       return std::nullopt;
     };
@@ -300,12 +355,17 @@ int run_over_dds(Node& node, const RunOptions& options) {
         log.warn("interrupted");
         return app::exit_code::interrupted;
       }
-      if (bus.wait(event, std::chrono::milliseconds(20))) {
+      // Only the wait is timed for stalls: the node's own work (a long plan) is not one.
+      watch.start_wait(Node::Clock::now());
+      const bool got = bus.wait(event, std::chrono::milliseconds(20));
+      watch.end_wait(Node::Clock::now());
+      if (got) {
         if (const auto code = deliver(event)) return *code;
         while (!node.finished() && bus.wait(event, std::chrono::milliseconds(0)))
           if (const auto code = deliver(event)) return *code;
       }
       if (node.finished()) break;
+      if (const auto code = watch.check_suspected(Node::Clock::now())) return *code;
       if (const auto code = watch.check_startup()) return *code;
       node.tick(Node::Clock::now(), out);
       if (const Status status = node.status(); !status.ok()) {
