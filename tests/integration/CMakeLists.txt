@@ -1,6 +1,17 @@
 # Integration tests: real DDS participants on loopback (label `integration`). Each test
 # uses its own DDS domain (VANTAGE_TEST_DOMAIN_BASE + a per-test index) and a partition
 # unique to the test process, so suites may run concurrently.
+#
+# The domain map (a domain shared by two tests that run at once makes them flaky; keep this
+# map true when adding a test):
+#    60 ..  71  test_dds_bus (VANTAGE_TEST_DOMAIN_BASE + index)
+#   100 .. 107  compare.cmake (Compare.Distributed)
+#   140 .. 146  runs.cmake
+#   150 .. 179  faults.cmake (150 .. 160 taken)
+#   180 .. 199  robustness.cmake
+#   200 .. 215  the benchmarks (bench/)
+#   216 .. 226  security.cmake (test_dds_security: 219 .. 225)
+#   loss.cmake and the netns tests: any, each run is inside its own network namespace
 if(NOT TARGET vantage_dds)
   return()
 endif()
