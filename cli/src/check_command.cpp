@@ -29,6 +29,10 @@ std::string CheckReport::summary() const {
   os << (ok() ? "record OK: " : "record INCONSISTENT: ") << lines << " lines, " << poses << " poses, " << bearings
      << " bearings, " << plans << " plans (" << plans_by_reference << " against the naive reference search)";
   if (!planned_by.empty()) os << "; planned by: " << planned_by;
+  if (plans_on_own_state != 0)
+    os << "; " << plans_on_own_state
+       << " robot plans made on the agent's own fused state (real time: it differs from the recorded one): "
+          "objective and feasibility checked, optimality not re-proven";
   if (!ok()) os << ", " << problems.size() << " problems";
   return os.str();
 }
@@ -267,6 +271,15 @@ void Replay::check_plan(const RecordLine& line, const std::vector<Pose>& poses, 
       case PlanSource::planner: by_planner.push_back(r); break;
       case PlanSource::held: check_held(line, live[r], sequences[r].omegas); break;
       case PlanSource::agent: {  // optimal for that robot alone
+        const auto& on_own_state = line.plan->own_state;
+        if (std::find(on_own_state.begin(), on_own_state.end(), p.robots[r].spec.id) != on_own_state.end()) {
+          // Planned on its own fused state, which the record does not hold (docs/record.md).
+          if (!o_.realtime)
+            problem(at(line.k) + "'" + p.robots[r].spec.id +
+                    "' planned on a fused state other than the recorded one, which lockstep never does");
+          ++rep_.plans_on_own_state;
+          break;
+        }
         PlanningProblem alone = p;
         alone.robots = {p.robots[r]};
         const double own_j = evaluate_plan(alone, {sequences[r]}).objective;

@@ -104,6 +104,7 @@ Json plan_json(const RecordPlan& plan, int k) {
     }
     out["by"] = std::move(by);
   }
+  if (!plan.own_state.empty()) out["own_state"] = plan.own_state;
   return out;
 }
 
@@ -250,6 +251,13 @@ RecordPlan parse_plan(const Json& json) {
                        (it->is_string() ? "\"" + it->get<std::string>() + "\"" : type_name(*it)));
       }
       plan.by.emplace_back(it.key(), source);
+    }
+  }
+  if (const auto own = json.find("own_state"); own != json.end()) {
+    if (!own->is_array()) fail("plan.own_state", "expected an array of robot ids, got " + type_name(*own));
+    for (std::size_t i = 0; i < own->size(); ++i) {
+      if (!(*own)[i].is_string()) fail(indexed("plan.own_state", i), "expected a robot id, got " + type_name((*own)[i]));
+      plan.own_state.push_back((*own)[i].get<std::string>());
     }
   }
   return plan;

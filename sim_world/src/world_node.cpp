@@ -325,18 +325,28 @@ const TargetsMsg* WorldNode::fused_state(const StepData& step, int k) const {
   if (step.planning == Planning::planner) return planner != step.targets.end() ? &planner->second : nullptr;
   for (const auto& id : step.live)
     if (const auto it = step.targets.find(id); it != step.targets.end() && !targets) targets = &it->second;
-  for (const auto& [source, msg] : step.targets) {
-    if (!targets || source == kPlannerParticipantName) continue;  // an offer is judged apart (judge_offer)
-    if (!first_difference(msg, *targets).empty())
-      options_.logger.warn("agents disagree on the fused state at step " + std::to_string(k) + ": '" + source +
-                           "' vs '" + targets->source + "'");
-  }
   if (targets && step.planning == Planning::planner_lost && planner != step.targets.end()) {
     if (const std::string difference = first_difference(planner->second, *targets); !difference.empty())
       options_.logger.warn("the agents' fused state of step " + std::to_string(k) + " differs from the lost planner's (" +
                            difference + ")");
   }
   return targets;
+}
+
+std::vector<std::string> WorldNode::agents_apart(const StepData& step, int k, const TargetsMsg* targets) const {
+  // Lockstep agents fuse the same samples and agree bit for bit; in real time a sample may
+  // reach one agent before its fusion deadline and another after it (docs/protocol.md).
+  std::vector<std::string> apart;
+  if (!targets) return apart;
+  for (const auto& [source, msg] : step.targets) {
+    if (source == kPlannerParticipantName || source == targets->source) continue;  // an offer: judge_offer
+    if (first_difference(msg, *targets).empty()) continue;
+    options_.logger.warn("agents disagree on the fused state at step " + std::to_string(k) + ": '" + source +
+                         "' vs '" + targets->source + "'" +
+                         (options_.realtime ? " (real time: a sample reached them at different times)" : ""));
+    apart.push_back(source);
+  }
+  return apart;
 }
 
 RecordLine WorldNode::make_line(int k, const StepData& step, const TargetsMsg* targets) const {
@@ -373,7 +383,16 @@ RecordLine WorldNode::make_line(int k, const StepData& step, const TargetsMsg* t
     }
   }
   line.targets = recorded_targets();
-  if (!planned.empty()) line.plan = recorded_plan(k, planned, applied_plans, poses);
+  if (!planned.empty()) {
+    line.plan = recorded_plan(k, planned, applied_plans, poses);
+    // docs/record.md: the robots that planned on a fused state other than the recorded one.
+    const std::vector<std::string> apart = agents_apart(step, k, targets);
+    for (std::size_t r = 0; r < planned.size(); ++r) {
+      const std::string& id = scenario_.robots[planned[r]].id;
+      if (applied_plans[r].source == PlanSource::agent && std::find(apart.begin(), apart.end(), id) != apart.end())
+        line.plan->own_state.push_back(id);
+    }
+  }
   return line;
 }
 

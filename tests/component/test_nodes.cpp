@@ -352,6 +352,42 @@ TEST(WorldNode, RealTimeLineWaitsForThePlannersFusedState) {
   EXPECT_TRUE(lines[1].observations.empty()) << "the planner skipped step 1: nothing fused there";
 }
 
+TEST(WorldNode, RealTimeRecordsWhichAgentsPlannedOnTheirOwnFusedState) {
+  // Decentralised real time: r2's fusion missed r1's bearing that r1 fused, so their states
+  // differ; the line records r1's (the first live agent's) and says r2 planned on its own.
+  Scenario s = default_scenario();
+  s.planner.mode = PlanningMode::decentralised;
+  FakeClock clock;
+  std::vector<RecordLine> lines;
+  Capture out;
+  CapturedLog log;
+  world::WorldOptions o;
+  o.realtime = true;
+  o.mode = PlanningMode::decentralised;
+  o.now = clock.fn();
+  o.logger = Logger(log);
+  o.on_record = [&lines](const RecordLine& l) { lines.push_back(l); };
+  world::WorldNode node(s, o);
+  node.start(out);
+  node.handle(s.robots[0], out);
+  node.handle(s.robots[1], out);
+  const FusedState st = initial_state(s);
+  node.handle(ObservationsMsg{"r1", 0, s.robots[0].pose, {}}, out);
+  node.handle(ObservationsMsg{"r2", 0, s.robots[1].pose, {}}, out);
+  TargetsMsg r2_state{"r2", 0, st.targets, {{"r2", 0}}};  // missed r1's sample
+  node.handle(TargetsMsg{"r1", 0, st.targets, {{"r1", 0}, {"r2", 0}}}, out);
+  node.handle(r2_state, out);
+  for (const char* id : {"r1", "r2"}) {
+    node.handle(PlanMsg{id, 0, {0.0, 0.0, 0.0}, 1, 1.3, 7.0, 0.0, PlanSource::agent}, out);
+    node.handle(DoneMsg{id, 0, 0.0, {}, PlanSource::agent, {0.0, 0.0, 0.0}}, out);
+  }
+  ASSERT_EQ(lines.size(), 1u);
+  ASSERT_TRUE(lines[0].plan);
+  EXPECT_EQ(lines[0].plan->own_state, std::vector<std::string>{"r2"});
+  EXPECT_TRUE(log.has("agents disagree on the fused state at step 0: 'r2' vs 'r1' (real time: a sample reached them "
+                      "at different times)"));
+}
+
 TEST(WorldNode, StartupTimeoutNamesTheRobotsThatNeverAnnounced) {
   const Scenario s = load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/tests/integration/scenarios/three-robots-short.yaml");
   FakeClock clock;
@@ -419,6 +455,29 @@ TEST(InProcess, SimulationRecordPassesTheChecker) {
     const auto a = cli::without_timing(record), b = cli::without_timing(again);
     for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(to_json_line(a[i]), to_json_line(b[i]));
   }
+}
+
+TEST(InProcess, CheckerTakesOwnStatePlansOnlyInRealTime) {
+  // plan.own_state: the robot planned on a fused state the record does not hold. Real time
+  // (where arrival decides what each agent fused) checks its objective and feasibility but
+  // cannot re-prove optimality; lockstep agents always agree, so there it is a problem.
+  Scenario s = default_scenario();
+  s.steps = 8;
+  s.planner.mode = PlanningMode::decentralised;
+  auto record = cli::simulate(s);
+  record[3].plan->own_state = {"r2"};
+  const auto lockstep = cli::check_record(s, record);
+  ASSERT_FALSE(lockstep.ok());
+  EXPECT_EQ(lockstep.problems[0], "k=3: 'r2' planned on a fused state other than the recorded one, which lockstep never does");
+  cli::CheckOptions realtime;
+  realtime.realtime = true;
+  const auto report = cli::check_record(s, record, realtime);
+  EXPECT_TRUE(report.ok()) << (report.problems.empty() ? "" : report.problems[0]);
+  EXPECT_EQ(report.plans_on_own_state, 1);
+  EXPECT_NE(report.summary().find("1 robot plans made on the agent's own fused state"), std::string::npos);
+  auto tampered = record;  // its objective is still checked
+  tampered[3].plan->objective *= 1.001;
+  EXPECT_FALSE(cli::check_record(s, tampered, realtime).ok());
 }
 
 TEST(InProcess, CheckerCatchesATamperedRecord) {

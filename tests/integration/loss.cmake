@@ -10,6 +10,8 @@
 #   Run.RealTimeUnderLoss5 / Run.RealTimeUnderLoss20  a `vantage run --realtime` of the default
 #       scenario at 5 % / 20 % UDP loss completes, `vantage check --realtime` accepts it, and
 #       at least 99 % of the bearings the agents took are in the record, none never fused.
+#   Run.RealTimeUnderLoss20Decentralised  the same at 20 %, decentralised: every agent fuses on
+#       its own, so a late sample can make one agent's fusion and miss another's (plan.own_state).
 #   Run.RealTimeAgentPaused  the same without loss, agent r2 paused 3 s (SIGSTOP, longer than
 #       its 1 s lease) then resumed: the world drops it, no bearing of r2 is recorded after.
 #
@@ -39,6 +41,10 @@ foreach(loss 5 20)
     COMMAND ${VANTAGE_LOSS_DIR}/realtime_faults.sh $<TARGET_FILE_DIR:vantage> ${VANTAGE_LOSS_HARNESS} ${loss}
             ${PROJECT_SOURCE_DIR}/scenarios/default.yaml ${VANTAGE_LOSS_WORK}/Run.RealTimeUnderLoss${loss})
 endforeach()
+add_test(NAME Run.RealTimeUnderLoss20Decentralised
+  COMMAND ${VANTAGE_LOSS_DIR}/realtime_faults.sh $<TARGET_FILE_DIR:vantage> ${VANTAGE_LOSS_HARNESS} 20
+          ${PROJECT_SOURCE_DIR}/scenarios/default.yaml ${VANTAGE_LOSS_WORK}/Run.RealTimeUnderLoss20Decentralised
+          --mode decentralised)
 add_test(NAME Run.RealTimeAgentPaused
   COMMAND ${VANTAGE_LOSS_DIR}/realtime_faults.sh $<TARGET_FILE_DIR:vantage> ${VANTAGE_LOSS_HARNESS} 0
           ${PROJECT_SOURCE_DIR}/scenarios/default.yaml ${VANTAGE_LOSS_WORK}/Run.RealTimeAgentPaused --stop r2 3)
@@ -48,5 +54,6 @@ set_tests_properties(LossHarness.DropsUdpAndCleansUp PROPERTIES
 set_tests_properties(Run.LockstepUnderLoss Run.LockstepUnderLossDecentralised PROPERTIES
   LABELS "integration;dds;netns" TIMEOUT 300 SKIP_RETURN_CODE 77)
 # Real time: 80 steps of 1 s each, paced by the wall clock (about 85 s a run).
-set_tests_properties(Run.RealTimeUnderLoss5 Run.RealTimeUnderLoss20 Run.RealTimeAgentPaused PROPERTIES
+set_tests_properties(Run.RealTimeUnderLoss5 Run.RealTimeUnderLoss20 Run.RealTimeUnderLoss20Decentralised
+                     Run.RealTimeAgentPaused PROPERTIES
   LABELS "integration;dds;netns;realtime" TIMEOUT 300 SKIP_RETURN_CODE 77)

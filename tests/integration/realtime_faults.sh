@@ -10,12 +10,13 @@
 #   * with --stop ID: the world dropped ID ("lost at step D") and no bearing of ID is in a
 #     record line after D (the world is the authority on liveness).
 #
-#   realtime_faults.sh <bin dir> <lossy-netns.sh> <loss %> <scenario> <work dir> [--stop ID SECONDS]
+#   realtime_faults.sh <bin dir> <lossy-netns.sh> <loss %> <scenario> <work dir> [--stop ID SECONDS] [run flags...]
 # Exits 77 (skipped) when no network namespace with nftables can be made here.
 set -euo pipefail
 bin="$1"; harness="$2"; loss="$3"; scenario="$4"; work="$5"; shift 5
 stop_robot=""; stop_seconds=0
 if [ "${1:-}" = "--stop" ]; then stop_robot="$2"; stop_seconds="$3"; shift 3; fi
+run_flags="$*"  # e.g. --mode decentralised (words without spaces: exported to the inner shell)
 rm -rf "$work"; mkdir -p "$work"
 record="$work/dds/run.jsonl"
 
@@ -30,7 +31,8 @@ fail() {
 # Inside the namespace: the run in the background (its pid in a file, so that the agent to
 # pause can be found among its children), the pause, then the run's exit status.
 inner() {
-  "$bin/vantage" run --realtime --scenario "$scenario" --domain 0 --out "$work/dds" --log-level info &
+  # shellcheck disable=SC2086  # the run's flags, word by word
+  "$bin/vantage" run --realtime --scenario "$scenario" --domain 0 --out "$work/dds" --log-level info $run_flags &
   local run=$!
   if [ -n "$stop_robot" ]; then
     local deadline=$((SECONDS + 60)) agent=""
@@ -45,7 +47,7 @@ inner() {
   wait "$run"
 }
 export -f inner
-export bin scenario work record stop_robot stop_seconds
+export bin scenario work record stop_robot stop_seconds run_flags
 
 status=0
 "$harness" --loss "$loss" -- bash -c inner >"$work/run.log" 2>&1 || status=$?
@@ -55,7 +57,8 @@ if [ "$status" -eq 77 ]; then
 fi
 grep "^lossy-netns:\|bearings:\|took [0-9]* bearings\|lost at step" "$work/run.log" || true
 [ "$status" -eq 0 ] || fail "vantage run --realtime exited $status at $loss % UDP loss"
-"$bin/vantage" check --realtime --scenario "$scenario" --record "$record" ||
+# shellcheck disable=SC2086  # the run's flags, word by word
+"$bin/vantage" check --realtime --scenario "$scenario" --record "$record" $run_flags ||
   fail "vantage check --realtime refuses the record at $loss % loss"
 
 grep -q "bearings: .* 0 never fused" "$work/run.log" || fail "the world's account has bearings never fused"

@@ -251,6 +251,19 @@ TEST(Record, ByIsWrittenOnlyWhenGivenAndReadBack) {
   expect_error_naming(replaced(with_by, R"({"r1":"agent"})", R"(["agent"])"), "plan.by: expected an object");
 }
 
+TEST(Record, OwnStateIsWrittenOnlyWhenGivenAndReadBack) {
+  RecordLine line = awkward_line();
+  EXPECT_EQ(to_json_line(line).find("own_state"), std::string::npos) << "no key when every agent agreed";
+  line.plan->own_state = {"r2"};
+  const std::string text = to_json_line(line);
+  EXPECT_EQ(nlohmann::ordered_json::parse(text)["plan"]["own_state"].dump(), R"(["r2"])");
+  EXPECT_EQ(parse_record_line(text).plan->own_state, line.plan->own_state);
+  const std::string with_own = replaced(kGood, R"("seconds":0.01})", R"("seconds":0.01,"own_state":["r1"]})");
+  EXPECT_EQ(parse_record_line(with_own).plan->own_state, std::vector<std::string>{"r1"});
+  expect_error_naming(replaced(with_own, R"(["r1"])", R"("r1")"), "plan.own_state: expected an array");
+  expect_error_naming(replaced(with_own, R"(["r1"])", R"([1])"), "plan.own_state[0]: expected a robot id");
+}
+
 TEST(Record, PlanningRunsNameWhoPlannedWhichSteps) {
   vantage::PlanningRuns runs(vantage::PlanningMode::centralised);
   auto line = [](int k, std::vector<std::pair<std::string, vantage::PlanSource>> by) {

@@ -26,6 +26,9 @@ struct CheckOptions {
 struct CheckReport {
   std::vector<std::string> problems;  ///< empty: the record is consistent
   int lines = 0, poses = 0, bearings = 0, plans = 0, plans_by_reference = 0;
+  /// Robot plans made on an agent's own fused state (record key plan.own_state): their
+  /// optimality cannot be re-proven from the record.
+  int plans_on_own_state = 0;
   /// Who planned which steps (PlanningRuns::describe()) when not the mode's own planner
   /// everywhere, else empty.
   std::string planned_by;

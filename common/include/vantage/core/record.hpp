@@ -43,6 +43,11 @@ struct RecordPlan {
   /// "held"), in the order of `controls`. Empty (no key) when the mode's own planner made
   /// them all: the planner in centralised mode, each agent in decentralised mode.
   std::vector<std::pair<std::string, PlanSource>> by;
+  /// Robots (scenario order) that planned alone on their own fused state, which differs
+  /// from the recorded one (JSON key "own_state"; absent when empty). Only real time: a
+  /// sample reached one agent before its fusion deadline and another after it. Their plans
+  /// cannot be re-proven optimal from the record (docs/record.md).
+  std::vector<std::string> own_state;
 };
 
 struct RecordLine {

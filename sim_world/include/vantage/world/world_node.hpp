@@ -107,6 +107,8 @@ class WorldNode final : public Node {
   void write_line(int k, Outbox& out);
   [[nodiscard]] const TargetsMsg* fused_state(const StepData& step, int k) const;
   [[nodiscard]] RecordLine make_line(int k, const StepData& step, const TargetsMsg* targets) const;
+  /// The agents whose fused state of step k differs from the recorded `targets` (logged).
+  [[nodiscard]] std::vector<std::string> agents_apart(const StepData& step, int k, const TargetsMsg* targets) const;
   [[nodiscard]] std::vector<RecordTarget> recorded_targets() const;
   [[nodiscard]] RecordPlan recorded_plan(int k, const std::vector<std::size_t>& planned,
                                          const std::vector<Applied>& applied, const std::vector<Pose>& poses) const;
