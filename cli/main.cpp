@@ -18,6 +18,7 @@
 #include "vantage/core/record.hpp"
 #include "vantage/core/run_id.hpp"
 #include "vantage/core/scenario.hpp"
+#include "vantage/core/search_size.hpp"
 #include "vantage/world/run_output.hpp"
 
 namespace {
@@ -45,7 +46,9 @@ int main(int argc, char** argv) {
   auto* plan = app.add_subcommand("plan", "Plan once at k = 0 of a scenario (no DDS); JSON on stdout");
   plan->add_option("--scenario", plan_scenario, "Scenario file (YAML or JSON)")->required();
   add_planner_overrides(plan, plan_overrides);
-  plan->add_option("--deadline", plan_deadline, "Stop the search after this many seconds");
+  plan->add_option("--deadline", plan_deadline,
+                   "Stop the search after this many seconds (needed when the exact search is too large, "
+                   "docs/model.md section 6)");
   vantage::app::add_log_level_option(*plan, log_level);
 
   vantage::cli::PlannerOverrides sim_overrides;
@@ -70,7 +73,9 @@ int main(int argc, char** argv) {
                   "DDS domain id 0.." + std::to_string(vantage::kMaxDomainId) + " (default: a free one, printed)")
       ->check(CLI::Range(0, vantage::kMaxDomainId));
   run->add_option("--dds-profile", run_flags.profile, "Fast DDS XML profile (default: built-in localhost-only)");
-  run->add_option("--plan-budget", run_flags.plan_budget, "Seconds allowed per plan (default: unlimited, exact)");
+  run->add_option("--plan-budget", run_flags.plan_budget,
+                  "Seconds allowed per plan (default: unlimited, exact; needed in lockstep when the exact search is "
+                  "too large, docs/model.md section 6)");
   run->add_option("--run-id", run_flags.run_id,
                   "Run id passed to every process (default: a new one, printed); runs never mix")
       ->check([](const std::string& id) { return vantage::run_id_problem(id); });
@@ -180,6 +185,9 @@ int main(int argc, char** argv) {
       const auto start = std::chrono::steady_clock::now();
       vantage::Scenario scenario = vantage::load_scenario(sim_scenario);
       vantage::cli::apply_overrides(scenario, sim_overrides);
+      // The reference run plans exactly (a stopped search is not reproducible): no budget.
+      if (std::string why = vantage::exact_search_refusal(scenario); !why.empty())
+        throw std::invalid_argument("sim: " + why);
       const auto record = vantage::cli::simulate(scenario, log);
       if (!sim_quiet)
         for (const auto& line : record) std::cout << vantage::world::progress_line(scenario, line) << "\n";

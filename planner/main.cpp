@@ -3,10 +3,12 @@
 #include <exception>
 #include <optional>
 #include <stdexcept>
+#include <string>
 
 #include "vantage/app/command_line.hpp"
 #include "vantage/app/logging.hpp"
 #include "vantage/core/scenario.hpp"
+#include "vantage/core/search_size.hpp"
 #include "vantage/planner/planner_node.hpp"
 #include "vantage/runner/dds_runner.hpp"
 
@@ -17,7 +19,9 @@ int main(int argc, char** argv) {
   runner::ProcessFlags flags;
   std::optional<double> budget;
   runner::add_process_flags(cli, flags, "Seconds to wait for the world of the run to appear");
-  cli.add_option("--plan-budget", budget, "Seconds allowed per plan (default: unlimited, exact)");
+  cli.add_option("--plan-budget", budget,
+                 "Seconds allowed per plan (default: unlimited, exact; needed in lockstep when the exact search is "
+                 "too large, docs/model.md section 6)");
   if (const auto exit = app::parse_command_line(cli, argc, argv)) return *exit;
   app::setup_logging(vantage::kPlannerParticipantName, flags.log_level);
   const vantage::Logger log = app::logger();
@@ -25,6 +29,10 @@ int main(int argc, char** argv) {
     const vantage::Scenario scenario = runner::load_for_process(flags);
     if (scenario.planner.mode != vantage::PlanningMode::centralised)
       throw std::invalid_argument("the scenario is decentralised: no planner process runs (each agent plans itself)");
+    // Lockstep without a plan budget: every plan runs to its proven optimum, and the world
+    // would time the run out on a search that cannot finish. Refused before DDS starts.
+    if (!budget && !flags.realtime)
+      if (std::string why = vantage::exact_search_refusal(scenario); !why.empty()) throw std::invalid_argument(why);
     vantage::planner::PlannerOptions options;
     options.method = scenario.planner.method;
     options.plan_budget_seconds = budget;

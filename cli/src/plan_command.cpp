@@ -7,6 +7,7 @@
 
 #include "vantage/core/filter.hpp"
 #include "vantage/core/scenario.hpp"
+#include "vantage/core/search_size.hpp"
 
 namespace vantage::cli {
 
@@ -64,6 +65,9 @@ std::string run_plan(const std::string& scenario_path, const PlannerOverrides& o
                      std::optional<double> deadline_seconds) {
   Scenario scenario = load_scenario(scenario_path);
   apply_overrides(scenario, overrides);
+  // Without a deadline the search runs to its proven optimum, however long that takes.
+  if (!deadline_seconds)
+    if (std::string why = exact_search_refusal(scenario); !why.empty()) throw std::invalid_argument("plan: " + why);
   std::vector<Pose> poses;
   for (const auto& r : scenario.robots) poses.push_back(r.pose);
   const PlanningProblem problem = make_problem(scenario, poses, initial_state(scenario));

@@ -31,6 +31,7 @@
 #include "vantage/core/record.hpp"
 #include "vantage/core/run_id.hpp"
 #include "vantage/core/scenario.hpp"
+#include "vantage/core/search_size.hpp"
 #include "vantage/world/run_output.hpp"
 
 namespace vantage::cli {
@@ -492,6 +493,10 @@ int run_distributed(const RunFlags& flags) {
   if (!flags.mode.empty()) overrides.mode = flags.mode;
   if (!flags.method.empty()) overrides.method = flags.method;
   apply_overrides(scenario, overrides);
+  // Lockstep without a plan budget: every plan runs to its proven optimum. In real time the
+  // planner stops each search at its deadline in the step (docs/protocol.md).
+  if (!flags.plan_budget && !flags.realtime)
+    if (std::string why = exact_search_refusal(scenario); !why.empty()) throw std::invalid_argument("run: " + why);
   if (!flags.run_id.empty())
     if (const std::string problem = run_id_problem(flags.run_id); !problem.empty())
       throw std::invalid_argument("--run-id: " + problem);

@@ -55,6 +55,22 @@ expect_stdout "vantage 0.1.0" "$v" --version
 # Bad input after parsing: a log line of the command, exit 2.
 expect 2 "[vantage] error:" "$v" sim --scenario "$work/no-such-scenario.yaml"
 expect 2 "--mode: expected centralised or decentralised, got 'sideways'" "$v" sim --scenario "$scenario" --mode sideways
+# An exact centralised search beyond its budget (docs/model.md §6, "Search size") is refused
+# before it starts when no time budget is given, naming the ways out; with one, or planned
+# per robot, the same scenario plans.
+large="$(dirname "$0")/scenarios/sixteen-robots-short.yaml"
+too_large="exact centralised search of 'sixteen-robots-short' has 3^(3*16)"
+ways_out="--deadline SECONDS (vantage plan) or --plan-budget SECONDS (vantage run, vantage_planner); or plan robot by robot: mode: coordinated (--mode coordinated)"
+expect 2 "$too_large" "$v" plan --scenario "$large" --mode centralised
+expect 2 "$ways_out" "$v" plan --scenario "$large" --mode centralised
+expect 2 "$too_large" "$v" run --scenario "$large" --mode centralised --out "$work/large-run"
+expect 2 "$ways_out" "$v" run --scenario "$large" --mode centralised --out "$work/large-run"
+test ! -e "$work/large-run" || { echo "FAIL: the refused run wrote $work/large-run"; failures=$((failures + 1)); }
+expect 2 "$too_large" "$v" sim --scenario "$large" --mode centralised --out "$work/large-sim"
+expect_stdout '"mode":"centralised"' "$v" plan --scenario "$large" --mode centralised --deadline 0.05
+expect_stdout '"mode":"decentralised"' "$v" plan --scenario "$large"
+# Small problems are never refused.
+expect_stdout '"status":"optimal"' "$v" plan --scenario "$scenario"
 
 if [ -x "$bin/vantage_world" ]; then
   for p in vantage_world vantage_planner vantage_agent; do
@@ -72,6 +88,7 @@ if [ -x "$bin/vantage_world" ]; then
   expect 2 "vantage_agent: --robot is required" "$bin/vantage_agent" --scenario "$scenario"
   expect 2 "[agent r9] error: --robot: no robot 'r9' in $scenario" "$bin/vantage_agent" --scenario "$scenario" --robot r9
   expect 2 "[planner] error: --method: expected eets or eets+sqp, got 'best'" "$bin/vantage_planner" --scenario "$scenario" --method best
+  expect 2 "[planner] error: the $too_large" "$bin/vantage_planner" --scenario "$large" --mode centralised
   # --secure: the missing file of the process's identity is named (before any participant).
   expect 2 "[agent r1] error: DDS Security: identity CA certificate '$work/no-certs/ca.pem' does not exist" \
     "$bin/vantage_agent" --scenario "$scenario" --robot r1 --secure "$work/no-certs"
