@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "vantage/core/angles.hpp"
@@ -13,6 +15,7 @@
 #include "vantage/core/problem.hpp"
 #include "vantage/core/reference_search.hpp"
 #include "vantage/core/scenario.hpp"
+#include "vantage/core/search_size.hpp"
 
 namespace vantage::cli {
 
@@ -22,6 +25,27 @@ bool close(double a, double b, double tol) { return std::fabs(a - b) <= tol * (1
 
 std::string at(int k) { return "k=" + std::to_string(k) + ": "; }
 
+/// Steps as runs of consecutive ones: "0-9, 12, 14-15".
+std::string step_runs(const std::vector<int>& steps) {
+  std::string out;
+  for (std::size_t i = 0; i < steps.size();) {
+    std::size_t j = i;
+    while (j + 1 < steps.size() && steps[j + 1] == steps[j] + 1) ++j;
+    out += (out.empty() ? "" : ", ") + std::to_string(steps[i]) + (j > i ? "-" + std::to_string(steps[j]) : "");
+    i = j + 1;
+  }
+  return out;
+}
+
+/// The proven upper bound on the optimum that a record's plan carries (docs/record.md,
+/// `plan.bound`), where the record type has it: the anytime search writes it; a plan
+/// without it claims to be optimal.
+template <class Plan>
+std::optional<double> recorded_bound(const Plan& plan) {
+  if constexpr (requires { plan.bound; }) return plan.bound;
+  else return std::nullopt;
+}
+
 }  // namespace
 
 std::string CheckReport::summary() const {
@@ -29,6 +53,11 @@ std::string CheckReport::summary() const {
   os << (ok() ? "record OK: " : "record INCONSISTENT: ") << lines << " lines, " << poses << " poses, " << bearings
      << " bearings, " << plans << " plans (" << plans_by_reference << " against the naive reference search)";
   if (!planned_by.empty()) os << "; planned by: " << planned_by;
+  if (!not_reproven_steps.empty())
+    os << "; optimality NOT re-proven for " << not_reproven_steps.size() << " plans (steps "
+       << step_runs(not_reproven_steps) << "): their exact search is beyond the budget of " << exact_search_budget
+       << " joint plans (docs/model.md section 6); their motion, filter, objective, turn rates and no-go zones "
+          "were checked";
   if (!ok()) os << ", " << problems.size() << " problems";
   return os.str();
 }
@@ -59,7 +88,9 @@ class Replay {
         last_pose_(scenario.robots.size()),
         last_omega_(scenario.robots.size()),
         last_controls_(scenario.robots.size()),
-        planning_(scenario.planner.mode) {}
+        planning_(scenario.planner.mode) {
+    rep_.exact_search_budget = options.exact_search_budget;
+  }
 
   void line(const RecordLine& line, std::size_t index);
   CheckReport& report() {
@@ -82,6 +113,14 @@ class Replay {
   /// maker (plan.by) would make: the planner's optimal jointly, an agent's optimal for its
   /// robot alone, a held plan the rest of the robot's previous one.
   void check_plan(const RecordLine& line, const std::vector<Pose>& poses, std::vector<std::size_t> live);
+  /// Every planned turn rate within the robot's bound, and the robot's sequence outside the
+  /// no-go zones, or as far out as any of its sequences gets (docs/model.md §5).
+  void check_feasible(const RecordLine& line, const PlanningProblem& p, std::size_t robot,
+                      const std::vector<double>& controls, double clearance);
+  /// The recorded bound (if any) is not below the objective, nor below the optimum when it is
+  /// known; a plan whose bound says it was stopped need not reach the optimum.
+  [[nodiscard]] bool stopped_consistently(const RecordLine& line, double objective,
+                                          std::optional<double> optimum);
   /// Held controls: the robot's controls in the line before, shifted (held_controls()).
   void check_held(const RecordLine& line, std::size_t robot, const std::vector<double>& controls);
   /// The planner's robots in a line where others held or planned alone: their controls are
@@ -259,10 +298,11 @@ void Replay::check_plan(const RecordLine& line, const std::vector<Pose>& poses, 
   if (!close(ev.objective, line.plan->objective, o_.tolerance))
     problem(at(line.k) + "plan objective " + std::to_string(line.plan->objective) +
             " is not what its controls achieve (" + std::to_string(ev.objective) + ")");
-  const double options = scenario_.planner.turn_rate_options;
-  const double lookahead = scenario_.planner.lookahead;
+  const int options = scenario_.planner.turn_rate_options;
+  const int lookahead = scenario_.planner.lookahead;
   std::vector<std::size_t> by_planner;  // positions in `planned`
   for (std::size_t r = 0; r < live.size(); ++r) {
+    if (sources[r] != PlanSource::held) check_feasible(line, p, r, sequences[r].omegas, ev.robots[r].clearance);
     switch (sources[r]) {
       case PlanSource::planner: by_planner.push_back(r); break;
       case PlanSource::held: check_held(line, live[r], sequences[r].omegas); break;
@@ -270,18 +310,67 @@ void Replay::check_plan(const RecordLine& line, const std::vector<Pose>& poses, 
         PlanningProblem alone = p;
         alone.robots = {p.robots[r]};
         const double own_j = evaluate_plan(alone, {sequences[r]}).objective;
-        if (!optimal(own_j, discrete_optimum(alone, std::pow(options, lookahead))))
+        if (!optimal(own_j, discrete_optimum(alone, exact_joint_plans(options, lookahead, 1))))
           problem(at(line.k) + "plan of '" + p.robots[r].spec.id + "' is not optimal for it alone");
         break;
       }
     }
   }
   if (by_planner.empty()) return;
+  const double joint_plans = exact_joint_plans(options, lookahead, live.size());
+  if (joint_plans > o_.exact_search_budget) {
+    // Not re-solved: the bound, if any, is checked against the objective alone.
+    (void)stopped_consistently(line, ev.objective, std::nullopt);
+    rep_.not_reproven_steps.push_back(line.k);
+    return;
+  }
   if (by_planner.size() < live.size()) return check_planner_part(line, p, by_planner, sequences);
-  const double optimum = discrete_optimum(p, std::pow(options, lookahead * static_cast<double>(live.size())));
+  const double optimum = discrete_optimum(p, joint_plans);
+  if (stopped_consistently(line, ev.objective, optimum)) return;
   if (!optimal(ev.objective, optimum))
     problem(at(line.k) + "plan objective " + std::to_string(ev.objective) + " but the discrete optimum is " +
             std::to_string(optimum));
+}
+
+void Replay::check_feasible(const RecordLine& line, const PlanningProblem& p, std::size_t robot,
+                            const std::vector<double>& controls, double clearance) {
+  const PlanningRobot& r = p.robots[robot];
+  for (double omega : controls)
+    if (!(std::fabs(omega) <= r.spec.max_turn_rate)) {
+      problem(at(line.k) + "a planned turn rate of '" + r.spec.id + "' is beyond max_turn_rate");
+      break;
+    }
+  if (clearance >= 0.0 || controls.size() != static_cast<std::size_t>(p.lookahead)) return;
+  // Inside a no-go zone: allowed only when every sequence of the robot's grid is, and none
+  // stays farther out (the least-violation rule). Continuous (SQP) plans are always outside.
+  double best = -std::numeric_limits<double>::infinity();
+  RobotSequence sequence{std::vector<double>(controls.size()), 1};
+  for (const std::vector<int>& options : all_option_sequences(p.turn_rate_options, p.lookahead)) {
+    for (std::size_t s = 0; s < options.size(); ++s)
+      sequence.omegas[s] = turn_rate_option(options[s], p.turn_rate_options, r.spec.max_turn_rate);
+    best = std::max(best, simulate_sequence(p, robot, sequence).clearance);
+  }
+  if (clearance < best - o_.tolerance * (1.0 + std::fabs(best)))
+    problem(at(line.k) + "plan of '" + r.spec.id + "' enters a no-go zone (clearance " + std::to_string(clearance) +
+            " m) although a sequence of clearance " + std::to_string(best) + " m exists");
+}
+
+bool Replay::stopped_consistently(const RecordLine& line, double objective, std::optional<double> optimum) {
+  const std::optional<double> bound = recorded_bound(*line.plan);
+  if (!bound) return false;
+  const double slack = o_.tolerance * (1.0 + std::fabs(objective));
+  if (*bound < objective - slack)
+    problem(at(line.k) + "plan bound " + std::to_string(*bound) + " is below its objective " +
+            std::to_string(objective));
+  if (!optimum) return true;
+  if (*bound < *optimum - slack)
+    problem(at(line.k) + "plan bound " + std::to_string(*bound) + " is below the discrete optimum " +
+            std::to_string(*optimum));
+  if (objective > *optimum + slack && scenario_.planner.method == PlanningMethod::eets)
+    problem(at(line.k) + "plan objective " + std::to_string(objective) + " is above the discrete optimum " +
+            std::to_string(*optimum));
+  // A bound above the objective: the search stopped before proving it optimal.
+  return *bound > objective + slack;
 }
 
 void Replay::check_held(const RecordLine& line, std::size_t robot, const std::vector<double>& controls) {
@@ -298,6 +387,7 @@ void Replay::check_held(const RecordLine& line, std::size_t robot, const std::ve
 void Replay::check_planner_part(const RecordLine& line, const PlanningProblem& p,
                                 const std::vector<std::size_t>& planner, const std::vector<RobotSequence>& sequences) {
   // The planner planned every robot of the step jointly; some then did not get its plan.
+  // (Called within the exact-search budget only.)
   const PlanResult replanned =
       make_planner(PlanningMode::centralised, scenario_.planner.method)->plan(p, Deadline::none());
   if (!replanned.ok()) {
@@ -312,8 +402,8 @@ void Replay::check_planner_part(const RecordLine& line, const PlanningProblem& p
     if (!same)
       problem(at(line.k) + "controls of '" + p.robots[r].spec.id + "' are not the planner's joint plan on this state");
   }
-  const double options = scenario_.planner.turn_rate_options, lookahead = scenario_.planner.lookahead;
-  const double optimum = discrete_optimum(p, std::pow(options, lookahead * static_cast<double>(p.robots.size())));
+  const double optimum = discrete_optimum(
+      p, exact_joint_plans(scenario_.planner.turn_rate_options, scenario_.planner.lookahead, p.robots.size()));
   if (!optimal(replanned.objective, optimum))
     problem(at(line.k) + "the planner's joint plan has objective " + std::to_string(replanned.objective) +
             " but the discrete optimum is " + std::to_string(optimum));

@@ -25,3 +25,17 @@ foreach(mode centralised decentralised)
             $<IF:$<STREQUAL:${mode},centralised>,145,146> ${VANTAGE_IT_WORK}/RealTime.${mode} --mode ${mode})
   set_tests_properties(Run.RealTime.${mode} PROPERTIES LABELS "integration;dds" TIMEOUT 120)
 endforeach()
+
+# Scale (docs/model.md §6, "Search size"): 8 and 16 heterogeneous robots over 10 steps,
+# decentralised (equal to the in-process run) and centralised with a plan budget (the exact
+# search is beyond its budget: the run without one is refused, the check cannot re-solve).
+vantage_run_test(Run.EightRobotsDecentralised ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/eight-robots-short.yaml 126)
+vantage_run_test(Run.SixteenRobotsDecentralised ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/sixteen-robots-short.yaml 128)
+foreach(robots Eight Sixteen)
+  string(TOLOWER ${robots} file)
+  add_test(NAME Run.${robots}RobotsCentralisedBudget
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/budget_run_check.sh ${VANTAGE_BIN}
+            ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/${file}-robots-short.yaml
+            $<IF:$<STREQUAL:${robots},Eight>,127,129> ${VANTAGE_IT_WORK}/${robots}RobotsCentralisedBudget 0.05)
+  set_tests_properties(Run.${robots}RobotsCentralisedBudget PROPERTIES LABELS "integration;dds" TIMEOUT 300)
+endforeach()

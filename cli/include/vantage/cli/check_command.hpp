@@ -1,12 +1,13 @@
 #pragma once
 // `vantage check`: replays a run record (docs/record.md) against the scenario, from the file alone:
 // poses against the motion model, estimates against the filter, every plan against the
-// solver. What the integration tests use, and what a user runs on a record from the field.
+// solver (re-solved where the exact search fits its budget, docs/model.md §6). What the integration tests use, and what a user runs on a record from the field.
 
 #include <string>
 #include <vector>
 
 #include "vantage/core/record.hpp"
+#include "vantage/core/search_size.hpp"
 #include "vantage/core/types.hpp"
 
 namespace vantage::cli {
@@ -16,6 +17,10 @@ struct CheckOptions {
   /// Check optimality with the naive reference search (independent of EETS) when a step has
   /// at most this many joint plans; above, with EETS (itself tested against the reference).
   double reference_limit = 20000;
+  /// Re-solve a planner's joint plan only when its exact search has at most this many joint
+  /// plans (docs/model.md §6, "Search size": the budget `vantage plan` and `vantage run`
+  /// refuse beyond); the plans beyond are checked for all but optimality.
+  double exact_search_budget = kExactSearchBudget;
   bool check_plans = true;
   /// A real-time record: a plan covers the robots whose observations made the fusion
   /// deadline; a robot without a plan kept to its previous one. Poses, filter and the
@@ -26,6 +31,10 @@ struct CheckOptions {
 struct CheckReport {
   std::vector<std::string> problems;  ///< empty: the record is consistent
   int lines = 0, poses = 0, bearings = 0, plans = 0, plans_by_reference = 0;
+  /// Steps whose joint plan could not be re-solved within the exact-search budget
+  /// (docs/model.md §6, "Search size"): everything else about them was checked.
+  std::vector<int> not_reproven_steps;
+  double exact_search_budget = kExactSearchBudget;  ///< the one of the options, for summary()
   /// Who planned which steps (PlanningRuns::describe()) when not the mode's own planner
   /// everywhere, else empty.
   std::string planned_by;
