@@ -7,7 +7,7 @@
     bench/make_tables.py --from out/bench     # no benchmark run: tables from saved JSON
     bench/make_tables.py --dry-run            # print the tables, leave README.md alone
 
-Three tables, each between marker comments in README.md that this script owns
+Four tables, each between marker comments in README.md that this script owns
 (<!-- bench:NAME:begin --> ... <!-- bench:NAME:end -->; text outside them is never touched):
 
   planner  build/bin/vantage_bench_planner (Google Benchmark, --benchmark_out JSON): median
@@ -19,6 +19,9 @@ Three tables, each between marker comments in README.md that this script owns
            planner's solve time.
   runs     bench/dds_run_times.sh --json: wall time of whole `vantage run`s, plain and
            --secure.
+  scale    bench/scale_modes.py --json: per robot count (2, 3, 4, 8, 16) and planning mode
+           (centralised exact, centralised anytime at a budget, coordinated, decentralised):
+           time per plan, per closed-loop step over DDS, and J relative to the exact plan.
 
 Every DDS run uses the built-in localhost-only profile (nothing leaves the machine) on
 domains 200..215, as the benchmarks themselves document. Timings depend on the machine and
@@ -235,6 +238,49 @@ def runs_table(data, label, note):
     return lines
 
 
+# ----------------------------------------------------------------------------- scale
+
+SCALE_MODES = {
+    "exact": "centralised, exact",
+    "anytime": "centralised, anytime",
+    "coordinated": "coordinated",
+    "decentralised": "decentralised",
+}
+
+
+def ratio(row, key):
+    return f"{row[key]:.3f}" if key in row else "–"
+
+
+def scale_table(data):
+    budget, _ = duration(data["budget_seconds"])
+    lines = [
+        "| robots (targets) | mode | time per plan | per step over DDS | J at k = 0 / exact | final J / exact |",
+        "|---|---|---|---|---|---|",
+    ]
+    for row in data["rows"]:
+        mode = SCALE_MODES.get(row["mode"], row["mode"])
+        if row["mode"] == "anytime":
+            mode += f" ({budget} {duration(data['budget_seconds'])[1]} per plan)"
+        who = f"{row['robots']} ({row['targets']})"
+        if "skipped" in row:
+            lines.append(f"| {who} | {mode} | {row['skipped']} | | | |")
+            continue
+        plan_time = " ".join(duration(row["plan_seconds"]))
+        step_time = " ".join(duration(row["step_seconds"]))
+        lines.append(f"| {who} | {mode} | {plan_time} | {step_time} | {ratio(row, 'plan_j_relative')} | "
+                     f"{ratio(row, 'final_j_relative')} |")
+    lines += [
+        "",
+        f"Time per plan: `vantage plan` at k = 0, in-process (decentralised: every robot in turn), median of "
+        f"{data['plans']}; per step: one lockstep `vantage run` of 80 steps, every process over DDS, from the "
+        f"record line of k = 0 to that of k = T (start-up and shutdown left out); J at k = 0 is the plan's, final J "
+        f"is min_j λ_min(I_j(T)) of the run, both relative to centralised exact where it runs; "
+        f"{machine_note(data['cores'], data['load_average'], data['date'])}.",
+    ]
+    return lines
+
+
 # ----------------------------------------------------------------------------- README
 
 
@@ -254,10 +300,12 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--build", type=Path, default=ROOT / "build", help="build directory (default: build)")
     parser.add_argument("--readme", type=Path, default=ROOT / "README.md", help="file to rewrite (default: README.md)")
-    parser.add_argument("--only", default="planner,dds,runs", help="comma-separated tables: planner, dds, runs")
+    parser.add_argument("--only", default="planner,dds,runs,scale",
+                        help="comma-separated tables: planner, dds, runs, scale")
     parser.add_argument("--from", dest="source", type=Path,
                         help="read planner.json, dds-eets.json, dds-eets+sqp.json, dds-eets-per-robot.json, "
-                             "dds-eets-secure.json, runs.json from this directory instead of running the benchmarks")
+                             "dds-eets-secure.json, runs.json, scale.json from this directory instead of running "
+                             "the benchmarks")
     parser.add_argument("--json-dir", type=Path, help="keep the benchmarks' raw JSON in this directory")
     parser.add_argument("--repetitions", type=int, default=5, help="planner benchmark repetitions (default 5)")
     parser.add_argument("--dds-runs", type=int, default=5, help="runs of each DDS benchmark (default 5, at most 16)")
@@ -266,9 +314,9 @@ def main():
     args = parser.parse_args()
 
     tables = [t.strip() for t in args.only.split(",") if t.strip()]
-    unknown = set(tables) - {"planner", "dds", "runs"}
+    unknown = set(tables) - {"planner", "dds", "runs", "scale"}
     if unknown:
-        fail(f"--only: unknown table(s) {', '.join(sorted(unknown))}; expected planner, dds, runs")
+        fail(f"--only: unknown table(s) {', '.join(sorted(unknown))}; expected planner, dds, runs, scale")
     if not 1 <= args.dds_runs <= 16:
         fail(f"--dds-runs must be 1..16 (DDS domains 200..215), got {args.dds_runs}")
     if args.repetitions < 1:
@@ -280,7 +328,8 @@ def main():
         raw.mkdir(parents=True, exist_ok=True)
         files = {"planner": raw / "planner.json", "eets": raw / "dds-eets.json",
                  "sqp": raw / "dds-eets+sqp.json", "per_robot": raw / "dds-eets-per-robot.json",
-                 "secure": raw / "dds-eets-secure.json", "runs": raw / "runs.json", "notes": raw / "notes.json"}
+                 "secure": raw / "dds-eets-secure.json", "runs": raw / "runs.json", "scale": raw / "scale.json",
+                 "notes": raw / "notes.json"}
         # Where and when each DDS table was measured (its JSON does not say): measured now,
         # or saved by the run that wrote the JSON (--from).
         notes = read_json(files["notes"]) if args.source and files["notes"].exists() else {}
@@ -315,6 +364,11 @@ def main():
                     env={"SCENARIO": args.scenario})
             data = read_json(files["runs"])
             blocks["runs"] = runs_table(data, scenario_label(data["scenario"]), note)
+        if "scale" in tables:
+            if not args.source:
+                run([sys.executable, ROOT / "bench" / "scale_modes.py", "--json", files["scale"], "--bin", build / "bin"])
+            data = read_json(files["scale"])
+            blocks["scale"] = scale_table(data)
         if not args.source:
             files["notes"].write_text(json.dumps(notes) + "\n", encoding="utf-8")
 
