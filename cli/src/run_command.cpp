@@ -497,6 +497,16 @@ int run_distributed(const RunFlags& flags) {
   // planner stops each search at its deadline in the step (docs/protocol.md).
   if (!flags.plan_budget && !flags.realtime)
     if (std::string why = exact_search_refusal(scenario); !why.empty()) throw std::invalid_argument("run: " + why);
+  // Discovery on the built-in profile reaches participant ids 0..31 of the domain only: more
+  // processes would start and never find each other (docs/protocol.md).
+  const std::size_t processes = 1 + (scenario.planner.mode == PlanningMode::centralised ? 1 : 0) + scenario.robots.size();
+  if (flags.profile.empty() && processes > static_cast<std::size_t>(kParticipantIdsPerDomain))
+    throw std::invalid_argument("run: " + std::to_string(scenario.robots.size()) + " robots make " +
+                                std::to_string(processes) + " processes (the world, " +
+                                (processes > scenario.robots.size() + 1 ? "the planner, " : "") +
+                                "an agent per robot), but the built-in localhost profile finds at most " +
+                                std::to_string(kParticipantIdsPerDomain) +
+                                " per DDS domain; give a profile with a larger maxInitialPeersRange (--dds-profile)");
   if (!flags.run_id.empty())
     if (const std::string problem = run_id_problem(flags.run_id); !problem.empty())
       throw std::invalid_argument("--run-id: " + problem);

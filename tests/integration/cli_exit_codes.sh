@@ -69,6 +69,12 @@ test ! -e "$work/large-run" || { echo "FAIL: the refused run wrote $work/large-r
 expect 2 "$too_large" "$v" sim --scenario "$large" --mode centralised --out "$work/large-sim"
 expect_stdout '"mode":"centralised"' "$v" plan --scenario "$large" --mode centralised --deadline 0.05
 expect_stdout '"mode":"decentralised"' "$v" plan --scenario "$large"
+# More processes than the built-in profile's 32 participant ids per domain: refused up front.
+{ sed -n '1,/^robots:/p' "$large"
+  for i in $(seq 32); do echo "  - {id: r$i, pose: [$((i * 10)).0, -40.0, 0.0], speed: 1.0, max_turn_rate: 0.6, sensor: {fov: 3.14, range: 20.0, bearing_sigma: 0.05}}"; done
+  sed -n '/^targets:/,$p' "$large"; } >"$work/crowd.yaml"
+expect 2 "run: 32 robots make 33 processes (the world, an agent per robot), but the built-in localhost profile finds at most 32 per DDS domain" \
+  "$v" run --scenario "$work/crowd.yaml" --out "$work/crowd-run"
 # Small problems are never refused.
 expect_stdout '"status":"optimal"' "$v" plan --scenario "$scenario"
 
