@@ -118,7 +118,8 @@ class Replay {
   void check_feasible(const RecordLine& line, const PlanningProblem& p, std::size_t robot,
                       const std::vector<double>& controls, double clearance);
   /// The recorded bound (if any) is not below the objective, nor below the optimum when it is
-  /// known; a plan whose bound says it was stopped need not reach the optimum.
+  /// known (nor the objective above it). True when the bound says the search was stopped: its
+  /// plan need not reach the optimum.
   [[nodiscard]] bool stopped_consistently(const RecordLine& line, double objective,
                                           std::optional<double> optimum);
   /// Held controls: the robot's controls in the line before, shifted (held_controls()).
@@ -359,18 +360,21 @@ bool Replay::stopped_consistently(const RecordLine& line, double objective, std:
   const std::optional<double> bound = recorded_bound(*line.plan);
   if (!bound) return false;
   const double slack = o_.tolerance * (1.0 + std::fabs(objective));
-  if (*bound < objective - slack)
+  // The bound is the discrete search's; a continuous refinement (EETS + SQP) may pass it.
+  const bool discrete = scenario_.planner.method == PlanningMethod::eets;
+  if (discrete && *bound < objective - slack)
     problem(at(line.k) + "plan bound " + std::to_string(*bound) + " is below its objective " +
             std::to_string(objective));
-  if (!optimum) return true;
+  // A bound above the objective: the search stopped before proving its plan optimal.
+  const bool stopped = discrete && *bound > objective + slack;
+  if (!optimum) return stopped;
   if (*bound < *optimum - slack)
     problem(at(line.k) + "plan bound " + std::to_string(*bound) + " is below the discrete optimum " +
             std::to_string(*optimum));
-  if (objective > *optimum + slack && scenario_.planner.method == PlanningMethod::eets)
+  if (discrete && objective > *optimum + slack)
     problem(at(line.k) + "plan objective " + std::to_string(objective) + " is above the discrete optimum " +
             std::to_string(*optimum));
-  // A bound above the objective: the search stopped before proving it optimal.
-  return *bound > objective + slack;
+  return stopped;
 }
 
 void Replay::check_held(const RecordLine& line, std::size_t robot, const std::vector<double>& controls) {
