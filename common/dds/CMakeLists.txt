@@ -26,6 +26,7 @@ add_library(vantage_dds STATIC
   src/convert.cpp
   src/fastdds_log.cpp
   src/profiles.cpp
+  src/static_discovery.cpp
   ${VANTAGE_DDS_EMBEDDED_PROFILE})
 target_include_directories(vantage_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # vantage_idl is public: convert.hpp and qos.hpp expose the generated and Fast DDS types.

@@ -27,6 +27,7 @@
 #include "vantage/core/run_id.hpp"
 #include "vantage/dds/convert.hpp"
 #include "vantage/dds/qos.hpp"
+#include "vantage/dds/static_discovery.hpp"
 
 namespace vantage::dds {
 namespace {
@@ -182,6 +183,18 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       throw std::runtime_error("vantage::dds::Bus: own robot id '" + printable_id(options.own_robot_id) +
                                "' is not one of the mission's robots");
     }
+    if (static_discovery()) {
+      try {
+        static_table = static_endpoint_table(options);
+      } catch (const std::invalid_argument& error) {
+        throw std::runtime_error("vantage::dds::Bus: " + std::string(error.what()));
+      }
+      own_static = find_participant(static_table, name);
+      if (own_static == nullptr) {
+        throw std::runtime_error("vantage::dds::Bus: static endpoint discovery: participant '" + printable_id(name) +
+                                 "' is not one of the run's participants (BusOptions::run_participants)");
+      }
+    }
     const fdds::DomainParticipantQos qos = participant_qos(options, name);
     auto* factory = fdds::DomainParticipantFactory::get_instance();
     // The participant listener only handles discovery: data and matching statuses go to the
@@ -191,7 +204,8 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       throw failure("create the DDS participant on domain " + std::to_string(options.domain) +
                     (options.security.enabled() ? " (with DDS Security: are the certificate, key and permissions "
                                                   "of one identity, and signed by the same CA?)"
-                                                : ""));
+                                                : "") +
+                    (static_discovery() ? " (with static endpoint discovery: Fast DDS refused its XML)" : ""));
     }
     own_prefix = participant->guid().guidPrefix;
     options.logger.debug("DDS participant '" + name + "' on domain " + std::to_string(options.domain) +
@@ -235,24 +249,33 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   }
 
   [[nodiscard]] bool per_robot() const { return options.topic_layout == TopicLayout::per_robot; }
-
-  /// The senders whose topics this Bus writes for `topic` before any sample names one
-  /// (advertise): its own robot's, else the planner's targets or every robot's topics.
-  std::vector<std::string> writer_senders(Topic topic) const {
-    if (!per_robot() || !has_sender_topics(topic)) return {""};
-    if (!options.own_robot_id.empty()) return {options.own_robot_id};
-    if (topic == Topic::targets) return {kPlannerSource};
-    return options.known_robot_ids;
+  [[nodiscard]] bool static_discovery() const {
+    return options.endpoint_discovery == EndpointDiscovery::static_table;
   }
 
-  /// The senders whose topics this Bus reads for `topic`: every robot's (and for targets the
-  /// planner's too), except that an agent reads only its own plans.
+  /// Static endpoint discovery: the user id of a local endpoint from the table (the others
+  /// know it only by that id). An endpoint not in the table could never match anyone:
+  /// refused. Dynamic discovery: leaves the QoS as it is.
+  template <class EndpointQos>
+  void set_static_user_id(EndpointQos& qos, const Channel& channel, EndpointKind kind) const {
+    if (own_static == nullptr) return;
+    const std::optional<std::int16_t> id = own_static->user_id(channel.topic, channel.sender, kind);
+    if (!id) {
+      throw failure(std::string("create the data ") + (kind == EndpointKind::writer ? "writer" : "reader") +
+                    " of " + topic_name(channel.topic, channel.sender) +
+                    ": static endpoint discovery, and the run's table gives '" + printable_id(name) + "' no " +
+                    (kind == EndpointKind::writer ? "writer" : "reader") + " of that topic");
+    }
+    qos.endpoint().user_defined_id = *id;
+  }
+
+  /// The senders whose topics this Bus writes for `topic` before any sample names one
+  /// (advertise), and those it reads (static_discovery.hpp).
+  std::vector<std::string> writer_senders(Topic topic) const {
+    return dds::writer_senders(topic, options.topic_layout, options.own_robot_id, options.known_robot_ids);
+  }
   std::vector<std::string> reader_senders(Topic topic) const {
-    if (!per_robot() || !has_sender_topics(topic)) return {""};
-    if (topic == Topic::plan && !options.own_robot_id.empty()) return {options.own_robot_id};
-    std::vector<std::string> senders = options.known_robot_ids;
-    if (topic == Topic::targets) senders.insert(senders.begin(), kPlannerSource);
-    return senders;
+    return dds::reader_senders(topic, options.topic_layout, options.own_robot_id, options.known_robot_ids);
   }
 
   /// The sender topic a sample of `sender` goes to (per-robot layout; "" when shared).
@@ -264,7 +287,7 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
                                   "' cannot publish a " + to_string(topic) + " sample of '" + printable_id(sender) +
                                   "' (per-robot topics)");
     }
-    const bool known_sender = known.robot_known(sender) || (topic == Topic::targets && sender == kPlannerSource);
+    const bool known_sender = known.robot_known(sender) || (topic == Topic::targets && sender == kPlannerSender);
     if (!known_sender) {
       throw std::invalid_argument("vantage::dds::Bus::publish: no " + std::string(to_string(topic)) +
                                   " topic for sender '" + printable_id(sender) + "' (per-robot topics)");
@@ -310,6 +333,7 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     } catch (const std::runtime_error& error) {
       throw failure(std::string("find the writer QoS: ") + error.what());
     }
+    set_static_user_id(qos, channel, EndpointKind::writer);
     channel.writer = publisher->create_datawriter(channel.dds_topic, qos, &channel.writer_listener,
                                                   fdds::StatusMask::publication_matched());
     if (channel.writer == nullptr) {
@@ -339,6 +363,7 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       } catch (const std::runtime_error& error) {
         throw failure(std::string("find the reader QoS: ") + error.what());
       }
+      set_static_user_id(qos, channel, EndpointKind::reader);
       fdds::StatusMask mask = fdds::StatusMask::data_available();
       mask << fdds::StatusMask::subscription_matched();
       channel.reader = subscriber->create_datareader(channel.dds_topic, qos, &channel.reader_listener, mask);
@@ -461,6 +486,9 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       }
       return;
     }
+    if (discovered) {
+      if (std::string problem = discovery_mismatch(peer, info.info); !problem.empty()) note_discovery_problem(problem);
+    }
     std::lock_guard lock(state_mutex);
     switch (info.status) {
       case Status::DISCOVERED_PARTICIPANT:
@@ -481,6 +509,79 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       }
     }
     state_cv.notify_all();
+  }
+
+  /// Why a participant of our run can never match this one, or "": it uses the other
+  /// endpoint discovery, or (static) it is not in the table, or announces an endpoint the
+  /// table does not give it. Participants of other runs are none of our business.
+  std::string discovery_mismatch(const std::string& peer, const rtps::ParticipantProxyData& data) const {
+    const std::optional<std::string> seen = seen_as(peer);
+    if (!seen) return {};
+    const std::string who = "participant '" + printable_id(*seen) + "'" +
+                            (options.run_id.empty() ? "" : " of run '" + printable_id(options.run_id) + "'");
+    constexpr rtps::BuiltinEndpointSet_t kSedp =
+        DISC_BUILTIN_ENDPOINT_PUBLICATION_ANNOUNCER | DISC_BUILTIN_ENDPOINT_SUBSCRIPTION_ANNOUNCER;
+    const bool peer_dynamic = (data.m_availableBuiltinEndpoints & kSedp) != 0;
+    const std::string hint = ": every process of a run must use the same (VANTAGE_DDS_DISCOVERY=" +
+                             std::string(to_string(options.endpoint_discovery)) + " for all, or for none)";
+    if (peer_dynamic != !static_discovery()) {
+      return who + " uses " + (peer_dynamic ? "dynamic" : "static") + " endpoint discovery, this one " +
+             to_string(options.endpoint_discovery) + hint;
+    }
+    if (!static_discovery()) return {};
+    const StaticParticipant* entry = find_participant(static_table, peer);
+    if (entry == nullptr) {
+      std::string names;
+      for (const RunParticipant& member : options.run_participants)
+        names += (names.empty() ? "" : ", ") + printable_id(member.name);
+      return who + " is not in the static endpoint table of '" + printable_id(name) + "' (the run's participants: " +
+             names + "): started with another scenario, or under another name?";
+    }
+    for (const auto& property : data.m_properties) {
+      const std::optional<std::pair<EndpointKind, std::int16_t>> announced = static_endpoint_property(property.first());
+      if (!announced) continue;
+      const StaticEndpoint* endpoint = entry->find(announced->second);
+      if (endpoint != nullptr && endpoint->kind == announced->first) continue;
+      return who + " announces a " + (announced->first == EndpointKind::writer ? "writer" : "reader") +
+             " with endpoint id " + std::to_string(announced->second) +
+             " that the static endpoint table of '" + printable_id(name) +
+             "' does not give it: started with another scenario, or from another build?";
+    }
+    return {};
+  }
+
+  /// The kind and user id of an endpoint a static-EDP participant announces alive, from the
+  /// name of its participant property "eProsimaEDPStatic_<Writer|Reader>_ALIVE_ID_<id>"
+  /// (Fast DDS 2.9's exchange format v1, the default); none for other properties.
+  static std::optional<std::pair<EndpointKind, std::int16_t>> static_endpoint_property(const std::string& property) {
+    static const std::string writer = "eProsimaEDPStatic_Writer_ALIVE_ID_";
+    static const std::string reader = "eProsimaEDPStatic_Reader_ALIVE_ID_";
+    EndpointKind kind = EndpointKind::writer;
+    std::size_t prefix = 0;
+    if (property.rfind(writer, 0) == 0) {
+      prefix = writer.size();
+    } else if (property.rfind(reader, 0) == 0) {
+      kind = EndpointKind::reader;
+      prefix = reader.size();
+    } else {
+      return std::nullopt;
+    }
+    const std::string digits = property.substr(prefix);
+    if (digits.empty() || digits.size() > 5 || digits.find_first_not_of("0123456789") != std::string::npos)
+      return std::nullopt;
+    const long id = std::stol(digits);
+    if (id > 32767) return std::nullopt;
+    return std::make_pair(kind, static_cast<std::int16_t>(id));
+  }
+
+  void note_discovery_problem(const std::string& problem) {
+    {
+      std::lock_guard lock(state_mutex);
+      if (!discovery_problem.empty()) return;
+      discovery_problem = problem;
+      state_cv.notify_all();
+    }
+    options.logger.error(problem);
   }
 
   /// How this Bus reports a remote participant: by its name without the run id if it is of
@@ -524,13 +625,17 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   rtps::GuidPrefix_t own_prefix;
   std::array<Slot, kTopicCount> slots;
   std::mutex entities_mutex;
-  static constexpr const char* kPlannerSource = "planner";
+  /// Static endpoint discovery: the run's table and this participant's entry in it (null
+  /// when dynamic); constant after start().
+  std::vector<StaticParticipant> static_table;
+  const StaticParticipant* own_static = nullptr;
 
   mutable std::mutex state_mutex;
   std::condition_variable state_cv;
   std::deque<Event> queue;
   RejectCounters rejects;
   std::map<rtps::GuidPrefix_t, std::string> peer_names;
+  std::string discovery_problem;  // the first one seen, see Bus::discovery_problem()
   bool closing = false;
   /// authenticated_names: name -> (identity, its GUID prefix); security only, constant
   /// after construction.
@@ -612,6 +717,11 @@ bool Bus::wait_for_peer(std::string_view name, std::chrono::milliseconds timeout
 RejectCounters Bus::rejects() const {
   std::lock_guard lock(impl_->state_mutex);
   return impl_->rejects;
+}
+
+std::string Bus::discovery_problem() const {
+  std::lock_guard lock(impl_->state_mutex);
+  return impl_->discovery_problem;
 }
 
 const std::string& Bus::participant_name() const { return impl_->name; }

@@ -177,6 +177,18 @@ std::vector<dds::Topic> publications(Role role) {
   return {};
 }
 
+/// Every participant a run of these robots can have, with what each reads and writes: the
+/// table of static endpoint discovery (docs/protocol.md, "Endpoint discovery"). The planner
+/// is listed in every mode (decentralised runs simply have none).
+std::vector<dds::RunParticipant> run_participants(const std::vector<std::string>& robots) {
+  std::vector<dds::RunParticipant> members{
+      {kWorldParticipantName, "", publications(Role::world), subscriptions(Role::world)},
+      {kPlannerParticipantName, "", publications(Role::planner), subscriptions(Role::planner)}};
+  for (const auto& robot : robots)
+    members.push_back({agent_participant_name(robot), robot, publications(Role::agent), subscriptions(Role::agent)});
+  return members;
+}
+
 /// The participant names whose loss the nodes act on (PeerLost), with the identity each
 /// must be authenticated as.
 std::vector<std::pair<std::string, std::string>> authenticated_names(const std::vector<std::string>& robots) {
@@ -276,9 +288,17 @@ int run_over_dds(Node& node, const RunOptions& options) {
         return app::exit_code::bad_input;
       }
     }
+    bo.endpoint_discovery = dds::process_endpoint_discovery(!options.security_dir.empty());
+    if (bo.endpoint_discovery == dds::EndpointDiscovery::static_table)
+      bo.run_participants = run_participants(options.known_robot_ids);
     bo.logger = log;
     dds::Bus bus(bo);
+    // A participant of the run that can never match this one (the other endpoint discovery,
+    // or not in the static table): nothing it sends would ever arrive, so stop at once
+    // instead of waiting out a timeout (the Bus has logged the problem).
+    auto mismatched = [&bus] { return !bus.discovery_problem().empty(); };
     if (another_of_our_name(bus, options)) return app::exit_code::run_conflict;
+    if (mismatched()) return app::exit_code::failed;
     PeerWatch watch(options, bus);
     BusOutbox out(bus);
     node.start(out);
@@ -306,6 +326,7 @@ int run_over_dds(Node& node, const RunOptions& options) {
           if (const auto code = deliver(event)) return *code;
       }
       if (node.finished()) break;
+      if (mismatched()) return app::exit_code::failed;
       if (const auto code = watch.check_startup()) return *code;
       node.tick(Node::Clock::now(), out);
       if (const Status status = node.status(); !status.ok()) {

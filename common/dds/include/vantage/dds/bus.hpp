@@ -91,6 +91,40 @@ enum class TopicLayout : std::uint8_t {
 /// when secured.
 [[nodiscard]] TopicLayout process_topic_layout(bool secure);
 
+/// How a participant learns the readers and writers of the others (docs/protocol.md,
+/// "Endpoint discovery"). Every process of a run must use the same: a Bus meeting a
+/// participant of its run that uses the other reports it (Bus::discovery_problem()).
+enum class EndpointDiscovery : std::uint8_t {
+  /// Fast DDS's simple endpoint discovery (SEDP): endpoints are announced over the network.
+  /// Any DDS participant can join (Cyclone DDS peers, tools); under packet loss a lost SEDP
+  /// message is repaired only about once a second (Fast DDS 2.9's compiled-in heartbeat).
+  dynamic,
+  /// Static endpoint discovery: every participant is told the readers and writers of every
+  /// participant of the run (BusOptions::run_participants) and only announces, in its
+  /// participant announcements, which of them exist. Nothing else is exchanged, so packet
+  /// loss costs little; but only participants in the table can match, and every participant
+  /// of the run must be given the same table. Not with DDS Security.
+  static_table,
+};
+/// "dynamic" / "static".
+const char* to_string(EndpointDiscovery discovery);
+
+/// The endpoint discovery of a Vantage process: the environment variable
+/// VANTAGE_DDS_DISCOVERY, "static" or "dynamic"; unset or empty: dynamic. Throws
+/// std::invalid_argument on another value, or on "static" when secured.
+[[nodiscard]] EndpointDiscovery process_endpoint_discovery(bool secure);
+
+/// One participant of a run as static endpoint discovery describes it: its name (without
+/// the run id), the robot it speaks for (an agent's; see BusOptions::own_robot_id) and the
+/// topics it writes and reads. The Bus derives its DDS topics (per-robot layout: one per
+/// sender) exactly as for its own endpoints.
+struct RunParticipant {
+  std::string name;
+  std::string own_robot_id;
+  std::vector<Topic> publications;
+  std::vector<Topic> subscriptions;
+};
+
 /// DDS Security (the builtin plugins of Fast DDS 2.9: PKI-DH authentication,
 /// Access-Permissions, AES-GCM-GMAC encryption) for one identity: the six files of
 /// deploy/security/make-certs.sh (docs/protocol.md, "Security"). Paths may be relative to
@@ -188,6 +222,12 @@ struct BusOptions {
   /// ("unknown robot id 'x'"), see KnownIds.
   std::vector<std::string> known_robot_ids;
   std::vector<std::string> known_target_ids;
+  /// Endpoint discovery (see EndpointDiscovery). static_table needs run_participants,
+  /// which must list this Bus's own participant too (its writers and readers get the user
+  /// ids of the table; creating one not in the table throws).
+  EndpointDiscovery endpoint_discovery = EndpointDiscovery::dynamic;
+  /// Every participant of the run, for static_table (ignored when dynamic).
+  std::vector<RunParticipant> run_participants;
   /// Where the Bus logs (each rejected sample, warn; DDS entities it could not delete,
   /// error; its participant, debug). Default: nowhere.
   Logger logger;
@@ -272,6 +312,13 @@ class Bus {
   [[nodiscard]] bool has_peer(std::string_view name) const;
   /// Wait until has_peer(name). False on timeout.
   bool wait_for_peer(std::string_view name, std::chrono::milliseconds timeout);
+
+  /// "" while discovery is consistent, else why a participant of the run can never match
+  /// this one, e.g. "participant 'agent/r9' of run 'x' is not in the static endpoint table
+  /// (...)" or "... uses dynamic endpoint discovery, this one static (...)": the first such
+  /// problem seen (also logged, error). The process cannot go on: nothing it needs from that
+  /// participant would ever arrive.
+  [[nodiscard]] std::string discovery_problem() const;
 
   /// Samples refused so far (each also logged, see BusOptions::logger).
   [[nodiscard]] RejectCounters rejects() const;

@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "vantage/dds/bus.hpp"
+#include "vantage/dds/static_discovery.hpp"
 
 namespace eprosima::fastdds::dds {
 class Publisher;
@@ -48,7 +49,9 @@ void load_profiles(const ProfileSource& source);
 /// with the participant name, and the discovery lease forced to 1 s announced every
 /// 0.25 s. For the built-in profile it also checks check_localhost_only(). With
 /// options.security enabled, the properties of the DDS Security builtin plugins (PKI-DH,
-/// Access-Permissions, AES-GCM-GMAC) naming its files, each checked to exist. Loads the
+/// Access-Permissions, AES-GCM-GMAC) naming its files, each checked to exist. With
+/// EndpointDiscovery::static_table, static EDP with the XML of the run's table (inline,
+/// "data://"); options.partition must then be the partition every endpoint uses. Loads the
 /// profiles first. Throws std::runtime_error (naming a missing security file).
 [[nodiscard]] eprosima::fastdds::dds::DomainParticipantQos participant_qos(
     const BusOptions& options, const std::string& participant_name);
@@ -59,6 +62,12 @@ void load_profiles(const ProfileSource& source);
 /// then 47 bits of the hash) and checks them during the handshake, so a discovered
 /// participant's GUID prefix tells which identity it authenticated with.
 [[nodiscard]] std::array<unsigned char, 6> authenticated_guid_prefix(const std::string& identity);
+
+/// The static-EDP description (static_discovery.hpp) of the endpoints of `topic` and
+/// `kind` from the loaded profiles: what every local endpoint of that topic is created
+/// with. Throws std::runtime_error when the profile is missing or sets a QoS static
+/// discovery cannot describe.
+[[nodiscard]] StaticEndpointQos static_endpoint_qos(Topic topic, EndpointKind kind);
 
 /// Throws std::runtime_error unless the QoS only ever sends to 127.0.0.1: no built-in
 /// transports, only UDPv4 transports whitelisted to 127.0.0.1 (or shared memory), no

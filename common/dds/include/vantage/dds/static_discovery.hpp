@@ -1,0 +1,88 @@
+#pragma once
+// Static endpoint discovery (EndpointDiscovery::static_table): the table of every
+// participant's readers and writers that the Bus builds from BusOptions::run_participants,
+// the user ids of its endpoints, and the Fast DDS static-EDP XML made from it
+// (docs/protocol.md, "Endpoint discovery"). No DDS headers here.
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "vantage/dds/bus.hpp"
+
+namespace vantage::dds {
+
+/// The sender of the planner's fused state in the per-robot layout ("vantage/targets/planner").
+inline constexpr const char* kPlannerSender = "planner";
+
+/// The senders whose topics a participant writes for `topic` (advertise): one "" in the
+/// shared layout or for a topic without sender topics; per-robot: its own robot's, else the
+/// planner's targets, else every robot's topic.
+[[nodiscard]] std::vector<std::string> writer_senders(Topic topic, TopicLayout layout, const std::string& own_robot_id,
+                                                      const std::vector<std::string>& robot_ids);
+/// The senders whose topics a participant reads for `topic`: "" as above; per-robot: every
+/// robot's (targets: the planner's first), except that an agent reads only its own plans.
+[[nodiscard]] std::vector<std::string> reader_senders(Topic topic, TopicLayout layout, const std::string& own_robot_id,
+                                                      const std::vector<std::string>& robot_ids);
+
+enum class EndpointKind : std::uint8_t { writer, reader };
+
+/// The user-defined id of an endpoint: the same in every participant, from the topic, the
+/// sender topic and the kind alone: 1 + kind + 2·(topic + kTopicCount·slot), where slot is
+/// 0 for the shared topic (sender ""), 1 for the planner's and 2 + i for robot i of
+/// `robot_ids`. So 1..2·kTopicCount in the shared layout. Throws std::invalid_argument for a
+/// sender that is no robot (nor the planner) or an id beyond Fast DDS's 16-bit range.
+[[nodiscard]] std::int16_t static_user_id(Topic topic, std::string_view sender, EndpointKind kind,
+                                          const std::vector<std::string>& robot_ids);
+
+struct StaticEndpoint {
+  Topic topic = Topic::clock;
+  std::string sender;  ///< "" for the shared topic
+  EndpointKind kind = EndpointKind::writer;
+  std::int16_t user_id = 0;
+};
+
+/// One participant of the table, by the name it announces ("<name>@<run id>").
+struct StaticParticipant {
+  std::string announced_name;
+  std::vector<StaticEndpoint> endpoints;
+  /// The endpoint with this user id, if any.
+  [[nodiscard]] const StaticEndpoint* find(std::int16_t user_id) const;
+  /// The user id of that endpoint, if it is in the table.
+  [[nodiscard]] std::optional<std::int16_t> user_id(Topic topic, std::string_view sender, EndpointKind kind) const;
+};
+
+/// The table of a Bus with these options: every run participant with the endpoints its
+/// publications and subscriptions make (per options.topic_layout and known_robot_ids).
+/// Throws std::invalid_argument when two participants share a name or a participant has no
+/// name.
+[[nodiscard]] std::vector<StaticParticipant> static_endpoint_table(const BusOptions& options);
+
+/// The participant of `table` announcing this name, or null.
+[[nodiscard]] const StaticParticipant* find_participant(const std::vector<StaticParticipant>& table,
+                                                        std::string_view announced_name);
+
+/// What the table needs of an endpoint's QoS to describe it to the others; every field is
+/// what the local endpoint of that topic and kind is created with.
+struct StaticEndpointQos {
+  std::string type_name;       ///< e.g. "vantage_msgs::Clock"
+  bool keyed = true;           ///< WITH_KEY / NO_KEY
+  bool reliable = true;        ///< RELIABLE / BEST_EFFORT
+  std::string durability;      ///< VOLATILE, TRANSIENT_LOCAL, TRANSIENT or PERSISTENT
+  std::string liveliness;      ///< AUTOMATIC, MANUAL_BY_PARTICIPANT or MANUAL_BY_TOPIC
+  std::optional<std::uint32_t> liveliness_lease_ms;  ///< none = infinite
+};
+
+/// The QoS of the local endpoints of one topic and kind (profiles.cpp: from the loaded
+/// profiles and the topic's type support).
+using StaticQosLookup = std::function<StaticEndpointQos(Topic, EndpointKind)>;
+
+/// The Fast DDS 2.9 static-EDP XML (<staticdiscovery>) of the table, every endpoint in
+/// `partition` ("" = the default partition), with the QoS `qos_of` gives.
+[[nodiscard]] std::string static_edp_xml(const std::vector<StaticParticipant>& table, const std::string& partition,
+                                         const StaticQosLookup& qos_of);
+
+}  // namespace vantage::dds

@@ -1,0 +1,180 @@
+// Static endpoint discovery: the table of the run's endpoints and its Fast DDS XML
+// (docs/protocol.md, "Endpoint discovery"). Pure string work, no DDS headers: the QoS comes
+// in through StaticQosLookup.
+
+#include "vantage/dds/static_discovery.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <limits>
+#include <stdexcept>
+
+#include "vantage/core/run_id.hpp"
+#include "vantage/core/validate.hpp"
+
+namespace vantage::dds {
+
+const char* to_string(EndpointDiscovery discovery) {
+  return discovery == EndpointDiscovery::static_table ? "static" : "dynamic";
+}
+
+EndpointDiscovery process_endpoint_discovery(bool secure) {
+  const char* env = std::getenv("VANTAGE_DDS_DISCOVERY");
+  const std::string value = env == nullptr ? "" : env;
+  if (value.empty() || value == "dynamic") return EndpointDiscovery::dynamic;
+  if (value == "static" && !secure) return EndpointDiscovery::static_table;
+  if (value == "static") {
+    throw std::invalid_argument(
+        "VANTAGE_DDS_DISCOVERY=static: not with DDS Security (--secure): secured runs use dynamic endpoint "
+        "discovery, whose announcements DDS Security protects");
+  }
+  throw std::invalid_argument("VANTAGE_DDS_DISCOVERY: expected static or dynamic, got '" + printable_id(value) + "'");
+}
+
+std::vector<std::string> writer_senders(Topic topic, TopicLayout layout, const std::string& own_robot_id,
+                                        const std::vector<std::string>& robot_ids) {
+  if (layout != TopicLayout::per_robot || !has_sender_topics(topic)) return {""};
+  if (!own_robot_id.empty()) return {own_robot_id};
+  if (topic == Topic::targets) return {kPlannerSender};
+  return robot_ids;
+}
+
+std::vector<std::string> reader_senders(Topic topic, TopicLayout layout, const std::string& own_robot_id,
+                                        const std::vector<std::string>& robot_ids) {
+  if (layout != TopicLayout::per_robot || !has_sender_topics(topic)) return {""};
+  if (topic == Topic::plan && !own_robot_id.empty()) return {own_robot_id};
+  std::vector<std::string> senders = robot_ids;
+  if (topic == Topic::targets) senders.insert(senders.begin(), kPlannerSender);
+  return senders;
+}
+
+std::int16_t static_user_id(Topic topic, std::string_view sender, EndpointKind kind,
+                            const std::vector<std::string>& robot_ids) {
+  std::size_t slot = 0;
+  if (sender == kPlannerSender) {
+    slot = 1;
+  } else if (!sender.empty()) {
+    const auto it = std::find(robot_ids.begin(), robot_ids.end(), sender);
+    if (it == robot_ids.end()) {
+      throw std::invalid_argument("static endpoint discovery: no robot '" + printable_id(sender) + "' for the " +
+                                  to_string(topic) + " topic of that sender");
+    }
+    slot = 2 + static_cast<std::size_t>(it - robot_ids.begin());
+  }
+  const std::size_t id =
+      1 + (kind == EndpointKind::reader ? 1 : 0) + 2 * (static_cast<std::size_t>(topic) + kTopicCount * slot);
+  if (id > static_cast<std::size_t>(std::numeric_limits<std::int16_t>::max())) {
+    throw std::invalid_argument("static endpoint discovery: the " + std::string(to_string(topic)) + " topic of '" +
+                                printable_id(sender) + "' needs endpoint id " + std::to_string(id) +
+                                ", beyond Fast DDS's 32767 (too many robots for per-robot topics; use dynamic "
+                                "discovery)");
+  }
+  return static_cast<std::int16_t>(id);
+}
+
+const StaticEndpoint* StaticParticipant::find(std::int16_t id) const {
+  for (const StaticEndpoint& endpoint : endpoints)
+    if (endpoint.user_id == id) return &endpoint;
+  return nullptr;
+}
+
+std::optional<std::int16_t> StaticParticipant::user_id(Topic topic, std::string_view sender, EndpointKind kind) const {
+  for (const StaticEndpoint& endpoint : endpoints)
+    if (endpoint.topic == topic && endpoint.sender == sender && endpoint.kind == kind) return endpoint.user_id;
+  return std::nullopt;
+}
+
+std::vector<StaticParticipant> static_endpoint_table(const BusOptions& options) {
+  std::vector<StaticParticipant> table;
+  for (const RunParticipant& member : options.run_participants) {
+    if (member.name.empty()) throw std::invalid_argument("static endpoint discovery: a run participant has no name");
+    StaticParticipant participant;
+    participant.announced_name =
+        options.run_id.empty() ? member.name : announced_participant_name(member.name, options.run_id);
+    if (find_participant(table, participant.announced_name) != nullptr) {
+      throw std::invalid_argument("static endpoint discovery: participant '" + printable_id(member.name) +
+                                  "' is listed twice");
+    }
+    auto add = [&](const std::vector<Topic>& topics, EndpointKind kind) {
+      for (Topic topic : kAllTopics) {  // table order: by topic, whatever order the lists have
+        if (std::find(topics.begin(), topics.end(), topic) == topics.end()) continue;
+        const auto senders = kind == EndpointKind::writer
+                                 ? writer_senders(topic, options.topic_layout, member.own_robot_id,
+                                                  options.known_robot_ids)
+                                 : reader_senders(topic, options.topic_layout, member.own_robot_id,
+                                                  options.known_robot_ids);
+        for (const std::string& sender : senders)
+          participant.endpoints.push_back(
+              {topic, sender, kind, static_user_id(topic, sender, kind, options.known_robot_ids)});
+      }
+    };
+    add(member.publications, EndpointKind::writer);
+    add(member.subscriptions, EndpointKind::reader);
+    table.push_back(std::move(participant));
+  }
+  return table;
+}
+
+const StaticParticipant* find_participant(const std::vector<StaticParticipant>& table,
+                                          std::string_view announced_name) {
+  for (const StaticParticipant& participant : table)
+    if (participant.announced_name == announced_name) return &participant;
+  return nullptr;
+}
+
+namespace {
+
+std::string escape_xml(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+/// One <reader> or <writer> element of the static-EDP XML (tags of Fast DDS 2.9's
+/// XMLEndpointParser). No locators: the remote endpoint is then reached at its
+/// participant's default locators.
+std::string endpoint_xml(const StaticEndpoint& endpoint, const std::string& partition, const StaticEndpointQos& qos) {
+  const char* tag = endpoint.kind == EndpointKind::writer ? "writer" : "reader";
+  std::string xml = std::string("    <") + tag + ">\n";
+  auto element = [&xml](const char* name, const std::string& value) {
+    xml += std::string("      <") + name + ">" + escape_xml(value) + "</" + name + ">\n";
+  };
+  element("userId", std::to_string(endpoint.user_id));
+  element("topicName", topic_name(endpoint.topic, endpoint.sender));
+  element("topicDataType", qos.type_name);
+  element("topicKind", qos.keyed ? "WITH_KEY" : "NO_KEY");
+  if (!partition.empty()) element("partitionQos", partition);
+  element("reliabilityQos", qos.reliable ? "RELIABLE_RELIABILITY_QOS" : "BEST_EFFORT_RELIABILITY_QOS");
+  element("durabilityQos", qos.durability + "_DURABILITY_QOS");
+  xml += "      <livelinessQos kind=\"" + qos.liveliness + "_LIVELINESS_QOS\" leaseDuration_ms=\"" +
+         (qos.liveliness_lease_ms ? std::to_string(*qos.liveliness_lease_ms) : std::string("INF")) + "\"/>\n";
+  xml += std::string("    </") + tag + ">\n";
+  return xml;
+}
+
+}  // namespace
+
+std::string static_edp_xml(const std::vector<StaticParticipant>& table, const std::string& partition,
+                           const StaticQosLookup& qos_of) {
+  std::string xml = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<staticdiscovery>\n";
+  for (const StaticParticipant& participant : table) {
+    xml += "  <participant>\n    <name>" + escape_xml(participant.announced_name) + "</name>\n";
+    for (const StaticEndpoint& endpoint : participant.endpoints)
+      xml += endpoint_xml(endpoint, partition, qos_of(endpoint.topic, endpoint.kind));
+    xml += "  </participant>\n";
+  }
+  xml += "</staticdiscovery>\n";
+  return xml;
+}
+
+}  // namespace vantage::dds
