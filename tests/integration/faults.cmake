@@ -19,6 +19,9 @@
 #       the other's record equals the in-process run.
 #   Run.TwoRunsFreeDomains           two vantage runs without --domain at once: different
 #       free domains, both records equal the in-process run.
+#   Run.StaticDiscovery              static endpoint discovery: the same record as dynamic;
+#       a run mixing static and dynamic discovery fails at once (exit 1, naming the other
+#       participant); an agent with another static endpoint table exits 1, the run goes on.
 #   Run.RecordDiskFull / PlotDiskFull --out on a tiny tmpfs (root only, skipped otherwise):
 #       exit 5 naming run.jsonl / plot.svg.
 #
@@ -58,6 +61,10 @@ vantage_fault_test(Run.TwoRunsOneDomain ${VANTAGE_FT_DIR}/two_runs.sh ${VANTAGE_
   ${VANTAGE_FT_KILL_SCENARIO} ${VANTAGE_FT_WORK}/Run.TwoRunsOneDomain one-domain 158 r3)
 vantage_fault_test(Run.TwoRunsFreeDomains ${VANTAGE_FT_DIR}/two_runs.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_DEFAULT_SCENARIO} ${VANTAGE_FT_WORK}/Run.TwoRunsFreeDomains free-domains)
+# static_discovery.sh <bin> <scenario r1 r2> <scenario r1 r2 r3> <domain> <work>
+vantage_fault_test(Run.StaticDiscovery ${VANTAGE_FT_DIR}/static_discovery.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_DEFAULT_SCENARIO} ${PROJECT_SOURCE_DIR}/scenarios/three-robots.yaml 171
+  ${VANTAGE_FT_WORK}/Run.StaticDiscovery)
 # output_full.sh <bin> <scenario> <domain> <work> <record|plot>
 vantage_fault_test(Run.RecordDiskFull ${VANTAGE_FT_DIR}/output_full.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_DEFAULT_SCENARIO} 159 ${VANTAGE_FT_WORK}/Run.RecordDiskFull record)

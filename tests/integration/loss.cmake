@@ -7,6 +7,8 @@
 #   Run.LockstepUnderLoss     a lockstep `vantage run` of the default scenario at 20 % UDP
 #       loss writes the same record as the in-process run (identity asserted, never time).
 #   Run.LockstepUnderLossDecentralised  the same, decentralised (every agent fuses).
+#   Run.LockstepUnderLossStaticDiscovery  the same with static endpoint discovery
+#       (VANTAGE_DDS_DISCOVERY=static, docs/protocol.md "Endpoint discovery").
 #   Run.RealTimeUnderLoss5 / Run.RealTimeUnderLoss20  a `vantage run --realtime` of the default
 #       scenario at 5 % / 20 % UDP loss completes, `vantage check --realtime` accepts it, and
 #       at least 99 % of the bearings the agents took are in the record, none never fused.
@@ -34,6 +36,11 @@ add_test(NAME Run.LockstepUnderLossDecentralised
           ${PROJECT_SOURCE_DIR}/scenarios/default.yaml ${VANTAGE_LOSS_WORK}/Run.LockstepUnderLossDecentralised
           --mode decentralised)
 
+add_test(NAME Run.LockstepUnderLossStaticDiscovery
+  COMMAND ${VANTAGE_LOSS_DIR}/lossy_run.sh $<TARGET_FILE_DIR:vantage> ${VANTAGE_LOSS_HARNESS} 20
+          ${PROJECT_SOURCE_DIR}/scenarios/default.yaml ${VANTAGE_LOSS_WORK}/Run.LockstepUnderLossStaticDiscovery)
+set_tests_properties(Run.LockstepUnderLossStaticDiscovery PROPERTIES ENVIRONMENT VANTAGE_DDS_DISCOVERY=static)
+
 foreach(loss 5 20)
   add_test(NAME Run.RealTimeUnderLoss${loss}
     COMMAND ${VANTAGE_LOSS_DIR}/realtime_faults.sh $<TARGET_FILE_DIR:vantage> ${VANTAGE_LOSS_HARNESS} ${loss}
@@ -45,7 +52,8 @@ add_test(NAME Run.RealTimeAgentPaused
 
 set_tests_properties(LossHarness.DropsUdpAndCleansUp PROPERTIES
   LABELS "integration;netns" TIMEOUT 60 SKIP_RETURN_CODE 77)
-set_tests_properties(Run.LockstepUnderLoss Run.LockstepUnderLossDecentralised PROPERTIES
+set_tests_properties(Run.LockstepUnderLoss Run.LockstepUnderLossDecentralised Run.LockstepUnderLossStaticDiscovery
+  PROPERTIES
   LABELS "integration;dds;netns" TIMEOUT 300 SKIP_RETURN_CODE 77)
 # Real time: 80 steps of 1 s each, paced by the wall clock (about 85 s a run).
 set_tests_properties(Run.RealTimeUnderLoss5 Run.RealTimeUnderLoss20 Run.RealTimeAgentPaused PROPERTIES

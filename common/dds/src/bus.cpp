@@ -21,6 +21,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <utility>
 
@@ -196,6 +197,8 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       }
     }
     const fdds::DomainParticipantQos qos = participant_qos(options, name);
+    for (const auto& property : qos.properties().properties())
+      if (property.name() == kStaticTableProperty) own_table_fingerprint = property.value();
     auto* factory = fdds::DomainParticipantFactory::get_instance();
     // The participant listener only handles discovery: data and matching statuses go to the
     // endpoint listeners.
@@ -209,7 +212,9 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     }
     own_prefix = participant->guid().guidPrefix;
     options.logger.debug("DDS participant '" + name + "' on domain " + std::to_string(options.domain) +
-                         ", profiles " + source + (options.security.enabled() ? ", DDS Security" : ""));
+                         ", profiles " + source + (options.security.enabled() ? ", DDS Security" : "") +
+                         (static_discovery() ? ", static endpoint discovery (table " + own_table_fingerprint + ")"
+                                             : ""));
 
     fdds::PublisherQos publisher_qos = participant->get_default_publisher_qos();
     fdds::SubscriberQos subscriber_qos = participant->get_default_subscriber_qos();
@@ -487,7 +492,8 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       return;
     }
     if (discovered) {
-      if (std::string problem = discovery_mismatch(peer, info.info); !problem.empty()) note_discovery_problem(problem);
+      if (const std::optional<Mismatch> mismatch = discovery_mismatch(peer, info.info))
+        note_discovery_mismatch(peer, *mismatch);
     }
     std::lock_guard lock(state_mutex);
     switch (info.status) {
@@ -511,77 +517,60 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     state_cv.notify_all();
   }
 
-  /// Why a participant of our run can never match this one, or "": it uses the other
-  /// endpoint discovery, or (static) it is not in the table, or announces an endpoint the
-  /// table does not give it. Participants of other runs are none of our business.
-  std::string discovery_mismatch(const std::string& peer, const rtps::ParticipantProxyData& data) const {
+  /// Why a participant of our run cannot match this one, if it cannot. Fatal when it uses
+  /// the other endpoint discovery (a run of both cannot work), or when it is the run's
+  /// first participant (the world) and its static endpoint table differs from ours (this
+  /// process was started with another scenario or build than the run). Another participant
+  /// with another table is only warned about: it can match nobody here, and the run goes
+  /// on without it. Participants of other runs are none of our business.
+  struct Mismatch {
+    bool fatal = false;
+    std::string message;
+  };
+  std::optional<Mismatch> discovery_mismatch(const std::string& peer, const rtps::ParticipantProxyData& data) const {
     const std::optional<std::string> seen = seen_as(peer);
-    if (!seen) return {};
+    if (!seen) return std::nullopt;
     const std::string who = "participant '" + printable_id(*seen) + "'" +
                             (options.run_id.empty() ? "" : " of run '" + printable_id(options.run_id) + "'");
     constexpr rtps::BuiltinEndpointSet_t kSedp =
         DISC_BUILTIN_ENDPOINT_PUBLICATION_ANNOUNCER | DISC_BUILTIN_ENDPOINT_SUBSCRIPTION_ANNOUNCER;
     const bool peer_dynamic = (data.m_availableBuiltinEndpoints & kSedp) != 0;
-    const std::string hint = ": every process of a run must use the same (VANTAGE_DDS_DISCOVERY=" +
-                             std::string(to_string(options.endpoint_discovery)) + " for all, or for none)";
     if (peer_dynamic != !static_discovery()) {
-      return who + " uses " + (peer_dynamic ? "dynamic" : "static") + " endpoint discovery, this one " +
-             to_string(options.endpoint_discovery) + hint;
+      return Mismatch{true, who + " uses " + (peer_dynamic ? "dynamic" : "static") + " endpoint discovery, '" +
+                                printable_id(name) + "' " + to_string(options.endpoint_discovery) +
+                                ": every process of a run must use the same (VANTAGE_DDS_DISCOVERY=static for "
+                                "all of them, or for none)"};
     }
-    if (!static_discovery()) return {};
-    const StaticParticipant* entry = find_participant(static_table, peer);
-    if (entry == nullptr) {
-      std::string names;
-      for (const RunParticipant& member : options.run_participants)
-        names += (names.empty() ? "" : ", ") + printable_id(member.name);
-      return who + " is not in the static endpoint table of '" + printable_id(name) + "' (the run's participants: " +
-             names + "): started with another scenario, or under another name?";
-    }
-    for (const auto& property : data.m_properties) {
-      const std::optional<std::pair<EndpointKind, std::int16_t>> announced = static_endpoint_property(property.first());
-      if (!announced) continue;
-      const StaticEndpoint* endpoint = entry->find(announced->second);
-      if (endpoint != nullptr && endpoint->kind == announced->first) continue;
-      return who + " announces a " + (announced->first == EndpointKind::writer ? "writer" : "reader") +
-             " with endpoint id " + std::to_string(announced->second) +
-             " that the static endpoint table of '" + printable_id(name) +
-             "' does not give it: started with another scenario, or from another build?";
-    }
-    return {};
+    if (!static_discovery()) return std::nullopt;
+    std::string table;
+    for (const auto& property : data.m_properties)
+      if (property.first() == kStaticTableProperty) table = property.second();
+    if (table == own_table_fingerprint) return std::nullopt;
+    const bool leader = !options.run_participants.empty() && *seen == options.run_participants.front().name;
+    return Mismatch{leader, who + " has another static endpoint table than '" + printable_id(name) +
+                                "' (fingerprint " + (table.empty() ? "none" : table) + ", here " +
+                                own_table_fingerprint + "): started with another scenario (other robots) or from "
+                                "another build" +
+                                (leader ? ", so what this run sends cannot reach this process"
+                                        : "; not taken into the run (its endpoints do not all match here)")};
   }
 
-  /// The kind and user id of an endpoint a static-EDP participant announces alive, from the
-  /// name of its participant property "eProsimaEDPStatic_<Writer|Reader>_ALIVE_ID_<id>"
-  /// (Fast DDS 2.9's exchange format v1, the default); none for other properties.
-  static std::optional<std::pair<EndpointKind, std::int16_t>> static_endpoint_property(const std::string& property) {
-    static const std::string writer = "eProsimaEDPStatic_Writer_ALIVE_ID_";
-    static const std::string reader = "eProsimaEDPStatic_Reader_ALIVE_ID_";
-    EndpointKind kind = EndpointKind::writer;
-    std::size_t prefix = 0;
-    if (property.rfind(writer, 0) == 0) {
-      prefix = writer.size();
-    } else if (property.rfind(reader, 0) == 0) {
-      kind = EndpointKind::reader;
-      prefix = reader.size();
-    } else {
-      return std::nullopt;
-    }
-    const std::string digits = property.substr(prefix);
-    if (digits.empty() || digits.size() > 5 || digits.find_first_not_of("0123456789") != std::string::npos)
-      return std::nullopt;
-    const long id = std::stol(digits);
-    if (id > 32767) return std::nullopt;
-    return std::make_pair(kind, static_cast<std::int16_t>(id));
-  }
-
-  void note_discovery_problem(const std::string& problem) {
+  void note_discovery_mismatch(const std::string& peer, const Mismatch& mismatch) {
     {
       std::lock_guard lock(state_mutex);
-      if (!discovery_problem.empty()) return;
-      discovery_problem = problem;
-      state_cv.notify_all();
+      if (!mismatch.fatal) {
+        if (!warned_mismatched.insert(peer).second) return;  // once per name
+      } else {
+        if (!discovery_problem.empty()) return;
+        discovery_problem = mismatch.message;
+        state_cv.notify_all();
+      }
     }
-    options.logger.error(problem);
+    if (mismatch.fatal) {
+      options.logger.error(mismatch.message);
+    } else {
+      options.logger.warn(mismatch.message);
+    }
   }
 
   /// How this Bus reports a remote participant: by its name without the run id if it is of
@@ -629,13 +618,15 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   /// when dynamic); constant after start().
   std::vector<StaticParticipant> static_table;
   const StaticParticipant* own_static = nullptr;
+  std::string own_table_fingerprint;  // what this participant announces (kStaticTableProperty)
 
   mutable std::mutex state_mutex;
   std::condition_variable state_cv;
   std::deque<Event> queue;
   RejectCounters rejects;
   std::map<rtps::GuidPrefix_t, std::string> peer_names;
-  std::string discovery_problem;  // the first one seen, see Bus::discovery_problem()
+  std::string discovery_problem;  // the first fatal one seen, see Bus::discovery_problem()
+  std::set<std::string> warned_mismatched;  // peers warned about (non-fatal mismatches)
   bool closing = false;
   /// authenticated_names: name -> (identity, its GUID prefix); security only, constant
   /// after construction.

@@ -236,6 +236,7 @@ fdds::DomainParticipantQos participant_qos(const BusOptions& options,
     discovery.use_SIMPLE_EndpointDiscoveryProtocol = false;
     discovery.use_STATIC_EndpointDiscoveryProtocol = true;
     discovery.static_edp_xml_config(("data://" + xml).c_str());
+    qos.properties().properties().emplace_back(kStaticTableProperty, static_table_fingerprint(xml), true);
   }
   return qos;
 }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <limits>
+#include <map>
 #include <stdexcept>
 
 #include "vantage/core/run_id.hpp"
@@ -166,15 +167,28 @@ std::string endpoint_xml(const StaticEndpoint& endpoint, const std::string& part
 
 std::string static_edp_xml(const std::vector<StaticParticipant>& table, const std::string& partition,
                            const StaticQosLookup& qos_of) {
-  std::string xml = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<staticdiscovery>\n";
-  for (const StaticParticipant& participant : table) {
-    xml += "  <participant>\n    <name>" + escape_xml(participant.announced_name) + "</name>\n";
-    for (const StaticEndpoint& endpoint : participant.endpoints)
-      xml += endpoint_xml(endpoint, partition, qos_of(endpoint.topic, endpoint.kind));
-    xml += "  </participant>\n";
-  }
-  xml += "</staticdiscovery>\n";
+  // Fast DDS 2.9 looks a remote endpoint up by its user id alone, whatever participant it is
+  // listed under (XMLEndpointParser::lookforWriter/lookforReader), and refuses a user id
+  // listed twice in one file. The ids are global to the run (static_user_id), so the XML
+  // describes each endpoint of the run once, in id order, under one participant element.
+  std::map<std::int16_t, const StaticEndpoint*> endpoints;
+  for (const StaticParticipant& participant : table)
+    for (const StaticEndpoint& endpoint : participant.endpoints) endpoints.emplace(endpoint.user_id, &endpoint);
+  std::string xml =
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<staticdiscovery>\n  <participant>\n"
+      "    <name>every endpoint of the run</name>\n";
+  for (const auto& [id, endpoint] : endpoints) xml += endpoint_xml(*endpoint, partition, qos_of(endpoint->topic, endpoint->kind));
+  xml += "  </participant>\n</staticdiscovery>\n";
   return xml;
+}
+
+std::string static_table_fingerprint(std::string_view xml) {
+  std::uint64_t hash = 0xcbf29ce484222325ull;
+  for (unsigned char c : xml) hash = (hash ^ c) * 0x100000001b3ull;
+  static const char* const kHex = "0123456789abcdef";
+  std::string out(16, '0');
+  for (int i = 15; i >= 0; --i, hash >>= 4) out[static_cast<std::size_t>(i)] = kHex[hash & 0xf];
+  return out;
 }
 
 }  // namespace vantage::dds

@@ -226,7 +226,10 @@ struct BusOptions {
   /// which must list this Bus's own participant too (its writers and readers get the user
   /// ids of the table; creating one not in the table throws).
   EndpointDiscovery endpoint_discovery = EndpointDiscovery::dynamic;
-  /// Every participant of the run, for static_table (ignored when dynamic).
+  /// Every participant of the run, for static_table (ignored when dynamic). The first is
+  /// the one the run follows (the world): a Bus whose table differs from the table that
+  /// participant announces reports it as discovery_problem(); another participant with
+  /// another table is only warned about (it can match nobody).
   std::vector<RunParticipant> run_participants;
   /// Where the Bus logs (each rejected sample, warn; DDS entities it could not delete,
   /// error; its participant, debug). Default: nowhere.
@@ -313,11 +316,12 @@ class Bus {
   /// Wait until has_peer(name). False on timeout.
   bool wait_for_peer(std::string_view name, std::chrono::milliseconds timeout);
 
-  /// "" while discovery is consistent, else why a participant of the run can never match
-  /// this one, e.g. "participant 'agent/r9' of run 'x' is not in the static endpoint table
-  /// (...)" or "... uses dynamic endpoint discovery, this one static (...)": the first such
-  /// problem seen (also logged, error). The process cannot go on: nothing it needs from that
-  /// participant would ever arrive.
+  /// "" while discovery is consistent, else why this participant cannot take part in its
+  /// run: a participant of the run uses the other endpoint discovery ("participant 'world'
+  /// of run 'x' uses static endpoint discovery, 'agent/r1' dynamic: ..."), or the run's
+  /// first participant announces another static endpoint table ("... has another static
+  /// endpoint table than ..."). The first such problem seen (also logged, error). The
+  /// process cannot go on: what it needs from that participant would never arrive.
   [[nodiscard]] std::string discovery_problem() const;
 
   /// Samples refused so far (each also logged, see BusOptions::logger).

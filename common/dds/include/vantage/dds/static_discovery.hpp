@@ -33,7 +33,9 @@ enum class EndpointKind : std::uint8_t { writer, reader };
 /// The user-defined id of an endpoint: the same in every participant, from the topic, the
 /// sender topic and the kind alone: 1 + kind + 2·(topic + kTopicCount·slot), where slot is
 /// 0 for the shared topic (sender ""), 1 for the planner's and 2 + i for robot i of
-/// `robot_ids`. So 1..2·kTopicCount in the shared layout. Throws std::invalid_argument for a
+/// `robot_ids`. So 1..2·kTopicCount in the shared layout. One id per endpoint description,
+/// not per participant, because Fast DDS 2.9 matches a remote endpoint by its user id
+/// alone (the participant it is listed under does not count). Throws std::invalid_argument for a
 /// sender that is no robot (nor the planner) or an id beyond Fast DDS's 16-bit range.
 [[nodiscard]] std::int16_t static_user_id(Topic topic, std::string_view sender, EndpointKind kind,
                                           const std::vector<std::string>& robot_ids);
@@ -76,12 +78,20 @@ struct StaticEndpointQos {
   std::optional<std::uint32_t> liveliness_lease_ms;  ///< none = infinite
 };
 
+/// The participant property (propagated in its announcements) holding static_table_fingerprint
+/// of the XML it was given: participants of one run compare it, so that a process started
+/// with another table (another scenario, another build) is noticed instead of never matching.
+inline constexpr const char* kStaticTableProperty = "vantage.static_endpoint_table";
+/// 16 hex digits (FNV-1a, 64 bits) of the static-EDP XML.
+[[nodiscard]] std::string static_table_fingerprint(std::string_view xml);
+
 /// The QoS of the local endpoints of one topic and kind (profiles.cpp: from the loaded
 /// profiles and the topic's type support).
 using StaticQosLookup = std::function<StaticEndpointQos(Topic, EndpointKind)>;
 
-/// The Fast DDS 2.9 static-EDP XML (<staticdiscovery>) of the table, every endpoint in
-/// `partition` ("" = the default partition), with the QoS `qos_of` gives.
+/// The Fast DDS 2.9 static-EDP XML (<staticdiscovery>) of the table: every distinct
+/// endpoint of the run once (by user id), in `partition` ("" = the default partition), with
+/// the QoS `qos_of` gives.
 [[nodiscard]] std::string static_edp_xml(const std::vector<StaticParticipant>& table, const std::string& partition,
                                          const StaticQosLookup& qos_of);
 
