@@ -35,12 +35,15 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <numbers>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "sample_messages.hpp"
@@ -49,6 +52,7 @@
 #include "vantage/dds/convert.hpp"
 #include "vantage/dds/fastdds_log.hpp"
 #include "vantage/dds/qos.hpp"
+#include "vantage/dds/static_discovery.hpp"
 #include "vantage/core/validate.hpp"
 
 extern char** environ;
@@ -878,6 +882,165 @@ TEST(BusRunId, ABadRunIdIsRefused) {
   BusOptions options = run_bus(11, "x", "world");
   options.run_id = "a@b";
   EXPECT_THROW(Bus bus(options), std::runtime_error);
+}
+
+// ------------------------------------------------------- static endpoint discovery
+
+/// The participants of a run of robots r1 and r2 as the processes have them
+/// (common/runner/src/dds_runner.cpp): world, planner, agents.
+std::vector<RunParticipant> two_robot_run() {
+  using T = Topic;
+  const std::vector<T> agent_pubs{T::robot_description, T::observations, T::plan, T::targets, T::done};
+  const std::vector<T> agent_subs{T::clock, T::truth, T::plan, T::observations, T::targets};
+  return {{"world", "", {T::clock, T::truth}, {T::robot_description, T::observations, T::plan, T::targets, T::done}},
+          {"planner", "", {T::plan, T::targets}, {T::clock, T::observations}},
+          {"agent/r1", "r1", agent_pubs, agent_subs},
+          {"agent/r2", "r2", agent_pubs, agent_subs}};
+}
+
+BusOptions static_bus(int index, const std::string& run, const std::string& name) {
+  BusOptions options = run_bus(index, run, name);
+  options.endpoint_discovery = EndpointDiscovery::static_table;
+  options.run_participants = two_robot_run();
+  options.known_robot_ids = {"r1", "r2"};
+  for (const RunParticipant& member : options.run_participants)
+    if (member.name == name) {
+      options.own_robot_id = member.own_robot_id;
+      options.publications = member.publications;
+      options.subscriptions = member.subscriptions;
+    }
+  return options;
+}
+
+TEST(StaticDiscovery, EveryEndpointHasOneIdWhoeverHasIt) {
+  for (TopicLayout layout : {TopicLayout::shared, TopicLayout::per_robot}) {
+    BusOptions options = static_bus(12, "x", "world");
+    options.topic_layout = layout;
+    const std::vector<StaticParticipant> table = static_endpoint_table(options);
+    ASSERT_EQ(table.size(), 4U);
+    EXPECT_EQ(table[2].announced_name, "agent/r1@" + options.run_id);
+    std::map<std::int16_t, std::tuple<Topic, std::string, EndpointKind>> described;
+    for (const StaticParticipant& participant : table) {
+      std::set<std::int16_t> own;
+      for (const StaticEndpoint& endpoint : participant.endpoints) {
+        EXPECT_GE(endpoint.user_id, 1);
+        EXPECT_TRUE(own.insert(endpoint.user_id).second) << participant.announced_name << " has id "
+                                                         << endpoint.user_id << " twice";
+        const auto what = std::make_tuple(endpoint.topic, endpoint.sender, endpoint.kind);
+        const auto [it, first] = described.emplace(endpoint.user_id, what);
+        EXPECT_TRUE(first || it->second == what) << "id " << endpoint.user_id << " names two endpoints";
+      }
+    }
+    if (layout == TopicLayout::shared) {
+      EXPECT_LE(described.rbegin()->first, static_cast<std::int16_t>(2 * kTopicCount));
+      // The world's observations reader and the planner's are one description.
+      EXPECT_EQ(table[0].user_id(Topic::observations, "", EndpointKind::reader),
+                table[1].user_id(Topic::observations, "", EndpointKind::reader));
+    } else {
+      EXPECT_TRUE(table[2].user_id(Topic::observations, "r1", EndpointKind::writer));
+      EXPECT_FALSE(table[2].user_id(Topic::observations, "r2", EndpointKind::writer)) << "r1 writes only its own";
+      EXPECT_TRUE(table[2].user_id(Topic::observations, "r2", EndpointKind::reader));
+      EXPECT_FALSE(table[2].user_id(Topic::plan, "r2", EndpointKind::reader)) << "r1 reads only its own plans";
+    }
+  }
+  EXPECT_THROW((void)static_user_id(Topic::plan, "r9", EndpointKind::writer, {"r1"}), std::invalid_argument);
+}
+
+TEST(StaticDiscovery, TheXmlDescribesEachEndpointOnceWithItsQos) {
+  const BusOptions options = static_bus(12, "x", "world");
+  (void)participant_qos(options, "probe");  // loads the profiles
+  const std::string xml = static_edp_xml(static_endpoint_table(options), "part&<x>", static_endpoint_qos);
+  std::size_t endpoints = 0;
+  for (std::size_t at = xml.find("<userId>"); at != std::string::npos; at = xml.find("<userId>", at + 1)) ++endpoints;
+  EXPECT_EQ(endpoints, 2 * kTopicCount) << "every topic is written and read by someone in this run";
+  EXPECT_NE(xml.find("<topicName>vantage/clock</topicName>\n      <topicDataType>vantage_msgs::Clock</topicDataType>\n"
+                     "      <topicKind>NO_KEY</topicKind>"),
+            std::string::npos)
+      << xml;
+  EXPECT_NE(xml.find("<partitionQos>part&amp;&lt;x&gt;</partitionQos>"), std::string::npos) << "escaped";
+  EXPECT_NE(xml.find("<durabilityQos>TRANSIENT_LOCAL_DURABILITY_QOS</durabilityQos>"), std::string::npos);
+  EXPECT_EQ(static_table_fingerprint(xml), static_table_fingerprint(xml));
+  EXPECT_NE(static_table_fingerprint(xml), static_table_fingerprint(xml + " "));
+}
+
+TEST(StaticDiscovery, BusesOfTheRunExchangeSamplesAndOtherRunsStayOut) {
+  Bus world(static_bus(12, "x", "world"));
+  Bus agent(static_bus(12, "x", "agent/r1"));
+  Bus other_world(static_bus(12, "y", "world"));
+  ASSERT_TRUE(world.wait_for_peer("agent/r1", 10s));
+  ASSERT_TRUE(agent.wait_for_writers(Topic::clock, 2, 10s)) << "matched with its world (and the other run's)";
+  other_world.publish(ClockMsg{7, false, {"r1"}});
+  world.publish(ClockMsg{3, false, {"r1"}});
+  std::optional<Event> got;
+  // The agent reads its own clock reader too; skip anything but clocks.
+  while ((got = next_message(agent, 5s)) && !std::holds_alternative<ClockMsg>(*got)) {
+  }
+  ASSERT_TRUE(got) << "the run's own agent gets the clock";
+  EXPECT_EQ(std::get<ClockMsg>(*got).k, 3);
+  EXPECT_FALSE(next_message(agent, 1s)) << "the other run's clock crossed into this run";
+  EXPECT_EQ(world.discovery_problem(), "");
+  EXPECT_EQ(agent.discovery_problem(), "");
+}
+
+TEST(StaticDiscovery, AnEndpointOutsideTheTableIsRefused) {
+  BusOptions options = static_bus(13, "x", "planner");
+  try {
+    Bus planner(options);
+    planner.publish(ClockMsg{1, false, {"r1"}});  // the world's topic, not the planner's
+    FAIL() << "publishing outside the table went through";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("gives 'planner@" + options.run_id + "' no writer of that topic"),
+              std::string::npos)
+        << error.what();
+  }
+  options.participant_name = "viewer";
+  try {
+    Bus viewer(options);
+    FAIL() << "a participant outside the table was created";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("'viewer@" + options.run_id + "' is not one of the run's participants"),
+              std::string::npos)
+        << error.what();
+  }
+}
+
+TEST(StaticDiscovery, ARunMixingStaticAndDynamicIsReportedOnBothSides) {
+  Bus world(static_bus(13, "x", "world"));
+  BusOptions dynamic_options = static_bus(13, "x", "agent/r1");
+  dynamic_options.endpoint_discovery = EndpointDiscovery::dynamic;
+  Bus agent(dynamic_options);
+  ASSERT_TRUE(eventually([&] { return !world.discovery_problem().empty() && !agent.discovery_problem().empty(); },
+                         10s));
+  EXPECT_NE(world.discovery_problem().find("participant 'agent/r1' of run '" + world.run_id() +
+                                           "' uses dynamic endpoint discovery"),
+            std::string::npos)
+      << world.discovery_problem();
+  EXPECT_NE(agent.discovery_problem().find("participant 'world' of run '" + world.run_id() +
+                                           "' uses static endpoint discovery"),
+            std::string::npos)
+      << agent.discovery_problem();
+}
+
+TEST(StaticDiscovery, TheEnvironmentChoosesAndSecurityStaysDynamic) {
+  const char* before = std::getenv("VANTAGE_DDS_DISCOVERY");
+  const std::string saved = before == nullptr ? "" : before;
+  ::unsetenv("VANTAGE_DDS_DISCOVERY");
+  EXPECT_EQ(process_endpoint_discovery(false), EndpointDiscovery::dynamic);
+  ::setenv("VANTAGE_DDS_DISCOVERY", "static", 1);
+  EXPECT_EQ(process_endpoint_discovery(false), EndpointDiscovery::static_table);
+  EXPECT_THROW((void)process_endpoint_discovery(true), std::invalid_argument);
+  ::setenv("VANTAGE_DDS_DISCOVERY", "statik", 1);
+  try {
+    (void)process_endpoint_discovery(false);
+    ADD_FAILURE() << "a bad value was taken";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("got 'statik'"), std::string::npos) << error.what();
+  }
+  if (before == nullptr) {
+    ::unsetenv("VANTAGE_DDS_DISCOVERY");
+  } else {
+    ::setenv("VANTAGE_DDS_DISCOVERY", saved.c_str(), 1);
+  }
 }
 
 /// Whether this process can bind UDP 127.0.0.1:port (without SO_REUSEADDR).

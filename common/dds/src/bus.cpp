@@ -413,6 +413,7 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     fdds::SampleInfo info;
     while (reader->take_next_sample(&sample, &info) == ReturnCode::RETCODE_OK) {
       if (!info.valid_data) continue;  // dispose / unregister notifications
+      if (from_another_run(info)) continue;
       Core msg = from_idl(sample);
       if (auto bad = validate(msg, known)) {
         reject(topic, *bad, origin(sender_id(msg), info));
@@ -433,6 +434,31 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       queue.emplace_back(std::in_place_type<Core>, std::move(msg));
       state_cv.notify_all();
     }
+  }
+
+  /// Static endpoint discovery only: whether the writer of a sample is a participant of
+  /// another run on this domain. Fast DDS 2.9 describes a remote endpoint by the static XML
+  /// entry of its user id, whoever announced it, so every endpoint of another run with the
+  /// same ids looks to be in this run's partition and matches: the partitions that keep
+  /// runs apart with dynamic discovery do not. Such samples are dropped here instead (the
+  /// first of each participant logged, warn); give each run its own domain to spare the
+  /// traffic (`vantage run` picks a free one).
+  bool from_another_run(const fdds::SampleInfo& info) {
+    if (!static_discovery()) return false;
+    const rtps::GuidPrefix_t writer = rtps::iHandle2GUID(info.publication_handle).guidPrefix;
+    std::string warning;
+    {
+      std::lock_guard lock(state_mutex);
+      const auto it = foreign_peers.find(writer);
+      if (it == foreign_peers.end()) return false;
+      if (it->second.warned) return true;
+      it->second.warned = true;
+      warning = "dropping the samples of participant '" + printable_id(it->second.name) +
+                "', of another run on DDS domain " + std::to_string(options.domain) +
+                " (static endpoint discovery matches endpoints across runs; give each run its own domain)";
+    }
+    options.logger.warn(warning);
+    return true;
   }
 
   /// Who sent a sample, for the log: the id it names, else the writer's participant.
@@ -500,6 +526,8 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       case Status::DISCOVERED_PARTICIPANT:
       case Status::CHANGED_QOS_PARTICIPANT:
         peer_names[prefix] = peer;
+        // Before any of its endpoints matches (Fast DDS reports the participant first).
+        if (static_discovery() && !seen_as(peer)) foreign_peers.try_emplace(prefix, ForeignPeer{peer, false});
         break;
       case Status::REMOVED_PARTICIPANT:
       case Status::DROPPED_PARTICIPANT: {
@@ -627,6 +655,13 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   std::map<rtps::GuidPrefix_t, std::string> peer_names;
   std::string discovery_problem;  // the first fatal one seen, see Bus::discovery_problem()
   std::set<std::string> warned_mismatched;  // peers warned about (non-fatal mismatches)
+  /// Static discovery: participants of other runs (by GUID prefix, never removed: a prefix
+  /// is never reused), whose samples from_another_run() drops.
+  struct ForeignPeer {
+    std::string name;
+    bool warned = false;
+  };
+  std::map<rtps::GuidPrefix_t, ForeignPeer> foreign_peers;
   bool closing = false;
   /// authenticated_names: name -> (identity, its GUID prefix); security only, constant
   /// after construction.
