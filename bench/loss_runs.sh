@@ -14,6 +14,8 @@
 #     LOSS     loss rates in percent (default: 0 5 20 50)
 #   SCENARIO=scenarios/three-robots.yaml bench/loss_runs.sh build/bin 3 0 20
 #   REALTIME=1 runs `vantage run --realtime` (steps paced by the wall clock, step_duration each)
+#   VANTAGE_DDS_DISCOVERY=static runs every process with static endpoint discovery
+#     (docs/protocol.md, "Endpoint discovery"); unset or dynamic: Fast DDS's SEDP
 #   RUN_TIMEOUT=120 (seconds a run may take before it is stopped and counted as "timeout")
 #   KEEP=1 keeps the records and logs (the directory is printed).
 #
@@ -38,6 +40,10 @@ run_timeout="${RUN_TIMEOUT:-120}"
 realtime="${REALTIME:-0}"
 run_flags=(); mode_name="lockstep"; same_name="identical"
 if [[ "$realtime" == 1 ]]; then run_flags=(--realtime); mode_name="real time"; same_name="checked"; fi
+discovery="${VANTAGE_DDS_DISCOVERY:-dynamic}"
+[[ "$discovery" == static || "$discovery" == dynamic ]] ||
+  { echo "loss_runs.sh: VANTAGE_DDS_DISCOVERY must be static or dynamic, got '$discovery'" >&2; exit 2; }
+export VANTAGE_DDS_DISCOVERY="$discovery"  # inherited by vantage run and every process it starts
 harness="$root/deploy/lossy-netns.sh"
 cd "$root"
 unset VANTAGE_DDS_PROFILE  # the built-in localhost-only profile, as `vantage run` uses by default
@@ -64,7 +70,7 @@ if [[ "${KEEP:-0}" == 1 ]]; then echo "keeping records and logs in $tmp"; else t
 median() { sort -g | awk '{ v[NR] = $1 } END { if (NR == 0) print "-"; else if (NR % 2) print v[(NR + 1) / 2]; else print (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 seconds() { awk -v t="$1" 'BEGIN { printf "%.2f", t }'; }
 
-echo "vantage run --scenario $scenario ($mode_name) under random UDP loss, each run in its own network namespace"
+echo "vantage run --scenario $scenario ($mode_name, $discovery endpoint discovery) under random UDP loss, each run in its own network namespace"
 echo "($runs runs per loss rate, $(nproc) cores, bin $bin; reference: vantage sim)"
 echo
 printf '| %6s | %7s | %7s | %7s | %9s | %8s | %5s | %9s | %7s | %-18s |\n' \

@@ -89,7 +89,9 @@
          `vantage run` takes as long as before.
          Not set: initialHeartbeatDelay (Fast DDS 2.9 parses it but never uses it).
          Not tunable here: discovery of the endpoints (SEDP) runs on Fast DDS 2.9's
-         compiled-in 1 s heartbeat, so under loss most of a run's extra time is discovery. -->
+         compiled-in 1 s heartbeat, so under loss most of a run's extra time is discovery.
+         Static endpoint discovery (VANTAGE_DDS_DISCOVERY=static, set by the Bus, not in
+         this file) avoids SEDP altogether: docs/protocol.md, "Endpoint discovery". -->
 
     <!-- robot_description: agent -> planner, world, agents: the latest description of every robot, also for late joiners. -->
     <data_writer profile_name="vantage.robot_description.writer">
