@@ -549,8 +549,8 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   /// the other endpoint discovery (a run of both cannot work), or when it is the run's
   /// first participant (the world) and its static endpoint table differs from ours (this
   /// process was started with another scenario or build than the run). Another participant
-  /// with another table is only warned about: it can match nobody here, and the run goes
-  /// on without it. Participants of other runs are none of our business.
+  /// with another table is only warned about: not all of its endpoints can match here, and
+  /// the run goes on without it. Participants of other runs are none of our business.
   struct Mismatch {
     bool fatal = false;
     std::string message;
@@ -563,13 +563,14 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     constexpr rtps::BuiltinEndpointSet_t kSedp =
         DISC_BUILTIN_ENDPOINT_PUBLICATION_ANNOUNCER | DISC_BUILTIN_ENDPOINT_SUBSCRIPTION_ANNOUNCER;
     const bool peer_dynamic = (data.m_availableBuiltinEndpoints & kSedp) != 0;
-    if (peer_dynamic != !static_discovery()) {
+    const bool dynamic_here = !static_discovery();
+    if (peer_dynamic != dynamic_here) {
       return Mismatch{true, who + " uses " + (peer_dynamic ? "dynamic" : "static") + " endpoint discovery, '" +
                                 printable_id(name) + "' " + to_string(options.endpoint_discovery) +
                                 ": every process of a run must use the same (VANTAGE_DDS_DISCOVERY=static for "
                                 "all of them, or for none)"};
     }
-    if (!static_discovery()) return std::nullopt;
+    if (dynamic_here) return std::nullopt;
     std::string table;
     for (const auto& property : data.m_properties)
       if (property.first() == kStaticTableProperty) table = property.second();
