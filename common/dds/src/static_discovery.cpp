@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "vantage/core/run_id.hpp"
+#include "vantage/core/svg_chart.hpp"  // svg::escape: XML text escaping
 #include "vantage/core/validate.hpp"
 
 namespace vantage::dds {
@@ -125,21 +126,6 @@ const StaticParticipant* find_participant(const std::vector<StaticParticipant>& 
 
 namespace {
 
-std::string escape_xml(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 /// One <reader> or <writer> element of the static-EDP XML (tags of Fast DDS 2.9's
 /// XMLEndpointParser). No locators: the remote endpoint is then reached at its
@@ -148,7 +134,7 @@ std::string endpoint_xml(const StaticEndpoint& endpoint, const std::string& part
   const char* tag = endpoint.kind == EndpointKind::writer ? "writer" : "reader";
   std::string xml = std::string("    <") + tag + ">\n";
   auto element = [&xml](const char* name, const std::string& value) {
-    xml += std::string("      <") + name + ">" + escape_xml(value) + "</" + name + ">\n";
+    xml += std::string("      <") + name + ">" + svg::escape(value) + "</" + name + ">\n";
   };
   element("userId", std::to_string(endpoint.user_id));
   element("topicName", topic_name(endpoint.topic, endpoint.sender));
@@ -177,7 +163,8 @@ std::string static_edp_xml(const std::vector<StaticParticipant>& table, const st
   std::string xml =
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<staticdiscovery>\n  <participant>\n"
       "    <name>every endpoint of the run</name>\n";
-  for (const auto& [id, endpoint] : endpoints) xml += endpoint_xml(*endpoint, partition, qos_of(endpoint->topic, endpoint->kind));
+  for (const auto& [id, endpoint] : endpoints)
+    xml += endpoint_xml(*endpoint, partition, qos_of(endpoint->topic, endpoint->kind));
   xml += "  </participant>\n</staticdiscovery>\n";
   return xml;
 }
