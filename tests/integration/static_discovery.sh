@@ -2,6 +2,7 @@
 # Run.StaticDiscovery: static endpoint discovery (VANTAGE_DDS_DISCOVERY=static,
 # docs/protocol.md "Endpoint discovery") with real processes over DDS on localhost:
 #
+#   0. a bad VANTAGE_DDS_DISCOVERY is refused at once (exit 2, naming the variable);
 #   1. a lockstep `vantage run` with static discovery and one with dynamic discovery write
 #      the same record (`vantage check --compare`), and the static one did use static EDP
 #      (its processes say so at debug level);
@@ -24,6 +25,14 @@ unset VANTAGE_DDS_PROFILE VANTAGE_TOPIC_LAYOUT
 run_mixed="static-mixed-$domain-$$"
 run_table="static-table-$domain-$$"
 trap 'kill_run "$run_mixed"; kill_run "$run_table"' EXIT
+
+# 0. A bad value is refused before anything starts (exit 2, naming the variable).
+status=0
+VANTAGE_DDS_DISCOVERY=statik "$bin/vantage_world" --scenario "$scenario" --domain "$domain" --out "$work/bad" \
+  >"$work/bad.out" 2>"$work/bad.log" || status=$?
+[ "$status" -eq 2 ] || fail "VANTAGE_DDS_DISCOVERY=statik: vantage_world exited $status, expected 2"
+grep -Fq "VANTAGE_DDS_DISCOVERY: expected static or dynamic, got 'statik'" "$work/bad.log" ||
+  fail "VANTAGE_DDS_DISCOVERY=statik: no message naming the variable"
 
 # 1. Same record either way.
 VANTAGE_DDS_DISCOVERY=dynamic "$bin/vantage" run --scenario "$scenario" --domain "$domain" --out "$work/dynamic" \

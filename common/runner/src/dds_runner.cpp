@@ -4,6 +4,7 @@
 #include <csignal>
 #include <functional>
 #include <optional>
+#include <stdexcept>
 #include <thread>
 
 #include "vantage/app/command_line.hpp"
@@ -288,7 +289,12 @@ int run_over_dds(Node& node, const RunOptions& options) {
         return app::exit_code::bad_input;
       }
     }
-    bo.endpoint_discovery = dds::process_endpoint_discovery(!options.security_dir.empty());
+    try {
+      bo.endpoint_discovery = dds::process_endpoint_discovery(!options.security_dir.empty());
+    } catch (const std::invalid_argument& e) {
+      log.error(e.what());  // a bad VANTAGE_DDS_DISCOVERY, or static with --secure: nothing started
+      return app::exit_code::bad_input;
+    }
     if (bo.endpoint_discovery == dds::EndpointDiscovery::static_table)
       bo.run_participants = run_participants(options.known_robot_ids);
     bo.logger = log;
