@@ -932,7 +932,7 @@ TEST(StaticDiscovery, EveryEndpointHasOneIdWhoeverHasIt) {
       }
     }
     if (layout == TopicLayout::shared) {
-      EXPECT_LE(described.rbegin()->first, static_cast<std::int16_t>(2 * kTopicCount));
+      EXPECT_EQ(described.size(), 2 * kTopicCount);
       // The world's observations reader and the planner's are one description.
       EXPECT_EQ(table[0].user_id(Topic::observations, "", EndpointKind::reader),
                 table[1].user_id(Topic::observations, "", EndpointKind::reader));
@@ -943,7 +943,18 @@ TEST(StaticDiscovery, EveryEndpointHasOneIdWhoeverHasIt) {
       EXPECT_FALSE(table[2].user_id(Topic::plan, "r2", EndpointKind::reader)) << "r1 reads only its own plans";
     }
   }
-  EXPECT_THROW((void)static_user_id(Topic::plan, "r9", EndpointKind::writer, {"r1"}), std::invalid_argument);
+  EXPECT_THROW((void)static_user_id(Topic::plan, "r9", EndpointKind::writer, {"r1"}, TopicLayout::per_robot, "x"),
+               std::invalid_argument);
+  // Runs get ranges of their own (Fast DDS matches by id alone): two run ids, no shared id.
+  std::set<std::int16_t> run_a, run_b;
+  for (const StaticParticipant& participant : static_endpoint_table(static_bus(12, "a", "world")))
+    for (const StaticEndpoint& endpoint : participant.endpoints) run_a.insert(endpoint.user_id);
+  for (const StaticParticipant& participant : static_endpoint_table(static_bus(12, "b", "world")))
+    for (const StaticEndpoint& endpoint : participant.endpoints) run_b.insert(endpoint.user_id);
+  ASSERT_EQ(run_a.size(), 2 * kTopicCount);
+  EXPECT_EQ(*run_a.rbegin() - *run_a.begin() + 1, static_cast<int>(2 * kTopicCount)) << "one contiguous range";
+  EXPECT_TRUE(*run_a.rbegin() < *run_b.begin() || *run_b.rbegin() < *run_a.begin())
+      << "runs a and b share ids (a 1 in 2340 hash coincidence would need other run ids here)";
 }
 
 TEST(StaticDiscovery, TheXmlDescribesEachEndpointOnceWithItsQos) {
@@ -963,23 +974,56 @@ TEST(StaticDiscovery, TheXmlDescribesEachEndpointOnceWithItsQos) {
   EXPECT_NE(static_table_fingerprint(xml), static_table_fingerprint(xml + " "));
 }
 
-TEST(StaticDiscovery, BusesOfTheRunExchangeSamplesAndOtherRunsStayOut) {
+/// The first clock that reaches `bus` within `timeout` (skipping other samples).
+std::optional<ClockMsg> next_clock(Bus& bus, std::chrono::milliseconds timeout) {
+  std::optional<Event> got;
+  while ((got = next_message(bus, timeout)) && !std::holds_alternative<ClockMsg>(*got)) {
+  }
+  if (!got) return std::nullopt;
+  return std::get<ClockMsg>(*got);
+}
+
+TEST(StaticDiscovery, BusesOfTheRunExchangeSamplesAndOtherRunsDoNotMatch) {
   Bus world(static_bus(12, "x", "world"));
   Bus agent(static_bus(12, "x", "agent/r1"));
   Bus other_world(static_bus(12, "y", "world"));
   ASSERT_TRUE(world.wait_for_peer("agent/r1", 10s));
-  ASSERT_TRUE(agent.wait_for_writers(Topic::clock, 2, 10s)) << "matched with its world (and the other run's)";
+  ASSERT_TRUE(agent.wait_for_writers(Topic::clock, 1, 10s)) << "matched with its world";
   other_world.publish(ClockMsg{7, false, {"r1"}});
   world.publish(ClockMsg{3, false, {"r1"}});
-  std::optional<Event> got;
-  // The agent reads its own clock reader too; skip anything but clocks.
-  while ((got = next_message(agent, 5s)) && !std::holds_alternative<ClockMsg>(*got)) {
-  }
-  ASSERT_TRUE(got) << "the run's own agent gets the clock";
-  EXPECT_EQ(std::get<ClockMsg>(*got).k, 3);
+  const std::optional<ClockMsg> clock = next_clock(agent, 5s);
+  ASSERT_TRUE(clock) << "the run's own agent gets the clock";
+  EXPECT_EQ(clock->k, 3);
   EXPECT_FALSE(next_message(agent, 1s)) << "the other run's clock crossed into this run";
+  EXPECT_EQ(agent.matched_writers(Topic::clock), 1U) << "runs x and y have id ranges of their own";
   EXPECT_EQ(world.discovery_problem(), "");
   EXPECT_EQ(agent.discovery_problem(), "");
+}
+
+TEST(StaticDiscovery, ARunSharingTheIdsOfAnotherStillGetsNoneOfItsSamples) {
+  // A run id whose ids coincide with run x's (the hash picks one of 2340 ranges): its
+  // endpoints match run x's across the partitions, and the Bus drops their samples.
+  const BusOptions x = static_bus(14, "x", "world");
+  auto first_id = [](const BusOptions& options) {
+    return static_user_id(Topic::clock, "", EndpointKind::writer, options.known_robot_ids, options.topic_layout,
+                          options.run_id);
+  };
+  std::string twin;
+  for (int i = 0; twin.empty() && i < 100000; ++i) {
+    const std::string candidate = "twin" + std::to_string(i);
+    if (first_id(static_bus(14, candidate, "world")) == first_id(x)) twin = candidate;
+  }
+  ASSERT_FALSE(twin.empty()) << "no run id sharing run x's ids";
+  Bus world(x);
+  Bus agent(static_bus(14, "x", "agent/r1"));
+  Bus other_world(static_bus(14, twin, "world"));
+  ASSERT_TRUE(agent.wait_for_writers(Topic::clock, 2, 10s)) << "its world and the twin run's, matched by id";
+  other_world.publish(ClockMsg{7, false, {"r1"}});
+  world.publish(ClockMsg{3, false, {"r1"}});
+  const std::optional<ClockMsg> clock = next_clock(agent, 5s);
+  ASSERT_TRUE(clock) << "the run's own agent gets the clock";
+  EXPECT_EQ(clock->k, 3);
+  EXPECT_FALSE(next_message(agent, 1s)) << "the twin run's clock crossed into this run";
 }
 
 TEST(StaticDiscovery, AnEndpointOutsideTheTableIsRefused) {
@@ -1005,8 +1049,8 @@ TEST(StaticDiscovery, AnEndpointOutsideTheTableIsRefused) {
 }
 
 TEST(StaticDiscovery, ARunMixingStaticAndDynamicIsReportedOnBothSides) {
-  Bus world(static_bus(13, "x", "world"));
-  BusOptions dynamic_options = static_bus(13, "x", "agent/r1");
+  Bus world(static_bus(15, "x", "world"));
+  BusOptions dynamic_options = static_bus(15, "x", "agent/r1");
   dynamic_options.endpoint_discovery = EndpointDiscovery::dynamic;
   Bus agent(dynamic_options);
   ASSERT_TRUE(eventually([&] { return !world.discovery_problem().empty() && !agent.discovery_problem().empty(); },

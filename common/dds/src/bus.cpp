@@ -438,11 +438,11 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
 
   /// Static endpoint discovery only: whether the writer of a sample is a participant of
   /// another run on this domain. Fast DDS 2.9 describes a remote endpoint by the static XML
-  /// entry of its user id, whoever announced it, so every endpoint of another run with the
-  /// same ids looks to be in this run's partition and matches: the partitions that keep
-  /// runs apart with dynamic discovery do not. Such samples are dropped here instead (the
-  /// first of each participant logged, warn); give each run its own domain to spare the
-  /// traffic (`vantage run` picks a free one).
+  /// entry of its user id, whoever announced it, so an endpoint of another run with one of
+  /// our ids looks to be in this run's partition and matches: the partitions that keep runs
+  /// apart with dynamic discovery do not. Runs have id ranges of their own
+  /// (static_user_id), but two run ids may hash to one range; their samples are dropped
+  /// here (the first of each participant logged, warn).
   bool from_another_run(const fdds::SampleInfo& info) {
     if (!static_discovery()) return false;
     const rtps::GuidPrefix_t writer = rtps::iHandle2GUID(info.publication_handle).guidPrefix;
@@ -455,7 +455,7 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       it->second.warned = true;
       warning = "dropping the samples of participant '" + printable_id(it->second.name) +
                 "', of another run on DDS domain " + std::to_string(options.domain) +
-                " (static endpoint discovery matches endpoints across runs; give each run its own domain)";
+                " (its run id shares this run's static endpoint ids; give each run its own domain)";
     }
     options.logger.warn(warning);
     return true;

@@ -50,8 +50,18 @@ std::vector<std::string> reader_senders(Topic topic, TopicLayout layout, const s
   return senders;
 }
 
+namespace {
+
+std::uint64_t fnv1a(std::string_view text) {
+  std::uint64_t hash = 0xcbf29ce484222325ull;
+  for (unsigned char c : text) hash = (hash ^ c) * 0x100000001b3ull;
+  return hash;
+}
+
+}  // namespace
+
 std::int16_t static_user_id(Topic topic, std::string_view sender, EndpointKind kind,
-                            const std::vector<std::string>& robot_ids) {
+                            const std::vector<std::string>& robot_ids, TopicLayout layout, std::string_view run_id) {
   std::size_t slot = 0;
   if (sender == kPlannerSender) {
     slot = 1;
@@ -63,15 +73,22 @@ std::int16_t static_user_id(Topic topic, std::string_view sender, EndpointKind k
     }
     slot = 2 + static_cast<std::size_t>(it - robot_ids.begin());
   }
-  const std::size_t id =
-      1 + (kind == EndpointKind::reader ? 1 : 0) + 2 * (static_cast<std::size_t>(topic) + kTopicCount * slot);
-  if (id > static_cast<std::size_t>(std::numeric_limits<std::int16_t>::max())) {
-    throw std::invalid_argument("static endpoint discovery: the " + std::string(to_string(topic)) + " topic of '" +
-                                printable_id(sender) + "' needs endpoint id " + std::to_string(id) +
-                                ", beyond Fast DDS's 32767 (too many robots for per-robot topics; use dynamic "
-                                "discovery)");
+  const std::size_t slots = layout == TopicLayout::per_robot ? 2 + robot_ids.size() : 1;
+  if (slot >= slots) {
+    throw std::invalid_argument("static endpoint discovery: the shared topic layout has no " +
+                                std::string(to_string(topic)) + " topic of sender '" + printable_id(sender) + "'");
   }
-  return static_cast<std::int16_t>(id);
+  constexpr std::size_t kMaxId = static_cast<std::size_t>(std::numeric_limits<std::int16_t>::max());
+  const std::size_t span = 2 * kTopicCount * slots;  // the ids of one run
+  if (span > kMaxId) {
+    throw std::invalid_argument("static endpoint discovery: per-robot topics of " + std::to_string(robot_ids.size()) +
+                                " robots need " + std::to_string(span) +
+                                " endpoint ids, beyond Fast DDS's 32767 (use dynamic discovery)");
+  }
+  const std::size_t ranges = kMaxId / span;
+  const std::size_t offset = run_id.empty() ? 0 : span * static_cast<std::size_t>(fnv1a(run_id) % ranges);
+  const std::size_t local = (kind == EndpointKind::reader ? 1 : 0) + 2 * (static_cast<std::size_t>(topic) + kTopicCount * slot);
+  return static_cast<std::int16_t>(1 + offset + local);
 }
 
 const StaticEndpoint* StaticParticipant::find(std::int16_t id) const {
@@ -107,7 +124,8 @@ std::vector<StaticParticipant> static_endpoint_table(const BusOptions& options) 
                                                   options.known_robot_ids);
         for (const std::string& sender : senders)
           participant.endpoints.push_back(
-              {topic, sender, kind, static_user_id(topic, sender, kind, options.known_robot_ids)});
+              {topic, sender, kind,
+               static_user_id(topic, sender, kind, options.known_robot_ids, options.topic_layout, options.run_id)});
       }
     };
     add(member.publications, EndpointKind::writer);
@@ -170,8 +188,7 @@ std::string static_edp_xml(const std::vector<StaticParticipant>& table, const st
 }
 
 std::string static_table_fingerprint(std::string_view xml) {
-  std::uint64_t hash = 0xcbf29ce484222325ull;
-  for (unsigned char c : xml) hash = (hash ^ c) * 0x100000001b3ull;
+  std::uint64_t hash = fnv1a(xml);
   static const char* const kHex = "0123456789abcdef";
   std::string out(16, '0');
   for (int i = 15; i >= 0; --i, hash >>= 4) out[static_cast<std::size_t>(i)] = kHex[hash & 0xf];

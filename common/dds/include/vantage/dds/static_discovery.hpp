@@ -30,15 +30,21 @@ inline constexpr const char* kPlannerSender = "planner";
 
 enum class EndpointKind : std::uint8_t { writer, reader };
 
-/// The user-defined id of an endpoint: the same in every participant, from the topic, the
-/// sender topic and the kind alone: 1 + kind + 2·(topic + kTopicCount·slot), where slot is
-/// 0 for the shared topic (sender ""), 1 for the planner's and 2 + i for robot i of
-/// `robot_ids`. So 1..2·kTopicCount in the shared layout. One id per endpoint description,
-/// not per participant, because Fast DDS 2.9 matches a remote endpoint by its user id
-/// alone (the participant it is listed under does not count). Throws std::invalid_argument for a
-/// sender that is no robot (nor the planner) or an id beyond Fast DDS's 16-bit range.
+/// The user-defined id of an endpoint: the same in every participant of a run, from the
+/// topic, the sender topic and the kind alone: 1 + offset + kind + 2·(topic + kTopicCount·slot),
+/// where slot is 0 for the shared topic (sender ""), 1 for the planner's and 2 + i for robot
+/// i of `robot_ids` (per-robot layout only). One id per endpoint description, not per
+/// participant, because Fast DDS 2.9 matches a remote endpoint by its user id alone, whoever
+/// announces it (the participant it is listed under does not count, nor its partition). So
+/// the ids of a run are a range of its own: `offset` is a multiple of the run's id count
+/// (2·kTopicCount·slots) chosen by a hash of `run_id`, one of 2340 ranges in the shared
+/// layout, so that two runs on one domain almost never share an id (when they do, the Bus
+/// still drops the other run's samples). Throws std::invalid_argument for a sender that is
+/// no robot (nor the planner), one the layout has no topic for, or more ids than Fast DDS's
+/// 16 bits hold (per-robot topics of more than about 2300 robots).
 [[nodiscard]] std::int16_t static_user_id(Topic topic, std::string_view sender, EndpointKind kind,
-                                          const std::vector<std::string>& robot_ids);
+                                          const std::vector<std::string>& robot_ids, TopicLayout layout,
+                                          std::string_view run_id);
 
 struct StaticEndpoint {
   Topic topic = Topic::clock;
