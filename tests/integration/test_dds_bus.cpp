@@ -983,18 +983,23 @@ std::optional<ClockMsg> next_clock(Bus& bus, std::chrono::milliseconds timeout) 
   return std::get<ClockMsg>(*got);
 }
 
-TEST(StaticDiscovery, BusesOfTheRunExchangeSamplesAndOtherRunsDoNotMatch) {
-  Bus world(static_bus(12, "x", "world"));
-  Bus agent(static_bus(12, "x", "agent/r1"));
-  Bus other_world(static_bus(12, "y", "world"));
-  ASSERT_TRUE(world.wait_for_peer("agent/r1", 10s));
-  ASSERT_TRUE(agent.wait_for_writers(Topic::clock, 1, 10s)) << "matched with its world";
+/// Both worlds publish a clock: the agent gets its own world's (k = 3) and nothing else.
+void expect_only_its_own_clock(Bus& world, Bus& agent, Bus& other_world) {
   other_world.publish(ClockMsg{7, false, {"r1"}});
   world.publish(ClockMsg{3, false, {"r1"}});
   const std::optional<ClockMsg> clock = next_clock(agent, 5s);
   ASSERT_TRUE(clock) << "the run's own agent gets the clock";
   EXPECT_EQ(clock->k, 3);
   EXPECT_FALSE(next_message(agent, 1s)) << "the other run's clock crossed into this run";
+}
+
+TEST(StaticDiscovery, BusesOfTheRunExchangeSamplesAndOtherRunsDoNotMatch) {
+  Bus world(static_bus(12, "x", "world"));
+  Bus agent(static_bus(12, "x", "agent/r1"));
+  Bus other_world(static_bus(12, "y", "world"));
+  ASSERT_TRUE(world.wait_for_peer("agent/r1", 10s));
+  ASSERT_TRUE(agent.wait_for_writers(Topic::clock, 1, 10s)) << "matched with its world";
+  expect_only_its_own_clock(world, agent, other_world);
   EXPECT_EQ(agent.matched_writers(Topic::clock), 1U) << "runs x and y have id ranges of their own";
   EXPECT_EQ(world.discovery_problem(), "");
   EXPECT_EQ(agent.discovery_problem(), "");
@@ -1018,12 +1023,7 @@ TEST(StaticDiscovery, ARunSharingTheIdsOfAnotherStillGetsNoneOfItsSamples) {
   Bus agent(static_bus(14, "x", "agent/r1"));
   Bus other_world(static_bus(14, twin, "world"));
   ASSERT_TRUE(agent.wait_for_writers(Topic::clock, 2, 10s)) << "its world and the twin run's, matched by id";
-  other_world.publish(ClockMsg{7, false, {"r1"}});
-  world.publish(ClockMsg{3, false, {"r1"}});
-  const std::optional<ClockMsg> clock = next_clock(agent, 5s);
-  ASSERT_TRUE(clock) << "the run's own agent gets the clock";
-  EXPECT_EQ(clock->k, 3);
-  EXPECT_FALSE(next_message(agent, 1s)) << "the twin run's clock crossed into this run";
+  expect_only_its_own_clock(world, agent, other_world);
 }
 
 TEST(StaticDiscovery, AnEndpointOutsideTheTableIsRefused) {
