@@ -21,12 +21,14 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <utility>
 
 #include "vantage/core/run_id.hpp"
 #include "vantage/dds/convert.hpp"
 #include "vantage/dds/qos.hpp"
+#include "vantage/dds/static_discovery.hpp"
 
 namespace vantage::dds {
 namespace {
@@ -182,7 +184,21 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       throw std::runtime_error("vantage::dds::Bus: own robot id '" + printable_id(options.own_robot_id) +
                                "' is not one of the mission's robots");
     }
+    if (static_discovery()) {
+      try {
+        static_table = static_endpoint_table(options);
+      } catch (const std::invalid_argument& error) {
+        throw std::runtime_error("vantage::dds::Bus: " + std::string(error.what()));
+      }
+      own_static = find_participant(static_table, name);
+      if (own_static == nullptr) {
+        throw std::runtime_error("vantage::dds::Bus: static endpoint discovery: participant '" + printable_id(name) +
+                                 "' is not one of the run's participants (BusOptions::run_participants)");
+      }
+    }
     const fdds::DomainParticipantQos qos = participant_qos(options, name);
+    for (const auto& property : qos.properties().properties())
+      if (property.name() == kStaticTableProperty) own_table_fingerprint = property.value();
     auto* factory = fdds::DomainParticipantFactory::get_instance();
     // The participant listener only handles discovery: data and matching statuses go to the
     // endpoint listeners.
@@ -191,11 +207,14 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       throw failure("create the DDS participant on domain " + std::to_string(options.domain) +
                     (options.security.enabled() ? " (with DDS Security: are the certificate, key and permissions "
                                                   "of one identity, and signed by the same CA?)"
-                                                : ""));
+                                                : "") +
+                    (static_discovery() ? " (with static endpoint discovery: Fast DDS refused its XML)" : ""));
     }
     own_prefix = participant->guid().guidPrefix;
     options.logger.debug("DDS participant '" + name + "' on domain " + std::to_string(options.domain) +
-                         ", profiles " + source + (options.security.enabled() ? ", DDS Security" : ""));
+                         ", profiles " + source + (options.security.enabled() ? ", DDS Security" : "") +
+                         (static_discovery() ? ", static endpoint discovery (table " + own_table_fingerprint + ")"
+                                             : ""));
 
     fdds::PublisherQos publisher_qos = participant->get_default_publisher_qos();
     fdds::SubscriberQos subscriber_qos = participant->get_default_subscriber_qos();
@@ -235,24 +254,33 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   }
 
   [[nodiscard]] bool per_robot() const { return options.topic_layout == TopicLayout::per_robot; }
-
-  /// The senders whose topics this Bus writes for `topic` before any sample names one
-  /// (advertise): its own robot's, else the planner's targets or every robot's topics.
-  std::vector<std::string> writer_senders(Topic topic) const {
-    if (!per_robot() || !has_sender_topics(topic)) return {""};
-    if (!options.own_robot_id.empty()) return {options.own_robot_id};
-    if (topic == Topic::targets) return {kPlannerSource};
-    return options.known_robot_ids;
+  [[nodiscard]] bool static_discovery() const {
+    return options.endpoint_discovery == EndpointDiscovery::static_table;
   }
 
-  /// The senders whose topics this Bus reads for `topic`: every robot's (and for targets the
-  /// planner's too), except that an agent reads only its own plans.
+  /// Static endpoint discovery: the user id of a local endpoint from the table (the others
+  /// know it only by that id). An endpoint not in the table could never match anyone:
+  /// refused. Dynamic discovery: leaves the QoS as it is.
+  template <class EndpointQos>
+  void set_static_user_id(EndpointQos& qos, const Channel& channel, EndpointKind kind) const {
+    if (own_static == nullptr) return;
+    const std::optional<std::int16_t> id = own_static->user_id(channel.topic, channel.sender, kind);
+    if (!id) {
+      throw failure(std::string("create the data ") + (kind == EndpointKind::writer ? "writer" : "reader") +
+                    " of " + topic_name(channel.topic, channel.sender) +
+                    ": static endpoint discovery, and the run's table gives '" + printable_id(name) + "' no " +
+                    (kind == EndpointKind::writer ? "writer" : "reader") + " of that topic");
+    }
+    qos.endpoint().user_defined_id = *id;
+  }
+
+  /// The senders whose topics this Bus writes for `topic` before any sample names one
+  /// (advertise), and those it reads (static_discovery.hpp).
+  std::vector<std::string> writer_senders(Topic topic) const {
+    return dds::writer_senders(topic, options.topic_layout, options.own_robot_id, options.known_robot_ids);
+  }
   std::vector<std::string> reader_senders(Topic topic) const {
-    if (!per_robot() || !has_sender_topics(topic)) return {""};
-    if (topic == Topic::plan && !options.own_robot_id.empty()) return {options.own_robot_id};
-    std::vector<std::string> senders = options.known_robot_ids;
-    if (topic == Topic::targets) senders.insert(senders.begin(), kPlannerSource);
-    return senders;
+    return dds::reader_senders(topic, options.topic_layout, options.own_robot_id, options.known_robot_ids);
   }
 
   /// The sender topic a sample of `sender` goes to (per-robot layout; "" when shared).
@@ -264,7 +292,7 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
                                   "' cannot publish a " + to_string(topic) + " sample of '" + printable_id(sender) +
                                   "' (per-robot topics)");
     }
-    const bool known_sender = known.robot_known(sender) || (topic == Topic::targets && sender == kPlannerSource);
+    const bool known_sender = known.robot_known(sender) || (topic == Topic::targets && sender == kPlannerSender);
     if (!known_sender) {
       throw std::invalid_argument("vantage::dds::Bus::publish: no " + std::string(to_string(topic)) +
                                   " topic for sender '" + printable_id(sender) + "' (per-robot topics)");
@@ -310,6 +338,7 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     } catch (const std::runtime_error& error) {
       throw failure(std::string("find the writer QoS: ") + error.what());
     }
+    set_static_user_id(qos, channel, EndpointKind::writer);
     channel.writer = publisher->create_datawriter(channel.dds_topic, qos, &channel.writer_listener,
                                                   fdds::StatusMask::publication_matched());
     if (channel.writer == nullptr) {
@@ -339,6 +368,7 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       } catch (const std::runtime_error& error) {
         throw failure(std::string("find the reader QoS: ") + error.what());
       }
+      set_static_user_id(qos, channel, EndpointKind::reader);
       fdds::StatusMask mask = fdds::StatusMask::data_available();
       mask << fdds::StatusMask::subscription_matched();
       channel.reader = subscriber->create_datareader(channel.dds_topic, qos, &channel.reader_listener, mask);
@@ -383,6 +413,7 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     fdds::SampleInfo info;
     while (reader->take_next_sample(&sample, &info) == ReturnCode::RETCODE_OK) {
       if (!info.valid_data) continue;  // dispose / unregister notifications
+      if (from_another_run(info)) continue;
       Core msg = from_idl(sample);
       if (auto bad = validate(msg, known)) {
         reject(topic, *bad, origin(sender_id(msg), info));
@@ -403,6 +434,31 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       queue.emplace_back(std::in_place_type<Core>, std::move(msg));
       state_cv.notify_all();
     }
+  }
+
+  /// Static endpoint discovery only: whether the writer of a sample is a participant of
+  /// another run on this domain. Fast DDS 2.9 describes a remote endpoint by the static XML
+  /// entry of its user id, whoever announced it, so an endpoint of another run with one of
+  /// our ids looks to be in this run's partition and matches: the partitions that keep runs
+  /// apart with dynamic discovery do not. Runs have id ranges of their own
+  /// (static_user_id), but two run ids may hash to one range; their samples are dropped
+  /// here (the first of each participant logged, warn).
+  bool from_another_run(const fdds::SampleInfo& info) {
+    if (!static_discovery()) return false;
+    const rtps::GuidPrefix_t writer = rtps::iHandle2GUID(info.publication_handle).guidPrefix;
+    std::string warning;
+    {
+      std::lock_guard lock(state_mutex);
+      const auto it = foreign_peers.find(writer);
+      if (it == foreign_peers.end()) return false;
+      if (it->second.warned) return true;
+      it->second.warned = true;
+      warning = "dropping the samples of participant '" + printable_id(it->second.name) +
+                "', of another run on DDS domain " + std::to_string(options.domain) +
+                " (its run id shares this run's static endpoint ids; give each run its own domain)";
+    }
+    options.logger.warn(warning);
+    return true;
   }
 
   /// Who sent a sample, for the log: the id it names, else the writer's participant.
@@ -461,11 +517,17 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       }
       return;
     }
+    if (discovered) {
+      if (const std::optional<Mismatch> mismatch = discovery_mismatch(peer, info.info))
+        note_discovery_mismatch(peer, *mismatch);
+    }
     std::lock_guard lock(state_mutex);
     switch (info.status) {
       case Status::DISCOVERED_PARTICIPANT:
       case Status::CHANGED_QOS_PARTICIPANT:
         peer_names[prefix] = peer;
+        // Before any of its endpoints matches (Fast DDS reports the participant first).
+        if (static_discovery() && !seen_as(peer)) foreign_peers.try_emplace(prefix, ForeignPeer{peer, false});
         break;
       case Status::REMOVED_PARTICIPANT:
       case Status::DROPPED_PARTICIPANT: {
@@ -481,6 +543,63 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       }
     }
     state_cv.notify_all();
+  }
+
+  /// Why a participant of our run cannot match this one, if it cannot. Fatal when it uses
+  /// the other endpoint discovery (a run of both cannot work), or when it is the run's
+  /// first participant (the world) and its static endpoint table differs from ours (this
+  /// process was started with another scenario or build than the run). Another participant
+  /// with another table is only warned about: not all of its endpoints can match here, and
+  /// the run goes on without it. Participants of other runs are none of our business.
+  struct Mismatch {
+    bool fatal = false;
+    std::string message;
+  };
+  std::optional<Mismatch> discovery_mismatch(const std::string& peer, const rtps::ParticipantProxyData& data) const {
+    const std::optional<std::string> seen = seen_as(peer);
+    if (!seen) return std::nullopt;
+    const std::string who = "participant '" + printable_id(*seen) + "'" +
+                            (options.run_id.empty() ? "" : " of run '" + printable_id(options.run_id) + "'");
+    constexpr rtps::BuiltinEndpointSet_t kSedp =
+        DISC_BUILTIN_ENDPOINT_PUBLICATION_ANNOUNCER | DISC_BUILTIN_ENDPOINT_SUBSCRIPTION_ANNOUNCER;
+    const bool peer_dynamic = (data.m_availableBuiltinEndpoints & kSedp) != 0;
+    const bool dynamic_here = !static_discovery();
+    if (peer_dynamic != dynamic_here) {
+      return Mismatch{true, who + " uses " + (peer_dynamic ? "dynamic" : "static") + " endpoint discovery, '" +
+                                printable_id(name) + "' " + to_string(options.endpoint_discovery) +
+                                ": every process of a run must use the same (VANTAGE_DDS_DISCOVERY=static for "
+                                "all of them, or for none)"};
+    }
+    if (dynamic_here) return std::nullopt;
+    std::string table;
+    for (const auto& property : data.m_properties)
+      if (property.first() == kStaticTableProperty) table = property.second();
+    if (table == own_table_fingerprint) return std::nullopt;
+    const bool leader = !options.run_participants.empty() && *seen == options.run_participants.front().name;
+    return Mismatch{leader, who + " has another static endpoint table than '" + printable_id(name) +
+                                "' (fingerprint " + (table.empty() ? "none" : table) + ", here " +
+                                own_table_fingerprint + "): started with another scenario (other robots) or from "
+                                "another build" +
+                                (leader ? ", so what this run sends cannot reach this process"
+                                        : "; not taken into the run (its endpoints do not all match here)")};
+  }
+
+  void note_discovery_mismatch(const std::string& peer, const Mismatch& mismatch) {
+    {
+      std::lock_guard lock(state_mutex);
+      if (!mismatch.fatal) {
+        if (!warned_mismatched.insert(peer).second) return;  // once per name
+      } else {
+        if (!discovery_problem.empty()) return;
+        discovery_problem = mismatch.message;
+        state_cv.notify_all();
+      }
+    }
+    if (mismatch.fatal) {
+      options.logger.error(mismatch.message);
+    } else {
+      options.logger.warn(mismatch.message);
+    }
   }
 
   /// How this Bus reports a remote participant: by its name without the run id if it is of
@@ -524,13 +643,26 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   rtps::GuidPrefix_t own_prefix;
   std::array<Slot, kTopicCount> slots;
   std::mutex entities_mutex;
-  static constexpr const char* kPlannerSource = "planner";
+  /// Static endpoint discovery: the run's table and this participant's entry in it (null
+  /// when dynamic); constant after start().
+  std::vector<StaticParticipant> static_table;
+  const StaticParticipant* own_static = nullptr;
+  std::string own_table_fingerprint;  // what this participant announces (kStaticTableProperty)
 
   mutable std::mutex state_mutex;
   std::condition_variable state_cv;
   std::deque<Event> queue;
   RejectCounters rejects;
   std::map<rtps::GuidPrefix_t, std::string> peer_names;
+  std::string discovery_problem;  // the first fatal one seen, see Bus::discovery_problem()
+  std::set<std::string> warned_mismatched;  // peers warned about (non-fatal mismatches)
+  /// Static discovery: participants of other runs (by GUID prefix, never removed: a prefix
+  /// is never reused), whose samples from_another_run() drops.
+  struct ForeignPeer {
+    std::string name;
+    bool warned = false;
+  };
+  std::map<rtps::GuidPrefix_t, ForeignPeer> foreign_peers;
   bool closing = false;
   /// authenticated_names: name -> (identity, its GUID prefix); security only, constant
   /// after construction.
@@ -612,6 +744,11 @@ bool Bus::wait_for_peer(std::string_view name, std::chrono::milliseconds timeout
 RejectCounters Bus::rejects() const {
   std::lock_guard lock(impl_->state_mutex);
   return impl_->rejects;
+}
+
+std::string Bus::discovery_problem() const {
+  std::lock_guard lock(impl_->state_mutex);
+  return impl_->discovery_problem;
 }
 
 const std::string& Bus::participant_name() const { return impl_->name; }
