@@ -23,7 +23,7 @@
 namespace {
 
 void add_planner_overrides(CLI::App* cmd, vantage::cli::PlannerOverrides& o) {
-  cmd->add_option("--mode", o.mode, "centralised | decentralised (overrides the scenario)");
+  cmd->add_option("--mode", o.mode, "centralised | decentralised | coordinated (overrides the scenario)");
   cmd->add_option("--method", o.method, "eets | eets+sqp");
   cmd->add_option("--options", o.turn_rate_options, "Turn-rate options per step (N_omega)");
   cmd->add_option("--lookahead", o.lookahead, "Prediction steps (N)");
@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand(
       "run", "Run a mission distributed: world, planner and one agent process per robot over DDS (localhost)");
   run->add_option("--scenario", run_flags.scenario, "Scenario file (YAML or JSON)")->required();
-  run->add_option("--mode", run_flags.mode, "centralised | decentralised (overrides the scenario)");
+  run->add_option("--mode", run_flags.mode, "centralised | decentralised | coordinated (overrides the scenario)");
   run->add_option("--method", run_flags.method, "eets | eets+sqp (overrides the scenario)");
   run->add_option("--out", run_flags.out, "Output directory for run.jsonl and plot.svg")->capture_default_str();
   run->add_option("--domain", run_flags.domain,
@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
   auto* certs = app.add_subcommand(
       "certs", "Make the DDS Security certificates of a scenario (CA, one identity per process, permissions)");
   certs->add_option("--scenario", certs_scenario, "Scenario file (YAML or JSON)")->required();
-  certs->add_option("--mode", certs_mode, "centralised | decentralised (overrides the scenario)");
+  certs->add_option("--mode", certs_mode, "centralised | decentralised | coordinated (overrides the scenario)");
   certs->add_option("--dir", certs_dir, "Directory of the certificates")->capture_default_str();
   certs->add_flag("--list", certs_list, "Only list the identities and the files each process needs");
   vantage::app::add_log_level_option(*certs, log_level);

@@ -202,7 +202,7 @@ OneShotResult one_shot(const Scenario& s) {
   const PlanningProblem problem = make_problem(s, initial_poses(s), initial_state(s));
   if (std::string why = problem.validate(); !why.empty())
     throw std::invalid_argument(s.name + ": " + why);
-  const auto planner = make_planner(s.planner.mode, s.planner.method);
+  const auto planner = make_planner(s.planner.mode, s.planner.method, s.planner.coordination_rounds);
   // The fastest of three solves: one solve of a few microseconds is mostly timer noise.
   PlanResult result = planner->plan(problem, Deadline::none());
   double seconds = result.seconds;

@@ -12,7 +12,7 @@ namespace vantage::cli {
 
 void apply_overrides(Scenario& scenario, const PlannerOverrides& o) {
   if (o.mode && !parse_mode(*o.mode, scenario.planner.mode))
-    throw std::invalid_argument("--mode: expected centralised or decentralised, got '" + *o.mode + "'");
+    throw std::invalid_argument("--mode: expected centralised, decentralised or coordinated, got '" + *o.mode + "'");
   if (o.method && !parse_method(*o.method, scenario.planner.method))
     throw std::invalid_argument("--method: expected eets or eets+sqp, got '" + *o.method + "'");
   if (o.objective && !parse_objective(*o.objective, scenario.planner.objective))
@@ -68,7 +68,7 @@ std::string run_plan(const std::string& scenario_path, const PlannerOverrides& o
   for (const auto& r : scenario.robots) poses.push_back(r.pose);
   const PlanningProblem problem = make_problem(scenario, poses, initial_state(scenario));
   if (std::string why = problem.validate(); !why.empty()) throw std::invalid_argument(why);
-  const auto planner = make_planner(scenario.planner.mode, scenario.planner.method);
+  const auto planner = make_planner(scenario.planner.mode, scenario.planner.method, scenario.planner.coordination_rounds);
   const Deadline deadline =
       deadline_seconds ? Deadline::in(std::chrono::duration_cast<std::chrono::nanoseconds>(
                              std::chrono::duration<double>(*deadline_seconds)))

@@ -1,10 +1,11 @@
-// The planners behind the Planner interface (docs/model.md §6): centralised EETS, EETS + SQP
-// and the decentralised variant of either, and the factory that picks one.
+// The planners behind the Planner interface (docs/model.md §6): centralised EETS, EETS + SQP,
+// the decentralised and the coordinated variant of either, and the factory that picks one.
 #include <chrono>
 #include <memory>
 #include <string>
 #include <utility>
 
+#include "vantage/core/coordination.hpp"
 #include "vantage/core/detail/eets.hpp"
 #include "vantage/core/detail/sqp.hpp"
 #include "vantage/core/planner.hpp"
@@ -85,10 +86,56 @@ class DecentralisedPlanner final : public Planner {
   PlanningMethod method_;
 };
 
+/// Coordinated: the robots plan in turn (sequential greedy, then coordinate-descent rounds),
+/// each searching only its own controls with the others' plans fixed; every turn is played
+/// here, in one process, exactly as the agents play them over DDS (coordination.hpp).
+class CoordinatedPlanner final : public Planner {
+ public:
+  CoordinatedPlanner(PlanningMethod method, int rounds) : method_(method), rounds_(rounds) {}
+  [[nodiscard]] std::string name() const override {
+    return method_ == PlanningMethod::eets ? "coordinated eets" : "coordinated eets+sqp";
+  }
+  [[nodiscard]] PlanResult plan(const PlanningProblem& problem, const Deadline& deadline) const override {
+    const auto start = std::chrono::steady_clock::now();
+    if (std::string why = problem.validate(); !why.empty()) return invalid_problem_result(why);
+    Negotiation negotiation(problem, method_, rounds_);
+    PlanResult out;
+    out.status = method_ == PlanningMethod::eets ? PlanStatus::optimal : PlanStatus::seed_kept;
+    int turns = 0;
+    // Round 0 is always played to the end, so that every robot has a plan.
+    while (!negotiation.finished() && (negotiation.round() == 0 || !deadline.expired())) {
+      const std::size_t robot = negotiation.awaited().front();
+      const PlanResult move = negotiation.propose(robot, deadline);
+      if (!move.ok()) return move;  // cannot happen on a valid problem: its turn problem is valid too
+      out.evaluations += move.evaluations;
+      if (move.status == PlanStatus::deadline_reached) out.status = PlanStatus::deadline_reached;
+      if (move.status == PlanStatus::refined && out.status == PlanStatus::seed_kept) out.status = PlanStatus::refined;
+      if (std::string why = negotiation.accept(robot, move.robots.at(0)); !why.empty())
+        return invalid_problem_result("internal: " + why);
+      ++turns;
+    }
+    if (!negotiation.finished()) out.status = PlanStatus::deadline_reached;
+    out.robots = negotiation.plans();
+    const PlanEvaluation ev = evaluate_plan(problem, out.sequences());
+    out.objective = ev.objective;
+    out.tiebreak = ev.tiebreak;
+    out.message = "the robots planned in turn: " + std::to_string(turns) + " turns, " +
+                  std::to_string(negotiation.improvements()) + " improvements in the descent" +
+                  (negotiation.finished() ? "" : "; stopped by the deadline");
+    out.seconds = seconds_since(start);
+    return out;
+  }
+
+ private:
+  PlanningMethod method_;
+  int rounds_;
+};
+
 }  // namespace
 
-std::unique_ptr<Planner> make_planner(PlanningMode mode, PlanningMethod method) {
+std::unique_ptr<Planner> make_planner(PlanningMode mode, PlanningMethod method, int coordination_rounds) {
   if (mode == PlanningMode::decentralised) return std::make_unique<DecentralisedPlanner>(method);
+  if (mode == PlanningMode::coordinated) return std::make_unique<CoordinatedPlanner>(method, coordination_rounds);
   if (method == PlanningMethod::eets_sqp) return std::make_unique<EetsSqpPlanner>();
   return std::make_unique<EetsPlanner>();
 }

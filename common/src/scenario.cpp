@@ -54,6 +54,7 @@
 #include <utility>
 
 #include "vantage/core/angles.hpp"
+#include "vantage/core/coordination.hpp"
 #include "vantage/core/objective.hpp"
 
 namespace vantage {
@@ -171,6 +172,8 @@ class SemanticChecker {
                                   kMaxTurnRateOptions, "turn rates per step");
     const bool multiplier_ok = count("planner.max_step_multiplier", planner.max_step_multiplier,
                                      1, kMaxStepMultiplier, "step multipliers searched in turn");
+    count("planner.coordination_rounds", planner.coordination_rounds, kMinCoordinationRounds,
+          kMaxCoordinationRounds, "coordinated mode's descent rounds per step");
     if (lookahead_ok && options_ok) {
       const double sequences = std::pow(static_cast<double>(planner.turn_rate_options),
                                         planner.lookahead);
@@ -455,8 +458,8 @@ std::string_view without_plus(std::string_view s) {
 constexpr std::array<std::string_view, 9> kTopKeys = {
     "name", "seed", "steps", "step_duration", "substeps", "no_go_radius",
     "planner", "robots", "targets"};
-constexpr std::array<std::string_view, 6> kPlannerKeys = {
-    "mode", "method", "lookahead", "turn_rate_options", "max_step_multiplier", "objective"};
+constexpr std::array<std::string_view, 7> kPlannerKeys = {
+    "mode", "method", "lookahead", "turn_rate_options", "max_step_multiplier", "objective", "coordination_rounds"};
 constexpr std::array<std::string_view, 5> kRobotKeys = {
     "id", "pose", "speed", "max_turn_rate", "sensor"};
 constexpr std::array<std::string_view, 3> kSensorKeys = {"fov", "range", "bearing_sigma"};
@@ -754,7 +757,7 @@ class Reader {
   std::map<std::string, int> lines_;
 };
 
-constexpr std::array<std::string_view, 2> kModeNames = {"centralised", "decentralised"};
+constexpr std::array<std::string_view, 3> kModeNames = {"centralised", "decentralised", "coordinated"};
 constexpr std::array<std::string_view, 2> kMethodNames = {"eets", "eets+sqp"};
 constexpr auto kObjectiveNames = [] {
   std::array<std::string_view, kObjectives.size()> names{};
@@ -782,6 +785,9 @@ void read_planner(Reader& in, const YAML::Node& node, PlannerSettings& out) {
   }
   if (const auto* v = in.get(*fields, "objective", false)) {
     in.read_choice(*v, "planner.objective", kObjectiveNames, &parse_objective, out.objective);
+  }
+  if (const auto* v = in.get(*fields, "coordination_rounds", false)) {
+    in.read_int(*v, "planner.coordination_rounds", out.coordination_rounds);
   }
 }
 

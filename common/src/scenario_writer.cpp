@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "vantage/core/coordination.hpp"
 #include "vantage/core/scenario.hpp"
 
 namespace vantage {
@@ -60,8 +61,11 @@ std::string format_scenario_yaml(const Scenario& s, const std::string& comment) 
       << "  lookahead: " << s.planner.lookahead << "\n"
       << "  turn_rate_options: " << s.planner.turn_rate_options << "\n"
       << "  max_step_multiplier: " << s.planner.max_step_multiplier << "\n"
-      << "  objective: " << to_string(s.planner.objective) << "\n"
-      << "robots:\n";
+      << "  objective: " << to_string(s.planner.objective) << "\n";
+  // Written only when it differs from the default, so that other scenarios read as before.
+  if (s.planner.coordination_rounds != kDefaultCoordinationRounds)
+    out << "  coordination_rounds: " << s.planner.coordination_rounds << "\n";
+  out << "robots:\n";
   for (const auto& r : s.robots) {
     out << "  - id: " << quoted(r.id) << "\n"
         << "    pose: " << list({r.pose.x, r.pose.y, r.pose.phi}) << "\n"

@@ -3,7 +3,12 @@
 namespace vantage {
 
 const char* to_string(PlanningMode mode) {
-  return mode == PlanningMode::centralised ? "centralised" : "decentralised";
+  switch (mode) {
+    case PlanningMode::centralised: return "centralised";
+    case PlanningMode::decentralised: return "decentralised";
+    case PlanningMode::coordinated: return "coordinated";
+  }
+  return "unknown";
 }
 
 const char* to_string(PlanningMethod method) {
@@ -22,6 +27,7 @@ const char* to_string(PlanSource source) {
 bool parse_mode(const std::string& text, PlanningMode& out) {
   if (text == "centralised") { out = PlanningMode::centralised; return true; }
   if (text == "decentralised") { out = PlanningMode::decentralised; return true; }
+  if (text == "coordinated") { out = PlanningMode::coordinated; return true; }
   return false;
 }
 

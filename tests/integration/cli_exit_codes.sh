@@ -54,7 +54,7 @@ expect_stdout "Subcommands:" "$v" --help
 expect_stdout "vantage 0.1.0" "$v" --version
 # Bad input after parsing: a log line of the command, exit 2.
 expect 2 "[vantage] error:" "$v" sim --scenario "$work/no-such-scenario.yaml"
-expect 2 "--mode: expected centralised or decentralised, got 'sideways'" "$v" sim --scenario "$scenario" --mode sideways
+expect 2 "--mode: expected centralised, decentralised or coordinated, got 'sideways'" "$v" sim --scenario "$scenario" --mode sideways
 
 if [ -x "$bin/vantage_world" ]; then
   for p in vantage_world vantage_planner vantage_agent; do
@@ -81,7 +81,7 @@ if [ -x "$bin/vantage_world" ]; then
 fi
 
 # vantage certs: bad input refused before openssl runs.
-expect 2 "--mode: expected centralised or decentralised, got 'sideways'" "$v" certs --scenario "$scenario" --mode sideways
+expect 2 "--mode: expected centralised, decentralised or coordinated, got 'sideways'" "$v" certs --scenario "$scenario" --mode sideways
 sed 's/- id: r1$/- id: "r 1"/' "$scenario" >"$work/spaced-id.yaml"
 expect 2 "robot id 'r 1': secure runs need ids of 1-64 characters" "$v" certs --scenario "$work/spaced-id.yaml" --dir "$work/certs"
 expect 2 "robot id 'r 1': secure runs need ids of 1-64 characters" "$v" run --scenario "$work/spaced-id.yaml" --secure "$work/certs"

@@ -1,5 +1,5 @@
-// The one conformance suite every Planner passes (planner.hpp): centralised and
-// decentralised, EETS and EETS + SQP. Properties of the result that hold whatever the
+// The one conformance suite every Planner passes (planner.hpp): centralised, decentralised
+// and coordinated, EETS and EETS + SQP. Properties of the result that hold whatever the
 // algorithm: its shape, the bounds, that it claims exactly the objective it has, no-go
 // feasibility, determinism, refusal of invalid problems, and a complete plan at an expired
 // deadline.
@@ -191,7 +191,9 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(PlannerKind{PlanningMode::centralised, PlanningMethod::eets, "centralised_eets"},
                       PlannerKind{PlanningMode::centralised, PlanningMethod::eets_sqp, "centralised_eets_sqp"},
                       PlannerKind{PlanningMode::decentralised, PlanningMethod::eets, "decentralised_eets"},
-                      PlannerKind{PlanningMode::decentralised, PlanningMethod::eets_sqp, "decentralised_eets_sqp"}),
+                      PlannerKind{PlanningMode::decentralised, PlanningMethod::eets_sqp, "decentralised_eets_sqp"},
+                      PlannerKind{PlanningMode::coordinated, PlanningMethod::eets, "coordinated_eets"},
+                      PlannerKind{PlanningMode::coordinated, PlanningMethod::eets_sqp, "coordinated_eets_sqp"}),
     [](const ::testing::TestParamInfo<PlannerKind>& param_info) { return std::string(param_info.param.label); });
 
 }  // namespace

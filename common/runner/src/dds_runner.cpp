@@ -59,7 +59,7 @@ void add_process_flags(CLI::App& app, ProcessFlags& flags, const std::string& st
   app.add_option("--dds-profile", flags.profile,
                  "Fast DDS XML profile file (default: built-in localhost-only profile; "
                  "deploy/profiles/udp-multihost.xml for real hosts). Also VANTAGE_DDS_PROFILE.");
-  app.add_option("--mode", flags.mode, "Override planner.mode: centralised | decentralised");
+  app.add_option("--mode", flags.mode, "Override planner.mode: centralised | decentralised | coordinated");
   app.add_option("--method", flags.method, "Override planner.method: eets | eets+sqp");
   app.add_flag("--realtime", flags.realtime,
                "Pace steps by the wall clock (step_duration each) instead of lockstep; late "
@@ -74,7 +74,7 @@ void add_process_flags(CLI::App& app, ProcessFlags& flags, const std::string& st
 Scenario load_for_process(const ProcessFlags& flags) {
   Scenario s = load_scenario(flags.scenario);
   if (!flags.mode.empty() && !parse_mode(flags.mode, s.planner.mode))
-    throw std::invalid_argument("--mode: expected centralised or decentralised, got '" + flags.mode + "'");
+    throw std::invalid_argument("--mode: expected centralised, decentralised or coordinated, got '" + flags.mode + "'");
   if (!flags.method.empty() && !parse_method(flags.method, s.planner.method))
     throw std::invalid_argument("--method: expected eets or eets+sqp, got '" + flags.method + "'");
   return s;

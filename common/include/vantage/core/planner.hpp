@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "vantage/core/coordination.hpp"
 #include "vantage/core/plan_result.hpp"
 #include "vantage/core/types.hpp"
 
@@ -21,7 +22,9 @@ class Planner {
 };
 
 /// The planner for a mode and method: centralised EETS, centralised EETS + SQP, or the
-/// decentralised variant of either (every robot alone on the shared target information).
-[[nodiscard]] std::unique_ptr<Planner> make_planner(PlanningMode mode, PlanningMethod method);
+/// decentralised (every robot alone on the shared target information) or coordinated (the
+/// robots in turn, at most `coordination_rounds` descent rounds) variant of either.
+[[nodiscard]] std::unique_ptr<Planner> make_planner(PlanningMode mode, PlanningMethod method,
+                                                    int coordination_rounds = kDefaultCoordinationRounds);
 
 }  // namespace vantage

@@ -45,7 +45,7 @@ struct TargetSpec {
   Eigen::Matrix2d information = Eigen::Matrix2d::Zero();  ///< prior information I_j(0)
 };
 
-enum class PlanningMode { centralised, decentralised };
+enum class PlanningMode { centralised, decentralised, coordinated };
 enum class PlanningMethod { eets, eets_sqp };
 
 /// Who made the controls a robot applied at a step (docs/protocol.md, "Planner failover").
@@ -65,6 +65,7 @@ struct PlannerSettings {
   int lookahead = 3;            ///< N
   int turn_rate_options = 3;    ///< N_omega
   int max_step_multiplier = 4;  ///< largest c of the zero-information rule (eq. 17)
+  int coordination_rounds = 4;  ///< coordinated mode: cap on the descent rounds (docs/model.md §6)
   ObjectiveKind objective = ObjectiveKind::min_eig;
 };
 

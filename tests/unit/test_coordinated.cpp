@@ -1,0 +1,181 @@
+// Coordinated planning (docs/model.md §6, "Coordinated"): the negotiation's guarantees on
+// random problems, checked exactly: never below decentralised, never above the discrete
+// optimum, deterministic, the round cap honoured, out-of-turn proposals refused.
+// GCC 12 reports a false -Wrestrict in std::string operator+ once inlined into
+// random_problems.hpp ("r" + std::to_string(i)): GCC bug 105651, fixed in GCC 13.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
+#include <gtest/gtest.h>
+
+#include <random>
+#include <string>
+#include <vector>
+
+#include "random_problems.hpp"
+#include "vantage/core/coordination.hpp"
+#include "vantage/core/planner.hpp"
+
+using namespace vantage;
+using vantage::testing::random_problem;
+
+namespace {
+
+vantage::testing::RandomProblemOptions up_to_four_robots() {
+  vantage::testing::RandomProblemOptions o;
+  o.max_robots = 4;
+  o.max_targets = 3;
+  o.max_plans = 1e6;  // the exact search, not the brute force, is the reference here
+  return o;
+}
+
+/// (J, tie-break) of `a` at least that of `b`, lexicographically.
+bool at_least(const PlanResult& a, const PlanResult& b) {
+  return a.objective > b.objective || (a.objective == b.objective && a.tiebreak >= b.tiebreak);
+}
+
+/// The plan's sequences at the normal horizon (step multiplier 1): a discrete joint plan.
+std::vector<RobotSequence> normal_horizon(const PlanResult& r) {
+  std::vector<RobotSequence> out = r.sequences();
+  for (auto& s : out) s.step_multiplier = 1;
+  return out;
+}
+
+/// Plays a negotiation to its end, every turn here; returns the number of turns.
+int play(Negotiation& negotiation) {
+  int turns = 0;
+  while (!negotiation.finished()) {
+    const std::size_t robot = negotiation.awaited().front();
+    const PlanResult move = negotiation.propose(robot, Deadline::none());
+    EXPECT_TRUE(move.ok()) << move.message;
+    EXPECT_EQ(negotiation.accept(robot, move.robots.at(0)), "");
+    ++turns;
+  }
+  return turns;
+}
+
+TEST(Coordinated, NeverBelowDecentralisedOnRandomProblems) {
+  std::mt19937_64 rng(20261215);
+  for (PlanningMethod method : {PlanningMethod::eets, PlanningMethod::eets_sqp}) {
+    const auto coordinated = make_planner(PlanningMode::coordinated, method);
+    const auto decentralised = make_planner(PlanningMode::decentralised, method);
+    for (int trial = 0; trial < 150; ++trial) {
+      const PlanningProblem p = random_problem(rng, up_to_four_robots());
+      const PlanResult c = coordinated->plan(p, Deadline::none());
+      const PlanResult d = decentralised->plan(p, Deadline::none());
+      ASSERT_TRUE(c.ok() && d.ok()) << c.message << d.message;
+      EXPECT_TRUE(at_least(c, d)) << "trial " << trial << " (" << to_string(method) << "): coordinated J "
+                                  << c.objective << ", decentralised " << d.objective;
+    }
+  }
+}
+
+TEST(Coordinated, NeverAboveTheDiscreteOptimum) {
+  std::mt19937_64 rng(7);
+  const auto coordinated = make_planner(PlanningMode::coordinated, PlanningMethod::eets);
+  const auto centralised = make_planner(PlanningMode::centralised, PlanningMethod::eets);
+  int below = 0;
+  for (int trial = 0; trial < 150; ++trial) {
+    const PlanningProblem p = random_problem(rng, up_to_four_robots());
+    const PlanResult c = coordinated->plan(p, Deadline::none());
+    const PlanResult optimum = centralised->plan(p, Deadline::none());
+    ASSERT_TRUE(c.ok() && optimum.ok());
+    const double achieved = evaluate_plan(p, normal_horizon(c)).objective;
+    EXPECT_LE(achieved, optimum.objective) << "trial " << trial;
+    below += achieved < optimum.objective ? 1 : 0;
+  }
+  // Not a quality threshold: the comparison must be able to fail in both directions.
+  RecordProperty("trials_below_optimum", below);
+}
+
+TEST(Coordinated, IsDeterministic) {
+  std::mt19937_64 rng(99);
+  const auto planner = make_planner(PlanningMode::coordinated, PlanningMethod::eets);
+  for (int trial = 0; trial < 40; ++trial) {
+    const PlanningProblem p = random_problem(rng, up_to_four_robots());
+    const PlanResult a = planner->plan(p, Deadline::none());
+    const PlanResult b = planner->plan(p, Deadline::none());
+    ASSERT_EQ(a.robots.size(), b.robots.size());
+    for (std::size_t i = 0; i < a.robots.size(); ++i) {
+      EXPECT_EQ(a.robots[i].omegas, b.robots[i].omegas) << "trial " << trial;
+      EXPECT_EQ(a.robots[i].step_multiplier, b.robots[i].step_multiplier);
+    }
+    EXPECT_EQ(a.objective, b.objective);
+    EXPECT_EQ(a.tiebreak, b.tiebreak);
+  }
+}
+
+TEST(Coordinated, OneRobotPlansExactlyAsDecentralised) {
+  std::mt19937_64 rng(3);
+  auto o = up_to_four_robots();
+  o.max_robots = 1;
+  const auto coordinated = make_planner(PlanningMode::coordinated, PlanningMethod::eets);
+  const auto decentralised = make_planner(PlanningMode::decentralised, PlanningMethod::eets);
+  for (int trial = 0; trial < 30; ++trial) {
+    const PlanningProblem p = random_problem(rng, o);
+    Negotiation negotiation(p, PlanningMethod::eets, 4);
+    EXPECT_EQ(play(negotiation), 1) << "one robot: its alone plan is the answer";
+    const PlanResult c = coordinated->plan(p, Deadline::none());
+    const PlanResult d = decentralised->plan(p, Deadline::none());
+    EXPECT_EQ(c.robots.at(0).omegas, d.robots.at(0).omegas);
+    EXPECT_EQ(c.objective, d.objective);
+  }
+}
+
+TEST(Coordinated, HonoursTheRoundCap) {
+  std::mt19937_64 rng(11);
+  auto o = up_to_four_robots();
+  for (int trial = 0; trial < 60; ++trial) {
+    const PlanningProblem p = random_problem(rng, o);
+    const int n = static_cast<int>(p.robots.size());
+    for (int rounds : {0, 1, 3}) {
+      Negotiation negotiation(p, PlanningMethod::eets, rounds);
+      const int turns = play(negotiation);
+      // Round 0: n turns; greedy: n - 1; then at most `rounds` descent rounds of n.
+      if (n > 1) {
+        EXPECT_GE(turns, n + n - 1) << "trial " << trial;
+        EXPECT_LE(turns, n + n - 1 + rounds * n) << "trial " << trial << ", rounds " << rounds;
+        EXPECT_LE(negotiation.round(), rounds + 2);
+      }
+      if (rounds == 0) {
+        EXPECT_EQ(negotiation.improvements(), 0);
+      }
+    }
+  }
+}
+
+TEST(Coordinated, MoreRoundsNeverLowerJ) {
+  std::mt19937_64 rng(12);
+  for (int trial = 0; trial < 60; ++trial) {
+    const PlanningProblem p = random_problem(rng, up_to_four_robots());
+    const PlanResult few = make_planner(PlanningMode::coordinated, PlanningMethod::eets, 0)->plan(p, Deadline::none());
+    const PlanResult many = make_planner(PlanningMode::coordinated, PlanningMethod::eets, 10)->plan(p, Deadline::none());
+    EXPECT_TRUE(at_least(many, few)) << "trial " << trial;
+  }
+}
+
+TEST(Coordinated, RefusesProposalsOutOfTurn) {
+  std::mt19937_64 rng(5);
+  auto o = up_to_four_robots();
+  PlanningProblem p;
+  do {
+    p = random_problem(rng, o);
+  } while (p.robots.size() < 3);
+  Negotiation negotiation(p, PlanningMethod::eets, 4);
+  // Round 0: everyone at once; a second proposal of the same robot is refused.
+  const RobotPlan first = negotiation.propose(0, Deadline::none()).robots.at(0);
+  EXPECT_EQ(negotiation.accept(0, first), "");
+  EXPECT_NE(negotiation.accept(0, first), "");
+  RobotPlan short_plan = first;
+  short_plan.omegas.pop_back();
+  EXPECT_NE(negotiation.accept(1, short_plan), "") << "a wrong number of turn rates";
+  EXPECT_EQ(negotiation.accept(1, negotiation.propose(1, Deadline::none()).robots.at(0)), "");
+  EXPECT_EQ(negotiation.accept(2, negotiation.propose(2, Deadline::none()).robots.at(0)), "");
+  // Greedy: robot 1 (index 1) plays next, not robot 0 or 2.
+  ASSERT_EQ(negotiation.round(), 1);
+  EXPECT_EQ(negotiation.awaited(), std::vector<std::size_t>{1});
+  EXPECT_NE(negotiation.accept(2, first), "");
+  EXPECT_FALSE(negotiation.propose(0, Deadline::none()).ok());
+}
+
+}  // namespace
