@@ -84,6 +84,9 @@ class Replay {
   void check_plan(const RecordLine& line, const std::vector<Pose>& poses, std::vector<std::size_t> live);
   /// Held controls: the robot's controls in the line before, shifted (held_controls()).
   void check_held(const RecordLine& line, std::size_t robot, const std::vector<double>& controls);
+  /// Coordinated: the agents' plans are the core coordinated planner's on their robots.
+  void check_coordinated(const RecordLine& line, const PlanningProblem& p, const std::vector<PlanSource>& sources,
+                         const std::vector<RobotSequence>& sequences);
   /// The planner's robots in a line where others held or planned alone: their controls are
   /// the planner's joint plan on the line's state, recomputed, and that plan is optimal.
   void check_planner_part(const RecordLine& line, const PlanningProblem& p, const std::vector<std::size_t>& planner,
@@ -261,12 +264,14 @@ void Replay::check_plan(const RecordLine& line, const std::vector<Pose>& poses, 
             " is not what its controls achieve (" + std::to_string(ev.objective) + ")");
   const double options = scenario_.planner.turn_rate_options;
   const double lookahead = scenario_.planner.lookahead;
+  if (scenario_.planner.mode == PlanningMode::coordinated) check_coordinated(line, p, sources, sequences);
   std::vector<std::size_t> by_planner;  // positions in `planned`
   for (std::size_t r = 0; r < live.size(); ++r) {
     switch (sources[r]) {
       case PlanSource::planner: by_planner.push_back(r); break;
       case PlanSource::held: check_held(line, live[r], sequences[r].omegas); break;
       case PlanSource::agent: {  // optimal for that robot alone
+        if (scenario_.planner.mode == PlanningMode::coordinated) break;  // check_coordinated
         PlanningProblem alone = p;
         alone.robots = {p.robots[r]};
         const double own_j = evaluate_plan(alone, {sequences[r]}).objective;
@@ -282,6 +287,37 @@ void Replay::check_plan(const RecordLine& line, const std::vector<Pose>& poses, 
   if (!optimal(ev.objective, optimum))
     problem(at(line.k) + "plan objective " + std::to_string(ev.objective) + " but the discrete optimum is " +
             std::to_string(optimum));
+}
+
+void Replay::check_coordinated(const RecordLine& line, const PlanningProblem& p, const std::vector<PlanSource>& sources,
+                               const std::vector<RobotSequence>& sequences) {
+  // The agents negotiated among themselves: the core coordinated planner on the same robots
+  // and state gives their plans bit for bit (docs/protocol.md, "Coordinated").
+  PlanningProblem negotiators = p;
+  std::vector<const RobotSequence*> theirs;
+  negotiators.robots.clear();
+  for (std::size_t r = 0; r < p.robots.size(); ++r) {
+    if (sources[r] != PlanSource::agent) continue;
+    negotiators.robots.push_back(p.robots[r]);
+    theirs.push_back(&sequences[r]);
+  }
+  if (negotiators.robots.empty()) return;
+  const PlanResult replanned = make_planner(PlanningMode::coordinated, scenario_.planner.method,
+                                            scenario_.planner.coordination_rounds)
+                                   ->plan(negotiators, Deadline::none());
+  if (!replanned.ok()) {
+    problem(at(line.k) + "the coordinated plan cannot be recomputed: " + replanned.message);
+    return;
+  }
+  for (std::size_t r = 0; r < theirs.size(); ++r) {
+    const std::vector<double>& mine = theirs[r]->omegas;
+    const std::vector<double>& again = replanned.robots[r].omegas;
+    bool same = mine.size() == again.size();
+    for (std::size_t s = 0; same && s < mine.size(); ++s) same = close(mine[s], again[s], o_.tolerance);
+    if (!same)
+      problem(at(line.k) + "controls of '" + negotiators.robots[r].spec.id +
+              "' are not the coordinated plan of the robots on this state");
+  }
 }
 
 void Replay::check_held(const RecordLine& line, std::size_t robot, const std::vector<double>& controls) {

@@ -230,6 +230,26 @@ std::optional<Rejection> validate(const PlanMsg& msg, const KnownIds& known) {
   return check_plan_source(msg.source, true);
 }
 
+std::optional<Rejection> validate(const ProposalMsg& msg, const KnownIds& known) {
+  if (auto bad = check_robot(msg.robot_id, known)) return bad;
+  if (auto bad = check_step(msg.k)) return bad;
+  if (auto bad = check_turn_rates("omegas", "omega", msg.omegas)) return bad;
+  if (msg.negotiators < 1) {
+    return reject(RejectReason::out_of_range, "negotiators " + std::to_string(msg.negotiators) + " < 1");
+  }
+  if (msg.round < 0) return reject(RejectReason::out_of_range, "round " + std::to_string(msg.round) + " < 0");
+  if (msg.step_multiplier < 1) {
+    return reject(RejectReason::out_of_range,
+                  "step_multiplier " + std::to_string(msg.step_multiplier) + " < 1");
+  }
+  if (auto bad = check_finite("objective", msg.objective)) return bad;
+  if (auto bad = check_finite("seconds", msg.seconds)) return bad;
+  if (msg.seconds < 0.0) {
+    return reject(RejectReason::out_of_range, "negative solver time " + num(msg.seconds));
+  }
+  return std::nullopt;
+}
+
 std::optional<Rejection> validate(const TargetsMsg& msg, const KnownIds& known) {
   if (auto bad = check_id("source", msg.source)) return bad;
   if (msg.source != "planner" && !known.robot_known(msg.source)) {
@@ -339,6 +359,8 @@ std::string sample_name(const Event& event) {
           return name("truth of ", m.target_id);
         } else if constexpr (std::is_same_v<T, DoneMsg>) {
           return name("done of ", m.robot_id) + at(m.k);
+        } else if constexpr (std::is_same_v<T, ProposalMsg>) {
+          return name("proposal of ", m.robot_id) + at(m.k) + " round " + std::to_string(m.round);
         } else {
           static_assert(std::is_same_v<T, PeerLost>);
           return name("loss of participant ", m.participant_name);

@@ -23,7 +23,8 @@
 # clock and truth; each agent publishes its own robot's description, observations and done
 # (vantage/<topic>/<robot id>) and reads only its own plans; only the planner publishes
 # plans and targets, except in decentralised mode where every agent plans and fuses for
-# itself and so publishes its own plans and targets (and reads every robot's observations).
+# itself and so publishes its own plans and targets (and reads every robot's observations);
+# in coordinated mode each agent also publishes its own proposals and reads every robot's.
 set -euo pipefail
 
 usage() { sed -n '2,/^set /{/^#/p}' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
@@ -32,15 +33,15 @@ out="" mode=centralised robots=()
 while (($#)); do
   case "$1" in
     --out) out="${2:?--out needs a directory}"; shift 2 ;;
-    --mode) mode="${2:?--mode needs centralised or decentralised}"; shift 2 ;;
+    --mode) mode="${2:?--mode needs centralised, decentralised or coordinated}"; shift 2 ;;
     -h|--help) usage ;;
     -*) echo "make-certs: unknown option '$1'" >&2; exit 2 ;;
     *) robots+=("$1"); shift ;;
   esac
 done
 [ -n "$out" ] || { echo "make-certs: --out DIR is required" >&2; exit 2; }
-[ "$mode" = centralised ] || [ "$mode" = decentralised ] ||
-  { echo "make-certs: --mode: expected centralised or decentralised, got '$mode'" >&2; exit 2; }
+[ "$mode" = centralised ] || [ "$mode" = decentralised ] || [ "$mode" = coordinated ] ||
+  { echo "make-certs: --mode: expected centralised, decentralised or coordinated, got '$mode'" >&2; exit 2; }
 ((${#robots[@]})) || { echo "make-certs: name at least one robot id" >&2; exit 2; }
 for r in "${robots[@]}"; do
   # Subjects are compared as RFC 2253 strings: keep ids to characters that need no escaping.
@@ -211,6 +212,10 @@ for r in "${robots[@]}"; do
   # planner's fused state, for its own fusion.
   agent_pub="$(per robot_description "$r")$(per observations "$r")$(per done "$r")$(per plan "$r")$(per targets "$r")"
   agent_sub="clock truth $(per plan "$r")observations/* targets/*"
+  if [ "$mode" = coordinated ]; then  # the negotiation's turns (docs/protocol.md, "Coordinated")
+    agent_pub="$agent_pub$(per proposal "$r")"
+    agent_sub="$agent_sub proposal/*"
+  fi
   permissions "agent.$r" "$agent_pub" "$agent_sub"
 done
 echo "$inputs" >.made-for

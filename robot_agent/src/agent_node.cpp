@@ -76,8 +76,11 @@ void AgentNode::handle(const Event& event, Outbox& out) {
     apply_plan(*plan, out);
   } else if (const auto* obs = std::get_if<ObservationsMsg>(&event)) {
     if (obs->robot_id == own) return;
+    if (options_.mode == PlanningMode::coordinated && obs->k >= k_) poses_[{obs->robot_id, obs->k}] = obs->pose;
     fusion_.add(*obs, rejected_);
     try_fuse(out, false);
+  } else if (const auto* proposal = std::get_if<ProposalMsg>(&event)) {
+    on_proposal(*proposal, event, out);
   } else if (const auto* targets = std::get_if<TargetsMsg>(&event)) {
     // The planner's fused state says which samples it fused: the shadow fuses the same.
     if (options_.mode != PlanningMode::centralised || targets->source != kPlannerParticipantName) return;
@@ -108,6 +111,12 @@ void AgentNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& out)
   const bool expected_planner = pending_clock_ ? pending_clock_->planner_plans : planner_plans_;
   const bool revision = options_.mode == PlanningMode::centralised && clock.k == expected && expected_planner &&
                         !clock.planner_plans && !(pending_clock_ ? pending_revised_ : revised_);
+  // Coordinated: a clock of the same step naming fewer robots (the world lost one).
+  const std::size_t expected_live = pending_clock_ ? pending_clock_->live_robots.size() : negotiators_.size();
+  if (options_.mode == PlanningMode::coordinated && clock.k == expected && clock.live_robots.size() < expected_live) {
+    if (pending_clock_) return void(pending_clock_ = clock);
+    return on_coordination_revision(clock, out);
+  }
   if (clock.k < expected || (clock.k == expected && !revision)) return;  // a repeat (transient-local)
   if (revision) {
     if (!pending_clock_) return on_revision(out);
@@ -119,6 +128,8 @@ void AgentNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& out)
   // Real time: the clock does not wait for this robot. Finish step k first.
   if (options_.realtime) {
     try_fuse(out, true);
+    if (phase_ == Phase::awaiting_own_plan && negotiation_ && !negotiation_->plans()[own_turn_index_].omegas.empty())
+      apply_negotiated(out);  // coordinated: the best plan so far
     if (phase_ == Phase::awaiting_plan || phase_ == Phase::awaiting_own_plan)
       hold(out, "no plan for step " + std::to_string(k_) + " by its deadline");
   }
@@ -155,6 +166,10 @@ void AgentNode::try_begin_step(Outbox& out) {
   pending_revised_ = false;
   clock_received_ = options_.now();
   live_ = clock.live_robots;
+  negotiators_ = clock.live_robots;
+  negotiation_.reset();
+  std::erase_if(poses_, [&](const auto& entry) { return entry.first.second < k_; });
+  std::erase_if(proposals_, [&](const ProposalMsg& p) { return p.k < k_; });
   const std::string& own = body_.spec().id;
   if (std::find(live_.begin(), live_.end(), own) == live_.end()) {
     phase_ = Phase::done_step;  // the world does not count on this robot for step k
@@ -163,6 +178,7 @@ void AgentNode::try_begin_step(Outbox& out) {
   std::vector<Eigen::Vector2d> truth;
   for (const auto& t : truth_) truth.push_back(*t);
   const ObservationsMsg obs = body_.observe(k_, truth);
+  poses_[{own, k_}] = obs.pose;
   ++samples_taken_;
   bearings_taken_ += obs.bearings.size();
   out.send(obs);
@@ -184,6 +200,13 @@ void AgentNode::try_begin_step(Outbox& out) {
 }
 
 void AgentNode::tick(Clock::time_point now, Outbox& out) {
+  // Real time, coordinated: the turns stop at the plan deadline; the best plan so far holds.
+  if (options_.realtime && phase_ == Phase::awaiting_own_plan && negotiation_ && plan_deadline().expired() &&
+      !negotiation_->plans()[own_turn_index_].omegas.empty()) {
+    options_.logger.warn("negotiation of step " + std::to_string(k_) + " stopped at its deadline in round " +
+                         std::to_string(negotiation_->round()) + "; the best plan so far is applied");
+    apply_negotiated(out);
+  }
   if (!options_.realtime || k_ <= 0 || !fusion_.is_open(k_)) return;  // step 0: lockstep
   const auto window = std::chrono::duration<double>(options_.fusion_window * scenario_.step_duration);
   if (now - clock_received_ >= window) try_fuse(out, true);
@@ -201,18 +224,20 @@ void AgentNode::try_fuse(Outbox& out, bool deadline_passed) {
   }
 }
 
+Deadline AgentNode::plan_deadline() const {
+  if (!options_.realtime) return Deadline::none();
+  const double left = options_.plan_deadline * scenario_.step_duration -
+                      std::chrono::duration<double>(options_.now() - clock_received_).count();
+  return Deadline::in(std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(std::max(1e-4, left))));
+}
+
 void AgentNode::plan_own(Outbox& out) {
+  if (options_.mode == PlanningMode::coordinated && !revised_) return begin_negotiation(out);
   std::vector<Pose> poses(scenario_.robots.size());
   poses[index_] = body_.pose();
   const PlanningProblem problem = make_problem(scenario_, {index_}, poses, fusion_.state());
-  Deadline deadline = Deadline::none();
-  if (options_.realtime) {
-    const double left = options_.plan_deadline * scenario_.step_duration -
-                        std::chrono::duration<double>(options_.now() - clock_received_).count();
-    deadline = Deadline::in(std::chrono::duration_cast<std::chrono::nanoseconds>(
-        std::chrono::duration<double>(std::max(1e-4, left))));
-  }
-  const PlanResult result = planner_->plan(problem, deadline);
+  const PlanResult result = planner_->plan(problem, plan_deadline());
   if (!result.ok()) {
     ++plan_failures_;
     options_.logger.warn("plan of step " + std::to_string(k_) + " failed: " + result.message);
@@ -222,6 +247,115 @@ void AgentNode::plan_own(Outbox& out) {
   const RobotPlan& own = result.robots.at(0);
   const PlanMsg plan{body_.spec().id, k_,           own.omegas, own.step_multiplier, result.objective,
                      result.tiebreak, result.seconds, PlanSource::agent};
+  out.send(plan);
+  apply_plan(plan, out);
+}
+
+void AgentNode::on_proposal(const ProposalMsg& proposal, const Event& event, Outbox& out) {
+  if (options_.mode != PlanningMode::coordinated || proposal.robot_id == body_.spec().id) return;
+  if (proposal.k < k_ || (proposal.k == k_ && phase_ == Phase::done_step))
+    return rejected_.reject(sample_name(event), RejectReason::stale_step);
+  // A later step's (a faster agent began it) waits for that step.
+  if (proposal.k > k_ + 1) return rejected_.reject(sample_name(event), RejectReason::future_step);
+  proposals_.push_back(proposal);
+  negotiate(out);
+}
+
+void AgentNode::on_coordination_revision(const ClockMsg& clock, Outbox& out) {
+  if (phase_ == Phase::done_step) return;  // this robot's step is over: its plan stands
+  options_.logger.info("step " + std::to_string(k_) + " revised: negotiating among " +
+                       std::to_string(clock.live_robots.size()) + " robots");
+  for (const auto& id : negotiators_) {
+    if (std::find(clock.live_robots.begin(), clock.live_robots.end(), id) != clock.live_robots.end()) continue;
+    std::erase(live_, id);
+    fusion_.drop(id);
+  }
+  negotiators_ = clock.live_robots;
+  negotiation_.reset();
+  if (last_fused_ >= k_) return begin_negotiation(out);
+  try_fuse(out, false);
+}
+
+void AgentNode::begin_negotiation(Outbox& out) {
+  if (phase_ != Phase::awaiting_own_plan || negotiation_) return;
+  // The robots of the clock, in scenario order, at the poses their observations reported.
+  std::vector<std::size_t> indices;
+  std::vector<Pose> poses(scenario_.robots.size());
+  for (std::size_t i = 0; i < scenario_.robots.size(); ++i) {
+    const std::string& id = scenario_.robots[i].id;
+    if (std::find(negotiators_.begin(), negotiators_.end(), id) == negotiators_.end()) continue;
+    const auto pose = poses_.find({id, k_});
+    if (pose == poses_.end()) return;  // lost before it observed: the world's revision will drop it
+    if (i == index_) own_turn_index_ = indices.size();
+    indices.push_back(i);
+    poses[i] = pose->second;
+  }
+  negotiation_.emplace(make_problem(scenario_, indices, poses, fusion_.state()), options_.method,
+                       scenario_.planner.coordination_rounds);
+  negotiate(out);
+}
+
+void AgentNode::negotiate(Outbox& out) {
+  if (phase_ != Phase::awaiting_own_plan || !negotiation_) return;
+  const std::vector<PlanningRobot>& robots = negotiation_->problem().robots;
+  auto position = [&](const std::string& id) {
+    for (std::size_t i = 0; i < robots.size(); ++i)
+      if (robots[i].spec.id == id) return i;
+    return robots.size();
+  };
+  for (bool progressed = true; progressed && !negotiation_->finished();) {
+    progressed = false;
+    // The others' proposals of this negotiation that are due now.
+    for (auto it = proposals_.begin(); it != proposals_.end(); ++it) {
+      const std::size_t r = position(it->robot_id);
+      if (it->k != k_ || it->negotiators != static_cast<int>(robots.size()) || it->round != negotiation_->round() ||
+          !negotiation_->awaits(r))
+        continue;
+      RobotPlan plan;
+      plan.omegas = it->omegas;
+      plan.step_multiplier = it->step_multiplier;
+      const std::string why = negotiation_->accept(r, plan);
+      if (!why.empty()) rejected_.reject(sample_name(*it), {RejectReason::out_of_range, why});
+      proposals_.erase(it);
+      progressed = true;
+      break;
+    }
+    if (progressed || !negotiation_->awaits(own_turn_index_)) continue;
+    const PlanResult move = negotiation_->propose(own_turn_index_, plan_deadline());
+    if (!move.ok()) {
+      ++plan_failures_;
+      options_.logger.warn("turn of step " + std::to_string(k_) + " failed: " + move.message);
+      return hold(out, "its own turn of step " + std::to_string(k_) + " failed");
+    }
+    const RobotPlan& own = move.robots.at(0);
+    out.send(ProposalMsg{body_.spec().id, k_, static_cast<int>(robots.size()), negotiation_->round(), own.omegas,
+                         own.step_multiplier, move.objective, move.seconds});
+    negotiation_seconds_ += move.seconds;
+    if (const std::string why = negotiation_->accept(own_turn_index_, own); !why.empty())
+      return hold(out, "its own proposal of step " + std::to_string(k_) + " was refused: " + why);
+    progressed = true;
+  }
+  if (negotiation_->finished()) apply_negotiated(out);
+}
+
+void AgentNode::apply_negotiated(Outbox& out) {
+  const std::vector<RobotPlan>& plans = negotiation_->plans();
+  std::vector<RobotSequence> sequences;
+  for (const RobotPlan& p : plans)
+    if (!p.omegas.empty()) sequences.push_back({p.omegas, 1});
+  PlanningProblem with_plans = negotiation_->problem();
+  std::erase_if(with_plans.robots, [&](const PlanningRobot& r) {
+    for (std::size_t i = 0; i < plans.size(); ++i)
+      if (negotiation_->problem().robots[i].spec.id == r.spec.id) return plans[i].omegas.empty();
+    return true;
+  });
+  const PlanEvaluation ev = evaluate_plan(with_plans, sequences);
+  const RobotPlan& own = plans[own_turn_index_];
+  const PlanMsg plan{body_.spec().id, k_,           own.omegas, own.step_multiplier, ev.objective,
+                     ev.tiebreak,      negotiation_seconds_, PlanSource::agent};
+  negotiation_seconds_ = 0.0;
+  negotiation_.reset();
+  std::erase_if(proposals_, [&](const ProposalMsg& p) { return p.k <= k_; });
   out.send(plan);
   apply_plan(plan, out);
 }

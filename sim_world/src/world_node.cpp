@@ -107,6 +107,9 @@ void WorldNode::handle(const Event& event, Outbox& out) {
       dropped_.push_back(*it + " at step " + std::to_string(k_));
       for (auto& [k, step] : steps_) step.lost.insert(*it);
       live_.erase(it);
+      // Coordinated: the agents negotiate step k among the robots its clock names, so a
+      // loss during the step revises it; they negotiate again among the rest (docs/protocol.md).
+      if (options_.mode == PlanningMode::coordinated && k_ > written_ && k_ >= 0) out.send(ClockMsg{k_, false, live_, false});
       try_complete(out);
       break;
     }
@@ -150,7 +153,7 @@ void WorldNode::handle(const Event& event, Outbox& out) {
     if (from_planner) planner_reported_ = std::max(planner_reported_, t->k);
     StepData* step = gate(t->k);
     if (!step) return;
-    const bool expected = options_.mode == PlanningMode::decentralised ? member(*step, t->source)
+    const bool expected = options_.mode != PlanningMode::centralised ? member(*step, t->source)
                           : step->planning == Planning::planner       ? from_planner
                                                                       : from_planner || member(*step, t->source);
     if (!expected) return rejected_.reject(who, {RejectReason::unexpected_sender, "not the step's fused-state source"});

@@ -57,6 +57,7 @@ std::string_view sender_id(const TargetsMsg& m) { return m.source; }
 std::string_view sender_id(const ClockMsg& /*m*/) { return {}; }
 std::string_view sender_id(const TruthMsg& /*m*/) { return {}; }
 std::string_view sender_id(const DoneMsg& m) { return m.robot_id; }
+std::string_view sender_id(const ProposalMsg& m) { return m.robot_id; }
 
 }  // namespace
 
@@ -69,6 +70,7 @@ const char* to_string(Topic topic) {
     case Topic::clock: return "clock";
     case Topic::truth: return "truth";
     case Topic::done: return "done";
+    case Topic::proposal: return "proposal";
   }
   return "?";
 }
@@ -373,6 +375,7 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       case Topic::clock: return drain_as<ClockMsg>(channel, reader);
       case Topic::truth: return drain_as<TruthMsg>(channel, reader);
       case Topic::done: return drain_as<DoneMsg>(channel, reader);
+      case Topic::proposal: return drain_as<ProposalMsg>(channel, reader);
     }
   }
 
@@ -550,6 +553,7 @@ void Bus::publish(const TargetsMsg& msg) { impl_->publish(msg); }
 void Bus::publish(const ClockMsg& msg) { impl_->publish(msg); }
 void Bus::publish(const TruthMsg& msg) { impl_->publish(msg); }
 void Bus::publish(const DoneMsg& msg) { impl_->publish(msg); }
+void Bus::publish(const ProposalMsg& msg) { impl_->publish(msg); }
 
 void Bus::subscribe(Topic topic) { impl_->subscribe(topic); }
 void Bus::advertise(Topic topic) { impl_->advertise(topic); }

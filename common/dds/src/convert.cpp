@@ -184,6 +184,32 @@ TruthMsg from_idl(const vantage_msgs::Truth& sample) {
   return out;
 }
 
+vantage_msgs::Proposal to_idl(const ProposalMsg& msg) {
+  vantage_msgs::Proposal out;
+  out.robot_id(msg.robot_id);
+  out.k(msg.k);
+  out.negotiators(msg.negotiators);
+  out.round(msg.round);
+  out.omegas(msg.omegas);
+  out.step_multiplier(msg.step_multiplier);
+  out.objective(msg.objective);
+  out.seconds(msg.seconds);
+  return out;
+}
+
+ProposalMsg from_idl(const vantage_msgs::Proposal& sample) {
+  ProposalMsg out;
+  out.robot_id = sample.robot_id();
+  out.k = sample.k();
+  out.negotiators = sample.negotiators();
+  out.round = sample.round();
+  out.omegas = sample.omegas();
+  out.step_multiplier = sample.step_multiplier();
+  out.objective = sample.objective();
+  out.seconds = sample.seconds();
+  return out;
+}
+
 vantage_msgs::Done to_idl(const DoneMsg& msg) {
   vantage_msgs::Done out;
   out.robot_id(msg.robot_id);

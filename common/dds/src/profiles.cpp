@@ -332,6 +332,7 @@ fdds::TypeSupport make_type_support(Topic topic) {
     case Topic::clock: type = new ClockPubSubType(); break;  // no key
     case Topic::truth: type = key_safe<TruthPubSubType, Truth, &Truth::target_id>(); break;
     case Topic::done: type = key_safe<DonePubSubType, Done, &Done::robot_id>(); break;
+    case Topic::proposal: type = key_safe<ProposalPubSubType, Proposal, &Proposal::robot_id>(); break;
   }
   if (type == nullptr) throw std::invalid_argument("vantage::dds: unknown topic");
   // Cyclone DDS rejects the TYPE_INFORMATION of Fast DDS 2.9 readers (NOTES-fastdds.md).

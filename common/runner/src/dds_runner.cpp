@@ -152,11 +152,14 @@ class BusOutbox final : public Outbox {
 
 // What each process reads and writes: exactly what the permissions of its identity grant
 // (deploy/security/make-certs.sh), so a secured Bus asks for nothing it would be refused.
-std::vector<dds::Topic> subscriptions(Role role) {
+std::vector<dds::Topic> subscriptions(Role role, PlanningMode mode) {
   using dds::Topic;
   switch (role) {
     case Role::agent:  // every robot's observations and the planner's fused state: the agents'
-                       // own fusion, in both modes (docs/protocol.md, "Planner failover")
+                       // own fusion, in every mode (docs/protocol.md, "Planner failover");
+                       // coordinated, every robot's proposals (docs/protocol.md, "Coordinated")
+      if (mode == PlanningMode::coordinated)
+        return {Topic::clock, Topic::truth, Topic::plan, Topic::observations, Topic::targets, Topic::proposal};
       return {Topic::clock, Topic::truth, Topic::plan, Topic::observations, Topic::targets};
     case Role::planner: return {Topic::clock, Topic::observations};
     case Role::world:
@@ -165,11 +168,14 @@ std::vector<dds::Topic> subscriptions(Role role) {
   return {};
 }
 
-std::vector<dds::Topic> publications(Role role) {
+std::vector<dds::Topic> publications(Role role, PlanningMode mode) {
   using dds::Topic;
   switch (role) {
     case Role::agent:  // also its own plans and fused targets: decentralised always, centralised
                        // when the planner is lost (docs/protocol.md, "Planner failover")
+      if (mode == PlanningMode::coordinated)
+        return {Topic::robot_description, Topic::observations, Topic::plan, Topic::targets, Topic::done,
+                Topic::proposal};
       return {Topic::robot_description, Topic::observations, Topic::plan, Topic::targets, Topic::done};
     case Role::planner: return {Topic::plan, Topic::targets};
     case Role::world: return {Topic::clock, Topic::truth};
@@ -262,8 +268,8 @@ int run_over_dds(Node& node, const RunOptions& options) {
     bo.profile_file = options.profile;
     bo.participant_name = options.participant_name;
     bo.run_id = options.run_id;
-    bo.subscriptions = subscriptions(options.role);
-    bo.publications = publications(options.role);
+    bo.subscriptions = subscriptions(options.role, options.mode);
+    bo.publications = publications(options.role, options.mode);
     bo.known_robot_ids = options.known_robot_ids;
     bo.known_target_ids = options.known_target_ids;
     bo.own_robot_id = options.robot_id;

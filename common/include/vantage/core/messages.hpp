@@ -46,6 +46,22 @@ struct PlanMsg {
   PlanSource source = PlanSource::planner;
 };
 
+/// Coordinated mode (docs/protocol.md, "Coordinated"): robot `robot_id`'s move in round
+/// `round` of the negotiation of step k among `negotiators` robots (the size of the clock's
+/// live list it was made for: a revised clock names fewer, so a proposal of an earlier
+/// negotiation of the step is told apart). `omegas` and `step_multiplier` are the plan it
+/// proposes for itself; `objective` is J of the joint plan it was chosen against.
+struct ProposalMsg {
+  std::string robot_id;
+  int k = 0;
+  int negotiators = 0;
+  int round = 0;
+  std::vector<double> omegas;
+  int step_multiplier = 1;
+  double objective = 0.0;
+  double seconds = 0.0;  ///< its search's wall time
+};
+
 /// One robot's observations sample (of step `k`) that went into a fusion.
 struct FusedSample {
   std::string robot_id;
@@ -117,11 +133,11 @@ struct PeerLost {
 
 /// Everything a node can send.
 using Message =
-    std::variant<RobotSpec, ObservationsMsg, PlanMsg, TargetsMsg, ClockMsg, TruthMsg, DoneMsg>;
+    std::variant<RobotSpec, ObservationsMsg, PlanMsg, TargetsMsg, ClockMsg, TruthMsg, DoneMsg, ProposalMsg>;
 
 /// Everything a node can receive.
 using Event = std::variant<RobotSpec, ObservationsMsg, PlanMsg, TargetsMsg, ClockMsg, TruthMsg,
-                           DoneMsg, PeerLost>;
+                           DoneMsg, ProposalMsg, PeerLost>;
 
 /// Converts a message into the event its receivers see.
 [[nodiscard]] inline Event to_event(const Message& m) {

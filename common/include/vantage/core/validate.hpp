@@ -55,6 +55,7 @@ class KnownIds {
 [[nodiscard]] std::optional<Rejection> validate(const ClockMsg& msg, const KnownIds& known = {});
 [[nodiscard]] std::optional<Rejection> validate(const TruthMsg& msg, const KnownIds& known = {});
 [[nodiscard]] std::optional<Rejection> validate(const DoneMsg& msg, const KnownIds& known = {});
+[[nodiscard]] std::optional<Rejection> validate(const ProposalMsg& msg, const KnownIds& known = {});
 
 /// validate() of the message an event carries; PeerLost always passes.
 [[nodiscard]] std::optional<Rejection> validate_event(const Event& event, const KnownIds& known = {});

@@ -90,6 +90,18 @@ class AgentNode final : public Node {
   void try_fuse(Outbox& out, bool deadline_passed);
   void plan_own(Outbox& out);
   void apply_plan(const PlanMsg& plan, Outbox& out);
+  // Coordinated mode (docs/protocol.md, "Coordinated").
+  void on_proposal(const ProposalMsg& proposal, const Event& event, Outbox& out);
+  /// The world revised step k_ with fewer robots (one was lost): negotiate among them anew.
+  void on_coordination_revision(const ClockMsg& clock, Outbox& out);
+  /// Starts the negotiation of step k_ once the step is fused and every negotiator's pose is known.
+  void begin_negotiation(Outbox& out);
+  /// Takes the proposals that are due, plays this robot's turns; applies the result when done.
+  void negotiate(Outbox& out);
+  /// Applies this robot's plan of the negotiation (its result, or its best so far).
+  void apply_negotiated(Outbox& out);
+  /// The plan deadline of the current step (real time), else none.
+  [[nodiscard]] Deadline plan_deadline() const;
   /// Keeps to the rest of the previous plan for step k (`why` for the log).
   void hold(Outbox& out, const std::string& why);
 
@@ -114,6 +126,12 @@ class AgentNode final : public Node {
   std::vector<FusedSample> last_fused_samples_;
   std::vector<double> last_controls_;  // of the latest plan applied (held ones included)
   Clock::time_point clock_received_{};
+  std::vector<std::string> negotiators_;        // coordinated: the robots clock(k_) names
+  std::map<std::pair<std::string, int>, Pose> poses_;  // x_r(k) from the observations (robot, k)
+  std::optional<Negotiation> negotiation_;      // of step k_, once begun
+  std::size_t own_turn_index_ = 0;              // this robot's index in the negotiation
+  std::vector<ProposalMsg> proposals_;          // received, not yet taken (this or a later step)
+  double negotiation_seconds_ = 0.0;            // this robot's search time in the negotiation
   std::uint64_t samples_taken_ = 0;   // observation samples published (logged at the end)
   std::uint64_t bearings_taken_ = 0;  // bearings in them
   bool finished_ = false;

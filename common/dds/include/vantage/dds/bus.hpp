@@ -52,11 +52,12 @@ enum class Topic : std::uint8_t {
   clock,              ///< ClockMsg, no key, transient-local
   truth,              ///< TruthMsg, keyed by target id, transient-local (simulation only)
   done,               ///< DoneMsg, keyed by robot id, keep-last 64, transient-local
+  proposal,           ///< ProposalMsg (coordinated mode), keyed by robot id, keep-last 64, transient-local
 };
-inline constexpr std::size_t kTopicCount = 7;
+inline constexpr std::size_t kTopicCount = 8;
 inline constexpr std::array<Topic, kTopicCount> kAllTopics = {
     Topic::robot_description, Topic::observations, Topic::plan, Topic::targets,
-    Topic::clock,             Topic::truth,        Topic::done};
+    Topic::clock,             Topic::truth,        Topic::done, Topic::proposal};
 
 /// "robot_description", "observations", ... (also the middle of the XML profile names
 /// "vantage.<name>.writer" / "vantage.<name>.reader").
@@ -124,6 +125,7 @@ template <> struct TopicOf<TargetsMsg> { static constexpr Topic value = Topic::t
 template <> struct TopicOf<ClockMsg> { static constexpr Topic value = Topic::clock; };
 template <> struct TopicOf<TruthMsg> { static constexpr Topic value = Topic::truth; };
 template <> struct TopicOf<DoneMsg> { static constexpr Topic value = Topic::done; };
+template <> struct TopicOf<ProposalMsg> { static constexpr Topic value = Topic::proposal; };
 template <class T>
 inline constexpr Topic topic_of = TopicOf<T>::value;
 
@@ -232,6 +234,7 @@ class Bus {
   void publish(const ClockMsg& msg);
   void publish(const TruthMsg& msg);
   void publish(const DoneMsg& msg);
+  void publish(const ProposalMsg& msg);
 
   /// Create the reader of a topic (idempotent). Samples of subscribed topics are queued,
   /// including the ones this Bus published itself. Per-robot layout: a reader per sender

@@ -23,6 +23,7 @@ namespace vantage::dds {
 [[nodiscard]] vantage_msgs::Clock to_idl(const ClockMsg& msg);
 [[nodiscard]] vantage_msgs::Truth to_idl(const TruthMsg& msg);
 [[nodiscard]] vantage_msgs::Done to_idl(const DoneMsg& msg);
+[[nodiscard]] vantage_msgs::Proposal to_idl(const ProposalMsg& msg);
 
 [[nodiscard]] RobotSpec from_idl(const vantage_msgs::RobotDescription& sample);
 [[nodiscard]] ObservationsMsg from_idl(const vantage_msgs::Observations& sample);
@@ -31,6 +32,7 @@ namespace vantage::dds {
 [[nodiscard]] ClockMsg from_idl(const vantage_msgs::Clock& sample);
 [[nodiscard]] TruthMsg from_idl(const vantage_msgs::Truth& sample);
 [[nodiscard]] DoneMsg from_idl(const vantage_msgs::Done& sample);
+[[nodiscard]] ProposalMsg from_idl(const vantage_msgs::Proposal& sample);
 
 /// The IDL type of each core message (for templates over topics).
 template <class Core>
@@ -42,6 +44,7 @@ template <> struct IdlOf<TargetsMsg> { using type = vantage_msgs::Targets; };
 template <> struct IdlOf<ClockMsg> { using type = vantage_msgs::Clock; };
 template <> struct IdlOf<TruthMsg> { using type = vantage_msgs::Truth; };
 template <> struct IdlOf<DoneMsg> { using type = vantage_msgs::Done; };
+template <> struct IdlOf<ProposalMsg> { using type = vantage_msgs::Proposal; };
 template <class Core>
 using idl_t = typename IdlOf<Core>::type;
 
