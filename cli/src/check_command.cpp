@@ -85,8 +85,8 @@ class Replay {
   /// Held controls: the robot's controls in the line before, shifted (held_controls()).
   void check_held(const RecordLine& line, std::size_t robot, const std::vector<double>& controls);
   /// Coordinated: the agents' plans are the core coordinated planner's on their robots.
-  void check_coordinated(const RecordLine& line, const PlanningProblem& p, const std::vector<PlanSource>& sources,
-                         const std::vector<RobotSequence>& sequences);
+  void check_coordinated(const RecordLine& line, const PlanningProblem& in_line, const PlanningProblem& p,
+                         const std::vector<PlanSource>& sources, const std::vector<RobotSequence>& sequences);
   /// The planner's robots in a line where others held or planned alone: their controls are
   /// the planner's joint plan on the line's state, recomputed, and that plan is optimal.
   void check_planner_part(const RecordLine& line, const PlanningProblem& p, const std::vector<std::size_t>& planner,
@@ -157,7 +157,9 @@ void Replay::check_motion(const RecordLine& line, std::vector<Pose>& poses, std:
           if (r.omega && (controls.empty() || controls.front() != *r.omega))
             problem(at(line.k) + "'" + r.id + "' did not apply the first control of its plan");
         }
-      if (!planned && !o_.realtime) problem(at(line.k) + "no plan for live robot '" + r.id + "'");
+      // Coordinated: a robot lost during the negotiation has observations but no plan.
+      const bool lost_negotiating = scenario_.planner.mode == PlanningMode::coordinated && !r.omega;
+      if (!planned && !o_.realtime && !lost_negotiating) problem(at(line.k) + "no plan for live robot '" + r.id + "'");
     }
   }
   for (std::size_t i = 0; i < scenario_.robots.size(); ++i) {
@@ -256,6 +258,7 @@ void Replay::check_plan(const RecordLine& line, const std::vector<Pose>& poses, 
         sources.push_back(source_of(id));
       }
   if (planned.empty()) return;
+  const std::vector<std::size_t> in_line = live;
   live = planned;
   const PlanningProblem p = make_problem(scenario_, live, poses, recorded);
   const PlanEvaluation ev = evaluate_plan(p, sequences);
@@ -264,7 +267,8 @@ void Replay::check_plan(const RecordLine& line, const std::vector<Pose>& poses, 
             " is not what its controls achieve (" + std::to_string(ev.objective) + ")");
   const double options = scenario_.planner.turn_rate_options;
   const double lookahead = scenario_.planner.lookahead;
-  if (scenario_.planner.mode == PlanningMode::coordinated) check_coordinated(line, p, sources, sequences);
+  if (scenario_.planner.mode == PlanningMode::coordinated)
+    check_coordinated(line, make_problem(scenario_, in_line, poses, recorded), p, sources, sequences);
   std::vector<std::size_t> by_planner;  // positions in `planned`
   for (std::size_t r = 0; r < live.size(); ++r) {
     switch (sources[r]) {
@@ -289,35 +293,48 @@ void Replay::check_plan(const RecordLine& line, const std::vector<Pose>& poses, 
             std::to_string(optimum));
 }
 
-void Replay::check_coordinated(const RecordLine& line, const PlanningProblem& p, const std::vector<PlanSource>& sources,
-                               const std::vector<RobotSequence>& sequences) {
+void Replay::check_coordinated(const RecordLine& line, const PlanningProblem& in_line, const PlanningProblem& p,
+                               const std::vector<PlanSource>& sources, const std::vector<RobotSequence>& sequences) {
   // The agents negotiated among themselves: the core coordinated planner on the same robots
-  // and state gives their plans bit for bit (docs/protocol.md, "Coordinated").
-  PlanningProblem negotiators = p;
+  // and state gives their plans bit for bit (docs/protocol.md, "Coordinated"). Those robots
+  // are the line's, or, when the world revised the step after a robot was lost during it,
+  // the ones left (the robots with a plan).
+  std::vector<std::string> agents;
   std::vector<const RobotSequence*> theirs;
-  negotiators.robots.clear();
   for (std::size_t r = 0; r < p.robots.size(); ++r) {
     if (sources[r] != PlanSource::agent) continue;
-    negotiators.robots.push_back(p.robots[r]);
+    agents.push_back(p.robots[r].spec.id);
     theirs.push_back(&sequences[r]);
   }
-  if (negotiators.robots.empty()) return;
-  const PlanResult replanned = make_planner(PlanningMode::coordinated, scenario_.planner.method,
-                                            scenario_.planner.coordination_rounds)
-                                   ->plan(negotiators, Deadline::none());
-  if (!replanned.ok()) {
-    problem(at(line.k) + "the coordinated plan cannot be recomputed: " + replanned.message);
-    return;
-  }
-  for (std::size_t r = 0; r < theirs.size(); ++r) {
-    const std::vector<double>& mine = theirs[r]->omegas;
-    const std::vector<double>& again = replanned.robots[r].omegas;
-    bool same = mine.size() == again.size();
-    for (std::size_t s = 0; same && s < mine.size(); ++s) same = close(mine[s], again[s], o_.tolerance);
-    if (!same)
-      problem(at(line.k) + "controls of '" + negotiators.robots[r].spec.id +
-              "' are not the coordinated plan of the robots on this state");
-  }
+  if (agents.empty()) return;
+  auto negotiated_among = [&](PlanningProblem negotiators) {
+    std::erase_if(negotiators.robots, [&](const PlanningRobot& r) {
+      return std::find(agents.begin(), agents.end(), r.spec.id) == agents.end() &&
+             std::find_if(p.robots.begin(), p.robots.end(), [&](const PlanningRobot& q) { return q.spec.id == r.spec.id; }) !=
+                 p.robots.end();  // planned, but not by its agent: not a negotiator
+    });
+    const PlanResult replanned = make_planner(PlanningMode::coordinated, scenario_.planner.method,
+                                              scenario_.planner.coordination_rounds)
+                                     ->plan(negotiators, Deadline::none());
+    if (!replanned.ok()) return false;
+    for (std::size_t a = 0; a < agents.size(); ++a) {
+      std::size_t r = 0;
+      while (r < negotiators.robots.size() && negotiators.robots[r].spec.id != agents[a]) ++r;
+      if (r == negotiators.robots.size()) return false;
+      const std::vector<double>& mine = theirs[a]->omegas;
+      const std::vector<double>& again = replanned.robots[r].omegas;
+      if (mine.size() != again.size()) return false;
+      for (std::size_t s = 0; s < mine.size(); ++s)
+        if (!close(mine[s], again[s], o_.tolerance)) return false;
+    }
+    return true;
+  };
+  PlanningProblem planned_only = p;
+  std::erase_if(planned_only.robots, [&](const PlanningRobot& r) {
+    return std::find(agents.begin(), agents.end(), r.spec.id) == agents.end();
+  });
+  if (negotiated_among(in_line) || negotiated_among(planned_only)) return;
+  problem(at(line.k) + "the agents' controls are not the coordinated plan of the robots on this state");
 }
 
 void Replay::check_held(const RecordLine& line, std::size_t robot, const std::vector<double>& controls) {

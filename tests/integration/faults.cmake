@@ -6,6 +6,8 @@
 #
 #   Run.LauncherAgentKilled[Strict]  SIGKILL to an agent of a `vantage run`: exit 0, the
 #       summary names the robot and its step (--strict: exit 3).
+#   Run.LauncherAgentKilledCoordinated  the same in coordinated mode: the world revises the
+#       step, the others negotiate it again among themselves; exit 0, an accepted record.
 #   Run.LauncherPlannerKilled        SIGKILL to the planner: exit 0 with an accepted record
 #       (planner failover) or exit 1 naming the planner.
 #   Run.LauncherWorldKilled          SIGKILL to the world: exit 1 naming the world.
@@ -40,6 +42,8 @@ vantage_fault_test(Run.LauncherAgentKilled ${VANTAGE_FT_DIR}/launcher_loss.sh ${
   ${VANTAGE_FT_KILL_SCENARIO} 150 ${VANTAGE_FT_WORK}/Run.LauncherAgentKilled agent:r3)
 vantage_fault_test(Run.LauncherAgentKilledStrict ${VANTAGE_FT_DIR}/launcher_loss.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_KILL_SCENARIO} 151 ${VANTAGE_FT_WORK}/Run.LauncherAgentKilledStrict agent:r2 --strict)
+vantage_fault_test(Run.LauncherAgentKilledCoordinated ${VANTAGE_FT_DIR}/launcher_loss.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_DIR}/scenarios/three-robots-kill-coordinated.yaml 170 ${VANTAGE_FT_WORK}/Run.LauncherAgentKilledCoordinated agent:r2)
 vantage_fault_test(Run.LauncherPlannerKilled ${VANTAGE_FT_DIR}/launcher_loss.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_KILL_SCENARIO} 152 ${VANTAGE_FT_WORK}/Run.LauncherPlannerKilled planner)
 vantage_fault_test(Run.LauncherWorldKilled ${VANTAGE_FT_DIR}/launcher_loss.sh ${VANTAGE_FT_BIN}

@@ -16,6 +16,10 @@ vantage_run_test(Run.TwoRobotsDecentralised ${PROJECT_SOURCE_DIR}/scenarios/defa
 vantage_run_test(Run.TwoRobotsEetsSqp ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 142 --method eets+sqp)
 vantage_run_test(Run.ThreeRobotsCentralised ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/three-robots-short.yaml 143)
 vantage_run_test(Run.ThreeRobotsDecentralised ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/three-robots-short.yaml 144 --mode decentralised)
+# Coordinated: the agents negotiate in turn over DDS; the record equals vantage sim's and
+# vantage check replays it with the core coordinated planner.
+vantage_run_test(Run.TwoRobotsCoordinated ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 147 --mode coordinated)
+vantage_run_test(Run.ThreeRobotsCoordinated ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/three-robots-short.yaml 148 --mode coordinated)
 
 # Real time: steps paced by the wall clock (late observations fused at the next step).
 foreach(mode centralised decentralised)
