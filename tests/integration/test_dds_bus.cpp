@@ -147,6 +147,18 @@ void expect_same(const PlanMsg& a, const PlanMsg& b) {
   EXPECT_EQ(a.source, b.source);
 }
 
+void expect_same(const ProposalMsg& a, const ProposalMsg& b) {
+  EXPECT_EQ(a.robot_id, b.robot_id);
+  EXPECT_EQ(a.k, b.k);
+  EXPECT_EQ(a.negotiators, b.negotiators);
+  EXPECT_EQ(a.round, b.round);
+  ASSERT_EQ(a.omegas.size(), b.omegas.size());
+  for (std::size_t i = 0; i < a.omegas.size(); ++i) EXPECT_BITS(a.omegas[i], b.omegas[i]);
+  EXPECT_EQ(a.step_multiplier, b.step_multiplier);
+  EXPECT_BITS(a.objective, b.objective);
+  EXPECT_BITS(a.seconds, b.seconds);
+}
+
 void expect_same(const TargetsMsg& a, const TargetsMsg& b) {
   EXPECT_EQ(a.source, b.source);
   EXPECT_EQ(a.k, b.k);
@@ -541,6 +553,7 @@ TEST(BusTest, EveryMessageTypeRoundTripsBitExact) {
   sender.publish(sample_clock());
   sender.publish(sample_truth());
   sender.publish(sample_done());
+  sender.publish(sample_proposal());
 
   std::optional<RobotSpec> robot;
   std::optional<ObservationsMsg> observations;
@@ -549,9 +562,10 @@ TEST(BusTest, EveryMessageTypeRoundTripsBitExact) {
   std::optional<ClockMsg> clock;
   std::optional<TruthMsg> truth;
   std::optional<DoneMsg> done;
-  for (int i = 0; i < 7; ++i) {
+  std::optional<ProposalMsg> proposal;
+  for (int i = 0; i < 8; ++i) {
     const auto event = next_message(receiver, 5s);
-    ASSERT_TRUE(event) << "only " << i << " of 7 messages arrived";
+    ASSERT_TRUE(event) << "only " << i << " of 8 messages arrived";
     std::visit(
         [&](const auto& msg) {
           using T = std::decay_t<decltype(msg)>;
@@ -562,10 +576,11 @@ TEST(BusTest, EveryMessageTypeRoundTripsBitExact) {
           if constexpr (std::is_same_v<T, ClockMsg>) clock = msg;
           if constexpr (std::is_same_v<T, TruthMsg>) truth = msg;
           if constexpr (std::is_same_v<T, DoneMsg>) done = msg;
+          if constexpr (std::is_same_v<T, ProposalMsg>) proposal = msg;
         },
         *event);
   }
-  ASSERT_TRUE(robot && observations && plan && targets && clock && truth && done);
+  ASSERT_TRUE(robot && observations && plan && targets && clock && truth && done && proposal);
   expect_same(*robot, sample_robot());
   expect_same(*observations, sample_observations());
   expect_same(*plan, sample_plan());
@@ -573,6 +588,7 @@ TEST(BusTest, EveryMessageTypeRoundTripsBitExact) {
   expect_same(*clock, sample_clock());
   expect_same(*truth, sample_truth());
   expect_same(*done, sample_done());
+  expect_same(*proposal, sample_proposal());
   EXPECT_FALSE(next_message(receiver, 200ms)) << "one sample each";
   EXPECT_EQ(receiver.rejects().total(), 0U);
 }

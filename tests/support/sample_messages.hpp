@@ -40,6 +40,10 @@ inline PlanMsg sample_plan() {
   return PlanMsg{"r2", 4, {-0.6, 0.0, 0.6000000000000001}, 2, 1.2345678901234567e-5, -0.0, 0.015625, PlanSource::agent};
 }
 
+inline ProposalMsg sample_proposal() {
+  return ProposalMsg{"r1", 6, 3, 2, {0.6, -0.0, -0.6000000000000001}, 3, 9.87654321e-3, 0.0078125};
+}
+
 inline TargetsMsg sample_targets() {
   TargetsMsg msg{"planner", 5, {}, {{"r1", 5}, {"r2", 4}}};
   TargetBelief t1;

@@ -498,11 +498,15 @@ TEST(ScenarioErrors, OtherCountsBelowOne) {
                         kFile + ":10: planner.lookahead: must be >= 1");
   expect_single_problem(replace_line(kValid, 12, "  max_step_multiplier: 0"),
                         kFile + ":12: planner.max_step_multiplier: must be >= 1");
+  expect_single_problem(replace_line(kValid, 12, "  coordination_rounds: -1"),
+                        kFile + ":12: planner.coordination_rounds: must be >= 0");
+  expect_single_problem(replace_line(kValid, 12, "  coordination_rounds: 101"),
+                        kFile + ":12: planner.coordination_rounds: must be <= 100 (");
 }
 
 TEST(ScenarioErrors, BadModeName) {
   expect_single_problem(replace_line(kValid, 8, "  mode: centralized"),
-                        kFile + ":8: planner.mode: must be one of: centralised, decentralised; "
+                        kFile + ":8: planner.mode: must be one of: centralised, decentralised, coordinated; "
                                 "got 'centralized'");
   expect_single_problem(replace_line(kValid, 9, "  method: sqp"),
                         kFile + ":9: planner.method: must be one of: eets, eets+sqp; got 'sqp'");
@@ -606,7 +610,7 @@ TEST(ScenarioErrors, SeveralProblemsAllReportedInLineOrder) {
   const std::vector<std::string> expected = {
       kFile + ":3: steps: expected an integer, got '2.5'",
       kFile + ":4: wind: unknown key; expected one of: ",
-      kFile + ":9: planner.mode: must be one of: centralised, decentralised; got 'sideways'",
+      kFile + ":9: planner.mode: must be one of: centralised, decentralised, coordinated; got 'sideways'",
       kFile + ":12: planner.turn_rate_options: must be >= 1, got 0",
       kFile + ":26: robots[1].speed: expected a number, got 'fast'",
       kFile + ":31: robots[1].sensor.bearing_sigma: must be > 0, got -0.05",

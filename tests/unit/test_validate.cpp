@@ -29,7 +29,32 @@ TEST(Validate, AcceptsTheSampleMessages) {
   EXPECT_FALSE(validate(sample_clock()));
   EXPECT_FALSE(validate(sample_truth()));
   EXPECT_FALSE(validate(sample_done()));
+  EXPECT_FALSE(validate(sample_proposal()));
   EXPECT_FALSE(validate(ObservationsMsg{"r1", 0, Pose{}, {}})) << "k = 0 carries no bearings";
+}
+
+TEST(Validate, RejectsBadProposals) {
+  auto proposal = sample_proposal();
+  proposal.omegas[2] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(reason_of(validate(proposal)), RejectReason::non_finite);
+  proposal = sample_proposal();
+  proposal.objective = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(reason_of(validate(proposal)), RejectReason::non_finite);
+  proposal = sample_proposal();
+  proposal.omegas.clear();
+  EXPECT_EQ(reason_of(validate(proposal)), RejectReason::out_of_range);
+  proposal = sample_proposal();
+  proposal.negotiators = 0;
+  EXPECT_EQ(reason_of(validate(proposal)), RejectReason::out_of_range);
+  proposal = sample_proposal();
+  proposal.round = -1;
+  EXPECT_EQ(reason_of(validate(proposal)), RejectReason::out_of_range);
+  proposal = sample_proposal();
+  proposal.k = -2;
+  EXPECT_TRUE(validate(proposal));
+  proposal = sample_proposal();
+  proposal.robot_id = "r9";
+  EXPECT_EQ(reason_of(validate(proposal, KnownIds({"r1", "r2"}, {"t1"}))), RejectReason::unknown_id);
 }
 
 TEST(Validate, RejectsNonFiniteNumbersAnywhere) {
