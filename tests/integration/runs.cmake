@@ -20,12 +20,19 @@ vantage_run_test(Run.ThreeRobotsDecentralised ${CMAKE_CURRENT_SOURCE_DIR}/scenar
 # vantage check replays it with the core coordinated planner.
 vantage_run_test(Run.TwoRobotsCoordinated ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 147 --mode coordinated)
 vantage_run_test(Run.ThreeRobotsCoordinated ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/three-robots-short.yaml 148 --mode coordinated)
+# ... and with DDS Security: the per-robot proposal topics and their permissions.
+vantage_run_test(Run.ThreeRobotsCoordinatedSecure ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/three-robots-short.yaml 149 --mode coordinated)
+set_tests_properties(Run.ThreeRobotsCoordinatedSecure PROPERTIES ENVIRONMENT VANTAGE_IT_SECURE=1 LABELS "integration;dds;security")
 
 # Real time: steps paced by the wall clock (late observations fused at the next step).
-foreach(mode centralised decentralised)
+# Domains: centralised 145, decentralised 146, coordinated 171.
+set(VANTAGE_RT_DOMAIN_centralised 145)
+set(VANTAGE_RT_DOMAIN_decentralised 146)
+set(VANTAGE_RT_DOMAIN_coordinated 171)
+foreach(mode centralised decentralised coordinated)
   add_test(NAME Run.RealTime.${mode}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/realtime_check.sh ${VANTAGE_BIN}
             ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/realtime-short.yaml
-            $<IF:$<STREQUAL:${mode},centralised>,145,146> ${VANTAGE_IT_WORK}/RealTime.${mode} --mode ${mode})
+            ${VANTAGE_RT_DOMAIN_${mode}} ${VANTAGE_IT_WORK}/RealTime.${mode} --mode ${mode})
   set_tests_properties(Run.RealTime.${mode} PROPERTIES LABELS "integration;dds" TIMEOUT 120)
 endforeach()
