@@ -11,6 +11,14 @@ target_include_directories(vantage_bench_planner PRIVATE ${PROJECT_SOURCE_DIR}/t
 target_compile_definitions(vantage_bench_planner PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 vantage_set_warnings(vantage_bench_planner)
 
+# The share of the centralised-vs-decentralised gap in J that coordinated planning closes, on
+# random states with 2 to 4 robots (a plain program printing a table). Run by hand:
+#   ./build/bin/vantage_bench_coordination --states 200
+add_executable(vantage_bench_coordination bench_coordination.cpp)
+target_link_libraries(vantage_bench_coordination PRIVATE vantage_cli_lib)
+target_include_directories(vantage_bench_coordination PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+vantage_set_warnings(vantage_bench_coordination)
+
 # Trials per second of `vantage compare` (one trial, every Table I method, k = 0 plan and a
 # whole in-process mission). Run by hand: ./build/bin/vantage_bench_compare
 add_executable(vantage_bench_compare bench_compare.cpp)
