@@ -64,6 +64,9 @@ std::vector<CompareMethod> table1_methods(const std::vector<ObjectiveKind>& extr
       {"eets9", "EETS N_ω = 9", PlanningMode::centralised, M::eets, 9, ObjectiveKind::min_eig},
       {"dec-eets3", "EETS (N_ω = 3) decentralised", PlanningMode::decentralised, M::eets, 3,
        ObjectiveKind::min_eig},
+      // Past the paper: the robots negotiate in turn (docs/model.md §6, "Coordinated").
+      {"coord-eets3", "EETS (N_ω = 3) coordinated", PlanningMode::coordinated, M::eets, 3,
+       ObjectiveKind::min_eig},
   };
   for (const ObjectiveKind objective : extra_objectives) {
     if (objective == ObjectiveKind::min_eig) continue;
@@ -409,7 +412,7 @@ CompareResult run_compare(const CompareOptions& options, std::ostream& progress_
     throw std::logic_error("no method " + key);
   };
   const std::size_t base = index_of("eets3"), sqp = index_of("eets3+sqp"), fine = index_of("eets9"),
-                    dec = index_of("dec-eets3");
+                    dec = index_of("dec-eets3"), coord = index_of("coord-eets3");
   auto violated = [&](int trial, const std::string& what, double a, double b) {
     std::ostringstream m;
     m.precision(17);
@@ -423,6 +426,12 @@ CompareResult run_compare(const CompareOptions& options, std::ostream& progress_
     if (!(o[base].information >= o[dec].information))
       violated(row.trial, "centralised EETS(3) < decentralised EETS(3)", o[base].information,
                o[dec].information);
+    if (!(o[coord].information >= o[dec].information))
+      violated(row.trial, "coordinated EETS(3) < decentralised EETS(3)", o[coord].information,
+               o[dec].information);
+    if (!(o[base].information >= o[coord].information))
+      violated(row.trial, "centralised EETS(3) < coordinated EETS(3)", o[base].information,
+               o[coord].information);
     if (o[base].feasible && !(o[fine].information >= o[base].information))
       violated(row.trial, "EETS N_ω = 9 < EETS N_ω = 3 with a feasible N_ω = 3 plan",
                o[fine].information, o[base].information);
