@@ -1,4 +1,5 @@
-// Planner failover (docs/protocol.md, "Planner failover") with the node logic of the
+// Planner failover (docs/protocol.md, "Planner failover"), and a robot lost during a
+// coordinated negotiation (docs/protocol.md, "Coordinated"), with the node logic of the
 // processes over an in-memory FIFO, as in `vantage sim`, with faults injected by hand: a
 // node is killed (its queued samples are dropped, every other node gets the PeerLost the
 // Bus reports after the lease) or starts during the run (it first receives what a late
@@ -149,8 +150,10 @@ struct Mission {
     wo.on_record = [this](const RecordLine& line) { record.push_back(line); };
     world = std::make_unique<world::WorldNode>(s, wo);
     run.add(*world, kWorldParticipantName);
-    planner = make_planner_node();
-    run.add(*planner, kPlannerParticipantName);
+    if (s.planner.mode == PlanningMode::centralised) {  // the other modes start none
+      planner = make_planner_node();
+      run.add(*planner, kPlannerParticipantName);
+    }
     for (std::size_t i = 0; i < s.robots.size(); ++i) {
       agent::AgentOptions ao;
       ao.mode = s.planner.mode;
@@ -331,4 +334,91 @@ TEST(Failover, RestartedPlannerMissingADeadRobotsHistoryDoesNotTakeOver) {
   EXPECT_TRUE(m.world_log.has_prefix("planned by step: planner 0-7, held 8, agents 9-29"));
   EXPECT_EQ(restarted->standing(), planner::PlannerStanding::following);
   expect_accepted(s, m.record);
+}
+
+namespace {
+
+/// The planning problem of record line `line`: its robots (those listed, or `only`), poses
+/// and fused state.
+PlanningProblem problem_of(const Scenario& s, const RecordLine& line, const std::vector<std::string>& only = {}) {
+  std::vector<std::size_t> robots;
+  std::vector<Pose> poses(s.robots.size());
+  for (const auto& r : line.robots)
+    for (std::size_t i = 0; i < s.robots.size(); ++i)
+      if (s.robots[i].id == r.id && (only.empty() || std::find(only.begin(), only.end(), r.id) != only.end())) {
+        robots.push_back(i);
+        poses[i] = r.pose;
+      }
+  FusedState state;
+  state.k = line.k;
+  for (const auto& t : line.targets) {
+    TargetBelief b;
+    b.id = t.id;
+    b.estimate = t.estimate;
+    b.information << t.information[0], t.information[1], t.information[1], t.information[2];
+    state.targets.push_back(b);
+  }
+  return make_problem(s, robots, poses, state);
+}
+
+/// Line `line`'s controls are, bit for bit, the core coordinated planner's on `problem`.
+void expect_core_plan(const Scenario& s, const RecordLine& line, const PlanningProblem& problem) {
+  ASSERT_TRUE(line.plan.has_value());
+  const PlanResult core =
+      make_planner(PlanningMode::coordinated, s.planner.method, s.planner.coordination_rounds)->plan(problem, Deadline::none());
+  ASSERT_TRUE(core.ok()) << core.message;
+  ASSERT_EQ(line.plan->controls.size(), problem.robots.size()) << "k=" << line.k;
+  for (std::size_t r = 0; r < problem.robots.size(); ++r) {
+    EXPECT_EQ(line.plan->controls[r].first, problem.robots[r].spec.id);
+    EXPECT_EQ(line.plan->controls[r].second, core.robots[r].omegas) << "k=" << line.k << " robot " << r;
+  }
+}
+
+}  // namespace
+
+TEST(Coordinated, AgentsNegotiateExactlyTheCorePlannersPlan) {
+  Scenario s = scenario_file("scenarios/three-robots.yaml", 25);
+  s.planner.mode = PlanningMode::coordinated;
+  Mission m(s);
+  ASSERT_TRUE(m.finish()) << m.world->status().message();
+  ASSERT_EQ(m.record.size(), 26u);
+  for (const RecordLine& line : m.record)
+    if (line.plan) expect_core_plan(s, line, problem_of(s, line));
+  expect_accepted(s, m.record);
+  for (const auto& a : m.agents) EXPECT_EQ(a->rejected().total(), 0u);
+}
+
+TEST(Coordinated, RobotLostMidNegotiationTheOthersNegotiateTheStepAgain) {
+  Scenario s = scenario_file("scenarios/three-robots.yaml", 20);
+  s.planner.mode = PlanningMode::coordinated;
+  Mission m(s);
+  ASSERT_TRUE(m.lines_written(8));
+  // Step 8: once r3's alone proposal has gone out, r2 (whose greedy turn comes next) dies
+  // before its proposal reaches anyone.
+  bool r3_proposed = false;
+  m.run.drop([&](const std::string& /*sender*/, const Message& message, const std::string& /*receiver*/) {
+    const auto* p = std::get_if<ProposalMsg>(&message);
+    if (p && p->k == 8 && p->robot_id == "r3" && p->round == 0) r3_proposed = true;
+    return false;
+  });
+  ASSERT_TRUE(m.run.run([&] { return r3_proposed; }));
+  m.run.drop({});
+  m.run.kill(agent_participant_name("r2"));
+  ASSERT_TRUE(m.finish()) << m.world->status().message();
+  ASSERT_EQ(m.record.size(), 21u);
+  // r2 is in line 8 (it observed) without a turn rate or a plan; r1 and r3 negotiated the
+  // step again between themselves.
+  const RecordLine& lost = m.record[8];
+  ASSERT_EQ(lost.robots.size(), 3u);
+  EXPECT_FALSE(lost.robots[1].omega.has_value());
+  expect_core_plan(s, lost, problem_of(s, lost, {"r1", "r3"}));
+  for (std::size_t k = 9; k < m.record.size(); ++k) {
+    EXPECT_EQ(m.record[k].robots.size(), 2u);
+    if (m.record[k].plan) expect_core_plan(s, m.record[k], problem_of(s, m.record[k]));
+  }
+  expect_accepted(s, m.record);
+  // The checker tells plans that are not the negotiation's.
+  auto tampered = m.record;
+  tampered[8].plan->controls[0].second[1] = -tampered[8].plan->controls[0].second[1] + 0.1;
+  EXPECT_FALSE(cli::check_record(s, tampered).ok());
 }
