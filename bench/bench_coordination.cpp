@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "random_problems.hpp"
+#include "record_problem.hpp"
 #include "vantage/cli/sim_command.hpp"
 #include "vantage/core/planner.hpp"
 #include "vantage/core/trials.hpp"
@@ -67,28 +68,6 @@ bool measure(const PlanningProblem& p, std::vector<Closure>& per_cap) {
     per_cap[c].add((j - alone) / gap);
   }
   return true;
-}
-
-/// The planning problem of record line `line` (its poses and fused state).
-PlanningProblem problem_of(const Scenario& s, const RecordLine& line) {
-  std::vector<std::size_t> robots;
-  std::vector<Pose> poses(s.robots.size());
-  for (const auto& r : line.robots)
-    for (std::size_t i = 0; i < s.robots.size(); ++i)
-      if (s.robots[i].id == r.id) {
-        robots.push_back(i);
-        poses[i] = r.pose;
-      }
-  FusedState state;
-  state.k = line.k;
-  for (const auto& t : line.targets) {
-    TargetBelief b;
-    b.id = t.id;
-    b.estimate = t.estimate;
-    b.information << t.information[0], t.information[1], t.information[1], t.information[2];
-    state.targets.push_back(b);
-  }
-  return make_problem(s, robots, poses, state);
 }
 
 void print_table(const char* title, std::map<int, std::vector<Closure>>& by_n, std::map<int, int>& drawn) {
@@ -171,7 +150,7 @@ int main(int argc, char** argv) {
       for (const RecordLine& line : record) {
         if (!line.plan || line.k % 4 != 0) continue;
         ++mission_states[n];
-        measure(problem_of(s, line), mission_by_n[n]);
+        measure(vantage::testing::problem_of(s, line), mission_by_n[n]);
       }
     }
   }

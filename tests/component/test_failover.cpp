@@ -16,6 +16,7 @@
 #include <set>
 #include <sstream>
 
+#include "record_problem.hpp"
 #include "vantage/agent/agent_node.hpp"
 #include "vantage/cli/check_command.hpp"
 #include "vantage/cli/sim_command.hpp"
@@ -336,30 +337,9 @@ TEST(Failover, RestartedPlannerMissingADeadRobotsHistoryDoesNotTakeOver) {
   expect_accepted(s, m.record);
 }
 
-namespace {
+using vantage::testing::problem_of;
 
-/// The planning problem of record line `line`: its robots (those listed, or `only`), poses
-/// and fused state.
-PlanningProblem problem_of(const Scenario& s, const RecordLine& line, const std::vector<std::string>& only = {}) {
-  std::vector<std::size_t> robots;
-  std::vector<Pose> poses(s.robots.size());
-  for (const auto& r : line.robots)
-    for (std::size_t i = 0; i < s.robots.size(); ++i)
-      if (s.robots[i].id == r.id && (only.empty() || std::find(only.begin(), only.end(), r.id) != only.end())) {
-        robots.push_back(i);
-        poses[i] = r.pose;
-      }
-  FusedState state;
-  state.k = line.k;
-  for (const auto& t : line.targets) {
-    TargetBelief b;
-    b.id = t.id;
-    b.estimate = t.estimate;
-    b.information << t.information[0], t.information[1], t.information[1], t.information[2];
-    state.targets.push_back(b);
-  }
-  return make_problem(s, robots, poses, state);
-}
+namespace {
 
 /// Line `line`'s controls are, bit for bit, the core coordinated planner's on `problem`.
 void expect_core_plan(const Scenario& s, const RecordLine& line, const PlanningProblem& problem) {
