@@ -201,7 +201,7 @@ void AgentNode::try_begin_step(Outbox& out) {
 
 void AgentNode::tick(Clock::time_point now, Outbox& out) {
   // Real time, coordinated: the turns stop at the plan deadline; the best plan so far holds.
-  if (options_.realtime && phase_ == Phase::awaiting_own_plan && negotiation_ && plan_deadline().expired() &&
+  if (options_.realtime && phase_ == Phase::awaiting_own_plan && negotiation_ && plan_time_left() <= 0.0 &&
       !negotiation_->plans()[own_turn_index_].omegas.empty()) {
     options_.logger.warn("negotiation of step " + std::to_string(k_) + " stopped at its deadline in round " +
                          std::to_string(negotiation_->round()) + "; the best plan so far is applied");
@@ -224,12 +224,15 @@ void AgentNode::try_fuse(Outbox& out, bool deadline_passed) {
   }
 }
 
+double AgentNode::plan_time_left() const {
+  return options_.plan_deadline * scenario_.step_duration -
+         std::chrono::duration<double>(options_.now() - clock_received_).count();
+}
+
 Deadline AgentNode::plan_deadline() const {
   if (!options_.realtime) return Deadline::none();
-  const double left = options_.plan_deadline * scenario_.step_duration -
-                      std::chrono::duration<double>(options_.now() - clock_received_).count();
   return Deadline::in(std::chrono::duration_cast<std::chrono::nanoseconds>(
-      std::chrono::duration<double>(std::max(1e-4, left))));
+      std::chrono::duration<double>(std::max(1e-4, plan_time_left()))));
 }
 
 void AgentNode::plan_own(Outbox& out) {

@@ -100,6 +100,8 @@ class AgentNode final : public Node {
   void negotiate(Outbox& out);
   /// Applies this robot's plan of the negotiation (its result, or its best so far).
   void apply_negotiated(Outbox& out);
+  /// Seconds until the plan deadline of the current step (real time; negative once past).
+  [[nodiscard]] double plan_time_left() const;
   /// The plan deadline of the current step (real time), else none.
   [[nodiscard]] Deadline plan_deadline() const;
   /// Keeps to the rest of the previous plan for step k (`why` for the log).
