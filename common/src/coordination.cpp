@@ -35,7 +35,9 @@ Negotiation::Negotiation(PlanningProblem problem, PlanningMethod method, int rou
       method_(method),
       rounds_(rounds),
       alone_(problem_.robots.size()),
-      current_(problem_.robots.size()) {
+      current_(problem_.robots.size()),
+      searched_at_(problem_.robots.size(), -1),
+      changed_at_(problem_.robots.size(), 0) {
   finished_ = problem_.robots.empty();
 }
 
@@ -107,29 +109,58 @@ std::string Negotiation::accept(std::size_t robot, const RobotPlan& proposal) {
     end_of_turn();  // robot 1's greedy turn is already played
     return {};
   }
-  if (round_ >= 2 && (proposal.omegas != current_[robot].omegas || proposal.step_multiplier != current_[robot].step_multiplier)) {
-    changed_in_round_ = true;
+  if (round_ == 1) {
+    current_[robot] = proposal;
+    end_of_turn();
+    return {};
+  }
+  ++moves_;
+  searched_at_[robot] = moves_;
+  if (proposal.omegas != current_[robot].omegas || proposal.step_multiplier != current_[robot].step_multiplier) {
+    changed_at_[robot] = moves_;
     ++improvements_;
   }
   current_[robot] = proposal;
-  end_of_turn();
+  next_descent_turn(robot + 1);
   return {};
 }
 
 void Negotiation::end_of_turn() {
   const std::size_t n = problem_.robots.size();
   if (++turn_ < n) return;
-  turn_ = 0;
-  if (round_ == 1) {
-    // The descent starts from the better of the greedy and the alone plans.
-    if (better(evaluate(alone_), evaluate(current_))) current_ = alone_;
-  } else if (!changed_in_round_) {
-    finished_ = true;
-    return;
+  // The greedy pass is over: the descent starts from the better of the greedy and the alone
+  // plans. The last robot's greedy search was against all the others' greedy plans, so it
+  // is up to date if the descent starts from them.
+  const bool from_alone = better(evaluate(alone_), evaluate(current_));
+  if (from_alone) current_ = alone_;
+  if (!from_alone) searched_at_[n - 1] = 0;
+  finished_ = n == 1 || rounds_ == 0;
+  round_ = 2;
+  next_descent_turn(0);
+}
+
+bool Negotiation::up_to_date(std::size_t robot) const {
+  if (searched_at_[robot] < 0) return false;
+  for (std::size_t l = 0; l < changed_at_.size(); ++l)
+    if (l != robot && changed_at_[l] > searched_at_[robot]) return false;
+  return true;
+}
+
+void Negotiation::next_descent_turn(std::size_t from) {
+  const std::size_t n = problem_.robots.size();
+  for (std::size_t step = 0; step < n && !finished_; ++step) {
+    std::size_t robot = from + step;
+    if (robot >= n) {
+      robot -= n;
+      if (robot == 0 && ++round_ > rounds_ + 1) finished_ = true;  // a new round begins
+    }
+    if (finished_) break;
+    if (!up_to_date(robot)) {
+      turn_ = robot;
+      return;
+    }
   }
-  changed_in_round_ = false;
-  finished_ = n == 1 || round_ >= rounds_ + 1;
-  ++round_;
+  finished_ = true;  // nobody can improve the plan alone
 }
 
 }  // namespace vantage

@@ -15,6 +15,7 @@
 #include "random_problems.hpp"
 #include "vantage/core/coordination.hpp"
 #include "vantage/core/planner.hpp"
+#include "vantage/core/sym2.hpp"
 
 using namespace vantage;
 using vantage::testing::random_problem;
@@ -131,15 +132,53 @@ TEST(Coordinated, HonoursTheRoundCap) {
     for (int rounds : {0, 1, 3}) {
       Negotiation negotiation(p, PlanningMethod::eets, rounds);
       const int turns = play(negotiation);
-      // Round 0: n turns; greedy: n - 1; then at most `rounds` descent rounds of n.
+      // Round 0: n turns; greedy: n - 1; then at most `rounds` descent rounds of n turns,
+      // and with one round at least the n - 1 robots that never searched against everyone.
       if (n > 1) {
-        EXPECT_GE(turns, n + n - 1) << "trial " << trial;
+        const int at_least = rounds == 0 ? n + n - 1 : n + n - 1 + n - 1;
+        EXPECT_GE(turns, at_least) << "trial " << trial << ", rounds " << rounds;
+        if (rounds == 0) {
+          EXPECT_EQ(turns, n + n - 1) << "trial " << trial;
+        }
         EXPECT_LE(turns, n + n - 1 + rounds * n) << "trial " << trial << ", rounds " << rounds;
         EXPECT_LE(negotiation.round(), rounds + 2);
       }
       if (rounds == 0) {
         EXPECT_EQ(negotiation.improvements(), 0);
       }
+    }
+  }
+}
+
+/// J and tie-break of `plans` with robot `robot`'s plan replaced by its best response to the
+/// others' (an independent reimplementation: the others' information added to the prior).
+PlanEvaluation with_best_response(const PlanningProblem& p, std::vector<RobotSequence> plans, std::size_t robot) {
+  PlanningProblem own = p;
+  own.robots = {p.robots[robot]};
+  for (std::size_t j = 0; j < p.targets.size(); ++j) {
+    Sym2 prior = Sym2::from(p.targets[j].information);
+    for (std::size_t l = 0; l < plans.size(); ++l)
+      if (l != robot) prior += simulate_sequence(p, l, plans[l]).information[j];
+    own.targets[j].information = prior.matrix();
+  }
+  const PlanResult best = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(own, Deadline::none());
+  plans[robot] = {best.robots.at(0).omegas, 1};
+  return evaluate_plan(p, plans);
+}
+
+TEST(Coordinated, EndsWhereNoRobotAloneCanImprove) {
+  std::mt19937_64 rng(13);
+  const auto planner = make_planner(PlanningMode::coordinated, PlanningMethod::eets, kMaxCoordinationRounds);
+  for (int trial = 0; trial < 80; ++trial) {
+    const PlanningProblem p = random_problem(rng, up_to_four_robots());
+    const PlanResult c = planner->plan(p, Deadline::none());
+    const PlanEvaluation here = evaluate_plan(p, c.sequences());
+    for (std::size_t i = 0; i < p.robots.size(); ++i) {
+      const PlanEvaluation moved = with_best_response(p, c.sequences(), i);
+      const bool better = moved.objective > here.objective ||
+                          (moved.objective == here.objective && moved.tiebreak > here.tiebreak);
+      EXPECT_FALSE(better) << "trial " << trial << ": robot " << i << " alone would raise J from " << here.objective
+                           << " to " << moved.objective;
     }
   }
 }

@@ -24,8 +24,11 @@ namespace vantage {
 /// better (J, then tie-break) of the greedy and the alone plans, the greedy one on a tie, so
 /// it is never below decentralised. Rounds 2 .. rounds+1: each robot in turn searches
 /// against all the others' current plans and keeps its search's plan only if the joint plan
-/// strictly improves (J, then tie-break), else its current one. The negotiation ends after a
-/// descent round without a change, after the last round, or with one robot after round 0.
+/// strictly improves (J, then tie-break), else its current one. A robot whose last such
+/// search was against the others' current plans has no turn (it would find the same plan:
+/// a search depends on the others' plans only). The negotiation ends when no robot has a
+/// turn left (no robot alone can improve the plan), after the last round, or with one
+/// robot after round 0.
 class Negotiation {
  public:
   Negotiation(PlanningProblem problem, PlanningMethod method, int rounds);
@@ -61,6 +64,12 @@ class Negotiation {
   [[nodiscard]] PlanningProblem turn_problem(std::size_t robot, const std::vector<RobotPlan>& fixed) const;
   [[nodiscard]] PlanEvaluation evaluate(const std::vector<RobotPlan>& plans) const;
   void end_of_turn();
+  /// Descent: moves the turn to the next robot, in order from `from`, whose last search is
+  /// out of date, counting rounds; finishes the negotiation when there is none or the
+  /// round cap is reached.
+  void next_descent_turn(std::size_t from);
+  /// Whether robot `robot` last searched against the others' current plans.
+  [[nodiscard]] bool up_to_date(std::size_t robot) const;
 
   PlanningProblem problem_;
   PlanningMethod method_;
@@ -68,10 +77,12 @@ class Negotiation {
   int round_ = 0;
   std::size_t turn_ = 0;  ///< whose turn in rounds >= 1
   bool finished_ = false;
-  bool changed_in_round_ = false;
   int improvements_ = 0;
   std::vector<RobotPlan> alone_;    ///< round 0's plans
   std::vector<RobotPlan> current_;  ///< greedy (round 1), then the descent's plans
+  long moves_ = 0;                 ///< descent proposals taken so far
+  std::vector<long> searched_at_;  ///< per robot: the move of its last full search (-1: none)
+  std::vector<long> changed_at_;   ///< per robot: the move that last changed its plan
 };
 
 /// Bounds of `planner.coordination_rounds` (docs/scenario.md).
