@@ -4,10 +4,11 @@
 #
 # The domain map (a domain shared by two tests that run at once makes them flaky; keep this
 # map true when adding a test):
-#    60 ..  71  test_dds_bus (VANTAGE_TEST_DOMAIN_BASE + index)
-#   100 .. 107  compare.cmake (Compare.Distributed)
-#   140 .. 146  runs.cmake
-#   150 .. 179  faults.cmake (150 .. 160 taken)
+#    60 ..  75  test_dds_bus (VANTAGE_TEST_DOMAIN_BASE + index)
+#   100 .. 109  compare.cmake (Compare.Distributed)
+#   126 .. 129  runs.cmake (8 and 16 robots)
+#   140 .. 149  runs.cmake
+#   150 .. 179  faults.cmake (150 .. 160, 170, 172 taken); 171 runs.cmake (RealTime.coordinated)
 #   180 .. 199  robustness.cmake
 #   200 .. 215  the benchmarks (bench/)
 #   216 .. 226  security.cmake (test_dds_security: 219 .. 225)

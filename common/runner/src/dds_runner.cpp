@@ -60,7 +60,7 @@ void add_process_flags(CLI::App& app, ProcessFlags& flags, const std::string& st
   app.add_option("--dds-profile", flags.profile,
                  "Fast DDS XML profile file (default: built-in localhost-only profile; "
                  "deploy/profiles/udp-multihost.xml for real hosts). Also VANTAGE_DDS_PROFILE.");
-  app.add_option("--mode", flags.mode, "Override planner.mode: centralised | decentralised");
+  app.add_option("--mode", flags.mode, "Override planner.mode: centralised | decentralised | coordinated");
   app.add_option("--method", flags.method, "Override planner.method: eets | eets+sqp");
   app.add_flag("--realtime", flags.realtime,
                "Pace steps by the wall clock (step_duration each) instead of lockstep; late "
@@ -75,7 +75,7 @@ void add_process_flags(CLI::App& app, ProcessFlags& flags, const std::string& st
 Scenario load_for_process(const ProcessFlags& flags) {
   Scenario s = load_scenario(flags.scenario);
   if (!flags.mode.empty() && !parse_mode(flags.mode, s.planner.mode))
-    throw std::invalid_argument("--mode: expected centralised or decentralised, got '" + flags.mode + "'");
+    throw std::invalid_argument("--mode: expected centralised, decentralised or coordinated, got '" + flags.mode + "'");
   if (!flags.method.empty() && !parse_method(flags.method, s.planner.method))
     throw std::invalid_argument("--method: expected eets or eets+sqp, got '" + flags.method + "'");
   return s;
@@ -153,11 +153,14 @@ class BusOutbox final : public Outbox {
 
 // What each process reads and writes: exactly what the permissions of its identity grant
 // (deploy/security/make-certs.sh), so a secured Bus asks for nothing it would be refused.
-std::vector<dds::Topic> subscriptions(Role role) {
+std::vector<dds::Topic> subscriptions(Role role, PlanningMode mode) {
   using dds::Topic;
   switch (role) {
     case Role::agent:  // every robot's observations and the planner's fused state: the agents'
-                       // own fusion, in both modes (docs/protocol.md, "Planner failover")
+                       // own fusion, in every mode (docs/protocol.md, "Planner failover");
+                       // coordinated, every robot's proposals (docs/protocol.md, "Coordinated")
+      if (mode == PlanningMode::coordinated)
+        return {Topic::clock, Topic::truth, Topic::plan, Topic::observations, Topic::targets, Topic::proposal};
       return {Topic::clock, Topic::truth, Topic::plan, Topic::observations, Topic::targets};
     case Role::planner: return {Topic::clock, Topic::observations};
     case Role::world:
@@ -166,11 +169,14 @@ std::vector<dds::Topic> subscriptions(Role role) {
   return {};
 }
 
-std::vector<dds::Topic> publications(Role role) {
+std::vector<dds::Topic> publications(Role role, PlanningMode mode) {
   using dds::Topic;
   switch (role) {
     case Role::agent:  // also its own plans and fused targets: decentralised always, centralised
                        // when the planner is lost (docs/protocol.md, "Planner failover")
+      if (mode == PlanningMode::coordinated)
+        return {Topic::robot_description, Topic::observations, Topic::plan, Topic::targets, Topic::done,
+                Topic::proposal};
       return {Topic::robot_description, Topic::observations, Topic::plan, Topic::targets, Topic::done};
     case Role::planner: return {Topic::plan, Topic::targets};
     case Role::world: return {Topic::clock, Topic::truth};
@@ -181,12 +187,13 @@ std::vector<dds::Topic> publications(Role role) {
 /// Every participant a run of these robots can have, with what each reads and writes: the
 /// table of static endpoint discovery (docs/protocol.md, "Endpoint discovery"). The planner
 /// is listed in every mode (decentralised runs simply have none).
-std::vector<dds::RunParticipant> run_participants(const std::vector<std::string>& robots) {
+std::vector<dds::RunParticipant> run_participants(const std::vector<std::string>& robots, PlanningMode mode) {
   std::vector<dds::RunParticipant> members{
-      {kWorldParticipantName, "", publications(Role::world), subscriptions(Role::world)},
-      {kPlannerParticipantName, "", publications(Role::planner), subscriptions(Role::planner)}};
+      {kWorldParticipantName, "", publications(Role::world, mode), subscriptions(Role::world, mode)},
+      {kPlannerParticipantName, "", publications(Role::planner, mode), subscriptions(Role::planner, mode)}};
   for (const auto& robot : robots)
-    members.push_back({agent_participant_name(robot), robot, publications(Role::agent), subscriptions(Role::agent)});
+    members.push_back(
+        {agent_participant_name(robot), robot, publications(Role::agent, mode), subscriptions(Role::agent, mode)});
   return members;
 }
 
@@ -330,8 +337,8 @@ int run_over_dds(Node& node, const RunOptions& options) {
     bo.profile_file = options.profile;
     bo.participant_name = options.participant_name;
     bo.run_id = options.run_id;
-    bo.subscriptions = subscriptions(options.role);
-    bo.publications = publications(options.role);
+    bo.subscriptions = subscriptions(options.role, options.mode);
+    bo.publications = publications(options.role, options.mode);
     bo.known_robot_ids = options.known_robot_ids;
     bo.known_target_ids = options.known_target_ids;
     bo.own_robot_id = options.robot_id;
@@ -351,7 +358,7 @@ int run_over_dds(Node& node, const RunOptions& options) {
       return app::exit_code::bad_input;
     }
     if (bo.endpoint_discovery == dds::EndpointDiscovery::static_table)
-      bo.run_participants = run_participants(options.known_robot_ids);
+      bo.run_participants = run_participants(options.known_robot_ids, options.mode);
     bo.logger = log;
     dds::Bus bus(bo);
     // A participant of the run that can never match this one (the other endpoint discovery,
