@@ -91,6 +91,11 @@ int main(int argc, char** argv) {
   vantage::app::add_log_level_option(*run, run_flags.log_level)->description(
       "Log messages from this level up, on stderr, here and in every process started: trace | debug | info | "
       "warn | error | off");
+  run->add_option("--discovery", run_flags.discovery,
+                  "Fast DDS endpoint discovery of every process: static (default without --secure: a table of "
+                  "the run's processes, far faster under packet loss; only Vantage processes can join) or "
+                  "dynamic (default with --secure; lets another DDS participant, e.g. a Cyclone DDS peer, join)")
+      ->check(CLI::IsMember({"static", "dynamic"}));
   auto* run_secure = run->add_option("--secure", run_flags.secure_dir,
                                      "DDS Security on every process: certificates made (or brought up to date) "
                                      "by deploy/security/make-certs.sh in DIR (default: <out>/security)")

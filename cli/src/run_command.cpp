@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -234,6 +235,18 @@ struct Launch {
   std::vector<std::string> args;
 };
 
+}  // namespace
+
+std::string launched_discovery(const RunFlags& flags) {
+  if (!flags.discovery.empty()) return flags.discovery;
+  if (const char* env = std::getenv("VANTAGE_DDS_DISCOVERY"); env != nullptr && *env != '\0') return {};
+  // Only Vantage processes the launcher starts itself are in the run, so the static table is
+  // complete; DDS Security protects dynamic discovery's announcements (docs/protocol.md).
+  return flags.secure ? "dynamic" : "static";
+}
+
+namespace {
+
 std::vector<Launch> launches(const RunFlags& flags, const Scenario& scenario, int domain, const std::string& run_id,
                              const std::string& security) {
   std::vector<std::string> common{"--scenario", flags.scenario, "--domain", std::to_string(domain), "--run-id",
@@ -247,6 +260,10 @@ std::vector<Launch> launches(const RunFlags& flags, const Scenario& scenario, in
   if (!security.empty()) {
     common.emplace_back("--secure");
     common.push_back(security);
+  }
+  if (const std::string discovery = launched_discovery(flags); !discovery.empty()) {
+    common.emplace_back("--discovery");
+    common.push_back(discovery);
   }
   common.emplace_back("--log-level");
   common.emplace_back(app::to_string(flags.log_level));
@@ -528,7 +545,8 @@ int run_distributed(const RunFlags& flags) {
             << domain.domain << " (" << domain.how << "), run id " << run_id
             << (flags.profile.empty() ? ", localhost only" : ", profile " + flags.profile)
             << (flags.realtime ? ", real time" : ", lockstep") << (flags.strict ? ", strict" : "")
-            << (security.empty() ? "" : ", DDS Security (" + security + ")") << std::endl;
+            << (security.empty() ? "" : ", DDS Security (" + security + ")")
+            << (launched_discovery(flags) == "static" ? ", static endpoint discovery" : "") << std::endl;
 
   std::signal(SIGINT, on_launcher_signal);
   std::signal(SIGTERM, on_launcher_signal);

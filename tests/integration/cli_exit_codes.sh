@@ -75,6 +75,8 @@ expect_stdout '"mode":"decentralised"' "$v" plan --scenario "$large"
   sed -n '/^targets:/,$p' "$large"; } >"$work/crowd.yaml"
 expect 2 "run: 32 robots make 33 processes (the world, an agent per robot), but the built-in localhost profile finds at most 32 per DDS domain" \
   "$v" run --scenario "$work/crowd.yaml" --out "$work/crowd-run"
+# Endpoint discovery: static or dynamic, on vantage run and on every process.
+expect 2 "--discovery: bogus not in {static,dynamic}" "$v" run --scenario "$scenario" --discovery bogus --out "$work/bogus-discovery"
 # Small problems are never refused.
 expect_stdout '"status":"optimal"' "$v" plan --scenario "$scenario"
 
@@ -86,6 +88,7 @@ if [ -x "$bin/vantage_world" ]; then
     expect 2 "$p: --run-id: a run id may only hold letters, digits, '.', '_' and '-'" "$bin/$p" --scenario "$scenario" --run-id 'a@b'
     expect 2 "$p: --startup-timeout: must be > 0 and at most 86400 seconds, got 0" "$bin/$p" --scenario "$scenario" --startup-timeout 0
     expect 2 "$p: --discovery-window: expected a number of seconds, got 'soon'" "$bin/$p" --scenario "$scenario" --discovery-window soon
+    expect 2 "$p: --discovery: x not in {static,dynamic}" "$bin/$p" --scenario "$scenario" --discovery x
     expect_stdout "--log-level" "$bin/$p" --help
     expect_stdout "--run-id" "$bin/$p" --help
   done

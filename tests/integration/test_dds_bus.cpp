@@ -914,6 +914,9 @@ std::vector<RunParticipant> two_robot_run() {
           {"agent/r2", "r2", agent_pubs, agent_subs}};
 }
 
+/// The topics of that run: every topic but the proposals of coordinated mode.
+constexpr std::size_t kTwoRobotRunTopics = kTopicCount - 1;
+
 BusOptions static_bus(int index, const std::string& run, const std::string& name) {
   BusOptions options = run_bus(index, run, name);
   options.endpoint_discovery = EndpointDiscovery::static_table;
@@ -948,7 +951,7 @@ TEST(StaticDiscovery, EveryEndpointHasOneIdWhoeverHasIt) {
       }
     }
     if (layout == TopicLayout::shared) {
-      EXPECT_EQ(described.size(), 2 * kTopicCount);
+      EXPECT_EQ(described.size(), 2 * kTwoRobotRunTopics);
       // The world's observations reader and the planner's are one description.
       EXPECT_EQ(table[0].user_id(Topic::observations, "", EndpointKind::reader),
                 table[1].user_id(Topic::observations, "", EndpointKind::reader));
@@ -967,8 +970,9 @@ TEST(StaticDiscovery, EveryEndpointHasOneIdWhoeverHasIt) {
     for (const StaticEndpoint& endpoint : participant.endpoints) run_a.insert(endpoint.user_id);
   for (const StaticParticipant& participant : static_endpoint_table(static_bus(12, "b", "world")))
     for (const StaticEndpoint& endpoint : participant.endpoints) run_b.insert(endpoint.user_id);
-  ASSERT_EQ(run_a.size(), 2 * kTopicCount);
-  EXPECT_EQ(*run_a.rbegin() - *run_a.begin() + 1, static_cast<int>(2 * kTopicCount)) << "one contiguous range";
+  ASSERT_EQ(run_a.size(), 2 * kTwoRobotRunTopics);
+  EXPECT_EQ(*run_a.rbegin() - *run_a.begin() + 1, static_cast<int>(2 * kTwoRobotRunTopics))
+      << "one contiguous range (the proposal topic, last, is not used)";
   EXPECT_TRUE(*run_a.rbegin() < *run_b.begin() || *run_b.rbegin() < *run_a.begin())
       << "runs a and b share ids (a 1 in 2340 hash coincidence would need other run ids here)";
 }
@@ -979,7 +983,7 @@ TEST(StaticDiscovery, TheXmlDescribesEachEndpointOnceWithItsQos) {
   const std::string xml = static_edp_xml(static_endpoint_table(options), "part&<x>", static_endpoint_qos);
   std::size_t endpoints = 0;
   for (std::size_t at = xml.find("<userId>"); at != std::string::npos; at = xml.find("<userId>", at + 1)) ++endpoints;
-  EXPECT_EQ(endpoints, 2 * kTopicCount) << "every topic is written and read by someone in this run";
+  EXPECT_EQ(endpoints, 2 * kTwoRobotRunTopics) << "every topic is written and read by someone in this run";
   EXPECT_NE(xml.find("<topicName>vantage/clock</topicName>\n      <topicDataType>vantage_msgs::Clock</topicDataType>\n"
                      "      <topicKind>NO_KEY</topicKind>"),
             std::string::npos)

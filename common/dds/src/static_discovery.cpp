@@ -20,17 +20,19 @@ const char* to_string(EndpointDiscovery discovery) {
   return discovery == EndpointDiscovery::static_table ? "static" : "dynamic";
 }
 
-EndpointDiscovery process_endpoint_discovery(bool secure) {
+EndpointDiscovery process_endpoint_discovery(bool secure, const std::string& flag) {
   const char* env = std::getenv("VANTAGE_DDS_DISCOVERY");
-  const std::string value = env == nullptr ? "" : env;
+  const std::string value = !flag.empty() ? flag : env == nullptr ? "" : env;
+  const std::string source = !flag.empty() ? "--discovery" : "VANTAGE_DDS_DISCOVERY";
   if (value.empty() || value == "dynamic") return EndpointDiscovery::dynamic;
   if (value == "static" && !secure) return EndpointDiscovery::static_table;
   if (value == "static") {
     throw std::invalid_argument(
-        "VANTAGE_DDS_DISCOVERY=static: not with DDS Security (--secure): secured runs use dynamic endpoint "
+        source + (flag.empty() ? "=" : " ") +
+        "static: not with DDS Security (--secure): secured runs use dynamic endpoint "
         "discovery, whose announcements DDS Security protects");
   }
-  throw std::invalid_argument("VANTAGE_DDS_DISCOVERY: expected static or dynamic, got '" + printable_id(value) + "'");
+  throw std::invalid_argument(source + ": expected static or dynamic, got '" + printable_id(value) + "'");
 }
 
 std::vector<std::string> writer_senders(Topic topic, TopicLayout layout, const std::string& own_robot_id,

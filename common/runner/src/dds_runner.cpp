@@ -70,6 +70,11 @@ void add_process_flags(CLI::App& app, ProcessFlags& flags, const std::string& st
                  "DDS Security: directory made by deploy/security/make-certs.sh holding this process's "
                  "identity (world, planner or agent.<robot id>): authenticated, encrypted, access-controlled. "
                  "Every process of a run must agree.");
+  app.add_option("--discovery", flags.discovery,
+                 "Fast DDS endpoint discovery: dynamic (default; any DDS participant can join) or static (a table "
+                 "of the run's Vantage processes: far faster under packet loss; not with --secure). Also "
+                 "VANTAGE_DDS_DISCOVERY. Every process of a run must agree.")
+      ->check(CLI::IsMember({"static", "dynamic"}));
 }
 
 Scenario load_for_process(const ProcessFlags& flags) {
@@ -132,6 +137,7 @@ RunOptions run_options(Role role, std::string participant_name, const ProcessFla
   run.mode = scenario.planner.mode;
   run.robot_id = robot;
   run.security_dir = flags.secure;
+  run.discovery = flags.discovery;
   run.security_identity = security_identity(role, robot);
   run.logger = app::logger();
   run.log_level = flags.log_level;
@@ -352,7 +358,7 @@ int run_over_dds(Node& node, const RunOptions& options) {
       }
     }
     try {
-      bo.endpoint_discovery = dds::process_endpoint_discovery(!options.security_dir.empty());
+      bo.endpoint_discovery = dds::process_endpoint_discovery(!options.security_dir.empty(), options.discovery);
     } catch (const std::invalid_argument& e) {
       log.error(e.what());  // a bad VANTAGE_DDS_DISCOVERY, or static with --secure: nothing started
       return app::exit_code::bad_input;

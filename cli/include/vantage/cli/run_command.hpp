@@ -35,7 +35,15 @@ struct RunFlags {
   /// started with --secure.
   bool secure = false;
   std::string secure_dir;
+  /// Endpoint discovery of every process ("static" | "dynamic"); empty: the
+  /// VANTAGE_DDS_DISCOVERY of the environment if set, else static without --secure (the
+  /// launcher starts every process of the run itself) and dynamic with it.
+  std::string discovery;
 };
+
+/// The endpoint discovery `vantage run` starts its processes with (RunFlags::discovery):
+/// empty when they are to take it from the environment.
+[[nodiscard]] std::string launched_discovery(const RunFlags& flags);
 
 /// Returns the exit code (vantage/app/command_line.hpp): ok when the world completed the
 /// record (robots lost on the way are named in the summary), the code of the process that

@@ -110,10 +110,11 @@ enum class EndpointDiscovery : std::uint8_t {
 /// "dynamic" / "static".
 const char* to_string(EndpointDiscovery discovery);
 
-/// The endpoint discovery of a Vantage process: the environment variable
-/// VANTAGE_DDS_DISCOVERY, "static" or "dynamic"; unset or empty: dynamic. Throws
-/// std::invalid_argument on another value, or on "static" when secured.
-[[nodiscard]] EndpointDiscovery process_endpoint_discovery(bool secure);
+/// The endpoint discovery of a Vantage process: `flag` (its --discovery) when not empty,
+/// else the environment variable VANTAGE_DDS_DISCOVERY; "static" or "dynamic"; neither
+/// given: dynamic. Throws std::invalid_argument naming the flag or the variable on another
+/// value, or on "static" when secured.
+[[nodiscard]] EndpointDiscovery process_endpoint_discovery(bool secure, const std::string& flag = {});
 
 /// One participant of a run as static endpoint discovery describes it: its name (without
 /// the run id), the robot it speaks for (an agent's; see BusOptions::own_robot_id) and the

@@ -35,6 +35,9 @@ struct ProcessFlags {
   /// DDS Security: the directory of deploy/security/make-certs.sh, where this process finds
   /// the files of its identity (world, planner, agent.<robot id>); empty = unsecured.
   std::string secure;
+  /// Fast DDS endpoint discovery: "static" or "dynamic"; empty = VANTAGE_DDS_DISCOVERY, else
+  /// dynamic (docs/protocol.md, "Endpoint discovery").
+  std::string discovery;
 };
 
 /// Adds --scenario, --domain, --run-id, --dds-profile, --mode, --method, --realtime,
@@ -73,6 +76,7 @@ struct RunOptions {
   /// process's identity in it; an empty directory = unsecured. Secured, the Bus uses the
   /// per-robot topic layout.
   std::string security_dir;
+  std::string discovery;  ///< ProcessFlags::discovery
   std::string security_identity;
   Logger logger;      ///< the process's (the Bus logs through it too)
   LogLevel log_level = LogLevel::info;  ///< Fast DDS's own log is routed through `logger` at this level
