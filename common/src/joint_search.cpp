@@ -6,10 +6,15 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <cmath>
+#include <exception>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <numeric>
+#include <thread>
 
 #include "vantage/core/angles.hpp"
 #include "vantage/core/detail/workspace.hpp"
@@ -41,36 +46,104 @@ const Directions& directions() {
   return dirs;
 }
 
+/// What the threads of a parallel search share: the best (J, tie-break sum) found by any of
+/// them (a real plan, so a valid reference for every thread's pruning), the next child of
+/// the first robot to claim, the stop and the work done (for the node budget).
+struct SharedSearch {
+  std::mutex mutex;
+  bool found = false;  // guarded by mutex, with j and tiebreak
+  double j = 0.0, tiebreak = 0.0;
+  std::atomic<std::uint64_t> version{0};  // bumped on every change of (j, tiebreak)
+  std::atomic<std::size_t> next_child{0};
+  std::atomic<bool> stop{false};
+  std::atomic<SearchStop> stopped_by{SearchStop::none};
+  std::atomic<std::uint64_t> work{0};
+};
+
 /// The search proper (see detail/joint_search.hpp for why it is exact).
 class JointSearch {
  public:
-  /// Runs the search; returns false if the deadline stopped it (best so far is kept).
-  bool run(ObjectiveKind objective, const std::vector<Sym2>& prior,
-           const std::vector<RobotCandidates>& robots, const Deadline& deadline) {
+  /// Prepares a search of `robots` (`shared`: one part of a parallel search, else null).
+  void start(ObjectiveKind objective, const std::vector<Sym2>& prior,
+             const std::vector<RobotCandidates>& robots, const JointSearchControl& control,
+             SharedSearch* shared) {
     objective_ = objective;
     prior_ = &prior;
     robots_ = robots.data();
-    deadline_ = &deadline;
+    control_ = &control;
+    shared_ = shared;
     m_ = prior.size();
     n_ = robots.size();
     prepare();
     std::copy(prior.begin(), prior.end(), partial_sums_.begin());
     current_.assign(n_, 0);
-    best_.assign(n_, 0);
+    current_index_.assign(n_, 0);
+    own_.assign(n_, 0);
     complete_ = true;
-    found_ = false;
-    best_j_ = best_tiebreak_ = 0.0;
-    evaluations_ = nodes_ = 0;
+    found_ = own_found_ = false;
+    best_j_ = best_tiebreak_ = own_j_ = own_tiebreak_ = 0.0;
+    evaluations_ = work_ = reported_work_ = seen_version_ = 0;
+    next_check_ = first_check();
+    stopped_by_ = SearchStop::none;
+    stop_level_ = stop_index_ = 0;
+    stop_order_ = nullptr;
     last_rejecting_target_ = std::numeric_limits<std::size_t>::max();
+    if (!control.warm_start.empty()) adopt_warm_start(control.warm_start);
+  }
+
+  /// The whole search on this thread; false if it stopped early (best so far is kept).
+  bool run() {
     descend(0);
     return complete_;
   }
 
-  [[nodiscard]] double best_objective() const { return best_j_; }
-  [[nodiscard]] double best_tiebreak() const { return best_tiebreak_; }
-  /// Chosen position in robot r's allowed sequences.
-  [[nodiscard]] std::size_t best_position(std::size_t r) const { return best_[r]; }
+  /// One part of a parallel search: claims children of the first robot (in visiting order)
+  /// until none is left or the search stops.
+  void run_part() {
+    const std::size_t count = robots_[0].count;
+    while (!shared_->stop.load(std::memory_order_relaxed)) {
+      const std::size_t i = shared_->next_child.fetch_add(1);
+      if (i >= count) break;
+      sync_reference();
+      if (!visit_child(0, i)) break;
+    }
+  }
+
+  [[nodiscard]] bool complete() const { return complete_; }
+  [[nodiscard]] SearchStop stopped_by() const { return stopped_by_; }
+  [[nodiscard]] bool found() const { return own_found_; }
+  [[nodiscard]] double best_objective() const { return own_j_; }
+  [[nodiscard]] double best_tiebreak() const { return own_tiebreak_; }
+  /// Chosen positions in the robots' allowed sequences.
+  [[nodiscard]] const std::vector<std::size_t>& best_positions() const { return own_; }
   [[nodiscard]] std::uint64_t evaluations() const { return evaluations_; }
+
+  /// Upper bound of J over the plans in the subtrees this search had not finished when it
+  /// stopped (see detail/joint_search.hpp). `all_first_robot_children`: the later children
+  /// of the first robot are this search's too (one thread); else (a part of a parallel
+  /// search) only the child it was in.
+  [[nodiscard]] double open_bound(bool all_first_robot_children) {
+    prepare_open_bounds();
+    double ub = -std::numeric_limits<double>::infinity();
+    for (std::size_t level = 0; level <= stop_level_; ++level) {
+      const std::uint32_t* order = level == stop_level_ ? stop_order_ : order_.data() + order_begin_[level];
+      const std::size_t from = level == stop_level_ ? stop_index_ : current_index_[level] + 1;
+      std::size_t to = robots_[level].count;
+      if (level == 0 && !all_first_robot_children) {
+        if (stop_level_ != 0) continue;  // its claimed child is open below, at the levels after
+        to = from + 1;
+      }
+      ub = std::max(ub, children_bound(partial_sums_.data() + level * m_, level, order, from, to));
+    }
+    return ub;
+  }
+
+  /// Upper bound of J below the children from.. (visiting order) of the first robot: the
+  /// children no part of a parallel search claimed.
+  [[nodiscard]] double unclaimed_bound(std::size_t from) {
+    prepare_open_bounds();
+    return children_bound(prior().data(), 0, order_.data() + order_begin_[0], from, robots_[0].count);
+  }
 
   void trim_storage() {
     for (auto& o : direction_orders_) {
@@ -81,6 +154,7 @@ class JointSearch {
     release_if_large(order_);
     release_if_large(key_);
     release_if_large(memo_);
+    release_if_large(open_quad_);
   }
 
  private:
@@ -108,6 +182,7 @@ class JointSearch {
     last_.assign(m_, -1);
     const ObjectiveTraits& traits = objective_traits(objective_);
     use_bound_ = traits.rayleigh_bound && n_ > 1;
+    open_bounds_ready_ = false;
     tiebreak_bound_ = traits.trace_bounded;
     // One pass per robot over its candidates: which targets it sees, its largest trace, the
     // visiting-order keys, and (directional bound, robots >= 1) max_a v_d' A_rj(a) v_d per
@@ -363,15 +438,123 @@ class JointSearch {
     return tiebreak_bound_holds && capped && tiebreak_upper < best_tiebreak_ - tiebreak_margin_;
   }
 
-  /// Candidate (j, tiebreak, current_) better than the best so far?
+  /// Candidate (j, tiebreak, current_) better than this search's best so far?
   [[nodiscard]] bool better(double j, double tiebreak) const {
-    if (!found_) return true;
-    if (j != best_j_) return j > best_j_;
-    if (tiebreak != best_tiebreak_) return tiebreak > best_tiebreak_;
+    if (!own_found_) return true;
+    if (j != own_j_) return j > own_j_;
+    if (tiebreak != own_tiebreak_) return tiebreak > own_tiebreak_;
     for (std::size_t r = 0; r < n_; ++r) {
-      if (current_[r] != best_[r]) return current_[r] < best_[r];  // positions are lexicographic
+      if (current_[r] != own_[r]) return current_[r] < own_[r];  // positions are lexicographic
     }
     return false;
+  }
+
+  /// current_ (with J `j`, tie-break sum `tiebreak`) is this search's new best plan.
+  void adopt(double j, double tiebreak) {
+    own_found_ = true;
+    own_j_ = j;
+    own_tiebreak_ = tiebreak;
+    own_ = current_;
+    raise_reference(j, tiebreak);
+    if (shared_) publish(j, tiebreak);
+  }
+
+  /// The pruning's reference becomes the plan (j, tiebreak) if that one is better by (J,
+  /// tie-break sum). With one thread the reference is always this search's best.
+  void raise_reference(double j, double tiebreak) {
+    if (!found_ || j > best_j_ || (j == best_j_ && tiebreak > best_tiebreak_)) {
+      best_j_ = j;
+      best_tiebreak_ = tiebreak;
+    }
+    found_ = true;
+  }
+
+  void publish(double j, double tiebreak) {
+    const std::lock_guard<std::mutex> lock(shared_->mutex);
+    if (!shared_->found || j > shared_->j || (j == shared_->j && tiebreak > shared_->tiebreak)) {
+      shared_->found = true;
+      shared_->j = j;
+      shared_->tiebreak = tiebreak;
+      shared_->version.fetch_add(1, std::memory_order_release);
+    }
+  }
+
+  /// Takes the best plan of the other threads as the reference if it is better.
+  void sync_reference() {
+    if (!shared_ || shared_->version.load(std::memory_order_acquire) == seen_version_) return;
+    const std::lock_guard<std::mutex> lock(shared_->mutex);
+    seen_version_ = shared_->version.load(std::memory_order_relaxed);
+    if (shared_->found) raise_reference(shared_->j, shared_->tiebreak);
+  }
+
+  /// The warm start: the given positions become the first best plan, with J and the
+  /// tie-break sum computed exactly as the leaf loop and evaluate_plan compute them.
+  void adopt_warm_start(const std::vector<std::size_t>& positions) {
+    open_sums_.assign(prior().begin(), prior().end());
+    for (std::size_t r = 0; r < n_; ++r) {
+      const Sym2* info = robots_[r].information + positions[r] * m_;
+      for (std::size_t j = 0; j < m_; ++j) open_sums_[j] = open_sums_[j] + info[j];
+    }
+    double j_min = std::numeric_limits<double>::infinity();
+    double tiebreak = 0.0;
+    for (std::size_t j = 0; j < m_; ++j) {
+      const double s = target_score(objective_, open_sums_[j]);
+      j_min = std::min(j_min, s);
+      tiebreak += s;
+    }
+    current_ = positions;
+    adopt(j_min, tiebreak);
+  }
+
+  static constexpr std::uint64_t kCheckInterval = 1024;  // work between two looks at the clock
+  [[nodiscard]] std::uint64_t first_check() const {
+    const std::uint64_t budget = control_->node_budget;
+    return budget != 0 && budget < kCheckInterval ? budget : kCheckInterval;
+  }
+
+  /// Called when work_ reaches next_check_: whether the search must stop now (deadline,
+  /// node budget, or another thread stopped). Never before a first plan is known.
+  [[nodiscard]] bool should_stop() {
+    if (!found_) {
+      next_check_ = work_ + 1;
+      return false;
+    }
+    next_check_ = work_ + kCheckInterval;
+    const std::uint64_t budget = control_->node_budget;
+    std::uint64_t total = work_;
+    if (shared_) {
+      total = shared_->work.fetch_add(work_ - reported_work_) + (work_ - reported_work_);
+      reported_work_ = work_;
+      if (shared_->stop.load(std::memory_order_relaxed)) {
+        stopped_by_ = shared_->stopped_by.load();
+        return true;
+      }
+      sync_reference();
+    } else if (budget != 0) {
+      next_check_ = std::min(next_check_, budget);  // one thread: stops exactly at the budget
+    }
+    SearchStop why = SearchStop::none;
+    if (budget != 0 && total >= budget) {
+      why = SearchStop::node_budget;
+    } else if (control_->deadline && control_->deadline->expired()) {
+      why = SearchStop::deadline;
+    }
+    if (why == SearchStop::none) return false;
+    stopped_by_ = why;
+    if (shared_) {
+      SearchStop none = SearchStop::none;
+      shared_->stopped_by.compare_exchange_strong(none, why);
+      shared_->stop.store(true);
+    }
+    return true;
+  }
+
+  /// The search stops before child `index` (of `order`) at `level`.
+  void record_stop(std::size_t level, std::size_t index, const std::uint32_t* order) {
+    complete_ = false;
+    stop_level_ = level;
+    stop_index_ = index;
+    stop_order_ = order;
   }
 
   void descend(std::size_t level) {
@@ -379,25 +562,117 @@ class JointSearch {
       with_objective(objective_, [&](auto kind) { leaf_level<decltype(kind)::value>(level); });
       return;
     }
+    const std::size_t count = robots_[level].count;
+    for (std::size_t i = 0; i < count; ++i)
+      if (!visit_child(level, i)) return;
+  }
+
+  /// Child i (visiting order) of the node at `level`: skipped if prunable, else searched.
+  /// False once the search has stopped.
+  bool visit_child(std::size_t level, std::size_t i) {
     const RobotCandidates& candidates = robots_[level];
     const Sym2* x = partial_sums_.data() + level * m_;
     Sym2* y = partial_sums_.data() + (level + 1) * m_;
     const std::uint32_t* order = order_.data() + order_begin_[level];
-    for (std::size_t i = 0; i < candidates.count; ++i) {
-      const std::uint32_t a = order[i];
-      const Sym2* info = candidates.information + a * m_;
-      for (std::size_t j = 0; j < m_; ++j) y[j] = x[j] + info[j];
-      if (found_) {
-        if ((++nodes_ & 1023u) == 0 && deadline_->expired()) {
-          complete_ = false;
-          return;
-        }
-        if (prunable(level + 1, y)) continue;
+    const std::uint32_t a = order[i];
+    const Sym2* info = candidates.information + a * m_;
+    for (std::size_t j = 0; j < m_; ++j) y[j] = x[j] + info[j];
+    if (found_) {
+      if (++work_ >= next_check_ && should_stop()) {
+        record_stop(level, i, order);
+        return false;
       }
-      current_[level] = a;
-      descend(level + 1);
-      if (!complete_) return;
+      if (prunable(level + 1, y)) return true;
     }
+    current_[level] = a;
+    current_index_[level] = i;
+    descend(level + 1);
+    return complete_;
+  }
+
+  /// The optimistic tables of the stopped search's bound: per level L and target j, the sum
+  /// over robots r >= L of max_a trace A_rj(a) and (Rayleigh objectives) of max_a v_d'A_rj(a)v_d.
+  void prepare_open_bounds() {
+    if (open_bounds_ready_) return;
+    const Directions& dirs = directions();
+    rayleigh_ = objective_traits(objective_).rayleigh_bound;
+    open_trace_.assign((n_ + 1) * m_, 0.0);
+    open_quad_.assign(rayleigh_ ? (n_ + 1) * m_ * kDirections : 0, 0.0);
+    for (std::size_t r = n_; r-- > 0;) {
+      const RobotCandidates& candidates = robots_[r];
+      double* trace = open_trace_.data() + r * m_;
+      double* quad = rayleigh_ ? open_quad_.data() + r * m_ * kDirections : nullptr;
+      for (std::size_t a = 0; a < candidates.count; ++a) {
+        for (std::size_t j = 0; j < m_; ++j) {
+          const Sym2& s = candidates.information[a * m_ + j];
+          trace[j] = std::max(trace[j], s.xx + s.yy);
+          if (quad)
+            for (int d = 0; d < kDirections; ++d)
+              quad[j * kDirections + d] = std::max(quad[j * kDirections + d], dirs.quad(d, s));
+        }
+      }
+      for (std::size_t j = 0; j < m_; ++j) trace[j] += trace[m_ + j];
+      if (quad)
+        for (std::size_t k = 0; k < m_ * kDirections; ++k) quad[k] += quad[m_ * kDirections + k];
+    }
+    open_bounds_ready_ = true;
+  }
+
+  /// score(M) <= this for every positive definite M with trace <= t (and a rounding margin):
+  /// lambda_min <= t/2, det <= (t/2)^2, trace(M^-1) >= 4/t.
+  [[nodiscard]] double trace_score_bound(double t) const {
+    const double inflated = t + margin_;
+    switch (objective_) {
+      case ObjectiveKind::min_eig: return 0.5 * inflated;
+      case ObjectiveKind::logdet: {
+        const double ub = 2.0 * std::log(0.5 * inflated);
+        return ub + 1e-12 * (std::fabs(ub) + 1.0);
+      }
+      case ObjectiveKind::trace_cov: {
+        const double ub = -4.0 / inflated;
+        return ub + 1e-12 * std::fabs(ub);
+      }
+    }
+    return std::numeric_limits<double>::infinity();
+  }
+
+  /// Upper bound of J over every plan below the node at `level` with partial sums `x`
+  /// (exact J when level == n: a whole plan).
+  [[nodiscard]] double node_bound(std::size_t level, const Sym2* x) const {
+    double ub = std::numeric_limits<double>::infinity();
+    if (level == n_) {
+      for (std::size_t j = 0; j < m_; ++j) ub = std::min(ub, target_score(objective_, x[j]));
+      return ub;
+    }
+    const Directions& dirs = directions();
+    for (std::size_t j = 0; j < m_; ++j) {
+      double target_ub = trace_score_bound(x[j].xx + x[j].yy + open_trace_[level * m_ + j]);
+      if (rayleigh_) {
+        const double* rest = open_quad_.data() + (level * m_ + j) * kDirections;
+        for (int d = 0; d < kDirections; ++d) target_ub = std::min(target_ub, dirs.quad(d, x[j]) + rest[d] + margin_);
+      }
+      ub = std::min(ub, target_ub);
+    }
+    return ub;
+  }
+
+  /// Upper bound of J below the children from..to (of `order`) of the node at `level` with
+  /// partial sums `x`; above kOpenChildrenMax children, the node's own bound (coarser, but
+  /// a stopped search must return soon).
+  static constexpr std::size_t kOpenChildrenMax = 1u << 16;
+  [[nodiscard]] double children_bound(const Sym2* x, std::size_t level, const std::uint32_t* order,
+                                      std::size_t from, std::size_t to) {
+    if (from >= to) return -std::numeric_limits<double>::infinity();
+    if (to - from > kOpenChildrenMax) return node_bound(level, x);
+    const RobotCandidates& candidates = robots_[level];
+    open_sums_.resize(m_);
+    double ub = -std::numeric_limits<double>::infinity();
+    for (std::size_t k = from; k < to; ++k) {
+      const Sym2* info = candidates.information + order[k] * m_;
+      for (std::size_t j = 0; j < m_; ++j) open_sums_[j] = x[j] + info[j];
+      ub = std::max(ub, node_bound(level + 1, open_sums_.data()));
+    }
+    return ub;
   }
 
   /// The last robot's candidates sorted by v_d'A_j(a)v_d, descending (ties by position).
@@ -497,8 +772,9 @@ class JointSearch {
     for (std::size_t i = 0; i < candidates.count; ++i) {
       if (cut_key && cut_base + cut_key[i] < best_j_ - margin_) break;
       const std::uint32_t a = order[i];
-      if ((++evaluations_ & 1023u) == 0 && deadline_->expired()) {
-        complete_ = false;
+      ++evaluations_;
+      if (++work_ >= next_check_ && should_stop()) {
+        record_stop(level, i, order);
         return;
       }
       const Sym2* info = candidates.information + a * m_;
@@ -543,19 +819,15 @@ class JointSearch {
         tiebreak += s;
       }
       current_[level] = a;
-      if (better(j_min, tiebreak)) {
-        found_ = true;
-        best_j_ = j_min;
-        best_tiebreak_ = tiebreak;
-        best_ = current_;
-      }
+      if (better(j_min, tiebreak)) adopt(j_min, tiebreak);
     }
   }
 
   ObjectiveKind objective_ = ObjectiveKind::min_eig;
   const std::vector<Sym2>* prior_ = nullptr;
   const RobotCandidates* robots_ = nullptr;
-  const Deadline* deadline_ = nullptr;
+  const JointSearchControl* control_ = nullptr;
+  SharedSearch* shared_ = nullptr;  // a part of a parallel search, else null
   std::size_t m_ = 0, n_ = 0;
   std::vector<std::uint8_t> sees_;
   std::vector<int> last_;  // last robot that sees target j, -1 if none
@@ -585,25 +857,103 @@ class JointSearch {
   bool use_bound_ = false;       // the directional bound of the multi targets applies
   bool tiebreak_bound_ = false;  // the bound on the tie-break sum applies
   bool complete_ = true;
+  // The pruning's reference (the best (J, tie-break sum) known to this thread: its own or,
+  // in a parallel search, another thread's), and this search's own best plan.
   bool found_ = false;
   double best_j_ = 0.0, best_tiebreak_ = 0.0;
-  std::vector<std::size_t> best_, current_;
-  std::uint64_t evaluations_ = 0, nodes_ = 0;
+  bool own_found_ = false;
+  double own_j_ = 0.0, own_tiebreak_ = 0.0;
+  std::vector<std::size_t> own_, current_;
+  std::vector<std::size_t> current_index_;  // per level: index in the visiting order of current_
+  std::uint64_t evaluations_ = 0;
+  std::uint64_t work_ = 0, next_check_ = 0, reported_work_ = 0, seen_version_ = 0;
+  SearchStop stopped_by_ = SearchStop::none;
+  std::size_t stop_level_ = 0, stop_index_ = 0;  // the first child not visited when stopped
+  const std::uint32_t* stop_order_ = nullptr;    // the visiting order it is in
+  bool open_bounds_ready_ = false, rayleigh_ = false;
+  std::vector<double> open_trace_, open_quad_;  // see prepare_open_bounds
+  std::vector<Sym2> open_sums_;                 // scratch of the bound and the warm start
 };
+
+/// a before b in the total order of plans: larger J, then larger tie-break sum, then the
+/// lexicographically smaller positions.
+bool precedes(const JointSearch& a, const JointSearch& b) {
+  if (a.best_objective() != b.best_objective()) return a.best_objective() > b.best_objective();
+  if (a.best_tiebreak() != b.best_tiebreak()) return a.best_tiebreak() > b.best_tiebreak();
+  return a.best_positions() < b.best_positions();
+}
+
+JointSearchResult result_of(const JointSearch& search) {
+  JointSearchResult result;
+  result.complete = search.complete();
+  result.stopped_by = search.stopped_by();
+  result.objective = search.best_objective();
+  result.tiebreak = search.best_tiebreak();
+  result.positions = search.best_positions();
+  return result;
+}
 
 }  // namespace
 
 JointSearchResult joint_search(ObjectiveKind objective, const std::vector<Sym2>& prior,
-                               const std::vector<RobotCandidates>& robots, const Deadline& deadline) {
+                               const std::vector<RobotCandidates>& robots, const JointSearchControl& control) {
   thread_local JointSearch search;
-  JointSearchResult result;
-  result.complete = search.run(objective, prior, robots, deadline);
-  result.objective = search.best_objective();
-  result.tiebreak = search.best_tiebreak();
-  result.positions.resize(robots.size());
-  for (std::size_t r = 0; r < robots.size(); ++r) result.positions[r] = search.best_position(r);
-  result.evaluations = search.evaluations();
-  search.trim_storage();
+  // Parallel over the first robot's candidates: worth it only with several of them (and one
+  // robot alone is a single loop).
+  const std::size_t first_count = robots.empty() ? 0 : robots[0].count;
+  const std::size_t threads =
+      robots.size() < 2 ? 1 : std::min(static_cast<std::size_t>(std::max(control.threads, 1)), first_count);
+  if (threads <= 1) {
+    search.start(objective, prior, robots, control, nullptr);
+    search.run();
+    JointSearchResult result = result_of(search);
+    result.evaluations = search.evaluations();
+    result.bound = result.complete ? result.objective : std::max(result.objective, search.open_bound(true));
+    search.trim_storage();
+    return result;
+  }
+  // The helper threads' searches keep their storage between calls, like `search`.
+  thread_local std::vector<std::unique_ptr<JointSearch>> helpers;
+  while (helpers.size() < threads - 1) helpers.push_back(std::make_unique<JointSearch>());
+  SharedSearch shared;
+  std::vector<JointSearch*> parts{&search};
+  for (std::size_t t = 0; t + 1 < threads; ++t) parts.push_back(helpers[t].get());
+  std::vector<std::exception_ptr> errors(threads);
+  const auto work = [&](std::size_t t) {
+    try {
+      parts[t]->start(objective, prior, robots, control, &shared);
+      parts[t]->run_part();
+    } catch (...) {
+      errors[t] = std::current_exception();
+      shared.stop.store(true);
+    }
+  };
+  {
+    std::vector<std::jthread> pool;
+    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, t);
+    work(0);
+  }  // joins
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  // The winner by the total order, whichever thread found it.
+  const JointSearch* winner = nullptr;
+  for (const JointSearch* p : parts)
+    if (p->found() && (!winner || precedes(*p, *winner))) winner = p;
+  JointSearchResult result = result_of(*winner);
+  result.complete = true;
+  for (const JointSearch* p : parts) {
+    result.evaluations += p->evaluations();
+    result.complete = result.complete && p->complete();
+  }
+  result.complete = result.complete && !shared.stop.load();
+  result.stopped_by = result.complete ? SearchStop::none : shared.stopped_by.load();
+  result.bound = result.objective;
+  if (!result.complete) {
+    for (JointSearch* p : parts)
+      if (!p->complete()) result.bound = std::max(result.bound, p->open_bound(false));
+    result.bound = std::max(result.bound, search.unclaimed_bound(std::min(shared.next_child.load(), first_count)));
+  }
+  for (JointSearch* p : parts) p->trim_storage();
   return result;
 }
 

@@ -7,10 +7,16 @@ const char* to_string(PlanStatus status) {
     case PlanStatus::optimal: return "optimal";
     case PlanStatus::refined: return "refined";
     case PlanStatus::seed_kept: return "seed_kept";
-    case PlanStatus::deadline_reached: return "deadline_reached";
+    case PlanStatus::stopped: return "stopped";
     case PlanStatus::invalid_problem: return "invalid_problem";
   }
   return "invalid_problem";
+}
+
+std::string PlanningOptions::validate() const {
+  if (threads < 1 || threads > kMaxThreads)
+    return "threads must be 1.." + std::to_string(kMaxThreads) + ", got " + std::to_string(threads);
+  return "";
 }
 
 PlanResult invalid_problem_result(const std::string& why) {

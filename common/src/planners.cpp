@@ -1,7 +1,10 @@
 // The planners behind the Planner interface (docs/model.md §6): centralised EETS, EETS + SQP
 // and the decentralised variant of either, and the factory that picks one.
+#include <algorithm>
 #include <chrono>
+#include <limits>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -20,22 +23,30 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 /// Centralised EETS: one exact search over all robots jointly.
 class EetsPlanner final : public Planner {
  public:
+  explicit EetsPlanner(const PlanningOptions& options) : options_(options) {}
   [[nodiscard]] std::string name() const override { return "eets"; }
   [[nodiscard]] PlanResult plan(const PlanningProblem& problem, const Deadline& deadline) const override {
-    return detail::solve_eets(problem, deadline);
+    return detail::solve_eets(problem, deadline, options_);
   }
+
+ private:
+  PlanningOptions options_;
 };
 
 /// Centralised EETS + SQP: the EETS plan seeds SLSQP over all N*n turn rates.
 class EetsSqpPlanner final : public Planner {
  public:
+  explicit EetsSqpPlanner(const PlanningOptions& options) : options_(options) {}
   [[nodiscard]] std::string name() const override { return "eets+sqp"; }
   [[nodiscard]] PlanResult plan(const PlanningProblem& problem, const Deadline& deadline) const override {
     const auto start = std::chrono::steady_clock::now();
-    PlanResult r = detail::refine_with_sqp(problem, detail::solve_eets(problem, deadline), deadline);
+    PlanResult r = detail::refine_with_sqp(problem, detail::solve_eets(problem, deadline, options_), deadline);
     r.seconds = seconds_since(start);
     return r;
   }
+
+ private:
+  PlanningOptions options_;
 };
 
 /// Decentralised (paper Table I, last column): every robot plans alone, counting only its own
@@ -43,7 +54,7 @@ class EetsSqpPlanner final : public Planner {
 /// all robots' plans taken together (docs/plan-json.md).
 class DecentralisedPlanner final : public Planner {
  public:
-  explicit DecentralisedPlanner(PlanningMethod method) : method_(method) {}
+  DecentralisedPlanner(PlanningMethod method, const PlanningOptions& options) : method_(method), options_(options) {}
   [[nodiscard]] std::string name() const override {
     return method_ == PlanningMethod::eets ? "decentralised eets" : "decentralised eets+sqp";
   }
@@ -53,18 +64,24 @@ class DecentralisedPlanner final : public Planner {
     PlanResult out;
     out.status = PlanStatus::optimal;
     bool any_refined = false;
+    double single_bound = 0.0;
     for (std::size_t i = 0; i < problem.robots.size(); ++i) {
       PlanResult own = plan_alone(problem, i, deadline);
+      single_bound = own.bound;
       out.evaluations += own.evaluations;
-      if (own.status == PlanStatus::deadline_reached) out.status = PlanStatus::deadline_reached;
+      if (own.status == PlanStatus::stopped) out.status = PlanStatus::stopped;
       if (own.status == PlanStatus::refined) any_refined = true;
       out.robots.push_back(own.robots.at(0));
     }
-    if (out.status != PlanStatus::deadline_reached && method_ == PlanningMethod::eets_sqp)
+    if (out.status != PlanStatus::stopped && method_ == PlanningMethod::eets_sqp)
       out.status = any_refined ? PlanStatus::refined : PlanStatus::seed_kept;
     const PlanEvaluation ev = evaluate_plan(problem, out.sequences());
     out.objective = ev.objective;
     out.tiebreak = ev.tiebreak;
+    // No joint search was made: with several robots nothing bounds the joint optimum. One
+    // robot's own search is the joint one.
+    out.bound = problem.robots.size() == 1 ? std::max(single_bound, out.objective)
+                                           : std::numeric_limits<double>::infinity();
     out.message = "each robot planned alone on the shared target information";
     out.seconds = seconds_since(start);
     return out;
@@ -76,21 +93,25 @@ class DecentralisedPlanner final : public Planner {
                                       const Deadline& deadline) const {
     PlanningProblem own = problem;
     own.robots = {problem.robots.at(i)};
-    PlanResult r = detail::solve_eets(own, deadline);
+    own.warm_start.clear();
+    if (!problem.warm_start.empty()) own.warm_start = {problem.warm_start.at(i)};
+    PlanResult r = detail::solve_eets(own, deadline, options_);
     if (method_ == PlanningMethod::eets_sqp) r = detail::refine_with_sqp(own, std::move(r), deadline);
     return r;
   }
 
  private:
   PlanningMethod method_;
+  PlanningOptions options_;
 };
 
 }  // namespace
 
-std::unique_ptr<Planner> make_planner(PlanningMode mode, PlanningMethod method) {
-  if (mode == PlanningMode::decentralised) return std::make_unique<DecentralisedPlanner>(method);
-  if (method == PlanningMethod::eets_sqp) return std::make_unique<EetsSqpPlanner>();
-  return std::make_unique<EetsPlanner>();
+std::unique_ptr<Planner> make_planner(PlanningMode mode, PlanningMethod method, const PlanningOptions& options) {
+  if (std::string why = options.validate(); !why.empty()) throw std::invalid_argument("planning options: " + why);
+  if (mode == PlanningMode::decentralised) return std::make_unique<DecentralisedPlanner>(method, options);
+  if (method == PlanningMethod::eets_sqp) return std::make_unique<EetsSqpPlanner>(options);
+  return std::make_unique<EetsPlanner>(options);
 }
 
 }  // namespace vantage

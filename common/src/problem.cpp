@@ -63,7 +63,32 @@ std::string PlanningProblem::validate() const {
     if (!(s.xx > 0.0) || !(s.xx * s.yy - s.xy * s.xy > 0.0))
       return who + "information must be positive definite";
   }
+  if (!warm_start.empty()) {
+    if (warm_start.size() != robots.size())
+      return describe(("warm_start must be empty or have one sequence per robot (" + std::to_string(robots.size()) +
+                       ")").c_str(), warm_start.size());
+    for (std::size_t i = 0; i < warm_start.size(); ++i) {
+      const RobotSequence& w = warm_start[i];
+      const std::string who = "warm_start of robot '" + robots[i].spec.id + "': ";
+      if (w.step_multiplier != 1) return who + describe("step_multiplier must be 1", w.step_multiplier);
+      if (w.omegas.size() != static_cast<std::size_t>(lookahead))
+        return who + describe(("must have lookahead (" + std::to_string(lookahead) + ") turn rates").c_str(),
+                              w.omegas.size());
+      for (const double omega : w.omegas)
+        if (!std::isfinite(omega)) return who + "turn rates must be finite";
+    }
+  }
   return {};
+}
+
+RobotSequence shifted_by_one_step(const RobotSequence& previous, int lookahead) {
+  RobotSequence out;
+  if (previous.omegas.empty()) return out;
+  const auto hold = static_cast<std::size_t>(std::max(previous.step_multiplier, 1));
+  const std::size_t planned_steps = previous.omegas.size() * hold;  // planning steps the plan covers
+  for (std::size_t k = 1; k <= static_cast<std::size_t>(lookahead); ++k)
+    out.omegas.push_back(previous.omegas[std::min(k, planned_steps - 1) / hold]);
+  return out;
 }
 
 PlanningProblem make_problem(const Scenario& scenario, const std::vector<std::size_t>& robot_indices,

@@ -227,7 +227,7 @@ void constraint_block(unsigned, double* result, unsigned, const double* x, doubl
 /// Refines `seed` (an EETS result for `problem`); returns it unchanged (status seed_kept)
 /// unless SLSQP finds a feasible plan with a strictly larger true objective.
 PlanResult refine_with_sqp(const PlanningProblem& problem, PlanResult seed, const Deadline& deadline) {
-  if (!seed.ok() || seed.status == PlanStatus::deadline_reached) return seed;
+  if (!seed.ok() || seed.status == PlanStatus::stopped) return seed;
   std::vector<std::vector<double>> seed_omegas;
   std::vector<RobotSequence> seed_plan;
   for (const auto& rp : seed.robots) {
@@ -308,6 +308,9 @@ PlanResult refine_with_sqp(const PlanningProblem& problem, PlanResult seed, cons
                    std::to_string(ev.objective);
     seed.objective = ev.objective;
     seed.tiebreak = ev.tiebreak;
+    // The bound is on the discrete problem, which a continuous plan may beat: still a bound
+    // on the discrete optimum when raised to the plan's J, and never below the objective.
+    seed.bound = std::max(seed.bound, ev.objective);
     seed.status = PlanStatus::refined;
   } else {
     seed.status = PlanStatus::seed_kept;

@@ -31,11 +31,28 @@ class Deadline {
   Clock::time_point at_;
 };
 
+/// How a planner may use the machine and how much it may search, beyond the deadline given
+/// to each plan() (docs/model.md §6).
+struct PlanningOptions {
+  static constexpr int kMaxThreads = 256;
+  /// Threads of the centralised exact search: the same plan bit for bit whatever the count
+  /// (only `evaluations` and the time differ).
+  int threads = 1;
+  /// Nodes and leaves the exact search visits at most per plan (0: no budget). A search it
+  /// stops returns its best plan so far (status stopped) with a proven bound; with one
+  /// thread the stop is deterministic (the same plan on every machine).
+  std::uint64_t node_budget = 0;
+  /// Empty when usable, else the broken constraint (e.g. "threads must be 1..256, got 0").
+  [[nodiscard]] std::string validate() const;
+};
+
 enum class PlanStatus {
   optimal,           ///< exact optimum of the discrete problem (EETS)
   refined,           ///< EETS + SQP: the continuous refinement improved on the EETS plan
   seed_kept,         ///< EETS + SQP: refinement was not better or not feasible; EETS plan kept
-  deadline_reached,  ///< stopped at the deadline: best plan found so far, not proven optimal
+  stopped,           ///< a deadline or the node budget stopped the search: best plan so far,
+                     ///< not proven optimal; `bound` says how far from it it may be
+  deadline_reached = stopped,  ///< the former name of `stopped`
   invalid_problem,   ///< the problem failed validate(); `robots` is empty
 };
 [[nodiscard]] const char* to_string(PlanStatus status);
@@ -53,9 +70,16 @@ struct PlanResult {
   std::vector<RobotPlan> robots;  ///< problem order
   double objective = 0.0;         ///< J of the returned plan (normal horizon, all robots)
   double tiebreak = 0.0;          ///< sum_j score
+  /// A proven upper bound on the optimal J of the discrete problem (every robot's allowed
+  /// option sequences, docs/model.md §6): equal to `objective` when the status is optimal,
+  /// never below it. +infinity when no bound is known (decentralised plans of several robots:
+  /// no joint search was made).
+  double bound = 0.0;
   std::uint64_t evaluations = 0;  ///< leaf plans whose objective was computed
   double seconds = 0.0;           ///< wall time of plan()
   [[nodiscard]] bool ok() const { return status != PlanStatus::invalid_problem; }
+  /// How much better than this plan the best discrete plan may be: bound - objective.
+  [[nodiscard]] double gap() const { return bound - objective; }
   [[nodiscard]] std::vector<RobotSequence> sequences() const;
 };
 

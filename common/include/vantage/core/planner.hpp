@@ -22,6 +22,8 @@ class Planner {
 
 /// The planner for a mode and method: centralised EETS, centralised EETS + SQP, or the
 /// decentralised variant of either (every robot alone on the shared target information).
-[[nodiscard]] std::unique_ptr<Planner> make_planner(PlanningMode mode, PlanningMethod method);
+/// Throws std::invalid_argument when `options` fail their validate().
+[[nodiscard]] std::unique_ptr<Planner> make_planner(PlanningMode mode, PlanningMethod method,
+                                                    const PlanningOptions& options = {});
 
 }  // namespace vantage

@@ -27,6 +27,18 @@ struct PlanningRobot {
   Pose pose;       ///< current pose x_r(k)
 };
 
+/// One robot's part of a plan: turn rates, one per prediction step, each held for
+/// `step_multiplier` planning steps (1 = normal; >1 only from the zero-information rule).
+struct RobotSequence {
+  std::vector<double> omegas;
+  int step_multiplier = 1;
+};
+
+/// The rest of `previous` (a robot's plan of the step before) one planning step later:
+/// its turn rates per planning step from the second on, the last one repeated, as `lookahead`
+/// turn rates of one planning step each. What the robot does when it holds course.
+[[nodiscard]] RobotSequence shifted_by_one_step(const RobotSequence& previous, int lookahead);
+
 /// Everything a planner needs at one step. Built from a scenario plus the current poses and
 /// fused state (`make_problem`), or by hand in tests.
 struct PlanningProblem {
@@ -39,6 +51,11 @@ struct PlanningProblem {
   double no_go_radius = 0.0;
   int max_step_multiplier = 4;
   ObjectiveKind objective = ObjectiveKind::min_eig;
+  /// Empty, or one sequence per robot (`lookahead` turn rates, step_multiplier 1): the plan
+  /// the exact search starts from, usually the previous step's shifted by one
+  /// (shifted_by_one_step), so that a stopped search is never worse than holding course. It
+  /// changes no result of a complete search (docs/model.md §6).
+  std::vector<RobotSequence> warm_start;
 
   /// Empty when the problem is well-formed, else a message naming the broken constraint
   /// (e.g. "lookahead must be >= 1, got 0"). Planners refuse invalid problems.
@@ -57,13 +74,6 @@ struct PlanningProblem {
                                            const FusedState& state);
 
 // --- Reference evaluation of a plan ---------------------------------------------------
-
-/// One robot's part of a plan: turn rates, one per prediction step, each held for
-/// `step_multiplier` planning steps (1 = normal; >1 only from the zero-information rule).
-struct RobotSequence {
-  std::vector<double> omegas;
-  int step_multiplier = 1;
-};
 
 /// What one robot's sequence does, independent of the other robots.
 struct SequenceOutcome {

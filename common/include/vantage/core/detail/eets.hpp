@@ -8,9 +8,11 @@
 
 namespace vantage::detail {
 
-/// The EETS search proper: exact centralised search over all robots of `problem`, then the
-/// zero-information rule per robot. `status` is optimal or deadline_reached (or
-/// invalid_problem).
-[[nodiscard]] PlanResult solve_eets(const PlanningProblem& problem, const Deadline& deadline);
+/// The EETS search proper: exact centralised search over all robots of `problem` (on
+/// `options.threads` threads, stopped by `deadline` or `options.node_budget`, seeded with
+/// `problem.warm_start`), then the zero-information rule per robot. `status` is optimal or
+/// stopped (or invalid_problem).
+[[nodiscard]] PlanResult solve_eets(const PlanningProblem& problem, const Deadline& deadline,
+                                    const PlanningOptions& options = {});
 
 }  // namespace vantage::detail

@@ -22,6 +22,21 @@
 //    the tie-break sum (exact scores, best viable sums per robot, directional bounds) is
 //    below the best one by more than a rounding margin, every leaf below loses (objectives
 //    whose score is bounded by the trace only: the margin is scaled by the largest trace).
+//
+// The pruning compares against a reference plan: any plan found so far, by this thread or
+// (parallel search) another one, or the warm start. Every skip is a strict loss against a
+// real plan (J below it, or J not above it and the tie-break sum below it by more than the
+// margin), so the plan that wins the total order over all plans is never skipped, whichever
+// reference is used. Each thread keeps its own best plan by that order; the winner among
+// them is chosen by the same order. So warm start and threads change only the work done.
+//
+// Stopping early. Every skipped plan loses against a plan found, so J of a skipped plan is
+// at most the best J found. The plans not yet visited lie in the subtrees the search had not
+// finished: the remaining siblings of each node on the current path. Their J is at most an
+// optimistic bound of each (per target: the directional bound where it applies, and for
+// every objective a bound by the trace of X + sum_r max_a A_r(a), since score <= f(trace)
+// for a positive definite matrix), plus the rounding margin. The larger of the two is the
+// proven bound.
 
 #include <cstddef>
 #include <cstdint>
@@ -39,11 +54,32 @@ struct RobotCandidates {
   const Sym2* information = nullptr;  ///< count * m: position a, target j at a * m + j
 };
 
+/// When and how the joint search may stop early, and how many threads it uses.
+struct JointSearchControl {
+  const Deadline* deadline = nullptr;  ///< null: none
+  /// Nodes and leaves visited at most (0: no budget). Counted only once a first plan is
+  /// known, so a stopped search always has one. Deterministic with one thread.
+  std::uint64_t node_budget = 0;
+  /// Threads (>= 1). The result is the same plan bit for bit whatever the count (see the
+  /// header comment); only `evaluations` and the time differ.
+  int threads = 1;
+  /// Per robot: a position in its candidates to start from (the previous plan shifted by one
+  /// step), or empty. Only a first incumbent: a complete search returns the same plan.
+  std::vector<std::size_t> warm_start;
+};
+
+/// Why the search stopped early.
+enum class SearchStop : std::uint8_t { none, deadline, node_budget };
+
 /// What the joint search found.
 struct JointSearchResult {
-  bool complete = true;     ///< false: the deadline stopped it (the best plan so far is kept)
+  bool complete = true;     ///< false: stopped early (the best plan so far is kept)
+  SearchStop stopped_by = SearchStop::none;
   double objective = 0.0;   ///< J of the best plan
   double tiebreak = 0.0;    ///< its tie-break sum
+  /// A proven upper bound on the optimal J over every plan (== objective when complete):
+  /// the best J, or the optimistic bound of a subtree the search did not finish.
+  double bound = 0.0;
   std::vector<std::size_t> positions;  ///< per robot: the chosen position in its candidates
   std::uint64_t evaluations = 0;       ///< leaf plans whose objective was computed
 };
@@ -53,6 +89,6 @@ struct JointSearchResult {
 /// thread).
 [[nodiscard]] JointSearchResult joint_search(ObjectiveKind objective, const std::vector<Sym2>& prior,
                                              const std::vector<RobotCandidates>& robots,
-                                             const Deadline& deadline);
+                                             const JointSearchControl& control);
 
 }  // namespace vantage::detail
