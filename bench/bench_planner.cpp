@@ -62,9 +62,33 @@ PlanningProblem layout(int robots, int turn_rate_options, Fourth fourth = Fourth
   return p;
 }
 
+/// n robots of default.yaml's type on a circle of radius 20 about the origin, heading
+/// anticlockwise along it, and n targets between them at radius 10 to 16 with unequal priors
+/// (n = 8: the thread benchmark's large case).
+PlanningProblem ring_layout(int robots, int turn_rate_options) {
+  const PlanningProblem base = vantage::testing::scenario_problem("default.yaml");
+  PlanningProblem p = base;
+  p.turn_rate_options = turn_rate_options;
+  p.robots.clear();
+  p.targets.clear();
+  for (int i = 0; i < robots; ++i) {
+    const double a = 2.0 * kPi * i / robots;
+    PlanningRobot r = base.robots[0];
+    r.spec.id = "r" + std::to_string(i + 1);
+    r.pose = Pose{20.0 * std::cos(a), 20.0 * std::sin(a), a + 0.5 * kPi};
+    r.spec.pose = r.pose;
+    p.robots.push_back(r);
+    const double b = a + kPi / robots;
+    const double d = 10.0 + 3.0 * (i % 3);  // uneven, so that one target binds J and bounds prune
+    p.targets.push_back(target("t" + std::to_string(i + 1), d * std::cos(b), d * std::sin(b), 1.0 + 0.4 * i, 0.3,
+                               2.0 + 0.25 * i));
+  }
+  return p;
+}
+
 void run_planner(benchmark::State& state, PlanningMode mode, PlanningMethod method,
-                 const PlanningProblem& problem) {
-  const auto planner = make_planner(mode, method);
+                 const PlanningProblem& problem, const PlanningOptions& options = {}) {
+  const auto planner = make_planner(mode, method, options);
   PlanResult result;
   for (auto _ : state) {
     result = planner->plan(problem, Deadline::none());
@@ -94,6 +118,15 @@ void BM_Eets_n3_K3(benchmark::State& s) { run_planner(s, PlanningMode::centralis
 void BM_Eets_n4_K3(benchmark::State& s) { run_planner(s, PlanningMode::centralised, PlanningMethod::eets, 4, 3); }
 void BM_Eets_n4_K3_stacked(benchmark::State& s) {
   run_planner(s, PlanningMode::centralised, PlanningMethod::eets, 4, 3, Fourth::stacked);
+}
+/// The exact search on `threads` threads (the same plan as one thread): n = 4 of the
+/// reference layout (range(0) = 4) or the n = 8 ring (range(0) = 8), range(1) threads.
+void BM_Eets_threads(benchmark::State& state) {
+  const int robots = static_cast<int>(state.range(0));
+  PlanningOptions options;
+  options.threads = static_cast<int>(state.range(1));
+  run_planner(state, PlanningMode::centralised, PlanningMethod::eets, robots == 4 ? layout(4, 3) : ring_layout(robots, 3),
+              options);
 }
 void BM_EetsSqp_n2_K3(benchmark::State& s) {
   run_planner(s, PlanningMode::centralised, PlanningMethod::eets_sqp, 2, 3);
@@ -138,6 +171,7 @@ BENCHMARK(BM_Eets_n2_K9)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Eets_n3_K3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Eets_n4_K3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Eets_n4_K3_stacked)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Eets_threads)->Args({4, 1})->Args({4, 2})->Args({8, 1})->Args({8, 2})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EetsSqp_n2_K3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Decentralised_Eets_n2_K3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Decentralised_EetsSqp_n2_K3)->Unit(benchmark::kMicrosecond);
