@@ -46,6 +46,12 @@ int main(int argc, char** argv) {
   plan->add_option("--scenario", plan_scenario, "Scenario file (YAML or JSON)")->required();
   add_planner_overrides(plan, plan_overrides);
   plan->add_option("--deadline", plan_deadline, "Stop the search after this many seconds");
+  vantage::PlanningOptions plan_planning;
+  plan->add_option("--threads", plan_planning.threads, vantage::cli::SearchFlagTexts::threads)
+      ->check(CLI::Range(1, vantage::PlanningOptions::kMaxThreads))
+      ->capture_default_str();
+  plan->add_option("--node-budget", plan_planning.node_budget, vantage::cli::SearchFlagTexts::node_budget)
+      ->check(CLI::PositiveNumber);
   vantage::app::add_log_level_option(*plan, log_level);
 
   vantage::cli::PlannerOverrides sim_overrides;
@@ -71,6 +77,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, vantage::kMaxDomainId));
   run->add_option("--dds-profile", run_flags.profile, "Fast DDS XML profile (default: built-in localhost-only)");
   run->add_option("--plan-budget", run_flags.plan_budget, "Seconds allowed per plan (default: unlimited, exact)");
+  run->add_option("--threads", run_flags.threads, vantage::cli::SearchFlagTexts::threads)
+      ->check(CLI::Range(1, vantage::PlanningOptions::kMaxThreads))
+      ->capture_default_str();
+  run->add_option("--node-budget", run_flags.node_budget, vantage::cli::SearchFlagTexts::node_budget)
+      ->check(CLI::PositiveNumber);
   run->add_option("--run-id", run_flags.run_id,
                   "Run id passed to every process (default: a new one, printed); runs never mix")
       ->check([](const std::string& id) { return vantage::run_id_problem(id); });
@@ -146,7 +157,7 @@ int main(int argc, char** argv) {
   using vantage::app::exit_code::failed;
   try {
     if (*plan) {
-      std::cout << vantage::cli::run_plan(plan_scenario, plan_overrides, plan_deadline) << "\n";
+      std::cout << vantage::cli::run_plan(plan_scenario, plan_overrides, plan_deadline, plan_planning) << "\n";
       return vantage::app::exit_code::ok;
     }
     if (*run) return vantage::cli::run_distributed(run_flags);

@@ -18,6 +18,13 @@ int main(int argc, char** argv) {
   std::optional<double> budget;
   runner::add_process_flags(cli, flags, "Seconds to wait for the world of the run to appear");
   cli.add_option("--plan-budget", budget, "Seconds allowed per plan (default: unlimited, exact)");
+  vantage::PlanningOptions planning;
+  cli.add_option("--threads", planning.threads, "Threads of the exact search (the same plan as one thread)")
+      ->check(CLI::Range(1, vantage::PlanningOptions::kMaxThreads))
+      ->capture_default_str();
+  cli.add_option("--node-budget", planning.node_budget,
+                 "Stop the exact search after this many nodes and leaves (best plan so far, with a proven bound)")
+      ->check(CLI::PositiveNumber);
   if (const auto exit = app::parse_command_line(cli, argc, argv)) return *exit;
   app::setup_logging(vantage::kPlannerParticipantName, flags.log_level);
   const vantage::Logger log = app::logger();
@@ -28,6 +35,7 @@ int main(int argc, char** argv) {
     vantage::planner::PlannerOptions options;
     options.method = scenario.planner.method;
     options.plan_budget_seconds = budget;
+    options.planning = planning;
     options.logger = log;
     options.realtime = flags.realtime;
     vantage::planner::PlannerNode node(scenario, options);

@@ -57,18 +57,26 @@ std::string plan_json(const Scenario& scenario, const PlanningProblem& problem, 
   j["evaluations"] = result.evaluations;
   j["seconds"] = result.seconds;
   j["status"] = to_string(result.status);
+  // +infinity (no bound known: decentralised with several robots) has no JSON number: null.
+  if (std::isfinite(result.bound)) {
+    j["bound"] = result.bound;
+    j["gap"] = result.gap();
+  } else {
+    j["bound"] = nullptr;
+    j["gap"] = nullptr;
+  }
   return j.dump();
 }
 
 std::string run_plan(const std::string& scenario_path, const PlannerOverrides& overrides,
-                     std::optional<double> deadline_seconds) {
+                     std::optional<double> deadline_seconds, const PlanningOptions& planning) {
   Scenario scenario = load_scenario(scenario_path);
   apply_overrides(scenario, overrides);
   std::vector<Pose> poses;
   for (const auto& r : scenario.robots) poses.push_back(r.pose);
   const PlanningProblem problem = make_problem(scenario, poses, initial_state(scenario));
   if (std::string why = problem.validate(); !why.empty()) throw std::invalid_argument(why);
-  const auto planner = make_planner(scenario.planner.mode, scenario.planner.method);
+  const auto planner = make_planner(scenario.planner.mode, scenario.planner.method, planning);
   const Deadline deadline =
       deadline_seconds ? Deadline::in(std::chrono::duration_cast<std::chrono::nanoseconds>(
                              std::chrono::duration<double>(*deadline_seconds)))

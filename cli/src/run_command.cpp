@@ -273,6 +273,14 @@ std::vector<Launch> launches(const RunFlags& flags, const Scenario& scenario, in
       planner_args.emplace_back("--plan-budget");
       planner_args.push_back(std::to_string(*flags.plan_budget));
     }
+    if (flags.threads != 1) {
+      planner_args.emplace_back("--threads");
+      planner_args.push_back(std::to_string(flags.threads));
+    }
+    if (flags.node_budget != 0) {
+      planner_args.emplace_back("--node-budget");
+      planner_args.push_back(std::to_string(flags.node_budget));
+    }
     all.push_back({"planner", Role::planner, "vantage_planner", planner_args});
   }
   for (const auto& r : scenario.robots) {

@@ -79,6 +79,7 @@ Json target_json(const RecordTarget& target, const std::string& where, int k) {
 Json plan_json(const RecordPlan& plan, int k) {
   Json out;
   out["objective"] = finite(plan.objective, "plan.objective", k);
+  if (plan.bound) out["bound"] = finite(*plan.bound, "plan.bound", k);
   Json controls = Json::object();
   for (const auto& [robot, values] : plan.controls) {
     if (controls.contains(robot)) {
@@ -228,6 +229,7 @@ RecordPlan parse_plan(const Json& json) {
   require_object(json, where);
   RecordPlan plan;
   plan.objective = number_member(json, where, "objective");
+  if (json.contains("bound")) plan.bound = number_member(json, where, "bound");
   const Json& controls = object_member(json, where, "controls");
   for (auto it = controls.begin(); it != controls.end(); ++it) {
     const std::string path = "plan.controls." + it.key();

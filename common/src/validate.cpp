@@ -227,6 +227,11 @@ std::optional<Rejection> validate(const PlanMsg& msg, const KnownIds& known) {
   if (msg.seconds < 0.0) {
     return reject(RejectReason::out_of_range, "negative solver time " + num(msg.seconds));
   }
+  // +infinity is allowed: no bound known (docs/protocol.md).
+  if (!(msg.bound >= msg.objective)) {
+    return reject(RejectReason::out_of_range,
+                  "bound " + num(msg.bound) + " below the objective " + num(msg.objective) + " (or NaN)");
+  }
   return check_plan_source(msg.source, true);
 }
 

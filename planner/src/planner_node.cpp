@@ -14,7 +14,8 @@ PlannerNode::PlannerNode(const Scenario& scenario, PlannerOptions options)
       known_(scenario),
       rejected_(options_.logger),
       fusion_(scenario, options_.realtime),
-      planner_(make_planner(PlanningMode::centralised, options_.method)) {}
+      planner_(make_planner(PlanningMode::centralised, options_.method, options_.planning)),
+      last_plans_(scenario.robots.size()) {}
 
 void PlannerNode::handle(const Event& event, Outbox& out) {
   if (!admit(event, known_, rejected_)) return;
@@ -128,7 +129,16 @@ void PlannerNode::plan(const FusedStep& step, Outbox& out) {
   }
   std::sort(indices.begin(), indices.end());
   if (indices.empty()) return;
-  const PlanningProblem problem = make_problem(scenario_, indices, poses, fusion_.state());
+  PlanningProblem problem = make_problem(scenario_, indices, poses, fusion_.state());
+  // Warm start: the plans of the step before, shifted by one, when this planner made them for
+  // every robot planned now. Changes no plan of a complete search, only how soon a stopped
+  // one has a good plan (never worse than holding course).
+  const bool warm = step.k > 0 && std::all_of(indices.begin(), indices.end(), [&](std::size_t i) {
+    return last_plans_[i].k == step.k - 1;
+  });
+  if (warm)
+    for (const std::size_t i : indices)
+      problem.warm_start.push_back(shifted_by_one_step(last_plans_[i].sequence, problem.lookahead));
   std::optional<double> budget = options_.plan_budget_seconds;
   if (options_.realtime) {
     const double left = options_.plan_deadline * scenario_.step_duration -
@@ -146,8 +156,9 @@ void PlannerNode::plan(const FusedStep& step, Outbox& out) {
   }
   for (std::size_t r = 0; r < indices.size(); ++r) {
     const RobotPlan& p = result.robots[r];
+    last_plans_[indices[r]] = {step.k, {p.omegas, p.step_multiplier}};
     out.send(PlanMsg{scenario_.robots[indices[r]].id, step.k, p.omegas, p.step_multiplier, result.objective,
-                     result.tiebreak, result.seconds, PlanSource::planner});
+                     result.tiebreak, result.seconds, PlanSource::planner, result.bound});
   }
 }
 

@@ -221,7 +221,7 @@ void AgentNode::plan_own(Outbox& out) {
   }
   const RobotPlan& own = result.robots.at(0);
   const PlanMsg plan{body_.spec().id, k_,           own.omegas, own.step_multiplier, result.objective,
-                     result.tiebreak, result.seconds, PlanSource::agent};
+                     result.tiebreak, result.seconds, PlanSource::agent, result.bound};
   out.send(plan);
   apply_plan(plan, out);
 }

@@ -434,6 +434,9 @@ RecordPlan WorldNode::recorded_plan(int k, const std::vector<std::size_t>& plann
   if (as_the_mode_plans) plan.by.clear();  // docs/record.md: "by" only when someone else planned
   if (joint) {
     plan.objective = applied.front().plan->objective;
+    // docs/record.md: the bound only when the planner's search stopped short of the optimum.
+    if (const double bound = applied.front().plan->bound; bound > plan.objective && std::isfinite(bound))
+      plan.bound = bound;
   } else if (last_targets_) {
     // docs/record.md: J of the robots' plans taken together, on the recorded fused state.
     FusedState state;

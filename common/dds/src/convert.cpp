@@ -93,6 +93,7 @@ vantage_msgs::Plan to_idl(const PlanMsg& msg) {
   out.tiebreak(msg.tiebreak);
   out.seconds(msg.seconds);
   out.source(source_to_idl(msg.source));
+  out.bound(msg.bound);
   return out;
 }
 
@@ -106,6 +107,7 @@ PlanMsg from_idl(const vantage_msgs::Plan& sample) {
   out.tiebreak = sample.tiebreak();
   out.seconds = sample.seconds();
   out.source = source_from_idl(sample.source());
+  out.bound = sample.bound();
   return out;
 }
 

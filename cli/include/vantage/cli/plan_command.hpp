@@ -26,9 +26,19 @@ void apply_overrides(Scenario& scenario, const PlannerOverrides& overrides);
 [[nodiscard]] std::string plan_json(const Scenario& scenario, const PlanningProblem& problem,
                                     const PlanResult& result);
 
-/// Runs the command: loads, overrides, plans, returns the JSON line.
+/// Runs the command: loads, overrides, plans (with `planning`: threads, node budget),
+/// returns the JSON line.
 [[nodiscard]] std::string run_plan(const std::string& scenario_path,
                                    const PlannerOverrides& overrides,
-                                   std::optional<double> deadline_seconds);
+                                   std::optional<double> deadline_seconds,
+                                   const PlanningOptions& planning = {});
+
+/// The command-line flags of the exact search's options, `--threads` and `--node-budget`
+/// (vantage plan, vantage run, vantage_planner: one wording everywhere).
+struct SearchFlagTexts {
+  static constexpr const char* threads = "Threads of the centralised exact search (the same plan as one thread)";
+  static constexpr const char* node_budget =
+      "Stop the exact search after this many nodes and leaves (best plan so far, with a proven bound)";
+};
 
 }  // namespace vantage::cli

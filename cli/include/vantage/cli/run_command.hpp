@@ -25,6 +25,8 @@ struct RunFlags {
   std::string run_id;         ///< default: a new one (new_run_id), printed
   std::string profile;        ///< Fast DDS profile file; empty = built-in localhost-only
   std::optional<double> plan_budget;
+  int threads = 1;                ///< of the planner's exact search (passed as --threads)
+  std::uint64_t node_budget = 0;  ///< of the planner's exact search; 0 = none (--node-budget)
   bool quiet = false;  ///< no per-step progress lines
   bool realtime = false;  ///< pace by the wall clock (passed to every process)
   std::uint64_t allow_unfused = 0;  ///< bearings never fused that do not fail the run (world)

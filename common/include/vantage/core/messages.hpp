@@ -4,6 +4,7 @@
 // same logic runs over DDS and in-process.
 
 #include <Eigen/Core>
+#include <limits>
 #include <optional>
 #include <string>
 #include <variant>
@@ -44,6 +45,10 @@ struct PlanMsg {
   /// Who wrote it: the planner or the robot's agent (never `held`: a held plan is not sent,
   /// the robot reports it in its done).
   PlanSource source = PlanSource::planner;
+  /// Proven upper bound on the optimal J of the sender's discrete problem
+  /// (PlanResult::bound, docs/model.md §6): == objective when the search was complete,
+  /// +infinity when none is known.
+  double bound = std::numeric_limits<double>::infinity();
 };
 
 /// One robot's observations sample (of step `k`) that went into a fusion.

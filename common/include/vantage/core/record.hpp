@@ -37,6 +37,10 @@ struct RecordTarget {
 
 struct RecordPlan {
   double objective = 0.0;
+  /// The central planner's proven upper bound on the optimal J (JSON key "bound"), only
+  /// when its search was stopped before proving `objective` optimal (bound > objective).
+  /// Absent: the plan is the discrete optimum, or (agents, held) no joint bound is known.
+  std::optional<double> bound;
   std::vector<std::pair<std::string, std::vector<double>>> controls;  ///< robot order
   double seconds = 0.0;
   /// Who made each robot's controls (JSON key "by", robot id -> "planner" | "agent" |

@@ -28,6 +28,8 @@ struct PlannerOptions {
   /// Budget of one plan; nullopt = unlimited (exact) in lockstep, and in real time the rest
   /// of the step (see below). A budget trades exactness for latency.
   std::optional<double> plan_budget_seconds;
+  /// Threads and node budget of the exact search (`--threads`, `--node-budget`).
+  PlanningOptions planning;
   Logger logger;  ///< rejections, plan failures, failover
   /// Real time (`--realtime`): step k is fused when every live robot's observations(k)
   /// are in or `fusion_window` (a fraction of step_duration) after clock(k), whichever is
@@ -74,6 +76,13 @@ class PlannerNode final : public Node {
   std::uint64_t plan_failures_ = 0;
   StepFusion fusion_;
   std::unique_ptr<Planner> planner_;
+  /// Per robot (scenario order): the plan this planner made for it and its step, the warm
+  /// start of the next step's search (docs/model.md §6).
+  struct LastPlan {
+    int k = -1;
+    RobotSequence sequence;
+  };
+  std::vector<LastPlan> last_plans_;
   int k_ = -1;                  // step announced by the clock
   bool planner_plans_ = false;  // the clock of step k_ names the planner
   PlannerStanding standing_ = PlannerStanding::starting;
