@@ -87,6 +87,36 @@ TEST(PlanCommand, ScenariosAtTheInformationBoundsPlanFiniteOrFail) {
   }
 }
 
+TEST(PlanCommand, BoundAndGapSayHowFarFromTheOptimum) {
+  const auto exact = nlohmann::json::parse(run_plan(kDefault, {}, std::nullopt));
+  EXPECT_EQ(exact["status"], "optimal");
+  EXPECT_EQ(exact["bound"], exact["objective"]) << exact.dump();
+  EXPECT_EQ(exact["gap"], 0.0) << exact.dump();
+  vantage::PlanningOptions budget;
+  budget.node_budget = 20;
+  for (const int threads : {1, 2}) {
+    budget.threads = threads;
+    const auto stopped = nlohmann::json::parse(run_plan(kDefault, {}, std::nullopt, budget));
+    EXPECT_EQ(stopped["status"], "stopped") << stopped.dump();
+    EXPECT_GE(stopped["bound"].get<double>(), exact["objective"].get<double>()) << stopped.dump();
+    EXPECT_EQ(stopped["gap"].get<double>(), stopped["bound"].get<double>() - stopped["objective"].get<double>());
+  }
+  vantage::PlanningOptions threads;
+  threads.threads = 2;
+  auto parallel = nlohmann::json::parse(run_plan(kDefault, {}, std::nullopt, threads));
+  auto one = exact;
+  for (auto* j : {&parallel, &one}) {
+    j->erase("seconds");
+    j->erase("evaluations");
+  }
+  EXPECT_EQ(parallel.dump(), one.dump()) << "threads must not change the plan";
+  PlannerOverrides decentralised;
+  decentralised.mode = "decentralised";
+  const auto alone = nlohmann::json::parse(run_plan(kDefault, decentralised, std::nullopt));
+  EXPECT_TRUE(alone["bound"].is_null()) << "no joint search, no joint bound: " << alone.dump();
+  EXPECT_TRUE(alone["gap"].is_null()) << alone.dump();
+}
+
 /// The message of the std::invalid_argument `vantage plan` refuses `overrides` with, or "".
 std::string refusal(const PlannerOverrides& overrides) {
   try {

@@ -145,6 +145,7 @@ void expect_same(const PlanMsg& a, const PlanMsg& b) {
   EXPECT_BITS(a.tiebreak, b.tiebreak);
   EXPECT_BITS(a.seconds, b.seconds);
   EXPECT_EQ(a.source, b.source);
+  EXPECT_BITS(a.bound, b.bound);
 }
 
 void expect_same(const TargetsMsg& a, const TargetsMsg& b) {

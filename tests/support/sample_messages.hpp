@@ -37,7 +37,8 @@ inline ObservationsMsg sample_observations() {
 }
 
 inline PlanMsg sample_plan() {
-  return PlanMsg{"r2", 4, {-0.6, 0.0, 0.6000000000000001}, 2, 1.2345678901234567e-5, -0.0, 0.015625, PlanSource::agent};
+  return PlanMsg{"r2", 4, {-0.6, 0.0, 0.6000000000000001}, 2, 1.2345678901234567e-5, -0.0, 0.015625, PlanSource::agent,
+                 1.2345678901234569e-5};
 }
 
 inline TargetsMsg sample_targets() {

@@ -251,6 +251,22 @@ TEST(Record, ByIsWrittenOnlyWhenGivenAndReadBack) {
   expect_error_naming(replaced(with_by, R"({"r1":"agent"})", R"(["agent"])"), "plan.by: expected an object");
 }
 
+TEST(Record, BoundIsWrittenOnlyWhenGivenAndReadBack) {
+  RecordLine line = awkward_line();
+  EXPECT_EQ(to_json_line(line).find("\"bound\""), std::string::npos) << "no key for a proven optimum";
+  EXPECT_FALSE(parse_record_line(to_json_line(line)).plan->bound);
+  line.plan->bound = line.plan->objective + 0.1000000000000001;
+  const std::string text = to_json_line(line);
+  const auto json = nlohmann::ordered_json::parse(text);
+  std::vector<std::string> keys;
+  for (auto it = json["plan"].begin(); it != json["plan"].end(); ++it) keys.push_back(it.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{"objective", "bound", "controls", "seconds"}));
+  const auto back = parse_record_line(text).plan->bound;
+  ASSERT_TRUE(back);
+  EXPECT_EQ(std::bit_cast<std::uint64_t>(*back), std::bit_cast<std::uint64_t>(*line.plan->bound));
+  expect_error_naming(replaced(kGood, R"("plan":{"objective":)", R"("plan":{"bound":"x","objective":)"), "plan.bound");
+}
+
 TEST(Record, PlanningRunsNameWhoPlannedWhichSteps) {
   vantage::PlanningRuns runs(vantage::PlanningMode::centralised);
   auto line = [](int k, std::vector<std::pair<std::string, vantage::PlanSource>> by) {

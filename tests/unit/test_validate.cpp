@@ -161,6 +161,15 @@ TEST(Validate, RejectsValuesOutOfRange) {
   plan = sample_plan();
   plan.seconds = -1.0;
   EXPECT_EQ(reason_of(validate(plan)), RejectReason::out_of_range);
+  plan = sample_plan();
+  plan.bound = plan.objective * 0.5;  // a bound below the plan's own J proves nothing
+  EXPECT_EQ(reason_of(validate(plan)), RejectReason::out_of_range);
+  plan.bound = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(reason_of(validate(plan)), RejectReason::out_of_range);
+  plan.bound = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(validate(plan)) << "+infinity: no bound known";
+  plan.bound = plan.objective;
+  EXPECT_FALSE(validate(plan)) << "a complete search: bound == objective";
 
   auto targets = sample_targets();
   targets.targets[0].information << 1.0, 2.0, 2.0, 1.0;  // indefinite
