@@ -114,6 +114,32 @@ TEST(PlannerNode, BadSamplesAreRejectedAndNeverFused) {
   EXPECT_EQ(out.all<TargetsMsg>()[0].fused, (std::vector<FusedSample>{{"r1", 1}, {"r2", 1}}));
 }
 
+TEST(PlannerNode, AStoppedSearchStartsFromThePreviousPlanShifted) {
+  // A node budget of one: the search stops at its first look, so step 1's plan is the warm
+  // start itself, step 0's plan shifted by one step (holding course), with a proven bound.
+  const Scenario s = default_scenario();
+  Capture out;
+  CapturedLog log;
+  planner::PlannerOptions options = logging_to(log);
+  options.planning.node_budget = 1;
+  planner::PlannerNode node(s, options);
+  run_step_zero(node, s, out);
+  const auto first = out.all<PlanMsg>();
+  ASSERT_EQ(first.size(), 2u);
+  out.clear();
+  node.handle(ClockMsg{1, false, {"r1", "r2"}}, out);
+  node.handle(observation(s, "r1", 1, {1, 0, 0}), out);
+  node.handle(observation(s, "r2", 1, {1, 15, 0}), out);
+  const auto second = out.all<PlanMsg>();
+  ASSERT_EQ(second.size(), 2u);
+  for (std::size_t r = 0; r < 2; ++r) {
+    EXPECT_EQ(second[r].omegas, shifted_by_one_step({first[r].omegas, first[r].step_multiplier}, s.planner.lookahead).omegas)
+        << "robot " << r;
+    EXPECT_GE(second[r].bound, second[r].objective);
+  }
+  EXPECT_EQ(node.plan_failures(), 0u);
+}
+
 TEST(PlannerNode, AFailedPlanIsAPlanFailureNotARejectedSample) {
   Scenario s = default_scenario();
   s.planner.lookahead = 0;  // past the scenario checks: every planning problem is invalid
