@@ -97,16 +97,52 @@ class JointSearch {
     return complete_;
   }
 
-  /// One part of a parallel search: claims children of the first robot (in visiting order)
-  /// until none is left or the search stops.
+  /// The levels a parallel search splits into tasks: a task is one choice of the first
+  /// robot, and (three robots or more) of the second: the first robot's first candidates
+  /// hold most of the work, which one level alone would leave to one thread.
+  [[nodiscard]] std::size_t split_levels() const { return n_ >= 3 ? 2 : 1; }
+  [[nodiscard]] std::size_t task_count() const {
+    return split_levels() == 1 ? robots_[0].count : robots_[0].count * robots_[1].count;
+  }
+
+  /// One part of a parallel search: claims tasks (in the visiting order) until none is left
+  /// or the search stops.
   void run_part() {
-    const std::size_t count = robots_[0].count;
+    const std::size_t tasks = task_count();
     while (!shared_->stop.load(std::memory_order_relaxed)) {
-      const std::size_t i = shared_->next_child.fetch_add(1);
-      if (i >= count) break;
+      const std::size_t t = shared_->next_child.fetch_add(1);
+      if (t >= tasks) break;
       sync_reference();
-      if (!visit_child(0, i)) break;
+      if (!(split_levels() == 1 ? visit_child(0, t) : visit_task(t))) break;
     }
+  }
+
+  /// Task t = (i0, i1) of a two-level split: child i1 of the second robot below child i0 of
+  /// the first, as visit_child would visit it. False once the search has stopped.
+  bool visit_task(std::size_t t) {
+    const std::size_t count1 = robots_[1].count;
+    const std::size_t i0 = t / count1;
+    const std::uint32_t a = order_[order_begin_[0] + i0];
+    Sym2* y = partial_sums_.data() + m_;
+    const Sym2* info = robots_[0].information + a * m_;
+    for (std::size_t j = 0; j < m_; ++j) y[j] = prior()[j] + info[j];
+    if (found_) {
+      if (++work_ >= next_check_ && should_stop()) {
+        record_stop(0, i0, order_.data() + order_begin_[0]);
+        return false;
+      }
+      if (prunable(1, y)) {
+        // Every plan below i0 loses: the other threads may skip its remaining tasks too.
+        std::size_t next = shared_->next_child.load();
+        const std::size_t after = (i0 + 1) * count1;
+        while (next < after && !shared_->next_child.compare_exchange_weak(next, after)) {
+        }
+        return true;
+      }
+    }
+    current_[0] = a;
+    current_index_[0] = i0;
+    return visit_child(1, t % count1);
   }
 
   [[nodiscard]] bool complete() const { return complete_; }
@@ -119,18 +155,19 @@ class JointSearch {
   [[nodiscard]] std::uint64_t evaluations() const { return evaluations_; }
 
   /// Upper bound of J over the plans in the subtrees this search had not finished when it
-  /// stopped (see detail/joint_search.hpp). `all_first_robot_children`: the later children
-  /// of the first robot are this search's too (one thread); else (a part of a parallel
-  /// search) only the child it was in.
-  [[nodiscard]] double open_bound(bool all_first_robot_children) {
+  /// stopped (see detail/joint_search.hpp). `parallel`: this is a part of a parallel search,
+  /// whose later siblings at the split levels are tasks of their own (unclaimed_bound); only
+  /// the task it stopped in is this part's there (at a split level it stopped at, the whole
+  /// child: a bound of more plans is still a bound).
+  [[nodiscard]] double open_bound(bool parallel) {
     prepare_open_bounds();
     double ub = -std::numeric_limits<double>::infinity();
     for (std::size_t level = 0; level <= stop_level_; ++level) {
       const std::uint32_t* order = level == stop_level_ ? stop_order_ : order_.data() + order_begin_[level];
       const std::size_t from = level == stop_level_ ? stop_index_ : current_index_[level] + 1;
       std::size_t to = robots_[level].count;
-      if (level == 0 && !all_first_robot_children) {
-        if (stop_level_ != 0) continue;  // its claimed child is open below, at the levels after
+      if (parallel && level < split_levels()) {
+        if (level != stop_level_) continue;  // its task is open below, at the levels after
         to = from + 1;
       }
       ub = std::max(ub, children_bound(partial_sums_.data() + level * m_, level, order, from, to));
@@ -138,11 +175,23 @@ class JointSearch {
     return ub;
   }
 
-  /// Upper bound of J below the children from.. (visiting order) of the first robot: the
-  /// children no part of a parallel search claimed.
-  [[nodiscard]] double unclaimed_bound(std::size_t from) {
+  /// Upper bound of J below the tasks from `first` on (visiting order) that no part of a
+  /// parallel search claimed.
+  [[nodiscard]] double unclaimed_bound(std::size_t first) {
     prepare_open_bounds();
-    return children_bound(prior().data(), 0, order_.data() + order_begin_[0], from, robots_[0].count);
+    const std::uint32_t* order0 = order_.data() + order_begin_[0];
+    const std::size_t count0 = robots_[0].count;
+    if (split_levels() == 1) return children_bound(prior().data(), 0, order0, std::min(first, count0), count0);
+    const std::size_t count1 = robots_[1].count;
+    const std::size_t i0 = first / count1;
+    if (i0 >= count0) return -std::numeric_limits<double>::infinity();
+    // The rest of i0's second-robot children, then the first robot's later children.
+    unclaimed_sums_.resize(m_);
+    const Sym2* info = robots_[0].information + order0[i0] * m_;
+    for (std::size_t j = 0; j < m_; ++j) unclaimed_sums_[j] = prior()[j] + info[j];
+    const double rest_of_i0 =
+        children_bound(unclaimed_sums_.data(), 1, order_.data() + order_begin_[1], first % count1, count1);
+    return std::max(rest_of_i0, children_bound(prior().data(), 0, order0, i0 + 1, count0));
   }
 
   void trim_storage() {
@@ -873,6 +922,7 @@ class JointSearch {
   bool open_bounds_ready_ = false, rayleigh_ = false;
   std::vector<double> open_trace_, open_quad_;  // see prepare_open_bounds
   std::vector<Sym2> open_sums_;                 // scratch of the bound and the warm start
+  std::vector<Sym2> unclaimed_sums_;            // scratch of unclaimed_bound
 };
 
 /// a before b in the total order of plans: larger J, then larger tie-break sum, then the
@@ -898,17 +948,18 @@ JointSearchResult result_of(const JointSearch& search) {
 JointSearchResult joint_search(ObjectiveKind objective, const std::vector<Sym2>& prior,
                                const std::vector<RobotCandidates>& robots, const JointSearchControl& control) {
   thread_local JointSearch search;
-  // Parallel over the first robot's candidates: worth it only with several of them (and one
-  // robot alone is a single loop).
-  const std::size_t first_count = robots.empty() ? 0 : robots[0].count;
-  const std::size_t threads =
-      robots.size() < 2 ? 1 : std::min(static_cast<std::size_t>(std::max(control.threads, 1)), first_count);
+  // Parallel over tasks (JointSearch::split_levels), as many threads as tasks at most; one
+  // robot alone is a single loop, searched on one thread.
+  const std::size_t tasks = robots.size() < 2   ? 1
+                            : robots.size() < 3 ? robots[0].count
+                                                : robots[0].count * robots[1].count;
+  const std::size_t threads = std::min(static_cast<std::size_t>(std::max(control.threads, 1)), tasks);
   if (threads <= 1) {
     search.start(objective, prior, robots, control, nullptr);
     search.run();
     JointSearchResult result = result_of(search);
     result.evaluations = search.evaluations();
-    result.bound = result.complete ? result.objective : std::max(result.objective, search.open_bound(true));
+    result.bound = result.complete ? result.objective : std::max(result.objective, search.open_bound(false));
     search.trim_storage();
     return result;
   }
@@ -950,8 +1001,8 @@ JointSearchResult joint_search(ObjectiveKind objective, const std::vector<Sym2>&
   result.bound = result.objective;
   if (!result.complete) {
     for (JointSearch* p : parts)
-      if (!p->complete()) result.bound = std::max(result.bound, p->open_bound(false));
-    result.bound = std::max(result.bound, search.unclaimed_bound(std::min(shared.next_child.load(), first_count)));
+      if (!p->complete()) result.bound = std::max(result.bound, p->open_bound(true));
+    result.bound = std::max(result.bound, search.unclaimed_bound(shared.next_child.load()));
   }
   for (JointSearch* p : parts) p->trim_storage();
   return result;

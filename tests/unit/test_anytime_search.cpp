@@ -61,6 +61,15 @@ void expect_same_plan(const PlanResult& a, const PlanResult& b, const std::strin
   }
 }
 
+/// Random problems small enough for the naive reference search: up to 3 robots and targets.
+vantage::testing::RandomProblemOptions up_to_three_robots() {
+  vantage::testing::RandomProblemOptions o;
+  o.max_robots = 3;
+  o.max_targets = 3;
+  o.max_plans = 5000;
+  return o;
+}
+
 /// A uniformly random option sequence per robot, as turn rates.
 std::vector<RobotSequence> random_plan(const PlanningProblem& p, std::mt19937_64& rng) {
   std::vector<RobotSequence> plan;
@@ -100,10 +109,7 @@ PlanningProblem symmetric_problem(int variant) {
 
 TEST(AnytimeSearch, StoppedSearchBoundsTheExactOptimum) {
   std::mt19937_64 rng(1001);
-  vantage::testing::RandomProblemOptions o;
-  o.max_robots = 3;
-  o.max_targets = 3;
-  o.max_plans = 5000;
+  const vantage::testing::RandomProblemOptions o = up_to_three_robots();
   int stopped = 0, loose = 0;
   for (int trial = 0; trial < 150; ++trial) {
     PlanningProblem p = random_problem(rng, o);
@@ -135,10 +141,7 @@ TEST(AnytimeSearch, StoppedSearchBoundsTheExactOptimum) {
 
 TEST(AnytimeSearch, NodeBudgetStopIsDeterministic) {
   std::mt19937_64 rng(1002);
-  vantage::testing::RandomProblemOptions o;
-  o.max_robots = 3;
-  o.max_targets = 3;
-  o.max_plans = 5000;
+  const vantage::testing::RandomProblemOptions o = up_to_three_robots();
   for (int trial = 0; trial < 40; ++trial) {
     const PlanningProblem p = random_problem(rng, o);
     const PlanResult a = plan_with_budget(p, 25);
@@ -150,10 +153,7 @@ TEST(AnytimeSearch, NodeBudgetStopIsDeterministic) {
 
 TEST(AnytimeSearch, StoppedSearchIsNeverWorseThanTheWarmStart) {
   std::mt19937_64 rng(1003);
-  vantage::testing::RandomProblemOptions o;
-  o.max_robots = 3;
-  o.max_targets = 3;
-  o.max_plans = 5000;
+  const vantage::testing::RandomProblemOptions o = up_to_three_robots();
   int used = 0;
   for (int trial = 0; trial < 150; ++trial) {
     PlanningProblem p = random_problem(rng, o);
@@ -174,10 +174,7 @@ TEST(AnytimeSearch, StoppedSearchIsNeverWorseThanTheWarmStart) {
 
 TEST(AnytimeSearch, WarmStartChangesNoCompleteResult) {
   std::mt19937_64 rng(1004);
-  vantage::testing::RandomProblemOptions o;
-  o.max_robots = 3;
-  o.max_targets = 3;
-  o.max_plans = 5000;
+  const vantage::testing::RandomProblemOptions o = up_to_three_robots();
   for (int trial = 0; trial < 200; ++trial) {
     PlanningProblem p = trial < 24 ? symmetric_problem(trial) : random_problem(rng, o);
     if (trial >= 24) p.objective = objective_of(trial);
@@ -219,10 +216,7 @@ TEST(ParallelSearch, ThreadsReturnTheSamePlanBitForBit) {
 
 TEST(ParallelSearch, StoppedParallelSearchBoundsTheExactOptimum) {
   std::mt19937_64 rng(1006);
-  vantage::testing::RandomProblemOptions o;
-  o.max_robots = 3;
-  o.max_targets = 3;
-  o.max_plans = 5000;
+  const vantage::testing::RandomProblemOptions o = up_to_three_robots();
   for (int trial = 0; trial < 80; ++trial) {
     PlanningProblem p = random_problem(rng, o);
     p.objective = objective_of(trial);
