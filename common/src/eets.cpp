@@ -123,6 +123,7 @@ PlanResult solve_eets(const PlanningProblem& problem, const Deadline& deadline, 
   control.deadline = &deadline;
   control.node_budget = options.node_budget;
   control.threads = options.threads;
+  control.work_before_threads = options.work_before_threads;
   control.warm_start = warm_start_positions(problem, allowed);
   const JointSearchResult search = joint_search(problem.objective, prior, workspace.candidates, control);
   const bool complete = search.complete;

@@ -943,6 +943,24 @@ JointSearchResult result_of(const JointSearch& search) {
   return result;
 }
 
+/// The whole search on this thread; with `with_bound`, the proven bound of a stopped one.
+JointSearchResult search_alone(JointSearch& search, ObjectiveKind objective, const std::vector<Sym2>& prior,
+                               const std::vector<RobotCandidates>& robots, const JointSearchControl& control,
+                               bool with_bound) {
+  search.start(objective, prior, robots, control, nullptr);
+  search.run();
+  JointSearchResult result = result_of(search);
+  result.evaluations = search.evaluations();
+  result.bound = result.complete || !with_bound ? result.objective
+                                                : std::max(result.objective, search.open_bound(false));
+  search.trim_storage();
+  return result;
+}
+
+JointSearchResult search_in_parallel(JointSearch& search, std::size_t threads, ObjectiveKind objective,
+                                     const std::vector<Sym2>& prior, const std::vector<RobotCandidates>& robots,
+                                     const JointSearchControl& control);
+
 }  // namespace
 
 JointSearchResult joint_search(ObjectiveKind objective, const std::vector<Sym2>& prior,
@@ -954,15 +972,30 @@ JointSearchResult joint_search(ObjectiveKind objective, const std::vector<Sym2>&
                             : robots.size() < 3 ? robots[0].count
                                                 : robots[0].count * robots[1].count;
   const std::size_t threads = std::min(static_cast<std::size_t>(std::max(control.threads, 1)), tasks);
-  if (threads <= 1) {
-    search.start(objective, prior, robots, control, nullptr);
-    search.run();
-    JointSearchResult result = result_of(search);
-    result.evaluations = search.evaluations();
-    result.bound = result.complete ? result.objective : std::max(result.objective, search.open_bound(false));
-    search.trim_storage();
-    return result;
-  }
+  if (threads <= 1) return search_alone(search, objective, prior, robots, control, true);
+  if (control.work_before_threads == 0) return search_in_parallel(search, threads, objective, prior, robots, control);
+  // First alone, up to work_before_threads: small searches end there, before starting threads
+  // would cost more than they save. One that needs more goes on in parallel from the best
+  // plan so far (a warm start: the same result, docs/model.md §6).
+  const std::uint64_t solo = control.work_before_threads;
+  JointSearchControl first = control;
+  const bool budget_within = control.node_budget != 0 && control.node_budget <= solo;
+  first.node_budget = budget_within ? control.node_budget : solo;
+  const JointSearchResult alone = search_alone(search, objective, prior, robots, first, budget_within);
+  if (alone.complete || budget_within || alone.stopped_by == SearchStop::deadline) return alone;
+  JointSearchControl rest = control;
+  rest.warm_start = alone.positions;
+  if (rest.node_budget != 0) rest.node_budget -= solo;  // what the first part used
+  JointSearchResult result = search_in_parallel(search, threads, objective, prior, robots, rest);
+  result.evaluations += alone.evaluations;
+  return result;
+}
+
+namespace {
+
+JointSearchResult search_in_parallel(JointSearch& search, std::size_t threads, ObjectiveKind objective,
+                                     const std::vector<Sym2>& prior, const std::vector<RobotCandidates>& robots,
+                                     const JointSearchControl& control) {
   // The helper threads' searches keep their storage between calls, like `search`.
   thread_local std::vector<std::unique_ptr<JointSearch>> helpers;
   while (helpers.size() < threads - 1) helpers.push_back(std::make_unique<JointSearch>());
@@ -1007,5 +1040,7 @@ JointSearchResult joint_search(ObjectiveKind objective, const std::vector<Sym2>&
   for (JointSearch* p : parts) p->trim_storage();
   return result;
 }
+
+}  // namespace
 
 }  // namespace vantage::detail

@@ -209,6 +209,7 @@ TEST(ParallelSearch, ThreadsReturnTheSamePlanBitForBit) {
     for (const int threads : {2, 4}) {
       PlanningOptions options;
       options.threads = threads;
+      options.work_before_threads = trial % 2 == 0 ? 0 : 64;  // parallel from the start, or soon
       expect_same_plan(plan_with(p, options), one, "trial " + std::to_string(trial) + " threads " + std::to_string(threads));
     }
   }
@@ -224,6 +225,7 @@ TEST(ParallelSearch, StoppedParallelSearchBoundsTheExactOptimum) {
     for (const std::uint64_t budget : {1u, 20u, 500u}) {
       PlanningOptions options;
       options.threads = 2;
+      options.work_before_threads = trial % 2 == 0 ? 0 : 8;
       options.node_budget = budget;
       const PlanResult r = plan_with(p, options);
       ASSERT_TRUE(r.ok()) << r.message;
@@ -255,6 +257,7 @@ TEST(AnytimeSearch, ExpiredDeadlineStopsAtTheFirstCheck) {
   for (const int threads : {1, 2}) {
     PlanningOptions options;
     options.threads = threads;
+    options.work_before_threads = 0;
     const PlanResult r = plan_with(p, options, Deadline::in(std::chrono::nanoseconds(0)));
     ASSERT_EQ(r.status, PlanStatus::stopped) << r.message;
     EXPECT_NE(r.message.find("deadline"), std::string::npos) << r.message;

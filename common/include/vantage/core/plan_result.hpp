@@ -42,6 +42,10 @@ struct PlanningOptions {
   /// stops returns its best plan so far (status stopped) with a proven bound; with one
   /// thread the stop is deterministic (the same plan on every machine).
   std::uint64_t node_budget = 0;
+  /// With threads > 1: nodes and leaves searched on one thread before the others start.
+  /// Small searches end within it, where starting threads would cost more than they save;
+  /// the result is the same either way (tests set 0 to run every search in parallel).
+  std::uint64_t work_before_threads = std::uint64_t{1} << 14;
   /// Empty when usable, else the broken constraint (e.g. "threads must be 1..256, got 0").
   [[nodiscard]] std::string validate() const;
 };

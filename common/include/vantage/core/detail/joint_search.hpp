@@ -63,6 +63,8 @@ struct JointSearchControl {
   /// Threads (>= 1). The result is the same plan bit for bit whatever the count (see the
   /// header comment); only `evaluations` and the time differ.
   int threads = 1;
+  /// With threads > 1: nodes and leaves searched on one thread first (PlanningOptions).
+  std::uint64_t work_before_threads = 0;
   /// Per robot: a position in its candidates to start from (the previous plan shifted by one
   /// step), or empty. Only a first incumbent: a complete search returns the same plan.
   std::vector<std::size_t> warm_start;
