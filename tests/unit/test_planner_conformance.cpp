@@ -39,7 +39,7 @@ std::ostream& operator<<(std::ostream& os, const PlannerKind& k) { return os << 
 /// Statuses a planner of this kind may return for a valid problem.
 bool status_allowed(const PlannerKind& k, PlanStatus s, bool deadline_may_bind) {
   if (s == PlanStatus::invalid_problem) return false;
-  if (s == PlanStatus::deadline_reached) return deadline_may_bind;
+  if (s == PlanStatus::stopped) return deadline_may_bind;
   if (k.method == PlanningMethod::eets) return s == PlanStatus::optimal;
   return s == PlanStatus::refined || s == PlanStatus::seed_kept;
 }
@@ -182,7 +182,7 @@ TEST_P(PlannerConformance, ExpiredDeadlineStillGivesACompletePlan) {
   const PlanResult r = planner_->plan(big, expired);
   check_plan(big, r, "large problem", true);
   if (GetParam().mode == PlanningMode::centralised) {
-    EXPECT_EQ(r.status, PlanStatus::deadline_reached) << "the deadline must really have cut the search";
+    EXPECT_EQ(r.status, PlanStatus::stopped) << "the deadline must really have cut the search";
   }
 }
 
