@@ -943,15 +943,17 @@ JointSearchResult result_of(const JointSearch& search) {
   return result;
 }
 
-/// The whole search on this thread; with `with_bound`, the proven bound of a stopped one.
+/// The whole search on this thread, with the proven bound of a stopped one. `hands_over`: a
+/// stop by the node budget hands the search over to several threads (no bound needed).
 JointSearchResult search_alone(JointSearch& search, ObjectiveKind objective, const std::vector<Sym2>& prior,
                                const std::vector<RobotCandidates>& robots, const JointSearchControl& control,
-                               bool with_bound) {
+                               bool hands_over) {
   search.start(objective, prior, robots, control, nullptr);
   search.run();
   JointSearchResult result = result_of(search);
   result.evaluations = search.evaluations();
-  result.bound = result.complete || !with_bound ? result.objective
+  const bool handed_over = hands_over && result.stopped_by == SearchStop::node_budget;
+  result.bound = result.complete || handed_over ? result.objective
                                                 : std::max(result.objective, search.open_bound(false));
   search.trim_storage();
   return result;
@@ -972,7 +974,7 @@ JointSearchResult joint_search(ObjectiveKind objective, const std::vector<Sym2>&
                             : robots.size() < 3 ? robots[0].count
                                                 : robots[0].count * robots[1].count;
   const std::size_t threads = std::min(static_cast<std::size_t>(std::max(control.threads, 1)), tasks);
-  if (threads <= 1) return search_alone(search, objective, prior, robots, control, true);
+  if (threads <= 1) return search_alone(search, objective, prior, robots, control, false);
   if (control.work_before_threads == 0) return search_in_parallel(search, threads, objective, prior, robots, control);
   // First alone, up to work_before_threads: small searches end there, before starting threads
   // would cost more than they save. One that needs more goes on in parallel from the best
@@ -981,7 +983,7 @@ JointSearchResult joint_search(ObjectiveKind objective, const std::vector<Sym2>&
   JointSearchControl first = control;
   const bool budget_within = control.node_budget != 0 && control.node_budget <= solo;
   first.node_budget = budget_within ? control.node_budget : solo;
-  const JointSearchResult alone = search_alone(search, objective, prior, robots, first, budget_within);
+  const JointSearchResult alone = search_alone(search, objective, prior, robots, first, !budget_within);
   if (alone.complete || budget_within || alone.stopped_by == SearchStop::deadline) return alone;
   JointSearchControl rest = control;
   rest.warm_start = alone.positions;

@@ -160,6 +160,7 @@ vantage_msgs::Plan plan(const std::string& robot, int k, std::vector<double> ome
   s.tiebreak(0.0);
   s.seconds(0.001);
   s.source(vantage_msgs::PLAN_SOURCE_PLANNER);
+  s.bound(std::numeric_limits<double>::infinity());  // no bound known: valid, so only the flaw injected counts
   return s;
 }
 

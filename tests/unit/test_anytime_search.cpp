@@ -11,6 +11,7 @@
 #endif
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -254,15 +255,15 @@ TEST(AnytimeSearch, ExpiredDeadlineStopsAtTheFirstCheck) {
     r.pose.x += 3.0 * i;
     p.robots.push_back(r);
   }
-  for (const int threads : {1, 2}) {
+  for (const int threads : {1, 2, 3}) {
     PlanningOptions options;
-    options.threads = threads;
-    options.work_before_threads = 0;
+    options.threads = std::min(threads, 2);
+    if (threads == 2) options.work_before_threads = 0;  // 3: the default, alone at first
     const PlanResult r = plan_with(p, options, Deadline::in(std::chrono::nanoseconds(0)));
     ASSERT_EQ(r.status, PlanStatus::stopped) << r.message;
     EXPECT_NE(r.message.find("deadline"), std::string::npos) << r.message;
-    EXPECT_LE(r.evaluations, 1024u * static_cast<unsigned>(threads));
-    EXPECT_GE(r.bound, r.objective);
+    EXPECT_LE(r.evaluations, 2048u);
+    EXPECT_GT(r.gap(), 0.0) << "stopped after a few hundred of 5^12 plans: nothing is proven";
   }
 }
 
