@@ -22,6 +22,13 @@ int main(int argc, char** argv) {
   cli.add_option("--plan-budget", budget,
                  "Seconds allowed per plan (default: unlimited, exact; needed in lockstep when the exact search is "
                  "too large, docs/model.md section 6)");
+  vantage::PlanningOptions planning;
+  cli.add_option("--threads", planning.threads, "Threads of the exact search (the same plan as one thread)")
+      ->check(CLI::Range(1, vantage::PlanningOptions::kMaxThreads))
+      ->capture_default_str();
+  cli.add_option("--node-budget", planning.node_budget,
+                 "Stop the exact search after this many nodes and leaves (best plan so far, with a proven bound)")
+      ->check(CLI::PositiveNumber);
   if (const auto exit = app::parse_command_line(cli, argc, argv)) return *exit;
   app::setup_logging(vantage::kPlannerParticipantName, flags.log_level);
   const vantage::Logger log = app::logger();
@@ -31,11 +38,12 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("the scenario is decentralised: no planner process runs (each agent plans itself)");
     // Lockstep without a plan budget: every plan runs to its proven optimum, and the world
     // would time the run out on a search that cannot finish. Refused before DDS starts.
-    if (!budget && !flags.realtime)
+    if (!budget && planning.node_budget == 0 && !flags.realtime)
       if (std::string why = vantage::exact_search_refusal(scenario); !why.empty()) throw std::invalid_argument(why);
     vantage::planner::PlannerOptions options;
     options.method = scenario.planner.method;
     options.plan_budget_seconds = budget;
+    options.planning = planning;
     options.logger = log;
     options.realtime = flags.realtime;
     vantage::planner::PlannerNode node(scenario, options);

@@ -38,13 +38,8 @@ std::string step_runs(const std::vector<int>& steps) {
 }
 
 /// The proven upper bound on the optimum that a record's plan carries (docs/record.md,
-/// `plan.bound`), where the record type has it: the anytime search writes it; a plan
-/// without it claims to be optimal.
-template <class Plan>
-std::optional<double> recorded_bound(const Plan& plan) {
-  if constexpr (requires { plan.bound; }) return plan.bound;
-  else return std::nullopt;
-}
+/// `plan.bound`): the anytime search writes it; a plan without it claims to be optimal.
+std::optional<double> recorded_bound(const RecordPlan& plan) { return plan.bound; }
 
 }  // namespace
 

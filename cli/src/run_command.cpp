@@ -291,6 +291,14 @@ std::vector<Launch> launches(const RunFlags& flags, const Scenario& scenario, in
       planner_args.emplace_back("--plan-budget");
       planner_args.push_back(std::to_string(*flags.plan_budget));
     }
+    if (flags.threads != 1) {
+      planner_args.emplace_back("--threads");
+      planner_args.push_back(std::to_string(flags.threads));
+    }
+    if (flags.node_budget != 0) {
+      planner_args.emplace_back("--node-budget");
+      planner_args.push_back(std::to_string(flags.node_budget));
+    }
     all.push_back({"planner", Role::planner, "vantage_planner", planner_args});
   }
   for (const auto& r : scenario.robots) {
@@ -512,7 +520,7 @@ int run_distributed(const RunFlags& flags) {
   apply_overrides(scenario, overrides);
   // Lockstep without a plan budget: every plan runs to its proven optimum. In real time the
   // planner stops each search at its deadline in the step (docs/protocol.md).
-  if (!flags.plan_budget && !flags.realtime)
+  if (!flags.plan_budget && flags.node_budget == 0 && !flags.realtime)
     if (std::string why = exact_search_refusal(scenario); !why.empty()) throw std::invalid_argument("run: " + why);
   // Discovery on the built-in profile reaches participant ids 0..31 of the domain only: more
   // processes would start and never find each other (docs/protocol.md).

@@ -33,7 +33,8 @@ std::string exact_search_refusal(const Scenario& scenario) {
          " joint plans per step, beyond the budget of " + scientific(kExactSearchBudget) +
          " for an exact search without a time limit (docs/model.md §6, \"Search size\"); one plan may take minutes or hours. "
          "Give each plan a time budget and take the best plan found in it: --deadline SECONDS (vantage plan) or "
-         "--plan-budget SECONDS (vantage run, vantage_planner); or plan robot by robot: mode: coordinated "
+         "--plan-budget SECONDS (vantage run, vantage_planner), or a budget of search nodes per plan, --node-budget "
+         "NODES; or plan robot by robot: mode: coordinated "
          "(--mode coordinated) or mode: decentralised (--mode decentralised)";
 }
 

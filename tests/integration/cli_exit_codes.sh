@@ -60,7 +60,7 @@ expect 2 "--mode: expected centralised, decentralised or coordinated, got 'sidew
 # per robot, the same scenario plans.
 large="$(dirname "$0")/scenarios/sixteen-robots-short.yaml"
 too_large="exact centralised search of 'sixteen-robots-short' has 3^(3*16)"
-ways_out="--deadline SECONDS (vantage plan) or --plan-budget SECONDS (vantage run, vantage_planner); or plan robot by robot: mode: coordinated (--mode coordinated)"
+ways_out="--deadline SECONDS (vantage plan) or --plan-budget SECONDS (vantage run, vantage_planner), or a budget of search nodes per plan, --node-budget NODES; or plan robot by robot: mode: coordinated (--mode coordinated)"
 expect 2 "$too_large" "$v" plan --scenario "$large" --mode centralised
 expect 2 "$ways_out" "$v" plan --scenario "$large" --mode centralised
 expect 2 "$too_large" "$v" run --scenario "$large" --mode centralised --out "$work/large-run"

@@ -24,7 +24,11 @@ class Planner {
 /// The planner for a mode and method: centralised EETS, centralised EETS + SQP, or the
 /// decentralised (every robot alone on the shared target information) or coordinated (the
 /// robots in turn, at most `coordination_rounds` descent rounds) variant of either.
+/// Throws std::invalid_argument when `options` fail their validate().
+[[nodiscard]] std::unique_ptr<Planner> make_planner(PlanningMode mode, PlanningMethod method, int coordination_rounds,
+                                                    const PlanningOptions& options = {});
+/// The same with the default coordination rounds.
 [[nodiscard]] std::unique_ptr<Planner> make_planner(PlanningMode mode, PlanningMethod method,
-                                                    int coordination_rounds = kDefaultCoordinationRounds);
+                                                    const PlanningOptions& options = {});
 
 }  // namespace vantage
