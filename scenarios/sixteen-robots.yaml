@@ -1,4 +1,4 @@
-# Sixteen heterogeneous robots, eight targets. Planned decentralised by default: the exact
+# Sixteen heterogeneous robots, eight targets. Planned coordinated by default (the agents negotiate in turn): the exact
 # centralised search has 27^16 = 8e22 joint plans per step, beyond the exact-search budget (1e9,
 # docs/model.md section 6), so `--mode centralised` needs a time budget per plan
 # (`vantage run --plan-budget SECONDS`, `vantage plan --deadline SECONDS`).
@@ -16,7 +16,7 @@ substeps: 10                   # Delta
 no_go_radius: 2.0              # [m] around every target estimate
 
 planner:
-  mode: decentralised
+  mode: coordinated          # or decentralised; centralised needs a time budget (above)
   method: eets
   lookahead: 3                 # N
   turn_rate_options: 3         # N_omega

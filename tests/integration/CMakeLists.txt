@@ -6,7 +6,7 @@
 # map true when adding a test):
 #    60 ..  75  test_dds_bus (VANTAGE_TEST_DOMAIN_BASE + index)
 #   100 .. 109  compare.cmake (Compare.Distributed)
-#   126 .. 129  runs.cmake (8 and 16 robots)
+#   126 .. 131  runs.cmake (8 and 16 robots)
 #   140 .. 149  runs.cmake
 #   150 .. 179  faults.cmake (150 .. 160, 170, 172 taken); 171 runs.cmake (RealTime.coordinated)
 #   180 .. 199  robustness.cmake

@@ -60,7 +60,10 @@ done
 grep -q "writing bad samples" "$work/injector.log" || fail "the injector did not start within 10 s"
 sleep 0.5
 
-"$bin/vantage" run --scenario "$scenario" --domain "$domain" --run-id "$run_id" --out "$work/dds" --quiet "$@" >"$work/run.log" 2>&1 ||
+# Dynamic endpoint discovery: the injector is a plain DDS participant, which static discovery
+# (vantage run's default) would never match (docs/protocol.md, "Endpoint discovery").
+"$bin/vantage" run --scenario "$scenario" --domain "$domain" --run-id "$run_id" --out "$work/dds" --quiet \
+  --discovery dynamic "$@" >"$work/run.log" 2>&1 ||
   fail "vantage run exited non-zero with the injector on the domain"
 alive "$inj_pid" || fail "the injector was not running until the end of the run"
 kill -TERM "$inj_pid"

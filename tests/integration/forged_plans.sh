@@ -62,8 +62,11 @@ if [ "$kind" = plain ]; then
   # (Named as one of the run's processes, it would only make that process refuse to start,
   # exit 6: a second process of one name and run is refused, docs/protocol.md "Runs".)
   start_forger outsider --name forger
-  "$bin/vantage" run --scenario "$scenario" --domain "$domain" --run-id "$run_id" --out "$work/forged" --quiet "$@" \
-    >"$work/run-forged.log" 2>&1 || true  # the forgery may well make the run fail
+  # Dynamic endpoint discovery, as any DDS participant can join it: static discovery (vantage
+  # run's default) would not match this forger, but is no security (a forger can announce
+  # the table's ids), which is what --secure is for.
+  "$bin/vantage" run --scenario "$scenario" --domain "$domain" --run-id "$run_id" --out "$work/forged" --quiet \
+    --discovery dynamic "$@" >"$work/run-forged.log" 2>&1 || true  # the forgery may well make the run fail
   stop_forgers
   grep -Eq "forger: [1-9][0-9]* forged plans written" "$work/forger-outsider.log" || fail "the forger wrote nothing"
   [ -s "$work/forged/run.jsonl" ] || fail "no record written"

@@ -42,6 +42,11 @@ endforeach()
 # search is beyond its budget: the run without one is refused, the check cannot re-solve).
 vantage_run_test(Run.EightRobotsDecentralised ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/eight-robots-short.yaml 126)
 vantage_run_test(Run.SixteenRobotsDecentralised ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/sixteen-robots-short.yaml 128)
+# Coordinated: the agents negotiate over DDS; the record equals the in-process run's.
+vantage_run_test(Run.EightRobotsCoordinated ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/eight-robots-short.yaml 130
+                 --mode coordinated)
+vantage_run_test(Run.SixteenRobotsCoordinated ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/sixteen-robots-short.yaml 131
+                 --mode coordinated)
 foreach(robots Eight Sixteen)
   string(TOLOWER ${robots} file)
   add_test(NAME Run.${robots}RobotsCentralisedBudget
