@@ -91,10 +91,9 @@ void WorldNode::handle(const Event& event, Outbox& out) {
   if (!admit(event, known_, rejected_)) return;
   if (const auto* d = std::get_if<RobotSpec>(&event)) {
     announced_.insert(d->id);
-    if (k_ < 0 && announced_.size() == scenario_.robots.size()) {
+    if (k_ < 0 && !awaiting_planner_ && announced_.size() == scenario_.robots.size()) {
       for (const auto& r : scenario_.robots) live_.push_back(r.id);
-      started_ = now();  // real time counts from the first clock
-      begin_step(0, out);
+      begin_mission(now(), out);
     }
     return;
   }
@@ -481,8 +480,28 @@ void WorldNode::emit(const RecordLine& line, Outbox& out) {
   }
 }
 
+void WorldNode::begin_mission(Clock::time_point t, Outbox& out) {
+  const bool planner_expected = options_.mode == PlanningMode::centralised && planner_active_ && peers_;
+  if (planner_expected && !peers_(kPlannerParticipantName)) {
+    if (!awaiting_planner_) {
+      awaiting_planner_ = true;
+      planner_wait_from_ = t;
+      options_.logger.info("every robot announced itself; step 0 waits for the planner");
+    }
+    if (t - planner_wait_from_ < options_.startup_timeout) return;
+    planner_active_ = false;
+    options_.logger.warn("no planner appeared within the startup timeout of " +
+                         std::to_string(std::chrono::duration_cast<std::chrono::seconds>(options_.startup_timeout).count()) +
+                         " s: the agents plan every step");
+  }
+  awaiting_planner_ = false;
+  started_ = t;  // real time counts from the first clock
+  begin_step(0, out);
+}
+
 void WorldNode::tick(Clock::time_point t, Outbox& out) {
   if (finished_ || !failure_.empty() || !started_clock_) return;
+  if (awaiting_planner_) return begin_mission(t, out);
   if (k_ < 0) {
     if (t - started_ < options_.startup_timeout) return;
     if (announced_.empty()) {
@@ -493,8 +512,7 @@ void WorldNode::tick(Clock::time_point t, Outbox& out) {
     for (const auto& r : scenario_.robots)
       if (announced_.count(r.id)) live_.push_back(r.id);
     options_.logger.warn("startup timeout: starting without " + joined(absent));
-    started_ = t;
-    begin_step(0, out);
+    begin_mission(t, out);
     return;
   }
   // Real time too: past its grace a line waits only for the fused state (fused_state_settled).

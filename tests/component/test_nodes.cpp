@@ -414,6 +414,40 @@ TEST(WorldNode, RealTimeRecordsWhichAgentsPlannedOnTheirOwnFusedState) {
                       "at different times)"));
 }
 
+TEST(WorldNode, StepZeroWaitsForThePlannerThenTheAgentsPlan) {
+  // Centralised over DDS: step 0 begins once the planner is present; without one by the
+  // startup timeout (it died before the world ever saw it), the agents plan every step.
+  const Scenario s = default_scenario();
+  for (bool planner_appears : {true, false}) {
+    FakeClock clock;
+    CapturedLog log;
+    world::WorldOptions o;
+    o.now = clock.fn();
+    o.logger = Logger(log);
+    world::WorldNode node(s, o);
+    bool planner_present = false;
+    node.watch_peers([&](std::string_view name) { return planner_present && name == "planner"; });
+    Capture out;
+    node.start(out);
+    node.handle(s.robots[0], out);
+    node.handle(s.robots[1], out);
+    EXPECT_TRUE(out.all<ClockMsg>().empty()) << "no planner seen yet";
+    EXPECT_TRUE(log.has("every robot announced itself; step 0 waits for the planner"));
+    clock.advance(1.0);
+    node.tick(clock.t, out);
+    EXPECT_TRUE(out.all<ClockMsg>().empty());
+    planner_present = planner_appears;
+    clock.advance(planner_appears ? 0.1 : std::chrono::duration<double>(o.startup_timeout).count());
+    node.tick(clock.t, out);
+    const auto clocks = out.all<ClockMsg>();
+    ASSERT_EQ(clocks.size(), 1u);
+    EXPECT_EQ(clocks[0].k, 0);
+    EXPECT_EQ(clocks[0].planner_plans, planner_appears);
+    EXPECT_EQ(log.has("no planner appeared within the startup timeout of 30 s: the agents plan every step"),
+              !planner_appears);
+  }
+}
+
 TEST(WorldNode, StartupTimeoutNamesTheRobotsThatNeverAnnounced) {
   const Scenario s = load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/tests/integration/scenarios/three-robots-short.yaml");
   FakeClock clock;

@@ -62,6 +62,11 @@ add_test(NAME Run.AgentKilledMidStep
           ${VANTAGE_RB_DIR}/scenarios/three-robots-kill.yaml 187 ${VANTAGE_RB_WORK}/Run.AgentKilledMidStep
           mid-step r3 r1 r2 r3)
 # planner_failover.sh <bin> <scenario> <domain> <work> <kill|restart> <robots...>
+# planner_absent.sh <bin> <scenario> <domain> <work> <robots...>: no planner ever appears.
+add_test(NAME Run.PlannerAbsent
+  COMMAND ${VANTAGE_RB_DIR}/planner_absent.sh $<TARGET_FILE_DIR:vantage>
+          ${VANTAGE_RB_DIR}/scenarios/three-robots-short.yaml 197 ${VANTAGE_RB_WORK}/Run.PlannerAbsent r1 r2 r3)
+set_tests_properties(Run.PlannerAbsent PROPERTIES LABELS "integration;dds;faults" TIMEOUT 120)
 add_test(NAME Run.PlannerKilled
   COMMAND ${VANTAGE_RB_DIR}/planner_failover.sh ${VANTAGE_RB_BIN}
           ${VANTAGE_RB_DIR}/scenarios/default-failover.yaml 195 ${VANTAGE_RB_WORK}/Run.PlannerKilled kill r1 r2)

@@ -375,6 +375,7 @@ int run_over_dds(Node& node, const RunOptions& options) {
     if (mismatched()) return app::exit_code::failed;
     PeerWatch watch(options, bus);
     BusOutbox out(bus);
+    node.watch_peers([&bus](std::string_view name) { return bus.has_peer(name); });
     node.start(out);
     Event event;
     // One event: a fatal loss ends the process before the node sees it.

@@ -5,7 +5,9 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "vantage/core/messages.hpp"
@@ -43,6 +45,11 @@ class Node {
   [[nodiscard]] virtual const RejectCounts& rejected() const = 0;
   /// Plans that could not be made (the solver failed); not samples, so counted apart.
   [[nodiscard]] virtual std::uint64_t plan_failures() const { return 0; }
+  /// Whether a participant of the run (by name: "planner", "agent/r1") is present now.
+  using PeerQuery = std::function<bool(std::string_view)>;
+  /// Given by a runner that can see the run's participants (DDS), before start(). In-memory
+  /// runs give none: there, every process of the run is present from the start.
+  virtual void watch_peers(PeerQuery /*present*/) {}
 };
 
 }  // namespace vantage

@@ -57,6 +57,7 @@ class WorldNode final : public Node {
   void start(Outbox& out) override;
   void handle(const Event& event, Outbox& out) override;
   void tick(Clock::time_point now, Outbox& out) override;
+  void watch_peers(PeerQuery present) override { peers_ = std::move(present); }
   [[nodiscard]] bool finished() const override { return finished_; }
   [[nodiscard]] Status status() const override {
     return failure_.empty() ? Status{} : Status::failure(failure_);
@@ -102,6 +103,11 @@ class WorldNode final : public Node {
   /// A plan sample is needed for robot `id` before line k is written.
   [[nodiscard]] bool plan_needed(const StepData& step, const std::string& id) const;
   void try_complete(Outbox& out);
+  /// Step 0 with the live robots, once the planner of a centralised run is present (when
+  /// the runner can tell): a planner that died before the world ever saw it would leave
+  /// step 0 waiting for plans until the step timeout. Past the startup timeout without
+  /// one, the agents plan every step (docs/protocol.md, "Start-up").
+  void begin_mission(Clock::time_point t, Outbox& out);
   /// Writes record line k: gathers the step's fused state (fused_state), builds the line
   /// (make_line) and hands it on (emit).
   void write_line(int k, Outbox& out);
@@ -136,6 +142,10 @@ class WorldNode final : public Node {
   int k_ = -1;                     // latest clock published
   int written_ = -1;               // latest record line written
   Clock::time_point started_{};
+  PeerQuery peers_;  ///< watch_peers(): DDS runs; empty in memory (the planner is there)
+  /// Centralised: every robot announced, the planner not yet seen (begin_mission()).
+  bool awaiting_planner_ = false;
+  Clock::time_point planner_wait_from_{};
   bool started_clock_ = false;
   std::map<std::pair<std::string, int>, ObservationsMsg> observations_;  // (robot, k), all steps
   std::map<int, StepData> steps_;                                        // steps not yet written
