@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <csignal>
+#include <condition_variable>
+#include <cstdlib>
 #include <functional>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <thread>
@@ -331,6 +334,33 @@ bool another_of_our_name(dds::Bus& bus, const RunOptions& options) {
   return true;
 }
 
+/// Fast DDS 2.9 can hang while it deletes its entities (seen rarely when a process of the
+/// same name came and went during the run, or under heavy load: a writer waiting on a reader
+/// that left). A process that has done its part must still exit: past `grace` it logs that
+/// and ends with the code it would have returned, without the rest of DDS's shutdown.
+void close_bus_within(std::optional<dds::Bus>& bus, int code, std::chrono::seconds grace, const Logger& log) {
+  std::mutex mutex;
+  std::condition_variable closed_cv;
+  bool closed = false;
+  std::thread watchdog([&] {
+    std::unique_lock lock(mutex);
+    if (closed_cv.wait_for(lock, grace, [&] { return closed; })) return;
+    log.error("DDS did not shut down within " + std::to_string(grace.count()) +
+              " s: exiting without the rest of its shutdown");
+    std::_Exit(code);
+  });
+  bus.reset();
+  {
+    std::lock_guard lock(mutex);
+    closed = true;
+  }
+  closed_cv.notify_one();
+  watchdog.join();
+}
+
+/// How long the Bus may take to shut down (it takes milliseconds).
+constexpr std::chrono::seconds kShutdownGrace{5};
+
 }  // namespace
 
 int run_over_dds(Node& node, const RunOptions& options) {
@@ -366,60 +396,66 @@ int run_over_dds(Node& node, const RunOptions& options) {
     if (bo.endpoint_discovery == dds::EndpointDiscovery::static_table)
       bo.run_participants = run_participants(options.known_robot_ids, options.mode);
     bo.logger = log;
-    dds::Bus bus(bo);
-    // A participant of the run that can never match this one (the other endpoint discovery,
-    // or not in the static table): nothing it sends would ever arrive, so stop at once
-    // instead of waiting out a timeout (the Bus has logged the problem).
-    auto mismatched = [&bus] { return !bus.discovery_problem().empty(); };
-    if (another_of_our_name(bus, options)) return app::exit_code::run_conflict;
-    if (mismatched()) return app::exit_code::failed;
-    PeerWatch watch(options, bus);
-    BusOutbox out(bus);
-    node.watch_peers([&bus](std::string_view name) { return bus.has_peer(name); });
-    node.start(out);
-    Event event;
-    // One event: a fatal loss ends the process before the node sees it.
-    auto deliver = [&](const Event& e) -> std::optional<int> {
-      // Asked to stop (SIGTERM to every process of a run at once): the world leaving first
-      // is then part of the stop, not a loss; the stop is what ends this process.
-      if (stop_requested().load()) {
-        log.warn("interrupted");
-        return app::exit_code::interrupted;
-      }
-      if (const auto code = watch.check_event(e, Node::Clock::now())) return code;
-      node.handle(e, out);
-      return std::nullopt;
-    };
-    while (!node.finished()) {
-      if (stop_requested().load()) {
-        log.warn("interrupted");
-        return app::exit_code::interrupted;
-      }
-      // Only the wait is timed for stalls: the node's own work (a long plan) is not one.
-      watch.start_wait(Node::Clock::now());
-      const bool got = bus.wait(event, std::chrono::milliseconds(20));
-      watch.end_wait(Node::Clock::now());
-      if (got) {
-        if (const auto code = deliver(event)) return *code;
-        while (!node.finished() && bus.wait(event, std::chrono::milliseconds(0)))
-          if (const auto code = deliver(event)) return *code;
-      }
-      if (node.finished()) break;
-      if (const auto code = watch.check_suspected(Node::Clock::now())) return *code;
+    std::optional<dds::Bus> bus_holder;
+    bus_holder.emplace(bo);
+    dds::Bus& bus = *bus_holder;
+    const int exit_code = [&]() -> int {
+      // A participant of the run that can never match this one (the other endpoint discovery,
+      // or not in the static table): nothing it sends would ever arrive, so stop at once
+      // instead of waiting out a timeout (the Bus has logged the problem).
+      auto mismatched = [&bus] { return !bus.discovery_problem().empty(); };
+      if (another_of_our_name(bus, options)) return app::exit_code::run_conflict;
       if (mismatched()) return app::exit_code::failed;
-      if (const auto code = watch.check_startup()) return *code;
-      node.tick(Node::Clock::now(), out);
-      if (const Status status = node.status(); !status.ok()) {
-        log.error(status.message());
-        return app::exit_code::failed;
+      PeerWatch watch(options, bus);
+      BusOutbox out(bus);
+      node.watch_peers([&bus](std::string_view name) { return bus.has_peer(name); });
+      node.start(out);
+      Event event;
+      // One event: a fatal loss ends the process before the node sees it.
+      auto deliver = [&](const Event& e) -> std::optional<int> {
+        // Asked to stop (SIGTERM to every process of a run at once): the world leaving first
+        // is then part of the stop, not a loss; the stop is what ends this process.
+        if (stop_requested().load()) {
+          log.warn("interrupted");
+          return app::exit_code::interrupted;
+        }
+        if (const auto code = watch.check_event(e, Node::Clock::now())) return code;
+        node.handle(e, out);
+        return std::nullopt;
+      };
+      while (!node.finished()) {
+        if (stop_requested().load()) {
+          log.warn("interrupted");
+          return app::exit_code::interrupted;
+        }
+        // Only the wait is timed for stalls: the node's own work (a long plan) is not one.
+        watch.start_wait(Node::Clock::now());
+        const bool got = bus.wait(event, std::chrono::milliseconds(20));
+        watch.end_wait(Node::Clock::now());
+        if (got) {
+          if (const auto code = deliver(event)) return *code;
+          while (!node.finished() && bus.wait(event, std::chrono::milliseconds(0)))
+            if (const auto code = deliver(event)) return *code;
+        }
+        if (node.finished()) break;
+        if (const auto code = watch.check_suspected(Node::Clock::now())) return *code;
+        if (mismatched()) return app::exit_code::failed;
+        if (const auto code = watch.check_startup()) return *code;
+        node.tick(Node::Clock::now(), out);
+        if (const Status status = node.status(); !status.ok()) {
+          log.error(status.message());
+          return app::exit_code::failed;
+        }
       }
-    }
-    std::this_thread::sleep_for(options.linger);
-    RejectCounts rejected = bus.rejects().all();
-    rejected += node.rejected();
-    if (rejected.total() != 0) log.warn(app::rejected_report_line(rejected.total(), rejected.summary()));
-    if (node.plan_failures() != 0) log.warn(std::to_string(node.plan_failures()) + " plans failed during the run");
-    return app::exit_code::ok;
+      std::this_thread::sleep_for(options.linger);
+      RejectCounts rejected = bus.rejects().all();
+      rejected += node.rejected();
+      if (rejected.total() != 0) log.warn(app::rejected_report_line(rejected.total(), rejected.summary()));
+      if (node.plan_failures() != 0) log.warn(std::to_string(node.plan_failures()) + " plans failed during the run");
+      return app::exit_code::ok;
+    }();
+    close_bus_within(bus_holder, exit_code, kShutdownGrace, log);
+    return exit_code;
   } catch (const OutputError& e) {
     log.error(e.what());
     return app::exit_code::output_error;
