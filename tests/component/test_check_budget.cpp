@@ -69,6 +69,22 @@ TEST(CheckBeyondBudget, AChangedObjectiveOrTurnRateStillFails) {
                     "k=7: a planned turn rate of 'r2' is beyond max_turn_rate"));
 }
 
+TEST(CheckBeyondBudget, ARecordedBoundIsCheckedAgainstTheObjectiveAndTheOptimum) {
+  // plan.bound (docs/record.md): a stopped search's proven upper bound on the optimum. Above
+  // the objective it says the plan was not proven optimal; below the objective, or (where the
+  // check re-solves) below the optimum, it is a false claim.
+  const Scenario s = scenario("default.yaml");
+  const auto record = simulate(s);
+  auto stopped = record;
+  stopped[4].plan->bound = stopped[4].plan->objective + 1.0;  // a loose, still valid bound
+  EXPECT_TRUE(check_record(s, stopped).ok());
+  EXPECT_TRUE(check_record(s, stopped, nothing_resolved()).ok());
+  auto below_objective = record;
+  below_objective[4].plan->bound = below_objective[4].plan->objective - 1.0;
+  EXPECT_TRUE(names(check_record(s, below_objective, nothing_resolved()), "k=4: plan bound"));
+  EXPECT_TRUE(names(check_record(s, below_objective), "k=4: plan bound"));
+}
+
 TEST(CheckBeyondBudget, APlanIntoANoGoZoneFailsWhereAWayOutExists) {
   // Replace the later controls of one robot (its applied first one kept, so the motion still
   // replays) by a sequence of its grid that enters a no-go zone while another stays out,
