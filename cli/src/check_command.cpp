@@ -400,7 +400,17 @@ void Replay::check_coordinated(const RecordLine& line, const PlanningProblem& in
   // and state gives their plans bit for bit (docs/protocol.md, "Coordinated"). Those robots
   // are the line's, or, when the world revised the step after a robot was lost during it,
   // the ones left (the robots with a plan).
-  if (!line.plan->own_state.empty()) return;  // negotiated on states that differ: checked per robot below
+  if (!line.plan->own_state.empty()) {
+    // Real time: the negotiation ran on states that differ, one of them not in the record,
+    // so no agent's plan of the line can be replayed. The robots named in own_state are
+    // counted below; the others are counted here (objective and feasibility still checked).
+    for (std::size_t r = 0; r < p.robots.size(); ++r) {
+      const auto& own = line.plan->own_state;
+      if (sources[r] == PlanSource::agent && std::find(own.begin(), own.end(), p.robots[r].spec.id) == own.end())
+        ++rep_.plans_on_own_state;
+    }
+    return;
+  }
   std::vector<std::string> agents;
   std::vector<const RobotSequence*> theirs;
   for (std::size_t r = 0; r < p.robots.size(); ++r) {

@@ -540,6 +540,23 @@ TEST(InProcess, CheckerTakesOwnStatePlansOnlyInRealTime) {
   EXPECT_FALSE(cli::check_record(s, tampered, realtime).ok());
 }
 
+TEST(InProcess, CoordinatedLinesWithOwnStateAreNotReplayed) {
+  // One agent of a coordinated real-time line fused another state: the negotiation cannot be
+  // replayed from the record, so none of that line's agent plans is re-proven, and each is
+  // counted; the rest of the record is replayed as ever.
+  Scenario s = load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/tests/integration/scenarios/three-robots-short.yaml");
+  s.planner.mode = PlanningMode::coordinated;
+  auto record = cli::simulate(s);
+  ASSERT_TRUE(record[3].plan);
+  const auto planned = static_cast<int>(record[3].plan->controls.size());
+  record[3].plan->own_state = {record[3].plan->controls[1].first};
+  cli::CheckOptions realtime;
+  realtime.realtime = true;
+  const auto report = cli::check_record(s, record, realtime);
+  EXPECT_TRUE(report.ok()) << (report.problems.empty() ? "" : report.problems[0]);
+  EXPECT_EQ(report.plans_on_own_state, planned);
+}
+
 TEST(InProcess, CheckerCatchesATamperedRecord) {
   Scenario s = default_scenario();
   s.steps = 10;

@@ -32,7 +32,8 @@ struct CheckReport {
   std::vector<std::string> problems;  ///< empty: the record is consistent
   int lines = 0, poses = 0, bearings = 0, plans = 0, plans_by_reference = 0;
   /// Robot plans made on an agent's own fused state (record key plan.own_state): their
-  /// optimality cannot be re-proven from the record.
+  /// optimality cannot be re-proven from the record. Coordinated: every agent plan of such a
+  /// line (the negotiation ran over the differing states).
   int plans_on_own_state = 0;
   /// Steps whose joint plan could not be re-solved within the exact-search budget
   /// (docs/model.md §6, "Search size"): everything else about them was checked.
