@@ -169,7 +169,8 @@ std::vector<dds::Topic> subscriptions(Role role, PlanningMode mode) {
                        // own fusion, in every mode (docs/protocol.md, "Planner failover");
                        // coordinated, every robot's proposals (docs/protocol.md, "Coordinated")
       if (mode == PlanningMode::coordinated)
-        return {Topic::clock, Topic::truth, Topic::plan, Topic::observations, Topic::targets, Topic::proposal};
+        return {Topic::clock, Topic::truth, Topic::observations, Topic::proposal};
+      if (mode == PlanningMode::decentralised) return {Topic::clock, Topic::truth, Topic::observations};
       return {Topic::clock, Topic::truth, Topic::plan, Topic::observations, Topic::targets};
     case Role::planner: return {Topic::clock, Topic::observations};
     case Role::world:
