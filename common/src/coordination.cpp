@@ -4,6 +4,7 @@
 #include "vantage/core/coordination.hpp"
 
 #include <algorithm>
+#include <string>
 #include <utility>
 
 #include "vantage/core/detail/eets.hpp"
@@ -14,15 +15,6 @@ namespace vantage {
 
 namespace {
 
-/// The plans at the normal horizon: J is that of the turn rates held one planning step each,
-/// whatever the zero-information rule's multiplier (docs/model.md §6, PlanResult::objective).
-std::vector<RobotSequence> sequences_of(const std::vector<RobotPlan>& plans) {
-  std::vector<RobotSequence> out;
-  out.reserve(plans.size());
-  for (const RobotPlan& p : plans) out.push_back({p.omegas, 1});
-  return out;
-}
-
 /// Strictly better joint plan: larger J, or equal J and larger tie-break sum (docs/model.md §5).
 bool better(const PlanEvaluation& a, const PlanEvaluation& b) {
   return a.objective > b.objective || (a.objective == b.objective && a.tiebreak > b.tiebreak);
@@ -31,32 +23,28 @@ bool better(const PlanEvaluation& a, const PlanEvaluation& b) {
 }  // namespace
 
 Negotiation::Negotiation(PlanningProblem problem, PlanningMethod method, int rounds)
-    : problem_(std::move(problem)),
-      method_(method),
-      rounds_(rounds),
-      alone_(problem_.robots.size()),
-      current_(problem_.robots.size()),
-      searched_at_(problem_.robots.size(), -1),
-      changed_at_(problem_.robots.size(), 0) {
-  finished_ = problem_.robots.empty();
+    : problem_(std::move(problem)), method_(method), rounds_(rounds), contributions_(problem_.robots.size()) {
+  const std::size_t n = problem_.robots.size();
+  state_.alone.resize(n);
+  state_.current.resize(n);
+  state_.searched_at.assign(n, -1);
+  state_.changed_at.assign(n, 0);
+  state_.finished = n == 0;
 }
 
-bool Negotiation::complete() const {
-  return std::none_of(current_.begin(), current_.end(), [](const RobotPlan& p) { return p.omegas.empty(); });
+std::optional<std::size_t> Negotiation::turn() const {
+  if (state_.finished) return std::nullopt;
+  return state_.turn;
 }
 
-std::vector<std::size_t> Negotiation::awaited() const {
-  std::vector<std::size_t> out;
-  if (finished_) return out;
-  if (round_ > 0) return {turn_};
-  for (std::size_t i = 0; i < alone_.size(); ++i)
-    if (alone_[i].omegas.empty()) out.push_back(i);
-  return out;
-}
+bool Negotiation::awaits(std::size_t robot) const { return !state_.finished && robot == state_.turn; }
 
-bool Negotiation::awaits(std::size_t robot) const {
-  if (finished_ || robot >= problem_.robots.size()) return false;
-  return round_ > 0 ? robot == turn_ : alone_[robot].omegas.empty();
+const std::vector<Sym2>& Negotiation::contribution(std::size_t robot, const RobotPlan& plan) const {
+  std::deque<CachedContribution>& cached = contributions_.at(robot);
+  for (const CachedContribution& c : cached)
+    if (c.omegas == plan.omegas) return c.information;
+  cached.push_back({plan.omegas, simulate_sequence(problem_, robot, {plan.omegas, 1}).information});
+  return cached.back().information;
 }
 
 PlanningProblem Negotiation::turn_problem(std::size_t robot, const std::vector<RobotPlan>& fixed) const {
@@ -67,100 +55,172 @@ PlanningProblem Negotiation::turn_problem(std::size_t robot, const std::vector<R
   for (const auto& t : problem_.targets) prior.push_back(Sym2::from(t.information));
   for (std::size_t l = 0; l < fixed.size(); ++l) {
     if (l == robot || fixed[l].omegas.empty()) continue;
-    const SequenceOutcome o = simulate_sequence(problem_, l, {fixed[l].omegas, 1});
-    for (std::size_t j = 0; j < prior.size(); ++j) prior[j] += o.information[j];
+    const std::vector<Sym2>& information = contribution(l, fixed[l]);
+    for (std::size_t j = 0; j < prior.size(); ++j) prior[j] += information[j];
   }
   for (std::size_t j = 0; j < prior.size(); ++j) own.targets[j].information = prior[j].matrix();
   return own;
 }
 
+PlanResult Negotiation::search(const PlanningProblem& own, const Deadline& deadline) const {
+  PlanResult r = detail::solve_eets(own, deadline);
+  if (method_ == PlanningMethod::eets_sqp && r.ok()) r = detail::refine_with_sqp(own, std::move(r), deadline);
+  return r;
+}
+
 PlanEvaluation Negotiation::evaluate(const std::vector<RobotPlan>& plans) const {
-  return evaluate_plan(problem_, sequences_of(plans));
+  // evaluate_plan's sums, in its order: the prior, then robot by robot; then J and the tie-break.
+  PlanEvaluation ev;
+  const std::size_t m = problem_.targets.size();
+  ev.terminal_information.resize(m);
+  for (std::size_t j = 0; j < m; ++j) ev.terminal_information[j] = Sym2::from(problem_.targets[j].information);
+  for (std::size_t i = 0; i < problem_.robots.size(); ++i) {
+    const std::vector<Sym2>& information = contribution(i, plans.at(i));
+    for (std::size_t j = 0; j < m; ++j) ev.terminal_information[j] += information[j];
+  }
+  score_terminal_information(problem_.objective, ev);
+  return ev;
+}
+
+std::string Negotiation::plan_problem(const RobotPlan& plan, const char* what) const {
+  if (plan.omegas.size() != static_cast<std::size_t>(problem_.lookahead))
+    return std::string(what) + " has " + std::to_string(plan.omegas.size()) + " turn rates, the lookahead is " +
+           std::to_string(problem_.lookahead);
+  if (plan.step_multiplier < 1) return std::string(what) + " has step multiplier " + std::to_string(plan.step_multiplier);
+  return {};
+}
+
+PlanResult Negotiation::plan_alone(std::size_t robot, const Deadline& deadline) const {
+  if (robot >= problem_.robots.size()) return invalid_problem_result("no robot " + std::to_string(robot));
+  return search(turn_problem(robot, {}), deadline);
+}
+
+std::string Negotiation::set_alone(std::size_t robot, const RobotPlan& alone) {
+  if (robot >= problem_.robots.size()) return "no robot " + std::to_string(robot);
+  if (state_.finished || state_.round != 1 || robot < state_.turn)
+    return "robot " + std::to_string(robot) + " has played its greedy turn";
+  if (std::string why = plan_problem(alone, "an alone plan"); !why.empty()) return why;
+  state_.alone[robot] = alone;
+  return {};
 }
 
 PlanResult Negotiation::propose(std::size_t robot, const Deadline& deadline) const {
   if (!awaits(robot)) return invalid_problem_result("robot " + std::to_string(robot) + " has no turn now");
-  // Round 0 plans alone; the greedy pass against the robots before; the descent against all.
+  if (state_.round == 1) {
+    const RobotPlan& alone = state_.alone[robot];
+    if (alone.omegas.empty())
+      return invalid_problem_result("robot " + std::to_string(robot) + " plays its greedy turn without its alone plan");
+    if (robot == 0) {  // robot 1's greedy plan is its alone plan: no search
+      PlanResult r;
+      r.status = PlanStatus::optimal;
+      r.robots = {alone};
+      return r;
+    }
+  }
+  // The greedy pass plans against the robots before; the descent against all.
   std::vector<RobotPlan> fixed;
-  if (round_ == 1) fixed.assign(current_.begin(), current_.begin() + static_cast<std::ptrdiff_t>(robot));
-  if (round_ >= 2) fixed = current_;
-  const PlanningProblem own = turn_problem(robot, fixed);
-  PlanResult r = detail::solve_eets(own, deadline);
-  if (method_ == PlanningMethod::eets_sqp && r.ok()) r = detail::refine_with_sqp(own, std::move(r), deadline);
-  if (!r.ok() || round_ < 2) return r;
+  if (state_.round == 1) fixed.assign(state_.current.begin(), state_.current.begin() + static_cast<std::ptrdiff_t>(robot));
+  if (state_.round >= 2) fixed = state_.current;
+  PlanResult r = search(turn_problem(robot, fixed), deadline);
+  if (!r.ok() || state_.round < 2) return r;
   // Descent: keep the search's plan only if the joint plan strictly improves.
-  std::vector<RobotPlan> candidate = current_;
+  std::vector<RobotPlan> candidate = state_.current;
   candidate[robot] = r.robots.at(0);
-  if (!better(evaluate(candidate), evaluate(current_))) r.robots.at(0) = current_[robot];
+  if (!better(evaluate(candidate), evaluate(state_.current))) r.robots.at(0) = state_.current[robot];
   return r;
 }
 
 std::string Negotiation::accept(std::size_t robot, const RobotPlan& proposal) {
-  if (!awaits(robot)) return "robot " + std::to_string(robot) + " has no turn in round " + std::to_string(round_);
-  if (proposal.omegas.size() != static_cast<std::size_t>(problem_.lookahead))
-    return "a proposal has " + std::to_string(proposal.omegas.size()) + " turn rates, the lookahead is " +
-           std::to_string(problem_.lookahead);
-  if (round_ == 0) {
-    alone_[robot] = proposal;
-    if (!awaited().empty()) return {};
-    current_ = alone_;  // robot 1's greedy plan is its alone plan; the others' are replaced in turn
-    round_ = 1;
-    turn_ = 0;
-    end_of_turn();  // robot 1's greedy turn is already played
+  if (!awaits(robot)) return "robot " + std::to_string(robot) + " has no turn in round " + std::to_string(state_.round);
+  if (std::string why = plan_problem(proposal, "a proposal"); !why.empty()) return why;
+  if (state_.round == 1) {
+    if (state_.alone[robot].omegas.empty())
+      return "robot " + std::to_string(robot) + " proposes its greedy plan without its alone plan";
+    state_.current[robot] = proposal;
+    end_of_greedy_turn();
     return {};
   }
-  if (round_ == 1) {
-    current_[robot] = proposal;
-    end_of_turn();
-    return {};
+  ++state_.moves;
+  state_.searched_at[robot] = state_.moves;
+  if (proposal.omegas != state_.current[robot].omegas ||
+      proposal.step_multiplier != state_.current[robot].step_multiplier) {
+    state_.changed_at[robot] = state_.moves;
+    ++state_.improvements;
   }
-  ++moves_;
-  searched_at_[robot] = moves_;
-  if (proposal.omegas != current_[robot].omegas || proposal.step_multiplier != current_[robot].step_multiplier) {
-    changed_at_[robot] = moves_;
-    ++improvements_;
-  }
-  current_[robot] = proposal;
+  state_.current[robot] = proposal;
   next_descent_turn(robot + 1);
   return {};
 }
 
-void Negotiation::end_of_turn() {
+void Negotiation::end_of_greedy_turn() {
   const std::size_t n = problem_.robots.size();
-  if (++turn_ < n) return;
+  if (++state_.turn < n) return;
   // The greedy pass is over: the descent starts from the better of the greedy and the alone
   // plans. The last robot's greedy search was against all the others' greedy plans, so it
   // is up to date if the descent starts from them.
-  const bool from_alone = better(evaluate(alone_), evaluate(current_));
-  if (from_alone) current_ = alone_;
-  if (!from_alone) searched_at_[n - 1] = 0;
-  finished_ = n == 1 || rounds_ == 0;
-  round_ = 2;
+  const bool from_alone = better(evaluate(state_.alone), evaluate(state_.current));
+  if (from_alone) state_.current = state_.alone;
+  if (!from_alone) state_.searched_at[n - 1] = 0;
+  state_.finished = n == 1 || rounds_ == 0;
+  state_.round = 2;
   next_descent_turn(0);
 }
 
 bool Negotiation::up_to_date(std::size_t robot) const {
-  if (searched_at_[robot] < 0) return false;
-  for (std::size_t l = 0; l < changed_at_.size(); ++l)
-    if (l != robot && changed_at_[l] > searched_at_[robot]) return false;
+  if (state_.searched_at[robot] < 0) return false;
+  for (std::size_t l = 0; l < state_.changed_at.size(); ++l)
+    if (l != robot && state_.changed_at[l] > state_.searched_at[robot]) return false;
   return true;
 }
 
 void Negotiation::next_descent_turn(std::size_t from) {
   const std::size_t n = problem_.robots.size();
-  for (std::size_t step = 0; step < n && !finished_; ++step) {
+  for (std::size_t step = 0; step < n && !state_.finished; ++step) {
     std::size_t robot = from + step;
     if (robot >= n) {
       robot -= n;
-      if (robot == 0 && ++round_ > rounds_ + 1) finished_ = true;  // a new round begins
+      if (robot == 0 && ++state_.round > rounds_ + 1) state_.finished = true;  // a new round begins
     }
-    if (finished_) break;
+    if (state_.finished) break;
     if (!up_to_date(robot)) {
-      turn_ = robot;
+      state_.turn = robot;
       return;
     }
   }
-  finished_ = true;  // nobody can improve the plan alone
+  state_.finished = true;  // nobody can improve the plan alone
+}
+
+std::string Negotiation::restore(NegotiationState state) {
+  const std::size_t n = problem_.robots.size();
+  const std::string of_n = " (the negotiation has " + std::to_string(n) + " robots)";
+  if (state.alone.size() != n || state.current.size() != n || state.searched_at.size() != n ||
+      state.changed_at.size() != n)
+    return "the state has " + std::to_string(state.current.size()) + " plans" + of_n;
+  // Round rounds+2 is where a capped descent ends (next_descent_turn).
+  if (state.round < 1 || state.round > rounds_ + 2)
+    return "round " + std::to_string(state.round) + " outside 1.." + std::to_string(rounds_ + 2);
+  if (state.finished && n > 0 && state.round < 2) return "a finished negotiation in round 1";
+  if (!state.finished && state.turn >= n) return "turn " + std::to_string(state.turn) + of_n;
+  if (state.moves < 0 || state.improvements < 0 || state.improvements > state.moves)
+    return "improvements " + std::to_string(state.improvements) + " of " + std::to_string(state.moves) + " moves";
+  for (std::size_t i = 0; i < n; ++i) {
+    if (state.alone[i].omegas.empty() && !state_.alone[i].omegas.empty()) state.alone[i] = state_.alone[i];
+    const bool played = state.round >= 2 || i < state.turn;
+    for (const auto& [plan, what] : {std::pair{&state.alone[i], "an alone plan"}, {&state.current[i], "a plan"}}) {
+      if (plan->omegas.empty()) {
+        if (played) return std::string(what) + " of robot " + std::to_string(i) + " is missing";
+        continue;
+      }
+      if (std::string why = plan_problem(*plan, what); !why.empty()) return why + " (robot " + std::to_string(i) + ")";
+    }
+    if (!played && !state.current[i].omegas.empty())
+      return "robot " + std::to_string(i) + " has a plan before its greedy turn";
+    if (state.searched_at[i] < -1 || state.searched_at[i] > state.moves || state.changed_at[i] < 0 ||
+        state.changed_at[i] > state.moves)
+      return "move counters of robot " + std::to_string(i) + " outside 0.." + std::to_string(state.moves);
+  }
+  state_ = std::move(state);
+  return {};
 }
 
 }  // namespace vantage

@@ -122,20 +122,38 @@ class CoordinatedPlanner final : public Planner {
     PlanResult out;
     out.status = method_ == PlanningMethod::eets ? PlanStatus::optimal : PlanStatus::seed_kept;
     int turns = 0;
-    // Round 0 is always played to the end, so that every robot has a plan.
-    while (!negotiation.finished() && (negotiation.round() == 0 || !deadline.expired())) {
-      const std::size_t robot = negotiation.awaited().front();
-      const PlanResult move = negotiation.propose(robot, deadline);
-      if (!move.ok()) return move;  // cannot happen on a valid problem: its turn problem is valid too
+    auto take = [&](const PlanResult& move) {
       out.evaluations += move.evaluations;
       if (move.status == PlanStatus::deadline_reached) out.status = PlanStatus::deadline_reached;
       if (move.status == PlanStatus::refined && out.status == PlanStatus::seed_kept) out.status = PlanStatus::refined;
-      if (std::string why = negotiation.accept(robot, move.robots.at(0)); !why.empty())
+    };
+    // Every robot plans alone first, whatever the deadline, so that every robot has a plan.
+    std::vector<RobotPlan> alone;
+    for (std::size_t robot = 0; robot < problem.robots.size(); ++robot) {
+      const PlanResult move = negotiation.plan_alone(robot, deadline);
+      if (!move.ok()) return move;  // cannot happen on a valid problem: its turn problem is valid too
+      take(move);
+      alone.push_back(move.robots.at(0));
+      if (std::string why = negotiation.set_alone(robot, alone.back()); !why.empty())
         return invalid_problem_result("internal: " + why);
       ++turns;
     }
+    // Robot 1's greedy turn is its alone plan: played whatever the deadline, like the alone plans.
+    auto robot_1_greedy = [&] { return negotiation.round() == 1 && negotiation.turn() == std::size_t{0}; };
+    while (!negotiation.finished() && (robot_1_greedy() || !deadline.expired())) {
+      const std::size_t robot = *negotiation.turn();
+      const bool searches = negotiation.round() > 1 || robot > 0;  // robot 1's greedy turn is no search
+      const PlanResult move = negotiation.propose(robot, deadline);
+      if (!move.ok()) return move;
+      take(move);
+      if (std::string why = negotiation.accept(robot, move.robots.at(0)); !why.empty())
+        return invalid_problem_result("internal: " + why);
+      if (searches) ++turns;
+    }
     if (!negotiation.finished()) out.status = PlanStatus::deadline_reached;
     out.robots = negotiation.plans();
+    for (std::size_t robot = 0; robot < out.robots.size(); ++robot)  // stopped in the greedy pass
+      if (out.robots[robot].omegas.empty()) out.robots[robot] = alone[robot];
     const PlanEvaluation ev = evaluate_plan(problem, out.sequences());
     out.objective = ev.objective;
     out.tiebreak = ev.tiebreak;

@@ -162,14 +162,18 @@ PlanEvaluation evaluate_plan(const PlanningProblem& problem, const std::vector<R
     ev.robots.push_back(simulate_sequence(problem, i, plan.at(i)));
     for (std::size_t j = 0; j < m; ++j) ev.terminal_information[j] += ev.robots.back().information[j];
   }
+  score_terminal_information(problem.objective, ev);
+  return ev;
+}
+
+void score_terminal_information(ObjectiveKind kind, PlanEvaluation& ev) {
   ev.objective = std::numeric_limits<double>::infinity();
   ev.tiebreak = 0.0;
-  for (std::size_t j = 0; j < m; ++j) {
-    const double s = target_score(problem.objective, ev.terminal_information[j]);
+  for (const Sym2& information : ev.terminal_information) {
+    const double s = target_score(kind, information);
     ev.objective = std::min(ev.objective, s);
     ev.tiebreak += s;
   }
-  return ev;
 }
 
 }  // namespace vantage

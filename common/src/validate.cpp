@@ -236,21 +236,34 @@ std::optional<Rejection> validate(const PlanMsg& msg, const KnownIds& known) {
 }
 
 std::optional<Rejection> validate(const ProposalMsg& msg, const KnownIds& known) {
-  if (auto bad = check_robot(msg.robot_id, known)) return bad;
+  if (auto bad = check_robot(msg.to_robot_id, known)) return bad;
+  if (auto bad = check_robot(msg.from_robot_id, known)) return bad;
+  if (msg.to_robot_id == msg.from_robot_id)
+    return reject(RejectReason::out_of_range, "robot '" + msg.from_robot_id + "' hands the negotiation to itself");
   if (auto bad = check_step(msg.k)) return bad;
-  if (auto bad = check_turn_rates("omegas", "omega", msg.omegas)) return bad;
   if (msg.negotiators < 1) {
     return reject(RejectReason::out_of_range, "negotiators " + std::to_string(msg.negotiators) + " < 1");
   }
-  if (msg.round < 0) return reject(RejectReason::out_of_range, "round " + std::to_string(msg.round) + " < 0");
-  if (msg.step_multiplier < 1) {
-    return reject(RejectReason::out_of_range,
-                  "step_multiplier " + std::to_string(msg.step_multiplier) + " < 1");
-  }
-  if (auto bad = check_finite("objective", msg.objective)) return bad;
-  if (auto bad = check_finite("seconds", msg.seconds)) return bad;
-  if (msg.seconds < 0.0) {
-    return reject(RejectReason::out_of_range, "negative solver time " + num(msg.seconds));
+  if (msg.round < 1) return reject(RejectReason::out_of_range, "round " + std::to_string(msg.round) + " < 1");
+  if (msg.turn < 0 || msg.improvements < 0 || msg.moves < 0)
+    return reject(RejectReason::out_of_range, "turn, improvements or moves below 0");
+  const auto n = static_cast<std::size_t>(msg.negotiators);
+  if (auto bad = check_size("negotiators", n)) return bad;
+  if (msg.alone.size() != n || msg.current.size() != n || msg.searched_at.size() != n || msg.changed_at.size() != n)
+    return reject(RejectReason::out_of_range, "per-robot lists of " + std::to_string(msg.current.size()) + ", not " +
+                                                  std::to_string(n) + " (the negotiators)");
+  for (const auto* plans : {&msg.alone, &msg.current}) {
+    const char* what = plans == &msg.alone ? "alone" : "current";
+    for (std::size_t i = 0; i < n; ++i) {
+      const NegotiatedPlan& p = (*plans)[i];
+      if (p.omegas.empty()) continue;  // none yet
+      // Names only for a refusal: a run validates every proposal it receives.
+      const bool finite = std::all_of(p.omegas.begin(), p.omegas.end(), [](double w) { return std::isfinite(w); });
+      if (finite && p.step_multiplier >= 1 && p.omegas.size() <= kMaxSequenceLength) continue;
+      const std::string name = std::string(what) + "[" + std::to_string(i) + "]";
+      if (auto bad = check_turn_rates(name + ".omegas", name + ".omega", p.omegas)) return bad;
+      return reject(RejectReason::out_of_range, name + ".step_multiplier " + std::to_string(p.step_multiplier) + " < 1");
+    }
   }
   return std::nullopt;
 }
@@ -365,7 +378,8 @@ std::string sample_name(const Event& event) {
         } else if constexpr (std::is_same_v<T, DoneMsg>) {
           return name("done of ", m.robot_id) + at(m.k);
         } else if constexpr (std::is_same_v<T, ProposalMsg>) {
-          return name("proposal of ", m.robot_id) + at(m.k) + " round " + std::to_string(m.round);
+          return name("proposal to ", m.to_robot_id) + name(" from ", m.from_robot_id) + at(m.k) + " round " +
+                 std::to_string(m.round);
         } else {
           static_assert(std::is_same_v<T, PeerLost>);
           return name("loss of participant ", m.participant_name);

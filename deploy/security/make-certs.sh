@@ -24,7 +24,8 @@
 # (vantage/<topic>/<robot id>) and reads only its own plans; only the planner publishes
 # plans and targets, except in decentralised mode where every agent plans and fuses for
 # itself and so publishes its own plans and targets (and reads every robot's observations);
-# in coordinated mode each agent also publishes its own proposals and reads every robot's.
+# in coordinated mode each agent also reads its own proposal topic (the negotiation handed to
+# it) and publishes to every other robot's.
 set -euo pipefail
 
 usage() { sed -n '2,/^set /{/^#/p}' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
@@ -213,8 +214,8 @@ for r in "${robots[@]}"; do
   agent_pub="$(per robot_description "$r")$(per observations "$r")$(per done "$r")$(per plan "$r")$(per targets "$r")"
   agent_sub="clock truth $(per plan "$r")observations/* targets/*"
   if [ "$mode" = coordinated ]; then  # the negotiation's turns (docs/protocol.md, "Coordinated")
-    agent_pub="$agent_pub$(per proposal "$r")"
-    agent_sub="$agent_sub proposal/*"
+    agent_pub="$agent_pub proposal/*"
+    agent_sub="$agent_sub $(per proposal "$r")"
   fi
   permissions "agent.$r" "$agent_pub" "$agent_sub"
 done

@@ -128,7 +128,7 @@ void AgentNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& out)
   // Real time: the clock does not wait for this robot. Finish step k first.
   if (options_.realtime) {
     try_fuse(out, true);
-    if (phase_ == Phase::awaiting_own_plan && negotiation_ && !negotiation_->plans()[own_turn_index_].omegas.empty())
+    if (phase_ == Phase::awaiting_own_plan && negotiation_ && !own_alone_.omegas.empty())
       apply_negotiated(out);  // coordinated: the best plan so far
     if (phase_ == Phase::awaiting_plan || phase_ == Phase::awaiting_own_plan)
       hold(out, "no plan for step " + std::to_string(k_) + " by its deadline");
@@ -202,7 +202,7 @@ void AgentNode::try_begin_step(Outbox& out) {
 void AgentNode::tick(Clock::time_point now, Outbox& out) {
   // Real time, coordinated: the turns stop at the plan deadline; the best plan so far holds.
   if (options_.realtime && phase_ == Phase::awaiting_own_plan && negotiation_ && plan_time_left() <= 0.0 &&
-      !negotiation_->plans()[own_turn_index_].omegas.empty()) {
+      !own_alone_.omegas.empty()) {
     options_.logger.warn("negotiation of step " + std::to_string(k_) + " stopped at its deadline in round " +
                          std::to_string(negotiation_->round()) + "; the best plan so far is applied");
     apply_negotiated(out);
@@ -255,7 +255,8 @@ void AgentNode::plan_own(Outbox& out) {
 }
 
 void AgentNode::on_proposal(const ProposalMsg& proposal, const Event& event, Outbox& out) {
-  if (options_.mode != PlanningMode::coordinated || proposal.robot_id == body_.spec().id) return;
+  // Over DDS only this robot's own proposal topic is read; in-process every node sees all.
+  if (options_.mode != PlanningMode::coordinated || proposal.to_robot_id != body_.spec().id) return;
   if (proposal.k < k_ || (proposal.k == k_ && phase_ == Phase::done_step))
     return rejected_.reject(sample_name(event), RejectReason::stale_step);
   // A later step's (a faster agent began it) waits for that step.
@@ -279,6 +280,55 @@ void AgentNode::on_coordination_revision(const ClockMsg& clock, Outbox& out) {
   try_fuse(out, false);
 }
 
+namespace {
+
+/// How far a negotiation has come: its greedy turns, then its descent moves (a state handed
+/// on is never behind the one it replaces).
+long progress(const NegotiationState& s, std::size_t robots) {
+  return s.round == 1 ? static_cast<long>(s.turn) : static_cast<long>(robots) + s.moves;
+}
+
+NegotiationState state_of(const ProposalMsg& m) {
+  NegotiationState s;
+  s.round = m.round;
+  s.turn = static_cast<std::size_t>(m.turn);
+  s.finished = m.finished;
+  s.improvements = m.improvements;
+  s.moves = m.moves;
+  for (const auto* from : {&m.alone, &m.current}) {
+    std::vector<RobotPlan>& to = from == &m.alone ? s.alone : s.current;
+    for (const NegotiatedPlan& p : *from) {
+      RobotPlan plan;
+      plan.omegas = p.omegas;
+      plan.step_multiplier = p.step_multiplier;
+      to.push_back(std::move(plan));
+    }
+  }
+  s.searched_at = m.searched_at;
+  s.changed_at = m.changed_at;
+  return s;
+}
+
+ProposalMsg proposal_of(const NegotiationState& s, std::string to, std::string from, int k) {
+  ProposalMsg m;
+  m.to_robot_id = std::move(to);
+  m.from_robot_id = std::move(from);
+  m.k = k;
+  m.negotiators = static_cast<int>(s.current.size());
+  m.round = s.round;
+  m.turn = static_cast<int>(s.turn);
+  m.finished = s.finished;
+  m.improvements = s.improvements;
+  m.moves = s.moves;
+  for (const RobotPlan& p : s.alone) m.alone.push_back({p.omegas, p.step_multiplier});
+  for (const RobotPlan& p : s.current) m.current.push_back({p.omegas, p.step_multiplier});
+  m.searched_at = s.searched_at;
+  m.changed_at = s.changed_at;
+  return m;
+}
+
+}  // namespace
+
 void AgentNode::begin_negotiation(Outbox& out) {
   if (phase_ != Phase::awaiting_own_plan || negotiation_) return;
   // The robots of the clock, in scenario order, at the poses their observations reported.
@@ -295,48 +345,58 @@ void AgentNode::begin_negotiation(Outbox& out) {
   }
   negotiation_.emplace(make_problem(scenario_, indices, poses, fusion_.state()), options_.method,
                        scenario_.planner.coordination_rounds);
+  // This robot's plan alone, at once: its greedy turn needs it, and it is the plan it keeps
+  // if the negotiation is stopped (real time) before its turn comes.
+  own_alone_ = {};
+  const PlanResult alone = negotiation_->plan_alone(own_turn_index_, plan_deadline());
+  if (!alone.ok()) {
+    ++plan_failures_;
+    options_.logger.warn("plan alone of step " + std::to_string(k_) + " failed: " + alone.message);
+    return hold(out, "its own plan of step " + std::to_string(k_) + " failed");
+  }
+  negotiation_seconds_ += alone.seconds;
+  own_alone_ = alone.robots.at(0);
+  if (const std::string why = negotiation_->set_alone(own_turn_index_, own_alone_); !why.empty())
+    return hold(out, "its own plan of step " + std::to_string(k_) + " was refused: " + why);
   negotiate(out);
 }
 
 void AgentNode::negotiate(Outbox& out) {
   if (phase_ != Phase::awaiting_own_plan || !negotiation_) return;
   const std::vector<PlanningRobot>& robots = negotiation_->problem().robots;
-  auto position = [&](const std::string& id) {
-    for (std::size_t i = 0; i < robots.size(); ++i)
-      if (robots[i].spec.id == id) return i;
-    return robots.size();
-  };
-  for (bool progressed = true; progressed && !negotiation_->finished();) {
-    progressed = false;
-    // The others' proposals of this negotiation that are due now.
-    for (auto it = proposals_.begin(); it != proposals_.end(); ++it) {
-      const std::size_t r = position(it->robot_id);
-      if (it->k != k_ || it->negotiators != static_cast<int>(robots.size()) || it->round != negotiation_->round() ||
-          !negotiation_->awaits(r))
-        continue;
-      RobotPlan plan;
-      plan.omegas = it->omegas;
-      plan.step_multiplier = it->step_multiplier;
-      const std::string why = negotiation_->accept(r, plan);
-      if (!why.empty()) rejected_.reject(sample_name(*it), {RejectReason::out_of_range, why});
-      proposals_.erase(it);
-      progressed = true;
-      break;
+  // The negotiation handed to this robot: the states of this negotiation, in order.
+  for (auto it = proposals_.begin(); it != proposals_.end();) {
+    if (it->k != k_ || it->negotiators != static_cast<int>(robots.size())) {
+      ++it;  // a later step's, or of a revision this robot has not seen yet
+      continue;
     }
-    if (progressed || !negotiation_->awaits(own_turn_index_)) continue;
+    NegotiationState state = state_of(*it);
+    std::string why;
+    if (!state.finished && progress(state, robots.size()) < progress(negotiation_->state(), robots.size()))
+      why = "behind the negotiation this robot holds";
+    if (why.empty() && !state.finished && state.turn != own_turn_index_) why = "not this robot's turn";
+    if (why.empty()) why = negotiation_->restore(std::move(state));
+    if (!why.empty()) rejected_.reject(sample_name(*it), {RejectReason::out_of_range, why});
+    it = proposals_.erase(it);
+  }
+  if (negotiation_->finished()) return apply_negotiated(out);
+  if (!negotiation_->awaits(own_turn_index_)) return;  // another robot's turn
+  while (negotiation_->awaits(own_turn_index_)) {
     const PlanResult move = negotiation_->propose(own_turn_index_, plan_deadline());
     if (!move.ok()) {
       ++plan_failures_;
       options_.logger.warn("turn of step " + std::to_string(k_) + " failed: " + move.message);
       return hold(out, "its own turn of step " + std::to_string(k_) + " failed");
     }
-    const RobotPlan& own = move.robots.at(0);
-    out.send(ProposalMsg{body_.spec().id, k_, static_cast<int>(robots.size()), negotiation_->round(), own.omegas,
-                         own.step_multiplier, move.objective, move.seconds});
     negotiation_seconds_ += move.seconds;
-    if (const std::string why = negotiation_->accept(own_turn_index_, own); !why.empty())
+    if (const std::string why = negotiation_->accept(own_turn_index_, move.robots.at(0)); !why.empty())
       return hold(out, "its own proposal of step " + std::to_string(k_) + " was refused: " + why);
-    progressed = true;
+  }
+  // Hand the negotiation on: to the robot whose turn it is, or, finished, to every other robot.
+  const std::string& own = body_.spec().id;
+  for (std::size_t r = 0; r < robots.size(); ++r) {
+    if (r == own_turn_index_ || (!negotiation_->finished() && negotiation_->turn() != r)) continue;
+    out.send(proposal_of(negotiation_->state(), robots[r].spec.id, own, k_));
   }
   if (negotiation_->finished()) apply_negotiated(out);
 }
@@ -353,7 +413,8 @@ void AgentNode::apply_negotiated(Outbox& out) {
     return true;
   });
   const PlanEvaluation ev = evaluate_plan(with_plans, sequences);
-  const RobotPlan& own = plans[own_turn_index_];
+  // Stopped before its greedy turn (real time): its plan alone.
+  const RobotPlan own = plans[own_turn_index_].omegas.empty() ? own_alone_ : plans[own_turn_index_];
   const PlanMsg plan{body_.spec().id, k_,           own.omegas, own.step_multiplier, ev.objective,
                      ev.tiebreak,      negotiation_seconds_, PlanSource::agent};
   negotiation_seconds_ = 0.0;

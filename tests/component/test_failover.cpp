@@ -373,15 +373,15 @@ TEST(Coordinated, RobotLostMidNegotiationTheOthersNegotiateTheStepAgain) {
   s.planner.mode = PlanningMode::coordinated;
   Mission m(s);
   ASSERT_TRUE(m.lines_written(8));
-  // Step 8: once r3's alone proposal has gone out, r2 (whose greedy turn comes next) dies
-  // before its proposal reaches anyone.
-  bool r3_proposed = false;
+  // Step 8: once r1 has handed the negotiation to r2 (its greedy turn), r2 dies holding it,
+  // before it hands it on.
+  bool handed_to_r2 = false;
   m.run.drop([&](const std::string& /*sender*/, const Message& message, const std::string& /*receiver*/) {
     const auto* p = std::get_if<ProposalMsg>(&message);
-    if (p && p->k == 8 && p->robot_id == "r3" && p->round == 0) r3_proposed = true;
+    if (p && p->k == 8 && p->to_robot_id == "r2" && p->round == 1) handed_to_r2 = true;
     return false;
   });
-  ASSERT_TRUE(m.run.run([&] { return r3_proposed; }));
+  ASSERT_TRUE(m.run.run([&] { return handed_to_r2; }));
   m.run.drop({});
   m.run.kill(agent_participant_name("r2"));
   ASSERT_TRUE(m.finish()) << m.world->status().message();

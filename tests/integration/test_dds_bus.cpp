@@ -153,15 +153,25 @@ void expect_same(const PlanMsg& a, const PlanMsg& b) {
 }
 
 void expect_same(const ProposalMsg& a, const ProposalMsg& b) {
-  EXPECT_EQ(a.robot_id, b.robot_id);
+  EXPECT_EQ(a.to_robot_id, b.to_robot_id);
+  EXPECT_EQ(a.from_robot_id, b.from_robot_id);
   EXPECT_EQ(a.k, b.k);
   EXPECT_EQ(a.negotiators, b.negotiators);
   EXPECT_EQ(a.round, b.round);
-  ASSERT_EQ(a.omegas.size(), b.omegas.size());
-  for (std::size_t i = 0; i < a.omegas.size(); ++i) EXPECT_BITS(a.omegas[i], b.omegas[i]);
-  EXPECT_EQ(a.step_multiplier, b.step_multiplier);
-  EXPECT_BITS(a.objective, b.objective);
-  EXPECT_BITS(a.seconds, b.seconds);
+  EXPECT_EQ(a.turn, b.turn);
+  EXPECT_EQ(a.finished, b.finished);
+  EXPECT_EQ(a.improvements, b.improvements);
+  EXPECT_EQ(a.moves, b.moves);
+  for (const auto& [x, y] : {std::pair{&a.alone, &b.alone}, {&a.current, &b.current}}) {
+    ASSERT_EQ(x->size(), y->size());
+    for (std::size_t r = 0; r < x->size(); ++r) {
+      ASSERT_EQ((*x)[r].omegas.size(), (*y)[r].omegas.size());
+      for (std::size_t i = 0; i < (*x)[r].omegas.size(); ++i) EXPECT_BITS((*x)[r].omegas[i], (*y)[r].omegas[i]);
+      EXPECT_EQ((*x)[r].step_multiplier, (*y)[r].step_multiplier);
+    }
+  }
+  EXPECT_EQ(a.searched_at, b.searched_at);
+  EXPECT_EQ(a.changed_at, b.changed_at);
 }
 
 void expect_same(const TargetsMsg& a, const TargetsMsg& b) {
@@ -541,9 +551,13 @@ TEST(BusTest, EveryMessageTypeRoundTripsBitExact) {
   sender_options.publications.assign(kAllTopics.begin(), kAllTopics.end());
   BusOptions receiver_options = bus_options(2, "receiver");
   receiver_options.subscriptions.assign(kAllTopics.begin(), kAllTopics.end());
+  // The proposal topics are per recipient robot: their own test below.
+  std::erase(sender_options.publications, Topic::proposal);
+  std::erase(receiver_options.subscriptions, Topic::proposal);
   Bus sender(sender_options);
   Bus receiver(receiver_options);
   for (Topic topic : kAllTopics) {
+    if (topic == Topic::proposal) continue;
     ASSERT_TRUE(sender.wait_for_readers(topic, 1, 10s)) << to_string(topic);
     ASSERT_TRUE(receiver.wait_for_writers(topic, 1, 10s)) << to_string(topic);
     EXPECT_EQ(sender.matched_readers(topic), 1U);
@@ -558,7 +572,6 @@ TEST(BusTest, EveryMessageTypeRoundTripsBitExact) {
   sender.publish(sample_clock());
   sender.publish(sample_truth());
   sender.publish(sample_done());
-  sender.publish(sample_proposal());
 
   std::optional<RobotSpec> robot;
   std::optional<ObservationsMsg> observations;
@@ -567,10 +580,9 @@ TEST(BusTest, EveryMessageTypeRoundTripsBitExact) {
   std::optional<ClockMsg> clock;
   std::optional<TruthMsg> truth;
   std::optional<DoneMsg> done;
-  std::optional<ProposalMsg> proposal;
-  for (int i = 0; i < 8; ++i) {
+  for (int i = 0; i < 7; ++i) {
     const auto event = next_message(receiver, 5s);
-    ASSERT_TRUE(event) << "only " << i << " of 8 messages arrived";
+    ASSERT_TRUE(event) << "only " << i << " of 7 messages arrived";
     std::visit(
         [&](const auto& msg) {
           using T = std::decay_t<decltype(msg)>;
@@ -581,11 +593,10 @@ TEST(BusTest, EveryMessageTypeRoundTripsBitExact) {
           if constexpr (std::is_same_v<T, ClockMsg>) clock = msg;
           if constexpr (std::is_same_v<T, TruthMsg>) truth = msg;
           if constexpr (std::is_same_v<T, DoneMsg>) done = msg;
-          if constexpr (std::is_same_v<T, ProposalMsg>) proposal = msg;
         },
         *event);
   }
-  ASSERT_TRUE(robot && observations && plan && targets && clock && truth && done && proposal);
+  ASSERT_TRUE(robot && observations && plan && targets && clock && truth && done);
   expect_same(*robot, sample_robot());
   expect_same(*observations, sample_observations());
   expect_same(*plan, sample_plan());
@@ -593,9 +604,44 @@ TEST(BusTest, EveryMessageTypeRoundTripsBitExact) {
   expect_same(*clock, sample_clock());
   expect_same(*truth, sample_truth());
   expect_same(*done, sample_done());
-  expect_same(*proposal, sample_proposal());
   EXPECT_FALSE(next_message(receiver, 200ms)) << "one sample each";
   EXPECT_EQ(receiver.rejects().total(), 0U);
+}
+
+TEST(BusTest, AProposalReachesItsRecipientOnly) {
+  // Coordinated mode hands the negotiation from robot to robot: on the recipient's own topic
+  // (vantage/proposal/<robot>) in every layout, so a turn costs one sample to one reader.
+  for (TopicLayout layout : {TopicLayout::shared, TopicLayout::per_robot}) {
+    auto agent = [&](const std::string& robot) {
+      BusOptions o = bus_options(2, "agent-" + robot + (layout == TopicLayout::shared ? "-shared" : "-per-robot"));
+      o.partition += layout == TopicLayout::shared ? "-shared" : "-per-robot";
+      o.topic_layout = layout;
+      o.known_robot_ids = {"r1", "r2", "r3"};
+      o.own_robot_id = robot;
+      o.publications = {Topic::proposal};
+      o.subscriptions = {Topic::proposal};
+      return o;
+    };
+    Bus r1(agent("r1"));
+    Bus r2(agent("r2"));
+    Bus r3(agent("r3"));
+    ASSERT_TRUE(r1.wait_for_readers(Topic::proposal, 2, 10s)) << "r1 writes r2's and r3's topics";
+    ASSERT_TRUE(r2.wait_for_writers(Topic::proposal, 2, 10s)) << "r1 and r3 write r2's topic";
+    ASSERT_TRUE(r3.wait_for_writers(Topic::proposal, 2, 10s));
+    r1.publish(sample_proposal());  // to r2
+    const auto event = next_message(r2, 5s);
+    ASSERT_TRUE(event);
+    const auto* got = std::get_if<ProposalMsg>(&*event);
+    ASSERT_NE(got, nullptr);
+    expect_same(*got, sample_proposal());
+    EXPECT_FALSE(next_message(r3, 300ms)) << "r3 is not its recipient";
+    EXPECT_FALSE(next_message(r2, 100ms)) << "one sample";
+    ProposalMsg to_self = sample_proposal();
+    to_self.to_robot_id = "r1";
+    to_self.from_robot_id = "r2";
+    EXPECT_THROW(r1.publish(to_self), std::invalid_argument) << "r1 has no writer of its own proposal topic";
+    EXPECT_EQ(r2.rejects().total() + r3.rejects().total(), 0U);
+  }
 }
 
 TEST(BusTest, ObservationsArriveCompleteAndInOrder) {

@@ -41,8 +41,23 @@ inline PlanMsg sample_plan() {
                  1.2345678901234569e-5};
 }
 
+/// r1 hands the descent of step 6 among three robots to r2 (whose turn it is).
 inline ProposalMsg sample_proposal() {
-  return ProposalMsg{"r1", 6, 3, 2, {0.6, -0.0, -0.6000000000000001}, 3, 9.87654321e-3, 0.0078125};
+  ProposalMsg m;
+  m.to_robot_id = "r2";
+  m.from_robot_id = "r1";
+  m.k = 6;
+  m.negotiators = 3;
+  m.round = 2;
+  m.turn = 1;
+  m.finished = false;
+  m.improvements = 1;
+  m.moves = 2;
+  m.alone = {{{0.6, -0.0, -0.6000000000000001}, 1}, {{-0.4, 0.4, 0.0}, 3}, {{1e-300, -1e-300, 0.25}, 1}};
+  m.current = {{{0.6, -0.0, 0.6}, 1}, {{-0.4, 0.4, 0.0}, 3}, {{0.0, 0.0, -0.0}, 2}};
+  m.searched_at = {1, -1, 0};
+  m.changed_at = {1, 0, 2};
+  return m;
 }
 
 inline TargetsMsg sample_targets() {

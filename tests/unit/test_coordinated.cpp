@@ -42,17 +42,61 @@ std::vector<RobotSequence> normal_horizon(const PlanResult& r) {
   return out;
 }
 
-/// Plays a negotiation to its end, every turn here; returns the number of turns.
+/// Plays a negotiation to its end, every turn here; returns the number of searches (the
+/// alone plans, the greedy turns after robot 1's, the descent's turns).
 int play(Negotiation& negotiation) {
   int turns = 0;
+  for (std::size_t robot = 0; robot < negotiation.problem().robots.size(); ++robot) {
+    const PlanResult alone = negotiation.plan_alone(robot, Deadline::none());
+    EXPECT_TRUE(alone.ok()) << alone.message;
+    EXPECT_EQ(negotiation.set_alone(robot, alone.robots.at(0)), "");
+    ++turns;
+  }
   while (!negotiation.finished()) {
-    const std::size_t robot = negotiation.awaited().front();
+    const std::size_t robot = *negotiation.turn();
+    const bool searches = negotiation.round() > 1 || robot > 0;
     const PlanResult move = negotiation.propose(robot, Deadline::none());
     EXPECT_TRUE(move.ok()) << move.message;
     EXPECT_EQ(negotiation.accept(robot, move.robots.at(0)), "");
-    ++turns;
+    if (searches) ++turns;
   }
   return turns;
+}
+
+/// Plays a negotiation as the agents do over DDS: one Negotiation per robot, each knowing
+/// only its own alone plan, the state handed from robot to robot with every turn. Returns
+/// the plans every robot ends with (the finisher's state handed to all).
+std::vector<std::vector<RobotPlan>> play_handing_on(const PlanningProblem& p, int rounds, int& handovers) {
+  const std::size_t n = p.robots.size();
+  std::vector<Negotiation> robots;
+  for (std::size_t i = 0; i < n; ++i) {
+    robots.emplace_back(p, PlanningMethod::eets, rounds);
+    const PlanResult alone = robots[i].plan_alone(i, Deadline::none());
+    EXPECT_EQ(robots[i].set_alone(i, alone.robots.at(0)), "");
+  }
+  std::size_t holder = 0;
+  handovers = 0;
+  while (!robots[holder].finished()) {
+    while (robots[holder].awaits(holder)) {
+      const PlanResult move = robots[holder].propose(holder, Deadline::none());
+      EXPECT_TRUE(move.ok()) << move.message;
+      EXPECT_EQ(robots[holder].accept(holder, move.robots.at(0)), "");
+    }
+    if (robots[holder].finished()) break;
+    const std::size_t next = *robots[holder].turn();
+    EXPECT_EQ(robots[next].restore(robots[holder].state()), "");
+    holder = next;
+    ++handovers;
+  }
+  std::vector<std::vector<RobotPlan>> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i != holder) {
+      EXPECT_EQ(robots[i].restore(robots[holder].state()), "");
+    }
+    EXPECT_TRUE(robots[i].finished());
+    out.push_back(robots[i].plans());
+  }
+  return out;
 }
 
 TEST(Coordinated, NeverBelowDecentralisedOnRandomProblems) {
@@ -132,7 +176,7 @@ TEST(Coordinated, HonoursTheRoundCap) {
     for (int rounds : {0, 1, 3}) {
       Negotiation negotiation(p, PlanningMethod::eets, rounds);
       const int turns = play(negotiation);
-      // Round 0: n turns; greedy: n - 1; then at most `rounds` descent rounds of n turns,
+      // Alone: n searches; greedy: n - 1; then at most `rounds` descent rounds of n turns,
       // and with one round at least the n - 1 robots that never searched against everyone.
       if (n > 1) {
         const int at_least = rounds == 0 ? n + n - 1 : n + n - 1 + n - 1;
@@ -201,20 +245,91 @@ TEST(Coordinated, RefusesProposalsOutOfTurn) {
     p = random_problem(rng, o);
   } while (p.robots.size() < 3);
   Negotiation negotiation(p, PlanningMethod::eets, 4);
-  // Round 0: everyone at once; a second proposal of the same robot is refused.
-  const RobotPlan first = negotiation.propose(0, Deadline::none()).robots.at(0);
-  EXPECT_EQ(negotiation.accept(0, first), "");
+  const RobotPlan first = negotiation.plan_alone(0, Deadline::none()).robots.at(0);
+  // A greedy turn needs the robot's alone plan.
+  EXPECT_FALSE(negotiation.propose(0, Deadline::none()).ok());
   EXPECT_NE(negotiation.accept(0, first), "");
   RobotPlan short_plan = first;
   short_plan.omegas.pop_back();
-  EXPECT_NE(negotiation.accept(1, short_plan), "") << "a wrong number of turn rates";
-  EXPECT_EQ(negotiation.accept(1, negotiation.propose(1, Deadline::none()).robots.at(0)), "");
-  EXPECT_EQ(negotiation.accept(2, negotiation.propose(2, Deadline::none()).robots.at(0)), "");
-  // Greedy: robot 1 (index 1) plays next, not robot 0 or 2.
+  EXPECT_NE(negotiation.set_alone(1, short_plan), "") << "a wrong number of turn rates";
+  ASSERT_EQ(negotiation.set_alone(0, first), "");
+  EXPECT_EQ(negotiation.accept(0, negotiation.propose(0, Deadline::none()).robots.at(0)), "");
+  EXPECT_NE(negotiation.set_alone(0, first), "") << "robot 1 has played its greedy turn";
+  // Greedy: robot 2 (index 1) plays next, not robot 1 or 3.
   ASSERT_EQ(negotiation.round(), 1);
-  EXPECT_EQ(negotiation.awaited(), std::vector<std::size_t>{1});
+  EXPECT_EQ(negotiation.turn(), std::optional<std::size_t>{1});
   EXPECT_NE(negotiation.accept(2, first), "");
   EXPECT_FALSE(negotiation.propose(0, Deadline::none()).ok());
+  EXPECT_NE(negotiation.accept(1, short_plan), "") << "a wrong number of turn rates";
+}
+
+TEST(Coordinated, HandingTheStateOnGivesThePlannersPlan) {
+  // The agents' way (docs/protocol.md, "Coordinated") and the core planner's are one
+  // negotiation: same plans bit for bit, every robot ending with the same joint plan.
+  std::mt19937_64 rng(21);
+  for (int trial = 0; trial < 80; ++trial) {
+    const PlanningProblem p = random_problem(rng, up_to_four_robots());
+    for (int rounds : {0, 4}) {
+      const PlanResult planned = make_planner(PlanningMode::coordinated, PlanningMethod::eets, rounds)->plan(p, Deadline::none());
+      ASSERT_TRUE(planned.ok()) << planned.message;
+      int handovers = 0;
+      const auto ends = play_handing_on(p, rounds, handovers);
+      for (const auto& plans : ends) {
+        ASSERT_EQ(plans.size(), planned.robots.size());
+        for (std::size_t i = 0; i < plans.size(); ++i) {
+          EXPECT_EQ(plans[i].omegas, planned.robots[i].omegas) << "trial " << trial << ", robot " << i;
+          EXPECT_EQ(plans[i].step_multiplier, planned.robots[i].step_multiplier);
+        }
+      }
+      // One handover per turn that moves to another robot: the greedy pass alone n - 1.
+      if (p.robots.size() > 1) {
+        EXPECT_GE(handovers, static_cast<int>(p.robots.size()) - 1);
+      }
+    }
+  }
+}
+
+TEST(Coordinated, RestoreRefusesInconsistentStates) {
+  std::mt19937_64 rng(8);
+  PlanningProblem p;
+  do {
+    p = random_problem(rng, up_to_four_robots());
+  } while (p.robots.size() < 3);
+  Negotiation source(p, PlanningMethod::eets, 4);
+  const RobotPlan alone = source.plan_alone(0, Deadline::none()).robots.at(0);
+  ASSERT_EQ(source.set_alone(0, alone), "");
+  ASSERT_EQ(source.accept(0, source.propose(0, Deadline::none()).robots.at(0)), "");
+  const NegotiationState good = source.state();
+  Negotiation target(p, PlanningMethod::eets, 4);
+  auto refused = [&](NegotiationState s) { return !target.restore(std::move(s)).empty(); };
+  NegotiationState s = good;
+  s.current.pop_back();
+  EXPECT_TRUE(refused(s)) << "a plan too few";
+  s = good;
+  s.current[0].omegas.clear();
+  EXPECT_TRUE(refused(s)) << "robot 1 played and has no plan";
+  s = good;
+  s.current[2] = alone;
+  EXPECT_TRUE(refused(s)) << "robot 3 has a plan before its greedy turn";
+  s = good;
+  s.current[0].omegas.push_back(0.0);
+  EXPECT_TRUE(refused(s)) << "a wrong number of turn rates";
+  s = good;
+  s.round = 7;
+  EXPECT_TRUE(refused(s)) << "beyond the round cap";
+  s = good;
+  s.turn = 3;
+  EXPECT_TRUE(refused(s)) << "no robot 4";
+  s = good;
+  s.improvements = 1;
+  EXPECT_TRUE(refused(s)) << "more improvements than moves";
+  s = good;
+  s.searched_at[1] = 5;
+  EXPECT_TRUE(refused(s)) << "a search after the last move";
+  EXPECT_EQ(target.turn(), std::optional<std::size_t>{0}) << "a refused state leaves the negotiation as it was";
+  EXPECT_EQ(target.restore(good), "");
+  EXPECT_EQ(target.turn(), std::optional<std::size_t>{1});
+  EXPECT_EQ(target.plans()[0].omegas, alone.omegas);
 }
 
 }  // namespace

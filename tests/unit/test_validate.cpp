@@ -35,25 +35,46 @@ TEST(Validate, AcceptsTheSampleMessages) {
 
 TEST(Validate, RejectsBadProposals) {
   auto proposal = sample_proposal();
-  proposal.omegas[2] = std::numeric_limits<double>::quiet_NaN();
+  proposal.current[2].omegas[1] = std::numeric_limits<double>::quiet_NaN();
+  auto rejection = validate(proposal);
+  EXPECT_EQ(reason_of(rejection), RejectReason::non_finite);
+  ASSERT_TRUE(rejection);
+  EXPECT_NE(rejection->detail.find("current[2]"), std::string::npos) << rejection->detail;
+  proposal = sample_proposal();
+  proposal.alone[0].omegas[0] = std::numeric_limits<double>::infinity();
   EXPECT_EQ(reason_of(validate(proposal)), RejectReason::non_finite);
   proposal = sample_proposal();
-  proposal.objective = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(reason_of(validate(proposal)), RejectReason::non_finite);
+  proposal.current[1].step_multiplier = 0;
+  EXPECT_EQ(reason_of(validate(proposal)), RejectReason::out_of_range);
   proposal = sample_proposal();
-  proposal.omegas.clear();
+  proposal.current.pop_back();
+  EXPECT_EQ(reason_of(validate(proposal)), RejectReason::out_of_range) << "a plan per negotiator";
+  proposal = sample_proposal();
+  proposal.changed_at.push_back(0);
   EXPECT_EQ(reason_of(validate(proposal)), RejectReason::out_of_range);
   proposal = sample_proposal();
   proposal.negotiators = 0;
   EXPECT_EQ(reason_of(validate(proposal)), RejectReason::out_of_range);
   proposal = sample_proposal();
-  proposal.round = -1;
+  proposal.round = 0;
   EXPECT_EQ(reason_of(validate(proposal)), RejectReason::out_of_range);
+  proposal = sample_proposal();
+  proposal.moves = -1;
+  EXPECT_EQ(reason_of(validate(proposal)), RejectReason::out_of_range);
+  proposal = sample_proposal();
+  proposal.from_robot_id = proposal.to_robot_id;
+  EXPECT_EQ(reason_of(validate(proposal)), RejectReason::out_of_range) << "handed to itself";
+  proposal = sample_proposal();
+  proposal.current[0].omegas.clear();
+  EXPECT_FALSE(validate(proposal)) << "a robot without a plan yet (its greedy turn to come)";
   proposal = sample_proposal();
   proposal.k = -2;
   EXPECT_TRUE(validate(proposal));
   proposal = sample_proposal();
-  proposal.robot_id = "r9";
+  proposal.to_robot_id = "r9";
+  EXPECT_EQ(reason_of(validate(proposal, KnownIds({"r1", "r2"}, {"t1"}))), RejectReason::unknown_id);
+  proposal = sample_proposal();
+  proposal.from_robot_id = "r9";
   EXPECT_EQ(reason_of(validate(proposal, KnownIds({"r1", "r2"}, {"t1"}))), RejectReason::unknown_id);
 }
 

@@ -59,7 +59,8 @@ std::string_view sender_id(const TargetsMsg& m) { return m.source; }
 std::string_view sender_id(const ClockMsg& /*m*/) { return {}; }
 std::string_view sender_id(const TruthMsg& /*m*/) { return {}; }
 std::string_view sender_id(const DoneMsg& m) { return m.robot_id; }
-std::string_view sender_id(const ProposalMsg& m) { return m.robot_id; }
+// The proposal topics are per recipient: the robot a proposal is for is its topic's.
+std::string_view sender_id(const ProposalMsg& m) { return m.to_robot_id; }
 
 }  // namespace
 
@@ -288,6 +289,12 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   /// The sender topic a sample of `sender` goes to (per-robot layout; "" when shared).
   /// Throws std::invalid_argument when this Bus may not write it.
   std::string writer_sender(Topic topic, std::string_view sender) const {
+    if (topic == Topic::proposal) {  // per recipient in every layout: any other robot's
+      if (sender == options.own_robot_id || !known.robot_known(sender))
+        throw std::invalid_argument("vantage::dds::Bus::publish: no proposal topic of '" + printable_id(sender) +
+                                    "' for the Bus of '" + printable_id(options.own_robot_id) + "'");
+      return std::string(sender);
+    }
     if (!per_robot() || !has_sender_topics(topic)) return {};
     if (!options.own_robot_id.empty() && sender != options.own_robot_id) {
       throw std::invalid_argument("vantage::dds::Bus::publish: the Bus of robot '" + options.own_robot_id +

@@ -186,29 +186,65 @@ TruthMsg from_idl(const vantage_msgs::Truth& sample) {
   return out;
 }
 
+namespace {
+
+std::vector<vantage_msgs::NegotiatedPlan> to_idl(const std::vector<NegotiatedPlan>& plans) {
+  std::vector<vantage_msgs::NegotiatedPlan> out;
+  out.reserve(plans.size());
+  for (const NegotiatedPlan& p : plans) {
+    vantage_msgs::NegotiatedPlan e;
+    e.omegas(p.omegas);
+    e.step_multiplier(p.step_multiplier);
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+std::vector<NegotiatedPlan> from_idl(const std::vector<vantage_msgs::NegotiatedPlan>& plans) {
+  std::vector<NegotiatedPlan> out;
+  out.reserve(plans.size());
+  for (const auto& e : plans) out.push_back({e.omegas(), e.step_multiplier()});
+  return out;
+}
+
+std::vector<int64_t> to_idl(const std::vector<long>& values) { return {values.begin(), values.end()}; }
+std::vector<long> from_idl(const std::vector<int64_t>& values) { return {values.begin(), values.end()}; }
+
+}  // namespace
+
 vantage_msgs::Proposal to_idl(const ProposalMsg& msg) {
   vantage_msgs::Proposal out;
-  out.robot_id(msg.robot_id);
+  out.robot_id(msg.to_robot_id);
+  out.from_robot_id(msg.from_robot_id);
   out.k(msg.k);
   out.negotiators(msg.negotiators);
   out.round(msg.round);
-  out.omegas(msg.omegas);
-  out.step_multiplier(msg.step_multiplier);
-  out.objective(msg.objective);
-  out.seconds(msg.seconds);
+  out.turn(msg.turn);
+  out.finished(msg.finished);
+  out.improvements(msg.improvements);
+  out.moves(msg.moves);
+  out.alone(to_idl(msg.alone));
+  out.current(to_idl(msg.current));
+  out.searched_at(to_idl(msg.searched_at));
+  out.changed_at(to_idl(msg.changed_at));
   return out;
 }
 
 ProposalMsg from_idl(const vantage_msgs::Proposal& sample) {
   ProposalMsg out;
-  out.robot_id = sample.robot_id();
+  out.to_robot_id = sample.robot_id();
+  out.from_robot_id = sample.from_robot_id();
   out.k = sample.k();
   out.negotiators = sample.negotiators();
   out.round = sample.round();
-  out.omegas = sample.omegas();
-  out.step_multiplier = sample.step_multiplier();
-  out.objective = sample.objective();
-  out.seconds = sample.seconds();
+  out.turn = sample.turn();
+  out.finished = sample.finished();
+  out.improvements = sample.improvements();
+  out.moves = static_cast<long>(sample.moves());
+  out.alone = from_idl(sample.alone());
+  out.current = from_idl(sample.current());
+  out.searched_at = from_idl(sample.searched_at());
+  out.changed_at = from_idl(sample.changed_at());
   return out;
 }
 

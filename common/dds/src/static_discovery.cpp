@@ -37,6 +37,11 @@ EndpointDiscovery process_endpoint_discovery(bool secure, const std::string& fla
 
 std::vector<std::string> writer_senders(Topic topic, TopicLayout layout, const std::string& own_robot_id,
                                         const std::vector<std::string>& robot_ids) {
+  if (topic == Topic::proposal) {  // per recipient in every layout: an agent writes every other robot's
+    std::vector<std::string> recipients = robot_ids;
+    std::erase(recipients, own_robot_id);
+    return recipients;
+  }
   if (layout != TopicLayout::per_robot || !has_sender_topics(topic)) return {""};
   if (!own_robot_id.empty()) return {own_robot_id};
   if (topic == Topic::targets) return {kPlannerSender};
@@ -45,6 +50,8 @@ std::vector<std::string> writer_senders(Topic topic, TopicLayout layout, const s
 
 std::vector<std::string> reader_senders(Topic topic, TopicLayout layout, const std::string& own_robot_id,
                                         const std::vector<std::string>& robot_ids) {
+  if (topic == Topic::proposal && !own_robot_id.empty()) return {own_robot_id};  // its own, in every layout
+  if (topic == Topic::proposal) return robot_ids;
   if (layout != TopicLayout::per_robot || !has_sender_topics(topic)) return {""};
   if (topic == Topic::plan && !own_robot_id.empty()) return {own_robot_id};
   std::vector<std::string> senders = robot_ids;
@@ -75,13 +82,22 @@ std::int16_t static_user_id(Topic topic, std::string_view sender, EndpointKind k
     }
     slot = 2 + static_cast<std::size_t>(it - robot_ids.begin());
   }
-  const std::size_t slots = layout == TopicLayout::per_robot ? 2 + robot_ids.size() : 1;
-  if (slot >= slots) {
+  const bool per_robot = layout == TopicLayout::per_robot;
+  // The shared layout has one topic per Topic, but the proposal topics are per recipient in
+  // every layout: their ids follow the shared ones.
+  const bool recipient_topic = !per_robot && topic == Topic::proposal;
+  const std::size_t slots = per_robot ? 2 + robot_ids.size() : 1;
+  if (slot >= slots && !recipient_topic) {
     throw std::invalid_argument("static endpoint discovery: the shared topic layout has no " +
                                 std::string(to_string(topic)) + " topic of sender '" + printable_id(sender) + "'");
   }
+  if (recipient_topic && slot < 2) {
+    throw std::invalid_argument("static endpoint discovery: a proposal topic is a robot's, not '" +
+                                printable_id(sender) + "'s");
+  }
   constexpr std::size_t kMaxId = static_cast<std::size_t>(std::numeric_limits<std::int16_t>::max());
-  const std::size_t span = 2 * kTopicCount * slots;  // the ids of one run
+  const std::size_t recipient_ids = per_robot ? 0 : 2 * robot_ids.size();
+  const std::size_t span = 2 * kTopicCount * slots + recipient_ids;  // the ids of one run
   if (span > kMaxId) {
     throw std::invalid_argument("static endpoint discovery: per-robot topics of " + std::to_string(robot_ids.size()) +
                                 " robots need " + std::to_string(span) +
@@ -89,7 +105,9 @@ std::int16_t static_user_id(Topic topic, std::string_view sender, EndpointKind k
   }
   const std::size_t ranges = kMaxId / span;
   const std::size_t offset = run_id.empty() ? 0 : span * static_cast<std::size_t>(fnv1a(run_id) % ranges);
-  const std::size_t local = (kind == EndpointKind::reader ? 1 : 0) + 2 * (static_cast<std::size_t>(topic) + kTopicCount * slot);
+  const std::size_t kind_bit = kind == EndpointKind::reader ? 1 : 0;
+  const std::size_t local = recipient_topic ? 2 * kTopicCount + 2 * (slot - 2) + kind_bit
+                                            : kind_bit + 2 * (static_cast<std::size_t>(topic) + kTopicCount * slot);
   return static_cast<std::int16_t>(1 + offset + local);
 }
 

@@ -7,63 +7,108 @@
 // takes the others' from their proposals.
 
 #include <cstddef>
+#include <deque>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "vantage/core/plan_result.hpp"
 #include "vantage/core/problem.hpp"
+#include "vantage/core/sym2.hpp"
 #include "vantage/core/types.hpp"
 
 namespace vantage {
 
+/// The whole state of a negotiation between two turns: all the robot whose turn is next
+/// needs to play it. The agents pass it from robot to robot over DDS (the turn token of
+/// docs/protocol.md, "Coordinated"), so a turn costs one message to one robot, not one to
+/// every robot; Negotiation::restore() takes it back, checked.
+struct NegotiationState {
+  int round = 1;               ///< 1 greedy, 2 .. descent
+  std::size_t turn = 0;        ///< whose turn (problem index) while not finished
+  bool finished = false;
+  int improvements = 0;        ///< proposals that changed the joint plan in the descent
+  long moves = 0;              ///< descent proposals taken so far
+  std::vector<RobotPlan> alone;    ///< per robot its alone plan (empty: not known here yet)
+  std::vector<RobotPlan> current;  ///< greedy plans, then the descent's (empty: not played yet)
+  std::vector<long> searched_at;   ///< per robot the move of its last full search (-1: none)
+  std::vector<long> changed_at;    ///< per robot the move that last changed its plan
+};
+
 /// The negotiation of one step among the robots of `problem` (in its order, the turn order).
 ///
-/// Round 0: every robot plans alone, as in decentralised mode (all at once). Round 1, the
-/// greedy pass: robots 2..n in turn plan against the plans already fixed for the robots
-/// before them (robot 1's greedy plan is its alone plan). The descent then starts from the
-/// better (J, then tie-break) of the greedy and the alone plans, the greedy one on a tie, so
-/// it is never below decentralised. Rounds 2 .. rounds+1: each robot in turn searches
-/// against all the others' current plans and keeps its search's plan only if the joint plan
-/// strictly improves (J, then tie-break), else its current one. A robot whose last such
-/// search was against the others' current plans has no turn (it would find the same plan:
-/// a search depends on the others' plans only). The negotiation ends when no robot has a
-/// turn left (no robot alone can improve the plan), after the last round, or with one
-/// robot after round 0.
+/// Every robot plans alone, as in decentralised mode (plan_alone(): each robot on its own, in
+/// parallel, before or while the others take their turns). Round 1, the greedy pass: robot 1's
+/// greedy plan is its alone plan; robots 2..n in turn plan against the plans already fixed
+/// for the robots before them. The descent then starts from the better (J, then tie-break)
+/// of the greedy and the alone plans, the greedy one on a tie, so it is never below
+/// decentralised. Rounds 2 .. rounds+1: each robot in turn searches against all the others'
+/// current plans and keeps its search's plan only if the joint plan strictly improves (J,
+/// then tie-break), else its current one. A robot whose last such search was against the
+/// others' current plans has no turn (it would find the same plan: a search depends on the
+/// others' plans only). The negotiation ends when no robot has a turn left (no robot alone
+/// can improve the plan), after the last round, or with one robot after its greedy turn.
 class Negotiation {
  public:
   Negotiation(PlanningProblem problem, PlanningMethod method, int rounds);
 
-  [[nodiscard]] bool finished() const { return finished_; }
-  /// The round being played (0 alone, 1 greedy, 2.. descent).
-  [[nodiscard]] int round() const { return round_; }
-  /// The robots (problem indices) whose proposal the negotiation waits for now: in round 0
-  /// those that have not proposed yet, later the one whose turn it is. Empty when finished.
-  [[nodiscard]] std::vector<std::size_t> awaited() const;
+  [[nodiscard]] bool finished() const { return state_.finished; }
+  /// The round being played (1 greedy, 2.. descent).
+  [[nodiscard]] int round() const { return state_.round; }
+  /// The robot (problem index) whose turn it is; none when finished.
+  [[nodiscard]] std::optional<std::size_t> turn() const;
   [[nodiscard]] bool awaits(std::size_t robot) const;
 
-  /// Robot `robot`'s move in the current round (it must be awaited): its own search on the
-  /// shared information plus the others' fixed contributions, and the plan it proposes. The
-  /// result's one RobotPlan is the proposal; status, evaluations and seconds are the search's.
+  /// Robot `robot`'s plan alone (the decentralised one): its own search on the shared
+  /// information, nothing else fixed. Any time; the result's one RobotPlan is the plan.
+  [[nodiscard]] PlanResult plan_alone(std::size_t robot, const Deadline& deadline) const;
+  /// Gives robot `robot`'s alone plan to the negotiation before its greedy turn (a robot
+  /// plays that turn only with it). Empty on success, else why it is refused (the greedy
+  /// turn is played, or a wrong number of turn rates).
+  [[nodiscard]] std::string set_alone(std::size_t robot, const RobotPlan& alone);
+
+  /// Robot `robot`'s move in the current round (its turn; in round 1 with its alone plan
+  /// set): its own search on the shared information plus the others' fixed contributions,
+  /// and the plan it proposes. The result's one RobotPlan is the proposal; status,
+  /// evaluations and seconds are the search's (none for robot 1's greedy turn, which is its
+  /// alone plan).
   [[nodiscard]] PlanResult propose(std::size_t robot, const Deadline& deadline) const;
 
   /// Takes robot `robot`'s proposal of the current round. Empty on success, else why it is
-  /// refused (not awaited, or a wrong number of turn rates); the negotiation is unchanged then.
+  /// refused (not its turn, or a wrong number of turn rates); the negotiation is unchanged then.
   [[nodiscard]] std::string accept(std::size_t robot, const RobotPlan& proposal);
 
-  /// The current plan of every robot (the result once finished). Robots without one yet
-  /// (round 0 not complete) have an empty RobotPlan.
-  [[nodiscard]] const std::vector<RobotPlan>& plans() const { return current_; }
-  [[nodiscard]] bool complete() const;  ///< every robot has a current plan
+  /// The current plan of every robot (the result once finished). Robots whose greedy turn
+  /// is not played yet have an empty RobotPlan.
+  [[nodiscard]] const std::vector<RobotPlan>& plans() const { return state_.current; }
   [[nodiscard]] const PlanningProblem& problem() const { return problem_; }
   /// Proposals that changed the joint plan in the descent rounds (for the message).
-  [[nodiscard]] int improvements() const { return improvements_; }
+  [[nodiscard]] int improvements() const { return state_.improvements; }
+
+  /// The state to hand on with the turn.
+  [[nodiscard]] const NegotiationState& state() const { return state_; }
+  /// Takes a state handed on by another robot of the same negotiation (same problem, method
+  /// and rounds). Empty on success, else what is inconsistent in it (sizes, turn rates, the
+  /// round or turn, the move counters); the negotiation is unchanged then. An alone plan
+  /// known here and absent from `state` is kept.
+  [[nodiscard]] std::string restore(NegotiationState state);
 
  private:
   /// The one-robot problem robot `robot` solves against `fixed` (one plan per robot of the
   /// problem; empty omegas = absent, and `robot`'s own entry is ignored).
   [[nodiscard]] PlanningProblem turn_problem(std::size_t robot, const std::vector<RobotPlan>& fixed) const;
+  [[nodiscard]] PlanResult search(const PlanningProblem& own, const Deadline& deadline) const;
+  /// J and tie-break of the joint plan, exactly as evaluate_plan computes them (the same sums
+  /// in the same order), from the cached contributions.
   [[nodiscard]] PlanEvaluation evaluate(const std::vector<RobotPlan>& plans) const;
-  void end_of_turn();
+  /// Robot `robot`'s information contribution per target with `plan` at the normal horizon
+  /// (simulate_sequence). Cached: a negotiation asks for the same few plans of each robot
+  /// again and again (every turn problem and every evaluation), and an agent keeps its
+  /// Negotiation, so its cache, through the step's turns.
+  [[nodiscard]] const std::vector<Sym2>& contribution(std::size_t robot, const RobotPlan& plan) const;
+  /// Why `plan` cannot be a plan of this negotiation (wrong number of turn rates), if so.
+  [[nodiscard]] std::string plan_problem(const RobotPlan& plan, const char* what) const;
+  void end_of_greedy_turn();
   /// Descent: moves the turn to the next robot, in order from `from`, whose last search is
   /// out of date, counting rounds; finishes the negotiation when there is none or the
   /// round cap is reached.
@@ -74,15 +119,12 @@ class Negotiation {
   PlanningProblem problem_;
   PlanningMethod method_;
   int rounds_;
-  int round_ = 0;
-  std::size_t turn_ = 0;  ///< whose turn in rounds >= 1
-  bool finished_ = false;
-  int improvements_ = 0;
-  std::vector<RobotPlan> alone_;    ///< round 0's plans
-  std::vector<RobotPlan> current_;  ///< greedy (round 1), then the descent's plans
-  long moves_ = 0;                 ///< descent proposals taken so far
-  std::vector<long> searched_at_;  ///< per robot: the move of its last full search (-1: none)
-  std::vector<long> changed_at_;   ///< per robot: the move that last changed its plan
+  NegotiationState state_;
+  struct CachedContribution {
+    std::vector<double> omegas;
+    std::vector<Sym2> information;
+  };
+  mutable std::vector<std::deque<CachedContribution>> contributions_;  ///< per robot (deque: stable references)
 };
 
 /// Bounds of `planner.coordination_rounds` (docs/scenario.md).

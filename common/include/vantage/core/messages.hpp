@@ -51,20 +51,34 @@ struct PlanMsg {
   double bound = std::numeric_limits<double>::infinity();
 };
 
-/// Coordinated mode (docs/protocol.md, "Coordinated"): robot `robot_id`'s move in round
-/// `round` of the negotiation of step k among `negotiators` robots (the size of the clock's
-/// live list it was made for: a revised clock names fewer, so a proposal of an earlier
-/// negotiation of the step is told apart). `omegas` and `step_multiplier` are the plan it
-/// proposes for itself; `objective` is J of the joint plan it was chosen against.
-struct ProposalMsg {
-  std::string robot_id;
-  int k = 0;
-  int negotiators = 0;
-  int round = 0;
+/// One robot's plan in a negotiation handed on (empty omegas: none yet).
+struct NegotiatedPlan {
   std::vector<double> omegas;
   int step_multiplier = 1;
-  double objective = 0.0;
-  double seconds = 0.0;  ///< its search's wall time
+  friend bool operator==(const NegotiatedPlan&, const NegotiatedPlan&) = default;
+};
+
+/// Coordinated mode (docs/protocol.md, "Coordinated"): the negotiation of step k among
+/// `negotiators` robots (the size of the clock's live list it is of: a revised clock names
+/// fewer, so a proposal of an earlier negotiation of the step is told apart), handed by
+/// robot `from_robot_id` to robot `to_robot_id`, whose turn it is next, or, once finished,
+/// who is told the result. The rest is the negotiation's whole state (NegotiationState of
+/// coordination.hpp, per robot in the negotiation's order). It goes on the recipient's own
+/// topic, so a turn costs one sample to one robot.
+struct ProposalMsg {
+  std::string to_robot_id;
+  std::string from_robot_id;
+  int k = 0;
+  int negotiators = 0;
+  int round = 1;
+  int turn = 0;
+  bool finished = false;
+  int improvements = 0;
+  long moves = 0;
+  std::vector<NegotiatedPlan> alone;
+  std::vector<NegotiatedPlan> current;
+  std::vector<long> searched_at;
+  std::vector<long> changed_at;
 };
 
 /// One robot's observations sample (of step `k`) that went into a fusion.

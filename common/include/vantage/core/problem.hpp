@@ -94,6 +94,10 @@ struct PlanEvaluation {
   [[nodiscard]] bool feasible() const;  ///< every robot's clearance >= 0
 };
 
+/// Sets ev.objective (J, the min over targets of the score of terminal_information) and
+/// ev.tiebreak (the scores' sum in target order): evaluate_plan's last step, shared with
+/// coordinated planning's cached evaluation so that both give the same doubles.
+void score_terminal_information(ObjectiveKind kind, PlanEvaluation& ev);
 /// Reference evaluation of a whole plan (one sequence per robot of `problem`).
 [[nodiscard]] PlanEvaluation evaluate_plan(const PlanningProblem& problem,
                                            const std::vector<RobotSequence>& plan);

@@ -96,7 +96,8 @@ class AgentNode final : public Node {
   void on_coordination_revision(const ClockMsg& clock, Outbox& out);
   /// Starts the negotiation of step k_ once the step is fused and every negotiator's pose is known.
   void begin_negotiation(Outbox& out);
-  /// Takes the proposals that are due, plays this robot's turns; applies the result when done.
+  /// Takes the negotiation handed to this robot, plays its turns and hands it on; applies the
+  /// result when done.
   void negotiate(Outbox& out);
   /// Applies this robot's plan of the negotiation (its result, or its best so far).
   void apply_negotiated(Outbox& out);
@@ -133,6 +134,7 @@ class AgentNode final : public Node {
   std::optional<Negotiation> negotiation_;      // of step k_, once begun
   std::size_t own_turn_index_ = 0;              // this robot's index in the negotiation
   std::vector<ProposalMsg> proposals_;          // received, not yet taken (this or a later step)
+  RobotPlan own_alone_;                         // this robot's plan alone of the negotiation
   double negotiation_seconds_ = 0.0;            // this robot's search time in the negotiation
   std::uint64_t samples_taken_ = 0;   // observation samples published (logged at the end)
   std::uint64_t bearings_taken_ = 0;  // bearings in them

@@ -52,7 +52,7 @@ enum class Topic : std::uint8_t {
   clock,              ///< ClockMsg, no key, transient-local
   truth,              ///< TruthMsg, keyed by target id, transient-local (simulation only)
   done,               ///< DoneMsg, keyed by robot id, keep-last 64, transient-local
-  proposal,           ///< ProposalMsg (coordinated mode), keyed by robot id, keep-last 64, transient-local
+  proposal,           ///< ProposalMsg (coordinated mode): one topic per recipient robot in every layout ("vantage/proposal/r2"), keep-last 64, transient-local
 };
 inline constexpr std::size_t kTopicCount = 8;
 inline constexpr std::array<Topic, kTopicCount> kAllTopics = {

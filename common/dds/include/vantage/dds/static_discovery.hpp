@@ -20,11 +20,13 @@ inline constexpr const char* kPlannerSender = "planner";
 
 /// The senders whose topics a participant writes for `topic` (advertise): one "" in the
 /// shared layout or for a topic without sender topics; per-robot: its own robot's, else the
-/// planner's targets, else every robot's topic.
+/// planner's targets, else every robot's topic. The proposal topics are per recipient in
+/// every layout: an agent writes every other robot's.
 [[nodiscard]] std::vector<std::string> writer_senders(Topic topic, TopicLayout layout, const std::string& own_robot_id,
                                                       const std::vector<std::string>& robot_ids);
 /// The senders whose topics a participant reads for `topic`: "" as above; per-robot: every
-/// robot's (targets: the planner's first), except that an agent reads only its own plans.
+/// robot's (targets: the planner's first), except that an agent reads only its own plans;
+/// an agent reads only its own proposal topic, in every layout.
 [[nodiscard]] std::vector<std::string> reader_senders(Topic topic, TopicLayout layout, const std::string& own_robot_id,
                                                       const std::vector<std::string>& robot_ids);
 
@@ -33,12 +35,13 @@ enum class EndpointKind : std::uint8_t { writer, reader };
 /// The user-defined id of an endpoint: the same in every participant of a run, from the
 /// topic, the sender topic and the kind alone: 1 + offset + kind + 2·(topic + kTopicCount·slot),
 /// where slot is 0 for the shared topic (sender ""), 1 for the planner's and 2 + i for robot
-/// i of `robot_ids` (per-robot layout only). One id per endpoint description, not per
+/// i of `robot_ids` (per-robot layout only); in the shared layout the per-recipient proposal
+/// topics take the 2·|robot_ids| ids after the shared ones. One id per endpoint description, not per
 /// participant, because Fast DDS 2.9 matches a remote endpoint by its user id alone, whoever
 /// announces it (the participant it is listed under does not count, nor its partition). So
 /// the ids of a run are a range of its own: `offset` is a multiple of the run's id count
-/// (2·kTopicCount·slots) chosen by a hash of `run_id`, one of 2340 ranges in the shared
-/// layout, so that two runs on one domain almost never share an id (when they do, the Bus
+/// (2·kTopicCount·slots, plus the proposal topics' in the shared layout) chosen by a hash of
+/// `run_id`, one of 32767 / (16 + 2·robots) ranges in the shared layout (1638 with 2 robots), so that two runs on one domain almost never share an id (when they do, the Bus
 /// still drops the other run's samples). Throws std::invalid_argument for a sender that is
 /// no robot (nor the planner), one the layout has no topic for, or more ids than Fast DDS's
 /// 16 bits hold (per-robot topics of more than about 2300 robots).
