@@ -195,7 +195,7 @@
         <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
       </times>
     </data_reader>
-    <!-- Coordinated mode's proposals (docs/protocol.md, "Coordinated"): as the plans. -->
+    <!-- Coordinated mode's proposals (docs/protocol.md, "Coordinated"): agent -> agent, one topic per recipient (the negotiation handed to it); as the plans. -->
     <data_writer profile_name="vantage.proposal.writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
