@@ -177,7 +177,10 @@ void Replay::check_motion(const RecordLine& line, std::vector<Pose>& poses, std:
                                       scenario_.substeps);
       } else {
         // Absent at k-1 (a late sample in a real-time run, or a null turn rate): the pose
-        // cannot be replayed from the record, only the next ones.
+        // cannot be replayed from the record, only the next ones. In lockstep only a lost
+        // robot stops reporting, and the world never takes it back.
+        if (!o_.realtime)
+          problem(at(line.k) + "'" + r.id + "' is in the line after it stopped reporting (lockstep never takes a lost robot back)");
         continue;
       }
     }
@@ -196,9 +199,11 @@ void Replay::check_motion(const RecordLine& line, std::vector<Pose>& poses, std:
           if (r.omega && (controls.empty() || controls.front() != *r.omega))
             problem(at(line.k) + "'" + r.id + "' did not apply the first control of its plan");
         }
-      // Coordinated: a robot lost during the negotiation has observations but no plan.
-      const bool lost_negotiating = scenario_.planner.mode == PlanningMode::coordinated && !r.omega;
-      if (!planned && !o_.realtime && !lost_negotiating) problem(at(line.k) + "no plan for live robot '" + r.id + "'");
+      // A robot lost during the step (a null turn rate: it stopped reporting) may have
+      // observations and no plan: in coordinated mode its turn never came, and a planner
+      // that noticed the loss before its observations arrived planned without it.
+      const bool lost_during_step = !r.omega;
+      if (!planned && !o_.realtime && !lost_during_step) problem(at(line.k) + "no plan for live robot '" + r.id + "'");
     }
   }
   for (std::size_t i = 0; i < scenario_.robots.size(); ++i) {

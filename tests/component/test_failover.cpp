@@ -313,6 +313,34 @@ TEST(Failover, RestartedPlannerRebuildsItsFilterAndTakesOver) {
   EXPECT_EQ(restarted->state().targets[1].estimate, m.agents[1]->state().targets[1].estimate);
 }
 
+TEST(Failover, RobotLostAfterItObservedIsLeftOutOfThePlannersPlan) {
+  // r3 dies during step 8 after its observations reached the world but before they reached
+  // the planner: the planner drops it on the loss and plans for r1 and r2 alone. Line 8 has
+  // r3 (it observed) with a null turn rate and no controls, which the checker accepts in
+  // every mode (a robot that stopped reporting during the step).
+  const Scenario s = scenario_file("tests/integration/scenarios/three-robots-kill.yaml", 20);
+  Mission m(s);
+  ASSERT_TRUE(m.lines_written(8));
+  bool observed = false;
+  m.run.drop([&](const std::string& sender, const Message& message, const std::string& receiver) {
+    const auto* obs = std::get_if<ObservationsMsg>(&message);
+    if (!obs || obs->k != 8 || sender != agent_participant_name("r3")) return false;
+    observed = true;
+    return receiver == kPlannerParticipantName;
+  });
+  ASSERT_TRUE(m.run.run([&] { return observed; }));
+  m.run.drop({});
+  m.run.kill(agent_participant_name("r3"));
+  ASSERT_TRUE(m.finish()) << m.world->status().message();
+  ASSERT_EQ(m.record.size(), 21u);
+  const RecordLine& lost = m.record[8];
+  ASSERT_EQ(lost.robots.size(), 3u);
+  EXPECT_FALSE(lost.robots[2].omega.has_value());
+  ASSERT_TRUE(lost.plan);
+  EXPECT_EQ(lost.plan->controls.size(), 2u) << "the planner planned for r1 and r2";
+  expect_accepted(s, m.record);
+}
+
 TEST(Failover, RestartedPlannerMissingADeadRobotsHistoryDoesNotTakeOver) {
   // r3's agent dies first: its observations died with its writer, so a planner started
   // later cannot rebuild the steps r3 took part in. The world compares and refuses it.

@@ -573,4 +573,16 @@ TEST(InProcess, CheckerCatchesATamperedRecord) {
   auto bad_objective = record;
   bad_objective[4].plan->objective *= 1.001;
   EXPECT_FALSE(cli::check_record(s, bad_objective).ok());
+  // A robot made to look lost during step 5 (null turn rate, no plan) that goes on in line 6:
+  // lockstep never takes a lost robot back.
+  auto made_lost = record;
+  made_lost[5].robots[1].omega.reset();
+  std::erase_if(made_lost[5].plan->controls, [&](const auto& c) { return c.first == made_lost[5].robots[1].id; });
+  const auto report = cli::check_record(s, made_lost);
+  ASSERT_FALSE(report.ok());
+  EXPECT_NE(std::find(report.problems.begin(), report.problems.end(),
+                      "k=6: '" + made_lost[5].robots[1].id +
+                          "' is in the line after it stopped reporting (lockstep never takes a lost robot back)"),
+            report.problems.end())
+      << report.problems[0];
 }
