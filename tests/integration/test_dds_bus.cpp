@@ -1072,6 +1072,36 @@ TEST(StaticDiscovery, BusesOfTheRunExchangeSamplesAndOtherRunsDoNotMatch) {
   EXPECT_EQ(agent.discovery_problem(), "");
 }
 
+TEST(StaticDiscovery, IsRefusedWithTheSharedMemoryTransport) {
+  // Fast DDS 2.9's static endpoint discovery crashes over shared memory (16 robots, every
+  // run): the Bus refuses the combination by name; dynamic discovery over it still works.
+  std::string xml = read_text(source_path("deploy/profiles/localhost.xml"));
+  const std::string udp_begin = "<transport_descriptor>", udp_end = "</transport_descriptor>";
+  const std::size_t from = xml.find(udp_begin), to = xml.find(udp_end);
+  ASSERT_NE(from, std::string::npos);
+  xml.replace(from, to + udp_end.size() - from,
+              "<transport_descriptor><transport_id>vantage_udpv4_loopback</transport_id><type>SHM</type>"
+              "</transport_descriptor>");
+  const std::string path = testing::TempDir() + "vantage-shm-" + std::to_string(::getpid()) + ".xml";
+  {
+    std::ofstream out(path);
+    out << xml;
+  }
+  BusOptions options = static_bus(12, "x", "world");
+  options.profile_file = path;
+  try {
+    Bus bus(options);
+    ADD_FAILURE() << "static discovery over shared memory was not refused";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("shared-memory transport"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("--discovery dynamic"), std::string::npos) << error.what();
+  }
+  BusOptions dynamic = bus_options(12, "shm-dynamic");
+  dynamic.profile_file = path;
+  EXPECT_NO_THROW(Bus bus(dynamic));
+  std::remove(path.c_str());
+}
+
 TEST(StaticDiscovery, ARunSharingTheIdsOfAnotherStillGetsNoneOfItsSamples) {
   // A run id whose ids coincide with run x's (the hash picks one of 2340 ranges): its
   // endpoints match run x's across the partitions, and the Bus drops their samples.

@@ -1,6 +1,7 @@
 // Profile loading and QoS: the only place that knows how Vantage participants and
 // endpoints are configured.
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
@@ -230,6 +231,21 @@ fdds::DomainParticipantQos participant_qos(const BusOptions& options,
   if (options.endpoint_discovery == EndpointDiscovery::static_table) {
     if (options.security.enabled()) {
       throw std::runtime_error("vantage::dds: static endpoint discovery is not available with DDS Security");
+    }
+    // Fast DDS 2.9's static endpoint discovery crashes (SIGSEGV in EDPStatic::
+    // assignRemoteEndpoints) when participant announcements come over shared memory:
+    // reproduced with 18 processes, every run. Refused here rather than crashing there.
+    const auto& transport = qos.transport();
+    const bool shared_memory =
+        transport.use_builtin_transports ||
+        std::any_of(transport.user_transports.begin(), transport.user_transports.end(), [](const auto& t) {
+          return std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t) != nullptr;
+        });
+    if (shared_memory) {
+      throw std::runtime_error("vantage::dds: " + source.description +
+                               " uses the shared-memory transport (or Fast DDS's built-in transports, which "
+                               "include it), with which Fast DDS 2.9's static endpoint discovery crashes: use "
+                               "--discovery dynamic (VANTAGE_DDS_DISCOVERY=dynamic) or a UDPv4-only profile");
     }
     // Inline XML (Fast DDS 2.9 reads "data://<xml>"): no file to write, find or clean up.
     const std::string xml = static_edp_xml(static_endpoint_table(options), options.partition, static_endpoint_qos);
