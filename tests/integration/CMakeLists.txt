@@ -8,7 +8,7 @@
 #   100 .. 109  compare.cmake (Compare.Distributed)
 #   126 .. 131  runs.cmake (8 and 16 robots)
 #   140 .. 149  runs.cmake
-#   150 .. 179  faults.cmake (150 .. 160, 170, 172 taken); 171 runs.cmake (RealTime.coordinated)
+#   150 .. 179  faults.cmake (150 .. 161, 170, 172 taken); 171 runs.cmake (RealTime.coordinated)
 #   180 .. 199  robustness.cmake
 #   200 .. 215  the benchmarks (bench/)
 #   216 .. 226  security.cmake (test_dds_security: 219 .. 225)

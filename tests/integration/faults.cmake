@@ -15,6 +15,8 @@
 #       planner and agents exit 4 ("the world was lost").
 #   Run.NoWorld                      a planner and an agent without a world exit 7 after
 #       their --startup-timeout.
+#   Run.WorldStalledAtStart          the world stopped 2.5 s before the mission began: the
+#       others wait for it to be seen again; the mission completes, exit 0.
 #   Run.SecondWorldRefused           a second world (and agent) of a run id exits 6; the run
 #       goes on; another run id on the domain is isolated.
 #   Run.TwoRunsOneDomain             two vantage runs on one domain, an agent of one killed:
@@ -58,6 +60,8 @@ vantage_fault_test(Run.WorldStalled ${VANTAGE_FT_DIR}/world_lost.sh ${VANTAGE_FT
   ${VANTAGE_FT_LONG_SCENARIO} 155 ${VANTAGE_FT_WORK}/Run.WorldStalled stalled r1 r2)
 vantage_fault_test(Run.NoWorld ${VANTAGE_FT_DIR}/world_lost.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_DEFAULT_SCENARIO} 156 ${VANTAGE_FT_WORK}/Run.NoWorld absent r1 r2)
+vantage_fault_test(Run.WorldStalledAtStart ${VANTAGE_FT_DIR}/world_lost.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_DEFAULT_SCENARIO} 161 ${VANTAGE_FT_WORK}/Run.WorldStalledAtStart stalled-at-start r1 r2)
 vantage_fault_test(Run.SecondWorldRefused ${VANTAGE_FT_DIR}/run_conflict.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_LONG_SCENARIO} 157 ${VANTAGE_FT_WORK}/Run.SecondWorldRefused r1 r2)
 # two_runs.sh <bin> <scenario> <work> one-domain <domain> <victim> | free-domains

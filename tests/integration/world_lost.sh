@@ -10,7 +10,11 @@
 #   stalled  the same with SIGSTOP (the world's process hangs, its lease runs out): the
 #            same exit 4 and message;
 #   absent   a planner and an agent are started with no world: each exits 7 after its
-#            --startup-timeout (1 s here) with "no world of run '<id>' on DDS domain <d>".
+#            --startup-timeout (1 s here) with "no world of run '<id>' on DDS domain <d>";
+#   stalled-at-start  the world waits for the last robot; meanwhile it gets SIGSTOP for
+#            2.5 s (its lease runs out, as under the load of a large secured start-up), then
+#            SIGCONT, then the last agent starts: the others waited for the world to be seen
+#            again ("before the mission began"), and the mission runs to its end, exit 0.
 # The bounds below (20 s) only keep a hang from blocking the suite; the detection times
 # are measured by bench/failure_detection.sh.
 set -euo pipefail
@@ -19,7 +23,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 . "$here/process_helpers.sh"
 bin="$1"; scenario="$2"; domain="$3"; work="$4"; mode="$5"; shift 5
 robots=("$@")
-case "$mode" in killed|stalled|absent) ;; *) echo "world_lost.sh: bad mode '$mode'"; exit 2 ;; esac
+case "$mode" in killed|stalled|absent|stalled-at-start) ;; *) echo "world_lost.sh: bad mode '$mode'"; exit 2 ;; esac
 rm -rf "$work"; mkdir -p "$work"
 run_id="world-lost-$domain-$$"
 common=(--scenario "$scenario" --domain "$domain" --run-id "$run_id")
@@ -36,6 +40,40 @@ if [ "$mode" != absent ]; then
   pid_of[world]=$!
 fi
 others=()
+if [ "$mode" = stalled-at-start ]; then
+  "$bin/vantage_planner" "${common[@]}" >"$work/planner.out" 2>"$work/planner.log" &
+  pid_of[planner]=$!; others+=(planner)
+  last="${robots[-1]}"
+  for r in "${robots[@]}"; do
+    [ "$r" = "$last" ] && break
+    "$bin/vantage_agent" "${common[@]}" --robot "$r" >"$work/agent-$r.out" 2>"$work/agent-$r.log" &
+    pid_of["agent-$r"]=$!; others+=("agent-$r")
+  done
+  sleep 2  # the planner and the agents have seen the world, which waits for the last robot
+  kill -STOP "${pid_of[world]}"
+  sleep 2.5
+  kill -CONT "${pid_of[world]}"
+  echo "world stopped for 2.5 s before the mission began"
+  "$bin/vantage_agent" "${common[@]}" --robot "$last" >"$work/agent-$last.out" 2>"$work/agent-$last.log" &
+  pid_of["agent-$last"]=$!; others+=("agent-$last")
+  for name in world "${others[@]}"; do
+    wait_pid "${pid_of[$name]}" 60
+    [ "$rc" -ne 124 ] || fail "$name still running 60 s after the world was stopped and resumed"
+    [ "$rc" -eq 0 ] || fail "$name exited with $rc, expected 0 (the world was only stalled before the mission)"
+  done
+  for name in planner "agent-${robots[0]}"; do
+    grep -Fq "before the mission began" "$work/$name.log" || fail "$name did not say it waited for the world"
+    grep -Fq "is seen again" "$work/$name.log" || fail "$name did not say the world was seen again"
+    echo "$name: $(grep -F "before the mission began" "$work/$name.log" | head -n 1)"
+  done
+  steps=$(grep -E '^steps:' "$scenario" | head -n 1 | awk '{print $2}')
+  lines=$(wc -l <"$work/dds/run.jsonl")
+  [ "$lines" -eq $((steps + 1)) ] || fail "the record has $lines lines, expected $((steps + 1))"
+  "$bin/vantage" check --scenario "$scenario" --record "$work/dds/run.jsonl" >"$work/check.log" 2>&1 ||
+    fail "vantage check refuses the record: $(tail -n 3 "$work/check.log")"
+  echo "PASS"
+  exit 0
+fi
 "$bin/vantage_planner" "${common[@]}" --startup-timeout 1 >"$work/planner.out" 2>"$work/planner.log" &
 pid_of[planner]=$!; others+=(planner)
 for r in "${robots[@]}"; do

@@ -1,5 +1,6 @@
 #include "vantage/runner/dds_runner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <condition_variable>
@@ -229,21 +230,28 @@ const FatalLoss* fatal_loss(const Event& event, const RunOptions& options) {
   return nullptr;
 }
 
-/// Where the process stands on the peers it cannot do without: the world must appear in
-/// time, and some losses end the run. Returns the exit code to end with, if any.
+/// Where the process stands on the peers: the world must appear in time, some losses end
+/// the run, and a loss that may only look like one is held back before the node sees it.
+/// Returns the exit code to end with, if any.
 ///
 /// A process that was itself stalled (SIGSTOP, a swapped-out or frozen VM) cannot judge
 /// the leases of others: while it was stopped it received no announcement, so on waking
 /// it sees every peer's lease expired, though the peers are alive and announce again
-/// within 0.25 s. A fatal loss seen within kStallGrace of waking from a stall therefore
-/// waits up to kStallGrace for the peer to be rediscovered before it ends the process
-/// (docs/protocol.md, "How a lost process is noticed"). Any other loss ends it at once.
+/// within 0.25 s. A loss seen within kStallGrace of waking from a stall is therefore held
+/// back up to kStallGrace: a peer seen again in that time was never lost; one still gone
+/// is then lost as ever (a fatal loss ends the process, any other reaches the node). The
+/// world, whose losses are not fatal, so keeps a stall of its own from dropping its robots
+/// or the planner (docs/protocol.md, "How a lost process is noticed"). Before the mission
+/// begins (no clock yet) every loss is held back so, a fatal one up to the startup timeout:
+/// nothing is lost by waiting then, and a start-up that loads the machine (the DDS Security
+/// handshakes of a large team: 16 secured robots on 2 cores) can hold a peer's
+/// announcements past its lease. Any other loss acts at once.
 class PeerWatch {
  public:
   /// A wait for events is at most 20 ms; one this much longer means the process did not run.
   static constexpr std::chrono::milliseconds kStallGap{300};
   /// One lease (1 s) and two announcement periods: long enough for a live peer to be
-  /// seen again, short enough that a world that really died is still noticed quickly.
+  /// seen again, short enough that a process that really died is still noticed quickly.
   static constexpr std::chrono::milliseconds kStallGrace{1500};
 
   PeerWatch(const RunOptions& options, const dds::Bus& bus)
@@ -259,28 +267,44 @@ class PeerWatch {
                          " s is first waited for, it may only look lost to us");
   }
 
-  std::optional<int> check_event(const Event& event, Node::Clock::time_point now) {
-    const FatalLoss* loss = fatal_loss(event, options_);
-    if (loss == nullptr) return std::nullopt;
-    if (woke_at_ && now - *woke_at_ < kStallGrace) {
-      options_.logger.warn("lost sight of '" + loss->peer + "' right after this process was stalled: waiting up to " +
-                           seconds(kStallGrace) + " s for it to be seen again");
-      suspected_.push_back({loss, now + kStallGrace});
-      return std::nullopt;
+  /// Before the node sees `event`: an exit code (a fatal loss), or whether to hold it back.
+  struct Verdict {
+    std::optional<int> exit_code;
+    bool held = false;
+  };
+  Verdict check_event(const Event& event, Node::Clock::time_point now) {
+    if (std::holds_alternative<ClockMsg>(event)) mission_begun_ = true;
+    const auto* lost = std::get_if<PeerLost>(&event);
+    if (lost == nullptr) return {};
+    const FatalLoss* fatal = fatal_loss(event, options_);
+    const bool after_stall = woke_at_ && now - *woke_at_ < kStallGrace;
+    if (!mission_begun_ || after_stall) {
+      const auto until = !mission_begun_ && fatal != nullptr ? std::max(now + kStallGrace, deadline_) : now + kStallGrace;
+      options_.logger.warn("lost sight of '" + lost->participant_name + "' " +
+                           (mission_begun_ ? "right after this process was stalled" : "before the mission began") +
+                           ": waiting up to " + seconds(until - now) + " s for it to be seen again");
+      held_.push_back({*lost, fatal, until});
+      return {std::nullopt, true};
     }
-    options_.logger.error(loss->message);
-    return loss->exit_code;
+    if (fatal == nullptr) return {};
+    options_.logger.error(fatal->message);
+    return {fatal->exit_code, false};
   }
 
-  /// The suspected losses: a peer seen again is forgiven, one still gone after the grace ends the process.
-  std::optional<int> check_suspected(Node::Clock::time_point now) {
-    for (auto it = suspected_.begin(); it != suspected_.end();) {
-      if (bus_.has_peer(it->loss->peer)) {
-        options_.logger.info("'" + it->loss->peer + "' is seen again: it was alive, going on");
-        it = suspected_.erase(it);
+  /// The losses held back: a peer seen again is forgiven; one still gone when its wait ends
+  /// ends the process (fatal) or goes to `release` for the node.
+  std::optional<int> check_held(Node::Clock::time_point now, std::vector<Event>& release) {
+    for (auto it = held_.begin(); it != held_.end();) {
+      if (bus_.has_peer(it->lost.participant_name)) {
+        options_.logger.info("'" + it->lost.participant_name + "' is seen again: it was alive, going on");
+        it = held_.erase(it);
       } else if (now >= it->until) {
-        options_.logger.error(it->loss->message);
-        return it->loss->exit_code;
+        if (it->fatal != nullptr) {
+          options_.logger.error(it->fatal->message);
+          return it->fatal->exit_code;
+        }
+        release.emplace_back(it->lost);
+        it = held_.erase(it);
       } else {
         ++it;
       }
@@ -310,8 +334,9 @@ class PeerWatch {
     return std::to_string(whole) + (tenths ? "." + std::to_string(tenths) : "");
   }
 
-  struct SuspectedLoss {
-    const FatalLoss* loss;
+  struct HeldLoss {
+    PeerLost lost;
+    const FatalLoss* fatal;  ///< null: the node's to act on
     Node::Clock::time_point until;
   };
 
@@ -319,9 +344,10 @@ class PeerWatch {
   const dds::Bus& bus_;
   Node::Clock::time_point deadline_;
   bool world_seen_ = false;
+  bool mission_begun_ = false;  ///< a clock was delivered
   Node::Clock::time_point wait_started_ = Node::Clock::now();
   std::optional<Node::Clock::time_point> woke_at_;
-  std::vector<SuspectedLoss> suspected_;
+  std::vector<HeldLoss> held_;
 };
 
 /// A second process of the same name and run would send every sample twice under one
@@ -420,8 +446,9 @@ int run_over_dds(Node& node, const RunOptions& options) {
           log.warn("interrupted");
           return app::exit_code::interrupted;
         }
-        if (const auto code = watch.check_event(e, Node::Clock::now())) return code;
-        node.handle(e, out);
+        const PeerWatch::Verdict verdict = watch.check_event(e, Node::Clock::now());
+        if (verdict.exit_code) return verdict.exit_code;
+        if (!verdict.held) node.handle(e, out);
         return std::nullopt;
       };
       while (!node.finished()) {
@@ -439,7 +466,9 @@ int run_over_dds(Node& node, const RunOptions& options) {
             if (const auto code = deliver(event)) return *code;
         }
         if (node.finished()) break;
-        if (const auto code = watch.check_suspected(Node::Clock::now())) return *code;
+        std::vector<Event> released;  // losses held back that stand: the node acts on them now
+        if (const auto code = watch.check_held(Node::Clock::now(), released)) return *code;
+        for (const Event& e : released) node.handle(e, out);
         if (mismatched()) return app::exit_code::failed;
         if (const auto code = watch.check_startup()) return *code;
         node.tick(Node::Clock::now(), out);
