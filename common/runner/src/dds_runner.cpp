@@ -275,7 +275,9 @@ class PeerWatch {
   Verdict check_event(const Event& event, Node::Clock::time_point now) {
     if (std::holds_alternative<ClockMsg>(event)) mission_begun_ = true;
     const auto* lost = std::get_if<PeerLost>(&event);
-    if (lost == nullptr) return {};
+    // Another process of this one's own name leaving (one refused as a second world or
+    // agent of the run) is no loss of a peer.
+    if (lost == nullptr || lost->participant_name == options_.participant_name) return {};
     const FatalLoss* fatal = fatal_loss(event, options_);
     const bool after_stall = woke_at_ && now - *woke_at_ < kStallGrace;
     if (!mission_begun_ || after_stall) {
