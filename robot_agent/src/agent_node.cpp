@@ -295,15 +295,16 @@ NegotiationState state_of(const ProposalMsg& m) {
   s.finished = m.finished;
   s.improvements = m.improvements;
   s.moves = m.moves;
-  for (const auto* from : {&m.alone, &m.current}) {
-    std::vector<RobotPlan>& to = from == &m.alone ? s.alone : s.current;
-    for (const NegotiatedPlan& p : *from) {
-      RobotPlan plan;
-      plan.omegas = p.omegas;
-      plan.step_multiplier = p.step_multiplier;
-      to.push_back(std::move(plan));
+  auto plans_of = [](const std::vector<NegotiatedPlan>& from) {
+    std::vector<RobotPlan> to(from.size());
+    for (std::size_t i = 0; i < from.size(); ++i) {
+      to[i].omegas = from[i].omegas;
+      to[i].step_multiplier = from[i].step_multiplier;
     }
-  }
+    return to;
+  };
+  s.alone = plans_of(m.alone);
+  s.current = plans_of(m.current);
   s.searched_at = m.searched_at;
   s.changed_at = m.changed_at;
   return s;
@@ -392,11 +393,13 @@ void AgentNode::negotiate(Outbox& out) {
     if (const std::string why = negotiation_->accept(own_turn_index_, move.robots.at(0)); !why.empty())
       return hold(out, "its own proposal of step " + std::to_string(k_) + " was refused: " + why);
   }
-  // Hand the negotiation on: to the robot whose turn it is, or, finished, to every other robot.
-  const std::string& own = body_.spec().id;
+  // Hand the negotiation on: to the robot whose turn it is, or, finished, to every other robot
+  // (one message, readdressed).
+  ProposalMsg handed = proposal_of(negotiation_->state(), {}, body_.spec().id, k_);
   for (std::size_t r = 0; r < robots.size(); ++r) {
     if (r == own_turn_index_ || (!negotiation_->finished() && negotiation_->turn() != r)) continue;
-    out.send(proposal_of(negotiation_->state(), robots[r].spec.id, own, k_));
+    handed.to_robot_id = robots[r].spec.id;
+    out.send(handed);
   }
   if (negotiation_->finished()) apply_negotiated(out);
 }
