@@ -5,9 +5,15 @@
 //   - random problems (tests/support/random_problems.hpp: small random layouts, horizons and
 //     option counts, no-go zones);
 //   - mission states: every 4th step of coordinated in-process missions (`vantage sim`) of
-//     heterogeneous `vantage compare` trials (N = 3, N_omega = 3, 3 targets).
+//     heterogeneous `vantage compare` trials (N = 3, N_omega = 3, 3 targets), each with the
+//     warm start its agents negotiated from (the step before's plans, shifted by one).
+// With --scenario FILE instead: that scenario's coordinated mission (in process), and per step
+// the turns its negotiation took (each is a message from robot to robot over DDS) with the
+// warm start, as the agents play it, and cold, from the greedy pass alone; and the mission's
+// final J (min over the targets of lambda_min).
 // A plain program printing tables; not a test (it measures, it asserts nothing). Run by hand:
 //   ./build/bin/vantage_bench_coordination [--states N] [--missions M] [--seed S]
+//   ./build/bin/vantage_bench_coordination --scenario scenarios/sixteen-robots.yaml
 // GCC 12 reports a false -Wrestrict in std::string operator+ once inlined into
 // random_problems.hpp ("r" + std::to_string(i)): GCC bug 105651, fixed in GCC 13.
 #if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
@@ -17,6 +23,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <map>
 #include <random>
 #include <stdexcept>
@@ -27,6 +34,8 @@
 #include "record_problem.hpp"
 #include "vantage/cli/sim_command.hpp"
 #include "vantage/core/planner.hpp"
+#include "vantage/core/record.hpp"
+#include "vantage/core/scenario.hpp"
 #include "vantage/core/trials.hpp"
 
 using namespace vantage;
@@ -49,7 +58,7 @@ struct Closure {
 int usage() {
   std::fprintf(stderr,
                "usage: vantage_bench_coordination [--states N (random, per robot count, default 200)] "
-               "[--missions M (per robot count, default 6)] [--seed S]\n");
+               "[--missions M (per robot count, default 6)] [--seed S]\n       vantage_bench_coordination --scenario FILE\n");
   return 2;
 }
 
@@ -92,12 +101,45 @@ void print_table(const char* title, std::map<int, std::vector<Closure>>& by_n, s
 
 }  // namespace
 
+/// The turns (searches after the alone plans) of the coordinated planner's negotiation.
+int negotiation_turns(const Scenario& s, const PlanningProblem& p) {
+  const PlanResult r = make_planner(PlanningMode::coordinated, s.planner.method, s.planner.coordination_rounds)
+                           ->plan(p, Deadline::none());
+  // "the robots planned in turn: T turns, ...": T counts the alone plans too.
+  const std::string prefix = "the robots planned in turn: ";
+  if (r.message.rfind(prefix, 0) != 0) throw std::runtime_error("unexpected planner message: " + r.message);
+  return std::stoi(r.message.substr(prefix.size())) - static_cast<int>(p.robots.size());
+}
+
+int mission_turns(const std::string& file) {
+  Scenario s = load_scenario(file);
+  s.planner.mode = PlanningMode::coordinated;
+  const std::vector<RecordLine> record = vantage::cli::simulate(s);
+  double warm = 0.0, cold = 0.0;
+  int steps = 0;
+  for (std::size_t k = 0; k < record.size(); ++k) {
+    if (!record[k].plan) continue;
+    const PlanningProblem p = vantage::testing::problem_of(s, record[k]);
+    cold += negotiation_turns(s, p);
+    warm += negotiation_turns(s, k == 0 ? p : vantage::testing::with_warm_start(p, record[k - 1]));
+    ++steps;
+  }
+  double final_j = std::numeric_limits<double>::infinity();
+  for (const auto& t : record.back().targets) final_j = std::min(final_j, min_eigenvalue(t));
+  std::printf("%s (%zu robots, %d planned steps, rounds cap %d): turns per step %.1f warm (as the agents play it), "
+              "%.1f cold; final J %.4f\n",
+              file.c_str(), s.robots.size(), steps, s.planner.coordination_rounds, warm / std::max(1, steps),
+              cold / std::max(1, steps), final_j);
+  return 0;
+}
+
 int main(int argc, char** argv) {
   int states_per_n = 200;
   int missions_per_n = 6;
   unsigned long long seed = 42;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
+    if (arg == "--scenario" && i + 1 < argc) return mission_turns(argv[i + 1]);
     if (arg == "--states" && i + 1 < argc) {
       states_per_n = std::atoi(argv[++i]);
     } else if (arg == "--missions" && i + 1 < argc) {
@@ -147,10 +189,12 @@ int main(int argc, char** argv) {
       ++m;
       s.planner.mode = PlanningMode::coordinated;
       const std::vector<RecordLine> record = vantage::cli::simulate(s);
-      for (const RecordLine& line : record) {
+      for (std::size_t k = 0; k < record.size(); ++k) {
+        const RecordLine& line = record[k];
         if (!line.plan || line.k % 4 != 0) continue;
         ++mission_states[n];
-        measure(vantage::testing::problem_of(s, line), mission_by_n[n]);
+        const PlanningProblem p = vantage::testing::problem_of(s, line);
+        measure(k == 0 ? p : vantage::testing::with_warm_start(p, record[k - 1]), mission_by_n[n]);
       }
     }
   }

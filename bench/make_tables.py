@@ -255,27 +255,30 @@ def ratio(row, key):
 def scale_table(data):
     budget, _ = duration(data["budget_seconds"])
     lines = [
-        "| robots (targets) | mode | time per plan | per step over DDS | J at k = 0 / exact | final J / exact |",
-        "|---|---|---|---|---|---|",
+        "| robots (targets) | mode | time per plan | per step over DDS | J at k = 0 / exact | final J / exact | final J |",
+        "|---|---|---|---|---|---|---|",
     ]
     for row in data["rows"]:
         mode = SCALE_MODES.get(row["mode"], row["mode"])
+        if "rounds" in row:
+            mode += f" ({row['rounds']} descent round{'' if row['rounds'] == 1 else 's'} per step)"
         if row["mode"] == "anytime":
             mode += f" ({budget} {duration(data['budget_seconds'])[1]} per plan)"
         who = f"{row['robots']} ({row['targets']})"
         if "skipped" in row:
-            lines.append(f"| {who} | {mode} | {row['skipped']} | | | |")
+            lines.append(f"| {who} | {mode} | {row['skipped']} | | | | |")
             continue
         plan_time = " ".join(duration(row["plan_seconds"]))
         step_time = " ".join(duration(row["step_seconds"]))
         lines.append(f"| {who} | {mode} | {plan_time} | {step_time} | {ratio(row, 'plan_j_relative')} | "
-                     f"{ratio(row, 'final_j_relative')} |")
+                     f"{ratio(row, 'final_j_relative')} | {row['final_j']:.0f} |")
     lines += [
         "",
         f"Time per plan: `vantage plan` at k = 0, in-process (decentralised: every robot in turn), median of "
         f"{data['plans']}; per step: one lockstep `vantage run` of 80 steps, every process over DDS, from the "
         f"record line of k = 0 to that of k = T (start-up and shutdown left out); J at k = 0 is the plan's, final J "
-        f"is min_j λ_min(I_j(T)) of the run, both relative to centralised exact where it runs; "
+        f"is min_j λ_min(I_j(T)) of the run, both relative to centralised exact where it runs, and final J also as "
+        f"it is; "
         f"{machine_note(data['cores'], data['load_average'], data['date'])}.",
     ]
     return lines

@@ -13,7 +13,9 @@ Robot counts and scenarios: 2 scenarios/default.yaml, 3 three-robots.yaml, 4 fou
                  refuses it and the row says so.
   anytime        --mode centralised with a time budget per plan (`vantage plan --deadline B`,
                  `vantage run --plan-budget B`).
-  coordinated    --mode coordinated, where the binary has it (else the row says it is skipped).
+  coordinated    --mode coordinated, where the binary has it (else the row says it is skipped), with
+                 the scenario's planner.coordination_rounds; a scenario that sets a cap other than
+                 the default (4) gets a second coordinated row with the default cap.
   decentralised  --mode decentralised.
 
 Per robot count and mode:
@@ -48,6 +50,7 @@ ROOT = Path(__file__).resolve().parent.parent
 SCENARIOS = [(2, "scenarios/default.yaml"), (3, "scenarios/three-robots.yaml"), (4, "scenarios/four-robots.yaml"),
              (8, "scenarios/eight-robots.yaml"), (16, "scenarios/sixteen-robots.yaml")]
 MODES = ["exact", "anytime", "coordinated", "decentralised"]
+DEFAULT_ROUNDS = 4  # planner.coordination_rounds when a scenario does not set it (docs/scenario.md)
 
 
 def fail(message):
@@ -139,16 +142,27 @@ def main():
             text = (ROOT / scenario).read_text(encoding="utf-8")
             targets = len(re.findall(r"^\s*- id: t", text, re.M))
             exact = None
-            for mode in MODES:
+            cap = re.search(r"^\s*coordination_rounds:\s*(\d+)", text, re.M)
+            rounds = int(cap.group(1)) if cap else DEFAULT_ROUNDS
+            variants = [(mode, scenario, rounds if mode == "coordinated" else None) for mode in MODES]
+            if rounds != DEFAULT_ROUNDS:  # also the default cap, from a copy of the scenario without it
+                default_copy = Path(tmp) / f"{robots}-default-rounds.yaml"
+                default_copy.write_text(text[:cap.start()] + text[cap.end():].split("\n", 1)[1], encoding="utf-8")
+                at = [m for m, _, _ in variants].index("coordinated") + 1
+                variants.insert(at, ("coordinated", str(default_copy), DEFAULT_ROUNDS))
+            for mode, scenario_file, mode_rounds in variants:
                 print(f"scale_modes.py: {robots} robots, {mode}", file=sys.stderr, flush=True)
                 row = {"robots": robots, "targets": targets, "scenario": scenario, "mode": mode}
-                fields, skipped = plan(vantage, scenario, mode, args.budget, args.plans)
+                if mode_rounds is not None:
+                    row["rounds"] = mode_rounds
+                fields, skipped = plan(vantage, scenario_file, mode, args.budget, args.plans)
                 if skipped:
                     row["skipped"] = skipped
                     rows.append(row)
                     continue
                 row.update(fields)
-                row.update(run(vantage, scenario, mode, args.budget, args.domain, Path(tmp) / f"{robots}-{mode}"))
+                row.update(run(vantage, scenario_file, mode, args.budget, args.domain,
+                               Path(tmp) / f"{robots}-{mode}-{mode_rounds}"))
                 if mode == "exact":
                     exact = row
                 if exact:

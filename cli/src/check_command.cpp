@@ -87,6 +87,7 @@ class Replay {
         last_pose_(scenario.robots.size()),
         last_omega_(scenario.robots.size()),
         last_controls_(scenario.robots.size()),
+        last_agent_controls_(scenario.robots.size()),
         planning_(scenario.planner.mode) {
     rep_.exact_search_budget = options.exact_search_budget;
   }
@@ -143,6 +144,9 @@ class Replay {
   std::vector<std::optional<Pose>> last_pose_;
   std::vector<std::optional<double>> last_omega_;
   std::vector<std::optional<std::vector<double>>> last_controls_;  // in the previous line's plan
+  /// Of the previous line's controls, those its robots' own agents made (coordinated: the
+  /// negotiated ones, the next step's warm start).
+  std::vector<std::optional<std::vector<double>>> last_agent_controls_;
   std::map<std::pair<int, int>, Pose> pose_at_;  // (robot, k): for late bearings (real time)
   PlanningRuns planning_;
 };
@@ -156,9 +160,17 @@ void Replay::line(const RecordLine& line, std::size_t index) {
   if (check_filter(line) && line.plan && o_.check_plans) check_plan(line, poses, std::move(live));
   planning_.add(line);
   for (auto& c : last_controls_) c.reset();
-  if (line.plan)
-    for (const auto& [id, controls] : line.plan->controls)
-      if (const int i = robot_index(scenario_, id); i >= 0) last_controls_[static_cast<std::size_t>(i)] = controls;
+  for (auto& c : last_agent_controls_) c.reset();
+  if (!line.plan) return;
+  for (const auto& [id, controls] : line.plan->controls) {
+    const int i = robot_index(scenario_, id);
+    if (i < 0) continue;
+    last_controls_[static_cast<std::size_t>(i)] = controls;
+    bool by_agent = scenario_.planner.mode != PlanningMode::centralised;  // plan.by absent: the mode's maker
+    for (const auto& [robot, source] : line.plan->by)
+      if (robot == id) by_agent = source == PlanSource::agent;
+    if (by_agent) last_agent_controls_[static_cast<std::size_t>(i)] = controls;
+  }
 }
 
 void Replay::check_motion(const RecordLine& line, std::vector<Pose>& poses, std::vector<std::size_t>& live) {
@@ -424,12 +436,21 @@ void Replay::check_coordinated(const RecordLine& line, const PlanningProblem& in
     theirs.push_back(&sequences[r]);
   }
   if (agents.empty()) return;
-  auto negotiated_among = [&](PlanningProblem negotiators) {
-    std::erase_if(negotiators.robots, [&](const PlanningRobot& r) {
-      return std::find(agents.begin(), agents.end(), r.spec.id) == agents.end() &&
-             std::find_if(p.robots.begin(), p.robots.end(), [&](const PlanningRobot& q) { return q.spec.id == r.spec.id; }) !=
-                 p.robots.end();  // planned, but not by its agent: not a negotiator
-    });
+  // Warm start (docs/model.md §6, "Coordinated"): robot 1 begins the greedy pass from the
+  // step before's negotiated plans when it was handed them for the same robots. Whether it
+  // was (a robot lost after that negotiation but before its plan was recorded, a revised
+  // step) is not in the record, so both starts are tried, the warm one first.
+  auto warm_start_of = [&](const PlanningProblem& negotiators) {
+    std::vector<RobotSequence> warm;
+    for (const PlanningRobot& r : negotiators.robots) {
+      const int i = robot_index(scenario_, r.spec.id);
+      if (i < 0 || !last_agent_controls_[static_cast<std::size_t>(i)]) return std::vector<RobotSequence>{};
+      warm.push_back(shifted_by_one_step({*last_agent_controls_[static_cast<std::size_t>(i)], 1}, negotiators.lookahead));
+    }
+    return warm;
+  };
+  // The agents' plans are the core coordinated planner's on `negotiators`.
+  auto same_plans = [&](const PlanningProblem& negotiators) {
     const PlanResult replanned = make_planner(PlanningMode::coordinated, scenario_.planner.method,
                                               scenario_.planner.coordination_rounds)
                                      ->plan(negotiators, Deadline::none());
@@ -445,6 +466,19 @@ void Replay::check_coordinated(const RecordLine& line, const PlanningProblem& in
         if (!close(mine[s], again[s], o_.tolerance)) return false;
     }
     return true;
+  };
+  auto negotiated_among = [&](PlanningProblem negotiators) {
+    std::erase_if(negotiators.robots, [&](const PlanningRobot& r) {
+      return std::find(agents.begin(), agents.end(), r.spec.id) == agents.end() &&
+             std::find_if(p.robots.begin(), p.robots.end(), [&](const PlanningRobot& q) { return q.spec.id == r.spec.id; }) !=
+                 p.robots.end();  // planned, but not by its agent: not a negotiator
+    });
+    if (line.k > 0) {
+      negotiators.warm_start = warm_start_of(negotiators);
+      if (!negotiators.warm_start.empty() && same_plans(negotiators)) return true;
+      negotiators.warm_start.clear();
+    }
+    return same_plans(negotiators);
   };
   PlanningProblem planned_only = p;
   std::erase_if(planned_only.robots, [&](const PlanningRobot& r) {

@@ -30,6 +30,22 @@ Negotiation::Negotiation(PlanningProblem problem, PlanningMethod method, int rou
   state_.searched_at.assign(n, -1);
   state_.changed_at.assign(n, 0);
   state_.finished = n == 0;
+  // A warm start of the wrong size is refused by PlanningProblem::validate(); here it is
+  // then simply not used.
+  if (n > 0 && problem_.warm_start.size() == n) {
+    state_.warm = true;
+    for (std::size_t i = 0; i < n; ++i) {
+      state_.current[i].omegas = problem_.warm_start[i].omegas;
+      state_.current[i].step_multiplier = problem_.warm_start[i].step_multiplier;
+    }
+  }
+}
+
+std::vector<RobotPlan> Negotiation::played_plans() const {
+  std::vector<RobotPlan> plans = state_.current;
+  if (state_.round == 1 && !state_.finished)
+    for (std::size_t i = state_.turn; i < plans.size(); ++i) plans[i] = {};
+  return plans;
 }
 
 std::optional<std::size_t> Negotiation::turn() const {
@@ -50,6 +66,7 @@ const std::vector<Sym2>& Negotiation::contribution(std::size_t robot, const Robo
 PlanningProblem Negotiation::turn_problem(std::size_t robot, const std::vector<RobotPlan>& fixed) const {
   PlanningProblem own = problem_;
   own.robots = {problem_.robots.at(robot)};
+  own.warm_start.clear();  // the negotiation's, one per robot: the turn's search starts cold
   // The others' fixed contributions join the prior, summed in robot order like evaluate_plan.
   std::vector<Sym2> prior;
   for (const auto& t : problem_.targets) prior.push_back(Sym2::from(t.information));
@@ -110,20 +127,27 @@ PlanResult Negotiation::propose(std::size_t robot, const Deadline& deadline) con
     const RobotPlan& alone = state_.alone[robot];
     if (alone.omegas.empty())
       return invalid_problem_result("robot " + std::to_string(robot) + " plays its greedy turn without its alone plan");
-    if (robot == 0) {  // robot 1's greedy plan is its alone plan: no search
+    if (robot == 0 && !state_.warm) {  // robot 1's greedy plan is its alone plan: no search
       PlanResult r;
       r.status = PlanStatus::optimal;
       r.robots = {alone};
       return r;
     }
   }
-  // The greedy pass plans against the robots before; the descent against all.
-  std::vector<RobotPlan> fixed;
-  if (state_.round == 1) fixed.assign(state_.current.begin(), state_.current.begin() + static_cast<std::ptrdiff_t>(robot));
-  if (state_.round >= 2) fixed = state_.current;
-  PlanResult r = search(turn_problem(robot, fixed), deadline);
-  if (!r.ok() || state_.round < 2) return r;
-  // Descent: keep the search's plan only if the joint plan strictly improves.
+  // The greedy pass plans against the robots before (and, warm, the others' warm plans; cold,
+  // those have no plan yet, so they are absent); the descent against all.
+  PlanResult r = search(turn_problem(robot, state_.current), deadline);
+  if (!r.ok() || (state_.round < 2 && !state_.warm)) return r;
+  if (state_.round < 2) {
+    // Warm greedy turn: the warm plan is kept like a descent's current plan, unless it now
+    // enters a no-go zone, or the robot sees nothing at the normal horizon (the
+    // zero-information rule's plan then steers it; at the normal horizon every plan is equal).
+    const RobotPlan& found = r.robots.at(0);
+    if (found.step_multiplier > 1 || found.turned_to_nearest) return r;
+    if (simulate_sequence(problem_, robot, {state_.current[robot].omegas, 1}).clearance < 0.0) return r;
+  }
+  // Descent (and a warm greedy turn): keep the search's plan only if the joint plan strictly
+  // improves.
   std::vector<RobotPlan> candidate = state_.current;
   candidate[robot] = r.robots.at(0);
   if (!better(evaluate(candidate), evaluate(state_.current))) r.robots.at(0) = state_.current[robot];
@@ -136,6 +160,13 @@ std::string Negotiation::accept(std::size_t robot, const RobotPlan& proposal) {
   if (state_.round == 1) {
     if (state_.alone[robot].omegas.empty())
       return "robot " + std::to_string(robot) + " proposes its greedy plan without its alone plan";
+    if (state_.warm) {  // a greedy turn against every other robot's plan: a move like the descent's
+      ++state_.moves;
+      state_.searched_at[robot] = state_.moves;
+      if (proposal.omegas != state_.current[robot].omegas ||
+          proposal.step_multiplier != state_.current[robot].step_multiplier)
+        state_.changed_at[robot] = state_.moves;
+    }
     state_.current[robot] = proposal;
     end_of_greedy_turn();
     return {};
@@ -156,11 +187,16 @@ void Negotiation::end_of_greedy_turn() {
   const std::size_t n = problem_.robots.size();
   if (++state_.turn < n) return;
   // The greedy pass is over: the descent starts from the better of the greedy and the alone
-  // plans. The last robot's greedy search was against all the others' greedy plans, so it
-  // is up to date if the descent starts from them.
+  // plans. Cold, the last robot's greedy search was against all the others' greedy plans, so
+  // it is up to date if the descent starts from them; warm, the greedy moves tell who is.
+  // From the alone plans, nobody is.
   const bool from_alone = better(evaluate(state_.alone), evaluate(state_.current));
-  if (from_alone) state_.current = state_.alone;
-  if (!from_alone) state_.searched_at[n - 1] = 0;
+  if (from_alone) {
+    state_.current = state_.alone;
+    state_.searched_at.assign(n, -1);
+  } else if (!state_.warm) {
+    state_.searched_at[n - 1] = 0;
+  }
   state_.finished = n == 1 || rounds_ == 0;
   state_.round = 2;
   next_descent_turn(0);
@@ -203,18 +239,24 @@ std::string Negotiation::restore(NegotiationState state) {
   if (!state.finished && state.turn >= n) return "turn " + std::to_string(state.turn) + of_n;
   if (state.moves < 0 || state.improvements < 0 || state.improvements > state.moves)
     return "improvements " + std::to_string(state.improvements) + " of " + std::to_string(state.moves) + " moves";
+  // Round 1: a warm greedy turn is a move, a cold one is not.
+  if (!state.finished && state.round == 1 &&
+      state.moves != (state.warm ? static_cast<long>(state.turn) : 0))
+    return std::to_string(state.moves) + " moves at greedy turn " + std::to_string(state.turn) +
+           (state.warm ? " (warm: one per turn)" : " (cold: none)");
   for (std::size_t i = 0; i < n; ++i) {
     if (state.alone[i].omegas.empty() && !state_.alone[i].omegas.empty()) state.alone[i] = state_.alone[i];
     const bool played = state.round >= 2 || i < state.turn;
     for (const auto& [plan, what] : {std::pair{&state.alone[i], "an alone plan"}, {&state.current[i], "a plan"}}) {
       if (plan->omegas.empty()) {
-        if (played) return std::string(what) + " of robot " + std::to_string(i) + " is missing";
+        if (played || (state.warm && plan == &state.current[i]))
+          return std::string(what) + " of robot " + std::to_string(i) + " is missing";
         continue;
       }
       if (std::string why = plan_problem(*plan, what); !why.empty()) return why + " (robot " + std::to_string(i) + ")";
     }
-    if (!played && !state.current[i].omegas.empty())
-      return "robot " + std::to_string(i) + " has a plan before its greedy turn";
+    if (!played && !state.warm && !state.current[i].omegas.empty())
+      return "robot " + std::to_string(i) + " has a plan before its greedy turn (cold)";
     if (state.searched_at[i] < -1 || state.searched_at[i] > state.moves || state.changed_at[i] < 0 ||
         state.changed_at[i] > state.moves)
       return "move counters of robot " + std::to_string(i) + " outside 0.." + std::to_string(state.moves);

@@ -138,11 +138,13 @@ class CoordinatedPlanner final : public Planner {
         return invalid_problem_result("internal: " + why);
       ++turns;
     }
-    // Robot 1's greedy turn is its alone plan: played whatever the deadline, like the alone plans.
-    auto robot_1_greedy = [&] { return negotiation.round() == 1 && negotiation.turn() == std::size_t{0}; };
+    // Robot 1's cold greedy turn is its alone plan: played whatever the deadline, like the
+    // alone plans. Warm, it is a search like the others'.
+    const bool warm = negotiation.state().warm;
+    auto robot_1_greedy = [&] { return !warm && negotiation.round() == 1 && negotiation.turn() == std::size_t{0}; };
     while (!negotiation.finished() && (robot_1_greedy() || !deadline.expired())) {
       const std::size_t robot = *negotiation.turn();
-      const bool searches = negotiation.round() > 1 || robot > 0;  // robot 1's greedy turn is no search
+      const bool searches = warm || negotiation.round() > 1 || robot > 0;  // robot 1's cold greedy turn is no search
       const PlanResult move = negotiation.propose(robot, deadline);
       if (!move.ok()) return move;
       take(move);
@@ -151,7 +153,7 @@ class CoordinatedPlanner final : public Planner {
       if (searches) ++turns;
     }
     if (!negotiation.finished()) out.status = PlanStatus::deadline_reached;
-    out.robots = negotiation.plans();
+    out.robots = negotiation.played_plans();
     for (std::size_t robot = 0; robot < out.robots.size(); ++robot)  // stopped in the greedy pass
       if (out.robots[robot].omegas.empty()) out.robots[robot] = alone[robot];
     const PlanEvaluation ev = evaluate_plan(problem, out.sequences());

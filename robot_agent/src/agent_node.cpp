@@ -293,6 +293,7 @@ NegotiationState state_of(const ProposalMsg& m) {
   s.round = m.round;
   s.turn = static_cast<std::size_t>(m.turn);
   s.finished = m.finished;
+  s.warm = m.warm;
   s.improvements = m.improvements;
   s.moves = m.moves;
   auto plans_of = [](const std::vector<NegotiatedPlan>& from) {
@@ -319,6 +320,7 @@ ProposalMsg proposal_of(const NegotiationState& s, std::string to, std::string f
   m.round = s.round;
   m.turn = static_cast<int>(s.turn);
   m.finished = s.finished;
+  m.warm = s.warm;
   m.improvements = s.improvements;
   m.moves = s.moves;
   for (const RobotPlan& p : s.alone) m.alone.push_back({p.omegas, p.step_multiplier});
@@ -344,8 +346,16 @@ void AgentNode::begin_negotiation(Outbox& out) {
     indices.push_back(i);
     poses[i] = pose->second;
   }
-  negotiation_.emplace(make_problem(scenario_, indices, poses, fusion_.state()), options_.method,
-                       scenario_.planner.coordination_rounds);
+  PlanningProblem problem = make_problem(scenario_, indices, poses, fusion_.state());
+  // Warm start: the same robots finished the step before's negotiation, whose plans this
+  // robot was handed. Robot 1, who begins the greedy pass, puts them in the state it hands
+  // on, so every robot plays the pass the same way (the others take the state as handed).
+  std::vector<std::string> ids;
+  for (const PlanningRobot& r : problem.robots) ids.push_back(r.spec.id);
+  if (k_ > 0 && last_negotiated_.k == k_ - 1 && last_negotiated_.robots == ids)
+    for (const RobotSequence& previous : last_negotiated_.plans)
+      problem.warm_start.push_back(shifted_by_one_step(previous, problem.lookahead));
+  negotiation_.emplace(std::move(problem), options_.method, scenario_.planner.coordination_rounds);
   // This robot's plan alone, at once: its greedy turn needs it, and it is the plan it keeps
   // if the negotiation is stopped (real time) before its turn comes.
   own_alone_ = {};
@@ -405,7 +415,16 @@ void AgentNode::negotiate(Outbox& out) {
 }
 
 void AgentNode::apply_negotiated(Outbox& out) {
-  const std::vector<RobotPlan>& plans = negotiation_->plans();
+  const std::vector<RobotPlan> plans = negotiation_->played_plans();
+  if (negotiation_->finished()) {
+    last_negotiated_ = {k_, {}, {}};
+    for (std::size_t i = 0; i < plans.size(); ++i) {
+      last_negotiated_.robots.push_back(negotiation_->problem().robots[i].spec.id);
+      // The turn rates alone, as the record has them (no step multiplier), so that
+      // `vantage check` starts the next negotiation from the same warm plans.
+      last_negotiated_.plans.push_back({plans[i].omegas, 1});
+    }
+  }
   std::vector<RobotSequence> sequences;
   for (const RobotPlan& p : plans)
     if (!p.omegas.empty()) sequences.push_back({p.omegas, 1});

@@ -366,6 +366,7 @@ TEST(Failover, RestartedPlannerMissingADeadRobotsHistoryDoesNotTakeOver) {
 }
 
 using vantage::testing::problem_of;
+using vantage::testing::with_warm_start;
 
 namespace {
 
@@ -390,8 +391,14 @@ TEST(Coordinated, AgentsNegotiateExactlyTheCorePlannersPlan) {
   Mission m(s);
   ASSERT_TRUE(m.finish()) << m.world->status().message();
   ASSERT_EQ(m.record.size(), 26u);
-  for (const RecordLine& line : m.record)
-    if (line.plan) expect_core_plan(s, line, problem_of(s, line));
+  // Every step after the first starts warm, from the step before's negotiated plans.
+  for (std::size_t k = 0; k < m.record.size(); ++k) {
+    const RecordLine& line = m.record[k];
+    if (!line.plan) continue;
+    const PlanningProblem problem = k == 0 ? problem_of(s, line) : with_warm_start(problem_of(s, line), m.record[k - 1]);
+    EXPECT_EQ(problem.warm_start.empty(), k == 0) << "k=" << k;
+    expect_core_plan(s, line, problem);
+  }
   expect_accepted(s, m.record);
   for (const auto& a : m.agents) EXPECT_EQ(a->rejected().total(), 0u);
 }
@@ -419,10 +426,12 @@ TEST(Coordinated, RobotLostMidNegotiationTheOthersNegotiateTheStepAgain) {
   const RecordLine& lost = m.record[8];
   ASSERT_EQ(lost.robots.size(), 3u);
   EXPECT_FALSE(lost.robots[1].omega.has_value());
+  // Negotiated again cold (the robots of the step before's negotiation were three), then
+  // warm from step 9 on.
   expect_core_plan(s, lost, problem_of(s, lost, {"r1", "r3"}));
   for (std::size_t k = 9; k < m.record.size(); ++k) {
     EXPECT_EQ(m.record[k].robots.size(), 2u);
-    if (m.record[k].plan) expect_core_plan(s, m.record[k], problem_of(s, m.record[k]));
+    if (m.record[k].plan) expect_core_plan(s, m.record[k], with_warm_start(problem_of(s, m.record[k]), m.record[k - 1]));
   }
   expect_accepted(s, m.record);
   // The checker tells plans that are not the negotiation's.

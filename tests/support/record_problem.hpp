@@ -25,4 +25,20 @@ inline PlanningProblem problem_of(const Scenario& s, const RecordLine& line, con
   return make_problem(s, robots, poses, recorded_state(line));
 }
 
+/// Coordinated: `problem` (of the line after `previous`) with the warm start its agents
+/// negotiate from when the same robots negotiated `previous` (docs/model.md §6): each robot's
+/// controls of `previous`, shifted by one. Unchanged when some robot has no controls there.
+inline PlanningProblem with_warm_start(PlanningProblem problem, const RecordLine& previous) {
+  if (!previous.plan) return problem;
+  std::vector<RobotSequence> warm;
+  for (const PlanningRobot& r : problem.robots) {
+    const auto& controls = previous.plan->controls;
+    const auto it = std::find_if(controls.begin(), controls.end(), [&](const auto& c) { return c.first == r.spec.id; });
+    if (it == controls.end()) return problem;
+    warm.push_back(shifted_by_one_step({it->second, 1}, problem.lookahead));
+  }
+  problem.warm_start = std::move(warm);
+  return problem;
+}
+
 }  // namespace vantage::testing

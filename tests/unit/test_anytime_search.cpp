@@ -27,6 +27,7 @@
 
 using namespace vantage;
 using vantage::testing::random_problem;
+using vantage::testing::random_plan;
 
 namespace {
 
@@ -71,19 +72,6 @@ vantage::testing::RandomProblemOptions up_to_three_robots() {
   return o;
 }
 
-/// A uniformly random option sequence per robot, as turn rates.
-std::vector<RobotSequence> random_plan(const PlanningProblem& p, std::mt19937_64& rng) {
-  std::vector<RobotSequence> plan;
-  for (const auto& r : p.robots) {
-    RobotSequence s;
-    for (int l = 0; l < p.lookahead; ++l) {
-      const int o = static_cast<int>(rng() % static_cast<std::uint64_t>(p.turn_rate_options));
-      s.omegas.push_back(turn_rate_option(o, p.turn_rate_options, r.spec.max_turn_rate));
-    }
-    plan.push_back(s);
-  }
-  return plan;
-}
 
 /// Robots on the x axis heading along it, targets on it, isotropic priors: left and right
 /// turns tie exactly in J and the tie-break sum, so the lexicographic rule decides.

@@ -1,6 +1,7 @@
 // Coordinated planning (docs/model.md §6, "Coordinated"): the negotiation's guarantees on
 // random problems, checked exactly: never below decentralised, never above the discrete
-// optimum, deterministic, the round cap honoured, out-of-turn proposals refused.
+// optimum, deterministic, the round cap honoured, out-of-turn proposals refused; with a warm
+// start (the previous step's plans) as without.
 // GCC 12 reports a false -Wrestrict in std::string operator+ once inlined into
 // random_problems.hpp ("r" + std::to_string(i)): GCC bug 105651, fixed in GCC 13.
 #if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
@@ -8,6 +9,8 @@
 #endif
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <random>
 #include <string>
 #include <vector>
@@ -54,7 +57,7 @@ int play(Negotiation& negotiation) {
   }
   while (!negotiation.finished()) {
     const std::size_t robot = *negotiation.turn();
-    const bool searches = negotiation.round() > 1 || robot > 0;
+    const bool searches = negotiation.state().warm || negotiation.round() > 1 || robot > 0;
     const PlanResult move = negotiation.propose(robot, Deadline::none());
     EXPECT_TRUE(move.ok()) << move.message;
     EXPECT_EQ(negotiation.accept(robot, move.robots.at(0)), "");
@@ -105,7 +108,8 @@ TEST(Coordinated, NeverBelowDecentralisedOnRandomProblems) {
     const auto coordinated = make_planner(PlanningMode::coordinated, method);
     const auto decentralised = make_planner(PlanningMode::decentralised, method);
     for (int trial = 0; trial < 150; ++trial) {
-      const PlanningProblem p = random_problem(rng, up_to_four_robots());
+      PlanningProblem p = random_problem(rng, up_to_four_robots());
+      if (trial % 2 == 1) p.warm_start = vantage::testing::random_plan(p, rng);
       const PlanResult c = coordinated->plan(p, Deadline::none());
       const PlanResult d = decentralised->plan(p, Deadline::none());
       ASSERT_TRUE(c.ok() && d.ok()) << c.message << d.message;
@@ -121,7 +125,8 @@ TEST(Coordinated, NeverAboveTheDiscreteOptimum) {
   const auto centralised = make_planner(PlanningMode::centralised, PlanningMethod::eets);
   int below = 0;
   for (int trial = 0; trial < 150; ++trial) {
-    const PlanningProblem p = random_problem(rng, up_to_four_robots());
+    PlanningProblem p = random_problem(rng, up_to_four_robots());
+    if (trial % 2 == 1) p.warm_start = vantage::testing::random_plan(p, rng);
     const PlanResult c = coordinated->plan(p, Deadline::none());
     const PlanResult optimum = centralised->plan(p, Deadline::none());
     ASSERT_TRUE(c.ok() && optimum.ok());
@@ -268,7 +273,8 @@ TEST(Coordinated, HandingTheStateOnGivesThePlannersPlan) {
   // negotiation: same plans bit for bit, every robot ending with the same joint plan.
   std::mt19937_64 rng(21);
   for (int trial = 0; trial < 80; ++trial) {
-    const PlanningProblem p = random_problem(rng, up_to_four_robots());
+    PlanningProblem p = random_problem(rng, up_to_four_robots());
+    if (trial % 2 == 1) p.warm_start = vantage::testing::random_plan(p, rng);
     for (int rounds : {0, 4}) {
       const PlanResult planned = make_planner(PlanningMode::coordinated, PlanningMethod::eets, rounds)->plan(p, Deadline::none());
       ASSERT_TRUE(planned.ok()) << planned.message;
@@ -286,6 +292,50 @@ TEST(Coordinated, HandingTheStateOnGivesThePlannersPlan) {
         EXPECT_GE(handovers, static_cast<int>(p.robots.size()) - 1);
       }
     }
+  }
+}
+
+TEST(Coordinated, WarmFromItsOwnResultEndsAfterOnePass) {
+  // A negotiation that ended by itself is a local optimum: started warm from it, every
+  // robot's greedy search finds nothing better, so one pass ends it with the same plans.
+  std::mt19937_64 rng(31);
+  const auto planner = make_planner(PlanningMode::coordinated, PlanningMethod::eets, kMaxCoordinationRounds);
+  int tried = 0;
+  for (int trial = 0; trial < 80; ++trial) {
+    PlanningProblem p = random_problem(rng, up_to_four_robots());
+    const PlanResult cold = planner->plan(p, Deadline::none());
+    ASSERT_TRUE(cold.ok()) << cold.message;
+    // The zero-information rule's plans are not kept by a warm turn (they steer a robot that
+    // sees nothing): left out.
+    if (std::any_of(cold.robots.begin(), cold.robots.end(),
+                    [](const RobotPlan& r) { return r.step_multiplier > 1 || r.turned_to_nearest; }))
+      continue;
+    ++tried;
+    for (const RobotPlan& r : cold.robots) p.warm_start.push_back({r.omegas, 1});
+    Negotiation warm(p, PlanningMethod::eets, kMaxCoordinationRounds);
+    ASSERT_TRUE(warm.state().warm);
+    const int searches = play(warm);
+    EXPECT_EQ(searches, 2 * static_cast<int>(p.robots.size())) << "trial " << trial << ": the alone plans and one pass";
+    for (std::size_t i = 0; i < p.robots.size(); ++i)
+      EXPECT_EQ(warm.plans()[i].omegas, cold.robots[i].omegas) << "trial " << trial << ", robot " << i;
+  }
+  EXPECT_GT(tried, 40);
+}
+
+TEST(Coordinated, WarmStoppedAtOnceGivesTheAlonePlans) {
+  // A warm plan is no plan of this state (it may enter a no-go zone): a robot whose greedy
+  // turn did not come has its alone plan, as when cold.
+  std::mt19937_64 rng(32);
+  for (int trial = 0; trial < 40; ++trial) {
+    PlanningProblem p = random_problem(rng, up_to_four_robots());
+    p.warm_start = vantage::testing::random_plan(p, rng);
+    const PlanResult stopped =
+        make_planner(PlanningMode::coordinated, PlanningMethod::eets)->plan(p, Deadline::in(std::chrono::nanoseconds(0)));
+    const PlanResult alone = make_planner(PlanningMode::decentralised, PlanningMethod::eets)->plan(p, Deadline::none());
+    ASSERT_TRUE(stopped.ok() && alone.ok()) << stopped.message;
+    EXPECT_EQ(stopped.status, PlanStatus::deadline_reached);
+    for (std::size_t i = 0; i < p.robots.size(); ++i)
+      EXPECT_EQ(stopped.robots[i].omegas, alone.robots[i].omegas) << "trial " << trial << ", robot " << i;
   }
 }
 
@@ -326,10 +376,36 @@ TEST(Coordinated, RestoreRefusesInconsistentStates) {
   s = good;
   s.searched_at[1] = 5;
   EXPECT_TRUE(refused(s)) << "a search after the last move";
+  s = good;
+  s.moves = 1;
+  EXPECT_TRUE(refused(s)) << "a cold greedy turn is no move";
+  s = good;
+  s.warm = true;
+  EXPECT_TRUE(refused(s)) << "warm, and robots 2 and 3 have no plan";
   EXPECT_EQ(target.turn(), std::optional<std::size_t>{0}) << "a refused state leaves the negotiation as it was";
   EXPECT_EQ(target.restore(good), "");
   EXPECT_EQ(target.turn(), std::optional<std::size_t>{1});
   EXPECT_EQ(target.plans()[0].omegas, alone.omegas);
+
+  // Warm: every robot has its warm plan from the start, and each greedy turn is a move.
+  p.warm_start = vantage::testing::random_plan(p, rng);
+  Negotiation warm_source(p, PlanningMethod::eets, 4);
+  ASSERT_EQ(warm_source.set_alone(0, alone), "");
+  ASSERT_EQ(warm_source.accept(0, warm_source.propose(0, Deadline::none()).robots.at(0)), "");
+  const NegotiationState warm_good = warm_source.state();
+  ASSERT_TRUE(warm_good.warm);
+  ASSERT_EQ(warm_good.moves, 1);
+  s = warm_good;
+  s.current[2].omegas.clear();
+  EXPECT_TRUE(refused(s)) << "warm, and robot 3 has no plan";
+  s = warm_good;
+  s.moves = 0;
+  EXPECT_TRUE(refused(s)) << "a warm greedy turn is a move";
+  s = warm_good;
+  s.warm = false;
+  EXPECT_TRUE(refused(s)) << "cold, and robot 3 has a plan before its greedy turn";
+  EXPECT_EQ(target.restore(warm_good), "") << "a cold negotiation takes the warm state robot 1 handed on";
+  EXPECT_TRUE(target.state().warm);
 }
 
 }  // namespace

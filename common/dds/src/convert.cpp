@@ -221,6 +221,7 @@ vantage_msgs::Proposal to_idl(const ProposalMsg& msg) {
   out.round(msg.round);
   out.turn(msg.turn);
   out.finished(msg.finished);
+  out.warm(msg.warm);
   out.improvements(msg.improvements);
   out.moves(msg.moves);
   out.alone(to_idl(msg.alone));
@@ -239,6 +240,7 @@ ProposalMsg from_idl(const vantage_msgs::Proposal& sample) {
   out.round = sample.round();
   out.turn = sample.turn();
   out.finished = sample.finished();
+  out.warm = sample.warm();
   out.improvements = sample.improvements();
   out.moves = static_cast<long>(sample.moves());
   out.alone = from_idl(sample.alone());

@@ -25,6 +25,10 @@ namespace vantage {
 /// every robot; Negotiation::restore() takes it back, checked.
 struct NegotiationState {
   int round = 1;               ///< 1 greedy, 2 .. descent
+  /// Warm start: the greedy pass began from the previous step's plans shifted by one (the
+  /// problem's warm_start): every robot's `current` is known from the start, and the greedy
+  /// turns count as moves. Cold (false): robots not yet played in round 1 have no plan.
+  bool warm = false;
   std::size_t turn = 0;        ///< whose turn (problem index) while not finished
   bool finished = false;
   int improvements = 0;        ///< proposals that changed the joint plan in the descent
@@ -40,9 +44,15 @@ struct NegotiationState {
 /// Every robot plans alone, as in decentralised mode (plan_alone(): each robot on its own, in
 /// parallel, before or while the others take their turns). Round 1, the greedy pass: robot 1's
 /// greedy plan is its alone plan; robots 2..n in turn plan against the plans already fixed
-/// for the robots before them. The descent then starts from the better (J, then tie-break)
-/// of the greedy and the alone plans, the greedy one on a tie, so it is never below
-/// decentralised. Rounds 2 .. rounds+1: each robot in turn searches against all the others'
+/// for the robots before them. With a warm start (`problem.warm_start`: the previous step's
+/// negotiated plans shifted by one, what the robots do if they hold course), the robots not
+/// yet played in the greedy pass count with those plans instead of being absent, and robot
+/// 1 searches too; a robot whose greedy search was against the plans the others end the pass
+/// with is up to date. Why: a receding-horizon negotiation changes little from one step to
+/// the next, so the pass starts near where the last one ended and the descent has less to
+/// do (each turn is a message from robot to robot, docs/model.md §6). The descent then starts
+/// from the better (J, then tie-break) of the greedy and the alone plans, the greedy one on a
+/// tie, so it is never below decentralised. Rounds 2 .. rounds+1: each robot in turn searches against all the others'
 /// current plans and keeps its search's plan only if the joint plan strictly improves (J,
 /// then tie-break), else its current one. A robot whose last such search was against the
 /// others' current plans has no turn (it would find the same plan: a search depends on the
@@ -79,8 +89,12 @@ class Negotiation {
   [[nodiscard]] std::string accept(std::size_t robot, const RobotPlan& proposal);
 
   /// The current plan of every robot (the result once finished). Robots whose greedy turn
-  /// is not played yet have an empty RobotPlan.
+  /// is not played yet have an empty RobotPlan, or with a warm start their warm plan.
   [[nodiscard]] const std::vector<RobotPlan>& plans() const { return state_.current; }
+  /// The plans of the robots that have played their greedy turn; an empty RobotPlan for the
+  /// others (a negotiation stopped in round 1 gives those their alone plans). The same as
+  /// plans() once round 1 is over.
+  [[nodiscard]] std::vector<RobotPlan> played_plans() const;
   [[nodiscard]] const PlanningProblem& problem() const { return problem_; }
   /// Proposals that changed the joint plan in the descent rounds (for the message).
   [[nodiscard]] int improvements() const { return state_.improvements; }

@@ -73,6 +73,7 @@ struct ProposalMsg {
   int round = 1;
   int turn = 0;
   bool finished = false;
+  bool warm = false;
   int improvements = 0;
   long moves = 0;
   std::vector<NegotiatedPlan> alone;

@@ -136,6 +136,14 @@ class AgentNode final : public Node {
   std::vector<ProposalMsg> proposals_;          // received, not yet taken (this or a later step)
   RobotPlan own_alone_;                         // this robot's plan alone of the negotiation
   double negotiation_seconds_ = 0.0;            // this robot's search time in the negotiation
+  /// The last negotiation that finished: its step, robots (in turn order) and plans, the
+  /// next step's warm start when the same robots negotiate (docs/model.md §6, "Coordinated").
+  struct FinishedNegotiation {
+    int k = -1;
+    std::vector<std::string> robots;
+    std::vector<RobotSequence> plans;
+  };
+  FinishedNegotiation last_negotiated_;
   std::uint64_t samples_taken_ = 0;   // observation samples published (logged at the end)
   std::uint64_t bearings_taken_ = 0;  // bearings in them
   bool finished_ = false;
