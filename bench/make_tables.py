@@ -261,7 +261,9 @@ def scale_table(data):
     for row in data["rows"]:
         mode = SCALE_MODES.get(row["mode"], row["mode"])
         if "rounds" in row:
-            mode += f" ({row['rounds']} descent round{'' if row['rounds'] == 1 else 's'} per step)"
+            rounds = row["rounds"]
+            mode += " (the warm pass alone" if rounds == 0 else f" ({rounds} descent round{'' if rounds == 1 else 's'}"
+            mode += " per step)"
         if row["mode"] == "anytime":
             mode += f" ({budget} {duration(data['budget_seconds'])[1]} per plan)"
         who = f"{row['robots']} ({row['targets']})"

@@ -18,6 +18,11 @@ no_go_radius: 2.0              # [m] around every target estimate
 planner:
   mode: coordinated          # or decentralised; centralised needs a time budget (above)
   method: eets
+  # One warm pass per step: each robot in turn best-responds to the others' plans, starting
+  # from the step before's (docs/model.md section 6, "Coordinated"), so the descent carries on
+  # across steps. 16 turns per step, about 18 ms per step over DDS on 2 cores; the default
+  # 4 rounds take about 55 turns (27 ms) for a final J about 10 % higher (README, "Benchmarks").
+  coordination_rounds: 0
   lookahead: 3                 # N
   turn_rate_options: 3         # N_omega
   max_step_multiplier: 4

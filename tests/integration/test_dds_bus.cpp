@@ -160,6 +160,7 @@ void expect_same(const ProposalMsg& a, const ProposalMsg& b) {
   EXPECT_EQ(a.round, b.round);
   EXPECT_EQ(a.turn, b.turn);
   EXPECT_EQ(a.finished, b.finished);
+  EXPECT_EQ(a.warm, b.warm);
   EXPECT_EQ(a.improvements, b.improvements);
   EXPECT_EQ(a.moves, b.moves);
   for (const auto& [x, y] : {std::pair{&a.alone, &b.alone}, {&a.current, &b.current}}) {

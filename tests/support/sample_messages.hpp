@@ -51,6 +51,7 @@ inline ProposalMsg sample_proposal() {
   m.round = 2;
   m.turn = 1;
   m.finished = false;
+  m.warm = true;  // not the default: the conversion must carry it
   m.improvements = 1;
   m.moves = 2;
   m.alone = {{{0.6, -0.0, -0.6000000000000001}, 1}, {{-0.4, 0.4, 0.0}, 3}, {{1e-300, -1e-300, 0.25}, 1}};
