@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "vantage/core/angles.hpp"
+#include "vantage/core/coordination.hpp"
 #include "vantage/core/filter.hpp"
 #include "vantage/core/messages.hpp"
 #include "vantage/core/motion.hpp"
@@ -441,13 +442,13 @@ void Replay::check_coordinated(const RecordLine& line, const PlanningProblem& in
   // was (a robot lost after that negotiation but before its plan was recorded, a revised
   // step) is not in the record, so both starts are tried, the warm one first.
   auto warm_start_of = [&](const PlanningProblem& negotiators) {
-    std::vector<RobotSequence> warm;
+    std::vector<std::vector<double>> previous;
     for (const PlanningRobot& r : negotiators.robots) {
       const int i = robot_index(scenario_, r.spec.id);
       if (i < 0 || !last_agent_controls_[static_cast<std::size_t>(i)]) return std::vector<RobotSequence>{};
-      warm.push_back(shifted_by_one_step({*last_agent_controls_[static_cast<std::size_t>(i)], 1}, negotiators.lookahead));
+      previous.push_back(*last_agent_controls_[static_cast<std::size_t>(i)]);
     }
-    return warm;
+    return warm_start_from(previous, negotiators.lookahead);
   };
   // The agents' plans are the core coordinated planner's on `negotiators`.
   auto same_plans = [&](const PlanningProblem& negotiators) {

@@ -55,13 +55,20 @@ std::optional<std::size_t> Negotiation::turn() const {
 
 bool Negotiation::awaits(std::size_t robot) const { return !state_.finished && robot == state_.turn; }
 
-const std::vector<Sym2>& Negotiation::contribution(std::size_t robot, const RobotPlan& plan) const {
+const Negotiation::CachedContribution& Negotiation::outcome(std::size_t robot, const RobotPlan& plan) const {
   std::deque<CachedContribution>& cached = contributions_.at(robot);
   for (const CachedContribution& c : cached)
-    if (c.omegas == plan.omegas) return c.information;
-  cached.push_back({plan.omegas, simulate_sequence(problem_, robot, {plan.omegas, 1}).information});
-  return cached.back().information;
+    if (c.omegas == plan.omegas) return c;
+  SequenceOutcome simulated = simulate_sequence(problem_, robot, {plan.omegas, 1});
+  cached.push_back({plan.omegas, std::move(simulated.information), simulated.clearance});
+  return cached.back();
 }
+
+const std::vector<Sym2>& Negotiation::contribution(std::size_t robot, const RobotPlan& plan) const {
+  return outcome(robot, plan).information;
+}
+
+double Negotiation::clearance(std::size_t robot, const RobotPlan& plan) const { return outcome(robot, plan).clearance; }
 
 PlanningProblem Negotiation::turn_problem(std::size_t robot, const std::vector<RobotPlan>& fixed) const {
   PlanningProblem own = problem_;
@@ -144,7 +151,7 @@ PlanResult Negotiation::propose(std::size_t robot, const Deadline& deadline) con
     // zero-information rule's plan then steers it; at the normal horizon every plan is equal).
     const RobotPlan& found = r.robots.at(0);
     if (found.step_multiplier > 1 || found.turned_to_nearest) return r;
-    if (simulate_sequence(problem_, robot, {state_.current[robot].omegas, 1}).clearance < 0.0) return r;
+    if (clearance(robot, state_.current[robot]) < 0.0) return r;
   }
   // Descent (and a warm greedy turn): keep the search's plan only if the joint plan strictly
   // improves.
@@ -263,6 +270,15 @@ std::string Negotiation::restore(NegotiationState state) {
   }
   state_ = std::move(state);
   return {};
+}
+
+std::vector<RobotSequence> warm_start_from(const std::vector<std::vector<double>>& previous_turn_rates,
+                                           int lookahead) {
+  std::vector<RobotSequence> warm;
+  warm.reserve(previous_turn_rates.size());
+  for (const std::vector<double>& omegas : previous_turn_rates)
+    warm.push_back(shifted_by_one_step({omegas, 1}, lookahead));
+  return warm;
 }
 
 }  // namespace vantage

@@ -353,8 +353,7 @@ void AgentNode::begin_negotiation(Outbox& out) {
   std::vector<std::string> ids;
   for (const PlanningRobot& r : problem.robots) ids.push_back(r.spec.id);
   if (k_ > 0 && last_negotiated_.k == k_ - 1 && last_negotiated_.robots == ids)
-    for (const RobotSequence& previous : last_negotiated_.plans)
-      problem.warm_start.push_back(shifted_by_one_step(previous, problem.lookahead));
+    problem.warm_start = warm_start_from(last_negotiated_.turn_rates, problem.lookahead);
   negotiation_.emplace(std::move(problem), options_.method, scenario_.planner.coordination_rounds);
   // This robot's plan alone, at once: its greedy turn needs it, and it is the plan it keeps
   // if the negotiation is stopped (real time) before its turn comes.
@@ -420,9 +419,7 @@ void AgentNode::apply_negotiated(Outbox& out) {
     last_negotiated_ = {k_, {}, {}};
     for (std::size_t i = 0; i < plans.size(); ++i) {
       last_negotiated_.robots.push_back(negotiation_->problem().robots[i].spec.id);
-      // The turn rates alone, as the record has them (no step multiplier), so that
-      // `vantage check` starts the next negotiation from the same warm plans.
-      last_negotiated_.plans.push_back({plans[i].omegas, 1});
+      last_negotiated_.turn_rates.push_back(plans[i].omegas);
     }
   }
   std::vector<RobotSequence> sequences;

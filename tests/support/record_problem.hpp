@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/core/coordination.hpp"
 #include "vantage/core/problem.hpp"
 #include "vantage/core/record.hpp"
 
@@ -30,14 +31,14 @@ inline PlanningProblem problem_of(const Scenario& s, const RecordLine& line, con
 /// controls of `previous`, shifted by one. Unchanged when some robot has no controls there.
 inline PlanningProblem with_warm_start(PlanningProblem problem, const RecordLine& previous) {
   if (!previous.plan) return problem;
-  std::vector<RobotSequence> warm;
+  std::vector<std::vector<double>> turn_rates;
   for (const PlanningRobot& r : problem.robots) {
     const auto& controls = previous.plan->controls;
     const auto it = std::find_if(controls.begin(), controls.end(), [&](const auto& c) { return c.first == r.spec.id; });
     if (it == controls.end()) return problem;
-    warm.push_back(shifted_by_one_step({it->second, 1}, problem.lookahead));
+    turn_rates.push_back(it->second);
   }
-  problem.warm_start = std::move(warm);
+  problem.warm_start = warm_start_from(turn_rates, problem.lookahead);
   return problem;
 }
 

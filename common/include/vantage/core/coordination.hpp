@@ -120,6 +120,8 @@ class Negotiation {
   /// again and again (every turn problem and every evaluation), and an agent keeps its
   /// Negotiation, so its cache, through the step's turns.
   [[nodiscard]] const std::vector<Sym2>& contribution(std::size_t robot, const RobotPlan& plan) const;
+  /// The clearance of robot `robot`'s `plan` (simulate_sequence), from the same cache.
+  [[nodiscard]] double clearance(std::size_t robot, const RobotPlan& plan) const;
   /// Why `plan` cannot be a plan of this negotiation (wrong number of turn rates), if so.
   [[nodiscard]] std::string plan_problem(const RobotPlan& plan, const char* what) const;
   void end_of_greedy_turn();
@@ -137,9 +139,18 @@ class Negotiation {
   struct CachedContribution {
     std::vector<double> omegas;
     std::vector<Sym2> information;
+    double clearance = 0.0;
   };
+  [[nodiscard]] const CachedContribution& outcome(std::size_t robot, const RobotPlan& plan) const;
   mutable std::vector<std::deque<CachedContribution>> contributions_;  ///< per robot (deque: stable references)
 };
+
+/// The warm start of a negotiation (problem.warm_start) from the turn rates the last
+/// negotiation of the same robots ended with, in its robot order: each shifted by one step
+/// (shifted_by_one_step), the step multiplier left out as the record leaves it out. The one
+/// rule for the agents and for `vantage check`, so that both start from the same plans.
+[[nodiscard]] std::vector<RobotSequence> warm_start_from(const std::vector<std::vector<double>>& previous_turn_rates,
+                                                         int lookahead);
 
 /// Bounds of `planner.coordination_rounds` (docs/scenario.md).
 inline constexpr int kMinCoordinationRounds = 0;

@@ -141,7 +141,7 @@ class AgentNode final : public Node {
   struct FinishedNegotiation {
     int k = -1;
     std::vector<std::string> robots;
-    std::vector<RobotSequence> plans;
+    std::vector<std::vector<double>> turn_rates;
   };
   FinishedNegotiation last_negotiated_;
   std::uint64_t samples_taken_ = 0;   // observation samples published (logged at the end)
