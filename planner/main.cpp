@@ -46,10 +46,12 @@ int main(int argc, char** argv) {
     options.planning = planning;
     options.logger = log;
     options.realtime = flags.realtime;
+    const runner::RunOptions run =
+        runner::run_options(runner::Role::planner, vantage::kPlannerParticipantName, flags, scenario);
+    options.incarnation = run.incarnation;
     vantage::planner::PlannerNode node(scenario, options);
     runner::install_signal_handlers();
-    return runner::run_over_dds(
-        node, runner::run_options(runner::Role::planner, vantage::kPlannerParticipantName, flags, scenario));
+    return runner::run_over_dds(node, run);
   } catch (const std::exception& e) {
     app::log_lines(log, vantage::LogLevel::error, e.what());
     return app::exit_code::bad_input;

@@ -239,13 +239,21 @@ bool Replay::check_filter(const RecordLine& line) {
       const int i = robot_index(scenario_, ob.robot), j = target_index(scenario_, ob.target);
       if (i < 0 || j < 0) { problem(at(line.k) + "observation names an unknown id"); continue; }
       const int taken = ob.taken_at.value_or(line.k);
-      const auto pose = pose_at_.find({i, taken});
-      if (pose == pose_at_.end()) {
+      const auto recorded = pose_at_.find({i, taken});
+      // A late bearing carries its pose (docs/record.md); where the line of its step has one
+      // too, they must be the same.
+      if (recorded != pose_at_.end() && ob.pose && !(*ob.pose == recorded->second)) {
+        problem(at(line.k) + "bearing of '" + ob.robot + "' taken at k=" + std::to_string(taken) +
+                " carries another pose than the record's line of that step");
+        continue;
+      }
+      if (recorded == pose_at_.end() && !ob.pose) {
         problem(at(line.k) + "bearing of '" + ob.robot + "' taken at k=" + std::to_string(taken) +
                 " where the record has no pose of it");
         continue;
       }
-      inputs.push_back({static_cast<std::size_t>(i), static_cast<std::size_t>(j), pose->second,
+      const Pose& pose = recorded != pose_at_.end() ? recorded->second : *ob.pose;
+      inputs.push_back({static_cast<std::size_t>(i), static_cast<std::size_t>(j), pose,
                         scenario_.robots[static_cast<std::size_t>(i)].sensor.bearing_sigma, ob.bearing});
     }
     try {

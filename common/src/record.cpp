@@ -40,12 +40,15 @@ std::string indexed(const std::string& base, std::size_t i) {
   return base + "[" + std::to_string(i) + "]";
 }
 
+Json pose_json(const Pose& pose, const std::string& where, int k) {
+  return Json::array({finite(pose.x, where + ".pose[0]", k), finite(pose.y, where + ".pose[1]", k),
+                      finite(pose.phi, where + ".pose[2]", k)});
+}
+
 Json robot_json(const RecordRobot& robot, const std::string& where, int k) {
   Json out;
   out["id"] = robot.id;
-  out["pose"] = Json::array({finite(robot.pose.x, where + ".pose[0]", k),
-                             finite(robot.pose.y, where + ".pose[1]", k),
-                             finite(robot.pose.phi, where + ".pose[2]", k)});
+  out["pose"] = pose_json(robot.pose, where, k);
   if (robot.omega) {
     out["omega"] = finite(*robot.omega, where + ".omega", k);
   } else {
@@ -60,6 +63,7 @@ Json observation_json(const RecordObservation& obs, const std::string& where, in
   out["target"] = obs.target;
   out["bearing"] = finite(obs.bearing, where + ".bearing", k);
   if (obs.taken_at) out["k"] = *obs.taken_at;  // only for late bearings (real-time runs)
+  if (obs.pose) out["pose"] = pose_json(*obs.pose, where, k);
   return out;
 }
 
@@ -208,6 +212,11 @@ RecordObservation parse_observation(const Json& json, const std::string& where) 
   if (json.contains("k")) {
     if (!json["k"].is_number_integer()) throw std::runtime_error(where + ".k: expected an integer step");
     obs.taken_at = json["k"].get<int>();
+  }
+  if (json.contains("pose")) {
+    if (!obs.taken_at) throw std::runtime_error(where + ".pose: only a late bearing (with \"k\") carries its pose");
+    const auto pose = numbers_member(json, where, "pose", 3);
+    obs.pose = Pose{pose[0], pose[1], pose[2]};
   }
   return obs;
 }

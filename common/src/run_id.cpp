@@ -27,6 +27,13 @@ std::string new_run_id() {
   return "run-" + std::to_string(::getpid()) + "-" + random;
 }
 
+std::uint64_t new_incarnation() {
+  std::random_device entropy;
+  std::uint64_t value = 0;
+  while (value == 0) value = (static_cast<std::uint64_t>(entropy()) << 32) ^ entropy();
+  return value;
+}
+
 std::string run_partition(std::string_view run_id) { return "vantage-" + std::string(run_id); }
 
 std::string announced_participant_name(std::string_view name, std::string_view run_id) {

@@ -39,6 +39,9 @@ void PlannerNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& ou
   }
   // The world turning the current step over to the agents: it took this planner for lost.
   const bool revision = clock.k == k_ && planner_plans_ && !clock.planner_plans;
+  // The clock names the planner that plans the step (0: not bound yet, the first to plan
+  // step 0 is it); a clock naming another incarnation is not this planner's to plan.
+  const bool names_us = clock.planner_plans && (clock.planner == 0 || clock.planner == options_.incarnation);
   if (clock.k < k_ || (clock.k == k_ && !revision)) return;  // repeat (transient-local)
   // In lockstep a clock never skips a step the planner plans; in real time it may overtake
   // a slow planner, and a planner that does not plan may miss clocks (the topic keeps the
@@ -51,9 +54,9 @@ void PlannerNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& ou
   switch (standing_) {
     case PlannerStanding::starting:
       // The first clock: from the start of the run, or joining one in progress.
-      standing_ = !clock.planner_plans ? PlannerStanding::following
-                  : clock.k == 0       ? PlannerStanding::active
-                                       : PlannerStanding::waiting;
+      standing_ = !clock.planner_plans         ? PlannerStanding::following
+                  : clock.k == 0 && names_us ? PlannerStanding::active
+                                             : PlannerStanding::waiting;
       if (standing_ != PlannerStanding::active)
         options_.logger.info("joined the run" + at + ": rebuilding the fused state from the observation history" +
                              (clock.planner_plans ? "; the world has not yet noticed the previous planner's loss" : ""));
@@ -63,13 +66,19 @@ void PlannerNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& ou
         standing_ = PlannerStanding::following;
         options_.logger.warn("the world no longer counts on this planner" + at +
                              " (it was taken for lost): following the agents and offering to take over");
+      } else if (!names_us) {
+        standing_ = PlannerStanding::waiting;
+        options_.logger.warn("the clock" + at + " names another planner: this one no longer plans");
       }
       break;
     case PlannerStanding::following:
-      // The world names the planner again only after accepting an offer, i.e. one of ours.
+      // The world names a planner again only after accepting an offer: ours if it names us.
       if (clock.planner_plans) {
-        standing_ = offered_ ? PlannerStanding::active : PlannerStanding::waiting;
-        if (offered_) options_.logger.info("the world accepted the fused state offered: planning again" + at);
+        standing_ = offered_ && names_us ? PlannerStanding::active : PlannerStanding::waiting;
+        if (standing_ == PlannerStanding::active)
+          options_.logger.info("the world accepted the fused state offered: planning again" + at);
+        else if (offered_)
+          options_.logger.info("the world accepted another planner's offer" + at + ": this one waits");
       }
       break;
     case PlannerStanding::waiting:
@@ -103,14 +112,20 @@ void PlannerNode::try_step(Outbox& out, bool deadline_passed) {
   while (const std::optional<FusedStep> step = fusion_.fuse_next(rejected_, deadline_through)) {
     if (step->history) continue;  // rebuilt only: the step was planned and recorded long ago
     if (standing_ == PlannerStanding::active && step->tag) {
-      out.send(fusion_.targets_msg(kPlannerParticipantName, *step));
+      out.send(targets_msg(*step));
       plan(*step, out);
     } else if (standing_ == PlannerStanding::following && step->k != revised_) {
       // The offer: the world compares it with the agents' state of the step.
-      out.send(fusion_.targets_msg(kPlannerParticipantName, *step));
+      out.send(targets_msg(*step));
       offered_ = true;
     }
   }
+}
+
+TargetsMsg PlannerNode::targets_msg(const FusedStep& step) const {
+  TargetsMsg msg = fusion_.targets_msg(kPlannerParticipantName, step);
+  msg.incarnation = options_.incarnation;
+  return msg;
 }
 
 void PlannerNode::plan(const FusedStep& step, Outbox& out) {
@@ -158,7 +173,7 @@ void PlannerNode::plan(const FusedStep& step, Outbox& out) {
     const RobotPlan& p = result.robots[r];
     last_plans_[indices[r]] = {step.k, {p.omegas, p.step_multiplier}};
     out.send(PlanMsg{scenario_.robots[indices[r]].id, step.k, p.omegas, p.step_multiplier, result.objective,
-                     result.tiebreak, result.seconds, PlanSource::planner, result.bound});
+                     result.tiebreak, result.seconds, PlanSource::planner, result.bound, options_.incarnation});
   }
 }
 

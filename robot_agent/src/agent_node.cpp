@@ -67,6 +67,10 @@ void AgentNode::handle(const Event& event, Outbox& out) {
     // Only the planner's plans for this robot: the agents' own go to the world.
     if (options_.mode != PlanningMode::centralised || plan->source != PlanSource::planner || plan->robot_id != own)
       return;
+    // Only the planner the clock names (docs/protocol.md, "Planner failover"): one the world
+    // took for lost, or a spare, may still send plans.
+    if (!named_planner(plan->incarnation))
+      return rejected_.reject(sample_name(event), {RejectReason::unexpected_sender, "not the planner the clock names"});
     if (phase_ == Phase::awaiting_own_plan && plan->k == k_)
       return rejected_.reject(sample_name(event), {RejectReason::unexpected_sender, "the planner does not plan this step"});
     if (phase_ != Phase::awaiting_plan || plan->k != k_)
@@ -84,6 +88,7 @@ void AgentNode::handle(const Event& event, Outbox& out) {
   } else if (const auto* targets = std::get_if<TargetsMsg>(&event)) {
     // The planner's fused state says which samples it fused: the shadow fuses the same.
     if (options_.mode != PlanningMode::centralised || targets->source != kPlannerParticipantName) return;
+    if (!named_planner(targets->incarnation)) return;  // an offer of another planner, or a fenced one's
     fusion_.follow(targets->k, targets->fused);
     try_fuse(out, false);
   } else if (const auto* lost = std::get_if<PeerLost>(&event)) {
@@ -107,6 +112,16 @@ void AgentNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& out)
                          " bearings in " + std::to_string(samples_taken_) + " observation samples");
     return;
   }
+  // The first clock of a step after 0: this process joined a run in progress, i.e. it is its
+  // robot's agent started again. Its body starts at the initial pose, not where the robot
+  // was: it is a new incarnation, which the world never takes into the run (docs/protocol.md,
+  // "Liveness"), so it sits the run out instead of reporting poses that are not the robot's.
+  if (k_ < 0 && !pending_clock_ && clock.k > 0 && !joined_late_) {
+    joined_late_ = true;
+    options_.logger.warn("joined the run in progress at step " + std::to_string(clock.k) +
+                         ": an agent started again is a new body the world does not take back; sitting the run out");
+  }
+  if (joined_late_) return;
   const int expected = pending_clock_ ? pending_clock_->k : k_;
   const bool expected_planner = pending_clock_ ? pending_clock_->planner_plans : planner_plans_;
   const bool revision = options_.mode == PlanningMode::centralised && clock.k == expected && expected_planner &&
@@ -162,6 +177,7 @@ void AgentNode::try_begin_step(Outbox& out) {
   pending_clock_.reset();
   k_ = clock.k;
   planner_plans_ = options_.mode == PlanningMode::centralised && clock.planner_plans;
+  if (planner_plans_) planner_incarnation_ = clock.planner;
   revised_ = pending_revised_;
   pending_revised_ = false;
   clock_received_ = options_.now();

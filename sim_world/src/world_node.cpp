@@ -58,18 +58,32 @@ void WorldNode::begin_step(int k, Outbox& out) {
   step.planning = planner_active_ ? Planning::planner : Planning::agents;
   options_.logger.debug("step " + std::to_string(k) + " begins; live robots: " + joined(live_) +
                         (planner_active_ ? "" : "; the agents plan"));
-  out.send(ClockMsg{k, false, live_, planner_active_});
+  out.send(ClockMsg{k, false, live_, planner_active_, planner_active_ ? planner_incarnation_ : 0});
 }
 
-void WorldNode::on_planner_lost(Outbox& out) {
-  if (!planner_active_) {  // not the planner of the run: one that offered to take over, or none
-    if (offer_waited_ || offer_refused_) options_.logger.info("the planner that offered to take over left");
-    offer_waited_ = offer_refused_ = false;
+void WorldNode::on_planner_lost(const PeerLost& lost, Outbox& out) {
+  // Which planner left: the one the world counts on (by its incarnation, once a sample bound
+  // it), or another one: a planner that had offered to take over, or a spare
+  // (docs/protocol.md, "Planner failover"). Unknown incarnations (in memory) are the one.
+  auto is = [&](std::uint64_t incarnation) {
+    return incarnation == 0 || lost.incarnation == 0 || lost.incarnation == incarnation;
+  };
+  if (!planner_active_ || !is(planner_incarnation_)) {
+    const bool offerer = is(offer_incarnation_);
+    if (!planner_active_ && offerer) {
+      if (offer_waited_ || offer_refused_) options_.logger.info("the planner that offered to take over left");
+      offer_waited_ = offer_refused_ = false;
+      offer_incarnation_ = 0;
+    }
     try_complete(out);
     return;
   }
   planner_active_ = false;
   planner_lost_at_ = k_;
+  // Fenced: whatever that planner sends from now on (it may only have been stalled) is
+  // dropped, but for offers to take over again (docs/protocol.md, "Planner failover").
+  if (planner_incarnation_ != 0) fenced_.insert(planner_incarnation_);
+  planner_incarnation_ = 0;
   if (k_ < 0) {
     options_.logger.warn("planner lost before step 0: the agents plan every step");
     return;
@@ -77,13 +91,27 @@ void WorldNode::on_planner_lost(Outbox& out) {
   options_.logger.warn("planner lost at step " + std::to_string(k_) +
                        ": robots without their plan keep to their previous one; the agents plan from step " +
                        std::to_string(k_ + 1));
-  // Revise the current step: the agents still waiting for their plan hold, and every agent
-  // reports its fused state (docs/protocol.md, "Planner failover").
-  if (const auto it = steps_.find(k_); it != steps_.end() && it->second.planning == Planning::planner) {
-    it->second.planning = Planning::planner_lost;
-    out.send(ClockMsg{k_, false, live_, false});
+  // Real time: the steps before k_ not yet written whose fused state the planner never
+  // reported are written without one (the agents' shadows fuse them empty too, and their
+  // bearings late); the current step is revised: the agents still waiting for their plan
+  // hold, and every agent reports its fused state.
+  for (auto& [k, step] : steps_) {
+    if (step.planning != Planning::planner) continue;
+    if (k < k_ && step.targets.count(kPlannerParticipantName)) continue;  // reported: recorded as it was
+    step.planning = Planning::planner_lost;
   }
+  if (const auto it = steps_.find(k_); it != steps_.end() && it->second.planning == Planning::planner_lost)
+    out.send(ClockMsg{k_, false, live_, false, 0});
   try_complete(out);
+}
+
+std::optional<std::string> WorldNode::planner_sample_problem(std::uint64_t incarnation, const StepData& step,
+                                                             bool offer) const {
+  if (incarnation != 0 && fenced_.count(incarnation) && !offer)
+    return "of a planner the world took for lost (fenced)";
+  if (step.planning == Planning::planner && planner_incarnation_ != 0 && incarnation != planner_incarnation_)
+    return "not of the planner that plans this step";
+  return std::nullopt;
 }
 
 void WorldNode::handle(const Event& event, Outbox& out) {
@@ -99,7 +127,7 @@ void WorldNode::handle(const Event& event, Outbox& out) {
   }
   if (const auto* lost = std::get_if<PeerLost>(&event)) {
     if (lost->participant_name == kPlannerParticipantName && options_.mode == PlanningMode::centralised)
-      return on_planner_lost(out);
+      return on_planner_lost(*lost, out);
     for (auto it = live_.begin(); it != live_.end(); ++it) {
       if (agent_participant_name(*it) != lost->participant_name) continue;
       options_.logger.warn("robot '" + *it + "' lost at step " + std::to_string(k_));
@@ -143,26 +171,43 @@ void WorldNode::handle(const Event& event, Outbox& out) {
     const bool offer = from_planner && options_.mode == PlanningMode::centralised && !planner_active_ &&
                        t->k > planner_lost_at_;
     if (offer) {
+      // One planner's offers at a time: the first to offer (another may offer once it left).
+      if (offer_incarnation_ != 0 && t->incarnation != offer_incarnation_)
+        return options_.logger.debug(who + ": an offer of a second planner while another offers");
       if (offer_refused_) return options_.logger.debug(who + ": an offer of a planner already refused");
       offer_waited_ = true;  // from now on each step waits for it, so that it catches up
+      offer_incarnation_ = t->incarnation;
       if (t->k <= written_) return options_.logger.debug(who + ": an offer for a step already written");
     }
-    // The planner's targets arrive in order (reliable, keep last 64): one of step k says it
-    // is done with every earlier step, including those it skipped (fused_state_settled).
-    if (from_planner) planner_reported_ = std::max(planner_reported_, t->k);
+    if (from_planner && !offer && t->incarnation != 0 && fenced_.count(t->incarnation))
+      return rejected_.reject(who, {RejectReason::unexpected_sender, "of a planner the world took for lost (fenced)"});
     StepData* step = gate(t->k);
     if (!step) return;
+    if (from_planner) {
+      if (auto why = planner_sample_problem(t->incarnation, *step, offer))
+        return rejected_.reject(who, {RejectReason::unexpected_sender, *why});
+      // The planner's targets arrive in order (reliable, keep last 64): one of step k says it
+      // is done with every earlier step, including those it skipped (fused_state_settled).
+      if (!offer) note_reported(kPlannerParticipantName, t->k);
+      bind_planner(t->incarnation, *step);
+    }
     const bool expected = options_.mode != PlanningMode::centralised ? member(*step, t->source)
                           : step->planning == Planning::planner       ? from_planner
                                                                       : from_planner || member(*step, t->source);
     if (!expected) return rejected_.reject(who, {RejectReason::unexpected_sender, "not the step's fused-state source"});
     if (t->targets.size() != scenario_.targets.size()) return rejected_.reject(who, RejectReason::wrong_target_count);
     if (!step->targets.emplace(t->source, *t).second) return rejected_.reject(who, RejectReason::duplicate_sample);
+    if (!from_planner) note_reported(t->source, t->k);
   } else if (const auto* p = std::get_if<PlanMsg>(&event)) {
     StepData* step = gate(p->k);
     if (!step) return;
     if (!member(*step, p->robot_id)) return rejected_.reject(who, {RejectReason::unexpected_sender, "not a live robot"});
     if (auto why = wrong_maker(p->source, step->planning)) return rejected_.reject(who, {RejectReason::unexpected_sender, *why});
+    if (p->source == PlanSource::planner) {
+      if (auto why = planner_sample_problem(p->incarnation, *step, false))
+        return rejected_.reject(who, {RejectReason::unexpected_sender, *why});
+      bind_planner(p->incarnation, *step);
+    }
     if (!step->plans.emplace(p->robot_id, *p).second) return rejected_.reject(who, RejectReason::duplicate_sample);
   } else if (const auto* d = std::get_if<DoneMsg>(&event)) {
     StepData* step = gate(d->k);
@@ -203,6 +248,17 @@ std::optional<std::string> WorldNode::wrong_maker(PlanSource source, Planning pl
   return std::nullopt;
 }
 
+void WorldNode::note_reported(const std::string& source, int k) {
+  int& latest = reported_.try_emplace(source, -1).first->second;
+  latest = std::max(latest, k);
+}
+
+void WorldNode::bind_planner(std::uint64_t incarnation, const StepData& step) {
+  // The first sample of the planner the clock named without an incarnation (step 0, or in
+  // memory) binds it: the next clocks name it.
+  if (planner_incarnation_ == 0 && planner_active_ && step.planning == Planning::planner) planner_incarnation_ = incarnation;
+}
+
 bool WorldNode::plan_needed(const StepData& step, const std::string& id) const {
   const auto done = step.done.find(id);
   if (done == step.done.end()) return step.planning != Planning::planner_lost;  // its done will say
@@ -227,14 +283,24 @@ std::string WorldNode::missing() const {
 bool WorldNode::complete(int k) const { return steps_.count(k) && missing(k).empty(); }
 
 bool WorldNode::fused_state_settled(int k) const {
-  if (options_.mode != PlanningMode::centralised) return true;
   const auto step = steps_.find(k);
-  // A step the agents plan (the planner lost) is recorded with their fused state.
-  if (step != steps_.end() && step->second.planning != Planning::planner) return true;
-  if (planner_reported_ < k) return false;
+  const bool by_planner = options_.mode == PlanningMode::centralised &&
+                          (step == steps_.end() || step->second.planning == Planning::planner);
+  // The source whose chain of fused states the record follows: the planner, or the agent
+  // recorded so far while it is live (a line from another agent's state could fuse a sample
+  // twice or never: their states may differ in real time). Its targets arrive in order
+  // (reliable, keep last 64): one of a later step says it is done with step k, including a
+  // step it skipped.
+  std::string source = kPlannerParticipantName;
+  if (!by_planner) {
+    if (recorded_agent_.empty() || !is_live(recorded_agent_)) return true;  // the first live agent's, as it is
+    source = recorded_agent_;
+  }
+  const auto reported = reported_.find(source);
+  if (reported == reported_.end() || reported->second < k) return false;
   if (step == steps_.end()) return true;
-  const auto targets = step->second.targets.find(kPlannerParticipantName);
-  if (targets == step->second.targets.end()) return true;  // the planner skipped step k
+  const auto targets = step->second.targets.find(source);
+  if (targets == step->second.targets.end()) return true;  // the source skipped step k
   for (const auto& f : targets->second.fused)
     if (!observations_.count({f.robot_id, f.k})) return false;  // on its way (reliable)
   return true;
@@ -287,6 +353,7 @@ void WorldNode::write_line(int k, Outbox& out) {
   steps_.erase(k);
   written_ = k;
   const TargetsMsg* targets = fused_state(step, k);
+  if (targets && targets->source != kPlannerParticipantName) recorded_agent_ = targets->source;
   if (targets) last_targets_ = *targets;
   else options_.logger.warn("no fused state arrived for step " + std::to_string(k) + "; recording the previous one");
   if (options_.mode == PlanningMode::centralised && step.planning == Planning::agents) judge_offer(k, step);
@@ -308,6 +375,8 @@ void WorldNode::judge_offer(int k, const StepData& step) {
   const std::string difference = first_difference(offer->second, *last_targets_);
   if (difference.empty()) {
     planner_active_ = true;
+    planner_incarnation_ = offer_incarnation_;  // the clocks from k+1 on name it
+    offer_incarnation_ = 0;
     options_.logger.info("the planner's fused state of step " + std::to_string(k) +
                          " equals the agents': it plans again from step " + std::to_string(k + 1));
   } else {
@@ -325,6 +394,9 @@ const TargetsMsg* WorldNode::fused_state(const StepData& step, int k) const {
   const TargetsMsg* targets = nullptr;
   const auto planner = step.targets.find(kPlannerParticipantName);
   if (step.planning == Planning::planner) return planner != step.targets.end() ? &planner->second : nullptr;
+  // The agent recorded so far, while it is live; else the first live agent that reported.
+  if (const auto it = step.targets.find(recorded_agent_); it != step.targets.end() && is_live(recorded_agent_))
+    targets = &it->second;
   for (const auto& id : step.live)
     if (const auto it = step.targets.find(id); it != step.targets.end() && !targets) targets = &it->second;
   if (targets && step.planning == Planning::planner_lost && planner != step.targets.end()) {
@@ -378,8 +450,11 @@ RecordLine WorldNode::make_line(int k, const StepData& step, const TargetsMsg* t
       const auto obs = observations_.find({f.robot_id, f.k});
       if (obs == observations_.end()) continue;
       for (const auto& b : obs->second.bearings) {
-        RecordObservation ro{f.robot_id, b.target_id, b.bearing, std::nullopt};
-        if (f.k != k) ro.taken_at = f.k;
+        RecordObservation ro{f.robot_id, b.target_id, b.bearing, std::nullopt, std::nullopt};
+        if (f.k != k) {
+          ro.taken_at = f.k;
+          ro.pose = obs->second.pose;  // line f.k may lack it (the sample missed that line)
+        }
         line.observations.push_back(ro);
       }
     }

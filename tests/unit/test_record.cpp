@@ -40,7 +40,7 @@ RecordLine awkward_line() {
   line.robots.push_back(RecordRobot{"r2", {-1.0 / 3.0, 5e-324, -std::numbers::pi / 7.0},
                                     std::nullopt});
   line.observations.push_back(RecordObservation{"r1", "t1", 2.0 / 3.0, std::nullopt});
-  line.observations.push_back(RecordObservation{"r2", "t1", -0.0, 4});
+  line.observations.push_back(RecordObservation{"r2", "t1", -0.0, 4, vantage::Pose{0.1 + 0.2, -0.0, 3.0}});
   RecordTarget target;
   target.id = "t1";
   target.estimate = Eigen::Vector2d(0.1 + 0.2, 1e300);
@@ -76,6 +76,13 @@ void expect_same(const RecordLine& a, const RecordLine& b) {
     EXPECT_EQ(a.observations[i].robot, b.observations[i].robot);
     EXPECT_EQ(a.observations[i].target, b.observations[i].target);
     EXPECT_BITS_EQ(a.observations[i].bearing, b.observations[i].bearing);
+    EXPECT_EQ(a.observations[i].taken_at, b.observations[i].taken_at);
+    ASSERT_EQ(a.observations[i].pose.has_value(), b.observations[i].pose.has_value());
+    if (a.observations[i].pose) {
+      EXPECT_BITS_EQ(a.observations[i].pose->x, b.observations[i].pose->x);
+      EXPECT_BITS_EQ(a.observations[i].pose->y, b.observations[i].pose->y);
+      EXPECT_BITS_EQ(a.observations[i].pose->phi, b.observations[i].pose->phi);
+    }
   }
   ASSERT_EQ(a.targets.size(), b.targets.size());
   for (std::size_t i = 0; i < a.targets.size(); ++i) {

@@ -39,6 +39,19 @@ using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
 
 std::size_t index(Topic topic) { return static_cast<std::size_t>(topic); }
 
+/// The participant property that carries a process's incarnation (BusOptions::incarnation).
+constexpr const char* kIncarnationProperty = "vantage.incarnation";
+
+std::uint64_t parse_incarnation(const std::string& text) {
+  try {
+    std::size_t used = 0;
+    const unsigned long long value = std::stoull(text, &used);
+    return used == text.size() ? value : 0;
+  } catch (const std::exception&) {
+    return 0;  // a foreign or malformed property: an unknown incarnation
+  }
+}
+
 std::string default_participant_name() { return "vantage-" + std::to_string(::getpid()); }
 
 std::string announced_name(const BusOptions& options) {
@@ -199,7 +212,10 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
                                  "' is not one of the run's participants (BusOptions::run_participants)");
       }
     }
-    const fdds::DomainParticipantQos qos = participant_qos(options, name);
+    fdds::DomainParticipantQos qos = participant_qos(options, name);
+    if (options.incarnation == 0) options.incarnation = new_incarnation();
+    // Announced in discovery: a peer's PeerLost says which process of a name left.
+    qos.properties().properties().emplace_back(kIncarnationProperty, std::to_string(options.incarnation), true);
     for (const auto& property : qos.properties().properties())
       if (property.name() == kStaticTableProperty) own_table_fingerprint = property.value();
     auto* factory = fdds::DomainParticipantFactory::get_instance();
@@ -531,11 +547,18 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       if (const std::optional<Mismatch> mismatch = discovery_mismatch(peer, info.info))
         note_discovery_mismatch(peer, *mismatch);
     }
+    std::uint64_t incarnation = 0;
+    if (discovered) {
+      for (const auto& property : info.info.m_properties)
+        if (property.first() == kIncarnationProperty) incarnation = parse_incarnation(property.second());
+    }
     std::lock_guard lock(state_mutex);
     switch (info.status) {
       case Status::DISCOVERED_PARTICIPANT:
       case Status::CHANGED_QOS_PARTICIPANT:
-        peer_names[prefix] = peer;
+        if (peer_names.emplace(prefix, peer).second) peer_order[prefix] = ++discovered_count;
+        else peer_names[prefix] = peer;
+        if (incarnation != 0) peer_incarnations[prefix] = incarnation;
         // Before any of its endpoints matches (Fast DDS reports the participant first).
         if (static_discovery() && !seen_as(peer)) foreign_peers.try_emplace(prefix, ForeignPeer{peer, false});
         break;
@@ -544,11 +567,17 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
         const auto it = peer_names.find(prefix);
         if (it == peer_names.end()) return;  // already reported
         const std::optional<std::string> lost = seen_as(peer.empty() ? it->second : peer);
+        const std::uint64_t left = incarnation_locked(prefix);
+        const bool counted_on = lost && oldest_of_name_locked(*lost, prefix);
         peer_names.erase(it);
-        // Another process of the run under the same name (one that refused to start, say)
-        // leaving is not the loss of the one still there.
-        if (!lost || has_peer_locked(*lost)) break;
-        if (!closing) queue.emplace_back(PeerLost{*lost});
+        peer_incarnations.erase(prefix);
+        peer_order.erase(prefix);
+        // The run counts on the first process of a name it saw: one that came while it was
+        // there (a second one refusing to start) leaving is no loss; the first one leaving is,
+        // even when another is already there (the same process started again at once, a new
+        // incarnation: docs/protocol.md, "Liveness").
+        if (!counted_on) break;
+        if (!closing) queue.emplace_back(PeerLost{*lost, left, peer_count_locked(*lost)});
         break;
       }
     }
@@ -630,6 +659,41 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     return names;
   }
 
+  std::uint64_t incarnation_locked(const rtps::GuidPrefix_t& prefix) const {
+    const auto it = peer_incarnations.find(prefix);
+    return it == peer_incarnations.end() ? 0 : it->second;
+  }
+
+  /// Whether the participant `prefix` (named `peer` in our run) was discovered before every
+  /// other participant of that name still present.
+  bool oldest_of_name_locked(std::string_view peer, const rtps::GuidPrefix_t& prefix) const {
+    const auto mine = peer_order.find(prefix);
+    if (mine == peer_order.end()) return true;
+    for (const auto& [other, announced] : peer_names) {
+      if (other == prefix) continue;
+      const std::optional<std::string> seen = seen_as(announced);
+      if (!seen || *seen != peer) continue;
+      const auto order = peer_order.find(other);
+      if (order != peer_order.end() && order->second < mine->second) return false;
+    }
+    return true;
+  }
+
+  bool has_peer_incarnation_locked(std::string_view peer, std::uint64_t incarnation) const {
+    for (const auto& [prefix, announced] : peer_names) {
+      const std::optional<std::string> seen = seen_as(announced);
+      if (seen && *seen == peer && (incarnation == 0 || incarnation_locked(prefix) == incarnation)) return true;
+    }
+    return false;
+  }
+
+  int peer_count_locked(std::string_view peer) const {
+    int n = 0;
+    for (const auto& [prefix, announced] : peer_names)
+      if (const std::optional<std::string> seen = seen_as(announced); seen && *seen == peer) ++n;
+    return n;
+  }
+
   bool has_peer_locked(std::string_view peer) const {
     for (const auto& [prefix, announced] : peer_names)
       if (const std::optional<std::string> seen = seen_as(announced); seen && *seen == peer) return true;
@@ -664,6 +728,9 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   std::deque<Event> queue;
   RejectCounters rejects;
   std::map<rtps::GuidPrefix_t, std::string> peer_names;
+  std::map<rtps::GuidPrefix_t, std::uint64_t> peer_incarnations;  // as announced (kIncarnationProperty)
+  std::map<rtps::GuidPrefix_t, std::uint64_t> peer_order;  // discovery order of the participants present
+  std::uint64_t discovered_count = 0;
   std::string discovery_problem;  // the first fatal one seen, see Bus::discovery_problem()
   std::set<std::string> warned_mismatched;  // peers warned about (non-fatal mismatches)
   /// Static discovery: participants of other runs (by GUID prefix, never removed: a prefix
@@ -752,6 +819,15 @@ bool Bus::wait_for_peer(std::string_view name, std::chrono::milliseconds timeout
   return impl_->wait_until(timeout, [&] { return impl_->has_peer_locked(name); });
 }
 
+bool Bus::has_peer(std::string_view name, std::uint64_t incarnation) const {
+  std::lock_guard lock(impl_->state_mutex);
+  return impl_->has_peer_incarnation_locked(name, incarnation);
+}
+
+bool Bus::wait_for_peer_gone(std::string_view name, std::chrono::milliseconds timeout) {
+  return impl_->wait_until(timeout, [&] { return !impl_->has_peer_locked(name); });
+}
+
 RejectCounters Bus::rejects() const {
   std::lock_guard lock(impl_->state_mutex);
   return impl_->rejects;
@@ -763,6 +839,7 @@ std::string Bus::discovery_problem() const {
 }
 
 const std::string& Bus::participant_name() const { return impl_->name; }
+std::uint64_t Bus::incarnation() const { return impl_->options.incarnation; }
 const std::string& Bus::run_id() const { return impl_->options.run_id; }
 int Bus::domain() const { return impl_->options.domain; }
 const std::string& Bus::profile_source() const { return impl_->source; }

@@ -94,6 +94,7 @@ vantage_msgs::Plan to_idl(const PlanMsg& msg) {
   out.seconds(msg.seconds);
   out.source(source_to_idl(msg.source));
   out.bound(msg.bound);
+  out.incarnation(msg.incarnation);
   return out;
 }
 
@@ -108,6 +109,7 @@ PlanMsg from_idl(const vantage_msgs::Plan& sample) {
   out.seconds = sample.seconds();
   out.source = source_from_idl(sample.source());
   out.bound = sample.bound();
+  out.incarnation = sample.incarnation();
   return out;
 }
 
@@ -133,6 +135,7 @@ vantage_msgs::Targets to_idl(const TargetsMsg& msg) {
     sample.k(f.k);
     out.fused().push_back(std::move(sample));
   }
+  out.incarnation(msg.incarnation);
   return out;
 }
 
@@ -150,6 +153,7 @@ TargetsMsg from_idl(const vantage_msgs::Targets& sample) {
   }
   out.fused.reserve(sample.fused().size());
   for (const vantage_msgs::FusedSample& f : sample.fused()) out.fused.push_back({f.robot_id(), f.k()});
+  out.incarnation = sample.incarnation();
   return out;
 }
 
@@ -159,6 +163,7 @@ vantage_msgs::Clock to_idl(const ClockMsg& msg) {
   out.finished(msg.finished);
   out.live_robots(msg.live_robots);
   out.planner_plans(msg.planner_plans);
+  out.planner(msg.planner);
   return out;
 }
 
@@ -168,6 +173,7 @@ ClockMsg from_idl(const vantage_msgs::Clock& sample) {
   out.finished = sample.finished();
   out.live_robots = sample.live_robots();
   out.planner_plans = sample.planner_plans();
+  out.planner = sample.planner();
   return out;
 }
 

@@ -140,6 +140,7 @@ RunOptions run_options(Role role, std::string participant_name, const ProcessFla
   for (const auto& t : scenario.targets) run.known_target_ids.push_back(t.id);
   run.mode = scenario.planner.mode;
   run.robot_id = robot;
+  run.incarnation = new_incarnation();
   run.security_dir = flags.secure;
   run.discovery = flags.discovery;
   run.security_identity = security_identity(role, robot);
@@ -154,11 +155,15 @@ class BusOutbox final : public Outbox {
  public:
   explicit BusOutbox(dds::Bus& bus) : bus_(bus) {}
   void send(const Message& message) override {
+    if (std::holds_alternative<ClockMsg>(message)) clock_sent_ = true;
     std::visit([this](const auto& m) { bus_.publish(m); }, message);
   }
+  /// The node published a clock: it is the world, and the mission has begun.
+  [[nodiscard]] bool clock_sent() const { return clock_sent_; }
 
  private:
   dds::Bus& bus_;
+  bool clock_sent_ = false;
 };
 
 // What each process reads and writes: exactly what the permissions of its identity grant
@@ -272,8 +277,10 @@ class PeerWatch {
     std::optional<int> exit_code;
     bool held = false;
   };
-  Verdict check_event(const Event& event, Node::Clock::time_point now) {
-    if (std::holds_alternative<ClockMsg>(event)) mission_begun_ = true;
+  /// `clock_sent`: this process published a clock (the world's mission has begun; it never
+  /// receives one).
+  Verdict check_event(const Event& event, Node::Clock::time_point now, bool clock_sent) {
+    if (std::holds_alternative<ClockMsg>(event) || clock_sent) mission_begun_ = true;
     const auto* lost = std::get_if<PeerLost>(&event);
     // Another process of this one's own name leaving (one refused as a second world or
     // agent of the run) is no loss of a peer.
@@ -297,7 +304,9 @@ class PeerWatch {
   /// ends the process (fatal) or goes to `release` for the node.
   std::optional<int> check_held(Node::Clock::time_point now, std::vector<Event>& release) {
     for (auto it = held_.begin(); it != held_.end();) {
-      if (bus_.has_peer(it->lost.participant_name)) {
+      // The same process seen again (its incarnation): another of its name started since is
+      // not it (a restarted agent is a new robot body, the world never takes it back).
+      if (bus_.has_peer(it->lost.participant_name, it->lost.incarnation)) {
         options_.logger.info("'" + it->lost.participant_name + "' is seen again: it was alive, going on");
         it = held_.erase(it);
       } else if (now >= it->until) {
@@ -352,11 +361,25 @@ class PeerWatch {
   std::vector<HeldLoss> held_;
 };
 
+/// How long a process waits for another of its name to leave before refusing to start: one
+/// lease (1 s) and two announcement periods.
+constexpr std::chrono::milliseconds kPredecessorGrace{1500};
+
 /// A second process of the same name and run would send every sample twice under one
 /// name (two worlds: two clocks; two agents: one robot in two places). Returns whether one
 /// was found within the discovery window (logged).
 bool another_of_our_name(dds::Bus& bus, const RunOptions& options) {
   if (!bus.wait_for_peer(options.participant_name, options.discovery_window)) return false;
+  // A process started again at once (a supervisor restarting a crashed planner) still sees
+  // its dead predecessor until that one's lease expires: a process of our name that leaves
+  // within a lease and its announcements was that, and is no conflict.
+  options.logger.info("another '" + options.participant_name + "' of run '" + options.run_id +
+                      "' is on the domain: waiting up to " + std::to_string(kPredecessorGrace.count()) +
+                      " ms for it to leave (the process before this one, if it died)");
+  if (bus.wait_for_peer_gone(options.participant_name, kPredecessorGrace)) {
+    options.logger.info("the other '" + options.participant_name + "' left: starting");
+    return false;
+  }
   options.logger.error("another '" + options.participant_name + "' of run '" + options.run_id +
                        "' is already on DDS domain " + std::to_string(options.domain) +
                        ": refusing to start (give each run its own --run-id)");
@@ -407,6 +430,7 @@ int run_over_dds(Node& node, const RunOptions& options) {
     bo.known_robot_ids = options.known_robot_ids;
     bo.known_target_ids = options.known_target_ids;
     bo.own_robot_id = options.robot_id;
+    bo.incarnation = options.incarnation;
     bo.topic_layout = dds::process_topic_layout(!options.security_dir.empty());
     if (!options.security_dir.empty()) {
       bo.security = dds::security_files_in(options.security_dir, options.security_identity);
@@ -448,7 +472,7 @@ int run_over_dds(Node& node, const RunOptions& options) {
           log.warn("interrupted");
           return app::exit_code::interrupted;
         }
-        const PeerWatch::Verdict verdict = watch.check_event(e, Node::Clock::now());
+        const PeerWatch::Verdict verdict = watch.check_event(e, Node::Clock::now(), out.clock_sent());
         if (verdict.exit_code) return verdict.exit_code;
         if (!verdict.held) node.handle(e, out);
         return std::nullopt;

@@ -4,6 +4,7 @@
 // same logic runs over DDS and in-process.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <string>
@@ -49,6 +50,8 @@ struct PlanMsg {
   /// (PlanResult::bound, docs/model.md §6): == objective when the search was complete,
   /// +infinity when none is known.
   double bound = std::numeric_limits<double>::infinity();
+  /// The planner process that sent it (see ClockMsg::planner); 0 from an agent.
+  std::uint64_t incarnation = 0;
 };
 
 /// One robot's plan in a negotiation handed on (empty omegas: none yet).
@@ -98,6 +101,8 @@ struct TargetsMsg {
   int k = 0;
   std::vector<TargetBelief> targets;
   std::vector<FusedSample> fused;
+  /// The planner process that sent it (its incarnation, see ClockMsg::planner); 0 from an agent.
+  std::uint64_t incarnation = 0;
 };
 
 /// The world's step clock: step k begins. `live_robots` are the robots taking part in step
@@ -107,11 +112,19 @@ struct TargetsMsg {
 /// live agent its own robot (false; always so in decentralised mode). A second clock of the
 /// same step with `planner_plans` turned false revises it: the planner was lost during the
 /// step, and a robot without its plan keeps to the rest of its previous one.
+///
+/// `planner` names the planner process that plans the step by its incarnation (a random
+/// number each planner process draws at its start, docs/protocol.md "Planner failover"), so
+/// that a planner started again, or one that was stalled and taken for lost, is told apart
+/// from the one the world counts on: a planner plans only the steps whose clock names it,
+/// and the world and the agents drop the samples of any other. 0: the world has not bound
+/// one yet (step 0, until the planner's first sample; always in memory, where there is one).
 struct ClockMsg {
   int k = 0;
   bool finished = false;
   std::vector<std::string> live_robots;
   bool planner_plans = true;
+  std::uint64_t planner = 0;
 };
 
 /// Ground truth of one target (simulation only: real robots have no such topic).
@@ -145,10 +158,19 @@ struct DoneMsg {
   return held;
 }
 
-/// A remote participant left (clean shutdown or lease expired). Names are
-/// "agent/<robot id>", "planner" and "world".
+/// A remote participant the run counts on left (clean shutdown or lease expired). Names are
+/// "agent/<robot id>", "planner" and "world". Each process of a run is one participant with
+/// an incarnation of its own (a random number drawn at its start, announced in discovery), so
+/// a process started again under the same name is another incarnation. The run counts on the
+/// first process of a name it saw: its leaving is reported even when another of the name is
+/// already there (the same program started again at once); a later one leaving while the
+/// first is there (a second process refusing to start) is not (docs/protocol.md,
+/// "Liveness"). `incarnation`: which one left (0: unknown); `remaining`: how many others of
+/// the name are still there.
 struct PeerLost {
   std::string participant_name;
+  std::uint64_t incarnation = 0;
+  int remaining = 0;
 };
 
 /// Everything a node can send.

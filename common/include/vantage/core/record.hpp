@@ -26,6 +26,10 @@ struct RecordObservation {
   /// Step the bearing was taken at, when it is not the line's own step: in real-time runs a
   /// late bearing is fused (and recorded) at a later step. JSON key "k", written only then.
   std::optional<int> taken_at;
+  /// With `taken_at`: the robot's pose x_r(taken_at) the bearing was taken from (JSON key
+  /// "pose", [x, y, phi]). The line of that step may not have it: a robot whose observations
+  /// missed the line's deadline is absent from it, though its bearings are fused later.
+  std::optional<Pose> pose;
 };
 
 struct RecordTarget {

@@ -6,6 +6,7 @@
 // a process of another run is never taken for one of ours.
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -22,6 +23,11 @@ inline constexpr std::size_t kMaxRunIdLength = 48;
 
 /// A new run id, "run-<pid>-<8 random hex digits>": unique on this machine in practice.
 [[nodiscard]] std::string new_run_id();
+
+/// A new incarnation: a random non-zero 64-bit number a process draws at its start and
+/// announces, so that a process started again under the same name is told apart from the
+/// one before it (PeerLost, ClockMsg::planner in messages.hpp; docs/protocol.md "Liveness").
+[[nodiscard]] std::uint64_t new_incarnation();
 
 /// The DDS partition of every reader and writer of the run: "vantage-<run id>".
 [[nodiscard]] std::string run_partition(std::string_view run_id);

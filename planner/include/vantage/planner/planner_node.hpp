@@ -39,6 +39,10 @@ struct PlannerOptions {
   double fusion_window = 0.4;
   double plan_deadline = 0.8;
   std::function<Node::Clock::time_point()> now = [] { return Node::Clock::now(); };
+  /// This planner process's incarnation (new_incarnation(), run_id.hpp), stamped on its
+  /// samples; it plans only the steps whose clock names it (or names none: 0, step 0 and in
+  /// memory). docs/protocol.md, "Planner failover".
+  std::uint64_t incarnation = 0;
 };
 
 /// Where the planner stands in the run.
@@ -46,8 +50,9 @@ enum class PlannerStanding {
   starting,   ///< no clock yet
   active,     ///< plans the steps whose clock names the planner
   following,  ///< the agents plan: fuses every step and offers its state to take over
-  waiting,    ///< joined while the clock still names the planner it replaces (whose loss the
-              ///< world has not noticed yet): fuses, neither plans nor offers
+  waiting,    ///< the clock names another planner: the one it replaces (whose loss the world
+              ///< has not noticed yet), or one whose offer the world accepted: fuses, neither
+              ///< plans nor offers
 };
 
 class PlannerNode final : public Node {
@@ -68,6 +73,8 @@ class PlannerNode final : public Node {
   /// Fuses what is ready; publishes targets (and plans) of the steps fused.
   void try_step(Outbox& out, bool deadline_passed);
   void plan(const FusedStep& step, Outbox& out);
+  /// targets(step.k) of this planner (its incarnation stamped).
+  [[nodiscard]] TargetsMsg targets_msg(const FusedStep& step) const;
 
   const Scenario& scenario_;
   PlannerOptions options_;

@@ -107,6 +107,10 @@ class AgentNode final : public Node {
   [[nodiscard]] Deadline plan_deadline() const;
   /// Keeps to the rest of the previous plan for step k (`why` for the log).
   void hold(Outbox& out, const std::string& why);
+  /// A planner sample of this incarnation is of the planner the latest clock named.
+  [[nodiscard]] bool named_planner(std::uint64_t incarnation) const {
+    return planner_incarnation_ == 0 || incarnation == planner_incarnation_;
+  }
 
   const Scenario& scenario_;
   std::size_t index_;
@@ -120,6 +124,7 @@ class AgentNode final : public Node {
   bool pending_revised_ = false;           // ... and revised before it began
   int k_ = -1;                             // step in progress
   bool planner_plans_ = false;             // the clock of step k_ names the planner
+  std::uint64_t planner_incarnation_ = 0;  // ... this one (the latest clock that named one; 0: any)
   bool revised_ = false;                   // the world revised step k_ (planner lost)
   enum class Phase { idle, awaiting_plan, awaiting_own_plan, done_step } phase_ = Phase::idle;
   std::vector<std::string> live_;
@@ -146,6 +151,7 @@ class AgentNode final : public Node {
   FinishedNegotiation last_negotiated_;
   std::uint64_t samples_taken_ = 0;   // observation samples published (logged at the end)
   std::uint64_t bearings_taken_ = 0;  // bearings in them
+  bool joined_late_ = false;  // the first clock was of a step after 0: sits the run out
   bool finished_ = false;
 };
 

@@ -92,7 +92,16 @@ class WorldNode final : public Node {
   };
 
   void begin_step(int k, Outbox& out);
-  void on_planner_lost(Outbox& out);
+  void on_planner_lost(const PeerLost& lost, Outbox& out);
+  /// Why a sample of the planner incarnation `incarnation` has no place in `step`, or nullopt:
+  /// it is of a planner the world took for lost (and not an `offer` to take over again), or
+  /// not of the planner the step's clock named.
+  [[nodiscard]] std::optional<std::string> planner_sample_problem(std::uint64_t incarnation, const StepData& step,
+                                                                  bool offer) const;
+  /// Binds the planner the clocks name to the incarnation of its first sample in a step it plans.
+  void bind_planner(std::uint64_t incarnation, const StepData& step);
+  /// A source (the planner, an agent) reported its fused state of step k.
+  void note_reported(const std::string& source, int k);
   /// Whether the planner's fused state of step k (its offer) equals the agents' recorded
   /// one; if so the planner plans from the next step on.
   void judge_offer(int k, const StepData& step);
@@ -124,9 +133,10 @@ class WorldNode final : public Node {
   /// Robots of the scenario that have not announced themselves, in scenario order.
   [[nodiscard]] std::vector<std::string> unannounced() const;
   [[nodiscard]] bool is_live(const std::string& id) const;
-  /// Real time, centralised: the planner has reported step k or a later one (it skips the
-  /// steps whose clock it missed) and the world has every sample its targets(k) names, so
-  /// line k can be recorded consistently with the lines after it.
+  /// Real time: the source the record follows (the planner; the agent recorded so far, while
+  /// it is live) has reported step k or a later one (it skips the steps whose clock it
+  /// missed) and the world has every sample its targets(k) names, so line k can be recorded
+  /// consistently with the lines after it.
   [[nodiscard]] bool fused_state_settled(int k) const;
   /// The account of the bearings at the end of the run (logged; a failure when bearings
   /// that reached the world were never fused beyond `unfused_tolerance`).
@@ -151,7 +161,8 @@ class WorldNode final : public Node {
   std::map<int, StepData> steps_;                                        // steps not yet written
   std::optional<TargetsMsg> last_targets_;
   std::map<int, std::vector<std::string>> live_at_;        // clock(k)'s live robots, every step begun
-  int planner_reported_ = -1;                              // latest step of the planner's targets
+  std::map<std::string, int> reported_;  // latest step of each source's targets (the planner, agents)
+  std::string recorded_agent_;           // the agent whose fused states the record follows
   std::set<std::pair<std::string, int>> recorded_;         // (robot, k) of the samples in the record
   std::uint64_t bearings_recorded_ = 0, bearings_late_ = 0;  // late: recorded at a later line
   std::vector<std::string> dropped_;                       // "r2 at step 29"
@@ -159,6 +170,9 @@ class WorldNode final : public Node {
   bool offer_waited_ = false;    // a planner that joins again offered: its offers are waited for
   bool offer_refused_ = false;   // ... and one of them differed from the agents' state
   int planner_lost_at_ = -1;      // the step during which the planner was last lost
+  std::uint64_t planner_incarnation_ = 0;  // the planner the clocks name (0: not bound yet)
+  std::uint64_t offer_incarnation_ = 0;    // the planner whose offers are waited for
+  std::set<std::uint64_t> fenced_;         // planners taken for lost: their samples are dropped
   PlanningRuns planning_runs_;
   bool finished_ = false;
   std::string failure_;

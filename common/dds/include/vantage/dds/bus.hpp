@@ -234,6 +234,10 @@ struct BusOptions {
   /// participant announces reports it as discovery_problem(); another participant with
   /// another table is only warned about (it can match nobody).
   std::vector<RunParticipant> run_participants;
+  /// This process's incarnation (vantage/core/messages.hpp, PeerLost), announced to the other
+  /// participants (property `vantage.incarnation`) and reported in their PeerLost when this
+  /// participant leaves; 0: the Bus draws one. Incarnation() returns it.
+  std::uint64_t incarnation = 0;
   /// Where the Bus logs (each rejected sample, warn; DDS entities it could not delete,
   /// error; its participant, debug). Default: nowhere.
   Logger logger;
@@ -319,6 +323,11 @@ class Bus {
   [[nodiscard]] bool has_peer(std::string_view name) const;
   /// Wait until has_peer(name). False on timeout.
   bool wait_for_peer(std::string_view name, std::chrono::milliseconds timeout);
+  /// Whether the participant of this name and incarnation (PeerLost::incarnation; 0: any) is
+  /// currently discovered.
+  [[nodiscard]] bool has_peer(std::string_view name, std::uint64_t incarnation) const;
+  /// Wait until !has_peer(name). False on timeout.
+  bool wait_for_peer_gone(std::string_view name, std::chrono::milliseconds timeout);
 
   /// "" while discovery is consistent, else why this participant cannot take part in its
   /// run: a participant of the run uses the other endpoint discovery ("participant 'world'
@@ -333,6 +342,8 @@ class Bus {
 
   /// The name announced: "<participant_name>@<run_id>", or the participant name alone.
   [[nodiscard]] const std::string& participant_name() const;
+  /// This participant's incarnation (BusOptions::incarnation, or the one the Bus drew).
+  [[nodiscard]] std::uint64_t incarnation() const;
   [[nodiscard]] const std::string& run_id() const;
   [[nodiscard]] int domain() const;
   /// Where the profiles came from: the file path, or "built-in deploy/profiles/localhost.xml".

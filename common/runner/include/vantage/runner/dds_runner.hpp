@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,9 @@ struct RunOptions {
   std::vector<std::string> known_robot_ids, known_target_ids;
   PlanningMode mode = PlanningMode::centralised;  ///< what the process reads and writes depends on it
   std::string robot_id;  ///< an agent's robot; empty for the world and the planner
+  /// This process's incarnation (new_incarnation(), run_id.hpp), announced by its Bus; the
+  /// planner also stamps it on its samples (ClockMsg::planner, messages.hpp).
+  std::uint64_t incarnation = 0;
   /// DDS Security (docs/protocol.md, "Security"): the make-certs.sh directory and this
   /// process's identity in it; an empty directory = unsecured. Secured, the Bus uses the
   /// per-robot topic layout.
