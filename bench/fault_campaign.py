@@ -20,7 +20,8 @@ broke the rule (the runs that did are listed with their work directories, kept f
   bench/fault_campaign.py [--bin build/bin] [--runs 40] [--seed 1] [--loss 0,20]
                           [--modes centralised,decentralised,coordinated]
                           [--timing lockstep,realtime] [--victims world,planner,agent]
-                          [--faults kill,stop,restart] [--domain-base 120] [--work DIR]
+                          [--faults kill,stop,restart] [--domain-base 120] [--domains 20]
+                          [--case MODE,TIMING,VICTIM,FAULT[,SECONDS]] [--work DIR]
 
 Standard library only. Runs one mission at a time (the machine has 2 cores); a run is about
 5 s in real time (40 steps of 0.1 s) and under 2 s in lockstep.
@@ -98,9 +99,9 @@ def one_run(spec):
     work.mkdir(parents=True, exist_ok=True)
     bin_dir = Path(spec["bin"])
     realtime = spec["timing"] == "realtime"
-    steps = REALTIME_STEPS if realtime else LOCKSTEP_STEPS
+    steps = spec.get("realtime_steps", REALTIME_STEPS) if realtime else LOCKSTEP_STEPS
     scenario = work / "scenario.yaml"
-    scenario.write_text(scenario_text(steps, REALTIME_STEP if realtime else 1.0))
+    scenario.write_text(scenario_text(steps, spec.get("step", REALTIME_STEP) if realtime else 1.0))
     record = work / "dds" / "run.jsonl"
     run_id = spec["run_id"]
     cmd = [str(bin_dir / "vantage"), "run", "--scenario", str(scenario), "--out", str(work / "dds"),
@@ -209,18 +210,38 @@ def judge(r):
         outcome = "completed"
     else:
         outcome = f"exit {r['rc']}"
-        # Exit codes the fault can document: the world lost fails the run (1).
-        allowed = {1} if r["victim"] == "world" else set()
+        # Exit codes the fault can document: the world lost fails the run (1), or with the
+        # code of a process that reported it lost first (4), docs/failures.md.
+        allowed = {1, 4} if r["victim"] == "world" else set()
         if r["rc"] not in allowed and not r.get("hung"):
             problems.append(f"exit {r['rc']} is not the documented outcome of this fault")
         elif r["victim"] == "world" and "world" not in text:
             problems.append("the failure does not name the world")
+    if r["victim"] == "planner" and r["fault"] == "restart" and r["rc"] == 0:
+        took_over = "it plans again from step" in text
+        r["took_over"] = took_over
+        if took_over:
+            outcome += ", planner took over"
+        elif r.get("expect_takeover") and r.get("fault_applied"):
+            problems.append("the restarted planner did not take over")
     if not r.get("fault_applied"):
         outcome += " (no fault)"
     return outcome, problems
 
 
 def draw(rng, i, args):
+    if args.case:
+        # A fixed case: mode,timing,victim,fault[,seconds]; only the moment (and an agent's id) is drawn.
+        parts = args.case.split(",")
+        mode, timing, victim, fault = parts[:4]
+        spec = {
+            "index": i, "mode": mode, "timing": timing,
+            "victim": rng.choice(["agent:r1", "agent:r2"]) if victim == "agent" else victim,
+            "fault": fault, "loss": rng.choice([int(x) for x in args.loss.split(",")]),
+            "at_line": rng.randint(3, max(3, args.realtime_steps * 2 // 3)), "at_ms": rng.randint(0, 400),
+            "seconds": float(parts[4]) if len(parts) > 4 else 0.0,
+        }
+        return spec
     modes = args.modes.split(",")
     mode = rng.choice(modes)
     timing = rng.choice(args.timing.split(","))
@@ -238,7 +259,7 @@ def draw(rng, i, args):
         "victim": victim,
         "fault": fault,
         "loss": rng.choice([int(x) for x in args.loss.split(",")]),
-        "at_line": rng.randint(3, REALTIME_STEPS * 2 // 3),
+        "at_line": rng.randint(3, max(3, args.realtime_steps * 2 // 3)),
         "at_ms": rng.randint(0, 400),
         # stop: 0.3 .. 3 s (below and above the 1 s lease); restart: at once .. 2 s later
         "seconds": round(rng.uniform(0.3, 3.0), 2) if fault == "stop" else rng.choice([0.0, 0.0, 0.5, 2.0]),
@@ -256,7 +277,15 @@ def main():
     ap.add_argument("--timing", default="lockstep,realtime")
     ap.add_argument("--victims", default="world,planner,agent")
     ap.add_argument("--faults", default="kill,stop,restart")
+    ap.add_argument("--case", default=None,
+                    help="one case instead of random draws: mode,timing,victim,fault[,seconds] "
+                         "(victim world, planner or agent; fault kill, stop or restart)")
+    ap.add_argument("--step", type=float, default=REALTIME_STEP, help="real time: step_duration [s]")
+    ap.add_argument("--realtime-steps", type=int, default=REALTIME_STEPS, help="real time: steps of the mission")
+    ap.add_argument("--expect-takeover", action="store_true",
+                    help="a restarted planner must take over again (the world accepts its offer)")
     ap.add_argument("--domain-base", type=int, default=120)
+    ap.add_argument("--domains", type=int, default=20, help="run i uses domain base + i %% this")
     ap.add_argument("--work", default=None)
     ap.add_argument("--one", help=argparse.SUPPRESS)  # internal: one run from a JSON spec
     args = ap.parse_args()
@@ -271,8 +300,9 @@ def main():
     print(f"fault campaign: seed {args.seed}, {args.runs} runs, work {work}")
     for i in range(args.runs):
         spec = draw(rng, i, args)
-        spec.update(bin=str(Path(args.bin).resolve()), work=str(work / f"run{i:03d}"),
-                    run_id=f"faults-{args.seed}-{i}-{os.getpid()}", domain=args.domain_base + i % 20)
+        spec.update(bin=str(Path(args.bin).resolve()), work=str(work / f"run{i:03d}"), step=args.step,
+                    realtime_steps=args.realtime_steps, expect_takeover=args.expect_takeover,
+                    run_id=f"faults-{args.seed}-{i}-{os.getpid()}", domain=args.domain_base + i % args.domains)
         if spec["loss"] > 0:
             shutil.rmtree(spec["work"], ignore_errors=True)
             Path(spec["work"]).mkdir(parents=True)

@@ -49,6 +49,10 @@ std::string CheckReport::summary() const {
   os << (ok() ? "record OK: " : "record INCONSISTENT: ") << lines << " lines, " << poses << " poses, " << bearings
      << " bearings, " << plans << " plans (" << plans_by_reference << " against the naive reference search)";
   if (!planned_by.empty()) os << "; planned by: " << planned_by;
+  if (rebased_lines != 0)
+    os << "; " << rebased_lines
+       << " lines rebased on another agent's fused state (real time, the agent recorded before was dropped): "
+          "their state taken as recorded";
   if (plans_on_own_state != 0)
     os << "; " << plans_on_own_state
        << " robot plans made on the agent's own fused state (real time: it differs from the recorded one): "
@@ -256,10 +260,23 @@ bool Replay::check_filter(const RecordLine& line) {
       inputs.push_back({static_cast<std::size_t>(i), static_cast<std::size_t>(j), pose,
                         scenario_.robots[static_cast<std::size_t>(i)].sensor.bearing_sigma, ob.bearing});
     }
-    try {
-      state_ = fuse(state_, inputs, line.k);
-    } catch (const std::exception& e) {
-      problem(at(line.k) + "observations cannot be fused: " + e.what());
+    if (line.rebased) {
+      // Another agent's chain of fused states from here on: its state of the step before is
+      // not in the record, so this line's is taken as it is (docs/record.md, "rebased").
+      if (!o_.realtime) problem(at(line.k) + "a lockstep record cannot be rebased (lockstep agents always agree)");
+      ++rep_.rebased_lines;
+      for (std::size_t j = 0; j < scenario_.targets.size() && j < line.targets.size(); ++j) {
+        state_.targets[j].estimate = line.targets[j].estimate;
+        state_.targets[j].information << line.targets[j].information[0], line.targets[j].information[1],
+            line.targets[j].information[1], line.targets[j].information[2];
+      }
+      state_.k = line.k;
+    } else {
+      try {
+        state_ = fuse(state_, inputs, line.k);
+      } catch (const std::exception& e) {
+        problem(at(line.k) + "observations cannot be fused: " + e.what());
+      }
     }
   } else if (!line.observations.empty()) {
     problem("k=0 carries observations (the prior stands at k=0)");

@@ -296,6 +296,7 @@ std::string to_json_line(const RecordLine& line) {
   }
   out["targets"] = std::move(targets);
   if (line.plan) out["plan"] = plan_json(*line.plan, k);
+  if (line.rebased) out["rebased"] = *line.rebased;
   // Default dump: compact, shortest round-trip doubles. Strict UTF-8 for ids.
   return out.dump();
 }
@@ -331,6 +332,10 @@ RecordLine parse_record_line(const std::string& text) {
     line.targets.push_back(parse_target(targets[i], indexed("targets", i)));
   }
   if (auto it = json.find("plan"); it != json.end()) line.plan = parse_plan(*it);
+  if (auto it = json.find("rebased"); it != json.end()) {
+    if (!it->is_string()) throw std::runtime_error("rebased: expected a robot id, got " + type_name(*it));
+    line.rebased = it->get<std::string>();
+  }
   return line;
 }
 

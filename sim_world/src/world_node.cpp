@@ -20,12 +20,12 @@ std::string joined(const std::vector<std::string>& ids) {
 
 /// The first target on which two fused states differ (estimate or information, bit for
 /// bit), or "" when they are the same.
-std::string first_difference(const TargetsMsg& a, const TargetsMsg& b) {
+std::string first_difference(const TargetsMsg& a, const TargetsMsg& b, bool samples = true) {
   if (a.targets.size() != b.targets.size()) return "the number of targets";
   for (std::size_t j = 0; j < a.targets.size(); ++j)
     if (a.targets[j].estimate != b.targets[j].estimate || a.targets[j].information != b.targets[j].information)
       return "target '" + a.targets[j].id + "'";
-  if (!(a.fused == b.fused)) return "the samples fused";
+  if (samples && !(a.fused == b.fused)) return "the samples fused";
   return {};
 }
 
@@ -353,11 +353,28 @@ void WorldNode::write_line(int k, Outbox& out) {
   steps_.erase(k);
   written_ = k;
   const TargetsMsg* targets = fused_state(step, k);
+  // Real time: the record turns to another agent's chain (the one it followed was dropped);
+  // if that agent's state of the step before is not the recorded one, the line says so.
+  std::optional<std::string> rebased;
+  if (options_.realtime && targets && targets->source != kPlannerParticipantName && !recorded_agent_.empty() &&
+      targets->source != recorded_agent_ && last_targets_) {
+    const auto before = agent_states_.find(targets->source);
+    const bool same = before != agent_states_.end() && before->second.k == k - 1 &&
+                      first_difference(before->second, *last_targets_, false).empty();
+    if (!same) {
+      rebased = targets->source;
+      options_.logger.warn("line " + std::to_string(k) + " follows agent '" + targets->source +
+                           "' (the agent recorded so far was dropped), whose fused state differs: rebased");
+    }
+  }
   if (targets && targets->source != kPlannerParticipantName) recorded_agent_ = targets->source;
+  for (const auto& [source, msg] : step.targets)
+    if (source != kPlannerParticipantName) agent_states_[source] = msg;
   if (targets) last_targets_ = *targets;
   else options_.logger.warn("no fused state arrived for step " + std::to_string(k) + "; recording the previous one");
   if (options_.mode == PlanningMode::centralised && step.planning == Planning::agents) judge_offer(k, step);
-  const RecordLine line = make_line(k, step, targets);
+  RecordLine line = make_line(k, step, targets);
+  line.rebased = rebased;
   if (targets)
     for (const auto& f : targets->fused) recorded_.insert({f.robot_id, f.k});
   for (const auto& o : line.observations) {
@@ -489,8 +506,11 @@ std::optional<WorldNode::Applied> WorldNode::applied(const StepData& step, const
     return Applied{done.controls, PlanSource::held, nullptr};
   }
   if (plan && plan->source == done.plan_source) return Applied{plan->omegas, plan->source, plan};
-  // The planner's plan reached the robot but not the world before the planner was lost.
-  if (step.planning == Planning::planner_lost && !options_.realtime) return Applied{done.controls, done.plan_source, nullptr};
+  // The planner's plan reached the robot but not the world before the planner was lost; or
+  // the robot died before its own plan sample was repaired (packet loss), though its done,
+  // which carries the plan it applied, arrived.
+  if ((step.planning == Planning::planner_lost || step.lost.count(id)) && !options_.realtime)
+    return Applied{done.controls, done.plan_source, nullptr};
   return std::nullopt;
 }
 

@@ -8,8 +8,9 @@
 #   100 .. 109  compare.cmake (Compare.Distributed)
 #   126 .. 131  runs.cmake (8 and 16 robots)
 #   140 .. 149  runs.cmake
-#   150 .. 179  faults.cmake (150 .. 161, 170, 172 taken); 171 runs.cmake (RealTime.coordinated)
-#   180 .. 199  robustness.cmake
+#   150 .. 179  faults.cmake (150 .. 161, 170, 172 taken); 171 runs.cmake (RealTime.coordinated);
+#               fault_matrix.cmake 162 .. 169, 173, 174, 176 .. 178
+#   180 .. 199  robustness.cmake; fault_matrix.cmake 188 .. 194
 #   200 .. 215  the benchmarks (bench/)
 #   216 .. 226  security.cmake (test_dds_security: 219 .. 225)
 #   loss.cmake and the netns tests: any, each run is inside its own network namespace
@@ -30,6 +31,7 @@ gtest_discover_tests(test_dds_bus
 include(${CMAKE_CURRENT_SOURCE_DIR}/runs.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/robustness.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/faults.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/fault_matrix.cmake)
 
 # Exit codes and messages of every executable on command-line errors (no DDS reached).
 add_test(NAME Cli.ExitCodes

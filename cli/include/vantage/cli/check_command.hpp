@@ -35,6 +35,9 @@ struct CheckReport {
   /// optimality cannot be re-proven from the record. Coordinated: every agent plan of such a
   /// line (the negotiation ran over the differing states).
   int plans_on_own_state = 0;
+  /// Real time: lines whose fused state starts another agent's chain (docs/record.md,
+  /// "rebased"): taken as they are, not recomputed from the line before.
+  int rebased_lines = 0;
   /// Steps whose joint plan could not be re-solved within the exact-search budget
   /// (docs/model.md §6, "Search size"): everything else about them was checked.
   std::vector<int> not_reproven_steps;

@@ -64,6 +64,11 @@ struct RecordLine {
   std::vector<RecordObservation> observations;
   std::vector<RecordTarget> targets;
   std::optional<RecordPlan> plan;  ///< absent at k = T
+  /// Real time only (JSON key "rebased"): the agent whose chain of fused states the record
+  /// follows from this line on, when it is another than the lines before followed (that
+  /// agent was dropped) and its state of the step before differs from the recorded one. The
+  /// line's targets then start that chain anew (docs/record.md).
+  std::optional<std::string> rebased;
 };
 
 /// How a line's plan was made, as one word: "planner", "agents" (every robot by its own

@@ -163,6 +163,7 @@ class WorldNode final : public Node {
   std::map<int, std::vector<std::string>> live_at_;        // clock(k)'s live robots, every step begun
   std::map<std::string, int> reported_;  // latest step of each source's targets (the planner, agents)
   std::string recorded_agent_;           // the agent whose fused states the record follows
+  std::map<std::string, TargetsMsg> agent_states_;  // each agent's fused state of the last line written
   std::set<std::pair<std::string, int>> recorded_;         // (robot, k) of the samples in the record
   std::uint64_t bearings_recorded_ = 0, bearings_late_ = 0;  // late: recorded at a later line
   std::vector<std::string> dropped_;                       // "r2 at step 29"
