@@ -62,6 +62,7 @@ void ObservationBuffer::add(const ObservationsMsg& msg, int current, RejectTally
   const int r = robot_index(scenario_, msg.robot_id);
   if (r < 0) return tally.reject(who, RejectReason::unknown_id);
   const std::pair<int, int> key{msg.k, r};
+  if (msg.k <= discarded_through_) return;  // before the state the node continues from
   if (current < 0 && msg.k >= 0 && msg.k <= scenario_.steps) {  // gated when the first clock comes
     if (!early_.emplace(key, msg).second) return tally.reject(who, RejectReason::duplicate_sample);
     return;
@@ -71,6 +72,7 @@ void ObservationBuffer::add(const ObservationsMsg& msg, int current, RejectTally
   // wait here for their step (rejecting them would lose those bearings for good).
   const int latest = allow_late_ ? scenario_.steps : current + 1;
   if (msg.k < 0 || msg.k > latest) return tally.reject(who, RejectReason::future_step);
+  if (too_old(msg.k)) return tally.reject(who, RejectReason::stale_step);  // fused_ no longer knows
   if (fused_.count(key)) return tally.reject(who, RejectReason::duplicate_sample);
   if (!allow_late_ && msg.k <= taken_through_) return tally.reject(who, RejectReason::stale_step);
   if (dropped_.count(r)) return tally.reject(who, {RejectReason::unexpected_sender, "robot dropped by the world"});
@@ -113,12 +115,14 @@ std::vector<ObservationsMsg> ObservationBuffer::take(int k) {
     it = pending_.erase(it);
   }
   taken_through_ = std::max(taken_through_, k);
+  forget_old();
   return out;
 }
 
 bool ObservationBuffer::has(const std::vector<FusedSample>& listed) const {
   for (const FusedSample& f : listed) {
     const std::pair<int, int> key{f.k, robot_index(scenario_, f.robot_id)};
+    if (too_old(f.k) || f.k <= discarded_through_) continue;  // fused or refused: nothing to wait for
     if (!pending_.count(key) && !fused_.count(key)) return false;
   }
   return true;
@@ -136,7 +140,22 @@ std::vector<ObservationsMsg> ObservationBuffer::take(const std::vector<FusedSamp
     out.push_back(std::move(it->second));
     pending_.erase(it);
   }
+  forget_old();
   return out;
+}
+
+void ObservationBuffer::discard_through(int k) {
+  discarded_through_ = std::max(discarded_through_, k);
+  const auto before = [&](const auto& entry) { return entry.first.first <= k; };
+  std::erase_if(pending_, before);
+  std::erase_if(early_, before);
+  taken_through_ = std::max(taken_through_, k);
+  forget_old();
+}
+
+void ObservationBuffer::forget_old() {
+  // Ordered by step first: the oldest are at the front.
+  while (!fused_.empty() && too_old(fused_.begin()->first)) fused_.erase(fused_.begin());
 }
 
 TargetsMsg FusionCenter::targets_msg(const std::string& source) const {
@@ -199,7 +218,7 @@ void StepFusion::drop(const std::string& robot_id) {
 }
 
 std::optional<FusedStep> StepFusion::fuse_next(RejectTally& tally, int deadline_through) {
-  if (open_.empty()) return std::nullopt;
+  if (awaiting_state_ || open_.empty()) return std::nullopt;
   const auto front = open_.begin();
   const OpenStep& open = front->second;
   bool ready = true;
@@ -226,6 +245,15 @@ std::optional<FusedStep> StepFusion::fuse_next(RejectTally& tally, int deadline_
   open_.erase(front);
   step.fused = fusion_.fuse_step(step.k, step.samples, tally, realtime_);
   return step;
+}
+
+void StepFusion::restore(FusedState state) {
+  const int k = state.k;
+  fusion_.restore(std::move(state));
+  buffer_.discard_through(k);
+  open_.erase(open_.begin(), open_.upper_bound(k));
+  newest_ = std::max(newest_, k);
+  awaiting_state_ = false;
 }
 
 TargetsMsg StepFusion::targets_msg(const std::string& source, const FusedStep& step) const {

@@ -178,7 +178,7 @@ struct PlotData {
   double no_go = 0.0;
 };
 
-PlotData gather(const Scenario& scenario, const std::vector<RecordLine>& record) {
+PlotData gather(const Scenario& scenario, const PlotTrace& trace) {
   PlotData data;
   // ---- trajectories, in scenario order, then any robot only the record knows.
   std::vector<Trajectory>& trajectories = data.trajectories;
@@ -191,11 +191,7 @@ PlotData gather(const Scenario& scenario, const std::vector<RecordLine>& record)
     return trajectories[it->second];
   };
   for (const auto& robot : scenario.robots) trajectory_of(robot.id);
-  for (const auto& line : record) {
-    for (const auto& robot : line.robots) {
-      if (finite(robot.pose.x, robot.pose.y)) trajectory_of(robot.id).poses.push_back(robot.pose);
-    }
-  }
+  for (const auto& recorded : trace.trajectories()) trajectory_of(recorded.id).poses = recorded.poses;
 
   // ---- targets: truth, prior (scenario) and final (last record line) estimates.
   std::map<std::string, std::size_t> truth_index;
@@ -212,8 +208,8 @@ PlotData gather(const Scenario& scenario, const std::vector<RecordLine>& record)
     prior.information[2] = target.information(1, 1);
     data.priors.push_back(prior);
   }
-  if (!record.empty()) {
-    for (const auto& target : record.back().targets) {
+  if (!trace.empty()) {
+    for (const auto& target : trace.last_targets()) {
       add_truth(target.id, target.truth.x(), target.truth.y());
       TargetView view{target.id, target.estimate.x(), target.estimate.y(), {}};
       for (int i = 0; i < 3; ++i) view.information[i] = target.information[i];
@@ -272,17 +268,17 @@ Transform world_window(const Scenario& scenario, const PlotData& data) {
 
 // ------------------------------------------------------------------------------- title
 
-std::vector<std::string> title_lines(const Scenario& scenario, const std::vector<RecordLine>& record,
+std::vector<std::string> title_lines(const Scenario& scenario, const PlotTrace& trace,
                                      const std::vector<TargetView>& finals) {
   std::vector<std::string> title;
   title.push_back(scenario.name.empty() ? std::string("(unnamed scenario)") : scenario.name);
   {
     std::string line = "T = " + std::to_string(scenario.steps) + " steps";
-    if (record.empty()) {
+    if (trace.empty()) {
       line += ", no record lines";
     } else {
-      line += " (recorded k = " + std::to_string(record.front().k) + "\u2026" +
-              std::to_string(record.back().k) + ")";
+      line += " (recorded k = " + std::to_string(trace.first_k()) + "\u2026" +
+              std::to_string(trace.last_k()) + ")";
     }
     line += ", " + std::string(to_string(scenario.planner.mode)) + " " +
             to_string(scenario.planner.method) + ", objective " +
@@ -580,9 +576,39 @@ void write_legend(std::ostringstream& svg, const Transform& t, const PlotData& d
 
 }  // namespace
 
+void PlotTrace::add(const RecordLine& line) {
+  if (lines_++ == 0) {
+    first_k_ = line.k;
+    for (const auto& target : line.targets) lambda_.push_back({target.id, {}, {}});
+  }
+  last_k_ = line.k;
+  for (const auto& robot : line.robots) {
+    if (!finite(robot.pose.x, robot.pose.y)) continue;
+    auto it = std::find_if(trajectories_.begin(), trajectories_.end(),
+                           [&](const Trajectory& t) { return t.id == robot.id; });
+    if (it == trajectories_.end()) it = trajectories_.insert(trajectories_.end(), Trajectory{robot.id, {}});
+    it->poses.push_back(robot.pose);
+  }
+  for (std::size_t j = 0; j < lambda_.size() && j < line.targets.size(); ++j) {
+    lambda_[j].k.push_back(line.k);
+    lambda_[j].lambda_min.push_back(min_eigenvalue(line.targets[j]));
+  }
+  last_targets_ = line.targets;
+}
+
+PlotTrace PlotTrace::of(const std::vector<RecordLine>& record) {
+  PlotTrace trace;
+  for (const RecordLine& line : record) trace.add(line);
+  return trace;
+}
+
 std::string render_svg_plot(const Scenario& scenario, const std::vector<RecordLine>& record) {
-  const PlotData data = gather(scenario, record);
-  const std::vector<std::string> title = title_lines(scenario, record, data.finals);
+  return render_trace_svg(scenario, PlotTrace::of(record));
+}
+
+std::string render_trace_svg(const Scenario& scenario, const PlotTrace& trace) {
+  const PlotData data = gather(scenario, trace);
+  const std::vector<std::string> title = title_lines(scenario, trace, data.finals);
   const double title_height = 16.0 + 26.0 + 18.0 * static_cast<double>(title.size() - 1);
 
   Transform t = world_window(scenario, data);
@@ -592,7 +618,7 @@ std::string render_svg_plot(const Scenario& scenario, const std::vector<RecordLi
   // Below the legend, the magnified final ellipses; below the map, the lambda_min panel.
   const double insets_top = t.top + legend_height(data) + 24.0;
   const double insets_bottom =
-      insets_top + detail::uncertainty_insets_height(record.empty() ? 0 : data.finals.size());
+      insets_top + detail::uncertainty_insets_height(trace.empty() ? 0 : data.finals.size());
   const double height =
       std::max(t.top + kPlotSize + kBottom + detail::kLambdaPanelHeight, insets_bottom + 20.0);
 
@@ -601,19 +627,23 @@ std::string render_svg_plot(const Scenario& scenario, const std::vector<RecordLi
   const double grid_step = write_axes(svg, t);
   write_world(svg, t, scenario, data);
   write_legend(svg, t, data, grid_step);
-  if (!record.empty()) {
-    svg << detail::render_uncertainty_insets(record.back().targets, t.left + kPlotSize + 20.0,
+  if (!trace.empty()) {
+    svg << detail::render_uncertainty_insets(trace.last_targets(), t.left + kPlotSize + 20.0,
                                              insets_top, kLegendWidth - 30.0, t.scale());
   }
   svg << detail::render_lambda_panel(
-      record, {0.0, t.top + kPlotSize + kBottom, kLeft + kPlotSize, detail::kLambdaPanelHeight});
+      trace, {0.0, t.top + kPlotSize + kBottom, kLeft + kPlotSize, detail::kLambdaPanelHeight});
   svg << "</svg>";  // no trailing newline: the document ends with </svg>
   return svg.str();
 }
 
 void write_svg_plot(const Scenario& scenario, const std::vector<RecordLine>& record,
                     const std::string& path) {
-  const std::string text = render_svg_plot(scenario, record);
+  write_svg_plot(scenario, PlotTrace::of(record), path);
+}
+
+void write_svg_plot(const Scenario& scenario, const PlotTrace& trace, const std::string& path) {
+  const std::string text = render_trace_svg(scenario, trace);
   errno = 0;
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) throw OutputError(path, OutputError::last_system_error("cannot open it"));

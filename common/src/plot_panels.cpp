@@ -104,24 +104,20 @@ std::string render_uncertainty_insets(const std::vector<RecordTarget>& targets, 
   return g.str();
 }
 
-std::string render_lambda_panel(const std::vector<RecordLine>& record, const svg::Rect& area) {
+std::string render_lambda_panel(const PlotTrace& trace, const svg::Rect& area) {
   svg::LineChart chart;
   chart.title = "λ_min(I_j(k)) of each target against the step";
   chart.x_label = "step k";
   chart.y_label = "λ_min [1/m²]";
   chart.log_y = true;
-  if (!record.empty()) {
-    for (std::size_t j = 0; j < record.front().targets.size(); ++j) {
-      svg::Series s;
-      s.label = record.front().targets[j].id;
-      s.colour = target_colour(j);
-      for (const auto& line : record) {
-        if (j >= line.targets.size()) continue;
-        s.x.push_back(line.k);
-        s.y.push_back(min_eigenvalue(line.targets[j]));
-      }
-      chart.series.push_back(s);
-    }
+  for (std::size_t j = 0; j < trace.lambda_series().size(); ++j) {
+    const PlotTrace::LambdaSeries& series = trace.lambda_series()[j];
+    svg::Series s;
+    s.label = series.id;
+    s.colour = target_colour(j);
+    s.x = series.k;
+    s.y = series.lambda_min;
+    chart.series.push_back(s);
   }
   return svg::render_line_chart(chart, area);
 }

@@ -134,19 +134,21 @@
     <!-- observations: agent -> planner, world, agents: one sample per robot per step; nothing may be lost.
          Transient-local like every topic: a sample written before a reader has matched (a
          process that starts late, discovery still running) still reaches it, so lockstep never
-         waits on a lost first sample. Keep-all, so that the whole mission's history is there
-         for a planner that is restarted mid-run: it rebuilds its filter from it
-         (docs/protocol.md, "Planner failover"). Resource limit: 100000 samples per robot,
-         i.e. missions of up to 100000 steps; beyond that the writer drops its oldest
-         acknowledged sample for each new one (it never blocks on a reader that keeps up), and a
-         planner restarted then cannot rebuild the filter, so it does not take over. The
-         readers take every sample as it arrives; a late reader receives the history at once. -->
+         waits on a lost first sample. Keep-last 256 per robot: memory does not grow with the
+         mission. A planner restarted mid-run needs only the samples since the agents' newest
+         fused state, which it starts from (docs/protocol.md, "Planner failover"): a step or
+         two in lockstep, a few seconds' worth in real time; 256 steps also cover a reader that
+         lags that far behind (25 s at a step of 0.1 s). A reliable keep-last writer drops its
+         oldest sample for each new one and never blocks. Writer payloads are allocated at
+         their size (DYNAMIC_REUSABLE): the generated type's maximum (its unbounded sequence
+         sized for 100 bearings) is ~12 KB per sample, the real samples ~100 bytes. The readers
+         take every sample as it arrives; a late reader receives the history at once. -->
     <data_writer profile_name="vantage.observations.writer">
       <topic>
-        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
         <resourceLimitsQos>
           <max_samples>0</max_samples><max_instances>0</max_instances>
-          <max_samples_per_instance>100000</max_samples_per_instance>
+          <max_samples_per_instance>256</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -159,13 +161,14 @@
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
         <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
       </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="vantage.observations.reader">
       <topic>
-        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
         <resourceLimitsQos>
           <max_samples>0</max_samples><max_instances>0</max_instances>
-          <max_samples_per_instance>100000</max_samples_per_instance>
+          <max_samples_per_instance>256</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
       <qos>

@@ -58,7 +58,9 @@ days=3650
 
 # Fast path (vantage run --secure calls this before every run): nothing to do when the last
 # complete run had the same mode and robots and every file it made is still there.
-inputs="mode=$mode robots=${robots[*]}"
+# permissions=2: the planner reads targets/* (docs/protocol.md, "Planner failover"); older
+# directories are made anew.
+inputs="mode=$mode robots=${robots[*]} permissions=2"
 expected=(ca.key ca.pem governance.xml governance.p7s)
 for name in world planner "${robots[@]/#/agent.}"; do
   expected+=("$name.key" "$name.pem" "$name.permissions.xml" "$name.permissions.p7s")
@@ -204,7 +206,7 @@ if [ "$mode" = centralised ]; then
 else
   planner_pub=""  # no planner runs; it may still read, for monitoring
 fi
-planner_sub="clock observations/*"
+planner_sub="clock observations/* targets/*"  # targets: a restarted planner starts from the agents' state
 permissions world "$world_pub" "$world_sub"
 permissions planner "$planner_pub" "$planner_sub"
 for r in "${robots[@]}"; do

@@ -24,6 +24,8 @@ void PlannerNode::handle(const Event& event, Outbox& out) {
   } else if (const auto* obs = std::get_if<ObservationsMsg>(&event)) {
     fusion_.add(*obs, rejected_);
     try_step(out, false);
+  } else if (const auto* targets = std::get_if<TargetsMsg>(&event)) {
+    on_agents_state(*targets, event, out);
   } else if (const auto* lost = std::get_if<PeerLost>(&event)) {
     if (const int r = robot_of_participant(scenario_.robots, lost->participant_name); r >= 0) {
       fusion_.drop(scenario_.robots[static_cast<std::size_t>(r)].id);
@@ -54,9 +56,12 @@ void PlannerNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& ou
       standing_ = !clock.planner_plans ? PlannerStanding::following
                   : clock.k == 0       ? PlannerStanding::active
                                        : PlannerStanding::waiting;
-      if (standing_ != PlannerStanding::active)
-        options_.logger.info("joined the run" + at + ": rebuilding the fused state from the observation history" +
+      if (standing_ != PlannerStanding::active) {
+        options_.logger.info("joined the run" + at + ": starting from the agents' fused state" +
                              (clock.planner_plans ? "; the world has not yet noticed the previous planner's loss" : ""));
+        joined_at_ = clock.k;
+        fusion_.await_state();
+      }
       break;
     case PlannerStanding::active:
       if (!clock.planner_plans) {
@@ -85,7 +90,31 @@ void PlannerNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& ou
   } else {
     fusion_.open(k_, clock.live_robots, standing_ == PlannerStanding::active && clock.planner_plans, rejected_);
   }
+  try_restore();
   try_step(out, false);
+}
+
+void PlannerNode::on_agents_state(const TargetsMsg& targets, const Event& event, Outbox& out) {
+  // Its own come back too (the Bus reads the topic); only a joining planner needs the agents'.
+  if (targets.source == kPlannerParticipantName || (standing_ != PlannerStanding::starting && !fusion_.awaiting_state()))
+    return;
+  if (targets.targets.size() != scenario_.targets.size())
+    return rejected_.reject(sample_name(event), RejectReason::wrong_target_count);
+  for (std::size_t j = 0; j < targets.targets.size(); ++j)
+    if (targets.targets[j].id != scenario_.targets[j].id)
+      return rejected_.reject(sample_name(event), {RejectReason::out_of_range, "targets not in scenario order"});
+  if (!agents_state_ || targets.k > agents_state_->k) agents_state_ = FusedState{targets.k, targets.targets};
+  try_restore();
+  try_step(out, false);
+}
+
+void PlannerNode::try_restore() {
+  // An older state (of an earlier failover) would need observations the history has dropped.
+  if (!fusion_.awaiting_state() || !agents_state_ || agents_state_->k < joined_at_ - 1) return;
+  options_.logger.info("starting from the agents' fused state of step " + std::to_string(agents_state_->k) +
+                       " and the observations since");
+  fusion_.restore(std::move(*agents_state_));
+  agents_state_.reset();
 }
 
 void PlannerNode::tick(Clock::time_point now, Outbox& out) {

@@ -37,14 +37,14 @@ void RunWriter::append(const RecordLine& line) {
   if (!record_)
     throw OutputError(paths_.record,
                       OutputError::last_system_error("the write failed") + " (at line k=" + std::to_string(line.k) + ")");
-  lines_.push_back(line);
+  plot_.add(line);
 }
 
 const RunOutputs& RunWriter::finish() {
   errno = 0;
   record_.close();
   if (!record_) throw OutputError(paths_.record, OutputError::last_system_error("closing it failed"));
-  write_svg_plot(scenario_, lines_, paths_.plot);
+  write_svg_plot(scenario_, plot_, paths_.plot);
   return paths_;
 }
 

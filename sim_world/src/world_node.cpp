@@ -130,6 +130,12 @@ void WorldNode::handle(const Event& event, Outbox& out) {
   };
   if (const auto* obs = std::get_if<ObservationsMsg>(&event)) {
     if (obs->k > k_) return rejected_.reject(who, RejectReason::future_step);
+    // Only the last steps are kept (write_line): a sample further back is stale, and in real
+    // time its bearings count as never fused.
+    if (obs->k < written_ - kObservationStepsKept) {
+      if (options_.realtime) bearings_too_late_ += obs->bearings.size();
+      return rejected_.reject(who, RejectReason::stale_step);
+    }
     // The world is the authority on liveness: a sample of a step whose clock did not name
     // the robot (it had been dropped) is neither fused nor recorded (docs/protocol.md).
     if (const auto live = live_at_.find(obs->k);
@@ -137,6 +143,7 @@ void WorldNode::handle(const Event& event, Outbox& out) {
       return rejected_.reject(who, {RejectReason::unexpected_sender, "not live in that step"});
     if (!observations_.emplace(std::make_pair(obs->robot_id, obs->k), *obs).second)
       return rejected_.reject(who, RejectReason::duplicate_sample);
+    bearings_received_ += obs->bearings.size();
   } else if (const auto* t = std::get_if<TargetsMsg>(&event)) {
     const bool from_planner = t->source == kPlannerParticipantName;
     // The offer of a planner that joins again: its fused state of a step the agents plan.
@@ -241,9 +248,9 @@ bool WorldNode::fused_state_settled(int k) const {
 }
 
 void WorldNode::account_bearings() {
-  std::uint64_t received = 0, unfused = 0, unfused_samples = 0, discarded = 0;
-  for (const auto& [key, obs] : observations_) {
-    received += obs.bearings.size();
+  const std::uint64_t received = bearings_received_ + bearings_too_late_;
+  std::uint64_t unfused = bearings_too_late_, unfused_samples = 0, discarded = 0;
+  for (const auto& [key, obs] : observations_) {  // every sample not yet recorded is still here
     if (key.second == 0 || recorded_.count(key) || obs.bearings.empty()) continue;
     if (!is_live(key.first)) {  // a dropped robot's: nobody fuses them once it is dropped
       discarded += obs.bearings.size();
@@ -297,6 +304,11 @@ void WorldNode::write_line(int k, Outbox& out) {
     ++bearings_recorded_;
     if (o.taken_at) ++bearings_late_;
   }
+  // Memory bounded by the steps a late sample may still be fused from (docs/protocol.md, "QoS").
+  const int keep_from = k - kObservationStepsKept;
+  std::erase_if(observations_, [&](const auto& o) { return o.first.second < keep_from && recorded_.count(o.first); });
+  std::erase_if(recorded_, [&](const auto& key) { return key.second < keep_from; });
+  live_at_.erase(live_at_.begin(), live_at_.lower_bound(keep_from));
   planning_runs_.add(line);
   emit(line, out);
 }

@@ -3,8 +3,8 @@
 // processes over an in-memory FIFO, as in `vantage sim`, with faults injected by hand: a
 // node is killed (its queued samples are dropped, every other node gets the PeerLost the
 // Bus reports after the lease) or starts during the run (it first receives what a late
-// DDS reader gets from transient-local writers: the latest clock and every observations
-// sample written so far). The records must pass `vantage check`, and the steps planned by
+// DDS reader gets from transient-local writers: the latest clock, the observations and the
+// agents' fused states written so far). The records must pass `vantage check`, and the steps planned by
 // a restarted planner must be exactly what a planner computes on the recorded state.
 #include <gtest/gtest.h>
 
@@ -53,8 +53,9 @@ class FaultyRun {
     node.start(sink);
   }
 
-  /// A node that starts during the run gets the durable history first: the latest clock
-  /// and the observations of every writer still alive (a dead writer's history is gone).
+  /// A node that starts during the run gets the durable history first: the latest clock,
+  /// then the observations and the agents' targets of every writer still alive (a dead
+  /// writer's history is gone).
   void add_late(Node& node, const std::string& name) {
     nodes_.push_back({&node, name, next_seq_});
     Sink sink(*this, name);
@@ -62,6 +63,8 @@ class FaultyRun {
     if (last_clock_) node.handle(to_event(*last_clock_), sink);
     for (const auto& [sender, obs] : observations_)
       if (!dead_.count(sender)) node.handle(obs, sink);
+    for (const auto& [sender, targets] : agents_targets_)
+      if (!dead_.count(sender)) node.handle(targets, sink);
   }
 
   /// The process dies: its samples still queued never arrive; the others learn of it.
@@ -111,6 +114,8 @@ class FaultyRun {
     void send(const Message& message) override {
       if (const auto* c = std::get_if<ClockMsg>(&message)) run_.last_clock_ = *c;
       if (const auto* o = std::get_if<ObservationsMsg>(&message)) run_.observations_.emplace_back(name_, *o);
+      if (const auto* t = std::get_if<TargetsMsg>(&message); t && t->source != kPlannerParticipantName)
+        run_.agents_targets_.emplace_back(name_, *t);
       run_.queue_.push_back({name_, message, run_.next_seq_++});
     }
 
@@ -124,6 +129,7 @@ class FaultyRun {
   std::uint64_t next_seq_ = 0;
   std::optional<ClockMsg> last_clock_;
   std::vector<std::pair<std::string, ObservationsMsg>> observations_;  // with their writer
+  std::vector<std::pair<std::string, TargetsMsg>> agents_targets_;     // with their writer
   std::set<std::string> dead_;
   DropRule drop_;
 };
@@ -341,9 +347,11 @@ TEST(Failover, RobotLostAfterItObservedIsLeftOutOfThePlannersPlan) {
   expect_accepted(s, m.record);
 }
 
-TEST(Failover, RestartedPlannerMissingADeadRobotsHistoryDoesNotTakeOver) {
-  // r3's agent dies first: its observations died with its writer, so a planner started
-  // later cannot rebuild the steps r3 took part in. The world compares and refuses it.
+TEST(Failover, RestartedPlannerAfterARobotDiedStartsFromTheAgentsStateAndTakesOver) {
+  // r3's agent dies first: its observations die with its writer, so a planner started later
+  // could not rebuild the steps r3 took part in from the history. It needs none of them: it
+  // starts from the agents' fused state and the observations since (docs/protocol.md,
+  // "Planner failover").
   const Scenario s = scenario_file("tests/integration/scenarios/three-robots-kill.yaml", 30);
   Mission m(s);
   ASSERT_TRUE(m.lines_written(5));
@@ -355,14 +363,43 @@ TEST(Failover, RestartedPlannerMissingADeadRobotsHistoryDoesNotTakeOver) {
   m.run.add_late(*restarted, kPlannerParticipantName);
   ASSERT_TRUE(m.finish()) << m.world->status().message();
   EXPECT_TRUE(m.world_log.has_prefix("robot 'r3' lost at step 5"));
-  EXPECT_TRUE(m.world_log.has_prefix("the planner's fused state of step 13 differs from the agents' (target ")) << [&] {
-    std::string all;
-    for (const auto& l : m.world_log.lines) all += l + "\n";
-    return all;
-  }();
-  EXPECT_TRUE(m.world_log.has_prefix("planned by step: planner 0-7, held 8, agents 9-29"));
-  EXPECT_EQ(restarted->standing(), planner::PlannerStanding::following);
+  EXPECT_TRUE(m.planner_log.has_prefix("starting from the agents' fused state of step 11 and the observations since"));
+  EXPECT_TRUE(m.world_log.has_prefix("the planner's fused state of step 13 equals the agents': it plans again from step 14"));
+  EXPECT_TRUE(m.world_log.has_prefix("planned by step: planner 0-7, held 8, agents 9-13, planner 14-29"));
+  EXPECT_EQ(restarted->standing(), planner::PlannerStanding::active);
   expect_accepted(s, m.record);
+  EXPECT_EQ(restarted->state().targets[0].information, m.agents[0]->state().targets[0].information);
+}
+
+TEST(Failover, RestartedPlannerTakesNoAgentsStateOfAnEarlierFailover) {
+  // The agents' states of the first failover (steps 4..) are still in their history when the
+  // planner that took over dies and another starts: it must wait for a state of the step
+  // before its first clock or later, whose observations since are kept.
+  const Scenario s = scenario_file("scenarios/default.yaml", 40);
+  Mission m(s);
+  ASSERT_TRUE(m.lines_written(4));
+  m.run.kill(kPlannerParticipantName);
+  ASSERT_TRUE(m.lines_written(8));
+  auto second = m.make_planner_node();
+  m.run.add_late(*second, kPlannerParticipantName);
+  ASSERT_TRUE(m.run.run([&] { return second->standing() == planner::PlannerStanding::active; }));
+  ASSERT_TRUE(m.lines_written(20));
+  m.run.kill(kPlannerParticipantName);
+  ASSERT_TRUE(m.lines_written(24));
+  auto third = m.make_planner_node();
+  m.run.add_late(*third, kPlannerParticipantName);
+  ASSERT_TRUE(m.finish()) << m.world->status().message();
+  EXPECT_EQ(third->standing(), planner::PlannerStanding::active);
+  // The second planner started from step 7's state, the third from that of step 23 (its
+  // first clock is of step 24), not from the earlier failover's.
+  std::vector<std::string> starts;
+  for (const auto& l : m.planner_log.lines)
+    if (l.rfind("starting from the agents' fused state of step ", 0) == 0) starts.push_back(l);
+  ASSERT_EQ(starts.size(), 2u);
+  EXPECT_EQ(starts[0], "starting from the agents' fused state of step 7 and the observations since");
+  EXPECT_EQ(starts[1], "starting from the agents' fused state of step 23 and the observations since");
+  expect_accepted(s, m.record);
+  EXPECT_EQ(third->state().targets[1].estimate, m.agents[1]->state().targets[1].estimate);
 }
 
 using vantage::testing::problem_of;

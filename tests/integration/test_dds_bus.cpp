@@ -485,13 +485,17 @@ TEST(Profiles, TopicQosComesFromTheProfiles) {
       EXPECT_EQ(w.history().depth, 64) << to_string(topic);
       EXPECT_EQ(r.history().depth, 64) << to_string(topic);
     }
-    // The whole mission's observations stay available to a planner restarted mid-run
-    // (docs/protocol.md, "Planner failover"), up to 100000 steps per robot.
+    // A bounded history: memory does not grow with the mission; a planner restarted mid-run
+    // starts from the agents' fused state and needs only the samples since
+    // (docs/protocol.md, "Planner failover"). Writer payloads are allocated at their size.
     if (topic == Topic::observations) {
-      EXPECT_EQ(w.history().kind, fdds::KEEP_ALL_HISTORY_QOS);
-      EXPECT_EQ(r.history().kind, fdds::KEEP_ALL_HISTORY_QOS);
-      EXPECT_EQ(w.resource_limits().max_samples_per_instance, 100000);
-      EXPECT_EQ(r.resource_limits().max_samples_per_instance, 100000);
+      EXPECT_EQ(w.history().kind, fdds::KEEP_LAST_HISTORY_QOS);
+      EXPECT_EQ(r.history().kind, fdds::KEEP_LAST_HISTORY_QOS);
+      EXPECT_EQ(w.history().depth, 256);
+      EXPECT_EQ(r.history().depth, 256);
+      EXPECT_EQ(w.resource_limits().max_samples_per_instance, 256);
+      EXPECT_EQ(r.resource_limits().max_samples_per_instance, 256);
+      EXPECT_EQ(w.endpoint().history_memory_policy, eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE);
     }
   }
   EXPECT_EQ(participant->delete_contained_entities(), ReturnCode::RETCODE_OK);

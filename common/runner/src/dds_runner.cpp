@@ -173,7 +173,9 @@ std::vector<dds::Topic> subscriptions(Role role, PlanningMode mode) {
         return {Topic::clock, Topic::truth, Topic::observations, Topic::proposal};
       if (mode == PlanningMode::decentralised) return {Topic::clock, Topic::truth, Topic::observations};
       return {Topic::clock, Topic::truth, Topic::plan, Topic::observations, Topic::targets};
-    case Role::planner: return {Topic::clock, Topic::observations};
+    case Role::planner:  // the agents' fused state too: a restarted planner starts from it
+                         // (docs/protocol.md, "Planner failover")
+      return {Topic::clock, Topic::observations, Topic::targets};
     case Role::world:
       return {Topic::robot_description, Topic::observations, Topic::plan, Topic::targets, Topic::done};
   }

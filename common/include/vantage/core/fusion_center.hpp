@@ -37,6 +37,10 @@ class FusionCenter {
 
   [[nodiscard]] TargetsMsg targets_msg(const std::string& source) const;
 
+  /// Continues from `state` (another node's fused state of step state.k, docs/protocol.md
+  /// "Planner failover").
+  void restore(FusedState state) { state_ = std::move(state); }
+
  private:
   const Scenario& scenario_;
   FusedState state_;
@@ -45,7 +49,8 @@ class FusionCenter {
 /// Observation samples waiting to be fused, with the gate every fusing node applies:
 /// samples from the future (beyond the next step; with `allow_late`, beyond the mission's
 /// last step), duplicates and samples already fused are rejected; without `allow_late`, so
-/// are samples of a step already fused (stale).
+/// are samples of a step already fused (stale). Only the last kObservationStepsKept steps
+/// are remembered (messages.hpp): a sample further back is refused as stale.
 class ObservationBuffer {
  public:
   ObservationBuffer(const Scenario& scenario, bool allow_late);
@@ -71,8 +76,15 @@ class ObservationBuffer {
   /// Exactly the samples of `listed` that are here, in (step, scenario robot order), marked
   /// fused: what another node fused at a step, as its targets(k) lists them.
   [[nodiscard]] std::vector<ObservationsMsg> take(const std::vector<FusedSample>& listed);
+  /// The node continues from a fused state of step k: the samples of steps up to k are of
+  /// no use any more, held or still to come (dropped without counting).
+  void discard_through(int k);
 
  private:
+  /// Forgets the samples fused more than kObservationStepsKept steps before the latest taken.
+  void forget_old();
+  [[nodiscard]] bool too_old(int k) const { return k < taken_through_ - kObservationStepsKept; }
+
   const Scenario& scenario_;
   bool allow_late_;
   std::map<std::pair<int, int>, ObservationsMsg> pending_;  // (k, robot index)
@@ -80,6 +92,7 @@ class ObservationBuffer {
   std::set<std::pair<int, int>> fused_;
   std::set<int> dropped_;  // robot indices the world dropped
   int taken_through_ = -1;  // the latest step taken
+  int discarded_through_ = -1;  // discard_through()
 };
 
 /// One step as StepFusion fused it.
@@ -139,6 +152,13 @@ class StepFusion {
   [[nodiscard]] bool is_open(int k) const { return open_.count(k) != 0; }
   /// targets(step.k) from `source`: call right after fuse_next() returned `step`.
   [[nodiscard]] TargetsMsg targets_msg(const std::string& source, const FusedStep& step) const;
+  /// A node joining a run in progress (a restarted planner) fuses nothing until restore():
+  /// the bounded observation history no longer holds the mission's first steps.
+  void await_state() { awaiting_state_ = true; }
+  [[nodiscard]] bool awaiting_state() const { return awaiting_state_; }
+  /// Continues from `state`, another node's fused state of step state.k (docs/protocol.md,
+  /// "Planner failover"): the open steps up to it are closed unfused, their samples dropped.
+  void restore(FusedState state);
 
  private:
   /// How an open step is fused.
@@ -162,6 +182,7 @@ class StepFusion {
   std::set<std::string> dropped_;
   std::vector<std::string> absent_at_join_;  // robots the first clock did not name
   int newest_ = -1;
+  bool awaiting_state_ = false;
 };
 
 }  // namespace vantage

@@ -164,6 +164,12 @@ using Event = std::variant<RobotSpec, ObservationsMsg, PlanMsg, TargetsMsg, Cloc
   return std::visit([](const auto& v) -> Event { return v; }, m);
 }
 
+/// How many steps of observations a node keeps, and how late a sample may still be fused:
+/// the depth of the observation topic's history per robot (docs/protocol.md, "QoS"), so that
+/// no node's memory grows with the mission. A sample of a step further back than this behind
+/// the newest one fused (or recorded) is refused as stale.
+inline constexpr int kObservationStepsKept = 256;
+
 /// Participant names, shared by the processes and the launcher.
 [[nodiscard]] inline std::string agent_participant_name(const std::string& robot_id) {
   return "agent/" + robot_id;

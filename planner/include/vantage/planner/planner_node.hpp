@@ -5,7 +5,7 @@
 //
 // Failover (docs/protocol.md, "Planner failover"): the world's clock says whether the
 // planner plans each step. A planner that joins a run in progress (restarted after a crash)
-// rebuilds its filter from the observation history, follows the steps the agents plan,
+// starts from the agents' fused state and the observations since, follows the steps the agents plan,
 // publishing its fused state of each as an offer to take over, and plans again once the
 // world, having found that state equal to the agents', says so in a clock.
 
@@ -68,6 +68,11 @@ class PlannerNode final : public Node {
   /// Fuses what is ready; publishes targets (and plans) of the steps fused.
   void try_step(Outbox& out, bool deadline_passed);
   void plan(const FusedStep& step, Outbox& out);
+  /// An agent's fused state: a planner that joined the run starts from it.
+  void on_agents_state(const TargetsMsg& targets, const Event& event, Outbox& out);
+  /// Joined the run: starts from the newest agents' state of the step before its first
+  /// clock or later (the observations since are in the bounded history).
+  void try_restore();
 
   const Scenario& scenario_;
   PlannerOptions options_;
@@ -88,6 +93,8 @@ class PlannerNode final : public Node {
   PlannerStanding standing_ = PlannerStanding::starting;
   bool offered_ = false;  // published a fused state while following
   int revised_ = -1;      // the step whose clock the world revised (it took this planner for lost)
+  int joined_at_ = -1;    // the first clock's step, when this planner joined a run in progress
+  std::optional<FusedState> agents_state_;  // the newest agents' fused state, until restored
   Clock::time_point clock_received_{};
   bool finished_ = false;
 };

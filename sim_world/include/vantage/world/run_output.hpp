@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/core/plot.hpp"
 #include "vantage/core/record.hpp"
 #include "vantage/core/types.hpp"
 
@@ -22,7 +23,8 @@ struct RunOutputs {
 [[nodiscard]] RunOutputs run_outputs_in(const std::string& dir);
 
 /// Writes <dir>/run.jsonl line by line, each flushed (a run that dies leaves the lines of
-/// the steps it completed), and <dir>/plot.svg of every line on finish(). Throws
+/// the steps it completed), and <dir>/plot.svg of every line on finish() (keeping only what
+/// the plot needs of them, PlotTrace, not the lines). Throws
 /// OutputError (vantage/core/output_error.hpp) naming the path it cannot create or write
 /// and why, at the line whose write failed.
 class RunWriter {
@@ -32,13 +34,12 @@ class RunWriter {
   void append(const RecordLine& line);
   /// Closes run.jsonl and writes plot.svg. Returns the paths.
   const RunOutputs& finish();
-  [[nodiscard]] const std::vector<RecordLine>& lines() const { return lines_; }
 
  private:
   const Scenario& scenario_;
   RunOutputs paths_;
   std::ofstream record_;
-  std::vector<RecordLine> lines_;
+  PlotTrace plot_;
 };
 
 /// Writes a whole record at once, as a RunWriter would.

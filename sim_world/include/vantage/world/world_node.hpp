@@ -147,13 +147,16 @@ class WorldNode final : public Node {
   bool awaiting_planner_ = false;
   Clock::time_point planner_wait_from_{};
   bool started_clock_ = false;
-  std::map<std::pair<std::string, int>, ObservationsMsg> observations_;  // (robot, k), all steps
+  // (robot, k): the last kObservationStepsKept steps', and those never recorded (write_line)
+  std::map<std::pair<std::string, int>, ObservationsMsg> observations_;
   std::map<int, StepData> steps_;                                        // steps not yet written
   std::optional<TargetsMsg> last_targets_;
-  std::map<int, std::vector<std::string>> live_at_;        // clock(k)'s live robots, every step begun
+  std::map<int, std::vector<std::string>> live_at_;        // clock(k)'s live robots, the steps kept
   int planner_reported_ = -1;                              // latest step of the planner's targets
-  std::set<std::pair<std::string, int>> recorded_;         // (robot, k) of the samples in the record
+  std::set<std::pair<std::string, int>> recorded_;         // (robot, k) of the samples kept in the record
   std::uint64_t bearings_recorded_ = 0, bearings_late_ = 0;  // late: recorded at a later line
+  std::uint64_t bearings_received_ = 0;   // in the samples accepted
+  std::uint64_t bearings_too_late_ = 0;   // real time: in samples older than the steps kept
   std::vector<std::string> dropped_;                       // "r2 at step 29"
   bool planner_active_ = false;  // centralised: the steps begun now are the planner's
   bool offer_waited_ = false;    // a planner that joins again offered: its offers are waited for

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/core/plot.hpp"
 #include "vantage/core/record.hpp"
 #include "vantage/core/svg_chart.hpp"
 
@@ -27,7 +28,6 @@ inline constexpr double kLambdaPanelHeight = 320.0;
                                                     double map_px_per_m);
 
 /// lambda_min(I_j(k)) of every target against the step k (log scale), in `area`.
-[[nodiscard]] std::string render_lambda_panel(const std::vector<RecordLine>& record,
-                                              const svg::Rect& area);
+[[nodiscard]] std::string render_lambda_panel(const PlotTrace& trace, const svg::Rect& area);
 
 }  // namespace vantage::detail
