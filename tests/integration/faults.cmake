@@ -28,6 +28,10 @@
 #       participant); an agent with another static endpoint table exits 1, the run goes on.
 #   Run.RecordDiskFull / PlotDiskFull --out on a tiny tmpfs (root only, skipped otherwise):
 #       exit 5 naming run.jsonl / plot.svg.
+#   Run.MemoryBounded[Realtime]      a 3000-step lockstep run (1200 steps of 0.05 s in real
+#       time): the world, the planner and every agent stay within 2 MiB of their resident
+#       memory at record line 100 (it grew by 11 KB per step and agent before the observation
+#       history was bounded); exit 0, a record `vantage check` accepts. Domains 212, 213.
 #
 # Included from tests/integration/CMakeLists.txt (after its `if(NOT TARGET vantage_dds)`).
 set(VANTAGE_FT_DIR ${CMAKE_CURRENT_LIST_DIR})
@@ -79,3 +83,9 @@ vantage_fault_test(Run.RecordDiskFull ${VANTAGE_FT_DIR}/output_full.sh ${VANTAGE
 vantage_fault_test(Run.PlotDiskFull ${VANTAGE_FT_DIR}/output_full.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_DEFAULT_SCENARIO} 160 ${VANTAGE_FT_WORK}/Run.PlotDiskFull plot)
 set_tests_properties(Run.RecordDiskFull Run.PlotDiskFull PROPERTIES SKIP_REGULAR_EXPRESSION "SKIP: ")
+# memory_growth.sh <bin> <scenario> <steps> <domain> <work> <marks> <max growth KiB> [step duration]
+vantage_fault_test(Run.MemoryBounded ${VANTAGE_FT_DIR}/memory_growth.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_DEFAULT_SCENARIO} 3000 212 ${VANTAGE_FT_WORK}/Run.MemoryBounded 100,1000,3000 2048)
+vantage_fault_test(Run.MemoryBoundedRealtime ${VANTAGE_FT_DIR}/memory_growth.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_DEFAULT_SCENARIO} 1200 213 ${VANTAGE_FT_WORK}/Run.MemoryBoundedRealtime 100,600,1200 2048 0.05)
+set_tests_properties(Run.MemoryBounded Run.MemoryBoundedRealtime PROPERTIES LABELS "integration;dds;faults;memory")

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Bounded memory (docs/protocol.md, "QoS"; docs/failures.md): a long lockstep `vantage run`
+# Bounded memory (docs/protocol.md, "QoS"; docs/failures.md): a long `vantage run`
 # whose processes' resident memory (VmRSS of /proc/<pid>/status) is sampled every 0.1 s.
 # Prints a table of each process's RSS when the record reached each mark (a line count)
 # and at its last sample, and the growth per step from the first mark to that last sample.
@@ -7,12 +7,13 @@
 # agent grew by more than that many KiB from the first mark to its end, or when the run did
 # not complete with a record `vantage check` accepts. bench/memory_growth.sh runs it long.
 #
-# Usage: memory_growth.sh BIN_DIR SCENARIO STEPS DOMAIN WORK MARKS [MAX_GROWTH_KIB]
+# Usage: memory_growth.sh BIN_DIR SCENARIO STEPS DOMAIN WORK MARKS [MAX_GROWTH_KIB [STEP_DURATION]]
 #   SCENARIO is copied with `steps: STEPS`; MARKS is a comma-separated list of line counts,
-#   e.g. 100,2000 (the first is the baseline of the growth).
+#   e.g. 100,2000 (the first is the baseline of the growth). With STEP_DURATION the run is
+#   --realtime with that step_duration (lockstep otherwise).
 set -euo pipefail
 
-bin="$1" scenario="$2" steps="$3" domain="$4" work="$5" marks="$6" max_growth_kib="${7:-}"
+bin="$1" scenario="$2" steps="$3" domain="$4" work="$5" marks="$6" max_growth_kib="${7:-}" step_duration="${8:-}"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 # shellcheck source=process_helpers.sh
 source "$here/process_helpers.sh"
@@ -21,11 +22,16 @@ rm -rf "$work"
 mkdir -p "$work"
 run_id="memory-$$-$RANDOM"
 sed "s/^steps:.*/steps: $steps/" "$scenario" >"$work/scenario.yaml"
+timing=() timing_name=lockstep
+if [ -n "$step_duration" ]; then
+  sed -i "s/^step_duration:.*/step_duration: $step_duration/" "$work/scenario.yaml"
+  timing=(--realtime) timing_name="real-time (step $step_duration s)"
+fi
 IFS=, read -r -a mark_list <<<"$marks"
 first_mark="${mark_list[0]}"
 
 "$bin/vantage" run --scenario "$work/scenario.yaml" --out "$work/out" --domain "$domain" --run-id "$run_id" \
-  >"$work/run.log" 2>&1 &
+  "${timing[@]}" >"$work/run.log" 2>&1 &
 launcher=$!
 trap 'kill_run "$run_id"; kill -KILL "$launcher" 2>/dev/null || true' EXIT
 
@@ -66,7 +72,7 @@ wait "$launcher" || rc=$?
 trap - EXIT
 
 uptime_load=$(cut -d' ' -f1-3 /proc/loadavg)
-echo "memory: $steps-step lockstep run, load average $uptime_load (RSS in MiB; growth from line $first_mark to the last sample)"
+echo "memory: $steps-step $timing_name run, load average $uptime_load (RSS in MiB; growth from line $first_mark to the last sample)"
 header="| process |"
 rule="|---|"
 for m in "${mark_list[@]}"; do header+=" line $m |"; rule+="---|"; done
@@ -93,7 +99,7 @@ done
 [ -n "$max_growth_kib" ] || exit "$rc"
 [ "$rc" -eq 0 ] || fail "vantage run exited $rc"
 [ "$(wc -l <"$record")" -eq $((steps + 1)) ] || fail "the record has $(wc -l <"$record") lines, not $((steps + 1))"
-"$bin/vantage" check --scenario "$work/scenario.yaml" --record "$record" >"$work/check.log" 2>&1 || fail "vantage check rejects the record"
+"$bin/vantage" check --scenario "$work/scenario.yaml" --record "$record" "${timing[@]}" >"$work/check.log" 2>&1 || fail "vantage check rejects the record"
 ((${#names[@]} >= 3)) || fail "only ${#names[@]} processes were sampled"
 ((${#too_much[@]} == 0)) || fail "memory grew with the mission beyond $max_growth_kib KiB: ${too_much[*]}"
 echo "every process stayed within $max_growth_kib KiB of its size at line $first_mark"

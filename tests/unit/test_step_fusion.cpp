@@ -1,6 +1,7 @@
 // StepFusion (fusion_center.hpp): the fusing side of the planner and of every agent. Steps
 // are fused strictly in order, however the samples arrive; a node that joins late rebuilds
-// the earlier steps from the history; a shadow fuses exactly what the planner listed.
+// the earlier steps from the history, or starts from a fused state; only the steps kept are
+// remembered; a shadow fuses exactly what the planner listed.
 // Also held_controls() (messages.hpp), the plan a robot keeps to when it has none.
 #include <gtest/gtest.h>
 
@@ -97,6 +98,56 @@ TEST(StepFusion, ANodeThatJoinsLateRebuildsTheEarlierStepsFromTheHistory) {
   for (int k = 1; k <= 3; ++k) steps[static_cast<std::size_t>(k)] = {sample(s, 0, k), sample(s, 1, k)};
   const FusedState expected = by_hand(s, steps);
   EXPECT_EQ(f.state().targets[0].information, expected.targets[0].information);
+}
+
+TEST(StepFusion, ANodeThatJoinsFromAFusedStateFusesOnlyTheStepsAfterIt) {
+  // docs/protocol.md, "Planner failover": a restarted planner starts from the agents' state.
+  const Scenario s = two_robots();
+  std::vector<std::vector<ObservationsMsg>> steps(7);
+  for (int k = 1; k <= 6; ++k) steps[static_cast<std::size_t>(k)] = {sample(s, 0, k), sample(s, 1, k)};
+  const FusedState at4 = by_hand(s, {steps.begin(), steps.begin() + 5});
+  StepFusion f(s, false);
+  RejectTally tally;
+  f.await_state();
+  f.add(sample(s, 0, 3), tally);  // the bounded history: steps 3.. only
+  f.open(5, kBoth, false, tally);
+  for (int k = 4; k <= 5; ++k) f.add(sample(s, 0, k), tally);
+  for (int k = 3; k <= 5; ++k) f.add(sample(s, 1, k), tally);
+  EXPECT_FALSE(f.fuse_next(tally).has_value()) << "nothing is fused before the state arrives";
+  f.restore(at4);
+  EXPECT_FALSE(f.awaiting_state());
+  const auto five = f.fuse_next(tally);
+  ASSERT_TRUE(five.has_value());
+  EXPECT_EQ(five->k, 5);
+  EXPECT_EQ(five->fused, (std::vector<FusedSample>{{"r1", 5}, {"r2", 5}}));
+  EXPECT_FALSE(f.fuse_next(tally).has_value());
+  f.open(6, kBoth, false, tally);
+  f.add(sample(s, 0, 6), tally);
+  f.add(sample(s, 1, 6), tally);
+  ASSERT_TRUE(f.fuse_next(tally).has_value());
+  const FusedState expected = by_hand(s, steps);
+  EXPECT_EQ(f.state().targets[0].information, expected.targets[0].information);
+  EXPECT_EQ(f.state().targets[0].estimate, expected.targets[0].estimate);
+  f.add(sample(s, 0, 2), tally);  // history before the state: of no use, not counted
+  EXPECT_EQ(tally.counts().total(), 0u);
+}
+
+TEST(StepFusion, RemembersTheSamplesOfTheStepsKeptOnly) {
+  // messages.hpp kObservationStepsKept: real time fuses late samples, but not forever.
+  Scenario s = two_robots();
+  const int last = kObservationStepsKept + 10;
+  s.steps = last;
+  StepFusion f(s, true);
+  RejectTally tally;
+  for (int k = 0; k <= last; ++k) {
+    f.open(k, {"r1"}, false, tally);
+    f.add(sample(s, 0, k), tally);
+    ASSERT_TRUE(f.fuse_next(tally).has_value()) << k;
+  }
+  f.add(sample(s, 0, last), tally);
+  EXPECT_EQ(tally.counts().count(RejectReason::duplicate_sample), 1u) << "a recent step is remembered";
+  f.add(sample(s, 0, 5), tally);
+  EXPECT_EQ(tally.counts().count(RejectReason::stale_step), 1u) << "further back than the steps kept";
 }
 
 TEST(StepFusion, AShadowFusesWhatThePlannerListed) {
