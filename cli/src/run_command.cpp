@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -115,9 +116,16 @@ Child spawn(const std::string& label, Role role, const std::filesystem::path& ex
   if (!std::filesystem::exists(exe)) throw std::runtime_error("cannot find " + exe.string() + " (set VANTAGE_BIN_DIR)");
   int out[2], err[2];
   if (pipe(out) != 0 || pipe(err) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  const pid_t launcher = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
   if (pid == 0) {
+    // A launcher that is SIGKILLed cannot stop its children: the kernel sends each the
+    // SIGTERM they stop on (exit 130) when it dies (docs/failures.md). The signal is armed
+    // only now, so a launcher that died since fork() is noticed by the child itself. It
+    // survives execv(), and it is tied to this (the launcher's main) thread.
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != launcher) _exit(app::exit_code::interrupted);
     dup2(out[1], STDOUT_FILENO);
     dup2(err[1], STDERR_FILENO);
     close(out[0]); close(out[1]); close(err[0]); close(err[1]);

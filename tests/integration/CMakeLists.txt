@@ -10,6 +10,8 @@
 #   140 .. 149  runs.cmake
 #   150 .. 179  faults.cmake (150 .. 161, 170, 172 taken); 171 runs.cmake (RealTime.coordinated)
 #   180 .. 199  robustness.cmake
+#   200 .. 209  faults.cmake (issue 16's smaller holes: 200 .. 204 taken); the benchmarks
+#               (bench/) use 200 .. 215 too: do not run them at the same time as these
 #   200 .. 215  the benchmarks (bench/)
 #   216 .. 226  security.cmake (test_dds_security: 219 .. 225)
 #   loss.cmake and the netns tests: any, each run is inside its own network namespace

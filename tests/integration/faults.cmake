@@ -11,6 +11,8 @@
 #   Run.LauncherPlannerKilled        SIGKILL to the planner: exit 0 with an accepted record
 #       (planner failover) or exit 1 naming the planner.
 #   Run.LauncherWorldKilled          SIGKILL to the world: exit 1 naming the world.
+#   Run.LauncherKilled[RealTime]     SIGKILL to `vantage run` itself: every process of the run
+#       notices its launcher died and stops; none is left a few seconds later.
 #   Run.WorldKilled / WorldStalled   processes by hand; the world gets SIGKILL / SIGSTOP:
 #       planner and agents exit 4 ("the world was lost").
 #   Run.NoWorld                      a planner and an agent without a world exit 7 after
@@ -34,6 +36,7 @@ set(VANTAGE_FT_DIR ${CMAKE_CURRENT_LIST_DIR})
 set(VANTAGE_FT_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(VANTAGE_FT_BIN $<TARGET_FILE_DIR:vantage>)
 set(VANTAGE_FT_KILL_SCENARIO ${VANTAGE_FT_DIR}/scenarios/three-robots-kill.yaml)
+set(VANTAGE_FT_KILL_RT_SCENARIO ${VANTAGE_FT_DIR}/scenarios/three-robots-kill-realtime.yaml)
 set(VANTAGE_FT_LONG_SCENARIO ${VANTAGE_FT_DIR}/scenarios/default-long.yaml)
 set(VANTAGE_FT_DEFAULT_SCENARIO ${PROJECT_SOURCE_DIR}/scenarios/default.yaml)
 
@@ -53,6 +56,11 @@ vantage_fault_test(Run.LauncherPlannerKilled ${VANTAGE_FT_DIR}/launcher_loss.sh 
   ${VANTAGE_FT_KILL_SCENARIO} 152 ${VANTAGE_FT_WORK}/Run.LauncherPlannerKilled planner)
 vantage_fault_test(Run.LauncherWorldKilled ${VANTAGE_FT_DIR}/launcher_loss.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_KILL_SCENARIO} 153 ${VANTAGE_FT_WORK}/Run.LauncherWorldKilled world)
+# launcher_killed.sh <bin> <scenario> <domain> <work> [run flags]  (domains 200..209: issue 16)
+vantage_fault_test(Run.LauncherKilled ${VANTAGE_FT_DIR}/launcher_killed.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_LONG_SCENARIO} 200 ${VANTAGE_FT_WORK}/Run.LauncherKilled)
+vantage_fault_test(Run.LauncherKilledRealTime ${VANTAGE_FT_DIR}/launcher_killed.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_KILL_RT_SCENARIO} 201 ${VANTAGE_FT_WORK}/Run.LauncherKilledRealTime --realtime)
 # world_lost.sh <bin> <scenario> <domain> <work> <mode> <robots...>
 vantage_fault_test(Run.WorldKilled ${VANTAGE_FT_DIR}/world_lost.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_LONG_SCENARIO} 154 ${VANTAGE_FT_WORK}/Run.WorldKilled killed r1 r2)

@@ -31,11 +31,7 @@ case "$victim" in
   *) echo "launcher_loss.sh: bad victim '$victim'"; exit 2 ;;
 esac
 launcher=""
-cleanup() {
-  [ -z "$launcher" ] || kill -KILL "$launcher" 2>/dev/null || true
-  kill_run "$run_id"
-}
-trap cleanup EXIT
+trap cleanup_launcher EXIT
 record="$work/dds/run.jsonl"
 steps=$(sed -n 's/^steps:[[:space:]]*\([0-9][0-9]*\).*/\1/p' "$scenario")
 

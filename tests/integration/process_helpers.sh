@@ -32,6 +32,13 @@ kill_run() {
   for p in $(run_pids "$1"); do kill -KILL "$p" 2>/dev/null || true; done
 }
 
+# cleanup_launcher: EXIT trap of the tests of one `vantage run` ($launcher, its pid, empty once
+# reaped; $run_id, its run id): SIGKILL to the launcher and to whatever is left of its run.
+cleanup_launcher() {
+  [ -z "${launcher:-}" ] || kill -KILL "$launcher" 2>/dev/null || true
+  kill_run "$run_id"
+}
+
 # wait_pid PID SECONDS: waits for a child of this shell to end; sets $rc (124 if it did not).
 wait_pid() {
   local deadline=$((SECONDS + $2))
