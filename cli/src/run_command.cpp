@@ -38,7 +38,8 @@
 
 namespace vantage::cli {
 
-std::vector<LostRobot> lost_robots(const Scenario& scenario, const std::vector<RecordLine>& record) {
+std::vector<LostRobot> lost_robots(const Scenario& scenario, const std::vector<RecordLine>& record,
+                                   const std::map<std::string, int>& world_logged) {
   std::vector<LostRobot> lost;
   if (record.empty()) return lost;
   auto find = [](const RecordLine& line, const std::string& id) -> const RecordRobot* {
@@ -48,6 +49,10 @@ std::vector<LostRobot> lost_robots(const Scenario& scenario, const std::vector<R
   };
   for (const RobotSpec& robot : scenario.robots) {
     if (find(record.back(), robot.id)) continue;
+    if (const auto logged = world_logged.find(robot.id); logged != world_logged.end()) {
+      lost.push_back({robot.id, logged->second});
+      continue;
+    }
     LostRobot gone{robot.id, 0};  // in no line at all: never took part
     for (std::size_t i = record.size() - 1; i-- > 0;) {
       if (const RecordRobot* last = find(record[i], robot.id)) {
@@ -98,6 +103,7 @@ struct Child {
   bool exited = false;
   int status = 0;
   std::uint64_t rejected = 0;  ///< from its end-of-run report line
+  std::map<std::string, int> robots_lost;  ///< the world's: robot id -> the step it logged
 };
 
 /// How a child ended: "exited with 4 (the world was lost)", "killed by signal 9".
@@ -191,6 +197,8 @@ void pump_child(Child& c) {
   pump(c.out_fd, c.out_buf, [&](std::string_view line) { print_labelled(std::cout, c.label, line); });
   pump(c.err_fd, c.err_buf, [&](std::string_view line) {
     if (const auto n = app::rejected_in_report_line(line)) c.rejected += *n;
+    if (c.role == Role::world)
+      if (auto lost = world::robot_lost_in_log_line(line)) c.robots_lost.emplace(std::move(lost->id), lost->step);
     print_labelled(std::cerr, c.label, line);
   });
 }
@@ -493,7 +501,9 @@ void stop_all(std::vector<Child>& children) {
 /// step, processes lost, samples late and rejected.
 void print_degradation(std::ostream& out, const Scenario& scenario, const std::vector<RecordLine>& record,
                        const Supervisor& supervisor) {
-  const std::vector<LostRobot> lost = lost_robots(scenario, record);
+  std::map<std::string, int> world_logged;
+  for (const Child& c : supervisor.children()) world_logged.insert(c.robots_lost.begin(), c.robots_lost.end());
+  const std::vector<LostRobot> lost = lost_robots(scenario, record, world_logged);
   const auto& processes = supervisor.losses();
   out << "  robots lost: ";
   if (lost.empty()) out << "none";

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <filesystem>
 #include <iomanip>
 #include <limits>
@@ -71,6 +72,28 @@ std::string progress_line(const Scenario& scenario, const RecordLine& line) {
   if (line.robots.size() != scenario.robots.size())
     os << "  (" << line.robots.size() << "/" << scenario.robots.size() << " robots live)";
   return os.str();
+}
+
+namespace {
+constexpr std::string_view kRobotLostOpen = "robot '";
+constexpr std::string_view kRobotLostAt = "' lost at step ";
+}  // namespace
+
+std::string robot_lost_message(const std::string& robot_id, int k) {
+  return std::string(kRobotLostOpen) + robot_id + std::string(kRobotLostAt) + std::to_string(k);
+}
+
+std::optional<RobotLostAt> robot_lost_in_log_line(std::string_view line) {
+  const std::size_t open = line.find(kRobotLostOpen);
+  if (open == std::string_view::npos) return std::nullopt;
+  const std::size_t id_begin = open + kRobotLostOpen.size();
+  const std::size_t at = line.find(kRobotLostAt, id_begin);
+  if (at == std::string_view::npos || at == id_begin) return std::nullopt;
+  RobotLostAt lost{std::string(line.substr(id_begin, at - id_begin)), 0};
+  const char* digits = line.data() + at + kRobotLostAt.size();
+  const auto [end, error] = std::from_chars(digits, line.data() + line.size(), lost.step);
+  if (error != std::errc() || end == digits || lost.step < 0) return std::nullopt;
+  return lost;
 }
 
 }  // namespace vantage::world

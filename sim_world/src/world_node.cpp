@@ -6,6 +6,7 @@
 #include "vantage/core/filter.hpp"
 #include "vantage/core/problem.hpp"
 #include "vantage/core/scenario.hpp"
+#include "vantage/world/run_output.hpp"
 
 namespace vantage::world {
 
@@ -102,7 +103,7 @@ void WorldNode::handle(const Event& event, Outbox& out) {
       return on_planner_lost(out);
     for (auto it = live_.begin(); it != live_.end(); ++it) {
       if (agent_participant_name(*it) != lost->participant_name) continue;
-      options_.logger.warn("robot '" + *it + "' lost at step " + std::to_string(k_));
+      options_.logger.warn(robot_lost_message(*it, k_));
       dropped_.push_back(*it + " at step " + std::to_string(k_));
       for (auto& [k, step] : steps_) step.lost.insert(*it);
       live_.erase(it);

@@ -111,6 +111,29 @@ TEST(Summary, NamesEachLostRobotWithTheStepItWasLostAt) {
   EXPECT_EQ(lost[0].step, 0);
 }
 
+TEST(Summary, TakesTheStepTheWorldLogged) {
+  const std::string line = world::robot_lost_message("r2", 33);
+  EXPECT_EQ(line, "robot 'r2' lost at step 33");
+  const auto read = world::robot_lost_in_log_line("[world] warning: " + line);
+  ASSERT_TRUE(read);
+  EXPECT_EQ(read->id, "r2");
+  EXPECT_EQ(read->step, 33);
+  EXPECT_FALSE(world::robot_lost_in_log_line("[world] warning: planner lost at step 3: robots ..."));
+  EXPECT_FALSE(world::robot_lost_in_log_line("robot 'r2' lost at step "));
+  EXPECT_FALSE(world::robot_lost_in_log_line("robot '' lost at step 4"));
+  // In real time a robot's samples can stop arriving steps before the world drops it: the
+  // record alone says step 11, the world's log line says 33, and the summary follows the world.
+  const Scenario s = three_robots();
+  const std::vector<RecordLine> record = drop_robot(cli::simulate(s), "r2", 10, true);
+  auto lost = cli::lost_robots(s, record, {{"r2", 33}});
+  ASSERT_EQ(lost.size(), 1u);
+  EXPECT_EQ(lost[0].step, 33);
+  lost = cli::lost_robots(s, record, {{"r1", 4}});  // r1 is in the last line: it was not lost
+  ASSERT_EQ(lost.size(), 1u);
+  EXPECT_EQ(lost[0].id, "r2");
+  EXPECT_EQ(lost[0].step, 11);
+}
+
 TEST(Summary, CountsTheBearingsFusedLate) {
   std::vector<RecordLine> record = cli::simulate(three_robots());
   EXPECT_EQ(cli::late_bearings(record), 0u);

@@ -6,6 +6,8 @@
 #
 #   Run.LauncherAgentKilled[Strict]  SIGKILL to an agent of a `vantage run`: exit 0, the
 #       summary names the robot and its step (--strict: exit 3).
+#   Run.LauncherAgentKilledRealTime  the same with --realtime (steps of 0.1 s): the summary
+#       names the step the world logged, not the record's last line of the robot.
 #   Run.LauncherAgentKilledCoordinated  the same in coordinated mode: the world revises the
 #       step, the others negotiate it again among themselves; exit 0, an accepted record.
 #   Run.LauncherPlannerKilled        SIGKILL to the planner: exit 0 with an accepted record
@@ -48,6 +50,8 @@ endfunction()
 # launcher_loss.sh <bin> <scenario> <domain> <work> <victim> [run flags]
 vantage_fault_test(Run.LauncherAgentKilled ${VANTAGE_FT_DIR}/launcher_loss.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_KILL_SCENARIO} 150 ${VANTAGE_FT_WORK}/Run.LauncherAgentKilled agent:r3)
+vantage_fault_test(Run.LauncherAgentKilledRealTime ${VANTAGE_FT_DIR}/launcher_loss.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_KILL_RT_SCENARIO} 202 ${VANTAGE_FT_WORK}/Run.LauncherAgentKilledRealTime agent:r3 --realtime)
 vantage_fault_test(Run.LauncherAgentKilledStrict ${VANTAGE_FT_DIR}/launcher_loss.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_KILL_SCENARIO} 151 ${VANTAGE_FT_WORK}/Run.LauncherAgentKilledStrict agent:r2 --strict)
 vantage_fault_test(Run.LauncherAgentKilledCoordinated ${VANTAGE_FT_DIR}/launcher_loss.sh ${VANTAGE_FT_BIN}

@@ -6,6 +6,8 @@
 #
 #   launcher_loss.sh <bin dir> <scenario> <domain> <work dir> <victim> [extra vantage run flags...]
 #
+# With --realtime among the flags the record is checked with `vantage check --realtime`.
+#
 # <victim>, and what must happen:
 #   agent:<id>  the run goes on without the robot: exit 0, a complete record that
 #               `vantage check` accepts, the robot in a prefix of the lines only, and the
@@ -24,6 +26,8 @@ rm -rf "$work"; mkdir -p "$work"
 run_id="launcher-loss-$domain-$$"
 strict=0
 [[ " $* " == *" --strict "* ]] && strict=1
+check_flags=()  # a real-time record is checked as one (docs/record.md)
+[[ " $* " == *" --realtime "* ]] && check_flags+=(--realtime)
 case "$victim" in
   agent:*) program=vantage_agent; tail="--robot ${victim#agent:}" ;;
   planner) program=vantage_planner; tail="" ;;
@@ -55,7 +59,7 @@ check_record() {
   local n
   n=$(wc -l <"$record")
   [ "$n" -eq $((steps + 1)) ] || fail "exit 0 but the record has $n lines, expected $((steps + 1))"
-  "$bin/vantage" check --scenario "$scenario" --record "$record" >"$work/check.log" 2>&1 ||
+  "$bin/vantage" check "${check_flags[@]}" --scenario "$scenario" --record "$record" >"$work/check.log" 2>&1 ||
     fail "exit 0 but vantage check refuses the record"
   tail -n 1 "$work/check.log"
 }

@@ -6,6 +6,7 @@
 // (docs/failures.md).
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -54,14 +55,19 @@ struct RunFlags {
 int run_distributed(const RunFlags& flags);
 
 /// A robot that left the run before its end, as the record shows it: absent from the last
-/// line, present in an earlier one. `step` is the step at which it was lost: the step of its
-/// last line when it applied no turn rate there (it died during that step), else the next;
-/// 0 for a robot in no line (it never took part).
+/// line, present in an earlier one. `step` is the step at which it was lost: the one the
+/// world logged when it dropped the robot (`world_logged`, robot id -> step, read from its
+/// log lines, vantage/world/run_output.hpp) when there is one; else from the record: the step
+/// of its last line when it applied no turn rate there (it died during that step), else the
+/// next (the world's step in lockstep; in real time the robot's samples may have stopped
+/// arriving some steps before the world dropped it); 0 for a robot in no line (it never took
+/// part).
 struct LostRobot {
   std::string id;
   int step = 0;
 };
-[[nodiscard]] std::vector<LostRobot> lost_robots(const Scenario& scenario, const std::vector<RecordLine>& record);
+[[nodiscard]] std::vector<LostRobot> lost_robots(const Scenario& scenario, const std::vector<RecordLine>& record,
+                                                 const std::map<std::string, int>& world_logged = {});
 
 /// Bearings that were fused at a later step than they were taken at (real time only).
 [[nodiscard]] std::uint64_t late_bearings(const std::vector<RecordLine>& record);

@@ -4,7 +4,9 @@
 // plot.svg in one directory, and the progress line printed per step.
 
 #include <fstream>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "vantage/core/record.hpp"
@@ -50,5 +52,19 @@ RunOutputs write_outputs(const Scenario& scenario, const std::vector<RecordLine>
 /// The progress line of record line k, e.g.
 /// "k=  3/40  min lambda_min      1.234  bearings 4  plan J 1.234 in 0.123 ms".
 [[nodiscard]] std::string progress_line(const Scenario& scenario, const RecordLine& line);
+
+/// The world's log line for a robot it drops from the live set (docs/protocol.md,
+/// "Liveness"): "robot 'r2' lost at step 14". `vantage run`'s summary takes the step from it
+/// (docs/failures.md): in real time the record alone cannot say it (a robot whose samples
+/// stopped arriving is absent from the lines before the world dropped it).
+[[nodiscard]] std::string robot_lost_message(const std::string& robot_id, int k);
+
+struct RobotLostAt {
+  std::string id;
+  int step = 0;
+};
+/// The robot and step of a log line that contains a robot_lost_message() (after any log
+/// prefix, "[world] warning: "); nothing for any other line.
+[[nodiscard]] std::optional<RobotLostAt> robot_lost_in_log_line(std::string_view line);
 
 }  // namespace vantage::world
