@@ -289,6 +289,12 @@ std::vector<Launch> launches(const RunFlags& flags, const Scenario& scenario, in
   if (flags.run_id.empty()) {
     common.emplace_back("--discovery-window");
     common.emplace_back("0");
+  } else {
+    // All the processes of this launcher start as one: of two launchers of one run id
+    // started at once, the processes of the earlier one all go on, those of the later one
+    // all refuse (docs/protocol.md, "Runs"). Per process starts could split them.
+    common.emplace_back("--start-key");
+    common.push_back(to_string(start_key_now()));
   }
 
   std::vector<Launch> all;

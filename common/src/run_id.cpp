@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <charconv>
+#include <chrono>
 #include <cstdio>
 #include <random>
 
@@ -37,6 +39,24 @@ ParticipantName split_participant_name(std::string_view announced) {
   const std::size_t at = announced.rfind('@');
   if (at == std::string_view::npos) return {std::string(announced), {}};
   return {std::string(announced.substr(0, at)), std::string(announced.substr(at + 1))};
+}
+
+StartKey start_key_now() {
+  const auto since_epoch = std::chrono::system_clock::now().time_since_epoch();
+  return {static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(since_epoch).count()),
+          static_cast<std::uint64_t>(::getpid())};
+}
+
+std::string to_string(const StartKey& key) { return std::to_string(key.ns) + "." + std::to_string(key.pid); }
+
+std::optional<StartKey> parse_start_key(std::string_view text) {
+  StartKey key;
+  const char* end = text.data() + text.size();
+  const auto [dot, ns_error] = std::from_chars(text.data(), end, key.ns);
+  if (ns_error != std::errc() || dot == text.data() || dot == end || *dot != '.') return std::nullopt;
+  const auto [last, pid_error] = std::from_chars(dot + 1, end, key.pid);
+  if (pid_error != std::errc() || last == dot + 1 || last != end) return std::nullopt;
+  return key;
 }
 
 }  // namespace vantage

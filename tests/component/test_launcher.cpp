@@ -78,6 +78,17 @@ TEST(RunId, AnnouncedNamesComeApartAtTheLastAt) {
   EXPECT_EQ(foreign.run_id, "");
 }
 
+TEST(RunId, StartKeysOrderStartsAndReadBackAsWritten) {
+  const StartKey key{1766380000123456789u, 4711};
+  EXPECT_EQ(to_string(key), "1766380000123456789.4711");
+  EXPECT_EQ(parse_start_key(to_string(key)), key);
+  EXPECT_LT((StartKey{5, 9}), (StartKey{6, 1}));  // the time first, then the pid
+  EXPECT_LT((StartKey{5, 1}), (StartKey{5, 2}));
+  for (const char* bad : {"", "12", "12.", ".3", "12.3.4", "12.3x", "-1.2", "x.2", "99999999999999999999.1"})
+    EXPECT_FALSE(parse_start_key(bad)) << bad;
+  EXPECT_GT(start_key_now().ns, 0u);
+}
+
 TEST(RunReport, TheLauncherReadsWhatTheProcessesWrite) {
   const std::string line = app::rejected_report_line(175, "49 bad id, 126 unknown id");
   EXPECT_EQ(line, "175 samples rejected during the run: 49 bad id, 126 unknown id");

@@ -23,6 +23,9 @@
 #       others wait for it to be seen again; the mission completes, exit 0.
 #   Run.SecondWorldRefused           a second world (and agent) of a run id exits 6; the run
 #       goes on; another run id on the domain is isolated.
+#   Run.SameRunIdAtOnce[RealTime]    two vantage runs of one run id started at the same
+#       instant, 5 times: each time exactly one completes with an accepted record, the other
+#       exits 6.
 #   Run.TwoRunsOneDomain             two vantage runs on one domain, an agent of one killed:
 #       the other's record equals the in-process run.
 #   Run.TwoRunsFreeDomains           two vantage runs without --domain at once: different
@@ -76,6 +79,11 @@ vantage_fault_test(Run.WorldStalledAtStart ${VANTAGE_FT_DIR}/world_lost.sh ${VAN
   ${VANTAGE_FT_DEFAULT_SCENARIO} 161 ${VANTAGE_FT_WORK}/Run.WorldStalledAtStart stalled-at-start r1 r2)
 vantage_fault_test(Run.SecondWorldRefused ${VANTAGE_FT_DIR}/run_conflict.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_LONG_SCENARIO} 157 ${VANTAGE_FT_WORK}/Run.SecondWorldRefused r1 r2)
+# same_run_id.sh <bin> <scenario> <domain> <work> <tries> [run flags]
+vantage_fault_test(Run.SameRunIdAtOnce ${VANTAGE_FT_DIR}/same_run_id.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_DEFAULT_SCENARIO} 203 ${VANTAGE_FT_WORK}/Run.SameRunIdAtOnce 5)
+vantage_fault_test(Run.SameRunIdAtOnceRealTime ${VANTAGE_FT_DIR}/same_run_id.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_DIR}/scenarios/realtime-short.yaml 204 ${VANTAGE_FT_WORK}/Run.SameRunIdAtOnceRealTime 5 --realtime)
 # two_runs.sh <bin> <scenario> <work> one-domain <domain> <victim> | free-domains
 vantage_fault_test(Run.TwoRunsOneDomain ${VANTAGE_FT_DIR}/two_runs.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_KILL_SCENARIO} ${VANTAGE_FT_WORK}/Run.TwoRunsOneDomain one-domain 158 r3)

@@ -199,6 +199,7 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
                                  "' is not one of the run's participants (BusOptions::run_participants)");
       }
     }
+    if (!options.start) options.start = start_key_now();
     const fdds::DomainParticipantQos qos = participant_qos(options, name);
     for (const auto& property : qos.properties().properties())
       if (property.name() == kStaticTableProperty) own_table_fingerprint = property.value();
@@ -536,6 +537,7 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       case Status::DISCOVERED_PARTICIPANT:
       case Status::CHANGED_QOS_PARTICIPANT:
         peer_names[prefix] = peer;
+        peer_starts[prefix] = announced_start(info.info);
         // Before any of its endpoints matches (Fast DDS reports the participant first).
         if (static_discovery() && !seen_as(peer)) foreign_peers.try_emplace(prefix, ForeignPeer{peer, false});
         break;
@@ -545,6 +547,7 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
         if (it == peer_names.end()) return;  // already reported
         const std::optional<std::string> lost = seen_as(peer.empty() ? it->second : peer);
         peer_names.erase(it);
+        peer_starts.erase(prefix);
         // Another process of the run under the same name (one that refused to start, say)
         // leaving is not the loss of the one still there.
         if (!lost || has_peer_locked(*lost)) break;
@@ -630,6 +633,26 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     return names;
   }
 
+  static std::optional<StartKey> announced_start(const rtps::ParticipantProxyData& data) {
+    for (const auto& property : data.m_properties)
+      if (property.first() == kStartKeyProperty) return parse_start_key(property.second());
+    return std::nullopt;
+  }
+
+  /// Whether a remote participant named `peer` (of our run) started before this one (see
+  /// Bus::wait_for_earlier_namesake; state_mutex held).
+  bool earlier_namesake_locked(std::string_view peer) const {
+    for (const auto& [prefix, announced] : peer_names) {
+      const std::optional<std::string> seen = seen_as(announced);
+      if (!seen || *seen != peer) continue;
+      const auto start = peer_starts.find(prefix);
+      if (start == peer_starts.end() || !start->second) return true;
+      const StartKey& theirs = *start->second;
+      if (theirs < *options.start || (theirs == *options.start && prefix < own_prefix)) return true;
+    }
+    return false;
+  }
+
   bool has_peer_locked(std::string_view peer) const {
     for (const auto& [prefix, announced] : peer_names)
       if (const std::optional<std::string> seen = seen_as(announced); seen && *seen == peer) return true;
@@ -664,6 +687,8 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   std::deque<Event> queue;
   RejectCounters rejects;
   std::map<rtps::GuidPrefix_t, std::string> peer_names;
+  /// The start each of them announced (kStartKeyProperty); none: it announced none.
+  std::map<rtps::GuidPrefix_t, std::optional<StartKey>> peer_starts;
   std::string discovery_problem;  // the first fatal one seen, see Bus::discovery_problem()
   std::set<std::string> warned_mismatched;  // peers warned about (non-fatal mismatches)
   /// Static discovery: participants of other runs (by GUID prefix, never removed: a prefix
@@ -750,6 +775,10 @@ bool Bus::has_peer(std::string_view name) const {
 
 bool Bus::wait_for_peer(std::string_view name, std::chrono::milliseconds timeout) {
   return impl_->wait_until(timeout, [&] { return impl_->has_peer_locked(name); });
+}
+
+bool Bus::wait_for_earlier_namesake(std::string_view name, std::chrono::milliseconds timeout) {
+  return impl_->wait_until(timeout, [&] { return impl_->earlier_namesake_locked(name); });
 }
 
 RejectCounters Bus::rejects() const {

@@ -228,6 +228,7 @@ fdds::DomainParticipantQos participant_qos(const BusOptions& options,
   discovery.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(0, 250000000);
   if (source.builtin) check_localhost_only(qos);
   if (options.security.enabled()) add_security_properties(qos, options.security);
+  if (options.start) qos.properties().properties().emplace_back(kStartKeyProperty, to_string(*options.start), true);
   if (options.endpoint_discovery == EndpointDiscovery::static_table) {
     if (options.security.enabled()) {
       throw std::runtime_error("vantage::dds: static endpoint discovery is not available with DDS Security");

@@ -61,6 +61,13 @@ void add_process_flags(CLI::App& app, ProcessFlags& flags, const std::string& st
                  "there is one)")
       ->capture_default_str()
       ->check(seconds_check(true));
+  app.add_option("--start-key", flags.start_key,
+                 "<ns since the epoch>.<pid>: when this process counts as started; of two processes of one name "
+                 "and run that meet in their discovery windows the earlier goes on (default: now; vantage run "
+                 "gives its processes its own)")
+      ->check([](const std::string& text) {
+        return parse_start_key(text) ? std::string() : "expected <ns since the epoch>.<pid>, got '" + text + "'";
+      });
   app.add_option("--dds-profile", flags.profile,
                  "Fast DDS XML profile file (default: built-in localhost-only profile; "
                  "deploy/profiles/udp-multihost.xml for real hosts). Also VANTAGE_DDS_PROFILE.");
@@ -130,6 +137,7 @@ RunOptions run_options(Role role, std::string participant_name, const ProcessFla
   run.run_id = flags.run_id;
   run.profile = flags.profile;
   run.discovery_window = to_milliseconds(flags.discovery_window);
+  if (!flags.start_key.empty()) run.start = *parse_start_key(flags.start_key);  // checked by its flag
   if (role != Role::world) {
     run.world_startup_timeout = to_milliseconds(flags.startup_timeout);
     run.fatal_losses.push_back({kWorldParticipantName, app::exit_code::world_lost,
@@ -354,9 +362,11 @@ class PeerWatch {
 
 /// A second process of the same name and run would send every sample twice under one
 /// name (two worlds: two clocks; two agents: one robot in two places). Returns whether one
-/// was found within the discovery window (logged).
+/// that started before this one was found within the discovery window (logged): of two
+/// started at once, each sees the other, and only the later one refuses (docs/protocol.md,
+/// "Runs").
 bool another_of_our_name(dds::Bus& bus, const RunOptions& options) {
-  if (!bus.wait_for_peer(options.participant_name, options.discovery_window)) return false;
+  if (!bus.wait_for_earlier_namesake(options.participant_name, options.discovery_window)) return false;
   options.logger.error("another '" + options.participant_name + "' of run '" + options.run_id +
                        "' is already on DDS domain " + std::to_string(options.domain) +
                        ": refusing to start (give each run its own --run-id)");
@@ -407,6 +417,7 @@ int run_over_dds(Node& node, const RunOptions& options) {
     bo.known_robot_ids = options.known_robot_ids;
     bo.known_target_ids = options.known_target_ids;
     bo.own_robot_id = options.robot_id;
+    bo.start = options.start;
     bo.topic_layout = dds::process_topic_layout(!options.security_dir.empty());
     if (!options.security_dir.empty()) {
       bo.security = dds::security_files_in(options.security_dir, options.security_identity);

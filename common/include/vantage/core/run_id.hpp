@@ -5,7 +5,10 @@
 // the run's partition, so that runs on one domain never exchange a sample, and the loss of
 // a process of another run is never taken for one of ours.
 
+#include <compare>
 #include <cstddef>
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -36,5 +39,23 @@ struct ParticipantName {
   std::string run_id;
 };
 [[nodiscard]] ParticipantName split_participant_name(std::string_view announced);
+
+/// When a process of a run started: the order of two processes of one name and run that
+/// meet in their discovery windows (docs/protocol.md, "Runs"). The earlier one goes on, the
+/// later one refuses to start, so exactly one of them runs however close their starts were.
+/// `vantage run` gives every process it starts its own key, so that of two launchers of one
+/// run id all the processes of the earlier one go on. Written "<ns since the epoch>.<pid>"
+/// (the pid orders starts in the same nanosecond).
+struct StartKey {
+  std::uint64_t ns = 0;   ///< wall clock (system_clock): comparable across hosts
+  std::uint64_t pid = 0;  ///< of the process (or of its launcher)
+  auto operator<=>(const StartKey&) const = default;
+};
+
+/// This process, now.
+[[nodiscard]] StartKey start_key_now();
+[[nodiscard]] std::string to_string(const StartKey& key);
+/// The key `text` writes (to_string), nothing when it writes none.
+[[nodiscard]] std::optional<StartKey> parse_start_key(std::string_view text);
 
 }  // namespace vantage

@@ -30,6 +30,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -38,6 +39,7 @@
 #include "vantage/core/log.hpp"
 #include "vantage/core/messages.hpp"
 #include "vantage/core/reject.hpp"
+#include "vantage/core/run_id.hpp"
 #include "vantage/core/types.hpp"
 #include "vantage/core/validate.hpp"
 
@@ -234,6 +236,9 @@ struct BusOptions {
   /// participant announces reports it as discovery_problem(); another participant with
   /// another table is only warned about (it can match nobody).
   std::vector<RunParticipant> run_participants;
+  /// When this participant's process started (vantage/core/run_id.hpp), announced to the
+  /// others (kStartKeyProperty) for wait_for_earlier_namesake(); empty: the Bus's creation.
+  std::optional<StartKey> start;
   /// Where the Bus logs (each rejected sample, warn; DDS entities it could not delete,
   /// error; its participant, debug). Default: nowhere.
   Logger logger;
@@ -319,6 +324,11 @@ class Bus {
   [[nodiscard]] bool has_peer(std::string_view name) const;
   /// Wait until has_peer(name). False on timeout.
   bool wait_for_peer(std::string_view name, std::chrono::milliseconds timeout);
+  /// Wait until a remote participant of this name (of the run) is discovered that started
+  /// before this one (BusOptions::start; equal starts: the lower GUID prefix; one that
+  /// announces no start, not a Vantage process of this version, counts as earlier). False on
+  /// timeout: none, or only later ones (which refuse in their own discovery window).
+  bool wait_for_earlier_namesake(std::string_view name, std::chrono::milliseconds timeout);
 
   /// "" while discovery is consistent, else why this participant cannot take part in its
   /// run: a participant of the run uses the other endpoint discovery ("participant 'world'

@@ -39,6 +39,10 @@ struct ProfileSource {
 };
 [[nodiscard]] ProfileSource resolve_profile_source(const BusOptions& options);
 
+/// The participant property that announces BusOptions::start ("<ns>.<pid>",
+/// vantage/core/run_id.hpp): the order of two namesakes in their discovery windows.
+inline constexpr const char* kStartKeyProperty = "vantage.start";
+
 /// Load the profiles of `source` into Fast DDS (once per process). Throws
 /// std::runtime_error when the file cannot be read or parsed, lacks the participant
 /// profile, or differs from the profiles an earlier call of this process loaded (Fast DDS
@@ -51,8 +55,9 @@ void load_profiles(const ProfileSource& source);
 /// options.security enabled, the properties of the DDS Security builtin plugins (PKI-DH,
 /// Access-Permissions, AES-GCM-GMAC) naming its files, each checked to exist. With
 /// EndpointDiscovery::static_table, static EDP with the XML of the run's table (inline,
-/// "data://"); options.partition must then be the partition every endpoint uses. Loads the
-/// profiles first. Throws std::runtime_error (naming a missing security file).
+/// "data://"); options.partition must then be the partition every endpoint uses. With
+/// options.start, the property kStartKeyProperty (propagated). Loads the profiles first.
+/// Throws std::runtime_error (naming a missing security file).
 [[nodiscard]] eprosima::fastdds::dds::DomainParticipantQos participant_qos(
     const BusOptions& options, const std::string& participant_name);
 

@@ -32,6 +32,10 @@ struct ProcessFlags {
   /// Seconds after joining during which a process looks for another process of its name
   /// and run (and refuses to start if there is one) before it starts its part.
   double discovery_window = 0.5;
+  /// When this process counts as started, for the order of two of one name and run that
+  /// meet in their discovery windows ("<ns since the epoch>.<pid>", vantage/core/run_id.hpp);
+  /// empty: now. `vantage run` gives every process it starts its own start.
+  std::string start_key;
   /// DDS Security: the directory of deploy/security/make-certs.sh, where this process finds
   /// the files of its identity (world, planner, agent.<robot id>); empty = unsecured.
   std::string secure;
@@ -41,8 +45,8 @@ struct ProcessFlags {
 };
 
 /// Adds --scenario, --domain, --run-id, --dds-profile, --mode, --method, --realtime,
-/// --log-level, --secure, --startup-timeout (its help text: `startup_timeout_help`) and
-/// --discovery-window.
+/// --log-level, --secure, --startup-timeout (its help text: `startup_timeout_help`),
+/// --discovery-window and --start-key.
 void add_process_flags(CLI::App& app, ProcessFlags& flags, const std::string& startup_timeout_help);
 
 /// Loads the scenario and applies --mode/--method. Throws ScenarioError or
@@ -84,9 +88,10 @@ struct RunOptions {
   /// their readers (a destroyed writer cannot repair losses).
   std::chrono::milliseconds linger{300};
   /// After joining, look this long for another participant of our name and run before the
-  /// node starts; if there is one, exit with exit_code::run_conflict. Samples that arrive
-  /// meanwhile are kept for the node.
+  /// node starts; if there is one that started before this one (`start`), exit with
+  /// exit_code::run_conflict. Samples that arrive meanwhile are kept for the node.
   std::chrono::milliseconds discovery_window{500};
+  StartKey start = start_key_now();
   /// Agent, planner: the world of the run must be discovered within this, else the process
   /// exits with exit_code::no_world. Zero: no such wait (the world itself).
   std::chrono::milliseconds world_startup_timeout{0};
