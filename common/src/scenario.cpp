@@ -186,6 +186,7 @@ class SemanticChecker {
       }
     }
 
+    const WeakestPrior weakest = weakest_prior(s);
     if (s.robots.empty()) add("robots", "must not be empty: a scenario needs at least one robot");
     const bool robots_ok = list_length("robots", s.robots.size());
     // Bearings one robot adds to one target's information: one per step, plus the planner's
@@ -227,7 +228,13 @@ class SemanticChecker {
         const double robots = static_cast<double>(s.robots.size());
         const double min_sigma =
             std::sqrt(2.0 * robots * bearings_per_robot / kMaxInformation) / kMinBearingDistance;
-        if (!(r.sensor.bearing_sigma >= min_sigma)) {
+        const double precise_sigma = precision_sigma(robots * bearings_per_robot, weakest);
+        if (precise_sigma > min_sigma && precise_sigma <= kMaxMeaningfulBearingSigma) {
+          if (!(r.sensor.bearing_sigma >= precise_sigma))
+            add(p + ".sensor.bearing_sigma",
+                "must be >= " + fmt_bound(precise_sigma, true) + ": " +
+                    precision_reason(s, bearings_per_robot, weakest) + "; got " + fmt(r.sensor.bearing_sigma));
+        } else if (!(r.sensor.bearing_sigma >= min_sigma)) {
           add(p + ".sensor.bearing_sigma",
               "must be >= " + fmt_bound(min_sigma, true) + ": with " + std::to_string(s.robots.size()) +
                   " robots, each adding steps + lookahead = " + fmt(bearings_per_robot) +
@@ -251,6 +258,20 @@ class SemanticChecker {
         coordinate(element_key(p + ".estimate", static_cast<std::size_t>(c)), t.estimate(c));
       }
       information(p + ".information", t.information);
+      if (bearings_known && i == weakest.index && std::isfinite(weakest.lambda)) {
+        // A prior so flat that no meaningful sensor keeps the filter precise: name the prior.
+        const double robots = static_cast<double>(s.robots.size());
+        const double sharpest = sharpest_sigma(s);
+        if (precision_sigma(robots * bearings_per_robot, weakest) > kMaxMeaningfulBearingSigma && sharpest > 0.0) {
+          const double min_lambda = robots * bearings_per_robot /
+                                    (kMaxInformationGrowth * sharpest * sharpest * kPrecisionBearingDistance *
+                                     kPrecisionBearingDistance);
+          add(p + ".information", "its smallest eigenvalue must be >= " + fmt_bound(min_lambda, true) + ": " +
+                                      precision_reason(s, bearings_per_robot, weakest) +
+                                      " (with the sharpest sensor's bearing_sigma " + fmt(sharpest) + "); got " +
+                                      fmt_short(weakest.lambda));
+        }
+      }
     }
   }
 
@@ -338,6 +359,58 @@ class SemanticChecker {
       add(key, "duplicate " + std::string(what) + " id '" + id + "' (already used by " +
                    element_key(std::string(list), it->second) + ")");
     }
+  }
+
+  /// The target whose prior knows least across some direction: its smallest eigenvalue
+  /// (infinite when no prior is valid; invalid ones are reported by information()).
+  struct WeakestPrior {
+    double lambda = std::numeric_limits<double>::infinity();
+    std::size_t index = 0;
+  };
+  static WeakestPrior weakest_prior(const Scenario& s) {
+    WeakestPrior weakest;
+    for (std::size_t i = 0; i < s.targets.size(); ++i) {
+      const Eigen::Matrix2d& m = s.targets[i].information;
+      const double a = m(0, 0), b = m(0, 1), d = m(1, 1);
+      // det / lambda_max: no cancellation between the two eigenvalues.
+      const double lambda_max = 0.5 * (a + d) + std::hypot(0.5 * (a - d), b);
+      const double det = a * d - b * b;
+      const double lambda = det / lambda_max;
+      // Only the priors information() accepts (entries and covariance trace within bounds).
+      const bool bounded = std::max({std::abs(a), std::abs(b), std::abs(d)}) <= 0.5 * scenario_bounds::kMaxInformation &&
+                           (a + d) / det <= scenario_bounds::kMaxInformation;
+      if (bounded && std::isfinite(lambda) && lambda > 0.0 && lambda < weakest.lambda) weakest = {lambda, i};
+    }
+    return weakest;
+  }
+
+  /// The smallest bearing_sigma for which `bearings` bearings of one target (over every
+  /// robot) keep the filter precise on the weakest prior (scenario_bounds::kMaxInformationGrowth);
+  /// 0 without a valid prior.
+  static double precision_sigma(double bearings, const WeakestPrior& weakest) {
+    using namespace scenario_bounds;
+    if (!std::isfinite(weakest.lambda)) return 0.0;
+    return std::sqrt(bearings / (kMaxInformationGrowth * weakest.lambda)) / kPrecisionBearingDistance;
+  }
+
+  static std::string precision_reason(const Scenario& s, double bearings_per_robot, const WeakestPrior& weakest) {
+    using namespace scenario_bounds;
+    return "with " + std::to_string(s.robots.size()) + " robots, each adding steps + lookahead = " +
+           fmt(bearings_per_robot) + " bearings to a target, each bearing 1/(sigma^2 r^2) at r >= " +
+           fmt(kPrecisionBearingDistance) + " m, the information of target '" +
+           shown(s.targets[weakest.index].id) + "' could grow to " + fmt(kMaxInformationGrowth) +
+           " times the smallest eigenvalue of its prior (" + fmt_short(weakest.lambda) +
+           "), and the filter's 2x2 inversion then loses its precision (its estimate goes wrong or non-finite)";
+  }
+
+  /// The smallest valid bearing_sigma of the robots, 0 if none is.
+  static double sharpest_sigma(const Scenario& s) {
+    double sharpest = 0.0;
+    for (const RobotSpec& r : s.robots)
+      if (std::isfinite(r.sensor.bearing_sigma) && r.sensor.bearing_sigma > 0.0 &&
+          (sharpest == 0.0 || r.sensor.bearing_sigma < sharpest))
+        sharpest = r.sensor.bearing_sigma;
+    return sharpest;
   }
 
   void information(const std::string& key, const Eigen::Matrix2d& m) {

@@ -77,6 +77,14 @@ expect 2 "run: 32 robots make 33 processes (the world, an agent per robot), but 
   "$v" run --scenario "$work/crowd.yaml" --out "$work/crowd-run"
 # Endpoint discovery: static or dynamic, on vantage run and on every process.
 expect 2 "--discovery: bogus not in {static,dynamic}" "$v" run --scenario "$scenario" --discovery bogus --out "$work/bogus-discovery"
+# A sensor so precise that the filter would lose its precision (docs/scenario.md, bounds):
+# refused before anything starts, naming the file, line and key (it used to start, and every
+# process died at step 1 on a non-finite estimate).
+sed 's/bearing_sigma: [0-9.e-]*/bearing_sigma: 1e-12/' "$scenario" >"$work/sharp.yaml"
+sharp_line=$(grep -n -m1 'bearing_sigma: 1e-12' "$work/sharp.yaml" | cut -d: -f1)
+sharp="$work/sharp.yaml:$sharp_line: robots[0].sensor.bearing_sigma: must be >= 1.97e-06"
+expect 2 "$sharp" "$v" run --scenario "$work/sharp.yaml" --out "$work/sharp-run"
+expect 2 "$sharp" "$v" sim --scenario "$work/sharp.yaml" --out "$work/sharp-sim"
 # Small problems are never refused.
 expect_stdout '"status":"optimal"' "$v" plan --scenario "$scenario"
 
@@ -89,6 +97,9 @@ if [ -x "$bin/vantage_world" ]; then
     expect 2 "$p: --startup-timeout: must be > 0 and at most 86400 seconds, got 0" "$bin/$p" --scenario "$scenario" --startup-timeout 0
     expect 2 "$p: --discovery-window: expected a number of seconds, got 'soon'" "$bin/$p" --scenario "$scenario" --discovery-window soon
     expect 2 "$p: --discovery: x not in {static,dynamic}" "$bin/$p" --scenario "$scenario" --discovery x
+    expect 2 "$p: --start-key: expected <ns since the epoch>.<pid>, got 'early'" "$bin/$p" --scenario "$scenario" --start-key early
+    robot_flag=(); [ "$p" != vantage_agent ] || robot_flag=(--robot r1)
+    expect 2 "$sharp" "$bin/$p" --scenario "$work/sharp.yaml" "${robot_flag[@]}"
     expect_stdout "--log-level" "$bin/$p" --help
     expect_stdout "--run-id" "$bin/$p" --help
   done

@@ -129,6 +129,28 @@ TEST(Eif, RejectsBadInput) {
   EXPECT_THROW((void)fuse(prior, {{0, 0, {10, 5, 0}, 0.05, 0.1}}, 1), std::invalid_argument);
 }
 
+TEST(Eif, FailsNamingTheTargetWhenItsInformationLosesItsPrecision) {
+  // A flat prior and one bearing far more precise: the determinant of I is the difference of
+  // two products of 1e24 whose exact value is 1e-20 * 1e12; what rounding leaves is noise.
+  FusedState prior;
+  prior.targets.push_back({"t1", {10.0, 5.0}, 1e-20 * Eigen::Matrix2d::Identity()});
+  prior.targets.push_back({"t2", {10.0, -5.0}, Eigen::Matrix2d::Identity()});
+  const Pose pose{0.0, 0.0, 0.0};
+  const double z = bearing(pose, {10.3, 5.0});
+  try {
+    (void)fuse(prior, {{0, 0, pose, 1e-12, z}, {0, 1, pose, 0.05, 0.1}}, 1);
+    FAIL() << "fused a state that lost its precision";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("target 't1' at step 1: its information lost its precision"),
+              std::string::npos)
+        << e.what();
+  }
+  // The same bearing on a prior the scenario bounds accept is fused.
+  prior.targets[0].information = Eigen::Matrix2d::Identity();
+  const FusedState next = fuse(prior, {{0, 0, pose, 1e-5, z}}, 1);
+  EXPECT_TRUE(next.targets[0].estimate.allFinite());
+}
+
 TEST(Confidence, ChiSquareConstantIsTheTwoDofQuantile) {
   // Chi-square with 2 degrees of freedom has CDF 1 - exp(-x/2): the 0.95 quantile is
   // -2 ln 0.05 = 2 ln 20.

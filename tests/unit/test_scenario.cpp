@@ -746,9 +746,33 @@ TEST(ScenarioBounds, CoordinatesAndHowFarARobotCanGo) {
   EXPECT_NO_THROW((void)parse_scenario(replace_line(kValid, 17, "    speed: 1.08e7"), kFile));
 }
 
+TEST(ScenarioBounds, BearingSigmaSoSmallTheFilterLosesItsPrecision) {
+  // What every process of `vantage run` used to die of at step 1, "invalid targets message:
+  // non-finite estimate": 1/sigma^2 = 1e24 against a prior eigenvalue of 0.438.
+  const std::string bound = "must be >= 1.97e-06: with 2 robots, each adding steps + lookahead = 83 bearings to a "
+                            "target, each bearing 1/(sigma^2 r^2) at r >= 1 m, the information of target 't1' could "
+                            "grow to 1e+14 times the smallest eigenvalue of its prior (0.438), and the filter's 2x2 "
+                            "inversion then loses its precision (its estimate goes wrong or non-finite)";
+  expect_single_problem(replace_line(kValid, 30, "      bearing_sigma: 1e-12"),
+                        kFile + ":30: robots[1].sensor.bearing_sigma: " + bound + "; got 1e-12");
+  // The bound as printed is accepted: sqrt(2 * 83 / (1e14 * 0.43845)) = 1.946e-6.
+  EXPECT_NO_THROW((void)parse_scenario(replace_line(kValid, 30, "      bearing_sigma: 1.97e-6"), kFile));
+  // It follows the weakest prior: t2's, made ten times weaker than t1's (0.0438 < 0.438).
+  const std::string weak = replace_line(kValid, 39, "    information: [[0.0438, 0.0], [0.0, 4.0]]");
+  EXPECT_NO_THROW((void)parse_scenario(weak, kFile));  // sigma 0.05 is far above the bound
+  expect_single_problem(replace_line(weak, 22, "      bearing_sigma: 1e-6"),
+                        kFile + ":22: robots[0].sensor.bearing_sigma: must be >= 6.22e-06: with 2 robots, each "
+                                "adding steps + lookahead = 83 bearings to a target, each bearing 1/(sigma^2 r^2) at "
+                                "r >= 1 m, the information of target 't2' could grow to 1e+14 times the smallest "
+                                "eigenvalue of its prior (0.0438)");
+}
+
 TEST(ScenarioBounds, BearingSigmaSoSmallTheInformationWouldOverflow) {
-  // What `vantage plan` used to answer with objective null and status "optimal".
-  const ScenarioError e = error_for(replace_line(kValid, 22, "      bearing_sigma: 1e-300"));
+  // What `vantage plan` used to answer with objective null and status "optimal". Priors
+  // this sharp keep the filter precise at any sigma the overflow bound allows.
+  const std::string sharp = replace_line(replace_line(kValid, 35, "    information: [[1e140, 0.0], [0.0, 1e140]]"), 39,
+                                         "    information: [[1e140, 0.0], [0.0, 1e140]]");
+  const ScenarioError e = error_for(replace_line(sharp, 22, "      bearing_sigma: 1e-300"));
   ASSERT_EQ(e.problems().size(), 1u) << e.what();
   EXPECT_EQ(e.problems()[0],
             kFile + ":22: robots[0].sensor.bearing_sigma: must be >= 1.84e-71: with 2 robots, "
@@ -756,9 +780,9 @@ TEST(ScenarioBounds, BearingSigmaSoSmallTheInformationWouldOverflow) {
                     "1/(sigma^2 r^2) with r >= 0.001 m, the information could pass 1e+150 and "
                     "the objective overflow; got 1e-300");
   // The bound as printed is accepted: sqrt(2 * 2 * 83 / 1e150) / 1e-3 = 1.822e-71.
-  EXPECT_NO_THROW((void)parse_scenario(replace_line(kValid, 22, "      bearing_sigma: 1.84e-71"), kFile));
+  EXPECT_NO_THROW((void)parse_scenario(replace_line(sharp, 22, "      bearing_sigma: 1.84e-71"), kFile));
   // It grows with the mission: 10^6 steps, sqrt(2 * 2 * 1000003 / 1e150) / 1e-3 = 2.0e-69.
-  const std::string long_mission = replace_line(kValid, 3, "steps: 1000000");
+  const std::string long_mission = replace_line(sharp, 3, "steps: 1000000");
   expect_single_problem(
       replace_line(long_mission, 30, "      bearing_sigma: 1e-69"),
       kFile + ":30: robots[1].sensor.bearing_sigma: must be >= 2.02e-69: with 2 robots, each "
@@ -788,8 +812,10 @@ TEST(ScenarioBounds, PriorInformationEntriesAndCovariance) {
   expect_single_problem(replace_line(kValid, 39, "    information: [[1e-151, 0.0], [0.0, 1e-151]]"),
                         kFile + ":39: targets[1].information: prior covariance trace (a + d) / "
                                 "(a d - b^2) = 2e+151 must be <= 1e+150");
-  EXPECT_NO_THROW((void)parse_scenario(
-      replace_line(kValid, 39, "    information: [[1e-149, 0.0], [0.0, 1e-149]]"), kFile));
+  // 2 / 1e-149 is within that bound, but a prior so flat cannot take the mission's bearings
+  // without the filter losing its precision (below).
+  expect_single_problem(replace_line(kValid, 39, "    information: [[1e-149, 0.0], [0.0, 1e-149]]"),
+                        kFile + ":39: targets[1].information: its smallest eigenvalue must be >= 6.71e-10");
 }
 
 TEST(ScenarioBounds, ListLengthsAsTheBusCarriesThem) {

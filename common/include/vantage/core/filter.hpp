@@ -53,7 +53,10 @@ struct FusionInput {
 /// Observations of targets the robot cannot "see" at the estimate are fused all the same:
 /// visibility is decided by the sensor on the truth, the filter just uses what arrived.
 /// Preconditions (checked, std::invalid_argument): indices in range, finite values,
-/// sigma > 0, observer not at the estimate (r > 0).
+/// sigma > 0, observer not at the estimate (r > 0). Throws std::runtime_error naming the
+/// target when its fused information has lost its precision (determinant not positive, or
+/// an estimate that is not finite: bearings far more precise than the prior, from close by,
+/// docs/scenario.md), instead of returning a non-finite state.
 [[nodiscard]] FusedState fuse(const FusedState& state, std::vector<FusionInput> inputs,
                               int new_k);
 

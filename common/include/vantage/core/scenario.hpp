@@ -60,12 +60,33 @@ inline constexpr double kMaxCoordinate = 1.0e9;
 /// at most one per target and step, the planner predicts at most `lookahead` more, so with
 /// n robots the bound holds when every
 ///   bearing_sigma >= sqrt(2 n (steps + lookahead) / 1e150) / kMinBearingDistance
-/// (1.8e-71 rad for the default scenario: only absurd values are refused).
+/// (1.8e-71 rad for the default scenario's counts; the precision bound below is the larger
+/// one unless every prior's smallest eigenvalue is above about 5e129).
 inline constexpr double kMaxInformation = 1.0e150;
 /// The distance from a target estimate below which a bearing is not covered by the
 /// information bound above: 1 mm. (The bound needs some distance: the information of a
 /// bearing grows as 1/r^2 as a robot nears the estimate.)
 inline constexpr double kMinBearingDistance = 1.0e-3;
+/// The filter's precision (docs/scenario.md, bounds). The EIF inverts each target's 2x2
+/// information, I^-1 = adj(I) / (a d - b^2); a bearing adds information along one
+/// direction only, so when the bearings have added L along one direction and the prior
+/// holds only its smallest eigenvalue lambda across it, the determinant is the difference
+/// of two products of size L^2 whose exact value is about L lambda: double rounding (2^-52)
+/// leaves it a relative error of about 2.2e-16 L / lambda, and past L / lambda = 4.5e15 it
+/// is noise (zero or negative: a non-finite or wild estimate). With n robots of which each
+/// adds at most steps + lookahead bearings of 1/(sigma^2 r^2) to a target, L / lambda stays
+/// below kMaxInformationGrowth (the determinant keeps about 2 digits, a relative error below
+/// 2.2e-2, 45 times from noise) for bearings taken at r >= kPrecisionBearingDistance when
+/// every
+///   bearing_sigma >= sqrt(n (steps + lookahead) / (1e14 lambda_min)) / 1 m
+/// with lambda_min the smallest eigenvalue of any target's prior (1.95e-6 rad for the
+/// default scenario). Closer bearings can still lose the precision: the processes then fail
+/// the run naming the target (never a crash).
+inline constexpr double kMaxInformationGrowth = 1.0e14;
+inline constexpr double kPrecisionBearingDistance = 1.0;
+/// Above this the precision bound is the prior's, not the sensor's: a bearing of sigma >= 1
+/// rad says next to nothing, so the prior is named instead (its smallest eigenvalue).
+inline constexpr double kMaxMeaningfulBearingSigma = 1.0;
 
 }  // namespace scenario_bounds
 
