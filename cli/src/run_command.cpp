@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -37,7 +38,8 @@
 
 namespace vantage::cli {
 
-std::vector<LostRobot> lost_robots(const Scenario& scenario, const std::vector<RecordLine>& record) {
+std::vector<LostRobot> lost_robots(const Scenario& scenario, const std::vector<RecordLine>& record,
+                                   const std::map<std::string, int>& world_logged) {
   std::vector<LostRobot> lost;
   if (record.empty()) return lost;
   auto find = [](const RecordLine& line, const std::string& id) -> const RecordRobot* {
@@ -47,6 +49,10 @@ std::vector<LostRobot> lost_robots(const Scenario& scenario, const std::vector<R
   };
   for (const RobotSpec& robot : scenario.robots) {
     if (find(record.back(), robot.id)) continue;
+    if (const auto logged = world_logged.find(robot.id); logged != world_logged.end()) {
+      lost.push_back({robot.id, logged->second});
+      continue;
+    }
     LostRobot gone{robot.id, 0};  // in no line at all: never took part
     for (std::size_t i = record.size() - 1; i-- > 0;) {
       if (const RecordRobot* last = find(record[i], robot.id)) {
@@ -97,6 +103,7 @@ struct Child {
   bool exited = false;
   int status = 0;
   std::uint64_t rejected = 0;  ///< from its end-of-run report line
+  std::map<std::string, int> robots_lost;  ///< the world's: robot id -> the step it logged
 };
 
 /// How a child ended: "exited with 4 (the world was lost)", "killed by signal 9".
@@ -115,9 +122,16 @@ Child spawn(const std::string& label, Role role, const std::filesystem::path& ex
   if (!std::filesystem::exists(exe)) throw std::runtime_error("cannot find " + exe.string() + " (set VANTAGE_BIN_DIR)");
   int out[2], err[2];
   if (pipe(out) != 0 || pipe(err) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  const pid_t launcher = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
   if (pid == 0) {
+    // A launcher that is SIGKILLed cannot stop its children: the kernel sends each the
+    // SIGTERM they stop on (exit 130) when it dies (docs/failures.md). The signal is armed
+    // only now, so a launcher that died since fork() is noticed by the child itself. It
+    // survives execv(), and it is tied to this (the launcher's main) thread.
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != launcher) _exit(app::exit_code::interrupted);
     dup2(out[1], STDOUT_FILENO);
     dup2(err[1], STDERR_FILENO);
     close(out[0]); close(out[1]); close(err[0]); close(err[1]);
@@ -183,6 +197,8 @@ void pump_child(Child& c) {
   pump(c.out_fd, c.out_buf, [&](std::string_view line) { print_labelled(std::cout, c.label, line); });
   pump(c.err_fd, c.err_buf, [&](std::string_view line) {
     if (const auto n = app::rejected_in_report_line(line)) c.rejected += *n;
+    if (c.role == Role::world)
+      if (auto lost = world::robot_lost_in_log_line(line)) c.robots_lost.emplace(std::move(lost->id), lost->step);
     print_labelled(std::cerr, c.label, line);
   });
 }
@@ -273,6 +289,12 @@ std::vector<Launch> launches(const RunFlags& flags, const Scenario& scenario, in
   if (flags.run_id.empty()) {
     common.emplace_back("--discovery-window");
     common.emplace_back("0");
+  } else {
+    // All the processes of this launcher start as one: of two launchers of one run id
+    // started at once, the processes of the earlier one all go on, those of the later one
+    // all refuse (docs/protocol.md, "Runs"). Per process starts could split them.
+    common.emplace_back("--start-key");
+    common.push_back(to_string(start_key_now()));
   }
 
   std::vector<Launch> all;
@@ -485,7 +507,9 @@ void stop_all(std::vector<Child>& children) {
 /// step, processes lost, samples late and rejected.
 void print_degradation(std::ostream& out, const Scenario& scenario, const std::vector<RecordLine>& record,
                        const Supervisor& supervisor) {
-  const std::vector<LostRobot> lost = lost_robots(scenario, record);
+  std::map<std::string, int> world_logged;
+  for (const Child& c : supervisor.children()) world_logged.insert(c.robots_lost.begin(), c.robots_lost.end());
+  const std::vector<LostRobot> lost = lost_robots(scenario, record, world_logged);
   const auto& processes = supervisor.losses();
   out << "  robots lost: ";
   if (lost.empty()) out << "none";

@@ -78,6 +78,17 @@ TEST(RunId, AnnouncedNamesComeApartAtTheLastAt) {
   EXPECT_EQ(foreign.run_id, "");
 }
 
+TEST(RunId, StartKeysOrderStartsAndReadBackAsWritten) {
+  const StartKey key{1766380000123456789u, 4711};
+  EXPECT_EQ(to_string(key), "1766380000123456789.4711");
+  EXPECT_EQ(parse_start_key(to_string(key)), key);
+  EXPECT_LT((StartKey{5, 9}), (StartKey{6, 1}));  // the time first, then the pid
+  EXPECT_LT((StartKey{5, 1}), (StartKey{5, 2}));
+  for (const char* bad : {"", "12", "12.", ".3", "12.3.4", "12.3x", "-1.2", "x.2", "99999999999999999999.1"})
+    EXPECT_FALSE(parse_start_key(bad)) << bad;
+  EXPECT_GT(start_key_now().ns, 0u);
+}
+
 TEST(RunReport, TheLauncherReadsWhatTheProcessesWrite) {
   const std::string line = app::rejected_report_line(175, "49 bad id, 126 unknown id");
   EXPECT_EQ(line, "175 samples rejected during the run: 49 bad id, 126 unknown id");
@@ -109,6 +120,29 @@ TEST(Summary, NamesEachLostRobotWithTheStepItWasLostAt) {
   lost = cli::lost_robots(s, drop_robot(record, "r1", -1, true));
   ASSERT_EQ(lost.size(), 1u);
   EXPECT_EQ(lost[0].step, 0);
+}
+
+TEST(Summary, TakesTheStepTheWorldLogged) {
+  const std::string line = world::robot_lost_message("r2", 33);
+  EXPECT_EQ(line, "robot 'r2' lost at step 33");
+  const auto read = world::robot_lost_in_log_line("[world] warning: " + line);
+  ASSERT_TRUE(read);
+  EXPECT_EQ(read->id, "r2");
+  EXPECT_EQ(read->step, 33);
+  EXPECT_FALSE(world::robot_lost_in_log_line("[world] warning: planner lost at step 3: robots ..."));
+  EXPECT_FALSE(world::robot_lost_in_log_line("robot 'r2' lost at step "));
+  EXPECT_FALSE(world::robot_lost_in_log_line("robot '' lost at step 4"));
+  // In real time a robot's samples can stop arriving steps before the world drops it: the
+  // record alone says step 11, the world's log line says 33, and the summary follows the world.
+  const Scenario s = three_robots();
+  const std::vector<RecordLine> record = drop_robot(cli::simulate(s), "r2", 10, true);
+  auto lost = cli::lost_robots(s, record, {{"r2", 33}});
+  ASSERT_EQ(lost.size(), 1u);
+  EXPECT_EQ(lost[0].step, 33);
+  lost = cli::lost_robots(s, record, {{"r1", 4}});  // r1 is in the last line: it was not lost
+  ASSERT_EQ(lost.size(), 1u);
+  EXPECT_EQ(lost[0].id, "r2");
+  EXPECT_EQ(lost[0].step, 11);
 }
 
 TEST(Summary, CountsTheBearingsFusedLate) {

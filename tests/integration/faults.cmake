@@ -6,11 +6,15 @@
 #
 #   Run.LauncherAgentKilled[Strict]  SIGKILL to an agent of a `vantage run`: exit 0, the
 #       summary names the robot and its step (--strict: exit 3).
+#   Run.LauncherAgentKilledRealTime  the same with --realtime (steps of 0.1 s): the summary
+#       names the step the world logged, not the record's last line of the robot.
 #   Run.LauncherAgentKilledCoordinated  the same in coordinated mode: the world revises the
 #       step, the others negotiate it again among themselves; exit 0, an accepted record.
 #   Run.LauncherPlannerKilled        SIGKILL to the planner: exit 0 with an accepted record
 #       (planner failover) or exit 1 naming the planner.
 #   Run.LauncherWorldKilled          SIGKILL to the world: exit 1 naming the world.
+#   Run.LauncherKilled[RealTime]     SIGKILL to `vantage run` itself: every process of the run
+#       notices its launcher died and stops; none is left a few seconds later.
 #   Run.WorldKilled / WorldStalled   processes by hand; the world gets SIGKILL / SIGSTOP:
 #       planner and agents exit 4 ("the world was lost").
 #   Run.NoWorld                      a planner and an agent without a world exit 7 after
@@ -19,6 +23,9 @@
 #       others wait for it to be seen again; the mission completes, exit 0.
 #   Run.SecondWorldRefused           a second world (and agent) of a run id exits 6; the run
 #       goes on; another run id on the domain is isolated.
+#   Run.SameRunIdAtOnce[RealTime]    two vantage runs of one run id started at the same
+#       instant, 5 times: each time exactly one completes with an accepted record, the other
+#       exits 6.
 #   Run.TwoRunsOneDomain             two vantage runs on one domain, an agent of one killed:
 #       the other's record equals the in-process run.
 #   Run.TwoRunsFreeDomains           two vantage runs without --domain at once: different
@@ -38,6 +45,7 @@ set(VANTAGE_FT_DIR ${CMAKE_CURRENT_LIST_DIR})
 set(VANTAGE_FT_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(VANTAGE_FT_BIN $<TARGET_FILE_DIR:vantage>)
 set(VANTAGE_FT_KILL_SCENARIO ${VANTAGE_FT_DIR}/scenarios/three-robots-kill.yaml)
+set(VANTAGE_FT_KILL_RT_SCENARIO ${VANTAGE_FT_DIR}/scenarios/three-robots-kill-realtime.yaml)
 set(VANTAGE_FT_LONG_SCENARIO ${VANTAGE_FT_DIR}/scenarios/default-long.yaml)
 set(VANTAGE_FT_DEFAULT_SCENARIO ${PROJECT_SOURCE_DIR}/scenarios/default.yaml)
 
@@ -49,6 +57,8 @@ endfunction()
 # launcher_loss.sh <bin> <scenario> <domain> <work> <victim> [run flags]
 vantage_fault_test(Run.LauncherAgentKilled ${VANTAGE_FT_DIR}/launcher_loss.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_KILL_SCENARIO} 150 ${VANTAGE_FT_WORK}/Run.LauncherAgentKilled agent:r3)
+vantage_fault_test(Run.LauncherAgentKilledRealTime ${VANTAGE_FT_DIR}/launcher_loss.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_KILL_RT_SCENARIO} 202 ${VANTAGE_FT_WORK}/Run.LauncherAgentKilledRealTime agent:r3 --realtime)
 vantage_fault_test(Run.LauncherAgentKilledStrict ${VANTAGE_FT_DIR}/launcher_loss.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_KILL_SCENARIO} 151 ${VANTAGE_FT_WORK}/Run.LauncherAgentKilledStrict agent:r2 --strict)
 vantage_fault_test(Run.LauncherAgentKilledCoordinated ${VANTAGE_FT_DIR}/launcher_loss.sh ${VANTAGE_FT_BIN}
@@ -57,6 +67,11 @@ vantage_fault_test(Run.LauncherPlannerKilled ${VANTAGE_FT_DIR}/launcher_loss.sh 
   ${VANTAGE_FT_KILL_SCENARIO} 152 ${VANTAGE_FT_WORK}/Run.LauncherPlannerKilled planner)
 vantage_fault_test(Run.LauncherWorldKilled ${VANTAGE_FT_DIR}/launcher_loss.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_KILL_SCENARIO} 153 ${VANTAGE_FT_WORK}/Run.LauncherWorldKilled world)
+# launcher_killed.sh <bin> <scenario> <domain> <work> [run flags]  (domains 200..209: issue 16)
+vantage_fault_test(Run.LauncherKilled ${VANTAGE_FT_DIR}/launcher_killed.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_LONG_SCENARIO} 200 ${VANTAGE_FT_WORK}/Run.LauncherKilled)
+vantage_fault_test(Run.LauncherKilledRealTime ${VANTAGE_FT_DIR}/launcher_killed.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_KILL_RT_SCENARIO} 201 ${VANTAGE_FT_WORK}/Run.LauncherKilledRealTime --realtime)
 # world_lost.sh <bin> <scenario> <domain> <work> <mode> <robots...>
 vantage_fault_test(Run.WorldKilled ${VANTAGE_FT_DIR}/world_lost.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_LONG_SCENARIO} 154 ${VANTAGE_FT_WORK}/Run.WorldKilled killed r1 r2)
@@ -68,6 +83,11 @@ vantage_fault_test(Run.WorldStalledAtStart ${VANTAGE_FT_DIR}/world_lost.sh ${VAN
   ${VANTAGE_FT_DEFAULT_SCENARIO} 161 ${VANTAGE_FT_WORK}/Run.WorldStalledAtStart stalled-at-start r1 r2)
 vantage_fault_test(Run.SecondWorldRefused ${VANTAGE_FT_DIR}/run_conflict.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_LONG_SCENARIO} 157 ${VANTAGE_FT_WORK}/Run.SecondWorldRefused r1 r2)
+# same_run_id.sh <bin> <scenario> <domain> <work> <tries> [run flags]
+vantage_fault_test(Run.SameRunIdAtOnce ${VANTAGE_FT_DIR}/same_run_id.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_DEFAULT_SCENARIO} 203 ${VANTAGE_FT_WORK}/Run.SameRunIdAtOnce 5)
+vantage_fault_test(Run.SameRunIdAtOnceRealTime ${VANTAGE_FT_DIR}/same_run_id.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_DIR}/scenarios/realtime-short.yaml 204 ${VANTAGE_FT_WORK}/Run.SameRunIdAtOnceRealTime 5 --realtime)
 # two_runs.sh <bin> <scenario> <work> one-domain <domain> <victim> | free-domains
 vantage_fault_test(Run.TwoRunsOneDomain ${VANTAGE_FT_DIR}/two_runs.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_KILL_SCENARIO} ${VANTAGE_FT_WORK}/Run.TwoRunsOneDomain one-domain 158 r3)

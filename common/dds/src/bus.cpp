@@ -212,6 +212,7 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
                                  "' is not one of the run's participants (BusOptions::run_participants)");
       }
     }
+    if (!options.start) options.start = start_key_now();
     fdds::DomainParticipantQos qos = participant_qos(options, name);
     if (options.incarnation == 0) options.incarnation = new_incarnation();
     // Announced in discovery: a peer's PeerLost says which process of a name left.
@@ -559,6 +560,7 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
         if (peer_names.emplace(prefix, peer).second) peer_order[prefix] = ++discovered_count;
         else peer_names[prefix] = peer;
         if (incarnation != 0) peer_incarnations[prefix] = incarnation;
+        peer_starts[prefix] = announced_start(info.info);
         // Before any of its endpoints matches (Fast DDS reports the participant first).
         if (static_discovery() && !seen_as(peer)) foreign_peers.try_emplace(prefix, ForeignPeer{peer, false});
         break;
@@ -572,6 +574,7 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
         peer_names.erase(it);
         peer_incarnations.erase(prefix);
         peer_order.erase(prefix);
+        peer_starts.erase(prefix);
         // The run counts on the first process of a name it saw: one that came while it was
         // there (a second one refusing to start) leaving is no loss; the first one leaving is,
         // even when another is already there (the same process started again at once, a new
@@ -687,6 +690,26 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     return false;
   }
 
+  static std::optional<StartKey> announced_start(const rtps::ParticipantProxyData& data) {
+    for (const auto& property : data.m_properties)
+      if (property.first() == kStartKeyProperty) return parse_start_key(property.second());
+    return std::nullopt;
+  }
+
+  /// Whether a remote participant named `peer` (of our run) started before this one (see
+  /// Bus::wait_for_earlier_namesake; state_mutex held).
+  bool earlier_namesake_locked(std::string_view peer) const {
+    for (const auto& [prefix, announced] : peer_names) {
+      const std::optional<std::string> seen = seen_as(announced);
+      if (!seen || *seen != peer) continue;
+      const auto start = peer_starts.find(prefix);
+      if (start == peer_starts.end() || !start->second) return true;
+      const StartKey& theirs = *start->second;
+      if (theirs < *options.start || (theirs == *options.start && prefix < own_prefix)) return true;
+    }
+    return false;
+  }
+
   int peer_count_locked(std::string_view peer) const {
     int n = 0;
     for (const auto& [prefix, announced] : peer_names)
@@ -731,6 +754,8 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   std::map<rtps::GuidPrefix_t, std::uint64_t> peer_incarnations;  // as announced (kIncarnationProperty)
   std::map<rtps::GuidPrefix_t, std::uint64_t> peer_order;  // discovery order of the participants present
   std::uint64_t discovered_count = 0;
+  /// The start each of them announced (kStartKeyProperty); none: it announced none.
+  std::map<rtps::GuidPrefix_t, std::optional<StartKey>> peer_starts;
   std::string discovery_problem;  // the first fatal one seen, see Bus::discovery_problem()
   std::set<std::string> warned_mismatched;  // peers warned about (non-fatal mismatches)
   /// Static discovery: participants of other runs (by GUID prefix, never removed: a prefix
@@ -824,8 +849,12 @@ bool Bus::has_peer(std::string_view name, std::uint64_t incarnation) const {
   return impl_->has_peer_incarnation_locked(name, incarnation);
 }
 
-bool Bus::wait_for_peer_gone(std::string_view name, std::chrono::milliseconds timeout) {
-  return impl_->wait_until(timeout, [&] { return !impl_->has_peer_locked(name); });
+bool Bus::wait_for_earlier_namesakes_gone(std::string_view name, std::chrono::milliseconds timeout) {
+  return impl_->wait_until(timeout, [&] { return !impl_->earlier_namesake_locked(name); });
+}
+
+bool Bus::wait_for_earlier_namesake(std::string_view name, std::chrono::milliseconds timeout) {
+  return impl_->wait_until(timeout, [&] { return impl_->earlier_namesake_locked(name); });
 }
 
 RejectCounters Bus::rejects() const {

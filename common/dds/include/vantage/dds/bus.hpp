@@ -30,6 +30,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -38,6 +39,7 @@
 #include "vantage/core/log.hpp"
 #include "vantage/core/messages.hpp"
 #include "vantage/core/reject.hpp"
+#include "vantage/core/run_id.hpp"
 #include "vantage/core/types.hpp"
 #include "vantage/core/validate.hpp"
 
@@ -238,6 +240,9 @@ struct BusOptions {
   /// participants (property `vantage.incarnation`) and reported in their PeerLost when this
   /// participant leaves; 0: the Bus draws one. Incarnation() returns it.
   std::uint64_t incarnation = 0;
+  /// When this participant's process started (vantage/core/run_id.hpp), announced to the
+  /// others (kStartKeyProperty) for wait_for_earlier_namesake(); empty: the Bus's creation.
+  std::optional<StartKey> start;
   /// Where the Bus logs (each rejected sample, warn; DDS entities it could not delete,
   /// error; its participant, debug). Default: nowhere.
   Logger logger;
@@ -326,8 +331,14 @@ class Bus {
   /// Whether the participant of this name and incarnation (PeerLost::incarnation; 0: any) is
   /// currently discovered.
   [[nodiscard]] bool has_peer(std::string_view name, std::uint64_t incarnation) const;
-  /// Wait until !has_peer(name). False on timeout.
-  bool wait_for_peer_gone(std::string_view name, std::chrono::milliseconds timeout);
+  /// Wait until no participant of this name that started before this one is left (see
+  /// wait_for_earlier_namesake). False on timeout.
+  bool wait_for_earlier_namesakes_gone(std::string_view name, std::chrono::milliseconds timeout);
+  /// Wait until a remote participant of this name (of the run) is discovered that started
+  /// before this one (BusOptions::start; equal starts: the lower GUID prefix; one that
+  /// announces no start, not a Vantage process of this version, counts as earlier). False on
+  /// timeout: none, or only later ones (which refuse in their own discovery window).
+  bool wait_for_earlier_namesake(std::string_view name, std::chrono::milliseconds timeout);
 
   /// "" while discovery is consistent, else why this participant cannot take part in its
   /// run: a participant of the run uses the other endpoint discovery ("participant 'world'
