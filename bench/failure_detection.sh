@@ -16,12 +16,14 @@
 # fault and polls (every 5 ms) for the reaction:
 #   agent killed       SIGKILL to agent r2           -> the world logs "robot 'r2' lost"
 #   agent stalled      SIGSTOP to agent r2           -> the same
-#   planner killed     SIGKILL to the planner        -> the world has exited (1)
+#   planner killed     SIGKILL to the planner        -> the world logs "planner lost" (failover)
 #   world killed       SIGKILL to the world          -> the planner and both agents have exited (4)
 #   world stalled      SIGSTOP to the world          -> the planner and both agents have exited (4)
 #   world killed (run) SIGKILL to the world of a `vantage run` -> vantage run has exited (1)
 #   second world       a world of the same run id started while one runs -> it has exited (6),
 #                      from its start (process start, discovery, the check)
+# REALTIME=1: every process with --realtime and the mission's step 0.1 s (real time is the
+# field: detection must not depend on the timing mode).
 # Every process uses the built-in localhost-only profile: nothing leaves the machine.
 set -euo pipefail
 
@@ -42,6 +44,11 @@ unset VANTAGE_DDS_PROFILE
 [[ "$n" =~ ^[0-9]+$ ]] && ((n >= 1)) || { echo "failure_detection.sh: N must be >= 1, got '$n'" >&2; exit 2; }
 
 work="$(mktemp -d /tmp/vantage-failure-detection.XXXXXX)"
+timing=(); mode_name=lockstep
+if [[ "${REALTIME:-0}" == 1 ]]; then
+  sed 's/^step_duration:.*/step_duration: 0.1/' "$scenario" >"$work/scenario.yaml"
+  scenario="$work/scenario.yaml"; timing=(--realtime); mode_name="real time, step 0.1 s"
+fi
 current_run=""
 cleanup() {
   local p
@@ -57,7 +64,7 @@ start_run() {
   local id="$1" domain="$2" dir="$work/$1"
   mkdir -p "$dir"
   current_run="$id"
-  local common=(--scenario "$scenario" --domain "$domain" --run-id "$id")
+  local common=(--scenario "$scenario" --domain "$domain" --run-id "$id" "${timing[@]}")
   "$bin/vantage_world" "${common[@]}" --out "$dir" >"$dir/world.out" 2>"$dir/world.log" &
   pid_of[world]=$!
   "$bin/vantage_planner" "${common[@]}" >"$dir/planner.out" 2>"$dir/planner.log" &
@@ -104,7 +111,7 @@ measure() {
     planner-killed)
       start_run "$id" "$domain"; t0=$(now_ms)
       kill -KILL "${pid_of[planner]}"
-      until_exited "${pid_of[world]}" ;;
+      until_logged "$work/$id/world.log" "planner lost at step" ;;
     world-killed)
       start_run "$id" "$domain"; t0=$(now_ms)
       kill -KILL "${pid_of[world]}"
@@ -115,7 +122,7 @@ measure() {
       until_exited "${pid_of[planner]}" "${pid_of[agent-r1]}" "${pid_of[agent-r2]}" ;;
     world-killed-run)
       mkdir -p "$work/$id"; current_run="$id"
-      "$bin/vantage" run --scenario "$scenario" --domain "$domain" --run-id "$id" --out "$work/$id" --quiet \
+      "$bin/vantage" run --scenario "$scenario" --domain "$domain" --run-id "$id" --out "$work/$id" --quiet "${timing[@]}" \
         >"$work/$id/run.log" 2>&1 &
       pid_of[launcher]=$!
       wait_lines "$work/$id/run.jsonl" 5 60 || { echo "failure_detection.sh: run $id did not start" >&2; exit 1; }
@@ -124,7 +131,7 @@ measure() {
       until_exited "${pid_of[launcher]}" ;;
     second-world)
       start_run "$id" "$domain"; t0=$(now_ms)
-      "$bin/vantage_world" --scenario "$scenario" --domain "$domain" --run-id "$id" --out "$work/$id/2" \
+      "$bin/vantage_world" --scenario "$scenario" --domain "$domain" --run-id "$id" --out "$work/$id/2" "${timing[@]}" \
         >/dev/null 2>"$work/$id/world2.log" &
       pid_of[world2]=$!
       until_exited "${pid_of[world2]}"
@@ -136,12 +143,12 @@ measure() {
 
 faults=("agent-killed|agent SIGKILL|the world drops the robot"
         "agent-stalled|agent SIGSTOP (hung, cut off)|the world drops the robot"
-        "planner-killed|planner SIGKILL|the world fails the run (exit 1)"
+        "planner-killed|planner SIGKILL|the world logs the planner lost"
         "world-killed|world SIGKILL|planner and agents have exited (4)"
         "world-stalled|world SIGSTOP (hung, cut off)|planner and agents have exited (4)"
         "world-killed-run|world SIGKILL under vantage run|vantage run has exited (1)"
         "second-world|second world of a run id started|it has exited (6), from its start")
-echo "Fault detection times ($n repetitions each, DDS domains 216..223, localhost-only, $(nproc) cores, bin $bin)"
+echo "Fault detection times, $mode_name ($n repetitions each, DDS domains 216..223, localhost-only, $(nproc) cores, load average $(cut -d' ' -f1 /proc/loadavg) at the start, bin $bin)"
 echo
 printf '| %-34s | %-40s | %3s | %8s | %8s | %8s |\n' "fault" "until" "n" "min [ms]" "median" "max"
 printf '|%s|%s|%s|%s|%s|%s|\n' "------------------------------------" "------------------------------------------" "----:" "---------:" "---------:" "---------:"

@@ -117,11 +117,10 @@ def one_run(spec):
     # The fault, once the mission is under way.
     while lines_of(record) < 1 and launcher.poll() is None and time.monotonic() - started < 60:
         time.sleep(0.002)
-    if realtime:
-        while lines_of(record) < spec["at_line"] and launcher.poll() is None and time.monotonic() - started < 60:
-            time.sleep(0.01)
-    else:
-        time.sleep(spec["at_ms"] / 1000.0)
+    # The fault at a line of the record (lockstep: lines come every few milliseconds).
+    target_line = spec["at_line"] if realtime else spec["at_line"] * LOCKSTEP_STEPS // REALTIME_STEPS // 2
+    while lines_of(record) < target_line and launcher.poll() is None and time.monotonic() - started < 60:
+        time.sleep(0.01 if realtime else 0.001)
     program = {"world": "vantage_world", "planner": "vantage_planner"}.get(spec["victim"], "vantage_agent")
     tail = ["--robot", spec["victim"].split(":")[1]] if spec["victim"].startswith("agent:") else None
     victims = pids_of(run_id, program, tail)
@@ -218,7 +217,15 @@ def judge(r):
         elif r["victim"] == "world" and "world" not in text:
             problems.append("the failure does not name the world")
     if r["victim"] == "planner" and r["fault"] == "restart" and r["rc"] == 0:
-        took_over = "it plans again from step" in text
+        # Taken over: the planner (the restarted one) planned the last step for every robot
+        # (a centralised line without "by", docs/record.md).
+        took_over = False
+        try:
+            lines = Path(r["work"], "dds", "run.jsonl").read_text().splitlines()
+            last = json.loads(lines[-2]) if len(lines) >= 2 else {}
+            took_over = "plan" in last and "by" not in last["plan"]
+        except (OSError, ValueError):
+            pass
         r["took_over"] = took_over
         if took_over:
             outcome += ", planner took over"

@@ -911,14 +911,17 @@ bool eventually(Done done, std::chrono::milliseconds timeout) {
   return true;
 }
 
-TEST(BusRunId, PeerLostOnlyForTheRunAndForTheLastOfAName) {
+TEST(BusRunId, PeerLostOnlyForTheRunAndForTheFirstOfAName) {
   Bus watcher(run_bus(10, "x", "agent/r1"));
   BusOptions everyone_options = run_bus(10, "x", "everyone");
   everyone_options.run_id.clear();  // no run: sees every participant by its announced name
   Bus everyone(everyone_options);
   auto foreign = std::make_unique<Bus>(run_bus(10, "y", "world"));
-  auto second_world = std::make_unique<Bus>(run_bus(10, "x", "world"));
+  // The world the run counts on is the first the watcher saw; a second one comes later.
   auto world = std::make_unique<Bus>(run_bus(10, "x", "world"));
+  ASSERT_TRUE(watcher.wait_for_peer("world", 10s));
+  const std::uint64_t first_incarnation = world->incarnation();
+  auto second_world = std::make_unique<Bus>(run_bus(10, "x", "world"));
   auto marker = std::make_unique<Bus>(run_bus(10, "x", "marker"));
   const std::string foreign_name = foreign->participant_name();
   ASSERT_TRUE(watcher.wait_for_peer("marker", 10s));
@@ -929,20 +932,34 @@ TEST(BusRunId, PeerLostOnlyForTheRunAndForTheLastOfAName) {
     return std::count(peers.begin(), peers.end(), "world");
   };
   EXPECT_EQ(worlds(), 2);
-  // Gone in this order, each noticed before the next goes: the other run's world, one of
-  // the two worlds of ours, the marker. The first PeerLost the watcher gets must be the
-  // marker's: neither of the two before it is the loss of its world.
+  EXPECT_TRUE(watcher.has_peer("world", first_incarnation));
+  // Gone in this order, each noticed before the next goes: the other run's world, the second
+  // world of ours (a process refusing to start, say), the marker. The first PeerLost the
+  // watcher gets must be the marker's: neither of the two before it is a loss of the run's.
   foreign.reset();
   ASSERT_TRUE(eventually([&] { return !everyone.has_peer(foreign_name); }, 10s));
+  const std::uint64_t second_incarnation = second_world->incarnation();
   second_world.reset();
   ASSERT_TRUE(eventually([&] { return worlds() == 1; }, 10s));
+  EXPECT_FALSE(watcher.has_peer("world", second_incarnation));
   marker.reset();
   Event event;
   ASSERT_TRUE(watcher.wait(event, 5s)) << "no PeerLost at all";
   ASSERT_TRUE(std::holds_alternative<PeerLost>(event));
   EXPECT_EQ(std::get<PeerLost>(event).participant_name, "marker");
-  EXPECT_TRUE(watcher.has_peer("world")) << "one world of the run is still there";
+  EXPECT_TRUE(watcher.has_peer("world")) << "the run's world is still there";
+  // A world started again while the first is there: the first leaving is the run's loss,
+  // though another of its name remains (a process restarted at once), with its incarnation.
+  auto restarted = std::make_unique<Bus>(run_bus(10, "x", "world"));
+  ASSERT_TRUE(eventually([&] { return worlds() == 2; }, 10s));
   world.reset();
+  ASSERT_TRUE(watcher.wait(event, 5s)) << "no PeerLost for the first world of the run";
+  ASSERT_TRUE(std::holds_alternative<PeerLost>(event));
+  const PeerLost lost = std::get<PeerLost>(event);
+  EXPECT_EQ(lost.participant_name, "world");
+  EXPECT_EQ(lost.incarnation, first_incarnation);
+  EXPECT_EQ(lost.remaining, 1);
+  restarted.reset();
   ASSERT_TRUE(wait_for_peer_lost(watcher, "world", 5s)) << "no PeerLost for the last world of the run";
 }
 
