@@ -1,5 +1,5 @@
 # DDS Security tests (docs/protocol.md, "Security"): real processes over DDS, built-in
-# localhost-only profile, domains 216..225 (used by no other test; the benchmarks use
+# localhost-only profile, domains 216..225, 227, 228 (used by no other test; the benchmarks use
 # 200..215). Included from tests/integration/CMakeLists.txt (after its `if(NOT TARGET
 # vantage_dds)` guard).
 #
@@ -63,3 +63,20 @@ foreach(mode centralised decentralised)
     set_tests_properties(${name} PROPERTIES LABELS "${labels}" TIMEOUT 180 SKIP_RETURN_CODE 77)
   endforeach()
 endforeach()
+
+add_executable(vantage_test_impostor ${VANTAGE_SEC_DIR}/impostor.cpp)
+target_link_libraries(vantage_test_impostor PRIVATE vantage_dds vantage_app CLI11::CLI11)
+vantage_set_warnings(vantage_test_impostor)
+
+# An unauthenticated participant posing as the world, the planner or agent r1 (its name and
+# GUID prefix copied), before the run and leaving mid-run: the secured run completes with
+# every line, lockstep and real time (tests/integration/impostor.sh). Domains 227, 228.
+add_test(NAME Security.ImpostorLockstep
+  COMMAND ${VANTAGE_SEC_DIR}/impostor.sh $<TARGET_FILE_DIR:vantage> $<TARGET_FILE:vantage_test_impostor>
+          ${VANTAGE_SEC_DIR}/scenarios/default-impostor.yaml 227 ${VANTAGE_SEC_WORK}/Security.ImpostorLockstep)
+add_test(NAME Security.ImpostorRealtime
+  COMMAND ${VANTAGE_SEC_DIR}/impostor.sh $<TARGET_FILE_DIR:vantage> $<TARGET_FILE:vantage_test_impostor>
+          ${VANTAGE_SEC_DIR}/scenarios/default-impostor.yaml 228 ${VANTAGE_SEC_WORK}/Security.ImpostorRealtime
+          --realtime)
+set_tests_properties(Security.ImpostorLockstep Security.ImpostorRealtime
+  PROPERTIES LABELS "integration;dds;security" TIMEOUT 300)

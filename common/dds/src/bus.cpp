@@ -22,10 +22,12 @@
 #include <mutex>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <utility>
 
 #include "vantage/core/run_id.hpp"
+#include "disposal_filter.hpp"
 #include "vantage/dds/convert.hpp"
 #include "vantage/dds/qos.hpp"
 #include "vantage/dds/static_discovery.hpp"
@@ -50,6 +52,12 @@ std::uint64_t parse_incarnation(const std::string& text) {
   } catch (const std::exception&) {
     return 0;  // a foreign or malformed property: an unknown incarnation
   }
+}
+
+std::string guid_text(const rtps::GuidPrefix_t& prefix) {
+  std::ostringstream out;
+  out << prefix;
+  return out.str();
 }
 
 std::string default_participant_name() { return "vantage-" + std::to_string(::getpid()); }
@@ -218,6 +226,11 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     qos.properties().properties().emplace_back(kIncarnationProperty, std::to_string(options.incarnation), true);
     for (const auto& property : qos.properties().properties())
       if (property.name() == kStaticTableProperty) own_table_fingerprint = property.value();
+    if (secured()) {
+      for (auto& transport : qos.transport().user_transports)
+        transport = disposal_filter(transport, authenticated,
+                                    [this](const AuthenticatedPrefixes::Prefix& prefix) { note_dropped_disposal(prefix); });
+    }
     auto* factory = fdds::DomainParticipantFactory::get_instance();
     // The participant listener only handles discovery: data and matching statuses go to the
     // endpoint listeners.
@@ -529,6 +542,34 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     return std::equal(expected.begin(), expected.end(), prefix.value) ? nullptr : &identity;
   }
 
+  /// DDS Security reports the outcome of a remote participant's authentication by its GUID
+  /// (docs/protocol.md, "Security"): only an AUTHORIZED one becomes a peer of a secured Bus.
+  void onParticipantAuthentication(fdds::DomainParticipant* /*participant*/,
+                                   rtps::ParticipantAuthenticationInfo&& info) override {
+    const rtps::GuidPrefix_t prefix = info.guid.guidPrefix;
+    const bool authorized = info.status == rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT;
+    options.logger.debug("DDS Security " + std::string(authorized ? "authenticated" : "did not authenticate") +
+                         " participant " + guid_text(prefix));
+    std::string seen_again;
+    {
+      std::lock_guard lock(state_mutex);
+      // An UNAUTHORIZED report may be of an impostor using an authenticated peer's GUID: it
+      // changes nothing for the peer authenticated under that GUID.
+      if (!authorized) return;
+      authorized_prefixes.insert(prefix);
+      authenticated->add(to_prefix(prefix));
+      if (const auto held = held_losses.find(prefix); held != held_losses.end()) {
+        held_losses.erase(held);
+        if (const auto it = peer_names.find(prefix); it != peer_names.end()) seen_again = it->second;
+      } else if (const auto it = announcements.find(prefix); it != announcements.end()) {
+        admit_locked(prefix, it->second.name, it->second.incarnation);
+      }
+      state_cv.notify_all();
+    }
+    if (!seen_again.empty())
+      options.logger.info("'" + printable_id(seen_again) + "' authenticated again after DDS removed it: it was not lost");
+  }
+
   void on_participant_discovery(fdds::DomainParticipant* /*participant*/,
                                 rtps::ParticipantDiscoveryInfo&& info) override {
     using Status = rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
@@ -556,32 +597,105 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     switch (info.status) {
       case Status::DISCOVERED_PARTICIPANT:
       case Status::CHANGED_QOS_PARTICIPANT:
-        if (peer_names.emplace(prefix, peer).second) peer_order[prefix] = ++discovered_count;
-        else peer_names[prefix] = peer;
-        if (incarnation != 0) peer_incarnations[prefix] = incarnation;
+        if (secured()) {
+          // Announced in the clear, by whoever uses the GUID: a peer only once DDS Security
+          // authenticated the GUID (onParticipantAuthentication), under the name it had then.
+          announcements[prefix] = Announcement{peer, incarnation};
+          if (authorized_prefixes.count(prefix) != 0 && peer_names.count(prefix) == 0)
+            admit_locked(prefix, peer, incarnation);
+          break;
+        }
+        admit_locked(prefix, peer, incarnation);
         // Before any of its endpoints matches (Fast DDS reports the participant first).
         if (static_discovery() && !seen_as(peer)) foreign_peers.try_emplace(prefix, ForeignPeer{peer, false});
         break;
       case Status::REMOVED_PARTICIPANT:
-      case Status::DROPPED_PARTICIPANT: {
-        const auto it = peer_names.find(prefix);
-        if (it == peer_names.end()) return;  // already reported
-        const std::optional<std::string> lost = seen_as(peer.empty() ? it->second : peer);
-        const std::uint64_t left = incarnation_locked(prefix);
-        const bool counted_on = lost && oldest_of_name_locked(*lost, prefix);
-        peer_names.erase(it);
-        peer_incarnations.erase(prefix);
-        peer_order.erase(prefix);
-        // The run counts on the first process of a name it saw: one that came while it was
-        // there (a second one refusing to start) leaving is no loss; the first one leaving is,
-        // even when another is already there (the same process started again at once, a new
-        // incarnation: docs/protocol.md, "Liveness").
-        if (!counted_on) break;
-        if (!closing) queue.emplace_back(PeerLost{*lost, left, peer_count_locked(*lost)});
+      case Status::DROPPED_PARTICIPANT:
+        if (secured()) {
+          authorized_prefixes.erase(prefix);
+          authenticated->remove(to_prefix(prefix));
+          announcements.erase(prefix);
+          options.logger.debug("DDS " + std::string(info.status == Status::REMOVED_PARTICIPANT ? "removed" : "dropped") +
+                               " participant " + guid_text(prefix) + " '" + printable_id(peer) + "'");
+          // Anyone can dispose of a GUID announced in the clear, or shorten its lease: a
+          // secured peer is lost only when it is not authenticated again within a lease.
+          if (peer_names.count(prefix) != 0)
+            held_losses.try_emplace(prefix, std::chrono::steady_clock::now() + kSecuredLossHold);
+          return;
+        }
+        lose_locked(prefix, peer);
         break;
-      }
     }
     state_cv.notify_all();
+  }
+
+  [[nodiscard]] bool secured() const { return options.security.enabled(); }
+
+  static AuthenticatedPrefixes::Prefix to_prefix(const rtps::GuidPrefix_t& prefix) {
+    AuthenticatedPrefixes::Prefix out{};
+    std::copy(prefix.value, prefix.value + out.size(), out.begin());
+    return out;
+  }
+
+  /// The transport filter dropped an unprotected disposal of an authenticated peer's GUID
+  /// (Fast DDS thread): logged once per GUID.
+  void note_dropped_disposal(const AuthenticatedPrefixes::Prefix& bytes) {
+    rtps::GuidPrefix_t prefix;
+    std::copy(bytes.begin(), bytes.end(), prefix.value);
+    std::string peer;
+    {
+      std::lock_guard lock(state_mutex);
+      if (!warned_disposals.insert(prefix).second) return;
+      const auto it = peer_names.find(prefix);
+      peer = it == peer_names.end() ? "?" : it->second;
+    }
+    // Also what a secured peer's own clean exit looks like, so no warning: a debug line.
+    options.logger.debug("dropped an unprotected disposal of the authenticated participant '" + printable_id(peer) +
+                         "' (GUID prefix " + guid_text(prefix) +
+                         "): its own exit, or a participant without its keys using its GUID; it is lost when its "
+                         "lease expires");
+  }
+
+  /// A remote participant becomes a peer (state_mutex held); a known one takes the new
+  /// announcement (unsecured: a secured peer keeps the name it was authenticated under).
+  void admit_locked(const rtps::GuidPrefix_t& prefix, const std::string& peer, std::uint64_t incarnation) {
+    if (peer_names.emplace(prefix, peer).second) peer_order[prefix] = ++discovered_count;
+    else if (!secured()) peer_names[prefix] = peer;
+    if (incarnation != 0 && (!secured() || peer_incarnations.count(prefix) == 0)) peer_incarnations[prefix] = incarnation;
+  }
+
+  /// A peer left (state_mutex held): the PeerLost of its name if the run counted on it.
+  void lose_locked(const rtps::GuidPrefix_t& prefix, const std::string& peer) {
+    const auto it = peer_names.find(prefix);
+    if (it == peer_names.end()) return;  // already reported
+    const std::optional<std::string> lost = seen_as(peer.empty() ? it->second : peer);
+    const std::uint64_t left = incarnation_locked(prefix);
+    const bool counted_on = lost && oldest_of_name_locked(*lost, prefix);
+    peer_names.erase(it);
+    peer_incarnations.erase(prefix);
+    peer_order.erase(prefix);
+    // The run counts on the first process of a name it saw: one that came while it was
+    // there (a second one refusing to start) leaving is no loss; the first one leaving is,
+    // even when another is already there (the same process started again at once, a new
+    // incarnation: docs/protocol.md, "Liveness").
+    if (counted_on && !closing) queue.emplace_back(PeerLost{*lost, left, peer_count_locked(*lost)});
+  }
+
+  /// Secured: the held losses whose peer was not authenticated again in time become losses
+  /// (state_mutex held). Returns when the next one is due.
+  std::optional<std::chrono::steady_clock::time_point> release_held_losses_locked() {
+    const auto now = std::chrono::steady_clock::now();
+    std::optional<std::chrono::steady_clock::time_point> next;
+    for (auto it = held_losses.begin(); it != held_losses.end();) {
+      if (it->second <= now) {
+        lose_locked(it->first, {});
+        it = held_losses.erase(it);
+      } else {
+        if (!next || it->second < *next) next = it->second;
+        ++it;
+      }
+    }
+    return next;
   }
 
   /// Why a participant of our run cannot match this one, if it cannot. Fatal when it uses
@@ -700,10 +814,22 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     return false;
   }
 
+  /// Waits (state_mutex taken) until `ready()`, at most `timeout`; secured, the held losses
+  /// that fall due meanwhile are released.
   template <class Predicate>
-  bool wait_until(std::chrono::milliseconds timeout, Predicate predicate) {
+  bool wait_until(std::unique_lock<std::mutex>& lock, std::chrono::milliseconds timeout, Predicate ready) {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    while (true) {
+      const auto next_release = release_held_losses_locked();
+      if (ready()) return true;
+      if (std::chrono::steady_clock::now() >= until) return false;
+      state_cv.wait_until(lock, next_release ? std::min(until, *next_release) : until);
+    }
+  }
+  template <class Predicate>
+  bool wait_until(std::chrono::milliseconds timeout, Predicate ready) {
     std::unique_lock lock(state_mutex);
-    return state_cv.wait_for(lock, timeout, predicate);
+    return wait_until(lock, timeout, ready);
   }
 
   BusOptions options;
@@ -744,6 +870,19 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   /// authenticated_names: name -> (identity, its GUID prefix); security only, constant
   /// after construction.
   std::map<std::string, std::pair<std::string, std::array<unsigned char, 6>>> identity_prefixes;
+  /// Secured only (docs/protocol.md, "Security"): what each GUID last announced, the GUIDs
+  /// DDS Security authenticated, and the peers DDS removed that may yet be authenticated
+  /// again (until when).
+  struct Announcement {
+    std::string name;
+    std::uint64_t incarnation = 0;
+  };
+  std::map<rtps::GuidPrefix_t, Announcement> announcements;
+  std::set<rtps::GuidPrefix_t> authorized_prefixes;
+  std::map<rtps::GuidPrefix_t, std::chrono::steady_clock::time_point> held_losses;
+  std::set<rtps::GuidPrefix_t> warned_disposals;  // prefixes of dropped disposals, logged once
+  /// The same authenticated GUIDs, for the transport filter (disposal_filter.hpp).
+  std::shared_ptr<AuthenticatedPrefixes> authenticated = std::make_shared<AuthenticatedPrefixes>();
 };
 
 Bus::Bus(BusOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {
@@ -766,9 +905,7 @@ void Bus::advertise(Topic topic) { impl_->advertise(topic); }
 
 bool Bus::wait(Event& out, std::chrono::milliseconds timeout) {
   std::unique_lock lock(impl_->state_mutex);
-  if (!impl_->state_cv.wait_for(lock, timeout, [this] { return !impl_->queue.empty(); })) {
-    return false;
-  }
+  if (!impl_->wait_until(lock, timeout, [this] { return !impl_->queue.empty(); })) return false;
   out = std::move(impl_->queue.front());
   impl_->queue.pop_front();
   return true;

@@ -370,13 +370,15 @@ constexpr std::chrono::milliseconds kPredecessorGrace{1500};
 /// was found within the discovery window (logged).
 bool another_of_our_name(dds::Bus& bus, const RunOptions& options) {
   if (!bus.wait_for_peer(options.participant_name, options.discovery_window)) return false;
+  // Secured, a departed peer is reported one hold later (dds::kSecuredLossHold).
+  const auto grace = options.security_dir.empty() ? kPredecessorGrace : kPredecessorGrace + dds::kSecuredLossHold;
   // A process started again at once (a supervisor restarting a crashed planner) still sees
   // its dead predecessor until that one's lease expires: a process of our name that leaves
   // within a lease and its announcements was that, and is no conflict.
   options.logger.info("another '" + options.participant_name + "' of run '" + options.run_id +
-                      "' is on the domain: waiting up to " + std::to_string(kPredecessorGrace.count()) +
+                      "' is on the domain: waiting up to " + std::to_string(grace.count()) +
                       " ms for it to leave (the process before this one, if it died)");
-  if (bus.wait_for_peer_gone(options.participant_name, kPredecessorGrace)) {
+  if (bus.wait_for_peer_gone(options.participant_name, grace)) {
     options.logger.info("the other '" + options.participant_name + "' left: starting");
     return false;
   }

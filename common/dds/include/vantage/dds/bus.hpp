@@ -174,6 +174,13 @@ inline constexpr Topic topic_of = TopicOf<T>::value;
 /// vantage/core/messages.hpp.)
 using vantage::PeerLost;
 
+/// How long a secured Bus (BusOptions::security) waits for a remote participant that DDS
+/// removed or dropped to be authenticated again before it reports its PeerLost: one lease.
+/// Participant announcements and disposals are not authenticated (anyone can dispose of a
+/// GUID it read in the clear), so only the absence of the authenticated peer is a loss
+/// (docs/protocol.md, "Security").
+inline constexpr std::chrono::milliseconds kSecuredLossHold{1000};
+
 /// What Bus::wait delivers (vantage/core/messages.hpp). Every message has passed validate()
 /// before it was queued.
 using vantage::Event;
@@ -208,6 +215,10 @@ struct BusOptions {
   /// as another identity is not taken for it (logged, warn): its loss is never reported as
   /// that name's PeerLost, so one process cannot fake another's departure. Other names are
   /// taken as announced. Ignored without security (nothing is authenticated then).
+  /// With security, whatever the name, a remote participant is a peer (peers(), has_peer(),
+  /// the one-of-each check, PeerLost) only once DDS Security has authenticated its GUID, and
+  /// its PeerLost comes kSecuredLossHold after DDS removed it, unless it is authenticated
+  /// again meanwhile.
   std::vector<std::pair<std::string, std::string>> authenticated_names;
   /// Topic layout; per_robot needs known_robot_ids (the per-sender topics are theirs).
   TopicLayout topic_layout = TopicLayout::shared;
