@@ -20,7 +20,7 @@ broke the rule (the runs that did are listed with their work directories, kept f
   bench/fault_campaign.py [--bin build/bin] [--runs 40] [--seed 1] [--loss 0,20]
                           [--modes centralised,decentralised,coordinated]
                           [--timing lockstep,realtime] [--victims world,planner,agent]
-                          [--faults kill,stop,restart] [--domain-base 120] [--domains 20]
+                          [--faults kill,stop,restart] [--domain-base 224] [--domains 8]
                           [--case MODE,TIMING,VICTIM,FAULT[,SECONDS]] [--work DIR]
 
 Standard library only. Runs one mission at a time (the machine has 2 cores); a run is about
@@ -291,8 +291,8 @@ def main():
     ap.add_argument("--realtime-steps", type=int, default=REALTIME_STEPS, help="real time: steps of the mission")
     ap.add_argument("--expect-takeover", action="store_true",
                     help="a restarted planner must take over again (the world accepts its offer)")
-    ap.add_argument("--domain-base", type=int, default=120)
-    ap.add_argument("--domains", type=int, default=20, help="run i uses domain base + i %% this")
+    ap.add_argument("--domain-base", type=int, default=224)
+    ap.add_argument("--domains", type=int, default=8, help="run i uses domain base + i %% this")
     ap.add_argument("--work", default=None)
     ap.add_argument("--one", help=argparse.SUPPRESS)  # internal: one run from a JSON spec
     args = ap.parse_args()

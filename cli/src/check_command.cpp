@@ -51,8 +51,8 @@ std::string CheckReport::summary() const {
   if (!planned_by.empty()) os << "; planned by: " << planned_by;
   if (rebased_lines != 0)
     os << "; " << rebased_lines
-       << " lines rebased on another agent's fused state (real time, the agent recorded before was dropped): "
-          "their state taken as recorded";
+       << " lines rebased (their fused state taken as recorded: the record cannot show how it came about, "
+          "docs/record.md), their plans not re-proven";
   if (plans_on_own_state != 0)
     os << "; " << plans_on_own_state
        << " robot plans made on the agent's own fused state (real time: it differs from the recorded one): "
@@ -148,6 +148,7 @@ class Replay {
   FusedState state_;
   std::vector<std::optional<Pose>> last_pose_;
   std::vector<std::optional<double>> last_omega_;
+  std::vector<std::string> previous_robots_;  // the robots of the line before
   std::vector<std::optional<std::vector<double>>> last_controls_;  // in the previous line's plan
   /// Of the previous line's controls, those its robots' own agents made (coordinated: the
   /// negotiated ones, the next step's warm start).
@@ -163,6 +164,8 @@ void Replay::line(const RecordLine& line, std::size_t index) {
   std::vector<std::size_t> live;
   check_motion(line, poses, live);
   if (check_filter(line) && line.plan && o_.check_plans) check_plan(line, poses, std::move(live));
+  previous_robots_.clear();
+  for (const auto& r : line.robots) previous_robots_.push_back(r.id);
   planning_.add(line);
   for (auto& c : last_controls_) c.reset();
   for (auto& c : last_agent_controls_) c.reset();
@@ -263,7 +266,14 @@ bool Replay::check_filter(const RecordLine& line) {
     if (line.rebased) {
       // Another agent's chain of fused states from here on: its state of the step before is
       // not in the record, so this line's is taken as it is (docs/record.md, "rebased").
-      if (!o_.realtime) problem(at(line.k) + "a lockstep record cannot be rebased (lockstep agents always agree)");
+      // Lockstep: only where a robot was lost (its last samples reached the fusing node, not
+      // the world); lockstep nodes otherwise always agree.
+      bool robot_lost = false;
+      for (const auto& id : previous_robots_)
+        robot_lost = robot_lost || std::none_of(line.robots.begin(), line.robots.end(),
+                                                [&](const RecordRobot& r) { return r.id == id; });
+      if (!o_.realtime && !robot_lost)
+        problem(at(line.k) + "a lockstep line can be rebased only where a robot was lost");
       ++rep_.rebased_lines;
       for (std::size_t j = 0; j < scenario_.targets.size() && j < line.targets.size(); ++j) {
         state_.targets[j].estimate = line.targets[j].estimate;
@@ -312,8 +322,18 @@ bool Replay::optimal(double achieved, double optimum) const {
   return close(achieved, optimum, o_.tolerance);
 }
 
-void Replay::check_plan(const RecordLine& line, const std::vector<Pose>& poses, std::vector<std::size_t> live) {
+void Replay::check_plan(const RecordLine& given, const std::vector<Pose>& poses, std::vector<std::size_t> live) {
   ++rep_.plans;
+  // A rebased line (docs/record.md): its plans were made on a state, and with robots, the
+  // record cannot show (a lost robot's pose and bearings never reached it), so they are
+  // checked in the objective and their feasibility, not re-proven optimal.
+  RecordLine relaxed;
+  if (given.rebased && given.plan) {
+    relaxed = given;
+    relaxed.plan->own_state.clear();
+    for (const auto& [id, controls] : relaxed.plan->controls) relaxed.plan->own_state.push_back(id);
+  }
+  const RecordLine& line = given.rebased && given.plan ? relaxed : given;
   const FusedState recorded = recorded_state(line);
   // Who made each robot's controls: plan.by, else the mode's own planner.
   const PlanSource own = scenario_.planner.mode == PlanningMode::centralised ? PlanSource::planner : PlanSource::agent;
@@ -361,7 +381,7 @@ void Replay::check_plan(const RecordLine& line, const std::vector<Pose>& poses, 
         const auto& on_own_state = line.plan->own_state;
         if (std::find(on_own_state.begin(), on_own_state.end(), p.robots[r].spec.id) != on_own_state.end()) {
           // Planned on its own fused state, which the record does not hold (docs/record.md).
-          if (!o_.realtime)
+          if (!o_.realtime && !line.rebased)
             problem(at(line.k) + "'" + p.robots[r].spec.id +
                     "' planned on a fused state other than the recorded one, which lockstep never does");
           ++rep_.plans_on_own_state;
@@ -378,6 +398,10 @@ void Replay::check_plan(const RecordLine& line, const std::vector<Pose>& poses, 
     }
   }
   if (by_planner.empty()) return;
+  if (line.rebased) {
+    rep_.plans_on_own_state += static_cast<int>(by_planner.size());
+    return;
+  }
   const double joint_plans = exact_joint_plans(options, lookahead, live.size());
   if (joint_plans > o_.exact_search_budget) {
     // Not re-solved: the bound, if any, is checked against the objective alone.

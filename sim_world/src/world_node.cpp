@@ -310,8 +310,8 @@ bool WorldNode::fused_state_settled(int k) const {
   const auto targets = step->second.targets.find(source);
   if (targets == step->second.targets.end()) return true;  // the source skipped step k
   for (const auto& f : targets->second.fused)
-    if (!observations_.count({f.robot_id, f.k})) return false;  // on its way (reliable)
-  return true;
+    if (!observations_.count({f.robot_id, f.k}) && is_live(f.robot_id)) return false;  // on its way (reliable)
+  return true;  // (a dropped robot's missing sample never comes: write_line rebases the line)
 }
 
 void WorldNode::account_bearings() {
@@ -375,6 +375,19 @@ void WorldNode::write_line(int k, Outbox& out) {
                            "' (the agent recorded so far was dropped), whose fused state differs: rebased");
     }
   }
+  // A sample the recorded state holds but the world never received: its robot died before a
+  // lost packet of it was repaired (its writer went with it), though it reached the fusing
+  // node. The record cannot hold its bearings, so the line says its state is the fusing
+  // node's as it is (docs/record.md, "rebased").
+  if (targets && !rebased)
+    for (const auto& f : targets->fused)
+      if (!observations_.count({f.robot_id, f.k}) && !recorded_.count({f.robot_id, f.k})) {
+        rebased = targets->source;
+        options_.logger.warn("line " + std::to_string(k) + ": the fused state of '" + targets->source +
+                             "' holds bearings of '" + f.robot_id + "' (step " + std::to_string(f.k) +
+                             ") that never reached the world (the robot died before they were repaired): rebased");
+        break;
+      }
   if (targets && targets->source != kPlannerParticipantName) recorded_agent_ = targets->source;
   for (const auto& [source, msg] : step.targets)
     if (source != kPlannerParticipantName) agent_states_[source] = msg;
@@ -490,10 +503,22 @@ RecordLine WorldNode::make_line(int k, const StepData& step, const TargetsMsg* t
     }
   }
   line.targets = recorded_targets();
+  const std::vector<std::string> apart = planned.empty() ? std::vector<std::string>{} : agents_apart(step, k, targets);
+  if (!options_.realtime) {
+    // Lockstep agents agree but for one lost during the step that fused a sample the others
+    // never got (its packet lost, its writer gone with it): that robot's plan, made on its own
+    // state and applied by nobody known, is left out of the line (a lost robot may have none).
+    for (std::size_t r = planned.size(); r-- > 0;) {
+      const std::string& id = scenario_.robots[planned[r]].id;
+      if (step.lost.count(id) && !step.done.count(id) && std::find(apart.begin(), apart.end(), id) != apart.end()) {
+        planned.erase(planned.begin() + static_cast<std::ptrdiff_t>(r));
+        applied_plans.erase(applied_plans.begin() + static_cast<std::ptrdiff_t>(r));
+      }
+    }
+  }
   if (!planned.empty()) {
     line.plan = recorded_plan(k, planned, applied_plans, poses);
     // docs/record.md: the robots that planned on a fused state other than the recorded one.
-    const std::vector<std::string> apart = agents_apart(step, k, targets);
     for (std::size_t r = 0; r < planned.size(); ++r) {
       const std::string& id = scenario_.robots[planned[r]].id;
       if (applied_plans[r].source == PlanSource::agent && std::find(apart.begin(), apart.end(), id) != apart.end())
