@@ -187,8 +187,6 @@ void WorldNode::handle(const Event& event, Outbox& out) {
       offer_incarnation_ = t->incarnation;
       if (t->k <= written_) return options_.logger.debug(who + ": an offer for a step already written");
     }
-    if (from_planner && !offer && t->incarnation != 0 && fenced_.count(t->incarnation))
-      return rejected_.reject(who, {RejectReason::unexpected_sender, "of a planner the world took for lost (fenced)"});
     StepData* step = gate(t->k);
     if (!step) return;
     if (from_planner) {

@@ -563,7 +563,7 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
         held_losses.erase(held);
         if (const auto it = peer_names.find(prefix); it != peer_names.end()) seen_again = it->second;
       } else if (const auto it = announcements.find(prefix); it != announcements.end()) {
-        admit_locked(prefix, it->second.name, it->second.incarnation);
+        admit_locked(prefix, it->second);
       }
       state_cv.notify_all();
     }
@@ -598,16 +598,15 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     switch (info.status) {
       case Status::DISCOVERED_PARTICIPANT:
       case Status::CHANGED_QOS_PARTICIPANT:
-        peer_starts[prefix] = announced_start(info.info);
         if (secured()) {
           // Announced in the clear, by whoever uses the GUID: a peer only once DDS Security
           // authenticated the GUID (onParticipantAuthentication), under the name it had then.
-          announcements[prefix] = Announcement{peer, incarnation};
+          announcements[prefix] = Announcement{peer, incarnation, announced_start(info.info)};
           if (authorized_prefixes.count(prefix) != 0 && peer_names.count(prefix) == 0)
-            admit_locked(prefix, peer, incarnation);
+            admit_locked(prefix, announcements[prefix]);
           break;
         }
-        admit_locked(prefix, peer, incarnation);
+        admit_locked(prefix, Announcement{peer, incarnation, announced_start(info.info)});
         // Before any of its endpoints matches (Fast DDS reports the participant first).
         if (static_discovery() && !seen_as(peer)) foreign_peers.try_emplace(prefix, ForeignPeer{peer, false});
         break;
@@ -639,6 +638,13 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
 
   [[nodiscard]] bool secured() const { return options.security.enabled(); }
 
+  /// What a participant announced in discovery (its name, incarnation and start).
+  struct Announcement {
+    std::string name;
+    std::uint64_t incarnation = 0;
+    std::optional<StartKey> start;
+  };
+
   static AuthenticatedPrefixes::Prefix to_prefix(const rtps::GuidPrefix_t& prefix) {
     AuthenticatedPrefixes::Prefix out{};
     std::copy(prefix.value, prefix.value + out.size(), out.begin());
@@ -664,12 +670,16 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
                          "lease expires");
   }
 
-  /// A remote participant becomes a peer (state_mutex held); a known one takes the new
-  /// announcement (unsecured: a secured peer keeps the name it was authenticated under).
-  void admit_locked(const rtps::GuidPrefix_t& prefix, const std::string& peer, std::uint64_t incarnation) {
-    if (peer_names.emplace(prefix, peer).second) peer_order[prefix] = ++discovered_count;
-    else if (!secured()) peer_names[prefix] = peer;
-    if (incarnation != 0 && (!secured() || peer_incarnations.count(prefix) == 0)) peer_incarnations[prefix] = incarnation;
+  /// A remote participant becomes a peer (state_mutex held), with everything kept of it (set
+  /// here, erased together in lose_locked); a known one takes the new announcement (unsecured:
+  /// a secured peer keeps what it announced when it was authenticated).
+  void admit_locked(const rtps::GuidPrefix_t& prefix, const Announcement& announced) {
+    const bool first = peer_names.emplace(prefix, announced.name).second;
+    if (first) peer_order[prefix] = ++discovered_count;
+    if (!first && secured()) return;
+    peer_names[prefix] = announced.name;
+    peer_starts[prefix] = announced.start;
+    if (announced.incarnation != 0) peer_incarnations[prefix] = announced.incarnation;
   }
 
   /// A peer left (state_mutex held): the PeerLost of its name if the run counted on it.
@@ -683,10 +693,10 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     peer_incarnations.erase(prefix);
     peer_order.erase(prefix);
     peer_starts.erase(prefix);
-    // The run counts on the first process of a name it saw: one that came while it was
-    // there (a second one refusing to start) leaving is no loss; the first one leaving is,
-    // even when another is already there (the same process started again at once, a new
-    // incarnation: docs/protocol.md, "Liveness").
+    // The run counts on the first-started process of a name (oldest_of_name_locked): a later
+    // one leaving while it is there (a second one refusing to start) is no loss; the first
+    // one leaving is, even when another is already there (the same program started again at
+    // once, a new incarnation: docs/protocol.md, "Liveness").
     if (counted_on && !closing) queue.emplace_back(PeerLost{*lost, left, peer_count_locked(*lost)});
   }
 
@@ -918,10 +928,6 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   /// Secured only (docs/protocol.md, "Security"): what each GUID last announced, the GUIDs
   /// DDS Security authenticated, and the peers DDS removed that may yet be authenticated
   /// again (until when).
-  struct Announcement {
-    std::string name;
-    std::uint64_t incarnation = 0;
-  };
   std::map<rtps::GuidPrefix_t, Announcement> announcements;
   std::set<rtps::GuidPrefix_t> authorized_prefixes;
   std::map<rtps::GuidPrefix_t, std::chrono::steady_clock::time_point> held_losses;
