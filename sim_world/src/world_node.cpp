@@ -387,8 +387,9 @@ void WorldNode::write_line(int k, Outbox& out) {
         break;
       }
   if (targets && targets->source != kPlannerParticipantName) recorded_agent_ = targets->source;
-  for (const auto& [source, msg] : step.targets)
-    if (source != kPlannerParticipantName) agent_states_[source] = msg;
+  if (options_.realtime)  // only a real-time record turns to another agent's chain (above)
+    for (const auto& [source, msg] : step.targets)
+      if (source != kPlannerParticipantName) agent_states_[source] = msg;
   if (targets) last_targets_ = *targets;
   else options_.logger.warn("no fused state arrived for step " + std::to_string(k) + "; recording the previous one");
   if (options_.mode == PlanningMode::centralised && step.planning == Planning::agents) judge_offer(k, step);
