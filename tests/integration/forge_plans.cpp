@@ -196,6 +196,9 @@ class Forger final : public fdds::DataReaderListener {
     fdds::SampleInfo info;
     while (reader->take_next_sample(&sample, &info) == ReturnCode::RETCODE_OK) {
       if (!info.valid_data || sample.k() <= last_k_.load()) continue;
+      // The clock names the planner's incarnation in the clear (unsecured): a forger copies
+      // it, so that its plans pass for the planner's (docs/protocol.md, "Planner failover").
+      incarnation_.store(sample.planner());
       last_k_.store(static_cast<int>(sample.k()));
       forge(last_k_.load());
     }
@@ -207,6 +210,7 @@ class Forger final : public fdds::DataReaderListener {
   void forge(int k) {
     vantage::PlanMsg plan{args_.victim, k,    {args_.omega, args_.omega, args_.omega}, 1, 1.0,
                           0.0,          0.001};
+    plan.incarnation = incarnation_.load();
     if (auto bad = vantage::validate(plan))
       throw std::logic_error("a forged plan must be well-formed: " + bad->detail);
     vantage_msgs::Plan sample = vantage::dds::to_idl(plan);
@@ -230,6 +234,7 @@ class Forger final : public fdds::DataReaderListener {
   std::vector<fdds::DataWriter*> writers_;
   fdds::DataReader* clock_reader_ = nullptr;
   std::atomic<int> last_k_{-1};
+  std::atomic<std::uint64_t> incarnation_{0};  // the planner the latest clock names
   std::atomic<std::uint64_t> written_{0}, failed_{0};
 };
 
