@@ -39,7 +39,7 @@ RecordLine awkward_line() {
   line.robots.push_back(RecordRobot{"r1", {1e-300, -0.0, std::numbers::pi}, 0.1 + 0.2});
   line.robots.push_back(RecordRobot{"r2", {-1.0 / 3.0, 5e-324, -std::numbers::pi / 7.0},
                                     std::nullopt});
-  line.observations.push_back(RecordObservation{"r1", "t1", 2.0 / 3.0, std::nullopt});
+  line.observations.push_back(RecordObservation{"r1", "t1", 2.0 / 3.0, std::nullopt, std::nullopt});
   line.observations.push_back(RecordObservation{"r2", "t1", -0.0, 4, vantage::Pose{0.1 + 0.2, -0.0, 3.0}});
   RecordTarget target;
   target.id = "t1";
@@ -177,7 +177,7 @@ TEST(Record, RandomDoublesRoundTripBitExact) {
     line.k = trial;
     line.robots.push_back(
         RecordRobot{"r", {random_double(), random_double(), random_double()}, random_double()});
-    line.observations.push_back(RecordObservation{"r", "t", random_double(), std::nullopt});
+    line.observations.push_back(RecordObservation{"r", "t", random_double(), std::nullopt, std::nullopt});
     RecordTarget target;
     target.id = "t";
     target.estimate = Eigen::Vector2d(random_double(), random_double());

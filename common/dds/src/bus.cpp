@@ -615,8 +615,8 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
         // A process that died (its lease expired, it did not leave): what a process started
         // again at once waits for (Bus::wait_for_earlier_namesakes_gone).
         if (info.status == Status::DROPPED_PARTICIPANT) {
-          if (const auto known = peer_names.find(prefix); known != peer_names.end())
-            if (const std::optional<std::string> seen = seen_as(known->second)) ++departures[*seen];
+          if (const auto named = peer_names.find(prefix); named != peer_names.end())
+            if (const std::optional<std::string> seen = seen_as(named->second)) ++departures[*seen];
         }
         if (secured()) {
           authorized_prefixes.erase(prefix);
