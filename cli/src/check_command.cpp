@@ -57,6 +57,10 @@ std::string CheckReport::summary() const {
     os << "; " << plans_on_own_state
        << " robot plans made on the agent's own fused state (real time: it differs from the recorded one): "
           "objective and feasibility checked, optimality not re-proven";
+  if (plans_cut_short != 0)
+    os << "; " << plans_cut_short
+       << " robot plans of negotiations stopped at their deadline (real time: the best plan so far applied): "
+          "objective and feasibility checked, not replayed";
   if (!not_reproven_steps.empty())
     os << "; optimality NOT re-proven for " << not_reproven_steps.size() << " plans (steps "
        << step_runs(not_reproven_steps) << "): their exact search is beyond the budget of " << exact_search_budget
@@ -467,6 +471,15 @@ void Replay::check_coordinated(const RecordLine& line, const PlanningProblem& in
   // and state gives their plans bit for bit (docs/protocol.md, "Coordinated"). Those robots
   // are the line's, or, when the world revised the step after a robot was lost during it,
   // the ones left (the robots with a plan).
+  if (!line.plan->cut_short.empty()) {
+    // Real time: the turns stopped at the plan deadline, each agent applying the best plan
+    // it had then (docs/protocol.md, "Coordinated"); what it had is not in the record.
+    if (!o_.realtime)
+      problem(at(line.k) + "a negotiation stopped at its deadline (plan.cut_short), which lockstep never does");
+    for (std::size_t r = 0; r < p.robots.size(); ++r)
+      if (sources[r] == PlanSource::agent) ++rep_.plans_cut_short;
+    return;
+  }
   if (!line.plan->own_state.empty()) {
     // Real time: the negotiation ran on states that differ, one of them not in the record,
     // so no agent's plan of the line can be replayed. The robots named in own_state are

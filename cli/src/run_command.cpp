@@ -10,10 +10,12 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <charconv>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -103,6 +105,11 @@ struct Child {
   bool exited = false;
   int status = 0;
   std::uint64_t rejected = 0;  ///< from its end-of-run report line
+  /// Paced start (--secure): the pipe on which the child reports its peers (--report-peers-fd)
+  /// and the last number it reported (-1: none yet).
+  int peers_fd = -1;
+  std::string peers_buf;
+  int peers = -1;
   std::map<std::string, int> robots_lost;  ///< the world's: robot id -> the step it logged
 };
 
@@ -118,10 +125,20 @@ std::string ending(int status) {
 
 bool ended_ok(int status) { return WIFEXITED(status) && WEXITSTATUS(status) == 0; }
 
-Child spawn(const std::string& label, Role role, const std::filesystem::path& exe, const std::vector<std::string>& args) {
+/// The file descriptor on which a child of a paced start reports its peers.
+constexpr int kPeersFd = 3;
+
+/// Starts a child. `report_peers`: it reports its peers on a pipe (Child::peers_fd).
+Child spawn(const std::string& label, Role role, const std::filesystem::path& exe, std::vector<std::string> args,
+            bool report_peers) {
   if (!std::filesystem::exists(exe)) throw std::runtime_error("cannot find " + exe.string() + " (set VANTAGE_BIN_DIR)");
-  int out[2], err[2];
+  int out[2], err[2], peers[2] = {-1, -1};
   if (pipe(out) != 0 || pipe(err) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  if (report_peers) {
+    if (pipe(peers) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+    args.emplace_back("--report-peers-fd");
+    args.push_back(std::to_string(kPeersFd));
+  }
   const pid_t launcher = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
@@ -132,14 +149,19 @@ Child spawn(const std::string& label, Role role, const std::filesystem::path& ex
     // survives execv(), and it is tied to this (the launcher's main) thread.
     prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (getppid() != launcher) _exit(app::exit_code::interrupted);
+    if (report_peers) {
+      // Above the descriptors dup2 writes to, then onto kPeersFd (one of them may be it).
+      const int report = fcntl(peers[1], F_DUPFD, 10);
+      dup2(report, kPeersFd);
+      close(report); close(peers[0]); close(peers[1]);
+    }
     dup2(out[1], STDOUT_FILENO);
     dup2(err[1], STDERR_FILENO);
     close(out[0]); close(out[1]); close(err[0]); close(err[1]);
     std::vector<char*> argv;
     std::string exe_s = exe.string();
     argv.push_back(exe_s.data());
-    std::vector<std::string> copy = args;
-    for (auto& a : copy) argv.push_back(a.data());
+    for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
     execv(exe_s.c_str(), argv.data());
     std::fprintf(stderr, "exec %s: %s\n", exe_s.c_str(), std::strerror(errno));
@@ -150,6 +172,11 @@ Child spawn(const std::string& label, Role role, const std::filesystem::path& ex
   fcntl(out[0], F_SETFL, O_NONBLOCK);
   fcntl(err[0], F_SETFL, O_NONBLOCK);
   Child c;
+  if (report_peers) {
+    close(peers[1]);
+    fcntl(peers[0], F_SETFL, O_NONBLOCK);
+    c.peers_fd = peers[0];
+  }
   c.label = label;
   c.role = role;
   c.pid = pid;
@@ -194,6 +221,12 @@ void pump(int& fd, std::string& buf, OnLine on_line) {
 }
 
 void pump_child(Child& c) {
+  pump(c.peers_fd, c.peers_buf, [&](std::string_view line) {
+    int n = 0;
+    if (std::from_chars(line.data(), line.data() + line.size(), n).ec != std::errc()) return;
+    c.peers = n;
+    app::logger().debug("run: " + c.label + " has " + std::to_string(n) + " peers");
+  });
   pump(c.out_fd, c.out_buf, [&](std::string_view line) { print_labelled(std::cout, c.label, line); });
   pump(c.err_fd, c.err_buf, [&](std::string_view line) {
     if (const auto n = app::rejected_in_report_line(line)) c.rejected += *n;
@@ -306,6 +339,13 @@ std::vector<Launch> launches(const RunFlags& flags, const Scenario& scenario, in
     world_args.emplace_back("--allow-unfused");
     world_args.push_back(std::to_string(flags.allow_unfused));
   }
+  if (!security.empty()) {
+    // A paced start (Supervisor::pace) takes a few seconds per process on a loaded machine:
+    // the world waits for its robots as long as the start may take, not the 30 s default.
+    const std::size_t processes = 1 + (scenario.planner.mode == PlanningMode::centralised ? 1 : 0) + scenario.robots.size();
+    world_args.emplace_back("--startup-timeout");
+    world_args.push_back(std::to_string(30 + 10 * processes));
+  }
   all.push_back({"world", Role::world, "vantage_world", world_args});
   if (scenario.planner.mode == PlanningMode::centralised) {
     auto planner_args = common;
@@ -362,6 +402,18 @@ class Supervisor {
   Supervisor(std::vector<Child> children, bool strict, Logger log)
       : children_(std::move(children)), strict_(strict), log_(std::move(log)) {}
 
+  /// A paced start (--secure): the processes of `rest` are started one at a time by `start`,
+  /// each once the one before it has authenticated every process started before that one
+  /// (it reports its peers, Child::peers), or kPaceBound after its start. Started at once,
+  /// 18 processes' DDS Security handshakes (certificates and permissions of ~5 KB each, resent
+  /// while unanswered) overflow the sockets of 2 cores: announcements are lost, leases expire
+  /// and the handshakes start again (docs/protocol.md, "Security").
+  void pace(std::vector<Launch> rest, std::function<Child(const Launch&)> start) {
+    pending_ = std::move(rest);
+    start_ = std::move(start);
+    pace_deadline_ = std::chrono::steady_clock::now() + kPaceBound;
+  }
+
   /// Returns the launcher's exit code so far (ok until something ended the run).
   int supervise() {
     for (;;) {
@@ -373,6 +425,7 @@ class Supervisor {
         pump_child(c);
         reap(c);
       }
+      if (!stopping_) start_next_when_ready();
       const auto now = std::chrono::steady_clock::now();
       if (world_lost_ && !world_ended_ && !stopping_ && now > world_lost_->deadline)
         stop(app::exit_code::world_lost, world_lost_->who + ", and the world did not end; stopping the others");
@@ -394,9 +447,34 @@ class Supervisor {
   [[nodiscard]] const std::map<std::string, std::string>& losses() const { return losses_; }
 
  private:
+  /// How long a paced start waits for a process to authenticate the ones before it.
+  static constexpr std::chrono::seconds kPaceBound{20};
+
+  void start_next_when_ready() {
+    if (pending_.empty()) return;
+    const Child& last = children_.back();
+    const int before = static_cast<int>(children_.size()) - 1;  // started before `last`
+    const auto now = std::chrono::steady_clock::now();
+    if (!last.exited && last.peers < before) {
+      if (now < pace_deadline_) return;
+      log_.warn("run: " + last.label + " authenticated " + std::to_string(std::max(last.peers, 0)) + " of the " +
+                std::to_string(before) + " processes started before it within " + std::to_string(kPaceBound.count()) +
+                " s: starting the next one anyway");
+    }
+    try {
+      children_.push_back(start_(pending_.front()));
+    } catch (const std::exception& e) {
+      pending_.clear();
+      return stop(app::exit_code::failed, e.what());
+    }
+    pending_.erase(pending_.begin());
+    pace_deadline_ = now + kPaceBound;
+  }
+
   void wait_for_output() {
     std::vector<pollfd> fds;
     for (auto& c : children_) {
+      if (c.peers_fd >= 0) fds.push_back({c.peers_fd, POLLIN, 0});
       if (c.out_fd >= 0) fds.push_back({c.out_fd, POLLIN, 0});
       if (c.err_fd >= 0) fds.push_back({c.err_fd, POLLIN, 0});
     }
@@ -454,6 +532,7 @@ class Supervisor {
   void stop(int rc, const std::string& why, bool interrupted = false) {
     rc_ = rc;
     stopping_ = true;
+    pending_.clear();
     std::string earlier;  // what was lost before, which is often why the run failed now
     for (const auto& [label, how] : losses_) earlier += (earlier.empty() ? " (earlier: " : "; ") + label + " " + how;
     if (!earlier.empty()) earlier += ")";
@@ -478,6 +557,9 @@ class Supervisor {
   std::vector<Child> children_;
   bool strict_;
   Logger log_;
+  std::vector<Launch> pending_;  ///< a paced start's processes not started yet
+  std::function<Child(const Launch&)> start_;
+  std::chrono::steady_clock::time_point pace_deadline_;
   int rc_ = app::exit_code::ok;
   bool stopping_ = false;
   bool world_ended_ = false;
@@ -582,12 +664,19 @@ int run_distributed(const RunFlags& flags) {
 
   std::signal(SIGINT, on_launcher_signal);
   std::signal(SIGTERM, on_launcher_signal);
+  // Secured, the processes start one at a time (Supervisor::pace), the world first.
+  const bool paced = !security.empty();
+  std::vector<Launch> to_start = launches(flags, scenario, domain.domain, run_id, security);
+  auto start_process = [&](const Launch& l) {
+    Child c = spawn(l.label, l.role, dir / l.exe, l.args, paced);
+    log.debug("run: started " + l.label + " (pid " + std::to_string(c.pid) + ")");
+    return c;
+  };
   std::vector<Child> children;
   try {
-    for (const Launch& l : launches(flags, scenario, domain.domain, run_id, security)) {
-      children.push_back(spawn(l.label, l.role, dir / l.exe, l.args));
-      log.debug("run: started " + l.label + " (pid " + std::to_string(children.back().pid) + ")");
-    }
+    const std::size_t now = paced ? 1 : to_start.size();
+    for (std::size_t i = 0; i < now; ++i) children.push_back(start_process(to_start[i]));
+    to_start.erase(to_start.begin(), to_start.begin() + static_cast<std::ptrdiff_t>(now));
   } catch (const std::exception& e) {
     log.error(std::string("run: ") + e.what());
     stop_all(children);
@@ -595,6 +684,7 @@ int run_distributed(const RunFlags& flags) {
   }
 
   Supervisor supervisor(std::move(children), flags.strict, log);
+  if (paced) supervisor.pace(std::move(to_start), start_process);
   const int rc = supervisor.supervise();
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);

@@ -110,6 +110,7 @@ Json plan_json(const RecordPlan& plan, int k) {
     out["by"] = std::move(by);
   }
   if (!plan.own_state.empty()) out["own_state"] = plan.own_state;
+  if (!plan.cut_short.empty()) out["cut_short"] = plan.cut_short;
   return out;
 }
 
@@ -269,6 +270,13 @@ RecordPlan parse_plan(const Json& json) {
     for (std::size_t i = 0; i < own->size(); ++i) {
       if (!(*own)[i].is_string()) fail(indexed("plan.own_state", i), "expected a robot id, got " + type_name((*own)[i]));
       plan.own_state.push_back((*own)[i].get<std::string>());
+    }
+  }
+  if (const auto cut = json.find("cut_short"); cut != json.end()) {
+    if (!cut->is_array()) fail("plan.cut_short", "expected an array of robot ids, got " + type_name(*cut));
+    for (std::size_t i = 0; i < cut->size(); ++i) {
+      if (!(*cut)[i].is_string()) fail(indexed("plan.cut_short", i), "expected a robot id, got " + type_name((*cut)[i]));
+      plan.cut_short.push_back((*cut)[i].get<std::string>());
     }
   }
   return plan;

@@ -450,8 +450,9 @@ void AgentNode::apply_negotiated(Outbox& out) {
   const PlanEvaluation ev = evaluate_plan(with_plans, sequences);
   // Stopped before its greedy turn (real time): its plan alone.
   const RobotPlan own = plans[own_turn_index_].omegas.empty() ? own_alone_ : plans[own_turn_index_];
-  const PlanMsg plan{body_.spec().id, k_,           own.omegas, own.step_multiplier, ev.objective,
-                     ev.tiebreak,      negotiation_seconds_, PlanSource::agent};
+  PlanMsg plan{body_.spec().id, k_,           own.omegas, own.step_multiplier, ev.objective,
+               ev.tiebreak,      negotiation_seconds_, PlanSource::agent};
+  plan.cut_short = !negotiation_->finished();
   negotiation_seconds_ = 0.0;
   negotiation_.reset();
   std::erase_if(proposals_, [&](const ProposalMsg& p) { return p.k <= k_; });

@@ -522,6 +522,7 @@ RecordLine WorldNode::make_line(int k, const StepData& step, const TargetsMsg* t
       const std::string& id = scenario_.robots[planned[r]].id;
       if (applied_plans[r].source == PlanSource::agent && std::find(apart.begin(), apart.end(), id) != apart.end())
         line.plan->own_state.push_back(id);
+      if (applied_plans[r].plan != nullptr && applied_plans[r].plan->cut_short) line.plan->cut_short.push_back(id);
     }
   }
   return line;

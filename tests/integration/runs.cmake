@@ -55,3 +55,11 @@ foreach(robots Eight Sixteen)
             $<IF:$<STREQUAL:${robots},Eight>,127,129> ${VANTAGE_IT_WORK}/${robots}RobotsCentralisedBudget 0.05)
   set_tests_properties(Run.${robots}RobotsCentralisedBudget PROPERTIES LABELS "integration;dds" TIMEOUT 300)
 endforeach()
+
+# Real time, coordinated, steps too short to negotiate in: the record names the cut-short
+# negotiations (plan.cut_short) and `vantage check --realtime` accepts it; read as lockstep it
+# is refused (tests/integration/cut_short.sh). Domain 43.
+add_test(NAME Run.RealTime.NegotiationCutShort
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cut_short.sh $<TARGET_FILE_DIR:vantage>
+          ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/eight-robots-cut-short.yaml 43 ${VANTAGE_IT_WORK}/NegotiationCutShort)
+set_tests_properties(Run.RealTime.NegotiationCutShort PROPERTIES LABELS "integration;dds" TIMEOUT 120)

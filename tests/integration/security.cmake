@@ -80,3 +80,15 @@ add_test(NAME Security.ImpostorRealtime
           --realtime)
 set_tests_properties(Security.ImpostorLockstep Security.ImpostorRealtime
   PROPERTIES LABELS "integration;dds;security" TIMEOUT 300)
+
+# A secured run's paced start (tests/integration/paced_start.sh): each process starts once the
+# one before it authenticated every earlier one; coordinated, 4 robots, lockstep and real
+# time. Domains 40, 41.
+add_test(NAME Security.PacedStartLockstep
+  COMMAND ${VANTAGE_SEC_DIR}/paced_start.sh $<TARGET_FILE_DIR:vantage> ${VANTAGE_SEC_DIR}/scenarios/four-robots-paced.yaml
+          40 ${VANTAGE_SEC_WORK}/Security.PacedStartLockstep --mode coordinated)
+add_test(NAME Security.PacedStartRealtime
+  COMMAND ${VANTAGE_SEC_DIR}/paced_start.sh $<TARGET_FILE_DIR:vantage> ${VANTAGE_SEC_DIR}/scenarios/four-robots-paced.yaml
+          41 ${VANTAGE_SEC_WORK}/Security.PacedStartRealtime --mode coordinated --realtime)
+set_tests_properties(Security.PacedStartLockstep Security.PacedStartRealtime
+  PROPERTIES LABELS "integration;dds;security" TIMEOUT 300)

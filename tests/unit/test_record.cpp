@@ -269,6 +269,15 @@ TEST(Record, OwnStateIsWrittenOnlyWhenGivenAndReadBack) {
   EXPECT_EQ(parse_record_line(with_own).plan->own_state, std::vector<std::string>{"r1"});
   expect_error_naming(replaced(with_own, R"(["r1"])", R"("r1")"), "plan.own_state: expected an array");
   expect_error_naming(replaced(with_own, R"(["r1"])", R"([1])"), "plan.own_state[0]: expected a robot id");
+  // plan.cut_short: the same shape, written only when a negotiation stopped at its deadline.
+  line.plan->own_state.clear();
+  EXPECT_EQ(to_json_line(line).find("cut_short"), std::string::npos) << "no key when every negotiation finished";
+  line.plan->cut_short = {"r1", "r2"};
+  EXPECT_EQ(parse_record_line(to_json_line(line)).plan->cut_short, line.plan->cut_short);
+  const std::string with_cut = replaced(kGood, R"("seconds":0.01})", R"("seconds":0.01,"cut_short":["r1"]})");
+  EXPECT_EQ(parse_record_line(with_cut).plan->cut_short, std::vector<std::string>{"r1"});
+  expect_error_naming(replaced(with_cut, R"(["r1"])", R"("r1")"), "plan.cut_short: expected an array");
+  expect_error_naming(replaced(with_cut, R"(["r1"])", R"([1])"), "plan.cut_short[0]: expected a robot id");
 }
 
 TEST(Record, BoundIsWrittenOnlyWhenGivenAndReadBack) {

@@ -39,6 +39,9 @@ namespace fdds = eprosima::fastdds::dds;
 namespace rtps = eprosima::fastrtps::rtps;
 using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
 
+/// A secured writer's heartbeat period at least (Bus::Impl::writer_of says why).
+const eprosima::fastrtps::Duration_t kSecuredHeartbeatPeriod(0, 20'000'000);
+
 std::size_t index(Topic topic) { return static_cast<std::size_t>(topic); }
 
 /// The participant property that carries a process's incarnation (BusOptions::incarnation).
@@ -376,6 +379,13 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       qos = writer_qos(*publisher, channel.topic);
     } catch (const std::runtime_error& error) {
       throw failure(std::string("find the writer QoS: ") + error.what());
+    }
+    // Secured, a reader cannot acknowledge until its pair's key exchange has completed, and
+    // the profile's 2 ms heartbeats to it meanwhile (500 a second per writer and reader)
+    // overflowed the sockets of a 16-robot start-up (docs/protocol.md, "Security").
+    if (secured()) {
+      auto& period = qos.reliable_writer_qos().times.heartbeatPeriod;
+      period = std::max(period, kSecuredHeartbeatPeriod);
     }
     set_static_user_id(qos, channel, EndpointKind::writer);
     channel.writer = publisher->create_datawriter(channel.dds_topic, qos, &channel.writer_listener,

@@ -94,6 +94,7 @@ vantage_msgs::Plan to_idl(const PlanMsg& msg) {
   out.seconds(msg.seconds);
   out.source(source_to_idl(msg.source));
   out.bound(msg.bound);
+  out.cut_short(msg.cut_short);
   out.incarnation(msg.incarnation);
   return out;
 }
@@ -109,6 +110,7 @@ PlanMsg from_idl(const vantage_msgs::Plan& sample) {
   out.seconds = sample.seconds();
   out.source = source_from_idl(sample.source());
   out.bound = sample.bound();
+  out.cut_short = sample.cut_short();
   out.incarnation = sample.incarnation();
   return out;
 }

@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include <unistd.h>
+
 #include "vantage/app/command_line.hpp"
 #include "vantage/app/logging.hpp"
 #include "vantage/app/run_report.hpp"
@@ -68,6 +70,10 @@ void add_process_flags(CLI::App& app, ProcessFlags& flags, const std::string& st
       ->check([](const std::string& text) {
         return parse_start_key(text) ? std::string() : "expected <ns since the epoch>.<pid>, got '" + text + "'";
       });
+  app.add_option("--report-peers-fd", flags.report_peers_fd,
+                 "For a launcher: write the number of peers of the run this process has (authenticated ones "
+                 "under --secure) to this inherited file descriptor, a line each time it changes")
+      ->check(CLI::Range(0, 1023));
   app.add_option("--dds-profile", flags.profile,
                  "Fast DDS XML profile file (default: built-in localhost-only profile; "
                  "deploy/profiles/udp-multihost.xml for real hosts). Also VANTAGE_DDS_PROFILE.");
@@ -154,6 +160,7 @@ RunOptions run_options(Role role, std::string participant_name, const ProcessFla
   run.security_identity = security_identity(role, robot);
   run.logger = app::logger();
   run.log_level = flags.log_level;
+  run.report_peers_fd = flags.report_peers_fd;
   return run;
 }
 
@@ -424,6 +431,29 @@ void close_bus_within(std::optional<dds::Bus>& bus, int code, std::chrono::secon
   watchdog.join();
 }
 
+/// Tells a launcher how many peers of the run this process has, each time it changes
+/// (RunOptions::report_peers_fd): a secured `vantage run` starts its next process only once
+/// the last one has authenticated every process started before it (docs/protocol.md,
+/// "Security"). A launcher that is gone (EPIPE) ends the reports, never the process.
+class PeerReport {
+ public:
+  explicit PeerReport(int fd) : fd_(fd) {
+    if (fd_ >= 0) std::signal(SIGPIPE, SIG_IGN);
+  }
+  void update(const dds::Bus& bus) {
+    if (fd_ < 0) return;
+    const std::size_t peers = bus.peers().size();
+    if (peers == last_) return;
+    last_ = peers;
+    const std::string line = std::to_string(peers) + "\n";
+    if (write(fd_, line.data(), line.size()) != static_cast<ssize_t>(line.size())) fd_ = -1;
+  }
+
+ private:
+  int fd_;
+  std::size_t last_ = static_cast<std::size_t>(-1);
+};
+
 /// How long the Bus may take to shut down (it takes milliseconds).
 constexpr std::chrono::seconds kShutdownGrace{5};
 
@@ -467,6 +497,8 @@ int run_over_dds(Node& node, const RunOptions& options) {
     std::optional<dds::Bus> bus_holder;
     bus_holder.emplace(bo);
     dds::Bus& bus = *bus_holder;
+    PeerReport peer_report(options.report_peers_fd);
+    peer_report.update(bus);
     const int exit_code = [&]() -> int {
       // A participant of the run that can never match this one (the other endpoint discovery,
       // or not in the static table): nothing it sends would ever arrive, so stop at once
@@ -507,6 +539,7 @@ int run_over_dds(Node& node, const RunOptions& options) {
             if (const auto code = deliver(event)) return *code;
         }
         if (node.finished()) break;
+        peer_report.update(bus);
         std::vector<Event> released;  // losses held back that stand: the node acts on them now
         if (const auto code = watch.check_held(Node::Clock::now(), released)) return *code;
         for (const Event& e : released) node.handle(e, out);

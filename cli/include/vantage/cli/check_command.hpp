@@ -35,6 +35,9 @@ struct CheckReport {
   /// optimality cannot be re-proven from the record. Coordinated: every agent plan of such a
   /// line (the negotiation ran over the differing states).
   int plans_on_own_state = 0;
+  /// Real time, coordinated: agent plans of lines whose negotiation stopped at its deadline
+  /// (plan.cut_short, docs/record.md): objective and feasibility checked, not replayed.
+  int plans_cut_short = 0;
   /// Real time: lines whose fused state starts another agent's chain (docs/record.md,
   /// "rebased"): taken as they are, not recomputed from the line before.
   int rebased_lines = 0;

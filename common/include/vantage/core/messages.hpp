@@ -52,6 +52,9 @@ struct PlanMsg {
   double bound = std::numeric_limits<double>::infinity();
   /// The planner process that sent it (see ClockMsg::planner); 0 from an agent.
   std::uint64_t incarnation = 0;
+  /// Coordinated, real time: the negotiation stopped at the plan deadline before it
+  /// finished, and the agent applied the best plan so far (docs/protocol.md, "Coordinated").
+  bool cut_short = false;
 };
 
 /// One robot's plan in a negotiation handed on (empty omegas: none yet).

@@ -56,6 +56,9 @@ struct RecordPlan {
   /// sample reached one agent before its fusion deadline and another after it. Their plans
   /// cannot be re-proven optimal from the record (docs/record.md).
   std::vector<std::string> own_state;
+  /// Real time, coordinated: the robots whose agent applied the best plan so far when the
+  /// negotiation stopped at its deadline (JSON key "cut_short"; absent when empty).
+  std::vector<std::string> cut_short;
 };
 
 struct RecordLine {

@@ -43,11 +43,15 @@ struct ProcessFlags {
   /// Fast DDS endpoint discovery: "static" or "dynamic"; empty = VANTAGE_DDS_DISCOVERY, else
   /// dynamic (docs/protocol.md, "Endpoint discovery").
   std::string discovery;
+  /// A file descriptor (inherited from a launcher) to which the process writes, as a line,
+  /// the number of peers of its run it has each time that number changes (authenticated
+  /// ones under --secure); -1: none. `vantage run --secure` paces its start-up by it.
+  int report_peers_fd = -1;
 };
 
 /// Adds --scenario, --domain, --run-id, --dds-profile, --mode, --method, --realtime,
 /// --log-level, --secure, --startup-timeout (its help text: `startup_timeout_help`),
-/// --discovery-window and --start-key.
+/// --discovery-window, --start-key and --report-peers-fd.
 void add_process_flags(CLI::App& app, ProcessFlags& flags, const std::string& startup_timeout_help);
 
 /// Loads the scenario and applies --mode/--method. Throws ScenarioError or
@@ -102,6 +106,8 @@ struct RunOptions {
   /// Peers whose loss ends the process at once (agent, planner: the world; the world under
   /// --strict: every agent and the planner), checked before the node sees the PeerLost.
   std::vector<FatalLoss> fatal_losses;
+  /// ProcessFlags::report_peers_fd.
+  int report_peers_fd = -1;
 };
 
 /// The run options of a process from its flags and scenario (domain, profile, the mission's
