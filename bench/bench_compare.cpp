@@ -7,7 +7,7 @@
 #include <benchmark/benchmark.h>
 
 #include "vantage/cli/compare_command.hpp"
-#include "vantage/core/trials.hpp"
+#include "vantage/analysis/trials.hpp"
 
 namespace {
 

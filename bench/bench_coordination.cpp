@@ -33,10 +33,10 @@
 #include "random_problems.hpp"
 #include "record_problem.hpp"
 #include "vantage/cli/sim_command.hpp"
-#include "vantage/core/planner.hpp"
-#include "vantage/core/record.hpp"
-#include "vantage/core/scenario.hpp"
-#include "vantage/core/trials.hpp"
+#include "vantage/planning/planner.hpp"
+#include "vantage/io/record.hpp"
+#include "vantage/io/scenario.hpp"
+#include "vantage/analysis/trials.hpp"
 
 using namespace vantage;
 

@@ -79,9 +79,9 @@
 #include <vector>
 
 #include "vantage/agent/agent_node.hpp"
-#include "vantage/core/identities.hpp"
-#include "vantage/core/messages.hpp"
-#include "vantage/core/scenario.hpp"
+#include "vantage/model/identities.hpp"
+#include "vantage/protocol/messages.hpp"
+#include "vantage/io/scenario.hpp"
 #include "vantage/dds/bus.hpp"
 
 #ifndef VANTAGE_SOURCE_DIR

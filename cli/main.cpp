@@ -13,12 +13,12 @@
 #include "vantage/cli/plan_command.hpp"
 #include "vantage/cli/run_command.hpp"
 #include "vantage/cli/sim_command.hpp"
-#include "vantage/core/messages.hpp"
-#include "vantage/core/output_error.hpp"
-#include "vantage/core/record.hpp"
-#include "vantage/core/run_id.hpp"
-#include "vantage/core/scenario.hpp"
-#include "vantage/core/search_size.hpp"
+#include "vantage/protocol/messages.hpp"
+#include "vantage/io/output_error.hpp"
+#include "vantage/io/record.hpp"
+#include "vantage/protocol/run_id.hpp"
+#include "vantage/io/scenario.hpp"
+#include "vantage/planning/search_size.hpp"
 #include "vantage/world/run_output.hpp"
 
 namespace {

@@ -1,9 +1,45 @@
-# vantage_core: the pure computational core. No DDS headers may appear here: everything in
-# this library is unit-testable without a network.
-file(GLOB VANTAGE_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(vantage_core STATIC ${VANTAGE_CORE_SOURCES})
-target_include_directories(vantage_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vantage_core
-  PUBLIC Eigen3::Eigen
-  PRIVATE NLopt::nlopt yaml-cpp nlohmann_json::nlohmann_json)
-vantage_set_warnings(vantage_core)
+# The computational core in wings (docs/architecture.md), each its own static library with
+# only the dependencies it needs. No DDS headers anywhere here: every wing is unit-testable
+# without a network. A wing includes only the wings below it:
+#   model < protocol < estimation < planning < io < plot < analysis
+# Public headers: common/<wing>/include/vantage/<wing>/; private ones beside their sources.
+function(vantage_add_wing wing)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${wing}/src/*.cpp)
+  add_library(vantage_${wing} STATIC ${sources})
+  target_include_directories(vantage_${wing} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${wing}/include)
+  vantage_set_warnings(vantage_${wing})
+endfunction()
+
+vantage_add_wing(model)
+target_link_libraries(vantage_model PUBLIC Eigen3::Eigen)
+
+vantage_add_wing(protocol)
+target_link_libraries(vantage_protocol PUBLIC vantage_model vantage_estimation)
+
+vantage_add_wing(estimation)
+target_link_libraries(vantage_estimation PUBLIC vantage_model vantage_protocol PRIVATE vantage_io)
+
+vantage_add_wing(planning)
+target_link_libraries(vantage_planning PUBLIC vantage_estimation PRIVATE vantage_io NLopt::nlopt)
+# The planners' private headers, for the tests and benchmarks of their internals.
+add_library(vantage_planning_internals INTERFACE)
+target_include_directories(vantage_planning_internals INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/planning/src)
+target_link_libraries(vantage_planning_internals INTERFACE vantage_planning)
+
+vantage_add_wing(io)
+target_link_libraries(vantage_io PUBLIC vantage_planning PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+
+vantage_add_wing(plot)
+target_link_libraries(vantage_plot PUBLIC vantage_io)
+add_library(vantage_plot_internals INTERFACE)
+target_include_directories(vantage_plot_internals INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/plot/src)
+target_link_libraries(vantage_plot_internals INTERFACE vantage_plot)
+
+vantage_add_wing(analysis)
+target_link_libraries(vantage_analysis PUBLIC vantage_io)
+
+# Every wing and its internals: for the tests and the tools that use the whole core (the
+# `vantage` command's library, the benchmarks). The processes link only the wings they need.
+add_library(vantage_core INTERFACE)
+target_link_libraries(vantage_core INTERFACE vantage_analysis vantage_plot_internals
+  vantage_planning_internals)

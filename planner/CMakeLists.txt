@@ -1,6 +1,6 @@
 add_library(vantage_planner_logic STATIC src/planner_node.cpp)
 target_include_directories(vantage_planner_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vantage_planner_logic PUBLIC vantage_core)
+target_link_libraries(vantage_planner_logic PUBLIC vantage_io vantage_protocol)
 vantage_set_warnings(vantage_planner_logic)
 
 if(VANTAGE_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)

@@ -7,8 +7,8 @@
 
 #include "vantage/app/command_line.hpp"
 #include "vantage/app/logging.hpp"
-#include "vantage/core/scenario.hpp"
-#include "vantage/core/search_size.hpp"
+#include "vantage/io/scenario.hpp"
+#include "vantage/planning/search_size.hpp"
 #include "vantage/planner/planner_node.hpp"
 #include "vantage/runner/dds_runner.hpp"
 

@@ -1,7 +1,7 @@
 # Node logic (no DDS) and, when DDS is built, the vantage_agent process.
 add_library(vantage_agent_logic STATIC src/agent_node.cpp)
 target_include_directories(vantage_agent_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vantage_agent_logic PUBLIC vantage_core)
+target_link_libraries(vantage_agent_logic PUBLIC vantage_io vantage_protocol)
 vantage_set_warnings(vantage_agent_logic)
 
 if(VANTAGE_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)

@@ -6,7 +6,7 @@
 #include "vantage/agent/agent_node.hpp"
 #include "vantage/app/command_line.hpp"
 #include "vantage/app/logging.hpp"
-#include "vantage/core/scenario.hpp"
+#include "vantage/io/scenario.hpp"
 #include "vantage/runner/dds_runner.hpp"
 
 int main(int argc, char** argv) {

@@ -8,8 +8,8 @@
 
 #include "vantage/app/command_line.hpp"
 #include "vantage/app/logging.hpp"
-#include "vantage/core/output_error.hpp"
-#include "vantage/core/scenario.hpp"
+#include "vantage/io/output_error.hpp"
+#include "vantage/io/scenario.hpp"
 #include "vantage/runner/dds_runner.hpp"
 #include "vantage/world/run_output.hpp"
 #include "vantage/world/world_node.hpp"

@@ -12,7 +12,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "vantage/core/identities.hpp"
+#include "vantage/model/identities.hpp"
 
 #ifndef VANTAGE_SOURCE_DIR
 #error "VANTAGE_SOURCE_DIR must name the source tree (cli/CMakeLists.txt)"

@@ -7,16 +7,16 @@
 #include <optional>
 #include <sstream>
 
-#include "vantage/core/angles.hpp"
-#include "vantage/core/coordination.hpp"
-#include "vantage/core/filter.hpp"
-#include "vantage/core/messages.hpp"
-#include "vantage/core/motion.hpp"
-#include "vantage/core/planner.hpp"
-#include "vantage/core/problem.hpp"
-#include "vantage/core/reference_search.hpp"
-#include "vantage/core/scenario.hpp"
-#include "vantage/core/search_size.hpp"
+#include "vantage/model/angles.hpp"
+#include "vantage/planning/coordination.hpp"
+#include "vantage/estimation/filter.hpp"
+#include "vantage/protocol/messages.hpp"
+#include "vantage/model/motion.hpp"
+#include "vantage/planning/planner.hpp"
+#include "vantage/planning/problem.hpp"
+#include "vantage/planning/reference_search.hpp"
+#include "vantage/io/scenario.hpp"
+#include "vantage/planning/search_size.hpp"
 
 namespace vantage::cli {
 

@@ -27,9 +27,9 @@
 
 #include "vantage/cli/check_command.hpp"
 #include "vantage/cli/sim_command.hpp"
-#include "vantage/core/filter.hpp"
-#include "vantage/core/scenario.hpp"
-#include "vantage/core/scenario_writer.hpp"
+#include "vantage/estimation/filter.hpp"
+#include "vantage/io/scenario.hpp"
+#include "vantage/io/scenario_writer.hpp"
 
 extern char** environ;
 

@@ -14,9 +14,9 @@
 
 #include "vantage/cli/compare_command.hpp"
 #include "vantage/cli/sim_command.hpp"
-#include "vantage/core/plot.hpp"
-#include "vantage/core/statistics.hpp"
-#include "vantage/core/svg_chart.hpp"
+#include "vantage/plot/plot.hpp"
+#include "vantage/analysis/statistics.hpp"
+#include "vantage/plot/svg_chart.hpp"
 #include "vantage/world/run_output.hpp"
 
 namespace vantage::cli {

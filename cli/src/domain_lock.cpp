@@ -12,7 +12,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "vantage/core/messages.hpp"
+#include "vantage/protocol/messages.hpp"
 
 namespace vantage::cli {
 

@@ -5,9 +5,9 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "vantage/core/filter.hpp"
-#include "vantage/core/scenario.hpp"
-#include "vantage/core/search_size.hpp"
+#include "vantage/estimation/filter.hpp"
+#include "vantage/io/scenario.hpp"
+#include "vantage/planning/search_size.hpp"
 
 namespace vantage::cli {
 

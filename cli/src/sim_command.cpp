@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "vantage/agent/agent_node.hpp"
-#include "vantage/core/ellipse.hpp"
+#include "vantage/estimation/ellipse.hpp"
 #include "vantage/planner/planner_node.hpp"
 #include "vantage/world/world_node.hpp"
 

@@ -5,5 +5,5 @@ find_package(spdlog REQUIRED)
 
 add_library(vantage_app STATIC src/logging.cpp src/command_line.cpp src/run_report.cpp)
 target_include_directories(vantage_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vantage_app PUBLIC vantage_core CLI11::CLI11 PRIVATE spdlog::spdlog)
+target_link_libraries(vantage_app PUBLIC vantage_protocol CLI11::CLI11 PRIVATE spdlog::spdlog)
 vantage_set_warnings(vantage_app)

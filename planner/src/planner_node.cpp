@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <chrono>
 
-#include "vantage/core/problem.hpp"
-#include "vantage/core/scenario.hpp"
+#include "vantage/planning/problem.hpp"
+#include "vantage/io/scenario.hpp"
 
 namespace vantage::planner {
 

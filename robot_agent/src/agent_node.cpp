@@ -4,12 +4,12 @@
 #include <chrono>
 #include <cmath>
 
-#include "vantage/core/angles.hpp"
-#include "vantage/core/motion.hpp"
-#include "vantage/core/noise.hpp"
-#include "vantage/core/problem.hpp"
-#include "vantage/core/scenario.hpp"
-#include "vantage/core/sensor.hpp"
+#include "vantage/model/angles.hpp"
+#include "vantage/model/motion.hpp"
+#include "vantage/model/noise.hpp"
+#include "vantage/planning/problem.hpp"
+#include "vantage/io/scenario.hpp"
+#include "vantage/model/sensor.hpp"
 
 namespace vantage::agent {
 

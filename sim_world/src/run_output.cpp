@@ -10,8 +10,8 @@
 #include <stdexcept>
 #include <system_error>
 
-#include "vantage/core/output_error.hpp"
-#include "vantage/core/plot.hpp"
+#include "vantage/io/output_error.hpp"
+#include "vantage/plot/plot.hpp"
 
 namespace vantage::world {
 

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "vantage/core/filter.hpp"
-#include "vantage/core/problem.hpp"
-#include "vantage/core/scenario.hpp"
+#include "vantage/estimation/filter.hpp"
+#include "vantage/planning/problem.hpp"
+#include "vantage/io/scenario.hpp"
 #include "vantage/world/run_output.hpp"
 
 namespace vantage::world {

@@ -12,10 +12,10 @@
 
 #include "vantage/cli/check_command.hpp"
 #include "vantage/cli/sim_command.hpp"
-#include "vantage/core/motion.hpp"
-#include "vantage/core/problem.hpp"
-#include "vantage/core/reference_search.hpp"
-#include "vantage/core/scenario.hpp"
+#include "vantage/model/motion.hpp"
+#include "vantage/planning/problem.hpp"
+#include "vantage/planning/reference_search.hpp"
+#include "vantage/io/scenario.hpp"
 
 namespace vantage::cli {
 namespace {

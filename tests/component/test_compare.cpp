@@ -16,9 +16,9 @@
 #include "vantage/cli/compare_command.hpp"
 #include "vantage/cli/plan_command.hpp"
 #include "vantage/cli/sim_command.hpp"
-#include "vantage/core/filter.hpp"
-#include "vantage/core/scenario.hpp"
-#include "vantage/core/statistics.hpp"
+#include "vantage/estimation/filter.hpp"
+#include "vantage/io/scenario.hpp"
+#include "vantage/analysis/statistics.hpp"
 
 namespace {
 

@@ -20,9 +20,9 @@
 #include "vantage/agent/agent_node.hpp"
 #include "vantage/cli/check_command.hpp"
 #include "vantage/cli/sim_command.hpp"
-#include "vantage/core/planner.hpp"
-#include "vantage/core/problem.hpp"
-#include "vantage/core/scenario.hpp"
+#include "vantage/planning/planner.hpp"
+#include "vantage/planning/problem.hpp"
+#include "vantage/io/scenario.hpp"
 #include "vantage/planner/planner_node.hpp"
 #include "vantage/world/world_node.hpp"
 

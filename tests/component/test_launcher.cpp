@@ -16,11 +16,11 @@
 #include "vantage/cli/domain_lock.hpp"
 #include "vantage/cli/run_command.hpp"
 #include "vantage/cli/sim_command.hpp"
-#include "vantage/core/messages.hpp"
-#include "vantage/core/output_error.hpp"
-#include "vantage/core/plot.hpp"
-#include "vantage/core/run_id.hpp"
-#include "vantage/core/scenario.hpp"
+#include "vantage/protocol/messages.hpp"
+#include "vantage/io/output_error.hpp"
+#include "vantage/plot/plot.hpp"
+#include "vantage/protocol/run_id.hpp"
+#include "vantage/io/scenario.hpp"
 #include "vantage/world/run_output.hpp"
 
 using namespace vantage;

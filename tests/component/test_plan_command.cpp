@@ -17,7 +17,7 @@
 
 #include "scenario_problems.hpp"
 #include "vantage/cli/plan_command.hpp"
-#include "vantage/core/scenario.hpp"
+#include "vantage/io/scenario.hpp"
 
 namespace vantage::cli {
 namespace {

@@ -61,8 +61,8 @@
 #include <vector>
 
 #include "vantage/app/command_line.hpp"
-#include "vantage/core/run_id.hpp"
-#include "vantage/core/validate.hpp"
+#include "vantage/protocol/run_id.hpp"
+#include "vantage/protocol/validate.hpp"
 #include "vantage/dds/bus.hpp"
 #include "vantage/dds/convert.hpp"
 #include "vantage/dds/qos.hpp"

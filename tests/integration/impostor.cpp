@@ -46,7 +46,7 @@
 #include <vector>
 
 #include "vantage/app/command_line.hpp"
-#include "vantage/core/run_id.hpp"
+#include "vantage/protocol/run_id.hpp"
 #include "vantage/dds/bus.hpp"
 #include "vantage/dds/qos.hpp"
 

@@ -32,7 +32,7 @@
 //   vantage_test_injector --domain D [--run-id ID] [--duration SECONDS] [--period-ms MS]
 //                         [--name NAME] [--samples normal|long-keys|all]      (default: all)
 //
-// --run-id: write in that run's partition (vantage/core/run_id.hpp), as the run's own
+// --run-id: write in that run's partition (vantage/protocol/run_id.hpp), as the run's own
 // processes do; without it, in the default partition, which no Vantage process uses.
 //
 // Prints "injector: N samples written" on stdout at the end; exit 0, 1 on DDS errors,
@@ -65,9 +65,9 @@
 #include "vantage/dds/bus.hpp"
 #include "vantage/dds/convert.hpp"
 #include "vantage/dds/qos.hpp"
-#include "vantage/core/messages.hpp"
-#include "vantage/core/run_id.hpp"
-#include "vantage/core/validate.hpp"
+#include "vantage/protocol/messages.hpp"
+#include "vantage/protocol/run_id.hpp"
+#include "vantage/protocol/validate.hpp"
 
 namespace {
 

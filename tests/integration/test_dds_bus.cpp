@@ -53,7 +53,7 @@
 #include "vantage/dds/fastdds_log.hpp"
 #include "vantage/dds/qos.hpp"
 #include "vantage/dds/static_discovery.hpp"
-#include "vantage/core/validate.hpp"
+#include "vantage/protocol/validate.hpp"
 
 extern char** environ;
 

@@ -8,10 +8,10 @@
 #include <random>
 #include <vector>
 
-#include "vantage/core/angles.hpp"
-#include "vantage/core/motion.hpp"
-#include "vantage/core/problem.hpp"
-#include "vantage/core/reference_search.hpp"
+#include "vantage/model/angles.hpp"
+#include "vantage/model/motion.hpp"
+#include "vantage/planning/problem.hpp"
+#include "vantage/planning/reference_search.hpp"
 
 namespace vantage::testing {
 

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "vantage/core/coordination.hpp"
-#include "vantage/core/problem.hpp"
-#include "vantage/core/record.hpp"
+#include "vantage/planning/coordination.hpp"
+#include "vantage/planning/problem.hpp"
+#include "vantage/io/record.hpp"
 
 namespace vantage::testing {
 

@@ -6,7 +6,7 @@
 #include <limits>
 #include <numbers>
 
-#include "vantage/core/messages.hpp"
+#include "vantage/protocol/messages.hpp"
 
 #include <string>
 

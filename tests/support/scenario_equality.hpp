@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "vantage/core/types.hpp"
+#include "vantage/model/types.hpp"
 
 namespace vantage::test {
 

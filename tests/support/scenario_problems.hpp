@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "vantage/core/filter.hpp"
-#include "vantage/core/problem.hpp"
-#include "vantage/core/scenario.hpp"
+#include "vantage/estimation/filter.hpp"
+#include "vantage/planning/problem.hpp"
+#include "vantage/io/scenario.hpp"
 
 namespace vantage::testing {
 

@@ -21,9 +21,9 @@
 #include <vector>
 
 #include "random_problems.hpp"
-#include "vantage/core/motion.hpp"
-#include "vantage/core/planner.hpp"
-#include "vantage/core/reference_search.hpp"
+#include "vantage/model/motion.hpp"
+#include "vantage/planning/planner.hpp"
+#include "vantage/planning/reference_search.hpp"
 
 using namespace vantage;
 using vantage::testing::random_problem;

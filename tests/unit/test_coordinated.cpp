@@ -16,9 +16,9 @@
 #include <vector>
 
 #include "random_problems.hpp"
-#include "vantage/core/coordination.hpp"
-#include "vantage/core/planner.hpp"
-#include "vantage/core/sym2.hpp"
+#include "vantage/planning/coordination.hpp"
+#include "vantage/planning/planner.hpp"
+#include "vantage/model/sym2.hpp"
 
 using namespace vantage;
 using vantage::testing::random_problem;

@@ -6,9 +6,9 @@
 
 #include "random_problems.hpp"
 #include "scenario_problems.hpp"
-#include "vantage/core/detail/candidate_tree.hpp"
-#include "vantage/core/motion.hpp"
-#include "vantage/core/planner.hpp"
+#include "candidate_tree.hpp"
+#include "vantage/model/motion.hpp"
+#include "vantage/planning/planner.hpp"
 
 using namespace vantage;
 using vantage::testing::brute_force;

@@ -21,11 +21,11 @@
 #include <vector>
 
 #include "random_problems.hpp"
-#include "vantage/core/detail/candidate_tree.hpp"
-#include "vantage/core/detail/fast_visibility.hpp"
-#include "vantage/core/motion.hpp"
-#include "vantage/core/planner.hpp"
-#include "vantage/core/reference_search.hpp"
+#include "candidate_tree.hpp"
+#include "fast_visibility.hpp"
+#include "vantage/model/motion.hpp"
+#include "vantage/planning/planner.hpp"
+#include "vantage/planning/reference_search.hpp"
 
 using namespace vantage;
 using vantage::testing::random_problem;

@@ -8,10 +8,10 @@
 #include <random>
 
 #include "random_problems.hpp"
-#include "vantage/core/angles.hpp"
-#include "vantage/core/filter.hpp"
-#include "vantage/core/sensor.hpp"
-#include "vantage/core/sym2.hpp"
+#include "vantage/model/angles.hpp"
+#include "vantage/estimation/filter.hpp"
+#include "vantage/model/sensor.hpp"
+#include "vantage/model/sym2.hpp"
 
 using namespace vantage;
 

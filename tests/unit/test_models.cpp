@@ -6,9 +6,9 @@
 #include <cmath>
 #include <random>
 
-#include "vantage/core/angles.hpp"
-#include "vantage/core/motion.hpp"
-#include "vantage/core/sensor.hpp"
+#include "vantage/model/angles.hpp"
+#include "vantage/model/motion.hpp"
+#include "vantage/model/sensor.hpp"
 
 using namespace vantage;
 

@@ -11,8 +11,8 @@
 #include <string>
 
 #include "random_problems.hpp"
-#include "vantage/core/objective.hpp"
-#include "vantage/core/sym2.hpp"
+#include "vantage/model/objective.hpp"
+#include "vantage/model/sym2.hpp"
 
 using namespace vantage;
 using vantage::testing::random_spd;

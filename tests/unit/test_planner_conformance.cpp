@@ -20,8 +20,8 @@
 
 #include "random_problems.hpp"
 #include "scenario_problems.hpp"
-#include "vantage/core/detail/candidate_tree.hpp"
-#include "vantage/core/planner.hpp"
+#include "candidate_tree.hpp"
+#include "vantage/planning/planner.hpp"
 
 using namespace vantage;
 using vantage::testing::random_problem;

@@ -1,7 +1,7 @@
 // The SVG run plot: structure, and the geometry of what it draws, read back from the
 // emitted attributes through the world-to-pixel transform the plot area advertises.
 
-#include "vantage/core/plot.hpp"
+#include "vantage/plot/plot.hpp"
 
 #include <gtest/gtest.h>
 

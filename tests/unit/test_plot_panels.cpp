@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "vantage/core/detail/plot_panels.hpp"
-#include "vantage/core/plot.hpp"
-#include "vantage/core/trials.hpp"
+#include "plot_panels.hpp"
+#include "vantage/plot/plot.hpp"
+#include "vantage/analysis/trials.hpp"
 
 namespace {
 

@@ -1,6 +1,6 @@
 // The run record (docs/record.md): shape, key order, bit-exact doubles and named errors.
 
-#include "vantage/core/record.hpp"
+#include "vantage/io/record.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,14 +1,14 @@
-// The one vocabulary of refusals (vantage/core/reject.hpp) and the first gate of every node
-// (admit() in vantage/core/node.hpp): typed reasons, counts, one log line per rejection.
+// The one vocabulary of refusals (vantage/protocol/reject.hpp) and the first gate of every node
+// (admit() in vantage/protocol/node.hpp): typed reasons, counts, one log line per rejection.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 #include <vector>
 
-#include "vantage/core/node.hpp"
-#include "vantage/core/reject.hpp"
-#include "vantage/core/validate.hpp"
+#include "vantage/protocol/node.hpp"
+#include "vantage/protocol/reject.hpp"
+#include "vantage/protocol/validate.hpp"
 
 namespace {
 

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "vantage/core/angles.hpp"
+#include "vantage/model/angles.hpp"
 #include "scenario_equality.hpp"
-#include "vantage/core/scenario.hpp"
+#include "vantage/io/scenario.hpp"
 
 namespace vantage {
 namespace {

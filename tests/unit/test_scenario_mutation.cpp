@@ -36,7 +36,7 @@
 #include <utility>
 #include <vector>
 
-#include "vantage/core/scenario.hpp"
+#include "vantage/io/scenario.hpp"
 
 namespace vantage {
 namespace {

@@ -1,4 +1,4 @@
-// The exact-search size and its budget (common/include/vantage/core/search_size.hpp,
+// The exact-search size and its budget (common/planning/include/vantage/planning/search_size.hpp,
 // docs/model.md §6 "Search size"): what is refused, what is not, and what the refusal says.
 #include <gtest/gtest.h>
 
@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <string>
 
-#include "vantage/core/scenario.hpp"
-#include "vantage/core/search_size.hpp"
+#include "vantage/io/scenario.hpp"
+#include "vantage/planning/search_size.hpp"
 
 namespace vantage {
 namespace {

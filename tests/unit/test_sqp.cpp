@@ -18,11 +18,11 @@
 
 #include "random_problems.hpp"
 #include "scenario_problems.hpp"
-#include "vantage/core/detail/sqp.hpp"
-#include "vantage/core/filter.hpp"
-#include "vantage/core/motion.hpp"
-#include "vantage/core/planner.hpp"
-#include "vantage/core/scenario.hpp"
+#include "sqp.hpp"
+#include "vantage/estimation/filter.hpp"
+#include "vantage/model/motion.hpp"
+#include "vantage/planning/planner.hpp"
+#include "vantage/io/scenario.hpp"
 
 using namespace vantage;
 using vantage::testing::default_problem;
@@ -53,7 +53,7 @@ void check_jacobian(const PlanningProblem& p, const detail::SqpModel& model, con
                     JacobianCheck& out, const std::string& where) {
   const std::size_t n = model.dimension();
   const std::size_t c = model.constraint_count();
-  // Row layout (detail/sqp.hpp): 2 per target, then one per (robot, substep, target) when
+  // Row layout (common/planning/src/sqp.hpp): 2 per target, then one per (robot, substep, target) when
   // there are no-go zones, then per seed bearing: range and, unless every fov is a full
   // circle, the two field-of-view rows.
   const bool angle_limited = std::all_of(p.robots.begin(), p.robots.end(),

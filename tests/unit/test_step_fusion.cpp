@@ -5,9 +5,9 @@
 // Also held_controls() (messages.hpp), the plan a robot keeps to when it has none.
 #include <gtest/gtest.h>
 
-#include "vantage/core/filter.hpp"
-#include "vantage/core/fusion_center.hpp"
-#include "vantage/core/scenario.hpp"
+#include "vantage/estimation/filter.hpp"
+#include "vantage/estimation/fusion_center.hpp"
+#include "vantage/io/scenario.hpp"
 
 using namespace vantage;
 

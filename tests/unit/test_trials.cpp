@@ -12,12 +12,12 @@
 #include <vector>
 
 #include "scenario_equality.hpp"
-#include "vantage/core/filter.hpp"
-#include "vantage/core/planner.hpp"
-#include "vantage/core/scenario.hpp"
-#include "vantage/core/scenario_writer.hpp"
-#include "vantage/core/statistics.hpp"
-#include "vantage/core/trials.hpp"
+#include "vantage/estimation/filter.hpp"
+#include "vantage/planning/planner.hpp"
+#include "vantage/io/scenario.hpp"
+#include "vantage/io/scenario_writer.hpp"
+#include "vantage/analysis/statistics.hpp"
+#include "vantage/analysis/trials.hpp"
 
 namespace {
 

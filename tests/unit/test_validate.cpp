@@ -1,4 +1,4 @@
-// Validation of single samples (vantage/core/validate.hpp): what every receiver (the DDS
+// Validation of single samples (vantage/protocol/validate.hpp): what every receiver (the DDS
 // Bus, node logic) refuses, with which reason, before any protocol gate.
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <string>
 
 #include "sample_messages.hpp"
-#include "vantage/core/validate.hpp"
+#include "vantage/protocol/validate.hpp"
 
 namespace {
 

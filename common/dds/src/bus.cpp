@@ -26,7 +26,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "vantage/core/run_id.hpp"
+#include "vantage/protocol/run_id.hpp"
 #include "disposal_filter.hpp"
 #include "vantage/dds/convert.hpp"
 #include "vantage/dds/qos.hpp"

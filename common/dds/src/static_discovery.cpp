@@ -10,9 +10,9 @@
 #include <map>
 #include <stdexcept>
 
-#include "vantage/core/run_id.hpp"
-#include "vantage/core/svg_chart.hpp"  // svg::escape: XML text escaping
-#include "vantage/core/validate.hpp"
+#include "vantage/protocol/run_id.hpp"
+#include "vantage/plot/svg_chart.hpp"  // svg::escape: XML text escaping
+#include "vantage/protocol/validate.hpp"
 
 namespace vantage::dds {
 

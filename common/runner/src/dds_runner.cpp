@@ -14,9 +14,9 @@
 #include "vantage/app/command_line.hpp"
 #include "vantage/app/logging.hpp"
 #include "vantage/app/run_report.hpp"
-#include "vantage/core/output_error.hpp"
-#include "vantage/core/identities.hpp"
-#include "vantage/core/scenario.hpp"
+#include "vantage/io/output_error.hpp"
+#include "vantage/model/identities.hpp"
+#include "vantage/io/scenario.hpp"
 #include "vantage/dds/bus.hpp"
 #include "vantage/dds/fastdds_log.hpp"
 

@@ -6,7 +6,7 @@
 #include <iosfwd>
 #include <string>
 
-#include "vantage/core/types.hpp"
+#include "vantage/model/types.hpp"
 
 namespace vantage::cli {
 

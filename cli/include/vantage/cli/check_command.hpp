@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "vantage/core/record.hpp"
-#include "vantage/core/search_size.hpp"
-#include "vantage/core/types.hpp"
+#include "vantage/io/record.hpp"
+#include "vantage/planning/search_size.hpp"
+#include "vantage/model/types.hpp"
 
 namespace vantage::cli {
 

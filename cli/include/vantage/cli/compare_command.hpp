@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "vantage/core/planner.hpp"
-#include "vantage/core/record.hpp"
-#include "vantage/core/trials.hpp"
-#include "vantage/core/types.hpp"
+#include "vantage/planning/planner.hpp"
+#include "vantage/io/record.hpp"
+#include "vantage/analysis/trials.hpp"
+#include "vantage/model/types.hpp"
 
 namespace vantage::cli {
 

@@ -4,8 +4,8 @@
 #include <optional>
 #include <string>
 
-#include "vantage/core/planner.hpp"
-#include "vantage/core/types.hpp"
+#include "vantage/planning/planner.hpp"
+#include "vantage/model/types.hpp"
 
 namespace vantage::cli {
 

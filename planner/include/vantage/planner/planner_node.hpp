@@ -16,10 +16,10 @@
 #include <string>
 #include <vector>
 
-#include "vantage/core/fusion_center.hpp"
-#include "vantage/core/log.hpp"
-#include "vantage/core/node.hpp"
-#include "vantage/core/planner.hpp"
+#include "vantage/estimation/fusion_center.hpp"
+#include "vantage/protocol/log.hpp"
+#include "vantage/protocol/node.hpp"
+#include "vantage/planning/planner.hpp"
 
 namespace vantage::planner {
 

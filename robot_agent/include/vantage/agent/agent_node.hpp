@@ -1,7 +1,7 @@
 #pragma once
 // One robot: its simulated body (unicycle + bearing sensor), its own fusion of every
 // robot's bearings, and its own planning when nobody plans for it. Transport-free node
-// logic (see vantage/core/node.hpp).
+// logic (see vantage/protocol/node.hpp).
 //
 // Lockstep protocol of one step k (centralised):
 //   clock(k) -> observe at pose(k), publish observations(k) -> plan(k) for this robot ->
@@ -23,16 +23,16 @@
 #include <string>
 #include <vector>
 
-#include "vantage/core/fusion_center.hpp"
-#include "vantage/core/log.hpp"
-#include "vantage/core/node.hpp"
-#include "vantage/core/planner.hpp"
-#include "vantage/core/types.hpp"
+#include "vantage/estimation/fusion_center.hpp"
+#include "vantage/protocol/log.hpp"
+#include "vantage/protocol/node.hpp"
+#include "vantage/planning/planner.hpp"
+#include "vantage/model/types.hpp"
 
 namespace vantage::agent {
 
 /// The robot's body: kinematics and the simulated sensor. Noise is a pure function of
-/// (scenario seed, robot id, k, target id), see vantage/core/noise.hpp.
+/// (scenario seed, robot id, k, target id), see vantage/model/noise.hpp.
 class RobotBody {
  public:
   RobotBody(const Scenario& scenario, std::size_t robot_index);

@@ -9,9 +9,9 @@
 #include <string_view>
 #include <vector>
 
-#include "vantage/core/plot.hpp"
-#include "vantage/core/record.hpp"
-#include "vantage/core/types.hpp"
+#include "vantage/plot/plot.hpp"
+#include "vantage/io/record.hpp"
+#include "vantage/model/types.hpp"
 
 namespace vantage::world {
 
@@ -27,7 +27,7 @@ struct RunOutputs {
 /// Writes <dir>/run.jsonl line by line, each flushed (a run that dies leaves the lines of
 /// the steps it completed), and <dir>/plot.svg of every line on finish() (keeping only what
 /// the plot needs of them, PlotTrace, not the lines). Throws
-/// OutputError (vantage/core/output_error.hpp) naming the path it cannot create or write
+/// OutputError (vantage/io/output_error.hpp) naming the path it cannot create or write
 /// and why, at the line whose write failed.
 class RunWriter {
  public:

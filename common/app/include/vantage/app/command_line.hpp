@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "vantage/core/log.hpp"
+#include "vantage/protocol/log.hpp"
 
 namespace vantage::app {
 

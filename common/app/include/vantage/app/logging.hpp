@@ -2,7 +2,7 @@
 // The one logger setup of every Vantage executable: one line per message on stderr,
 // "[<process>] <level>: <message>", e.g. "[agent r1] warning: rejected plan for 'r1' at
 // k=7: stale step", from a chosen level up. The core and node logic log through
-// vantage::Logger (vantage/core/log.hpp); this is the sink behind it, written with spdlog,
+// vantage::Logger (vantage/protocol/log.hpp); this is the sink behind it, written with spdlog,
 // which serialises the lines of every thread (Fast DDS's own log included, see
 // vantage/dds/fastdds_log.hpp), so lines never interleave.
 
@@ -10,7 +10,7 @@
 #include <string>
 #include <string_view>
 
-#include "vantage/core/log.hpp"
+#include "vantage/protocol/log.hpp"
 
 namespace vantage::app {
 

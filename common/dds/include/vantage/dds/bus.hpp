@@ -36,12 +36,12 @@
 #include <utility>
 #include <vector>
 
-#include "vantage/core/log.hpp"
-#include "vantage/core/messages.hpp"
-#include "vantage/core/reject.hpp"
-#include "vantage/core/run_id.hpp"
-#include "vantage/core/types.hpp"
-#include "vantage/core/validate.hpp"
+#include "vantage/protocol/log.hpp"
+#include "vantage/protocol/messages.hpp"
+#include "vantage/protocol/reject.hpp"
+#include "vantage/protocol/run_id.hpp"
+#include "vantage/model/types.hpp"
+#include "vantage/protocol/validate.hpp"
 
 namespace vantage::dds {
 
@@ -173,7 +173,7 @@ inline constexpr Topic topic_of = TopicOf<T>::value;
 /// without one, for every remote participant of the domain, whatever its partition. Either
 /// way only when the last remote participant of that name leaves (a second process of the
 /// same name that comes and goes is not the loss of the first). (Defined in
-/// vantage/core/messages.hpp.)
+/// vantage/protocol/messages.hpp.)
 using vantage::PeerLost;
 
 /// How long a secured Bus (BusOptions::security) waits for a remote participant that DDS
@@ -183,7 +183,7 @@ using vantage::PeerLost;
 /// (docs/protocol.md, "Security").
 inline constexpr std::chrono::milliseconds kSecuredLossHold{1000};
 
-/// What Bus::wait delivers (vantage/core/messages.hpp). Every message has passed validate()
+/// What Bus::wait delivers (vantage/protocol/messages.hpp). Every message has passed validate()
 /// before it was queued.
 using vantage::Event;
 
@@ -199,7 +199,7 @@ struct BusOptions {
   /// Name announced to the other participants (and reported in their PeerLost), followed
   /// by "@<run_id>" when there is a run id. Empty: "vantage-<pid>".
   std::string participant_name;
-  /// The run this participant is part of (vantage/core/run_id.hpp, docs/protocol.md
+  /// The run this participant is part of (vantage/protocol/run_id.hpp, docs/protocol.md
   /// "Runs"). Non-empty: the participant announces "<participant_name>@<run_id>", its
   /// readers and writers use the run's partition (run_partition(run_id)) unless `partition`
   /// says otherwise, and peers(), has_peer(), wait_for_peers() and PeerLost see only the
@@ -247,11 +247,11 @@ struct BusOptions {
   /// participant announces reports it as discovery_problem(); another participant with
   /// another table is only warned about (it can match nobody).
   std::vector<RunParticipant> run_participants;
-  /// This process's incarnation (vantage/core/messages.hpp, PeerLost), announced to the other
+  /// This process's incarnation (vantage/protocol/messages.hpp, PeerLost), announced to the other
   /// participants (property `vantage.incarnation`) and reported in their PeerLost when this
   /// participant leaves; 0: the Bus draws one. Incarnation() returns it.
   std::uint64_t incarnation = 0;
-  /// When this participant's process started (vantage/core/run_id.hpp), announced to the
+  /// When this participant's process started (vantage/protocol/run_id.hpp), announced to the
   /// others (kStartKeyProperty) for wait_for_earlier_namesake(); empty: the Bus's creation.
   std::optional<StartKey> start;
   /// Where the Bus logs (each rejected sample, warn; DDS entities it could not delete,

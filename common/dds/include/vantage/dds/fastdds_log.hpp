@@ -3,7 +3,7 @@
 // every other line of the process (one line per message, the process name, the level) and
 // never interleave with them. No Fast DDS headers here.
 
-#include "vantage/core/log.hpp"
+#include "vantage/protocol/log.hpp"
 
 namespace vantage::dds {
 

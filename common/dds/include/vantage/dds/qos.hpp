@@ -40,7 +40,7 @@ struct ProfileSource {
 [[nodiscard]] ProfileSource resolve_profile_source(const BusOptions& options);
 
 /// The participant property that announces BusOptions::start ("<ns>.<pid>",
-/// vantage/core/run_id.hpp): the order of two namesakes in their discovery windows.
+/// vantage/protocol/run_id.hpp): the order of two namesakes in their discovery windows.
 inline constexpr const char* kStartKeyProperty = "vantage.start";
 
 /// Load the profiles of `source` into Fast DDS (once per process). Throws

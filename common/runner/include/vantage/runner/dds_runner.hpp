@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "vantage/core/log.hpp"
-#include "vantage/core/node.hpp"
-#include "vantage/core/run_id.hpp"
-#include "vantage/core/types.hpp"
+#include "vantage/protocol/log.hpp"
+#include "vantage/protocol/node.hpp"
+#include "vantage/protocol/run_id.hpp"
+#include "vantage/model/types.hpp"
 
 namespace vantage::runner {
 
@@ -34,7 +34,7 @@ struct ProcessFlags {
   /// and run (and refuses to start if there is one) before it starts its part.
   double discovery_window = 0.5;
   /// When this process counts as started, for the order of two of one name and run that
-  /// meet in their discovery windows ("<ns since the epoch>.<pid>", vantage/core/run_id.hpp);
+  /// meet in their discovery windows ("<ns since the epoch>.<pid>", vantage/protocol/run_id.hpp);
   /// empty: now. `vantage run` gives every process it starts its own start.
   std::string start_key;
   /// DDS Security: the directory of deploy/security/make-certs.sh, where this process finds

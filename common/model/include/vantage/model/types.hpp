@@ -1,0 +1,97 @@
+#pragma once
+// Plain value types shared by every part of Vantage. No behaviour beyond small helpers, no
+// DDS, no I/O: these are what the DDS adapters convert to and from.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "vantage/model/objective.hpp"
+
+namespace vantage {
+
+/// Robot pose: position [m] and heading [rad] in (-pi, pi].
+struct Pose {
+  double x = 0.0;
+  double y = 0.0;
+  double phi = 0.0;
+  friend bool operator==(const Pose&, const Pose&) = default;
+};
+
+/// Bearing sensor of one robot (docs/model.md §3).
+struct SensorSpec {
+  double fov = 0.0;            ///< full angular width [rad]; visible when |bearing| <= fov/2
+  double range = 0.0;          ///< maximum range [m]; visible when 0 < r <= range
+  double bearing_sigma = 0.0;  ///< standard deviation of the bearing noise [rad]
+  friend bool operator==(const SensorSpec&, const SensorSpec&) = default;
+};
+
+/// Static description of one robot (heterogeneous robots differ in every field).
+struct RobotSpec {
+  std::string id;
+  Pose pose;                   ///< initial pose x_r(0)
+  double speed = 0.0;          ///< constant forward speed v [m/s]
+  double max_turn_rate = 0.0;  ///< omega_max [rad/s]; planned omega in [-omega_max, omega_max]
+  SensorSpec sensor;
+  friend bool operator==(const RobotSpec&, const RobotSpec&) = default;
+};
+
+/// One target of a scenario: truth (simulated world only) and prior.
+struct TargetSpec {
+  std::string id;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< ground truth
+  Eigen::Vector2d estimate = Eigen::Vector2d::Zero();  ///< prior mean x_j(0)
+  Eigen::Matrix2d information = Eigen::Matrix2d::Zero();  ///< prior information I_j(0)
+};
+
+enum class PlanningMode { centralised, decentralised, coordinated };
+enum class PlanningMethod { eets, eets_sqp };
+
+/// Who made the controls a robot applied at a step (docs/protocol.md, "Planner failover").
+/// The values are those of the wire enum vantage_msgs::PlanSource; a received value outside
+/// them is refused by validation.
+enum class PlanSource : std::uint32_t {
+  planner = 0,  ///< the central planner, for all live robots jointly
+  agent = 1,    ///< the robot's own agent, planning its robot alone (decentralised mode, or
+                ///< after the planner was lost)
+  held = 2,     ///< nobody: the robot kept to the rest of its previous plan
+};
+
+/// The `planner:` block of a scenario (docs/scenario.md).
+struct PlannerSettings {
+  PlanningMode mode = PlanningMode::centralised;
+  PlanningMethod method = PlanningMethod::eets;
+  int lookahead = 3;            ///< N
+  int turn_rate_options = 3;    ///< N_omega
+  int max_step_multiplier = 4;  ///< largest c of the zero-information rule (eq. 17)
+  int coordination_rounds = 4;  ///< coordinated mode: cap on the descent rounds (docs/model.md §6)
+  ObjectiveKind objective = ObjectiveKind::min_eig;
+};
+
+/// A whole scenario file (docs/scenario.md), validated.
+struct Scenario {
+  std::string name;
+  std::uint64_t seed = 0;
+  int steps = 0;               ///< T
+  double step_duration = 1.0;  ///< tau [s]
+  int substeps = 10;           ///< Delta
+  double no_go_radius = 0.0;
+  PlannerSettings planner;
+  std::vector<RobotSpec> robots;
+  std::vector<TargetSpec> targets;
+  std::string source;  ///< the file it was loaded from, for messages ("" when built in code)
+};
+
+// Names as they appear in scenario files, JSON and the command line (the objectives' are in
+// objective.hpp).
+const char* to_string(PlanningMode mode);
+const char* to_string(PlanningMethod method);
+/// "planner", "agent", "held" (as in the run record's plan.by); "unknown" for another value.
+const char* to_string(PlanSource source);
+/// Parse helpers: return false (and leave `out` alone) on an unknown name.
+bool parse_mode(const std::string& text, PlanningMode& out);
+bool parse_method(const std::string& text, PlanningMethod& out);
+bool parse_plan_source(const std::string& text, PlanSource& out);
+
+}  // namespace vantage

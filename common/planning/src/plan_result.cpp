@@ -1,0 +1,35 @@
+#include "vantage/planning/plan_result.hpp"
+
+namespace vantage {
+
+const char* to_string(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::optimal: return "optimal";
+    case PlanStatus::refined: return "refined";
+    case PlanStatus::seed_kept: return "seed_kept";
+    case PlanStatus::stopped: return "stopped";
+    case PlanStatus::invalid_problem: return "invalid_problem";
+  }
+  return "invalid_problem";
+}
+
+std::string PlanningOptions::validate() const {
+  if (threads < 1 || threads > kMaxThreads)
+    return "threads must be 1.." + std::to_string(kMaxThreads) + ", got " + std::to_string(threads);
+  return "";
+}
+
+PlanResult invalid_problem_result(const std::string& why) {
+  PlanResult result;
+  result.status = PlanStatus::invalid_problem;
+  result.message = "invalid planning problem: " + why;
+  return result;
+}
+
+std::vector<RobotSequence> PlanResult::sequences() const {
+  std::vector<RobotSequence> out;
+  for (const auto& r : robots) out.push_back({r.omegas, 1});
+  return out;
+}
+
+}  // namespace vantage
