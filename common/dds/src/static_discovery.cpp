@@ -11,7 +11,7 @@
 #include <stdexcept>
 
 #include "vantage/protocol/run_id.hpp"
-#include "vantage/plot/svg_chart.hpp"  // svg::escape: XML text escaping
+#include "vantage/model/xml_text.hpp"
 #include "vantage/protocol/validate.hpp"
 
 namespace vantage::dds {
@@ -172,7 +172,7 @@ std::string endpoint_xml(const StaticEndpoint& endpoint, const std::string& part
   const char* tag = endpoint.kind == EndpointKind::writer ? "writer" : "reader";
   std::string xml = std::string("    <") + tag + ">\n";
   auto element = [&xml](const char* name, const std::string& value) {
-    xml += std::string("      <") + name + ">" + svg::escape(value) + "</" + name + ">\n";
+    xml += std::string("      <") + name + ">" + xml_escape(value) + "</" + name + ">\n";
   };
   element("userId", std::to_string(endpoint.user_id));
   element("topicName", topic_name(endpoint.topic, endpoint.sender));

@@ -28,6 +28,7 @@
 
 #include "vantage/estimation/filter.hpp"
 #include "vantage/model/sym2.hpp"
+#include "vantage/model/xml_text.hpp"
 #include "vantage/io/output_error.hpp"
 
 namespace vantage {
@@ -64,22 +65,6 @@ std::string short_num(double value) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.4g", value);
   return buffer;
-}
-
-std::string xml_escape(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
 }
 
 /// Distinct robot colours: a colour-blind-friendly palette without reds (reserved for the

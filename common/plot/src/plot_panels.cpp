@@ -8,6 +8,7 @@
 
 #include "vantage/estimation/ellipse.hpp"
 #include "vantage/model/sym2.hpp"
+#include "vantage/model/xml_text.hpp"
 
 namespace vantage::detail {
 
@@ -54,7 +55,7 @@ std::string render_uncertainty_insets(const std::vector<RecordTarget>& targets, 
         confidence_ellipse_95(t.information[0], t.information[1], t.information[2]);
     if (!t.estimate.allFinite() || !e.ok) {
       g << "<text x=\"" << number(x) << "\" y=\"" << number(top - 4.0) << "\" font-weight=\"bold\">"
-        << svg::escape(t.id) << ": no finite 95 % ellipse</text>\n";
+        << xml_escape(t.id) << ": no finite 95 % ellipse</text>\n";
       continue;
     }
     const double major = e.major, minor = e.minor, angle = e.angle;
@@ -66,11 +67,11 @@ std::string render_uncertainty_insets(const std::vector<RecordTarget>& targets, 
     const double cx = x + 0.5 * width, cy = top + 0.5 * kInsetHeight;
     const double magnification = map_px_per_m > 0.0 ? scale / map_px_per_m : 0.0;
     g << "<text x=\"" << number(x) << "\" y=\"" << number(top - 5.0)
-      << "\" font-weight=\"bold\" fill=\"" << target_colour(j) << "\">" << svg::escape(t.id)
+      << "\" font-weight=\"bold\" fill=\"" << target_colour(j) << "\">" << xml_escape(t.id)
       << ": final 95 % ellipse, magnified ×" << significant(magnification) << "</text>\n";
     g << "<rect x=\"" << number(x) << "\" y=\"" << number(top) << "\" width=\"" << number(width)
       << "\" height=\"" << number(kInsetHeight) << "\" fill=\"white\" stroke=\"#999\" rx=\"3\"/>\n";
-    g << "<ellipse class=\"inset-ellipse\" data-target=\"" << svg::escape(t.id)
+    g << "<ellipse class=\"inset-ellipse\" data-target=\"" << xml_escape(t.id)
       << "\" data-px-per-m=\"" << significant(scale) << "\" cx=\"" << number(cx, 3) << "\" cy=\""
       << number(cy, 3) << "\" rx=\"" << number(major * scale, 3) << "\" ry=\""
       << number(minor * scale, 3) << "\" transform=\"rotate("

@@ -7,27 +7,9 @@
 #include <regex>
 #include <sstream>
 
-namespace vantage::svg {
+#include "vantage/model/xml_text.hpp"
 
-std::string escape(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char c : text) {
-    if (c == '&')
-      out += "&amp;";
-    else if (c == '<')
-      out += "&lt;";
-    else if (c == '>')
-      out += "&gt;";
-    else if (c == '"')
-      out += "&quot;";
-    else if (c == '\'')
-      out += "&apos;";
-    else
-      out += c;
-  }
-  return out;
-}
+namespace vantage::svg {
 
 std::string number(double value, int decimals) {
   if (!std::isfinite(value)) return "0";
@@ -150,7 +132,7 @@ std::string render_line_chart(const LineChart& chart, const Rect& area) {
   std::ostringstream g;
   g << "<g class=\"line-chart\" font-family=\"" << kFont << "\">\n";
   g << "<text class=\"chart-title\" x=\"" << number(plot.x) << "\" y=\"" << number(area.y + 20.0)
-    << "\" font-size=\"15\" font-weight=\"bold\">" << escape(chart.title) << "</text>\n";
+    << "\" font-size=\"15\" font-weight=\"bold\">" << xml_escape(chart.title) << "</text>\n";
   g << "<g class=\"grid\" stroke=\"#e3e3e3\" stroke-width=\"1\">\n";
   std::ostringstream labels;
   const int xd = tick_decimals(xa.ticks), yd = tick_decimals(ya.ticks);
@@ -175,12 +157,12 @@ std::string render_line_chart(const LineChart& chart, const Rect& area) {
     << "\" fill=\"none\" stroke=\"#444\"/>\n";
   g << "<text x=\"" << number(plot.x + 0.5 * plot.width) << "\" y=\""
     << number(plot.y + plot.height + 38.0) << "\" text-anchor=\"middle\" font-size=\"13\">"
-    << escape(chart.x_label) << "</text>\n";
+    << xml_escape(chart.x_label) << "</text>\n";
   const double ylx = area.x + 16.0, yly = plot.y + 0.5 * plot.height;
   g << "<text x=\"" << number(ylx) << "\" y=\"" << number(yly)
     << "\" text-anchor=\"middle\" font-size=\"13\""
     << " transform=\"rotate(-90 " << number(ylx) << ' ' << number(yly) << ")\">"
-    << escape(chart.y_label) << (chart.log_y ? " (log scale)" : "") << "</text>\n";
+    << xml_escape(chart.y_label) << (chart.log_y ? " (log scale)" : "") << "</text>\n";
 
   for (const auto& s : chart.series) {
     std::string d;
@@ -190,7 +172,7 @@ std::string render_line_chart(const LineChart& chart, const Rect& area) {
       d += (d.empty() ? "M" : " L") + number(xa.at(s.x[i])) + ',' + number(ya.at(s.y[i]));
     }
     if (d.empty()) continue;
-    g << "<path class=\"series\" data-label=\"" << escape(s.label) << "\" fill=\"none\" stroke=\""
+    g << "<path class=\"series\" data-label=\"" << xml_escape(s.label) << "\" fill=\"none\" stroke=\""
       << s.colour << "\" stroke-width=\"2\" stroke-linejoin=\"round\""
       << (s.dash.empty() ? "" : " stroke-dasharray=\"" + s.dash + "\"") << " d=\"" << d << "\"/>\n";
   }
@@ -204,7 +186,7 @@ std::string render_line_chart(const LineChart& chart, const Rect& area) {
         << "\" y2=\"" << number(y) << "\" stroke=\"" << s.colour << "\" stroke-width=\"2.5\""
         << (s.dash.empty() ? "" : " stroke-dasharray=\"" + s.dash + "\"") << "/>"
         << "<text x=\"" << number(x + 32.0) << "\" y=\"" << number(y + 4.0) << "\">"
-        << escape(s.label) << "</text>\n";
+        << xml_escape(s.label) << "</text>\n";
       y += 20.0;
     }
     g << "</g>\n";
@@ -217,7 +199,7 @@ std::string render_strip_chart(const StripChart& chart, const Rect& area) {
   std::ostringstream g;
   g << "<g class=\"strip-chart\" font-family=\"" << kFont << "\">\n";
   g << "<text class=\"chart-title\" x=\"" << number(area.x + 10.0) << "\" y=\""
-    << number(area.y + 22.0) << "\" font-size=\"16\" font-weight=\"bold\">" << escape(chart.title)
+    << number(area.y + 22.0) << "\" font-size=\"16\" font-weight=\"bold\">" << xml_escape(chart.title)
     << "</text>\n";
   if (chart.panels.empty()) return g.str() + "</g>\n";
   const double top = area.y + 36.0;
@@ -240,9 +222,9 @@ std::string render_strip_chart(const StripChart& chart, const Rect& area) {
     xa.p0 = plot.x;
     xa.p1 = plot.x + plot.width;
     const double cy = plot.y + 0.5 * plot.height;
-    g << "<g class=\"strip-panel\" data-title=\"" << escape(panel.title) << "\">\n";
+    g << "<g class=\"strip-panel\" data-title=\"" << xml_escape(panel.title) << "\">\n";
     g << "<text x=\"" << number(plot.x) << "\" y=\"" << number(plot.y - 7.0)
-      << "\" font-size=\"13\">" << escape(panel.title) << "</text>\n";
+      << "\" font-size=\"13\">" << xml_escape(panel.title) << "</text>\n";
     g << "<rect x=\"" << number(plot.x) << "\" y=\"" << number(plot.y) << "\" width=\""
       << number(plot.width) << "\" height=\"" << number(plot.height)
       << "\" fill=\"#fafafa\" stroke=\"#444\"/>\n";
@@ -257,7 +239,7 @@ std::string render_strip_chart(const StripChart& chart, const Rect& area) {
     }
     g << "<text x=\"" << number(plot.x + plot.width) << "\" y=\""
       << number(plot.y + plot.height + 32.0)
-      << "\" text-anchor=\"end\" font-size=\"11\" fill=\"#555\">" << escape(chart.x_label)
+      << "\" text-anchor=\"end\" font-size=\"11\" fill=\"#555\">" << xml_escape(chart.x_label)
       << "</text>\n";
     const double rx = xa.at(chart.reference);
     g << "<line class=\"reference\" x1=\"" << number(rx) << "\" y1=\"" << number(plot.y)
@@ -322,7 +304,7 @@ std::string document(double width, double height, const std::string& title,
       << "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" << number(width, 0)
       << "\" height=\"" << number(height, 0) << "\" viewBox=\"0 0 " << number(width, 0) << ' '
       << number(height, 0) << "\" font-family=\"" << kFont << "\">\n"
-      << "<title>" << escape(title) << "</title>\n"
+      << "<title>" << xml_escape(title) << "</title>\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
       << body << "</svg>";
   return out.str();

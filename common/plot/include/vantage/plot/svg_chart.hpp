@@ -10,9 +10,6 @@
 
 namespace vantage::svg {
 
-/// Text with & < > " ' escaped for XML.
-[[nodiscard]] std::string escape(const std::string& text);
-
 /// Fixed-point text with `decimals` digits, "0" for a non-finite value, never "-0.00".
 [[nodiscard]] std::string number(double value, int decimals = 2);
 
