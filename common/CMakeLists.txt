@@ -14,20 +14,20 @@ vantage_add_wing(model)
 target_link_libraries(vantage_model PUBLIC Eigen3::Eigen)
 
 vantage_add_wing(protocol)
-target_link_libraries(vantage_protocol PUBLIC vantage_model vantage_estimation)
+target_link_libraries(vantage_protocol PUBLIC vantage_model)
 
 vantage_add_wing(estimation)
-target_link_libraries(vantage_estimation PUBLIC vantage_model vantage_protocol PRIVATE vantage_io)
+target_link_libraries(vantage_estimation PUBLIC vantage_model vantage_protocol)
 
 vantage_add_wing(planning)
-target_link_libraries(vantage_planning PUBLIC vantage_estimation PRIVATE vantage_io NLopt::nlopt)
+target_link_libraries(vantage_planning PUBLIC vantage_estimation PRIVATE NLopt::nlopt)
 # The planners' private headers, for the tests and benchmarks of their internals.
 add_library(vantage_planning_internals INTERFACE)
 target_include_directories(vantage_planning_internals INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/planning/src)
 target_link_libraries(vantage_planning_internals INTERFACE vantage_planning)
 
 vantage_add_wing(io)
-target_link_libraries(vantage_io PUBLIC vantage_planning PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(vantage_io PUBLIC vantage_planning vantage_protocol PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 
 vantage_add_wing(plot)
 target_link_libraries(vantage_plot PUBLIC vantage_io)

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "vantage/estimation/filter.hpp"
+#include "vantage/model/target_belief.hpp"  // kChiSquare95TwoDof
 
 namespace vantage {
 

@@ -4,7 +4,7 @@
 #include <iterator>
 #include <set>
 
-#include "vantage/io/scenario.hpp"
+#include "vantage/model/types.hpp"  // robot_index, target_index
 
 namespace vantage {
 

@@ -56,6 +56,7 @@
 #include "vantage/model/angles.hpp"
 #include "vantage/planning/coordination.hpp"
 #include "vantage/model/objective.hpp"
+#include "vantage/protocol/validate.hpp"  // printable_id
 
 namespace vantage {
 
@@ -1150,20 +1151,6 @@ std::vector<std::string> validate_scenario(const Scenario& scenario) {
   out.reserve(problems.size());
   for (const Problem& p : problems) out.push_back(p.key + ": " + p.message);
   return out;
-}
-
-int robot_index(const Scenario& scenario, const std::string& id) {
-  for (std::size_t i = 0; i < scenario.robots.size(); ++i) {
-    if (scenario.robots[i].id == id) return static_cast<int>(i);
-  }
-  return -1;
-}
-
-int target_index(const Scenario& scenario, const std::string& id) {
-  for (std::size_t i = 0; i < scenario.targets.size(); ++i) {
-    if (scenario.targets[i].id == id) return static_cast<int>(i);
-  }
-  return -1;
 }
 
 }  // namespace vantage

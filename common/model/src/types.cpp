@@ -47,4 +47,18 @@ bool parse_plan_source(const std::string& text, PlanSource& out) {
   return false;
 }
 
+int robot_index(const Scenario& scenario, const std::string& id) {
+  for (std::size_t i = 0; i < scenario.robots.size(); ++i) {
+    if (scenario.robots[i].id == id) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+int target_index(const Scenario& scenario, const std::string& id) {
+  for (std::size_t i = 0; i < scenario.targets.size(); ++i) {
+    if (scenario.targets[i].id == id) return static_cast<int>(i);
+  }
+  return -1;
+}
+
 }  // namespace vantage

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "vantage/model/motion.hpp"
-#include "vantage/io/scenario.hpp"
+#include "vantage/model/scenario_bounds.hpp"
 
 namespace vantage {
 

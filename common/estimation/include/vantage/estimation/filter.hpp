@@ -6,21 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "vantage/model/target_belief.hpp"
 #include "vantage/model/types.hpp"
 
 namespace vantage {
-
-/// What is known about one target: estimate x_j(k) and information I_j(k) (2x2, SPD).
-struct TargetBelief {
-  std::string id;
-  Eigen::Vector2d estimate = Eigen::Vector2d::Zero();
-  Eigen::Matrix2d information = Eigen::Matrix2d::Zero();
-};
-
-/// The 0.95 quantile of chi-square with 2 degrees of freedom (-2 ln 0.05): the 95 %
-/// confidence ellipse of a belief is {x : (x - x_j)' I_j (x - x_j) <= kChiSquare95TwoDof},
-/// with semi-axes sqrt(kChiSquare95TwoDof / eigenvalue of I_j).
-inline constexpr double kChiSquare95TwoDof = 5.991464547107979;
 
 /// The fused state of every target after step k.
 struct FusedState {

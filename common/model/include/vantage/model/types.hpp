@@ -94,4 +94,8 @@ bool parse_mode(const std::string& text, PlanningMode& out);
 bool parse_method(const std::string& text, PlanningMethod& out);
 bool parse_plan_source(const std::string& text, PlanSource& out);
 
+/// Index of a robot / target by id, or -1.
+[[nodiscard]] int robot_index(const Scenario& scenario, const std::string& id);
+[[nodiscard]] int target_index(const Scenario& scenario, const std::string& id);
+
 }  // namespace vantage

@@ -11,7 +11,7 @@
 #include <variant>
 #include <vector>
 
-#include "vantage/estimation/filter.hpp"
+#include "vantage/model/target_belief.hpp"
 #include "vantage/model/types.hpp"
 
 namespace vantage {

@@ -16,14 +16,10 @@
 
 #include "vantage/protocol/messages.hpp"
 #include "vantage/protocol/reject.hpp"
+#include "vantage/model/scenario_bounds.hpp"  // kMaxIdLength, kMaxSequenceLength
 #include "vantage/model/types.hpp"
 
 namespace vantage {
-
-/// Longest id (robot, target, source) a sample may carry, in bytes.
-inline constexpr std::size_t kMaxIdLength = 64;
-/// Longest sequence (bearings, omegas, target beliefs) a sample may carry.
-inline constexpr std::size_t kMaxSequenceLength = 4096;
 
 /// The ids of the mission. An empty list accepts every (well-formed) id; a non-empty list
 /// rejects samples naming any other id ("unknown robot id 'x'"). Robot ids are checked on
