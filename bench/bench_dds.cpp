@@ -90,6 +90,13 @@
 
 namespace {
 
+/// VANTAGE_TOPIC_LAYOUT, "" when unset: this program is an entry point, so it reads the
+/// variable and passes it into the DDS library (docs/architecture.md).
+std::string topic_layout_setting() {
+  const char* value = std::getenv("VANTAGE_TOPIC_LAYOUT");
+  return value == nullptr ? std::string() : std::string(value);
+}
+
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 using vantage::dds::Bus;
@@ -359,7 +366,7 @@ RunResult run_once(const Flags& flags, const vantage::Scenario& scenario, int ru
                          flags.security_dir);
 
   Inbox inbox;
-  const vantage::dds::TopicLayout layout = vantage::dds::process_topic_layout(flags.secure);
+  const vantage::dds::TopicLayout layout = vantage::dds::process_topic_layout(flags.secure, topic_layout_setting());
   // `identity` and `robot` matter with --secure only: as the runner sets up each process.
   auto options = [&](std::string name, std::vector<Topic> subs, std::vector<Topic> pubs,
                      const std::string& identity = {}, const std::string& robot = {}) {
@@ -524,7 +531,7 @@ void write_json(const std::string& path, const vantage::Scenario& scenario, bool
   out["scenario"] = scenario.name;
   out["method"] = vantage::to_string(scenario.planner.method);
   out["secure"] = secure;
-  out["topic_layout"] = vantage::dds::process_topic_layout(secure) == vantage::dds::TopicLayout::per_robot
+  out["topic_layout"] = vantage::dds::process_topic_layout(secure, topic_layout_setting()) == vantage::dds::TopicLayout::per_robot
                             ? "per-robot"
                             : "shared";
   out["runs"] = runs;
@@ -580,7 +587,7 @@ int main(int argc, char** argv) {
               << vantage::to_string(scenario.planner.method) << ", " << flags.runs << " runs on DDS domains "
               << flags.domain << ".." << flags.domain + flags.runs - 1 << ", localhost-only built-in profile"
               << (flags.secure ? ", DDS Security" : "")
-              << (vantage::dds::process_topic_layout(flags.secure) == vantage::dds::TopicLayout::per_robot
+              << (vantage::dds::process_topic_layout(flags.secure, topic_layout_setting()) == vantage::dds::TopicLayout::per_robot
                       ? ", per-robot topics"
                       : "")
               << "\n"

@@ -511,10 +511,12 @@ TEST(Profiles, ProfileFileAndEnvironment) {
     EXPECT_EQ(bus.profile_source(), localhost);
   }
   {
-    ASSERT_EQ(::setenv("VANTAGE_DDS_PROFILE", localhost.c_str(), 1), 0);
+    // The library reads no environment variable (docs/architecture.md): the processes pass
+    // VANTAGE_DDS_PROFILE in as profile_file (common/runner), a Bus without one is built-in.
+    ASSERT_EQ(::setenv("VANTAGE_DDS_PROFILE", "/nonexistent/profile.xml", 1), 0);
     Bus bus(bus_options(1, "env"));
     ::unsetenv("VANTAGE_DDS_PROFILE");
-    EXPECT_EQ(bus.profile_source(), localhost);
+    EXPECT_EQ(bus.profile_source(), "built-in deploy/profiles/localhost.xml");
   }
   {
     Bus bus(bus_options(1, "builtin"));
@@ -1184,25 +1186,19 @@ TEST(StaticDiscovery, ARunMixingStaticAndDynamicIsReportedOnBothSides) {
       << agent.discovery_problem();
 }
 
-TEST(StaticDiscovery, TheEnvironmentChoosesAndSecurityStaysDynamic) {
-  const char* before = std::getenv("VANTAGE_DDS_DISCOVERY");
-  const std::string saved = before == nullptr ? "" : before;
-  ::unsetenv("VANTAGE_DDS_DISCOVERY");
-  EXPECT_EQ(process_endpoint_discovery(false), EndpointDiscovery::dynamic);
-  ::setenv("VANTAGE_DDS_DISCOVERY", "static", 1);
-  EXPECT_EQ(process_endpoint_discovery(false), EndpointDiscovery::static_table);
-  EXPECT_THROW((void)process_endpoint_discovery(true), std::invalid_argument);
-  ::setenv("VANTAGE_DDS_DISCOVERY", "statik", 1);
+TEST(StaticDiscovery, TheSettingChoosesAndSecurityStaysDynamic) {
+  // The setting is the entry point's VANTAGE_DDS_DISCOVERY (common/runner reads it).
+  EXPECT_EQ(process_endpoint_discovery(false, "", ""), EndpointDiscovery::dynamic);
+  EXPECT_EQ(process_endpoint_discovery(false, "", "static"), EndpointDiscovery::static_table);
+  EXPECT_EQ(process_endpoint_discovery(false, "dynamic", "static"), EndpointDiscovery::dynamic);
+  EXPECT_THROW((void)process_endpoint_discovery(true, "", "static"), std::invalid_argument);
   try {
-    (void)process_endpoint_discovery(false);
+    (void)process_endpoint_discovery(false, "", "statik");
     ADD_FAILURE() << "a bad value was taken";
   } catch (const std::invalid_argument& error) {
-    EXPECT_NE(std::string(error.what()).find("got 'statik'"), std::string::npos) << error.what();
-  }
-  if (before == nullptr) {
-    ::unsetenv("VANTAGE_DDS_DISCOVERY");
-  } else {
-    ::setenv("VANTAGE_DDS_DISCOVERY", saved.c_str(), 1);
+    EXPECT_NE(std::string(error.what()).find("VANTAGE_DDS_DISCOVERY: expected static or dynamic, got 'statik'"),
+              std::string::npos)
+        << error.what();
   }
 }
 

@@ -4,7 +4,6 @@
 
 #include <atomic>
 #include <condition_variable>
-#include <cstdlib>
 #include <deque>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -109,9 +108,7 @@ std::string topic_name(Topic topic, std::string_view sender) {
 
 bool has_sender_topics(Topic topic) { return topic != Topic::clock && topic != Topic::truth; }
 
-TopicLayout process_topic_layout(bool secure) {
-  const char* env = std::getenv("VANTAGE_TOPIC_LAYOUT");
-  const std::string value = env == nullptr ? "" : env;
+TopicLayout process_topic_layout(bool secure, const std::string& value) {
   if (value.empty()) return secure ? TopicLayout::per_robot : TopicLayout::shared;
   if (value == "per-robot") return TopicLayout::per_robot;
   if (value == "shared" && !secure) return TopicLayout::shared;

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
-#include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
@@ -38,7 +37,6 @@ namespace rtps = eprosima::fastrtps::rtps;
 using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
 
 constexpr const char* kBuiltinDescription = "built-in deploy/profiles/localhost.xml";
-constexpr const char* kProfileEnv = "VANTAGE_DDS_PROFILE";
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -173,12 +171,8 @@ std::string reader_profile(Topic topic) { return std::string("vantage.") + to_st
 std::string_view builtin_profile_xml() { return detail::builtin_profile_xml_data(); }
 
 ProfileSource resolve_profile_source(const BusOptions& options) {
-  std::string path = options.profile_file;
-  if (path.empty()) {
-    if (const char* env = std::getenv(kProfileEnv); env != nullptr) path = env;
-  }
-  if (path.empty()) return ProfileSource{true, "", kBuiltinDescription};
-  return ProfileSource{false, path, path};
+  if (options.profile_file.empty()) return ProfileSource{true, "", kBuiltinDescription};
+  return ProfileSource{false, options.profile_file, options.profile_file};
 }
 
 void load_profiles(const ProfileSource& source) {

@@ -5,7 +5,6 @@
 #include "vantage/dds/static_discovery.hpp"
 
 #include <algorithm>
-#include <cstdlib>
 #include <limits>
 #include <map>
 #include <stdexcept>
@@ -20,9 +19,8 @@ const char* to_string(EndpointDiscovery discovery) {
   return discovery == EndpointDiscovery::static_table ? "static" : "dynamic";
 }
 
-EndpointDiscovery process_endpoint_discovery(bool secure, const std::string& flag) {
-  const char* env = std::getenv("VANTAGE_DDS_DISCOVERY");
-  const std::string value = !flag.empty() ? flag : env == nullptr ? "" : env;
+EndpointDiscovery process_endpoint_discovery(bool secure, const std::string& flag, const std::string& setting) {
+  const std::string& value = !flag.empty() ? flag : setting;
   const std::string source = !flag.empty() ? "--discovery" : "VANTAGE_DDS_DISCOVERY";
   if (value.empty() || value == "dynamic") return EndpointDiscovery::dynamic;
   if (value == "static" && !secure) return EndpointDiscovery::static_table;

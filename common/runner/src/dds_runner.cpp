@@ -24,6 +24,13 @@ namespace vantage::runner {
 
 namespace {
 
+/// An environment variable of the process, "" when unset. The entry points read the DDS
+/// settings here and pass them into the DDS library, which reads none (docs/architecture.md).
+std::string environment_setting(const char* name) {
+  const char* value = std::getenv(name);
+  return value == nullptr ? std::string() : std::string(value);
+}
+
 /// A duration flag: a number of seconds, > 0 (or >= 0 when zero is allowed), at most a day.
 std::function<std::string(const std::string&)> seconds_check(bool zero_allowed) {
   return [zero_allowed](const std::string& text) -> std::string {
@@ -436,7 +443,7 @@ int run_over_dds(Node& node, const RunOptions& options) {
     const dds::FastDdsLogRoute fastdds_log(app::log_sink(), options.log_level);
     dds::BusOptions bo;
     bo.domain = options.domain;
-    bo.profile_file = options.profile;
+    bo.profile_file = options.profile.empty() ? environment_setting("VANTAGE_DDS_PROFILE") : options.profile;
     bo.participant_name = options.participant_name;
     bo.run_id = options.run_id;
     bo.subscriptions = subscriptions(options.role, options.mode);
@@ -446,7 +453,8 @@ int run_over_dds(Node& node, const RunOptions& options) {
     bo.own_robot_id = options.robot_id;
     bo.incarnation = options.incarnation;
     bo.start = options.start;
-    bo.topic_layout = dds::process_topic_layout(!options.security_dir.empty());
+    bo.topic_layout =
+        dds::process_topic_layout(!options.security_dir.empty(), environment_setting("VANTAGE_TOPIC_LAYOUT"));
     if (!options.security_dir.empty()) {
       bo.security = dds::security_files_in(options.security_dir, options.security_identity);
       bo.authenticated_names = authenticated_names(options.known_robot_ids);
@@ -456,7 +464,8 @@ int run_over_dds(Node& node, const RunOptions& options) {
       }
     }
     try {
-      bo.endpoint_discovery = dds::process_endpoint_discovery(!options.security_dir.empty(), options.discovery);
+      bo.endpoint_discovery = dds::process_endpoint_discovery(!options.security_dir.empty(), options.discovery,
+                                                              environment_setting("VANTAGE_DDS_DISCOVERY"));
     } catch (const std::invalid_argument& e) {
       log.error(e.what());  // a bad VANTAGE_DDS_DISCOVERY, or static with --secure: nothing started
       return app::exit_code::bad_input;

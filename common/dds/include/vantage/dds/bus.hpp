@@ -6,7 +6,8 @@
 // Network: by default the participant is LOCALHOST ONLY (deploy/profiles/localhost.xml,
 // embedded into the library at build time): UDPv4 on 127.0.0.1, no built-in transports,
 // no multicast. Another profile file (e.g. deploy/profiles/udp-multihost.xml for real
-// multi-host runs) is opt-in, through BusOptions::profile_file or VANTAGE_DDS_PROFILE.
+// multi-host runs) is opt-in, through BusOptions::profile_file (the processes fill it from
+// --dds-profile or VANTAGE_DDS_PROFILE; the library reads no environment variable).
 //
 // Security: BusOptions::security turns on DDS Security for the participant, and
 // TopicLayout::per_robot gives every sender topics of its own (docs/protocol.md, "Security").
@@ -88,11 +89,11 @@ enum class TopicLayout : std::uint8_t {
 };
 
 /// The layout of a Vantage process: per_robot when secured (the permissions grant no other);
-/// unsecured the shared layout, unless the environment variable VANTAGE_TOPIC_LAYOUT is
-/// "per-robot" (to measure what the per-robot topics cost on their own,
-/// bench/dds_run_times.sh). Throws std::invalid_argument on another value, or on "shared"
-/// when secured.
-[[nodiscard]] TopicLayout process_topic_layout(bool secure);
+/// unsecured the shared layout, unless `setting` (the entry point's VANTAGE_TOPIC_LAYOUT, ""
+/// when unset) is "per-robot" (to measure what the per-robot topics cost on their own,
+/// bench/dds_run_times.sh). Throws std::invalid_argument naming the variable on another
+/// value, or on "shared" when secured.
+[[nodiscard]] TopicLayout process_topic_layout(bool secure, const std::string& setting);
 
 /// How a participant learns the readers and writers of the others (docs/protocol.md,
 /// "Endpoint discovery"). Every process of a run must use the same: a Bus meeting a
@@ -113,10 +114,11 @@ enum class EndpointDiscovery : std::uint8_t {
 const char* to_string(EndpointDiscovery discovery);
 
 /// The endpoint discovery of a Vantage process: `flag` (its --discovery) when not empty,
-/// else the environment variable VANTAGE_DDS_DISCOVERY; "static" or "dynamic"; neither
-/// given: dynamic. Throws std::invalid_argument naming the flag or the variable on another
-/// value, or on "static" when secured.
-[[nodiscard]] EndpointDiscovery process_endpoint_discovery(bool secure, const std::string& flag = {});
+/// else `setting` (the entry point's VANTAGE_DDS_DISCOVERY, "" when unset); "static" or
+/// "dynamic"; neither given: dynamic. Throws std::invalid_argument naming the flag or the
+/// variable on another value, or on "static" when secured.
+[[nodiscard]] EndpointDiscovery process_endpoint_discovery(bool secure, const std::string& flag,
+                                                           const std::string& setting);
 
 /// One participant of a run as static endpoint discovery describes it: its name (without
 /// the run id), the robot it speaks for (an agent's; see BusOptions::own_robot_id) and the
@@ -189,9 +191,9 @@ using vantage::Event;
 
 struct BusOptions {
   int domain = 0;  ///< DDS domain id, 0..kMaxDomainId
-  /// Fast DDS XML profile file. Empty: VANTAGE_DDS_PROFILE if set and non-empty, else the
-  /// built-in localhost-only profile (deploy/profiles/localhost.xml, embedded). The file
-  /// must define the profiles named in localhost.xml ("vantage.participant",
+  /// Fast DDS XML profile file. Empty: the built-in localhost-only profile
+  /// (deploy/profiles/localhost.xml, embedded). The processes fill it from --dds-profile or
+  /// VANTAGE_DDS_PROFILE (the library reads no environment variable). The file must define the profiles named in localhost.xml ("vantage.participant",
   /// "vantage.<topic>.writer", "vantage.<topic>.reader"). One process uses one profile
   /// source: a Bus asking for a file with other contents than an earlier Bus of the same
   /// process throws.

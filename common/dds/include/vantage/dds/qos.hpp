@@ -30,8 +30,9 @@ inline constexpr const char* kParticipantProfile = "vantage.participant";
 /// The built-in default profile: the bytes of deploy/profiles/localhost.xml at build time.
 [[nodiscard]] std::string_view builtin_profile_xml();
 
-/// Which profile file a Bus with these options uses: options.profile_file, else
-/// $VANTAGE_DDS_PROFILE (if non-empty), else the built-in profile.
+/// Which profile file a Bus with these options uses: options.profile_file, else the built-in
+/// profile. (The library reads no environment variable: the entry points pass
+/// VANTAGE_DDS_PROFILE in as profile_file, docs/architecture.md.)
 struct ProfileSource {
   bool builtin = true;
   std::string path;         ///< the file ("" for the built-in profile)

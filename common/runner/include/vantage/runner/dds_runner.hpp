@@ -22,7 +22,9 @@ struct ProcessFlags {
   std::string scenario;
   int domain = 0;
   std::string run_id = kDefaultRunId;  ///< the run this process joins (docs/protocol.md, "Runs")
-  std::string profile;  ///< Fast DDS XML profile file; empty = built-in localhost-only
+  /// Fast DDS XML profile file; empty = VANTAGE_DDS_PROFILE if set, else the built-in
+  /// localhost-only profile.
+  std::string profile;
   std::string mode;     ///< override of planner.mode
   std::string method;   ///< override of planner.method
   bool realtime = false;  ///< pace steps by the wall clock (step_duration) instead of lockstep
