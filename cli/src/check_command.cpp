@@ -131,11 +131,11 @@ class Replay {
   void check_held(const RecordLine& line, std::size_t robot, const std::vector<double>& controls);
   /// Coordinated: the agents' plans are the core coordinated planner's on their robots.
   void check_coordinated(const RecordLine& line, const PlanningProblem& in_line, const PlanningProblem& p,
-                         const std::vector<PlanSource>& sources, const std::vector<RobotSequence>& sequences);
+                         const std::vector<PlanSource>& sources, const std::vector<TurnRatePlan>& sequences);
   /// The planner's robots in a line where others held or planned alone: their controls are
   /// the planner's joint plan on the line's state, recomputed, and that plan is optimal.
   void check_planner_part(const RecordLine& line, const PlanningProblem& p, const std::vector<std::size_t>& planner,
-                          const std::vector<RobotSequence>& sequences);
+                          const std::vector<TurnRatePlan>& sequences);
   /// The discrete optimum of `p`: by the naive reference search when it has at most
   /// reference_limit joint plans, else by EETS.
   double discrete_optimum(const PlanningProblem& p, double joint_plans);
@@ -350,7 +350,7 @@ void Replay::check_plan(const RecordLine& given, const std::vector<Pose>& poses,
   };
   // The plan covers the robots it has controls for, in scenario order.
   std::vector<std::size_t> planned;
-  std::vector<RobotSequence> sequences;
+  std::vector<TurnRatePlan> sequences;
   std::vector<PlanSource> sources;
   for (std::size_t i : live)
     for (const auto& [id, controls] : line.plan->controls)
@@ -373,10 +373,10 @@ void Replay::check_plan(const RecordLine& given, const std::vector<Pose>& poses,
     check_coordinated(line, make_problem(scenario_, in_line, poses, recorded), p, sources, sequences);
   std::vector<std::size_t> by_planner;  // positions in `planned`
   for (std::size_t r = 0; r < live.size(); ++r) {
-    if (sources[r] != PlanSource::held) check_feasible(line, p, r, sequences[r].omegas, ev.robots[r].clearance);
+    if (sources[r] != PlanSource::held) check_feasible(line, p, r, sequences[r].controls, ev.robots[r].clearance);
     switch (sources[r]) {
       case PlanSource::planner: by_planner.push_back(r); break;
-      case PlanSource::held: check_held(line, live[r], sequences[r].omegas); break;
+      case PlanSource::held: check_held(line, live[r], sequences[r].controls); break;
       case PlanSource::agent: {  // optimal for that robot alone
         const auto& on_own_state = line.plan->own_state;
         if (std::find(on_own_state.begin(), on_own_state.end(), p.robots[r].spec.id) != on_own_state.end()) {
@@ -429,10 +429,10 @@ void Replay::check_feasible(const RecordLine& line, const PlanningProblem& p, st
   // Inside a no-go zone: allowed only when every sequence of the robot's grid is, and none
   // stays farther out (the least-violation rule). Continuous (SQP) plans are always outside.
   double best = -std::numeric_limits<double>::infinity();
-  RobotSequence sequence{std::vector<double>(controls.size()), 1};
+  TurnRatePlan sequence{std::vector<double>(controls.size()), 1};
   for (const std::vector<int>& options : all_option_sequences(p.turn_rate_options, p.lookahead)) {
     for (std::size_t s = 0; s < options.size(); ++s)
-      sequence.omegas[s] = turn_rate_option(options[s], p.turn_rate_options, r.spec.max_turn_rate);
+      sequence.controls[s] = turn_rate_option(options[s], p.turn_rate_options, r.spec.max_turn_rate);
     best = std::max(best, simulate_sequence(p, robot, sequence).clearance);
   }
   if (clearance < best - o_.tolerance * (1.0 + std::fabs(best)))
@@ -462,7 +462,7 @@ bool Replay::stopped_consistently(const RecordLine& line, double objective, std:
 }
 
 void Replay::check_coordinated(const RecordLine& line, const PlanningProblem& in_line, const PlanningProblem& p,
-                               const std::vector<PlanSource>& sources, const std::vector<RobotSequence>& sequences) {
+                               const std::vector<PlanSource>& sources, const std::vector<TurnRatePlan>& sequences) {
   // The agents negotiated among themselves: the core coordinated planner on the same robots
   // and state gives their plans bit for bit (docs/protocol.md, "Coordinated"). Those robots
   // are the line's, or, when the world revised the step after a robot was lost during it,
@@ -479,7 +479,7 @@ void Replay::check_coordinated(const RecordLine& line, const PlanningProblem& in
     return;
   }
   std::vector<std::string> agents;
-  std::vector<const RobotSequence*> theirs;
+  std::vector<const TurnRatePlan*> theirs;
   for (std::size_t r = 0; r < p.robots.size(); ++r) {
     if (sources[r] != PlanSource::agent) continue;
     agents.push_back(p.robots[r].spec.id);
@@ -494,7 +494,7 @@ void Replay::check_coordinated(const RecordLine& line, const PlanningProblem& in
     std::vector<std::vector<double>> previous;
     for (const PlanningRobot& r : negotiators.robots) {
       const int i = robot_index(scenario_, r.spec.id);
-      if (i < 0 || !last_agent_controls_[static_cast<std::size_t>(i)]) return std::vector<RobotSequence>{};
+      if (i < 0 || !last_agent_controls_[static_cast<std::size_t>(i)]) return std::vector<TurnRatePlan>{};
       previous.push_back(*last_agent_controls_[static_cast<std::size_t>(i)]);
     }
     return warm_start_from(previous, negotiators.lookahead);
@@ -509,8 +509,8 @@ void Replay::check_coordinated(const RecordLine& line, const PlanningProblem& in
       std::size_t r = 0;
       while (r < negotiators.robots.size() && negotiators.robots[r].spec.id != agents[a]) ++r;
       if (r == negotiators.robots.size()) return false;
-      const std::vector<double>& mine = theirs[a]->omegas;
-      const std::vector<double>& again = replanned.robots[r].omegas;
+      const std::vector<double>& mine = theirs[a]->controls;
+      const std::vector<double>& again = replanned.robots[r].controls;
       if (mine.size() != again.size()) return false;
       for (std::size_t s = 0; s < mine.size(); ++s)
         if (!close(mine[s], again[s], o_.tolerance)) return false;
@@ -550,7 +550,7 @@ void Replay::check_held(const RecordLine& line, std::size_t robot, const std::ve
 }
 
 void Replay::check_planner_part(const RecordLine& line, const PlanningProblem& p,
-                                const std::vector<std::size_t>& planner, const std::vector<RobotSequence>& sequences) {
+                                const std::vector<std::size_t>& planner, const std::vector<TurnRatePlan>& sequences) {
   // The planner planned every robot of the step jointly; some then did not get its plan.
   // (Called within the exact-search budget only.)
   const PlanResult replanned =
@@ -560,8 +560,8 @@ void Replay::check_planner_part(const RecordLine& line, const PlanningProblem& p
     return;
   }
   for (std::size_t r : planner) {
-    const std::vector<double>& mine = sequences[r].omegas;
-    const std::vector<double>& theirs = replanned.robots[r].omegas;
+    const std::vector<double>& mine = sequences[r].controls;
+    const std::vector<double>& theirs = replanned.robots[r].controls;
     bool same = mine.size() == theirs.size();
     for (std::size_t s = 0; same && s < mine.size(); ++s) same = close(mine[s], theirs[s], o_.tolerance);
     if (!same)

@@ -53,7 +53,7 @@ std::string plan_json(const Scenario& scenario, const PlanningProblem& problem, 
   j["mode"] = to_string(scenario.planner.mode);
   j["method"] = to_string(scenario.planner.method);
   nlohmann::ordered_json controls = nlohmann::ordered_json::object();
-  for (std::size_t i = 0; i < problem.robots.size(); ++i) controls[problem.robots[i].spec.id] = result.robots[i].omegas;
+  for (std::size_t i = 0; i < problem.robots.size(); ++i) controls[problem.robots[i].spec.id] = result.robots[i].controls;
   j["controls"] = controls;
   j["evaluations"] = result.evaluations;
   j["seconds"] = result.seconds;

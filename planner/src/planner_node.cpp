@@ -182,7 +182,7 @@ void PlannerNode::plan(const FusedStep& step, Outbox& out) {
   });
   if (warm)
     for (const std::size_t i : indices)
-      problem.warm_start.push_back(shifted_by_one_step(last_plans_[i].sequence, problem.lookahead));
+      problem.warm_start.push_back(warm_start_one_step_later(last_plans_[i].sequence, problem.lookahead));
   std::optional<double> budget = options_.plan_budget_seconds;
   if (options_.realtime) {
     const double left = options_.plan_deadline * scenario_.step_duration -
@@ -200,8 +200,8 @@ void PlannerNode::plan(const FusedStep& step, Outbox& out) {
   }
   for (std::size_t r = 0; r < indices.size(); ++r) {
     const RobotPlan& p = result.robots[r];
-    last_plans_[indices[r]] = {step.k, {p.omegas, p.step_multiplier}};
-    out.send(PlanMsg{scenario_.robots[indices[r]].id, step.k, p.omegas, p.step_multiplier, result.objective,
+    last_plans_[indices[r]] = {step.k, {p.controls, p.step_multiplier}};
+    out.send(PlanMsg{scenario_.robots[indices[r]].id, step.k, p.controls, p.step_multiplier, result.objective,
                      result.tiebreak, result.seconds, PlanSource::planner, result.bound, options_.incarnation});
   }
 }

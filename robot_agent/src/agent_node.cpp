@@ -143,7 +143,7 @@ void AgentNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& out)
   // Real time: the clock does not wait for this robot. Finish step k first.
   if (options_.realtime) {
     try_fuse(out, true);
-    if (phase_ == Phase::awaiting_own_plan && negotiation_ && !own_alone_.omegas.empty())
+    if (phase_ == Phase::awaiting_own_plan && negotiation_ && !own_alone_.controls.empty())
       apply_negotiated(out);  // coordinated: the best plan so far
     if (phase_ == Phase::awaiting_plan || phase_ == Phase::awaiting_own_plan)
       hold(out, "no plan for step " + std::to_string(k_) + " by its deadline");
@@ -218,7 +218,7 @@ void AgentNode::try_begin_step(Outbox& out) {
 void AgentNode::tick(Clock::time_point now, Outbox& out) {
   // Real time, coordinated: the turns stop at the plan deadline; the best plan so far holds.
   if (options_.realtime && phase_ == Phase::awaiting_own_plan && negotiation_ && plan_time_left() <= 0.0 &&
-      !own_alone_.omegas.empty()) {
+      !own_alone_.controls.empty()) {
     options_.logger.warn("negotiation of step " + std::to_string(k_) + " stopped at its deadline in round " +
                          std::to_string(negotiation_->round()) + "; the best plan so far is applied");
     apply_negotiated(out);
@@ -264,7 +264,7 @@ void AgentNode::plan_own(Outbox& out) {
     return;
   }
   const RobotPlan& own = result.robots.at(0);
-  const PlanMsg plan{body_.spec().id, k_,           own.omegas, own.step_multiplier, result.objective,
+  const PlanMsg plan{body_.spec().id, k_,           own.controls, own.step_multiplier, result.objective,
                      result.tiebreak, result.seconds, PlanSource::agent, result.bound};
   out.send(plan);
   apply_plan(plan, out);
@@ -312,10 +312,10 @@ NegotiationState state_of(const ProposalMsg& m) {
   s.warm = m.warm;
   s.improvements = m.improvements;
   s.moves = m.moves;
-  auto plans_of = [](const std::vector<NegotiatedPlan>& from) {
+  auto plans_of = [](const std::vector<TurnRatePlan>& from) {
     std::vector<RobotPlan> to(from.size());
     for (std::size_t i = 0; i < from.size(); ++i) {
-      to[i].omegas = from[i].omegas;
+      to[i].controls = from[i].controls;
       to[i].step_multiplier = from[i].step_multiplier;
     }
     return to;
@@ -339,8 +339,8 @@ ProposalMsg proposal_of(const NegotiationState& s, std::string to, std::string f
   m.warm = s.warm;
   m.improvements = s.improvements;
   m.moves = s.moves;
-  for (const RobotPlan& p : s.alone) m.alone.push_back({p.omegas, p.step_multiplier});
-  for (const RobotPlan& p : s.current) m.current.push_back({p.omegas, p.step_multiplier});
+  for (const RobotPlan& p : s.alone) m.alone.push_back({p.controls, p.step_multiplier});
+  for (const RobotPlan& p : s.current) m.current.push_back({p.controls, p.step_multiplier});
   m.searched_at = s.searched_at;
   m.changed_at = s.changed_at;
   return m;
@@ -435,22 +435,22 @@ void AgentNode::apply_negotiated(Outbox& out) {
     last_negotiated_ = {k_, {}, {}};
     for (std::size_t i = 0; i < plans.size(); ++i) {
       last_negotiated_.robots.push_back(negotiation_->problem().robots[i].spec.id);
-      last_negotiated_.turn_rates.push_back(plans[i].omegas);
+      last_negotiated_.turn_rates.push_back(plans[i].controls);
     }
   }
-  std::vector<RobotSequence> sequences;
+  std::vector<TurnRatePlan> sequences;
   for (const RobotPlan& p : plans)
-    if (!p.omegas.empty()) sequences.push_back({p.omegas, 1});
+    if (!p.controls.empty()) sequences.push_back({p.controls, 1});
   PlanningProblem with_plans = negotiation_->problem();
   std::erase_if(with_plans.robots, [&](const PlanningRobot& r) {
     for (std::size_t i = 0; i < plans.size(); ++i)
-      if (negotiation_->problem().robots[i].spec.id == r.spec.id) return plans[i].omegas.empty();
+      if (negotiation_->problem().robots[i].spec.id == r.spec.id) return plans[i].controls.empty();
     return true;
   });
   const PlanEvaluation ev = evaluate_plan(with_plans, sequences);
   // Stopped before its greedy turn (real time): its plan alone.
-  const RobotPlan own = plans[own_turn_index_].omegas.empty() ? own_alone_ : plans[own_turn_index_];
-  const PlanMsg plan{body_.spec().id, k_,           own.omegas, own.step_multiplier, ev.objective,
+  const RobotPlan own = plans[own_turn_index_].controls.empty() ? own_alone_ : plans[own_turn_index_];
+  const PlanMsg plan{body_.spec().id, k_,           own.controls, own.step_multiplier, ev.objective,
                      ev.tiebreak,      negotiation_seconds_, PlanSource::agent};
   negotiation_seconds_ = 0.0;
   negotiation_.reset();
@@ -469,14 +469,14 @@ void AgentNode::hold(Outbox& out, const std::string& why) {
 
 void AgentNode::apply_plan(const PlanMsg& plan, Outbox& out) {
   // validate() saw to a non-empty, finite control sequence; the bound is this robot's own.
-  const double omega = plan.omegas.front();
+  const double omega = plan.controls.front();
   if (std::fabs(omega) > body_.spec().max_turn_rate) {
     return rejected_.reject(sample_name(plan), {RejectReason::out_of_range,
                                                 "turn rate " + std::to_string(omega) + " beyond max_turn_rate " +
                                                     std::to_string(body_.spec().max_turn_rate)});
   }
-  out.send(body_.apply(k_, plan.omegas, plan.source));
-  last_controls_ = plan.omegas;
+  out.send(body_.apply(k_, plan.controls, plan.source));
+  last_controls_ = plan.controls;
   phase_ = Phase::done_step;
 }
 

@@ -533,7 +533,7 @@ std::optional<WorldNode::Applied> WorldNode::applied(const StepData& step, const
   const PlanMsg* plan = p != step.plans.end() ? &p->second : nullptr;
   const auto d = step.done.find(id);
   if (d == step.done.end()) {  // lost during the step, or (real time) late: what it planned, if known
-    if (plan) return Applied{plan->omegas, plan->source, plan};
+    if (plan) return Applied{plan->controls, plan->source, plan};
     return std::nullopt;
   }
   const DoneMsg& done = d->second;
@@ -542,7 +542,7 @@ std::optional<WorldNode::Applied> WorldNode::applied(const StepData& step, const
     if (options_.realtime) return std::nullopt;
     return Applied{done.controls, PlanSource::held, nullptr};
   }
-  if (plan && plan->source == done.plan_source) return Applied{plan->omegas, plan->source, plan};
+  if (plan && plan->source == done.plan_source) return Applied{plan->controls, plan->source, plan};
   // The planner's plan reached the robot but not the world before the planner was lost; or
   // the robot died before its own plan sample was repaired (packet loss), though its done,
   // which carries the plan it applied, arrived.
@@ -571,7 +571,7 @@ std::vector<RecordTarget> WorldNode::recorded_targets() const {
 RecordPlan WorldNode::recorded_plan(int k, const std::vector<std::size_t>& planned,
                                     const std::vector<Applied>& applied, const std::vector<Pose>& poses) const {
   RecordPlan plan;
-  std::vector<RobotSequence> sequences;
+  std::vector<TurnRatePlan> sequences;
   const PlanSource own = options_.mode == PlanningMode::centralised ? PlanSource::planner : PlanSource::agent;
   bool as_the_mode_plans = true, joint = options_.mode == PlanningMode::centralised;
   for (std::size_t r = 0; r < planned.size(); ++r) {

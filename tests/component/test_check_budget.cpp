@@ -103,17 +103,17 @@ TEST(CheckBeyondBudget, APlanIntoANoGoZoneFailsWhereAWayOutExists) {
       live.push_back(i);
     }
     const PlanningProblem p = make_problem(s, live, poses, recorded_state(line));
-    std::vector<RobotSequence> plan;
+    std::vector<TurnRatePlan> plan;
     for (const auto& [id, controls] : line.plan->controls) plan.push_back({controls, 1});
     for (std::size_t r = 0; r < plan.size() && !tampered; ++r) {
       for (const auto& options : sequences) {
-        RobotSequence candidate{{}, 1};
-        for (int o : options) candidate.omegas.push_back(turn_rate_option(o, p.turn_rate_options, p.robots[r].spec.max_turn_rate));
-        if (candidate.omegas.front() != plan[r].omegas.front()) continue;
+        TurnRatePlan candidate{{}, 1};
+        for (int o : options) candidate.controls.push_back(turn_rate_option(o, p.turn_rate_options, p.robots[r].spec.max_turn_rate));
+        if (candidate.controls.front() != plan[r].controls.front()) continue;
         if (simulate_sequence(p, r, candidate).clearance >= 0.0) continue;
         auto changed = plan;
         changed[r] = candidate;
-        line.plan->controls[r].second = candidate.omegas;
+        line.plan->controls[r].second = candidate.controls;
         line.plan->objective = evaluate_plan(p, changed).objective;
         tampered = line.k;
         break;

@@ -311,7 +311,7 @@ TEST(Failover, RestartedPlannerRebuildsItsFilterAndTakesOver) {
     const PlanResult expected = eets->plan(make_problem(s, poses, recorded_state(line)), Deadline::none());
     ASSERT_TRUE(expected.ok());
     for (std::size_t r = 0; r < expected.robots.size(); ++r)
-      EXPECT_EQ(line.plan->controls[r].second, expected.robots[r].omegas) << "line " << k;
+      EXPECT_EQ(line.plan->controls[r].second, expected.robots[r].controls) << "line " << k;
     EXPECT_EQ(line.plan->objective, expected.objective) << "line " << k;
   }
   // The rebuilt filter is the agents' shadow bit for bit.
@@ -416,7 +416,7 @@ void expect_core_plan(const Scenario& s, const RecordLine& line, const PlanningP
   ASSERT_EQ(line.plan->controls.size(), problem.robots.size()) << "k=" << line.k;
   for (std::size_t r = 0; r < problem.robots.size(); ++r) {
     EXPECT_EQ(line.plan->controls[r].first, problem.robots[r].spec.id);
-    EXPECT_EQ(line.plan->controls[r].second, core.robots[r].omegas) << "k=" << line.k << " robot " << r;
+    EXPECT_EQ(line.plan->controls[r].second, core.robots[r].controls) << "k=" << line.k << " robot " << r;
   }
 }
 

@@ -133,7 +133,7 @@ TEST(PlannerNode, AStoppedSearchStartsFromThePreviousPlanShifted) {
   const auto second = out.all<PlanMsg>();
   ASSERT_EQ(second.size(), 2u);
   for (std::size_t r = 0; r < 2; ++r) {
-    EXPECT_EQ(second[r].omegas, shifted_by_one_step({first[r].omegas, first[r].step_multiplier}, s.planner.lookahead).omegas)
+    EXPECT_EQ(second[r].controls, warm_start_one_step_later({first[r].controls, first[r].step_multiplier}, s.planner.lookahead).controls)
         << "robot " << r;
     EXPECT_GE(second[r].bound, second[r].objective);
   }

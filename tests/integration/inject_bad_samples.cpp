@@ -150,11 +150,11 @@ vantage_msgs::Observations observation(const std::string& robot, int k, double x
   return s;
 }
 
-vantage_msgs::Plan plan(const std::string& robot, int k, std::vector<double> omegas, double objective = 1.0) {
+vantage_msgs::Plan plan(const std::string& robot, int k, std::vector<double> controls, double objective = 1.0) {
   vantage_msgs::Plan s;
   s.robot_id(robot);
   s.k(k);
-  s.omegas(std::move(omegas));
+  s.omegas(std::move(controls));
   s.step_multiplier(1);
   s.objective(objective);
   s.tiebreak(0.0);

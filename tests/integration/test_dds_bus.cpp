@@ -142,8 +142,8 @@ void expect_same(const ObservationsMsg& a, const ObservationsMsg& b) {
 void expect_same(const PlanMsg& a, const PlanMsg& b) {
   EXPECT_EQ(a.robot_id, b.robot_id);
   EXPECT_EQ(a.k, b.k);
-  ASSERT_EQ(a.omegas.size(), b.omegas.size());
-  for (std::size_t i = 0; i < a.omegas.size(); ++i) EXPECT_BITS(a.omegas[i], b.omegas[i]);
+  ASSERT_EQ(a.controls.size(), b.controls.size());
+  for (std::size_t i = 0; i < a.controls.size(); ++i) EXPECT_BITS(a.controls[i], b.controls[i]);
   EXPECT_EQ(a.step_multiplier, b.step_multiplier);
   EXPECT_BITS(a.objective, b.objective);
   EXPECT_BITS(a.tiebreak, b.tiebreak);
@@ -166,8 +166,8 @@ void expect_same(const ProposalMsg& a, const ProposalMsg& b) {
   for (const auto& [x, y] : {std::pair{&a.alone, &b.alone}, {&a.current, &b.current}}) {
     ASSERT_EQ(x->size(), y->size());
     for (std::size_t r = 0; r < x->size(); ++r) {
-      ASSERT_EQ((*x)[r].omegas.size(), (*y)[r].omegas.size());
-      for (std::size_t i = 0; i < (*x)[r].omegas.size(); ++i) EXPECT_BITS((*x)[r].omegas[i], (*y)[r].omegas[i]);
+      ASSERT_EQ((*x)[r].controls.size(), (*y)[r].controls.size());
+      for (std::size_t i = 0; i < (*x)[r].controls.size(); ++i) EXPECT_BITS((*x)[r].controls[i], (*y)[r].controls[i]);
       EXPECT_EQ((*x)[r].step_multiplier, (*y)[r].step_multiplier);
     }
   }

@@ -69,13 +69,13 @@ inline BruteForceResult brute_force(const PlanningProblem& p) { return reference
 
 /// A uniformly random option sequence per robot of `p`, as turn rates of its grid (e.g. a
 /// warm start: the step before's EETS plans are on the grid).
-inline std::vector<RobotSequence> random_plan(const PlanningProblem& p, std::mt19937_64& rng) {
-  std::vector<RobotSequence> plan;
+inline std::vector<TurnRatePlan> random_plan(const PlanningProblem& p, std::mt19937_64& rng) {
+  std::vector<TurnRatePlan> plan;
   for (const auto& r : p.robots) {
-    RobotSequence s;
+    TurnRatePlan s;
     for (int l = 0; l < p.lookahead; ++l) {
       const int o = static_cast<int>(rng() % static_cast<std::uint64_t>(p.turn_rate_options));
-      s.omegas.push_back(turn_rate_option(o, p.turn_rate_options, r.spec.max_turn_rate));
+      s.controls.push_back(turn_rate_option(o, p.turn_rate_options, r.spec.max_turn_rate));
     }
     plan.push_back(s);
   }

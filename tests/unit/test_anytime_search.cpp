@@ -58,7 +58,7 @@ void expect_same_plan(const PlanResult& a, const PlanResult& b, const std::strin
   ASSERT_EQ(a.robots.size(), b.robots.size()) << where;
   for (std::size_t i = 0; i < a.robots.size(); ++i) {
     EXPECT_EQ(a.robots[i].option_indices, b.robots[i].option_indices) << where << " robot " << i;
-    EXPECT_EQ(a.robots[i].omegas, b.robots[i].omegas) << where << " robot " << i;
+    EXPECT_EQ(a.robots[i].controls, b.robots[i].controls) << where << " robot " << i;
     EXPECT_EQ(a.robots[i].step_multiplier, b.robots[i].step_multiplier) << where << " robot " << i;
   }
 }
@@ -175,7 +175,7 @@ TEST(AnytimeSearch, WarmStartChangesNoCompleteResult) {
       w.warm_start = random_plan(p, rng);
       if (warm == 2)
         for (auto& s : w.warm_start)
-          for (double& omega : s.omegas) omega = -omega;
+          for (double& omega : s.controls) omega = -omega;
       expect_same_plan(plan_with(w, {}), cold, "trial " + std::to_string(trial) + " warm " + std::to_string(warm));
     }
   }
@@ -264,20 +264,20 @@ TEST(PlanningOptions, ValidateNamesTheBrokenConstraint) {
 }
 
 TEST(WarmStart, ShiftedByOneStepHoldsTheLastTurnRate) {
-  EXPECT_EQ(shifted_by_one_step({{0.1, 0.2, 0.3}, 1}, 3).omegas, (std::vector<double>{0.2, 0.3, 0.3}));
+  EXPECT_EQ(warm_start_one_step_later({{0.1, 0.2, 0.3}, 1}, 3).controls, (std::vector<double>{0.2, 0.3, 0.3}));
   // Each turn rate of a zero-information plan spans c planning steps.
-  EXPECT_EQ(shifted_by_one_step({{0.1, 0.2, 0.3}, 2}, 3).omegas, (std::vector<double>{0.1, 0.2, 0.2}));
-  EXPECT_TRUE(shifted_by_one_step({{}, 1}, 3).omegas.empty());
+  EXPECT_EQ(warm_start_one_step_later({{0.1, 0.2, 0.3}, 2}, 3).controls, (std::vector<double>{0.1, 0.2, 0.2}));
+  EXPECT_TRUE(warm_start_one_step_later({{}, 1}, 3).controls.empty());
 }
 
 TEST(WarmStart, ProblemValidateChecksItsShape) {
   std::mt19937_64 rng(1008);
   PlanningProblem p = random_problem(rng);
-  p.warm_start = {RobotSequence{{0.0}, 1}};
+  p.warm_start = {TurnRatePlan{{0.0}, 1}};
   p.warm_start.resize(p.robots.size() + 1);
   EXPECT_NE(p.validate().find("warm_start must be empty or have one sequence per robot"), std::string::npos)
       << p.validate();
-  p.warm_start.assign(p.robots.size(), RobotSequence{std::vector<double>(static_cast<std::size_t>(p.lookahead) + 1), 1});
+  p.warm_start.assign(p.robots.size(), TurnRatePlan{std::vector<double>(static_cast<std::size_t>(p.lookahead) + 1), 1});
   EXPECT_NE(p.validate().find("must have lookahead"), std::string::npos) << p.validate();
   const PlanResult r = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
   EXPECT_EQ(r.status, PlanStatus::invalid_problem);

@@ -39,8 +39,8 @@ bool at_least(const PlanResult& a, const PlanResult& b) {
 }
 
 /// The plan's sequences at the normal horizon (step multiplier 1): a discrete joint plan.
-std::vector<RobotSequence> normal_horizon(const PlanResult& r) {
-  std::vector<RobotSequence> out = r.sequences();
+std::vector<TurnRatePlan> normal_horizon(const PlanResult& r) {
+  std::vector<TurnRatePlan> out = r.sequences();
   for (auto& s : out) s.step_multiplier = 1;
   return out;
 }
@@ -147,7 +147,7 @@ TEST(Coordinated, IsDeterministic) {
     const PlanResult b = planner->plan(p, Deadline::none());
     ASSERT_EQ(a.robots.size(), b.robots.size());
     for (std::size_t i = 0; i < a.robots.size(); ++i) {
-      EXPECT_EQ(a.robots[i].omegas, b.robots[i].omegas) << "trial " << trial;
+      EXPECT_EQ(a.robots[i].controls, b.robots[i].controls) << "trial " << trial;
       EXPECT_EQ(a.robots[i].step_multiplier, b.robots[i].step_multiplier);
     }
     EXPECT_EQ(a.objective, b.objective);
@@ -167,7 +167,7 @@ TEST(Coordinated, OneRobotPlansExactlyAsDecentralised) {
     EXPECT_EQ(play(negotiation), 1) << "one robot: its alone plan is the answer";
     const PlanResult c = coordinated->plan(p, Deadline::none());
     const PlanResult d = decentralised->plan(p, Deadline::none());
-    EXPECT_EQ(c.robots.at(0).omegas, d.robots.at(0).omegas);
+    EXPECT_EQ(c.robots.at(0).controls, d.robots.at(0).controls);
     EXPECT_EQ(c.objective, d.objective);
   }
 }
@@ -201,7 +201,7 @@ TEST(Coordinated, HonoursTheRoundCap) {
 
 /// J and tie-break of `plans` with robot `robot`'s plan replaced by its best response to the
 /// others' (an independent reimplementation: the others' information added to the prior).
-PlanEvaluation with_best_response(const PlanningProblem& p, std::vector<RobotSequence> plans, std::size_t robot) {
+PlanEvaluation with_best_response(const PlanningProblem& p, std::vector<TurnRatePlan> plans, std::size_t robot) {
   PlanningProblem own = p;
   own.robots = {p.robots[robot]};
   for (std::size_t j = 0; j < p.targets.size(); ++j) {
@@ -211,7 +211,7 @@ PlanEvaluation with_best_response(const PlanningProblem& p, std::vector<RobotSeq
     own.targets[j].information = prior.matrix();
   }
   const PlanResult best = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(own, Deadline::none());
-  plans[robot] = {best.robots.at(0).omegas, 1};
+  plans[robot] = {best.robots.at(0).controls, 1};
   return evaluate_plan(p, plans);
 }
 
@@ -255,7 +255,7 @@ TEST(Coordinated, RefusesProposalsOutOfTurn) {
   EXPECT_FALSE(negotiation.propose(0, Deadline::none()).ok());
   EXPECT_NE(negotiation.accept(0, first), "");
   RobotPlan short_plan = first;
-  short_plan.omegas.pop_back();
+  short_plan.controls.pop_back();
   EXPECT_NE(negotiation.set_alone(1, short_plan), "") << "a wrong number of turn rates";
   ASSERT_EQ(negotiation.set_alone(0, first), "");
   EXPECT_EQ(negotiation.accept(0, negotiation.propose(0, Deadline::none()).robots.at(0)), "");
@@ -283,7 +283,7 @@ TEST(Coordinated, HandingTheStateOnGivesThePlannersPlan) {
       for (const auto& plans : ends) {
         ASSERT_EQ(plans.size(), planned.robots.size());
         for (std::size_t i = 0; i < plans.size(); ++i) {
-          EXPECT_EQ(plans[i].omegas, planned.robots[i].omegas) << "trial " << trial << ", robot " << i;
+          EXPECT_EQ(plans[i].controls, planned.robots[i].controls) << "trial " << trial << ", robot " << i;
           EXPECT_EQ(plans[i].step_multiplier, planned.robots[i].step_multiplier);
         }
       }
@@ -311,13 +311,13 @@ TEST(Coordinated, WarmFromItsOwnResultEndsAfterOnePass) {
                     [](const RobotPlan& r) { return r.step_multiplier > 1 || r.turned_to_nearest; }))
       continue;
     ++tried;
-    for (const RobotPlan& r : cold.robots) p.warm_start.push_back({r.omegas, 1});
+    for (const RobotPlan& r : cold.robots) p.warm_start.push_back({r.controls, 1});
     Negotiation warm(p, PlanningMethod::eets, kMaxCoordinationRounds);
     ASSERT_TRUE(warm.state().warm);
     const int searches = play(warm);
     EXPECT_EQ(searches, 2 * static_cast<int>(p.robots.size())) << "trial " << trial << ": the alone plans and one pass";
     for (std::size_t i = 0; i < p.robots.size(); ++i)
-      EXPECT_EQ(warm.plans()[i].omegas, cold.robots[i].omegas) << "trial " << trial << ", robot " << i;
+      EXPECT_EQ(warm.plans()[i].controls, cold.robots[i].controls) << "trial " << trial << ", robot " << i;
   }
   EXPECT_GT(tried, 40);
 }
@@ -335,7 +335,7 @@ TEST(Coordinated, WarmStoppedAtOnceGivesTheAlonePlans) {
     ASSERT_TRUE(stopped.ok() && alone.ok()) << stopped.message;
     EXPECT_EQ(stopped.status, PlanStatus::deadline_reached);
     for (std::size_t i = 0; i < p.robots.size(); ++i)
-      EXPECT_EQ(stopped.robots[i].omegas, alone.robots[i].omegas) << "trial " << trial << ", robot " << i;
+      EXPECT_EQ(stopped.robots[i].controls, alone.robots[i].controls) << "trial " << trial << ", robot " << i;
   }
 }
 
@@ -356,13 +356,13 @@ TEST(Coordinated, RestoreRefusesInconsistentStates) {
   s.current.pop_back();
   EXPECT_TRUE(refused(s)) << "a plan too few";
   s = good;
-  s.current[0].omegas.clear();
+  s.current[0].controls.clear();
   EXPECT_TRUE(refused(s)) << "robot 1 played and has no plan";
   s = good;
   s.current[2] = alone;
   EXPECT_TRUE(refused(s)) << "robot 3 has a plan before its greedy turn";
   s = good;
-  s.current[0].omegas.push_back(0.0);
+  s.current[0].controls.push_back(0.0);
   EXPECT_TRUE(refused(s)) << "a wrong number of turn rates";
   s = good;
   s.round = 7;
@@ -385,7 +385,7 @@ TEST(Coordinated, RestoreRefusesInconsistentStates) {
   EXPECT_EQ(target.turn(), std::optional<std::size_t>{0}) << "a refused state leaves the negotiation as it was";
   EXPECT_EQ(target.restore(good), "");
   EXPECT_EQ(target.turn(), std::optional<std::size_t>{1});
-  EXPECT_EQ(target.plans()[0].omegas, alone.omegas);
+  EXPECT_EQ(target.plans()[0].controls, alone.controls);
 
   // Warm: every robot has its warm plan from the start, and each greedy turn is a move.
   p.warm_start = vantage::testing::random_plan(p, rng);
@@ -396,7 +396,7 @@ TEST(Coordinated, RestoreRefusesInconsistentStates) {
   ASSERT_TRUE(warm_good.warm);
   ASSERT_EQ(warm_good.moves, 1);
   s = warm_good;
-  s.current[2].omegas.clear();
+  s.current[2].controls.clear();
   EXPECT_TRUE(refused(s)) << "warm, and robot 3 has no plan";
   s = warm_good;
   s.moves = 0;

@@ -71,7 +71,7 @@ TEST(Eets, DecentralisedMatchesPerRobotBruteForce) {
     const PlanningProblem p = random_problem(rng, o);
     const PlanResult r = planner->plan(p, Deadline::none());
     ASSERT_TRUE(r.ok());
-    std::vector<RobotSequence> combined;
+    std::vector<TurnRatePlan> combined;
     for (std::size_t i = 0; i < p.robots.size(); ++i) {
       PlanningProblem alone = p;
       alone.robots = {p.robots[i]};
@@ -79,7 +79,7 @@ TEST(Eets, DecentralisedMatchesPerRobotBruteForce) {
       if (!silent(r.robots[i])) {
         EXPECT_EQ(r.robots[i].option_indices, bf.options[0]) << "trial " << trial;
       }
-      combined.push_back({r.robots[i].omegas, 1});
+      combined.push_back({r.robots[i].controls, 1});
     }
     const PlanEvaluation ev = evaluate_plan(p, combined);
     EXPECT_EQ(r.objective, ev.objective);  // J of all robots' plans taken together
@@ -113,7 +113,7 @@ TEST(Eets, MirrorImageTiesGoToLexicographicallySmallestOptions) {
   EXPECT_EQ(a.robots[0].option_indices, bf.options[0]);
   EXPECT_EQ(a.robots[0].option_indices, b.robots[0].option_indices);
   // The smallest of the tied pair turns right (negative omega) first.
-  EXPECT_LT(a.robots[0].omegas[0], 0.0);
+  EXPECT_LT(a.robots[0].controls[0], 0.0);
 }
 
 TEST(Eets, SumOfEigenvaluesBreaksTiesOnJ) {
@@ -151,7 +151,7 @@ TEST(Eets, NoGoZonesAreRespected) {
       bool any_feasible = false;
       bool any_infeasible = false;
       for (double c : set.clearance) (c >= 0.0 ? any_feasible : any_infeasible) = true;
-      const double chosen = simulate_sequence(p, i, {r.robots[i].omegas, 1}).clearance;
+      const double chosen = simulate_sequence(p, i, {r.robots[i].controls, 1}).clearance;
       if (any_feasible) {
         EXPECT_GE(chosen, 0.0) << "trial " << trial;
       }
@@ -173,7 +173,7 @@ TEST(Eets, LeastViolationFallbackWhenNothingIsFeasible) {
     best = std::max(best, c);
   }
   const PlanResult r = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
-  EXPECT_EQ(simulate_sequence(p, 0, {r.robots[0].omegas, 1}).clearance, best);
+  EXPECT_EQ(simulate_sequence(p, 0, {r.robots[0].controls, 1}).clearance, best);
   const auto bf = brute_force(p);
   ASSERT_FALSE(silent(r.robots[0]));
   EXPECT_EQ(r.robots[0].option_indices, bf.options[0]);
@@ -195,7 +195,7 @@ TEST(Eets, ZeroInformationUsesLongerSteps) {
   p.robots[0].pose.phi = 2.0;  // facing away-ish: must turn right (negative) towards +x
   const PlanResult t = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
   EXPECT_TRUE(t.robots[0].turned_to_nearest);
-  EXPECT_LT(t.robots[0].omegas[0], 0.0);
+  EXPECT_LT(t.robots[0].controls[0], 0.0);
 }
 
 TEST(Eets, ZeroInformationRuleHoldsOthersFixed) {

@@ -63,9 +63,9 @@ void expect_candidates_match_simulation(const PlanningProblem& p, int multiplier
     const detail::CandidateSet set = detail::build_candidates(p, i, multiplier);
     ASSERT_EQ(set.count, seqs.size()) << where;
     for (std::size_t s = 0; s < seqs.size(); ++s) {
-      RobotSequence rs;
+      TurnRatePlan rs;
       rs.step_multiplier = multiplier;
-      for (int o : seqs[s]) rs.omegas.push_back(turn_rate_option(o, p.turn_rate_options, p.robots[i].spec.max_turn_rate));
+      for (int o : seqs[s]) rs.controls.push_back(turn_rate_option(o, p.turn_rate_options, p.robots[i].spec.max_turn_rate));
       const SequenceOutcome ref = simulate_sequence(p, i, rs);
       ASSERT_EQ(bits(set.clearance[s]), bits(ref.clearance)) << where << " robot " << i << " sequence " << s;
       ASSERT_EQ(set.informative[s] != 0, ref.informative) << where << " robot " << i << " sequence " << s;
@@ -85,8 +85,8 @@ void put_targets_on_fov_boundaries(PlanningProblem& p, std::mt19937_64& rng) {
     if (u01(rng) < 0.25) continue;  // keep some targets where they are
     const std::size_t i = rng() % p.robots.size();
     const auto& seq = seqs[rng() % seqs.size()];
-    RobotSequence rs;
-    for (int o : seq) rs.omegas.push_back(turn_rate_option(o, p.turn_rate_options, p.robots[i].spec.max_turn_rate));
+    TurnRatePlan rs;
+    for (int o : seq) rs.controls.push_back(turn_rate_option(o, p.turn_rate_options, p.robots[i].spec.max_turn_rate));
     const SequenceOutcome out = simulate_sequence(p, i, rs);
     const std::size_t step = rng() % static_cast<std::size_t>(p.lookahead);
     const Pose pose = out.poses[(step + 1) * static_cast<std::size_t>(p.substeps) - 1];

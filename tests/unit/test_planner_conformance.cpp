@@ -70,8 +70,8 @@ class PlannerConformance : public ::testing::TestWithParam<PlannerKind> {
     ASSERT_EQ(r.robots.size(), p.robots.size()) << where;
     for (std::size_t i = 0; i < p.robots.size(); ++i) {
       const double lim = p.robots[i].spec.max_turn_rate;
-      ASSERT_EQ(r.robots[i].omegas.size(), static_cast<std::size_t>(p.lookahead)) << where << " robot " << i;
-      for (double w : r.robots[i].omegas) {
+      ASSERT_EQ(r.robots[i].controls.size(), static_cast<std::size_t>(p.lookahead)) << where << " robot " << i;
+      for (double w : r.robots[i].controls) {
         EXPECT_TRUE(std::isfinite(w)) << where;
         EXPECT_GE(w, -lim) << where << " robot " << i;
         EXPECT_LE(w, lim) << where << " robot " << i;
@@ -112,7 +112,7 @@ TEST_P(PlannerConformance, RandomProblems) {
     const PlanResult again = planner_->plan(p, Deadline::none());
     ASSERT_EQ(again.robots.size(), r.robots.size()) << where;
     for (std::size_t i = 0; i < r.robots.size(); ++i) {
-      EXPECT_EQ(again.robots[i].omegas, r.robots[i].omegas) << where << " robot " << i;
+      EXPECT_EQ(again.robots[i].controls, r.robots[i].controls) << where << " robot " << i;
       EXPECT_EQ(again.robots[i].option_indices, r.robots[i].option_indices) << where << " robot " << i;
     }
     EXPECT_EQ(again.objective, r.objective) << where;

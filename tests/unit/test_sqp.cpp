@@ -151,7 +151,7 @@ TEST(SqpModel, AnalyticJacobianMatchesCentralDifferences) {
     if (trial % 2 == 0) {
       const PlanResult r = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
       ASSERT_TRUE(r.ok()) << r.message;
-      for (const auto& rp : r.robots) seed.push_back(rp.omegas);
+      for (const auto& rp : r.robots) seed.push_back(rp.controls);
     } else {
       seed = random_omegas(p, rng);
     }
@@ -189,8 +189,8 @@ TEST(SqpModel, ConstraintsAtTheSeedDescribeTheSeed) {
     std::vector<std::vector<double>> seed;
     std::vector<double> x;
     for (const auto& rp : r.robots) {
-      seed.push_back(rp.omegas);
-      x.insert(x.end(), rp.omegas.begin(), rp.omegas.end());
+      seed.push_back(rp.controls);
+      x.insert(x.end(), rp.controls.begin(), rp.controls.end());
     }
     const detail::SqpModel model(p, seed);
     x.push_back(model.model_objective(x.data()));
@@ -243,8 +243,8 @@ TEST(EetsSqp, NeverBelowEetsOnRandomProblems) {
       EXPECT_TRUE(ev.feasible()) << "trial " << trial;
       for (std::size_t i = 0; i < p.robots.size(); ++i) {
         const double lim = p.robots[i].spec.max_turn_rate;
-        ASSERT_EQ(s.robots[i].omegas.size(), static_cast<std::size_t>(p.lookahead));
-        for (double w : s.robots[i].omegas) {
+        ASSERT_EQ(s.robots[i].controls.size(), static_cast<std::size_t>(p.lookahead));
+        for (double w : s.robots[i].controls) {
           EXPECT_GE(w, -lim) << "trial " << trial;
           EXPECT_LE(w, lim) << "trial " << trial;
         }
@@ -254,7 +254,7 @@ TEST(EetsSqp, NeverBelowEetsOnRandomProblems) {
       ++kept;
       EXPECT_EQ(s.objective, e.objective) << "trial " << trial;
       for (std::size_t i = 0; i < p.robots.size(); ++i)
-        EXPECT_EQ(s.robots[i].omegas, e.robots[i].omegas) << "trial " << trial << ": the seed is kept as is";
+        EXPECT_EQ(s.robots[i].controls, e.robots[i].controls) << "trial " << trial << ": the seed is kept as is";
       EXPECT_FALSE(s.message.empty());
     }
     EXPECT_GE(s.evaluations, e.evaluations);
@@ -305,7 +305,7 @@ TEST(EetsSqp, DecentralisedObjectiveIsJOfAllPlansTogether) {
       PlanningProblem alone = p;
       alone.robots = {p.robots[i]};
       const PlanResult own_eets = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(alone, Deadline::none());
-      const double own = evaluate_plan(alone, {{r.robots[i].omegas, 1}}).objective;
+      const double own = evaluate_plan(alone, {{r.robots[i].controls, 1}}).objective;
       EXPECT_GE(own, own_eets.objective) << "trial " << trial << " robot " << i;
       if (r.robots[i].option_indices.front() == -1) ++refined;
     }
@@ -340,7 +340,7 @@ TEST(EetsSqp, RefinesOnlyTheObjectivesItSupports) {
       EXPECT_NE(s.message.find("min_eig only"), std::string::npos) << row.name << ": " << s.message;
       EXPECT_EQ(s.objective, e.objective) << row.name;
       ASSERT_EQ(s.robots.size(), e.robots.size());
-      for (std::size_t i = 0; i < s.robots.size(); ++i) EXPECT_EQ(s.robots[i].omegas, e.robots[i].omegas) << row.name;
+      for (std::size_t i = 0; i < s.robots.size(); ++i) EXPECT_EQ(s.robots[i].controls, e.robots[i].controls) << row.name;
     }
   }
   EXPECT_GE(supported, 1);

@@ -2,7 +2,7 @@
 // are fused strictly in order, however the samples arrive; a node that joins late rebuilds
 // the earlier steps from the history, or starts from a fused state; only the steps kept are
 // remembered; a shadow fuses exactly what the planner listed.
-// Also held_controls() (messages.hpp), the plan a robot keeps to when it has none.
+// Also held_controls() (turn_rate_plan.hpp), the plan a robot keeps to when it has none.
 #include <gtest/gtest.h>
 
 #include "vantage/estimation/filter.hpp"

@@ -35,13 +35,13 @@ TEST(Validate, AcceptsTheSampleMessages) {
 
 TEST(Validate, RejectsBadProposals) {
   auto proposal = sample_proposal();
-  proposal.current[2].omegas[1] = std::numeric_limits<double>::quiet_NaN();
+  proposal.current[2].controls[1] = std::numeric_limits<double>::quiet_NaN();
   auto rejection = validate(proposal);
   EXPECT_EQ(reason_of(rejection), RejectReason::non_finite);
   ASSERT_TRUE(rejection);
   EXPECT_NE(rejection->detail.find("current[2]"), std::string::npos) << rejection->detail;
   proposal = sample_proposal();
-  proposal.alone[0].omegas[0] = std::numeric_limits<double>::infinity();
+  proposal.alone[0].controls[0] = std::numeric_limits<double>::infinity();
   EXPECT_EQ(reason_of(validate(proposal)), RejectReason::non_finite);
   proposal = sample_proposal();
   proposal.current[1].step_multiplier = 0;
@@ -65,7 +65,7 @@ TEST(Validate, RejectsBadProposals) {
   proposal.from_robot_id = proposal.to_robot_id;
   EXPECT_EQ(reason_of(validate(proposal)), RejectReason::out_of_range) << "handed to itself";
   proposal = sample_proposal();
-  proposal.current[0].omegas.clear();
+  proposal.current[0].controls.clear();
   EXPECT_FALSE(validate(proposal)) << "a robot without a plan yet (its greedy turn to come)";
   proposal = sample_proposal();
   proposal.k = -2;
@@ -98,7 +98,7 @@ TEST(Validate, RejectsNonFiniteNumbersAnywhere) {
   EXPECT_EQ(reason_of(validate(robot)), RejectReason::non_finite);
 
   auto plan = sample_plan();
-  plan.omegas[1] = nan;
+  plan.controls[1] = nan;
   EXPECT_EQ(reason_of(validate(plan)), RejectReason::non_finite);
   plan = sample_plan();
   plan.objective = inf;
@@ -154,7 +154,7 @@ TEST(Validate, RejectsOversizeSequences) {
   EXPECT_EQ(reason_of(validate(obs)), RejectReason::oversize);
 
   PlanMsg plan = sample_plan();
-  plan.omegas.assign(kMaxSequenceLength + 1, 0.0);
+  plan.controls.assign(kMaxSequenceLength + 1, 0.0);
   EXPECT_EQ(reason_of(validate(plan)), RejectReason::oversize);
 }
 
@@ -202,7 +202,7 @@ TEST(Validate, RejectsValuesOutOfRange) {
   plan.step_multiplier = 0;
   EXPECT_EQ(reason_of(validate(plan)), RejectReason::out_of_range);
   plan = sample_plan();
-  plan.omegas.clear();
+  plan.controls.clear();
   EXPECT_EQ(reason_of(validate(plan)), RejectReason::out_of_range);
   plan = sample_plan();
   plan.seconds = -1.0;

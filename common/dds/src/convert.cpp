@@ -87,7 +87,7 @@ vantage_msgs::Plan to_idl(const PlanMsg& msg) {
   vantage_msgs::Plan out;
   out.robot_id(msg.robot_id);
   out.k(msg.k);
-  out.omegas(msg.omegas);
+  out.omegas(msg.controls);
   out.step_multiplier(msg.step_multiplier);
   out.objective(msg.objective);
   out.tiebreak(msg.tiebreak);
@@ -102,7 +102,7 @@ PlanMsg from_idl(const vantage_msgs::Plan& sample) {
   PlanMsg out;
   out.robot_id = sample.robot_id();
   out.k = sample.k();
-  out.omegas = sample.omegas();
+  out.controls = sample.omegas();
   out.step_multiplier = sample.step_multiplier();
   out.objective = sample.objective();
   out.tiebreak = sample.tiebreak();
@@ -194,20 +194,20 @@ TruthMsg from_idl(const vantage_msgs::Truth& sample) {
 
 namespace {
 
-std::vector<vantage_msgs::NegotiatedPlan> to_idl(const std::vector<NegotiatedPlan>& plans) {
+std::vector<vantage_msgs::NegotiatedPlan> to_idl(const std::vector<TurnRatePlan>& plans) {
   std::vector<vantage_msgs::NegotiatedPlan> out;
   out.reserve(plans.size());
-  for (const NegotiatedPlan& p : plans) {
+  for (const TurnRatePlan& p : plans) {
     vantage_msgs::NegotiatedPlan e;
-    e.omegas(p.omegas);
+    e.omegas(p.controls);
     e.step_multiplier(p.step_multiplier);
     out.push_back(std::move(e));
   }
   return out;
 }
 
-std::vector<NegotiatedPlan> from_idl(const std::vector<vantage_msgs::NegotiatedPlan>& plans) {
-  std::vector<NegotiatedPlan> out;
+std::vector<TurnRatePlan> from_idl(const std::vector<vantage_msgs::NegotiatedPlan>& plans) {
+  std::vector<TurnRatePlan> out;
   out.reserve(plans.size());
   for (const auto& e : plans) out.push_back({e.omegas(), e.step_multiplier()});
   return out;

@@ -98,12 +98,12 @@ class HeadingRuns {
   /// Prepares for a tree with these run parameters and at most `max_new_groups` new groups.
   /// With `keep` (the trees of one plan), the groups of earlier trees are kept when the
   /// parameters are bit-identical: a group depends on nothing else.
-  void prepare(int turn_rate_options, int run_length, const double* omegas, double dt,
+  void prepare(int turn_rate_options, int run_length, const double* controls, double dt,
                std::size_t max_new_groups, bool keep) {
     const bool same = keep && turn_rate_options_ == static_cast<std::size_t>(turn_rate_options) &&
                       run_length_ == run_length &&
                       std::bit_cast<std::uint64_t>(dt_) == std::bit_cast<std::uint64_t>(dt) &&
-                      std::equal(omegas, omegas + turn_rate_options, omegas_.begin(), omegas_.end(),
+                      std::equal(controls, controls + turn_rate_options, omegas_.begin(), omegas_.end(),
                                  [](double a, double b) {
                                    return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
                                  });
@@ -111,7 +111,7 @@ class HeadingRuns {
       turn_rate_options_ = static_cast<std::size_t>(turn_rate_options);
       run_length_ = run_length;
       dt_ = dt;
-      omegas_.assign(omegas, omegas + turn_rate_options);
+      omegas_.assign(controls, controls + turn_rate_options);
       stride_ = 2 * (static_cast<std::size_t>(run_length) + 1);
       groups_ = 0;
     }
@@ -217,7 +217,7 @@ struct TreeScratch {
   HeadingRuns runs;
   std::vector<Sym2> info_stack;  // per level: the information of the node's path, per target
   std::vector<std::uint32_t> near_stack;  // per level: targets whose distance can still matter
-  std::vector<double> omegas;              // the turn rates, per option
+  std::vector<double> controls;              // the turn rates, per option
   std::vector<double> target_x, target_y;  // the target estimates
   std::vector<double> path_x, path_y;      // the positions of one run, per substep
 };
@@ -375,9 +375,9 @@ void build_candidates_into(CandidateSet& set, const PlanningProblem& problem,
   scratch.near_stack.resize(static_cast<std::size_t>(set.depth) * m);
   scratch.path_x.resize(static_cast<std::size_t>(run_length));
   scratch.path_y.resize(static_cast<std::size_t>(run_length));
-  scratch.omegas.resize(turn_rate_options);
+  scratch.controls.resize(turn_rate_options);
   for (int o = 0; o < set.turn_rate_options; ++o)
-    scratch.omegas[static_cast<std::size_t>(o)] =
+    scratch.controls[static_cast<std::size_t>(o)] =
         turn_rate_option(o, set.turn_rate_options, robot.spec.max_turn_rate);
   scratch.target_x.resize(m);
   scratch.target_y.resize(m);
@@ -386,7 +386,7 @@ void build_candidates_into(CandidateSet& set, const PlanningProblem& problem,
     scratch.target_y[j] = problem.targets[j].estimate.y();
   }
   const double dt = problem.step_duration / problem.substeps;
-  scratch.runs.prepare(set.turn_rate_options, run_length, scratch.omegas.data(), dt, internal,
+  scratch.runs.prepare(set.turn_rate_options, run_length, scratch.controls.data(), dt, internal,
                        scratch.plan_depth > 0);
   CandidateTreeBuilder builder{set,
                                scratch,
@@ -436,7 +436,7 @@ RobotPlan plan_of(const CandidateSet& set, std::uint32_t sequence, double max_tu
   for (int l = 0; l < set.depth; ++l) {
     const int o = set.option(sequence, l);
     p.option_indices.push_back(o);
-    p.omegas.push_back(turn_rate_option(o, set.turn_rate_options, max_turn_rate));
+    p.controls.push_back(turn_rate_option(o, set.turn_rate_options, max_turn_rate));
   }
   return p;
 }

@@ -35,7 +35,7 @@ Negotiation::Negotiation(PlanningProblem problem, PlanningMethod method, int rou
   if (n > 0 && problem_.warm_start.size() == n) {
     state_.warm = true;
     for (std::size_t i = 0; i < n; ++i) {
-      state_.current[i].omegas = problem_.warm_start[i].omegas;
+      state_.current[i].controls = problem_.warm_start[i].controls;
       state_.current[i].step_multiplier = problem_.warm_start[i].step_multiplier;
     }
   }
@@ -58,9 +58,9 @@ bool Negotiation::awaits(std::size_t robot) const { return !state_.finished && r
 const Negotiation::CachedContribution& Negotiation::outcome(std::size_t robot, const RobotPlan& plan) const {
   std::deque<CachedContribution>& cached = contributions_.at(robot);
   for (const CachedContribution& c : cached)
-    if (c.omegas == plan.omegas) return c;
-  SequenceOutcome simulated = simulate_sequence(problem_, robot, {plan.omegas, 1});
-  cached.push_back({plan.omegas, std::move(simulated.information), simulated.clearance});
+    if (c.controls == plan.controls) return c;
+  SequenceOutcome simulated = simulate_sequence(problem_, robot, {plan.controls, 1});
+  cached.push_back({plan.controls, std::move(simulated.information), simulated.clearance});
   return cached.back();
 }
 
@@ -78,7 +78,7 @@ PlanningProblem Negotiation::turn_problem(std::size_t robot, const std::vector<R
   std::vector<Sym2> prior;
   for (const auto& t : problem_.targets) prior.push_back(Sym2::from(t.information));
   for (std::size_t l = 0; l < fixed.size(); ++l) {
-    if (l == robot || fixed[l].omegas.empty()) continue;
+    if (l == robot || fixed[l].controls.empty()) continue;
     const std::vector<Sym2>& information = contribution(l, fixed[l]);
     for (std::size_t j = 0; j < prior.size(); ++j) prior[j] += information[j];
   }
@@ -107,8 +107,8 @@ PlanEvaluation Negotiation::evaluate(const std::vector<RobotPlan>& plans) const 
 }
 
 std::string Negotiation::plan_problem(const RobotPlan& plan, const char* what) const {
-  if (plan.omegas.size() != static_cast<std::size_t>(problem_.lookahead))
-    return std::string(what) + " has " + std::to_string(plan.omegas.size()) + " turn rates, the lookahead is " +
+  if (plan.controls.size() != static_cast<std::size_t>(problem_.lookahead))
+    return std::string(what) + " has " + std::to_string(plan.controls.size()) + " turn rates, the lookahead is " +
            std::to_string(problem_.lookahead);
   if (plan.step_multiplier < 1) return std::string(what) + " has step multiplier " + std::to_string(plan.step_multiplier);
   return {};
@@ -132,7 +132,7 @@ PlanResult Negotiation::propose(std::size_t robot, const Deadline& deadline) con
   if (!awaits(robot)) return invalid_problem_result("robot " + std::to_string(robot) + " has no turn now");
   if (state_.round == 1) {
     const RobotPlan& alone = state_.alone[robot];
-    if (alone.omegas.empty())
+    if (alone.controls.empty())
       return invalid_problem_result("robot " + std::to_string(robot) + " plays its greedy turn without its alone plan");
     if (robot == 0 && !state_.warm) {  // robot 1's greedy plan is its alone plan: no search
       PlanResult r;
@@ -165,12 +165,12 @@ std::string Negotiation::accept(std::size_t robot, const RobotPlan& proposal) {
   if (!awaits(robot)) return "robot " + std::to_string(robot) + " has no turn in round " + std::to_string(state_.round);
   if (std::string why = plan_problem(proposal, "a proposal"); !why.empty()) return why;
   if (state_.round == 1) {
-    if (state_.alone[robot].omegas.empty())
+    if (state_.alone[robot].controls.empty())
       return "robot " + std::to_string(robot) + " proposes its greedy plan without its alone plan";
     if (state_.warm) {  // a greedy turn against every other robot's plan: a move like the descent's
       ++state_.moves;
       state_.searched_at[robot] = state_.moves;
-      if (proposal.omegas != state_.current[robot].omegas ||
+      if (proposal.controls != state_.current[robot].controls ||
           proposal.step_multiplier != state_.current[robot].step_multiplier)
         state_.changed_at[robot] = state_.moves;
     }
@@ -180,7 +180,7 @@ std::string Negotiation::accept(std::size_t robot, const RobotPlan& proposal) {
   }
   ++state_.moves;
   state_.searched_at[robot] = state_.moves;
-  if (proposal.omegas != state_.current[robot].omegas ||
+  if (proposal.controls != state_.current[robot].controls ||
       proposal.step_multiplier != state_.current[robot].step_multiplier) {
     state_.changed_at[robot] = state_.moves;
     ++state_.improvements;
@@ -252,17 +252,17 @@ std::string Negotiation::restore(NegotiationState state) {
     return std::to_string(state.moves) + " moves at greedy turn " + std::to_string(state.turn) +
            (state.warm ? " (warm: one per turn)" : " (cold: none)");
   for (std::size_t i = 0; i < n; ++i) {
-    if (state.alone[i].omegas.empty() && !state_.alone[i].omegas.empty()) state.alone[i] = state_.alone[i];
+    if (state.alone[i].controls.empty() && !state_.alone[i].controls.empty()) state.alone[i] = state_.alone[i];
     const bool played = state.round >= 2 || i < state.turn;
     for (const auto& [plan, what] : {std::pair{&state.alone[i], "an alone plan"}, {&state.current[i], "a plan"}}) {
-      if (plan->omegas.empty()) {
+      if (plan->controls.empty()) {
         if (played || (state.warm && plan == &state.current[i]))
           return std::string(what) + " of robot " + std::to_string(i) + " is missing";
         continue;
       }
       if (std::string why = plan_problem(*plan, what); !why.empty()) return why + " (robot " + std::to_string(i) + ")";
     }
-    if (!played && !state.warm && !state.current[i].omegas.empty())
+    if (!played && !state.warm && !state.current[i].controls.empty())
       return "robot " + std::to_string(i) + " has a plan before its greedy turn (cold)";
     if (state.searched_at[i] < -1 || state.searched_at[i] > state.moves || state.changed_at[i] < 0 ||
         state.changed_at[i] > state.moves)
@@ -272,12 +272,12 @@ std::string Negotiation::restore(NegotiationState state) {
   return {};
 }
 
-std::vector<RobotSequence> warm_start_from(const std::vector<std::vector<double>>& previous_turn_rates,
+std::vector<TurnRatePlan> warm_start_from(const std::vector<std::vector<double>>& previous_turn_rates,
                                            int lookahead) {
-  std::vector<RobotSequence> warm;
+  std::vector<TurnRatePlan> warm;
   warm.reserve(previous_turn_rates.size());
-  for (const std::vector<double>& omegas : previous_turn_rates)
-    warm.push_back(shifted_by_one_step({omegas, 1}, lookahead));
+  for (const std::vector<double>& controls : previous_turn_rates)
+    warm.push_back(warm_start_one_step_later({controls, 1}, lookahead));
   return warm;
 }
 

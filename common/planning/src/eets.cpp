@@ -66,7 +66,7 @@ std::vector<std::size_t> warm_start_positions(const PlanningProblem& problem,
   std::vector<std::size_t> positions;
   for (std::size_t r = 0; r < problem.robots.size(); ++r) {
     std::uint32_t sequence = 0;  // lexicographic index (candidate_tree.hpp)
-    for (const double omega : problem.warm_start[r].omegas)
+    for (const double omega : problem.warm_start[r].controls)
       sequence = sequence * static_cast<std::uint32_t>(problem.turn_rate_options) +
                  static_cast<std::uint32_t>(
                      nearest_option(omega, problem.turn_rate_options, problem.robots[r].spec.max_turn_rate));

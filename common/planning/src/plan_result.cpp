@@ -26,9 +26,9 @@ PlanResult invalid_problem_result(const std::string& why) {
   return result;
 }
 
-std::vector<RobotSequence> PlanResult::sequences() const {
-  std::vector<RobotSequence> out;
-  for (const auto& r : robots) out.push_back({r.omegas, 1});
+std::vector<TurnRatePlan> PlanResult::sequences() const {
+  std::vector<TurnRatePlan> out;
+  for (const auto& r : robots) out.push_back({r.controls, 1});
   return out;
 }
 

@@ -155,7 +155,7 @@ class CoordinatedPlanner final : public Planner {
     if (!negotiation.finished()) out.status = PlanStatus::deadline_reached;
     out.robots = negotiation.played_plans();
     for (std::size_t robot = 0; robot < out.robots.size(); ++robot)  // stopped in the greedy pass
-      if (out.robots[robot].omegas.empty()) out.robots[robot] = alone[robot];
+      if (out.robots[robot].controls.empty()) out.robots[robot] = alone[robot];
     const PlanEvaluation ev = evaluate_plan(problem, out.sequences());
     out.objective = ev.objective;
     out.tiebreak = ev.tiebreak;

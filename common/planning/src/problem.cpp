@@ -68,27 +68,17 @@ std::string PlanningProblem::validate() const {
       return describe(("warm_start must be empty or have one sequence per robot (" + std::to_string(robots.size()) +
                        ")").c_str(), warm_start.size());
     for (std::size_t i = 0; i < warm_start.size(); ++i) {
-      const RobotSequence& w = warm_start[i];
+      const TurnRatePlan& w = warm_start[i];
       const std::string who = "warm_start of robot '" + robots[i].spec.id + "': ";
       if (w.step_multiplier != 1) return who + describe("step_multiplier must be 1", w.step_multiplier);
-      if (w.omegas.size() != static_cast<std::size_t>(lookahead))
+      if (w.controls.size() != static_cast<std::size_t>(lookahead))
         return who + describe(("must have lookahead (" + std::to_string(lookahead) + ") turn rates").c_str(),
-                              w.omegas.size());
-      for (const double omega : w.omegas)
+                              w.controls.size());
+      for (const double omega : w.controls)
         if (!std::isfinite(omega)) return who + "turn rates must be finite";
     }
   }
   return {};
-}
-
-RobotSequence shifted_by_one_step(const RobotSequence& previous, int lookahead) {
-  RobotSequence out;
-  if (previous.omegas.empty()) return out;
-  const auto hold = static_cast<std::size_t>(std::max(previous.step_multiplier, 1));
-  const std::size_t planned_steps = previous.omegas.size() * hold;  // planning steps the plan covers
-  for (std::size_t k = 1; k <= static_cast<std::size_t>(lookahead); ++k)
-    out.omegas.push_back(previous.omegas[std::min(k, planned_steps - 1) / hold]);
-  return out;
 }
 
 PlanningProblem make_problem(const Scenario& scenario, const std::vector<std::size_t>& robot_indices,
@@ -114,7 +104,7 @@ PlanningProblem make_problem(const Scenario& scenario, const std::vector<Pose>& 
 }
 
 SequenceOutcome simulate_sequence(const PlanningProblem& problem, std::size_t robot,
-                                  const RobotSequence& sequence) {
+                                  const TurnRatePlan& sequence) {
   const PlanningRobot& r = problem.robots.at(robot);
   const std::size_t m = problem.targets.size();
   const double dt = problem.step_duration / problem.substeps;
@@ -123,7 +113,7 @@ SequenceOutcome simulate_sequence(const PlanningProblem& problem, std::size_t ro
   out.information.assign(m, Sym2{});
   double min_d2 = std::numeric_limits<double>::infinity();
   Pose pose = r.pose;
-  for (double omega : sequence.omegas) {
+  for (double omega : sequence.controls) {
     for (int q = 0; q < per_step; ++q) {
       pose = unicycle_substep(pose, r.spec.speed, omega, dt);
       out.poses.push_back(pose);
@@ -152,7 +142,7 @@ bool PlanEvaluation::feasible() const {
                      [](const SequenceOutcome& o) { return o.clearance >= 0.0; });
 }
 
-PlanEvaluation evaluate_plan(const PlanningProblem& problem, const std::vector<RobotSequence>& plan) {
+PlanEvaluation evaluate_plan(const PlanningProblem& problem, const std::vector<TurnRatePlan>& plan) {
   PlanEvaluation ev;
   const std::size_t m = problem.targets.size();
   ev.terminal_information.resize(m);

@@ -24,9 +24,9 @@ std::vector<std::vector<int>> all_option_sequences(int turn_rate_options, int de
 
 namespace {
 
-RobotSequence to_sequence(const PlanningProblem& p, std::size_t robot, const std::vector<int>& options) {
-  RobotSequence rs;
-  for (int o : options) rs.omegas.push_back(turn_rate_option(o, p.turn_rate_options, p.robots[robot].spec.max_turn_rate));
+TurnRatePlan to_sequence(const PlanningProblem& p, std::size_t robot, const std::vector<int>& options) {
+  TurnRatePlan rs;
+  for (int o : options) rs.controls.push_back(turn_rate_option(o, p.turn_rate_options, p.robots[robot].spec.max_turn_rate));
   return rs;
 }
 
@@ -51,7 +51,7 @@ ReferenceResult reference_search(const PlanningProblem& p) {
   bool found = false;
   std::vector<std::size_t> idx(n, 0);  // odometer over the allowed sets: lexicographic order
   for (;;) {
-    std::vector<RobotSequence> plan(n);
+    std::vector<TurnRatePlan> plan(n);
     for (std::size_t i = 0; i < n; ++i) plan[i] = to_sequence(p, i, seqs[allowed[i][idx[i]]]);
     const PlanEvaluation ev = evaluate_plan(p, plan);
     ++best.plans;

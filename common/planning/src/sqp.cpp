@@ -229,14 +229,14 @@ void constraint_block(unsigned, double* result, unsigned, const double* x, doubl
 PlanResult refine_with_sqp(const PlanningProblem& problem, PlanResult seed, const Deadline& deadline) {
   if (!seed.ok() || seed.status == PlanStatus::stopped) return seed;
   std::vector<std::vector<double>> seed_omegas;
-  std::vector<RobotSequence> seed_plan;
+  std::vector<TurnRatePlan> seed_plan;
   for (const auto& rp : seed.robots) {
     if (rp.step_multiplier == 1) {
-      seed_omegas.push_back(rp.omegas);
+      seed_omegas.push_back(rp.controls);
     } else {
       // A zero-information plan spans c steps per control; on the normal horizon its
       // first control is what will be applied, held for the N steps.
-      seed_omegas.push_back(std::vector<double>(static_cast<std::size_t>(problem.lookahead), rp.omegas.front()));
+      seed_omegas.push_back(std::vector<double>(static_cast<std::size_t>(problem.lookahead), rp.controls.front()));
     }
     seed_plan.push_back({seed_omegas.back(), 1});
   }
@@ -286,12 +286,12 @@ PlanResult refine_with_sqp(const PlanningProblem& problem, PlanResult seed, cons
     // roundoff_limited, forced stop, ... : x holds the last iterate; the exact check below
     // decides whether it is any good.
   }
-  std::vector<RobotSequence> refined;
+  std::vector<TurnRatePlan> refined;
   for (std::size_t r = 0; r < problem.robots.size(); ++r) {
-    RobotSequence seq;
+    TurnRatePlan seq;
     for (std::size_t s = 0; s < static_cast<std::size_t>(problem.lookahead); ++s) {
       const double lim = problem.robots[r].spec.max_turn_rate;
-      seq.omegas.push_back(std::clamp(x[r * static_cast<std::size_t>(problem.lookahead) + s], -lim, lim));
+      seq.controls.push_back(std::clamp(x[r * static_cast<std::size_t>(problem.lookahead) + s], -lim, lim));
     }
     refined.push_back(seq);
   }
@@ -299,8 +299,8 @@ PlanResult refine_with_sqp(const PlanningProblem& problem, PlanResult seed, cons
   seed.evaluations += evaluations;
   if (ev.feasible() && ev.objective > seed.objective) {
     for (std::size_t r = 0; r < refined.size(); ++r) {
-      seed.robots[r].omegas = refined[r].omegas;
-      seed.robots[r].option_indices.assign(refined[r].omegas.size(), -1);
+      seed.robots[r].controls = refined[r].controls;
+      seed.robots[r].option_indices.assign(refined[r].controls.size(), -1);
       seed.robots[r].step_multiplier = 1;
       seed.robots[r].turned_to_nearest = false;
     }

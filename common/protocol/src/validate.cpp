@@ -104,8 +104,9 @@ std::optional<Rejection> check_pose(const Pose& pose) {
   return check_finite("pose heading", pose.phi);
 }
 
-/// A turn-rate sequence (a plan's omegas, a done's controls): non-empty, bounded, finite.
-/// `name` is the sequence ("omegas"), `element` one of its values ("omega").
+/// A turn-rate sequence (the controls of a plan or of a done): non-empty, bounded, finite.
+/// `name` is the sequence ("controls"), `element` one of its values ("omega" of a plan,
+/// "control" of a done, as the rejections have always named them).
 std::optional<Rejection> check_turn_rates(std::string_view name, std::string_view element,
                                           const std::vector<double>& values) {
   if (values.empty()) return reject(RejectReason::out_of_range, "empty " + std::string(name));
@@ -216,7 +217,7 @@ std::optional<Rejection> validate(const ObservationsMsg& msg, const KnownIds& kn
 std::optional<Rejection> validate(const PlanMsg& msg, const KnownIds& known) {
   if (auto bad = check_robot(msg.robot_id, known)) return bad;
   if (auto bad = check_step(msg.k)) return bad;
-  if (auto bad = check_turn_rates("omegas", "omega", msg.omegas)) return bad;
+  if (auto bad = check_turn_rates("controls", "omega", msg.controls)) return bad;
   if (msg.step_multiplier < 1) {
     return reject(RejectReason::out_of_range,
                   "step_multiplier " + std::to_string(msg.step_multiplier) + " < 1");
@@ -255,13 +256,13 @@ std::optional<Rejection> validate(const ProposalMsg& msg, const KnownIds& known)
   for (const auto* plans : {&msg.alone, &msg.current}) {
     const char* what = plans == &msg.alone ? "alone" : "current";
     for (std::size_t i = 0; i < n; ++i) {
-      const NegotiatedPlan& p = (*plans)[i];
-      if (p.omegas.empty()) continue;  // none yet
+      const TurnRatePlan& p = (*plans)[i];
+      if (p.controls.empty()) continue;  // none yet
       // Names only for a refusal: a run validates every proposal it receives.
-      const bool finite = std::all_of(p.omegas.begin(), p.omegas.end(), [](double w) { return std::isfinite(w); });
-      if (finite && p.step_multiplier >= 1 && p.omegas.size() <= kMaxSequenceLength) continue;
+      const bool finite = std::all_of(p.controls.begin(), p.controls.end(), [](double w) { return std::isfinite(w); });
+      if (finite && p.step_multiplier >= 1 && p.controls.size() <= kMaxSequenceLength) continue;
       const std::string name = std::string(what) + "[" + std::to_string(i) + "]";
-      if (auto bad = check_turn_rates(name + ".omegas", name + ".omega", p.omegas)) return bad;
+      if (auto bad = check_turn_rates(name + ".controls", name + ".omega", p.controls)) return bad;
       return reject(RejectReason::out_of_range, name + ".step_multiplier " + std::to_string(p.step_multiplier) + " < 1");
     }
   }

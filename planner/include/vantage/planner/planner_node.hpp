@@ -92,7 +92,7 @@ class PlannerNode final : public Node {
   /// start of the next step's search (docs/model.md §6).
   struct LastPlan {
     int k = -1;
-    RobotSequence sequence;
+    TurnRatePlan sequence;
   };
   std::vector<LastPlan> last_plans_;
   int k_ = -1;                  // step announced by the clock

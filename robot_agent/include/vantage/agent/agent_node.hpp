@@ -56,7 +56,7 @@ struct AgentOptions {
   PlanningMethod method = PlanningMethod::eets;
   Logger logger;  ///< rejections, late plans, plan failures, held steps
   /// Real time (`--realtime`): the world's clock does not wait. If plan(k) has not arrived
-  /// when clock(k+1) does, the robot keeps to its last plan (held_controls(), messages.hpp)
+  /// when clock(k+1) does, the robot keeps to its last plan (held_controls(), turn_rate_plan.hpp)
   /// for step k. The fusion of step k takes what arrived `fusion_window` (fraction of
   /// step_duration) after clock(k); late bearings are fused at the next step.
   bool realtime = false;

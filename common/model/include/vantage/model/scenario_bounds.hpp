@@ -9,7 +9,7 @@ namespace vantage {
 
 /// Longest id (robot, target, source) a sample may carry, in bytes.
 inline constexpr std::size_t kMaxIdLength = 64;
-/// Longest sequence (bearings, omegas, target beliefs) a sample may carry.
+/// Longest sequence (bearings, controls, target beliefs) a sample may carry.
 inline constexpr std::size_t kMaxSequenceLength = 4096;
 
 /// Bounds every scenario is checked against (load_scenario and validate_scenario), before

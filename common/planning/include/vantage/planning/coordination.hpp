@@ -109,7 +109,7 @@ class Negotiation {
 
  private:
   /// The one-robot problem robot `robot` solves against `fixed` (one plan per robot of the
-  /// problem; empty omegas = absent, and `robot`'s own entry is ignored).
+  /// problem; empty controls = absent, and `robot`'s own entry is ignored).
   [[nodiscard]] PlanningProblem turn_problem(std::size_t robot, const std::vector<RobotPlan>& fixed) const;
   [[nodiscard]] PlanResult search(const PlanningProblem& own, const Deadline& deadline) const;
   /// J and tie-break of the joint plan, exactly as evaluate_plan computes them (the same sums
@@ -137,7 +137,7 @@ class Negotiation {
   int rounds_;
   NegotiationState state_;
   struct CachedContribution {
-    std::vector<double> omegas;
+    std::vector<double> controls;
     std::vector<Sym2> information;
     double clearance = 0.0;
   };
@@ -147,9 +147,9 @@ class Negotiation {
 
 /// The warm start of a negotiation (problem.warm_start) from the turn rates the last
 /// negotiation of the same robots ended with, in its robot order: each shifted by one step
-/// (shifted_by_one_step), the step multiplier left out as the record leaves it out. The one
+/// (warm_start_one_step_later), the step multiplier left out as the record leaves it out. The one
 /// rule for the agents and for `vantage check`, so that both start from the same plans.
-[[nodiscard]] std::vector<RobotSequence> warm_start_from(const std::vector<std::vector<double>>& previous_turn_rates,
+[[nodiscard]] std::vector<TurnRatePlan> warm_start_from(const std::vector<std::vector<double>>& previous_turn_rates,
                                                          int lookahead);
 
 /// Bounds of `planner.coordination_rounds` (docs/scenario.md).

@@ -61,11 +61,10 @@ enum class PlanStatus {
 };
 [[nodiscard]] const char* to_string(PlanStatus status);
 
-struct RobotPlan {
-  std::vector<double> omegas;      ///< N turn rates; only the first is applied (MPC)
-  std::vector<int> option_indices; ///< EETS option per step (-1 after continuous refinement)
-  int step_multiplier = 1;         ///< c of the zero-information rule
-  bool turned_to_nearest = false;  ///< no c gave information: turn towards nearest target
+/// A robot's plan (controls, step multiplier) with how the planner found it.
+struct RobotPlan : TurnRatePlan {
+  std::vector<int> option_indices;  ///< EETS option per step (-1 after continuous refinement)
+  bool turned_to_nearest = false;   ///< no c gave information: turn towards nearest target
 };
 
 struct PlanResult {
@@ -84,7 +83,7 @@ struct PlanResult {
   [[nodiscard]] bool ok() const { return status != PlanStatus::invalid_problem; }
   /// How much better than this plan the best discrete plan may be: bound - objective.
   [[nodiscard]] double gap() const { return bound - objective; }
-  [[nodiscard]] std::vector<RobotSequence> sequences() const;
+  [[nodiscard]] std::vector<TurnRatePlan> sequences() const;
 };
 
 /// What a planner returns for a problem that failed validate() with reason `why`: status

@@ -18,6 +18,7 @@
 #include "vantage/estimation/filter.hpp"
 #include "vantage/model/objective.hpp"
 #include "vantage/model/sensor.hpp"
+#include "vantage/model/turn_rate_plan.hpp"
 #include "vantage/model/types.hpp"
 
 namespace vantage {
@@ -26,18 +27,6 @@ struct PlanningRobot {
   RobotSpec spec;  ///< speed, turn-rate bound, sensor (spec.pose is ignored)
   Pose pose;       ///< current pose x_r(k)
 };
-
-/// One robot's part of a plan: turn rates, one per prediction step, each held for
-/// `step_multiplier` planning steps (1 = normal; >1 only from the zero-information rule).
-struct RobotSequence {
-  std::vector<double> omegas;
-  int step_multiplier = 1;
-};
-
-/// The rest of `previous` (a robot's plan of the step before) one planning step later:
-/// its turn rates per planning step from the second on, the last one repeated, as `lookahead`
-/// turn rates of one planning step each. What the robot does when it holds course.
-[[nodiscard]] RobotSequence shifted_by_one_step(const RobotSequence& previous, int lookahead);
 
 /// Everything a planner needs at one step. Built from a scenario plus the current poses and
 /// fused state (`make_problem`), or by hand in tests.
@@ -53,9 +42,9 @@ struct PlanningProblem {
   ObjectiveKind objective = ObjectiveKind::min_eig;
   /// Empty, or one sequence per robot (`lookahead` turn rates, step_multiplier 1): the plan
   /// the exact search starts from, usually the previous step's shifted by one
-  /// (shifted_by_one_step), so that a stopped search is never worse than holding course. It
+  /// (warm_start_one_step_later), so that a stopped search is never worse than holding course. It
   /// changes no result of a complete search (docs/model.md §6).
-  std::vector<RobotSequence> warm_start;
+  std::vector<TurnRatePlan> warm_start;
 
   /// Empty when the problem is well-formed, else a message naming the broken constraint
   /// (e.g. "lookahead must be >= 1, got 0"). Planners refuse invalid problems.
@@ -84,7 +73,7 @@ struct SequenceOutcome {
 };
 
 [[nodiscard]] SequenceOutcome simulate_sequence(const PlanningProblem& problem, std::size_t robot,
-                                                const RobotSequence& sequence);
+                                                const TurnRatePlan& sequence);
 
 struct PlanEvaluation {
   double objective = 0.0;  ///< J = min_j score(I_j(k+N))
@@ -100,6 +89,6 @@ struct PlanEvaluation {
 void score_terminal_information(ObjectiveKind kind, PlanEvaluation& ev);
 /// Reference evaluation of a whole plan (one sequence per robot of `problem`).
 [[nodiscard]] PlanEvaluation evaluate_plan(const PlanningProblem& problem,
-                                           const std::vector<RobotSequence>& plan);
+                                           const std::vector<TurnRatePlan>& plan);
 
 }  // namespace vantage

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "vantage/model/target_belief.hpp"
+#include "vantage/model/turn_rate_plan.hpp"
 #include "vantage/model/types.hpp"
 
 namespace vantage {
@@ -38,7 +39,7 @@ struct ObservationsMsg {
 struct PlanMsg {
   std::string robot_id;
   int k = 0;
-  std::vector<double> omegas;  ///< omega(k) ... omega(k+N-1); only the first is applied
+  std::vector<double> controls;  ///< omega(k) ... omega(k+N-1); only the first is applied
   int step_multiplier = 1;     ///< c of the zero-information rule (1 = normal)
   double objective = 0.0;
   double tiebreak = 0.0;
@@ -52,13 +53,6 @@ struct PlanMsg {
   double bound = std::numeric_limits<double>::infinity();
   /// The planner process that sent it (see ClockMsg::planner); 0 from an agent.
   std::uint64_t incarnation = 0;
-};
-
-/// One robot's plan in a negotiation handed on (empty omegas: none yet).
-struct NegotiatedPlan {
-  std::vector<double> omegas;
-  int step_multiplier = 1;
-  friend bool operator==(const NegotiatedPlan&, const NegotiatedPlan&) = default;
 };
 
 /// Coordinated mode (docs/protocol.md, "Coordinated"): the negotiation of step k among
@@ -79,8 +73,8 @@ struct ProposalMsg {
   bool warm = false;
   int improvements = 0;
   long moves = 0;
-  std::vector<NegotiatedPlan> alone;
-  std::vector<NegotiatedPlan> current;
+  std::vector<TurnRatePlan> alone;
+  std::vector<TurnRatePlan> current;
   std::vector<long> searched_at;
   std::vector<long> changed_at;
 };
@@ -145,18 +139,6 @@ struct DoneMsg {
   PlanSource plan_source = PlanSource::planner;  ///< who made the plan applied
   std::vector<double> controls;  ///< that plan's turn rates omega(k) ... omega(k+N-1)
 };
-
-/// The controls a robot keeps to at a step it has no plan for (docs/protocol.md, "Planner
-/// failover"; real time: a plan that missed its step): the rest of its previous plan, i.e.
-/// `previous` shifted by one step with its last turn rate repeated; straight ahead
-/// (`lookahead` zeros) when it never had a plan. Like the record's controls, it ignores the
-/// step multiplier of the zero-information rule.
-[[nodiscard]] inline std::vector<double> held_controls(const std::vector<double>& previous, int lookahead) {
-  if (previous.empty()) return std::vector<double>(static_cast<std::size_t>(lookahead > 0 ? lookahead : 1), 0.0);
-  std::vector<double> held(previous.begin() + 1, previous.end());
-  held.push_back(previous.back());
-  return held;
-}
 
 /// A remote participant the run counts on left (clean shutdown or lease expired). Names are
 /// "agent/<robot id>", "planner" and "world". Each process of a run is one participant with
