@@ -13,9 +13,9 @@
 #include "vantage/agent/agent_node.hpp"
 #include "vantage/cli/check_command.hpp"
 #include "vantage/cli/sim_command.hpp"
-#include "vantage/core/filter.hpp"
-#include "vantage/core/plot.hpp"
-#include "vantage/core/scenario.hpp"
+#include "vantage/estimation/filter.hpp"
+#include "vantage/plot/plot.hpp"
+#include "vantage/io/scenario.hpp"
 #include "vantage/planner/planner_node.hpp"
 #include "vantage/world/run_output.hpp"
 #include "vantage/world/world_node.hpp"
@@ -133,7 +133,7 @@ TEST(PlannerNode, AStoppedSearchStartsFromThePreviousPlanShifted) {
   const auto second = out.all<PlanMsg>();
   ASSERT_EQ(second.size(), 2u);
   for (std::size_t r = 0; r < 2; ++r) {
-    EXPECT_EQ(second[r].omegas, shifted_by_one_step({first[r].omegas, first[r].step_multiplier}, s.planner.lookahead).omegas)
+    EXPECT_EQ(second[r].controls, warm_start_one_step_later({first[r].controls, first[r].step_multiplier}, s.planner.lookahead).controls)
         << "robot " << r;
     EXPECT_GE(second[r].bound, second[r].objective);
   }

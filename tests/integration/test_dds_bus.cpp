@@ -53,7 +53,7 @@
 #include "vantage/dds/fastdds_log.hpp"
 #include "vantage/dds/qos.hpp"
 #include "vantage/dds/static_discovery.hpp"
-#include "vantage/core/validate.hpp"
+#include "vantage/protocol/validate.hpp"
 
 extern char** environ;
 
@@ -142,8 +142,8 @@ void expect_same(const ObservationsMsg& a, const ObservationsMsg& b) {
 void expect_same(const PlanMsg& a, const PlanMsg& b) {
   EXPECT_EQ(a.robot_id, b.robot_id);
   EXPECT_EQ(a.k, b.k);
-  ASSERT_EQ(a.omegas.size(), b.omegas.size());
-  for (std::size_t i = 0; i < a.omegas.size(); ++i) EXPECT_BITS(a.omegas[i], b.omegas[i]);
+  ASSERT_EQ(a.controls.size(), b.controls.size());
+  for (std::size_t i = 0; i < a.controls.size(); ++i) EXPECT_BITS(a.controls[i], b.controls[i]);
   EXPECT_EQ(a.step_multiplier, b.step_multiplier);
   EXPECT_BITS(a.objective, b.objective);
   EXPECT_BITS(a.tiebreak, b.tiebreak);
@@ -166,8 +166,8 @@ void expect_same(const ProposalMsg& a, const ProposalMsg& b) {
   for (const auto& [x, y] : {std::pair{&a.alone, &b.alone}, {&a.current, &b.current}}) {
     ASSERT_EQ(x->size(), y->size());
     for (std::size_t r = 0; r < x->size(); ++r) {
-      ASSERT_EQ((*x)[r].omegas.size(), (*y)[r].omegas.size());
-      for (std::size_t i = 0; i < (*x)[r].omegas.size(); ++i) EXPECT_BITS((*x)[r].omegas[i], (*y)[r].omegas[i]);
+      ASSERT_EQ((*x)[r].controls.size(), (*y)[r].controls.size());
+      for (std::size_t i = 0; i < (*x)[r].controls.size(); ++i) EXPECT_BITS((*x)[r].controls[i], (*y)[r].controls[i]);
       EXPECT_EQ((*x)[r].step_multiplier, (*y)[r].step_multiplier);
     }
   }
@@ -511,10 +511,12 @@ TEST(Profiles, ProfileFileAndEnvironment) {
     EXPECT_EQ(bus.profile_source(), localhost);
   }
   {
-    ASSERT_EQ(::setenv("VANTAGE_DDS_PROFILE", localhost.c_str(), 1), 0);
+    // The library reads no environment variable (docs/architecture.md): the processes pass
+    // VANTAGE_DDS_PROFILE in as profile_file (common/runner), a Bus without one is built-in.
+    ASSERT_EQ(::setenv("VANTAGE_DDS_PROFILE", "/nonexistent/profile.xml", 1), 0);
     Bus bus(bus_options(1, "env"));
     ::unsetenv("VANTAGE_DDS_PROFILE");
-    EXPECT_EQ(bus.profile_source(), localhost);
+    EXPECT_EQ(bus.profile_source(), "built-in deploy/profiles/localhost.xml");
   }
   {
     Bus bus(bus_options(1, "builtin"));
@@ -1184,25 +1186,19 @@ TEST(StaticDiscovery, ARunMixingStaticAndDynamicIsReportedOnBothSides) {
       << agent.discovery_problem();
 }
 
-TEST(StaticDiscovery, TheEnvironmentChoosesAndSecurityStaysDynamic) {
-  const char* before = std::getenv("VANTAGE_DDS_DISCOVERY");
-  const std::string saved = before == nullptr ? "" : before;
-  ::unsetenv("VANTAGE_DDS_DISCOVERY");
-  EXPECT_EQ(process_endpoint_discovery(false), EndpointDiscovery::dynamic);
-  ::setenv("VANTAGE_DDS_DISCOVERY", "static", 1);
-  EXPECT_EQ(process_endpoint_discovery(false), EndpointDiscovery::static_table);
-  EXPECT_THROW((void)process_endpoint_discovery(true), std::invalid_argument);
-  ::setenv("VANTAGE_DDS_DISCOVERY", "statik", 1);
+TEST(StaticDiscovery, TheSettingChoosesAndSecurityStaysDynamic) {
+  // The setting is the entry point's VANTAGE_DDS_DISCOVERY (common/runner reads it).
+  EXPECT_EQ(process_endpoint_discovery(false, "", ""), EndpointDiscovery::dynamic);
+  EXPECT_EQ(process_endpoint_discovery(false, "", "static"), EndpointDiscovery::static_table);
+  EXPECT_EQ(process_endpoint_discovery(false, "dynamic", "static"), EndpointDiscovery::dynamic);
+  EXPECT_THROW((void)process_endpoint_discovery(true, "", "static"), std::invalid_argument);
   try {
-    (void)process_endpoint_discovery(false);
+    (void)process_endpoint_discovery(false, "", "statik");
     ADD_FAILURE() << "a bad value was taken";
   } catch (const std::invalid_argument& error) {
-    EXPECT_NE(std::string(error.what()).find("got 'statik'"), std::string::npos) << error.what();
-  }
-  if (before == nullptr) {
-    ::unsetenv("VANTAGE_DDS_DISCOVERY");
-  } else {
-    ::setenv("VANTAGE_DDS_DISCOVERY", saved.c_str(), 1);
+    EXPECT_NE(std::string(error.what()).find("VANTAGE_DDS_DISCOVERY: expected static or dynamic, got 'statik'"),
+              std::string::npos)
+        << error.what();
   }
 }
 

@@ -2,12 +2,12 @@
 // are fused strictly in order, however the samples arrive; a node that joins late rebuilds
 // the earlier steps from the history, or starts from a fused state; only the steps kept are
 // remembered; a shadow fuses exactly what the planner listed.
-// Also held_controls() (messages.hpp), the plan a robot keeps to when it has none.
+// Also held_controls() (turn_rate_plan.hpp), the plan a robot keeps to when it has none.
 #include <gtest/gtest.h>
 
-#include "vantage/core/filter.hpp"
-#include "vantage/core/fusion_center.hpp"
-#include "vantage/core/scenario.hpp"
+#include "vantage/estimation/filter.hpp"
+#include "vantage/estimation/fusion_center.hpp"
+#include "vantage/io/scenario.hpp"
 
 using namespace vantage;
 

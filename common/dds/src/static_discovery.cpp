@@ -5,14 +5,13 @@
 #include "vantage/dds/static_discovery.hpp"
 
 #include <algorithm>
-#include <cstdlib>
 #include <limits>
 #include <map>
 #include <stdexcept>
 
-#include "vantage/core/run_id.hpp"
-#include "vantage/core/svg_chart.hpp"  // svg::escape: XML text escaping
-#include "vantage/core/validate.hpp"
+#include "vantage/protocol/run_id.hpp"
+#include "vantage/model/xml_text.hpp"
+#include "vantage/protocol/validate.hpp"
 
 namespace vantage::dds {
 
@@ -20,9 +19,8 @@ const char* to_string(EndpointDiscovery discovery) {
   return discovery == EndpointDiscovery::static_table ? "static" : "dynamic";
 }
 
-EndpointDiscovery process_endpoint_discovery(bool secure, const std::string& flag) {
-  const char* env = std::getenv("VANTAGE_DDS_DISCOVERY");
-  const std::string value = !flag.empty() ? flag : env == nullptr ? "" : env;
+EndpointDiscovery process_endpoint_discovery(bool secure, const std::string& flag, const std::string& setting) {
+  const std::string& value = !flag.empty() ? flag : setting;
   const std::string source = !flag.empty() ? "--discovery" : "VANTAGE_DDS_DISCOVERY";
   if (value.empty() || value == "dynamic") return EndpointDiscovery::dynamic;
   if (value == "static" && !secure) return EndpointDiscovery::static_table;
@@ -172,7 +170,7 @@ std::string endpoint_xml(const StaticEndpoint& endpoint, const std::string& part
   const char* tag = endpoint.kind == EndpointKind::writer ? "writer" : "reader";
   std::string xml = std::string("    <") + tag + ">\n";
   auto element = [&xml](const char* name, const std::string& value) {
-    xml += std::string("      <") + name + ">" + svg::escape(value) + "</" + name + ">\n";
+    xml += std::string("      <") + name + ">" + xml_escape(value) + "</" + name + ">\n";
   };
   element("userId", std::to_string(endpoint.user_id));
   element("topicName", topic_name(endpoint.topic, endpoint.sender));

@@ -16,10 +16,10 @@
 #include <string>
 #include <vector>
 
-#include "vantage/core/fusion_center.hpp"
-#include "vantage/core/log.hpp"
-#include "vantage/core/node.hpp"
-#include "vantage/core/planner.hpp"
+#include "vantage/estimation/fusion_center.hpp"
+#include "vantage/protocol/log.hpp"
+#include "vantage/protocol/node.hpp"
+#include "vantage/planning/planner.hpp"
 
 namespace vantage::planner {
 
@@ -92,7 +92,7 @@ class PlannerNode final : public Node {
   /// start of the next step's search (docs/model.md §6).
   struct LastPlan {
     int k = -1;
-    RobotSequence sequence;
+    TurnRatePlan sequence;
   };
   std::vector<LastPlan> last_plans_;
   int k_ = -1;                  // step announced by the clock

@@ -6,7 +6,8 @@
 // Network: by default the participant is LOCALHOST ONLY (deploy/profiles/localhost.xml,
 // embedded into the library at build time): UDPv4 on 127.0.0.1, no built-in transports,
 // no multicast. Another profile file (e.g. deploy/profiles/udp-multihost.xml for real
-// multi-host runs) is opt-in, through BusOptions::profile_file or VANTAGE_DDS_PROFILE.
+// multi-host runs) is opt-in, through BusOptions::profile_file (the processes fill it from
+// --dds-profile or VANTAGE_DDS_PROFILE; the library reads no environment variable).
 //
 // Security: BusOptions::security turns on DDS Security for the participant, and
 // TopicLayout::per_robot gives every sender topics of its own (docs/protocol.md, "Security").
@@ -36,12 +37,12 @@
 #include <utility>
 #include <vector>
 
-#include "vantage/core/log.hpp"
-#include "vantage/core/messages.hpp"
-#include "vantage/core/reject.hpp"
-#include "vantage/core/run_id.hpp"
-#include "vantage/core/types.hpp"
-#include "vantage/core/validate.hpp"
+#include "vantage/protocol/log.hpp"
+#include "vantage/protocol/messages.hpp"
+#include "vantage/protocol/reject.hpp"
+#include "vantage/protocol/run_id.hpp"
+#include "vantage/model/types.hpp"
+#include "vantage/protocol/validate.hpp"
 
 namespace vantage::dds {
 
@@ -88,11 +89,11 @@ enum class TopicLayout : std::uint8_t {
 };
 
 /// The layout of a Vantage process: per_robot when secured (the permissions grant no other);
-/// unsecured the shared layout, unless the environment variable VANTAGE_TOPIC_LAYOUT is
-/// "per-robot" (to measure what the per-robot topics cost on their own,
-/// bench/dds_run_times.sh). Throws std::invalid_argument on another value, or on "shared"
-/// when secured.
-[[nodiscard]] TopicLayout process_topic_layout(bool secure);
+/// unsecured the shared layout, unless `setting` (the entry point's VANTAGE_TOPIC_LAYOUT, ""
+/// when unset) is "per-robot" (to measure what the per-robot topics cost on their own,
+/// bench/dds_run_times.sh). Throws std::invalid_argument naming the variable on another
+/// value, or on "shared" when secured.
+[[nodiscard]] TopicLayout process_topic_layout(bool secure, const std::string& setting);
 
 /// How a participant learns the readers and writers of the others (docs/protocol.md,
 /// "Endpoint discovery"). Every process of a run must use the same: a Bus meeting a
@@ -113,10 +114,11 @@ enum class EndpointDiscovery : std::uint8_t {
 const char* to_string(EndpointDiscovery discovery);
 
 /// The endpoint discovery of a Vantage process: `flag` (its --discovery) when not empty,
-/// else the environment variable VANTAGE_DDS_DISCOVERY; "static" or "dynamic"; neither
-/// given: dynamic. Throws std::invalid_argument naming the flag or the variable on another
-/// value, or on "static" when secured.
-[[nodiscard]] EndpointDiscovery process_endpoint_discovery(bool secure, const std::string& flag = {});
+/// else `setting` (the entry point's VANTAGE_DDS_DISCOVERY, "" when unset); "static" or
+/// "dynamic"; neither given: dynamic. Throws std::invalid_argument naming the flag or the
+/// variable on another value, or on "static" when secured.
+[[nodiscard]] EndpointDiscovery process_endpoint_discovery(bool secure, const std::string& flag,
+                                                           const std::string& setting);
 
 /// One participant of a run as static endpoint discovery describes it: its name (without
 /// the run id), the robot it speaks for (an agent's; see BusOptions::own_robot_id) and the
@@ -173,7 +175,7 @@ inline constexpr Topic topic_of = TopicOf<T>::value;
 /// without one, for every remote participant of the domain, whatever its partition. Either
 /// way only when the last remote participant of that name leaves (a second process of the
 /// same name that comes and goes is not the loss of the first). (Defined in
-/// vantage/core/messages.hpp.)
+/// vantage/protocol/messages.hpp.)
 using vantage::PeerLost;
 
 /// How long a secured Bus (BusOptions::security) waits for a remote participant that DDS
@@ -183,15 +185,15 @@ using vantage::PeerLost;
 /// (docs/protocol.md, "Security").
 inline constexpr std::chrono::milliseconds kSecuredLossHold{1000};
 
-/// What Bus::wait delivers (vantage/core/messages.hpp). Every message has passed validate()
+/// What Bus::wait delivers (vantage/protocol/messages.hpp). Every message has passed validate()
 /// before it was queued.
 using vantage::Event;
 
 struct BusOptions {
   int domain = 0;  ///< DDS domain id, 0..kMaxDomainId
-  /// Fast DDS XML profile file. Empty: VANTAGE_DDS_PROFILE if set and non-empty, else the
-  /// built-in localhost-only profile (deploy/profiles/localhost.xml, embedded). The file
-  /// must define the profiles named in localhost.xml ("vantage.participant",
+  /// Fast DDS XML profile file. Empty: the built-in localhost-only profile
+  /// (deploy/profiles/localhost.xml, embedded). The processes fill it from --dds-profile or
+  /// VANTAGE_DDS_PROFILE (the library reads no environment variable). The file must define the profiles named in localhost.xml ("vantage.participant",
   /// "vantage.<topic>.writer", "vantage.<topic>.reader"). One process uses one profile
   /// source: a Bus asking for a file with other contents than an earlier Bus of the same
   /// process throws.
@@ -199,7 +201,7 @@ struct BusOptions {
   /// Name announced to the other participants (and reported in their PeerLost), followed
   /// by "@<run_id>" when there is a run id. Empty: "vantage-<pid>".
   std::string participant_name;
-  /// The run this participant is part of (vantage/core/run_id.hpp, docs/protocol.md
+  /// The run this participant is part of (vantage/protocol/run_id.hpp, docs/protocol.md
   /// "Runs"). Non-empty: the participant announces "<participant_name>@<run_id>", its
   /// readers and writers use the run's partition (run_partition(run_id)) unless `partition`
   /// says otherwise, and peers(), has_peer(), wait_for_peers() and PeerLost see only the
@@ -247,11 +249,11 @@ struct BusOptions {
   /// participant announces reports it as discovery_problem(); another participant with
   /// another table is only warned about (it can match nobody).
   std::vector<RunParticipant> run_participants;
-  /// This process's incarnation (vantage/core/messages.hpp, PeerLost), announced to the other
+  /// This process's incarnation (vantage/protocol/messages.hpp, PeerLost), announced to the other
   /// participants (property `vantage.incarnation`) and reported in their PeerLost when this
   /// participant leaves; 0: the Bus draws one. Incarnation() returns it.
   std::uint64_t incarnation = 0;
-  /// When this participant's process started (vantage/core/run_id.hpp), announced to the
+  /// When this participant's process started (vantage/protocol/run_id.hpp), announced to the
   /// others (kStartKeyProperty) for wait_for_earlier_namesake(); empty: the Bus's creation.
   std::optional<StartKey> start;
   /// Where the Bus logs (each rejected sample, warn; DDS entities it could not delete,

@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "vantage/core/log.hpp"
-#include "vantage/core/node.hpp"
-#include "vantage/core/run_id.hpp"
-#include "vantage/core/types.hpp"
+#include "vantage/protocol/log.hpp"
+#include "vantage/protocol/node.hpp"
+#include "vantage/protocol/run_id.hpp"
+#include "vantage/model/types.hpp"
 
 namespace vantage::runner {
 
@@ -22,7 +22,9 @@ struct ProcessFlags {
   std::string scenario;
   int domain = 0;
   std::string run_id = kDefaultRunId;  ///< the run this process joins (docs/protocol.md, "Runs")
-  std::string profile;  ///< Fast DDS XML profile file; empty = built-in localhost-only
+  /// Fast DDS XML profile file; empty = VANTAGE_DDS_PROFILE if set, else the built-in
+  /// localhost-only profile.
+  std::string profile;
   std::string mode;     ///< override of planner.mode
   std::string method;   ///< override of planner.method
   bool realtime = false;  ///< pace steps by the wall clock (step_duration) instead of lockstep
@@ -34,7 +36,7 @@ struct ProcessFlags {
   /// and run (and refuses to start if there is one) before it starts its part.
   double discovery_window = 0.5;
   /// When this process counts as started, for the order of two of one name and run that
-  /// meet in their discovery windows ("<ns since the epoch>.<pid>", vantage/core/run_id.hpp);
+  /// meet in their discovery windows ("<ns since the epoch>.<pid>", vantage/protocol/run_id.hpp);
   /// empty: now. `vantage run` gives every process it starts its own start.
   std::string start_key;
   /// DDS Security: the directory of deploy/security/make-certs.sh, where this process finds

@@ -1,0 +1,41 @@
+#pragma once
+// Scenario files (docs/scenario.md): YAML (JSON is accepted, being YAML), validated in full before
+// anything runs.
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "vantage/model/scenario_bounds.hpp"
+#include "vantage/model/types.hpp"
+
+namespace vantage {
+
+/// Every problem found in a scenario file. `what()` lists them all, one per line, each as
+/// "<file>:<line>: <key>: <problem>", e.g.
+///   "scenarios/bad.yaml:12: robots[1].sensor.bearing_sigma: must be > 0, got -0.05".
+class ScenarioError : public std::runtime_error {
+ public:
+  ScenarioError(std::string file, std::vector<std::string> problems);
+  [[nodiscard]] const std::string& file() const { return file_; }
+  [[nodiscard]] const std::vector<std::string>& problems() const { return problems_; }
+
+ private:
+  std::string file_;
+  std::vector<std::string> problems_;
+};
+
+/// Loads and validates a scenario file. Throws ScenarioError (also for an unreadable file
+/// or a YAML syntax error) naming the file, the key and what is wrong.
+[[nodiscard]] Scenario load_scenario(const std::string& path);
+
+/// Same from text; `source` names it in messages.
+[[nodiscard]] Scenario parse_scenario(const std::string& text, const std::string& source);
+
+/// Checks an in-memory scenario (what load_scenario checks after parsing): returns the list
+/// of problems, empty when valid. Lets code that builds scenarios (tests, overrides from the
+/// command line) get the same checks.
+[[nodiscard]] std::vector<std::string> validate_scenario(const Scenario& scenario);
+
+}  // namespace vantage
