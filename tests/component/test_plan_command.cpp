@@ -17,7 +17,12 @@
 
 #include "scenario_problems.hpp"
 #include "vantage/cli/plan_command.hpp"
+#include "vantage/analysis/trials.hpp"
+#include "vantage/estimation/filter.hpp"
 #include "vantage/io/scenario.hpp"
+#include "vantage/io/scenario_writer.hpp"
+#include "vantage/model/motion.hpp"
+#include "vantage/planning/reference_search.hpp"
 
 namespace vantage::cli {
 namespace {
@@ -129,17 +134,69 @@ std::string refusal(const PlannerOverrides& overrides) {
 
 TEST(PlanCommand, OverridesKeepTheScenarioBounds) {
   PlannerOverrides options;
-  options.turn_rate_options = 102;
-  EXPECT_NE(refusal(options).find("planner.turn_rate_options: must be <= 101"), std::string::npos)
+  options.turn_rate_options = 130;
+  EXPECT_NE(refusal(options).find("planner.turn_rate_options: must be <= 129"), std::string::npos)
       << refusal(options);
   PlannerOverrides lookahead;
   lookahead.lookahead = 20;  // 3^20 sequences per robot
   EXPECT_NE(refusal(lookahead).find("planner.lookahead: turn_rate_options^lookahead"), std::string::npos)
       << refusal(lookahead);
   PlannerOverrides fine;
-  fine.turn_rate_options = 101;
+  fine.turn_rate_options = 129;
   fine.lookahead = 1;
   EXPECT_EQ(refusal(fine), "");
+}
+
+// Issue 21: the paper's Table II, N_omega = 129, through `vantage plan --options 129`: on
+// one robot with N = 2 (the paper's setting, 129^2 sequences) the plan is the brute force's,
+// bit for bit, on Table II trials of `vantage compare`.
+TEST(PlanCommand, Options129OnOneRobotEqualsTheBruteForce) {
+  TrialOptions table2;
+  table2.robots = 1;
+  table2.targets = 1;
+  table2.lookahead = 2;
+  const auto path = std::filesystem::temp_directory_path() / "vantage-plan-options-129.yaml";
+  PlannerOverrides overrides;
+  overrides.turn_rate_options = 129;
+  int turned = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    SCOPED_TRACE("Table II trial " + std::to_string(trial));
+    Scenario scenario = generate_trial(table2, 1, trial);
+    write_scenario(scenario, path.string(), "Table II trial (test_plan_command)");
+    const auto json = nlohmann::json::parse(run_plan(path.string(), overrides, std::nullopt));
+    EXPECT_EQ(json["status"], "optimal") << json.dump();
+
+    scenario.planner.turn_rate_options = 129;
+    const PlanningProblem problem =
+        make_problem(scenario, {scenario.robots.front().pose}, initial_state(scenario));
+    const ReferenceResult brute = reference_search(problem);
+    EXPECT_EQ(brute.plans, 129u * 129u);
+    EXPECT_EQ(json["objective"].get<double>(), brute.objective) << json.dump();
+    EXPECT_EQ(json["tiebreak"].get<double>(), brute.tiebreak) << json.dump();
+    const auto controls = json["controls"]["r1"].get<std::vector<double>>();
+    ASSERT_EQ(controls.size(), 2u);
+    const double max_rate = scenario.robots.front().max_turn_rate;
+    for (std::size_t s = 0; s < 2; ++s) {
+      EXPECT_EQ(controls[s], turn_rate_option(brute.options[0][s], 129, max_rate)) << s;
+      if (brute.options[0][s] % 64 != 0) ++turned;  // not one of the N_omega = 3 options
+    }
+  }
+  EXPECT_GT(turned, 0) << "some plan must use a turn rate N_omega = 3 does not have";
+  std::filesystem::remove(path);
+}
+
+// The guard on search size holds at N_omega = 129 as at 3: two robots at N = 3 (129^6 joint
+// plans) are refused without a time limit, naming the ways out; N = 4 (129^4 sequences per
+// robot) is refused by the scenario's bound.
+TEST(PlanCommand, Options129KeepTheSearchSizeGuard) {
+  PlannerOverrides overrides;
+  overrides.turn_rate_options = 129;
+  const std::string why = refusal(overrides);
+  EXPECT_NE(why.find("129^(3*2)"), std::string::npos) << why;
+  EXPECT_NE(why.find("--deadline"), std::string::npos) << why;
+  overrides.lookahead = 4;
+  EXPECT_NE(refusal(overrides).find("turn_rate_options^lookahead"), std::string::npos)
+      << refusal(overrides);
 }
 
 }  // namespace

@@ -680,9 +680,9 @@ TEST(ScenarioBounds, StepsAndSubsteps) {
 TEST(ScenarioBounds, LookaheadOptionsAndMultiplier) {
   expect_single_problem(replace_line(kValid, 10, "  lookahead: 65"),
                         kFile + ":10: planner.lookahead: must be <= 64 (prediction steps; ");
-  expect_single_problem(replace_line(kValid, 11, "  turn_rate_options: 102"),
-                        kFile + ":11: planner.turn_rate_options: must be <= 101 (turn rates per "
-                                "step; docs/scenario.md), got 102");
+  expect_single_problem(replace_line(kValid, 11, "  turn_rate_options: 130"),
+                        kFile + ":11: planner.turn_rate_options: must be <= 129 (turn rates per "
+                                "step; docs/scenario.md), got 130");
   expect_single_problem(replace_line(kValid, 12, "  max_step_multiplier: 101"),
                         kFile + ":12: planner.max_step_multiplier: must be <= 100 (");
   // Each within its own bound, but 3^14 = 4782969 sequences per robot > 4e6.
@@ -695,7 +695,7 @@ TEST(ScenarioBounds, LookaheadOptionsAndMultiplier) {
   single = replace_line(single, 11, "  turn_rate_options: 1");
   single = replace_line(single, 12, "  max_step_multiplier: 100");
   EXPECT_NO_THROW((void)parse_scenario(single, kFile));
-  EXPECT_NO_THROW((void)parse_scenario(replace_line(kValid, 11, "  turn_rate_options: 101"), kFile));
+  EXPECT_NO_THROW((void)parse_scenario(replace_line(kValid, 11, "  turn_rate_options: 129"), kFile));
 }
 
 TEST(ScenarioBounds, IdsAsTheBusAcceptsThem) {

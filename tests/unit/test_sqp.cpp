@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdio>
+#include <utility>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -193,7 +195,7 @@ TEST(SqpModel, ConstraintsAtTheSeedDescribeTheSeed) {
       x.insert(x.end(), rp.controls.begin(), rp.controls.end());
     }
     const detail::SqpModel model(p, seed);
-    x.push_back(model.model_objective(x.data()));
+    x.push_back(model.model_objective(x.data()) / model.information_scale());  // u = t / s
     std::vector<double> values(model.constraint_count());
     model.constraints(x.data(), values.data(), nullptr);
     const std::size_t m = p.targets.size();
@@ -264,6 +266,128 @@ TEST(EetsSqp, NeverBelowEetsOnRandomProblems) {
   EXPECT_GT(kept, 10);
   RecordProperty("refined", refined);
   RecordProperty("seed_kept", kept);
+}
+
+namespace {
+
+/// `p` with sigma -> c sigma and I_0 -> I_0 / c^2 (docs/model.md §6, "Units"): every
+/// information matrix of the problem scales by 1/c^2.
+PlanningProblem rescaled(PlanningProblem p, double c) {
+  for (auto& r : p.robots) r.spec.sensor.bearing_sigma *= c;
+  for (auto& t : p.targets) {
+    t.information /= c * c;
+    t.information(1, 0) = t.information(0, 1);
+  }
+  return p;
+}
+
+/// How the EETS + SQP plans of random problems compare with those of the same problems
+/// transformed.
+struct ScaleComparison {
+  int problems = 0, refined = 0;
+  int differ = 0;  ///< plans that differ beyond rounding: another status, a turn rate by more
+                   ///< than 1e-6 omega_max or J by more than 1e-9 (relative)
+  int bitwise_differ = 0;  ///< plans that differ at all
+};
+
+/// Plans `problems` random problems as they are and transformed by `transform(p, rng)`,
+/// which returns the transformed problem and c (its J is the original's / c^2), and compares.
+/// EETS must be unchanged in every case (it compares information only with information).
+template <class Transform>
+ScaleComparison compare_scales(std::uint64_t seed, int problems, Transform transform) {
+  std::mt19937_64 rng(seed);
+  const auto eets = make_planner(PlanningMode::centralised, PlanningMethod::eets);
+  const auto sqp = make_planner(PlanningMode::centralised, PlanningMethod::eets_sqp);
+  ScaleComparison out;
+  for (int trial = 0; trial < problems; ++trial) {
+    vantage::testing::RandomProblemOptions o;
+    o.max_robots = 2;
+    o.max_targets = 3;
+    o.max_plans = 1e5;
+    const PlanningProblem p = random_problem(rng, o);
+    const auto [q, c] = transform(p, rng);
+    const std::string where = "trial " + std::to_string(trial) + ", c = " + std::to_string(c);
+    const PlanResult e1 = eets->plan(p, Deadline::none()), ec = eets->plan(q, Deadline::none());
+    for (std::size_t i = 0; i < p.robots.size(); ++i)
+      EXPECT_EQ(e1.robots[i].controls, ec.robots[i].controls) << where;
+    const PlanResult s1 = sqp->plan(p, Deadline::none()), sc = sqp->plan(q, Deadline::none());
+    ++out.problems;
+    out.refined += s1.status == PlanStatus::refined ? 1 : 0;
+    bool beyond = s1.status != sc.status, any = beyond;
+    for (std::size_t i = 0; i < p.robots.size(); ++i) {
+      const auto &w1 = s1.robots[i].controls, &wc = sc.robots[i].controls;
+      any = any || w1 != wc;
+      for (std::size_t k = 0; k < std::min(w1.size(), wc.size()); ++k)
+        beyond = beyond || std::fabs(w1[k] - wc[k]) > 1e-6 * p.robots[i].spec.max_turn_rate;
+    }
+    any = any || c * c * sc.objective != s1.objective;
+    beyond = beyond || std::fabs(c * c * sc.objective / s1.objective - 1.0) > 1e-9;
+    out.differ += beyond ? 1 : 0;
+    out.bitwise_differ += any ? 1 : 0;
+  }
+  return out;
+}
+
+/// sigma -> c sigma and I_0 -> I_0 / c^2 with c drawn by `draw_c`.
+template <class DrawC>
+auto rescaling(DrawC draw_c) {
+  return [draw_c](const PlanningProblem& p, std::mt19937_64& rng) {
+    const double c = draw_c(rng);
+    return std::pair{rescaled(p, c), c};
+  };
+}
+
+double power_of_two(std::mt19937_64& rng) {
+  const int k = static_cast<int>(rng() % 12) - 6;  // 2^-6 .. 2^6 without 2^0
+  return std::ldexp(1.0, k >= 0 ? k + 1 : k);
+}
+
+double log_uniform(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> log_c(std::log(0.05), std::log(20.0));
+  return std::exp(log_c(rng));
+}
+
+}  // namespace
+
+// Issue 21: SQP's rows and tolerances are relative to the problem's scale, so rescaling the
+// units of the information leaves its plan as it was (docs/model.md §6, "Units"). By a power
+// of two every operation scales exactly: every plan must be identical bit for bit (with the
+// absolute tolerances of before, most refined plans changed).
+TEST(SqpScale, PowerOfTwoRescalingLeavesEveryPlanIdentical) {
+  const ScaleComparison r = compare_scales(41, 200, rescaling(power_of_two));
+  EXPECT_EQ(r.bitwise_differ, 0);
+  EXPECT_GT(r.refined, 30) << "SQP must refine some plans for the test to mean anything";
+  RecordProperty("refined", r.refined);
+}
+
+// Any other factor rounds the rescaled problem's sigma and priors, and SLSQP, like any
+// iterative solver, can turn a rounding difference into another iterate path. Rescaling must
+// then change no more plans than a rounding of the input does: sigma and I_0 changed by one
+// ulp, on the same problems.
+TEST(SqpScale, AnyRescalingChangesNoMoreThanRounding) {
+  const ScaleComparison scaled = compare_scales(42, 200, rescaling(log_uniform));
+  const ScaleComparison rounded =
+      compare_scales(42, 200, [](const PlanningProblem& p, std::mt19937_64& rng) {
+        (void)log_uniform(rng);  // the same problems as above
+        PlanningProblem q = p;
+        for (auto& robot : q.robots)
+          robot.spec.sensor.bearing_sigma = std::nextafter(robot.spec.sensor.bearing_sigma, 1.0);
+        for (auto& t : q.targets) {
+          t.information(0, 0) = std::nextafter(t.information(0, 0), 0.0);
+          t.information(1, 1) = std::nextafter(t.information(1, 1), 0.0);
+        }
+        return std::pair{q, 1.0};
+      });
+  EXPECT_GT(scaled.refined, 30);
+  EXPECT_LE(scaled.differ, rounded.differ + 2)
+      << "rescaled: " << scaled.differ << " plans beyond rounding, one ulp: " << rounded.differ;
+  EXPECT_LE(scaled.differ, scaled.problems / 20);
+  RecordProperty("refined", scaled.refined);
+  RecordProperty("differ_rescaled", scaled.differ);
+  RecordProperty("differ_one_ulp", rounded.differ);
+  std::printf("rescaled: %d of %d differ beyond rounding (%d at all); one ulp: %d (%d)\n",
+              scaled.differ, scaled.problems, scaled.bitwise_differ, rounded.differ,
+              rounded.bitwise_differ);
 }
 
 TEST(EetsSqp, RefinesTheDefaultScenarioAtStepZero) {

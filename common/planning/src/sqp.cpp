@@ -44,6 +44,10 @@ SqpModel::SqpModel(const PlanningProblem& problem, const std::vector<std::vector
   constraints_ = 2 * m_;
   if (problem.no_go_radius > 0.0) constraints_ += n_ * substeps_total * m_;
   constraints_ += bearings_.size() * (angle_limited_ ? 3 : 1);
+  std::vector<double> seed_x;
+  for (const auto& omegas : seed) seed_x.insert(seed_x.end(), omegas.begin(), omegas.end());
+  const double seed_objective = model_objective(seed_x.data());
+  if (std::isfinite(seed_objective) && seed_objective > 0.0) scale_ = seed_objective;
 }
 
 void SqpModel::trajectories(const double* x, std::vector<Trajectory>& out, bool derivatives) const {
@@ -81,7 +85,7 @@ void SqpModel::trajectories(const double* x, std::vector<Trajectory>& out, bool 
 void SqpModel::constraints(const double* x, double* values, double* jacobian) const {
   std::vector<Trajectory> traj;
   trajectories(x, traj, jacobian != nullptr);
-  const double t = x[dim_ - 1];
+  const double u = x[dim_ - 1];
   if (jacobian) std::fill(jacobian, jacobian + constraints_ * dim_, 0.0);
   const auto delta = static_cast<std::size_t>(problem_.substeps);
 
@@ -114,18 +118,21 @@ void SqpModel::constraints(const double* x, double* values, double* jacobian) co
   std::size_t row = 0;
   auto jac = [&](std::size_t r, std::size_t var) -> double& { return jacobian[r * dim_ + var]; };
   for (std::size_t j = 0; j < m_; ++j) {
-    const double a = info[j].xx, b = info[j].xy, c = info[j].yy;
-    values[row] = 2.0 * t - (a + c);
-    values[row + 1] = b * b - (a - t) * (c - t);
+    // In units of the information scale (detail/sqp.hpp), so that the rows and their
+    // tolerance do not depend on the units of the information.
+    const double a = info[j].xx / scale_, b = info[j].xy / scale_, c = info[j].yy / scale_;
+    values[row] = 2.0 * u - (a + c);
+    values[row + 1] = b * b - (a - u) * (c - u);
     if (jacobian) {
       for (std::size_t v = 0; v + 1 < dim_; ++v) {
-        const double ga = grad[(j * 3 + 0) * dim_ + v], gb = grad[(j * 3 + 1) * dim_ + v],
-                     gc = grad[(j * 3 + 2) * dim_ + v];
+        const double ga = grad[(j * 3 + 0) * dim_ + v] / scale_,
+                     gb = grad[(j * 3 + 1) * dim_ + v] / scale_,
+                     gc = grad[(j * 3 + 2) * dim_ + v] / scale_;
         jac(row, v) = -(ga + gc);
-        jac(row + 1, v) = 2.0 * b * gb - (c - t) * ga - (a - t) * gc;
+        jac(row + 1, v) = 2.0 * b * gb - (c - u) * ga - (a - u) * gc;
       }
       jac(row, dim_ - 1) = 2.0;
-      jac(row + 1, dim_ - 1) = (c - t) + (a - t);
+      jac(row + 1, dim_ - 1) = (c - u) + (a - u);
     }
     row += 2;
   }
@@ -206,6 +213,11 @@ double SqpModel::model_objective(const double* x) const {
 
 namespace {
 
+/// SLSQP's step tolerance relative to each variable's scale (omega_max; 1 for u).
+constexpr double kSqpRelativeXtol = 1e-7;
+/// The least relative gain in J for which SQP's plan replaces EETS's.
+constexpr double kSqpLeastGain = 1e-9;
+
 struct NloptContext {
   const SqpModel* model;
 };
@@ -262,9 +274,17 @@ PlanResult refine_with_sqp(const PlanningProblem& problem, PlanResult seed, cons
       upper[v] = problem.robots[r].spec.max_turn_rate;
     }
   }
-  x[dim - 1] = model.model_objective(x.data());
+  x[dim - 1] = (1.0 - 1e-6) * model.model_objective(x.data()) / model.information_scale();
   lower[dim - 1] = -HUGE_VAL;
   upper[dim - 1] = HUGE_VAL;
+  // Stopping tolerances in the problem's units (detail/sqp.hpp, "Units"): a turn rate to
+  // 1e-7 of its robot's bound, u (the objective over the seed's) to 1e-7 and 1e-10.
+  std::vector<double> xtol(dim, kSqpRelativeXtol);
+  for (std::size_t r = 0; r < problem.robots.size(); ++r)
+    for (std::size_t s = 0; s < static_cast<std::size_t>(problem.lookahead); ++s)
+      if (problem.robots[r].spec.max_turn_rate > 0.0)
+        xtol[r * static_cast<std::size_t>(problem.lookahead) + s] =
+            kSqpRelativeXtol * problem.robots[r].spec.max_turn_rate;
 
   std::uint64_t evaluations = 0;
   try {
@@ -275,7 +295,7 @@ PlanResult refine_with_sqp(const PlanningProblem& problem, PlanResult seed, cons
     NloptContext ctx{&model};
     opt.add_inequality_mconstraint(constraint_block, &ctx,
                                    std::vector<double>(model.constraint_count(), 1e-10));
-    opt.set_xtol_abs(1e-7);
+    opt.set_xtol_abs(xtol);
     opt.set_ftol_abs(1e-10);
     opt.set_maxeval(200);
     if (!deadline.unlimited()) opt.set_maxtime(std::max(1e-4, deadline.seconds_left()));
@@ -297,7 +317,9 @@ PlanResult refine_with_sqp(const PlanningProblem& problem, PlanResult seed, cons
   }
   const PlanEvaluation ev = evaluate_plan(problem, refined);
   seed.evaluations += evaluations;
-  if (ev.feasible() && ev.objective > seed.objective) {
+  // Strictly better by more than rounding: a gain of 1e-9 of J or less is within the noise
+  // of the information's own rounding, and accepting it would make the plan depend on that.
+  if (ev.feasible() && ev.objective > seed.objective + kSqpLeastGain * std::fabs(seed.objective)) {
     for (std::size_t r = 0; r < refined.size(); ++r) {
       seed.robots[r].controls = refined[r].controls;
       seed.robots[r].option_indices.assign(refined[r].controls.size(), -1);
@@ -314,7 +336,9 @@ PlanResult refine_with_sqp(const PlanningProblem& problem, PlanResult seed, cons
     seed.status = PlanStatus::refined;
   } else {
     seed.status = PlanStatus::seed_kept;
-    seed.message = "SLSQP found no feasible plan better than EETS; EETS plan kept";
+    seed.message = std::string(ev.feasible() ? "SLSQP found no plan better than EETS's by more than 1e-9"
+                                             : "SLSQP's plan enters a no-go zone") +
+                   "; EETS plan kept";
   }
   return seed;
 }

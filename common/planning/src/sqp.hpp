@@ -2,10 +2,11 @@
 // The continuous model behind EETS + SQP, exposed so that its analytic Jacobian can be
 // checked against finite differences in a test.
 //
-// Decision vector: x = (omega_{r,s} for robot r, step s, at index r*N + s; then t).
-// SLSQP maximises t subject to c(x) <= 0 for:
-//   per target j:  2t - tr(I_j)                       <= 0   } together: lambda_min(I_j) >= t
-//                  b_j^2 - (a_j - t)(c_j - t)         <= 0   } (trace and determinant of I_j - tI)
+// Decision vector: x = (omega_{r,s} for robot r, step s, at index r*N + s; then u), where
+// t = u * s and s, the information scale, is the seed's model objective. SLSQP maximises u
+// subject to c(x) <= 0 for (I'_j = I_j / s, so a', b', c' are its entries):
+//   per target j:  2u - tr(I'_j)                      <= 0   } together: lambda_min(I_j) >= t
+//                  b'_j^2 - (a'_j - u)(c'_j - u)      <= 0   } (trace and determinant of I'_j - uI)
 //   no-go:         (R^2 - d^2) / R^2                   <= 0   every substep, robot, target
 //   visibility:    (r^2 - range^2) / range^2, |h| - fov/2 <= 0 for the seed's visible bearings
 //
@@ -16,6 +17,12 @@
 // true information (a target that becomes visible only adds), so whatever SLSQP returns is
 // at least as good in truth as the model says; the result is then re-evaluated exactly with
 // `evaluate_plan` and kept only if feasible and strictly better than EETS.
+//
+// Units: every row and every stopping tolerance is relative to the problem's own scale (the
+// information rows to s, the turn rates to each robot's omega_max, the others are already
+// ratios), so sigma -> c sigma, I_0 -> I_0 / c^2 (which scales all information by 1/c^2 and
+// leaves EETS's plan unchanged) leaves the refined plan unchanged up to rounding, and exactly
+// when c is a power of two (docs/model.md §6, "EETS + SQP").
 
 #include <vector>
 
@@ -44,8 +51,12 @@ class SqpModel {
   void constraints(const double* x, double* values, double* jacobian) const;
 
   /// Model objective min_j lambda_min(I_j) at the turn rates x[0 .. dimension()-2] (for tests
-  /// and for the seed's t); x[dimension()-1] (t) is not read and need not exist.
+  /// and for the seed's t); x[dimension()-1] (u) is not read and need not exist.
   [[nodiscard]] double model_objective(const double* x) const;
+
+  /// s: t = u * s. The seed's model objective (> 0, since every prior is positive
+  /// definite), or 1 should that not be a positive finite number.
+  [[nodiscard]] double information_scale() const { return scale_; }
 
  private:
   struct Trajectory;
@@ -55,6 +66,7 @@ class SqpModel {
   std::vector<VisibleBearing> bearings_;
   std::size_t n_ = 0, m_ = 0, steps_ = 0, dim_ = 0, constraints_ = 0;
   bool angle_limited_ = true;
+  double scale_ = 1.0;
 };
 
 }  // namespace vantage::detail

@@ -27,9 +27,9 @@ inline constexpr int kMaxSteps = 1'000'000;
 inline constexpr int kMaxSubsteps = 1000;
 /// planner.lookahead (N): at most 64 prediction steps (the paper uses 3).
 inline constexpr int kMaxLookahead = 64;
-/// planner.turn_rate_options (N_omega): at most 101 turn rates per step (a grid step of
-/// 2 % of omega_max; the paper uses 3).
-inline constexpr int kMaxTurnRateOptions = 101;
+/// planner.turn_rate_options (N_omega): at most 129 turn rates per step, the paper's finest
+/// (its Table II; a grid step of 1.6 % of omega_max; its Table I uses 3 and 9).
+inline constexpr int kMaxTurnRateOptions = 129;
 /// planner.turn_rate_options ^ planner.lookahead: the planner enumerates and stores every
 /// control sequence of a robot, so at most 4e6 of them (the bound PlanningProblem::validate
 /// applies to every plan).
