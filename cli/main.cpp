@@ -140,7 +140,15 @@ int main(int argc, char** argv) {
   compare->add_option("--domain-base", compare_flags.domain_base, "First DDS domain of the --distributed runs")
       ->capture_default_str();
   compare->add_option("--out", compare_flags.out, "Output directory")->capture_default_str();
-  compare->add_option("--layout", compare_flags.layout, "Robot starts: spread | together")->capture_default_str();
+  compare->add_option("--layout", compare_flags.layout,
+                      "Trial layout: spread | together | paper, or several comma-separated (spread,paper)")
+      ->capture_default_str();
+  compare->add_option("--area", compare_flags.area,
+                      "Targets in [A/4, A] x [0, A] m, robots in [-A/4, 0] x [0, A] m (layout's default: 20, paper 10)");
+  compare->add_option("--bearing-sigma", compare_flags.bearing_sigma,
+                      "Every robot's bearing sigma [rad] (layout's default: 0.05, paper 0.0846)");
+  compare->add_option("--prior-scale", compare_flags.prior_scale,
+                      "The paper's prior information matrices times this (layout's default: 1, paper 0.175)");
   compare->add_flag("--heterogeneous", compare_flags.heterogeneous, "Draw speeds, turn rates and sensors per robot");
   compare->add_option("--objectives", compare_flags.objectives, "Extra objectives to compare: logdet,trace_cov")
       ->delimiter(',');

@@ -37,6 +37,10 @@ namespace vantage::cli {
 
 // ------------------------------------------------------------------------------ methods
 
+bool at_turn_rate_bound(double omega, double max_turn_rate) {
+  return std::fabs(omega) >= max_turn_rate * (1.0 - 1e-9);
+}
+
 std::string CompareMethod::flags() const {
   std::string out;
   auto add = [&](const std::string& flag) { out += (out.empty() ? "" : " ") + flag; };
@@ -201,6 +205,20 @@ std::vector<Pose> initial_poses(const Scenario& s) {
   return poses;
 }
 
+/// Counts the plan's turn rates at the bound (OneShotResult::controls_at_bound).
+void count_turn_rates(const PlanningProblem& problem, const PlanResult& plan, OneShotResult& out) {
+  for (std::size_t r = 0; r < plan.robots.size(); ++r) {
+    const double bound = problem.robots[r].spec.max_turn_rate;
+    const auto& omegas = plan.robots[r].controls;
+    for (std::size_t s = 0; s < omegas.size(); ++s) {
+      const bool at = at_turn_rate_bound(omegas[s], bound);
+      ++out.controls;
+      out.controls_at_bound += at ? 1 : 0;
+      if (s == 0) out.first_at_bound += at ? 1 : 0;
+    }
+  }
+}
+
 OneShotResult one_shot(const Scenario& s) {
   const PlanningProblem problem = make_problem(s, initial_poses(s), initial_state(s));
   if (std::string why = problem.validate(); !why.empty())
@@ -217,6 +235,7 @@ OneShotResult one_shot(const Scenario& s) {
   out.seconds = seconds;
   out.status = result.status;
   out.feasible = evaluate_plan(problem, result.sequences()).feasible();
+  count_turn_rates(problem, result, out);
   if (s.planner.objective == ObjectiveKind::min_eig) {
     out.information = result.objective;
   } else {
@@ -479,16 +498,30 @@ CompareResult run_compare(const CompareOptions& options, std::ostream& progress_
   return result;
 }
 
-int run_compare_command(const CompareFlags& flags) {
+namespace {
+
+std::vector<std::string> split_commas(const std::string& text) {
+  std::vector<std::string> out;
+  std::string item;
+  std::istringstream in(text);
+  while (std::getline(in, item, ',')) out.push_back(item);
+  if (out.empty()) out.push_back(text);
+  return out;
+}
+
+/// The flags of one layout's run: its defaults (with_layout), then the overrides.
+CompareOptions layout_options(const CompareFlags& flags, StartLayout layout,
+                              const std::filesystem::path& out) {
   CompareOptions o;
   o.trials = flags.trials;
   o.seed = flags.seed;
   o.trial.robots = flags.robots;
   o.trial.targets = flags.targets;
   o.trial.steps = flags.steps;
-  if (!parse_layout(flags.layout, o.trial.layout))
-    throw std::invalid_argument("--layout: expected spread or together, got '" + flags.layout +
-                                "'");
+  o.trial = with_layout(o.trial, layout);
+  if (flags.area) o.trial.area = *flags.area;
+  if (flags.bearing_sigma) o.trial.bearing_sigma = {*flags.bearing_sigma, *flags.bearing_sigma};
+  if (flags.prior_scale) o.trial.prior_scale = *flags.prior_scale;
   o.heterogeneous = flags.heterogeneous;
   for (const auto& name : flags.objectives) {
     ObjectiveKind objective;
@@ -501,17 +534,21 @@ int run_compare_command(const CompareFlags& flags) {
   o.distributed = flags.distributed;
   o.domain_base = flags.domain_base;
   o.plot_trial = flags.plot_trial;
-  o.out = flags.out;
+  o.out = out;
   o.progress = !flags.quiet;
   o.progress_bar = isatty(STDERR_FILENO) != 0;
   std::error_code ec;
   o.vantage_executable = std::filesystem::read_symlink("/proc/self/exe", ec);
   // The command that reproduces this run, every setting spelt out (quoted in the report).
   std::ostringstream command;
+  command.precision(17);
   command << "vantage compare --trials " << o.trials << " --seed " << o.seed << " --robots "
           << o.trial.robots << " --targets " << o.trial.targets << " --steps " << o.trial.steps
-          << " --layout " << to_string(o.trial.layout)
-          << (o.heterogeneous ? " --heterogeneous" : "");
+          << " --layout " << to_string(o.trial.layout);
+  if (flags.area) command << " --area " << *flags.area;
+  if (flags.bearing_sigma) command << " --bearing-sigma " << *flags.bearing_sigma;
+  if (flags.prior_scale) command << " --prior-scale " << *flags.prior_scale;
+  if (o.heterogeneous) command << " --heterogeneous";
   if (!flags.objectives.empty()) {
     command << " --objectives ";
     for (std::size_t i = 0; i < flags.objectives.size(); ++i)
@@ -523,11 +560,55 @@ int run_compare_command(const CompareFlags& flags) {
   if (o.plot_trial != 0) command << " --plot-trial " << o.plot_trial;
   command << " --out " << o.out.string();
   o.command_line = command.str();
+  return o;
+}
 
-  const CompareResult result = run_compare(o, std::cerr);
-  (void)write_compare_outputs(result);
-  print_compare_summary(std::cout, result);
-  return compare_failures(result) == 0 ? 0 : 1;
+}  // namespace
+
+int run_compare_command(const CompareFlags& flags) {
+  std::vector<StartLayout> layouts;
+  for (const auto& name : split_commas(flags.layout)) {
+    StartLayout layout;
+    if (!parse_layout(name, layout))
+      throw std::invalid_argument("--layout: expected spread, together or paper (comma-separated), got '" +
+                                  name + "'");
+    for (const StartLayout seen : layouts)
+      if (seen == layout) throw std::invalid_argument("--layout: '" + name + "' given twice");
+    layouts.push_back(layout);
+  }
+  if (flags.heterogeneous && flags.bearing_sigma)
+    throw std::invalid_argument(
+        "--bearing-sigma: --heterogeneous draws every robot's bearing sigma; give one or the other");
+  if (flags.distributed > 0 && layouts.size() > 1)
+    throw std::invalid_argument("--distributed: one layout at a time (their runs would share domains)");
+  // One layout: its outputs in DIR, as always; several: each in DIR/<layout>/, and
+  // DIR/layouts.md beside the paper.
+  std::vector<CompareOptions> runs;
+  for (const StartLayout layout : layouts) {
+    const std::filesystem::path out =
+        layouts.size() == 1 ? std::filesystem::path(flags.out)
+                            : std::filesystem::path(flags.out) / to_string(layout);
+    runs.push_back(layout_options(flags, layout, out));
+    if (std::string why = runs.back().validate(); !why.empty()) throw std::invalid_argument(why);
+  }
+  std::vector<CompareResult> results;
+  int failures = 0;
+  for (const auto& o : runs) {
+    results.push_back(run_compare(o, std::cerr));
+    (void)write_compare_outputs(results.back());
+    print_compare_summary(std::cout, results.back());
+    failures += compare_failures(results.back());
+  }
+  if (results.size() > 1) {
+    const std::filesystem::path path = std::filesystem::path(flags.out) / "layouts.md";
+    std::ofstream md(path, std::ios::binary | std::ios::trunc);
+    md << layouts_report(results);
+    md.close();
+    if (!md) throw std::runtime_error(path.string() + ": write failed");
+    print_layouts_summary(std::cout, results);
+    std::cout << "  beside the paper: " << path.string() << "\n";
+  }
+  return failures == 0 ? 0 : 1;
 }
 
 int compare_failures(const CompareResult& result) {

@@ -166,13 +166,82 @@ PairedSummary paper_table2_summary() {
 
 double mean_of(const std::vector<double>& v) { return mean_interval(v).mean; }
 
+/// The paper's "70 percent" (Section VI A): of its controls, those at the turn-rate bound.
+constexpr double kPaperShareAtBound = 0.70;
+/// The median of the paper's EETS N_ω = 3 column (Table I).
+double paper_median_j() {
+  std::vector<double> v;
+  for (const auto& row : kPaperTable1) v.push_back(row[0].gain);
+  return median(v);
+}
+
+/// One of the paper's Table I columns against ours (docs/results.md, "Beside the paper").
+struct PaperMatch {
+  std::size_t column = 0;  ///< 1 .. 3 of kPaperColumns
+  PairedSummary paper, ours;
+  /// Our mean inside the paper's 95 % interval.
+  [[nodiscard]] bool within() const {
+    return ours.relative.mean >= paper.relative.lo && ours.relative.mean <= paper.relative.hi;
+  }
+  /// (our mean - the paper's) in half-widths of the paper's interval.
+  [[nodiscard]] double offset() const {
+    return (ours.relative.mean - paper.relative.mean) /
+           (0.5 * (paper.relative.hi - paper.relative.lo));
+  }
+};
+
+std::vector<PaperMatch> paper_matches(const CompareResult& r,
+                                      const std::vector<MethodSummary>& summaries) {
+  std::vector<PaperMatch> out;
+  for (std::size_t c = 1; c < kPaperColumns.size(); ++c) {
+    PaperMatch match;
+    match.column = c;
+    match.paper = paper_summary(c);
+    const std::size_t m = method_index(r, kPaperColumns[c]);
+    for (const auto& s : summaries)
+      if (s.method == m) match.ours = s.one_shot;
+    out.push_back(match);
+  }
+  return out;
+}
+
+/// Of every method's k = 0 plans: the share of all turn rates at the bound, of first ones.
+struct BoundShare {
+  double all = 0.0, first = 0.0;
+  int controls = 0, at_bound = 0, first_controls = 0, first_at_bound = 0;
+};
+BoundShare bound_share(const CompareResult& r, std::size_t m) {
+  BoundShare b;
+  for (const auto& t : r.trials) {
+    b.controls += t.one_shot[m].controls;
+    b.at_bound += t.one_shot[m].controls_at_bound;
+    b.first_at_bound += t.one_shot[m].first_at_bound;
+    b.first_controls += r.options.trial.robots;
+  }
+  b.all = b.controls > 0 ? static_cast<double>(b.at_bound) / b.controls : std::nan("");
+  b.first = b.first_controls > 0 ? static_cast<double>(b.first_at_bound) / b.first_controls
+                                 : std::nan("");
+  return b;
+}
+
+/// Exact ties of decentralised with centralised EETS (the paper has none in its 10 rows).
+int decentralised_ties(const CompareResult& r, const std::vector<MethodSummary>& summaries) {
+  const std::size_t dec = method_index(r, "dec-eets3");
+  for (const auto& s : summaries)
+    if (s.method == dec) return s.one_shot.ties;
+  return 0;
+}
+
+std::string pass_mark(bool within) { return within ? "inside" : "**outside**"; }
+
 // ------------------------------------------------------------------------------ CSV
 
 std::string trials_csv(const CompareResult& r) {
   std::ostringstream csv;
   csv << "trial,layout,method,oneshot_J,oneshot_objective,oneshot_seconds,oneshot_status,oneshot_"
          "feasible,"
-         "oneshot_rel,final_lambda_min,rmse,nees,nees_over_95,planning_seconds,closed_rel\n";
+         "oneshot_rel,final_lambda_min,rmse,nees,nees_over_95,planning_seconds,closed_rel,"
+         "oneshot_controls,oneshot_at_max,oneshot_first_at_max\n";
   for (const auto& t : r.trials) {
     for (std::size_t m = 0; m < r.methods.size(); ++m) {
       const auto& o = t.one_shot[m];
@@ -183,7 +252,8 @@ std::string trials_csv(const CompareResult& r) {
           << exact(o.information / t.one_shot[0].information - 1.0) << ','
           << exact(c.final_lambda_min) << ',' << exact(c.rmse) << ',' << exact(c.nees) << ','
           << c.nees_over_95 << ',' << exact(c.planning_seconds) << ','
-          << exact(c.final_lambda_min / t.closed[0].final_lambda_min - 1.0) << '\n';
+          << exact(c.final_lambda_min / t.closed[0].final_lambda_min - 1.0) << ','
+          << o.controls << ',' << o.controls_at_bound << ',' << o.first_at_bound << '\n';
     }
   }
   return csv.str();
@@ -313,10 +383,15 @@ void report_header(std::ostream& md, const CompareResult& r) {
      << "- " << o.trials << " trials, seed " << o.seed << ": " << o.trial.robots << " robots, "
      << o.trial.targets << " targets, start layout `" << to_string(o.trial.layout) << "`"
      << (o.heterogeneous ? ", heterogeneous robots"
-                         : ", identical robots (speed 1 m/s, ω_max 0.6 rad/s, σ 0.05 rad)")
+                         : ", identical robots (speed 1 m/s, ω_max 0.6 rad/s, σ " +
+                               svg::number(o.trial.bearing_sigma.lo, 4) + " rad)")
      << "; N = " << o.trial.lookahead << ", Δ = " << o.trial.substeps
      << ", fov π, range 20 m, no-go radius " << fixed(o.trial.no_go_radius, 1)
-     << " m; closed loop to T = " << o.trial.steps << ".\n"
+     << " m; targets in [" << svg::number(0.25 * o.trial.area, 3) << ", "
+     << svg::number(o.trial.area, 3) << "] × [0, " << svg::number(o.trial.area, 3)
+     << "] m, robots in [" << svg::number(-0.25 * o.trial.area, 3) << ", 0] × [0, "
+     << svg::number(o.trial.area, 3) << "] m, the paper's priors × "
+     << svg::number(o.trial.prior_scale, 4) << "; closed loop to T = " << o.trial.steps << ".\n"
      << "- Every trial is a scenario file, `" << (o.out / "trials").string()
      << "/NNN.yaml`; each row reruns with the command in the last section.\n"
      << "- Relative information of a method: its value divided by EETS N_ω = 3's on the same "
@@ -372,6 +447,48 @@ void report_table1(std::ostream& md, const CompareResult& r,
     md << "| " << ratio(summary_of(columns[c]).one_shot.median_time_ratio) << " ";
   md << "|\n\nDecentralised times are all robots' solves one after the other (a distributed run "
         "plans them in parallel). Ours are the fastest of three solves of one core.\n\n";
+}
+
+void report_beside_paper(std::ostream& md, const CompareResult& r,
+                         const std::vector<MethodSummary>& summaries) {
+  md << "## Beside the paper\n\n"
+     << "Each method's mean relative J against EETS N_ω = 3 beside the paper's, with the paper's "
+        "own 95 % interval from its 10 rows (the same paired Student-t statistic; "
+        "docs/results.md, \"Beside the paper\").\n\n"
+     << "| against EETS N_ω = 3 | paper: mean [95 % CI] | ours: mean [95 % CI] | ours in the "
+        "paper's interval | ours − paper, in half-widths of the paper's interval |\n"
+     << "|---|---|---|---|---|\n";
+  int inside = 0;
+  for (const auto& m : paper_matches(r, summaries)) {
+    inside += m.within() ? 1 : 0;
+    md << "| " << r.methods[method_index(r, kPaperColumns[m.column])].label << " | "
+       << interval(m.paper.relative) << " | " << interval(m.ours.relative) << " | "
+       << pass_mark(m.within()) << " | " << fixed(m.offset(), 2) << " |\n";
+  }
+  std::vector<double> j;
+  for (const auto& t : r.trials) j.push_back(t.one_shot[0].information);
+  md << "\n" << inside << " of 3 means inside the paper's intervals. Median J of EETS N_ω = 3: "
+     << fixed(median(j), 2) << " (the paper: " << fixed(paper_median_j(), 2)
+     << "); decentralised plans that tie the centralised one exactly: "
+     << decentralised_ties(r, summaries) << " of " << r.trials.size()
+     << " (the paper: 0 of 10).\n\n";
+}
+
+void report_bound_share(std::ostream& md, const CompareResult& r) {
+  md << "## Turn rates at the bound\n\n"
+     << "Of each method's k = 0 plans, the turn rates at ±ω_max (within 1e-9 of it): all N of "
+        "every robot, and the first of every robot (the one applied). The paper: \"In 200 "
+        "trials, control actions were evaluated to be the maximum turn-rate 70 percent of the "
+        "time\" (Section VI A).\n\n"
+     << "| Method | all planned turn rates | first turn rates | paper |\n|---|---|---|---|\n";
+  for (std::size_t m = 0; m < r.methods.size(); ++m) {
+    const BoundShare b = bound_share(r, m);
+    md << "| " << r.methods[m].label << " | " << fixed(100.0 * b.all, 1) << " % (" << b.at_bound
+       << " of " << b.controls << ") | " << fixed(100.0 * b.first, 1) << " % (" << b.first_at_bound
+       << " of " << b.first_controls << ") | " << fixed(100.0 * kPaperShareAtBound, 0) << " % |\n";
+  }
+  md << "\nRecomputed from the trial files by a test (tests/component/test_compare.cpp): the "
+        "CSV's `oneshot_controls`, `oneshot_at_max` and `oneshot_first_at_max`.\n\n";
 }
 
 void report_closed_loop(std::ostream& md, const CompareResult& r) {
@@ -623,6 +740,8 @@ std::vector<std::string> write_compare_outputs(const CompareResult& r) {
   std::ostringstream md;
   report_header(md, r);
   report_table1(md, r, summaries);
+  report_beside_paper(md, r, summaries);
+  report_bound_share(md, r);
   report_closed_loop(md, r);
   report_statistics(md, r, summaries);
   report_properties(md, r);
@@ -657,6 +776,17 @@ void print_compare_summary(std::ostream& out, const CompareResult& r) {
   const PairedSummary t2 = table2_summary(r);
   out << "  Table II (N_ω = 129 against 3, 1 robot, 1 target, N = 2): " << interval(t2.relative)
       << ", W/T/L " << t2.wins << "/" << t2.ties << "/" << t2.losses << " (paper: +4 %)\n";
+  out << "  turn rates at ±ω_max (k = 0 plans, all / first; paper 70 %):";
+  for (std::size_t m = 0; m < r.methods.size(); ++m) {
+    const BoundShare b = bound_share(r, m);
+    out << (m ? ", " : " ") << r.methods[m].key << " " << fixed(100.0 * b.all, 1) << " / "
+        << fixed(100.0 * b.first, 1) << " %";
+  }
+  out << "\n  beside the paper (mean in its 95 % interval):";
+  for (const auto& m : paper_matches(r, summaries))
+    out << " " << kPaperColumns[m.column] << " " << (m.within() ? "inside" : "OUTSIDE") << " ("
+        << percent(m.ours.relative.mean) << " vs " << percent(m.paper.relative.mean) << ")";
+  out << "\n";
   if (r.violations.empty()) {
     out << "  exact properties: held in every trial\n";
   } else {
@@ -675,6 +805,103 @@ void print_compare_summary(std::ostream& out, const CompareResult& r) {
   }
   out << "  report " << (o.out / "report.md").string() << ", table "
       << (o.out / "trials.csv").string() << "\n";
+}
+
+namespace {
+
+/// How well one layout matches the paper's Table I: means inside its intervals, then the
+/// sum of |offset| (smaller is closer).
+struct LayoutMatch {
+  int inside = 0;
+  double distance = 0.0;
+};
+LayoutMatch layout_match(const CompareResult& r) {
+  LayoutMatch out;
+  for (const auto& m : paper_matches(r, method_summaries(r))) {
+    out.inside += m.within() ? 1 : 0;
+    out.distance += std::fabs(m.offset());
+  }
+  return out;
+}
+
+/// The layout that matches the paper best (most means inside, then the smallest distance).
+std::size_t best_layout(const std::vector<CompareResult>& results) {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < results.size(); ++i) {
+    const LayoutMatch a = layout_match(results[i]), b = layout_match(results[best]);
+    if (a.inside > b.inside || (a.inside == b.inside && a.distance < b.distance)) best = i;
+  }
+  return best;
+}
+
+}  // namespace
+
+std::string layouts_report(const std::vector<CompareResult>& results) {
+  std::ostringstream md;
+  md << "# Vantage comparison: layouts beside the paper\n\n"
+     << "Table I (one plan at k = 0) of each layout beside the paper's, with the paper's 95 % "
+        "intervals from its 10 rows (docs/results.md, \"Beside the paper\"). Each layout's full "
+        "report is in its own directory.\n\n"
+     << "| against EETS N_ω = 3 | paper: mean [95 % CI]";
+  for (const auto& r : results) md << " | `" << to_string(r.options.trial.layout) << "`";
+  md << " |\n|---|---";
+  for (std::size_t i = 0; i < results.size(); ++i) md << "|---";
+  md << "|\n";
+  std::vector<std::vector<PaperMatch>> matches;
+  for (const auto& r : results) matches.push_back(paper_matches(r, method_summaries(r)));
+  for (std::size_t c = 0; c + 1 < kPaperColumns.size(); ++c) {
+    const auto& first = results.front();
+    md << "| " << first.methods[method_index(first, kPaperColumns[c + 1])].label << " | "
+       << interval(matches.front()[c].paper.relative);
+    for (const auto& m : matches)
+      md << " | " << interval(m[c].ours.relative) << " (" << pass_mark(m[c].within()) << ", "
+         << fixed(m[c].offset(), 2) << ")";
+    md << " |\n";
+  }
+  md << "| median J of EETS N_ω = 3 | " << fixed(paper_median_j(), 2);
+  for (const auto& r : results) {
+    std::vector<double> j;
+    for (const auto& t : r.trials) j.push_back(t.one_shot[0].information);
+    md << " | " << fixed(median(j), 2);
+  }
+  md << " |\n| decentralised exact ties | 0 of 10";
+  for (const auto& r : results)
+    md << " | " << decentralised_ties(r, method_summaries(r)) << " of " << r.trials.size();
+  md << " |\n| EETS N_ω = 3 turn rates at ±ω_max, all / first | 70 %";
+  for (const auto& r : results) {
+    const BoundShare b = bound_share(r, 0);
+    md << " | " << fixed(100.0 * b.all, 1) << " / " << fixed(100.0 * b.first, 1) << " %";
+  }
+  md << " |\n| report";
+  md << " | ";
+  for (const auto& r : results) md << " | `" << (r.options.out / "report.md").string() << "`";
+  md << " |\n\nIn parentheses: whether our mean lies inside the paper's interval, and our mean "
+        "minus the paper's in half-widths of that interval.\n\n";
+  const std::size_t best = best_layout(results);
+  const LayoutMatch m = layout_match(results[best]);
+  md << "**`" << to_string(results[best].options.trial.layout) << "` matches the paper best**: "
+     << m.inside << " of 3 means inside its intervals, " << fixed(m.distance, 2)
+     << " half-widths from its means in all.";
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (i == best) continue;
+    const LayoutMatch o = layout_match(results[i]);
+    md << " `" << to_string(results[i].options.trial.layout) << "`: " << o.inside << " of 3, "
+       << fixed(o.distance, 2) << " half-widths.";
+  }
+  md << "\n";
+  return md.str();
+}
+
+void print_layouts_summary(std::ostream& out, const std::vector<CompareResult>& results) {
+  const std::size_t best = best_layout(results);
+  out << "vantage compare: layouts beside the paper's Table I (means in its 95 % intervals):\n";
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const LayoutMatch m = layout_match(results[i]);
+    out << "  " << std::left << std::setw(10) << to_string(results[i].options.trial.layout)
+        << std::right << m.inside << " of 3 inside, " << fixed(m.distance, 2)
+        << " half-widths from the paper's means" << (i == best ? "  <- matches best" : "")
+        << "\n";
+  }
 }
 
 }  // namespace vantage::cli

@@ -7,7 +7,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -16,9 +19,10 @@
 #include "vantage/cli/compare_command.hpp"
 #include "vantage/cli/plan_command.hpp"
 #include "vantage/cli/sim_command.hpp"
+#include "vantage/analysis/statistics.hpp"
+#include "vantage/analysis/trials.hpp"
 #include "vantage/estimation/filter.hpp"
 #include "vantage/io/scenario.hpp"
-#include "vantage/analysis/statistics.hpp"
 
 namespace {
 
@@ -276,3 +280,98 @@ TEST(CompareOptionsTest, ValidateNamesTheFlag) {
 }
 
 }  // namespace
+
+namespace {
+
+/// A small run of one layout in its own directory (one per process, as above).
+CompareResult small_run(StartLayout layout, const std::string& name) {
+  CompareOptions o;
+  o.trials = 6;
+  o.seed = 4;
+  o.trial = with_layout(o.trial, layout);
+  o.trial.steps = 4;
+  o.jobs = 2;
+  o.progress = false;
+  o.out = std::filesystem::path(::testing::TempDir()) /
+          ("vantage-test-compare-" + name + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(o.out);
+  std::ostringstream progress;
+  CompareResult r = run_compare(o, progress);
+  (void)write_compare_outputs(r);
+  return r;
+}
+
+}  // namespace
+
+// Issue 21: the report's share of turn rates at +-omega_max (the paper's "70 percent"),
+// recomputed from the trial files: every method's plan of every trial file through
+// `vantage plan` (run_plan), its controls counted against each robot's bound.
+TEST(CompareTurnRates, TheReportsShareAtTheBoundFollowsFromTheTrialFiles) {
+  const CompareResult r = small_run(StartLayout::paper, "bound");
+  const std::string report = read_file(r.options.out / "report.md");
+  int total_at_bound = 0;
+  for (const auto& method : r.methods) {
+    SCOPED_TRACE(method.key);
+    int controls = 0, at_bound = 0, first = 0, first_at_bound = 0;
+    for (int i = 0; i < r.options.trials; ++i) {
+      const std::string file = (r.options.out / "trials" / (trial_number(i) + ".yaml")).string();
+      PlannerOverrides overrides;
+      overrides.mode = to_string(method.mode);
+      overrides.method = to_string(method.method);
+      overrides.turn_rate_options = method.turn_rate_options;
+      overrides.objective = to_string(method.objective);
+      const auto json = nlohmann::json::parse(run_plan(file, overrides, std::nullopt));
+      const Scenario s = load_scenario(file);
+      for (const auto& robot : s.robots) {
+        const auto omegas = json["controls"][robot.id].get<std::vector<double>>();
+        for (std::size_t k = 0; k < omegas.size(); ++k) {
+          const bool at = std::fabs(omegas[k]) >= robot.max_turn_rate * (1.0 - 1e-9);
+          ++controls;
+          at_bound += at ? 1 : 0;
+          if (k == 0) {
+            ++first;
+            first_at_bound += at ? 1 : 0;
+          }
+        }
+      }
+    }
+    total_at_bound += at_bound;
+    // The report's row: "| label | 73.1 % (a of c) | 89.2 % (f of n) | 70 % |".
+    std::ostringstream row;
+    row << "| " << method.label << " | " << std::fixed << std::setprecision(1)
+        << 100.0 * at_bound / controls << " % (" << at_bound << " of " << controls << ") | "
+        << 100.0 * first_at_bound / first << " % (" << first_at_bound << " of " << first
+        << ") | 70 % |";
+    EXPECT_NE(report.find(row.str()), std::string::npos) << row.str() << "\n" << report;
+  }
+  EXPECT_GT(total_at_bound, 0);
+  std::filesystem::remove_all(r.options.out);
+}
+
+// `--layout spread,paper`: both layouts beside the paper, and which matches it: the one with
+// more of its means inside the paper's intervals (as each report says).
+TEST(CompareLayouts, TheLayoutsReportSaysWhichMatchesThePaper) {
+  std::vector<CompareResult> results{small_run(StartLayout::spread, "spread"),
+                                     small_run(StartLayout::paper, "paper")};
+  const std::string md = layouts_report(results);
+  std::vector<int> inside;
+  for (const auto& r : results) {
+    const std::string report = read_file(r.options.out / "report.md");
+    const std::regex count(R"(\n([0-3]) of 3 means inside the paper's intervals)");
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(report, m, count)) << report;
+    inside.push_back(std::stoi(m[1]));
+    EXPECT_NE(md.find("`" + std::string(to_string(r.options.trial.layout)) + "`"),
+              std::string::npos);
+    EXPECT_NE(md.find("+1.34 % [+0.10 %, +2.58 %]"), std::string::npos) << md;
+    EXPECT_NE(md.find("+1.17 % [+0.11 %, +2.23 %]"), std::string::npos) << md;
+    EXPECT_NE(md.find("-35.54 % [-49.45 %, -21.62 %]"), std::string::npos) << md;
+  }
+  const std::string best = inside[1] > inside[0] ? "paper" : inside[0] > inside[1] ? "spread" : "";
+  if (!best.empty()) {
+    EXPECT_NE(md.find("**`" + best + "` matches the paper best**"), std::string::npos) << md;
+  } else {
+    EXPECT_NE(md.find("` matches the paper best**"), std::string::npos) << md;
+  }
+  for (const auto& r : results) std::filesystem::remove_all(r.options.out);
+}

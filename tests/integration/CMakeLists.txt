@@ -4,6 +4,7 @@
 #
 # The domain map (a domain shared by two tests that run at once makes them flaky; keep this
 # map true when adding a test):
+#    30 ..  39  compare.cmake (Compare.DistributedPaperLayout)
 #    60 ..  75  test_dds_bus (VANTAGE_TEST_DOMAIN_BASE + index)
 #   100 .. 109  compare.cmake (Compare.Distributed)
 #   126 .. 131  runs.cmake (8 and 16 robots)

@@ -2,13 +2,13 @@
 # Compare.Distributed: `vantage compare --distributed 2` reruns the first 2 trials, every
 # method (5), with `vantage run` (real processes over DDS on localhost, domains D .. D+9) and
 # requires each record to equal the in-process one; the records also pass `vantage check`.
-#   compare_distributed.sh <bin dir> <first domain> <work dir>
+#   compare_distributed.sh <bin dir> <first domain> <work dir> [more vantage compare flags]
 set -euo pipefail
-bin="$1"; domain="$2"; work="$3"
+bin="$1"; domain="$2"; work="$3"; shift 3
 rm -rf "$work"; mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 "$bin/vantage" compare --trials 3 --steps 8 --seed 5 --jobs 2 --distributed 2 --domain-base "$domain" \
-  --out "$work/out" --quiet >"$work/compare.log" 2>&1 || { cat "$work/compare.log"; fail "vantage compare exited non-zero"; }
+  --out "$work/out" --quiet "$@" >"$work/compare.log" 2>&1 || { cat "$work/compare.log"; fail "vantage compare exited non-zero"; }
 cat "$work/compare.log"
 grep -q "over DDS: 10 of 10 records identical" "$work/compare.log" || fail "not every DDS record equals the in-process one"
 grep -q "exact properties: held in every trial" "$work/compare.log" || fail "an exact property was violated"

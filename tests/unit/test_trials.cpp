@@ -121,6 +121,96 @@ TEST(TrialGenerator, DrawsWithinTheDocumentedRanges) {
   }
 }
 
+// Issue 21: the layout that reproduces the paper's Table I (docs/results.md, "The paper's
+// layout"): its area, sigma and prior scale; deterministic per seed; spread otherwise.
+TEST(TrialGenerator, PaperLayoutDrawsItsSetting) {
+  const TrialOptions o = with_layout(TrialOptions{}, StartLayout::paper);
+  EXPECT_EQ(o.layout, StartLayout::paper);
+  EXPECT_EQ(o.area, 10.0);
+  EXPECT_EQ(o.bearing_sigma.lo, 0.0846);
+  EXPECT_EQ(o.bearing_sigma.hi, 0.0846);
+  EXPECT_EQ(o.prior_scale, 0.175);
+  EXPECT_EQ(with_layout(TrialOptions{}, StartLayout::spread).area, TrialOptions{}.area);
+  const std::string first = format_scenario_yaml(generate_trial(o, 42, 5));
+  for (int i = 0; i < 5; ++i) (void)generate_trial(o, 42, i);
+  EXPECT_EQ(format_scenario_yaml(generate_trial(o, 42, 5)), first);
+  EXPECT_NE(format_scenario_yaml(generate_trial(o, 43, 5)), first);
+  TrialOptions spread = o;
+  spread.layout = StartLayout::spread;
+  int starts_moved = 0;
+  for (int i = 0; i < 100; ++i) {
+    const Scenario s = generate_trial(o, 7, i);
+    // The targets, priors and noise are those of the spread layout with the same settings.
+    const Scenario t = generate_trial(spread, 7, i);
+    EXPECT_EQ(s.seed, t.seed);
+    for (std::size_t j = 0; j < s.targets.size(); ++j) {
+      const auto& target = s.targets[j];
+      EXPECT_EQ(target.position, t.targets[j].position);
+      EXPECT_EQ(target.information, t.targets[j].information);
+      EXPECT_GE(target.position.x(), 2.5);
+      EXPECT_LE(target.position.x(), 10.0);
+      EXPECT_GE(target.position.y(), 0.0);
+      EXPECT_LE(target.position.y(), 10.0);
+      const EigenPair paper = paper_prior_eigenvalues(static_cast<int>(j));
+      const Eigen::Vector2d e = eigenvalues(target.information);
+      EXPECT_NEAR(e(0), 0.175 * paper.small, 1e-12);
+      EXPECT_NEAR(e(1), 0.175 * paper.large, 1e-12);
+    }
+    for (const auto& robot : s.robots) {
+      EXPECT_GE(robot.pose.x, -2.5);
+      EXPECT_LE(robot.pose.x, 0.0);
+      EXPECT_GE(robot.pose.y, 0.0);
+      EXPECT_LE(robot.pose.y, 10.0);
+      EXPECT_EQ(robot.sensor.bearing_sigma, 0.0846);
+    }
+    starts_moved += s.robots.front().pose == t.robots.front().pose ? 0 : 1;
+  }
+  EXPECT_GT(starts_moved, 0) << "the no-go check of the paper layout never moved a start";
+}
+
+// Every robot of every paper-layout trial has a feasible plan at k = 0: it starts where
+// circling at the bound keeps it out of the no-go zones, so every method's first plan is
+// feasible (the spread layout at the same density has trials where a robot cannot escape).
+TEST(TrialGenerator, PaperLayoutKeepsEveryTrialFeasible) {
+  const TrialOptions o = with_layout(TrialOptions{}, StartLayout::paper);
+  TrialOptions spread = o;
+  spread.layout = StartLayout::spread;
+  int spread_infeasible = 0, spread_refused = 0;
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    for (int i = 0; i < 200; ++i) {
+      SCOPED_TRACE("seed " + std::to_string(seed) + " trial " + std::to_string(i));
+      const Scenario s = generate_trial(o, seed, i);
+      ASSERT_TRUE(validate_scenario(s).empty());
+      std::vector<Pose> poses;
+      for (const auto& r : s.robots) poses.push_back(r.pose);
+      const PlanningProblem problem = make_problem(s, poses, initial_state(s));
+      for (const auto& r : s.robots) {
+        const Eigen::Vector2d p(r.pose.x, r.pose.y);
+        for (const auto& t : s.targets) EXPECT_GE((t.estimate - p).norm(), s.no_go_radius + 1.0);
+      }
+      for (const PlanningMode mode : {PlanningMode::centralised, PlanningMode::decentralised}) {
+        const PlanResult plan = make_planner(mode, PlanningMethod::eets)->plan(problem, Deadline::none());
+        ASSERT_TRUE(plan.ok()) << plan.message;
+        EXPECT_TRUE(evaluate_plan(problem, plan.sequences()).feasible()) << to_string(mode);
+      }
+      try {
+        const Scenario t = generate_trial(spread, seed, i);
+        std::vector<Pose> spread_poses;
+        for (const auto& r : t.robots) spread_poses.push_back(r.pose);
+        const PlanningProblem q = make_problem(t, spread_poses, initial_state(t));
+        const PlanResult plan =
+            make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(q, Deadline::none());
+        spread_infeasible += evaluate_plan(q, plan.sequences()).feasible() ? 0 : 1;
+      } catch (const std::invalid_argument&) {
+        ++spread_refused;
+      }
+    }
+  }
+  EXPECT_GT(spread_infeasible, 0) << "the check must be needed for the test to mean anything";
+  RecordProperty("spread_infeasible", spread_infeasible);
+  RecordProperty("spread_refused", spread_refused);
+}
+
 TEST(TrialGenerator, DefaultsAreThePapersSetting) {
   const Scenario s = generate_trial(TrialOptions{}, 1, 0);
   EXPECT_EQ(s.robots.size(), 2u);
@@ -308,9 +398,8 @@ OneShot plan_once(Scenario s, PlanningMode mode, PlanningMethod method, int opti
 
 TEST(ExactProperties, HoldOnEveryGeneratedTrial) {
   int fine_checked = 0;
-  for (const StartLayout layout : {StartLayout::spread, StartLayout::together}) {
-    TrialOptions o;
-    o.layout = layout;
+  for (const StartLayout layout : {StartLayout::spread, StartLayout::together, StartLayout::paper}) {
+    const TrialOptions o = with_layout(TrialOptions{}, layout);
     for (int i = 0; i < 25; ++i) {
       SCOPED_TRACE(std::string(to_string(layout)) + " trial " + std::to_string(i));
       const Scenario s = generate_trial(o, 5, i);

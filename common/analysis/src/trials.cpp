@@ -1,14 +1,17 @@
 #include "vantage/analysis/trials.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <tuple>
 #include <vector>
 
-#include "vantage/model/angles.hpp"
-#include "vantage/model/noise.hpp"
 #include "vantage/io/scenario.hpp"
+#include "vantage/model/angles.hpp"
+#include "vantage/model/motion.hpp"
+#include "vantage/model/noise.hpp"
 
 namespace vantage {
 
@@ -18,6 +21,8 @@ const char* to_string(StartLayout layout) {
       return "spread";
     case StartLayout::together:
       return "together";
+    case StartLayout::paper:
+      return "paper";
   }
   return "spread";
 }
@@ -27,6 +32,8 @@ bool parse_layout(const std::string& text, StartLayout& out) {
     out = StartLayout::spread;
   } else if (text == "together") {
     out = StartLayout::together;
+  } else if (text == "paper") {
+    out = StartLayout::paper;
   } else {
     return false;
   }
@@ -72,6 +79,7 @@ class Draws {
 };
 
 constexpr int kPlacementAttempts = 10000;
+constexpr int kPlacementRounds = 100;  ///< of all robots, when one cannot be placed
 constexpr std::uint64_t kNoisePart = 1, kTargetPart = 2, kRobotPart = 3, kSpecPart = 4;
 
 /// A draw of x ~ N(estimate, information^-1) offset: L n with L L^T = information^-1.
@@ -84,6 +92,28 @@ Eigen::Vector2d prior_offset(const Eigen::Matrix2d& information, Draws& draws) {
   const double l11 = std::sqrt(cyy - l10 * l10);
   const double n0 = draws.normal(), n1 = draws.normal();
   return {l00 * n0, l10 * n0 + l11 * n1};
+}
+
+/// Whether circling at +omega_max or at -omega_max from `pose` keeps the robot out of every
+/// no-go zone for the whole horizon, judged as the planner judges a sequence
+/// (simulate_sequence: every substep, sqrt of the least squared distance minus the radius):
+/// the constant sequence at the bound is one of every N_omega >= 2 option set.
+bool can_circle_clear(const Pose& start, const RobotSpec& robot, const Scenario& s) {
+  const double dt = s.step_duration / s.substeps;
+  const int substeps = s.planner.lookahead * s.substeps;
+  for (const double direction : {1.0, -1.0}) {
+    Pose pose = start;
+    double min_d2 = std::numeric_limits<double>::infinity();
+    for (int q = 0; q < substeps; ++q) {
+      pose = unicycle_substep(pose, robot.speed, direction * robot.max_turn_rate, dt);
+      for (const auto& t : s.targets) {
+        const double dx = pose.x - t.estimate.x(), dy = pose.y - t.estimate.y();
+        min_d2 = std::min(min_d2, dx * dx + dy * dy);
+      }
+    }
+    if (std::sqrt(min_d2) - s.no_go_radius >= 0.0) return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -111,6 +141,8 @@ std::string TrialOptions::validate() const {
     return "target_separation must be >= 0, got " + std::to_string(target_separation);
   if (!(robot_separation >= 0.0))
     return "robot_separation must be >= 0, got " + std::to_string(robot_separation);
+  if (!(prior_scale > 0.0) || !std::isfinite(prior_scale))
+    return "prior_scale must be finite and > 0, got " + std::to_string(prior_scale);
   for (const auto& [name, range, positive] :
        {std::tuple{"speed", speed, true}, std::tuple{"max_turn_rate", max_turn_rate, false},
         std::tuple{"fov", fov, true}, std::tuple{"sensor_range", sensor_range, true},
@@ -119,6 +151,16 @@ std::string TrialOptions::validate() const {
   }
   if (fov.hi > kTwoPi) return "fov must be <= 2 pi, got upper end " + std::to_string(fov.hi);
   return {};
+}
+
+TrialOptions with_layout(TrialOptions options, StartLayout layout) {
+  options.layout = layout;
+  if (layout == StartLayout::paper) {
+    options.area = kPaperLayoutArea;
+    options.bearing_sigma = {kPaperLayoutBearingSigma, kPaperLayoutBearingSigma};
+    options.prior_scale = kPaperLayoutPriorScale;
+  }
+  return options;
 }
 
 TrialOptions heterogeneous(TrialOptions options) {
@@ -193,7 +235,8 @@ Scenario generate_trial(const TrialOptions& o, std::uint64_t seed, int index) {
     if (!placed)
       throw std::invalid_argument("cannot place " + std::to_string(o.targets) + " targets " +
                                   std::to_string(o.target_separation) + " m apart in the area");
-    t.information = information_with_eigenvalues(paper_prior_eigenvalues(j), targets.in(0.0, kPi));
+    t.information = o.prior_scale *
+                    information_with_eigenvalues(paper_prior_eigenvalues(j), targets.in(0.0, kPi));
     t.estimate = t.position + prior_offset(t.information, targets);
     s.targets.push_back(t);
   }
@@ -206,49 +249,69 @@ Scenario generate_trial(const TrialOptions& o, std::uint64_t seed, int index) {
       if ((t.estimate - p).norm() < o.no_go_radius + 1.0) return false;
     return true;
   };
-  Draws robots(seed, index, kRobotPart);
-  std::vector<Eigen::Vector2d> starts;
-  double first_heading = 0.0;
+  // The robots' properties come from their own stream, so drawing them before the starts
+  // leaves every value as it was; the paper layout's start check needs them.
+  Draws specs(seed, index, kSpecPart);
   for (int i = 0; i < o.robots; ++i) {
-    const bool near_first = i > 0 && o.layout == StartLayout::together;
-    Eigen::Vector2d p;
-    bool placed = false;
-    for (int attempt = 0; attempt < kPlacementAttempts && !placed; ++attempt) {
-      if (near_first) {
-        const double r = std::sqrt(robots.uniform()), a = robots.in(0.0, kTwoPi);
-        p = starts.front() + Eigen::Vector2d(r * std::cos(a), r * std::sin(a));
-        placed = clear_of_targets(p);
-      } else {
-        p = {robots.in(-0.25 * o.area, 0.0), robots.in(0.0, o.area)};
-        placed = clear_of_targets(p);
-        for (const auto& other : starts)
-          if ((other - p).norm() < o.robot_separation) placed = false;
-      }
-    }
-    if (!placed)
-      throw std::invalid_argument("cannot place " + std::to_string(o.robots) + " robots (" +
-                                  to_string(o.layout) + ", " + std::to_string(o.robot_separation) +
-                                  " m apart) clear of the targets");
-    const Eigen::Vector2d to_targets = centroid - p;
-    const double heading = near_first ? first_heading
-                                      : wrap_angle(std::atan2(to_targets.y(), to_targets.x()) +
-                                                   robots.in(-0.25 * kPi, 0.25 * kPi));
-    if (i == 0) first_heading = heading;
-    starts.push_back(p);
     RobotSpec r;
     r.id = "r" + std::to_string(i + 1);
-    r.pose = Pose{p.x(), p.y(), heading};
-    s.robots.push_back(r);
-  }
-
-  Draws specs(seed, index, kSpecPart);
-  for (auto& r : s.robots) {
     r.speed = specs.in(o.speed);
     r.max_turn_rate = specs.in(o.max_turn_rate);
     r.sensor.fov = specs.in(o.fov);
     r.sensor.range = specs.in(o.sensor_range);
     r.sensor.bearing_sigma = specs.in(o.bearing_sigma);
+    s.robots.push_back(r);
   }
+  Draws robots(seed, index, kRobotPart);
+  std::vector<Eigen::Vector2d> starts;
+  double first_heading = 0.0;
+  auto heading_at_targets = [&](const Eigen::Vector2d& p) {
+    const Eigen::Vector2d to_targets = centroid - p;
+    return wrap_angle(std::atan2(to_targets.y(), to_targets.x()) +
+                      robots.in(-0.25 * kPi, 0.25 * kPi));
+  };
+  // Robot by robot; when one cannot be placed beside those before it (a prior mean in the
+  // start strip can leave room for one robot only where the first did not fall), all again.
+  bool all_placed = false;
+  for (int round = 0; round < kPlacementRounds && !all_placed; ++round) {
+    starts.clear();
+    all_placed = true;
+    for (int i = 0; i < o.robots && all_placed; ++i) {
+      const bool near_first = i > 0 && o.layout == StartLayout::together;
+      auto& robot = s.robots[static_cast<std::size_t>(i)];
+      Eigen::Vector2d p;
+      double heading = 0.0;
+      bool placed = false;
+      for (int attempt = 0; attempt < kPlacementAttempts && !placed; ++attempt) {
+        if (near_first) {
+          const double r = std::sqrt(robots.uniform()), a = robots.in(0.0, kTwoPi);
+          p = starts.front() + Eigen::Vector2d(r * std::cos(a), r * std::sin(a));
+          placed = clear_of_targets(p);
+        } else {
+          p = {robots.in(-0.25 * o.area, 0.0), robots.in(0.0, o.area)};
+          placed = clear_of_targets(p);
+          for (const auto& other : starts)
+            if ((other - p).norm() < o.robot_separation) placed = false;
+        }
+        if (placed && o.layout == StartLayout::paper) {
+          heading = heading_at_targets(p);
+          placed = can_circle_clear(Pose{p.x(), p.y(), heading}, robot, s);
+        }
+      }
+      if (!placed) {
+        all_placed = false;
+        break;
+      }
+      if (o.layout != StartLayout::paper) heading = near_first ? first_heading : heading_at_targets(p);
+      if (i == 0) first_heading = heading;
+      starts.push_back(p);
+      robot.pose = Pose{p.x(), p.y(), heading};
+    }
+  }
+  if (!all_placed)
+    throw std::invalid_argument("cannot place " + std::to_string(o.robots) + " robots (" +
+                                to_string(o.layout) + ", " + std::to_string(o.robot_separation) +
+                                " m apart) clear of the targets");
 
   if (const auto problems = validate_scenario(s); !problems.empty())
     throw std::logic_error("generated trial " + std::to_string(index) +

@@ -69,7 +69,15 @@ struct OneShotResult {
       0.0;  ///< solver wall time (fastest of 3 solves); decentralised: all robots in turn
   PlanStatus status = PlanStatus::invalid_problem;
   bool feasible = true;  ///< every robot clear of the no-go zones
+  /// The plan's turn rates (all N of every robot), those at +-omega_max (within 1e-9 of it,
+  /// relative), and of the first turn rates (one per robot) those at the bound: the paper's
+  /// "maximum turn-rate 70 percent of the time" (docs/results.md, "Turn rates at the bound").
+  int controls = 0, controls_at_bound = 0, first_at_bound = 0;
 };
+
+/// Whether |omega| is at the turn-rate bound: within 1e-9 of it (relative). EETS's extreme
+/// options are +-omega_max exactly; SQP's continuous ones are clamped to it.
+[[nodiscard]] bool at_turn_rate_bound(double omega, double max_turn_rate);
 
 /// A whole mission of one method on one trial, in process.
 struct ClosedLoopResult {
@@ -150,7 +158,8 @@ struct CompareFlags {
   std::optional<int> jobs;  ///< default: the number of cores
   int distributed = 0;
   std::string out = "out/compare";
-  std::string layout = "spread";
+  std::string layout = "spread";  ///< one layout or several, comma-separated
+  std::optional<double> area, bearing_sigma, prior_scale;  ///< override the layout's
   bool heterogeneous = false;
   std::vector<std::string> objectives;
   int plot_trial = 0;
@@ -165,5 +174,12 @@ int run_compare_command(const CompareFlags& flags);
 
 /// The number of exact property violations and DDS differences: nonzero means exit 1.
 [[nodiscard]] int compare_failures(const CompareResult& result);
+
+/// Several layouts side by side (`--layout spread,paper`): each layout's Table I summary
+/// beside the paper's, with which layout matches it and how closely (docs/results.md,
+/// "Beside the paper"). Markdown, written to DIR/layouts.md.
+[[nodiscard]] std::string layouts_report(const std::vector<CompareResult>& results);
+/// The same, short, for stdout.
+void print_layouts_summary(std::ostream& out, const std::vector<CompareResult>& results);
 
 }  // namespace vantage::cli

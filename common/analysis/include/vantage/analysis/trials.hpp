@@ -22,7 +22,12 @@ namespace vantage {
 ///   together: robot 1 as above, the others within 1 m of it with the same heading: the
 ///             worst case for decentralised planning (paper, Section VII C), since robots
 ///             that plan alone from the same place choose the same trajectory.
-enum class StartLayout { spread, together };
+///   paper:    spread, in the setting that reproduces the paper's Table I (with_layout:
+///             targets close to the robots, so that bearings matter against the prior;
+///             docs/results.md, "The paper's layout"), and every robot placed where circling
+///             at +-omega_max keeps it out of the no-go zones for the whole horizon, so that
+///             every robot has a feasible plan at k = 0.
+enum class StartLayout { spread, together, paper };
 [[nodiscard]] const char* to_string(StartLayout layout);
 /// Returns false (and leaves `out` alone) on an unknown name.
 bool parse_layout(const std::string& text, StartLayout& out);
@@ -56,11 +61,24 @@ struct TrialOptions {
   double area = 20.0;
   double target_separation = 5.0;  ///< [m], least distance between two true targets
   double robot_separation = 5.0;   ///< [m], least distance between two spread robots
+  /// Every prior information matrix is the paper's times this (its prior mean drawn from the
+  /// scaled prior, so the prior stays consistent).
+  double prior_scale = 1.0;
 
   /// Empty when the options are usable, else a message naming the broken constraint
   /// (e.g. "robots must be >= 1, got 0").
   [[nodiscard]] std::string validate() const;
 };
+
+/// The paper's layout (issue 21, docs/results.md): targets in [2.5, 10] x [0, 10] m, robots in
+/// [-2.5, 0] x [0, 10] m (area 10), bearing sigma 0.0846 rad, priors x 0.175.
+inline constexpr double kPaperLayoutArea = 10.0;
+inline constexpr double kPaperLayoutBearingSigma = 0.0846;
+inline constexpr double kPaperLayoutPriorScale = 0.175;
+
+/// `options` with `layout` and that layout's defaults: for paper the area, bearing sigma and
+/// prior scale above; spread and together keep the others as they are.
+[[nodiscard]] TrialOptions with_layout(TrialOptions options, StartLayout layout);
 
 /// The heterogeneous variant (`vantage compare --heterogeneous`): speed 0.8..1.2 m/s, turn
 /// rate bound 0.4..0.8 rad/s, range 15..25 m, bearing sigma 0.03..0.08 rad, each per robot.
