@@ -217,6 +217,8 @@ namespace {
 constexpr double kSqpRelativeXtol = 1e-7;
 /// The least relative gain in J for which SQP's plan replaces EETS's.
 constexpr double kSqpLeastGain = 1e-9;
+/// How far below the seed's objective (relative) u starts.
+constexpr double kSqpStartBelowSeed = 1e-6;
 
 struct NloptContext {
   const SqpModel* model;
@@ -274,7 +276,9 @@ PlanResult refine_with_sqp(const PlanningProblem& problem, PlanResult seed, cons
       upper[v] = problem.robots[r].spec.max_turn_rate;
     }
   }
-  x[dim - 1] = (1.0 - 1e-6) * model.model_objective(x.data()) / model.information_scale();
+  // u starts strictly inside the lambda_min rows: at u = 1 the binding target's determinant
+  // row is zero up to its rounding, whose sign then steered the first step (docs/model.md §6).
+  x[dim - 1] = (1.0 - kSqpStartBelowSeed) * model.model_objective(x.data()) / model.information_scale();
   lower[dim - 1] = -HUGE_VAL;
   upper[dim - 1] = HUGE_VAL;
   // Stopping tolerances in the problem's units (detail/sqp.hpp, "Units"): a turn rate to
