@@ -29,6 +29,7 @@ find_package(CLI11 REQUIRED)
 
 add_subdirectory(common)
 add_subdirectory(common/app)
+add_subdirectory(common/view)
 if(VANTAGE_BUILD_DDS)
   add_subdirectory(idl)
   add_subdirectory(common/dds)

@@ -10,6 +10,7 @@
 #include "vantage/cli/certs_command.hpp"
 #include "vantage/cli/check_command.hpp"
 #include "vantage/cli/compare_command.hpp"
+#include "vantage/cli/export_command.hpp"
 #include "vantage/cli/plan_command.hpp"
 #include "vantage/cli/run_command.hpp"
 #include "vantage/cli/sim_command.hpp"
@@ -126,6 +127,18 @@ int main(int argc, char** argv) {
   check->add_flag("--realtime", check_options.realtime, "The record is of a --realtime run");
   vantage::app::add_log_level_option(*check, log_level);
 
+  std::string export_scenario, export_record, export_mcap;
+  auto* export_cmd = app.add_subcommand(
+      "export", "Write the MCAP file of a run record (docs/view.md), for Foxglove or Lichtblick");
+  export_cmd->add_option("--scenario", export_scenario, "The scenario the run used")->required();
+  export_cmd->add_option("--record", export_record, "run.jsonl to export (vantage check must accept it)")->required();
+  export_cmd->add_option("--mcap", export_mcap, "The MCAP file to write")->required();
+  vantage::cli::PlannerOverrides export_overrides;
+  add_planner_overrides(export_cmd, export_overrides);
+  vantage::cli::CheckOptions export_options;
+  export_cmd->add_flag("--realtime", export_options.realtime, "The record is of a --realtime run");
+  vantage::app::add_log_level_option(*export_cmd, log_level);
+
   vantage::cli::CompareFlags compare_flags;
   auto* compare = app.add_subcommand(
       "compare", "Compare planning strategies on generated trials: the paper's tables, closed loop, statistics");
@@ -204,6 +217,12 @@ int main(int argc, char** argv) {
                   << check_record_path << " vs " << check_compare << "\n";
       }
       return report.ok() && same ? vantage::app::exit_code::ok : failed;
+    }
+    if (*export_cmd) {
+      vantage::Scenario scenario = vantage::load_scenario(export_scenario);
+      vantage::cli::apply_overrides(scenario, export_overrides);
+      vantage::cli::export_mcap(scenario, export_record, export_mcap, export_options, std::cout);
+      return vantage::app::exit_code::ok;
     }
     if (*sim) {
       const auto start = std::chrono::steady_clock::now();

@@ -1,6 +1,6 @@
 add_library(vantage_world_logic STATIC src/world_node.cpp src/run_output.cpp)
 target_include_directories(vantage_world_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vantage_world_logic PUBLIC vantage_plot vantage_io)
+target_link_libraries(vantage_world_logic PUBLIC vantage_plot vantage_io vantage_view)
 vantage_set_warnings(vantage_world_logic)
 
 if(VANTAGE_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)

@@ -17,7 +17,7 @@ namespace vantage::world {
 
 RunOutputs run_outputs_in(const std::string& dir) {
   const std::filesystem::path base(dir);
-  return {(base / "run.jsonl").string(), (base / "plot.svg").string()};
+  return {(base / "run.jsonl").string(), (base / "run.mcap").string(), (base / "plot.svg").string()};
 }
 
 RunWriter::RunWriter(const Scenario& scenario, const std::string& dir)
@@ -28,6 +28,7 @@ RunWriter::RunWriter(const Scenario& scenario, const std::string& dir)
   errno = 0;
   record_.open(paths_.record, std::ios::trunc);
   if (!record_) throw OutputError(paths_.record, OutputError::last_system_error("cannot open it"));
+  mcap_ = std::make_unique<view::McapRecordWriter>(scenario, paths_.mcap);
 }
 
 void RunWriter::append(const RecordLine& line) {
@@ -38,6 +39,7 @@ void RunWriter::append(const RecordLine& line) {
   if (!record_)
     throw OutputError(paths_.record,
                       OutputError::last_system_error("the write failed") + " (at line k=" + std::to_string(line.k) + ")");
+  mcap_->append(line);
   plot_.add(line);
 }
 
@@ -45,6 +47,7 @@ const RunOutputs& RunWriter::finish() {
   errno = 0;
   record_.close();
   if (!record_) throw OutputError(paths_.record, OutputError::last_system_error("closing it failed"));
+  mcap_->finish();
   write_svg_plot(scenario_, plot_, paths_.plot);
   return paths_;
 }

@@ -214,11 +214,11 @@ TEST(Failover, PlannerLostBetweenStepsAgentsHoldOneStepThenPlanThemselves) {
   EXPECT_TRUE(m.world_log.has_prefix("planner lost at step 11:"));
   EXPECT_TRUE(m.world_log.has_prefix("planned by step: planner 0-10, held 11, agents 12-29"));
   std::ostringstream summary;
-  cli::print_summary(summary, s, m.record, 1.0, world::RunOutputs{"run.jsonl", "plot.svg"});
+  cli::print_summary(summary, s, m.record, 1.0, world::RunOutputs{"run.jsonl", "run.mcap", "plot.svg"});
   EXPECT_NE(summary.str().find("\n  planned by step: planner 0-10, held 11, agents 12-29\n"), std::string::npos)
       << summary.str();
   std::ostringstream plain;
-  cli::print_summary(plain, s, reference, 1.0, world::RunOutputs{"run.jsonl", "plot.svg"});
+  cli::print_summary(plain, s, reference, 1.0, world::RunOutputs{"run.jsonl", "run.mcap", "plot.svg"});
   EXPECT_EQ(plain.str().find("planned by"), std::string::npos) << "only when someone else than the planner planned";
   // Until the planner was lost, and in the step it was lost (same poses, same bearings),
   // everything equals the uninterrupted run: line 11's fused state is the agents' shadow.

@@ -1,9 +1,10 @@
 #pragma once
 // The outputs of a run, written the same way by the world process (line by line, as the
-// steps complete) and by `vantage sim` (at the end): run.jsonl (docs/record.md) and
-// plot.svg in one directory, and the progress line printed per step.
+// steps complete) and by `vantage sim` (at the end): run.jsonl (docs/record.md), run.mcap
+// (docs/view.md) and plot.svg in one directory, and the progress line printed per step.
 
 #include <fstream>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -12,12 +13,14 @@
 #include "vantage/plot/plot.hpp"
 #include "vantage/io/record.hpp"
 #include "vantage/model/types.hpp"
+#include "vantage/view/record_view.hpp"
 
 namespace vantage::world {
 
 /// Where a run's outputs are.
 struct RunOutputs {
   std::string record;  ///< <dir>/run.jsonl
+  std::string mcap;    ///< <dir>/run.mcap
   std::string plot;    ///< <dir>/plot.svg
 };
 
@@ -25,22 +28,23 @@ struct RunOutputs {
 [[nodiscard]] RunOutputs run_outputs_in(const std::string& dir);
 
 /// Writes <dir>/run.jsonl line by line, each flushed (a run that dies leaves the lines of
-/// the steps it completed), and <dir>/plot.svg of every line on finish() (keeping only what
+/// the steps it completed), <dir>/run.mcap a chunk per line (its summary on finish()), and <dir>/plot.svg of every line on finish() (keeping only what
 /// the plot needs of them, PlotTrace, not the lines). Throws
 /// OutputError (vantage/io/output_error.hpp) naming the path it cannot create or write
 /// and why, at the line whose write failed.
 class RunWriter {
  public:
-  /// Creates `dir` and truncates run.jsonl.
+  /// Creates `dir` and truncates run.jsonl and run.mcap.
   RunWriter(const Scenario& scenario, const std::string& dir);
   void append(const RecordLine& line);
-  /// Closes run.jsonl and writes plot.svg. Returns the paths.
+  /// Closes run.jsonl, ends run.mcap and writes plot.svg. Returns the paths.
   const RunOutputs& finish();
 
  private:
   const Scenario& scenario_;
   RunOutputs paths_;
   std::ofstream record_;
+  std::unique_ptr<view::McapRecordWriter> mcap_;
   PlotTrace plot_;
 };
 
