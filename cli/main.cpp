@@ -61,11 +61,12 @@ int main(int argc, char** argv) {
   vantage::cli::PlannerOverrides sim_overrides;
   std::string sim_scenario;
   std::string sim_out = "out/sim";
-  bool sim_quiet = false;
+  bool sim_quiet = false, sim_no_mcap = false;
   auto* sim = app.add_subcommand("sim", "Run a whole mission in-process (no DDS): the reference run");
   sim->add_option("--scenario", sim_scenario, "Scenario file (YAML or JSON)")->required();
-  sim->add_option("--out", sim_out, "Output directory for run.jsonl and plot.svg")->capture_default_str();
+  sim->add_option("--out", sim_out, "Output directory for run.jsonl, run.mcap and plot.svg")->capture_default_str();
   sim->add_flag("--quiet", sim_quiet, "No progress line per step");
+  sim->add_flag("--no-mcap", sim_no_mcap, "Write no run.mcap (docs/view.md)");
   add_planner_overrides(sim, sim_overrides);
   vantage::app::add_log_level_option(*sim, log_level);
 
@@ -75,7 +76,8 @@ int main(int argc, char** argv) {
   run->add_option("--scenario", run_flags.scenario, "Scenario file (YAML or JSON)")->required();
   run->add_option("--mode", run_flags.mode, "centralised | decentralised | coordinated (overrides the scenario)");
   run->add_option("--method", run_flags.method, "eets | eets+sqp (overrides the scenario)");
-  run->add_option("--out", run_flags.out, "Output directory for run.jsonl and plot.svg")->capture_default_str();
+  run->add_option("--out", run_flags.out, "Output directory for run.jsonl, run.mcap and plot.svg")->capture_default_str();
+  run->add_flag("--no-mcap", run_flags.no_mcap, "Write no run.mcap (docs/view.md)");
   run->add_option("--domain", run_flags.domain,
                   "DDS domain id 0.." + std::to_string(vantage::kMaxDomainId) + " (default: a free one, printed)")
       ->check(CLI::Range(0, vantage::kMaxDomainId));
@@ -234,7 +236,7 @@ int main(int argc, char** argv) {
       const auto record = vantage::cli::simulate(scenario, log);
       if (!sim_quiet)
         for (const auto& line : record) std::cout << vantage::world::progress_line(scenario, line) << "\n";
-      const auto outputs = vantage::world::write_outputs(scenario, record, sim_out);
+      const auto outputs = vantage::world::write_outputs(scenario, record, sim_out, !sim_no_mcap);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       vantage::cli::print_summary(std::cout, scenario, record, wall, outputs);
       return vantage::app::exit_code::ok;

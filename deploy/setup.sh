@@ -4,7 +4,11 @@
 # incremental.
 #
 #   deploy/setup.sh              install what is missing, configure and build into build/
-#   deploy/setup.sh --no-build   only install packages
+#   deploy/setup.sh --no-build   only install packages (and the tests' npm packages)
+#
+# The MCAP and live-view tests read Vantage's files with the reference readers, npm packages
+# installed into tests/js/node_modules by `npm ci` from the committed lock file
+# (docs/view.md): once there, nothing is fetched again until the lock file changes.
 #
 # Environment: VANTAGE_BUILD_DIR (default build), VANTAGE_WERROR=ON (warnings as errors),
 # VANTAGE_SANITIZE=ON (ASan + UBSan), VANTAGE_JOBS (default 2).
@@ -32,7 +36,13 @@ packages=(
   #   loss inside a network namespace), tcpdump (deploy/check-loopback.sh --count-offhost),
   #   openssl (deploy/security/make-certs.sh: DDS Security certificates)
   jq procps util-linux iproute2 python3 cyclonedds-tools nftables tcpdump openssl
+  # the live view's WebSocket server (websocketpp on standalone asio)
+  libwebsocketpp-dev libasio-dev
 )
+# node and npm run the reference readers of the tests (tests/js). A machine that has them
+# from elsewhere (a node package that bundles npm) keeps them: Debian's npm would replace it.
+command -v node >/dev/null || packages+=(nodejs)
+command -v npm >/dev/null || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -53,6 +63,13 @@ if ((${#missing[@]})); then
   $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 else
   echo "setup: all ${#packages[@]} packages present"
+fi
+
+js="$repo/tests/js"
+if ! cmp -s "$js/package-lock.json" "$js/node_modules/.vantage-installed-lock.json"; then
+  echo "setup: npm ci in tests/js (the tests' reference readers)"
+  (cd "$js" && npm ci --no-audit --no-fund --loglevel=error)
+  cp "$js/package-lock.json" "$js/node_modules/.vantage-installed-lock.json"
 fi
 
 [ "${1:-}" = "--no-build" ] && exit 0

@@ -20,11 +20,12 @@ int main(int argc, char** argv) {
   CLI::App cli{"Vantage simulated world: target truth, the lockstep step clock and the run record"};
   runner::ProcessFlags flags;
   std::string out_dir = "out";
-  bool progress = false, strict = false;
+  bool progress = false, strict = false, no_mcap = false;
   double step_timeout = 60.0;
   std::uint64_t allow_unfused = 0;
   runner::add_process_flags(cli, flags, "Seconds to wait for every robot to announce itself");
-  cli.add_option("--out", out_dir, "Directory for run.jsonl and plot.svg")->capture_default_str();
+  cli.add_option("--out", out_dir, "Directory for run.jsonl, run.mcap and plot.svg")->capture_default_str();
+  cli.add_flag("--no-mcap", no_mcap, "Write no run.mcap (docs/view.md)");
   cli.add_flag("--progress", progress, "Print a progress line per step on stdout");
   cli.add_option("--step-timeout", step_timeout, "Seconds after which a stuck step fails the run")->capture_default_str();
   cli.add_option("--allow-unfused", allow_unfused,
@@ -37,7 +38,7 @@ int main(int argc, char** argv) {
   const vantage::Logger log = app::logger();
   try {
     const vantage::Scenario scenario = runner::load_for_process(flags);
-    vantage::world::RunWriter outputs(scenario, out_dir);
+    vantage::world::RunWriter outputs(scenario, out_dir, !no_mcap);
     vantage::world::WorldOptions options;
     options.mode = scenario.planner.mode;
     options.logger = log;

@@ -334,6 +334,7 @@ std::vector<Launch> launches(const RunFlags& flags, const Scenario& scenario, in
   auto world_args = common;
   for (const char* a : {"--out", flags.out.c_str()}) world_args.emplace_back(a);
   if (!flags.quiet) world_args.emplace_back("--progress");
+  if (flags.no_mcap) world_args.emplace_back("--no-mcap");
   if (flags.strict) world_args.emplace_back("--strict");
   if (flags.allow_unfused != 0) {
     world_args.emplace_back("--allow-unfused");

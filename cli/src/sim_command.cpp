@@ -84,7 +84,9 @@ void print_summary(std::ostream& out, const Scenario& scenario, const std::vecto
   PlanningRuns runs(scenario.planner.mode);  // who planned, when not the mode's planner throughout
   for (const auto& l : record) runs.add(l);
   if (!runs.as_the_mode_plans()) out << "  planned by step: " << runs.describe() << "\n";
-  out << "  record " << outputs.record << "\n  mcap   " << outputs.mcap << "\n  plot   " << outputs.plot << "\n";
+  out << "  record " << outputs.record << "\n";
+  if (!outputs.mcap.empty()) out << "  mcap   " << outputs.mcap << "\n";
+  out << "  plot   " << outputs.plot << "\n";
 }
 
 }  // namespace vantage::cli

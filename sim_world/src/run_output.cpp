@@ -20,7 +20,7 @@ RunOutputs run_outputs_in(const std::string& dir) {
   return {(base / "run.jsonl").string(), (base / "run.mcap").string(), (base / "plot.svg").string()};
 }
 
-RunWriter::RunWriter(const Scenario& scenario, const std::string& dir)
+RunWriter::RunWriter(const Scenario& scenario, const std::string& dir, bool mcap)
     : scenario_(scenario), paths_(run_outputs_in(dir)) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -28,7 +28,10 @@ RunWriter::RunWriter(const Scenario& scenario, const std::string& dir)
   errno = 0;
   record_.open(paths_.record, std::ios::trunc);
   if (!record_) throw OutputError(paths_.record, OutputError::last_system_error("cannot open it"));
-  mcap_ = std::make_unique<view::McapRecordWriter>(scenario, paths_.mcap);
+  if (mcap)
+    mcap_ = std::make_unique<view::McapRecordWriter>(scenario, paths_.mcap);
+  else
+    paths_.mcap.clear();
 }
 
 void RunWriter::append(const RecordLine& line) {
@@ -39,7 +42,7 @@ void RunWriter::append(const RecordLine& line) {
   if (!record_)
     throw OutputError(paths_.record,
                       OutputError::last_system_error("the write failed") + " (at line k=" + std::to_string(line.k) + ")");
-  mcap_->append(line);
+  if (mcap_) mcap_->append(line);
   plot_.add(line);
 }
 
@@ -47,13 +50,14 @@ const RunOutputs& RunWriter::finish() {
   errno = 0;
   record_.close();
   if (!record_) throw OutputError(paths_.record, OutputError::last_system_error("closing it failed"));
-  mcap_->finish();
+  if (mcap_) mcap_->finish();
   write_svg_plot(scenario_, plot_, paths_.plot);
   return paths_;
 }
 
-RunOutputs write_outputs(const Scenario& scenario, const std::vector<RecordLine>& record, const std::string& dir) {
-  RunWriter writer(scenario, dir);
+RunOutputs write_outputs(const Scenario& scenario, const std::vector<RecordLine>& record, const std::string& dir,
+                         bool mcap) {
+  RunWriter writer(scenario, dir, mcap);
   for (const RecordLine& line : record) writer.append(line);
   return writer.finish();
 }

@@ -4,6 +4,7 @@
 #
 # The domain map (a domain shared by two tests that run at once makes them flaky; keep this
 # map true when adding a test):
+#    20 ..  29  view.cmake and faults.cmake's Run.McapDiskFull* (20, 21 taken)
 #    30 ..  39  compare.cmake (Compare.DistributedPaperLayout)
 #    60 ..  75  test_dds_bus (VANTAGE_TEST_DOMAIN_BASE + index)
 #   100 .. 109  compare.cmake (Compare.Distributed)
@@ -45,3 +46,4 @@ set_tests_properties(Cli.ExitCodes PROPERTIES LABELS "integration;cli" TIMEOUT 6
 include(${CMAKE_CURRENT_SOURCE_DIR}/compare.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/loss.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/security.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/view.cmake)

@@ -97,12 +97,18 @@ vantage_fault_test(Run.TwoRunsFreeDomains ${VANTAGE_FT_DIR}/two_runs.sh ${VANTAG
 vantage_fault_test(Run.StaticDiscovery ${VANTAGE_FT_DIR}/static_discovery.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_DEFAULT_SCENARIO} ${PROJECT_SOURCE_DIR}/scenarios/three-robots.yaml 172
   ${VANTAGE_FT_WORK}/Run.StaticDiscovery)
-# output_full.sh <bin> <scenario> <domain> <work> <record|plot>
+# output_full.sh <bin> <scenario> <domain> <work> <record|plot|mcap> [run flags]
 vantage_fault_test(Run.RecordDiskFull ${VANTAGE_FT_DIR}/output_full.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_DEFAULT_SCENARIO} 159 ${VANTAGE_FT_WORK}/Run.RecordDiskFull record)
 vantage_fault_test(Run.PlotDiskFull ${VANTAGE_FT_DIR}/output_full.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_DEFAULT_SCENARIO} 160 ${VANTAGE_FT_WORK}/Run.PlotDiskFull plot)
-set_tests_properties(Run.RecordDiskFull Run.PlotDiskFull PROPERTIES SKIP_REGULAR_EXPRESSION "SKIP: ")
+# The MCAP (docs/view.md) fills the disk in mid-run; domains 20, 21 (issue 17's 20 .. 29).
+vantage_fault_test(Run.McapDiskFull ${VANTAGE_FT_DIR}/output_full.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_DEFAULT_SCENARIO} 20 ${VANTAGE_FT_WORK}/Run.McapDiskFull mcap)
+vantage_fault_test(Run.McapDiskFullRealTime ${VANTAGE_FT_DIR}/output_full.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_DIR}/scenarios/realtime-short.yaml 21 ${VANTAGE_FT_WORK}/Run.McapDiskFullRealTime mcap --realtime)
+set_tests_properties(Run.RecordDiskFull Run.PlotDiskFull Run.McapDiskFull Run.McapDiskFullRealTime
+  PROPERTIES SKIP_REGULAR_EXPRESSION "SKIP: ")
 # memory_growth.sh <bin> <scenario> <steps> <domain> <work> <marks> <max growth KiB> [step duration]
 vantage_fault_test(Run.MemoryBounded ${VANTAGE_FT_DIR}/memory_growth.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_DEFAULT_SCENARIO} 3000 212 ${VANTAGE_FT_WORK}/Run.MemoryBounded 100,1000,3000 2048)

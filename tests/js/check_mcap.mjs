@@ -8,7 +8,7 @@
 // With --compare OTHER.mcap: both files hold the same messages once plan.seconds is set
 // aside (`vantage run` against `vantage sim`).
 //
-//   node check_mcap.mjs --mcap F.mcap [--record run.jsonl --step-duration S] [--compare G.mcap]
+//   node check_mcap.mjs --mcap F.mcap [--record run.jsonl [--step-duration S]] [--compare G.mcap]
 // Exit 0: every check passed; 1: a check failed (the first failure is printed); 2: bad usage.
 import { readFileSync } from "node:fs";
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
@@ -18,7 +18,7 @@ import Ajv from "ajv";
 const args = {};
 for (let i = 2; i < process.argv.length; i += 2) args[process.argv[i].replace(/^--/, "")] = process.argv[i + 1];
 if (!args.mcap) {
-  console.error("usage: check_mcap.mjs --mcap F.mcap [--record run.jsonl --step-duration S] [--compare G.mcap]");
+  console.error("usage: check_mcap.mjs --mcap F.mcap [--record run.jsonl [--step-duration S]] [--compare G.mcap]");
   process.exit(2);
 }
 
@@ -188,8 +188,6 @@ function withoutSeconds(decoded) {
 try {
   const decoded = await readAndCheck(args.mcap);
   if (args.record) {
-    check(args["step-duration"] !== undefined, "--record needs --step-duration");
-    const stepNs = Number(args["step-duration"]) * 1e9;
     const lines = readFileSync(args.record, "utf8").split("\n").filter((l) => l.length > 0).map((l) => JSON.parse(l));
     const groups = new Map();
     for (const m of decoded) {
@@ -198,6 +196,9 @@ try {
     }
     check(groups.size === lines.length, `${groups.size} log times in the MCAP, ${lines.length} lines in the record`);
     const times = [...groups.keys()];
+    // Without --step-duration, the step is the log time of line 1 (line 0 is at 0).
+    const stepNs = args["step-duration"] !== undefined ? Number(args["step-duration"]) * 1e9
+                                                        : times.length > 1 ? Number(times[1]) : 1e9;
     lines.forEach((line, i) => compareLine(line, groups.get(times[i]), stepNs));
   }
   if (args.compare) {

@@ -29,6 +29,7 @@ struct RunFlags {
   int threads = 1;                ///< of the planner's exact search (passed as --threads)
   std::uint64_t node_budget = 0;  ///< of the planner's exact search; 0 = none (--node-budget)
   bool quiet = false;  ///< no per-step progress lines
+  bool no_mcap = false;  ///< no run.mcap beside run.jsonl (passed to the world as --no-mcap)
   bool realtime = false;  ///< pace by the wall clock (passed to every process)
   std::uint64_t allow_unfused = 0;  ///< bearings never fused that do not fail the run (world)
   bool strict = false;  ///< any lost process fails the run (exit_code::strict_loss)

@@ -20,7 +20,7 @@ namespace vantage::world {
 /// Where a run's outputs are.
 struct RunOutputs {
   std::string record;  ///< <dir>/run.jsonl
-  std::string mcap;    ///< <dir>/run.mcap
+  std::string mcap;    ///< <dir>/run.mcap; empty when none is written (--no-mcap)
   std::string plot;    ///< <dir>/plot.svg
 };
 
@@ -35,7 +35,7 @@ struct RunOutputs {
 class RunWriter {
  public:
   /// Creates `dir` and truncates run.jsonl and run.mcap.
-  RunWriter(const Scenario& scenario, const std::string& dir);
+  RunWriter(const Scenario& scenario, const std::string& dir, bool mcap = true);
   void append(const RecordLine& line);
   /// Closes run.jsonl, ends run.mcap and writes plot.svg. Returns the paths.
   const RunOutputs& finish();
@@ -49,7 +49,8 @@ class RunWriter {
 };
 
 /// Writes a whole record at once, as a RunWriter would.
-RunOutputs write_outputs(const Scenario& scenario, const std::vector<RecordLine>& record, const std::string& dir);
+RunOutputs write_outputs(const Scenario& scenario, const std::vector<RecordLine>& record, const std::string& dir,
+                         bool mcap = true);
 
 /// `value` with `digits` decimals ("%.*f"), as the progress line and the summary print.
 [[nodiscard]] std::string fixed(double value, int digits);
