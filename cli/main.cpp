@@ -78,6 +78,17 @@ int main(int argc, char** argv) {
   run->add_option("--method", run_flags.method, "eets | eets+sqp (overrides the scenario)");
   run->add_option("--out", run_flags.out, "Output directory for run.jsonl, run.mcap and plot.svg")->capture_default_str();
   run->add_flag("--no-mcap", run_flags.no_mcap, "Write no run.mcap (docs/view.md)");
+  std::string run_view;
+  auto* run_view_option =
+      run->add_option("--view", run_view,
+                      "Serve the run live to Foxglove/Lichtblick (Foxglove WebSocket) on PORT (default 8765)")
+          ->expected(0, 1)
+          ->type_name("[PORT]");
+  run->add_option("--view-address", run_flags.view_address, "Address the live view listens on")->capture_default_str();
+  run->add_option("--view-wait", run_flags.view_wait,
+                  "Start the mission only once this many live-view clients subscribed (up to the startup timeout)");
+  run->add_option("--view-queue", run_flags.view_queue,
+                  "Bytes a live-view client may have waiting before its messages are dropped (default 4 MiB)");
   run->add_option("--domain", run_flags.domain,
                   "DDS domain id 0.." + std::to_string(vantage::kMaxDomainId) + " (default: a free one, printed)")
       ->check(CLI::Range(0, vantage::kMaxDomainId));
@@ -184,6 +195,14 @@ int main(int argc, char** argv) {
 
   if (const auto exit = vantage::app::parse_command_line(app, argc, argv)) return *exit;
   run_flags.secure = run_secure->count() > 0;
+  if (run_view_option->count() > 0) {
+    try {
+      run_flags.view_port = run_view.empty() ? 8765 : std::stoi(run_view);
+    } catch (const std::exception&) {
+      std::cerr << "--view: '" << run_view << "' is not a port\n";
+      return vantage::app::exit_code::bad_input;
+    }
+  }
   vantage::app::setup_logging("vantage", *run ? run_flags.log_level : log_level);
   const vantage::Logger log = vantage::app::logger();
   using vantage::app::exit_code::bad_input;

@@ -1,8 +1,11 @@
 // vantage_world: truth, step clock and run record. Wiring only: flags -> WorldNode -> DDS
-// runner; writes run.jsonl line by line (flushed) and plot.svg at the end (RunWriter).
+// runner; writes run.jsonl line by line (flushed) and plot.svg at the end (RunWriter);
+// with --view, serves the lines live to Foxglove/Lichtblick (docs/view.md, "Live view").
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,6 +14,8 @@
 #include "vantage/io/output_error.hpp"
 #include "vantage/io/scenario.hpp"
 #include "vantage/runner/dds_runner.hpp"
+#include "vantage/view/live_server.hpp"
+#include "vantage/view/view_messages.hpp"
 #include "vantage/world/run_output.hpp"
 #include "vantage/world/world_node.hpp"
 
@@ -26,6 +31,18 @@ int main(int argc, char** argv) {
   runner::add_process_flags(cli, flags, "Seconds to wait for every robot to announce itself");
   cli.add_option("--out", out_dir, "Directory for run.jsonl, run.mcap and plot.svg")->capture_default_str();
   cli.add_flag("--no-mcap", no_mcap, "Write no run.mcap (docs/view.md)");
+  std::optional<std::uint16_t> view_port;
+  vantage::view::LiveServerOptions view_options;
+  cli.add_option("--view", view_port, "Serve the run live (Foxglove WebSocket) on this port (0: any free one)");
+  cli.add_option("--view-address", view_options.address, "Address the live view listens on")->capture_default_str();
+  std::size_t view_wait = 0;
+  cli.add_option("--view-wait", view_wait,
+                 "Start the mission only once this many live-view clients subscribed to every channel "
+                 "(up to the startup timeout)")
+      ->capture_default_str();
+  cli.add_option("--view-queue", view_options.queue_bytes,
+                 "Bytes a live-view client may have waiting before its messages are dropped")
+      ->capture_default_str();
   cli.add_flag("--progress", progress, "Print a progress line per step on stdout");
   cli.add_option("--step-timeout", step_timeout, "Seconds after which a stuck step fails the run")->capture_default_str();
   cli.add_option("--allow-unfused", allow_unfused,
@@ -39,6 +56,23 @@ int main(int argc, char** argv) {
   try {
     const vantage::Scenario scenario = runner::load_for_process(flags);
     vantage::world::RunWriter outputs(scenario, out_dir, !no_mcap);
+    // The live view: the same messages as run.mcap, from the same builder (docs/view.md).
+    std::optional<vantage::view::ViewMessages> view_messages;
+    std::unique_ptr<vantage::view::LiveServer> view;
+    if (view_port) {
+      view_messages.emplace(scenario);
+      std::vector<vantage::view::LiveChannel> channels;
+      for (const auto& c : view_messages->channels()) channels.push_back({c.topic, c.schema_name, c.schema});
+      view_options.port = *view_port;
+      view_options.logger = log;
+      view = std::make_unique<vantage::view::LiveServer>(std::move(channels), view_options);
+      log.info("view: live at " + vantage::view::live_view_url(view_options.address, view->port()));
+      if (view_wait > 0) {
+        log.info("view: waiting for " + std::to_string(view_wait) + " client(s) before the mission starts");
+        if (!view->wait_for_clients(view_wait, static_cast<int>(flags.startup_timeout * 1000)))
+          log.warn("view: fewer than " + std::to_string(view_wait) + " clients within the startup timeout: starting");
+      }
+    }
     vantage::world::WorldOptions options;
     options.mode = scenario.planner.mode;
     options.logger = log;
@@ -48,6 +82,8 @@ int main(int argc, char** argv) {
     options.unfused_tolerance = allow_unfused;
     options.on_record = [&](const vantage::RecordLine& line) {
       outputs.append(line);
+      if (view)
+        for (const auto& m : view_messages->of_line(line)) view->publish(m.channel, m.log_time, m.data);
       if (progress) std::cout << vantage::world::progress_line(scenario, line) << std::endl;
     };
     vantage::world::WorldNode node(scenario, options);
@@ -63,6 +99,7 @@ int main(int argc, char** argv) {
             {peer, app::exit_code::strict_loss, "'" + peer + "' was lost: --strict fails the run on any loss"});
     }
     const int rc = runner::run_over_dds(node, run);
+    if (view) view->drain(1000);  // the last lines reach the clients that keep up
     if (rc == app::exit_code::ok) outputs.finish();  // the plot only of a complete run
     return rc;
   } catch (const vantage::OutputError& e) {

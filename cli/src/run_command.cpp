@@ -1,9 +1,12 @@
 #include "vantage/cli/run_command.hpp"
 
+#include <arpa/inet.h>
 #include <fcntl.h>
+#include <netinet/in.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -335,6 +338,15 @@ std::vector<Launch> launches(const RunFlags& flags, const Scenario& scenario, in
   for (const char* a : {"--out", flags.out.c_str()}) world_args.emplace_back(a);
   if (!flags.quiet) world_args.emplace_back("--progress");
   if (flags.no_mcap) world_args.emplace_back("--no-mcap");
+  if (flags.view_port) {
+    for (const std::string& a : {std::string("--view"), std::to_string(*flags.view_port), std::string("--view-address"),
+                                 flags.view_address})
+      world_args.push_back(a);
+    if (flags.view_queue)
+      for (const std::string& a : {std::string("--view-queue"), std::to_string(*flags.view_queue)}) world_args.push_back(a);
+    if (flags.view_wait > 0)
+      for (const std::string& a : {std::string("--view-wait"), std::to_string(flags.view_wait)}) world_args.push_back(a);
+  }
   if (flags.strict) world_args.emplace_back("--strict");
   if (flags.allow_unfused != 0) {
     world_args.emplace_back("--allow-unfused");
@@ -617,10 +629,37 @@ void print_degradation(std::ostream& out, const Scenario& scenario, const std::v
 
 }  // namespace
 
+namespace {
+
+// The live view's port must be free before anything starts: a run must not go on silently
+// without its view (docs/view.md). An IPv4 address only, as the world's server takes.
+void require_view_port_free(const std::string& address, int port) {
+  if (port < 0 || port > 65535) throw std::invalid_argument("run: --view " + std::to_string(port) + " is not a port");
+  if (port == 0) return;
+  sockaddr_in at{};
+  at.sin_family = AF_INET;
+  at.sin_port = htons(static_cast<std::uint16_t>(port));
+  if (inet_pton(AF_INET, address.c_str(), &at.sin_addr) != 1)
+    throw std::invalid_argument("run: --view-address '" + address + "' is not an IPv4 address");
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) throw std::runtime_error(std::string("run: cannot open a socket: ") + std::strerror(errno));
+  const int reuse = 1;  // as the world's server: a listener refuses, a closed run's TIME_WAIT does not
+  (void)::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &reuse, sizeof reuse);
+  const int bound = ::bind(fd, reinterpret_cast<const sockaddr*>(&at), sizeof at);
+  const int error = errno;
+  ::close(fd);
+  if (bound != 0)
+    throw std::invalid_argument("run: the live view cannot listen on " + address + ":" + std::to_string(port) + ": " +
+                                std::strerror(error) + " (another --view on that port? choose another with --view PORT)");
+}
+
+}  // namespace
+
 int run_distributed(const RunFlags& flags) {
   const Logger log = app::logger();
   const auto start = std::chrono::steady_clock::now();
   Scenario scenario = load_scenario(flags.scenario);  // refused here, before any process starts
+  if (flags.view_port) require_view_port_free(flags.view_address, *flags.view_port);
   PlannerOverrides overrides;
   if (!flags.mode.empty()) overrides.mode = flags.mode;
   if (!flags.method.empty()) overrides.method = flags.method;

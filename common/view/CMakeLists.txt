@@ -15,3 +15,13 @@ target_link_libraries(vantage_view PUBLIC vantage_core PRIVATE nlohmann_json::nl
 vantage_set_warnings(vantage_view)
 # A JSON Schema text is longer than ISO C++ asks compilers to take in one literal.
 set_source_files_properties(${VANTAGE_VIEW_EMBEDDED} PROPERTIES COMPILE_OPTIONS -Wno-overlength-strings)
+
+# vantage_view_live: the live view's Foxglove WebSocket server (websocketpp on standalone
+# asio). C++17: websocketpp 0.8.2 does not compile as C++20.
+find_package(Threads REQUIRED)
+add_library(vantage_view_live STATIC src/live_server.cpp)
+set_target_properties(vantage_view_live PROPERTIES CXX_STANDARD 17)
+target_include_directories(vantage_view_live PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_definitions(vantage_view_live PRIVATE ASIO_STANDALONE)
+target_link_libraries(vantage_view_live PUBLIC vantage_core PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+vantage_set_warnings(vantage_view_live)

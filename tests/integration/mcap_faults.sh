@@ -12,7 +12,8 @@
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 bin="$1"; scenario="$2"; work="$3"
-fail() { echo "FAIL: $*"; exit 1; }
+# shellcheck source=process_helpers.sh
+. "$here/process_helpers.sh"
 rm -rf "$work"; mkdir -p "$work"
 "$bin/vantage" sim --scenario "$scenario" --out "$work/sim" --quiet >"$work/sim.log" 2>&1 || { cat "$work/sim.log"; fail "vantage sim"; }
 mcap="$work/sim/run.mcap"; record="$work/sim/run.jsonl"
@@ -43,22 +44,14 @@ must_reject "$mcap" "$work/other.jsonl" "line k=5: estimate" "a record that diff
 "$bin/vantage" export --scenario "$scenario" --record "$record" --mcap "$work/export.mcap" || fail "export of a good record"
 cmp "$mcap" "$work/export.mcap" || fail "vantage export wrote another file than vantage sim"
 
-expect_exit() {  # <code> <pattern> <description> <command...>
-  local code="$1" pattern="$2" what="$3" rc=0; shift 3
-  "$@" >"$work/out.log" 2>&1 || rc=$?
-  cat "$work/out.log"
-  [ "$rc" -eq "$code" ] || fail "$what: exit $rc, expected $code"
-  grep -Eq "$pattern" "$work/out.log" || fail "$what: no message matching '$pattern'"
-}
-expect_exit 2 "export: .*other.jsonl is not a record .vantage check. accepts.*k = ?5|line 5|k=5" \
-  "export of a record check rejects" \
+expect_exit 2 "export: .*other.jsonl is not a record .vantage check. accepts.*k=5" "$work/reject.log" \
   "$bin/vantage" export --scenario "$scenario" --record "$work/other.jsonl" --mcap "$work/bad.mcap"
 [ ! -e "$work/bad.mcap" ] || fail "export of a rejected record left a file"
 printf '{"k":0,"robots":[' >"$work/broken.jsonl"
-expect_exit 2 "export: .*broken.jsonl" "export of an unreadable record" \
+expect_exit 2 "export: .*broken.jsonl:1" "$work/broken.log" \
   "$bin/vantage" export --scenario "$scenario" --record "$work/broken.jsonl" --mcap "$work/bad.mcap"
 if [ -w /dev/full ]; then
-  expect_exit 5 "cannot write /dev/full: No space left on device" "export to a full disk" \
+  expect_exit 5 "cannot write /dev/full: No space left on device" "$work/full.log" \
     "$bin/vantage" export --scenario "$scenario" --record "$record" --mcap /dev/full
 else
   echo "(no /dev/full here: the full-disk case is left to Run.McapDiskFull)"

@@ -70,3 +70,13 @@ fail() {
 
 # now_ms: wall clock in milliseconds (bash 5 EPOCHREALTIME).
 now_ms() { local t=$EPOCHREALTIME; echo $((10#${t/./} / 1000)); }
+
+# expect_exit CODE PATTERN LOG COMMAND...: runs COMMAND (output to LOG, then shown); fails
+# the test unless it exits CODE with a line matching PATTERN.
+expect_exit() {
+  local code="$1" pattern="$2" log="$3" rc=0; shift 3
+  "$@" >"$log" 2>&1 || rc=$?
+  cat "$log"
+  [ "$rc" -eq "$code" ] || fail "exit $rc, expected $code: $*"
+  grep -Eq "$pattern" "$log" || fail "no message matching '$pattern': $*"
+}

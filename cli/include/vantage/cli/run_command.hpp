@@ -30,6 +30,12 @@ struct RunFlags {
   std::uint64_t node_budget = 0;  ///< of the planner's exact search; 0 = none (--node-budget)
   bool quiet = false;  ///< no per-step progress lines
   bool no_mcap = false;  ///< no run.mcap beside run.jsonl (passed to the world as --no-mcap)
+  /// The live view (docs/view.md): the world serves the Foxglove WebSocket protocol on this
+  /// port of `view_address`; checked free before any process starts.
+  std::optional<int> view_port;
+  std::string view_address = "127.0.0.1";
+  std::optional<std::size_t> view_queue;  ///< bytes per client before drops (world's --view-queue)
+  std::size_t view_wait = 0;  ///< clients the world waits for before the mission (--view-wait)
   bool realtime = false;  ///< pace by the wall clock (passed to every process)
   std::uint64_t allow_unfused = 0;  ///< bearings never fused that do not fail the run (world)
   bool strict = false;  ///< any lost process fails the run (exit_code::strict_loss)
