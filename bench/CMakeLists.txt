@@ -40,3 +40,11 @@ if(TARGET vantage_dds AND TARGET vantage_agent_logic)
     add_dependencies(vantage_bench_dds vantage_planner)
   endif()
 endif()
+
+# The MCAP record's size and write time per step (docs/view.md): 16 robots x 80 steps and
+# 2 robots x 2000 steps (a plain program printing a table). Run by hand:
+#   ./build/bin/vantage_bench_mcap
+add_executable(vantage_bench_mcap bench_mcap.cpp)
+target_link_libraries(vantage_bench_mcap PRIVATE vantage_cli_lib vantage_view)
+target_compile_definitions(vantage_bench_mcap PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+vantage_set_warnings(vantage_bench_mcap)
