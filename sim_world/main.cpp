@@ -3,6 +3,9 @@
 // with --view, serves the lines live to Foxglove/Lichtblick (docs/view.md, "Live view").
 #include <CLI/CLI.hpp>
 #include <exception>
+#include <functional>
+#include <mutex>
+#include <string_view>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -18,6 +21,37 @@
 #include "vantage/view/view_messages.hpp"
 #include "vantage/world/run_output.hpp"
 #include "vantage/world/world_node.hpp"
+
+namespace {
+
+// The world's log, also into /vantage/events of run.mcap and of the live view (warnings and
+// errors only; docs/view.md).
+class EventsTee : public vantage::LogSink {
+ public:
+  explicit EventsTee(vantage::Logger inner) : inner_(inner) {}
+  void add(std::function<void(vantage::LogLevel, std::string_view)> target) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    targets_.push_back(std::move(target));
+  }
+  /// Before the targets go: what is logged after goes to the log only.
+  void clear() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    targets_.clear();
+  }
+  void write(vantage::LogLevel level, std::string_view message) override {
+    inner_.log(level, message);
+    if (level < vantage::LogLevel::warn || level >= vantage::LogLevel::off) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& t : targets_) t(level, message);
+  }
+
+ private:
+  vantage::Logger inner_;
+  std::mutex mutex_;
+  std::vector<std::function<void(vantage::LogLevel, std::string_view)>> targets_;
+};
+
+}  // namespace
 
 int main(int argc, char** argv) {
   namespace app = vantage::app;
@@ -52,15 +86,22 @@ int main(int argc, char** argv) {
                "Fail the run (exit 3) as soon as a robot or the planner is lost, instead of going on without it");
   if (const auto exit = app::parse_command_line(cli, argc, argv)) return *exit;
   app::setup_logging(vantage::kWorldParticipantName, flags.log_level);
-  const vantage::Logger log = app::logger();
+  EventsTee events(app::logger());
+  const vantage::Logger log(events);
   try {
     const vantage::Scenario scenario = runner::load_for_process(flags);
     vantage::world::RunWriter outputs(scenario, out_dir, !no_mcap);
+    events.add([&outputs](vantage::LogLevel level, std::string_view text) { outputs.note(level, text); });
     // The live view: the same messages as run.mcap, from the same builder (docs/view.md).
     std::optional<vantage::view::ViewMessages> view_messages;
     std::unique_ptr<vantage::view::LiveServer> view;
+    struct Detach {
+      EventsTee& tee;
+      ~Detach() { tee.clear(); }
+    } detach{events};  // destroyed first: the tee's targets above outlive their use
     if (view_port) {
       view_messages.emplace(scenario);
+      events.add([&view_messages](vantage::LogLevel level, std::string_view text) { view_messages->note(level, text); });
       std::vector<vantage::view::LiveChannel> channels;
       for (const auto& c : view_messages->channels()) channels.push_back({c.topic, c.schema_name, c.schema});
       view_options.port = *view_port;
@@ -89,6 +130,7 @@ int main(int argc, char** argv) {
     vantage::world::WorldNode node(scenario, options);
     runner::install_signal_handlers();
     auto run = runner::run_options(runner::Role::world, vantage::kWorldParticipantName, flags, scenario);
+    run.logger = log;  // the DDS layer's warnings (rejected samples) reach the events too
     run.linger = std::chrono::milliseconds(500);  // the final clock must reach everyone
     if (strict) {
       std::vector<std::string> peers;

@@ -135,5 +135,6 @@ fi
 
 "$bin/vantage" check --scenario "$scenario" --record "$record" >"$work/check.log" 2>&1 || {
   cat "$work/check.log"; fail "vantage check fails on the record of the run with agent $victim killed"; }
+"$(dirname "$0")/mcap_check.sh" "$(dirname "$record")/run.mcap" "$record" || fail "the run's MCAP file fails the reference reader"
 cat "$work/check.log"
 echo "PASS"

@@ -77,6 +77,7 @@ grep -Eq "injector: [1-9][0-9]* samples written" "$work/injector.log" || fail "t
   cat "$work/sim.log"; fail "vantage sim exited non-zero"; }
 "$bin/vantage" check --scenario "$scenario" --record "$work/dds/run.jsonl" --compare "$work/sim/run.jsonl" "$@" \
   >"$work/check.log" 2>&1 || { cat "$work/check.log"; fail "the record differs from the in-process run or fails the checker"; }
+"$(dirname "$0")/mcap_check.sh" "$(dirname "$work/dds/run.jsonl")/run.mcap" "$work/dds/run.jsonl" || fail "the run's MCAP file fails the reference reader"
 cat "$work/check.log"
 
 # Which processes ran: the world, the planner unless decentralised, one agent per robot.

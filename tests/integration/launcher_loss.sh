@@ -61,6 +61,7 @@ check_record() {
   [ "$n" -eq $((steps + 1)) ] || fail "exit 0 but the record has $n lines, expected $((steps + 1))"
   "$bin/vantage" check "${check_flags[@]}" --scenario "$scenario" --record "$record" >"$work/check.log" 2>&1 ||
     fail "exit 0 but vantage check refuses the record"
+  "$(dirname "$0")/mcap_check.sh" "$(dirname "$record")/run.mcap" "$record" || fail "the run's MCAP file fails the reference reader"
   tail -n 1 "$work/check.log"
 }
 

@@ -40,5 +40,6 @@ not_agents=$(jq -r 'select(.plan != null) | select([(.plan.by // {})[]] | unique
 [ "$not_agents" -eq 0 ] || fail "$not_agents plans of the record are not the agents'"
 "$bin/vantage" check --scenario "$scenario" --record "$record" >"$work/check.log" 2>&1 || {
   cat "$work/check.log"; fail "vantage check fails on the record of the run without a planner"; }
+"$(dirname "$0")/mcap_check.sh" "$(dirname "$record")/run.mcap" "$record" || fail "the run's MCAP file fails the reference reader"
 cat "$work/check.log"
 echo "PASS"

@@ -114,5 +114,6 @@ cmp -s <(head -n "$lost_at" "$record" | jq -c "$strip") <(head -n "$lost_at" "$w
 
 "$bin/vantage" check --scenario "$scenario" --record "$record" >"$work/check.log" 2>&1 || {
   cat "$work/check.log"; fail "vantage check fails on the record of the run with the planner killed"; }
+"$(dirname "$0")/mcap_check.sh" "$(dirname "$record")/run.mcap" "$record" || fail "the run's MCAP file fails the reference reader"
 cat "$work/check.log"
 echo "PASS"

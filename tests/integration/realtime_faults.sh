@@ -60,6 +60,7 @@ grep "^lossy-netns:\|bearings:\|took [0-9]* bearings\|lost at step" "$work/run.l
 # shellcheck disable=SC2086  # the run's flags, word by word
 "$bin/vantage" check --realtime --scenario "$scenario" --record "$record" $run_flags ||
   fail "vantage check --realtime refuses the record at $loss % loss"
+"$(dirname "$0")/mcap_check.sh" "$(dirname "$record")/run.mcap" "$record" || fail "the run's MCAP file fails the reference reader"
 
 grep -q "bearings: .* 0 never fused" "$work/run.log" || fail "the world's account has bearings never fused"
 dropped_at=""

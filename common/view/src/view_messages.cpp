@@ -302,6 +302,11 @@ std::vector<std::string> ViewMessages::events(const RecordLine& line) const {
   return out;
 }
 
+void ViewMessages::note(LogLevel level, std::string_view text) {
+  std::lock_guard<std::mutex> lock(notes_mutex_);
+  notes_.emplace_back(level, std::string(text));
+}
+
 std::vector<ViewMessage> ViewMessages::of_line(const RecordLine& line) {
   const std::uint64_t t = log_time(line.k);
   for (const auto& r : line.robots) trails_[r.id].push_back(r.pose);
@@ -318,9 +323,13 @@ std::vector<ViewMessage> ViewMessages::of_line(const RecordLine& line) {
   const std::size_t targets_channel = robot_channels_ + scenario_.robots.size();
   out.push_back({targets_channel, t, targets(line)});
   if (line.plan) out.push_back({targets_channel + 1, t, plan(line)});
-  for (const std::string& e : events(line)) {
-    const int warning = 3;  // foxglove.LogLevel WARNING
-    out.push_back({targets_channel + 2, t, log_message(t, warning, e).dump()});
+  const int warning = 3, error = 4;  // foxglove.LogLevel
+  for (const std::string& e : events(line)) out.push_back({targets_channel + 2, t, log_message(t, warning, e).dump()});
+  {
+    std::lock_guard<std::mutex> lock(notes_mutex_);
+    for (const auto& [level, text] : notes_)
+      out.push_back({targets_channel + 2, t, log_message(t, level >= LogLevel::error ? error : warning, text).dump()});
+    notes_.clear();
   }
   if (previous_) {
     for (const auto& p : previous_->robots) lost_.insert(p.id);

@@ -37,6 +37,10 @@ class RunWriter {
   /// Creates `dir` and truncates run.jsonl and run.mcap.
   RunWriter(const Scenario& scenario, const std::string& dir, bool mcap = true);
   void append(const RecordLine& line);
+  /// A warning the run logged, into run.mcap's /vantage/events (docs/view.md). Any thread.
+  void note(LogLevel level, std::string_view text) {
+    if (mcap_) mcap_->note(level, text);
+  }
   /// Closes run.jsonl, ends run.mcap and writes plot.svg. Returns the paths.
   const RunOutputs& finish();
 

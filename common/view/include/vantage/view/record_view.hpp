@@ -19,6 +19,8 @@ class McapRecordWriter {
   /// One chunk per line, flushed: a failed write throws OutputError naming the file and
   /// the line ("at line k=25").
   void append(const RecordLine& line);
+  /// A warning the run logged, for /vantage/events (ViewMessages::note).
+  void note(LogLevel level, std::string_view text) { messages_.note(level, text); }
   /// Writes the summary and the footer.
   void finish();
   [[nodiscard]] const std::string& path() const { return file_.path(); }

@@ -7,11 +7,13 @@
 
 #include <cstdint>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "vantage/core/log.hpp"
 #include "vantage/core/record.hpp"
 #include "vantage/core/types.hpp"
 
@@ -46,6 +48,11 @@ class ViewMessages {
   /// path so far, and the events compare the line with the one before).
   [[nodiscard]] std::vector<ViewMessage> of_line(const RecordLine& line);
 
+  /// A warning or error the run logged (the world's log): sent on /vantage/events with the
+  /// next line's messages, at its time. Safe from any thread (the DDS layer logs from its
+  /// listeners). A record alone has none: `vantage export` gives only the record's events.
+  void note(LogLevel level, std::string_view text);
+
  private:
   [[nodiscard]] std::string scene(const RecordLine& line) const;
   [[nodiscard]] std::string targets(const RecordLine& line) const;
@@ -59,6 +66,8 @@ class ViewMessages {
   std::optional<RecordLine> previous_;
   std::set<std::string> lost_;  ///< robots reported absent and not yet back
   std::map<std::string, std::vector<Pose>> trails_;  ///< each robot's poses so far
+  std::mutex notes_mutex_;
+  std::vector<std::pair<LogLevel, std::string>> notes_;  ///< logged since the last line
 };
 
 }  // namespace vantage::view
