@@ -32,8 +32,8 @@ expect_stdout() {
 
 v="$bin/vantage"
 # Unknown command, none at all.
-expect 2 "vantage: unknown command 'frobnicate' (commands: plan, sim, run, check, compare, certs)" "$v" frobnicate
-expect 2 "vantage: a command is required (commands: plan, sim, run, check, compare, certs)" "$v"
+expect 2 "vantage: unknown command 'frobnicate' (commands: plan, sim, run, check, export, compare, certs)" "$v" frobnicate
+expect 2 "vantage: a command is required (commands: plan, sim, run, check, export, compare, certs)" "$v"
 # Unknown flag: named, even when a required flag is missing too.
 expect 2 "vantage sim: unknown flag '--frob'" "$v" sim --frob
 expect 2 "vantage: unknown flag '--frob'" "$v" --frob
@@ -47,6 +47,9 @@ expect 2 "vantage plan: Could not convert: --options = two" "$v" plan --scenario
 # Missing required flag or value.
 expect 2 "vantage sim: --scenario is required" "$v" sim
 expect 2 "vantage check: --record is required" "$v" check --scenario "$scenario"
+expect 2 "vantage export: --mcap is required" "$v" export --scenario "$scenario" --record /nonexistent.jsonl
+expect 2 "export: /nonexistent.jsonl: cannot open run record" "$v" export --scenario "$scenario" --record /nonexistent.jsonl --mcap /tmp/never.mcap
+expect 2 "--view: 'x' is not a port" "$v" run --scenario "$scenario" --view x
 expect 2 "vantage plan: --scenario: 1 required TEXT missing" "$v" plan --scenario
 # Help and version.
 expect_stdout "--scenario" "$v" sim --help
