@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "vantage/cli/sim_command.hpp"
-#include "vantage/core/record.hpp"
-#include "vantage/core/scenario.hpp"
+#include "vantage/io/record.hpp"
+#include "vantage/io/scenario.hpp"
 #include "vantage/view/record_view.hpp"
 
 namespace {

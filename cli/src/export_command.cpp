@@ -3,7 +3,7 @@
 #include <ostream>
 #include <stdexcept>
 
-#include "vantage/core/record.hpp"
+#include "vantage/io/record.hpp"
 #include "vantage/view/record_view.hpp"
 
 namespace vantage::cli {

@@ -10,8 +10,8 @@
 #include <string>
 
 #include "vantage/cli/sim_command.hpp"
-#include "vantage/core/output_error.hpp"
-#include "vantage/core/scenario.hpp"
+#include "vantage/io/output_error.hpp"
+#include "vantage/io/scenario.hpp"
 #include "vantage/view/mcap_writer.hpp"
 #include "vantage/view/view_messages.hpp"
 

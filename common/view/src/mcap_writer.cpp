@@ -5,7 +5,7 @@
 #include <cerrno>
 #include <utility>
 
-#include "vantage/core/output_error.hpp"
+#include "vantage/io/output_error.hpp"
 
 namespace vantage::view {
 

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "vantage/core/ellipse.hpp"
+#include "vantage/estimation/ellipse.hpp"
 
 namespace vantage::view {
 

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "vantage/cli/check_command.hpp"
-#include "vantage/core/types.hpp"
+#include "vantage/model/types.hpp"
 
 namespace vantage::cli {
 

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "vantage/core/log.hpp"
+#include "vantage/protocol/log.hpp"
 
 namespace vantage::view {
 

@@ -5,8 +5,8 @@
 
 #include <string>
 
-#include "vantage/core/record.hpp"
-#include "vantage/core/types.hpp"
+#include "vantage/io/record.hpp"
+#include "vantage/model/types.hpp"
 #include "vantage/view/mcap_writer.hpp"
 #include "vantage/view/view_messages.hpp"
 

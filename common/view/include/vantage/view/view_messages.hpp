@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "vantage/core/log.hpp"
-#include "vantage/core/record.hpp"
-#include "vantage/core/types.hpp"
+#include "vantage/protocol/log.hpp"
+#include "vantage/io/record.hpp"
+#include "vantage/model/types.hpp"
 
 namespace vantage::view {
 
