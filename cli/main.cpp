@@ -10,6 +10,7 @@
 #include "vantage/cli/certs_command.hpp"
 #include "vantage/cli/check_command.hpp"
 #include "vantage/cli/compare_command.hpp"
+#include "vantage/cli/export_command.hpp"
 #include "vantage/cli/plan_command.hpp"
 #include "vantage/cli/run_command.hpp"
 #include "vantage/cli/sim_command.hpp"
@@ -60,11 +61,12 @@ int main(int argc, char** argv) {
   vantage::cli::PlannerOverrides sim_overrides;
   std::string sim_scenario;
   std::string sim_out = "out/sim";
-  bool sim_quiet = false;
+  bool sim_quiet = false, sim_no_mcap = false;
   auto* sim = app.add_subcommand("sim", "Run a whole mission in-process (no DDS): the reference run");
   sim->add_option("--scenario", sim_scenario, "Scenario file (YAML or JSON)")->required();
-  sim->add_option("--out", sim_out, "Output directory for run.jsonl and plot.svg")->capture_default_str();
+  sim->add_option("--out", sim_out, "Output directory for run.jsonl, run.mcap and plot.svg")->capture_default_str();
   sim->add_flag("--quiet", sim_quiet, "No progress line per step");
+  sim->add_flag("--no-mcap", sim_no_mcap, "Write no run.mcap (docs/view.md)");
   add_planner_overrides(sim, sim_overrides);
   vantage::app::add_log_level_option(*sim, log_level);
 
@@ -74,7 +76,19 @@ int main(int argc, char** argv) {
   run->add_option("--scenario", run_flags.scenario, "Scenario file (YAML or JSON)")->required();
   run->add_option("--mode", run_flags.mode, "centralised | decentralised | coordinated (overrides the scenario)");
   run->add_option("--method", run_flags.method, "eets | eets+sqp (overrides the scenario)");
-  run->add_option("--out", run_flags.out, "Output directory for run.jsonl and plot.svg")->capture_default_str();
+  run->add_option("--out", run_flags.out, "Output directory for run.jsonl, run.mcap and plot.svg")->capture_default_str();
+  run->add_flag("--no-mcap", run_flags.no_mcap, "Write no run.mcap (docs/view.md)");
+  std::string run_view;
+  auto* run_view_option =
+      run->add_option("--view", run_view,
+                      "Serve the run live to Foxglove/Lichtblick (Foxglove WebSocket) on PORT (default 8765)")
+          ->expected(0, 1)
+          ->type_name("[PORT]");
+  run->add_option("--view-address", run_flags.view_address, "Address the live view listens on")->capture_default_str();
+  run->add_option("--view-wait", run_flags.view_wait,
+                  "Start the mission only once this many live-view clients subscribed (up to the startup timeout)");
+  run->add_option("--view-queue", run_flags.view_queue,
+                  "Bytes a live-view client may have waiting before its messages are dropped (default 4 MiB)");
   run->add_option("--domain", run_flags.domain,
                   "DDS domain id 0.." + std::to_string(vantage::kMaxDomainId) + " (default: a free one, printed)")
       ->check(CLI::Range(0, vantage::kMaxDomainId));
@@ -126,6 +140,18 @@ int main(int argc, char** argv) {
   check->add_flag("--realtime", check_options.realtime, "The record is of a --realtime run");
   vantage::app::add_log_level_option(*check, log_level);
 
+  std::string export_scenario, export_record, export_mcap;
+  auto* export_cmd = app.add_subcommand(
+      "export", "Write the MCAP file of a run record (docs/view.md), for Foxglove or Lichtblick");
+  export_cmd->add_option("--scenario", export_scenario, "The scenario the run used")->required();
+  export_cmd->add_option("--record", export_record, "run.jsonl to export (vantage check must accept it)")->required();
+  export_cmd->add_option("--mcap", export_mcap, "The MCAP file to write")->required();
+  vantage::cli::PlannerOverrides export_overrides;
+  add_planner_overrides(export_cmd, export_overrides);
+  vantage::cli::CheckOptions export_options;
+  export_cmd->add_flag("--realtime", export_options.realtime, "The record is of a --realtime run");
+  vantage::app::add_log_level_option(*export_cmd, log_level);
+
   vantage::cli::CompareFlags compare_flags;
   auto* compare = app.add_subcommand(
       "compare", "Compare planning strategies on generated trials: the paper's tables, closed loop, statistics");
@@ -169,6 +195,14 @@ int main(int argc, char** argv) {
 
   if (const auto exit = vantage::app::parse_command_line(app, argc, argv)) return *exit;
   run_flags.secure = run_secure->count() > 0;
+  if (run_view_option->count() > 0) {
+    try {
+      run_flags.view_port = run_view.empty() ? 8765 : std::stoi(run_view);
+    } catch (const std::exception&) {
+      std::cerr << "--view: '" << run_view << "' is not a port\n";
+      return vantage::app::exit_code::bad_input;
+    }
+  }
   vantage::app::setup_logging("vantage", *run ? run_flags.log_level : log_level);
   const vantage::Logger log = vantage::app::logger();
   using vantage::app::exit_code::bad_input;
@@ -205,6 +239,12 @@ int main(int argc, char** argv) {
       }
       return report.ok() && same ? vantage::app::exit_code::ok : failed;
     }
+    if (*export_cmd) {
+      vantage::Scenario scenario = vantage::load_scenario(export_scenario);
+      vantage::cli::apply_overrides(scenario, export_overrides);
+      vantage::cli::export_mcap(scenario, export_record, export_mcap, export_options, std::cout);
+      return vantage::app::exit_code::ok;
+    }
     if (*sim) {
       const auto start = std::chrono::steady_clock::now();
       vantage::Scenario scenario = vantage::load_scenario(sim_scenario);
@@ -215,7 +255,7 @@ int main(int argc, char** argv) {
       const auto record = vantage::cli::simulate(scenario, log);
       if (!sim_quiet)
         for (const auto& line : record) std::cout << vantage::world::progress_line(scenario, line) << "\n";
-      const auto outputs = vantage::world::write_outputs(scenario, record, sim_out);
+      const auto outputs = vantage::world::write_outputs(scenario, record, sim_out, !sim_no_mcap);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       vantage::cli::print_summary(std::cout, scenario, record, wall, outputs);
       return vantage::app::exit_code::ok;

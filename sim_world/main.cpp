@@ -1,8 +1,14 @@
 // vantage_world: truth, step clock and run record. Wiring only: flags -> WorldNode -> DDS
-// runner; writes run.jsonl line by line (flushed) and plot.svg at the end (RunWriter).
+// runner; writes run.jsonl line by line (flushed) and plot.svg at the end (RunWriter);
+// with --view, serves the lines live to Foxglove/Lichtblick (docs/view.md, "Live view").
 #include <CLI/CLI.hpp>
 #include <exception>
+#include <functional>
+#include <mutex>
+#include <string_view>
 #include <iostream>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,8 +17,41 @@
 #include "vantage/io/output_error.hpp"
 #include "vantage/io/scenario.hpp"
 #include "vantage/runner/dds_runner.hpp"
+#include "vantage/view/live_server.hpp"
+#include "vantage/view/view_messages.hpp"
 #include "vantage/world/run_output.hpp"
 #include "vantage/world/world_node.hpp"
+
+namespace {
+
+// The world's log, also into /vantage/events of run.mcap and of the live view (warnings and
+// errors only; docs/view.md).
+class EventsTee : public vantage::LogSink {
+ public:
+  explicit EventsTee(vantage::Logger inner) : inner_(inner) {}
+  void add(std::function<void(vantage::LogLevel, std::string_view)> target) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    targets_.push_back(std::move(target));
+  }
+  /// Before the targets go: what is logged after goes to the log only.
+  void clear() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    targets_.clear();
+  }
+  void write(vantage::LogLevel level, std::string_view message) override {
+    inner_.log(level, message);
+    if (level < vantage::LogLevel::warn || level >= vantage::LogLevel::off) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& t : targets_) t(level, message);
+  }
+
+ private:
+  vantage::Logger inner_;
+  std::mutex mutex_;
+  std::vector<std::function<void(vantage::LogLevel, std::string_view)>> targets_;
+};
+
+}  // namespace
 
 int main(int argc, char** argv) {
   namespace app = vantage::app;
@@ -20,11 +59,24 @@ int main(int argc, char** argv) {
   CLI::App cli{"Vantage simulated world: target truth, the lockstep step clock and the run record"};
   runner::ProcessFlags flags;
   std::string out_dir = "out";
-  bool progress = false, strict = false;
+  bool progress = false, strict = false, no_mcap = false;
   double step_timeout = 60.0;
   std::uint64_t allow_unfused = 0;
   runner::add_process_flags(cli, flags, "Seconds to wait for every robot to announce itself");
-  cli.add_option("--out", out_dir, "Directory for run.jsonl and plot.svg")->capture_default_str();
+  cli.add_option("--out", out_dir, "Directory for run.jsonl, run.mcap and plot.svg")->capture_default_str();
+  cli.add_flag("--no-mcap", no_mcap, "Write no run.mcap (docs/view.md)");
+  std::optional<std::uint16_t> view_port;
+  vantage::view::LiveServerOptions view_options;
+  cli.add_option("--view", view_port, "Serve the run live (Foxglove WebSocket) on this port (0: any free one)");
+  cli.add_option("--view-address", view_options.address, "Address the live view listens on")->capture_default_str();
+  std::size_t view_wait = 0;
+  cli.add_option("--view-wait", view_wait,
+                 "Start the mission only once this many live-view clients subscribed to every channel "
+                 "(up to the startup timeout)")
+      ->capture_default_str();
+  cli.add_option("--view-queue", view_options.queue_bytes,
+                 "Bytes a live-view client may have waiting before its messages are dropped")
+      ->capture_default_str();
   cli.add_flag("--progress", progress, "Print a progress line per step on stdout");
   cli.add_option("--step-timeout", step_timeout, "Seconds after which a stuck step fails the run")->capture_default_str();
   cli.add_option("--allow-unfused", allow_unfused,
@@ -34,10 +86,34 @@ int main(int argc, char** argv) {
                "Fail the run (exit 3) as soon as a robot or the planner is lost, instead of going on without it");
   if (const auto exit = app::parse_command_line(cli, argc, argv)) return *exit;
   app::setup_logging(vantage::kWorldParticipantName, flags.log_level);
-  const vantage::Logger log = app::logger();
+  EventsTee events(app::logger());
+  const vantage::Logger log(events);
   try {
     const vantage::Scenario scenario = runner::load_for_process(flags);
-    vantage::world::RunWriter outputs(scenario, out_dir);
+    vantage::world::RunWriter outputs(scenario, out_dir, !no_mcap);
+    events.add([&outputs](vantage::LogLevel level, std::string_view text) { outputs.note(level, text); });
+    // The live view: the same messages as run.mcap, from the same builder (docs/view.md).
+    std::optional<vantage::view::ViewMessages> view_messages;
+    std::unique_ptr<vantage::view::LiveServer> view;
+    struct Detach {
+      EventsTee& tee;
+      ~Detach() { tee.clear(); }
+    } detach{events};  // destroyed first: the tee's targets above outlive their use
+    if (view_port) {
+      view_messages.emplace(scenario);
+      events.add([&view_messages](vantage::LogLevel level, std::string_view text) { view_messages->note(level, text); });
+      std::vector<vantage::view::LiveChannel> channels;
+      for (const auto& c : view_messages->channels()) channels.push_back({c.topic, c.schema_name, c.schema});
+      view_options.port = *view_port;
+      view_options.logger = log;
+      view = std::make_unique<vantage::view::LiveServer>(std::move(channels), view_options);
+      log.info("view: live at " + vantage::view::live_view_url(view_options.address, view->port()));
+      if (view_wait > 0) {
+        log.info("view: waiting for " + std::to_string(view_wait) + " client(s) before the mission starts");
+        if (!view->wait_for_clients(view_wait, static_cast<int>(flags.startup_timeout * 1000)))
+          log.warn("view: fewer than " + std::to_string(view_wait) + " clients within the startup timeout: starting");
+      }
+    }
     vantage::world::WorldOptions options;
     options.mode = scenario.planner.mode;
     options.logger = log;
@@ -47,11 +123,14 @@ int main(int argc, char** argv) {
     options.unfused_tolerance = allow_unfused;
     options.on_record = [&](const vantage::RecordLine& line) {
       outputs.append(line);
+      if (view)
+        for (const auto& m : view_messages->of_line(line)) view->publish(m.channel, m.log_time, m.data);
       if (progress) std::cout << vantage::world::progress_line(scenario, line) << std::endl;
     };
     vantage::world::WorldNode node(scenario, options);
     runner::install_signal_handlers();
     auto run = runner::run_options(runner::Role::world, vantage::kWorldParticipantName, flags, scenario);
+    run.logger = log;  // the DDS layer's warnings (rejected samples) reach the events too
     run.linger = std::chrono::milliseconds(500);  // the final clock must reach everyone
     if (strict) {
       std::vector<std::string> peers;
@@ -62,6 +141,7 @@ int main(int argc, char** argv) {
             {peer, app::exit_code::strict_loss, "'" + peer + "' was lost: --strict fails the run on any loss"});
     }
     const int rc = runner::run_over_dds(node, run);
+    if (view) view->drain(1000);  // the last lines reach the clients that keep up
     if (rc == app::exit_code::ok) outputs.finish();  // the plot only of a complete run
     return rc;
   } catch (const vantage::OutputError& e) {
