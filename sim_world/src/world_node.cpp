@@ -516,7 +516,14 @@ RecordLine WorldNode::make_line(int k, const StepData& step, const TargetsMsg* t
     }
   }
   if (!planned.empty()) {
-    line.plan = recorded_plan(k, planned, applied_plans, poses);
+    // The planner's J is of the robots it planned: the line's plan is that joint plan only
+    // if no robot it planned is missing from the line (real time: a plan that reached its
+    // robot too late leaves the robot out), else J is evaluated for the line's robots.
+    const auto planner_plans = std::count_if(step.plans.begin(), step.plans.end(), [](const auto& entry) {
+      return entry.second.source == PlanSource::planner;
+    });
+    line.plan = recorded_plan(k, planned, applied_plans, poses,
+                              !options_.realtime || static_cast<std::size_t>(planner_plans) == planned.size());
     // docs/record.md: the robots that planned on a fused state other than the recorded one.
     for (std::size_t r = 0; r < planned.size(); ++r) {
       const std::string& id = scenario_.robots[planned[r]].id;
@@ -570,11 +577,12 @@ std::vector<RecordTarget> WorldNode::recorded_targets() const {
 }
 
 RecordPlan WorldNode::recorded_plan(int k, const std::vector<std::size_t>& planned,
-                                    const std::vector<Applied>& applied, const std::vector<Pose>& poses) const {
+                                    const std::vector<Applied>& applied, const std::vector<Pose>& poses,
+                                    bool whole_planner_plan) const {
   RecordPlan plan;
   std::vector<TurnRatePlan> sequences;
   const PlanSource own = options_.mode == PlanningMode::centralised ? PlanSource::planner : PlanSource::agent;
-  bool as_the_mode_plans = true, joint = options_.mode == PlanningMode::centralised;
+  bool as_the_mode_plans = true, joint = options_.mode == PlanningMode::centralised && whole_planner_plan;
   for (std::size_t r = 0; r < planned.size(); ++r) {
     const std::string& id = scenario_.robots[planned[r]].id;
     const Applied& a = applied[r];

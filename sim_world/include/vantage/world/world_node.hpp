@@ -125,8 +125,10 @@ class WorldNode final : public Node {
   /// The agents whose fused state of step k differs from the recorded `targets` (logged).
   [[nodiscard]] std::vector<std::string> agents_apart(const StepData& step, int k, const TargetsMsg* targets) const;
   [[nodiscard]] std::vector<RecordTarget> recorded_targets() const;
+  /// `whole_planner_plan`: the line holds every robot the planner planned (its J is the line's).
   [[nodiscard]] RecordPlan recorded_plan(int k, const std::vector<std::size_t>& planned,
-                                         const std::vector<Applied>& applied, const std::vector<Pose>& poses) const;
+                                         const std::vector<Applied>& applied, const std::vector<Pose>& poses,
+                                         bool whole_planner_plan) const;
   void emit(const RecordLine& line, Outbox& out);
   [[nodiscard]] bool complete(int k) const;
   [[nodiscard]] std::string missing(int k) const;
