@@ -25,10 +25,10 @@
 //   3. waits for discovery (every expected reader/writer of the planner matched, then 250 ms
 //      so the planner's side of the matching settles too) before the first step;
 //   4. for k = 0..T: publishes clock(k), takes t0, publishes every robot's observations(k)
-//      (agent::RobotBody::observe at the robot's pose, seeded noise: exactly the agents'
+//      (agent::SimulatedRobot::observe at the robot's pose, seeded noise: exactly the agents'
 //      bearings), waits for plan(k) of every robot and targets(k); latency(k) = last plan
 //      received - t0 (targets separately). Then applies each robot's first turn rate with
-//      RobotBody::apply (and publishes done(k), as agents do) and goes on. At k = T the
+//      SimulatedRobot::apply (and publishes done(k), as agents do) and goes on. At k = T the
 //      planner only fuses (no plan): reported separately, as is the warm-up step k = 0;
 //   5. publishes the final clock (finished) and waits for the planner to exit (status 0).
 // VANTAGE_TOPIC_LAYOUT=per-robot without --secure: the per-robot topics alone (their cost
@@ -405,7 +405,7 @@ RunResult run_once(const Flags& flags, const vantage::Scenario& scenario, int ru
   world->start();
   for (auto& a : agents) a->start();
 
-  std::vector<vantage::agent::RobotBody> bodies;
+  std::vector<vantage::agent::SimulatedRobot> bodies;
   for (std::size_t i = 0; i < n; ++i) bodies.emplace_back(scenario, i);
   if (!flags.one_bus) {
     for (const auto& t : scenario.targets) world->bus().publish(vantage::TruthMsg{t.id, t.position});

@@ -38,6 +38,9 @@ packages=(
   jq procps util-linux iproute2 python3 cyclonedds-tools nftables tcpdump openssl
   # the live view's WebSocket server (websocketpp on standalone asio)
   libwebsocketpp-dev libasio-dev
+  # the ROS 2 wire check (Ros2.CdrDecodes: npm packages of tests/js-ros2) and the Cyclone DDS
+  # C robot of the second-vendor test (docs/ros2.md)
+  nodejs npm cyclonedds-dev
 )
 # node and npm run the reference readers of the tests (tests/js). A machine that has them
 # from elsewhere (a node package that bundles npm) keeps them: Debian's npm would replace it.
@@ -70,6 +73,9 @@ if ! cmp -s "$js/package-lock.json" "$js/node_modules/.vantage-installed-lock.js
   echo "setup: npm ci in tests/js (the tests' reference readers)"
   (cd "$js" && npm ci --no-audit --no-fund --loglevel=error)
   cp "$js/package-lock.json" "$js/node_modules/.vantage-installed-lock.json"
+# The npm packages of the ROS 2 wire check, exactly as locked (tests/js-ros2/package-lock.json).
+if [ ! -d "$repo/tests/js-ros2/node_modules/@foxglove/rosmsg2-serialization" ]; then
+  (cd "$repo/tests/js-ros2" && npm ci --no-audit --no-fund --loglevel=error)
 fi
 
 [ "${1:-}" = "--no-build" ] && exit 0

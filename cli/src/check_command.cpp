@@ -195,7 +195,11 @@ void Replay::check_motion(const RecordLine& line, std::vector<Pose>& poses, std:
     poses[ui] = r.pose;
     pose_at_[{i, line.k}] = r.pose;
     Pose expected = scenario_.robots[ui].pose;
-    if (line.k > 0) {
+    if (r.measured) {
+      // A ROS 2 robot's pose is its odometry (docs/ros2.md): the filter and the plans are
+      // checked on it as recorded; there is no motion to replay. Only real time has them.
+      if (!o_.realtime) problem(at(line.k) + "measured pose of '" + r.id + "' in a lockstep record");
+    } else if (line.k > 0) {
       if (last_pose_[ui] && last_omega_[ui]) {
         expected = propagate_unicycle(scenario_.robots[ui], *last_pose_[ui], *last_omega_[ui], scenario_.step_duration,
                                       scenario_.substeps);
@@ -208,8 +212,8 @@ void Replay::check_motion(const RecordLine& line, std::vector<Pose>& poses, std:
         continue;
       }
     }
-    if (!close(expected.x, r.pose.x, o_.tolerance) || !close(expected.y, r.pose.y, o_.tolerance) ||
-        !close(wrap_angle(expected.phi - r.pose.phi), 0.0, o_.tolerance))
+    if (!r.measured && (!close(expected.x, r.pose.x, o_.tolerance) || !close(expected.y, r.pose.y, o_.tolerance) ||
+                        !close(wrap_angle(expected.phi - r.pose.phi), 0.0, o_.tolerance)))
       problem(at(line.k) + "pose of '" + r.id + "' does not follow the motion model");
     if (r.omega && std::fabs(*r.omega) > scenario_.robots[ui].max_turn_rate)
       problem(at(line.k) + "turn rate of '" + r.id + "' beyond max_turn_rate");

@@ -666,11 +666,16 @@ int run_distributed(const RunFlags& flags) {
   apply_overrides(scenario, overrides);
   // Lockstep without a plan budget: every plan runs to its proven optimum. In real time the
   // planner stops each search at its deadline in the step (docs/protocol.md).
+  if (!flags.realtime)
+    if (std::string why = ros2_lockstep_refusal(scenario); !why.empty()) throw std::invalid_argument("run: " + why);
   if (!flags.plan_budget && flags.node_budget == 0 && !flags.realtime)
     if (std::string why = exact_search_refusal(scenario); !why.empty()) throw std::invalid_argument("run: " + why);
   // Discovery on the built-in profile reaches participant ids 0..31 of the domain only: more
   // processes would start and never find each other (docs/protocol.md).
-  const std::size_t processes = 1 + (scenario.planner.mode == PlanningMode::centralised ? 1 : 0) + scenario.robots.size();
+  std::size_t ros2_participants = 0;  // an agent of a ROS 2 robot has a second participant (docs/ros2.md)
+  for (const RobotSpec& r : scenario.robots) ros2_participants += r.io == RobotIoKind::ros2 ? 1 : 0;
+  const std::size_t processes =
+      1 + (scenario.planner.mode == PlanningMode::centralised ? 1 : 0) + scenario.robots.size() + ros2_participants;
   if (flags.profile.empty() && processes > static_cast<std::size_t>(kParticipantIdsPerDomain))
     throw std::invalid_argument("run: " + std::to_string(scenario.robots.size()) + " robots make " +
                                 std::to_string(processes) + " processes (the world, " +

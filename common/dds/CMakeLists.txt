@@ -27,9 +27,10 @@ add_library(vantage_dds STATIC
   src/convert.cpp
   src/fastdds_log.cpp
   src/profiles.cpp
+  src/ros2.cpp
   src/static_discovery.cpp
   ${VANTAGE_DDS_EMBEDDED_PROFILE})
 target_include_directories(vantage_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # vantage_idl is public: convert.hpp and qos.hpp expose the generated and Fast DDS types.
-target_link_libraries(vantage_dds PUBLIC vantage_protocol vantage_idl fastrtps fastcdr PRIVATE OpenSSL::Crypto)
+target_link_libraries(vantage_dds PUBLIC vantage_protocol vantage_idl vantage_ros2_idl fastrtps fastcdr PRIVATE OpenSSL::Crypto)
 vantage_set_warnings(vantage_dds)

@@ -13,33 +13,38 @@
 
 namespace vantage::agent {
 
-RobotBody::RobotBody(const Scenario& scenario, std::size_t robot_index)
+SimulatedRobot::SimulatedRobot(const Scenario& scenario, std::size_t robot_index)
     : scenario_(scenario), spec_(scenario.robots.at(robot_index)), pose_(spec_.pose) {}
 
-ObservationsMsg RobotBody::observe(int k, const std::vector<Eigen::Vector2d>& truth) const {
-  ObservationsMsg msg{spec_.id, k, pose_, {}};
-  if (k == 0) return msg;
+std::vector<BearingSample> simulated_bearings(const Scenario& scenario, const RobotSpec& robot, const Pose& pose,
+                                              int k, const std::vector<Eigen::Vector2d>& truth) {
+  std::vector<BearingSample> bearings;
+  if (k == 0) return bearings;
   for (std::size_t j = 0; j < truth.size(); ++j) {
-    if (!is_visible(spec_.sensor, pose_, truth[j])) continue;
-    const std::string& target = scenario_.targets[j].id;
-    const double noise =
-        spec_.sensor.bearing_sigma * standard_normal(scenario_.seed, spec_.id, k, target);
-    msg.bearings.push_back({target, wrap_angle(bearing(pose_, truth[j]) + noise)});
+    if (!is_visible(robot.sensor, pose, truth[j])) continue;
+    const std::string& target = scenario.targets[j].id;
+    const double noise = robot.sensor.bearing_sigma * standard_normal(scenario.seed, robot.id, k, target);
+    bearings.push_back({target, wrap_angle(bearing(pose, truth[j]) + noise)});
   }
-  return msg;
+  return bearings;
 }
 
-DoneMsg RobotBody::apply(int k, std::vector<double> controls, PlanSource source) {
+ObservationsMsg SimulatedRobot::observe(int k, const std::vector<Eigen::Vector2d>& truth) {
+  return {spec_.id, k, pose_, simulated_bearings(scenario_, spec_, pose_, k, truth)};
+}
+
+DoneMsg SimulatedRobot::apply(int k, std::vector<double> controls, PlanSource source) {
   const double omega = controls.front();
   pose_ = propagate_unicycle(spec_, pose_, omega, scenario_.step_duration, scenario_.substeps);
   return {spec_.id, k, omega, pose_, source, std::move(controls)};
 }
 
-AgentNode::AgentNode(const Scenario& scenario, std::size_t robot_index, AgentOptions options)
+AgentNode::AgentNode(const Scenario& scenario, std::size_t robot_index, AgentOptions options,
+                     std::unique_ptr<RobotIo> robot)
     : scenario_(scenario),
       index_(robot_index),
       options_(std::move(options)),
-      body_(scenario, robot_index),
+      body_(robot ? std::move(robot) : std::make_unique<SimulatedRobot>(scenario, robot_index)),
       known_(scenario),
       rejected_(options_.logger),
       truth_(scenario.targets.size()),
@@ -47,15 +52,29 @@ AgentNode::AgentNode(const Scenario& scenario, std::size_t robot_index, AgentOpt
       // Alone on its own robot, the centralised search is exactly the decentralised plan.
       planner_(make_planner(PlanningMode::centralised, options_.method)) {}
 
+AgentNode::~AgentNode() { body_->stop(); }
+
+const RejectCounts& AgentNode::rejected() const {
+  robot_rejected_ += body_->take_rejected();
+  all_rejected_ = rejected_.counts();
+  all_rejected_ += robot_rejected_;
+  return all_rejected_;
+}
+
+Status AgentNode::status() const {
+  if (const std::string fault = body_->fault(); !fault.empty()) return Status::failure(fault);
+  return {};
+}
+
 void AgentNode::start(Outbox& out) {
-  RobotSpec description = body_.spec();
-  description.pose = body_.pose();
+  RobotSpec description = body_->spec();
+  description.pose = body_->pose();
   out.send(description);
 }
 
 void AgentNode::handle(const Event& event, Outbox& out) {
   if (!admit(event, known_, rejected_)) return;
-  const std::string& own = body_.spec().id;
+  const std::string& own = body_->spec().id;
   if (const auto* truth = std::get_if<TruthMsg>(&event)) {
     const int j = target_index(scenario_, truth->target_id);
     if (j < 0) return rejected_.reject(sample_name(event), RejectReason::unknown_id);
@@ -106,9 +125,10 @@ void AgentNode::handle(const Event& event, Outbox& out) {
 void AgentNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& out) {
   if (clock.finished) {
     finished_ = true;
+    body_->stop();  // a ROS 2 robot: a zero Twist (docs/ros2.md, "Faults")
     // What this robot took, for the run's account of bearings fused and never fused
     // (docs/protocol.md, real time): the world can only count what reached it.
-    options_.logger.info("robot '" + body_.spec().id + "' took " + std::to_string(bearings_taken_) +
+    options_.logger.info("robot '" + body_->spec().id + "' took " + std::to_string(bearings_taken_) +
                          " bearings in " + std::to_string(samples_taken_) + " observation samples");
     return;
   }
@@ -164,7 +184,7 @@ void AgentNode::on_revision(Outbox& out) {
     FusedStep step;
     step.k = k_;
     step.fused = last_fused_samples_;
-    out.send(fusion_.targets_msg(body_.spec().id, step));
+    out.send(fusion_.targets_msg(body_->spec().id, step));
   }
   try_fuse(out, false);  // a step that waited for the planner's list is fused now
 }
@@ -186,14 +206,14 @@ void AgentNode::try_begin_step(Outbox& out) {
   negotiation_.reset();
   std::erase_if(poses_, [&](const auto& entry) { return entry.first.second < k_; });
   std::erase_if(proposals_, [&](const ProposalMsg& p) { return p.k < k_; });
-  const std::string& own = body_.spec().id;
+  const std::string& own = body_->spec().id;
   if (std::find(live_.begin(), live_.end(), own) == live_.end()) {
     phase_ = Phase::done_step;  // the world does not count on this robot for step k
     return;
   }
   std::vector<Eigen::Vector2d> truth;
   for (const auto& t : truth_) truth.push_back(*t);
-  const ObservationsMsg obs = body_.observe(k_, truth);
+  const ObservationsMsg obs = body_->observe(k_, truth);
   poses_[{own, k_}] = obs.pose;
   ++samples_taken_;
   bearings_taken_ += obs.bearings.size();
@@ -235,7 +255,7 @@ void AgentNode::try_fuse(Outbox& out, bool deadline_passed) {
   while (const std::optional<FusedStep> step = fusion_.fuse_next(rejected_, deadline_through)) {
     last_fused_ = step->k;
     last_fused_samples_ = step->fused;
-    if (step->tag && !step->history) out.send(fusion_.targets_msg(body_.spec().id, *step));
+    if (step->tag && !step->history) out.send(fusion_.targets_msg(body_->spec().id, *step));
     if (phase_ == Phase::awaiting_own_plan && step->k == k_) plan_own(out);
   }
 }
@@ -254,7 +274,7 @@ Deadline AgentNode::plan_deadline() const {
 void AgentNode::plan_own(Outbox& out) {
   if (options_.mode == PlanningMode::coordinated && !revised_) return begin_negotiation(out);
   std::vector<Pose> poses(scenario_.robots.size());
-  poses[index_] = body_.pose();
+  poses[index_] = body_->pose();
   const PlanningProblem problem = make_problem(scenario_, {index_}, poses, fusion_.state());
   const PlanResult result = planner_->plan(problem, plan_deadline());
   if (!result.ok()) {
@@ -264,7 +284,7 @@ void AgentNode::plan_own(Outbox& out) {
     return;
   }
   const RobotPlan& own = result.robots.at(0);
-  const PlanMsg plan{body_.spec().id, k_,           own.controls, own.step_multiplier, result.objective,
+  const PlanMsg plan{body_->spec().id, k_,           own.controls, own.step_multiplier, result.objective,
                      result.tiebreak, result.seconds, PlanSource::agent, result.bound};
   out.send(plan);
   apply_plan(plan, out);
@@ -272,7 +292,7 @@ void AgentNode::plan_own(Outbox& out) {
 
 void AgentNode::on_proposal(const ProposalMsg& proposal, const Event& event, Outbox& out) {
   // Over DDS only this robot's own proposal topic is read; in-process every node sees all.
-  if (options_.mode != PlanningMode::coordinated || proposal.to_robot_id != body_.spec().id) return;
+  if (options_.mode != PlanningMode::coordinated || proposal.to_robot_id != body_->spec().id) return;
   if (proposal.k < k_ || (proposal.k == k_ && phase_ == Phase::done_step))
     return rejected_.reject(sample_name(event), RejectReason::stale_step);
   // A later step's (a faster agent began it) waits for that step.
@@ -420,7 +440,7 @@ void AgentNode::negotiate(Outbox& out) {
   }
   // Hand the negotiation on: to the robot whose turn it is, or, finished, to every other robot
   // (one message, readdressed).
-  ProposalMsg handed = proposal_of(negotiation_->state(), {}, body_.spec().id, k_);
+  ProposalMsg handed = proposal_of(negotiation_->state(), {}, body_->spec().id, k_);
   for (std::size_t r = 0; r < robots.size(); ++r) {
     if (r == own_turn_index_ || (!negotiation_->finished() && negotiation_->turn() != r)) continue;
     handed.to_robot_id = robots[r].spec.id;
@@ -450,7 +470,7 @@ void AgentNode::apply_negotiated(Outbox& out) {
   const PlanEvaluation ev = evaluate_plan(with_plans, sequences);
   // Stopped before its greedy turn (real time): its plan alone.
   const RobotPlan own = plans[own_turn_index_].controls.empty() ? own_alone_ : plans[own_turn_index_];
-  PlanMsg plan{body_.spec().id, k_,           own.controls, own.step_multiplier, ev.objective,
+  PlanMsg plan{body_->spec().id, k_,           own.controls, own.step_multiplier, ev.objective,
                ev.tiebreak,      negotiation_seconds_, PlanSource::agent};
   plan.cut_short = !negotiation_->finished();
   negotiation_seconds_ = 0.0;
@@ -463,7 +483,7 @@ void AgentNode::apply_negotiated(Outbox& out) {
 void AgentNode::hold(Outbox& out, const std::string& why) {
   const std::vector<double> controls = held_controls(last_controls_, scenario_.planner.lookahead);
   options_.logger.warn(why + "; keeping to the last plan");
-  out.send(body_.apply(k_, controls, PlanSource::held));
+  out.send(body_->apply(k_, controls, PlanSource::held));
   last_controls_ = controls;
   phase_ = Phase::done_step;
 }
@@ -471,12 +491,12 @@ void AgentNode::hold(Outbox& out, const std::string& why) {
 void AgentNode::apply_plan(const PlanMsg& plan, Outbox& out) {
   // validate() saw to a non-empty, finite control sequence; the bound is this robot's own.
   const double omega = plan.controls.front();
-  if (std::fabs(omega) > body_.spec().max_turn_rate) {
+  if (std::fabs(omega) > body_->spec().max_turn_rate) {
     return rejected_.reject(sample_name(plan), {RejectReason::out_of_range,
                                                 "turn rate " + std::to_string(omega) + " beyond max_turn_rate " +
-                                                    std::to_string(body_.spec().max_turn_rate)});
+                                                    std::to_string(body_->spec().max_turn_rate)});
   }
-  out.send(body_.apply(k_, plan.controls, plan.source));
+  out.send(body_->apply(k_, plan.controls, plan.source));
   last_controls_ = plan.controls;
   phase_ = Phase::done_step;
 }

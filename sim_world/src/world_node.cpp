@@ -120,6 +120,7 @@ void WorldNode::handle(const Event& event, Outbox& out) {
   if (!admit(event, known_, rejected_)) return;
   if (const auto* d = std::get_if<RobotSpec>(&event)) {
     announced_.insert(d->id);
+    if (d->io == RobotIoKind::ros2) measured_.insert(d->id);
     if (k_ < 0 && !awaiting_planner_ && announced_.size() == scenario_.robots.size()) {
       for (const auto& r : scenario_.robots) live_.push_back(r.id);
       begin_mission(now(), out);
@@ -479,7 +480,7 @@ RecordLine WorldNode::make_line(int k, const StepData& step, const TargetsMsg* t
     if (obs == observations_.end() || std::find(step.live.begin(), step.live.end(), id) == step.live.end()) continue;
     std::optional<double> omega;
     if (!last && step.done.count(id)) omega = step.done.at(id).omega;
-    line.robots.push_back({id, obs->second.pose, omega});
+    line.robots.push_back({id, obs->second.pose, omega, measured_.count(id) > 0});
     poses[i] = obs->second.pose;
     if (std::optional<Applied> a = applied(step, id, last)) {
       planned.push_back(i);

@@ -41,6 +41,7 @@ vantage_msgs::RobotDescription to_idl(const RobotSpec& description) {
   sensor.range(description.sensor.range);
   sensor.bearing_sigma(description.sensor.bearing_sigma);
   out.sensor(std::move(sensor));
+  out.pose_measured(description.io == RobotIoKind::ros2);
   return out;
 }
 
@@ -53,6 +54,7 @@ RobotSpec from_idl(const vantage_msgs::RobotDescription& sample) {
   out.sensor.fov = sample.sensor().fov();
   out.sensor.range = sample.sensor().range();
   out.sensor.bearing_sigma = sample.sensor().bearing_sigma();
+  out.io = sample.pose_measured() ? RobotIoKind::ros2 : RobotIoKind::simulated;
   return out;
 }
 

@@ -54,6 +54,7 @@ Json robot_json(const RecordRobot& robot, const std::string& where, int k) {
   } else {
     out["omega"] = nullptr;
   }
+  if (robot.measured) out["measured"] = true;
   return out;
 }
 
@@ -200,6 +201,10 @@ RecordRobot parse_robot(const Json& json, const std::string& where) {
     robot.omega = number_value(omega, child(where, "omega"));
   } else {
     fail(child(where, "omega"), "expected a number or null, got " + type_name(omega));
+  }
+  if (const auto measured = json.find("measured"); measured != json.end()) {
+    if (!measured->is_boolean()) fail(child(where, "measured"), "expected a boolean, got " + type_name(*measured));
+    robot.measured = measured->get<bool>();
   }
   return robot;
 }

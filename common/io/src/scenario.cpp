@@ -221,6 +221,10 @@ class SemanticChecker {
         }
       }
       non_negative(p + ".max_turn_rate", r.max_turn_rate);
+      if (!r.ros_namespace.empty()) {
+        if (const std::string why = ros_namespace_problem(r.ros_namespace); !why.empty())
+          add(p + ".ros_namespace", why + ", got '" + r.ros_namespace + "'");
+      }
       if (finite(p + ".sensor.fov", r.sensor.fov) && !(r.sensor.fov > 0.0 && r.sensor.fov <= kTwoPi)) {
         add(p + ".sensor.fov", "must be in (0, 2*pi] (full angular width in radians), got " + fmt(r.sensor.fov));
       }
@@ -534,8 +538,9 @@ constexpr std::array<std::string_view, 9> kTopKeys = {
     "planner", "robots", "targets"};
 constexpr std::array<std::string_view, 7> kPlannerKeys = {
     "mode", "method", "lookahead", "turn_rate_options", "max_step_multiplier", "objective", "coordination_rounds"};
-constexpr std::array<std::string_view, 5> kRobotKeys = {
-    "id", "pose", "speed", "max_turn_rate", "sensor"};
+constexpr std::array<std::string_view, 7> kRobotKeys = {
+    "id", "pose", "speed", "max_turn_rate", "sensor", "io", "ros_namespace"};
+constexpr std::array<std::string_view, 2> kRobotIoNames = {"simulated", "ros2"};
 constexpr std::array<std::string_view, 3> kSensorKeys = {"fov", "range", "bearing_sigma"};
 constexpr std::array<std::string_view, 4> kTargetKeys = {
     "id", "position", "estimate", "information"};
@@ -898,6 +903,12 @@ RobotSpec read_robot(Reader& in, const YAML::Node& node, const std::string& path
         in.read_double(*s, sensor_path + ".bearing_sigma", robot.sensor.bearing_sigma);
       }
     }
+  }
+  if (const auto* v = in.get(*fields, "io", false)) {
+    in.read_choice(*v, path + ".io", kRobotIoNames, &parse_robot_io, robot.io);
+  }
+  if (const auto* v = in.get(*fields, "ros_namespace", false)) {
+    in.read_string(*v, path + ".ros_namespace", robot.ros_namespace);
   }
   return robot;
 }

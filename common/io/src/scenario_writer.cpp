@@ -73,6 +73,9 @@ std::string format_scenario_yaml(const Scenario& s, const std::string& comment) 
         << "    max_turn_rate: " << number(r.max_turn_rate) << "\n"
         << "    sensor: {fov: " << number(r.sensor.fov) << ", range: " << number(r.sensor.range)
         << ", bearing_sigma: " << number(r.sensor.bearing_sigma) << "}\n";
+    // Written only when not the default, so that other scenarios read as before.
+    if (r.io != RobotIoKind::simulated) out << "    io: " << to_string(r.io) << "\n";
+    if (!r.ros_namespace.empty()) out << "    ros_namespace: " << quoted(r.ros_namespace) << "\n";
   }
   out << "targets:\n";
   for (const auto& t : s.targets) {

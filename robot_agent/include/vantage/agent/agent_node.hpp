@@ -1,5 +1,5 @@
 #pragma once
-// One robot: its simulated body (unicycle + bearing sensor), its own fusion of every
+// One robot: its body (RobotIo: simulated, or a ROS 2 robot, docs/ros2.md), its own fusion of every
 // robot's bearings, and its own planning when nobody plans for it. Transport-free node
 // logic (see vantage/protocol/node.hpp).
 //
@@ -23,33 +23,14 @@
 #include <string>
 #include <vector>
 
+#include "vantage/agent/robot_io.hpp"
 #include "vantage/estimation/fusion_center.hpp"
+#include "vantage/model/types.hpp"
+#include "vantage/planning/planner.hpp"
 #include "vantage/protocol/log.hpp"
 #include "vantage/protocol/node.hpp"
-#include "vantage/planning/planner.hpp"
-#include "vantage/model/types.hpp"
 
 namespace vantage::agent {
-
-/// The robot's body: kinematics and the simulated sensor. Noise is a pure function of
-/// (scenario seed, robot id, k, target id), see vantage/model/noise.hpp.
-class RobotBody {
- public:
-  RobotBody(const Scenario& scenario, std::size_t robot_index);
-  [[nodiscard]] const RobotSpec& spec() const { return spec_; }
-  [[nodiscard]] const Pose& pose() const { return pose_; }
-  /// Bearings of step k taken at the current pose to every target visible in truth
-  /// (`truth` in scenario target order). None at k = 0 (docs/model.md §1).
-  [[nodiscard]] ObservationsMsg observe(int k, const std::vector<Eigen::Vector2d>& truth) const;
-  /// Applies the first of `controls` (a plan made by `source`) for one step (Delta
-  /// substeps) and reports pose(k+1).
-  DoneMsg apply(int k, std::vector<double> controls, PlanSource source);
-
- private:
-  const Scenario& scenario_;
-  RobotSpec spec_;
-  Pose pose_;
-};
 
 struct AgentOptions {
   PlanningMode mode = PlanningMode::centralised;
@@ -67,14 +48,19 @@ struct AgentOptions {
 
 class AgentNode final : public Node {
  public:
-  AgentNode(const Scenario& scenario, std::size_t robot_index, AgentOptions options);
+  /// `robot`: how the agent reaches its robot; none: the body it simulates (SimulatedRobot).
+  AgentNode(const Scenario& scenario, std::size_t robot_index, AgentOptions options,
+            std::unique_ptr<RobotIo> robot = nullptr);
+  ~AgentNode() override;
   void start(Outbox& out) override;
   void handle(const Event& event, Outbox& out) override;
   void tick(Clock::time_point now, Outbox& out) override;
   [[nodiscard]] bool finished() const override { return finished_; }
-  [[nodiscard]] const RejectCounts& rejected() const override { return rejected_.counts(); }
+  [[nodiscard]] const RejectCounts& rejected() const override;
+  /// The robot's fault, if it has one: the agent cannot drive it any more.
+  [[nodiscard]] Status status() const override;
   [[nodiscard]] std::uint64_t plan_failures() const override { return plan_failures_; }
-  [[nodiscard]] const RobotBody& body() const { return body_; }
+  [[nodiscard]] const RobotIo& body() const { return *body_; }
   [[nodiscard]] int step() const { return k_; }
   [[nodiscard]] std::uint64_t bearings_taken() const { return bearings_taken_; }
   /// The agent's own fused state (centralised: the shadow of the planner's).
@@ -115,9 +101,11 @@ class AgentNode final : public Node {
   const Scenario& scenario_;
   std::size_t index_;
   AgentOptions options_;
-  RobotBody body_;
+  std::unique_ptr<RobotIo> body_;
   KnownIds known_;
   RejectTally rejected_;
+  mutable RejectCounts robot_rejected_;  // the robot's own samples refused (RobotIo::take_rejected)
+  mutable RejectCounts all_rejected_;    // rejected_ and robot_rejected_, for rejected()
   std::uint64_t plan_failures_ = 0;
   std::vector<std::optional<Eigen::Vector2d>> truth_;
   std::optional<ClockMsg> pending_clock_;  // clock received, step not begun (truth missing)

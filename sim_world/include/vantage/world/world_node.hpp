@@ -150,6 +150,7 @@ class WorldNode final : public Node {
   KnownIds known_;
   RejectTally rejected_;
   std::set<std::string> announced_;
+  std::set<std::string> measured_;  // robots whose poses are measured (ROS 2 robots, docs/ros2.md)
   std::vector<std::string> live_;  // scenario order
   int k_ = -1;                     // latest clock published
   int written_ = -1;               // latest record line written

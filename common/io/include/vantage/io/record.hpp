@@ -17,6 +17,10 @@ struct RecordRobot {
   std::string id;
   Pose pose;                    ///< x_r(k)
   std::optional<double> omega;  ///< applied from k to k+1; nullopt at k = T (JSON null)
+  /// The pose was measured (a ROS 2 robot's odometry, docs/ros2.md), not modelled: `vantage
+  /// check` takes it as recorded instead of replaying the motion model. JSON key "measured",
+  /// written (true) only then.
+  bool measured = false;
 };
 
 struct RecordObservation {

@@ -27,6 +27,10 @@ struct SensorSpec {
   friend bool operator==(const SensorSpec&, const SensorSpec&) = default;
 };
 
+/// How an agent reaches its robot (docs/ros2.md): the body it simulates itself, or a ROS 2
+/// robot over DDS, whose pose is measured (odometry), not modelled.
+enum class RobotIoKind : std::uint8_t { simulated, ros2 };
+
 /// Static description of one robot (heterogeneous robots differ in every field).
 struct RobotSpec {
   std::string id;
@@ -34,8 +38,20 @@ struct RobotSpec {
   double speed = 0.0;          ///< constant forward speed v [m/s]
   double max_turn_rate = 0.0;  ///< omega_max [rad/s]; planned omega in [-omega_max, omega_max]
   SensorSpec sensor;
+  RobotIoKind io = RobotIoKind::simulated;
+  /// ROS 2 namespace of a ros2 robot's topics ("/r1": rt/r1/odom ...); empty: "/<id>"
+  /// (ros_namespace_of()).
+  std::string ros_namespace{};
   friend bool operator==(const RobotSpec&, const RobotSpec&) = default;
 };
+
+/// "simulated" / "ros2".
+const char* to_string(RobotIoKind io);
+/// The ROS 2 namespace of a robot's topics: RobotSpec::ros_namespace, else "/<id>".
+std::string ros_namespace_of(const RobotSpec& robot);
+/// "" when `ns` is a valid ROS 2 namespace for a robot's topics ("/r1", "/fleet/r1"), else
+/// what is wrong with it.
+std::string ros_namespace_problem(const std::string& ns);
 
 /// One target of a scenario: truth (simulated world only) and prior.
 struct TargetSpec {
@@ -83,6 +99,10 @@ struct Scenario {
   std::string source;  ///< the file it was loaded from, for messages ("" when built in code)
 };
 
+/// "" when every robot of the scenario may run in lockstep, else why not: the first ROS 2
+/// robot (io: ros2) runs in real time only (docs/ros2.md).
+[[nodiscard]] std::string ros2_lockstep_refusal(const Scenario& scenario);
+
 // Names as they appear in scenario files, JSON and the command line (the objectives' are in
 // objective.hpp).
 const char* to_string(PlanningMode mode);
@@ -91,6 +111,8 @@ const char* to_string(PlanningMethod method);
 const char* to_string(PlanSource source);
 /// Parse helpers: return false (and leave `out` alone) on an unknown name.
 bool parse_mode(const std::string& text, PlanningMode& out);
+/// "simulated" / "ros2"; false (out unchanged) otherwise.
+bool parse_robot_io(const std::string& text, RobotIoKind& out);
 bool parse_method(const std::string& text, PlanningMethod& out);
 bool parse_plan_source(const std::string& text, PlanSource& out);
 

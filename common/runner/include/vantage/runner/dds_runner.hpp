@@ -58,6 +58,7 @@ void add_process_flags(CLI::App& app, ProcessFlags& flags, const std::string& st
 
 /// Loads the scenario and applies --mode/--method. Throws ScenarioError or
 /// std::invalid_argument with a message naming the file, key or flag.
+/// Refuses (std::invalid_argument) a ROS 2 robot (io: ros2) without --realtime.
 [[nodiscard]] Scenario load_for_process(const ProcessFlags& flags);
 
 /// SIGINT/SIGTERM set this flag (installed by install_signal_handlers).
