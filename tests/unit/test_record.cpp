@@ -456,3 +456,26 @@ TEST_F(TempDir, ReadRecordMissingFileNamesThePath) {
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
   }
 }
+
+namespace vantage {
+namespace {
+
+TEST(Record, MeasuredPoseIsMarkedOnlyWhenMeasuredAndReadBack) {
+  RecordLine line;
+  line.k = 3;
+  line.robots.push_back(RecordRobot{"r1", {1.0, 2.0, 0.5}, 0.6, true});
+  line.robots.push_back(RecordRobot{"r2", {1.0, 2.0, 0.5}, 0.6, false});
+  const std::string text = to_json_line(line);
+  const auto json = nlohmann::json::parse(text);
+  EXPECT_EQ(json["robots"][0]["measured"], true);
+  EXPECT_FALSE(json["robots"][1].contains("measured"));  // records of simulated bodies are unchanged
+  const RecordLine back = parse_record_line(text);
+  EXPECT_TRUE(back.robots[0].measured);
+  EXPECT_FALSE(back.robots[1].measured);
+  auto bad = json;
+  bad["robots"][0]["measured"] = "yes";
+  EXPECT_THROW((void)parse_record_line(bad.dump()), std::exception);
+}
+
+}  // namespace
+}  // namespace vantage

@@ -7,12 +7,14 @@
 #include <filesystem>
 #include <numbers>
 #include <sstream>
+#include <algorithm>
 #include <string>
 #include <vector>
 
 #include "vantage/model/angles.hpp"
 #include "scenario_equality.hpp"
 #include "vantage/io/scenario.hpp"
+#include "vantage/io/scenario_writer.hpp"
 
 namespace vantage {
 namespace {
@@ -892,6 +894,43 @@ TEST(ScenarioIndex, RobotAndTargetIndexById) {
   EXPECT_EQ(target_index(s, "t1"), 0);
   EXPECT_EQ(target_index(s, "t3"), 2);
   EXPECT_EQ(target_index(s, "r1"), -1);
+}
+
+}  // namespace
+}  // namespace vantage
+
+// ------------------------------------------------------------------------------------------
+// ROS 2 robots (docs/ros2.md)
+
+namespace vantage {
+namespace {
+
+TEST(ScenarioRobotIo, SimulatedByDefaultRos2WithItsNamespace) {
+  const Scenario plain = parse_scenario(kValid, kFile);
+  EXPECT_EQ(plain.robots[0].io, RobotIoKind::simulated);
+  EXPECT_EQ(ros_namespace_of(plain.robots[0]), "/r1");
+  EXPECT_TRUE(ros2_lockstep_refusal(plain).empty());
+  const Scenario s = parse_scenario(replace_line(kValid, 15, "  - id: r1\n    io: ros2\n    ros_namespace: /fleet/r_1"), kFile);
+  EXPECT_EQ(s.robots[0].io, RobotIoKind::ros2);
+  EXPECT_EQ(ros_namespace_of(s.robots[0]), "/fleet/r_1");
+  EXPECT_EQ(s.robots[1].io, RobotIoKind::simulated);
+  const std::string why = ros2_lockstep_refusal(s);
+  EXPECT_TRUE(contains(why, "robots[0] ('r1') is a ROS 2 robot (io: ros2), which runs in real time only")) << why;
+  // Written back only where not the default, and read back the same.
+  const std::string yaml = format_scenario_yaml(s), plain_yaml = format_scenario_yaml(plain);
+  EXPECT_EQ(std::count(yaml.begin(), yaml.end(), '\n') - std::count(plain_yaml.begin(), plain_yaml.end(), '\n'), 2);
+  const Scenario back = parse_scenario(yaml, kFile);
+  EXPECT_EQ(back.robots[0].io, RobotIoKind::ros2);
+  EXPECT_EQ(back.robots[0].ros_namespace, "/fleet/r_1");
+}
+
+TEST(ScenarioRobotIo, BadIoAndNamespacesAreRefusedNamingTheKey) {
+  const ScenarioError io = error_for(replace_line(kValid, 15, "  - id: r1\n    io: ros1"));
+  EXPECT_TRUE(contains(io.what(), "robots[0].io: must be one of: simulated, ros2; got 'ros1'")) << io.what();
+  for (const std::string bad : {"r1", "/", "/r1/", "//r1", "/1r", "/r-1"}) {
+    const ScenarioError e = error_for(replace_line(kValid, 15, "  - id: r1\n    ros_namespace: \"" + bad + "\""));
+    EXPECT_TRUE(contains(e.what(), "robots[0].ros_namespace: ")) << bad << ": " << e.what();
+  }
 }
 
 }  // namespace
