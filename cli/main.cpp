@@ -107,6 +107,9 @@ int main(int argc, char** argv) {
   run->add_flag("--strict", run_flags.strict,
                 "Fail the run (exit 3) when any process is lost, instead of going on without it");
   run->add_flag("--quiet", run_flags.quiet, "No progress line per step");
+  run->add_flag("--ros2", run_flags.ros2,
+                "The world mirrors the mission on ROS 2 topics under /vantage (poses, paths, estimates, markers)");
+  run->add_option("--ros2-frame", run_flags.ros2_frame, "Frame id of the ROS 2 mirror")->capture_default_str();
   run->add_flag("--realtime", run_flags.realtime,
                 "Pace steps by the wall clock (step_duration each) instead of lockstep, as on real robots");
   run->add_option("--allow-unfused", run_flags.allow_unfused,

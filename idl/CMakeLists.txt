@@ -50,7 +50,7 @@ vantage_idl_library(vantage_idl ${PROJECT_BINARY_DIR}/generated FILES ${CMAKE_CU
 # fields, so a member may differ from its type only in case (Bearing_ bearing_), which is
 # legal in ROS 2 and on the wire (XCDR1 @final carries no names).
 set(VANTAGE_ROS2_IDL_FILES)
-foreach(package builtin_interfaces std_msgs geometry_msgs nav_msgs vantage_interfaces)
+foreach(package builtin_interfaces std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs vantage_interfaces)
   list(APPEND VANTAGE_ROS2_IDL_FILES ${CMAKE_CURRENT_SOURCE_DIR}/ros2/${package}.idl)
 endforeach()
 vantage_idl_library(vantage_ros2_idl ${PROJECT_BINARY_DIR}/generated/ros2 FILES ${VANTAGE_ROS2_IDL_FILES} OPTIONS -cs)

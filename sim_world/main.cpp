@@ -16,6 +16,7 @@
 #include "vantage/app/logging.hpp"
 #include "vantage/io/output_error.hpp"
 #include "vantage/io/scenario.hpp"
+#include "vantage/dds/ros2_mirror.hpp"
 #include "vantage/runner/dds_runner.hpp"
 #include "vantage/view/live_server.hpp"
 #include "vantage/view/view_messages.hpp"
@@ -59,7 +60,8 @@ int main(int argc, char** argv) {
   CLI::App cli{"Vantage simulated world: target truth, the lockstep step clock and the run record"};
   runner::ProcessFlags flags;
   std::string out_dir = "out";
-  bool progress = false, strict = false, no_mcap = false;
+  bool progress = false, strict = false, no_mcap = false, ros2 = false;
+  std::string ros2_frame = "map";
   double step_timeout = 60.0;
   std::uint64_t allow_unfused = 0;
   runner::add_process_flags(cli, flags, "Seconds to wait for every robot to announce itself");
@@ -84,6 +86,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   cli.add_flag("--strict", strict,
                "Fail the run (exit 3) as soon as a robot or the planner is lost, instead of going on without it");
+  cli.add_flag("--ros2", ros2,
+               "Mirror the mission on ROS 2 topics under /vantage (poses, paths, estimates, markers; docs/ros2.md)");
+  cli.add_option("--ros2-frame", ros2_frame, "Frame id of the ROS 2 mirror")->capture_default_str();
   if (const auto exit = app::parse_command_line(cli, argc, argv)) return *exit;
   app::setup_logging(vantage::kWorldParticipantName, flags.log_level);
   EventsTee events(app::logger());
@@ -121,10 +126,15 @@ int main(int argc, char** argv) {
     options.step_timeout = std::chrono::milliseconds(static_cast<long>(step_timeout * 1000));
     options.realtime = flags.realtime;
     options.unfused_tolerance = allow_unfused;
+    std::unique_ptr<vantage::dds::ros2::MissionMirror> mirror;
+    if (ros2)
+      mirror = std::make_unique<vantage::dds::ros2::MissionMirror>(
+          scenario, vantage::dds::ros2::MirrorOptions{flags.domain, flags.profile, ros2_frame, log});
     options.on_record = [&](const vantage::RecordLine& line) {
       outputs.append(line);
       if (view)
         for (const auto& m : view_messages->of_line(line)) view->publish(m.channel, m.log_time, m.data);
+      if (mirror) mirror->publish(line);
       if (progress) std::cout << vantage::world::progress_line(scenario, line) << std::endl;
     };
     vantage::world::WorldNode node(scenario, options);

@@ -348,6 +348,9 @@ std::vector<Launch> launches(const RunFlags& flags, const Scenario& scenario, in
       for (const std::string& a : {std::string("--view-wait"), std::to_string(flags.view_wait)}) world_args.push_back(a);
   }
   if (flags.strict) world_args.emplace_back("--strict");
+  if (flags.ros2) {
+    for (const char* a : {"--ros2", "--ros2-frame", flags.ros2_frame.c_str()}) world_args.emplace_back(a);
+  }
   if (flags.allow_unfused != 0) {
     world_args.emplace_back("--allow-unfused");
     world_args.push_back(std::to_string(flags.allow_unfused));

@@ -11,5 +11,5 @@ command -v node >/dev/null || { echo "SKIP: no node"; exit 77; }
 [ -d "$js/node_modules/@foxglove/rosmsg2-serialization" ] || {
   echo "SKIP: no $js/node_modules (run: npm ci --prefix $js)"; exit 77; }
 rm -rf "$work"; mkdir -p "$work"
-"$samples" "$work"
+"$samples" "$work" "$source_dir/scenarios/default.yaml"
 node "$js/check_cdr.mjs" "$work" "$source_dir/ros2/vantage_interfaces/msg"

@@ -2,7 +2,8 @@
 // header included) of every ROS 2 type Vantage writes or reads (idl/ros2/), with the values
 // it set as JSON next to it, for tests/js-ros2/check_cdr.mjs to decode against the ROS 2
 // message definitions (docs/ros2.md, "Wire check").
-//   ros2_cdr_samples <out dir>
+// The mirror's messages are the ones vantage_world --ros2 writes (vantage/dds/ros2_mirror.hpp).
+//   ros2_cdr_samples <out dir> <scenario>
 #include <fastdds/rtps/common/SerializedPayload.h>
 #include <fstream>
 #include <geometry_msgsPubSubTypes.h>
@@ -11,6 +12,10 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vantage_interfacesPubSubTypes.h>
+#include <visualization_msgsPubSubTypes.h>
+
+#include "vantage/io/scenario.hpp"
+#include "vantage/dds/ros2_mirror.hpp"
 
 namespace {
 
@@ -18,12 +23,14 @@ using Json = nlohmann::json;
 namespace geo = geometry_msgs::msg::dds_;
 
 template <class PubSub, class Sample>
-void write_sample(const std::string& dir, const std::string& ros_type, Sample sample, const Json& values) {
+void write_sample(const std::string& dir, const std::string& ros_type, Sample sample, const Json& values,
+                  const std::string& file_suffix = "") {
   PubSub type;
   eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&sample)());
   if (!type.serialize(&sample, &payload)) throw std::runtime_error("cannot serialize " + ros_type);
   std::string file = ros_type;
   for (char& c : file) c = c == '/' ? '.' : c;
+  file += file_suffix;
   std::ofstream(dir + "/" + file + ".cdr", std::ios::binary)
       .write(reinterpret_cast<const char*>(payload.data), static_cast<std::streamsize>(payload.length));
   std::ofstream(dir + "/" + file + ".json") << Json{{"type", ros_type}, {"values", values}}.dump();
@@ -62,8 +69,8 @@ Json pose_json(double x, double y, double qz, double qw) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::cerr << "usage: ros2_cdr_samples <out dir>\n";
+  if (argc != 3) {
+    std::cerr << "usage: ros2_cdr_samples <out dir> <scenario>\n";
     return 2;
   }
   const std::string dir = argv[1];
@@ -142,6 +149,35 @@ int main(int argc, char** argv) {
     write_sample<geo::PoseWithCovarianceStamped_PubSubType>(
         dir, "geometry_msgs/PoseWithCovarianceStamped", estimate,
         {{"header", header_json(11, 12, "map")}, {"pose", {{"pose", pose_json(10.0, 5.0, 0.0, 1.0)}, {"covariance", cov}}}});
+
+    // The mirror of one record line (two robots, a bearing, two targets).
+    const vantage::Scenario scenario = vantage::load_scenario(argv[2]);
+    vantage::RecordLine line;
+    line.k = 4;
+    line.robots = {{"r1", {1.0, 2.0, 0.5}, 0.6}, {"r2", {0.0, 15.0, -0.3}, 0.0}};
+    line.observations = {{"r1", "t1", 0.25, std::nullopt, std::nullopt}};
+    for (const auto& t : scenario.targets) {
+      vantage::RecordTarget target;
+      target.id = t.id;
+      target.estimate = t.estimate;
+      target.information[0] = t.information(0, 0);
+      target.information[1] = t.information(0, 1);
+      target.information[2] = t.information(1, 1);
+      target.truth = t.position;
+      line.targets.push_back(target);
+    }
+    namespace mirror = vantage::dds::ros2;
+    write_sample<visualization_msgs::msg::dds_::MarkerArray_PubSubType>(
+        dir, "visualization_msgs/MarkerArray", mirror::mission_markers(scenario, line, "map", time_of(13, 14)),
+        {{"markers",
+          {{"0", {{"header", header_json(13, 14, "map")}, {"ns", "ellipses"}, {"id", 0}, {"type", 4}, {"action", 0}}},
+           {"1", {{"ns", "no_go"}, {"id", 0}, {"type", 4}}},
+           {"4", {{"ns", "bearings"}, {"type", 5}, {"points", {{"0", {{"x", 1.0}, {"y", 2.0}, {"z", 0.0}}}}}}}}}});
+    write_sample<geo::PoseWithCovarianceStamped_PubSubType>(
+        dir, "geometry_msgs/PoseWithCovarianceStamped", mirror::target_estimate(line.targets[1], "map", time_of(1, 2)),
+        {{"header", header_json(1, 2, "map")},
+         {"pose", {{"pose", {{"position", {{"x", 19.0}, {"y", 11.0}}}}}, {"covariance", {{"0", 4.0 / 3.0}, {"1", -1.0 / 3.0}, {"7", 1.0 / 3.0}}}}}},
+        ".mirror");
   } catch (const std::exception& e) {
     std::cerr << e.what() << "\n";
     return 1;

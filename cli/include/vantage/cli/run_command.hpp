@@ -39,6 +39,8 @@ struct RunFlags {
   bool realtime = false;  ///< pace by the wall clock (passed to every process)
   std::uint64_t allow_unfused = 0;  ///< bearings never fused that do not fail the run (world)
   bool strict = false;  ///< any lost process fails the run (exit_code::strict_loss)
+  bool ros2 = false;    ///< the world mirrors the mission on ROS 2 topics (docs/ros2.md)
+  std::string ros2_frame = "map";
   LogLevel log_level = LogLevel::info;  ///< passed to every process
   /// DDS Security (docs/protocol.md, "Security"): the certificates are made or brought up
   /// to date in `secure_dir` (empty: <out>/security) by make-certs.sh, and every process is
