@@ -16,3 +16,34 @@ if(TARGET vantage_dds)
             ${CMAKE_CURRENT_BINARY_DIR}/work/Ros2.CdrDecodes)
   set_tests_properties(Ros2.CdrDecodes PROPERTIES LABELS "interop;ros2" SKIP_RETURN_CODE 77 TIMEOUT 60)
 endif()
+
+# A second vendor: a Cyclone DDS C program from the ROS 2-layout IDL (idl/ros2, Debian's
+# idlc) plays one robot in a run and watches the mirror (Ros2.CycloneRobot, docs/ros2.md).
+# Built when Cyclone DDS's development files (cyclonedds-dev) are installed.
+find_package(CycloneDDS QUIET)
+find_program(VANTAGE_IDLC idlc)
+if(TARGET vantage_dds AND CycloneDDS_FOUND AND VANTAGE_IDLC)
+  set(cyclone_out ${CMAKE_CURRENT_BINARY_DIR}/cyclone_ros2)
+  set(cyclone_sources)
+  foreach(package builtin_interfaces std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs vantage_interfaces)
+    list(APPEND cyclone_sources ${cyclone_out}/${package}.c)
+    add_custom_command(
+      OUTPUT ${cyclone_out}/${package}.c ${cyclone_out}/${package}.h
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${cyclone_out}
+      # case-sensitive: rosidl may name a member like its type but for case (Bearing_ bearing_).
+      COMMAND ${VANTAGE_IDLC} -f case-sensitive -I ${PROJECT_SOURCE_DIR}/idl/ros2 -o ${cyclone_out}
+              ${PROJECT_SOURCE_DIR}/idl/ros2/${package}.idl
+      DEPENDS ${PROJECT_SOURCE_DIR}/idl/ros2/${package}.idl
+      COMMENT "Generating Cyclone DDS C types of idl/ros2/${package}.idl (idlc)"
+      VERBATIM)
+  endforeach()
+  add_executable(cyclone_ros2_robot cyclone_ros2_robot.c ${cyclone_sources})
+  target_include_directories(cyclone_ros2_robot PRIVATE ${cyclone_out})
+  target_link_libraries(cyclone_ros2_robot PRIVATE CycloneDDS::ddsc m)
+  target_compile_options(cyclone_ros2_robot PRIVATE -Wall -Wno-unused-parameter)
+  add_test(NAME Ros2.CycloneRobot
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cyclone_robot.sh $<TARGET_FILE_DIR:vantage> $<TARGET_FILE:cyclone_ros2_robot>
+            ${PROJECT_SOURCE_DIR}/tests/integration/scenarios/ros2-two-robots.yaml 56
+            ${CMAKE_CURRENT_BINARY_DIR}/work/Ros2.CycloneRobot)
+  set_tests_properties(Ros2.CycloneRobot PROPERTIES LABELS "interop;integration;ros2" TIMEOUT 120)
+endif()
