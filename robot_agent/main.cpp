@@ -56,11 +56,12 @@ int main(int argc, char** argv) {
       ros.ros_namespace = vantage::ros_namespace_of(spec);
       ros.startup_timeout = flags.startup_timeout;
       ros.logger = log;
+      ros.interrupted = [] { return runner::stop_requested().load(); };
       try {
         body = std::make_unique<vantage::agent::Ros2Robot>(scenario, static_cast<std::size_t>(index), ros);
       } catch (const vantage::agent::NoOdometryError& e) {
         app::log_lines(log, vantage::LogLevel::error, e.what());
-        return app::exit_code::failed;
+        return runner::stop_requested().load() ? app::exit_code::interrupted : app::exit_code::failed;
       }
     }
     vantage::agent::AgentNode node(scenario, static_cast<std::size_t>(index), options, std::move(body));

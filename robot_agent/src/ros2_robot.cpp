@@ -61,10 +61,15 @@ Ros2Robot::Ros2Robot(const Scenario& scenario, std::size_t robot_index, const Ro
       r2::ParticipantOptions{options.domain, options.profile_file, "vantage-ros2/agent/" + spec_.id, logger_}, *this);
   commands_ = std::thread([this] { command_loop(); });
   std::unique_lock lock(mutex_);
-  const auto timeout = std::chrono::duration<double>(options.startup_timeout);
-  if (!changed_.wait_for(lock, timeout, [this] { return latest_pose_.has_value(); })) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                              std::chrono::duration<double>(options.startup_timeout));
+  bool interrupted = false;
+  while (!latest_pose_ && std::chrono::steady_clock::now() < deadline && !(interrupted = options.interrupted()))
+    changed_.wait_for(lock, std::chrono::milliseconds(100));
+  if (!latest_pose_) {
     lock.unlock();
     shut_down();  // no destructor runs for a constructor that throws
+    if (interrupted) throw NoOdometryError("interrupted while waiting for the odometry on " + odom_topic_);
     throw NoOdometryError("no odometry of robot '" + spec_.id + "' on DDS topic " + odom_topic_ + " (ROS 2 topic " +
                           options.ros_namespace + "/odom) within the startup timeout of " +
                           std::to_string(static_cast<int>(options.startup_timeout)) + " s");

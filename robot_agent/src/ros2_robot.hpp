@@ -7,6 +7,7 @@
 
 #include <condition_variable>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -26,9 +27,11 @@ struct Ros2RobotOptions {
   std::string ros_namespace;  ///< "/r1"
   double startup_timeout = 30.0;  ///< [s] for the first odometry
   Logger logger;
+  /// Whether the process was asked to stop (SIGINT/SIGTERM): ends the wait for odometry.
+  std::function<bool()> interrupted = [] { return false; };
 };
 
-/// No odometry within the startup timeout: the message names the topic.
+/// No odometry within the startup timeout (the message names the topic), or interrupted.
 struct NoOdometryError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };

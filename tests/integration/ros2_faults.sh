@@ -4,6 +4,8 @@
 # --realtime; every robot io: ros2) and vantage_ros2_sim playing the robots.
 #   sigterm         agent r1 gets SIGTERM mid-run: it exits 130, its last cmd_vel is zero
 #                   (the simulator's last command of r1), the world drops r1 and completes;
+#   world-lost      the world is killed (SIGKILL) mid-run: every agent exits 4 (world lost)
+#                   and the last cmd_vel of each robot is zero;
 #   odometry-stops  r1's odometry and bearings stop mid-run (the simulator's --mute on
 #                   SIGUSR1): agent r1 stops (stale for more than two steps, exit 1), its
 #                   last cmd_vel is zero, the world drops r1 and completes;
@@ -38,7 +40,7 @@ finish_run() {  # the world completes (exit 0) and names the loss of $1 if given
 }
 
 case "$case" in
-  sigterm|odometry-stops|bad-odometry)
+  sigterm|world-lost|odometry-stops|bad-odometry)
     faults=()
     [ "$case" = odometry-stops ] && faults=(--mute r1)
     [ "$case" = bad-odometry ] && faults=(--flood r1)
@@ -54,6 +56,17 @@ case "$case" in
         grep -q "ROS 2 robot 'r1' stopped: zero Twist on rt/r1/cmd_vel" "$work/agent-r1.log" || fail "agent r1 did not stop its robot"
         finish_run r1
         last_command_zero r1 ;;
+      world-lost)
+        kill -KILL "${pid_of[world]}"
+        wait_exit world 5
+        for r in r1 r2; do
+          wait_exit "agent $r" 10
+          [ "$rc" -eq 4 ] || fail "agent $r exited $rc after the world was killed, not 4"
+        done
+        wait_exit planner 10
+        kill -TERM "${pid_of[sim]}"; wait_exit sim 10; [ "$rc" -eq 0 ] || fail "vantage_ros2_sim exited $rc"
+        last_command_zero r1
+        last_command_zero r2 ;;
       odometry-stops)
         kill -USR1 "${pid_of[sim]}"
         wait_exit "agent r1" 10
