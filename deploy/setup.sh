@@ -36,6 +36,8 @@ packages=(
   #   loss inside a network namespace), tcpdump (deploy/check-loopback.sh --count-offhost),
   #   openssl (deploy/security/make-certs.sh: DDS Security certificates)
   jq procps util-linux iproute2 python3 cyclonedds-tools nftables tcpdump openssl
+  # the Cyclone DDS C robot of the second-vendor test (Ros2.CycloneRobot, docs/ros2.md)
+  cyclonedds-dev
   # the live view's WebSocket server (websocketpp on standalone asio)
   libwebsocketpp-dev libasio-dev
   # the ROS 2 wire check (Ros2.CdrDecodes: npm packages of tests/js-ros2) and the Cyclone DDS
@@ -73,9 +75,13 @@ if ! cmp -s "$js/package-lock.json" "$js/node_modules/.vantage-installed-lock.js
   echo "setup: npm ci in tests/js (the tests' reference readers)"
   (cd "$js" && npm ci --no-audit --no-fund --loglevel=error)
   cp "$js/package-lock.json" "$js/node_modules/.vantage-installed-lock.json"
-# The npm packages of the ROS 2 wire check, exactly as locked (tests/js-ros2/package-lock.json).
-if [ ! -d "$repo/tests/js-ros2/node_modules/@foxglove/rosmsg2-serialization" ]; then
-  (cd "$repo/tests/js-ros2" && npm ci --no-audit --no-fund --loglevel=error)
+fi
+# The ROS 2 wire check's packages (Ros2.CdrDecodes, docs/ros2.md), kept apart from tests/js.
+js="$repo/tests/js-ros2"
+if ! cmp -s "$js/package-lock.json" "$js/node_modules/.vantage-installed-lock.json"; then
+  echo "setup: npm ci in tests/js-ros2 (the ROS 2 wire check)"
+  (cd "$js" && npm ci --no-audit --no-fund --loglevel=error)
+  cp "$js/package-lock.json" "$js/node_modules/.vantage-installed-lock.json"
 fi
 
 [ "${1:-}" = "--no-build" ] && exit 0
