@@ -2,7 +2,8 @@
 # Ros2.Mission: a real-time mission with every agent driving a ROS 2 robot (io: ros2) played
 # by vantage_ros2_sim over plain DDS (rt/<ns>/odom, bearings, cmd_vel; docs/ros2.md):
 #   * vantage run --realtime completes (exit 0), every robot in every line, its poses marked
-#     measured; vantage check --realtime accepts the record;
+#     measured; vantage check --realtime accepts the record (and refuses it without the
+#     marks: the poses are odometry, not the motion model's);
 #   * every robot moved (it followed its cmd_vel) and received commands;
 #   * its final lambda_min is within 15 % of the same scenario with simulated bodies (both
 #     printed; why they are not equal: docs/ros2.md, vantage_ros2_sim).
@@ -23,6 +24,12 @@ kill -TERM "${pid_of[sim]}"; wait_exit sim 10
 "$bin/vantage" check --realtime --scenario "$scenario" --record "$record" >"$work/check.log" 2>&1 ||
   { cat "$work/check.log"; fail "vantage check --realtime refused the record"; }
 cat "$work/check.log"
+# The poses are odometry, not the motion model's: without the mark the same record fails.
+sed 's/,"measured":true//g' "$record" >"$work/unmarked.jsonl"
+if "$bin/vantage" check --realtime --scenario "$scenario" --record "$work/unmarked.jsonl" >"$work/unmarked.log" 2>&1; then
+  fail "vantage check accepted the record with its measured marks removed: the poses followed the motion model exactly"
+fi
+grep -q "does not follow the motion model" "$work/unmarked.log" || fail "the unmarked record failed for another reason"
 steps=$(sed -n 's/^steps:[[:space:]]*\([0-9][0-9]*\).*/\1/p' "$scenario")
 [ "$(wc -l <"$record")" -eq $((steps + 1)) ] || fail "the record has $(wc -l <"$record") lines, not $((steps + 1))"
 unmeasured=$(jq -c '[.robots[] | select(.measured != true)] | length' "$record" | sort -u)
