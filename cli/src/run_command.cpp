@@ -677,6 +677,7 @@ int run_distributed(const RunFlags& flags) {
   // processes would start and never find each other (docs/protocol.md).
   std::size_t ros2_participants = 0;  // an agent of a ROS 2 robot has a second participant (docs/ros2.md)
   for (const RobotSpec& r : scenario.robots) ros2_participants += r.io == RobotIoKind::ros2 ? 1 : 0;
+  if (flags.ros2) ++ros2_participants;  // the world's mirror
   const std::size_t processes =
       1 + (scenario.planner.mode == PlanningMode::centralised ? 1 : 0) + scenario.robots.size() + ros2_participants;
   if (flags.profile.empty() && processes > static_cast<std::size_t>(kParticipantIdsPerDomain))
