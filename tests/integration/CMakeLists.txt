@@ -6,7 +6,7 @@
 # map true when adding a test):
 #    20 ..  29  view.cmake and faults.cmake's Run.McapDiskFull* (20, 21 taken)
 #    30 ..  39  compare.cmake (Compare.DistributedPaperLayout)
-#    50 ..  56  ros2.cmake (ROS 2 robots); 57 tests/interop (Ros2.CycloneRobot); 58, 59 kept for them
+#    50 ..  57  ros2.cmake (ROS 2 robots); 58 tests/interop (Ros2.CycloneRobot); 59 kept for them
 #    60 ..  75  test_dds_bus (VANTAGE_TEST_DOMAIN_BASE + index)
 #   100 .. 109  compare.cmake (Compare.Distributed)
 #   126 .. 131  runs.cmake (8 and 16 robots)

@@ -14,6 +14,10 @@
 #                   in every line and vantage check --realtime accepts it;
 #   no-odometry     agent r1 alone, no robot: it exits 1 naming rt/r1/odom after its startup
 #                   timeout;
+#   robot-io-flag   the scenario's robots simulated, agent r1 started with --robot-io ros2
+#                   --ros-namespace /fleet/r1 (the simulator plays it there): the world
+#                   learns it from r1's description, the record marks r1's poses measured
+#                   and not r2's, and vantage check --realtime accepts it;
 #   lockstep        without --realtime every process (and vantage run) refuses, exit 2.
 #   ros2_faults.sh <bin dir> <scenario> <domain> <work dir> <case>
 set -euo pipefail
@@ -89,6 +93,29 @@ case "$case" in
         [ "$(jq -c 'select(any(.robots[]; .id == "r1"))' "$record" | wc -l)" -eq $((steps + 1)) ] || fail "r1 is not in every line"
         echo "agent r1 rejected $rejected bad odometry samples" ;;
     esac ;;
+  robot-io-flag)
+    sed 's/io: ros2, //' "$scenario" >"$work/simulated.yaml"
+    sed 's/id: r1, io: ros2,/id: r1, io: ros2, ros_namespace: \/fleet\/r1,/' "$scenario" >"$work/sim-fleet.yaml"
+    common=(--scenario "$work/simulated.yaml" --domain "$domain" --realtime)
+    "$bin/vantage_ros2_sim" --scenario "$work/sim-fleet.yaml" --domain "$domain" --robot r1 >"$work/sim.out" 2>"$work/sim.log" &
+    pid_of[sim]=$!
+    "$bin/vantage_world" "${common[@]}" --out "$work/dds" >"$work/world.out" 2>"$work/world.log" &
+    pid_of[world]=$!
+    "$bin/vantage_planner" "${common[@]}" >"$work/planner.out" 2>"$work/planner.log" &
+    pid_of[planner]=$!
+    "$bin/vantage_agent" "${common[@]}" --robot r1 --robot-io ros2 --ros-namespace /fleet/r1 \
+      >"$work/agent-r1.out" 2>"$work/agent-r1.log" &
+    pid_of["agent r1"]=$!
+    "$bin/vantage_agent" "${common[@]}" --robot r2 >"$work/agent-r2.out" 2>"$work/agent-r2.log" &
+    pid_of["agent r2"]=$!
+    scenario="$work/simulated.yaml"
+    wait_exit "agent r1" 60; [ "$rc" -eq 0 ] || fail "agent r1 exited $rc"
+    finish_run
+    grep -q "ROS 2 robot 'r1': odometry on rt/fleet/r1/odom" "$work/agent-r1.log" || fail "agent r1 did not use /fleet/r1"
+    [ "$(jq -c 'select(any(.robots[]; .id == "r1" and .measured == true))' "$record" | wc -l)" -eq "$(wc -l <"$record")" ] ||
+      fail "r1's poses are not all marked measured"
+    [ "$(jq -c 'select(any(.robots[]; .id == "r2" and .measured == true))' "$record" | wc -l)" -eq 0 ] ||
+      fail "r2's (simulated) poses are marked measured" ;;
   no-odometry)
     set +e
     "$bin/vantage_agent" "${common[@]}" --robot r1 --startup-timeout 2 >"$work/agent-r1.out" 2>"$work/agent-r1.log"

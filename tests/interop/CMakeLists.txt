@@ -18,7 +18,7 @@ if(TARGET vantage_dds)
 endif()
 
 # A second vendor: a Cyclone DDS C program from the ROS 2-layout IDL (idl/ros2, Debian's
-# idlc) plays one robot in a run and watches the mirror (Ros2.CycloneRobot, domain 57, docs/ros2.md).
+# idlc) plays one robot in a run and watches the mirror (Ros2.CycloneRobot, domain 58, docs/ros2.md).
 # Built when Cyclone DDS's development files (cyclonedds-dev) are installed.
 find_package(CycloneDDS QUIET)
 find_program(VANTAGE_IDLC idlc)
@@ -43,7 +43,7 @@ if(TARGET vantage_dds AND CycloneDDS_FOUND AND VANTAGE_IDLC)
   target_compile_options(cyclone_ros2_robot PRIVATE -Wall -Wno-unused-parameter)
   add_test(NAME Ros2.CycloneRobot
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cyclone_robot.sh $<TARGET_FILE_DIR:vantage> $<TARGET_FILE:cyclone_ros2_robot>
-            ${PROJECT_SOURCE_DIR}/tests/integration/scenarios/ros2-two-robots.yaml 57
+            ${PROJECT_SOURCE_DIR}/tests/integration/scenarios/ros2-two-robots.yaml 58
             ${CMAKE_CURRENT_BINARY_DIR}/work/Ros2.CycloneRobot)
   set_tests_properties(Ros2.CycloneRobot PROPERTIES LABELS "interop;integration;ros2" TIMEOUT 120)
 endif()
