@@ -5,6 +5,6 @@ vantage_set_warnings(vantage_world_logic)
 
 if(VANTAGE_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
   add_executable(vantage_world main.cpp)
-  target_link_libraries(vantage_world PRIVATE vantage_world_logic vantage_view_live vantage_node_runner vantage_dds vantage_app CLI11::CLI11)
+  target_link_libraries(vantage_world PRIVATE vantage_world_logic vantage_view_live vantage_node_runner vantage_ros2_mirror vantage_app CLI11::CLI11)
   vantage_set_warnings(vantage_world)
 endif()

@@ -28,10 +28,16 @@ add_library(vantage_dds STATIC
   src/fastdds_log.cpp
   src/profiles.cpp
   src/ros2.cpp
-  src/ros2_mirror.cpp
   src/static_discovery.cpp
   ${VANTAGE_DDS_EMBEDDED_PROFILE})
 target_include_directories(vantage_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # vantage_idl is public: convert.hpp and qos.hpp expose the generated and Fast DDS types.
 target_link_libraries(vantage_dds PUBLIC vantage_protocol vantage_idl vantage_ros2_idl fastrtps fastcdr PRIVATE OpenSSL::Crypto)
 vantage_set_warnings(vantage_dds)
+
+# vantage_ros2_mirror: the mission's record lines on ROS 2 topics (vantage_world --ros2,
+# docs/ros2.md). A library of its own: it reads the record (io) and draws the estimation's
+# ellipses, which the DDS library itself does not depend on.
+add_library(vantage_ros2_mirror STATIC src/ros2_mirror.cpp)
+target_link_libraries(vantage_ros2_mirror PUBLIC vantage_dds vantage_io vantage_estimation)
+vantage_set_warnings(vantage_ros2_mirror)

@@ -8,7 +8,7 @@
 
 #include "vantage/cli/check_command.hpp"
 #include "vantage/cli/sim_command.hpp"
-#include "vantage/core/scenario.hpp"
+#include "vantage/io/scenario.hpp"
 
 namespace vantage::cli {
 namespace {

@@ -9,7 +9,7 @@ set_tests_properties(Idl.CompilesWithIdlc PROPERTIES LABELS interop SKIP_RETURN_
 # implementation of ROS 2's CDR (npm's @foxglove/rosmsg2-serialization; docs/ros2.md).
 if(TARGET vantage_dds)
   add_executable(ros2_cdr_samples ros2_cdr_samples.cpp)
-  target_link_libraries(ros2_cdr_samples PRIVATE vantage_dds nlohmann_json::nlohmann_json)
+  target_link_libraries(ros2_cdr_samples PRIVATE vantage_ros2_mirror nlohmann_json::nlohmann_json)
   vantage_set_warnings(ros2_cdr_samples)
   add_test(NAME Ros2.CdrDecodes
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros2_cdr_check.sh $<TARGET_FILE:ros2_cdr_samples> ${PROJECT_SOURCE_DIR}
