@@ -36,8 +36,13 @@ packages=(
   #   loss inside a network namespace), tcpdump (deploy/check-loopback.sh --count-offhost),
   #   openssl (deploy/security/make-certs.sh: DDS Security certificates)
   jq procps util-linux iproute2 python3 cyclonedds-tools nftables tcpdump openssl
+  # the Cyclone DDS C robot of the second-vendor test (Ros2.CycloneRobot, docs/ros2.md)
+  cyclonedds-dev
   # the live view's WebSocket server (websocketpp on standalone asio)
   libwebsocketpp-dev libasio-dev
+  # the ROS 2 wire check (Ros2.CdrDecodes: npm packages of tests/js-ros2) and the Cyclone DDS
+  # C robot of the second-vendor test (docs/ros2.md)
+  nodejs npm cyclonedds-dev
 )
 # node and npm run the reference readers of the tests (tests/js). A machine that has them
 # from elsewhere (a node package that bundles npm) keeps them: Debian's npm would replace it.
@@ -68,6 +73,13 @@ fi
 js="$repo/tests/js"
 if ! cmp -s "$js/package-lock.json" "$js/node_modules/.vantage-installed-lock.json"; then
   echo "setup: npm ci in tests/js (the tests' reference readers)"
+  (cd "$js" && npm ci --no-audit --no-fund --loglevel=error)
+  cp "$js/package-lock.json" "$js/node_modules/.vantage-installed-lock.json"
+fi
+# The ROS 2 wire check's packages (Ros2.CdrDecodes, docs/ros2.md), kept apart from tests/js.
+js="$repo/tests/js-ros2"
+if ! cmp -s "$js/package-lock.json" "$js/node_modules/.vantage-installed-lock.json"; then
+  echo "setup: npm ci in tests/js-ros2 (the ROS 2 wire check)"
   (cd "$js" && npm ci --no-audit --no-fund --loglevel=error)
   cp "$js/package-lock.json" "$js/node_modules/.vantage-installed-lock.json"
 fi
