@@ -40,11 +40,9 @@ packages=(
   cyclonedds-dev
   # the live view's WebSocket server (websocketpp on standalone asio)
   libwebsocketpp-dev libasio-dev
-  # the ROS 2 wire check (Ros2.CdrDecodes: npm packages of tests/js-ros2) and the Cyclone DDS
-  # C robot of the second-vendor test (docs/ros2.md)
-  nodejs npm cyclonedds-dev
 )
-# node and npm run the reference readers of the tests (tests/js). A machine that has them
+# node and npm run the reference readers of the tests (tests/js: MCAP and the live view;
+# tests/js-ros2: the ROS 2 wire check, Ros2.CdrDecodes). A machine that has them
 # from elsewhere (a node package that bundles npm) keeps them: Debian's npm would replace it.
 command -v node >/dev/null || packages+=(nodejs)
 command -v npm >/dev/null || packages+=(npm)
