@@ -14,11 +14,6 @@
 // A plain program printing tables; not a test (it measures, it asserts nothing). Run by hand:
 //   ./build/bin/vantage_bench_coordination [--states N] [--missions M] [--seed S]
 //   ./build/bin/vantage_bench_coordination --scenario scenarios/sixteen-robots.yaml
-// GCC 12 reports a false -Wrestrict in std::string operator+ once inlined into
-// random_problems.hpp ("r" + std::to_string(i)): GCC bug 105651, fixed in GCC 13.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
-#pragma GCC diagnostic ignored "-Wrestrict"
-#endif
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

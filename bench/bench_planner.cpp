@@ -8,11 +8,6 @@
 // EETS + SQP <= 10 ms. The brute-force case is the naive baseline (every joint plan
 // re-simulated with evaluate_plan), for the speed-up.
 
-// GCC 12 reports a false -Wrestrict in std::string operator+ once inlined into
-// random_problems.hpp: GCC bug 105651, fixed in GCC 13.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
-#pragma GCC diagnostic ignored "-Wrestrict"
-#endif
 #include <benchmark/benchmark.h>
 
 #include <cmath>

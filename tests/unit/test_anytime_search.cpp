@@ -4,11 +4,6 @@
 //  - the warm start: a stopped search is never worse than the warm plan, and a complete
 //    search returns the same plan bit for bit with or without it, exact ties included;
 //  - threads: 1, 2 and 4 threads return the same plan bit for bit, exact ties included.
-// GCC 12 reports a false -Wrestrict in std::string operator+ once inlined into
-// random_problems.hpp ("r" + std::to_string(i)): GCC bug 105651, fixed in GCC 13.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
-#pragma GCC diagnostic ignored "-Wrestrict"
-#endif
 #include <gtest/gtest.h>
 
 #include <algorithm>

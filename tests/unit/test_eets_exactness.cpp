@@ -6,11 +6,6 @@
 //  - the joint search (exact none/single target bounds, viability, the tie-break bound)
 //    against vantage::reference_search on boundary-hugging, symmetric (exact ties) and
 //    one-robot-per-target layouts, for every objective.
-// GCC 12 reports a false -Wrestrict in std::string operator+ once inlined into
-// random_problems.hpp ("r" + std::to_string(i)): GCC bug 105651, fixed in GCC 13.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
-#pragma GCC diagnostic ignored "-Wrestrict"
-#endif
 #include <gtest/gtest.h>
 
 #include <bit>

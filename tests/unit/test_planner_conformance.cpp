@@ -3,11 +3,6 @@
 // algorithm: its shape, the bounds, that it claims exactly the objective it has, no-go
 // feasibility, determinism, refusal of invalid problems, and a complete plan at an expired
 // deadline.
-// GCC 12 reports a false -Wrestrict in std::string operator+ once inlined into
-// random_problems.hpp ("r" + std::to_string(i)): GCC bug 105651, fixed in GCC 13.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
-#pragma GCC diagnostic ignored "-Wrestrict"
-#endif
 #include <gtest/gtest.h>
 
 #include <chrono>

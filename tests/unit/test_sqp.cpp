@@ -1,11 +1,6 @@
 // EETS + SQP (docs/model.md §6): the continuous model's analytic Jacobian against finite
 // differences, "never worse than EETS" on random problems, the default scenario, and the
 // decentralised variant's objective.
-// GCC 12 reports a false -Wrestrict in std::string operator+ once inlined into
-// random_problems.hpp ("r" + std::to_string(i)): GCC bug 105651, fixed in GCC 13.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
-#pragma GCC diagnostic ignored "-Wrestrict"
-#endif
 #include <gtest/gtest.h>
 
 #include <algorithm>
