@@ -2,11 +2,6 @@
 // random problems, checked exactly: never below decentralised, never above the discrete
 // optimum, deterministic, the round cap honoured, out-of-turn proposals refused; with a warm
 // start (the previous step's plans) as without.
-// GCC 12 reports a false -Wrestrict in std::string operator+ once inlined into
-// random_problems.hpp ("r" + std::to_string(i)): GCC bug 105651, fixed in GCC 13.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
-#pragma GCC diagnostic ignored "-Wrestrict"
-#endif
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -333,7 +328,7 @@ TEST(Coordinated, WarmStoppedAtOnceGivesTheAlonePlans) {
         make_planner(PlanningMode::coordinated, PlanningMethod::eets)->plan(p, Deadline::in(std::chrono::nanoseconds(0)));
     const PlanResult alone = make_planner(PlanningMode::decentralised, PlanningMethod::eets)->plan(p, Deadline::none());
     ASSERT_TRUE(stopped.ok() && alone.ok()) << stopped.message;
-    EXPECT_EQ(stopped.status, PlanStatus::deadline_reached);
+    EXPECT_EQ(stopped.status, PlanStatus::stopped);
     for (std::size_t i = 0; i < p.robots.size(); ++i)
       EXPECT_EQ(stopped.robots[i].controls, alone.robots[i].controls) << "trial " << trial << ", robot " << i;
   }

@@ -124,7 +124,7 @@ class CoordinatedPlanner final : public Planner {
     int turns = 0;
     auto take = [&](const PlanResult& move) {
       out.evaluations += move.evaluations;
-      if (move.status == PlanStatus::deadline_reached) out.status = PlanStatus::deadline_reached;
+      if (move.status == PlanStatus::stopped) out.status = PlanStatus::stopped;
       if (move.status == PlanStatus::refined && out.status == PlanStatus::seed_kept) out.status = PlanStatus::refined;
     };
     // Every robot plans alone first, whatever the deadline, so that every robot has a plan.
@@ -152,7 +152,7 @@ class CoordinatedPlanner final : public Planner {
         return invalid_problem_result("internal: " + why);
       if (searches) ++turns;
     }
-    if (!negotiation.finished()) out.status = PlanStatus::deadline_reached;
+    if (!negotiation.finished()) out.status = PlanStatus::stopped;
     out.robots = negotiation.played_plans();
     for (std::size_t robot = 0; robot < out.robots.size(); ++robot)  // stopped in the greedy pass
       if (out.robots[robot].controls.empty()) out.robots[robot] = alone[robot];

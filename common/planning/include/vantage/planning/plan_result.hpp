@@ -56,7 +56,6 @@ enum class PlanStatus {
   seed_kept,         ///< EETS + SQP: refinement was not better or not feasible; EETS plan kept
   stopped,           ///< a deadline or the node budget stopped the search: best plan so far,
                      ///< not proven optimal; `bound` says how far from it it may be
-  deadline_reached = stopped,  ///< the former name of `stopped`
   invalid_problem,   ///< the problem failed validate(); `robots` is empty
 };
 [[nodiscard]] const char* to_string(PlanStatus status);
