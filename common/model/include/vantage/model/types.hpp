@@ -43,6 +43,7 @@ struct TargetSpec {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< ground truth
   Eigen::Vector2d estimate = Eigen::Vector2d::Zero();  ///< prior mean x_j(0)
   Eigen::Matrix2d information = Eigen::Matrix2d::Zero();  ///< prior information I_j(0)
+  friend bool operator==(const TargetSpec&, const TargetSpec&) = default;
 };
 
 enum class PlanningMode { centralised, decentralised, coordinated };
@@ -67,6 +68,8 @@ struct PlannerSettings {
   int max_step_multiplier = 4;  ///< largest c of the zero-information rule (eq. 17)
   int coordination_rounds = 4;  ///< coordinated mode: cap on the descent rounds (docs/model.md §6)
   ObjectiveKind objective = ObjectiveKind::min_eig;
+  /// Every setting, so that a round trip (tests/unit/test_scenario.cpp) compares each one.
+  friend bool operator==(const PlannerSettings&, const PlannerSettings&) = default;
 };
 
 /// A whole scenario file (docs/scenario.md), validated.
