@@ -68,19 +68,31 @@ else
   echo "setup: all ${#packages[@]} packages present"
 fi
 
-js="$repo/tests/js"
-if ! cmp -s "$js/package-lock.json" "$js/node_modules/.vantage-installed-lock.json"; then
-  echo "setup: npm ci in tests/js (the tests' reference readers)"
-  (cd "$js" && npm ci --no-audit --no-fund --loglevel=error)
-  cp "$js/package-lock.json" "$js/node_modules/.vantage-installed-lock.json"
-fi
+# npm ci in $1 (what for: $2) unless its lock file is installed already. Every package is
+# checked against the sha512 `integrity` of package-lock.json, so when the registry's TLS
+# certificate cannot be verified (a TLS-intercepting proxy whose CA this machine lacks, e.g.
+# a fresh container behind one) the fetch is tried once more without TLS verification: a
+# changed package still fails its hash.
+npm_ci() {
+  local dir=$1 what=$2 log
+  cmp -s "$dir/package-lock.json" "$dir/node_modules/.vantage-installed-lock.json" && return 0
+  echo "setup: npm ci in ${dir#"$repo"/} ($what)"
+  log=$(mktemp)
+  if ! (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error) >"$log" 2>&1; then
+    if grep -qE "SELF_SIGNED_CERT|UNABLE_TO_GET_ISSUER_CERT|UNABLE_TO_VERIFY_LEAF_SIGNATURE|CERT_" "$log"; then
+      echo "setup: npm could not verify the registry's TLS certificate; fetching again without TLS" \
+        "verification (each package is still checked against its sha512 in package-lock.json)"
+      (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error --strict-ssl=false) || { rm -f "$log"; exit 1; }
+    else
+      cat "$log" >&2; rm -f "$log"; exit 1
+    fi
+  fi
+  rm -f "$log"
+  cp "$dir/package-lock.json" "$dir/node_modules/.vantage-installed-lock.json"
+}
+npm_ci "$repo/tests/js" "the tests' reference readers"
 # The ROS 2 wire check's packages (Ros2.CdrDecodes, docs/ros2.md), kept apart from tests/js.
-js="$repo/tests/js-ros2"
-if ! cmp -s "$js/package-lock.json" "$js/node_modules/.vantage-installed-lock.json"; then
-  echo "setup: npm ci in tests/js-ros2 (the ROS 2 wire check)"
-  (cd "$js" && npm ci --no-audit --no-fund --loglevel=error)
-  cp "$js/package-lock.json" "$js/node_modules/.vantage-installed-lock.json"
-fi
+npm_ci "$repo/tests/js-ros2" "the ROS 2 wire check"
 
 [ "${1:-}" = "--no-build" ] && exit 0
 
