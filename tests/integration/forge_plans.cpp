@@ -272,12 +272,20 @@ int main(int argc, char** argv) {
     last_k = forger.last_k();
     written = forger.written();
     failed = forger.failed();
+    std::cout << "forger: " << written << " forged plans written"
+              << (failed ? ", " + std::to_string(failed) + " writes failed" : "")
+              << ", clock seen up to k = " << last_k << std::endl;
+    // Fast DDS 2.9 can hang deleting its entities (as the processes' close_bus_within knows):
+    // what the forger did is said above, so past 5 s it exits without the rest of it.
+    const int code = failed == 0 ? 0 : 1;
+    std::thread([code] {
+      std::this_thread::sleep_for(std::chrono::seconds(5));
+      std::cout << "forger: DDS did not shut down within 5 s: exiting without the rest of its shutdown" << std::endl;
+      std::_Exit(code);
+    }).detach();
   } catch (const std::exception& e) {
     std::cerr << "forger: " << e.what() << std::endl;
     return 1;
   }
-  std::cout << "forger: " << written << " forged plans written"
-            << (failed ? ", " + std::to_string(failed) + " writes failed" : "")
-            << ", clock seen up to k = " << last_k << std::endl;
   return failed == 0 ? 0 : 1;
 }
