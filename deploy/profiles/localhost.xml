@@ -34,11 +34,6 @@
         <transport_id>vantage_udpv4_loopback</transport_id>
         <type>UDPv4</type>
         <maxInitialPeersRange>32</maxInitialPeersRange>
-        <!-- 4 MiB socket buffers (the kernel caps them at net.core.rmem_max / wmem_max):
-             the default 208 KiB overflowed when a secured process joined 17 others and
-             each sent it its handshakes and endpoint announcements at once. -->
-        <receiveBufferSize>4194304</receiveBufferSize>
-        <sendBufferSize>4194304</sendBufferSize>
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>

@@ -221,7 +221,21 @@ fdds::DomainParticipantQos participant_qos(const BusOptions& options,
   discovery.leaseDuration = eprosima::fastrtps::Duration_t(1, 0);
   discovery.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(0, 250000000);
   if (source.builtin) check_localhost_only(qos);
-  if (options.security.enabled()) add_security_properties(qos, options.security);
+  if (options.security.enabled()) {
+    add_security_properties(qos, options.security);
+    // 4 MiB socket buffers (capped by net.core.rmem_max / wmem_max): a secured process that
+    // joins 17 others receives their handshakes (~5.5 KB each) and encrypted endpoint
+    // announcements at once, which overflowed the default 208 KiB (docs/protocol.md,
+    // "Security"). Unsecured runs keep the default: there the larger buffers made a 16-robot
+    // decentralised run about 8 times slower. A copy, so that the profile's stays as it is.
+    for (auto& transport : qos.transport().user_transports) {
+      if (const auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(transport)) {
+        auto larger = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*udp);
+        larger->receiveBufferSize = larger->sendBufferSize = 4u << 20;
+        transport = larger;
+      }
+    }
+  }
   if (options.start) qos.properties().properties().emplace_back(kStartKeyProperty, to_string(*options.start), true);
   if (options.endpoint_discovery == EndpointDiscovery::static_table) {
     if (options.security.enabled()) {
