@@ -40,6 +40,8 @@ packages=(
   cyclonedds-dev
   # the live view's WebSocket server (websocketpp on standalone asio)
   libwebsocketpp-dev libasio-dev
+  # .ci/format-check (the formatting check of the tree, docs/architecture.md)
+  clang-format
 )
 # node and npm run the reference readers of the tests (tests/js: MCAP and the live view;
 # tests/js-ros2: the ROS 2 wire check, Ros2.CdrDecodes). A machine that has them
