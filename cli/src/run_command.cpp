@@ -279,6 +279,11 @@ DomainChoice choose_domain(const RunFlags& flags, const Logger& log) {
   return choice;
 }
 
+/// The Vantage processes of a run: the world, the planner when centralised, an agent per robot.
+std::size_t vantage_processes(const Scenario& scenario) {
+  return 1 + (scenario.planner.mode == PlanningMode::centralised ? 1 : 0) + scenario.robots.size();
+}
+
 /// The processes of the run and their command lines.
 struct Launch {
   std::string label;
@@ -358,7 +363,7 @@ std::vector<Launch> launches(const RunFlags& flags, const Scenario& scenario, in
   if (!security.empty()) {
     // A paced start (Supervisor::pace) takes a few seconds per process on a loaded machine:
     // the world waits for its robots as long as the start may take, not the 30 s default.
-    const std::size_t processes = 1 + (scenario.planner.mode == PlanningMode::centralised ? 1 : 0) + scenario.robots.size();
+    const std::size_t processes = vantage_processes(scenario);
     world_args.emplace_back("--startup-timeout");
     world_args.push_back(std::to_string(30 + 10 * processes));
   }
@@ -679,7 +684,7 @@ int run_distributed(const RunFlags& flags) {
   for (const RobotSpec& r : scenario.robots) ros2_participants += r.io == RobotIoKind::ros2 ? 1 : 0;
   if (flags.ros2) ++ros2_participants;  // the world's mirror
   const std::size_t processes =
-      1 + (scenario.planner.mode == PlanningMode::centralised ? 1 : 0) + scenario.robots.size() + ros2_participants;
+      vantage_processes(scenario) + ros2_participants;
   if (flags.profile.empty() && processes > static_cast<std::size_t>(kParticipantIdsPerDomain))
     throw std::invalid_argument("run: " + std::to_string(scenario.robots.size()) + " robots make " +
                                 std::to_string(processes) + " processes (the world, " +
