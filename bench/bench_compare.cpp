@@ -6,8 +6,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "vantage/cli/compare_command.hpp"
 #include "vantage/analysis/trials.hpp"
+#include "vantage/cli/compare_command.hpp"
 
 namespace {
 

@@ -27,11 +27,11 @@
 
 #include "random_problems.hpp"
 #include "record_problem.hpp"
+#include "vantage/analysis/trials.hpp"
 #include "vantage/cli/sim_command.hpp"
-#include "vantage/planning/planner.hpp"
 #include "vantage/io/record.hpp"
 #include "vantage/io/scenario.hpp"
-#include "vantage/analysis/trials.hpp"
+#include "vantage/planning/planner.hpp"
 
 using namespace vantage;
 
@@ -51,9 +51,11 @@ struct Closure {
 };
 
 int usage() {
-  std::fprintf(stderr,
-               "usage: vantage_bench_coordination [--states N (random, per robot count, default 200)] "
-               "[--missions M (per robot count, default 6)] [--seed S]\n       vantage_bench_coordination --scenario FILE\n");
+  std::fprintf(
+      stderr,
+      "usage: vantage_bench_coordination [--states N (random, per robot count, default 200)] "
+      "[--missions M (per robot count, default 6)] [--seed S]\n       vantage_bench_coordination "
+      "--scenario FILE\n");
   return 2;
 }
 
@@ -61,8 +63,12 @@ const std::vector<int> kRoundCaps = {0, 1, kDefaultCoordinationRounds, 10};
 
 /// Adds the state's gap closure per round cap to `per_cap`; false if it has no gap.
 bool measure(const PlanningProblem& p, std::vector<Closure>& per_cap) {
-  const double optimum = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none()).objective;
-  const double alone = make_planner(PlanningMode::decentralised, PlanningMethod::eets)->plan(p, Deadline::none()).objective;
+  const double optimum = make_planner(PlanningMode::centralised, PlanningMethod::eets)
+                             ->plan(p, Deadline::none())
+                             .objective;
+  const double alone = make_planner(PlanningMode::decentralised, PlanningMethod::eets)
+                           ->plan(p, Deadline::none())
+                           .objective;
   const double gap = optimum - alone;
   if (!(gap > 1e-12 * std::max(1.0, std::fabs(optimum)))) return false;  // nothing to close
   for (std::size_t c = 0; c < kRoundCaps.size(); ++c) {
@@ -74,15 +80,18 @@ bool measure(const PlanningProblem& p, std::vector<Closure>& per_cap) {
   return true;
 }
 
-void print_table(const char* title, std::map<int, std::vector<Closure>>& by_n, std::map<int, int>& drawn) {
-  std::printf("\n%s\n\n| robots | states with a gap (of) | rounds | mean | worst | gap fully closed |\n"
-              "|---|---|---|---|---|---|\n", title);
+void print_table(const char* title, std::map<int, std::vector<Closure>>& by_n,
+                 std::map<int, int>& drawn) {
+  std::printf(
+      "\n%s\n\n| robots | states with a gap (of) | rounds | mean | worst | gap fully closed |\n"
+      "|---|---|---|---|---|---|\n",
+      title);
   std::vector<Closure> all(kRoundCaps.size());
   for (const auto& [n, per_cap] : by_n) {
     for (std::size_t c = 0; c < kRoundCaps.size(); ++c) {
       const Closure& x = per_cap[c];
-      std::printf("| %d | %d (%d) | %d | %.1f %% | %.1f %% | %d |\n", n, x.states, drawn[n], kRoundCaps[c],
-                  100.0 * x.sum / std::max(1, x.states), 100.0 * x.worst, x.fully);
+      std::printf("| %d | %d (%d) | %d | %.1f %% | %.1f %% | %d |\n", n, x.states, drawn[n],
+                  kRoundCaps[c], 100.0 * x.sum / std::max(1, x.states), 100.0 * x.worst, x.fully);
       all[c].states += x.states;
       all[c].sum += x.sum;
       all[c].worst = std::min(all[c].worst, x.worst);
@@ -91,18 +100,21 @@ void print_table(const char* title, std::map<int, std::vector<Closure>>& by_n, s
   }
   for (std::size_t c = 0; c < kRoundCaps.size(); ++c)
     std::printf("| 2-4 | %d | %d | %.1f %% | %.1f %% | %d |\n", all[c].states, kRoundCaps[c],
-                100.0 * all[c].sum / std::max(1, all[c].states), 100.0 * all[c].worst, all[c].fully);
+                100.0 * all[c].sum / std::max(1, all[c].states), 100.0 * all[c].worst,
+                all[c].fully);
 }
 
 }  // namespace
 
 /// The turns (searches after the alone plans) of the coordinated planner's negotiation.
 int negotiation_turns(const Scenario& s, const PlanningProblem& p) {
-  const PlanResult r = make_planner(PlanningMode::coordinated, s.planner.method, s.planner.coordination_rounds)
-                           ->plan(p, Deadline::none());
+  const PlanResult r =
+      make_planner(PlanningMode::coordinated, s.planner.method, s.planner.coordination_rounds)
+          ->plan(p, Deadline::none());
   // "the robots planned in turn: T turns, ...": T counts the alone plans too.
   const std::string prefix = "the robots planned in turn: ";
-  if (r.message.rfind(prefix, 0) != 0) throw std::runtime_error("unexpected planner message: " + r.message);
+  if (r.message.rfind(prefix, 0) != 0)
+    throw std::runtime_error("unexpected planner message: " + r.message);
   return std::stoi(r.message.substr(prefix.size())) - static_cast<int>(p.robots.size());
 }
 
@@ -121,10 +133,12 @@ int mission_turns(const std::string& file) {
   }
   double final_j = std::numeric_limits<double>::infinity();
   for (const auto& t : record.back().targets) final_j = std::min(final_j, min_eigenvalue(t));
-  std::printf("%s (%zu robots, %d planned steps, rounds cap %d): turns per step %.1f warm (as the agents play it), "
-              "%.1f cold; final J %.4f\n",
-              file.c_str(), s.robots.size(), steps, s.planner.coordination_rounds, warm / std::max(1, steps),
-              cold / std::max(1, steps), final_j);
+  std::printf(
+      "%s (%zu robots, %d planned steps, rounds cap %d): turns per step %.1f warm (as the agents "
+      "play it), "
+      "%.1f cold; final J %.4f\n",
+      file.c_str(), s.robots.size(), steps, s.planner.coordination_rounds,
+      warm / std::max(1, steps), cold / std::max(1, steps), final_j);
   return 0;
 }
 
@@ -146,7 +160,9 @@ int main(int argc, char** argv) {
     }
   }
   if (states_per_n < 1 || missions_per_n < 0) return usage();
-  std::printf("Gap closed by coordinated planning: (J_coord - J_dec) / (J_central - J_dec), seed %llu\n", seed);
+  std::printf(
+      "Gap closed by coordinated planning: (J_coord - J_dec) / (J_central - J_dec), seed %llu\n",
+      seed);
 
   std::map<int, std::vector<Closure>> random_by_n;
   std::map<int, int> random_drawn;
@@ -193,7 +209,8 @@ int main(int argc, char** argv) {
       }
     }
   }
-  print_table("Mission states (every 4th step of coordinated missions of heterogeneous trials, 3 targets)",
-              mission_by_n, mission_states);
+  print_table(
+      "Mission states (every 4th step of coordinated missions of heterogeneous trials, 3 targets)",
+      mission_by_n, mission_states);
   return 0;
 }

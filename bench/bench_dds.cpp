@@ -79,10 +79,10 @@
 #include <vector>
 
 #include "vantage/agent/agent_node.hpp"
+#include "vantage/dds/bus.hpp"
+#include "vantage/io/scenario.hpp"
 #include "vantage/model/identities.hpp"
 #include "vantage/protocol/messages.hpp"
-#include "vantage/io/scenario.hpp"
-#include "vantage/dds/bus.hpp"
 
 #ifndef VANTAGE_SOURCE_DIR
 #define VANTAGE_SOURCE_DIR "."
@@ -110,19 +110,20 @@ struct Flags {
   bool one_bus = false;
   std::string method;  // empty: the scenario's
   int top = 5;
-  std::string json;    // empty: no JSON output
+  std::string json;  // empty: no JSON output
   bool secure = false;
   std::string security_dir;  // set by main() when secure
 };
 
 [[noreturn]] void usage(int rc) {
-  std::cout << "usage: vantage_bench_dds [--scenario F] [--runs N] [--domain D] [--buses per-role|one]\n"
-               "                         [--method eets|eets+sqp] [--top N] [--json FILE] [--secure]\n"
-               "  Starts the real vantage_planner (next to this executable) on domains D..D+N-1\n"
-               "  (default 200.., each within 200..215), plays world and agents over DDS\n"
-               "  (localhost-only built-in profile) and prints the per-step latency\n"
-               "  observations(k) published -> plan(k) received. --json FILE also writes the\n"
-               "  table as JSON (milliseconds). --secure: DDS Security on every participant.\n";
+  std::cout
+      << "usage: vantage_bench_dds [--scenario F] [--runs N] [--domain D] [--buses per-role|one]\n"
+         "                         [--method eets|eets+sqp] [--top N] [--json FILE] [--secure]\n"
+         "  Starts the real vantage_planner (next to this executable) on domains D..D+N-1\n"
+         "  (default 200.., each within 200..215), plays world and agents over DDS\n"
+         "  (localhost-only built-in profile) and prints the per-step latency\n"
+         "  observations(k) published -> plan(k) received. --json FILE also writes the\n"
+         "  table as JSON (milliseconds). --secure: DDS Security on every participant.\n";
   std::exit(rc);
 }
 
@@ -137,14 +138,22 @@ Flags parse(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--help" || a == "-h") usage(0);
-    else if (a == "--scenario") f.scenario = value();
-    else if (a == "--runs") f.runs = std::stoi(value());
-    else if (a == "--domain") f.domain = std::stoi(value());
-    else if (a == "--method") f.method = value();
-    else if (a == "--top") f.top = std::stoi(value());
-    else if (a == "--json") f.json = value();
-    else if (a == "--secure") f.secure = true;
+    if (a == "--help" || a == "-h")
+      usage(0);
+    else if (a == "--scenario")
+      f.scenario = value();
+    else if (a == "--runs")
+      f.runs = std::stoi(value());
+    else if (a == "--domain")
+      f.domain = std::stoi(value());
+    else if (a == "--method")
+      f.method = value();
+    else if (a == "--top")
+      f.top = std::stoi(value());
+    else if (a == "--json")
+      f.json = value();
+    else if (a == "--secure")
+      f.secure = true;
     else if (a == "--buses") {
       const std::string b = value();
       if (b != "per-role" && b != "one") usage(2);
@@ -174,10 +183,11 @@ std::filesystem::path own_dir() {
 
 class PlannerProcess {
  public:
-  PlannerProcess(const std::filesystem::path& exe, const std::string& scenario, int domain, const std::string& run_id,
-                 const std::string& method, const std::string& security_dir) {
-    std::vector<std::string> args{exe.string(), "--scenario", scenario, "--domain", std::to_string(domain),
-                                  "--run-id", run_id};
+  PlannerProcess(const std::filesystem::path& exe, const std::string& scenario, int domain,
+                 const std::string& run_id, const std::string& method,
+                 const std::string& security_dir) {
+    std::vector<std::string> args{exe.string(),           "--scenario", scenario, "--domain",
+                                  std::to_string(domain), "--run-id",   run_id};
     if (!method.empty()) {
       args.emplace_back("--method");
       args.push_back(method);
@@ -265,7 +275,8 @@ class Inbox {
     cv_.notify_all();
   }
   /// Waits until step k has a plan for every id in `robots` (none if empty) and targets.
-  std::optional<StepArrivals> wait(int k, const std::vector<std::string>& robots, std::chrono::milliseconds timeout) {
+  std::optional<StepArrivals> wait(int k, const std::vector<std::string>& robots,
+                                   std::chrono::milliseconds timeout) {
     std::unique_lock<std::mutex> lock(m_);
     const bool ok = cv_.wait_for(lock, timeout, [&] {
       const auto it = steps_.find(k);
@@ -290,7 +301,9 @@ class Inbox {
 class Role {
  public:
   Role(BusOptions options, std::string plans_for, bool targets, Inbox& inbox)
-      : bus_(std::make_unique<Bus>(std::move(options))), plans_for_(std::move(plans_for)), targets_(targets),
+      : bus_(std::make_unique<Bus>(std::move(options))),
+        plans_for_(std::move(plans_for)),
+        targets_(targets),
         inbox_(inbox) {}
   ~Role() { stop(); }
   Role(const Role&) = delete;
@@ -334,7 +347,8 @@ void expect(bool ok, const std::string& what) {
 struct StepSample {
   int run = 0;
   int k = 0;
-  double latency_ms = 0;  ///< observations published -> last plan received (k < T), or targets (k = T)
+  double latency_ms =
+      0;  ///< observations published -> last plan received (k < T), or targets (k = T)
   double targets_ms = 0;  ///< observations published -> targets received
   double solve_ms = 0;    ///< PlanMsg::seconds (0 at k = T)
 };
@@ -362,11 +376,12 @@ RunResult run_once(const Flags& flags, const vantage::Scenario& scenario, int ru
   const auto t_start = Clock::now();
   // The played world and agents join the planner's run (docs/protocol.md, "Runs").
   const std::string run_id = "bench-" + std::to_string(::getpid()) + "-" + std::to_string(domain);
-  PlannerProcess planner(own_dir() / "vantage_planner", flags.scenario, domain, run_id, flags.method,
-                         flags.security_dir);
+  PlannerProcess planner(own_dir() / "vantage_planner", flags.scenario, domain, run_id,
+                         flags.method, flags.security_dir);
 
   Inbox inbox;
-  const vantage::dds::TopicLayout layout = vantage::dds::process_topic_layout(flags.secure, topic_layout_setting());
+  const vantage::dds::TopicLayout layout =
+      vantage::dds::process_topic_layout(flags.secure, topic_layout_setting());
   // `identity` and `robot` matter with --secure only: as the runner sets up each process.
   auto options = [&](std::string name, std::vector<Topic> subs, std::vector<Topic> pubs,
                      const std::string& identity = {}, const std::string& robot = {}) {
@@ -383,32 +398,37 @@ RunResult run_once(const Flags& flags, const vantage::Scenario& scenario, int ru
     if (flags.secure) o.security = vantage::dds::security_files_in(flags.security_dir, identity);
     return o;
   };
-  std::unique_ptr<Role> world;               // publishes clock (and truth); receives targets
+  std::unique_ptr<Role> world;                // publishes clock (and truth); receives targets
   std::vector<std::unique_ptr<Role>> agents;  // publish observations (and done); receive plans
   if (flags.one_bus) {
-    world = std::make_unique<Role>(options("bench", {Topic::plan, Topic::targets}, {Topic::clock, Topic::observations}),
-                                   "*", true, inbox);
+    world = std::make_unique<Role>(
+        options("bench", {Topic::plan, Topic::targets}, {Topic::clock, Topic::observations}), "*",
+        true, inbox);
   } else {
     // Subscriptions and publications of the real processes (common/runner), centralised.
-    world = std::make_unique<Role>(
-        options(vantage::kWorldParticipantName,
-                {Topic::robot_description, Topic::observations, Topic::plan, Topic::targets, Topic::done},
-                {Topic::clock, Topic::truth}, vantage::kWorldIdentity),
-        "", true, inbox);
+    world = std::make_unique<Role>(options(vantage::kWorldParticipantName,
+                                           {Topic::robot_description, Topic::observations,
+                                            Topic::plan, Topic::targets, Topic::done},
+                                           {Topic::clock, Topic::truth}, vantage::kWorldIdentity),
+                                   "", true, inbox);
     for (const auto& id : ids)
       agents.push_back(std::make_unique<Role>(
           options(vantage::agent_participant_name(id), {Topic::clock, Topic::truth, Topic::plan},
-                  {Topic::robot_description, Topic::observations, Topic::done}, vantage::agent_identity(id), id),
+                  {Topic::robot_description, Topic::observations, Topic::done},
+                  vantage::agent_identity(id), id),
           id, false, inbox));
   }
-  auto agent_bus = [&](std::size_t i) -> Bus& { return flags.one_bus ? world->bus() : agents[i]->bus(); };
+  auto agent_bus = [&](std::size_t i) -> Bus& {
+    return flags.one_bus ? world->bus() : agents[i]->bus();
+  };
   world->start();
   for (auto& a : agents) a->start();
 
   std::vector<vantage::agent::SimulatedRobot> bodies;
   for (std::size_t i = 0; i < n; ++i) bodies.emplace_back(scenario, i);
   if (!flags.one_bus) {
-    for (const auto& t : scenario.targets) world->bus().publish(vantage::TruthMsg{t.id, t.position});
+    for (const auto& t : scenario.targets)
+      world->bus().publish(vantage::TruthMsg{t.id, t.position});
     for (std::size_t i = 0; i < n; ++i) {
       vantage::RobotSpec d = bodies[i].spec();
       d.pose = bodies[i].pose();
@@ -428,9 +448,11 @@ RunResult run_once(const Flags& flags, const vantage::Scenario& scenario, int ru
     expect(b.wait_for_writers(Topic::targets, 1, limit), "planner's targets writer");
   } else {
     Bus& w = world->bus();
-    expect(w.wait_for_peers(n + 1, limit), "world sees " + std::to_string(w.peers().size()) + " peers");
+    expect(w.wait_for_peers(n + 1, limit),
+           "world sees " + std::to_string(w.peers().size()) + " peers");
     expect(w.wait_for_readers(Topic::clock, n + 1, limit),
-           "clock readers " + std::to_string(w.matched_readers(Topic::clock)) + " of " + std::to_string(n + 1));
+           "clock readers " + std::to_string(w.matched_readers(Topic::clock)) + " of " +
+               std::to_string(n + 1));
     // The planner's plan writers the world matches: one, or one per robot (per-robot topics).
     const std::size_t plan_writers = layout == vantage::dds::TopicLayout::per_robot ? n : 1;
     expect(w.wait_for_writers(Topic::plan, plan_writers, limit), "world: planner's plan writers");
@@ -439,7 +461,8 @@ RunResult run_once(const Flags& flags, const vantage::Scenario& scenario, int ru
       Bus& a = agents[i]->bus();
       // observations readers: planner and world (centralised agents do not read them)
       expect(a.wait_for_readers(Topic::observations, 2, limit),
-             ids[i] + ": observations readers " + std::to_string(a.matched_readers(Topic::observations)) + " of 2");
+             ids[i] + ": observations readers " +
+                 std::to_string(a.matched_readers(Topic::observations)) + " of 2");
       expect(a.wait_for_writers(Topic::plan, 1, limit), ids[i] + ": planner's plan writer");
     }
   }
@@ -474,7 +497,8 @@ RunResult run_once(const Flags& flags, const vantage::Scenario& scenario, int ru
     result.steps.push_back(s);
     if (!last)
       for (std::size_t i = 0; i < n; ++i) {
-        const vantage::DoneMsg done = bodies[i].apply(k, got->plans.at(ids[i]).controls, vantage::PlanSource::planner);
+        const vantage::DoneMsg done =
+            bodies[i].apply(k, got->plans.at(ids[i]).controls, vantage::PlanSource::planner);
         if (!flags.one_bus) agent_bus(i).publish(done);
       }
   }
@@ -519,7 +543,8 @@ Summary summarise(const std::vector<double>& v) {
 }
 
 void row(const std::string& name, const Summary& s) {
-  std::cout << "| " << std::left << std::setw(44) << name << std::right << " | " << std::setw(4) << s.n;
+  std::cout << "| " << std::left << std::setw(44) << name << std::right << " | " << std::setw(4)
+            << s.n;
   for (double x : {s.p50, s.p90, s.p99, s.max, s.mean})
     std::cout << " | " << std::setw(8) << std::fixed << std::setprecision(3) << x;
   std::cout << " |\n";
@@ -531,14 +556,16 @@ void write_json(const std::string& path, const vantage::Scenario& scenario, bool
   out["scenario"] = scenario.name;
   out["method"] = vantage::to_string(scenario.planner.method);
   out["secure"] = secure;
-  out["topic_layout"] = vantage::dds::process_topic_layout(secure, topic_layout_setting()) == vantage::dds::TopicLayout::per_robot
+  out["topic_layout"] = vantage::dds::process_topic_layout(secure, topic_layout_setting()) ==
+                                vantage::dds::TopicLayout::per_robot
                             ? "per-robot"
                             : "shared";
   out["runs"] = runs;
   out["steps"] = scenario.steps;
   nlohmann::ordered_json& table = out["rows"] = nlohmann::ordered_json::object();
   for (const auto& [key, s] : rows)
-    table[key] = {{"n", s.n}, {"p50", s.p50}, {"p90", s.p90}, {"p99", s.p99}, {"max", s.max}, {"mean", s.mean}};
+    table[key] = {{"n", s.n},     {"p50", s.p50}, {"p90", s.p90},
+                  {"p99", s.p99}, {"max", s.max}, {"mean", s.mean}};
   std::ofstream file(path);
   file << out.dump() << "\n";
   if (!file) throw std::runtime_error("cannot write " + path);
@@ -550,12 +577,14 @@ void write_json(const std::string& path, const vantage::Scenario& scenario, bool
 class Certificates {
  public:
   explicit Certificates(const vantage::Scenario& scenario)
-      : dir_(std::filesystem::temp_directory_path() / ("vantage-bench-dds-security-" + std::to_string(getpid()))) {
-    std::string command = std::string("bash ") + VANTAGE_SOURCE_DIR + "/deploy/security/make-certs.sh --out " +
-                          dir_.string();
+      : dir_(std::filesystem::temp_directory_path() /
+             ("vantage-bench-dds-security-" + std::to_string(getpid()))) {
+    std::string command = std::string("bash ") + VANTAGE_SOURCE_DIR +
+                          "/deploy/security/make-certs.sh --out " + dir_.string();
     for (const auto& r : scenario.robots) command += " " + r.id;
     command += " >/dev/null";
-    if (std::system(command.c_str()) != 0) throw std::runtime_error("make-certs.sh failed: " + command);
+    if (std::system(command.c_str()) != 0)
+      throw std::runtime_error("make-certs.sh failed: " + command);
   }
   ~Certificates() {
     std::error_code ignored;
@@ -582,12 +611,13 @@ int main(int argc, char** argv) {
       certificates.emplace(scenario);
       flags.security_dir = certificates->dir();
     }
-    std::cout << "vantage_bench_dds: " << scenario.name << " (" << scenario.robots.size() << " robots, "
-              << scenario.targets.size() << " targets, " << scenario.steps << " steps), "
-              << vantage::to_string(scenario.planner.method) << ", " << flags.runs << " runs on DDS domains "
-              << flags.domain << ".." << flags.domain + flags.runs - 1 << ", localhost-only built-in profile"
-              << (flags.secure ? ", DDS Security" : "")
-              << (vantage::dds::process_topic_layout(flags.secure, topic_layout_setting()) == vantage::dds::TopicLayout::per_robot
+    std::cout << "vantage_bench_dds: " << scenario.name << " (" << scenario.robots.size()
+              << " robots, " << scenario.targets.size() << " targets, " << scenario.steps
+              << " steps), " << vantage::to_string(scenario.planner.method) << ", " << flags.runs
+              << " runs on DDS domains " << flags.domain << ".." << flags.domain + flags.runs - 1
+              << ", localhost-only built-in profile" << (flags.secure ? ", DDS Security" : "")
+              << (vantage::dds::process_topic_layout(flags.secure, topic_layout_setting()) ==
+                          vantage::dds::TopicLayout::per_robot
                       ? ", per-robot topics"
                       : "")
               << "\n"
@@ -604,16 +634,17 @@ int main(int argc, char** argv) {
       if (r == 0) final_poses = res.final_poses;
       for (std::size_t i = 0; i < final_poses.size(); ++i)
         same_trajectory = same_trajectory && final_poses[i] == res.final_poses[i];
-      std::cout << "  run " << r + 1 << " (domain " << flags.domain + r << "): discovery + settle " << std::fixed
-                << std::setprecision(0) << res.discovery_ms << " ms, " << scenario.steps + 1 << " steps in "
-                << res.wall_ms << " ms, planner exit " << res.exit_ms << " ms after the final clock\n";
+      std::cout << "  run " << r + 1 << " (domain " << flags.domain + r << "): discovery + settle "
+                << std::fixed << std::setprecision(0) << res.discovery_ms << " ms, "
+                << scenario.steps + 1 << " steps in " << res.wall_ms << " ms, planner exit "
+                << res.exit_ms << " ms after the final clock\n";
       all.insert(all.end(), res.steps.begin(), res.steps.end());
     }
 
     std::cout << "  final poses x_r(" << scenario.steps << "):" << std::setprecision(6);
     for (std::size_t i = 0; i < final_poses.size(); ++i)
-      std::cout << " " << scenario.robots[i].id << " (" << final_poses[i].x << ", " << final_poses[i].y << ", "
-                << final_poses[i].phi << ")";
+      std::cout << " " << scenario.robots[i].id << " (" << final_poses[i].x << ", "
+                << final_poses[i].y << ", " << final_poses[i].phi << ")";
     std::cout << (same_trajectory ? ", identical in every run\n" : ", DIFFERENT between runs\n");
 
     std::vector<double> lat, solve, over, tgt, warm, warm_solve, last;
@@ -630,9 +661,11 @@ int main(int argc, char** argv) {
         tgt.push_back(s.targets_ms);
       }
     }
-    std::cout << "\n| " << std::left << std::setw(44) << "[ms], steps k = 1.." + std::to_string(scenario.steps - 1) + " of all runs"
+    std::cout << "\n| " << std::left << std::setw(44)
+              << "[ms], steps k = 1.." + std::to_string(scenario.steps - 1) + " of all runs"
               << std::right << " |    n |      p50 |      p90 |      p99 |      max |     mean |\n"
-              << "|" << std::string(46, '-') << "|-----:|---------:|---------:|---------:|---------:|---------:|\n";
+              << "|" << std::string(46, '-')
+              << "|-----:|---------:|---------:|---------:|---------:|---------:|\n";
     // (JSON key, table label, samples) of every row.
     const std::vector<std::tuple<std::string, std::string, const std::vector<double>*>> rows = {
         {"latency_plans", "latency: observations(k) -> all plan(k)", &lat},
@@ -641,7 +674,8 @@ int main(int argc, char** argv) {
         {"overhead", "latency - solve (DDS, fusion, scheduling)", &over},
         {"warmup_latency", "warm-up k = 0: observations -> all plan(0)", &warm},
         {"warmup_solve", "warm-up k = 0: solve", &warm_solve},
-        {"last_targets", "last k = " + std::to_string(scenario.steps) + " (fuse only): -> targets", &last},
+        {"last_targets", "last k = " + std::to_string(scenario.steps) + " (fuse only): -> targets",
+         &last},
     };
     std::vector<std::pair<std::string, Summary>> summaries;
     for (const auto& [key, label, samples] : rows) {
@@ -653,12 +687,14 @@ int main(int argc, char** argv) {
     std::vector<StepSample> sorted;
     for (const auto& s : all)
       if (s.k > 0 && s.k < scenario.steps) sorted.push_back(s);
-    std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.latency_ms > b.latency_ms; });
+    std::sort(sorted.begin(), sorted.end(),
+              [](const auto& a, const auto& b) { return a.latency_ms > b.latency_ms; });
     std::cout << "\nslowest steps (k = 1.." << scenario.steps - 1 << "):\n";
     for (int i = 0; i < flags.top && i < static_cast<int>(sorted.size()); ++i) {
       const auto& s = sorted[static_cast<std::size_t>(i)];
-      std::cout << "  run " << s.run << " k = " << std::setw(2) << s.k << ": latency " << std::setprecision(3)
-                << s.latency_ms << " ms, solve " << s.solve_ms << " ms, targets after " << s.targets_ms << " ms\n";
+      std::cout << "  run " << s.run << " k = " << std::setw(2) << s.k << ": latency "
+                << std::setprecision(3) << s.latency_ms << " ms, solve " << s.solve_ms
+                << " ms, targets after " << s.targets_ms << " ms\n";
     }
     return 0;
   } catch (const std::exception& e) {

@@ -34,8 +34,10 @@ int main(int argc, char** argv) {
   int repeat = 5;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
-    if (flag == "--out") out = argv[i + 1];
-    else if (flag == "--repeat") repeat = std::max(1, std::stoi(argv[i + 1]));
+    if (flag == "--out")
+      out = argv[i + 1];
+    else if (flag == "--repeat")
+      repeat = std::max(1, std::stoi(argv[i + 1]));
   }
   std::filesystem::create_directories(out);
   const std::string source = VANTAGE_SOURCE_DIR;
@@ -43,8 +45,10 @@ int main(int argc, char** argv) {
       {"16 robots, 80 steps", "/scenarios/sixteen-robots.yaml", 0, true},
       {"2 robots, 2000 steps", "/scenarios/default.yaml", 2000, false},
   };
-  std::printf("| run | steps | MCAP [bytes] | per step [bytes] | JSONL per step [bytes] | write per step [us] (median of %d) |\n",
-              repeat);
+  std::printf(
+      "| run | steps | MCAP [bytes] | per step [bytes] | JSONL per step [bytes] | write per step "
+      "[us] (median of %d) |\n",
+      repeat);
   std::printf("|---|---|---|---|---|---|\n");
   for (const Case& c : cases) {
     vantage::Scenario scenario = vantage::load_scenario(source + c.file);
@@ -60,14 +64,15 @@ int main(int argc, char** argv) {
       vantage::view::McapRecordWriter writer(scenario, path);
       for (const auto& line : record) writer.append(line);
       writer.finish();
-      seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      seconds.push_back(
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     }
     std::sort(seconds.begin(), seconds.end());
     const auto bytes = std::filesystem::file_size(path);
     const double lines = static_cast<double>(record.size());
-    std::printf("| %s | %zu | %ju | %.0f | %.0f | %.1f |\n", c.label, record.size(), static_cast<std::uintmax_t>(bytes),
-                static_cast<double>(bytes) / lines, static_cast<double>(jsonl) / lines,
-                seconds[seconds.size() / 2] / lines * 1e6);
+    std::printf("| %s | %zu | %ju | %.0f | %.0f | %.1f |\n", c.label, record.size(),
+                static_cast<std::uintmax_t>(bytes), static_cast<double>(bytes) / lines,
+                static_cast<double>(jsonl) / lines, seconds[seconds.size() / 2] / lines * 1e6);
   }
   return 0;
 }

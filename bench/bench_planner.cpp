@@ -13,9 +13,9 @@
 #include <cmath>
 #include <string>
 
+#include "candidate_tree.hpp"
 #include "random_problems.hpp"
 #include "scenario_problems.hpp"
-#include "candidate_tree.hpp"
 #include "vantage/planning/planner.hpp"
 
 namespace {
@@ -75,8 +75,8 @@ PlanningProblem ring_layout(int robots, int turn_rate_options) {
     p.robots.push_back(r);
     const double b = a + kPi / robots;
     const double d = 10.0 + 3.0 * (i % 3);  // uneven, so that one target binds J and bounds prune
-    p.targets.push_back(target("t" + std::to_string(i + 1), d * std::cos(b), d * std::sin(b), 1.0 + 0.4 * i, 0.3,
-                               2.0 + 0.25 * i));
+    p.targets.push_back(target("t" + std::to_string(i + 1), d * std::cos(b), d * std::sin(b),
+                               1.0 + 0.4 * i, 0.3, 2.0 + 0.25 * i));
   }
   return p;
 }
@@ -100,7 +100,9 @@ void run_planner(benchmark::State& state, PlanningMode mode, PlanningMethod meth
   run_planner(state, mode, method, layout(robots, turn_rate_options, fourth));
 }
 
-void BM_Eets_n2_K3(benchmark::State& s) { run_planner(s, PlanningMode::centralised, PlanningMethod::eets, 2, 3); }
+void BM_Eets_n2_K3(benchmark::State& s) {
+  run_planner(s, PlanningMode::centralised, PlanningMethod::eets, 2, 3);
+}
 /// n = 2 with r2 turned by 0.3 rad: the robots' trees share no heading runs (in the default
 /// layout both start at heading 0 and the second tree reuses the first one's cos/sin).
 void BM_Eets_n2_K3_other_heading(benchmark::State& state) {
@@ -108,9 +110,15 @@ void BM_Eets_n2_K3_other_heading(benchmark::State& state) {
   problem.robots[1].pose.phi = 0.3;
   run_planner(state, PlanningMode::centralised, PlanningMethod::eets, problem);
 }
-void BM_Eets_n2_K9(benchmark::State& s) { run_planner(s, PlanningMode::centralised, PlanningMethod::eets, 2, 9); }
-void BM_Eets_n3_K3(benchmark::State& s) { run_planner(s, PlanningMode::centralised, PlanningMethod::eets, 3, 3); }
-void BM_Eets_n4_K3(benchmark::State& s) { run_planner(s, PlanningMode::centralised, PlanningMethod::eets, 4, 3); }
+void BM_Eets_n2_K9(benchmark::State& s) {
+  run_planner(s, PlanningMode::centralised, PlanningMethod::eets, 2, 9);
+}
+void BM_Eets_n3_K3(benchmark::State& s) {
+  run_planner(s, PlanningMode::centralised, PlanningMethod::eets, 3, 3);
+}
+void BM_Eets_n4_K3(benchmark::State& s) {
+  run_planner(s, PlanningMode::centralised, PlanningMethod::eets, 4, 3);
+}
 void BM_Eets_n4_K3_stacked(benchmark::State& s) {
   run_planner(s, PlanningMode::centralised, PlanningMethod::eets, 4, 3, Fourth::stacked);
 }
@@ -120,8 +128,8 @@ void BM_Eets_threads(benchmark::State& state) {
   const int robots = static_cast<int>(state.range(0));
   PlanningOptions options;
   options.threads = static_cast<int>(state.range(1));
-  run_planner(state, PlanningMode::centralised, PlanningMethod::eets, robots == 4 ? layout(4, 3) : ring_layout(robots, 3),
-              options);
+  run_planner(state, PlanningMode::centralised, PlanningMethod::eets,
+              robots == 4 ? layout(4, 3) : ring_layout(robots, 3), options);
 }
 void BM_EetsSqp_n2_K3(benchmark::State& s) {
   run_planner(s, PlanningMode::centralised, PlanningMethod::eets_sqp, 2, 3);
@@ -166,7 +174,12 @@ BENCHMARK(BM_Eets_n2_K9)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Eets_n3_K3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Eets_n4_K3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Eets_n4_K3_stacked)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Eets_threads)->Args({4, 1})->Args({4, 2})->Args({8, 1})->Args({8, 2})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Eets_threads)
+    ->Args({4, 1})
+    ->Args({4, 2})
+    ->Args({8, 1})
+    ->Args({8, 2})
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EetsSqp_n2_K3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Decentralised_Eets_n2_K3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Decentralised_EetsSqp_n2_K3)->Unit(benchmark::kMicrosecond);

@@ -3,12 +3,12 @@
 #include <exception>
 #include <stdexcept>
 
+#include "src/ros2_robot.hpp"
 #include "vantage/agent/agent_node.hpp"
 #include "vantage/app/command_line.hpp"
 #include "vantage/app/logging.hpp"
 #include "vantage/io/scenario.hpp"
 #include "vantage/runner/dds_runner.hpp"
-#include "src/ros2_robot.hpp"
 
 int main(int argc, char** argv) {
   namespace app = vantage::app;
@@ -17,20 +17,24 @@ int main(int argc, char** argv) {
   runner::ProcessFlags flags;
   std::string robot;
   runner::add_process_flags(cli, flags, "Seconds to wait for the world of the run to appear");
-  cli.add_option("--robot", robot, "Id of the robot this process drives (as in the scenario)")->required();
+  cli.add_option("--robot", robot, "Id of the robot this process drives (as in the scenario)")
+      ->required();
   std::string robot_io, ros_namespace;
-  cli.add_option("--robot-io", robot_io,
-                 "How the agent reaches its robot: simulated (its own body) or ros2 (a ROS 2 robot over DDS, "
-                 "real time only; docs/ros2.md); default: the scenario's robots[i].io");
+  cli.add_option(
+      "--robot-io", robot_io,
+      "How the agent reaches its robot: simulated (its own body) or ros2 (a ROS 2 robot over DDS, "
+      "real time only; docs/ros2.md); default: the scenario's robots[i].io");
   cli.add_option("--ros-namespace", ros_namespace,
-                 "ROS 2 namespace of the robot's topics (default: the scenario's robots[i].ros_namespace, else /<id>)");
+                 "ROS 2 namespace of the robot's topics (default: the scenario's "
+                 "robots[i].ros_namespace, else /<id>)");
   if (const auto exit = app::parse_command_line(cli, argc, argv)) return *exit;
   app::setup_logging("agent " + robot, flags.log_level);
   const vantage::Logger log = app::logger();
   try {
     vantage::Scenario scenario = runner::load_for_process(flags);
     const int index = vantage::robot_index(scenario, robot);
-    if (index < 0) throw std::invalid_argument("--robot: no robot '" + robot + "' in " + scenario.source);
+    if (index < 0)
+      throw std::invalid_argument("--robot: no robot '" + robot + "' in " + scenario.source);
     vantage::RobotSpec& spec = scenario.robots[static_cast<std::size_t>(index)];
     if (!robot_io.empty() && !vantage::parse_robot_io(robot_io, spec.io))
       throw std::invalid_argument("--robot-io: expected simulated or ros2, got '" + robot_io + "'");
@@ -58,15 +62,19 @@ int main(int argc, char** argv) {
       ros.logger = log;
       ros.interrupted = [] { return runner::stop_requested().load(); };
       try {
-        body = std::make_unique<vantage::agent::Ros2Robot>(scenario, static_cast<std::size_t>(index), ros);
+        body = std::make_unique<vantage::agent::Ros2Robot>(scenario,
+                                                           static_cast<std::size_t>(index), ros);
       } catch (const vantage::agent::NoOdometryError& e) {
         app::log_lines(log, vantage::LogLevel::error, e.what());
-        return runner::stop_requested().load() ? app::exit_code::interrupted : app::exit_code::failed;
+        return runner::stop_requested().load() ? app::exit_code::interrupted
+                                               : app::exit_code::failed;
       }
     }
-    vantage::agent::AgentNode node(scenario, static_cast<std::size_t>(index), options, std::move(body));
+    vantage::agent::AgentNode node(scenario, static_cast<std::size_t>(index), options,
+                                   std::move(body));
     return runner::run_over_dds(
-        node, runner::run_options(runner::Role::agent, vantage::agent_participant_name(robot), flags, scenario, robot));
+        node, runner::run_options(runner::Role::agent, vantage::agent_participant_name(robot),
+                                  flags, scenario, robot));
   } catch (const std::exception& e) {
     app::log_lines(log, vantage::LogLevel::error, e.what());
     return app::exit_code::bad_input;

@@ -9,23 +9,24 @@
 // Faults for the tests (docs/ros2.md, "Faults"), from the first SIGUSR1 on: --mute R stops
 // robot R's odometry and bearings (a robot whose driver died); --flood R adds bad odometry
 // of robot R after every good one (NaN, a jump, a stamp in the future, in turn).
+#include <geometry_msgsPubSubTypes.h>
+#include <nav_msgsPubSubTypes.h>
+#include <vantage_interfacesPubSubTypes.h>
+
 #include <CLI/CLI.hpp>
 #include <atomic>
-#include <csignal>
 #include <chrono>
 #include <cmath>
-#include <geometry_msgsPubSubTypes.h>
+#include <csignal>
 #include <mutex>
-#include <nav_msgsPubSubTypes.h>
 #include <thread>
-#include <vantage_interfacesPubSubTypes.h>
 
 #include "vantage/agent/robot_io.hpp"
 #include "vantage/app/command_line.hpp"
 #include "vantage/app/logging.hpp"
-#include "vantage/model/motion.hpp"
-#include "vantage/io/scenario.hpp"
 #include "vantage/dds/ros2.hpp"
+#include "vantage/io/scenario.hpp"
+#include "vantage/model/motion.hpp"
 #include "vantage/runner/dds_runner.hpp"
 
 namespace {
@@ -44,11 +45,14 @@ struct SimulatedRos2Robot {
   std::uint64_t commands = 0;
   bool muted = false, flooded = false;
   std::unique_ptr<r2::Writer<nav_msgs::msg::dds_::Odometry_PubSubType, OdometryMsg>> odom;
-  std::unique_ptr<r2::Writer<vantage_interfaces::msg::dds_::BearingArray_PubSubType, BearingArrayMsg>> bearings;
+  std::unique_ptr<
+      r2::Writer<vantage_interfaces::msg::dds_::BearingArray_PubSubType, BearingArrayMsg>>
+      bearings;
   std::unique_ptr<r2::Reader<geometry_msgs::msg::dds_::Twist_PubSubType, TwistMsg>> cmd;
 };
 
-OdometryMsg odometry_of(const SimulatedRos2Robot& robot, const builtin_interfaces::msg::dds_::Time_& stamp) {
+OdometryMsg odometry_of(const SimulatedRos2Robot& robot,
+                        const builtin_interfaces::msg::dds_::Time_& stamp) {
   OdometryMsg m;
   m.header_().stamp_(stamp);
   m.header_().frame_id_("odom");
@@ -72,7 +76,9 @@ extern "C" void on_usr1(int) { faults_on.store(true); }
 int main(int argc, char** argv) {
   namespace app = vantage::app;
   namespace runner = vantage::runner;
-  CLI::App cli{"Vantage ROS 2 robot simulator: plays the scenario's robots as ROS 2 robots (odom, bearings, cmd_vel)"};
+  CLI::App cli{
+      "Vantage ROS 2 robot simulator: plays the scenario's robots as ROS 2 robots (odom, bearings, "
+      "cmd_vel)"};
   std::string scenario_file, profile;
   int domain = 0;
   std::vector<std::string> only;
@@ -80,17 +86,27 @@ int main(int argc, char** argv) {
   std::vector<std::string> muted, flooded;
   vantage::LogLevel level = vantage::LogLevel::info;
   cli.add_option("--scenario", scenario_file, "Scenario file (YAML or JSON)")->required();
-  cli.add_option("--domain", domain, "DDS domain id")->capture_default_str()->check(CLI::Range(0, 232));
-  cli.add_option("--dds-profile", profile, "Fast DDS XML profile file (default: the built-in localhost-only profile)");
-  cli.add_option("--robot", only, "Play only these robots (repeatable; default: every robot of the scenario)");
-  cli.add_option("--mute", muted, "Fault from the first SIGUSR1 on: stop publishing this robot's odometry and bearings (repeatable)");
-  cli.add_option("--flood", flooded, "Fault from the first SIGUSR1 on: publish bad odometry of this robot besides the good (repeatable)");
-  cli.add_option("--seconds", seconds, "Stop after this many seconds (default: run until SIGINT/SIGTERM)");
-  cli.add_option("--log-level", level, "Log level")->transform(CLI::CheckedTransformer(
-      std::map<std::string, vantage::LogLevel>{{"debug", vantage::LogLevel::debug},
-                                              {"info", vantage::LogLevel::info},
-                                              {"warn", vantage::LogLevel::warn},
-                                              {"error", vantage::LogLevel::error}}));
+  cli.add_option("--domain", domain, "DDS domain id")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 232));
+  cli.add_option("--dds-profile", profile,
+                 "Fast DDS XML profile file (default: the built-in localhost-only profile)");
+  cli.add_option("--robot", only,
+                 "Play only these robots (repeatable; default: every robot of the scenario)");
+  cli.add_option("--mute", muted,
+                 "Fault from the first SIGUSR1 on: stop publishing this robot's odometry and "
+                 "bearings (repeatable)");
+  cli.add_option("--flood", flooded,
+                 "Fault from the first SIGUSR1 on: publish bad odometry of this robot besides the "
+                 "good (repeatable)");
+  cli.add_option("--seconds", seconds,
+                 "Stop after this many seconds (default: run until SIGINT/SIGTERM)");
+  cli.add_option("--log-level", level, "Log level")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, vantage::LogLevel>{{"debug", vantage::LogLevel::debug},
+                                                   {"info", vantage::LogLevel::info},
+                                                   {"warn", vantage::LogLevel::warn},
+                                                   {"error", vantage::LogLevel::error}}));
   if (const auto exit = app::parse_command_line(cli, argc, argv)) return *exit;
   app::setup_logging("ros2 sim", level);
   const vantage::Logger log = app::logger();
@@ -98,8 +114,8 @@ int main(int argc, char** argv) {
     const vantage::Scenario scenario = vantage::load_scenario(scenario_file);
     for (const std::vector<std::string>* ids : {&only, &muted, &flooded})
       for (const std::string& id : *ids)
-      if (vantage::robot_index(scenario, id) < 0)
-        throw std::invalid_argument("--robot: no robot '" + id + "' in " + scenario.source);
+        if (vantage::robot_index(scenario, id) < 0)
+          throw std::invalid_argument("--robot: no robot '" + id + "' in " + scenario.source);
     runner::install_signal_handlers();
     std::signal(SIGUSR1, on_usr1);
     r2::Ros2Participant participant({domain, profile, "vantage_ros2_sim", log});
@@ -112,9 +128,10 @@ int main(int argc, char** argv) {
       robot->pose = spec.pose;
       robot->muted = std::find(muted.begin(), muted.end(), spec.id) != muted.end();
       robot->flooded = std::find(flooded.begin(), flooded.end(), spec.id) != flooded.end();
-      robot->odom = std::make_unique<decltype(robot->odom)::element_type>(participant, r2::topic_name(robot->ns, "odom"));
-      robot->bearings =
-          std::make_unique<decltype(robot->bearings)::element_type>(participant, r2::topic_name(robot->ns, "bearings"));
+      robot->odom = std::make_unique<decltype(robot->odom)::element_type>(
+          participant, r2::topic_name(robot->ns, "odom"));
+      robot->bearings = std::make_unique<decltype(robot->bearings)::element_type>(
+          participant, r2::topic_name(robot->ns, "bearings"));
       SimulatedRos2Robot* self = robot.get();
       robot->cmd = std::make_unique<decltype(robot->cmd)::element_type>(
           participant, r2::topic_name(robot->ns, "cmd_vel"), [self](const TwistMsg& t) {
@@ -131,12 +148,15 @@ int main(int argc, char** argv) {
     std::vector<Eigen::Vector2d> truth;
     for (const auto& t : scenario.targets) truth.push_back(t.position);
     const double dt = scenario.step_duration / scenario.substeps;
-    const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(dt));
+    const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(dt));
     const auto begin = std::chrono::steady_clock::now();
     auto next = begin;
     int scan = 0;  // the noise's step index: one scan per substep
     while (!runner::stop_requested().load()) {
-      if (seconds > 0.0 && std::chrono::steady_clock::now() - begin > std::chrono::duration<double>(seconds)) break;
+      if (seconds > 0.0 &&
+          std::chrono::steady_clock::now() - begin > std::chrono::duration<double>(seconds))
+        break;
       const auto stamp = r2::to_stamp(std::chrono::system_clock::now());
       ++scan;
       for (auto& robot : robots) {
@@ -152,17 +172,22 @@ int main(int argc, char** argv) {
         if (robot->flooded && faulty) {
           OdometryMsg bad = odometry_of(*robot, stamp);
           switch (scan % 3) {
-            case 0: bad.pose_().pose_().position_().x_(std::nan("")); break;
-            case 1: bad.pose_().pose_().position_().y_(robot->pose.y + 1000.0); break;  // farther than it can move
-            default: bad.header_().stamp_().sec_(bad.header_().stamp_().sec_() + 60);  // a minute ahead
+            case 0:
+              bad.pose_().pose_().position_().x_(std::nan(""));
+              break;
+            case 1:
+              bad.pose_().pose_().position_().y_(robot->pose.y + 1000.0);
+              break;  // farther than it can move
+            default:
+              bad.header_().stamp_().sec_(bad.header_().stamp_().sec_() + 60);  // a minute ahead
           }
           robot->odom->write(bad);
         }
         BearingArrayMsg bearings;
         bearings.header_().stamp_(stamp);
         bearings.header_().frame_id_(robot->spec.id + "/base_link");
-        for (const vantage::BearingSample& b : vantage::agent::simulated_bearings(scenario, robot->spec, robot->pose,
-                                                                                 scan, truth)) {
+        for (const vantage::BearingSample& b :
+             vantage::agent::simulated_bearings(scenario, robot->spec, robot->pose, scan, truth)) {
           vantage_interfaces::msg::dds_::Bearing_ out;
           out.target_id_(b.target_id);
           out.bearing_(b.bearing);
@@ -180,8 +205,8 @@ int main(int argc, char** argv) {
     for (const auto& robot : robots) {
       std::lock_guard lock(robot->mutex);
       log.info("robot '" + robot->spec.id + "': " + std::to_string(robot->commands) +
-               " commands received, the last: linear.x " + std::to_string(robot->speed) + ", angular.z " +
-               std::to_string(robot->omega));
+               " commands received, the last: linear.x " + std::to_string(robot->speed) +
+               ", angular.z " + std::to_string(robot->omega));
     }
     return app::exit_code::ok;
   } catch (const std::exception& e) {

@@ -4,19 +4,19 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <functional>
-#include <mutex>
-#include <string_view>
 #include <iostream>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "vantage/app/command_line.hpp"
 #include "vantage/app/logging.hpp"
+#include "vantage/dds/ros2_mirror.hpp"
 #include "vantage/io/output_error.hpp"
 #include "vantage/io/scenario.hpp"
-#include "vantage/dds/ros2_mirror.hpp"
 #include "vantage/runner/dds_runner.hpp"
 #include "vantage/view/live_server.hpp"
 #include "vantage/view/view_messages.hpp"
@@ -65,29 +65,37 @@ int main(int argc, char** argv) {
   double step_timeout = 60.0;
   std::uint64_t allow_unfused = 0;
   runner::add_process_flags(cli, flags, "Seconds to wait for every robot to announce itself");
-  cli.add_option("--out", out_dir, "Directory for run.jsonl, run.mcap and plot.svg")->capture_default_str();
+  cli.add_option("--out", out_dir, "Directory for run.jsonl, run.mcap and plot.svg")
+      ->capture_default_str();
   cli.add_flag("--no-mcap", no_mcap, "Write no run.mcap (docs/view.md)");
   std::optional<std::uint16_t> view_port;
   vantage::view::LiveServerOptions view_options;
-  cli.add_option("--view", view_port, "Serve the run live (Foxglove WebSocket) on this port (0: any free one)");
-  cli.add_option("--view-address", view_options.address, "Address the live view listens on")->capture_default_str();
+  cli.add_option("--view", view_port,
+                 "Serve the run live (Foxglove WebSocket) on this port (0: any free one)");
+  cli.add_option("--view-address", view_options.address, "Address the live view listens on")
+      ->capture_default_str();
   std::size_t view_wait = 0;
-  cli.add_option("--view-wait", view_wait,
-                 "Start the mission only once this many live-view clients subscribed to every channel "
-                 "(up to the startup timeout)")
+  cli.add_option(
+         "--view-wait", view_wait,
+         "Start the mission only once this many live-view clients subscribed to every channel "
+         "(up to the startup timeout)")
       ->capture_default_str();
   cli.add_option("--view-queue", view_options.queue_bytes,
                  "Bytes a live-view client may have waiting before its messages are dropped")
       ->capture_default_str();
   cli.add_flag("--progress", progress, "Print a progress line per step on stdout");
-  cli.add_option("--step-timeout", step_timeout, "Seconds after which a stuck step fails the run")->capture_default_str();
+  cli.add_option("--step-timeout", step_timeout, "Seconds after which a stuck step fails the run")
+      ->capture_default_str();
   cli.add_option("--allow-unfused", allow_unfused,
-                 "Bearings that reached the world but were never fused still let the run succeed up to this many")
+                 "Bearings that reached the world but were never fused still let the run succeed "
+                 "up to this many")
       ->capture_default_str();
   cli.add_flag("--strict", strict,
-               "Fail the run (exit 3) as soon as a robot or the planner is lost, instead of going on without it");
+               "Fail the run (exit 3) as soon as a robot or the planner is lost, instead of going "
+               "on without it");
   cli.add_flag("--ros2", ros2,
-               "Mirror the mission on ROS 2 topics under /vantage (poses, paths, estimates, markers; docs/ros2.md)");
+               "Mirror the mission on ROS 2 topics under /vantage (poses, paths, estimates, "
+               "markers; docs/ros2.md)");
   cli.add_option("--ros2-frame", ros2_frame, "Frame id of the ROS 2 mirror")->capture_default_str();
   if (const auto exit = app::parse_command_line(cli, argc, argv)) return *exit;
   app::setup_logging(vantage::kWorldParticipantName, flags.log_level);
@@ -96,7 +104,8 @@ int main(int argc, char** argv) {
   try {
     const vantage::Scenario scenario = runner::load_for_process(flags);
     vantage::world::RunWriter outputs(scenario, out_dir, !no_mcap);
-    events.add([&outputs](vantage::LogLevel level, std::string_view text) { outputs.note(level, text); });
+    events.add(
+        [&outputs](vantage::LogLevel level, std::string_view text) { outputs.note(level, text); });
     // The live view: the same messages as run.mcap, from the same builder (docs/view.md).
     std::optional<vantage::view::ViewMessages> view_messages;
     std::unique_ptr<vantage::view::LiveServer> view;
@@ -106,49 +115,59 @@ int main(int argc, char** argv) {
     } detach{events};  // destroyed first: the tee's targets above outlive their use
     if (view_port) {
       view_messages.emplace(scenario);
-      events.add([&view_messages](vantage::LogLevel level, std::string_view text) { view_messages->note(level, text); });
+      events.add([&view_messages](vantage::LogLevel level, std::string_view text) {
+        view_messages->note(level, text);
+      });
       std::vector<vantage::view::LiveChannel> channels;
-      for (const auto& c : view_messages->channels()) channels.push_back({c.topic, c.schema_name, c.schema});
+      for (const auto& c : view_messages->channels())
+        channels.push_back({c.topic, c.schema_name, c.schema});
       view_options.port = *view_port;
       view_options.logger = log;
       view = std::make_unique<vantage::view::LiveServer>(std::move(channels), view_options);
       log.info("view: live at " + vantage::view::live_view_url(view_options.address, view->port()));
       if (view_wait > 0) {
-        log.info("view: waiting for " + std::to_string(view_wait) + " client(s) before the mission starts");
+        log.info("view: waiting for " + std::to_string(view_wait) +
+                 " client(s) before the mission starts");
         if (!view->wait_for_clients(view_wait, static_cast<int>(flags.startup_timeout * 1000)))
-          log.warn("view: fewer than " + std::to_string(view_wait) + " clients within the startup timeout: starting");
+          log.warn("view: fewer than " + std::to_string(view_wait) +
+                   " clients within the startup timeout: starting");
       }
     }
     vantage::world::WorldOptions options;
     options.mode = scenario.planner.mode;
     options.logger = log;
-    options.startup_timeout = std::chrono::milliseconds(static_cast<long>(flags.startup_timeout * 1000));
+    options.startup_timeout =
+        std::chrono::milliseconds(static_cast<long>(flags.startup_timeout * 1000));
     options.step_timeout = std::chrono::milliseconds(static_cast<long>(step_timeout * 1000));
     options.realtime = flags.realtime;
     options.unfused_tolerance = allow_unfused;
     std::unique_ptr<vantage::dds::ros2::MissionMirror> mirror;
     if (ros2)
       mirror = std::make_unique<vantage::dds::ros2::MissionMirror>(
-          scenario, vantage::dds::ros2::MirrorOptions{flags.domain, flags.profile, ros2_frame, log});
+          scenario,
+          vantage::dds::ros2::MirrorOptions{flags.domain, flags.profile, ros2_frame, log});
     options.on_record = [&](const vantage::RecordLine& line) {
       outputs.append(line);
       if (view)
-        for (const auto& m : view_messages->of_line(line)) view->publish(m.channel, m.log_time, m.data);
+        for (const auto& m : view_messages->of_line(line))
+          view->publish(m.channel, m.log_time, m.data);
       if (mirror) mirror->publish(line);
       if (progress) std::cout << vantage::world::progress_line(scenario, line) << std::endl;
     };
     vantage::world::WorldNode node(scenario, options);
     runner::install_signal_handlers();
-    auto run = runner::run_options(runner::Role::world, vantage::kWorldParticipantName, flags, scenario);
+    auto run =
+        runner::run_options(runner::Role::world, vantage::kWorldParticipantName, flags, scenario);
     run.logger = log;  // the DDS layer's warnings (rejected samples) reach the events too
     run.linger = std::chrono::milliseconds(500);  // the final clock must reach everyone
     if (strict) {
       std::vector<std::string> peers;
-      if (scenario.planner.mode == vantage::PlanningMode::centralised) peers.push_back(vantage::kPlannerParticipantName);
+      if (scenario.planner.mode == vantage::PlanningMode::centralised)
+        peers.push_back(vantage::kPlannerParticipantName);
       for (const auto& r : scenario.robots) peers.push_back(vantage::agent_participant_name(r.id));
       for (const auto& peer : peers)
-        run.fatal_losses.push_back(
-            {peer, app::exit_code::strict_loss, "'" + peer + "' was lost: --strict fails the run on any loss"});
+        run.fatal_losses.push_back({peer, app::exit_code::strict_loss,
+                                    "'" + peer + "' was lost: --strict fails the run on any loss"});
     }
     const int rc = runner::run_over_dds(node, run);
     if (view) view->drain(1000);  // the last lines reach the clients that keep up

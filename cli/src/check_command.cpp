@@ -7,22 +7,24 @@
 #include <optional>
 #include <sstream>
 
-#include "vantage/model/angles.hpp"
-#include "vantage/planning/coordination.hpp"
 #include "vantage/estimation/filter.hpp"
-#include "vantage/protocol/messages.hpp"
+#include "vantage/io/scenario.hpp"
+#include "vantage/model/angles.hpp"
 #include "vantage/model/motion.hpp"
+#include "vantage/planning/coordination.hpp"
 #include "vantage/planning/planner.hpp"
 #include "vantage/planning/problem.hpp"
 #include "vantage/planning/reference_search.hpp"
-#include "vantage/io/scenario.hpp"
 #include "vantage/planning/search_size.hpp"
+#include "vantage/protocol/messages.hpp"
 
 namespace vantage::cli {
 
 namespace {
 
-bool close(double a, double b, double tol) { return std::fabs(a - b) <= tol * (1.0 + std::fabs(a) + std::fabs(b)); }
+bool close(double a, double b, double tol) {
+  return std::fabs(a - b) <= tol * (1.0 + std::fabs(a) + std::fabs(b));
+}
 
 std::string at(int k) { return "k=" + std::to_string(k) + ": "; }
 
@@ -32,7 +34,8 @@ std::string step_runs(const std::vector<int>& steps) {
   for (std::size_t i = 0; i < steps.size();) {
     std::size_t j = i;
     while (j + 1 < steps.size() && steps[j + 1] == steps[j] + 1) ++j;
-    out += (out.empty() ? "" : ", ") + std::to_string(steps[i]) + (j > i ? "-" + std::to_string(steps[j]) : "");
+    out += (out.empty() ? "" : ", ") + std::to_string(steps[i]) +
+           (j > i ? "-" + std::to_string(steps[j]) : "");
     i = j + 1;
   }
   return out;
@@ -46,25 +49,31 @@ std::optional<double> recorded_bound(const RecordPlan& plan) { return plan.bound
 
 std::string CheckReport::summary() const {
   std::ostringstream os;
-  os << (ok() ? "record OK: " : "record INCONSISTENT: ") << lines << " lines, " << poses << " poses, " << bearings
-     << " bearings, " << plans << " plans (" << plans_by_reference << " against the naive reference search)";
+  os << (ok() ? "record OK: " : "record INCONSISTENT: ") << lines << " lines, " << poses
+     << " poses, " << bearings << " bearings, " << plans << " plans (" << plans_by_reference
+     << " against the naive reference search)";
   if (!planned_by.empty()) os << "; planned by: " << planned_by;
   if (rebased_lines != 0)
     os << "; " << rebased_lines
-       << " lines rebased (their fused state taken as recorded: the record cannot show how it came about, "
+       << " lines rebased (their fused state taken as recorded: the record cannot show how it came "
+          "about, "
           "docs/record.md), their plans not re-proven";
   if (plans_on_own_state != 0)
     os << "; " << plans_on_own_state
-       << " robot plans made on the agent's own fused state (real time: it differs from the recorded one): "
+       << " robot plans made on the agent's own fused state (real time: it differs from the "
+          "recorded one): "
           "objective and feasibility checked, optimality not re-proven";
   if (plans_cut_short != 0)
     os << "; " << plans_cut_short
-       << " robot plans of negotiations stopped at their deadline (real time: the best plan so far applied): "
+       << " robot plans of negotiations stopped at their deadline (real time: the best plan so far "
+          "applied): "
           "objective and feasibility checked, not replayed";
   if (!not_reproven_steps.empty())
     os << "; optimality NOT re-proven for " << not_reproven_steps.size() << " plans (steps "
-       << step_runs(not_reproven_steps) << "): their exact search is beyond the budget of " << exact_search_budget
-       << " joint plans (docs/model.md section 6); their motion, filter, objective, turn rates and no-go zones "
+       << step_runs(not_reproven_steps) << "): their exact search is beyond the budget of "
+       << exact_search_budget
+       << " joint plans (docs/model.md section 6); their motion, filter, objective, turn rates and "
+          "no-go zones "
           "were checked";
   if (!ok()) os << ", " << problems.size() << " problems";
   return os.str();
@@ -79,8 +88,10 @@ std::vector<RecordLine> without_timing(std::vector<RecordLine> record) {
 std::string record_difference(const std::vector<RecordLine>& a, const std::vector<RecordLine>& b) {
   const auto x = without_timing(a), y = without_timing(b);
   for (std::size_t i = 0; i < std::min(x.size(), y.size()); ++i)
-    if (to_json_line(x[i]) != to_json_line(y[i])) return "line k = " + std::to_string(i) + " differs";
-  if (x.size() != y.size()) return std::to_string(x.size()) + " lines against " + std::to_string(y.size());
+    if (to_json_line(x[i]) != to_json_line(y[i]))
+      return "line k = " + std::to_string(i) + " differs";
+  if (x.size() != y.size())
+    return std::to_string(x.size()) + " lines against " + std::to_string(y.size());
   return {};
 }
 
@@ -114,14 +125,16 @@ class Replay {
   /// Poses follow the motion model from the previous pose and the applied turn rate, and
   /// the turn rate applied is the first control of the robot's plan. Fills the poses and
   /// the robots present (scenario indices, record order).
-  void check_motion(const RecordLine& line, std::vector<Pose>& poses, std::vector<std::size_t>& live);
+  void check_motion(const RecordLine& line, std::vector<Pose>& poses,
+                    std::vector<std::size_t>& live);
   /// The estimates equal the filter recomputed from the recorded bearings. False when the
   /// line's targets cannot be compared (nor its plan checked).
   bool check_filter(const RecordLine& line);
   /// The recorded controls achieve the recorded objective, and each robot's are what their
   /// maker (plan.by) would make: the planner's optimal jointly, an agent's optimal for its
   /// robot alone, a held plan the rest of the robot's previous one.
-  void check_plan(const RecordLine& line, const std::vector<Pose>& poses, std::vector<std::size_t> live);
+  void check_plan(const RecordLine& line, const std::vector<Pose>& poses,
+                  std::vector<std::size_t> live);
   /// Every planned turn rate within the robot's bound, and the robot's sequence outside the
   /// no-go zones, or as far out as any of its sequences gets (docs/model.md §5).
   void check_feasible(const RecordLine& line, const PlanningProblem& p, std::size_t robot,
@@ -134,11 +147,13 @@ class Replay {
   /// Held controls: the robot's controls in the line before, shifted (held_controls()).
   void check_held(const RecordLine& line, std::size_t robot, const std::vector<double>& controls);
   /// Coordinated: the agents' plans are the core coordinated planner's on their robots.
-  void check_coordinated(const RecordLine& line, const PlanningProblem& in_line, const PlanningProblem& p,
-                         const std::vector<PlanSource>& sources, const std::vector<TurnRatePlan>& sequences);
+  void check_coordinated(const RecordLine& line, const PlanningProblem& in_line,
+                         const PlanningProblem& p, const std::vector<PlanSource>& sources,
+                         const std::vector<TurnRatePlan>& sequences);
   /// The planner's robots in a line where others held or planned alone: their controls are
   /// the planner's joint plan on the line's state, recomputed, and that plan is optimal.
-  void check_planner_part(const RecordLine& line, const PlanningProblem& p, const std::vector<std::size_t>& planner,
+  void check_planner_part(const RecordLine& line, const PlanningProblem& p,
+                          const std::vector<std::size_t>& planner,
                           const std::vector<TurnRatePlan>& sequences);
   /// The discrete optimum of `p`: by the naive reference search when it has at most
   /// reference_limit joint plans, else by EETS.
@@ -152,7 +167,7 @@ class Replay {
   FusedState state_;
   std::vector<std::optional<Pose>> last_pose_;
   std::vector<std::optional<double>> last_omega_;
-  std::vector<std::string> previous_robots_;  // the robots of the line before
+  std::vector<std::string> previous_robots_;                       // the robots of the line before
   std::vector<std::optional<std::vector<double>>> last_controls_;  // in the previous line's plan
   /// Of the previous line's controls, those its robots' own agents made (coordinated: the
   /// negotiated ones, the next step's warm start).
@@ -163,7 +178,8 @@ class Replay {
 
 void Replay::line(const RecordLine& line, std::size_t index) {
   ++rep_.lines;
-  if (line.k != static_cast<int>(index)) problem("line " + std::to_string(index + 1) + " has k=" + std::to_string(line.k));
+  if (line.k != static_cast<int>(index))
+    problem("line " + std::to_string(index + 1) + " has k=" + std::to_string(line.k));
   std::vector<Pose> poses(scenario_.robots.size());
   std::vector<std::size_t> live;
   check_motion(line, poses, live);
@@ -178,17 +194,22 @@ void Replay::line(const RecordLine& line, std::size_t index) {
     const int i = robot_index(scenario_, id);
     if (i < 0) continue;
     last_controls_[static_cast<std::size_t>(i)] = controls;
-    bool by_agent = scenario_.planner.mode != PlanningMode::centralised;  // plan.by absent: the mode's maker
+    bool by_agent =
+        scenario_.planner.mode != PlanningMode::centralised;  // plan.by absent: the mode's maker
     for (const auto& [robot, source] : line.plan->by)
       if (robot == id) by_agent = source == PlanSource::agent;
     if (by_agent) last_agent_controls_[static_cast<std::size_t>(i)] = controls;
   }
 }
 
-void Replay::check_motion(const RecordLine& line, std::vector<Pose>& poses, std::vector<std::size_t>& live) {
+void Replay::check_motion(const RecordLine& line, std::vector<Pose>& poses,
+                          std::vector<std::size_t>& live) {
   for (const auto& r : line.robots) {
     const int i = robot_index(scenario_, r.id);
-    if (i < 0) { problem(at(line.k) + "unknown robot '" + r.id + "'"); continue; }
+    if (i < 0) {
+      problem(at(line.k) + "unknown robot '" + r.id + "'");
+      continue;
+    }
     const auto ui = static_cast<std::size_t>(i);
     ++rep_.poses;
     live.push_back(ui);
@@ -198,22 +219,26 @@ void Replay::check_motion(const RecordLine& line, std::vector<Pose>& poses, std:
     if (r.measured) {
       // A ROS 2 robot's pose is its odometry (docs/ros2.md): the filter and the plans are
       // checked on it as recorded; there is no motion to replay. Only real time has them.
-      if (!o_.realtime) problem(at(line.k) + "measured pose of '" + r.id + "' in a lockstep record");
+      if (!o_.realtime)
+        problem(at(line.k) + "measured pose of '" + r.id + "' in a lockstep record");
     } else if (line.k > 0) {
       if (last_pose_[ui] && last_omega_[ui]) {
-        expected = propagate_unicycle(scenario_.robots[ui], *last_pose_[ui], *last_omega_[ui], scenario_.step_duration,
-                                      scenario_.substeps);
+        expected = propagate_unicycle(scenario_.robots[ui], *last_pose_[ui], *last_omega_[ui],
+                                      scenario_.step_duration, scenario_.substeps);
       } else {
         // Absent at k-1 (a late sample in a real-time run, or a null turn rate): the pose
         // cannot be replayed from the record, only the next ones. In lockstep only a lost
         // robot stops reporting, and the world never takes it back.
         if (!o_.realtime)
-          problem(at(line.k) + "'" + r.id + "' is in the line after it stopped reporting (lockstep never takes a lost robot back)");
+          problem(at(line.k) + "'" + r.id +
+                  "' is in the line after it stopped reporting (lockstep never takes a lost robot "
+                  "back)");
         continue;
       }
     }
-    if (!r.measured && (!close(expected.x, r.pose.x, o_.tolerance) || !close(expected.y, r.pose.y, o_.tolerance) ||
-                        !close(wrap_angle(expected.phi - r.pose.phi), 0.0, o_.tolerance)))
+    if (!r.measured &&
+        (!close(expected.x, r.pose.x, o_.tolerance) || !close(expected.y, r.pose.y, o_.tolerance) ||
+         !close(wrap_angle(expected.phi - r.pose.phi), 0.0, o_.tolerance)))
       problem(at(line.k) + "pose of '" + r.id + "' does not follow the motion model");
     if (r.omega && std::fabs(*r.omega) > scenario_.robots[ui].max_turn_rate)
       problem(at(line.k) + "turn rate of '" + r.id + "' beyond max_turn_rate");
@@ -231,7 +256,8 @@ void Replay::check_motion(const RecordLine& line, std::vector<Pose>& poses, std:
       // observations and no plan: in coordinated mode its turn never came, and a planner
       // that noticed the loss before its observations arrived planned without it.
       const bool lost_during_step = !r.omega;
-      if (!planned && !o_.realtime && !lost_during_step) problem(at(line.k) + "no plan for live robot '" + r.id + "'");
+      if (!planned && !o_.realtime && !lost_during_step)
+        problem(at(line.k) + "no plan for live robot '" + r.id + "'");
     }
   }
   for (std::size_t i = 0; i < scenario_.robots.size(); ++i) {
@@ -252,7 +278,10 @@ bool Replay::check_filter(const RecordLine& line) {
     for (const auto& ob : line.observations) {
       ++rep_.bearings;
       const int i = robot_index(scenario_, ob.robot), j = target_index(scenario_, ob.target);
-      if (i < 0 || j < 0) { problem(at(line.k) + "observation names an unknown id"); continue; }
+      if (i < 0 || j < 0) {
+        problem(at(line.k) + "observation names an unknown id");
+        continue;
+      }
       const int taken = ob.taken_at.value_or(line.k);
       const auto recorded = pose_at_.find({i, taken});
       // A late bearing carries its pose (docs/record.md); where the line of its step has one
@@ -269,7 +298,8 @@ bool Replay::check_filter(const RecordLine& line) {
       }
       const Pose& pose = recorded != pose_at_.end() ? recorded->second : *ob.pose;
       inputs.push_back({static_cast<std::size_t>(i), static_cast<std::size_t>(j), pose,
-                        scenario_.robots[static_cast<std::size_t>(i)].sensor.bearing_sigma, ob.bearing});
+                        scenario_.robots[static_cast<std::size_t>(i)].sensor.bearing_sigma,
+                        ob.bearing});
     }
     if (line.rebased) {
       // Another agent's chain of fused states from here on: its state of the step before is
@@ -285,8 +315,9 @@ bool Replay::check_filter(const RecordLine& line) {
       ++rep_.rebased_lines;
       for (std::size_t j = 0; j < scenario_.targets.size() && j < line.targets.size(); ++j) {
         state_.targets[j].estimate = line.targets[j].estimate;
-        state_.targets[j].information << line.targets[j].information[0], line.targets[j].information[1],
-            line.targets[j].information[1], line.targets[j].information[2];
+        state_.targets[j].information << line.targets[j].information[0],
+            line.targets[j].information[1], line.targets[j].information[1],
+            line.targets[j].information[2];
       }
       state_.k = line.k;
     } else {
@@ -306,12 +337,16 @@ bool Replay::check_filter(const RecordLine& line) {
   for (std::size_t j = 0; j < scenario_.targets.size(); ++j) {
     const auto& t = line.targets[j];
     const auto& s = state_.targets[j];
-    const bool same = close(t.estimate.x(), s.estimate.x(), o_.tolerance) && close(t.estimate.y(), s.estimate.y(), o_.tolerance) &&
+    const bool same = close(t.estimate.x(), s.estimate.x(), o_.tolerance) &&
+                      close(t.estimate.y(), s.estimate.y(), o_.tolerance) &&
                       close(t.information[0], s.information(0, 0), o_.tolerance) &&
                       close(t.information[1], s.information(0, 1), o_.tolerance) &&
                       close(t.information[2], s.information(1, 1), o_.tolerance);
-    if (!same) problem(at(line.k) + "target '" + t.id + "' differs from the filter recomputed from the bearings");
-    if (t.truth != scenario_.targets[j].position) problem(at(line.k) + "truth of '" + t.id + "' differs from the scenario");
+    if (!same)
+      problem(at(line.k) + "target '" + t.id +
+              "' differs from the filter recomputed from the bearings");
+    if (t.truth != scenario_.targets[j].position)
+      problem(at(line.k) + "truth of '" + t.id + "' differs from the scenario");
   }
   return true;
 }
@@ -321,7 +356,9 @@ double Replay::discrete_optimum(const PlanningProblem& p, double joint_plans) {
     ++rep_.plans_by_reference;
     return reference_search(p).objective;
   }
-  return make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none()).objective;
+  return make_planner(PlanningMode::centralised, PlanningMethod::eets)
+      ->plan(p, Deadline::none())
+      .objective;
 }
 
 bool Replay::optimal(double achieved, double optimum) const {
@@ -330,7 +367,8 @@ bool Replay::optimal(double achieved, double optimum) const {
   return close(achieved, optimum, o_.tolerance);
 }
 
-void Replay::check_plan(const RecordLine& given, const std::vector<Pose>& poses, std::vector<std::size_t> live) {
+void Replay::check_plan(const RecordLine& given, const std::vector<Pose>& poses,
+                        std::vector<std::size_t> live) {
   ++rep_.plans;
   // A rebased line (docs/record.md): its plans were made on a state, and with robots, the
   // record cannot show (a lost robot's pose and bearings never reached it), so they are
@@ -344,7 +382,8 @@ void Replay::check_plan(const RecordLine& given, const std::vector<Pose>& poses,
   const RecordLine& line = given.rebased && given.plan ? relaxed : given;
   const FusedState recorded = recorded_state(line);
   // Who made each robot's controls: plan.by, else the mode's own planner.
-  const PlanSource own = scenario_.planner.mode == PlanningMode::centralised ? PlanSource::planner : PlanSource::agent;
+  const PlanSource own =
+      scenario_.planner.mode == PlanningMode::centralised ? PlanSource::planner : PlanSource::agent;
   for (const auto& [id, source] : line.plan->by) {
     bool has_controls = false;
     for (const auto& entry : line.plan->controls) has_controls = has_controls || entry.first == id;
@@ -353,7 +392,8 @@ void Replay::check_plan(const RecordLine& given, const std::vector<Pose>& poses,
   auto source_of = [&](const std::string& id) {
     for (const auto& [robot, source] : line.plan->by)
       if (robot == id) return source;
-    if (!line.plan->by.empty()) problem(at(line.k) + "plan.by does not say who made the controls of '" + id + "'");
+    if (!line.plan->by.empty())
+      problem(at(line.k) + "plan.by does not say who made the controls of '" + id + "'");
     return own;
   };
   // The plan covers the robots it has controls for, in scenario order.
@@ -378,20 +418,28 @@ void Replay::check_plan(const RecordLine& given, const std::vector<Pose>& poses,
   const int options = scenario_.planner.turn_rate_options;
   const int lookahead = scenario_.planner.lookahead;
   if (scenario_.planner.mode == PlanningMode::coordinated)
-    check_coordinated(line, make_problem(scenario_, in_line, poses, recorded), p, sources, sequences);
+    check_coordinated(line, make_problem(scenario_, in_line, poses, recorded), p, sources,
+                      sequences);
   std::vector<std::size_t> by_planner;  // positions in `planned`
   for (std::size_t r = 0; r < live.size(); ++r) {
-    if (sources[r] != PlanSource::held) check_feasible(line, p, r, sequences[r].controls, ev.robots[r].clearance);
+    if (sources[r] != PlanSource::held)
+      check_feasible(line, p, r, sequences[r].controls, ev.robots[r].clearance);
     switch (sources[r]) {
-      case PlanSource::planner: by_planner.push_back(r); break;
-      case PlanSource::held: check_held(line, live[r], sequences[r].controls); break;
+      case PlanSource::planner:
+        by_planner.push_back(r);
+        break;
+      case PlanSource::held:
+        check_held(line, live[r], sequences[r].controls);
+        break;
       case PlanSource::agent: {  // optimal for that robot alone
         const auto& on_own_state = line.plan->own_state;
-        if (std::find(on_own_state.begin(), on_own_state.end(), p.robots[r].spec.id) != on_own_state.end()) {
+        if (std::find(on_own_state.begin(), on_own_state.end(), p.robots[r].spec.id) !=
+            on_own_state.end()) {
           // Planned on its own fused state, which the record does not hold (docs/record.md).
           if (!o_.realtime && !line.rebased)
             problem(at(line.k) + "'" + p.robots[r].spec.id +
-                    "' planned on a fused state other than the recorded one, which lockstep never does");
+                    "' planned on a fused state other than the recorded one, which lockstep never "
+                    "does");
           ++rep_.plans_on_own_state;
           break;
         }
@@ -421,8 +469,8 @@ void Replay::check_plan(const RecordLine& given, const std::vector<Pose>& poses,
   const double optimum = discrete_optimum(p, joint_plans);
   if (stopped_consistently(line, ev.objective, optimum)) return;
   if (!optimal(ev.objective, optimum))
-    problem(at(line.k) + "plan objective " + std::to_string(ev.objective) + " but the discrete optimum is " +
-            std::to_string(optimum));
+    problem(at(line.k) + "plan objective " + std::to_string(ev.objective) +
+            " but the discrete optimum is " + std::to_string(optimum));
 }
 
 void Replay::check_feasible(const RecordLine& line, const PlanningProblem& p, std::size_t robot,
@@ -440,15 +488,18 @@ void Replay::check_feasible(const RecordLine& line, const PlanningProblem& p, st
   TurnRatePlan sequence{std::vector<double>(controls.size()), 1};
   for (const std::vector<int>& options : all_option_sequences(p.turn_rate_options, p.lookahead)) {
     for (std::size_t s = 0; s < options.size(); ++s)
-      sequence.controls[s] = turn_rate_option(options[s], p.turn_rate_options, r.spec.max_turn_rate);
+      sequence.controls[s] =
+          turn_rate_option(options[s], p.turn_rate_options, r.spec.max_turn_rate);
     best = std::max(best, simulate_sequence(p, robot, sequence).clearance);
   }
   if (clearance < best - o_.tolerance * (1.0 + std::fabs(best)))
-    problem(at(line.k) + "plan of '" + r.spec.id + "' enters a no-go zone (clearance " + std::to_string(clearance) +
-            " m) although a sequence of clearance " + std::to_string(best) + " m exists");
+    problem(at(line.k) + "plan of '" + r.spec.id + "' enters a no-go zone (clearance " +
+            std::to_string(clearance) + " m) although a sequence of clearance " +
+            std::to_string(best) + " m exists");
 }
 
-bool Replay::stopped_consistently(const RecordLine& line, double objective, std::optional<double> optimum) {
+bool Replay::stopped_consistently(const RecordLine& line, double objective,
+                                  std::optional<double> optimum) {
   const std::optional<double> bound = recorded_bound(*line.plan);
   if (!bound) return false;
   const double slack = o_.tolerance * (1.0 + std::fabs(objective));
@@ -461,16 +512,17 @@ bool Replay::stopped_consistently(const RecordLine& line, double objective, std:
   const bool stopped = discrete && *bound > objective + slack;
   if (!optimum) return stopped;
   if (*bound < *optimum - slack)
-    problem(at(line.k) + "plan bound " + std::to_string(*bound) + " is below the discrete optimum " +
-            std::to_string(*optimum));
+    problem(at(line.k) + "plan bound " + std::to_string(*bound) +
+            " is below the discrete optimum " + std::to_string(*optimum));
   if (discrete && objective > *optimum + slack)
-    problem(at(line.k) + "plan objective " + std::to_string(objective) + " is above the discrete optimum " +
-            std::to_string(*optimum));
+    problem(at(line.k) + "plan objective " + std::to_string(objective) +
+            " is above the discrete optimum " + std::to_string(*optimum));
   return stopped;
 }
 
-void Replay::check_coordinated(const RecordLine& line, const PlanningProblem& in_line, const PlanningProblem& p,
-                               const std::vector<PlanSource>& sources, const std::vector<TurnRatePlan>& sequences) {
+void Replay::check_coordinated(const RecordLine& line, const PlanningProblem& in_line,
+                               const PlanningProblem& p, const std::vector<PlanSource>& sources,
+                               const std::vector<TurnRatePlan>& sequences) {
   // The agents negotiated among themselves: the core coordinated planner on the same robots
   // and state gives their plans bit for bit (docs/protocol.md, "Coordinated"). Those robots
   // are the line's, or, when the world revised the step after a robot was lost during it,
@@ -479,7 +531,8 @@ void Replay::check_coordinated(const RecordLine& line, const PlanningProblem& in
     // Real time: the turns stopped at the plan deadline, each agent applying the best plan
     // it had then (docs/protocol.md, "Coordinated"); what it had is not in the record.
     if (!o_.realtime)
-      problem(at(line.k) + "a negotiation stopped at its deadline (plan.cut_short), which lockstep never does");
+      problem(at(line.k) +
+              "a negotiation stopped at its deadline (plan.cut_short), which lockstep never does");
     for (std::size_t r = 0; r < p.robots.size(); ++r)
       if (sources[r] == PlanSource::agent) ++rep_.plans_cut_short;
     return;
@@ -490,7 +543,8 @@ void Replay::check_coordinated(const RecordLine& line, const PlanningProblem& in
     // counted below; the others are counted here (objective and feasibility still checked).
     for (std::size_t r = 0; r < p.robots.size(); ++r) {
       const auto& own = line.plan->own_state;
-      if (sources[r] == PlanSource::agent && std::find(own.begin(), own.end(), p.robots[r].spec.id) == own.end())
+      if (sources[r] == PlanSource::agent &&
+          std::find(own.begin(), own.end(), p.robots[r].spec.id) == own.end())
         ++rep_.plans_on_own_state;
     }
     return;
@@ -511,7 +565,8 @@ void Replay::check_coordinated(const RecordLine& line, const PlanningProblem& in
     std::vector<std::vector<double>> previous;
     for (const PlanningRobot& r : negotiators.robots) {
       const int i = robot_index(scenario_, r.spec.id);
-      if (i < 0 || !last_agent_controls_[static_cast<std::size_t>(i)]) return std::vector<TurnRatePlan>{};
+      if (i < 0 || !last_agent_controls_[static_cast<std::size_t>(i)])
+        return std::vector<TurnRatePlan>{};
       previous.push_back(*last_agent_controls_[static_cast<std::size_t>(i)]);
     }
     return warm_start_from(previous, negotiators.lookahead);
@@ -537,8 +592,9 @@ void Replay::check_coordinated(const RecordLine& line, const PlanningProblem& in
   auto negotiated_among = [&](PlanningProblem negotiators) {
     std::erase_if(negotiators.robots, [&](const PlanningRobot& r) {
       return std::find(agents.begin(), agents.end(), r.spec.id) == agents.end() &&
-             std::find_if(p.robots.begin(), p.robots.end(), [&](const PlanningRobot& q) { return q.spec.id == r.spec.id; }) !=
-                 p.robots.end();  // planned, but not by its agent: not a negotiator
+             std::find_if(p.robots.begin(), p.robots.end(), [&](const PlanningRobot& q) {
+               return q.spec.id == r.spec.id;
+             }) != p.robots.end();  // planned, but not by its agent: not a negotiator
     });
     if (line.k > 0) {
       negotiators.warm_start = warm_start_of(negotiators);
@@ -552,22 +608,27 @@ void Replay::check_coordinated(const RecordLine& line, const PlanningProblem& in
     return std::find(agents.begin(), agents.end(), r.spec.id) == agents.end();
   });
   if (negotiated_among(in_line) || negotiated_among(planned_only)) return;
-  problem(at(line.k) + "the agents' controls are not the coordinated plan of the robots on this state");
+  problem(at(line.k) +
+          "the agents' controls are not the coordinated plan of the robots on this state");
 }
 
-void Replay::check_held(const RecordLine& line, std::size_t robot, const std::vector<double>& controls) {
+void Replay::check_held(const RecordLine& line, std::size_t robot,
+                        const std::vector<double>& controls) {
   const std::string& id = scenario_.robots[robot].id;
   const std::optional<std::vector<double>>& previous = last_controls_[robot];
   if (line.k > 0 && !previous) {
-    problem(at(line.k) + "'" + id + "' kept to a previous plan, but the line before has none for it");
+    problem(at(line.k) + "'" + id +
+            "' kept to a previous plan, but the line before has none for it");
     return;
   }
-  if (controls != held_controls(previous.value_or(std::vector<double>{}), scenario_.planner.lookahead))
+  if (controls !=
+      held_controls(previous.value_or(std::vector<double>{}), scenario_.planner.lookahead))
     problem(at(line.k) + "held controls of '" + id + "' are not the rest of its previous plan");
 }
 
 void Replay::check_planner_part(const RecordLine& line, const PlanningProblem& p,
-                                const std::vector<std::size_t>& planner, const std::vector<TurnRatePlan>& sequences) {
+                                const std::vector<std::size_t>& planner,
+                                const std::vector<TurnRatePlan>& sequences) {
   // The planner planned every robot of the step jointly; some then did not get its plan.
   // (Called within the exact-search budget only.)
   const PlanResult replanned =
@@ -580,23 +641,29 @@ void Replay::check_planner_part(const RecordLine& line, const PlanningProblem& p
     const std::vector<double>& mine = sequences[r].controls;
     const std::vector<double>& theirs = replanned.robots[r].controls;
     bool same = mine.size() == theirs.size();
-    for (std::size_t s = 0; same && s < mine.size(); ++s) same = close(mine[s], theirs[s], o_.tolerance);
+    for (std::size_t s = 0; same && s < mine.size(); ++s)
+      same = close(mine[s], theirs[s], o_.tolerance);
     if (!same)
-      problem(at(line.k) + "controls of '" + p.robots[r].spec.id + "' are not the planner's joint plan on this state");
+      problem(at(line.k) + "controls of '" + p.robots[r].spec.id +
+              "' are not the planner's joint plan on this state");
   }
-  const double optimum = discrete_optimum(
-      p, exact_joint_plans(scenario_.planner.turn_rate_options, scenario_.planner.lookahead, p.robots.size()));
+  const double optimum =
+      discrete_optimum(p, exact_joint_plans(scenario_.planner.turn_rate_options,
+                                            scenario_.planner.lookahead, p.robots.size()));
   if (!optimal(replanned.objective, optimum))
-    problem(at(line.k) + "the planner's joint plan has objective " + std::to_string(replanned.objective) +
-            " but the discrete optimum is " + std::to_string(optimum));
+    problem(at(line.k) + "the planner's joint plan has objective " +
+            std::to_string(replanned.objective) + " but the discrete optimum is " +
+            std::to_string(optimum));
 }
 
 }  // namespace
 
-CheckReport check_record(const Scenario& scenario, const std::vector<RecordLine>& record, const CheckOptions& o) {
+CheckReport check_record(const Scenario& scenario, const std::vector<RecordLine>& record,
+                         const CheckOptions& o) {
   Replay replay(scenario, o);
   if (record.size() != static_cast<std::size_t>(scenario.steps) + 1)
-    replay.problem("expected " + std::to_string(scenario.steps + 1) + " lines, found " + std::to_string(record.size()));
+    replay.problem("expected " + std::to_string(scenario.steps + 1) + " lines, found " +
+                   std::to_string(record.size()));
   for (std::size_t li = 0; li < record.size(); ++li) replay.line(record[li], li);
   return replay.report();
 }

@@ -223,7 +223,8 @@ OneShotResult one_shot(const Scenario& s) {
   const PlanningProblem problem = make_problem(s, initial_poses(s), initial_state(s));
   if (std::string why = problem.validate(); !why.empty())
     throw std::invalid_argument(s.name + ": " + why);
-  const auto planner = make_planner(s.planner.mode, s.planner.method, s.planner.coordination_rounds);
+  const auto planner =
+      make_planner(s.planner.mode, s.planner.method, s.planner.coordination_rounds);
   // The fastest of three solves: one solve of a few microseconds is mostly timer noise.
   PlanResult result = planner->plan(problem, Deadline::none());
   double seconds = result.seconds;
@@ -332,7 +333,6 @@ std::string tail(const std::filesystem::path& file, std::size_t lines) {
     out += "\n    " + all[i];
   return out;
 }
-
 
 }  // namespace
 
@@ -570,24 +570,26 @@ int run_compare_command(const CompareFlags& flags) {
   for (const auto& name : split_commas(flags.layout)) {
     StartLayout layout;
     if (!parse_layout(name, layout))
-      throw std::invalid_argument("--layout: expected spread, together or paper (comma-separated), got '" +
-                                  name + "'");
+      throw std::invalid_argument(
+          "--layout: expected spread, together or paper (comma-separated), got '" + name + "'");
     for (const StartLayout seen : layouts)
       if (seen == layout) throw std::invalid_argument("--layout: '" + name + "' given twice");
     layouts.push_back(layout);
   }
   if (flags.heterogeneous && flags.bearing_sigma)
     throw std::invalid_argument(
-        "--bearing-sigma: --heterogeneous draws every robot's bearing sigma; give one or the other");
+        "--bearing-sigma: --heterogeneous draws every robot's bearing sigma; give one or the "
+        "other");
   if (flags.distributed > 0 && layouts.size() > 1)
-    throw std::invalid_argument("--distributed: one layout at a time (their runs would share domains)");
+    throw std::invalid_argument(
+        "--distributed: one layout at a time (their runs would share domains)");
   // One layout: its outputs in DIR, as always; several: each in DIR/<layout>/, and
   // DIR/layouts.md beside the paper.
   std::vector<CompareOptions> runs;
   for (const StartLayout layout : layouts) {
-    const std::filesystem::path out =
-        layouts.size() == 1 ? std::filesystem::path(flags.out)
-                            : std::filesystem::path(flags.out) / to_string(layout);
+    const std::filesystem::path out = layouts.size() == 1
+                                          ? std::filesystem::path(flags.out)
+                                          : std::filesystem::path(flags.out) / to_string(layout);
     runs.push_back(layout_options(flags, layout, out));
     if (std::string why = runs.back().validate(); !why.empty()) throw std::invalid_argument(why);
   }

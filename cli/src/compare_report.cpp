@@ -12,10 +12,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "vantage/analysis/statistics.hpp"
 #include "vantage/cli/compare_command.hpp"
 #include "vantage/cli/sim_command.hpp"
 #include "vantage/plot/plot.hpp"
-#include "vantage/analysis/statistics.hpp"
 #include "vantage/plot/svg_chart.hpp"
 #include "vantage/world/run_output.hpp"
 
@@ -252,8 +252,8 @@ std::string trials_csv(const CompareResult& r) {
           << exact(o.information / t.one_shot[0].information - 1.0) << ','
           << exact(c.final_lambda_min) << ',' << exact(c.rmse) << ',' << exact(c.nees) << ','
           << c.nees_over_95 << ',' << exact(c.planning_seconds) << ','
-          << exact(c.final_lambda_min / t.closed[0].final_lambda_min - 1.0) << ','
-          << o.controls << ',' << o.controls_at_bound << ',' << o.first_at_bound << '\n';
+          << exact(c.final_lambda_min / t.closed[0].final_lambda_min - 1.0) << ',' << o.controls
+          << ',' << o.controls_at_bound << ',' << o.first_at_bound << '\n';
     }
   }
   return csv.str();
@@ -386,11 +386,10 @@ void report_header(std::ostream& md, const CompareResult& r) {
                          : ", identical robots (speed 1 m/s, ω_max 0.6 rad/s, σ " +
                                svg::number(o.trial.bearing_sigma.lo, 4) + " rad)")
      << "; N = " << o.trial.lookahead << ", Δ = " << o.trial.substeps
-     << ", fov π, range 20 m, no-go radius " << fixed(o.trial.no_go_radius, 1)
-     << " m; targets in [" << svg::number(0.25 * o.trial.area, 3) << ", "
-     << svg::number(o.trial.area, 3) << "] × [0, " << svg::number(o.trial.area, 3)
-     << "] m, robots in [" << svg::number(-0.25 * o.trial.area, 3) << ", 0] × [0, "
-     << svg::number(o.trial.area, 3) << "] m, the paper's priors × "
+     << ", fov π, range 20 m, no-go radius " << fixed(o.trial.no_go_radius, 1) << " m; targets in ["
+     << svg::number(0.25 * o.trial.area, 3) << ", " << svg::number(o.trial.area, 3) << "] × [0, "
+     << svg::number(o.trial.area, 3) << "] m, robots in [" << svg::number(-0.25 * o.trial.area, 3)
+     << ", 0] × [0, " << svg::number(o.trial.area, 3) << "] m, the paper's priors × "
      << svg::number(o.trial.prior_scale, 4) << "; closed loop to T = " << o.trial.steps << ".\n"
      << "- Every trial is a scenario file, `" << (o.out / "trials").string()
      << "/NNN.yaml`; each row reruns with the command in the last section.\n"
@@ -467,7 +466,8 @@ void report_beside_paper(std::ostream& md, const CompareResult& r,
   }
   std::vector<double> j;
   for (const auto& t : r.trials) j.push_back(t.one_shot[0].information);
-  md << "\n" << inside << " of 3 means inside the paper's intervals. Median J of EETS N_ω = 3: "
+  md << "\n"
+     << inside << " of 3 means inside the paper's intervals. Median J of EETS N_ω = 3: "
      << fixed(median(j), 2) << " (the paper: " << fixed(paper_median_j(), 2)
      << "); decentralised plans that tie the centralised one exactly: "
      << decentralised_ties(r, summaries) << " of " << r.trials.size()
@@ -732,7 +732,8 @@ std::vector<std::string> write_compare_outputs(const CompareResult& r) {
   put("lambda_trial_" + trial_number(r.options.plot_trial) + ".svg", lambda_figure(r));
   put("fig1.svg", fig1_figure(r));
   for (const auto& run : r.fig1)
-    (void)world::write_outputs(run.scenario, run.record, (dir / "fig1" / run.scenario.name).string());
+    (void)world::write_outputs(run.scenario, run.record,
+                               (dir / "fig1" / run.scenario.name).string());
   for (std::size_t m = 0; m < r.methods.size(); ++m)
     (void)world::write_outputs(
         r.methods[m].applied_to(r.plot_trial_scenario), r.plot_trial_records.at(m),
@@ -879,9 +880,9 @@ std::string layouts_report(const std::vector<CompareResult>& results) {
         "minus the paper's in half-widths of that interval.\n\n";
   const std::size_t best = best_layout(results);
   const LayoutMatch m = layout_match(results[best]);
-  md << "**`" << to_string(results[best].options.trial.layout) << "` matches the paper best**: "
-     << m.inside << " of 3 means inside its intervals, " << fixed(m.distance, 2)
-     << " half-widths from its means in all.";
+  md << "**`" << to_string(results[best].options.trial.layout)
+     << "` matches the paper best**: " << m.inside << " of 3 means inside its intervals, "
+     << fixed(m.distance, 2) << " half-widths from its means in all.";
   for (std::size_t i = 0; i < results.size(); ++i) {
     if (i == best) continue;
     const LayoutMatch o = layout_match(results[i]);
@@ -899,8 +900,7 @@ void print_layouts_summary(std::ostream& out, const std::vector<CompareResult>& 
     const LayoutMatch m = layout_match(results[i]);
     out << "  " << std::left << std::setw(10) << to_string(results[i].options.trial.layout)
         << std::right << m.inside << " of 3 inside, " << fixed(m.distance, 2)
-        << " half-widths from the paper's means" << (i == best ? "  <- matches best" : "")
-        << "\n";
+        << " half-widths from the paper's means" << (i == best ? "  <- matches best" : "") << "\n";
   }
 }
 

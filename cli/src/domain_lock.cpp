@@ -27,7 +27,8 @@ bool port_taken(int port) {
   address.sin_family = AF_INET;
   address.sin_port = htons(static_cast<std::uint16_t>(port));
   address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  const bool taken = ::bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0 && errno == EADDRINUSE;
+  const bool taken = ::bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0 &&
+                     errno == EADDRINUSE;
   ::close(fd);
   return taken;
 }
@@ -36,7 +37,8 @@ bool port_taken(int port) {
 
 bool domain_in_use(int domain) {
   for (int p = 0; p < kParticipantIdsPerDomain; ++p)
-    if (port_taken(metatraffic_unicast_port(domain, p)) || port_taken(user_unicast_port(domain, p))) return true;
+    if (port_taken(metatraffic_unicast_port(domain, p)) || port_taken(user_unicast_port(domain, p)))
+      return true;
   return false;
 }
 
@@ -44,7 +46,9 @@ std::optional<DomainLock> DomainLock::try_lock(int domain, const std::string& di
   const std::string path = dir + "/vantage-domain-" + std::to_string(domain) + ".lock";
   // Read-only is enough for flock, and works on a lock file another user created.
   const int fd = ::open(path.c_str(), O_RDONLY | O_CREAT | O_CLOEXEC, 0666);
-  if (fd < 0) throw std::runtime_error("cannot open the domain lock file " + path + ": " + std::strerror(errno));
+  if (fd < 0)
+    throw std::runtime_error("cannot open the domain lock file " + path + ": " +
+                             std::strerror(errno));
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
     ::close(fd);
     return std::nullopt;
@@ -72,7 +76,8 @@ DomainLock::~DomainLock() {
 std::vector<int> domain_search_order(unsigned seed) {
   constexpr int first = 20, count = 40;
   std::vector<int> order;
-  for (int i = 0; i < count; ++i) order.push_back(first + static_cast<int>((seed + static_cast<unsigned>(i)) % count));
+  for (int i = 0; i < count; ++i)
+    order.push_back(first + static_cast<int>((seed + static_cast<unsigned>(i)) % count));
   for (int d = 0; d <= kMaxDomainId; ++d)
     if (d < first || d >= first + count) order.push_back(d);
   return order;

@@ -13,15 +13,17 @@ namespace vantage::cli {
 
 void apply_overrides(Scenario& scenario, const PlannerOverrides& o) {
   if (o.mode && !parse_mode(*o.mode, scenario.planner.mode))
-    throw std::invalid_argument("--mode: expected centralised, decentralised or coordinated, got '" + *o.mode + "'");
+    throw std::invalid_argument(
+        "--mode: expected centralised, decentralised or coordinated, got '" + *o.mode + "'");
   if (o.method && !parse_method(*o.method, scenario.planner.method))
     throw std::invalid_argument("--method: expected eets or eets+sqp, got '" + *o.method + "'");
   if (o.objective && !parse_objective(*o.objective, scenario.planner.objective))
-    throw std::invalid_argument("--objective: expected " + objective_names(", ", " or ") + ", got '" +
-                                *o.objective + "'");
+    throw std::invalid_argument("--objective: expected " + objective_names(", ", " or ") +
+                                ", got '" + *o.objective + "'");
   if (o.turn_rate_options) {
     if (*o.turn_rate_options < 1)
-      throw std::invalid_argument("--options: must be >= 1, got " + std::to_string(*o.turn_rate_options));
+      throw std::invalid_argument("--options: must be >= 1, got " +
+                                  std::to_string(*o.turn_rate_options));
     scenario.planner.turn_rate_options = *o.turn_rate_options;
   }
   if (o.lookahead) {
@@ -38,7 +40,8 @@ void apply_overrides(Scenario& scenario, const PlannerOverrides& o) {
   }
 }
 
-std::string plan_json(const Scenario& scenario, const PlanningProblem& problem, const PlanResult& result) {
+std::string plan_json(const Scenario& scenario, const PlanningProblem& problem,
+                      const PlanResult& result) {
   // JSON has no NaN or infinity: nlohmann would write null next to status "optimal".
   if (!std::isfinite(result.objective) || !std::isfinite(result.tiebreak)) {
     throw std::runtime_error("plan: the objective of the plan is not finite (objective " +
@@ -53,7 +56,8 @@ std::string plan_json(const Scenario& scenario, const PlanningProblem& problem, 
   j["mode"] = to_string(scenario.planner.mode);
   j["method"] = to_string(scenario.planner.method);
   nlohmann::ordered_json controls = nlohmann::ordered_json::object();
-  for (std::size_t i = 0; i < problem.robots.size(); ++i) controls[problem.robots[i].spec.id] = result.robots[i].controls;
+  for (std::size_t i = 0; i < problem.robots.size(); ++i)
+    controls[problem.robots[i].spec.id] = result.robots[i].controls;
   j["controls"] = controls;
   j["evaluations"] = result.evaluations;
   j["seconds"] = result.seconds;
@@ -75,17 +79,18 @@ std::string run_plan(const std::string& scenario_path, const PlannerOverrides& o
   apply_overrides(scenario, overrides);
   // Without a deadline the search runs to its proven optimum, however long that takes.
   if (!deadline_seconds && planning.node_budget == 0)
-    if (std::string why = exact_search_refusal(scenario); !why.empty()) throw std::invalid_argument("plan: " + why);
+    if (std::string why = exact_search_refusal(scenario); !why.empty())
+      throw std::invalid_argument("plan: " + why);
   std::vector<Pose> poses;
   for (const auto& r : scenario.robots) poses.push_back(r.pose);
   const PlanningProblem problem = make_problem(scenario, poses, initial_state(scenario));
   if (std::string why = problem.validate(); !why.empty()) throw std::invalid_argument(why);
-  const auto planner =
-      make_planner(scenario.planner.mode, scenario.planner.method, scenario.planner.coordination_rounds, planning);
-  const Deadline deadline =
-      deadline_seconds ? Deadline::in(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                             std::chrono::duration<double>(*deadline_seconds)))
-                       : Deadline::none();
+  const auto planner = make_planner(scenario.planner.mode, scenario.planner.method,
+                                    scenario.planner.coordination_rounds, planning);
+  const Deadline deadline = deadline_seconds
+                                ? Deadline::in(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                      std::chrono::duration<double>(*deadline_seconds)))
+                                : Deadline::none();
   const PlanResult result = planner->plan(problem, deadline);
   if (!result.ok()) throw std::runtime_error(result.message);
   return plan_json(scenario, problem, result);

@@ -12,8 +12,8 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <chrono>
 #include <charconv>
+#include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
@@ -30,15 +30,15 @@
 #include "vantage/app/command_line.hpp"
 #include "vantage/app/logging.hpp"
 #include "vantage/app/run_report.hpp"
-#include "vantage/cli/domain_lock.hpp"
 #include "vantage/cli/certs_command.hpp"
+#include "vantage/cli/domain_lock.hpp"
 #include "vantage/cli/plan_command.hpp"
 #include "vantage/cli/sim_command.hpp"
-#include "vantage/protocol/messages.hpp"
 #include "vantage/io/record.hpp"
-#include "vantage/protocol/run_id.hpp"
 #include "vantage/io/scenario.hpp"
 #include "vantage/planning/search_size.hpp"
+#include "vantage/protocol/messages.hpp"
+#include "vantage/protocol/run_id.hpp"
 #include "vantage/world/run_output.hpp"
 
 namespace vantage::cli {
@@ -119,10 +119,11 @@ struct Child {
 /// How a child ended: "exited with 4 (the world was lost)", "killed by signal 9".
 std::string ending(int status) {
   if (WIFEXITED(status))
-    return "exited with " + std::to_string(WEXITSTATUS(status)) + " (" + app::describe_exit_code(WEXITSTATUS(status)) +
-           ")";
-  if (WIFSIGNALED(status)) return std::string("killed by signal ") + std::to_string(WTERMSIG(status)) + " (" +
-                                  strsignal(WTERMSIG(status)) + ")";
+    return "exited with " + std::to_string(WEXITSTATUS(status)) + " (" +
+           app::describe_exit_code(WEXITSTATUS(status)) + ")";
+  if (WIFSIGNALED(status))
+    return std::string("killed by signal ") + std::to_string(WTERMSIG(status)) + " (" +
+           strsignal(WTERMSIG(status)) + ")";
   return "ended with status " + std::to_string(status);
 }
 
@@ -132,11 +133,13 @@ bool ended_ok(int status) { return WIFEXITED(status) && WEXITSTATUS(status) == 0
 constexpr int kPeersFd = 3;
 
 /// Starts a child. `report_peers`: it reports its peers on a pipe (Child::peers_fd).
-Child spawn(const std::string& label, Role role, const std::filesystem::path& exe, std::vector<std::string> args,
-            bool report_peers) {
-  if (!std::filesystem::exists(exe)) throw std::runtime_error("cannot find " + exe.string() + " (set VANTAGE_BIN_DIR)");
+Child spawn(const std::string& label, Role role, const std::filesystem::path& exe,
+            std::vector<std::string> args, bool report_peers) {
+  if (!std::filesystem::exists(exe))
+    throw std::runtime_error("cannot find " + exe.string() + " (set VANTAGE_BIN_DIR)");
   int out[2], err[2], peers[2] = {-1, -1};
-  if (pipe(out) != 0 || pipe(err) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  if (pipe(out) != 0 || pipe(err) != 0)
+    throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
   if (report_peers) {
     if (pipe(peers) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
     args.emplace_back("--report-peers-fd");
@@ -156,11 +159,16 @@ Child spawn(const std::string& label, Role role, const std::filesystem::path& ex
       // Above the descriptors dup2 writes to, then onto kPeersFd (one of them may be it).
       const int report = fcntl(peers[1], F_DUPFD, 10);
       dup2(report, kPeersFd);
-      close(report); close(peers[0]); close(peers[1]);
+      close(report);
+      close(peers[0]);
+      close(peers[1]);
     }
     dup2(out[1], STDOUT_FILENO);
     dup2(err[1], STDERR_FILENO);
-    close(out[0]); close(out[1]); close(err[0]); close(err[1]);
+    close(out[0]);
+    close(out[1]);
+    close(err[0]);
+    close(err[1]);
     std::vector<char*> argv;
     std::string exe_s = exe.string();
     argv.push_back(exe_s.data());
@@ -193,8 +201,10 @@ Child spawn(const std::string& label, Role role, const std::filesystem::path& ex
 /// vantage/app/logging.hpp) and is passed on as it is.
 void print_labelled(std::ostream& os, const std::string& label, std::string_view line) {
   const std::string prefix = "[" + label + "] ";
-  if (line.substr(0, prefix.size()) == prefix) os << line << std::endl;
-  else os << prefix << line << std::endl;
+  if (line.substr(0, prefix.size()) == prefix)
+    os << line << std::endl;
+  else
+    os << prefix << line << std::endl;
 }
 
 /// Reads what is available; hands every complete line on to `on_line`.
@@ -230,11 +240,13 @@ void pump_child(Child& c) {
     c.peers = n;
     app::logger().debug("run: " + c.label + " has " + std::to_string(n) + " peers");
   });
-  pump(c.out_fd, c.out_buf, [&](std::string_view line) { print_labelled(std::cout, c.label, line); });
+  pump(c.out_fd, c.out_buf,
+       [&](std::string_view line) { print_labelled(std::cout, c.label, line); });
   pump(c.err_fd, c.err_buf, [&](std::string_view line) {
     if (const auto n = app::rejected_in_report_line(line)) c.rejected += *n;
     if (c.role == Role::world)
-      if (auto lost = world::robot_lost_in_log_line(line)) c.robots_lost.emplace(std::move(lost->id), lost->step);
+      if (auto lost = world::robot_lost_in_log_line(line))
+        c.robots_lost.emplace(std::move(lost->id), lost->step);
     print_labelled(std::cerr, c.label, line);
   });
 }
@@ -266,13 +278,14 @@ DomainChoice choose_domain(const RunFlags& flags, const Logger& log) {
       log.debug(std::string("run: ") + e.what());
     }
     if (!choice.lock)
-      log.info("run: another vantage run on this machine uses DDS domain " + std::to_string(choice.domain) +
-               " too; the run ids keep the two apart");
+      log.info("run: another vantage run on this machine uses DDS domain " +
+               std::to_string(choice.domain) + " too; the run ids keep the two apart");
     return choice;
   }
   choice.lock = lock_free_domain(static_cast<unsigned>(getpid()));
   if (!choice.lock)
-    throw std::runtime_error("no free DDS domain on this machine (every domain 0.." + std::to_string(kMaxDomainId) +
+    throw std::runtime_error("no free DDS domain on this machine (every domain 0.." +
+                             std::to_string(kMaxDomainId) +
                              " is in use or locked); give one with --domain");
   choice.domain = choice.lock->domain();
   choice.how = "free";
@@ -296,7 +309,8 @@ struct Launch {
 
 std::string launched_discovery(const RunFlags& flags) {
   if (!flags.discovery.empty()) return flags.discovery;
-  if (const char* env = std::getenv("VANTAGE_DDS_DISCOVERY"); env != nullptr && *env != '\0') return {};
+  if (const char* env = std::getenv("VANTAGE_DDS_DISCOVERY"); env != nullptr && *env != '\0')
+    return {};
   // Only Vantage processes the launcher starts itself are in the run, so the static table is
   // complete; DDS Security protects dynamic discovery's announcements (docs/protocol.md).
   return flags.secure ? "dynamic" : "static";
@@ -304,11 +318,13 @@ std::string launched_discovery(const RunFlags& flags) {
 
 namespace {
 
-std::vector<Launch> launches(const RunFlags& flags, const Scenario& scenario, int domain, const std::string& run_id,
-                             const std::string& security) {
-  std::vector<std::string> common{"--scenario", flags.scenario, "--domain", std::to_string(domain), "--run-id",
-                                  run_id, "--mode", to_string(scenario.planner.mode), "--method",
-                                  to_string(scenario.planner.method)};
+std::vector<Launch> launches(const RunFlags& flags, const Scenario& scenario, int domain,
+                             const std::string& run_id, const std::string& security) {
+  std::vector<std::string> common{"--scenario", flags.scenario,
+                                  "--domain",   std::to_string(domain),
+                                  "--run-id",   run_id,
+                                  "--mode",     to_string(scenario.planner.mode),
+                                  "--method",   to_string(scenario.planner.method)};
   if (!flags.profile.empty()) {
     common.push_back("--dds-profile");
     common.push_back(flags.profile);
@@ -344,17 +360,20 @@ std::vector<Launch> launches(const RunFlags& flags, const Scenario& scenario, in
   if (!flags.quiet) world_args.emplace_back("--progress");
   if (flags.no_mcap) world_args.emplace_back("--no-mcap");
   if (flags.view_port) {
-    for (const std::string& a : {std::string("--view"), std::to_string(*flags.view_port), std::string("--view-address"),
-                                 flags.view_address})
+    for (const std::string& a : {std::string("--view"), std::to_string(*flags.view_port),
+                                 std::string("--view-address"), flags.view_address})
       world_args.push_back(a);
     if (flags.view_queue)
-      for (const std::string& a : {std::string("--view-queue"), std::to_string(*flags.view_queue)}) world_args.push_back(a);
+      for (const std::string& a : {std::string("--view-queue"), std::to_string(*flags.view_queue)})
+        world_args.push_back(a);
     if (flags.view_wait > 0)
-      for (const std::string& a : {std::string("--view-wait"), std::to_string(flags.view_wait)}) world_args.push_back(a);
+      for (const std::string& a : {std::string("--view-wait"), std::to_string(flags.view_wait)})
+        world_args.push_back(a);
   }
   if (flags.strict) world_args.emplace_back("--strict");
   if (flags.ros2) {
-    for (const char* a : {"--ros2", "--ros2-frame", flags.ros2_frame.c_str()}) world_args.emplace_back(a);
+    for (const char* a : {"--ros2", "--ros2-frame", flags.ros2_frame.c_str()})
+      world_args.emplace_back(a);
   }
   if (flags.allow_unfused != 0) {
     world_args.emplace_back("--allow-unfused");
@@ -402,8 +421,10 @@ bool ends_the_run(int code) {
     case app::exit_code::strict_loss:
     case app::exit_code::output_error:
     case app::exit_code::run_conflict:
-    case app::exit_code::no_world: return true;
-    default: return false;
+    case app::exit_code::no_world:
+      return true;
+    default:
+      return false;
   }
 }
 
@@ -441,7 +462,8 @@ class Supervisor {
       wait_for_output();
       // Before reaping: a terminal's Ctrl-C reaches the children too, and their exit on it
       // is no loss.
-      if (g_interrupted && !stopping_) stop(app::exit_code::interrupted, "interrupted; stopping every process", true);
+      if (g_interrupted && !stopping_)
+        stop(app::exit_code::interrupted, "interrupted; stopping every process", true);
       for (auto& c : children_) {
         pump_child(c);
         reap(c);
@@ -449,9 +471,11 @@ class Supervisor {
       if (!stopping_) start_next_when_ready();
       const auto now = std::chrono::steady_clock::now();
       if (world_lost_ && !world_ended_ && !stopping_ && now > world_lost_->deadline)
-        stop(app::exit_code::world_lost, world_lost_->who + ", and the world did not end; stopping the others");
+        stop(app::exit_code::world_lost,
+             world_lost_->who + ", and the world did not end; stopping the others");
       if (now > after_world_deadline_ && !stopping_) {
-        log_.warn("run: " + still_running() + " still running " + std::to_string(kAfterWorldGrace.count()) +
+        log_.warn("run: " + still_running() + " still running " +
+                  std::to_string(kAfterWorldGrace.count()) +
                   " s after the world ended; stopping them");
         stopping_ = true;
         signal_all(children_, SIGTERM);
@@ -478,9 +502,9 @@ class Supervisor {
     const auto now = std::chrono::steady_clock::now();
     if (!last.exited && last.peers < before) {
       if (now < pace_deadline_) return;
-      log_.warn("run: " + last.label + " authenticated " + std::to_string(std::max(last.peers, 0)) + " of the " +
-                std::to_string(before) + " processes started before it within " + std::to_string(kPaceBound.count()) +
-                " s: starting the next one anyway");
+      log_.warn("run: " + last.label + " authenticated " + std::to_string(std::max(last.peers, 0)) +
+                " of the " + std::to_string(before) + " processes started before it within " +
+                std::to_string(kPaceBound.count()) + " s: starting the next one anyway");
     }
     try {
       children_.push_back(start_(pending_.front()));
@@ -499,8 +523,10 @@ class Supervisor {
       if (c.out_fd >= 0) fds.push_back({c.out_fd, POLLIN, 0});
       if (c.err_fd >= 0) fds.push_back({c.err_fd, POLLIN, 0});
     }
-    if (!fds.empty()) poll(fds.data(), fds.size(), 50);
-    else std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (!fds.empty())
+      poll(fds.data(), fds.size(), 50);
+    else
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
 
   void reap(Child& c) {
@@ -518,10 +544,12 @@ class Supervisor {
     if (c.role == Role::world) {
       world_ended_ = true;
       if (ended_ok(c.status)) {
-        if (!all_done()) after_world_deadline_ = std::chrono::steady_clock::now() + kAfterWorldGrace;
+        if (!all_done())
+          after_world_deadline_ = std::chrono::steady_clock::now() + kAfterWorldGrace;
         return;
       }
-      return stop(code > 0 ? code : app::exit_code::failed, "the world " + ending(c.status) + "; stopping the others");
+      return stop(code > 0 ? code : app::exit_code::failed,
+                  "the world " + ending(c.status) + "; stopping the others");
     }
     if (ended_ok(c.status)) return;  // after the final clock, as it should
     if (world_ended_) {
@@ -532,15 +560,17 @@ class Supervisor {
     if (code == app::exit_code::world_lost) {
       // The world's own exit says why (a full disk, a crash), and comes a moment later than
       // its participant's goodbye; a world that hangs never exits, hence the bound.
-      if (!world_lost_) world_lost_ = WorldLost{c.label + " " + ending(c.status),
-                                                std::chrono::steady_clock::now() + kStopGrace};
+      if (!world_lost_)
+        world_lost_ = WorldLost{c.label + " " + ending(c.status),
+                                std::chrono::steady_clock::now() + kStopGrace};
       return;
     }
     if (ends_the_run(code))
       return stop(code, c.label + " " + ending(c.status) + "; stopping the others");
     if (strict_)
       return stop(app::exit_code::strict_loss,
-                  c.label + " " + ending(c.status) + ": --strict fails the run on any loss; stopping the others");
+                  c.label + " " + ending(c.status) +
+                      ": --strict fails the run on any loss; stopping the others");
     losses_[c.label] = ending(c.status);
     if (c.role == Role::agent)
       log_.warn("run: " + c.label + " " + ending(c.status) +
@@ -555,10 +585,13 @@ class Supervisor {
     stopping_ = true;
     pending_.clear();
     std::string earlier;  // what was lost before, which is often why the run failed now
-    for (const auto& [label, how] : losses_) earlier += (earlier.empty() ? " (earlier: " : "; ") + label + " " + how;
+    for (const auto& [label, how] : losses_)
+      earlier += (earlier.empty() ? " (earlier: " : "; ") + label + " " + how;
     if (!earlier.empty()) earlier += ")";
-    if (interrupted) log_.warn("run: " + why + earlier);
-    else log_.error("run: " + why + earlier);
+    if (interrupted)
+      log_.warn("run: " + why + earlier);
+    else
+      log_.error("run: " + why + earlier);
     signal_all(children_, SIGTERM);
     kill_deadline_ = std::chrono::steady_clock::now() + kStopGrace;
   }
@@ -590,8 +623,10 @@ class Supervisor {
     std::chrono::steady_clock::time_point deadline;
   };
   std::optional<WorldLost> world_lost_;
-  std::chrono::steady_clock::time_point after_world_deadline_ = std::chrono::steady_clock::time_point::max();
-  std::chrono::steady_clock::time_point kill_deadline_ = std::chrono::steady_clock::time_point::max();
+  std::chrono::steady_clock::time_point after_world_deadline_ =
+      std::chrono::steady_clock::time_point::max();
+  std::chrono::steady_clock::time_point kill_deadline_ =
+      std::chrono::steady_clock::time_point::max();
 };
 
 void stop_all(std::vector<Child>& children) {
@@ -608,10 +643,11 @@ void stop_all(std::vector<Child>& children) {
 
 /// The summary's account of what degraded (docs/failures.md): robots lost and at which
 /// step, processes lost, samples late and rejected.
-void print_degradation(std::ostream& out, const Scenario& scenario, const std::vector<RecordLine>& record,
-                       const Supervisor& supervisor) {
+void print_degradation(std::ostream& out, const Scenario& scenario,
+                       const std::vector<RecordLine>& record, const Supervisor& supervisor) {
   std::map<std::string, int> world_logged;
-  for (const Child& c : supervisor.children()) world_logged.insert(c.robots_lost.begin(), c.robots_lost.end());
+  for (const Child& c : supervisor.children())
+    world_logged.insert(c.robots_lost.begin(), c.robots_lost.end());
   const std::vector<LostRobot> lost = lost_robots(scenario, record, world_logged);
   const auto& processes = supervisor.losses();
   out << "  robots lost: ";
@@ -620,7 +656,8 @@ void print_degradation(std::ostream& out, const Scenario& scenario, const std::v
     out << (i ? ", " : "") << lost[i].id << " at step " << lost[i].step;
     // A robot whose process is alive but cut off is dropped after its lease just the same.
     const auto how = processes.find("agent " + lost[i].id);
-    out << (how != processes.end() ? " (its agent " + how->second + ")" : " (its agent's lease expired)");
+    out << (how != processes.end() ? " (its agent " + how->second + ")"
+                                   : " (its agent's lease expired)");
   }
   out << "\n";
   if (const auto planner = processes.find("planner"); planner != processes.end())
@@ -629,10 +666,12 @@ void print_degradation(std::ostream& out, const Scenario& scenario, const std::v
   std::string per_process;
   for (const Child& c : supervisor.children()) {
     rejected += c.rejected;
-    if (c.rejected) per_process += (per_process.empty() ? "" : ", ") + c.label + " " + std::to_string(c.rejected);
+    if (c.rejected)
+      per_process += (per_process.empty() ? "" : ", ") + c.label + " " + std::to_string(c.rejected);
   }
-  out << "  samples: " << late_bearings(record) << " bearings fused late, " << rejected << " rejected"
-      << (per_process.empty() ? "" : " (" + per_process + ")") << "; retransmissions are not measured\n";
+  out << "  samples: " << late_bearings(record) << " bearings fused late, " << rejected
+      << " rejected" << (per_process.empty() ? "" : " (" + per_process + ")")
+      << "; retransmissions are not measured\n";
 }
 
 }  // namespace
@@ -642,7 +681,8 @@ namespace {
 // The live view's port must be free before anything starts: a run must not go on silently
 // without its view (docs/view.md). An IPv4 address only, as the world's server takes.
 void require_view_port_free(const std::string& address, int port) {
-  if (port < 0 || port > 65535) throw std::invalid_argument("run: --view " + std::to_string(port) + " is not a port");
+  if (port < 0 || port > 65535)
+    throw std::invalid_argument("run: --view " + std::to_string(port) + " is not a port");
   if (port == 0) return;
   sockaddr_in at{};
   at.sin_family = AF_INET;
@@ -650,15 +690,18 @@ void require_view_port_free(const std::string& address, int port) {
   if (inet_pton(AF_INET, address.c_str(), &at.sin_addr) != 1)
     throw std::invalid_argument("run: --view-address '" + address + "' is not an IPv4 address");
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  if (fd < 0) throw std::runtime_error(std::string("run: cannot open a socket: ") + std::strerror(errno));
-  const int reuse = 1;  // as the world's server: a listener refuses, a closed run's TIME_WAIT does not
+  if (fd < 0)
+    throw std::runtime_error(std::string("run: cannot open a socket: ") + std::strerror(errno));
+  const int reuse =
+      1;  // as the world's server: a listener refuses, a closed run's TIME_WAIT does not
   (void)::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &reuse, sizeof reuse);
   const int bound = ::bind(fd, reinterpret_cast<const sockaddr*>(&at), sizeof at);
   const int error = errno;
   ::close(fd);
   if (bound != 0)
-    throw std::invalid_argument("run: the live view cannot listen on " + address + ":" + std::to_string(port) + ": " +
-                                std::strerror(error) + " (another --view on that port? choose another with --view PORT)");
+    throw std::invalid_argument("run: the live view cannot listen on " + address + ":" +
+                                std::to_string(port) + ": " + std::strerror(error) +
+                                " (another --view on that port? choose another with --view PORT)");
 }
 
 }  // namespace
@@ -675,23 +718,26 @@ int run_distributed(const RunFlags& flags) {
   // Lockstep without a plan budget: every plan runs to its proven optimum. In real time the
   // planner stops each search at its deadline in the step (docs/protocol.md).
   if (!flags.realtime)
-    if (std::string why = ros2_lockstep_refusal(scenario); !why.empty()) throw std::invalid_argument("run: " + why);
+    if (std::string why = ros2_lockstep_refusal(scenario); !why.empty())
+      throw std::invalid_argument("run: " + why);
   if (!flags.plan_budget && flags.node_budget == 0 && !flags.realtime)
-    if (std::string why = exact_search_refusal(scenario); !why.empty()) throw std::invalid_argument("run: " + why);
+    if (std::string why = exact_search_refusal(scenario); !why.empty())
+      throw std::invalid_argument("run: " + why);
   // Discovery on the built-in profile reaches participant ids 0..31 of the domain only: more
   // processes would start and never find each other (docs/protocol.md).
-  std::size_t ros2_participants = 0;  // an agent of a ROS 2 robot has a second participant (docs/ros2.md)
+  std::size_t ros2_participants =
+      0;  // an agent of a ROS 2 robot has a second participant (docs/ros2.md)
   for (const RobotSpec& r : scenario.robots) ros2_participants += r.io == RobotIoKind::ros2 ? 1 : 0;
   if (flags.ros2) ++ros2_participants;  // the world's mirror
-  const std::size_t processes =
-      vantage_processes(scenario) + ros2_participants;
+  const std::size_t processes = vantage_processes(scenario) + ros2_participants;
   if (flags.profile.empty() && processes > static_cast<std::size_t>(kParticipantIdsPerDomain))
-    throw std::invalid_argument("run: " + std::to_string(scenario.robots.size()) + " robots make " +
-                                std::to_string(processes) + " processes (the world, " +
-                                (processes > scenario.robots.size() + 1 ? "the planner, " : "") +
-                                "an agent per robot), but the built-in localhost profile finds at most " +
-                                std::to_string(kParticipantIdsPerDomain) +
-                                " per DDS domain; give a profile with a larger maxInitialPeersRange (--dds-profile)");
+    throw std::invalid_argument(
+        "run: " + std::to_string(scenario.robots.size()) + " robots make " +
+        std::to_string(processes) + " processes (the world, " +
+        (processes > scenario.robots.size() + 1 ? "the planner, " : "") +
+        "an agent per robot), but the built-in localhost profile finds at most " +
+        std::to_string(kParticipantIdsPerDomain) +
+        " per DDS domain; give a profile with a larger maxInitialPeersRange (--dds-profile)");
   if (!flags.run_id.empty())
     if (const std::string problem = run_id_problem(flags.run_id); !problem.empty())
       throw std::invalid_argument("--run-id: " + problem);
@@ -702,19 +748,21 @@ int run_distributed(const RunFlags& flags) {
   // --secure: certificates for this scenario's robots and mode first (make-certs.sh).
   std::string security;
   if (flags.secure) {
-    const auto security_dir = flags.secure_dir.empty() ? std::filesystem::path(flags.out) / "security"
-                                                       : std::filesystem::path(flags.secure_dir);
+    const auto security_dir = flags.secure_dir.empty()
+                                  ? std::filesystem::path(flags.out) / "security"
+                                  : std::filesystem::path(flags.secure_dir);
     security = std::filesystem::absolute(security_dir).lexically_normal().string();
     make_certificates(scenario, security);
   }
   std::cout << "vantage run: " << scenario.name << " (" << scenario.robots.size() << " robots, "
             << scenario.targets.size() << " targets, " << scenario.steps << " steps), "
-            << to_string(scenario.planner.mode) << " " << to_string(scenario.planner.method) << ", DDS domain "
-            << domain.domain << " (" << domain.how << "), run id " << run_id
+            << to_string(scenario.planner.mode) << " " << to_string(scenario.planner.method)
+            << ", DDS domain " << domain.domain << " (" << domain.how << "), run id " << run_id
             << (flags.profile.empty() ? ", localhost only" : ", profile " + flags.profile)
             << (flags.realtime ? ", real time" : ", lockstep") << (flags.strict ? ", strict" : "")
             << (security.empty() ? "" : ", DDS Security (" + security + ")")
-            << (launched_discovery(flags) == "static" ? ", static endpoint discovery" : "") << std::endl;
+            << (launched_discovery(flags) == "static" ? ", static endpoint discovery" : "")
+            << std::endl;
 
   std::signal(SIGINT, on_launcher_signal);
   std::signal(SIGTERM, on_launcher_signal);
@@ -744,7 +792,8 @@ int run_distributed(const RunFlags& flags) {
   std::signal(SIGTERM, SIG_DFL);
   if (rc != app::exit_code::ok) return rc;
 
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const world::RunOutputs outputs = world::run_outputs_in(flags.out);
   const auto record = read_record(outputs.record);
   if (record.empty() || record.back().k != scenario.steps) {

@@ -50,15 +50,17 @@ std::vector<RecordLine> simulate(const Scenario& scenario, Logger logger) {
       throw std::runtime_error(names[i] + " rejected " + std::to_string(rejected.total()) +
                                " samples in an in-process run (a bug): " + rejected.summary());
     if (const std::uint64_t failed = nodes[i]->plan_failures(); failed != 0)
-      throw std::runtime_error(names[i] + ": " + std::to_string(failed) + " plans failed in an in-process run");
+      throw std::runtime_error(names[i] + ": " + std::to_string(failed) +
+                               " plans failed in an in-process run");
   }
   return record;
 }
 
 using world::fixed;
 
-void print_summary(std::ostream& out, const Scenario& scenario, const std::vector<RecordLine>& record,
-                   double wall_seconds, const world::RunOutputs& outputs) {
+void print_summary(std::ostream& out, const Scenario& scenario,
+                   const std::vector<RecordLine>& record, double wall_seconds,
+                   const world::RunOutputs& outputs) {
   if (record.empty()) {
     out << "no record line was written\n";
     return;
@@ -67,20 +69,24 @@ void print_summary(std::ostream& out, const Scenario& scenario, const std::vecto
   double planning = 0.0;
   for (const auto& l : record)
     if (l.plan) planning += l.plan->seconds;
-  out << "\n" << scenario.name << ": " << last.k << " steps, " << to_string(scenario.planner.mode) << " "
+  out << "\n"
+      << scenario.name << ": " << last.k << " steps, " << to_string(scenario.planner.mode) << " "
       << to_string(scenario.planner.method) << ", " << scenario.robots.size() << " robots, "
       << scenario.targets.size() << " targets\n";
-  out << "  target    lambda_min    error [m]   95% semi-axes [m]      estimate              truth\n";
+  out << "  target    lambda_min    error [m]   95% semi-axes [m]      estimate              "
+         "truth\n";
   for (const auto& t : last.targets) {
-    const ConfidenceEllipse e = confidence_ellipse_95(t.information[0], t.information[1], t.information[2]);
+    const ConfidenceEllipse e =
+        confidence_ellipse_95(t.information[0], t.information[1], t.information[2]);
     const double major = e.major, minor = e.minor;
-    out << "  " << std::left << std::setw(8) << t.id << std::right << std::setw(12) << fixed(min_eigenvalue(t), 4)
-        << std::setw(13) << fixed((t.estimate - t.truth).norm(), 4) << "   " << std::setw(7) << fixed(major, 3) << " x "
-        << std::setw(7) << fixed(minor, 3) << "   (" << fixed(t.estimate.x(), 3) << ", " << fixed(t.estimate.y(), 3)
-        << ")   (" << fixed(t.truth.x(), 3) << ", " << fixed(t.truth.y(), 3) << ")\n";
+    out << "  " << std::left << std::setw(8) << t.id << std::right << std::setw(12)
+        << fixed(min_eigenvalue(t), 4) << std::setw(13) << fixed((t.estimate - t.truth).norm(), 4)
+        << "   " << std::setw(7) << fixed(major, 3) << " x " << std::setw(7) << fixed(minor, 3)
+        << "   (" << fixed(t.estimate.x(), 3) << ", " << fixed(t.estimate.y(), 3) << ")   ("
+        << fixed(t.truth.x(), 3) << ", " << fixed(t.truth.y(), 3) << ")\n";
   }
-  out << "  planning " << fixed(planning, 4) << " s over " << (record.size() - 1) << " plans, total wall time "
-      << fixed(wall_seconds, 3) << " s\n";
+  out << "  planning " << fixed(planning, 4) << " s over " << (record.size() - 1)
+      << " plans, total wall time " << fixed(wall_seconds, 3) << " s\n";
   PlanningRuns runs(scenario.planner.mode);  // who planned, when not the mode's planner throughout
   for (const auto& l : record) runs.add(l);
   if (!runs.as_the_mode_plans()) out << "  planned by step: " << runs.describe() << "\n";

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <chrono>
 
-#include "vantage/planning/problem.hpp"
 #include "vantage/io/scenario.hpp"
+#include "vantage/planning/problem.hpp"
 
 namespace vantage::planner {
 
@@ -43,25 +43,29 @@ void PlannerNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& ou
   const bool revision = clock.k == k_ && planner_plans_ && !clock.planner_plans;
   // The clock names the planner that plans the step (0: not bound yet, the first to plan
   // step 0 is it); a clock naming another incarnation is not this planner's to plan.
-  const bool names_us = clock.planner_plans && (clock.planner == 0 || clock.planner == options_.incarnation);
+  const bool names_us =
+      clock.planner_plans && (clock.planner == 0 || clock.planner == options_.incarnation);
   if (clock.k < k_ || (clock.k == k_ && !revision)) return;  // repeat (transient-local)
   // In lockstep a clock never skips a step the planner plans; in real time it may overtake
   // a slow planner, and a planner that does not plan may miss clocks (the topic keeps the
   // latest). No clock is beyond the mission.
   const bool skips = k_ >= 0 && clock.k > k_ + 1;
-  if (clock.k > scenario_.steps || (skips && standing_ == PlannerStanding::active && !options_.realtime))
+  if (clock.k > scenario_.steps ||
+      (skips && standing_ == PlannerStanding::active && !options_.realtime))
     return rejected_.reject(sample_name(event), RejectReason::future_step);
   if (options_.realtime && k_ >= 0 && !revision) try_step(out, true);  // close the overtaken step
   const std::string at = " at step " + std::to_string(clock.k);
   switch (standing_) {
     case PlannerStanding::starting:
       // The first clock: from the start of the run, or joining one in progress.
-      standing_ = !clock.planner_plans         ? PlannerStanding::following
+      standing_ = !clock.planner_plans       ? PlannerStanding::following
                   : clock.k == 0 && names_us ? PlannerStanding::active
                                              : PlannerStanding::waiting;
       if (standing_ != PlannerStanding::active) {
         options_.logger.info("joined the run" + at + ": starting from the agents' fused state" +
-                             (clock.planner_plans ? "; the world has not yet noticed the previous planner's loss" : ""));
+                             (clock.planner_plans
+                                  ? "; the world has not yet noticed the previous planner's loss"
+                                  : ""));
         joined_at_ = clock.k;
         fusion_.await_state();
       }
@@ -69,8 +73,9 @@ void PlannerNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& ou
     case PlannerStanding::active:
       if (!clock.planner_plans) {
         standing_ = PlannerStanding::following;
-        options_.logger.warn("the world no longer counts on this planner" + at +
-                             " (it was taken for lost): following the agents and offering to take over");
+        options_.logger.warn(
+            "the world no longer counts on this planner" + at +
+            " (it was taken for lost): following the agents and offering to take over");
       } else if (!names_us) {
         standing_ = PlannerStanding::waiting;
         options_.logger.warn("the clock" + at + " names another planner: this one no longer plans");
@@ -83,7 +88,8 @@ void PlannerNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& ou
         if (standing_ == PlannerStanding::active)
           options_.logger.info("the world accepted the fused state offered: planning again" + at);
         else if (offered_)
-          options_.logger.info("the world accepted another planner's offer" + at + ": this one waits");
+          options_.logger.info("the world accepted another planner's offer" + at +
+                               ": this one waits");
       }
       break;
     case PlannerStanding::waiting:
@@ -97,7 +103,8 @@ void PlannerNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& ou
     revised_ = k_;
     fusion_.retag(k_, false);
   } else {
-    fusion_.open(k_, clock.live_robots, standing_ == PlannerStanding::active && clock.planner_plans, rejected_);
+    fusion_.open(k_, clock.live_robots, standing_ == PlannerStanding::active && clock.planner_plans,
+                 rejected_);
   }
   try_restore();
   try_step(out, false);
@@ -105,14 +112,17 @@ void PlannerNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& ou
 
 void PlannerNode::on_agents_state(const TargetsMsg& targets, const Event& event, Outbox& out) {
   // Its own come back too (the Bus reads the topic); only a joining planner needs the agents'.
-  if (targets.source == kPlannerParticipantName || (standing_ != PlannerStanding::starting && !fusion_.awaiting_state()))
+  if (targets.source == kPlannerParticipantName ||
+      (standing_ != PlannerStanding::starting && !fusion_.awaiting_state()))
     return;
   if (targets.targets.size() != scenario_.targets.size())
     return rejected_.reject(sample_name(event), RejectReason::wrong_target_count);
   for (std::size_t j = 0; j < targets.targets.size(); ++j)
     if (targets.targets[j].id != scenario_.targets[j].id)
-      return rejected_.reject(sample_name(event), {RejectReason::out_of_range, "targets not in scenario order"});
-  if (!agents_state_ || targets.k > agents_state_->k) agents_state_ = FusedState{targets.k, targets.targets};
+      return rejected_.reject(sample_name(event),
+                              {RejectReason::out_of_range, "targets not in scenario order"});
+  if (!agents_state_ || targets.k > agents_state_->k)
+    agents_state_ = FusedState{targets.k, targets.targets};
   try_restore();
   try_step(out, false);
 }
@@ -120,8 +130,8 @@ void PlannerNode::on_agents_state(const TargetsMsg& targets, const Event& event,
 void PlannerNode::try_restore() {
   // An older state (of an earlier failover) would need observations the history has dropped.
   if (!fusion_.awaiting_state() || !agents_state_ || agents_state_->k < joined_at_ - 1) return;
-  options_.logger.info("starting from the agents' fused state of step " + std::to_string(agents_state_->k) +
-                       " and the observations since");
+  options_.logger.info("starting from the agents' fused state of step " +
+                       std::to_string(agents_state_->k) + " and the observations since");
   fusion_.restore(std::move(*agents_state_));
   agents_state_.reset();
 }
@@ -130,7 +140,8 @@ void PlannerNode::tick(Clock::time_point now, Outbox& out) {
   // Step 0 is lockstep in real time too (the world starts the wall clock after it): its
   // samples are only late because discovery is still running.
   if (!options_.realtime || k_ <= 0) return;
-  const auto window = std::chrono::duration<double>(options_.fusion_window * scenario_.step_duration);
+  const auto window =
+      std::chrono::duration<double>(options_.fusion_window * scenario_.step_duration);
   if (now - clock_received_ >= window) try_step(out, true);
 }
 
@@ -178,20 +189,22 @@ void PlannerNode::plan(const FusedStep& step, Outbox& out) {
   // every robot planned now. Changes no plan of a complete search, only how soon a stopped
   // one has a good plan (never worse than holding course).
   const bool warm = step.k > 0 && std::all_of(indices.begin(), indices.end(), [&](std::size_t i) {
-    return last_plans_[i].k == step.k - 1;
-  });
+                      return last_plans_[i].k == step.k - 1;
+                    });
   if (warm)
     for (const std::size_t i : indices)
-      problem.warm_start.push_back(warm_start_one_step_later(last_plans_[i].sequence, problem.lookahead));
+      problem.warm_start.push_back(
+          warm_start_one_step_later(last_plans_[i].sequence, problem.lookahead));
   std::optional<double> budget = options_.plan_budget_seconds;
   if (options_.realtime) {
     const double left = options_.plan_deadline * scenario_.step_duration -
                         std::chrono::duration<double>(options_.now() - clock_received_).count();
     budget = std::max(1e-4, budget ? std::min(*budget, left) : left);
   }
-  const Deadline deadline = budget ? Deadline::in(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                         std::chrono::duration<double>(*budget)))
-                                   : Deadline::none();
+  const Deadline deadline = budget
+                                ? Deadline::in(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                      std::chrono::duration<double>(*budget)))
+                                : Deadline::none();
   const PlanResult result = planner_->plan(problem, deadline);
   if (!result.ok()) {
     ++plan_failures_;
@@ -201,8 +214,9 @@ void PlannerNode::plan(const FusedStep& step, Outbox& out) {
   for (std::size_t r = 0; r < indices.size(); ++r) {
     const RobotPlan& p = result.robots[r];
     last_plans_[indices[r]] = {step.k, {p.controls, p.step_multiplier}};
-    out.send(PlanMsg{scenario_.robots[indices[r]].id, step.k, p.controls, p.step_multiplier, result.objective,
-                     result.tiebreak, result.seconds, PlanSource::planner, result.bound, options_.incarnation});
+    out.send(PlanMsg{scenario_.robots[indices[r]].id, step.k, p.controls, p.step_multiplier,
+                     result.objective, result.tiebreak, result.seconds, PlanSource::planner,
+                     result.bound, options_.incarnation});
   }
 }
 

@@ -4,26 +4,28 @@
 #include <chrono>
 #include <cmath>
 
+#include "vantage/io/scenario.hpp"
 #include "vantage/model/angles.hpp"
 #include "vantage/model/motion.hpp"
 #include "vantage/model/noise.hpp"
-#include "vantage/planning/problem.hpp"
-#include "vantage/io/scenario.hpp"
 #include "vantage/model/sensor.hpp"
+#include "vantage/planning/problem.hpp"
 
 namespace vantage::agent {
 
 SimulatedRobot::SimulatedRobot(const Scenario& scenario, std::size_t robot_index)
     : scenario_(scenario), spec_(scenario.robots.at(robot_index)), pose_(spec_.pose) {}
 
-std::vector<BearingSample> simulated_bearings(const Scenario& scenario, const RobotSpec& robot, const Pose& pose,
-                                              int k, const std::vector<Eigen::Vector2d>& truth) {
+std::vector<BearingSample> simulated_bearings(const Scenario& scenario, const RobotSpec& robot,
+                                              const Pose& pose, int k,
+                                              const std::vector<Eigen::Vector2d>& truth) {
   std::vector<BearingSample> bearings;
   if (k == 0) return bearings;
   for (std::size_t j = 0; j < truth.size(); ++j) {
     if (!is_visible(robot.sensor, pose, truth[j])) continue;
     const std::string& target = scenario.targets[j].id;
-    const double noise = robot.sensor.bearing_sigma * standard_normal(scenario.seed, robot.id, k, target);
+    const double noise =
+        robot.sensor.bearing_sigma * standard_normal(scenario.seed, robot.id, k, target);
     bearings.push_back({target, wrap_angle(bearing(pose, truth[j]) + noise)});
   }
   return bearings;
@@ -84,14 +86,17 @@ void AgentNode::handle(const Event& event, Outbox& out) {
     on_clock(*clock, event, out);
   } else if (const auto* plan = std::get_if<PlanMsg>(&event)) {
     // Only the planner's plans for this robot: the agents' own go to the world.
-    if (options_.mode != PlanningMode::centralised || plan->source != PlanSource::planner || plan->robot_id != own)
+    if (options_.mode != PlanningMode::centralised || plan->source != PlanSource::planner ||
+        plan->robot_id != own)
       return;
     // Only the planner the clock names (docs/protocol.md, "Planner failover"): one the world
     // took for lost, or a spare, may still send plans.
     if (!named_planner(plan->incarnation))
-      return rejected_.reject(sample_name(event), {RejectReason::unexpected_sender, "not the planner the clock names"});
+      return rejected_.reject(sample_name(event),
+                              {RejectReason::unexpected_sender, "not the planner the clock names"});
     if (phase_ == Phase::awaiting_own_plan && plan->k == k_)
-      return rejected_.reject(sample_name(event), {RejectReason::unexpected_sender, "the planner does not plan this step"});
+      return rejected_.reject(sample_name(event), {RejectReason::unexpected_sender,
+                                                   "the planner does not plan this step"});
     if (phase_ != Phase::awaiting_plan || plan->k != k_)
       return rejected_.reject(sample_name(event), plan->k < k_ || phase_ == Phase::done_step
                                                       ? RejectReason::stale_step
@@ -99,15 +104,18 @@ void AgentNode::handle(const Event& event, Outbox& out) {
     apply_plan(*plan, out);
   } else if (const auto* obs = std::get_if<ObservationsMsg>(&event)) {
     if (obs->robot_id == own) return;
-    if (options_.mode == PlanningMode::coordinated && obs->k >= k_) poses_[{obs->robot_id, obs->k}] = obs->pose;
+    if (options_.mode == PlanningMode::coordinated && obs->k >= k_)
+      poses_[{obs->robot_id, obs->k}] = obs->pose;
     fusion_.add(*obs, rejected_);
     try_fuse(out, false);
   } else if (const auto* proposal = std::get_if<ProposalMsg>(&event)) {
     on_proposal(*proposal, event, out);
   } else if (const auto* targets = std::get_if<TargetsMsg>(&event)) {
     // The planner's fused state says which samples it fused: the shadow fuses the same.
-    if (options_.mode != PlanningMode::centralised || targets->source != kPlannerParticipantName) return;
-    if (!named_planner(targets->incarnation)) return;  // an offer of another planner, or a fenced one's
+    if (options_.mode != PlanningMode::centralised || targets->source != kPlannerParticipantName)
+      return;
+    if (!named_planner(targets->incarnation))
+      return;  // an offer of another planner, or a fenced one's
     fusion_.follow(targets->k, targets->fused);
     try_fuse(out, false);
   } else if (const auto* lost = std::get_if<PeerLost>(&event)) {
@@ -128,8 +136,9 @@ void AgentNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& out)
     body_->stop();  // a ROS 2 robot: a zero Twist (docs/ros2.md, "Faults")
     // What this robot took, for the run's account of bearings fused and never fused
     // (docs/protocol.md, real time): the world can only count what reached it.
-    options_.logger.info("robot '" + body_->spec().id + "' took " + std::to_string(bearings_taken_) +
-                         " bearings in " + std::to_string(samples_taken_) + " observation samples");
+    options_.logger.info("robot '" + body_->spec().id + "' took " +
+                         std::to_string(bearings_taken_) + " bearings in " +
+                         std::to_string(samples_taken_) + " observation samples");
     return;
   }
   // The first clock of a step after 0: this process joined a run in progress, i.e. it is its
@@ -138,21 +147,26 @@ void AgentNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& out)
   // "Liveness"), so it sits the run out instead of reporting poses that are not the robot's.
   if (k_ < 0 && !pending_clock_ && clock.k > 0 && !joined_late_) {
     joined_late_ = true;
-    options_.logger.warn("joined the run in progress at step " + std::to_string(clock.k) +
-                         ": an agent started again is a new body the world does not take back; sitting the run out");
+    options_.logger.warn(
+        "joined the run in progress at step " + std::to_string(clock.k) +
+        ": an agent started again is a new body the world does not take back; sitting the run out");
   }
   if (joined_late_) return;
   const int expected = pending_clock_ ? pending_clock_->k : k_;
   const bool expected_planner = pending_clock_ ? pending_clock_->planner_plans : planner_plans_;
-  const bool revision = options_.mode == PlanningMode::centralised && clock.k == expected && expected_planner &&
-                        !clock.planner_plans && !(pending_clock_ ? pending_revised_ : revised_);
+  const bool revision = options_.mode == PlanningMode::centralised && clock.k == expected &&
+                        expected_planner && !clock.planner_plans &&
+                        !(pending_clock_ ? pending_revised_ : revised_);
   // Coordinated: a clock of the same step naming fewer robots (the world lost one).
-  const std::size_t expected_live = pending_clock_ ? pending_clock_->live_robots.size() : negotiators_.size();
-  if (options_.mode == PlanningMode::coordinated && clock.k == expected && clock.live_robots.size() < expected_live) {
+  const std::size_t expected_live =
+      pending_clock_ ? pending_clock_->live_robots.size() : negotiators_.size();
+  if (options_.mode == PlanningMode::coordinated && clock.k == expected &&
+      clock.live_robots.size() < expected_live) {
     if (pending_clock_) return void(pending_clock_ = clock);
     return on_coordination_revision(clock, out);
   }
-  if (clock.k < expected || (clock.k == expected && !revision)) return;  // a repeat (transient-local)
+  if (clock.k < expected || (clock.k == expected && !revision))
+    return;  // a repeat (transient-local)
   if (revision) {
     if (!pending_clock_) return on_revision(out);
     pending_revised_ = true;  // begins as a held step
@@ -176,7 +190,8 @@ void AgentNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& out)
 void AgentNode::on_revision(Outbox& out) {
   revised_ = true;
   fusion_.stop_following(k_);
-  if (phase_ == Phase::awaiting_plan) hold(out, "the planner was lost during step " + std::to_string(k_));
+  if (phase_ == Phase::awaiting_plan)
+    hold(out, "the planner was lost during step " + std::to_string(k_));
   // Every agent publishes its fused state of the step: the world records it.
   if (fusion_.is_open(k_)) {
     fusion_.retag(k_, true);
@@ -237,14 +252,16 @@ void AgentNode::try_begin_step(Outbox& out) {
 
 void AgentNode::tick(Clock::time_point now, Outbox& out) {
   // Real time, coordinated: the turns stop at the plan deadline; the best plan so far holds.
-  if (options_.realtime && phase_ == Phase::awaiting_own_plan && negotiation_ && plan_time_left() <= 0.0 &&
-      !own_alone_.controls.empty()) {
-    options_.logger.warn("negotiation of step " + std::to_string(k_) + " stopped at its deadline in round " +
-                         std::to_string(negotiation_->round()) + "; the best plan so far is applied");
+  if (options_.realtime && phase_ == Phase::awaiting_own_plan && negotiation_ &&
+      plan_time_left() <= 0.0 && !own_alone_.controls.empty()) {
+    options_.logger.warn(
+        "negotiation of step " + std::to_string(k_) + " stopped at its deadline in round " +
+        std::to_string(negotiation_->round()) + "; the best plan so far is applied");
     apply_negotiated(out);
   }
   if (!options_.realtime || k_ <= 0 || !fusion_.is_open(k_)) return;  // step 0: lockstep
-  const auto window = std::chrono::duration<double>(options_.fusion_window * scenario_.step_duration);
+  const auto window =
+      std::chrono::duration<double>(options_.fusion_window * scenario_.step_duration);
   if (now - clock_received_ >= window) try_fuse(out, true);
 }
 
@@ -284,15 +301,19 @@ void AgentNode::plan_own(Outbox& out) {
     return;
   }
   const RobotPlan& own = result.robots.at(0);
-  const PlanMsg plan{body_->spec().id, k_,           own.controls, own.step_multiplier, result.objective,
-                     result.tiebreak, result.seconds, PlanSource::agent, result.bound};
+  const PlanMsg plan{body_->spec().id, k_,
+                     own.controls,     own.step_multiplier,
+                     result.objective, result.tiebreak,
+                     result.seconds,   PlanSource::agent,
+                     result.bound};
   out.send(plan);
   apply_plan(plan, out);
 }
 
 void AgentNode::on_proposal(const ProposalMsg& proposal, const Event& event, Outbox& out) {
   // Over DDS only this robot's own proposal topic is read; in-process every node sees all.
-  if (options_.mode != PlanningMode::coordinated || proposal.to_robot_id != body_->spec().id) return;
+  if (options_.mode != PlanningMode::coordinated || proposal.to_robot_id != body_->spec().id)
+    return;
   if (proposal.k < k_ || (proposal.k == k_ && phase_ == Phase::done_step))
     return rejected_.reject(sample_name(event), RejectReason::stale_step);
   // A later step's (a faster agent began it) waits for that step.
@@ -306,7 +327,9 @@ void AgentNode::on_coordination_revision(const ClockMsg& clock, Outbox& out) {
   options_.logger.info("step " + std::to_string(k_) + " revised: negotiating among " +
                        std::to_string(clock.live_robots.size()) + " robots");
   for (const auto& id : negotiators_) {
-    if (std::find(clock.live_robots.begin(), clock.live_robots.end(), id) != clock.live_robots.end()) continue;
+    if (std::find(clock.live_robots.begin(), clock.live_robots.end(), id) !=
+        clock.live_robots.end())
+      continue;
     std::erase(live_, id);
     fusion_.drop(id);
   }
@@ -418,9 +441,11 @@ void AgentNode::negotiate(Outbox& out) {
     }
     NegotiationState state = state_of(*it);
     std::string why;
-    if (!state.finished && progress(state, robots.size()) < progress(negotiation_->state(), robots.size()))
+    if (!state.finished &&
+        progress(state, robots.size()) < progress(negotiation_->state(), robots.size()))
       why = "behind the negotiation this robot holds";
-    if (why.empty() && !state.finished && state.turn != own_turn_index_) why = "not this robot's turn";
+    if (why.empty() && !state.finished && state.turn != own_turn_index_)
+      why = "not this robot's turn";
     if (why.empty()) why = negotiation_->restore(std::move(state));
     if (!why.empty()) rejected_.reject(sample_name(*it), {RejectReason::out_of_range, why});
     it = proposals_.erase(it);
@@ -435,7 +460,8 @@ void AgentNode::negotiate(Outbox& out) {
       return hold(out, "its own turn of step " + std::to_string(k_) + " failed");
     }
     negotiation_seconds_ += move.seconds;
-    if (const std::string why = negotiation_->accept(own_turn_index_, move.robots.at(0)); !why.empty())
+    if (const std::string why = negotiation_->accept(own_turn_index_, move.robots.at(0));
+        !why.empty())
       return hold(out, "its own proposal of step " + std::to_string(k_) + " was refused: " + why);
   }
   // Hand the negotiation on: to the robot whose turn it is, or, finished, to every other robot
@@ -469,9 +495,10 @@ void AgentNode::apply_negotiated(Outbox& out) {
   });
   const PlanEvaluation ev = evaluate_plan(with_plans, sequences);
   // Stopped before its greedy turn (real time): its plan alone.
-  const RobotPlan own = plans[own_turn_index_].controls.empty() ? own_alone_ : plans[own_turn_index_];
-  PlanMsg plan{body_->spec().id, k_,           own.controls, own.step_multiplier, ev.objective,
-               ev.tiebreak,      negotiation_seconds_, PlanSource::agent};
+  const RobotPlan own =
+      plans[own_turn_index_].controls.empty() ? own_alone_ : plans[own_turn_index_];
+  PlanMsg plan{body_->spec().id, k_,          own.controls,         own.step_multiplier,
+               ev.objective,     ev.tiebreak, negotiation_seconds_, PlanSource::agent};
   plan.cut_short = !negotiation_->finished();
   negotiation_seconds_ = 0.0;
   negotiation_.reset();
@@ -492,9 +519,10 @@ void AgentNode::apply_plan(const PlanMsg& plan, Outbox& out) {
   // validate() saw to a non-empty, finite control sequence; the bound is this robot's own.
   const double omega = plan.controls.front();
   if (std::fabs(omega) > body_->spec().max_turn_rate) {
-    return rejected_.reject(sample_name(plan), {RejectReason::out_of_range,
-                                                "turn rate " + std::to_string(omega) + " beyond max_turn_rate " +
-                                                    std::to_string(body_->spec().max_turn_rate)});
+    return rejected_.reject(sample_name(plan),
+                            {RejectReason::out_of_range,
+                             "turn rate " + std::to_string(omega) + " beyond max_turn_rate " +
+                                 std::to_string(body_->spec().max_turn_rate)});
   }
   out.send(body_->apply(k_, plan.controls, plan.source));
   last_controls_ = plan.controls;

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <set>
 
-#include "vantage/model/angles.hpp"
 #include "vantage/io/scenario.hpp"
+#include "vantage/model/angles.hpp"
 #include "vantage/protocol/validate.hpp"
 
 namespace vantage::agent {
@@ -14,8 +14,8 @@ double yaw_of(double qx, double qy, double qz, double qw) {
   return wrap_angle(std::atan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz)));
 }
 
-Ros2Gate::Ros2Gate(const Scenario& scenario, const RobotSpec& robot, Logger logger, std::string odometry_topic,
-                   std::string bearings_topic)
+Ros2Gate::Ros2Gate(const Scenario& scenario, const RobotSpec& robot, Logger logger,
+                   std::string odometry_topic, std::string bearings_topic)
     : scenario_(scenario),
       robot_(robot),
       logger_(std::move(logger)),
@@ -29,7 +29,8 @@ void Ros2Gate::reject(const std::string& topic, RejectReason reason, const std::
   const std::pair<std::string, RejectReason> key{topic, reason};
   if (std::find(logged_.begin(), logged_.end(), key) != logged_.end()) return;
   logged_.push_back(key);
-  logger_.warn("rejected a sample of " + topic + ": " + why + " (further ones of this kind are counted, not logged)");
+  logger_.warn("rejected a sample of " + topic + ": " + why +
+               " (further ones of this kind are counted, not logged)");
 }
 
 std::string Ros2Gate::stamp_problem(double stamp, double now, RejectReason& reason) const {
@@ -60,8 +61,8 @@ std::optional<Pose> Ros2Gate::admit(const OdometryReading& r, double now) {
   }
   const double norm = std::sqrt(r.qx * r.qx + r.qy * r.qy + r.qz * r.qz + r.qw * r.qw);
   if (std::fabs(norm - 1.0) > 1e-3) {
-    reject(odometry_topic_, RejectReason::out_of_range, "orientation is not a unit quaternion (norm " +
-                                                            std::to_string(norm) + ")");
+    reject(odometry_topic_, RejectReason::out_of_range,
+           "orientation is not a unit quaternion (norm " + std::to_string(norm) + ")");
     return std::nullopt;
   }
   RejectReason reason{};
@@ -72,12 +73,14 @@ std::optional<Pose> Ros2Gate::admit(const OdometryReading& r, double now) {
   const Pose pose{r.x, r.y, yaw_of(r.qx, r.qy, r.qz, r.qw)};
   if (last_pose_) {
     if (r.stamp < last_stamp_) {
-      reject(odometry_topic_, RejectReason::stale_step, "stamped before the odometry already taken");
+      reject(odometry_topic_, RejectReason::stale_step,
+             "stamped before the odometry already taken");
       return std::nullopt;
     }
     // The farthest the robot can have gone since the last pose, with a margin of a tenth of
     // a step's travel for the noise of real odometry.
-    const double reach = robot_.speed * ((r.stamp - last_stamp_) * 1.5 + 0.1 * scenario_.step_duration);
+    const double reach =
+        robot_.speed * ((r.stamp - last_stamp_) * 1.5 + 0.1 * scenario_.step_duration);
     const double moved = std::hypot(pose.x - last_pose_->x, pose.y - last_pose_->y);
     if (moved > reach) {
       reject(odometry_topic_, RejectReason::out_of_range,
@@ -98,13 +101,15 @@ bool Ros2Gate::admit(const ScanReading& r, double now) {
     return false;
   }
   if (r.bearings.size() > kMaxSequenceLength) {
-    reject(bearings_topic_, RejectReason::oversize, std::to_string(r.bearings.size()) + " bearings");
+    reject(bearings_topic_, RejectReason::oversize,
+           std::to_string(r.bearings.size()) + " bearings");
     return false;
   }
   std::set<std::string> seen;
   for (const BearingSample& b : r.bearings) {
     if (!std::isfinite(b.bearing)) {
-      reject(bearings_topic_, RejectReason::non_finite, "a bearing to '" + b.target_id + "' is not finite");
+      reject(bearings_topic_, RejectReason::non_finite,
+             "a bearing to '" + b.target_id + "' is not finite");
       return false;
     }
     if (!(b.bearing > -kPi && b.bearing <= kPi)) {
@@ -112,7 +117,8 @@ bool Ros2Gate::admit(const ScanReading& r, double now) {
       return false;
     }
     if (target_index(scenario_, b.target_id) < 0) {
-      reject(bearings_topic_, RejectReason::unknown_id, "unknown target id '" + b.target_id.substr(0, 64) + "'");
+      reject(bearings_topic_, RejectReason::unknown_id,
+             "unknown target id '" + b.target_id.substr(0, 64) + "'");
       return false;
     }
     if (!seen.insert(b.target_id).second) {

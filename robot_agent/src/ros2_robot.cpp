@@ -1,12 +1,13 @@
 #include "ros2_robot.hpp"
 
-#include <cmath>
 #include <geometry_msgsPubSubTypes.h>
 #include <nav_msgsPubSubTypes.h>
 #include <vantage_interfacesPubSubTypes.h>
 
-#include "vantage/model/motion.hpp"
+#include <cmath>
+
 #include "vantage/dds/ros2.hpp"
+#include "vantage/model/motion.hpp"
 
 namespace vantage::agent {
 
@@ -35,19 +36,21 @@ struct Ros2Robot::Dds {
         odom(participant, robot.odom_topic_,
              [&robot](const OdometryMsg& m) {
                const auto& p = m.pose_().pose_();
-               robot.on_odometry({seconds_of(m.header_().stamp_()), p.position_().x_(), p.position_().y_(),
-                                  p.orientation_().x_(), p.orientation_().y_(), p.orientation_().z_(),
-                                  p.orientation_().w_()});
+               robot.on_odometry({seconds_of(m.header_().stamp_()), p.position_().x_(),
+                                  p.position_().y_(), p.orientation_().x_(), p.orientation_().y_(),
+                                  p.orientation_().z_(), p.orientation_().w_()});
              }),
         bearings(participant, robot.bearings_topic_, [&robot](const BearingArrayMsg& m) {
           ScanReading scan;
           scan.stamp = seconds_of(m.header_().stamp_());
-          for (const auto& b : m.bearings_()) scan.bearings.push_back({b.target_id_(), b.bearing_()});
+          for (const auto& b : m.bearings_())
+            scan.bearings.push_back({b.target_id_(), b.bearing_()});
           robot.on_scan(std::move(scan));
         }) {}
 };
 
-Ros2Robot::Ros2Robot(const Scenario& scenario, std::size_t robot_index, const Ros2RobotOptions& options)
+Ros2Robot::Ros2Robot(const Scenario& scenario, std::size_t robot_index,
+                     const Ros2RobotOptions& options)
     : scenario_(scenario),
       spec_(scenario.robots.at(robot_index)),
       odom_topic_(r2::topic_name(options.ros_namespace, "odom")),
@@ -57,26 +60,31 @@ Ros2Robot::Ros2Robot(const Scenario& scenario, std::size_t robot_index, const Ro
       gate_(scenario, spec_, options.logger, odom_topic_, bearings_topic_) {
   spec_.io = RobotIoKind::ros2;
   spec_.ros_namespace = options.ros_namespace;
-  dds_ = std::make_unique<Dds>(
-      r2::ParticipantOptions{options.domain, options.profile_file, "vantage-ros2/agent/" + spec_.id, logger_}, *this);
+  dds_ = std::make_unique<Dds>(r2::ParticipantOptions{options.domain, options.profile_file,
+                                                      "vantage-ros2/agent/" + spec_.id, logger_},
+                               *this);
   commands_ = std::thread([this] { command_loop(); });
   std::unique_lock lock(mutex_);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                              std::chrono::duration<double>(options.startup_timeout));
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(options.startup_timeout));
   bool interrupted = false;
-  while (!latest_pose_ && std::chrono::steady_clock::now() < deadline && !(interrupted = options.interrupted()))
+  while (!latest_pose_ && std::chrono::steady_clock::now() < deadline &&
+         !(interrupted = options.interrupted()))
     changed_.wait_for(lock, std::chrono::milliseconds(100));
   if (!latest_pose_) {
     lock.unlock();
     shut_down();  // no destructor runs for a constructor that throws
-    if (interrupted) throw NoOdometryError("interrupted while waiting for the odometry on " + odom_topic_);
-    throw NoOdometryError("no odometry of robot '" + spec_.id + "' on DDS topic " + odom_topic_ + " (ROS 2 topic " +
-                          options.ros_namespace + "/odom) within the startup timeout of " +
+    if (interrupted)
+      throw NoOdometryError("interrupted while waiting for the odometry on " + odom_topic_);
+    throw NoOdometryError("no odometry of robot '" + spec_.id + "' on DDS topic " + odom_topic_ +
+                          " (ROS 2 topic " + options.ros_namespace +
+                          "/odom) within the startup timeout of " +
                           std::to_string(static_cast<int>(options.startup_timeout)) + " s");
   }
   step_pose_ = *latest_pose_;
-  logger_.info("ROS 2 robot '" + spec_.id + "': odometry on " + odom_topic_ + ", bearings on " + bearings_topic_ +
-               ", commands on " + cmd_topic_);
+  logger_.info("ROS 2 robot '" + spec_.id + "': odometry on " + odom_topic_ + ", bearings on " +
+               bearings_topic_ + ", commands on " + cmd_topic_);
 }
 
 Ros2Robot::~Ros2Robot() { shut_down(); }
@@ -138,7 +146,8 @@ DoneMsg Ros2Robot::apply(int k, std::vector<double> controls, PlanSource source)
   }
   publish_command(spec_.speed, omega);  // at once; the loop repeats it every substep
   // The pose it should reach; the next step's observations carry the measured one.
-  const Pose predicted = propagate_unicycle(spec_, step_pose_, omega, scenario_.step_duration, scenario_.substeps);
+  const Pose predicted =
+      propagate_unicycle(spec_, step_pose_, omega, scenario_.step_duration, scenario_.substeps);
   return {spec_.id, k, omega, predicted, source, std::move(controls)};
 }
 
@@ -186,9 +195,11 @@ void Ros2Robot::command_loop() {
     next += period;
     if (changed_.wait_until(lock, next, [this] { return quit_; })) break;
     // Odometry stale for more than two steps: the robot cannot be planned for (docs/ros2.md).
-    if (latest_pose_ && fault_.empty() && !stopped_ && std::chrono::steady_clock::now() - latest_arrival_ > stale_after) {
+    if (latest_pose_ && fault_.empty() && !stopped_ &&
+        std::chrono::steady_clock::now() - latest_arrival_ > stale_after) {
       fault_ = "odometry on " + odom_topic_ + " stale for more than two steps (" +
-               std::to_string(2.0 * scenario_.step_duration) + " s): robot '" + spec_.id + "' stopped";
+               std::to_string(2.0 * scenario_.step_duration) + " s): robot '" + spec_.id +
+               "' stopped";
       driving_ = false;
     }
     const bool drive = driving_ && !stopped_ && fault_.empty();

@@ -23,8 +23,8 @@ namespace vantage::agent {
 
 struct Ros2RobotOptions {
   int domain = 0;
-  std::string profile_file;  ///< the process's DDS profile (empty: built-in localhost-only)
-  std::string ros_namespace;  ///< "/r1"
+  std::string profile_file;       ///< the process's DDS profile (empty: built-in localhost-only)
+  std::string ros_namespace;      ///< "/r1"
   double startup_timeout = 30.0;  ///< [s] for the first odometry
   Logger logger;
   /// Whether the process was asked to stop (SIGINT/SIGTERM): ends the wait for odometry.

@@ -17,7 +17,8 @@ namespace vantage::world {
 
 RunOutputs run_outputs_in(const std::string& dir) {
   const std::filesystem::path base(dir);
-  return {(base / "run.jsonl").string(), (base / "run.mcap").string(), (base / "plot.svg").string()};
+  return {(base / "run.jsonl").string(), (base / "run.mcap").string(),
+          (base / "plot.svg").string()};
 }
 
 RunWriter::RunWriter(const Scenario& scenario, const std::string& dir, bool mcap)
@@ -40,8 +41,8 @@ void RunWriter::append(const RecordLine& line) {
   errno = 0;
   record_ << to_json_line(line) << '\n' << std::flush;
   if (!record_)
-    throw OutputError(paths_.record,
-                      OutputError::last_system_error("the write failed") + " (at line k=" + std::to_string(line.k) + ")");
+    throw OutputError(paths_.record, OutputError::last_system_error("the write failed") +
+                                         " (at line k=" + std::to_string(line.k) + ")");
   if (mcap_) mcap_->append(line);
   plot_.add(line);
 }
@@ -49,14 +50,15 @@ void RunWriter::append(const RecordLine& line) {
 const RunOutputs& RunWriter::finish() {
   errno = 0;
   record_.close();
-  if (!record_) throw OutputError(paths_.record, OutputError::last_system_error("closing it failed"));
+  if (!record_)
+    throw OutputError(paths_.record, OutputError::last_system_error("closing it failed"));
   if (mcap_) mcap_->finish();
   write_svg_plot(scenario_, plot_, paths_.plot);
   return paths_;
 }
 
-RunOutputs write_outputs(const Scenario& scenario, const std::vector<RecordLine>& record, const std::string& dir,
-                         bool mcap) {
+RunOutputs write_outputs(const Scenario& scenario, const std::vector<RecordLine>& record,
+                         const std::string& dir, bool mcap) {
   RunWriter writer(scenario, dir, mcap);
   for (const RecordLine& line : record) writer.append(line);
   return writer.finish();
@@ -75,7 +77,9 @@ std::string progress_line(const Scenario& scenario, const RecordLine& line) {
   for (const auto& t : line.targets) j = std::min(j, min_eigenvalue(t));
   os << "  min lambda_min " << std::setw(10) << fixed(j, 3);
   os << "  bearings " << line.observations.size();
-  if (line.plan) os << "  plan J " << fixed(line.plan->objective, 3) << " in " << fixed(line.plan->seconds * 1e3, 3) << " ms";
+  if (line.plan)
+    os << "  plan J " << fixed(line.plan->objective, 3) << " in "
+       << fixed(line.plan->seconds * 1e3, 3) << " ms";
   if (line.robots.size() != scenario.robots.size())
     os << "  (" << line.robots.size() << "/" << scenario.robots.size() << " robots live)";
   return os.str();

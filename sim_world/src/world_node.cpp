@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "vantage/estimation/filter.hpp"
-#include "vantage/planning/problem.hpp"
 #include "vantage/io/scenario.hpp"
+#include "vantage/planning/problem.hpp"
 #include "vantage/world/run_output.hpp"
 
 namespace vantage::world {
@@ -24,7 +24,8 @@ std::string joined(const std::vector<std::string>& ids) {
 std::string first_difference(const TargetsMsg& a, const TargetsMsg& b, bool samples = true) {
   if (a.targets.size() != b.targets.size()) return "the number of targets";
   for (std::size_t j = 0; j < a.targets.size(); ++j)
-    if (a.targets[j].estimate != b.targets[j].estimate || a.targets[j].information != b.targets[j].information)
+    if (a.targets[j].estimate != b.targets[j].estimate ||
+        a.targets[j].information != b.targets[j].information)
       return "target '" + a.targets[j].id + "'";
   if (samples && !(a.fused == b.fused)) return "the samples fused";
   return {};
@@ -72,7 +73,8 @@ void WorldNode::on_planner_lost(const PeerLost& lost, Outbox& out) {
   if (!planner_active_ || !is(planner_incarnation_)) {
     const bool offerer = is(offer_incarnation_);
     if (!planner_active_ && offerer) {
-      if (offer_waited_ || offer_refused_) options_.logger.info("the planner that offered to take over left");
+      if (offer_waited_ || offer_refused_)
+        options_.logger.info("the planner that offered to take over left");
       offer_waited_ = offer_refused_ = false;
       offer_incarnation_ = 0;
     }
@@ -89,28 +91,33 @@ void WorldNode::on_planner_lost(const PeerLost& lost, Outbox& out) {
     options_.logger.warn("planner lost before step 0: the agents plan every step");
     return;
   }
-  options_.logger.warn("planner lost at step " + std::to_string(k_) +
-                       ": robots without their plan keep to their previous one; the agents plan from step " +
-                       std::to_string(k_ + 1));
+  options_.logger.warn(
+      "planner lost at step " + std::to_string(k_) +
+      ": robots without their plan keep to their previous one; the agents plan from step " +
+      std::to_string(k_ + 1));
   // Real time: the steps before k_ not yet written whose fused state the planner never
   // reported are written without one (the agents' shadows fuse them empty too, and their
   // bearings late); the current step is revised: the agents still waiting for their plan
   // hold, and every agent reports its fused state.
   for (auto& [k, step] : steps_) {
     if (step.planning != Planning::planner) continue;
-    if (k < k_ && step.targets.count(kPlannerParticipantName)) continue;  // reported: recorded as it was
+    if (k < k_ && step.targets.count(kPlannerParticipantName))
+      continue;  // reported: recorded as it was
     step.planning = Planning::planner_lost;
   }
-  if (const auto it = steps_.find(k_); it != steps_.end() && it->second.planning == Planning::planner_lost)
+  if (const auto it = steps_.find(k_);
+      it != steps_.end() && it->second.planning == Planning::planner_lost)
     out.send(ClockMsg{k_, false, live_, false, 0});
   try_complete(out);
 }
 
-std::optional<std::string> WorldNode::planner_sample_problem(std::uint64_t incarnation, const StepData& step,
+std::optional<std::string> WorldNode::planner_sample_problem(std::uint64_t incarnation,
+                                                             const StepData& step,
                                                              bool offer) const {
   if (incarnation != 0 && fenced_.count(incarnation) && !offer)
     return "of a planner the world took for lost (fenced)";
-  if (step.planning == Planning::planner && planner_incarnation_ != 0 && incarnation != planner_incarnation_)
+  if (step.planning == Planning::planner && planner_incarnation_ != 0 &&
+      incarnation != planner_incarnation_)
     return "not of the planner that plans this step";
   return std::nullopt;
 }
@@ -128,7 +135,8 @@ void WorldNode::handle(const Event& event, Outbox& out) {
     return;
   }
   if (const auto* lost = std::get_if<PeerLost>(&event)) {
-    if (lost->participant_name == kPlannerParticipantName && options_.mode == PlanningMode::centralised)
+    if (lost->participant_name == kPlannerParticipantName &&
+        options_.mode == PlanningMode::centralised)
       return on_planner_lost(*lost, out);
     for (auto it = live_.begin(); it != live_.end(); ++it) {
       if (agent_participant_name(*it) != lost->participant_name) continue;
@@ -138,7 +146,8 @@ void WorldNode::handle(const Event& event, Outbox& out) {
       live_.erase(it);
       // Coordinated: the agents negotiate step k among the robots its clock names, so a
       // loss during the step revises it; they negotiate again among the rest (docs/protocol.md).
-      if (options_.mode == PlanningMode::coordinated && k_ > written_ && k_ >= 0) out.send(ClockMsg{k_, false, live_, false});
+      if (options_.mode == PlanningMode::coordinated && k_ > written_ && k_ >= 0)
+        out.send(ClockMsg{k_, false, live_, false});
       try_complete(out);
       break;
     }
@@ -169,7 +178,8 @@ void WorldNode::handle(const Event& event, Outbox& out) {
     // The world is the authority on liveness: a sample of a step whose clock did not name
     // the robot (it had been dropped) is neither fused nor recorded (docs/protocol.md).
     if (const auto live = live_at_.find(obs->k);
-        live != live_at_.end() && std::find(live->second.begin(), live->second.end(), obs->robot_id) == live->second.end())
+        live != live_at_.end() &&
+        std::find(live->second.begin(), live->second.end(), obs->robot_id) == live->second.end())
       return rejected_.reject(who, {RejectReason::unexpected_sender, "not live in that step"});
     if (!observations_.emplace(std::make_pair(obs->robot_id, obs->k), *obs).second)
       return rejected_.reject(who, RejectReason::duplicate_sample);
@@ -177,16 +187,18 @@ void WorldNode::handle(const Event& event, Outbox& out) {
   } else if (const auto* t = std::get_if<TargetsMsg>(&event)) {
     const bool from_planner = t->source == kPlannerParticipantName;
     // The offer of a planner that joins again: its fused state of a step the agents plan.
-    const bool offer = from_planner && options_.mode == PlanningMode::centralised && !planner_active_ &&
-                       t->k > planner_lost_at_;
+    const bool offer = from_planner && options_.mode == PlanningMode::centralised &&
+                       !planner_active_ && t->k > planner_lost_at_;
     if (offer) {
       // One planner's offers at a time: the first to offer (another may offer once it left).
       if (offer_incarnation_ != 0 && t->incarnation != offer_incarnation_)
         return options_.logger.debug(who + ": an offer of a second planner while another offers");
-      if (offer_refused_) return options_.logger.debug(who + ": an offer of a planner already refused");
+      if (offer_refused_)
+        return options_.logger.debug(who + ": an offer of a planner already refused");
       offer_waited_ = true;  // from now on each step waits for it, so that it catches up
       offer_incarnation_ = t->incarnation;
-      if (t->k <= written_) return options_.logger.debug(who + ": an offer for a step already written");
+      if (t->k <= written_)
+        return options_.logger.debug(who + ": an offer for a step already written");
     }
     StepData* step = gate(t->k);
     if (!step) return;
@@ -199,30 +211,40 @@ void WorldNode::handle(const Event& event, Outbox& out) {
       bind_planner(t->incarnation, *step);
     }
     const bool expected = options_.mode != PlanningMode::centralised ? member(*step, t->source)
-                          : step->planning == Planning::planner       ? from_planner
-                                                                      : from_planner || member(*step, t->source);
-    if (!expected) return rejected_.reject(who, {RejectReason::unexpected_sender, "not the step's fused-state source"});
-    if (t->targets.size() != scenario_.targets.size()) return rejected_.reject(who, RejectReason::wrong_target_count);
-    if (!step->targets.emplace(t->source, *t).second) return rejected_.reject(who, RejectReason::duplicate_sample);
+                          : step->planning == Planning::planner
+                              ? from_planner
+                              : from_planner || member(*step, t->source);
+    if (!expected)
+      return rejected_.reject(
+          who, {RejectReason::unexpected_sender, "not the step's fused-state source"});
+    if (t->targets.size() != scenario_.targets.size())
+      return rejected_.reject(who, RejectReason::wrong_target_count);
+    if (!step->targets.emplace(t->source, *t).second)
+      return rejected_.reject(who, RejectReason::duplicate_sample);
     if (!from_planner) note_reported(t->source, t->k);
   } else if (const auto* p = std::get_if<PlanMsg>(&event)) {
     StepData* step = gate(p->k);
     if (!step) return;
-    if (!member(*step, p->robot_id)) return rejected_.reject(who, {RejectReason::unexpected_sender, "not a live robot"});
-    if (auto why = wrong_maker(p->source, step->planning)) return rejected_.reject(who, {RejectReason::unexpected_sender, *why});
+    if (!member(*step, p->robot_id))
+      return rejected_.reject(who, {RejectReason::unexpected_sender, "not a live robot"});
+    if (auto why = wrong_maker(p->source, step->planning))
+      return rejected_.reject(who, {RejectReason::unexpected_sender, *why});
     if (p->source == PlanSource::planner) {
       if (auto why = planner_sample_problem(p->incarnation, *step, false))
         return rejected_.reject(who, {RejectReason::unexpected_sender, *why});
       bind_planner(p->incarnation, *step);
     }
-    if (!step->plans.emplace(p->robot_id, *p).second) return rejected_.reject(who, RejectReason::duplicate_sample);
+    if (!step->plans.emplace(p->robot_id, *p).second)
+      return rejected_.reject(who, RejectReason::duplicate_sample);
   } else if (const auto* d = std::get_if<DoneMsg>(&event)) {
     StepData* step = gate(d->k);
     if (!step) return;
-    if (!member(*step, d->robot_id)) return rejected_.reject(who, {RejectReason::unexpected_sender, "not a live robot"});
+    if (!member(*step, d->robot_id))
+      return rejected_.reject(who, {RejectReason::unexpected_sender, "not a live robot"});
     if (auto why = wrong_maker(d->plan_source, step->planning))
       return rejected_.reject(who, {RejectReason::unexpected_sender, *why});
-    if (!step->done.emplace(d->robot_id, *d).second) return rejected_.reject(who, RejectReason::duplicate_sample);
+    if (!step->done.emplace(d->robot_id, *d).second)
+      return rejected_.reject(who, RejectReason::duplicate_sample);
   } else {
     return;
   }
@@ -243,15 +265,19 @@ std::string WorldNode::missing(int k) const {
     if (!last && !step.done.count(id)) m += " done(" + id + ")";
     if (!planner_state && !step.targets.count(id)) m += " targets(" + id + ")";
   }
-  const bool offer_due = step.planning == Planning::agents && options_.mode == PlanningMode::centralised &&
-                         offer_waited_ && !offer_refused_;
-  if ((planner_state || offer_due) && !step.targets.count(kPlannerParticipantName)) m += " targets(planner)";
+  const bool offer_due = step.planning == Planning::agents &&
+                         options_.mode == PlanningMode::centralised && offer_waited_ &&
+                         !offer_refused_;
+  if ((planner_state || offer_due) && !step.targets.count(kPlannerParticipantName))
+    m += " targets(planner)";
   return m.empty() ? m : "step " + std::to_string(k) + " waits for" + m;
 }
 
 std::optional<std::string> WorldNode::wrong_maker(PlanSource source, Planning planning) {
-  if (source == PlanSource::planner && planning == Planning::agents) return "the planner does not plan this step";
-  if (source == PlanSource::agent && planning == Planning::planner) return "the agents do not plan this step";
+  if (source == PlanSource::planner && planning == Planning::agents)
+    return "the planner does not plan this step";
+  if (source == PlanSource::agent && planning == Planning::planner)
+    return "the agents do not plan this step";
   return std::nullopt;
 }
 
@@ -263,7 +289,8 @@ void WorldNode::note_reported(const std::string& source, int k) {
 void WorldNode::bind_planner(std::uint64_t incarnation, const StepData& step) {
   // The first sample of the planner the clock named without an incarnation (step 0, or in
   // memory) binds it: the next clocks name it.
-  if (planner_incarnation_ == 0 && planner_active_ && step.planning == Planning::planner) planner_incarnation_ = incarnation;
+  if (planner_incarnation_ == 0 && planner_active_ && step.planning == Planning::planner)
+    planner_incarnation_ = incarnation;
 }
 
 bool WorldNode::plan_needed(const StepData& step, const std::string& id) const {
@@ -272,7 +299,8 @@ bool WorldNode::plan_needed(const StepData& step, const std::string& id) const {
   // A held plan is not sent; a robot that applied the planner's plan in the step the
   // planner was lost reports it in its done (the plan may never reach the world).
   if (done->second.plan_source == PlanSource::held) return false;
-  return !(step.planning == Planning::planner_lost && done->second.plan_source == PlanSource::planner);
+  return !(step.planning == Planning::planner_lost &&
+           done->second.plan_source == PlanSource::planner);
 }
 
 std::vector<std::string> WorldNode::unannounced() const {
@@ -300,7 +328,8 @@ bool WorldNode::fused_state_settled(int k) const {
   // step it skipped.
   std::string source = kPlannerParticipantName;
   if (!by_planner) {
-    if (recorded_agent_.empty() || !is_live(recorded_agent_)) return true;  // the first live agent's, as it is
+    if (recorded_agent_.empty() || !is_live(recorded_agent_))
+      return true;  // the first live agent's, as it is
     source = recorded_agent_;
   }
   const auto reported = reported_.find(source);
@@ -309,8 +338,9 @@ bool WorldNode::fused_state_settled(int k) const {
   const auto targets = step->second.targets.find(source);
   if (targets == step->second.targets.end()) return true;  // the source skipped step k
   for (const auto& f : targets->second.fused)
-    if (!observations_.count({f.robot_id, f.k}) && is_live(f.robot_id)) return false;  // on its way (reliable)
-  return true;  // (a dropped robot's missing sample never comes: write_line rebases the line)
+    if (!observations_.count({f.robot_id, f.k}) && is_live(f.robot_id))
+      return false;  // on its way (reliable)
+  return true;       // (a dropped robot's missing sample never comes: write_line rebases the line)
 }
 
 void WorldNode::account_bearings() {
@@ -327,11 +357,12 @@ void WorldNode::account_bearings() {
   }
   std::string dropped;
   for (const auto& d : dropped_) dropped += (dropped.empty() ? "" : ", ") + d;
-  const std::string account = std::to_string(received) + " bearings reached the world, " +
-                              std::to_string(bearings_recorded_) + " fused (" + std::to_string(bearings_late_) +
-                              " late, at a later step), " + std::to_string(unfused) + " never fused (" +
-                              std::to_string(unfused_samples) + " samples), " + std::to_string(discarded) +
-                              " of dropped robots not fused; robots dropped: " + (dropped.empty() ? "none" : dropped);
+  const std::string account =
+      std::to_string(received) + " bearings reached the world, " +
+      std::to_string(bearings_recorded_) + " fused (" + std::to_string(bearings_late_) +
+      " late, at a later step), " + std::to_string(unfused) + " never fused (" +
+      std::to_string(unfused_samples) + " samples), " + std::to_string(discarded) +
+      " of dropped robots not fused; robots dropped: " + (dropped.empty() ? "none" : dropped);
   if (unfused == 0) return options_.logger.info("bearings: " + account);
   options_.logger.warn("bearings: " + account);
   if (unfused > options_.unfused_tolerance)
@@ -363,15 +394,16 @@ void WorldNode::write_line(int k, Outbox& out) {
   // Real time: the record turns to another agent's chain (the one it followed was dropped);
   // if that agent's state of the step before is not the recorded one, the line says so.
   std::optional<std::string> rebased;
-  if (options_.realtime && targets && targets->source != kPlannerParticipantName && !recorded_agent_.empty() &&
-      targets->source != recorded_agent_ && last_targets_) {
+  if (options_.realtime && targets && targets->source != kPlannerParticipantName &&
+      !recorded_agent_.empty() && targets->source != recorded_agent_ && last_targets_) {
     const auto before = agent_states_.find(targets->source);
     const bool same = before != agent_states_.end() && before->second.k == k - 1 &&
                       first_difference(before->second, *last_targets_, false).empty();
     if (!same) {
       rebased = targets->source;
-      options_.logger.warn("line " + std::to_string(k) + " follows agent '" + targets->source +
-                           "' (the agent recorded so far was dropped), whose fused state differs: rebased");
+      options_.logger.warn(
+          "line " + std::to_string(k) + " follows agent '" + targets->source +
+          "' (the agent recorded so far was dropped), whose fused state differs: rebased");
     }
   }
   // A sample the recorded state holds but the world never received: its robot died before a
@@ -382,18 +414,23 @@ void WorldNode::write_line(int k, Outbox& out) {
     for (const auto& f : targets->fused)
       if (!observations_.count({f.robot_id, f.k}) && !recorded_.count({f.robot_id, f.k})) {
         rebased = targets->source;
-        options_.logger.warn("line " + std::to_string(k) + ": the fused state of '" + targets->source +
-                             "' holds bearings of '" + f.robot_id + "' (step " + std::to_string(f.k) +
-                             ") that never reached the world (the robot died before they were repaired): rebased");
+        options_.logger.warn(
+            "line " + std::to_string(k) + ": the fused state of '" + targets->source +
+            "' holds bearings of '" + f.robot_id + "' (step " + std::to_string(f.k) +
+            ") that never reached the world (the robot died before they were repaired): rebased");
         break;
       }
   if (targets && targets->source != kPlannerParticipantName) recorded_agent_ = targets->source;
   if (options_.realtime)  // only a real-time record turns to another agent's chain (above)
     for (const auto& [source, msg] : step.targets)
       if (source != kPlannerParticipantName) agent_states_[source] = msg;
-  if (targets) last_targets_ = *targets;
-  else options_.logger.warn("no fused state arrived for step " + std::to_string(k) + "; recording the previous one");
-  if (options_.mode == PlanningMode::centralised && step.planning == Planning::agents) judge_offer(k, step);
+  if (targets)
+    last_targets_ = *targets;
+  else
+    options_.logger.warn("no fused state arrived for step " + std::to_string(k) +
+                         "; recording the previous one");
+  if (options_.mode == PlanningMode::centralised && step.planning == Planning::agents)
+    judge_offer(k, step);
   RecordLine line = make_line(k, step, targets);
   line.rebased = rebased;
   if (targets)
@@ -404,7 +441,9 @@ void WorldNode::write_line(int k, Outbox& out) {
   }
   // Memory bounded by the steps a late sample may still be fused from (docs/protocol.md, "QoS").
   const int keep_from = k - kObservationStepsKept;
-  std::erase_if(observations_, [&](const auto& o) { return o.first.second < keep_from && recorded_.count(o.first); });
+  std::erase_if(observations_, [&](const auto& o) {
+    return o.first.second < keep_from && recorded_.count(o.first);
+  });
   std::erase_if(recorded_, [&](const auto& key) { return key.second < keep_from; });
   live_at_.erase(live_at_.begin(), live_at_.lower_bound(keep_from));
   planning_runs_.add(line);
@@ -424,8 +463,8 @@ void WorldNode::judge_offer(int k, const StepData& step) {
                          " equals the agents': it plans again from step " + std::to_string(k + 1));
   } else {
     offer_refused_ = true;
-    options_.logger.warn("the planner's fused state of step " + std::to_string(k) + " differs from the agents' (" +
-                         difference + "): it does not take over");
+    options_.logger.warn("the planner's fused state of step " + std::to_string(k) +
+                         " differs from the agents' (" + difference + "): it does not take over");
   }
 }
 
@@ -436,31 +475,38 @@ const TargetsMsg* WorldNode::fused_state(const StepData& step, int k) const {
   // recorded: the steps after it build on it. The planner's, if it arrived, must be the same.
   const TargetsMsg* targets = nullptr;
   const auto planner = step.targets.find(kPlannerParticipantName);
-  if (step.planning == Planning::planner) return planner != step.targets.end() ? &planner->second : nullptr;
+  if (step.planning == Planning::planner)
+    return planner != step.targets.end() ? &planner->second : nullptr;
   // The agent recorded so far, while it is live; else the first live agent that reported.
-  if (const auto it = step.targets.find(recorded_agent_); it != step.targets.end() && is_live(recorded_agent_))
+  if (const auto it = step.targets.find(recorded_agent_);
+      it != step.targets.end() && is_live(recorded_agent_))
     targets = &it->second;
   for (const auto& id : step.live)
-    if (const auto it = step.targets.find(id); it != step.targets.end() && !targets) targets = &it->second;
+    if (const auto it = step.targets.find(id); it != step.targets.end() && !targets)
+      targets = &it->second;
   if (targets && step.planning == Planning::planner_lost && planner != step.targets.end()) {
-    if (const std::string difference = first_difference(planner->second, *targets); !difference.empty())
-      options_.logger.warn("the agents' fused state of step " + std::to_string(k) + " differs from the lost planner's (" +
-                           difference + ")");
+    if (const std::string difference = first_difference(planner->second, *targets);
+        !difference.empty())
+      options_.logger.warn("the agents' fused state of step " + std::to_string(k) +
+                           " differs from the lost planner's (" + difference + ")");
   }
   return targets;
 }
 
-std::vector<std::string> WorldNode::agents_apart(const StepData& step, int k, const TargetsMsg* targets) const {
+std::vector<std::string> WorldNode::agents_apart(const StepData& step, int k,
+                                                 const TargetsMsg* targets) const {
   // Lockstep agents fuse the same samples and agree bit for bit; in real time a sample may
   // reach one agent before its fusion deadline and another after it (docs/protocol.md).
   std::vector<std::string> apart;
   if (!targets) return apart;
   for (const auto& [source, msg] : step.targets) {
-    if (source == kPlannerParticipantName || source == targets->source) continue;  // an offer: judge_offer
+    if (source == kPlannerParticipantName || source == targets->source)
+      continue;  // an offer: judge_offer
     if (first_difference(msg, *targets).empty()) continue;
-    options_.logger.warn("agents disagree on the fused state at step " + std::to_string(k) + ": '" + source +
-                         "' vs '" + targets->source + "'" +
-                         (options_.realtime ? " (real time: a sample reached them at different times)" : ""));
+    options_.logger.warn(
+        "agents disagree on the fused state at step " + std::to_string(k) + ": '" + source +
+        "' vs '" + targets->source + "'" +
+        (options_.realtime ? " (real time: a sample reached them at different times)" : ""));
     apart.push_back(source);
   }
   return apart;
@@ -477,7 +523,9 @@ RecordLine WorldNode::make_line(int k, const StepData& step, const TargetsMsg* t
   for (std::size_t i = 0; i < scenario_.robots.size(); ++i) {
     const std::string& id = scenario_.robots[i].id;
     const auto obs = observations_.find({id, k});
-    if (obs == observations_.end() || std::find(step.live.begin(), step.live.end(), id) == step.live.end()) continue;
+    if (obs == observations_.end() ||
+        std::find(step.live.begin(), step.live.end(), id) == step.live.end())
+      continue;
     std::optional<double> omega;
     if (!last && step.done.count(id)) omega = step.done.at(id).omega;
     line.robots.push_back({id, obs->second.pose, omega, measured_.count(id) > 0});
@@ -503,14 +551,16 @@ RecordLine WorldNode::make_line(int k, const StepData& step, const TargetsMsg* t
     }
   }
   line.targets = recorded_targets();
-  const std::vector<std::string> apart = planned.empty() ? std::vector<std::string>{} : agents_apart(step, k, targets);
+  const std::vector<std::string> apart =
+      planned.empty() ? std::vector<std::string>{} : agents_apart(step, k, targets);
   if (!options_.realtime) {
     // Lockstep agents agree but for one lost during the step that fused a sample the others
     // never got (its packet lost, its writer gone with it): that robot's plan, made on its own
     // state and applied by nobody known, is left out of the line (a lost robot may have none).
     for (std::size_t r = planned.size(); r-- > 0;) {
       const std::string& id = scenario_.robots[planned[r]].id;
-      if (step.lost.count(id) && !step.done.count(id) && std::find(apart.begin(), apart.end(), id) != apart.end()) {
+      if (step.lost.count(id) && !step.done.count(id) &&
+          std::find(apart.begin(), apart.end(), id) != apart.end()) {
         planned.erase(planned.begin() + static_cast<std::ptrdiff_t>(r));
         applied_plans.erase(applied_plans.begin() + static_cast<std::ptrdiff_t>(r));
       }
@@ -520,28 +570,33 @@ RecordLine WorldNode::make_line(int k, const StepData& step, const TargetsMsg* t
     // The planner's J is of the robots it planned: the line's plan is that joint plan only
     // if no robot it planned is missing from the line (real time: a plan that reached its
     // robot too late leaves the robot out), else J is evaluated for the line's robots.
-    const auto planner_plans = std::count_if(step.plans.begin(), step.plans.end(), [](const auto& entry) {
-      return entry.second.source == PlanSource::planner;
-    });
-    line.plan = recorded_plan(k, planned, applied_plans, poses,
-                              !options_.realtime || static_cast<std::size_t>(planner_plans) == planned.size());
+    const auto planner_plans =
+        std::count_if(step.plans.begin(), step.plans.end(),
+                      [](const auto& entry) { return entry.second.source == PlanSource::planner; });
+    line.plan = recorded_plan(
+        k, planned, applied_plans, poses,
+        !options_.realtime || static_cast<std::size_t>(planner_plans) == planned.size());
     // docs/record.md: the robots that planned on a fused state other than the recorded one.
     for (std::size_t r = 0; r < planned.size(); ++r) {
       const std::string& id = scenario_.robots[planned[r]].id;
-      if (applied_plans[r].source == PlanSource::agent && std::find(apart.begin(), apart.end(), id) != apart.end())
+      if (applied_plans[r].source == PlanSource::agent &&
+          std::find(apart.begin(), apart.end(), id) != apart.end())
         line.plan->own_state.push_back(id);
-      if (applied_plans[r].plan != nullptr && applied_plans[r].plan->cut_short) line.plan->cut_short.push_back(id);
+      if (applied_plans[r].plan != nullptr && applied_plans[r].plan->cut_short)
+        line.plan->cut_short.push_back(id);
     }
   }
   return line;
 }
 
-std::optional<WorldNode::Applied> WorldNode::applied(const StepData& step, const std::string& id, bool last) const {
+std::optional<WorldNode::Applied> WorldNode::applied(const StepData& step, const std::string& id,
+                                                     bool last) const {
   if (last) return std::nullopt;
   const auto p = step.plans.find(id);
   const PlanMsg* plan = p != step.plans.end() ? &p->second : nullptr;
   const auto d = step.done.find(id);
-  if (d == step.done.end()) {  // lost during the step, or (real time) late: what it planned, if known
+  if (d ==
+      step.done.end()) {  // lost during the step, or (real time) late: what it planned, if known
     if (plan) return Applied{plan->controls, plan->source, plan};
     return std::nullopt;
   }
@@ -578,12 +633,14 @@ std::vector<RecordTarget> WorldNode::recorded_targets() const {
 }
 
 RecordPlan WorldNode::recorded_plan(int k, const std::vector<std::size_t>& planned,
-                                    const std::vector<Applied>& applied, const std::vector<Pose>& poses,
-                                    bool whole_planner_plan) const {
+                                    const std::vector<Applied>& applied,
+                                    const std::vector<Pose>& poses, bool whole_planner_plan) const {
   RecordPlan plan;
   std::vector<TurnRatePlan> sequences;
-  const PlanSource own = options_.mode == PlanningMode::centralised ? PlanSource::planner : PlanSource::agent;
-  bool as_the_mode_plans = true, joint = options_.mode == PlanningMode::centralised && whole_planner_plan;
+  const PlanSource own =
+      options_.mode == PlanningMode::centralised ? PlanSource::planner : PlanSource::agent;
+  bool as_the_mode_plans = true,
+       joint = options_.mode == PlanningMode::centralised && whole_planner_plan;
   for (std::size_t r = 0; r < planned.size(); ++r) {
     const std::string& id = scenario_.robots[planned[r]].id;
     const Applied& a = applied[r];
@@ -598,14 +655,16 @@ RecordPlan WorldNode::recorded_plan(int k, const std::vector<std::size_t>& plann
   if (joint) {
     plan.objective = applied.front().plan->objective;
     // docs/record.md: the bound only when the planner's search stopped short of the optimum.
-    if (const double bound = applied.front().plan->bound; bound > plan.objective && std::isfinite(bound))
+    if (const double bound = applied.front().plan->bound;
+        bound > plan.objective && std::isfinite(bound))
       plan.bound = bound;
   } else if (last_targets_) {
     // docs/record.md: J of the robots' plans taken together, on the recorded fused state.
     FusedState state;
     state.k = k;
     state.targets = last_targets_->targets;
-    plan.objective = evaluate_plan(make_problem(scenario_, planned, poses, state), sequences).objective;
+    plan.objective =
+        evaluate_plan(make_problem(scenario_, planned, poses, state), sequences).objective;
   }
   return plan;
 }
@@ -616,14 +675,16 @@ void WorldNode::emit(const RecordLine& line, Outbox& out) {
     out.send(ClockMsg{line.k + 1, true, live_});
     account_bearings();
     finished_ = failure_.empty();  // else the runner reports the failure (status())
-    if (!planning_runs_.as_the_mode_plans()) options_.logger.info("planned by step: " + planning_runs_.describe());
+    if (!planning_runs_.as_the_mode_plans())
+      options_.logger.info("planned by step: " + planning_runs_.describe());
   } else if (live_.empty()) {
     failure_ = "no live robot left at step " + std::to_string(line.k);
   }
 }
 
 void WorldNode::begin_mission(Clock::time_point t, Outbox& out) {
-  const bool planner_expected = options_.mode == PlanningMode::centralised && planner_active_ && peers_;
+  const bool planner_expected =
+      options_.mode == PlanningMode::centralised && planner_active_ && peers_;
   if (planner_expected && !peers_(kPlannerParticipantName)) {
     if (!awaiting_planner_) {
       awaiting_planner_ = true;
@@ -632,9 +693,11 @@ void WorldNode::begin_mission(Clock::time_point t, Outbox& out) {
     }
     if (t - planner_wait_from_ < options_.startup_timeout) return;
     planner_active_ = false;
-    options_.logger.warn("no planner appeared within the startup timeout of " +
-                         std::to_string(std::chrono::duration_cast<std::chrono::seconds>(options_.startup_timeout).count()) +
-                         " s: the agents plan every step");
+    options_.logger.warn(
+        "no planner appeared within the startup timeout of " +
+        std::to_string(
+            std::chrono::duration_cast<std::chrono::seconds>(options_.startup_timeout).count()) +
+        " s: the agents plan every step");
   }
   awaiting_planner_ = false;
   started_ = t;  // real time counts from the first clock
@@ -658,14 +721,16 @@ void WorldNode::tick(Clock::time_point t, Outbox& out) {
     return;
   }
   // Real time too: past its grace a line waits only for the fused state (fused_state_settled).
-  if (steps_.count(written_ + 1) && t - steps_.at(written_ + 1).clock_sent >= options_.step_timeout) {
+  if (steps_.count(written_ + 1) &&
+      t - steps_.at(written_ + 1).clock_sent >= options_.step_timeout) {
     failure_ = "timeout: " + missing();
     return;
   }
   if (options_.realtime) {
     const double tau = scenario_.step_duration;
     const auto at = [&](double steps) {
-      return started_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(steps * tau));
+      return started_ + std::chrono::duration_cast<Clock::duration>(
+                            std::chrono::duration<double>(steps * tau));
     };
     if (written_ < 0) return;  // step 0 is lockstep (see try_complete)
     // The clock: step k+1 starts at start + (k+1) tau, whatever has arrived.

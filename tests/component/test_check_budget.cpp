@@ -12,15 +12,17 @@
 
 #include "vantage/cli/check_command.hpp"
 #include "vantage/cli/sim_command.hpp"
+#include "vantage/io/scenario.hpp"
 #include "vantage/model/motion.hpp"
 #include "vantage/planning/problem.hpp"
 #include "vantage/planning/reference_search.hpp"
-#include "vantage/io/scenario.hpp"
 
 namespace vantage::cli {
 namespace {
 
-Scenario scenario(const std::string& file) { return load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/scenarios/" + file); }
+Scenario scenario(const std::string& file) {
+  return load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/scenarios/" + file);
+}
 
 CheckOptions nothing_resolved() {
   CheckOptions o;
@@ -46,7 +48,8 @@ TEST(CheckBeyondBudget, PassesAndSaysHowManyPlansWereNotReproven) {
   EXPECT_TRUE(partial.ok()) << partial.summary();
   EXPECT_EQ(partial.not_reproven_steps.size(), static_cast<std::size_t>(s.steps));
   EXPECT_EQ(partial.plans_by_reference, 0);
-  EXPECT_NE(partial.summary().find("optimality NOT re-proven for 80 plans (steps 0-79)"), std::string::npos)
+  EXPECT_NE(partial.summary().find("optimality NOT re-proven for 80 plans (steps 0-79)"),
+            std::string::npos)
       << partial.summary();
 }
 
@@ -108,7 +111,9 @@ TEST(CheckBeyondBudget, APlanIntoANoGoZoneFailsWhereAWayOutExists) {
     for (std::size_t r = 0; r < plan.size() && !tampered; ++r) {
       for (const auto& options : sequences) {
         TurnRatePlan candidate{{}, 1};
-        for (int o : options) candidate.controls.push_back(turn_rate_option(o, p.turn_rate_options, p.robots[r].spec.max_turn_rate));
+        for (int o : options)
+          candidate.controls.push_back(
+              turn_rate_option(o, p.turn_rate_options, p.robots[r].spec.max_turn_rate));
         if (candidate.controls.front() != plan[r].controls.front()) continue;
         if (simulate_sequence(p, r, candidate).clearance >= 0.0) continue;
         auto changed = plan;

@@ -20,7 +20,8 @@ TEST(CheckMeasured, MeasuredPosesAreARealTimeRecordsOnly) {
   CheckOptions lockstep;
   const CheckReport refused = check_record(s, record, lockstep);
   ASSERT_FALSE(refused.ok());
-  EXPECT_NE(refused.problems[0].find("measured pose of 'r1' in a lockstep record"), std::string::npos)
+  EXPECT_NE(refused.problems[0].find("measured pose of 'r1' in a lockstep record"),
+            std::string::npos)
       << refused.problems[0];
   CheckOptions realtime;
   realtime.realtime = true;

@@ -16,11 +16,11 @@
 #include <string>
 #include <vector>
 
+#include "vantage/analysis/statistics.hpp"
+#include "vantage/analysis/trials.hpp"
 #include "vantage/cli/compare_command.hpp"
 #include "vantage/cli/plan_command.hpp"
 #include "vantage/cli/sim_command.hpp"
-#include "vantage/analysis/statistics.hpp"
-#include "vantage/analysis/trials.hpp"
 #include "vantage/estimation/filter.hpp"
 #include "vantage/io/scenario.hpp"
 

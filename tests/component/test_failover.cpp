@@ -4,8 +4,8 @@
 // node is killed (its queued samples are dropped, every other node gets the PeerLost the
 // Bus reports after the lease) or starts during the run (it first receives what a late
 // DDS reader gets from transient-local writers: the latest clock, the observations and the
-// agents' fused states written so far). The records must pass `vantage check`, and the steps planned by
-// a restarted planner must be exactly what a planner computes on the recorded state.
+// agents' fused states written so far). The records must pass `vantage check`, and the steps
+// planned by a restarted planner must be exactly what a planner computes on the recorded state.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -20,10 +20,10 @@
 #include "vantage/agent/agent_node.hpp"
 #include "vantage/cli/check_command.hpp"
 #include "vantage/cli/sim_command.hpp"
-#include "vantage/planning/planner.hpp"
-#include "vantage/planning/problem.hpp"
 #include "vantage/io/scenario.hpp"
 #include "vantage/planner/planner_node.hpp"
+#include "vantage/planning/planner.hpp"
+#include "vantage/planning/problem.hpp"
 #include "vantage/world/world_node.hpp"
 
 using namespace vantage;
@@ -34,7 +34,8 @@ struct CapturedLog final : LogSink {
   std::vector<std::string> lines;
   void write(LogLevel /*level*/, std::string_view message) override { lines.emplace_back(message); }
   [[nodiscard]] bool has_prefix(const std::string& prefix) const {
-    return std::any_of(lines.begin(), lines.end(), [&](const std::string& l) { return l.rfind(prefix, 0) == 0; });
+    return std::any_of(lines.begin(), lines.end(),
+                       [&](const std::string& l) { return l.rfind(prefix, 0) == 0; });
   }
 };
 
@@ -44,7 +45,8 @@ class FaultyRun {
  public:
   /// Whether to drop `message` from `sender` on its way to `receiver` (a lost packet the
   /// dead writer can no longer repair).
-  using DropRule = std::function<bool(const std::string& sender, const Message& message, const std::string& receiver)>;
+  using DropRule = std::function<bool(const std::string& sender, const Message& message,
+                                      const std::string& receiver)>;
 
   /// A node of the start-up: it gets every message, queued before it or not.
   void add(Node& node, const std::string& name) {
@@ -113,8 +115,10 @@ class FaultyRun {
     Sink(FaultyRun& run, std::string name) : run_(run), name_(std::move(name)) {}
     void send(const Message& message) override {
       if (const auto* c = std::get_if<ClockMsg>(&message)) run_.last_clock_ = *c;
-      if (const auto* o = std::get_if<ObservationsMsg>(&message)) run_.observations_.emplace_back(name_, *o);
-      if (const auto* t = std::get_if<TargetsMsg>(&message); t && t->source != kPlannerParticipantName)
+      if (const auto* o = std::get_if<ObservationsMsg>(&message))
+        run_.observations_.emplace_back(name_, *o);
+      if (const auto* t = std::get_if<TargetsMsg>(&message);
+          t && t->source != kPlannerParticipantName)
         run_.agents_targets_.emplace_back(name_, *t);
       run_.queue_.push_back({name_, message, run_.next_seq_++});
     }
@@ -184,7 +188,8 @@ struct Mission {
 };
 
 /// "planner", "agents", "held", "mixed" per line with a plan.
-std::vector<std::string> planned_by_lines(const std::vector<RecordLine>& record, PlanningMode mode) {
+std::vector<std::string> planned_by_lines(const std::vector<RecordLine>& record,
+                                          PlanningMode mode) {
   std::vector<std::string> out;
   for (const auto& l : record)
     if (l.plan) out.push_back(planned_by(*l.plan, mode));
@@ -193,7 +198,8 @@ std::vector<std::string> planned_by_lines(const std::vector<RecordLine>& record,
 
 void expect_accepted(const Scenario& s, const std::vector<RecordLine>& record) {
   const cli::CheckReport report = cli::check_record(s, record);
-  EXPECT_TRUE(report.ok()) << report.summary() << (report.problems.empty() ? "" : "\n" + report.problems[0]);
+  EXPECT_TRUE(report.ok()) << report.summary()
+                           << (report.problems.empty() ? "" : "\n" + report.problems[0]);
 }
 
 }  // namespace
@@ -214,12 +220,16 @@ TEST(Failover, PlannerLostBetweenStepsAgentsHoldOneStepThenPlanThemselves) {
   EXPECT_TRUE(m.world_log.has_prefix("planner lost at step 11:"));
   EXPECT_TRUE(m.world_log.has_prefix("planned by step: planner 0-10, held 11, agents 12-29"));
   std::ostringstream summary;
-  cli::print_summary(summary, s, m.record, 1.0, world::RunOutputs{"run.jsonl", "run.mcap", "plot.svg"});
-  EXPECT_NE(summary.str().find("\n  planned by step: planner 0-10, held 11, agents 12-29\n"), std::string::npos)
+  cli::print_summary(summary, s, m.record, 1.0,
+                     world::RunOutputs{"run.jsonl", "run.mcap", "plot.svg"});
+  EXPECT_NE(summary.str().find("\n  planned by step: planner 0-10, held 11, agents 12-29\n"),
+            std::string::npos)
       << summary.str();
   std::ostringstream plain;
-  cli::print_summary(plain, s, reference, 1.0, world::RunOutputs{"run.jsonl", "run.mcap", "plot.svg"});
-  EXPECT_EQ(plain.str().find("planned by"), std::string::npos) << "only when someone else than the planner planned";
+  cli::print_summary(plain, s, reference, 1.0,
+                     world::RunOutputs{"run.jsonl", "run.mcap", "plot.svg"});
+  EXPECT_EQ(plain.str().find("planned by"), std::string::npos)
+      << "only when someone else than the planner planned";
   // Until the planner was lost, and in the step it was lost (same poses, same bearings),
   // everything equals the uninterrupted run: line 11's fused state is the agents' shadow.
   for (std::size_t k = 0; k <= 11; ++k) {
@@ -232,11 +242,13 @@ TEST(Failover, PlannerLostBetweenStepsAgentsHoldOneStepThenPlanThemselves) {
     }
     EXPECT_EQ(to_json_line(a), to_json_line(b)) << "line " << k;
   }
-  EXPECT_EQ(cli::without_timing({m.record[10]})[0].plan->controls, cli::without_timing({reference[10]})[0].plan->controls);
+  EXPECT_EQ(cli::without_timing({m.record[10]})[0].plan->controls,
+            cli::without_timing({reference[10]})[0].plan->controls);
   // Held: the rest of the plan of step 10, shifted, last turn rate repeated.
   const auto& held = m.record[11].plan->controls;
   for (std::size_t r = 0; r < held.size(); ++r) {
-    EXPECT_EQ(held[r].second, held_controls(m.record[10].plan->controls[r].second, s.planner.lookahead));
+    EXPECT_EQ(held[r].second,
+              held_controls(m.record[10].plan->controls[r].second, s.planner.lookahead));
     EXPECT_EQ(*m.record[11].robots[r].omega, held[r].second.front());
   }
   expect_accepted(s, m.record);
@@ -260,7 +272,8 @@ TEST(Failover, PlannerLostWhileSendingItsStepRobotsWithoutTheirPlanHold) {
       if (!of_step) return false;
       if (sent == Sent::nothing || (plan && plan->robot_id == "r2")) dead = true;
       if (dead) return true;
-      return sent == Sent::r1_plan_to_r1_only && (!plan || receiver != agent_participant_name("r1"));
+      return sent == Sent::r1_plan_to_r1_only &&
+             (!plan || receiver != agent_participant_name("r1"));
     });
     ASSERT_TRUE(m.run.run([&] { return dead; }));
     m.run.drop({});
@@ -269,7 +282,8 @@ TEST(Failover, PlannerLostWhileSendingItsStepRobotsWithoutTheirPlanHold) {
     ASSERT_TRUE(m.record[6].plan.has_value());
     const RecordPlan& lost = *m.record[6].plan;
     const PlanSource r1 = sent == Sent::nothing ? PlanSource::held : PlanSource::planner;
-    EXPECT_EQ(lost.by, (std::vector<std::pair<std::string, PlanSource>>{{"r1", r1}, {"r2", PlanSource::held}}));
+    EXPECT_EQ(lost.by, (std::vector<std::pair<std::string, PlanSource>>{{"r1", r1},
+                                                                        {"r2", PlanSource::held}}));
     EXPECT_EQ(planned_by(lost, s.planner.mode), sent == Sent::nothing ? "held" : "mixed");
     EXPECT_EQ(planned_by(*m.record[7].plan, s.planner.mode), "agents");
     expect_accepted(s, m.record);
@@ -296,8 +310,10 @@ TEST(Failover, RestartedPlannerRebuildsItsFilterAndTakesOver) {
   ASSERT_TRUE(m.finish()) << m.world->status().message();
   ASSERT_EQ(m.record.size(), 41u);
   EXPECT_TRUE(m.planner_log.has_prefix("joined the run at step 16"));
-  EXPECT_TRUE(m.world_log.has_prefix("the planner's fused state of step 17 equals the agents': it plans again from step 18"));
-  EXPECT_TRUE(m.world_log.has_prefix("planned by step: planner 0-7, held 8, agents 9-17, planner 18-39"));
+  EXPECT_TRUE(m.world_log.has_prefix(
+      "the planner's fused state of step 17 equals the agents': it plans again from step 18"));
+  EXPECT_TRUE(
+      m.world_log.has_prefix("planned by step: planner 0-7, held 8, agents 9-17, planner 18-39"));
   EXPECT_EQ(restarted->standing(), planner::PlannerStanding::active);
   expect_accepted(s, m.record);
   // Each step the restarted planner planned is exactly the plan of a planner on the
@@ -308,7 +324,8 @@ TEST(Failover, RestartedPlannerRebuildsItsFilterAndTakesOver) {
     ASSERT_TRUE(line.plan && line.plan->by.empty()) << "line " << k;
     std::vector<Pose> poses;
     for (const auto& r : line.robots) poses.push_back(r.pose);
-    const PlanResult expected = eets->plan(make_problem(s, poses, recorded_state(line)), Deadline::none());
+    const PlanResult expected =
+        eets->plan(make_problem(s, poses, recorded_state(line)), Deadline::none());
     ASSERT_TRUE(expected.ok());
     for (std::size_t r = 0; r < expected.robots.size(); ++r)
       EXPECT_EQ(line.plan->controls[r].second, expected.robots[r].controls) << "line " << k;
@@ -363,9 +380,12 @@ TEST(Failover, RestartedPlannerAfterARobotDiedStartsFromTheAgentsStateAndTakesOv
   m.run.add_late(*restarted, kPlannerParticipantName);
   ASSERT_TRUE(m.finish()) << m.world->status().message();
   EXPECT_TRUE(m.world_log.has_prefix("robot 'r3' lost at step 5"));
-  EXPECT_TRUE(m.planner_log.has_prefix("starting from the agents' fused state of step 11 and the observations since"));
-  EXPECT_TRUE(m.world_log.has_prefix("the planner's fused state of step 13 equals the agents': it plans again from step 14"));
-  EXPECT_TRUE(m.world_log.has_prefix("planned by step: planner 0-7, held 8, agents 9-13, planner 14-29"));
+  EXPECT_TRUE(m.planner_log.has_prefix(
+      "starting from the agents' fused state of step 11 and the observations since"));
+  EXPECT_TRUE(m.world_log.has_prefix(
+      "the planner's fused state of step 13 equals the agents': it plans again from step 14"));
+  EXPECT_TRUE(
+      m.world_log.has_prefix("planned by step: planner 0-7, held 8, agents 9-13, planner 14-29"));
   EXPECT_EQ(restarted->standing(), planner::PlannerStanding::active);
   expect_accepted(s, m.record);
   EXPECT_EQ(restarted->state().targets[0].information, m.agents[0]->state().targets[0].information);
@@ -396,8 +416,10 @@ TEST(Failover, RestartedPlannerTakesNoAgentsStateOfAnEarlierFailover) {
   for (const auto& l : m.planner_log.lines)
     if (l.rfind("starting from the agents' fused state of step ", 0) == 0) starts.push_back(l);
   ASSERT_EQ(starts.size(), 2u);
-  EXPECT_EQ(starts[0], "starting from the agents' fused state of step 7 and the observations since");
-  EXPECT_EQ(starts[1], "starting from the agents' fused state of step 23 and the observations since");
+  EXPECT_EQ(starts[0],
+            "starting from the agents' fused state of step 7 and the observations since");
+  EXPECT_EQ(starts[1],
+            "starting from the agents' fused state of step 23 and the observations since");
   expect_accepted(s, m.record);
   EXPECT_EQ(third->state().targets[1].estimate, m.agents[1]->state().targets[1].estimate);
 }
@@ -411,12 +433,14 @@ namespace {
 void expect_core_plan(const Scenario& s, const RecordLine& line, const PlanningProblem& problem) {
   ASSERT_TRUE(line.plan.has_value());
   const PlanResult core =
-      make_planner(PlanningMode::coordinated, s.planner.method, s.planner.coordination_rounds)->plan(problem, Deadline::none());
+      make_planner(PlanningMode::coordinated, s.planner.method, s.planner.coordination_rounds)
+          ->plan(problem, Deadline::none());
   ASSERT_TRUE(core.ok()) << core.message;
   ASSERT_EQ(line.plan->controls.size(), problem.robots.size()) << "k=" << line.k;
   for (std::size_t r = 0; r < problem.robots.size(); ++r) {
     EXPECT_EQ(line.plan->controls[r].first, problem.robots[r].spec.id);
-    EXPECT_EQ(line.plan->controls[r].second, core.robots[r].controls) << "k=" << line.k << " robot " << r;
+    EXPECT_EQ(line.plan->controls[r].second, core.robots[r].controls)
+        << "k=" << line.k << " robot " << r;
   }
 }
 
@@ -432,7 +456,8 @@ TEST(Coordinated, AgentsNegotiateExactlyTheCorePlannersPlan) {
   for (std::size_t k = 0; k < m.record.size(); ++k) {
     const RecordLine& line = m.record[k];
     if (!line.plan) continue;
-    const PlanningProblem problem = k == 0 ? problem_of(s, line) : with_warm_start(problem_of(s, line), m.record[k - 1]);
+    const PlanningProblem problem =
+        k == 0 ? problem_of(s, line) : with_warm_start(problem_of(s, line), m.record[k - 1]);
     EXPECT_EQ(problem.warm_start.empty(), k == 0) << "k=" << k;
     expect_core_plan(s, line, problem);
   }
@@ -448,11 +473,12 @@ TEST(Coordinated, RobotLostMidNegotiationTheOthersNegotiateTheStepAgain) {
   // Step 8: once r1 has handed the negotiation to r2 (its greedy turn), r2 dies holding it,
   // before it hands it on.
   bool handed_to_r2 = false;
-  m.run.drop([&](const std::string& /*sender*/, const Message& message, const std::string& /*receiver*/) {
-    const auto* p = std::get_if<ProposalMsg>(&message);
-    if (p && p->k == 8 && p->to_robot_id == "r2" && p->round == 1) handed_to_r2 = true;
-    return false;
-  });
+  m.run.drop(
+      [&](const std::string& /*sender*/, const Message& message, const std::string& /*receiver*/) {
+        const auto* p = std::get_if<ProposalMsg>(&message);
+        if (p && p->k == 8 && p->to_robot_id == "r2" && p->round == 1) handed_to_r2 = true;
+        return false;
+      });
   ASSERT_TRUE(m.run.run([&] { return handed_to_r2; }));
   m.run.drop({});
   m.run.kill(agent_participant_name("r2"));
@@ -468,7 +494,9 @@ TEST(Coordinated, RobotLostMidNegotiationTheOthersNegotiateTheStepAgain) {
   expect_core_plan(s, lost, problem_of(s, lost, {"r1", "r3"}));
   for (std::size_t k = 9; k < m.record.size(); ++k) {
     EXPECT_EQ(m.record[k].robots.size(), 2u);
-    if (m.record[k].plan) expect_core_plan(s, m.record[k], with_warm_start(problem_of(s, m.record[k]), m.record[k - 1]));
+    if (m.record[k].plan)
+      expect_core_plan(s, m.record[k],
+                       with_warm_start(problem_of(s, m.record[k]), m.record[k - 1]));
   }
   expect_accepted(s, m.record);
   // The checker tells plans that are not the negotiation's.

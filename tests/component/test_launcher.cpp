@@ -16,11 +16,11 @@
 #include "vantage/cli/domain_lock.hpp"
 #include "vantage/cli/run_command.hpp"
 #include "vantage/cli/sim_command.hpp"
-#include "vantage/protocol/messages.hpp"
 #include "vantage/io/output_error.hpp"
-#include "vantage/plot/plot.hpp"
-#include "vantage/protocol/run_id.hpp"
 #include "vantage/io/scenario.hpp"
+#include "vantage/plot/plot.hpp"
+#include "vantage/protocol/messages.hpp"
+#include "vantage/protocol/run_id.hpp"
 #include "vantage/world/run_output.hpp"
 
 using namespace vantage;
@@ -28,11 +28,13 @@ using namespace vantage;
 namespace {
 
 Scenario three_robots() {
-  return load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/tests/integration/scenarios/three-robots-short.yaml");
+  return load_scenario(std::string(VANTAGE_SOURCE_DIR) +
+                       "/tests/integration/scenarios/three-robots-short.yaml");
 }
 
 std::string fresh_dir(const std::string& name) {
-  const std::string dir = ::testing::TempDir() + "/vantage-launcher-" + name + "-" + std::to_string(::getpid());
+  const std::string dir =
+      ::testing::TempDir() + "/vantage-launcher-" + name + "-" + std::to_string(::getpid());
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
@@ -40,11 +42,13 @@ std::string fresh_dir(const std::string& name) {
 
 /// `record` with robot `id` absent from every line after `last`, and (if `applied` is false)
 /// without a turn rate in line `last`.
-std::vector<RecordLine> drop_robot(std::vector<RecordLine> record, const std::string& id, int last, bool applied) {
+std::vector<RecordLine> drop_robot(std::vector<RecordLine> record, const std::string& id, int last,
+                                   bool applied) {
   for (RecordLine& line : record) {
     auto& robots = line.robots;
     if (line.k > last)
-      robots.erase(std::remove_if(robots.begin(), robots.end(), [&](const RecordRobot& r) { return r.id == id; }),
+      robots.erase(std::remove_if(robots.begin(), robots.end(),
+                                  [&](const RecordRobot& r) { return r.id == id; }),
                    robots.end());
     else if (line.k == last && !applied)
       for (RecordRobot& r : robots)
@@ -70,7 +74,8 @@ TEST(RunId, OnlyLettersDigitsDotUnderscoreDash) {
 
 TEST(RunId, AnnouncedNamesComeApartAtTheLastAt) {
   EXPECT_EQ(announced_participant_name("agent/r1", "run-7"), "agent/r1@run-7");
-  const ParticipantName robot = split_participant_name(announced_participant_name("agent/odd@id", "run-7"));
+  const ParticipantName robot =
+      split_participant_name(announced_participant_name("agent/odd@id", "run-7"));
   EXPECT_EQ(robot.name, "agent/odd@id");
   EXPECT_EQ(robot.run_id, "run-7");
   const ParticipantName foreign = split_participant_name("injector");
@@ -84,7 +89,8 @@ TEST(RunId, StartKeysOrderStartsAndReadBackAsWritten) {
   EXPECT_EQ(parse_start_key(to_string(key)), key);
   EXPECT_LT((StartKey{5, 9}), (StartKey{6, 1}));  // the time first, then the pid
   EXPECT_LT((StartKey{5, 1}), (StartKey{5, 2}));
-  for (const char* bad : {"", "12", "12.", ".3", "12.3.4", "12.3x", "-1.2", "x.2", "99999999999999999999.1"})
+  for (const char* bad :
+       {"", "12", "12.", ".3", "12.3.4", "12.3x", "-1.2", "x.2", "99999999999999999999.1"})
     EXPECT_FALSE(parse_start_key(bad)) << bad;
   EXPECT_GT(start_key_now().ns, 0u);
 }
@@ -94,9 +100,12 @@ TEST(RunReport, TheLauncherReadsWhatTheProcessesWrite) {
   EXPECT_EQ(line, "175 samples rejected during the run: 49 bad id, 126 unknown id");
   EXPECT_EQ(app::rejected_in_report_line(line), 175u);
   EXPECT_EQ(app::rejected_in_report_line("[agent r1] warning: " + line), 175u);
-  EXPECT_EQ(app::rejected_in_report_line("[world] warning: robot 'r2' lost at step 3"), std::nullopt);
-  EXPECT_EQ(app::rejected_in_report_line(" samples rejected during the run: 3 bad id"), std::nullopt);
-  EXPECT_EQ(app::rejected_in_report_line("k12 samples rejected during the run: 3 bad id"), std::nullopt);
+  EXPECT_EQ(app::rejected_in_report_line("[world] warning: robot 'r2' lost at step 3"),
+            std::nullopt);
+  EXPECT_EQ(app::rejected_in_report_line(" samples rejected during the run: 3 bad id"),
+            std::nullopt);
+  EXPECT_EQ(app::rejected_in_report_line("k12 samples rejected during the run: 3 bad id"),
+            std::nullopt);
 }
 
 TEST(Summary, NamesEachLostRobotWithTheStepItWasLostAt) {
@@ -129,7 +138,8 @@ TEST(Summary, TakesTheStepTheWorldLogged) {
   ASSERT_TRUE(read);
   EXPECT_EQ(read->id, "r2");
   EXPECT_EQ(read->step, 33);
-  EXPECT_FALSE(world::robot_lost_in_log_line("[world] warning: planner lost at step 3: robots ..."));
+  EXPECT_FALSE(
+      world::robot_lost_in_log_line("[world] warning: planner lost at step 3: robots ..."));
   EXPECT_FALSE(world::robot_lost_in_log_line("robot 'r2' lost at step "));
   EXPECT_FALSE(world::robot_lost_in_log_line("robot '' lost at step 4"));
   // In real time a robot's samples can stop arriving steps before the world drops it: the
@@ -159,7 +169,8 @@ TEST(DomainLock, OneHolderAtATime) {
   std::optional<cli::DomainLock> first = cli::DomainLock::try_lock(7, dir);
   ASSERT_TRUE(first);
   EXPECT_EQ(first->path(), dir + "/vantage-domain-7.lock");
-  EXPECT_FALSE(cli::DomainLock::try_lock(7, dir)) << "a second open file description must not get the flock";
+  EXPECT_FALSE(cli::DomainLock::try_lock(7, dir))
+      << "a second open file description must not get the flock";
   EXPECT_TRUE(cli::DomainLock::try_lock(8, dir));
   first.reset();
   EXPECT_TRUE(cli::DomainLock::try_lock(7, dir)) << "released with its descriptor";
@@ -179,7 +190,8 @@ TEST(DomainLock, SearchTriesTwentyToFiftyNineFirstThenEveryDomainOnce) {
 TEST(DomainLock, ABoundDiscoveryPortMakesTheDomainTaken) {
   // A domain nobody here uses: the benchmarks take 200..215, the tests 60..187.
   const int domain = 229;
-  if (cli::domain_in_use(domain)) GTEST_SKIP() << "domain " << domain << " is in use on this machine";
+  if (cli::domain_in_use(domain))
+    GTEST_SKIP() << "domain " << domain << " is in use on this machine";
   const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
   ASSERT_GE(fd, 0);
   sockaddr_in address{};
@@ -215,7 +227,8 @@ TEST(OutputError, AFullDiskStopsTheRecordAtTheLineThatFailed) {
     FAIL() << "no error writing to /dev/full";
   } catch (const OutputError& e) {
     EXPECT_EQ(e.path(), dir + "/run.jsonl");
-    EXPECT_EQ(std::string(e.what()), "cannot write " + dir + "/run.jsonl: No space left on device (at line k=0)");
+    EXPECT_EQ(std::string(e.what()),
+              "cannot write " + dir + "/run.jsonl: No space left on device (at line k=0)");
   }
   std::filesystem::create_symlink("/dev/full", dir + "/plot.svg");
   try {
@@ -234,6 +247,7 @@ TEST(OutputError, AnOutputDirectoryThatCannotBeMadeIsNamed) {
     FAIL() << "no error";
   } catch (const OutputError& e) {
     EXPECT_EQ(e.path(), dir + "/file/out");
-    EXPECT_NE(std::string(e.what()).find("cannot create the output directory"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cannot create the output directory"), std::string::npos)
+        << e.what();
   }
 }

@@ -14,9 +14,9 @@
 #include "vantage/cli/check_command.hpp"
 #include "vantage/cli/sim_command.hpp"
 #include "vantage/estimation/filter.hpp"
-#include "vantage/plot/plot.hpp"
 #include "vantage/io/scenario.hpp"
 #include "vantage/planner/planner_node.hpp"
+#include "vantage/plot/plot.hpp"
 #include "vantage/world/run_output.hpp"
 #include "vantage/world/world_node.hpp"
 
@@ -48,7 +48,9 @@ struct FakeClock {
   }
 };
 
-Scenario default_scenario() { return load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/scenarios/default.yaml"); }
+Scenario default_scenario() {
+  return load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/scenarios/default.yaml");
+}
 
 struct CapturedLog final : LogSink {
   std::vector<std::string> lines;
@@ -93,10 +95,10 @@ TEST(PlannerNode, BadSamplesAreRejectedAndNeverFused) {
   node.handle(ClockMsg{1, false, {"r1", "r2"}}, out);
   ObservationsMsg nan = observation(s, "r1", 1, {1, 0, 0});
   nan.bearings[0].bearing = std::nan("");
-  node.handle(nan, out);                                         // non-finite
-  node.handle(observation(s, "intruder", 1, {1, 0, 0}), out);    // unknown robot
-  node.handle(observation(s, "r1", 0, s.robots[0].pose), out);   // stale (already fused)
-  node.handle(observation(s, "r2", 5, {1, 0, 0}), out);          // future
+  node.handle(nan, out);                                        // non-finite
+  node.handle(observation(s, "intruder", 1, {1, 0, 0}), out);   // unknown robot
+  node.handle(observation(s, "r1", 0, s.robots[0].pose), out);  // stale (already fused)
+  node.handle(observation(s, "r2", 5, {1, 0, 0}), out);         // future
   EXPECT_EQ(node.rejected().total(), 4u);
   EXPECT_EQ(node.rejected().count(RejectReason::non_finite), 1u);
   EXPECT_EQ(node.rejected().count(RejectReason::unknown_id), 1u);
@@ -133,7 +135,10 @@ TEST(PlannerNode, AStoppedSearchStartsFromThePreviousPlanShifted) {
   const auto second = out.all<PlanMsg>();
   ASSERT_EQ(second.size(), 2u);
   for (std::size_t r = 0; r < 2; ++r) {
-    EXPECT_EQ(second[r].controls, warm_start_one_step_later({first[r].controls, first[r].step_multiplier}, s.planner.lookahead).controls)
+    EXPECT_EQ(second[r].controls,
+              warm_start_one_step_later({first[r].controls, first[r].step_multiplier},
+                                        s.planner.lookahead)
+                  .controls)
         << "robot " << r;
     EXPECT_GE(second[r].bound, second[r].objective);
   }
@@ -164,7 +169,8 @@ TEST(PlannerNode, RealTimeFusesLateObservationsAtTheNextStep) {
   planner::PlannerNode node(s, o);
   Capture out;
   node.handle(ClockMsg{0, false, {"r1", "r2"}}, out);
-  const ObservationsMsg r1_0 = observation(s, "r1", 0, s.robots[0].pose), r2_0 = observation(s, "r2", 0, s.robots[1].pose);
+  const ObservationsMsg r1_0 = observation(s, "r1", 0, s.robots[0].pose),
+                        r2_0 = observation(s, "r2", 0, s.robots[1].pose);
   node.handle(r1_0, out);
   clock.advance(10.0);
   node.tick(clock.t, out);  // step 0 is lockstep: no deadline
@@ -197,7 +203,8 @@ TEST(PlannerNode, RealTimeFusesLateObservationsAtTheNextStep) {
   node.handle(r1_2, out);
   node.handle(r2_2, out);
   ASSERT_EQ(out.all<TargetsMsg>().size(), 1u);
-  EXPECT_EQ(out.all<TargetsMsg>()[0].fused, (std::vector<FusedSample>{{"r2", 1}, {"r1", 2}, {"r2", 2}}));
+  EXPECT_EQ(out.all<TargetsMsg>()[0].fused,
+            (std::vector<FusedSample>{{"r2", 1}, {"r1", 2}, {"r2", 2}}));
   EXPECT_EQ(out.all<PlanMsg>().size(), 2u);
 
   // Same numbers as the EIF by hand: step 1 = r1's; step 2 = r2's late one plus both of step 2.
@@ -246,14 +253,16 @@ TEST(PlannerNode, RealTimeJoinsAtTheNextClockAfterMissingOne) {
   EXPECT_TRUE(out.all<TargetsMsg>()[0].fused.empty());
   EXPECT_EQ(out.all<TargetsMsg>()[0].targets[0].estimate, initial_state(s).targets[0].estimate);
   EXPECT_EQ(out.all<TargetsMsg>()[1].k, 2);
-  EXPECT_EQ(out.all<TargetsMsg>()[1].fused, (std::vector<FusedSample>{{"r1", 1}, {"r2", 1}, {"r1", 2}, {"r2", 2}}));
+  EXPECT_EQ(out.all<TargetsMsg>()[1].fused,
+            (std::vector<FusedSample>{{"r1", 1}, {"r2", 1}, {"r1", 2}, {"r2", 2}}));
   EXPECT_EQ(out.all<PlanMsg>().size(), 2u);
   auto input = [&](const ObservationsMsg& m) {
     const auto i = static_cast<std::size_t>(robot_index(s, m.robot_id));
     return FusionInput{i, 0, m.pose, s.robots[i].sensor.bearing_sigma, m.bearings[0].bearing};
   };
   // Skipped step 1 holds the prior (fusing nothing changes nothing): what check replays.
-  const FusedState expected = fuse(initial_state(s), {input(r1_1), input(r2_1), input(r1_2), input(r2_2)}, 2);
+  const FusedState expected =
+      fuse(initial_state(s), {input(r1_1), input(r2_1), input(r1_2), input(r2_2)}, 2);
   EXPECT_EQ(node.state().k, 2);
   EXPECT_EQ(node.state().targets[0].estimate, expected.targets[0].estimate);
   EXPECT_EQ(node.state().targets[0].information, expected.targets[0].information);
@@ -303,7 +312,8 @@ namespace {
 /// A real-time world of the default scenario past step 0 (lockstep: everything arrived),
 /// recording into `lines`; `out` then holds clock(0) and clock(1).
 std::unique_ptr<world::WorldNode> realtime_world_after_step0(const Scenario& s, FakeClock& clock,
-                                                             std::vector<RecordLine>& lines, Capture& out) {
+                                                             std::vector<RecordLine>& lines,
+                                                             Capture& out) {
   world::WorldOptions o;
   o.realtime = true;
   o.now = clock.fn();
@@ -410,8 +420,10 @@ TEST(WorldNode, RealTimeRecordsWhichAgentsPlannedOnTheirOwnFusedState) {
   ASSERT_EQ(lines.size(), 1u);
   ASSERT_TRUE(lines[0].plan);
   EXPECT_EQ(lines[0].plan->own_state, std::vector<std::string>{"r2"});
-  EXPECT_TRUE(log.has("agents disagree on the fused state at step 0: 'r2' vs 'r1' (real time: a sample reached them "
-                      "at different times)"));
+  EXPECT_TRUE(
+      log.has("agents disagree on the fused state at step 0: 'r2' vs 'r1' (real time: a sample "
+              "reached them "
+              "at different times)"));
 }
 
 TEST(WorldNode, StepZeroWaitsForThePlannerThenTheAgentsPlan) {
@@ -443,13 +455,16 @@ TEST(WorldNode, StepZeroWaitsForThePlannerThenTheAgentsPlan) {
     ASSERT_EQ(clocks.size(), 1u);
     EXPECT_EQ(clocks[0].k, 0);
     EXPECT_EQ(clocks[0].planner_plans, planner_appears);
-    EXPECT_EQ(log.has("no planner appeared within the startup timeout of 30 s: the agents plan every step"),
-              !planner_appears);
+    EXPECT_EQ(
+        log.has(
+            "no planner appeared within the startup timeout of 30 s: the agents plan every step"),
+        !planner_appears);
   }
 }
 
 TEST(WorldNode, StartupTimeoutNamesTheRobotsThatNeverAnnounced) {
-  const Scenario s = load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/tests/integration/scenarios/three-robots-short.yaml");
+  const Scenario s = load_scenario(std::string(VANTAGE_SOURCE_DIR) +
+                                   "/tests/integration/scenarios/three-robots-short.yaml");
   FakeClock clock;
   CapturedLog log;
   world::WorldOptions o;
@@ -462,7 +477,8 @@ TEST(WorldNode, StartupTimeoutNamesTheRobotsThatNeverAnnounced) {
   EXPECT_EQ(node.missing(), "robot descriptions from " + s.robots[0].id + " " + s.robots[2].id);
   clock.advance(std::chrono::duration<double>(o.startup_timeout).count() + 1.0);
   node.tick(clock.t, out);
-  EXPECT_TRUE(log.has("startup timeout: starting without " + s.robots[0].id + " " + s.robots[2].id));
+  EXPECT_TRUE(
+      log.has("startup timeout: starting without " + s.robots[0].id + " " + s.robots[2].id));
   const auto clocks = out.all<ClockMsg>();
   ASSERT_EQ(clocks.size(), 1u);
   EXPECT_EQ(clocks[0].live_robots, std::vector<std::string>{s.robots[1].id});
@@ -509,7 +525,8 @@ TEST(InProcess, SimulationRecordPassesTheChecker) {
     const auto record = cli::simulate(s);
     ASSERT_EQ(record.size(), 26u);
     const auto report = cli::check_record(s, record);
-    EXPECT_TRUE(report.ok()) << report.summary() << (report.problems.empty() ? "" : "\n" + report.problems[0]);
+    EXPECT_TRUE(report.ok()) << report.summary()
+                             << (report.problems.empty() ? "" : "\n" + report.problems[0]);
     // Determinism: the same scenario gives the same record (timings aside).
     const auto again = cli::simulate(s);
     const auto a = cli::without_timing(record), b = cli::without_timing(again);
@@ -528,13 +545,16 @@ TEST(InProcess, CheckerTakesOwnStatePlansOnlyInRealTime) {
   record[3].plan->own_state = {"r2"};
   const auto lockstep = cli::check_record(s, record);
   ASSERT_FALSE(lockstep.ok());
-  EXPECT_EQ(lockstep.problems[0], "k=3: 'r2' planned on a fused state other than the recorded one, which lockstep never does");
+  EXPECT_EQ(
+      lockstep.problems[0],
+      "k=3: 'r2' planned on a fused state other than the recorded one, which lockstep never does");
   cli::CheckOptions realtime;
   realtime.realtime = true;
   const auto report = cli::check_record(s, record, realtime);
   EXPECT_TRUE(report.ok()) << (report.problems.empty() ? "" : report.problems[0]);
   EXPECT_EQ(report.plans_on_own_state, 1);
-  EXPECT_NE(report.summary().find("1 robot plans made on the agent's own fused state"), std::string::npos);
+  EXPECT_NE(report.summary().find("1 robot plans made on the agent's own fused state"),
+            std::string::npos);
   auto tampered = record;  // its objective is still checked
   tampered[3].plan->objective *= 1.001;
   EXPECT_FALSE(cli::check_record(s, tampered, realtime).ok());
@@ -544,7 +564,8 @@ TEST(InProcess, CoordinatedLinesWithOwnStateAreNotReplayed) {
   // One agent of a coordinated real-time line fused another state: the negotiation cannot be
   // replayed from the record, so none of that line's agent plans is re-proven, and each is
   // counted; the rest of the record is replayed as ever.
-  Scenario s = load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/tests/integration/scenarios/three-robots-short.yaml");
+  Scenario s = load_scenario(std::string(VANTAGE_SOURCE_DIR) +
+                             "/tests/integration/scenarios/three-robots-short.yaml");
   s.planner.mode = PlanningMode::coordinated;
   auto record = cli::simulate(s);
   ASSERT_TRUE(record[3].plan);
@@ -577,12 +598,14 @@ TEST(InProcess, CheckerCatchesATamperedRecord) {
   // lockstep never takes a lost robot back.
   auto made_lost = record;
   made_lost[5].robots[1].omega.reset();
-  std::erase_if(made_lost[5].plan->controls, [&](const auto& c) { return c.first == made_lost[5].robots[1].id; });
+  std::erase_if(made_lost[5].plan->controls,
+                [&](const auto& c) { return c.first == made_lost[5].robots[1].id; });
   const auto report = cli::check_record(s, made_lost);
   ASSERT_FALSE(report.ok());
   EXPECT_NE(std::find(report.problems.begin(), report.problems.end(),
                       "k=6: '" + made_lost[5].robots[1].id +
-                          "' is in the line after it stopped reporting (lockstep never takes a lost robot back)"),
+                          "' is in the line after it stopped reporting (lockstep never takes a "
+                          "lost robot back)"),
             report.problems.end())
       << report.problems[0];
 }

@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "scenario_problems.hpp"
-#include "vantage/cli/plan_command.hpp"
 #include "vantage/analysis/trials.hpp"
+#include "vantage/cli/plan_command.hpp"
 #include "vantage/estimation/filter.hpp"
 #include "vantage/io/scenario.hpp"
 #include "vantage/io/scenario_writer.hpp"
@@ -37,11 +37,13 @@ std::string read_text(const std::string& path) {
 }
 
 /// The default scenario with `pattern` replaced by `replacement`, written to a temporary file.
-std::string variant(const std::string& name, const std::string& pattern, const std::string& replacement) {
+std::string variant(const std::string& name, const std::string& pattern,
+                    const std::string& replacement) {
   const std::string original = read_text(kDefault);
   const std::string text = std::regex_replace(original, std::regex(pattern), replacement);
   EXPECT_NE(text, original) << "no '" << pattern << "' in " << kDefault;
-  const std::filesystem::path path = std::filesystem::temp_directory_path() / ("vantage-plan-" + name + ".yaml");
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / ("vantage-plan-" + name + ".yaml");
   std::ofstream(path) << text;
   return path.string();
 }
@@ -49,8 +51,8 @@ std::string variant(const std::string& name, const std::string& pattern, const s
 TEST(PlanCommand, NonFiniteObjectiveIsNeverWritten) {
   const Scenario scenario = load_scenario(kDefault);
   const PlanningProblem problem = vantage::testing::default_problem();
-  PlanResult result = make_planner(scenario.planner.mode, scenario.planner.method)
-                          ->plan(problem, Deadline::none());
+  PlanResult result =
+      make_planner(scenario.planner.mode, scenario.planner.method)->plan(problem, Deadline::none());
   ASSERT_TRUE(result.ok());
   EXPECT_NO_THROW((void)plan_json(scenario, problem, result));
   for (const double bad : {std::nan(""), std::numeric_limits<double>::infinity(),
@@ -104,7 +106,8 @@ TEST(PlanCommand, BoundAndGapSayHowFarFromTheOptimum) {
     const auto stopped = nlohmann::json::parse(run_plan(kDefault, {}, std::nullopt, budget));
     EXPECT_EQ(stopped["status"], "stopped") << stopped.dump();
     EXPECT_GE(stopped["bound"].get<double>(), exact["objective"].get<double>()) << stopped.dump();
-    EXPECT_EQ(stopped["gap"].get<double>(), stopped["bound"].get<double>() - stopped["objective"].get<double>());
+    EXPECT_EQ(stopped["gap"].get<double>(),
+              stopped["bound"].get<double>() - stopped["objective"].get<double>());
   }
   vantage::PlanningOptions threads;
   threads.threads = 2;
@@ -139,7 +142,8 @@ TEST(PlanCommand, OverridesKeepTheScenarioBounds) {
       << refusal(options);
   PlannerOverrides lookahead;
   lookahead.lookahead = 20;  // 3^20 sequences per robot
-  EXPECT_NE(refusal(lookahead).find("planner.lookahead: turn_rate_options^lookahead"), std::string::npos)
+  EXPECT_NE(refusal(lookahead).find("planner.lookahead: turn_rate_options^lookahead"),
+            std::string::npos)
       << refusal(lookahead);
   PlannerOverrides fine;
   fine.turn_rate_options = 129;

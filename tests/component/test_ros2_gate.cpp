@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "vantage/agent/ros2_gate.hpp"
-#include "vantage/model/angles.hpp"
 #include "vantage/io/scenario.hpp"
+#include "vantage/model/angles.hpp"
 
 namespace vantage::agent {
 namespace {
@@ -19,7 +19,8 @@ struct CapturedLog final : LogSink {
 };
 
 const Scenario& scenario() {
-  static const Scenario s = load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/scenarios/default.yaml");
+  static const Scenario s =
+      load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/scenarios/default.yaml");
   return s;
 }
 
@@ -43,14 +44,17 @@ TEST(Ros2Gate, RejectsEachKindOfBadOdometryCountedAndLoggedOnce) {
   ASSERT_TRUE(good);
   EXPECT_NEAR(good->phi, 0.3, 1e-12);
   for (int i = 0; i < 5; ++i) {
-    EXPECT_FALSE(gate.admit(at(now + 0.1, std::numeric_limits<double>::quiet_NaN(), 2.0, 0.3), now + 0.1));
-    EXPECT_FALSE(gate.admit(at(now + 0.1, 50.0, 2.0, 0.3), now + 0.1));     // a jump
-    EXPECT_FALSE(gate.admit(at(now + 60.0, 1.1, 2.0, 0.3), now + 0.1));     // the future
-    EXPECT_FALSE(gate.admit(at(now - 10.0, 1.1, 2.0, 0.3), now + 0.1));     // far past
-    EXPECT_FALSE(gate.admit(OdometryReading{now + 0.1, 1.1, 2.0, 0.0, 0.0, 0.0, 2.0}, now + 0.1));  // not a unit quaternion
+    EXPECT_FALSE(
+        gate.admit(at(now + 0.1, std::numeric_limits<double>::quiet_NaN(), 2.0, 0.3), now + 0.1));
+    EXPECT_FALSE(gate.admit(at(now + 0.1, 50.0, 2.0, 0.3), now + 0.1));  // a jump
+    EXPECT_FALSE(gate.admit(at(now + 60.0, 1.1, 2.0, 0.3), now + 0.1));  // the future
+    EXPECT_FALSE(gate.admit(at(now - 10.0, 1.1, 2.0, 0.3), now + 0.1));  // far past
+    EXPECT_FALSE(gate.admit(OdometryReading{now + 0.1, 1.1, 2.0, 0.0, 0.0, 0.0, 2.0},
+                            now + 0.1));  // not a unit quaternion
   }
   EXPECT_EQ(gate.rejected_total(), 25u);
-  EXPECT_EQ(log.lines.size(), 4u);  // jump and quaternion are both out of range: once per topic and reason
+  EXPECT_EQ(log.lines.size(),
+            4u);  // jump and quaternion are both out of range: once per topic and reason
   const RejectCounts counts = gate.take_rejected();
   EXPECT_EQ(counts.count(RejectReason::non_finite), 5u);
   EXPECT_EQ(counts.count(RejectReason::out_of_range), 10u);
@@ -73,7 +77,8 @@ TEST(Ros2Gate, RejectsScansOfUnknownTargetsNonFiniteOrDuplicateBearings) {
   EXPECT_FALSE(gate.admit(ScanReading{now + 5.0, {{"t1", 0.1}}}, now));
   EXPECT_EQ(gate.rejected_total(), 5u);
   ASSERT_FALSE(log.lines.empty());
-  EXPECT_NE(log.lines[0].find("rejected a sample of rt/r1/bearings: unknown target id 't9'"), std::string::npos)
+  EXPECT_NE(log.lines[0].find("rejected a sample of rt/r1/bearings: unknown target id 't9'"),
+            std::string::npos)
       << log.lines[0];
 }
 

@@ -30,7 +30,8 @@ TEST(McapWriter, Crc32IsTheIeeeOne) {
 }
 
 TEST(McapWriter, FileStartsAndEndsWithTheMagic) {
-  const std::string path = (std::filesystem::temp_directory_path() / "vantage_test_view.mcap").string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "vantage_test_view.mcap").string();
   vantage::view::McapWriter writer(path, "test");
   const auto schema = writer.add_schema({"s", "jsonschema", "{}"});
   const auto channel = writer.add_channel({"/t", schema, "json"});
@@ -59,7 +60,8 @@ TEST(McapWriter, FullDiskNamesTheFile) {
 // The scene carries each robot's whole path, thinned: its size per line stays bounded, so
 // the file grows linearly with the steps.
 TEST(ViewMessages, SceneSizeDoesNotGrowWithTheSteps) {
-  vantage::Scenario scenario = vantage::load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/scenarios/default.yaml");
+  vantage::Scenario scenario =
+      vantage::load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/scenarios/default.yaml");
   scenario.steps = 400;
   const auto record = vantage::cli::simulate(scenario);
   vantage::view::ViewMessages messages(scenario);
@@ -76,12 +78,14 @@ TEST(ViewMessages, SceneSizeDoesNotGrowWithTheSteps) {
     if (line.k == 400) at_400 = out.front().data.size();
   }
   ASSERT_GT(at_100, 0U);
-  EXPECT_LT(at_400, at_100 * 5 / 4) << "the scene at k=400 is " << at_400 << " bytes, at k=100 " << at_100;
+  EXPECT_LT(at_400, at_100 * 5 / 4)
+      << "the scene at k=400 is " << at_400 << " bytes, at k=100 " << at_100;
 }
 
 // Two builders over the same record give the same messages (run.mcap and the live view).
 TEST(ViewMessages, SameRecordSameMessages) {
-  vantage::Scenario scenario = vantage::load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/scenarios/default.yaml");
+  vantage::Scenario scenario =
+      vantage::load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/scenarios/default.yaml");
   scenario.steps = 10;
   const auto record = vantage::cli::simulate(scenario);
   vantage::view::ViewMessages a(scenario), b(scenario);

@@ -61,11 +61,11 @@
 #include <vector>
 
 #include "vantage/app/command_line.hpp"
-#include "vantage/protocol/run_id.hpp"
-#include "vantage/protocol/validate.hpp"
 #include "vantage/dds/bus.hpp"
 #include "vantage/dds/convert.hpp"
 #include "vantage/dds/qos.hpp"
+#include "vantage/protocol/run_id.hpp"
+#include "vantage/protocol/validate.hpp"
 
 namespace {
 
@@ -140,8 +140,9 @@ class Forger final : public fdds::DataReaderListener {
       throw std::runtime_error("refusing a profile file");
     // An attacker who learnt the run id announces its names within the run and joins the
     // run's partition (docs/protocol.md, "Runs"), so nothing but security stops it.
-    const std::string announced =
-        args.run_id.empty() ? args.name : vantage::announced_participant_name(args.name, args.run_id);
+    const std::string announced = args.run_id.empty()
+                                      ? args.name
+                                      : vantage::announced_participant_name(args.name, args.run_id);
     const fdds::DomainParticipantQos qos = vantage::dds::participant_qos(options, announced);
     participant_ =
         fdds::DomainParticipantFactory::get_instance()->create_participant(args.domain, qos);
@@ -280,7 +281,9 @@ int main(int argc, char** argv) {
     const int code = failed == 0 ? 0 : 1;
     std::thread([code] {
       std::this_thread::sleep_for(std::chrono::seconds(5));
-      std::cout << "forger: DDS did not shut down within 5 s: exiting without the rest of its shutdown" << std::endl;
+      std::cout
+          << "forger: DDS did not shut down within 5 s: exiting without the rest of its shutdown"
+          << std::endl;
       std::_Exit(code);
     }).detach();
   } catch (const std::exception& e) {

@@ -46,9 +46,9 @@
 #include <vector>
 
 #include "vantage/app/command_line.hpp"
-#include "vantage/protocol/run_id.hpp"
 #include "vantage/dds/bus.hpp"
 #include "vantage/dds/qos.hpp"
+#include "vantage/protocol/run_id.hpp"
 
 namespace {
 
@@ -69,13 +69,19 @@ struct Args {
 
 std::optional<int> parse(int argc, char** argv, Args& a) {
   CLI::App cli{"Vantage test impostor: an unauthenticated namesake of a secured run's process"};
-  cli.add_option("--domain", a.domain, "DDS domain")->required()->check(CLI::Range(0, vantage::kMaxDomainId));
+  cli.add_option("--domain", a.domain, "DDS domain")
+      ->required()
+      ->check(CLI::Range(0, vantage::kMaxDomainId));
   cli.add_option("--run-id", a.run_id, "Run of the victim")->required();
-  cli.add_option("--name", a.name, "Participant name of the victim (world, planner, agent/r1)")->required();
-  cli.add_option("--identity", a.identity, "The victim's identity (world, planner, agent.r1)")->required();
-  cli.add_option("--copy", a.copy, "identity: the identity's prefix bytes; full: the victim's whole prefix")
+  cli.add_option("--name", a.name, "Participant name of the victim (world, planner, agent/r1)")
+      ->required();
+  cli.add_option("--identity", a.identity, "The victim's identity (world, planner, agent.r1)")
+      ->required();
+  cli.add_option("--copy", a.copy,
+                 "identity: the identity's prefix bytes; full: the victim's whole prefix")
       ->check(CLI::IsMember({"identity", "full"}));
-  cli.add_option("--duration", a.duration, "Seconds on the domain at most")->check(CLI::PositiveNumber);
+  cli.add_option("--duration", a.duration, "Seconds on the domain at most")
+      ->check(CLI::PositiveNumber);
   return vantage::app::parse_command_line(cli, argc, argv);
 }
 
@@ -104,7 +110,8 @@ class Scout final : public fdds::DomainParticipantListener {
     const rtps::GuidPrefix_t prefix = info.info.m_guid.guidPrefix;
     if (!std::equal(identity_bytes_.begin(), identity_bytes_.end(), prefix.value)) return;
     Announcement seen{prefix, {}};
-    for (const auto& property : info.info.m_properties) seen.properties.emplace_back(property.first(), property.second());
+    for (const auto& property : info.info.m_properties)
+      seen.properties.emplace_back(property.first(), property.second());
     std::lock_guard lock(mutex_);
     if (!found_) found_ = std::move(seen);
     cv_.notify_all();
@@ -141,16 +148,18 @@ int main(int argc, char** argv) {
     vantage::dds::BusOptions options;
     options.domain = args.domain;
     const std::string announced = vantage::announced_participant_name(args.name, args.run_id);
-    const std::array<unsigned char, 6> identity_bytes = vantage::dds::authenticated_guid_prefix(args.identity);
+    const std::array<unsigned char, 6> identity_bytes =
+        vantage::dds::authenticated_guid_prefix(args.identity);
     auto* factory = fdds::DomainParticipantFactory::get_instance();
 
     rtps::GuidPrefix_t prefix;
     std::vector<std::pair<std::string, std::string>> properties;
     if (args.copy == "full") {
       Scout scout(announced, identity_bytes);
-      fdds::DomainParticipant* scout_participant =
-          factory->create_participant(args.domain, vantage::dds::participant_qos(options, "impostor-scout"), &scout);
-      if (scout_participant == nullptr) throw std::runtime_error("cannot create the scout participant");
+      fdds::DomainParticipant* scout_participant = factory->create_participant(
+          args.domain, vantage::dds::participant_qos(options, "impostor-scout"), &scout);
+      if (scout_participant == nullptr)
+        throw std::runtime_error("cannot create the scout participant");
       const std::optional<Announcement> victim = scout.wait(end);
       factory->delete_participant(scout_participant);
       if (!victim) {
@@ -162,19 +171,23 @@ int main(int argc, char** argv) {
     } else {
       std::random_device random;
       for (std::size_t i = 0; i < prefix.size; ++i)
-        prefix.value[i] = i < identity_bytes.size() ? identity_bytes[i] : static_cast<rtps::octet>(random());
+        prefix.value[i] =
+            i < identity_bytes.size() ? identity_bytes[i] : static_cast<rtps::octet>(random());
     }
 
     fdds::DomainParticipantQos qos = vantage::dds::participant_qos(options, announced);
     qos.wire_protocol().prefix = prefix;
-    for (const auto& [key, value] : properties) qos.properties().properties().emplace_back(key, value, true);
+    for (const auto& [key, value] : properties)
+      qos.properties().properties().emplace_back(key, value, true);
     fdds::DomainParticipant* participant = factory->create_participant(args.domain, qos);
     if (participant == nullptr) throw std::runtime_error("cannot create the impostor participant");
-    std::cout << "impostor: participant '" << announced << "' with GUID prefix " << hex(participant->guid().guidPrefix)
-              << " (copied: " << (args.copy == "full" ? "the whole prefix and properties of the one announced"
-                                                      : "the prefix bytes of identity " + args.identity)
+    std::cout << "impostor: participant '" << announced << "' with GUID prefix "
+              << hex(participant->guid().guidPrefix) << " (copied: "
+              << (args.copy == "full" ? "the whole prefix and properties of the one announced"
+                                      : "the prefix bytes of identity " + args.identity)
               << "), without certificates" << std::endl;
-    while (!g_stop && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    while (!g_stop && std::chrono::steady_clock::now() < end)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     std::cout << "impostor: leaving" << std::endl;
     participant->delete_contained_entities();
     factory->delete_participant(participant);

@@ -38,6 +38,10 @@
 // Prints "injector: N samples written" on stdout at the end; exit 0, 1 on DDS errors,
 // 2 on bad arguments.
 
+#include <fastcdr/exceptions/Exception.h>
+#include <fastdds/rtps/common/InstanceHandle.h>
+#include <vantagePubSubTypes.h>
+
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -49,9 +53,6 @@
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
-#include <fastcdr/exceptions/Exception.h>
-#include <fastdds/rtps/common/InstanceHandle.h>
-#include <vantagePubSubTypes.h>
 #include <iostream>
 #include <limits>
 #include <optional>
@@ -95,7 +96,8 @@ struct Args {
 
 [[noreturn]] void usage(const std::string& problem) {
   std::cerr << "vantage_test_injector: " << problem << "\n"
-            << "usage: vantage_test_injector --domain D [--run-id ID] [--duration SECONDS] [--period-ms MS] "
+            << "usage: vantage_test_injector --domain D [--run-id ID] [--duration SECONDS] "
+               "[--period-ms MS] "
                "[--name NAME] [--samples normal|long-keys|all]\n";
   std::exit(2);
 }
@@ -109,14 +111,22 @@ Args parse(int argc, char** argv) {
       return argv[++i];
     };
     try {
-      if (flag == "--domain") a.domain = std::stoi(value());
-      else if (flag == "--duration") a.duration = std::stod(value());
-      else if (flag == "--period-ms") a.period_ms = std::stoi(value());
-      else if (flag == "--name") a.name = value();
-      else if (flag == "--run-id") a.run_id = value();
-      else if (flag == "--samples") a.samples = value();
-      else if (flag == "--help" || flag == "-h") usage("help");
-      else usage("unknown flag '" + flag + "'");
+      if (flag == "--domain")
+        a.domain = std::stoi(value());
+      else if (flag == "--duration")
+        a.duration = std::stod(value());
+      else if (flag == "--period-ms")
+        a.period_ms = std::stoi(value());
+      else if (flag == "--name")
+        a.name = value();
+      else if (flag == "--run-id")
+        a.run_id = value();
+      else if (flag == "--samples")
+        a.samples = value();
+      else if (flag == "--help" || flag == "-h")
+        usage("help");
+      else
+        usage("unknown flag '" + flag + "'");
     } catch (const std::logic_error&) {
       usage(flag + ": not a number");
     }
@@ -127,13 +137,15 @@ Args parse(int argc, char** argv) {
   if (a.period_ms < 1) usage("--period-ms: must be >= 1");
   if (a.name.empty()) usage("--name: must not be empty");
   if (!a.run_id.empty())
-    if (const std::string problem = vantage::run_id_problem(a.run_id); !problem.empty()) usage("--run-id: " + problem);
+    if (const std::string problem = vantage::run_id_problem(a.run_id); !problem.empty())
+      usage("--run-id: " + problem);
   if (a.samples != "normal" && a.samples != "long-keys" && a.samples != "all")
     usage("--samples: normal, long-keys or all");
   return a;
 }
 
-vantage_msgs::Observations observation(const std::string& robot, int k, double x, double y, double phi,
+vantage_msgs::Observations observation(const std::string& robot, int k, double x, double y,
+                                       double phi,
                                        std::vector<std::pair<std::string, double>> bearings) {
   vantage_msgs::Observations s;
   s.robot_id(robot);
@@ -150,7 +162,8 @@ vantage_msgs::Observations observation(const std::string& robot, int k, double x
   return s;
 }
 
-vantage_msgs::Plan plan(const std::string& robot, int k, std::vector<double> controls, double objective = 1.0) {
+vantage_msgs::Plan plan(const std::string& robot, int k, std::vector<double> controls,
+                        double objective = 1.0) {
   vantage_msgs::Plan s;
   s.robot_id(robot);
   s.k(k);
@@ -160,11 +173,13 @@ vantage_msgs::Plan plan(const std::string& robot, int k, std::vector<double> con
   s.tiebreak(0.0);
   s.seconds(0.001);
   s.source(vantage_msgs::PLAN_SOURCE_PLANNER);
-  s.bound(std::numeric_limits<double>::infinity());  // no bound known: valid, so only the flaw injected counts
+  s.bound(std::numeric_limits<double>::infinity());  // no bound known: valid, so only the flaw
+                                                     // injected counts
   return s;
 }
 
-vantage_msgs::Done done(const std::string& robot, int k, double omega, double x, double y, double phi) {
+vantage_msgs::Done done(const std::string& robot, int k, double omega, double x, double y,
+                        double phi) {
   vantage_msgs::Done s;
   s.robot_id(robot);
   s.k(k);
@@ -205,55 +220,55 @@ struct Burst {
 enum class SampleSet { normal, long_keys, all };
 
 Burst make_burst(SampleSet set) {
-  const std::string long_id(100, 'x');     // > kMaxIdLength (64), fits Fast DDS's key buffer
-  const std::string key_256(256, 'k');     // one over the generated key buffer's 255
+  const std::string long_id(100, 'x');  // > kMaxIdLength (64), fits Fast DDS's key buffer
+  const std::string key_256(256, 'k');  // one over the generated key buffer's 255
   const std::string huge_id(5000, 'X');
   Burst b;
   if (set != SampleSet::long_keys) {
     b.observations = {
-        observation("r1", 1, 0.0, 0.0, 0.0, {{"t1", kNaN}}),                 // NaN bearing
-        observation("r2", 1, kInf, 15.0, 0.0, {{"t1", 0.1}}),                 // infinite pose
-        observation("r1", 2, 0.0, -kInf, 0.0, {}),                            // infinite pose, no bearings
-        observation("intruder", 1, 1.0, 2.0, 0.5, {{"t1", 0.1}}),             // unknown robot
-        observation("r1", 1, 1.0, 2.0, 0.5, {{"t9", 0.1}}),                   // unknown target
-        observation("r1", kFutureStep, 1.0, 2.0, 0.5, {{"t1", 0.1}}),         // future step
-        observation("r2", kFutureStep, 1.0, 2.0, 0.5, {}),                    // future step
-        observation(long_id, 1, 1.0, 2.0, 0.5, {{"t1", 0.1}}),                // oversized robot id
-        observation("r2", 1, 1.0, 2.0, 0.5, {{long_id, 0.1}}),                // oversized target id
-        observation("r1", 1, 1.0, 2.0, 0.5, {{huge_id, 0.1}}),                // very oversized target id (no key)
-        observation("r2", 1, 1.0, 2.0, 0.5, {{"", 0.1}}),                     // empty target id
-        observation("r\n1", 1, 1.0, 2.0, 0.5, {{"t1", 0.1}}),                // control character
-        observation("r2", -4, 1.0, 2.0, 0.5, {{"t1", 0.1}}),                  // negative step
-        observation("r1", 1, 1.0, 2.0, 0.5, {{"t1", 4.0}}),                   // |bearing| > pi
-        observation("r2", 1, 1.0, 2.0, 0.5, {{"t1", 0.1}, {"t1", 0.2}}),      // duplicate target
+        observation("r1", 1, 0.0, 0.0, 0.0, {{"t1", kNaN}}),           // NaN bearing
+        observation("r2", 1, kInf, 15.0, 0.0, {{"t1", 0.1}}),          // infinite pose
+        observation("r1", 2, 0.0, -kInf, 0.0, {}),                     // infinite pose, no bearings
+        observation("intruder", 1, 1.0, 2.0, 0.5, {{"t1", 0.1}}),      // unknown robot
+        observation("r1", 1, 1.0, 2.0, 0.5, {{"t9", 0.1}}),            // unknown target
+        observation("r1", kFutureStep, 1.0, 2.0, 0.5, {{"t1", 0.1}}),  // future step
+        observation("r2", kFutureStep, 1.0, 2.0, 0.5, {}),             // future step
+        observation(long_id, 1, 1.0, 2.0, 0.5, {{"t1", 0.1}}),         // oversized robot id
+        observation("r2", 1, 1.0, 2.0, 0.5, {{long_id, 0.1}}),         // oversized target id
+        observation("r1", 1, 1.0, 2.0, 0.5, {{huge_id, 0.1}}),  // very oversized target id (no key)
+        observation("r2", 1, 1.0, 2.0, 0.5, {{"", 0.1}}),       // empty target id
+        observation("r\n1", 1, 1.0, 2.0, 0.5, {{"t1", 0.1}}),   // control character
+        observation("r2", -4, 1.0, 2.0, 0.5, {{"t1", 0.1}}),    // negative step
+        observation("r1", 1, 1.0, 2.0, 0.5, {{"t1", 4.0}}),     // |bearing| > pi
+        observation("r2", 1, 1.0, 2.0, 0.5, {{"t1", 0.1}, {"t1", 0.2}}),  // duplicate target
     };
     b.plans = {
-        plan("r1", 1, {kNaN, 0.0, 0.0}),                                      // NaN omega
-        plan("r2", 1, {0.0, 0.0, 0.0}, kInf),                                 // infinite objective
-        plan("intruder", 1, {0.0, 0.0, 0.0}),                                 // unknown robot
-        plan("r1", kFutureStep, {0.6, 0.6, 0.6}),                             // future step
-        plan(long_id, 1, {0.0, 0.0, 0.0}),                                    // oversized id
-        plan("r2", -1, {0.0, 0.0, 0.0}),                                      // negative step
-        from_source(plan("r1", 1, {0.0, 0.0, 0.0}), 2),                       // a "held" plan sample
-        from_source(plan("r2", 1, {0.0, 0.0, 0.0}), 7),                       // unknown plan source
+        plan("r1", 1, {kNaN, 0.0, 0.0}),                 // NaN omega
+        plan("r2", 1, {0.0, 0.0, 0.0}, kInf),            // infinite objective
+        plan("intruder", 1, {0.0, 0.0, 0.0}),            // unknown robot
+        plan("r1", kFutureStep, {0.6, 0.6, 0.6}),        // future step
+        plan(long_id, 1, {0.0, 0.0, 0.0}),               // oversized id
+        plan("r2", -1, {0.0, 0.0, 0.0}),                 // negative step
+        from_source(plan("r1", 1, {0.0, 0.0, 0.0}), 2),  // a "held" plan sample
+        from_source(plan("r2", 1, {0.0, 0.0, 0.0}), 7),  // unknown plan source
     };
     b.dones = {
-        done("r1", 1, kNaN, 1.0, 0.0, 0.0),                                   // NaN omega
-        done("r2", 1, 0.0, 1.0, 15.0, -kInf),                                 // infinite heading
-        done("intruder", 1, 0.0, 1.0, 0.0, 0.0),                              // unknown robot
-        done("r1", kFutureStep, 0.0, 1.0, 0.0, 0.0),                          // future step
-        done(long_id, 1, 0.0, 1.0, 0.0, 0.0),                                 // oversized id
-        from_source(done("r2", 1, 0.0, 1.0, 15.0, 0.0), 9),                   // unknown plan source
+        done("r1", 1, kNaN, 1.0, 0.0, 0.0),                  // NaN omega
+        done("r2", 1, 0.0, 1.0, 15.0, -kInf),                // infinite heading
+        done("intruder", 1, 0.0, 1.0, 0.0, 0.0),             // unknown robot
+        done("r1", kFutureStep, 0.0, 1.0, 0.0, 0.0),         // future step
+        done(long_id, 1, 0.0, 1.0, 0.0, 0.0),                // oversized id
+        from_source(done("r2", 1, 0.0, 1.0, 15.0, 0.0), 9),  // unknown plan source
     };
     vantage_msgs::Done other_control = done("r1", 1, 0.3, 1.0, 0.0, 0.0);
-    other_control.controls({0.0, 0.3, 0.3});                                     // omega is not controls[0]
+    other_control.controls({0.0, 0.3, 0.3});  // omega is not controls[0]
     vantage_msgs::Done no_controls = done("r2", 1, 0.0, 1.0, 15.0, 0.0);
-    no_controls.controls({});                                                    // empty controls
+    no_controls.controls({});  // empty controls
     b.dones.push_back(std::move(other_control));
     b.dones.push_back(std::move(no_controls));
     std::vector<std::pair<std::string, double>> many;
     for (std::size_t i = 0; i <= vantage::kMaxSequenceLength; ++i) many.emplace_back("t1", 0.0);
-    b.oversize = observation("r1", 1, 1.0, 2.0, 0.5, std::move(many));     // kMaxSequenceLength + 1
+    b.oversize = observation("r1", 1, 1.0, 2.0, 0.5, std::move(many));  // kMaxSequenceLength + 1
   }
   if (set != SampleSet::normal) {
     b.observations.push_back(observation(key_256, 1, 1.0, 2.0, 0.5, {{"t1", 0.1}}));
@@ -275,17 +290,20 @@ void check_burst(const Burst& b) {
   for (const auto& s : b.observations) {
     auto core = vantage::dds::from_idl(s);
     bool unknown_target = false;
-    for (const auto& bearing : core.bearings) unknown_target = unknown_target || bearing.target_id == "t9";
+    for (const auto& bearing : core.bearings)
+      unknown_target = unknown_target || bearing.target_id == "t9";
     if (spoof(core, core.robot_id, core.k) && !unknown_target)
       throw std::logic_error("a burst would spoof observations of '" + core.robot_id + "'");
   }
   for (const auto& s : b.plans) {
     auto core = vantage::dds::from_idl(s);
-    if (spoof(core, core.robot_id, core.k)) throw std::logic_error("a burst would spoof a plan for '" + core.robot_id + "'");
+    if (spoof(core, core.robot_id, core.k))
+      throw std::logic_error("a burst would spoof a plan for '" + core.robot_id + "'");
   }
   for (const auto& s : b.dones) {
     auto core = vantage::dds::from_idl(s);
-    if (spoof(core, core.robot_id, core.k)) throw std::logic_error("a burst would spoof done of '" + core.robot_id + "'");
+    if (spoof(core, core.robot_id, core.k))
+      throw std::logic_error("a burst would spoof done of '" + core.robot_id + "'");
   }
 }
 
@@ -310,7 +328,8 @@ class LenientKeyType final : public Base {
     this->auto_fill_type_information(false);
     this->auto_fill_type_object(false);
   }
-  bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle, bool force_md5) override {
+  bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle,
+              bool force_md5) override {
     try {
       return Base::getKey(data, handle, force_md5);
     } catch (const eprosima::fastcdr::exception::Exception&) {
@@ -325,14 +344,19 @@ class LenientKeyType final : public Base {
 
 fdds::TypeSupport type_support(Topic topic) {
   switch (topic) {
-    case Topic::observations: return fdds::TypeSupport(new LenientKeyType<vantage_msgs::ObservationsPubSubType>());
-    case Topic::plan: return fdds::TypeSupport(new LenientKeyType<vantage_msgs::PlanPubSubType>());
-    case Topic::done: return fdds::TypeSupport(new LenientKeyType<vantage_msgs::DonePubSubType>());
-    default: throw std::invalid_argument("the injector writes observations, plan and done only");
+    case Topic::observations:
+      return fdds::TypeSupport(new LenientKeyType<vantage_msgs::ObservationsPubSubType>());
+    case Topic::plan:
+      return fdds::TypeSupport(new LenientKeyType<vantage_msgs::PlanPubSubType>());
+    case Topic::done:
+      return fdds::TypeSupport(new LenientKeyType<vantage_msgs::DonePubSubType>());
+    default:
+      throw std::invalid_argument("the injector writes observations, plan and done only");
   }
 }
 
-fdds::DataWriter* make_writer(fdds::DomainParticipant& participant, fdds::Publisher& publisher, Topic topic) {
+fdds::DataWriter* make_writer(fdds::DomainParticipant& participant, fdds::Publisher& publisher,
+                              Topic topic) {
   fdds::TypeSupport type = type_support(topic);
   if (type.get_type_name() != vantage::dds::make_type_support(topic).get_type_name())
     throw std::logic_error("type name mismatch for " + vantage::dds::topic_name(topic));
@@ -340,12 +364,15 @@ fdds::DataWriter* make_writer(fdds::DomainParticipant& participant, fdds::Publis
     throw std::runtime_error("cannot register the type of " + vantage::dds::topic_name(topic));
   fdds::Topic* t = participant.create_topic(vantage::dds::topic_name(topic), type.get_type_name(),
                                             fdds::TOPIC_QOS_DEFAULT);
-  if (t == nullptr) throw std::runtime_error("cannot create topic " + vantage::dds::topic_name(topic));
+  if (t == nullptr)
+    throw std::runtime_error("cannot create topic " + vantage::dds::topic_name(topic));
   const fdds::DataWriterQos qos = vantage::dds::writer_qos(publisher, topic);
   if (qos.durability().kind != fdds::TRANSIENT_LOCAL_DURABILITY_QOS)
-    throw std::runtime_error("the profile of " + vantage::dds::topic_name(topic) + " is not transient-local");
+    throw std::runtime_error("the profile of " + vantage::dds::topic_name(topic) +
+                             " is not transient-local");
   fdds::DataWriter* writer = publisher.create_datawriter(t, qos);
-  if (writer == nullptr) throw std::runtime_error("cannot create the writer of " + vantage::dds::topic_name(topic));
+  if (writer == nullptr)
+    throw std::runtime_error("cannot create the writer of " + vantage::dds::topic_name(topic));
   return writer;
 }
 
@@ -356,7 +383,8 @@ Writers open(const Args& args) {
   options.domain = args.domain;
   options.participant_name = args.name;
   const vantage::dds::ProfileSource source = vantage::dds::resolve_profile_source(options);
-  if (!source.builtin) throw std::runtime_error("refusing a profile file: the injector is localhost-only");
+  if (!source.builtin)
+    throw std::runtime_error("refusing a profile file: the injector is localhost-only");
   const fdds::DomainParticipantQos qos = vantage::dds::participant_qos(options, args.name);
   vantage::dds::check_localhost_only(qos);  // participant_qos checks it too; be explicit
 
@@ -365,7 +393,8 @@ Writers open(const Args& args) {
   w.participant = factory->create_participant(args.domain, qos);
   if (w.participant == nullptr) throw std::runtime_error("cannot create the participant");
   fdds::PublisherQos publisher_qos = fdds::PUBLISHER_QOS_DEFAULT;
-  const std::string partition = args.run_id.empty() ? std::string() : vantage::run_partition(args.run_id);
+  const std::string partition =
+      args.run_id.empty() ? std::string() : vantage::run_partition(args.run_id);
   if (!partition.empty()) publisher_qos.partition().push_back(partition.c_str());
   fdds::Publisher* publisher = w.participant->create_publisher(publisher_qos);
   if (publisher == nullptr) throw std::runtime_error("cannot create the publisher");
@@ -398,8 +427,8 @@ int main(int argc, char** argv) {
     check_burst(burst);
     writers = open(args);
     std::cout << "injector: participant '" << args.name << "' on domain " << args.domain
-              << " (built-in localhost-only profile), writing bad samples (" << args.samples << ") for "
-              << args.duration << " s" << std::endl;
+              << " (built-in localhost-only profile), writing bad samples (" << args.samples
+              << ") for " << args.duration << " s" << std::endl;
     const auto start = std::chrono::steady_clock::now();
     const auto end = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                  std::chrono::duration<double>(args.duration));
@@ -411,11 +440,14 @@ int main(int argc, char** argv) {
       } catch (const std::exception& e) {
         if (first_failure.empty()) first_failure = e.what();
       }
-      if (ok) ++written;
-      else ++failed;
+      if (ok)
+        ++written;
+      else
+        ++failed;
       if (!ok && failed == 1) {
-        std::cerr << "injector: a write of '" << vantage::printable_id(sample.robot_id()) << "' at k="
-                  << sample.k() << " failed" << (first_failure.empty() ? "" : ": " + first_failure) << std::endl;
+        std::cerr << "injector: a write of '" << vantage::printable_id(sample.robot_id())
+                  << "' at k=" << sample.k() << " failed"
+                  << (first_failure.empty() ? "" : ": " + first_failure) << std::endl;
       }
     };
     for (std::uint64_t round = 0; !g_stop && std::chrono::steady_clock::now() < end; ++round) {

@@ -10,10 +10,11 @@
 // peer process of the kill -9 test, `test_dds_bus --load-profile FILE` loads a profile
 // file without creating any participant.
 
-#include <gtest/gtest.h>
-#include <spawn.h>
 #include <arpa/inet.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <gtest/gtest.h>
 #include <netinet/in.h>
+#include <spawn.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -31,7 +32,6 @@
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -110,7 +110,8 @@ bool same_bits(double a, double b) {
   return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
 }
 
-#define EXPECT_BITS(a, b) EXPECT_TRUE(same_bits((a), (b))) << #a " = " << (a) << ", " #b " = " << (b)
+#define EXPECT_BITS(a, b) \
+  EXPECT_TRUE(same_bits((a), (b))) << #a " = " << (a) << ", " #b " = " << (b)
 
 void expect_same(const Pose& a, const Pose& b) {
   EXPECT_BITS(a.x, b.x);
@@ -167,7 +168,8 @@ void expect_same(const ProposalMsg& a, const ProposalMsg& b) {
     ASSERT_EQ(x->size(), y->size());
     for (std::size_t r = 0; r < x->size(); ++r) {
       ASSERT_EQ((*x)[r].controls.size(), (*y)[r].controls.size());
-      for (std::size_t i = 0; i < (*x)[r].controls.size(); ++i) EXPECT_BITS((*x)[r].controls[i], (*y)[r].controls[i]);
+      for (std::size_t i = 0; i < (*x)[r].controls.size(); ++i)
+        EXPECT_BITS((*x)[r].controls[i], (*y)[r].controls[i]);
       EXPECT_EQ((*x)[r].step_multiplier, (*y)[r].step_multiplier);
     }
   }
@@ -378,7 +380,8 @@ TEST(FastDdsLog, EntriesGoThroughTheSinkAtTheLevelAsked) {
     EPROSIMA_LOG_WARNING(VANTAGE_TEST, "a routine warning");
     EPROSIMA_LOG_ERROR(VANTAGE_TEST, "an error\nover two lines");
   }  // consumed before the route goes
-  EXPECT_EQ(::testing::internal::GetCapturedStdout(), "") << "Fast DDS's default consumer prints to stdout";
+  EXPECT_EQ(::testing::internal::GetCapturedStdout(), "")
+      << "Fast DDS's default consumer prints to stdout";
   EXPECT_EQ(info_log.text(), "Fast DDS VANTAGE_TEST: an error over two lines\n")
       << "at info, Fast DDS's warnings (routine) are not built; errors are, one line each";
   EXPECT_EQ(info_log.levels(), std::vector<LogLevel>{LogLevel::error});
@@ -449,7 +452,8 @@ TEST(Profiles, MultihostProfileHasTheSameTopicQos) {
 TEST(Profiles, MultihostProfileLoads) {
   // In a child process (one profile source per process), without creating a participant:
   // a multi-host participant would send multicast off the machine.
-  const pid_t pid = spawn_self({"--load-profile", source_path("deploy/profiles/udp-multihost.xml")});
+  const pid_t pid =
+      spawn_self({"--load-profile", source_path("deploy/profiles/udp-multihost.xml")});
   ASSERT_GT(pid, 0);
   EXPECT_EQ(wait_exit(pid), 0);
 }
@@ -458,8 +462,8 @@ TEST(Profiles, TopicQosComesFromTheProfiles) {
   // A raw participant's publisher/subscriber read the QoS back from the loaded profiles.
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   BusOptions options = bus_options(0, "qos-raw");
-  fdds::DomainParticipant* participant =
-      factory->create_participant(options.domain, participant_qos(options, options.participant_name));
+  fdds::DomainParticipant* participant = factory->create_participant(
+      options.domain, participant_qos(options, options.participant_name));
   ASSERT_NE(participant, nullptr);
   fdds::Publisher* publisher = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   fdds::Subscriber* subscriber = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
@@ -471,10 +475,14 @@ TEST(Profiles, TopicQosComesFromTheProfiles) {
     EXPECT_EQ(w.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS) << to_string(topic);
     EXPECT_EQ(r.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS) << to_string(topic);
     // Fast repair of lost packets (deploy/profiles/localhost.xml, "Reliability timing").
-    EXPECT_EQ(w.reliable_writer_qos().times.heartbeatPeriod, eprosima::fastrtps::Duration_t(0, 2000000));
-    EXPECT_EQ(w.reliable_writer_qos().times.nackResponseDelay, eprosima::fastrtps::Duration_t(0, 0));
-    EXPECT_EQ(r.reliable_reader_qos().times.heartbeatResponseDelay, eprosima::fastrtps::Duration_t(0, 0));
-    EXPECT_EQ(r.reliable_reader_qos().times.initialAcknackDelay, eprosima::fastrtps::Duration_t(0, 5000000));
+    EXPECT_EQ(w.reliable_writer_qos().times.heartbeatPeriod,
+              eprosima::fastrtps::Duration_t(0, 2000000));
+    EXPECT_EQ(w.reliable_writer_qos().times.nackResponseDelay,
+              eprosima::fastrtps::Duration_t(0, 0));
+    EXPECT_EQ(r.reliable_reader_qos().times.heartbeatResponseDelay,
+              eprosima::fastrtps::Duration_t(0, 0));
+    EXPECT_EQ(r.reliable_reader_qos().times.initialAcknackDelay,
+              eprosima::fastrtps::Duration_t(0, 5000000));
     EXPECT_EQ(w.resource_limits().max_instances, 0) << to_string(topic);
     EXPECT_EQ(w.durability().kind, r.durability().kind) << to_string(topic);
     // Every topic is transient-local: a sample written before a reader matched (a late
@@ -495,7 +503,8 @@ TEST(Profiles, TopicQosComesFromTheProfiles) {
       EXPECT_EQ(r.history().depth, 256);
       EXPECT_EQ(w.resource_limits().max_samples_per_instance, 256);
       EXPECT_EQ(r.resource_limits().max_samples_per_instance, 256);
-      EXPECT_EQ(w.endpoint().history_memory_policy, eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE);
+      EXPECT_EQ(w.endpoint().history_memory_policy,
+                eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE);
     }
   }
   EXPECT_EQ(participant->delete_contained_entities(), ReturnCode::RETCODE_OK);
@@ -620,7 +629,8 @@ TEST(BusTest, AProposalReachesItsRecipientOnly) {
   // (vantage/proposal/<robot>) in every layout, so a turn costs one sample to one reader.
   for (TopicLayout layout : {TopicLayout::shared, TopicLayout::per_robot}) {
     auto agent = [&](const std::string& robot) {
-      BusOptions o = bus_options(2, "agent-" + robot + (layout == TopicLayout::shared ? "-shared" : "-per-robot"));
+      BusOptions o = bus_options(
+          2, "agent-" + robot + (layout == TopicLayout::shared ? "-shared" : "-per-robot"));
       o.partition += layout == TopicLayout::shared ? "-shared" : "-per-robot";
       o.topic_layout = layout;
       o.known_robot_ids = {"r1", "r2", "r3"};
@@ -646,7 +656,8 @@ TEST(BusTest, AProposalReachesItsRecipientOnly) {
     ProposalMsg to_self = sample_proposal();
     to_self.to_robot_id = "r1";
     to_self.from_robot_id = "r2";
-    EXPECT_THROW(r1.publish(to_self), std::invalid_argument) << "r1 has no writer of its own proposal topic";
+    EXPECT_THROW(r1.publish(to_self), std::invalid_argument)
+        << "r1 has no writer of its own proposal topic";
     EXPECT_EQ(r2.rejects().total() + r3.rejects().total(), 0U);
   }
 }
@@ -672,7 +683,8 @@ TEST(BusTest, ObservationsArriveCompleteAndInOrder) {
   }
   ObservationsMsg big{"big", kSteps, Pose{}, {}};
   for (std::size_t i = 0; i < kMaxSequenceLength; ++i) {
-    big.bearings.push_back({numbered("target-", static_cast<long long>(i)), -kPi + 1e-3 * double(i)});
+    big.bearings.push_back(
+        {numbered("target-", static_cast<long long>(i)), -kPi + 1e-3 * double(i)});
   }
   sender.publish(big);
 
@@ -715,10 +727,10 @@ TEST(BusTest, MalformedSamplesAreRejectedCountedAndNeverDelivered) {
   fdds::TypeSupport truth_type = make_type_support(Topic::truth);
   ASSERT_EQ(obs_type.register_type(participant), ReturnCode::RETCODE_OK);
   ASSERT_EQ(truth_type.register_type(participant), ReturnCode::RETCODE_OK);
-  fdds::Topic* obs_topic = participant->create_topic(topic_name(Topic::observations),
-                                                     obs_type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-  fdds::Topic* truth_topic = participant->create_topic(topic_name(Topic::truth),
-                                                       truth_type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  fdds::Topic* obs_topic = participant->create_topic(
+      topic_name(Topic::observations), obs_type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  fdds::Topic* truth_topic = participant->create_topic(
+      topic_name(Topic::truth), truth_type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
   ASSERT_NE(obs_topic, nullptr);
   ASSERT_NE(truth_topic, nullptr);
   fdds::PublisherQos publisher_qos = fdds::PUBLISHER_QOS_DEFAULT;
@@ -738,7 +750,8 @@ TEST(BusTest, MalformedSamplesAreRejectedCountedAndNeverDelivered) {
   ASSERT_TRUE(writer_matched(*truth_writer, 10s));
   ASSERT_TRUE(wait_for_peer_named(receiver, raw_options.participant_name, 5s));
 
-  auto observation = [](const std::string& robot, int k, const std::string& target, double bearing) {
+  auto observation = [](const std::string& robot, int k, const std::string& target,
+                        double bearing) {
     ObservationsMsg msg{robot, k, Pose{1.0, 2.0, 0.5}, {{target, bearing}}};
     return to_idl(msg);
   };
@@ -768,7 +781,8 @@ TEST(BusTest, MalformedSamplesAreRejectedCountedAndNeverDelivered) {
   EXPECT_EQ(delivered->robot_id, "r2");
   EXPECT_EQ(delivered->k, 7);
   const auto deadline = std::chrono::steady_clock::now() + 5s;
-  while (receiver.rejects().count(Topic::truth) == 0 && std::chrono::steady_clock::now() < deadline) {
+  while (receiver.rejects().count(Topic::truth) == 0 &&
+         std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(10ms);
   }
   EXPECT_FALSE(next_message(receiver, 300ms)) << "a rejected sample was delivered";
@@ -784,14 +798,18 @@ TEST(BusTest, MalformedSamplesAreRejectedCountedAndNeverDelivered) {
   EXPECT_EQ(rejects.total(), 6U);
 
   EXPECT_NE(log.find("rejected observations sample from r1: non-finite bearing to target 't1'"),
-            std::string::npos) << log;
+            std::string::npos)
+      << log;
   EXPECT_NE(log.find("rejected observations sample from intruder: unknown robot id 'intruder'"),
-            std::string::npos) << log;
+            std::string::npos)
+      << log;
   EXPECT_NE(log.find("rejected observations sample from r2: unknown target id 't9'"),
-            std::string::npos) << log;
+            std::string::npos)
+      << log;
   EXPECT_NE(log.find("rejected truth sample from participant '" + raw_options.participant_name +
                      "': non-finite truth x"),
-            std::string::npos) << log;
+            std::string::npos)
+      << log;
 
   EXPECT_EQ(participant->delete_contained_entities(), ReturnCode::RETCODE_OK);
   EXPECT_EQ(factory->delete_participant(participant), ReturnCode::RETCODE_OK);
@@ -892,13 +910,15 @@ TEST(BusRunId, SamplesAndPeersStayWithinTheRun) {
   ASSERT_TRUE(world.wait_for_peer("agent/r1", 10s));
   world.publish(ClockMsg{3, false, {"r1"}});
   const auto got = next_message(agent, 10s);
-  ASSERT_TRUE(got && std::holds_alternative<ClockMsg>(*got)) << "the run's own agent gets the clock";
+  ASSERT_TRUE(got && std::holds_alternative<ClockMsg>(*got))
+      << "the run's own agent gets the clock";
   EXPECT_EQ(std::get<ClockMsg>(*got).k, 3);
   // The other run's agent gets nothing (the clock is transient-local: it would get it
   // whenever it matched) and matches nothing: the partitions differ.
   EXPECT_FALSE(next_message(other, 1s)) << "a clock crossed into another run";
   EXPECT_EQ(other.matched_writers(Topic::clock), 0U);
-  EXPECT_EQ(world.peers(), std::vector<std::string>{"agent/r1"}) << "one agent/r1 of our run, by its name alone";
+  EXPECT_EQ(world.peers(), std::vector<std::string>{"agent/r1"})
+      << "one agent/r1 of our run, by its name alone";
   EXPECT_FALSE(other.has_peer("world"));
 }
 
@@ -962,7 +982,8 @@ TEST(BusRunId, PeerLostOnlyForTheRunAndForTheFirstOfAName) {
   EXPECT_EQ(lost.incarnation, first_incarnation);
   EXPECT_EQ(lost.remaining, 1);
   restarted.reset();
-  ASSERT_TRUE(wait_for_peer_lost(watcher, "world", 5s)) << "no PeerLost for the last world of the run";
+  ASSERT_TRUE(wait_for_peer_lost(watcher, "world", 5s))
+      << "no PeerLost for the last world of the run";
 }
 
 TEST(BusRunId, ABadRunIdIsRefused) {
@@ -977,9 +998,13 @@ TEST(BusRunId, ABadRunIdIsRefused) {
 /// (common/runner/src/dds_runner.cpp): world, planner, agents.
 std::vector<RunParticipant> two_robot_run() {
   using T = Topic;
-  const std::vector<T> agent_pubs{T::robot_description, T::observations, T::plan, T::targets, T::done};
+  const std::vector<T> agent_pubs{T::robot_description, T::observations, T::plan, T::targets,
+                                  T::done};
   const std::vector<T> agent_subs{T::clock, T::truth, T::plan, T::observations, T::targets};
-  return {{"world", "", {T::clock, T::truth}, {T::robot_description, T::observations, T::plan, T::targets, T::done}},
+  return {{"world",
+           "",
+           {T::clock, T::truth},
+           {T::robot_description, T::observations, T::plan, T::targets, T::done}},
           {"planner", "", {T::plan, T::targets}, {T::clock, T::observations}},
           {"agent/r1", "r1", agent_pubs, agent_subs},
           {"agent/r2", "r2", agent_pubs, agent_subs}};
@@ -1014,11 +1039,12 @@ TEST(StaticDiscovery, EveryEndpointHasOneIdWhoeverHasIt) {
       std::set<std::int16_t> own;
       for (const StaticEndpoint& endpoint : participant.endpoints) {
         EXPECT_GE(endpoint.user_id, 1);
-        EXPECT_TRUE(own.insert(endpoint.user_id).second) << participant.announced_name << " has id "
-                                                         << endpoint.user_id << " twice";
+        EXPECT_TRUE(own.insert(endpoint.user_id).second)
+            << participant.announced_name << " has id " << endpoint.user_id << " twice";
         const auto what = std::make_tuple(endpoint.topic, endpoint.sender, endpoint.kind);
         const auto [it, first] = described.emplace(endpoint.user_id, what);
-        EXPECT_TRUE(first || it->second == what) << "id " << endpoint.user_id << " names two endpoints";
+        EXPECT_TRUE(first || it->second == what)
+            << "id " << endpoint.user_id << " names two endpoints";
       }
     }
     if (layout == TopicLayout::shared) {
@@ -1028,12 +1054,15 @@ TEST(StaticDiscovery, EveryEndpointHasOneIdWhoeverHasIt) {
                 table[1].user_id(Topic::observations, "", EndpointKind::reader));
     } else {
       EXPECT_TRUE(table[2].user_id(Topic::observations, "r1", EndpointKind::writer));
-      EXPECT_FALSE(table[2].user_id(Topic::observations, "r2", EndpointKind::writer)) << "r1 writes only its own";
+      EXPECT_FALSE(table[2].user_id(Topic::observations, "r2", EndpointKind::writer))
+          << "r1 writes only its own";
       EXPECT_TRUE(table[2].user_id(Topic::observations, "r2", EndpointKind::reader));
-      EXPECT_FALSE(table[2].user_id(Topic::plan, "r2", EndpointKind::reader)) << "r1 reads only its own plans";
+      EXPECT_FALSE(table[2].user_id(Topic::plan, "r2", EndpointKind::reader))
+          << "r1 reads only its own plans";
     }
   }
-  EXPECT_THROW((void)static_user_id(Topic::plan, "r9", EndpointKind::writer, {"r1"}, TopicLayout::per_robot, "x"),
+  EXPECT_THROW((void)static_user_id(Topic::plan, "r9", EndpointKind::writer, {"r1"},
+                                    TopicLayout::per_robot, "x"),
                std::invalid_argument);
   // Runs get ranges of their own (Fast DDS matches by id alone): two run ids, no shared id.
   std::set<std::int16_t> run_a, run_b;
@@ -1051,16 +1080,23 @@ TEST(StaticDiscovery, EveryEndpointHasOneIdWhoeverHasIt) {
 TEST(StaticDiscovery, TheXmlDescribesEachEndpointOnceWithItsQos) {
   const BusOptions options = static_bus(12, "x", "world");
   (void)participant_qos(options, "probe");  // loads the profiles
-  const std::string xml = static_edp_xml(static_endpoint_table(options), "part&<x>", static_endpoint_qos);
+  const std::string xml =
+      static_edp_xml(static_endpoint_table(options), "part&<x>", static_endpoint_qos);
   std::size_t endpoints = 0;
-  for (std::size_t at = xml.find("<userId>"); at != std::string::npos; at = xml.find("<userId>", at + 1)) ++endpoints;
-  EXPECT_EQ(endpoints, 2 * kTwoRobotRunTopics) << "every topic is written and read by someone in this run";
-  EXPECT_NE(xml.find("<topicName>vantage/clock</topicName>\n      <topicDataType>vantage_msgs::Clock</topicDataType>\n"
+  for (std::size_t at = xml.find("<userId>"); at != std::string::npos;
+       at = xml.find("<userId>", at + 1))
+    ++endpoints;
+  EXPECT_EQ(endpoints, 2 * kTwoRobotRunTopics)
+      << "every topic is written and read by someone in this run";
+  EXPECT_NE(xml.find("<topicName>vantage/clock</topicName>\n      "
+                     "<topicDataType>vantage_msgs::Clock</topicDataType>\n"
                      "      <topicKind>NO_KEY</topicKind>"),
             std::string::npos)
       << xml;
-  EXPECT_NE(xml.find("<partitionQos>part&amp;&lt;x&gt;</partitionQos>"), std::string::npos) << "escaped";
-  EXPECT_NE(xml.find("<durabilityQos>TRANSIENT_LOCAL_DURABILITY_QOS</durabilityQos>"), std::string::npos);
+  EXPECT_NE(xml.find("<partitionQos>part&amp;&lt;x&gt;</partitionQos>"), std::string::npos)
+      << "escaped";
+  EXPECT_NE(xml.find("<durabilityQos>TRANSIENT_LOCAL_DURABILITY_QOS</durabilityQos>"),
+            std::string::npos);
   EXPECT_EQ(static_table_fingerprint(xml), static_table_fingerprint(xml));
   EXPECT_NE(static_table_fingerprint(xml), static_table_fingerprint(xml + " "));
 }
@@ -1103,10 +1139,12 @@ TEST(StaticDiscovery, IsRefusedWithTheSharedMemoryTransport) {
   const std::string udp_begin = "<transport_descriptor>", udp_end = "</transport_descriptor>";
   const std::size_t from = xml.find(udp_begin), to = xml.find(udp_end);
   ASSERT_NE(from, std::string::npos);
-  xml.replace(from, to + udp_end.size() - from,
-              "<transport_descriptor><transport_id>vantage_udpv4_loopback</transport_id><type>SHM</type>"
-              "</transport_descriptor>");
-  const std::string path = testing::TempDir() + "vantage-shm-" + std::to_string(::getpid()) + ".xml";
+  xml.replace(
+      from, to + udp_end.size() - from,
+      "<transport_descriptor><transport_id>vantage_udpv4_loopback</transport_id><type>SHM</type>"
+      "</transport_descriptor>");
+  const std::string path =
+      testing::TempDir() + "vantage-shm-" + std::to_string(::getpid()) + ".xml";
   {
     std::ofstream out(path);
     out << xml;
@@ -1117,8 +1155,10 @@ TEST(StaticDiscovery, IsRefusedWithTheSharedMemoryTransport) {
     Bus bus(options);
     ADD_FAILURE() << "static discovery over shared memory was not refused";
   } catch (const std::runtime_error& error) {
-    EXPECT_NE(std::string(error.what()).find("shared-memory transport"), std::string::npos) << error.what();
-    EXPECT_NE(std::string(error.what()).find("--discovery dynamic"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("shared-memory transport"), std::string::npos)
+        << error.what();
+    EXPECT_NE(std::string(error.what()).find("--discovery dynamic"), std::string::npos)
+        << error.what();
   }
   BusOptions dynamic = bus_options(12, "shm-dynamic");
   dynamic.profile_file = path;
@@ -1131,8 +1171,8 @@ TEST(StaticDiscovery, ARunSharingTheIdsOfAnotherStillGetsNoneOfItsSamples) {
   // endpoints match run x's across the partitions, and the Bus drops their samples.
   const BusOptions x = static_bus(14, "x", "world");
   auto first_id = [](const BusOptions& options) {
-    return static_user_id(Topic::clock, "", EndpointKind::writer, options.known_robot_ids, options.topic_layout,
-                          options.run_id);
+    return static_user_id(Topic::clock, "", EndpointKind::writer, options.known_robot_ids,
+                          options.topic_layout, options.run_id);
   };
   std::string twin;
   for (int i = 0; twin.empty() && i < 100000; ++i) {
@@ -1143,7 +1183,8 @@ TEST(StaticDiscovery, ARunSharingTheIdsOfAnotherStillGetsNoneOfItsSamples) {
   Bus world(x);
   Bus agent(static_bus(14, "x", "agent/r1"));
   Bus other_world(static_bus(14, twin, "world"));
-  ASSERT_TRUE(agent.wait_for_writers(Topic::clock, 2, 10s)) << "its world and the twin run's, matched by id";
+  ASSERT_TRUE(agent.wait_for_writers(Topic::clock, 2, 10s))
+      << "its world and the twin run's, matched by id";
   expect_only_its_own_clock(world, agent, other_world);
 }
 
@@ -1154,7 +1195,8 @@ TEST(StaticDiscovery, AnEndpointOutsideTheTableIsRefused) {
     planner.publish(ClockMsg{1, false, {"r1"}});  // the world's topic, not the planner's
     FAIL() << "publishing outside the table went through";
   } catch (const std::runtime_error& error) {
-    EXPECT_NE(std::string(error.what()).find("gives 'planner@" + options.run_id + "' no writer of that topic"),
+    EXPECT_NE(std::string(error.what())
+                  .find("gives 'planner@" + options.run_id + "' no writer of that topic"),
               std::string::npos)
         << error.what();
   }
@@ -1163,7 +1205,8 @@ TEST(StaticDiscovery, AnEndpointOutsideTheTableIsRefused) {
     Bus viewer(options);
     FAIL() << "a participant outside the table was created";
   } catch (const std::runtime_error& error) {
-    EXPECT_NE(std::string(error.what()).find("'viewer@" + options.run_id + "' is not one of the run's participants"),
+    EXPECT_NE(std::string(error.what())
+                  .find("'viewer@" + options.run_id + "' is not one of the run's participants"),
               std::string::npos)
         << error.what();
   }
@@ -1174,8 +1217,9 @@ TEST(StaticDiscovery, ARunMixingStaticAndDynamicIsReportedOnBothSides) {
   BusOptions dynamic_options = static_bus(15, "x", "agent/r1");
   dynamic_options.endpoint_discovery = EndpointDiscovery::dynamic;
   Bus agent(dynamic_options);
-  ASSERT_TRUE(eventually([&] { return !world.discovery_problem().empty() && !agent.discovery_problem().empty(); },
-                         10s));
+  ASSERT_TRUE(eventually(
+      [&] { return !world.discovery_problem().empty() && !agent.discovery_problem().empty(); },
+      10s));
   EXPECT_NE(world.discovery_problem().find("participant 'agent/r1' of run '" + world.run_id() +
                                            "' uses dynamic endpoint discovery"),
             std::string::npos)
@@ -1196,7 +1240,8 @@ TEST(StaticDiscovery, TheSettingChoosesAndSecurityStaysDynamic) {
     (void)process_endpoint_discovery(false, "", "statik");
     ADD_FAILURE() << "a bad value was taken";
   } catch (const std::invalid_argument& error) {
-    EXPECT_NE(std::string(error.what()).find("VANTAGE_DDS_DISCOVERY: expected static or dynamic, got 'statik'"),
+    EXPECT_NE(std::string(error.what())
+                  .find("VANTAGE_DDS_DISCOVERY: expected static or dynamic, got 'statik'"),
               std::string::npos)
         << error.what();
   }
@@ -1217,7 +1262,8 @@ bool bindable(int port) {
 
 TEST(BusPorts, AParticipantBindsThePortsTheLauncherProbes) {
   const int domain = domain_for(11);
-  if (vantage::cli::domain_in_use(domain)) GTEST_SKIP() << "domain " << domain << " is in use on this machine";
+  if (vantage::cli::domain_in_use(domain))
+    GTEST_SKIP() << "domain " << domain << " is in use on this machine";
   {
     Bus bus(run_bus(11, "ports", "world"));
     EXPECT_TRUE(vantage::cli::domain_in_use(domain));
@@ -1229,7 +1275,8 @@ TEST(BusPorts, AParticipantBindsThePortsTheLauncherProbes) {
     ASSERT_GE(id, 0) << "no discovery port of participant ids 0..31 is bound";
     EXPECT_FALSE(bindable(vantage::cli::user_unicast_port(domain, id))) << "participant id " << id;
   }
-  EXPECT_FALSE(vantage::cli::domain_in_use(domain)) << "a participant that is gone frees its domain";
+  EXPECT_FALSE(vantage::cli::domain_in_use(domain))
+      << "a participant that is gone frees its domain";
 }
 
 // -------------------------------------------------------------------- helper modes

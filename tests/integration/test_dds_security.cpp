@@ -205,7 +205,8 @@ TEST_F(Security, PermissionsRefuseWhatTheRoleMayNotWrite) {
     agent.publish(ClockMsg{0, false, {"r1"}, true});
     ADD_FAILURE() << "agent.r1 wrote a clock";
   } catch (const std::runtime_error& error) {
-    EXPECT_NE(std::string(error.what()).find("vantage/clock (not granted"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("vantage/clock (not granted"), std::string::npos)
+        << error.what();
   }
   EXPECT_THROW(agent.publish(PlanMsg{"r2", 0, {0.0}, 1, 1.0, 0.0, 0.0}), std::invalid_argument);
   // Another robot's topic is refused by the Bus itself, before DDS.

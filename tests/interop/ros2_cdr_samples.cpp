@@ -5,17 +5,18 @@
 // The mirror's messages are the ones vantage_world --ros2 writes (vantage/dds/ros2_mirror.hpp).
 //   ros2_cdr_samples <out dir> <scenario>
 #include <fastdds/rtps/common/SerializedPayload.h>
-#include <fstream>
 #include <geometry_msgsPubSubTypes.h>
-#include <iostream>
 #include <nav_msgsPubSubTypes.h>
-#include <nlohmann/json.hpp>
-#include <string>
 #include <vantage_interfacesPubSubTypes.h>
 #include <visualization_msgsPubSubTypes.h>
 
-#include "vantage/io/scenario.hpp"
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+
 #include "vantage/dds/ros2_mirror.hpp"
+#include "vantage/io/scenario.hpp"
 
 namespace {
 
@@ -23,8 +24,8 @@ using Json = nlohmann::json;
 namespace geo = geometry_msgs::msg::dds_;
 
 template <class PubSub, class Sample>
-void write_sample(const std::string& dir, const std::string& ros_type, Sample sample, const Json& values,
-                  const std::string& file_suffix = "") {
+void write_sample(const std::string& dir, const std::string& ros_type, Sample sample,
+                  const Json& values, const std::string& file_suffix = "") {
   PubSub type;
   eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&sample)());
   if (!type.serialize(&sample, &payload)) throw std::runtime_error("cannot serialize " + ros_type);
@@ -32,7 +33,8 @@ void write_sample(const std::string& dir, const std::string& ros_type, Sample sa
   for (char& c : file) c = c == '/' ? '.' : c;
   file += file_suffix;
   std::ofstream(dir + "/" + file + ".cdr", std::ios::binary)
-      .write(reinterpret_cast<const char*>(payload.data), static_cast<std::streamsize>(payload.length));
+      .write(reinterpret_cast<const char*>(payload.data),
+             static_cast<std::streamsize>(payload.length));
   std::ofstream(dir + "/" + file + ".json") << Json{{"type", ros_type}, {"values", values}}.dump();
 }
 
@@ -63,7 +65,8 @@ geo::Pose_ pose_of(double x, double y, double qz, double qw) {
   return p;
 }
 Json pose_json(double x, double y, double qz, double qw) {
-  return {{"position", {{"x", x}, {"y", y}, {"z", 0.25}}}, {"orientation", {{"x", 0.0}, {"y", 0.0}, {"z", qz}, {"w", qw}}}};
+  return {{"position", {{"x", x}, {"y", y}, {"z", 0.25}}},
+          {"orientation", {{"x", 0.0}, {"y", 0.0}, {"z", qz}, {"w", qw}}}};
 }
 
 }  // namespace
@@ -99,15 +102,19 @@ int main(int argc, char** argv) {
         dir, "nav_msgs/Odometry", odom,
         {{"header", header_json(1700000000, 123456789, "odom")},
          {"child_frame_id", "r1/base_link"},
-         {"pose", {{"pose", pose_json(3.5, -2.25, 0.5, 0.8660254037844386)}, {"covariance", covariance}}},
+         {"pose",
+          {{"pose", pose_json(3.5, -2.25, 0.5, 0.8660254037844386)}, {"covariance", covariance}}},
          {"twist",
-          {{"twist", {{"linear", {{"x", 1.0}, {"y", 0.0}, {"z", 0.0}}}, {"angular", {{"x", 0.0}, {"y", 0.0}, {"z", 0.3}}}}},
+          {{"twist",
+            {{"linear", {{"x", 1.0}, {"y", 0.0}, {"z", 0.0}}},
+             {"angular", {{"x", 0.0}, {"y", 0.0}, {"z", 0.3}}}}},
            {"covariance", zeros}}}});
 
     vantage_interfaces::msg::dds_::BearingArray_ scan;
     scan.header_(header_of(1700000001, 5, "r2/base_link"));
     Json bearings = Json::array();
-    for (const auto& [id, z] : std::vector<std::pair<std::string, double>>{{"t1", 0.5119415593073419}, {"t22", -3.0}}) {
+    for (const auto& [id, z] :
+         std::vector<std::pair<std::string, double>>{{"t1", 0.5119415593073419}, {"t22", -3.0}}) {
       vantage_interfaces::msg::dds_::Bearing_ b;
       b.target_id_(id);
       b.bearing_(z);
@@ -121,8 +128,9 @@ int main(int argc, char** argv) {
     geo::PoseStamped_ stamped;
     stamped.header_(header_of(7, 8, "map"));
     stamped.pose_(pose_of(1.0, 2.0, 0.0, 1.0));
-    write_sample<geo::PoseStamped_PubSubType>(dir, "geometry_msgs/PoseStamped", stamped,
-                                              {{"header", header_json(7, 8, "map")}, {"pose", pose_json(1.0, 2.0, 0.0, 1.0)}});
+    write_sample<geo::PoseStamped_PubSubType>(
+        dir, "geometry_msgs/PoseStamped", stamped,
+        {{"header", header_json(7, 8, "map")}, {"pose", pose_json(1.0, 2.0, 0.0, 1.0)}});
 
     nav_msgs::msg::dds_::Path_ path;
     path.header_(header_of(9, 10, "map"));
@@ -132,10 +140,11 @@ int main(int argc, char** argv) {
       p.header_(header_of(9, static_cast<unsigned>(i), "map"));
       p.pose_(pose_of(i, -i, 0.0, 1.0));
       path.poses_().push_back(p);
-      poses.push_back({{"header", header_json(9, static_cast<unsigned>(i), "map")}, {"pose", pose_json(i, -i, 0.0, 1.0)}});
+      poses.push_back({{"header", header_json(9, static_cast<unsigned>(i), "map")},
+                       {"pose", pose_json(i, -i, 0.0, 1.0)}});
     }
-    write_sample<nav_msgs::msg::dds_::Path_PubSubType>(dir, "nav_msgs/Path", path,
-                                                       {{"header", header_json(9, 10, "map")}, {"poses", poses}});
+    write_sample<nav_msgs::msg::dds_::Path_PubSubType>(
+        dir, "nav_msgs/Path", path, {{"header", header_json(9, 10, "map")}, {"poses", poses}});
 
     geo::PoseWithCovarianceStamped_ estimate;
     estimate.header_(header_of(11, 12, "map"));
@@ -148,7 +157,8 @@ int main(int argc, char** argv) {
     }
     write_sample<geo::PoseWithCovarianceStamped_PubSubType>(
         dir, "geometry_msgs/PoseWithCovarianceStamped", estimate,
-        {{"header", header_json(11, 12, "map")}, {"pose", {{"pose", pose_json(10.0, 5.0, 0.0, 1.0)}, {"covariance", cov}}}});
+        {{"header", header_json(11, 12, "map")},
+         {"pose", {{"pose", pose_json(10.0, 5.0, 0.0, 1.0)}, {"covariance", cov}}}});
 
     // The mirror of one record line (two robots, a bearing, two targets).
     const vantage::Scenario scenario = vantage::load_scenario(argv[2]);
@@ -168,15 +178,27 @@ int main(int argc, char** argv) {
     }
     namespace mirror = vantage::dds::ros2;
     write_sample<visualization_msgs::msg::dds_::MarkerArray_PubSubType>(
-        dir, "visualization_msgs/MarkerArray", mirror::mission_markers(scenario, line, "map", time_of(13, 14)),
+        dir, "visualization_msgs/MarkerArray",
+        mirror::mission_markers(scenario, line, "map", time_of(13, 14)),
         {{"markers",
-          {{"0", {{"header", header_json(13, 14, "map")}, {"ns", "ellipses"}, {"id", 0}, {"type", 4}, {"action", 0}}},
+          {{"0",
+            {{"header", header_json(13, 14, "map")},
+             {"ns", "ellipses"},
+             {"id", 0},
+             {"type", 4},
+             {"action", 0}}},
            {"1", {{"ns", "no_go"}, {"id", 0}, {"type", 4}}},
-           {"4", {{"ns", "bearings"}, {"type", 5}, {"points", {{"0", {{"x", 1.0}, {"y", 2.0}, {"z", 0.0}}}}}}}}}});
+           {"4",
+            {{"ns", "bearings"},
+             {"type", 5},
+             {"points", {{"0", {{"x", 1.0}, {"y", 2.0}, {"z", 0.0}}}}}}}}}});
     write_sample<geo::PoseWithCovarianceStamped_PubSubType>(
-        dir, "geometry_msgs/PoseWithCovarianceStamped", mirror::target_estimate(line.targets[1], "map", time_of(1, 2)),
+        dir, "geometry_msgs/PoseWithCovarianceStamped",
+        mirror::target_estimate(line.targets[1], "map", time_of(1, 2)),
         {{"header", header_json(1, 2, "map")},
-         {"pose", {{"pose", {{"position", {{"x", 19.0}, {"y", 11.0}}}}}, {"covariance", {{"0", 4.0 / 3.0}, {"1", -1.0 / 3.0}, {"7", 1.0 / 3.0}}}}}},
+         {"pose",
+          {{"pose", {{"position", {{"x", 19.0}, {"y", 11.0}}}}},
+           {"covariance", {{"0", 4.0 / 3.0}, {"1", -1.0 / 3.0}, {"7", 1.0 / 3.0}}}}}},
         ".mirror");
   } catch (const std::exception& e) {
     std::cerr << e.what() << "\n";

@@ -42,7 +42,8 @@ inline PlanningProblem random_problem(std::mt19937_64& rng, const RandomProblemO
     const int n = 1 + static_cast<int>(rng() % static_cast<std::uint64_t>(o.max_robots));
     const int m = 1 + static_cast<int>(rng() % static_cast<std::uint64_t>(o.max_targets));
     p.lookahead = 1 + static_cast<int>(rng() % static_cast<std::uint64_t>(o.max_lookahead));
-    p.turn_rate_options = 1 + static_cast<int>(rng() % static_cast<std::uint64_t>(o.max_turn_rate_options));
+    p.turn_rate_options =
+        1 + static_cast<int>(rng() % static_cast<std::uint64_t>(o.max_turn_rate_options));
     if (std::pow(p.turn_rate_options, p.lookahead * n) > o.max_plans) continue;
     p.substeps = 1 + static_cast<int>(rng() % 10);
     p.step_duration = 0.5 + u01(rng);

@@ -6,20 +6,22 @@
 #include <string>
 #include <vector>
 
+#include "vantage/io/record.hpp"
 #include "vantage/planning/coordination.hpp"
 #include "vantage/planning/problem.hpp"
-#include "vantage/io/record.hpp"
 
 namespace vantage::testing {
 
 /// The problem of `line`: the robots it lists (or only those of `only`, in scenario order),
 /// at their recorded poses, on its recorded fused state.
-inline PlanningProblem problem_of(const Scenario& s, const RecordLine& line, const std::vector<std::string>& only = {}) {
+inline PlanningProblem problem_of(const Scenario& s, const RecordLine& line,
+                                  const std::vector<std::string>& only = {}) {
   std::vector<std::size_t> robots;
   std::vector<Pose> poses(s.robots.size());
   for (std::size_t i = 0; i < s.robots.size(); ++i)
     for (const auto& r : line.robots)
-      if (s.robots[i].id == r.id && (only.empty() || std::find(only.begin(), only.end(), r.id) != only.end())) {
+      if (s.robots[i].id == r.id &&
+          (only.empty() || std::find(only.begin(), only.end(), r.id) != only.end())) {
         robots.push_back(i);
         poses[i] = r.pose;
       }
@@ -34,7 +36,8 @@ inline PlanningProblem with_warm_start(PlanningProblem problem, const RecordLine
   std::vector<std::vector<double>> turn_rates;
   for (const PlanningRobot& r : problem.robots) {
     const auto& controls = previous.plan->controls;
-    const auto it = std::find_if(controls.begin(), controls.end(), [&](const auto& c) { return c.first == r.spec.id; });
+    const auto it = std::find_if(controls.begin(), controls.end(),
+                                 [&](const auto& c) { return c.first == r.spec.id; });
     if (it == controls.end()) return problem;
     turn_rates.push_back(it->second);
   }

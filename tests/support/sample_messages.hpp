@@ -5,10 +5,9 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <string>
 
 #include "vantage/protocol/messages.hpp"
-
-#include <string>
 
 namespace vantage::test {
 
@@ -19,7 +18,6 @@ inline std::string numbered(const char* prefix, long long number) {
   out += std::to_string(number);
   return out;
 }
-
 
 // Awkward but valid values: every double must cross bit for bit.
 inline const double kTiny = std::numeric_limits<double>::denorm_min();
@@ -32,12 +30,21 @@ inline RobotSpec sample_robot() {
 }
 
 inline ObservationsMsg sample_observations() {
-  return ObservationsMsg{"r1", 3, Pose{-1e-300, kHuge, -kAlmostPi},
+  return ObservationsMsg{"r1",
+                         3,
+                         Pose{-1e-300, kHuge, -kAlmostPi},
                          {{"t1", kTiny}, {"t2", -std::numbers::pi}, {"t3", -0.0}}};
 }
 
 inline PlanMsg sample_plan() {
-  return PlanMsg{"r2", 4, {-0.6, 0.0, 0.6000000000000001}, 2, 1.2345678901234567e-5, -0.0, 0.015625, PlanSource::agent,
+  return PlanMsg{"r2",
+                 4,
+                 {-0.6, 0.0, 0.6000000000000001},
+                 2,
+                 1.2345678901234567e-5,
+                 -0.0,
+                 0.015625,
+                 PlanSource::agent,
                  1.2345678901234569e-5};
 }
 
@@ -54,7 +61,8 @@ inline ProposalMsg sample_proposal() {
   m.warm = true;  // not the default: the conversion must carry it
   m.improvements = 1;
   m.moves = 2;
-  m.alone = {{{0.6, -0.0, -0.6000000000000001}, 1}, {{-0.4, 0.4, 0.0}, 3}, {{1e-300, -1e-300, 0.25}, 1}};
+  m.alone = {
+      {{0.6, -0.0, -0.6000000000000001}, 1}, {{-0.4, 0.4, 0.0}, 3}, {{1e-300, -1e-300, 0.25}, 1}};
   m.current = {{{0.6, -0.0, 0.6}, 1}, {{-0.4, 0.4, 0.0}, 3}, {{0.0, 0.0, -0.0}, 2}};
   m.searched_at = {1, -1, 0};
   m.changed_at = {1, 0, 2};

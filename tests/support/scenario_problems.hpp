@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "vantage/estimation/filter.hpp"
-#include "vantage/planning/problem.hpp"
 #include "vantage/io/scenario.hpp"
+#include "vantage/planning/problem.hpp"
 
 namespace vantage::testing {
 

@@ -21,15 +21,17 @@
 #include "vantage/planning/reference_search.hpp"
 
 using namespace vantage;
-using vantage::testing::random_problem;
 using vantage::testing::random_plan;
+using vantage::testing::random_problem;
 
 namespace {
 
 std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
 
 ObjectiveKind objective_of(int trial) {
-  return trial % 5 == 3 ? ObjectiveKind::logdet : trial % 5 == 4 ? ObjectiveKind::trace_cov : ObjectiveKind::min_eig;
+  return trial % 5 == 3   ? ObjectiveKind::logdet
+         : trial % 5 == 4 ? ObjectiveKind::trace_cov
+                          : ObjectiveKind::min_eig;
 }
 
 PlanResult plan_with(const PlanningProblem& p, const PlanningOptions& options,
@@ -47,7 +49,8 @@ PlanResult plan_with_budget(const PlanningProblem& p, std::uint64_t budget) {
 /// tie-break sum.
 void expect_same_plan(const PlanResult& a, const PlanResult& b, const std::string& where) {
   EXPECT_EQ(a.status, b.status) << where;
-  EXPECT_EQ(bits(a.objective), bits(b.objective)) << where << ": " << a.objective << " vs " << b.objective;
+  EXPECT_EQ(bits(a.objective), bits(b.objective))
+      << where << ": " << a.objective << " vs " << b.objective;
   EXPECT_EQ(bits(a.tiebreak), bits(b.tiebreak)) << where;
   EXPECT_EQ(bits(a.bound), bits(b.bound)) << where;
   ASSERT_EQ(a.robots.size(), b.robots.size()) << where;
@@ -66,7 +69,6 @@ vantage::testing::RandomProblemOptions up_to_three_robots() {
   o.max_plans = 5000;
   return o;
 }
-
 
 /// Robots on the x axis heading along it, targets on it, isotropic priors: left and right
 /// turns tie exactly in J and the tie-break sum, so the lexicographic rule decides.
@@ -87,7 +89,8 @@ PlanningProblem symmetric_problem(int variant) {
     p.robots.push_back(r);
   }
   p.targets.push_back({"t1", {10.0, 0.0}, Eigen::Matrix2d::Identity()});
-  if (variant % 2 == 1) p.targets.push_back({"t2", {-30.0, 0.0}, 2.0 * Eigen::Matrix2d::Identity()});
+  if (variant % 2 == 1)
+    p.targets.push_back({"t2", {-30.0, 0.0}, 2.0 * Eigen::Matrix2d::Identity()});
   return p;
 }
 
@@ -100,7 +103,8 @@ TEST(AnytimeSearch, StoppedSearchBoundsTheExactOptimum) {
     p.objective = objective_of(trial);
     const ReferenceResult exact = reference_search(p);
     for (const std::uint64_t budget : {1u, 2u, 7u, 40u, 300u, 2000u}) {
-      const std::string where = "trial " + std::to_string(trial) + " budget " + std::to_string(budget);
+      const std::string where =
+          "trial " + std::to_string(trial) + " budget " + std::to_string(budget);
       const PlanResult r = plan_with_budget(p, budget);
       ASSERT_TRUE(r.ok()) << where << ": " << r.message;
       EXPECT_GE(r.bound, exact.objective) << where;
@@ -171,7 +175,8 @@ TEST(AnytimeSearch, WarmStartChangesNoCompleteResult) {
       if (warm == 2)
         for (auto& s : w.warm_start)
           for (double& omega : s.controls) omega = -omega;
-      expect_same_plan(plan_with(w, {}), cold, "trial " + std::to_string(trial) + " warm " + std::to_string(warm));
+      expect_same_plan(plan_with(w, {}), cold,
+                       "trial " + std::to_string(trial) + " warm " + std::to_string(warm));
     }
   }
 }
@@ -194,7 +199,8 @@ TEST(ParallelSearch, ThreadsReturnTheSamePlanBitForBit) {
       PlanningOptions options;
       options.threads = threads;
       options.work_before_threads = trial % 2 == 0 ? 0 : 64;  // parallel from the start, or soon
-      expect_same_plan(plan_with(p, options), one, "trial " + std::to_string(trial) + " threads " + std::to_string(threads));
+      expect_same_plan(plan_with(p, options), one,
+                       "trial " + std::to_string(trial) + " threads " + std::to_string(threads));
     }
   }
 }
@@ -254,14 +260,18 @@ TEST(PlanningOptions, ValidateNamesTheBrokenConstraint) {
   PlanningOptions options;
   EXPECT_EQ(options.validate(), "");
   options.threads = 0;
-  EXPECT_NE(options.validate().find("threads must be 1..256, got 0"), std::string::npos) << options.validate();
-  EXPECT_THROW((void)make_planner(PlanningMode::centralised, PlanningMethod::eets, options), std::invalid_argument);
+  EXPECT_NE(options.validate().find("threads must be 1..256, got 0"), std::string::npos)
+      << options.validate();
+  EXPECT_THROW((void)make_planner(PlanningMode::centralised, PlanningMethod::eets, options),
+               std::invalid_argument);
 }
 
 TEST(WarmStart, ShiftedByOneStepHoldsTheLastTurnRate) {
-  EXPECT_EQ(warm_start_one_step_later({{0.1, 0.2, 0.3}, 1}, 3).controls, (std::vector<double>{0.2, 0.3, 0.3}));
+  EXPECT_EQ(warm_start_one_step_later({{0.1, 0.2, 0.3}, 1}, 3).controls,
+            (std::vector<double>{0.2, 0.3, 0.3}));
   // Each turn rate of a zero-information plan spans c planning steps.
-  EXPECT_EQ(warm_start_one_step_later({{0.1, 0.2, 0.3}, 2}, 3).controls, (std::vector<double>{0.1, 0.2, 0.2}));
+  EXPECT_EQ(warm_start_one_step_later({{0.1, 0.2, 0.3}, 2}, 3).controls,
+            (std::vector<double>{0.1, 0.2, 0.2}));
   EXPECT_TRUE(warm_start_one_step_later({{}, 1}, 3).controls.empty());
 }
 
@@ -270,11 +280,15 @@ TEST(WarmStart, ProblemValidateChecksItsShape) {
   PlanningProblem p = random_problem(rng);
   p.warm_start = {TurnRatePlan{{0.0}, 1}};
   p.warm_start.resize(p.robots.size() + 1);
-  EXPECT_NE(p.validate().find("warm_start must be empty or have one sequence per robot"), std::string::npos)
+  EXPECT_NE(p.validate().find("warm_start must be empty or have one sequence per robot"),
+            std::string::npos)
       << p.validate();
-  p.warm_start.assign(p.robots.size(), TurnRatePlan{std::vector<double>(static_cast<std::size_t>(p.lookahead) + 1), 1});
+  p.warm_start.assign(
+      p.robots.size(),
+      TurnRatePlan{std::vector<double>(static_cast<std::size_t>(p.lookahead) + 1), 1});
   EXPECT_NE(p.validate().find("must have lookahead"), std::string::npos) << p.validate();
-  const PlanResult r = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
+  const PlanResult r =
+      make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
   EXPECT_EQ(r.status, PlanStatus::invalid_problem);
 }
 

@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "random_problems.hpp"
+#include "vantage/model/sym2.hpp"
 #include "vantage/planning/coordination.hpp"
 #include "vantage/planning/planner.hpp"
-#include "vantage/model/sym2.hpp"
 
 using namespace vantage;
 using vantage::testing::random_problem;
@@ -64,7 +64,8 @@ int play(Negotiation& negotiation) {
 /// Plays a negotiation as the agents do over DDS: one Negotiation per robot, each knowing
 /// only its own alone plan, the state handed from robot to robot with every turn. Returns
 /// the plans every robot ends with (the finisher's state handed to all).
-std::vector<std::vector<RobotPlan>> play_handing_on(const PlanningProblem& p, int rounds, int& handovers) {
+std::vector<std::vector<RobotPlan>> play_handing_on(const PlanningProblem& p, int rounds,
+                                                    int& handovers) {
   const std::size_t n = p.robots.size();
   std::vector<Negotiation> robots;
   for (std::size_t i = 0; i < n; ++i) {
@@ -108,8 +109,9 @@ TEST(Coordinated, NeverBelowDecentralisedOnRandomProblems) {
       const PlanResult c = coordinated->plan(p, Deadline::none());
       const PlanResult d = decentralised->plan(p, Deadline::none());
       ASSERT_TRUE(c.ok() && d.ok()) << c.message << d.message;
-      EXPECT_TRUE(at_least(c, d)) << "trial " << trial << " (" << to_string(method) << "): coordinated J "
-                                  << c.objective << ", decentralised " << d.objective;
+      EXPECT_TRUE(at_least(c, d)) << "trial " << trial << " (" << to_string(method)
+                                  << "): coordinated J " << c.objective << ", decentralised "
+                                  << d.objective;
     }
   }
 }
@@ -196,7 +198,8 @@ TEST(Coordinated, HonoursTheRoundCap) {
 
 /// J and tie-break of `plans` with robot `robot`'s plan replaced by its best response to the
 /// others' (an independent reimplementation: the others' information added to the prior).
-PlanEvaluation with_best_response(const PlanningProblem& p, std::vector<TurnRatePlan> plans, std::size_t robot) {
+PlanEvaluation with_best_response(const PlanningProblem& p, std::vector<TurnRatePlan> plans,
+                                  std::size_t robot) {
   PlanningProblem own = p;
   own.robots = {p.robots[robot]};
   for (std::size_t j = 0; j < p.targets.size(); ++j) {
@@ -205,14 +208,16 @@ PlanEvaluation with_best_response(const PlanningProblem& p, std::vector<TurnRate
       if (l != robot) prior += simulate_sequence(p, l, plans[l]).information[j];
     own.targets[j].information = prior.matrix();
   }
-  const PlanResult best = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(own, Deadline::none());
+  const PlanResult best =
+      make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(own, Deadline::none());
   plans[robot] = {best.robots.at(0).controls, 1};
   return evaluate_plan(p, plans);
 }
 
 TEST(Coordinated, EndsWhereNoRobotAloneCanImprove) {
   std::mt19937_64 rng(13);
-  const auto planner = make_planner(PlanningMode::coordinated, PlanningMethod::eets, kMaxCoordinationRounds);
+  const auto planner =
+      make_planner(PlanningMode::coordinated, PlanningMethod::eets, kMaxCoordinationRounds);
   for (int trial = 0; trial < 80; ++trial) {
     const PlanningProblem p = random_problem(rng, up_to_four_robots());
     const PlanResult c = planner->plan(p, Deadline::none());
@@ -221,8 +226,8 @@ TEST(Coordinated, EndsWhereNoRobotAloneCanImprove) {
       const PlanEvaluation moved = with_best_response(p, c.sequences(), i);
       const bool better = moved.objective > here.objective ||
                           (moved.objective == here.objective && moved.tiebreak > here.tiebreak);
-      EXPECT_FALSE(better) << "trial " << trial << ": robot " << i << " alone would raise J from " << here.objective
-                           << " to " << moved.objective;
+      EXPECT_FALSE(better) << "trial " << trial << ": robot " << i << " alone would raise J from "
+                           << here.objective << " to " << moved.objective;
     }
   }
 }
@@ -231,8 +236,10 @@ TEST(Coordinated, MoreRoundsNeverLowerJ) {
   std::mt19937_64 rng(12);
   for (int trial = 0; trial < 60; ++trial) {
     const PlanningProblem p = random_problem(rng, up_to_four_robots());
-    const PlanResult few = make_planner(PlanningMode::coordinated, PlanningMethod::eets, 0)->plan(p, Deadline::none());
-    const PlanResult many = make_planner(PlanningMode::coordinated, PlanningMethod::eets, 10)->plan(p, Deadline::none());
+    const PlanResult few =
+        make_planner(PlanningMode::coordinated, PlanningMethod::eets, 0)->plan(p, Deadline::none());
+    const PlanResult many = make_planner(PlanningMode::coordinated, PlanningMethod::eets, 10)
+                                ->plan(p, Deadline::none());
     EXPECT_TRUE(at_least(many, few)) << "trial " << trial;
   }
 }
@@ -271,14 +278,17 @@ TEST(Coordinated, HandingTheStateOnGivesThePlannersPlan) {
     PlanningProblem p = random_problem(rng, up_to_four_robots());
     if (trial % 2 == 1) p.warm_start = vantage::testing::random_plan(p, rng);
     for (int rounds : {0, 4}) {
-      const PlanResult planned = make_planner(PlanningMode::coordinated, PlanningMethod::eets, rounds)->plan(p, Deadline::none());
+      const PlanResult planned =
+          make_planner(PlanningMode::coordinated, PlanningMethod::eets, rounds)
+              ->plan(p, Deadline::none());
       ASSERT_TRUE(planned.ok()) << planned.message;
       int handovers = 0;
       const auto ends = play_handing_on(p, rounds, handovers);
       for (const auto& plans : ends) {
         ASSERT_EQ(plans.size(), planned.robots.size());
         for (std::size_t i = 0; i < plans.size(); ++i) {
-          EXPECT_EQ(plans[i].controls, planned.robots[i].controls) << "trial " << trial << ", robot " << i;
+          EXPECT_EQ(plans[i].controls, planned.robots[i].controls)
+              << "trial " << trial << ", robot " << i;
           EXPECT_EQ(plans[i].step_multiplier, planned.robots[i].step_multiplier);
         }
       }
@@ -294,7 +304,8 @@ TEST(Coordinated, WarmFromItsOwnResultEndsAfterOnePass) {
   // A negotiation that ended by itself is a local optimum: started warm from it, every
   // robot's greedy search finds nothing better, so one pass ends it with the same plans.
   std::mt19937_64 rng(31);
-  const auto planner = make_planner(PlanningMode::coordinated, PlanningMethod::eets, kMaxCoordinationRounds);
+  const auto planner =
+      make_planner(PlanningMode::coordinated, PlanningMethod::eets, kMaxCoordinationRounds);
   int tried = 0;
   for (int trial = 0; trial < 80; ++trial) {
     PlanningProblem p = random_problem(rng, up_to_four_robots());
@@ -302,17 +313,20 @@ TEST(Coordinated, WarmFromItsOwnResultEndsAfterOnePass) {
     ASSERT_TRUE(cold.ok()) << cold.message;
     // The zero-information rule's plans are not kept by a warm turn (they steer a robot that
     // sees nothing): left out.
-    if (std::any_of(cold.robots.begin(), cold.robots.end(),
-                    [](const RobotPlan& r) { return r.step_multiplier > 1 || r.turned_to_nearest; }))
+    if (std::any_of(cold.robots.begin(), cold.robots.end(), [](const RobotPlan& r) {
+          return r.step_multiplier > 1 || r.turned_to_nearest;
+        }))
       continue;
     ++tried;
     for (const RobotPlan& r : cold.robots) p.warm_start.push_back({r.controls, 1});
     Negotiation warm(p, PlanningMethod::eets, kMaxCoordinationRounds);
     ASSERT_TRUE(warm.state().warm);
     const int searches = play(warm);
-    EXPECT_EQ(searches, 2 * static_cast<int>(p.robots.size())) << "trial " << trial << ": the alone plans and one pass";
+    EXPECT_EQ(searches, 2 * static_cast<int>(p.robots.size()))
+        << "trial " << trial << ": the alone plans and one pass";
     for (std::size_t i = 0; i < p.robots.size(); ++i)
-      EXPECT_EQ(warm.plans()[i].controls, cold.robots[i].controls) << "trial " << trial << ", robot " << i;
+      EXPECT_EQ(warm.plans()[i].controls, cold.robots[i].controls)
+          << "trial " << trial << ", robot " << i;
   }
   EXPECT_GT(tried, 40);
 }
@@ -324,13 +338,15 @@ TEST(Coordinated, WarmStoppedAtOnceGivesTheAlonePlans) {
   for (int trial = 0; trial < 40; ++trial) {
     PlanningProblem p = random_problem(rng, up_to_four_robots());
     p.warm_start = vantage::testing::random_plan(p, rng);
-    const PlanResult stopped =
-        make_planner(PlanningMode::coordinated, PlanningMethod::eets)->plan(p, Deadline::in(std::chrono::nanoseconds(0)));
-    const PlanResult alone = make_planner(PlanningMode::decentralised, PlanningMethod::eets)->plan(p, Deadline::none());
+    const PlanResult stopped = make_planner(PlanningMode::coordinated, PlanningMethod::eets)
+                                   ->plan(p, Deadline::in(std::chrono::nanoseconds(0)));
+    const PlanResult alone =
+        make_planner(PlanningMode::decentralised, PlanningMethod::eets)->plan(p, Deadline::none());
     ASSERT_TRUE(stopped.ok() && alone.ok()) << stopped.message;
     EXPECT_EQ(stopped.status, PlanStatus::stopped);
     for (std::size_t i = 0; i < p.robots.size(); ++i)
-      EXPECT_EQ(stopped.robots[i].controls, alone.robots[i].controls) << "trial " << trial << ", robot " << i;
+      EXPECT_EQ(stopped.robots[i].controls, alone.robots[i].controls)
+          << "trial " << trial << ", robot " << i;
   }
 }
 
@@ -377,7 +393,8 @@ TEST(Coordinated, RestoreRefusesInconsistentStates) {
   s = good;
   s.warm = true;
   EXPECT_TRUE(refused(s)) << "warm, and robots 2 and 3 have no plan";
-  EXPECT_EQ(target.turn(), std::optional<std::size_t>{0}) << "a refused state leaves the negotiation as it was";
+  EXPECT_EQ(target.turn(), std::optional<std::size_t>{0})
+      << "a refused state leaves the negotiation as it was";
   EXPECT_EQ(target.restore(good), "");
   EXPECT_EQ(target.turn(), std::optional<std::size_t>{1});
   EXPECT_EQ(target.plans()[0].controls, alone.controls);
@@ -399,7 +416,8 @@ TEST(Coordinated, RestoreRefusesInconsistentStates) {
   s = warm_good;
   s.warm = false;
   EXPECT_TRUE(refused(s)) << "cold, and robot 3 has a plan before its greedy turn";
-  EXPECT_EQ(target.restore(warm_good), "") << "a cold negotiation takes the warm state robot 1 handed on";
+  EXPECT_EQ(target.restore(warm_good), "")
+      << "a cold negotiation takes the warm state robot 1 handed on";
   EXPECT_TRUE(target.state().warm);
 }
 

@@ -4,9 +4,9 @@
 
 #include <random>
 
+#include "candidate_tree.hpp"
 #include "random_problems.hpp"
 #include "scenario_problems.hpp"
-#include "candidate_tree.hpp"
 #include "vantage/model/motion.hpp"
 #include "vantage/planning/planner.hpp"
 
@@ -29,7 +29,8 @@ PlanningProblem one_robot_problem(Pose pose, std::vector<Eigen::Vector2d> target
   r.pose = pose;
   p.robots.push_back(r);
   int j = 0;
-  for (const auto& t : targets) p.targets.push_back({"t" + std::to_string(++j), t, Eigen::Matrix2d::Identity()});
+  for (const auto& t : targets)
+    p.targets.push_back({"t" + std::to_string(++j), t, Eigen::Matrix2d::Identity()});
   return p;
 }
 
@@ -47,7 +48,8 @@ TEST(Eets, CentralisedMatchesBruteForceOnRandomProblems) {
     const auto bf = brute_force(p);
     const PlanResult r = planner->plan(p, Deadline::none());
     ASSERT_EQ(r.status, PlanStatus::optimal) << r.message;
-    EXPECT_NEAR(r.objective, bf.objective, 1e-12 * (1.0 + std::fabs(bf.objective))) << "trial " << trial;
+    EXPECT_NEAR(r.objective, bf.objective, 1e-12 * (1.0 + std::fabs(bf.objective)))
+        << "trial " << trial;
     EXPECT_EQ(r.objective, bf.objective) << "fast path must reproduce evaluate_plan bit for bit";
     EXPECT_EQ(r.tiebreak, bf.tiebreak);
     for (std::size_t i = 0; i < p.robots.size(); ++i) {
@@ -94,7 +96,8 @@ TEST(Eets, TwoRobotsPaperSettingsMatchBruteForce) {
   ASSERT_EQ(p.lookahead, 3);
   ASSERT_EQ(p.turn_rate_options, 3);
   const auto bf = brute_force(p);
-  const PlanResult r = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
+  const PlanResult r =
+      make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
   EXPECT_EQ(r.objective, bf.objective);
   EXPECT_EQ(r.robots[0].option_indices, bf.options[0]);
   EXPECT_EQ(r.robots[1].option_indices, bf.options[1]);
@@ -108,8 +111,10 @@ TEST(Eets, MirrorImageTiesGoToLexicographicallySmallestOptions) {
   p.lookahead = 2;
   const auto bf = brute_force(p);
   ASSERT_GE(bf.ties, 2u) << "the mirror plan must tie exactly";
-  const PlanResult a = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
-  const PlanResult b = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
+  const PlanResult a =
+      make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
+  const PlanResult b =
+      make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
   EXPECT_EQ(a.robots[0].option_indices, bf.options[0]);
   EXPECT_EQ(a.robots[0].option_indices, b.robots[0].option_indices);
   // The smallest of the tied pair turns right (negative omega) first.
@@ -132,7 +137,8 @@ TEST(Eets, SumOfEigenvaluesBreaksTiesOnJ) {
   p.targets = {{"t1", {200.0, 200.0}, Eigen::Matrix2d::Identity()},
                {"t2", {6.0, 101.0}, 50.0 * Eigen::Matrix2d::Identity()}};
   const auto bf = brute_force(p);
-  const PlanResult r = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
+  const PlanResult r =
+      make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
   EXPECT_EQ(r.objective, 1.0);  // nobody sees t1
   EXPECT_EQ(r.tiebreak, bf.tiebreak);
   EXPECT_GT(r.tiebreak, 1.0 + 50.0);  // robot 2 gained information on t2
@@ -145,7 +151,8 @@ TEST(Eets, NoGoZonesAreRespected) {
   for (int trial = 0; trial < 300; ++trial) {
     PlanningProblem p = random_problem(rng);
     p.no_go_radius = 4.0;
-    const PlanResult r = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
+    const PlanResult r =
+        make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
     for (std::size_t i = 0; i < p.robots.size(); ++i) {
       const auto set = detail::build_candidates(p, i, 1);
       bool any_feasible = false;
@@ -172,7 +179,8 @@ TEST(Eets, LeastViolationFallbackWhenNothingIsFeasible) {
     EXPECT_LT(c, 0.0);
     best = std::max(best, c);
   }
-  const PlanResult r = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
+  const PlanResult r =
+      make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
   EXPECT_EQ(simulate_sequence(p, 0, {r.robots[0].controls, 1}).clearance, best);
   const auto bf = brute_force(p);
   ASSERT_FALSE(silent(r.robots[0]));
@@ -185,7 +193,8 @@ TEST(Eets, ZeroInformationUsesLongerSteps) {
   // c = 2 or 3; with c = 4 a straight run of 12 m brings it to 19.5 m, in range.
   PlanningProblem p = one_robot_problem({-12.0, 0.0, 0.0}, {{19.5, 0.0}});
   p.max_step_multiplier = 4;
-  const PlanResult r = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
+  const PlanResult r =
+      make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
   EXPECT_EQ(r.robots[0].step_multiplier, 4);
   EXPECT_FALSE(r.robots[0].turned_to_nearest);
   EXPECT_EQ(r.robots[0].option_indices, (std::vector<int>{1, 1, 1}));  // straight ahead
@@ -193,7 +202,8 @@ TEST(Eets, ZeroInformationUsesLongerSteps) {
   // With c <= 3 nothing is reachable: turn towards the nearest target.
   p.max_step_multiplier = 3;
   p.robots[0].pose.phi = 2.0;  // facing away-ish: must turn right (negative) towards +x
-  const PlanResult t = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
+  const PlanResult t =
+      make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
   EXPECT_TRUE(t.robots[0].turned_to_nearest);
   EXPECT_LT(t.robots[0].controls[0], 0.0);
 }
@@ -204,7 +214,8 @@ TEST(Eets, ZeroInformationRuleHoldsOthersFixed) {
   far.spec.id = "r2";
   far.pose = {-24.0, 2.0, 0.0};
   p.robots.push_back(far);
-  const PlanResult r = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
+  const PlanResult r =
+      make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
   EXPECT_EQ(r.robots[0].step_multiplier, 1);
   EXPECT_GT(r.robots[1].step_multiplier, 1);
   EXPECT_EQ(evaluate_plan(p, r.sequences()).objective, r.objective);
@@ -239,7 +250,8 @@ TEST(Eets, OtherObjectivesMatchBruteForce) {
       PlanningProblem p = random_problem(rng);
       p.objective = kind;
       const auto bf = brute_force(p);
-      const PlanResult r = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
+      const PlanResult r =
+          make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
       EXPECT_EQ(r.objective, bf.objective);
       for (std::size_t i = 0; i < p.robots.size(); ++i) {
         if (!silent(r.robots[i])) {

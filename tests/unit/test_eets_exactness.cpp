@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "random_problems.hpp"
 #include "candidate_tree.hpp"
 #include "fast_visibility.hpp"
+#include "random_problems.hpp"
 #include "vantage/model/motion.hpp"
 #include "vantage/planning/planner.hpp"
 #include "vantage/planning/reference_search.hpp"
@@ -39,10 +39,13 @@ bool silent(const RobotPlan& p) { return p.step_multiplier != 1 || p.turned_to_n
 /// option indices for every robot that the zero-information rule left alone.
 void expect_matches_reference(const PlanningProblem& p, const std::string& where) {
   const ReferenceResult ref = reference_search(p);
-  const PlanResult r = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
+  const PlanResult r =
+      make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
   ASSERT_EQ(r.status, PlanStatus::optimal) << where << ": " << r.message;
-  EXPECT_EQ(bits(r.objective), bits(ref.objective)) << where << ": " << r.objective << " vs " << ref.objective;
-  EXPECT_EQ(bits(r.tiebreak), bits(ref.tiebreak)) << where << ": " << r.tiebreak << " vs " << ref.tiebreak;
+  EXPECT_EQ(bits(r.objective), bits(ref.objective))
+      << where << ": " << r.objective << " vs " << ref.objective;
+  EXPECT_EQ(bits(r.tiebreak), bits(ref.tiebreak))
+      << where << ": " << r.tiebreak << " vs " << ref.tiebreak;
   ASSERT_EQ(r.robots.size(), p.robots.size()) << where;
   for (std::size_t i = 0; i < p.robots.size(); ++i) {
     if (silent(r.robots[i])) continue;
@@ -52,7 +55,8 @@ void expect_matches_reference(const PlanningProblem& p, const std::string& where
 }
 
 /// Every sequence of every robot's candidate set against simulate_sequence, bit for bit.
-void expect_candidates_match_simulation(const PlanningProblem& p, int multiplier, const std::string& where) {
+void expect_candidates_match_simulation(const PlanningProblem& p, int multiplier,
+                                        const std::string& where) {
   const auto seqs = all_option_sequences(p.turn_rate_options, p.lookahead);
   for (std::size_t i = 0; i < p.robots.size(); ++i) {
     const detail::CandidateSet set = detail::build_candidates(p, i, multiplier);
@@ -60,10 +64,14 @@ void expect_candidates_match_simulation(const PlanningProblem& p, int multiplier
     for (std::size_t s = 0; s < seqs.size(); ++s) {
       TurnRatePlan rs;
       rs.step_multiplier = multiplier;
-      for (int o : seqs[s]) rs.controls.push_back(turn_rate_option(o, p.turn_rate_options, p.robots[i].spec.max_turn_rate));
+      for (int o : seqs[s])
+        rs.controls.push_back(
+            turn_rate_option(o, p.turn_rate_options, p.robots[i].spec.max_turn_rate));
       const SequenceOutcome ref = simulate_sequence(p, i, rs);
-      ASSERT_EQ(bits(set.clearance[s]), bits(ref.clearance)) << where << " robot " << i << " sequence " << s;
-      ASSERT_EQ(set.informative[s] != 0, ref.informative) << where << " robot " << i << " sequence " << s;
+      ASSERT_EQ(bits(set.clearance[s]), bits(ref.clearance))
+          << where << " robot " << i << " sequence " << s;
+      ASSERT_EQ(set.informative[s] != 0, ref.informative)
+          << where << " robot " << i << " sequence " << s;
       for (std::size_t j = 0; j < p.targets.size(); ++j)
         ASSERT_TRUE(same_bits(set.information[s * p.targets.size() + j], ref.information[j]))
             << where << " robot " << i << " sequence " << s << " target " << j;
@@ -81,7 +89,9 @@ void put_targets_on_fov_boundaries(PlanningProblem& p, std::mt19937_64& rng) {
     const std::size_t i = rng() % p.robots.size();
     const auto& seq = seqs[rng() % seqs.size()];
     TurnRatePlan rs;
-    for (int o : seq) rs.controls.push_back(turn_rate_option(o, p.turn_rate_options, p.robots[i].spec.max_turn_rate));
+    for (int o : seq)
+      rs.controls.push_back(
+          turn_rate_option(o, p.turn_rate_options, p.robots[i].spec.max_turn_rate));
     const SequenceOutcome out = simulate_sequence(p, i, rs);
     const std::size_t step = rng() % static_cast<std::size_t>(p.lookahead);
     const Pose pose = out.poses[(step + 1) * static_cast<std::size_t>(p.substeps) - 1];
@@ -103,42 +113,59 @@ void put_targets_on_fov_boundaries(PlanningProblem& p, std::mt19937_64& rng) {
 TEST(EetsExactness, FastFieldOfViewTestMatchesReferenceNearTheBoundary) {
   std::mt19937_64 rng(101);
   std::uniform_real_distribution<double> u01(0.0, 1.0), head(-kPi, kPi);
-  const double deltas[] = {0.0, 1e-17, -1e-17, 1e-16, -1e-16, 4e-16, -4e-16, 1e-15, -1e-15, 1e-13, -1e-13,
-                           1e-11, -1e-11, 5e-10, -5e-10, 1e-9, -1e-9, 2e-9, -2e-9, 1e-6, -1e-6, 0.3, -0.3};
+  const double deltas[] = {0.0,    1e-17, -1e-17, 1e-16, -1e-16, 4e-16, -4e-16, 1e-15,
+                           -1e-15, 1e-13, -1e-13, 1e-11, -1e-11, 5e-10, -5e-10, 1e-9,
+                           -1e-9,  2e-9,  -2e-9,  1e-6,  -1e-6,  0.3,   -0.3};
   long cases = 0, visible = 0, hidden = 0, in_band = 0;
   for (int trial = 0; trial < 20000; ++trial) {
     double half = kPi * u01(rng);
     switch (trial % 10) {
-      case 0: half = 0.5 * kPi; break;
-      case 1: half = kPi; break;                                   // fov = 2 pi: everything
-      case 2: half = std::nextafter(kPi, 0.0); break;              // just below pi
-      case 3: half = 1e-6 * u01(rng) + 1e-300; break;              // very narrow
-      case 4: half = 3.0 + 2.0 * u01(rng); break;                  // fov/2 > pi
-      default: break;
+      case 0:
+        half = 0.5 * kPi;
+        break;
+      case 1:
+        half = kPi;
+        break;  // fov = 2 pi: everything
+      case 2:
+        half = std::nextafter(kPi, 0.0);
+        break;  // just below pi
+      case 3:
+        half = 1e-6 * u01(rng) + 1e-300;
+        break;  // very narrow
+      case 4:
+        half = 3.0 + 2.0 * u01(rng);
+        break;  // fov/2 > pi
+      default:
+        break;
     }
     const double range = 1.0 + 30.0 * u01(rng);
     const double sigma = 0.01 + 0.2 * u01(rng);
     const double rx = 50.0 * (u01(rng) - 0.5), ry = 50.0 * (u01(rng) - 0.5);
     double rphi = head(rng);
-    if (trial % 7 == 0) rphi = kPi;                    // heading on the wrap point
+    if (trial % 7 == 0) rphi = kPi;  // heading on the wrap point
     if (trial % 7 == 1) rphi = std::nextafter(-kPi, 0.0);
     const double ch = std::cos(rphi), sh = std::sin(rphi);
     const detail::FieldOfView fov(half);
     for (double delta : deltas) {
       for (double side : {1.0, -1.0}) {
-        double d = range * (trial % 13 == 0 ? 1.0 : 1.2 * u01(rng));  // also beyond range, and at it
-        if (trial % 17 == 0) d = 1e-7 * u01(rng);                       // very close
+        double d =
+            range * (trial % 13 == 0 ? 1.0 : 1.2 * u01(rng));  // also beyond range, and at it
+        if (trial % 17 == 0) d = 1e-7 * u01(rng);              // very close
         const double a = rphi + side * (half + delta);
         const double tx = rx + d * std::cos(a), ty = ry + d * std::sin(a);
         {  // coverage: how often the band sends the decision to the reference expression
           const double dx = tx - rx, dy = ty - ry, r = std::sqrt(dx * dx + dy * dy);
-          const double g = fov.cos_half * std::fabs(ch * dy - sh * dx) - fov.sin_half * (ch * dx + sh * dy);
-          if (!fov.everything && r > 0.0 && r <= range && std::fabs(g) <= detail::kFovBand * r) ++in_band;
+          const double g =
+              fov.cos_half * std::fabs(ch * dy - sh * dx) - fov.sin_half * (ch * dx + sh * dy);
+          if (!fov.everything && r > 0.0 && r <= range && std::fabs(g) <= detail::kFovBand * r)
+            ++in_band;
         }
         Sym2 ref{1.0, 0.25, 2.0}, fast = ref;
         const bool vr = accumulate_information(rx, ry, rphi, tx, ty, half, range, sigma, ref);
-        const bool vf = detail::accumulate_information_fast(rx, ry, rphi, ch, sh, tx, ty, fov, range, sigma, fast);
-        ASSERT_EQ(vr, vf) << "trial " << trial << " delta " << delta << " half " << half << " phi " << rphi;
+        const bool vf = detail::accumulate_information_fast(rx, ry, rphi, ch, sh, tx, ty, fov,
+                                                            range, sigma, fast);
+        ASSERT_EQ(vr, vf) << "trial " << trial << " delta " << delta << " half " << half << " phi "
+                          << rphi;
         ASSERT_TRUE(same_bits(ref, fast)) << "trial " << trial;
         ++cases;
         (vr ? visible : hidden) += 1;
@@ -147,8 +174,8 @@ TEST(EetsExactness, FastFieldOfViewTestMatchesReferenceNearTheBoundary) {
   }
   // Exactly on the robot: r = 0 is never visible.
   Sym2 acc;
-  EXPECT_FALSE(detail::accumulate_information_fast(1.0, 2.0, 0.3, std::cos(0.3), std::sin(0.3), 1.0, 2.0,
-                                                   detail::FieldOfView(1.0), 10.0, 0.1, acc));
+  EXPECT_FALSE(detail::accumulate_information_fast(1.0, 2.0, 0.3, std::cos(0.3), std::sin(0.3), 1.0,
+                                                   2.0, detail::FieldOfView(1.0), 10.0, 0.1, acc));
   EXPECT_GT(visible, cases / 10);
   EXPECT_GT(hidden, cases / 10);
   EXPECT_GT(in_band, cases / 5) << "the reference fallback must be exercised";
@@ -164,8 +191,9 @@ TEST(EetsExactness, FastFieldOfViewTestMatchesReferenceOnRandomGeometry) {
     const double tx = 40.0 * u01(rng), ty = 40.0 * u01(rng);
     Sym2 ref, fast;
     const bool vr = accumulate_information(rx, ry, rphi, tx, ty, half, 25.0, 0.05, ref);
-    const bool vf = detail::accumulate_information_fast(rx, ry, rphi, std::cos(rphi), std::sin(rphi), tx, ty,
-                                                        detail::FieldOfView(half), 25.0, 0.05, fast);
+    const bool vf =
+        detail::accumulate_information_fast(rx, ry, rphi, std::cos(rphi), std::sin(rphi), tx, ty,
+                                            detail::FieldOfView(half), 25.0, 0.05, fast);
     ASSERT_EQ(vr, vf) << "trial " << trial;
     ASSERT_TRUE(same_bits(ref, fast)) << "trial " << trial;
   }
@@ -182,9 +210,9 @@ TEST(EetsExactness, CandidateSetsMatchSimulationBitForBit) {
     o.max_plans = 1e12;  // no joint search here
     PlanningProblem p = random_problem(rng, o);
     if (trial % 2 == 0) put_targets_on_fov_boundaries(p, rng);
-    if (trial % 5 == 0) p.no_go_radius = 6.0;                      // clearance binds often
-    if (trial % 7 == 0) p.robots[0].spec.sensor.fov = kTwoPi;      // everything in view
-    if (trial % 11 == 0) {                                         // far from the origin
+    if (trial % 5 == 0) p.no_go_radius = 6.0;                  // clearance binds often
+    if (trial % 7 == 0) p.robots[0].spec.sensor.fov = kTwoPi;  // everything in view
+    if (trial % 11 == 0) {                                     // far from the origin
       for (auto& r : p.robots) r.pose.x += 1e6;
       for (auto& t : p.targets) t.estimate.x() += 1e6;
     }
@@ -205,14 +233,16 @@ TEST(EetsExactness, CandidateSetsDoNotDependOnWhatWasBuiltBefore) {
     PlanningProblem p = random_problem(rng, o);
     for (auto& r : p.robots) r.pose.phi = p.robots[0].pose.phi;  // shared headings
     std::vector<detail::CandidateSet> first;
-    for (std::size_t i = 0; i < p.robots.size(); ++i) first.push_back(detail::build_candidates(p, i, 1));
+    for (std::size_t i = 0; i < p.robots.size(); ++i)
+      first.push_back(detail::build_candidates(p, i, 1));
     (void)make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
     for (std::size_t i = p.robots.size(); i-- > 0;) {
       const detail::CandidateSet again = detail::build_candidates(p, i, 1);
       ASSERT_EQ(again.information.size(), first[i].information.size());
       for (std::size_t k = 0; k < again.information.size(); ++k)
         ASSERT_TRUE(same_bits(again.information[k], first[i].information[k])) << "trial " << trial;
-      for (std::size_t k = 0; k < again.count; ++k) ASSERT_EQ(bits(again.clearance[k]), bits(first[i].clearance[k]));
+      for (std::size_t k = 0; k < again.count; ++k)
+        ASSERT_EQ(bits(again.clearance[k]), bits(first[i].clearance[k]));
     }
   }
 }
@@ -254,7 +284,8 @@ TEST(EetsExactness, SymmetricLayoutsWithExactTiesMatchReference) {
       p.robots.push_back(r);
     }
     p.targets.push_back({"t1", {10.0, 0.0}, Eigen::Matrix2d::Identity()});
-    if (variant % 2 == 1) p.targets.push_back({"t2", {-30.0, 0.0}, 2.0 * Eigen::Matrix2d::Identity()});
+    if (variant % 2 == 1)
+      p.targets.push_back({"t2", {-30.0, 0.0}, 2.0 * Eigen::Matrix2d::Identity()});
     if (variant % 5 == 2) p.targets.push_back({"far", {500.0, 0.0}, Eigen::Matrix2d::Identity()});
     const ReferenceResult ref = reference_search(p);
     if (ref.ties >= 2) ++ties;
@@ -278,8 +309,9 @@ TEST(EetsExactness, TargetsSeenByOneRobotOnlyMatchReference) {
     p.turn_rate_options = 3;
     p.substeps = 1 + trial % 3;
     p.no_go_radius = (trial % 4 == 0) ? 3.0 : 0.5 * u01(rng);
-    p.objective = trial % 6 == 4 ? ObjectiveKind::logdet : trial % 6 == 5 ? ObjectiveKind::trace_cov
-                                                                          : ObjectiveKind::min_eig;
+    p.objective = trial % 6 == 4   ? ObjectiveKind::logdet
+                  : trial % 6 == 5 ? ObjectiveKind::trace_cov
+                                   : ObjectiveKind::min_eig;
     for (int i = 0; i < n; ++i) {
       PlanningRobot r;
       r.spec.id = "r" + std::to_string(i);
@@ -297,7 +329,8 @@ TEST(EetsExactness, TargetsSeenByOneRobotOnlyMatchReference) {
                              w * Eigen::Matrix2d::Identity()});
       }
     }
-    if (trial % 3 == 0) p.targets.push_back({"nobody", {-1000.0, 5.0}, 3.0 * Eigen::Matrix2d::Identity()});
+    if (trial % 3 == 0)
+      p.targets.push_back({"nobody", {-1000.0, 5.0}, 3.0 * Eigen::Matrix2d::Identity()});
     if (trial % 5 == 1) {  // a target two robots share
       p.robots[1].pose = {6.0, 30.0, -1.2};
     }
@@ -375,7 +408,9 @@ TEST(EetsExactness, TinyTieBreakDifferencesUnderACappedObjectiveMatchReference) 
       prior << 1.0 + u01(rng), 0.1 * u01(rng), 0.1 * u01(rng), 3.0;
       prior(1, 0) = prior(0, 1);
       const double a = 0.8 * (u01(rng) - 0.5);
-      p.targets.push_back({"far" + std::to_string(i), {300.0 * std::cos(a), 3000.0 * i + 300.0 * std::sin(a)}, prior});
+      p.targets.push_back({"far" + std::to_string(i),
+                           {300.0 * std::cos(a), 3000.0 * i + 300.0 * std::sin(a)},
+                           prior});
     }
     p.targets.insert(p.targets.begin() + trial % 2,
                      TargetBelief{"nobody", {-5000.0, 0.0}, 0.5 * Eigen::Matrix2d::Identity()});

@@ -8,8 +8,8 @@
 #include <random>
 
 #include "random_problems.hpp"
-#include "vantage/model/angles.hpp"
 #include "vantage/estimation/filter.hpp"
+#include "vantage/model/angles.hpp"
 #include "vantage/model/sensor.hpp"
 #include "vantage/model/sym2.hpp"
 
@@ -21,7 +21,8 @@ FusedState random_state(std::mt19937_64& rng, int m) {
   std::uniform_real_distribution<double> pos(0.0, 20.0);
   FusedState s;
   for (int j = 0; j < m; ++j)
-    s.targets.push_back({"t" + std::to_string(j), {pos(rng), pos(rng)}, vantage::testing::random_spd(rng)});
+    s.targets.push_back(
+        {"t" + std::to_string(j), {pos(rng), pos(rng)}, vantage::testing::random_spd(rng)});
   return s;
 }
 
@@ -77,7 +78,8 @@ TEST(Eif, MatchesCovarianceFormEkfBatchUpdate) {
       const Eigen::Matrix2d Ppost = (Eigen::Matrix2d::Identity() - K * H) * P;
       const Eigen::Matrix2d Ipost = post.targets[j].information;
       EXPECT_LT((Ipost.inverse() - Ppost).norm(), 1e-8 * (1.0 + Ppost.norm())) << "trial " << trial;
-      EXPECT_LT((post.targets[j].estimate - x).norm(), 1e-8 * (1.0 + x.norm())) << "trial " << trial;
+      EXPECT_LT((post.targets[j].estimate - x).norm(), 1e-8 * (1.0 + x.norm()))
+          << "trial " << trial;
       EXPECT_EQ(Ipost(0, 1), Ipost(1, 0));
     }
   }
@@ -124,7 +126,8 @@ TEST(Eif, RejectsBadInput) {
   FusedState prior;
   prior.targets.push_back({"t1", {10.0, 5.0}, Eigen::Matrix2d::Identity()});
   EXPECT_THROW((void)fuse(prior, {{0, 1, {0, 0, 0}, 0.05, 0.1}}, 1), std::invalid_argument);
-  EXPECT_THROW((void)fuse(prior, {{0, 0, {0, 0, 0}, 0.05, std::nan("")}}, 1), std::invalid_argument);
+  EXPECT_THROW((void)fuse(prior, {{0, 0, {0, 0, 0}, 0.05, std::nan("")}}, 1),
+               std::invalid_argument);
   EXPECT_THROW((void)fuse(prior, {{0, 0, {0, 0, 0}, 0.0, 0.1}}, 1), std::invalid_argument);
   EXPECT_THROW((void)fuse(prior, {{0, 0, {10, 5, 0}, 0.05, 0.1}}, 1), std::invalid_argument);
 }
@@ -141,8 +144,9 @@ TEST(Eif, FailsNamingTheTargetWhenItsInformationLosesItsPrecision) {
     (void)fuse(prior, {{0, 0, pose, 1e-12, z}, {0, 1, pose, 0.05, 0.1}}, 1);
     FAIL() << "fused a state that lost its precision";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("target 't1' at step 1: its information lost its precision"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("target 't1' at step 1: its information lost its precision"),
+        std::string::npos)
         << e.what();
   }
   // The same bearing on a prior the scenario bounds accept is fused.

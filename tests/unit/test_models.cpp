@@ -129,8 +129,9 @@ TEST(Unicycle, SubstepDerivativeMatchesCentralDifferences) {
       pose = unicycle_substep(pose, robot.speed, w, dt);
     }
     const auto at = [&](double theta) {
-      return propagate_unicycle(robot, {start.x + theta * ex, start.y + theta * ey, start.phi + theta * ephi},
-                                w + theta * eomega, tau, substeps);
+      return propagate_unicycle(
+          robot, {start.x + theta * ex, start.y + theta * ey, start.phi + theta * ephi},
+          w + theta * eomega, tau, substeps);
     };
     const double h = 1e-6;
     const Pose plus = at(h), minus = at(-h);
@@ -203,7 +204,8 @@ TEST(BearingSensor, JacobianMatchesCentralDifferences) {
       plus(c) += kStep;
       minus(c) -= kStep;
       const double numeric = wrap_angle(bearing(robot, plus) - bearing(robot, minus)) / (2 * kStep);
-      EXPECT_TRUE(near(H(c), numeric)) << "case " << i << " coordinate " << c << ": " << H(c) << " vs " << numeric;
+      EXPECT_TRUE(near(H(c), numeric))
+          << "case " << i << " coordinate " << c << ": " << H(c) << " vs " << numeric;
     }
   }
 }
@@ -240,7 +242,8 @@ TEST(BearingSensor, BearingDerivativeAlongARobotMotionMatchesCentralDifferences)
     random_robot_and_target(rng, robot, target);
     const double px = u11(rng), py = u11(rng), dphi = u11(rng);
     const double dx = target.x() - robot.x, dy = target.y() - robot.y;
-    const double analytic = bearing_derivative(bearing_jacobian(dx, dy, dx * dx + dy * dy), px, py, dphi);
+    const double analytic =
+        bearing_derivative(bearing_jacobian(dx, dy, dx * dx + dy * dy), px, py, dphi);
     const auto moved = [&](double theta) {
       return Pose{robot.x + theta * px, robot.y + theta * py, robot.phi + theta * dphi};
     };

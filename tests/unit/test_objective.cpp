@@ -45,7 +45,8 @@ TEST(Objective, TableIsInEnumOrderWithDistinctNonEmptyNamesAndDescriptions) {
 
 TEST(Objective, EveryNameRoundTripsAndUnknownNamesAreRefused) {
   for (const ObjectiveTraits& row : kObjectives) {
-    ObjectiveKind parsed = row.kind == ObjectiveKind::min_eig ? ObjectiveKind::logdet : ObjectiveKind::min_eig;
+    ObjectiveKind parsed =
+        row.kind == ObjectiveKind::min_eig ? ObjectiveKind::logdet : ObjectiveKind::min_eig;
     ASSERT_TRUE(parse_objective(row.name, parsed)) << row.name;
     EXPECT_EQ(parsed, row.kind);
     EXPECT_EQ(std::string(to_string(parsed)), row.name);
@@ -69,8 +70,10 @@ TEST(Objective, ScoresMatchDirectComputationsOnRandomSpdMatrices) {
     const Eigen::Matrix2d m = s.matrix();
     const Eigen::Vector2d eig = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(m).eigenvalues();
     const double size = eig.cwiseAbs().maxCoeff();
-    EXPECT_NEAR(target_score(ObjectiveKind::min_eig, s), eig.minCoeff(), 1e-12 * size) << "case " << i;
-    EXPECT_NEAR(target_score(ObjectiveKind::logdet, s), std::log(m.determinant()), 1e-9) << "case " << i;
+    EXPECT_NEAR(target_score(ObjectiveKind::min_eig, s), eig.minCoeff(), 1e-12 * size)
+        << "case " << i;
+    EXPECT_NEAR(target_score(ObjectiveKind::logdet, s), std::log(m.determinant()), 1e-9)
+        << "case " << i;
     const double trace_cov = -m.inverse().trace();
     EXPECT_NEAR(target_score(ObjectiveKind::trace_cov, s), trace_cov, 1e-9 * std::fabs(trace_cov))
         << "case " << i;
@@ -143,7 +146,8 @@ TEST(Objective, ScoresNeverDecreaseWhenInformationIsAdded) {
         added = {hx * hx, hx * hy, hy * hy};
       }
       const double before = row.score(prior);
-      EXPECT_GE(row.score(prior + added), before - 1e-12 * (1.0 + std::fabs(before))) << row.name << " case " << i;
+      EXPECT_GE(row.score(prior + added), before - 1e-12 * (1.0 + std::fabs(before)))
+          << row.name << " case " << i;
     }
   }
 }

@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "candidate_tree.hpp"
 #include "random_problems.hpp"
 #include "scenario_problems.hpp"
-#include "candidate_tree.hpp"
 #include "vantage/planning/planner.hpp"
 
 using namespace vantage;
@@ -65,7 +65,8 @@ class PlannerConformance : public ::testing::TestWithParam<PlannerKind> {
     ASSERT_EQ(r.robots.size(), p.robots.size()) << where;
     for (std::size_t i = 0; i < p.robots.size(); ++i) {
       const double lim = p.robots[i].spec.max_turn_rate;
-      ASSERT_EQ(r.robots[i].controls.size(), static_cast<std::size_t>(p.lookahead)) << where << " robot " << i;
+      ASSERT_EQ(r.robots[i].controls.size(), static_cast<std::size_t>(p.lookahead))
+          << where << " robot " << i;
       for (double w : r.robots[i].controls) {
         EXPECT_TRUE(std::isfinite(w)) << where;
         EXPECT_GE(w, -lim) << where << " robot " << i;
@@ -75,7 +76,8 @@ class PlannerConformance : public ::testing::TestWithParam<PlannerKind> {
       EXPECT_LE(r.robots[i].step_multiplier, p.max_step_multiplier) << where;
     }
     const PlanEvaluation ev = evaluate_plan(p, r.sequences());
-    EXPECT_EQ(r.objective, ev.objective) << where << ": the plan must have exactly the objective it claims";
+    EXPECT_EQ(r.objective, ev.objective)
+        << where << ": the plan must have exactly the objective it claims";
     EXPECT_EQ(r.tiebreak, ev.tiebreak) << where;
     EXPECT_GE(r.seconds, 0.0) << where;
     EXPECT_GT(r.evaluations, 0u) << where;
@@ -108,7 +110,8 @@ TEST_P(PlannerConformance, RandomProblems) {
     ASSERT_EQ(again.robots.size(), r.robots.size()) << where;
     for (std::size_t i = 0; i < r.robots.size(); ++i) {
       EXPECT_EQ(again.robots[i].controls, r.robots[i].controls) << where << " robot " << i;
-      EXPECT_EQ(again.robots[i].option_indices, r.robots[i].option_indices) << where << " robot " << i;
+      EXPECT_EQ(again.robots[i].option_indices, r.robots[i].option_indices)
+          << where << " robot " << i;
     }
     EXPECT_EQ(again.objective, r.objective) << where;
     EXPECT_EQ(again.status, r.status) << where;
@@ -139,7 +142,8 @@ TEST_P(PlannerConformance, RefusesInvalidProblemsNamingTheConstraint) {
        [](PlanningProblem& p) { p.robots[1].pose.y = std::numeric_limits<double>::quiet_NaN(); }},
       {"non-PD information", "positive definite",
        [](PlanningProblem& p) { p.targets[0].information << 1.0, 2.0, 2.0, 1.0; }},
-      {"sigma 0", "bearing_sigma", [](PlanningProblem& p) { p.robots[0].spec.sensor.bearing_sigma = 0.0; }},
+      {"sigma 0", "bearing_sigma",
+       [](PlanningProblem& p) { p.robots[0].spec.sensor.bearing_sigma = 0.0; }},
   };
   for (const auto& c : cases) {
     PlanningProblem p = small_valid_problem();
@@ -183,12 +187,16 @@ TEST_P(PlannerConformance, ExpiredDeadlineStillGivesACompletePlan) {
 
 INSTANTIATE_TEST_SUITE_P(
     AllPlanners, PlannerConformance,
-    ::testing::Values(PlannerKind{PlanningMode::centralised, PlanningMethod::eets, "centralised_eets"},
-                      PlannerKind{PlanningMode::centralised, PlanningMethod::eets_sqp, "centralised_eets_sqp"},
-                      PlannerKind{PlanningMode::decentralised, PlanningMethod::eets, "decentralised_eets"},
-                      PlannerKind{PlanningMode::decentralised, PlanningMethod::eets_sqp, "decentralised_eets_sqp"},
-                      PlannerKind{PlanningMode::coordinated, PlanningMethod::eets, "coordinated_eets"},
-                      PlannerKind{PlanningMode::coordinated, PlanningMethod::eets_sqp, "coordinated_eets_sqp"}),
-    [](const ::testing::TestParamInfo<PlannerKind>& param_info) { return std::string(param_info.param.label); });
+    ::testing::Values(
+        PlannerKind{PlanningMode::centralised, PlanningMethod::eets, "centralised_eets"},
+        PlannerKind{PlanningMode::centralised, PlanningMethod::eets_sqp, "centralised_eets_sqp"},
+        PlannerKind{PlanningMode::decentralised, PlanningMethod::eets, "decentralised_eets"},
+        PlannerKind{PlanningMode::decentralised, PlanningMethod::eets_sqp,
+                    "decentralised_eets_sqp"},
+        PlannerKind{PlanningMode::coordinated, PlanningMethod::eets, "coordinated_eets"},
+        PlannerKind{PlanningMode::coordinated, PlanningMethod::eets_sqp, "coordinated_eets_sqp"}),
+    [](const ::testing::TestParamInfo<PlannerKind>& param_info) {
+      return std::string(param_info.param.label);
+    });
 
 }  // namespace

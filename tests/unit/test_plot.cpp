@@ -1,8 +1,6 @@
 // The SVG run plot: structure, and the geometry of what it draws, read back from the
 // emitted attributes through the world-to-pixel transform the plot area advertises.
 
-#include "vantage/plot/plot.hpp"
-
 #include <gtest/gtest.h>
 
 #include <array>
@@ -17,6 +15,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "vantage/plot/plot.hpp"
 
 namespace {
 
@@ -348,9 +348,9 @@ TEST(Plot, SingularInformationDrawsNoEllipse) {
 TEST(Plot, WriteSvgPlot) {
   const Scenario scenario = small_scenario();
   const auto record = small_record(scenario);
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("vantage_test_plot_" +
-                    std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+  const auto dir =
+      std::filesystem::temp_directory_path() /
+      ("vantage_test_plot_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
   std::filesystem::create_directories(dir);
   const auto path = (dir / "plot.svg").string();
   vantage::write_svg_plot(scenario, record, path);

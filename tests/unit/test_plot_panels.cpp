@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "plot_panels.hpp"
-#include "vantage/plot/plot.hpp"
 #include "vantage/analysis/trials.hpp"
+#include "vantage/plot/plot.hpp"
 
 namespace {
 

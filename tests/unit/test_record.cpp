@@ -1,7 +1,5 @@
 // The run record (docs/record.md): shape, key order, bit-exact doubles and named errors.
 
-#include "vantage/io/record.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,6 +16,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "vantage/io/record.hpp"
 
 namespace {
 
@@ -37,10 +37,11 @@ RecordLine awkward_line() {
   RecordLine line;
   line.k = 3;
   line.robots.push_back(RecordRobot{"r1", {1e-300, -0.0, std::numbers::pi}, 0.1 + 0.2});
-  line.robots.push_back(RecordRobot{"r2", {-1.0 / 3.0, 5e-324, -std::numbers::pi / 7.0},
-                                    std::nullopt});
+  line.robots.push_back(
+      RecordRobot{"r2", {-1.0 / 3.0, 5e-324, -std::numbers::pi / 7.0}, std::nullopt});
   line.observations.push_back(RecordObservation{"r1", "t1", 2.0 / 3.0, std::nullopt, std::nullopt});
-  line.observations.push_back(RecordObservation{"r2", "t1", -0.0, 4, vantage::Pose{0.1 + 0.2, -0.0, 3.0}});
+  line.observations.push_back(
+      RecordObservation{"r2", "t1", -0.0, 4, vantage::Pose{0.1 + 0.2, -0.0, 3.0}});
   RecordTarget target;
   target.id = "t1";
   target.estimate = Eigen::Vector2d(0.1 + 0.2, 1e300);
@@ -138,8 +139,9 @@ class TempDir : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = std::filesystem::temp_directory_path() /
-           ("vantage_test_record_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+           ("vantage_test_record_" +
+            std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::create_directories(dir_);
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
@@ -177,7 +179,8 @@ TEST(Record, RandomDoublesRoundTripBitExact) {
     line.k = trial;
     line.robots.push_back(
         RecordRobot{"r", {random_double(), random_double(), random_double()}, random_double()});
-    line.observations.push_back(RecordObservation{"r", "t", random_double(), std::nullopt, std::nullopt});
+    line.observations.push_back(
+        RecordObservation{"r", "t", random_double(), std::nullopt, std::nullopt});
     RecordTarget target;
     target.id = "t";
     target.estimate = Eigen::Vector2d(random_double(), random_double());
@@ -235,7 +238,8 @@ TEST(Record, KeyOrderMatchesSpec) {
 
 TEST(Record, ByIsWrittenOnlyWhenGivenAndReadBack) {
   RecordLine line = awkward_line();
-  EXPECT_EQ(to_json_line(line).find("\"by\""), std::string::npos) << "no key when the mode's planner made the plan";
+  EXPECT_EQ(to_json_line(line).find("\"by\""), std::string::npos)
+      << "no key when the mode's planner made the plan";
   line.plan->by = {{"r2", vantage::PlanSource::held}, {"r1", vantage::PlanSource::planner}};
   const std::string text = to_json_line(line);
   const auto json = nlohmann::ordered_json::parse(text);
@@ -251,38 +255,50 @@ TEST(Record, ByIsWrittenOnlyWhenGivenAndReadBack) {
   EXPECT_EQ(vantage::planned_by(*line.plan, vantage::PlanningMode::decentralised), "agents");
   EXPECT_EQ(vantage::planned_by(*line.plan, vantage::PlanningMode::centralised), "planner");
   const std::string good = kGood;
-  const std::string with_by = replaced(good, R"("seconds":0.01})", R"("seconds":0.01,"by":{"r1":"agent"}})");
-  EXPECT_EQ(parse_record_line(with_by).plan->by, (decltype(line.plan->by){{"r1", vantage::PlanSource::agent}}));
+  const std::string with_by =
+      replaced(good, R"("seconds":0.01})", R"("seconds":0.01,"by":{"r1":"agent"}})");
+  EXPECT_EQ(parse_record_line(with_by).plan->by,
+            (decltype(line.plan->by){{"r1", vantage::PlanSource::agent}}));
   expect_error_naming(replaced(with_by, R"("agent")", R"("someone")"),
                       R"(plan.by.r1: expected "planner", "agent" or "held", got "someone")");
-  expect_error_naming(replaced(with_by, R"({"r1":"agent"})", R"(["agent"])"), "plan.by: expected an object");
+  expect_error_naming(replaced(with_by, R"({"r1":"agent"})", R"(["agent"])"),
+                      "plan.by: expected an object");
 }
 
 TEST(Record, OwnStateIsWrittenOnlyWhenGivenAndReadBack) {
   RecordLine line = awkward_line();
-  EXPECT_EQ(to_json_line(line).find("own_state"), std::string::npos) << "no key when every agent agreed";
+  EXPECT_EQ(to_json_line(line).find("own_state"), std::string::npos)
+      << "no key when every agent agreed";
   line.plan->own_state = {"r2"};
   const std::string text = to_json_line(line);
   EXPECT_EQ(nlohmann::ordered_json::parse(text)["plan"]["own_state"].dump(), R"(["r2"])");
   EXPECT_EQ(parse_record_line(text).plan->own_state, line.plan->own_state);
-  const std::string with_own = replaced(kGood, R"("seconds":0.01})", R"("seconds":0.01,"own_state":["r1"]})");
+  const std::string with_own =
+      replaced(kGood, R"("seconds":0.01})", R"("seconds":0.01,"own_state":["r1"]})");
   EXPECT_EQ(parse_record_line(with_own).plan->own_state, std::vector<std::string>{"r1"});
-  expect_error_naming(replaced(with_own, R"(["r1"])", R"("r1")"), "plan.own_state: expected an array");
-  expect_error_naming(replaced(with_own, R"(["r1"])", R"([1])"), "plan.own_state[0]: expected a robot id");
+  expect_error_naming(replaced(with_own, R"(["r1"])", R"("r1")"),
+                      "plan.own_state: expected an array");
+  expect_error_naming(replaced(with_own, R"(["r1"])", R"([1])"),
+                      "plan.own_state[0]: expected a robot id");
   // plan.cut_short: the same shape, written only when a negotiation stopped at its deadline.
   line.plan->own_state.clear();
-  EXPECT_EQ(to_json_line(line).find("cut_short"), std::string::npos) << "no key when every negotiation finished";
+  EXPECT_EQ(to_json_line(line).find("cut_short"), std::string::npos)
+      << "no key when every negotiation finished";
   line.plan->cut_short = {"r1", "r2"};
   EXPECT_EQ(parse_record_line(to_json_line(line)).plan->cut_short, line.plan->cut_short);
-  const std::string with_cut = replaced(kGood, R"("seconds":0.01})", R"("seconds":0.01,"cut_short":["r1"]})");
+  const std::string with_cut =
+      replaced(kGood, R"("seconds":0.01})", R"("seconds":0.01,"cut_short":["r1"]})");
   EXPECT_EQ(parse_record_line(with_cut).plan->cut_short, std::vector<std::string>{"r1"});
-  expect_error_naming(replaced(with_cut, R"(["r1"])", R"("r1")"), "plan.cut_short: expected an array");
-  expect_error_naming(replaced(with_cut, R"(["r1"])", R"([1])"), "plan.cut_short[0]: expected a robot id");
+  expect_error_naming(replaced(with_cut, R"(["r1"])", R"("r1")"),
+                      "plan.cut_short: expected an array");
+  expect_error_naming(replaced(with_cut, R"(["r1"])", R"([1])"),
+                      "plan.cut_short[0]: expected a robot id");
 }
 
 TEST(Record, BoundIsWrittenOnlyWhenGivenAndReadBack) {
   RecordLine line = awkward_line();
-  EXPECT_EQ(to_json_line(line).find("\"bound\""), std::string::npos) << "no key for a proven optimum";
+  EXPECT_EQ(to_json_line(line).find("\"bound\""), std::string::npos)
+      << "no key for a proven optimum";
   EXPECT_FALSE(parse_record_line(to_json_line(line)).plan->bound);
   line.plan->bound = line.plan->objective + 0.1000000000000001;
   const std::string text = to_json_line(line);
@@ -293,7 +309,9 @@ TEST(Record, BoundIsWrittenOnlyWhenGivenAndReadBack) {
   const auto back = parse_record_line(text).plan->bound;
   ASSERT_TRUE(back);
   EXPECT_EQ(std::bit_cast<std::uint64_t>(*back), std::bit_cast<std::uint64_t>(*line.plan->bound));
-  expect_error_naming(replaced(kGood, R"("plan":{"objective":)", R"("plan":{"bound":"x","objective":)"), "plan.bound");
+  expect_error_naming(
+      replaced(kGood, R"("plan":{"objective":)", R"("plan":{"bound":"x","objective":)"),
+      "plan.bound");
 }
 
 TEST(Record, PlanningRunsNameWhoPlannedWhichSteps) {
@@ -309,7 +327,8 @@ TEST(Record, PlanningRunsNameWhoPlannedWhichSteps) {
   for (int k = 0; k < 3; ++k) runs.add(line(k, {}));
   EXPECT_TRUE(runs.as_the_mode_plans());
   runs.add(line(3, {{"r1", PlanSource::held}, {"r2", PlanSource::held}}));
-  for (int k = 4; k < 6; ++k) runs.add(line(k, {{"r1", PlanSource::agent}, {"r2", PlanSource::agent}}));
+  for (int k = 4; k < 6; ++k)
+    runs.add(line(k, {{"r1", PlanSource::agent}, {"r2", PlanSource::agent}}));
   runs.add(line(6, {}));
   RecordLine last;
   last.k = 7;  // k = T: no plan
@@ -468,7 +487,8 @@ TEST(Record, MeasuredPoseIsMarkedOnlyWhenMeasuredAndReadBack) {
   const std::string text = to_json_line(line);
   const auto json = nlohmann::json::parse(text);
   EXPECT_EQ(json["robots"][0]["measured"], true);
-  EXPECT_FALSE(json["robots"][1].contains("measured"));  // records of simulated bodies are unchanged
+  EXPECT_FALSE(
+      json["robots"][1].contains("measured"));  // records of simulated bodies are unchanged
   const RecordLine back = parse_record_line(text);
   EXPECT_TRUE(back.robots[0].measured);
   EXPECT_FALSE(back.robots[1].measured);

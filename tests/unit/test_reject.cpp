@@ -16,7 +16,9 @@ using namespace vantage;
 
 struct CapturedLog final : LogSink {
   std::vector<std::pair<LogLevel, std::string>> lines;
-  void write(LogLevel level, std::string_view message) override { lines.emplace_back(level, std::string(message)); }
+  void write(LogLevel level, std::string_view message) override {
+    lines.emplace_back(level, std::string(message));
+  }
 };
 
 TEST(RejectCounts, SumsAndSummarisesMostFrequentFirst) {
@@ -63,14 +65,17 @@ TEST(Admit, RefusesWhatValidationRefusesNamingTheSample) {
   const KnownIds known({"r1", "r2"}, {"t1"});
   EXPECT_TRUE(admit(Event{ObservationsMsg{"r1", 2, Pose{}, {{"t1", 0.5}}}}, known, tally));
   EXPECT_TRUE(admit(Event{PeerLost{"agent/r9"}}, known, tally)) << "a lost peer is no sample";
-  EXPECT_FALSE(admit(Event{ObservationsMsg{"r1", 2, Pose{}, {{"t1", std::nan("")}}}}, known, tally));
-  EXPECT_FALSE(admit(Event{DoneMsg{"r3", 2, 0.0, Pose{}, PlanSource::planner, {0.0}}}, known, tally));
+  EXPECT_FALSE(
+      admit(Event{ObservationsMsg{"r1", 2, Pose{}, {{"t1", std::nan("")}}}}, known, tally));
+  EXPECT_FALSE(
+      admit(Event{DoneMsg{"r3", 2, 0.0, Pose{}, PlanSource::planner, {0.0}}}, known, tally));
   EXPECT_FALSE(admit(Event{ClockMsg{-1, false, {}}}, known, tally));
   EXPECT_EQ(tally.counts().count(RejectReason::non_finite), 1u);
   EXPECT_EQ(tally.counts().count(RejectReason::unknown_id), 1u);
   EXPECT_EQ(tally.counts().count(RejectReason::negative_step), 1u);
   ASSERT_EQ(log.lines.size(), 3u);
-  EXPECT_EQ(log.lines[0].second, "rejected observations of 'r1' at k=2: non-finite bearing to target 't1' (nan)");
+  EXPECT_EQ(log.lines[0].second,
+            "rejected observations of 'r1' at k=2: non-finite bearing to target 't1' (nan)");
   EXPECT_EQ(log.lines[1].second, "rejected done of 'r3' at k=2: unknown robot id 'r3'");
   EXPECT_EQ(log.lines[2].second, "rejected clock k=-1: negative step k = -1");
 }

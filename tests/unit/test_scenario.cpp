@@ -1,20 +1,20 @@
-// Scenario files (docs/scenario.md): the shipped scenarios load, JSON equals YAML, and every kind of
-// bad input is refused naming the file, the line and the exact key path.
+// Scenario files (docs/scenario.md): the shipped scenarios load, JSON equals YAML, and every kind
+// of bad input is refused naming the file, the line and the exact key path.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
 #include <sstream>
-#include <algorithm>
 #include <string>
 #include <vector>
 
-#include "vantage/model/angles.hpp"
 #include "scenario_equality.hpp"
 #include "vantage/io/scenario.hpp"
 #include "vantage/io/scenario_writer.hpp"
+#include "vantage/model/angles.hpp"
 
 namespace vantage {
 namespace {
@@ -24,45 +24,45 @@ const std::string kScenarioDir = std::string(VANTAGE_SOURCE_DIR) + "/scenarios";
 // A valid scenario, one key per line so that tests can edit a line by number. The line
 // numbers in the comments are the 1-based lines the messages must report.
 const std::string kValid =
-    "name: inline\n"                          //  1
-    "seed: 7\n"                               //  2
-    "steps: 80\n"                             //  3
-    "step_duration: 1.0\n"                    //  4
-    "substeps: 10\n"                          //  5
-    "no_go_radius: 2.0\n"                     //  6
-    "planner:\n"                              //  7
-    "  mode: centralised\n"                   //  8
-    "  method: eets\n"                        //  9
-    "  lookahead: 3\n"                        // 10
-    "  turn_rate_options: 3\n"                // 11
-    "  max_step_multiplier: 4\n"              // 12
-    "  objective: min_eig\n"                  // 13
-    "robots:\n"                               // 14
-    "  - id: r1\n"                            // 15
-    "    pose: [0.0, 0.0, 0.0]\n"             // 16
-    "    speed: 1.0\n"                        // 17
-    "    max_turn_rate: 0.6\n"                // 18
-    "    sensor:\n"                           // 19
-    "      fov: 3.141592653589793\n"          // 20
-    "      range: 20.0\n"                     // 21
-    "      bearing_sigma: 0.05\n"             // 22
-    "  - id: r2\n"                            // 23
-    "    pose: [0.0, 15.0, 0.0]\n"            // 24
-    "    speed: 1.0\n"                        // 25
-    "    max_turn_rate: 0.6\n"                // 26
-    "    sensor:\n"                           // 27
-    "      fov: 3.141592653589793\n"          // 28
-    "      range: 20.0\n"                     // 29
-    "      bearing_sigma: 0.05\n"             // 30
-    "targets:\n"                              // 31
-    "  - id: t1\n"                            // 32
-    "    position: [10.0, 5.0]\n"             // 33
-    "    estimate: [9.0, 6.0]\n"              // 34
+    "name: inline\n"                                                             //  1
+    "seed: 7\n"                                                                  //  2
+    "steps: 80\n"                                                                //  3
+    "step_duration: 1.0\n"                                                       //  4
+    "substeps: 10\n"                                                             //  5
+    "no_go_radius: 2.0\n"                                                        //  6
+    "planner:\n"                                                                 //  7
+    "  mode: centralised\n"                                                      //  8
+    "  method: eets\n"                                                           //  9
+    "  lookahead: 3\n"                                                           // 10
+    "  turn_rate_options: 3\n"                                                   // 11
+    "  max_step_multiplier: 4\n"                                                 // 12
+    "  objective: min_eig\n"                                                     // 13
+    "robots:\n"                                                                  // 14
+    "  - id: r1\n"                                                               // 15
+    "    pose: [0.0, 0.0, 0.0]\n"                                                // 16
+    "    speed: 1.0\n"                                                           // 17
+    "    max_turn_rate: 0.6\n"                                                   // 18
+    "    sensor:\n"                                                              // 19
+    "      fov: 3.141592653589793\n"                                             // 20
+    "      range: 20.0\n"                                                        // 21
+    "      bearing_sigma: 0.05\n"                                                // 22
+    "  - id: r2\n"                                                               // 23
+    "    pose: [0.0, 15.0, 0.0]\n"                                               // 24
+    "    speed: 1.0\n"                                                           // 25
+    "    max_turn_rate: 0.6\n"                                                   // 26
+    "    sensor:\n"                                                              // 27
+    "      fov: 3.141592653589793\n"                                             // 28
+    "      range: 20.0\n"                                                        // 29
+    "      bearing_sigma: 0.05\n"                                                // 30
+    "targets:\n"                                                                 // 31
+    "  - id: t1\n"                                                               // 32
+    "    position: [10.0, 5.0]\n"                                                // 33
+    "    estimate: [9.0, 6.0]\n"                                                 // 34
     "    information: [[1.0, 1.4142135623730951], [1.4142135623730951, 4.0]]\n"  // 35
-    "  - id: t2\n"                            // 36
-    "    position: [18.0, 12.0]\n"            // 37
-    "    estimate: [19.0, 11.0]\n"            // 38
-    "    information: [[1.0, 1.0], [1.0, 4.0]]\n";  // 39
+    "  - id: t2\n"                                                               // 36
+    "    position: [18.0, 12.0]\n"                                               // 37
+    "    estimate: [19.0, 11.0]\n"                                               // 38
+    "    information: [[1.0, 1.0], [1.0, 4.0]]\n";                               // 39
 
 const std::string kFile = "scenarios/bad.yaml";
 
@@ -138,7 +138,9 @@ void expect_problems_start_with(const std::vector<std::string>& problems,
   }
 }
 
-void expect_same(const Scenario& a, const Scenario& b) { vantage::test::expect_same_scenario(a, b); }
+void expect_same(const Scenario& a, const Scenario& b) {
+  vantage::test::expect_same_scenario(a, b);
+}
 
 std::vector<std::filesystem::path> shipped_scenarios() {
   std::vector<std::filesystem::path> out;
@@ -300,8 +302,9 @@ TEST(ScenarioParse, OtherNamesAreAccepted) {
   EXPECT_EQ(s.planner.mode, PlanningMode::decentralised);
   EXPECT_EQ(s.planner.method, PlanningMethod::eets_sqp);
   EXPECT_EQ(s.planner.objective, ObjectiveKind::trace_cov);
-  EXPECT_EQ(parse_scenario(replace_line(kValid, 13, "  objective: logdet"), kFile).planner.objective,
-            ObjectiveKind::logdet);
+  EXPECT_EQ(
+      parse_scenario(replace_line(kValid, 13, "  objective: logdet"), kFile).planner.objective,
+      ObjectiveKind::logdet);
 }
 
 TEST(ScenarioParse, HeadingIsWrappedIntoMinusPiPi) {
@@ -348,19 +351,20 @@ TEST(ScenarioErrors, MissingKey) {
 
 TEST(ScenarioErrors, UnknownKey) {
   expect_single_problem(replace_line(kValid, 5, "substeps: 10\ncolour: red"),
-                        kFile + ":6: colour: unknown key; expected one of: name, seed, steps, "
-                                "step_duration, substeps, no_go_radius, planner, robots, targets");
+                        kFile +
+                            ":6: colour: unknown key; expected one of: name, seed, steps, "
+                            "step_duration, substeps, no_go_radius, planner, robots, targets");
   // A typo: reported as unknown (with a suggestion) and the real key as missing.
   const ScenarioError e = error_for(replace_line(kValid, 22, "      bearing_sigmaa: 0.05"));
   ASSERT_EQ(e.problems().size(), 2u) << e.what();
-  EXPECT_EQ(e.problems()[0],
-            kFile + ":19: robots[0].sensor.bearing_sigma: missing required key");
+  EXPECT_EQ(e.problems()[0], kFile + ":19: robots[0].sensor.bearing_sigma: missing required key");
   EXPECT_EQ(e.problems()[1], kFile +
                                  ":22: robots[0].sensor.bearing_sigmaa: unknown key; expected one "
                                  "of: fov, range, bearing_sigma (did you mean 'bearing_sigma'?)");
   expect_single_problem(replace_line(kValid, 36, "  - id: t2\n    size: 3"),
-                        kFile + ":37: targets[1].size: unknown key; expected one of: id, "
-                                "position, estimate, information");
+                        kFile +
+                            ":37: targets[1].size: unknown key; expected one of: id, "
+                            "position, estimate, information");
 }
 
 TEST(ScenarioErrors, WrongType) {
@@ -470,14 +474,16 @@ TEST(ScenarioErrors, NonPositiveDefiniteInformation) {
 
 TEST(ScenarioErrors, DuplicateRobotId) {
   expect_single_problem(replace_line(kValid, 23, "  - id: r1"),
-                        kFile + ":23: robots[1].id: duplicate robot id 'r1' (already used by "
-                                "robots[0])");
+                        kFile +
+                            ":23: robots[1].id: duplicate robot id 'r1' (already used by "
+                            "robots[0])");
 }
 
 TEST(ScenarioErrors, DuplicateTargetId) {
   expect_single_problem(replace_line(kValid, 36, "  - id: t1"),
-                        kFile + ":36: targets[1].id: duplicate target id 't1' (already used by "
-                                "targets[0])");
+                        kFile +
+                            ":36: targets[1].id: duplicate target id 't1' (already used by "
+                            "targets[0])");
 }
 
 TEST(ScenarioErrors, EmptyId) {
@@ -507,17 +513,20 @@ TEST(ScenarioErrors, OtherCountsBelowOne) {
 }
 
 TEST(ScenarioErrors, BadModeName) {
-  expect_single_problem(replace_line(kValid, 8, "  mode: centralized"),
-                        kFile + ":8: planner.mode: must be one of: centralised, decentralised, coordinated; "
-                                "got 'centralized'");
+  expect_single_problem(
+      replace_line(kValid, 8, "  mode: centralized"),
+      kFile +
+          ":8: planner.mode: must be one of: centralised, decentralised, coordinated; "
+          "got 'centralized'");
   expect_single_problem(replace_line(kValid, 9, "  method: sqp"),
                         kFile + ":9: planner.method: must be one of: eets, eets+sqp; got 'sqp'");
 }
 
 TEST(ScenarioErrors, BadObjective) {
   expect_single_problem(replace_line(kValid, 13, "  objective: max_eig"),
-                        kFile + ":13: planner.objective: must be one of: min_eig, logdet, "
-                                "trace_cov; got 'max_eig'");
+                        kFile +
+                            ":13: planner.objective: must be one of: min_eig, logdet, "
+                            "trace_cov; got 'max_eig'");
 }
 
 TEST(ScenarioErrors, IntegerGivenAsFloat) {
@@ -549,8 +558,8 @@ TEST(ScenarioErrors, FovOutOfRange) {
                         kFile + ":20: robots[0].sensor.fov: must be in (0, 2*pi]");
   expect_single_problem(replace_line(kValid, 28, "      fov: 7.0"),
                         kFile + ":28: robots[1].sensor.fov: must be in (0, 2*pi]");
-  EXPECT_NO_THROW((void)parse_scenario(replace_line(kValid, 28, "      fov: 6.283185307179586"),
-                                       kFile));
+  EXPECT_NO_THROW(
+      (void)parse_scenario(replace_line(kValid, 28, "      fov: 6.283185307179586"), kFile));
 }
 
 TEST(ScenarioErrors, DuplicateYamlKey) {
@@ -603,16 +612,18 @@ TEST(ScenarioErrors, MissingFile) {
 TEST(ScenarioErrors, SeveralProblemsAllReportedInLineOrder) {
   std::string text = replace_line(kValid, 30, "      bearing_sigma: -0.05");  // semantic
   text = replace_line(text, 25, "    speed: fast");                           // type
-  text = replace_line(text, 11, "  turn_rate_options: 0");                     // semantic
-  text = replace_line(text, 36, "  - id: t1");                                 // duplicate
-  text = replace_line(text, 8, "  mode: sideways");                            // name
-  text = replace_line(text, 3, "steps: 2.5\nwind: 3");                         // type + unknown
+  text = replace_line(text, 11, "  turn_rate_options: 0");                    // semantic
+  text = replace_line(text, 36, "  - id: t1");                                // duplicate
+  text = replace_line(text, 8, "  mode: sideways");                           // name
+  text = replace_line(text, 3, "steps: 2.5\nwind: 3");                        // type + unknown
   // (line numbers below are shifted by one from line 4 on)
   const ScenarioError e = error_for(text);
   const std::vector<std::string> expected = {
       kFile + ":3: steps: expected an integer, got '2.5'",
       kFile + ":4: wind: unknown key; expected one of: ",
-      kFile + ":9: planner.mode: must be one of: centralised, decentralised, coordinated; got 'sideways'",
+      kFile +
+          ":9: planner.mode: must be one of: centralised, decentralised, coordinated; got "
+          "'sideways'",
       kFile + ":12: planner.turn_rate_options: must be >= 1, got 0",
       kFile + ":26: robots[1].speed: expected a number, got 'fast'",
       kFile + ":31: robots[1].sensor.bearing_sigma: must be > 0, got -0.05",
@@ -644,10 +655,12 @@ TEST(ScenarioErrors, JsonInputReportsKeyPaths) {
       "             \"sensor\": {\"fov\": 3.14, \"range\": 20, \"bearing_sigma\": \"0.05\"}}],\n"
       " \"targets\": [{\"id\": \"t1\", \"position\": [10, 5], \"estimate\": [9, 6],\n"
       "              \"information\": [[1, 0], [0, 1]]}]}\n";
-  expect_single_problem(json, kFile + ":6: robots[0].sensor.bearing_sigma: expected a number, "
-                                      "got the string '0.05'");
+  expect_single_problem(json, kFile +
+                                  ":6: robots[0].sensor.bearing_sigma: expected a number, "
+                                  "got the string '0.05'");
   const std::string fixed = replace_line(
-      json, 6, "             \"sensor\": {\"fov\": 3.14, \"range\": 20, \"bearing_sigma\": 0.05}}],");
+      json, 6,
+      "             \"sensor\": {\"fov\": 3.14, \"range\": 20, \"bearing_sigma\": 0.05}}],");
   const Scenario s = parse_scenario(fixed, "inline.json");
   EXPECT_EQ(s.name, "inline");
   EXPECT_EQ(s.robots[0].sensor.bearing_sigma, 0.05);
@@ -666,12 +679,14 @@ TEST(ScenarioErrors, WhatListsEveryProblemUnderTheFile) {
 
 TEST(ScenarioBounds, StepsAndSubsteps) {
   expect_single_problem(replace_line(kValid, 3, "steps: 1000001"),
-                        kFile + ":3: steps: must be <= 1000000 (one record line per step; "
-                                "docs/scenario.md), got 1000001");
+                        kFile +
+                            ":3: steps: must be <= 1000000 (one record line per step; "
+                            "docs/scenario.md), got 1000001");
   // What used to end in std::bad_alloc.
   expect_single_problem(replace_line(kValid, 5, "substeps: 1000000000"),
-                        kFile + ":5: substeps: must be <= 1000 (Euler substeps per step; "
-                                "docs/scenario.md), got 1000000000");
+                        kFile +
+                            ":5: substeps: must be <= 1000 (Euler substeps per step; "
+                            "docs/scenario.md), got 1000000000");
   std::string at_bounds = replace_line(kValid, 3, "steps: 1000000");
   at_bounds = replace_line(at_bounds, 5, "substeps: 1000");
   const Scenario s = parse_scenario(at_bounds, kFile);
@@ -683,21 +698,24 @@ TEST(ScenarioBounds, LookaheadOptionsAndMultiplier) {
   expect_single_problem(replace_line(kValid, 10, "  lookahead: 65"),
                         kFile + ":10: planner.lookahead: must be <= 64 (prediction steps; ");
   expect_single_problem(replace_line(kValid, 11, "  turn_rate_options: 130"),
-                        kFile + ":11: planner.turn_rate_options: must be <= 129 (turn rates per "
-                                "step; docs/scenario.md), got 130");
+                        kFile +
+                            ":11: planner.turn_rate_options: must be <= 129 (turn rates per "
+                            "step; docs/scenario.md), got 130");
   expect_single_problem(replace_line(kValid, 12, "  max_step_multiplier: 101"),
                         kFile + ":12: planner.max_step_multiplier: must be <= 100 (");
   // Each within its own bound, but 3^14 = 4782969 sequences per robot > 4e6.
   expect_single_problem(replace_line(kValid, 10, "  lookahead: 14"),
-                        kFile + ":10: planner.lookahead: turn_rate_options^lookahead = 3^14 = "
-                                "4782969 control sequences per robot, more than the 4e+06");
+                        kFile +
+                            ":10: planner.lookahead: turn_rate_options^lookahead = 3^14 = "
+                            "4782969 control sequences per robot, more than the 4e+06");
   // 3^13 = 1594323 is fine, and so is a long horizon with a single option (1^64 = 1).
   EXPECT_NO_THROW((void)parse_scenario(replace_line(kValid, 10, "  lookahead: 13"), kFile));
   std::string single = replace_line(kValid, 10, "  lookahead: 64");
   single = replace_line(single, 11, "  turn_rate_options: 1");
   single = replace_line(single, 12, "  max_step_multiplier: 100");
   EXPECT_NO_THROW((void)parse_scenario(single, kFile));
-  EXPECT_NO_THROW((void)parse_scenario(replace_line(kValid, 11, "  turn_rate_options: 129"), kFile));
+  EXPECT_NO_THROW(
+      (void)parse_scenario(replace_line(kValid, 11, "  turn_rate_options: 129"), kFile));
 }
 
 TEST(ScenarioBounds, IdsAsTheBusAcceptsThem) {
@@ -705,18 +723,23 @@ TEST(ScenarioBounds, IdsAsTheBusAcceptsThem) {
   EXPECT_EQ(parse_scenario(replace_line(kValid, 15, "  - id: " + longest), kFile).robots[0].id,
             longest);
   expect_single_problem(replace_line(kValid, 15, "  - id: " + longest + "x"),
-                        kFile + ":15: robots[0].id: must be at most 64 bytes (the longest id the "
-                                "DDS bus accepts), got 65 bytes: '" + longest + "...'");
+                        kFile +
+                            ":15: robots[0].id: must be at most 64 bytes (the longest id the "
+                            "DDS bus accepts), got 65 bytes: '" +
+                            longest + "...'");
   // Control characters, written as YAML escapes; the message shows them as '?'.
   expect_single_problem(replace_line(kValid, 32, "  - id: \"t\\n1\""),
-                        kFile + ":32: targets[0].id: must not contain control characters, got "
-                                "byte 0x0a at offset 1 in 't?1'");
+                        kFile +
+                            ":32: targets[0].id: must not contain control characters, got "
+                            "byte 0x0a at offset 1 in 't?1'");
   expect_single_problem(replace_line(kValid, 23, "  - id: \"r\\x7f\""),
-                        kFile + ":23: robots[1].id: must not contain control characters, got "
-                                "byte 0x7f at offset 1");
+                        kFile +
+                            ":23: robots[1].id: must not contain control characters, got "
+                            "byte 0x7f at offset 1");
   expect_single_problem(replace_line(kValid, 36, "  - id: \"\\tt2\""),
-                        kFile + ":36: targets[1].id: must not contain control characters, got "
-                                "byte 0x09 at offset 0");
+                        kFile +
+                            ":36: targets[1].id: must not contain control characters, got "
+                            "byte 0x09 at offset 0");
   expect_single_problem(replace_line(kValid, 1, "name: \"two\\rlines\""),
                         kFile + ":1: name: must not contain control characters");
   // Other bytes (UTF-8, spaces, punctuation) are fine.
@@ -726,18 +749,20 @@ TEST(ScenarioBounds, IdsAsTheBusAcceptsThem) {
 
 TEST(ScenarioBounds, CoordinatesAndHowFarARobotCanGo) {
   expect_single_problem(replace_line(kValid, 34, "    estimate: [9.0e12, 6.0]"),
-                        kFile + ":34: targets[0].estimate[0]: must be within [-1e+09, 1e+09] m, "
-                                "got 9e+12");
+                        kFile +
+                            ":34: targets[0].estimate[0]: must be within [-1e+09, 1e+09] m, "
+                            "got 9e+12");
   expect_single_problem(replace_line(kValid, 24, "    pose: [0.0, -2e9, 0.0]"),
                         kFile + ":24: robots[1].pose[1]: must be within [-1e+09, 1e+09] m");
   expect_single_problem(replace_line(kValid, 37, "    position: [1e300, 12.0]"),
                         kFile + ":37: targets[1].position[0]: must be within");
   // 80 steps + lookahead 3 * multiplier 4 = 92 s at 1 s per step: at most 1e9 / 92 m/s.
   expect_single_problem(replace_line(kValid, 17, "    speed: 1e300"),
-                        kFile + ":17: robots[0].speed: must be <= 1.08e+07 so that the farthest "
-                                "the robot can travel, speed * step_duration * (steps + lookahead "
-                                "* max_step_multiplier) = speed * 92 s, stays within 1e+09 m; got "
-                                "1e+300");
+                        kFile +
+                            ":17: robots[0].speed: must be <= 1.08e+07 so that the farthest "
+                            "the robot can travel, speed * step_duration * (steps + lookahead "
+                            "* max_step_multiplier) = speed * 92 s, stays within 1e+09 m; got "
+                            "1e+300");
   // The same through a long step instead of a fast robot: both robots.
   const ScenarioError slow = error_for(replace_line(kValid, 4, "step_duration: 1e12"));
   ASSERT_EQ(slow.problems().size(), 2u) << slow.what();
@@ -751,73 +776,88 @@ TEST(ScenarioBounds, CoordinatesAndHowFarARobotCanGo) {
 TEST(ScenarioBounds, BearingSigmaSoSmallTheFilterLosesItsPrecision) {
   // What every process of `vantage run` used to die of at step 1, "invalid targets message:
   // non-finite estimate": 1/sigma^2 = 1e24 against a prior eigenvalue of 0.438.
-  const std::string bound = "must be >= 1.97e-06: with 2 robots, each adding steps + lookahead = 83 bearings to a "
-                            "target, each bearing 1/(sigma^2 r^2) at r >= 1 m, the information of target 't1' could "
-                            "grow to 1e+14 times the smallest eigenvalue of its prior (0.438), and the filter's 2x2 "
-                            "inversion then loses its precision (its estimate goes wrong or non-finite)";
+  const std::string bound =
+      "must be >= 1.97e-06: with 2 robots, each adding steps + lookahead = 83 bearings to a "
+      "target, each bearing 1/(sigma^2 r^2) at r >= 1 m, the information of target 't1' could "
+      "grow to 1e+14 times the smallest eigenvalue of its prior (0.438), and the filter's 2x2 "
+      "inversion then loses its precision (its estimate goes wrong or non-finite)";
   expect_single_problem(replace_line(kValid, 30, "      bearing_sigma: 1e-12"),
                         kFile + ":30: robots[1].sensor.bearing_sigma: " + bound + "; got 1e-12");
   // The bound as printed is accepted: sqrt(2 * 83 / (1e14 * 0.43845)) = 1.946e-6.
-  EXPECT_NO_THROW((void)parse_scenario(replace_line(kValid, 30, "      bearing_sigma: 1.97e-6"), kFile));
+  EXPECT_NO_THROW(
+      (void)parse_scenario(replace_line(kValid, 30, "      bearing_sigma: 1.97e-6"), kFile));
   // It follows the weakest prior: t2's, made ten times weaker than t1's (0.0438 < 0.438).
   const std::string weak = replace_line(kValid, 39, "    information: [[0.0438, 0.0], [0.0, 4.0]]");
   EXPECT_NO_THROW((void)parse_scenario(weak, kFile));  // sigma 0.05 is far above the bound
-  expect_single_problem(replace_line(weak, 22, "      bearing_sigma: 1e-6"),
-                        kFile + ":22: robots[0].sensor.bearing_sigma: must be >= 6.22e-06: with 2 robots, each "
-                                "adding steps + lookahead = 83 bearings to a target, each bearing 1/(sigma^2 r^2) at "
-                                "r >= 1 m, the information of target 't2' could grow to 1e+14 times the smallest "
-                                "eigenvalue of its prior (0.0438)");
+  expect_single_problem(
+      replace_line(weak, 22, "      bearing_sigma: 1e-6"),
+      kFile +
+          ":22: robots[0].sensor.bearing_sigma: must be >= 6.22e-06: with 2 robots, each "
+          "adding steps + lookahead = 83 bearings to a target, each bearing 1/(sigma^2 r^2) at "
+          "r >= 1 m, the information of target 't2' could grow to 1e+14 times the smallest "
+          "eigenvalue of its prior (0.0438)");
 }
 
 TEST(ScenarioBounds, BearingSigmaSoSmallTheInformationWouldOverflow) {
   // What `vantage plan` used to answer with objective null and status "optimal". Priors
   // this sharp keep the filter precise at any sigma the overflow bound allows.
-  const std::string sharp = replace_line(replace_line(kValid, 35, "    information: [[1e140, 0.0], [0.0, 1e140]]"), 39,
-                                         "    information: [[1e140, 0.0], [0.0, 1e140]]");
+  const std::string sharp =
+      replace_line(replace_line(kValid, 35, "    information: [[1e140, 0.0], [0.0, 1e140]]"), 39,
+                   "    information: [[1e140, 0.0], [0.0, 1e140]]");
   const ScenarioError e = error_for(replace_line(sharp, 22, "      bearing_sigma: 1e-300"));
   ASSERT_EQ(e.problems().size(), 1u) << e.what();
   EXPECT_EQ(e.problems()[0],
-            kFile + ":22: robots[0].sensor.bearing_sigma: must be >= 1.84e-71: with 2 robots, "
-                    "each adding steps + lookahead = 83 bearings to a target, each bearing up to "
-                    "1/(sigma^2 r^2) with r >= 0.001 m, the information could pass 1e+150 and "
-                    "the objective overflow; got 1e-300");
+            kFile +
+                ":22: robots[0].sensor.bearing_sigma: must be >= 1.84e-71: with 2 robots, "
+                "each adding steps + lookahead = 83 bearings to a target, each bearing up to "
+                "1/(sigma^2 r^2) with r >= 0.001 m, the information could pass 1e+150 and "
+                "the objective overflow; got 1e-300");
   // The bound as printed is accepted: sqrt(2 * 2 * 83 / 1e150) / 1e-3 = 1.822e-71.
-  EXPECT_NO_THROW((void)parse_scenario(replace_line(sharp, 22, "      bearing_sigma: 1.84e-71"), kFile));
+  EXPECT_NO_THROW(
+      (void)parse_scenario(replace_line(sharp, 22, "      bearing_sigma: 1.84e-71"), kFile));
   // It grows with the mission: 10^6 steps, sqrt(2 * 2 * 1000003 / 1e150) / 1e-3 = 2.0e-69.
   const std::string long_mission = replace_line(sharp, 3, "steps: 1000000");
   expect_single_problem(
       replace_line(long_mission, 30, "      bearing_sigma: 1e-69"),
-      kFile + ":30: robots[1].sensor.bearing_sigma: must be >= 2.02e-69: with 2 robots, each "
-              "adding steps + lookahead = 1000003 bearings");
-  EXPECT_NO_THROW((void)parse_scenario(replace_line(long_mission, 30, "      bearing_sigma: 1e-68"),
-                                       kFile));
+      kFile +
+          ":30: robots[1].sensor.bearing_sigma: must be >= 2.02e-69: with 2 robots, each "
+          "adding steps + lookahead = 1000003 bearings");
+  EXPECT_NO_THROW(
+      (void)parse_scenario(replace_line(long_mission, 30, "      bearing_sigma: 1e-68"), kFile));
 }
 
 TEST(ScenarioBounds, PriorInformationEntriesAndCovariance) {
   // What `vantage plan` used to answer with objective null and status "optimal".
   expect_single_problem(replace_line(kValid, 39, "    information: [[1e308, 1.0], [1.0, 4.0]]"),
-                        kFile + ":39: targets[1].information[0][0]: must be within [-5e+149, "
-                                "5e+149] (half the 1e+150 bound on the information a mission "
-                                "can reach, so that the objective stays finite), got 1e+308");
+                        kFile +
+                            ":39: targets[1].information[0][0]: must be within [-5e+149, "
+                            "5e+149] (half the 1e+150 bound on the information a mission "
+                            "can reach, so that the objective stays finite), got 1e+308");
   // Both off-diagonal entries.
-  const ScenarioError off = error_for(replace_line(kValid, 35, "    information: [[1.0, -1e200], [-1e200, 4.0]]"));
+  const ScenarioError off =
+      error_for(replace_line(kValid, 35, "    information: [[1.0, -1e200], [-1e200, 4.0]]"));
   ASSERT_EQ(off.problems().size(), 2u) << off.what();
-  EXPECT_TRUE(contains(off.problems()[0], "targets[0].information[0][1]: must be within")) << off.what();
-  EXPECT_TRUE(contains(off.problems()[1], "targets[0].information[1][0]: must be within")) << off.what();
+  EXPECT_TRUE(contains(off.problems()[0], "targets[0].information[0][1]: must be within"))
+      << off.what();
+  EXPECT_TRUE(contains(off.problems()[1], "targets[0].information[1][0]: must be within"))
+      << off.what();
   EXPECT_NO_THROW((void)parse_scenario(
       replace_line(kValid, 39, "    information: [[5e149, 1.0], [1.0, 5e149]]"), kFile));
   // Positive definite, but so uncertain that trace(I^-1) = (1 + 1e-310) / 1e-310 overflows.
   expect_single_problem(replace_line(kValid, 39, "    information: [[1.0, 0.0], [0.0, 1e-310]]"),
-                        kFile + ":39: targets[1].information: prior covariance trace (a + d) / "
-                                "(a d - b^2) = inf must be <= 1e+150");
+                        kFile +
+                            ":39: targets[1].information: prior covariance trace (a + d) / "
+                            "(a d - b^2) = inf must be <= 1e+150");
   // trace(I^-1) = 2 / 1e-151 = 2e151 > 1e150; 2 / 1e-149 is fine.
   expect_single_problem(replace_line(kValid, 39, "    information: [[1e-151, 0.0], [0.0, 1e-151]]"),
-                        kFile + ":39: targets[1].information: prior covariance trace (a + d) / "
-                                "(a d - b^2) = 2e+151 must be <= 1e+150");
+                        kFile +
+                            ":39: targets[1].information: prior covariance trace (a + d) / "
+                            "(a d - b^2) = 2e+151 must be <= 1e+150");
   // 2 / 1e-149 is within that bound, but a prior so flat cannot take the mission's bearings
   // without the filter losing its precision (below).
-  expect_single_problem(replace_line(kValid, 39, "    information: [[1e-149, 0.0], [0.0, 1e-149]]"),
-                        kFile + ":39: targets[1].information: its smallest eigenvalue must be >= 6.71e-10");
+  expect_single_problem(
+      replace_line(kValid, 39, "    information: [[1e-149, 0.0], [0.0, 1e-149]]"),
+      kFile + ":39: targets[1].information: its smallest eigenvalue must be >= 6.71e-10");
 }
 
 TEST(ScenarioBounds, ListLengthsAsTheBusCarriesThem) {
@@ -829,8 +869,9 @@ TEST(ScenarioBounds, ListLengthsAsTheBusCarriesThem) {
   }
   robots.pop_back();  // replace_lines adds the newline
   expect_single_problem(replace_lines(kValid, 14, 30, robots),
-                        kFile + ":14: robots: must have at most 4096 entries (the longest "
-                                "sequence a DDS sample carries), got 4097");
+                        kFile +
+                            ":14: robots: must have at most 4096 entries (the longest "
+                            "sequence a DDS sample carries), got 4097");
 }
 
 TEST(ScenarioBounds, InMemoryScenariosGetTheSameBounds) {
@@ -839,12 +880,13 @@ TEST(ScenarioBounds, InMemoryScenariosGetTheSameBounds) {
   s.robots[0].id = std::string(100, 'x');
   s.robots[1].sensor.bearing_sigma = 1e-300;
   s.targets[1].information(0, 0) = 1e308;
-  expect_problems_start_with(validate_scenario(s), {
-                                                     "substeps: must be <= 1000",
-                                                     "robots[0].id: must be at most 64 bytes",
-                                                     "robots[1].sensor.bearing_sigma: must be >= ",
-                                                     "targets[1].information[0][0]: must be within",
-                                                 });
+  expect_problems_start_with(validate_scenario(s),
+                             {
+                                 "substeps: must be <= 1000",
+                                 "robots[0].id: must be at most 64 bytes",
+                                 "robots[1].sensor.bearing_sigma: must be >= ",
+                                 "targets[1].information[0][0]: must be within",
+                             });
 }
 
 // ------------------------------------------------------------------------------------------
@@ -861,14 +903,15 @@ TEST(ValidateScenario, InMemoryProblemsHaveKeyPathsAndNoFile) {
   s.planner.turn_rate_options = 0;
   s.step_duration = std::nan("");
   const std::vector<std::string> problems = validate_scenario(s);
-  expect_problems_start_with(problems, {
-                                           "step_duration: must be finite, got nan",
-                                           "planner.turn_rate_options: must be >= 1, got 0",
-                                           "robots[0].pose[2]: heading must be in (-pi, pi], got 4",
-                                           "robots[1].id: duplicate robot id 'r2' (already used by robots[0])",
-                                           "robots[1].sensor.bearing_sigma: must be > 0, got 0",
-                                           "targets[0].information: must be symmetric",
-                                       });
+  expect_problems_start_with(
+      problems, {
+                    "step_duration: must be finite, got nan",
+                    "planner.turn_rate_options: must be >= 1, got 0",
+                    "robots[0].pose[2]: heading must be in (-pi, pi], got 4",
+                    "robots[1].id: duplicate robot id 'r2' (already used by robots[0])",
+                    "robots[1].sensor.bearing_sigma: must be > 0, got 0",
+                    "targets[0].information: must be symmetric",
+                });
   for (const std::string& problem : problems) EXPECT_FALSE(contains(problem, kFile)) << problem;
 }
 
@@ -910,15 +953,20 @@ TEST(ScenarioRobotIo, SimulatedByDefaultRos2WithItsNamespace) {
   EXPECT_EQ(plain.robots[0].io, RobotIoKind::simulated);
   EXPECT_EQ(ros_namespace_of(plain.robots[0]), "/r1");
   EXPECT_TRUE(ros2_lockstep_refusal(plain).empty());
-  const Scenario s = parse_scenario(replace_line(kValid, 15, "  - id: r1\n    io: ros2\n    ros_namespace: /fleet/r_1"), kFile);
+  const Scenario s = parse_scenario(
+      replace_line(kValid, 15, "  - id: r1\n    io: ros2\n    ros_namespace: /fleet/r_1"), kFile);
   EXPECT_EQ(s.robots[0].io, RobotIoKind::ros2);
   EXPECT_EQ(ros_namespace_of(s.robots[0]), "/fleet/r_1");
   EXPECT_EQ(s.robots[1].io, RobotIoKind::simulated);
   const std::string why = ros2_lockstep_refusal(s);
-  EXPECT_TRUE(contains(why, "robots[0] ('r1') is a ROS 2 robot (io: ros2), which runs in real time only")) << why;
+  EXPECT_TRUE(
+      contains(why, "robots[0] ('r1') is a ROS 2 robot (io: ros2), which runs in real time only"))
+      << why;
   // Written back only where not the default, and read back the same.
   const std::string yaml = format_scenario_yaml(s), plain_yaml = format_scenario_yaml(plain);
-  EXPECT_EQ(std::count(yaml.begin(), yaml.end(), '\n') - std::count(plain_yaml.begin(), plain_yaml.end(), '\n'), 2);
+  EXPECT_EQ(std::count(yaml.begin(), yaml.end(), '\n') -
+                std::count(plain_yaml.begin(), plain_yaml.end(), '\n'),
+            2);
   const Scenario back = parse_scenario(yaml, kFile);
   EXPECT_EQ(back.robots[0].io, RobotIoKind::ros2);
   EXPECT_EQ(back.robots[0].ros_namespace, "/fleet/r_1");
@@ -926,9 +974,11 @@ TEST(ScenarioRobotIo, SimulatedByDefaultRos2WithItsNamespace) {
 
 TEST(ScenarioRobotIo, BadIoAndNamespacesAreRefusedNamingTheKey) {
   const ScenarioError io = error_for(replace_line(kValid, 15, "  - id: r1\n    io: ros1"));
-  EXPECT_TRUE(contains(io.what(), "robots[0].io: must be one of: simulated, ros2; got 'ros1'")) << io.what();
+  EXPECT_TRUE(contains(io.what(), "robots[0].io: must be one of: simulated, ros2; got 'ros1'"))
+      << io.what();
   for (const std::string bad : {"r1", "/", "/r1/", "//r1", "/1r", "/r-1"}) {
-    const ScenarioError e = error_for(replace_line(kValid, 15, "  - id: r1\n    ros_namespace: \"" + bad + "\""));
+    const ScenarioError e =
+        error_for(replace_line(kValid, 15, "  - id: r1\n    ros_namespace: \"" + bad + "\""));
     EXPECT_TRUE(contains(e.what(), "robots[0].ros_namespace: ")) << bad << ": " << e.what();
   }
 }

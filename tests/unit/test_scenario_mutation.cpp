@@ -92,20 +92,111 @@ std::string join_lines(const std::vector<std::string>& lines) {
 /// refuse (or, for a few, accept) cleanly.
 const std::vector<std::string>& nasty_values() {
   static const std::vector<std::string> values = {
-      "", "~", "null", "true", "no", ".nan", ".NaN", "NaN", "nan", "-.inf", ".inf", "Infinity",
-      "-Infinity", "inf", "1e999", "-1e999", "1e-999", "1e308", "-1e308", "1e-300", "4.9e-324",
-      "1e-320", "0", "-0", "0.0", "-1", "1", "2", "3", "4", "64", "65", "100", "101", "102", "129", "130", "1000",
-      "1001", "1000000", "1000001", "2147483647", "2147483648", "-2147483649",
-      "9223372036854775808", "18446744073709551615", "18446744073709551616",
-      "99999999999999999999999", "0x1A", "0o17", "1_000", "+.5", ".5e3", "1e3", "3.0", "1.",
-      "\"1.0\"", "'2'", "\"\"", "[]", "[1, 2]", "[1, 2, 3]", "[1, 2, 3, 4]", "[[1, 2], [3, 4]]",
-      "[[1e308, 0], [0, 1e308]]", "[[1, 0], [0, 1e-310]]", "[.nan, 1]", "{}", "{a: 1}",
-      "abc", "centralised", "decentralised", "eets+sqp", "logdet", "trace_cov", "min_eig",
-      "\"r1\\nx\"", "\"\\t\"", "\"\\x01\\x7f\"", "\"\\0\"", "&anchor 5", "*anchor", "*nowhere",
-      "!!binary aGVsbG8=", "!!str 5", "!!int 5", "!!float .inf", "!custom 1", "|\n  block",
-      ">\n  folded", "- item", "? complex", "@reserved", "`tick", "%percent", "'unterminated",
-      "\"unterminated", "[unclosed", "{unclosed", "a: b: c", "#comment", "1 # trailing",
-      std::string(100, 'x'), std::string(5000, 'y'), "\"" + std::string(65, 'r') + "\"",
+      "",
+      "~",
+      "null",
+      "true",
+      "no",
+      ".nan",
+      ".NaN",
+      "NaN",
+      "nan",
+      "-.inf",
+      ".inf",
+      "Infinity",
+      "-Infinity",
+      "inf",
+      "1e999",
+      "-1e999",
+      "1e-999",
+      "1e308",
+      "-1e308",
+      "1e-300",
+      "4.9e-324",
+      "1e-320",
+      "0",
+      "-0",
+      "0.0",
+      "-1",
+      "1",
+      "2",
+      "3",
+      "4",
+      "64",
+      "65",
+      "100",
+      "101",
+      "102",
+      "129",
+      "130",
+      "1000",
+      "1001",
+      "1000000",
+      "1000001",
+      "2147483647",
+      "2147483648",
+      "-2147483649",
+      "9223372036854775808",
+      "18446744073709551615",
+      "18446744073709551616",
+      "99999999999999999999999",
+      "0x1A",
+      "0o17",
+      "1_000",
+      "+.5",
+      ".5e3",
+      "1e3",
+      "3.0",
+      "1.",
+      "\"1.0\"",
+      "'2'",
+      "\"\"",
+      "[]",
+      "[1, 2]",
+      "[1, 2, 3]",
+      "[1, 2, 3, 4]",
+      "[[1, 2], [3, 4]]",
+      "[[1e308, 0], [0, 1e308]]",
+      "[[1, 0], [0, 1e-310]]",
+      "[.nan, 1]",
+      "{}",
+      "{a: 1}",
+      "abc",
+      "centralised",
+      "decentralised",
+      "eets+sqp",
+      "logdet",
+      "trace_cov",
+      "min_eig",
+      "\"r1\\nx\"",
+      "\"\\t\"",
+      "\"\\x01\\x7f\"",
+      "\"\\0\"",
+      "&anchor 5",
+      "*anchor",
+      "*nowhere",
+      "!!binary aGVsbG8=",
+      "!!str 5",
+      "!!int 5",
+      "!!float .inf",
+      "!custom 1",
+      "|\n  block",
+      ">\n  folded",
+      "- item",
+      "? complex",
+      "@reserved",
+      "`tick",
+      "%percent",
+      "'unterminated",
+      "\"unterminated",
+      "[unclosed",
+      "{unclosed",
+      "a: b: c",
+      "#comment",
+      "1 # trailing",
+      std::string(100, 'x'),
+      std::string(5000, 'y'),
+      "\"" + std::string(65, 'r') + "\"",
   };
   return values;
 }
@@ -157,7 +248,8 @@ std::string mutate_once(const std::string& text, Random& rng) {
     case 7:
     case 8: {  // replace a value (the most telling mutation: three weights)
       const std::size_t start = value_start(lines[at]);
-      if (start != std::string::npos) lines[at] = lines[at].substr(0, start) + rng.pick(nasty_values());
+      if (start != std::string::npos)
+        lines[at] = lines[at].substr(0, start) + rng.pick(nasty_values());
       break;
     }
     case 9: {  // deep nesting in a value
@@ -227,8 +319,8 @@ std::string check_problem(const std::string& problem, const std::string& file, s
   if (problem.rfind(file + ":", 0) != 0) return "does not start with the file name";
   const std::string rest = problem.substr(file.size() + 1);
   // Whole-file problems, without a line or key.
-  for (const char* whole : {" empty document", " more than one YAML document",
-                            " more than 16777216 bytes"}) {
+  for (const char* whole :
+       {" empty document", " more than one YAML document", " more than 16777216 bytes"}) {
     if (rest.rfind(whole, 0) == 0) return {};
   }
   static const std::regex with_line(R"(^(\d+): (.+)$)");
@@ -274,7 +366,8 @@ class Watchdog {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       std::lock_guard lock(mutex_);
       if (input_ != nullptr &&
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count() > kHangSeconds) {
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count() >
+              kHangSeconds) {
         std::fprintf(stderr, "scenario loader hangs (> %.0f s) on:\n%s\n", kHangSeconds,
                      escaped(*input_).c_str());
         std::abort();
@@ -309,13 +402,15 @@ void load_mutants(const std::string& original, const std::string& extension, int
       watchdog.end();
       ++tally.accepted;
       const std::vector<std::string> problems = validate_scenario(s);
-      EXPECT_TRUE(problems.empty()) << file << " was accepted but is invalid: "
-                                    << testing::PrintToString(problems) << "\n" << escaped(text);
+      EXPECT_TRUE(problems.empty())
+          << file << " was accepted but is invalid: " << testing::PrintToString(problems) << "\n"
+          << escaped(text);
     } catch (const ScenarioError& e) {
       watchdog.end();
       ++tally.refused;
       EXPECT_EQ(e.file(), file);
-      ASSERT_FALSE(e.problems().empty()) << file << ": refused without a problem\n" << escaped(text);
+      ASSERT_FALSE(e.problems().empty()) << file << ": refused without a problem\n"
+                                         << escaped(text);
       for (const std::string& problem : e.problems()) {
         const std::string why = check_problem(problem, file, lines);
         EXPECT_TRUE(why.empty()) << file << ": " << why << ": " << escaped(problem) << "\ninput:\n"
@@ -348,14 +443,15 @@ void print_tally(const char* what, const Tally& tally) {
 // The checker of refusals itself refuses what it must (else the mutation tests prove nothing).
 TEST(ScenarioMutation, ProblemCheckRefusesMessagesWithoutFileLineOrKey) {
   EXPECT_EQ(check_problem("m.yaml:3: steps: must be >= 1, got 0", "m.yaml", 10), "");
-  EXPECT_EQ(check_problem("m.yaml:4: robots[1].sensor.fov: must be in (0, 2*pi]", "m.yaml", 10), "");
+  EXPECT_EQ(check_problem("m.yaml:4: robots[1].sensor.fov: must be in (0, 2*pi]", "m.yaml", 10),
+            "");
   EXPECT_EQ(check_problem("m.yaml:11: YAML syntax error: end of map not found", "m.yaml", 10), "");
   EXPECT_EQ(check_problem("m.yaml: empty document; expected a map", "m.yaml", 10), "");
-  EXPECT_NE(check_problem("n.yaml:3: steps: must be >= 1", "m.yaml", 10), "");  // other file
-  EXPECT_NE(check_problem("m.yaml: steps: must be >= 1", "m.yaml", 10), "");    // no line
-  EXPECT_NE(check_problem("m.yaml:0: steps: must be >= 1", "m.yaml", 10), "");  // line 0
+  EXPECT_NE(check_problem("n.yaml:3: steps: must be >= 1", "m.yaml", 10), "");   // other file
+  EXPECT_NE(check_problem("m.yaml: steps: must be >= 1", "m.yaml", 10), "");     // no line
+  EXPECT_NE(check_problem("m.yaml:0: steps: must be >= 1", "m.yaml", 10), "");   // line 0
   EXPECT_NE(check_problem("m.yaml:12: steps: must be >= 1", "m.yaml", 10), "");  // past the end
-  EXPECT_NE(check_problem("m.yaml:3: something is wrong", "m.yaml", 10), "");   // no key
+  EXPECT_NE(check_problem("m.yaml:3: something is wrong", "m.yaml", 10), "");    // no key
   EXPECT_NE(check_problem("m.yaml:3: robots[0].id: bad \x01 id", "m.yaml", 10), "");  // control
 }
 

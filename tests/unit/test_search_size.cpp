@@ -39,15 +39,16 @@ TEST(SearchSize, BudgetAdmitsSixRobotsAndRefusesSevenAtTheDefaultGrid) {
   EXPECT_TRUE(within_exact_search_budget(exact_joint_plans(3, 3, 6)));
   EXPECT_FALSE(within_exact_search_budget(exact_joint_plans(3, 3, 7)));
   EXPECT_TRUE(within_exact_search_budget(kExactSearchBudget));
-  EXPECT_FALSE(within_exact_search_budget(std::nextafter(kExactSearchBudget, 2 * kExactSearchBudget)));
+  EXPECT_FALSE(
+      within_exact_search_budget(std::nextafter(kExactSearchBudget, 2 * kExactSearchBudget)));
 }
 
 TEST(SearchSize, CentralisedBeyondTheBudgetIsRefusedWithTheWaysOut) {
   EXPECT_EQ(exact_search_refusal(with_robots(6, PlanningMode::centralised)), "");
   const std::string why = exact_search_refusal(with_robots(16, PlanningMode::centralised));
   ASSERT_FALSE(why.empty());
-  for (const char* named : {"3^(3*16)", "8e+22", "1e+09", "--deadline", "--plan-budget", "mode: coordinated",
-                            "--mode decentralised", "docs/model.md"})
+  for (const char* named : {"3^(3*16)", "8e+22", "1e+09", "--deadline", "--plan-budget",
+                            "mode: coordinated", "--mode decentralised", "docs/model.md"})
     EXPECT_NE(why.find(named), std::string::npos) << named << " not in: " << why;
 }
 

@@ -5,21 +5,21 @@
 
 #include <algorithm>
 #include <array>
-#include <cstdio>
-#include <utility>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "random_problems.hpp"
 #include "scenario_problems.hpp"
 #include "sqp.hpp"
 #include "vantage/estimation/filter.hpp"
+#include "vantage/io/scenario.hpp"
 #include "vantage/model/motion.hpp"
 #include "vantage/planning/planner.hpp"
-#include "vantage/io/scenario.hpp"
 
 using namespace vantage;
 using vantage::testing::default_problem;
@@ -46,19 +46,21 @@ struct JacobianCheck {
 };
 
 /// Compares every row of the analytic Jacobian at `x` with central differences.
-void check_jacobian(const PlanningProblem& p, const detail::SqpModel& model, const std::vector<double>& x0,
-                    JacobianCheck& out, const std::string& where) {
+void check_jacobian(const PlanningProblem& p, const detail::SqpModel& model,
+                    const std::vector<double>& x0, JacobianCheck& out, const std::string& where) {
   const std::size_t n = model.dimension();
   const std::size_t c = model.constraint_count();
-  // Row layout (common/planning/src/sqp.hpp): 2 per target, then one per (robot, substep, target) when
-  // there are no-go zones, then per seed bearing: range and, unless every fov is a full
+  // Row layout (common/planning/src/sqp.hpp): 2 per target, then one per (robot, substep, target)
+  // when there are no-go zones, then per seed bearing: range and, unless every fov is a full
   // circle, the two field-of-view rows.
-  const bool angle_limited = std::all_of(p.robots.begin(), p.robots.end(),
-                                         [](const PlanningRobot& r) { return r.spec.sensor.fov < kTwoPi; });
+  const bool angle_limited =
+      std::all_of(p.robots.begin(), p.robots.end(),
+                  [](const PlanningRobot& r) { return r.spec.sensor.fov < kTwoPi; });
   const std::size_t m = p.targets.size();
-  const std::size_t no_go = p.no_go_radius > 0.0
-                                ? p.robots.size() * static_cast<std::size_t>(p.lookahead * p.substeps) * m
-                                : 0;
+  const std::size_t no_go =
+      p.no_go_radius > 0.0
+          ? p.robots.size() * static_cast<std::size_t>(p.lookahead * p.substeps) * m
+          : 0;
   const std::size_t per_bearing = angle_limited ? 3 : 1;
   ASSERT_EQ(c, 2 * m + no_go + model.bearings().size() * per_bearing) << where;
   const auto angle_row = [&](std::size_t row) {
@@ -76,7 +78,8 @@ void check_jacobian(const PlanningProblem& p, const detail::SqpModel& model, con
   // t = lambda_min), the round-off of the h = 1e-6 quotient is eps * (size of the terms) / h,
   // far above 1e-5 relative. A wrong derivative matches at no step.
   constexpr std::array<double, 3> kSteps{1e-6, 1e-5, 1e-4};
-  std::vector<std::vector<std::vector<double>>> fd(kSteps.size(), std::vector<std::vector<double>>(n, std::vector<double>(c)));
+  std::vector<std::vector<std::vector<double>>> fd(
+      kSteps.size(), std::vector<std::vector<double>>(n, std::vector<double>(c)));
   std::vector<std::vector<std::vector<double>>> fmax = fd;
   for (std::size_t k = 0; k < kSteps.size(); ++k) {
     for (std::size_t v = 0; v < n; ++v) {
@@ -111,7 +114,8 @@ void check_jacobian(const PlanningProblem& p, const detail::SqpModel& model, con
         const double f = fd[k][v][i];
         // Relative 1e-5, plus the round-off of the difference quotient of the value itself
         // (~eps |c| / h), allowed 5x.
-        const double tol = 1e-5 * std::max(std::fabs(a), std::fabs(f)) + 1e-15 * fmax[k][v][i] / kSteps[k] + 1e-12;
+        const double tol =
+            1e-5 * std::max(std::fabs(a), std::fabs(f)) + 1e-15 * fmax[k][v][i] / kSteps[k] + 1e-12;
         if (std::fabs(a - f) / tol < best_ratio) {
           best_ratio = std::fabs(a - f) / tol;
           best_k = k;
@@ -119,9 +123,9 @@ void check_jacobian(const PlanningProblem& p, const detail::SqpModel& model, con
       }
       out.worst = std::max(out.worst, best_ratio);
       ++out.entries;
-      EXPECT_LE(best_ratio, 1.0) << where << " row " << i << " of " << c << " var " << v << " of " << n
-                                 << ": analytic " << a << " fd(h=1e-6) " << fd[0][v][i] << " best fd "
-                                 << fd[best_k][v][i];
+      EXPECT_LE(best_ratio, 1.0) << where << " row " << i << " of " << c << " var " << v << " of "
+                                 << n << ": analytic " << a << " fd(h=1e-6) " << fd[0][v][i]
+                                 << " best fd " << fd[best_k][v][i];
     }
   }
 }
@@ -146,7 +150,8 @@ TEST(SqpModel, AnalyticJacobianMatchesCentralDifferences) {
     // Seed: the EETS plan (the planner's case) or random turn rates (more bearing sets).
     std::vector<std::vector<double>> seed;
     if (trial % 2 == 0) {
-      const PlanResult r = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
+      const PlanResult r =
+          make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
       ASSERT_TRUE(r.ok()) << r.message;
       for (const auto& rp : r.robots) seed.push_back(rp.controls);
     } else {
@@ -164,7 +169,8 @@ TEST(SqpModel, AnalyticJacobianMatchesCentralDifferences) {
       const double j0 = model.model_objective(x.data());
       std::uniform_real_distribution<double> t_dist(-1.0, 1.0);
       x.push_back(point == 0 ? j0 : j0 * (1.0 + t_dist(rng)) + t_dist(rng));
-      check_jacobian(p, model, x, check, "trial " + std::to_string(trial) + " point " + std::to_string(point));
+      check_jacobian(p, model, x, check,
+                     "trial " + std::to_string(trial) + " point " + std::to_string(point));
     }
   }
   EXPECT_GT(with_bearings, 100) << "the visibility and information rows must be exercised";
@@ -182,7 +188,8 @@ TEST(SqpModel, ConstraintsAtTheSeedDescribeTheSeed) {
   std::mt19937_64 rng(32);
   for (int trial = 0; trial < 100; ++trial) {
     const PlanningProblem p = random_problem(rng);
-    const PlanResult r = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
+    const PlanResult r =
+        make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
     std::vector<std::vector<double>> seed;
     std::vector<double> x;
     for (const auto& rp : r.robots) {
@@ -201,10 +208,12 @@ TEST(SqpModel, ConstraintsAtTheSeedDescribeTheSeed) {
     // The visibility rows are the last ones: each seed bearing is visible at the seed.
     const std::size_t per = 3;  // random problems have fov < 2 pi
     const std::size_t first = model.constraint_count() - model.bearings().size() * per;
-    for (std::size_t i = first; i < model.constraint_count(); ++i) EXPECT_LE(values[i], 0.0) << "trial " << trial;
+    for (std::size_t i = first; i < model.constraint_count(); ++i)
+      EXPECT_LE(values[i], 0.0) << "trial " << trial;
     // Model objective = true objective at the seed (a silent robot's sequence adds nothing
     // on the normal horizon, in the model as in truth).
-    EXPECT_NEAR(model.model_objective(x.data()), r.objective, 1e-9 * (1.0 + std::fabs(r.objective)));
+    EXPECT_NEAR(model.model_objective(x.data()), r.objective,
+                1e-9 * (1.0 + std::fabs(r.objective)));
   }
 }
 
@@ -236,7 +245,8 @@ TEST(EetsSqp, NeverBelowEetsOnRandomProblems) {
     }
     if (s.status == PlanStatus::refined) {
       ++refined;
-      EXPECT_GT(s.objective, e.objective) << "trial " << trial << ": refined must be strictly better";
+      EXPECT_GT(s.objective, e.objective)
+          << "trial " << trial << ": refined must be strictly better";
       EXPECT_TRUE(ev.feasible()) << "trial " << trial;
       for (std::size_t i = 0; i < p.robots.size(); ++i) {
         const double lim = p.robots[i].spec.max_turn_rate;
@@ -251,7 +261,8 @@ TEST(EetsSqp, NeverBelowEetsOnRandomProblems) {
       ++kept;
       EXPECT_EQ(s.objective, e.objective) << "trial " << trial;
       for (std::size_t i = 0; i < p.robots.size(); ++i)
-        EXPECT_EQ(s.robots[i].controls, e.robots[i].controls) << "trial " << trial << ": the seed is kept as is";
+        EXPECT_EQ(s.robots[i].controls, e.robots[i].controls)
+            << "trial " << trial << ": the seed is kept as is";
       EXPECT_FALSE(s.message.empty());
     }
     EXPECT_GE(s.evaluations, e.evaluations);
@@ -391,8 +402,10 @@ TEST(EetsSqp, RefinesTheDefaultScenarioAtStepZero) {
   ASSERT_EQ(p.targets.size(), 2u);
   ASSERT_EQ(p.lookahead, 3);
   ASSERT_EQ(p.turn_rate_options, 3);
-  const PlanResult e = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
-  const PlanResult s = make_planner(PlanningMode::centralised, PlanningMethod::eets_sqp)->plan(p, Deadline::none());
+  const PlanResult e =
+      make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
+  const PlanResult s =
+      make_planner(PlanningMode::centralised, PlanningMethod::eets_sqp)->plan(p, Deadline::none());
   ASSERT_EQ(e.status, PlanStatus::optimal);
   EXPECT_EQ(s.status, PlanStatus::refined) << s.message;
   EXPECT_GT(s.objective, e.objective);
@@ -414,7 +427,8 @@ TEST(EetsSqp, DecentralisedObjectiveIsJOfAllPlansTogether) {
     o.max_plans = 1e9;  // each robot plans alone: K^N sequences each
     const PlanningProblem p = random_problem(rng, o);
     const PlanResult r = planner->plan(p, Deadline::none());
-    ASSERT_TRUE(r.status == PlanStatus::refined || r.status == PlanStatus::seed_kept) << to_string(r.status);
+    ASSERT_TRUE(r.status == PlanStatus::refined || r.status == PlanStatus::seed_kept)
+        << to_string(r.status);
     ASSERT_EQ(r.robots.size(), p.robots.size());
     const PlanEvaluation ev = evaluate_plan(p, r.sequences());
     EXPECT_EQ(r.objective, ev.objective) << "trial " << trial;
@@ -423,7 +437,8 @@ TEST(EetsSqp, DecentralisedObjectiveIsJOfAllPlansTogether) {
     for (std::size_t i = 0; i < p.robots.size(); ++i) {
       PlanningProblem alone = p;
       alone.robots = {p.robots[i]};
-      const PlanResult own_eets = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(alone, Deadline::none());
+      const PlanResult own_eets = make_planner(PlanningMode::centralised, PlanningMethod::eets)
+                                      ->plan(alone, Deadline::none());
       const double own = evaluate_plan(alone, {{r.robots[i].controls, 1}}).objective;
       EXPECT_GE(own, own_eets.objective) << "trial " << trial << " robot " << i;
       if (r.robots[i].option_indices.front() == -1) ++refined;
@@ -434,10 +449,12 @@ TEST(EetsSqp, DecentralisedObjectiveIsJOfAllPlansTogether) {
 
 TEST(EetsSqp, DecentralisedDefaultScenario) {
   const PlanningProblem p = default_problem();
-  const PlanResult r = make_planner(PlanningMode::decentralised, PlanningMethod::eets_sqp)->plan(p, Deadline::none());
+  const PlanResult r = make_planner(PlanningMode::decentralised, PlanningMethod::eets_sqp)
+                           ->plan(p, Deadline::none());
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r.objective, evaluate_plan(p, r.sequences()).objective);
-  const PlanResult e = make_planner(PlanningMode::decentralised, PlanningMethod::eets)->plan(p, Deadline::none());
+  const PlanResult e =
+      make_planner(PlanningMode::decentralised, PlanningMethod::eets)->plan(p, Deadline::none());
   EXPECT_EQ(e.objective, evaluate_plan(p, e.sequences()).objective);
 }
 
@@ -446,8 +463,10 @@ TEST(EetsSqp, RefinesOnlyTheObjectivesItSupports) {
   for (const ObjectiveTraits& row : kObjectives) {
     PlanningProblem p = default_problem();
     p.objective = row.kind;
-    const PlanResult e = make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
-    const PlanResult s = make_planner(PlanningMode::centralised, PlanningMethod::eets_sqp)->plan(p, Deadline::none());
+    const PlanResult e =
+        make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
+    const PlanResult s = make_planner(PlanningMode::centralised, PlanningMethod::eets_sqp)
+                             ->plan(p, Deadline::none());
     ASSERT_EQ(e.status, PlanStatus::optimal) << row.name;
     if (row.sqp_supported) {
       ++supported;
@@ -459,7 +478,8 @@ TEST(EetsSqp, RefinesOnlyTheObjectivesItSupports) {
       EXPECT_NE(s.message.find("min_eig only"), std::string::npos) << row.name << ": " << s.message;
       EXPECT_EQ(s.objective, e.objective) << row.name;
       ASSERT_EQ(s.robots.size(), e.robots.size());
-      for (std::size_t i = 0; i < s.robots.size(); ++i) EXPECT_EQ(s.robots[i].controls, e.robots[i].controls) << row.name;
+      for (std::size_t i = 0; i < s.robots.size(); ++i)
+        EXPECT_EQ(s.robots[i].controls, e.robots[i].controls) << row.name;
     }
   }
   EXPECT_GE(supported, 1);

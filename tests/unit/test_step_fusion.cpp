@@ -13,7 +13,9 @@ using namespace vantage;
 
 namespace {
 
-Scenario two_robots() { return load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/scenarios/default.yaml"); }
+Scenario two_robots() {
+  return load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/scenarios/default.yaml");
+}
 
 /// A sample of robot `i` at step k, with one bearing to t1 (none at k = 0).
 ObservationsMsg sample(const Scenario& s, std::size_t i, int k) {
@@ -29,7 +31,8 @@ FusedState by_hand(const Scenario& s, const std::vector<std::vector<Observations
     std::vector<FusionInput> inputs;
     for (const auto& m : steps[k]) {
       const auto i = static_cast<std::size_t>(robot_index(s, m.robot_id));
-      for (const auto& b : m.bearings) inputs.push_back({i, 0, m.pose, s.robots[i].sensor.bearing_sigma, b.bearing});
+      for (const auto& b : m.bearings)
+        inputs.push_back({i, 0, m.pose, s.robots[i].sensor.bearing_sigma, b.bearing});
     }
     state = fuse(state, inputs, static_cast<int>(k));
   }
@@ -49,8 +52,8 @@ TEST(StepFusion, FusesStepsInOrderWhateverOrderTheSamplesArriveIn) {
   f.add(sample(s, 1, 0), tally);
   ASSERT_TRUE(f.fuse_next(tally).has_value());
   f.open(1, kBoth, false, tally);
-  f.add(sample(s, 0, 1), tally);       // r2's sample of step 1 is late here...
-  f.open(2, kBoth, true, tally);       // ...and the clock moves on
+  f.add(sample(s, 0, 1), tally);  // r2's sample of step 1 is late here...
+  f.open(2, kBoth, true, tally);  // ...and the clock moves on
   f.add(sample(s, 0, 2), tally);
   f.add(sample(s, 1, 2), tally);
   EXPECT_FALSE(f.fuse_next(tally).has_value()) << "step 2 is complete but step 1 is not";
@@ -64,7 +67,8 @@ TEST(StepFusion, FusesStepsInOrderWhateverOrderTheSamplesArriveIn) {
   EXPECT_EQ(two->k, 2);
   EXPECT_TRUE(two->tag);
   EXPECT_EQ(two->fused, (std::vector<FusedSample>{{"r1", 2}, {"r2", 2}}));
-  const FusedState expected = by_hand(s, {{}, {sample(s, 0, 1), sample(s, 1, 1)}, {sample(s, 0, 2), sample(s, 1, 2)}});
+  const FusedState expected =
+      by_hand(s, {{}, {sample(s, 0, 1), sample(s, 1, 1)}, {sample(s, 0, 2), sample(s, 1, 2)}});
   EXPECT_EQ(f.state().targets[0].information, expected.targets[0].information);
   EXPECT_EQ(f.state().targets[0].estimate, expected.targets[0].estimate);
   EXPECT_EQ(tally.counts().total(), 0u);
@@ -86,7 +90,8 @@ TEST(StepFusion, ANodeThatJoinsLateRebuildsTheEarlierStepsFromTheHistory) {
   EXPECT_EQ(tally.counts().count(RejectReason::future_step), 1u) << "gated when the clock came";
   for (int k = 1; k <= 2; ++k) f.add(sample(s, 1, k), tally);
   f.add(sample(s, 0, 3), tally);
-  EXPECT_FALSE(f.fuse_next(tally).has_value()) << "history steps wait for the first step of the clock";
+  EXPECT_FALSE(f.fuse_next(tally).has_value())
+      << "history steps wait for the first step of the clock";
   f.add(sample(s, 1, 3), tally);
   std::vector<int> fused;
   while (const auto step = f.fuse_next(tally)) {
@@ -95,7 +100,8 @@ TEST(StepFusion, ANodeThatJoinsLateRebuildsTheEarlierStepsFromTheHistory) {
   }
   EXPECT_EQ(fused, (std::vector<int>{0, 1, 2, 3}));
   std::vector<std::vector<ObservationsMsg>> steps(4);
-  for (int k = 1; k <= 3; ++k) steps[static_cast<std::size_t>(k)] = {sample(s, 0, k), sample(s, 1, k)};
+  for (int k = 1; k <= 3; ++k)
+    steps[static_cast<std::size_t>(k)] = {sample(s, 0, k), sample(s, 1, k)};
   const FusedState expected = by_hand(s, steps);
   EXPECT_EQ(f.state().targets[0].information, expected.targets[0].information);
 }
@@ -104,7 +110,8 @@ TEST(StepFusion, ANodeThatJoinsFromAFusedStateFusesOnlyTheStepsAfterIt) {
   // docs/protocol.md, "Planner failover": a restarted planner starts from the agents' state.
   const Scenario s = two_robots();
   std::vector<std::vector<ObservationsMsg>> steps(7);
-  for (int k = 1; k <= 6; ++k) steps[static_cast<std::size_t>(k)] = {sample(s, 0, k), sample(s, 1, k)};
+  for (int k = 1; k <= 6; ++k)
+    steps[static_cast<std::size_t>(k)] = {sample(s, 0, k), sample(s, 1, k)};
   const FusedState at4 = by_hand(s, {steps.begin(), steps.begin() + 5});
   StepFusion f(s, false);
   RejectTally tally;
@@ -145,9 +152,11 @@ TEST(StepFusion, RemembersTheSamplesOfTheStepsKeptOnly) {
     ASSERT_TRUE(f.fuse_next(tally).has_value()) << k;
   }
   f.add(sample(s, 0, last), tally);
-  EXPECT_EQ(tally.counts().count(RejectReason::duplicate_sample), 1u) << "a recent step is remembered";
+  EXPECT_EQ(tally.counts().count(RejectReason::duplicate_sample), 1u)
+      << "a recent step is remembered";
   f.add(sample(s, 0, 5), tally);
-  EXPECT_EQ(tally.counts().count(RejectReason::stale_step), 1u) << "further back than the steps kept";
+  EXPECT_EQ(tally.counts().count(RejectReason::stale_step), 1u)
+      << "further back than the steps kept";
 }
 
 TEST(StepFusion, AShadowFusesWhatThePlannerListed) {
@@ -159,7 +168,8 @@ TEST(StepFusion, AShadowFusesWhatThePlannerListed) {
     f.open(0, kBoth, false, tally, true);
     f.add(sample(s, 0, 0), tally);
     f.add(sample(s, 1, 0), tally);
-    EXPECT_FALSE(f.fuse_next(tally, 5).has_value()) << "waits for the planner's list, deadline or not";
+    EXPECT_FALSE(f.fuse_next(tally, 5).has_value())
+        << "waits for the planner's list, deadline or not";
     f.follow(0, {{"r1", 0}, {"r2", 0}});
     ASSERT_TRUE(f.fuse_next(tally).has_value());
     f.open(1, kBoth, false, tally, true);
@@ -187,7 +197,8 @@ TEST(StepFusion, AShadowFusesWhatThePlannerListed) {
       // Step 2 is fused empty (the world recorded it without a fused state); its samples and
       // r2's late one of step 1 go into step 3.
       EXPECT_TRUE(two->fused.empty());
-      EXPECT_EQ(three->fused, (std::vector<FusedSample>{{"r2", 1}, {"r1", 2}, {"r2", 2}, {"r1", 3}, {"r2", 3}}));
+      EXPECT_EQ(three->fused,
+                (std::vector<FusedSample>{{"r2", 1}, {"r1", 2}, {"r2", 2}, {"r1", 3}, {"r2", 3}}));
     } else {
       EXPECT_EQ(two->fused, (std::vector<FusedSample>{{"r1", 2}, {"r2", 2}}));
       steps[2] = {sample(s, 0, 2), sample(s, 1, 2)};
@@ -202,7 +213,7 @@ TEST(StepFusion, ALostRobotIsNotWaitedForInStepsOpenedLater) {
   const Scenario s = two_robots();
   StepFusion f(s, false);
   RejectTally tally;
-  f.drop("r2");                     // its loss is known before a clock that still names it
+  f.drop("r2");  // its loss is known before a clock that still names it
   f.open(0, kBoth, false, tally);
   f.add(sample(s, 0, 0), tally);
   const auto zero = f.fuse_next(tally);
@@ -212,7 +223,9 @@ TEST(StepFusion, ALostRobotIsNotWaitedForInStepsOpenedLater) {
 
 TEST(HeldControls, TheRestOfThePreviousPlanWithItsLastTurnRateRepeated) {
   EXPECT_EQ(held_controls({0.6, -0.6, 0.0}, 3), (std::vector<double>{-0.6, 0.0, 0.0}));
-  EXPECT_EQ(held_controls(held_controls({0.6, -0.6, 0.3}, 3), 3), (std::vector<double>{0.3, 0.3, 0.3}));
+  EXPECT_EQ(held_controls(held_controls({0.6, -0.6, 0.3}, 3), 3),
+            (std::vector<double>{0.3, 0.3, 0.3}));
   EXPECT_EQ(held_controls({0.2}, 3), (std::vector<double>{0.2}));
-  EXPECT_EQ(held_controls({}, 4), (std::vector<double>{0.0, 0.0, 0.0, 0.0})) << "straight ahead without a plan";
+  EXPECT_EQ(held_controls({}, 4), (std::vector<double>{0.0, 0.0, 0.0, 0.0}))
+      << "straight ahead without a plan";
 }

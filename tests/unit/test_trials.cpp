@@ -12,12 +12,12 @@
 #include <vector>
 
 #include "scenario_equality.hpp"
-#include "vantage/estimation/filter.hpp"
-#include "vantage/planning/planner.hpp"
-#include "vantage/io/scenario.hpp"
-#include "vantage/io/scenario_writer.hpp"
 #include "vantage/analysis/statistics.hpp"
 #include "vantage/analysis/trials.hpp"
+#include "vantage/estimation/filter.hpp"
+#include "vantage/io/scenario.hpp"
+#include "vantage/io/scenario_writer.hpp"
+#include "vantage/planning/planner.hpp"
 
 namespace {
 
@@ -189,7 +189,8 @@ TEST(TrialGenerator, PaperLayoutKeepsEveryTrialFeasible) {
         for (const auto& t : s.targets) EXPECT_GE((t.estimate - p).norm(), s.no_go_radius + 1.0);
       }
       for (const PlanningMode mode : {PlanningMode::centralised, PlanningMode::decentralised}) {
-        const PlanResult plan = make_planner(mode, PlanningMethod::eets)->plan(problem, Deadline::none());
+        const PlanResult plan =
+            make_planner(mode, PlanningMethod::eets)->plan(problem, Deadline::none());
         ASSERT_TRUE(plan.ok()) << plan.message;
         EXPECT_TRUE(evaluate_plan(problem, plan.sequences()).feasible()) << to_string(mode);
       }
@@ -198,8 +199,8 @@ TEST(TrialGenerator, PaperLayoutKeepsEveryTrialFeasible) {
         std::vector<Pose> spread_poses;
         for (const auto& r : t.robots) spread_poses.push_back(r.pose);
         const PlanningProblem q = make_problem(t, spread_poses, initial_state(t));
-        const PlanResult plan =
-            make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(q, Deadline::none());
+        const PlanResult plan = make_planner(PlanningMode::centralised, PlanningMethod::eets)
+                                    ->plan(q, Deadline::none());
         spread_infeasible += evaluate_plan(q, plan.sequences()).feasible() ? 0 : 1;
       } catch (const std::invalid_argument&) {
         ++spread_refused;
@@ -398,7 +399,8 @@ OneShot plan_once(Scenario s, PlanningMode mode, PlanningMethod method, int opti
 
 TEST(ExactProperties, HoldOnEveryGeneratedTrial) {
   int fine_checked = 0;
-  for (const StartLayout layout : {StartLayout::spread, StartLayout::together, StartLayout::paper}) {
+  for (const StartLayout layout :
+       {StartLayout::spread, StartLayout::together, StartLayout::paper}) {
     const TrialOptions o = with_layout(TrialOptions{}, layout);
     for (int i = 0; i < 25; ++i) {
       SCOPED_TRACE(std::string(to_string(layout)) + " trial " + std::to_string(i));

@@ -72,10 +72,12 @@ TEST(Validate, RejectsBadProposals) {
   EXPECT_TRUE(validate(proposal));
   proposal = sample_proposal();
   proposal.to_robot_id = "r9";
-  EXPECT_EQ(reason_of(validate(proposal, KnownIds({"r1", "r2"}, {"t1"}))), RejectReason::unknown_id);
+  EXPECT_EQ(reason_of(validate(proposal, KnownIds({"r1", "r2"}, {"t1"}))),
+            RejectReason::unknown_id);
   proposal = sample_proposal();
   proposal.from_robot_id = "r9";
-  EXPECT_EQ(reason_of(validate(proposal, KnownIds({"r1", "r2"}, {"t1"}))), RejectReason::unknown_id);
+  EXPECT_EQ(reason_of(validate(proposal, KnownIds({"r1", "r2"}, {"t1"}))),
+            RejectReason::unknown_id);
 }
 
 TEST(Validate, RejectsNonFiniteNumbersAnywhere) {
@@ -87,7 +89,8 @@ TEST(Validate, RejectsNonFiniteNumbersAnywhere) {
   auto rejection = validate(obs);
   ASSERT_TRUE(rejection);
   EXPECT_EQ(rejection->reason, RejectReason::non_finite);
-  EXPECT_NE(rejection->detail.find("bearing to target 't3'"), std::string::npos) << rejection->detail;
+  EXPECT_NE(rejection->detail.find("bearing to target 't3'"), std::string::npos)
+      << rejection->detail;
 
   obs = sample_observations();
   obs.pose.phi = -inf;
@@ -256,7 +259,8 @@ TEST(Validate, RejectsDuplicateTargets) {
   auto targets = sample_targets();
   targets.targets.push_back(targets.targets[0]);
   EXPECT_EQ(reason_of(validate(targets)), RejectReason::duplicate_id);
-  EXPECT_EQ(reason_of(validate(ClockMsg{3, false, {"r1", "r2", "r1"}})), RejectReason::duplicate_id);
+  EXPECT_EQ(reason_of(validate(ClockMsg{3, false, {"r1", "r2", "r1"}})),
+            RejectReason::duplicate_id);
 }
 
 TEST(Validate, ClockLiveRobotsAreCheckedIds) {

@@ -302,7 +302,8 @@ Scenario generate_trial(const TrialOptions& o, std::uint64_t seed, int index) {
         all_placed = false;
         break;
       }
-      if (o.layout != StartLayout::paper) heading = near_first ? first_heading : heading_at_targets(p);
+      if (o.layout != StartLayout::paper)
+        heading = near_first ? first_heading : heading_at_targets(p);
       if (i == 0) first_heading = heading;
       starts.push_back(p);
       robot.pose = Pose{p.x(), p.y(), heading};

@@ -31,7 +31,8 @@ std::string command_path(const CLI::App& app, const CLI::App& command, const std
 
 std::string subcommand_names(const CLI::App& app) {
   std::string names;
-  for (const CLI::App* sub : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + sub->get_name();
+  for (const CLI::App* sub : app.get_subcommands({}))
+    names += (names.empty() ? "" : ", ") + sub->get_name();
   return names;
 }
 
@@ -44,7 +45,8 @@ std::string describe(const CLI::App& app, const CLI::App& command, const CLI::Pa
   if (!extras.empty()) {
     const std::string& first = extras.front();
     if (first.size() > 1 && first[0] == '-') return "unknown flag '" + first + "'";
-    if (wants_command) return "unknown command '" + first + "' (commands: " + subcommand_names(app) + ")";
+    if (wants_command)
+      return "unknown command '" + first + "' (commands: " + subcommand_names(app) + ")";
     return "unexpected argument '" + first + "'";
   }
   if (wants_command && app.get_require_subcommand_min() > 0 && app.get_subcommands().empty())
@@ -73,16 +75,26 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, const char* const
 
 std::string describe_exit_code(int code) {
   switch (code) {
-    case exit_code::ok: return "ok";
-    case exit_code::failed: return "the run failed";
-    case exit_code::bad_input: return "bad input";
-    case exit_code::strict_loss: return "a process of the run was lost (--strict)";
-    case exit_code::world_lost: return "the world was lost";
-    case exit_code::output_error: return "the output could not be written";
-    case exit_code::run_conflict: return "another process of the same run id and name is on the domain";
-    case exit_code::no_world: return "no world of the run appeared";
-    case exit_code::interrupted: return "interrupted";
-    default: return "exit code " + std::to_string(code);
+    case exit_code::ok:
+      return "ok";
+    case exit_code::failed:
+      return "the run failed";
+    case exit_code::bad_input:
+      return "bad input";
+    case exit_code::strict_loss:
+      return "a process of the run was lost (--strict)";
+    case exit_code::world_lost:
+      return "the world was lost";
+    case exit_code::output_error:
+      return "the output could not be written";
+    case exit_code::run_conflict:
+      return "another process of the same run id and name is on the domain";
+    case exit_code::no_world:
+      return "no world of the run appeared";
+    case exit_code::interrupted:
+      return "interrupted";
+    default:
+      return "exit code " + std::to_string(code);
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <deque>
@@ -16,7 +17,6 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
-#include <algorithm>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -25,11 +25,11 @@
 #include <stdexcept>
 #include <utility>
 
-#include "vantage/protocol/run_id.hpp"
 #include "disposal_filter.hpp"
 #include "vantage/dds/convert.hpp"
 #include "vantage/dds/qos.hpp"
 #include "vantage/dds/static_discovery.hpp"
+#include "vantage/protocol/run_id.hpp"
 
 namespace vantage::dds {
 namespace {
@@ -65,12 +65,14 @@ std::string guid_text(const rtps::GuidPrefix_t& prefix) {
 std::string default_participant_name() { return "vantage-" + std::to_string(::getpid()); }
 
 std::string announced_name(const BusOptions& options) {
-  const std::string name = options.participant_name.empty() ? default_participant_name() : options.participant_name;
+  const std::string name =
+      options.participant_name.empty() ? default_participant_name() : options.participant_name;
   return options.run_id.empty() ? name : announced_participant_name(name, options.run_id);
 }
 
 BusOptions with_run_partition(BusOptions options) {
-  if (options.partition.empty() && !options.run_id.empty()) options.partition = run_partition(options.run_id);
+  if (options.partition.empty() && !options.run_id.empty())
+    options.partition = run_partition(options.run_id);
   return options;
 }
 
@@ -89,14 +91,22 @@ std::string_view sender_id(const ProposalMsg& m) { return m.to_robot_id; }
 
 const char* to_string(Topic topic) {
   switch (topic) {
-    case Topic::robot_description: return "robot_description";
-    case Topic::observations: return "observations";
-    case Topic::plan: return "plan";
-    case Topic::targets: return "targets";
-    case Topic::clock: return "clock";
-    case Topic::truth: return "truth";
-    case Topic::done: return "done";
-    case Topic::proposal: return "proposal";
+    case Topic::robot_description:
+      return "robot_description";
+    case Topic::observations:
+      return "observations";
+    case Topic::plan:
+      return "plan";
+    case Topic::targets:
+      return "targets";
+    case Topic::clock:
+      return "clock";
+    case Topic::truth:
+      return "truth";
+    case Topic::done:
+      return "done";
+    case Topic::proposal:
+      return "proposal";
   }
   return "?";
 }
@@ -115,9 +125,10 @@ TopicLayout process_topic_layout(bool secure, const std::string& value) {
   if (value.empty()) return secure ? TopicLayout::per_robot : TopicLayout::shared;
   if (value == "per-robot") return TopicLayout::per_robot;
   if (value == "shared" && !secure) return TopicLayout::shared;
-  throw std::invalid_argument("VANTAGE_TOPIC_LAYOUT: expected per-robot" + std::string(secure ? "" : " or shared") +
-                              (secure ? " (secured runs use per-robot topics: the permissions grant no other)" : "") +
-                              ", got '" + value + "'");
+  throw std::invalid_argument(
+      "VANTAGE_TOPIC_LAYOUT: expected per-robot" + std::string(secure ? "" : " or shared") +
+      (secure ? " (secured runs use per-robot topics: the permissions grant no other)" : "") +
+      ", got '" + value + "'");
 }
 
 RejectCounts RejectCounters::all() const {
@@ -137,7 +148,8 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     Channel* channel = nullptr;
     void on_publication_matched(fdds::DataWriter* /*writer*/,
                                 const fdds::PublicationMatchedStatus& status) override {
-      channel->impl->set_matched(channel->matched_readers, channel->slot->matched_readers, status.current_count);
+      channel->impl->set_matched(channel->matched_readers, channel->slot->matched_readers,
+                                 status.current_count);
     }
   };
 
@@ -145,9 +157,12 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     Channel* channel = nullptr;
     void on_subscription_matched(fdds::DataReader* /*reader*/,
                                  const fdds::SubscriptionMatchedStatus& status) override {
-      channel->impl->set_matched(channel->matched_writers, channel->slot->matched_writers, status.current_count);
+      channel->impl->set_matched(channel->matched_writers, channel->slot->matched_writers,
+                                 status.current_count);
     }
-    void on_data_available(fdds::DataReader* reader) override { channel->impl->drain(*channel, reader); }
+    void on_data_available(fdds::DataReader* reader) override {
+      channel->impl->drain(*channel, reader);
+    }
   };
 
   struct Slot;
@@ -171,7 +186,8 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   struct Slot {
     fdds::TypeSupport type;
     bool registered = false;
-    std::map<std::string, std::unique_ptr<Channel>> channels;  // by sender; guarded by entities_mutex
+    std::map<std::string, std::unique_ptr<Channel>>
+        channels;                     // by sender; guarded by entities_mutex
     std::size_t matched_readers = 0;  // sums over the channels, guarded by state_mutex
     std::size_t matched_writers = 0;
   };
@@ -183,7 +199,8 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
         source(resolve_profile_source(options).description) {
     if (options.security.enabled()) {
       for (const auto& [peer, identity] : options.authenticated_names) {
-        identity_prefixes.emplace(peer, std::make_pair(identity, authenticated_guid_prefix(identity)));
+        identity_prefixes.emplace(peer,
+                                  std::make_pair(identity, authenticated_guid_prefix(identity)));
       }
     }
   }
@@ -193,19 +210,22 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   void start() {
     if (!options.run_id.empty()) {
       if (const std::string problem = run_id_problem(options.run_id); !problem.empty())
-        throw std::runtime_error("vantage::dds::Bus: run id '" + printable_id(options.run_id) + "': " + problem);
+        throw std::runtime_error("vantage::dds::Bus: run id '" + printable_id(options.run_id) +
+                                 "': " + problem);
     }
     if (options.domain < 0 || options.domain > kMaxDomainId) {
       throw std::runtime_error("vantage::dds::Bus: domain " + std::to_string(options.domain) +
                                " outside 0.." + std::to_string(kMaxDomainId));
     }
     if (per_robot() && options.known_robot_ids.empty()) {
-      throw std::runtime_error("vantage::dds::Bus: the per-robot topic layout needs the mission's robot ids "
-                               "(BusOptions::known_robot_ids)");
+      throw std::runtime_error(
+          "vantage::dds::Bus: the per-robot topic layout needs the mission's robot ids "
+          "(BusOptions::known_robot_ids)");
     }
     if (!options.own_robot_id.empty() && !options.known_robot_ids.empty() &&
         !known.robot_known(options.own_robot_id)) {
-      throw std::runtime_error("vantage::dds::Bus: own robot id '" + printable_id(options.own_robot_id) +
+      throw std::runtime_error("vantage::dds::Bus: own robot id '" +
+                               printable_id(options.own_robot_id) +
                                "' is not one of the mission's robots");
     }
     if (static_discovery()) {
@@ -216,21 +236,24 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       }
       own_static = find_participant(static_table, name);
       if (own_static == nullptr) {
-        throw std::runtime_error("vantage::dds::Bus: static endpoint discovery: participant '" + printable_id(name) +
-                                 "' is not one of the run's participants (BusOptions::run_participants)");
+        throw std::runtime_error(
+            "vantage::dds::Bus: static endpoint discovery: participant '" + printable_id(name) +
+            "' is not one of the run's participants (BusOptions::run_participants)");
       }
     }
     if (!options.start) options.start = start_key_now();
     fdds::DomainParticipantQos qos = participant_qos(options, name);
     if (options.incarnation == 0) options.incarnation = new_incarnation();
     // Announced in discovery: a peer's PeerLost says which process of a name left.
-    qos.properties().properties().emplace_back(kIncarnationProperty, std::to_string(options.incarnation), true);
+    qos.properties().properties().emplace_back(kIncarnationProperty,
+                                               std::to_string(options.incarnation), true);
     for (const auto& property : qos.properties().properties())
       if (property.name() == kStaticTableProperty) own_table_fingerprint = property.value();
     if (secured()) {
       for (auto& transport : qos.transport().user_transports)
-        transport = disposal_filter(transport, authenticated,
-                                    [this](const AuthenticatedPrefixes::Prefix& prefix) { note_dropped_disposal(prefix); });
+        transport = disposal_filter(
+            transport, authenticated,
+            [this](const AuthenticatedPrefixes::Prefix& prefix) { note_dropped_disposal(prefix); });
     }
     auto* factory = fdds::DomainParticipantFactory::get_instance();
     // The participant listener only handles discovery: data and matching statuses go to the
@@ -238,16 +261,20 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     participant = factory->create_participant(options.domain, qos, this, fdds::StatusMask::none());
     if (participant == nullptr) {
       throw failure("create the DDS participant on domain " + std::to_string(options.domain) +
-                    (options.security.enabled() ? " (with DDS Security: are the certificate, key and permissions "
-                                                  "of one identity, and signed by the same CA?)"
-                                                : "") +
-                    (static_discovery() ? " (with static endpoint discovery: Fast DDS refused its XML)" : ""));
+                    (options.security.enabled()
+                         ? " (with DDS Security: are the certificate, key and permissions "
+                           "of one identity, and signed by the same CA?)"
+                         : "") +
+                    (static_discovery()
+                         ? " (with static endpoint discovery: Fast DDS refused its XML)"
+                         : ""));
     }
     own_prefix = participant->guid().guidPrefix;
-    options.logger.debug("DDS participant '" + name + "' on domain " + std::to_string(options.domain) +
-                         ", profiles " + source + (options.security.enabled() ? ", DDS Security" : "") +
-                         (static_discovery() ? ", static endpoint discovery (table " + own_table_fingerprint + ")"
-                                             : ""));
+    options.logger.debug(
+        "DDS participant '" + name + "' on domain " + std::to_string(options.domain) +
+        ", profiles " + source + (options.security.enabled() ? ", DDS Security" : "") +
+        (static_discovery() ? ", static endpoint discovery (table " + own_table_fingerprint + ")"
+                            : ""));
 
     fdds::PublisherQos publisher_qos = participant->get_default_publisher_qos();
     fdds::SubscriberQos subscriber_qos = participant->get_default_subscriber_qos();
@@ -272,7 +299,8 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     if (participant == nullptr) return;
     auto* factory = fdds::DomainParticipantFactory::get_instance();
     if (participant->delete_contained_entities() != ReturnCode::RETCODE_OK) {
-      options.logger.error("vantage::dds::Bus: could not delete the DDS entities of participant '" + name + "'");
+      options.logger.error("vantage::dds::Bus: could not delete the DDS entities of participant '" +
+                           name + "'");
     }
     if (factory->delete_participant(participant) != ReturnCode::RETCODE_OK) {
       options.logger.error("vantage::dds::Bus: could not delete DDS participant '" + name + "'");
@@ -299,10 +327,11 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     if (own_static == nullptr) return;
     const std::optional<std::int16_t> id = own_static->user_id(channel.topic, channel.sender, kind);
     if (!id) {
-      throw failure(std::string("create the data ") + (kind == EndpointKind::writer ? "writer" : "reader") +
-                    " of " + topic_name(channel.topic, channel.sender) +
-                    ": static endpoint discovery, and the run's table gives '" + printable_id(name) + "' no " +
-                    (kind == EndpointKind::writer ? "writer" : "reader") + " of that topic");
+      throw failure(
+          std::string("create the data ") + (kind == EndpointKind::writer ? "writer" : "reader") +
+          " of " + topic_name(channel.topic, channel.sender) +
+          ": static endpoint discovery, and the run's table gives '" + printable_id(name) +
+          "' no " + (kind == EndpointKind::writer ? "writer" : "reader") + " of that topic");
     }
     qos.endpoint().user_defined_id = *id;
   }
@@ -310,10 +339,12 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   /// The senders whose topics this Bus writes for `topic` before any sample names one
   /// (advertise), and those it reads (static_discovery.hpp).
   std::vector<std::string> writer_senders(Topic topic) const {
-    return dds::writer_senders(topic, options.topic_layout, options.own_robot_id, options.known_robot_ids);
+    return dds::writer_senders(topic, options.topic_layout, options.own_robot_id,
+                               options.known_robot_ids);
   }
   std::vector<std::string> reader_senders(Topic topic) const {
-    return dds::reader_senders(topic, options.topic_layout, options.own_robot_id, options.known_robot_ids);
+    return dds::reader_senders(topic, options.topic_layout, options.own_robot_id,
+                               options.known_robot_ids);
   }
 
   /// The sender topic a sample of `sender` goes to (per-robot layout; "" when shared).
@@ -321,20 +352,23 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   std::string writer_sender(Topic topic, std::string_view sender) const {
     if (topic == Topic::proposal) {  // per recipient in every layout: any other robot's
       if (sender == options.own_robot_id || !known.robot_known(sender))
-        throw std::invalid_argument("vantage::dds::Bus::publish: no proposal topic of '" + printable_id(sender) +
-                                    "' for the Bus of '" + printable_id(options.own_robot_id) + "'");
+        throw std::invalid_argument("vantage::dds::Bus::publish: no proposal topic of '" +
+                                    printable_id(sender) + "' for the Bus of '" +
+                                    printable_id(options.own_robot_id) + "'");
       return std::string(sender);
     }
     if (!per_robot() || !has_sender_topics(topic)) return {};
     if (!options.own_robot_id.empty() && sender != options.own_robot_id) {
-      throw std::invalid_argument("vantage::dds::Bus::publish: the Bus of robot '" + options.own_robot_id +
-                                  "' cannot publish a " + to_string(topic) + " sample of '" + printable_id(sender) +
-                                  "' (per-robot topics)");
+      throw std::invalid_argument("vantage::dds::Bus::publish: the Bus of robot '" +
+                                  options.own_robot_id + "' cannot publish a " + to_string(topic) +
+                                  " sample of '" + printable_id(sender) + "' (per-robot topics)");
     }
-    const bool known_sender = known.robot_known(sender) || (topic == Topic::targets && sender == kPlannerSender);
+    const bool known_sender =
+        known.robot_known(sender) || (topic == Topic::targets && sender == kPlannerSender);
     if (!known_sender) {
-      throw std::invalid_argument("vantage::dds::Bus::publish: no " + std::string(to_string(topic)) +
-                                  " topic for sender '" + printable_id(sender) + "' (per-robot topics)");
+      throw std::invalid_argument("vantage::dds::Bus::publish: no " +
+                                  std::string(to_string(topic)) + " topic for sender '" +
+                                  printable_id(sender) + "' (per-robot topics)");
     }
     return std::string(sender);
   }
@@ -359,7 +393,8 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     channel->writer_listener.channel = channel.get();
     channel->reader_listener.channel = channel.get();
     const std::string dds_name = topic_name(topic, sender);
-    channel->dds_topic = participant->create_topic(dds_name, slot.type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    channel->dds_topic =
+        participant->create_topic(dds_name, slot.type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
     if (channel->dds_topic == nullptr) throw failure("create topic " + dds_name + access_hint());
     return *slot.channels.emplace(sender, std::move(channel)).first->second;
   }
@@ -388,14 +423,16 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     channel.writer = publisher->create_datawriter(channel.dds_topic, qos, &channel.writer_listener,
                                                   fdds::StatusMask::publication_matched());
     if (channel.writer == nullptr) {
-      throw failure("create the data writer of " + topic_name(channel.topic, channel.sender) + access_hint());
+      throw failure("create the data writer of " + topic_name(channel.topic, channel.sender) +
+                    access_hint());
     }
     return channel.writer;
   }
 
   void advertise(Topic topic) {
     std::lock_guard lock(entities_mutex);
-    for (const std::string& sender : writer_senders(topic)) writer_of(ensure_channel(topic, sender));
+    for (const std::string& sender : writer_senders(topic))
+      writer_of(ensure_channel(topic, sender));
   }
 
   fdds::DataWriter* writer_for(Topic topic, const std::string& sender) {
@@ -417,7 +454,8 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       set_static_user_id(qos, channel, EndpointKind::reader);
       fdds::StatusMask mask = fdds::StatusMask::data_available();
       mask << fdds::StatusMask::subscription_matched();
-      channel.reader = subscriber->create_datareader(channel.dds_topic, qos, &channel.reader_listener, mask);
+      channel.reader =
+          subscriber->create_datareader(channel.dds_topic, qos, &channel.reader_listener, mask);
       if (channel.reader == nullptr) {
         throw failure("create the data reader of " + topic_name(topic, sender) + access_hint());
       }
@@ -442,14 +480,22 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
 
   void drain(const Channel& channel, fdds::DataReader* reader) {
     switch (channel.topic) {
-      case Topic::robot_description: return drain_as<RobotSpec>(channel, reader);
-      case Topic::observations: return drain_as<ObservationsMsg>(channel, reader);
-      case Topic::plan: return drain_as<PlanMsg>(channel, reader);
-      case Topic::targets: return drain_as<TargetsMsg>(channel, reader);
-      case Topic::clock: return drain_as<ClockMsg>(channel, reader);
-      case Topic::truth: return drain_as<TruthMsg>(channel, reader);
-      case Topic::done: return drain_as<DoneMsg>(channel, reader);
-      case Topic::proposal: return drain_as<ProposalMsg>(channel, reader);
+      case Topic::robot_description:
+        return drain_as<RobotSpec>(channel, reader);
+      case Topic::observations:
+        return drain_as<ObservationsMsg>(channel, reader);
+      case Topic::plan:
+        return drain_as<PlanMsg>(channel, reader);
+      case Topic::targets:
+        return drain_as<TargetsMsg>(channel, reader);
+      case Topic::clock:
+        return drain_as<ClockMsg>(channel, reader);
+      case Topic::truth:
+        return drain_as<TruthMsg>(channel, reader);
+      case Topic::done:
+        return drain_as<DoneMsg>(channel, reader);
+      case Topic::proposal:
+        return drain_as<ProposalMsg>(channel, reader);
     }
   }
 
@@ -470,9 +516,9 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       // so a sample naming another sender is one identity speaking for another.
       if (!channel.sender.empty() && sender_id(msg) != channel.sender) {
         reject(topic,
-               {RejectReason::unexpected_sender, "names '" + printable_id(sender_id(msg)) + "' on " +
-                                                     topic_name(topic, channel.sender) + ", the topic of '" +
-                                                     channel.sender + "'"},
+               {RejectReason::unexpected_sender, "names '" + printable_id(sender_id(msg)) +
+                                                     "' on " + topic_name(topic, channel.sender) +
+                                                     ", the topic of '" + channel.sender + "'"},
                origin(sender_id(msg), info));
         continue;
       }
@@ -525,7 +571,8 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       rejects.add(topic, rejection.reason);
     }
     // Logged outside the lock: the sink has its own, and listeners must not wait on it.
-    options.logger.warn(rejection_line(std::string(to_string(topic)) + " sample from " + from, rejection));
+    options.logger.warn(
+        rejection_line(std::string(to_string(topic)) + " sample from " + from, rejection));
   }
 
   /// A channel's matched count changed: keep it and the slot's sum over channels.
@@ -540,7 +587,8 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   /// The identity a peer announcing this name must be authenticated as, if it is one of
   /// BusOptions::authenticated_names and its GUID prefix is not that identity's; else null.
   /// (Fast DDS 2.9 reports participants it did not authenticate to the listener too.)
-  [[nodiscard]] const std::string* impersonated(const std::string& peer, const rtps::GuidPrefix_t& prefix) const {
+  [[nodiscard]] const std::string* impersonated(const std::string& peer,
+                                                const rtps::GuidPrefix_t& prefix) const {
     // Matched on the name within our run (participants announce `name@run id`).
     const std::optional<std::string> seen = seen_as(peer);
     if (!seen) return nullptr;  // of another run, or of none: never reported anyway
@@ -555,8 +603,10 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   void onParticipantAuthentication(fdds::DomainParticipant* /*participant*/,
                                    rtps::ParticipantAuthenticationInfo&& info) override {
     const rtps::GuidPrefix_t prefix = info.guid.guidPrefix;
-    const bool authorized = info.status == rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT;
-    options.logger.debug("DDS Security " + std::string(authorized ? "authenticated" : "did not authenticate") +
+    const bool authorized =
+        info.status == rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT;
+    options.logger.debug("DDS Security " +
+                         std::string(authorized ? "authenticated" : "did not authenticate") +
                          " participant " + guid_text(prefix));
     std::string seen_again;
     {
@@ -568,14 +618,16 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       authenticated->add(to_prefix(prefix));
       if (const auto held = held_losses.find(prefix); held != held_losses.end()) {
         held_losses.erase(held);
-        if (const auto it = peer_names.find(prefix); it != peer_names.end()) seen_again = it->second;
+        if (const auto it = peer_names.find(prefix); it != peer_names.end())
+          seen_again = it->second;
       } else if (const auto it = announcements.find(prefix); it != announcements.end()) {
         admit_locked(prefix, it->second);
       }
       state_cv.notify_all();
     }
     if (!seen_again.empty())
-      options.logger.info("'" + printable_id(seen_again) + "' authenticated again after DDS removed it: it was not lost");
+      options.logger.info("'" + printable_id(seen_again) +
+                          "' authenticated again after DDS removed it: it was not lost");
   }
 
   void on_participant_discovery(fdds::DomainParticipant* /*participant*/,
@@ -583,8 +635,8 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     using Status = rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
     const rtps::GuidPrefix_t prefix = info.info.m_guid.guidPrefix;
     const std::string peer = info.info.m_participantName.to_string();
-    const bool discovered =
-        info.status == Status::DISCOVERED_PARTICIPANT || info.status == Status::CHANGED_QOS_PARTICIPANT;
+    const bool discovered = info.status == Status::DISCOVERED_PARTICIPANT ||
+                            info.status == Status::CHANGED_QOS_PARTICIPANT;
     if (const std::string* identity = discovered ? impersonated(peer, prefix) : nullptr) {
       if (info.status == Status::DISCOVERED_PARTICIPANT) {
         options.logger.warn("a participant announcing the name '" + printable_id(peer) +
@@ -599,7 +651,8 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     std::uint64_t incarnation = 0;
     if (discovered) {
       for (const auto& property : info.info.m_properties)
-        if (property.first() == kIncarnationProperty) incarnation = parse_incarnation(property.second());
+        if (property.first() == kIncarnationProperty)
+          incarnation = parse_incarnation(property.second());
     }
     std::lock_guard lock(state_mutex);
     switch (info.status) {
@@ -615,7 +668,8 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
         }
         admit_locked(prefix, Announcement{peer, incarnation, announced_start(info.info)});
         // Before any of its endpoints matches (Fast DDS reports the participant first).
-        if (static_discovery() && !seen_as(peer)) foreign_peers.try_emplace(prefix, ForeignPeer{peer, false});
+        if (static_discovery() && !seen_as(peer))
+          foreign_peers.try_emplace(prefix, ForeignPeer{peer, false});
         break;
       case Status::REMOVED_PARTICIPANT:
       case Status::DROPPED_PARTICIPANT:
@@ -629,8 +683,10 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
           authorized_prefixes.erase(prefix);
           authenticated->remove(to_prefix(prefix));
           announcements.erase(prefix);
-          options.logger.debug("DDS " + std::string(info.status == Status::REMOVED_PARTICIPANT ? "removed" : "dropped") +
-                               " participant " + guid_text(prefix) + " '" + printable_id(peer) + "'");
+          options.logger.debug(
+              "DDS " +
+              std::string(info.status == Status::REMOVED_PARTICIPANT ? "removed" : "dropped") +
+              " participant " + guid_text(prefix) + " '" + printable_id(peer) + "'");
           // Anyone can dispose of a GUID announced in the clear, or shorten its lease: a
           // secured peer is lost only when it is not authenticated again within a lease.
           if (peer_names.count(prefix) != 0)
@@ -671,10 +727,11 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       peer = it == peer_names.end() ? "?" : it->second;
     }
     // Also what a secured peer's own clean exit looks like, so no warning: a debug line.
-    options.logger.debug("dropped an unprotected disposal of the authenticated participant '" + printable_id(peer) +
-                         "' (GUID prefix " + guid_text(prefix) +
-                         "): its own exit, or a participant without its keys using its GUID; it is lost when its "
-                         "lease expires");
+    options.logger.debug(
+        "dropped an unprotected disposal of the authenticated participant '" + printable_id(peer) +
+        "' (GUID prefix " + guid_text(prefix) +
+        "): its own exit, or a participant without its keys using its GUID; it is lost when its "
+        "lease expires");
   }
 
   /// A remote participant becomes a peer (state_mutex held), with everything kept of it (set
@@ -734,33 +791,39 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     bool fatal = false;
     std::string message;
   };
-  std::optional<Mismatch> discovery_mismatch(const std::string& peer, const rtps::ParticipantProxyData& data) const {
+  std::optional<Mismatch> discovery_mismatch(const std::string& peer,
+                                             const rtps::ParticipantProxyData& data) const {
     const std::optional<std::string> seen = seen_as(peer);
     if (!seen) return std::nullopt;
-    const std::string who = "participant '" + printable_id(*seen) + "'" +
-                            (options.run_id.empty() ? "" : " of run '" + printable_id(options.run_id) + "'");
+    const std::string who =
+        "participant '" + printable_id(*seen) + "'" +
+        (options.run_id.empty() ? "" : " of run '" + printable_id(options.run_id) + "'");
     constexpr rtps::BuiltinEndpointSet_t kSedp =
         DISC_BUILTIN_ENDPOINT_PUBLICATION_ANNOUNCER | DISC_BUILTIN_ENDPOINT_SUBSCRIPTION_ANNOUNCER;
     const bool peer_dynamic = (data.m_availableBuiltinEndpoints & kSedp) != 0;
     const bool dynamic_here = !static_discovery();
     if (peer_dynamic != dynamic_here) {
-      return Mismatch{true, who + " uses " + (peer_dynamic ? "dynamic" : "static") + " endpoint discovery, '" +
-                                printable_id(name) + "' " + to_string(options.endpoint_discovery) +
-                                ": every process of a run must use the same (VANTAGE_DDS_DISCOVERY=static for "
-                                "all of them, or for none)"};
+      return Mismatch{
+          true, who + " uses " + (peer_dynamic ? "dynamic" : "static") + " endpoint discovery, '" +
+                    printable_id(name) + "' " + to_string(options.endpoint_discovery) +
+                    ": every process of a run must use the same (VANTAGE_DDS_DISCOVERY=static for "
+                    "all of them, or for none)"};
     }
     if (dynamic_here) return std::nullopt;
     std::string table;
     for (const auto& property : data.m_properties)
       if (property.first() == kStaticTableProperty) table = property.second();
     if (table == own_table_fingerprint) return std::nullopt;
-    const bool leader = !options.run_participants.empty() && *seen == options.run_participants.front().name;
-    return Mismatch{leader, who + " has another static endpoint table than '" + printable_id(name) +
-                                "' (fingerprint " + (table.empty() ? "none" : table) + ", here " +
-                                own_table_fingerprint + "): started with another scenario (other robots) or from "
-                                "another build" +
-                                (leader ? ", so what this run sends cannot reach this process"
-                                        : "; not taken into the run (its endpoints do not all match here)")};
+    const bool leader =
+        !options.run_participants.empty() && *seen == options.run_participants.front().name;
+    return Mismatch{
+        leader, who + " has another static endpoint table than '" + printable_id(name) +
+                    "' (fingerprint " + (table.empty() ? "none" : table) + ", here " +
+                    own_table_fingerprint +
+                    "): started with another scenario (other robots) or from "
+                    "another build" +
+                    (leader ? ", so what this run sends cannot reach this process"
+                            : "; not taken into the run (its endpoints do not all match here)")};
   }
 
   void note_discovery_mismatch(const std::string& peer, const Mismatch& mismatch) {
@@ -835,7 +898,8 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   bool has_peer_incarnation_locked(std::string_view peer, std::uint64_t incarnation) const {
     for (const auto& [prefix, announced] : peer_names) {
       const std::optional<std::string> seen = seen_as(announced);
-      if (seen && *seen == peer && (incarnation == 0 || incarnation_locked(prefix) == incarnation)) return true;
+      if (seen && *seen == peer && (incarnation == 0 || incarnation_locked(prefix) == incarnation))
+        return true;
     }
     return false;
   }
@@ -869,14 +933,16 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
 
   bool has_peer_locked(std::string_view peer) const {
     for (const auto& [prefix, announced] : peer_names)
-      if (const std::optional<std::string> seen = seen_as(announced); seen && *seen == peer) return true;
+      if (const std::optional<std::string> seen = seen_as(announced); seen && *seen == peer)
+        return true;
     return false;
   }
 
   /// Waits (state_mutex taken) until `ready()`, at most `timeout`; secured, the held losses
   /// that fall due meanwhile are released.
   template <class Predicate>
-  bool wait_until(std::unique_lock<std::mutex>& lock, std::chrono::milliseconds timeout, Predicate ready) {
+  bool wait_until(std::unique_lock<std::mutex>& lock, std::chrono::milliseconds timeout,
+                  Predicate ready) {
     const auto until = std::chrono::steady_clock::now() + timeout;
     while (true) {
       const auto next_release = release_held_losses_locked();
@@ -913,10 +979,13 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   std::deque<Event> queue;
   RejectCounters rejects;
   std::map<rtps::GuidPrefix_t, std::string> peer_names;
-  std::map<rtps::GuidPrefix_t, std::uint64_t> peer_incarnations;  // as announced (kIncarnationProperty)
-  std::map<rtps::GuidPrefix_t, std::uint64_t> peer_order;  // discovery order of the participants present
+  std::map<rtps::GuidPrefix_t, std::uint64_t>
+      peer_incarnations;  // as announced (kIncarnationProperty)
+  std::map<rtps::GuidPrefix_t, std::uint64_t>
+      peer_order;  // discovery order of the participants present
   std::uint64_t discovered_count = 0;
-  std::map<std::string, std::uint64_t> departures;  // participants of each name (of the run) whose lease expired
+  std::map<std::string, std::uint64_t>
+      departures;  // participants of each name (of the run) whose lease expired
   /// The start each of them announced (kStartKeyProperty); none: it announced none.
   std::map<rtps::GuidPrefix_t, std::optional<StartKey>> peer_starts;
   std::string discovery_problem;  // the first fatal one seen, see Bus::discovery_problem()
@@ -1019,13 +1088,15 @@ bool Bus::has_peer(std::string_view name, std::uint64_t incarnation) const {
   return impl_->has_peer_incarnation_locked(name, incarnation);
 }
 
-bool Bus::wait_for_earlier_namesakes_gone(std::string_view name, std::chrono::milliseconds timeout) {
+bool Bus::wait_for_earlier_namesakes_gone(std::string_view name,
+                                          std::chrono::milliseconds timeout) {
   // Gone means died: a participant of the name whose lease expired while we waited (one that
   // left cleanly finished its part, e.g. the run it was in ended), and no earlier one left.
   std::uint64_t before = 0;
   {
     std::lock_guard lock(impl_->state_mutex);
-    if (const auto it = impl_->departures.find(std::string(name)); it != impl_->departures.end()) before = it->second;
+    if (const auto it = impl_->departures.find(std::string(name)); it != impl_->departures.end())
+      before = it->second;
   }
   return impl_->wait_until(timeout, [&] {
     const auto it = impl_->departures.find(std::string(name));

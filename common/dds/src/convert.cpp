@@ -156,7 +156,8 @@ TargetsMsg from_idl(const vantage_msgs::Targets& sample) {
     out.targets.push_back(std::move(belief));
   }
   out.fused.reserve(sample.fused().size());
-  for (const vantage_msgs::FusedSample& f : sample.fused()) out.fused.push_back({f.robot_id(), f.k()});
+  for (const vantage_msgs::FusedSample& f : sample.fused())
+    out.fused.push_back({f.robot_id(), f.k()});
   out.incarnation = sample.incarnation();
   return out;
 }
@@ -217,8 +218,12 @@ std::vector<TurnRatePlan> from_idl(const std::vector<vantage_msgs::NegotiatedPla
   return out;
 }
 
-std::vector<int64_t> to_idl(const std::vector<long>& values) { return {values.begin(), values.end()}; }
-std::vector<long> from_idl(const std::vector<int64_t>& values) { return {values.begin(), values.end()}; }
+std::vector<int64_t> to_idl(const std::vector<long>& values) {
+  return {values.begin(), values.end()};
+}
+std::vector<long> from_idl(const std::vector<int64_t>& values) {
+  return {values.begin(), values.end()};
+}
 
 }  // namespace
 

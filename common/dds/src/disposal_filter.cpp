@@ -2,6 +2,7 @@
 
 #include <fastdds/rtps/network/SenderResource.h>
 #include <fastdds/rtps/transport/ChainingTransport.h>
+
 #include <algorithm>
 #include <utility>
 
@@ -22,7 +23,8 @@ constexpr std::uint16_t kPidSentinel = 0x0001;
 constexpr std::uint16_t kPidStatusInfo = 0x0071;
 
 std::uint16_t read16(const std::uint8_t* p, bool little) {
-  return little ? static_cast<std::uint16_t>(p[0] | (p[1] << 8)) : static_cast<std::uint16_t>((p[0] << 8) | p[1]);
+  return little ? static_cast<std::uint16_t>(p[0] | (p[1] << 8))
+                : static_cast<std::uint16_t>((p[0] << 8) | p[1]);
 }
 
 /// Whether a DATA submessage's inline QoS holds a status info that disposes or unregisters.
@@ -49,14 +51,15 @@ class DisposalFilter final : public frtps::ChainingTransport {
 
   frtps::TransportDescriptorInterface* get_configuration() override;
 
-  bool send(rtps::SenderResource* low_sender_resource, const rtps::octet* buffer, std::uint32_t size,
-            rtps::LocatorsIterator* begin, rtps::LocatorsIterator* end,
+  bool send(rtps::SenderResource* low_sender_resource, const rtps::octet* buffer,
+            std::uint32_t size, rtps::LocatorsIterator* begin, rtps::LocatorsIterator* end,
             const std::chrono::steady_clock::time_point& timeout) override {
     return low_sender_resource->send(buffer, size, begin, end, timeout);
   }
 
-  void receive(frtps::TransportReceiverInterface* next, const rtps::octet* buffer, std::uint32_t size,
-               const rtps::Locator_t& local, const rtps::Locator_t& remote) override;
+  void receive(frtps::TransportReceiverInterface* next, const rtps::octet* buffer,
+               std::uint32_t size, const rtps::Locator_t& local,
+               const rtps::Locator_t& remote) override;
 
  private:
   std::unique_ptr<DisposalFilterDescriptor> descriptor_;
@@ -77,12 +80,16 @@ class DisposalFilterDescriptor final : public frtps::ChainingTransportDescriptor
 };
 
 DisposalFilter::DisposalFilter(const DisposalFilterDescriptor& descriptor)
-    : ChainingTransport(descriptor), descriptor_(std::make_unique<DisposalFilterDescriptor>(descriptor)) {}
+    : ChainingTransport(descriptor),
+      descriptor_(std::make_unique<DisposalFilterDescriptor>(descriptor)) {}
 
-frtps::TransportDescriptorInterface* DisposalFilter::get_configuration() { return descriptor_.get(); }
+frtps::TransportDescriptorInterface* DisposalFilter::get_configuration() {
+  return descriptor_.get();
+}
 
-void DisposalFilter::receive(frtps::TransportReceiverInterface* next, const rtps::octet* buffer, std::uint32_t size,
-                             const rtps::Locator_t& local, const rtps::Locator_t& remote) {
+void DisposalFilter::receive(frtps::TransportReceiverInterface* next, const rtps::octet* buffer,
+                             std::uint32_t size, const rtps::Locator_t& local,
+                             const rtps::Locator_t& remote) {
   if (is_unprotected_disposal_of(buffer, size, *descriptor_->authenticated)) {
     AuthenticatedPrefixes::Prefix prefix{};
     std::copy(buffer + 8, buffer + kHeaderSize, prefix.begin());
@@ -108,16 +115,19 @@ bool is_unprotected_disposal_of(const std::uint8_t* message, std::size_t size,
     std::size_t length = read16(message + at + 2, little);
     if (length == 0) length = size - at - 4;  // the last submessage runs to the end
     if (at + 4 + length > size) return false;
-    if (id == kData && (flags & kInlineQosFlag) != 0 && disposes(message + at + 4, length, little)) return true;
+    if (id == kData && (flags & kInlineQosFlag) != 0 && disposes(message + at + 4, length, little))
+      return true;
     at += 4 + length;
   }
   return false;
 }
 
 std::shared_ptr<frtps::TransportDescriptorInterface> disposal_filter(
-    std::shared_ptr<frtps::TransportDescriptorInterface> low_level, std::shared_ptr<AuthenticatedPrefixes> authenticated,
+    std::shared_ptr<frtps::TransportDescriptorInterface> low_level,
+    std::shared_ptr<AuthenticatedPrefixes> authenticated,
     std::function<void(const AuthenticatedPrefixes::Prefix&)> dropped) {
-  return std::make_shared<DisposalFilterDescriptor>(std::move(low_level), std::move(authenticated), std::move(dropped));
+  return std::make_shared<DisposalFilterDescriptor>(std::move(low_level), std::move(authenticated),
+                                                    std::move(dropped));
 }
 
 }  // namespace vantage::dds

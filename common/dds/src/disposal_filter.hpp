@@ -11,6 +11,9 @@
 // transport and drops such disposals before Fast DDS sees them; an authenticated peer that
 // really leaves is then noticed by its lease (1 s) instead.
 
+#include <fastdds/rtps/transport/ChainingTransportDescriptor.h>
+#include <fastdds/rtps/transport/TransportDescriptorInterface.h>
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -18,9 +21,6 @@
 #include <memory>
 #include <mutex>
 #include <set>
-
-#include <fastdds/rtps/transport/ChainingTransportDescriptor.h>
-#include <fastdds/rtps/transport/TransportDescriptorInterface.h>
 
 namespace vantage::dds {
 
@@ -53,9 +53,9 @@ class AuthenticatedPrefixes {
 
 /// Wraps `low_level` (a UDPv4 descriptor) in the filter; `dropped` is called (on a Fast DDS
 /// thread) with the prefix of each disposal dropped.
-[[nodiscard]] std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> disposal_filter(
-    std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> low_level,
-    std::shared_ptr<AuthenticatedPrefixes> authenticated,
-    std::function<void(const AuthenticatedPrefixes::Prefix&)> dropped);
+[[nodiscard]] std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface>
+disposal_filter(std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> low_level,
+                std::shared_ptr<AuthenticatedPrefixes> authenticated,
+                std::function<void(const AuthenticatedPrefixes::Prefix&)> dropped);
 
 }  // namespace vantage::dds

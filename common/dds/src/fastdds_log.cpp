@@ -15,9 +15,12 @@ namespace fdds = eprosima::fastdds::dds;
 // DDS shows by default (errors only).
 LogLevel level_of(fdds::Log::Kind kind) {
   switch (kind) {
-    case fdds::Log::Kind::Error: return LogLevel::error;
-    case fdds::Log::Kind::Warning: return LogLevel::debug;
-    case fdds::Log::Kind::Info: return LogLevel::trace;
+    case fdds::Log::Kind::Error:
+      return LogLevel::error;
+    case fdds::Log::Kind::Warning:
+      return LogLevel::debug;
+    case fdds::Log::Kind::Info:
+      return LogLevel::trace;
   }
   return LogLevel::error;
 }
@@ -38,7 +41,8 @@ class ForwardingConsumer final : public fdds::LogConsumer {
     std::string line = "Fast DDS ";
     if (entry.context.category != nullptr) line += std::string(entry.context.category) + ": ";
     line += entry.message;
-    while (!line.empty() && (line.back() == '\n' || line.back() == '\r' || line.back() == ' ')) line.pop_back();
+    while (!line.empty() && (line.back() == '\n' || line.back() == '\r' || line.back() == ' '))
+      line.pop_back();
     for (char& c : line)
       if (c == '\n' || c == '\r') c = ' ';  // one message, one line
     sink_.write(level_of(entry.kind), line);

@@ -15,16 +15,19 @@ std::string topic_name(const std::string& ns, const std::string& name) {
 }
 
 builtin_interfaces::msg::dds_::Time_ to_stamp(std::chrono::system_clock::time_point t) {
-  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
+  const auto ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
   builtin_interfaces::msg::dds_::Time_ stamp;
   stamp.sec_(static_cast<std::int32_t>(ns / 1000000000));
   stamp.nanosec_(static_cast<std::uint32_t>(ns % 1000000000));
   return stamp;
 }
 
-std::chrono::system_clock::time_point from_stamp(const builtin_interfaces::msg::dds_::Time_& stamp) {
-  return std::chrono::system_clock::time_point(std::chrono::duration_cast<std::chrono::system_clock::duration>(
-      std::chrono::seconds(stamp.sec_()) + std::chrono::nanoseconds(stamp.nanosec_())));
+std::chrono::system_clock::time_point from_stamp(
+    const builtin_interfaces::msg::dds_::Time_& stamp) {
+  return std::chrono::system_clock::time_point(
+      std::chrono::duration_cast<std::chrono::system_clock::duration>(
+          std::chrono::seconds(stamp.sec_()) + std::chrono::nanoseconds(stamp.nanosec_())));
 }
 
 fdds::TypeSupport untyped_support(fdds::TopicDataType* type) {
@@ -44,15 +47,18 @@ Ros2Participant::Ros2Participant(const ParticipantOptions& options) : logger_(op
   participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
       static_cast<fdds::DomainId_t>(options.domain), qos);
   if (participant_ == nullptr)
-    throw std::runtime_error("vantage::dds::ros2: cannot create the ROS 2 participant on DDS domain " +
-                             std::to_string(options.domain));
+    throw std::runtime_error(
+        "vantage::dds::ros2: cannot create the ROS 2 participant on DDS domain " +
+        std::to_string(options.domain));
   // The default partition: ROS 2 endpoints use no partition.
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (publisher_ == nullptr || subscriber_ == nullptr)
     throw std::runtime_error("vantage::dds::ros2: cannot create the ROS 2 publisher or subscriber");
-  logger_.info("ROS 2 endpoints: participant '" + options.name + "' on DDS domain " + std::to_string(options.domain) +
-               ", dynamic endpoint discovery, default partition, ROS 2 default QoS (reliable, volatile, keep last 10)");
+  logger_.info("ROS 2 endpoints: participant '" + options.name + "' on DDS domain " +
+               std::to_string(options.domain) +
+               ", dynamic endpoint discovery, default partition, ROS 2 default QoS (reliable, "
+               "volatile, keep last 10)");
 }
 
 Ros2Participant::~Ros2Participant() {
@@ -64,7 +70,8 @@ fdds::Topic& Ros2Participant::topic(const std::string& name, fdds::TypeSupport t
   if (fdds::TopicDescription* existing = participant_->lookup_topicdescription(name))
     return *static_cast<fdds::Topic*>(existing);
   if (participant_->find_type(type.get_type_name()).empty()) type.register_type(participant_);
-  fdds::Topic* topic = participant_->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  fdds::Topic* topic =
+      participant_->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
   if (topic == nullptr) throw std::runtime_error("vantage::dds::ros2: cannot create topic " + name);
   return *topic;
 }

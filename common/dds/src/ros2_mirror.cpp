@@ -1,14 +1,15 @@
 #include "vantage/dds/ros2_mirror.hpp"
 
-#include <cmath>
 #include <geometry_msgsPubSubTypes.h>
 #include <nav_msgsPubSubTypes.h>
 #include <visualization_msgsPubSubTypes.h>
 
-#include "vantage/model/angles.hpp"
+#include <cmath>
+
+#include "vantage/dds/ros2.hpp"
 #include "vantage/estimation/ellipse.hpp"
 #include "vantage/io/scenario.hpp"
-#include "vantage/dds/ros2.hpp"
+#include "vantage/model/angles.hpp"
 
 namespace vantage::dds::ros2 {
 
@@ -65,8 +66,8 @@ geo::PoseStamped_ pose_stamped(const Pose& pose, const std::string& frame, const
   return out;
 }
 
-geo::PoseWithCovarianceStamped_ target_estimate(const RecordTarget& target, const std::string& frame,
-                                                const Stamp& stamp) {
+geo::PoseWithCovarianceStamped_ target_estimate(const RecordTarget& target,
+                                                const std::string& frame, const Stamp& stamp) {
   geo::PoseWithCovarianceStamped_ out;
   out.header_(header_of(frame, stamp));
   out.pose_().pose_().position_(point_of(target.estimate.x(), target.estimate.y()));
@@ -83,21 +84,23 @@ geo::PoseWithCovarianceStamped_ target_estimate(const RecordTarget& target, cons
   return out;
 }
 
-viz::MarkerArray_ mission_markers(const Scenario& scenario, const RecordLine& line, const std::string& frame,
-                                  const Stamp& stamp) {
+viz::MarkerArray_ mission_markers(const Scenario& scenario, const RecordLine& line,
+                                  const std::string& frame, const Stamp& stamp) {
   viz::MarkerArray_ out;
   for (std::size_t j = 0; j < line.targets.size(); ++j) {
     const RecordTarget& t = line.targets[j];
     const int id = static_cast<int>(j);
     viz::Marker_ ellipse = line_marker("ellipses", id, kLineStrip, frame, stamp, 0.1F, 0.4F, 1.0F);
-    const ConfidenceEllipse e = confidence_ellipse_95(t.information[0], t.information[1], t.information[2]);
+    const ConfidenceEllipse e =
+        confidence_ellipse_95(t.information[0], t.information[1], t.information[2]);
     viz::Marker_ no_go = line_marker("no_go", id, kLineStrip, frame, stamp, 1.0F, 0.2F, 0.2F);
     for (int i = 0; i <= kCirclePoints; ++i) {
       const double a = kTwoPi * i / kCirclePoints;
       if (e.ok) {
         const double u = e.major * std::cos(a), v = e.minor * std::sin(a);
-        ellipse.points_().push_back(point_of(t.estimate.x() + u * std::cos(e.angle) - v * std::sin(e.angle),
-                                             t.estimate.y() + u * std::sin(e.angle) + v * std::cos(e.angle)));
+        ellipse.points_().push_back(
+            point_of(t.estimate.x() + u * std::cos(e.angle) - v * std::sin(e.angle),
+                     t.estimate.y() + u * std::sin(e.angle) + v * std::cos(e.angle)));
       }
       no_go.points_().push_back(point_of(t.estimate.x() + scenario.no_go_radius * std::cos(a),
                                          t.estimate.y() + scenario.no_go_radius * std::sin(a)));
@@ -115,7 +118,8 @@ viz::MarkerArray_ mission_markers(const Scenario& scenario, const RecordLine& li
     const double length = scenario.robots[static_cast<std::size_t>(i)].sensor.range;
     const double a = from->phi + o.bearing;
     rays.points_().push_back(point_of(from->x, from->y));
-    rays.points_().push_back(point_of(from->x + length * std::cos(a), from->y + length * std::sin(a)));
+    rays.points_().push_back(
+        point_of(from->x + length * std::cos(a), from->y + length * std::sin(a)));
   }
   out.markers_().push_back(rays);
   return out;
@@ -125,7 +129,8 @@ struct MissionMirror::Dds {
   Ros2Participant participant;
   using PoseWriter = Writer<geo::PoseStamped_PubSubType, geo::PoseStamped_>;
   using PathWriter = Writer<nav_msgs::msg::dds_::Path_PubSubType, nav_msgs::msg::dds_::Path_>;
-  using EstimateWriter = Writer<geo::PoseWithCovarianceStamped_PubSubType, geo::PoseWithCovarianceStamped_>;
+  using EstimateWriter =
+      Writer<geo::PoseWithCovarianceStamped_PubSubType, geo::PoseWithCovarianceStamped_>;
   std::map<std::string, std::unique_ptr<PoseWriter>> poses;
   std::map<std::string, std::unique_ptr<PathWriter>> paths;
   std::map<std::string, nav_msgs::msg::dds_::Path_> path_so_far;
@@ -136,18 +141,21 @@ struct MissionMirror::Dds {
         markers(participant, topic_name(kMirrorNamespace, "markers")) {
     const std::string ns = kMirrorNamespace;
     for (const RobotSpec& r : scenario.robots) {
-      poses[r.id] = std::make_unique<PoseWriter>(participant, topic_name(ns + "/robots/" + r.id, "pose"));
-      paths[r.id] = std::make_unique<PathWriter>(participant, topic_name(ns + "/robots/" + r.id, "path"));
+      poses[r.id] =
+          std::make_unique<PoseWriter>(participant, topic_name(ns + "/robots/" + r.id, "pose"));
+      paths[r.id] =
+          std::make_unique<PathWriter>(participant, topic_name(ns + "/robots/" + r.id, "path"));
     }
     for (const TargetSpec& t : scenario.targets)
-      estimates[t.id] = std::make_unique<EstimateWriter>(participant, topic_name(ns + "/targets/" + t.id, "estimate"));
+      estimates[t.id] = std::make_unique<EstimateWriter>(
+          participant, topic_name(ns + "/targets/" + t.id, "estimate"));
   }
 };
 
 MissionMirror::MissionMirror(const Scenario& scenario, const MirrorOptions& options)
     : scenario_(scenario), frame_(options.frame), dds_(std::make_unique<Dds>(scenario, options)) {
-  options.logger.info("mirroring the mission on ROS 2 topics under " + std::string(kMirrorNamespace) + " (frame '" +
-                      frame_ + "')");
+  options.logger.info("mirroring the mission on ROS 2 topics under " +
+                      std::string(kMirrorNamespace) + " (frame '" + frame_ + "')");
 }
 
 MissionMirror::~MissionMirror() = default;
@@ -166,7 +174,8 @@ void MissionMirror::publish(const RecordLine& line) {
     dds_->paths[r.id]->write(path);
   }
   for (const RecordTarget& t : line.targets)
-    if (dds_->estimates.count(t.id)) dds_->estimates[t.id]->write(target_estimate(t, frame_, stamp));
+    if (dds_->estimates.count(t.id))
+      dds_->estimates[t.id]->write(target_estimate(t, frame_, stamp));
   dds_->markers.write(mission_markers(scenario_, line, frame_, stamp));
 }
 

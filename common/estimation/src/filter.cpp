@@ -72,13 +72,15 @@ FusedState fuse(const FusedState& state, std::vector<FusionInput> inputs, int ne
     // The prior is positive definite and bearings only add to it: a determinant that is not
     // positive is rounding noise (docs/scenario.md, "Bounds"), and the estimate it gives is
     // meaningless or not finite. Fail naming the target rather than send it on.
-    if (!(det > 0.0) || !std::isfinite(det) || !std::isfinite(delta.x()) || !std::isfinite(delta.y())) {
-      throw std::runtime_error("fuse: target '" + prior.id + "' at step " + std::to_string(new_k) +
-                               ": its information lost its precision (determinant " + std::to_string(det) +
-                               " of [[" + std::to_string(info.xx) + ", " + std::to_string(info.xy) + "], [" +
-                               std::to_string(info.xy) + ", " + std::to_string(info.yy) +
-                               "]]), so its estimate would not be finite: the bearings are too precise for "
-                               "its prior at this distance (docs/scenario.md, bounds)");
+    if (!(det > 0.0) || !std::isfinite(det) || !std::isfinite(delta.x()) ||
+        !std::isfinite(delta.y())) {
+      throw std::runtime_error(
+          "fuse: target '" + prior.id + "' at step " + std::to_string(new_k) +
+          ": its information lost its precision (determinant " + std::to_string(det) + " of [[" +
+          std::to_string(info.xx) + ", " + std::to_string(info.xy) + "], [" +
+          std::to_string(info.xy) + ", " + std::to_string(info.yy) +
+          "]]), so its estimate would not be finite: the bearings are too precise for "
+          "its prior at this distance (docs/scenario.md, bounds)");
     }
     next.targets[j].information = info.matrix();
     next.targets[j].estimate = prior.estimate + delta;

@@ -8,7 +8,8 @@
 
 namespace vantage {
 
-FusionCenter::FusionCenter(const Scenario& scenario) : scenario_(scenario), state_(initial_state(scenario)) {}
+FusionCenter::FusionCenter(const Scenario& scenario)
+    : scenario_(scenario), state_(initial_state(scenario)) {}
 
 std::vector<FusedSample> FusionCenter::fuse_step(int k, const std::vector<ObservationsMsg>& samples,
                                                  RejectTally& tally, bool allow_late) {
@@ -18,24 +19,37 @@ std::vector<FusedSample> FusionCenter::fuse_step(int k, const std::vector<Observ
   for (const auto& msg : samples) {
     const std::string who = "observations of '" + msg.robot_id + "' at k=" + std::to_string(msg.k);
     const int r = robot_index(scenario_, msg.robot_id);
-    if (r < 0) { tally.reject(who, RejectReason::unknown_id); continue; }
+    if (r < 0) {
+      tally.reject(who, RejectReason::unknown_id);
+      continue;
+    }
     if (msg.k > k || (msg.k < k && !allow_late)) {
       tally.reject(who, msg.k < k ? RejectReason::stale_step : RejectReason::future_step);
       continue;
     }
-    if (!seen.insert({r, msg.k}).second) { tally.reject(who, RejectReason::duplicate_sample); continue; }
+    if (!seen.insert({r, msg.k}).second) {
+      tally.reject(who, RejectReason::duplicate_sample);
+      continue;
+    }
     for (const auto& b : msg.bearings) {
       const std::string bearing = who + " target '" + b.target_id + "'";
       const int j = target_index(scenario_, b.target_id);
-      if (j < 0) { tally.reject(bearing, RejectReason::unknown_id); continue; }
-      if (k == 0) { tally.reject(who, RejectReason::bearing_at_prior); continue; }  // docs/model.md §1
+      if (j < 0) {
+        tally.reject(bearing, RejectReason::unknown_id);
+        continue;
+      }
+      if (k == 0) {
+        tally.reject(who, RejectReason::bearing_at_prior);
+        continue;
+      }  // docs/model.md §1
       const auto& e = state_.targets[static_cast<std::size_t>(j)].estimate;
       if (e.x() == msg.pose.x && e.y() == msg.pose.y) {  // H undefined at r = 0
         tally.reject(bearing, RejectReason::observer_at_estimate);
         continue;
       }
       inputs.push_back({static_cast<std::size_t>(r), static_cast<std::size_t>(j), msg.pose,
-                        scenario_.robots[static_cast<std::size_t>(r)].sensor.bearing_sigma, b.bearing});
+                        scenario_.robots[static_cast<std::size_t>(r)].sensor.bearing_sigma,
+                        b.bearing});
     }
     fused.push_back({msg.robot_id, msg.k});
   }
@@ -47,7 +61,8 @@ std::vector<FusedSample> FusionCenter::fuse_step(int k, const std::vector<Observ
   // what `vantage check --realtime` replays.
   const bool jump_allowed = allow_late && k > state_.k;
   if (k != state_.k + 1 && !jump_allowed) {
-    tally.reject("step " + std::to_string(k) + " after " + std::to_string(state_.k), RejectReason::out_of_order_step);
+    tally.reject("step " + std::to_string(k) + " after " + std::to_string(state_.k),
+                 RejectReason::out_of_order_step);
     return {};
   }
   state_ = fuse(state_, std::move(inputs), k);
@@ -75,7 +90,8 @@ void ObservationBuffer::add(const ObservationsMsg& msg, int current, RejectTally
   if (too_old(msg.k)) return tally.reject(who, RejectReason::stale_step);  // fused_ no longer knows
   if (fused_.count(key)) return tally.reject(who, RejectReason::duplicate_sample);
   if (!allow_late_ && msg.k <= taken_through_) return tally.reject(who, RejectReason::stale_step);
-  if (dropped_.count(r)) return tally.reject(who, {RejectReason::unexpected_sender, "robot dropped by the world"});
+  if (dropped_.count(r))
+    return tally.reject(who, {RejectReason::unexpected_sender, "robot dropped by the world"});
   if (!pending_.emplace(key, msg).second) return tally.reject(who, RejectReason::duplicate_sample);
 }
 
@@ -84,7 +100,8 @@ void ObservationBuffer::follow_clock(const std::vector<std::string>& live) {
     if (std::find(live.begin(), live.end(), scenario_.robots[i].id) != live.end()) continue;
     const int r = static_cast<int>(i);
     if (!dropped_.insert(r).second) continue;
-    for (auto p = pending_.begin(); p != pending_.end();) p = p->first.second == r ? pending_.erase(p) : std::next(p);
+    for (auto p = pending_.begin(); p != pending_.end();)
+      p = p->first.second == r ? pending_.erase(p) : std::next(p);
   }
 }
 
@@ -122,7 +139,8 @@ std::vector<ObservationsMsg> ObservationBuffer::take(int k) {
 bool ObservationBuffer::has(const std::vector<FusedSample>& listed) const {
   for (const FusedSample& f : listed) {
     const std::pair<int, int> key{f.k, robot_index(scenario_, f.robot_id)};
-    if (too_old(f.k) || f.k <= discarded_through_) continue;  // fused or refused: nothing to wait for
+    if (too_old(f.k) || f.k <= discarded_through_)
+      continue;  // fused or refused: nothing to wait for
     if (!pending_.count(key) && !fused_.count(key)) return false;
   }
   return true;
@@ -165,7 +183,8 @@ TargetsMsg FusionCenter::targets_msg(const std::string& source) const {
 StepFusion::StepFusion(const Scenario& scenario, bool realtime)
     : scenario_(scenario), realtime_(realtime), fusion_(scenario), buffer_(scenario, realtime) {}
 
-void StepFusion::open(int k, std::vector<std::string> live, bool tag, RejectTally& tally, bool follows) {
+void StepFusion::open(int k, std::vector<std::string> live, bool tag, RejectTally& tally,
+                      bool follows) {
   if (k <= newest_) return;
   const bool first = newest_ < 0;
   for (int j = newest_ + 1; j < k; ++j) {
@@ -173,8 +192,10 @@ void StepFusion::open(int k, std::vector<std::string> live, bool tag, RejectTall
     // step without a fused state, the step is fused empty (its state is the previous one)
     // and its samples late, at the next step (docs/protocol.md, real time); a shadow still
     // takes the planner's list of it.
-    if (realtime_ && !first) open_[j] = OpenStep{{}, tag, false, follows ? Rule::follow : Rule::empty, std::nullopt};
-    else open_[j] = OpenStep{{}, false, true, Rule::own, std::nullopt};
+    if (realtime_ && !first)
+      open_[j] = OpenStep{{}, tag, false, follows ? Rule::follow : Rule::empty, std::nullopt};
+    else
+      open_[j] = OpenStep{{}, false, true, Rule::own, std::nullopt};
   }
   // A lost robot never comes back: a clock sent before its loss was known still names it.
   std::erase_if(live, [&](const std::string& id) { return dropped_.count(id) != 0; });
@@ -182,13 +203,15 @@ void StepFusion::open(int k, std::vector<std::string> live, bool tag, RejectTall
   // a run in progress still rebuilds the history of robots dropped before it joined.
   if (first) {
     for (const auto& robot : scenario_.robots)
-      if (std::find(live.begin(), live.end(), robot.id) == live.end()) absent_at_join_.push_back(robot.id);
+      if (std::find(live.begin(), live.end(), robot.id) == live.end())
+        absent_at_join_.push_back(robot.id);
   } else {
     std::vector<std::string> kept = live;
     kept.insert(kept.end(), absent_at_join_.begin(), absent_at_join_.end());
     buffer_.follow_clock(kept);
   }
-  open_[k] = OpenStep{std::move(live), tag, false, follows ? Rule::follow : Rule::own, std::nullopt};
+  open_[k] =
+      OpenStep{std::move(live), tag, false, follows ? Rule::follow : Rule::own, std::nullopt};
   newest_ = k;
   if (first) buffer_.release(k, tally);
 }
@@ -198,7 +221,8 @@ void StepFusion::retag(int k, bool tag) {
 }
 
 void StepFusion::follow(int k, const std::vector<FusedSample>& fused) {
-  if (const auto it = open_.find(k); it != open_.end() && it->second.rule == Rule::follow && !it->second.listed)
+  if (const auto it = open_.find(k);
+      it != open_.end() && it->second.rule == Rule::follow && !it->second.listed)
     it->second.listed = fused;
 }
 
@@ -210,7 +234,9 @@ void StepFusion::stop_following(int k) {
   }
 }
 
-void StepFusion::add(const ObservationsMsg& msg, RejectTally& tally) { buffer_.add(msg, newest_, tally); }
+void StepFusion::add(const ObservationsMsg& msg, RejectTally& tally) {
+  buffer_.add(msg, newest_, tally);
+}
 
 void StepFusion::drop(const std::string& robot_id) {
   dropped_.insert(robot_id);
@@ -238,9 +264,14 @@ std::optional<FusedStep> StepFusion::fuse_next(RejectTally& tally, int deadline_
   step.tag = open.tag;
   step.live = open.live;
   switch (open.rule) {
-    case Rule::own: step.samples = buffer_.take(step.k); break;
-    case Rule::follow: step.samples = buffer_.take(*open.listed); break;
-    case Rule::empty: break;
+    case Rule::own:
+      step.samples = buffer_.take(step.k);
+      break;
+    case Rule::follow:
+      step.samples = buffer_.take(*open.listed);
+      break;
+    case Rule::empty:
+      break;
   }
   open_.erase(front);
   step.fused = fusion_.fuse_step(step.k, step.samples, tally, realtime_);

@@ -103,8 +103,8 @@ Json plan_json(const RecordPlan& plan, int k) {
     Json by = Json::object();
     for (const auto& [robot, source] : plan.by) {
       if (by.contains(robot)) {
-        throw std::invalid_argument("run record (k = " + std::to_string(k) + "): plan.by: duplicate robot \"" +
-                                    robot + "\"");
+        throw std::invalid_argument("run record (k = " + std::to_string(k) +
+                                    "): plan.by: duplicate robot \"" + robot + "\"");
       }
       by[robot] = to_string(source);
     }
@@ -203,7 +203,8 @@ RecordRobot parse_robot(const Json& json, const std::string& where) {
     fail(child(where, "omega"), "expected a number or null, got " + type_name(omega));
   }
   if (const auto measured = json.find("measured"); measured != json.end()) {
-    if (!measured->is_boolean()) fail(child(where, "measured"), "expected a boolean, got " + type_name(*measured));
+    if (!measured->is_boolean())
+      fail(child(where, "measured"), "expected a boolean, got " + type_name(*measured));
     robot.measured = measured->get<bool>();
   }
   return robot;
@@ -216,11 +217,13 @@ RecordObservation parse_observation(const Json& json, const std::string& where) 
   obs.target = string_member(json, where, "target");
   obs.bearing = number_member(json, where, "bearing");
   if (json.contains("k")) {
-    if (!json["k"].is_number_integer()) throw std::runtime_error(where + ".k: expected an integer step");
+    if (!json["k"].is_number_integer())
+      throw std::runtime_error(where + ".k: expected an integer step");
     obs.taken_at = json["k"].get<int>();
   }
   if (json.contains("pose")) {
-    if (!obs.taken_at) throw std::runtime_error(where + ".pose: only a late bearing (with \"k\") carries its pose");
+    if (!obs.taken_at)
+      throw std::runtime_error(where + ".pose: only a late bearing (with \"k\") carries its pose");
     const auto pose = numbers_member(json, where, "pose", 3);
     obs.pose = Pose{pose[0], pose[1], pose[2]};
   }
@@ -271,16 +274,20 @@ RecordPlan parse_plan(const Json& json) {
     }
   }
   if (const auto own = json.find("own_state"); own != json.end()) {
-    if (!own->is_array()) fail("plan.own_state", "expected an array of robot ids, got " + type_name(*own));
+    if (!own->is_array())
+      fail("plan.own_state", "expected an array of robot ids, got " + type_name(*own));
     for (std::size_t i = 0; i < own->size(); ++i) {
-      if (!(*own)[i].is_string()) fail(indexed("plan.own_state", i), "expected a robot id, got " + type_name((*own)[i]));
+      if (!(*own)[i].is_string())
+        fail(indexed("plan.own_state", i), "expected a robot id, got " + type_name((*own)[i]));
       plan.own_state.push_back((*own)[i].get<std::string>());
     }
   }
   if (const auto cut = json.find("cut_short"); cut != json.end()) {
-    if (!cut->is_array()) fail("plan.cut_short", "expected an array of robot ids, got " + type_name(*cut));
+    if (!cut->is_array())
+      fail("plan.cut_short", "expected an array of robot ids, got " + type_name(*cut));
     for (std::size_t i = 0; i < cut->size(); ++i) {
-      if (!(*cut)[i].is_string()) fail(indexed("plan.cut_short", i), "expected a robot id, got " + type_name((*cut)[i]));
+      if (!(*cut)[i].is_string())
+        fail(indexed("plan.cut_short", i), "expected a robot id, got " + type_name((*cut)[i]));
       plan.cut_short.push_back((*cut)[i].get<std::string>());
     }
   }
@@ -346,7 +353,8 @@ RecordLine parse_record_line(const std::string& text) {
   }
   if (auto it = json.find("plan"); it != json.end()) line.plan = parse_plan(*it);
   if (auto it = json.find("rebased"); it != json.end()) {
-    if (!it->is_string()) throw std::runtime_error("rebased: expected a robot id, got " + type_name(*it));
+    if (!it->is_string())
+      throw std::runtime_error("rebased: expected a robot id, got " + type_name(*it));
     line.rebased = it->get<std::string>();
   }
   return line;
@@ -394,9 +402,12 @@ std::string planned_by(const RecordPlan& plan, PlanningMode mode) {
   for (const auto& entry : plan.by)
     if (entry.second != first) return "mixed";
   switch (first) {
-    case PlanSource::planner: return "planner";
-    case PlanSource::agent: return "agents";
-    case PlanSource::held: return "held";
+    case PlanSource::planner:
+      return "planner";
+    case PlanSource::agent:
+      return "agents";
+    case PlanSource::held:
+      return "held";
   }
   return "mixed";
 }

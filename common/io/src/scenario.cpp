@@ -54,8 +54,8 @@
 #include <utility>
 
 #include "vantage/model/angles.hpp"
-#include "vantage/planning/coordination.hpp"
 #include "vantage/model/objective.hpp"
+#include "vantage/planning/coordination.hpp"
 #include "vantage/protocol/validate.hpp"  // printable_id
 
 namespace vantage {
@@ -171,13 +171,13 @@ class SemanticChecker {
         count("planner.lookahead", planner.lookahead, 1, kMaxLookahead, "prediction steps");
     const bool options_ok = count("planner.turn_rate_options", planner.turn_rate_options, 1,
                                   kMaxTurnRateOptions, "turn rates per step");
-    const bool multiplier_ok = count("planner.max_step_multiplier", planner.max_step_multiplier,
-                                     1, kMaxStepMultiplier, "step multipliers searched in turn");
+    const bool multiplier_ok = count("planner.max_step_multiplier", planner.max_step_multiplier, 1,
+                                     kMaxStepMultiplier, "step multipliers searched in turn");
     count("planner.coordination_rounds", planner.coordination_rounds, kMinCoordinationRounds,
           kMaxCoordinationRounds, "coordinated mode's descent rounds per step");
     if (lookahead_ok && options_ok) {
-      const double sequences = std::pow(static_cast<double>(planner.turn_rate_options),
-                                        planner.lookahead);
+      const double sequences =
+          std::pow(static_cast<double>(planner.turn_rate_options), planner.lookahead);
       if (sequences > kMaxSequencesPerRobot) {
         add("planner.lookahead",
             "turn_rate_options^lookahead = " + std::to_string(planner.turn_rate_options) + "^" +
@@ -206,7 +206,8 @@ class SemanticChecker {
       unique_id(p, "robot", r.id, i, robot_ids, "robots");
       coordinate(element_key(p + ".pose", 0), r.pose.x);
       coordinate(element_key(p + ".pose", 1), r.pose.y);
-      if (finite(element_key(p + ".pose", 2), r.pose.phi) && !(r.pose.phi > -kPi && r.pose.phi <= kPi)) {
+      if (finite(element_key(p + ".pose", 2), r.pose.phi) &&
+          !(r.pose.phi > -kPi && r.pose.phi <= kPi)) {
         add(element_key(p + ".pose", 2), "heading must be in (-pi, pi], got " + fmt(r.pose.phi));
       }
       if (positive(p + ".speed", r.speed) && reach_known) {
@@ -225,8 +226,10 @@ class SemanticChecker {
         if (const std::string why = ros_namespace_problem(r.ros_namespace); !why.empty())
           add(p + ".ros_namespace", why + ", got '" + r.ros_namespace + "'");
       }
-      if (finite(p + ".sensor.fov", r.sensor.fov) && !(r.sensor.fov > 0.0 && r.sensor.fov <= kTwoPi)) {
-        add(p + ".sensor.fov", "must be in (0, 2*pi] (full angular width in radians), got " + fmt(r.sensor.fov));
+      if (finite(p + ".sensor.fov", r.sensor.fov) &&
+          !(r.sensor.fov > 0.0 && r.sensor.fov <= kTwoPi)) {
+        add(p + ".sensor.fov",
+            "must be in (0, 2*pi] (full angular width in radians), got " + fmt(r.sensor.fov));
       }
       positive(p + ".sensor.range", r.sensor.range);
       if (positive(p + ".sensor.bearing_sigma", r.sensor.bearing_sigma) && bearings_known) {
@@ -236,12 +239,13 @@ class SemanticChecker {
         const double precise_sigma = precision_sigma(robots * bearings_per_robot, weakest);
         if (precise_sigma > min_sigma && precise_sigma <= kMaxMeaningfulBearingSigma) {
           if (!(r.sensor.bearing_sigma >= precise_sigma))
-            add(p + ".sensor.bearing_sigma",
-                "must be >= " + fmt_bound(precise_sigma, true) + ": " +
-                    precision_reason(s, bearings_per_robot, weakest) + "; got " + fmt(r.sensor.bearing_sigma));
+            add(p + ".sensor.bearing_sigma", "must be >= " + fmt_bound(precise_sigma, true) + ": " +
+                                                 precision_reason(s, bearings_per_robot, weakest) +
+                                                 "; got " + fmt(r.sensor.bearing_sigma));
         } else if (!(r.sensor.bearing_sigma >= min_sigma)) {
           add(p + ".sensor.bearing_sigma",
-              "must be >= " + fmt_bound(min_sigma, true) + ": with " + std::to_string(s.robots.size()) +
+              "must be >= " + fmt_bound(min_sigma, true) + ": with " +
+                  std::to_string(s.robots.size()) +
                   " robots, each adding steps + lookahead = " + fmt(bearings_per_robot) +
                   " bearings to a target, each bearing up to 1/(sigma^2 r^2) with r >= " +
                   fmt(kMinBearingDistance) + " m, the information could pass " +
@@ -251,7 +255,8 @@ class SemanticChecker {
       }
     }
 
-    if (s.targets.empty()) add("targets", "must not be empty: a scenario needs at least one target");
+    if (s.targets.empty())
+      add("targets", "must not be empty: a scenario needs at least one target");
     list_length("targets", s.targets.size());
     std::map<std::string, std::size_t> target_ids;
     for (std::size_t i = 0; i < s.targets.size(); ++i) {
@@ -267,14 +272,16 @@ class SemanticChecker {
         // A prior so flat that no meaningful sensor keeps the filter precise: name the prior.
         const double robots = static_cast<double>(s.robots.size());
         const double sharpest = sharpest_sigma(s);
-        if (precision_sigma(robots * bearings_per_robot, weakest) > kMaxMeaningfulBearingSigma && sharpest > 0.0) {
+        if (precision_sigma(robots * bearings_per_robot, weakest) > kMaxMeaningfulBearingSigma &&
+            sharpest > 0.0) {
           const double min_lambda = robots * bearings_per_robot /
-                                    (kMaxInformationGrowth * sharpest * sharpest * kPrecisionBearingDistance *
-                                     kPrecisionBearingDistance);
-          add(p + ".information", "its smallest eigenvalue must be >= " + fmt_bound(min_lambda, true) + ": " +
-                                      precision_reason(s, bearings_per_robot, weakest) +
-                                      " (with the sharpest sensor's bearing_sigma " + fmt(sharpest) + "); got " +
-                                      fmt_short(weakest.lambda));
+                                    (kMaxInformationGrowth * sharpest * sharpest *
+                                     kPrecisionBearingDistance * kPrecisionBearingDistance);
+          add(p + ".information",
+              "its smallest eigenvalue must be >= " + fmt_bound(min_lambda, true) + ": " +
+                  precision_reason(s, bearings_per_robot, weakest) +
+                  " (with the sharpest sensor's bearing_sigma " + fmt(sharpest) + "); got " +
+                  fmt_short(weakest.lambda));
         }
       }
     }
@@ -338,7 +345,8 @@ class SemanticChecker {
     const auto bad = std::find_if(text.begin(), text.end(), is_control);
     if (bad == text.end()) return true;
     std::array<char, 8> hex{};
-    std::snprintf(hex.data(), hex.size(), "0x%02x", static_cast<unsigned>(static_cast<unsigned char>(*bad)));
+    std::snprintf(hex.data(), hex.size(), "0x%02x",
+                  static_cast<unsigned>(static_cast<unsigned char>(*bad)));
     add(key, "must not contain control characters, got byte " + std::string(hex.data()) +
                  " at offset " + std::to_string(bad - text.begin()) + " in '" + shown(text) + "'");
     return false;
@@ -382,9 +390,11 @@ class SemanticChecker {
       const double det = a * d - b * b;
       const double lambda = det / lambda_max;
       // Only the priors information() accepts (entries and covariance trace within bounds).
-      const bool bounded = std::max({std::abs(a), std::abs(b), std::abs(d)}) <= 0.5 * scenario_bounds::kMaxInformation &&
+      const bool bounded = std::max({std::abs(a), std::abs(b), std::abs(d)}) <=
+                               0.5 * scenario_bounds::kMaxInformation &&
                            (a + d) / det <= scenario_bounds::kMaxInformation;
-      if (bounded && std::isfinite(lambda) && lambda > 0.0 && lambda < weakest.lambda) weakest = {lambda, i};
+      if (bounded && std::isfinite(lambda) && lambda > 0.0 && lambda < weakest.lambda)
+        weakest = {lambda, i};
     }
     return weakest;
   }
@@ -395,17 +405,21 @@ class SemanticChecker {
   static double precision_sigma(double bearings, const WeakestPrior& weakest) {
     using namespace scenario_bounds;
     if (!std::isfinite(weakest.lambda)) return 0.0;
-    return std::sqrt(bearings / (kMaxInformationGrowth * weakest.lambda)) / kPrecisionBearingDistance;
+    return std::sqrt(bearings / (kMaxInformationGrowth * weakest.lambda)) /
+           kPrecisionBearingDistance;
   }
 
-  static std::string precision_reason(const Scenario& s, double bearings_per_robot, const WeakestPrior& weakest) {
+  static std::string precision_reason(const Scenario& s, double bearings_per_robot,
+                                      const WeakestPrior& weakest) {
     using namespace scenario_bounds;
-    return "with " + std::to_string(s.robots.size()) + " robots, each adding steps + lookahead = " +
-           fmt(bearings_per_robot) + " bearings to a target, each bearing 1/(sigma^2 r^2) at r >= " +
+    return "with " + std::to_string(s.robots.size()) +
+           " robots, each adding steps + lookahead = " + fmt(bearings_per_robot) +
+           " bearings to a target, each bearing 1/(sigma^2 r^2) at r >= " +
            fmt(kPrecisionBearingDistance) + " m, the information of target '" +
            shown(s.targets[weakest.index].id) + "' could grow to " + fmt(kMaxInformationGrowth) +
            " times the smallest eigenvalue of its prior (" + fmt_short(weakest.lambda) +
-           "), and the filter's 2x2 inversion then loses its precision (its estimate goes wrong or non-finite)";
+           "), and the filter's 2x2 inversion then loses its precision (its estimate goes wrong or "
+           "non-finite)";
   }
 
   /// The smallest valid bearing_sigma of the robots, 0 if none is.
@@ -430,10 +444,11 @@ class SemanticChecker {
         if (!finite(entry, value)) {
           all_bounded = false;
         } else if (!(std::abs(value) <= max_entry)) {
-          add(entry, "must be within [-" + fmt(max_entry) + ", " + fmt(max_entry) +
-                         "] (half the " + fmt(scenario_bounds::kMaxInformation) +
+          add(entry, "must be within [-" + fmt(max_entry) + ", " + fmt(max_entry) + "] (half the " +
+                         fmt(scenario_bounds::kMaxInformation) +
                          " bound on the information a mission can reach, so that the objective "
-                         "stays finite), got " + fmt(value));
+                         "stays finite), got " +
+                         fmt(value));
           all_bounded = false;
         }
       }
@@ -463,7 +478,8 @@ class SemanticChecker {
       add(key, "prior covariance trace (a + d) / (a d - b^2) = " + fmt_short(covariance_trace) +
                    " must be <= " + fmt(scenario_bounds::kMaxInformation) +
                    " (a prior standard deviation below 1e75 m), or the trace_cov objective is "
-                   "infinite; got " + written);
+                   "infinite; got " +
+                   written);
     }
   }
 
@@ -533,17 +549,22 @@ std::string_view without_plus(std::string_view s) {
 // ------------------------------------------------------------------------------------------
 // The schema walk
 
-constexpr std::array<std::string_view, 9> kTopKeys = {
-    "name", "seed", "steps", "step_duration", "substeps", "no_go_radius",
-    "planner", "robots", "targets"};
-constexpr std::array<std::string_view, 7> kPlannerKeys = {
-    "mode", "method", "lookahead", "turn_rate_options", "max_step_multiplier", "objective", "coordination_rounds"};
+constexpr std::array<std::string_view, 9> kTopKeys = {"name",          "seed",     "steps",
+                                                      "step_duration", "substeps", "no_go_radius",
+                                                      "planner",       "robots",   "targets"};
+constexpr std::array<std::string_view, 7> kPlannerKeys = {"mode",
+                                                          "method",
+                                                          "lookahead",
+                                                          "turn_rate_options",
+                                                          "max_step_multiplier",
+                                                          "objective",
+                                                          "coordination_rounds"};
 constexpr std::array<std::string_view, 7> kRobotKeys = {
     "id", "pose", "speed", "max_turn_rate", "sensor", "io", "ros_namespace"};
 constexpr std::array<std::string_view, 2> kRobotIoNames = {"simulated", "ros2"};
 constexpr std::array<std::string_view, 3> kSensorKeys = {"fov", "range", "bearing_sigma"};
-constexpr std::array<std::string_view, 4> kTargetKeys = {
-    "id", "position", "estimate", "information"};
+constexpr std::array<std::string_view, 4> kTargetKeys = {"id", "position", "estimate",
+                                                         "information"};
 
 template <std::size_t N>
 std::vector<std::string_view> key_list(const std::array<std::string_view, N>& keys) {
@@ -606,13 +627,17 @@ class Reader {
 
   static std::string describe(const YAML::Node& node) {
     switch (node.Type()) {
-      case YAML::NodeType::Undefined: return "nothing";
-      case YAML::NodeType::Null: return "null (no value)";
+      case YAML::NodeType::Undefined:
+        return "nothing";
+      case YAML::NodeType::Null:
+        return "null (no value)";
       case YAML::NodeType::Sequence:
         return "a sequence of " + std::to_string(node.size()) +
                (node.size() == 1 ? " element" : " elements");
-      case YAML::NodeType::Map: return "a map";
-      case YAML::NodeType::Scalar: break;
+      case YAML::NodeType::Map:
+        return "a map";
+      case YAML::NodeType::Scalar:
+        break;
     }
     std::string text = node.Scalar();
     if (text.size() > 40) text = text.substr(0, 37) + "...";
@@ -641,16 +666,16 @@ class Reader {
       const int key_line = line_of(key.Mark());
       if (!key.IsScalar()) {
         // Not marked bad: nothing is read from it, so nothing else needs explaining.
-        problems_.push_back(Problem{path, key_line, "keys must be plain names, got " + describe(key)});
+        problems_.push_back(
+            Problem{path, key_line, "keys must be plain names, got " + describe(key)});
         continue;
       }
       const std::string& name = key.Scalar();
       // Shown, not raw: an unknown key may hold anything, control characters, spaces and
       // colons included; one that is not a plain name is quoted in the key path.
-      const bool plain_name =
-          !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
-            return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' || c == '-';
-          });
+      const bool plain_name = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' || c == '-';
+      });
       const std::string child = child_key(path, plain_name ? name : "'" + shown(name) + "'");
       if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
         std::string message = "unknown key; expected one of: " + join(allowed, ", ");
@@ -811,8 +836,8 @@ class Reader {
     bool integer = false;
     if (!node.IsScalar() || !is_plain(node) || !is_decimal(node.Scalar(), integer) || !integer) {
       std::string message = "expected " + std::string(what) + ", got ";
-      message += node.IsScalar() && !is_plain(node) ? "the string " + describe(node)
-                                                    : describe(node);
+      message +=
+          node.IsScalar() && !is_plain(node) ? "the string " + describe(node) : describe(node);
       problem(path, line_for_node(path, node), std::move(message));
       return false;
     }
@@ -836,7 +861,8 @@ class Reader {
   std::map<std::string, int> lines_;
 };
 
-constexpr std::array<std::string_view, 3> kModeNames = {"centralised", "decentralised", "coordinated"};
+constexpr std::array<std::string_view, 3> kModeNames = {"centralised", "decentralised",
+                                                        "coordinated"};
 constexpr std::array<std::string_view, 2> kMethodNames = {"eets", "eets+sqp"};
 constexpr auto kObjectiveNames = [] {
   std::array<std::string_view, kObjectives.size()> names{};
@@ -886,7 +912,8 @@ RobotSpec read_robot(Reader& in, const YAML::Node& node, const std::string& path
       robot.pose = Pose{pose[0], pose[1], std::isfinite(pose[2]) ? wrap_angle(pose[2]) : pose[2]};
     }
   }
-  if (const auto* v = in.get(*fields, "speed", true)) in.read_double(*v, path + ".speed", robot.speed);
+  if (const auto* v = in.get(*fields, "speed", true))
+    in.read_double(*v, path + ".speed", robot.speed);
   if (const auto* v = in.get(*fields, "max_turn_rate", true)) {
     in.read_double(*v, path + ".max_turn_rate", robot.max_turn_rate);
   }
@@ -995,7 +1022,8 @@ class DocumentCounter final : public YAML::EventHandler {
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { node_at(mark); }
   void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { node_at(mark); }
-  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t, const std::string&) override {
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string&) override {
     node_at(mark);
   }
   void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
@@ -1059,8 +1087,9 @@ ScenarioError::ScenarioError(std::string file, std::vector<std::string> problems
 
 Scenario parse_scenario(const std::string& text, const std::string& source) {
   if (text.size() > scenario_bounds::kMaxFileBytes) {
-    fail(source, {Problem{"", 0, "more than " + std::to_string(scenario_bounds::kMaxFileBytes) +
-                                     " bytes; a scenario file is far smaller"}});
+    fail(source, {Problem{"", 0,
+                          "more than " + std::to_string(scenario_bounds::kMaxFileBytes) +
+                              " bytes; a scenario file is far smaller"}});
   }
   YAML::Node document;
   DocumentCounter counter;
@@ -1077,7 +1106,8 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
 
   const std::vector<std::string_view> top_keys = key_list(kTopKeys);
   if (counter.documents() == 0 || document.IsNull()) {
-    fail(source, {Problem{"", 0, "empty document; expected a map with keys: " + join(top_keys, ", ")}});
+    fail(source,
+         {Problem{"", 0, "empty document; expected a map with keys: " + join(top_keys, ", ")}});
   }
   if (counter.documents() > 1) {
     fail(source, {Problem{"", Reader::line_of(counter.second_start()),
@@ -1096,7 +1126,8 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     std::string name;
     if (in.read_string(*v, "name", name)) {
       if (name.empty()) {
-        in.problem("name", in.line("name"), "must not be empty (omit the key to use the file name)");
+        in.problem("name", in.line("name"),
+                   "must not be empty (omit the key to use the file name)");
       } else {
         s.name = name;
       }
@@ -1138,9 +1169,9 @@ Scenario load_scenario(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     const int error = errno;
-    throw ScenarioError(path, {path + ": cannot read scenario file: " +
-                                   (error != 0 ? std::generic_category().message(error)
-                                               : std::string("cannot open"))});
+    throw ScenarioError(
+        path, {path + ": cannot read scenario file: " +
+               (error != 0 ? std::generic_category().message(error) : std::string("cannot open"))});
   }
   // Read at most one byte more than a scenario may have: /dev/zero must not read forever.
   std::string text;

@@ -7,8 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "vantage/planning/coordination.hpp"
 #include "vantage/io/scenario.hpp"
+#include "vantage/planning/coordination.hpp"
 
 namespace vantage {
 

@@ -4,9 +4,12 @@ namespace vantage {
 
 const char* to_string(PlanningMode mode) {
   switch (mode) {
-    case PlanningMode::centralised: return "centralised";
-    case PlanningMode::decentralised: return "decentralised";
-    case PlanningMode::coordinated: return "coordinated";
+    case PlanningMode::centralised:
+      return "centralised";
+    case PlanningMode::decentralised:
+      return "decentralised";
+    case PlanningMode::coordinated:
+      return "coordinated";
   }
   return "unknown";
 }
@@ -21,7 +24,8 @@ std::string ros_namespace_problem(const std::string& ns) {
   // ROS 2 names (design.ros2.org, "Topic and Service name mapping"): tokens of letters,
   // digits and underscores separated by '/', not starting with a digit; the DDS topic is
   // "rt" + namespace + "/odom".
-  if (ns.size() < 2 || ns.front() != '/') return "must start with '/' and name at least one token (\"/r1\")";
+  if (ns.size() < 2 || ns.front() != '/')
+    return "must start with '/' and name at least one token (\"/r1\")";
   if (ns.size() > 64) return "must be at most 64 characters";
   if (ns.back() == '/') return "must not end with '/'";
   bool token_start = true;
@@ -33,7 +37,8 @@ std::string ros_namespace_problem(const std::string& ns) {
       token_start = true;
       continue;
     }
-    if (!alpha && !(digit && !token_start)) return "tokens are letters, digits and '_', not starting with a digit";
+    if (!alpha && !(digit && !token_start))
+      return "tokens are letters, digits and '_', not starting with a digit";
     token_start = false;
   }
   return "";
@@ -44,7 +49,8 @@ std::string ros2_lockstep_refusal(const Scenario& scenario) {
     if (scenario.robots[i].io != RobotIoKind::ros2) continue;
     // A real robot moves whether or not the others are done (docs/ros2.md, "Timing").
     return scenario.source + ": robots[" + std::to_string(i) + "] ('" + scenario.robots[i].id +
-           "') is a ROS 2 robot (io: ros2), which runs in real time only: a real robot does not wait for a "
+           "') is a ROS 2 robot (io: ros2), which runs in real time only: a real robot does not "
+           "wait for a "
            "lockstep step; add --realtime";
   }
   return "";
@@ -56,30 +62,51 @@ const char* to_string(PlanningMethod method) {
 
 const char* to_string(PlanSource source) {
   switch (source) {
-    case PlanSource::planner: return "planner";
-    case PlanSource::agent: return "agent";
-    case PlanSource::held: return "held";
+    case PlanSource::planner:
+      return "planner";
+    case PlanSource::agent:
+      return "agent";
+    case PlanSource::held:
+      return "held";
   }
   return "unknown";
 }
 
 bool parse_robot_io(const std::string& text, RobotIoKind& out) {
-  if (text == "simulated") out = RobotIoKind::simulated;
-  else if (text == "ros2") out = RobotIoKind::ros2;
-  else return false;
+  if (text == "simulated")
+    out = RobotIoKind::simulated;
+  else if (text == "ros2")
+    out = RobotIoKind::ros2;
+  else
+    return false;
   return true;
 }
 
 bool parse_mode(const std::string& text, PlanningMode& out) {
-  if (text == "centralised") { out = PlanningMode::centralised; return true; }
-  if (text == "decentralised") { out = PlanningMode::decentralised; return true; }
-  if (text == "coordinated") { out = PlanningMode::coordinated; return true; }
+  if (text == "centralised") {
+    out = PlanningMode::centralised;
+    return true;
+  }
+  if (text == "decentralised") {
+    out = PlanningMode::decentralised;
+    return true;
+  }
+  if (text == "coordinated") {
+    out = PlanningMode::coordinated;
+    return true;
+  }
   return false;
 }
 
 bool parse_method(const std::string& text, PlanningMethod& out) {
-  if (text == "eets") { out = PlanningMethod::eets; return true; }
-  if (text == "eets+sqp") { out = PlanningMethod::eets_sqp; return true; }
+  if (text == "eets") {
+    out = PlanningMethod::eets;
+    return true;
+  }
+  if (text == "eets+sqp") {
+    out = PlanningMethod::eets_sqp;
+    return true;
+  }
   return false;
 }
 

@@ -13,10 +13,10 @@
 #include <cmath>
 #include <limits>
 
-#include "vantage/model/angles.hpp"
 #include "fast_visibility.hpp"
-#include "workspace.hpp"
+#include "vantage/model/angles.hpp"
 #include "vantage/model/motion.hpp"
+#include "workspace.hpp"
 
 namespace vantage::detail {
 
@@ -100,13 +100,14 @@ class HeadingRuns {
   /// parameters are bit-identical: a group depends on nothing else.
   void prepare(int turn_rate_options, int run_length, const double* controls, double dt,
                std::size_t max_new_groups, bool keep) {
-    const bool same = keep && turn_rate_options_ == static_cast<std::size_t>(turn_rate_options) &&
-                      run_length_ == run_length &&
-                      std::bit_cast<std::uint64_t>(dt_) == std::bit_cast<std::uint64_t>(dt) &&
-                      std::equal(controls, controls + turn_rate_options, omegas_.begin(), omegas_.end(),
-                                 [](double a, double b) {
-                                   return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
-                                 });
+    const bool same =
+        keep && turn_rate_options_ == static_cast<std::size_t>(turn_rate_options) &&
+        run_length_ == run_length &&
+        std::bit_cast<std::uint64_t>(dt_) == std::bit_cast<std::uint64_t>(dt) &&
+        std::equal(controls, controls + turn_rate_options, omegas_.begin(), omegas_.end(),
+                   [](double a, double b) {
+                     return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+                   });
     if (!same) {
       turn_rate_options_ = static_cast<std::size_t>(turn_rate_options);
       run_length_ = run_length;
@@ -168,7 +169,8 @@ class HeadingRuns {
       t[1] = s;
       for (int q = 0; q < run_length; ++q) {
         const double next = unicycle_heading(heading, omega, dt);
-        if (next != heading) trig_cache.lookup(next, c, s);  // a zero turn keeps the heading: reuse cos/sin
+        if (next != heading)
+          trig_cache.lookup(next, c, s);  // a zero turn keeps the heading: reuse cos/sin
         heading = next;
         t[2 * q + 2] = c;
         t[2 * q + 3] = s;
@@ -216,8 +218,8 @@ struct TreeScratch {
   int plan_depth = 0;  ///< > 0 inside a PlanCacheScope: the trees of one plan share the caches
   HeadingRuns runs;
   std::vector<Sym2> info_stack;  // per level: the information of the node's path, per target
-  std::vector<std::uint32_t> near_stack;  // per level: targets whose distance can still matter
-  std::vector<double> controls;              // the turn rates, per option
+  std::vector<std::uint32_t> near_stack;   // per level: targets whose distance can still matter
+  std::vector<double> controls;            // the turn rates, per option
   std::vector<double> target_x, target_y;  // the target estimates
   std::vector<double> path_x, path_y;      // the positions of one run, per substep
 };
@@ -253,8 +255,10 @@ struct CandidateTreeBuilder {
     std::size_t count = 0;
     const double span = std::fabs(x) + std::fabs(y);
     const double L = static_cast<double>(run_length);
-    const bool bounded = span <= 1e12 * step_length && min_d2 < std::numeric_limits<double>::infinity();
-    const double travel = L * (step_length * (1.0 + 1e-12) + 4.6e-16 * (span + 2.0 * L * step_length));
+    const bool bounded =
+        span <= 1e12 * step_length && min_d2 < std::numeric_limits<double>::infinity();
+    const double travel =
+        L * (step_length * (1.0 + 1e-12) + 4.6e-16 * (span + 2.0 * L * step_length));
     for (std::size_t j = 0; j < m; ++j) {
       if (bounded) {
         const double ex = x - scratch.target_x[j];
@@ -326,7 +330,8 @@ struct CandidateTreeBuilder {
       }
       if (level + 1 == set.depth) {
         const std::size_t leaf = next_leaf++;
-        std::copy(child_info, child_info + m, set.information.begin() + static_cast<std::ptrdiff_t>(leaf * m));
+        std::copy(child_info, child_info + m,
+                  set.information.begin() + static_cast<std::ptrdiff_t>(leaf * m));
         set.clearance[leaf] = std::sqrt(d2) - no_go_radius;
         set.informative[leaf] = child_informative ? 1 : 0;
       } else {
@@ -406,7 +411,9 @@ void allowed_sequences_into(const CandidateSet& set, const std::vector<std::uint
                             std::vector<std::uint32_t>& out) {
   out.clear();
   const std::size_t pool_size = among ? among->size() : set.count;
-  const auto pool = [&](std::size_t i) { return among ? (*among)[i] : static_cast<std::uint32_t>(i); };
+  const auto pool = [&](std::size_t i) {
+    return among ? (*among)[i] : static_cast<std::uint32_t>(i);
+  };
   for (std::size_t i = 0; i < pool_size; ++i)
     if (set.clearance[pool(i)] >= 0.0) out.push_back(pool(i));
   if (!out.empty() || pool_size == 0) return;

@@ -14,9 +14,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "vantage/model/sym2.hpp"
 #include "vantage/planning/plan_result.hpp"
 #include "vantage/planning/problem.hpp"
-#include "vantage/model/sym2.hpp"
 
 namespace vantage::detail {
 
@@ -27,9 +27,9 @@ struct CandidateSet {
   int depth = 0;              ///< N
   int multiplier = 1;         ///< c
   std::size_t targets = 0;
-  std::size_t count = 0;           ///< K^N
-  std::vector<Sym2> information;   ///< count * targets: sum over steps of I_ij
-  std::vector<double> clearance;   ///< count
+  std::size_t count = 0;                  ///< K^N
+  std::vector<Sym2> information;          ///< count * targets: sum over steps of I_ij
+  std::vector<double> clearance;          ///< count
   std::vector<std::uint8_t> informative;  ///< count
 
   [[nodiscard]] int option(std::size_t sequence, int step) const;

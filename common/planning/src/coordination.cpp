@@ -23,7 +23,10 @@ bool better(const PlanEvaluation& a, const PlanEvaluation& b) {
 }  // namespace
 
 Negotiation::Negotiation(PlanningProblem problem, PlanningMethod method, int rounds)
-    : problem_(std::move(problem)), method_(method), rounds_(rounds), contributions_(problem_.robots.size()) {
+    : problem_(std::move(problem)),
+      method_(method),
+      rounds_(rounds),
+      contributions_(problem_.robots.size()) {
   const std::size_t n = problem_.robots.size();
   state_.alone.resize(n);
   state_.current.resize(n);
@@ -53,9 +56,12 @@ std::optional<std::size_t> Negotiation::turn() const {
   return state_.turn;
 }
 
-bool Negotiation::awaits(std::size_t robot) const { return !state_.finished && robot == state_.turn; }
+bool Negotiation::awaits(std::size_t robot) const {
+  return !state_.finished && robot == state_.turn;
+}
 
-const Negotiation::CachedContribution& Negotiation::outcome(std::size_t robot, const RobotPlan& plan) const {
+const Negotiation::CachedContribution& Negotiation::outcome(std::size_t robot,
+                                                            const RobotPlan& plan) const {
   std::deque<CachedContribution>& cached = contributions_.at(robot);
   for (const CachedContribution& c : cached)
     if (c.controls == plan.controls) return c;
@@ -68,9 +74,12 @@ const std::vector<Sym2>& Negotiation::contribution(std::size_t robot, const Robo
   return outcome(robot, plan).information;
 }
 
-double Negotiation::clearance(std::size_t robot, const RobotPlan& plan) const { return outcome(robot, plan).clearance; }
+double Negotiation::clearance(std::size_t robot, const RobotPlan& plan) const {
+  return outcome(robot, plan).clearance;
+}
 
-PlanningProblem Negotiation::turn_problem(std::size_t robot, const std::vector<RobotPlan>& fixed) const {
+PlanningProblem Negotiation::turn_problem(std::size_t robot,
+                                          const std::vector<RobotPlan>& fixed) const {
   PlanningProblem own = problem_;
   own.robots = {problem_.robots.at(robot)};
   own.warm_start.clear();  // the negotiation's, one per robot: the turn's search starts cold
@@ -88,7 +97,8 @@ PlanningProblem Negotiation::turn_problem(std::size_t robot, const std::vector<R
 
 PlanResult Negotiation::search(const PlanningProblem& own, const Deadline& deadline) const {
   PlanResult r = detail::solve_eets(own, deadline);
-  if (method_ == PlanningMethod::eets_sqp && r.ok()) r = detail::refine_with_sqp(own, std::move(r), deadline);
+  if (method_ == PlanningMethod::eets_sqp && r.ok())
+    r = detail::refine_with_sqp(own, std::move(r), deadline);
   return r;
 }
 
@@ -97,7 +107,8 @@ PlanEvaluation Negotiation::evaluate(const std::vector<RobotPlan>& plans) const 
   PlanEvaluation ev;
   const std::size_t m = problem_.targets.size();
   ev.terminal_information.resize(m);
-  for (std::size_t j = 0; j < m; ++j) ev.terminal_information[j] = Sym2::from(problem_.targets[j].information);
+  for (std::size_t j = 0; j < m; ++j)
+    ev.terminal_information[j] = Sym2::from(problem_.targets[j].information);
   for (std::size_t i = 0; i < problem_.robots.size(); ++i) {
     const std::vector<Sym2>& information = contribution(i, plans.at(i));
     for (std::size_t j = 0; j < m; ++j) ev.terminal_information[j] += information[j];
@@ -108,14 +119,16 @@ PlanEvaluation Negotiation::evaluate(const std::vector<RobotPlan>& plans) const 
 
 std::string Negotiation::plan_problem(const RobotPlan& plan, const char* what) const {
   if (plan.controls.size() != static_cast<std::size_t>(problem_.lookahead))
-    return std::string(what) + " has " + std::to_string(plan.controls.size()) + " turn rates, the lookahead is " +
-           std::to_string(problem_.lookahead);
-  if (plan.step_multiplier < 1) return std::string(what) + " has step multiplier " + std::to_string(plan.step_multiplier);
+    return std::string(what) + " has " + std::to_string(plan.controls.size()) +
+           " turn rates, the lookahead is " + std::to_string(problem_.lookahead);
+  if (plan.step_multiplier < 1)
+    return std::string(what) + " has step multiplier " + std::to_string(plan.step_multiplier);
   return {};
 }
 
 PlanResult Negotiation::plan_alone(std::size_t robot, const Deadline& deadline) const {
-  if (robot >= problem_.robots.size()) return invalid_problem_result("no robot " + std::to_string(robot));
+  if (robot >= problem_.robots.size())
+    return invalid_problem_result("no robot " + std::to_string(robot));
   return search(turn_problem(robot, {}), deadline);
 }
 
@@ -129,11 +142,13 @@ std::string Negotiation::set_alone(std::size_t robot, const RobotPlan& alone) {
 }
 
 PlanResult Negotiation::propose(std::size_t robot, const Deadline& deadline) const {
-  if (!awaits(robot)) return invalid_problem_result("robot " + std::to_string(robot) + " has no turn now");
+  if (!awaits(robot))
+    return invalid_problem_result("robot " + std::to_string(robot) + " has no turn now");
   if (state_.round == 1) {
     const RobotPlan& alone = state_.alone[robot];
     if (alone.controls.empty())
-      return invalid_problem_result("robot " + std::to_string(robot) + " plays its greedy turn without its alone plan");
+      return invalid_problem_result("robot " + std::to_string(robot) +
+                                    " plays its greedy turn without its alone plan");
     if (robot == 0 && !state_.warm) {  // robot 1's greedy plan is its alone plan: no search
       PlanResult r;
       r.status = PlanStatus::optimal;
@@ -157,12 +172,15 @@ PlanResult Negotiation::propose(std::size_t robot, const Deadline& deadline) con
   // improves.
   std::vector<RobotPlan> candidate = state_.current;
   candidate[robot] = r.robots.at(0);
-  if (!better(evaluate(candidate), evaluate(state_.current))) r.robots.at(0) = state_.current[robot];
+  if (!better(evaluate(candidate), evaluate(state_.current)))
+    r.robots.at(0) = state_.current[robot];
   return r;
 }
 
 std::string Negotiation::accept(std::size_t robot, const RobotPlan& proposal) {
-  if (!awaits(robot)) return "robot " + std::to_string(robot) + " has no turn in round " + std::to_string(state_.round);
+  if (!awaits(robot))
+    return "robot " + std::to_string(robot) + " has no turn in round " +
+           std::to_string(state_.round);
   if (std::string why = plan_problem(proposal, "a proposal"); !why.empty()) return why;
   if (state_.round == 1) {
     if (state_.alone[robot].controls.empty())
@@ -245,35 +263,40 @@ std::string Negotiation::restore(NegotiationState state) {
   if (state.finished && n > 0 && state.round < 2) return "a finished negotiation in round 1";
   if (!state.finished && state.turn >= n) return "turn " + std::to_string(state.turn) + of_n;
   if (state.moves < 0 || state.improvements < 0 || state.improvements > state.moves)
-    return "improvements " + std::to_string(state.improvements) + " of " + std::to_string(state.moves) + " moves";
+    return "improvements " + std::to_string(state.improvements) + " of " +
+           std::to_string(state.moves) + " moves";
   // Round 1: a warm greedy turn is a move, a cold one is not.
   if (!state.finished && state.round == 1 &&
       state.moves != (state.warm ? static_cast<long>(state.turn) : 0))
     return std::to_string(state.moves) + " moves at greedy turn " + std::to_string(state.turn) +
            (state.warm ? " (warm: one per turn)" : " (cold: none)");
   for (std::size_t i = 0; i < n; ++i) {
-    if (state.alone[i].controls.empty() && !state_.alone[i].controls.empty()) state.alone[i] = state_.alone[i];
+    if (state.alone[i].controls.empty() && !state_.alone[i].controls.empty())
+      state.alone[i] = state_.alone[i];
     const bool played = state.round >= 2 || i < state.turn;
-    for (const auto& [plan, what] : {std::pair{&state.alone[i], "an alone plan"}, {&state.current[i], "a plan"}}) {
+    for (const auto& [plan, what] :
+         {std::pair{&state.alone[i], "an alone plan"}, {&state.current[i], "a plan"}}) {
       if (plan->controls.empty()) {
         if (played || (state.warm && plan == &state.current[i]))
           return std::string(what) + " of robot " + std::to_string(i) + " is missing";
         continue;
       }
-      if (std::string why = plan_problem(*plan, what); !why.empty()) return why + " (robot " + std::to_string(i) + ")";
+      if (std::string why = plan_problem(*plan, what); !why.empty())
+        return why + " (robot " + std::to_string(i) + ")";
     }
     if (!played && !state.warm && !state.current[i].controls.empty())
       return "robot " + std::to_string(i) + " has a plan before its greedy turn (cold)";
-    if (state.searched_at[i] < -1 || state.searched_at[i] > state.moves || state.changed_at[i] < 0 ||
-        state.changed_at[i] > state.moves)
-      return "move counters of robot " + std::to_string(i) + " outside 0.." + std::to_string(state.moves);
+    if (state.searched_at[i] < -1 || state.searched_at[i] > state.moves ||
+        state.changed_at[i] < 0 || state.changed_at[i] > state.moves)
+      return "move counters of robot " + std::to_string(i) + " outside 0.." +
+             std::to_string(state.moves);
   }
   state_ = std::move(state);
   return {};
 }
 
-std::vector<TurnRatePlan> warm_start_from(const std::vector<std::vector<double>>& previous_turn_rates,
-                                           int lookahead) {
+std::vector<TurnRatePlan> warm_start_from(
+    const std::vector<std::vector<double>>& previous_turn_rates, int lookahead) {
   std::vector<TurnRatePlan> warm;
   warm.reserve(previous_turn_rates.size());
   for (const std::vector<double>& controls : previous_turn_rates)

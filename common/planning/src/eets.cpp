@@ -17,9 +17,9 @@
 
 #include "candidate_tree.hpp"
 #include "joint_search.hpp"
+#include "vantage/model/motion.hpp"
 #include "workspace.hpp"
 #include "zero_information.hpp"
-#include "vantage/model/motion.hpp"
 
 namespace vantage::detail {
 
@@ -29,7 +29,7 @@ namespace {
 struct EetsWorkspace {
   std::vector<CandidateSet> sets;                   // per robot, normal horizon
   std::vector<std::vector<std::uint32_t>> allowed;  // per robot, ascending
-  std::vector<std::vector<Sym2>> packed;  // per robot: the allowed sequences' information
+  std::vector<std::vector<Sym2>> packed;            // per robot: the allowed sequences' information
   std::vector<RobotCandidates> candidates;          // per robot, what the search reads
   std::vector<Sym2> prior;
   void trim_storage() {
@@ -48,7 +48,8 @@ int nearest_option(double omega, int turn_rate_options, double max_turn_rate) {
   int best = 0;
   double best_distance = std::numeric_limits<double>::infinity();
   for (int o = 0; o < turn_rate_options; ++o) {
-    const double distance = std::fabs(turn_rate_option(o, turn_rate_options, max_turn_rate) - omega);
+    const double distance =
+        std::fabs(turn_rate_option(o, turn_rate_options, max_turn_rate) - omega);
     if (distance < best_distance) {
       best = o;
       best_distance = distance;
@@ -60,16 +61,16 @@ int nearest_option(double omega, int turn_rate_options, double max_turn_rate) {
 /// Each robot's position of the warm start in its allowed sequences (turn rates rounded to
 /// the nearest options: a refined plan is continuous), or empty when the problem has none or
 /// some robot's warm sequence is not allowed (no-go rule): then the search starts cold.
-std::vector<std::size_t> warm_start_positions(const PlanningProblem& problem,
-                                              const std::vector<std::vector<std::uint32_t>>& allowed) {
+std::vector<std::size_t> warm_start_positions(
+    const PlanningProblem& problem, const std::vector<std::vector<std::uint32_t>>& allowed) {
   if (problem.warm_start.empty()) return {};
   std::vector<std::size_t> positions;
   for (std::size_t r = 0; r < problem.robots.size(); ++r) {
     std::uint32_t sequence = 0;  // lexicographic index (candidate_tree.hpp)
     for (const double omega : problem.warm_start[r].controls)
       sequence = sequence * static_cast<std::uint32_t>(problem.turn_rate_options) +
-                 static_cast<std::uint32_t>(
-                     nearest_option(omega, problem.turn_rate_options, problem.robots[r].spec.max_turn_rate));
+                 static_cast<std::uint32_t>(nearest_option(omega, problem.turn_rate_options,
+                                                           problem.robots[r].spec.max_turn_rate));
     const auto it = std::lower_bound(allowed[r].begin(), allowed[r].end(), sequence);
     if (it == allowed[r].end() || *it != sequence) return {};
     positions.push_back(static_cast<std::size_t>(it - allowed[r].begin()));
@@ -79,13 +80,14 @@ std::vector<std::size_t> warm_start_positions(const PlanningProblem& problem,
 
 std::string stopped_message(SearchStop why, const PlanResult& result) {
   return std::string(why == SearchStop::node_budget ? "node budget" : "deadline") +
-         " reached: best plan found so far; the optimum is at most " + std::to_string(result.bound) +
-         " (gap " + std::to_string(result.gap()) + ")";
+         " reached: best plan found so far; the optimum is at most " +
+         std::to_string(result.bound) + " (gap " + std::to_string(result.gap()) + ")";
 }
 
 }  // namespace
 
-PlanResult solve_eets(const PlanningProblem& problem, const Deadline& deadline, const PlanningOptions& options) {
+PlanResult solve_eets(const PlanningProblem& problem, const Deadline& deadline,
+                      const PlanningOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   if (std::string why = problem.validate(); !why.empty()) return invalid_problem_result(why);
   PlanResult result;
@@ -116,7 +118,8 @@ PlanResult solve_eets(const PlanningProblem& problem, const Deadline& deadline, 
     }
   }
   workspace.prior.resize(m);
-  for (std::size_t j = 0; j < m; ++j) workspace.prior[j] = Sym2::from(problem.targets[j].information);
+  for (std::size_t j = 0; j < m; ++j)
+    workspace.prior[j] = Sym2::from(problem.targets[j].information);
   const std::vector<Sym2>& prior = workspace.prior;
 
   JointSearchControl control;
@@ -125,7 +128,8 @@ PlanResult solve_eets(const PlanningProblem& problem, const Deadline& deadline, 
   control.threads = options.threads;
   control.work_before_threads = options.work_before_threads;
   control.warm_start = warm_start_positions(problem, allowed);
-  const JointSearchResult search = joint_search(problem.objective, prior, workspace.candidates, control);
+  const JointSearchResult search =
+      joint_search(problem.objective, prior, workspace.candidates, control);
   const bool complete = search.complete;
   result.evaluations = search.evaluations;
   result.objective = search.objective;
@@ -142,11 +146,12 @@ PlanResult solve_eets(const PlanningProblem& problem, const Deadline& deadline, 
   // The zero-information rule keeps the normal-horizon J bit for bit (docs/model.md §6).
   result.bound = complete ? result.objective : search.bound;
   result.status = complete ? PlanStatus::optimal : PlanStatus::stopped;
-  result.message = complete ? "exact optimum over " + std::to_string(problem.turn_rate_options) +
-                                  "^" + std::to_string(problem.lookahead * static_cast<int>(n)) +
-                                  " plans"
-                            : stopped_message(search.stopped_by, result);
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  result.message = complete
+                       ? "exact optimum over " + std::to_string(problem.turn_rate_options) + "^" +
+                             std::to_string(problem.lookahead * static_cast<int>(n)) + " plans"
+                       : stopped_message(search.stopped_by, result);
+  result.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;
 }
 

@@ -11,9 +11,9 @@ namespace vantage::detail {
 
 /// The field-of-view half angle of one sensor, prepared for `accumulate_information_fast`.
 struct FieldOfView {
-  double half = 0.0;      ///< fov / 2
-  double cos_half = 1.0;  ///< cos(fov / 2)
-  double sin_half = 0.0;  ///< sin(fov / 2)
+  double half = 0.0;        ///< fov / 2
+  double cos_half = 1.0;    ///< cos(fov / 2)
+  double sin_half = 0.0;    ///< sin(fov / 2)
   bool everything = false;  ///< fov / 2 >= pi: |wrap(.)| <= pi <= fov / 2 always holds
 
   FieldOfView() = default;
@@ -42,8 +42,8 @@ inline constexpr double kFovBand = 1e-9;
 /// the relative error bounds do not hold (subnormal products), the reference expression
 /// itself decides.
 inline bool accumulate_information_fast(double rx, double ry, double rphi, double ch, double sh,
-                                        double tx, double ty, const FieldOfView& fov,
-                                        double range, double sigma, Sym2& acc) {
+                                        double tx, double ty, const FieldOfView& fov, double range,
+                                        double sigma, Sym2& acc) {
   const double dx = tx - rx;
   const double dy = ty - ry;
   const double r2 = dx * dx + dy * dy;

@@ -163,7 +163,8 @@ class JointSearch {
     prepare_open_bounds();
     double ub = -std::numeric_limits<double>::infinity();
     for (std::size_t level = 0; level <= stop_level_; ++level) {
-      const std::uint32_t* order = level == stop_level_ ? stop_order_ : order_.data() + order_begin_[level];
+      const std::uint32_t* order =
+          level == stop_level_ ? stop_order_ : order_.data() + order_begin_[level];
       const std::size_t from = level == stop_level_ ? stop_index_ : current_index_[level] + 1;
       std::size_t to = robots_[level].count;
       if (parallel && level < split_levels()) {
@@ -181,7 +182,8 @@ class JointSearch {
     prepare_open_bounds();
     const std::uint32_t* order0 = order_.data() + order_begin_[0];
     const std::size_t count0 = robots_[0].count;
-    if (split_levels() == 1) return children_bound(prior().data(), 0, order0, std::min(first, count0), count0);
+    if (split_levels() == 1)
+      return children_bound(prior().data(), 0, order0, std::min(first, count0), count0);
     const std::size_t count1 = robots_[1].count;
     const std::size_t i0 = first / count1;
     if (i0 >= count0) return -std::numeric_limits<double>::infinity();
@@ -189,8 +191,8 @@ class JointSearch {
     unclaimed_sums_.resize(m_);
     const Sym2* info = robots_[0].information + order0[i0] * m_;
     for (std::size_t j = 0; j < m_; ++j) unclaimed_sums_[j] = prior()[j] + info[j];
-    const double rest_of_i0 =
-        children_bound(unclaimed_sums_.data(), 1, order_.data() + order_begin_[1], first % count1, count1);
+    const double rest_of_i0 = children_bound(
+        unclaimed_sums_.data(), 1, order_.data() + order_begin_[1], first % count1, count1);
     return std::max(rest_of_i0, children_bound(prior().data(), 0, order0, i0 + 1, count0));
   }
 
@@ -281,7 +283,8 @@ class JointSearch {
         for (std::size_t a = 0; a < candidates.count; ++a) {
           double h = std::numeric_limits<double>::infinity();
           for (std::size_t j = 0; j < m_; ++j)
-            h = std::min(h, target_score(objective_, prior()[j] + candidates.information[a * m_ + j]));
+            h = std::min(h,
+                         target_score(objective_, prior()[j] + candidates.information[a * m_ + j]));
           key_[a] = h;
         }
         std::sort(order, order + candidates.count, [&](std::uint32_t a, std::uint32_t b) {
@@ -323,7 +326,8 @@ class JointSearch {
         g.q = static_cast<std::uint32_t>(q);
         g.targets.begin = static_cast<std::uint32_t>(group_targets_.size());
         for (std::size_t j = 0; j < m_; ++j)
-          if (seers_[j] == 1 && last_[j] == static_cast<int>(q)) group_targets_.push_back(static_cast<std::uint32_t>(j));
+          if (seers_[j] == 1 && last_[j] == static_cast<int>(q))
+            group_targets_.push_back(static_cast<std::uint32_t>(j));
         g.targets.end = static_cast<std::uint32_t>(group_targets_.size());
         if (g.targets.end > g.targets.begin) groups_.push_back(g);
       }
@@ -672,7 +676,8 @@ class JointSearch {
   [[nodiscard]] double trace_score_bound(double t) const {
     const double inflated = t + margin_;
     switch (objective_) {
-      case ObjectiveKind::min_eig: return 0.5 * inflated;
+      case ObjectiveKind::min_eig:
+        return 0.5 * inflated;
       case ObjectiveKind::logdet: {
         const double ub = 2.0 * std::log(0.5 * inflated);
         return ub + 1e-12 * (std::fabs(ub) + 1.0);
@@ -698,7 +703,8 @@ class JointSearch {
       double target_ub = trace_score_bound(x[j].xx + x[j].yy + open_trace_[level * m_ + j]);
       if (rayleigh_) {
         const double* rest = open_quad_.data() + (level * m_ + j) * kDirections;
-        for (int d = 0; d < kDirections; ++d) target_ub = std::min(target_ub, dirs.quad(d, x[j]) + rest[d] + margin_);
+        for (int d = 0; d < kDirections; ++d)
+          target_ub = std::min(target_ub, dirs.quad(d, x[j]) + rest[d] + margin_);
       }
       ub = std::min(ub, target_ub);
     }
@@ -754,7 +760,8 @@ class JointSearch {
     const RobotCandidates& candidates = robots_[level];
     const Directions& dirs = directions();
     key_.resize(candidates.count);
-    for (std::size_t a = 0; a < candidates.count; ++a) key_[a] = dirs.quad(static_cast<int>(d), candidates.information[a * m_ + j]);
+    for (std::size_t a = 0; a < candidates.count; ++a)
+      key_[a] = dirs.quad(static_cast<int>(d), candidates.information[a * m_ + j]);
     o.order.resize(candidates.count);
     std::iota(o.order.begin(), o.order.end(), 0u);
     std::sort(o.order.begin(), o.order.end(), [&](std::uint32_t a, std::uint32_t b) {
@@ -795,7 +802,8 @@ class JointSearch {
       }
     }
     if (last_rejecting_target_ < m_) {  // the target that rejected last is likely to reject again
-      auto it = std::find(live_list_.begin(), live_list_.end(), static_cast<std::uint32_t>(last_rejecting_target_));
+      auto it = std::find(live_list_.begin(), live_list_.end(),
+                          static_cast<std::uint32_t>(last_rejecting_target_));
       if (it != live_list_.end()) std::iter_swap(live_list_.begin(), it);
     }
     const std::size_t n_memo = memo_ptrs_.size();
@@ -857,13 +865,16 @@ class JointSearch {
           if (loses) continue;
         }
       } else {
-        for (std::size_t k = 0; k < n_live; ++k) live_score_[live[k]] = target_score(kKind, x[live[k]] + info[live[k]]);
+        for (std::size_t k = 0; k < n_live; ++k)
+          live_score_[live[k]] = target_score(kKind, x[live[k]] + info[live[k]]);
       }
       // J and the tie-break sum exactly as evaluate_plan: target order.
       double j_min = std::numeric_limits<double>::infinity();
       double tiebreak = 0.0;
       for (std::size_t j = 0; j < m_; ++j) {
-        const double s = role_[j] == kConst ? constant_score_[j] : role_[j] == kMemo ? memo(j)[a] : live_score_[j];
+        const double s = role_[j] == kConst  ? constant_score_[j]
+                         : role_[j] == kMemo ? memo(j)[a]
+                                             : live_score_[j];
         j_min = std::min(j_min, s);
         tiebreak += s;
       }
@@ -889,12 +900,12 @@ class JointSearch {
   std::vector<std::size_t> order_begin_;
   std::vector<double> key_;
   std::vector<Sym2> partial_sums_;  // partial sums per level
-  std::vector<double> memo_;  // per target, from memo_offset_[j]
+  std::vector<double> memo_;        // per target, from memo_offset_[j]
   std::vector<std::size_t> memo_offset_;
   std::vector<Sym2> memo_key_;
   std::vector<std::uint8_t> memo_valid_;
   std::vector<double> memo_max_;
-  std::vector<std::uint8_t> pruning_direction_;  // per target: the direction that pruned last
+  std::vector<std::uint8_t> pruning_direction_;   // per target: the direction that pruned last
   std::vector<DirectionOrder> direction_orders_;  // per (target, direction), last robot
   std::vector<Role> role_;
   std::vector<double> constant_score_, live_score_;  // leaf level: per target
@@ -945,37 +956,43 @@ JointSearchResult result_of(const JointSearch& search) {
 
 /// The whole search on this thread, with the proven bound of a stopped one. `hands_over`: a
 /// stop by the node budget hands the search over to several threads (no bound needed).
-JointSearchResult search_alone(JointSearch& search, ObjectiveKind objective, const std::vector<Sym2>& prior,
-                               const std::vector<RobotCandidates>& robots, const JointSearchControl& control,
-                               bool hands_over) {
+JointSearchResult search_alone(JointSearch& search, ObjectiveKind objective,
+                               const std::vector<Sym2>& prior,
+                               const std::vector<RobotCandidates>& robots,
+                               const JointSearchControl& control, bool hands_over) {
   search.start(objective, prior, robots, control, nullptr);
   search.run();
   JointSearchResult result = result_of(search);
   result.evaluations = search.evaluations();
   const bool handed_over = hands_over && result.stopped_by == SearchStop::node_budget;
-  result.bound = result.complete || handed_over ? result.objective
-                                                : std::max(result.objective, search.open_bound(false));
+  result.bound = result.complete || handed_over
+                     ? result.objective
+                     : std::max(result.objective, search.open_bound(false));
   search.trim_storage();
   return result;
 }
 
-JointSearchResult search_in_parallel(JointSearch& search, std::size_t threads, ObjectiveKind objective,
-                                     const std::vector<Sym2>& prior, const std::vector<RobotCandidates>& robots,
+JointSearchResult search_in_parallel(JointSearch& search, std::size_t threads,
+                                     ObjectiveKind objective, const std::vector<Sym2>& prior,
+                                     const std::vector<RobotCandidates>& robots,
                                      const JointSearchControl& control);
 
 }  // namespace
 
 JointSearchResult joint_search(ObjectiveKind objective, const std::vector<Sym2>& prior,
-                               const std::vector<RobotCandidates>& robots, const JointSearchControl& control) {
+                               const std::vector<RobotCandidates>& robots,
+                               const JointSearchControl& control) {
   thread_local JointSearch search;
   // Parallel over tasks (JointSearch::split_levels), as many threads as tasks at most; one
   // robot alone is a single loop, searched on one thread.
   const std::size_t tasks = robots.size() < 2   ? 1
                             : robots.size() < 3 ? robots[0].count
                                                 : robots[0].count * robots[1].count;
-  const std::size_t threads = std::min(static_cast<std::size_t>(std::max(control.threads, 1)), tasks);
+  const std::size_t threads =
+      std::min(static_cast<std::size_t>(std::max(control.threads, 1)), tasks);
   if (threads <= 1) return search_alone(search, objective, prior, robots, control, false);
-  if (control.work_before_threads == 0) return search_in_parallel(search, threads, objective, prior, robots, control);
+  if (control.work_before_threads == 0)
+    return search_in_parallel(search, threads, objective, prior, robots, control);
   // First alone, up to work_before_threads: small searches end there, before starting threads
   // would cost more than they save. One that needs more goes on in parallel from the best
   // plan so far (a warm start: the same result, docs/model.md §6).
@@ -983,7 +1000,8 @@ JointSearchResult joint_search(ObjectiveKind objective, const std::vector<Sym2>&
   JointSearchControl first = control;
   const bool budget_within = control.node_budget != 0 && control.node_budget <= solo;
   first.node_budget = budget_within ? control.node_budget : solo;
-  const JointSearchResult alone = search_alone(search, objective, prior, robots, first, !budget_within);
+  const JointSearchResult alone =
+      search_alone(search, objective, prior, robots, first, !budget_within);
   if (alone.complete || budget_within || alone.stopped_by == SearchStop::deadline) return alone;
   JointSearchControl rest = control;
   rest.warm_start = alone.positions;
@@ -995,8 +1013,9 @@ JointSearchResult joint_search(ObjectiveKind objective, const std::vector<Sym2>&
 
 namespace {
 
-JointSearchResult search_in_parallel(JointSearch& search, std::size_t threads, ObjectiveKind objective,
-                                     const std::vector<Sym2>& prior, const std::vector<RobotCandidates>& robots,
+JointSearchResult search_in_parallel(JointSearch& search, std::size_t threads,
+                                     ObjectiveKind objective, const std::vector<Sym2>& prior,
+                                     const std::vector<RobotCandidates>& robots,
                                      const JointSearchControl& control) {
   // The helper threads' searches keep their storage between calls, like `search`.
   thread_local std::vector<std::unique_ptr<JointSearch>> helpers;

@@ -43,8 +43,8 @@
 #include <vector>
 
 #include "vantage/model/objective.hpp"
-#include "vantage/planning/plan_result.hpp"
 #include "vantage/model/sym2.hpp"
+#include "vantage/planning/plan_result.hpp"
 
 namespace vantage::detail {
 
@@ -75,10 +75,10 @@ enum class SearchStop : std::uint8_t { none, deadline, node_budget };
 
 /// What the joint search found.
 struct JointSearchResult {
-  bool complete = true;     ///< false: stopped early (the best plan so far is kept)
+  bool complete = true;  ///< false: stopped early (the best plan so far is kept)
   SearchStop stopped_by = SearchStop::none;
-  double objective = 0.0;   ///< J of the best plan
-  double tiebreak = 0.0;    ///< its tie-break sum
+  double objective = 0.0;  ///< J of the best plan
+  double tiebreak = 0.0;   ///< its tie-break sum
   /// A proven upper bound on the optimal J over every plan (== objective when complete):
   /// the best J, or the optimistic bound of a subtree the search did not finish.
   double bound = 0.0;
@@ -89,7 +89,8 @@ struct JointSearchResult {
 /// Searches for the best plan over `robots` (each restricted to its allowed sequences) on
 /// the prior information `prior` (one per target). Keeps its storage between calls (per
 /// thread).
-[[nodiscard]] JointSearchResult joint_search(ObjectiveKind objective, const std::vector<Sym2>& prior,
+[[nodiscard]] JointSearchResult joint_search(ObjectiveKind objective,
+                                             const std::vector<Sym2>& prior,
                                              const std::vector<RobotCandidates>& robots,
                                              const JointSearchControl& control);
 

@@ -4,11 +4,16 @@ namespace vantage {
 
 const char* to_string(PlanStatus status) {
   switch (status) {
-    case PlanStatus::optimal: return "optimal";
-    case PlanStatus::refined: return "refined";
-    case PlanStatus::seed_kept: return "seed_kept";
-    case PlanStatus::stopped: return "stopped";
-    case PlanStatus::invalid_problem: return "invalid_problem";
+    case PlanStatus::optimal:
+      return "optimal";
+    case PlanStatus::refined:
+      return "refined";
+    case PlanStatus::seed_kept:
+      return "seed_kept";
+    case PlanStatus::stopped:
+      return "stopped";
+    case PlanStatus::invalid_problem:
+      return "invalid_problem";
   }
   return "invalid_problem";
 }

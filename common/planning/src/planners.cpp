@@ -8,9 +8,9 @@
 #include <string>
 #include <utility>
 
-#include "vantage/planning/coordination.hpp"
 #include "eets.hpp"
 #include "sqp.hpp"
+#include "vantage/planning/coordination.hpp"
 #include "vantage/planning/planner.hpp"
 
 namespace vantage {
@@ -26,7 +26,8 @@ class EetsPlanner final : public Planner {
  public:
   explicit EetsPlanner(const PlanningOptions& options) : options_(options) {}
   [[nodiscard]] std::string name() const override { return "eets"; }
-  [[nodiscard]] PlanResult plan(const PlanningProblem& problem, const Deadline& deadline) const override {
+  [[nodiscard]] PlanResult plan(const PlanningProblem& problem,
+                                const Deadline& deadline) const override {
     return detail::solve_eets(problem, deadline, options_);
   }
 
@@ -39,9 +40,11 @@ class EetsSqpPlanner final : public Planner {
  public:
   explicit EetsSqpPlanner(const PlanningOptions& options) : options_(options) {}
   [[nodiscard]] std::string name() const override { return "eets+sqp"; }
-  [[nodiscard]] PlanResult plan(const PlanningProblem& problem, const Deadline& deadline) const override {
+  [[nodiscard]] PlanResult plan(const PlanningProblem& problem,
+                                const Deadline& deadline) const override {
     const auto start = std::chrono::steady_clock::now();
-    PlanResult r = detail::refine_with_sqp(problem, detail::solve_eets(problem, deadline, options_), deadline);
+    PlanResult r =
+        detail::refine_with_sqp(problem, detail::solve_eets(problem, deadline, options_), deadline);
     r.seconds = seconds_since(start);
     return r;
   }
@@ -55,11 +58,13 @@ class EetsSqpPlanner final : public Planner {
 /// all robots' plans taken together (docs/plan-json.md).
 class DecentralisedPlanner final : public Planner {
  public:
-  DecentralisedPlanner(PlanningMethod method, const PlanningOptions& options) : method_(method), options_(options) {}
+  DecentralisedPlanner(PlanningMethod method, const PlanningOptions& options)
+      : method_(method), options_(options) {}
   [[nodiscard]] std::string name() const override {
     return method_ == PlanningMethod::eets ? "decentralised eets" : "decentralised eets+sqp";
   }
-  [[nodiscard]] PlanResult plan(const PlanningProblem& problem, const Deadline& deadline) const override {
+  [[nodiscard]] PlanResult plan(const PlanningProblem& problem,
+                                const Deadline& deadline) const override {
     const auto start = std::chrono::steady_clock::now();
     if (std::string why = problem.validate(); !why.empty()) return invalid_problem_result(why);
     PlanResult out;
@@ -97,7 +102,8 @@ class DecentralisedPlanner final : public Planner {
     own.warm_start.clear();
     if (!problem.warm_start.empty()) own.warm_start = {problem.warm_start.at(i)};
     PlanResult r = detail::solve_eets(own, deadline, options_);
-    if (method_ == PlanningMethod::eets_sqp) r = detail::refine_with_sqp(own, std::move(r), deadline);
+    if (method_ == PlanningMethod::eets_sqp)
+      r = detail::refine_with_sqp(own, std::move(r), deadline);
     return r;
   }
 
@@ -115,7 +121,8 @@ class CoordinatedPlanner final : public Planner {
   [[nodiscard]] std::string name() const override {
     return method_ == PlanningMethod::eets ? "coordinated eets" : "coordinated eets+sqp";
   }
-  [[nodiscard]] PlanResult plan(const PlanningProblem& problem, const Deadline& deadline) const override {
+  [[nodiscard]] PlanResult plan(const PlanningProblem& problem,
+                                const Deadline& deadline) const override {
     const auto start = std::chrono::steady_clock::now();
     if (std::string why = problem.validate(); !why.empty()) return invalid_problem_result(why);
     Negotiation negotiation(problem, method_, rounds_);
@@ -125,13 +132,15 @@ class CoordinatedPlanner final : public Planner {
     auto take = [&](const PlanResult& move) {
       out.evaluations += move.evaluations;
       if (move.status == PlanStatus::stopped) out.status = PlanStatus::stopped;
-      if (move.status == PlanStatus::refined && out.status == PlanStatus::seed_kept) out.status = PlanStatus::refined;
+      if (move.status == PlanStatus::refined && out.status == PlanStatus::seed_kept)
+        out.status = PlanStatus::refined;
     };
     // Every robot plans alone first, whatever the deadline, so that every robot has a plan.
     std::vector<RobotPlan> alone;
     for (std::size_t robot = 0; robot < problem.robots.size(); ++robot) {
       const PlanResult move = negotiation.plan_alone(robot, deadline);
-      if (!move.ok()) return move;  // cannot happen on a valid problem: its turn problem is valid too
+      if (!move.ok())
+        return move;  // cannot happen on a valid problem: its turn problem is valid too
       take(move);
       alone.push_back(move.robots.at(0));
       if (std::string why = negotiation.set_alone(robot, alone.back()); !why.empty())
@@ -141,10 +150,13 @@ class CoordinatedPlanner final : public Planner {
     // Robot 1's cold greedy turn is its alone plan: played whatever the deadline, like the
     // alone plans. Warm, it is a search like the others'.
     const bool warm = negotiation.state().warm;
-    auto robot_1_greedy = [&] { return !warm && negotiation.round() == 1 && negotiation.turn() == std::size_t{0}; };
+    auto robot_1_greedy = [&] {
+      return !warm && negotiation.round() == 1 && negotiation.turn() == std::size_t{0};
+    };
     while (!negotiation.finished() && (robot_1_greedy() || !deadline.expired())) {
       const std::size_t robot = *negotiation.turn();
-      const bool searches = warm || negotiation.round() > 1 || robot > 0;  // robot 1's cold greedy turn is no search
+      const bool searches =
+          warm || negotiation.round() > 1 || robot > 0;  // robot 1's cold greedy turn is no search
       const PlanResult move = negotiation.propose(robot, deadline);
       if (!move.ok()) return move;
       take(move);
@@ -177,16 +189,20 @@ class CoordinatedPlanner final : public Planner {
 
 }  // namespace
 
-std::unique_ptr<Planner> make_planner(PlanningMode mode, PlanningMethod method, int coordination_rounds,
-                                      const PlanningOptions& options) {
-  if (std::string why = options.validate(); !why.empty()) throw std::invalid_argument("planning options: " + why);
-  if (mode == PlanningMode::decentralised) return std::make_unique<DecentralisedPlanner>(method, options);
-  if (mode == PlanningMode::coordinated) return std::make_unique<CoordinatedPlanner>(method, coordination_rounds);
+std::unique_ptr<Planner> make_planner(PlanningMode mode, PlanningMethod method,
+                                      int coordination_rounds, const PlanningOptions& options) {
+  if (std::string why = options.validate(); !why.empty())
+    throw std::invalid_argument("planning options: " + why);
+  if (mode == PlanningMode::decentralised)
+    return std::make_unique<DecentralisedPlanner>(method, options);
+  if (mode == PlanningMode::coordinated)
+    return std::make_unique<CoordinatedPlanner>(method, coordination_rounds);
   if (method == PlanningMethod::eets_sqp) return std::make_unique<EetsSqpPlanner>(options);
   return std::make_unique<EetsPlanner>(options);
 }
 
-std::unique_ptr<Planner> make_planner(PlanningMode mode, PlanningMethod method, const PlanningOptions& options) {
+std::unique_ptr<Planner> make_planner(PlanningMode mode, PlanningMethod method,
+                                      const PlanningOptions& options) {
   return make_planner(mode, method, kDefaultCoordinationRounds, options);
 }
 

@@ -27,7 +27,8 @@ std::string PlanningProblem::validate() const {
   if (lookahead < 1) return describe("lookahead must be >= 1", lookahead);
   if (turn_rate_options < 1) return describe("turn_rate_options must be >= 1", turn_rate_options);
   if (substeps < 1) return describe("substeps must be >= 1", substeps);
-  if (max_step_multiplier < 1) return describe("max_step_multiplier must be >= 1", max_step_multiplier);
+  if (max_step_multiplier < 1)
+    return describe("max_step_multiplier must be >= 1", max_step_multiplier);
   if (!(step_duration > 0.0) || !std::isfinite(step_duration))
     return describe("step_duration must be finite and > 0", step_duration);
   if (!(no_go_radius >= 0.0) || !std::isfinite(no_go_radius))
@@ -52,7 +53,8 @@ std::string PlanningProblem::validate() const {
     if (!(r.spec.sensor.range > 0.0) || !std::isfinite(r.spec.sensor.range))
       return who + describe("sensor.range must be finite and > 0", r.spec.sensor.range);
     if (!(r.spec.sensor.bearing_sigma > 0.0) || !std::isfinite(r.spec.sensor.bearing_sigma))
-      return who + describe("sensor.bearing_sigma must be finite and > 0", r.spec.sensor.bearing_sigma);
+      return who +
+             describe("sensor.bearing_sigma must be finite and > 0", r.spec.sensor.bearing_sigma);
   }
   for (const auto& t : targets) {
     const std::string who = "target '" + t.id + "': ";
@@ -65,15 +67,20 @@ std::string PlanningProblem::validate() const {
   }
   if (!warm_start.empty()) {
     if (warm_start.size() != robots.size())
-      return describe(("warm_start must be empty or have one sequence per robot (" + std::to_string(robots.size()) +
-                       ")").c_str(), warm_start.size());
+      return describe(("warm_start must be empty or have one sequence per robot (" +
+                       std::to_string(robots.size()) + ")")
+                          .c_str(),
+                      warm_start.size());
     for (std::size_t i = 0; i < warm_start.size(); ++i) {
       const TurnRatePlan& w = warm_start[i];
       const std::string who = "warm_start of robot '" + robots[i].spec.id + "': ";
-      if (w.step_multiplier != 1) return who + describe("step_multiplier must be 1", w.step_multiplier);
+      if (w.step_multiplier != 1)
+        return who + describe("step_multiplier must be 1", w.step_multiplier);
       if (w.controls.size() != static_cast<std::size_t>(lookahead))
-        return who + describe(("must have lookahead (" + std::to_string(lookahead) + ") turn rates").c_str(),
-                              w.controls.size());
+        return who +
+               describe(
+                   ("must have lookahead (" + std::to_string(lookahead) + ") turn rates").c_str(),
+                   w.controls.size());
       for (const double omega : w.controls)
         if (!std::isfinite(omega)) return who + "turn rates must be finite";
     }
@@ -81,7 +88,8 @@ std::string PlanningProblem::validate() const {
   return {};
 }
 
-PlanningProblem make_problem(const Scenario& scenario, const std::vector<std::size_t>& robot_indices,
+PlanningProblem make_problem(const Scenario& scenario,
+                             const std::vector<std::size_t>& robot_indices,
                              const std::vector<Pose>& poses, const FusedState& state) {
   PlanningProblem p;
   for (std::size_t i : robot_indices) p.robots.push_back({scenario.robots.at(i), poses.at(i)});
@@ -142,7 +150,8 @@ bool PlanEvaluation::feasible() const {
                      [](const SequenceOutcome& o) { return o.clearance >= 0.0; });
 }
 
-PlanEvaluation evaluate_plan(const PlanningProblem& problem, const std::vector<TurnRatePlan>& plan) {
+PlanEvaluation evaluate_plan(const PlanningProblem& problem,
+                             const std::vector<TurnRatePlan>& plan) {
   PlanEvaluation ev;
   const std::size_t m = problem.targets.size();
   ev.terminal_information.resize(m);
@@ -150,7 +159,8 @@ PlanEvaluation evaluate_plan(const PlanningProblem& problem, const std::vector<T
     ev.terminal_information[j] = Sym2::from(problem.targets[j].information);
   for (std::size_t i = 0; i < problem.robots.size(); ++i) {
     ev.robots.push_back(simulate_sequence(problem, i, plan.at(i)));
-    for (std::size_t j = 0; j < m; ++j) ev.terminal_information[j] += ev.robots.back().information[j];
+    for (std::size_t j = 0; j < m; ++j)
+      ev.terminal_information[j] += ev.robots.back().information[j];
   }
   score_terminal_information(problem.objective, ev);
   return ev;

@@ -24,9 +24,12 @@ std::vector<std::vector<int>> all_option_sequences(int turn_rate_options, int de
 
 namespace {
 
-TurnRatePlan to_sequence(const PlanningProblem& p, std::size_t robot, const std::vector<int>& options) {
+TurnRatePlan to_sequence(const PlanningProblem& p, std::size_t robot,
+                         const std::vector<int>& options) {
   TurnRatePlan rs;
-  for (int o : options) rs.controls.push_back(turn_rate_option(o, p.turn_rate_options, p.robots[robot].spec.max_turn_rate));
+  for (int o : options)
+    rs.controls.push_back(
+        turn_rate_option(o, p.turn_rate_options, p.robots[robot].spec.max_turn_rate));
   return rs;
 }
 
@@ -38,7 +41,8 @@ ReferenceResult reference_search(const PlanningProblem& p) {
   std::vector<std::vector<std::size_t>> allowed(n);
   for (std::size_t i = 0; i < n; ++i) {
     std::vector<double> clearance;
-    for (const auto& s : seqs) clearance.push_back(simulate_sequence(p, i, to_sequence(p, i, s)).clearance);
+    for (const auto& s : seqs)
+      clearance.push_back(simulate_sequence(p, i, to_sequence(p, i, s)).clearance);
     for (std::size_t a = 0; a < seqs.size(); ++a)
       if (clearance[a] >= 0.0) allowed[i].push_back(a);
     if (allowed[i].empty()) {
@@ -55,7 +59,8 @@ ReferenceResult reference_search(const PlanningProblem& p) {
     for (std::size_t i = 0; i < n; ++i) plan[i] = to_sequence(p, i, seqs[allowed[i][idx[i]]]);
     const PlanEvaluation ev = evaluate_plan(p, plan);
     ++best.plans;
-    if (!found || ev.objective > best.objective || (ev.objective == best.objective && ev.tiebreak > best.tiebreak)) {
+    if (!found || ev.objective > best.objective ||
+        (ev.objective == best.objective && ev.tiebreak > best.tiebreak)) {
       found = true;
       best.objective = ev.objective;
       best.tiebreak = ev.tiebreak;
@@ -69,8 +74,10 @@ ReferenceResult reference_search(const PlanningProblem& p) {
     bool carry = true;
     while (carry && r > 0) {
       --r;
-      if (++idx[r] < allowed[r].size()) carry = false;
-      else idx[r] = 0;
+      if (++idx[r] < allowed[r].size())
+        carry = false;
+      else
+        idx[r] = 0;
     }
     if (carry) return best;
   }

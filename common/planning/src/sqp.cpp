@@ -2,11 +2,10 @@
 // sqp.hpp for the model and the handling of the field of view.
 #include "sqp.hpp"
 
-#include <nlopt.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <nlopt.hpp>
 
 #include "vantage/model/angles.hpp"
 #include "vantage/model/motion.hpp"
@@ -232,7 +231,8 @@ double objective_t(unsigned n, const double* x, double* grad, void*) {
   return x[n - 1];
 }
 
-void constraint_block(unsigned, double* result, unsigned, const double* x, double* grad, void* data) {
+void constraint_block(unsigned, double* result, unsigned, const double* x, double* grad,
+                      void* data) {
   static_cast<NloptContext*>(data)->model->constraints(x, result, grad);
 }
 
@@ -240,7 +240,8 @@ void constraint_block(unsigned, double* result, unsigned, const double* x, doubl
 
 /// Refines `seed` (an EETS result for `problem`); returns it unchanged (status seed_kept)
 /// unless SLSQP finds a feasible plan with a strictly larger true objective.
-PlanResult refine_with_sqp(const PlanningProblem& problem, PlanResult seed, const Deadline& deadline) {
+PlanResult refine_with_sqp(const PlanningProblem& problem, PlanResult seed,
+                           const Deadline& deadline) {
   if (!seed.ok() || seed.status == PlanStatus::stopped) return seed;
   std::vector<std::vector<double>> seed_omegas;
   std::vector<TurnRatePlan> seed_plan;
@@ -250,7 +251,8 @@ PlanResult refine_with_sqp(const PlanningProblem& problem, PlanResult seed, cons
     } else {
       // A zero-information plan spans c steps per control; on the normal horizon its
       // first control is what will be applied, held for the N steps.
-      seed_omegas.push_back(std::vector<double>(static_cast<std::size_t>(problem.lookahead), rp.controls.front()));
+      seed_omegas.push_back(
+          std::vector<double>(static_cast<std::size_t>(problem.lookahead), rp.controls.front()));
     }
     seed_plan.push_back({seed_omegas.back(), 1});
   }
@@ -278,7 +280,8 @@ PlanResult refine_with_sqp(const PlanningProblem& problem, PlanResult seed, cons
   }
   // u starts strictly inside the lambda_min rows: at u = 1 the binding target's determinant
   // row is zero up to its rounding, whose sign then steered the first step (docs/model.md §6).
-  x[dim - 1] = (1.0 - kSqpStartBelowSeed) * model.model_objective(x.data()) / model.information_scale();
+  x[dim - 1] =
+      (1.0 - kSqpStartBelowSeed) * model.model_objective(x.data()) / model.information_scale();
   lower[dim - 1] = -HUGE_VAL;
   upper[dim - 1] = HUGE_VAL;
   // Stopping tolerances in the problem's units (detail/sqp.hpp, "Units"): a turn rate to
@@ -315,7 +318,8 @@ PlanResult refine_with_sqp(const PlanningProblem& problem, PlanResult seed, cons
     TurnRatePlan seq;
     for (std::size_t s = 0; s < static_cast<std::size_t>(problem.lookahead); ++s) {
       const double lim = problem.robots[r].spec.max_turn_rate;
-      seq.controls.push_back(std::clamp(x[r * static_cast<std::size_t>(problem.lookahead) + s], -lim, lim));
+      seq.controls.push_back(
+          std::clamp(x[r * static_cast<std::size_t>(problem.lookahead) + s], -lim, lim));
     }
     refined.push_back(seq);
   }
@@ -340,9 +344,10 @@ PlanResult refine_with_sqp(const PlanningProblem& problem, PlanResult seed, cons
     seed.status = PlanStatus::refined;
   } else {
     seed.status = PlanStatus::seed_kept;
-    seed.message = std::string(ev.feasible() ? "SLSQP found no plan better than EETS's by more than 1e-9"
-                                             : "SLSQP's plan enters a no-go zone") +
-                   "; EETS plan kept";
+    seed.message =
+        std::string(ev.feasible() ? "SLSQP found no plan better than EETS's by more than 1e-9"
+                                  : "SLSQP's plan enters a no-go zone") +
+        "; EETS plan kept";
   }
   return seed;
 }

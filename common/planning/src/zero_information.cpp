@@ -19,7 +19,8 @@ namespace {
 std::uint32_t held_sequence(int option, int lookahead, int turn_rate_options) {
   std::uint32_t sequence = 0;
   for (int l = 0; l < lookahead; ++l)
-    sequence = sequence * static_cast<std::uint32_t>(turn_rate_options) + static_cast<std::uint32_t>(option);
+    sequence = sequence * static_cast<std::uint32_t>(turn_rate_options) +
+               static_cast<std::uint32_t>(option);
   return sequence;
 }
 
@@ -79,7 +80,8 @@ void apply_zero_information_rule(const PlanningProblem& problem,
     for (int c = 2; c <= problem.max_step_multiplier && !resolved; ++c) {
       CandidateSet longer = build_candidates(problem, r, c);
       std::vector<std::uint32_t> pool = allowed_sequences(longer, &allowed[r]);
-      if (std::none_of(pool.begin(), pool.end(), [&](std::uint32_t s) { return longer.informative[s] != 0; }))
+      if (std::none_of(pool.begin(), pool.end(),
+                       [&](std::uint32_t s) { return longer.informative[s] != 0; }))
         continue;
       // Others fixed: X_j = I_j + sum over the other robots in robot order, r's slot varies.
       std::vector<Sym2> before = prior;  // robots < r
@@ -107,7 +109,8 @@ void apply_zero_information_rule(const PlanningProblem& problem,
           j_min = std::min(j_min, score);
           tiebreak += score;
         }
-        const bool better = !found || j_min > best_j || (j_min == best_j && tiebreak > best_tiebreak) ||
+        const bool better = !found || j_min > best_j ||
+                            (j_min == best_j && tiebreak > best_tiebreak) ||
                             (j_min == best_j && tiebreak == best_tiebreak && gain > best_gain);
         if (better) {  // pool is ascending, so equal candidates keep the lexicographic first
           found = true;
@@ -121,7 +124,8 @@ void apply_zero_information_rule(const PlanningProblem& problem,
       resolved = true;
     }
     if (!resolved) {
-      if (auto turned = turn_to_nearest(problem, r, sets[r], allowed[r])) result.robots[r] = *turned;
+      if (auto turned = turn_to_nearest(problem, r, sets[r], allowed[r]))
+        result.robots[r] = *turned;
     }
   }
 }

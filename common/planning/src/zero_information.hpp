@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "candidate_tree.hpp"
+#include "vantage/model/sym2.hpp"
 #include "vantage/planning/plan_result.hpp"
 #include "vantage/planning/problem.hpp"
-#include "vantage/model/sym2.hpp"
 
 namespace vantage::detail {
 

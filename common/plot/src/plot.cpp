@@ -10,9 +10,6 @@
 
 #include "vantage/plot/plot.hpp"
 
-#include "plot_panels.hpp"
-#include "vantage/estimation/ellipse.hpp"
-
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -26,20 +23,22 @@
 #include <string>
 #include <vector>
 
+#include "plot_panels.hpp"
+#include "vantage/estimation/ellipse.hpp"
 #include "vantage/estimation/filter.hpp"
+#include "vantage/io/output_error.hpp"
 #include "vantage/model/sym2.hpp"
 #include "vantage/model/xml_text.hpp"
-#include "vantage/io/output_error.hpp"
 
 namespace vantage {
 
 namespace {
 
-constexpr double kPlotSize = 800.0;                  // px, square plot area
-constexpr double kLeft = 80.0;                       // px, room for the y tick labels
-constexpr double kBottom = 60.0;                     // px, room for the x tick labels
-constexpr double kLegendWidth = 290.0;               // px, right of the plot area
-constexpr double kMaxPixelRadius = 1.0e5;            // px, clamp for absurd ellipses
+constexpr double kPlotSize = 800.0;        // px, square plot area
+constexpr double kLeft = 80.0;             // px, room for the y tick labels
+constexpr double kBottom = 60.0;           // px, room for the x tick labels
+constexpr double kLegendWidth = 290.0;     // px, right of the plot area
+constexpr double kMaxPixelRadius = 1.0e5;  // px, clamp for absurd ellipses
 
 constexpr const char* kFinalColour = "#d62728";
 constexpr const char* kPriorColour = "#8a8a8a";
@@ -70,9 +69,8 @@ std::string short_num(double value) {
 /// Distinct robot colours: a colour-blind-friendly palette without reds (reserved for the
 /// estimates and the no-go zones) and greys (the priors); golden-angle hues beyond it.
 std::string robot_colour(std::size_t index) {
-  static const char* const palette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd",
-                                        "#8c564b", "#17becf", "#bcbd22", "#393b79",
-                                        "#e377c2", "#637939"};
+  static const char* const palette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b",
+                                        "#17becf", "#bcbd22", "#393b79", "#e377c2", "#637939"};
   constexpr std::size_t n = sizeof palette / sizeof palette[0];
   if (index < n) return palette[index];
   const double hue = std::fmod(static_cast<double>(index) * 137.50776405, 360.0);
@@ -142,10 +140,10 @@ void add_ellipse_svg(std::ostringstream& svg, const Transform& t, const TargetVi
   const double ry = std::min(e.minor * t.scale(), kMaxPixelRadius);
   // The pixel y axis points down, so a counter-clockwise world angle is a negative rotation.
   const double degrees = -e.angle * 180.0 / std::numbers::pi;
-  svg << "<ellipse class=\"" << cls << "\" data-target=\"" << xml_escape(target.id)
-      << "\" cx=\"" << num(cx, 3) << "\" cy=\"" << num(cy, 3) << "\" rx=\"" << num(rx, 3)
-      << "\" ry=\"" << num(ry, 3) << "\" transform=\"rotate(" << num(degrees, 4) << ' '
-      << num(cx, 3) << ' ' << num(cy, 3) << ")\" " << style << "/>\n";
+  svg << "<ellipse class=\"" << cls << "\" data-target=\"" << xml_escape(target.id) << "\" cx=\""
+      << num(cx, 3) << "\" cy=\"" << num(cy, 3) << "\" rx=\"" << num(rx, 3) << "\" ry=\""
+      << num(ry, 3) << "\" transform=\"rotate(" << num(degrees, 4) << ' ' << num(cx, 3) << ' '
+      << num(cy, 3) << ")\" " << style << "/>\n";
 }
 
 /// A true target position.
@@ -176,7 +174,8 @@ PlotData gather(const Scenario& scenario, const PlotTrace& trace) {
     return trajectories[it->second];
   };
   for (const auto& robot : scenario.robots) trajectory_of(robot.id);
-  for (const auto& recorded : trace.trajectories()) trajectory_of(recorded.id).poses = recorded.poses;
+  for (const auto& recorded : trace.trajectories())
+    trajectory_of(recorded.id).poses = recorded.poses;
 
   // ---- targets: truth, prior (scenario) and final (last record line) estimates.
   std::map<std::string, std::size_t> truth_index;
@@ -228,8 +227,8 @@ Transform world_window(const Scenario& scenario, const PlotData& data) {
     const Box limit{box.x0 - reach, box.y0 - reach, box.x1 + reach, box.y1 + reach};
     Box with_ellipses = box;
     auto add_ellipse = [&](const TargetView& target) {
-      const Ellipse e = ellipse_95(target.information[0], target.information[1],
-                                   target.information[2]);
+      const Ellipse e =
+          ellipse_95(target.information[0], target.information[1], target.information[2]);
       if (e.ok) with_ellipses.add(target.x, target.y, e.half_w, e.half_h);
     };
     for (const auto& prior : data.priors) add_ellipse(prior);
@@ -278,7 +277,7 @@ std::vector<std::string> title_lines(const Scenario& scenario, const PlotTrace& 
         if (j != i) line += ", ";
         line += finals[j].id + " = " +
                 short_num(lambda_min({finals[j].information[0], finals[j].information[1],
-                                     finals[j].information[2]}));
+                                      finals[j].information[2]}));
       }
       title.push_back(line);
     }
@@ -293,8 +292,8 @@ void write_header(std::ostringstream& svg, const Transform& t, double width, dou
       << "\" height=\"" << num(height, 0) << "\" viewBox=\"0 0 " << num(width, 0) << ' '
       << num(height, 0) << "\" font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\">\n";
   svg << "<title>" << xml_escape(title.front()) << "</title>\n";
-  svg << "<defs><clipPath id=\"plot-clip\"><rect x=\"" << num(t.left) << "\" y=\""
-      << num(t.top) << "\" width=\"" << num(kPlotSize) << "\" height=\"" << num(kPlotSize)
+  svg << "<defs><clipPath id=\"plot-clip\"><rect x=\"" << num(t.left) << "\" y=\"" << num(t.top)
+      << "\" width=\"" << num(kPlotSize) << "\" height=\"" << num(kPlotSize)
       << "\"/></clipPath></defs>\n";
   svg << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
 
@@ -318,8 +317,8 @@ double write_axes(std::ostringstream& svg, const Transform& t) {
   std::ostringstream labels;
   for (double v = std::ceil(t.x0 / step) * step; v <= t.x0 + span + 1e-9 * step; v += step) {
     const double p = t.px(v);
-    svg << "<line x1=\"" << num(p) << "\" y1=\"" << num(t.top) << "\" x2=\"" << num(p)
-        << "\" y2=\"" << num(t.top + kPlotSize) << "\"/>\n";
+    svg << "<line x1=\"" << num(p) << "\" y1=\"" << num(t.top) << "\" x2=\"" << num(p) << "\" y2=\""
+        << num(t.top + kPlotSize) << "\"/>\n";
     labels << "<text x=\"" << num(p) << "\" y=\"" << num(t.top + kPlotSize + 18.0)
            << "\" text-anchor=\"middle\">" << num(v, decimals) << "</text>\n";
   }
@@ -335,8 +334,7 @@ double write_axes(std::ostringstream& svg, const Transform& t) {
       << num(kPlotSize) << "\" height=\"" << num(kPlotSize)
       << "\" fill=\"none\" stroke=\"#444\" stroke-width=\"1\"/>\n";
   svg << "<g class=\"ticks\" font-size=\"12\" fill=\"#333\">\n" << labels.str() << "</g>\n";
-  svg << "<text x=\"" << num(t.left + 0.5 * kPlotSize) << "\" y=\""
-      << num(t.top + kPlotSize + 44.0)
+  svg << "<text x=\"" << num(t.left + 0.5 * kPlotSize) << "\" y=\"" << num(t.top + kPlotSize + 44.0)
       << "\" text-anchor=\"middle\" font-size=\"14\">x [m]</text>\n";
   svg << "<text x=\"22\" y=\"" << num(t.top + 0.5 * kPlotSize)
       << "\" text-anchor=\"middle\" font-size=\"14\" transform=\"rotate(-90 22 "
@@ -354,8 +352,8 @@ void write_estimate_regions(std::ostringstream& svg, const Transform& t, const P
       if (!finite(target.x, target.y)) continue;
       svg << "<circle class=\"no-go\" data-target=\"" << xml_escape(target.id) << "\" cx=\""
           << num(t.px(target.x), 3) << "\" cy=\"" << num(t.py(target.y), 3) << "\" r=\""
-          << num(std::min(data.no_go * t.scale(), kMaxPixelRadius), 3) << "\" fill=\"" << kNoGoColour
-          << "\" fill-opacity=\"0.05\" stroke=\"" << kNoGoColour
+          << num(std::min(data.no_go * t.scale(), kMaxPixelRadius), 3) << "\" fill=\""
+          << kNoGoColour << "\" fill-opacity=\"0.05\" stroke=\"" << kNoGoColour
           << "\" stroke-width=\"1.5\" stroke-dasharray=\"8 5\"/>\n";
     }
   }
@@ -367,9 +365,9 @@ void write_estimate_regions(std::ostringstream& svg, const Transform& t, const P
   }
   for (const auto& prior : data.priors) {
     if (!finite(prior.x, prior.y)) continue;
-    svg << "<circle class=\"prior-estimate\" data-target=\"" << xml_escape(prior.id)
-        << "\" cx=\"" << num(t.px(prior.x), 3) << "\" cy=\"" << num(t.py(prior.y), 3)
-        << "\" r=\"3.5\" fill=\"" << kPriorColour << "\" fill-opacity=\"0.7\"/>\n";
+    svg << "<circle class=\"prior-estimate\" data-target=\"" << xml_escape(prior.id) << "\" cx=\""
+        << num(t.px(prior.x), 3) << "\" cy=\"" << num(t.py(prior.y), 3) << "\" r=\"3.5\" fill=\""
+        << kPriorColour << "\" fill-opacity=\"0.7\"/>\n";
   }
   for (const auto& target : data.finals) {
     add_ellipse_svg(
@@ -392,9 +390,9 @@ void write_targets(std::ostringstream& svg, const Transform& t, const PlotData& 
   }
   for (const auto& target : data.finals) {
     if (!finite(target.x, target.y)) continue;
-    svg << "<circle class=\"final-estimate\" data-target=\"" << xml_escape(target.id)
-        << "\" cx=\"" << num(t.px(target.x), 3) << "\" cy=\"" << num(t.py(target.y), 3)
-        << "\" r=\"4\" fill=\"" << kFinalColour << "\" stroke=\"white\" stroke-width=\"0.8\"/>\n";
+    svg << "<circle class=\"final-estimate\" data-target=\"" << xml_escape(target.id) << "\" cx=\""
+        << num(t.px(target.x), 3) << "\" cy=\"" << num(t.py(target.y), 3) << "\" r=\"4\" fill=\""
+        << kFinalColour << "\" stroke=\"white\" stroke-width=\"0.8\"/>\n";
   }
   for (const auto& truth : data.truths) {
     svg << "<text class=\"target-label\" x=\"" << num(t.px(truth.x) + 8.0) << "\" y=\""
@@ -447,8 +445,8 @@ void write_trajectories(std::ostringstream& svg, const Transform& t, const Scena
     const double back_x = ex - 5.0 * dx, back_y = ey - 5.0 * dy;
     svg << "<polygon class=\"end\" data-robot=\"" << xml_escape(trajectory.id) << "\" points=\""
         << num(tip_x) << ',' << num(tip_y) << ' ' << num(back_x - 6.0 * dy) << ','
-        << num(back_y + 6.0 * dx) << ' ' << num(back_x + 6.0 * dy) << ','
-        << num(back_y - 6.0 * dx) << "\" fill=\"" << trajectory.colour
+        << num(back_y + 6.0 * dx) << ' ' << num(back_x + 6.0 * dy) << ',' << num(back_y - 6.0 * dx)
+        << "\" fill=\"" << trajectory.colour
         << "\" stroke=\"white\" stroke-width=\"0.8\" stroke-linejoin=\"round\"/>\n";
   }
 }
@@ -476,12 +474,13 @@ double legend_height(const PlotData& data) {
 }
 
 /// One row per robot, then one per symbol, then two notes (`grid_step` [m] is one).
-void write_legend(std::ostringstream& svg, const Transform& t, const PlotData& data, double grid_step) {
+void write_legend(std::ostringstream& svg, const Transform& t, const PlotData& data,
+                  double grid_step) {
   const double x = t.left + kPlotSize + 20.0;
   double y = t.top;
   svg << "<g class=\"legend\" font-size=\"13\">\n";
-  svg << "<rect x=\"" << num(x) << "\" y=\"" << num(y) << "\" width=\""
-      << num(kLegendWidth - 30.0) << "\" height=\"" << num(legend_height(data))
+  svg << "<rect x=\"" << num(x) << "\" y=\"" << num(y) << "\" width=\"" << num(kLegendWidth - 30.0)
+      << "\" height=\"" << num(legend_height(data))
       << "\" fill=\"white\" stroke=\"#999\" stroke-width=\"1\" rx=\"4\"/>\n";
   y += 24.0;
   svg << "<text x=\"" << num(x + 12.0) << "\" y=\"" << num(y)
@@ -528,9 +527,9 @@ void write_legend(std::ostringstream& svg, const Transform& t, const PlotData& d
   row(
       [&](double cy) {
         svg << "<ellipse cx=\"" << num(sx) << "\" cy=\"" << num(cy) << "\" rx=\"15\" ry=\"8\""
-            << " fill=\"" << kFinalColour << "\" fill-opacity=\"0.08\" stroke=\""
-            << kFinalColour << "\" stroke-width=\"1.5\"/><circle cx=\"" << num(sx)
-            << "\" cy=\"" << num(cy) << "\" r=\"4\" fill=\"" << kFinalColour << "\"/>";
+            << " fill=\"" << kFinalColour << "\" fill-opacity=\"0.08\" stroke=\"" << kFinalColour
+            << "\" stroke-width=\"1.5\"/><circle cx=\"" << num(sx) << "\" cy=\"" << num(cy)
+            << "\" r=\"4\" fill=\"" << kFinalColour << "\"/>";
       },
       "final estimate, 95 % ellipse");
   row(
@@ -548,7 +547,8 @@ void write_legend(std::ostringstream& svg, const Transform& t, const PlotData& d
             << kNoGoColour << "\" fill-opacity=\"0.05\" stroke=\"" << kNoGoColour
             << "\" stroke-width=\"1.5\" stroke-dasharray=\"4 3\"/>";
       },
-      data.no_go > 0.0 ? "no-go zone, r = " + short_num(data.no_go) + " m" : "no-go zone (r = 0: none)");
+      data.no_go > 0.0 ? "no-go zone, r = " + short_num(data.no_go) + " m"
+                       : "no-go zone (r = 0: none)");
   y += 24.0;
   svg << "<text x=\"" << num(x + 12.0) << "\" y=\"" << num(y + 4.5)
       << "\" font-size=\"11\" fill=\"#555\">ellipses: cov = inv(I), \u03c7\u00b2\u2082(0.95) = "
@@ -571,7 +571,8 @@ void PlotTrace::add(const RecordLine& line) {
     if (!finite(robot.pose.x, robot.pose.y)) continue;
     auto it = std::find_if(trajectories_.begin(), trajectories_.end(),
                            [&](const Trajectory& t) { return t.id == robot.id; });
-    if (it == trajectories_.end()) it = trajectories_.insert(trajectories_.end(), Trajectory{robot.id, {}});
+    if (it == trajectories_.end())
+      it = trajectories_.insert(trajectories_.end(), Trajectory{robot.id, {}});
     it->poses.push_back(robot.pose);
   }
   for (std::size_t j = 0; j < lambda_.size() && j < line.targets.size(); ++j) {

@@ -17,7 +17,6 @@ namespace {
 constexpr double kInsetHeight = 170.0;  // px, drawing area of one inset
 constexpr double kInsetGap = 72.0;      // px, title above and two notes below each inset
 
-
 const char* target_colour(std::size_t j) {
   static const char* const palette[] = {"#d62728", "#1f77b4", "#2ca02c",
                                         "#9467bd", "#ff7f0e", "#17becf"};
@@ -99,7 +98,8 @@ std::string render_uncertainty_insets(const std::vector<RecordTarget>& targets, 
       << " m</text>\n"
       << "<text x=\"" << number(x) << "\" y=\"" << number(top + kInsetHeight + 28.0)
       << "\" fill=\"#444\">error " << significant(error.norm()) << " m, λ_min(I) "
-      << significant(lambda_min(Sym2{t.information[0], t.information[1], t.information[2]})) << "</text>\n";
+      << significant(lambda_min(Sym2{t.information[0], t.information[1], t.information[2]}))
+      << "</text>\n";
   }
   g << "</g>\n";
   return g.str();

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "vantage/plot/plot.hpp"
 #include "vantage/io/record.hpp"
+#include "vantage/plot/plot.hpp"
 #include "vantage/plot/svg_chart.hpp"
 
 namespace vantage::detail {

@@ -172,8 +172,9 @@ std::string render_line_chart(const LineChart& chart, const Rect& area) {
       d += (d.empty() ? "M" : " L") + number(xa.at(s.x[i])) + ',' + number(ya.at(s.y[i]));
     }
     if (d.empty()) continue;
-    g << "<path class=\"series\" data-label=\"" << xml_escape(s.label) << "\" fill=\"none\" stroke=\""
-      << s.colour << "\" stroke-width=\"2\" stroke-linejoin=\"round\""
+    g << "<path class=\"series\" data-label=\"" << xml_escape(s.label)
+      << "\" fill=\"none\" stroke=\"" << s.colour
+      << "\" stroke-width=\"2\" stroke-linejoin=\"round\""
       << (s.dash.empty() ? "" : " stroke-dasharray=\"" + s.dash + "\"") << " d=\"" << d << "\"/>\n";
   }
   if (any_label) {
@@ -199,8 +200,8 @@ std::string render_strip_chart(const StripChart& chart, const Rect& area) {
   std::ostringstream g;
   g << "<g class=\"strip-chart\" font-family=\"" << kFont << "\">\n";
   g << "<text class=\"chart-title\" x=\"" << number(area.x + 10.0) << "\" y=\""
-    << number(area.y + 22.0) << "\" font-size=\"16\" font-weight=\"bold\">" << xml_escape(chart.title)
-    << "</text>\n";
+    << number(area.y + 22.0) << "\" font-size=\"16\" font-weight=\"bold\">"
+    << xml_escape(chart.title) << "</text>\n";
   if (chart.panels.empty()) return g.str() + "</g>\n";
   const double top = area.y + 36.0;
   const double panel_height = (area.height - 36.0) / static_cast<double>(chart.panels.size());

@@ -34,7 +34,8 @@ Status run_in_memory(const std::vector<Node*>& nodes, const std::vector<std::str
   for (std::size_t i = 0; i < nodes.size(); ++i) nodes[i]->start(outboxes[i]);
   while (!until.finished()) {
     for (std::size_t i = 0; i < nodes.size(); ++i)
-      if (const Status s = nodes[i]->status(); !s.ok()) return Status::failure(names.at(i) + ": " + s.message());
+      if (const Status s = nodes[i]->status(); !s.ok())
+        return Status::failure(names.at(i) + ": " + s.message());
     if (queue.empty()) return Status::failure("in-memory run stalled: no message left to deliver");
     auto [sender, message] = std::move(queue.front());
     queue.pop_front();

@@ -7,21 +7,36 @@ namespace vantage {
 
 const char* to_string(RejectReason reason) {
   switch (reason) {
-    case RejectReason::bad_id: return "bad id";
-    case RejectReason::non_finite: return "non-finite value";
-    case RejectReason::oversize: return "oversize sequence";
-    case RejectReason::negative_step: return "negative step";
-    case RejectReason::out_of_range: return "value out of range";
-    case RejectReason::duplicate_id: return "duplicate id";
-    case RejectReason::unknown_id: return "unknown id";
-    case RejectReason::future_step: return "future step";
-    case RejectReason::stale_step: return "stale step";
-    case RejectReason::duplicate_sample: return "duplicate sample";
-    case RejectReason::unexpected_sender: return "unexpected sender";
-    case RejectReason::wrong_target_count: return "wrong number of targets";
-    case RejectReason::bearing_at_prior: return "bearing at k=0";
-    case RejectReason::observer_at_estimate: return "observer at the target estimate";
-    case RejectReason::out_of_order_step: return "out-of-order step";
+    case RejectReason::bad_id:
+      return "bad id";
+    case RejectReason::non_finite:
+      return "non-finite value";
+    case RejectReason::oversize:
+      return "oversize sequence";
+    case RejectReason::negative_step:
+      return "negative step";
+    case RejectReason::out_of_range:
+      return "value out of range";
+    case RejectReason::duplicate_id:
+      return "duplicate id";
+    case RejectReason::unknown_id:
+      return "unknown id";
+    case RejectReason::future_step:
+      return "future step";
+    case RejectReason::stale_step:
+      return "stale step";
+    case RejectReason::duplicate_sample:
+      return "duplicate sample";
+    case RejectReason::unexpected_sender:
+      return "unexpected sender";
+    case RejectReason::wrong_target_count:
+      return "wrong number of targets";
+    case RejectReason::bearing_at_prior:
+      return "bearing at k=0";
+    case RejectReason::observer_at_estimate:
+      return "observer at the target estimate";
+    case RejectReason::out_of_order_step:
+      return "out-of-order step";
   }
   return "?";
 }
@@ -30,7 +45,8 @@ std::string rejection_line(std::string_view what, const Rejection& rejection) {
   std::string line = "rejected ";
   line += what;
   line += ": ";
-  line += rejection.detail.empty() ? std::string_view(to_string(rejection.reason)) : rejection.detail;
+  line +=
+      rejection.detail.empty() ? std::string_view(to_string(rejection.reason)) : rejection.detail;
   return line;
 }
 

@@ -15,8 +15,8 @@ std::string run_id_problem(std::string_view run_id) {
     return "a run id has at most " + std::to_string(kMaxRunIdLength) + " characters, got " +
            std::to_string(run_id.size());
   for (const char c : run_id) {
-    const bool allowed = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
-                         c == '_' || c == '-';
+    const bool allowed = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+                         (c >= '0' && c <= '9') || c == '.' || c == '_' || c == '-';
     if (!allowed) return "a run id may only hold letters, digits, '.', '_' and '-'";
   }
   return {};
@@ -50,17 +50,21 @@ ParticipantName split_participant_name(std::string_view announced) {
 
 StartKey start_key_now() {
   const auto since_epoch = std::chrono::system_clock::now().time_since_epoch();
-  return {static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(since_epoch).count()),
+  return {static_cast<std::uint64_t>(
+              std::chrono::duration_cast<std::chrono::nanoseconds>(since_epoch).count()),
           static_cast<std::uint64_t>(::getpid())};
 }
 
-std::string to_string(const StartKey& key) { return std::to_string(key.ns) + "." + std::to_string(key.pid); }
+std::string to_string(const StartKey& key) {
+  return std::to_string(key.ns) + "." + std::to_string(key.pid);
+}
 
 std::optional<StartKey> parse_start_key(std::string_view text) {
   StartKey key;
   const char* end = text.data() + text.size();
   const auto [dot, ns_error] = std::from_chars(text.data(), end, key.ns);
-  if (ns_error != std::errc() || dot == text.data() || dot == end || *dot != '.') return std::nullopt;
+  if (ns_error != std::errc() || dot == text.data() || dot == end || *dot != '.')
+    return std::nullopt;
   const auto [last, pid_error] = std::from_chars(dot + 1, end, key.pid);
   if (pid_error != std::errc() || last == dot + 1 || last != end) return std::nullopt;
   return key;

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <charconv>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <string_view>
 #include <system_error>
@@ -58,7 +58,8 @@ std::optional<Rejection> check_id(std::string_view what, std::string_view id) {
 
 std::optional<Rejection> check_robot(std::string_view id, const KnownIds& known) {
   if (auto bad = check_id("robot id", id)) return bad;
-  if (!known.robot_known(id)) return reject(RejectReason::unknown_id, "unknown robot id " + quoted(id));
+  if (!known.robot_known(id))
+    return reject(RejectReason::unknown_id, "unknown robot id " + quoted(id));
   return std::nullopt;
 }
 
@@ -72,7 +73,8 @@ std::optional<Rejection> check_target(std::string_view id, const KnownIds& known
 
 std::optional<Rejection> check_finite(std::string_view what, double value) {
   if (!std::isfinite(value)) {
-    return reject(RejectReason::non_finite, "non-finite " + std::string(what) + " (" + num(value) + ")");
+    return reject(RejectReason::non_finite,
+                  "non-finite " + std::string(what) + " (" + num(value) + ")");
   }
   return std::nullopt;
 }
@@ -80,7 +82,8 @@ std::optional<Rejection> check_finite(std::string_view what, double value) {
 std::optional<Rejection> check_positive(std::string_view what, double value) {
   if (auto bad = check_finite(what, value)) return bad;
   if (!(value > 0.0)) {
-    return reject(RejectReason::out_of_range, "non-positive " + std::string(what) + " " + num(value));
+    return reject(RejectReason::out_of_range,
+                  "non-positive " + std::string(what) + " " + num(value));
   }
   return std::nullopt;
 }
@@ -93,7 +96,8 @@ std::optional<Rejection> check_step(int k) {
 std::optional<Rejection> check_size(std::string_view what, std::size_t size) {
   if (size > kMaxSequenceLength) {
     return reject(RejectReason::oversize, std::to_string(size) + " " + std::string(what) +
-                                              " (at most " + std::to_string(kMaxSequenceLength) + ")");
+                                              " (at most " + std::to_string(kMaxSequenceLength) +
+                                              ")");
   }
   return std::nullopt;
 }
@@ -112,7 +116,8 @@ std::optional<Rejection> check_turn_rates(std::string_view name, std::string_vie
   if (values.empty()) return reject(RejectReason::out_of_range, "empty " + std::string(name));
   if (auto bad = check_size(name, values.size())) return bad;
   for (std::size_t i = 0; i < values.size(); ++i) {
-    if (auto bad = check_finite(std::string(element) + "[" + std::to_string(i) + "]", values[i])) return bad;
+    if (auto bad = check_finite(std::string(element) + "[" + std::to_string(i) + "]", values[i]))
+      return bad;
   }
   return std::nullopt;
 }
@@ -230,8 +235,8 @@ std::optional<Rejection> validate(const PlanMsg& msg, const KnownIds& known) {
   }
   // +infinity is allowed: no bound known (docs/protocol.md).
   if (!(msg.bound >= msg.objective)) {
-    return reject(RejectReason::out_of_range,
-                  "bound " + num(msg.bound) + " below the objective " + num(msg.objective) + " (or NaN)");
+    return reject(RejectReason::out_of_range, "bound " + num(msg.bound) + " below the objective " +
+                                                  num(msg.objective) + " (or NaN)");
   }
   return check_plan_source(msg.source, true);
 }
@@ -240,18 +245,23 @@ std::optional<Rejection> validate(const ProposalMsg& msg, const KnownIds& known)
   if (auto bad = check_robot(msg.to_robot_id, known)) return bad;
   if (auto bad = check_robot(msg.from_robot_id, known)) return bad;
   if (msg.to_robot_id == msg.from_robot_id)
-    return reject(RejectReason::out_of_range, "robot '" + msg.from_robot_id + "' hands the negotiation to itself");
+    return reject(RejectReason::out_of_range,
+                  "robot '" + msg.from_robot_id + "' hands the negotiation to itself");
   if (auto bad = check_step(msg.k)) return bad;
   if (msg.negotiators < 1) {
-    return reject(RejectReason::out_of_range, "negotiators " + std::to_string(msg.negotiators) + " < 1");
+    return reject(RejectReason::out_of_range,
+                  "negotiators " + std::to_string(msg.negotiators) + " < 1");
   }
-  if (msg.round < 1) return reject(RejectReason::out_of_range, "round " + std::to_string(msg.round) + " < 1");
+  if (msg.round < 1)
+    return reject(RejectReason::out_of_range, "round " + std::to_string(msg.round) + " < 1");
   if (msg.turn < 0 || msg.improvements < 0 || msg.moves < 0)
     return reject(RejectReason::out_of_range, "turn, improvements or moves below 0");
   const auto n = static_cast<std::size_t>(msg.negotiators);
   if (auto bad = check_size("negotiators", n)) return bad;
-  if (msg.alone.size() != n || msg.current.size() != n || msg.searched_at.size() != n || msg.changed_at.size() != n)
-    return reject(RejectReason::out_of_range, "per-robot lists of " + std::to_string(msg.current.size()) + ", not " +
+  if (msg.alone.size() != n || msg.current.size() != n || msg.searched_at.size() != n ||
+      msg.changed_at.size() != n)
+    return reject(RejectReason::out_of_range, "per-robot lists of " +
+                                                  std::to_string(msg.current.size()) + ", not " +
                                                   std::to_string(n) + " (the negotiators)");
   for (const auto* plans : {&msg.alone, &msg.current}) {
     const char* what = plans == &msg.alone ? "alone" : "current";
@@ -259,11 +269,13 @@ std::optional<Rejection> validate(const ProposalMsg& msg, const KnownIds& known)
       const TurnRatePlan& p = (*plans)[i];
       if (p.controls.empty()) continue;  // none yet
       // Names only for a refusal: a run validates every proposal it receives.
-      const bool finite = std::all_of(p.controls.begin(), p.controls.end(), [](double w) { return std::isfinite(w); });
+      const bool finite = std::all_of(p.controls.begin(), p.controls.end(),
+                                      [](double w) { return std::isfinite(w); });
       if (finite && p.step_multiplier >= 1 && p.controls.size() <= kMaxSequenceLength) continue;
       const std::string name = std::string(what) + "[" + std::to_string(i) + "]";
       if (auto bad = check_turn_rates(name + ".controls", name + ".omega", p.controls)) return bad;
-      return reject(RejectReason::out_of_range, name + ".step_multiplier " + std::to_string(p.step_multiplier) + " < 1");
+      return reject(RejectReason::out_of_range,
+                    name + ".step_multiplier " + std::to_string(p.step_multiplier) + " < 1");
     }
   }
   return std::nullopt;
@@ -279,7 +291,8 @@ std::optional<Rejection> validate(const TargetsMsg& msg, const KnownIds& known) 
   if (auto bad = check_size("fused", msg.fused.size())) return bad;
   for (const FusedSample& f : msg.fused) {
     if (auto bad = check_id("fused robot id", f.robot_id)) return bad;
-    if (!known.robot_known(f.robot_id)) return reject(RejectReason::unknown_id, "unknown robot id " + quoted(f.robot_id));
+    if (!known.robot_known(f.robot_id))
+      return reject(RejectReason::unknown_id, "unknown robot id " + quoted(f.robot_id));
     if (auto bad = check_step(f.k)) return bad;
   }
   std::vector<std::string_view> ids;
@@ -335,8 +348,9 @@ std::optional<Rejection> validate(const DoneMsg& msg, const KnownIds& known) {
   if (auto bad = check_plan_source(msg.plan_source, false)) return bad;
   if (auto bad = check_turn_rates("controls", "control", msg.controls)) return bad;
   if (msg.omega != msg.controls.front()) {
-    return reject(RejectReason::out_of_range,
-                  "omega " + num(msg.omega) + " is not the first of its controls (" + num(msg.controls.front()) + ")");
+    return reject(RejectReason::out_of_range, "omega " + num(msg.omega) +
+                                                  " is not the first of its controls (" +
+                                                  num(msg.controls.front()) + ")");
   }
   return std::nullopt;
 }
@@ -379,8 +393,8 @@ std::string sample_name(const Event& event) {
         } else if constexpr (std::is_same_v<T, DoneMsg>) {
           return name("done of ", m.robot_id) + at(m.k);
         } else if constexpr (std::is_same_v<T, ProposalMsg>) {
-          return name("proposal to ", m.to_robot_id) + name(" from ", m.from_robot_id) + at(m.k) + " round " +
-                 std::to_string(m.round);
+          return name("proposal to ", m.to_robot_id) + name(" from ", m.from_robot_id) + at(m.k) +
+                 " round " + std::to_string(m.round);
         } else {
           static_assert(std::is_same_v<T, PeerLost>);
           return name("loss of participant ", m.participant_name);

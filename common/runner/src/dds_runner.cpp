@@ -1,9 +1,11 @@
 #include "vantage/runner/dds_runner.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
-#include <csignal>
 #include <condition_variable>
+#include <csignal>
 #include <cstdlib>
 #include <functional>
 #include <mutex>
@@ -11,16 +13,14 @@
 #include <stdexcept>
 #include <thread>
 
-#include <unistd.h>
-
 #include "vantage/app/command_line.hpp"
 #include "vantage/app/logging.hpp"
 #include "vantage/app/run_report.hpp"
-#include "vantage/io/output_error.hpp"
-#include "vantage/model/identities.hpp"
-#include "vantage/io/scenario.hpp"
 #include "vantage/dds/bus.hpp"
 #include "vantage/dds/fastdds_log.hpp"
+#include "vantage/io/output_error.hpp"
+#include "vantage/io/scenario.hpp"
+#include "vantage/model/identities.hpp"
 
 namespace vantage::runner {
 
@@ -43,72 +43,88 @@ std::function<std::string(const std::string&)> seconds_check(bool zero_allowed) 
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used != text.size() || !std::isfinite(seconds)) return "expected a number of seconds, got '" + text + "'";
+    if (used != text.size() || !std::isfinite(seconds))
+      return "expected a number of seconds, got '" + text + "'";
     if (seconds < 0.0 || (!zero_allowed && seconds == 0.0) || seconds > 86400.0)
-      return std::string("must be ") + (zero_allowed ? ">= 0" : "> 0") + " and at most 86400 seconds, got " + text;
+      return std::string("must be ") + (zero_allowed ? ">= 0" : "> 0") +
+             " and at most 86400 seconds, got " + text;
     return {};
   };
 }
 
 }  // namespace
 
-void add_process_flags(CLI::App& app, ProcessFlags& flags, const std::string& startup_timeout_help) {
+void add_process_flags(CLI::App& app, ProcessFlags& flags,
+                       const std::string& startup_timeout_help) {
   app.add_option("--scenario", flags.scenario, "Scenario file (YAML or JSON)")->required();
-  app.add_option("--domain", flags.domain,
-                 "DDS domain id (0.." + std::to_string(kMaxDomainId) + "); all processes of a run share it")
+  app.add_option(
+         "--domain", flags.domain,
+         "DDS domain id (0.." + std::to_string(kMaxDomainId) + "); all processes of a run share it")
       ->capture_default_str()
       ->check(CLI::Range(0, kMaxDomainId));
-  app.add_option("--run-id", flags.run_id,
-                 "The run to join; all processes of a run share it, and runs on one domain never mix")
+  app.add_option(
+         "--run-id", flags.run_id,
+         "The run to join; all processes of a run share it, and runs on one domain never mix")
       ->capture_default_str()
       ->check([](const std::string& id) { return run_id_problem(id); });
   app.add_option("--startup-timeout", flags.startup_timeout, startup_timeout_help)
       ->capture_default_str()
       ->check(seconds_check(false));
-  app.add_option("--discovery-window", flags.discovery_window,
-                 "Seconds to look for another process of this name and run before starting (it refuses if "
-                 "there is one)")
+  app.add_option(
+         "--discovery-window", flags.discovery_window,
+         "Seconds to look for another process of this name and run before starting (it refuses if "
+         "there is one)")
       ->capture_default_str()
       ->check(seconds_check(true));
   app.add_option("--start-key", flags.start_key,
-                 "<ns since the epoch>.<pid>: when this process counts as started; of two processes of one name "
-                 "and run that meet in their discovery windows the earlier goes on (default: now; vantage run "
+                 "<ns since the epoch>.<pid>: when this process counts as started; of two "
+                 "processes of one name "
+                 "and run that meet in their discovery windows the earlier goes on (default: now; "
+                 "vantage run "
                  "gives its processes its own)")
       ->check([](const std::string& text) {
-        return parse_start_key(text) ? std::string() : "expected <ns since the epoch>.<pid>, got '" + text + "'";
+        return parse_start_key(text) ? std::string()
+                                     : "expected <ns since the epoch>.<pid>, got '" + text + "'";
       });
   app.add_option("--report-peers-fd", flags.report_peers_fd,
-                 "For a launcher: write the number of peers of the run this process has (authenticated ones "
+                 "For a launcher: write the number of peers of the run this process has "
+                 "(authenticated ones "
                  "under --secure) to this inherited file descriptor, a line each time it changes")
       ->check(CLI::Range(0, 1023));
   app.add_option("--dds-profile", flags.profile,
                  "Fast DDS XML profile file (default: built-in localhost-only profile; "
                  "deploy/profiles/udp-multihost.xml for real hosts). Also VANTAGE_DDS_PROFILE.");
-  app.add_option("--mode", flags.mode, "Override planner.mode: centralised | decentralised | coordinated");
+  app.add_option("--mode", flags.mode,
+                 "Override planner.mode: centralised | decentralised | coordinated");
   app.add_option("--method", flags.method, "Override planner.method: eets | eets+sqp");
   app.add_flag("--realtime", flags.realtime,
                "Pace steps by the wall clock (step_duration each) instead of lockstep; late "
                "observations are fused at the next step. Every process of a run must agree.");
   app::add_log_level_option(app, flags.log_level);
-  app.add_option("--secure", flags.secure,
-                 "DDS Security: directory made by deploy/security/make-certs.sh holding this process's "
-                 "identity (world, planner or agent.<robot id>): authenticated, encrypted, access-controlled. "
-                 "Every process of a run must agree.");
-  app.add_option("--discovery", flags.discovery,
-                 "Fast DDS endpoint discovery: dynamic (default; any DDS participant can join) or static (a table "
-                 "of the run's Vantage processes: far faster under packet loss; not with --secure). Also "
-                 "VANTAGE_DDS_DISCOVERY. Every process of a run must agree.")
+  app.add_option(
+      "--secure", flags.secure,
+      "DDS Security: directory made by deploy/security/make-certs.sh holding this process's "
+      "identity (world, planner or agent.<robot id>): authenticated, encrypted, access-controlled. "
+      "Every process of a run must agree.");
+  app.add_option(
+         "--discovery", flags.discovery,
+         "Fast DDS endpoint discovery: dynamic (default; any DDS participant can join) or static "
+         "(a table "
+         "of the run's Vantage processes: far faster under packet loss; not with --secure). Also "
+         "VANTAGE_DDS_DISCOVERY. Every process of a run must agree.")
       ->check(CLI::IsMember({"static", "dynamic"}));
 }
 
 Scenario load_for_process(const ProcessFlags& flags) {
   Scenario s = load_scenario(flags.scenario);
   if (!flags.mode.empty() && !parse_mode(flags.mode, s.planner.mode))
-    throw std::invalid_argument("--mode: expected centralised, decentralised or coordinated, got '" + flags.mode + "'");
+    throw std::invalid_argument(
+        "--mode: expected centralised, decentralised or coordinated, got '" + flags.mode + "'");
   if (!flags.method.empty() && !parse_method(flags.method, s.planner.method))
     throw std::invalid_argument("--method: expected eets or eets+sqp, got '" + flags.method + "'");
   if (!flags.realtime)
-    if (const std::string why = ros2_lockstep_refusal(s); !why.empty()) throw std::invalid_argument(why);
+    if (const std::string why = ros2_lockstep_refusal(s); !why.empty())
+      throw std::invalid_argument(why);
   return s;
 }
 
@@ -134,9 +150,12 @@ namespace {
 
 std::string security_identity(Role role, const std::string& robot) {
   switch (role) {
-    case Role::agent: return agent_identity(robot);
-    case Role::planner: return kPlannerIdentity;
-    case Role::world: return kWorldIdentity;
+    case Role::agent:
+      return agent_identity(robot);
+    case Role::planner:
+      return kPlannerIdentity;
+    case Role::world:
+      return kWorldIdentity;
   }
   return {};
 }
@@ -152,12 +171,14 @@ RunOptions run_options(Role role, std::string participant_name, const ProcessFla
   run.run_id = flags.run_id;
   run.profile = flags.profile;
   run.discovery_window = to_milliseconds(flags.discovery_window);
-  if (!flags.start_key.empty()) run.start = *parse_start_key(flags.start_key);  // checked by its flag
+  if (!flags.start_key.empty())
+    run.start = *parse_start_key(flags.start_key);  // checked by its flag
   if (role != Role::world) {
     run.world_startup_timeout = to_milliseconds(flags.startup_timeout);
-    run.fatal_losses.push_back({kWorldParticipantName, app::exit_code::world_lost,
-                                "the world was lost (it left, or its lease of 1 s expired): stopping, since "
-                                "nobody goes on without it"});
+    run.fatal_losses.push_back(
+        {kWorldParticipantName, app::exit_code::world_lost,
+         "the world was lost (it left, or its lease of 1 s expired): stopping, since "
+         "nobody goes on without it"});
   }
   for (const auto& r : scenario.robots) run.known_robot_ids.push_back(r.id);
   for (const auto& t : scenario.targets) run.known_target_ids.push_back(t.id);
@@ -200,13 +221,15 @@ std::vector<dds::Topic> subscriptions(Role role, PlanningMode mode) {
                        // coordinated, every robot's proposals (docs/protocol.md, "Coordinated")
       if (mode == PlanningMode::coordinated)
         return {Topic::clock, Topic::truth, Topic::observations, Topic::proposal};
-      if (mode == PlanningMode::decentralised) return {Topic::clock, Topic::truth, Topic::observations};
+      if (mode == PlanningMode::decentralised)
+        return {Topic::clock, Topic::truth, Topic::observations};
       return {Topic::clock, Topic::truth, Topic::plan, Topic::observations, Topic::targets};
     case Role::planner:  // the agents' fused state too: a restarted planner starts from it
                          // (docs/protocol.md, "Planner failover")
       return {Topic::clock, Topic::observations, Topic::targets};
     case Role::world:
-      return {Topic::robot_description, Topic::observations, Topic::plan, Topic::targets, Topic::done};
+      return {Topic::robot_description, Topic::observations, Topic::plan, Topic::targets,
+              Topic::done};
   }
   return {};
 }
@@ -217,11 +240,14 @@ std::vector<dds::Topic> publications(Role role, PlanningMode mode) {
     case Role::agent:  // also its own plans and fused targets: decentralised always, centralised
                        // when the planner is lost (docs/protocol.md, "Planner failover")
       if (mode == PlanningMode::coordinated)
-        return {Topic::robot_description, Topic::observations, Topic::plan, Topic::targets, Topic::done,
-                Topic::proposal};
-      return {Topic::robot_description, Topic::observations, Topic::plan, Topic::targets, Topic::done};
-    case Role::planner: return {Topic::plan, Topic::targets};
-    case Role::world: return {Topic::clock, Topic::truth};
+        return {Topic::robot_description, Topic::observations, Topic::plan,
+                Topic::targets,           Topic::done,         Topic::proposal};
+      return {Topic::robot_description, Topic::observations, Topic::plan, Topic::targets,
+              Topic::done};
+    case Role::planner:
+      return {Topic::plan, Topic::targets};
+    case Role::world:
+      return {Topic::clock, Topic::truth};
   }
   return {};
 }
@@ -229,22 +255,27 @@ std::vector<dds::Topic> publications(Role role, PlanningMode mode) {
 /// Every participant a run of these robots can have, with what each reads and writes: the
 /// table of static endpoint discovery (docs/protocol.md, "Endpoint discovery"). The planner
 /// is listed in every mode (decentralised runs simply have none).
-std::vector<dds::RunParticipant> run_participants(const std::vector<std::string>& robots, PlanningMode mode) {
+std::vector<dds::RunParticipant> run_participants(const std::vector<std::string>& robots,
+                                                  PlanningMode mode) {
   std::vector<dds::RunParticipant> members{
-      {kWorldParticipantName, "", publications(Role::world, mode), subscriptions(Role::world, mode)},
-      {kPlannerParticipantName, "", publications(Role::planner, mode), subscriptions(Role::planner, mode)}};
+      {kWorldParticipantName, "", publications(Role::world, mode),
+       subscriptions(Role::world, mode)},
+      {kPlannerParticipantName, "", publications(Role::planner, mode),
+       subscriptions(Role::planner, mode)}};
   for (const auto& robot : robots)
-    members.push_back(
-        {agent_participant_name(robot), robot, publications(Role::agent, mode), subscriptions(Role::agent, mode)});
+    members.push_back({agent_participant_name(robot), robot, publications(Role::agent, mode),
+                       subscriptions(Role::agent, mode)});
   return members;
 }
 
 /// The participant names whose loss the nodes act on (PeerLost), with the identity each
 /// must be authenticated as.
-std::vector<std::pair<std::string, std::string>> authenticated_names(const std::vector<std::string>& robots) {
-  std::vector<std::pair<std::string, std::string>> names{{kWorldParticipantName, kWorldIdentity},
-                                                         {kPlannerParticipantName, kPlannerIdentity}};
-  for (const auto& robot : robots) names.emplace_back(agent_participant_name(robot), agent_identity(robot));
+std::vector<std::pair<std::string, std::string>> authenticated_names(
+    const std::vector<std::string>& robots) {
+  std::vector<std::pair<std::string, std::string>> names{
+      {kWorldParticipantName, kWorldIdentity}, {kPlannerParticipantName, kPlannerIdentity}};
+  for (const auto& robot : robots)
+    names.emplace_back(agent_participant_name(robot), agent_identity(robot));
   return names;
 }
 
@@ -286,7 +317,9 @@ class PeerWatch {
   static constexpr std::chrono::milliseconds kStallGrace{1500};
 
   PeerWatch(const RunOptions& options, const dds::Bus& bus)
-      : options_(options), bus_(bus), deadline_(Node::Clock::now() + options.world_startup_timeout) {}
+      : options_(options),
+        bus_(bus),
+        deadline_(Node::Clock::now() + options.world_startup_timeout) {}
 
   /// Around every wait for events: notices that the process was stalled during it.
   void start_wait(Node::Clock::time_point now) { wait_started_ = now; }
@@ -294,7 +327,8 @@ class PeerWatch {
     if (now - wait_started_ <= kStallGap) return;
     woke_at_ = now;
     options_.logger.warn("this process did not run for " + seconds(now - wait_started_) +
-                         " s (stopped or starved): a peer lost in the next " + seconds(kStallGrace) +
+                         " s (stopped or starved): a peer lost in the next " +
+                         seconds(kStallGrace) +
                          " s is first waited for, it may only look lost to us");
   }
 
@@ -314,10 +348,13 @@ class PeerWatch {
     const FatalLoss* fatal = fatal_loss(event, options_);
     const bool after_stall = woke_at_ && now - *woke_at_ < kStallGrace;
     if (!mission_begun_ || after_stall) {
-      const auto until = !mission_begun_ && fatal != nullptr ? std::max(now + kStallGrace, deadline_) : now + kStallGrace;
-      options_.logger.warn("lost sight of '" + lost->participant_name + "' " +
-                           (mission_begun_ ? "right after this process was stalled" : "before the mission began") +
-                           ": waiting up to " + seconds(until - now) + " s for it to be seen again");
+      const auto until = !mission_begun_ && fatal != nullptr
+                             ? std::max(now + kStallGrace, deadline_)
+                             : now + kStallGrace;
+      options_.logger.warn(
+          "lost sight of '" + lost->participant_name + "' " +
+          (mission_begun_ ? "right after this process was stalled" : "before the mission began") +
+          ": waiting up to " + seconds(until - now) + " s for it to be seen again");
       held_.push_back({*lost, fatal, until});
       return {std::nullopt, true};
     }
@@ -333,7 +370,8 @@ class PeerWatch {
       // The same process seen again (its incarnation): another of its name started since is
       // not it (a restarted agent is a new robot body, the world never takes it back).
       if (bus_.has_peer(it->lost.participant_name, it->lost.incarnation)) {
-        options_.logger.info("'" + it->lost.participant_name + "' is seen again: it was alive, going on");
+        options_.logger.info("'" + it->lost.participant_name +
+                             "' is seen again: it was alive, going on");
         it = held_.erase(it);
       } else if (now >= it->until) {
         if (it->fatal != nullptr) {
@@ -357,8 +395,9 @@ class PeerWatch {
       return std::nullopt;
     }
     if (Node::Clock::now() < deadline_) return std::nullopt;
-    options_.logger.error("no world of run '" + options_.run_id + "' on DDS domain " + std::to_string(options_.domain) +
-                          " within the startup timeout of " + seconds(options_.world_startup_timeout) +
+    options_.logger.error("no world of run '" + options_.run_id + "' on DDS domain " +
+                          std::to_string(options_.domain) + " within the startup timeout of " +
+                          seconds(options_.world_startup_timeout) +
                           " s (start vantage_world with the same --domain and --run-id)");
     return app::exit_code::no_world;
   }
@@ -397,9 +436,11 @@ constexpr std::chrono::milliseconds kPredecessorGrace{1500};
 /// started at once, each sees the other, and only the later one refuses (docs/protocol.md,
 /// "Runs").
 bool another_of_our_name(dds::Bus& bus, const RunOptions& options) {
-  if (!bus.wait_for_earlier_namesake(options.participant_name, options.discovery_window)) return false;
+  if (!bus.wait_for_earlier_namesake(options.participant_name, options.discovery_window))
+    return false;
   // Secured, a departed peer is reported one hold later (dds::kSecuredLossHold).
-  const auto grace = options.security_dir.empty() ? kPredecessorGrace : kPredecessorGrace + dds::kSecuredLossHold;
+  const auto grace =
+      options.security_dir.empty() ? kPredecessorGrace : kPredecessorGrace + dds::kSecuredLossHold;
   // A process started again at once (a supervisor restarting a crashed planner) still sees
   // its dead predecessor until that one's lease expires: an earlier process of our name that
   // leaves within a lease and its announcements was that, and is no conflict.
@@ -420,7 +461,8 @@ bool another_of_our_name(dds::Bus& bus, const RunOptions& options) {
 /// same name came and went during the run, or under heavy load: a writer waiting on a reader
 /// that left). A process that has done its part must still exit: past `grace` it logs that
 /// and ends with the code it would have returned, without the rest of DDS's shutdown.
-void close_bus_within(std::optional<dds::Bus>& bus, int code, std::chrono::seconds grace, const Logger& log) {
+void close_bus_within(std::optional<dds::Bus>& bus, int code, std::chrono::seconds grace,
+                      const Logger& log) {
   std::mutex mutex;
   std::condition_variable closed_cv;
   bool closed = false;
@@ -475,7 +517,8 @@ int run_over_dds(Node& node, const RunOptions& options) {
     const dds::FastDdsLogRoute fastdds_log(app::log_sink(), options.log_level);
     dds::BusOptions bo;
     bo.domain = options.domain;
-    bo.profile_file = options.profile.empty() ? environment_setting("VANTAGE_DDS_PROFILE") : options.profile;
+    bo.profile_file =
+        options.profile.empty() ? environment_setting("VANTAGE_DDS_PROFILE") : options.profile;
     bo.participant_name = options.participant_name;
     bo.run_id = options.run_id;
     bo.subscriptions = subscriptions(options.role, options.mode);
@@ -485,8 +528,8 @@ int run_over_dds(Node& node, const RunOptions& options) {
     bo.own_robot_id = options.robot_id;
     bo.incarnation = options.incarnation;
     bo.start = options.start;
-    bo.topic_layout =
-        dds::process_topic_layout(!options.security_dir.empty(), environment_setting("VANTAGE_TOPIC_LAYOUT"));
+    bo.topic_layout = dds::process_topic_layout(!options.security_dir.empty(),
+                                                environment_setting("VANTAGE_TOPIC_LAYOUT"));
     if (!options.security_dir.empty()) {
       bo.security = dds::security_files_in(options.security_dir, options.security_identity);
       bo.authenticated_names = authenticated_names(options.known_robot_ids);
@@ -496,8 +539,9 @@ int run_over_dds(Node& node, const RunOptions& options) {
       }
     }
     try {
-      bo.endpoint_discovery = dds::process_endpoint_discovery(!options.security_dir.empty(), options.discovery,
-                                                              environment_setting("VANTAGE_DDS_DISCOVERY"));
+      bo.endpoint_discovery =
+          dds::process_endpoint_discovery(!options.security_dir.empty(), options.discovery,
+                                          environment_setting("VANTAGE_DDS_DISCOVERY"));
     } catch (const std::invalid_argument& e) {
       log.error(e.what());  // a bad VANTAGE_DDS_DISCOVERY, or static with --secure: nothing started
       return app::exit_code::bad_input;
@@ -530,7 +574,8 @@ int run_over_dds(Node& node, const RunOptions& options) {
           log.warn("interrupted");
           return app::exit_code::interrupted;
         }
-        const PeerWatch::Verdict verdict = watch.check_event(e, Node::Clock::now(), out.clock_sent());
+        const PeerWatch::Verdict verdict =
+            watch.check_event(e, Node::Clock::now(), out.clock_sent());
         if (verdict.exit_code) return verdict.exit_code;
         if (!verdict.held) node.handle(e, out);
         return std::nullopt;
@@ -565,8 +610,10 @@ int run_over_dds(Node& node, const RunOptions& options) {
       std::this_thread::sleep_for(options.linger);
       RejectCounts rejected = bus.rejects().all();
       rejected += node.rejected();
-      if (rejected.total() != 0) log.warn(app::rejected_report_line(rejected.total(), rejected.summary()));
-      if (node.plan_failures() != 0) log.warn(std::to_string(node.plan_failures()) + " plans failed during the run");
+      if (rejected.total() != 0)
+        log.warn(app::rejected_report_line(rejected.total(), rejected.summary()));
+      if (node.plan_failures() != 0)
+        log.warn(std::to_string(node.plan_failures()) + " plans failed during the run");
       return app::exit_code::ok;
     }();
     close_bus_within(bus_holder, exit_code, kShutdownGrace, log);

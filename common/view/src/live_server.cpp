@@ -39,13 +39,18 @@ struct LiveServer::Impl {
   std::vector<LiveClientCount> gone;
   std::uint16_t port = 0;
 
-  void log(LogLevel level, const std::string& text) const { options.logger.log(level, "view: " + text); }
+  void log(LogLevel level, const std::string& text) const {
+    options.logger.log(level, "view: " + text);
+  }
 
   std::string advertise() const {
     nlohmann::json list = nlohmann::json::array();
     for (std::size_t i = 0; i < channels.size(); ++i)
-      list.push_back({{"id", i + 1}, {"topic", channels[i].topic}, {"encoding", "json"},
-                      {"schemaName", channels[i].schema_name}, {"schema", channels[i].schema},
+      list.push_back({{"id", i + 1},
+                      {"topic", channels[i].topic},
+                      {"encoding", "json"},
+                      {"schemaName", channels[i].schema_name},
+                      {"schema", channels[i].schema},
                       {"schemaEncoding", "jsonschema"}});
     return nlohmann::json{{"op", "advertise"}, {"channels", list}}.dump();
   }
@@ -59,8 +64,11 @@ struct LiveServer::Impl {
       std::lock_guard<std::mutex> lock(mutex);
       clients[h].peer = peer;
     }
-    const nlohmann::json info = {{"op", "serverInfo"}, {"name", "vantage"}, {"capabilities", nlohmann::json::array()},
-                                 {"supportedEncodings", {"json"}}, {"metadata", nlohmann::json::object()},
+    const nlohmann::json info = {{"op", "serverInfo"},
+                                 {"name", "vantage"},
+                                 {"capabilities", nlohmann::json::array()},
+                                 {"supportedEncodings", {"json"}},
+                                 {"metadata", nlohmann::json::object()},
                                  {"sessionId", std::to_string(port)}};
     server.send(h, info.dump(), websocketpp::frame::opcode::text, ec);
     if (!ec) server.send(h, advertise(), websocketpp::frame::opcode::text, ec);
@@ -71,8 +79,8 @@ struct LiveServer::Impl {
     std::lock_guard<std::mutex> lock(mutex);
     auto it = clients.find(h);
     if (it == clients.end()) return;
-    log(LogLevel::info, "client " + it->second.peer + " left: " + std::to_string(it->second.sent) + " messages sent, " +
-                            std::to_string(it->second.dropped) + " dropped");
+    log(LogLevel::info, "client " + it->second.peer + " left: " + std::to_string(it->second.sent) +
+                            " messages sent, " + std::to_string(it->second.dropped) + " dropped");
     gone.push_back({it->second.peer, it->second.sent, it->second.dropped});
     clients.erase(it);
   }
@@ -98,7 +106,8 @@ struct LiveServer::Impl {
           it->second.subscriptions[s.at("id").get<std::uint32_t>()] = channel - 1;
         }
       } else if (name == "unsubscribe") {
-        for (const auto& id : op.at("subscriptionIds")) it->second.subscriptions.erase(id.get<std::uint32_t>());
+        for (const auto& id : op.at("subscriptionIds"))
+          it->second.subscriptions.erase(id.get<std::uint32_t>());
       }
     } catch (const nlohmann::json::exception&) {
       // A malformed operation changes nothing (validated like every input, docs/view.md).
@@ -136,7 +145,8 @@ LiveServer::LiveServer(std::vector<LiveChannel> channels, const LiveServerOption
   s.server.set_open_handler([this](Handle h) { impl_->on_open(h); });
   s.server.set_close_handler([this](Handle h) { impl_->on_close(h); });
   s.server.set_fail_handler([this](Handle h) { impl_->on_close(h); });
-  s.server.set_message_handler([this](Handle h, Server::message_ptr m) { impl_->on_message(h, m); });
+  s.server.set_message_handler(
+      [this](Handle h, Server::message_ptr m) { impl_->on_message(h, m); });
   // A small kernel send buffer: what a stuck client cannot take waits in its own queue,
   // which is bounded, instead of in the kernel's (docs/view.md).
   s.server.set_tcp_post_init_handler([this](Handle h) {
@@ -148,13 +158,17 @@ LiveServer::LiveServer(std::vector<LiveChannel> channels, const LiveServerOption
   });
   websocketpp::lib::error_code ec;
   const asio::ip::address address = asio::ip::make_address(s.options.address, ec);
-  if (ec) throw std::invalid_argument("view: --view-address '" + s.options.address + "' is not an IP address");
+  if (ec)
+    throw std::invalid_argument("view: --view-address '" + s.options.address +
+                                "' is not an IP address");
   s.server.listen(asio::ip::tcp::endpoint(address, s.options.port), ec);
   if (ec)
-    throw std::invalid_argument("view: cannot listen on " + s.options.address + ":" + std::to_string(s.options.port) +
-                                ": " + ec.message());
+    throw std::invalid_argument("view: cannot listen on " + s.options.address + ":" +
+                                std::to_string(s.options.port) + ": " + ec.message());
   s.server.start_accept(ec);
-  if (ec) throw std::invalid_argument("view: cannot accept on port " + std::to_string(s.options.port) + ": " + ec.message());
+  if (ec)
+    throw std::invalid_argument("view: cannot accept on port " + std::to_string(s.options.port) +
+                                ": " + ec.message());
   asio::error_code local_ec;
   s.port = s.server.get_local_endpoint(local_ec).port();
   s.thread = std::thread([this] { impl_->server.run(); });
@@ -169,7 +183,8 @@ LiveServer::~LiveServer() {
     std::lock_guard<std::mutex> lock(s.mutex);
     for (const auto& [h, c] : s.clients) open.push_back(h);
   }
-  for (const Handle& h : open) s.server.close(h, websocketpp::close::status::going_away, "the run ended", ec);
+  for (const Handle& h : open)
+    s.server.close(h, websocketpp::close::status::going_away, "the run ended", ec);
   // Closing waits for the peers' answers; one that does not answer (stuck) is cut soon.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(300);
   while (std::chrono::steady_clock::now() < deadline) {
@@ -185,8 +200,9 @@ LiveServer::~LiveServer() {
   for (const auto& [h, c] : s.clients) s.gone.push_back({c.peer, c.sent, c.dropped});
   for (const auto& c : s.gone)
     s.log(c.dropped > 0 ? LogLevel::warn : LogLevel::info,
-          "client " + c.peer + ": " + std::to_string(c.sent) + " messages sent, " + std::to_string(c.dropped) +
-              " dropped" + (c.dropped > 0 ? " (it did not keep up)" : ""));
+          "client " + c.peer + ": " + std::to_string(c.sent) + " messages sent, " +
+              std::to_string(c.dropped) + " dropped" +
+              (c.dropped > 0 ? " (it did not keep up)" : ""));
 }
 
 void LiveServer::publish(std::size_t channel, std::uint64_t log_time, const std::string& data) {
@@ -240,7 +256,8 @@ bool LiveServer::wait_for_clients(std::size_t clients, int timeout_ms) {
     std::size_t ready = 0;
     {
       std::lock_guard<std::mutex> lock(s.mutex);
-      for (const auto& [h, c] : s.clients) ready += c.subscriptions.size() >= s.channels.size() ? 1 : 0;
+      for (const auto& [h, c] : s.clients)
+        ready += c.subscriptions.size() >= s.channels.size() ? 1 : 0;
     }
     if (ready >= clients) return true;
     if (std::chrono::steady_clock::now() >= deadline) return false;
@@ -259,8 +276,10 @@ std::vector<LiveClientCount> LiveServer::counts() const {
 
 std::string live_view_url(const std::string& address, std::uint16_t port) {
   const std::string ws = "ws://" + address + ":" + std::to_string(port);
-  return ws + " (in Foxglove or Lichtblick: open a Foxglove WebSocket connection to it, e.g. "
-              "https://app.foxglove.dev/?ds=foxglove-websocket&ds.url=" + ws + ")";
+  return ws +
+         " (in Foxglove or Lichtblick: open a Foxglove WebSocket connection to it, e.g. "
+         "https://app.foxglove.dev/?ds=foxglove-websocket&ds.url=" +
+         ws + ")";
 }
 
 }  // namespace vantage::view

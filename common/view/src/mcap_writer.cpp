@@ -43,7 +43,8 @@ constexpr auto kCrcTable = crc_table();
 
 std::uint32_t crc32(std::string_view bytes, std::uint32_t crc) {
   crc = ~crc;
-  for (const char ch : bytes) crc = kCrcTable[(crc ^ static_cast<std::uint8_t>(ch)) & 0xFFU] ^ (crc >> 8);
+  for (const char ch : bytes)
+    crc = kCrcTable[(crc ^ static_cast<std::uint8_t>(ch)) & 0xFFU] ^ (crc >> 8);
   return ~crc;
 }
 
@@ -120,7 +121,8 @@ void McapWriter::write(const std::string& bytes, const std::string& where) {
   file_.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   file_.flush();
   if (!file_)
-    throw OutputError(path_, OutputError::last_system_error("the write failed") + (where.empty() ? "" : " (" + where + ")"));
+    throw OutputError(path_, OutputError::last_system_error("the write failed") +
+                                 (where.empty() ? "" : " (" + where + ")"));
   position_ += bytes.size();
   if (!finished_) data_crc_ = crc32(bytes, data_crc_);
 }
@@ -145,8 +147,8 @@ std::uint16_t McapWriter::add_channel(const McapChannel& channel) {
   return id;
 }
 
-void McapWriter::add_message(std::uint16_t channel, std::uint64_t log_time, std::uint64_t publish_time,
-                             std::string_view data) {
+void McapWriter::add_message(std::uint16_t channel, std::uint64_t log_time,
+                             std::uint64_t publish_time, std::string_view data) {
   const std::size_t c = channel - 1U;
   if (chunk_.size() == 0) chunk_start_ = chunk_end_ = log_time;
   chunk_start_ = std::min(chunk_start_, log_time);
@@ -219,10 +221,12 @@ void McapWriter::finish() {
     if (s.size() > from) groups.push_back({opcode, summary_start + from, s.size() - from});
   };
   std::size_t from = s.size();
-  for (std::size_t i = 0; i < schemas_.size(); ++i) schema_record(s, static_cast<std::uint16_t>(i + 1), schemas_[i]);
+  for (std::size_t i = 0; i < schemas_.size(); ++i)
+    schema_record(s, static_cast<std::uint16_t>(i + 1), schemas_[i]);
   group(kSchema, from);
   from = s.size();
-  for (std::size_t i = 0; i < channels_.size(); ++i) channel_record(s, static_cast<std::uint16_t>(i + 1), channels_[i]);
+  for (std::size_t i = 0; i < channels_.size(); ++i)
+    channel_record(s, static_cast<std::uint16_t>(i + 1), channels_[i]);
   group(kChannel, from);
   from = s.size();
   {
@@ -258,7 +262,7 @@ void McapWriter::finish() {
     }
     s.fill_u32(map);
     s.u64(c.index_length);
-    s.string("");  // compression
+    s.string("");                // compression
     s.u64(c.uncompressed_size);  // compressed size: the same, uncompressed
     s.u64(c.uncompressed_size);
     s.end_record(rec);
@@ -280,7 +284,8 @@ void McapWriter::finish() {
   s.end_record(rec);
   std::string bytes = s.data();
   const std::uint32_t crc = crc32(std::string_view(bytes).substr(0, bytes.size() - 4));
-  for (int i = 0; i < 4; ++i) bytes[bytes.size() - 4 + i] = static_cast<char>((crc >> (8 * i)) & 0xFFU);
+  for (int i = 0; i < 4; ++i)
+    bytes[bytes.size() - 4 + i] = static_cast<char>((crc >> (8 * i)) & 0xFFU);
   bytes.append(kMagic);
   write(bytes, "");
   errno = 0;

@@ -28,35 +28,51 @@ constexpr const char* kFrame = "world";
 constexpr int kEllipsePoints = 32;
 
 // Foxglove's colours and poses in the JSON shapes of @foxglove/schemas.
-Json color(double r, double g, double b, double a = 1.0) { return {{"r", r}, {"g", g}, {"b", b}, {"a", a}}; }
+Json color(double r, double g, double b, double a = 1.0) {
+  return {{"r", r}, {"g", g}, {"b", b}, {"a", a}};
+}
 Json point(double x, double y) { return {{"x", x}, {"y", y}, {"z", 0.0}}; }
 // A point of a drawing only (a path, an ellipse, a bearing ray), to the millimetre: the
 // exact values are on /vantage/robots and /vantage/targets, and full digits would double the
 // scene's size.
-Json drawn(double x, double y) { return point(std::round(x * 1e3) / 1e3, std::round(y * 1e3) / 1e3); }
+Json drawn(double x, double y) {
+  return point(std::round(x * 1e3) / 1e3, std::round(y * 1e3) / 1e3);
+}
 Json pose(double x, double y, double yaw = 0.0) {
   return {{"position", point(x, y)},
-          {"orientation", {{"x", 0.0}, {"y", 0.0}, {"z", std::sin(yaw / 2)}, {"w", std::cos(yaw / 2)}}}};
+          {"orientation",
+           {{"x", 0.0}, {"y", 0.0}, {"z", std::sin(yaw / 2)}, {"w", std::cos(yaw / 2)}}}};
 }
 Json time_of(std::uint64_t ns) { return {{"sec", ns / 1000000000U}, {"nsec", ns % 1000000000U}}; }
 
 Json entity(const std::string& id, const Json& stamp) {
-  Json e = {{"timestamp", stamp}, {"frame_id", kFrame}, {"id", id}, {"lifetime", {{"sec", 0}, {"nsec", 0}}},
-            {"frame_locked", false}, {"metadata", Json::array()}};
-  for (const char* kind : {"arrows", "cubes", "spheres", "cylinders", "lines", "triangles", "texts", "models"})
+  Json e = {{"timestamp", stamp},
+            {"frame_id", kFrame},
+            {"id", id},
+            {"lifetime", {{"sec", 0}, {"nsec", 0}}},
+            {"frame_locked", false},
+            {"metadata", Json::array()}};
+  for (const char* kind :
+       {"arrows", "cubes", "spheres", "cylinders", "lines", "triangles", "texts", "models"})
     e[kind] = Json::array();
   return e;
 }
 
 // LINE_STRIP 0, LINE_LOOP 1, LINE_LIST 2 (foxglove.LineType).
 Json line_primitive(int type, Json points, const Json& rgba, double thickness) {
-  return {{"type", type}, {"pose", pose(0, 0)}, {"thickness", thickness}, {"scale_invariant", false},
-          {"points", std::move(points)}, {"color", rgba}, {"colors", Json::array()}, {"indices", Json::array()}};
+  return {{"type", type},
+          {"pose", pose(0, 0)},
+          {"thickness", thickness},
+          {"scale_invariant", false},
+          {"points", std::move(points)},
+          {"color", rgba},
+          {"colors", Json::array()},
+          {"indices", Json::array()}};
 }
 
 Json text(double x, double y, const std::string& label, const Json& rgba) {
-  return {{"pose", pose(x, y)}, {"billboard", true}, {"font_size", 14.0}, {"scale_invariant", true},
-          {"color", rgba}, {"text", label}};
+  return {{"pose", pose(x, y)},      {"billboard", true}, {"font_size", 14.0},
+          {"scale_invariant", true}, {"color", rgba},     {"text", label}};
 }
 
 Json sphere(double x, double y, double size, const Json& rgba) {
@@ -68,7 +84,8 @@ Json circle(double cx, double cy, double a, double b, double angle) {
   for (int i = 0; i < kEllipsePoints; ++i) {
     const double t = 2 * std::numbers::pi * i / kEllipsePoints;
     const double u = a * std::cos(t), v = b * std::sin(t);
-    points.push_back(drawn(cx + u * std::cos(angle) - v * std::sin(angle), cy + u * std::sin(angle) + v * std::cos(angle)));
+    points.push_back(drawn(cx + u * std::cos(angle) - v * std::sin(angle),
+                           cy + u * std::sin(angle) + v * std::cos(angle)));
   }
   return points;
 }
@@ -94,7 +111,8 @@ Json string_enum(std::initializer_list<const char*> values) {
 }
 // An object of these properties, all required but `optional` (JSON has no NaN: a value
 // that does not exist is left out).
-Json object_schema(Json properties, const std::string& title = "", const std::set<std::string>& optional = {}) {
+Json object_schema(Json properties, const std::string& title = "",
+                   const std::set<std::string>& optional = {}) {
   Json required = Json::array();
   for (const auto& [key, value] : properties.items())
     if (!optional.contains(key)) required.push_back(key);
@@ -108,19 +126,25 @@ Json object_schema(Json properties, const std::string& title = "", const std::se
 
 std::string targets_schema(const Scenario& scenario) {
   const Json xy = object_schema({{"x", number_schema()}, {"y", number_schema()}});
-  const Json target = object_schema({
-      {"estimate", xy},
-      {"information", object_schema({{"xx", number_schema()}, {"xy", number_schema()}, {"yy", number_schema()}})},
-      {"lambda_min", number_schema()},
-      {"semi_major", number_schema()},
-      {"semi_minor", number_schema()},
-      {"truth", xy},
-      {"error", number_schema()},
-  }, "", {"semi_major", "semi_minor"});
+  const Json target = object_schema(
+      {
+          {"estimate", xy},
+          {"information",
+           object_schema(
+               {{"xx", number_schema()}, {"xy", number_schema()}, {"yy", number_schema()}})},
+          {"lambda_min", number_schema()},
+          {"semi_major", number_schema()},
+          {"semi_minor", number_schema()},
+          {"truth", xy},
+          {"error", number_schema()},
+      },
+      "", {"semi_major", "semi_minor"});
   Json properties = Json::object();
   for (const auto& t : scenario.targets) properties[t.id] = target;
   Json s = object_schema(std::move(properties), "vantage.Targets");
-  s["description"] = "Per target id its estimate, information matrix, lambda_min and 95 % semi-axes (docs/view.md)";
+  s["description"] =
+      "Per target id its estimate, information matrix, lambda_min and 95 % semi-axes "
+      "(docs/view.md)";
   return s.dump();
 }
 
@@ -135,7 +159,8 @@ std::string plan_schema(const Scenario& scenario) {
           {"k", {{"type", "integer"}, {"minimum", 0}}},
           {"planned_by", string_enum({"planner", "agents", "held", "mixed"})},
           {"by", {{"type", "object"}, {"properties", by}, {"additionalProperties", false}}},
-          {"controls", {{"type", "object"}, {"properties", controls}, {"additionalProperties", false}}},
+          {"controls",
+           {{"type", "object"}, {"properties", controls}, {"additionalProperties", false}}},
           {"objective", number_schema()},
           {"bound", number_schema()},
           {"gap", number_schema()},
@@ -143,23 +168,28 @@ std::string plan_schema(const Scenario& scenario) {
           {"own_state", {{"type", "array"}, {"items", {{"type", "string"}}}}},
       },
       "vantage.Plan", {"bound", "gap"});
-  s["description"] = "The plan of step k: who planned, the controls per robot, objective, bound, gap (docs/view.md)";
+  s["description"] =
+      "The plan of step k: who planned, the controls per robot, objective, bound, gap "
+      "(docs/view.md)";
   return s.dump();
 }
 
 Json log_message(std::uint64_t ns, int level, const std::string& message) {
-  return {{"timestamp", time_of(ns)}, {"level", level}, {"message", message}, {"name", "vantage_world"},
-          {"file", ""}, {"line", 0}};
+  return {{"timestamp", time_of(ns)}, {"level", level}, {"message", message},
+          {"name", "vantage_world"},  {"file", ""},     {"line", 0}};
 }
 
 }  // namespace
 
 ViewMessages::ViewMessages(const Scenario& scenario) : scenario_(scenario) {
-  channels_.push_back({"/vantage/scene", "foxglove.SceneUpdate", foxglove_schema("foxglove.SceneUpdate")});
-  channels_.push_back({"/vantage/robots", "foxglove.PosesInFrame", foxglove_schema("foxglove.PosesInFrame")});
+  channels_.push_back(
+      {"/vantage/scene", "foxglove.SceneUpdate", foxglove_schema("foxglove.SceneUpdate")});
+  channels_.push_back(
+      {"/vantage/robots", "foxglove.PosesInFrame", foxglove_schema("foxglove.PosesInFrame")});
   robot_channels_ = channels_.size();
   const std::string pose_schema = foxglove_schema("foxglove.PoseInFrame");
-  for (const auto& r : scenario.robots) channels_.push_back({"/vantage/robots/" + r.id, "foxglove.PoseInFrame", pose_schema});
+  for (const auto& r : scenario.robots)
+    channels_.push_back({"/vantage/robots/" + r.id, "foxglove.PoseInFrame", pose_schema});
   channels_.push_back({"/vantage/targets", "vantage.Targets", targets_schema(scenario)});
   channels_.push_back({"/vantage/plan", "vantage.Plan", plan_schema(scenario)});
   channels_.push_back({"/vantage/events", "foxglove.Log", foxglove_schema("foxglove.Log")});
@@ -177,8 +207,12 @@ std::string ViewMessages::scene(const RecordLine& line) const {
   Json bearings = entity("bearings", stamp);
   for (const auto& r : line.robots) {
     Json e = entity("robot/" + r.id, stamp);
-    e["arrows"].push_back({{"pose", pose(r.pose.x, r.pose.y, r.pose.phi)}, {"shaft_length", 1.0},
-                           {"shaft_diameter", 0.25}, {"head_length", 0.6}, {"head_diameter", 0.6}, {"color", robot_colour}});
+    e["arrows"].push_back({{"pose", pose(r.pose.x, r.pose.y, r.pose.phi)},
+                           {"shaft_length", 1.0},
+                           {"shaft_diameter", 0.25},
+                           {"head_length", 0.6},
+                           {"head_diameter", 0.6},
+                           {"color", robot_colour}});
     e["texts"].push_back(text(r.pose.x, r.pose.y + 1.0, r.id, color(1, 1, 1)));
     entities.push_back(std::move(e));
     // The path so far as one line of at most kTrailPoints poses: every pose of the last
@@ -210,20 +244,26 @@ std::string ViewMessages::scene(const RecordLine& line) const {
     rays.push_back(drawn(from->x, from->y));
     rays.push_back(drawn(from->x + range * std::cos(angle), from->y + range * std::sin(angle)));
   }
-  if (!rays.empty()) bearings["lines"].push_back(line_primitive(2, std::move(rays), bearing_colour, 0.05));
+  if (!rays.empty())
+    bearings["lines"].push_back(line_primitive(2, std::move(rays), bearing_colour, 0.05));
   entities.push_back(std::move(bearings));
   for (const auto& t : line.targets) {
     Json e = entity("target/" + t.id, stamp);
     e["spheres"].push_back(sphere(t.estimate.x(), t.estimate.y(), 0.6, color(1.0, 0.3, 0.2)));
     e["spheres"].push_back(sphere(t.truth.x(), t.truth.y(), 0.4, color(0.2, 0.9, 0.3)));
     e["texts"].push_back(text(t.estimate.x(), t.estimate.y() + 1.0, t.id, color(1.0, 0.6, 0.5)));
-    const ConfidenceEllipse ellipse = confidence_ellipse_95(t.information[0], t.information[1], t.information[2]);
+    const ConfidenceEllipse ellipse =
+        confidence_ellipse_95(t.information[0], t.information[1], t.information[2]);
     if (ellipse.ok)
-      e["lines"].push_back(line_primitive(1, circle(t.estimate.x(), t.estimate.y(), ellipse.major, ellipse.minor, ellipse.angle),
-                                color(1.0, 0.3, 0.2), 0.08));
+      e["lines"].push_back(line_primitive(
+          1, circle(t.estimate.x(), t.estimate.y(), ellipse.major, ellipse.minor, ellipse.angle),
+          color(1.0, 0.3, 0.2), 0.08));
     if (scenario_.no_go_radius > 0.0)
-      e["lines"].push_back(line_primitive(1, circle(t.estimate.x(), t.estimate.y(), scenario_.no_go_radius, scenario_.no_go_radius, 0.0),
-                                color(0.8, 0.1, 0.1, 0.5), 0.05));
+      e["lines"].push_back(
+          line_primitive(1,
+                         circle(t.estimate.x(), t.estimate.y(), scenario_.no_go_radius,
+                                scenario_.no_go_radius, 0.0),
+                         color(0.8, 0.1, 0.1, 0.5), 0.05));
     entities.push_back(std::move(e));
   }
   // A robot gone from the line is taken out of the scene (its path stays).
@@ -231,7 +271,8 @@ std::string ViewMessages::scene(const RecordLine& line) const {
     for (const auto& p : previous_->robots) {
       bool present = false;
       for (const auto& r : line.robots) present = present || r.id == p.id;
-      if (!present) deletions.push_back({{"timestamp", stamp}, {"type", 0}, {"id", "robot/" + p.id}});
+      if (!present)
+        deletions.push_back({{"timestamp", stamp}, {"type", 0}, {"id", "robot/" + p.id}});
     }
   return Json{{"deletions", std::move(deletions)}, {"entities", std::move(entities)}}.dump();
 }
@@ -239,10 +280,12 @@ std::string ViewMessages::scene(const RecordLine& line) const {
 std::string ViewMessages::targets(const RecordLine& line) const {
   Json out = Json::object();
   for (const auto& t : line.targets) {
-    const ConfidenceEllipse ellipse = confidence_ellipse_95(t.information[0], t.information[1], t.information[2]);
+    const ConfidenceEllipse ellipse =
+        confidence_ellipse_95(t.information[0], t.information[1], t.information[2]);
     Json& v = out[t.id];
     v["estimate"] = {{"x", t.estimate.x()}, {"y", t.estimate.y()}};
-    v["information"] = {{"xx", t.information[0]}, {"xy", t.information[1]}, {"yy", t.information[2]}};
+    v["information"] = {
+        {"xx", t.information[0]}, {"xy", t.information[1]}, {"yy", t.information[2]}};
     v["lambda_min"] = min_eigenvalue(t);
     if (ellipse.ok) {
       v["semi_major"] = ellipse.major;
@@ -260,8 +303,11 @@ std::string ViewMessages::plan(const RecordLine& line) const {
   for (const auto& [id, omegas] : p.controls) controls[id] = omegas;
   for (const auto& [id, source] : p.by) by[id] = to_string(source);
   for (const auto& id : p.own_state) own.push_back(id);
-  Json out = {{"k", line.k}, {"planned_by", planned_by(p, scenario_.planner.mode)}, {"by", std::move(by)},
-              {"controls", std::move(controls)}, {"objective", p.objective}};
+  Json out = {{"k", line.k},
+              {"planned_by", planned_by(p, scenario_.planner.mode)},
+              {"by", std::move(by)},
+              {"controls", std::move(controls)},
+              {"objective", p.objective}};
   if (p.bound) {
     out["bound"] = *p.bound;
     out["gap"] = *p.bound - p.objective;
@@ -279,7 +325,9 @@ std::vector<std::string> ViewMessages::events(const RecordLine& line) const {
       bool present = false;
       for (const auto& r : line.robots) present = present || r.id == p.id;
       if (!present)
-        out.push_back(at + "robot '" + p.id + "' is not in the record (lost; in real time perhaps only late for this step)");
+        out.push_back(
+            at + "robot '" + p.id +
+            "' is not in the record (lost; in real time perhaps only late for this step)");
     }
     for (const auto& r : line.robots)
       if (lost_.contains(r.id)) out.push_back(at + "robot '" + r.id + "' is back in the record");
@@ -296,9 +344,11 @@ std::vector<std::string> ViewMessages::events(const RecordLine& line) const {
   int late = 0;
   for (const auto& o : line.observations) late += o.taken_at ? 1 : 0;
   if (late > 0) out.push_back(at + std::to_string(late) + " bearing(s) fused late");
-  if (line.rebased) out.push_back(at + "fused state taken as '" + *line.rebased + "' has it (rebased)");
+  if (line.rebased)
+    out.push_back(at + "fused state taken as '" + *line.rebased + "' has it (rebased)");
   if (line.plan && !line.plan->own_state.empty())
-    out.push_back(at + std::to_string(line.plan->own_state.size()) + " robot(s) planned on their agent's own fused state");
+    out.push_back(at + std::to_string(line.plan->own_state.size()) +
+                  " robot(s) planned on their agent's own fused state");
   return out;
 }
 
@@ -314,21 +364,27 @@ std::vector<ViewMessage> ViewMessages::of_line(const RecordLine& line) {
   out.push_back({0, t, scene(line)});
   Json poses = Json::array();
   for (const auto& r : line.robots) poses.push_back(pose(r.pose.x, r.pose.y, r.pose.phi));
-  out.push_back({1, t, Json{{"timestamp", time_of(t)}, {"frame_id", kFrame}, {"poses", poses}}.dump()});
+  out.push_back(
+      {1, t, Json{{"timestamp", time_of(t)}, {"frame_id", kFrame}, {"poses", poses}}.dump()});
   for (const auto& r : line.robots)
     for (std::size_t i = 0; i < scenario_.robots.size(); ++i)
       if (scenario_.robots[i].id == r.id)
         out.push_back({robot_channels_ + i, t,
-                       Json{{"timestamp", time_of(t)}, {"frame_id", kFrame}, {"pose", pose(r.pose.x, r.pose.y, r.pose.phi)}}.dump()});
+                       Json{{"timestamp", time_of(t)},
+                            {"frame_id", kFrame},
+                            {"pose", pose(r.pose.x, r.pose.y, r.pose.phi)}}
+                           .dump()});
   const std::size_t targets_channel = robot_channels_ + scenario_.robots.size();
   out.push_back({targets_channel, t, targets(line)});
   if (line.plan) out.push_back({targets_channel + 1, t, plan(line)});
   const int warning = 3, error = 4;  // foxglove.LogLevel
-  for (const std::string& e : events(line)) out.push_back({targets_channel + 2, t, log_message(t, warning, e).dump()});
+  for (const std::string& e : events(line))
+    out.push_back({targets_channel + 2, t, log_message(t, warning, e).dump()});
   {
     std::lock_guard<std::mutex> lock(notes_mutex_);
     for (const auto& [level, text] : notes_)
-      out.push_back({targets_channel + 2, t, log_message(t, level >= LogLevel::error ? error : warning, text).dump()});
+      out.push_back({targets_channel + 2, t,
+                     log_message(t, level >= LogLevel::error ? error : warning, text).dump()});
     notes_.clear();
   }
   if (previous_) {

@@ -1,14 +1,15 @@
 #pragma once
 // `vantage check`: replays a run record (docs/record.md) against the scenario, from the file alone:
 // poses against the motion model, estimates against the filter, every plan against the
-// solver (re-solved where the exact search fits its budget, docs/model.md §6). What the integration tests use, and what a user runs on a record from the field.
+// solver (re-solved where the exact search fits its budget, docs/model.md §6). What the integration
+// tests use, and what a user runs on a record from the field.
 
 #include <string>
 #include <vector>
 
 #include "vantage/io/record.hpp"
-#include "vantage/planning/search_size.hpp"
 #include "vantage/model/types.hpp"
+#include "vantage/planning/search_size.hpp"
 
 namespace vantage::cli {
 
@@ -52,7 +53,8 @@ struct CheckReport {
   [[nodiscard]] std::string summary() const;
 };
 
-[[nodiscard]] CheckReport check_record(const Scenario& scenario, const std::vector<RecordLine>& record,
+[[nodiscard]] CheckReport check_record(const Scenario& scenario,
+                                       const std::vector<RecordLine>& record,
                                        const CheckOptions& options = {});
 
 /// The record with every plan's `seconds` set to 0: the only field that differs between two
@@ -60,6 +62,7 @@ struct CheckReport {
 [[nodiscard]] std::vector<RecordLine> without_timing(std::vector<RecordLine> record);
 /// Empty when the records are equal line for line with plan.seconds set aside (what
 /// `vantage check --compare` asserts), else the first difference ("line k = 12 differs").
-[[nodiscard]] std::string record_difference(const std::vector<RecordLine>& a, const std::vector<RecordLine>& b);
+[[nodiscard]] std::string record_difference(const std::vector<RecordLine>& a,
+                                            const std::vector<RecordLine>& b);
 
 }  // namespace vantage::cli

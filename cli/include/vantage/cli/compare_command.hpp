@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "vantage/planning/planner.hpp"
-#include "vantage/io/record.hpp"
 #include "vantage/analysis/trials.hpp"
+#include "vantage/io/record.hpp"
 #include "vantage/model/types.hpp"
+#include "vantage/planning/planner.hpp"
 
 namespace vantage::cli {
 

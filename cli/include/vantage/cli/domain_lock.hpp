@@ -34,7 +34,8 @@ class DomainLock {
  public:
   /// Takes the lock without waiting; nothing when another process holds it. Throws
   /// std::runtime_error naming the file when it cannot be created or opened.
-  [[nodiscard]] static std::optional<DomainLock> try_lock(int domain, const std::string& dir = "/tmp");
+  [[nodiscard]] static std::optional<DomainLock> try_lock(int domain,
+                                                          const std::string& dir = "/tmp");
   DomainLock(DomainLock&& other) noexcept;
   DomainLock& operator=(DomainLock&& other) noexcept;
   DomainLock(const DomainLock&) = delete;
@@ -44,7 +45,8 @@ class DomainLock {
   [[nodiscard]] const std::string& path() const { return path_; }
 
  private:
-  DomainLock(int domain, std::string path, int fd) : domain_(domain), path_(std::move(path)), fd_(fd) {}
+  DomainLock(int domain, std::string path, int fd)
+      : domain_(domain), path_(std::move(path)), fd_(fd) {}
   int domain_ = -1;
   std::string path_;
   int fd_ = -1;
@@ -57,6 +59,7 @@ class DomainLock {
 
 /// The first domain in domain_search_order(seed) whose lock this process gets and that is
 /// not in use (domain_in_use), with its lock held; nothing when every domain is taken.
-[[nodiscard]] std::optional<DomainLock> lock_free_domain(unsigned seed, const std::string& dir = "/tmp");
+[[nodiscard]] std::optional<DomainLock> lock_free_domain(unsigned seed,
+                                                         const std::string& dir = "/tmp");
 
 }  // namespace vantage::cli

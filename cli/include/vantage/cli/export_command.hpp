@@ -15,7 +15,7 @@ namespace vantage::cli {
 /// Throws std::invalid_argument (exit 2) naming the record and the first problem (its line)
 /// when the record cannot be read or `vantage check` rejects it, OutputError (exit 5) when
 /// the file cannot be written. Prints one line on `out` naming the file.
-void export_mcap(const Scenario& scenario, const std::string& record_path, const std::string& mcap_path,
-                 const CheckOptions& options, std::ostream& out);
+void export_mcap(const Scenario& scenario, const std::string& record_path,
+                 const std::string& mcap_path, const CheckOptions& options, std::ostream& out);
 
 }  // namespace vantage::cli

@@ -4,8 +4,8 @@
 #include <optional>
 #include <string>
 
-#include "vantage/planning/planner.hpp"
 #include "vantage/model/types.hpp"
+#include "vantage/planning/planner.hpp"
 
 namespace vantage::cli {
 
@@ -14,7 +14,7 @@ struct PlannerOverrides {
   std::optional<std::string> mode;
   std::optional<std::string> method;
   std::optional<int> turn_rate_options;  ///< N_omega (flag --options)
-  std::optional<int> lookahead;  ///< N
+  std::optional<int> lookahead;          ///< N
   std::optional<std::string> objective;
 };
 
@@ -36,9 +36,11 @@ void apply_overrides(Scenario& scenario, const PlannerOverrides& overrides);
 /// The command-line flags of the exact search's options, `--threads` and `--node-budget`
 /// (vantage plan, vantage run, vantage_planner: one wording everywhere).
 struct SearchFlagTexts {
-  static constexpr const char* threads = "Threads of the centralised exact search (the same plan as one thread)";
+  static constexpr const char* threads =
+      "Threads of the centralised exact search (the same plan as one thread)";
   static constexpr const char* node_budget =
-      "Stop the exact search after this many nodes and leaves (best plan so far, with a proven bound)";
+      "Stop the exact search after this many nodes and leaves (best plan so far, with a proven "
+      "bound)";
 };
 
 }  // namespace vantage::cli

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "vantage/protocol/log.hpp"
 #include "vantage/io/record.hpp"
 #include "vantage/model/types.hpp"
+#include "vantage/protocol/log.hpp"
 
 namespace vantage::cli {
 
@@ -28,7 +28,7 @@ struct RunFlags {
   std::optional<double> plan_budget;
   int threads = 1;                ///< of the planner's exact search (passed as --threads)
   std::uint64_t node_budget = 0;  ///< of the planner's exact search; 0 = none (--node-budget)
-  bool quiet = false;  ///< no per-step progress lines
+  bool quiet = false;             ///< no per-step progress lines
   bool no_mcap = false;  ///< no run.mcap beside run.jsonl (passed to the world as --no-mcap)
   /// The live view (docs/view.md): the world serves the Foxglove WebSocket protocol on this
   /// port of `view_address`; checked free before any process starts.
@@ -36,10 +36,10 @@ struct RunFlags {
   std::string view_address = "127.0.0.1";
   std::optional<std::size_t> view_queue;  ///< bytes per client before drops (world's --view-queue)
   std::size_t view_wait = 0;  ///< clients the world waits for before the mission (--view-wait)
-  bool realtime = false;  ///< pace by the wall clock (passed to every process)
+  bool realtime = false;      ///< pace by the wall clock (passed to every process)
   std::uint64_t allow_unfused = 0;  ///< bearings never fused that do not fail the run (world)
-  bool strict = false;  ///< any lost process fails the run (exit_code::strict_loss)
-  bool ros2 = false;    ///< the world mirrors the mission on ROS 2 topics (docs/ros2.md)
+  bool strict = false;              ///< any lost process fails the run (exit_code::strict_loss)
+  bool ros2 = false;  ///< the world mirrors the mission on ROS 2 topics (docs/ros2.md)
   std::string ros2_frame = "map";
   LogLevel log_level = LogLevel::info;  ///< passed to every process
   /// DDS Security (docs/protocol.md, "Security"): the certificates are made or brought up
@@ -75,8 +75,9 @@ struct LostRobot {
   std::string id;
   int step = 0;
 };
-[[nodiscard]] std::vector<LostRobot> lost_robots(const Scenario& scenario, const std::vector<RecordLine>& record,
-                                                 const std::map<std::string, int>& world_logged = {});
+[[nodiscard]] std::vector<LostRobot> lost_robots(
+    const Scenario& scenario, const std::vector<RecordLine>& record,
+    const std::map<std::string, int>& world_logged = {});
 
 /// Bearings that were fused at a later step than they were taken at (real time only).
 [[nodiscard]] std::uint64_t late_bearings(const std::vector<RecordLine>& record);

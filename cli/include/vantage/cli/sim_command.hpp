@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "vantage/protocol/log.hpp"
 #include "vantage/io/record.hpp"
 #include "vantage/model/types.hpp"
+#include "vantage/protocol/log.hpp"
 #include "vantage/world/run_output.hpp"
 
 namespace vantage::cli {

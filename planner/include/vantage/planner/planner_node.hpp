@@ -5,8 +5,8 @@
 //
 // Failover (docs/protocol.md, "Planner failover"): the world's clock says whether the
 // planner plans each step. A planner that joins a run in progress (restarted after a crash)
-// starts from the agents' fused state and the observations since, follows the steps the agents plan,
-// publishing its fused state of each as an offer to take over, and plans again once the
+// starts from the agents' fused state and the observations since, follows the steps the agents
+// plan, publishing its fused state of each as an offer to take over, and plans again once the
 // world, having found that state equal to the agents', says so in a clock.
 
 #include <functional>
@@ -17,9 +17,9 @@
 #include <vector>
 
 #include "vantage/estimation/fusion_center.hpp"
+#include "vantage/planning/planner.hpp"
 #include "vantage/protocol/log.hpp"
 #include "vantage/protocol/node.hpp"
-#include "vantage/planning/planner.hpp"
 
 namespace vantage::planner {
 

@@ -122,13 +122,13 @@ class AgentNode final : public Node {
   std::vector<FusedSample> last_fused_samples_;
   std::vector<double> last_controls_;  // of the latest plan applied (held ones included)
   Clock::time_point clock_received_{};
-  std::vector<std::string> negotiators_;        // coordinated: the robots clock(k_) names
+  std::vector<std::string> negotiators_;               // coordinated: the robots clock(k_) names
   std::map<std::pair<std::string, int>, Pose> poses_;  // x_r(k) from the observations (robot, k)
-  std::optional<Negotiation> negotiation_;      // of step k_, once begun
-  std::size_t own_turn_index_ = 0;              // this robot's index in the negotiation
-  std::vector<ProposalMsg> proposals_;          // received, not yet taken (this or a later step)
-  RobotPlan own_alone_;                         // this robot's plan alone of the negotiation
-  double negotiation_seconds_ = 0.0;            // this robot's search time in the negotiation
+  std::optional<Negotiation> negotiation_;             // of step k_, once begun
+  std::size_t own_turn_index_ = 0;                     // this robot's index in the negotiation
+  std::vector<ProposalMsg> proposals_;  // received, not yet taken (this or a later step)
+  RobotPlan own_alone_;                 // this robot's plan alone of the negotiation
+  double negotiation_seconds_ = 0.0;    // this robot's search time in the negotiation
   /// The last negotiation that finished: its step, robots (in turn order) and plans, the
   /// next step's warm start when the same robots negotiate (docs/model.md §6, "Coordinated").
   struct FinishedNegotiation {
@@ -139,7 +139,7 @@ class AgentNode final : public Node {
   FinishedNegotiation last_negotiated_;
   std::uint64_t samples_taken_ = 0;   // observation samples published (logged at the end)
   std::uint64_t bearings_taken_ = 0;  // bearings in them
-  bool joined_late_ = false;  // the first clock was of a step after 0: sits the run out
+  bool joined_late_ = false;          // the first clock was of a step after 0: sits the run out
   bool finished_ = false;
 };
 

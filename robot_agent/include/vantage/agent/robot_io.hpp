@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "vantage/model/types.hpp"
 #include "vantage/protocol/messages.hpp"
 #include "vantage/protocol/reject.hpp"
-#include "vantage/model/types.hpp"
 
 namespace vantage::agent {
 
@@ -21,7 +21,8 @@ class RobotIo {
   [[nodiscard]] virtual const Pose& pose() const = 0;
   /// The pose and bearings of step k (`truth` in scenario target order; only a simulated
   /// robot looks at it). None at k = 0 (docs/model.md §1).
-  [[nodiscard]] virtual ObservationsMsg observe(int k, const std::vector<Eigen::Vector2d>& truth) = 0;
+  [[nodiscard]] virtual ObservationsMsg observe(int k,
+                                                const std::vector<Eigen::Vector2d>& truth) = 0;
   /// Applies the first of `controls` (a plan made by `source`) from step k on and reports
   /// it with pose(k+1) (a ROS 2 robot: the pose it is predicted to reach; the next step's
   /// observations carry the measured one).
@@ -52,8 +53,8 @@ class SimulatedRobot final : public RobotIo {
 
 /// The bearings the simulated sensor of `robot` takes at `pose` in step k of `scenario`
 /// (shared with vantage_ros2_sim, which plays the same sensor for ROS 2 robots).
-[[nodiscard]] std::vector<BearingSample> simulated_bearings(const Scenario& scenario, const RobotSpec& robot,
-                                                            const Pose& pose, int k,
-                                                            const std::vector<Eigen::Vector2d>& truth);
+[[nodiscard]] std::vector<BearingSample> simulated_bearings(
+    const Scenario& scenario, const RobotSpec& robot, const Pose& pose, int k,
+    const std::vector<Eigen::Vector2d>& truth);
 
 }  // namespace vantage::agent

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "vantage/model/types.hpp"
 #include "vantage/protocol/log.hpp"
 #include "vantage/protocol/messages.hpp"
 #include "vantage/protocol/reject.hpp"
-#include "vantage/model/types.hpp"
 
 namespace vantage::agent {
 
@@ -32,8 +32,8 @@ struct ScanReading {
 
 class Ros2Gate {
  public:
-  Ros2Gate(const Scenario& scenario, const RobotSpec& robot, Logger logger, std::string odometry_topic,
-           std::string bearings_topic);
+  Ros2Gate(const Scenario& scenario, const RobotSpec& robot, Logger logger,
+           std::string odometry_topic, std::string bearings_topic);
   /// The pose of an acceptable reading (`now`: [s] since the epoch), else none (rejected).
   std::optional<Pose> admit(const OdometryReading& reading, double now);
   /// Whether the scan is acceptable.

@@ -10,9 +10,9 @@
 #include <string_view>
 #include <vector>
 
-#include "vantage/plot/plot.hpp"
 #include "vantage/io/record.hpp"
 #include "vantage/model/types.hpp"
+#include "vantage/plot/plot.hpp"
 #include "vantage/view/record_view.hpp"
 
 namespace vantage::world {
@@ -28,10 +28,10 @@ struct RunOutputs {
 [[nodiscard]] RunOutputs run_outputs_in(const std::string& dir);
 
 /// Writes <dir>/run.jsonl line by line, each flushed (a run that dies leaves the lines of
-/// the steps it completed), <dir>/run.mcap a chunk per line (its summary on finish()), and <dir>/plot.svg of every line on finish() (keeping only what
-/// the plot needs of them, PlotTrace, not the lines). Throws
-/// OutputError (vantage/io/output_error.hpp) naming the path it cannot create or write
-/// and why, at the line whose write failed.
+/// the steps it completed), <dir>/run.mcap a chunk per line (its summary on finish()), and
+/// <dir>/plot.svg of every line on finish() (keeping only what the plot needs of them, PlotTrace,
+/// not the lines). Throws OutputError (vantage/io/output_error.hpp) naming the path it cannot
+/// create or write and why, at the line whose write failed.
 class RunWriter {
  public:
   /// Creates `dir` and truncates run.jsonl and run.mcap.
@@ -53,8 +53,8 @@ class RunWriter {
 };
 
 /// Writes a whole record at once, as a RunWriter would.
-RunOutputs write_outputs(const Scenario& scenario, const std::vector<RecordLine>& record, const std::string& dir,
-                         bool mcap = true);
+RunOutputs write_outputs(const Scenario& scenario, const std::vector<RecordLine>& record,
+                         const std::string& dir, bool mcap = true);
 
 /// `value` with `digits` decimals ("%.*f"), as the progress line and the summary print.
 [[nodiscard]] std::string fixed(double value, int digits);

@@ -22,10 +22,10 @@
 #include <string>
 #include <vector>
 
-#include "vantage/protocol/log.hpp"
-#include "vantage/protocol/node.hpp"
 #include "vantage/io/record.hpp"
 #include "vantage/model/types.hpp"
+#include "vantage/protocol/log.hpp"
+#include "vantage/protocol/node.hpp"
 
 namespace vantage::world {
 
@@ -77,12 +77,12 @@ class WorldNode final : public Node {
   };
   struct StepData {
     Clock::time_point clock_sent{};
-    std::vector<std::string> live;               // at clock(k)
+    std::vector<std::string> live;  // at clock(k)
     Planning planning = Planning::planner;
-    std::map<std::string, TargetsMsg> targets;   // by source
+    std::map<std::string, TargetsMsg> targets;  // by source
     std::map<std::string, PlanMsg> plans;
     std::map<std::string, DoneMsg> done;
-    std::set<std::string> lost;                  // lost during the step
+    std::set<std::string> lost;  // lost during the step
   };
   /// The plan a robot applied at a step, as far as the world knows it.
   struct Applied {
@@ -96,7 +96,8 @@ class WorldNode final : public Node {
   /// Why a sample of the planner incarnation `incarnation` has no place in `step`, or nullopt:
   /// it is of a planner the world took for lost (and not an `offer` to take over again), or
   /// not of the planner the step's clock named.
-  [[nodiscard]] std::optional<std::string> planner_sample_problem(std::uint64_t incarnation, const StepData& step,
+  [[nodiscard]] std::optional<std::string> planner_sample_problem(std::uint64_t incarnation,
+                                                                  const StepData& step,
                                                                   bool offer) const;
   /// Binds the planner the clocks name to the incarnation of its first sample in a step it plans.
   void bind_planner(std::uint64_t incarnation, const StepData& step);
@@ -105,7 +106,8 @@ class WorldNode final : public Node {
   /// Whether the planner's fused state of step k (its offer) equals the agents' recorded
   /// one; if so the planner plans from the next step on.
   void judge_offer(int k, const StepData& step);
-  [[nodiscard]] std::optional<Applied> applied(const StepData& step, const std::string& id, bool last) const;
+  [[nodiscard]] std::optional<Applied> applied(const StepData& step, const std::string& id,
+                                               bool last) const;
   /// Why a plan (or a done reporting one) by `source` has no place in a step planned so, or
   /// nullopt: the planner's in a step the agents plan, an agent's in one the planner plans.
   [[nodiscard]] static std::optional<std::string> wrong_maker(PlanSource source, Planning planning);
@@ -123,11 +125,13 @@ class WorldNode final : public Node {
   [[nodiscard]] const TargetsMsg* fused_state(const StepData& step, int k) const;
   [[nodiscard]] RecordLine make_line(int k, const StepData& step, const TargetsMsg* targets) const;
   /// The agents whose fused state of step k differs from the recorded `targets` (logged).
-  [[nodiscard]] std::vector<std::string> agents_apart(const StepData& step, int k, const TargetsMsg* targets) const;
+  [[nodiscard]] std::vector<std::string> agents_apart(const StepData& step, int k,
+                                                      const TargetsMsg* targets) const;
   [[nodiscard]] std::vector<RecordTarget> recorded_targets() const;
   /// `whole_planner_plan`: the line holds every robot the planner planned (its J is the line's).
   [[nodiscard]] RecordPlan recorded_plan(int k, const std::vector<std::size_t>& planned,
-                                         const std::vector<Applied>& applied, const std::vector<Pose>& poses,
+                                         const std::vector<Applied>& applied,
+                                         const std::vector<Pose>& poses,
                                          bool whole_planner_plan) const;
   void emit(const RecordLine& line, Outbox& out);
   [[nodiscard]] bool complete(int k) const;
@@ -151,9 +155,9 @@ class WorldNode final : public Node {
   RejectTally rejected_;
   std::set<std::string> announced_;
   std::set<std::string> measured_;  // robots whose poses are measured (ROS 2 robots, docs/ros2.md)
-  std::vector<std::string> live_;  // scenario order
-  int k_ = -1;                     // latest clock published
-  int written_ = -1;               // latest record line written
+  std::vector<std::string> live_;   // scenario order
+  int k_ = -1;                      // latest clock published
+  int written_ = -1;                // latest record line written
   Clock::time_point started_{};
   PeerQuery peers_;  ///< watch_peers(): DDS runs; empty in memory (the planner is there)
   /// Centralised: every robot announced, the planner not yet seen (begin_mission()).
@@ -162,21 +166,23 @@ class WorldNode final : public Node {
   bool started_clock_ = false;
   // (robot, k): the last kObservationStepsKept steps', and those never recorded (write_line)
   std::map<std::pair<std::string, int>, ObservationsMsg> observations_;
-  std::map<int, StepData> steps_;                                        // steps not yet written
+  std::map<int, StepData> steps_;  // steps not yet written
   std::optional<TargetsMsg> last_targets_;
-  std::map<int, std::vector<std::string>> live_at_;        // clock(k)'s live robots, the steps kept
-  std::map<std::string, int> reported_;  // latest step of each source's targets (the planner, agents)
-  std::string recorded_agent_;           // the agent whose fused states the record follows
-  std::map<std::string, TargetsMsg> agent_states_;  // each agent's fused state of the last line written
-  std::set<std::pair<std::string, int>> recorded_;         // (robot, k) of the samples kept in the record
+  std::map<int, std::vector<std::string>> live_at_;  // clock(k)'s live robots, the steps kept
+  std::map<std::string, int>
+      reported_;                // latest step of each source's targets (the planner, agents)
+  std::string recorded_agent_;  // the agent whose fused states the record follows
+  std::map<std::string, TargetsMsg>
+      agent_states_;  // each agent's fused state of the last line written
+  std::set<std::pair<std::string, int>> recorded_;  // (robot, k) of the samples kept in the record
   std::uint64_t bearings_recorded_ = 0, bearings_late_ = 0;  // late: recorded at a later line
-  std::uint64_t bearings_received_ = 0;   // in the samples accepted
-  std::uint64_t bearings_too_late_ = 0;   // real time: in samples older than the steps kept
-  std::vector<std::string> dropped_;                       // "r2 at step 29"
-  bool planner_active_ = false;  // centralised: the steps begun now are the planner's
-  bool offer_waited_ = false;    // a planner that joins again offered: its offers are waited for
-  bool offer_refused_ = false;   // ... and one of them differed from the agents' state
-  int planner_lost_at_ = -1;      // the step during which the planner was last lost
+  std::uint64_t bearings_received_ = 0;                      // in the samples accepted
+  std::uint64_t bearings_too_late_ = 0;  // real time: in samples older than the steps kept
+  std::vector<std::string> dropped_;     // "r2 at step 29"
+  bool planner_active_ = false;          // centralised: the steps begun now are the planner's
+  bool offer_waited_ = false;   // a planner that joins again offered: its offers are waited for
+  bool offer_refused_ = false;  // ... and one of them differed from the agents' state
+  int planner_lost_at_ = -1;    // the step during which the planner was last lost
   std::uint64_t planner_incarnation_ = 0;  // the planner the clocks name (0: not bound yet)
   std::uint64_t offer_incarnation_ = 0;    // the planner whose offers are waited for
   std::set<std::uint64_t> fenced_;         // planners taken for lost: their samples are dropped

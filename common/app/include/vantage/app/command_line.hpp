@@ -48,7 +48,8 @@ inline constexpr int interrupted = 130;
 /// exit_code::bad_input after a parse error, printed on stderr as one line naming the
 /// command, flag or value at fault (e.g. "vantage: unknown command 'frobnicate' (commands:
 /// plan, sim, run, check)", "vantage sim: unknown flag '--frob'"), then a pointer to --help.
-[[nodiscard]] std::optional<int> parse_command_line(CLI::App& app, int argc, const char* const* argv);
+[[nodiscard]] std::optional<int> parse_command_line(CLI::App& app, int argc,
+                                                    const char* const* argv);
 
 /// Adds --log-level trace|debug|info|warn|error|off (default: the value of `level`).
 CLI::Option* add_log_level_option(CLI::App& app, LogLevel& level);

@@ -37,11 +37,11 @@
 #include <utility>
 #include <vector>
 
+#include "vantage/model/types.hpp"
 #include "vantage/protocol/log.hpp"
 #include "vantage/protocol/messages.hpp"
 #include "vantage/protocol/reject.hpp"
 #include "vantage/protocol/run_id.hpp"
-#include "vantage/model/types.hpp"
 #include "vantage/protocol/validate.hpp"
 
 namespace vantage::dds {
@@ -55,12 +55,18 @@ enum class Topic : std::uint8_t {
   clock,              ///< ClockMsg, no key, transient-local
   truth,              ///< TruthMsg, keyed by target id, transient-local (simulation only)
   done,               ///< DoneMsg, keyed by robot id, keep-last 64, transient-local
-  proposal,           ///< ProposalMsg (coordinated mode): one topic per recipient robot in every layout ("vantage/proposal/r2"), keep-last 64, transient-local
+  proposal,  ///< ProposalMsg (coordinated mode): one topic per recipient robot in every layout
+             ///< ("vantage/proposal/r2"), keep-last 64, transient-local
 };
 inline constexpr std::size_t kTopicCount = 8;
-inline constexpr std::array<Topic, kTopicCount> kAllTopics = {
-    Topic::robot_description, Topic::observations, Topic::plan, Topic::targets,
-    Topic::clock,             Topic::truth,        Topic::done, Topic::proposal};
+inline constexpr std::array<Topic, kTopicCount> kAllTopics = {Topic::robot_description,
+                                                              Topic::observations,
+                                                              Topic::plan,
+                                                              Topic::targets,
+                                                              Topic::clock,
+                                                              Topic::truth,
+                                                              Topic::done,
+                                                              Topic::proposal};
 
 /// "robot_description", "observations", ... (also the middle of the XML profile names
 /// "vantage.<name>.writer" / "vantage.<name>.reader").
@@ -152,19 +158,44 @@ struct SecurityFiles {
 
 /// The files of `identity` ("world", "planner", "agent.<robot id>") in a directory made by
 /// deploy/security/make-certs.sh.
-[[nodiscard]] SecurityFiles security_files_in(const std::string& directory, const std::string& identity);
+[[nodiscard]] SecurityFiles security_files_in(const std::string& directory,
+                                              const std::string& identity);
 
 /// The topic that carries message type T.
 template <class T>
 struct TopicOf;
-template <> struct TopicOf<RobotSpec> { static constexpr Topic value = Topic::robot_description; };
-template <> struct TopicOf<ObservationsMsg> { static constexpr Topic value = Topic::observations; };
-template <> struct TopicOf<PlanMsg> { static constexpr Topic value = Topic::plan; };
-template <> struct TopicOf<TargetsMsg> { static constexpr Topic value = Topic::targets; };
-template <> struct TopicOf<ClockMsg> { static constexpr Topic value = Topic::clock; };
-template <> struct TopicOf<TruthMsg> { static constexpr Topic value = Topic::truth; };
-template <> struct TopicOf<DoneMsg> { static constexpr Topic value = Topic::done; };
-template <> struct TopicOf<ProposalMsg> { static constexpr Topic value = Topic::proposal; };
+template <>
+struct TopicOf<RobotSpec> {
+  static constexpr Topic value = Topic::robot_description;
+};
+template <>
+struct TopicOf<ObservationsMsg> {
+  static constexpr Topic value = Topic::observations;
+};
+template <>
+struct TopicOf<PlanMsg> {
+  static constexpr Topic value = Topic::plan;
+};
+template <>
+struct TopicOf<TargetsMsg> {
+  static constexpr Topic value = Topic::targets;
+};
+template <>
+struct TopicOf<ClockMsg> {
+  static constexpr Topic value = Topic::clock;
+};
+template <>
+struct TopicOf<TruthMsg> {
+  static constexpr Topic value = Topic::truth;
+};
+template <>
+struct TopicOf<DoneMsg> {
+  static constexpr Topic value = Topic::done;
+};
+template <>
+struct TopicOf<ProposalMsg> {
+  static constexpr Topic value = Topic::proposal;
+};
 template <class T>
 inline constexpr Topic topic_of = TopicOf<T>::value;
 
@@ -193,10 +224,10 @@ struct BusOptions {
   int domain = 0;  ///< DDS domain id, 0..kMaxDomainId
   /// Fast DDS XML profile file. Empty: the built-in localhost-only profile
   /// (deploy/profiles/localhost.xml, embedded). The processes fill it from --dds-profile or
-  /// VANTAGE_DDS_PROFILE (the library reads no environment variable). The file must define the profiles named in localhost.xml ("vantage.participant",
-  /// "vantage.<topic>.writer", "vantage.<topic>.reader"). One process uses one profile
-  /// source: a Bus asking for a file with other contents than an earlier Bus of the same
-  /// process throws.
+  /// VANTAGE_DDS_PROFILE (the library reads no environment variable). The file must define the
+  /// profiles named in localhost.xml ("vantage.participant", "vantage.<topic>.writer",
+  /// "vantage.<topic>.reader"). One process uses one profile source: a Bus asking for a file with
+  /// other contents than an earlier Bus of the same process throws.
   std::string profile_file;
   /// Name announced to the other participants (and reported in their PeerLost), followed
   /// by "@<run_id>" when there is a run id. Empty: "vantage-<pid>".
@@ -290,9 +321,9 @@ class Bus {
 
   /// Publish one sample. The topic and writer are created on first use. With the shipped
   /// profiles every topic is transient-local, so a sample written before a reader matches
-  /// still reaches it (with a volatile profile it would be lost). The message is validated first (without the known-id check):
-  /// an invalid one throws std::invalid_argument and is not sent. A failed DDS write
-  /// throws std::runtime_error.
+  /// still reaches it (with a volatile profile it would be lost). The message is validated first
+  /// (without the known-id check): an invalid one throws std::invalid_argument and is not sent. A
+  /// failed DDS write throws std::runtime_error.
   void publish(const RobotSpec& description);
   void publish(const ObservationsMsg& msg);
   void publish(const PlanMsg& msg);
@@ -308,13 +339,17 @@ class Bus {
   /// an own robot id.
   void subscribe(Topic topic);
   template <class T>
-  void subscribe() { subscribe(topic_of<T>); }
+  void subscribe() {
+    subscribe(topic_of<T>);
+  }
   /// Create the writer of a topic now (idempotent), so readers can match before the first
   /// publish. Per-robot layout: the writer of its own robot's topic (own_robot_id), else of
   /// every robot's topic (targets: the planner's).
   void advertise(Topic topic);
   template <class T>
-  void advertise() { advertise(topic_of<T>); }
+  void advertise() {
+    advertise(topic_of<T>);
+  }
 
   /// Pop the oldest event; waits up to `timeout` for one. False on timeout.
   bool wait(Event& out, std::chrono::milliseconds timeout);

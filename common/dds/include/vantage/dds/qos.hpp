@@ -3,11 +3,11 @@
 // DDS entities (tests writing malformed samples, tools, interop checks). This header
 // includes the Fast DDS headers (~4 s per translation unit): node code uses bus.hpp.
 
+#include <array>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <array>
 #include <string>
 #include <string_view>
 

@@ -8,6 +8,9 @@
 // profile as the process's Bus (the built-in one is localhost-only). Includes the Fast DDS
 // headers: for the DDS layer only.
 
+#include <builtin_interfaces.h>
+
+#include <chrono>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -17,12 +20,9 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <chrono>
 #include <functional>
 #include <memory>
 #include <string>
-
-#include <builtin_interfaces.h>
 
 #include "vantage/protocol/log.hpp"
 
@@ -33,13 +33,16 @@ namespace vantage::dds::ros2 {
 [[nodiscard]] std::string topic_name(const std::string& ns, const std::string& name);
 
 /// A ROS 2 stamp from a wall-clock time and back (ROS 2 stamps are the system clock).
-[[nodiscard]] builtin_interfaces::msg::dds_::Time_ to_stamp(std::chrono::system_clock::time_point t);
-[[nodiscard]] std::chrono::system_clock::time_point from_stamp(const builtin_interfaces::msg::dds_::Time_& stamp);
+[[nodiscard]] builtin_interfaces::msg::dds_::Time_ to_stamp(
+    std::chrono::system_clock::time_point t);
+[[nodiscard]] std::chrono::system_clock::time_point from_stamp(
+    const builtin_interfaces::msg::dds_::Time_& stamp);
 
 struct ParticipantOptions {
   int domain = 0;
-  std::string profile_file;  ///< as BusOptions::profile_file (empty: the built-in localhost-only profile)
-  std::string name;          ///< announced participant name (no '@': of no Vantage run)
+  std::string
+      profile_file;  ///< as BusOptions::profile_file (empty: the built-in localhost-only profile)
+  std::string name;  ///< announced participant name (no '@': of no Vantage run)
   Logger logger;
 };
 
@@ -55,7 +58,8 @@ class Ros2Participant {
   [[nodiscard]] eprosima::fastdds::dds::Publisher& publisher() { return *publisher_; }
   [[nodiscard]] eprosima::fastdds::dds::Subscriber& subscriber() { return *subscriber_; }
   /// The topic of this name and type (created once; `type` registered once by its name).
-  eprosima::fastdds::dds::Topic& topic(const std::string& name, eprosima::fastdds::dds::TypeSupport type);
+  eprosima::fastdds::dds::Topic& topic(const std::string& name,
+                                       eprosima::fastdds::dds::TypeSupport type);
   /// ROS 2's default QoS: reliable, volatile, keep last 10.
   [[nodiscard]] eprosima::fastdds::dds::DataWriterQos writer_qos() const;
   [[nodiscard]] eprosima::fastdds::dds::DataReaderQos reader_qos() const;
@@ -79,7 +83,8 @@ class Writer {
   Writer(Ros2Participant& p, const std::string& topic_name) : p_(p) {
     auto& topic = p.topic(topic_name, untyped_support(new PubSub()));
     writer_ = p.publisher().create_datawriter(&topic, p.writer_qos());
-    if (writer_ == nullptr) throw std::runtime_error("vantage::dds::ros2: cannot create the writer of " + topic_name);
+    if (writer_ == nullptr)
+      throw std::runtime_error("vantage::dds::ros2: cannot create the writer of " + topic_name);
   }
   ~Writer() { p_.publisher().delete_datawriter(writer_); }
   Writer(const Writer&) = delete;
@@ -87,7 +92,8 @@ class Writer {
   bool write(const Sample& sample) { return writer_->write(const_cast<Sample*>(&sample)); }
   /// Waits up to `timeout` for the readers to acknowledge what was written.
   void wait_acknowledged(std::chrono::milliseconds timeout) {
-    writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, static_cast<std::uint32_t>(timeout.count() * 1000000)));
+    writer_->wait_for_acknowledgments(
+        eprosima::fastrtps::Duration_t(0, static_cast<std::uint32_t>(timeout.count() * 1000000)));
   }
   [[nodiscard]] std::size_t matched() const {
     eprosima::fastdds::dds::PublicationMatchedStatus status;
@@ -110,7 +116,8 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
       : p_(p), on_sample_(std::move(on_sample)) {
     auto& topic = p.topic(topic_name, untyped_support(new PubSub()));
     reader_ = p.subscriber().create_datareader(&topic, p.reader_qos(), this);
-    if (reader_ == nullptr) throw std::runtime_error("vantage::dds::ros2: cannot create the reader of " + topic_name);
+    if (reader_ == nullptr)
+      throw std::runtime_error("vantage::dds::ros2: cannot create the reader of " + topic_name);
   }
   ~Reader() override {
     reader_->set_listener(nullptr);

@@ -8,8 +8,8 @@ namespace vantage {
 /// positive definite (the covariance is unbounded in some direction) or not finite.
 struct ConfidenceEllipse {
   bool ok = false;
-  double major = 0.0, minor = 0.0;    ///< semi-axes [m], major >= minor
-  double angle = 0.0;                 ///< direction of the major axis from +x, counter-clockwise [rad]
+  double major = 0.0, minor = 0.0;  ///< semi-axes [m], major >= minor
+  double angle = 0.0;  ///< direction of the major axis from +x, counter-clockwise [rad]
   double half_w = 0.0, half_h = 0.0;  ///< half extents of the axis-aligned bounding box [m]
 };
 

@@ -46,7 +46,6 @@ struct FusionInput {
 /// target when its fused information has lost its precision (determinant not positive, or
 /// an estimate that is not finite: bearings far more precise than the prior, from close by,
 /// docs/scenario.md), instead of returning a non-finite state.
-[[nodiscard]] FusedState fuse(const FusedState& state, std::vector<FusionInput> inputs,
-                              int new_k);
+[[nodiscard]] FusedState fuse(const FusedState& state, std::vector<FusionInput> inputs, int new_k);
 
 }  // namespace vantage

@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "vantage/estimation/filter.hpp"
+#include "vantage/model/types.hpp"
 #include "vantage/protocol/messages.hpp"
 #include "vantage/protocol/reject.hpp"
-#include "vantage/model/types.hpp"
 
 namespace vantage {
 
@@ -90,8 +90,8 @@ class ObservationBuffer {
   std::map<std::pair<int, int>, ObservationsMsg> pending_;  // (k, robot index)
   std::map<std::pair<int, int>, ObservationsMsg> early_;    // before the first clock
   std::set<std::pair<int, int>> fused_;
-  std::set<int> dropped_;  // robot indices the world dropped
-  int taken_through_ = -1;  // the latest step taken
+  std::set<int> dropped_;       // robot indices the world dropped
+  int taken_through_ = -1;      // the latest step taken
   int discarded_through_ = -1;  // discard_through()
 };
 
@@ -129,7 +129,8 @@ class StepFusion {
   /// With `follows` the step is fused as the planner fused it: exactly the samples its
   /// targets(k) lists (follow()). That is how an agent's shadow holds the planner's state in
   /// real time too, where what a fusion takes depends on timing.
-  void open(int k, std::vector<std::string> live, bool tag, RejectTally& tally, bool follows = false);
+  void open(int k, std::vector<std::string> live, bool tag, RejectTally& tally,
+            bool follows = false);
   /// Changes the tag of step k if it is still open.
   void retag(int k, bool tag);
   /// The planner's targets(k): the samples it fused at step k (for a step opened `follows`).
@@ -172,7 +173,8 @@ class StepFusion {
     bool tag = false;
     bool history = false;
     Rule rule = Rule::own;
-    std::optional<std::vector<FusedSample>> listed;  ///< Rule::follow: the planner's list, once here
+    std::optional<std::vector<FusedSample>>
+        listed;  ///< Rule::follow: the planner's list, once here
   };
   const Scenario& scenario_;
   bool realtime_;

@@ -7,13 +7,13 @@
 // Why the unicycle plainly, and no virtual MotionModel interface: the planners' speed rests
 // on two properties of this model that a virtual substep would hide. The heading evolves
 // on its own, so the runs of headings of a candidate tree and their cos/sin are computed
-// once and shared by every node that starts from the same heading (common/planning/src/candidate_tree.hpp);
-// and a position step is two multiply-adds with that cos/sin. A robot with another model
-// would need new fast paths anyway, so an interface would be a seam no planner could use.
-// Instead, every path that moves a robot (the reference evaluation, the EETS candidate
-// trees, the SQP model and its derivatives, the simulated robots, the record checker) calls
-// the functions below, and this file is the one place the model lives. The fast paths call
-// its two parts (`unicycle_heading`, `unicycle_advance`) with precomputed cos/sin of the
+// once and shared by every node that starts from the same heading
+// (common/planning/src/candidate_tree.hpp); and a position step is two multiply-adds with that
+// cos/sin. A robot with another model would need new fast paths anyway, so an interface would be a
+// seam no planner could use. Instead, every path that moves a robot (the reference evaluation, the
+// EETS candidate trees, the SQP model and its derivatives, the simulated robots, the record
+// checker) calls the functions below, and this file is the one place the model lives. The fast
+// paths call its two parts (`unicycle_heading`, `unicycle_advance`) with precomputed cos/sin of the
 // same headings, hence the same bits as `unicycle_substep`.
 
 #include <cmath>

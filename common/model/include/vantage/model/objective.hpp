@@ -55,9 +55,12 @@ using ObjectiveConstant = std::integral_constant<ObjectiveKind, kKind>;
 template <typename F>
 inline decltype(auto) with_objective(ObjectiveKind kind, F&& f) {
   switch (kind) {
-    case ObjectiveKind::min_eig: return f(ObjectiveConstant<ObjectiveKind::min_eig>{});
-    case ObjectiveKind::logdet: return f(ObjectiveConstant<ObjectiveKind::logdet>{});
-    case ObjectiveKind::trace_cov: return f(ObjectiveConstant<ObjectiveKind::trace_cov>{});
+    case ObjectiveKind::min_eig:
+      return f(ObjectiveConstant<ObjectiveKind::min_eig>{});
+    case ObjectiveKind::logdet:
+      return f(ObjectiveConstant<ObjectiveKind::logdet>{});
+    case ObjectiveKind::trace_cov:
+      return f(ObjectiveConstant<ObjectiveKind::trace_cov>{});
   }
   return f(ObjectiveConstant<ObjectiveKind::min_eig>{});  // not reached: no other kinds
 }
@@ -70,8 +73,8 @@ inline decltype(auto) with_objective(ObjectiveKind kind, F&& f) {
 /// What the rest of Vantage knows about one objective: one row of `kObjectives`.
 struct ObjectiveTraits {
   ObjectiveKind kind;
-  const char* name;         ///< as in scenario files, plan JSON and on the command line
-  const char* description;  ///< for people
+  const char* name;              ///< as in scenario files, plan JSON and on the command line
+  const char* description;       ///< for people
   double (*score)(const Sym2&);  ///< objective_score<kind>
   /// EETS + SQP refines its plans: the SQP model's constraints encode lambda_min >= t
   /// (common/planning/src/sqp.hpp); for the others the EETS plan is kept.

@@ -59,9 +59,7 @@ struct BearingJacobianDerivative {
 }
 
 /// Out of range: not 0 < r <= range (r = 0 is never visible: there is no bearing).
-[[nodiscard]] inline bool outside_range(double r, double range) {
-  return !(r > 0.0) || r > range;
-}
+[[nodiscard]] inline bool outside_range(double r, double range) { return !(r > 0.0) || r > range; }
 
 /// Outside the field of view: |h| > fov/2 (`fov_half` is fov/2).
 [[nodiscard]] inline bool outside_field_of_view(double dx, double dy, double robot_phi,

@@ -28,8 +28,10 @@ struct TurnRatePlan {
 /// straight ahead (`lookahead` zeros) when it never had a plan. The step multiplier is not
 /// applied: the record and the done samples carry the controls without it, and `vantage
 /// check` replays the held plan from them.
-[[nodiscard]] inline std::vector<double> held_controls(const std::vector<double>& previous, int lookahead) {
-  if (previous.empty()) return std::vector<double>(static_cast<std::size_t>(lookahead > 0 ? lookahead : 1), 0.0);
+[[nodiscard]] inline std::vector<double> held_controls(const std::vector<double>& previous,
+                                                       int lookahead) {
+  if (previous.empty())
+    return std::vector<double>(static_cast<std::size_t>(lookahead > 0 ? lookahead : 1), 0.0);
   std::vector<double> held(previous.begin() + 1, previous.end());
   held.push_back(previous.back());
   return held;

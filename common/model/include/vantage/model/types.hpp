@@ -56,8 +56,8 @@ std::string ros_namespace_problem(const std::string& ns);
 /// One target of a scenario: truth (simulated world only) and prior.
 struct TargetSpec {
   std::string id;
-  Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< ground truth
-  Eigen::Vector2d estimate = Eigen::Vector2d::Zero();  ///< prior mean x_j(0)
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();     ///< ground truth
+  Eigen::Vector2d estimate = Eigen::Vector2d::Zero();     ///< prior mean x_j(0)
   Eigen::Matrix2d information = Eigen::Matrix2d::Zero();  ///< prior information I_j(0)
   friend bool operator==(const TargetSpec&, const TargetSpec&) = default;
 };

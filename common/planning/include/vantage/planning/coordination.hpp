@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "vantage/planning/plan_result.hpp"
-#include "vantage/planning/problem.hpp"
 #include "vantage/model/sym2.hpp"
 #include "vantage/model/types.hpp"
+#include "vantage/planning/plan_result.hpp"
+#include "vantage/planning/problem.hpp"
 
 namespace vantage {
 
@@ -24,15 +24,15 @@ namespace vantage {
 /// docs/protocol.md, "Coordinated"), so a turn costs one message to one robot, not one to
 /// every robot; Negotiation::restore() takes it back, checked.
 struct NegotiationState {
-  int round = 1;               ///< 1 greedy, 2 .. descent
+  int round = 1;  ///< 1 greedy, 2 .. descent
   /// Warm start: the greedy pass began from the previous step's plans shifted by one (the
   /// problem's warm_start): every robot's `current` is known from the start, and the greedy
   /// turns count as moves. Cold (false): robots not yet played in round 1 have no plan.
   bool warm = false;
-  std::size_t turn = 0;        ///< whose turn (problem index) while not finished
+  std::size_t turn = 0;  ///< whose turn (problem index) while not finished
   bool finished = false;
-  int improvements = 0;        ///< proposals that changed the joint plan in the descent
-  long moves = 0;              ///< descent proposals taken so far
+  int improvements = 0;            ///< proposals that changed the joint plan in the descent
+  long moves = 0;                  ///< descent proposals taken so far
   std::vector<RobotPlan> alone;    ///< per robot its alone plan (empty: not known here yet)
   std::vector<RobotPlan> current;  ///< greedy plans, then the descent's (empty: not played yet)
   std::vector<long> searched_at;   ///< per robot the move of its last full search (-1: none)
@@ -52,12 +52,12 @@ struct NegotiationState {
 /// the next, so the pass starts near where the last one ended and the descent has less to
 /// do (each turn is a message from robot to robot, docs/model.md §6). The descent then starts
 /// from the better (J, then tie-break) of the greedy and the alone plans, the greedy one on a
-/// tie, so it is never below decentralised. Rounds 2 .. rounds+1: each robot in turn searches against all the others'
-/// current plans and keeps its search's plan only if the joint plan strictly improves (J,
-/// then tie-break), else its current one. A robot whose last such search was against the
-/// others' current plans has no turn (it would find the same plan: a search depends on the
-/// others' plans only). The negotiation ends when no robot has a turn left (no robot alone
-/// can improve the plan), after the last round, or with one robot after its greedy turn.
+/// tie, so it is never below decentralised. Rounds 2 .. rounds+1: each robot in turn searches
+/// against all the others' current plans and keeps its search's plan only if the joint plan
+/// strictly improves (J, then tie-break), else its current one. A robot whose last such search was
+/// against the others' current plans has no turn (it would find the same plan: a search depends on
+/// the others' plans only). The negotiation ends when no robot has a turn left (no robot alone can
+/// improve the plan), after the last round, or with one robot after its greedy turn.
 class Negotiation {
  public:
   Negotiation(PlanningProblem problem, PlanningMethod method, int rounds);
@@ -110,7 +110,8 @@ class Negotiation {
  private:
   /// The one-robot problem robot `robot` solves against `fixed` (one plan per robot of the
   /// problem; empty controls = absent, and `robot`'s own entry is ignored).
-  [[nodiscard]] PlanningProblem turn_problem(std::size_t robot, const std::vector<RobotPlan>& fixed) const;
+  [[nodiscard]] PlanningProblem turn_problem(std::size_t robot,
+                                             const std::vector<RobotPlan>& fixed) const;
   [[nodiscard]] PlanResult search(const PlanningProblem& own, const Deadline& deadline) const;
   /// J and tie-break of the joint plan, exactly as evaluate_plan computes them (the same sums
   /// in the same order), from the cached contributions.
@@ -119,7 +120,8 @@ class Negotiation {
   /// (simulate_sequence). Cached: a negotiation asks for the same few plans of each robot
   /// again and again (every turn problem and every evaluation), and an agent keeps its
   /// Negotiation, so its cache, through the step's turns.
-  [[nodiscard]] const std::vector<Sym2>& contribution(std::size_t robot, const RobotPlan& plan) const;
+  [[nodiscard]] const std::vector<Sym2>& contribution(std::size_t robot,
+                                                      const RobotPlan& plan) const;
   /// The clearance of robot `robot`'s `plan` (simulate_sequence), from the same cache.
   [[nodiscard]] double clearance(std::size_t robot, const RobotPlan& plan) const;
   /// Why `plan` cannot be a plan of this negotiation (wrong number of turn rates), if so.
@@ -142,15 +144,16 @@ class Negotiation {
     double clearance = 0.0;
   };
   [[nodiscard]] const CachedContribution& outcome(std::size_t robot, const RobotPlan& plan) const;
-  mutable std::vector<std::deque<CachedContribution>> contributions_;  ///< per robot (deque: stable references)
+  mutable std::vector<std::deque<CachedContribution>>
+      contributions_;  ///< per robot (deque: stable references)
 };
 
 /// The warm start of a negotiation (problem.warm_start) from the turn rates the last
 /// negotiation of the same robots ended with, in its robot order: each shifted by one step
 /// (warm_start_one_step_later), the step multiplier left out as the record leaves it out. The one
 /// rule for the agents and for `vantage check`, so that both start from the same plans.
-[[nodiscard]] std::vector<TurnRatePlan> warm_start_from(const std::vector<std::vector<double>>& previous_turn_rates,
-                                                         int lookahead);
+[[nodiscard]] std::vector<TurnRatePlan> warm_start_from(
+    const std::vector<std::vector<double>>& previous_turn_rates, int lookahead);
 
 /// Bounds of `planner.coordination_rounds` (docs/scenario.md).
 inline constexpr int kMinCoordinationRounds = 0;

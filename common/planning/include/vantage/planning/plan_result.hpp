@@ -51,12 +51,12 @@ struct PlanningOptions {
 };
 
 enum class PlanStatus {
-  optimal,           ///< exact optimum of the discrete problem (EETS)
-  refined,           ///< EETS + SQP: the continuous refinement improved on the EETS plan
-  seed_kept,         ///< EETS + SQP: refinement was not better or not feasible; EETS plan kept
-  stopped,           ///< a deadline or the node budget stopped the search: best plan so far,
-                     ///< not proven optimal; `bound` says how far from it it may be
-  invalid_problem,   ///< the problem failed validate(); `robots` is empty
+  optimal,          ///< exact optimum of the discrete problem (EETS)
+  refined,          ///< EETS + SQP: the continuous refinement improved on the EETS plan
+  seed_kept,        ///< EETS + SQP: refinement was not better or not feasible; EETS plan kept
+  stopped,          ///< a deadline or the node budget stopped the search: best plan so far,
+                    ///< not proven optimal; `bound` says how far from it it may be
+  invalid_problem,  ///< the problem failed validate(); `robots` is empty
 };
 [[nodiscard]] const char* to_string(PlanStatus status);
 

@@ -5,9 +5,9 @@
 #include <memory>
 #include <string>
 
+#include "vantage/model/types.hpp"
 #include "vantage/planning/coordination.hpp"
 #include "vantage/planning/plan_result.hpp"
-#include "vantage/model/types.hpp"
 
 namespace vantage {
 
@@ -25,7 +25,8 @@ class Planner {
 /// decentralised (every robot alone on the shared target information) or coordinated (the
 /// robots in turn, at most `coordination_rounds` descent rounds) variant of either.
 /// Throws std::invalid_argument when `options` fail their validate().
-[[nodiscard]] std::unique_ptr<Planner> make_planner(PlanningMode mode, PlanningMethod method, int coordination_rounds,
+[[nodiscard]] std::unique_ptr<Planner> make_planner(PlanningMode mode, PlanningMethod method,
+                                                    int coordination_rounds,
                                                     const PlanningOptions& options = {});
 /// The same with the default coordination rounds.
 [[nodiscard]] std::unique_ptr<Planner> make_planner(PlanningMode mode, PlanningMethod method,

@@ -52,15 +52,13 @@ struct PlanningProblem {
 };
 
 /// The problem at step k of a scenario, for the given current poses and fused state.
-[[nodiscard]] PlanningProblem make_problem(const Scenario& scenario,
-                                           const std::vector<Pose>& poses,
+[[nodiscard]] PlanningProblem make_problem(const Scenario& scenario, const std::vector<Pose>& poses,
                                            const FusedState& state);
 
 /// Same, for a subset of robots (decentralised agents plan for themselves only).
 [[nodiscard]] PlanningProblem make_problem(const Scenario& scenario,
                                            const std::vector<std::size_t>& robot_indices,
-                                           const std::vector<Pose>& poses,
-                                           const FusedState& state);
+                                           const std::vector<Pose>& poses, const FusedState& state);
 
 // --- Reference evaluation of a plan ---------------------------------------------------
 
@@ -76,8 +74,8 @@ struct SequenceOutcome {
                                                 const TurnRatePlan& sequence);
 
 struct PlanEvaluation {
-  double objective = 0.0;  ///< J = min_j score(I_j(k+N))
-  double tiebreak = 0.0;   ///< sum_j score(I_j(k+N)) in target order
+  double objective = 0.0;                  ///< J = min_j score(I_j(k+N))
+  double tiebreak = 0.0;                   ///< sum_j score(I_j(k+N)) in target order
   std::vector<Sym2> terminal_information;  ///< I_j(k+N) per target
   std::vector<SequenceOutcome> robots;
   [[nodiscard]] bool feasible() const;  ///< every robot's clearance >= 0

@@ -1,6 +1,6 @@
 #pragma once
-// The naive reference solver: docs/model.md §5 applied literally, every combination re-simulated from
-// scratch with evaluate_plan. Exponentially slow and deliberately simple: it exists so that
+// The naive reference solver: docs/model.md §5 applied literally, every combination re-simulated
+// from scratch with evaluate_plan. Exponentially slow and deliberately simple: it exists so that
 // EETS (tests) and recorded runs (`vantage check`) can be checked against code that shares
 // nothing with the fast search but the reference evaluation.
 
@@ -23,8 +23,8 @@ struct ReferenceResult {
 [[nodiscard]] std::vector<std::vector<int>> all_option_sequences(int turn_rate_options, int depth);
 
 /// Exhaustive search (centralised: all robots of `problem` jointly), with the per-robot
-/// feasible set, the least-violation fallback and the tie-breaking of docs/model.md §5. Does not apply
-/// the zero-information rule (it never changes the objective).
+/// feasible set, the least-violation fallback and the tie-breaking of docs/model.md §5. Does not
+/// apply the zero-information rule (it never changes the objective).
 [[nodiscard]] ReferenceResult reference_search(const PlanningProblem& problem);
 
 }  // namespace vantage

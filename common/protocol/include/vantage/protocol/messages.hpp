@@ -40,7 +40,7 @@ struct PlanMsg {
   std::string robot_id;
   int k = 0;
   std::vector<double> controls;  ///< omega(k) ... omega(k+N-1); only the first is applied
-  int step_multiplier = 1;     ///< c of the zero-information rule (1 = normal)
+  int step_multiplier = 1;       ///< c of the zero-information rule (1 = normal)
   double objective = 0.0;
   double tiebreak = 0.0;
   double seconds = 0.0;  ///< solver wall time
@@ -159,8 +159,8 @@ struct PeerLost {
 };
 
 /// Everything a node can send.
-using Message =
-    std::variant<RobotSpec, ObservationsMsg, PlanMsg, TargetsMsg, ClockMsg, TruthMsg, DoneMsg, ProposalMsg>;
+using Message = std::variant<RobotSpec, ObservationsMsg, PlanMsg, TargetsMsg, ClockMsg, TruthMsg,
+                             DoneMsg, ProposalMsg>;
 
 /// Everything a node can receive.
 using Event = std::variant<RobotSpec, ObservationsMsg, PlanMsg, TargetsMsg, ClockMsg, TruthMsg,
@@ -183,7 +183,8 @@ inline constexpr int kObservationStepsKept = 256;
 }
 inline constexpr const char* kPlannerParticipantName = "planner";
 /// The robot (index in `robots`) whose agent announced `participant_name`, or -1.
-[[nodiscard]] inline int robot_of_participant(const std::vector<RobotSpec>& robots, const std::string& participant_name) {
+[[nodiscard]] inline int robot_of_participant(const std::vector<RobotSpec>& robots,
+                                              const std::string& participant_name) {
   for (std::size_t i = 0; i < robots.size(); ++i)
     if (agent_participant_name(robots[i].id) == participant_name) return static_cast<int>(i);
   return -1;

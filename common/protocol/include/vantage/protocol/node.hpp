@@ -10,9 +10,9 @@
 #include <string_view>
 #include <vector>
 
+#include "vantage/model/status.hpp"
 #include "vantage/protocol/messages.hpp"
 #include "vantage/protocol/reject.hpp"
-#include "vantage/model/status.hpp"
 #include "vantage/protocol/validate.hpp"
 
 namespace vantage {
@@ -61,6 +61,6 @@ namespace vantage {
 /// (success) or a node fails or the queue runs dry (a failure naming the node, or saying
 /// the run stalled). `names` label the nodes in messages.
 [[nodiscard]] Status run_in_memory(const std::vector<Node*>& nodes,
-                                        const std::vector<std::string>& names, const Node& until);
+                                   const std::vector<std::string>& names, const Node& until);
 
 }  // namespace vantage

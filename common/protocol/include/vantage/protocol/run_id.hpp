@@ -35,7 +35,8 @@ inline constexpr std::size_t kMaxRunIdLength = 48;
 [[nodiscard]] std::string run_partition(std::string_view run_id);
 
 /// The participant name a process of the run announces: "<name>@<run id>".
-[[nodiscard]] std::string announced_participant_name(std::string_view name, std::string_view run_id);
+[[nodiscard]] std::string announced_participant_name(std::string_view name,
+                                                     std::string_view run_id);
 
 /// An announced participant name taken apart at its last '@': the process's name and its
 /// run id. A name without '@' is of no run (run_id empty), e.g. a foreign participant.

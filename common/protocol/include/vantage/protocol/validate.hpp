@@ -14,10 +14,10 @@
 #include <string_view>
 #include <vector>
 
-#include "vantage/protocol/messages.hpp"
-#include "vantage/protocol/reject.hpp"
 #include "vantage/model/scenario_bounds.hpp"  // kMaxIdLength, kMaxSequenceLength
 #include "vantage/model/types.hpp"
+#include "vantage/protocol/messages.hpp"
+#include "vantage/protocol/reject.hpp"
 
 namespace vantage {
 
@@ -46,15 +46,15 @@ class KnownIds {
 [[nodiscard]] std::optional<Rejection> validate(const ObservationsMsg& msg,
                                                 const KnownIds& known = {});
 [[nodiscard]] std::optional<Rejection> validate(const PlanMsg& msg, const KnownIds& known = {});
-[[nodiscard]] std::optional<Rejection> validate(const TargetsMsg& msg,
-                                                const KnownIds& known = {});
+[[nodiscard]] std::optional<Rejection> validate(const TargetsMsg& msg, const KnownIds& known = {});
 [[nodiscard]] std::optional<Rejection> validate(const ClockMsg& msg, const KnownIds& known = {});
 [[nodiscard]] std::optional<Rejection> validate(const TruthMsg& msg, const KnownIds& known = {});
 [[nodiscard]] std::optional<Rejection> validate(const DoneMsg& msg, const KnownIds& known = {});
 [[nodiscard]] std::optional<Rejection> validate(const ProposalMsg& msg, const KnownIds& known = {});
 
 /// validate() of the message an event carries; PeerLost always passes.
-[[nodiscard]] std::optional<Rejection> validate_event(const Event& event, const KnownIds& known = {});
+[[nodiscard]] std::optional<Rejection> validate_event(const Event& event,
+                                                      const KnownIds& known = {});
 
 /// How logs name the sample an event carries, e.g. "observations of 'r1' at k=3",
 /// "clock k=4" (ids made printable).

@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "vantage/model/types.hpp"
 #include "vantage/protocol/log.hpp"
 #include "vantage/protocol/node.hpp"
 #include "vantage/protocol/run_id.hpp"
-#include "vantage/model/types.hpp"
 
 namespace vantage::runner {
 
@@ -25,8 +25,8 @@ struct ProcessFlags {
   /// Fast DDS XML profile file; empty = VANTAGE_DDS_PROFILE if set, else the built-in
   /// localhost-only profile.
   std::string profile;
-  std::string mode;     ///< override of planner.mode
-  std::string method;   ///< override of planner.method
+  std::string mode;       ///< override of planner.mode
+  std::string method;     ///< override of planner.method
   bool realtime = false;  ///< pace steps by the wall clock (step_duration) instead of lockstep
   LogLevel log_level = LogLevel::info;
   /// World: seconds to wait for every robot to announce itself. Agent, planner: seconds to
@@ -82,8 +82,9 @@ struct RunOptions {
   std::string run_id = kDefaultRunId;
   std::string profile;
   std::vector<std::string> known_robot_ids, known_target_ids;
-  PlanningMode mode = PlanningMode::centralised;  ///< what the process reads and writes depends on it
-  std::string robot_id;  ///< an agent's robot; empty for the world and the planner
+  PlanningMode mode =
+      PlanningMode::centralised;  ///< what the process reads and writes depends on it
+  std::string robot_id;           ///< an agent's robot; empty for the world and the planner
   /// This process's incarnation (new_incarnation(), run_id.hpp), announced by its Bus; the
   /// planner also stamps it on its samples (ClockMsg::planner, messages.hpp).
   std::uint64_t incarnation = 0;
@@ -93,8 +94,9 @@ struct RunOptions {
   std::string security_dir;
   std::string discovery;  ///< ProcessFlags::discovery
   std::string security_identity;
-  Logger logger;      ///< the process's (the Bus logs through it too)
-  LogLevel log_level = LogLevel::info;  ///< Fast DDS's own log is routed through `logger` at this level
+  Logger logger;  ///< the process's (the Bus logs through it too)
+  LogLevel log_level =
+      LogLevel::info;  ///< Fast DDS's own log is routed through `logger` at this level
   /// After the node finishes, keep the participant up this long so reliable samples reach
   /// their readers (a destroyed writer cannot repair losses).
   std::chrono::milliseconds linger{300};
@@ -117,15 +119,17 @@ struct RunOptions {
 /// robot and target ids for the bus's unknown-id check, mode, security identity from the
 /// role: world, planner, agent.<robot>), logging through the process's logger
 /// (vantage/app/logging.hpp). `robot`: an agent's robot id.
-[[nodiscard]] RunOptions run_options(Role role, std::string participant_name, const ProcessFlags& flags,
-                                     const Scenario& scenario, const std::string& robot = {});
+[[nodiscard]] RunOptions run_options(Role role, std::string participant_name,
+                                     const ProcessFlags& flags, const Scenario& scenario,
+                                     const std::string& robot = {});
 
 /// Runs `node` until it finishes, fails or a signal arrives, with Fast DDS's log routed
 /// through the process's logger. Returns the exit code (vantage/app/command_line.hpp): ok;
 /// failed (the node's message logged); run_conflict, no_world or a FatalLoss's code (with
 /// their messages); output_error when the node's record callback threw OutputError;
-/// interrupted; bad_input when a security file is missing (named). At the end it logs the samples rejected (by the Bus and by the node), per
-/// reason (vantage/app/run_report.hpp), and the plans that failed.
+/// interrupted; bad_input when a security file is missing (named). At the end it logs the samples
+/// rejected (by the Bus and by the node), per reason (vantage/app/run_report.hpp), and the plans
+/// that failed.
 int run_over_dds(Node& node, const RunOptions& options);
 
 }  // namespace vantage::runner

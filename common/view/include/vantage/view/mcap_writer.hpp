@@ -70,7 +70,8 @@ class McapWriter {
   std::uint16_t add_channel(const McapChannel& channel);
 
   /// Buffers a message into the current chunk (sequence numbers per channel from 0).
-  void add_message(std::uint16_t channel, std::uint64_t log_time, std::uint64_t publish_time, std::string_view data);
+  void add_message(std::uint16_t channel, std::uint64_t log_time, std::uint64_t publish_time,
+                   std::string_view data);
   /// Writes the current chunk and its message indexes, and flushes the file; nothing if the
   /// chunk is empty. `where` is added to the message of a failed write (e.g. "at line k=3").
   void flush_chunk(const std::string& where = "");
@@ -93,8 +94,8 @@ class McapWriter {
   std::uint32_t data_crc_ = 0;
   std::vector<McapSchema> schemas_;
   std::vector<McapChannel> channels_;
-  std::vector<std::uint32_t> sequence_;         ///< next sequence number per channel
-  std::vector<std::uint64_t> channel_counts_;   ///< messages per channel
+  std::vector<std::uint32_t> sequence_;        ///< next sequence number per channel
+  std::vector<std::uint64_t> channel_counts_;  ///< messages per channel
   std::vector<ChunkIndex> chunk_indexes_;
   // The chunk being filled: its records and, per channel, (log time, offset in the records).
   McapRecords chunk_;

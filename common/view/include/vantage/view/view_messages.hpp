@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "vantage/protocol/log.hpp"
 #include "vantage/io/record.hpp"
 #include "vantage/model/types.hpp"
+#include "vantage/protocol/log.hpp"
 
 namespace vantage::view {
 
@@ -26,9 +26,9 @@ struct ViewChannel {
 };
 
 struct ViewMessage {
-  std::size_t channel = 0;      ///< index into ViewMessages::channels()
-  std::uint64_t log_time = 0;   ///< k x step_duration [ns]
-  std::string data;             ///< JSON
+  std::size_t channel = 0;     ///< index into ViewMessages::channels()
+  std::uint64_t log_time = 0;  ///< k x step_duration [ns]
+  std::string data;            ///< JSON
 };
 
 /// The vendored Foxglove schema `name` (e.g. "foxglove.SceneUpdate"), from
@@ -64,7 +64,7 @@ class ViewMessages {
   std::vector<ViewChannel> channels_;
   std::size_t robot_channels_ = 0;  ///< index of /vantage/robots/<first robot>
   std::optional<RecordLine> previous_;
-  std::set<std::string> lost_;  ///< robots reported absent and not yet back
+  std::set<std::string> lost_;                       ///< robots reported absent and not yet back
   std::map<std::string, std::vector<Pose>> trails_;  ///< each robot's poses so far
   std::mutex notes_mutex_;
   std::vector<std::pair<LogLevel, std::string>> notes_;  ///< logged since the last line
