@@ -8,6 +8,12 @@
 
 namespace vantage::planner {
 
+namespace {
+/// The agents' targets a planner keeps per agent: what the topic keeps (transient-local, last
+/// 64 per source, docs/protocol.md "QoS").
+constexpr std::size_t kTargetsKept = 64;
+}  // namespace
+
 PlannerNode::PlannerNode(const Scenario& scenario, PlannerOptions options)
     : scenario_(scenario),
       options_(std::move(options)),
@@ -76,6 +82,12 @@ void PlannerNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& ou
         options_.logger.warn(
             "the world no longer counts on this planner" + at +
             " (it was taken for lost): following the agents and offering to take over");
+        // Real time: what it fused since may not be what the agents did; it starts again from
+        // their state, as a restarted planner does.
+        if (options_.realtime) {
+          joined_at_ = clock.k;
+          fusion_.await_state();
+        }
       } else if (!names_us) {
         standing_ = PlannerStanding::waiting;
         options_.logger.warn("the clock" + at + " names another planner: this one no longer plans");
@@ -99,41 +111,71 @@ void PlannerNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& ou
   k_ = clock.k;
   planner_plans_ = clock.planner_plans;
   clock_received_ = options_.now();
+  // The world records the first live robot's chain and keeps to it while that robot is live.
+  if (!clock.live_robots.empty() && std::find(clock.live_robots.begin(), clock.live_robots.end(),
+                                              leader_) == clock.live_robots.end())
+    leader_ = clock.live_robots.front();
+  const bool plans = standing_ == PlannerStanding::active && clock.planner_plans;
   if (revision) {
     revised_ = k_;
     fusion_.retag(k_, false);
   } else {
-    fusion_.open(k_, clock.live_robots, standing_ == PlannerStanding::active && clock.planner_plans,
-                 rejected_);
+    fusion_.open(k_, clock.live_robots, plans, rejected_, options_.realtime && !plans);
   }
   try_restore();
+  follow_leader();
   try_step(out, false);
 }
 
 void PlannerNode::on_agents_state(const TargetsMsg& targets, const Event& event, Outbox& out) {
-  // Its own come back too (the Bus reads the topic); only a joining planner needs the agents'.
-  if (targets.source == kPlannerParticipantName ||
-      (standing_ != PlannerStanding::starting && !fusion_.awaiting_state()))
-    return;
+  // Its own come back too (the Bus reads the topic). A planner that joined the run starts
+  // from an agent's state; in real time it follows that agent's lists while it does not plan.
+  const bool wanted = standing_ == PlannerStanding::starting || fusion_.awaiting_state() ||
+                      (options_.realtime && standing_ != PlannerStanding::active);
+  if (targets.source == kPlannerParticipantName || !wanted) return;
   if (targets.targets.size() != scenario_.targets.size())
     return rejected_.reject(sample_name(event), RejectReason::wrong_target_count);
   for (std::size_t j = 0; j < targets.targets.size(); ++j)
     if (targets.targets[j].id != scenario_.targets[j].id)
       return rejected_.reject(sample_name(event),
                               {RejectReason::out_of_range, "targets not in scenario order"});
-  if (!agents_state_ || targets.k > agents_state_->k)
-    agents_state_ = FusedState{targets.k, targets.targets};
+  // Steps already fused are of no use; a robot id outside the scenario never got here (admit).
+  if (!fusion_.awaiting_state() && targets.k <= fusion_.state().k) return;
+  auto& kept = agents_targets_[targets.source];
+  kept[targets.k] = targets;
+  while (kept.size() > kTargetsKept) kept.erase(kept.begin());
   try_restore();
+  follow_leader();
   try_step(out, false);
 }
 
 void PlannerNode::try_restore() {
+  if (!fusion_.awaiting_state() || leader_.empty()) return;
+  const auto kept = agents_targets_.find(leader_);
+  if (kept == agents_targets_.end() || kept->second.empty()) return;
   // An older state (of an earlier failover) would need observations the history has dropped.
-  if (!fusion_.awaiting_state() || !agents_state_ || agents_state_->k < joined_at_ - 1) return;
-  options_.logger.info("starting from the agents' fused state of step " +
-                       std::to_string(agents_state_->k) + " and the observations since");
-  fusion_.restore(std::move(*agents_state_));
-  agents_state_.reset();
+  const auto& [k, newest] = *kept->second.rbegin();
+  if (k < joined_at_ - 1) return;
+  options_.logger.info("starting from agent '" + leader_ + "''s fused state of step " +
+                       std::to_string(k) + " and the observations since");
+  fusion_.restore(FusedState{k, newest.targets}, options_.realtime);
+}
+
+void PlannerNode::follow_leader() {
+  if (!options_.realtime || fusion_.awaiting_state()) return;
+  const int fused_through = fusion_.state().k;
+  for (auto& [source, kept] : agents_targets_)
+    kept.erase(kept.begin(), kept.upper_bound(fused_through));
+  const auto kept = agents_targets_.find(leader_);
+  if (kept == agents_targets_.end() || kept->second.empty()) return;
+  const int newest = kept->second.rbegin()->first;
+  for (int k = fused_through + 1; k <= newest; ++k) {
+    const auto listed = kept->second.find(k);
+    // Its targets arrive in order (reliable): one of a later step says it skipped step k (a
+    // clock it missed), which it fused empty.
+    fusion_.follow(
+        k, listed != kept->second.end() ? listed->second.fused : std::vector<FusedSample>{});
+  }
 }
 
 void PlannerNode::tick(Clock::time_point now, Outbox& out) {

@@ -12,6 +12,10 @@ namespace vantage::world {
 
 namespace {
 
+/// Lines whose recorded state a late offer is judged against: as many as the agents' targets
+/// the topic keeps (docs/protocol.md, "QoS").
+constexpr std::size_t kTargetsLinesKept = 64;
+
 /// "r1 r2": ids separated by spaces.
 std::string joined(const std::vector<std::string>& ids) {
   std::string out;
@@ -197,9 +201,17 @@ void WorldNode::handle(const Event& event, Outbox& out) {
         return options_.logger.debug(who + ": an offer of a planner already refused");
       offer_waited_ = true;  // from now on each step waits for it, so that it catches up
       offer_incarnation_ = t->incarnation;
-      if (t->k <= written_)
-        return options_.logger.debug(who + ": an offer for a step already written");
+      if (t->k <= written_) {
+        const auto line = agents_lines_.find(t->k);
+        if (line == agents_lines_.end())
+          return options_.logger.debug(who + ": an offer for a step already written");
+        return judge_offer(t->k, *t, line->second);
+      }
     }
+    // The rest of the catch-up of a planner whose late offer was accepted (real time).
+    if (from_planner && planner_active_ && t->k <= written_ &&
+        t->incarnation == planner_incarnation_ && agents_lines_.count(t->k))
+      return options_.logger.debug(who + ": an offer after the one accepted");
     StepData* step = gate(t->k);
     if (!step) return;
     if (from_planner) {
@@ -429,8 +441,15 @@ void WorldNode::write_line(int k, Outbox& out) {
   else
     options_.logger.warn("no fused state arrived for step " + std::to_string(k) +
                          "; recording the previous one");
-  if (options_.mode == PlanningMode::centralised && step.planning == Planning::agents)
-    judge_offer(k, step);
+  if (options_.mode == PlanningMode::centralised && step.planning == Planning::agents &&
+      last_targets_) {
+    if (const auto offer = step.targets.find(kPlannerParticipantName); offer != step.targets.end())
+      judge_offer(k, offer->second, *last_targets_);
+    if (options_.realtime) {
+      agents_lines_.insert_or_assign(k, *last_targets_);
+      while (agents_lines_.size() > kTargetsLinesKept) agents_lines_.erase(agents_lines_.begin());
+    }
+  }
   RecordLine line = make_line(k, step, targets);
   line.rebased = rebased;
   if (targets)
@@ -450,17 +469,17 @@ void WorldNode::write_line(int k, Outbox& out) {
   emit(line, out);
 }
 
-void WorldNode::judge_offer(int k, const StepData& step) {
-  const auto offer = step.targets.find(kPlannerParticipantName);
-  if (offer == step.targets.end() || offer_refused_ || !last_targets_) return;
+void WorldNode::judge_offer(int k, const TargetsMsg& offer, const TargetsMsg& recorded) {
+  if (offer_refused_ || planner_active_) return;
   offer_waited_ = false;
-  const std::string difference = first_difference(offer->second, *last_targets_);
+  const std::string difference = first_difference(offer, recorded);
   if (difference.empty()) {
     planner_active_ = true;
     planner_incarnation_ = offer_incarnation_;  // the clocks from k+1 on name it
     offer_incarnation_ = 0;
+    // From the next clock: in real time the lines run behind the clock.
     options_.logger.info("the planner's fused state of step " + std::to_string(k) +
-                         " equals the agents': it plans again from step " + std::to_string(k + 1));
+                         " equals the agents': it plans again from step " + std::to_string(k_ + 1));
   } else {
     offer_refused_ = true;
     options_.logger.warn("the planner's fused state of step " + std::to_string(k) +

@@ -258,6 +258,12 @@ std::optional<FusedStep> StepFusion::fuse_next(RejectTally& tally, int deadline_
             (waiting != open_.end() && buffer_.complete(waiting->first, waiting->second.live));
   }
   if (!ready) return std::nullopt;
+  // The node fuses by its own rule again: what the followed node had fused before the state
+  // restored from is of no use any more (it did not list it after).
+  if (open.rule != Rule::follow && kept_through_ >= 0) {
+    buffer_.discard_through(kept_through_);
+    kept_through_ = -1;
+  }
   FusedStep step;
   step.k = front->first;
   step.history = open.history;
@@ -278,11 +284,16 @@ std::optional<FusedStep> StepFusion::fuse_next(RejectTally& tally, int deadline_
   return step;
 }
 
-void StepFusion::restore(FusedState state) {
+void StepFusion::restore(FusedState state, bool following) {
   const int k = state.k;
   fusion_.restore(std::move(state));
-  buffer_.discard_through(k);
+  if (following)
+    kept_through_ = k;
+  else
+    buffer_.discard_through(k);
   open_.erase(open_.begin(), open_.upper_bound(k));
+  if (following)  // a step opened before (the one the world revised) is fused as listed too
+    for (auto& [j, step] : open_) step = OpenStep{step.live, step.tag, false, Rule::follow, {}};
   newest_ = std::max(newest_, k);
   awaiting_state_ = false;
 }

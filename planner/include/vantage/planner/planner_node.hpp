@@ -77,9 +77,11 @@ class PlannerNode final : public Node {
   [[nodiscard]] TargetsMsg targets_msg(const FusedStep& step) const;
   /// An agent's fused state: a planner that joined the run starts from it.
   void on_agents_state(const TargetsMsg& targets, const Event& event, Outbox& out);
-  /// Joined the run: starts from the newest agents' state of the step before its first
-  /// clock or later (the observations since are in the bounded history).
+  /// Joined the run: starts from the newest state of the agent it follows, of the step before
+  /// its first clock or later (the observations since are in the bounded history).
   void try_restore();
+  /// Real time, not planning: each step is fused exactly as the agent it follows listed it.
+  void follow_leader();
 
   const Scenario& scenario_;
   PlannerOptions options_;
@@ -101,7 +103,14 @@ class PlannerNode final : public Node {
   bool offered_ = false;  // published a fused state while following
   int revised_ = -1;      // the step whose clock the world revised (it took this planner for lost)
   int joined_at_ = -1;    // the first clock's step, when this planner joined a run in progress
-  std::optional<FusedState> agents_state_;  // the newest agents' fused state, until restored
+  /// The agent whose chain of fused states the world records while the agents plan: the
+  /// first live robot (docs/protocol.md, "Planner failover"). A planner that offers to take
+  /// over starts from its state and, in real time, fuses each step as it did, so that its
+  /// offers equal the recorded state whatever reached the planner when.
+  std::string leader_;
+  /// The agents' targets by source and step, newer than the planner's state (bounded: the
+  /// last kTargetsKept steps of each).
+  std::map<std::string, std::map<int, TargetsMsg>> agents_targets_;
   Clock::time_point clock_received_{};
   bool finished_ = false;
 };

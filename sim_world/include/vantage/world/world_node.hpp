@@ -105,7 +105,7 @@ class WorldNode final : public Node {
   void note_reported(const std::string& source, int k);
   /// Whether the planner's fused state of step k (its offer) equals the agents' recorded
   /// one; if so the planner plans from the next step on.
-  void judge_offer(int k, const StepData& step);
+  void judge_offer(int k, const TargetsMsg& offer, const TargetsMsg& recorded);
   [[nodiscard]] std::optional<Applied> applied(const StepData& step, const std::string& id,
                                                bool last) const;
   /// Why a plan (or a done reporting one) by `source` has no place in a step planned so, or
@@ -168,6 +168,10 @@ class WorldNode final : public Node {
   std::map<std::pair<std::string, int>, ObservationsMsg> observations_;
   std::map<int, StepData> steps_;  // steps not yet written
   std::optional<TargetsMsg> last_targets_;
+  /// Centralised, real time: the recorded fused states of the last lines the agents planned.
+  /// A planner catching up may offer its state of a step after its line was written (past the
+  /// line's grace); it is judged against the line's state (docs/protocol.md, "Planner failover").
+  std::map<int, TargetsMsg> agents_lines_;
   std::map<int, std::vector<std::string>> live_at_;  // clock(k)'s live robots, the steps kept
   std::map<std::string, int>
       reported_;                // latest step of each source's targets (the planner, agents)

@@ -159,7 +159,10 @@ class StepFusion {
   [[nodiscard]] bool awaiting_state() const { return awaiting_state_; }
   /// Continues from `state`, another node's fused state of step state.k (docs/protocol.md,
   /// "Planner failover"): the open steps up to it are closed unfused, their samples dropped.
-  void restore(FusedState state);
+  /// With `following` (real time: the next steps follow that node's lists) the samples of
+  /// those steps are kept until the first step fused by the node's own rule: that node may
+  /// still fuse a late one of them, and lists it then.
+  void restore(FusedState state, bool following = false);
 
  private:
   /// How an open step is fused.
@@ -185,6 +188,7 @@ class StepFusion {
   std::vector<std::string> absent_at_join_;  // robots the first clock did not name
   int newest_ = -1;
   bool awaiting_state_ = false;
+  int kept_through_ = -1;  // restore(following): samples up to this step kept for the lists
 };
 
 }  // namespace vantage
