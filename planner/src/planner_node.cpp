@@ -156,8 +156,8 @@ void PlannerNode::try_restore() {
   // An older state (of an earlier failover) would need observations the history has dropped.
   const auto& [k, newest] = *kept->second.rbegin();
   if (k < joined_at_ - 1) return;
-  options_.logger.info("starting from agent '" + leader_ + "''s fused state of step " +
-                       std::to_string(k) + " and the observations since");
+  options_.logger.info("starting from the agents' fused state of step " + std::to_string(k) +
+                       " and the observations since");
   fusion_.restore(FusedState{k, newest.targets}, options_.realtime);
 }
 

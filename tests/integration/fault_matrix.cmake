@@ -11,7 +11,7 @@
 #   Faults.CampaignLossy              the same with 20 % UDP loss, each run in a network namespace
 #                                     of its own (root and nftables; skipped otherwise)
 #
-# Domains: 162 .. 169, 173 .. 174, 176 .. 178, 188 .. 194 (one per test; the runs of a test
+# Domains: 162 .. 169, 173 .. 174, 176 .. 178, 188 .. 194, 84 .. 85 (one per test; the runs of a test
 # are one after the other). Included from tests/integration/CMakeLists.txt.
 set(VANTAGE_FM_CAMPAIGN ${PROJECT_SOURCE_DIR}/bench/fault_campaign.py)
 set(VANTAGE_FM_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
@@ -29,10 +29,18 @@ vantage_fault_case(Faults.RealTime.PlannerKilledOneSecondStep 163 1 2 centralise
                    --step 1.0 --realtime-steps 14)
 vantage_fault_case(Faults.RealTime.PlannerStopped 164 2 3 centralised,realtime,planner,stop,3.0)
 vantage_fault_case(Faults.Lockstep.PlannerStopped 165 2 4 centralised,lockstep,planner,stop,3.0)
-vantage_fault_case(Faults.RealTime.PlannerRestartedAtOnce 166 2 5 centralised,realtime,planner,restart,0)
+vantage_fault_case(Faults.RealTime.PlannerRestartedAtOnce 166 2 5 centralised,realtime,planner,restart,0
+                   --expect-takeover)
 vantage_fault_case(Faults.Lockstep.PlannerRestartedAtOnce 167 2 6 centralised,lockstep,planner,restart,0
                    --expect-takeover)
-vantage_fault_case(Faults.RealTime.PlannerRestartedLater 168 1 7 centralised,realtime,planner,restart,2.0)
+# Real time, the restarted planner must take over (it follows the recorded agent's lists):
+# long enough a mission that a planner started 2 s after the kill still has steps to plan.
+vantage_fault_case(Faults.RealTime.PlannerRestartedLater 168 2 7 centralised,realtime,planner,restart,2.0
+                   --realtime-steps 120 --expect-takeover)
+vantage_fault_case(Faults.RealTime.PlannerRestartedOneSecondStep 84 1 17 centralised,realtime,planner,restart,0
+                   --step 1.0 --realtime-steps 16 --expect-takeover)
+vantage_fault_case(Faults.RealTime.PlannerRestartedLaterOneSecondStep 85 1 18
+                   centralised,realtime,planner,restart,3.0 --step 1.0 --realtime-steps 24 --expect-takeover)
 # An agent: killed in every mode, stalled below and past its lease, started again.
 vantage_fault_case(Faults.RealTime.AgentKilled 169 1 8 centralised,realtime,agent,kill)
 vantage_fault_case(Faults.RealTime.AgentKilledDecentralised 173 1 9 decentralised,realtime,agent,kill)
