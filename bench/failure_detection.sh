@@ -24,6 +24,9 @@
 #                      from its start (process start, discovery, the check)
 # REALTIME=1: every process with --realtime and the mission's step 0.1 s (real time is the
 # field: detection must not depend on the timing mode).
+# SECURE=1: every process with --secure (DDS Security, certificates made by `vantage certs`
+# for the mission in the work directory). FAULTS="agent-killed planner-killed ...": only those.
+# DOMAIN_BASE=B DOMAINS=D: repetition i uses DDS domain B + i mod D instead (216, 8).
 # Every process uses the built-in localhost-only profile: nothing leaves the machine.
 set -euo pipefail
 
@@ -39,6 +42,8 @@ fi
 bin="$(realpath -m -- "${1:-$root/build/bin}")"
 n="${2:-5}"
 scenario="$root/tests/integration/scenarios/default-long.yaml"
+domain_base="${DOMAIN_BASE:-216}"
+domains="${DOMAINS:-8}"
 unset VANTAGE_DDS_PROFILE
 [[ -x "$bin/vantage" ]] || { echo "failure_detection.sh: $bin/vantage not found (build first)" >&2; exit 2; }
 [[ "$n" =~ ^[0-9]+$ ]] && ((n >= 1)) || { echo "failure_detection.sh: N must be >= 1, got '$n'" >&2; exit 2; }
@@ -48,6 +53,11 @@ timing=(); mode_name=lockstep
 if [[ "${REALTIME:-0}" == 1 ]]; then
   sed 's/^step_duration:.*/step_duration: 0.1/' "$scenario" >"$work/scenario.yaml"
   scenario="$work/scenario.yaml"; timing=(--realtime); mode_name="real time, step 0.1 s"
+fi
+if [[ "${SECURE:-0}" == 1 ]]; then
+  "$bin/vantage" certs --scenario "$scenario" --dir "$work/security" >"$work/certs.log" 2>&1 ||
+    { cat "$work/certs.log" >&2; echo "failure_detection.sh: vantage certs failed" >&2; exit 1; }
+  timing+=(--secure "$work/security"); mode_name="$mode_name, --secure"
 fi
 current_run=""
 cleanup() {
@@ -98,7 +108,7 @@ until_logged() {  # until_logged FILE TEXT
 
 # One measurement: sets $ms.
 measure() {
-  local fault="$1" i="$2" domain=$((216 + $2 % 8)) id="detect-$1-$2-$$" t0
+  local fault="$1" i="$2" domain=$((domain_base + $2 % domains)) id="detect-$1-$2-$$" t0
   case "$fault" in
     agent-killed)
       start_run "$id" "$domain"; t0=$(now_ms)
@@ -148,13 +158,14 @@ faults=("agent-killed|agent SIGKILL|the world drops the robot"
         "world-stalled|world SIGSTOP (hung, cut off)|planner and agents have exited (4)"
         "world-killed-run|world SIGKILL under vantage run|vantage run has exited (1)"
         "second-world|second world of a run id started|it has exited (6), from its start")
-echo "Fault detection times, $mode_name ($n repetitions each, DDS domains 216..223, localhost-only, $(nproc) cores, load average $(cut -d' ' -f1 /proc/loadavg) at the start, bin $bin)"
+echo "Fault detection times, $mode_name ($n repetitions each, DDS domains $domain_base..$((domain_base + domains - 1)), localhost-only, $(nproc) cores, load average $(cut -d' ' -f1 /proc/loadavg) at the start, bin $bin)"
 echo
 printf '| %-34s | %-40s | %3s | %8s | %8s | %8s |\n' "fault" "until" "n" "min [ms]" "median" "max"
 printf '|%s|%s|%s|%s|%s|%s|\n' "------------------------------------" "------------------------------------------" "----:" "---------:" "---------:" "---------:"
 entries=()
 for f in "${faults[@]}"; do
   IFS='|' read -r name fault until <<<"$f"
+  [[ -z "${FAULTS:-}" || " $FAULTS " == *" $name "* ]] || continue
   times=()
   for ((i = 0; i < n; i++)); do
     # The shell's notices of the processes it killed ("Killed ...") go to a log, not here.

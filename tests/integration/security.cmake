@@ -80,6 +80,20 @@ add_test(NAME Security.ImpostorRealtime
           --realtime)
 set_tests_properties(Security.ImpostorLockstep Security.ImpostorRealtime
   PROPERTIES LABELS "integration;dds;security" TIMEOUT 300)
+# The same with the world's whole GUID prefix taken at its first announcement, before the
+# others start (paced start): a secured process drops announcements without DDS Security, so
+# Fast DDS only ever meets the real world under that GUID. Domains 86, 87.
+add_test(NAME Security.ImpostorFullGuidAtStartLockstep
+  COMMAND ${CMAKE_COMMAND} -E env IMPOSTOR_CASES=world-full-before
+          ${VANTAGE_SEC_DIR}/impostor.sh $<TARGET_FILE_DIR:vantage> $<TARGET_FILE:vantage_test_impostor>
+          ${VANTAGE_SEC_DIR}/scenarios/default-impostor.yaml 86 ${VANTAGE_SEC_WORK}/Security.ImpostorFullGuidAtStartLockstep)
+add_test(NAME Security.ImpostorFullGuidAtStartRealtime
+  COMMAND ${CMAKE_COMMAND} -E env IMPOSTOR_CASES=world-full-before
+          ${VANTAGE_SEC_DIR}/impostor.sh $<TARGET_FILE_DIR:vantage> $<TARGET_FILE:vantage_test_impostor>
+          ${VANTAGE_SEC_DIR}/scenarios/default-impostor.yaml 87 ${VANTAGE_SEC_WORK}/Security.ImpostorFullGuidAtStartRealtime
+          --realtime)
+set_tests_properties(Security.ImpostorFullGuidAtStartLockstep Security.ImpostorFullGuidAtStartRealtime
+  PROPERTIES LABELS "integration;dds;security" TIMEOUT 200)
 
 # A secured run's paced start (tests/integration/paced_start.sh): each process starts once the
 # one before it authenticated every earlier one; coordinated, 4 robots, lockstep and real

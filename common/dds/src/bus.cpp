@@ -662,6 +662,13 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
           // Announced in the clear, by whoever uses the GUID: a peer only once DDS Security
           // authenticated the GUID (onParticipantAuthentication), under the name it had then.
           announcements[prefix] = Announcement{peer, incarnation, announced_start(info.info)};
+          // Every Vantage participant announces kParticipantLease: another lease for the GUID
+          // is someone else's announcement, and a drop that follows may be its doing.
+          if (info.info.m_leaseDuration !=
+              eprosima::fastrtps::Duration_t(kParticipantLease.count() / 1e3))
+            lease_changed.insert(prefix);
+          else
+            lease_changed.erase(prefix);
           if (authorized_prefixes.count(prefix) != 0 && peer_names.count(prefix) == 0)
             admit_locked(prefix, announcements[prefix]);
           break;
@@ -687,10 +694,17 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
               "DDS " +
               std::string(info.status == Status::REMOVED_PARTICIPANT ? "removed" : "dropped") +
               " participant " + guid_text(prefix) + " '" + printable_id(peer) + "'");
-          // Anyone can dispose of a GUID announced in the clear, or shorten its lease: a
-          // secured peer is lost only when it is not authenticated again within a lease.
-          if (peer_names.count(prefix) != 0)
-            held_losses.try_emplace(prefix, std::chrono::steady_clock::now() + kSecuredLossHold);
+          // Anyone can dispose of a GUID announced in the clear (the transport filter drops
+          // such disposals of authenticated peers), or announce a shorter lease for it: such a
+          // peer is lost only when it is not authenticated again within a lease. Dropped with
+          // the lease it announced, it was silent for that lease: lost now.
+          const bool changed = lease_changed.erase(prefix) != 0;
+          if (peer_names.count(prefix) == 0) return;
+          if (info.status == Status::DROPPED_PARTICIPANT && !changed) {
+            lose_locked(prefix, {});
+            break;
+          }
+          held_losses.try_emplace(prefix, std::chrono::steady_clock::now() + kSecuredLossHold);
           return;
         }
         lose_locked(prefix, peer);
@@ -1007,6 +1021,8 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   std::map<rtps::GuidPrefix_t, Announcement> announcements;
   std::set<rtps::GuidPrefix_t> authorized_prefixes;
   std::map<rtps::GuidPrefix_t, std::chrono::steady_clock::time_point> held_losses;
+  /// Secured: GUIDs whose latest announcement gave another lease than kParticipantLease.
+  std::set<rtps::GuidPrefix_t> lease_changed;
   std::set<rtps::GuidPrefix_t> warned_disposals;  // prefixes of dropped disposals, logged once
   /// The same authenticated GUIDs, for the transport filter (disposal_filter.hpp).
   std::shared_ptr<AuthenticatedPrefixes> authenticated = std::make_shared<AuthenticatedPrefixes>();

@@ -1,6 +1,7 @@
 #pragma once
 // A transport filter of secured participants: drops participant disposals that arrive
-// unprotected for a participant DDS Security authenticated (docs/protocol.md, "Security").
+// unprotected for a participant DDS Security authenticated, and announcements of participants
+// without DDS Security (docs/protocol.md, "Security").
 //
 // Fast DDS 2.9 sends participant announcements (SPDP) in the clear, even with RTPS
 // protection, and removes a remote participant on any DATA(p) that disposes of its GUID,
@@ -51,8 +52,18 @@ class AuthenticatedPrefixes {
 [[nodiscard]] bool is_unprotected_disposal_of(const std::uint8_t* message, std::size_t size,
                                               const AuthenticatedPrefixes& authenticated);
 
-/// Wraps `low_level` (a UDPv4 descriptor) in the filter; `dropped` is called (on a Fast DDS
-/// thread) with the prefix of each disposal dropped.
+/// Whether an RTPS message holds a participant announcement (a live DATA of the SPDP writer)
+/// without an identity token: a participant without DDS Security, which a secured one never
+/// authenticates. Fast DDS 2.9 keeps one discovery record per GUID and starts authentication
+/// only when it creates it: if such an announcement of a copied GUID arrives first, the real
+/// participant's later ones only update that record and it is never authenticated (an
+/// impostor copying the world's GUID at its start kept the agents from ever seeing the world).
+/// A secured participant drops them (docs/protocol.md, "Security").
+[[nodiscard]] bool is_unsecured_announcement(const std::uint8_t* message, std::size_t size);
+
+/// Wraps `low_level` (a UDPv4 descriptor) in the filter: it drops the disposals above and
+/// every unsecured announcement; `dropped` is called (on a Fast DDS thread) with the prefix of
+/// each disposal dropped.
 [[nodiscard]] std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface>
 disposal_filter(std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> low_level,
                 std::shared_ptr<AuthenticatedPrefixes> authenticated,

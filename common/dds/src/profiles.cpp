@@ -235,8 +235,9 @@ fdds::DomainParticipantQos participant_qos(const BusOptions& options,
   qos.name(participant_name);
   // A dead process is noticed after the lease it announced: 1 s, renewed every 0.25 s.
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
-  discovery.leaseDuration = eprosima::fastrtps::Duration_t(1, 0);
-  discovery.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(0, 250000000);
+  discovery.leaseDuration = eprosima::fastrtps::Duration_t(kParticipantLease.count() / 1e3);
+  discovery.leaseDuration_announcementperiod =
+      eprosima::fastrtps::Duration_t(kAnnouncementPeriod.count() / 1e3);
   if (source.builtin) check_localhost_only(qos);
   if (options.security.enabled()) {
     add_security_properties(qos, options.security);

@@ -438,7 +438,8 @@ constexpr std::chrono::milliseconds kPredecessorGrace{1500};
 bool another_of_our_name(dds::Bus& bus, const RunOptions& options) {
   if (!bus.wait_for_earlier_namesake(options.participant_name, options.discovery_window))
     return false;
-  // Secured, a departed peer is reported one hold later (dds::kSecuredLossHold).
+  // Secured, a departed peer whose GUID was announced with another lease is reported one
+  // hold later (dds::kSecuredLossHold).
   const auto grace =
       options.security_dir.empty() ? kPredecessorGrace : kPredecessorGrace + dds::kSecuredLossHold;
   // A process started again at once (a supervisor restarting a crashed planner) still sees

@@ -209,11 +209,19 @@ inline constexpr Topic topic_of = TopicOf<T>::value;
 /// vantage/protocol/messages.hpp.)
 using vantage::PeerLost;
 
+/// The lease every participant announces (renewed every kAnnouncementPeriod), whatever the
+/// profile says: a process that dies is noticed this long after its last message
+/// (docs/protocol.md, "Liveness").
+inline constexpr std::chrono::milliseconds kParticipantLease{1000};
+inline constexpr std::chrono::milliseconds kAnnouncementPeriod{250};
+
 /// How long a secured Bus (BusOptions::security) waits for a remote participant that DDS
-/// removed or dropped to be authenticated again before it reports its PeerLost: one lease.
-/// Participant announcements and disposals are not authenticated (anyone can dispose of a
-/// GUID it read in the clear), so only the absence of the authenticated peer is a loss
-/// (docs/protocol.md, "Security").
+/// removed, or dropped after an announcement of its GUID changed its lease, to be
+/// authenticated again before it reports its PeerLost: one lease. Participant announcements
+/// and disposals are not authenticated (anyone can dispose of a GUID it read in the clear, or
+/// announce a shorter lease for it), so only the absence of the authenticated peer is a loss.
+/// A peer dropped with the lease every Vantage participant announces was silent for that
+/// lease: it is reported at once (docs/protocol.md, "Security").
 inline constexpr std::chrono::milliseconds kSecuredLossHold{1000};
 
 /// What Bus::wait delivers (vantage/protocol/messages.hpp). Every message has passed validate()
@@ -252,8 +260,9 @@ struct BusOptions {
   /// taken as announced. Ignored without security (nothing is authenticated then).
   /// With security, whatever the name, a remote participant is a peer (peers(), has_peer(),
   /// the one-of-each check, PeerLost) only once DDS Security has authenticated its GUID, and
-  /// its PeerLost comes kSecuredLossHold after DDS removed it, unless it is authenticated
-  /// again meanwhile.
+  /// its PeerLost comes when DDS drops it (its lease expired), or kSecuredLossHold after DDS
+  /// removed it or dropped it with another lease than kParticipantLease, unless it is
+  /// authenticated again meanwhile.
   std::vector<std::pair<std::string, std::string>> authenticated_names;
   /// Topic layout; per_robot needs known_robot_ids (the per-sender topics are theirs).
   TopicLayout topic_layout = TopicLayout::shared;
