@@ -11,7 +11,7 @@
 # Usage (from anywhere):
 #   bench/failover_times.sh [BIN_DIR] [N]
 #     BIN_DIR  directory holding the three processes (default: build/bin)
-#     N        runs (default 5, at most 16); run i uses DDS domain 216+i
+#     N        runs (default 5, at most 16); run i uses DDS domain 216+i (DOMAIN_BASE+i)
 # The processes are started by hand (as tests/integration/planner_failover.sh does) on the
 # lockstep scenario tests/integration/scenarios/default-failover.yaml, with the built-in
 # localhost-only DDS profile. Work files go to a temporary directory (KEEP=1 keeps it).
@@ -26,6 +26,7 @@ bin="${1:-build/bin}"
 n="${2:-5}"
 scenario="$root/tests/integration/scenarios/default-failover.yaml"
 realtime="${REALTIME:-0}"
+base="${DOMAIN_BASE:-216}"
 restart_after="${RESTART_AFTER:-}"
 cd "$root"
 unset VANTAGE_DDS_PROFILE
@@ -67,11 +68,11 @@ until_found() {
 detections=(); helds=(); takeovers=()
 for ((i = 0; i < n; i++)); do
   w="$tmp/run-$i"; mkdir -p "$w"
-  common=(--scenario "$scenario" --domain $((216 + i)) "${flags[@]}")
+  common=(--scenario "$scenario" --domain $((base + i)) "${flags[@]}")
   "$bin/vantage_world" "${common[@]}" --out "$w" >"$w/world.out" 2>"$w/world.log" & pids+=($!)
   "$bin/vantage_planner" "${common[@]}" >/dev/null 2>"$w/planner.log" & planner=$!
   for r in r1 r2; do "$bin/vantage_agent" "${common[@]}" --robot "$r" >/dev/null 2>"$w/agent-$r.log" & pids+=($!); done
-  until [ "$(wc -l <"$w/run.jsonl" 2>/dev/null || echo 0)" -ge 20 ]; do sleep 0.005; done
+  until [ "$( { wc -l <"$w/run.jsonl"; } 2>/dev/null || echo 0)" -ge 20 ]; do sleep 0.005; done
   kill -KILL "$planner"; wait "$planner" 2>/dev/null || true
   killed=$(now)
   restart() {
@@ -95,7 +96,7 @@ stats() {  # min median max of the arguments
   printf '%s\n' "$@" | sort -g | awk '{ v[NR] = $1 } END {
     m = NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2; printf "%.3f | %.3f | %.3f", v[1], m, v[NR] }'
 }
-echo "Planner failover, $timing, default-failover.yaml: $n runs, DDS domains 216..$((216 + n - 1)), localhost-only,"
+echo "Planner failover, $timing, default-failover.yaml: $n runs, DDS domains $base..$((base + n - 1)), localhost-only,"
 echo "$(nproc) cores, load average $(cut -d' ' -f1 /proc/loadavg) at the end, bin $bin"
 echo
 echo "| from → to [s] | min | median | max | all runs |"

@@ -29,12 +29,13 @@ vantage_fault_case(Faults.RealTime.PlannerKilledOneSecondStep 163 1 2 centralise
                    --step 1.0 --realtime-steps 14)
 vantage_fault_case(Faults.RealTime.PlannerStopped 164 2 3 centralised,realtime,planner,stop,3.0)
 vantage_fault_case(Faults.Lockstep.PlannerStopped 165 2 4 centralised,lockstep,planner,stop,3.0)
+# Real time, the restarted planner must take over (it follows the recorded agent's lists):
+# long enough a mission that it still has steps to plan after the loss (1 s, 10 steps of
+# 0.1 s) and its catch-up, wherever the kill falls (up to two thirds in).
 vantage_fault_case(Faults.RealTime.PlannerRestartedAtOnce 166 2 5 centralised,realtime,planner,restart,0
-                   --expect-takeover)
+                   --realtime-steps 100 --expect-takeover)
 vantage_fault_case(Faults.Lockstep.PlannerRestartedAtOnce 167 2 6 centralised,lockstep,planner,restart,0
                    --expect-takeover)
-# Real time, the restarted planner must take over (it follows the recorded agent's lists):
-# long enough a mission that a planner started 2 s after the kill still has steps to plan.
 vantage_fault_case(Faults.RealTime.PlannerRestartedLater 168 2 7 centralised,realtime,planner,restart,2.0
                    --realtime-steps 120 --expect-takeover)
 vantage_fault_case(Faults.RealTime.PlannerRestartedOneSecondStep 84 1 17 centralised,realtime,planner,restart,0

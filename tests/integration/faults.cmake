@@ -67,6 +67,17 @@ vantage_fault_test(Run.LauncherPlannerKilled ${VANTAGE_FT_DIR}/launcher_loss.sh 
   ${VANTAGE_FT_KILL_SCENARIO} 152 ${VANTAGE_FT_WORK}/Run.LauncherPlannerKilled planner)
 vantage_fault_test(Run.LauncherWorldKilled ${VANTAGE_FT_DIR}/launcher_loss.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_KILL_SCENARIO} 153 ${VANTAGE_FT_WORK}/Run.LauncherWorldKilled world)
+# Secured: a peer DDS drops with the lease it announced is lost at once, as unsecured (it was
+# held one more lease); the paced start holds no false loss. Domains 88, 89, 91.
+vantage_fault_test(Run.LauncherAgentKilledSecure ${VANTAGE_FT_DIR}/launcher_loss.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_KILL_SCENARIO} 88 ${VANTAGE_FT_WORK}/Run.LauncherAgentKilledSecure agent:r3
+  --secure ${VANTAGE_FT_WORK}/Run.LauncherAgentKilledSecure/security)
+vantage_fault_test(Run.LauncherAgentKilledSecureRealTime ${VANTAGE_FT_DIR}/launcher_loss.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_KILL_RT_SCENARIO} 89 ${VANTAGE_FT_WORK}/Run.LauncherAgentKilledSecureRealTime agent:r3 --realtime
+  --secure ${VANTAGE_FT_WORK}/Run.LauncherAgentKilledSecureRealTime/security)
+vantage_fault_test(Run.LauncherPlannerKilledSecureRealTime ${VANTAGE_FT_DIR}/launcher_loss.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_KILL_RT_SCENARIO} 91 ${VANTAGE_FT_WORK}/Run.LauncherPlannerKilledSecureRealTime planner --realtime
+  --secure ${VANTAGE_FT_WORK}/Run.LauncherPlannerKilledSecureRealTime/security)
 # launcher_killed.sh <bin> <scenario> <domain> <work> [run flags]  (domains 200..209: issue 16)
 vantage_fault_test(Run.LauncherKilled ${VANTAGE_FT_DIR}/launcher_killed.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_LONG_SCENARIO} 200 ${VANTAGE_FT_WORK}/Run.LauncherKilled)

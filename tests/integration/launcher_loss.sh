@@ -6,7 +6,8 @@
 #
 #   launcher_loss.sh <bin dir> <scenario> <domain> <work dir> <victim> [extra vantage run flags...]
 #
-# With --realtime among the flags the record is checked with `vantage check --realtime`.
+# With --realtime among the flags the record is checked with `vantage check --realtime`; with
+# `--secure DIR` the certificates are made in DIR first (`vantage certs`, the flags' --mode).
 #
 # <victim>, and what must happen:
 #   agent:<id>  the run goes on without the robot: exit 0, a complete record that
@@ -28,6 +29,15 @@ strict=0
 [[ " $* " == *" --strict "* ]] && strict=1
 check_flags=()  # a real-time record is checked as one (docs/record.md)
 [[ " $* " == *" --realtime "* ]] && check_flags+=(--realtime)
+flags=("$@")
+for ((i = 0; i < ${#flags[@]}; i++)); do
+  if [ "${flags[i]}" = --secure ]; then
+    mode=()
+    for ((j = 0; j + 1 < ${#flags[@]}; j++)); do [ "${flags[j]}" = --mode ] && mode=(--mode "${flags[j + 1]}"); done
+    "$bin/vantage" certs --scenario "$scenario" "${mode[@]}" --dir "${flags[i + 1]}" >"$work/certs.log" 2>&1 ||
+      { cat "$work/certs.log"; echo "FAIL: vantage certs"; exit 1; }
+  fi
+done
 case "$victim" in
   agent:*) program=vantage_agent; tail="--robot ${victim#agent:}" ;;
   planner) program=vantage_planner; tail="" ;;

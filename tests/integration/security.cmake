@@ -17,6 +17,8 @@ set(VANTAGE_SEC_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
 add_executable(test_dds_security ${VANTAGE_SEC_DIR}/test_dds_security.cpp)
 target_link_libraries(test_dds_security PRIVATE vantage_dds GTest::gtest_main)
 target_compile_definitions(test_dds_security PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The transport filter's parsing (a private header of the DDS layer).
+target_include_directories(test_dds_security PRIVATE ${PROJECT_SOURCE_DIR}/common/dds/src)
 vantage_set_warnings(test_dds_security)
 gtest_discover_tests(test_dds_security
   DISCOVERY_TIMEOUT 30

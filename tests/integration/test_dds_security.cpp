@@ -22,6 +22,7 @@
 #include <variant>
 #include <vector>
 
+#include "disposal_filter.hpp"
 #include "vantage/dds/bus.hpp"
 #include "vantage/dds/convert.hpp"
 #include "vantage/dds/qos.hpp"
@@ -108,6 +109,52 @@ class Security : public ::testing::Test {
  private:
   static inline std::string* directory_ = nullptr;
 };
+
+/// An RTPS message holding one DATA of the SPDP writer: with `disposal` an inline status info
+/// that disposes, else a payload (PL_CDR_LE) with the participant GUID and, with `token`, an
+/// identity token.
+std::vector<std::uint8_t> spdp_message(bool token, bool disposal = false) {
+  std::vector<std::uint8_t> m = {'R', 'T', 'P', 'S', 2, 3, 1, 15};
+  for (int i = 0; i < 12; ++i) m.push_back(static_cast<std::uint8_t>(0xa0 + i));  // GUID prefix
+  std::vector<std::uint8_t> body = {0, 0,    16, 0, 0, 1, 0, 0xc7, 0, 1,
+                                    0, 0xc2, 0,  0, 0, 0, 1, 0,    0, 0};  // ids, writerSN 1
+  if (disposal) {
+    body.insert(body.end(), {0x71, 0, 4, 0, 0, 0, 0, 3, 1, 0, 0, 0});  // status info, sentinel
+  } else {
+    body.insert(body.end(), {0, 3, 0, 0});                               // PL_CDR_LE
+    body.insert(body.end(), {0x50, 0, 16, 0});                           // PID_PARTICIPANT_GUID
+    for (int i = 0; i < 16; ++i) body.push_back(0xa0);                   // (its value)
+    if (token) body.insert(body.end(), {0x01, 0x10, 4, 0, 0, 0, 0, 0});  // PID_IDENTITY_TOKEN
+    body.insert(body.end(), {1, 0, 0, 0});                               // PID_SENTINEL
+  }
+  const std::uint8_t flags = disposal ? 0x03 : 0x05;  // E and Q, or E and D
+  m.insert(m.end(), {0x15, flags, static_cast<std::uint8_t>(body.size()), 0});
+  m.insert(m.end(), body.begin(), body.end());
+  return m;
+}
+
+TEST(TransportFilter, DropsAnnouncementsWithoutAnIdentityTokenOnly) {
+  // docs/protocol.md, "Security": an impostor without certificates that copies a GUID must
+  // never be the announcement Fast DDS creates its record of the GUID from.
+  const auto unsecured = spdp_message(false);
+  const auto secured = spdp_message(true);
+  const auto disposal = spdp_message(false, true);
+  EXPECT_TRUE(is_unsecured_announcement(unsecured.data(), unsecured.size()));
+  EXPECT_FALSE(is_unsecured_announcement(secured.data(), secured.size()));
+  EXPECT_FALSE(is_unsecured_announcement(disposal.data(), disposal.size()));
+  auto protected_message = unsecured;
+  protected_message[20] = 0x33;  // SRTPS_PREFIX: not an announcement in the clear
+  EXPECT_FALSE(is_unsecured_announcement(protected_message.data(), protected_message.size()));
+  EXPECT_FALSE(is_unsecured_announcement(unsecured.data(), 30));  // cut short: not parsed
+  // The disposal is one of an authenticated participant only when its prefix is known.
+  AuthenticatedPrefixes authenticated;
+  EXPECT_FALSE(is_unprotected_disposal_of(disposal.data(), disposal.size(), authenticated));
+  AuthenticatedPrefixes::Prefix prefix{};
+  std::copy(disposal.begin() + 8, disposal.begin() + 20, prefix.begin());
+  authenticated.add(prefix);
+  EXPECT_TRUE(is_unprotected_disposal_of(disposal.data(), disposal.size(), authenticated));
+  EXPECT_FALSE(is_unprotected_disposal_of(secured.data(), secured.size(), authenticated));
+}
 
 TEST(SecurityFilesTest, LayoutOfMakeCertsAndEnabled) {
   EXPECT_FALSE(SecurityFiles{}.enabled());
