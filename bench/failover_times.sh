@@ -18,7 +18,7 @@
 # Real time: REALTIME=1 [STEP=0.1] [STEPS=300] [RESTART_AFTER=S] runs the processes with
 # --realtime on that scenario with step_duration STEP and STEPS steps; the planner is killed at
 # line 20 and, with RESTART_AFTER, started again S seconds after the kill (0: at once, before
-# the world noticed) instead of once the held line is written.
+# the world noticed; else no sooner than the held line) instead of once the held line is written.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -79,13 +79,20 @@ for ((i = 0; i < n; i++)); do
     started=$(now)
     "$bin/vantage_planner" "${common[@]}" >/dev/null 2>"$w/planner2.log" & pids+=($!)
   }
-  if [[ -n "$restart_after" ]]; then sleep "$restart_after"; restart; fi
+  # At once: before the world noticed. Later: S s after the kill, or once the held line is
+  # written if that is later (the times before are polled meanwhile).
+  at_once=$(awk -v s="${restart_after:-x}" 'BEGIN { print (s == "0" || s == "0.0") ? 1 : 0 }')
+  [[ "$at_once" == 1 ]] && restart
   until_found "$w/world.log" "planner lost at step [0-9]+"
   detections+=("$(since "$killed")")
   lost_at=$(sed -n 's/.*planner lost at step \([0-9][0-9]*\).*/\1/p' "$w/world.log")
   until [ "$(wc -l <"$w/run.jsonl")" -gt "$lost_at" ]; do sleep 0.005; done
   helds+=("$(since "$killed")")
-  [[ -n "$restart_after" ]] || restart
+  if [[ "$at_once" != 1 ]]; then
+    [[ -n "$restart_after" ]] &&
+      sleep "$(awk -v s="$restart_after" -v e="$(since "$killed")" 'BEGIN { d = s - e; print (d > 0 ? d : 0) }')"
+    restart
+  fi
   until_found "$w/world.log" "it plans again from step"
   takeovers+=("$(since "$started")")
   for pid in "${pids[@]}"; do wait "$pid" || { echo "failover_times.sh: run $i: a process failed ($w)" >&2; exit 1; }; done
