@@ -126,8 +126,10 @@ k=$(sed -n 's/.*clock seen up to k = \(-\{0,1\}[0-9]*\)$/\1/p' "$work/forger-ins
 ! grep -q "lost at step" "$work/run-forged.log" || fail "a robot was taken for lost"
 grep -Fq "[world] warning: a participant announcing the name 'agent/r1@$run_id' is not authenticated as 'agent.r1'" \
   "$work/run-forged.log" || fail "the world did not notice the insider announcing itself as agent/r1"
-grep -Fq "[world] warning: a participant announcing the name 'planner@$run_id' is not authenticated as 'planner'" \
-  "$work/run-forged.log" || fail "the world did not notice the outsider announcing itself as planner"
+# The outsider's announcements (without DDS Security) are dropped before Fast DDS sees them
+# (docs/protocol.md, "Security"): no secured process even hears of it.
+! grep -Fq "announcing the name 'planner@$run_id'" "$work/run-forged.log" ||
+  fail "a secured process took in the announcement of the outsider (no DDS Security)"
 grep -q "writer on vantage/plan: refused" "$work/forger-insider.log" || fail "the insider could write vantage/plan"
 grep -q "writer on vantage/plan/r1: refused" "$work/forger-insider.log" || fail "the insider could write vantage/plan/r1"
 # Its own plan topic is granted in both modes (decentralised planning, and planner failover
