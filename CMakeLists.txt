@@ -38,6 +38,7 @@ endif()
 add_subdirectory(robot_agent)
 add_subdirectory(planner)
 add_subdirectory(sim_world)
+add_subdirectory(viewer)
 add_subdirectory(cli)
 
 if(VANTAGE_BUILD_TESTS)

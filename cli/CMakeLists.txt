@@ -5,6 +5,7 @@ add_library(vantage_cli_lib STATIC ${VANTAGE_CLI_SOURCES})
 target_include_directories(vantage_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vantage_cli_lib
   PUBLIC vantage_core vantage_agent_logic vantage_planner_logic vantage_world_logic vantage_app
+  PRIVATE vantage_view_live
   PRIVATE nlohmann_json::nlohmann_json)
 # `vantage run --secure` and `vantage certs` call deploy/security/make-certs.sh of this source
 # tree (VANTAGE_MAKE_CERTS overrides it).

@@ -129,6 +129,8 @@ int main(int argc, char** argv) {
                 "estimates, markers)");
   run->add_option("--ros2-frame", run_flags.ros2_frame, "Frame id of the ROS 2 mirror")
       ->capture_default_str();
+  run->add_flag("--no-view-feed", run_flags.no_view_feed,
+                "The world publishes no view feed for vantage_view (docs/view.md)");
   run->add_flag(
       "--realtime", run_flags.realtime,
       "Pace steps by the wall clock (step_duration each) instead of lockstep, as on real robots");

@@ -43,7 +43,7 @@ endfunction()
 # vantage_idl: the wire types of vantage.idl. No -cs: in its default case-insensitive mode
 # fastddsgen refuses identifiers that differ only in case, as other IDL 4 compilers do, so
 # the build keeps vantage.idl portable (see also the test Idl.CompilesWithIdlc).
-vantage_idl_library(vantage_idl ${PROJECT_BINARY_DIR}/generated FILES ${CMAKE_CURRENT_SOURCE_DIR}/vantage.idl)
+vantage_idl_library(vantage_idl ${PROJECT_BINARY_DIR}/generated FILES ${CMAKE_CURRENT_SOURCE_DIR}/vantage.idl ${CMAKE_CURRENT_SOURCE_DIR}/vantage_view.idl)
 
 # vantage_ros2_idl: the ROS 2 message types Vantage speaks to ROS 2 robots and tools
 # (idl/ros2/, rosidl's DDS layout; docs/ros2.md). -cs: rosidl names members after the

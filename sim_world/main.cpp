@@ -1,22 +1,25 @@
 // vantage_world: truth, step clock and run record. Wiring only: flags -> WorldNode -> DDS
 // runner; writes run.jsonl line by line (flushed) and plot.svg at the end (RunWriter);
-// with --view, serves the lines live to Foxglove/Lichtblick (docs/view.md, "Live view").
+// with --view, serves the lines live to Foxglove/Lichtblick (docs/view.md, "Live view"), and
+// publishes them on the view feed for vantage_view (docs/view.md, "Joining a run").
 #include <CLI/CLI.hpp>
 #include <exception>
-#include <functional>
 #include <iostream>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "vantage/app/command_line.hpp"
 #include "vantage/app/logging.hpp"
 #include "vantage/dds/ros2_mirror.hpp"
+#include "vantage/dds/view_feed.hpp"
 #include "vantage/io/output_error.hpp"
 #include "vantage/io/scenario.hpp"
+#include "vantage/io/scenario_writer.hpp"
 #include "vantage/runner/dds_runner.hpp"
 #include "vantage/view/live_server.hpp"
 #include "vantage/view/view_messages.hpp"
@@ -25,31 +28,29 @@
 
 namespace {
 
-// The world's log, also into /vantage/events of run.mcap and of the live view (warnings and
-// errors only; docs/view.md).
+// The world's log, also into /vantage/events of run.mcap, of the live view and of the view
+// feed (warnings and errors only; docs/view.md): each line takes the notes logged since the
+// line before, so all three carry the same notes with the same line.
 class EventsTee : public vantage::LogSink {
  public:
+  using Note = std::pair<vantage::LogLevel, std::string>;
   explicit EventsTee(vantage::Logger inner) : inner_(inner) {}
-  void add(std::function<void(vantage::LogLevel, std::string_view)> target) {
+  /// The notes logged since the last call.
+  std::vector<Note> take() {
     std::lock_guard<std::mutex> lock(mutex_);
-    targets_.push_back(std::move(target));
-  }
-  /// Before the targets go: what is logged after goes to the log only.
-  void clear() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    targets_.clear();
+    return std::exchange(pending_, {});
   }
   void write(vantage::LogLevel level, std::string_view message) override {
     inner_.log(level, message);
     if (level < vantage::LogLevel::warn || level >= vantage::LogLevel::off) return;
     std::lock_guard<std::mutex> lock(mutex_);
-    for (const auto& t : targets_) t(level, message);
+    pending_.emplace_back(level, std::string(message));
   }
 
  private:
   vantage::Logger inner_;
   std::mutex mutex_;
-  std::vector<std::function<void(vantage::LogLevel, std::string_view)>> targets_;
+  std::vector<Note> pending_;
 };
 
 }  // namespace
@@ -60,7 +61,7 @@ int main(int argc, char** argv) {
   CLI::App cli{"Vantage simulated world: target truth, the lockstep step clock and the run record"};
   runner::ProcessFlags flags;
   std::string out_dir = "out";
-  bool progress = false, strict = false, no_mcap = false, ros2 = false;
+  bool progress = false, strict = false, no_mcap = false, ros2 = false, no_view_feed = false;
   std::string ros2_frame = "map";
   double step_timeout = 60.0;
   std::uint64_t allow_unfused = 0;
@@ -83,6 +84,8 @@ int main(int argc, char** argv) {
   cli.add_option("--view-queue", view_options.queue_bytes,
                  "Bytes a live-view client may have waiting before its messages are dropped")
       ->capture_default_str();
+  cli.add_flag("--no-view-feed", no_view_feed,
+               "Publish no view feed for vantage_view (docs/view.md, \"Joining a run\")");
   cli.add_flag("--progress", progress, "Print a progress line per step on stdout");
   cli.add_option("--step-timeout", step_timeout, "Seconds after which a stuck step fails the run")
       ->capture_default_str();
@@ -104,20 +107,11 @@ int main(int argc, char** argv) {
   try {
     const vantage::Scenario scenario = runner::load_for_process(flags);
     vantage::world::RunWriter outputs(scenario, out_dir, !no_mcap);
-    events.add(
-        [&outputs](vantage::LogLevel level, std::string_view text) { outputs.note(level, text); });
     // The live view: the same messages as run.mcap, from the same builder (docs/view.md).
     std::optional<vantage::view::ViewMessages> view_messages;
     std::unique_ptr<vantage::view::LiveServer> view;
-    struct Detach {
-      EventsTee& tee;
-      ~Detach() { tee.clear(); }
-    } detach{events};  // destroyed first: the tee's targets above outlive their use
     if (view_port) {
       view_messages.emplace(scenario);
-      events.add([&view_messages](vantage::LogLevel level, std::string_view text) {
-        view_messages->note(level, text);
-      });
       std::vector<vantage::view::LiveChannel> channels;
       for (const auto& c : view_messages->channels())
         channels.push_back({c.topic, c.schema_name, c.schema});
@@ -146,11 +140,29 @@ int main(int argc, char** argv) {
       mirror = std::make_unique<vantage::dds::ros2::MissionMirror>(
           scenario,
           vantage::dds::ros2::MirrorOptions{flags.domain, flags.profile, ros2_frame, log});
+    // The view feed (docs/view.md, "Joining a run"): not under --secure, whose permissions
+    // grant the feed's participant no identity (vantage_view refuses --secure).
+    std::unique_ptr<vantage::dds::ViewFeedWriter> feed;
+    if (!no_view_feed && flags.secure.empty()) {
+      feed = std::make_unique<vantage::dds::ViewFeedWriter>(
+          vantage::dds::ViewFeedOptions{flags.domain, flags.profile, flags.run_id, log});
+      feed->publish_scenario(vantage::format_scenario_yaml(scenario));
+    }
     options.on_record = [&](const vantage::RecordLine& line) {
+      const std::vector<EventsTee::Note> notes = events.take();
+      for (const auto& [level, text] : notes) {
+        outputs.note(level, text);
+        if (view) view_messages->note(level, text);
+      }
       outputs.append(line);
       if (view)
         for (const auto& m : view_messages->of_line(line))
           view->publish(m.channel, m.log_time, m.data);
+      if (feed) {  // after the outputs: a viewer shows what run.mcap holds
+        vantage::dds::ViewLineSample sample{flags.run_id, line.k, vantage::to_json_line(line), {}};
+        for (const auto& [level, text] : notes) sample.notes.push_back({level, text});
+        feed->publish_line(sample);
+      }
       if (mirror) mirror->publish(line);
       if (progress) std::cout << vantage::world::progress_line(scenario, line) << std::endl;
     };
@@ -171,6 +183,7 @@ int main(int argc, char** argv) {
     }
     const int rc = runner::run_over_dds(node, run);
     if (view) view->drain(1000);  // the last lines reach the clients that keep up
+    if (feed) feed->wait_acknowledged(std::chrono::milliseconds(500));  // and the viewers
     if (rc == app::exit_code::ok) outputs.finish();  // the plot only of a complete run
     return rc;
   } catch (const vantage::OutputError& e) {

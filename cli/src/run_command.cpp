@@ -1,12 +1,9 @@
 #include "vantage/cli/run_command.hpp"
 
-#include <arpa/inet.h>
 #include <fcntl.h>
-#include <netinet/in.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
-#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -39,6 +36,7 @@
 #include "vantage/planning/search_size.hpp"
 #include "vantage/protocol/messages.hpp"
 #include "vantage/protocol/run_id.hpp"
+#include "vantage/view/live_server.hpp"
 #include "vantage/world/run_output.hpp"
 
 namespace vantage::cli {
@@ -359,6 +357,7 @@ std::vector<Launch> launches(const RunFlags& flags, const Scenario& scenario, in
   for (const char* a : {"--out", flags.out.c_str()}) world_args.emplace_back(a);
   if (!flags.quiet) world_args.emplace_back("--progress");
   if (flags.no_mcap) world_args.emplace_back("--no-mcap");
+  if (flags.no_view_feed) world_args.emplace_back("--no-view-feed");
   if (flags.view_port) {
     for (const std::string& a : {std::string("--view"), std::to_string(*flags.view_port),
                                  std::string("--view-address"), flags.view_address})
@@ -679,34 +678,16 @@ void print_degradation(std::ostream& out, const Scenario& scenario,
 namespace {
 
 // The live view's port must be free before anything starts: a run must not go on silently
-// without its view (docs/view.md). An IPv4 address only, as the world's server takes.
+// without its view (docs/view.md).
 void require_view_port_free(const std::string& address, int port) {
-  if (port < 0 || port > 65535)
-    throw std::invalid_argument("run: --view " + std::to_string(port) + " is not a port");
-  if (port == 0) return;
-  sockaddr_in at{};
-  at.sin_family = AF_INET;
-  at.sin_port = htons(static_cast<std::uint16_t>(port));
-  if (inet_pton(AF_INET, address.c_str(), &at.sin_addr) != 1)
-    throw std::invalid_argument("run: --view-address '" + address + "' is not an IPv4 address");
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  if (fd < 0)
-    throw std::runtime_error(std::string("run: cannot open a socket: ") + std::strerror(errno));
-  const int reuse =
-      1;  // as the world's server: a listener refuses, a closed run's TIME_WAIT does not
-  (void)::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &reuse, sizeof reuse);
-  const int bound = ::bind(fd, reinterpret_cast<const sockaddr*>(&at), sizeof at);
-  const int error = errno;
-  ::close(fd);
-  if (bound != 0)
-    throw std::invalid_argument("run: the live view cannot listen on " + address + ":" +
-                                std::to_string(port) + ": " + std::strerror(error) +
-                                " (another --view on that port? choose another with --view PORT)");
+  if (const std::string why = view::live_view_port_problem(address, port); !why.empty())
+    throw std::invalid_argument("run: " + why);
 }
 
 }  // namespace
 
-int run_distributed(const RunFlags& flags) {
+int run_distributed(const RunFlags& given_flags) {
+  RunFlags flags = given_flags;  // --no-view-feed may be added below
   const Logger log = app::logger();
   const auto start = std::chrono::steady_clock::now();
   Scenario scenario = load_scenario(flags.scenario);  // refused here, before any process starts
@@ -730,6 +711,14 @@ int run_distributed(const RunFlags& flags) {
   for (const RobotSpec& r : scenario.robots) ros2_participants += r.io == RobotIoKind::ros2 ? 1 : 0;
   if (flags.ros2) ++ros2_participants;  // the world's mirror
   const std::size_t processes = vantage_processes(scenario) + ros2_participants;
+  // The world's view feed is a participant too (docs/view.md, "Joining a run"): left out
+  // rather than refusing a run that fits without it.
+  if (flags.profile.empty() && !flags.secure && !flags.no_view_feed &&
+      processes + 1 > static_cast<std::size_t>(kParticipantIdsPerDomain)) {
+    log.info("run: no view feed for vantage_view: the run's " + std::to_string(processes) +
+             " participants leave the built-in profile no participant id for it");
+    flags.no_view_feed = true;
+  }
   if (flags.profile.empty() && processes > static_cast<std::size_t>(kParticipantIdsPerDomain))
     throw std::invalid_argument(
         "run: " + std::to_string(scenario.robots.size()) + " robots make " +

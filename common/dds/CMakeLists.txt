@@ -28,6 +28,7 @@ add_library(vantage_dds STATIC
   src/fastdds_log.cpp
   src/profiles.cpp
   src/ros2.cpp
+  src/view_feed.cpp
   src/static_discovery.cpp
   ${VANTAGE_DDS_EMBEDDED_PROFILE})
 target_include_directories(vantage_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -9,7 +9,7 @@ add_custom_command(
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_schemas.cmake
   DEPENDS ${VANTAGE_VIEW_SCHEMAS} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_schemas.cmake
   COMMENT "Embedding the Foxglove schemas")
-add_library(vantage_view STATIC src/mcap_writer.cpp src/view_messages.cpp src/record_view.cpp ${VANTAGE_VIEW_EMBEDDED})
+add_library(vantage_view STATIC src/mcap_writer.cpp src/view_messages.cpp src/record_view.cpp src/joined_view.cpp ${VANTAGE_VIEW_EMBEDDED})
 target_include_directories(vantage_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vantage_view PUBLIC vantage_io PRIVATE nlohmann_json::nlohmann_json)
 vantage_set_warnings(vantage_view)

@@ -9,6 +9,7 @@
 #    50 ..  57  ros2.cmake (ROS 2 robots); 58 tests/interop (Ros2.CycloneRobot); 59 kept for them
 #    60 ..  75  test_dds_bus (VANTAGE_TEST_DOMAIN_BASE + index)
 #   100 .. 109  compare.cmake (Compare.Distributed)
+#   110 .. 117  view.cmake (vantage_view: 110, 111 taken)
 #   126 .. 131  runs.cmake (8 and 16 robots)
 #   140 .. 149  runs.cmake
 #   150 .. 179  faults.cmake (150 .. 161, 170, 172 taken); 171 runs.cmake (RealTime.coordinated);

@@ -2,8 +2,15 @@
 // one file that includes websocketpp 0.8.2, which does not compile as C++20.
 #include "vantage/view/live_server.hpp"
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <atomic>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -272,6 +279,27 @@ std::vector<LiveClientCount> LiveServer::counts() const {
   std::vector<LiveClientCount> out = impl_->gone;
   for (const auto& [h, c] : impl_->clients) out.push_back({c.peer, c.sent, c.dropped});
   return out;
+}
+
+std::string live_view_port_problem(const std::string& address, int port) {
+  if (port < 0 || port > 65535) return "--view " + std::to_string(port) + " is not a port";
+  if (port == 0) return {};
+  sockaddr_in at{};
+  at.sin_family = AF_INET;
+  at.sin_port = htons(static_cast<std::uint16_t>(port));
+  if (inet_pton(AF_INET, address.c_str(), &at.sin_addr) != 1)
+    return "--view-address '" + address + "' is not an IPv4 address";
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return std::string("cannot open a socket: ") + std::strerror(errno);
+  // As the server: a listener refuses, a closed run's TIME_WAIT does not.
+  const int reuse = 1;
+  (void)::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &reuse, sizeof reuse);
+  const int bound = ::bind(fd, reinterpret_cast<const sockaddr*>(&at), sizeof at);
+  const int error = errno;
+  ::close(fd);
+  if (bound == 0) return {};
+  return "the live view cannot listen on " + address + ":" + std::to_string(port) + ": " +
+         std::strerror(error) + " (another --view on that port? choose another with --view PORT)";
 }
 
 std::string live_view_url(const std::string& address, std::uint16_t port) {

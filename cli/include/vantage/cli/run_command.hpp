@@ -41,6 +41,9 @@ struct RunFlags {
   bool strict = false;              ///< any lost process fails the run (exit_code::strict_loss)
   bool ros2 = false;  ///< the world mirrors the mission on ROS 2 topics (docs/ros2.md)
   std::string ros2_frame = "map";
+  /// The world publishes no view feed for vantage_view (docs/view.md, "Joining a run"); also
+  /// so, with a log line, when its participant would exceed the built-in profile's 32.
+  bool no_view_feed = false;
   LogLevel log_level = LogLevel::info;  ///< passed to every process
   /// DDS Security (docs/protocol.md, "Security"): the certificates are made or brought up
   /// to date in `secure_dir` (empty: <out>/security) by make-certs.sh, and every process is

@@ -63,6 +63,13 @@ class LiveServer {
   std::unique_ptr<Impl> impl_;
 };
 
+/// Why a live view could not listen on `address` (IPv4) and `port`, checked by binding it
+/// as the server would: "" when it can (or port 0, any free one), else e.g. "--view-address
+/// 'x' is not an IPv4 address" or "the live view cannot listen on 127.0.0.1:8765: Address
+/// already in use (another --view on that port? choose another with --view PORT)". So a
+/// process refuses a taken port before it starts anything (docs/view.md).
+[[nodiscard]] std::string live_view_port_problem(const std::string& address, int port);
+
 /// "ws://ADDRESS:PORT", and the Foxglove/Lichtblick web app's address that opens it.
 [[nodiscard]] std::string live_view_url(const std::string& address, std::uint16_t port);
 
