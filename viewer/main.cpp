@@ -230,8 +230,13 @@ int main(int argc, char** argv) {
       }
       if (vantage::runner::stop_requested()) return app::exit_code::interrupted;
       // A writer that leaves has delivered what it wrote (reliable), so a feed unmatched with
-      // nothing queued for a second is gone for good.
-      if (feed.matched_writers() == 0) {
+      // nothing queued for a second is gone for good. Asked without the inbox's lock: the
+      // reader's listener holds the reader's lock while it takes the inbox's.
+      lock.unlock();
+      const bool feed_gone = feed.matched_writers() == 0;
+      lock.lock();
+      if (!inbox.lines.empty()) continue;
+      if (feed_gone) {
         if (!feed_seen_gone) writer_gone = Clock::now();
         feed_seen_gone = true;
         if (Clock::now() - writer_gone > std::chrono::seconds(1)) {
