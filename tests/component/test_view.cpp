@@ -12,6 +12,8 @@
 #include "vantage/cli/sim_command.hpp"
 #include "vantage/io/output_error.hpp"
 #include "vantage/io/scenario.hpp"
+#include "vantage/io/scenario_writer.hpp"
+#include "vantage/view/joined_view.hpp"
 #include "vantage/view/mcap_writer.hpp"
 #include "vantage/view/view_messages.hpp"
 
@@ -98,6 +100,71 @@ TEST(ViewMessages, SameRecordSameMessages) {
       EXPECT_EQ(ma[i].data, mb[i].data);
     }
   }
+}
+
+// vantage_view's view (docs/view.md, "Joining a run"): from the scenario's YAML and the record
+// lines' JSON, with the notes, the very messages the world's builder gives.
+TEST(JoinedView, FeedTextGivesTheWorldsMessages) {
+  vantage::Scenario scenario =
+      vantage::load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/scenarios/default.yaml");
+  scenario.steps = 10;
+  const auto record = vantage::cli::simulate(scenario);
+  const vantage::view::FeedScenario parsed =
+      vantage::view::parse_feed_scenario(vantage::format_scenario_yaml(scenario), "feed");
+  ASSERT_TRUE(parsed.status.ok()) << parsed.status.message();
+  vantage::view::JoinedView joined(*parsed.scenario);
+  vantage::view::ViewMessages world(scenario);
+  ASSERT_EQ(joined.channels().size(), world.channels().size());
+  const std::vector<std::pair<vantage::LogLevel, std::string>> notes = {
+      {vantage::LogLevel::warn, "robot 'r2' lost at step 3"}};
+  for (const auto& line : record) {
+    if (line.k == 3) world.note(notes[0].first, notes[0].second);
+    std::vector<vantage::view::ViewMessage> got;
+    const vantage::Status taken = joined.take_line(
+        line.k, vantage::to_json_line(line),
+        line.k == 3 ? notes : std::vector<std::pair<vantage::LogLevel, std::string>>{}, got);
+    ASSERT_TRUE(taken.ok()) << taken.message();
+    const auto expected = world.of_line(line);
+    ASSERT_EQ(got.size(), expected.size()) << "k=" << line.k;
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      EXPECT_EQ(got[i].channel, expected[i].channel);
+      EXPECT_EQ(got[i].log_time, expected[i].log_time);
+      EXPECT_EQ(got[i].data, expected[i].data);
+    }
+  }
+  EXPECT_TRUE(joined.complete());
+}
+
+// What a viewer refuses, named, and a refused line changes nothing.
+TEST(JoinedView, BadFeedSamplesAreRefused) {
+  EXPECT_FALSE(vantage::view::parse_feed_scenario("robots: [unclosed", "feed").status.ok());
+  vantage::Scenario scenario =
+      vantage::load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/scenarios/default.yaml");
+  scenario.steps = 3;
+  const auto record = vantage::cli::simulate(scenario);
+  vantage::view::JoinedView joined(scenario);
+  std::vector<vantage::view::ViewMessage> out;
+  const auto refused = [&](int k, const std::string& text) {
+    const vantage::Status s = joined.take_line(k, text, {}, out);
+    EXPECT_FALSE(s.ok()) << text;
+    return s.message();
+  };
+  EXPECT_NE(refused(0, "{not json").find("not a record line"), std::string::npos);
+  const std::string line0 = vantage::to_json_line(record[0]);
+  EXPECT_NE(refused(1, line0).find("the sample says k=1, its line k=0"), std::string::npos);
+  vantage::RecordLine stranger = record[0];
+  stranger.robots[0].id = "r9";
+  EXPECT_EQ(refused(0, vantage::to_json_line(stranger)), "unknown robot 'r9' in robots");
+  stranger = record[0];
+  stranger.targets[0].id = "t9";
+  EXPECT_EQ(refused(0, vantage::to_json_line(stranger)), "unknown target 't9' in targets");
+  stranger = record[0];
+  stranger.k = 99;
+  EXPECT_EQ(refused(99, vantage::to_json_line(stranger)), "step 99 outside 0 ... 3");
+  EXPECT_FALSE(joined.last_k());
+  ASSERT_TRUE(joined.take_line(0, line0, {}, out).ok());
+  EXPECT_NE(refused(0, line0).find("not after the last line taken (k=0)"), std::string::npos);
+  EXPECT_EQ(*joined.last_k(), 0);
 }
 
 }  // namespace
