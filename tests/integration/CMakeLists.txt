@@ -12,6 +12,7 @@
 #               in real time, 1 s steps); security.cmake 86, 87 (impostors at the start);
 #               faults.cmake 88, 89, 91 (secured losses); 90 kept for them
 #   100 .. 109  compare.cmake (Compare.Distributed)
+#   110 .. 117  view.cmake (vantage_view: 110, 111 taken)
 #   126 .. 131  runs.cmake (8 and 16 robots)
 #   140 .. 149  runs.cmake
 #   150 .. 179  faults.cmake (150 .. 161, 170, 172 taken); 171 runs.cmake (RealTime.coordinated);
