@@ -648,6 +648,8 @@ RecordPlan WorldNode::recorded_plan(int k, const std::vector<std::size_t>& plann
     plan.by.emplace_back(id, a.source);
     sequences.push_back({a.controls, 1});
     if (a.plan) plan.seconds = std::max(plan.seconds, a.plan->seconds);
+    if (a.plan && a.source != PlanSource::held && a.plan->step_multiplier != 1)
+      plan.step_multiplier.emplace_back(id, a.plan->step_multiplier);
     as_the_mode_plans = as_the_mode_plans && a.source == own;
     joint = joint && a.source == PlanSource::planner && a.plan;
   }

@@ -164,6 +164,9 @@ function compareLine(line, msgs, stepNs) {
     check((p.bound ?? undefined) === line.plan.bound, `${at}: the plan's bound differs`);
     check(JSON.stringify(p.controls) === JSON.stringify(line.plan.controls), `${at}: the controls differ`);
     check(JSON.stringify(p.by) === JSON.stringify(line.plan.by ?? {}), `${at}: plan.by differs`);
+    // Every robot with controls has its step multiplier; the record names only those > 1.
+    const multipliers = Object.fromEntries(Object.keys(line.plan.controls).map((id) => [id, line.plan.step_multiplier?.[id] ?? 1]));
+    check(JSON.stringify(p.step_multiplier) === JSON.stringify(multipliers), `${at}: plan.step_multiplier differs`);
   }
   const scene = one("/vantage/scene");
   for (const r of line.robots) {

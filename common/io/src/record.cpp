@@ -112,6 +112,11 @@ Json plan_json(const RecordPlan& plan, int k) {
   }
   if (!plan.own_state.empty()) out["own_state"] = plan.own_state;
   if (!plan.cut_short.empty()) out["cut_short"] = plan.cut_short;
+  if (!plan.step_multiplier.empty()) {
+    Json multipliers = Json::object();
+    for (const auto& [robot, c] : plan.step_multiplier) multipliers[robot] = c;
+    out["step_multiplier"] = std::move(multipliers);
+  }
   return out;
 }
 
@@ -289,6 +294,16 @@ RecordPlan parse_plan(const Json& json) {
       if (!(*cut)[i].is_string())
         fail(indexed("plan.cut_short", i), "expected a robot id, got " + type_name((*cut)[i]));
       plan.cut_short.push_back((*cut)[i].get<std::string>());
+    }
+  }
+  if (const auto c = json.find("step_multiplier"); c != json.end()) {
+    if (!c->is_object()) fail("plan.step_multiplier", "expected an object, got " + type_name(*c));
+    for (auto it = c->begin(); it != c->end(); ++it) {
+      if (!it->is_number_integer() || it->get<long long>() < 1 ||
+          it->get<long long>() > std::numeric_limits<int>::max())
+        fail("plan.step_multiplier." + it.key(),
+             "expected an integer >= 1, got " + (it->is_number() ? it->dump() : type_name(*it)));
+      plan.step_multiplier.emplace_back(it.key(), it->get<int>());
     }
   }
   return plan;

@@ -149,10 +149,11 @@ std::string targets_schema(const Scenario& scenario) {
 }
 
 std::string plan_schema(const Scenario& scenario) {
-  Json controls = Json::object(), by = Json::object();
+  Json controls = Json::object(), by = Json::object(), multipliers = Json::object();
   for (const auto& r : scenario.robots) {
     controls[r.id] = {{"type", "array"}, {"items", number_schema()}};
     by[r.id] = string_enum({"planner", "agent", "held"});
+    multipliers[r.id] = {{"type", "integer"}, {"minimum", 1}};
   }
   Json s = object_schema(
       {
@@ -161,6 +162,8 @@ std::string plan_schema(const Scenario& scenario) {
           {"by", {{"type", "object"}, {"properties", by}, {"additionalProperties", false}}},
           {"controls",
            {{"type", "object"}, {"properties", controls}, {"additionalProperties", false}}},
+          {"step_multiplier",
+           {{"type", "object"}, {"properties", multipliers}, {"additionalProperties", false}}},
           {"objective", number_schema()},
           {"bound", number_schema()},
           {"gap", number_schema()},
@@ -300,13 +303,19 @@ std::string ViewMessages::targets(const RecordLine& line) const {
 std::string ViewMessages::plan(const RecordLine& line) const {
   const RecordPlan& p = *line.plan;
   Json controls = Json::object(), by = Json::object(), own = Json::array();
-  for (const auto& [id, omegas] : p.controls) controls[id] = omegas;
+  Json multipliers = Json::object();
+  for (const auto& [id, omegas] : p.controls) {
+    controls[id] = omegas;
+    multipliers[id] = 1;  // the record names only the robots whose c > 1 (docs/record.md)
+  }
+  for (const auto& [id, c] : p.step_multiplier) multipliers[id] = c;
   for (const auto& [id, source] : p.by) by[id] = to_string(source);
   for (const auto& id : p.own_state) own.push_back(id);
   Json out = {{"k", line.k},
               {"planned_by", planned_by(p, scenario_.planner.mode)},
               {"by", std::move(by)},
               {"controls", std::move(controls)},
+              {"step_multiplier", std::move(multipliers)},
               {"objective", p.objective}};
   if (p.bound) {
     out["bound"] = *p.bound;

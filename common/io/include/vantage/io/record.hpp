@@ -63,6 +63,11 @@ struct RecordPlan {
   /// Real time, coordinated: the robots whose agent applied the best plan so far when the
   /// negotiation stopped at its deadline (JSON key "cut_short"; absent when empty).
   std::vector<std::string> cut_short;
+  /// The step multiplier c of the zero-information rule of each robot whose plan has c > 1
+  /// (JSON key "step_multiplier", robot id -> c, in the order of `controls`; absent when every
+  /// plan has c = 1, as almost always, so those records are unchanged). Held controls and
+  /// controls the world took from a robot's done (it missed the plan sample) count as 1.
+  std::vector<std::pair<std::string, int>> step_multiplier;
 };
 
 struct RecordLine {
