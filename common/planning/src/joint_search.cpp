@@ -227,19 +227,32 @@ class JointSearch {
   [[nodiscard]] const std::vector<Sym2>& prior() const { return *prior_; }
   [[nodiscard]] double* memo(std::size_t j) { return memo_.data() + memo_offset_[j]; }
 
+  /// Everything the search of these robots needs before it starts, step by step.
   void prepare() {
-    const Directions& dirs = directions();
     sees_.assign(n_ * m_, 0);
     last_.assign(m_, -1);
     const ObjectiveTraits& traits = objective_traits(objective_);
     use_bound_ = traits.rayleigh_bound && n_ > 1;
     open_bounds_ready_ = false;
     tiebreak_bound_ = traits.trace_bounded;
-    // One pass per robot over its candidates: which targets it sees, its largest trace, the
-    // visiting-order keys, and (directional bound, robots >= 1) max_a v_d' A_rj(a) v_d per
-    // direction.
-    // suffix_[(L*m + j)*D + d] = sum over robots r >= L of those maxima (L >= 1).
+    // suffix_[(L*m + j)*D + d] = sum over robots r >= L of max_a v_d' A_rj(a) v_d (L >= 1).
     suffix_.assign((n_ + 1) * m_ * kDirections, 0.0);
+    lay_out_visiting_orders();
+    double scale = 1.0;
+    for (std::size_t r = n_; r-- > 0;) {
+      scale += scan_candidates(r);
+      for (std::size_t j = 0; j < m_; ++j)
+        if (sees(r, j) && last_[j] < 0) last_[j] = static_cast<int>(r);
+      sort_visiting_order(r);
+    }
+    for (const auto& p : prior()) scale += p.xx + p.yy;
+    set_rounding_margins(scale);
+    classify_targets();
+    size_search_storage();
+  }
+
+  /// Where each robot's visiting order starts in order_.
+  void lay_out_visiting_orders() {
     std::size_t total = 0;
     order_begin_.resize(n_ + 1);
     for (std::size_t r = 0; r < n_; ++r) {
@@ -248,58 +261,68 @@ class JointSearch {
     }
     order_begin_[n_] = total;
     order_.resize(total);
-    double scale = 1.0;
-    for (std::size_t r = n_; r-- > 0;) {
-      const RobotCandidates& candidates = robots_[r];
-      const bool directional = use_bound_ && r >= 1;
-      double* here = suffix_.data() + r * m_ * kDirections;  // maxima first, suffix sums below
-      double max_trace = 0.0;
-      for (std::size_t a = 0; a < candidates.count; ++a) {
-        for (std::size_t j = 0; j < m_; ++j) {
-          const Sym2& s = candidates.information[a * m_ + j];
-          if (s.is_zero()) continue;  // sees nothing: adds 0 to every quadratic form
-          sees_[r * m_ + j] = 1;
-          max_trace = std::max(max_trace, s.xx + s.yy);
-          if (directional) {
-            double* best = here + j * kDirections;
-            for (int d = 0; d < kDirections; ++d) best[d] = std::max(best[d], dirs.quad(d, s));
-          }
+  }
+
+  /// One pass over robot r's candidates (robots after r already scanned): which targets it
+  /// sees and (directional bound, r >= 1) max_a v_d' A_rj(a) v_d per direction, added to the
+  /// sums of the robots after it. Returns its largest trace.
+  double scan_candidates(std::size_t r) {
+    const Directions& dirs = directions();
+    const RobotCandidates& candidates = robots_[r];
+    const bool directional = use_bound_ && r >= 1;
+    double* here = suffix_.data() + r * m_ * kDirections;  // maxima first, suffix sums below
+    double max_trace = 0.0;
+    for (std::size_t a = 0; a < candidates.count; ++a) {
+      for (std::size_t j = 0; j < m_; ++j) {
+        const Sym2& s = candidates.information[a * m_ + j];
+        if (s.is_zero()) continue;  // sees nothing: adds 0 to every quadratic form
+        sees_[r * m_ + j] = 1;
+        max_trace = std::max(max_trace, s.xx + s.yy);
+        if (directional) {
+          double* best = here + j * kDirections;
+          for (int d = 0; d < kDirections; ++d) best[d] = std::max(best[d], dirs.quad(d, s));
         }
-      }
-      scale += max_trace;
-      if (directional) {
-        const double* next = suffix_.data() + (r + 1) * m_ * kDirections;
-        for (std::size_t k = 0; k < m_ * kDirections; ++k) here[k] += next[k];
-      }
-      for (std::size_t j = 0; j < m_; ++j)
-        if (sees(r, j) && last_[j] < 0) last_[j] = static_cast<int>(r);
-      // Visit promising sequences first so that good plans are found early and bound well
-      // (J with this robot alone). Not the last robot: its loop rejects against the best J
-      // found anywhere, and alone (n = 1) the key would be the whole evaluation again.
-      std::uint32_t* order = order_.data() + order_begin_[r];
-      std::iota(order, order + candidates.count, 0u);
-      if (r + 1 < n_) {
-        key_.resize(candidates.count);
-        for (std::size_t a = 0; a < candidates.count; ++a) {
-          double h = std::numeric_limits<double>::infinity();
-          for (std::size_t j = 0; j < m_; ++j)
-            h = std::min(h,
-                         target_score(objective_, prior()[j] + candidates.information[a * m_ + j]));
-          key_[a] = h;
-        }
-        std::sort(order, order + candidates.count, [&](std::uint32_t a, std::uint32_t b) {
-          return key_[a] > key_[b] || (key_[a] == key_[b] && a < b);
-        });
       }
     }
-    for (const auto& p : prior()) scale += p.xx + p.yy;
+    if (directional) {
+      const double* next = suffix_.data() + (r + 1) * m_ * kDirections;
+      for (std::size_t k = 0; k < m_ * kDirections; ++k) here[k] += next[k];
+    }
+    return max_trace;
+  }
+
+  /// Robot r's visiting order: promising sequences first so that good plans are found early
+  /// and bound well (J with this robot alone). Not the last robot: its loop rejects against
+  /// the best J found anywhere, and alone (n = 1) the key would be the whole evaluation again.
+  void sort_visiting_order(std::size_t r) {
+    const RobotCandidates& candidates = robots_[r];
+    std::uint32_t* order = order_.data() + order_begin_[r];
+    std::iota(order, order + candidates.count, 0u);
+    if (r + 1 == n_) return;
+    key_.resize(candidates.count);
+    for (std::size_t a = 0; a < candidates.count; ++a) {
+      double h = std::numeric_limits<double>::infinity();
+      for (std::size_t j = 0; j < m_; ++j)
+        h = std::min(h, target_score(objective_, prior()[j] + candidates.information[a * m_ + j]));
+      key_[a] = h;
+    }
+    std::sort(order, order + candidates.count, [&](std::uint32_t a, std::uint32_t b) {
+      return key_[a] > key_[b] || (key_[a] == key_[b] && a < b);
+    });
+  }
+
+  /// `scale`: 1 + the largest traces of the robots + the traces of the prior.
+  void set_rounding_margins(double scale) {
     // Rounding in J and in the bound is a few ulps of the matrices' size; 1e-9 of it is a
     // margin millions of times larger, and still far below any difference that matters.
     margin_ = 1e-9 * scale;
     // The tie-break sum adds m such terms (each of size <= scale).
     tiebreak_margin_ = static_cast<double>(m_) * margin_;
+  }
 
-    // Target classes per level L >= 1 (robots L.. remaining).
+  /// The target classes per level L >= 1 (robots L.. remaining): none, single (grouped by
+  /// the robot that sees them) and multi.
+  void classify_targets() {
     target_classes_.assign(n_ + 1, TargetClasses{});
     none_.clear();
     multi_.clear();
@@ -321,19 +344,27 @@ class JointSearch {
       classes.none.end = static_cast<std::uint32_t>(none_.size());
       classes.multi.end = static_cast<std::uint32_t>(multi_.size());
       classes.groups.begin = static_cast<std::uint32_t>(groups_.size());
-      for (std::size_t q = level; q < n_; ++q) {
-        Group g;
-        g.q = static_cast<std::uint32_t>(q);
-        g.targets.begin = static_cast<std::uint32_t>(group_targets_.size());
-        for (std::size_t j = 0; j < m_; ++j)
-          if (seers_[j] == 1 && last_[j] == static_cast<int>(q))
-            group_targets_.push_back(static_cast<std::uint32_t>(j));
-        g.targets.end = static_cast<std::uint32_t>(group_targets_.size());
-        if (g.targets.end > g.targets.begin) groups_.push_back(g);
-      }
+      for (std::size_t q = level; q < n_; ++q) add_group(q);
       classes.groups.end = static_cast<std::uint32_t>(groups_.size());
     }
+  }
 
+  /// The group of robot q at the level classify_targets is at (seers_): the targets only q
+  /// sees, if any.
+  void add_group(std::size_t q) {
+    Group g;
+    g.q = static_cast<std::uint32_t>(q);
+    g.targets.begin = static_cast<std::uint32_t>(group_targets_.size());
+    for (std::size_t j = 0; j < m_; ++j)
+      if (seers_[j] == 1 && last_[j] == static_cast<int>(q))
+        group_targets_.push_back(static_cast<std::uint32_t>(j));
+    g.targets.end = static_cast<std::uint32_t>(group_targets_.size());
+    if (g.targets.end > g.targets.begin) groups_.push_back(g);
+  }
+
+  /// The partial sums, the memo (one score per candidate of the last robot seeing each
+  /// target) and the per-target scratch of the pruning and the leaf level.
+  void size_search_storage() {
     partial_sums_.assign(n_ * m_, Sym2{});
     memo_offset_.resize(m_);
     std::size_t memo_size = 0;
@@ -401,94 +432,119 @@ class JointSearch {
     memo_max_[j] = best;
   }
 
+  /// What prunable knows of the tie-break sum of the leaves below a node so far.
+  struct TiebreakUpper {
+    double sum = 0.0;     ///< upper bound of the tie-break sum
+    bool capped = false;  ///< no leaf below can have J > best J
+    bool holds = false;   ///< the bound on the tie-break sum applies
+  };
+
   /// True when no leaf below the node (robots < level fixed, partial sums x) can beat the
   /// best plan found so far (see joint_search.hpp). Called only once a plan is found.
   [[nodiscard]] bool prunable(std::size_t level, const Sym2* x) {
     const TargetClasses& classes = target_classes_[level];
-    const bool last_level = level + 1 == n_;
-    double tiebreak_upper = 0.0;  // upper bound of the tie-break sum
-    bool capped = false;          // no leaf below can have J > best J
-    bool tiebreak_bound_holds = tiebreak_bound_;
+    TiebreakUpper upper{.holds = tiebreak_bound_};
     for (std::uint32_t i = classes.none.begin; i < classes.none.end; ++i) {
       const std::uint32_t j = none_[i];
-      const double s = target_score(objective_, x[j]);
-      if (s < best_j_) return true;
-      if (s <= best_j_) capped = true;
-      tiebreak_upper += s;
+      if (exact_score_loses(target_score(objective_, x[j]), upper)) return true;
     }
     for (std::uint32_t i = classes.multi.begin; i < classes.multi.end; ++i) {
       const std::uint32_t j = multi_[i];
       if (!use_bound_) {
-        tiebreak_bound_holds = false;
+        upper.holds = false;
         continue;
       }
-      double bound = 0.0;
-      if (directional_bound_below(level, j, x[j], best_j_ - margin_, bound)) return true;
-      tiebreak_upper += bound;
+      if (directional_bound_loses(level, j, x[j], upper)) return true;
     }
+    const bool last_level = level + 1 == n_;
     for (std::uint32_t gi = classes.groups.begin; gi < classes.groups.end; ++gi) {
       const Group& g = groups_[gi];
-      if (last_level) {
-        // The leaf loop does the exact work; here only what is known cheaply.
-        for (std::uint32_t t = g.targets.begin; t < g.targets.end; ++t) {
-          const std::uint32_t j = group_targets_[t];
-          if (!memo_matches(j, x[j]) && !sees(level - 1, j)) compute_memo(j, x[j]);
-          if (memo_matches(j, x[j])) {
-            const double s = memo_max_[j];
-            if (s < best_j_) return true;
-            if (s <= best_j_) capped = true;
-            tiebreak_upper += s;
-          } else if (use_bound_) {
-            double bound = 0.0;
-            if (directional_bound_below(level, j, x[j], best_j_ - margin_, bound)) return true;
-            tiebreak_upper += bound;
-          } else {
-            tiebreak_bound_holds = false;
-          }
-        }
-        continue;
+      if (last_level ? last_robot_group_loses(level, g, x, upper) : group_loses(g, x, upper))
+        return true;
+    }
+    return upper.holds && upper.capped && upper.sum < best_tiebreak_ - tiebreak_margin_;
+  }
+
+  /// A target whose score s is exact whatever the remaining robots do (or the best they can
+  /// give it): true if it loses against the best J, else its share of the tie-break bound.
+  [[nodiscard]] bool exact_score_loses(double s, TiebreakUpper& upper) const {
+    if (s < best_j_) return true;
+    if (s <= best_j_) upper.capped = true;
+    upper.sum += s;
+    return false;
+  }
+
+  /// A target bounded by the directional bound: true if the bound is below the best J.
+  [[nodiscard]] bool directional_bound_loses(std::size_t level, std::size_t j, const Sym2& x,
+                                             TiebreakUpper& upper) {
+    double bound = 0.0;
+    if (directional_bound_below(level, j, x, best_j_ - margin_, bound)) return true;
+    upper.sum += bound;
+    return false;
+  }
+
+  /// The group of the last robot (level == n - 1): the leaf loop does the exact work; here
+  /// only what is known cheaply.
+  [[nodiscard]] bool last_robot_group_loses(std::size_t level, const Group& g, const Sym2* x,
+                                            TiebreakUpper& upper) {
+    for (std::uint32_t t = g.targets.begin; t < g.targets.end; ++t) {
+      const std::uint32_t j = group_targets_[t];
+      if (!memo_matches(j, x[j]) && !sees(level - 1, j)) compute_memo(j, x[j]);
+      if (memo_matches(j, x[j])) {
+        if (exact_score_loses(memo_max_[j], upper)) return true;
+      } else if (use_bound_) {
+        if (directional_bound_loses(level, j, x[j], upper)) return true;
+      } else {
+        upper.holds = false;
       }
+    }
+    return false;
+  }
+
+  /// The targets robot g.q alone (of the remaining robots, not the last) sees: exact scores
+  /// from the memo; several of them: q's viable candidates and their best sum.
+  [[nodiscard]] bool group_loses(const Group& g, const Sym2* x, TiebreakUpper& upper) {
+    for (std::uint32_t t = g.targets.begin; t < g.targets.end; ++t) {
+      const std::uint32_t j = group_targets_[t];
+      if (!memo_matches(j, x[j])) compute_memo(j, x[j]);
+    }
+    if (g.targets.end - g.targets.begin == 1)
+      return exact_score_loses(memo_max_[group_targets_[g.targets.begin]], upper);
+    const double group_best = best_viable_sum(g);
+    if (!(group_best > -std::numeric_limits<double>::infinity())) return true;  // none viable
+    for (std::uint32_t t = g.targets.begin; t < g.targets.end; ++t)
+      if (best_viable_score_[group_targets_[t]] <= best_j_) upper.capped = true;
+    upper.sum += group_best;
+    return false;
+  }
+
+  /// The best sum of g's target scores over the viable candidates of g.q (none of its
+  /// targets below the best J; -inf if none), with each target's best score over them in
+  /// best_viable_score_.
+  [[nodiscard]] double best_viable_sum(const Group& g) {
+    const std::size_t count = robots_[g.q].count;
+    double group_best = -std::numeric_limits<double>::infinity();
+    for (std::uint32_t t = g.targets.begin; t < g.targets.end; ++t)
+      best_viable_score_[group_targets_[t]] = -std::numeric_limits<double>::infinity();
+    for (std::size_t a = 0; a < count; ++a) {
+      double sum = 0.0;
+      bool viable = true;
+      for (std::uint32_t t = g.targets.begin; t < g.targets.end; ++t) {
+        const double s = memo(group_targets_[t])[a];
+        if (s < best_j_) {
+          viable = false;
+          break;
+        }
+        sum += s;
+      }
+      if (!viable) continue;
+      group_best = std::max(group_best, sum);
       for (std::uint32_t t = g.targets.begin; t < g.targets.end; ++t) {
         const std::uint32_t j = group_targets_[t];
-        if (!memo_matches(j, x[j])) compute_memo(j, x[j]);
+        best_viable_score_[j] = std::max(best_viable_score_[j], memo(j)[a]);
       }
-      if (g.targets.end - g.targets.begin == 1) {
-        const std::uint32_t j = group_targets_[g.targets.begin];
-        const double s = memo_max_[j];
-        if (s < best_j_) return true;
-        if (s <= best_j_) capped = true;
-        tiebreak_upper += s;
-        continue;
-      }
-      // Several targets decided by robot q alone: its viable candidates and their best sum.
-      const std::size_t count = robots_[g.q].count;
-      double group_best = -std::numeric_limits<double>::infinity();
-      for (std::uint32_t t = g.targets.begin; t < g.targets.end; ++t)
-        best_viable_score_[group_targets_[t]] = -std::numeric_limits<double>::infinity();
-      for (std::size_t a = 0; a < count; ++a) {
-        double sum = 0.0;
-        bool viable = true;
-        for (std::uint32_t t = g.targets.begin; t < g.targets.end; ++t) {
-          const double s = memo(group_targets_[t])[a];
-          if (s < best_j_) {
-            viable = false;
-            break;
-          }
-          sum += s;
-        }
-        if (!viable) continue;
-        group_best = std::max(group_best, sum);
-        for (std::uint32_t t = g.targets.begin; t < g.targets.end; ++t) {
-          const std::uint32_t j = group_targets_[t];
-          best_viable_score_[j] = std::max(best_viable_score_[j], memo(j)[a]);
-        }
-      }
-      if (!(group_best > -std::numeric_limits<double>::infinity())) return true;  // none viable
-      for (std::uint32_t t = g.targets.begin; t < g.targets.end; ++t)
-        if (best_viable_score_[group_targets_[t]] <= best_j_) capped = true;
-      tiebreak_upper += group_best;
     }
-    return tiebreak_bound_holds && capped && tiebreak_upper < best_tiebreak_ - tiebreak_margin_;
+    return group_best;
   }
 
   /// Candidate (j, tiebreak, current_) better than this search's best so far?
@@ -507,7 +563,7 @@ class JointSearch {
     own_found_ = true;
     own_j_ = j;
     own_tiebreak_ = tiebreak;
-    own_ = current_;
+    std::copy(current_.begin(), current_.end(), own_.begin());  // both n_ long (start)
     raise_reference(j, tiebreak);
     if (shared_) publish(j, tiebreak);
   }
@@ -776,8 +832,16 @@ class JointSearch {
   /// The last robot: every allowed sequence against the partial sums of the others.
   template <ObjectiveKind kKind>
   void leaf_level(std::size_t level) {
-    const RobotCandidates& candidates = robots_[level];
     const Sym2* x = partial_sums_.data() + level * m_;
+    if (!assign_leaf_roles<kKind>(level, x)) return;
+    put_last_rejecting_target_first();
+    leaf_candidates<kKind>(level, x);
+  }
+
+  /// Each target's role at the leaf level (constant, memo or live, role_) and the memo and
+  /// live lists. False when a constant or memo target already loses against the best J.
+  template <ObjectiveKind kKind>
+  [[gnu::always_inline]] [[nodiscard]] bool assign_leaf_roles(std::size_t level, const Sym2* x) {
     memo_list_.clear();
     live_list_.clear();
     memo_ptrs_.clear();
@@ -787,7 +851,7 @@ class JointSearch {
         // Only zeros are added: score(x + 0) == score(x).
         role_[j] = kConst;
         constant_score_[j] = target_score(kKind, x[j]);
-        if (found_ && constant_score_[j] < best_j_) return;
+        if (found_ && constant_score_[j] < best_j_) return false;
         continue;
       }
       if (!memo_matches(j, x[j]) && (level == 0 || !sees(level - 1, j))) compute_memo(j, x[j]);
@@ -795,39 +859,63 @@ class JointSearch {
         role_[j] = kMemo;
         memo_list_.push_back(jj);
         memo_ptrs_.push_back(memo(j));
-        if (found_ && memo_max_[j] < best_j_) return;
+        if (found_ && memo_max_[j] < best_j_) return false;
       } else {
         role_[j] = kLive;
         live_list_.push_back(jj);
       }
     }
-    if (last_rejecting_target_ < m_) {  // the target that rejected last is likely to reject again
-      auto it = std::find(live_list_.begin(), live_list_.end(),
-                          static_cast<std::uint32_t>(last_rejecting_target_));
-      if (it != live_list_.end()) std::iter_swap(live_list_.begin(), it);
+    return true;
+  }
+
+  /// The target that rejected last is likely to reject again: it is scored first.
+  void put_last_rejecting_target_first() {
+    if (last_rejecting_target_ >= m_) return;
+    auto it = std::find(live_list_.begin(), live_list_.end(),
+                        static_cast<std::uint32_t>(last_rejecting_target_));
+    if (it != live_list_.end()) std::iter_swap(live_list_.begin(), it);
+  }
+
+  /// The leaf loop's visiting order and, when sorted by a direction, where it may stop.
+  struct LeafOrder {
+    const std::uint32_t* order = nullptr;
+    const double* cut_key = nullptr;  ///< null: no early stop
+    double cut_base = 0.0;
+  };
+
+  /// With a plan found, visit the candidates by decreasing v'A(a)v for the direction v that
+  /// bounds the first live target best: once v'Xv + v'A(a)v < best J - margin, that target's
+  /// lambda_min(X + A(a)) <= v'(X + A(a))v is below the best J for this and every later
+  /// candidate (rounding far inside the margin), so all of them lose.
+  [[gnu::always_inline]] [[nodiscard]] LeafOrder leaf_order(std::size_t level, std::size_t n_live,
+                                                            std::uint32_t first_live,
+                                                            const Sym2& first_live_sum) {
+    LeafOrder leaf{.order = order_.data() + order_begin_[level]};
+    if (found_ && use_bound_ && n_live > 0 && robots_[level].count >= kSortedLeafMin) {
+      const std::size_t d = best_direction(level, first_live, first_live_sum);
+      const DirectionOrder& o = direction_order(level, first_live, d);
+      leaf.order = o.order.data();
+      leaf.cut_key = o.key.data();
+      leaf.cut_base = directions().quad(static_cast<int>(d), first_live_sum);
     }
+    return leaf;
+  }
+
+  /// Every candidate of the last robot (after assign_leaf_roles): the ones that cannot lose
+  /// are evaluated and compared with the best plan.
+  template <ObjectiveKind kKind>
+  [[gnu::always_inline]] void leaf_candidates(std::size_t level, const Sym2* x) {
+    const RobotCandidates& candidates = robots_[level];
     const std::size_t n_memo = memo_ptrs_.size();
     const std::size_t n_live = live_list_.size();
     const double* const* memo_ptrs = memo_ptrs_.data();
     std::uint32_t* live = live_list_.data();
     std::uint32_t first_live = n_live > 0 ? live[0] : 0;  // first live target, held in registers
     Sym2 first_live_sum = n_live > 0 ? x[first_live] : Sym2{};
-    const std::uint32_t* order = order_.data() + order_begin_[level];
-    // With a plan found, visit the candidates by decreasing v'A(a)v for the direction v that
-    // bounds the first live target best: once v'Xv + v'A(a)v < best J - margin, that target's
-    // lambda_min(X + A(a)) <= v'(X + A(a))v is below the best J for this and every later
-    // candidate (rounding far inside the margin), so all of them lose.
-    const double* cut_key = nullptr;
-    double cut_base = 0.0;
-    if (found_ && use_bound_ && n_live > 0 && candidates.count >= kSortedLeafMin) {
-      const std::size_t d = best_direction(level, first_live, first_live_sum);
-      const DirectionOrder& o = direction_order(level, first_live, d);
-      order = o.order.data();
-      cut_key = o.key.data();
-      cut_base = directions().quad(static_cast<int>(d), first_live_sum);
-    }
+    const LeafOrder leaf = leaf_order(level, n_live, first_live, first_live_sum);
+    const std::uint32_t* order = leaf.order;
     for (std::size_t i = 0; i < candidates.count; ++i) {
-      if (cut_key && cut_base + cut_key[i] < best_j_ - margin_) break;
+      if (leaf.cut_key && leaf.cut_base + leaf.cut_key[i] < best_j_ - margin_) break;
       const std::uint32_t a = order[i];
       ++evaluations_;
       if (++work_ >= next_check_ && should_stop()) {
@@ -837,50 +925,67 @@ class JointSearch {
       const Sym2* info = candidates.information + a * m_;
       if (found_) {
         const double best_j = best_j_;
-        bool loses = false;
-        for (std::size_t k = 0; k < n_memo; ++k) {
-          if (memo_ptrs[k][a] < best_j) {
-            loses = true;
-            break;
-          }
-        }
-        if (loses) continue;
-        if (n_live > 0) {
-          const double first_score = target_score(kKind, first_live_sum + info[first_live]);
-          if (first_score < best_j) continue;
-          live_score_[first_live] = first_score;
-          for (std::size_t k = 1; k < n_live; ++k) {
-            const std::uint32_t j = live[k];
-            const double s = target_score(kKind, x[j] + info[j]);
-            live_score_[j] = s;
-            if (s < best_j) {
-              loses = true;
-              std::swap(live[0], live[k]);
-              first_live = live[0];
-              first_live_sum = x[first_live];
-              last_rejecting_target_ = first_live;
-              break;
-            }
-          }
-          if (loses) continue;
-        }
+        if (any_memo_below(memo_ptrs, n_memo, a, best_j)) continue;
+        if (n_live > 0 &&
+            live_target_loses<kKind>(x, info, live, n_live, best_j, first_live, first_live_sum))
+          continue;
       } else {
         for (std::size_t k = 0; k < n_live; ++k)
           live_score_[live[k]] = target_score(kKind, x[live[k]] + info[live[k]]);
       }
-      // J and the tie-break sum exactly as evaluate_plan: target order.
-      double j_min = std::numeric_limits<double>::infinity();
-      double tiebreak = 0.0;
-      for (std::size_t j = 0; j < m_; ++j) {
-        const double s = role_[j] == kConst  ? constant_score_[j]
-                         : role_[j] == kMemo ? memo(j)[a]
-                                             : live_score_[j];
-        j_min = std::min(j_min, s);
-        tiebreak += s;
-      }
       current_[level] = a;
-      if (better(j_min, tiebreak)) adopt(j_min, tiebreak);
+      offer_leaf(a);
     }
+  }
+
+  /// Some memo target's score of candidate a below best_j?
+  [[nodiscard]] static bool any_memo_below(const double* const* memo_ptrs, std::size_t n_memo,
+                                           std::uint32_t a, double best_j) {
+    for (std::size_t k = 0; k < n_memo; ++k)
+      if (memo_ptrs[k][a] < best_j) return true;
+    return false;
+  }
+
+  /// Scores the live targets of the candidate with information `info` into live_score_,
+  /// first one first; true at the first below best_j, which becomes the first live target
+  /// (`first_live`, its partial sum `first_live_sum`) for the next candidates.
+  template <ObjectiveKind kKind>
+  [[gnu::always_inline]] [[nodiscard]] bool live_target_loses(const Sym2* x, const Sym2* info,
+                                                              std::uint32_t* live,
+                                                              std::size_t n_live, double best_j,
+                                                              std::uint32_t& first_live,
+                                                              Sym2& first_live_sum) {
+    const double first_score = target_score(kKind, first_live_sum + info[first_live]);
+    if (first_score < best_j) return true;
+    live_score_[first_live] = first_score;
+    for (std::size_t k = 1; k < n_live; ++k) {
+      const std::uint32_t j = live[k];
+      const double s = target_score(kKind, x[j] + info[j]);
+      live_score_[j] = s;
+      if (s < best_j) {
+        std::swap(live[0], live[k]);
+        first_live = live[0];
+        first_live_sum = x[first_live];
+        last_rejecting_target_ = first_live;
+        return true;
+      }
+    }
+    return false;
+  }
+
+  /// Leaf a of the last robot (current_ holds the plan), its scores in role_'s places: J and
+  /// the tie-break sum exactly as evaluate_plan (target order), adopted if better.
+  [[gnu::always_inline]] void offer_leaf(std::uint32_t a) {
+    double j_min = std::numeric_limits<double>::infinity();
+    double tiebreak = 0.0;
+    for (std::size_t j = 0; j < m_; ++j) {
+      const double s = role_[j] == kConst  ? constant_score_[j]
+                       : role_[j] == kMemo ? memo(j)[a]
+                                           : live_score_[j];
+      j_min = std::min(j_min, s);
+      tiebreak += s;
+    }
+    if (better(j_min, tiebreak)) adopt(j_min, tiebreak);
   }
 
   ObjectiveKind objective_ = ObjectiveKind::min_eig;
