@@ -1,6 +1,6 @@
 # Node logic (no DDS) and, when DDS is built, the vantage_agent process (with the ROS 2
 # robot, which needs DDS: src/ros2_robot.cpp) and vantage_ros2_sim.
-add_library(vantage_agent_logic STATIC src/agent_node.cpp src/ros2_gate.cpp)
+add_library(vantage_agent_logic STATIC src/agent_node.cpp src/agent_negotiation.cpp src/ros2_gate.cpp)
 target_include_directories(vantage_agent_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vantage_agent_logic PUBLIC vantage_io vantage_protocol)
 vantage_set_warnings(vantage_agent_logic)
