@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "step_planning.hpp"
 #include "vantage/io/scenario.hpp"
 #include "vantage/model/angles.hpp"
 #include "vantage/model/motion.hpp"
@@ -32,13 +33,21 @@ std::vector<BearingSample> simulated_bearings(const Scenario& scenario, const Ro
 }
 
 ObservationsMsg SimulatedRobot::observe(int k, const std::vector<Eigen::Vector2d>& truth) {
-  return {spec_.id, k, pose_, simulated_bearings(scenario_, spec_, pose_, k, truth)};
+  return {.robot_id = spec_.id,
+          .k = k,
+          .pose = pose_,
+          .bearings = simulated_bearings(scenario_, spec_, pose_, k, truth)};
 }
 
 DoneMsg SimulatedRobot::apply(int k, std::vector<double> controls, PlanSource source) {
   const double omega = controls.front();
   pose_ = propagate_unicycle(spec_, pose_, omega, scenario_.step_duration, scenario_.substeps);
-  return {spec_.id, k, omega, pose_, source, std::move(controls)};
+  return {.robot_id = spec_.id,
+          .k = k,
+          .omega = omega,
+          .pose = pose_,
+          .plan_source = source,
+          .controls = std::move(controls)};
 }
 
 AgentNode::AgentNode(const Scenario& scenario, std::size_t robot_index, AgentOptions options,
@@ -50,9 +59,17 @@ AgentNode::AgentNode(const Scenario& scenario, std::size_t robot_index, AgentOpt
       known_(scenario),
       rejected_(options_.logger),
       truth_(scenario.targets.size()),
-      fusion_(scenario, options_.realtime),
-      // Alone on its own robot, the centralised search is exactly the decentralised plan.
-      planner_(make_planner(PlanningMode::centralised, options_.method)) {}
+      fusion_(scenario, options_.realtime) {
+  if (options_.mode == PlanningMode::coordinated) {
+    auto negotiate = std::make_unique<Negotiate>(*this);
+    negotiate_ = negotiate.get();
+    own_planning_ = std::move(negotiate);
+  } else {
+    own_planning_ = std::make_unique<PlanAlone>(*this);
+  }
+  if (options_.mode == PlanningMode::centralised)
+    follow_planner_ = std::make_unique<FollowPlanner>(*this);
+}
 
 AgentNode::~AgentNode() { body_->stop(); }
 
@@ -94,11 +111,11 @@ void AgentNode::handle(const Event& event, Outbox& out) {
     if (!named_planner(plan->incarnation))
       return rejected_.reject(sample_name(event),
                               {RejectReason::unexpected_sender, "not the planner the clock names"});
-    if (phase_ == Phase::awaiting_own_plan && plan->k == k_)
+    if (awaiting_ && !awaits_planner() && plan->k == k_)
       return rejected_.reject(sample_name(event), {RejectReason::unexpected_sender,
                                                    "the planner does not plan this step"});
-    if (phase_ != Phase::awaiting_plan || plan->k != k_)
-      return rejected_.reject(sample_name(event), plan->k < k_ || phase_ == Phase::done_step
+    if (!awaits_planner() || plan->k != k_)
+      return rejected_.reject(sample_name(event), plan->k < k_ || step_done()
                                                       ? RejectReason::stale_step
                                                       : RejectReason::future_step);
     apply_plan(*plan, out);
@@ -109,7 +126,8 @@ void AgentNode::handle(const Event& event, Outbox& out) {
     fusion_.add(*obs, rejected_);
     try_fuse(out, false);
   } else if (const auto* proposal = std::get_if<ProposalMsg>(&event)) {
-    on_proposal(*proposal, event, out);
+    // Over DDS only this robot's own proposal topic is read; in-process every node sees all.
+    if (negotiate_ && proposal->to_robot_id == own) negotiate_->on_proposal(*proposal, event, out);
   } else if (const auto* targets = std::get_if<TargetsMsg>(&event)) {
     // The planner's fused state says which samples it fused: the shadow fuses the same.
     if (options_.mode != PlanningMode::centralised || targets->source != kPlannerParticipantName)
@@ -163,7 +181,7 @@ void AgentNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& out)
   if (options_.mode == PlanningMode::coordinated && clock.k == expected &&
       clock.live_robots.size() < expected_live) {
     if (pending_clock_) return void(pending_clock_ = clock);
-    return on_coordination_revision(clock, out);
+    return negotiate_->on_revision(clock, out);
   }
   if (clock.k < expected || (clock.k == expected && !revision))
     return;  // a repeat (transient-local)
@@ -177,10 +195,7 @@ void AgentNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& out)
   // Real time: the clock does not wait for this robot. Finish step k first.
   if (options_.realtime) {
     try_fuse(out, true);
-    if (phase_ == Phase::awaiting_own_plan && negotiation_ && !own_alone_.controls.empty())
-      apply_negotiated(out);  // coordinated: the best plan so far
-    if (phase_ == Phase::awaiting_plan || phase_ == Phase::awaiting_own_plan)
-      hold(out, "no plan for step " + std::to_string(k_) + " by its deadline");
+    if (awaiting_) awaiting_->deadline_passed(out);
   }
   pending_clock_ = clock;
   pending_revised_ = false;
@@ -190,8 +205,7 @@ void AgentNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& out)
 void AgentNode::on_revision(Outbox& out) {
   revised_ = true;
   fusion_.stop_following(k_);
-  if (phase_ == Phase::awaiting_plan)
-    hold(out, "the planner was lost during step " + std::to_string(k_));
+  if (awaits_planner()) hold(out, "the planner was lost during step " + std::to_string(k_));
   // Every agent publishes its fused state of the step: the world records it.
   if (fusion_.is_open(k_)) {
     fusion_.retag(k_, true);
@@ -218,12 +232,12 @@ void AgentNode::try_begin_step(Outbox& out) {
   clock_received_ = options_.now();
   live_ = clock.live_robots;
   negotiators_ = clock.live_robots;
-  negotiation_.reset();
+  if (negotiate_) negotiate_->begin_step();
   std::erase_if(poses_, [&](const auto& entry) { return entry.first.second < k_; });
   std::erase_if(proposals_, [&](const ProposalMsg& p) { return p.k < k_; });
   const std::string& own = body_->spec().id;
   if (std::find(live_.begin(), live_.end(), own) == live_.end()) {
-    phase_ = Phase::done_step;  // the world does not count on this robot for step k
+    awaiting_ = nullptr;  // the world does not count on this robot for step k
     return;
   }
   std::vector<Eigen::Vector2d> truth;
@@ -240,25 +254,18 @@ void AgentNode::try_begin_step(Outbox& out) {
   if (!follows) fusion_.stop_following(k_);
   fusion_.add(obs, rejected_);
   if (k_ >= scenario_.steps) {
-    phase_ = Phase::done_step;
+    awaiting_ = nullptr;
   } else if (revised_) {
-    phase_ = Phase::awaiting_plan;
     hold(out, "the planner was lost during step " + std::to_string(k_));
   } else {
-    phase_ = planner_plans_ ? Phase::awaiting_plan : Phase::awaiting_own_plan;
+    awaiting_ =
+        planner_plans_ ? static_cast<StepPlanning*>(follow_planner_.get()) : own_planning_.get();
   }
   try_fuse(out, false);
 }
 
 void AgentNode::tick(Clock::time_point now, Outbox& out) {
-  // Real time, coordinated: the turns stop at the plan deadline; the best plan so far holds.
-  if (options_.realtime && phase_ == Phase::awaiting_own_plan && negotiation_ &&
-      plan_time_left() <= 0.0 && !own_alone_.controls.empty()) {
-    options_.logger.warn(
-        "negotiation of step " + std::to_string(k_) + " stopped at its deadline in round " +
-        std::to_string(negotiation_->round()) + "; the best plan so far is applied");
-    apply_negotiated(out);
-  }
+  if (options_.realtime && awaiting_) awaiting_->tick(out);
   if (!options_.realtime || k_ <= 0 || !fusion_.is_open(k_)) return;  // step 0: lockstep
   const auto window =
       std::chrono::duration<double>(options_.fusion_window * scenario_.step_duration);
@@ -273,7 +280,7 @@ void AgentNode::try_fuse(Outbox& out, bool deadline_passed) {
     last_fused_ = step->k;
     last_fused_samples_ = step->fused;
     if (step->tag && !step->history) out.send(fusion_.targets_msg(body_->spec().id, *step));
-    if (phase_ == Phase::awaiting_own_plan && step->k == k_) plan_own(out);
+    if (awaiting_ && step->k == k_) awaiting_->step_fused(out);
   }
 }
 
@@ -288,26 +295,45 @@ Deadline AgentNode::plan_deadline() const {
       std::chrono::duration<double>(std::max(1e-4, plan_time_left()))));
 }
 
-void AgentNode::plan_own(Outbox& out) {
-  if (options_.mode == PlanningMode::coordinated && !revised_) return begin_negotiation(out);
-  std::vector<Pose> poses(scenario_.robots.size());
-  poses[index_] = body_->pose();
-  const PlanningProblem problem = make_problem(scenario_, {index_}, poses, fusion_.state());
-  const PlanResult result = planner_->plan(problem, plan_deadline());
+bool AgentNode::awaits_planner() const {
+  return awaiting_ != nullptr && awaiting_ == follow_planner_.get();
+}
+
+void AgentNode::StepPlanning::deadline_passed(Outbox& out) {
+  node_.hold(out, "no plan for step " + std::to_string(node_.k_) + " by its deadline");
+}
+
+AgentNode::PlanAlone::PlanAlone(AgentNode& node)
+    : StepPlanning(node),
+      // Alone on its own robot, the centralised search is exactly the decentralised plan.
+      planner_(make_planner(PlanningMode::centralised, node.options_.method)) {}
+
+void AgentNode::PlanAlone::step_fused(Outbox& out) {
+  const Scenario& scenario = node_.scenario_;
+  const int k = node_.k_;
+  std::vector<Pose> poses(scenario.robots.size());
+  poses[node_.index_] = node_.body_->pose();
+  const PlanningProblem problem =
+      make_problem(scenario, {node_.index_}, poses, node_.fusion_.state());
+  const PlanResult result = planner_->plan(problem, node_.plan_deadline());
   if (!result.ok()) {
-    ++plan_failures_;
-    options_.logger.warn("plan of step " + std::to_string(k_) + " failed: " + result.message);
-    hold(out, "its own plan of step " + std::to_string(k_) + " failed");
+    ++node_.plan_failures_;
+    node_.options_.logger.warn("plan of step " + std::to_string(k) + " failed: " + result.message);
+    node_.hold(out, "its own plan of step " + std::to_string(k) + " failed");
     return;
   }
   const RobotPlan& own = result.robots.at(0);
-  const PlanMsg plan{body_->spec().id, k_,
-                     own.controls,     own.step_multiplier,
-                     result.objective, result.tiebreak,
-                     result.seconds,   PlanSource::agent,
-                     result.bound};
+  const PlanMsg plan{.robot_id = node_.body_->spec().id,
+                     .k = k,
+                     .controls = own.controls,
+                     .step_multiplier = own.step_multiplier,
+                     .objective = result.objective,
+                     .tiebreak = result.tiebreak,
+                     .seconds = result.seconds,
+                     .source = PlanSource::agent,
+                     .bound = result.bound};
   out.send(plan);
-  apply_plan(plan, out);
+  node_.apply_plan(plan, out);
 }
 
 void AgentNode::hold(Outbox& out, const std::string& why) {
@@ -315,7 +341,7 @@ void AgentNode::hold(Outbox& out, const std::string& why) {
   options_.logger.warn(why + "; keeping to the last plan");
   out.send(body_->apply(k_, controls, PlanSource::held));
   last_controls_ = controls;
-  phase_ = Phase::done_step;
+  awaiting_ = nullptr;
 }
 
 void AgentNode::apply_plan(const PlanMsg& plan, Outbox& out) {
@@ -329,7 +355,7 @@ void AgentNode::apply_plan(const PlanMsg& plan, Outbox& out) {
   }
   out.send(body_->apply(k_, plan.controls, plan.source));
   last_controls_ = plan.controls;
-  phase_ = Phase::done_step;
+  awaiting_ = nullptr;
 }
 
 }  // namespace vantage::agent

@@ -74,25 +74,17 @@ class AgentNode final : public Node {
   /// Fuses what is ready (every step up to `deadline_through` whatever arrived, in real
   /// time); publishes the targets of the steps it must and plans its own robot.
   void try_fuse(Outbox& out, bool deadline_passed);
-  void plan_own(Outbox& out);
   void apply_plan(const PlanMsg& plan, Outbox& out);
-  // Coordinated mode (docs/protocol.md, "Coordinated").
-  void on_proposal(const ProposalMsg& proposal, const Event& event, Outbox& out);
-  /// The world revised step k_ with fewer robots (one was lost): negotiate among them anew.
-  void on_coordination_revision(const ClockMsg& clock, Outbox& out);
-  /// Starts the negotiation of step k_ once the step is fused and every negotiator's pose is known.
-  void begin_negotiation(Outbox& out);
-  /// Takes the negotiation handed to this robot, plays its turns and hands it on; applies the
-  /// result when done.
-  void negotiate(Outbox& out);
-  /// Applies this robot's plan of the negotiation (its result, or its best so far).
-  void apply_negotiated(Outbox& out);
   /// Seconds until the plan deadline of the current step (real time; negative once past).
   [[nodiscard]] double plan_time_left() const;
   /// The plan deadline of the current step (real time), else none.
   [[nodiscard]] Deadline plan_deadline() const;
   /// Keeps to the rest of the previous plan for step k (`why` for the log).
   void hold(Outbox& out, const std::string& why);
+  /// The plan of step k_ is the planner's (FollowPlanner).
+  [[nodiscard]] bool awaits_planner() const;
+  /// This robot's step k_ is over (its plan applied or its course held).
+  [[nodiscard]] bool step_done() const { return awaiting_ == nullptr && k_ >= 0; }
   /// A planner sample of this incarnation is of the planner the latest clock named.
   [[nodiscard]] bool named_planner(std::uint64_t incarnation) const {
     return planner_incarnation_ == 0 || incarnation == planner_incarnation_;
@@ -114,29 +106,24 @@ class AgentNode final : public Node {
   bool planner_plans_ = false;             // the clock of step k_ names the planner
   std::uint64_t planner_incarnation_ = 0;  // ... this one (the latest clock that named one; 0: any)
   bool revised_ = false;                   // the world revised step k_ (planner lost)
-  enum class Phase { idle, awaiting_plan, awaiting_own_plan, done_step } phase_ = Phase::idle;
   std::vector<std::string> live_;
   StepFusion fusion_;
-  std::unique_ptr<Planner> planner_;  // the agent's own (one-robot) plans
-  int last_fused_ = -1;               // the latest step fused, and its samples
+  int last_fused_ = -1;  // the latest step fused, and its samples
   std::vector<FusedSample> last_fused_samples_;
   std::vector<double> last_controls_;  // of the latest plan applied (held ones included)
   Clock::time_point clock_received_{};
   std::vector<std::string> negotiators_;               // coordinated: the robots clock(k_) names
   std::map<std::pair<std::string, int>, Pose> poses_;  // x_r(k) from the observations (robot, k)
-  std::optional<Negotiation> negotiation_;             // of step k_, once begun
-  std::size_t own_turn_index_ = 0;                     // this robot's index in the negotiation
   std::vector<ProposalMsg> proposals_;  // received, not yet taken (this or a later step)
-  RobotPlan own_alone_;                 // this robot's plan alone of the negotiation
-  double negotiation_seconds_ = 0.0;    // this robot's search time in the negotiation
-  /// The last negotiation that finished: its step, robots (in turn order) and plans, the
-  /// next step's warm start when the same robots negotiate (docs/model.md §6, "Coordinated").
-  struct FinishedNegotiation {
-    int k = -1;
-    std::vector<std::string> robots;
-    std::vector<std::vector<double>> turn_rates;
-  };
-  FinishedNegotiation last_negotiated_;
+  // How this robot gets its plan of a step, one strategy per planning mode (step_planning.hpp).
+  class StepPlanning;
+  class FollowPlanner;
+  class PlanAlone;
+  class Negotiate;
+  std::unique_ptr<FollowPlanner> follow_planner_;  // centralised: the planner's steps
+  std::unique_ptr<StepPlanning> own_planning_;     // the agents' steps: PlanAlone or Negotiate
+  Negotiate* negotiate_ = nullptr;                 // own_planning_ when coordinated, else null
+  StepPlanning* awaiting_ = nullptr;  // the plan of step k_ awaited from it; null: none
   std::uint64_t samples_taken_ = 0;   // observation samples published (logged at the end)
   std::uint64_t bearings_taken_ = 0;  // bearings in them
   bool joined_late_ = false;          // the first clock was of a step after 0: sits the run out
