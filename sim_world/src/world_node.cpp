@@ -48,7 +48,8 @@ WorldNode::WorldNode(const Scenario& scenario, WorldOptions options)
 void WorldNode::start(Outbox& out) {
   started_ = now();
   started_clock_ = true;
-  for (const auto& t : scenario_.targets) out.send(TruthMsg{t.id, t.position});
+  for (const auto& t : scenario_.targets)
+    out.send(TruthMsg{.target_id = t.id, .position = t.position});
 }
 
 bool WorldNode::is_live(const std::string& id) const {
@@ -64,7 +65,11 @@ void WorldNode::begin_step(int k, Outbox& out) {
   step.planning = planner_active_ ? Planning::planner : Planning::agents;
   options_.logger.debug("step " + std::to_string(k) + " begins; live robots: " + joined(live_) +
                         (planner_active_ ? "" : "; the agents plan"));
-  out.send(ClockMsg{k, false, live_, planner_active_, planner_active_ ? planner_incarnation_ : 0});
+  out.send(ClockMsg{.k = k,
+                    .finished = false,
+                    .live_robots = live_,
+                    .planner_plans = planner_active_,
+                    .planner = planner_active_ ? planner_incarnation_ : 0});
 }
 
 void WorldNode::on_planner_lost(const PeerLost& lost, Outbox& out) {
@@ -111,7 +116,8 @@ void WorldNode::on_planner_lost(const PeerLost& lost, Outbox& out) {
   }
   if (const auto it = steps_.find(k_);
       it != steps_.end() && it->second.planning == Planning::planner_lost)
-    out.send(ClockMsg{k_, false, live_, false, 0});
+    out.send(ClockMsg{
+        .k = k_, .finished = false, .live_robots = live_, .planner_plans = false, .planner = 0});
   try_complete(out);
 }
 
@@ -129,137 +135,157 @@ std::optional<std::string> WorldNode::planner_sample_problem(std::uint64_t incar
 void WorldNode::handle(const Event& event, Outbox& out) {
   if (finished_ || !failure_.empty()) return;
   if (!admit(event, known_, rejected_)) return;
-  if (const auto* d = std::get_if<RobotSpec>(&event)) {
-    announced_.insert(d->id);
-    if (d->io == RobotIoKind::ros2) measured_.insert(d->id);
-    if (k_ < 0 && !awaiting_planner_ && announced_.size() == scenario_.robots.size()) {
-      for (const auto& r : scenario_.robots) live_.push_back(r.id);
-      begin_mission(now(), out);
-    }
-    return;
+  std::visit([&](const auto& message) { on(message, event, out); }, event);
+}
+
+void WorldNode::on(const RobotSpec& robot, const Event& /*event*/, Outbox& out) {
+  announced_.insert(robot.id);
+  if (robot.io == RobotIoKind::ros2) measured_.insert(robot.id);
+  if (k_ < 0 && !awaiting_planner_ && announced_.size() == scenario_.robots.size()) {
+    for (const auto& r : scenario_.robots) live_.push_back(r.id);
+    begin_mission(now(), out);
   }
-  if (const auto* lost = std::get_if<PeerLost>(&event)) {
-    if (lost->participant_name == kPlannerParticipantName &&
-        options_.mode == PlanningMode::centralised)
-      return on_planner_lost(*lost, out);
-    for (auto it = live_.begin(); it != live_.end(); ++it) {
-      if (agent_participant_name(*it) != lost->participant_name) continue;
-      options_.logger.warn(robot_lost_message(*it, k_));
-      dropped_.push_back(*it + " at step " + std::to_string(k_));
-      for (auto& [k, step] : steps_) step.lost.insert(*it);
-      live_.erase(it);
-      // Coordinated: the agents negotiate step k among the robots its clock names, so a
-      // loss during the step revises it; they negotiate again among the rest (docs/protocol.md).
-      if (options_.mode == PlanningMode::coordinated && k_ > written_ && k_ >= 0)
-        out.send(ClockMsg{k_, false, live_, false});
-      try_complete(out);
-      break;
-    }
-    return;
+}
+
+void WorldNode::on(const PeerLost& lost, const Event& /*event*/, Outbox& out) {
+  if (lost.participant_name == kPlannerParticipantName &&
+      options_.mode == PlanningMode::centralised)
+    return on_planner_lost(lost, out);
+  for (auto it = live_.begin(); it != live_.end(); ++it) {
+    if (agent_participant_name(*it) != lost.participant_name) continue;
+    options_.logger.warn(robot_lost_message(*it, k_));
+    dropped_.push_back(*it + " at step " + std::to_string(k_));
+    for (auto& [k, step] : steps_) step.lost.insert(*it);
+    live_.erase(it);
+    // Coordinated: the agents negotiate step k among the robots its clock names, so a
+    // loss during the step revises it; they negotiate again among the rest (docs/protocol.md).
+    if (options_.mode == PlanningMode::coordinated && k_ > written_ && k_ >= 0)
+      out.send(ClockMsg{.k = k_, .finished = false, .live_robots = live_, .planner_plans = false});
+    try_complete(out);
+    break;
   }
-  // Samples of a step not yet written. The protocol never sends a sample of step k+1
-  // before clock(k+1), so a later step is from the future; a step already written is stale
-  // (in real time a bearing of a written step may still be fused later, so observations
-  // are kept whatever their step).
+}
+
+// Samples of a step not yet written. The protocol never sends a sample of step k+1 before
+// clock(k+1), so a later step is from the future; a step already written is stale (in real
+// time a bearing of a written step may still be fused later, so observations are kept
+// whatever their step).
+WorldNode::StepData* WorldNode::unwritten_step(int k, const std::string& who) {
+  if (k > k_) return rejected_.reject(who, RejectReason::future_step), nullptr;
+  const auto it = steps_.find(k);
+  if (it == steps_.end()) return rejected_.reject(who, RejectReason::stale_step), nullptr;
+  return &it->second;
+}
+
+namespace {
+
+bool names(const std::vector<std::string>& live, const std::string& id) {
+  return std::find(live.begin(), live.end(), id) != live.end();
+}
+
+}  // namespace
+
+void WorldNode::on(const ObservationsMsg& obs, const Event& event, Outbox& out) {
   const std::string who = sample_name(event);
-  auto gate = [&](int k) -> StepData* {
-    if (k > k_) return rejected_.reject(who, RejectReason::future_step), nullptr;
-    const auto it = steps_.find(k);
-    if (it == steps_.end()) return rejected_.reject(who, RejectReason::stale_step), nullptr;
-    return &it->second;
-  };
-  auto member = [&](const StepData& step, const std::string& id) {
-    return std::find(step.live.begin(), step.live.end(), id) != step.live.end();
-  };
-  if (const auto* obs = std::get_if<ObservationsMsg>(&event)) {
-    if (obs->k > k_) return rejected_.reject(who, RejectReason::future_step);
-    // Only the last steps are kept (write_line): a sample further back is stale, and in real
-    // time its bearings count as never fused.
-    if (obs->k < written_ - kObservationStepsKept) {
-      if (options_.realtime) bearings_too_late_ += obs->bearings.size();
-      return rejected_.reject(who, RejectReason::stale_step);
-    }
-    // The world is the authority on liveness: a sample of a step whose clock did not name
-    // the robot (it had been dropped) is neither fused nor recorded (docs/protocol.md).
-    if (const auto live = live_at_.find(obs->k);
-        live != live_at_.end() &&
-        std::find(live->second.begin(), live->second.end(), obs->robot_id) == live->second.end())
-      return rejected_.reject(who, {RejectReason::unexpected_sender, "not live in that step"});
-    if (!observations_.emplace(std::make_pair(obs->robot_id, obs->k), *obs).second)
-      return rejected_.reject(who, RejectReason::duplicate_sample);
-    bearings_received_ += obs->bearings.size();
-  } else if (const auto* t = std::get_if<TargetsMsg>(&event)) {
-    const bool from_planner = t->source == kPlannerParticipantName;
-    // The offer of a planner that joins again: its fused state of a step the agents plan.
-    const bool offer = from_planner && options_.mode == PlanningMode::centralised &&
-                       !planner_active_ && t->k > planner_lost_at_;
-    if (offer) {
-      // One planner's offers at a time: the first to offer (another may offer once it left).
-      if (offer_incarnation_ != 0 && t->incarnation != offer_incarnation_)
-        return options_.logger.debug(who + ": an offer of a second planner while another offers");
-      if (offer_refused_)
-        return options_.logger.debug(who + ": an offer of a planner already refused");
-      offer_waited_ = true;  // from now on each step waits for it, so that it catches up
-      offer_incarnation_ = t->incarnation;
-      if (t->k <= written_) {
-        const auto line = agents_lines_.find(t->k);
-        if (line == agents_lines_.end())
-          return options_.logger.debug(who + ": an offer for a step already written");
-        return judge_offer(t->k, *t, line->second);
-      }
-    }
-    // The rest of the catch-up of a planner whose late offer was accepted (real time).
-    if (from_planner && planner_active_ && t->k <= written_ &&
-        t->incarnation == planner_incarnation_ && agents_lines_.count(t->k))
-      return options_.logger.debug(who + ": an offer after the one accepted");
-    StepData* step = gate(t->k);
-    if (!step) return;
-    if (from_planner) {
-      if (auto why = planner_sample_problem(t->incarnation, *step, offer))
-        return rejected_.reject(who, {RejectReason::unexpected_sender, *why});
-      // The planner's targets arrive in order (reliable, keep last 64): one of step k says it
-      // is done with every earlier step, including those it skipped (fused_state_settled).
-      if (!offer) note_reported(kPlannerParticipantName, t->k);
-      bind_planner(t->incarnation, *step);
-    }
-    const bool expected = options_.mode != PlanningMode::centralised ? member(*step, t->source)
-                          : step->planning == Planning::planner
-                              ? from_planner
-                              : from_planner || member(*step, t->source);
-    if (!expected)
-      return rejected_.reject(
-          who, {RejectReason::unexpected_sender, "not the step's fused-state source"});
-    if (t->targets.size() != scenario_.targets.size())
-      return rejected_.reject(who, RejectReason::wrong_target_count);
-    if (!step->targets.emplace(t->source, *t).second)
-      return rejected_.reject(who, RejectReason::duplicate_sample);
-    if (!from_planner) note_reported(t->source, t->k);
-  } else if (const auto* p = std::get_if<PlanMsg>(&event)) {
-    StepData* step = gate(p->k);
-    if (!step) return;
-    if (!member(*step, p->robot_id))
-      return rejected_.reject(who, {RejectReason::unexpected_sender, "not a live robot"});
-    if (auto why = wrong_maker(p->source, step->planning))
-      return rejected_.reject(who, {RejectReason::unexpected_sender, *why});
-    if (p->source == PlanSource::planner) {
-      if (auto why = planner_sample_problem(p->incarnation, *step, false))
-        return rejected_.reject(who, {RejectReason::unexpected_sender, *why});
-      bind_planner(p->incarnation, *step);
-    }
-    if (!step->plans.emplace(p->robot_id, *p).second)
-      return rejected_.reject(who, RejectReason::duplicate_sample);
-  } else if (const auto* d = std::get_if<DoneMsg>(&event)) {
-    StepData* step = gate(d->k);
-    if (!step) return;
-    if (!member(*step, d->robot_id))
-      return rejected_.reject(who, {RejectReason::unexpected_sender, "not a live robot"});
-    if (auto why = wrong_maker(d->plan_source, step->planning))
-      return rejected_.reject(who, {RejectReason::unexpected_sender, *why});
-    if (!step->done.emplace(d->robot_id, *d).second)
-      return rejected_.reject(who, RejectReason::duplicate_sample);
-  } else {
-    return;
+  if (obs.k > k_) return rejected_.reject(who, RejectReason::future_step);
+  // Only the last steps are kept (write_line): a sample further back is stale, and in real
+  // time its bearings count as never fused.
+  if (obs.k < written_ - kObservationStepsKept) {
+    if (options_.realtime) bearings_too_late_ += obs.bearings.size();
+    return rejected_.reject(who, RejectReason::stale_step);
   }
+  // The world is the authority on liveness: a sample of a step whose clock did not name
+  // the robot (it had been dropped) is neither fused nor recorded (docs/protocol.md).
+  if (const auto live = live_at_.find(obs.k);
+      live != live_at_.end() && !names(live->second, obs.robot_id))
+    return rejected_.reject(who, {RejectReason::unexpected_sender, "not live in that step"});
+  if (!observations_.emplace(std::make_pair(obs.robot_id, obs.k), obs).second)
+    return rejected_.reject(who, RejectReason::duplicate_sample);
+  bearings_received_ += obs.bearings.size();
+  try_complete(out);
+}
+
+void WorldNode::on(const TargetsMsg& t, const Event& event, Outbox& out) {
+  const std::string who = sample_name(event);
+  const bool from_planner = t.source == kPlannerParticipantName;
+  // The offer of a planner that joins again: its fused state of a step the agents plan.
+  const bool offer = from_planner && options_.mode == PlanningMode::centralised &&
+                     !planner_active_ && t.k > planner_lost_at_;
+  if (offer) {
+    // One planner's offers at a time: the first to offer (another may offer once it left).
+    if (offer_incarnation_ != 0 && t.incarnation != offer_incarnation_)
+      return options_.logger.debug(who + ": an offer of a second planner while another offers");
+    if (offer_refused_)
+      return options_.logger.debug(who + ": an offer of a planner already refused");
+    offer_waited_ = true;  // from now on each step waits for it, so that it catches up
+    offer_incarnation_ = t.incarnation;
+    if (t.k <= written_) {
+      const auto line = agents_lines_.find(t.k);
+      if (line == agents_lines_.end())
+        return options_.logger.debug(who + ": an offer for a step already written");
+      return judge_offer(t.k, t, line->second);
+    }
+  }
+  // The rest of the catch-up of a planner whose late offer was accepted (real time).
+  if (from_planner && planner_active_ && t.k <= written_ && t.incarnation == planner_incarnation_ &&
+      agents_lines_.count(t.k))
+    return options_.logger.debug(who + ": an offer after the one accepted");
+  StepData* step = unwritten_step(t.k, who);
+  if (!step) return;
+  if (from_planner) {
+    if (auto why = planner_sample_problem(t.incarnation, *step, offer))
+      return rejected_.reject(who, {RejectReason::unexpected_sender, *why});
+    // The planner's targets arrive in order (reliable, keep last 64): one of step k says it
+    // is done with every earlier step, including those it skipped (fused_state_settled).
+    if (!offer) note_reported(kPlannerParticipantName, t.k);
+    bind_planner(t.incarnation, *step);
+  }
+  const bool expected = options_.mode != PlanningMode::centralised ? names(step->live, t.source)
+                        : step->planning == Planning::planner
+                            ? from_planner
+                            : from_planner || names(step->live, t.source);
+  if (!expected)
+    return rejected_.reject(who,
+                            {RejectReason::unexpected_sender, "not the step's fused-state source"});
+  if (t.targets.size() != scenario_.targets.size())
+    return rejected_.reject(who, RejectReason::wrong_target_count);
+  if (!step->targets.emplace(t.source, t).second)
+    return rejected_.reject(who, RejectReason::duplicate_sample);
+  if (!from_planner) note_reported(t.source, t.k);
+  try_complete(out);
+}
+
+WorldNode::StepData* WorldNode::robot_sample_step(int k, const std::string& robot_id,
+                                                  PlanSource source, const std::string& who) {
+  StepData* step = unwritten_step(k, who);
+  if (!step) return nullptr;
+  if (!names(step->live, robot_id))
+    return rejected_.reject(who, {RejectReason::unexpected_sender, "not a live robot"}), nullptr;
+  if (auto why = wrong_maker(source, step->planning))
+    return rejected_.reject(who, {RejectReason::unexpected_sender, *why}), nullptr;
+  return step;
+}
+
+void WorldNode::on(const PlanMsg& p, const Event& event, Outbox& out) {
+  const std::string who = sample_name(event);
+  StepData* step = robot_sample_step(p.k, p.robot_id, p.source, who);
+  if (!step) return;
+  if (p.source == PlanSource::planner) {
+    if (auto why = planner_sample_problem(p.incarnation, *step, false))
+      return rejected_.reject(who, {RejectReason::unexpected_sender, *why});
+    bind_planner(p.incarnation, *step);
+  }
+  if (!step->plans.emplace(p.robot_id, p).second)
+    return rejected_.reject(who, RejectReason::duplicate_sample);
+  try_complete(out);
+}
+
+void WorldNode::on(const DoneMsg& d, const Event& event, Outbox& out) {
+  const std::string who = sample_name(event);
+  StepData* step = robot_sample_step(d.k, d.robot_id, d.plan_source, who);
+  if (!step) return;
+  if (!step->done.emplace(d.robot_id, d).second)
+    return rejected_.reject(who, RejectReason::duplicate_sample);
   try_complete(out);
 }
 
@@ -693,7 +719,7 @@ RecordPlan WorldNode::recorded_plan(int k, const std::vector<std::size_t>& plann
 void WorldNode::emit(const RecordLine& line, Outbox& out) {
   if (options_.on_record) options_.on_record(line);
   if (line.k >= scenario_.steps) {
-    out.send(ClockMsg{line.k + 1, true, live_});
+    out.send(ClockMsg{.k = line.k + 1, .finished = true, .live_robots = live_});
     account_bearings();
     finished_ = failure_.empty();  // else the runner reports the failure (status())
     if (!planning_runs_.as_the_mode_plans())

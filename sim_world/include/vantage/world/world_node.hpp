@@ -92,6 +92,25 @@ class WorldNode final : public Node {
   };
 
   void begin_step(int k, Outbox& out);
+  // One handler per message type (handle dispatches with std::visit; `event`: the sample,
+  // for its name in a rejection).
+  void on(const RobotSpec& robot, const Event& event, Outbox& out);
+  void on(const PeerLost& lost, const Event& event, Outbox& out);
+  void on(const ObservationsMsg& obs, const Event& event, Outbox& out);
+  void on(const TargetsMsg& targets, const Event& event, Outbox& out);
+  void on(const PlanMsg& plan, const Event& event, Outbox& out);
+  void on(const DoneMsg& done, const Event& event, Outbox& out);
+  // The world's own messages, and the agents' negotiation: nothing for the world to take.
+  void on(const ClockMsg& /*clock*/, const Event& /*event*/, Outbox& /*out*/) {}
+  void on(const TruthMsg& /*truth*/, const Event& /*event*/, Outbox& /*out*/) {}
+  void on(const ProposalMsg& /*proposal*/, const Event& /*event*/, Outbox& /*out*/) {}
+  /// The unwritten step k a sample `who` belongs to, or null (rejected: of a later step, or
+  /// of one written already).
+  [[nodiscard]] StepData* unwritten_step(int k, const std::string& who);
+  /// The step of a robot's own sample (plan, done): unwritten, the robot live in it and
+  /// `source` a maker the step allows; else null (rejected).
+  [[nodiscard]] StepData* robot_sample_step(int k, const std::string& robot_id, PlanSource source,
+                                            const std::string& who);
   void on_planner_lost(const PeerLost& lost, Outbox& out);
   /// Why a sample of the planner incarnation `incarnation` has no place in `step`, or nullopt:
   /// it is of a planner the world took for lost (and not an `offer` to take over again), or
