@@ -428,7 +428,7 @@ RunResult run_once(const Flags& flags, const vantage::Scenario& scenario, int ru
   for (std::size_t i = 0; i < n; ++i) bodies.emplace_back(scenario, i);
   if (!flags.one_bus) {
     for (const auto& t : scenario.targets)
-      world->bus().publish(vantage::TruthMsg{t.id, t.position});
+      world->bus().publish(vantage::TruthMsg{.target_id = t.id, .position = t.position});
     for (std::size_t i = 0; i < n; ++i) {
       vantage::RobotSpec d = bodies[i].spec();
       d.pose = bodies[i].pose();
@@ -475,7 +475,7 @@ RunResult run_once(const Flags& flags, const vantage::Scenario& scenario, int ru
   for (int k = 0; k <= scenario.steps; ++k) {
     std::vector<vantage::ObservationsMsg> obs;
     for (auto& b : bodies) obs.push_back(b.observe(k, truth));
-    world->bus().publish(vantage::ClockMsg{k, false, ids});
+    world->bus().publish(vantage::ClockMsg{.k = k, .finished = false, .live_robots = ids});
     const auto t0 = Clock::now();
     for (std::size_t i = 0; i < n; ++i) agent_bus(i).publish(obs[i]);
     const bool last = k >= scenario.steps;
@@ -503,7 +503,8 @@ RunResult run_once(const Flags& flags, const vantage::Scenario& scenario, int ru
       }
   }
   result.wall_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_ready).count();
-  world->bus().publish(vantage::ClockMsg{scenario.steps + 1, true, ids});
+  world->bus().publish(
+      vantage::ClockMsg{.k = scenario.steps + 1, .finished = true, .live_robots = ids});
   const auto t_final = Clock::now();
   const auto st = planner.wait_exit(10s);
   if (!st) throw std::runtime_error("the planner did not exit after the final clock");

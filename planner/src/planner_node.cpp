@@ -256,9 +256,16 @@ void PlannerNode::plan(const FusedStep& step, Outbox& out) {
   for (std::size_t r = 0; r < indices.size(); ++r) {
     const RobotPlan& p = result.robots[r];
     last_plans_[indices[r]] = {step.k, {p.controls, p.step_multiplier}};
-    out.send(PlanMsg{scenario_.robots[indices[r]].id, step.k, p.controls, p.step_multiplier,
-                     result.objective, result.tiebreak, result.seconds, PlanSource::planner,
-                     result.bound, options_.incarnation});
+    out.send(PlanMsg{.robot_id = scenario_.robots[indices[r]].id,
+                     .k = step.k,
+                     .controls = p.controls,
+                     .step_multiplier = p.step_multiplier,
+                     .objective = result.objective,
+                     .tiebreak = result.tiebreak,
+                     .seconds = result.seconds,
+                     .source = PlanSource::planner,
+                     .bound = result.bound,
+                     .incarnation = options_.incarnation});
   }
 }
 

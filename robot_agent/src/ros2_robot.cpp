@@ -121,7 +121,7 @@ void Ros2Robot::on_scan(ScanReading reading) {
 ObservationsMsg Ros2Robot::observe(int k, const std::vector<Eigen::Vector2d>& /*truth*/) {
   std::lock_guard lock(mutex_);
   step_pose_ = *latest_pose_;
-  ObservationsMsg msg{spec_.id, k, step_pose_, {}};
+  ObservationsMsg msg{.robot_id = spec_.id, .k = k, .pose = step_pose_, .bearings = {}};
   if (k == 0) return msg;  // the prior stands at step 0 (docs/model.md §1)
   // The latest scan taken within the step that ends now; older ones were another step's.
   const double now = seconds_now();
@@ -148,7 +148,12 @@ DoneMsg Ros2Robot::apply(int k, std::vector<double> controls, PlanSource source)
   // The pose it should reach; the next step's observations carry the measured one.
   const Pose predicted =
       propagate_unicycle(spec_, step_pose_, omega, scenario_.step_duration, scenario_.substeps);
-  return {spec_.id, k, omega, predicted, source, std::move(controls)};
+  return {.robot_id = spec_.id,
+          .k = k,
+          .omega = omega,
+          .pose = predicted,
+          .plan_source = source,
+          .controls = std::move(controls)};
 }
 
 void Ros2Robot::publish_command(double speed, double omega) {

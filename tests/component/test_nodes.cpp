@@ -61,7 +61,7 @@ struct CapturedLog final : LogSink {
 };
 
 ObservationsMsg observation(const Scenario&, const std::string& robot, int k, Pose pose) {
-  ObservationsMsg m{robot, k, pose, {}};
+  ObservationsMsg m{.robot_id = robot, .k = k, .pose = pose, .bearings = {}};
   if (k > 0) m.bearings.push_back({"t1", 0.1 * k});
   return m;
 }
@@ -75,7 +75,7 @@ planner::PlannerOptions logging_to(CapturedLog& log) {
 
 /// clock(0) and both robots' observations of step 0: the planner fuses and plans step 0.
 void run_step_zero(planner::PlannerNode& node, const Scenario& s, Capture& out) {
-  node.handle(ClockMsg{0, false, {"r1", "r2"}}, out);
+  node.handle(ClockMsg{.k = 0, .finished = false, .live_robots = {"r1", "r2"}}, out);
   node.handle(observation(s, "r1", 0, s.robots[0].pose), out);
   node.handle(observation(s, "r2", 0, s.robots[1].pose), out);
 }
@@ -92,7 +92,7 @@ TEST(PlannerNode, BadSamplesAreRejectedAndNeverFused) {
   ASSERT_EQ(out.all<PlanMsg>().size(), 2u);
   const FusedState before = node.state();
   out.clear();
-  node.handle(ClockMsg{1, false, {"r1", "r2"}}, out);
+  node.handle(ClockMsg{.k = 1, .finished = false, .live_robots = {"r1", "r2"}}, out);
   ObservationsMsg nan = observation(s, "r1", 1, {1, 0, 0});
   nan.bearings[0].bearing = std::nan("");
   node.handle(nan, out);                                        // non-finite
@@ -129,7 +129,7 @@ TEST(PlannerNode, AStoppedSearchStartsFromThePreviousPlanShifted) {
   const auto first = out.all<PlanMsg>();
   ASSERT_EQ(first.size(), 2u);
   out.clear();
-  node.handle(ClockMsg{1, false, {"r1", "r2"}}, out);
+  node.handle(ClockMsg{.k = 1, .finished = false, .live_robots = {"r1", "r2"}}, out);
   node.handle(observation(s, "r1", 1, {1, 0, 0}), out);
   node.handle(observation(s, "r2", 1, {1, 15, 0}), out);
   const auto second = out.all<PlanMsg>();
@@ -168,7 +168,7 @@ TEST(PlannerNode, RealTimeFusesLateObservationsAtTheNextStep) {
   o.now = clock.fn();
   planner::PlannerNode node(s, o);
   Capture out;
-  node.handle(ClockMsg{0, false, {"r1", "r2"}}, out);
+  node.handle(ClockMsg{.k = 0, .finished = false, .live_robots = {"r1", "r2"}}, out);
   const ObservationsMsg r1_0 = observation(s, "r1", 0, s.robots[0].pose),
                         r2_0 = observation(s, "r2", 0, s.robots[1].pose);
   node.handle(r1_0, out);
@@ -180,7 +180,7 @@ TEST(PlannerNode, RealTimeFusesLateObservationsAtTheNextStep) {
   out.clear();
 
   // Step 1: r2's sample misses the fusion window.
-  node.handle(ClockMsg{1, false, {"r1", "r2"}}, out);
+  node.handle(ClockMsg{.k = 1, .finished = false, .live_robots = {"r1", "r2"}}, out);
   const ObservationsMsg r1_1 = observation(s, "r1", 1, {1.0, 0.0, 0.0});
   const ObservationsMsg r2_1 = observation(s, "r2", 1, {1.0, 15.2, 0.3});
   node.handle(r1_1, out);
@@ -197,7 +197,7 @@ TEST(PlannerNode, RealTimeFusesLateObservationsAtTheNextStep) {
 
   // The late sample arrives during step 2 and is fused with step 2's.
   node.handle(r2_1, out);
-  node.handle(ClockMsg{2, false, {"r1", "r2"}}, out);
+  node.handle(ClockMsg{.k = 2, .finished = false, .live_robots = {"r1", "r2"}}, out);
   const ObservationsMsg r1_2 = observation(s, "r1", 2, {2.0, 0.0, 0.0});
   const ObservationsMsg r2_2 = observation(s, "r2", 2, {1.9, 15.5, 0.6});
   node.handle(r1_2, out);
@@ -229,7 +229,7 @@ TEST(PlannerNode, RealTimeJoinsAtTheNextClockAfterMissingOne) {
   o.now = clock.fn();
   planner::PlannerNode node(s, o);
   Capture out;
-  node.handle(ClockMsg{0, false, {"r1", "r2"}}, out);
+  node.handle(ClockMsg{.k = 0, .finished = false, .live_robots = {"r1", "r2"}}, out);
   node.handle(observation(s, "r1", 0, s.robots[0].pose), out);
   node.handle(observation(s, "r2", 0, s.robots[1].pose), out);
   ASSERT_EQ(out.all<TargetsMsg>().size(), 1u);
@@ -244,7 +244,7 @@ TEST(PlannerNode, RealTimeJoinsAtTheNextClockAfterMissingOne) {
   node.handle(r2_1, out);
   node.handle(r1_2, out);  // ahead of the planner's clock: it must wait, not be refused
   EXPECT_TRUE(out.all<TargetsMsg>().empty());
-  node.handle(ClockMsg{2, false, {"r1", "r2"}}, out);
+  node.handle(ClockMsg{.k = 2, .finished = false, .live_robots = {"r1", "r2"}}, out);
   node.handle(r2_2, out);
   // Step 1 is fused empty (its state is step 0's; the list tells the agents' shadows so),
   // step 2 with step 1's samples late.
@@ -270,7 +270,7 @@ TEST(PlannerNode, RealTimeJoinsAtTheNextClockAfterMissingOne) {
   out.clear();
 
   // The world dropped r2 at step 3: its samples of step 3 on are never fused.
-  node.handle(ClockMsg{3, false, {"r1"}}, out);
+  node.handle(ClockMsg{.k = 3, .finished = false, .live_robots = {"r1"}}, out);
   node.handle(observation(s, "r2", 3, {2.0, 15.8, 0.6}), out);
   node.handle(observation(s, "r1", 3, {3.0, 0.0, 0.0}), out);
   ASSERT_EQ(out.all<TargetsMsg>().size(), 1u);
@@ -288,22 +288,37 @@ TEST(AgentNode, RealTimeKeepsToTheLastPlanWhenThePlanIsLate) {
   agent::AgentNode node(s, 0, o);
   Capture out;
   node.start(out);
-  for (const auto& t : s.targets) node.handle(TruthMsg{t.id, t.position}, out);
-  node.handle(ClockMsg{0, false, {"r1", "r2"}}, out);
-  node.handle(PlanMsg{"r1", 0, {0.6, -0.6, 0.0}, 1, 1.0, 2.0, 0.0}, out);
+  for (const auto& t : s.targets)
+    node.handle(TruthMsg{.target_id = t.id, .position = t.position}, out);
+  node.handle(ClockMsg{.k = 0, .finished = false, .live_robots = {"r1", "r2"}}, out);
+  node.handle(PlanMsg{.robot_id = "r1",
+                      .k = 0,
+                      .controls = {0.6, -0.6, 0.0},
+                      .step_multiplier = 1,
+                      .objective = 1.0,
+                      .tiebreak = 2.0,
+                      .seconds = 0.0},
+              out);
   ASSERT_EQ(out.all<DoneMsg>().size(), 1u);
   EXPECT_EQ(out.all<DoneMsg>()[0].omega, 0.6);
   out.clear();
-  node.handle(ClockMsg{1, false, {"r1", "r2"}}, out);
+  node.handle(ClockMsg{.k = 1, .finished = false, .live_robots = {"r1", "r2"}}, out);
   ASSERT_EQ(out.all<ObservationsMsg>().size(), 1u);
   // No plan(1) arrives; clock(2) does: step 1 is flown with the plan of step 0's next rate.
-  node.handle(ClockMsg{2, false, {"r1", "r2"}}, out);
+  node.handle(ClockMsg{.k = 2, .finished = false, .live_robots = {"r1", "r2"}}, out);
   ASSERT_EQ(out.all<DoneMsg>().size(), 1u);
   EXPECT_EQ(out.all<DoneMsg>()[0].k, 1);
   EXPECT_EQ(out.all<DoneMsg>()[0].omega, -0.6);
   EXPECT_EQ(out.all<ObservationsMsg>().size(), 2u);
   // A plan(1) arriving now is stale.
-  node.handle(PlanMsg{"r1", 1, {0.0, 0.0, 0.0}, 1, 1.0, 2.0, 0.0}, out);
+  node.handle(PlanMsg{.robot_id = "r1",
+                      .k = 1,
+                      .controls = {0.0, 0.0, 0.0},
+                      .step_multiplier = 1,
+                      .objective = 1.0,
+                      .tiebreak = 2.0,
+                      .seconds = 0.0},
+              out);
   EXPECT_EQ(node.rejected().count(RejectReason::stale_step), 1u);
 }
 
@@ -323,12 +338,30 @@ std::unique_ptr<world::WorldNode> realtime_world_after_step0(const Scenario& s, 
   node->handle(s.robots[0], out);
   node->handle(s.robots[1], out);
   const FusedState st = initial_state(s);
-  node->handle(ObservationsMsg{"r1", 0, s.robots[0].pose, {}}, out);
-  node->handle(ObservationsMsg{"r2", 0, s.robots[1].pose, {}}, out);
-  node->handle(TargetsMsg{"planner", 0, st.targets, {{"r1", 0}, {"r2", 0}}}, out);
+  node->handle(ObservationsMsg{.robot_id = "r1", .k = 0, .pose = s.robots[0].pose, .bearings = {}},
+               out);
+  node->handle(ObservationsMsg{.robot_id = "r2", .k = 0, .pose = s.robots[1].pose, .bearings = {}},
+               out);
+  node->handle(
+      TargetsMsg{
+          .source = "planner", .k = 0, .targets = st.targets, .fused = {{"r1", 0}, {"r2", 0}}},
+      out);
   for (const char* id : {"r1", "r2"}) {
-    node->handle(PlanMsg{id, 0, {0.0, 0.0, 0.0}, 1, 1.3, 7.0, 0.0}, out);
-    node->handle(DoneMsg{id, 0, 0.0, {}, PlanSource::planner, {0.0, 0.0, 0.0}}, out);
+    node->handle(PlanMsg{.robot_id = id,
+                         .k = 0,
+                         .controls = {0.0, 0.0, 0.0},
+                         .step_multiplier = 1,
+                         .objective = 1.3,
+                         .tiebreak = 7.0,
+                         .seconds = 0.0},
+                 out);
+    node->handle(DoneMsg{.robot_id = id,
+                         .k = 0,
+                         .omega = 0.0,
+                         .pose = {},
+                         .plan_source = PlanSource::planner,
+                         .controls = {0.0, 0.0, 0.0}},
+                 out);
   }
   return node;
 }
@@ -346,9 +379,17 @@ TEST(WorldNode, RealTimeWritesWhatArrivedByTheDeadline) {
   ASSERT_EQ(lines.size(), 1u);
   ASSERT_EQ(out.all<ClockMsg>().size(), 2u) << "clock(1) follows line 0 at once";
   // Step 1: r2 never reports; its line is written grace after clock(2).
-  node.handle(ObservationsMsg{"r1", 1, {1, 0, 0}, {}}, out);
-  node.handle(TargetsMsg{"planner", 1, st.targets, {{"r1", 1}}}, out);
-  node.handle(PlanMsg{"r1", 1, {0.0, 0.0, 0.0}, 1, 1.4, 7.0, 0.0}, out);
+  node.handle(ObservationsMsg{.robot_id = "r1", .k = 1, .pose = {1, 0, 0}, .bearings = {}}, out);
+  node.handle(TargetsMsg{.source = "planner", .k = 1, .targets = st.targets, .fused = {{"r1", 1}}},
+              out);
+  node.handle(PlanMsg{.robot_id = "r1",
+                      .k = 1,
+                      .controls = {0.0, 0.0, 0.0},
+                      .step_multiplier = 1,
+                      .objective = 1.4,
+                      .tiebreak = 7.0,
+                      .seconds = 0.0},
+              out);
   clock.advance(0.9 * s.step_duration);
   node.tick(clock.t, out);
   EXPECT_EQ(out.all<ClockMsg>().size(), 2u);
@@ -377,12 +418,14 @@ TEST(WorldNode, RealTimeLineWaitsForThePlannersFusedState) {
   const FusedState st = initial_state(s);
   ASSERT_EQ(lines.size(), 1u);
   // Step 1: the planner missed clock(1) and reports only at step 2, with step 1's samples.
-  const ObservationsMsg r1_1{"r1", 1, {1, 0, 0}, {{"t1", 0.5}}};
+  const ObservationsMsg r1_1{
+      .robot_id = "r1", .k = 1, .pose = {1, 0, 0}, .bearings = {{"t1", 0.5}}};
   node.handle(r1_1, out);
   clock.advance(2.0 * s.step_duration);
   node.tick(clock.t, out);
   EXPECT_EQ(lines.size(), 1u) << "past its grace, line 1 still waits for the planner";
-  node.handle(TargetsMsg{"planner", 2, st.targets, {{"r1", 1}}}, out);
+  node.handle(TargetsMsg{.source = "planner", .k = 2, .targets = st.targets, .fused = {{"r1", 1}}},
+              out);
   node.tick(clock.t, out);
   ASSERT_EQ(lines.size(), 2u);
   EXPECT_TRUE(lines[1].observations.empty()) << "the planner skipped step 1: nothing fused there";
@@ -408,14 +451,33 @@ TEST(WorldNode, RealTimeRecordsWhichAgentsPlannedOnTheirOwnFusedState) {
   node.handle(s.robots[0], out);
   node.handle(s.robots[1], out);
   const FusedState st = initial_state(s);
-  node.handle(ObservationsMsg{"r1", 0, s.robots[0].pose, {}}, out);
-  node.handle(ObservationsMsg{"r2", 0, s.robots[1].pose, {}}, out);
-  TargetsMsg r2_state{"r2", 0, st.targets, {{"r2", 0}}};  // missed r1's sample
-  node.handle(TargetsMsg{"r1", 0, st.targets, {{"r1", 0}, {"r2", 0}}}, out);
+  node.handle(ObservationsMsg{.robot_id = "r1", .k = 0, .pose = s.robots[0].pose, .bearings = {}},
+              out);
+  node.handle(ObservationsMsg{.robot_id = "r2", .k = 0, .pose = s.robots[1].pose, .bearings = {}},
+              out);
+  TargetsMsg r2_state{
+      .source = "r2", .k = 0, .targets = st.targets, .fused = {{"r2", 0}}};  // missed r1's sample
+  node.handle(
+      TargetsMsg{.source = "r1", .k = 0, .targets = st.targets, .fused = {{"r1", 0}, {"r2", 0}}},
+      out);
   node.handle(r2_state, out);
   for (const char* id : {"r1", "r2"}) {
-    node.handle(PlanMsg{id, 0, {0.0, 0.0, 0.0}, 1, 1.3, 7.0, 0.0, PlanSource::agent}, out);
-    node.handle(DoneMsg{id, 0, 0.0, {}, PlanSource::agent, {0.0, 0.0, 0.0}}, out);
+    node.handle(PlanMsg{.robot_id = id,
+                        .k = 0,
+                        .controls = {0.0, 0.0, 0.0},
+                        .step_multiplier = 1,
+                        .objective = 1.3,
+                        .tiebreak = 7.0,
+                        .seconds = 0.0,
+                        .source = PlanSource::agent},
+                out);
+    node.handle(DoneMsg{.robot_id = id,
+                        .k = 0,
+                        .omega = 0.0,
+                        .pose = {},
+                        .plan_source = PlanSource::agent,
+                        .controls = {0.0, 0.0, 0.0}},
+                out);
   }
   ASSERT_EQ(lines.size(), 1u);
   ASSERT_TRUE(lines[0].plan);

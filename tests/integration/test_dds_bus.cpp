@@ -676,12 +676,15 @@ TEST(BusTest, ObservationsArriveCompleteAndInOrder) {
   constexpr int kSteps = 20;
   for (int k = 0; k < kSteps; ++k) {
     for (int r = 0; r < kRobots; ++r) {
-      ObservationsMsg msg{numbered("r", r), k, Pose{double(r), double(k), 0.25}, {}};
+      ObservationsMsg msg{.robot_id = numbered("r", r),
+                          .k = k,
+                          .pose = Pose{double(r), double(k), 0.25},
+                          .bearings = {}};
       msg.bearings.push_back({"t1", 0.001 * k});
       sender.publish(msg);
     }
   }
-  ObservationsMsg big{"big", kSteps, Pose{}, {}};
+  ObservationsMsg big{.robot_id = "big", .k = kSteps, .pose = Pose{}, .bearings = {}};
   for (std::size_t i = 0; i < kMaxSequenceLength; ++i) {
     big.bearings.push_back(
         {numbered("target-", static_cast<long long>(i)), -kPi + 1e-3 * double(i)});
@@ -752,7 +755,8 @@ TEST(BusTest, MalformedSamplesAreRejectedCountedAndNeverDelivered) {
 
   auto observation = [](const std::string& robot, int k, const std::string& target,
                         double bearing) {
-    ObservationsMsg msg{robot, k, Pose{1.0, 2.0, 0.5}, {{target, bearing}}};
+    ObservationsMsg msg{
+        .robot_id = robot, .k = k, .pose = Pose{1.0, 2.0, 0.5}, .bearings = {{target, bearing}}};
     return to_idl(msg);
   };
   auto bad_nan = observation("r1", 1, "t1", std::numeric_limits<double>::quiet_NaN());
@@ -823,7 +827,8 @@ TEST(BusTest, PublishRefusesInvalidMessages) {
   auto robot = sample_robot();
   robot.sensor.bearing_sigma = 0.0;
   EXPECT_THROW(bus.publish(robot), std::invalid_argument);
-  EXPECT_THROW(bus.publish(ClockMsg{-1, false, {}}), std::invalid_argument);
+  EXPECT_THROW(bus.publish(ClockMsg{.k = -1, .finished = false, .live_robots = {}}),
+               std::invalid_argument);
   EXPECT_NO_THROW(bus.publish(sample_clock()));
 }
 
@@ -831,8 +836,11 @@ TEST(BusTest, LateJoinerGetsTransientLocalState) {
   BusOptions world_options = bus_options(6, "world");
   Bus world(world_options);
   world.publish(sample_robot());
-  world.publish(ClockMsg{1, false, {"r1"}});
-  world.publish(ClockMsg{2, false, {"r1"}});  // keep-last 1: the late joiner sees the latest only
+  world.publish(ClockMsg{.k = 1, .finished = false, .live_robots = {"r1"}});
+  world.publish(
+      ClockMsg{.k = 2,
+               .finished = false,
+               .live_robots = {"r1"}});  // keep-last 1: the late joiner sees the latest only
   world.publish(sample_truth());
   TruthMsg other = sample_truth();
   other.target_id = "t1";
@@ -908,7 +916,7 @@ TEST(BusRunId, SamplesAndPeersStayWithinTheRun) {
   EXPECT_EQ(world.participant_name(), "world@t" + std::to_string(::getpid()) + "-x");
   for (Bus* bus : {&agent, &other}) bus->subscribe(Topic::clock);
   ASSERT_TRUE(world.wait_for_peer("agent/r1", 10s));
-  world.publish(ClockMsg{3, false, {"r1"}});
+  world.publish(ClockMsg{.k = 3, .finished = false, .live_robots = {"r1"}});
   const auto got = next_message(agent, 10s);
   ASSERT_TRUE(got && std::holds_alternative<ClockMsg>(*got))
       << "the run's own agent gets the clock";
@@ -1112,8 +1120,8 @@ std::optional<ClockMsg> next_clock(Bus& bus, std::chrono::milliseconds timeout) 
 
 /// Both worlds publish a clock: the agent gets its own world's (k = 3) and nothing else.
 void expect_only_its_own_clock(Bus& world, Bus& agent, Bus& other_world) {
-  other_world.publish(ClockMsg{7, false, {"r1"}});
-  world.publish(ClockMsg{3, false, {"r1"}});
+  other_world.publish(ClockMsg{.k = 7, .finished = false, .live_robots = {"r1"}});
+  world.publish(ClockMsg{.k = 3, .finished = false, .live_robots = {"r1"}});
   const std::optional<ClockMsg> clock = next_clock(agent, 5s);
   ASSERT_TRUE(clock) << "the run's own agent gets the clock";
   EXPECT_EQ(clock->k, 3);
@@ -1192,7 +1200,8 @@ TEST(StaticDiscovery, AnEndpointOutsideTheTableIsRefused) {
   BusOptions options = static_bus(13, "x", "planner");
   try {
     Bus planner(options);
-    planner.publish(ClockMsg{1, false, {"r1"}});  // the world's topic, not the planner's
+    planner.publish(ClockMsg{
+        .k = 1, .finished = false, .live_robots = {"r1"}});  // the world's topic, not the planner's
     FAIL() << "publishing outside the table went through";
   } catch (const std::runtime_error& error) {
     EXPECT_NE(std::string(error.what())

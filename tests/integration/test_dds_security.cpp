@@ -64,7 +64,8 @@ BusOptions bus_options(int index, const std::string& name) {
 }
 
 ObservationsMsg observations_of(const std::string& robot, int k) {
-  return ObservationsMsg{robot, k, Pose{1.0, 2.0, 0.5}, {{"t1", 0.25}}};
+  return ObservationsMsg{
+      .robot_id = robot, .k = k, .pose = Pose{1.0, 2.0, 0.5}, .bearings = {{"t1", 0.25}}};
 }
 
 /// The observations the Bus delivers within `timeout` (stops early once `count` arrived).
@@ -246,16 +247,30 @@ TEST_F(Security, PermissionsRefuseWhatTheRoleMayNotWrite) {
   Bus agent(options);
   agent.publish(observations_of("r1", 0));  // its own topic: granted
   // Its own plan topic is granted (decentralised, and centralised for planner failover).
-  agent.publish(PlanMsg{"r1", 0, {0.0}, 1, 1.0, 0.0, 0.0});
+  agent.publish(PlanMsg{.robot_id = "r1",
+                        .k = 0,
+                        .controls = {0.0},
+                        .step_multiplier = 1,
+                        .objective = 1.0,
+                        .tiebreak = 0.0,
+                        .seconds = 0.0});
   // The world's clock is not: DDS access control refuses the writer.
   try {
-    agent.publish(ClockMsg{0, false, {"r1"}, true});
+    agent.publish(
+        ClockMsg{.k = 0, .finished = false, .live_robots = {"r1"}, .planner_plans = true});
     ADD_FAILURE() << "agent.r1 wrote a clock";
   } catch (const std::runtime_error& error) {
     EXPECT_NE(std::string(error.what()).find("vantage/clock (not granted"), std::string::npos)
         << error.what();
   }
-  EXPECT_THROW(agent.publish(PlanMsg{"r2", 0, {0.0}, 1, 1.0, 0.0, 0.0}), std::invalid_argument);
+  EXPECT_THROW(agent.publish(PlanMsg{.robot_id = "r2",
+                                     .k = 0,
+                                     .controls = {0.0},
+                                     .step_multiplier = 1,
+                                     .objective = 1.0,
+                                     .tiebreak = 0.0,
+                                     .seconds = 0.0}),
+               std::invalid_argument);
   // Another robot's topic is refused by the Bus itself, before DDS.
   EXPECT_THROW(agent.publish(observations_of("r2", 0)), std::invalid_argument);
 }
@@ -317,11 +332,30 @@ TEST(PerRobotLayout, AnAgentWritesAndReadsOnlyItsOwnTopics) {
   // agent writes r1's observations and reads r1's plans only.
   ASSERT_TRUE(planner.wait_for_writers(Topic::observations, 1, 20s));
   ASSERT_TRUE(agent.wait_for_writers(Topic::plan, 1, 20s));
-  planner.publish(PlanMsg{"r2", 0, {0.6}, 1, 1.0, 0.0, 0.0});
-  planner.publish(PlanMsg{"r1", 0, {0.0}, 1, 1.0, 0.0, 0.0});
+  planner.publish(PlanMsg{.robot_id = "r2",
+                          .k = 0,
+                          .controls = {0.6},
+                          .step_multiplier = 1,
+                          .objective = 1.0,
+                          .tiebreak = 0.0,
+                          .seconds = 0.0});
+  planner.publish(PlanMsg{.robot_id = "r1",
+                          .k = 0,
+                          .controls = {0.0},
+                          .step_multiplier = 1,
+                          .objective = 1.0,
+                          .tiebreak = 0.0,
+                          .seconds = 0.0});
   agent.publish(observations_of("r1", 0));
   EXPECT_THROW(agent.publish(observations_of("r2", 0)), std::invalid_argument);
-  EXPECT_THROW(planner.publish(PlanMsg{"r9", 0, {0.0}, 1, 1.0, 0.0, 0.0}), std::invalid_argument);
+  EXPECT_THROW(planner.publish(PlanMsg{.robot_id = "r9",
+                                       .k = 0,
+                                       .controls = {0.0},
+                                       .step_multiplier = 1,
+                                       .objective = 1.0,
+                                       .tiebreak = 0.0,
+                                       .seconds = 0.0}),
+               std::invalid_argument);
 
   Event event;
   std::vector<std::string> plans_for;

@@ -30,22 +30,22 @@ inline RobotSpec sample_robot() {
 }
 
 inline ObservationsMsg sample_observations() {
-  return ObservationsMsg{"r1",
-                         3,
-                         Pose{-1e-300, kHuge, -kAlmostPi},
-                         {{"t1", kTiny}, {"t2", -std::numbers::pi}, {"t3", -0.0}}};
+  return ObservationsMsg{.robot_id = "r1",
+                         .k = 3,
+                         .pose = Pose{-1e-300, kHuge, -kAlmostPi},
+                         .bearings = {{"t1", kTiny}, {"t2", -std::numbers::pi}, {"t3", -0.0}}};
 }
 
 inline PlanMsg sample_plan() {
-  return PlanMsg{"r2",
-                 4,
-                 {-0.6, 0.0, 0.6000000000000001},
-                 2,
-                 1.2345678901234567e-5,
-                 -0.0,
-                 0.015625,
-                 PlanSource::agent,
-                 1.2345678901234569e-5};
+  return PlanMsg{.robot_id = "r2",
+                 .k = 4,
+                 .controls = {-0.6, 0.0, 0.6000000000000001},
+                 .step_multiplier = 2,
+                 .objective = 1.2345678901234567e-5,
+                 .tiebreak = -0.0,
+                 .seconds = 0.015625,
+                 .source = PlanSource::agent,
+                 .bound = 1.2345678901234569e-5};
 }
 
 /// r1 hands the descent of step 6 among three robots to r2 (whose turn it is).
@@ -70,7 +70,7 @@ inline ProposalMsg sample_proposal() {
 }
 
 inline TargetsMsg sample_targets() {
-  TargetsMsg msg{"planner", 5, {}, {{"r1", 5}, {"r2", 4}}};
+  TargetsMsg msg{.source = "planner", .k = 5, .targets = {}, .fused = {{"r1", 5}, {"r2", 4}}};
   TargetBelief t1;
   t1.id = "t1";
   t1.estimate = Eigen::Vector2d(9.000000000000002, -6.0);
@@ -83,7 +83,9 @@ inline TargetsMsg sample_targets() {
   return msg;
 }
 
-inline ClockMsg sample_clock() { return ClockMsg{80, true, {"r1", "r2"}, false}; }
+inline ClockMsg sample_clock() {
+  return ClockMsg{.k = 80, .finished = true, .live_robots = {"r1", "r2"}, .planner_plans = false};
+}
 
 inline TruthMsg sample_truth() {
   TruthMsg msg;
@@ -93,7 +95,12 @@ inline TruthMsg sample_truth() {
 }
 
 inline DoneMsg sample_done() {
-  return DoneMsg{"r1", 6, -0.3, Pose{1.5, 2.5, -3.0}, PlanSource::held, {-0.3, -0.0, kTiny}};
+  return DoneMsg{.robot_id = "r1",
+                 .k = 6,
+                 .omega = -0.3,
+                 .pose = Pose{1.5, 2.5, -3.0},
+                 .plan_source = PlanSource::held,
+                 .controls = {-0.3, -0.0, kTiny}};
 }
 
 }  // namespace vantage::test

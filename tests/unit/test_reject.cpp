@@ -63,13 +63,22 @@ TEST(Admit, RefusesWhatValidationRefusesNamingTheSample) {
   CapturedLog log;
   RejectTally tally{Logger(log)};
   const KnownIds known({"r1", "r2"}, {"t1"});
-  EXPECT_TRUE(admit(Event{ObservationsMsg{"r1", 2, Pose{}, {{"t1", 0.5}}}}, known, tally));
+  EXPECT_TRUE(admit(
+      Event{ObservationsMsg{.robot_id = "r1", .k = 2, .pose = Pose{}, .bearings = {{"t1", 0.5}}}},
+      known, tally));
   EXPECT_TRUE(admit(Event{PeerLost{"agent/r9"}}, known, tally)) << "a lost peer is no sample";
   EXPECT_FALSE(
-      admit(Event{ObservationsMsg{"r1", 2, Pose{}, {{"t1", std::nan("")}}}}, known, tally));
-  EXPECT_FALSE(
-      admit(Event{DoneMsg{"r3", 2, 0.0, Pose{}, PlanSource::planner, {0.0}}}, known, tally));
-  EXPECT_FALSE(admit(Event{ClockMsg{-1, false, {}}}, known, tally));
+      admit(Event{ObservationsMsg{
+                .robot_id = "r1", .k = 2, .pose = Pose{}, .bearings = {{"t1", std::nan("")}}}},
+            known, tally));
+  EXPECT_FALSE(admit(Event{DoneMsg{.robot_id = "r3",
+                                   .k = 2,
+                                   .omega = 0.0,
+                                   .pose = Pose{},
+                                   .plan_source = PlanSource::planner,
+                                   .controls = {0.0}}},
+                     known, tally));
+  EXPECT_FALSE(admit(Event{ClockMsg{.k = -1, .finished = false, .live_robots = {}}}, known, tally));
   EXPECT_EQ(tally.counts().count(RejectReason::non_finite), 1u);
   EXPECT_EQ(tally.counts().count(RejectReason::unknown_id), 1u);
   EXPECT_EQ(tally.counts().count(RejectReason::negative_step), 1u);
@@ -81,9 +90,18 @@ TEST(Admit, RefusesWhatValidationRefusesNamingTheSample) {
 }
 
 TEST(SampleName, NamesEveryKindOfEventWithPrintableIds) {
-  EXPECT_EQ(sample_name(Event{TargetsMsg{"planner", 4, {}, {}}}), "targets from 'planner' at k=4");
-  EXPECT_EQ(sample_name(Event{TruthMsg{"t\n1", Eigen::Vector2d::Zero()}}), "truth of 't?1'");
-  EXPECT_EQ(sample_name(Event{PlanMsg{"r1", 3, {0.1}, 1, 0.0, 0.0, 0.0}}), "plan for 'r1' at k=3");
+  EXPECT_EQ(sample_name(Event{TargetsMsg{.source = "planner", .k = 4, .targets = {}, .fused = {}}}),
+            "targets from 'planner' at k=4");
+  EXPECT_EQ(sample_name(Event{TruthMsg{.target_id = "t\n1", .position = Eigen::Vector2d::Zero()}}),
+            "truth of 't?1'");
+  EXPECT_EQ(sample_name(Event{PlanMsg{.robot_id = "r1",
+                                      .k = 3,
+                                      .controls = {0.1},
+                                      .step_multiplier = 1,
+                                      .objective = 0.0,
+                                      .tiebreak = 0.0,
+                                      .seconds = 0.0}}),
+            "plan for 'r1' at k=3");
   EXPECT_EQ(sample_name(Event{PeerLost{"agent/r2"}}), "loss of participant 'agent/r2'");
 }
 

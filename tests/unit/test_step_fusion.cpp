@@ -19,7 +19,10 @@ Scenario two_robots() {
 
 /// A sample of robot `i` at step k, with one bearing to t1 (none at k = 0).
 ObservationsMsg sample(const Scenario& s, std::size_t i, int k) {
-  ObservationsMsg m{s.robots[i].id, k, Pose{1.0 * k, 15.0 * static_cast<double>(i), 0.1}, {}};
+  ObservationsMsg m{.robot_id = s.robots[i].id,
+                    .k = k,
+                    .pose = Pose{1.0 * k, 15.0 * static_cast<double>(i), 0.1},
+                    .bearings = {}};
   if (k > 0) m.bearings.push_back({"t1", 0.05 * k + 0.3 * static_cast<double>(i)});
   return m;
 }

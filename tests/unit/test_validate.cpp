@@ -30,7 +30,8 @@ TEST(Validate, AcceptsTheSampleMessages) {
   EXPECT_FALSE(validate(sample_truth()));
   EXPECT_FALSE(validate(sample_done()));
   EXPECT_FALSE(validate(sample_proposal()));
-  EXPECT_FALSE(validate(ObservationsMsg{"r1", 0, Pose{}, {}})) << "k = 0 carries no bearings";
+  EXPECT_FALSE(validate(ObservationsMsg{.robot_id = "r1", .k = 0, .pose = Pose{}, .bearings = {}}))
+      << "k = 0 carries no bearings";
 }
 
 TEST(Validate, RejectsBadProposals) {
@@ -148,7 +149,7 @@ TEST(Validate, RejectsBadIds) {
 }
 
 TEST(Validate, RejectsOversizeSequences) {
-  ObservationsMsg obs{"r1", 1, Pose{}, {}};
+  ObservationsMsg obs{.robot_id = "r1", .k = 1, .pose = Pose{}, .bearings = {}};
   for (std::size_t i = 0; i < kMaxSequenceLength; ++i) {
     obs.bearings.push_back({numbered("t", static_cast<long long>(i)), 0.0});
   }
@@ -165,7 +166,8 @@ TEST(Validate, RejectsNegativeSteps) {
   auto obs = sample_observations();
   obs.k = -1;
   EXPECT_EQ(reason_of(validate(obs)), RejectReason::negative_step);
-  EXPECT_EQ(reason_of(validate(ClockMsg{-3, false, {}})), RejectReason::negative_step);
+  EXPECT_EQ(reason_of(validate(ClockMsg{.k = -3, .finished = false, .live_robots = {}})),
+            RejectReason::negative_step);
   auto done = sample_done();
   done.k = -1;
   EXPECT_EQ(reason_of(validate(done)), RejectReason::negative_step);
@@ -259,17 +261,22 @@ TEST(Validate, RejectsDuplicateTargets) {
   auto targets = sample_targets();
   targets.targets.push_back(targets.targets[0]);
   EXPECT_EQ(reason_of(validate(targets)), RejectReason::duplicate_id);
-  EXPECT_EQ(reason_of(validate(ClockMsg{3, false, {"r1", "r2", "r1"}})),
-            RejectReason::duplicate_id);
+  EXPECT_EQ(
+      reason_of(validate(ClockMsg{.k = 3, .finished = false, .live_robots = {"r1", "r2", "r1"}})),
+      RejectReason::duplicate_id);
 }
 
 TEST(Validate, ClockLiveRobotsAreCheckedIds) {
-  EXPECT_FALSE(validate(ClockMsg{3, false, {}})) << "no live robot is a valid clock";
-  EXPECT_EQ(reason_of(validate(ClockMsg{3, false, {""}})), RejectReason::bad_id);
+  EXPECT_FALSE(validate(ClockMsg{.k = 3, .finished = false, .live_robots = {}}))
+      << "no live robot is a valid clock";
+  EXPECT_EQ(reason_of(validate(ClockMsg{.k = 3, .finished = false, .live_robots = {""}})),
+            RejectReason::bad_id);
   const KnownIds known({"r1", "r2"}, {});
   EXPECT_FALSE(validate(sample_clock(), known));
-  EXPECT_EQ(reason_of(validate(ClockMsg{3, false, {"r1", "r3"}}, known)), RejectReason::unknown_id);
-  ClockMsg crowded{3, false, {}};
+  EXPECT_EQ(
+      reason_of(validate(ClockMsg{.k = 3, .finished = false, .live_robots = {"r1", "r3"}}, known)),
+      RejectReason::unknown_id);
+  ClockMsg crowded{.k = 3, .finished = false, .live_robots = {}};
   for (std::size_t i = 0; i <= kMaxSequenceLength; ++i) {
     crowded.live_robots.push_back(numbered("r", static_cast<long long>(i)));
   }
