@@ -16,35 +16,14 @@
 #include <numeric>
 #include <thread>
 
+#include "search_directions.hpp"
+#include "stopped_search_bound.hpp"
 #include "vantage/model/angles.hpp"
 #include "workspace.hpp"
 
 namespace vantage::detail {
 
 namespace {
-
-constexpr int kDirections = 16;  // a power of two (directions are indexed modulo it)
-static_assert((kDirections & (kDirections - 1)) == 0);
-
-struct Directions {
-  std::array<double, kDirections> cos2{}, two_cos_sin{}, sin2{};  // cos^2, 2 cos sin, sin^2
-  Directions() {
-    for (int d = 0; d < kDirections; ++d) {
-      const double t = kPi * d / kDirections;
-      cos2[d] = std::cos(t) * std::cos(t);
-      two_cos_sin[d] = 2.0 * std::cos(t) * std::sin(t);
-      sin2[d] = std::sin(t) * std::sin(t);
-    }
-  }
-  [[nodiscard]] double quad(int d, const Sym2& m) const {
-    return cos2[d] * m.xx + two_cos_sin[d] * m.xy + sin2[d] * m.yy;
-  }
-};
-
-const Directions& directions() {
-  static const Directions dirs;
-  return dirs;
-}
 
 /// What the threads of a parallel search share: the best (J, tie-break sum) found by any of
 /// them (a real plan, so a valid reference for every thread's pruning), the next child of
@@ -160,7 +139,7 @@ class JointSearch {
   /// the task it stopped in is this part's there (at a split level it stopped at, the whole
   /// child: a bound of more plans is still a bound).
   [[nodiscard]] double open_bound(bool parallel) {
-    prepare_open_bounds();
+    stopped_bound_.prepare(objective_, robots_, n_, m_, margin_);
     double ub = -std::numeric_limits<double>::infinity();
     for (std::size_t level = 0; level <= stop_level_; ++level) {
       const std::uint32_t* order =
@@ -171,7 +150,8 @@ class JointSearch {
         if (level != stop_level_) continue;  // its task is open below, at the levels after
         to = from + 1;
       }
-      ub = std::max(ub, children_bound(partial_sums_.data() + level * m_, level, order, from, to));
+      ub = std::max(
+          ub, stopped_bound_.children(partial_sums_.data() + level * m_, level, order, from, to));
     }
     return ub;
   }
@@ -179,11 +159,11 @@ class JointSearch {
   /// Upper bound of J below the tasks from `first` on (visiting order) that no part of a
   /// parallel search claimed.
   [[nodiscard]] double unclaimed_bound(std::size_t first) {
-    prepare_open_bounds();
+    stopped_bound_.prepare(objective_, robots_, n_, m_, margin_);
     const std::uint32_t* order0 = order_.data() + order_begin_[0];
     const std::size_t count0 = robots_[0].count;
     if (split_levels() == 1)
-      return children_bound(prior().data(), 0, order0, std::min(first, count0), count0);
+      return stopped_bound_.children(prior().data(), 0, order0, std::min(first, count0), count0);
     const std::size_t count1 = robots_[1].count;
     const std::size_t i0 = first / count1;
     if (i0 >= count0) return -std::numeric_limits<double>::infinity();
@@ -191,9 +171,9 @@ class JointSearch {
     unclaimed_sums_.resize(m_);
     const Sym2* info = robots_[0].information + order0[i0] * m_;
     for (std::size_t j = 0; j < m_; ++j) unclaimed_sums_[j] = prior()[j] + info[j];
-    const double rest_of_i0 = children_bound(
+    const double rest_of_i0 = stopped_bound_.children(
         unclaimed_sums_.data(), 1, order_.data() + order_begin_[1], first % count1, count1);
-    return std::max(rest_of_i0, children_bound(prior().data(), 0, order0, i0 + 1, count0));
+    return std::max(rest_of_i0, stopped_bound_.children(prior().data(), 0, order0, i0 + 1, count0));
   }
 
   void trim_storage() {
@@ -205,7 +185,7 @@ class JointSearch {
     release_if_large(order_);
     release_if_large(key_);
     release_if_large(memo_);
-    release_if_large(open_quad_);
+    stopped_bound_.trim_storage();
   }
 
  private:
@@ -233,7 +213,7 @@ class JointSearch {
     last_.assign(m_, -1);
     const ObjectiveTraits& traits = objective_traits(objective_);
     use_bound_ = traits.rayleigh_bound && n_ > 1;
-    open_bounds_ready_ = false;
+    stopped_bound_.reset();
     tiebreak_bound_ = traits.trace_bounded;
     // suffix_[(L*m + j)*D + d] = sum over robots r >= L of max_a v_d' A_rj(a) v_d (L >= 1).
     suffix_.assign((n_ + 1) * m_ * kDirections, 0.0);
@@ -599,15 +579,15 @@ class JointSearch {
   /// The warm start: the given positions become the first best plan, with J and the
   /// tie-break sum computed exactly as the leaf loop and evaluate_plan compute them.
   void adopt_warm_start(const std::vector<std::size_t>& positions) {
-    open_sums_.assign(prior().begin(), prior().end());
+    warm_start_sums_.assign(prior().begin(), prior().end());
     for (std::size_t r = 0; r < n_; ++r) {
       const Sym2* info = robots_[r].information + positions[r] * m_;
-      for (std::size_t j = 0; j < m_; ++j) open_sums_[j] = open_sums_[j] + info[j];
+      for (std::size_t j = 0; j < m_; ++j) warm_start_sums_[j] = warm_start_sums_[j] + info[j];
     }
     double j_min = std::numeric_limits<double>::infinity();
     double tiebreak = 0.0;
     for (std::size_t j = 0; j < m_; ++j) {
-      const double s = target_score(objective_, open_sums_[j]);
+      const double s = target_score(objective_, warm_start_sums_[j]);
       j_min = std::min(j_min, s);
       tiebreak += s;
     }
@@ -697,93 +677,6 @@ class JointSearch {
     current_index_[level] = i;
     descend(level + 1);
     return complete_;
-  }
-
-  /// The optimistic tables of the stopped search's bound: per level L and target j, the sum
-  /// over robots r >= L of max_a trace A_rj(a) and (Rayleigh objectives) of max_a v_d'A_rj(a)v_d.
-  void prepare_open_bounds() {
-    if (open_bounds_ready_) return;
-    const Directions& dirs = directions();
-    rayleigh_ = objective_traits(objective_).rayleigh_bound;
-    open_trace_.assign((n_ + 1) * m_, 0.0);
-    open_quad_.assign(rayleigh_ ? (n_ + 1) * m_ * kDirections : 0, 0.0);
-    for (std::size_t r = n_; r-- > 0;) {
-      const RobotCandidates& candidates = robots_[r];
-      double* trace = open_trace_.data() + r * m_;
-      double* quad = rayleigh_ ? open_quad_.data() + r * m_ * kDirections : nullptr;
-      for (std::size_t a = 0; a < candidates.count; ++a) {
-        for (std::size_t j = 0; j < m_; ++j) {
-          const Sym2& s = candidates.information[a * m_ + j];
-          trace[j] = std::max(trace[j], s.xx + s.yy);
-          if (quad)
-            for (int d = 0; d < kDirections; ++d)
-              quad[j * kDirections + d] = std::max(quad[j * kDirections + d], dirs.quad(d, s));
-        }
-      }
-      for (std::size_t j = 0; j < m_; ++j) trace[j] += trace[m_ + j];
-      if (quad)
-        for (std::size_t k = 0; k < m_ * kDirections; ++k) quad[k] += quad[m_ * kDirections + k];
-    }
-    open_bounds_ready_ = true;
-  }
-
-  /// score(M) <= this for every positive definite M with trace <= t (and a rounding margin):
-  /// lambda_min <= t/2, det <= (t/2)^2, trace(M^-1) >= 4/t.
-  [[nodiscard]] double trace_score_bound(double t) const {
-    const double inflated = t + margin_;
-    switch (objective_) {
-      case ObjectiveKind::min_eig:
-        return 0.5 * inflated;
-      case ObjectiveKind::logdet: {
-        const double ub = 2.0 * std::log(0.5 * inflated);
-        return ub + 1e-12 * (std::fabs(ub) + 1.0);
-      }
-      case ObjectiveKind::trace_cov: {
-        const double ub = -4.0 / inflated;
-        return ub + 1e-12 * std::fabs(ub);
-      }
-    }
-    return std::numeric_limits<double>::infinity();
-  }
-
-  /// Upper bound of J over every plan below the node at `level` with partial sums `x`
-  /// (exact J when level == n: a whole plan).
-  [[nodiscard]] double node_bound(std::size_t level, const Sym2* x) const {
-    double ub = std::numeric_limits<double>::infinity();
-    if (level == n_) {
-      for (std::size_t j = 0; j < m_; ++j) ub = std::min(ub, target_score(objective_, x[j]));
-      return ub;
-    }
-    const Directions& dirs = directions();
-    for (std::size_t j = 0; j < m_; ++j) {
-      double target_ub = trace_score_bound(x[j].xx + x[j].yy + open_trace_[level * m_ + j]);
-      if (rayleigh_) {
-        const double* rest = open_quad_.data() + (level * m_ + j) * kDirections;
-        for (int d = 0; d < kDirections; ++d)
-          target_ub = std::min(target_ub, dirs.quad(d, x[j]) + rest[d] + margin_);
-      }
-      ub = std::min(ub, target_ub);
-    }
-    return ub;
-  }
-
-  /// Upper bound of J below the children from..to (of `order`) of the node at `level` with
-  /// partial sums `x`; above kOpenChildrenMax children, the node's own bound (coarser, but
-  /// a stopped search must return soon).
-  static constexpr std::size_t kOpenChildrenMax = 1u << 16;
-  [[nodiscard]] double children_bound(const Sym2* x, std::size_t level, const std::uint32_t* order,
-                                      std::size_t from, std::size_t to) {
-    if (from >= to) return -std::numeric_limits<double>::infinity();
-    if (to - from > kOpenChildrenMax) return node_bound(level, x);
-    const RobotCandidates& candidates = robots_[level];
-    open_sums_.resize(m_);
-    double ub = -std::numeric_limits<double>::infinity();
-    for (std::size_t k = from; k < to; ++k) {
-      const Sym2* info = candidates.information + order[k] * m_;
-      for (std::size_t j = 0; j < m_; ++j) open_sums_[j] = x[j] + info[j];
-      ub = std::max(ub, node_bound(level + 1, open_sums_.data()));
-    }
-    return ub;
   }
 
   /// The last robot's candidates sorted by v_d'A_j(a)v_d, descending (ties by position).
@@ -1035,10 +928,9 @@ class JointSearch {
   SearchStop stopped_by_ = SearchStop::none;
   std::size_t stop_level_ = 0, stop_index_ = 0;  // the first child not visited when stopped
   const std::uint32_t* stop_order_ = nullptr;    // the visiting order it is in
-  bool open_bounds_ready_ = false, rayleigh_ = false;
-  std::vector<double> open_trace_, open_quad_;  // see prepare_open_bounds
-  std::vector<Sym2> open_sums_;                 // scratch of the bound and the warm start
-  std::vector<Sym2> unclaimed_sums_;            // scratch of unclaimed_bound
+  StoppedSearchBound stopped_bound_;             // of the subtrees a stopped search did not finish
+  std::vector<Sym2> warm_start_sums_;            // scratch of the warm start
+  std::vector<Sym2> unclaimed_sums_;             // scratch of unclaimed_bound
 };
 
 /// a before b in the total order of plans: larger J, then larger tie-break sum, then the
