@@ -23,6 +23,7 @@ add_custom_command(
 
 add_library(vantage_dds STATIC
   src/bus.cpp
+  src/peer_table.cpp
   src/disposal_filter.cpp
   src/convert.cpp
   src/fastdds_log.cpp

@@ -26,6 +26,7 @@
 #include <utility>
 
 #include "disposal_filter.hpp"
+#include "peer_table.hpp"
 #include "vantage/dds/convert.hpp"
 #include "vantage/dds/qos.hpp"
 #include "vantage/dds/static_discovery.hpp"
@@ -560,9 +561,9 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     const rtps::GUID_t writer = rtps::iHandle2GUID(info.publication_handle);
     if (writer.guidPrefix == own_prefix) return "participant '" + name + "'";
     std::lock_guard lock(state_mutex);
-    const auto it = peer_names.find(writer.guidPrefix);
-    return it == peer_names.end() ? std::string("an unknown participant")
-                                  : "participant '" + it->second + "'";
+    const std::string* announced = peers.announced_name(writer.guidPrefix);
+    return announced == nullptr ? std::string("an unknown participant")
+                                : "participant '" + *announced + "'";
   }
 
   void reject(Topic topic, const Rejection& rejection, const std::string& from) {
@@ -590,7 +591,7 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   [[nodiscard]] const std::string* impersonated(const std::string& peer,
                                                 const rtps::GuidPrefix_t& prefix) const {
     // Matched on the name within our run (participants announce `name@run id`).
-    const std::optional<std::string> seen = seen_as(peer);
+    const std::optional<std::string> seen = peers.seen_as(peer);
     if (!seen) return nullptr;  // of another run, or of none: never reported anyway
     const auto it = identity_prefixes.find(*seen);
     if (it == identity_prefixes.end()) return nullptr;
@@ -618,8 +619,7 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       authenticated->add(to_prefix(prefix));
       if (const auto held = held_losses.find(prefix); held != held_losses.end()) {
         held_losses.erase(held);
-        if (const auto it = peer_names.find(prefix); it != peer_names.end())
-          seen_again = it->second;
+        if (const std::string* announced = peers.announced_name(prefix)) seen_again = *announced;
       } else if (const auto it = announcements.find(prefix); it != announcements.end()) {
         admit_locked(prefix, it->second);
       }
@@ -669,13 +669,13 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
             lease_changed.insert(prefix);
           else
             lease_changed.erase(prefix);
-          if (authorized_prefixes.count(prefix) != 0 && peer_names.count(prefix) == 0)
+          if (authorized_prefixes.count(prefix) != 0 && !peers.contains(prefix))
             admit_locked(prefix, announcements[prefix]);
           break;
         }
         admit_locked(prefix, Announcement{peer, incarnation, announced_start(info.info)});
         // Before any of its endpoints matches (Fast DDS reports the participant first).
-        if (static_discovery() && !seen_as(peer))
+        if (static_discovery() && !peers.seen_as(peer))
           foreign_peers.try_emplace(prefix, ForeignPeer{peer, false});
         break;
       case Status::REMOVED_PARTICIPANT:
@@ -683,8 +683,9 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
         // A process that died (its lease expired, it did not leave): what a process started
         // again at once waits for (Bus::wait_for_earlier_namesakes_gone).
         if (info.status == Status::DROPPED_PARTICIPANT) {
-          if (const auto named = peer_names.find(prefix); named != peer_names.end())
-            if (const std::optional<std::string> seen = seen_as(named->second)) ++departures[*seen];
+          if (const std::string* announced = peers.announced_name(prefix))
+            if (const std::optional<std::string> seen = peers.seen_as(*announced))
+              ++departures[*seen];
         }
         if (secured()) {
           authorized_prefixes.erase(prefix);
@@ -699,7 +700,7 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
           // peer is lost only when it is not authenticated again within a lease. Dropped with
           // the lease it announced, it was silent for that lease: lost now.
           const bool changed = lease_changed.erase(prefix) != 0;
-          if (peer_names.count(prefix) == 0) return;
+          if (!peers.contains(prefix)) return;
           if (info.status == Status::DROPPED_PARTICIPANT && !changed) {
             lose_locked(prefix, {});
             break;
@@ -714,13 +715,6 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   }
 
   [[nodiscard]] bool secured() const { return options.security.enabled(); }
-
-  /// What a participant announced in discovery (its name, incarnation and start).
-  struct Announcement {
-    std::string name;
-    std::uint64_t incarnation = 0;
-    std::optional<StartKey> start;
-  };
 
   static AuthenticatedPrefixes::Prefix to_prefix(const rtps::GuidPrefix_t& prefix) {
     AuthenticatedPrefixes::Prefix out{};
@@ -737,8 +731,8 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     {
       std::lock_guard lock(state_mutex);
       if (!warned_disposals.insert(prefix).second) return;
-      const auto it = peer_names.find(prefix);
-      peer = it == peer_names.end() ? "?" : it->second;
+      const std::string* announced = peers.announced_name(prefix);
+      peer = announced == nullptr ? "?" : *announced;
     }
     // Also what a secured peer's own clean exit looks like, so no warning: a debug line.
     options.logger.debug(
@@ -748,34 +742,23 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
         "lease expires");
   }
 
-  /// A remote participant becomes a peer (state_mutex held), with everything kept of it (set
-  /// here, erased together in lose_locked); a known one takes the new announcement (unsecured:
-  /// a secured peer keeps what it announced when it was authenticated).
+  /// A remote participant becomes a peer (state_mutex held); a known one takes the new
+  /// announcement (unsecured: a secured peer keeps what it announced when it was
+  /// authenticated).
   void admit_locked(const rtps::GuidPrefix_t& prefix, const Announcement& announced) {
-    const bool first = peer_names.emplace(prefix, announced.name).second;
-    if (first) peer_order[prefix] = ++discovered_count;
-    if (!first && secured()) return;
-    peer_names[prefix] = announced.name;
-    peer_starts[prefix] = announced.start;
-    if (announced.incarnation != 0) peer_incarnations[prefix] = announced.incarnation;
+    peers.admit(prefix, announced, secured());
   }
 
   /// A peer left (state_mutex held): the PeerLost of its name if the run counted on it.
   void lose_locked(const rtps::GuidPrefix_t& prefix, const std::string& peer) {
-    const auto it = peer_names.find(prefix);
-    if (it == peer_names.end()) return;  // already reported
-    const std::optional<std::string> lost = seen_as(peer.empty() ? it->second : peer);
-    const std::uint64_t left = incarnation_locked(prefix);
-    const bool counted_on = lost && oldest_of_name_locked(*lost, prefix);
-    peer_names.erase(it);
-    peer_incarnations.erase(prefix);
-    peer_order.erase(prefix);
-    peer_starts.erase(prefix);
-    // The run counts on the first-started process of a name (oldest_of_name_locked): a later
-    // one leaving while it is there (a second one refusing to start) is no loss; the first
-    // one leaving is, even when another is already there (the same program started again at
-    // once, a new incarnation: docs/protocol.md, "Liveness").
-    if (counted_on && !closing) queue.emplace_back(PeerLost{*lost, left, peer_count_locked(*lost)});
+    const std::optional<PeerTable::Left> left = peers.remove(prefix, peer);
+    if (!left) return;  // already reported
+    // The run counts on the first-started process of a name (PeerTable::oldest_of_name): a
+    // later one leaving while it is there (a second one refusing to start) is no loss; the
+    // first one leaving is, even when another is already there (the same program started
+    // again at once, a new incarnation: docs/protocol.md, "Liveness").
+    if (left->counted_on && !closing)
+      queue.emplace_back(PeerLost{*left->name, left->incarnation, peers.count(*left->name)});
   }
 
   /// Secured: the held losses whose peer was not authenticated again in time become losses
@@ -807,7 +790,7 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   };
   std::optional<Mismatch> discovery_mismatch(const std::string& peer,
                                              const rtps::ParticipantProxyData& data) const {
-    const std::optional<std::string> seen = seen_as(peer);
+    const std::optional<std::string> seen = peers.seen_as(peer);
     if (!seen) return std::nullopt;
     const std::string who =
         "participant '" + printable_id(*seen) + "'" +
@@ -858,66 +841,6 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
     }
   }
 
-  /// How this Bus reports a remote participant: by its name without the run id if it is of
-  /// our run, not at all if it is of another (or of none); by the name it announced when
-  /// this Bus has no run id.
-  std::optional<std::string> seen_as(const std::string& announced) const {
-    if (options.run_id.empty()) return announced;
-    ParticipantName parts = split_participant_name(announced);
-    if (parts.run_id != options.run_id) return std::nullopt;
-    return std::move(parts.name);
-  }
-
-  /// Names of the remote participants this Bus reports (state_mutex held).
-  std::vector<std::string> peers_locked() const {
-    std::vector<std::string> names;
-    for (const auto& [prefix, announced] : peer_names)
-      if (std::optional<std::string> seen = seen_as(announced)) names.push_back(std::move(*seen));
-    return names;
-  }
-
-  std::uint64_t incarnation_locked(const rtps::GuidPrefix_t& prefix) const {
-    const auto it = peer_incarnations.find(prefix);
-    return it == peer_incarnations.end() ? 0 : it->second;
-  }
-
-  /// Whether the participant `prefix` (named `peer` in our run) is the one of its name the
-  /// run counts on among those present: the one that started first (their announced starts,
-  /// the same order for every observer: of two started at once, the one that stays), and of
-  /// equal or unknown starts (the same command started again, which repeats its start key)
-  /// the one discovered first.
-  bool oldest_of_name_locked(std::string_view peer, const rtps::GuidPrefix_t& prefix) const {
-    const auto mine = peer_order.find(prefix);
-    if (mine == peer_order.end()) return true;
-    const auto start_of = [&](const rtps::GuidPrefix_t& p) -> std::optional<StartKey> {
-      const auto it = peer_starts.find(p);
-      return it == peer_starts.end() ? std::nullopt : it->second;
-    };
-    const std::optional<StartKey> my_start = start_of(prefix);
-    for (const auto& [other, announced] : peer_names) {
-      if (other == prefix) continue;
-      const std::optional<std::string> seen = seen_as(announced);
-      if (!seen || *seen != peer) continue;
-      const std::optional<StartKey> their_start = start_of(other);
-      if (my_start && their_start && !(*my_start == *their_start)) {
-        if (*their_start < *my_start) return false;
-        continue;
-      }
-      const auto order = peer_order.find(other);
-      if (order != peer_order.end() && order->second < mine->second) return false;
-    }
-    return true;
-  }
-
-  bool has_peer_incarnation_locked(std::string_view peer, std::uint64_t incarnation) const {
-    for (const auto& [prefix, announced] : peer_names) {
-      const std::optional<std::string> seen = seen_as(announced);
-      if (seen && *seen == peer && (incarnation == 0 || incarnation_locked(prefix) == incarnation))
-        return true;
-    }
-    return false;
-  }
-
   static std::optional<StartKey> announced_start(const rtps::ParticipantProxyData& data) {
     for (const auto& property : data.m_properties)
       if (property.first() == kStartKeyProperty) return parse_start_key(property.second());
@@ -927,29 +850,7 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   /// Whether a remote participant named `peer` (of our run) started before this one (see
   /// Bus::wait_for_earlier_namesake; state_mutex held).
   bool earlier_namesake_locked(std::string_view peer) const {
-    for (const auto& [prefix, announced] : peer_names) {
-      const std::optional<std::string> seen = seen_as(announced);
-      if (!seen || *seen != peer) continue;
-      const auto start = peer_starts.find(prefix);
-      if (start == peer_starts.end() || !start->second) return true;
-      const StartKey& theirs = *start->second;
-      if (theirs < *options.start || (theirs == *options.start && prefix < own_prefix)) return true;
-    }
-    return false;
-  }
-
-  int peer_count_locked(std::string_view peer) const {
-    int n = 0;
-    for (const auto& [prefix, announced] : peer_names)
-      if (const std::optional<std::string> seen = seen_as(announced); seen && *seen == peer) ++n;
-    return n;
-  }
-
-  bool has_peer_locked(std::string_view peer) const {
-    for (const auto& [prefix, announced] : peer_names)
-      if (const std::optional<std::string> seen = seen_as(announced); seen && *seen == peer)
-        return true;
-    return false;
+    return peers.earlier_namesake(peer, *options.start, own_prefix);
   }
 
   /// Waits (state_mutex taken) until `ready()`, at most `timeout`; secured, the held losses
@@ -992,16 +893,9 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
   std::condition_variable state_cv;
   std::deque<Event> queue;
   RejectCounters rejects;
-  std::map<rtps::GuidPrefix_t, std::string> peer_names;
-  std::map<rtps::GuidPrefix_t, std::uint64_t>
-      peer_incarnations;  // as announced (kIncarnationProperty)
-  std::map<rtps::GuidPrefix_t, std::uint64_t>
-      peer_order;  // discovery order of the participants present
-  std::uint64_t discovered_count = 0;
+  PeerTable peers{options.run_id};  // the remote participants present
   std::map<std::string, std::uint64_t>
-      departures;  // participants of each name (of the run) whose lease expired
-  /// The start each of them announced (kStartKeyProperty); none: it announced none.
-  std::map<rtps::GuidPrefix_t, std::optional<StartKey>> peer_starts;
+      departures;                 // participants of each name (of the run) whose lease expired
   std::string discovery_problem;  // the first fatal one seen, see Bus::discovery_problem()
   std::set<std::string> warned_mismatched;  // peers warned about (non-fatal mismatches)
   /// Static discovery: participants of other runs (by GUID prefix, never removed: a prefix
@@ -1082,26 +976,26 @@ bool Bus::wait_for_writers(Topic topic, std::size_t n, std::chrono::milliseconds
 }
 
 bool Bus::wait_for_peers(std::size_t n, std::chrono::milliseconds timeout) {
-  return impl_->wait_until(timeout, [&] { return impl_->peers_locked().size() >= n; });
+  return impl_->wait_until(timeout, [&] { return impl_->peers.names().size() >= n; });
 }
 
 std::vector<std::string> Bus::peers() const {
   std::lock_guard lock(impl_->state_mutex);
-  return impl_->peers_locked();
+  return impl_->peers.names();
 }
 
 bool Bus::has_peer(std::string_view name) const {
   std::lock_guard lock(impl_->state_mutex);
-  return impl_->has_peer_locked(name);
+  return impl_->peers.has(name);
 }
 
 bool Bus::wait_for_peer(std::string_view name, std::chrono::milliseconds timeout) {
-  return impl_->wait_until(timeout, [&] { return impl_->has_peer_locked(name); });
+  return impl_->wait_until(timeout, [&] { return impl_->peers.has(name); });
 }
 
 bool Bus::has_peer(std::string_view name, std::uint64_t incarnation) const {
   std::lock_guard lock(impl_->state_mutex);
-  return impl_->has_peer_incarnation_locked(name, incarnation);
+  return impl_->peers.has_incarnation(name, incarnation);
 }
 
 bool Bus::wait_for_earlier_namesakes_gone(std::string_view name,
