@@ -30,7 +30,7 @@ vantage_set_warnings(vantage_bench_compare)
 #   ./build/bin/vantage_bench_dds --runs 5        # DDS domains 200..204, localhost only
 # bench/make_tables.py runs them (and bench/dds_run_times.sh) and rewrites the README tables.
 if(TARGET vantage_dds AND TARGET vantage_agent_logic)
-  add_executable(vantage_bench_dds bench_dds.cpp)
+  add_executable(vantage_bench_dds bench_dds.cpp dds_round_trip.cpp)
   target_link_libraries(vantage_bench_dds PRIVATE vantage_dds vantage_core vantage_agent_logic
     nlohmann_json::nlohmann_json)
   target_compile_definitions(vantage_bench_dds PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -39,6 +39,17 @@ if(TARGET vantage_dds AND TARGET vantage_agent_logic)
   if(TARGET vantage_planner)
     add_dependencies(vantage_bench_dds vantage_planner)
   endif()
+
+  # The README's benchmark tables have exactly the rows the benchmarks produce today (each
+  # benchmark lists its rows without running: bench/make_tables.py --check-rows); not a timing.
+  add_test(NAME Bench.ReadmeTables
+    COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/make_tables.py --check-rows
+      --build ${PROJECT_BINARY_DIR} --readme ${PROJECT_SOURCE_DIR}/README.md)
+  # ... and the check catches a table with a stale row and one with a row missing.
+  add_test(NAME Bench.ReadmeTablesStale
+    COMMAND bash ${PROJECT_SOURCE_DIR}/tests/unit/readme_tables_check.sh ${PROJECT_SOURCE_DIR}
+      ${PROJECT_BINARY_DIR})
+  set_tests_properties(Bench.ReadmeTables Bench.ReadmeTablesStale PROPERTIES LABELS unit TIMEOUT 60)
 endif()
 
 # The MCAP record's size and write time per step (docs/view.md): 16 robots x 80 steps and

@@ -9,6 +9,8 @@
 //   build/bin/vantage_bench_dds --method eets+sqp      # passed on to the planner
 //   build/bin/vantage_bench_dds --json out.json        # also write the table as JSON
 //   build/bin/vantage_bench_dds --secure               # every participant with DDS Security
+//   build/bin/vantage_bench_dds --round-trips 2000     # floor samples per run (0: none)
+//   build/bin/vantage_bench_dds --list-rows            # the JSON row keys; runs nothing
 //
 // What it does, per run (run i uses DDS domain D+i, D = --domain, 200 by default; 200..215):
 //   1. fork/exec <dir of this executable>/vantage_planner --scenario F --domain D+i (found
@@ -30,7 +32,12 @@
 //      received - t0 (targets separately). Then applies each robot's first turn rate with
 //      SimulatedRobot::apply (and publishes done(k), as agents do) and goes on. At k = T the
 //      planner only fuses (no plan): reported separately, as is the warm-up step k = 0;
-//   5. publishes the final clock (finished) and waits for the planner to exit (status 0).
+//   5. publishes the final clock (finished) and waits for the planner to exit (status 0);
+//   6. the floor, on the same domain once the planner is gone: --round-trips (1000, after
+//      100 unmeasured) round trips of a bare Fast DDS ping-pong between this process and a
+//      copy of it (started with --pong D), same library, built-in profile and the clock
+//      topic's QoS, none of Vantage's code on the path (dds_round_trip.hpp; unsecured also
+//      with --secure, dynamic endpoint discovery: neither is on a sample's path once matched).
 // VANTAGE_TOPIC_LAYOUT=per-robot without --secure: the per-robot topics alone (their cost
 // apart from the encryption's; the planner process reads the variable too).
 // --secure: DDS Security on every participant, as `vantage run --secure`: certificates made
@@ -39,14 +46,17 @@
 // per-robot topic layout (docs/protocol.md, "Security"). Not with --buses one (one Bus
 // cannot hold every identity).
 // Printed: p50/p90/p99/max/mean of latency over k = 1..T-1 of all runs, the planner's own
-// solve time (PlanMsg::seconds), their difference (transport + fusion + scheduling), and
-// the slowest steps. With --json FILE the same rows are also written to FILE as one JSON
-// object (what bench/make_tables.py reads):
+// solve time (PlanMsg::seconds), their difference (transport + fusion + scheduling), the
+// floor's round trip and each latency as a multiple of it (its p50 over the round trip's
+// p50, p99 over p99, ...), and the slowest steps. With --json FILE the same rows are also written
+// to FILE as one JSON object (what bench/make_tables.py reads):
 //   {"scenario": name, "method": "eets", "secure": false, "runs": 5, "steps": 80,
 //    "rows": {"latency_plans": {"n": .., "p50": .., "p90": .., "p99": .., "max": .., "mean": ..},
 //             "latency_targets": {..}, "solve": {..}, "overhead": {..},
-//             "warmup_latency": {..}, "warmup_solve": {..}, "last_targets": {..}}}
-// in milliseconds.
+//             "warmup_latency": {..}, "warmup_solve": {..}, "last_targets": {..},
+//             "round_trip": {..}, "latency_plans_in_round_trips": {..},
+//             "latency_targets_in_round_trips": {..}}}
+// in milliseconds, the "_in_round_trips" rows in round trips (n: the latency's samples).
 
 #include <sys/types.h>
 #include <sys/wait.h>
@@ -78,6 +88,7 @@
 #include <utility>
 #include <vector>
 
+#include "dds_round_trip.hpp"
 #include "vantage/agent/agent_node.hpp"
 #include "vantage/dds/bus.hpp"
 #include "vantage/io/scenario.hpp"
@@ -113,17 +124,42 @@ struct Flags {
   std::string json;  // empty: no JSON output
   bool secure = false;
   std::string security_dir;  // set by main() when secure
+  int round_trips = 1000;    // floor samples per run
+  bool list_rows = false;
 };
+
+/// The echo side of the floor's ping-pong: how the bench starts a copy of itself.
+constexpr const char* kPongFlag = "--pong";
+constexpr int kRoundTripWarmup = 100;
+
+/// Every row of the table and the JSON, in order (key, label); `steps` names the last step.
+std::vector<std::pair<std::string, std::string>> row_labels(int steps) {
+  return {
+      {"latency_plans", "latency: observations(k) -> all plan(k)"},
+      {"latency_targets", "latency: observations(k) -> targets(k)"},
+      {"solve", "planner solve time (PlanMsg.seconds)"},
+      {"overhead", "latency - solve (DDS, fusion, scheduling)"},
+      {"warmup_latency", "warm-up k = 0: observations -> all plan(0)"},
+      {"warmup_solve", "warm-up k = 0: solve"},
+      {"last_targets", "last k = " + std::to_string(steps) + " (fuse only): -> targets"},
+      {"round_trip", "floor: bare Fast DDS round trip"},
+      {"latency_plans_in_round_trips", "-> all plan(k), in round trips [x]"},
+      {"latency_targets_in_round_trips", "-> targets(k), in round trips [x]"},
+  };
+}
 
 [[noreturn]] void usage(int rc) {
   std::cout
       << "usage: vantage_bench_dds [--scenario F] [--runs N] [--domain D] [--buses per-role|one]\n"
          "                         [--method eets|eets+sqp] [--top N] [--json FILE] [--secure]\n"
+         "                         [--round-trips N] [--list-rows]\n"
          "  Starts the real vantage_planner (next to this executable) on domains D..D+N-1\n"
          "  (default 200.., each within 200..215), plays world and agents over DDS\n"
          "  (localhost-only built-in profile) and prints the per-step latency\n"
          "  observations(k) published -> plan(k) received. --json FILE also writes the\n"
-         "  table as JSON (milliseconds). --secure: DDS Security on every participant.\n";
+         "  table as JSON (milliseconds). --secure: DDS Security on every participant.\n"
+         "  --round-trips N: bare Fast DDS round trips per run, the floor each latency is\n"
+         "  also given as a multiple of (default 1000). --list-rows: the JSON row keys.\n";
   std::exit(rc);
 }
 
@@ -154,6 +190,10 @@ Flags parse(int argc, char** argv) {
       f.json = value();
     else if (a == "--secure")
       f.secure = true;
+    else if (a == "--round-trips")
+      f.round_trips = std::stoi(value());
+    else if (a == "--list-rows")
+      f.list_rows = true;
     else if (a == "--buses") {
       const std::string b = value();
       if (b != "per-role" && b != "one") usage(2);
@@ -165,6 +205,10 @@ Flags parse(int argc, char** argv) {
   }
   if (f.secure && f.one_bus) {
     std::cerr << "vantage_bench_dds: --secure needs --buses per-role (one identity per Bus)\n";
+    std::exit(2);
+  }
+  if (f.round_trips < 0) {
+    std::cerr << "vantage_bench_dds: --round-trips must be >= 0\n";
     std::exit(2);
   }
   if (f.runs < 1 || f.domain < 200 || f.domain + f.runs - 1 > 215) {
@@ -543,6 +587,20 @@ Summary summarise(const std::vector<double>& v) {
   return s;
 }
 
+/// A latency's percentiles as multiples of the floor's same percentiles (n: the latency's);
+/// zeros without a floor.
+Summary in_round_trips(const Summary& latency, const Summary& floor) {
+  auto over = [](double a, double b) { return b > 0 ? a / b : 0.0; };
+  Summary s;
+  s.n = latency.n;
+  s.p50 = over(latency.p50, floor.p50);
+  s.p90 = over(latency.p90, floor.p90);
+  s.p99 = over(latency.p99, floor.p99);
+  s.max = over(latency.max, floor.max);
+  s.mean = over(latency.mean, floor.mean);
+  return s;
+}
+
 void row(const std::string& name, const Summary& s) {
   std::cout << "| " << std::left << std::setw(44) << name << std::right << " | " << std::setw(4)
             << s.n;
@@ -600,7 +658,13 @@ class Certificates {
 };
 
 int main(int argc, char** argv) {
+  if (argc == 3 && std::string(argv[1]) == kPongFlag)
+    return vantage::bench::run_pong(std::stoi(argv[2]), 10s);
   Flags flags = parse(argc, argv);
+  if (flags.list_rows) {
+    for (const auto& [key, label] : row_labels(0)) std::cout << key << "\n";
+    return 0;
+  }
   try {
     vantage::Scenario scenario = vantage::load_scenario(flags.scenario);
     if (!flags.method.empty() && !vantage::parse_method(flags.method, scenario.planner.method))
@@ -628,6 +692,7 @@ int main(int argc, char** argv) {
               << "; planner: " << (own_dir() / "vantage_planner").string() << "\n";
 
     std::vector<StepSample> all;
+    std::vector<double> round_trip;
     std::vector<vantage::Pose> final_poses;
     bool same_trajectory = true;
     for (int r = 0; r < flags.runs; ++r) {
@@ -640,6 +705,12 @@ int main(int argc, char** argv) {
                 << scenario.steps + 1 << " steps in " << res.wall_ms << " ms, planner exit "
                 << res.exit_ms << " ms after the final clock\n";
       all.insert(all.end(), res.steps.begin(), res.steps.end());
+      if (flags.round_trips > 0) {
+        const auto trips = vantage::bench::measure_round_trips(
+            std::filesystem::read_symlink("/proc/self/exe"), kPongFlag, flags.domain + r,
+            flags.round_trips, kRoundTripWarmup);
+        round_trip.insert(round_trip.end(), trips.begin(), trips.end());
+      }
     }
 
     std::cout << "  final poses x_r(" << scenario.steps << "):" << std::setprecision(6);
@@ -667,20 +738,24 @@ int main(int argc, char** argv) {
               << std::right << " |    n |      p50 |      p90 |      p99 |      max |     mean |\n"
               << "|" << std::string(46, '-')
               << "|-----:|---------:|---------:|---------:|---------:|---------:|\n";
-    // (JSON key, table label, samples) of every row.
-    const std::vector<std::tuple<std::string, std::string, const std::vector<double>*>> rows = {
-        {"latency_plans", "latency: observations(k) -> all plan(k)", &lat},
-        {"latency_targets", "latency: observations(k) -> targets(k)", &tgt},
-        {"solve", "planner solve time (PlanMsg.seconds)", &solve},
-        {"overhead", "latency - solve (DDS, fusion, scheduling)", &over},
-        {"warmup_latency", "warm-up k = 0: observations -> all plan(0)", &warm},
-        {"warmup_solve", "warm-up k = 0: solve", &warm_solve},
-        {"last_targets", "last k = " + std::to_string(scenario.steps) + " (fuse only): -> targets",
-         &last},
+    const Summary floor = summarise(round_trip);
+    const std::map<std::string, Summary> summary_of = {
+        {"latency_plans", summarise(lat)},
+        {"latency_targets", summarise(tgt)},
+        {"solve", summarise(solve)},
+        {"overhead", summarise(over)},
+        {"warmup_latency", summarise(warm)},
+        {"warmup_solve", summarise(warm_solve)},
+        {"last_targets", summarise(last)},
+        {"round_trip", floor},
+        {"latency_plans_in_round_trips", in_round_trips(summarise(lat), floor)},
+        {"latency_targets_in_round_trips", in_round_trips(summarise(tgt), floor)},
     };
     std::vector<std::pair<std::string, Summary>> summaries;
-    for (const auto& [key, label, samples] : rows) {
-      summaries.emplace_back(key, summarise(*samples));
+    for (const auto& [key, label] : row_labels(scenario.steps)) {
+      if (round_trip.empty() && key.find("round_trip") != std::string::npos)
+        continue;  // --round-trips 0: no floor
+      summaries.emplace_back(key, summary_of.at(key));
       row(label, summaries.back().second);
     }
     if (!flags.json.empty()) write_json(flags.json, scenario, flags.secure, flags.runs, summaries);

@@ -9,6 +9,8 @@
 #
 # Usage (from anywhere):
 #   bench/dds_run_times.sh [--json FILE] [BIN_DIR] [N]
+#   bench/dds_run_times.sh --list-rows   # the configuration names, one a line; runs nothing
+#                                        # (bench/make_tables.py --check-rows)
 #     --json FILE  also write the results to FILE as one JSON object (bench/make_tables.py
 #                  reads it): {"scenario": S, "runs": N, "cores": C, "configurations":
 #                  [{"name": "centralised", "environment": "", "flags": "", "seconds":
@@ -22,6 +24,15 @@
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# name|environment|flags (TMP: the temporary directory of the run)
+configs=("centralised||" "decentralised||--mode decentralised" "eets+sqp||--method eets+sqp"
+         "centralised-secure||--secure TMP/security-centralised"
+         "decentralised-secure||--mode decentralised --secure TMP/security-decentralised"
+         "centralised-per-robot|VANTAGE_TOPIC_LAYOUT=per-robot|")
+if [[ "${1:-}" == --list-rows ]]; then
+  for cfg in "${configs[@]}"; do echo "${cfg%%|*}"; done
+  exit 0
+fi
 json=""
 if [[ "${1:-}" == --json ]]; then
   [[ -n "${2:-}" ]] || { echo "dds_run_times.sh: --json needs a file" >&2; exit 2; }
@@ -45,11 +56,6 @@ fi
 tmp="$(mktemp -d /tmp/vantage-run-times.XXXXXX)"
 if [[ "${KEEP:-0}" != 1 ]]; then trap 'rm -rf "$tmp"' EXIT; fi
 
-# name|environment|flags
-configs=("centralised||" "decentralised||--mode decentralised" "eets+sqp||--method eets+sqp"
-         "centralised-secure||--secure $tmp/security-centralised"
-         "decentralised-secure||--mode decentralised --secure $tmp/security-decentralised"
-         "centralised-per-robot|VANTAGE_TOPIC_LAYOUT=per-robot|")
 for mode in centralised decentralised; do
   "$bin/vantage" certs --scenario "$scenario" --mode "$mode" --dir "$tmp/security-$mode" >"$tmp/certs-$mode.log" 2>&1 || {
     echo "dds_run_times.sh: vantage certs failed:" >&2; cat "$tmp/certs-$mode.log" >&2; exit 1; }
@@ -63,7 +69,7 @@ printf '| %-21s | %3s | %8s | %8s | %8s | %s |\n' "configuration" "n" "min [s]" 
 printf '|%s|%s|%s|%s|%s|%s|\n' "-----------------------" "----:" "---------:" "---------:" "---------:" "---"
 for cfg in "${configs[@]}"; do
   IFS='|' read -r name environment flags <<<"$cfg"
-  read -r -a extra <<<"$flags"
+  read -r -a extra <<<"${flags//TMP/$tmp}"
   read -r -a env_vars <<<"$environment"
   times=()
   for ((i = 0; i < n; i++)); do

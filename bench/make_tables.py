@@ -6,6 +6,7 @@
     bench/make_tables.py --json-dir out/bench # also keep the raw JSON there
     bench/make_tables.py --from out/bench     # no benchmark run: tables from saved JSON
     bench/make_tables.py --dry-run            # print the tables, leave README.md alone
+    bench/make_tables.py --check-rows         # run nothing: do the README's rows match? (a test)
 
 Four tables, each between marker comments in README.md that this script owns
 (<!-- bench:NAME:begin --> ... <!-- bench:NAME:end -->; text outside them is never touched):
@@ -172,27 +173,43 @@ def milliseconds(value):
     return f"{value:.3f}" if value < 0.1 else f"{value:.2f}"
 
 
-def dds_table(eets, sqp, per_robot, secure, label, note):
+def multiple(value):
+    return f"{value:.1f}×"
+
+
+# Rows of the dds table: (what, which run of vantage_bench_dds, its JSON row key, format).
+# The runs: eets, sqp (EETS + SQP), per_robot (VANTAGE_TOPIC_LAYOUT=per-robot), secure.
+DDS_ROWS = [
+    ("observations(k) published → every plan(k) received", "eets", "latency_plans", milliseconds),
+    ("of which the planner's own solve (EETS)", "eets", "solve", milliseconds),
+    ("floor: round trip of a bare Fast DDS ping-pong between two processes, same profile and QoS",
+     "eets", "round_trip", milliseconds),
+    ("observations → every plan, in floor round trips (each percentile over the floor's)", "eets",
+     "latency_plans_in_round_trips", multiple),
+    ("same with EETS + SQP", "sqp", "latency_plans", milliseconds),
+    ("of which the planner's own solve (EETS + SQP)", "sqp", "solve", milliseconds),
+    ("EETS, per-robot topics, no security", "per_robot", "latency_plans", milliseconds),
+    ("EETS, DDS Security (`--secure`: per-robot topics, authenticated, encrypted)", "secure", "latency_plans",
+     milliseconds),
+    ("of which the planner's own solve (EETS, secured)", "secure", "solve", milliseconds),
+]
+
+
+def dds_table(runs, label, note):
+    eets = runs["eets"]
     steps = eets["steps"]
     lines = [
         f"| {label}, {eets['runs']} × {steps} steps [ms] | p50 | p90 | p99 | max |",
         "|---|---|---|---|---|",
     ]
-    rows = [
-        ("observations(k) published → every plan(k) received", eets, "latency_plans"),
-        ("of which the planner's own solve (EETS)", eets, "solve"),
-        ("same with EETS + SQP", sqp, "latency_plans"),
-        ("of which the planner's own solve (EETS + SQP)", sqp, "solve"),
-        ("EETS, per-robot topics, no security", per_robot, "latency_plans"),
-        ("EETS, DDS Security (`--secure`: per-robot topics, authenticated, encrypted)", secure, "latency_plans"),
-        ("of which the planner's own solve (EETS, secured)", secure, "solve"),
-    ]
-    for what, data, key in rows:
-        row = data["rows"].get(key)
+    for what, source, key, form in DDS_ROWS:
+        row = runs[source]["rows"].get(key)
         if row is None:
-            fail(f"no row {key!r} in the vantage_bench_dds output")
-        lines.append(f"| {what} | " + " | ".join(milliseconds(row[p]) for p in ("p50", "p90", "p99", "max")) + " |")
-    lines += ["", f"Steps k = 1 … {steps - 1} of every run; {note}."]
+            fail(f"no row {key!r} in the vantage_bench_dds output ({source})")
+        lines.append(f"| {what} | " + " | ".join(form(row[p]) for p in ("p50", "p90", "p99", "max")) + " |")
+    trips = runs["eets"]["rows"]["round_trip"]["n"] // max(1, eets["runs"])
+    lines += ["", f"Steps k = 1 … {steps - 1} of every run; the floor: {trips} round trips after each run, on "
+              f"its domain; {note}."]
     return lines
 
 
@@ -216,6 +233,10 @@ RUN_LABELS = {
 }
 
 
+def run_label(name):
+    return RUN_LABELS.get(name, name)
+
+
 def scenario_steps(path):
     try:
         match = re.search(r"^steps:\s*(\d+)", (ROOT / path).read_text(encoding="utf-8"), re.M)
@@ -231,7 +252,7 @@ def runs_table(data, label, note):
         "|---|---|---|---|",
     ]
     for config in data["configurations"]:
-        name = RUN_LABELS.get(config["name"], config["name"])
+        name = run_label(config["name"])
         lines.append(f"| {name} | " + " | ".join(f"{config[k]:.2f} s" for k in ("min", "median", "max")) + " |")
     runs = data["runs"]
     lines += ["", f"{runs} run{'' if runs == 1 else 's'} each; {note}."]
@@ -252,21 +273,25 @@ def ratio(row, key):
     return f"{row[key]:.3f}" if key in row else "–"
 
 
+def scale_row_key(row, budget_seconds):
+    """The first two cells of a scale row: robots (targets), and the mode with its parameters."""
+    mode = SCALE_MODES.get(row["mode"], row["mode"])
+    if "rounds" in row:
+        rounds = row["rounds"]
+        mode += " (the warm pass alone" if rounds == 0 else f" ({rounds} descent round{'' if rounds == 1 else 's'}"
+        mode += " per step)"
+    if row["mode"] == "anytime":
+        mode += f" ({' '.join(duration(budget_seconds))} per plan)"
+    return f"{row['robots']} ({row['targets']})", mode
+
+
 def scale_table(data):
-    budget, _ = duration(data["budget_seconds"])
     lines = [
         "| robots (targets) | mode | time per plan | per step over DDS | J at k = 0 / exact | final J / exact | final J |",
         "|---|---|---|---|---|---|---|",
     ]
     for row in data["rows"]:
-        mode = SCALE_MODES.get(row["mode"], row["mode"])
-        if "rounds" in row:
-            rounds = row["rounds"]
-            mode += " (the warm pass alone" if rounds == 0 else f" ({rounds} descent round{'' if rounds == 1 else 's'}"
-            mode += " per step)"
-        if row["mode"] == "anytime":
-            mode += f" ({budget} {duration(data['budget_seconds'])[1]} per plan)"
-        who = f"{row['robots']} ({row['targets']})"
+        who, mode = scale_row_key(row, data["budget_seconds"])
         if "skipped" in row:
             lines.append(f"| {who} | {mode} | {row['skipped']} | | | | |")
             continue
@@ -284,6 +309,86 @@ def scale_table(data):
         f"{machine_note(data['cores'], data['load_average'], data['date'])}.",
     ]
     return lines
+
+
+# ----------------------------------------------------------------------------- row check
+
+# How many leading cells of a table's rows name the row (the rest are measurements).
+KEY_CELLS = {"planner": 1, "dds": 1, "runs": 1, "scale": 2}
+
+
+def listed(command):
+    """The output of a benchmark's listing mode (it runs nothing), or fail naming it."""
+    result = subprocess.run([str(c) for c in command], cwd=ROOT, capture_output=True, text=True)
+    if result.returncode != 0:
+        fail(f"{' '.join(str(c) for c in command)} exited {result.returncode}: {result.stderr.strip()}")
+    return result.stdout
+
+
+def expected_rows(build):
+    """Per table, the key cells of every row the benchmarks produce today, in order, asked from
+    the benchmarks themselves without running them (what --check-rows compares with)."""
+    problems = []
+    benchmarks = set(listed([build / "bin" / "vantage_bench_planner", "--benchmark_list_tests"]).split())
+    problems += [f"planner: benchmark {b} is no longer in vantage_bench_planner"
+                 for b, *_ in PLANNER_ROWS if b not in benchmarks]
+    dds_keys = set(listed([build / "bin" / "vantage_bench_dds", "--list-rows"]).split())
+    problems += [f"dds: vantage_bench_dds no longer writes the row {key!r}"
+                 for _, _, key, _ in DDS_ROWS if key not in dds_keys]
+    scale = json.loads(listed([sys.executable, ROOT / "bench" / "scale_modes.py", "--list-rows"]))
+    rows = {
+        "planner": [(what,) for _, what, *_ in PLANNER_ROWS],
+        "dds": [(what,) for what, *_ in DDS_ROWS],
+        "runs": [(run_label(name),) for name in listed([ROOT / "bench" / "dds_run_times.sh", "--list-rows"]).split()],
+        "scale": [scale_row_key(row, scale["budget_seconds"]) for row in scale["rows"]],
+    }
+    return rows, problems
+
+
+def table_rows(text, name):
+    """The key cells of the rows of README block `name` (header and separator left out), and
+    whether the block says on how many cores and under what load it was measured."""
+    begin, end = f"<!-- bench:{name}:begin -->", f"<!-- bench:{name}:end -->"
+    match = re.search(re.escape(begin) + r"\n(.*?)" + re.escape(end), text, re.S)
+    if not match:
+        return None, False
+    lines = [line for line in match.group(1).splitlines() if line.startswith("|")]
+    rows = []
+    for line in lines[2:]:
+        cells = [cell.strip() for cell in line.strip().strip("|").split("|")]
+        rows.append(tuple(cells[:KEY_CELLS[name]]))
+    block = match.group(1)
+    return rows, "cores" in block and "load average" in block
+
+
+def check_rows(build, readme):
+    """Exit 1 naming every difference between the README's tables and the benchmarks' rows."""
+    try:
+        text = readme.read_text(encoding="utf-8")
+    except OSError as e:
+        fail(f"cannot read {readme}: {e.strerror}")
+    expected, problems = expected_rows(build)
+    for name, rows in expected.items():
+        found, noted = table_rows(text, name)
+        if found is None:
+            problems.append(f"{name}: {readme} has no '<!-- bench:{name}:begin -->' … ':end -->' block")
+            continue
+        if not noted:
+            problems.append(f"{name}: the table does not say on how many cores and at what load average it was "
+                            f"measured")
+        stale = [f"{name}: the README keeps a row the benchmarks no longer produce: {' | '.join(r)}"
+                 for r in found if r not in rows]
+        stale += [f"{name}: the README lacks the row {' | '.join(r)}" for r in rows if r not in found]
+        if not stale and found != rows:
+            stale.append(f"{name}: the README's rows are in another order (or repeated) than the benchmarks'")
+        problems += stale
+    for problem in problems:
+        print(f"make_tables.py --check-rows: {problem}", file=sys.stderr)
+    if problems:
+        sys.exit(f"make_tables.py --check-rows: {readme} does not match the benchmarks' rows; regenerate "
+                 f"the tables (bench/make_tables.py, or --only TABLE)")
+    print(f"make_tables.py --check-rows: every table of {readme} has the benchmarks' rows "
+          f"({', '.join(f'{name} {len(rows)}' for name, rows in expected.items())})")
 
 
 # ----------------------------------------------------------------------------- README
@@ -316,7 +421,14 @@ def main():
     parser.add_argument("--dds-runs", type=int, default=5, help="runs of each DDS benchmark (default 5, at most 16)")
     parser.add_argument("--scenario", default="scenarios/default.yaml", help="scenario of the DDS benchmarks")
     parser.add_argument("--dry-run", action="store_true", help="print the tables instead of rewriting the README")
+    parser.add_argument("--check-rows", action="store_true",
+                        help="run nothing: check that every README table has exactly the rows the benchmarks "
+                             "produce today (each asked for its row set) and says its machine and load; exit 1 "
+                             "naming each difference")
     args = parser.parse_args()
+    if args.check_rows:
+        check_rows(args.build.resolve(), args.readme)
+        return
 
     tables = [t.strip() for t in args.only.split(",") if t.strip()]
     unknown = set(tables) - {"planner", "dds", "runs", "scale"}
@@ -360,7 +472,7 @@ def main():
                 run_dds(build, args.scenario, args.dds_runs, "eets", files["per_robot"],
                         env={"VANTAGE_TOPIC_LAYOUT": "per-robot"})
                 run_dds(build, args.scenario, args.dds_runs, "eets", files["secure"], secure=True)
-            blocks["dds"] = dds_table(*(read_json(files[k]) for k in ("eets", "sqp", "per_robot", "secure")),
+            blocks["dds"] = dds_table({k: read_json(files[k]) for k in ("eets", "sqp", "per_robot", "secure")},
                                       label, note)
         if "runs" in tables:
             note = note_for("runs")

@@ -117,58 +117,95 @@ def run(vantage, scenario, mode, budget, domain, out):
             "final_j": min(min_eig(t["information"]) for t in record[-1]["targets"])}
 
 
+ROUNDS_KEY = re.compile(r"^\s*coordination_rounds:\s*(\d+)", re.M)
+
+
+def planned_rows(wanted):
+    """The rows this benchmark writes, in order, without running anything (also --list-rows,
+    which bench/make_tables.py --check-rows compares with the README's table): per robot count
+    every mode of MODES, coordinated with the scenario's cap on descent rounds and, where that
+    is not the default, once more with the default cap (default_rounds_copy)."""
+    rows = []
+    for robots, scenario in SCENARIOS:
+        if robots not in wanted:
+            continue
+        text = (ROOT / scenario).read_text(encoding="utf-8")
+        targets = len(re.findall(r"^\s*- id: t", text, re.M))
+        cap = ROUNDS_KEY.search(text)
+        rounds = int(cap.group(1)) if cap else DEFAULT_ROUNDS
+        variants = [(mode, rounds if mode == "coordinated" else None, False) for mode in MODES]
+        if rounds != DEFAULT_ROUNDS:
+            variants.insert(MODES.index("coordinated") + 1, ("coordinated", DEFAULT_ROUNDS, True))
+        for index, (mode, mode_rounds, default_copy) in enumerate(variants):
+            row = {"index": index, "robots": robots, "targets": targets, "scenario": scenario, "mode": mode}
+            if mode_rounds is not None:
+                row["rounds"] = mode_rounds
+            if default_copy:
+                row["default_rounds_copy"] = True
+            rows.append(row)
+    return rows
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--json", type=Path, required=True, help="write the results here")
+    parser.add_argument("--json", type=Path, help="write the results here (required unless --list-rows)")
     parser.add_argument("--bin", type=Path, default=ROOT / "build" / "bin", help="directory of vantage (build/bin)")
     parser.add_argument("--budget", type=float, default=0.05, help="seconds per plan of the anytime mode (0.05)")
     parser.add_argument("--plans", type=int, default=5, help="`vantage plan` runs per row (5)")
     parser.add_argument("--domain", type=int, default=200, help="DDS domain of the runs (200, the benchmarks')")
     parser.add_argument("--robots", default=",".join(str(n) for n, _ in SCENARIOS),
                         help="robot counts to measure (default: all)")
+    parser.add_argument("--list-rows", action="store_true",
+                        help="print the rows this benchmark writes (JSON: robots, targets, mode, rounds) and the "
+                             "budget, without running anything")
     args = parser.parse_args()
+    wanted = {int(n) for n in args.robots.split(",") if n.strip()}
+    if args.list_rows:
+        rows = [{k: v for k, v in row.items() if k in ("robots", "targets", "mode", "rounds")}
+                for row in planned_rows(wanted)]
+        print(json.dumps({"budget_seconds": args.budget, "rows": rows}))
+        return
+    if args.json is None:
+        fail("--json FILE is required")
     vantage = args.bin.resolve() / "vantage"
     if not vantage.exists():
         fail(f"{vantage} not found (build first, or pass --bin)")
-    wanted = {int(n) for n in args.robots.split(",") if n.strip()}
     os.environ.pop("VANTAGE_DDS_PROFILE", None)  # the built-in localhost-only profile
 
     rows = []
     load = os.getloadavg()[0]
     with tempfile.TemporaryDirectory(prefix="vantage-scale-") as tmp:
-        for robots, scenario in SCENARIOS:
-            if robots not in wanted:
-                continue
-            text = (ROOT / scenario).read_text(encoding="utf-8")
-            targets = len(re.findall(r"^\s*- id: t", text, re.M))
-            exact = None
-            cap = re.search(r"^\s*coordination_rounds:\s*(\d+)", text, re.M)
-            rounds = int(cap.group(1)) if cap else DEFAULT_ROUNDS
-            variants = [(mode, scenario, rounds if mode == "coordinated" else None) for mode in MODES]
-            if rounds != DEFAULT_ROUNDS:  # also the default cap, from a copy of the scenario without it
-                default_copy = Path(tmp) / f"{robots}-default-rounds.yaml"
-                default_copy.write_text(text[:cap.start()] + text[cap.end():].split("\n", 1)[1], encoding="utf-8")
-                at = [m for m, _, _ in variants].index("coordinated") + 1
-                variants.insert(at, ("coordinated", str(default_copy), DEFAULT_ROUNDS))
-            for mode, scenario_file, mode_rounds in variants:
-                print(f"scale_modes.py: {robots} robots, {mode}", file=sys.stderr, flush=True)
-                row = {"robots": robots, "targets": targets, "scenario": scenario, "mode": mode}
-                if mode_rounds is not None:
-                    row["rounds"] = mode_rounds
-                fields, skipped = plan(vantage, scenario_file, mode, args.budget, args.plans)
-                if skipped:
-                    row["skipped"] = skipped
-                    rows.append(row)
-                    continue
-                row.update(fields)
-                row.update(run(vantage, scenario_file, mode, args.budget, args.domain,
-                               Path(tmp) / f"{robots}-{mode}-{mode_rounds}"))
-                if mode == "exact":
-                    exact = row
-                if exact:
-                    row["plan_j_relative"] = row["plan_objective"] / exact["plan_objective"]
-                    row["final_j_relative"] = row["final_j"] / exact["final_j"]
+        exact = None
+        for planned in planned_rows(wanted):
+            robots, targets, scenario, mode, mode_rounds = (
+                planned["robots"], planned["targets"], planned["scenario"], planned["mode"], planned.get("rounds"))
+            if planned["index"] == 0:
+                exact = None
+            scenario_file = scenario
+            if planned.get("default_rounds_copy"):  # the default cap, from a copy of the scenario without it
+                text = (ROOT / scenario).read_text(encoding="utf-8")
+                cap = ROUNDS_KEY.search(text)
+                scenario_file = str(Path(tmp) / f"{robots}-default-rounds.yaml")
+                Path(scenario_file).write_text(text[:cap.start()] + text[cap.end():].split("\n", 1)[1],
+                                               encoding="utf-8")
+            print(f"scale_modes.py: {robots} robots, {mode}", file=sys.stderr, flush=True)
+            row = {"robots": robots, "targets": targets, "scenario": scenario, "mode": mode}
+            if mode_rounds is not None:
+                row["rounds"] = mode_rounds
+            fields, skipped = plan(vantage, scenario_file, mode, args.budget, args.plans)
+            if skipped:
+                row["skipped"] = skipped
                 rows.append(row)
+                continue
+            row.update(fields)
+            row.update(run(vantage, scenario_file, mode, args.budget, args.domain,
+                           Path(tmp) / f"{robots}-{mode}-{mode_rounds}"))
+            if mode == "exact":
+                exact = row
+            if exact:
+                row["plan_j_relative"] = row["plan_objective"] / exact["plan_objective"]
+                row["final_j_relative"] = row["final_j"] / exact["final_j"]
+            rows.append(row)
     result = {"date": time.strftime("%Y-%m-%d"), "cores": os.cpu_count(), "load_average": load,
               "budget_seconds": args.budget, "plans": args.plans, "rows": rows}
     args.json.parent.mkdir(parents=True, exist_ok=True)
