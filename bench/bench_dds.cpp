@@ -401,7 +401,7 @@ struct RunResult {
   std::vector<StepSample> steps;
   double discovery_ms = 0;
   double wall_ms = 0;  ///< the T + 1 steps, first clock to last targets
-  double exit_ms = 0;  ///< final clock -> planner exited (includes its 300 ms linger)
+  double exit_ms = 0;  ///< final clock -> planner exited (its wait for acknowledgements included)
   std::vector<vantage::Pose> final_poses;  ///< x_r(T): the same in every run (deterministic)
 };
 

@@ -12,7 +12,9 @@
 #include "vantage/planning/search_size.hpp"
 #include "vantage/runner/dds_runner.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run_planner(int argc, char** argv) {
   namespace app = vantage::app;
   namespace runner = vantage::runner;
   CLI::App cli{
@@ -64,3 +66,8 @@ int main(int argc, char** argv) {
     return app::exit_code::bad_input;
   }
 }
+
+}  // namespace
+
+// Every local of run_planner (the DDS participants, the outputs) is gone when it returns.
+int main(int argc, char** argv) { vantage::runner::end_process(run_planner(argc, argv)); }

@@ -10,7 +10,9 @@
 #include "vantage/io/scenario.hpp"
 #include "vantage/runner/dds_runner.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run_agent(int argc, char** argv) {
   namespace app = vantage::app;
   namespace runner = vantage::runner;
   CLI::App cli{"Vantage robot agent: moves one robot, takes its bearings, applies its plans"};
@@ -80,3 +82,8 @@ int main(int argc, char** argv) {
     return app::exit_code::bad_input;
   }
 }
+
+}  // namespace
+
+// Every local of run_agent (the DDS participants, the outputs) is gone when it returns.
+int main(int argc, char** argv) { vantage::runner::end_process(run_agent(argc, argv)); }

@@ -55,7 +55,9 @@ class EventsTee : public vantage::LogSink {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int run_world(int argc, char** argv) {
   namespace app = vantage::app;
   namespace runner = vantage::runner;
   CLI::App cli{"Vantage simulated world: target truth, the lockstep step clock and the run record"};
@@ -171,7 +173,8 @@ int main(int argc, char** argv) {
     auto run =
         runner::run_options(runner::Role::world, vantage::kWorldParticipantName, flags, scenario);
     run.logger = log;  // the DDS layer's warnings (rejected samples) reach the events too
-    run.linger = std::chrono::milliseconds(500);  // the final clock must reach everyone
+    // The final clock must reach everyone: the world waits longer for its acknowledgements.
+    run.acknowledgment_timeout = std::chrono::milliseconds(500);
     if (strict) {
       std::vector<std::string> peers;
       if (scenario.planner.mode == vantage::PlanningMode::centralised)
@@ -194,3 +197,8 @@ int main(int argc, char** argv) {
     return app::exit_code::bad_input;
   }
 }
+
+}  // namespace
+
+// Every local of run_world (the DDS participants, the outputs) is gone when it returns.
+int main(int argc, char** argv) { vantage::runner::end_process(run_world(argc, argv)); }

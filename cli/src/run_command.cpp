@@ -82,7 +82,8 @@ volatile std::sig_atomic_t g_interrupted = 0;
 extern "C" void on_launcher_signal(int) { g_interrupted = 1; }
 
 /// After the world has ended the run, the others get this long to end on their own (their
-/// own linger is 0.3 s; one that missed the final clock notices the world's loss after its
+/// own wait for the acknowledgement of their last samples is at most 0.3 s; one that missed
+/// the final clock notices the world's loss after its
 /// 1 s lease) before they are stopped.
 constexpr auto kAfterWorldGrace = std::chrono::seconds(3);
 /// SIGTERM first; SIGKILL for those still running this long after.

@@ -975,6 +975,29 @@ bool Bus::wait_for_writers(Topic topic, std::size_t n, std::chrono::milliseconds
   return impl_->wait_until(timeout, [&] { return slot.matched_writers >= n; });
 }
 
+bool Bus::wait_for_acknowledgments(std::chrono::milliseconds timeout) {
+  std::vector<fdds::DataWriter*> writers;
+  {
+    std::lock_guard lock(impl_->entities_mutex);
+    for (const auto& slot : impl_->slots)
+      for (const auto& [sender, channel] : slot.channels)
+        if (channel->writer != nullptr) writers.push_back(channel->writer);
+  }
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  bool acknowledged = true;
+  for (fdds::DataWriter* writer : writers) {
+    const auto left = std::max(std::chrono::steady_clock::duration::zero(),
+                               until - std::chrono::steady_clock::now());
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
+    // A reader that leaves meanwhile is unmatched, and no longer waited for.
+    acknowledged = writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+                       static_cast<std::int32_t>(ns / 1000000000),
+                       static_cast<std::uint32_t>(ns % 1000000000))) == ReturnCode::RETCODE_OK &&
+                   acknowledged;
+  }
+  return acknowledged;
+}
+
 bool Bus::wait_for_peers(std::size_t n, std::chrono::milliseconds timeout) {
   return impl_->wait_until(timeout, [&] { return impl_->peers.names().size() >= n; });
 }

@@ -409,6 +409,12 @@ void check_localhost_only(const fdds::DomainParticipantQos& qos) {
   }
 }
 
+/// Payloads allocated as samples come and reused after, instead of Fast DDS's default of
+/// reserving 100 payloads of the type's largest size per endpoint up front: zeroing those was
+/// over a third of a process's start-up (docs/protocol.md, "Start and end"). Local to each
+/// endpoint, not on the wire; whatever a profile file says.
+constexpr auto kHistoryMemory = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+
 fdds::DataWriterQos writer_qos(fdds::Publisher& publisher, Topic topic) {
   fdds::DataWriterQos qos;
   const std::string profile = writer_profile(topic);
@@ -416,6 +422,7 @@ fdds::DataWriterQos writer_qos(fdds::Publisher& publisher, Topic topic) {
     throw std::runtime_error("vantage::dds: data_writer profile '" + profile +
                              "' not found in the loaded DDS profiles");
   }
+  qos.endpoint().history_memory_policy = kHistoryMemory;
   return qos;
 }
 
@@ -426,6 +433,7 @@ fdds::DataReaderQos reader_qos(fdds::Subscriber& subscriber, Topic topic) {
     throw std::runtime_error("vantage::dds: data_reader profile '" + profile +
                              "' not found in the loaded DDS profiles");
   }
+  qos.endpoint().history_memory_policy = kHistoryMemory;
   return qos;
 }
 

@@ -6,8 +6,10 @@
 #include <cmath>
 #include <condition_variable>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <iostream>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
@@ -608,7 +610,12 @@ int run_over_dds(Node& node, const RunOptions& options) {
           return app::exit_code::failed;
         }
       }
-      std::this_thread::sleep_for(options.linger);
+      // The last samples must reach their readers before the writers go (a deleted writer
+      // cannot repair a loss): wait for them to be acknowledged, not a fixed time
+      // (docs/protocol.md, "Start and end").
+      if (!bus.wait_for_acknowledgments(options.acknowledgment_timeout))
+        log.debug("the last samples were not acknowledged by every reader within " +
+                  std::to_string(options.acknowledgment_timeout.count()) + " ms: ending anyway");
       RejectCounts rejected = bus.rejects().all();
       rejected += node.rejected();
       if (rejected.total() != 0)
@@ -626,6 +633,13 @@ int run_over_dds(Node& node, const RunOptions& options) {
     log.error(e.what());
     return app::exit_code::failed;
   }
+}
+
+void end_process(int code) {
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(nullptr);
+  std::_Exit(code);
 }
 
 }  // namespace vantage::runner

@@ -376,6 +376,11 @@ class Bus {
   bool wait_for_readers(Topic topic, std::size_t n, std::chrono::milliseconds timeout);
   /// Wait until matched_writers(topic) >= n (creates the reader first). False on timeout.
   bool wait_for_writers(Topic topic, std::size_t n, std::chrono::milliseconds timeout);
+  /// Wait until every sample this Bus wrote is acknowledged by every reader matched with its
+  /// writer (a reader that leaves meanwhile is no longer waited for), at most `timeout`:
+  /// before a process ends, so that its last samples have reached their readers (a deleted
+  /// writer cannot repair a loss). False on timeout.
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout);
   /// Wait until at least n remote participants (of the run, see BusOptions::run_id) are
   /// discovered. False on timeout.
   bool wait_for_peers(std::size_t n, std::chrono::milliseconds timeout);

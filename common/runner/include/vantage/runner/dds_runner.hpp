@@ -97,9 +97,10 @@ struct RunOptions {
   Logger logger;  ///< the process's (the Bus logs through it too)
   LogLevel log_level =
       LogLevel::info;  ///< Fast DDS's own log is routed through `logger` at this level
-  /// After the node finishes, keep the participant up this long so reliable samples reach
-  /// their readers (a destroyed writer cannot repair losses).
-  std::chrono::milliseconds linger{300};
+  /// After the node finishes, the participant stays up until every sample it wrote is
+  /// acknowledged by every matched reader (a destroyed writer cannot repair losses), at most
+  /// this long (a reader that stalled or died must not hold the process).
+  std::chrono::milliseconds acknowledgment_timeout{300};
   /// After joining, look this long for another participant of our name and run before the
   /// node starts; if there is one that started before this one (`start`), exit with
   /// exit_code::run_conflict. Samples that arrive meanwhile are kept for the node.
@@ -131,5 +132,11 @@ struct RunOptions {
 /// rejected (by the Bus and by the node), per reason (vantage/app/run_report.hpp), and the plans
 /// that failed.
 int run_over_dds(Node& node, const RunOptions& options);
+
+/// Ends the process with `code` once `main`'s work is done (every participant deleted, every
+/// output closed): stdio is flushed, then the process exits without running the destructors
+/// of static objects, because the one of Fast DDS 2.9's participant factory sleeps a fixed
+/// 100 ms, with no participant left to settle (docs/protocol.md, "Start and end").
+[[noreturn]] void end_process(int code);
 
 }  // namespace vantage::runner
