@@ -1,7 +1,9 @@
 // vantage_agent: one robot. Wiring only: flags -> AgentNode -> DDS runner.
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 #include <exception>
 #include <stdexcept>
+#include <string>
 
 #include "src/ros2_robot.hpp"
 #include "vantage/agent/agent_node.hpp"
@@ -51,6 +53,22 @@ int main(int argc, char** argv) {
     options.method = scenario.planner.method;
     options.logger = log;
     options.realtime = flags.realtime;
+    // Tests only (docs/failures.md): "ROBOT:K" drops the planner's plan of step K for ROBOT.
+    if (const char* ignore = std::getenv("VANTAGE_TEST_IGNORE_PLAN"); ignore && *ignore) {
+      const std::string value = ignore;
+      const auto colon = value.rfind(':');
+      std::size_t used = 0;
+      int step = -1;
+      try {
+        step = std::stoi(value.substr(colon == std::string::npos ? 0 : colon + 1), &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (colon == std::string::npos || used == 0 || colon + 1 + used != value.size() || step < 0)
+        throw std::invalid_argument("VANTAGE_TEST_IGNORE_PLAN: expected ROBOT:STEP, got '" + value +
+                                    "'");
+      if (value.substr(0, colon) == robot) options.ignore_plan_of_step = step;
+    }
     runner::install_signal_handlers();
     std::unique_ptr<vantage::agent::RobotIo> body;
     if (spec.io == vantage::RobotIoKind::ros2) {

@@ -68,6 +68,11 @@ std::string CheckReport::summary() const {
        << " robot plans of negotiations stopped at their deadline (real time: the best plan so far "
           "applied): "
           "objective and feasibility checked, not replayed";
+  if (plans_partial != 0)
+    os << "; " << plans_partial
+       << " robot plans that are part of a planner's plan for more robots than their line holds "
+          "(real time: a plan reached its robot too late, or a planned robot is missing): "
+          "objective and feasibility checked, optimality not re-proven";
   if (!not_reproven_steps.empty())
     os << "; optimality NOT re-proven for " << not_reproven_steps.size() << " plans (steps "
        << step_runs(not_reproven_steps) << "): their exact search is beyond the budget of "
@@ -456,6 +461,22 @@ void Replay::check_plan(const RecordLine& given, const std::vector<Pose>& poses,
   if (by_planner.empty()) return;
   if (line.rebased) {
     rep_.plans_on_own_state += static_cast<int>(by_planner.size());
+    return;
+  }
+  if (!line.plan->partial.empty()) {
+    // Real time: the planner's joint plan was for more robots than the line holds, or on
+    // another state (docs/record.md, plan.partial): its part here is no optimum of the line's
+    // robots, so only its objective (above) and feasibility are checked.
+    const auto& partial = line.plan->partial;
+    for (const std::size_t r : by_planner)
+      if (std::find(partial.begin(), partial.end(), p.robots[r].spec.id) == partial.end())
+        problem(at(line.k) + "plan.partial leaves out '" + p.robots[r].spec.id +
+                "', which the planner planned too");
+    if (!o_.realtime)
+      problem(at(line.k) +
+              "a planner's plan for robots missing from the line (plan.partial), which lockstep "
+              "never records");
+    rep_.plans_partial += static_cast<int>(by_planner.size());
     return;
   }
   const double joint_plans = exact_joint_plans(options, lookahead, live.size());

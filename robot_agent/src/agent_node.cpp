@@ -114,6 +114,11 @@ void AgentNode::handle(const Event& event, Outbox& out) {
     if (awaiting_ && !awaits_planner() && plan->k == k_)
       return rejected_.reject(sample_name(event), {RejectReason::unexpected_sender,
                                                    "the planner does not plan this step"});
+    if (plan->k == options_.ignore_plan_of_step && awaits_planner() && plan->k == k_) {
+      options_.ignore_plan_of_step.reset();
+      return options_.logger.warn("test (VANTAGE_TEST_IGNORE_PLAN): the planner's plan of step " +
+                                  std::to_string(plan->k) + " is dropped");
+    }
     if (!awaits_planner() || plan->k != k_)
       return rejected_.reject(sample_name(event), plan->k < k_ || step_done()
                                                       ? RejectReason::stale_step

@@ -612,15 +612,12 @@ RecordLine WorldNode::make_line(int k, const StepData& step, const TargetsMsg* t
     }
   }
   if (!planned.empty()) {
-    // The planner's J is of the robots it planned: the line's plan is that joint plan only
-    // if no robot it planned is missing from the line (real time: a plan that reached its
-    // robot too late leaves the robot out), else J is evaluated for the line's robots.
-    const auto planner_plans =
-        std::count_if(step.plans.begin(), step.plans.end(),
-                      [](const auto& entry) { return entry.second.source == PlanSource::planner; });
-    line.plan = recorded_plan(
-        k, planned, applied_plans, poses,
-        !options_.realtime || static_cast<std::size_t>(planner_plans) == planned.size());
+    // The planner's J is of the robots it planned, on their poses and its fused state: the
+    // line's plan is that joint plan only if it is the plan of exactly the line's planner
+    // robots (real time: a plan that reached its robot too late leaves the robot out), else J
+    // is evaluated for the line's robots and they are marked partial (docs/record.md).
+    const bool whole = !options_.realtime || whole_planner_plan(step, k, planned, applied_plans);
+    line.plan = recorded_plan(k, planned, applied_plans, poses, whole);
     // docs/record.md: the robots that planned on a fused state other than the recorded one.
     for (std::size_t r = 0; r < planned.size(); ++r) {
       const std::string& id = scenario_.robots[planned[r]].id;
@@ -629,9 +626,34 @@ RecordLine WorldNode::make_line(int k, const StepData& step, const TargetsMsg* t
         line.plan->own_state.push_back(id);
       if (applied_plans[r].plan != nullptr && applied_plans[r].plan->cut_short)
         line.plan->cut_short.push_back(id);
+      if (!whole && applied_plans[r].source == PlanSource::planner)
+        line.plan->partial.push_back(id);
     }
   }
   return line;
+}
+
+bool WorldNode::whole_planner_plan(const StepData& step, int k,
+                                   const std::vector<std::size_t>& planned,
+                                   const std::vector<Applied>& applied_plans) const {
+  // The planner plans the live robots of which it fused a sample, each from its newest one
+  // (planner_node.cpp): its joint plan is the line's if those are the line's planner robots,
+  // each fused at step k (the line's pose), on the line's fused state.
+  const auto planner = step.targets.find(kPlannerParticipantName);
+  if (planner == step.targets.end() || !last_targets_ ||
+      !first_difference(planner->second, *last_targets_, false).empty())
+    return false;
+  for (const auto& id : step.live) {
+    int newest = -1;
+    for (const auto& f : planner->second.fused)
+      if (f.robot_id == id) newest = std::max(newest, f.k);
+    bool in_line = false;
+    for (std::size_t r = 0; r < planned.size(); ++r)
+      in_line = in_line || (scenario_.robots[planned[r]].id == id &&
+                            applied_plans[r].source == PlanSource::planner);
+    if (in_line != (newest >= 0) || (in_line && newest != k)) return false;
+  }
+  return true;
 }
 
 std::optional<WorldNode::Applied> WorldNode::applied(const StepData& step, const std::string& id,

@@ -622,6 +622,41 @@ TEST(InProcess, CheckerTakesOwnStatePlansOnlyInRealTime) {
   EXPECT_FALSE(cli::check_record(s, tampered, realtime).ok());
 }
 
+TEST(InProcess, CheckerTakesPartialPlannerPlansOnlyInRealTime) {
+  // plan.partial: the line holds part of a planner's joint plan for more robots (real time:
+  // it reached one robot too late). Its objective and feasibility are checked, its optimality
+  // is not re-proven; a lockstep plan always reaches its robots, so there it is a problem.
+  Scenario s = default_scenario();
+  s.steps = 8;
+  auto record = cli::simulate(s);
+  record[3].plan->partial = {"r1", "r2"};
+  const auto lockstep = cli::check_record(s, record);
+  ASSERT_FALSE(lockstep.ok());
+  EXPECT_EQ(lockstep.problems[0],
+            "k=3: a planner's plan for robots missing from the line (plan.partial), which "
+            "lockstep never records");
+  cli::CheckOptions realtime;
+  realtime.realtime = true;
+  const auto report = cli::check_record(s, record, realtime);
+  EXPECT_TRUE(report.ok()) << (report.problems.empty() ? "" : report.problems[0]);
+  EXPECT_EQ(report.plans_partial, 2);
+  EXPECT_NE(report.summary().find("2 robot plans that are part of a planner's plan"),
+            std::string::npos);
+  auto tampered = record;  // its objective is still checked
+  tampered[3].plan->objective *= 1.001;
+  EXPECT_FALSE(cli::check_record(s, tampered, realtime).ok());
+  auto one_left_out = record;  // every planner robot of the line, or none
+  one_left_out[3].plan->partial = {"r1"};
+  const auto left_out = cli::check_record(s, one_left_out, realtime);
+  ASSERT_FALSE(left_out.ok());
+  EXPECT_EQ(left_out.problems[0],
+            "k=3: plan.partial leaves out 'r2', which the planner planned too");
+  // The key reads back as written.
+  const RecordLine again = parse_record_line(to_json_line(record[3]));
+  ASSERT_TRUE(again.plan);
+  EXPECT_EQ(again.plan->partial, (std::vector<std::string>{"r1", "r2"}));
+}
+
 TEST(InProcess, CoordinatedLinesWithOwnStateAreNotReplayed) {
   // One agent of a coordinated real-time line fused another state: the negotiation cannot be
   // replayed from the record, so none of that line's agent plans is re-proven, and each is

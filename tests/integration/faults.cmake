@@ -126,3 +126,8 @@ vantage_fault_test(Run.MemoryBounded ${VANTAGE_FT_DIR}/memory_growth.sh ${VANTAG
 vantage_fault_test(Run.MemoryBoundedRealtime ${VANTAGE_FT_DIR}/memory_growth.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_DEFAULT_SCENARIO} 1200 213 ${VANTAGE_FT_WORK}/Run.MemoryBoundedRealtime 100,600,1200 2048 0.05)
 set_tests_properties(Run.MemoryBounded Run.MemoryBoundedRealtime PROPERTIES LABELS "integration;dds;faults;memory")
+# A planner's joint plan that reaches one robot too late (real time, step 0.1 s): the line
+# holds part of it, marked plan.partial; `vantage check --realtime` accepts it, read as
+# lockstep it is refused (partial_plan.sh). Domain 76 (issue 16's 76 .. 83).
+vantage_fault_test(Run.RealTime.PartialPlannerPlan ${VANTAGE_FT_DIR}/partial_plan.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_DIR}/scenarios/realtime-short.yaml 76 ${VANTAGE_FT_WORK}/Run.RealTime.PartialPlannerPlan 12)

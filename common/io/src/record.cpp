@@ -117,6 +117,7 @@ Json plan_json(const RecordPlan& plan, int k) {
     for (const auto& [robot, c] : plan.step_multiplier) multipliers[robot] = c;
     out["step_multiplier"] = std::move(multipliers);
   }
+  if (!plan.partial.empty()) out["partial"] = plan.partial;
   return out;
 }
 
@@ -248,6 +249,20 @@ RecordTarget parse_target(const Json& json, const std::string& where) {
   return target;
 }
 
+/// An optional array of robot ids under `key` of a plan (plan.own_state, plan.cut_short,
+/// plan.partial: docs/record.md).
+void read_robot_ids(const Json& plan, const char* key, std::vector<std::string>& ids) {
+  const auto list = plan.find(key);
+  if (list == plan.end()) return;
+  const std::string path = std::string("plan.") + key;
+  if (!list->is_array()) fail(path, "expected an array of robot ids, got " + type_name(*list));
+  for (std::size_t i = 0; i < list->size(); ++i) {
+    if (!(*list)[i].is_string())
+      fail(indexed(path, i), "expected a robot id, got " + type_name((*list)[i]));
+    ids.push_back((*list)[i].get<std::string>());
+  }
+}
+
 RecordPlan parse_plan(const Json& json) {
   const std::string where = "plan";
   require_object(json, where);
@@ -278,24 +293,9 @@ RecordPlan parse_plan(const Json& json) {
       plan.by.emplace_back(it.key(), source);
     }
   }
-  if (const auto own = json.find("own_state"); own != json.end()) {
-    if (!own->is_array())
-      fail("plan.own_state", "expected an array of robot ids, got " + type_name(*own));
-    for (std::size_t i = 0; i < own->size(); ++i) {
-      if (!(*own)[i].is_string())
-        fail(indexed("plan.own_state", i), "expected a robot id, got " + type_name((*own)[i]));
-      plan.own_state.push_back((*own)[i].get<std::string>());
-    }
-  }
-  if (const auto cut = json.find("cut_short"); cut != json.end()) {
-    if (!cut->is_array())
-      fail("plan.cut_short", "expected an array of robot ids, got " + type_name(*cut));
-    for (std::size_t i = 0; i < cut->size(); ++i) {
-      if (!(*cut)[i].is_string())
-        fail(indexed("plan.cut_short", i), "expected a robot id, got " + type_name((*cut)[i]));
-      plan.cut_short.push_back((*cut)[i].get<std::string>());
-    }
-  }
+  read_robot_ids(json, "own_state", plan.own_state);
+  read_robot_ids(json, "cut_short", plan.cut_short);
+  read_robot_ids(json, "partial", plan.partial);
   if (const auto c = json.find("step_multiplier"); c != json.end()) {
     if (!c->is_object()) fail("plan.step_multiplier", "expected an object, got " + type_name(*c));
     for (auto it = c->begin(); it != c->end(); ++it) {

@@ -39,6 +39,9 @@ struct CheckReport {
   /// Real time, coordinated: agent plans of lines whose negotiation stopped at its deadline
   /// (plan.cut_short, docs/record.md): objective and feasibility checked, not replayed.
   int plans_cut_short = 0;
+  /// Real time, centralised: planner plans of lines that hold only part of the planner's
+  /// joint plan (plan.partial, docs/record.md): objective and feasibility checked.
+  int plans_partial = 0;
   /// Real time: lines whose fused state starts another agent's chain (docs/record.md,
   /// "rebased"): taken as they are, not recomputed from the line before.
   int rebased_lines = 0;

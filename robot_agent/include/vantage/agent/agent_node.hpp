@@ -44,6 +44,10 @@ struct AgentOptions {
   double fusion_window = 0.4;
   double plan_deadline = 0.8;
   std::function<Node::Clock::time_point()> now = [] { return Node::Clock::now(); };
+  /// Tests only (VANTAGE_TEST_IGNORE_PLAN, docs/failures.md): the planner's plan of this
+  /// step is dropped on arrival, as if it came after the robot's deadline, so that the robot
+  /// holds (real time) while the planner's plan of the others stands.
+  std::optional<int> ignore_plan_of_step;
 };
 
 class AgentNode final : public Node {

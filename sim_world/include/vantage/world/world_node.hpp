@@ -147,6 +147,11 @@ class WorldNode final : public Node {
   [[nodiscard]] std::vector<std::string> agents_apart(const StepData& step, int k,
                                                       const TargetsMsg* targets) const;
   [[nodiscard]] std::vector<RecordTarget> recorded_targets() const;
+  /// Real time: whether the line's planner robots hold the planner's whole joint plan of
+  /// step k, made on the line's poses and fused state (docs/record.md, plan.partial).
+  [[nodiscard]] bool whole_planner_plan(const StepData& step, int k,
+                                        const std::vector<std::size_t>& planned,
+                                        const std::vector<Applied>& applied_plans) const;
   /// `whole_planner_plan`: the line holds every robot the planner planned (its J is the line's).
   [[nodiscard]] RecordPlan recorded_plan(int k, const std::vector<std::size_t>& planned,
                                          const std::vector<Applied>& applied,

@@ -68,6 +68,12 @@ struct RecordPlan {
   /// plan has c = 1, as almost always, so those records are unchanged). Held controls and
   /// controls the world took from a robot's done (it missed the plan sample) count as 1.
   std::vector<std::pair<std::string, int>> step_multiplier;
+  /// Real time, centralised: the robots whose controls are their part of a joint plan the
+  /// planner made for more robots than the line holds (one it planned is missing from the
+  /// line, or held because the plan reached it after its deadline), or on a fused state or
+  /// poses other than the line's (JSON key "partial"; absent when empty). `objective` is then
+  /// J of the line's controls; their optimality cannot be re-proven (docs/record.md).
+  std::vector<std::string> partial;
 };
 
 struct RecordLine {
