@@ -180,8 +180,9 @@ void PlannerNode::follow_leader() {
 
 void PlannerNode::tick(Clock::time_point now, Outbox& out) {
   // Step 0 is lockstep in real time too (the world starts the wall clock after it): its
-  // samples are only late because discovery is still running.
-  if (!options_.realtime || k_ <= 0) return;
+  // samples are only late because discovery is still running. So is the last step: nothing
+  // is planned at T, and no later step could fuse a late sample (docs/protocol.md).
+  if (!options_.realtime || k_ <= 0 || k_ >= scenario_.steps) return;
   const auto window =
       std::chrono::duration<double>(options_.fusion_window * scenario_.step_duration);
   if (now - clock_received_ >= window) try_step(out, true);

@@ -271,7 +271,8 @@ void AgentNode::try_begin_step(Outbox& out) {
 
 void AgentNode::tick(Clock::time_point now, Outbox& out) {
   if (options_.realtime && awaiting_) awaiting_->tick(out);
-  if (!options_.realtime || k_ <= 0 || !fusion_.is_open(k_)) return;  // step 0: lockstep
+  // Steps 0 and T are lockstep (docs/protocol.md): T's samples are fused once all are in.
+  if (!options_.realtime || k_ <= 0 || k_ >= scenario_.steps || !fusion_.is_open(k_)) return;
   const auto window =
       std::chrono::duration<double>(options_.fusion_window * scenario_.step_duration);
   if (now - clock_received_ >= window) try_fuse(out, true);
