@@ -458,6 +458,17 @@ void WorldNode::write_line(int k, Outbox& out) {
             ") that never reached the world (the robot died before they were repaired): rebased");
         break;
       }
+  // Real time: the lines since the last fused state that arrived recorded the one before
+  // (its targets of those steps were lost, e.g. with a planner killed while they were on
+  // their way, while it went on fusing): the next state that arrives starts its chain anew.
+  if (options_.realtime && targets && !rebased && state_unrecorded_) {
+    rebased = targets->source;
+    options_.logger.warn("line " + std::to_string(k) + " follows the fused state of '" +
+                         targets->source +
+                         "' after lines recorded without one (their states never arrived): "
+                         "rebased");
+  }
+  if (options_.realtime) state_unrecorded_ = targets == nullptr;
   if (targets && targets->source != kPlannerParticipantName) recorded_agent_ = targets->source;
   if (options_.realtime)  // only a real-time record turns to another agent's chain (above)
     for (const auto& [source, msg] : step.targets)

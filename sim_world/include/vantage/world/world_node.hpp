@@ -200,6 +200,9 @@ class WorldNode final : public Node {
   std::map<std::string, int>
       reported_;                // latest step of each source's targets (the planner, agents)
   std::string recorded_agent_;  // the agent whose fused states the record follows
+  // Real time: a line was recorded without its fused state (it never arrived), so the next
+  // fused state builds on states the record does not hold (write_line rebases it).
+  bool state_unrecorded_ = false;
   std::map<std::string, TargetsMsg>
       agent_states_;  // each agent's fused state of the last line written
   std::set<std::pair<std::string, int>> recorded_;  // (robot, k) of the samples kept in the record
