@@ -11,7 +11,8 @@ deploy/lossy-netns.sh). It then holds the run to the rule of docs/failures.md:
   * exit 0: the record has every line and `vantage check` (`--realtime` in real time)
     accepts it;
   * otherwise the documented exit code for that fault (the world lost: 1; a process lost
-    under --strict: 3), with the launcher's message naming the process;
+    under --strict: 3), with the launcher's message naming the process; under loss also
+    exit 1 when the world names bearings of a live robot that were never fused;
   * never a run that hangs, and no process of the run left behind.
 
 It prints one line per run and a table of faults tried and outcomes; it exits 1 if any run
@@ -212,7 +213,12 @@ def judge(r):
         # Exit codes the fault can document: the world lost fails the run (1), or with the
         # code of a process that reported it lost first (4), docs/failures.md.
         allowed = {1, 4} if r["victim"] == "world" else set()
-        if r["rc"] not in allowed and not r.get("hung"):
+        # Under loss, bearings of a live robot that were never fused fail the run (exit 1,
+        # the UDP loss rows of the failure table), named by the world.
+        unfused = r["loss"] > 0 and r["rc"] == 1 and "bearings were never fused" in text
+        if unfused:
+            outcome += ", bearings never fused"
+        elif r["rc"] not in allowed and not r.get("hung"):
             problems.append(f"exit {r['rc']} is not the documented outcome of this fault")
         elif r["victim"] == "world" and "world" not in text:
             problems.append("the failure does not name the world")
@@ -333,14 +339,15 @@ def main():
               f"{'  BROKEN: ' + '; '.join(r['problems']) if r['problems'] else ''}", flush=True)
 
     print()
-    print("| victim | fault | timing | runs | completed | failed as documented | broke the rule |")
-    print("|---|---|---|---|---|---|---|")
+    print("| victim | fault | timing | runs | completed | failed as documented | of which bearings never fused | broke the rule |")
+    print("|---|---|---|---|---|---|---|---|")
     keys = sorted({(r["victim"].split(":")[0], r["fault"], r["timing"]) for r in results})
     for key in keys:
         group = [r for r in results if (r["victim"].split(":")[0], r["fault"], r["timing"]) == key]
         done = sum(1 for r in group if r["outcome"].startswith("completed") and not r["problems"])
         broke = sum(1 for r in group if r["problems"])
-        print(f"| {key[0]} | {key[1]} | {key[2]} | {len(group)} | {done} | {len(group) - done - broke} | {broke} |")
+        unfused = sum(1 for r in group if "bearings never fused" in r["outcome"] and not r["problems"])
+        print(f"| {key[0]} | {key[1]} | {key[2]} | {len(group)} | {done} | {len(group) - done - broke} | {unfused} | {broke} |")
     broken = [r for r in results if r["problems"]]
     print()
     if broken:

@@ -8,7 +8,7 @@
 #    30 ..  39  compare.cmake (Compare.DistributedPaperLayout)
 #    50 ..  57  ros2.cmake (ROS 2 robots); 58 tests/interop (Ros2.CycloneRobot); 59 kept for them
 #    60 ..  75  test_dds_bus (VANTAGE_TEST_DOMAIN_BASE + index)
-#    76 ..  83  faults.cmake (issue 16, real-time records: 76 taken)
+#    76 ..  83  issue 16, real-time records: faults.cmake 76, fault_matrix.cmake 77
 #    84 ..  91  issue 16 (h-rt16b): fault_matrix.cmake 84, 85 (a restarted planner takes over
 #               in real time, 1 s steps); security.cmake 86, 87 (impostors at the start);
 #               faults.cmake 88, 89, 91 (secured losses); 90 kept for them

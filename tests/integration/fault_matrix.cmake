@@ -8,10 +8,11 @@
 #
 #   Faults.<Timing>.<Fault>           one case (mode,timing,victim,fault[,seconds])
 #   Faults.Campaign                   a seeded random campaign over every mode, timing, victim and fault
+#   Faults.CampaignRealTime           the same in real time only (step 0.1 s)
 #   Faults.CampaignLossy              the same with 20 % UDP loss, each run in a network namespace
 #                                     of its own (root and nftables; skipped otherwise)
 #
-# Domains: 162 .. 169, 173 .. 174, 176 .. 178, 188 .. 194, 84 .. 85 (one per test; the runs of a test
+# Domains: 162 .. 169, 173 .. 174, 176 .. 178, 188 .. 194, 84 .. 85, 77 (one per test; the runs of a test
 # are one after the other). Included from tests/integration/CMakeLists.txt.
 set(VANTAGE_FM_CAMPAIGN ${PROJECT_SOURCE_DIR}/bench/fault_campaign.py)
 set(VANTAGE_FM_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
@@ -60,6 +61,10 @@ add_test(NAME Faults.Campaign
 add_test(NAME Faults.CampaignLossy
   COMMAND python3 ${VANTAGE_FM_CAMPAIGN} --bin $<TARGET_FILE_DIR:vantage> --runs 6 --seed 2 --loss 20
           --domain-base 192 --domains 1 --work ${VANTAGE_FM_WORK}/Faults.CampaignLossy)
-set_tests_properties(Faults.Campaign PROPERTIES LABELS "integration;dds;faults;realtime" TIMEOUT 600)
+# Real time only (Faults.Campaign's draws are mostly lockstep): domain 77 (issue 16's 76 .. 83).
+add_test(NAME Faults.CampaignRealTime
+  COMMAND python3 ${VANTAGE_FM_CAMPAIGN} --bin $<TARGET_FILE_DIR:vantage> --runs 8 --seed 3 --timing realtime
+          --domain-base 77 --domains 1 --work ${VANTAGE_FM_WORK}/Faults.CampaignRealTime)
+set_tests_properties(Faults.Campaign Faults.CampaignRealTime PROPERTIES LABELS "integration;dds;faults;realtime" TIMEOUT 600)
 set_tests_properties(Faults.CampaignLossy PROPERTIES LABELS "integration;dds;faults;realtime;netns"
                      TIMEOUT 600 SKIP_RETURN_CODE 77)
