@@ -119,6 +119,7 @@ class Replay {
 
   void line(const RecordLine& line, std::size_t index);
   CheckReport& report() {
+    settle_own_state({});
     if (!planning_.as_the_mode_plans()) rep_.planned_by = planning_.describe();
     return rep_;
   }
@@ -166,8 +167,14 @@ class Replay {
   /// Whether `achieved` is the optimum (EETS), or at least as good (EETS+SQP may refine it).
   [[nodiscard]] bool optimal(double achieved, double optimum) const;
 
+  /// Lockstep: a robot of the line before that planned on its own fused state must have been
+  /// lost during that step (absent from `robots`, the next line's): it fused a sample of its
+  /// own that its packet, lost with its writer, never brought to the others.
+  void settle_own_state(const std::vector<RecordRobot>& robots);
+
   const Scenario& scenario_;
   const CheckOptions& o_;
+  std::vector<std::pair<int, std::string>> lockstep_own_state_;  // (k, robot) to settle
   CheckReport rep_;
   FusedState state_;
   std::vector<std::optional<Pose>> last_pose_;
@@ -181,12 +188,24 @@ class Replay {
   PlanningRuns planning_;
 };
 
+void Replay::settle_own_state(const std::vector<RecordRobot>& robots) {
+  for (const auto& [k, id] : lockstep_own_state_)
+    if (std::any_of(robots.begin(), robots.end(),
+                    [&](const RecordRobot& r) { return r.id == id; }) ||
+        robots.empty())
+      problem(at(k) + "'" + id +
+              "' planned on a fused state other than the recorded one, which lockstep never does "
+              "but for a robot lost during the step");
+  lockstep_own_state_.clear();
+}
+
 void Replay::line(const RecordLine& line, std::size_t index) {
   ++rep_.lines;
   if (line.k != static_cast<int>(index))
     problem("line " + std::to_string(index + 1) + " has k=" + std::to_string(line.k));
   std::vector<Pose> poses(scenario_.robots.size());
   std::vector<std::size_t> live;
+  settle_own_state(line.robots);
   check_motion(line, poses, live);
   if (check_filter(line) && line.plan && o_.check_plans) check_plan(line, poses, std::move(live));
   previous_robots_.clear();
@@ -442,9 +461,7 @@ void Replay::check_plan(const RecordLine& given, const std::vector<Pose>& poses,
             on_own_state.end()) {
           // Planned on its own fused state, which the record does not hold (docs/record.md).
           if (!o_.realtime && !line.rebased)
-            problem(at(line.k) + "'" + p.robots[r].spec.id +
-                    "' planned on a fused state other than the recorded one, which lockstep never "
-                    "does");
+            lockstep_own_state_.emplace_back(line.k, p.robots[r].spec.id);
           ++rep_.plans_on_own_state;
           break;
         }

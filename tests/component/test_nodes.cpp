@@ -609,7 +609,16 @@ TEST(InProcess, CheckerTakesOwnStatePlansOnlyInRealTime) {
   ASSERT_FALSE(lockstep.ok());
   EXPECT_EQ(
       lockstep.problems[0],
-      "k=3: 'r2' planned on a fused state other than the recorded one, which lockstep never does");
+      "k=3: 'r2' planned on a fused state other than the recorded one, which lockstep never does "
+      "but for a robot lost during the step");
+  // Lockstep, a robot lost during the step (absent from the next line) may have: it fused a
+  // sample of its own that never reached the others (its packet lost with its writer).
+  auto lost = record;
+  for (std::size_t i = 4; i < lost.size(); ++i)
+    std::erase_if(lost[i].robots, [](const RecordRobot& r) { return r.id == "r2"; });
+  const auto lost_report = cli::check_record(s, lost);
+  for (const auto& problem : lost_report.problems)
+    EXPECT_EQ(problem.find("planned on a fused state"), std::string::npos) << problem;
   cli::CheckOptions realtime;
   realtime.realtime = true;
   const auto report = cli::check_record(s, record, realtime);
