@@ -114,6 +114,11 @@ void AgentNode::handle(const Event& event, Outbox& out) {
     if (awaiting_ && !awaits_planner() && plan->k == k_)
       return rejected_.reject(sample_name(event), {RejectReason::unexpected_sender,
                                                    "the planner does not plan this step"});
+    if (plan->k == options_.ignore_plan_of_step && awaits_planner() && plan->k == k_) {
+      options_.ignore_plan_of_step.reset();
+      return options_.logger.warn("test (VANTAGE_TEST_IGNORE_PLAN): the planner's plan of step " +
+                                  std::to_string(plan->k) + " is dropped");
+    }
     if (!awaits_planner() || plan->k != k_)
       return rejected_.reject(sample_name(event), plan->k < k_ || step_done()
                                                       ? RejectReason::stale_step
@@ -266,7 +271,8 @@ void AgentNode::try_begin_step(Outbox& out) {
 
 void AgentNode::tick(Clock::time_point now, Outbox& out) {
   if (options_.realtime && awaiting_) awaiting_->tick(out);
-  if (!options_.realtime || k_ <= 0 || !fusion_.is_open(k_)) return;  // step 0: lockstep
+  // Steps 0 and T are lockstep (docs/protocol.md): T's samples are fused once all are in.
+  if (!options_.realtime || k_ <= 0 || k_ >= scenario_.steps || !fusion_.is_open(k_)) return;
   const auto window =
       std::chrono::duration<double>(options_.fusion_window * scenario_.step_duration);
   if (now - clock_received_ >= window) try_fuse(out, true);

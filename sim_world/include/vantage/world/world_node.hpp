@@ -147,6 +147,11 @@ class WorldNode final : public Node {
   [[nodiscard]] std::vector<std::string> agents_apart(const StepData& step, int k,
                                                       const TargetsMsg* targets) const;
   [[nodiscard]] std::vector<RecordTarget> recorded_targets() const;
+  /// Real time: whether the line's planner robots hold the planner's whole joint plan of
+  /// step k, made on the line's poses and fused state (docs/record.md, plan.partial).
+  [[nodiscard]] bool whole_planner_plan(const StepData& step, int k,
+                                        const std::vector<std::size_t>& planned,
+                                        const std::vector<Applied>& applied_plans) const;
   /// `whole_planner_plan`: the line holds every robot the planner planned (its J is the line's).
   [[nodiscard]] RecordPlan recorded_plan(int k, const std::vector<std::size_t>& planned,
                                          const std::vector<Applied>& applied,
@@ -195,6 +200,9 @@ class WorldNode final : public Node {
   std::map<std::string, int>
       reported_;                // latest step of each source's targets (the planner, agents)
   std::string recorded_agent_;  // the agent whose fused states the record follows
+  // Real time: a line was recorded without its fused state (it never arrived), so the next
+  // fused state builds on states the record does not hold (write_line rebases it).
+  bool state_unrecorded_ = false;
   std::map<std::string, TargetsMsg>
       agent_states_;  // each agent's fused state of the last line written
   std::set<std::pair<std::string, int>> recorded_;  // (robot, k) of the samples kept in the record
