@@ -4,10 +4,9 @@
 find_package(benchmark REQUIRED)
 
 add_executable(vantage_bench_planner bench_planner.cpp)
-target_link_libraries(vantage_bench_planner PRIVATE vantage_core benchmark::benchmark)
-# The naive brute-force baseline lives with the test support code.
-target_include_directories(vantage_bench_planner PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
-# The reference layouts are read from scenarios/ (tests/support/scenario_problems.hpp).
+target_link_libraries(vantage_bench_planner PRIVATE vantage_core vantage_problems benchmark::benchmark)
+# The naive brute-force baseline and the reference layouts: vantage_problems (not tests/),
+# which reads scenarios/ (common/problems/include/vantage/problems/scenario_problems.hpp).
 target_compile_definitions(vantage_bench_planner PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 vantage_set_warnings(vantage_bench_planner)
 
@@ -15,8 +14,7 @@ vantage_set_warnings(vantage_bench_planner)
 # random states with 2 to 4 robots (a plain program printing a table). Run by hand:
 #   ./build/bin/vantage_bench_coordination --states 200
 add_executable(vantage_bench_coordination bench_coordination.cpp)
-target_link_libraries(vantage_bench_coordination PRIVATE vantage_cli_lib)
-target_include_directories(vantage_bench_coordination PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_link_libraries(vantage_bench_coordination PRIVATE vantage_cli_lib vantage_problems)
 vantage_set_warnings(vantage_bench_coordination)
 
 # Trials per second of `vantage compare` (one trial, every Table I method, k = 0 plan and a

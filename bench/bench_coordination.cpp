@@ -2,7 +2,7 @@
 // (docs/model.md §6, "Coordinated"): the fraction
 // (J_coordinated - J_decentralised) / (J_centralised - J_decentralised) where centralised is
 // tractable (2 to 4 robots), per robot count and descent-round cap, over two sets of states:
-//   - random problems (tests/support/random_problems.hpp: small random layouts, horizons and
+//   - random problems (vantage/problems/random_problems.hpp: small random layouts, horizons and
 //     option counts, no-go zones);
 //   - mission states: every 4th step of coordinated in-process missions (`vantage sim`) of
 //     heterogeneous `vantage compare` trials (N = 3, N_omega = 3, 3 targets), each with the
@@ -25,13 +25,13 @@
 #include <string>
 #include <vector>
 
-#include "random_problems.hpp"
-#include "record_problem.hpp"
 #include "vantage/analysis/trials.hpp"
 #include "vantage/cli/sim_command.hpp"
 #include "vantage/io/record.hpp"
 #include "vantage/io/scenario.hpp"
 #include "vantage/planning/planner.hpp"
+#include "vantage/problems/random_problems.hpp"
+#include "vantage/problems/record_problem.hpp"
 
 using namespace vantage;
 
@@ -180,7 +180,7 @@ int main(int argc, char** argv) {
       measure(p, random_by_n[n]);
     }
   }
-  print_table("Random problems (tests/support/random_problems.hpp)", random_by_n, random_drawn);
+  print_table("Random problems (vantage/problems/random_problems.hpp)", random_by_n, random_drawn);
 
   std::map<int, std::vector<Closure>> mission_by_n;
   std::map<int, int> mission_states;

@@ -14,9 +14,9 @@
 #include <string>
 
 #include "candidate_tree.hpp"
-#include "random_problems.hpp"
-#include "scenario_problems.hpp"
 #include "vantage/planning/planner.hpp"
+#include "vantage/problems/random_problems.hpp"
+#include "vantage/problems/scenario_problems.hpp"
 
 namespace {
 

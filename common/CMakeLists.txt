@@ -2,6 +2,7 @@
 # only the dependencies it needs. No DDS headers anywhere here: every wing is unit-testable
 # without a network. A wing includes only the wings below it:
 #   model < protocol < estimation < planning < io < plot < analysis
+# and beside them, for the tests and benchmarks only, problems (on io).
 # Public headers: common/<wing>/include/vantage/<wing>/; private ones beside their sources.
 function(vantage_add_wing wing)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${wing}/src/*.cpp)
@@ -37,6 +38,14 @@ target_link_libraries(vantage_plot_internals INTERFACE vantage_plot)
 
 vantage_add_wing(analysis)
 target_link_libraries(vantage_analysis PUBLIC vantage_io)
+
+# Planning problems to test and measure the planners on (random ones with their brute-force
+# reference, the shipped scenarios' at k = 0, a record line's): header-only, for the tests
+# and the benchmarks, linked by no process. Its users define VANTAGE_SOURCE_DIR (the source
+# tree, where scenarios/ is).
+add_library(vantage_problems INTERFACE)
+target_include_directories(vantage_problems INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/problems/include)
+target_link_libraries(vantage_problems INTERFACE vantage_io)
 
 # Every wing and its internals: for the tests and the tools that use the whole core (the
 # `vantage` command's library, the benchmarks). The processes link only the wings they need.

@@ -16,7 +16,6 @@
 #include <set>
 #include <sstream>
 
-#include "record_problem.hpp"
 #include "vantage/agent/agent_node.hpp"
 #include "vantage/cli/check_command.hpp"
 #include "vantage/cli/sim_command.hpp"
@@ -24,6 +23,7 @@
 #include "vantage/planner/planner_node.hpp"
 #include "vantage/planning/planner.hpp"
 #include "vantage/planning/problem.hpp"
+#include "vantage/problems/record_problem.hpp"
 #include "vantage/world/world_node.hpp"
 
 using namespace vantage;

@@ -15,7 +15,6 @@
 #include <string>
 #include <vector>
 
-#include "scenario_problems.hpp"
 #include "vantage/analysis/trials.hpp"
 #include "vantage/cli/plan_command.hpp"
 #include "vantage/estimation/filter.hpp"
@@ -23,6 +22,7 @@
 #include "vantage/io/scenario_writer.hpp"
 #include "vantage/model/motion.hpp"
 #include "vantage/planning/reference_search.hpp"
+#include "vantage/problems/scenario_problems.hpp"
 
 namespace vantage::cli {
 namespace {

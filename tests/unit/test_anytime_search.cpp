@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
-#include "random_problems.hpp"
 #include "vantage/model/motion.hpp"
 #include "vantage/planning/planner.hpp"
 #include "vantage/planning/reference_search.hpp"
+#include "vantage/problems/random_problems.hpp"
 
 using namespace vantage;
 using vantage::testing::random_plan;

@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "random_problems.hpp"
 #include "vantage/model/sym2.hpp"
 #include "vantage/planning/coordination.hpp"
 #include "vantage/planning/planner.hpp"
+#include "vantage/problems/random_problems.hpp"
 
 using namespace vantage;
 using vantage::testing::random_problem;

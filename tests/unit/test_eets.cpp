@@ -5,10 +5,10 @@
 #include <random>
 
 #include "candidate_tree.hpp"
-#include "random_problems.hpp"
-#include "scenario_problems.hpp"
 #include "vantage/model/motion.hpp"
 #include "vantage/planning/planner.hpp"
+#include "vantage/problems/random_problems.hpp"
+#include "vantage/problems/scenario_problems.hpp"
 
 using namespace vantage;
 using vantage::testing::brute_force;

@@ -7,11 +7,11 @@
 #include <cmath>
 #include <random>
 
-#include "random_problems.hpp"
 #include "vantage/estimation/filter.hpp"
 #include "vantage/model/angles.hpp"
 #include "vantage/model/sensor.hpp"
 #include "vantage/model/sym2.hpp"
+#include "vantage/problems/random_problems.hpp"
 
 using namespace vantage;
 

@@ -10,9 +10,9 @@
 #include <set>
 #include <string>
 
-#include "random_problems.hpp"
 #include "vantage/model/objective.hpp"
 #include "vantage/model/sym2.hpp"
+#include "vantage/problems/random_problems.hpp"
 
 using namespace vantage;
 using vantage::testing::random_spd;

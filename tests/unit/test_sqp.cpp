@@ -13,13 +13,13 @@
 #include <utility>
 #include <vector>
 
-#include "random_problems.hpp"
-#include "scenario_problems.hpp"
 #include "sqp.hpp"
 #include "vantage/estimation/filter.hpp"
 #include "vantage/io/scenario.hpp"
 #include "vantage/model/motion.hpp"
 #include "vantage/planning/planner.hpp"
+#include "vantage/problems/random_problems.hpp"
+#include "vantage/problems/scenario_problems.hpp"
 
 using namespace vantage;
 using vantage::testing::default_problem;
