@@ -19,7 +19,7 @@ void trials_per_second(benchmark::State& state, vantage::StartLayout layout, boo
   int index = 0;
   for (auto _ : state) {
     // A different trial every iteration (cycling over 50), as in a real comparison.
-    const vantage::Scenario trial = vantage::generate_trial(options, 1, index);
+    const vantage::Scenario trial = vantage::generate_trial(options, 1, index).value();
     benchmark::DoNotOptimize(vantage::cli::evaluate_trial(trial, index, methods));
     index = (index + 1) % 50;
   }

@@ -191,12 +191,9 @@ int main(int argc, char** argv) {
     trial.targets = 3;
     trial = heterogeneous(trial);
     for (int m = 0, index = 0; m < missions_per_n; ++index) {
-      Scenario s;
-      try {
-        s = generate_trial(trial, seed, index);
-      } catch (const std::invalid_argument&) {
-        continue;  // a layout that cannot be placed: the next trial
-      }
+      Expected<Scenario> generated = generate_trial(trial, seed, index);
+      if (!generated.ok()) continue;  // a layout that cannot be placed: the next trial
+      Scenario s = std::move(generated).value();
       ++m;
       s.planner.mode = PlanningMode::coordinated;
       const std::vector<RecordLine> record = vantage::cli::simulate(s);

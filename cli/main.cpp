@@ -310,8 +310,8 @@ int main(int argc, char** argv) {
       vantage::Scenario scenario = vantage::load_scenario(sim_scenario);
       vantage::cli::apply_overrides(scenario, sim_overrides);
       // The reference run plans exactly (a stopped search is not reproducible): no budget.
-      if (std::string why = vantage::exact_search_refusal(scenario); !why.empty())
-        throw std::invalid_argument("sim: " + why);
+      if (const vantage::Status why = vantage::exact_search_refusal(scenario); !why.ok())
+        throw std::invalid_argument("sim: " + why.message());
       const auto record = vantage::cli::simulate(scenario, log);
       if (!sim_quiet)
         for (const auto& line : record)

@@ -45,8 +45,8 @@ int main(int argc, char** argv) {
     // Lockstep without a plan budget: every plan runs to its proven optimum, and the world
     // would time the run out on a search that cannot finish. Refused before DDS starts.
     if (!budget && planning.node_budget == 0 && !flags.realtime)
-      if (std::string why = vantage::exact_search_refusal(scenario); !why.empty())
-        throw std::invalid_argument(why);
+      if (const vantage::Status why = vantage::exact_search_refusal(scenario); !why.ok())
+        throw std::invalid_argument(why.message());
     vantage::planner::PlannerOptions options;
     options.method = scenario.planner.method;
     options.plan_budget_seconds = budget;

@@ -39,13 +39,14 @@ int main(int argc, char** argv) {
     if (!robot_io.empty() && !vantage::parse_robot_io(robot_io, spec.io))
       throw std::invalid_argument("--robot-io: expected simulated or ros2, got '" + robot_io + "'");
     if (!ros_namespace.empty()) {
-      if (const std::string why = vantage::ros_namespace_problem(ros_namespace); !why.empty())
-        throw std::invalid_argument("--ros-namespace: " + why + ", got '" + ros_namespace + "'");
+      if (const vantage::Status why = vantage::ros_namespace_problem(ros_namespace); !why.ok())
+        throw std::invalid_argument("--ros-namespace: " + why.message() + ", got '" +
+                                    ros_namespace + "'");
       spec.ros_namespace = ros_namespace;
     }
     if (!flags.realtime)
-      if (const std::string why = vantage::ros2_lockstep_refusal(scenario); !why.empty())
-        throw std::invalid_argument(why);
+      if (const vantage::Status why = vantage::ros2_lockstep_refusal(scenario); !why.ok())
+        throw std::invalid_argument(why.message());
     vantage::agent::AgentOptions options;
     options.mode = scenario.planner.mode;
     options.method = scenario.planner.method;

@@ -321,10 +321,10 @@ bool Replay::check_filter(const RecordLine& line) {
       }
       state_.k = line.k;
     } else {
-      try {
-        state_ = fuse(state_, inputs, line.k);
-      } catch (const std::exception& e) {
-        problem(at(line.k) + "observations cannot be fused: " + e.what());
+      if (Expected<FusedState> next = fuse(state_, inputs, line.k); next.ok()) {
+        state_ = std::move(next).value();
+      } else {
+        problem(at(line.k) + "observations cannot be fused: " + next.status().message());
       }
     }
   } else if (!line.observations.empty()) {

@@ -84,25 +84,28 @@ std::vector<CompareMethod> table1_methods(const std::vector<ObjectiveKind>& extr
   return out;
 }
 
-std::string CompareOptions::validate() const {
-  if (trials < 1) return "--trials must be >= 1, got " + std::to_string(trials);
-  if (jobs < 1) return "--jobs must be >= 1, got " + std::to_string(jobs);
+Status CompareOptions::validate() const {
+  if (trials < 1)
+    return Status::invalid_input("--trials must be >= 1, got " + std::to_string(trials));
+  if (jobs < 1) return Status::invalid_input("--jobs must be >= 1, got " + std::to_string(jobs));
   if (distributed < 0 || distributed > trials)
-    return "--distributed must be in 0 .. --trials (" + std::to_string(trials) + "), got " +
-           std::to_string(distributed);
+    return Status::invalid_input("--distributed must be in 0 .. --trials (" +
+                                 std::to_string(trials) + "), got " + std::to_string(distributed));
   if (plot_trial < 0 || plot_trial >= trials)
-    return "--plot-trial must be in 0 .. " + std::to_string(trials - 1) + ", got " +
-           std::to_string(plot_trial);
-  if (std::string why = trial.validate(); !why.empty()) return "trial generator: " + why;
+    return Status::invalid_input("--plot-trial must be in 0 .. " + std::to_string(trials - 1) +
+                                 ", got " + std::to_string(plot_trial));
+  if (const Status why = trial.validate(); !why.ok())
+    return Status::invalid_input("trial generator: " + why.message());
   if (distributed > 0) {
     const int runs = distributed * static_cast<int>(table1_methods(extra_objectives).size());
     if (domain_base < 0 || domain_base + runs - 1 > 232)
-      return "--domain-base: the " + std::to_string(runs) + " DDS runs need domains " +
-             std::to_string(domain_base) + " .. " + std::to_string(domain_base + runs - 1) +
-             ", which must lie within 0 .. 232";
+      return Status::invalid_input("--domain-base: the " + std::to_string(runs) +
+                                   " DDS runs need domains " + std::to_string(domain_base) +
+                                   " .. " + std::to_string(domain_base + runs - 1) +
+                                   ", which must lie within 0 .. 232");
     if (vantage_executable.empty() || !std::filesystem::exists(vantage_executable))
-      return "--distributed: cannot find the vantage executable '" + vantage_executable.string() +
-             "'";
+      return Status::invalid_input("--distributed: cannot find the vantage executable '" +
+                                   vantage_executable.string() + "'");
   }
   return {};
 }
@@ -221,8 +224,8 @@ void count_turn_rates(const PlanningProblem& problem, const PlanResult& plan, On
 
 OneShotResult one_shot(const Scenario& s) {
   const PlanningProblem problem = make_problem(s, initial_poses(s), initial_state(s));
-  if (std::string why = problem.validate(); !why.empty())
-    throw std::invalid_argument(s.name + ": " + why);
+  if (const Status why = problem.validate(); !why.ok())
+    throw std::invalid_argument(s.name + ": " + why.message());
   const auto planner =
       make_planner(s.planner.mode, s.planner.method, s.planner.coordination_rounds);
   // The fastest of three solves: one solve of a few microseconds is mostly timer noise.
@@ -270,6 +273,16 @@ ClosedLoopResult closed_loop_metrics(const std::vector<RecordLine>& record) {
   for (const auto& line : record)
     if (line.plan) out.planning_seconds += line.plan->seconds;
   return out;
+}
+
+/// Trial `index`, at the edge: one that cannot be generated (robots or targets that cannot be
+/// placed) refuses the comparison, exit 2; a generated trial the checks refuse is a bug, exit 1.
+Scenario trial_scenario(const TrialOptions& options, std::uint64_t seed, int index) {
+  Expected<Scenario> trial = generate_trial(options, seed, index);
+  if (trial.ok()) return std::move(trial).value();
+  if (trial.status().code() == StatusCode::invalid_input)
+    throw std::invalid_argument(trial.status().message());
+  throw std::runtime_error(trial.status().message());
 }
 
 // ------------------------------------------------------------------------------ files
@@ -354,7 +367,7 @@ TrialResult evaluate_trial(const Scenario& trial, int index,
 }
 
 CompareResult run_compare(const CompareOptions& options, std::ostream& progress_stream) {
-  if (std::string why = options.validate(); !why.empty()) throw std::invalid_argument(why);
+  if (const Status why = options.validate(); !why.ok()) throw std::invalid_argument(why.message());
   const auto start = std::chrono::steady_clock::now();
   CompareResult result;
   result.options = options;
@@ -371,7 +384,7 @@ CompareResult run_compare(const CompareOptions& options, std::ostream& progress_
   progress.begin("trials (one shot + closed loop, " + std::to_string(methods) + " methods)",
                  options.trials);
   parallel_for(options.trials, options.jobs, progress, [&](int i) {
-    const Scenario trial = generate_trial(trial_options, options.seed, i);
+    const Scenario trial = trial_scenario(trial_options, options.seed, i);
     const std::string file = (out / "trials" / (trial_number(i) + ".yaml")).string();
     write_scenario(trial, file, trial_comment(options, "Trial " + std::to_string(i), file));
     const bool keep = i == options.plot_trial || i < options.distributed;
@@ -379,7 +392,7 @@ CompareResult run_compare(const CompareOptions& options, std::ostream& progress_
         trial, i, result.methods, keep ? &kept[static_cast<std::size_t>(i)] : nullptr);
   });
   progress.end();
-  result.plot_trial_scenario = generate_trial(trial_options, options.seed, options.plot_trial);
+  result.plot_trial_scenario = trial_scenario(trial_options, options.seed, options.plot_trial);
   result.plot_trial_records = kept[static_cast<std::size_t>(options.plot_trial)];
 
   // Table II: 1 robot, 1 target, N = 2; N_omega = 3 against 129.
@@ -391,7 +404,7 @@ CompareResult run_compare(const CompareOptions& options, std::ostream& progress_
   result.table2.resize(static_cast<std::size_t>(options.trials));
   progress.begin("Table II (1 robot, 1 target, N = 2, N_ω = 3 and 129)", options.trials);
   parallel_for(options.trials, options.jobs, progress, [&](int i) {
-    Scenario trial = generate_trial(table2_options, options.seed, i);
+    Scenario trial = trial_scenario(table2_options, options.seed, i);
     const std::string file = (out / "table2" / (trial_number(i) + ".yaml")).string();
     write_scenario(trial, file,
                    trial_comment(options, "Table II trial " + std::to_string(i), file) +
@@ -475,7 +488,7 @@ CompareResult run_compare(const CompareOptions& options, std::ostream& progress_
       const auto dir = out / "distributed" / (trial_number(run.trial) + "-" + method.key);
       make_directories(dir);
       const Scenario scenario =
-          method.applied_to(generate_trial(trial_options, options.seed, run.trial));
+          method.applied_to(trial_scenario(trial_options, options.seed, run.trial));
       write_scenario(scenario, (dir / "scenario.yaml").string(),
                      "Trial " + std::to_string(run.trial) + ", method " + method.key +
                          ", run over DDS on domain " + std::to_string(run.domain) +
@@ -591,7 +604,8 @@ int run_compare_command(const CompareFlags& flags) {
                                           ? std::filesystem::path(flags.out)
                                           : std::filesystem::path(flags.out) / to_string(layout);
     runs.push_back(layout_options(flags, layout, out));
-    if (std::string why = runs.back().validate(); !why.empty()) throw std::invalid_argument(why);
+    if (const Status why = runs.back().validate(); !why.ok())
+      throw std::invalid_argument(why.message());
   }
   std::vector<CompareResult> results;
   int failures = 0;

@@ -79,12 +79,12 @@ std::string run_plan(const std::string& scenario_path, const PlannerOverrides& o
   apply_overrides(scenario, overrides);
   // Without a deadline the search runs to its proven optimum, however long that takes.
   if (!deadline_seconds && planning.node_budget == 0)
-    if (std::string why = exact_search_refusal(scenario); !why.empty())
-      throw std::invalid_argument("plan: " + why);
+    if (const Status why = exact_search_refusal(scenario); !why.ok())
+      throw std::invalid_argument("plan: " + why.message());
   std::vector<Pose> poses;
   for (const auto& r : scenario.robots) poses.push_back(r.pose);
   const PlanningProblem problem = make_problem(scenario, poses, initial_state(scenario));
-  if (std::string why = problem.validate(); !why.empty()) throw std::invalid_argument(why);
+  if (const Status why = problem.validate(); !why.ok()) throw std::invalid_argument(why.message());
   const auto planner = make_planner(scenario.planner.mode, scenario.planner.method,
                                     scenario.planner.coordination_rounds, planning);
   const Deadline deadline = deadline_seconds

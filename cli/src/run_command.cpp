@@ -699,11 +699,11 @@ int run_distributed(const RunFlags& given_flags) {
   // Lockstep without a plan budget: every plan runs to its proven optimum. In real time the
   // planner stops each search at its deadline in the step (docs/protocol.md).
   if (!flags.realtime)
-    if (std::string why = ros2_lockstep_refusal(scenario); !why.empty())
-      throw std::invalid_argument("run: " + why);
+    if (const Status why = ros2_lockstep_refusal(scenario); !why.ok())
+      throw std::invalid_argument("run: " + why.message());
   if (!flags.plan_budget && flags.node_budget == 0 && !flags.realtime)
-    if (std::string why = exact_search_refusal(scenario); !why.empty())
-      throw std::invalid_argument("run: " + why);
+    if (const Status why = exact_search_refusal(scenario); !why.ok())
+      throw std::invalid_argument("run: " + why.message());
   // Discovery on the built-in profile reaches participant ids 0..31 of the domain only: more
   // processes would start and never find each other (docs/protocol.md).
   std::size_t ros2_participants =

@@ -128,9 +128,9 @@ void AgentNode::Negotiate::begin(Outbox& out) {
   }
   negotiation_seconds_ += alone.seconds;
   own_alone_ = alone.robots.at(0);
-  if (const std::string why = negotiation_->set_alone(own_turn_index_, own_alone_); !why.empty())
-    return node_.hold(out,
-                      "its own plan of step " + std::to_string(node_.k_) + " was refused: " + why);
+  if (const Status why = negotiation_->set_alone(own_turn_index_, own_alone_); !why.ok())
+    return node_.hold(
+        out, "its own plan of step " + std::to_string(node_.k_) + " was refused: " + why.message());
   negotiate(out);
 }
 
@@ -165,10 +165,9 @@ void AgentNode::Negotiate::negotiate(Outbox& out) {
       return node_.hold(out, "its own turn of step " + std::to_string(node_.k_) + " failed");
     }
     negotiation_seconds_ += move.seconds;
-    if (const std::string why = negotiation_->accept(own_turn_index_, move.robots.at(0));
-        !why.empty())
-      return node_.hold(
-          out, "its own proposal of step " + std::to_string(node_.k_) + " was refused: " + why);
+    if (const Status why = negotiation_->accept(own_turn_index_, move.robots.at(0)); !why.ok())
+      return node_.hold(out, "its own proposal of step " + std::to_string(node_.k_) +
+                                 " was refused: " + why.message());
   }
   // Hand the negotiation on: to the robot whose turn it is, or, finished, to every other robot
   // (one message, readdressed).

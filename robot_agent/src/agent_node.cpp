@@ -82,7 +82,7 @@ const RejectCounts& AgentNode::rejected() const {
 
 Status AgentNode::status() const {
   if (const std::string fault = body_->fault(); !fault.empty()) return Status::failure(fault);
-  return {};
+  return fusion_.status();
 }
 
 void AgentNode::start(Outbox& out) {

@@ -265,15 +265,15 @@ TEST_F(Compare, Fig1RotationsKeepEigenvaluesAndChangeTheTrajectories) {
 TEST(CompareOptionsTest, ValidateNamesTheFlag) {
   CompareOptions o;
   o.trials = 0;
-  EXPECT_NE(o.validate().find("--trials"), std::string::npos);
+  EXPECT_NE(o.validate().message().find("--trials"), std::string::npos);
   o = CompareOptions{};
   o.distributed = 3;
   o.trials = 2;
-  EXPECT_NE(o.validate().find("--distributed"), std::string::npos);
+  EXPECT_NE(o.validate().message().find("--distributed"), std::string::npos);
   o = CompareOptions{};
   o.distributed = 60;  // 240 runs from domain 100
   o.vantage_executable = "/proc/self/exe";
-  EXPECT_NE(o.validate().find("--domain-base"), std::string::npos);
+  EXPECT_NE(o.validate().message().find("--domain-base"), std::string::npos);
   CompareFlags flags;
   flags.layout = "sideways";
   EXPECT_THROW((void)run_compare_command(flags), std::invalid_argument);

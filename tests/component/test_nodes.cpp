@@ -212,8 +212,8 @@ TEST(PlannerNode, RealTimeFusesLateObservationsAtTheNextStep) {
     const auto i = static_cast<std::size_t>(robot_index(s, m.robot_id));
     return FusionInput{i, 0, m.pose, s.robots[i].sensor.bearing_sigma, m.bearings[0].bearing};
   };
-  FusedState expected = fuse(initial_state(s), {input(r1_1)}, 1);
-  expected = fuse(expected, {input(r2_1), input(r1_2), input(r2_2)}, 2);
+  FusedState expected = fuse(initial_state(s), {input(r1_1)}, 1).value();
+  expected = fuse(expected, {input(r2_1), input(r1_2), input(r2_2)}, 2).value();
   EXPECT_EQ(node.state().targets[0].estimate, expected.targets[0].estimate);
   EXPECT_EQ(node.state().targets[0].information, expected.targets[0].information);
   EXPECT_EQ(node.rejected().total(), 0u);
@@ -262,7 +262,7 @@ TEST(PlannerNode, RealTimeJoinsAtTheNextClockAfterMissingOne) {
   };
   // Skipped step 1 holds the prior (fusing nothing changes nothing): what check replays.
   const FusedState expected =
-      fuse(initial_state(s), {input(r1_1), input(r2_1), input(r1_2), input(r2_2)}, 2);
+      fuse(initial_state(s), {input(r1_1), input(r2_1), input(r1_2), input(r2_2)}, 2).value();
   EXPECT_EQ(node.state().k, 2);
   EXPECT_EQ(node.state().targets[0].estimate, expected.targets[0].estimate);
   EXPECT_EQ(node.state().targets[0].information, expected.targets[0].information);
@@ -670,4 +670,30 @@ TEST(InProcess, CheckerCatchesATamperedRecord) {
                           "lost robot back)"),
             report.problems.end())
       << report.problems[0];
+}
+
+// A loss of precision the scenario bounds cannot exclude (docs/scenario.md, "Bounds"): the
+// fusing node's filter reports it as a value, the node fails with it (Node::status()), and
+// the run fails naming the node, the target and the step (docs/architecture.md, "The error
+// rule"; the processes exit 1 with the same message).
+TEST(InMemoryRun, AFilterThatLosesItsPrecisionFailsTheRunNamingTheTarget) {
+  for (const auto& [mode, node] : {std::pair{PlanningMode::centralised, "planner"},
+                                   std::pair{PlanningMode::decentralised, "agent/r1"}}) {
+    SCOPED_TRACE(node);
+    Scenario s = load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/scenarios/default.yaml");
+    s.planner.mode = mode;
+    s.robots.resize(1);  // one bearing per target and step: nothing else conditions I
+    s.robots[0].sensor = {6.28, 1e6, 1e-12};  // sees both targets from anywhere, far too precisely
+    try {
+      (void)cli::simulate(s);
+      ADD_FAILURE() << "the run completed";
+    } catch (const std::runtime_error& e) {
+      const std::string message = e.what();
+      EXPECT_EQ(
+          message.rfind("in-process run failed: " + std::string(node) + ": fuse: target '", 0), 0u)
+          << message;
+      EXPECT_NE(message.find("' at step 1: its information lost its precision"), std::string::npos)
+          << message;
+    }
+  }
 }

@@ -165,7 +165,7 @@ TEST(PlanCommand, Options129OnOneRobotEqualsTheBruteForce) {
   int turned = 0;
   for (int trial = 0; trial < 6; ++trial) {
     SCOPED_TRACE("Table II trial " + std::to_string(trial));
-    Scenario scenario = generate_trial(table2, 1, trial);
+    Scenario scenario = generate_trial(table2, 1, trial).value();
     write_scenario(scenario, path.string(), "Table II trial (test_plan_command)");
     const auto json = nlohmann::json::parse(run_plan(path.string(), overrides, std::nullopt));
     EXPECT_EQ(json["status"], "optimal") << json.dump();

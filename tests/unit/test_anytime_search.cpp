@@ -258,10 +258,10 @@ TEST(AnytimeSearch, ExpiredDeadlineStopsAtTheFirstCheck) {
 
 TEST(PlanningOptions, ValidateNamesTheBrokenConstraint) {
   PlanningOptions options;
-  EXPECT_EQ(options.validate(), "");
+  EXPECT_TRUE(options.validate().ok());
   options.threads = 0;
-  EXPECT_NE(options.validate().find("threads must be 1..256, got 0"), std::string::npos)
-      << options.validate();
+  EXPECT_NE(options.validate().message().find("threads must be 1..256, got 0"), std::string::npos)
+      << options.validate().message();
   EXPECT_THROW((void)make_planner(PlanningMode::centralised, PlanningMethod::eets, options),
                std::invalid_argument);
 }
@@ -280,13 +280,14 @@ TEST(WarmStart, ProblemValidateChecksItsShape) {
   PlanningProblem p = random_problem(rng);
   p.warm_start = {TurnRatePlan{{0.0}, 1}};
   p.warm_start.resize(p.robots.size() + 1);
-  EXPECT_NE(p.validate().find("warm_start must be empty or have one sequence per robot"),
+  EXPECT_NE(p.validate().message().find("warm_start must be empty or have one sequence per robot"),
             std::string::npos)
-      << p.validate();
+      << p.validate().message();
   p.warm_start.assign(
       p.robots.size(),
       TurnRatePlan{std::vector<double>(static_cast<std::size_t>(p.lookahead) + 1), 1});
-  EXPECT_NE(p.validate().find("must have lookahead"), std::string::npos) << p.validate();
+  EXPECT_NE(p.validate().message().find("must have lookahead"), std::string::npos)
+      << p.validate().message();
   const PlanResult r =
       make_planner(PlanningMode::centralised, PlanningMethod::eets)->plan(p, Deadline::none());
   EXPECT_EQ(r.status, PlanStatus::invalid_problem);

@@ -47,7 +47,7 @@ int play(Negotiation& negotiation) {
   for (std::size_t robot = 0; robot < negotiation.problem().robots.size(); ++robot) {
     const PlanResult alone = negotiation.plan_alone(robot, Deadline::none());
     EXPECT_TRUE(alone.ok()) << alone.message;
-    EXPECT_EQ(negotiation.set_alone(robot, alone.robots.at(0)), "");
+    EXPECT_TRUE(negotiation.set_alone(robot, alone.robots.at(0)).ok());
     ++turns;
   }
   while (!negotiation.finished()) {
@@ -55,7 +55,7 @@ int play(Negotiation& negotiation) {
     const bool searches = negotiation.state().warm || negotiation.round() > 1 || robot > 0;
     const PlanResult move = negotiation.propose(robot, Deadline::none());
     EXPECT_TRUE(move.ok()) << move.message;
-    EXPECT_EQ(negotiation.accept(robot, move.robots.at(0)), "");
+    EXPECT_TRUE(negotiation.accept(robot, move.robots.at(0)).ok());
     if (searches) ++turns;
   }
   return turns;
@@ -71,7 +71,7 @@ std::vector<std::vector<RobotPlan>> play_handing_on(const PlanningProblem& p, in
   for (std::size_t i = 0; i < n; ++i) {
     robots.emplace_back(p, PlanningMethod::eets, rounds);
     const PlanResult alone = robots[i].plan_alone(i, Deadline::none());
-    EXPECT_EQ(robots[i].set_alone(i, alone.robots.at(0)), "");
+    EXPECT_TRUE(robots[i].set_alone(i, alone.robots.at(0)).ok());
   }
   std::size_t holder = 0;
   handovers = 0;
@@ -79,7 +79,7 @@ std::vector<std::vector<RobotPlan>> play_handing_on(const PlanningProblem& p, in
     while (robots[holder].awaits(holder)) {
       const PlanResult move = robots[holder].propose(holder, Deadline::none());
       EXPECT_TRUE(move.ok()) << move.message;
-      EXPECT_EQ(robots[holder].accept(holder, move.robots.at(0)), "");
+      EXPECT_TRUE(robots[holder].accept(holder, move.robots.at(0)).ok());
     }
     if (robots[holder].finished()) break;
     const std::size_t next = *robots[holder].turn();
@@ -255,19 +255,19 @@ TEST(Coordinated, RefusesProposalsOutOfTurn) {
   const RobotPlan first = negotiation.plan_alone(0, Deadline::none()).robots.at(0);
   // A greedy turn needs the robot's alone plan.
   EXPECT_FALSE(negotiation.propose(0, Deadline::none()).ok());
-  EXPECT_NE(negotiation.accept(0, first), "");
+  EXPECT_FALSE(negotiation.accept(0, first).ok());
   RobotPlan short_plan = first;
   short_plan.controls.pop_back();
-  EXPECT_NE(negotiation.set_alone(1, short_plan), "") << "a wrong number of turn rates";
-  ASSERT_EQ(negotiation.set_alone(0, first), "");
-  EXPECT_EQ(negotiation.accept(0, negotiation.propose(0, Deadline::none()).robots.at(0)), "");
-  EXPECT_NE(negotiation.set_alone(0, first), "") << "robot 1 has played its greedy turn";
+  EXPECT_FALSE(negotiation.set_alone(1, short_plan).ok()) << "a wrong number of turn rates";
+  ASSERT_TRUE(negotiation.set_alone(0, first).ok());
+  EXPECT_TRUE(negotiation.accept(0, negotiation.propose(0, Deadline::none()).robots.at(0)).ok());
+  EXPECT_FALSE(negotiation.set_alone(0, first).ok()) << "robot 1 has played its greedy turn";
   // Greedy: robot 2 (index 1) plays next, not robot 1 or 3.
   ASSERT_EQ(negotiation.round(), 1);
   EXPECT_EQ(negotiation.turn(), std::optional<std::size_t>{1});
-  EXPECT_NE(negotiation.accept(2, first), "");
+  EXPECT_FALSE(negotiation.accept(2, first).ok());
   EXPECT_FALSE(negotiation.propose(0, Deadline::none()).ok());
-  EXPECT_NE(negotiation.accept(1, short_plan), "") << "a wrong number of turn rates";
+  EXPECT_FALSE(negotiation.accept(1, short_plan).ok()) << "a wrong number of turn rates";
 }
 
 TEST(Coordinated, HandingTheStateOnGivesThePlannersPlan) {
@@ -358,8 +358,8 @@ TEST(Coordinated, RestoreRefusesInconsistentStates) {
   } while (p.robots.size() < 3);
   Negotiation source(p, PlanningMethod::eets, 4);
   const RobotPlan alone = source.plan_alone(0, Deadline::none()).robots.at(0);
-  ASSERT_EQ(source.set_alone(0, alone), "");
-  ASSERT_EQ(source.accept(0, source.propose(0, Deadline::none()).robots.at(0)), "");
+  ASSERT_TRUE(source.set_alone(0, alone).ok());
+  ASSERT_TRUE(source.accept(0, source.propose(0, Deadline::none()).robots.at(0)).ok());
   const NegotiationState good = source.state();
   Negotiation target(p, PlanningMethod::eets, 4);
   auto refused = [&](NegotiationState s) { return !target.restore(std::move(s)).empty(); };
@@ -402,8 +402,8 @@ TEST(Coordinated, RestoreRefusesInconsistentStates) {
   // Warm: every robot has its warm plan from the start, and each greedy turn is a move.
   p.warm_start = vantage::testing::random_plan(p, rng);
   Negotiation warm_source(p, PlanningMethod::eets, 4);
-  ASSERT_EQ(warm_source.set_alone(0, alone), "");
-  ASSERT_EQ(warm_source.accept(0, warm_source.propose(0, Deadline::none()).robots.at(0)), "");
+  ASSERT_TRUE(warm_source.set_alone(0, alone).ok());
+  ASSERT_TRUE(warm_source.accept(0, warm_source.propose(0, Deadline::none()).robots.at(0)).ok());
   const NegotiationState warm_good = warm_source.state();
   ASSERT_TRUE(warm_good.warm);
   ASSERT_EQ(warm_good.moves, 1);

@@ -49,7 +49,7 @@ TEST(Eif, MatchesCovarianceFormEkfBatchUpdate) {
   for (int trial = 0; trial < 500; ++trial) {
     const FusedState prior = random_state(rng, 1 + static_cast<int>(rng() % 3));
     const auto inputs = random_inputs(rng, prior, 1 + static_cast<int>(rng() % 4));
-    const FusedState post = fuse(prior, inputs, 1);
+    const FusedState post = fuse(prior, inputs, 1).value();
     ASSERT_EQ(post.k, 1);
     for (std::size_t j = 0; j < prior.targets.size(); ++j) {
       // Stack this target's observations: EKF with P = I^-1, H at the prior estimate.
@@ -90,9 +90,9 @@ TEST(Eif, FusionIsOrderIndependentBitForBit) {
   for (int trial = 0; trial < 200; ++trial) {
     const FusedState prior = random_state(rng, 3);
     auto inputs = random_inputs(rng, prior, 4);
-    const FusedState a = fuse(prior, inputs, 5);
+    const FusedState a = fuse(prior, inputs, 5).value();
     std::shuffle(inputs.begin(), inputs.end(), rng);
-    const FusedState b = fuse(prior, inputs, 5);
+    const FusedState b = fuse(prior, inputs, 5).value();
     for (std::size_t j = 0; j < prior.targets.size(); ++j) {
       EXPECT_EQ(a.targets[j].estimate, b.targets[j].estimate);
       EXPECT_EQ(a.targets[j].information, b.targets[j].information);
@@ -105,7 +105,7 @@ TEST(Eif, IsFunctionalAndInformationOnlyGrows) {
   const FusedState prior = random_state(rng, 2);
   const FusedState copy = prior;
   const auto inputs = random_inputs(rng, prior, 3);
-  const FusedState post = fuse(prior, inputs, 1);
+  const FusedState post = fuse(prior, inputs, 1).value();
   for (std::size_t j = 0; j < prior.targets.size(); ++j) {
     EXPECT_EQ(prior.targets[j].information, copy.targets[j].information);  // input untouched
     const Eigen::Matrix2d gained = post.targets[j].information - prior.targets[j].information;
@@ -117,7 +117,7 @@ TEST(Eif, ZeroInnovationLeavesEstimate) {
   FusedState prior;
   prior.targets.push_back({"t1", {10.0, 5.0}, Eigen::Matrix2d::Identity()});
   const Pose pose{0, 0, 0.1};
-  const FusedState post = fuse(prior, {{0, 0, pose, 0.05, bearing(pose, {10.0, 5.0})}}, 1);
+  const FusedState post = fuse(prior, {{0, 0, pose, 0.05, bearing(pose, {10.0, 5.0})}}, 1).value();
   EXPECT_NEAR((post.targets[0].estimate - prior.targets[0].estimate).norm(), 0.0, 1e-15);
   EXPECT_GT(post.targets[0].information.trace(), prior.targets[0].information.trace());
 }
@@ -125,11 +125,17 @@ TEST(Eif, ZeroInnovationLeavesEstimate) {
 TEST(Eif, RejectsBadInput) {
   FusedState prior;
   prior.targets.push_back({"t1", {10.0, 5.0}, Eigen::Matrix2d::Identity()});
-  EXPECT_THROW((void)fuse(prior, {{0, 1, {0, 0, 0}, 0.05, 0.1}}, 1), std::invalid_argument);
-  EXPECT_THROW((void)fuse(prior, {{0, 0, {0, 0, 0}, 0.05, std::nan("")}}, 1),
-               std::invalid_argument);
-  EXPECT_THROW((void)fuse(prior, {{0, 0, {0, 0, 0}, 0.0, 0.1}}, 1), std::invalid_argument);
-  EXPECT_THROW((void)fuse(prior, {{0, 0, {10, 5, 0}, 0.05, 0.1}}, 1), std::invalid_argument);
+  const std::vector<std::vector<FusionInput>> bad = {
+      {{0, 1, {0, 0, 0}, 0.05, 0.1}},           // no target 1
+      {{0, 0, {0, 0, 0}, 0.05, std::nan("")}},  // a bearing that is not finite
+      {{0, 0, {0, 0, 0}, 0.0, 0.1}},            // sigma not positive
+      {{0, 0, {10, 5, 0}, 0.05, 0.1}}};         // the observer at the estimate
+  for (const auto& inputs : bad) {
+    const Expected<FusedState> next = fuse(prior, inputs, 1);
+    ASSERT_FALSE(next.ok());
+    EXPECT_EQ(next.status().code(), StatusCode::invalid_input) << next.status().message();
+    EXPECT_EQ(next.status().message().rfind("fuse: ", 0), 0u) << next.status().message();
+  }
 }
 
 TEST(Eif, FailsNamingTheTargetWhenItsInformationLosesItsPrecision) {
@@ -140,18 +146,17 @@ TEST(Eif, FailsNamingTheTargetWhenItsInformationLosesItsPrecision) {
   prior.targets.push_back({"t2", {10.0, -5.0}, Eigen::Matrix2d::Identity()});
   const Pose pose{0.0, 0.0, 0.0};
   const double z = bearing(pose, {10.3, 5.0});
-  try {
-    (void)fuse(prior, {{0, 0, pose, 1e-12, z}, {0, 1, pose, 0.05, 0.1}}, 1);
-    FAIL() << "fused a state that lost its precision";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(
-        std::string(e.what()).find("target 't1' at step 1: its information lost its precision"),
-        std::string::npos)
-        << e.what();
-  }
+  const Expected<FusedState> lost =
+      fuse(prior, {{0, 0, pose, 1e-12, z}, {0, 1, pose, 0.05, 0.1}}, 1);
+  ASSERT_FALSE(lost.ok()) << "fused a state that lost its precision";
+  EXPECT_EQ(lost.status().code(), StatusCode::failed);
+  EXPECT_NE(
+      lost.status().message().find("target 't1' at step 1: its information lost its precision"),
+      std::string::npos)
+      << lost.status().message();
   // The same bearing on a prior the scenario bounds accept is fused.
   prior.targets[0].information = Eigen::Matrix2d::Identity();
-  const FusedState next = fuse(prior, {{0, 0, pose, 1e-5, z}}, 1);
+  const FusedState next = fuse(prior, {{0, 0, pose, 1e-5, z}}, 1).value();
   EXPECT_TRUE(next.targets[0].estimate.allFinite());
 }
 

@@ -148,7 +148,7 @@ TEST_P(PlannerConformance, RefusesInvalidProblemsNamingTheConstraint) {
   for (const auto& c : cases) {
     PlanningProblem p = small_valid_problem();
     c.breaks(p);
-    ASSERT_FALSE(p.validate().empty()) << c.what;
+    ASSERT_FALSE(p.validate().ok()) << c.what;
     const PlanResult r = planner_->plan(p, Deadline::none());
     EXPECT_EQ(r.status, PlanStatus::invalid_problem) << c.what << ": " << to_string(r.status);
     EXPECT_FALSE(r.ok()) << c.what;

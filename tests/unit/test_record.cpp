@@ -111,15 +111,13 @@ void expect_same(const RecordLine& a, const RecordLine& b) {
   }
 }
 
-/// Expects parse_record_line(text) to throw std::runtime_error whose message contains `key`.
+/// Expects parse_record_line(text) to refuse the line with a message that contains `key`.
 void expect_error_naming(const std::string& text, const std::string& key) {
-  try {
-    (void)parse_record_line(text);
-    ADD_FAILURE() << "no error for: " << text;
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(key), std::string::npos)
-        << "message \"" << e.what() << "\" does not name \"" << key << "\"";
-  }
+  const vantage::Expected<RecordLine> line = parse_record_line(text);
+  ASSERT_FALSE(line.ok()) << "no error for: " << text;
+  EXPECT_EQ(line.status().code(), vantage::StatusCode::invalid_input);
+  EXPECT_NE(line.status().message().find(key), std::string::npos)
+      << "message \"" << line.status().message() << "\" does not name \"" << key << "\"";
 }
 
 const char* const kGood =
@@ -154,7 +152,7 @@ TEST(Record, AwkwardDoublesRoundTripBitExact) {
   const RecordLine line = awkward_line();
   const std::string text = to_json_line(line);
   EXPECT_EQ(text.find('\n'), std::string::npos);
-  const RecordLine back = parse_record_line(text);
+  const RecordLine back = parse_record_line(text).value();
   expect_same(line, back);
   EXPECT_TRUE(std::signbit(back.robots[0].pose.y));  // -0.0 keeps its sign
   EXPECT_TRUE(std::signbit(back.observations[1].bearing));
@@ -194,7 +192,7 @@ TEST(Record, RandomDoublesRoundTripBitExact) {
     plan.controls = {{"r", {random_double(), random_double(), random_double()}}};
     plan.seconds = random_double();
     line.plan = plan;
-    expect_same(line, parse_record_line(to_json_line(line)));
+    expect_same(line, parse_record_line(to_json_line(line)).value());
   }
 }
 
@@ -208,7 +206,7 @@ TEST(Record, NullOmegaAndNoPlanAtFinalStep) {
   EXPECT_FALSE(json.contains("plan"));
   EXPECT_TRUE(json["observations"].is_array());
   EXPECT_TRUE(json["targets"].is_array());
-  const RecordLine back = parse_record_line(text);
+  const RecordLine back = parse_record_line(text).value();
   EXPECT_FALSE(back.robots[0].omega.has_value());
   EXPECT_FALSE(back.plan.has_value());
   EXPECT_EQ(back.k, 40);
@@ -247,7 +245,7 @@ TEST(Record, ByIsWrittenOnlyWhenGivenAndReadBack) {
   for (auto it = json["plan"].begin(); it != json["plan"].end(); ++it) keys.push_back(it.key());
   EXPECT_EQ(keys, (std::vector<std::string>{"objective", "controls", "seconds", "by"}));
   EXPECT_EQ(json["plan"]["by"].dump(), R"({"r2":"held","r1":"planner"})");
-  EXPECT_EQ(parse_record_line(text).plan->by, line.plan->by);
+  EXPECT_EQ(parse_record_line(text).value().plan->by, line.plan->by);
   EXPECT_EQ(vantage::planned_by(*line.plan, vantage::PlanningMode::centralised), "mixed");
   line.plan->by = {{"r2", vantage::PlanSource::agent}, {"r1", vantage::PlanSource::agent}};
   EXPECT_EQ(vantage::planned_by(*line.plan, vantage::PlanningMode::centralised), "agents");
@@ -257,7 +255,7 @@ TEST(Record, ByIsWrittenOnlyWhenGivenAndReadBack) {
   const std::string good = kGood;
   const std::string with_by =
       replaced(good, R"("seconds":0.01})", R"("seconds":0.01,"by":{"r1":"agent"}})");
-  EXPECT_EQ(parse_record_line(with_by).plan->by,
+  EXPECT_EQ(parse_record_line(with_by).value().plan->by,
             (decltype(line.plan->by){{"r1", vantage::PlanSource::agent}}));
   expect_error_naming(replaced(with_by, R"("agent")", R"("someone")"),
                       R"(plan.by.r1: expected "planner", "agent" or "held", got "someone")");
@@ -272,10 +270,10 @@ TEST(Record, OwnStateIsWrittenOnlyWhenGivenAndReadBack) {
   line.plan->own_state = {"r2"};
   const std::string text = to_json_line(line);
   EXPECT_EQ(nlohmann::ordered_json::parse(text)["plan"]["own_state"].dump(), R"(["r2"])");
-  EXPECT_EQ(parse_record_line(text).plan->own_state, line.plan->own_state);
+  EXPECT_EQ(parse_record_line(text).value().plan->own_state, line.plan->own_state);
   const std::string with_own =
       replaced(kGood, R"("seconds":0.01})", R"("seconds":0.01,"own_state":["r1"]})");
-  EXPECT_EQ(parse_record_line(with_own).plan->own_state, std::vector<std::string>{"r1"});
+  EXPECT_EQ(parse_record_line(with_own).value().plan->own_state, std::vector<std::string>{"r1"});
   expect_error_naming(replaced(with_own, R"(["r1"])", R"("r1")"),
                       "plan.own_state: expected an array");
   expect_error_naming(replaced(with_own, R"(["r1"])", R"([1])"),
@@ -285,10 +283,10 @@ TEST(Record, OwnStateIsWrittenOnlyWhenGivenAndReadBack) {
   EXPECT_EQ(to_json_line(line).find("cut_short"), std::string::npos)
       << "no key when every negotiation finished";
   line.plan->cut_short = {"r1", "r2"};
-  EXPECT_EQ(parse_record_line(to_json_line(line)).plan->cut_short, line.plan->cut_short);
+  EXPECT_EQ(parse_record_line(to_json_line(line)).value().plan->cut_short, line.plan->cut_short);
   const std::string with_cut =
       replaced(kGood, R"("seconds":0.01})", R"("seconds":0.01,"cut_short":["r1"]})");
-  EXPECT_EQ(parse_record_line(with_cut).plan->cut_short, std::vector<std::string>{"r1"});
+  EXPECT_EQ(parse_record_line(with_cut).value().plan->cut_short, std::vector<std::string>{"r1"});
   expect_error_naming(replaced(with_cut, R"(["r1"])", R"("r1")"),
                       "plan.cut_short: expected an array");
   expect_error_naming(replaced(with_cut, R"(["r1"])", R"([1])"),
@@ -299,14 +297,14 @@ TEST(Record, BoundIsWrittenOnlyWhenGivenAndReadBack) {
   RecordLine line = awkward_line();
   EXPECT_EQ(to_json_line(line).find("\"bound\""), std::string::npos)
       << "no key for a proven optimum";
-  EXPECT_FALSE(parse_record_line(to_json_line(line)).plan->bound);
+  EXPECT_FALSE(parse_record_line(to_json_line(line)).value().plan->bound);
   line.plan->bound = line.plan->objective + 0.1000000000000001;
   const std::string text = to_json_line(line);
   const auto json = nlohmann::ordered_json::parse(text);
   std::vector<std::string> keys;
   for (auto it = json["plan"].begin(); it != json["plan"].end(); ++it) keys.push_back(it.key());
   EXPECT_EQ(keys, (std::vector<std::string>{"objective", "bound", "controls", "seconds"}));
-  const auto back = parse_record_line(text).plan->bound;
+  const auto back = parse_record_line(text).value().plan->bound;
   ASSERT_TRUE(back);
   EXPECT_EQ(std::bit_cast<std::uint64_t>(*back), std::bit_cast<std::uint64_t>(*line.plan->bound));
   expect_error_naming(
@@ -338,7 +336,7 @@ TEST(Record, PlanningRunsNameWhoPlannedWhichSteps) {
 }
 
 TEST(Record, GoodLineParses) {
-  const RecordLine line = parse_record_line(kGood);
+  const RecordLine line = parse_record_line(kGood).value();
   EXPECT_EQ(line.k, 2);
   ASSERT_EQ(line.robots.size(), 1U);
   EXPECT_EQ(line.robots[0].pose, (vantage::Pose{0.0, 1.5, 0.25}));
@@ -489,12 +487,12 @@ TEST(Record, MeasuredPoseIsMarkedOnlyWhenMeasuredAndReadBack) {
   EXPECT_EQ(json["robots"][0]["measured"], true);
   EXPECT_FALSE(
       json["robots"][1].contains("measured"));  // records of simulated bodies are unchanged
-  const RecordLine back = parse_record_line(text);
+  const RecordLine back = parse_record_line(text).value();
   EXPECT_TRUE(back.robots[0].measured);
   EXPECT_FALSE(back.robots[1].measured);
   auto bad = json;
   bad["robots"][0]["measured"] = "yes";
-  EXPECT_THROW((void)parse_record_line(bad.dump()), std::exception);
+  EXPECT_FALSE(parse_record_line(bad.dump()).ok());
 }
 
 }  // namespace

@@ -111,7 +111,7 @@ ScenarioError error_for(const std::string& text, const std::string& file = kFile
     return e;
   }
   ADD_FAILURE() << "parse_scenario accepted:\n" << text;
-  return ScenarioError(file, {});
+  return ScenarioError(file, std::vector<std::string>{});
 }
 
 bool contains(const std::string& haystack, const std::string& needle) {
@@ -952,13 +952,13 @@ TEST(ScenarioRobotIo, SimulatedByDefaultRos2WithItsNamespace) {
   const Scenario plain = parse_scenario(kValid, kFile);
   EXPECT_EQ(plain.robots[0].io, RobotIoKind::simulated);
   EXPECT_EQ(ros_namespace_of(plain.robots[0]), "/r1");
-  EXPECT_TRUE(ros2_lockstep_refusal(plain).empty());
+  EXPECT_TRUE(ros2_lockstep_refusal(plain).ok());
   const Scenario s = parse_scenario(
       replace_line(kValid, 15, "  - id: r1\n    io: ros2\n    ros_namespace: /fleet/r_1"), kFile);
   EXPECT_EQ(s.robots[0].io, RobotIoKind::ros2);
   EXPECT_EQ(ros_namespace_of(s.robots[0]), "/fleet/r_1");
   EXPECT_EQ(s.robots[1].io, RobotIoKind::simulated);
-  const std::string why = ros2_lockstep_refusal(s);
+  const std::string why = ros2_lockstep_refusal(s).message();
   EXPECT_TRUE(
       contains(why, "robots[0] ('r1') is a ROS 2 robot (io: ros2), which runs in real time only"))
       << why;

@@ -44,8 +44,9 @@ TEST(SearchSize, BudgetAdmitsSixRobotsAndRefusesSevenAtTheDefaultGrid) {
 }
 
 TEST(SearchSize, CentralisedBeyondTheBudgetIsRefusedWithTheWaysOut) {
-  EXPECT_EQ(exact_search_refusal(with_robots(6, PlanningMode::centralised)), "");
-  const std::string why = exact_search_refusal(with_robots(16, PlanningMode::centralised));
+  EXPECT_TRUE(exact_search_refusal(with_robots(6, PlanningMode::centralised)).ok());
+  const std::string why =
+      exact_search_refusal(with_robots(16, PlanningMode::centralised)).message();
   ASSERT_FALSE(why.empty());
   for (const char* named : {"3^(3*16)", "8e+22", "1e+09", "--deadline", "--plan-budget",
                             "mode: coordinated", "--mode decentralised", "docs/model.md"})
@@ -53,7 +54,7 @@ TEST(SearchSize, CentralisedBeyondTheBudgetIsRefusedWithTheWaysOut) {
 }
 
 TEST(SearchSize, ModesThatPlanPerRobotAreNeverRefused) {
-  EXPECT_EQ(exact_search_refusal(with_robots(16, PlanningMode::decentralised)), "");
+  EXPECT_TRUE(exact_search_refusal(with_robots(16, PlanningMode::decentralised)).ok());
 }
 
 TEST(SearchSize, NoShippedScenarioIsRefusedInItsOwnMode) {
@@ -62,7 +63,7 @@ TEST(SearchSize, NoShippedScenarioIsRefusedInItsOwnMode) {
     const std::string ext = entry.path().extension().string();
     if (ext != ".yaml" && ext != ".json") continue;
     ++files;
-    EXPECT_EQ(exact_search_refusal(load_scenario(entry.path().string())), "") << entry.path();
+    EXPECT_TRUE(exact_search_refusal(load_scenario(entry.path().string())).ok()) << entry.path();
   }
   EXPECT_GE(files, 9);
 }

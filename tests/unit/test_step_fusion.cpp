@@ -37,12 +37,20 @@ FusedState by_hand(const Scenario& s, const std::vector<std::vector<Observations
       for (const auto& b : m.bearings)
         inputs.push_back({i, 0, m.pose, s.robots[i].sensor.bearing_sigma, b.bearing});
     }
-    state = fuse(state, inputs, static_cast<int>(k));
+    state = fuse(state, inputs, static_cast<int>(k)).value();
   }
   return state;
 }
 
 const std::vector<std::string> kBoth{"r1", "r2"};
+
+/// Step 0 of both robots opened and fused (the prior; bearings at k = 0 are refused).
+void fuse_step_zero(const Scenario& s, StepFusion& f, RejectTally& tally) {
+  f.open(0, kBoth, false, tally);
+  f.add(sample(s, 0, 0), tally);
+  f.add(sample(s, 1, 0), tally);
+  ASSERT_TRUE(f.fuse_next(tally).has_value());
+}
 
 }  // namespace
 
@@ -50,10 +58,7 @@ TEST(StepFusion, FusesStepsInOrderWhateverOrderTheSamplesArriveIn) {
   const Scenario s = two_robots();
   StepFusion f(s, false);
   RejectTally tally;
-  f.open(0, kBoth, false, tally);
-  f.add(sample(s, 0, 0), tally);
-  f.add(sample(s, 1, 0), tally);
-  ASSERT_TRUE(f.fuse_next(tally).has_value());
+  fuse_step_zero(s, f, tally);
   f.open(1, kBoth, false, tally);
   f.add(sample(s, 0, 1), tally);  // r2's sample of step 1 is late here...
   f.open(2, kBoth, true, tally);  // ...and the clock moves on
@@ -231,4 +236,34 @@ TEST(HeldControls, TheRestOfThePreviousPlanWithItsLastTurnRateRepeated) {
   EXPECT_EQ(held_controls({0.2}, 3), (std::vector<double>{0.2}));
   EXPECT_EQ(held_controls({}, 4), (std::vector<double>{0.0, 0.0, 0.0, 0.0}))
       << "straight ahead without a plan";
+}
+
+TEST(StepFusion, AFilterThatLosesItsPrecisionFailsTheNodeAndFusesNothingMore) {
+  // A prior far flatter than the scenario bounds allow and one bearing far more precise
+  // (test_filter.cpp): the fused information of t1 loses its precision at step 1. The
+  // failure is a value (docs/architecture.md, "The error rule"): the step is not handed out,
+  // status() names the target and step, and the state stays the prior.
+  Scenario s = two_robots();
+  s.targets[0].information = 1e-20 * Eigen::Matrix2d::Identity();
+  s.robots[0].sensor.bearing_sigma = 1e-12;
+  StepFusion f(s, false);
+  RejectTally tally;
+  fuse_step_zero(s, f, tally);
+  EXPECT_TRUE(f.status().ok());
+  f.open(1, kBoth, false, tally);
+  f.add(sample(s, 0, 1), tally);
+  ObservationsMsg blind = sample(s, 1, 1);  // one bearing only: r1's
+  blind.bearings.clear();
+  f.add(blind, tally);
+  EXPECT_FALSE(f.fuse_next(tally).has_value());
+  ASSERT_FALSE(f.status().ok());
+  EXPECT_EQ(f.status().code(), StatusCode::failed);
+  EXPECT_NE(f.status().message().find("target 't1' at step 1: its information lost its precision"),
+            std::string::npos)
+      << f.status().message();
+  EXPECT_EQ(f.state().k, 0);
+  f.open(2, kBoth, false, tally);
+  f.add(sample(s, 0, 2), tally);
+  f.add(sample(s, 1, 2), tally);
+  EXPECT_FALSE(f.fuse_next(tally).has_value()) << "nothing is fused after the failure";
 }

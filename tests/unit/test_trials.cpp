@@ -34,18 +34,19 @@ using vantage::test::expect_same_scenario;
 TEST(TrialGenerator, IsAPureFunctionOfOptionsSeedAndIndex) {
   const TrialOptions options;
   // Trial 5 drawn first, or after others, or again: the same file text.
-  const std::string first = format_scenario_yaml(generate_trial(options, 42, 5));
-  for (int i = 0; i < 5; ++i) (void)generate_trial(options, 42, i);
-  EXPECT_EQ(format_scenario_yaml(generate_trial(options, 42, 5)), first);
-  EXPECT_NE(format_scenario_yaml(generate_trial(options, 43, 5)), first);
-  EXPECT_NE(format_scenario_yaml(generate_trial(options, 42, 6)), first);
+  const std::string first = format_scenario_yaml(generate_trial(options, 42, 5).value());
+  for (int i = 0; i < 5; ++i) (void)generate_trial(options, 42, i).value();
+  EXPECT_EQ(format_scenario_yaml(generate_trial(options, 42, 5).value()), first);
+  EXPECT_NE(format_scenario_yaml(generate_trial(options, 43, 5).value()), first);
+  EXPECT_NE(format_scenario_yaml(generate_trial(options, 42, 6).value()), first);
 }
 
 TEST(TrialGenerator, TheTwoLayoutsShareTargetsPriorsAndNoise) {
   TrialOptions spread, together;
   together.layout = StartLayout::together;
   for (int i = 0; i < 20; ++i) {
-    const Scenario a = generate_trial(spread, 3, i), b = generate_trial(together, 3, i);
+    const Scenario a = generate_trial(spread, 3, i).value(),
+                   b = generate_trial(together, 3, i).value();
     EXPECT_EQ(a.seed, b.seed);
     ASSERT_EQ(a.targets.size(), b.targets.size());
     for (std::size_t j = 0; j < a.targets.size(); ++j) {
@@ -65,7 +66,7 @@ TEST(TrialGenerator, DrawsWithinTheDocumentedRanges) {
     o.targets = 4;
     o.layout = layout;
     for (int i = 0; i < 50; ++i) {
-      const Scenario s = generate_trial(o, 11, i);
+      const Scenario s = generate_trial(o, 11, i).value();
       EXPECT_TRUE(validate_scenario(s).empty());
       EXPECT_EQ(s.name, "trial-" + trial_number(i));
       EXPECT_EQ(s.steps, o.steps);
@@ -131,17 +132,17 @@ TEST(TrialGenerator, PaperLayoutDrawsItsSetting) {
   EXPECT_EQ(o.bearing_sigma.hi, 0.0846);
   EXPECT_EQ(o.prior_scale, 0.175);
   EXPECT_EQ(with_layout(TrialOptions{}, StartLayout::spread).area, TrialOptions{}.area);
-  const std::string first = format_scenario_yaml(generate_trial(o, 42, 5));
-  for (int i = 0; i < 5; ++i) (void)generate_trial(o, 42, i);
-  EXPECT_EQ(format_scenario_yaml(generate_trial(o, 42, 5)), first);
-  EXPECT_NE(format_scenario_yaml(generate_trial(o, 43, 5)), first);
+  const std::string first = format_scenario_yaml(generate_trial(o, 42, 5).value());
+  for (int i = 0; i < 5; ++i) (void)generate_trial(o, 42, i).value();
+  EXPECT_EQ(format_scenario_yaml(generate_trial(o, 42, 5).value()), first);
+  EXPECT_NE(format_scenario_yaml(generate_trial(o, 43, 5).value()), first);
   TrialOptions spread = o;
   spread.layout = StartLayout::spread;
   int starts_moved = 0;
   for (int i = 0; i < 100; ++i) {
-    const Scenario s = generate_trial(o, 7, i);
+    const Scenario s = generate_trial(o, 7, i).value();
     // The targets, priors and noise are those of the spread layout with the same settings.
-    const Scenario t = generate_trial(spread, 7, i);
+    const Scenario t = generate_trial(spread, 7, i).value();
     EXPECT_EQ(s.seed, t.seed);
     for (std::size_t j = 0; j < s.targets.size(); ++j) {
       const auto& target = s.targets[j];
@@ -179,7 +180,7 @@ TEST(TrialGenerator, PaperLayoutKeepsEveryTrialFeasible) {
   for (const std::uint64_t seed : {1u, 2u, 3u}) {
     for (int i = 0; i < 200; ++i) {
       SCOPED_TRACE("seed " + std::to_string(seed) + " trial " + std::to_string(i));
-      const Scenario s = generate_trial(o, seed, i);
+      const Scenario s = generate_trial(o, seed, i).value();
       ASSERT_TRUE(validate_scenario(s).empty());
       std::vector<Pose> poses;
       for (const auto& r : s.robots) poses.push_back(r.pose);
@@ -195,7 +196,7 @@ TEST(TrialGenerator, PaperLayoutKeepsEveryTrialFeasible) {
         EXPECT_TRUE(evaluate_plan(problem, plan.sequences()).feasible()) << to_string(mode);
       }
       try {
-        const Scenario t = generate_trial(spread, seed, i);
+        const Scenario t = generate_trial(spread, seed, i).value();
         std::vector<Pose> spread_poses;
         for (const auto& r : t.robots) spread_poses.push_back(r.pose);
         const PlanningProblem q = make_problem(t, spread_poses, initial_state(t));
@@ -213,7 +214,7 @@ TEST(TrialGenerator, PaperLayoutKeepsEveryTrialFeasible) {
 }
 
 TEST(TrialGenerator, DefaultsAreThePapersSetting) {
-  const Scenario s = generate_trial(TrialOptions{}, 1, 0);
+  const Scenario s = generate_trial(TrialOptions{}, 1, 0).value();
   EXPECT_EQ(s.robots.size(), 2u);
   EXPECT_EQ(s.targets.size(), 2u);
   EXPECT_EQ(s.planner.lookahead, 3);
@@ -235,20 +236,18 @@ TEST(TrialGenerator, DefaultsAreThePapersSetting) {
 TEST(TrialGenerator, RefusesBadOptionsNamingTheConstraint) {
   TrialOptions o;
   o.robots = 0;
-  EXPECT_NE(o.validate().find("robots must be >= 1"), std::string::npos);
+  EXPECT_NE(o.validate().message().find("robots must be >= 1"), std::string::npos);
   o = TrialOptions{};
   o.speed = {1.2, 0.8};
-  EXPECT_NE(o.validate().find("speed"), std::string::npos);
-  EXPECT_THROW((void)generate_trial(o, 1, 0), std::invalid_argument);
+  EXPECT_NE(o.validate().message().find("speed"), std::string::npos);
+  EXPECT_EQ(generate_trial(o, 1, 0).status().code(), StatusCode::invalid_input);
   o = TrialOptions{};
   o.targets = 200;  // cannot be 5 m apart in 15 x 20 m
-  try {
-    (void)generate_trial(o, 1, 0);
-    ADD_FAILURE() << "200 targets placed";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("cannot place 200 targets"), std::string::npos)
-        << e.what();
-  }
+  const Expected<Scenario> crowded = generate_trial(o, 1, 0);
+  ASSERT_FALSE(crowded.ok()) << "200 targets placed";
+  EXPECT_EQ(crowded.status().code(), StatusCode::invalid_input);
+  EXPECT_NE(crowded.status().message().find("cannot place 200 targets"), std::string::npos)
+      << crowded.status().message();
 }
 
 TEST(TrialGenerator, PaperDefaultScenarioIsScenariosDefaultYaml) {
@@ -276,7 +275,7 @@ TEST(TrialGenerator, RotatedInformationKeepsEigenvalues) {
 TEST(ScenarioWriter, RoundTripsBitForBit) {
   std::vector<Scenario> scenarios;
   for (int i = 0; i < 10; ++i)
-    scenarios.push_back(generate_trial(heterogeneous(TrialOptions{}), 9, i));
+    scenarios.push_back(generate_trial(heterogeneous(TrialOptions{}), 9, i).value());
   for (const auto& entry :
        std::filesystem::directory_iterator(std::string(VANTAGE_SOURCE_DIR) + "/scenarios"))
     if (entry.path().extension() == ".yaml")
@@ -404,7 +403,7 @@ TEST(ExactProperties, HoldOnEveryGeneratedTrial) {
     const TrialOptions o = with_layout(TrialOptions{}, layout);
     for (int i = 0; i < 25; ++i) {
       SCOPED_TRACE(std::string(to_string(layout)) + " trial " + std::to_string(i));
-      const Scenario s = generate_trial(o, 5, i);
+      const Scenario s = generate_trial(o, 5, i).value();
       const OneShot eets = plan_once(s, PlanningMode::centralised, PlanningMethod::eets, 3);
       const OneShot sqp = plan_once(s, PlanningMode::centralised, PlanningMethod::eets_sqp, 3);
       const OneShot dec = plan_once(s, PlanningMode::decentralised, PlanningMethod::eets, 3);

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <stdexcept>
 #include <tuple>
 #include <vector>
 
@@ -42,13 +41,13 @@ bool parse_layout(const std::string& text, StartLayout& out) {
 
 namespace {
 
-std::string check_range(const char* name, const Range& r, bool positive) {
+Status check_range(const char* name, const Range& r, bool positive) {
   if (!std::isfinite(r.lo) || !std::isfinite(r.hi) || r.lo > r.hi)
-    return std::string(name) + " must be a finite range lo <= hi, got [" + std::to_string(r.lo) +
-           ", " + std::to_string(r.hi) + "]";
+    return Status::invalid_input(std::string(name) + " must be a finite range lo <= hi, got [" +
+                                 std::to_string(r.lo) + ", " + std::to_string(r.hi) + "]");
   if (positive ? !(r.lo > 0.0) : !(r.lo >= 0.0))
-    return std::string(name) + " must be " + (positive ? "> 0" : ">= 0") + ", got lower end " +
-           std::to_string(r.lo);
+    return Status::invalid_input(std::string(name) + " must be " + (positive ? "> 0" : ">= 0") +
+                                 ", got lower end " + std::to_string(r.lo));
   return {};
 }
 
@@ -123,33 +122,44 @@ std::string trial_number(int index) {
   return std::string(digits.size() < 3 ? 3 - digits.size() : 0, '0') + digits;
 }
 
-std::string TrialOptions::validate() const {
-  if (robots < 1) return "robots must be >= 1, got " + std::to_string(robots);
-  if (targets < 1) return "targets must be >= 1, got " + std::to_string(targets);
-  if (steps < 1) return "steps must be >= 1, got " + std::to_string(steps);
-  if (lookahead < 1) return "lookahead must be >= 1, got " + std::to_string(lookahead);
+Status TrialOptions::validate() const {
+  if (robots < 1)
+    return Status::invalid_input("robots must be >= 1, got " + std::to_string(robots));
+  if (targets < 1)
+    return Status::invalid_input("targets must be >= 1, got " + std::to_string(targets));
+  if (steps < 1) return Status::invalid_input("steps must be >= 1, got " + std::to_string(steps));
+  if (lookahead < 1)
+    return Status::invalid_input("lookahead must be >= 1, got " + std::to_string(lookahead));
   if (turn_rate_options < 1)
-    return "turn_rate_options must be >= 1, got " + std::to_string(turn_rate_options);
-  if (substeps < 1) return "substeps must be >= 1, got " + std::to_string(substeps);
+    return Status::invalid_input("turn_rate_options must be >= 1, got " +
+                                 std::to_string(turn_rate_options));
+  if (substeps < 1)
+    return Status::invalid_input("substeps must be >= 1, got " + std::to_string(substeps));
   if (!(step_duration > 0.0) || !std::isfinite(step_duration))
-    return "step_duration must be finite and > 0, got " + std::to_string(step_duration);
+    return Status::invalid_input("step_duration must be finite and > 0, got " +
+                                 std::to_string(step_duration));
   if (!(no_go_radius >= 0.0) || !std::isfinite(no_go_radius))
-    return "no_go_radius must be finite and >= 0, got " + std::to_string(no_go_radius);
+    return Status::invalid_input("no_go_radius must be finite and >= 0, got " +
+                                 std::to_string(no_go_radius));
   if (!(area > 0.0) || !std::isfinite(area))
-    return "area must be finite and > 0, got " + std::to_string(area);
+    return Status::invalid_input("area must be finite and > 0, got " + std::to_string(area));
   if (!(target_separation >= 0.0))
-    return "target_separation must be >= 0, got " + std::to_string(target_separation);
+    return Status::invalid_input("target_separation must be >= 0, got " +
+                                 std::to_string(target_separation));
   if (!(robot_separation >= 0.0))
-    return "robot_separation must be >= 0, got " + std::to_string(robot_separation);
+    return Status::invalid_input("robot_separation must be >= 0, got " +
+                                 std::to_string(robot_separation));
   if (!(prior_scale > 0.0) || !std::isfinite(prior_scale))
-    return "prior_scale must be finite and > 0, got " + std::to_string(prior_scale);
+    return Status::invalid_input("prior_scale must be finite and > 0, got " +
+                                 std::to_string(prior_scale));
   for (const auto& [name, range, positive] :
        {std::tuple{"speed", speed, true}, std::tuple{"max_turn_rate", max_turn_rate, false},
         std::tuple{"fov", fov, true}, std::tuple{"sensor_range", sensor_range, true},
         std::tuple{"bearing_sigma", bearing_sigma, true}}) {
-    if (std::string why = check_range(name, range, positive); !why.empty()) return why;
+    if (Status why = check_range(name, range, positive); !why.ok()) return why;
   }
-  if (fov.hi > kTwoPi) return "fov must be <= 2 pi, got upper end " + std::to_string(fov.hi);
+  if (fov.hi > kTwoPi)
+    return Status::invalid_input("fov must be <= 2 pi, got upper end " + std::to_string(fov.hi));
   return {};
 }
 
@@ -199,11 +209,11 @@ Eigen::Matrix2d rotated_information(const Eigen::Matrix2d& information, double t
   return m;
 }
 
-Scenario generate_trial(const TrialOptions& o, std::uint64_t seed, int index) {
-  if (std::string why = o.validate(); !why.empty())
-    throw std::invalid_argument("trial options: " + why);
+Expected<Scenario> generate_trial(const TrialOptions& o, std::uint64_t seed, int index) {
+  if (const Status why = o.validate(); !why.ok())
+    return Status::invalid_input("trial options: " + why.message());
   if (index < 0)
-    throw std::invalid_argument("trial index must be >= 0, got " + std::to_string(index));
+    return Status::invalid_input("trial index must be >= 0, got " + std::to_string(index));
   Scenario s;
   s.name = "trial-" + trial_number(index);
   s.steps = o.steps;
@@ -233,8 +243,8 @@ Scenario generate_trial(const TrialOptions& o, std::uint64_t seed, int index) {
         if ((other.position - t.position).norm() < o.target_separation) placed = false;
     }
     if (!placed)
-      throw std::invalid_argument("cannot place " + std::to_string(o.targets) + " targets " +
-                                  std::to_string(o.target_separation) + " m apart in the area");
+      return Status::invalid_input("cannot place " + std::to_string(o.targets) + " targets " +
+                                   std::to_string(o.target_separation) + " m apart in the area");
     t.information = o.prior_scale *
                     information_with_eigenvalues(paper_prior_eigenvalues(j), targets.in(0.0, kPi));
     t.estimate = t.position + prior_offset(t.information, targets);
@@ -310,12 +320,12 @@ Scenario generate_trial(const TrialOptions& o, std::uint64_t seed, int index) {
     }
   }
   if (!all_placed)
-    throw std::invalid_argument("cannot place " + std::to_string(o.robots) + " robots (" +
-                                to_string(o.layout) + ", " + std::to_string(o.robot_separation) +
-                                " m apart) clear of the targets");
+    return Status::invalid_input("cannot place " + std::to_string(o.robots) + " robots (" +
+                                 to_string(o.layout) + ", " + std::to_string(o.robot_separation) +
+                                 " m apart) clear of the targets");
 
   if (const auto problems = validate_scenario(s); !problems.empty())
-    throw std::logic_error("generated trial " + std::to_string(index) +
+    return Status::failure("generated trial " + std::to_string(index) +
                            " is invalid: " + problems.front());
   return s;
 }

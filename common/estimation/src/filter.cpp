@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 #include <string>
 #include <tuple>
 
@@ -18,16 +17,16 @@ FusedState initial_state(const Scenario& scenario) {
   return state;
 }
 
-FusedState fuse(const FusedState& state, std::vector<FusionInput> inputs, int new_k) {
+Expected<FusedState> fuse(const FusedState& state, std::vector<FusionInput> inputs, int new_k) {
   const std::size_t m = state.targets.size();
   for (const auto& in : inputs) {
     if (in.target >= m) {
-      throw std::invalid_argument("fuse: target index " + std::to_string(in.target) +
-                                  " out of range (" + std::to_string(m) + " targets)");
+      return Status::invalid_input("fuse: target index " + std::to_string(in.target) +
+                                   " out of range (" + std::to_string(m) + " targets)");
     }
     if (!std::isfinite(in.pose.x) || !std::isfinite(in.pose.y) || !std::isfinite(in.pose.phi) ||
         !std::isfinite(in.bearing) || !std::isfinite(in.sigma) || !(in.sigma > 0.0)) {
-      throw std::invalid_argument("fuse: non-finite pose/bearing or non-positive sigma");
+      return Status::invalid_input("fuse: non-finite pose/bearing or non-positive sigma");
     }
   }
   // Canonical order: see the header. Ties on (target, robot) only occur for duplicate
@@ -50,8 +49,8 @@ FusedState fuse(const FusedState& state, std::vector<FusionInput> inputs, int ne
       const double dy = prior.estimate.y() - it->pose.y;
       const double r2 = dx * dx + dy * dy;
       if (!(r2 > 0.0)) {
-        throw std::invalid_argument("fuse: robot " + std::to_string(it->robot) +
-                                    " stands on the estimate of target " + prior.id);
+        return Status::invalid_input("fuse: robot " + std::to_string(it->robot) +
+                                     " stands on the estimate of target " + prior.id);
       }
       // The expression the planners use, so planned and fused information agree exactly.
       add_bearing_information(dx, dy, r2, it->sigma, info);
@@ -74,7 +73,7 @@ FusedState fuse(const FusedState& state, std::vector<FusionInput> inputs, int ne
     // meaningless or not finite. Fail naming the target rather than send it on.
     if (!(det > 0.0) || !std::isfinite(det) || !std::isfinite(delta.x()) ||
         !std::isfinite(delta.y())) {
-      throw std::runtime_error(
+      return Status::failure(
           "fuse: target '" + prior.id + "' at step " + std::to_string(new_k) +
           ": its information lost its precision (determinant " + std::to_string(det) + " of [[" +
           std::to_string(info.xx) + ", " + std::to_string(info.xy) + "], [" +

@@ -65,7 +65,12 @@ std::vector<FusedSample> FusionCenter::fuse_step(int k, const std::vector<Observ
                  RejectReason::out_of_order_step);
     return {};
   }
-  state_ = fuse(state_, std::move(inputs), k);
+  Expected<FusedState> next = fuse(state_, std::move(inputs), k);
+  if (!next.ok()) {
+    status_ = next.status();
+    return {};
+  }
+  state_ = std::move(next).value();
   return fused;
 }
 
@@ -244,7 +249,7 @@ void StepFusion::drop(const std::string& robot_id) {
 }
 
 std::optional<FusedStep> StepFusion::fuse_next(RejectTally& tally, int deadline_through) {
-  if (awaiting_state_ || open_.empty()) return std::nullopt;
+  if (!status().ok() || awaiting_state_ || open_.empty()) return std::nullopt;
   const auto front = open_.begin();
   const OpenStep& open = front->second;
   bool ready = true;
@@ -281,6 +286,7 @@ std::optional<FusedStep> StepFusion::fuse_next(RejectTally& tally, int deadline_
   }
   open_.erase(front);
   step.fused = fusion_.fuse_step(step.k, step.samples, tally, realtime_);
+  if (!status().ok()) return std::nullopt;
   return step;
 }
 

@@ -122,187 +122,242 @@ Json plan_json(const RecordPlan& plan, int k) {
 
 // ---------------------------------------------------------------------------------- reading
 
-[[noreturn]] void fail(const std::string& where, const std::string& what) {
-  throw std::runtime_error(where + ": " + what);
-}
-
 std::string type_name(const Json& value) { return value.type_name(); }
-
-const Json& member(const Json& object, const std::string& where, const char* key) {
-  const std::string path = where.empty() ? std::string(key) : where + "." + key;
-  auto it = object.find(key);
-  if (it == object.end()) fail(path, "missing key");
-  return *it;
-}
 
 std::string child(const std::string& where, const char* key) {
   return where.empty() ? std::string(key) : where + "." + key;
 }
 
-const Json& object_member(const Json& object, const std::string& where, const char* key) {
-  const Json& value = member(object, where, key);
-  if (!value.is_object()) fail(child(where, key), "expected an object, got " + type_name(value));
-  return value;
-}
+/// Reads one record line's JSON, keeping the first problem (a value, docs/architecture.md
+/// "The error rule"): after one, every read gives a placeholder (null, 0, zeros of the
+/// expected count) and the line is refused with that first problem.
+class LineReader {
+ public:
+  [[nodiscard]] bool ok() const { return first_.empty(); }
+  [[nodiscard]] const std::string& problem() const { return first_; }
 
-const Json& array_member(const Json& object, const std::string& where, const char* key) {
-  const Json& value = member(object, where, key);
-  if (!value.is_array()) fail(child(where, key), "expected an array, got " + type_name(value));
-  return value;
-}
-
-std::string string_member(const Json& object, const std::string& where, const char* key) {
-  const Json& value = member(object, where, key);
-  if (!value.is_string()) fail(child(where, key), "expected a string, got " + type_name(value));
-  return value.get<std::string>();
-}
-
-double number_value(const Json& value, const std::string& path) {
-  if (!value.is_number()) fail(path, "expected a number, got " + type_name(value));
-  const double out = value.get<double>();
-  if (!std::isfinite(out)) fail(path, "expected a finite number");
-  return out;
-}
-
-double number_member(const Json& object, const std::string& where, const char* key) {
-  return number_value(member(object, where, key), child(where, key));
-}
-
-/// A fixed-length array of finite numbers.
-std::vector<double> numbers_member(const Json& object, const std::string& where, const char* key,
-                                   std::size_t count) {
-  const Json& value = member(object, where, key);
-  const std::string path = child(where, key);
-  const std::string expected = "expected " + std::to_string(count) + " numbers";
-  if (!value.is_array()) fail(path, expected + ", got " + type_name(value));
-  if (value.size() != count) {
-    fail(path, expected + ", got an array of " + std::to_string(value.size()));
+  void fail(const std::string& where, const std::string& what) {
+    if (ok()) first_ = where + ": " + what;
   }
-  std::vector<double> out;
-  out.reserve(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    if (!value[i].is_number()) {
-      fail(path, expected + ", element " + std::to_string(i) + " is " + type_name(value[i]));
+
+  const Json& member(const Json& object, const std::string& where, const char* key) {
+    if (!object.is_object()) return null_;  // reported where `object` was read
+    auto it = object.find(key);
+    if (it == object.end()) {
+      fail(child(where, key), "missing key");
+      return null_;
     }
-    out.push_back(number_value(value[i], indexed(path, i)));
+    return *it;
   }
-  return out;
-}
 
-void require_object(const Json& value, const std::string& path) {
-  if (!value.is_object()) fail(path, "expected an object, got " + type_name(value));
-}
+  const Json& object_member(const Json& object, const std::string& where, const char* key) {
+    const Json& value = member(object, where, key);
+    if (!value.is_object()) {
+      fail(child(where, key), "expected an object, got " + type_name(value));
+      return null_;
+    }
+    return value;
+  }
 
-RecordRobot parse_robot(const Json& json, const std::string& where) {
-  require_object(json, where);
+  const Json& array_member(const Json& object, const std::string& where, const char* key) {
+    const Json& value = member(object, where, key);
+    if (!value.is_array()) {
+      fail(child(where, key), "expected an array, got " + type_name(value));
+      return null_;
+    }
+    return value;
+  }
+
+  std::string string_member(const Json& object, const std::string& where, const char* key) {
+    const Json& value = member(object, where, key);
+    if (!value.is_string()) {
+      fail(child(where, key), "expected a string, got " + type_name(value));
+      return {};
+    }
+    return value.get<std::string>();
+  }
+
+  double number_value(const Json& value, const std::string& path) {
+    if (!value.is_number()) {
+      fail(path, "expected a number, got " + type_name(value));
+      return 0.0;
+    }
+    const double out = value.get<double>();
+    if (!std::isfinite(out)) fail(path, "expected a finite number");
+    return out;
+  }
+
+  double number_member(const Json& object, const std::string& where, const char* key) {
+    return number_value(member(object, where, key), child(where, key));
+  }
+
+  /// A fixed-length array of finite numbers (`count` zeros after a problem).
+  std::vector<double> numbers_member(const Json& object, const std::string& where, const char* key,
+                                     std::size_t count) {
+    const Json& value = member(object, where, key);
+    const std::string path = child(where, key);
+    const std::string expected = "expected " + std::to_string(count) + " numbers";
+    std::vector<double> out(count, 0.0);
+    if (!value.is_array()) {
+      fail(path, expected + ", got " + type_name(value));
+      return out;
+    }
+    if (value.size() != count) {
+      fail(path, expected + ", got an array of " + std::to_string(value.size()));
+      return out;
+    }
+    for (std::size_t i = 0; i < count; ++i) {
+      if (!value[i].is_number()) {
+        fail(path, expected + ", element " + std::to_string(i) + " is " + type_name(value[i]));
+        return out;
+      }
+      out[i] = number_value(value[i], indexed(path, i));
+    }
+    return out;
+  }
+
+  bool require_object(const Json& value, const std::string& path) {
+    if (!value.is_object()) fail(path, "expected an object, got " + type_name(value));
+    return value.is_object();
+  }
+
+  /// An optional array of robot ids (`plan.own_state`, `plan.cut_short`).
+  std::vector<std::string> robot_ids(const Json& json, const std::string& path) {
+    std::vector<std::string> out;
+    if (!json.is_array()) {
+      fail(path, "expected an array of robot ids, got " + type_name(json));
+      return out;
+    }
+    for (std::size_t i = 0; i < json.size(); ++i) {
+      if (!json[i].is_string()) {
+        fail(indexed(path, i), "expected a robot id, got " + type_name(json[i]));
+        return out;
+      }
+      out.push_back(json[i].get<std::string>());
+    }
+    return out;
+  }
+
+ private:
+  std::string first_;
+  const Json null_;
+};
+
+RecordRobot parse_robot(LineReader& in, const Json& json, const std::string& where) {
   RecordRobot robot;
-  robot.id = string_member(json, where, "id");
-  const auto pose = numbers_member(json, where, "pose", 3);
+  if (!in.require_object(json, where)) return robot;
+  robot.id = in.string_member(json, where, "id");
+  const auto pose = in.numbers_member(json, where, "pose", 3);
   robot.pose = Pose{pose[0], pose[1], pose[2]};
-  const Json& omega = member(json, where, "omega");
+  const Json& omega = in.member(json, where, "omega");
   if (omega.is_null()) {
     robot.omega.reset();
   } else if (omega.is_number()) {
-    robot.omega = number_value(omega, child(where, "omega"));
+    robot.omega = in.number_value(omega, child(where, "omega"));
   } else {
-    fail(child(where, "omega"), "expected a number or null, got " + type_name(omega));
+    in.fail(child(where, "omega"), "expected a number or null, got " + type_name(omega));
   }
   if (const auto measured = json.find("measured"); measured != json.end()) {
-    if (!measured->is_boolean())
-      fail(child(where, "measured"), "expected a boolean, got " + type_name(*measured));
-    robot.measured = measured->get<bool>();
+    if (measured->is_boolean()) {
+      robot.measured = measured->get<bool>();
+    } else {
+      in.fail(child(where, "measured"), "expected a boolean, got " + type_name(*measured));
+    }
   }
   return robot;
 }
 
-RecordObservation parse_observation(const Json& json, const std::string& where) {
-  require_object(json, where);
+RecordObservation parse_observation(LineReader& in, const Json& json, const std::string& where) {
   RecordObservation obs;
-  obs.robot = string_member(json, where, "robot");
-  obs.target = string_member(json, where, "target");
-  obs.bearing = number_member(json, where, "bearing");
-  if (json.contains("k")) {
-    if (!json["k"].is_number_integer())
-      throw std::runtime_error(where + ".k: expected an integer step");
-    obs.taken_at = json["k"].get<int>();
+  if (!in.require_object(json, where)) return obs;
+  obs.robot = in.string_member(json, where, "robot");
+  obs.target = in.string_member(json, where, "target");
+  obs.bearing = in.number_member(json, where, "bearing");
+  if (const auto k = json.find("k"); k != json.end()) {
+    if (!k->is_number_integer()) {
+      in.fail(where + ".k", "expected an integer step");
+      return obs;
+    }
+    obs.taken_at = k->get<int>();
   }
   if (json.contains("pose")) {
-    if (!obs.taken_at)
-      throw std::runtime_error(where + ".pose: only a late bearing (with \"k\") carries its pose");
-    const auto pose = numbers_member(json, where, "pose", 3);
+    if (!obs.taken_at) {
+      in.fail(where + ".pose", "only a late bearing (with \"k\") carries its pose");
+      return obs;
+    }
+    const auto pose = in.numbers_member(json, where, "pose", 3);
     obs.pose = Pose{pose[0], pose[1], pose[2]};
   }
   return obs;
 }
 
-RecordTarget parse_target(const Json& json, const std::string& where) {
-  require_object(json, where);
+RecordTarget parse_target(LineReader& in, const Json& json, const std::string& where) {
   RecordTarget target;
-  target.id = string_member(json, where, "id");
-  const auto estimate = numbers_member(json, where, "estimate", 2);
+  if (!in.require_object(json, where)) return target;
+  target.id = in.string_member(json, where, "id");
+  const auto estimate = in.numbers_member(json, where, "estimate", 2);
   target.estimate = Eigen::Vector2d(estimate[0], estimate[1]);
-  const auto information = numbers_member(json, where, "information", 3);
+  const auto information = in.numbers_member(json, where, "information", 3);
   for (std::size_t i = 0; i < 3; ++i) target.information[i] = information[i];
-  const auto truth = numbers_member(json, where, "truth", 2);
+  const auto truth = in.numbers_member(json, where, "truth", 2);
   target.truth = Eigen::Vector2d(truth[0], truth[1]);
   return target;
 }
 
-RecordPlan parse_plan(const Json& json) {
+RecordPlan parse_plan(LineReader& in, const Json& json) {
   const std::string where = "plan";
-  require_object(json, where);
   RecordPlan plan;
-  plan.objective = number_member(json, where, "objective");
-  if (json.contains("bound")) plan.bound = number_member(json, where, "bound");
-  const Json& controls = object_member(json, where, "controls");
-  for (auto it = controls.begin(); it != controls.end(); ++it) {
+  if (!in.require_object(json, where)) return plan;
+  plan.objective = in.number_member(json, where, "objective");
+  if (json.contains("bound")) plan.bound = in.number_member(json, where, "bound");
+  const Json& controls = in.object_member(json, where, "controls");
+  for (auto it = controls.begin(); in.ok() && it != controls.end(); ++it) {
     const std::string path = "plan.controls." + it.key();
-    if (!it->is_array()) fail(path, "expected an array of numbers, got " + type_name(*it));
+    if (!it->is_array()) {
+      in.fail(path, "expected an array of numbers, got " + type_name(*it));
+      break;
+    }
     std::vector<double> values;
     values.reserve(it->size());
     for (std::size_t i = 0; i < it->size(); ++i) {
-      values.push_back(number_value((*it)[i], indexed(path, i)));
+      values.push_back(in.number_value((*it)[i], indexed(path, i)));
     }
     plan.controls.emplace_back(it.key(), std::move(values));
   }
-  plan.seconds = number_member(json, where, "seconds");
+  plan.seconds = in.number_member(json, where, "seconds");
   if (const auto by = json.find("by"); by != json.end()) {
-    if (!by->is_object()) fail("plan.by", "expected an object, got " + type_name(*by));
+    if (!by->is_object()) {
+      in.fail("plan.by", "expected an object, got " + type_name(*by));
+      return plan;
+    }
     for (auto it = by->begin(); it != by->end(); ++it) {
       const std::string path = "plan.by." + it.key();
       PlanSource source = PlanSource::planner;
       if (!it->is_string() || !parse_plan_source(it->get<std::string>(), source)) {
-        fail(path, "expected \"planner\", \"agent\" or \"held\", got " +
-                       (it->is_string() ? "\"" + it->get<std::string>() + "\"" : type_name(*it)));
+        in.fail(path,
+                "expected \"planner\", \"agent\" or \"held\", got " +
+                    (it->is_string() ? "\"" + it->get<std::string>() + "\"" : type_name(*it)));
+        return plan;
       }
       plan.by.emplace_back(it.key(), source);
     }
   }
-  if (const auto own = json.find("own_state"); own != json.end()) {
-    if (!own->is_array())
-      fail("plan.own_state", "expected an array of robot ids, got " + type_name(*own));
-    for (std::size_t i = 0; i < own->size(); ++i) {
-      if (!(*own)[i].is_string())
-        fail(indexed("plan.own_state", i), "expected a robot id, got " + type_name((*own)[i]));
-      plan.own_state.push_back((*own)[i].get<std::string>());
+  if (const auto own = json.find("own_state"); own != json.end())
+    plan.own_state = in.robot_ids(*own, "plan.own_state");
+  if (const auto cut = json.find("cut_short"); cut != json.end())
+    plan.cut_short = in.robot_ids(*cut, "plan.cut_short");
+  if (const auto c = json.find("step_multiplier"); in.ok() && c != json.end()) {
+    if (!c->is_object()) {
+      in.fail("plan.step_multiplier", "expected an object, got " + type_name(*c));
+      return plan;
     }
-  }
-  if (const auto cut = json.find("cut_short"); cut != json.end()) {
-    if (!cut->is_array())
-      fail("plan.cut_short", "expected an array of robot ids, got " + type_name(*cut));
-    for (std::size_t i = 0; i < cut->size(); ++i) {
-      if (!(*cut)[i].is_string())
-        fail(indexed("plan.cut_short", i), "expected a robot id, got " + type_name((*cut)[i]));
-      plan.cut_short.push_back((*cut)[i].get<std::string>());
-    }
-  }
-  if (const auto c = json.find("step_multiplier"); c != json.end()) {
-    if (!c->is_object()) fail("plan.step_multiplier", "expected an object, got " + type_name(*c));
     for (auto it = c->begin(); it != c->end(); ++it) {
       if (!it->is_number_integer() || it->get<long long>() < 1 ||
-          it->get<long long>() > std::numeric_limits<int>::max())
-        fail("plan.step_multiplier." + it.key(),
-             "expected an integer >= 1, got " + (it->is_number() ? it->dump() : type_name(*it)));
+          it->get<long long>() > std::numeric_limits<int>::max()) {
+        in.fail("plan.step_multiplier." + it.key(),
+                "expected an integer >= 1, got " + (it->is_number() ? it->dump() : type_name(*it)));
+        return plan;
+      }
       plan.step_multiplier.emplace_back(it.key(), it->get<int>());
     }
   }
@@ -336,42 +391,53 @@ std::string to_json_line(const RecordLine& line) {
   return out.dump();
 }
 
-RecordLine parse_record_line(const std::string& text) {
+Expected<RecordLine> parse_record_line(const std::string& text) {
   Json json;
-  try {
+  try {  // nlohmann reports malformed JSON only by throwing: it ends here
     json = Json::parse(text);
   } catch (const nlohmann::json::exception& e) {  // parse_error, number overflow
-    throw std::runtime_error(std::string("invalid JSON: ") + e.what());
+    return Status::invalid_input(std::string("invalid JSON: ") + e.what());
   }
-  if (!json.is_object()) fail("record line", "expected a JSON object, got " + type_name(json));
-
+  LineReader in;
   RecordLine line;
-  const Json& k = member(json, "", "k");
-  if (!k.is_number_integer()) fail("k", "expected an integer, got " + type_name(k));
+  if (!json.is_object()) {
+    in.fail("record line", "expected a JSON object, got " + type_name(json));
+    return Status::invalid_input(in.problem());
+  }
+  const Json& k = in.member(json, "", "k");
+  if (!in.ok()) return Status::invalid_input(in.problem());
+  if (!k.is_number_integer()) {
+    in.fail("k", "expected an integer, got " + type_name(k));
+    return Status::invalid_input(in.problem());
+  }
   const auto k_value = k.get<std::int64_t>();
   if (k_value < 0 || k_value > std::numeric_limits<int>::max()) {
-    fail("k", "expected a non-negative integer, got " + std::to_string(k_value));
+    in.fail("k", "expected a non-negative integer, got " + std::to_string(k_value));
+    return Status::invalid_input(in.problem());
   }
   line.k = static_cast<int>(k_value);
 
-  const Json& robots = array_member(json, "", "robots");
-  for (std::size_t i = 0; i < robots.size(); ++i) {
-    line.robots.push_back(parse_robot(robots[i], indexed("robots", i)));
+  const Json& robots = in.array_member(json, "", "robots");
+  for (std::size_t i = 0; in.ok() && i < robots.size(); ++i) {
+    line.robots.push_back(parse_robot(in, robots[i], indexed("robots", i)));
   }
-  const Json& observations = array_member(json, "", "observations");
-  for (std::size_t i = 0; i < observations.size(); ++i) {
-    line.observations.push_back(parse_observation(observations[i], indexed("observations", i)));
+  const Json& observations = in.array_member(json, "", "observations");
+  for (std::size_t i = 0; in.ok() && i < observations.size(); ++i) {
+    line.observations.push_back(parse_observation(in, observations[i], indexed("observations", i)));
   }
-  const Json& targets = array_member(json, "", "targets");
-  for (std::size_t i = 0; i < targets.size(); ++i) {
-    line.targets.push_back(parse_target(targets[i], indexed("targets", i)));
+  const Json& targets = in.array_member(json, "", "targets");
+  for (std::size_t i = 0; in.ok() && i < targets.size(); ++i) {
+    line.targets.push_back(parse_target(in, targets[i], indexed("targets", i)));
   }
-  if (auto it = json.find("plan"); it != json.end()) line.plan = parse_plan(*it);
-  if (auto it = json.find("rebased"); it != json.end()) {
-    if (!it->is_string())
-      throw std::runtime_error("rebased: expected a robot id, got " + type_name(*it));
-    line.rebased = it->get<std::string>();
+  if (auto it = json.find("plan"); in.ok() && it != json.end()) line.plan = parse_plan(in, *it);
+  if (auto it = json.find("rebased"); in.ok() && it != json.end()) {
+    if (it->is_string()) {
+      line.rebased = it->get<std::string>();
+    } else {
+      in.fail("rebased", "expected a robot id, got " + type_name(*it));
+    }
   }
+  if (!in.ok()) return Status::invalid_input(in.problem());
   return line;
 }
 
@@ -385,11 +451,12 @@ std::vector<RecordLine> read_record(const std::string& path) {
     ++number;
     if (!text.empty() && text.back() == '\r') text.pop_back();
     if (text.find_first_not_of(" \t") == std::string::npos) continue;
-    try {
-      lines.push_back(parse_record_line(text));
-    } catch (const std::exception& e) {
-      throw std::runtime_error(path + ":" + std::to_string(number) + ": " + e.what());
+    Expected<RecordLine> line = parse_record_line(text);
+    if (!line.ok()) {
+      const std::string where = path + ":" + std::to_string(number) + ": ";
+      throw std::runtime_error(line.status().prefixed(where).message());
     }
+    lines.push_back(std::move(line).value());
   }
   if (in.bad()) throw std::runtime_error(path + ": read error");
   return lines;

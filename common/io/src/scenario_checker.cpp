@@ -120,8 +120,8 @@ class SemanticChecker {
       }
       non_negative(p + ".max_turn_rate", r.max_turn_rate);
       if (!r.ros_namespace.empty()) {
-        if (const std::string why = ros_namespace_problem(r.ros_namespace); !why.empty())
-          add(p + ".ros_namespace", why + ", got '" + r.ros_namespace + "'");
+        if (const Status why = ros_namespace_problem(r.ros_namespace); !why.ok())
+          add(p + ".ros_namespace", why.message() + ", got '" + r.ros_namespace + "'");
       }
       if (finite(p + ".sensor.fov", r.sensor.fov) &&
           !(r.sensor.fov > 0.0 && r.sensor.fov <= kTwoPi)) {

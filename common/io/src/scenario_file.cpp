@@ -1,15 +1,46 @@
-// Scenario files read from disk (docs/scenario.md): the file I/O around parse_scenario.
+// Scenario files read from disk (docs/scenario.md): the file I/O around read_scenario, an
+// edge (docs/architecture.md, "The error rule"): a refused file throws ScenarioError.
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <system_error>
+#include <utility>
+#include <vector>
 
+#include "scenario_problem.hpp"
 #include "vantage/io/scenario.hpp"
 
 namespace vantage {
+
+ScenarioError::ScenarioError(std::string file, std::vector<std::string> problems)
+    : std::runtime_error(scenario_detail::invalid_scenario_message(file, problems)),
+      file_(std::move(file)),
+      problems_(std::move(problems)) {}
+
+ScenarioError::ScenarioError(std::string file, const Status& refused)
+    : std::runtime_error(refused.message()), file_(std::move(file)) {
+  // The problems are the lines under the first, each indented by two spaces
+  // (invalid_scenario_message); a problem never holds a line break (control characters in
+  // what a file holds are shown as '?').
+  const std::string& text = refused.message();
+  for (std::size_t at = text.find('\n'); at != std::string::npos;) {
+    const std::size_t next = text.find('\n', at + 1);
+    const std::size_t begin = std::min(at + 3, text.size());
+    problems_.push_back(
+        text.substr(begin, next == std::string::npos ? std::string::npos : next - begin));
+    at = next;
+  }
+}
+
+Scenario parse_scenario(const std::string& text, const std::string& source) {
+  Expected<Scenario> scenario = read_scenario(text, source);
+  if (!scenario.ok()) throw ScenarioError(source, scenario.status());
+  return std::move(scenario).value();
+}
 
 Scenario load_scenario(const std::string& path) {
   std::error_code ec;

@@ -31,6 +31,15 @@ inline std::string element_key(const std::string& path, std::size_t index) {
   return path + "[" + std::to_string(index) + "]";
 }
 
+/// What a refused scenario says: "invalid scenario <file>:", then one problem a line, each
+/// indented by two spaces (ScenarioError reads them back from it).
+inline std::string invalid_scenario_message(const std::string& file,
+                                            const std::vector<std::string>& problems) {
+  std::string out = "invalid scenario " + file + ":";
+  for (const std::string& p : problems) out += "\n  " + p;
+  return out;
+}
+
 /// The value constraints of a filled scenario (finite, > 0, unique ids, positive-definite
 /// information, the bounds of scenario_bounds), appended to `out`: the one check of
 /// load_scenario and validate_scenario, so the two never disagree.

@@ -1,5 +1,7 @@
 // Scenario files (docs/scenario.md): reading with yaml-cpp, the schema walk; the semantic
-// check is scenario_checker.cpp, the file I/O scenario_file.cpp.
+// check is scenario_checker.cpp, the file I/O scenario_file.cpp. A refused scenario is a
+// value (a Status listing every problem, docs/architecture.md "The error rule"); yaml-cpp's
+// exceptions end here.
 //
 // How it works. Parsing is done in two passes over one data structure:
 //   1. `Reader` walks the YAML tree along the schema and fills a raw `Scenario`. It reports
@@ -12,7 +14,7 @@
 //      the very same check `validate_scenario` runs on in-memory scenarios, so the two can
 //      never disagree. Problems on (or inside, or around) a bad key path are dropped: the value
 //      there is only a placeholder and the structural problem already explains it.
-// All problems of both passes are collected, sorted by line, and thrown together.
+// All problems of both passes are collected, sorted by line, and returned together.
 //
 // Choices where the schema leaves room (documented in docs/scenario.md):
 //   - Numbers must be plain YAML scalars; a quoted "1.0" is a string, and so are booleans.
@@ -681,8 +683,9 @@ std::string default_name(const std::string& source) {
   return source.empty() ? std::string("scenario") : source;
 }
 
-[[noreturn]] void fail(const std::string& source, std::vector<Problem> problems) {
-  // Sorted by line (unknown lines last), keeping the order of discovery within a line.
+/// The scenario refused with every problem, sorted by line (unknown lines last), keeping the
+/// order of discovery within a line.
+Status refused(const std::string& source, std::vector<Problem> problems) {
   std::stable_sort(problems.begin(), problems.end(), [](const Problem& a, const Problem& b) {
     const auto rank = [](int line) { return line > 0 ? line : std::numeric_limits<int>::max(); };
     return rank(a.line) < rank(b.line);
@@ -690,27 +693,16 @@ std::string default_name(const std::string& source) {
   std::vector<std::string> messages;
   messages.reserve(problems.size());
   for (const Problem& p : problems) messages.push_back(format_problem(source, p));
-  throw ScenarioError(source, std::move(messages));
-}
-
-std::string what_message(const std::string& file, const std::vector<std::string>& problems) {
-  std::string out = "invalid scenario " + file + ":";
-  for (const std::string& p : problems) out += "\n  " + p;
-  return out;
+  return Status::invalid_input(scenario_detail::invalid_scenario_message(source, messages));
 }
 
 }  // namespace
 
-ScenarioError::ScenarioError(std::string file, std::vector<std::string> problems)
-    : std::runtime_error(what_message(file, problems)),
-      file_(std::move(file)),
-      problems_(std::move(problems)) {}
-
-Scenario parse_scenario(const std::string& text, const std::string& source) {
+Expected<Scenario> read_scenario(const std::string& text, const std::string& source) {
   if (text.size() > scenario_bounds::kMaxFileBytes) {
-    fail(source, {Problem{"", 0,
-                          "more than " + std::to_string(scenario_bounds::kMaxFileBytes) +
-                              " bytes; a scenario file is far smaller"}});
+    return refused(source, {Problem{"", 0,
+                                    "more than " + std::to_string(scenario_bounds::kMaxFileBytes) +
+                                        " bytes; a scenario file is far smaller"}});
   }
   YAML::Node document;
   DocumentCounter counter;
@@ -722,23 +714,25 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     std::string message = "YAML syntax error: " + e.msg;
     std::replace_if(message.begin(), message.end(), is_control, '?');
     if (e.mark.column >= 0) message += " (column " + std::to_string(e.mark.column + 1) + ")";
-    fail(source, {Problem{"", Reader::line_of(e.mark), std::move(message)}});
+    return refused(source, {Problem{"", Reader::line_of(e.mark), std::move(message)}});
   }
 
   const std::vector<std::string_view> top_keys = key_list(kTopKeys);
   if (counter.documents() == 0 || document.IsNull()) {
-    fail(source,
-         {Problem{"", 0, "empty document; expected a map with keys: " + join(top_keys, ", ")}});
+    return refused(
+        source,
+        {Problem{"", 0, "empty document; expected a map with keys: " + join(top_keys, ", ")}});
   }
   if (counter.documents() > 1) {
-    fail(source, {Problem{"", Reader::line_of(counter.second_start()),
-                          "more than one YAML document (or text after the end of the first); a "
-                          "scenario file holds exactly one"}});
+    return refused(source,
+                   {Problem{"", Reader::line_of(counter.second_start()),
+                            "more than one YAML document (or text after the end of the first); a "
+                            "scenario file holds exactly one"}});
   }
 
   Reader in;
   const auto top = in.fields(document, "", kTopKeys, "a scenario");
-  if (!top) fail(source, std::move(in.problems()));
+  if (!top) return refused(source, std::move(in.problems()));
 
   Scenario s;
   s.source = source;
@@ -775,7 +769,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     p.line = in.line_for(p.key);
     problems.push_back(std::move(p));
   }
-  if (!problems.empty()) fail(source, std::move(problems));
+  if (!problems.empty()) return refused(source, std::move(problems));
 
   for (TargetSpec& t : s.targets) t.information(1, 0) = t.information(0, 1);
   return s;

@@ -20,40 +20,41 @@ std::string ros_namespace_of(const RobotSpec& robot) {
   return robot.ros_namespace.empty() ? "/" + robot.id : robot.ros_namespace;
 }
 
-std::string ros_namespace_problem(const std::string& ns) {
+Status ros_namespace_problem(const std::string& ns) {
   // ROS 2 names (design.ros2.org, "Topic and Service name mapping"): tokens of letters,
   // digits and underscores separated by '/', not starting with a digit; the DDS topic is
   // "rt" + namespace + "/odom".
   if (ns.size() < 2 || ns.front() != '/')
-    return "must start with '/' and name at least one token (\"/r1\")";
-  if (ns.size() > 64) return "must be at most 64 characters";
-  if (ns.back() == '/') return "must not end with '/'";
+    return Status::invalid_input("must start with '/' and name at least one token (\"/r1\")");
+  if (ns.size() > 64) return Status::invalid_input("must be at most 64 characters");
+  if (ns.back() == '/') return Status::invalid_input("must not end with '/'");
   bool token_start = true;
   for (const char c : ns.substr(1)) {
     const bool alpha = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
     const bool digit = c >= '0' && c <= '9';
     if (c == '/') {
-      if (token_start) return "must not contain an empty token ('//')";
+      if (token_start) return Status::invalid_input("must not contain an empty token ('//')");
       token_start = true;
       continue;
     }
     if (!alpha && !(digit && !token_start))
-      return "tokens are letters, digits and '_', not starting with a digit";
+      return Status::invalid_input("tokens are letters, digits and '_', not starting with a digit");
     token_start = false;
   }
-  return "";
+  return {};
 }
 
-std::string ros2_lockstep_refusal(const Scenario& scenario) {
+Status ros2_lockstep_refusal(const Scenario& scenario) {
   for (std::size_t i = 0; i < scenario.robots.size(); ++i) {
     if (scenario.robots[i].io != RobotIoKind::ros2) continue;
     // A real robot moves whether or not the others are done (docs/ros2.md, "Timing").
-    return scenario.source + ": robots[" + std::to_string(i) + "] ('" + scenario.robots[i].id +
-           "') is a ROS 2 robot (io: ros2), which runs in real time only: a real robot does not "
-           "wait for a "
-           "lockstep step; add --realtime";
+    return Status::invalid_input(
+        scenario.source + ": robots[" + std::to_string(i) + "] ('" + scenario.robots[i].id +
+        "') is a ROS 2 robot (io: ros2), which runs in real time only: a real robot does not "
+        "wait for a "
+        "lockstep step; add --realtime");
   }
-  return "";
+  return {};
 }
 
 const char* to_string(PlanningMethod method) {

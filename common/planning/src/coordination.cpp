@@ -117,12 +117,14 @@ PlanEvaluation Negotiation::evaluate(const std::vector<RobotPlan>& plans) const 
   return ev;
 }
 
-std::string Negotiation::plan_problem(const RobotPlan& plan, const char* what) const {
+Status Negotiation::plan_problem(const RobotPlan& plan, const char* what) const {
   if (plan.controls.size() != static_cast<std::size_t>(problem_.lookahead))
-    return std::string(what) + " has " + std::to_string(plan.controls.size()) +
-           " turn rates, the lookahead is " + std::to_string(problem_.lookahead);
+    return Status::invalid_input(
+        std::string(what) + " has " + std::to_string(plan.controls.size()) +
+        " turn rates, the lookahead is " + std::to_string(problem_.lookahead));
   if (plan.step_multiplier < 1)
-    return std::string(what) + " has step multiplier " + std::to_string(plan.step_multiplier);
+    return Status::invalid_input(std::string(what) + " has step multiplier " +
+                                 std::to_string(plan.step_multiplier));
   return {};
 }
 
@@ -132,11 +134,12 @@ PlanResult Negotiation::plan_alone(std::size_t robot, const Deadline& deadline) 
   return search(turn_problem(robot, {}), deadline);
 }
 
-std::string Negotiation::set_alone(std::size_t robot, const RobotPlan& alone) {
-  if (robot >= problem_.robots.size()) return "no robot " + std::to_string(robot);
+Status Negotiation::set_alone(std::size_t robot, const RobotPlan& alone) {
+  if (robot >= problem_.robots.size())
+    return Status::invalid_input("no robot " + std::to_string(robot));
   if (state_.finished || state_.round != 1 || robot < state_.turn)
-    return "robot " + std::to_string(robot) + " has played its greedy turn";
-  if (std::string why = plan_problem(alone, "an alone plan"); !why.empty()) return why;
+    return Status::invalid_input("robot " + std::to_string(robot) + " has played its greedy turn");
+  if (Status why = plan_problem(alone, "an alone plan"); !why.ok()) return why;
   state_.alone[robot] = alone;
   return {};
 }
@@ -177,14 +180,15 @@ PlanResult Negotiation::propose(std::size_t robot, const Deadline& deadline) con
   return r;
 }
 
-std::string Negotiation::accept(std::size_t robot, const RobotPlan& proposal) {
+Status Negotiation::accept(std::size_t robot, const RobotPlan& proposal) {
   if (!awaits(robot))
-    return "robot " + std::to_string(robot) + " has no turn in round " +
-           std::to_string(state_.round);
-  if (std::string why = plan_problem(proposal, "a proposal"); !why.empty()) return why;
+    return Status::invalid_input("robot " + std::to_string(robot) + " has no turn in round " +
+                                 std::to_string(state_.round));
+  if (Status why = plan_problem(proposal, "a proposal"); !why.ok()) return why;
   if (state_.round == 1) {
     if (state_.alone[robot].controls.empty())
-      return "robot " + std::to_string(robot) + " proposes its greedy plan without its alone plan";
+      return Status::invalid_input("robot " + std::to_string(robot) +
+                                   " proposes its greedy plan without its alone plan");
     if (state_.warm) {  // a greedy turn against every other robot's plan: a move like the descent's
       ++state_.moves;
       state_.searched_at[robot] = state_.moves;
@@ -281,8 +285,8 @@ std::string Negotiation::restore(NegotiationState state) {
           return std::string(what) + " of robot " + std::to_string(i) + " is missing";
         continue;
       }
-      if (std::string why = plan_problem(*plan, what); !why.empty())
-        return why + " (robot " + std::to_string(i) + ")";
+      if (const Status why = plan_problem(*plan, what); !why.ok())
+        return why.message() + " (robot " + std::to_string(i) + ")";
     }
     if (!played && !state.warm && !state.current[i].controls.empty())
       return "robot " + std::to_string(i) + " has a plan before its greedy turn (cold)";

@@ -89,7 +89,8 @@ std::string stopped_message(SearchStop why, const PlanResult& result) {
 PlanResult solve_eets(const PlanningProblem& problem, const Deadline& deadline,
                       const PlanningOptions& options) {
   const auto started = std::chrono::steady_clock::now();
-  if (std::string why = problem.validate(); !why.empty()) return invalid_problem_result(why);
+  if (const Status why = problem.validate(); !why.ok())
+    return invalid_problem_result(why.message());
   PlanResult result;
   const std::size_t n = problem.robots.size();
   const std::size_t m = problem.targets.size();

@@ -18,10 +18,11 @@ const char* to_string(PlanStatus status) {
   return "invalid_problem";
 }
 
-std::string PlanningOptions::validate() const {
+Status PlanningOptions::validate() const {
   if (threads < 1 || threads > kMaxThreads)
-    return "threads must be 1.." + std::to_string(kMaxThreads) + ", got " + std::to_string(threads);
-  return "";
+    return Status::invalid_input("threads must be 1.." + std::to_string(kMaxThreads) + ", got " +
+                                 std::to_string(threads));
+  return {};
 }
 
 PlanResult invalid_problem_result(const std::string& why) {

@@ -66,7 +66,8 @@ class DecentralisedPlanner final : public Planner {
   [[nodiscard]] PlanResult plan(const PlanningProblem& problem,
                                 const Deadline& deadline) const override {
     const auto start = std::chrono::steady_clock::now();
-    if (std::string why = problem.validate(); !why.empty()) return invalid_problem_result(why);
+    if (const Status why = problem.validate(); !why.ok())
+      return invalid_problem_result(why.message());
     PlanResult out;
     out.status = PlanStatus::optimal;
     bool any_refined = false;
@@ -124,7 +125,8 @@ class CoordinatedPlanner final : public Planner {
   [[nodiscard]] PlanResult plan(const PlanningProblem& problem,
                                 const Deadline& deadline) const override {
     const auto start = std::chrono::steady_clock::now();
-    if (std::string why = problem.validate(); !why.empty()) return invalid_problem_result(why);
+    if (const Status why = problem.validate(); !why.ok())
+      return invalid_problem_result(why.message());
     Negotiation negotiation(problem, method_, rounds_);
     PlanResult out;
     out.status = method_ == PlanningMethod::eets ? PlanStatus::optimal : PlanStatus::seed_kept;
@@ -143,8 +145,8 @@ class CoordinatedPlanner final : public Planner {
         return move;  // cannot happen on a valid problem: its turn problem is valid too
       take(move);
       alone.push_back(move.robots.at(0));
-      if (std::string why = negotiation.set_alone(robot, alone.back()); !why.empty())
-        return invalid_problem_result("internal: " + why);
+      if (const Status why = negotiation.set_alone(robot, alone.back()); !why.ok())
+        return invalid_problem_result("internal: " + why.message());
       ++turns;
     }
     // Robot 1's cold greedy turn is its alone plan: played whatever the deadline, like the
@@ -160,8 +162,8 @@ class CoordinatedPlanner final : public Planner {
       const PlanResult move = negotiation.propose(robot, deadline);
       if (!move.ok()) return move;
       take(move);
-      if (std::string why = negotiation.accept(robot, move.robots.at(0)); !why.empty())
-        return invalid_problem_result("internal: " + why);
+      if (const Status why = negotiation.accept(robot, move.robots.at(0)); !why.ok())
+        return invalid_problem_result("internal: " + why.message());
       if (searches) ++turns;
     }
     if (!negotiation.finished()) out.status = PlanStatus::stopped;
@@ -191,8 +193,8 @@ class CoordinatedPlanner final : public Planner {
 
 std::unique_ptr<Planner> make_planner(PlanningMode mode, PlanningMethod method,
                                       int coordination_rounds, const PlanningOptions& options) {
-  if (std::string why = options.validate(); !why.empty())
-    throw std::invalid_argument("planning options: " + why);
+  if (const Status why = options.validate(); !why.ok())
+    throw std::invalid_argument("planning options: " + why.message());
   if (mode == PlanningMode::decentralised)
     return std::make_unique<DecentralisedPlanner>(method, options);
   if (mode == PlanningMode::coordinated)

@@ -23,66 +23,75 @@ bool finite_sym(const Eigen::Matrix2d& m) { return m.allFinite(); }
 
 }  // namespace
 
-std::string PlanningProblem::validate() const {
-  if (lookahead < 1) return describe("lookahead must be >= 1", lookahead);
-  if (turn_rate_options < 1) return describe("turn_rate_options must be >= 1", turn_rate_options);
-  if (substeps < 1) return describe("substeps must be >= 1", substeps);
+Status PlanningProblem::validate() const {
+  if (lookahead < 1) return Status::invalid_input(describe("lookahead must be >= 1", lookahead));
+  if (turn_rate_options < 1)
+    return Status::invalid_input(describe("turn_rate_options must be >= 1", turn_rate_options));
+  if (substeps < 1) return Status::invalid_input(describe("substeps must be >= 1", substeps));
   if (max_step_multiplier < 1)
-    return describe("max_step_multiplier must be >= 1", max_step_multiplier);
+    return Status::invalid_input(describe("max_step_multiplier must be >= 1", max_step_multiplier));
   if (!(step_duration > 0.0) || !std::isfinite(step_duration))
-    return describe("step_duration must be finite and > 0", step_duration);
+    return Status::invalid_input(describe("step_duration must be finite and > 0", step_duration));
   if (!(no_go_radius >= 0.0) || !std::isfinite(no_go_radius))
-    return describe("no_go_radius must be finite and >= 0", no_go_radius);
-  if (robots.empty()) return "at least one robot is required";
-  if (targets.empty()) return "at least one target is required";
+    return Status::invalid_input(describe("no_go_radius must be finite and >= 0", no_go_radius));
+  if (robots.empty()) return Status::invalid_input("at least one robot is required");
+  if (targets.empty()) return Status::invalid_input("at least one target is required");
   // N_omega^N sequences per robot are enumerated and stored; refuse sizes that cannot fit.
   double sequences = std::pow(static_cast<double>(turn_rate_options), lookahead);
   if (sequences > scenario_bounds::kMaxSequencesPerRobot)
-    return describe("turn_rate_options^lookahead (sequences per robot) must be <= 4e6", sequences);
+    return Status::invalid_input(
+        describe("turn_rate_options^lookahead (sequences per robot) must be <= 4e6", sequences));
   for (std::size_t i = 0; i < robots.size(); ++i) {
     const auto& r = robots[i];
     const std::string who = "robot '" + r.spec.id + "': ";
     if (!std::isfinite(r.pose.x) || !std::isfinite(r.pose.y) || !std::isfinite(r.pose.phi))
-      return who + "pose must be finite";
+      return Status::invalid_input(who + "pose must be finite");
     if (!(r.spec.speed > 0.0) || !std::isfinite(r.spec.speed))
-      return who + describe("speed must be finite and > 0", r.spec.speed);
+      return Status::invalid_input(who + describe("speed must be finite and > 0", r.spec.speed));
     if (!(r.spec.max_turn_rate >= 0.0) || !std::isfinite(r.spec.max_turn_rate))
-      return who + describe("max_turn_rate must be finite and >= 0", r.spec.max_turn_rate);
+      return Status::invalid_input(
+          who + describe("max_turn_rate must be finite and >= 0", r.spec.max_turn_rate));
     if (!(r.spec.sensor.fov > 0.0) || !std::isfinite(r.spec.sensor.fov))
-      return who + describe("sensor.fov must be finite and > 0", r.spec.sensor.fov);
+      return Status::invalid_input(
+          who + describe("sensor.fov must be finite and > 0", r.spec.sensor.fov));
     if (!(r.spec.sensor.range > 0.0) || !std::isfinite(r.spec.sensor.range))
-      return who + describe("sensor.range must be finite and > 0", r.spec.sensor.range);
+      return Status::invalid_input(
+          who + describe("sensor.range must be finite and > 0", r.spec.sensor.range));
     if (!(r.spec.sensor.bearing_sigma > 0.0) || !std::isfinite(r.spec.sensor.bearing_sigma))
-      return who +
-             describe("sensor.bearing_sigma must be finite and > 0", r.spec.sensor.bearing_sigma);
+      return Status::invalid_input(who + describe("sensor.bearing_sigma must be finite and > 0",
+                                                  r.spec.sensor.bearing_sigma));
   }
   for (const auto& t : targets) {
     const std::string who = "target '" + t.id + "': ";
-    if (!t.estimate.allFinite()) return who + "estimate must be finite";
-    if (!finite_sym(t.information)) return who + "information must be finite";
-    if (t.information(0, 1) != t.information(1, 0)) return who + "information must be symmetric";
+    if (!t.estimate.allFinite()) return Status::invalid_input(who + "estimate must be finite");
+    if (!finite_sym(t.information))
+      return Status::invalid_input(who + "information must be finite");
+    if (t.information(0, 1) != t.information(1, 0))
+      return Status::invalid_input(who + "information must be symmetric");
     const Sym2 s = Sym2::from(t.information);
     if (!(s.xx > 0.0) || !(s.xx * s.yy - s.xy * s.xy > 0.0))
-      return who + "information must be positive definite";
+      return Status::invalid_input(who + "information must be positive definite");
   }
   if (!warm_start.empty()) {
     if (warm_start.size() != robots.size())
-      return describe(("warm_start must be empty or have one sequence per robot (" +
-                       std::to_string(robots.size()) + ")")
-                          .c_str(),
-                      warm_start.size());
+      return Status::invalid_input(
+          describe(("warm_start must be empty or have one sequence per robot (" +
+                    std::to_string(robots.size()) + ")")
+                       .c_str(),
+                   warm_start.size()));
     for (std::size_t i = 0; i < warm_start.size(); ++i) {
       const TurnRatePlan& w = warm_start[i];
       const std::string who = "warm_start of robot '" + robots[i].spec.id + "': ";
       if (w.step_multiplier != 1)
-        return who + describe("step_multiplier must be 1", w.step_multiplier);
+        return Status::invalid_input(who +
+                                     describe("step_multiplier must be 1", w.step_multiplier));
       if (w.controls.size() != static_cast<std::size_t>(lookahead))
-        return who +
-               describe(
-                   ("must have lookahead (" + std::to_string(lookahead) + ") turn rates").c_str(),
-                   w.controls.size());
+        return Status::invalid_input(
+            who +
+            describe(("must have lookahead (" + std::to_string(lookahead) + ") turn rates").c_str(),
+                     w.controls.size()));
       for (const double omega : w.controls)
-        if (!std::isfinite(omega)) return who + "turn rates must be finite";
+        if (!std::isfinite(omega)) return Status::invalid_input(who + "turn rates must be finite");
     }
   }
   return {};

@@ -23,24 +23,25 @@ double exact_joint_plans(int turn_rate_options, int lookahead, std::size_t robot
 
 bool within_exact_search_budget(double joint_plans) { return joint_plans <= kExactSearchBudget; }
 
-std::string exact_search_refusal(const Scenario& scenario) {
+Status exact_search_refusal(const Scenario& scenario) {
   if (scenario.planner.mode != PlanningMode::centralised) return {};
   const int options = scenario.planner.turn_rate_options, lookahead = scenario.planner.lookahead;
   const std::size_t robots = scenario.robots.size();
   const double joint_plans = exact_joint_plans(options, lookahead, robots);
   if (within_exact_search_budget(joint_plans)) return {};
-  return "the exact centralised search of '" + scenario.name + "' has " + std::to_string(options) +
-         "^(" + std::to_string(lookahead) + "*" + std::to_string(robots) +
-         ") = " + scientific(joint_plans) + " joint plans per step, beyond the budget of " +
-         scientific(kExactSearchBudget) +
-         " for an exact search without a time limit (docs/model.md §6, \"Search size\"); one plan "
-         "may take minutes or hours. "
-         "Give each plan a time budget and take the best plan found in it: --deadline SECONDS "
-         "(vantage plan) or "
-         "--plan-budget SECONDS (vantage run, vantage_planner), or a budget of search nodes per "
-         "plan, --node-budget "
-         "NODES; or plan robot by robot: mode: coordinated "
-         "(--mode coordinated) or mode: decentralised (--mode decentralised)";
+  return Status::invalid_input(
+      "the exact centralised search of '" + scenario.name + "' has " + std::to_string(options) +
+      "^(" + std::to_string(lookahead) + "*" + std::to_string(robots) +
+      ") = " + scientific(joint_plans) + " joint plans per step, beyond the budget of " +
+      scientific(kExactSearchBudget) +
+      " for an exact search without a time limit (docs/model.md §6, \"Search size\"); one plan "
+      "may take minutes or hours. "
+      "Give each plan a time budget and take the best plan found in it: --deadline SECONDS "
+      "(vantage plan) or "
+      "--plan-budget SECONDS (vantage run, vantage_planner), or a budget of search nodes per "
+      "plan, --node-budget "
+      "NODES; or plan robot by robot: mode: coordinated "
+      "(--mode coordinated) or mode: decentralised (--mode decentralised)");
 }
 
 }  // namespace vantage

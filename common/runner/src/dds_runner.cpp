@@ -123,8 +123,8 @@ Scenario load_for_process(const ProcessFlags& flags) {
   if (!flags.method.empty() && !parse_method(flags.method, s.planner.method))
     throw std::invalid_argument("--method: expected eets or eets+sqp, got '" + flags.method + "'");
   if (!flags.realtime)
-    if (const std::string why = ros2_lockstep_refusal(s); !why.empty())
-      throw std::invalid_argument(why);
+    if (const Status why = ros2_lockstep_refusal(s); !why.ok())
+      throw std::invalid_argument(why.message());
   return s;
 }
 

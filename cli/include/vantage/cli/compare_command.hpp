@@ -56,8 +56,9 @@ struct CompareOptions {
   bool progress_bar = false;  ///< redraw a bar in place (a terminal); else a line per tenth
   std::string command_line;   ///< quoted in the report
 
-  /// Empty when usable, else a message naming the flag and the broken constraint.
-  [[nodiscard]] std::string validate() const;
+  /// Success when usable, else an invalid_input Status naming the flag and the broken
+  /// constraint.
+  [[nodiscard]] Status validate() const;
 };
 
 /// The k = 0 plan of one method on one trial (paper Table I).

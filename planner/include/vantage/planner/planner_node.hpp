@@ -62,6 +62,8 @@ class PlannerNode final : public Node {
   void handle(const Event& event, Outbox& out) override;
   void tick(Clock::time_point now, Outbox& out) override;
   [[nodiscard]] bool finished() const override { return finished_; }
+  /// Fails when its filter did (fusion_center.hpp).
+  [[nodiscard]] Status status() const override { return fusion_.status(); }
   [[nodiscard]] const RejectCounts& rejected() const override { return rejected_.counts(); }
   [[nodiscard]] std::uint64_t plan_failures() const override { return plan_failures_; }
   [[nodiscard]] const FusedState& state() const { return fusion_.state(); }

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <string>
 
+#include "vantage/model/status.hpp"
 #include "vantage/model/types.hpp"
 
 namespace vantage {
@@ -65,9 +66,9 @@ struct TrialOptions {
   /// scaled prior, so the prior stays consistent).
   double prior_scale = 1.0;
 
-  /// Empty when the options are usable, else a message naming the broken constraint
-  /// (e.g. "robots must be >= 1, got 0").
-  [[nodiscard]] std::string validate() const;
+  /// Success when the options are usable, else an invalid_input Status naming the broken
+  /// constraint (e.g. "robots must be >= 1, got 0").
+  [[nodiscard]] Status validate() const;
 };
 
 /// The paper's layout (issue 21, docs/results.md): targets in [2.5, 10] x [0, 10] m, robots in
@@ -109,9 +110,10 @@ struct EigenPair {
 /// planner set to centralised EETS with options.turn_rate_options. A pure function of
 /// (options, seed, index): trial 5 is the same in a run of 10 trials and in one of 200, and
 /// the two layouts of a (seed, index) share the targets, priors and bearing-noise seed.
-/// Throws std::invalid_argument when options.validate() fails or the targets / robots cannot
-/// be placed with the required separations (too many for the area).
-[[nodiscard]] Scenario generate_trial(const TrialOptions& options, std::uint64_t seed, int index);
+/// An invalid_input Status when options.validate() fails or the targets / robots cannot be
+/// placed with the required separations (too many for the area).
+[[nodiscard]] Expected<Scenario> generate_trial(const TrialOptions& options, std::uint64_t seed,
+                                                int index);
 
 /// The mission of scenarios/default.yaml (the paper's priors; two robots on the left) with
 /// T = `steps`: the geometry of the Fig. 1 experiment of `vantage compare`.

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/model/status.hpp"
 #include "vantage/model/target_belief.hpp"
 #include "vantage/model/types.hpp"
 
@@ -41,11 +42,12 @@ struct FusionInput {
 /// order, so a distributed run and an in-process run write the same record.
 /// Observations of targets the robot cannot "see" at the estimate are fused all the same:
 /// visibility is decided by the sensor on the truth, the filter just uses what arrived.
-/// Preconditions (checked, std::invalid_argument): indices in range, finite values,
-/// sigma > 0, observer not at the estimate (r > 0). Throws std::runtime_error naming the
-/// target when its fused information has lost its precision (determinant not positive, or
-/// an estimate that is not finite: bearings far more precise than the prior, from close by,
-/// docs/scenario.md), instead of returning a non-finite state.
-[[nodiscard]] FusedState fuse(const FusedState& state, std::vector<FusionInput> inputs, int new_k);
+/// Preconditions (checked, an invalid_input Status): indices in range, finite values,
+/// sigma > 0, observer not at the estimate (r > 0). A `failed` Status naming the target
+/// when its fused information has lost its precision (determinant not positive, or an
+/// estimate that is not finite: bearings far more precise than the prior, from close by,
+/// docs/scenario.md), instead of a non-finite state.
+[[nodiscard]] Expected<FusedState> fuse(const FusedState& state, std::vector<FusionInput> inputs,
+                                        int new_k);
 
 }  // namespace vantage

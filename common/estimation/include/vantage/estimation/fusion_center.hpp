@@ -31,11 +31,14 @@ class FusionCenter {
   /// the pose it was taken from). Samples of a later step or, without `allow_late`, of
   /// another step, a second sample of a robot and step, bearings at k = 0 and bearings
   /// taken at a target's estimate are rejected into `tally` and not fused; the rest is.
-  /// Returns the samples fused.
+  /// Returns the samples fused. A filter that fails (filter.hpp: its information lost its
+  /// precision) leaves the state as it was and status() saying so; nothing is fused after.
   std::vector<FusedSample> fuse_step(int k, const std::vector<ObservationsMsg>& samples,
                                      RejectTally& tally, bool allow_late = false);
 
   [[nodiscard]] TargetsMsg targets_msg(const std::string& source) const;
+  /// Success, or why the filter failed (then the node fails with it, node.hpp's status()).
+  [[nodiscard]] const Status& status() const { return status_; }
 
   /// Continues from `state` (another node's fused state of step state.k, docs/protocol.md
   /// "Planner failover").
@@ -44,6 +47,7 @@ class FusionCenter {
  private:
   const Scenario& scenario_;
   FusedState state_;
+  Status status_;
 };
 
 /// Observation samples waiting to be fused, with the gate every fusing node applies:
@@ -145,9 +149,12 @@ class StepFusion {
   void drop(const std::string& robot_id);
   /// Fuses the oldest open step if it is ready (every robot it waits for has its sample here,
   /// or its k <= `deadline_through`: real time, its fusion deadline passed) and returns it;
-  /// state() is then the state after it. nullopt if it is not ready.
+  /// state() is then the state after it. nullopt if it is not ready, or once the filter
+  /// failed (status()).
   [[nodiscard]] std::optional<FusedStep> fuse_next(RejectTally& tally, int deadline_through = -1);
   [[nodiscard]] const FusedState& state() const { return fusion_.state(); }
+  /// Success, or why the filter failed: the node fails with it (node.hpp's status()).
+  [[nodiscard]] const Status& status() const { return fusion_.status(); }
   /// The newest step opened (-1 before the first clock).
   [[nodiscard]] int newest() const { return newest_; }
   [[nodiscard]] bool is_open(int k) const { return open_.count(k) != 0; }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "vantage/estimation/filter.hpp"
+#include "vantage/model/status.hpp"
 #include "vantage/model/types.hpp"
 
 namespace vantage {
@@ -120,10 +121,12 @@ class PlanningRuns {
 /// reads back to the same double, so a record replays bit for bit.
 [[nodiscard]] std::string to_json_line(const RecordLine& line);
 
-/// Parses one line; throws std::runtime_error naming the key on malformed input.
-[[nodiscard]] RecordLine parse_record_line(const std::string& text);
+/// Parses one line; on malformed input an invalid_input Status naming the key
+/// ("observations[0].bearing: expected a number, got string").
+[[nodiscard]] Expected<RecordLine> parse_record_line(const std::string& text);
 
-/// Reads a whole run.jsonl; errors name the file and the line number.
+/// Reads a whole run.jsonl (file I/O: throws std::runtime_error naming the file and the line
+/// number, "run.jsonl:3: observations[0].bearing: ...").
 [[nodiscard]] std::vector<RecordLine> read_record(const std::string& path);
 
 /// Writes lines to a stream, one per line.

@@ -8,16 +8,24 @@
 #include <vector>
 
 #include "vantage/model/scenario_bounds.hpp"
+#include "vantage/model/status.hpp"
 #include "vantage/model/types.hpp"
 
 namespace vantage {
 
-/// Every problem found in a scenario file. `what()` lists them all, one per line, each as
-/// "<file>:<line>: <key>: <problem>", e.g.
+/// Reads and validates a scenario from text (YAML or JSON); `source` names it in messages.
+/// A refused one is an invalid_input Status listing every problem found, one a line under
+/// "invalid scenario <source>:", each as "<source>:<line>: <key>: <problem>", e.g.
 ///   "scenarios/bad.yaml:12: robots[1].sensor.bearing_sigma: must be > 0, got -0.05".
+[[nodiscard]] Expected<Scenario> read_scenario(const std::string& text, const std::string& source);
+
+/// A refused scenario at the edges (load_scenario, parse_scenario): `what()` is
+/// read_scenario's message, problems() its problems.
 class ScenarioError : public std::runtime_error {
  public:
   ScenarioError(std::string file, std::vector<std::string> problems);
+  /// From read_scenario's refusal.
+  ScenarioError(std::string file, const Status& refused);
   [[nodiscard]] const std::string& file() const { return file_; }
   [[nodiscard]] const std::vector<std::string>& problems() const { return problems_; }
 
@@ -26,11 +34,11 @@ class ScenarioError : public std::runtime_error {
   std::vector<std::string> problems_;
 };
 
-/// Loads and validates a scenario file. Throws ScenarioError (also for an unreadable file
-/// or a YAML syntax error) naming the file, the key and what is wrong.
+/// Loads and validates a scenario file: file I/O, an edge. Throws ScenarioError (also for an
+/// unreadable file or a YAML syntax error) naming the file, the key and what is wrong.
 [[nodiscard]] Scenario load_scenario(const std::string& path);
 
-/// Same from text; `source` names it in messages.
+/// read_scenario for the edges and tests that take the scenario whole: throws ScenarioError.
 [[nodiscard]] Scenario parse_scenario(const std::string& text, const std::string& source);
 
 /// Checks an in-memory scenario (what load_scenario checks after parsing): returns the list

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "vantage/model/objective.hpp"
+#include "vantage/model/status.hpp"
 
 namespace vantage {
 
@@ -49,9 +50,9 @@ struct RobotSpec {
 const char* to_string(RobotIoKind io);
 /// The ROS 2 namespace of a robot's topics: RobotSpec::ros_namespace, else "/<id>".
 std::string ros_namespace_of(const RobotSpec& robot);
-/// "" when `ns` is a valid ROS 2 namespace for a robot's topics ("/r1", "/fleet/r1"), else
-/// what is wrong with it.
-std::string ros_namespace_problem(const std::string& ns);
+/// Success when `ns` is a valid ROS 2 namespace for a robot's topics ("/r1", "/fleet/r1"),
+/// else an invalid_input Status saying what is wrong with it.
+[[nodiscard]] Status ros_namespace_problem(const std::string& ns);
 
 /// One target of a scenario: truth (simulated world only) and prior.
 struct TargetSpec {
@@ -102,9 +103,10 @@ struct Scenario {
   std::string source;  ///< the file it was loaded from, for messages ("" when built in code)
 };
 
-/// "" when every robot of the scenario may run in lockstep, else why not: the first ROS 2
-/// robot (io: ros2) runs in real time only (docs/ros2.md).
-[[nodiscard]] std::string ros2_lockstep_refusal(const Scenario& scenario);
+/// Success when every robot of the scenario may run in lockstep, else an invalid_input
+/// Status saying why not: the first ROS 2 robot (io: ros2) runs in real time only
+/// (docs/ros2.md).
+[[nodiscard]] Status ros2_lockstep_refusal(const Scenario& scenario);
 
 // Names as they appear in scenario files, JSON and the command line (the objectives' are in
 // objective.hpp).

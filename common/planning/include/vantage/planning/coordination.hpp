@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/model/status.hpp"
 #include "vantage/model/sym2.hpp"
 #include "vantage/model/types.hpp"
 #include "vantage/planning/plan_result.hpp"
@@ -73,9 +74,9 @@ class Negotiation {
   /// information, nothing else fixed. Any time; the result's one RobotPlan is the plan.
   [[nodiscard]] PlanResult plan_alone(std::size_t robot, const Deadline& deadline) const;
   /// Gives robot `robot`'s alone plan to the negotiation before its greedy turn (a robot
-  /// plays that turn only with it). Empty on success, else why it is refused (the greedy
-  /// turn is played, or a wrong number of turn rates).
-  [[nodiscard]] std::string set_alone(std::size_t robot, const RobotPlan& alone);
+  /// plays that turn only with it). Success, or an invalid_input Status saying why it is
+  /// refused (the greedy turn is played, or a wrong number of turn rates).
+  [[nodiscard]] Status set_alone(std::size_t robot, const RobotPlan& alone);
 
   /// Robot `robot`'s move in the current round (its turn; in round 1 with its alone plan
   /// set): its own search on the shared information plus the others' fixed contributions,
@@ -84,9 +85,10 @@ class Negotiation {
   /// alone plan).
   [[nodiscard]] PlanResult propose(std::size_t robot, const Deadline& deadline) const;
 
-  /// Takes robot `robot`'s proposal of the current round. Empty on success, else why it is
-  /// refused (not its turn, or a wrong number of turn rates); the negotiation is unchanged then.
-  [[nodiscard]] std::string accept(std::size_t robot, const RobotPlan& proposal);
+  /// Takes robot `robot`'s proposal of the current round. Success, or an invalid_input Status
+  /// saying why it is refused (not its turn, or a wrong number of turn rates); the
+  /// negotiation is unchanged then.
+  [[nodiscard]] Status accept(std::size_t robot, const RobotPlan& proposal);
 
   /// The current plan of every robot (the result once finished). Robots whose greedy turn
   /// is not played yet have an empty RobotPlan, or with a warm start their warm plan.
@@ -125,7 +127,7 @@ class Negotiation {
   /// The clearance of robot `robot`'s `plan` (simulate_sequence), from the same cache.
   [[nodiscard]] double clearance(std::size_t robot, const RobotPlan& plan) const;
   /// Why `plan` cannot be a plan of this negotiation (wrong number of turn rates), if so.
-  [[nodiscard]] std::string plan_problem(const RobotPlan& plan, const char* what) const;
+  [[nodiscard]] Status plan_problem(const RobotPlan& plan, const char* what) const;
   void end_of_greedy_turn();
   /// Descent: moves the turn to the next robot, in order from `from`, whose last search is
   /// out of date, counting rounds; finishes the negotiation when there is none or the

@@ -46,8 +46,9 @@ struct PlanningOptions {
   /// Small searches end within it, where starting threads would cost more than they save;
   /// the result is the same either way (tests set 0 to run every search in parallel).
   std::uint64_t work_before_threads = std::uint64_t{1} << 14;
-  /// Empty when usable, else the broken constraint (e.g. "threads must be 1..256, got 0").
-  [[nodiscard]] std::string validate() const;
+  /// Success when usable, else an invalid_input Status naming the broken constraint (e.g.
+  /// "threads must be 1..256, got 0").
+  [[nodiscard]] Status validate() const;
 };
 
 enum class PlanStatus {

@@ -18,6 +18,7 @@
 #include "vantage/estimation/filter.hpp"
 #include "vantage/model/objective.hpp"
 #include "vantage/model/sensor.hpp"
+#include "vantage/model/status.hpp"
 #include "vantage/model/turn_rate_plan.hpp"
 #include "vantage/model/types.hpp"
 
@@ -46,9 +47,9 @@ struct PlanningProblem {
   /// changes no result of a complete search (docs/model.md §6).
   std::vector<TurnRatePlan> warm_start;
 
-  /// Empty when the problem is well-formed, else a message naming the broken constraint
-  /// (e.g. "lookahead must be >= 1, got 0"). Planners refuse invalid problems.
-  [[nodiscard]] std::string validate() const;
+  /// Success when the problem is well-formed, else an invalid_input Status naming the broken
+  /// constraint (e.g. "lookahead must be >= 1, got 0"). Planners refuse invalid problems.
+  [[nodiscard]] Status validate() const;
 };
 
 /// The problem at step k of a scenario, for the given current poses and fused state.

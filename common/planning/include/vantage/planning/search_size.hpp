@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <string>
 
+#include "vantage/model/status.hpp"
 #include "vantage/model/types.hpp"
 
 namespace vantage {
@@ -29,11 +30,11 @@ inline constexpr double kExactSearchBudget = 1.0e9;
 /// Whether a search of `joint_plans` leaves may run without a time limit.
 [[nodiscard]] bool within_exact_search_budget(double joint_plans);
 
-/// Empty when the scenario's planning fits the budget: a mode that plans per robot always
+/// Success when the scenario's planning fits the budget: a mode that plans per robot always
 /// does (each agent searches its own N_omega^N sequences); centralised mode does when the
-/// joint search over all its robots does. Otherwise why not, and what to do instead: a time
-/// budget (`vantage plan --deadline`, `vantage run --plan-budget`) or a mode that plans per
-/// robot.
-[[nodiscard]] std::string exact_search_refusal(const Scenario& scenario);
+/// joint search over all its robots does. Otherwise an invalid_input Status saying why not,
+/// and what to do instead: a time budget (`vantage plan --deadline`, `vantage run
+/// --plan-budget`) or a mode that plans per robot.
+[[nodiscard]] Status exact_search_refusal(const Scenario& scenario);
 
 }  // namespace vantage
