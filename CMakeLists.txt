@@ -20,6 +20,14 @@ option(VANTAGE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(VANTAGE_BUILD_DDS "Build the DDS processes (needs Fast DDS 2.9 and fastddsgen)" ON)
 
 include(cmake/VantageWarnings.cmake)
+# AddressSanitizer + UndefinedBehaviorSanitizer (.ci/sanitize): for every target, generated
+# code included, so that no instrumented code calls into uninstrumented copies of ours; any
+# finding aborts the process (no recovery), so a test cannot pass over one.
+if(VANTAGE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(NLopt REQUIRED)
