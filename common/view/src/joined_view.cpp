@@ -50,13 +50,10 @@ JoinedView::JoinedView(Scenario scenario) : scenario_(std::move(scenario)), mess
 Status JoinedView::take_line(int k, const std::string& line_json,
                              const std::vector<std::pair<LogLevel, std::string>>& notes,
                              std::vector<ViewMessage>& out) {
-  RecordLine line;
-  // parse_record_line throws on a line that is not a record line (its message names the key).
-  try {
-    line = parse_record_line(line_json);
-  } catch (const std::exception& e) {
-    return Status::failure(std::string("not a record line: ") + e.what());
-  }
+  // A line that is not a record line is refused naming the key (parse_record_line).
+  Expected<RecordLine> parsed = parse_record_line(line_json);
+  if (!parsed.ok()) return Status::failure("not a record line: " + parsed.status().message());
+  const RecordLine line = std::move(parsed).value();
   if (line.k != k)
     return Status::failure("the sample says k=" + std::to_string(k) +
                            ", its line k=" + std::to_string(line.k));
