@@ -14,9 +14,9 @@
 #include <vector>
 
 #include "candidate_tree.hpp"
-#include "random_problems.hpp"
-#include "scenario_problems.hpp"
 #include "vantage/planning/planner.hpp"
+#include "vantage/problems/random_problems.hpp"
+#include "vantage/problems/scenario_problems.hpp"
 
 using namespace vantage;
 using vantage::testing::random_problem;
@@ -148,7 +148,7 @@ TEST_P(PlannerConformance, RefusesInvalidProblemsNamingTheConstraint) {
   for (const auto& c : cases) {
     PlanningProblem p = small_valid_problem();
     c.breaks(p);
-    ASSERT_FALSE(p.validate().empty()) << c.what;
+    ASSERT_FALSE(p.validate().ok()) << c.what;
     const PlanResult r = planner_->plan(p, Deadline::none());
     EXPECT_EQ(r.status, PlanStatus::invalid_problem) << c.what << ": " << to_string(r.status);
     EXPECT_FALSE(r.ok()) << c.what;
