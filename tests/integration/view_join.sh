@@ -47,8 +47,9 @@ view A "$port" --run-id "$run_id" --view-wait 1; view_a=$!
 client A "$port"; client_a=$!
 view W "$((port + 3))" --run-id "$run_id-other" --startup-timeout 4; view_w=$!
 view K "$((port + 2))" --run-id "$run_id"; view_k=$!
+# Viewers A and K (W reads another run's partition): the injector writes once both matched.
 "$bin/vantage_test_view_injector" --domain "$domain" --run-id "$run_id" --line-file "$work/stranger.jsonl" \
-  >"$work/injector.log" 2>&1 &
+  --viewers 2 >"$work/injector.log" 2>&1 &
 injector=$!; pids+=("$injector")
 
 "$bin/vantage" run --scenario "$scenario" --domain "$domain" --run-id "$run_id" --out "$work/dds" --quiet "$@" \

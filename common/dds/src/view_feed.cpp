@@ -3,6 +3,7 @@
 #include <vantage_view.h>
 #include <vantage_viewPubSubTypes.h>
 
+#include <algorithm>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -140,9 +141,11 @@ void ViewFeedWriter::publish_line(const ViewLineSample& line) {
 }
 
 std::size_t ViewFeedWriter::matched_readers() const {
-  fdds::PublicationMatchedStatus status;
-  impl_->lines->get_publication_matched_status(status);
-  return static_cast<std::size_t>(status.current_count);
+  // A viewer counts once both of its readers matched (the scenario's and the lines').
+  fdds::PublicationMatchedStatus scenario, lines;
+  impl_->scenario->get_publication_matched_status(scenario);
+  impl_->lines->get_publication_matched_status(lines);
+  return static_cast<std::size_t>(std::min(scenario.current_count, lines.current_count));
 }
 
 void ViewFeedWriter::wait_acknowledged(std::chrono::milliseconds timeout) {

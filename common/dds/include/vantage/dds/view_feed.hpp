@@ -61,7 +61,7 @@ class ViewFeedWriter {
   /// Never blocks on a viewer (keep-last history: the oldest line goes). The sample names
   /// `line.run_id`, or the feed's run id when that is empty.
   void publish_line(const ViewLineSample& line);
-  /// Viewers whose line readers are matched.
+  /// Viewers matched: those whose scenario and line readers both are.
   [[nodiscard]] std::size_t matched_readers() const;
   /// Waits up to `timeout` for the viewers to acknowledge what was written.
   void wait_acknowledged(std::chrono::milliseconds timeout);
