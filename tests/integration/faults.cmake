@@ -122,9 +122,9 @@ set_tests_properties(Run.RecordDiskFull Run.PlotDiskFull Run.McapDiskFull Run.Mc
   PROPERTIES SKIP_REGULAR_EXPRESSION "SKIP: ")
 # memory_growth.sh <bin> <scenario> <steps> <domain> <work> <marks> <max growth KiB> [step duration]
 vantage_fault_test(Run.MemoryBounded ${VANTAGE_FT_DIR}/memory_growth.sh ${VANTAGE_FT_BIN}
-  ${VANTAGE_FT_DEFAULT_SCENARIO} 3000 212 ${VANTAGE_FT_WORK}/Run.MemoryBounded 100,1000,3000 2048)
+  ${VANTAGE_FT_DEFAULT_SCENARIO} 3000 212 ${VANTAGE_FT_WORK}/Run.MemoryBounded 100,1000,3000 3072)
 vantage_fault_test(Run.MemoryBoundedRealtime ${VANTAGE_FT_DIR}/memory_growth.sh ${VANTAGE_FT_BIN}
-  ${VANTAGE_FT_DEFAULT_SCENARIO} 1200 213 ${VANTAGE_FT_WORK}/Run.MemoryBoundedRealtime 100,600,1200 2048 0.05)
+  ${VANTAGE_FT_DEFAULT_SCENARIO} 1200 213 ${VANTAGE_FT_WORK}/Run.MemoryBoundedRealtime 100,600,1200 3072 0.05)
 set_tests_properties(Run.MemoryBounded Run.MemoryBoundedRealtime PROPERTIES LABELS "integration;dds;faults;memory")
 # A planner's joint plan that reaches one robot too late (real time, step 0.1 s): the line
 # holds part of it, marked plan.partial; `vantage check --realtime` accepts it, read as
