@@ -142,9 +142,12 @@ class Replay {
   void check_plan(const RecordLine& line, const std::vector<Pose>& poses,
                   std::vector<std::size_t> live);
   /// Every planned turn rate within the robot's bound, and the robot's sequence outside the
-  /// no-go zones, or as far out as any of its sequences gets (docs/model.md §5).
+  /// no-go zones, or as far out as any of its sequences gets (docs/model.md §5). The latter
+  /// only with `from_recorded_pose`: the least violation is a property of the pose a plan
+  /// started from, which for part of a joint plan (plan.partial) need not be the line's.
   void check_feasible(const RecordLine& line, const PlanningProblem& p, std::size_t robot,
-                      const std::vector<double>& controls, double clearance);
+                      const std::vector<double>& controls, double clearance,
+                      bool from_recorded_pose);
   /// The recorded bound (if any) is not below the objective, nor below the optimum when it is
   /// known (nor the objective above it). True when the bound says the search was stopped: its
   /// plan need not reach the optimum.
@@ -446,8 +449,14 @@ void Replay::check_plan(const RecordLine& given, const std::vector<Pose>& poses,
                       sequences);
   std::vector<std::size_t> by_planner;  // positions in `planned`
   for (std::size_t r = 0; r < live.size(); ++r) {
-    if (sources[r] != PlanSource::held)
-      check_feasible(line, p, r, sequences[r].controls, ev.robots[r].clearance);
+    if (sources[r] != PlanSource::held) {
+      const auto& partial = line.plan->partial;
+      const bool part_of_joint_plan =
+          o_.realtime && sources[r] == PlanSource::planner &&
+          std::find(partial.begin(), partial.end(), p.robots[r].spec.id) != partial.end();
+      check_feasible(line, p, r, sequences[r].controls, ev.robots[r].clearance,
+                     !part_of_joint_plan);
+    }
     switch (sources[r]) {
       case PlanSource::planner:
         by_planner.push_back(r);
@@ -512,14 +521,17 @@ void Replay::check_plan(const RecordLine& given, const std::vector<Pose>& poses,
 }
 
 void Replay::check_feasible(const RecordLine& line, const PlanningProblem& p, std::size_t robot,
-                            const std::vector<double>& controls, double clearance) {
+                            const std::vector<double>& controls, double clearance,
+                            bool from_recorded_pose) {
   const PlanningRobot& r = p.robots[robot];
   for (double omega : controls)
     if (!(std::fabs(omega) <= r.spec.max_turn_rate)) {
       problem(at(line.k) + "a planned turn rate of '" + r.spec.id + "' is beyond max_turn_rate");
       break;
     }
-  if (clearance >= 0.0 || controls.size() != static_cast<std::size_t>(p.lookahead)) return;
+  if (clearance >= 0.0 || controls.size() != static_cast<std::size_t>(p.lookahead) ||
+      !from_recorded_pose)
+    return;
   // Inside a no-go zone: allowed only when every sequence of the robot's grid is, and none
   // stays farther out (the least-violation rule). Continuous (SQP) plans are always outside.
   double best = -std::numeric_limits<double>::infinity();

@@ -88,12 +88,10 @@ TEST(CheckBeyondBudget, ARecordedBoundIsCheckedAgainstTheObjectiveAndTheOptimum)
   EXPECT_TRUE(names(check_record(s, below_objective), "k=4: plan bound"));
 }
 
-TEST(CheckBeyondBudget, APlanIntoANoGoZoneFailsWhereAWayOutExists) {
-  // Replace the later controls of one robot (its applied first one kept, so the motion still
-  // replays) by a sequence of its grid that enters a no-go zone while another stays out,
-  // with the objective that plan achieves: only the no-go check can catch it.
-  const Scenario s = scenario("default.yaml");
-  auto record = simulate(s);
+// Replaces the later controls of one robot (its applied first one kept, so the motion still
+// replays) by a sequence of its grid that enters a no-go zone while another stays out, with
+// the objective that plan achieves: only the no-go check can catch it. The line's k.
+std::optional<int> plan_into_a_no_go_zone(const Scenario& s, std::vector<RecordLine>& record) {
   const auto sequences = all_option_sequences(s.planner.turn_rate_options, s.planner.lookahead);
   std::optional<int> tampered;
   for (std::size_t li = 0; li + 1 < record.size() && !tampered; ++li) {
@@ -125,11 +123,40 @@ TEST(CheckBeyondBudget, APlanIntoANoGoZoneFailsWhereAWayOutExists) {
       }
     }
   }
+  return tampered;
+}
+
+TEST(CheckBeyondBudget, APlanIntoANoGoZoneFailsWhereAWayOutExists) {
+  const Scenario s = scenario("default.yaml");
+  auto record = simulate(s);
+  const std::optional<int> tampered = plan_into_a_no_go_zone(s, record);
   ASSERT_TRUE(tampered) << "no line of the default run has a plan that could enter a no-go zone";
   const CheckReport report = check_record(s, record, nothing_resolved());
   EXPECT_TRUE(names(report, "k=" + std::to_string(*tampered) + ": plan of '")) << report.summary();
   EXPECT_TRUE(names(report, "enters a no-go zone")) << report.summary();
   EXPECT_FALSE(names(report, "plan objective")) << "the objective was made to match";
+}
+
+TEST(CheckBeyondBudget, PartOfAJointPlanIsNotHeldToTheLeastViolationRule) {
+  // A robot's part of a planner's joint plan made from another pose (real time, plan.partial):
+  // the least violation holds for the pose the plan started from, not the line's, so only
+  // the turn-rate bound is checked (a real-time record was refused for a clearance 4e-6 m
+  // short of the best from the recorded pose). Read as lockstep, plan.partial is refused.
+  const Scenario s = scenario("default.yaml");
+  auto record = simulate(s);
+  const std::optional<int> tampered = plan_into_a_no_go_zone(s, record);
+  ASSERT_TRUE(tampered) << "no line of the default run has a plan that could enter a no-go zone";
+  RecordLine& line = record[static_cast<std::size_t>(*tampered)];
+  for (const auto& [id, controls] : line.plan->controls) line.plan->partial.push_back(id);
+  line.plan->bound.reset();
+  CheckOptions realtime;
+  realtime.realtime = true;
+  const CheckReport report = check_record(s, record, realtime);
+  EXPECT_TRUE(report.ok()) << report.summary();
+  EXPECT_EQ(report.plans_partial, static_cast<int>(line.plan->controls.size()));
+
+  const CheckReport lockstep = check_record(s, record);
+  EXPECT_TRUE(names(lockstep, "plan.partial")) << lockstep.summary();
 }
 
 }  // namespace
