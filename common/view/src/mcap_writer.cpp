@@ -180,10 +180,10 @@ void McapWriter::flush_chunk(const std::string& where) {
   r.u64(chunk_.size());
   r.bytes(chunk_.data());
   r.end_record(rec);
-  ChunkIndex index{chunk_start_, chunk_end_, position_, r.size(), 0, chunk_.size(), {}};
-  const std::size_t indexes_begin = r.size();
+  const std::uint64_t chunk_length = r.size();
+  std::vector<std::pair<std::uint16_t, std::uint64_t>> index_offsets;
   for (const auto& [channel, entries] : chunk_messages_) {
-    index.index_offsets[channel] = position_ + r.size();
+    index_offsets.emplace_back(channel, position_ + r.size());
     const auto mrec = r.begin_record(kMessageIndex);
     r.u16(channel);
     r.u32(static_cast<std::uint32_t>(entries.size() * 16));
@@ -193,9 +193,25 @@ void McapWriter::flush_chunk(const std::string& where) {
     }
     r.end_record(mrec);
   }
-  index.index_length = r.size() - indexes_begin;
+  const std::uint64_t index_length = r.size() - chunk_length;
+  const auto rec_index = chunk_indexes_.begin_record(kChunkIndex);
+  chunk_indexes_.u64(chunk_start_);
+  chunk_indexes_.u64(chunk_end_);
+  chunk_indexes_.u64(position_);
+  chunk_indexes_.u64(chunk_length);
+  const auto map = chunk_indexes_.placeholder_u32();
+  for (const auto& [channel, offset] : index_offsets) {
+    chunk_indexes_.u16(channel);
+    chunk_indexes_.u64(offset);
+  }
+  chunk_indexes_.fill_u32(map);
+  chunk_indexes_.u64(index_length);
+  chunk_indexes_.string("");          // compression
+  chunk_indexes_.u64(chunk_.size());  // compressed size: the same, uncompressed
+  chunk_indexes_.u64(chunk_.size());
+  chunk_indexes_.end_record(rec_index);
+  ++chunk_count_;
   write(r.data(), where);
-  chunk_indexes_.push_back(std::move(index));
   chunk_.clear();
   chunk_messages_.clear();
 }
@@ -236,7 +252,7 @@ void McapWriter::finish() {
     s.u32(static_cast<std::uint32_t>(channels_.size()));
     s.u32(0);  // attachments
     s.u32(0);  // metadata
-    s.u32(static_cast<std::uint32_t>(chunk_indexes_.size()));
+    s.u32(chunk_count_);
     s.u64(first_time_);
     s.u64(last_time_);
     const auto map = s.placeholder_u32();
@@ -249,24 +265,7 @@ void McapWriter::finish() {
   }
   group(kStatistics, from);
   from = s.size();
-  for (const ChunkIndex& c : chunk_indexes_) {
-    const auto rec = s.begin_record(kChunkIndex);
-    s.u64(c.start_time);
-    s.u64(c.end_time);
-    s.u64(c.offset);
-    s.u64(c.length);
-    const auto map = s.placeholder_u32();
-    for (const auto& [channel, offset] : c.index_offsets) {
-      s.u16(channel);
-      s.u64(offset);
-    }
-    s.fill_u32(map);
-    s.u64(c.index_length);
-    s.string("");                // compression
-    s.u64(c.uncompressed_size);  // compressed size: the same, uncompressed
-    s.u64(c.uncompressed_size);
-    s.end_record(rec);
-  }
+  s.bytes(chunk_indexes_.data());
   group(kChunkIndex, from);
   const std::uint64_t summary_offset_start = summary_start + s.size();
   for (const Group& g : groups) {

@@ -82,10 +82,6 @@ class McapWriter {
   [[nodiscard]] std::uint64_t bytes_written() const { return position_; }
 
  private:
-  struct ChunkIndex {
-    std::uint64_t start_time, end_time, offset, length, index_length, uncompressed_size;
-    std::map<std::uint16_t, std::uint64_t> index_offsets;
-  };
   void write(const std::string& bytes, const std::string& where);
 
   std::string path_;
@@ -96,7 +92,11 @@ class McapWriter {
   std::vector<McapChannel> channels_;
   std::vector<std::uint32_t> sequence_;        ///< next sequence number per channel
   std::vector<std::uint64_t> channel_counts_;  ///< messages per channel
-  std::vector<ChunkIndex> chunk_indexes_;
+  // The summary's chunk index records, encoded as each chunk is written: one chunk per record
+  // line, so this grows with the run; encoded it takes about 70 bytes plus 10 per channel
+  // of the chunk (a record per chunk held in a map took about 0.7 KiB).
+  McapRecords chunk_indexes_;
+  std::uint32_t chunk_count_ = 0;
   // The chunk being filled: its records and, per channel, (log time, offset in the records).
   McapRecords chunk_;
   std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_messages_;
