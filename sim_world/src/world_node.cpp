@@ -151,6 +151,18 @@ void WorldNode::on(const PeerLost& lost, const Event& /*event*/, Outbox& out) {
   if (lost.participant_name == kPlannerParticipantName &&
       options_.mode == PlanningMode::centralised)
     return on_planner_lost(lost, out);
+  if (k_ < 0) {
+    // Before step 0 an agent that leaves is no robot of the mission: it counts as never
+    // announced, so the mission starts without it after the startup timeout, or fails when
+    // none is left (a world restarted as the agents of a dying run leave: it waited for them).
+    for (const auto& r : scenario_.robots) {
+      if (agent_participant_name(r.id) != lost.participant_name || !announced_.erase(r.id))
+        continue;
+      std::erase(live_, r.id);
+      options_.logger.warn("the agent of '" + r.id + "' left before step 0");
+    }
+    return;
+  }
   for (auto it = live_.begin(); it != live_.end(); ++it) {
     if (agent_participant_name(*it) != lost.participant_name) continue;
     options_.logger.warn(robot_lost_message(*it, k_));
@@ -780,6 +792,10 @@ void WorldNode::begin_mission(Clock::time_point t, Outbox& out) {
         " s: the agents plan every step");
   }
   awaiting_planner_ = false;
+  if (live_.empty()) {
+    failure_ = "every robot's agent left before step 0";
+    return;
+  }
   started_ = t;  // real time counts from the first clock
   begin_step(0, out);
 }

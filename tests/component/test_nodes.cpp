@@ -546,6 +546,40 @@ TEST(WorldNode, StartupTimeoutNamesTheRobotsThatNeverAnnounced) {
   EXPECT_EQ(clocks[0].live_robots, std::vector<std::string>{s.robots[1].id});
 }
 
+TEST(WorldNode, AnAgentThatLeavesBeforeStepZeroIsNoRobotOfTheMission) {
+  // A world started as a dying run's agents leave (restarted at the run's end) hears their
+  // descriptions, then their losses: the mission starts without them, or fails at the
+  // startup timeout when none is left, instead of waiting out the step timeout at step 0.
+  const Scenario s = load_scenario(std::string(VANTAGE_SOURCE_DIR) +
+                                   "/tests/integration/scenarios/three-robots-short.yaml");
+  for (bool one_stays : {true, false}) {
+    FakeClock clock;
+    CapturedLog log;
+    world::WorldOptions o;
+    o.now = clock.fn();
+    o.logger = Logger(log);
+    world::WorldNode node(s, o);
+    Capture out;
+    node.start(out);
+    node.handle(s.robots[0], out);
+    node.handle(s.robots[1], out);
+    node.handle(PeerLost{agent_participant_name(s.robots[0].id)}, out);
+    if (!one_stays) node.handle(PeerLost{agent_participant_name(s.robots[1].id)}, out);
+    EXPECT_TRUE(log.has("the agent of '" + s.robots[0].id + "' left before step 0"));
+    clock.advance(std::chrono::duration<double>(o.startup_timeout).count() + 1.0);
+    node.tick(clock.t, out);
+    const auto clocks = out.all<ClockMsg>();
+    if (one_stays) {
+      ASSERT_EQ(clocks.size(), 1u);
+      EXPECT_EQ(clocks[0].live_robots, std::vector<std::string>{s.robots[1].id});
+      EXPECT_TRUE(node.status().ok()) << node.status().message();
+    } else {
+      EXPECT_TRUE(clocks.empty());
+      EXPECT_EQ(node.status().message(), "no robot announced itself within the startup timeout");
+    }
+  }
+}
+
 TEST(InProcess, AStalledRunFailsNamingWhy) {
   const Scenario s = default_scenario();
   world::WorldNode world(s, {});
