@@ -52,21 +52,24 @@
          waits for every sample, so a lost packet stalls the whole mission until it is
          repaired. A repair is: the writer's next heartbeat, the reader's NACK, the writer's
          resend; a writer heartbeats only while some reader has not acknowledged a sample.
-           writer heartbeatPeriod          2 ms (Fast DDS default 3 s; was 50 ms here)
+           writer heartbeatPeriod         10 ms (Fast DDS default 3 s; was 2 ms, 50 ms before)
            writer nackResponseDelay        0    (default 5 ms)
            writer nackSupressionDuration   0    (the default)
            reader heartbeatResponseDelay   0    (default 5 ms)
            reader initialAcknackDelay      5 ms (default 70 ms; repeated until the writer's
                                                 first heartbeat: a faster late-joiner start)
-         So a lost sample is repaired in 2 to 3 ms instead of 60 ms. Measured with
-         deploy/lossy-netns.sh and bench/loss_runs.sh (default scenario, lockstep, 80 steps,
-         2 cores): at 20 % UDP loss the 80 steps take about 0.7 s (1.6 s with a 5 ms
-         heartbeat, 0.5 s with 1 ms, 16 s with the old 50 ms), the record is identical.
-         The price, without loss: more heartbeats and acknowledgements (about one per
-         sample per reader at 1 ms), which raise the median per-step latency of
-         vantage_bench_dds (back-to-back steps on two busy cores) by about 20 % at 1 ms,
-         15 % at 2 ms and 5 % at 5 ms (that bench's noise is 10 to 20 %); a whole loss-free
-         `vantage run` takes as long as before.
+         So a lost sample is repaired in about 10 ms instead of 60 ms.
+         Why not faster: with 2 ms heartbeats a process that lost the CPU for a while (two
+         busy cores) came back to a socket full of heartbeats, answered each, and the
+         resends and repairs that followed overflowed the 208 KiB socket buffers; the drops
+         fed more repairs and a lockstep run slowed from 200 steps a second to 10 and kept
+         slowing (a 3000-step run took 15 to 220 s, with 50 000 to 450 000 datagrams
+         dropped; the CI's timed out). At 10 ms: 7 to 13 s and none dropped, in 8 of 8
+         runs (5 ms: one in four slowed; a 1 ms heartbeat response delay or a 10 ms NACK
+         suppression did not help). Measured with deploy/lossy-netns.sh and
+         bench/loss_runs.sh (default scenario, lockstep, 80 steps, 2 cores), at 20 % UDP
+         loss the steps after step 0 take about 2.8 s (0.9 s at 2 ms, 1.6 s at 5 ms, 16 s
+         with the old 50 ms), the record is identical.
          Not set: initialHeartbeatDelay (Fast DDS 2.9 parses it but never uses it).
          Not tunable here: discovery of the endpoints (SEDP) runs on Fast DDS 2.9's
          compiled-in 1 s heartbeat, so under loss most of a run's extra time is discovery.
@@ -88,7 +91,7 @@
       </qos>
       <!-- Reliability timing: see the comment above the first topic profile. -->
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>2000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>10000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
         <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
       </times>
@@ -137,7 +140,7 @@
       </qos>
       <!-- Reliability timing: see the comment above the first topic profile. -->
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>2000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>10000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
         <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
       </times>
@@ -176,7 +179,7 @@
       </qos>
       <!-- Reliability timing: see the comment above the first topic profile. -->
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>2000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>10000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
         <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
       </times>
@@ -213,7 +216,7 @@
       </qos>
       <!-- Reliability timing: see the comment above the first topic profile. -->
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>2000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>10000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
         <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
       </times>
@@ -254,7 +257,7 @@
       </qos>
       <!-- Reliability timing: see the comment above the first topic profile. -->
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>2000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>10000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
         <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
       </times>
@@ -292,7 +295,7 @@
       </qos>
       <!-- Reliability timing: see the comment above the first topic profile. -->
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>2000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>10000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
         <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
       </times>
@@ -330,7 +333,7 @@
       </qos>
       <!-- Reliability timing: see the comment above the first topic profile. -->
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>2000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>10000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
         <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
       </times>
@@ -368,7 +371,7 @@
       </qos>
       <!-- Reliability timing: see the comment above the first topic profile. -->
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>2000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>10000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
         <nackSupressionDuration><sec>0</sec><nanosec>0</nanosec></nackSupressionDuration>
       </times>

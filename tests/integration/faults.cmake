@@ -38,7 +38,8 @@
 #   Run.MemoryBounded[Realtime]      a 3000-step lockstep run (1200 steps of 0.05 s in real
 #       time): the world, the planner and every agent stay within 2 MiB of their resident
 #       memory at record line 100 (it grew by 11 KB per step and agent before the observation
-#       history was bounded); exit 0, a record `vantage check` accepts. Domains 212, 213.
+#       history was bounded; the world grows about 0.4 KiB per line for its plot and MCAP
+#       index, 0.7 KiB before that index was kept encoded); exit 0, a record `vantage check` accepts. Domains 212, 213.
 #
 # Included from tests/integration/CMakeLists.txt (after its `if(NOT TARGET vantage_dds)`).
 set(VANTAGE_FT_DIR ${CMAKE_CURRENT_LIST_DIR})
@@ -122,9 +123,9 @@ set_tests_properties(Run.RecordDiskFull Run.PlotDiskFull Run.McapDiskFull Run.Mc
   PROPERTIES SKIP_REGULAR_EXPRESSION "SKIP: ")
 # memory_growth.sh <bin> <scenario> <steps> <domain> <work> <marks> <max growth KiB> [step duration]
 vantage_fault_test(Run.MemoryBounded ${VANTAGE_FT_DIR}/memory_growth.sh ${VANTAGE_FT_BIN}
-  ${VANTAGE_FT_DEFAULT_SCENARIO} 3000 212 ${VANTAGE_FT_WORK}/Run.MemoryBounded 100,1000,3000 3072)
+  ${VANTAGE_FT_DEFAULT_SCENARIO} 3000 212 ${VANTAGE_FT_WORK}/Run.MemoryBounded 100,1000,3000 2048)
 vantage_fault_test(Run.MemoryBoundedRealtime ${VANTAGE_FT_DIR}/memory_growth.sh ${VANTAGE_FT_BIN}
-  ${VANTAGE_FT_DEFAULT_SCENARIO} 1200 213 ${VANTAGE_FT_WORK}/Run.MemoryBoundedRealtime 100,600,1200 3072 0.05)
+  ${VANTAGE_FT_DEFAULT_SCENARIO} 1200 213 ${VANTAGE_FT_WORK}/Run.MemoryBoundedRealtime 100,600,1200 2048 0.05)
 set_tests_properties(Run.MemoryBounded Run.MemoryBoundedRealtime PROPERTIES LABELS "integration;dds;faults;memory")
 # A planner's joint plan that reaches one robot too late (real time, step 0.1 s): the line
 # holds part of it, marked plan.partial; `vantage check --realtime` accepts it, read as

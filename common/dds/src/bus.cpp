@@ -414,8 +414,8 @@ struct Bus::Impl final : public fdds::DomainParticipantListener {
       throw failure(std::string("find the writer QoS: ") + error.what());
     }
     // Secured, a reader cannot acknowledge until its pair's key exchange has completed, and
-    // the profile's 2 ms heartbeats to it meanwhile (500 a second per writer and reader)
-    // overflowed the sockets of a 16-robot start-up (docs/protocol.md, "Security").
+    // the profile's heartbeats to it meanwhile (2 ms then: 500 a second per writer and
+    // reader) overflowed the sockets of a 16-robot start-up (docs/protocol.md, "Security").
     if (secured()) {
       auto& period = qos.reliable_writer_qos().times.heartbeatPeriod;
       period = std::max(period, kSecuredHeartbeatPeriod);
