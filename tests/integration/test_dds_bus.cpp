@@ -476,7 +476,7 @@ TEST(Profiles, TopicQosComesFromTheProfiles) {
     EXPECT_EQ(r.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS) << to_string(topic);
     // Fast repair of lost packets (deploy/profiles/localhost.xml, "Reliability timing").
     EXPECT_EQ(w.reliable_writer_qos().times.heartbeatPeriod,
-              eprosima::fastrtps::Duration_t(0, 2000000));
+              eprosima::fastrtps::Duration_t(0, 10000000));
     EXPECT_EQ(w.reliable_writer_qos().times.nackResponseDelay,
               eprosima::fastrtps::Duration_t(0, 0));
     EXPECT_EQ(r.reliable_reader_qos().times.heartbeatResponseDelay,
