@@ -102,6 +102,44 @@ TEST(ViewMessages, SameRecordSameMessages) {
   }
 }
 
+TEST(ViewMessages, PlanSaysWhichRobotsCheckCannotReplay) {
+  // The record's plan.own_state, plan.cut_short and plan.partial (docs/record.md) reach the
+  // plan message as arrays (empty when none) and the events as one warning each.
+  vantage::Scenario scenario =
+      vantage::load_scenario(std::string(VANTAGE_SOURCE_DIR) + "/scenarios/default.yaml");
+  scenario.steps = 3;
+  auto record = vantage::cli::simulate(scenario);
+  record[2].plan->partial = {"r1", "r2"};
+  record[2].plan->cut_short = {"r2"};
+  vantage::view::ViewMessages view(scenario);
+  // Per line: the plan message's JSON and the events' texts.
+  auto messages_of = [&](const vantage::RecordLine& line) {
+    nlohmann::json plan;
+    std::string events;
+    for (const auto& m : view.of_line(line)) {
+      const std::string& topic = view.channels()[m.channel].topic;
+      if (topic == "/vantage/plan") plan = nlohmann::json::parse(m.data);
+      if (topic == "/vantage/events") events += nlohmann::json::parse(m.data).at("message");
+    }
+    return std::pair{plan, events};
+  };
+  (void)messages_of(record[0]);
+  const auto [plain, plain_events] = messages_of(record[1]);
+  for (const char* key : {"own_state", "cut_short", "partial"})
+    EXPECT_EQ(plain.at(key), nlohmann::json::array()) << key;
+  EXPECT_EQ(plain_events.find("robot(s)"), std::string::npos) << plain_events;
+  const auto [marked, events] = messages_of(record[2]);
+  EXPECT_EQ(marked.at("partial"), nlohmann::json::array({"r1", "r2"}));
+  EXPECT_EQ(marked.at("cut_short"), nlohmann::json::array({"r2"}));
+  EXPECT_NE(events.find("step 2: 2 robot(s) hold their part of a joint plan for other robots "
+                        "or poses"),
+            std::string::npos)
+      << events;
+  EXPECT_NE(events.find("step 2: 1 robot(s) applied a negotiation cut short at its deadline"),
+            std::string::npos)
+      << events;
+}
+
 // vantage_view's view (docs/view.md, "Joining a run"): from the scenario's YAML and the record
 // lines' JSON, with the notes, the very messages the world's builder gives.
 TEST(JoinedView, FeedTextGivesTheWorldsMessages) {

@@ -39,6 +39,8 @@ std::string record_line_problem(const Scenario& s, const RecordLine& line) {
       if (auto why = robot(id, "plan.own_state"); !why.empty()) return why;
     for (const std::string& id : line.plan->cut_short)
       if (auto why = robot(id, "plan.cut_short"); !why.empty()) return why;
+    for (const std::string& id : line.plan->partial)
+      if (auto why = robot(id, "plan.partial"); !why.empty()) return why;
   }
   if (line.rebased)
     if (auto why = robot(*line.rebased, "rebased"); !why.empty()) return why;

@@ -169,6 +169,8 @@ std::string plan_schema(const Scenario& scenario) {
           {"gap", number_schema()},
           {"seconds", number_schema()},
           {"own_state", {{"type", "array"}, {"items", {{"type", "string"}}}}},
+          {"cut_short", {{"type", "array"}, {"items", {{"type", "string"}}}}},
+          {"partial", {{"type", "array"}, {"items", {{"type", "string"}}}}},
       },
       "vantage.Plan", {"bound", "gap"});
   s["description"] =
@@ -302,7 +304,7 @@ std::string ViewMessages::targets(const RecordLine& line) const {
 
 std::string ViewMessages::plan(const RecordLine& line) const {
   const RecordPlan& p = *line.plan;
-  Json controls = Json::object(), by = Json::object(), own = Json::array();
+  Json controls = Json::object(), by = Json::object();
   Json multipliers = Json::object();
   for (const auto& [id, omegas] : p.controls) {
     controls[id] = omegas;
@@ -310,7 +312,6 @@ std::string ViewMessages::plan(const RecordLine& line) const {
   }
   for (const auto& [id, c] : p.step_multiplier) multipliers[id] = c;
   for (const auto& [id, source] : p.by) by[id] = to_string(source);
-  for (const auto& id : p.own_state) own.push_back(id);
   Json out = {{"k", line.k},
               {"planned_by", planned_by(p, scenario_.planner.mode)},
               {"by", std::move(by)},
@@ -322,7 +323,10 @@ std::string ViewMessages::plan(const RecordLine& line) const {
     out["gap"] = *p.bound - p.objective;
   }
   out["seconds"] = p.seconds;
-  out["own_state"] = std::move(own);
+  // The robots `vantage check` cannot replay (docs/record.md): always present, maybe empty.
+  out["own_state"] = p.own_state;
+  out["cut_short"] = p.cut_short;
+  out["partial"] = p.partial;
   return out.dump();
 }
 
@@ -358,6 +362,12 @@ std::vector<std::string> ViewMessages::events(const RecordLine& line) const {
   if (line.plan && !line.plan->own_state.empty())
     out.push_back(at + std::to_string(line.plan->own_state.size()) +
                   " robot(s) planned on their agent's own fused state");
+  if (line.plan && !line.plan->cut_short.empty())
+    out.push_back(at + std::to_string(line.plan->cut_short.size()) +
+                  " robot(s) applied a negotiation cut short at its deadline");
+  if (line.plan && !line.plan->partial.empty())
+    out.push_back(at + std::to_string(line.plan->partial.size()) +
+                  " robot(s) hold their part of a joint plan for other robots or poses");
   return out;
 }
 
