@@ -93,67 +93,78 @@ void AgentNode::start(Outbox& out) {
 
 void AgentNode::handle(const Event& event, Outbox& out) {
   if (!admit(event, known_, rejected_)) return;
-  const std::string& own = body_->spec().id;
-  if (const auto* truth = std::get_if<TruthMsg>(&event)) {
-    const int j = target_index(scenario_, truth->target_id);
-    if (j < 0) return rejected_.reject(sample_name(event), RejectReason::unknown_id);
-    truth_[static_cast<std::size_t>(j)] = truth->position;
-    try_begin_step(out);
-  } else if (const auto* clock = std::get_if<ClockMsg>(&event)) {
-    on_clock(*clock, event, out);
-  } else if (const auto* plan = std::get_if<PlanMsg>(&event)) {
-    // Only the planner's plans for this robot: the agents' own go to the world.
-    if (options_.mode != PlanningMode::centralised || plan->source != PlanSource::planner ||
-        plan->robot_id != own)
-      return;
-    // Only the planner the clock names (docs/protocol.md, "Planner failover"): one the world
-    // took for lost, or a spare, may still send plans.
-    if (!named_planner(plan->incarnation))
-      return rejected_.reject(sample_name(event),
-                              {RejectReason::unexpected_sender, "not the planner the clock names"});
-    if (awaiting_ && !awaits_planner() && plan->k == k_)
-      return rejected_.reject(sample_name(event), {RejectReason::unexpected_sender,
-                                                   "the planner does not plan this step"});
-    if (plan->k == options_.ignore_plan_of_step && awaits_planner() && plan->k == k_) {
-      options_.ignore_plan_of_step.reset();
-      return options_.logger.warn("test (VANTAGE_TEST_IGNORE_PLAN): the planner's plan of step " +
-                                  std::to_string(plan->k) + " is dropped");
-    }
-    if (!awaits_planner() || plan->k != k_)
-      return rejected_.reject(sample_name(event), plan->k < k_ || step_done()
-                                                      ? RejectReason::stale_step
-                                                      : RejectReason::future_step);
-    apply_plan(*plan, out);
-  } else if (const auto* obs = std::get_if<ObservationsMsg>(&event)) {
-    if (obs->robot_id == own) return;
-    if (options_.mode == PlanningMode::coordinated && obs->k >= k_)
-      poses_[{obs->robot_id, obs->k}] = obs->pose;
-    fusion_.add(*obs, rejected_);
-    try_fuse(out, false);
-  } else if (const auto* proposal = std::get_if<ProposalMsg>(&event)) {
-    // Over DDS only this robot's own proposal topic is read; in-process every node sees all.
-    if (negotiate_ && proposal->to_robot_id == own) negotiate_->on_proposal(*proposal, event, out);
-  } else if (const auto* targets = std::get_if<TargetsMsg>(&event)) {
-    // The planner's fused state says which samples it fused: the shadow fuses the same.
-    if (options_.mode != PlanningMode::centralised || targets->source != kPlannerParticipantName)
-      return;
-    if (!named_planner(targets->incarnation))
-      return;  // an offer of another planner, or a fenced one's
-    fusion_.follow(targets->k, targets->fused);
-    try_fuse(out, false);
-  } else if (const auto* lost = std::get_if<PeerLost>(&event)) {
-    // The planner's loss is the world's to act on (it revises the step's clock), so that
-    // every node turns to the agents at the same step.
-    const int r = robot_of_participant(scenario_.robots, lost->participant_name);
-    if (r < 0 || scenario_.robots[static_cast<std::size_t>(r)].id == own) return;
-    const std::string& id = scenario_.robots[static_cast<std::size_t>(r)].id;
-    std::erase(live_, id);
-    fusion_.drop(id);
-    try_fuse(out, false);
-  }
+  std::visit([&](const auto& message) { on(message, event, out); }, event);
 }
 
-void AgentNode::on_clock(const ClockMsg& clock, const Event& event, Outbox& out) {
+void AgentNode::on(const TruthMsg& truth, const Event& event, Outbox& out) {
+  const int j = target_index(scenario_, truth.target_id);
+  if (j < 0) return rejected_.reject(sample_name(event), RejectReason::unknown_id);
+  truth_[static_cast<std::size_t>(j)] = truth.position;
+  try_begin_step(out);
+}
+
+void AgentNode::on(const PlanMsg& plan, const Event& event, Outbox& out) {
+  // Only the planner's plans for this robot: the agents' own go to the world.
+  if (options_.mode != PlanningMode::centralised || plan.source != PlanSource::planner ||
+      plan.robot_id != body_->spec().id)
+    return;
+  // Only the planner the clock names (docs/protocol.md, "Planner failover"): one the world
+  // took for lost, or a spare, may still send plans.
+  if (!named_planner(plan.incarnation))
+    return rejected_.reject(sample_name(event),
+                            {RejectReason::unexpected_sender, "not the planner the clock names"});
+  if (awaiting_ && !awaits_planner() && plan.k == k_)
+    return rejected_.reject(sample_name(event), {RejectReason::unexpected_sender,
+                                                 "the planner does not plan this step"});
+  if (plan.k == options_.ignore_plan_of_step && awaits_planner() && plan.k == k_) {
+    options_.ignore_plan_of_step.reset();
+    return options_.logger.warn("test (VANTAGE_TEST_IGNORE_PLAN): the planner's plan of step " +
+                                std::to_string(plan.k) + " is dropped");
+  }
+  if (!awaits_planner() || plan.k != k_)
+    return rejected_.reject(sample_name(event), plan.k < k_ || step_done()
+                                                    ? RejectReason::stale_step
+                                                    : RejectReason::future_step);
+  apply_plan(plan, out);
+}
+
+void AgentNode::on(const ObservationsMsg& obs, const Event& /*event*/, Outbox& out) {
+  if (obs.robot_id == body_->spec().id) return;
+  if (options_.mode == PlanningMode::coordinated && obs.k >= k_)
+    poses_[{obs.robot_id, obs.k}] = obs.pose;
+  fusion_.add(obs, rejected_);
+  try_fuse(out, false);
+}
+
+void AgentNode::on(const ProposalMsg& proposal, const Event& event, Outbox& out) {
+  // Over DDS only this robot's own proposal topic is read; in-process every node sees all.
+  if (negotiate_ && proposal.to_robot_id == body_->spec().id)
+    negotiate_->on_proposal(proposal, event, out);
+}
+
+void AgentNode::on(const TargetsMsg& targets, const Event& /*event*/, Outbox& out) {
+  // The planner's fused state says which samples it fused: the shadow fuses the same.
+  if (options_.mode != PlanningMode::centralised || targets.source != kPlannerParticipantName)
+    return;
+  if (!named_planner(targets.incarnation))
+    return;  // an offer of another planner, or a fenced one's
+  fusion_.follow(targets.k, targets.fused);
+  try_fuse(out, false);
+}
+
+void AgentNode::on(const PeerLost& lost, const Event& /*event*/, Outbox& out) {
+  // The planner's loss is the world's to act on (it revises the step's clock), so that
+  // every node turns to the agents at the same step.
+  const int r = robot_of_participant(scenario_.robots, lost.participant_name);
+  if (r < 0) return;
+  const std::string& id = scenario_.robots[static_cast<std::size_t>(r)].id;
+  if (id == body_->spec().id) return;
+  std::erase(live_, id);
+  fusion_.drop(id);
+  try_fuse(out, false);
+}
+
+void AgentNode::on(const ClockMsg& clock, const Event& event, Outbox& out) {
   if (clock.finished) {
     finished_ = true;
     body_->stop();  // a ROS 2 robot: a zero Twist (docs/ros2.md, "Faults")

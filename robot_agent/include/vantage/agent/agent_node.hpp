@@ -71,7 +71,18 @@ class AgentNode final : public Node {
   [[nodiscard]] const FusedState& state() const { return fusion_.state(); }
 
  private:
-  void on_clock(const ClockMsg& clock, const Event& event, Outbox& out);
+  // One handler per message type (handle dispatches with std::visit; `event`: the sample,
+  // for its name in a rejection).
+  void on(const TruthMsg& truth, const Event& event, Outbox& out);
+  void on(const ClockMsg& clock, const Event& event, Outbox& out);
+  void on(const PlanMsg& plan, const Event& event, Outbox& out);
+  void on(const ObservationsMsg& obs, const Event& event, Outbox& out);
+  void on(const ProposalMsg& proposal, const Event& event, Outbox& out);
+  void on(const TargetsMsg& targets, const Event& event, Outbox& out);
+  void on(const PeerLost& lost, const Event& event, Outbox& out);
+  // The robots' announcements and the world's step reports: nothing for an agent to take.
+  void on(const RobotSpec& /*robot*/, const Event& /*event*/, Outbox& /*out*/) {}
+  void on(const DoneMsg& /*done*/, const Event& /*event*/, Outbox& /*out*/) {}
   /// The world revised the current step: the planner was lost during it.
   void on_revision(Outbox& out);
   void try_begin_step(Outbox& out);
