@@ -667,8 +667,11 @@ int main(int argc, char** argv) {
   }
   try {
     vantage::Scenario scenario = vantage::load_scenario(flags.scenario);
-    if (!flags.method.empty() && !vantage::parse_method(flags.method, scenario.planner.method))
-      throw std::invalid_argument("--method: expected eets or eets+sqp");
+    if (!flags.method.empty()) {
+      const vantage::Expected<vantage::PlanningMethod> method = vantage::parse_method(flags.method);
+      if (!method.ok()) throw std::invalid_argument("--method: expected eets or eets+sqp");
+      scenario.planner.method = method.value();
+    }
     if (scenario.planner.mode != vantage::PlanningMode::centralised)
       throw std::invalid_argument("the scenario is decentralised: no planner process to measure");
     std::optional<Certificates> certificates;

@@ -40,8 +40,8 @@ int run_agent(int argc, char** argv) {
     if (index < 0)
       throw std::invalid_argument("--robot: no robot '" + robot + "' in " + scenario.source);
     vantage::RobotSpec& spec = scenario.robots[static_cast<std::size_t>(index)];
-    if (!robot_io.empty() && !vantage::parse_robot_io(robot_io, spec.io))
-      throw std::invalid_argument("--robot-io: expected simulated or ros2, got '" + robot_io + "'");
+    if (!robot_io.empty())
+      spec.io = vantage::app::flag_value("--robot-io", vantage::parse_robot_io(robot_io));
     if (!ros_namespace.empty()) {
       if (const vantage::Status why = vantage::ros_namespace_problem(ros_namespace); !why.ok())
         throw std::invalid_argument("--ros-namespace: " + why.message() + ", got '" +

@@ -537,11 +537,11 @@ CompareOptions layout_options(const CompareFlags& flags, StartLayout layout,
   if (flags.prior_scale) o.trial.prior_scale = *flags.prior_scale;
   o.heterogeneous = flags.heterogeneous;
   for (const auto& name : flags.objectives) {
-    ObjectiveKind objective;
-    if (!parse_objective(name, objective))
+    const Expected<ObjectiveKind> objective = parse_objective(name);
+    if (!objective.ok())
       throw std::invalid_argument(
           "--objectives: expected logdet or trace_cov (comma-separated), got '" + name + "'");
-    o.extra_objectives.push_back(objective);
+    o.extra_objectives.push_back(objective.value());
   }
   o.jobs = flags.jobs.value_or(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   o.distributed = flags.distributed;
@@ -581,10 +581,11 @@ CompareOptions layout_options(const CompareFlags& flags, StartLayout layout,
 int run_compare_command(const CompareFlags& flags) {
   std::vector<StartLayout> layouts;
   for (const auto& name : split_commas(flags.layout)) {
-    StartLayout layout;
-    if (!parse_layout(name, layout))
+    const Expected<StartLayout> parsed = parse_layout(name);
+    if (!parsed.ok())
       throw std::invalid_argument(
           "--layout: expected spread, together or paper (comma-separated), got '" + name + "'");
+    const StartLayout layout = parsed.value();
     for (const StartLayout seen : layouts)
       if (seen == layout) throw std::invalid_argument("--layout: '" + name + "' given twice");
     layouts.push_back(layout);

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "vantage/app/command_line.hpp"
 #include "vantage/estimation/filter.hpp"
 #include "vantage/io/scenario.hpp"
 #include "vantage/planning/search_size.hpp"
@@ -12,14 +13,10 @@
 namespace vantage::cli {
 
 void apply_overrides(Scenario& scenario, const PlannerOverrides& o) {
-  if (o.mode && !parse_mode(*o.mode, scenario.planner.mode))
-    throw std::invalid_argument(
-        "--mode: expected centralised, decentralised or coordinated, got '" + *o.mode + "'");
-  if (o.method && !parse_method(*o.method, scenario.planner.method))
-    throw std::invalid_argument("--method: expected eets or eets+sqp, got '" + *o.method + "'");
-  if (o.objective && !parse_objective(*o.objective, scenario.planner.objective))
-    throw std::invalid_argument("--objective: expected " + objective_names(", ", " or ") +
-                                ", got '" + *o.objective + "'");
+  if (o.mode) scenario.planner.mode = app::flag_value("--mode", parse_mode(*o.mode));
+  if (o.method) scenario.planner.method = app::flag_value("--method", parse_method(*o.method));
+  if (o.objective)
+    scenario.planner.objective = app::flag_value("--objective", parse_objective(*o.objective));
   if (o.turn_rate_options) {
     if (*o.turn_rate_options < 1)
       throw std::invalid_argument("--options: must be >= 1, got " +
@@ -34,8 +31,8 @@ void apply_overrides(Scenario& scenario, const PlannerOverrides& o) {
   // The overridden scenario must keep the loader's bounds (docs/scenario.md), which depend
   // on these values (sequences per robot, the information and distance budgets).
   if (o.turn_rate_options || o.lookahead) {
-    if (const auto problems = validate_scenario(scenario); !problems.empty()) {
-      throw std::invalid_argument("--options / --lookahead: " + problems.front());
+    if (const Status problems = validate_scenario(scenario); !problems.ok()) {
+      throw std::invalid_argument("--options / --lookahead: " + problems.message());
     }
   }
 }

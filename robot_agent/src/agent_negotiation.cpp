@@ -150,7 +150,10 @@ void AgentNode::Negotiate::negotiate(Outbox& out) {
       why = "behind the negotiation this robot holds";
     if (why.empty() && !state.finished && state.turn != own_turn_index_)
       why = "not this robot's turn";
-    if (why.empty()) why = negotiation_->restore(std::move(state));
+    if (why.empty()) {
+      if (const Status refused = negotiation_->restore(std::move(state)); !refused.ok())
+        why = refused.message();
+    }
     if (!why.empty()) node_.rejected_.reject(sample_name(*it), {RejectReason::out_of_range, why});
     it = node_.proposals_.erase(it);
   }

@@ -176,7 +176,7 @@ TEST(SecurityFilesTest, LayoutOfMakeCertsAndEnabled) {
 
 TEST_F(Security, EveryMissingFileIsNamed) {
   const SecurityFiles complete = security_files_in(directory(), "world");
-  EXPECT_EQ(complete.validate(), "");
+  EXPECT_TRUE(complete.validate().ok()) << complete.validate().message();
   const std::vector<std::pair<std::string SecurityFiles::*, std::string>> files = {
       {&SecurityFiles::identity_ca, "identity CA certificate"},
       {&SecurityFiles::identity_certificate, "identity certificate"},

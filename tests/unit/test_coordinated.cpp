@@ -83,14 +83,14 @@ std::vector<std::vector<RobotPlan>> play_handing_on(const PlanningProblem& p, in
     }
     if (robots[holder].finished()) break;
     const std::size_t next = *robots[holder].turn();
-    EXPECT_EQ(robots[next].restore(robots[holder].state()), "");
+    EXPECT_TRUE(robots[next].restore(robots[holder].state()).ok());
     holder = next;
     ++handovers;
   }
   std::vector<std::vector<RobotPlan>> out;
   for (std::size_t i = 0; i < n; ++i) {
     if (i != holder) {
-      EXPECT_EQ(robots[i].restore(robots[holder].state()), "");
+      EXPECT_TRUE(robots[i].restore(robots[holder].state()).ok());
     }
     EXPECT_TRUE(robots[i].finished());
     out.push_back(robots[i].plans());
@@ -362,7 +362,10 @@ TEST(Coordinated, RestoreRefusesInconsistentStates) {
   ASSERT_TRUE(source.accept(0, source.propose(0, Deadline::none()).robots.at(0)).ok());
   const NegotiationState good = source.state();
   Negotiation target(p, PlanningMethod::eets, 4);
-  auto refused = [&](NegotiationState s) { return !target.restore(std::move(s)).empty(); };
+  auto refused = [&](NegotiationState s) {
+    const Status why = target.restore(std::move(s));
+    return why.code() == StatusCode::invalid_input && !why.message().empty();
+  };
   NegotiationState s = good;
   s.current.pop_back();
   EXPECT_TRUE(refused(s)) << "a plan too few";
@@ -395,7 +398,7 @@ TEST(Coordinated, RestoreRefusesInconsistentStates) {
   EXPECT_TRUE(refused(s)) << "warm, and robots 2 and 3 have no plan";
   EXPECT_EQ(target.turn(), std::optional<std::size_t>{0})
       << "a refused state leaves the negotiation as it was";
-  EXPECT_EQ(target.restore(good), "");
+  EXPECT_TRUE(target.restore(good).ok());
   EXPECT_EQ(target.turn(), std::optional<std::size_t>{1});
   EXPECT_EQ(target.plans()[0].controls, alone.controls);
 
@@ -416,7 +419,7 @@ TEST(Coordinated, RestoreRefusesInconsistentStates) {
   s = warm_good;
   s.warm = false;
   EXPECT_TRUE(refused(s)) << "cold, and robot 3 has a plan before its greedy turn";
-  EXPECT_EQ(target.restore(warm_good), "")
+  EXPECT_TRUE(target.restore(warm_good).ok())
       << "a cold negotiation takes the warm state robot 1 handed on";
   EXPECT_TRUE(target.state().warm);
 }

@@ -45,16 +45,17 @@ TEST(Objective, TableIsInEnumOrderWithDistinctNonEmptyNamesAndDescriptions) {
 
 TEST(Objective, EveryNameRoundTripsAndUnknownNamesAreRefused) {
   for (const ObjectiveTraits& row : kObjectives) {
-    ObjectiveKind parsed =
-        row.kind == ObjectiveKind::min_eig ? ObjectiveKind::logdet : ObjectiveKind::min_eig;
-    ASSERT_TRUE(parse_objective(row.name, parsed)) << row.name;
-    EXPECT_EQ(parsed, row.kind);
-    EXPECT_EQ(std::string(to_string(parsed)), row.name);
+    const Expected<ObjectiveKind> parsed = parse_objective(row.name);
+    ASSERT_TRUE(parsed.ok()) << row.name;
+    EXPECT_EQ(parsed.value(), row.kind);
+    EXPECT_EQ(std::string(to_string(parsed.value())), row.name);
   }
   for (const char* bad : {"", "MIN_EIG", "min-eig", "min_eig ", "trace", "det"}) {
-    ObjectiveKind out = ObjectiveKind::trace_cov;
-    EXPECT_FALSE(parse_objective(bad, out)) << "'" << bad << "'";
-    EXPECT_EQ(out, ObjectiveKind::trace_cov) << "a refused name must leave the output alone";
+    const Expected<ObjectiveKind> refused = parse_objective(bad);
+    ASSERT_FALSE(refused.ok()) << "'" << bad << "'";
+    EXPECT_EQ(refused.status().code(), StatusCode::invalid_input);
+    EXPECT_EQ(refused.status().message(),
+              "expected min_eig, logdet or trace_cov, got '" + std::string(bad) + "'");
   }
 }
 

@@ -129,6 +129,16 @@ void expect_single_problem(const std::string& text, const std::string& prefix) {
   EXPECT_TRUE(contains(e.what(), prefix)) << e.what();
 }
 
+/// The problems of validate_scenario, one a line of its Status (none when valid).
+std::vector<std::string> problems_of(const Status& status) {
+  std::vector<std::string> out;
+  if (status.ok()) return out;
+  EXPECT_EQ(status.code(), StatusCode::invalid_input) << status.message();
+  std::istringstream lines(status.message());
+  for (std::string line; std::getline(lines, line);) out.push_back(line);
+  return out;
+}
+
 /// `problems` (of validate_scenario) are exactly as many as `prefixes`, each starting with its own.
 void expect_problems_start_with(const std::vector<std::string>& problems,
                                 const std::vector<std::string>& prefixes) {
@@ -165,7 +175,7 @@ TEST(ScenarioFiles, LoadsEveryShippedScenario) {
     ASSERT_NO_THROW(s = load_scenario(path.string()));
     EXPECT_EQ(s.source, path.string());
     EXPECT_FALSE(s.name.empty());
-    EXPECT_TRUE(validate_scenario(s).empty());
+    EXPECT_TRUE(validate_scenario(s).ok()) << validate_scenario(s).message();
     EXPECT_FALSE(s.robots.empty());
     EXPECT_FALSE(s.targets.empty());
   }
@@ -880,7 +890,7 @@ TEST(ScenarioBounds, InMemoryScenariosGetTheSameBounds) {
   s.robots[0].id = std::string(100, 'x');
   s.robots[1].sensor.bearing_sigma = 1e-300;
   s.targets[1].information(0, 0) = 1e308;
-  expect_problems_start_with(validate_scenario(s),
+  expect_problems_start_with(problems_of(validate_scenario(s)),
                              {
                                  "substeps: must be <= 1000",
                                  "robots[0].id: must be at most 64 bytes",
@@ -894,7 +904,7 @@ TEST(ScenarioBounds, InMemoryScenariosGetTheSameBounds) {
 
 TEST(ValidateScenario, InMemoryProblemsHaveKeyPathsAndNoFile) {
   Scenario s = parse_scenario(kValid, kFile);
-  EXPECT_TRUE(validate_scenario(s).empty());
+  EXPECT_TRUE(validate_scenario(s).ok()) << validate_scenario(s).message();
 
   s.robots[1].sensor.bearing_sigma = 0.0;
   s.robots[0].id = "r2";
@@ -902,7 +912,7 @@ TEST(ValidateScenario, InMemoryProblemsHaveKeyPathsAndNoFile) {
   s.robots[0].pose.phi = 4.0;
   s.planner.turn_rate_options = 0;
   s.step_duration = std::nan("");
-  const std::vector<std::string> problems = validate_scenario(s);
+  const std::vector<std::string> problems = problems_of(validate_scenario(s));
   expect_problems_start_with(
       problems, {
                     "step_duration: must be finite, got nan",
@@ -916,7 +926,7 @@ TEST(ValidateScenario, InMemoryProblemsHaveKeyPathsAndNoFile) {
 }
 
 TEST(ValidateScenario, DefaultConstructedScenarioIsInvalid) {
-  const std::vector<std::string> problems = validate_scenario(Scenario{});
+  const std::vector<std::string> problems = problems_of(validate_scenario(Scenario{}));
   EXPECT_FALSE(problems.empty());
   bool robots = false;
   bool targets = false;

@@ -401,10 +401,10 @@ void load_mutants(const std::string& original, const std::string& extension, int
       const Scenario s = parse_scenario(text, file);
       watchdog.end();
       ++tally.accepted;
-      const std::vector<std::string> problems = validate_scenario(s);
-      EXPECT_TRUE(problems.empty())
-          << file << " was accepted but is invalid: " << testing::PrintToString(problems) << "\n"
-          << escaped(text);
+      const Status problems = validate_scenario(s);
+      EXPECT_TRUE(problems.ok()) << file << " was accepted but is invalid: " << problems.message()
+                                 << "\n"
+                                 << escaped(text);
     } catch (const ScenarioError& e) {
       watchdog.end();
       ++tally.refused;

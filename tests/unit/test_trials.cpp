@@ -67,7 +67,7 @@ TEST(TrialGenerator, DrawsWithinTheDocumentedRanges) {
     o.layout = layout;
     for (int i = 0; i < 50; ++i) {
       const Scenario s = generate_trial(o, 11, i).value();
-      EXPECT_TRUE(validate_scenario(s).empty());
+      EXPECT_TRUE(validate_scenario(s).ok()) << validate_scenario(s).message();
       EXPECT_EQ(s.name, "trial-" + trial_number(i));
       EXPECT_EQ(s.steps, o.steps);
       EXPECT_EQ(s.planner.lookahead, 3);
@@ -181,7 +181,7 @@ TEST(TrialGenerator, PaperLayoutKeepsEveryTrialFeasible) {
     for (int i = 0; i < 200; ++i) {
       SCOPED_TRACE("seed " + std::to_string(seed) + " trial " + std::to_string(i));
       const Scenario s = generate_trial(o, seed, i).value();
-      ASSERT_TRUE(validate_scenario(s).empty());
+      ASSERT_TRUE(validate_scenario(s).ok()) << validate_scenario(s).message();
       std::vector<Pose> poses;
       for (const auto& r : s.robots) poses.push_back(r.pose);
       const PlanningProblem problem = make_problem(s, poses, initial_state(s));

@@ -1,6 +1,7 @@
 #include "vantage/analysis/trials.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -10,6 +11,7 @@
 #include "vantage/io/scenario.hpp"
 #include "vantage/model/angles.hpp"
 #include "vantage/model/motion.hpp"
+#include "vantage/model/name_lookup.hpp"
 #include "vantage/model/noise.hpp"
 
 namespace vantage {
@@ -26,17 +28,10 @@ const char* to_string(StartLayout layout) {
   return "spread";
 }
 
-bool parse_layout(const std::string& text, StartLayout& out) {
-  if (text == "spread") {
-    out = StartLayout::spread;
-  } else if (text == "together") {
-    out = StartLayout::together;
-  } else if (text == "paper") {
-    out = StartLayout::paper;
-  } else {
-    return false;
-  }
-  return true;
+Expected<StartLayout> parse_layout(std::string_view text) {
+  return lookup_name(text, std::array{NamedValue<StartLayout>{"spread", StartLayout::spread},
+                                      NamedValue<StartLayout>{"together", StartLayout::together},
+                                      NamedValue<StartLayout>{"paper", StartLayout::paper}});
 }
 
 namespace {
@@ -324,9 +319,9 @@ Expected<Scenario> generate_trial(const TrialOptions& o, std::uint64_t seed, int
                                  to_string(o.layout) + ", " + std::to_string(o.robot_separation) +
                                  " m apart) clear of the targets");
 
-  if (const auto problems = validate_scenario(s); !problems.empty())
+  if (const Status problems = validate_scenario(s); !problems.ok())
     return Status::failure("generated trial " + std::to_string(index) +
-                           " is invalid: " + problems.front());
+                           " is invalid: " + problems.message());
   return s;
 }
 

@@ -100,8 +100,8 @@ std::array<SecurityFile, 6> named_files(const SecurityFiles& files) {
 /// The DDS Security properties of Fast DDS 2.9's builtin plugins (nine: three plugins and
 /// six files), with every file checked to exist first.
 void add_security_properties(fdds::DomainParticipantQos& qos, const SecurityFiles& files) {
-  if (const std::string problem = files.validate(); !problem.empty()) {
-    throw std::runtime_error("vantage::dds: " + problem);
+  if (const Status problem = files.validate(); !problem.ok()) {
+    throw std::runtime_error("vantage::dds: " + problem.message());
   }
   auto& properties = qos.properties().properties();
   properties.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
@@ -121,14 +121,15 @@ bool SecurityFiles::enabled() const {
          !permissions_ca.empty() || !governance.empty() || !permissions.empty();
 }
 
-std::string SecurityFiles::validate() const {
+Status SecurityFiles::validate() const {
   const std::string hint = " (deploy/security/make-certs.sh makes the files of every identity)";
   for (const SecurityFile& file : named_files(*this)) {
-    if (file.path.empty()) return std::string("DDS Security: no ") + file.what + " given" + hint;
+    if (file.path.empty())
+      return Status::invalid_input(std::string("DDS Security: no ") + file.what + " given" + hint);
     std::error_code error;
     if (!std::filesystem::is_regular_file(file.path, error)) {
-      return std::string("DDS Security: ") + file.what + " '" + file.path + "' does not exist" +
-             hint;
+      return Status::invalid_input(std::string("DDS Security: ") + file.what + " '" + file.path +
+                                   "' does not exist" + hint);
     }
   }
   return {};

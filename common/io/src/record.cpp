@@ -333,14 +333,16 @@ RecordPlan parse_plan(LineReader& in, const Json& json) {
     }
     for (auto it = by->begin(); it != by->end(); ++it) {
       const std::string path = "plan.by." + it.key();
-      PlanSource source = PlanSource::planner;
-      if (!it->is_string() || !parse_plan_source(it->get<std::string>(), source)) {
+      // Not a string: no name, refused like an unknown one.
+      const Expected<PlanSource> source =
+          parse_plan_source(it->is_string() ? it->get<std::string>() : std::string());
+      if (!source.ok()) {
         in.fail(path,
                 "expected \"planner\", \"agent\" or \"held\", got " +
                     (it->is_string() ? "\"" + it->get<std::string>() + "\"" : type_name(*it)));
         return plan;
       }
-      plan.by.emplace_back(it.key(), source);
+      plan.by.emplace_back(it.key(), source.value());
     }
   }
   if (const auto own = json.find("own_state"); own != json.end())

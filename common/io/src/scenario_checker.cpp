@@ -389,13 +389,14 @@ void scenario_detail::check_semantics(const Scenario& s, std::vector<Problem>& o
   SemanticChecker(out).check(s);
 }
 
-std::vector<std::string> validate_scenario(const Scenario& scenario) {
+Status validate_scenario(const Scenario& scenario) {
   std::vector<Problem> problems;
   scenario_detail::check_semantics(scenario, problems);
-  std::vector<std::string> out;
-  out.reserve(problems.size());
-  for (const Problem& p : problems) out.push_back(p.key + ": " + p.message);
-  return out;
+  if (problems.empty()) return {};
+  std::string message;
+  for (const Problem& p : problems)
+    message += (message.empty() ? "" : "\n") + p.key + ": " + p.message;
+  return Status::invalid_input(std::move(message));
 }
 
 }  // namespace vantage

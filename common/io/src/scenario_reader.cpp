@@ -440,10 +440,12 @@ class Reader {
   template <typename Enum, std::size_t N>
   void read_choice(const YAML::Node& node, const std::string& path,
                    const std::array<std::string_view, N>& names,
-                   bool (*parse)(const std::string&, Enum&), Enum& out) {
+                   Expected<Enum> (*parse)(std::string_view), Enum& out) {
     std::string text;
     if (!read_string(node, path, text)) return;
-    if (!parse(text, out)) {
+    if (const Expected<Enum> parsed = parse(text); parsed.ok()) {
+      out = parsed.value();
+    } else {
       std::vector<std::string_view> list(names.begin(), names.end());
       problem(path, line_for_node(path, node),
               "must be one of: " + join(list, ", ") + "; got '" + shown(text) + "'");

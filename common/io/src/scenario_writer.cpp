@@ -39,8 +39,8 @@ std::string list(std::initializer_list<double> values) {
 }  // namespace
 
 std::string format_scenario_yaml(const Scenario& s, const std::string& comment) {
-  if (const auto problems = validate_scenario(s); !problems.empty())
-    throw std::invalid_argument("cannot write an invalid scenario: " + problems.front());
+  if (const Status problems = validate_scenario(s); !problems.ok())
+    throw std::invalid_argument("cannot write an invalid scenario: " + problems.message());
   std::ostringstream out;
   if (!comment.empty()) {
     std::istringstream lines(comment);

@@ -1,17 +1,15 @@
 #include "vantage/model/objective.hpp"
 
+#include "vantage/model/name_lookup.hpp"
+
 namespace vantage {
 
 const char* to_string(ObjectiveKind kind) { return objective_traits(kind).name; }
 
-bool parse_objective(const std::string& text, ObjectiveKind& out) {
-  for (const ObjectiveTraits& row : kObjectives) {
-    if (text == row.name) {
-      out = row.kind;
-      return true;
-    }
-  }
-  return false;
+Expected<ObjectiveKind> parse_objective(std::string_view text) {
+  for (const ObjectiveTraits& row : kObjectives)
+    if (text == row.name) return row.kind;
+  return unknown_name(objective_names(", ", " or "), text);
 }
 
 std::string objective_names(std::string_view separator) {

@@ -1,5 +1,9 @@
 #include "vantage/model/types.hpp"
 
+#include <array>
+
+#include "vantage/model/name_lookup.hpp"
+
 namespace vantage {
 
 const char* to_string(PlanningMode mode) {
@@ -73,52 +77,28 @@ const char* to_string(PlanSource source) {
   return "unknown";
 }
 
-bool parse_robot_io(const std::string& text, RobotIoKind& out) {
-  if (text == "simulated")
-    out = RobotIoKind::simulated;
-  else if (text == "ros2")
-    out = RobotIoKind::ros2;
-  else
-    return false;
-  return true;
+Expected<RobotIoKind> parse_robot_io(std::string_view text) {
+  return lookup_name(text, std::array{NamedValue<RobotIoKind>{"simulated", RobotIoKind::simulated},
+                                      NamedValue<RobotIoKind>{"ros2", RobotIoKind::ros2}});
 }
 
-bool parse_mode(const std::string& text, PlanningMode& out) {
-  if (text == "centralised") {
-    out = PlanningMode::centralised;
-    return true;
-  }
-  if (text == "decentralised") {
-    out = PlanningMode::decentralised;
-    return true;
-  }
-  if (text == "coordinated") {
-    out = PlanningMode::coordinated;
-    return true;
-  }
-  return false;
+Expected<PlanningMode> parse_mode(std::string_view text) {
+  return lookup_name(
+      text, std::array{NamedValue<PlanningMode>{"centralised", PlanningMode::centralised},
+                       NamedValue<PlanningMode>{"decentralised", PlanningMode::decentralised},
+                       NamedValue<PlanningMode>{"coordinated", PlanningMode::coordinated}});
 }
 
-bool parse_method(const std::string& text, PlanningMethod& out) {
-  if (text == "eets") {
-    out = PlanningMethod::eets;
-    return true;
-  }
-  if (text == "eets+sqp") {
-    out = PlanningMethod::eets_sqp;
-    return true;
-  }
-  return false;
+Expected<PlanningMethod> parse_method(std::string_view text) {
+  return lookup_name(text,
+                     std::array{NamedValue<PlanningMethod>{"eets", PlanningMethod::eets},
+                                NamedValue<PlanningMethod>{"eets+sqp", PlanningMethod::eets_sqp}});
 }
 
-bool parse_plan_source(const std::string& text, PlanSource& out) {
-  for (PlanSource s : {PlanSource::planner, PlanSource::agent, PlanSource::held}) {
-    if (text == to_string(s)) {
-      out = s;
-      return true;
-    }
-  }
-  return false;
+Expected<PlanSource> parse_plan_source(std::string_view text) {
+  return lookup_name(text, std::array{NamedValue<PlanSource>{"planner", PlanSource::planner},
+                                      NamedValue<PlanSource>{"agent", PlanSource::agent},
+                                      NamedValue<PlanSource>{"held", PlanSource::held}});
 }
 
 int robot_index(const Scenario& scenario, const std::string& id) {

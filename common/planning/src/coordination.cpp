@@ -255,25 +255,30 @@ void Negotiation::next_descent_turn(std::size_t from) {
   state_.finished = true;  // nobody can improve the plan alone
 }
 
-std::string Negotiation::restore(NegotiationState state) {
+Status Negotiation::restore(NegotiationState state) {
+  const auto refused = [](std::string why) { return Status::invalid_input(std::move(why)); };
   const std::size_t n = problem_.robots.size();
   const std::string of_n = " (the negotiation has " + std::to_string(n) + " robots)";
   if (state.alone.size() != n || state.current.size() != n || state.searched_at.size() != n ||
       state.changed_at.size() != n)
-    return "the state has " + std::to_string(state.current.size()) + " plans" + of_n;
+    return refused("the state has " + std::to_string(state.current.size()) + " plans" + of_n);
   // Round rounds+2 is where a capped descent ends (next_descent_turn).
   if (state.round < 1 || state.round > rounds_ + 2)
-    return "round " + std::to_string(state.round) + " outside 1.." + std::to_string(rounds_ + 2);
-  if (state.finished && n > 0 && state.round < 2) return "a finished negotiation in round 1";
-  if (!state.finished && state.turn >= n) return "turn " + std::to_string(state.turn) + of_n;
+    return refused("round " + std::to_string(state.round) + " outside 1.." +
+                   std::to_string(rounds_ + 2));
+  if (state.finished && n > 0 && state.round < 2)
+    return refused("a finished negotiation in round 1");
+  if (!state.finished && state.turn >= n)
+    return refused("turn " + std::to_string(state.turn) + of_n);
   if (state.moves < 0 || state.improvements < 0 || state.improvements > state.moves)
-    return "improvements " + std::to_string(state.improvements) + " of " +
-           std::to_string(state.moves) + " moves";
+    return refused("improvements " + std::to_string(state.improvements) + " of " +
+                   std::to_string(state.moves) + " moves");
   // Round 1: a warm greedy turn is a move, a cold one is not.
   if (!state.finished && state.round == 1 &&
       state.moves != (state.warm ? static_cast<long>(state.turn) : 0))
-    return std::to_string(state.moves) + " moves at greedy turn " + std::to_string(state.turn) +
-           (state.warm ? " (warm: one per turn)" : " (cold: none)");
+    return refused(std::to_string(state.moves) + " moves at greedy turn " +
+                   std::to_string(state.turn) +
+                   (state.warm ? " (warm: one per turn)" : " (cold: none)"));
   for (std::size_t i = 0; i < n; ++i) {
     if (state.alone[i].controls.empty() && !state_.alone[i].controls.empty())
       state.alone[i] = state_.alone[i];
@@ -282,18 +287,18 @@ std::string Negotiation::restore(NegotiationState state) {
          {std::pair{&state.alone[i], "an alone plan"}, {&state.current[i], "a plan"}}) {
       if (plan->controls.empty()) {
         if (played || (state.warm && plan == &state.current[i]))
-          return std::string(what) + " of robot " + std::to_string(i) + " is missing";
+          return refused(std::string(what) + " of robot " + std::to_string(i) + " is missing");
         continue;
       }
       if (const Status why = plan_problem(*plan, what); !why.ok())
-        return why.message() + " (robot " + std::to_string(i) + ")";
+        return refused(why.message() + " (robot " + std::to_string(i) + ")");
     }
     if (!played && !state.warm && !state.current[i].controls.empty())
-      return "robot " + std::to_string(i) + " has a plan before its greedy turn (cold)";
+      return refused("robot " + std::to_string(i) + " has a plan before its greedy turn (cold)");
     if (state.searched_at[i] < -1 || state.searched_at[i] > state.moves ||
         state.changed_at[i] < 0 || state.changed_at[i] > state.moves)
-      return "move counters of robot " + std::to_string(i) + " outside 0.." +
-             std::to_string(state.moves);
+      return refused("move counters of robot " + std::to_string(i) + " outside 0.." +
+                     std::to_string(state.moves));
   }
   state_ = std::move(state);
   return {};

@@ -119,11 +119,9 @@ void add_process_flags(CLI::App& app, ProcessFlags& flags,
 
 Scenario load_for_process(const ProcessFlags& flags) {
   Scenario s = load_scenario(flags.scenario);
-  if (!flags.mode.empty() && !parse_mode(flags.mode, s.planner.mode))
-    throw std::invalid_argument(
-        "--mode: expected centralised, decentralised or coordinated, got '" + flags.mode + "'");
-  if (!flags.method.empty() && !parse_method(flags.method, s.planner.method))
-    throw std::invalid_argument("--method: expected eets or eets+sqp, got '" + flags.method + "'");
+  if (!flags.mode.empty()) s.planner.mode = app::flag_value("--mode", parse_mode(flags.mode));
+  if (!flags.method.empty())
+    s.planner.method = app::flag_value("--method", parse_method(flags.method));
   if (!flags.realtime)
     if (const Status why = ros2_lockstep_refusal(s); !why.ok())
       throw std::invalid_argument(why.message());
@@ -536,8 +534,8 @@ int run_over_dds(Node& node, const RunOptions& options) {
     if (!options.security_dir.empty()) {
       bo.security = dds::security_files_in(options.security_dir, options.security_identity);
       bo.authenticated_names = authenticated_names(options.known_robot_ids);
-      if (const std::string problem = bo.security.validate(); !problem.empty()) {
-        log.error(problem);  // bad input, like a missing scenario file
+      if (const Status problem = bo.security.validate(); !problem.ok()) {
+        log.error(problem.message());  // bad input, like a missing scenario file
         return app::exit_code::bad_input;
       }
     }

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 #include "vantage/model/status.hpp"
 #include "vantage/model/types.hpp"
@@ -30,8 +31,9 @@ namespace vantage {
 ///             every robot has a feasible plan at k = 0.
 enum class StartLayout { spread, together, paper };
 [[nodiscard]] const char* to_string(StartLayout layout);
-/// Returns false (and leaves `out` alone) on an unknown name.
-bool parse_layout(const std::string& text, StartLayout& out);
+/// The layout a name stands for; an unknown name: invalid_input "expected spread, together or
+/// paper, got '<text>'" (name_lookup.hpp).
+[[nodiscard]] Expected<StartLayout> parse_layout(std::string_view text);
 
 /// A closed interval a quantity is drawn from uniformly; lo == hi gives the constant lo.
 struct Range {

@@ -4,8 +4,12 @@
 
 #include <CLI/CLI.hpp>
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <string_view>
+#include <utility>
 
+#include "vantage/model/status.hpp"
 #include "vantage/protocol/log.hpp"
 
 namespace vantage::app {
@@ -50,6 +54,16 @@ inline constexpr int interrupted = 130;
 /// plan, sim, run, check)", "vantage sim: unknown flag '--frob'"), then a pointer to --help.
 [[nodiscard]] std::optional<int> parse_command_line(CLI::App& app, int argc,
                                                     const char* const* argv);
+
+/// The value of a flag parsed by the core (parse_mode, ...); a refused value throws
+/// std::invalid_argument "<flag>: <why>" (exit code 2 at the entry point: docs/architecture.md,
+/// "The error rule").
+template <class T>
+[[nodiscard]] T flag_value(std::string_view flag, Expected<T> parsed) {
+  if (!parsed.ok())
+    throw std::invalid_argument(std::string(flag) + ": " + parsed.status().message());
+  return std::move(parsed).value();
+}
 
 /// Adds --log-level trace|debug|info|warn|error|off (default: the value of `level`).
 CLI::Option* add_log_level_option(CLI::App& app, LogLevel& level);

@@ -37,6 +37,7 @@
 #include <utility>
 #include <vector>
 
+#include "vantage/model/status.hpp"
 #include "vantage/model/types.hpp"
 #include "vantage/protocol/log.hpp"
 #include "vantage/protocol/messages.hpp"
@@ -151,9 +152,10 @@ struct SecurityFiles {
   std::string permissions;           ///< this identity's signed grant (<identity>.permissions.p7s)
   /// True when any file is named.
   [[nodiscard]] bool enabled() const;
-  /// "" when every file is named and exists, else what is wrong with the first that is not,
-  /// e.g. "DDS Security: governance document 'certs/governance.p7s' does not exist".
-  [[nodiscard]] std::string validate() const;
+  /// Success when every file is named and exists, else an invalid_input Status saying what is
+  /// wrong with the first that is not, e.g. "DDS Security: governance document
+  /// 'certs/governance.p7s' does not exist".
+  [[nodiscard]] Status validate() const;
 };
 
 /// The files of `identity` ("world", "planner", "agent.<robot id>") in a directory made by

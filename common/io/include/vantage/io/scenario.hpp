@@ -41,9 +41,10 @@ class ScenarioError : public std::runtime_error {
 /// read_scenario for the edges and tests that take the scenario whole: throws ScenarioError.
 [[nodiscard]] Scenario parse_scenario(const std::string& text, const std::string& source);
 
-/// Checks an in-memory scenario (what load_scenario checks after parsing): returns the list
-/// of problems, empty when valid. Lets code that builds scenarios (tests, overrides from the
-/// command line) get the same checks.
-[[nodiscard]] std::vector<std::string> validate_scenario(const Scenario& scenario);
+/// Checks an in-memory scenario (what load_scenario checks after parsing): success when valid,
+/// else an invalid_input Status with every problem, one a line ("key: what is wrong", in the
+/// order of the scenario's keys, no file). Lets code that builds scenarios (tests, overrides
+/// from the command line) get the same checks.
+Status validate_scenario(const Scenario& scenario);
 
 }  // namespace vantage

@@ -15,6 +15,7 @@
 #include <string_view>
 #include <type_traits>
 
+#include "vantage/model/status.hpp"
 #include "vantage/model/sym2.hpp"
 
 namespace vantage {
@@ -117,8 +118,9 @@ static_assert(
 /// The name of `kind` in files and on the command line.
 [[nodiscard]] const char* to_string(ObjectiveKind kind);
 
-/// Parses a name; returns false (and leaves `out` alone) on an unknown name.
-bool parse_objective(const std::string& text, ObjectiveKind& out);
+/// The objective a name stands for; an unknown name: invalid_input "expected min_eig, logdet
+/// or trace_cov, got '<text>'" (name_lookup.hpp).
+[[nodiscard]] Expected<ObjectiveKind> parse_objective(std::string_view text);
 
 /// Every name in table order, joined: (" | ") -> "min_eig | logdet | trace_cov".
 [[nodiscard]] std::string objective_names(std::string_view separator);

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "vantage/model/objective.hpp"
@@ -114,12 +115,13 @@ const char* to_string(PlanningMode mode);
 const char* to_string(PlanningMethod method);
 /// "planner", "agent", "held" (as in the run record's plan.by); "unknown" for another value.
 const char* to_string(PlanSource source);
-/// Parse helpers: return false (and leave `out` alone) on an unknown name.
-bool parse_mode(const std::string& text, PlanningMode& out);
-/// "simulated" / "ros2"; false (out unchanged) otherwise.
-bool parse_robot_io(const std::string& text, RobotIoKind& out);
-bool parse_method(const std::string& text, PlanningMethod& out);
-bool parse_plan_source(const std::string& text, PlanSource& out);
+/// The value a name stands for; an unknown name: invalid_input "expected <the names>, got
+/// '<text>'" (name_lookup.hpp), for the caller to put its key or flag before.
+[[nodiscard]] Expected<PlanningMode> parse_mode(std::string_view text);
+/// "simulated" / "ros2".
+[[nodiscard]] Expected<RobotIoKind> parse_robot_io(std::string_view text);
+[[nodiscard]] Expected<PlanningMethod> parse_method(std::string_view text);
+[[nodiscard]] Expected<PlanSource> parse_plan_source(std::string_view text);
 
 /// Index of a robot / target by id, or -1.
 [[nodiscard]] int robot_index(const Scenario& scenario, const std::string& id);

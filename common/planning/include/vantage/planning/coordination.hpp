@@ -104,10 +104,10 @@ class Negotiation {
   /// The state to hand on with the turn.
   [[nodiscard]] const NegotiationState& state() const { return state_; }
   /// Takes a state handed on by another robot of the same negotiation (same problem, method
-  /// and rounds). Empty on success, else what is inconsistent in it (sizes, turn rates, the
-  /// round or turn, the move counters); the negotiation is unchanged then. An alone plan
-  /// known here and absent from `state` is kept.
-  [[nodiscard]] std::string restore(NegotiationState state);
+  /// and rounds). On failure an invalid_input Status saying what is inconsistent in it (sizes,
+  /// turn rates, the round or turn, the move counters); the negotiation is unchanged then. An
+  /// alone plan known here and absent from `state` is kept.
+  Status restore(NegotiationState state);
 
  private:
   /// The one-robot problem robot `robot` solves against `fixed` (one plan per robot of the
