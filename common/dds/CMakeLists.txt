@@ -23,6 +23,9 @@ add_custom_command(
 
 add_library(vantage_dds STATIC
   src/bus.cpp
+  src/bus_discovery.cpp
+  src/bus_endpoints.cpp
+  src/bus_security.cpp
   src/peer_table.cpp
   src/disposal_filter.cpp
   src/convert.cpp
