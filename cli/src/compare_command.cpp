@@ -212,9 +212,9 @@ std::vector<Pose> initial_poses(const Scenario& s) {
 void count_turn_rates(const PlanningProblem& problem, const PlanResult& plan, OneShotResult& out) {
   for (std::size_t r = 0; r < plan.robots.size(); ++r) {
     const double bound = problem.robots[r].spec.max_turn_rate;
-    const auto& omegas = plan.robots[r].controls;
-    for (std::size_t s = 0; s < omegas.size(); ++s) {
-      const bool at = at_turn_rate_bound(omegas[s], bound);
+    const auto& controls = plan.robots[r].controls;
+    for (std::size_t s = 0; s < controls.size(); ++s) {
+      const bool at = at_turn_rate_bound(controls[s], bound);
       ++out.controls;
       out.controls_at_bound += at ? 1 : 0;
       if (s == 0) out.first_at_bound += at ? 1 : 0;

@@ -323,9 +323,9 @@ TEST(CompareTurnRates, TheReportsShareAtTheBoundFollowsFromTheTrialFiles) {
       const auto json = nlohmann::json::parse(run_plan(file, overrides, std::nullopt));
       const Scenario s = load_scenario(file);
       for (const auto& robot : s.robots) {
-        const auto omegas = json["controls"][robot.id].get<std::vector<double>>();
-        for (std::size_t k = 0; k < omegas.size(); ++k) {
-          const bool at = std::fabs(omegas[k]) >= robot.max_turn_rate * (1.0 - 1e-9);
+        const auto robot_controls = json["controls"][robot.id].get<std::vector<double>>();
+        for (std::size_t k = 0; k < robot_controls.size(); ++k) {
+          const bool at = std::fabs(robot_controls[k]) >= robot.max_turn_rate * (1.0 - 1e-9);
           ++controls;
           at_bound += at ? 1 : 0;
           if (k == 0) {

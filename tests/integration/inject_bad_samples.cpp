@@ -167,7 +167,7 @@ vantage_msgs::Plan plan(const std::string& robot, int k, std::vector<double> con
   vantage_msgs::Plan s;
   s.robot_id(robot);
   s.k(k);
-  s.omegas(std::move(controls));
+  s.controls(std::move(controls));
   s.step_multiplier(1);
   s.objective(objective);
   s.tiebreak(0.0);

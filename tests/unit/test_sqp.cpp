@@ -28,7 +28,7 @@ using vantage::testing::random_problem;
 namespace {
 
 /// Random turn rates within each robot's bounds, one vector per robot.
-std::vector<std::vector<double>> random_omegas(const PlanningProblem& p, std::mt19937_64& rng) {
+std::vector<std::vector<double>> random_controls(const PlanningProblem& p, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<std::vector<double>> out;
   for (const auto& r : p.robots) {
@@ -155,7 +155,7 @@ TEST(SqpModel, AnalyticJacobianMatchesCentralDifferences) {
       ASSERT_TRUE(r.ok()) << r.message;
       for (const auto& rp : r.robots) seed.push_back(rp.controls);
     } else {
-      seed = random_omegas(p, rng);
+      seed = random_controls(p, rng);
     }
     const detail::SqpModel model(p, seed);
     ASSERT_EQ(model.dimension(), p.robots.size() * static_cast<std::size_t>(p.lookahead) + 1);
@@ -163,7 +163,7 @@ TEST(SqpModel, AnalyticJacobianMatchesCentralDifferences) {
     if (p.no_go_radius > 0.0) ++with_no_go;
     for (int point = 0; point < 4; ++point) {
       // Points anywhere within the bounds; point 0 is the seed itself.
-      const auto w = point == 0 ? seed : random_omegas(p, rng);
+      const auto w = point == 0 ? seed : random_controls(p, rng);
       std::vector<double> x;
       for (const auto& rw : w) x.insert(x.end(), rw.begin(), rw.end());
       const double j0 = model.model_objective(x.data());

@@ -89,7 +89,7 @@ vantage_msgs::Plan to_idl(const PlanMsg& msg) {
   vantage_msgs::Plan out;
   out.robot_id(msg.robot_id);
   out.k(msg.k);
-  out.omegas(msg.controls);
+  out.controls(msg.controls);
   out.step_multiplier(msg.step_multiplier);
   out.objective(msg.objective);
   out.tiebreak(msg.tiebreak);
@@ -105,7 +105,7 @@ PlanMsg from_idl(const vantage_msgs::Plan& sample) {
   PlanMsg out;
   out.robot_id = sample.robot_id();
   out.k = sample.k();
-  out.controls = sample.omegas();
+  out.controls = sample.controls();
   out.step_multiplier = sample.step_multiplier();
   out.objective = sample.objective();
   out.tiebreak = sample.tiebreak();
@@ -204,7 +204,7 @@ std::vector<vantage_msgs::NegotiatedPlan> to_idl(const std::vector<TurnRatePlan>
   out.reserve(plans.size());
   for (const TurnRatePlan& p : plans) {
     vantage_msgs::NegotiatedPlan e;
-    e.omegas(p.controls);
+    e.controls(p.controls);
     e.step_multiplier(p.step_multiplier);
     out.push_back(std::move(e));
   }
@@ -214,7 +214,7 @@ std::vector<vantage_msgs::NegotiatedPlan> to_idl(const std::vector<TurnRatePlan>
 std::vector<TurnRatePlan> from_idl(const std::vector<vantage_msgs::NegotiatedPlan>& plans) {
   std::vector<TurnRatePlan> out;
   out.reserve(plans.size());
-  for (const auto& e : plans) out.push_back({e.omegas(), e.step_multiplier()});
+  for (const auto& e : plans) out.push_back({e.controls(), e.step_multiplier()});
   return out;
 }
 

@@ -104,7 +104,7 @@ class HeadingRuns {
         keep && turn_rate_options_ == static_cast<std::size_t>(turn_rate_options) &&
         run_length_ == run_length &&
         std::bit_cast<std::uint64_t>(dt_) == std::bit_cast<std::uint64_t>(dt) &&
-        std::equal(controls, controls + turn_rate_options, omegas_.begin(), omegas_.end(),
+        std::equal(controls, controls + turn_rate_options, turn_rates_.begin(), turn_rates_.end(),
                    [](double a, double b) {
                      return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
                    });
@@ -112,7 +112,7 @@ class HeadingRuns {
       turn_rate_options_ = static_cast<std::size_t>(turn_rate_options);
       run_length_ = run_length;
       dt_ = dt;
-      omegas_.assign(controls, controls + turn_rate_options);
+      turn_rates_.assign(controls, controls + turn_rate_options);
       stride_ = 2 * (static_cast<std::size_t>(run_length) + 1);
       groups_ = 0;
     }
@@ -161,7 +161,7 @@ class HeadingRuns {
     const int run_length = run_length_;
     for (std::size_t o = 0; o < turn_rate_options_; ++o) {
       double* t = trig_.data() + (g * turn_rate_options_ + o) * stride_;
-      const double omega = omegas_[o];
+      const double omega = turn_rates_[o];
       double c = c0;
       double s = s0;
       double heading = phi;
@@ -204,7 +204,7 @@ class HeadingRuns {
   std::size_t turn_rate_options_ = 0, stride_ = 0, mask_ = 0, groups_ = 0;
   int run_length_ = 0;
   double dt_ = 0.0;
-  std::vector<double> omegas_;
+  std::vector<double> turn_rates_;
   std::vector<std::uint64_t> keys_;
   std::vector<std::size_t> slots_;
   std::vector<std::uint64_t> start_;  // start heading bits of each group

@@ -44,7 +44,7 @@ SqpModel::SqpModel(const PlanningProblem& problem, const std::vector<std::vector
   if (problem.no_go_radius > 0.0) constraints_ += n_ * substeps_total * m_;
   constraints_ += bearings_.size() * (angle_limited_ ? 3 : 1);
   std::vector<double> seed_x;
-  for (const auto& omegas : seed) seed_x.insert(seed_x.end(), omegas.begin(), omegas.end());
+  for (const auto& controls : seed) seed_x.insert(seed_x.end(), controls.begin(), controls.end());
   const double seed_objective = model_objective(seed_x.data());
   if (std::isfinite(seed_objective) && seed_objective > 0.0) scale_ = seed_objective;
 }
@@ -243,18 +243,18 @@ void constraint_block(unsigned, double* result, unsigned, const double* x, doubl
 PlanResult refine_with_sqp(const PlanningProblem& problem, PlanResult seed,
                            const Deadline& deadline) {
   if (!seed.ok() || seed.status == PlanStatus::stopped) return seed;
-  std::vector<std::vector<double>> seed_omegas;
+  std::vector<std::vector<double>> seed_controls;
   std::vector<TurnRatePlan> seed_plan;
   for (const auto& rp : seed.robots) {
     if (rp.step_multiplier == 1) {
-      seed_omegas.push_back(rp.controls);
+      seed_controls.push_back(rp.controls);
     } else {
       // A zero-information plan spans c steps per control; on the normal horizon its
       // first control is what will be applied, held for the N steps.
-      seed_omegas.push_back(
+      seed_controls.push_back(
           std::vector<double>(static_cast<std::size_t>(problem.lookahead), rp.controls.front()));
     }
-    seed_plan.push_back({seed_omegas.back(), 1});
+    seed_plan.push_back({seed_controls.back(), 1});
   }
   const PlanEvaluation seed_eval = evaluate_plan(problem, seed_plan);
   if (!seed_eval.feasible()) {
@@ -267,13 +267,13 @@ PlanResult refine_with_sqp(const PlanningProblem& problem, PlanResult seed,
     seed.message = "SQP refinement is defined for min_eig only; EETS plan kept";
     return seed;
   }
-  SqpModel model(problem, seed_omegas);
+  SqpModel model(problem, seed_controls);
   const std::size_t dim = model.dimension();
   std::vector<double> x(dim), lower(dim), upper(dim);
   for (std::size_t r = 0; r < problem.robots.size(); ++r) {
     for (std::size_t s = 0; s < static_cast<std::size_t>(problem.lookahead); ++s) {
       const std::size_t v = r * static_cast<std::size_t>(problem.lookahead) + s;
-      x[v] = seed_omegas[r][s];
+      x[v] = seed_controls[r][s];
       lower[v] = -problem.robots[r].spec.max_turn_rate;
       upper[v] = problem.robots[r].spec.max_turn_rate;
     }

@@ -306,8 +306,8 @@ std::string ViewMessages::plan(const RecordLine& line) const {
   const RecordPlan& p = *line.plan;
   Json controls = Json::object(), by = Json::object();
   Json multipliers = Json::object();
-  for (const auto& [id, omegas] : p.controls) {
-    controls[id] = omegas;
+  for (const auto& [id, robot_controls] : p.controls) {
+    controls[id] = robot_controls;
     multipliers[id] = 1;  // the record names only the robots whose c > 1 (docs/record.md)
   }
   for (const auto& [id, c] : p.step_multiplier) multipliers[id] = c;
