@@ -7,7 +7,8 @@
 Runs `vantage run --secure` RUNS times (a copy of the scenario cut to --steps steps: the
 start-up is what is measured) and prints a table: exit code, seconds from the launch to the
 world's step 0, robots live at step 0, wall time, and the UDP datagrams the kernel dropped
-for full socket buffers meanwhile (RcvbufErrors, /proc/net/snmp: the whole machine's).
+for full socket buffers meanwhile (RcvbufErrors, /proc/net/snmp: the whole machine's); then,
+per failed run, its first error or warning lines and its log (kept in a temporary directory).
 docs/protocol.md, "Security", says why the start-up is paced. Domains 200.. (the benchmarks'
 range, tests/integration/CMakeLists.txt). Standard library only.
 """
@@ -52,6 +53,7 @@ def main():
     print("| run | exit | to step 0 [s] | robots live at step 0 | wall [s] | UDP drops |")
     print("|---|---|---|---|---|---|")
     complete = 0
+    failures = []
     for run in range(args.runs):
         out = os.path.join(work, f"run{run}")
         before = rcvbuf_errors()
@@ -60,7 +62,9 @@ def main():
                                  "--domain", str(args.domain_base + run % 16), "--out", out],
                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         to_step0, live = None, "-"
+        log_lines = []
         for line in proc.stdout:
+            log_lines.append(line)
             if to_step0 is None and re.search(r"\[world\] k=\s*0/", line):
                 to_step0 = time.monotonic() - start
                 m = re.search(r"\((\d+)/(\d+) robots live\)", line)
@@ -71,7 +75,14 @@ def main():
         complete += code == 0 and live == f"{robots}/{robots}"
         print(f"| {run + 1} | {code} | {'-' if to_step0 is None else f'{to_step0:.1f}'} | {live} | {wall:.1f} | {drops} |",
               flush=True)
+        with open(out + ".log", "w") as f:
+            f.writelines(log_lines)
+        if code != 0:
+            why = [l.strip() for l in log_lines if "error" in l or "warning" in l][:3]
+            failures.append(f"run {run + 1} (log {out}.log): " + (" / ".join(why) or "no error line"))
     print(f"\n{complete} of {args.runs} runs completed with every robot")
+    for failure in failures:
+        print(failure)
     return 0 if complete == args.runs else 1
 
 

@@ -60,9 +60,9 @@ std::string CheckReport::summary() const {
           "docs/record.md), their plans not re-proven";
   if (plans_on_own_state != 0)
     os << "; " << plans_on_own_state
-       << " robot plans made on the agent's own fused state (real time: it differs from the "
-          "recorded one): "
-          "objective and feasibility checked, optimality not re-proven";
+       << " robot plans made on the agent's own fused state (it differs from the recorded one: "
+          "real time, or a robot lost during the step): objective and feasibility checked, "
+          "optimality not re-proven";
   if (plans_cut_short != 0)
     os << "; " << plans_cut_short
        << " robot plans of negotiations stopped at their deadline (real time: the best plan so far "
@@ -72,7 +72,7 @@ std::string CheckReport::summary() const {
     os << "; " << plans_partial
        << " robot plans that are part of a planner's plan for more robots than their line holds "
           "(real time: a plan reached its robot too late, or a planned robot is missing): "
-          "objective and feasibility checked, optimality not re-proven";
+          "objective and turn rates checked, optimality not re-proven";
   if (!not_reproven_steps.empty())
     os << "; optimality NOT re-proven for " << not_reproven_steps.size() << " plans (steps "
        << step_runs(not_reproven_steps) << "): their exact search is beyond the budget of "
