@@ -20,6 +20,7 @@
 #               fault_matrix.cmake 162 .. 169, 173, 174, 176 .. 178
 #   180 .. 199  robustness.cmake; fault_matrix.cmake 188 .. 194
 #    40 ..  43  security.cmake (40, 41: the paced secured start), runs.cmake (43: cut-short negotiations)
+#    44 ..  45  faults.cmake (an agent that leaves before step 0)
 #   200 .. 209  faults.cmake (issue 16's smaller holes: 200 .. 204 taken); the benchmarks
 #               (bench/) use 200 .. 215 too: do not run them at the same time as these
 #   200 .. 215  the benchmarks (bench/)

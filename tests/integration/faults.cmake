@@ -35,6 +35,10 @@
 #       participant); an agent with another static endpoint table exits 1, the run goes on.
 #   Run.RecordDiskFull / PlotDiskFull --out on a tiny tmpfs (root only, skipped otherwise):
 #       exit 5 naming run.jsonl / plot.svg.
+#   Run.AgentLeftBeforeStepZero[RealTime]  an agent killed after its robot was announced but
+#       before step 0: the world says so and completes the mission with the others (exit 0, a
+#       record check accepts), or fails at its startup timeout with none left (exit 1), not at
+#       the step timeout. Domains 44, 45.
 #   Run.MemoryBounded[Realtime]      a 3000-step lockstep run (1200 steps of 0.05 s in real
 #       time): the world, the planner and every agent stay within 2 MiB of their resident
 #       memory at record line 100 (it grew by 11 KB per step and agent before the observation
@@ -121,6 +125,11 @@ vantage_fault_test(Run.McapDiskFullRealTime ${VANTAGE_FT_DIR}/output_full.sh ${V
   ${VANTAGE_FT_DIR}/scenarios/realtime-short.yaml 21 ${VANTAGE_FT_WORK}/Run.McapDiskFullRealTime mcap --realtime)
 set_tests_properties(Run.RecordDiskFull Run.PlotDiskFull Run.McapDiskFull Run.McapDiskFullRealTime
   PROPERTIES SKIP_REGULAR_EXPRESSION "SKIP: ")
+# agent_left_early.sh <bin> <scenario> <domain> <work> [--realtime]
+vantage_fault_test(Run.AgentLeftBeforeStepZero ${VANTAGE_FT_DIR}/agent_left_early.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_DIR}/scenarios/three-robots-short.yaml 44 ${VANTAGE_FT_WORK}/Run.AgentLeftBeforeStepZero)
+vantage_fault_test(Run.AgentLeftBeforeStepZeroRealTime ${VANTAGE_FT_DIR}/agent_left_early.sh ${VANTAGE_FT_BIN}
+  ${VANTAGE_FT_DIR}/scenarios/three-robots-short.yaml 45 ${VANTAGE_FT_WORK}/Run.AgentLeftBeforeStepZeroRealTime --realtime)
 # memory_growth.sh <bin> <scenario> <steps> <domain> <work> <marks> <max growth KiB> [step duration]
 vantage_fault_test(Run.MemoryBounded ${VANTAGE_FT_DIR}/memory_growth.sh ${VANTAGE_FT_BIN}
   ${VANTAGE_FT_DEFAULT_SCENARIO} 3000 212 ${VANTAGE_FT_WORK}/Run.MemoryBounded 100,1000,3000 2048)
