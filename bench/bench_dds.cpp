@@ -542,7 +542,7 @@ RunResult run_once(const Flags& flags, const vantage::Scenario& scenario, int ru
     if (!last)
       for (std::size_t i = 0; i < n; ++i) {
         const vantage::DoneMsg done =
-            bodies[i].apply(k, got->plans.at(ids[i]).controls, vantage::PlanSource::planner);
+            bodies[i].apply(k, got->plans.at(ids[i]).plan.controls, vantage::PlanSource::planner);
         if (!flags.one_bus) agent_bus(i).publish(done);
       }
   }

@@ -256,11 +256,10 @@ void PlannerNode::plan(const FusedStep& step, Outbox& out) {
   }
   for (std::size_t r = 0; r < indices.size(); ++r) {
     const RobotPlan& p = result.robots[r];
-    last_plans_[indices[r]] = {step.k, {p.controls, p.step_multiplier}};
+    last_plans_[indices[r]] = {step.k, p};
     out.send(PlanMsg{.robot_id = scenario_.robots[indices[r]].id,
                      .k = step.k,
-                     .controls = p.controls,
-                     .step_multiplier = p.step_multiplier,
+                     .plan = p,
                      .objective = result.objective,
                      .tiebreak = result.tiebreak,
                      .seconds = result.seconds,

@@ -55,10 +55,7 @@ NegotiationState state_of(const ProposalMsg& m) {
   s.moves = m.moves;
   auto plans_of = [](const std::vector<TurnRatePlan>& from) {
     std::vector<RobotPlan> to(from.size());
-    for (std::size_t i = 0; i < from.size(); ++i) {
-      to[i].controls = from[i].controls;
-      to[i].step_multiplier = from[i].step_multiplier;
-    }
+    for (std::size_t i = 0; i < from.size(); ++i) static_cast<TurnRatePlan&>(to[i]) = from[i];
     return to;
   };
   s.alone = plans_of(m.alone);
@@ -80,8 +77,8 @@ ProposalMsg proposal_of(const NegotiationState& s, std::string to, std::string f
   m.warm = s.warm;
   m.improvements = s.improvements;
   m.moves = s.moves;
-  for (const RobotPlan& p : s.alone) m.alone.push_back({p.controls, p.step_multiplier});
-  for (const RobotPlan& p : s.current) m.current.push_back({p.controls, p.step_multiplier});
+  m.alone.assign(s.alone.begin(), s.alone.end());
+  m.current.assign(s.current.begin(), s.current.end());
   m.searched_at = s.searched_at;
   m.changed_at = s.changed_at;
   return m;
@@ -207,8 +204,7 @@ void AgentNode::Negotiate::apply(Outbox& out) {
       plans[own_turn_index_].controls.empty() ? own_alone_ : plans[own_turn_index_];
   const PlanMsg plan{.robot_id = node_.body_->spec().id,
                      .k = node_.k_,
-                     .controls = own.controls,
-                     .step_multiplier = own.step_multiplier,
+                     .plan = own,
                      .objective = ev.objective,
                      .tiebreak = ev.tiebreak,
                      .seconds = negotiation_seconds_,

@@ -342,8 +342,7 @@ void AgentNode::PlanAlone::step_fused(Outbox& out) {
   const RobotPlan& own = result.robots.at(0);
   const PlanMsg plan{.robot_id = node_.body_->spec().id,
                      .k = k,
-                     .controls = own.controls,
-                     .step_multiplier = own.step_multiplier,
+                     .plan = own,
                      .objective = result.objective,
                      .tiebreak = result.tiebreak,
                      .seconds = result.seconds,
@@ -363,15 +362,15 @@ void AgentNode::hold(Outbox& out, const std::string& why) {
 
 void AgentNode::apply_plan(const PlanMsg& plan, Outbox& out) {
   // validate() saw to a non-empty, finite control sequence; the bound is this robot's own.
-  const double omega = plan.controls.front();
+  const double omega = plan.plan.controls.front();
   if (std::fabs(omega) > body_->spec().max_turn_rate) {
     return rejected_.reject(sample_name(plan),
                             {RejectReason::out_of_range,
                              "turn rate " + std::to_string(omega) + " beyond max_turn_rate " +
                                  std::to_string(body_->spec().max_turn_rate)});
   }
-  out.send(body_->apply(k_, plan.controls, plan.source));
-  last_controls_ = plan.controls;
+  out.send(body_->apply(k_, plan.plan.controls, plan.source));
+  last_controls_ = plan.plan.controls;
   awaiting_ = nullptr;
 }
 

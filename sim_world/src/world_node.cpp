@@ -687,7 +687,7 @@ std::optional<WorldNode::Applied> WorldNode::applied(const StepData& step, const
   const auto d = step.done.find(id);
   if (d ==
       step.done.end()) {  // lost during the step, or (real time) late: what it planned, if known
-    if (plan) return Applied{plan->controls, plan->source, plan};
+    if (plan) return Applied{plan->plan.controls, plan->source, plan};
     return std::nullopt;
   }
   const DoneMsg& done = d->second;
@@ -696,7 +696,8 @@ std::optional<WorldNode::Applied> WorldNode::applied(const StepData& step, const
     if (options_.realtime) return std::nullopt;
     return Applied{done.controls, PlanSource::held, nullptr};
   }
-  if (plan && plan->source == done.plan_source) return Applied{plan->controls, plan->source, plan};
+  if (plan && plan->source == done.plan_source)
+    return Applied{plan->plan.controls, plan->source, plan};
   // The planner's plan reached the robot but not the world before the planner was lost; or
   // the robot died before its own plan sample was repaired (packet loss), though its done,
   // which carries the plan it applied, arrived.
@@ -738,8 +739,8 @@ RecordPlan WorldNode::recorded_plan(int k, const std::vector<std::size_t>& plann
     plan.by.emplace_back(id, a.source);
     sequences.push_back({a.controls, 1});
     if (a.plan) plan.seconds = std::max(plan.seconds, a.plan->seconds);
-    if (a.plan && a.source != PlanSource::held && a.plan->step_multiplier != 1)
-      plan.step_multiplier.emplace_back(id, a.plan->step_multiplier);
+    if (a.plan && a.source != PlanSource::held && a.plan->plan.step_multiplier != 1)
+      plan.step_multiplier.emplace_back(id, a.plan->plan.step_multiplier);
     as_the_mode_plans = as_the_mode_plans && a.source == own;
     joint = joint && a.source == PlanSource::planner && a.plan;
   }

@@ -135,10 +135,8 @@ TEST(PlannerNode, AStoppedSearchStartsFromThePreviousPlanShifted) {
   const auto second = out.all<PlanMsg>();
   ASSERT_EQ(second.size(), 2u);
   for (std::size_t r = 0; r < 2; ++r) {
-    EXPECT_EQ(second[r].controls,
-              warm_start_one_step_later({first[r].controls, first[r].step_multiplier},
-                                        s.planner.lookahead)
-                  .controls)
+    EXPECT_EQ(second[r].plan.controls,
+              warm_start_one_step_later(first[r].plan, s.planner.lookahead).controls)
         << "robot " << r;
     EXPECT_GE(second[r].bound, second[r].objective);
   }
@@ -293,8 +291,7 @@ TEST(AgentNode, RealTimeKeepsToTheLastPlanWhenThePlanIsLate) {
   node.handle(ClockMsg{.k = 0, .finished = false, .live_robots = {"r1", "r2"}}, out);
   node.handle(PlanMsg{.robot_id = "r1",
                       .k = 0,
-                      .controls = {0.6, -0.6, 0.0},
-                      .step_multiplier = 1,
+                      .plan = {.controls = {0.6, -0.6, 0.0}, .step_multiplier = 1},
                       .objective = 1.0,
                       .tiebreak = 2.0,
                       .seconds = 0.0},
@@ -313,8 +310,7 @@ TEST(AgentNode, RealTimeKeepsToTheLastPlanWhenThePlanIsLate) {
   // A plan(1) arriving now is stale.
   node.handle(PlanMsg{.robot_id = "r1",
                       .k = 1,
-                      .controls = {0.0, 0.0, 0.0},
-                      .step_multiplier = 1,
+                      .plan = {.controls = {0.0, 0.0, 0.0}, .step_multiplier = 1},
                       .objective = 1.0,
                       .tiebreak = 2.0,
                       .seconds = 0.0},
@@ -349,8 +345,7 @@ std::unique_ptr<world::WorldNode> realtime_world_after_step0(const Scenario& s, 
   for (const char* id : {"r1", "r2"}) {
     node->handle(PlanMsg{.robot_id = id,
                          .k = 0,
-                         .controls = {0.0, 0.0, 0.0},
-                         .step_multiplier = 1,
+                         .plan = {.controls = {0.0, 0.0, 0.0}, .step_multiplier = 1},
                          .objective = 1.3,
                          .tiebreak = 7.0,
                          .seconds = 0.0},
@@ -384,8 +379,7 @@ TEST(WorldNode, RealTimeWritesWhatArrivedByTheDeadline) {
               out);
   node.handle(PlanMsg{.robot_id = "r1",
                       .k = 1,
-                      .controls = {0.0, 0.0, 0.0},
-                      .step_multiplier = 1,
+                      .plan = {.controls = {0.0, 0.0, 0.0}, .step_multiplier = 1},
                       .objective = 1.4,
                       .tiebreak = 7.0,
                       .seconds = 0.0},
@@ -464,8 +458,7 @@ TEST(WorldNode, RealTimeRecordsWhichAgentsPlannedOnTheirOwnFusedState) {
   for (const char* id : {"r1", "r2"}) {
     node.handle(PlanMsg{.robot_id = id,
                         .k = 0,
-                        .controls = {0.0, 0.0, 0.0},
-                        .step_multiplier = 1,
+                        .plan = {.controls = {0.0, 0.0, 0.0}, .step_multiplier = 1},
                         .objective = 1.3,
                         .tiebreak = 7.0,
                         .seconds = 0.0,

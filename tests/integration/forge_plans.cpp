@@ -209,13 +209,13 @@ class Forger final : public fdds::DataReaderListener {
   [[nodiscard]] int last_k() const { return last_k_.load(); }
 
   void forge(int k) {
-    vantage::PlanMsg plan{.robot_id = args_.victim,
-                          .k = k,
-                          .controls = {args_.omega, args_.omega, args_.omega},
-                          .step_multiplier = 1,
-                          .objective = 1.0,
-                          .tiebreak = 0.0,
-                          .seconds = 0.001};
+    vantage::PlanMsg plan{
+        .robot_id = args_.victim,
+        .k = k,
+        .plan = {.controls = {args_.omega, args_.omega, args_.omega}, .step_multiplier = 1},
+        .objective = 1.0,
+        .tiebreak = 0.0,
+        .seconds = 0.001};
     plan.incarnation = incarnation_.load();
     if (auto bad = vantage::validate(plan))
       throw std::logic_error("a forged plan must be well-formed: " + bad->detail);

@@ -143,9 +143,10 @@ void expect_same(const ObservationsMsg& a, const ObservationsMsg& b) {
 void expect_same(const PlanMsg& a, const PlanMsg& b) {
   EXPECT_EQ(a.robot_id, b.robot_id);
   EXPECT_EQ(a.k, b.k);
-  ASSERT_EQ(a.controls.size(), b.controls.size());
-  for (std::size_t i = 0; i < a.controls.size(); ++i) EXPECT_BITS(a.controls[i], b.controls[i]);
-  EXPECT_EQ(a.step_multiplier, b.step_multiplier);
+  ASSERT_EQ(a.plan.controls.size(), b.plan.controls.size());
+  for (std::size_t i = 0; i < a.plan.controls.size(); ++i)
+    EXPECT_BITS(a.plan.controls[i], b.plan.controls[i]);
+  EXPECT_EQ(a.plan.step_multiplier, b.plan.step_multiplier);
   EXPECT_BITS(a.objective, b.objective);
   EXPECT_BITS(a.tiebreak, b.tiebreak);
   EXPECT_BITS(a.seconds, b.seconds);

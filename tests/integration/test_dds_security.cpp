@@ -249,8 +249,7 @@ TEST_F(Security, PermissionsRefuseWhatTheRoleMayNotWrite) {
   // Its own plan topic is granted (decentralised, and centralised for planner failover).
   agent.publish(PlanMsg{.robot_id = "r1",
                         .k = 0,
-                        .controls = {0.0},
-                        .step_multiplier = 1,
+                        .plan = {.controls = {0.0}, .step_multiplier = 1},
                         .objective = 1.0,
                         .tiebreak = 0.0,
                         .seconds = 0.0});
@@ -265,8 +264,7 @@ TEST_F(Security, PermissionsRefuseWhatTheRoleMayNotWrite) {
   }
   EXPECT_THROW(agent.publish(PlanMsg{.robot_id = "r2",
                                      .k = 0,
-                                     .controls = {0.0},
-                                     .step_multiplier = 1,
+                                     .plan = {.controls = {0.0}, .step_multiplier = 1},
                                      .objective = 1.0,
                                      .tiebreak = 0.0,
                                      .seconds = 0.0}),
@@ -334,15 +332,13 @@ TEST(PerRobotLayout, AnAgentWritesAndReadsOnlyItsOwnTopics) {
   ASSERT_TRUE(agent.wait_for_writers(Topic::plan, 1, 20s));
   planner.publish(PlanMsg{.robot_id = "r2",
                           .k = 0,
-                          .controls = {0.6},
-                          .step_multiplier = 1,
+                          .plan = {.controls = {0.6}, .step_multiplier = 1},
                           .objective = 1.0,
                           .tiebreak = 0.0,
                           .seconds = 0.0});
   planner.publish(PlanMsg{.robot_id = "r1",
                           .k = 0,
-                          .controls = {0.0},
-                          .step_multiplier = 1,
+                          .plan = {.controls = {0.0}, .step_multiplier = 1},
                           .objective = 1.0,
                           .tiebreak = 0.0,
                           .seconds = 0.0});
@@ -350,8 +346,7 @@ TEST(PerRobotLayout, AnAgentWritesAndReadsOnlyItsOwnTopics) {
   EXPECT_THROW(agent.publish(observations_of("r2", 0)), std::invalid_argument);
   EXPECT_THROW(planner.publish(PlanMsg{.robot_id = "r9",
                                        .k = 0,
-                                       .controls = {0.0},
-                                       .step_multiplier = 1,
+                                       .plan = {.controls = {0.0}, .step_multiplier = 1},
                                        .objective = 1.0,
                                        .tiebreak = 0.0,
                                        .seconds = 0.0}),

@@ -39,8 +39,7 @@ inline ObservationsMsg sample_observations() {
 inline PlanMsg sample_plan() {
   return PlanMsg{.robot_id = "r2",
                  .k = 4,
-                 .controls = {-0.6, 0.0, 0.6000000000000001},
-                 .step_multiplier = 2,
+                 .plan = {.controls = {-0.6, 0.0, 0.6000000000000001}, .step_multiplier = 2},
                  .objective = 1.2345678901234567e-5,
                  .tiebreak = -0.0,
                  .seconds = 0.015625,

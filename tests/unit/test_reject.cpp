@@ -96,8 +96,7 @@ TEST(SampleName, NamesEveryKindOfEventWithPrintableIds) {
             "truth of 't?1'");
   EXPECT_EQ(sample_name(Event{PlanMsg{.robot_id = "r1",
                                       .k = 3,
-                                      .controls = {0.1},
-                                      .step_multiplier = 1,
+                                      .plan = {.controls = {0.1}, .step_multiplier = 1},
                                       .objective = 0.0,
                                       .tiebreak = 0.0,
                                       .seconds = 0.0}}),

@@ -102,7 +102,7 @@ TEST(Validate, RejectsNonFiniteNumbersAnywhere) {
   EXPECT_EQ(reason_of(validate(robot)), RejectReason::non_finite);
 
   auto plan = sample_plan();
-  plan.controls[1] = nan;
+  plan.plan.controls[1] = nan;
   EXPECT_EQ(reason_of(validate(plan)), RejectReason::non_finite);
   plan = sample_plan();
   plan.objective = inf;
@@ -158,7 +158,7 @@ TEST(Validate, RejectsOversizeSequences) {
   EXPECT_EQ(reason_of(validate(obs)), RejectReason::oversize);
 
   PlanMsg plan = sample_plan();
-  plan.controls.assign(kMaxSequenceLength + 1, 0.0);
+  plan.plan.controls.assign(kMaxSequenceLength + 1, 0.0);
   EXPECT_EQ(reason_of(validate(plan)), RejectReason::oversize);
 }
 
@@ -204,10 +204,10 @@ TEST(Validate, RejectsValuesOutOfRange) {
   EXPECT_EQ(reason_of(validate(obs)), RejectReason::out_of_range);
 
   auto plan = sample_plan();
-  plan.step_multiplier = 0;
+  plan.plan.step_multiplier = 0;
   EXPECT_EQ(reason_of(validate(plan)), RejectReason::out_of_range);
   plan = sample_plan();
-  plan.controls.clear();
+  plan.plan.controls.clear();
   EXPECT_EQ(reason_of(validate(plan)), RejectReason::out_of_range);
   plan = sample_plan();
   plan.seconds = -1.0;

@@ -89,8 +89,8 @@ vantage_msgs::Plan to_idl(const PlanMsg& msg) {
   vantage_msgs::Plan out;
   out.robot_id(msg.robot_id);
   out.k(msg.k);
-  out.controls(msg.controls);
-  out.step_multiplier(msg.step_multiplier);
+  out.controls(msg.plan.controls);
+  out.step_multiplier(msg.plan.step_multiplier);
   out.objective(msg.objective);
   out.tiebreak(msg.tiebreak);
   out.seconds(msg.seconds);
@@ -105,8 +105,8 @@ PlanMsg from_idl(const vantage_msgs::Plan& sample) {
   PlanMsg out;
   out.robot_id = sample.robot_id();
   out.k = sample.k();
-  out.controls = sample.controls();
-  out.step_multiplier = sample.step_multiplier();
+  out.plan.controls = sample.controls();
+  out.plan.step_multiplier = sample.step_multiplier();
   out.objective = sample.objective();
   out.tiebreak = sample.tiebreak();
   out.seconds = sample.seconds();

@@ -222,10 +222,10 @@ std::optional<Rejection> validate(const ObservationsMsg& msg, const KnownIds& kn
 std::optional<Rejection> validate(const PlanMsg& msg, const KnownIds& known) {
   if (auto bad = check_robot(msg.robot_id, known)) return bad;
   if (auto bad = check_step(msg.k)) return bad;
-  if (auto bad = check_turn_rates("controls", "omega", msg.controls)) return bad;
-  if (msg.step_multiplier < 1) {
+  if (auto bad = check_turn_rates("controls", "omega", msg.plan.controls)) return bad;
+  if (msg.plan.step_multiplier < 1) {
     return reject(RejectReason::out_of_range,
-                  "step_multiplier " + std::to_string(msg.step_multiplier) + " < 1");
+                  "step_multiplier " + std::to_string(msg.plan.step_multiplier) + " < 1");
   }
   if (auto bad = check_finite("objective", msg.objective)) return bad;
   if (auto bad = check_finite("tiebreak", msg.tiebreak)) return bad;

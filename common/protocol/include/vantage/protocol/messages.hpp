@@ -39,8 +39,7 @@ struct ObservationsMsg {
 struct PlanMsg {
   std::string robot_id;
   int k = 0;
-  std::vector<double> controls;  ///< omega(k) ... omega(k+N-1); only the first is applied
-  int step_multiplier = 1;       ///< c of the zero-information rule (1 = normal)
+  TurnRatePlan plan;  ///< omega(k) ... omega(k+N-1) and c; only the first is applied
   double objective = 0.0;
   double tiebreak = 0.0;
   double seconds = 0.0;  ///< solver wall time
