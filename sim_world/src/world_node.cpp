@@ -639,7 +639,12 @@ RecordLine WorldNode::make_line(int k, const StepData& step, const TargetsMsg* t
     // line's plan is that joint plan only if it is the plan of exactly the line's planner
     // robots (real time: a plan that reached its robot too late leaves the robot out), else J
     // is evaluated for the line's robots and they are marked partial (docs/record.md).
-    const bool whole = !options_.realtime || whole_planner_plan(step, k, planned, applied_plans);
+    // Lockstep: whole, unless the planner also planned a robot lost during the step whose
+    // sample reached it but never the world (the line is then rebased on the planner's state,
+    // the robot is not in it, and the planner's J counts it: J is evaluated for the line's
+    // robots; lockstep records no plan.partial, the rebased line says why).
+    const bool whole = options_.realtime ? whole_planner_plan(step, k, planned, applied_plans)
+                                         : !planned_a_lost_robot_left_out(step, planned);
     line.plan = recorded_plan(k, planned, applied_plans, poses, whole);
     // docs/record.md: the robots that planned on a fused state other than the recorded one.
     for (std::size_t r = 0; r < planned.size(); ++r) {
@@ -649,11 +654,22 @@ RecordLine WorldNode::make_line(int k, const StepData& step, const TargetsMsg* t
         line.plan->own_state.push_back(id);
       if (applied_plans[r].plan != nullptr && applied_plans[r].plan->cut_short)
         line.plan->cut_short.push_back(id);
-      if (!whole && applied_plans[r].source == PlanSource::planner)
+      if (!whole && options_.realtime && applied_plans[r].source == PlanSource::planner)
         line.plan->partial.push_back(id);
     }
   }
   return line;
+}
+
+bool WorldNode::planned_a_lost_robot_left_out(const StepData& step,
+                                              const std::vector<std::size_t>& planned) const {
+  for (const auto& [id, plan] : step.plans) {
+    if (plan.source != PlanSource::planner || !step.lost.count(id)) continue;
+    bool in_line = false;
+    for (const std::size_t i : planned) in_line = in_line || scenario_.robots[i].id == id;
+    if (!in_line) return true;
+  }
+  return false;
 }
 
 bool WorldNode::whole_planner_plan(const StepData& step, int k,

@@ -364,6 +364,36 @@ TEST(Failover, RobotLostAfterItObservedIsLeftOutOfThePlannersPlan) {
   expect_accepted(s, m.record);
 }
 
+TEST(Failover, RobotLostAfterOnlyThePlannerHadItsObservationsGivesARebasedLineOfTheOthers) {
+  // The mirror case: r3's observations of step 8 reach the planner but never the world (its
+  // writer dies before the repair), and the planner plans all three. Line 8 is rebased on the
+  // planner's state, holds r1 and r2, and its J is theirs, not the planner's joint J with r3
+  // (which `vantage check` rejected: the fault campaign's "exit 0 with a record check rejects").
+  const Scenario s = scenario_file("tests/integration/scenarios/three-robots-kill.yaml", 20);
+  Mission m(s);
+  ASSERT_TRUE(m.lines_written(8));
+  bool planned = false;
+  m.run.drop([&](const std::string& sender, const Message& message, const std::string& receiver) {
+    if (const auto* plan = std::get_if<PlanMsg>(&message); plan && plan->k == 8)
+      planned = planned || plan->robot_id == "r3";
+    const auto* obs = std::get_if<ObservationsMsg>(&message);
+    return obs && obs->k == 8 && sender == agent_participant_name("r3") &&
+           receiver == kWorldParticipantName;
+  });
+  ASSERT_TRUE(m.run.run([&] { return planned; }));
+  m.run.drop({});
+  m.run.kill(agent_participant_name("r3"));
+  ASSERT_TRUE(m.finish()) << m.world->status().message();
+  ASSERT_EQ(m.record.size(), 21u);
+  const RecordLine& line = m.record[8];
+  EXPECT_TRUE(line.rebased.has_value());
+  EXPECT_EQ(line.robots.size(), 2u);
+  ASSERT_TRUE(line.plan);
+  EXPECT_EQ(line.plan->controls.size(), 2u);
+  EXPECT_TRUE(line.plan->partial.empty()) << "lockstep records no plan.partial";
+  expect_accepted(s, m.record);
+}
+
 TEST(Failover, RestartedPlannerAfterARobotDiedStartsFromTheAgentsStateAndTakesOver) {
   // r3's agent dies first: its observations die with its writer, so a planner started later
   // could not rebuild the steps r3 took part in from the history. It needs none of them: it

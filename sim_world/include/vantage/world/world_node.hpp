@@ -147,6 +147,9 @@ class WorldNode final : public Node {
   [[nodiscard]] std::vector<std::string> agents_apart(const StepData& step, int k,
                                                       const TargetsMsg* targets) const;
   [[nodiscard]] std::vector<RecordTarget> recorded_targets() const;
+  /// Lockstep: the planner planned a robot lost during the step that is not in the line.
+  [[nodiscard]] bool planned_a_lost_robot_left_out(const StepData& step,
+                                                   const std::vector<std::size_t>& planned) const;
   /// Real time: whether the line's planner robots hold the planner's whole joint plan of
   /// step k, made on the line's poses and fused state (docs/record.md, plan.partial).
   [[nodiscard]] bool whole_planner_plan(const StepData& step, int k,
