@@ -637,12 +637,10 @@ RecordLine WorldNode::make_line(int k, const StepData& step, const TargetsMsg* t
   if (!planned.empty()) {
     // The planner's J is of the robots it planned, on their poses and its fused state: the
     // line's plan is that joint plan only if it is the plan of exactly the line's planner
-    // robots (real time: a plan that reached its robot too late leaves the robot out), else J
-    // is evaluated for the line's robots and they are marked partial (docs/record.md).
-    // Lockstep: whole, unless the planner also planned a robot lost during the step whose
-    // sample reached it but never the world (the line is then rebased on the planner's state,
-    // the robot is not in it, and the planner's J counts it: J is evaluated for the line's
-    // robots; lockstep records no plan.partial, the rebased line says why).
+    // robots, else J is evaluated for the line's robots (docs/record.md). Real time: a plan
+    // that reached its robot too late leaves the robot out, and such robots are marked
+    // partial. Lockstep: only a robot lost during the step whose sample reached the planner,
+    // never the world, is left out; the line is rebased on the planner's state and says so.
     const bool whole = options_.realtime ? whole_planner_plan(step, k, planned, applied_plans)
                                          : !planned_a_lost_robot_left_out(step, planned);
     line.plan = recorded_plan(k, planned, applied_plans, poses, whole);
